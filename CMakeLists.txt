@@ -1,0 +1,85 @@
+# ViSP extension: model-predictive spherical IBVS on SO(3) for quadrotors.
+# A plain CMake project that imitates ViSP's module layout (Debian's ViSP 3.5 ships no module macros).
+cmake_minimum_required(VERSION 3.16)
+project(VISPNMPC VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(VISPNMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VISPNMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VISPNMPC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+if(VISPNMPC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(VISP 3.5 REQUIRED COMPONENTS core vision visual_features vs robot io gui detection)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.0 REQUIRED)
+find_package(apriltag REQUIRED)
+find_package(Threads REQUIRED)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# vispnmpc_add_module(<name> DEPS <targets...>): library visp_<name> from modules/<name>/src, headers in
+# modules/<name>/include/visp3/<name>/, exported as VISPNMPC::visp_<name>.
+function(vispnmpc_add_module name)
+  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB_RECURSE _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  add_library(visp_${name} ${_src})
+  add_library(VISPNMPC::visp_${name} ALIAS visp_${name})
+  target_include_directories(visp_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Debian's exported ViSP targets omit the multiarch include path; add it explicitly (DESIGN.md section 10).
+  target_include_directories(visp_${name} SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
+  target_link_libraries(visp_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  target_compile_options(visp_${name} PRIVATE -Wall -Wextra)
+  set_target_properties(visp_${name} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  install(TARGETS visp_${name} EXPORT VISPNMPCTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set_property(GLOBAL APPEND PROPERTY VISPNMPC_MODULES visp_${name})
+endfunction()
+
+# vispnmpc_add_program(<name> <sources...> LIBS <targets...>): an executable in build/bin.
+function(vispnmpc_add_program name)
+  cmake_parse_arguments(P "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${P_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${P_LIBS})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+
+add_subdirectory(modules)
+
+# One target a downstream project links: VISPNMPC::visp_nmpc_all (every module of this project).
+get_property(_modules GLOBAL PROPERTY VISPNMPC_MODULES)
+add_library(visp_nmpc_all INTERFACE)
+add_library(VISPNMPC::visp_nmpc_all ALIAS visp_nmpc_all)
+target_link_libraries(visp_nmpc_all INTERFACE ${_modules})
+install(TARGETS visp_nmpc_all EXPORT VISPNMPCTargets)
+install(EXPORT VISPNMPCTargets NAMESPACE VISPNMPC:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/VISPNMPC)
+configure_package_config_file(cmake/VISPNMPCConfig.cmake.in ${CMAKE_BINARY_DIR}/VISPNMPCConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/VISPNMPC)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/VISPNMPCConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/VISPNMPCConfig.cmake ${CMAKE_BINARY_DIR}/VISPNMPCConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/VISPNMPC)
+
+add_subdirectory(example)
+add_subdirectory(tutorial)
+if(VISPNMPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
