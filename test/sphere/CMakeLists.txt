@@ -1,3 +1,9 @@
 # Tests of the sphere module (vpSphereSO3, vpFeatureSphereSO3, vpFeatureBuilderSphereSO3).
 vispnmpc_add_gtest(testSphereSO3 testSphereSO3.cpp LIBS visp_sphere)
 vispnmpc_add_gtest(testFeatureSphereSO3 testFeatureSphereSO3.cpp LIBS visp_sphere)
+
+# The example of issue 2 with a short budget: metrics.json exists and the sphere feature converged.
+add_test(NAME example.servoSimuSphereSO3FourPointsCamVelocity
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:servoSimuSphereSO3FourPointsCamVelocity>
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example-out -P ${CMAKE_CURRENT_SOURCE_DIR}/checkExampleMetrics.cmake)
+set_tests_properties(example.servoSimuSphereSO3FourPointsCamVelocity PROPERTIES TIMEOUT 120)

@@ -1,0 +1,362 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+/*!
+  \example servoSimuSphereSO3FourPointsCamVelocity.cpp
+  Classical IBVS of a simulated 6-DOF camera (vpSimulatorCamera) on the four corners of a square, from an initial
+  pose rotated by a large angle about the optical axis. The same loop runs twice: with vpFeatureSphereSO3 (tangent
+  error on the sphere + range) and with ViSP's vpFeaturePoint (x, y). Writes to --out DIR:
+  - metrics.json: for "sphere" and "point": converged, iterations, final_error (norm of the task error),
+    max_retreat_m (largest camera displacement backwards along its initial optical axis), min_distance_m (smallest
+    distance from the camera centre to the target centre);
+  - trajectory.csv: per iteration and feature, the pixels of the four points, the camera position, the error norm;
+  - image_trajectories_visp.png: the image trajectories drawn with ViSP (tools/plot_example_trajectories.py draws a
+    nicer figure from trajectory.csv).
+*/
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpConfig.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpImageDraw.h>
+#include <visp3/core/vpIoTools.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/io/vpImageIo.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+#include <visp3/visual_features/vpFeatureBuilder.h>
+#include <visp3/visual_features/vpFeaturePoint.h>
+#include <visp3/vs/vpServo.h>
+#if defined(VISP_HAVE_X11)
+#include <visp3/core/vpDisplay.h>
+#include <visp3/gui/vpDisplayX.h>
+#endif
+
+#include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
+#include <visp3/sphere/vpFeatureSphereSO3.h>
+
+namespace
+{
+struct Options {
+  std::string out = "out-servoSimuSphereSO3";
+  double rotationDeg = 150.0; // initial rotation about the optical axis
+  double depth = 1.0;         // desired and initial depth of the target (m)
+  double lambda = 0.5;
+  double dt = 0.04;
+  double tol = 1e-4; // convergence: norm of the task error
+  int maxIter = 2000;
+  bool display = false;
+};
+
+struct Sample {
+  int iter;
+  double t;
+  double u[4], v[4];
+  double cx, cy, cz; // camera centre in the target frame
+  double retreat, distance, error;
+};
+
+struct RunResult {
+  bool converged = false;
+  int iterations = 0;
+  double finalError = 0.0;
+  double maxRetreat = 0.0;
+  double minDistance = 0.0;
+  std::vector<Sample> samples;
+};
+
+enum class Kind { Sphere, Point };
+
+void usage(const char *name)
+{
+  std::cout << "Usage: " << name << " [--out DIR] [--rotation DEG] [--depth M] [--lambda L] [--dt S] [--tol E]\n"
+            << "       [--max-iter N] [--display] [-h]\n"
+            << "Classical IBVS on 4 points: vpFeatureSphereSO3 vs vpFeaturePoint from a rotation about the optical "
+               "axis.\n"
+            << "  --out DIR      output directory (default out-servoSimuSphereSO3)\n"
+            << "  --rotation DEG initial rotation about the optical axis (default 150)\n"
+            << "  --depth M      target depth at the initial and desired poses (default 1)\n"
+            << "  --lambda L     control gain (default 0.5)\n"
+            << "  --dt S         sampling time (default 0.04)\n"
+            << "  --tol E        convergence threshold on the task error norm (default 1e-4)\n"
+            << "  --max-iter N   iteration budget per feature (default 2000)\n"
+            << "  --display      show the image (X11) while servoing\n"
+            << "  -h, --help     this help\n";
+}
+
+bool parse(int argc, char **argv, Options &o)
+{
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&](const char *what) -> std::string {
+      if (i + 1 >= argc) {
+        throw std::runtime_error(std::string("missing value after ") + what);
+      }
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      usage(argv[0]);
+      return false;
+    } else if (a == "--out") {
+      o.out = next("--out");
+    } else if (a == "--rotation") {
+      o.rotationDeg = std::stod(next("--rotation"));
+    } else if (a == "--depth") {
+      o.depth = std::stod(next("--depth"));
+    } else if (a == "--lambda") {
+      o.lambda = std::stod(next("--lambda"));
+    } else if (a == "--dt") {
+      o.dt = std::stod(next("--dt"));
+    } else if (a == "--tol") {
+      o.tol = std::stod(next("--tol"));
+    } else if (a == "--max-iter") {
+      o.maxIter = std::stoi(next("--max-iter"));
+    } else if (a == "--display") {
+      o.display = true;
+    } else {
+      throw std::runtime_error("unknown option " + a + " (see -h)");
+    }
+  }
+  if (!(o.depth > 0.0) || !(o.lambda > 0.0) || !(o.dt > 0.0) || !(o.tol > 0.0) || o.maxIter <= 0) {
+    throw std::runtime_error("--depth, --lambda, --dt, --tol and --max-iter must be > 0");
+  }
+  return true;
+}
+
+RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
+              const vpHomogeneousMatrix &c0Mo, const vpCameraParameters &cam, vpImage<unsigned char> &I)
+{
+  const size_t n = target.size();
+  std::vector<vpPoint> P = target;
+
+  std::vector<vpFeatureSphereSO3> s(n), sd(n);
+  std::vector<vpFeaturePoint> p(n), pd(n);
+  vpServo task;
+  task.setServo(vpServo::EYEINHAND_CAMERA);
+  task.setInteractionMatrixType(vpServo::CURRENT); // the sphere error lives in the current tangent plane
+  task.setLambda(o.lambda);
+  for (size_t i = 0; i < n; ++i) {
+    P[i].track(cdMo);
+    if (kind == Kind::Sphere) {
+      vpFeatureBuilderSphereSO3::create(sd[i], P[i]);
+    } else {
+      vpFeatureBuilder::create(pd[i], P[i]);
+    }
+    P[i].track(c0Mo);
+    if (kind == Kind::Sphere) {
+      vpFeatureBuilderSphereSO3::create(s[i], P[i]);
+      task.addFeature(s[i], sd[i]);
+    } else {
+      vpFeatureBuilder::create(p[i], P[i]);
+      task.addFeature(p[i], pd[i]);
+    }
+  }
+
+  vpSimulatorCamera robot;
+  robot.setSamplingTime(o.dt);
+  robot.setMaxTranslationVelocity(10.0); // no saturation: compare the control laws themselves
+  robot.setMaxRotationVelocity(10.0);
+  const vpHomogeneousMatrix wMo; // world = target frame
+  robot.setPosition(wMo * c0Mo.inverse());
+
+  RunResult res;
+  res.minDistance = std::numeric_limits<double>::infinity();
+  for (int it = 0; it <= o.maxIter; ++it) {
+    const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
+    Sample smp{};
+    smp.iter = it;
+    smp.t = it * o.dt;
+    for (size_t i = 0; i < n; ++i) {
+      P[i].track(cMo);
+      if (kind == Kind::Sphere) {
+        vpFeatureBuilderSphereSO3::create(s[i], P[i]);
+      } else {
+        vpFeatureBuilder::create(p[i], P[i]);
+      }
+      if (i < 4) {
+        if (P[i].get_Z() > 0.0) {
+          double u = 0.0, v = 0.0;
+          vpMeterPixelConversion::convertPoint(cam, P[i].get_x(), P[i].get_y(), u, v);
+          smp.u[i] = u;
+          smp.v[i] = v;
+        } else {
+          smp.u[i] = smp.v[i] = std::numeric_limits<double>::quiet_NaN();
+        }
+      }
+    }
+    const vpColVector v = task.computeControlLaw();
+    const double err = task.getError().frobeniusNorm();
+
+    const vpHomogeneousMatrix oMc = cMo.inverse();
+    const vpHomogeneousMatrix c0Mc = c0Mo * oMc;
+    smp.cx = oMc[0][3];
+    smp.cy = oMc[1][3];
+    smp.cz = oMc[2][3];
+    smp.retreat = std::max(0.0, -c0Mc[2][3]); // backwards along the initial optical axis
+    smp.distance = std::sqrt(cMo[0][3] * cMo[0][3] + cMo[1][3] * cMo[1][3] + cMo[2][3] * cMo[2][3]);
+    smp.error = err;
+    res.samples.push_back(smp);
+    res.maxRetreat = std::max(res.maxRetreat, smp.retreat);
+    res.minDistance = std::min(res.minDistance, smp.distance);
+    res.iterations = it;
+    res.finalError = err;
+
+#if defined(VISP_HAVE_X11)
+    if (o.display) {
+      vpDisplay::display(I);
+      for (size_t i = 0; i < n; ++i) {
+        if (kind == Kind::Sphere) {
+          sd[i].display(cam, I, vpColor::red);
+          s[i].display(cam, I, vpColor::green);
+        } else {
+          pd[i].display(cam, I, vpColor::red);
+          p[i].display(cam, I, vpColor::green);
+        }
+      }
+      vpDisplay::displayText(I, 20, 20, kind == Kind::Sphere ? "vpFeatureSphereSO3" : "vpFeaturePoint",
+                             vpColor::white);
+      vpDisplay::flush(I);
+    }
+#else
+    (void)I;
+#endif
+    if (!std::isfinite(err)) {
+      break;
+    }
+    if (err < o.tol) {
+      res.converged = true;
+      break;
+    }
+    robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+  }
+  task.kill();
+  return res;
+}
+
+void writeMetrics(std::ostream &os, const char *name, const RunResult &r, bool last)
+{
+  os << "  \"" << name << "\": {\"converged\": " << (r.converged ? "true" : "false")
+     << ", \"iterations\": " << r.iterations << ", \"final_error\": " << r.finalError
+     << ", \"max_retreat_m\": " << r.maxRetreat << ", \"min_distance_m\": " << r.minDistance << "}"
+     << (last ? "\n" : ",\n");
+}
+
+void writeCsv(std::ostream &os, const char *name, const RunResult &r)
+{
+  for (const Sample &s : r.samples) {
+    os << name << "," << s.iter << "," << s.t;
+    for (int i = 0; i < 4; ++i) {
+      os << "," << s.u[i] << "," << s.v[i];
+    }
+    os << "," << s.cx << "," << s.cy << "," << s.cz << "," << s.retreat << "," << s.distance << "," << s.error
+       << "\n";
+  }
+}
+
+void drawTrajectories(vpImage<vpRGBa> &I, const RunResult &r, const vpColor &color)
+{
+  for (size_t k = 1; k < r.samples.size(); ++k) {
+    for (int i = 0; i < 4; ++i) {
+      const Sample &a = r.samples[k - 1], &b = r.samples[k];
+      if (std::isfinite(a.u[i]) && std::isfinite(b.u[i])) {
+        vpImageDraw::drawLine(I, vpImagePoint(a.v[i], a.u[i]), vpImagePoint(b.v[i], b.u[i]), color, 2);
+      }
+    }
+  }
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  try {
+    Options o;
+    if (!parse(argc, argv, o)) {
+      return EXIT_SUCCESS;
+    }
+    vpIoTools::makeDirectory(o.out);
+
+    const double L = 0.1; // half side of the square target (m)
+    const std::vector<vpPoint> target = {vpPoint(-L, -L, 0), vpPoint(L, -L, 0), vpPoint(L, L, 0), vpPoint(-L, L, 0)};
+    const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
+    const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
+    const vpCameraParameters cam(600.0, 600.0, 320.0, 240.0);
+    vpImage<unsigned char> I(480, 640, 128);
+#if defined(VISP_HAVE_X11)
+    std::unique_ptr<vpDisplayX> disp;
+    if (o.display) {
+      disp = std::make_unique<vpDisplayX>(I, 0, 0, "servoSimuSphereSO3FourPointsCamVelocity");
+    }
+#else
+    if (o.display) {
+      std::cerr << "No X11 display available in this ViSP build; running headless." << std::endl;
+    }
+#endif
+
+    const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam, I);
+    const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam, I);
+
+    {
+      std::ofstream f(o.out + "/metrics.json");
+      f << std::setprecision(10);
+      f << "{\n";
+      f << "  \"scenario\": {\"rotation_deg\": " << o.rotationDeg << ", \"depth_m\": " << o.depth
+        << ", \"lambda\": " << o.lambda << ", \"dt_s\": " << o.dt << ", \"tol\": " << o.tol
+        << ", \"max_iter\": " << o.maxIter << "},\n";
+      writeMetrics(f, "sphere", sphere, false);
+      writeMetrics(f, "point", point, true);
+      f << "}\n";
+      if (!f) {
+        throw std::runtime_error("cannot write " + o.out + "/metrics.json");
+      }
+    }
+    {
+      std::ofstream f(o.out + "/trajectory.csv");
+      f << std::setprecision(10);
+      f << "feature,iter,t";
+      for (int i = 0; i < 4; ++i) {
+        f << ",u" << i << ",v" << i;
+      }
+      f << ",cam_x,cam_y,cam_z,retreat_m,distance_m,error\n";
+      writeCsv(f, "sphere", sphere);
+      writeCsv(f, "point", point);
+    }
+    {
+      vpImage<vpRGBa> Ifig(480, 640, vpRGBa(255, 255, 255));
+      drawTrajectories(Ifig, point, vpColor::red);
+      drawTrajectories(Ifig, sphere, vpColor::blue);
+      for (const vpPoint &X : target) {
+        vpPoint Pd = X;
+        Pd.track(cdMo);
+        vpImagePoint ip;
+        vpMeterPixelConversion::convertPoint(cam, Pd.get_x(), Pd.get_y(), ip);
+        vpImageDraw::drawCross(Ifig, ip, 14, vpColor::darkGreen, 2);
+      }
+      vpImageIo::write(Ifig, o.out + "/image_trajectories_visp.png");
+    }
+
+    auto report = [](const char *name, const RunResult &r) {
+      std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
+                << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
+                << " min_distance_m=" << r.minDistance << std::endl;
+    };
+    report("sphere", sphere);
+    report("point ", point);
+    std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv, image_trajectories_visp.png" << std::endl;
+    return EXIT_SUCCESS;
+  } catch (const vpException &e) {
+    std::cerr << "ViSP exception: " << e.getStringMessage() << std::endl;
+  } catch (const std::exception &e) {
+    std::cerr << "Error: " << e.what() << std::endl;
+  }
+  return EXIT_FAILURE;
+}

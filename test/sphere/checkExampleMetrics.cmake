@@ -1,0 +1,23 @@
+# Runs the classical IBVS example with a short iteration budget and checks its metrics.json:
+# the sphere run converged, and it retreated less than the image-point run (the reason for the feature).
+# Usage: cmake -DEXE=<program> -DOUT=<dir> -P checkExampleMetrics.cmake
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${EXE} --out ${OUT} --max-iter 800 RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "example failed with code ${rc}")
+endif()
+if(NOT EXISTS ${OUT}/metrics.json OR NOT EXISTS ${OUT}/trajectory.csv OR NOT EXISTS ${OUT}/image_trajectories_visp.png)
+  message(FATAL_ERROR "example outputs missing in ${OUT}")
+endif()
+file(READ ${OUT}/metrics.json json)
+string(JSON sphere_converged GET "${json}" sphere converged)
+string(JSON sphere_retreat GET "${json}" sphere max_retreat_m)
+string(JSON point_retreat GET "${json}" point max_retreat_m)
+string(JSON point_iterations GET "${json}" point iterations)
+if(NOT sphere_converged)
+  message(FATAL_ERROR "sphere feature did not converge: ${json}")
+endif()
+if(NOT sphere_retreat LESS point_retreat)
+  message(FATAL_ERROR "sphere retreat ${sphere_retreat} m not below point retreat ${point_retreat} m")
+endif()
+message(STATUS "sphere converged; retreat sphere ${sphere_retreat} m, point ${point_retreat} m")
