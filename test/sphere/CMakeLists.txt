@@ -7,3 +7,7 @@ add_test(NAME example.servoSimuSphereSO3FourPointsCamVelocity
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:servoSimuSphereSO3FourPointsCamVelocity>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example-out -P ${CMAKE_CURRENT_SOURCE_DIR}/checkExampleMetrics.cmake)
 set_tests_properties(example.servoSimuSphereSO3FourPointsCamVelocity PROPERTIES TIMEOUT 120)
+
+# Builders; the AprilTag test renders tags with the apriltag library (ViSP's detector does not export it);
+vispnmpc_add_gtest(testFeatureBuilderSphereSO3 testFeatureBuilderSphereSO3.cpp LIBS visp_sphere apriltag::apriltag
+  apriltag::apriltag-utils) # image_u8_destroy lives in apriltag-utils
