@@ -1,0 +1,96 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+/*!
+  \file vpAprilTagFeatureDetector.h
+  \brief AprilTag detection (vpDetectorAprilTag) turned into spherical features (vpFeatureSphereSO3).
+*/
+#ifndef VP_APRILTAG_FEATURE_DETECTOR_H
+#define VP_APRILTAG_FEATURE_DETECTOR_H
+
+#include <vector>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
+#include <visp3/sphere/vpFeatureSphereSO3.h>
+
+#include <visp3/rendering/vpAprilTagDetection.h>
+
+/*!
+  \class vpAprilTagFeatureDetector
+  \ingroup group_rendering
+  \brief Detects AprilTags of known size in a grayscale image and returns, per tag, the spherical measurement
+  (vpAprilTagDetection): centre pixel, unit bearing, range from the tag pose and from the apparent size.
+
+  The feature the controllers use is the tag centre with one of the two ranges, built by
+  buildFeature() with vpFeatureBuilderSphereSO3. The wall time of the last detect() (quad detection, decoding and
+  pose estimation for every tag) is getLastDetectionTime().
+
+  The wrapped vpDetectorAprilTag runs single-threaded (the machine is shared) with ViSP's defaults otherwise
+  (quad decimate 1, pose HOMOGRAPHY_VIRTUAL_VS); getDetector() gives access to its settings.
+
+  \code
+  vpCameraParameters cam(376, 376, 376, 240);
+  vpAprilTagFeatureDetector detector(cam, 0.16); // 36h11, black border 0.16 m
+  vpAprilTagDetection d;
+  if (detector.detect(I, 0, d)) {                // tag id 0
+    vpFeatureSphereSO3 s;
+    detector.buildFeature(d, s, vpFeatureBuilderSphereSO3::RANGE_FROM_POSE);
+  }
+  \endcode
+*/
+class vpAprilTagFeatureDetector
+{
+public:
+  /*!
+    \param cam : camera intrinsics without distortion.
+    \param tagSize : black border side \f$d\f$ (m) of every tag, > 0.
+    \param family : tag family.
+    \exception vpException::badValue on a non-positive or non-finite tag size.
+  */
+  vpAprilTagFeatureDetector(const vpCameraParameters &cam, double tagSize,
+                            vpDetectorAprilTag::vpAprilTagFamily family = vpDetectorAprilTag::TAG_36h11);
+
+  /*!
+    Detect every tag in \e I. Detections whose pose fails keep rangePose = NaN and poseValid = false.
+    \return the detections of this image (valid until the next call).
+  */
+  const std::vector<vpAprilTagDetection> &detect(const vpImage<unsigned char> &I);
+
+  /*!
+    Detect the tags in \e I and return the one with \e id (any tag when id < 0, the first in detector order).
+    \return true if found; \e d is unchanged otherwise.
+  */
+  bool detect(const vpImage<unsigned char> &I, int id, vpAprilTagDetection &d);
+
+  /*!
+    Build the feature of a detection: its bearing with the range chosen by \e method. RANGE_FROM_POSE falls back to
+    the apparent size when the pose failed.
+    \exception vpFeatureException if the chosen range is not finite and > 0 (s unchanged).
+  */
+  void buildFeature(const vpAprilTagDetection &d, vpFeatureSphereSO3 &s,
+                    vpFeatureBuilderSphereSO3::vpRangeMethod method = vpFeatureBuilderSphereSO3::RANGE_FROM_POSE) const;
+
+  //! Wall time of the last detect() call (ms).
+  double getLastDetectionTime() const { return m_lastMs; }
+  //! Detections of the last detect() call.
+  const std::vector<vpAprilTagDetection> &getDetections() const { return m_detections; }
+  //! The wrapped ViSP detector (settings, display of the tags).
+  vpDetectorAprilTag &getDetector() { return m_detector; }
+  //! Camera intrinsics.
+  const vpCameraParameters &getCameraParameters() const { return m_cam; }
+  //! Tag size \f$d\f$ (m).
+  double getTagSize() const { return m_tagSize; }
+
+private:
+  vpCameraParameters m_cam;
+  double m_tagSize;
+  vpDetectorAprilTag m_detector;
+  std::vector<vpAprilTagDetection> m_detections;
+  double m_lastMs = 0.0;
+};
+
+#endif

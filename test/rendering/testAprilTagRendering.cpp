@@ -1,0 +1,206 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+// Truth: the poses the images are rendered from. For each pose of a grid the rendered tag must be detected and its
+// bearing and range must match the geometry of the pose (tag centre t = cMo translation): bearing t/|t|, range |t|.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpRotationMatrix.h>
+
+#include <visp3/rendering/vpAprilTagFeatureDetector.h>
+#include <visp3/rendering/vpAprilTagRenderer.h>
+#include <visp3/rendering/vpAprilTagTexture.h>
+
+namespace {
+const vpCameraParameters kCam(376.0, 376.0, 376.0, 240.0); // DESIGN.md section 6 camera
+constexpr unsigned int kW = 752, kH = 480;
+constexpr double kTag = 0.16, kTarget = 0.30;
+
+struct GridPose
+{
+  vpHomogeneousMatrix cMo;
+  double tiltDeg;
+  double rollDeg;
+};
+
+// Tag centre at depth Z seen at normalized image position (x, y); the tag is tilted about its own x then y axes and
+// rolled about the optical axis.
+vpHomogeneousMatrix makePose(double Z, double x, double y, double tiltXDeg, double tiltYDeg, double rollDeg)
+{
+  const vpRotationMatrix R = vpRotationMatrix(vpRxyzVector(0.0, 0.0, vpMath::rad(rollDeg))) *
+                             vpRotationMatrix(vpRxyzVector(vpMath::rad(tiltXDeg), vpMath::rad(tiltYDeg), 0.0));
+  return vpHomogeneousMatrix(vpTranslationVector(x * Z, y * Z, Z), R);
+}
+
+double angleDeg(const vpColVector &a, const vpColVector &b)
+{
+  const vpColVector c = vpColVector::crossProd(a, b);
+  return vpMath::deg(std::atan2(c.frobeniusNorm(), vpColVector::dotProd(a, b)));
+}
+} // namespace
+
+TEST(vpAprilTagTexture, MatchesLibraryLayout)
+{
+  const vpImage<unsigned char> T = vpAprilTagTexture::generate(vpDetectorAprilTag::TAG_36h11, 0, 0.16, 0.30, 10);
+  // 0.16 m over 8 bits -> 0.02 m per bit, 10 texels per bit: 0.30 m target = 150 texels, tag 10 bits = 100 texels.
+  EXPECT_EQ(T.getWidth(), 150u);
+  EXPECT_EQ(T.getHeight(), 150u);
+  EXPECT_EQ(T[0][0], 255);           // quiet zone
+  EXPECT_EQ(T[25 + 5][25 + 5], 255); // the library's own one-bit white ring
+  EXPECT_EQ(T[25 + 15][25 + 15], 0); // black border
+  EXPECT_EQ(T[75][35], 0);           // black border, middle of the left side
+  EXPECT_NEAR(vpAprilTagTexture::texelSize(vpDetectorAprilTag::TAG_36h11, 0.16, 10), 0.002, 1e-12);
+  EXPECT_THROW(vpAprilTagTexture::generate(vpDetectorAprilTag::TAG_36h11, 0, 0.16, 0.10), vpException);
+  EXPECT_THROW(vpAprilTagTexture::generate(vpDetectorAprilTag::TAG_36h11, 100000, 0.16, 0.30), vpException);
+  EXPECT_THROW(vpAprilTagTexture::generate(vpDetectorAprilTag::TAG_36h11, 0, -1.0, 0.30), vpException);
+  EXPECT_THROW(vpAprilTagTexture::familyFromString("42h0"), vpException);
+  EXPECT_EQ(vpAprilTagTexture::familyFromString("tag36h11"), vpDetectorAprilTag::TAG_36h11);
+}
+
+// Tolerances, justified for this camera (1 px = 0.15 deg near the centre):
+// - bearing: 0.1 deg, about 2/3 px. The centre is the intersection of the diagonals of four sub-pixel corners;
+//   the residual is the renderer's bilinear texture sampling and the detector's edge fit.
+// - range from pose: 4 % below 60 deg incidence, 5 % beyond (a fraction of a pixel of corner error over a 24 to
+//   200 px wide tag; the oblique, far poses are the worst: measured 3.1 % at 2.5 m facing, 3.7 % at 2.5 m and 69 deg).
+// - range from apparent size (the paper's bounding-box estimate, vpFeatureBuilderSphereSO3): for a
+//   fronto-parallel, unrolled tag (4 %: up to 3.2 % measured at the image corners); it is biased by foreshortening and
+//   by roll by construction, so the other poses only have to stay within 45 % (reported, not a precision claim).
+// - detection: every pose whose viewing incidence (angle between the tag normal and the line of sight) is below
+//   60 deg must be detected; more oblique poses are counted and reported.
+TEST(vpAprilTagFeatureDetector, RecoversBearingAndRangeOverPoseGrid)
+{
+  vpAprilTagRenderer renderer(kCam, kW, kH);
+  renderer.setTarget(vpDetectorAprilTag::TAG_36h11, 3, kTag, kTarget);
+  vpAprilTagFeatureDetector detector(kCam, kTag);
+  vpImage<unsigned char> I;
+
+  int n = 0, detected = 0, oblique = 0;
+  double maxBearing = 0.0, maxRangePose = 0.0, maxRangeSizeFacing = 0.0, maxRangeSizeAll = 0.0, maxPixel = 0.0;
+  const std::vector<std::pair<double, double>> positions{{0.0, 0.0}, {-0.6, -0.35}, {0.5, 0.4}, {0.6, -0.3}};
+  const std::vector<std::pair<double, double>> tilts{{0, 0}, {30, 0}, {0, -30}, {45, 20}};
+  for (double Z : {0.6, 1.2, 2.5}) {
+    for (const auto &xy : positions) {
+      for (const auto &tilt : tilts) {
+        for (double roll : {0.0, 30.0}) {
+          const double x = xy.first, y = xy.second;
+          const vpHomogeneousMatrix cMo = makePose(Z, x, y, tilt.first, tilt.second, roll);
+          const vpTranslationVector t = cMo.getTranslationVector();
+          const double r = t.frobeniusNorm();
+          const vpColVector nTrue({t[0] / r, t[1] / r, t[2] / r});
+          const vpColVector normal = cMo.getRotationMatrix().getCol(2);
+          const double incidence = angleDeg(normal, nTrue);
+          renderer.render(cMo, I);
+          ++n;
+          vpAprilTagDetection d;
+          if (!detector.detect(I, 3, d)) {
+            if (incidence < 60.0)
+              ADD_FAILURE() << "not detected at Z=" << Z << " x=" << x << " y=" << y << " tilt=" << tilt.first << ","
+                            << tilt.second << " roll=" << roll << " incidence=" << incidence;
+            else
+              ++oblique;
+            continue;
+          }
+          ++detected;
+          double u = 0.0, v = 0.0;
+          vpMeterPixelConversion::convertPoint(kCam, t[0] / t[2], t[1] / t[2], u, v);
+          const double eb = angleDeg(d.bearing, nTrue);
+          const double ep = std::fabs(d.rangePose - r) / r;
+          const double es = std::fabs(d.rangeSize - r) / r;
+          if (std::getenv("GRID_VERBOSE"))
+            std::printf("Z=%.1f x=%.2f y=%.2f tilt=%g,%g roll=%g inc=%.0f du=%.2f dv=%.2f eb=%.3f ep=%.4f es=%.3f\n", Z,
+                        x, y, tilt.first, tilt.second, roll, incidence, d.centre.get_u() - u, d.centre.get_v() - v, eb,
+                        ep, es);
+          EXPECT_NEAR(d.bearing.frobeniusNorm(), 1.0, 1e-12);
+          EXPECT_LT(eb, 0.1) << "Z=" << Z << " x=" << x << " y=" << y << " tilt=" << tilt.first;
+          EXPECT_TRUE(d.poseValid);
+          EXPECT_LT(ep, incidence < 60.0 ? 0.04 : 0.05)
+              << "Z=" << Z << " x=" << x << " y=" << y << " tilt=" << tilt.first;
+          if (roll == 0.0 && tilt.first == 0.0 && tilt.second == 0.0) {
+            EXPECT_LT(es, 0.04) << "Z=" << Z << " x=" << x << " y=" << y;
+            maxRangeSizeFacing = std::max(maxRangeSizeFacing, es);
+          }
+          EXPECT_LT(es, 0.45);
+          maxPixel = std::max(maxPixel, std::hypot(d.centre.get_u() - u, d.centre.get_v() - v));
+          maxBearing = std::max(maxBearing, eb);
+          maxRangePose = std::max(maxRangePose, ep);
+          maxRangeSizeAll = std::max(maxRangeSizeAll, es);
+
+          vpFeatureSphereSO3 s;
+          detector.buildFeature(d, s);
+          EXPECT_LT(angleDeg(s.getBearing(), nTrue), 0.1);
+          EXPECT_NEAR(s.getRange(), d.rangePose, 1e-12);
+          detector.buildFeature(d, s, vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
+          EXPECT_NEAR(s.getRange(), d.rangeSize, 1e-12);
+        }
+      }
+    }
+  }
+  std::printf("[grid] %d poses, %d detected, %d undetected beyond 60 deg incidence; max errors: pixel %.3f px, "
+              "bearing %.4f deg, range(pose) %.2f %%, range(size) %.2f %% fronto-parallel, %.2f %% all\n",
+              n, detected, oblique, maxPixel, maxBearing, 100 * maxRangePose, 100 * maxRangeSizeFacing,
+              100 * maxRangeSizeAll);
+  EXPECT_GE(detected, n - 6);
+}
+
+TEST(vpAprilTagFeatureDetector, NoTagMeansNoDetection)
+{
+  vpAprilTagRenderer renderer(kCam, kW, kH);
+  vpAprilTagFeatureDetector detector(kCam, kTag);
+  vpImage<unsigned char> I;
+  // Target behind the camera: only grey / background.
+  renderer.render(vpHomogeneousMatrix(0.0, 0.0, -1.0, 0.0, 0.0, 0.0), I);
+  vpAprilTagDetection d;
+  EXPECT_FALSE(detector.detect(I, -1, d));
+  // Target far outside the field of view.
+  renderer.render(vpHomogeneousMatrix(5.0, 0.0, 1.0, 0.0, 0.0, 0.0), I);
+  EXPECT_FALSE(detector.detect(I, -1, d));
+  // Wrong id requested.
+  renderer.render(vpHomogeneousMatrix(0.0, 0.0, 1.0, 0.0, 0.0, 0.0), I);
+  EXPECT_TRUE(detector.detect(I, 0, d));
+  EXPECT_FALSE(detector.detect(I, 7, d));
+}
+
+TEST(vpAprilTagRenderer, SeededNoiseAndBlurAreDeterministicAndStillDetected)
+{
+  vpAprilTagRenderer a(kCam, kW, kH), b(kCam, kW, kH);
+  for (vpAprilTagRenderer *r : {&a, &b}) {
+    r->setBlur(0.8);
+    r->setNoise(4.0, 42);
+  }
+  const vpHomogeneousMatrix cMo = makePose(1.2, 0.1, -0.1, 20, 10, 5);
+  vpImage<unsigned char> Ia, Ib, Ia2;
+  a.render(cMo, Ia);
+  b.render(cMo, Ib);
+  EXPECT_TRUE(Ia == Ib);
+  a.render(cMo, Ia2); // next noise draw differs
+  EXPECT_FALSE(Ia == Ia2);
+  vpAprilTagFeatureDetector detector(kCam, kTag);
+  vpAprilTagDetection d;
+  ASSERT_TRUE(detector.detect(Ia, 0, d));
+  EXPECT_LT(std::fabs(d.rangePose - cMo.getTranslationVector().frobeniusNorm()), 0.03);
+  EXPECT_THROW(a.setBlur(-1.0), vpException);
+  EXPECT_THROW(a.setNoise(std::nan(""), 1), vpException);
+}
+
+TEST(vpAprilTagRenderer, MissingBackgroundFallsBackToGeneratedTexture)
+{
+  vpAprilTagRenderer r(kCam, kW, kH);
+  r.setBackground("/nonexistent/background.png", 10.0, 1.0);
+  EXPECT_TRUE(r.usesGeneratedBackground());
+  vpImage<unsigned char> I;
+  r.render(vpHomogeneousMatrix(0.0, 0.0, 1.0, 0.0, 0.0, 0.0), I);
+  EXPECT_EQ(I.getWidth(), kW);
+  vpAprilTagFeatureDetector detector(kCam, kTag);
+  vpAprilTagDetection d;
+  EXPECT_TRUE(detector.detect(I, 0, d));
+  EXPECT_THROW(r.setBackground("", -1.0, 1.0), vpException);
+  EXPECT_THROW(vpAprilTagRenderer(kCam, 0, 10), vpException);
+}
