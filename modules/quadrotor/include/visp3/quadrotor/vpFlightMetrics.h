@@ -1,0 +1,65 @@
+/*
+ * Scalar metrics of a simulated flight (DESIGN.md section 7).
+ */
+#ifndef VP_FLIGHT_METRICS_H
+#define VP_FLIGHT_METRICS_H
+
+#include <string>
+#include <vector>
+
+#include <visp3/quadrotor/vpFlightRecord.h>
+
+/*!
+  \class vpFlightMetrics
+  \ingroup group_quadrotor
+  \brief The metrics of DESIGN.md section 7, computed from a flight log.
+
+  With \f$r_k\f$ the true camera-to-target range at control step k:
+  - visible_fraction: steps whose true target is in front of the camera and inside [0, W] x [0, H], over all steps;
+  - in_bound_fraction: same inside the bound of size bw x bh centred in the image;
+  - max_speed_mps, max_roll_deg, max_pitch_deg: maxima of |v_W|, |roll|, |pitch|;
+  - overshoot_m: \f$\max_k \max(0, r^* - r_k)\f$;
+  - final_range_error_m: mean of \f$|r_k - r^*|\f$ over the steps with \f$t_k \ge t_{end} - 1\f$ s;
+  - settle_time_s: first \f$t_k\f$ from which \f$|r_j - r^*| < 0.1\f$ m and \f$|v_W - v_T| < 0.2\f$ m/s hold for
+    every \f$j \ge k\f$ (negative, written null, if never);
+  - min_range_m; nan_commands: steps with a non-finite command; solve_ms_median, solve_ms_p99 (nearest-rank
+    percentile of the per-step controller wall time).
+
+  \code
+  vpFlightMetrics m = vpFlightMetrics::compute(log, 2.0, 752, 480, 557, 336);
+  std::cout << m.toJson() << std::endl;
+  \endcode
+*/
+class VISP_EXPORT vpFlightMetrics
+{
+public:
+  /*!
+    \param log : one record per control step (non-empty).
+    \param rStar : desired range [m].
+    \param width, height : image size [px].
+    \param boundW, boundH : image bound size [px], centred in the image.
+    \exception vpException::badValue on an empty log or non-positive sizes.
+  */
+  static vpFlightMetrics compute(const std::vector<vpFlightRecord> &log, double rStar, double width, double height,
+                                 double boundW, double boundH);
+
+  //! The keys of DESIGN.md section 7 as a JSON object body ("key": value pairs, comma separated, no braces).
+  std::string toJsonFields(const std::string &indent = "  ") const;
+  //! The same wrapped in braces.
+  std::string toJson() const;
+
+  double visibleFraction = 0.0;    //!< visible_fraction.
+  double inBoundFraction = 0.0;    //!< in_bound_fraction.
+  double maxSpeed = 0.0;           //!< max_speed_mps.
+  double maxRollDeg = 0.0;         //!< max_roll_deg.
+  double maxPitchDeg = 0.0;        //!< max_pitch_deg.
+  double overshoot = 0.0;          //!< overshoot_m.
+  double finalRangeError = 0.0;    //!< final_range_error_m.
+  double settleTime = -1.0;        //!< settle_time_s, < 0 when it never settles (null in JSON).
+  double minRange = 0.0;           //!< min_range_m.
+  int nanCommands = 0;             //!< nan_commands.
+  double solveMsMedian = 0.0;      //!< solve_ms_median.
+  double solveMsP99 = 0.0;         //!< solve_ms_p99.
+};
+
+#endif

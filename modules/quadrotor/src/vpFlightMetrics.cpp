@@ -1,0 +1,116 @@
+#include <visp3/quadrotor/vpFlightMetrics.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <visp3/core/vpException.h>
+
+namespace
+{
+// Nearest-rank percentile (p in (0, 100]) of a non-empty sample.
+double percentile(std::vector<double> x, double p)
+{
+  std::sort(x.begin(), x.end());
+  const size_t n = x.size();
+  size_t rank = static_cast<size_t>(std::ceil(p / 100.0 * n));
+  rank = std::max<size_t>(1, std::min(n, rank));
+  return x[rank - 1];
+}
+
+double median(std::vector<double> x)
+{
+  std::sort(x.begin(), x.end());
+  const size_t n = x.size();
+  return (n % 2) ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+std::string num(double v)
+{
+  if (!std::isfinite(v))
+    return "null";
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+} // namespace
+
+vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log, double rStar, double width,
+                                         double height, double boundW, double boundH)
+{
+  if (log.empty())
+    throw vpException(vpException::badValue, "vpFlightMetrics: empty log");
+  if (!(rStar > 0.0) || !(width > 0.0) || !(height > 0.0) || !(boundW > 0.0) || !(boundH > 0.0))
+    throw vpException(vpException::badValue, "vpFlightMetrics: r*, image and bound sizes must be > 0");
+
+  const double uMin = 0.5 * (width - boundW), uMax = 0.5 * (width + boundW);
+  const double vMin = 0.5 * (height - boundH), vMax = 0.5 * (height + boundH);
+  vpFlightMetrics m;
+  m.minRange = log.front().trueRange;
+  size_t visible = 0, inBound = 0;
+  std::vector<double> solve;
+  solve.reserve(log.size());
+  const double rad2deg = 180.0 / M_PI;
+  for (const vpFlightRecord &r : log) {
+    if (r.trueInFront && r.trueU >= 0.0 && r.trueU <= width && r.trueV >= 0.0 && r.trueV <= height)
+      ++visible;
+    if (r.trueInFront && r.trueU >= uMin && r.trueU <= uMax && r.trueV >= vMin && r.trueV <= vMax)
+      ++inBound;
+    m.maxSpeed = std::max(m.maxSpeed, r.speed());
+    m.maxRollDeg = std::max(m.maxRollDeg, std::fabs(r.rpy[0]) * rad2deg);
+    m.maxPitchDeg = std::max(m.maxPitchDeg, std::fabs(r.rpy[1]) * rad2deg);
+    m.overshoot = std::max(m.overshoot, rStar - r.trueRange);
+    m.minRange = std::min(m.minRange, r.trueRange);
+    if (!std::isfinite(r.cmd[0]) || !std::isfinite(r.cmd[1]) || !std::isfinite(r.cmd[2]) || !std::isfinite(r.cmd[3]))
+      ++m.nanCommands;
+    solve.push_back(r.solveMs);
+  }
+  const double n = static_cast<double>(log.size());
+  m.visibleFraction = visible / n;
+  m.inBoundFraction = inBound / n;
+
+  const double tEnd = log.back().t;
+  double sum = 0.0;
+  size_t cnt = 0;
+  for (const vpFlightRecord &r : log) {
+    if (r.t >= tEnd - 1.0 - 1e-9) {
+      sum += std::fabs(r.trueRange - rStar);
+      ++cnt;
+    }
+  }
+  m.finalRangeError = sum / cnt;
+
+  // Settle time: scan backwards for the start of the final run of steps satisfying both conditions.
+  m.settleTime = -1.0;
+  for (size_t i = log.size(); i-- > 0;) {
+    const vpFlightRecord &r = log[i];
+    if (std::fabs(r.trueRange - rStar) < 0.1 && r.relativeSpeed() < 0.2)
+      m.settleTime = r.t;
+    else
+      break;
+  }
+  m.solveMsMedian = median(solve);
+  m.solveMsP99 = percentile(solve, 99.0);
+  return m;
+}
+
+std::string vpFlightMetrics::toJsonFields(const std::string &indent) const
+{
+  std::ostringstream os;
+  os << indent << "\"visible_fraction\": " << num(visibleFraction) << ",\n";
+  os << indent << "\"in_bound_fraction\": " << num(inBoundFraction) << ",\n";
+  os << indent << "\"max_speed_mps\": " << num(maxSpeed) << ",\n";
+  os << indent << "\"max_roll_deg\": " << num(maxRollDeg) << ",\n";
+  os << indent << "\"max_pitch_deg\": " << num(maxPitchDeg) << ",\n";
+  os << indent << "\"overshoot_m\": " << num(overshoot) << ",\n";
+  os << indent << "\"final_range_error_m\": " << num(finalRangeError) << ",\n";
+  os << indent << "\"settle_time_s\": " << (settleTime < 0.0 ? std::string("null") : num(settleTime)) << ",\n";
+  os << indent << "\"min_range_m\": " << num(minRange) << ",\n";
+  os << indent << "\"nan_commands\": " << nanCommands << ",\n";
+  os << indent << "\"solve_ms_median\": " << num(solveMsMedian) << ",\n";
+  os << indent << "\"solve_ms_p99\": " << num(solveMsP99);
+  return os.str();
+}
+
+std::string vpFlightMetrics::toJson() const { return "{\n" + toJsonFields() + "\n}\n"; }

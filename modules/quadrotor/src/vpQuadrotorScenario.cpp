@@ -1,0 +1,374 @@
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/quadrotor/vpQuadrotorSimulator.h>
+
+namespace
+{
+struct NumSpec {
+  const char *name;
+  double lo, hi;
+  bool loOpen; // value must be > lo rather than >= lo
+  bool integer;
+};
+
+const double inf = std::numeric_limits<double>::infinity();
+
+// Order here is the order of parameterNames() and of metrics.json.
+const NumSpec kNum[] = {
+    {"target_x", -inf, inf, false, false},       {"target_y", -inf, inf, false, false},
+    {"target_z", -inf, inf, false, false},       {"start_x", -inf, inf, false, false},
+    {"start_y", -inf, inf, false, false},        {"start_z", -inf, inf, false, false},
+    {"start_yaw_deg", -360, 360, false, false},  {"r_star", 0, inf, true, false},
+    {"tc_min", 0, inf, true, false},             {"target_speed", 0, 50, false, false},
+    {"target_amplitude", 0, inf, true, false},   {"target_period", 0, inf, true, false},
+    {"fx", 0, inf, true, false},                 {"fy", 0, inf, true, false},
+    {"u0", -inf, inf, false, false},             {"v0", -inf, inf, false, false},
+    {"image_w", 1, 100000, false, true},         {"image_h", 1, 100000, false, true},
+    {"bound_w", 0, inf, true, false},            {"bound_h", 0, inf, true, false},
+    {"camera_tilt_deg", -89, 89, false, false},  {"camera_x", -inf, inf, false, false},
+    {"pixel_noise", 0, inf, false, false},       {"range_noise", 0, 1, false, false},
+    {"dropout", 0, 0.99, false, false},          {"dropout_burst", 1, 100000, false, true},
+    {"latency_steps", 0, 1000, false, true},     {"seed", 0, 4294967295.0, false, true},
+    {"velocity_noise", 0, inf, false, false},    {"attitude_noise_deg", 0, 90, false, false},
+    {"duration", 0, 3600, true, false},          {"dt", 0, 1, true, false},
+    {"share_target_velocity", 0, 1, false, true},
+    {"ibvs_lambda0", 0, inf, true, false},       {"ibvs_lambda_inf", 0, inf, true, false},
+    {"ibvs_lambda_slope", 0, inf, true, false},  {"ibvs_ki", 0, inf, false, false},
+    {"ibvs_kv", 0, inf, true, false},            {"ibvs_katt", 0, inf, true, false},
+    {"ibvs_max_speed", 0, inf, true, false},     {"ibvs_max_tilt_deg", 0, 80, true, false}};
+
+struct ChoiceSpec {
+  const char *name;
+  std::vector<std::string> values;
+};
+const ChoiceSpec kChoice[] = {{"constraint", {"ttc", "distance", "none"}}, {"visibility", {"actual", "virtual", "off"}}};
+
+const NumSpec *findNum(const std::string &name)
+{
+  for (const NumSpec &s : kNum)
+    if (name == s.name)
+      return &s;
+  return nullptr;
+}
+
+const ChoiceSpec *findChoice(const std::string &name)
+{
+  for (const ChoiceSpec &s : kChoice)
+    if (name == s.name)
+      return &s;
+  return nullptr;
+}
+
+std::string fmt(double v)
+{
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+vpColVector vec3(double a, double b, double c)
+{
+  vpColVector v(3);
+  v[0] = a;
+  v[1] = b;
+  v[2] = c;
+  return v;
+}
+} // namespace
+
+vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name), m_num(), m_choice(), m_vehicle()
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // Common defaults (DESIGN.md section 6): 752 x 480 camera, fx = fy = 376, bound 557 x 336, 20 Hz.
+  m_num = {{"target_x", 20}, {"target_y", 0}, {"target_z", 1}, {"start_x", 0}, {"start_y", 0}, {"start_z", 1},
+           {"start_yaw_deg", 0}, {"r_star", 2}, {"tc_min", 2}, {"target_speed", 0}, {"target_amplitude", 3},
+           {"target_period", 4}, {"fx", 376}, {"fy", 376}, {"u0", nan}, {"v0", nan}, {"image_w", 752},
+           {"image_h", 480}, {"bound_w", 557}, {"bound_h", 336}, {"camera_tilt_deg", 0}, {"camera_x", 0.1},
+           {"pixel_noise", 0}, {"range_noise", 0}, {"dropout", 0}, {"dropout_burst", 1}, {"latency_steps", 0},
+           {"seed", 1}, {"velocity_noise", 0}, {"attitude_noise_deg", 0}, {"duration", 15}, {"dt", 0.05},
+           {"share_target_velocity", 0}, {"ibvs_lambda0", nan}, {"ibvs_lambda_inf", nan},
+           {"ibvs_lambda_slope", nan}, {"ibvs_ki", nan}, {"ibvs_kv", nan}, {"ibvs_katt", nan},
+           {"ibvs_max_speed", nan}, {"ibvs_max_tilt_deg", nan}};
+  m_choice = {{"constraint", "ttc"}, {"visibility", "actual"}};
+  if (name == "stationary") {
+    // defaults above
+  } else if (name == "moving") {
+    // S path from (3, 0, 1); the camera (0.1 m ahead of the body origin) starts exactly r* = 3 m behind.
+    m_num["target_x"] = 3;
+    m_num["start_x"] = -0.1;
+    m_num["r_star"] = 3;
+    m_num["target_speed"] = 3.6;
+    m_num["target_amplitude"] = 3;
+    m_num["target_period"] = 4;
+    m_num["duration"] = 20;
+  } else if (name == "gate") {
+    m_num["target_x"] = 4;
+    m_num["r_star"] = 2;
+    m_num["target_speed"] = 2;
+    m_num["target_amplitude"] = 1.5;
+    m_num["duration"] = 20;
+  } else {
+    throw vpException(vpException::badValue, "unknown scenario '%s' (expected stationary, moving or gate)",
+                      name.c_str());
+  }
+}
+
+std::vector<std::string> vpQuadrotorScenario::parameterNames()
+{
+  std::vector<std::string> n;
+  for (const NumSpec &s : kNum)
+    n.emplace_back(s.name);
+  for (const ChoiceSpec &s : kChoice)
+    n.emplace_back(s.name);
+  return n;
+}
+
+void vpQuadrotorScenario::set(const std::string &name, const std::string &value)
+{
+  if (const ChoiceSpec *c = findChoice(name)) {
+    for (const std::string &v : c->values) {
+      if (v == value) {
+        m_choice[name] = value;
+        return;
+      }
+    }
+    std::string allowed;
+    for (const std::string &v : c->values)
+      allowed += (allowed.empty() ? "" : "|") + v;
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (expected %s)", value.c_str(),
+                      name.c_str(), allowed.c_str());
+  }
+  const NumSpec *s = findNum(name);
+  if (!s)
+    throw vpException(vpException::badValue, "unknown parameter '%s'", name.c_str());
+  const char *begin = value.c_str();
+  char *end = nullptr;
+  const double x = std::strtod(begin, &end);
+  if (value.empty() || end == begin || *end != '\0' || !std::isfinite(x))
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (not a finite number)",
+                      value.c_str(), name.c_str());
+  if ((s->loOpen ? !(x > s->lo) : !(x >= s->lo)) || !(x <= s->hi))
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (allowed %s%g, %g])", value.c_str(),
+                      name.c_str(), s->loOpen ? "(" : "[", s->lo, s->hi);
+  if (s->integer && x != std::floor(x))
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (must be an integer)",
+                      value.c_str(), name.c_str());
+  m_num[name] = x;
+}
+
+double vpQuadrotorScenario::get(const std::string &name) const
+{
+  auto it = m_num.find(name);
+  if (it == m_num.end())
+    throw vpException(vpException::badValue, "unknown numeric parameter '%s'", name.c_str());
+  if (name == "u0" && std::isnan(it->second))
+    return 0.5 * m_num.at("image_w");
+  if (name == "v0" && std::isnan(it->second))
+    return 0.5 * m_num.at("image_h");
+  return it->second;
+}
+
+std::string vpQuadrotorScenario::getChoice(const std::string &name) const
+{
+  auto it = m_choice.find(name);
+  if (it == m_choice.end())
+    throw vpException(vpException::badValue, "unknown choice parameter '%s'", name.c_str());
+  return it->second;
+}
+
+std::vector<std::pair<std::string, std::string>> vpQuadrotorScenario::effectiveParameters() const
+{
+  std::vector<std::pair<std::string, std::string>> p;
+  const vpQuadrotorIbvsGains g = ibvsGains();
+  const std::map<std::string, double> gains = {
+      {"ibvs_lambda0", g.lambdaZero}, {"ibvs_lambda_inf", g.lambdaInfinity}, {"ibvs_lambda_slope", g.lambdaSlope},
+      {"ibvs_ki", g.integralGain},    {"ibvs_kv", g.velocityGain},           {"ibvs_katt", g.attitudeGain},
+      {"ibvs_max_speed", g.maxSpeed}, {"ibvs_max_tilt_deg", g.maxTilt * 180.0 / M_PI}};
+  for (const NumSpec &s : kNum) {
+    auto it = gains.find(s.name);
+    p.emplace_back(s.name, fmt(it != gains.end() ? it->second : get(s.name)));
+  }
+  for (const ChoiceSpec &s : kChoice)
+    p.emplace_back(s.name, getChoice(s.name));
+  return p;
+}
+
+void vpQuadrotorScenario::validate() const
+{
+  if (get("bound_w") > get("image_w"))
+    throw vpException(vpException::badValue, "bad value for parameter 'bound_w' (larger than image_w)");
+  if (get("bound_h") > get("image_h"))
+    throw vpException(vpException::badValue, "bad value for parameter 'bound_h' (larger than image_h)");
+  if (m_name == "gate" && get("target_amplitude") <= 0.0)
+    throw vpException(vpException::badValue, "bad value for parameter 'target_amplitude'");
+}
+
+vpCameraParameters vpQuadrotorScenario::cameraParameters() const
+{
+  return vpCameraParameters(get("fx"), get("fy"), get("u0"), get("v0"));
+}
+
+vpSimulatedCamera vpQuadrotorScenario::makeCamera() const
+{
+  vpSimulatedCamera cam(cameraParameters(), static_cast<unsigned int>(get("image_w")),
+                        static_cast<unsigned int>(get("image_h")), vec3(get("camera_x"), 0.0, 0.0),
+                        get("camera_tilt_deg"));
+  cam.setPixelNoise(get("pixel_noise"));
+  cam.setRangeNoise(get("range_noise"));
+  cam.setDropout(get("dropout"), static_cast<unsigned int>(get("dropout_burst")));
+  cam.setLatency(static_cast<unsigned int>(get("latency_steps")));
+  cam.setSeed(static_cast<unsigned int>(get("seed")));
+  return cam;
+}
+
+vpSimulatedTarget vpQuadrotorScenario::makeTarget() const
+{
+  const vpColVector p0 = vec3(get("target_x"), get("target_y"), get("target_z"));
+  if (m_name == "moving")
+    return vpSimulatedTarget::sPath(p0, get("target_speed"), get("target_amplitude"), get("target_period"), 1.0);
+  if (m_name == "gate")
+    return vpSimulatedTarget::gate(p0, get("target_amplitude"), get("target_speed"), 1.0);
+  return vpSimulatedTarget::stationary(p0);
+}
+
+vpQuadrotorState vpQuadrotorScenario::startState() const
+{
+  return vpQuadrotorState::atRest(get("start_x"), get("start_y"), get("start_z"), vpMath::rad(get("start_yaw_deg")),
+                                  m_vehicle.gravity);
+}
+
+vpQuadrotorIbvsGains vpQuadrotorScenario::ibvsGains() const
+{
+  vpQuadrotorIbvsGains g;
+  auto over = [this](const char *name, double &dst, double scale = 1.0) {
+    const double v = m_num.at(name);
+    if (!std::isnan(v))
+      dst = v * scale;
+  };
+  over("ibvs_lambda0", g.lambdaZero);
+  over("ibvs_lambda_inf", g.lambdaInfinity);
+  over("ibvs_lambda_slope", g.lambdaSlope);
+  over("ibvs_ki", g.integralGain);
+  over("ibvs_kv", g.velocityGain);
+  over("ibvs_katt", g.attitudeGain);
+  over("ibvs_max_speed", g.maxSpeed);
+  over("ibvs_max_tilt_deg", g.maxTilt, M_PI / 180.0);
+  g.useTargetVelocity = get("share_target_velocity") > 0.5;
+  g.gravity = m_vehicle.gravity;
+  return g;
+}
+
+std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &controller) const
+{
+  validate();
+  vpQuadrotorSimulator sim(m_vehicle);
+  sim.setState(startState());
+  vpSimulatedCamera camera = makeCamera();
+  const vpSimulatedTarget target = makeTarget();
+  controller.reset();
+
+  // Separate generator for the state sensor so that it does not perturb the camera's random sequence.
+  std::mt19937 rng(static_cast<unsigned int>(get("seed")) + 7919u);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double velNoise = get("velocity_noise"), attNoise = vpMath::rad(get("attitude_noise_deg"));
+  const bool shareTargetVel = get("share_target_velocity") > 0.5;
+  const double dt = get("dt");
+  const int n = std::max(1, static_cast<int>(std::lround(get("duration") / dt)));
+  const double g = m_vehicle.gravity;
+
+  std::vector<vpFlightRecord> log;
+  log.reserve(static_cast<size_t>(n));
+  vpQuadrotorObservation obs;
+  vpColVector hover(4, 0.0);
+  hover[0] = g;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    const vpQuadrotorState x = sim.getState();
+    const vpHomogeneousMatrix wMb = x.wMb();
+    const vpColVector pT = target.position(t), vT = target.velocity(t);
+    const vpCameraMeasurement truth = camera.project(wMb, pT);
+    const vpCameraMeasurement meas = camera.measure(wMb, pT);
+
+    obs.time = t;
+    obs.measurementValid = meas.valid;
+    if (meas.valid) {
+      obs.u = meas.u;
+      obs.v = meas.v;
+      obs.bearing = meas.bearing;
+      obs.range = meas.range;
+    }
+    for (unsigned int i = 0; i < 3; ++i)
+      obs.v_W[i] = x.v_W[i] + velNoise * normal(rng);
+    if (attNoise > 0.0) {
+      const vpThetaUVector tu(attNoise * normal(rng), attNoise * normal(rng), attNoise * normal(rng));
+      obs.q_WB = vpQuaternionVector(vpRotationMatrix(tu) * x.wRb());
+    } else {
+      obs.q_WB = x.q_WB;
+    }
+    obs.targetVelocityKnown = shareTargetVel;
+    obs.targetVelocity_W = shareTargetVel ? vT : vpColVector(3, 0.0);
+
+    vpColVector u;
+    bool ok = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      u = controller.computeCommand(obs, t);
+      ok = controller.lastSolveOk();
+    } catch (const vpException &) {
+      u = hover;
+      ok = false;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+
+    vpFlightRecord r;
+    r.t = t;
+    const vpColVector rpy = x.rollPitchYaw();
+    for (unsigned int i = 0; i < 3; ++i) {
+      r.p[i] = x.p_W[i];
+      r.v[i] = x.v_W[i];
+      r.rpy[i] = rpy[i];
+      r.w[i] = x.w_B[i];
+      r.target[i] = pT[i];
+      r.targetVel[i] = vT[i];
+    }
+    r.q[0] = x.q_WB.x();
+    r.q[1] = x.q_WB.y();
+    r.q[2] = x.q_WB.z();
+    r.q[3] = x.q_WB.w();
+    r.thrust = x.thrust;
+    r.trueInFront = truth.inFront;
+    r.trueU = truth.u;
+    r.trueV = truth.v;
+    r.trueRange = truth.range;
+    r.measValid = meas.valid;
+    r.measU = meas.u;
+    r.measV = meas.v;
+    r.measRange = meas.range;
+    bool finite = u.size() == 4;
+    for (unsigned int i = 0; i < 4; ++i) {
+      r.cmd[i] = (i < u.size()) ? u[i] : std::numeric_limits<double>::quiet_NaN();
+      finite = finite && std::isfinite(r.cmd[i]);
+    }
+    r.solveMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    r.solveOk = ok && finite;
+    log.push_back(r);
+
+    sim.step(finite ? u : hover, dt);
+  }
+  return log;
+}
+
+vpFlightMetrics vpQuadrotorScenario::metrics(const std::vector<vpFlightRecord> &log) const
+{
+  return vpFlightMetrics::compute(log, get("r_star"), get("image_w"), get("image_h"), get("bound_w"), get("bound_h"));
+}

@@ -1,0 +1,5 @@
+# Scenario runner: flies a scenario of DESIGN.md section 6 with a controller, writes metrics.json, log.csv and figures.
+if(TARGET visp_quadrotor)
+  vispnmpc_add_program(tutorial-nmpc-quadrotor tutorial-nmpc-quadrotor.cpp LIBS visp_quadrotor)
+  target_compile_definitions(tutorial-nmpc-quadrotor PRIVATE VISPNMPC_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+endif()

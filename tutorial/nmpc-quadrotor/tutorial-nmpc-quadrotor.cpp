@@ -1,0 +1,183 @@
+/*
+ * Scenario runner: flies one scenario of DESIGN.md section 6 with a chosen controller on the quadrotor + camera
+ * simulator, and writes DIR/metrics.json, DIR/log.csv and the figures (tools/plot_flight.py).
+ *
+ *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR
+ *                           [--set name=value]... [--no-plots]
+ *
+ * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
+ */
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpIoTools.h>
+#include <visp3/quadrotor/vpFlightMetrics.h>
+#include <visp3/quadrotor/vpQuadrotorIbvsController.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+
+#ifndef VISPNMPC_TOOLS_DIR
+#define VISPNMPC_TOOLS_DIR "tools"
+#endif
+
+namespace
+{
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void usage(std::ostream &os)
+{
+  os << "Usage: tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR\n"
+        "                               [--set name=value]... [--no-plots]\n"
+        "Parameters for --set:";
+  for (const std::string &n : vpQuadrotorScenario::parameterNames())
+    os << " " << n;
+  os << "\n";
+}
+
+// The controller factory: add a controller here (e.g. the NMPC adapter) and nowhere else.
+std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc)
+{
+  if (name == "ibvs") {
+    return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  }
+  if (name == "nmpc") {
+    throw std::runtime_error("nmpc controller not available yet (it arrives with the NMPC issue)");
+  }
+  throw UsageError("unknown controller '" + name + "' (expected ibvs or nmpc)");
+}
+
+std::string jsonEscape(const std::string &s)
+{
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\')
+      o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const std::string &controller,
+                  const vpFlightMetrics &m, double cpuSeconds)
+{
+  std::ofstream f(path);
+  if (!f)
+    throw std::runtime_error("cannot write " + path);
+  f << "{\n" << m.toJsonFields() << ",\n";
+  f << "  \"scenario\": \"" << sc.getName() << "\",\n";
+  f << "  \"controller\": \"" << jsonEscape(controller) << "\",\n";
+  f << "  \"dt\": " << sc.dt() << ",\n";
+  f << "  \"sim_cpu_s\": " << cpuSeconds << ",\n";
+  f << "  \"parameters\": {\n";
+  const auto params = sc.effectiveParameters();
+  for (size_t i = 0; i < params.size(); ++i) {
+    const bool isChoice = params[i].first == "constraint" || params[i].first == "visibility";
+    f << "    \"" << params[i].first << "\": " << (isChoice ? "\"" + params[i].second + "\"" : params[i].second)
+      << (i + 1 < params.size() ? ",\n" : "\n");
+  }
+  f << "  }\n}\n";
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  std::string scenarioName = "stationary", controllerName = "ibvs", outDir;
+  std::vector<std::pair<std::string, std::string>> sets;
+  bool plots = true;
+  std::unique_ptr<vpQuadrotorScenario> sc;
+  std::unique_ptr<vpQuadrotorController> controller;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&](const char *what) -> std::string {
+        if (i + 1 >= argc)
+          throw UsageError(std::string("missing value after ") + what);
+        return argv[++i];
+      };
+      if (a == "--scenario") {
+        scenarioName = next("--scenario");
+      } else if (a == "--controller") {
+        controllerName = next("--controller");
+      } else if (a == "--out") {
+        outDir = next("--out");
+      } else if (a == "--set") {
+        const std::string kv = next("--set");
+        const size_t eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0)
+          throw UsageError("--set expects name=value, got '" + kv + "'");
+        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      } else if (a == "--no-plots") {
+        plots = false;
+      } else if (a == "--help" || a == "-h") {
+        usage(std::cout);
+        return 0;
+      } else {
+        throw UsageError("unknown option '" + a + "'");
+      }
+    }
+    if (outDir.empty())
+      throw UsageError("--out DIR is required");
+    sc = std::make_unique<vpQuadrotorScenario>(scenarioName);
+    for (const auto &kv : sets)
+      sc->set(kv.first, kv.second);
+    sc->validate();
+    if (controllerName != "ibvs" && controllerName != "nmpc")
+      throw UsageError("unknown controller '" + controllerName + "' (expected ibvs or nmpc)");
+  } catch (const UsageError &e) {
+    std::cerr << "error: " << e.what() << "\n";
+    usage(std::cerr);
+    return 2;
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << "\n";
+    return 2;
+  }
+
+  try {
+    controller = makeController(controllerName, *sc);
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    vpIoTools::makeDirectory(outDir);
+    const std::clock_t c0 = std::clock();
+    const std::vector<vpFlightRecord> log = sc->run(*controller);
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    const vpFlightMetrics m = sc->metrics(log);
+
+    writeMetrics(outDir + "/metrics.json", *sc, controller->name(), m, cpu);
+    std::ofstream csv(outDir + "/log.csv");
+    if (!csv)
+      throw std::runtime_error("cannot write " + outDir + "/log.csv");
+    vpFlightRecord::writeCsv(csv, log);
+    csv.close();
+
+    std::cout << "scenario " << sc->getName() << ", controller " << controller->name() << ", " << log.size()
+              << " steps, simulation CPU " << cpu << " s\n"
+              << m.toJson();
+    if (plots) {
+      const std::string cmd = "/usr/bin/python3 \"" VISPNMPC_TOOLS_DIR "/plot_flight.py\" \"" + outDir + "\"";
+      const int rc = std::system(cmd.c_str());
+      if (rc != 0) {
+        std::cerr << "error: plotting failed (" << cmd << ")\n";
+        return 1;
+      }
+    }
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << "\n";
+    return 1;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
