@@ -1,0 +1,119 @@
+/*
+ * Configuration of vpServoNMPC (model predictive spherical IBVS on SO(3)).
+ * GPL-2.0-or-later.
+ */
+#ifndef VP_SERVO_NMPC_CONFIG_H
+#define VP_SERVO_NMPC_CONFIG_H
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpRotationMatrix.h>
+
+/*!
+  \class vpServoNMPCConfig
+  \brief All parameters of vpServoNMPC, with documented defaults (DESIGN.md sections 4 to 6).
+
+  Frames: world W z up, body B x forward / y left / z up, camera C (ViSP: z optical axis, x right, y down).
+  Units: metres, seconds, radians, pixels; thrust is mass-normalised (m/s^2).
+
+  The stage cost (k = 1..N, all terms are squared residuals, weights are multiplied in squared, i.e. a weight w
+  contributes \f$ w\,e^2 \f$):
+  \f[
+  \ell_k = \|p^*_k - p_k\|^2_{Q_p} + \|v^*_k - (v_k - v_T)\|^2_{Q_v} + w_t \|(R_{WB,k} e_z)_{xy}\|^2
+         + w_s \Big(\frac{n_x}{h(n_z)}\Big)^2 + \|u_{k-1} - u^*\|^2_R + \text{penalties},
+  \f]
+  with \f$ p_k = R_{WB,k}(R_{BC}\, n(q_k)\, r_k + p_{BC}) \f$ (attitude-compensated relative position),
+  \f$ u^* = (9.81, 0, 0, 0) \f$, \f$ h(z) = \tfrac12 (z + \sqrt{z^2 + 4\delta^2}) \f$, \f$\delta = 0.1\f$ (a smooth
+  positive version of \f$ n_z \f$ so the perception term stays bounded when the target is beside or behind the
+  camera). Soft constraints \f$ g \le 0 \f$ enter as residuals \f$ \sqrt{w}\max(0, g) \f$:
+  - visibility (actual image plane, division free):
+    \f$ \frac{u_{min}-u_0}{f_x} n_z \le n_x \le \frac{u_{max}-u_0}{f_x} n_z \f$, same for y with v, p_y, f_y;
+    violated whenever \f$ n_z \le 0 \f$;
+  - time to collision: \f$ -\dot r \le r / t_{c,min} \f$ with \f$ \dot r = -n^T v_C \f$;
+  - distance: \f$ r \ge r_{min} \f$.
+  The position and velocity terms of the last stage are multiplied by \e terminalWeight.
+
+  Usage:
+  \code
+  vpServoNMPCConfig cfg;               // defaults of the stationary scenario
+  cfg.horizon = 40;
+  cfg.constraint = vpServoNMPCConfig::CONSTRAINT_DISTANCE;
+  vpServoNMPC task(cfg);               // throws vpException if cfg is invalid
+  \endcode
+*/
+class vpServoNMPCConfig
+{
+public:
+  //! Which range-related soft constraint is active.
+  enum vpConstraintType {
+    CONSTRAINT_NONE,    //!< no range constraint
+    CONSTRAINT_TTC,     //!< time to collision, \f$ -\dot r \le r/t_{c,min} \f$ (default)
+    CONSTRAINT_DISTANCE //!< distance, \f$ r \ge r_{min} \f$
+  };
+  //! Where the visibility constraint is evaluated.
+  enum vpVisibilityType {
+    VISIBILITY_OFF,    //!< no visibility constraint
+    VISIBILITY_ACTUAL, //!< actual (tilted) image plane (default, the paper's proposal)
+    VISIBILITY_VIRTUAL //!< virtual roll/pitch-free (yaw-only) camera, for the ablation
+  };
+  //! What computeControlLaw() without a measurement does.
+  enum vpOutageMode {
+    OUTAGE_REPLAY,   //!< play the stored control sequence in order (the paper)
+    OUTAGE_PROPAGATE //!< propagate the feature with the model from the applied controls and keep solving (default)
+  };
+
+  vpServoNMPCConfig();
+
+  //! Throws vpException (vpServoException) with a clear message if any parameter is invalid.
+  void validate() const;
+
+  // Horizon
+  unsigned int horizon; //!< N, number of control intervals (default 20)
+  double dt;            //!< control step \f$\Delta t\f$ in s (default 0.05)
+
+  // Camera
+  vpCameraParameters cam; //!< intrinsics (default fx = fy = 376, u0 = 376, v0 = 240: 752x480 px, 90 deg HFOV)
+  double boundUMin;       //!< image bound, pixels (default 97.5: a 557 px wide bound centred in 752)
+  double boundUMax;       //!< default 654.5
+  double boundVMin;       //!< default 72 (336 px high bound centred in 480)
+  double boundVMax;       //!< default 408
+  vpColVector p_BC;       //!< camera origin in the body frame, m (default (0.1, 0, 0))
+  vpRotationMatrix R_BC;  //!< camera axes in the body frame (default front looking [[0,0,1],[-1,0,0],[0,-1,0]])
+
+  // Weights (all >= 0)
+  vpColVector weightPosition; //!< \f$ Q_p \f$ diagonal (default (1, 1, 1))
+  vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.05, 0.05, 0.05))
+  double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 1)
+  double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
+  double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
+  vpColVector weightRates;    //!< on \f$ \omega_B^2 \f$ (default (0.05, 0.05, 0.05))
+  double weightVisibility;    //!< visibility penalty w (default 200)
+  double weightTtc;           //!< TTC penalty w (default 50)
+  double weightDistance;      //!< distance penalty w (default 50)
+  double terminalWeight;      //!< factor on the last stage's position and velocity terms (default 5)
+
+  // Constraints
+  vpConstraintType constraint; //!< default CONSTRAINT_TTC
+  vpVisibilityType visibility; //!< default VISIBILITY_ACTUAL
+  double tcMin;                //!< minimum time to collision \f$ t_{c,min} \f$, s (default 2)
+  double distanceMin;          //!< \f$ r_{min} \f$ of the distance constraint, m (default 2)
+
+  // Actuation limits (hard bounds of the decision variables)
+  double thrustMin;   //!< c_min, m/s^2 (default 2)
+  double thrustMax;   //!< c_max, m/s^2 (default 20)
+  double rateXYMax;   //!< \f$ |\omega_x|, |\omega_y| \f$ limit, rad/s (default 6)
+  double rateZMax;    //!< \f$ |\omega_z| \f$ limit, rad/s (default 2)
+
+  // Solver
+  unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 10)
+  double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.02)
+
+  // Outage handling
+  vpOutageMode outageMode; //!< default OUTAGE_PROPAGATE
+  double outageTimeout;    //!< after this many seconds without a measurement command a safe hover (default 1)
+
+  // Reference
+  vpColVector desiredRelativePosition; //!< constant \f$ p^* \f$, world-aligned, m (default (2, 0, 0))
+};
+
+#endif

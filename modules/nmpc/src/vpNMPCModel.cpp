@@ -1,0 +1,101 @@
+#include "vpNMPCModel.h"
+
+#include <cmath>
+
+namespace vpNMPCInternal
+{
+Mat3 skew(const Vec3 &v)
+{
+  Mat3 S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+Mat3 expSO3(const Vec3 &phi)
+{
+  const double t2 = phi.squaredNorm();
+  const Mat3 K = skew(phi);
+  double a, b; // R = I + a K + b K^2
+  if (t2 < 1e-10) {
+    a = 1.0 - t2 / 6.0;
+    b = 0.5 - t2 / 24.0;
+  } else {
+    const double t = std::sqrt(t2);
+    a = std::sin(t) / t;
+    b = (1.0 - std::cos(t)) / t2;
+  }
+  return Mat3::Identity() + a * K + b * K * K;
+}
+
+Mat3 rightJacobianSO3(const Vec3 &phi)
+{
+  const double t2 = phi.squaredNorm();
+  const Mat3 K = skew(phi);
+  double a, b; // Jr = I - a K + b K^2
+  if (t2 < 1e-10) {
+    a = 0.5 - t2 / 24.0;
+    b = 1.0 / 6.0 - t2 / 120.0;
+  } else {
+    const double t = std::sqrt(t2);
+    a = (1.0 - std::cos(t)) / t2;
+    b = (t - std::sin(t)) / (t2 * t);
+  }
+  return Mat3::Identity() - a * K + b * K * K;
+}
+
+void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJacobian *J)
+{
+  const double dt = p.dt;
+  const double c = u[0];
+  const Vec3 w = u.tail<3>();
+  const Vec3 ez = Vec3::UnitZ();
+  const Vec3 phiH = 0.5 * dt * w, phi = dt * w;
+  const Mat3 ExpH = expSO3(phiH), Exp1 = expSO3(phi);
+  const Vec3 Eh = ExpH.col(2), E1 = Exp1.col(2);
+  const Vec3 Iv = dt / 6.0 * (ez + 4.0 * Eh + E1);
+  const Vec3 Ip = dt * dt / 6.0 * (ez + 2.0 * Eh);
+  const Vec3 RIv = x.R * Iv, RIp = x.R * Ip;
+
+  xn.v = x.v + dt * p.g + c * RIv;
+  xn.rho = x.rho + dt * (p.vT - x.v) - 0.5 * dt * dt * p.g - c * RIp;
+  xn.R = x.R * Exp1;
+
+  if (J) {
+    const Mat3 ezx = skew(ez);
+    const Mat3 dEh = -0.5 * dt * ExpH * ezx * rightJacobianSO3(phiH);
+    const Mat3 dE1 = -dt * Exp1 * ezx * rightJacobianSO3(phi);
+    const Mat3 dIv = dt / 6.0 * (4.0 * dEh + dE1);
+    const Mat3 dIp = dt * dt / 3.0 * dEh;
+    J->A.setZero();
+    J->A.block<3, 3>(0, 0).setIdentity();
+    J->A.block<3, 3>(0, 3) = -c * x.R * skew(Iv);
+    J->A.block<3, 3>(3, 3) = Exp1.transpose();
+    J->A.block<3, 3>(6, 0) = -dt * Mat3::Identity();
+    J->A.block<3, 3>(6, 3) = c * x.R * skew(Ip);
+    J->A.block<3, 3>(6, 6).setIdentity();
+    J->B.setZero();
+    J->B.block<3, 1>(0, 0) = RIv;
+    J->B.block<3, 3>(0, 1) = c * x.R * dIv;
+    J->B.block<3, 3>(3, 1) = dt * rightJacobianSO3(phi);
+    J->B.block<3, 1>(6, 0) = -RIp;
+    J->B.block<3, 3>(6, 1) = -c * x.R * dIp;
+  }
+}
+
+void featureOf(const ModelParams &p, const State &x, Vec3 &n, double &r)
+{
+  const Vec3 pC = p.R_BC.transpose() * (x.R.transpose() * x.rho - p.p_BC);
+  r = pC.norm();
+  n = pC / r;
+}
+
+State stateFromMeasurement(const ModelParams &p, const Vec3 &n, double r, const Vec3 &v_W, const Mat3 &R_WB)
+{
+  State x;
+  x.v = v_W;
+  x.R = R_WB;
+  x.rho = R_WB * (p.R_BC * n * r + p.p_BC);
+  return x;
+}
+
+} // namespace vpNMPCInternal

@@ -1,0 +1,297 @@
+#include "vpNMPCOcp.h"
+
+#include <cmath>
+
+namespace vpNMPCInternal
+{
+namespace
+{
+using RowJ = Eigen::Matrix<double, 1, 3>;
+
+// Hinge of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, DESIGN.md section 5).
+// Returns the violation and its gradient w.r.t. (a, nz).
+inline double pairHinge(double a, double nz, double lo, double hi, double &da, double &dnz)
+{
+  da = dnz = 0;
+  double g = 0;
+  const double g1 = lo * nz - a, g2 = a - hi * nz;
+  if (g1 > 0) {
+    g += g1;
+    da -= 1;
+    dnz += lo;
+  }
+  if (g2 > 0) {
+    g += g2;
+    da += 1;
+    dnz -= hi;
+  }
+  return g;
+}
+
+// Bearing in the roll/pitch-free (yaw-only) virtual camera, from the state.
+Vec3 virtualBearing(const ModelParams &p, const Mat3 &R, const Vec3 &rho)
+{
+  const Vec3 rhoCam = rho - R * p.p_BC;
+  const Vec3 h = R.col(0);
+  const double psi = std::atan2(h.y(), h.x());
+  const Mat3 Rz = Eigen::AngleAxisd(psi, Vec3::UnitZ()).toRotationMatrix();
+  return p.R_BC.transpose() * (Rz.transpose() * rhoCam).normalized();
+}
+
+double virtualVisibility(const OcpSettings &s, const Mat3 &R, const Vec3 &rho, int axis)
+{
+  const Vec3 n = virtualBearing(s.model, R, rho);
+  double da, dnz;
+  return axis == 0 ? pairHinge(n.x(), n.z(), s.xMin, s.xMax, da, dnz) : pairHinge(n.y(), n.z(), s.yMin, s.yMax, da, dnz);
+}
+} // namespace
+
+void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, double *res,
+                    Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 3> *H)
+{
+  const ModelParams &p = s.model;
+  const double tf = (k == s.N) ? s.terminal : 1.0;
+  const Vec3 &pRef = s.pRef[static_cast<size_t>(k - 1)];
+  const Mat3 RT = x.R.transpose();
+  const Mat3 RcT = p.R_BC.transpose();
+  const Vec3 bodyRho = RT * x.rho;
+  const Vec3 pC = RcT * (bodyRho - p.p_BC);
+  const double r = pC.norm();
+  const Vec3 n = pC / r;
+  const Vec3 vRel = x.v - p.vT;
+
+  // Position (attitude-compensated relative position) and velocity relative to the target.
+  for (int i = 0; i < 3; ++i) {
+    res[i] = tf * s.sPos[i] * (x.rho[i] - pRef[i]);
+    res[3 + i] = tf * s.sVel[i] * (vRel[i] - s.vRef[i]);
+  }
+  // Tilt: horizontal components of the body z axis, yaw-free.
+  const Vec3 zB = x.R.col(2);
+  res[6] = s.sTilt * zB.x();
+  res[7] = s.sTilt * zB.y();
+  // Perception: n_x / h(n_z) with h a smooth positive max(n_z, delta): equals n_x/n_z in front of the camera and
+  // stays bounded (|.| <= 1/h) when n_z -> 0 or < 0.
+  const double d2 = 4 * s.percDelta * s.percDelta;
+  const double sq = std::sqrt(n.z() * n.z() + d2);
+  const double h = 0.5 * (n.z() + sq), dh = 0.5 * (1 + n.z() / sq);
+  res[8] = s.sPerc * n.x() / h;
+  // Visibility.
+  double dax = 0, dnzx = 0, day = 0, dnzy = 0;
+  res[9] = res[10] = 0;
+  if (s.visibility == Visibility::Actual) {
+    res[9] = s.sVis * pairHinge(n.x(), n.z(), s.xMin, s.xMax, dax, dnzx);
+    res[10] = s.sVis * pairHinge(n.y(), n.z(), s.yMin, s.yMax, day, dnzy);
+  } else if (s.visibility == Visibility::Virtual) {
+    res[9] = s.sVis * virtualVisibility(s, x.R, x.rho, 0);
+    res[10] = s.sVis * virtualVisibility(s, x.R, x.rho, 1);
+  }
+  // Closing-speed (TTC) or distance constraint.
+  Vec3 vC = Vec3::Zero();
+  double gC = 0;
+  bool activeC = false;
+  res[11] = 0;
+  if (s.constraint == Constraint::Ttc) {
+    vC = RcT * (RT * vRel + w.cross(p.p_BC));
+    gC = n.dot(vC) - r / s.tcMin; // -rdot - r/tc with rdot = -n^T v_C
+    activeC = gC > 0;
+    res[11] = activeC ? s.sTtc * gC : 0;
+  } else if (s.constraint == Constraint::Distance) {
+    gC = s.rMin - r;
+    activeC = gC > 0;
+    res[11] = activeC ? s.sDist * gC : 0;
+  }
+
+  if (!G)
+    return;
+  G->setZero();
+  H->setZero();
+  // d pC / d(dtheta, rho), then bearing and range.
+  Eigen::Matrix<double, 3, 6> dpC;
+  dpC.leftCols<3>() = RcT * skew(bodyRho);
+  dpC.rightCols<3>() = RcT * RT;
+  const Mat3 dndp = (Mat3::Identity() - n * n.transpose()) / r;
+  const Eigen::Matrix<double, 3, 6> dn = dndp * dpC;
+  const Eigen::Matrix<double, 1, 6> dr = n.transpose() * dpC;
+
+  for (int i = 0; i < 3; ++i) {
+    (*G)(i, 6 + i) = tf * s.sPos[i];
+    (*G)(3 + i, i) = tf * s.sVel[i];
+  }
+  const Mat3 dzB = -x.R * skew(Vec3::UnitZ());
+  G->block<2, 3>(6, 3) = s.sTilt * dzB.topRows<2>();
+  const RowJ dPerc(1.0 / h, 0.0, -n.x() * dh / (h * h));
+  G->block<1, 6>(8, 3) = s.sPerc * dPerc * dn;
+  if (s.visibility == Visibility::Actual) {
+    G->block<1, 6>(9, 3) = s.sVis * (dax * dn.row(0) + dnzx * dn.row(2));
+    G->block<1, 6>(10, 3) = s.sVis * (day * dn.row(1) + dnzy * dn.row(2));
+  } else if (s.visibility == Visibility::Virtual && (res[9] != 0 || res[10] != 0)) {
+    // Ablation variant only: central differences on (dtheta, rho); the hinge is piecewise linear in n.
+    const double eps = 1e-6;
+    for (int j = 0; j < 6; ++j) {
+      Vec3 e = Vec3::Zero();
+      e[j % 3] = eps;
+      Mat3 Rp = x.R, Rm = x.R;
+      Vec3 rp = x.rho, rm = x.rho;
+      if (j < 3) {
+        Rp = x.R * expSO3(e);
+        Rm = x.R * expSO3(-e);
+      } else {
+        rp += e;
+        rm -= e;
+      }
+      for (int a = 0; a < 2; ++a)
+        (*G)(9 + a, 3 + j) =
+            s.sVis * (virtualVisibility(s, Rp, rp, a) - virtualVisibility(s, Rm, rm, a)) / (2 * eps);
+    }
+  }
+  if (activeC && s.constraint == Constraint::Ttc) {
+    // g = n^T vC - r/tc; vC = Rc^T (R^T vRel + w x p_BC)
+    const RowJ nT = n.transpose();
+    G->block<1, 3>(11, 0) = s.sTtc * nT * RcT * RT;
+    Eigen::Matrix<double, 1, 6> dg = vC.transpose() * dn - dr / s.tcMin;
+    dg.leftCols<3>() += nT * RcT * skew(RT * vRel);
+    G->block<1, 6>(11, 3) += s.sTtc * dg;
+    H->row(11) = s.sTtc * nT * RcT * (-skew(p.p_BC));
+  } else if (activeC && s.constraint == Constraint::Distance) {
+    G->block<1, 6>(11, 3) = -s.sDist * dr;
+  }
+}
+
+HorizonCost::HorizonCost(const OcpSettings *s, const State *x0) : m_s(s), m_x0(x0)
+{
+  set_num_residuals(kStageRows * s->N);
+  mutable_parameter_block_sizes()->push_back(4 * s->N);
+  m_S.setZero(9, 4 * s->N);
+  m_Stmp.setZero(9, 4 * s->N);
+}
+
+bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, double **jacobians) const
+{
+  const OcpSettings &s = *m_s;
+  const int N = s.N, nU = 4 * N;
+  const double *U = parameters[0];
+  const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
+  using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::Map<RowMat> J(jac ? jacobians[0] : nullptr, jac ? kStageRows * N : 0, jac ? nU : 0);
+
+  State x = *m_x0, xn;
+  StepJacobian SJ;
+  Eigen::Matrix<double, kStateRows, 9> G;
+  Eigen::Matrix<double, kStateRows, 3> H;
+  for (int k = 0; k < N; ++k) {
+    const Eigen::Map<const Vec4> u(U + 4 * k);
+    step(s.model, x, u, xn, jac ? &SJ : nullptr);
+    if (jac) {
+      // Block-lower-triangular sensitivities: S_{k+1} = A_k S_k (columns of u_0..u_{k-1}) and B_k for u_k.
+      if (k > 0) {
+        m_Stmp.leftCols(4 * k).noalias() = SJ.A * m_S.leftCols(4 * k);
+        m_S.leftCols(4 * k) = m_Stmp.leftCols(4 * k);
+      }
+      m_S.middleCols<4>(4 * k) = SJ.B;
+    }
+    x = xn;
+    double *res = residuals + kStageRows * k;
+    stageResiduals(s, k + 1, x, u.tail<3>(), res, jac ? &G : nullptr, jac ? &H : nullptr);
+    const double cRes[4] = {s.sThrust * (u[0] - s.cHover), s.sRate[0] * u[1], s.sRate[1] * u[2], s.sRate[2] * u[3]};
+    for (int i = 0; i < 4; ++i)
+      res[kStateRows + i] = cRes[i];
+    if (jac) {
+      const int row = kStageRows * k, nc = 4 * (k + 1);
+      J.block(row, 0, kStateRows, nc).noalias() = G * m_S.leftCols(nc);
+      J.block(row, 4 * k + 1, kStateRows, 3) += H;
+      J.block(row + kStateRows, 0, 4, nc).setZero();
+      J(row + kStateRows, 4 * k) = s.sThrust;
+      for (int i = 0; i < 3; ++i)
+        J(row + kStateRows + 1 + i, 4 * k + 1 + i) = s.sRate[i];
+      if (nc < nU)
+        J.block(row, nc, kStageRows, nU - nc).setZero();
+    }
+  }
+  for (int i = 0; i < kStageRows * N; ++i)
+    if (!std::isfinite(residuals[i]))
+      return false;
+  return true;
+}
+
+void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, int maxIterations, double maxTime)
+{
+  m_s = s;
+  if (m_builtN != s.N) {
+    m_problem.reset();
+    m_U.assign(static_cast<size_t>(4 * s.N), 0.0);
+    for (int k = 0; k < s.N; ++k)
+      m_U[static_cast<size_t>(4 * k)] = s.cHover;
+    m_cost = std::make_unique<HorizonCost>(&m_s, &m_x0);
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.enable_fast_removal = false;
+    m_problem = std::make_unique<ceres::Problem>(po);
+    m_problem->AddResidualBlock(m_cost.get(), nullptr, m_U.data());
+    m_builtN = s.N;
+  }
+  for (int k = 0; k < s.N; ++k)
+    for (int i = 0; i < 4; ++i) {
+      m_problem->SetParameterLowerBound(m_U.data(), 4 * k + i, uMin[i]);
+      m_problem->SetParameterUpperBound(m_U.data(), 4 * k + i, uMax[i]);
+    }
+  ceres::Solver::Options &o = m_options;
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  o.dense_linear_algebra_library_type = ceres::EIGEN;
+  o.num_threads = 1;
+  o.max_num_iterations = maxIterations;
+  o.max_solver_time_in_seconds = maxTime;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  o.function_tolerance = 1e-4;
+  o.gradient_tolerance = 1e-8;
+  o.parameter_tolerance = 1e-6;
+  o.initial_trust_region_radius = 1e3;
+  o.jacobi_scaling = true;
+}
+
+SolveReport OcpSolver::solve(const State &x0)
+{
+  m_x0 = x0;
+  ceres::Solver::Summary sum;
+  ceres::Solve(m_options, m_problem.get(), &sum);
+  SolveReport rep;
+  rep.usable = sum.IsSolutionUsable();
+  rep.iterations = static_cast<int>(sum.iterations.size()) - 1;
+  rep.initialCost = sum.initial_cost;
+  rep.finalCost = sum.final_cost;
+  rep.totalTime = sum.total_time_in_seconds;
+  rep.preprocessorTime = sum.preprocessor_time_in_seconds;
+  rep.jacobianTime = sum.jacobian_evaluation_time_in_seconds;
+  rep.residualTime = sum.residual_evaluation_time_in_seconds;
+  rep.linearSolverTime = sum.linear_solver_time_in_seconds;
+  rep.termination = ceres::TerminationTypeToString(sum.termination_type);
+  rep.message = sum.message;
+  return rep;
+}
+
+void OcpSolver::rollout(const State &x0, const std::vector<double> &U, std::vector<State> &states) const
+{
+  states.resize(static_cast<size_t>(m_s.N + 1));
+  states[0] = x0;
+  for (int k = 0; k < m_s.N; ++k)
+    step(m_s.model, states[static_cast<size_t>(k)], Eigen::Map<const Vec4>(U.data() + 4 * k),
+         states[static_cast<size_t>(k + 1)]);
+}
+
+double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
+{
+  State x = x0;
+  HorizonCost c(&m_s, &x);
+  std::vector<double> r(static_cast<size_t>(kStageRows * m_s.N));
+  const double *p[1] = {U.data()};
+  if (!c.Evaluate(p, r.data(), nullptr))
+    return std::numeric_limits<double>::infinity();
+  double sum = 0;
+  for (double v : r)
+    sum += v * v;
+  return 0.5 * sum;
+}
+
+} // namespace vpNMPCInternal

@@ -1,0 +1,96 @@
+/*
+ * Internal (not installed): the single-shooting optimal control problem of vpServoNMPC as one Ceres cost function
+ * over the whole horizon, with analytic stage-wise sensitivities, and the solver wrapper that keeps one
+ * ceres::Problem alive between control steps.
+ */
+#ifndef VP_NMPC_OCP_INTERNAL_H
+#define VP_NMPC_OCP_INTERNAL_H
+
+#include "vpNMPCModel.h"
+
+#include <ceres/ceres.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vpNMPCInternal
+{
+enum class Constraint { None, Ttc, Distance };
+enum class Visibility { Off, Actual, Virtual };
+
+//! Rows of one stage: 12 state rows then the 4 input rows of the control applied over the preceding step.
+constexpr int kStateRows = 12;
+constexpr int kStageRows = 16;
+
+//! Everything the cost needs; weights are already square-rooted.
+struct OcpSettings {
+  int N = 20;
+  ModelParams model;
+  Vec3 sPos = Vec3::Ones(), sVel = Vec3::Ones();
+  double sTilt = 1, sPerc = 1, sVis = 1, sTtc = 1, sDist = 1, sThrust = 1, terminal = 1;
+  Vec3 sRate = Vec3::Ones();
+  Constraint constraint = Constraint::Ttc;
+  Visibility visibility = Visibility::Actual;
+  double xMin = -0.74, xMax = 0.74, yMin = -0.45, yMax = 0.45; //!< image bound, normalised coordinates
+  double tcMin = 2.0, rMin = 2.0;
+  double cHover = 9.81;
+  double percDelta = 0.1; //!< smoothing of n_z in the perception term
+  std::vector<Vec3> pRef; //!< p*_k, k = 1..N (index k-1)
+  Vec3 vRef = Vec3::Zero(); //!< velocity relative to the target
+};
+
+//! Stage residuals at state x (stage k >= 1), w = body rate applied over the step ending at x (TTC uses it).
+void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, double *res,
+                    Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 3> *H);
+
+//! The whole horizon as one cost block: parameters U = [u_0 .. u_{N-1}] (4N), residuals 16N.
+class HorizonCost final : public ceres::CostFunction
+{
+public:
+  HorizonCost(const OcpSettings *s, const State *x0);
+  bool Evaluate(double const *const *parameters, double *residuals, double **jacobians) const override;
+
+private:
+  const OcpSettings *m_s;
+  const State *m_x0;
+  mutable Eigen::Matrix<double, 9, Eigen::Dynamic> m_S, m_Stmp; // d x_k / d U, columns of u_0..u_{k-1}
+};
+
+struct SolveReport {
+  bool usable = false;
+  int iterations = 0;
+  double initialCost = 0, finalCost = 0;
+  double totalTime = 0, preprocessorTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0;
+  std::string termination;
+  std::string message;
+};
+
+class OcpSolver
+{
+public:
+  //! (Re)build when the horizon changes; otherwise only refresh the bounds and options.
+  void setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, int maxIterations, double maxTime);
+  //! Solve from x0 starting at the current U (warm start done by the caller). Returns the report.
+  SolveReport solve(const State &x0);
+  std::vector<double> &controls() { return m_U; }
+  const std::vector<double> &controls() const { return m_U; }
+  OcpSettings &settings() { return m_s; }
+  const OcpSettings &settings() const { return m_s; }
+  //! Roll the model out from x0 with U (states 0..N).
+  void rollout(const State &x0, const std::vector<double> &U, std::vector<State> &states) const;
+  //! Total cost 1/2 |r|^2 of U from x0 (used by tests).
+  double cost(const State &x0, const std::vector<double> &U) const;
+
+private:
+  OcpSettings m_s;
+  State m_x0;
+  std::vector<double> m_U;
+  std::unique_ptr<HorizonCost> m_cost;
+  std::unique_ptr<ceres::Problem> m_problem;
+  ceres::Solver::Options m_options;
+  int m_builtN = -1;
+};
+
+} // namespace vpNMPCInternal
+#endif

@@ -1,0 +1,503 @@
+#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/vs/vpServoException.h>
+
+#include "vpNMPCOcp.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+using namespace vpNMPCInternal;
+
+namespace
+{
+[[noreturn]] void fail(const char *what)
+{
+  throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s", what);
+}
+
+Vec3 toVec3(const vpColVector &v, const char *name)
+{
+  if (v.size() != 3)
+    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must have 3 elements", name);
+  const Vec3 e(v[0], v[1], v[2]);
+  if (!e.allFinite())
+    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must be finite", name);
+  return e;
+}
+
+Eigen::Quaterniond toQuat(const vpQuaternionVector &q, const char *name)
+{
+  const Eigen::Quaterniond e(q.w(), q.x(), q.y(), q.z());
+  if (!e.coeffs().allFinite())
+    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must be finite", name);
+  if (std::abs(e.norm() - 1.0) > 1e-3)
+    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must be a unit quaternion (|q| = %g)", name,
+                           e.norm());
+  return e.normalized();
+}
+
+vpColVector toVp(const Vec4 &u)
+{
+  vpColVector v(4);
+  for (unsigned int i = 0; i < 4; ++i)
+    v[i] = u[static_cast<int>(i)];
+  return v;
+}
+
+double seconds(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+struct vpServoNMPC::Impl {
+  vpServoNMPCConfig cfg;
+  OcpSolver solver;
+  Vec4 uMin, uMax;
+  Vec3 vT = Vec3::Zero();
+  std::vector<Vec3> pRefHorizon; // empty: constant reference
+  bool planValid = false;
+  State x0;                           // state of the last call
+  Eigen::Quaterniond feat0{1, 0, 0, 0}; // SO(3) feature representation of the last call
+  std::vector<State> predicted;
+  std::vector<Eigen::Quaterniond> predictedFeat;
+  double outage = 0;
+  vpServoNMPCSummary summary;
+
+  explicit Impl(const vpServoNMPCConfig &c) { apply(c); }
+
+  // Translate the public configuration into the internal settings (the caller validated it).
+  void apply(const vpServoNMPCConfig &c)
+  {
+    const bool newN = c.horizon != cfg.horizon || !planValid;
+    cfg = c;
+    OcpSettings s;
+    s.N = static_cast<int>(c.horizon);
+    s.model.dt = c.dt;
+    s.model.vT = vT;
+    s.model.p_BC = Vec3(c.p_BC[0], c.p_BC[1], c.p_BC[2]);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        s.model.R_BC(i, j) = c.R_BC[static_cast<unsigned>(i)][static_cast<unsigned>(j)];
+    for (int i = 0; i < 3; ++i) {
+      s.sPos[i] = std::sqrt(c.weightPosition[static_cast<unsigned>(i)]);
+      s.sVel[i] = std::sqrt(c.weightVelocity[static_cast<unsigned>(i)]);
+      s.sRate[i] = std::sqrt(c.weightRates[static_cast<unsigned>(i)]);
+    }
+    s.sTilt = std::sqrt(c.weightTilt);
+    s.sPerc = std::sqrt(c.weightPerception);
+    s.sThrust = std::sqrt(c.weightThrust);
+    s.sVis = std::sqrt(c.weightVisibility);
+    s.sTtc = std::sqrt(c.weightTtc);
+    s.sDist = std::sqrt(c.weightDistance);
+    s.terminal = std::sqrt(c.terminalWeight);
+    s.constraint = c.constraint == vpServoNMPCConfig::CONSTRAINT_TTC        ? Constraint::Ttc
+                   : c.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE ? Constraint::Distance
+                                                                             : Constraint::None;
+    s.visibility = c.visibility == vpServoNMPCConfig::VISIBILITY_ACTUAL    ? Visibility::Actual
+                   : c.visibility == vpServoNMPCConfig::VISIBILITY_VIRTUAL ? Visibility::Virtual
+                                                                            : Visibility::Off;
+    s.xMin = (c.boundUMin - c.cam.get_u0()) / c.cam.get_px();
+    s.xMax = (c.boundUMax - c.cam.get_u0()) / c.cam.get_px();
+    s.yMin = (c.boundVMin - c.cam.get_v0()) / c.cam.get_py();
+    s.yMax = (c.boundVMax - c.cam.get_v0()) / c.cam.get_py();
+    s.tcMin = c.tcMin;
+    s.rMin = c.distanceMin;
+    s.cHover = 9.81;
+    if (pRefHorizon.size() != c.horizon)
+      pRefHorizon.clear();
+    s.pRef.assign(c.horizon, Vec3(c.desiredRelativePosition[0], c.desiredRelativePosition[1],
+                                  c.desiredRelativePosition[2]));
+    if (!pRefHorizon.empty())
+      s.pRef = pRefHorizon;
+    uMin = Vec4(c.thrustMin, -c.rateXYMax, -c.rateXYMax, -c.rateZMax);
+    uMax = Vec4(c.thrustMax, c.rateXYMax, c.rateXYMax, c.rateZMax);
+    solver.setup(s, uMin, uMax, static_cast<int>(c.maxIterations), c.maxSolveTime);
+    if (newN) {
+      planValid = false;
+      resetPlan();
+    }
+  }
+
+  Vec4 hoverInput() const
+  {
+    Vec4 u(9.81, 0, 0, 0);
+    return u.cwiseMax(uMin).cwiseMin(uMax);
+  }
+
+  void resetPlan()
+  {
+    std::vector<double> &U = solver.controls();
+    const Vec4 h = hoverInput();
+    for (size_t k = 0; k < U.size() / 4; ++k)
+      Eigen::Map<Vec4>(U.data() + 4 * k) = h;
+  }
+
+  // Drop the applied first control: u_k <- u_{k+1}, last one repeated.
+  void shiftPlan()
+  {
+    std::vector<double> &U = solver.controls();
+    if (U.size() > 4) {
+      std::copy(U.begin() + 4, U.end(), U.begin());
+    }
+  }
+
+  void clampPlan()
+  {
+    std::vector<double> &U = solver.controls();
+    for (size_t k = 0; k < U.size() / 4; ++k) {
+      Eigen::Map<Vec4> u(U.data() + 4 * k);
+      for (int i = 0; i < 4; ++i)
+        if (!std::isfinite(u[i]))
+          u[i] = hoverInput()[i];
+      u = u.cwiseMax(uMin).cwiseMin(uMax);
+    }
+  }
+
+  Vec4 firstInput() const { return Eigen::Map<const Vec4>(solver.controls().data()); }
+
+  // Safe hover: thrust compensating gravity for the current tilt, rates levelling the vehicle, no yaw rate.
+  Vec4 hoverCommand(const Mat3 &R) const
+  {
+    const Vec3 up = R.transpose() * Vec3::UnitZ();
+    const double cosTilt = std::max(up.z(), 0.5);
+    const Vec3 axis = Vec3::UnitZ().cross(up);
+    Vec4 u(9.81 / cosTilt, 2.0 * axis.x(), 2.0 * axis.y(), 0.0);
+    return u.cwiseMax(uMin).cwiseMin(uMax);
+  }
+
+  void updatePrediction()
+  {
+    solver.rollout(x0, solver.controls(), predicted);
+    predictedFeat.resize(predicted.size());
+    predictedFeat[0] = feat0;
+    Vec3 nPrev, n;
+    double r;
+    featureOf(solver.settings().model, predicted[0], nPrev, r);
+    for (size_t k = 1; k < predicted.size(); ++k) {
+      featureOf(solver.settings().model, predicted[k], n, r);
+      // Minimal rotation taking the previous bearing to the new one, applied on the left (q [+] a form).
+      predictedFeat[k] = (Eigen::Quaterniond::FromTwoVectors(nPrev, n) * predictedFeat[k - 1]).normalized();
+      nPrev = n;
+    }
+  }
+
+  // Solve from x0 with the (already shifted) warm start; falls back to the warm start on failure.
+  void solveNow()
+  {
+    clampPlan();
+    const std::vector<double> warm = solver.controls();
+    const SolveReport rep = solver.solve(x0);
+    summary.iterations = rep.iterations;
+    summary.initialCost = rep.initialCost;
+    summary.finalCost = rep.finalCost;
+    summary.ceresTime = rep.totalTime;
+    summary.preprocessorTime = rep.preprocessorTime;
+    summary.jacobianTime = rep.jacobianTime;
+    summary.residualTime = rep.residualTime;
+    summary.linearSolverTime = rep.linearSolverTime;
+    summary.termination = rep.termination;
+    summary.message = rep.message;
+    bool finite = true;
+    for (double v : solver.controls())
+      finite = finite && std::isfinite(v);
+    if (!rep.usable || !finite) {
+      solver.controls() = warm;
+      summary.status = vpServoNMPCSummary::STATUS_FALLBACK;
+      summary.message = "solver failed (" + rep.termination + ": " + rep.message + "), shifted previous plan used";
+    } else {
+      summary.status = rep.termination == "CONVERGENCE" ? vpServoNMPCSummary::STATUS_CONVERGED
+                                                         : vpServoNMPCSummary::STATUS_ITERATION_LIMIT;
+    }
+    clampPlan();
+    planValid = true;
+    updatePrediction();
+  }
+};
+
+vpServoNMPC::vpServoNMPC() : vpServoNMPC(vpServoNMPCConfig()) {}
+
+vpServoNMPC::vpServoNMPC(const vpServoNMPCConfig &cfg)
+{
+  cfg.validate();
+  m_impl = std::make_unique<Impl>(cfg);
+}
+
+vpServoNMPC::~vpServoNMPC() = default;
+vpServoNMPC::vpServoNMPC(vpServoNMPC &&) noexcept = default;
+vpServoNMPC &vpServoNMPC::operator=(vpServoNMPC &&) noexcept = default;
+
+void vpServoNMPC::setConfig(const vpServoNMPCConfig &cfg)
+{
+  cfg.validate();
+  m_impl->apply(cfg);
+}
+
+const vpServoNMPCConfig &vpServoNMPC::getConfig() const { return m_impl->cfg; }
+
+void vpServoNMPC::setCameraExtrinsics(const vpColVector &p_BC, const vpRotationMatrix &R_BC)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.p_BC = p_BC;
+  c.R_BC = R_BC;
+  setConfig(c);
+}
+
+void vpServoNMPC::setCameraParameters(const vpCameraParameters &cam)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.cam = cam;
+  setConfig(c);
+}
+
+void vpServoNMPC::setImageBound(double uMin, double uMax, double vMin, double vMax)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.boundUMin = uMin;
+  c.boundUMax = uMax;
+  c.boundVMin = vMin;
+  c.boundVMax = vMax;
+  setConfig(c);
+}
+
+void vpServoNMPC::setHorizon(unsigned int N, double dt)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.horizon = N;
+  c.dt = dt;
+  setConfig(c);
+}
+
+void vpServoNMPC::setLimits(double thrustMin, double thrustMax, double rateXYMax, double rateZMax)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.thrustMin = thrustMin;
+  c.thrustMax = thrustMax;
+  c.rateXYMax = rateXYMax;
+  c.rateZMax = rateZMax;
+  setConfig(c);
+}
+
+void vpServoNMPC::setWeights(const vpColVector &Qp, const vpColVector &Qv, double tilt, double perception,
+                             double thrust, const vpColVector &rates)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.weightPosition = Qp;
+  c.weightVelocity = Qv;
+  c.weightTilt = tilt;
+  c.weightPerception = perception;
+  c.weightThrust = thrust;
+  c.weightRates = rates;
+  setConfig(c);
+}
+
+void vpServoNMPC::setPenaltyWeights(double visibility, double ttc, double distance)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.weightVisibility = visibility;
+  c.weightTtc = ttc;
+  c.weightDistance = distance;
+  setConfig(c);
+}
+
+void vpServoNMPC::setConstraint(vpServoNMPCConfig::vpConstraintType type, double value)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.constraint = type;
+  if (type == vpServoNMPCConfig::CONSTRAINT_TTC)
+    c.tcMin = value;
+  else if (type == vpServoNMPCConfig::CONSTRAINT_DISTANCE)
+    c.distanceMin = value;
+  setConfig(c);
+}
+
+void vpServoNMPC::setVisibility(vpServoNMPCConfig::vpVisibilityType type)
+{
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.visibility = type;
+  setConfig(c);
+}
+
+void vpServoNMPC::setDesiredRelativePosition(const vpColVector &p_star)
+{
+  toVec3(p_star, "p_star");
+  vpServoNMPCConfig c = m_impl->cfg;
+  c.desiredRelativePosition = p_star;
+  m_impl->pRefHorizon.clear();
+  setConfig(c);
+}
+
+void vpServoNMPC::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
+{
+  if (P_star.getRows() != m_impl->cfg.horizon || P_star.getCols() != 3)
+    fail("the reference horizon must be an N x 3 matrix");
+  std::vector<Vec3> ref(P_star.getRows());
+  for (unsigned int k = 0; k < P_star.getRows(); ++k) {
+    ref[k] = Vec3(P_star[k][0], P_star[k][1], P_star[k][2]);
+    if (!ref[k].allFinite())
+      fail("the reference horizon must be finite");
+  }
+  m_impl->pRefHorizon = ref;
+  m_impl->solver.settings().pRef = ref;
+}
+
+void vpServoNMPC::setTargetVelocity(const vpColVector &v_T_W)
+{
+  m_impl->vT = toVec3(v_T_W, "v_T_W");
+  m_impl->solver.settings().model.vT = m_impl->vT;
+}
+
+void vpServoNMPC::resetTargetVelocity()
+{
+  m_impl->vT.setZero();
+  m_impl->solver.settings().model.vT.setZero();
+}
+
+vpColVector vpServoNMPC::computeControlLaw(const vpFeatureSphereSO3 &s, const vpColVector &v_W,
+                                           const vpQuaternionVector &q_WB)
+{
+  return computeControlLaw(s, s.getRange(), v_W, q_WB);
+}
+
+vpColVector vpServoNMPC::computeControlLaw(const vpFeatureSphereSO3 &s, double r, const vpColVector &v_W,
+                                           const vpQuaternionVector &q_WB)
+{
+  const vpQuaternionVector qf = s.getSphereElement().quaternion();
+  const Eigen::Quaterniond feat = Eigen::Quaterniond(qf.w(), qf.x(), qf.y(), qf.z()).normalized();
+  vpColVector u = computeControlLawFromBearing(s.getBearing(), r, v_W, q_WB);
+  m_impl->feat0 = feat;
+  m_impl->updatePrediction();
+  return u;
+}
+
+vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, double r, const vpColVector &v_W,
+                                                      const vpQuaternionVector &q_WB)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  // Validate everything before touching the task state.
+  const Vec3 n = toVec3(n_C, "bearing");
+  if (n.norm() < 1e-9)
+    fail("the bearing must not be zero");
+  if (!std::isfinite(r) || r <= 0)
+    fail("the range must be finite and > 0");
+  const Vec3 v = toVec3(v_W, "v_W");
+  const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
+
+  Impl &m = *m_impl;
+  m.summary = vpServoNMPCSummary();
+  m.x0 = stateFromMeasurement(m.solver.settings().model, n.normalized(), r, v, R);
+  // Keep the SO(3) representation continuous: rotate the previous one onto the new bearing (minimal rotation).
+  m.feat0 = (Eigen::Quaterniond::FromTwoVectors(m.feat0 * Vec3::UnitZ(), n.normalized()) * m.feat0).normalized();
+  if (m.planValid)
+    m.shiftPlan();
+  m.outage = 0;
+  m.solveNow();
+  m.summary.outageDuration = 0;
+  m.summary.solveTime = seconds(t0);
+  return toVp(m.firstInput());
+}
+
+vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuaternionVector &q_WB)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  const Vec3 v = toVec3(v_W, "v_W");
+  const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
+  Impl &m = *m_impl;
+  m.summary = vpServoNMPCSummary();
+  if (!m.planValid) {
+    m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
+    m.summary.message = "no measurement yet";
+    m.summary.solveTime = seconds(t0);
+    return toVp(m.hoverCommand(R));
+  }
+  m.outage += m.cfg.dt;
+  m.summary.outageDuration = m.outage;
+  // Relative position propagated with the measured velocity (trapezoid), feature re-derived with the new attitude.
+  State x = m.x0;
+  x.rho += m.cfg.dt * (m.vT - 0.5 * (m.x0.v + v));
+  x.v = v;
+  x.R = R;
+  Vec3 nNew;
+  double rNew;
+  featureOf(m.solver.settings().model, x, nNew, rNew);
+  if (m.outage > m.cfg.outageTimeout + 1e-9 || !(rNew > 1e-6) || !x.rho.allFinite()) {
+    m.x0 = x;
+    m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
+    m.summary.message = "measurement outage longer than the timeout: safe hover";
+    m.summary.solveTime = seconds(t0);
+    return toVp(m.hoverCommand(R));
+  }
+  Vec3 nOld;
+  double rOld;
+  featureOf(m.solver.settings().model, m.x0, nOld, rOld);
+  m.feat0 = (Eigen::Quaterniond::FromTwoVectors(nOld, nNew) * m.feat0).normalized();
+  m.x0 = x;
+  m.shiftPlan();
+  if (m.cfg.outageMode == vpServoNMPCConfig::OUTAGE_REPLAY) {
+    m.clampPlan();
+    m.updatePrediction();
+    m.summary.status = vpServoNMPCSummary::STATUS_OUTAGE_REPLAY;
+  } else {
+    m.solveNow();
+    if (m.summary.status != vpServoNMPCSummary::STATUS_FALLBACK)
+      m.summary.status = vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED;
+  }
+  m.summary.outageDuration = m.outage;
+  m.summary.solveTime = seconds(t0);
+  return toVp(m.firstInput());
+}
+
+void vpServoNMPC::reset()
+{
+  m_impl->planValid = false;
+  m_impl->outage = 0;
+  m_impl->resetPlan();
+  m_impl->predicted.clear();
+  m_impl->predictedFeat.clear();
+  m_impl->summary = vpServoNMPCSummary();
+}
+
+vpMatrix vpServoNMPC::getPredictedStates() const
+{
+  const auto &P = m_impl->predicted;
+  vpMatrix X(static_cast<unsigned>(P.size()), 12);
+  for (size_t k = 0; k < P.size(); ++k) {
+    const unsigned i = static_cast<unsigned>(k);
+    const Eigen::Quaterniond q(P[k].R);
+    const Eigen::Quaterniond &f = m_impl->predictedFeat[k];
+    Vec3 n;
+    double r;
+    featureOf(m_impl->solver.settings().model, P[k], n, r);
+    const double row[12] = {P[k].v.x(), P[k].v.y(), P[k].v.z(), q.x(), q.y(), q.z(), q.w(),
+                            f.x(),      f.y(),      f.z(),      f.w(), r};
+    for (unsigned j = 0; j < 12; ++j)
+      X[i][j] = row[j];
+  }
+  return X;
+}
+
+vpMatrix vpServoNMPC::getPredictedRelativePositions() const
+{
+  const auto &P = m_impl->predicted;
+  vpMatrix X(static_cast<unsigned>(P.size()), 3);
+  for (size_t k = 0; k < P.size(); ++k)
+    for (unsigned j = 0; j < 3; ++j)
+      X[static_cast<unsigned>(k)][j] = P[k].rho[static_cast<int>(j)];
+  return X;
+}
+
+vpMatrix vpServoNMPC::getPredictedInputs() const
+{
+  const std::vector<double> &U = m_impl->solver.controls();
+  const unsigned N = static_cast<unsigned>(U.size() / 4);
+  vpMatrix M(N, 4);
+  for (unsigned k = 0; k < N; ++k)
+    for (unsigned j = 0; j < 4; ++j)
+      M[k][j] = U[4 * k + j];
+  return M;
+}
+
+const vpServoNMPCSummary &vpServoNMPC::getLastSolveSummary() const { return m_impl->summary; }
+
+vpServoNMPCSummary::vpStatus vpServoNMPC::getLastSolveStatus() const { return m_impl->summary.status; }

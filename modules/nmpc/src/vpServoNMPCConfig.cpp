@@ -1,0 +1,92 @@
+#include <visp3/nmpc/vpServoNMPCConfig.h>
+#include <visp3/vs/vpServoException.h>
+
+#include <cmath>
+#include <string>
+
+namespace
+{
+void fail(const std::string &what)
+{
+  throw vpServoException(vpServoException::servoError, "vpServoNMPCConfig: %s", what.c_str());
+}
+void checkNonNeg(double v, const char *name)
+{
+  if (!std::isfinite(v) || v < 0)
+    fail(std::string(name) + " must be finite and >= 0");
+}
+void checkVec(const vpColVector &v, const char *name, bool nonNeg)
+{
+  if (v.size() != 3)
+    fail(std::string(name) + " must have 3 elements");
+  for (unsigned int i = 0; i < 3; ++i)
+    if (!std::isfinite(v[i]) || (nonNeg && v[i] < 0))
+      fail(std::string(name) + (nonNeg ? " must be finite and >= 0" : " must be finite"));
+}
+} // namespace
+
+vpServoNMPCConfig::vpServoNMPCConfig()
+  : horizon(20), dt(0.05), cam(376.0, 376.0, 376.0, 240.0), boundUMin(376.0 - 278.5), boundUMax(376.0 + 278.5),
+    boundVMin(240.0 - 168.0), boundVMax(240.0 + 168.0), p_BC(3, 0.0), R_BC(), weightPosition(3, 1.0),
+    weightVelocity(3, 0.05), weightTilt(1.0), weightPerception(1.0), weightThrust(0.05), weightRates(3, 0.05),
+    weightVisibility(200.0), weightTtc(50.0), weightDistance(50.0), terminalWeight(5.0), constraint(CONSTRAINT_TTC),
+    visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(2.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(6.0),
+    rateZMax(2.0), maxIterations(10), maxSolveTime(0.02), outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0),
+    desiredRelativePosition(3, 0.0)
+{
+  p_BC[0] = 0.1;
+  desiredRelativePosition[0] = 2.0;
+  const double r[9] = {0, 0, 1, -1, 0, 0, 0, -1, 0};
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      R_BC[i][j] = r[3 * i + j];
+}
+
+void vpServoNMPCConfig::validate() const
+{
+  if (horizon == 0 || horizon > 500)
+    fail("horizon must be in [1, 500]");
+  if (!std::isfinite(dt) || dt <= 0 || dt > 1.0)
+    fail("dt must be in (0, 1] s");
+  const double fx = cam.get_px(), fy = cam.get_py();
+  if (!std::isfinite(fx) || !std::isfinite(fy) || fx <= 0 || fy <= 0 || !std::isfinite(cam.get_u0()) ||
+      !std::isfinite(cam.get_v0()))
+    fail("camera intrinsics must be finite with px, py > 0");
+  if (!std::isfinite(boundUMin) || !std::isfinite(boundUMax) || !std::isfinite(boundVMin) ||
+      !std::isfinite(boundVMax) || boundUMin >= boundUMax || boundVMin >= boundVMax)
+    fail("image bound must be finite and non-empty (uMin < uMax, vMin < vMax)");
+  if (boundUMin >= cam.get_u0() || boundUMax <= cam.get_u0() || boundVMin >= cam.get_v0() || boundVMax <= cam.get_v0())
+    fail("image bound must contain the principal point");
+  checkVec(p_BC, "p_BC", false);
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      if (!std::isfinite(R_BC[i][j]))
+        fail("R_BC must be finite");
+  if (!R_BC.isARotationMatrix(1e-6))
+    fail("R_BC must be a rotation matrix");
+  checkVec(weightPosition, "weightPosition", true);
+  checkVec(weightVelocity, "weightVelocity", true);
+  checkVec(weightRates, "weightRates", true);
+  checkNonNeg(weightTilt, "weightTilt");
+  checkNonNeg(weightPerception, "weightPerception");
+  checkNonNeg(weightThrust, "weightThrust");
+  checkNonNeg(weightVisibility, "weightVisibility");
+  checkNonNeg(weightTtc, "weightTtc");
+  checkNonNeg(weightDistance, "weightDistance");
+  checkNonNeg(terminalWeight, "terminalWeight");
+  if (!std::isfinite(tcMin) || tcMin <= 0)
+    fail("tcMin must be > 0");
+  if (!std::isfinite(distanceMin) || distanceMin < 0)
+    fail("distanceMin must be >= 0");
+  if (!std::isfinite(thrustMin) || !std::isfinite(thrustMax) || thrustMin < 0 || thrustMin > thrustMax)
+    fail("thrust limits must satisfy 0 <= thrustMin <= thrustMax");
+  if (!std::isfinite(rateXYMax) || !std::isfinite(rateZMax) || rateXYMax < 0 || rateZMax < 0)
+    fail("rate limits must be finite and >= 0");
+  if (maxIterations == 0)
+    fail("maxIterations must be > 0");
+  if (!std::isfinite(maxSolveTime) || maxSolveTime <= 0)
+    fail("maxSolveTime must be > 0");
+  if (!std::isfinite(outageTimeout) || outageTimeout < 0)
+    fail("outageTimeout must be >= 0");
+  checkVec(desiredRelativePosition, "desiredRelativePosition", false);
+}
