@@ -20,25 +20,41 @@ vpAprilTagRenderer::vpAprilTagRenderer(const vpCameraParameters &cam, unsigned i
 {
   if (width == 0 || height == 0)
     throw vpException(vpException::badValue, "vpAprilTagRenderer: image size must be > 0");
-  m_targetSim.setInterpolationType(vpImageSimulator::BILINEAR_INTERPOLATION);
-  m_bgSim.setInterpolationType(vpImageSimulator::BILINEAR_INTERPOLATION);
   setTarget(m_family, m_id, m_tagSize, m_targetSize);
   setBackground("", m_bgSize, m_bgBehind);
 }
 
-void vpAprilTagRenderer::initPlane(vpImageSimulator &sim, const vpImage<unsigned char> &texture, double half, double z)
+std::unique_ptr<vpImageSimulator> vpAprilTagRenderer::makePlane(const vpImage<unsigned char> &texture, double half,
+                                                                double z)
 {
+  auto sim = std::make_unique<vpImageSimulator>(vpImageSimulator::GRAY_SCALED);
+  sim->setInterpolationType(vpImageSimulator::BILINEAR_INTERPOLATION);
+  // vpImageSimulator maps the corners onto the centres of the corner texels, so the plane spans the texel centres:
+  // half a texel in from the square's edge (otherwise the tag is rendered W/(W-1) too large, a 1 % range bias).
+  const double edge = half * (1.0 - 1.0 / texture.getWidth());
   // Corners in the order vpImageSimulator expects: top-left, top-right, bottom-right, bottom-left of the texture.
   vpColVector X[4];
   const double sx[4] = {-1.0, 1.0, 1.0, -1.0};
   const double sy[4] = {-1.0, -1.0, 1.0, 1.0};
   for (int i = 0; i < 4; ++i) {
     X[i].resize(3);
-    X[i][0] = sx[i] * half;
-    X[i][1] = sy[i] * half;
+    X[i][0] = sx[i] * edge;
+    X[i][1] = sy[i] * edge;
     X[i][2] = z;
   }
-  sim.init(texture, X);
+  sim->init(texture, X);
+  return sim;
+}
+
+bool vpAprilTagRenderer::inFrontOfCamera(const vpHomogeneousMatrix &cMo, double half, double z)
+{
+  for (double sx : {-1.0, 1.0})
+    for (double sy : {-1.0, 1.0}) {
+      const double Zc = cMo[2][0] * sx * half + cMo[2][1] * sy * half + cMo[2][2] * z + cMo[2][3];
+      if (Zc > 1e-3)
+        return true;
+    }
+  return false;
 }
 
 void vpAprilTagRenderer::setTarget(vpDetectorAprilTag::vpAprilTagFamily family, int id, double tagSize,
@@ -51,7 +67,7 @@ void vpAprilTagRenderer::setTarget(vpDetectorAprilTag::vpAprilTagFamily family, 
   m_id = id;
   m_tagSize = tagSize;
   m_targetSize = texel * T.getWidth();
-  initPlane(m_targetSim, m_tagTexture, 0.5 * m_targetSize, 0.0);
+  m_targetSim = makePlane(m_tagTexture, 0.5 * m_targetSize, 0.0);
 }
 
 vpImage<unsigned char> vpAprilTagRenderer::generatedBackground(unsigned int side)
@@ -94,7 +110,7 @@ void vpAprilTagRenderer::setBackground(const std::string &imagePath, double size
   m_generatedBackground = generated;
   m_bgSize = size;
   m_bgBehind = distanceBehind;
-  initPlane(m_bgSim, m_bgTexture, 0.5 * m_bgSize, m_bgBehind);
+  m_bgSim = makePlane(m_bgTexture, 0.5 * m_bgSize, m_bgBehind);
 }
 
 void vpAprilTagRenderer::setBlur(double sigma)
@@ -119,10 +135,15 @@ void vpAprilTagRenderer::render(const vpHomogeneousMatrix &cMo, vpImage<unsigned
   I = m_fill;
   // Painter's order (background, then target) is exact: the target plane lies in front of the background plane
   // for every camera that sees the target's front face, and vpImageSimulator culls back faces.
-  m_bgSim.setCameraPosition(cMo);
-  m_bgSim.getImage(I, m_cam);
-  m_targetSim.setCameraPosition(cMo);
-  m_targetSim.getImage(I, m_cam);
+  // vpImageSimulator (3.5) crashes on a plane entirely behind the camera: skip such planes.
+  if (inFrontOfCamera(cMo, 0.5 * m_bgSize, m_bgBehind)) {
+    m_bgSim->setCameraPosition(cMo);
+    m_bgSim->getImage(I, m_cam);
+  }
+  if (inFrontOfCamera(cMo, 0.5 * m_targetSize, 0.0)) {
+    m_targetSim->setCameraPosition(cMo);
+    m_targetSim->getImage(I, m_cam);
+  }
 
   if (m_blurSigma > 0.0) {
     // Kernel covering +-3 sigma, odd size as vpImageFilter requires.

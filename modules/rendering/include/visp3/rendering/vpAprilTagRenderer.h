@@ -10,6 +10,7 @@
 #define VP_APRILTAG_RENDERER_H
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -121,7 +122,8 @@ public:
   static vpImage<unsigned char> generatedBackground(unsigned int side = 512);
 
 private:
-  static void initPlane(vpImageSimulator &sim, const vpImage<unsigned char> &texture, double half, double z);
+  static bool inFrontOfCamera(const vpHomogeneousMatrix &cMo, double half, double z);
+  static std::unique_ptr<vpImageSimulator> makePlane(const vpImage<unsigned char> &texture, double half, double z);
 
   vpCameraParameters m_cam;
   unsigned int m_width;
@@ -139,8 +141,9 @@ private:
   std::mt19937 m_rng;
   vpImage<unsigned char> m_tagTexture;
   vpImage<unsigned char> m_bgTexture;
-  vpImageSimulator m_targetSim;
-  vpImageSimulator m_bgSim;
+  // Re-initialising a vpImageSimulator (a second init()) crashes in ViSP 3.5, so each plane change builds a new one.
+  std::unique_ptr<vpImageSimulator> m_targetSim;
+  std::unique_ptr<vpImageSimulator> m_bgSim;
 };
 
 #endif
