@@ -109,9 +109,11 @@ void vpQuadrotorSimulator::innerStep(const double cmd[4], double h)
     const double e = cmd[i + 1] - w[i];
     const double de = (e - m_prevRateError[i]) / h;
     m_prevRateError[i] = e;
-    // Integrator clamped so that the integral term alone cannot exceed the torque limit (anti-windup).
-    const double iLim = (P.rateKi[i] > 0.0) ? P.torqueMax[i] / (J[i] * P.rateKi[i]) : 0.0;
-    m_rateIntegral[i] = clampAbs(m_rateIntegral[i] + e * h, iLim);
+    // Conditional integration (anti-windup): the integrator only runs while the torque is not saturated.
+    const double iTrial = m_rateIntegral[i] + e * h;
+    const double tauTrial = J[i] * (P.rateKp[i] * e + P.rateKi[i] * iTrial + P.rateKd[i] * de) + gyro[i];
+    if (std::fabs(tauTrial) <= P.torqueMax[i])
+      m_rateIntegral[i] = iTrial;
     tauDes[i] = J[i] * (P.rateKp[i] * e + P.rateKi[i] * m_rateIntegral[i] + P.rateKd[i] * de) + gyro[i];
     tauDes[i] = clampAbs(tauDes[i], P.torqueMax[i]);
   }

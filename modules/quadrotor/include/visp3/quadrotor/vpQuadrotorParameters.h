@@ -50,7 +50,7 @@ public:
   vpColVector torqueMax;     //!< Saturation of the body torque (x, y, z) [N m] (1.0, 1.0, 0.2).
   double torqueTimeConstant; //!< First-order motor lag on the body torque [s] (0.02).
   vpColVector rateKp;        //!< Body-rate PID proportional gains [1/s] (20, 20, 10).
-  vpColVector rateKi;        //!< Body-rate PID integral gains [1/s^2] (40, 40, 10).
+  vpColVector rateKi;        //!< Body-rate PID integral gains [1/s^2] (0, 0, 0: see doc/simulator.md).
   vpColVector rateKd;        //!< Body-rate PID derivative gains [-] (0, 0, 0).
   vpColVector dragCoefficients; //!< Linear drag, body axes (x, y, z) [1/s] (0.10, 0.10, 0.05).
   double innerRate;          //!< Inner integration and body-rate PID rate [Hz] (1000, must be >= 500).

@@ -1,0 +1,13 @@
+# Tests of the quadrotor simulator, camera model, targets, metrics, IBVS baseline and the scenario runner.
+if(TARGET visp_quadrotor)
+  vispnmpc_add_gtest(test-quadrotor-simulator testQuadrotorSimulator.cpp LIBS visp_quadrotor)
+  vispnmpc_add_gtest(test-quadrotor-camera testSimulatedCamera.cpp LIBS visp_quadrotor)
+  vispnmpc_add_gtest(test-quadrotor-metrics testFlightMetrics.cpp LIBS visp_quadrotor)
+  vispnmpc_add_gtest(test-quadrotor-ibvs testQuadrotorIbvs.cpp LIBS visp_quadrotor)
+  if(TARGET tutorial-nmpc-quadrotor)
+    add_test(NAME quadrotor-runner-stationary
+      COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:tutorial-nmpc-quadrotor> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runner-out
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_runner.cmake)
+    set_tests_properties(quadrotor-runner-stationary PROPERTIES TIMEOUT 60)
+  endif()
+endif()

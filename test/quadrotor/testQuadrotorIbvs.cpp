@@ -1,0 +1,71 @@
+// Classical IBVS baseline in closed loop on the simulator (shortened stationary approach) and its failure handling.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <visp3/core/vpException.h>
+#include <visp3/quadrotor/vpQuadrotorIbvsController.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+
+TEST(QuadrotorIbvs, ReachesStandoffOnShortenedStationaryScenario)
+{
+  vpQuadrotorScenario sc("stationary");
+  sc.set("target_x", "8");
+  sc.set("duration", "8");
+  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  const std::vector<vpFlightRecord> log = sc.run(ibvs);
+  const vpFlightMetrics m = sc.metrics(log);
+  EXPECT_NEAR(log.front().trueRange, 7.9, 1e-9);
+  EXPECT_LT(m.finalRangeError, 0.1);
+  EXPECT_GT(m.minRange, 1.0);          // no collision
+  EXPECT_EQ(m.nanCommands, 0);
+  EXPECT_GT(m.visibleFraction, 0.8);
+  EXPECT_NEAR(log.back().p[1], 0.0, 0.05); // stays on the line of sight
+  EXPECT_NEAR(log.back().p[2], 1.0, 0.05);
+}
+
+TEST(QuadrotorIbvs, ReducesRangeErrorWithNoisyDelayedMeasurements)
+{
+  vpQuadrotorScenario sc("stationary");
+  sc.set("target_x", "8");
+  sc.set("duration", "8");
+  sc.set("pixel_noise", "1");
+  sc.set("range_noise", "0.03");
+  sc.set("dropout", "0.1");
+  sc.set("latency_steps", "1");
+  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  const vpFlightMetrics m = sc.metrics(sc.run(ibvs));
+  EXPECT_LT(m.finalRangeError, 0.5);
+  EXPECT_EQ(m.nanCommands, 0);
+}
+
+TEST(QuadrotorIbvs, HoversWithoutMeasurementAndRejectsNaN)
+{
+  vpHomogeneousMatrix bMc;
+  vpQuadrotorIbvsController ibvs(bMc, 2.0);
+  vpQuadrotorObservation obs; // no measurement, at rest, level
+  const vpColVector u = ibvs.computeCommand(obs, 0.0);
+  EXPECT_NEAR(u[0], 9.81, 1e-9);
+  for (unsigned int i = 1; i < 4; ++i)
+    EXPECT_NEAR(u[i], 0.0, 1e-12);
+  EXPECT_FALSE(ibvs.lastSolveOk());
+  obs.v_W[0] = NAN;
+  EXPECT_THROW(ibvs.computeCommand(obs, 0.05), vpException);
+  EXPECT_THROW(vpQuadrotorIbvsController(bMc, 0.0), vpException);
+}
+
+TEST(QuadrotorIbvs, TargetToTheLeftYawsLeftAndFarTargetFliesForward)
+{
+  vpQuadrotorScenario sc("stationary");
+  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), 2.0);
+  vpQuadrotorObservation obs;
+  obs.measurementValid = true;
+  obs.range = 10.0;
+  // Bearing to the left in the camera (x_C = -y_B): negative x.
+  obs.bearing[0] = -0.3;
+  obs.bearing[2] = std::sqrt(1 - 0.09);
+  ibvs.computeCommand(obs, 0.0);
+  EXPECT_TRUE(ibvs.lastSolveOk());
+  EXPECT_GT(ibvs.getYawRateReference(), 0.0);       // yaw left (positive about z_W)
+  EXPECT_GT(ibvs.getVelocityReference()[0], 1.0);   // approach
+}

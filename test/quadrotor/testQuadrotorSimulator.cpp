@@ -1,0 +1,238 @@
+// Physics of the truth simulator against closed-form references (hover, free fall, constant-rate rotation,
+// saturations, drag dissipation) and determinism of a full scenario.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/quadrotor/vpQuadrotorIbvsController.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/quadrotor/vpQuadrotorSimulator.h>
+
+namespace
+{
+vpColVector cmd(double c, double wx, double wy, double wz)
+{
+  vpColVector u(4);
+  u[0] = c;
+  u[1] = wx;
+  u[2] = wy;
+  u[3] = wz;
+  return u;
+}
+
+// Angle of the rotation A^T B.
+double angleBetween(const vpRotationMatrix &A, const vpRotationMatrix &B)
+{
+  const vpThetaUVector tu(A.t() * B);
+  return std::sqrt(tu.sumSquare());
+}
+} // namespace
+
+TEST(QuadrotorSimulator, HoverHoldsAltitude)
+{
+  vpQuadrotorSimulator sim;
+  sim.setState(vpQuadrotorState::atRest(1.0, -2.0, 1.5, 0.7));
+  for (int k = 0; k < 100; ++k)
+    sim.step(cmd(9.81, 0, 0, 0), 0.05);
+  const vpQuadrotorState s = sim.getState();
+  EXPECT_NEAR(s.p_W[0], 1.0, 1e-9);
+  EXPECT_NEAR(s.p_W[1], -2.0, 1e-9);
+  EXPECT_NEAR(s.p_W[2], 1.5, 1e-9);
+  EXPECT_NEAR(sim.getTime(), 5.0, 1e-9);
+  EXPECT_NEAR(s.rollPitchYaw()[2], 0.7, 1e-9);
+}
+
+TEST(QuadrotorSimulator, HoverThrustBelowGravityDescends)
+{
+  vpQuadrotorSimulator sim;
+  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
+  for (int k = 0; k < 20; ++k)
+    sim.step(cmd(9.0, 0, 0, 0), 0.05);
+  EXPECT_LT(sim.getState().p_W[2], 1.0 - 0.1);
+}
+
+TEST(QuadrotorSimulator, FreeFallMatchesParabola)
+{
+  vpQuadrotorParameters p;
+  p.dragCoefficients = 0.0;
+  vpQuadrotorSimulator sim(p);
+  vpQuadrotorState s0 = vpQuadrotorState::atRest(0, 0, 10, 0);
+  s0.thrust = 0.0;
+  s0.v_W[0] = 1.0; // horizontal velocity is kept without drag
+  sim.setState(s0);
+  for (int k = 0; k < 20; ++k)
+    sim.step(cmd(0.0, 0, 0, 0), 0.05);
+  const vpQuadrotorState s = sim.getState();
+  EXPECT_NEAR(s.p_W[2], 10.0 - 0.5 * 9.81 * 1.0, 1e-9);
+  EXPECT_NEAR(s.v_W[2], -9.81, 1e-9);
+  EXPECT_NEAR(s.p_W[0], 1.0, 1e-9);
+}
+
+TEST(QuadrotorSimulator, ConstantRateFromSteadyStateIsExponential)
+{
+  // Already rotating at w with the gyroscopic torque applied: R(t) = R(0) Exp(w t) exactly.
+  vpQuadrotorParameters p;
+  vpQuadrotorSimulator sim(p);
+  vpQuadrotorState s0 = vpQuadrotorState::atRest(0, 0, 1, 0.3);
+  const double w[3] = {0.8, -0.5, 1.2};
+  for (unsigned int i = 0; i < 3; ++i)
+    s0.w_B[i] = w[i];
+  // torque = w x J w
+  const double J[3] = {p.inertia[0], p.inertia[1], p.inertia[2]};
+  s0.torque_B[0] = w[1] * J[2] * w[2] - w[2] * J[1] * w[1];
+  s0.torque_B[1] = w[2] * J[0] * w[0] - w[0] * J[2] * w[2];
+  s0.torque_B[2] = w[0] * J[1] * w[1] - w[1] * J[0] * w[0];
+  sim.setState(s0);
+  const vpRotationMatrix R0 = s0.wRb();
+  const double T = 1.7;
+  for (int k = 0; k < 34; ++k)
+    sim.step(cmd(9.81, w[0], w[1], w[2]), 0.05);
+  const vpRotationMatrix expected = R0 * vpRotationMatrix(vpThetaUVector(w[0] * T, w[1] * T, w[2] * T));
+  EXPECT_LT(angleBetween(expected, sim.getState().wRb()), 1e-9);
+}
+
+TEST(QuadrotorSimulator, ConstantRateCommandFromRestIntegratesToExponential)
+{
+  // From rest the PID brings the rate to the command; afterwards the rotation over [t1, t2] is Exp(w (t2 - t1)).
+  vpQuadrotorSimulator sim;
+  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
+  const double w[3] = {0.6, 0.4, -0.9};
+  for (int k = 0; k < 30; ++k)
+    sim.step(cmd(9.81, w[0], w[1], w[2]), 0.05);
+  const vpQuadrotorState s1 = sim.getState();
+  for (unsigned int i = 0; i < 3; ++i)
+    EXPECT_NEAR(s1.w_B[i], w[i], 1e-3) << "axis " << i;
+  for (int k = 0; k < 20; ++k)
+    sim.step(cmd(9.81, w[0], w[1], w[2]), 0.05);
+  const vpRotationMatrix expected = s1.wRb() * vpRotationMatrix(vpThetaUVector(w[0], w[1], w[2]));
+  EXPECT_LT(angleBetween(expected, sim.getState().wRb()), 1e-3);
+  // And the rate PID converges fast: it is within 10 % of the command after 0.15 s.
+  vpQuadrotorSimulator sim2;
+  sim2.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
+  for (int k = 0; k < 3; ++k)
+    sim2.step(cmd(9.81, 1.0, 0, 0), 0.05);
+  EXPECT_NEAR(sim2.getState().w_B[0], 1.0, 0.1);
+}
+
+TEST(QuadrotorSimulator, ThrustAndRateSaturate)
+{
+  vpQuadrotorParameters p;
+  p.dragCoefficients = 0.0;
+  vpQuadrotorSimulator sim(p);
+  sim.setState(vpQuadrotorState::atRest(0, 0, 0, 0));
+  for (int k = 0; k < 20; ++k)
+    sim.step(cmd(1000.0, 0, 0, 100.0), 0.05);
+  const vpQuadrotorState s = sim.getState();
+  // Vertical speed bounded by the maximum thrust, and close to it (thrust lag 0.03 s).
+  const double vMax = (p.thrustMax - p.gravity) * 1.0;
+  EXPECT_LE(s.v_W[2], vMax + 1e-9);
+  EXPECT_GT(s.v_W[2], 0.95 * vMax);
+  EXPECT_NEAR(s.thrust, p.thrustMax, 1e-6);
+  // The command is saturated at rateMax: the rate settles there (not at 100 rad/s), with a small transient overshoot
+  // from the motor lag after the torque saturation ends.
+  EXPECT_NEAR(s.w_B[2], p.rateMax[2], 0.02 * p.rateMax[2]);
+  // Torque respects its limit.
+  EXPECT_LE(std::fabs(s.torque_B[2]), p.torqueMax[2] + 1e-12);
+}
+
+TEST(QuadrotorSimulator, DragDissipatesKineticEnergy)
+{
+  vpQuadrotorSimulator sim;
+  vpQuadrotorState s0 = vpQuadrotorState::atRest(0, 0, 1, 0);
+  s0.v_W[0] = 5.0;
+  s0.v_W[1] = -3.0;
+  sim.setState(s0);
+  double e = 34.0;
+  for (int k = 0; k < 40; ++k) {
+    sim.step(cmd(9.81, 0, 0, 0), 0.05);
+    const vpColVector v = sim.getState().v_W;
+    const double ek = v[0] * v[0] + v[1] * v[1];
+    EXPECT_LT(ek, e);
+    e = ek;
+  }
+  // Linear drag 0.1 1/s: v(t) = v0 exp(-0.1 t).
+  EXPECT_NEAR(sim.getState().v_W[0], 5.0 * std::exp(-0.1 * 2.0), 1e-3);
+}
+
+TEST(QuadrotorSimulator, RejectsBadInputAndKeepsState)
+{
+  vpQuadrotorSimulator sim;
+  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
+  sim.step(cmd(9.81, 0.1, 0, 0), 0.05);
+  const vpQuadrotorState before = sim.getState();
+  EXPECT_THROW(sim.step(cmd(NAN, 0, 0, 0), 0.05), vpException);
+  EXPECT_THROW(sim.step(cmd(9.81, 0, INFINITY, 0), 0.05), vpException);
+  EXPECT_THROW(sim.step(cmd(9.81, 0, 0, 0), 0.0), vpException);
+  EXPECT_THROW(sim.step(vpColVector(3, 0.0), 0.05), vpException);
+  vpQuadrotorState bad = before;
+  bad.q_WB = vpQuaternionVector(0, 0, 0, 0);
+  EXPECT_THROW(sim.setState(bad), vpException);
+  const vpQuadrotorState after = sim.getState();
+  for (unsigned int i = 0; i < 3; ++i) {
+    EXPECT_EQ(before.p_W[i], after.p_W[i]);
+    EXPECT_EQ(before.w_B[i], after.w_B[i]);
+  }
+  vpQuadrotorParameters p;
+  p.innerRate = 100.0;
+  EXPECT_THROW(vpQuadrotorSimulator{p}, vpException);
+}
+
+TEST(QuadrotorScenario, DeterministicWithFixedSeed)
+{
+  auto fly = [](const std::string &seed) {
+    vpQuadrotorScenario sc("stationary");
+    sc.set("duration", "3");
+    sc.set("pixel_noise", "1.5");
+    sc.set("range_noise", "0.05");
+    sc.set("dropout", "0.2");
+    sc.set("dropout_burst", "3");
+    sc.set("velocity_noise", "0.05");
+    sc.set("seed", seed);
+    vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+    return sc.run(ibvs);
+  };
+  const auto a = fly("11"), b = fly("11"), c = fly("12");
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = false;
+  for (size_t k = 0; k < a.size(); ++k) {
+    for (int i = 0; i < 3; ++i)
+      EXPECT_EQ(a[k].p[i], b[k].p[i]);
+    EXPECT_EQ(a[k].measU, b[k].measU);
+    EXPECT_EQ(a[k].measValid, b[k].measValid);
+    differs = differs || a[k].measU != c[k].measU || a[k].p[0] != c[k].p[0];
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(QuadrotorScenario, ParametersAreValidatedByName)
+{
+  vpQuadrotorScenario sc("gate");
+  EXPECT_DOUBLE_EQ(sc.get("r_star"), 2.0);
+  sc.set("r_star", "2.5");
+  EXPECT_DOUBLE_EQ(sc.get("r_star"), 2.5);
+  EXPECT_DOUBLE_EQ(sc.get("u0"), 376.0); // image centre by default
+  sc.set("image_w", "640");
+  EXPECT_DOUBLE_EQ(sc.get("u0"), 320.0);
+  try {
+    sc.set("no_such_name", "1");
+    FAIL() << "expected an exception";
+  } catch (const vpException &e) {
+    EXPECT_NE(e.getStringMessage().find("no_such_name"), std::string::npos);
+  }
+  for (const char *bad : {"abc", "1.5x", "", "nan", "inf", "-1"}) {
+    try {
+      sc.set("r_star", bad);
+      FAIL() << "expected an exception for " << bad;
+    } catch (const vpException &e) {
+      EXPECT_NE(e.getStringMessage().find("r_star"), std::string::npos);
+    }
+  }
+  EXPECT_DOUBLE_EQ(sc.get("r_star"), 2.5); // unchanged
+  EXPECT_THROW(sc.set("latency_steps", "1.5"), vpException);
+  EXPECT_THROW(sc.set("constraint", "maybe"), vpException);
+  sc.set("constraint", "distance");
+  EXPECT_EQ(sc.getChoice("constraint"), "distance");
+  EXPECT_THROW(vpQuadrotorScenario("nowhere"), vpException);
+}
