@@ -301,3 +301,22 @@ TEST(vpFeatureSphereSO3, ServoWithImplicitIdentityDesired)
   EXPECT_NEAR(e[2], 1.0, 1e-15);
   task.kill();
 }
+
+TEST(vpFeatureSphereSO3, CopyIsDeepAndSelfAssignmentIsSafe)
+{
+  vpFeatureSphereSO3 a;
+  a.buildFrom(vpColVector({0.2, 0.1, 1.0}), 1.3);
+  vpFeatureSphereSO3 b(a);
+  b.buildFrom(vpColVector({-0.2, 0.0, 1.0}), 0.7);
+  EXPECT_EQ(a.getRange(), 1.3);
+  EXPECT_EQ(b.getRange(), 0.7);
+  vpFeatureSphereSO3 &ra = a;
+  a = ra; // self-assignment
+  EXPECT_EQ(a.getRange(), 1.3);
+  b = a;
+  expectSameState(a, b);
+  const vpMatrix La = a.interaction(), Lb = b.interaction();
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 6; ++j)
+      EXPECT_EQ(La[i][j], Lb[i][j]);
+}

@@ -53,6 +53,15 @@ void displayImpl(const vpSphereSO3 &q, const vpCameraParameters &cam, const Imag
 
 vpFeatureSphereSO3::vpFeatureSphereSO3() : vpBasicFeature(), m_q() { init(); }
 
+vpFeatureSphereSO3 &vpFeatureSphereSO3::operator=(const vpFeatureSphereSO3 &other)
+{
+  if (this != &other) {
+    vpBasicFeature::operator=(other);
+    m_q = other.m_q;
+  }
+  return *this;
+}
+
 void vpFeatureSphereSO3::init()
 {
   dim_s = 3;

@@ -82,8 +82,8 @@ public:
   ~vpFeatureSphereSO3() override = default;
   //! Copy constructor (deep copy, as vpBasicFeature's).
   vpFeatureSphereSO3(const vpFeatureSphereSO3 &) = default;
-  //! Copy assignment.
-  vpFeatureSphereSO3 &operator=(const vpFeatureSphereSO3 &) = default;
+  //! Copy assignment (safe for self-assignment, which vpBasicFeature::operator= is not).
+  vpFeatureSphereSO3 &operator=(const vpFeatureSphereSO3 &other);
 
   /*!
     Builds from a point whose camera-frame coordinates \f${}^c\mathbf{P} = (X, Y, Z)\f$ are up to date
