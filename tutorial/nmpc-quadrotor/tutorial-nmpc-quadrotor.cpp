@@ -66,7 +66,7 @@ std::string jsonEscape(const std::string &s)
 }
 
 void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const std::string &controller,
-                  const vpFlightMetrics &m, double cpuSeconds)
+                  const vpFlightMetrics &m)
 {
   std::ofstream f(path);
   if (!f)
@@ -75,7 +75,6 @@ void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const 
   f << "  \"scenario\": \"" << sc.getName() << "\",\n";
   f << "  \"controller\": \"" << jsonEscape(controller) << "\",\n";
   f << "  \"dt\": " << sc.dt() << ",\n";
-  f << "  \"sim_cpu_s\": " << cpuSeconds << ",\n";
   f << "  \"parameters\": {\n";
   const auto params = sc.effectiveParameters();
   for (size_t i = 0; i < params.size(); ++i) {
@@ -154,7 +153,7 @@ int main(int argc, char **argv)
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const vpFlightMetrics m = sc->metrics(log);
 
-    writeMetrics(outDir + "/metrics.json", *sc, controller->name(), m, cpu);
+    writeMetrics(outDir + "/metrics.json", *sc, controller->name(), m);
     std::ofstream csv(outDir + "/log.csv");
     if (!csv)
       throw std::runtime_error("cannot write " + outDir + "/log.csv");
