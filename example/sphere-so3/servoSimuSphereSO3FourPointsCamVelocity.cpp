@@ -45,9 +45,9 @@
 #include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
-namespace
+namespace {
+struct Options
 {
-struct Options {
   std::string out = "out-servoSimuSphereSO3";
   double rotationDeg = 150.0; // initial rotation about the optical axis
   double depth = 1.0;         // desired and initial depth of the target (m)
@@ -58,7 +58,8 @@ struct Options {
   bool display = false;
 };
 
-struct Sample {
+struct Sample
+{
   int iter;
   double t;
   double u[4], v[4];
@@ -66,7 +67,8 @@ struct Sample {
   double retreat, distance, error;
 };
 
-struct RunResult {
+struct RunResult
+{
   bool converged = false;
   int iterations = 0;
   double finalError = 0.0;
@@ -75,7 +77,11 @@ struct RunResult {
   std::vector<Sample> samples;
 };
 
-enum class Kind { Sphere, Point };
+enum class Kind
+{
+  Sphere,
+  Point
+};
 
 void usage(const char *name)
 {
@@ -223,8 +229,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
           p[i].display(cam, I, vpColor::green);
         }
       }
-      vpDisplay::displayText(I, 20, 20, kind == Kind::Sphere ? "vpFeatureSphereSO3" : "vpFeaturePoint",
-                             vpColor::white);
+      vpDisplay::displayText(I, 20, 20, kind == Kind::Sphere ? "vpFeatureSphereSO3" : "vpFeaturePoint", vpColor::white);
       vpDisplay::flush(I);
     }
 #else
@@ -258,8 +263,7 @@ void writeCsv(std::ostream &os, const char *name, const RunResult &r)
     for (int i = 0; i < 4; ++i) {
       os << "," << s.u[i] << "," << s.v[i];
     }
-    os << "," << s.cx << "," << s.cy << "," << s.cz << "," << s.retreat << "," << s.distance << "," << s.error
-       << "\n";
+    os << "," << s.cx << "," << s.cy << "," << s.cz << "," << s.retreat << "," << s.distance << "," << s.error << "\n";
   }
 }
 

@@ -20,8 +20,7 @@
 
 #include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
 
-namespace
-{
+namespace {
 const vpCameraParameters kCam(600.0, 590.0, 320.0, 240.0);
 
 std::vector<vpImagePoint> projectSquare(const vpHomogeneousMatrix &cMo, double d, vpImagePoint &centre)
@@ -41,7 +40,10 @@ std::vector<vpImagePoint> projectSquare(const vpHomogeneousMatrix &cMo, double d
   return px;
 }
 
-double norm3(const vpTranslationVector &t) { return std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]); }
+double norm3(const vpTranslationVector &t)
+{
+  return std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+}
 
 double angleBetween(const vpColVector &a, const vpColVector &b)
 {
@@ -53,10 +55,11 @@ vpImage<unsigned char> renderTag(int id, double d, const vpHomogeneousMatrix &cM
 {
   apriltag_family_t *tf = tag36h11_create();
   image_u8_t *img = apriltag_to_image(tf, id);
-  const int cells = tf->total_width;           // 10 cells including the white border
+  const int cells = tf->total_width;               // 10 cells including the white border
   const double cellSize = d / tf->width_at_border; // the black square spans width_at_border cells
-  const unsigned int scale = 30;               // texture pixels per cell
-  vpImage<unsigned char> tex(static_cast<unsigned int>(img->height) * scale, static_cast<unsigned int>(img->width) * scale);
+  const unsigned int scale = 30;                   // texture pixels per cell
+  vpImage<unsigned char> tex(static_cast<unsigned int>(img->height) * scale,
+                             static_cast<unsigned int>(img->width) * scale);
   for (unsigned int i = 0; i < tex.getHeight(); ++i)
     for (unsigned int j = 0; j < tex.getWidth(); ++j)
       tex[i][j] = img->buf[(i / scale) * static_cast<unsigned int>(img->stride) + j / scale];
@@ -175,10 +178,10 @@ TEST(vpFeatureBuilderSphereSO3, RenderedAprilTagGivesBearingAndRange)
 
   vpFeatureSphereSO3 s_pose, s_size;
   vpFeatureBuilderSphereSO3::create(s_pose, kCam, detector, 0, d, vpFeatureBuilderSphereSO3::RANGE_FROM_POSE);
-  vpFeatureBuilderSphereSO3::create(s_size, kCam, detector, 0, d,
-                                    vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
-  std::cout << "rendered tag: true range " << r_true << " m, from pose " << s_pose.getRange() << " m, from apparent size "
-            << s_size.getRange() << " m, centre error " << angleBetween(s_pose.getBearing(), t) << " rad" << std::endl;
+  vpFeatureBuilderSphereSO3::create(s_size, kCam, detector, 0, d, vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
+  std::cout << "rendered tag: true range " << r_true << " m, from pose " << s_pose.getRange()
+            << " m, from apparent size " << s_size.getRange() << " m, centre error "
+            << angleBetween(s_pose.getBearing(), t) << " rad" << std::endl;
   // Centre within about a pixel (1/600 rad) of the true tag centre.
   EXPECT_LT(angleBetween(s_pose.getBearing(), t), 2.0 / 600.0);
   EXPECT_NEAR(s_pose.getRange(), r_true, 0.01 * r_true);

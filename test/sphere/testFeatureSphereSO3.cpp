@@ -19,15 +19,17 @@
 
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
-namespace
-{
+namespace {
 std::mt19937 &rng()
 {
   static std::mt19937 g(4242);
   return g;
 }
 
-double U(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng()); }
+double U(double lo, double hi)
+{
+  return std::uniform_real_distribution<double>(lo, hi)(rng());
+}
 
 vpColVector randomTwist(double vmax, double wmax)
 {

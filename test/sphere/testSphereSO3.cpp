@@ -9,8 +9,7 @@
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/sphere/vpSphereSO3.h>
 
-namespace
-{
+namespace {
 std::mt19937 &rng()
 {
   static std::mt19937 g(12345);

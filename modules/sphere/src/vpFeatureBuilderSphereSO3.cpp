@@ -12,7 +12,10 @@
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/visual_features/vpFeatureException.h>
 
-void vpFeatureBuilderSphereSO3::create(vpFeatureSphereSO3 &s, const vpPoint &P) { s.buildFrom(P); }
+void vpFeatureBuilderSphereSO3::create(vpFeatureSphereSO3 &s, const vpPoint &P)
+{
+  s.buildFrom(P);
+}
 
 void vpFeatureBuilderSphereSO3::create(vpFeatureSphereSO3 &s, const vpCameraParameters &cam, const vpImagePoint &ip,
                                        double range)
@@ -60,9 +63,8 @@ double vpFeatureBuilderSphereSO3::rangeFromApparentSize(const vpCameraParameters
   return std::sqrt(x * x + y * y + 1.0) * size / extent;
 }
 
-void vpFeatureBuilderSphereSO3::create(vpFeatureSphereSO3 &s, const vpCameraParameters &cam,
-                                       const vpImagePoint &centre, const std::vector<vpImagePoint> &corners,
-                                       double tagSize)
+void vpFeatureBuilderSphereSO3::create(vpFeatureSphereSO3 &s, const vpCameraParameters &cam, const vpImagePoint &centre,
+                                       const std::vector<vpImagePoint> &corners, double tagSize)
 {
   const double r = rangeFromApparentSize(cam, centre, corners, tagSize);
   s.buildFrom(centre, cam, r);

@@ -11,8 +11,7 @@
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/visual_features/vpFeatureException.h>
 
-namespace
-{
+namespace {
 void checkRange(double range)
 {
   if (!std::isfinite(range) || !(range > 0.0)) {
@@ -51,7 +50,10 @@ void displayImpl(const vpSphereSO3 &q, const vpCameraParameters &cam, const Imag
 }
 } // namespace
 
-vpFeatureSphereSO3::vpFeatureSphereSO3() : vpBasicFeature(), m_q() { init(); }
+vpFeatureSphereSO3::vpFeatureSphereSO3() : vpBasicFeature(), m_q()
+{
+  init();
+}
 
 vpFeatureSphereSO3 &vpFeatureSphereSO3::operator=(const vpFeatureSphereSO3 &other)
 {
@@ -131,7 +133,10 @@ void vpFeatureSphereSO3::buildFrom(const vpImagePoint &ip, const vpCameraParamet
   setState(q, range);
 }
 
-vpFeatureSphereSO3 *vpFeatureSphereSO3::duplicate() const { return new vpFeatureSphereSO3(); }
+vpFeatureSphereSO3 *vpFeatureSphereSO3::duplicate() const
+{
+  return new vpFeatureSphereSO3();
+}
 
 vpColVector vpFeatureSphereSO3::error(const vpBasicFeature &s_star, unsigned int select)
 {
@@ -207,8 +212,8 @@ void vpFeatureSphereSO3::print(unsigned int select) const
   std::cout << " n=(" << n[0] << ", " << n[1] << ", " << n[2] << ")" << std::endl;
 }
 
-void vpFeatureSphereSO3::display(const vpCameraParameters &cam, const vpImage<unsigned char> &I,
-                                 const vpColor &color, unsigned int thickness) const
+void vpFeatureSphereSO3::display(const vpCameraParameters &cam, const vpImage<unsigned char> &I, const vpColor &color,
+                                 unsigned int thickness) const
 {
   displayImpl(m_q, cam, I, color, thickness);
 }
@@ -219,7 +224,19 @@ void vpFeatureSphereSO3::display(const vpCameraParameters &cam, const vpImage<vp
   displayImpl(m_q, cam, I, color, thickness);
 }
 
-unsigned int vpFeatureSphereSO3::selectTangent1() { return FEATURE_LINE[0]; }
-unsigned int vpFeatureSphereSO3::selectTangent2() { return FEATURE_LINE[1]; }
-unsigned int vpFeatureSphereSO3::selectTangent() { return FEATURE_LINE[0] | FEATURE_LINE[1]; }
-unsigned int vpFeatureSphereSO3::selectRange() { return FEATURE_LINE[2]; }
+unsigned int vpFeatureSphereSO3::selectTangent1()
+{
+  return FEATURE_LINE[0];
+}
+unsigned int vpFeatureSphereSO3::selectTangent2()
+{
+  return FEATURE_LINE[1];
+}
+unsigned int vpFeatureSphereSO3::selectTangent()
+{
+  return FEATURE_LINE[0] | FEATURE_LINE[1];
+}
+unsigned int vpFeatureSphereSO3::selectRange()
+{
+  return FEATURE_LINE[2];
+}

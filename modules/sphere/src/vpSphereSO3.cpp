@@ -12,11 +12,16 @@
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 
-namespace
+namespace {
+Eigen::Quaterniond toEigen(const std::array<double, 4> &q)
 {
-Eigen::Quaterniond toEigen(const std::array<double, 4> &q) { return Eigen::Quaterniond(q[3], q[0], q[1], q[2]); }
+  return Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
+}
 
-std::array<double, 4> fromEigen(const Eigen::Quaterniond &q) { return {q.x(), q.y(), q.z(), q.w()}; }
+std::array<double, 4> fromEigen(const Eigen::Quaterniond &q)
+{
+  return {q.x(), q.y(), q.z(), q.w()};
+}
 
 // Unit quaternion from (x, y, z, w); throws on zero / non-finite, canonical sign w >= 0 is not imposed (q ~ -q).
 std::array<double, 4> normalised(double x, double y, double z, double w)
@@ -142,7 +147,10 @@ vpSphereSO3 vpSphereSO3::fromPixel(const vpImagePoint &ip, const vpCameraParamet
   return fromImagePoint(x, y);
 }
 
-vpColVector vpSphereSO3::bearing() const { return toVp(toEigen(m_q) * Eigen::Vector3d::UnitZ()); }
+vpColVector vpSphereSO3::bearing() const
+{
+  return toVp(toEigen(m_q) * Eigen::Vector3d::UnitZ());
+}
 
 vpMatrix vpSphereSO3::tangentBasis() const
 {
@@ -160,7 +168,10 @@ vpRotationMatrix vpSphereSO3::rotation() const
   return vpRotationMatrix(vpQuaternionVector(m_q[0], m_q[1], m_q[2], m_q[3]));
 }
 
-vpQuaternionVector vpSphereSO3::quaternion() const { return vpQuaternionVector(m_q[0], m_q[1], m_q[2], m_q[3]); }
+vpQuaternionVector vpSphereSO3::quaternion() const
+{
+  return vpQuaternionVector(m_q[0], m_q[1], m_q[2], m_q[3]);
+}
 
 vpSphereSO3 vpSphereSO3::boxplus(const vpColVector &a) const
 {
@@ -210,7 +221,7 @@ double vpSphereSO3::angleTo(const vpSphereSO3 &q2) const
 std::ostream &operator<<(std::ostream &os, const vpSphereSO3 &q)
 {
   const vpColVector n = q.bearing();
-  os << "q (x y z w) = (" << q.m_q[0] << ", " << q.m_q[1] << ", " << q.m_q[2] << ", " << q.m_q[3] << "), n = ("
-     << n[0] << ", " << n[1] << ", " << n[2] << ")";
+  os << "q (x y z w) = (" << q.m_q[0] << ", " << q.m_q[1] << ", " << q.m_q[2] << ", " << q.m_q[3] << "), n = (" << n[0]
+     << ", " << n[1] << ", " << n[2] << ")";
   return os;
 }

@@ -47,7 +47,8 @@ class vpFeatureBuilderSphereSO3
 {
 public:
   //! How the range of an AprilTag feature is obtained.
-  enum vpRangeMethod {
+  enum vpRangeMethod
+  {
     RANGE_FROM_POSE,         //!< norm of the translation of the tag pose (vpDetectorAprilTag::getPose())
     RANGE_FROM_APPARENT_SIZE //!< the paper's bounding-box estimate (rangeFromApparentSize())
   };

@@ -27,7 +27,8 @@
   The bearing and the orthonormal basis of its tangent plane are read from the rotation:
   \f[
     \mathbf{n}(\mathbf{q}) = \mathbf{C}(\mathbf{q})\,\mathbf{e}_z, \qquad
-    \mathbf{N}(\mathbf{q}) = [\mathbf{C}(\mathbf{q})\mathbf{e}_x,\ \mathbf{C}(\mathbf{q})\mathbf{e}_y] \in \mathbb{R}^{3\times 2},
+    \mathbf{N}(\mathbf{q}) = [\mathbf{C}(\mathbf{q})\mathbf{e}_x,\ \mathbf{C}(\mathbf{q})\mathbf{e}_y]
+      \in \mathbb{R}^{3\times 2},
     \qquad \mathbf{N}\mathbf{N}^\top = \mathbf{I} - \mathbf{n}\mathbf{n}^\top .
   \f]
   The manifold operators, with \f$\mathbf{a}\in\mathbb{R}^2\f$:
