@@ -69,3 +69,18 @@ TEST(QuadrotorIbvs, TargetToTheLeftYawsLeftAndFarTargetFliesForward)
   EXPECT_GT(ibvs.getYawRateReference(), 0.0);       // yaw left (positive about z_W)
   EXPECT_GT(ibvs.getVelocityReference()[0], 1.0);   // approach
 }
+
+TEST(QuadrotorIbvs, TargetMotionCompensationReducesTrackingLag)
+{
+  // On the S path a proportional servo lags the target; the estimated error-drift term must reduce that lag.
+  auto finalError = [](bool compensate) {
+    vpQuadrotorScenario sc("moving");
+    sc.set("duration", "8");
+    sc.set("ibvs_motion_comp", compensate ? "1" : "0");
+    vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+    return sc.metrics(sc.run(ibvs)).finalRangeError;
+  };
+  const double with = finalError(true), without = finalError(false);
+  EXPECT_LT(with, 0.5 * without);
+  EXPECT_GT(without, 1.0); // the plain law really lags (otherwise the comparison is empty)
+}

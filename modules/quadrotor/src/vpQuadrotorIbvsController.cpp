@@ -34,7 +34,8 @@ bool finite3(const vpColVector &v) { return v.size() == 3 && std::isfinite(v.sum
 
 vpQuadrotorIbvsController::vpQuadrotorIbvsController(const vpHomogeneousMatrix &bMc, double rStar, const vpQuadrotorIbvsGains &gains)
   : m_gains(gains), m_rStar(rStar), m_bRc(bMc.getRotationMatrix()), m_task(), m_s(), m_sStar(), m_sZ(), m_sZStar(),
-    m_vRef_W(3, 0.0), m_yawRateRef(0.0), m_lastMeasurementTime(0.0), m_hasMeasurement(false), m_lastOk(false), m_speedSaturated(false), m_errorIntegral(3, 0.0)
+    m_vRef_W(3, 0.0), m_yawRateRef(0.0), m_lastMeasurementTime(0.0), m_hasMeasurement(false), m_lastOk(false), m_speedSaturated(false), m_errorIntegral(3, 0.0), m_errorDrift(3, 0.0), m_prevError(3, 0.0), m_prevYaw(0.0),
+    m_prevErrorTime(0.0), m_hasPrevError(false)
 {
   if (!std::isfinite(rStar) || rStar <= 0.0)
     throw vpException(vpException::badValue, "vpQuadrotorIbvsController: r* must be > 0");
@@ -47,6 +48,8 @@ vpQuadrotorIbvsController::vpQuadrotorIbvsController(const vpHomogeneousMatrix &
   if (!std::isfinite(gains.integralGain) || gains.integralGain < 0.0 || !std::isfinite(gains.integralLimit) ||
       gains.integralLimit <= 0.0)
     throw vpException(vpException::badValue, "vpQuadrotorIbvsController: invalid integral gain or limit");
+  if (!std::isfinite(gains.motionFilterTimeConstant) || gains.motionFilterTimeConstant < 0.0)
+    throw vpException(vpException::badValue, "vpQuadrotorIbvsController: invalid motion filter time constant");
   if (!std::isfinite(gains.holdTimeout) || gains.holdTimeout < 0.0 || gains.maxTilt >= M_PI / 2)
     throw vpException(vpException::badValue, "vpQuadrotorIbvsController: invalid holdTimeout or maxTilt");
 
@@ -85,6 +88,8 @@ void vpQuadrotorIbvsController::reset()
   m_lastOk = false;
   m_speedSaturated = false;
   m_errorIntegral = 0.0;
+  m_errorDrift = 0.0;
+  m_hasPrevError = false;
 }
 
 vpColVector vpQuadrotorIbvsController::computeCommand(const vpQuadrotorObservation &obs, double t)
@@ -109,6 +114,33 @@ vpColVector vpQuadrotorIbvsController::computeCommand(const vpQuadrotorObservati
       m_s.buildFrom(x, y, Z);
       m_sZ.buildFrom(x, y, Z, std::log(Z / m_rStar));
       vpColVector qdot = m_task.computeControlLaw();
+      if (m_gains.compensateTargetMotion) {
+        // Chaumette & Hutchinson's moving-target term: the part of the error rate not explained by our own motion,
+        // de/dt_target = (e_k - e_{k-1}) / dt - J qdot_measured, low-pass filtered, is cancelled by -J^+ de/dt.
+        const vpColVector e = m_task.getError();
+        const vpMatrix J = m_task.getTaskJacobian();
+        const Vec3 vH = Rz.transpose() * v_W;
+        vpColVector qMeas(4);
+        qMeas[0] = vH.x();
+        qMeas[1] = vH.y();
+        qMeas[2] = vH.z();
+        const double h = t - m_prevErrorTime;
+        if (m_hasPrevError && h > 1e-6 && h <= m_gains.holdTimeout) {
+          double dyaw = yaw - m_prevYaw;
+          dyaw = std::atan2(std::sin(dyaw), std::cos(dyaw));
+          qMeas[3] = dyaw / h;
+          const vpColVector raw = (e - m_prevError) / h - J * qMeas;
+          const double a = h / (m_gains.motionFilterTimeConstant + h);
+          m_errorDrift = (1.0 - a) * m_errorDrift + a * raw;
+        } else {
+          m_errorDrift = 0.0;
+        }
+        m_prevError = e;
+        m_prevYaw = yaw;
+        m_prevErrorTime = t;
+        m_hasPrevError = true;
+        qdot -= m_task.getTaskJacobianPseudoInverse() * m_errorDrift;
+      }
       if (m_gains.integralGain > 0.0) {
         // PI-IBVS: integrate the task error (clamped, frozen while the speed saturates: anti-windup).
         const vpColVector e = m_task.getError();

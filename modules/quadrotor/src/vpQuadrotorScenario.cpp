@@ -44,7 +44,8 @@ const NumSpec kNum[] = {
     {"ibvs_lambda0", 0, inf, true, false},       {"ibvs_lambda_inf", 0, inf, true, false},
     {"ibvs_lambda_slope", 0, inf, true, false},  {"ibvs_ki", 0, inf, false, false},
     {"ibvs_kv", 0, inf, true, false},            {"ibvs_katt", 0, inf, true, false},
-    {"ibvs_max_speed", 0, inf, true, false},     {"ibvs_max_tilt_deg", 0, 80, true, false}};
+    {"ibvs_max_speed", 0, inf, true, false},     {"ibvs_max_tilt_deg", 0, 80, true, false},
+    {"ibvs_motion_comp", 0, 1, false, true}};
 
 struct ChoiceSpec {
   const char *name;
@@ -98,7 +99,7 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"seed", 1}, {"velocity_noise", 0}, {"attitude_noise_deg", 0}, {"duration", 15}, {"dt", 0.05},
            {"share_target_velocity", 0}, {"ibvs_lambda0", nan}, {"ibvs_lambda_inf", nan},
            {"ibvs_lambda_slope", nan}, {"ibvs_ki", nan}, {"ibvs_kv", nan}, {"ibvs_katt", nan},
-           {"ibvs_max_speed", nan}, {"ibvs_max_tilt_deg", nan}};
+           {"ibvs_max_speed", nan}, {"ibvs_max_tilt_deg", nan}, {"ibvs_motion_comp", nan}};
   m_choice = {{"constraint", "ttc"}, {"visibility", "actual"}};
   if (name == "stationary") {
     // defaults above
@@ -193,7 +194,8 @@ std::vector<std::pair<std::string, std::string>> vpQuadrotorScenario::effectiveP
   const std::map<std::string, double> gains = {
       {"ibvs_lambda0", g.lambdaZero}, {"ibvs_lambda_inf", g.lambdaInfinity}, {"ibvs_lambda_slope", g.lambdaSlope},
       {"ibvs_ki", g.integralGain},    {"ibvs_kv", g.velocityGain},           {"ibvs_katt", g.attitudeGain},
-      {"ibvs_max_speed", g.maxSpeed}, {"ibvs_max_tilt_deg", g.maxTilt * 180.0 / M_PI}};
+      {"ibvs_max_speed", g.maxSpeed}, {"ibvs_max_tilt_deg", g.maxTilt * 180.0 / M_PI},
+      {"ibvs_motion_comp", g.compensateTargetMotion ? 1.0 : 0.0}};
   for (const NumSpec &s : kNum) {
     auto it = gains.find(s.name);
     p.emplace_back(s.name, fmt(it != gains.end() ? it->second : get(s.name)));
@@ -263,6 +265,8 @@ vpQuadrotorIbvsGains vpQuadrotorScenario::ibvsGains() const
   over("ibvs_katt", g.attitudeGain);
   over("ibvs_max_speed", g.maxSpeed);
   over("ibvs_max_tilt_deg", g.maxTilt, M_PI / 180.0);
+  if (!std::isnan(m_num.at("ibvs_motion_comp")))
+    g.compensateTargetMotion = m_num.at("ibvs_motion_comp") > 0.5;
   g.useTargetVelocity = get("share_target_velocity") > 0.5;
   g.gravity = m_vehicle.gravity;
   return g;

@@ -91,6 +91,11 @@ private:
   bool m_lastOk;
   bool m_speedSaturated;
   vpColVector m_errorIntegral;
+  vpColVector m_errorDrift;
+  vpColVector m_prevError;
+  double m_prevYaw;
+  double m_prevErrorTime;
+  bool m_hasPrevError;
 };
 
 #endif
