@@ -11,3 +11,8 @@ if(TARGET visp_quadrotor)
     set_tests_properties(quadrotor-runner-stationary PROPERTIES TIMEOUT 60)
   endif()
 endif()
+
+# Speed of the simulator (not a test): a 20 s flight of each scenario with the IBVS baseline.
+if(TARGET visp_quadrotor AND VISPNMPC_BUILD_BENCHMARKS AND TARGET benchmark::benchmark)
+  vispnmpc_add_program(bench-quadrotor-simulator benchQuadrotorSimulator.cpp LIBS visp_quadrotor benchmark::benchmark)
+endif()
