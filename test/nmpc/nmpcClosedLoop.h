@@ -15,7 +15,7 @@ struct nmpcLoopResult {
   double maxPitchDeg = 0, maxRollDeg = 0, maxSpeed = 0, overshoot = 0, inBoundFraction = 0, finalRangeError = 0;
   double minRange = 1e9;
   int nanCommands = 0, steps = 0, fallbacks = 0;
-  std::vector<double> solveMs, rangeHistory, ceresMs, preMs, jacMs, resMs, linMs, cost;
+  std::vector<double> solveMs, rangeHistory, pitchHistory, speedHistory, inBoundHistory, thrustHistory, ceresMs, preMs, jacMs, resMs, linMs, cost;
   std::vector<int> iterations;
 };
 
@@ -34,11 +34,11 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
   if (opt.moving) {
     plant.moving = true;
     plant.pT = vpColVector{3.0, 0.0, 1.0};
-    plant.p = vpColVector{3.0 - opt.rStar, 0.0, 1.0};
+    plant.p = vpColVector{3.0 - opt.rStar - task.getConfig().p_BC[0], 0.0, 1.0}; // camera range r*
   } else {
     plant.pT = vpColVector{opt.startDistance, 0.0, 1.0};
   }
-  task.setDesiredRelativePosition(vpColVector{opt.rStar, 0.0, 0.0});
+  task.setDesiredRelativePosition(vpColVector{opt.rStar + task.getConfig().p_BC[0], 0.0, 0.0}); // camera range r* (camera 0.1 m ahead)
   nmpcLoopResult res;
   const int steps = static_cast<int>(std::lround(opt.duration / dt));
   int inBound = 0, lastSecond = 0;
@@ -72,6 +72,10 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
     plant.step(u, dt);
     const double r = plant.range();
     res.rangeHistory.push_back(r);
+    res.pitchHistory.push_back(plant.pitchDeg());
+    res.speedHistory.push_back(plant.v.frobeniusNorm());
+    res.inBoundHistory.push_back(plant.inBound() ? 1.0 : 0.0);
+    res.thrustHistory.push_back(u[0]);
     res.minRange = std::min(res.minRange, r);
     res.overshoot = std::max(res.overshoot, opt.rStar - r);
     res.maxPitchDeg = std::max(res.maxPitchDeg, std::abs(plant.pitchDeg()));

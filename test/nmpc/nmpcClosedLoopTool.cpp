@@ -65,8 +65,9 @@ int main(int argc, char **argv)
             << "\nsolve_ms median " << med << " p99 " << p99 << " max " << t.back() << " mean_iters "
             << it / r.iterations.size() << std::endl;
   if (std::getenv("NMPC_TRACE"))
-    for (size_t i = 0; i < r.rangeHistory.size(); i += 5)
-      std::cout << i * cfg.dt << " r=" << r.rangeHistory[i] << " it=" << r.iterations[i] << " ms=" << r.solveMs[i]
+    for (size_t i = 0; i < r.rangeHistory.size(); i += (std::getenv("NMPC_EVERY") ? std::atoi(std::getenv("NMPC_EVERY")) : 5))
+      std::cout << i * cfg.dt << " r=" << r.rangeHistory[i] << " pitch=" << r.pitchHistory[i] << " v=" << r.speedHistory[i]
+                << " in=" << r.inBoundHistory[i] << " c=" << r.thrustHistory[i] << " it=" << r.iterations[i] << " ms=" << r.solveMs[i]
                 << " ceres=" << r.ceresMs[i] << " pre=" << r.preMs[i] << " jac=" << r.jacMs[i] << " res=" << r.resMs[i]
                 << " lin=" << r.linMs[i] << " cost=" << r.cost[i] << "\n";
   return 0;

@@ -1,6 +1,8 @@
 #include "vpNMPCOcp.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
 
 namespace vpNMPCInternal
 {
@@ -8,24 +10,25 @@ namespace
 {
 using RowJ = Eigen::Matrix<double, 1, 3>;
 
-// Hinge of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, DESIGN.md section 5).
-// Returns the violation and its gradient w.r.t. (a, nz).
-inline double pairHinge(double a, double nz, double lo, double hi, double &da, double &dnz)
+// Smooth one-sided penalty phi(g) = (g + sqrt(g^2 + eps^2)) / 2 ~ max(0, g): C-infinity, with a small slope
+// inside the feasible side so the Gauss-Newton model "sees" a constraint before it is crossed (with a plain hinge the
+// linearised model is blind to inactive constraints, and LM wasted its iterations on rejected steps).
+inline double smoothHinge(double g, double eps, double &dg)
 {
-  da = dnz = 0;
-  double g = 0;
-  const double g1 = lo * nz - a, g2 = a - hi * nz;
-  if (g1 > 0) {
-    g += g1;
-    da -= 1;
-    dnz += lo;
-  }
-  if (g2 > 0) {
-    g += g2;
-    da += 1;
-    dnz -= hi;
-  }
-  return g;
+  const double s = std::sqrt(g * g + eps * eps);
+  dg = 0.5 * (1 + g / s);
+  return 0.5 * (g + s);
+}
+
+// Penalty of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, DESIGN.md section 5),
+// with its gradient w.r.t. (a, nz).
+inline double pairHinge(double a, double nz, double lo, double hi, double eps, double &da, double &dnz)
+{
+  double d1, d2;
+  const double p1 = smoothHinge(lo * nz - a, eps, d1), p2 = smoothHinge(a - hi * nz, eps, d2);
+  da = -d1 + d2;
+  dnz = lo * d1 - hi * d2;
+  return p1 + p2;
 }
 
 // Bearing in the roll/pitch-free (yaw-only) virtual camera, from the state.
@@ -42,7 +45,8 @@ double virtualVisibility(const OcpSettings &s, const Mat3 &R, const Vec3 &rho, i
 {
   const Vec3 n = virtualBearing(s.model, R, rho);
   double da, dnz;
-  return axis == 0 ? pairHinge(n.x(), n.z(), s.xMin, s.xMax, da, dnz) : pairHinge(n.y(), n.z(), s.yMin, s.yMax, da, dnz);
+  return axis == 0 ? pairHinge(n.x(), n.z(), s.xMin, s.xMax, s.epsVis, da, dnz)
+                   : pairHinge(n.y(), n.z(), s.yMin, s.yMax, s.epsVis, da, dnz);
 }
 } // namespace
 
@@ -79,26 +83,22 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
   double dax = 0, dnzx = 0, day = 0, dnzy = 0;
   res[9] = res[10] = 0;
   if (s.visibility == Visibility::Actual) {
-    res[9] = s.sVis * pairHinge(n.x(), n.z(), s.xMin, s.xMax, dax, dnzx);
-    res[10] = s.sVis * pairHinge(n.y(), n.z(), s.yMin, s.yMax, day, dnzy);
+    res[9] = s.sVis * pairHinge(n.x(), n.z(), s.xMin, s.xMax, s.epsVis, dax, dnzx);
+    res[10] = s.sVis * pairHinge(n.y(), n.z(), s.yMin, s.yMax, s.epsVis, day, dnzy);
   } else if (s.visibility == Visibility::Virtual) {
     res[9] = s.sVis * virtualVisibility(s, x.R, x.rho, 0);
     res[10] = s.sVis * virtualVisibility(s, x.R, x.rho, 1);
   }
   // Closing-speed (TTC) or distance constraint.
   Vec3 vC = Vec3::Zero();
-  double gC = 0;
-  bool activeC = false;
+  double dC = 0;
+  const bool activeC = s.constraint != Constraint::None;
   res[11] = 0;
   if (s.constraint == Constraint::Ttc) {
     vC = RcT * (RT * vRel + w.cross(p.p_BC));
-    gC = n.dot(vC) - r / s.tcMin; // -rdot - r/tc with rdot = -n^T v_C
-    activeC = gC > 0;
-    res[11] = activeC ? s.sTtc * gC : 0;
+    res[11] = s.sTtc * smoothHinge(n.dot(vC) - r / s.tcMin, s.epsTtc, dC); // -rdot - r/tc, rdot = -n^T v_C
   } else if (s.constraint == Constraint::Distance) {
-    gC = s.rMin - r;
-    activeC = gC > 0;
-    res[11] = activeC ? s.sDist * gC : 0;
+    res[11] = s.sDist * smoothHinge(s.rMin - r, s.epsDist, dC);
   }
 
   if (!G)
@@ -124,8 +124,8 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
   if (s.visibility == Visibility::Actual) {
     G->block<1, 6>(9, 3) = s.sVis * (dax * dn.row(0) + dnzx * dn.row(2));
     G->block<1, 6>(10, 3) = s.sVis * (day * dn.row(1) + dnzy * dn.row(2));
-  } else if (s.visibility == Visibility::Virtual && (res[9] != 0 || res[10] != 0)) {
-    // Ablation variant only: central differences on (dtheta, rho); the hinge is piecewise linear in n.
+  } else if (s.visibility == Visibility::Virtual) {
+    // Ablation variant only: central differences on (dtheta, rho).
     const double eps = 1e-6;
     for (int j = 0; j < 6; ++j) {
       Vec3 e = Vec3::Zero();
@@ -147,13 +147,14 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
   if (activeC && s.constraint == Constraint::Ttc) {
     // g = n^T vC - r/tc; vC = Rc^T (R^T vRel + w x p_BC)
     const RowJ nT = n.transpose();
-    G->block<1, 3>(11, 0) = s.sTtc * nT * RcT * RT;
+    const double f = s.sTtc * dC;
+    G->block<1, 3>(11, 0) = f * nT * RcT * RT;
     Eigen::Matrix<double, 1, 6> dg = vC.transpose() * dn - dr / s.tcMin;
     dg.leftCols<3>() += nT * RcT * skew(RT * vRel);
-    G->block<1, 6>(11, 3) += s.sTtc * dg;
-    H->row(11) = s.sTtc * nT * RcT * (-skew(p.p_BC));
+    G->block<1, 6>(11, 3) += f * dg;
+    H->row(11) = f * nT * RcT * (-skew(p.p_BC));
   } else if (activeC && s.constraint == Constraint::Distance) {
-    G->block<1, 6>(11, 3) = -s.sDist * dr;
+    G->block<1, 6>(11, 3) = -s.sDist * dC * dr;
   }
 }
 
@@ -249,6 +250,13 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
   o.parameter_tolerance = 1e-6;
   o.initial_trust_region_radius = 1e3;
   o.jacobi_scaling = true;
+  if (const char *e = std::getenv("NMPC_DEV_NONMONO")) o.use_nonmonotonic_steps = std::atoi(e) != 0;
+  if (const char *e = std::getenv("NMPC_DEV_RADIUS")) o.initial_trust_region_radius = std::atof(e);
+  if (const char *e = std::getenv("NMPC_DEV_DOGLEG")) if (std::atoi(e)) o.trust_region_strategy_type = ceres::DOGLEG;
+  if (const char *e = std::getenv("NMPC_DEV_FTOL")) o.function_tolerance = std::atof(e);
+  if (const char *e = std::getenv("NMPC_DEV_JACOBI")) o.jacobi_scaling = std::atoi(e) != 0;
+  if (const char *e = std::getenv("NMPC_DEV_QR")) if (std::atoi(e)) o.linear_solver_type = ceres::DENSE_QR;
+  if (const char *e = std::getenv("NMPC_DEV_LAPACK")) if (std::atoi(e)) o.dense_linear_algebra_library_type = ceres::LAPACK;
 }
 
 SolveReport OcpSolver::solve(const State &x0)
@@ -256,6 +264,7 @@ SolveReport OcpSolver::solve(const State &x0)
   m_x0 = x0;
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);
+  if (std::getenv("NMPC_DEV_REPORT")) std::cerr << sum.FullReport() << std::endl;
   SolveReport rep;
   rep.usable = sum.IsSolutionUsable();
   rep.iterations = static_cast<int>(sum.iterations.size()) - 1;

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 using namespace vpNMPCInternal;
 
@@ -221,6 +224,20 @@ vpServoNMPC::vpServoNMPC() : vpServoNMPC(vpServoNMPCConfig()) {}
 vpServoNMPC::vpServoNMPC(const vpServoNMPCConfig &cfg)
 {
   cfg.validate();
+  // Eigen products in this library must not spawn OpenMP threads (ViSP's flags enable -fopenmp): the problem is far
+  // too small, and the task is specified single threaded.
+  Eigen::setNbThreads(1);
+#if defined(__GLIBC__)
+  if (cfg.tuneAllocator) {
+    // Every Ceres Solve() allocates its Jacobian and linear-solver buffers (> 128 KB from N = 20 on); with glibc's
+    // defaults these come from fresh mmap/sbrk pages and are returned to the OS on free, so each control step paid
+    // the page faults again (measured: 25 ms -> 4.6 ms of linear-solver time on a cold N = 20 solve). Keep freed
+    // memory in the process instead. Process-wide; opt out with vpServoNMPCConfig::tuneAllocator = false.
+    mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+    mallopt(M_TOP_PAD, 16 * 1024 * 1024);
+  }
+#endif
   m_impl = std::make_unique<Impl>(cfg);
 }
 

@@ -82,14 +82,14 @@ public:
 
   // Weights (all >= 0)
   vpColVector weightPosition; //!< \f$ Q_p \f$ diagonal (default (1, 1, 1))
-  vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.05, 0.05, 0.05))
-  double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 1)
+  vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.5, 0.5, 0.5))
+  double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 5)
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
   double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
   vpColVector weightRates;    //!< on \f$ \omega_B^2 \f$ (default (0.05, 0.05, 0.05))
-  double weightVisibility;    //!< visibility penalty w (default 200)
-  double weightTtc;           //!< TTC penalty w (default 50)
-  double weightDistance;      //!< distance penalty w (default 50)
+  double weightVisibility;    //!< visibility penalty w (default 3e4; the violation is in normalised image units)
+  double weightTtc;           //!< TTC penalty w (default 500; violation in m/s)
+  double weightDistance;      //!< distance penalty w (default 500; violation in m)
   double terminalWeight;      //!< factor on the last stage's position and velocity terms (default 5)
 
   // Constraints
@@ -106,11 +106,15 @@ public:
 
   // Solver
   unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 10)
-  double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.02)
+  double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
 
   // Outage handling
   vpOutageMode outageMode; //!< default OUTAGE_PROPAGATE
   double outageTimeout;    //!< after this many seconds without a measurement command a safe hover (default 1)
+
+  //! Tune glibc's allocator once at construction (keep freed memory instead of returning it to the OS) so the
+  //! buffers each Ceres Solve() allocates do not page-fault every control step. Process-wide (default true).
+  bool tuneAllocator;
 
   // Reference
   vpColVector desiredRelativePosition; //!< constant \f$ p^* \f$, world-aligned, m (default (2, 0, 0))

@@ -1,0 +1,5 @@
+# Google Benchmark programs (single thread).
+if(VISPNMPC_BUILD_BENCHMARKS)
+  vispnmpc_add_program(bench-nmpc benchNMPC.cpp LIBS visp_nmpc benchmark::benchmark)
+  target_include_directories(bench-nmpc PRIVATE ${CMAKE_SOURCE_DIR}/test/nmpc)
+endif()

@@ -1,0 +1,73 @@
+// bench-nmpc: wall time of vpServoNMPC::computeControlLaw() per control step, measured inside closed-loop flights
+// (stationary and moving scenarios of DESIGN.md section 6, flown against the 1 kHz truth plant of test/nmpc), for
+// N = 10, 20, 40, single thread. Each benchmark flies the scenario `kFlights` times and pools the per-step times;
+// the reported time is the median step, counters give p99, mean, max, mean Ceres iterations and where the time
+// went (Ceres preprocessor, Jacobian evaluations incl. Ceres' own passes, linear solver), all in ms.
+#include "nmpcClosedLoop.h"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <numeric>
+#include <vector>
+
+namespace
+{
+constexpr int kFlights = 3;
+
+double quantile(std::vector<double> v, double q)
+{
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  return v[i];
+}
+double mean(const std::vector<double> &v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
+
+void BM_NMPC(benchmark::State &state, bool moving)
+{
+  const unsigned N = static_cast<unsigned>(state.range(0));
+  std::vector<double> ms, pre, jac, lin;
+  std::vector<double> iters;
+  for (auto _ : state) {
+    ms.clear();
+    for (int f = 0; f < kFlights; ++f) {
+      vpServoNMPCConfig cfg;
+      cfg.horizon = N;
+      nmpcLoopOptions opt;
+      if (moving) {
+        opt.moving = true;
+        opt.rStar = 3.0;
+        opt.duration = 20.0;
+        cfg.distanceMin = 3.0;
+      }
+      vpServoNMPC task(cfg);
+      const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
+      ms.insert(ms.end(), r.solveMs.begin(), r.solveMs.end());
+      pre.insert(pre.end(), r.preMs.begin(), r.preMs.end());
+      jac.insert(jac.end(), r.jacMs.begin(), r.jacMs.end());
+      lin.insert(lin.end(), r.linMs.begin(), r.linMs.end());
+      for (int it : r.iterations)
+        iters.push_back(it);
+      if (r.nanCommands > 0)
+        state.SkipWithError("non-finite command");
+    }
+    state.SetIterationTime(1e-3 * quantile(ms, 0.5));
+  }
+  state.counters["median_ms"] = quantile(ms, 0.5);
+  state.counters["p99_ms"] = quantile(ms, 0.99);
+  state.counters["mean_ms"] = mean(ms);
+  state.counters["max_ms"] = *std::max_element(ms.begin(), ms.end());
+  state.counters["iters"] = mean(iters);
+  state.counters["pre_ms"] = mean(pre);
+  state.counters["jac_ms"] = mean(jac);
+  state.counters["lin_ms"] = mean(lin);
+  state.counters["steps"] = static_cast<double>(ms.size());
+}
+} // namespace
+
+BENCHMARK_CAPTURE(BM_NMPC, stationary, false)
+    ->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NMPC, moving, true)
+    ->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
