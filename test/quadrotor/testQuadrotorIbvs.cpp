@@ -17,7 +17,7 @@ TEST(QuadrotorIbvs, ReachesStandoffOnShortenedStationaryScenario)
   const vpFlightMetrics m = sc.metrics(log);
   EXPECT_NEAR(log.front().trueRange, 7.9, 1e-9);
   EXPECT_LT(m.finalRangeError, 0.1);
-  EXPECT_GT(m.minRange, 1.0);          // no collision
+  EXPECT_GT(m.minRange, 1.0); // no collision
   EXPECT_EQ(m.nanCommands, 0);
   EXPECT_GT(m.visibleFraction, 0.8);
   EXPECT_NEAR(log.back().p[1], 0.0, 0.05); // stays on the line of sight
@@ -66,8 +66,8 @@ TEST(QuadrotorIbvs, TargetToTheLeftYawsLeftAndFarTargetFliesForward)
   obs.bearing[2] = std::sqrt(1 - 0.09);
   ibvs.computeCommand(obs, 0.0);
   EXPECT_TRUE(ibvs.lastSolveOk());
-  EXPECT_GT(ibvs.getYawRateReference(), 0.0);       // yaw left (positive about z_W)
-  EXPECT_GT(ibvs.getVelocityReference()[0], 1.0);   // approach
+  EXPECT_GT(ibvs.getYawRateReference(), 0.0);     // yaw left (positive about z_W)
+  EXPECT_GT(ibvs.getVelocityReference()[0], 1.0); // approach
 }
 
 TEST(QuadrotorIbvs, TargetMotionCompensationReducesTrackingLag)

@@ -10,8 +10,7 @@
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
 
-namespace
-{
+namespace {
 vpColVector cmd(double c, double wx, double wy, double wz)
 {
   vpColVector u(4);

@@ -12,8 +12,7 @@
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 #include <visp3/quadrotor/vpSimulatedCamera.h>
 
-namespace
-{
+namespace {
 vpColVector vec3(double a, double b, double c)
 {
   vpColVector v(3);
@@ -203,7 +202,8 @@ TEST(SimulatedTarget, VelocityIsTheDerivativeOfPosition)
     const vpSimulatedTarget target = sc.makeTarget();
     for (double t : {0.0, 0.3, 0.99, 1.5, 3.7, 12.2}) {
       const double h = 1e-5;
-      const vpColVector fd = (target.position(t + h) - target.position(std::max(0.0, t - h))) / (t + h - std::max(0.0, t - h));
+      const vpColVector fd =
+          (target.position(t + h) - target.position(std::max(0.0, t - h))) / (t + h - std::max(0.0, t - h));
       const vpColVector v = target.velocity(t);
       for (unsigned int i = 0; i < 3; ++i)
         EXPECT_NEAR(v[i], fd[i], 1e-4) << name << " t=" << t;

@@ -26,9 +26,9 @@
 #define VISPNMPC_TOOLS_DIR "tools"
 #endif
 
-namespace
+namespace {
+struct UsageError : std::runtime_error
 {
-struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 

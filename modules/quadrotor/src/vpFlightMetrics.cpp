@@ -6,8 +6,7 @@
 
 #include <visp3/core/vpException.h>
 
-namespace
-{
+namespace {
 // Nearest-rank percentile (p in (0, 100]) of a non-empty sample.
 double percentile(std::vector<double> x, double p)
 {
@@ -113,4 +112,7 @@ std::string vpFlightMetrics::toJsonFields(const std::string &indent) const
   return os.str();
 }
 
-std::string vpFlightMetrics::toJson() const { return "{\n" + toJsonFields() + "\n}\n"; }
+std::string vpFlightMetrics::toJson() const
+{
+  return "{\n" + toJsonFields() + "\n}\n";
+}

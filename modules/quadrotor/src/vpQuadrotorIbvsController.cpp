@@ -8,8 +8,7 @@
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 
-namespace
-{
+namespace {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
@@ -29,19 +28,24 @@ Mat3 frontCamera() // R_BC^0 of DESIGN.md section 2
   return R;
 }
 
-bool finite3(const vpColVector &v) { return v.size() == 3 && std::isfinite(v.sumSquare()); }
+bool finite3(const vpColVector &v)
+{
+  return v.size() == 3 && std::isfinite(v.sumSquare());
+}
 } // namespace
 
-vpQuadrotorIbvsController::vpQuadrotorIbvsController(const vpHomogeneousMatrix &bMc, double rStar, const vpQuadrotorIbvsGains &gains)
-  : m_gains(gains), m_rStar(rStar), m_bRc(bMc.getRotationMatrix()), m_task(), m_s(), m_sStar(), m_sZ(), m_sZStar(),
-    m_vRef_W(3, 0.0), m_yawRateRef(0.0), m_lastMeasurementTime(0.0), m_hasMeasurement(false), m_lastOk(false), m_speedSaturated(false), m_errorIntegral(3, 0.0), m_errorDrift(3, 0.0), m_prevError(3, 0.0), m_prevYaw(0.0),
-    m_prevErrorTime(0.0), m_hasPrevError(false)
+vpQuadrotorIbvsController::vpQuadrotorIbvsController(const vpHomogeneousMatrix &bMc, double rStar,
+                                                     const vpQuadrotorIbvsGains &gains)
+    : m_gains(gains), m_rStar(rStar), m_bRc(bMc.getRotationMatrix()), m_task(), m_s(), m_sStar(), m_sZ(), m_sZStar(),
+      m_vRef_W(3, 0.0), m_yawRateRef(0.0), m_lastMeasurementTime(0.0), m_hasMeasurement(false), m_lastOk(false),
+      m_speedSaturated(false), m_errorIntegral(3, 0.0), m_errorDrift(3, 0.0), m_prevError(3, 0.0), m_prevYaw(0.0),
+      m_prevErrorTime(0.0), m_hasPrevError(false)
 {
   if (!std::isfinite(rStar) || rStar <= 0.0)
     throw vpException(vpException::badValue, "vpQuadrotorIbvsController: r* must be > 0");
-  const double g[] = {gains.lambdaZero,  gains.lambdaInfinity, gains.lambdaSlope,  gains.maxSpeed,
-                      gains.maxYawRate,  gains.velocityGain,   gains.maxTilt,      gains.attitudeGain,
-                      gains.maxRate,     gains.maxThrust,      gains.gravity};
+  const double g[] = {gains.lambdaZero, gains.lambdaInfinity, gains.lambdaSlope, gains.maxSpeed,
+                      gains.maxYawRate, gains.velocityGain,   gains.maxTilt,     gains.attitudeGain,
+                      gains.maxRate,    gains.maxThrust,      gains.gravity};
   for (double x : g)
     if (!std::isfinite(x) || x <= 0.0)
       throw vpException(vpException::badValue, "vpQuadrotorIbvsController: every gain and limit must be > 0");
@@ -78,7 +82,10 @@ vpQuadrotorIbvsController::vpQuadrotorIbvsController(const vpHomogeneousMatrix &
   m_task.addFeature(m_sZ, m_sZStar);
 }
 
-vpQuadrotorIbvsController::~vpQuadrotorIbvsController() { m_task.kill(); }
+vpQuadrotorIbvsController::~vpQuadrotorIbvsController()
+{
+  m_task.kill();
+}
 
 void vpQuadrotorIbvsController::reset()
 {

@@ -11,9 +11,9 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
 
-namespace
+namespace {
+struct NumSpec
 {
-struct NumSpec {
   const char *name;
   double lo, hi;
   bool loOpen; // value must be > lo rather than >= lo
@@ -23,35 +23,56 @@ struct NumSpec {
 const double inf = std::numeric_limits<double>::infinity();
 
 // Order here is the order of parameterNames() and of metrics.json.
-const NumSpec kNum[] = {
-    {"target_x", -inf, inf, false, false},       {"target_y", -inf, inf, false, false},
-    {"target_z", -inf, inf, false, false},       {"start_x", -inf, inf, false, false},
-    {"start_y", -inf, inf, false, false},        {"start_z", -inf, inf, false, false},
-    {"start_yaw_deg", -360, 360, false, false},  {"r_star", 0, inf, true, false},
-    {"tc_min", 0, inf, true, false},             {"target_speed", 0, 50, false, false},
-    {"target_amplitude", 0, inf, true, false},   {"target_period", 0, inf, true, false},
-    {"fx", 0, inf, true, false},                 {"fy", 0, inf, true, false},
-    {"u0", -inf, inf, false, false},             {"v0", -inf, inf, false, false},
-    {"image_w", 1, 100000, false, true},         {"image_h", 1, 100000, false, true},
-    {"bound_w", 0, inf, true, false},            {"bound_h", 0, inf, true, false},
-    {"camera_tilt_deg", -89, 89, false, false},  {"camera_x", -inf, inf, false, false},
-    {"pixel_noise", 0, inf, false, false},       {"range_noise", 0, 1, false, false},
-    {"dropout", 0, 0.99, false, false},          {"dropout_burst", 1, 100000, false, true},
-    {"latency_steps", 0, 1000, false, true},     {"seed", 0, 4294967295.0, false, true},
-    {"velocity_noise", 0, inf, false, false},    {"attitude_noise_deg", 0, 90, false, false},
-    {"duration", 0, 3600, true, false},          {"dt", 0, 1, true, false},
-    {"share_target_velocity", 0, 1, false, true},
-    {"ibvs_lambda0", 0, inf, true, false},       {"ibvs_lambda_inf", 0, inf, true, false},
-    {"ibvs_lambda_slope", 0, inf, true, false},  {"ibvs_ki", 0, inf, false, false},
-    {"ibvs_kv", 0, inf, true, false},            {"ibvs_katt", 0, inf, true, false},
-    {"ibvs_max_speed", 0, inf, true, false},     {"ibvs_max_tilt_deg", 0, 80, true, false},
-    {"ibvs_motion_comp", 0, 1, false, true}};
+const NumSpec kNum[] = {{"target_x", -inf, inf, false, false},
+                        {"target_y", -inf, inf, false, false},
+                        {"target_z", -inf, inf, false, false},
+                        {"start_x", -inf, inf, false, false},
+                        {"start_y", -inf, inf, false, false},
+                        {"start_z", -inf, inf, false, false},
+                        {"start_yaw_deg", -360, 360, false, false},
+                        {"r_star", 0, inf, true, false},
+                        {"tc_min", 0, inf, true, false},
+                        {"target_speed", 0, 50, false, false},
+                        {"target_amplitude", 0, inf, true, false},
+                        {"target_period", 0, inf, true, false},
+                        {"fx", 0, inf, true, false},
+                        {"fy", 0, inf, true, false},
+                        {"u0", -inf, inf, false, false},
+                        {"v0", -inf, inf, false, false},
+                        {"image_w", 1, 100000, false, true},
+                        {"image_h", 1, 100000, false, true},
+                        {"bound_w", 0, inf, true, false},
+                        {"bound_h", 0, inf, true, false},
+                        {"camera_tilt_deg", -89, 89, false, false},
+                        {"camera_x", -inf, inf, false, false},
+                        {"pixel_noise", 0, inf, false, false},
+                        {"range_noise", 0, 1, false, false},
+                        {"dropout", 0, 0.99, false, false},
+                        {"dropout_burst", 1, 100000, false, true},
+                        {"latency_steps", 0, 1000, false, true},
+                        {"seed", 0, 4294967295.0, false, true},
+                        {"velocity_noise", 0, inf, false, false},
+                        {"attitude_noise_deg", 0, 90, false, false},
+                        {"duration", 0, 3600, true, false},
+                        {"dt", 0, 1, true, false},
+                        {"share_target_velocity", 0, 1, false, true},
+                        {"ibvs_lambda0", 0, inf, true, false},
+                        {"ibvs_lambda_inf", 0, inf, true, false},
+                        {"ibvs_lambda_slope", 0, inf, true, false},
+                        {"ibvs_ki", 0, inf, false, false},
+                        {"ibvs_kv", 0, inf, true, false},
+                        {"ibvs_katt", 0, inf, true, false},
+                        {"ibvs_max_speed", 0, inf, true, false},
+                        {"ibvs_max_tilt_deg", 0, 80, true, false},
+                        {"ibvs_motion_comp", 0, 1, false, true}};
 
-struct ChoiceSpec {
+struct ChoiceSpec
+{
   const char *name;
   std::vector<std::string> values;
 };
-const ChoiceSpec kChoice[] = {{"constraint", {"ttc", "distance", "none"}}, {"visibility", {"actual", "virtual", "off"}}};
+const ChoiceSpec kChoice[] = {{"constraint", {"ttc", "distance", "none"}},
+                              {"visibility", {"actual", "virtual", "off"}}};
 
 const NumSpec *findNum(const std::string &name)
 {
@@ -91,15 +112,48 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Common defaults (DESIGN.md section 6): 752 x 480 camera, fx = fy = 376, bound 557 x 336, 20 Hz.
-  m_num = {{"target_x", 20}, {"target_y", 0}, {"target_z", 1}, {"start_x", 0}, {"start_y", 0}, {"start_z", 1},
-           {"start_yaw_deg", 0}, {"r_star", 2}, {"tc_min", 2}, {"target_speed", 0}, {"target_amplitude", 3},
-           {"target_period", 4}, {"fx", 376}, {"fy", 376}, {"u0", nan}, {"v0", nan}, {"image_w", 752},
-           {"image_h", 480}, {"bound_w", 557}, {"bound_h", 336}, {"camera_tilt_deg", 0}, {"camera_x", 0.1},
-           {"pixel_noise", 0}, {"range_noise", 0}, {"dropout", 0}, {"dropout_burst", 1}, {"latency_steps", 0},
-           {"seed", 1}, {"velocity_noise", 0}, {"attitude_noise_deg", 0}, {"duration", 15}, {"dt", 0.05},
-           {"share_target_velocity", 0}, {"ibvs_lambda0", nan}, {"ibvs_lambda_inf", nan},
-           {"ibvs_lambda_slope", nan}, {"ibvs_ki", nan}, {"ibvs_kv", nan}, {"ibvs_katt", nan},
-           {"ibvs_max_speed", nan}, {"ibvs_max_tilt_deg", nan}, {"ibvs_motion_comp", nan}};
+  m_num = {{"target_x", 20},
+           {"target_y", 0},
+           {"target_z", 1},
+           {"start_x", 0},
+           {"start_y", 0},
+           {"start_z", 1},
+           {"start_yaw_deg", 0},
+           {"r_star", 2},
+           {"tc_min", 2},
+           {"target_speed", 0},
+           {"target_amplitude", 3},
+           {"target_period", 4},
+           {"fx", 376},
+           {"fy", 376},
+           {"u0", nan},
+           {"v0", nan},
+           {"image_w", 752},
+           {"image_h", 480},
+           {"bound_w", 557},
+           {"bound_h", 336},
+           {"camera_tilt_deg", 0},
+           {"camera_x", 0.1},
+           {"pixel_noise", 0},
+           {"range_noise", 0},
+           {"dropout", 0},
+           {"dropout_burst", 1},
+           {"latency_steps", 0},
+           {"seed", 1},
+           {"velocity_noise", 0},
+           {"attitude_noise_deg", 0},
+           {"duration", 15},
+           {"dt", 0.05},
+           {"share_target_velocity", 0},
+           {"ibvs_lambda0", nan},
+           {"ibvs_lambda_inf", nan},
+           {"ibvs_lambda_slope", nan},
+           {"ibvs_ki", nan},
+           {"ibvs_kv", nan},
+           {"ibvs_katt", nan},
+           {"ibvs_max_speed", nan},
+           {"ibvs_max_tilt_deg", nan},
+           {"ibvs_motion_comp", nan}};
   m_choice = {{"constraint", "ttc"}, {"visibility", "actual"}};
   if (name == "stationary") {
     // defaults above
@@ -156,14 +210,14 @@ void vpQuadrotorScenario::set(const std::string &name, const std::string &value)
   char *end = nullptr;
   const double x = std::strtod(begin, &end);
   if (value.empty() || end == begin || *end != '\0' || !std::isfinite(x))
-    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (not a finite number)",
-                      value.c_str(), name.c_str());
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (not a finite number)", value.c_str(),
+                      name.c_str());
   if ((s->loOpen ? !(x > s->lo) : !(x >= s->lo)) || !(x <= s->hi))
     throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (allowed %s%g, %g])", value.c_str(),
                       name.c_str(), s->loOpen ? "(" : "[", s->lo, s->hi);
   if (s->integer && x != std::floor(x))
-    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (must be an integer)",
-                      value.c_str(), name.c_str());
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (must be an integer)", value.c_str(),
+                      name.c_str());
   m_num[name] = x;
 }
 
@@ -191,11 +245,15 @@ std::vector<std::pair<std::string, std::string>> vpQuadrotorScenario::effectiveP
 {
   std::vector<std::pair<std::string, std::string>> p;
   const vpQuadrotorIbvsGains g = ibvsGains();
-  const std::map<std::string, double> gains = {
-      {"ibvs_lambda0", g.lambdaZero}, {"ibvs_lambda_inf", g.lambdaInfinity}, {"ibvs_lambda_slope", g.lambdaSlope},
-      {"ibvs_ki", g.integralGain},    {"ibvs_kv", g.velocityGain},           {"ibvs_katt", g.attitudeGain},
-      {"ibvs_max_speed", g.maxSpeed}, {"ibvs_max_tilt_deg", g.maxTilt * 180.0 / M_PI},
-      {"ibvs_motion_comp", g.compensateTargetMotion ? 1.0 : 0.0}};
+  const std::map<std::string, double> gains = {{"ibvs_lambda0", g.lambdaZero},
+                                               {"ibvs_lambda_inf", g.lambdaInfinity},
+                                               {"ibvs_lambda_slope", g.lambdaSlope},
+                                               {"ibvs_ki", g.integralGain},
+                                               {"ibvs_kv", g.velocityGain},
+                                               {"ibvs_katt", g.attitudeGain},
+                                               {"ibvs_max_speed", g.maxSpeed},
+                                               {"ibvs_max_tilt_deg", g.maxTilt * 180.0 / M_PI},
+                                               {"ibvs_motion_comp", g.compensateTargetMotion ? 1.0 : 0.0}};
   for (const NumSpec &s : kNum) {
     auto it = gains.find(s.name);
     p.emplace_back(s.name, fmt(it != gains.end() ? it->second : get(s.name)));

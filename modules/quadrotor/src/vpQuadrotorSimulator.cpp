@@ -7,12 +7,14 @@
 
 #include <visp3/core/vpException.h>
 
-namespace
-{
+namespace {
 using Vec3 = Eigen::Vector3d;
 using MapV3 = Eigen::Map<Eigen::Vector3d>;
 
-double clampAbs(double v, double lim) { return std::max(-lim, std::min(lim, v)); }
+double clampAbs(double v, double lim)
+{
+  return std::max(-lim, std::min(lim, v));
+}
 
 bool finiteVec(const vpColVector &v, unsigned int n)
 {
@@ -26,8 +28,8 @@ bool finiteVec(const vpColVector &v, unsigned int n)
 } // namespace
 
 vpQuadrotorSimulator::vpQuadrotorSimulator(const vpQuadrotorParameters &params)
-  : m_params(params), m_p{0, 0, 0}, m_v{0, 0, 0}, m_q{0, 0, 0, 1}, m_w{0, 0, 0}, m_tau{0, 0, 0}, m_c(params.gravity),
-    m_rateIntegral{0, 0, 0}, m_prevRateError{0, 0, 0}, m_time(0.0)
+    : m_params(params), m_p{0, 0, 0}, m_v{0, 0, 0}, m_q{0, 0, 0, 1}, m_w{0, 0, 0}, m_tau{0, 0, 0},
+      m_c(params.gravity), m_rateIntegral{0, 0, 0}, m_prevRateError{0, 0, 0}, m_time(0.0)
 {
   m_params.validate();
 }
@@ -38,8 +40,8 @@ void vpQuadrotorSimulator::setState(const vpQuadrotorState &s)
       !std::isfinite(s.thrust)) {
     throw vpException(vpException::badValue, "vpQuadrotorSimulator::setState: non-finite or mis-sized state");
   }
-  const double qn = std::sqrt(s.q_WB.x() * s.q_WB.x() + s.q_WB.y() * s.q_WB.y() + s.q_WB.z() * s.q_WB.z() +
-                              s.q_WB.w() * s.q_WB.w());
+  const double qn =
+      std::sqrt(s.q_WB.x() * s.q_WB.x() + s.q_WB.y() * s.q_WB.y() + s.q_WB.z() * s.q_WB.z() + s.q_WB.w() * s.q_WB.w());
   if (!std::isfinite(qn) || qn < 1e-9) {
     throw vpException(vpException::badValue, "vpQuadrotorSimulator::setState: invalid attitude quaternion");
   }

@@ -4,7 +4,7 @@
 #include <cmath>
 
 vpQuadrotorState::vpQuadrotorState()
-  : p_W(3, 0.0), v_W(3, 0.0), q_WB(0.0, 0.0, 0.0, 1.0), w_B(3, 0.0), thrust(9.81), torque_B(3, 0.0)
+    : p_W(3, 0.0), v_W(3, 0.0), q_WB(0.0, 0.0, 0.0, 1.0), w_B(3, 0.0), thrust(9.81), torque_B(3, 0.0)
 {
 }
 
@@ -19,7 +19,10 @@ vpQuadrotorState vpQuadrotorState::atRest(double x, double y, double z, double y
   return s;
 }
 
-vpRotationMatrix vpQuadrotorState::wRb() const { return vpRotationMatrix(q_WB); }
+vpRotationMatrix vpQuadrotorState::wRb() const
+{
+  return vpRotationMatrix(q_WB);
+}
 
 vpHomogeneousMatrix vpQuadrotorState::wMb() const
 {

@@ -10,15 +10,14 @@
 
 vpSimulatedCamera::vpSimulatedCamera(const vpCameraParameters &cam, unsigned int width, unsigned int height,
                                      const vpColVector &p_BC, double tiltDeg)
-  : m_cam(cam), m_width(width), m_height(height), m_bMc(), m_pixelNoise(0.0), m_rangeNoise(0.0),
-    m_dropoutFraction(0.0), m_burst(1), m_latency(0), m_rng(0), m_normal(0.0, 1.0), m_uniform(0.0, 1.0),
-    m_burstRemaining(0), m_step(0), m_delay()
+    : m_cam(cam), m_width(width), m_height(height), m_bMc(), m_pixelNoise(0.0), m_rangeNoise(0.0),
+      m_dropoutFraction(0.0), m_burst(1), m_latency(0), m_rng(0), m_normal(0.0, 1.0), m_uniform(0.0, 1.0),
+      m_burstRemaining(0), m_step(0), m_delay()
 {
   if (width == 0 || height == 0) {
     throw vpException(vpException::badValue, "vpSimulatedCamera: image size must be > 0");
   }
-  if (!(cam.get_px() > 0.0) || !(cam.get_py() > 0.0) || !std::isfinite(cam.get_u0()) ||
-      !std::isfinite(cam.get_v0())) {
+  if (!(cam.get_px() > 0.0) || !(cam.get_py() > 0.0) || !std::isfinite(cam.get_u0()) || !std::isfinite(cam.get_v0())) {
     throw vpException(vpException::badValue, "vpSimulatedCamera: invalid intrinsics");
   }
   if (p_BC.size() != 3 || !std::isfinite(p_BC[0]) || !std::isfinite(p_BC[1]) || !std::isfinite(p_BC[2])) {
@@ -28,9 +27,15 @@ vpSimulatedCamera::vpSimulatedCamera(const vpCameraParameters &cam, unsigned int
     throw vpException(vpException::badValue, "vpSimulatedCamera: camera tilt must be in (-90, 90) deg");
   }
   vpRotationMatrix R0;
-  R0[0][0] = 0; R0[0][1] = 0; R0[0][2] = 1;
-  R0[1][0] = -1; R0[1][1] = 0; R0[1][2] = 0;
-  R0[2][0] = 0; R0[2][1] = -1; R0[2][2] = 0;
+  R0[0][0] = 0;
+  R0[0][1] = 0;
+  R0[0][2] = 1;
+  R0[1][0] = -1;
+  R0[1][1] = 0;
+  R0[1][2] = 0;
+  R0[2][0] = 0;
+  R0[2][1] = -1;
+  R0[2][2] = 0;
   const vpRotationMatrix Rtilt(vpThetaUVector(0.0, -vpMath::rad(tiltDeg), 0.0));
   m_bMc.buildFrom(vpTranslationVector(p_BC[0], p_BC[1], p_BC[2]), Rtilt * R0);
 }

@@ -4,8 +4,7 @@
 
 #include <visp3/core/vpException.h>
 
-namespace
-{
+namespace {
 void checkPoint(const vpColVector &p)
 {
   if (p.size() != 3 || !std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
@@ -33,7 +32,7 @@ void ramp(double t, double T, double &s, double &ds, double &is)
 } // namespace
 
 vpSimulatedTarget::vpSimulatedTarget()
-  : m_motion(STATIONARY), m_p0{0, 0, 0}, m_speed(0.0), m_amplitude(0.0), m_period(1.0), m_ramp(0.0)
+    : m_motion(STATIONARY), m_p0{0, 0, 0}, m_speed(0.0), m_amplitude(0.0), m_period(1.0), m_ramp(0.0)
 {
 }
 

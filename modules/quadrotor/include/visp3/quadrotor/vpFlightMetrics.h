@@ -48,18 +48,18 @@ public:
   //! The same wrapped in braces.
   std::string toJson() const;
 
-  double visibleFraction = 0.0;    //!< visible_fraction.
-  double inBoundFraction = 0.0;    //!< in_bound_fraction.
-  double maxSpeed = 0.0;           //!< max_speed_mps.
-  double maxRollDeg = 0.0;         //!< max_roll_deg.
-  double maxPitchDeg = 0.0;        //!< max_pitch_deg.
-  double overshoot = 0.0;          //!< overshoot_m.
-  double finalRangeError = 0.0;    //!< final_range_error_m.
-  double settleTime = -1.0;        //!< settle_time_s, < 0 when it never settles (null in JSON).
-  double minRange = 0.0;           //!< min_range_m.
-  int nanCommands = 0;             //!< nan_commands.
-  double solveMsMedian = 0.0;      //!< solve_ms_median.
-  double solveMsP99 = 0.0;         //!< solve_ms_p99.
+  double visibleFraction = 0.0; //!< visible_fraction.
+  double inBoundFraction = 0.0; //!< in_bound_fraction.
+  double maxSpeed = 0.0;        //!< max_speed_mps.
+  double maxRollDeg = 0.0;      //!< max_roll_deg.
+  double maxPitchDeg = 0.0;     //!< max_pitch_deg.
+  double overshoot = 0.0;       //!< overshoot_m.
+  double finalRangeError = 0.0; //!< final_range_error_m.
+  double settleTime = -1.0;     //!< settle_time_s, < 0 when it never settles (null in JSON).
+  double minRange = 0.0;        //!< min_range_m.
+  int nanCommands = 0;          //!< nan_commands.
+  double solveMsMedian = 0.0;   //!< solve_ms_median.
+  double solveMsP99 = 0.0;      //!< solve_ms_p99.
 };
 
 #endif

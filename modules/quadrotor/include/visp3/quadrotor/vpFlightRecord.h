@@ -27,26 +27,26 @@
 class VISP_EXPORT vpFlightRecord
 {
 public:
-  double t = 0.0;                    //!< Control time [s].
-  double p[3] = {0, 0, 0};           //!< Vehicle position p_W [m].
-  double v[3] = {0, 0, 0};           //!< Vehicle velocity v_W [m/s].
-  double q[4] = {0, 0, 0, 1};        //!< Attitude q_WB (x, y, z, w).
-  double rpy[3] = {0, 0, 0};         //!< Roll, pitch, yaw (ZYX) [rad].
-  double w[3] = {0, 0, 0};           //!< Body rates [rad/s].
-  double thrust = 0.0;               //!< Actual collective thrust [m/s^2].
-  double target[3] = {0, 0, 0};      //!< Target position [m].
-  double targetVel[3] = {0, 0, 0};   //!< Target velocity [m/s].
-  bool trueInFront = false;          //!< True target in front of the camera.
-  double trueU = 0.0;                //!< True target pixel column [px].
-  double trueV = 0.0;                //!< True target pixel row [px].
-  double trueRange = 0.0;            //!< True camera-to-target range [m].
-  bool measValid = false;            //!< Controller received a valid measurement.
-  double measU = 0.0;                //!< Measured pixel column [px].
-  double measV = 0.0;                //!< Measured pixel row [px].
-  double measRange = 0.0;            //!< Measured range [m].
-  double cmd[4] = {0, 0, 0, 0};      //!< Command [c, wx, wy, wz] as returned by the controller.
-  double solveMs = 0.0;              //!< Wall time of computeCommand() [ms].
-  bool solveOk = false;              //!< Controller's lastSolveOk().
+  double t = 0.0;                  //!< Control time [s].
+  double p[3] = {0, 0, 0};         //!< Vehicle position p_W [m].
+  double v[3] = {0, 0, 0};         //!< Vehicle velocity v_W [m/s].
+  double q[4] = {0, 0, 0, 1};      //!< Attitude q_WB (x, y, z, w).
+  double rpy[3] = {0, 0, 0};       //!< Roll, pitch, yaw (ZYX) [rad].
+  double w[3] = {0, 0, 0};         //!< Body rates [rad/s].
+  double thrust = 0.0;             //!< Actual collective thrust [m/s^2].
+  double target[3] = {0, 0, 0};    //!< Target position [m].
+  double targetVel[3] = {0, 0, 0}; //!< Target velocity [m/s].
+  bool trueInFront = false;        //!< True target in front of the camera.
+  double trueU = 0.0;              //!< True target pixel column [px].
+  double trueV = 0.0;              //!< True target pixel row [px].
+  double trueRange = 0.0;          //!< True camera-to-target range [m].
+  bool measValid = false;          //!< Controller received a valid measurement.
+  double measU = 0.0;              //!< Measured pixel column [px].
+  double measV = 0.0;              //!< Measured pixel row [px].
+  double measRange = 0.0;          //!< Measured range [m].
+  double cmd[4] = {0, 0, 0, 0};    //!< Command [c, wx, wy, wz] as returned by the controller.
+  double solveMs = 0.0;            //!< Wall time of computeCommand() [ms].
+  bool solveOk = false;            //!< Controller's lastSolveOk().
 
   //! Speed |v_W| [m/s].
   double speed() const;

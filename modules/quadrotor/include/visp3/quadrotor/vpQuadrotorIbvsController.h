@@ -27,7 +27,8 @@
   3. vpServo, EYEINHAND_L_cVe_eJe, current interaction matrix, adaptive gain
      \f$\lambda(\|e\|)\f$: controls the 4 DOF \f$\dot q = (v_x, v_y, v_z, \omega_z)\f$ of the yaw-only body frame
      through \f$^V V_H\f$ and a 6x4 \f$^H J_H\f$, optionally with a task-space integral term
-     \f$-k_I J^+ \int e\,dt\f$ (PI-IBVS, anti-windup: frozen while the speed saturates, norm-clamped); speed saturated to \c maxSpeed, yaw rate to \c maxYawRate.
+     \f$-k_I J^+ \int e\,dt\f$ (PI-IBVS, anti-windup: frozen while the speed saturates, norm-clamped); speed saturated
+  to \c maxSpeed, yaw rate to \c maxYawRate.
   4. Velocity loop: \f$a = K_v (v_{ref} - v_W)\f$ (+ target velocity feed-forward only if enabled and known),
      \f$f = a - g_W\f$ with its tilt limited to \c maxTilt; thrust \f$c = f \cdot z_B\f$, desired axis
      \f$z_d = f / \|f\|\f$.
@@ -45,14 +46,14 @@
 class VISP_EXPORT vpQuadrotorIbvsController : public vpQuadrotorController
 {
 public:
-
   /*!
     \param bMc : camera pose in the body frame.
     \param rStar : desired camera-to-target range r* [m], > 0.
     \param gains : gains and limits.
     \exception vpException::badValue on r* <= 0 or an invalid gain.
   */
-  vpQuadrotorIbvsController(const vpHomogeneousMatrix &bMc, double rStar, const vpQuadrotorIbvsGains &gains = vpQuadrotorIbvsGains());
+  vpQuadrotorIbvsController(const vpHomogeneousMatrix &bMc, double rStar,
+                            const vpQuadrotorIbvsGains &gains = vpQuadrotorIbvsGains());
   ~vpQuadrotorIbvsController() override;
   // vpServo keeps raw pointers to the member features: no copies.
   vpQuadrotorIbvsController(const vpQuadrotorIbvsController &) = delete;

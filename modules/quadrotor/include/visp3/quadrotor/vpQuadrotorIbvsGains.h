@@ -21,23 +21,23 @@
 class VISP_EXPORT vpQuadrotorIbvsGains
 {
 public:
-  double lambdaZero = 4.0;        //!< Servo gain at zero error [1/s].
-  double lambdaInfinity = 0.6;    //!< Servo gain at large error [1/s].
-  double lambdaSlope = 5.0;       //!< Slope of the adaptive gain at zero error.
-  double integralGain = 0.0;      //!< Task-space integral gain k_I [1/s^2] (0: pure proportional IBVS).
-  double integralLimit = 2.0;     //!< Norm limit of the integrated task error [s].
-  bool compensateTargetMotion = true;  //!< Add the estimated error drift term -J^+ de/dt (textbook moving-target IBVS).
+  double lambdaZero = 4.0;            //!< Servo gain at zero error [1/s].
+  double lambdaInfinity = 0.6;        //!< Servo gain at large error [1/s].
+  double lambdaSlope = 5.0;           //!< Slope of the adaptive gain at zero error.
+  double integralGain = 0.0;          //!< Task-space integral gain k_I [1/s^2] (0: pure proportional IBVS).
+  double integralLimit = 2.0;         //!< Norm limit of the integrated task error [s].
+  bool compensateTargetMotion = true; //!< Add the estimated error drift term -J^+ de/dt (textbook moving-target IBVS).
   double motionFilterTimeConstant = 0.3; //!< Low-pass time constant of the de/dt estimate [s].
-  double maxSpeed = 6.0;          //!< Velocity reference norm limit [m/s].
-  double maxYawRate = 2.0;        //!< Yaw-rate reference limit [rad/s].
-  double velocityGain = 4.0;      //!< K_v [1/s].
-  double maxTilt = 0.4363323129985824; //!< Tilt limit of the thrust direction [rad] (25 deg).
-  double attitudeGain = 8.0;      //!< K_R [1/s].
-  double maxRate = 6.0;           //!< Roll/pitch-rate command limit [rad/s].
-  double maxThrust = 20.0;        //!< Collective thrust command limit [m/s^2].
-  double holdTimeout = 0.5;       //!< Hold the last reference this long without measurement [s].
-  bool useTargetVelocity = false; //!< Feed the target velocity forward when the observation knows it.
-  double gravity = 9.81;          //!< Gravity [m/s^2].
+  double maxSpeed = 6.0;                 //!< Velocity reference norm limit [m/s].
+  double maxYawRate = 2.0;               //!< Yaw-rate reference limit [rad/s].
+  double velocityGain = 4.0;             //!< K_v [1/s].
+  double maxTilt = 0.4363323129985824;   //!< Tilt limit of the thrust direction [rad] (25 deg).
+  double attitudeGain = 8.0;             //!< K_R [1/s].
+  double maxRate = 6.0;                  //!< Roll/pitch-rate command limit [rad/s].
+  double maxThrust = 20.0;               //!< Collective thrust command limit [m/s^2].
+  double holdTimeout = 0.5;              //!< Hold the last reference this long without measurement [s].
+  bool useTargetVelocity = false;        //!< Feed the target velocity forward when the observation knows it.
+  double gravity = 9.81;                 //!< Gravity [m/s^2].
 };
 
 #endif

@@ -28,15 +28,15 @@ public:
   //! Invalid measurement, zero velocity, identity attitude.
   vpQuadrotorObservation();
 
-  double time;                 //!< Control time [s].
-  bool measurementValid;       //!< A fresh target measurement arrived this step.
-  double u;                    //!< Target pixel column [px].
-  double v;                    //!< Target pixel row [px].
-  vpColVector bearing;         //!< Unit bearing of the target in the camera frame (3).
-  double range;                //!< Measured camera-to-target range [m].
-  vpColVector v_W;             //!< Measured vehicle velocity in W [m/s] (3).
-  vpQuaternionVector q_WB;     //!< Measured attitude (x, y, z, w).
-  bool targetVelocityKnown;    //!< \c targetVelocity_W is meaningful.
+  double time;                  //!< Control time [s].
+  bool measurementValid;        //!< A fresh target measurement arrived this step.
+  double u;                     //!< Target pixel column [px].
+  double v;                     //!< Target pixel row [px].
+  vpColVector bearing;          //!< Unit bearing of the target in the camera frame (3).
+  double range;                 //!< Measured camera-to-target range [m].
+  vpColVector v_W;              //!< Measured vehicle velocity in W [m/s] (3).
+  vpQuaternionVector q_WB;      //!< Measured attitude (x, y, z, w).
+  bool targetVelocityKnown;     //!< \c targetVelocity_W is meaningful.
   vpColVector targetVelocity_W; //!< Target velocity in W [m/s] (3), if known.
 };
 

@@ -40,20 +40,20 @@ public:
   */
   void validate() const;
 
-  double mass;               //!< Vehicle mass [kg] (0.68).
-  vpColVector inertia;       //!< Principal moments of inertia (Jxx, Jyy, Jzz) [kg m^2] (0.007, 0.007, 0.012).
-  double gravity;            //!< Gravity magnitude [m/s^2] (9.81), acting along -z_W.
-  double thrustMin;          //!< Minimum mass-normalised collective thrust [m/s^2] (0).
-  double thrustMax;          //!< Maximum mass-normalised collective thrust [m/s^2] (25).
-  double thrustTimeConstant; //!< First-order lag of the collective thrust [s] (0.03).
-  vpColVector rateMax;       //!< Saturation of the body-rate command (x, y, z) [rad/s] (10, 10, 4).
-  vpColVector torqueMax;     //!< Saturation of the body torque (x, y, z) [N m] (1.0, 1.0, 0.2).
-  double torqueTimeConstant; //!< First-order motor lag on the body torque [s] (0.02).
-  vpColVector rateKp;        //!< Body-rate PID proportional gains [1/s] (20, 20, 10).
-  vpColVector rateKi;        //!< Body-rate PID integral gains [1/s^2] (0, 0, 0: see doc/simulator.md).
-  vpColVector rateKd;        //!< Body-rate PID derivative gains [-] (0, 0, 0).
+  double mass;                  //!< Vehicle mass [kg] (0.68).
+  vpColVector inertia;          //!< Principal moments of inertia (Jxx, Jyy, Jzz) [kg m^2] (0.007, 0.007, 0.012).
+  double gravity;               //!< Gravity magnitude [m/s^2] (9.81), acting along -z_W.
+  double thrustMin;             //!< Minimum mass-normalised collective thrust [m/s^2] (0).
+  double thrustMax;             //!< Maximum mass-normalised collective thrust [m/s^2] (25).
+  double thrustTimeConstant;    //!< First-order lag of the collective thrust [s] (0.03).
+  vpColVector rateMax;          //!< Saturation of the body-rate command (x, y, z) [rad/s] (10, 10, 4).
+  vpColVector torqueMax;        //!< Saturation of the body torque (x, y, z) [N m] (1.0, 1.0, 0.2).
+  double torqueTimeConstant;    //!< First-order motor lag on the body torque [s] (0.02).
+  vpColVector rateKp;           //!< Body-rate PID proportional gains [1/s] (20, 20, 10).
+  vpColVector rateKi;           //!< Body-rate PID integral gains [1/s^2] (0, 0, 0: see doc/simulator.md).
+  vpColVector rateKd;           //!< Body-rate PID derivative gains [-] (0, 0, 0).
   vpColVector dragCoefficients; //!< Linear drag, body axes (x, y, z) [1/s] (0.10, 0.10, 0.05).
-  double innerRate;          //!< Inner integration and body-rate PID rate [Hz] (1000, must be >= 500).
+  double innerRate;             //!< Inner integration and body-rate PID rate [Hz] (1000, must be >= 500).
 };
 
 #endif

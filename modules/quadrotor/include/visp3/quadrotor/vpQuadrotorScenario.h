@@ -30,8 +30,8 @@
   target_period, fx fy u0 v0 image_w image_h bound_w bound_h camera_tilt_deg camera_x, pixel_noise range_noise
   dropout dropout_burst latency_steps seed velocity_noise attitude_noise_deg, duration dt share_target_velocity,
   the IBVS baseline gains ibvs_lambda0 ibvs_lambda_inf ibvs_lambda_slope ibvs_ki ibvs_kv ibvs_katt ibvs_max_speed
-  ibvs_max_tilt_deg ibvs_motion_comp (unset: vpQuadrotorIbvsGains defaults), and the NMPC options constraint = ttc|distance|none, visibility = actual|virtual|off.
-  u0 and v0 default to the image centre.
+  ibvs_max_tilt_deg ibvs_motion_comp (unset: vpQuadrotorIbvsGains defaults), and the NMPC options constraint =
+  ttc|distance|none, visibility = actual|virtual|off. u0 and v0 default to the image centre.
 
   Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpSimulatedCamera::measure())
   and the state (optional Gaussian noise), call the controller (wall time recorded), log one vpFlightRecord, hold

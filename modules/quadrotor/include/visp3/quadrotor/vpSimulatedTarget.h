@@ -29,7 +29,12 @@ class VISP_EXPORT vpSimulatedTarget
 {
 public:
   //! Kind of motion.
-  enum Motion { STATIONARY, S_PATH, GATE };
+  enum Motion
+  {
+    STATIONARY,
+    S_PATH,
+    GATE
+  };
 
   //! A stationary target at the origin.
   vpSimulatedTarget();
@@ -40,8 +45,8 @@ public:
     S path starting at \p p0, forward speed \p speed [m/s], lateral amplitude [m], period [s], ramp time [s].
     \exception vpException::badValue on a non-finite value, period <= 0 or ramp < 0.
   */
-  static vpSimulatedTarget sPath(const vpColVector &p0, double speed = 3.6, double amplitude = 3.0,
-                                 double period = 4.0, double rampTime = 1.0);
+  static vpSimulatedTarget sPath(const vpColVector &p0, double speed = 3.6, double amplitude = 3.0, double period = 4.0,
+                                 double rampTime = 1.0);
   /*!
     Oscillation along x about \p p0 with \p amplitude [m] and peak speed \p peakSpeed [m/s], ramped in over
     \p rampTime. \exception vpException::badValue on amplitude <= 0 or invalid values.
