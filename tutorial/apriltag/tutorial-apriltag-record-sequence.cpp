@@ -1,0 +1,317 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+//! \example tutorial-apriltag-record-sequence.cpp
+//! Records an image-in-the-loop flight as a ViSP image sequence: the quadrotor of a scenario (vpQuadrotorScenario)
+//! flies closed loop on AprilTag detections in images rendered for its camera (vpAprilTagMeasurement); every
+//! control step writes a grayscale PNG frame %06d.png, and the sequence gets the camera as ViSP XML
+//! (vpXmlParserCamera), a CSV of the vehicle state (what an IMU/VIO gives) and of the true target pixel and range,
+//! and a sequence.json describing the tag and the camera mounting. Deterministic: the same command line writes the
+//! same bytes.
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpIoTools.h>
+#include <visp3/core/vpXmlParserCamera.h>
+#include <visp3/io/vpImageIo.h>
+
+#include <visp3/quadrotor/vpQuadrotorIbvsController.h>
+#include <visp3/quadrotor/vpQuadrotorObservation.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/quadrotor/vpQuadrotorSimulator.h>
+#include <visp3/rendering/vpAprilTagMeasurement.h>
+#if defined(VISPNMPC_HAVE_NMPC)
+#include <visp3/nmpc/vpServoNMPC.h>
+#endif
+#if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
+#include <opencv2/imgcodecs.hpp>
+#endif
+
+namespace {
+void usage(const char *name)
+{
+  std::cout
+      << "Usage: " << name
+      << " --scenario gate|moving|stationary --out DIR [options]\n"
+         "\n"
+         "Flies the scenario closed loop with the classical IBVS baseline (vpQuadrotorIbvsController) on AprilTag\n"
+         "detections in rendered images and records the sequence in DIR:\n"
+         "  %06d.png       grayscale frames (vpVideoReader reads DIR/%06d.png)\n"
+         "  camera.xml     intrinsics of the frames (vpXmlParserCamera, camera \"Camera\", no distortion)\n"
+         "  states.csv     per frame: time, v_W, q_WB (x y z w), w_B, p_W, target position, true pixel and range\n"
+         "  sequence.json  tag family/id/size, camera extrinsics bMc, dt, r*, image size\n"
+         "\n"
+         "Options:\n"
+         "  --controller NAME   ibvs (default) or nmpc (vpServoNMPC with the scenario's camera and r*)\n"
+         "  --duration S        seconds to record (default: the scenario's)\n"
+         "  --scale K           render at 1/K of the scenario's resolution with the intrinsics scaled to match\n"
+         "                      (default 2: 376x240, fx = 188)\n"
+         "  --tag-size S        black border of the tag, m (default 1.0); the white target is 1.5 S\n"
+         "  --background F      background image (default: ViSP's Klimt image, or a generated pattern if missing;\n"
+         "                      \"generated\" forces the generated pattern, which compresses better)\n"
+         "  --noise SIGMA       Gaussian pixel noise, grey levels (default 0)\n"
+         "  --blur SIGMA        Gaussian blur, pixels (default 0)\n"
+         "  --seed N            seed of the image noise (default 1)\n"
+         "  --set NAME=VALUE    override a scenario parameter (repeatable; see vpQuadrotorScenario)\n"
+         "  -h, --help          this help\n";
+}
+
+// PNG at the highest zlib level when OpenCV is there (about 30 % smaller than vpImageIo's default), vpImageIo
+// otherwise. Both are deterministic for a given library version.
+void writePng(const vpImage<unsigned char> &I, const std::string &path)
+{
+#if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
+  const cv::Mat m(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC1,
+                  const_cast<unsigned char *>(I.bitmap));
+  if (!cv::imwrite(path, m, {cv::IMWRITE_PNG_COMPRESSION, 9}))
+    throw vpException(vpException::ioError, "cannot write %s", path.c_str());
+#else
+  vpImageIo::write(I, path);
+#endif
+}
+
+double parseNumber(const std::string &opt, const std::string &value)
+{
+  char *end = nullptr;
+  const double x = std::strtod(value.c_str(), &end);
+  if (end == value.c_str() || *end != '\0' || !std::isfinite(x))
+    throw vpException(vpException::badValue, "option %s expects a finite number, got \"%s\"", opt.c_str(),
+                      value.c_str());
+  return x;
+}
+
+std::string num(double x)
+{
+  if (!std::isfinite(x))
+    return "nan";
+  std::ostringstream os;
+  os << std::setprecision(9) << x;
+  return os.str();
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  try {
+    std::string scenarioName, outDir, controllerName = "ibvs", background;
+    double duration = -1.0, tagSize = 1.0, noise = 0.0, blur = 0.0;
+    int scale = 2;
+    unsigned int seed = 1;
+    std::vector<std::pair<std::string, std::string>> overrides;
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "-h" || a == "--help") {
+        usage(argv[0]);
+        return EXIT_SUCCESS;
+      }
+      if (i + 1 >= argc)
+        throw vpException(vpException::badValue, "option %s needs a value (see -h)", a.c_str());
+      const std::string val = argv[++i];
+      if (a == "--scenario")
+        scenarioName = val;
+      else if (a == "--out")
+        outDir = val;
+      else if (a == "--controller")
+        controllerName = val;
+      else if (a == "--background")
+        background = val;
+      else if (a == "--duration")
+        duration = parseNumber(a, val);
+      else if (a == "--scale")
+        scale = static_cast<int>(parseNumber(a, val));
+      else if (a == "--tag-size")
+        tagSize = parseNumber(a, val);
+      else if (a == "--noise")
+        noise = parseNumber(a, val);
+      else if (a == "--blur")
+        blur = parseNumber(a, val);
+      else if (a == "--seed")
+        seed = static_cast<unsigned int>(parseNumber(a, val));
+      else if (a == "--set") {
+        const size_t eq = val.find('=');
+        if (eq == std::string::npos)
+          throw vpException(vpException::badValue, "--set expects NAME=VALUE, got \"%s\"", val.c_str());
+        overrides.emplace_back(val.substr(0, eq), val.substr(eq + 1));
+      } else
+        throw vpException(vpException::badValue, "unknown option %s (see -h)", a.c_str());
+    }
+    if (scenarioName.empty() || outDir.empty())
+      throw vpException(vpException::badValue, "--scenario and --out are required (see -h)");
+    if (controllerName != "ibvs" && controllerName != "nmpc")
+      throw vpException(vpException::badValue, "--controller must be ibvs or nmpc");
+#if !defined(VISPNMPC_HAVE_NMPC)
+    if (controllerName == "nmpc")
+      throw vpException(vpException::badValue, "this build has no vpServoNMPC (module visp_nmpc)");
+#endif
+    if (scale < 1 || scale > 8)
+      throw vpException(vpException::badValue, "--scale must be an integer in [1, 8]");
+    if (!(tagSize > 0.0))
+      throw vpException(vpException::badValue, "--tag-size must be > 0");
+
+    vpQuadrotorScenario sc(scenarioName);
+    for (const auto &kv : overrides)
+      sc.set(kv.first, kv.second);
+    if (duration > 0.0)
+      sc.set("duration", num(duration));
+    sc.validate();
+    const double dt = sc.dt();
+    const int steps = static_cast<int>(std::lround(sc.get("duration") / dt));
+
+    vpSimulatedCamera camera = sc.makeCamera();
+    const vpSimulatedTarget target = sc.makeTarget();
+    const vpHomogeneousMatrix bMc = camera.get_bMc();
+    const vpCameraParameters camFull = sc.cameraParameters();
+    const unsigned int W = camera.getWidth() / scale, H = camera.getHeight() / scale;
+    // Scaling an image by 1/K maps pixel centre u to (u + 0.5)/K - 0.5 (ViSP's integer pixel centres).
+    const double k = 1.0 / scale;
+    const vpCameraParameters cam(camFull.get_px() * k, camFull.get_py() * k, (camFull.get_u0() + 0.5) * k - 0.5,
+                                 (camFull.get_v0() + 0.5) * k - 0.5);
+
+    vpAprilTagMeasurement meas(cam, W, H);
+    meas.getRenderer().setTarget(vpDetectorAprilTag::TAG_36h11, 0, tagSize, 1.5 * tagSize);
+    meas.setTagSize(tagSize);
+    if (!background.empty())
+      meas.getRenderer().setBackground(background == "generated" ? "/nonexistent/use-generated" : background, 30.0,
+                                       3.0);
+    meas.getRenderer().setBlur(blur);
+    meas.getRenderer().setNoise(noise, seed);
+
+    vpQuadrotorSimulator sim(sc.vehicleParameters());
+    sim.setState(sc.startState());
+    vpQuadrotorIbvsController ibvs(bMc, sc.get("r_star"), sc.ibvsGains());
+#if defined(VISPNMPC_HAVE_NMPC)
+    std::unique_ptr<vpServoNMPC> nmpc;
+    if (controllerName == "nmpc") {
+      vpServoNMPCConfig cfg;
+      cfg.dt = dt;
+      cfg.cam = cam;
+      // The scenario's image bound (centred), at the recorded resolution.
+      const double bw = sc.get("bound_w") * k, bh = sc.get("bound_h") * k;
+      cfg.boundUMin = cam.get_u0() - 0.5 * bw;
+      cfg.boundUMax = cam.get_u0() + 0.5 * bw;
+      cfg.boundVMin = cam.get_v0() - 0.5 * bh;
+      cfg.boundVMax = cam.get_v0() + 0.5 * bh;
+      cfg.p_BC = vpColVector({bMc[0][3], bMc[1][3], bMc[2][3]});
+      cfg.R_BC = bMc.getRotationMatrix();
+      cfg.tcMin = sc.get("tc_min");
+      cfg.desiredRelativePosition = vpColVector({sc.get("r_star"), 0.0, 0.0});
+      nmpc = std::make_unique<vpServoNMPC>(cfg);
+    }
+#endif
+
+    vpIoTools::makeDirectory(outDir);
+    vpXmlParserCamera xml;
+    // vpXmlParserCamera refuses to overwrite a camera of the same name: start from a fresh file.
+    if (vpIoTools::checkFilename(vpIoTools::createFilePath(outDir, "camera.xml")))
+      vpIoTools::remove(vpIoTools::createFilePath(outDir, "camera.xml"));
+    if (xml.save(cam, vpIoTools::createFilePath(outDir, "camera.xml").c_str(), "Camera", W, H) !=
+        vpXmlParserCamera::SEQUENCE_OK)
+      throw vpException(vpException::ioError, "cannot write %s/camera.xml", outDir.c_str());
+
+    std::ofstream csv(vpIoTools::createFilePath(outDir, "states.csv"));
+    csv << "frame,time,v_x,v_y,v_z,q_x,q_y,q_z,q_w,w_x,w_y,w_z,p_x,p_y,p_z,target_x,target_y,target_z,"
+           "true_u,true_v,true_range,true_in_image,detected,det_u,det_v,det_range\n";
+
+    int detections = 0;
+    double maxRoll = 0.0, maxPitch = 0.0, maxSpeed = 0.0;
+    vpQuadrotorObservation obs;
+    char name[32];
+    for (int f = 0; f < steps; ++f) {
+      const double t = f * dt;
+      const vpQuadrotorState x = sim.getState();
+      const vpColVector pT = target.position(t);
+      const vpAprilTagMeasurementResult &m = meas.measure(x.wMb() * bMc, vpAprilTagMeasurement::targetPose(pT));
+      std::snprintf(name, sizeof(name), "%06d.png", f);
+      writePng(meas.getImage(), vpIoTools::createFilePath(outDir, name));
+
+      csv << f << "," << num(t);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(x.v_W[i]);
+      for (unsigned int i = 0; i < 4; ++i)
+        csv << "," << num(x.q_WB[i]);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(x.w_B[i]);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(x.p_W[i]);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(pT[i]);
+      csv << "," << num(m.trueU) << "," << num(m.trueV) << "," << num(m.trueRange) << "," << (m.trueInImage ? 1 : 0)
+          << "," << (m.valid ? 1 : 0) << "," << num(m.u) << "," << num(m.v) << "," << num(m.range) << "\n";
+
+      // Image-in-the-loop: the controller only sees the detection (scaled pixels are mapped back to the scenario's
+      // full-resolution camera, which the IBVS baseline assumes; the bearing is resolution independent).
+      obs.time = t;
+      obs.measurementValid = m.valid;
+      if (m.valid) {
+        ++detections;
+        obs.u = (m.u + 0.5) * scale - 0.5;
+        obs.v = (m.v + 0.5) * scale - 0.5;
+        obs.bearing = m.bearing;
+        obs.range = m.range;
+      }
+      obs.v_W = x.v_W;
+      obs.q_WB = x.q_WB;
+      obs.targetVelocityKnown = false;
+      vpColVector u;
+#if defined(VISPNMPC_HAVE_NMPC)
+      if (nmpc) {
+        if (m.valid) {
+          vpFeatureSphereSO3 s;
+          meas.buildFeature(s);
+          u = nmpc->computeControlLaw(s, x.v_W, x.q_WB);
+        } else {
+          u = nmpc->computeControlLaw(x.v_W, x.q_WB);
+        }
+      } else
+#endif
+        u = ibvs.computeCommand(obs, t);
+      bool finite = u.size() == 4;
+      for (unsigned int i = 0; finite && i < u.size(); ++i)
+        finite = std::isfinite(u[i]);
+      if (!finite) {
+        u = vpColVector({9.81, 0.0, 0.0, 0.0});
+      }
+      sim.step(u, dt);
+
+      const vpColVector rpy = x.rollPitchYaw();
+      maxRoll = std::max(maxRoll, std::fabs(rpy[0]));
+      maxPitch = std::max(maxPitch, std::fabs(rpy[1]));
+      maxSpeed = std::max(maxSpeed, x.v_W.frobeniusNorm());
+    }
+
+    std::ofstream js(vpIoTools::createFilePath(outDir, "sequence.json"));
+    js << "{\n  \"scenario\": \"" << scenarioName << "\",\n  \"frames\": " << steps << ",\n  \"dt\": " << num(dt)
+       << ",\n  \"image_width\": " << W << ",\n  \"image_height\": " << H << ",\n  \"scale\": " << scale
+       << ",\n  \"tag_family\": \"36h11\",\n  \"tag_id\": 0,\n  \"tag_size\": " << num(tagSize)
+       << ",\n  \"background\": \"" << (meas.getRenderer().usesGeneratedBackground() ? "generated" : "image")
+       << "\",\n  \"target_size\": " << num(meas.getRenderer().getTargetSize())
+       << ",\n  \"r_star\": " << num(sc.get("r_star")) << ",\n  \"bMc\": [";
+    for (unsigned int i = 0; i < 4; ++i)
+      for (unsigned int j = 0; j < 4; ++j)
+        js << num(bMc[i][j]) << (i == 3 && j == 3 ? "" : ", ");
+    js << "],\n  \"noise\": " << num(noise) << ",\n  \"blur\": " << num(blur) << ",\n  \"seed\": " << seed
+       << ",\n  \"recording_controller\": \"" << controllerName << "\",\n  \"detections\": " << detections
+       << ",\n  \"max_roll_deg\": " << num(vpMath::deg(maxRoll))
+       << ",\n  \"max_pitch_deg\": " << num(vpMath::deg(maxPitch)) << ",\n  \"max_speed_mps\": " << num(maxSpeed)
+       << "\n}\n";
+    std::cout << "recorded " << steps << " frames (" << W << "x" << H << ") in " << outDir << ", detections "
+              << detections << ", max roll " << vpMath::deg(maxRoll) << " deg, max pitch " << vpMath::deg(maxPitch)
+              << " deg, max speed " << maxSpeed << " m/s" << std::endl;
+    return EXIT_SUCCESS;
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << std::endl;
+    return EXIT_FAILURE;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return EXIT_FAILURE;
+  }
+}
