@@ -25,6 +25,8 @@ struct nmpcLoopOptions {
   bool moving = false;
   bool giveTargetVelocity = true; // feed the true target velocity as the estimate (moving scenario)
   double startDistance = 20.0;    // stationary: target this far ahead
+  double startSpeed = 0.0;        // stationary: initial forward speed (shortened approach)
+  int outageStart = -1, outageSteps = 0; // drop the measurement for these steps
 };
 
 inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions &opt)
@@ -37,6 +39,7 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
     plant.p = vpColVector{3.0 - opt.rStar - task.getConfig().p_BC[0], 0.0, 1.0}; // camera range r*
   } else {
     plant.pT = vpColVector{opt.startDistance, 0.0, 1.0};
+    plant.v[0] = opt.startSpeed;
   }
   task.setDesiredRelativePosition(vpColVector{opt.rStar + task.getConfig().p_BC[0], 0.0, 0.0}); // camera range r* (camera 0.1 m ahead)
   nmpcLoopResult res;
@@ -49,7 +52,8 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
     if (opt.moving && opt.giveTargetVelocity)
       task.setTargetVelocity(plant.vT);
     const auto t0 = std::chrono::steady_clock::now();
-    vpColVector u = task.computeControlLaw(s, plant.v, plant.q());
+    const bool dropped = i >= opt.outageStart && i < opt.outageStart + opt.outageSteps;
+    vpColVector u = dropped ? task.computeControlLaw(plant.v, plant.q()) : task.computeControlLaw(s, plant.v, plant.q());
     res.solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     const vpServoNMPCSummary &sum = task.getLastSolveSummary();
     res.iterations.push_back(sum.iterations);

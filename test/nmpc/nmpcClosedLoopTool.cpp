@@ -48,6 +48,7 @@ int main(int argc, char **argv)
     else if (k == "term") cfg.terminalWeight = v;
     else if (k == "iters") cfg.maxIterations = static_cast<unsigned>(v);
     else if (k == "start") opt.startDistance = v;
+    else if (k == "v0") opt.startSpeed = v;
     else if (k == "dur") opt.duration = v;
     else if (k == "tc") cfg.tcMin = v;
     else { std::cerr << "unknown key " << k << std::endl; return 1; }

@@ -1,8 +1,7 @@
 #include "vpNMPCOcp.h"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <iostream>
 
 namespace vpNMPCInternal
 {
@@ -224,7 +223,7 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
       m_U[static_cast<size_t>(4 * k)] = s.cHover;
     m_cost = std::make_unique<HorizonCost>(&m_s, &m_x0);
     ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP; // owned here, reused across solves
     po.enable_fast_removal = false;
     m_problem = std::make_unique<ceres::Problem>(po);
     m_problem->AddResidualBlock(m_cost.get(), nullptr, m_U.data());
@@ -250,13 +249,6 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
   o.parameter_tolerance = 1e-6;
   o.initial_trust_region_radius = 1e3;
   o.jacobi_scaling = true;
-  if (const char *e = std::getenv("NMPC_DEV_NONMONO")) o.use_nonmonotonic_steps = std::atoi(e) != 0;
-  if (const char *e = std::getenv("NMPC_DEV_RADIUS")) o.initial_trust_region_radius = std::atof(e);
-  if (const char *e = std::getenv("NMPC_DEV_DOGLEG")) if (std::atoi(e)) o.trust_region_strategy_type = ceres::DOGLEG;
-  if (const char *e = std::getenv("NMPC_DEV_FTOL")) o.function_tolerance = std::atof(e);
-  if (const char *e = std::getenv("NMPC_DEV_JACOBI")) o.jacobi_scaling = std::atoi(e) != 0;
-  if (const char *e = std::getenv("NMPC_DEV_QR")) if (std::atoi(e)) o.linear_solver_type = ceres::DENSE_QR;
-  if (const char *e = std::getenv("NMPC_DEV_LAPACK")) if (std::atoi(e)) o.dense_linear_algebra_library_type = ceres::LAPACK;
 }
 
 SolveReport OcpSolver::solve(const State &x0)
@@ -264,7 +256,6 @@ SolveReport OcpSolver::solve(const State &x0)
   m_x0 = x0;
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);
-  if (std::getenv("NMPC_DEV_REPORT")) std::cerr << sum.FullReport() << std::endl;
   SolveReport rep;
   rep.usable = sum.IsSolutionUsable();
   rep.iterations = static_cast<int>(sum.iterations.size()) - 1;

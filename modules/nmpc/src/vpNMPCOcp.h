@@ -36,7 +36,7 @@ struct OcpSettings {
   double tcMin = 2.0, rMin = 2.0;
   double cHover = 9.81;
   double percDelta = 0.1; //!< smoothing of n_z in the perception term
-  double epsVis = 0.02, epsTtc = 0.1, epsDist = 0.05; //!< widths of the smooth penalties (normalised, m/s, m)
+  double epsVis = 0.02, epsTtc = 0.05, epsDist = 0.01; //!< widths of the smooth penalties (normalised, m/s, m)
   std::vector<Vec3> pRef; //!< p*_k, k = 1..N (index k-1)
   Vec3 vRef = Vec3::Zero(); //!< velocity relative to the target
 };
@@ -74,7 +74,6 @@ public:
   void setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, int maxIterations, double maxTime);
   //! Solve from x0 starting at the current U (warm start done by the caller). Returns the report.
   SolveReport solve(const State &x0);
-  ceres::Solver::Summary lastSummary;
   std::vector<double> &controls() { return m_U; }
   const std::vector<double> &controls() const { return m_U; }
   OcpSettings &settings() { return m_s; }

@@ -82,7 +82,7 @@ public:
 
   // Weights (all >= 0)
   vpColVector weightPosition; //!< \f$ Q_p \f$ diagonal (default (1, 1, 1))
-  vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.5, 0.5, 0.5))
+  vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.2, 0.2, 0.2))
   double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 5)
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
   double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
@@ -90,7 +90,7 @@ public:
   double weightVisibility;    //!< visibility penalty w (default 3e4; the violation is in normalised image units)
   double weightTtc;           //!< TTC penalty w (default 500; violation in m/s)
   double weightDistance;      //!< distance penalty w (default 500; violation in m)
-  double terminalWeight;      //!< factor on the last stage's position and velocity terms (default 5)
+  double terminalWeight;      //!< factor on the last stage's position and velocity terms (default 1)
 
   // Constraints
   vpConstraintType constraint; //!< default CONSTRAINT_TTC
@@ -105,7 +105,7 @@ public:
   double rateZMax;    //!< \f$ |\omega_z| \f$ limit, rad/s (default 2)
 
   // Solver
-  unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 10)
+  unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 5)
   double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
 
   // Outage handling

@@ -1,0 +1,259 @@
+// Behaviour of vpServoNMPC in closed loop against the independent 1 kHz truth plant (nmpcTestPlant.h), and its API
+// contract: bad input, outage replay / propagation, hover timeout, predicted trajectory.
+#include "nmpcClosedLoop.h"
+
+#include <visp3/vs/vpServoException.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace
+{
+vpColVector vec3(double a, double b, double c) { return vpColVector{a, b, c}; }
+bool finite(const vpColVector &u)
+{
+  for (unsigned i = 0; i < u.size(); ++i)
+    if (!std::isfinite(u[i]))
+      return false;
+  return true;
+}
+vpFeatureSphereSO3 featureOf(const nmpcTestPlant &p)
+{
+  vpFeatureSphereSO3 s;
+  s.buildFrom(p.bearing(), p.range());
+  return s;
+}
+} // namespace
+
+TEST(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
+{
+  vpServoNMPC task;
+  nmpcLoopOptions opt; // target 20 m ahead, r* = 2, at rest, 15 s
+  const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
+  EXPECT_EQ(r.nanCommands, 0);
+  EXPECT_LT(r.finalRangeError, 0.05);
+  EXPECT_GT(r.maxSpeed, 4.0);     // aggressive ...
+  EXPECT_LT(r.maxPitchDeg, 35.0); // ... but bounded by the visibility constraint
+  EXPECT_GE(r.inBoundFraction, 0.98);
+  EXPECT_LT(r.overshoot, 0.1);
+}
+
+TEST(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
+{
+  vpServoNMPCConfig cfg;
+  cfg.distanceMin = 3.0;
+  vpServoNMPC task(cfg);
+  nmpcLoopOptions opt;
+  opt.moving = true;
+  opt.rStar = 3.0;
+  opt.duration = 10.0;
+  const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
+  EXPECT_EQ(r.nanCommands, 0);
+  EXPECT_GE(r.inBoundFraction, 0.98);
+  EXPECT_GT(r.maxRollDeg, 20.0); // the S path needs banking
+  double worst = 0;
+  for (size_t i = r.rangeHistory.size() / 2; i < r.rangeHistory.size(); ++i)
+    worst = std::max(worst, std::abs(r.rangeHistory[i] - 3.0));
+  EXPECT_LT(worst, 1.0);
+}
+
+TEST(ServoNMPC, VisibilityConstraintKeepsTheTargetInTheBound)
+{
+  // Without the constraint the 20 m approach pitches the target out of the image bound; with it, it stays inside.
+  vpServoNMPCConfig off;
+  off.visibility = vpServoNMPCConfig::VISIBILITY_OFF;
+  vpServoNMPC taskOff(off);
+  const nmpcLoopResult rOff = nmpcRunClosedLoop(taskOff, nmpcLoopOptions());
+  vpServoNMPC taskOn;
+  const nmpcLoopResult rOn = nmpcRunClosedLoop(taskOn, nmpcLoopOptions());
+  EXPECT_LT(rOff.inBoundFraction, 0.99);
+  EXPECT_GT(rOff.maxPitchDeg, 40.0);
+  EXPECT_GE(rOn.inBoundFraction, 0.99);
+  EXPECT_LT(rOn.maxPitchDeg, rOff.maxPitchDeg);
+}
+
+TEST(ServoNMPC, TimeToCollisionReducesOvershoot)
+{
+  // Shortened approach (12 m) with a light velocity weight: without a range constraint the vehicle overshoots r*.
+  auto run = [](vpServoNMPCConfig::vpConstraintType c) {
+    vpServoNMPCConfig cfg;
+    cfg.constraint = c;
+    cfg.weightVelocity = vpColVector(3, 0.1);
+    vpServoNMPC task(cfg);
+    nmpcLoopOptions opt;
+    opt.startDistance = 12.0;
+    opt.duration = 6.0;
+    return nmpcRunClosedLoop(task, opt);
+  };
+  const nmpcLoopResult none = run(vpServoNMPCConfig::CONSTRAINT_NONE);
+  const nmpcLoopResult ttc = run(vpServoNMPCConfig::CONSTRAINT_TTC);
+  EXPECT_GT(none.overshoot, 0.5);
+  EXPECT_LT(ttc.overshoot, 0.2);
+  EXPECT_LT(ttc.overshoot, 0.25 * none.overshoot);
+}
+
+TEST(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)
+{
+  vpServoNMPC task;
+  nmpcTestPlant plant;
+  plant.v = vec3(2.0, 0.3, 0.0);
+  const vpColVector u = task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  const vpMatrix X = task.getPredictedStates();
+  const vpMatrix U = task.getPredictedInputs();
+  const vpMatrix P = task.getPredictedRelativePositions();
+  ASSERT_EQ(X.getRows(), 21u);
+  ASSERT_EQ(X.getCols(), 12u);
+  ASSERT_EQ(U.getRows(), 20u);
+  ASSERT_EQ(P.getRows(), 21u);
+  for (unsigned j = 0; j < 4; ++j)
+    EXPECT_DOUBLE_EQ(U[0][j], u[j]);
+  EXPECT_NEAR(X[0][11], plant.range(), 1e-9);
+  EXPECT_NEAR(P[0][0], 20.0, 1e-9); // target 20 m ahead of the body origin, same height
+  plant.step(u, 0.05);
+  EXPECT_NEAR(X[1][11], plant.range(), 1e-3);
+  for (unsigned j = 0; j < 3; ++j)
+    EXPECT_NEAR(X[1][j], plant.v[j], 1e-3);
+  // Feature quaternion of stage 1 has the true bearing.
+  const vpSphereSO3 q1(vpQuaternionVector(X[1][7], X[1][8], X[1][9], X[1][10]));
+  const vpColVector n = q1.bearing(), nt = plant.bearing();
+  EXPECT_NEAR((n - nt).frobeniusNorm(), 0, 1e-4);
+  // Commands respect the documented limits.
+  for (unsigned k = 0; k < U.getRows(); ++k) {
+    EXPECT_GE(U[k][0], 2.0);
+    EXPECT_LE(U[k][0], 20.0);
+    EXPECT_LE(std::abs(U[k][1]), 6.0);
+    EXPECT_LE(std::abs(U[k][2]), 6.0);
+    EXPECT_LE(std::abs(U[k][3]), 2.0);
+  }
+}
+
+TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
+{
+  // Two tasks see the same valid measurements; one also gets invalid calls in between. Their outputs must agree.
+  vpServoNMPC clean, abused;
+  nmpcTestPlant plant;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 6; ++i) {
+    const vpFeatureSphereSO3 s = featureOf(plant);
+    EXPECT_THROW(abused.computeControlLaw(s, -1.0, plant.v, plant.q()), vpServoException);
+    EXPECT_THROW(abused.computeControlLaw(s, nan, plant.v, plant.q()), vpServoException);
+    EXPECT_THROW(abused.computeControlLaw(s, vec3(nan, 0, 0), plant.q()), vpServoException);
+    EXPECT_THROW(abused.computeControlLaw(s, vpColVector(2, 0.0), plant.q()), vpServoException);
+    EXPECT_THROW(abused.computeControlLaw(s, plant.v, vpQuaternionVector(0, 0, 0, 2)), vpServoException);
+    EXPECT_THROW(abused.computeControlLawFromBearing(vec3(0, 0, 0), 5.0, plant.v, plant.q()), vpServoException);
+    EXPECT_THROW(abused.computeControlLawFromBearing(vec3(0, 0, 1), std::numeric_limits<double>::infinity(),
+                                                     plant.v, plant.q()),
+                 vpServoException);
+    EXPECT_THROW(abused.setHorizon(0, 0.05), vpServoException);
+    EXPECT_THROW(abused.setHorizon(20, 0.0), vpServoException);
+    EXPECT_THROW(abused.setHorizon(20, -0.05), vpServoException);
+    EXPECT_THROW(abused.setLimits(10.0, 5.0, 6.0, 2.0), vpServoException);
+    EXPECT_THROW(abused.setWeights(vec3(1, -1, 1), vec3(1, 1, 1), 1, 1, 1, vec3(1, 1, 1)), vpServoException);
+    EXPECT_THROW(abused.setPenaltyWeights(-1.0, 1.0, 1.0), vpServoException);
+    EXPECT_THROW(abused.setImageBound(500, 100, 72, 408), vpServoException);
+    EXPECT_THROW(abused.setDesiredRelativePosition(vec3(nan, 0, 0)), vpServoException);
+    EXPECT_THROW(abused.setDesiredRelativePositionHorizon(vpMatrix(5, 3)), vpServoException);
+    EXPECT_THROW(abused.setTargetVelocity(vpColVector(3, nan)), vpServoException);
+    vpServoNMPCConfig bad;
+    bad.thrustMin = 30.0;
+    EXPECT_THROW(vpServoNMPC{bad}, vpServoException);
+    EXPECT_THROW(abused.setConfig(bad), vpServoException);
+
+    const vpColVector a = clean.computeControlLaw(s, plant.v, plant.q());
+    const vpColVector b = abused.computeControlLaw(s, plant.v, plant.q());
+    ASSERT_TRUE(finite(b));
+    for (unsigned j = 0; j < 4; ++j)
+      EXPECT_DOUBLE_EQ(a[j], b[j]) << "step " << i;
+    plant.step(a, 0.05);
+  }
+  EXPECT_EQ(abused.getConfig().horizon, 20u);
+}
+
+TEST(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
+{
+  vpServoNMPCConfig cfg;
+  cfg.outageMode = vpServoNMPCConfig::OUTAGE_REPLAY;
+  cfg.outageTimeout = 0.2; // 4 steps
+  vpServoNMPC task(cfg);
+  nmpcTestPlant plant;
+  const vpColVector u0 = task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  const vpMatrix plan = task.getPredictedInputs();
+  plant.step(u0, 0.05);
+  for (unsigned k = 1; k <= 4; ++k) {
+    const vpColVector u = task.computeControlLaw(plant.v, plant.q());
+    EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_REPLAY);
+    for (unsigned j = 0; j < 4; ++j)
+      EXPECT_DOUBLE_EQ(u[j], plan[k][j]) << "replayed stage " << k;
+    plant.step(u, 0.05);
+  }
+  // Past the timeout: safe hover, thrust compensating the tilt, levelling rates, no yaw rate.
+  const vpColVector h = task.computeControlLaw(plant.v, plant.q());
+  EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
+  EXPECT_GT(task.getLastSolveSummary().outageDuration, 0.2);
+  const double cosTilt = plant.R[2][2];
+  EXPECT_NEAR(h[0], 9.81 / std::max(cosTilt, 0.5), 1e-9);
+  EXPECT_DOUBLE_EQ(h[3], 0.0);
+  // Levelling: flying the hover command for 2 s brings the vehicle back level.
+  vpColVector uh = h;
+  for (int i = 0; i < 40; ++i) {
+    plant.step(uh, 0.05);
+    uh = task.computeControlLaw(plant.v, plant.q());
+  }
+  EXPECT_GT(plant.R[2][2], std::cos(vpMath::rad(2.0)));
+  // A new measurement resumes solving.
+  task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  EXPECT_NE(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
+}
+
+TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
+{
+  // Drop 0.5 s of measurements in the middle of the approach: the propagated feature must stay close to the truth,
+  // and the flight must still converge.
+  vpServoNMPC task; // OUTAGE_PROPAGATE, 1 s timeout
+  nmpcTestPlant plant;
+  double worstRange = 0, worstBearing = 0;
+  for (int i = 0; i < 300; ++i) {
+    const bool dropped = i >= 30 && i < 40;
+    const vpColVector u =
+        dropped ? task.computeControlLaw(plant.v, plant.q()) : task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+    ASSERT_TRUE(finite(u));
+    if (dropped) {
+      EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED);
+      const vpMatrix X = task.getPredictedStates();
+      worstRange = std::max(worstRange, std::abs(X[0][11] - plant.range()));
+      const vpSphereSO3 q0(vpQuaternionVector(X[0][7], X[0][8], X[0][9], X[0][10]));
+      worstBearing = std::max(worstBearing, (q0.bearing() - plant.bearing()).frobeniusNorm());
+    }
+    plant.step(u, 0.05);
+  }
+  EXPECT_LT(worstRange, 0.05);
+  EXPECT_LT(worstBearing, 0.01);
+  EXPECT_NEAR(plant.range(), 1.9, 0.05); // default p* = (2, 0, 0) from the body origin, camera 0.1 m ahead
+}
+
+TEST(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
+{
+  vpServoNMPC task;
+  nmpcTestPlant plant;
+  plant.pT = vec3(5.0, 0.0, 1.0);
+  // Reference moving from 5 m to 3 m over the horizon: the plan must end closer than with the constant 5 m.
+  vpMatrix ref(20, 3, 0.0);
+  for (unsigned k = 0; k < 20; ++k)
+    ref[k][0] = 5.0 - 2.0 * (k + 1) / 20.0;
+  task.setDesiredRelativePositionHorizon(ref);
+  task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  const double endRamp = task.getPredictedRelativePositions()[20][0];
+  vpServoNMPC still;
+  still.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
+  still.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  const double endStill = still.getPredictedRelativePositions()[20][0];
+  EXPECT_LT(endRamp, endStill - 0.5);
+  // A target receding at 2 m/s is predicted to recede: the zero-input prediction grows the range.
+  vpServoNMPC follow;
+  follow.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
+  follow.setTargetVelocity(vec3(2.0, 0.0, 0.0));
+  follow.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  EXPECT_GT(follow.getPredictedStates()[20][3 + 8], 5.0); // range column 11
+}
