@@ -17,3 +17,11 @@ if(TARGET visp_rendering AND TARGET visp_quadrotor)
     target_compile_definitions(tutorial-apriltag-record-sequence PRIVATE VISPNMPC_HAVE_NMPC)
   endif()
 endif()
+if(TARGET visp_rendering)
+  vispnmpc_add_program(tutorial-ibvs-sphere-so3-apriltag-recorded tutorial-ibvs-sphere-so3-apriltag-recorded.cpp
+    LIBS visp_rendering)
+endif()
+if(TARGET visp_rendering AND TARGET visp_nmpc)
+  vispnmpc_add_program(tutorial-nmpc-apriltag-recorded tutorial-nmpc-apriltag-recorded.cpp
+    LIBS visp_rendering visp_nmpc)
+endif()

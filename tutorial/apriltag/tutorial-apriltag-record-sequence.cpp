@@ -294,7 +294,10 @@ int main(int argc, char **argv)
        << ",\n  \"tag_family\": \"36h11\",\n  \"tag_id\": 0,\n  \"tag_size\": " << num(tagSize)
        << ",\n  \"background\": \"" << (meas.getRenderer().usesGeneratedBackground() ? "generated" : "image")
        << "\",\n  \"target_size\": " << num(meas.getRenderer().getTargetSize())
-       << ",\n  \"r_star\": " << num(sc.get("r_star")) << ",\n  \"bMc\": [";
+       << ",\n  \"r_star\": " << num(sc.get("r_star")) << ",\n  \"image_bound\": ["
+       << num(cam.get_u0() - 0.5 * sc.get("bound_w") * k) << ", " << num(cam.get_u0() + 0.5 * sc.get("bound_w") * k)
+       << ", " << num(cam.get_v0() - 0.5 * sc.get("bound_h") * k) << ", "
+       << num(cam.get_v0() + 0.5 * sc.get("bound_h") * k) << "],\n  \"bMc\": [";
     for (unsigned int i = 0; i < 4; ++i)
       for (unsigned int j = 0; j < 4; ++j)
         js << num(bMc[i][j]) << (i == 3 && j == 3 ? "" : ", ");

@@ -1,0 +1,166 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+// Shared by the two recorded-sequence tutorials: command line, annotated frames, display and summary helpers.
+#ifndef APRILTAG_RECORDED_COMMON_H
+#define APRILTAG_RECORDED_COMMON_H
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpImageConvert.h>
+#include <visp3/core/vpImageDraw.h>
+#include <visp3/core/vpIoTools.h>
+#include <visp3/core/vpRect.h>
+#include <visp3/gui/vpDisplayX.h>
+#include <visp3/io/vpImageIo.h>
+
+#include <visp3/rendering/vpAprilTagDetection.h>
+
+namespace apriltag_recorded {
+struct Options
+{
+  std::string input, out;
+  int maxFrames = -1;
+  bool display = false;
+  int saveFrames = 4; // annotated frames written headless, evenly spaced
+};
+
+inline double parseNumber(const std::string &opt, const std::string &value)
+{
+  char *end = nullptr;
+  const double x = std::strtod(value.c_str(), &end);
+  if (end == value.c_str() || *end != '\0' || !std::isfinite(x))
+    throw vpException(vpException::badValue, "option %s expects a finite number, got \"%s\"", opt.c_str(),
+                      value.c_str());
+  return x;
+}
+
+// Parses the common options; returns false when -h was given. \e extra handles program-specific options (returns
+// true if it consumed the option and its value).
+template <typename Extra> bool parse(int argc, char **argv, Options &o, void (*usage)(const char *), Extra extra)
+{
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      usage(argv[0]);
+      return false;
+    }
+    if (a == "--display") {
+      o.display = true;
+      continue;
+    }
+    if (i + 1 >= argc)
+      throw vpException(vpException::badValue, "option %s needs a value (see -h)", a.c_str());
+    const std::string val = argv[++i];
+    if (a == "--input")
+      o.input = val;
+    else if (a == "--out")
+      o.out = val;
+    else if (a == "--max-frames")
+      o.maxFrames = static_cast<int>(parseNumber(a, val));
+    else if (a == "--save-frames")
+      o.saveFrames = static_cast<int>(parseNumber(a, val));
+    else if (!extra(a, val))
+      throw vpException(vpException::badValue, "unknown option %s (see -h)", a.c_str());
+  }
+  if (o.input.empty() || o.out.empty())
+    throw vpException(vpException::badValue, "--input DIR and --out DIR are required (see -h)");
+  if (!vpIoTools::checkDirectory(o.input))
+    throw vpException(vpException::ioError, "input directory \"%s\" does not exist", o.input.c_str());
+  return true;
+}
+
+inline double median(std::vector<double> v)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+inline std::string num(double x)
+{
+  if (!std::isfinite(x))
+    return "nan";
+  std::ostringstream os;
+  os << std::setprecision(9) << x;
+  return os.str();
+}
+
+// Colour overlay: image bound (yellow), true target (blue cross), detected tag outline and centre (green), and a
+// predicted feature path (red) when given.
+inline void annotate(const vpImage<unsigned char> &I, vpImage<vpRGBa> &C, const vpRect &bound, bool detected,
+                     const vpAprilTagDetection &d, double trueU, double trueV,
+                     const std::vector<vpImagePoint> &predicted)
+{
+  vpImageConvert::convert(I, C);
+  vpImageDraw::drawRectangle(C, bound, vpColor::yellow, false, 1);
+  if (std::isfinite(trueU) && std::isfinite(trueV))
+    vpImageDraw::drawCross(C, vpImagePoint(trueV, trueU), 9, vpColor::blue, 1);
+  if (detected) {
+    vpImageDraw::drawPolygon(C, d.corners, vpColor::green, 1, true);
+    vpImageDraw::drawCross(C, d.centre, 13, vpColor::green, 1);
+  }
+  for (size_t i = 1; i < predicted.size(); ++i)
+    vpImageDraw::drawLine(C, predicted[i - 1], predicted[i], vpColor::red, 1);
+}
+
+// Optional vpDisplayX window; --display without X11 support or without an X server is a clear error.
+class Viewer
+{
+public:
+  void open(vpImage<vpRGBa> &C, bool enabled)
+  {
+    if (!enabled)
+      return;
+#if defined(VISP_HAVE_X11)
+    m_display = std::make_unique<vpDisplayX>(C, 0, 0, "AprilTag sequence");
+#else
+    (void)C;
+    throw vpException(vpException::fatalError, "--display needs ViSP built with X11");
+#endif
+  }
+  void show(const vpImage<vpRGBa> &C)
+  {
+#if defined(VISP_HAVE_X11)
+    if (m_display) {
+      vpDisplay::display(C);
+      vpDisplay::flush(C);
+    }
+#else
+    (void)C;
+#endif
+  }
+
+private:
+#if defined(VISP_HAVE_X11)
+  std::unique_ptr<vpDisplayX> m_display;
+#endif
+};
+
+inline bool isSavedFrame(int k, int nFrames, int nSave)
+{
+  if (nSave <= 0 || nFrames <= 0)
+    return false;
+  for (int i = 0; i < nSave; ++i)
+    if (k == (i * (nFrames - 1)) / std::max(1, nSave - 1))
+      return true;
+  return false;
+}
+} // namespace apriltag_recorded
+
+#endif

@@ -1,0 +1,137 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+//! \example tutorial-ibvs-sphere-so3-apriltag-recorded.cpp
+//! Classical IBVS with vpFeatureSphereSO3 on a recorded AprilTag sequence: per frame, detect the tag, build the
+//! spherical feature (tag centre bearing, range from the tag pose) and compute the camera velocity with vpServo
+//! (eye-in-hand, current interaction matrix, desired feature = tag on the optical axis at r*). The velocity is what
+//! a velocity-controlled camera would be sent; the recorded vehicle does not follow it (open loop on the recording),
+//! which is the point: the same images for every controller.
+#include "apriltag-recorded-common.h"
+
+#include <chrono>
+
+#include <visp3/io/vpVideoReader.h>
+#include <visp3/vs/vpServo.h>
+
+#include <visp3/rendering/vpAprilTagFeatureDetector.h>
+#include <visp3/rendering/vpAprilTagSequence.h>
+
+namespace {
+void usage(const char *name)
+{
+  std::cout << "Usage: " << name
+            << " --input DIR --out DIR [--lambda L] [--max-frames N] [--save-frames N] [--display] [-h]\n"
+               "\n"
+               "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
+               "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and runs\n"
+               "vpServo (EYEINHAND_CAMERA, CURRENT interaction matrix) towards the tag on the optical axis at r*.\n"
+               "Writes OUT/commands.csv (one row per frame: camera velocity, zero on an outage), OUT/summary.json\n"
+               "(frames, detections, detection_rate, nan_commands, detect_ms_median) and, headless, a few annotated\n"
+               "frames OUT/annotated_%06d.png (yellow: image bound, green: detection, blue: true target).\n"
+               "\n"
+               "  --lambda L        vpServo gain (default 0.5)\n"
+               "  --max-frames N    stop after N frames\n"
+               "  --save-frames N   annotated frames to write (default 4)\n"
+               "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  using namespace apriltag_recorded;
+  try {
+    Options o;
+    double lambda = 0.5;
+    if (!parse(argc, argv, o, usage, [&](const std::string &a, const std::string &v) {
+          if (a != "--lambda")
+            return false;
+          lambda = parseNumber(a, v);
+          return true;
+        }))
+      return EXIT_SUCCESS;
+    if (!(lambda > 0.0))
+      throw vpException(vpException::badValue, "--lambda must be > 0");
+
+    const vpAprilTagSequence seq(o.input);
+    vpIoTools::makeDirectory(o.out);
+    vpVideoReader reader;
+    reader.setFileName(seq.getFramePattern());
+    reader.setFirstFrameIndex(0);
+    vpImage<unsigned char> I;
+    reader.open(I);
+    const int nFrames = o.maxFrames > 0 ? std::min<int>(o.maxFrames, seq.getNbFrames()) : seq.getNbFrames();
+
+    vpAprilTagFeatureDetector detector(seq.getCameraParameters(), seq.getTagSize(), seq.getFamily());
+    vpFeatureSphereSO3 s, sStar;
+    sStar.buildFrom(vpColVector({0.0, 0.0, 1.0}), seq.getRStar());
+    vpServo task;
+    task.setServo(vpServo::EYEINHAND_CAMERA);
+    task.setInteractionMatrixType(vpServo::CURRENT);
+    task.setLambda(lambda);
+    task.addFeature(s, sStar);
+
+    const vpColVector b = seq.getImageBound();
+    const vpRect bound(vpImagePoint(b[2], b[0]), vpImagePoint(b[3], b[1]));
+    vpImage<vpRGBa> C(I.getHeight(), I.getWidth());
+    Viewer viewer;
+    viewer.open(C, o.display);
+
+    std::ofstream csv(vpIoTools::createFilePath(o.out, "commands.csv"));
+    csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms\n";
+    int detections = 0, nanCommands = 0, frames = 0;
+    std::vector<double> detectMs;
+    for (int k = 0; k < nFrames && !reader.end(); ++k) {
+      reader.acquire(I);
+      const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
+      vpAprilTagDetection d;
+      const bool found = detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
+      detectMs.push_back(detector.getLastDetectionTime());
+      vpColVector v(6, 0.0);
+      double errorNorm = std::numeric_limits<double>::quiet_NaN();
+      if (found) {
+        ++detections;
+        detector.buildFeature(d, s);
+        v = task.computeControlLaw();
+        errorNorm = task.getError().frobeniusNorm();
+      }
+      bool finite = true;
+      for (unsigned int i = 0; i < v.size(); ++i)
+        finite = finite && std::isfinite(v[i]);
+      if (!finite)
+        ++nanCommands;
+      ++frames;
+      csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
+          << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN) << "," << num(errorNorm);
+      for (unsigned int i = 0; i < 6; ++i)
+        csv << "," << num(v[i]);
+      csv << "," << num(detectMs.back()) << "\n";
+
+      const bool save = !o.display && isSavedFrame(k, nFrames, o.saveFrames);
+      if (o.display || save) {
+        annotate(I, C, bound, found, d, x.trueU, x.trueV, {});
+        viewer.show(C);
+        if (save) {
+          char name[40];
+          std::snprintf(name, sizeof(name), "annotated_%06d.png", k);
+          vpImageIo::write(C, vpIoTools::createFilePath(o.out, name));
+        }
+      }
+    }
+    const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
+    std::ofstream js(vpIoTools::createFilePath(o.out, "summary.json"));
+    js << "{\n  \"frames\": " << frames << ",\n  \"detections\": " << detections
+       << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
+       << ",\n  \"detect_ms_median\": " << num(median(detectMs)) << "\n}\n";
+    std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
+              << nanCommands << ", detect " << median(detectMs) << " ms (median)" << std::endl;
+    return EXIT_SUCCESS;
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << std::endl;
+    return EXIT_FAILURE;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return EXIT_FAILURE;
+  }
+}

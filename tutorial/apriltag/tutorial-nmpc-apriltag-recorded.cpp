@@ -1,0 +1,162 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+//! \example tutorial-nmpc-apriltag-recorded.cpp
+//! vpServoNMPC on a recorded AprilTag sequence: per frame, detect the tag, build the vpFeatureSphereSO3 (tag centre
+//! bearing, range from the tag pose) and solve the NMPC with the recorded vehicle velocity and attitude (what an
+//! IMU/VIO gives). On a frame without detection the task handles the outage (propagation or replay, then hover).
+//! The recorded vehicle does not follow the commands (open loop on the recording): this exercises detection,
+//! feature building and the solver on real image timing, for every controller on the same images.
+#include "apriltag-recorded-common.h"
+
+#include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/io/vpVideoReader.h>
+
+#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/rendering/vpAprilTagFeatureDetector.h>
+#include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/sphere/vpSphereSO3.h>
+
+namespace {
+void usage(const char *name)
+{
+  std::cout << "Usage: " << name
+            << " --input DIR --out DIR [--horizon N] [--max-frames N] [--save-frames N] [--display] [-h]\n"
+               "\n"
+               "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
+               "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
+               "vpServoNMPC (desired relative position (r*, 0, 0), the sequence's camera, extrinsics and image bound)\n"
+               "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
+               "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
+               "solve_ms_median, detect_ms_median) and, headless, a few annotated frames OUT/annotated_%06d.png\n"
+               "(yellow: image bound, green: detection, blue: true target, red: predicted feature path).\n"
+               "\n"
+               "  --horizon N       NMPC horizon (default: vpServoNMPCConfig's, 20)\n"
+               "  --max-frames N    stop after N frames\n"
+               "  --save-frames N   annotated frames to write (default 4)\n"
+               "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  using namespace apriltag_recorded;
+  try {
+    Options o;
+    int horizon = -1;
+    if (!parse(argc, argv, o, usage, [&](const std::string &a, const std::string &v) {
+          if (a != "--horizon")
+            return false;
+          horizon = static_cast<int>(parseNumber(a, v));
+          return true;
+        }))
+      return EXIT_SUCCESS;
+
+    const vpAprilTagSequence seq(o.input);
+    vpIoTools::makeDirectory(o.out);
+    vpVideoReader reader;
+    reader.setFileName(seq.getFramePattern());
+    reader.setFirstFrameIndex(0);
+    vpImage<unsigned char> I;
+    reader.open(I);
+    const int nFrames = o.maxFrames > 0 ? std::min<int>(o.maxFrames, seq.getNbFrames()) : seq.getNbFrames();
+    const vpCameraParameters &cam = seq.getCameraParameters();
+
+    vpServoNMPCConfig cfg;
+    if (horizon > 0)
+      cfg.horizon = static_cast<unsigned int>(horizon);
+    cfg.dt = seq.getDt();
+    cfg.cam = cam;
+    const vpColVector b = seq.getImageBound();
+    cfg.boundUMin = b[0];
+    cfg.boundUMax = b[1];
+    cfg.boundVMin = b[2];
+    cfg.boundVMax = b[3];
+    const vpHomogeneousMatrix &bMc = seq.get_bMc();
+    cfg.p_BC = vpColVector({bMc[0][3], bMc[1][3], bMc[2][3]});
+    cfg.R_BC = bMc.getRotationMatrix();
+    cfg.desiredRelativePosition = vpColVector({seq.getRStar(), 0.0, 0.0});
+    vpServoNMPC task(cfg); // validates cfg (throws vpServoException)
+
+    vpAprilTagFeatureDetector detector(cam, seq.getTagSize(), seq.getFamily());
+    vpFeatureSphereSO3 s;
+    const vpRect bound(vpImagePoint(b[2], b[0]), vpImagePoint(b[3], b[1]));
+    vpImage<vpRGBa> C(I.getHeight(), I.getWidth());
+    Viewer viewer;
+    viewer.open(C, o.display);
+
+    std::ofstream csv(vpIoTools::createFilePath(o.out, "commands.csv"));
+    csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms\n";
+    int detections = 0, nanCommands = 0, frames = 0;
+    std::vector<double> detectMs, solveMs;
+    for (int k = 0; k < nFrames && !reader.end(); ++k) {
+      reader.acquire(I);
+      const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
+      vpAprilTagDetection d;
+      const bool found = detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
+      detectMs.push_back(detector.getLastDetectionTime());
+      const auto t0 = std::chrono::steady_clock::now();
+      vpColVector u;
+      if (found) {
+        ++detections;
+        detector.buildFeature(d, s);
+        u = task.computeControlLaw(s, x.v_W, x.q_WB);
+      } else {
+        u = task.computeControlLaw(x.v_W, x.q_WB);
+      }
+      solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      bool finite = u.size() == 4;
+      for (unsigned int i = 0; finite && i < u.size(); ++i)
+        finite = std::isfinite(u[i]);
+      if (!finite)
+        ++nanCommands;
+      ++frames;
+      const vpServoNMPCSummary &sum = task.getLastSolveSummary();
+      csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
+          << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN);
+      for (unsigned int i = 0; i < 4; ++i)
+        csv << "," << num(i < u.size() ? u[i] : NAN);
+      csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveMs.back()) << ","
+          << num(detectMs.back()) << "\n";
+
+      const bool save = !o.display && isSavedFrame(k, nFrames, o.saveFrames);
+      if (o.display || save) {
+        // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
+        std::vector<vpImagePoint> path;
+        const vpMatrix X = task.getPredictedStates();
+        for (unsigned int i = 0; i < X.getRows(); ++i) {
+          const vpColVector n = vpSphereSO3(vpQuaternionVector(X[i][7], X[i][8], X[i][9], X[i][10])).bearing();
+          if (n[2] > 1e-3) {
+            double pu = 0.0, pv = 0.0;
+            vpMeterPixelConversion::convertPoint(cam, n[0] / n[2], n[1] / n[2], pu, pv);
+            path.emplace_back(pv, pu);
+          }
+        }
+        annotate(I, C, bound, found, d, x.trueU, x.trueV, path);
+        viewer.show(C);
+        if (save) {
+          char name[40];
+          std::snprintf(name, sizeof(name), "annotated_%06d.png", k);
+          vpImageIo::write(C, vpIoTools::createFilePath(o.out, name));
+        }
+      }
+    }
+    const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
+    std::ofstream js(vpIoTools::createFilePath(o.out, "summary.json"));
+    js << "{\n  \"frames\": " << frames << ",\n  \"detections\": " << detections
+       << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
+       << ",\n  \"solve_ms_median\": " << num(median(solveMs)) << ",\n  \"detect_ms_median\": " << num(median(detectMs))
+       << "\n}\n";
+    std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
+              << nanCommands << ", solve " << median(solveMs) << " ms, detect " << median(detectMs) << " ms (medians)"
+              << std::endl;
+    return EXIT_SUCCESS;
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << std::endl;
+    return EXIT_FAILURE;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return EXIT_FAILURE;
+  }
+}
