@@ -2,3 +2,33 @@
 if(TARGET visp_rendering)
   vispnmpc_add_gtest(test_rendering testAprilTagRendering.cpp LIBS visp_rendering)
 endif()
+
+# The recorded-sequence tutorials on the committed data (first 40 frames). Measured detection rates over those
+# frames: gate 35/40 (the tag fills the image at the closest approach), fast-pass 28/40 (the tag leaves the image
+# under 40 deg roll/pitch: true outages). The thresholds (0.8, 0.6) guard against detection regressions.
+foreach(_prog tutorial-ibvs-sphere-so3-apriltag-recorded tutorial-nmpc-apriltag-recorded)
+  if(TARGET ${_prog})
+    foreach(_seq gate fast-pass)
+      if(_seq STREQUAL "gate")
+        set(_rate 0.8)
+      else()
+        set(_rate 0.6)
+      endif()
+      add_test(NAME ${_prog}-${_seq}
+        COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${_prog}> -DINPUT=${PROJECT_SOURCE_DIR}/data/${_seq}
+          -DOUT=${CMAKE_BINARY_DIR}/test-output/${_prog}-${_seq} -DMAX_FRAMES=40 -DMIN_DETECTION_RATE=${_rate}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/runRecordedTutorial.cmake)
+      set_tests_properties(${_prog}-${_seq} PROPERTIES TIMEOUT 120)
+    endforeach()
+  endif()
+endforeach()
+if(TARGET tutorial-apriltag-sphere-feature)
+  # One rendered-free check on ViSP's own AprilTag test image: 36h11 tags found, one JSON line each.
+  add_test(NAME tutorial-apriltag-sphere-feature-visp-image
+    COMMAND tutorial-apriltag-sphere-feature --image /usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
+      --tag-size 0.053 --fx 615.1674805 --fy 615.1675415 --u0 312.1889954 --v0 243.4373779 --family 36h11)
+  set_tests_properties(tutorial-apriltag-sphere-feature-visp-image PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\{\"id\": [0-9]+, \"u\": [-0-9.e]+, \"v\": [-0-9.e]+, \"bearing\": \\[")
+  add_test(NAME tutorial-apriltag-sphere-feature-bad-args COMMAND tutorial-apriltag-sphere-feature --tag-size -1)
+  set_tests_properties(tutorial-apriltag-sphere-feature-bad-args PROPERTIES WILL_FAIL TRUE)
+endif()
