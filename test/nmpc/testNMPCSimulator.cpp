@@ -1,0 +1,76 @@
+// vpServoNMPC against helper B's truth simulator (vpQuadrotorSimulator: rate PID, actuator lags, drag): the model's
+// short-horizon prediction drifts only a little from the truth, and the closed loop still converges.
+#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/quadrotor/vpQuadrotorSimulator.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace
+{
+const vpRotationMatrix R_BC{0, 0, 1, -1, 0, 0, 0, -1, 0};
+const vpColVector p_BC{0.1, 0.0, 0.0};
+
+vpColVector cameraPoint(const vpQuadrotorState &x, const vpColVector &pT)
+{
+  return R_BC.t() * (x.wRb().t() * (pT - x.p_W) - p_BC);
+}
+vpFeatureSphereSO3 feature(const vpQuadrotorState &x, const vpColVector &pT)
+{
+  const vpColVector c = cameraPoint(x, pT);
+  vpFeatureSphereSO3 s;
+  const double r = c.frobeniusNorm();
+  s.buildFrom(c / r, r);
+  return s;
+}
+} // namespace
+
+TEST(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
+{
+  const vpColVector pT{12.0, 1.0, 1.5};
+  vpQuadrotorSimulator sim;
+  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
+  vpServoNMPC task;
+  task.setDesiredRelativePosition(vpColVector{4.0, 0.0, 0.0});
+  // Bring the vehicle into motion first, then compare the plan's prediction with the simulator fed the same plan.
+  for (int i = 0; i < 20; ++i)
+    sim.step(task.computeControlLaw(feature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB), 0.05);
+  task.computeControlLaw(feature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB);
+  const vpMatrix X = task.getPredictedStates();
+  const vpMatrix U = task.getPredictedInputs();
+  double worstV = 0, worstR = 0, worstBearingDeg = 0;
+  for (unsigned k = 0; k < 10; ++k) {
+    sim.step(U.getRow(k).t(), 0.05);
+    const vpQuadrotorState x = sim.getState();
+    for (unsigned j = 0; j < 3; ++j)
+      worstV = std::max(worstV, std::abs(X[k + 1][j] - x.v_W[j]));
+    const vpColVector c = cameraPoint(x, pT);
+    worstR = std::max(worstR, std::abs(X[k + 1][11] - c.frobeniusNorm()));
+    const vpColVector n = vpSphereSO3(vpQuaternionVector(X[k + 1][7], X[k + 1][8], X[k + 1][9], X[k + 1][10])).bearing();
+    worstBearingDeg = std::max(worstBearingDeg, vpMath::deg(std::acos(std::min(1.0, vpColVector::dotProd(n, c / c.frobeniusNorm())))));
+  }
+  // The simulator adds rate tracking, thrust lag and drag the model ignores: bounded, small drift.
+  EXPECT_LT(worstV, 0.5);
+  EXPECT_LT(worstR, 0.2);
+  EXPECT_LT(worstBearingDeg, 5.0);
+}
+
+TEST(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
+{
+  const vpColVector pT{20.0, 0.0, 1.0};
+  vpQuadrotorSimulator sim;
+  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
+  vpServoNMPC task;
+  task.setDesiredRelativePosition(vpColVector{2.1, 0.0, 0.0}); // camera range 2 m
+  double r = 0;
+  for (int i = 0; i < 300; ++i) {
+    const vpQuadrotorState x = sim.getState();
+    const vpColVector u = task.computeControlLaw(feature(x, pT), x.v_W, x.q_WB);
+    for (unsigned j = 0; j < 4; ++j)
+      ASSERT_TRUE(std::isfinite(u[j]));
+    sim.step(u, 0.05);
+    r = cameraPoint(sim.getState(), pT).frobeniusNorm();
+  }
+  EXPECT_NEAR(r, 2.0, 0.1);
+}
