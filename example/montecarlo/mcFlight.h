@@ -1,0 +1,66 @@
+/*
+ * One randomised Monte-Carlo flight: sampled parameters, closed loop with model mismatch, per-run metrics.
+ * GPL-2.0-or-later.
+ */
+#ifndef MC_FLIGHT_H
+#define MC_FLIGHT_H
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+/*!
+  \brief Parameters of one randomised flight, all drawn from a generator seeded by (seed, run index) only, so that
+  a run is reproducible and independent of the thread that flies it.
+
+  Ranges (issue 7): scenario uniform in {stationary, moving, gate}; start position offset U(-0.5, 0.5) m per axis
+  (z: U(-0.3, 0.3)), yaw U(-10, 10) deg, start velocity U(-0.5, 0.5) m/s per horizontal axis and U(-0.3, 0.3) m/s
+  vertically; target path parameters per scenario (see sample()); pixel noise sigma U(0, 2) px, relative range
+  noise sigma U(0, 0.1), dropout fraction U(0, 0.3) with bursts of 1 .. 10 steps (<= 0.5 s at 20 Hz), latency
+  0 .. 2 steps; truth-model mismatch: mass U(0.9, 1.1) x nominal, thrust constant U(0.95, 1.05) x nominal (the
+  commanded mass-normalised thrust reaches the vehicle scaled by k_T / (m / m_0)), drag U(0.5, 2) x nominal.
+*/
+struct mcRunParameters {
+  int index = 0;
+  std::string scenario = "stationary";
+  unsigned int cameraSeed = 1;
+  double startDx = 0, startDy = 0, startDz = 0, startYawDeg = 0;
+  double startVx = 0, startVy = 0, startVz = 0;
+  double targetX = 0, targetY = 0, targetZ = 0, targetSpeed = 0, targetAmplitude = 0, targetPeriod = 0;
+  double pixelNoise = 0, rangeNoise = 0, dropout = 0;
+  unsigned int dropoutBurst = 1, latencySteps = 0;
+  double massScale = 1, thrustConstantScale = 1, dragScale = 1;
+  double duration = 0; //!< flight duration [s] (scenario default unless overridden)
+  bool shareTargetVelocity = true; //!< moving targets: the observation carries the true target velocity
+
+  //! Effective gain between the commanded and the applied mass-normalised thrust.
+  double thrustGain() const { return thrustConstantScale / massScale; }
+  //! Draws the parameters of run \e index of a campaign seeded with \e seed; \e duration > 0 overrides.
+  static mcRunParameters sample(std::uint64_t seed, int index, double duration);
+  //! CSV column names matching csvValues().
+  static std::vector<std::string> csvColumns();
+  std::vector<std::string> csvValues() const;
+};
+
+//! Outcome of one flight.
+struct mcRunResult {
+  bool crashed = false;     //!< an exception escaped the flight
+  std::string error;        //!< its message
+  int steps = 0;
+  int nanCommands = 0;      //!< non-finite commands (replaced by hover in the simulation)
+  int controllerExceptions = 0; //!< vpException thrown by computeCommand (replaced by hover)
+  int solveFailures = 0;    //!< steps with lastSolveOk() false (includes dropouts)
+  double visibleFraction = 0, inBoundFraction = 0, finalRangeError = 0, minRange = 0;
+  double maxSpeed = 0, maxRollDeg = 0, maxPitchDeg = 0, overshoot = 0;
+  double wallSeconds = 0;
+  std::vector<double> solveMs; //!< wall time of every computeCommand() call
+  bool success() const;        //!< visible >= 99 % of the steps and final range error <= 0.3 m
+  bool collision() const;      //!< true camera-to-target range < 0.3 m at some step
+  static std::vector<std::string> csvColumns();
+  std::vector<std::string> csvValues() const;
+};
+
+//! Flies one run with controller "ibvs" or "nmpc". Never throws: failures are reported in the result.
+mcRunResult mcFly(const mcRunParameters &p, const std::string &controller);
+
+#endif

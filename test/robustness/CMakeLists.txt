@@ -1,0 +1,15 @@
+# Robustness (issue 7): failure behaviour of the feature and the NMPC task, and a short Monte-Carlo smoke run.
+if(TARGET visp_nmpc AND TARGET visp_sphere)
+  vispnmpc_add_gtest(testRobustness testNMPCOutage.cpp testNMPCSolverTrouble.cpp testBadInputWalk.cpp
+    LIBS visp_nmpc visp_sphere ${VISP_LIBRARIES})
+endif()
+
+if(TARGET nmpc-montecarlo)
+  # 4 short runs per controller, twice (1 and 2 threads): no crash, no NaN, identical runs.csv up to timing columns.
+  foreach(_c ibvs nmpc)
+    add_test(NAME montecarlo_${_c}_smoke
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nmpc-montecarlo> -DCONTROLLER=${_c}
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_${_c} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_montecarlo.cmake)
+    set_tests_properties(montecarlo_${_c}_smoke PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
