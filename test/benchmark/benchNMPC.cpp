@@ -2,7 +2,8 @@
 // (stationary and moving scenarios of DESIGN.md section 6, flown against the 1 kHz truth plant of test/nmpc), for
 // N = 10, 20, 40, single thread. Each benchmark flies the scenario `kFlights` times and pools the per-step times;
 // the reported time is the median step, counters give p99, mean, max, mean Ceres iterations and where the time
-// went (Ceres preprocessor, Jacobian evaluations incl. Ceres' own passes, linear solver), all in ms.
+// went (Ceres preprocessor, Jacobian evaluations incl. Ceres' own passes, linear solver), all in ms. cpu_* are the
+// same statistics in thread CPU time, which the other processes sharing the machine do not inflate.
 #include "nmpcClosedLoop.h"
 
 #include <benchmark/benchmark.h>
@@ -11,8 +12,7 @@
 #include <numeric>
 #include <vector>
 
-namespace
-{
+namespace {
 constexpr int kFlights = 3;
 
 double quantile(std::vector<double> v, double q)
@@ -21,15 +21,19 @@ double quantile(std::vector<double> v, double q)
   const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
   return v[i];
 }
-double mean(const std::vector<double> &v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
+double mean(const std::vector<double> &v)
+{
+  return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+}
 
 void BM_NMPC(benchmark::State &state, bool moving)
 {
   const unsigned N = static_cast<unsigned>(state.range(0));
-  std::vector<double> ms, pre, jac, lin;
+  std::vector<double> ms, cpu, pre, jac, lin;
   std::vector<double> iters;
   for (auto _ : state) {
     ms.clear();
+    cpu.clear();
     for (int f = 0; f < kFlights; ++f) {
       vpServoNMPCConfig cfg;
       cfg.horizon = N;
@@ -43,6 +47,7 @@ void BM_NMPC(benchmark::State &state, bool moving)
       vpServoNMPC task(cfg);
       const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
       ms.insert(ms.end(), r.solveMs.begin(), r.solveMs.end());
+      cpu.insert(cpu.end(), r.cpuMs.begin(), r.cpuMs.end());
       pre.insert(pre.end(), r.preMs.begin(), r.preMs.end());
       jac.insert(jac.end(), r.jacMs.begin(), r.jacMs.end());
       lin.insert(lin.end(), r.linMs.begin(), r.linMs.end());
@@ -57,6 +62,8 @@ void BM_NMPC(benchmark::State &state, bool moving)
   state.counters["p99_ms"] = quantile(ms, 0.99);
   state.counters["mean_ms"] = mean(ms);
   state.counters["max_ms"] = *std::max_element(ms.begin(), ms.end());
+  state.counters["cpu_median_ms"] = quantile(cpu, 0.5);
+  state.counters["cpu_p99_ms"] = quantile(cpu, 0.99);
   state.counters["iters"] = mean(iters);
   state.counters["pre_ms"] = mean(pre);
   state.counters["jac_ms"] = mean(jac);
@@ -66,8 +73,18 @@ void BM_NMPC(benchmark::State &state, bool moving)
 } // namespace
 
 BENCHMARK_CAPTURE(BM_NMPC, stationary, false)
-    ->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_NMPC, moving, true)
-    ->Arg(10)->Arg(20)->Arg(40)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -9,23 +9,27 @@
 #include <visp3/nmpc/vpServoNMPC.h>
 
 #include <chrono>
+#include <ctime>
 #include <vector>
 
-struct nmpcLoopResult {
+struct nmpcLoopResult
+{
   double maxPitchDeg = 0, maxRollDeg = 0, maxSpeed = 0, overshoot = 0, inBoundFraction = 0, finalRangeError = 0;
   double minRange = 1e9;
   int nanCommands = 0, steps = 0, fallbacks = 0;
-  std::vector<double> solveMs, rangeHistory, pitchHistory, speedHistory, inBoundHistory, thrustHistory, ceresMs, preMs, jacMs, resMs, linMs, cost;
+  std::vector<double> solveMs, cpuMs, rangeHistory, pitchHistory, speedHistory, inBoundHistory, thrustHistory, ceresMs,
+      preMs, jacMs, resMs, linMs, cost;
   std::vector<int> iterations;
 };
 
-struct nmpcLoopOptions {
+struct nmpcLoopOptions
+{
   double duration = 15.0;
   double rStar = 2.0;
   bool moving = false;
-  bool giveTargetVelocity = true; // feed the true target velocity as the estimate (moving scenario)
-  double startDistance = 20.0;    // stationary: target this far ahead
-  double startSpeed = 0.0;        // stationary: initial forward speed (shortened approach)
+  bool giveTargetVelocity = true;        // feed the true target velocity as the estimate (moving scenario)
+  double startDistance = 20.0;           // stationary: target this far ahead
+  double startSpeed = 0.0;               // stationary: initial forward speed (shortened approach)
   int outageStart = -1, outageSteps = 0; // drop the measurement for these steps
 };
 
@@ -41,7 +45,8 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
     plant.pT = vpColVector{opt.startDistance, 0.0, 1.0};
     plant.v[0] = opt.startSpeed;
   }
-  task.setDesiredRelativePosition(vpColVector{opt.rStar + task.getConfig().p_BC[0], 0.0, 0.0}); // camera range r* (camera 0.1 m ahead)
+  task.setDesiredRelativePosition(
+      vpColVector{opt.rStar + task.getConfig().p_BC[0], 0.0, 0.0}); // camera range r* (camera 0.1 m ahead)
   nmpcLoopResult res;
   const int steps = static_cast<int>(std::lround(opt.duration / dt));
   int inBound = 0, lastSecond = 0;
@@ -51,10 +56,15 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
     s.buildFrom(plant.bearing(), plant.range());
     if (opt.moving && opt.giveTargetVelocity)
       task.setTargetVelocity(plant.vT);
+    timespec c0, c1;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     const auto t0 = std::chrono::steady_clock::now();
     const bool dropped = i >= opt.outageStart && i < opt.outageStart + opt.outageSteps;
-    vpColVector u = dropped ? task.computeControlLaw(plant.v, plant.q()) : task.computeControlLaw(s, plant.v, plant.q());
+    vpColVector u =
+        dropped ? task.computeControlLaw(plant.v, plant.q()) : task.computeControlLaw(s, plant.v, plant.q());
     res.solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+    res.cpuMs.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));
     const vpServoNMPCSummary &sum = task.getLastSolveSummary();
     res.iterations.push_back(sum.iterations);
     res.ceresMs.push_back(1e3 * sum.ceresTime);

@@ -21,13 +21,13 @@ int main(int argc, char **argv)
     cfg.horizon = static_cast<unsigned>(std::atoi(argv[2]));
   if (argc > 3) {
     const std::string c = argv[3];
-    cfg.constraint = c == "ttc" ? vpServoNMPCConfig::CONSTRAINT_TTC
+    cfg.constraint = c == "ttc"        ? vpServoNMPCConfig::CONSTRAINT_TTC
                      : c == "distance" ? vpServoNMPCConfig::CONSTRAINT_DISTANCE
                                        : vpServoNMPCConfig::CONSTRAINT_NONE;
   }
   if (argc > 4) {
     const std::string c = argv[4];
-    cfg.visibility = c == "actual" ? vpServoNMPCConfig::VISIBILITY_ACTUAL
+    cfg.visibility = c == "actual"    ? vpServoNMPCConfig::VISIBILITY_ACTUAL
                      : c == "virtual" ? vpServoNMPCConfig::VISIBILITY_VIRTUAL
                                       : vpServoNMPCConfig::VISIBILITY_OFF;
   }
@@ -36,22 +36,40 @@ int main(int argc, char **argv)
     const auto eq = a.find('=');
     const std::string k = a.substr(0, eq);
     const double v = std::atof(a.substr(eq + 1).c_str());
-    if (k == "pos") cfg.weightPosition = vpColVector(3, v);
-    else if (k == "vel") cfg.weightVelocity = vpColVector(3, v);
-    else if (k == "tilt") cfg.weightTilt = v;
-    else if (k == "perc") cfg.weightPerception = v;
-    else if (k == "thrust") cfg.weightThrust = v;
-    else if (k == "rates") cfg.weightRates = vpColVector(3, v);
-    else if (k == "vis") cfg.weightVisibility = v;
-    else if (k == "ttc") cfg.weightTtc = v;
-    else if (k == "dist") cfg.weightDistance = v;
-    else if (k == "term") cfg.terminalWeight = v;
-    else if (k == "iters") cfg.maxIterations = static_cast<unsigned>(v);
-    else if (k == "start") opt.startDistance = v;
-    else if (k == "v0") opt.startSpeed = v;
-    else if (k == "dur") opt.duration = v;
-    else if (k == "tc") cfg.tcMin = v;
-    else { std::cerr << "unknown key " << k << std::endl; return 1; }
+    if (k == "pos")
+      cfg.weightPosition = vpColVector(3, v);
+    else if (k == "vel")
+      cfg.weightVelocity = vpColVector(3, v);
+    else if (k == "tilt")
+      cfg.weightTilt = v;
+    else if (k == "perc")
+      cfg.weightPerception = v;
+    else if (k == "thrust")
+      cfg.weightThrust = v;
+    else if (k == "rates")
+      cfg.weightRates = vpColVector(3, v);
+    else if (k == "vis")
+      cfg.weightVisibility = v;
+    else if (k == "ttc")
+      cfg.weightTtc = v;
+    else if (k == "dist")
+      cfg.weightDistance = v;
+    else if (k == "term")
+      cfg.terminalWeight = v;
+    else if (k == "iters")
+      cfg.maxIterations = static_cast<unsigned>(v);
+    else if (k == "start")
+      opt.startDistance = v;
+    else if (k == "v0")
+      opt.startSpeed = v;
+    else if (k == "dur")
+      opt.duration = v;
+    else if (k == "tc")
+      cfg.tcMin = v;
+    else {
+      std::cerr << "unknown key " << k << std::endl;
+      return 1;
+    }
   }
   vpServoNMPC task(cfg);
   const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
@@ -59,17 +77,20 @@ int main(int argc, char **argv)
   std::sort(t.begin(), t.end());
   const double med = t[t.size() / 2], p99 = t[std::min(t.size() - 1, static_cast<size_t>(0.99 * t.size()))];
   double it = 0;
-  for (int i : r.iterations) it += i;
+  for (int i : r.iterations)
+    it += i;
   std::cout << "max_pitch_deg " << r.maxPitchDeg << " max_roll_deg " << r.maxRollDeg << " max_speed " << r.maxSpeed
             << " overshoot " << r.overshoot << " min_range " << r.minRange << " in_bound " << r.inBoundFraction
             << " final_err " << r.finalRangeError << " nan " << r.nanCommands << " fallbacks " << r.fallbacks
             << "\nsolve_ms median " << med << " p99 " << p99 << " max " << t.back() << " mean_iters "
             << it / r.iterations.size() << std::endl;
   if (std::getenv("NMPC_TRACE"))
-    for (size_t i = 0; i < r.rangeHistory.size(); i += (std::getenv("NMPC_EVERY") ? std::atoi(std::getenv("NMPC_EVERY")) : 5))
-      std::cout << i * cfg.dt << " r=" << r.rangeHistory[i] << " pitch=" << r.pitchHistory[i] << " v=" << r.speedHistory[i]
-                << " in=" << r.inBoundHistory[i] << " c=" << r.thrustHistory[i] << " it=" << r.iterations[i] << " ms=" << r.solveMs[i]
-                << " ceres=" << r.ceresMs[i] << " pre=" << r.preMs[i] << " jac=" << r.jacMs[i] << " res=" << r.resMs[i]
-                << " lin=" << r.linMs[i] << " cost=" << r.cost[i] << "\n";
+    for (size_t i = 0; i < r.rangeHistory.size();
+         i += (std::getenv("NMPC_EVERY") ? std::atoi(std::getenv("NMPC_EVERY")) : 5))
+      std::cout << i * cfg.dt << " r=" << r.rangeHistory[i] << " pitch=" << r.pitchHistory[i]
+                << " v=" << r.speedHistory[i] << " in=" << r.inBoundHistory[i] << " c=" << r.thrustHistory[i]
+                << " it=" << r.iterations[i] << " ms=" << r.solveMs[i] << " ceres=" << r.ceresMs[i]
+                << " pre=" << r.preMs[i] << " jac=" << r.jacMs[i] << " res=" << r.resMs[i] << " lin=" << r.linMs[i]
+                << " cost=" << r.cost[i] << "\n";
   return 0;
 }

@@ -14,7 +14,8 @@
 #include <algorithm>
 #include <cmath>
 
-struct nmpcTestPlant {
+struct nmpcTestPlant
+{
   vpColVector p{0.0, 0.0, 1.0}; // body position, world
   vpColVector v{0.0, 0.0, 0.0}; // body velocity, world
   vpRotationMatrix R;           // R_WB

@@ -10,8 +10,7 @@
 
 using namespace vpNMPCInternal;
 
-namespace
-{
+namespace {
 State randomState(std::mt19937 &rng)
 {
   std::uniform_real_distribution<double> d(-1, 1);

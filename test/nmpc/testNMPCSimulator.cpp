@@ -7,8 +7,7 @@
 
 #include <cmath>
 
-namespace
-{
+namespace {
 const vpRotationMatrix R_BC{0, 0, 1, -1, 0, 0, 0, -1, 0};
 const vpColVector p_BC{0.1, 0.0, 0.0};
 
@@ -47,8 +46,10 @@ TEST(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
       worstV = std::max(worstV, std::abs(X[k + 1][j] - x.v_W[j]));
     const vpColVector c = cameraPoint(x, pT);
     worstR = std::max(worstR, std::abs(X[k + 1][11] - c.frobeniusNorm()));
-    const vpColVector n = vpSphereSO3(vpQuaternionVector(X[k + 1][7], X[k + 1][8], X[k + 1][9], X[k + 1][10])).bearing();
-    worstBearingDeg = std::max(worstBearingDeg, vpMath::deg(std::acos(std::min(1.0, vpColVector::dotProd(n, c / c.frobeniusNorm())))));
+    const vpColVector n =
+        vpSphereSO3(vpQuaternionVector(X[k + 1][7], X[k + 1][8], X[k + 1][9], X[k + 1][10])).bearing();
+    worstBearingDeg = std::max(worstBearingDeg,
+                               vpMath::deg(std::acos(std::min(1.0, vpColVector::dotProd(n, c / c.frobeniusNorm())))));
   }
   // The simulator adds rate tracking, thrust lag and drag the model ignores: bounded, small drift.
   EXPECT_LT(worstV, 0.5);

@@ -9,9 +9,11 @@
 #include <cmath>
 #include <limits>
 
-namespace
+namespace {
+vpColVector vec3(double a, double b, double c)
 {
-vpColVector vec3(double a, double b, double c) { return vpColVector{a, b, c}; }
+  return vpColVector{a, b, c};
+}
 bool finite(const vpColVector &u)
 {
   for (unsigned i = 0; i < u.size(); ++i)
@@ -143,9 +145,9 @@ TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
     EXPECT_THROW(abused.computeControlLaw(s, vpColVector(2, 0.0), plant.q()), vpServoException);
     EXPECT_THROW(abused.computeControlLaw(s, plant.v, vpQuaternionVector(0, 0, 0, 2)), vpServoException);
     EXPECT_THROW(abused.computeControlLawFromBearing(vec3(0, 0, 0), 5.0, plant.v, plant.q()), vpServoException);
-    EXPECT_THROW(abused.computeControlLawFromBearing(vec3(0, 0, 1), std::numeric_limits<double>::infinity(),
-                                                     plant.v, plant.q()),
-                 vpServoException);
+    EXPECT_THROW(
+        abused.computeControlLawFromBearing(vec3(0, 0, 1), std::numeric_limits<double>::infinity(), plant.v, plant.q()),
+        vpServoException);
     EXPECT_THROW(abused.setHorizon(0, 0.05), vpServoException);
     EXPECT_THROW(abused.setHorizon(20, 0.0), vpServoException);
     EXPECT_THROW(abused.setHorizon(20, -0.05), vpServoException);
@@ -216,8 +218,8 @@ TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
   double worstRange = 0, worstBearing = 0;
   for (int i = 0; i < 300; ++i) {
     const bool dropped = i >= 30 && i < 40;
-    const vpColVector u =
-        dropped ? task.computeControlLaw(plant.v, plant.q()) : task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+    const vpColVector u = dropped ? task.computeControlLaw(plant.v, plant.q())
+                                  : task.computeControlLaw(featureOf(plant), plant.v, plant.q());
     ASSERT_TRUE(finite(u));
     if (dropped) {
       EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED);

@@ -2,8 +2,7 @@
 
 #include <cmath>
 
-namespace vpNMPCInternal
-{
+namespace vpNMPCInternal {
 Mat3 skew(const Vec3 &v)
 {
   Mat3 S;

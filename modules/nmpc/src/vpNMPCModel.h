@@ -7,8 +7,7 @@
 
 #include <Eigen/Dense>
 
-namespace vpNMPCInternal
-{
+namespace vpNMPCInternal {
 using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
 using Mat3 = Eigen::Matrix3d;
@@ -29,19 +28,22 @@ Mat3 rightJacobianSO3(const Vec3 &phi);
   bijection, and DESIGN.md section 3's feature/range kinematics with the camera twist of section 4 are exactly
   rho_dot = v_T - v_W, which integrates without discretisation error; n, r are recovered by featureOf().
 */
-struct State {
+struct State
+{
   Vec3 v = Vec3::Zero();     //!< v_W
   Mat3 R = Mat3::Identity(); //!< R_WB
   Vec3 rho = Vec3::Zero();   //!< target minus body origin, world axes
 };
 
 //! Error-state coordinates used by the Jacobians: [dv (3), dtheta (3, right perturbation R Exp(dtheta)), drho (3)].
-struct StepJacobian {
-  Mat9 A; //!< d x_{k+1} / d x_k
+struct StepJacobian
+{
+  Mat9 A;  //!< d x_{k+1} / d x_k
   Mat94 B; //!< d x_{k+1} / d u_k, u = [c, wx, wy, wz]
 };
 
-struct ModelParams {
+struct ModelParams
+{
   double dt = 0.05;
   Vec3 g = Vec3(0, 0, -9.81);
   Vec3 vT = Vec3::Zero(); //!< target velocity (world), constant over the horizon

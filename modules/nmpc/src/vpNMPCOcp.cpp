@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-namespace vpNMPCInternal
-{
-namespace
-{
+namespace vpNMPCInternal {
+namespace {
 using RowJ = Eigen::Matrix<double, 1, 3>;
 
 // Smooth one-sided penalty phi(g) = (g + sqrt(g^2 + eps^2)) / 2 ~ max(0, g): C-infinity, with a small slope
@@ -139,8 +137,7 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
         rm -= e;
       }
       for (int a = 0; a < 2; ++a)
-        (*G)(9 + a, 3 + j) =
-            s.sVis * (virtualVisibility(s, Rp, rp, a) - virtualVisibility(s, Rm, rm, a)) / (2 * eps);
+        (*G)(9 + a, 3 + j) = s.sVis * (virtualVisibility(s, Rp, rp, a) - virtualVisibility(s, Rm, rm, a)) / (2 * eps);
     }
   }
   if (activeC && s.constraint == Constraint::Ttc) {

@@ -14,17 +14,27 @@
 #include <string>
 #include <vector>
 
-namespace vpNMPCInternal
+namespace vpNMPCInternal {
+enum class Constraint
 {
-enum class Constraint { None, Ttc, Distance };
-enum class Visibility { Off, Actual, Virtual };
+  None,
+  Ttc,
+  Distance
+};
+enum class Visibility
+{
+  Off,
+  Actual,
+  Virtual
+};
 
 //! Rows of one stage: 12 state rows then the 4 input rows of the control applied over the preceding step.
 constexpr int kStateRows = 12;
 constexpr int kStageRows = 16;
 
 //! Everything the cost needs; weights are already square-rooted.
-struct OcpSettings {
+struct OcpSettings
+{
   int N = 20;
   ModelParams model;
   Vec3 sPos = Vec3::Ones(), sVel = Vec3::Ones();
@@ -35,10 +45,10 @@ struct OcpSettings {
   double xMin = -0.74, xMax = 0.74, yMin = -0.45, yMax = 0.45; //!< image bound, normalised coordinates
   double tcMin = 2.0, rMin = 2.0;
   double cHover = 9.81;
-  double percDelta = 0.1; //!< smoothing of n_z in the perception term
+  double percDelta = 0.1;                              //!< smoothing of n_z in the perception term
   double epsVis = 0.02, epsTtc = 0.05, epsDist = 0.01; //!< widths of the smooth penalties (normalised, m/s, m)
-  std::vector<Vec3> pRef; //!< p*_k, k = 1..N (index k-1)
-  Vec3 vRef = Vec3::Zero(); //!< velocity relative to the target
+  std::vector<Vec3> pRef;                              //!< p*_k, k = 1..N (index k-1)
+  Vec3 vRef = Vec3::Zero();                            //!< velocity relative to the target
 };
 
 //! Stage residuals at state x (stage k >= 1), w = body rate applied over the step ending at x (TTC uses it).
@@ -58,7 +68,8 @@ private:
   mutable Eigen::Matrix<double, 9, Eigen::Dynamic> m_S, m_Stmp; // d x_k / d U, columns of u_0..u_{k-1}
 };
 
-struct SolveReport {
+struct SolveReport
+{
   bool usable = false;
   int iterations = 0;
   double initialCost = 0, finalCost = 0;

@@ -12,8 +12,7 @@
 
 using namespace vpNMPCInternal;
 
-namespace
-{
+namespace {
 [[noreturn]] void fail(const char *what)
 {
   throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s", what);
@@ -54,14 +53,15 @@ double seconds(std::chrono::steady_clock::time_point t0)
 }
 } // namespace
 
-struct vpServoNMPC::Impl {
+struct vpServoNMPC::Impl
+{
   vpServoNMPCConfig cfg;
   OcpSolver solver;
   Vec4 uMin, uMax;
   Vec3 vT = Vec3::Zero();
   std::vector<Vec3> pRefHorizon; // empty: constant reference
   bool planValid = false;
-  State x0;                           // state of the last call
+  State x0;                             // state of the last call
   Eigen::Quaterniond feat0{1, 0, 0, 0}; // SO(3) feature representation of the last call
   std::vector<State> predicted;
   std::vector<Eigen::Quaterniond> predictedFeat;
@@ -97,10 +97,10 @@ struct vpServoNMPC::Impl {
     s.terminal = std::sqrt(c.terminalWeight);
     s.constraint = c.constraint == vpServoNMPCConfig::CONSTRAINT_TTC        ? Constraint::Ttc
                    : c.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE ? Constraint::Distance
-                                                                             : Constraint::None;
+                                                                            : Constraint::None;
     s.visibility = c.visibility == vpServoNMPCConfig::VISIBILITY_ACTUAL    ? Visibility::Actual
                    : c.visibility == vpServoNMPCConfig::VISIBILITY_VIRTUAL ? Visibility::Virtual
-                                                                            : Visibility::Off;
+                                                                           : Visibility::Off;
     s.xMin = (c.boundUMin - c.cam.get_u0()) / c.cam.get_px();
     s.xMax = (c.boundUMax - c.cam.get_u0()) / c.cam.get_px();
     s.yMin = (c.boundVMin - c.cam.get_v0()) / c.cam.get_py();
@@ -110,8 +110,8 @@ struct vpServoNMPC::Impl {
     s.cHover = 9.81;
     if (pRefHorizon.size() != c.horizon)
       pRefHorizon.clear();
-    s.pRef.assign(c.horizon, Vec3(c.desiredRelativePosition[0], c.desiredRelativePosition[1],
-                                  c.desiredRelativePosition[2]));
+    s.pRef.assign(c.horizon,
+                  Vec3(c.desiredRelativePosition[0], c.desiredRelativePosition[1], c.desiredRelativePosition[2]));
     if (!pRefHorizon.empty())
       s.pRef = pRefHorizon;
     uMin = Vec4(c.thrustMin, -c.rateXYMax, -c.rateXYMax, -c.rateZMax);
@@ -211,7 +211,7 @@ struct vpServoNMPC::Impl {
       summary.message = "solver failed (" + rep.termination + ": " + rep.message + "), shifted previous plan used";
     } else {
       summary.status = rep.termination == "CONVERGENCE" ? vpServoNMPCSummary::STATUS_CONVERGED
-                                                         : vpServoNMPCSummary::STATUS_ITERATION_LIMIT;
+                                                        : vpServoNMPCSummary::STATUS_ITERATION_LIMIT;
     }
     clampPlan();
     planValid = true;
@@ -251,7 +251,10 @@ void vpServoNMPC::setConfig(const vpServoNMPCConfig &cfg)
   m_impl->apply(cfg);
 }
 
-const vpServoNMPCConfig &vpServoNMPC::getConfig() const { return m_impl->cfg; }
+const vpServoNMPCConfig &vpServoNMPC::getConfig() const
+{
+  return m_impl->cfg;
+}
 
 void vpServoNMPC::setCameraExtrinsics(const vpColVector &p_BC, const vpRotationMatrix &R_BC)
 {
@@ -486,8 +489,8 @@ vpMatrix vpServoNMPC::getPredictedStates() const
     Vec3 n;
     double r;
     featureOf(m_impl->solver.settings().model, P[k], n, r);
-    const double row[12] = {P[k].v.x(), P[k].v.y(), P[k].v.z(), q.x(), q.y(), q.z(), q.w(),
-                            f.x(),      f.y(),      f.z(),      f.w(), r};
+    const double row[12] = {P[k].v.x(), P[k].v.y(), P[k].v.z(), q.x(), q.y(), q.z(),
+                            q.w(),      f.x(),      f.y(),      f.z(), f.w(), r};
     for (unsigned j = 0; j < 12; ++j)
       X[i][j] = row[j];
   }
@@ -515,6 +518,12 @@ vpMatrix vpServoNMPC::getPredictedInputs() const
   return M;
 }
 
-const vpServoNMPCSummary &vpServoNMPC::getLastSolveSummary() const { return m_impl->summary; }
+const vpServoNMPCSummary &vpServoNMPC::getLastSolveSummary() const
+{
+  return m_impl->summary;
+}
 
-vpServoNMPCSummary::vpStatus vpServoNMPC::getLastSolveStatus() const { return m_impl->summary.status; }
+vpServoNMPCSummary::vpStatus vpServoNMPC::getLastSolveStatus() const
+{
+  return m_impl->summary.status;
+}

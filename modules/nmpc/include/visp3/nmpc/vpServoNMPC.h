@@ -18,6 +18,7 @@
 
 /*!
   \class vpServoNMPC
+  \ingroup group_nmpc
   \brief Nonlinear model predictive visual servoing task (Qin, Yu, Liu, "model predictive spherical IBVS on SO(3)"),
   solved each control period as one Ceres nonlinear least-squares problem.
 

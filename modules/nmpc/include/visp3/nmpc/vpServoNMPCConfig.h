@@ -11,6 +11,7 @@
 
 /*!
   \class vpServoNMPCConfig
+  \ingroup group_nmpc
   \brief All parameters of vpServoNMPC, with documented defaults (DESIGN.md sections 4 to 6).
 
   Frames: world W z up, body B x forward / y left / z up, camera C (ViSP: z optical axis, x right, y down).
@@ -25,7 +26,10 @@
   with \f$ p_k = R_{WB,k}(R_{BC}\, n(q_k)\, r_k + p_{BC}) \f$ (attitude-compensated relative position),
   \f$ u^* = (9.81, 0, 0, 0) \f$, \f$ h(z) = \tfrac12 (z + \sqrt{z^2 + 4\delta^2}) \f$, \f$\delta = 0.1\f$ (a smooth
   positive version of \f$ n_z \f$ so the perception term stays bounded when the target is beside or behind the
-  camera). Soft constraints \f$ g \le 0 \f$ enter as residuals \f$ \sqrt{w}\max(0, g) \f$:
+  camera). Soft constraints \f$ g \le 0 \f$ enter as residuals \f$ \sqrt{w}\,\phi(g) \f$ with the smooth hinge
+  \f$ \phi(g) = \tfrac12 (g + \sqrt{g^2 + \epsilon^2}) \approx \max(0, g) \f$ (\f$\epsilon\f$ = 0.02 normalised image
+  units, 0.05 m/s for TTC, 0.01 m for the distance), smooth so that the Gauss-Newton model sees a constraint
+  before it is crossed:
   - visibility (actual image plane, division free):
     \f$ \frac{u_{min}-u_0}{f_x} n_z \le n_x \le \frac{u_{max}-u_0}{f_x} n_z \f$, same for y with v, p_y, f_y;
     violated whenever \f$ n_z \le 0 \f$;
@@ -45,19 +49,22 @@ class vpServoNMPCConfig
 {
 public:
   //! Which range-related soft constraint is active.
-  enum vpConstraintType {
+  enum vpConstraintType
+  {
     CONSTRAINT_NONE,    //!< no range constraint
     CONSTRAINT_TTC,     //!< time to collision, \f$ -\dot r \le r/t_{c,min} \f$ (default)
     CONSTRAINT_DISTANCE //!< distance, \f$ r \ge r_{min} \f$
   };
   //! Where the visibility constraint is evaluated.
-  enum vpVisibilityType {
+  enum vpVisibilityType
+  {
     VISIBILITY_OFF,    //!< no visibility constraint
     VISIBILITY_ACTUAL, //!< actual (tilted) image plane (default, the paper's proposal)
     VISIBILITY_VIRTUAL //!< virtual roll/pitch-free (yaw-only) camera, for the ablation
   };
   //! What computeControlLaw() without a measurement does.
-  enum vpOutageMode {
+  enum vpOutageMode
+  {
     OUTAGE_REPLAY,   //!< play the stored control sequence in order (the paper)
     OUTAGE_PROPAGATE //!< propagate the feature with the model from the applied controls and keep solving (default)
   };
@@ -99,10 +106,10 @@ public:
   double distanceMin;          //!< \f$ r_{min} \f$ of the distance constraint, m (default 2)
 
   // Actuation limits (hard bounds of the decision variables)
-  double thrustMin;   //!< c_min, m/s^2 (default 2)
-  double thrustMax;   //!< c_max, m/s^2 (default 20)
-  double rateXYMax;   //!< \f$ |\omega_x|, |\omega_y| \f$ limit, rad/s (default 6)
-  double rateZMax;    //!< \f$ |\omega_z| \f$ limit, rad/s (default 2)
+  double thrustMin; //!< c_min, m/s^2 (default 2)
+  double thrustMax; //!< c_max, m/s^2 (default 20)
+  double rateXYMax; //!< \f$ |\omega_x|, |\omega_y| \f$ limit, rad/s (default 6)
+  double rateZMax;  //!< \f$ |\omega_z| \f$ limit, rad/s (default 2)
 
   // Solver
   unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 5)

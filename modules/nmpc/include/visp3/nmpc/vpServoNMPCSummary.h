@@ -8,6 +8,7 @@
 
 /*!
   \class vpServoNMPCSummary
+  \ingroup group_nmpc
   \brief What happened in the last vpServoNMPC::computeControlLaw() call: status and a copy of the Ceres solver
   summary (iterations, cost, termination, times).
 
@@ -21,14 +22,15 @@ class vpServoNMPCSummary
 {
 public:
   //! Outcome of a control step.
-  enum vpStatus {
-    STATUS_NONE,             //!< nothing computed yet
-    STATUS_CONVERGED,        //!< Ceres converged (function/gradient/parameter tolerance)
-    STATUS_ITERATION_LIMIT,  //!< iteration or time cap reached; the best iterate is used
-    STATUS_FALLBACK,         //!< the solver failed or gave a non-finite result: the shifted previous plan is used
-    STATUS_OUTAGE_REPLAY,    //!< no measurement: the next stored control was replayed (no solve)
+  enum vpStatus
+  {
+    STATUS_NONE,              //!< nothing computed yet
+    STATUS_CONVERGED,         //!< Ceres converged (function/gradient/parameter tolerance)
+    STATUS_ITERATION_LIMIT,   //!< iteration or time cap reached; the best iterate is used
+    STATUS_FALLBACK,          //!< the solver failed or gave a non-finite result: the shifted previous plan is used
+    STATUS_OUTAGE_REPLAY,     //!< no measurement: the next stored control was replayed (no solve)
     STATUS_OUTAGE_PROPAGATED, //!< no measurement: solved from the feature propagated by the model
-    STATUS_HOVER             //!< no measurement for longer than the timeout: safe hover command
+    STATUS_HOVER              //!< no measurement for longer than the timeout: safe hover command
   };
 
   vpStatus status = STATUS_NONE; //!< outcome
