@@ -247,6 +247,18 @@ TEST(vpAprilTagMeasurement, MeasuresScenarioTargetFromWorldPoses)
     meas.buildFeature(s);
     EXPECT_NEAR(s.getRange(), m.range, 1e-12);
   }
+  // A smaller tag (setTag) for close range: 1 m in front of it, the 0.5 m tag (95 px at fx 376) is measured.
+  meas.setTag(0.5, 2);
+  {
+    const vpAprilTagMeasurementResult &m =
+        meas.measure(vpHomogeneousMatrix(vpTranslationVector(19.0, 0.0, 1.0), wRc), wMo);
+    ASSERT_TRUE(m.valid);
+    EXPECT_EQ(m.id, 2);
+    EXPECT_NEAR(m.range, 1.0, 0.02);
+  }
+  EXPECT_THROW(meas.setTag(-0.5), vpException);
+  EXPECT_EQ(meas.getRenderer().getTagId(), 2); // unchanged by the failed call
+
   // Looking away from the target: an outage, and buildFeature refuses it.
   const vpHomogeneousMatrix wMcAway(vpTranslationVector(0.0, 0.0, 1.0),
                                     vpRotationMatrix(vpThetaUVector(0.0, 0.0, M_PI)) * wRc);

@@ -9,6 +9,7 @@
 //! (vpXmlParserCamera), a CSV of the vehicle state (what an IMU/VIO gives) and of the true target pixel and range,
 //! and a sequence.json describing the tag and the camera mounting. Deterministic: the same command line writes the
 //! same bytes.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -89,6 +90,14 @@ double parseNumber(const std::string &opt, const std::string &value)
   return x;
 }
 
+double median(std::vector<double> v)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 std::string num(double x)
 {
   if (!std::isfinite(x))
@@ -103,7 +112,7 @@ int main(int argc, char **argv)
 {
   try {
     std::string scenarioName, outDir, controllerName = "ibvs", background;
-    double duration = -1.0, tagSize = 1.0, noise = 0.0, blur = 0.0;
+    double duration = -1.0, tagSize = 1.0, noise = 0.0, blur = 0.0, decimate = 1.0;
     int scale = 2;
     unsigned int seed = 1;
     std::vector<std::pair<std::string, std::string>> overrides;
@@ -130,6 +139,8 @@ int main(int argc, char **argv)
         scale = static_cast<int>(parseNumber(a, val));
       else if (a == "--tag-size")
         tagSize = parseNumber(a, val);
+      else if (a == "--quad-decimate")
+        decimate = parseNumber(a, val);
       else if (a == "--noise")
         noise = parseNumber(a, val);
       else if (a == "--blur")
@@ -179,6 +190,9 @@ int main(int argc, char **argv)
     vpAprilTagMeasurement meas(cam, W, H);
     meas.getRenderer().setTarget(vpDetectorAprilTag::TAG_36h11, 0, tagSize, 1.5 * tagSize);
     meas.setTagSize(tagSize);
+    if (!(decimate >= 1.0))
+      throw vpException(vpException::badValue, "--quad-decimate must be >= 1");
+    meas.getDetector().getDetector().setAprilTagQuadDecimate(static_cast<float>(decimate));
     if (!background.empty())
       meas.getRenderer().setBackground(background == "generated" ? "/nonexistent/use-generated" : background, 30.0,
                                        3.0);
@@ -222,6 +236,7 @@ int main(int argc, char **argv)
            "true_u,true_v,true_range,true_in_image,detected,det_u,det_v,det_range\n";
 
     int detections = 0;
+    std::vector<double> detectMs, renderMs; // printed only: wall times would break the byte-identical outputs
     double maxRoll = 0.0, maxPitch = 0.0, maxSpeed = 0.0;
     vpQuadrotorObservation obs;
     char name[32];
@@ -231,6 +246,8 @@ int main(int argc, char **argv)
       const vpColVector pT = target.position(t);
       const vpAprilTagMeasurementResult &m = meas.measure(x.wMb() * bMc, vpAprilTagMeasurement::targetPose(pT));
       std::snprintf(name, sizeof(name), "%06d.png", f);
+      detectMs.push_back(m.detectMs);
+      renderMs.push_back(m.renderMs);
       writePng(meas.getImage(), vpIoTools::createFilePath(outDir, name));
 
       csv << f << "," << num(t);
@@ -308,7 +325,8 @@ int main(int argc, char **argv)
        << "\n}\n";
     std::cout << "recorded " << steps << " frames (" << W << "x" << H << ") in " << outDir << ", detections "
               << detections << ", max roll " << vpMath::deg(maxRoll) << " deg, max pitch " << vpMath::deg(maxPitch)
-              << " deg, max speed " << maxSpeed << " m/s" << std::endl;
+              << " deg, max speed " << maxSpeed << " m/s, median detect " << median(detectMs) << " ms, render "
+              << median(renderMs) << " ms" << std::endl;
     return EXIT_SUCCESS;
   } catch (const vpException &e) {
     std::cerr << "error: " << e.getStringMessage() << std::endl;

@@ -25,6 +25,15 @@ vpAprilTagMeasurement::vpAprilTagMeasurement(const vpCameraParameters &cam, unsi
   m_renderer.setBackground("", 30.0, 3.0);
 }
 
+void vpAprilTagMeasurement::setTag(double tagSize, int id)
+{
+  if (!std::isfinite(tagSize) || tagSize <= 0.0)
+    throw vpException(vpException::badValue, "vpAprilTagMeasurement::setTag: tag size must be finite and > 0");
+  vpAprilTagFeatureDetector detector(m_renderer.getCameraParameters(), tagSize, vpDetectorAprilTag::TAG_36h11);
+  m_renderer.setTarget(vpDetectorAprilTag::TAG_36h11, id, tagSize, 1.5 * tagSize); // throws before any change
+  m_detector = detector;
+}
+
 void vpAprilTagMeasurement::setTagSize(double tagSize)
 {
   m_detector = vpAprilTagFeatureDetector(m_renderer.getCameraParameters(), tagSize, m_renderer.getFamily()); // throws

@@ -31,7 +31,7 @@
   Defaults sized for the scenarios of DESIGN.md section 6 (a 20 m approach down to r* = 2 m): tag 36h11 id 0 with a
   1.0 m black border on a 1.5 m white square (about 19 px wide at 20 m with fx = 376, 190 px at 2 m), background
   30 m square 3 m behind the target, range from the tag pose. Change them through getRenderer() (setTarget(), then
-  call setTagSize() so that the detector uses the same size) and setRangeMethod().
+  call setTagSize() so that the detector uses the same size, or simply setTag()) and setRangeMethod().
 
   Target orientation: targetPose() places the tag upright (its \f$y_O\f$ along \f$-z_W\f$), facing a viewer who looks
   along the horizontal direction of yaw \f$\psi\f$ (\f$\psi = 0\f$: the viewer looks along \f$+x_W\f$, which is how
@@ -77,6 +77,14 @@ public:
     \exception vpException::dimensionError if p_W does not have 3 elements.
   */
   static vpHomogeneousMatrix targetPose(const vpColVector &p_W, double yaw = 0.0);
+
+  /*!
+    Change the rendered tag and the detector together: 36h11 tag \e id with black border \e tagSize (m) on a white
+    square of 1.5 \e tagSize (the default target is 1.0 m; 0.5 m suits the gate scenario, where the vehicle comes
+    within 1 m of the target).
+    \exception vpException::badValue on a non-positive size or a bad id (nothing changed).
+  */
+  void setTag(double tagSize, int id = 0);
 
   /*!
     Set the tag size the detector assumes (must match the rendered tag, see getRenderer().getTagSize()).

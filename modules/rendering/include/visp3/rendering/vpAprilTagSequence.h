@@ -4,7 +4,7 @@
  */
 /*!
   \file vpAprilTagSequence.h
-  \brief Metadata and per-frame vehicle state of a recorded AprilTag image sequence (data/<name>/).
+  \brief Metadata and per-frame vehicle state of a recorded AprilTag image sequence (a directory of data/).
 */
 #ifndef VP_APRILTAG_SEQUENCE_H
 #define VP_APRILTAG_SEQUENCE_H
