@@ -37,6 +37,8 @@ void BM_NMPC(benchmark::State &state, bool moving)
     for (int f = 0; f < kFlights; ++f) {
       vpServoNMPCConfig cfg;
       cfg.horizon = N;
+      if (N < 20)
+        cfg.weightVelocity = vpColVector(3, 0.5); // a 0.5 s horizon needs more damping (doc/nmpc.md, tuning)
       nmpcLoopOptions opt;
       if (moving) {
         opt.moving = true;

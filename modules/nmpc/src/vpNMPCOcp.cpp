@@ -66,10 +66,13 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
     res[i] = tf * s.sPos[i] * (x.rho[i] - pRef[i]);
     res[3 + i] = tf * s.sVel[i] * (vRel[i] - s.vRef[i]);
   }
-  // Tilt: horizontal components of the body z axis, yaw-free.
+  // Tilt, yaw-free: sqrt(2) z_xy / sqrt(1 + z_z), z = R e_z, whose norm is 2 sin(tilt/2) ~ tilt. Monotonic up to
+  // upside down: the plain z_xy (norm sin(tilt)) would make an inverted vehicle a zero-cost attitude.
   const Vec3 zB = x.R.col(2);
-  res[6] = s.sTilt * zB.x();
-  res[7] = s.sTilt * zB.y();
+  const double onePlusZ = std::max(1.0 + zB.z(), 1e-6);
+  const double tiltScale = s.sTilt * std::sqrt(2.0 / onePlusZ);
+  res[6] = tiltScale * zB.x();
+  res[7] = tiltScale * zB.y();
   // Perception: n_x / h(n_z) with h a smooth positive max(n_z, delta): equals n_x/n_z in front of the camera and
   // stays bounded (|.| <= 1/h) when n_z -> 0 or < 0.
   const double d2 = 4 * s.percDelta * s.percDelta;
@@ -115,7 +118,11 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
     (*G)(3 + i, i) = tf * s.sVel[i];
   }
   const Mat3 dzB = -x.R * skew(Vec3::UnitZ());
-  G->block<2, 3>(6, 3) = s.sTilt * dzB.topRows<2>();
+  Eigen::Matrix<double, 2, 3> dTilt = Eigen::Matrix<double, 2, 3>::Zero();
+  dTilt(0, 0) = dTilt(1, 1) = tiltScale;
+  dTilt(0, 2) = -0.5 * tiltScale * zB.x() / onePlusZ;
+  dTilt(1, 2) = -0.5 * tiltScale * zB.y() / onePlusZ;
+  G->block<2, 3>(6, 3) = dTilt * dzB;
   const RowJ dPerc(1.0 / h, 0.0, -n.x() * dh / (h * h));
   G->block<1, 6>(8, 3) = s.sPerc * dPerc * dn;
   if (s.visibility == Visibility::Actual) {

@@ -71,7 +71,9 @@ public:
   //! Task with \e cfg; throws vpServoException if \e cfg is invalid.
   explicit vpServoNMPC(const vpServoNMPCConfig &cfg);
   ~vpServoNMPC();
+  //! Move (the task owns its Ceres problem; copying is disabled).
   vpServoNMPC(vpServoNMPC &&) noexcept;
+  //! Move assignment.
   vpServoNMPC &operator=(vpServoNMPC &&) noexcept;
   vpServoNMPC(const vpServoNMPC &) = delete;
   vpServoNMPC &operator=(const vpServoNMPC &) = delete;
