@@ -268,3 +268,38 @@ TEST(vpAprilTagMeasurement, MeasuresScenarioTargetFromWorldPoses)
   vpFeatureSphereSO3 s;
   EXPECT_THROW(meas.buildFeature(s), vpException);
 }
+
+// A tag cut by the image border can be decoded with the border as its edge, and its centre is then off by pixels
+// (seen on the recorded gate sequence). With the default border margin such detections are dropped: every accepted
+// detection must stay within the grid tolerance; without the margin some do not.
+TEST(vpAprilTagFeatureDetector, DropsTagsCutByTheImageBorder)
+{
+  const vpCameraParameters cam(188.0, 188.0, 187.75, 119.75); // the recorded sequences' half-resolution camera
+  vpAprilTagRenderer renderer(cam, 376, 240);
+  renderer.setTarget(vpDetectorAprilTag::TAG_36h11, 0, 0.5, 0.75);
+  vpAprilTagFeatureDetector withMargin(cam, 0.5), noMargin(cam, 0.5);
+  noMargin.setBorderMargin(0.0);
+  EXPECT_THROW(noMargin.setBorderMargin(-1.0), vpException);
+  vpImage<unsigned char> I;
+  double worstWith = 0.0, worstWithout = 0.0;
+  int accepted = 0;
+  for (double vc = 150.0; vc <= 215.0; vc += 1.0) {
+    const double Z = 0.94, y = (vc - cam.get_v0()) / cam.get_py();
+    const vpHomogeneousMatrix cMo = makePose(Z, 0.0, y, -20.0, 0.0, 0.0);
+    renderer.render(cMo, I);
+    double u = 0.0, v = 0.0;
+    vpMeterPixelConversion::convertPoint(cam, 0.0, y, u, v);
+    vpAprilTagDetection d;
+    if (withMargin.detect(I, 0, d)) {
+      ++accepted;
+      worstWith = std::max(worstWith, std::hypot(d.centre.get_u() - u, d.centre.get_v() - v));
+    }
+    if (noMargin.detect(I, 0, d))
+      worstWithout = std::max(worstWithout, std::hypot(d.centre.get_u() - u, d.centre.get_v() - v));
+  }
+  std::printf("[border] accepted %d, worst centre error with margin %.2f px, without %.2f px\n", accepted, worstWith,
+              worstWithout);
+  EXPECT_GT(accepted, 10);
+  EXPECT_LT(worstWith, 1.0);
+  EXPECT_GT(worstWithout, 1.0);
+}

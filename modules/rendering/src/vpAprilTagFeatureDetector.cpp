@@ -56,6 +56,13 @@ const std::vector<vpAprilTagDetection> &vpAprilTagFeatureDetector::detect(const 
       d.corners = corners[i];
       for (vpImagePoint &c : d.corners)
         c.set_uv(c.get_u() - 0.5, c.get_v() - 0.5);
+      bool nearBorder = false;
+      for (const vpImagePoint &c : d.corners)
+        nearBorder = nearBorder || c.get_u() < m_borderMargin || c.get_v() < m_borderMargin ||
+                     c.get_u() > I.getWidth() - 1.0 - m_borderMargin ||
+                     c.get_v() > I.getHeight() - 1.0 - m_borderMargin;
+      if (nearBorder)
+        continue;
       d.centre = diagonalIntersection(d.corners, m_detector.getCog(i) - vpImagePoint(0.5, 0.5));
       double x = 0.0, y = 0.0;
       vpPixelMeterConversion::convertPoint(m_cam, d.centre, x, y);
@@ -78,6 +85,13 @@ const std::vector<vpAprilTagDetection> &vpAprilTagFeatureDetector::detect(const 
   }
   m_lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return m_detections;
+}
+
+void vpAprilTagFeatureDetector::setBorderMargin(double px)
+{
+  if (!std::isfinite(px) || px < 0.0)
+    throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: border margin must be finite and >= 0");
+  m_borderMargin = px;
 }
 
 bool vpAprilTagFeatureDetector::detect(const vpImage<unsigned char> &I, int id, vpAprilTagDetection &d)

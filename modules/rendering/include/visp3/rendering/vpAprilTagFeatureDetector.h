@@ -55,7 +55,8 @@ public:
                             vpDetectorAprilTag::vpAprilTagFamily family = vpDetectorAprilTag::TAG_36h11);
 
   /*!
-    Detect every tag in \e I. Detections whose pose fails keep rangePose = NaN and poseValid = false.
+    Detect every tag in \e I. Detections whose pose fails keep rangePose = NaN and poseValid = false; detections
+    touching the image border are dropped (setBorderMargin()).
     \return the detections of this image (valid until the next call).
   */
   const std::vector<vpAprilTagDetection> &detect(const vpImage<unsigned char> &I);
@@ -74,6 +75,16 @@ public:
   void buildFeature(const vpAprilTagDetection &d, vpFeatureSphereSO3 &s,
                     vpFeatureBuilderSphereSO3::vpRangeMethod method = vpFeatureBuilderSphereSO3::RANGE_FROM_POSE) const;
 
+  /*!
+    Reject detections with a corner closer than \e px pixels to the image border (default 2; 0 keeps all). A tag
+    cut by the border can still be decoded with the border as its edge: measured on the gate sequence, such
+    detections put the centre 3 to 4 px off; rejecting them turns them into outages.
+    \exception vpException::badValue on a negative or non-finite margin.
+  */
+  void setBorderMargin(double px);
+  //! Border margin (pixels), see setBorderMargin().
+  double getBorderMargin() const { return m_borderMargin; }
+
   //! Wall time of the last detect() call (ms).
   double getLastDetectionTime() const { return m_lastMs; }
   //! Detections of the last detect() call.
@@ -91,6 +102,7 @@ private:
   vpDetectorAprilTag m_detector;
   std::vector<vpAprilTagDetection> m_detections;
   double m_lastMs = 0.0;
+  double m_borderMargin = 2.0;
 };
 
 #endif
