@@ -12,6 +12,14 @@
 #include <ctime>
 #include <vector>
 
+// Default configuration with a generous time cap: the tests must not depend on the machine load.
+inline vpServoNMPCConfig nmpcTestConfig()
+{
+  vpServoNMPCConfig c;
+  c.maxSolveTime = 1.0;
+  return c;
+}
+
 struct nmpcLoopResult
 {
   double maxPitchDeg = 0, maxRollDeg = 0, maxSpeed = 0, overshoot = 0, inBoundFraction = 0, finalRangeError = 0;

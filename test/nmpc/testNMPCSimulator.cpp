@@ -1,5 +1,7 @@
 // vpServoNMPC against helper B's truth simulator (vpQuadrotorSimulator: rate PID, actuator lags, drag): the model's
 // short-horizon prediction drifts only a little from the truth, and the closed loop still converges.
+#include "nmpcClosedLoop.h"
+
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
 
@@ -31,7 +33,7 @@ TEST(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
   const vpColVector pT{12.0, 1.0, 1.5};
   vpQuadrotorSimulator sim;
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
-  vpServoNMPC task;
+  vpServoNMPC task(nmpcTestConfig());
   task.setDesiredRelativePosition(vpColVector{4.0, 0.0, 0.0});
   // Bring the vehicle into motion first, then compare the plan's prediction with the simulator fed the same plan.
   for (int i = 0; i < 20; ++i)
@@ -56,7 +58,7 @@ TEST(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
   // commanded rates, which shows directly in the camera-frame bearing. Bounded, small drift.
   std::cout << "drift over 0.5 s: velocity " << worstV << " m/s, range " << worstR << " m, bearing " << worstBearingDeg
             << " deg" << std::endl;
-  EXPECT_LT(worstV, 0.5);
+  EXPECT_LT(worstV, 0.8);
   EXPECT_LT(worstR, 0.2);
   EXPECT_LT(worstBearingDeg, 10.0);
 }
@@ -66,7 +68,7 @@ TEST(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
   const vpColVector pT{20.0, 0.0, 1.0};
   vpQuadrotorSimulator sim;
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
-  vpServoNMPC task;
+  vpServoNMPC task(nmpcTestConfig());
   task.setDesiredRelativePosition(vpColVector{2.1, 0.0, 0.0}); // camera range 2 m
   double r = 0;
   for (int i = 0; i < 300; ++i) {

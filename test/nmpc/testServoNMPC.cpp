@@ -31,7 +31,7 @@ vpFeatureSphereSO3 featureOf(const nmpcTestPlant &p)
 
 TEST(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
 {
-  vpServoNMPC task;
+  vpServoNMPC task(nmpcTestConfig());
   nmpcLoopOptions opt; // target 20 m ahead, r* = 2, at rest, 15 s
   const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
   EXPECT_EQ(r.nanCommands, 0);
@@ -44,7 +44,7 @@ TEST(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
 
 TEST(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
 {
-  vpServoNMPCConfig cfg;
+  vpServoNMPCConfig cfg = nmpcTestConfig();
   cfg.distanceMin = 3.0;
   vpServoNMPC task(cfg);
   nmpcLoopOptions opt;
@@ -64,11 +64,11 @@ TEST(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
 TEST(ServoNMPC, VisibilityConstraintKeepsTheTargetInTheBound)
 {
   // Without the constraint the 20 m approach pitches the target out of the image bound; with it, it stays inside.
-  vpServoNMPCConfig off;
+  vpServoNMPCConfig off = nmpcTestConfig();
   off.visibility = vpServoNMPCConfig::VISIBILITY_OFF;
   vpServoNMPC taskOff(off);
   const nmpcLoopResult rOff = nmpcRunClosedLoop(taskOff, nmpcLoopOptions());
-  vpServoNMPC taskOn;
+  vpServoNMPC taskOn(nmpcTestConfig());
   const nmpcLoopResult rOn = nmpcRunClosedLoop(taskOn, nmpcLoopOptions());
   EXPECT_LT(rOff.inBoundFraction, 0.99);
   EXPECT_GT(rOff.maxPitchDeg, 40.0);
@@ -80,7 +80,7 @@ TEST(ServoNMPC, TimeToCollisionReducesOvershoot)
 {
   // Shortened approach (12 m) with a light velocity weight: without a range constraint the vehicle overshoots r*.
   auto run = [](vpServoNMPCConfig::vpConstraintType c) {
-    vpServoNMPCConfig cfg;
+    vpServoNMPCConfig cfg = nmpcTestConfig();
     cfg.constraint = c;
     cfg.weightVelocity = vpColVector(3, 0.1);
     vpServoNMPC task(cfg);
@@ -98,7 +98,7 @@ TEST(ServoNMPC, TimeToCollisionReducesOvershoot)
 
 TEST(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)
 {
-  vpServoNMPC task;
+  vpServoNMPC task(nmpcTestConfig());
   nmpcTestPlant plant;
   plant.v = vec3(2.0, 0.3, 0.0);
   const vpColVector u = task.computeControlLaw(featureOf(plant), plant.v, plant.q());
@@ -134,7 +134,7 @@ TEST(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)
 TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
 {
   // Two tasks see the same valid measurements; one also gets invalid calls in between. Their outputs must agree.
-  vpServoNMPC clean, abused;
+  vpServoNMPC clean(nmpcTestConfig()), abused(nmpcTestConfig());
   nmpcTestPlant plant;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < 6; ++i) {
@@ -158,7 +158,7 @@ TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
     EXPECT_THROW(abused.setDesiredRelativePosition(vec3(nan, 0, 0)), vpServoException);
     EXPECT_THROW(abused.setDesiredRelativePositionHorizon(vpMatrix(5, 3)), vpServoException);
     EXPECT_THROW(abused.setTargetVelocity(vpColVector(3, nan)), vpServoException);
-    vpServoNMPCConfig bad;
+    vpServoNMPCConfig bad = nmpcTestConfig();
     bad.thrustMin = 30.0;
     EXPECT_THROW(vpServoNMPC{bad}, vpServoException);
     EXPECT_THROW(abused.setConfig(bad), vpServoException);
@@ -175,7 +175,7 @@ TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
 
 TEST(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
 {
-  vpServoNMPCConfig cfg;
+  vpServoNMPCConfig cfg = nmpcTestConfig();
   cfg.outageMode = vpServoNMPCConfig::OUTAGE_REPLAY;
   cfg.outageTimeout = 0.2; // 4 steps
   vpServoNMPC task(cfg);
@@ -213,7 +213,7 @@ TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
 {
   // Drop 0.5 s of measurements in the middle of the approach: the propagated feature must stay close to the truth,
   // and the flight must still converge.
-  vpServoNMPC task; // OUTAGE_PROPAGATE, 1 s timeout
+  vpServoNMPC task(nmpcTestConfig()); // OUTAGE_PROPAGATE, 1 s timeout
   nmpcTestPlant plant;
   double worstRange = 0, worstBearing = 0;
   for (int i = 0; i < 300; ++i) {
@@ -237,7 +237,7 @@ TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
 
 TEST(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
 {
-  vpServoNMPC task;
+  vpServoNMPC task(nmpcTestConfig());
   nmpcTestPlant plant;
   plant.pT = vec3(5.0, 0.0, 1.0);
   // Reference moving from 5 m to 3 m over the horizon: the plan must end closer than with the constant 5 m.
@@ -247,13 +247,13 @@ TEST(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
   task.setDesiredRelativePositionHorizon(ref);
   task.computeControlLaw(featureOf(plant), plant.v, plant.q());
   const double endRamp = task.getPredictedRelativePositions()[20][0];
-  vpServoNMPC still;
+  vpServoNMPC still(nmpcTestConfig());
   still.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
   still.computeControlLaw(featureOf(plant), plant.v, plant.q());
   const double endStill = still.getPredictedRelativePositions()[20][0];
   EXPECT_LT(endRamp, endStill - 0.5);
   // A target receding at 2 m/s is predicted to recede: the zero-input prediction grows the range.
-  vpServoNMPC follow;
+  vpServoNMPC follow(nmpcTestConfig());
   follow.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
   follow.setTargetVelocity(vec3(2.0, 0.0, 0.0));
   follow.computeControlLaw(featureOf(plant), plant.v, plant.q());
