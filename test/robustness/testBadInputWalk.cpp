@@ -404,3 +404,46 @@ TEST(BadInputWalk, DISABLED_NMPCRejectsOutOfRangeEnumerators)
     t.setConfig(c);
   });
 }
+
+// BUG (visp_nmpc, reported; found by the fuzzer): inputs that computeControlLaw accepts give a finite command but a
+// non-finite predicted trajectory (getPredictedStates). Huge velocity: the rollout overflows. A tiny range
+// (1.25e-149, after a previous solve; reproducer test/fuzz/corpus/known_nmpc_tiny_range_prediction, replay with
+// -DVISPNMPC_FUZZ_REPORT_KNOWN_BUGS) gives NaN predicted feature quaternions: the bearing re-derived from the relative
+// position in Impl::updatePrediction() (modules/nmpc/src/vpServoNMPC.cpp) is 0/0 below the precision of p_BC. Either
+// reject such input (vpServoException) or keep the prediction finite. Disabled until the owner fixes it.
+namespace
+{
+void expectFinitePredictionOrRejection(const vpColVector &n, double r, const vpColVector &v)
+{
+  vpServoNMPC task(walkConfig());
+  try {
+    const vpColVector u = task.computeControlLawFromBearing(n, r, v, attitude(0, 0, 0));
+    EXPECT_TRUE(allFinite(u));
+  } catch (const vpException &) {
+    return;
+  }
+  EXPECT_TRUE(allFinite(task.getPredictedStates())) << task.getPredictedStates();
+  EXPECT_TRUE(allFinite(task.getPredictedRelativePositions()));
+}
+} // namespace
+
+TEST(BadInputWalk, DISABLED_NMPCPredictionFiniteForHugeVelocity)
+{
+  expectFinitePredictionOrRejection(vec(0, 0, 1), 3.0, vec(14, 8, -1.6e184));
+}
+
+// BUG (visp_sphere, reported; found by the fuzzer): vpFeatureSphereSO3 accepts a range whose inverse overflows
+// (denormal, e.g. buildFrom(x, y, Z) with Z = 7.9e-323), and interaction() then contains inf (1/r terms). Reject such
+// ranges (e.g. require std::isfinite(1 / r)) or keep L finite. Disabled until the owner fixes it.
+TEST(BadInputWalk, DISABLED_FeatureSphereSO3DenormalRange)
+{
+  for (double r : {4.9e-324, 7.9e-323, 1e-310}) {
+    vpFeatureSphereSO3 s;
+    try {
+      s.buildFrom(vec(0.1, 0.2, 1.0), r);
+    } catch (const vpException &) {
+      continue;
+    }
+    EXPECT_TRUE(allFinite(s.interaction())) << "r = " << r;
+  }
+}

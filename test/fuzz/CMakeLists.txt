@@ -1,0 +1,36 @@
+# Fuzzing (issue 7). Two forms of the same target test/fuzz/fuzz_feature_task.cpp:
+# - fuzz_feature_task_replay (any compiler, always built with the tests): replays the seed corpus and fixed
+#   pseudo-random inputs; registered with ctest.
+# - fuzz_feature_task (libFuzzer): only with clang and -DVISPNMPC_BUILD_FUZZERS=ON, in a separate build directory,
+#   e.g. tools/fuzz.sh (./run fuzz): CC=clang CXX=clang++, everything instrumented with
+#   -fsanitize=fuzzer-no-link,address,undefined; ctest "fuzz_feature_task_60s" runs it for 60 s.
+option(VISPNMPC_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
+
+if(NOT (TARGET visp_nmpc AND TARGET visp_sphere))
+  return()
+endif()
+
+set(_fuzz_libs visp_nmpc visp_sphere ${VISP_LIBRARIES})
+
+add_executable(fuzz_feature_task_replay fuzz_feature_task.cpp fuzz_replay_main.cpp)
+target_link_libraries(fuzz_feature_task_replay PRIVATE ${_fuzz_libs})
+target_compile_options(fuzz_feature_task_replay PRIVATE -Wall -Wextra)
+file(GLOB _corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*)
+add_test(NAME fuzz_feature_task_replay COMMAND fuzz_feature_task_replay ${_corpus})
+set_tests_properties(fuzz_feature_task_replay PROPERTIES TIMEOUT 300)
+
+if(VISPNMPC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VISPNMPC_BUILD_FUZZERS needs clang (configure with -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_executable(fuzz_feature_task fuzz_feature_task.cpp)
+  target_link_libraries(fuzz_feature_task PRIVATE ${_fuzz_libs})
+  target_compile_options(fuzz_feature_task PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+  target_link_options(fuzz_feature_task PRIVATE -fsanitize=fuzzer,address,undefined)
+  set_target_properties(fuzz_feature_task PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  add_test(NAME fuzz_feature_task_60s
+           COMMAND fuzz_feature_task -max_total_time=60 -rss_limit_mb=4096 -print_final_stats=1
+                   ${CMAKE_CURRENT_BINARY_DIR}/corpus-work ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+  set_tests_properties(fuzz_feature_task_60s PROPERTIES TIMEOUT 180)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-work)
+endif()
