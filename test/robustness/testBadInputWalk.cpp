@@ -110,7 +110,7 @@ TEST(BadInputWalk, SphereSO3ExtremeFiniteInputGivesFiniteElements)
 // a NaN element: expSO3() in modules/sphere/src/vpSphereSO3.cpp computes angle = w.norm() = inf, then
 // AngleAxisd(inf, w / inf) is NaN. Disabled so that CI stays green until the owner fixes it (reject, or use a
 // stable norm and wrap the angle).
-TEST(BadInputWalk, DISABLED_SphereSO3BoxplusOverflowingTangentVector)
+TEST(BadInputWalk, SphereSO3BoxplusOverflowingTangentVector)
 {
   const vpSphereSO3 good = vpSphereSO3::fromBearing(vec(0.2, -0.1, 1.0));
   try {
@@ -435,7 +435,7 @@ TEST(BadInputWalk, DISABLED_NMPCPredictionFiniteForHugeVelocity)
 // BUG (visp_sphere, reported; found by the fuzzer): vpFeatureSphereSO3 accepts a range whose inverse overflows
 // (denormal, e.g. buildFrom(x, y, Z) with Z = 7.9e-323), and interaction() then contains inf (1/r terms). Reject such
 // ranges (e.g. require std::isfinite(1 / r)) or keep L finite. Disabled until the owner fixes it.
-TEST(BadInputWalk, DISABLED_FeatureSphereSO3DenormalRange)
+TEST(BadInputWalk, FeatureSphereSO3DenormalRange)
 {
   for (double r : {4.9e-324, 7.9e-323, 1e-310}) {
     vpFeatureSphereSO3 s;

@@ -14,9 +14,10 @@
 namespace {
 void checkRange(double range)
 {
-  if (!std::isfinite(range) || !(range > 0.0)) {
+  // 1/r enters the interaction matrix: a denormal range would make it infinite.
+  if (!std::isfinite(range) || !(range > 0.0) || !std::isfinite(1.0 / range)) {
     throw vpFeatureException(vpFeatureException::badInitializationError,
-                             "vpFeatureSphereSO3: the range must be finite and > 0");
+                             "vpFeatureSphereSO3: the range must be finite, > 0 and have a finite inverse");
   }
 }
 
@@ -93,7 +94,7 @@ void vpFeatureSphereSO3::buildFrom(const vpPoint &P)
   cP[0] = P.get_X();
   cP[1] = P.get_Y();
   cP[2] = P.get_Z();
-  const double r = std::sqrt(cP[0] * cP[0] + cP[1] * cP[1] + cP[2] * cP[2]);
+  const double r = std::hypot(cP[0], cP[1], cP[2]); // no overflow for large coordinates
   if (!std::isfinite(r) || !(r > 0.0)) {
     throw vpFeatureException(vpFeatureException::badInitializationError,
                              "vpFeatureSphereSO3::buildFrom(vpPoint): camera-frame point is zero or non-finite");

@@ -39,13 +39,14 @@ std::array<double, 4> normalised(double x, double y, double z, double w)
 // Exp of a rotation vector, accurate near zero (Eigen's AngleAxis handles the small angle through sin/cos).
 Eigen::Quaterniond expSO3(const Eigen::Vector3d &w)
 {
-  const double angle = w.norm();
+  const double angle = w.stableNorm(); // finite for any finite w (plain norm() overflows above ~1e154)
   if (angle < 1e-12) {
     // First order: q = (1, w/2), normalised.
     Eigen::Quaterniond q(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z());
     return q.normalized();
   }
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle));
+  // Same rotation with the angle wrapped to [0, 4pi): keeps sin/cos accurate for huge angles.
+  return Eigen::Quaterniond(Eigen::AngleAxisd(std::fmod(angle, 4.0 * M_PI), w / angle));
 }
 
 // Minimal rotation vector turning unit a onto unit b (DESIGN.md section 3). For antipodal input the axis is
@@ -106,7 +107,7 @@ vpSphereSO3 vpSphereSO3::fromBearing(const vpColVector &n)
   if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2])) {
     throw vpException(vpException::badValue, "vpSphereSO3::fromBearing: non-finite bearing");
   }
-  const double nrm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const double nrm = std::hypot(n[0], n[1], n[2]); // no overflow for large entries
   if (!(nrm > 1e-12) || !std::isfinite(nrm)) {
     throw vpException(vpException::badValue, "vpSphereSO3::fromBearing: zero bearing");
   }
