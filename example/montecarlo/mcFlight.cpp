@@ -229,6 +229,14 @@ mcRunParameters mcRunParameters::sample(std::uint64_t seed, int index, double du
   return p;
 }
 
+void mcRunParameters::removeDisturbances()
+{
+  pixelNoise = rangeNoise = dropout = 0.0;
+  dropoutBurst = 1;
+  latencySteps = 0;
+  massScale = thrustConstantScale = dragScale = 1.0;
+}
+
 std::vector<std::string> mcRunParameters::csvColumns()
 {
   return {"run",          "scenario",      "camera_seed",      "start_dx",      "start_dy",

@@ -37,6 +37,8 @@ struct mcRunParameters {
   double thrustGain() const { return thrustConstantScale / massScale; }
   //! Draws the parameters of run \e index of a campaign seeded with \e seed; \e duration > 0 overrides.
   static mcRunParameters sample(std::uint64_t seed, int index, double duration);
+  //! No camera noise, dropouts, latency or model mismatch (the sampled scenario, start and target path are kept).
+  void removeDisturbances();
   //! CSV column names matching csvValues().
   static std::vector<std::string> csvColumns();
   std::vector<std::string> csvValues() const;

@@ -7,6 +7,8 @@
  *                        [--target-velocity shared|none] [--no-plot]
  * --target-velocity: whether the observation of a moving target carries its true velocity (default shared; the
  * NMPC uses it in its prediction, the IBVS baseline estimates the target motion itself and ignores it).
+ * --no-disturbances: same scenarios, starts and target paths, but no camera noise, dropouts, latency or model
+ * mismatch (separates what the controller cannot do at all from what the disturbances cost).
  * Each run's parameters and camera noise come from (S, run index) only, and the outputs are written in run order:
  * the files are identical for any thread count (except the timing columns).
  */
@@ -44,12 +46,13 @@ struct Options {
   double duration = 0; // scenario default
   bool plot = true;
   bool shareTargetVelocity = true;
+  bool disturbances = true;
 };
 
 [[noreturn]] void usage(const std::string &msg)
 {
   throw std::invalid_argument(msg + "\nusage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR "
-                                    "[--threads T] [--duration D] [--target-velocity shared|none] [--no-plot]");
+                                    "[--threads T] [--duration D] [--target-velocity shared|none] [--no-disturbances] [--no-plot]");
 }
 
 long parseInt(const std::string &s, const char *what, long lo, long hi)
@@ -94,7 +97,9 @@ Options parse(int argc, char **argv)
       if (v != "shared" && v != "none")
         usage("bad value '" + v + "' for --target-velocity (expected shared or none)");
       o.shareTargetVelocity = v == "shared";
-    } else if (a == "--no-plot")
+    } else if (a == "--no-disturbances")
+      o.disturbances = false;
+    else if (a == "--no-plot")
       o.plot = false;
     else if (a == "-h" || a == "--help")
       usage("");
@@ -181,6 +186,7 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
     << "  \"solve_ms_p99\": " << fmt(percentile(ms, 0.99)) << ",\n"
     << "  \"solve_ms_max\": " << fmt(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())) << ",\n"
     << "  \"duration_override_s\": " << fmt(o.duration) << ",\n"
+    << "  \"disturbances\": " << (o.disturbances ? "true" : "false") << ",\n"
     << "  \"target_velocity\": \"" << (o.shareTargetVelocity ? "shared" : "none") << "\",\n"
     << "  \"threads\": " << o.threads << ",\n"
     << "  \"wall_s\": " << fmt(wall) << "\n"
@@ -205,6 +211,8 @@ int main(int argc, char **argv)
     {
       P[static_cast<size_t>(k)] = mcRunParameters::sample(o.seed, k, o.duration);
       P[static_cast<size_t>(k)].shareTargetVelocity = o.shareTargetVelocity;
+      if (!o.disturbances)
+        P[static_cast<size_t>(k)].removeDisturbances();
     }
     std::vector<mcRunResult> R(P.size());
 
