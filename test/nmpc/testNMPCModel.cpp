@@ -95,12 +95,30 @@ TEST(NMPCModel, FreeFallAndHover)
   EXPECT_NEAR(h.v.norm(), 0, 1e-14);
 }
 
+TEST(NMPCModel, DragDecaysVelocityLikeTheLinearOde)
+{
+  // Level hover thrust, velocity along body x: v_x(t) = v0 exp(-d t); 20 steps of the model vs the closed form.
+  ModelParams p;
+  p.drag = Vec3(0.1, 0.1, 0.05);
+  State x;
+  x.v = Vec3(6, 0, 0);
+  x.rho = Vec3(20, 0, 0);
+  for (int k = 0; k < 20; ++k) {
+    State xn;
+    step(p, x, Vec4(9.81, 0, 0, 0), xn);
+    x = xn;
+  }
+  EXPECT_NEAR(x.v.x(), 6 * std::exp(-0.1 * 1.0), 2e-3);
+  EXPECT_NEAR(x.rho.x(), 20 - 60 * (1 - std::exp(-0.1 * 1.0)), 5e-3);
+}
+
 TEST(NMPCModel, StepJacobianMatchesFiniteDifferences)
 {
   std::mt19937 rng(2);
   ModelParams p;
   p.vT = Vec3(1, -0.5, 0.2);
-  for (int t = 0; t < 20; ++t) {
+  for (int t = 0; t < 40; ++t) {
+    p.drag = t < 20 ? Vec3::Zero() : Vec3(0.1, 0.2, 0.05);
     const State x = randomState(rng);
     const Vec4 u = randomInput(rng);
     State xn;
@@ -186,6 +204,7 @@ TEST(NMPCModel, HorizonJacobianMatchesFiniteDifferences)
       OcpSettings s;
       s.N = 6;
       s.model.vT = Vec3(0.5, 0.2, 0);
+      s.model.drag = Vec3(0.1, 0.1, 0.05);
       s.constraint = con;
       s.visibility = vis;
       s.rMin = 7.0; // active distance constraint

@@ -55,8 +55,11 @@ void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJa
   const Vec3 Ip = dt * dt / 6.0 * (ez + 2.0 * Eh);
   const Vec3 RIv = x.R * Iv, RIp = x.R * Ip;
 
-  xn.v = x.v + dt * p.g + c * RIv;
-  xn.rho = x.rho + dt * (p.vT - x.v) - 0.5 * dt * dt * p.g - c * RIp;
+  const Vec3 wB = x.R.transpose() * x.v; // velocity in body axes, for the drag
+  const Vec3 DwB = p.drag.cwiseProduct(wB);
+  const Vec3 aDrag = -(x.R * DwB);
+  xn.v = x.v + dt * p.g + c * RIv + dt * aDrag;
+  xn.rho = x.rho + dt * (p.vT - x.v) - 0.5 * dt * dt * p.g - c * RIp - 0.5 * dt * dt * aDrag;
   xn.R = x.R * Exp1;
 
   if (J) {
@@ -72,6 +75,16 @@ void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJa
     J->A.block<3, 3>(6, 0) = -dt * Mat3::Identity();
     J->A.block<3, 3>(6, 3) = c * x.R * skew(Ip);
     J->A.block<3, 3>(6, 6).setIdentity();
+    if (!p.drag.isZero()) {
+      // a_d = -R D R^T v: d/dv = -R D R^T; d/dtheta (R = R Exp(dtheta)) = -R (D [w_B]x - [D w_B]x).
+      const Mat3 D = p.drag.asDiagonal();
+      const Mat3 dAdv = -x.R * D * x.R.transpose();
+      const Mat3 dAdth = -x.R * (D * skew(wB) - skew(DwB));
+      J->A.block<3, 3>(0, 0) += dt * dAdv;
+      J->A.block<3, 3>(0, 3) += dt * dAdth;
+      J->A.block<3, 3>(6, 0) -= 0.5 * dt * dt * dAdv;
+      J->A.block<3, 3>(6, 3) -= 0.5 * dt * dt * dAdth;
+    }
     J->B.setZero();
     J->B.block<3, 1>(0, 0) = RIv;
     J->B.block<3, 3>(0, 1) = c * x.R * dIv;

@@ -46,7 +46,8 @@ struct ModelParams
 {
   double dt = 0.05;
   Vec3 g = Vec3(0, 0, -9.81);
-  Vec3 vT = Vec3::Zero(); //!< target velocity (world), constant over the horizon
+  Vec3 vT = Vec3::Zero();   //!< target velocity (world), constant over the horizon
+  Vec3 drag = Vec3::Zero(); //!< linear drag, body axes (1/s): a_drag = -R D R^T v
   Vec3 p_BC = Vec3(0.1, 0, 0);
   Mat3 R_BC = (Mat3() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();
 };
@@ -56,6 +57,8 @@ struct ModelParams
   integrate the thrust direction R Exp(w tau) e_z with Simpson's rule (4th order):
   v+ = v + dt g + c R Iv,  rho+ = rho + dt (vT - v) - dt^2/2 g - c R Ip,
   Iv = dt/6 (e_z + 4 E(dt/2) + E(dt)),  Ip = dt^2/6 (e_z + 2 E(dt/2)),  E(tau) = Exp(w tau) e_z.
+  Optional linear drag a_d = -R D R^T v (D = diag(drag)) is added with the start-of-step value (explicit, D dt << 1):
+  v+ += dt a_d, rho+ -= dt^2/2 a_d.
 */
 void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJacobian *J = nullptr);
 

@@ -80,6 +80,7 @@ struct vpServoNMPC::Impl
     s.model.dt = c.dt;
     s.model.vT = vT;
     s.model.p_BC = Vec3(c.p_BC[0], c.p_BC[1], c.p_BC[2]);
+    s.model.drag = Vec3(c.drag[0], c.drag[1], c.drag[2]);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
         s.model.R_BC(i, j) = c.R_BC[static_cast<unsigned>(i)][static_cast<unsigned>(j)];

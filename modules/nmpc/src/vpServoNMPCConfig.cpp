@@ -31,7 +31,7 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       weightVisibility(3.0e4), weightTtc(500.0), weightDistance(500.0), terminalWeight(1.0), constraint(CONSTRAINT_TTC),
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(2.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(6.0),
       rateZMax(2.0), maxIterations(5), maxSolveTime(0.04), outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0),
-      tuneAllocator(true), desiredRelativePosition(3, 0.0)
+      tuneAllocator(true), desiredRelativePosition(3, 0.0), drag(3, 0.0)
 {
   p_BC[0] = 0.1;
   desiredRelativePosition[0] = 2.0;
@@ -88,4 +88,5 @@ void vpServoNMPCConfig::validate() const
   if (!std::isfinite(outageTimeout) || outageTimeout < 0)
     fail("outageTimeout must be >= 0");
   checkVec(desiredRelativePosition, "desiredRelativePosition", false);
+  checkVec(drag, "drag", true);
 }

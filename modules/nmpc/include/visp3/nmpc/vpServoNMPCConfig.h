@@ -125,6 +125,11 @@ public:
 
   // Reference
   vpColVector desiredRelativePosition; //!< constant \f$ p^* \f$, world-aligned, m (default (2, 0, 0))
+
+  //! Optional linear drag of the prediction model, body axes, 1/s: \f$ \dot v_W \mathrel{+}= -R_{WB} D R_{WB}^T v_W
+  //! \f$, \f$ D = \mathrm{diag}(drag) \f$ (default (0, 0, 0): the paper's model). Set it to the vehicle's drag to
+  //! remove the steady lag when chasing a moving target.
+  vpColVector drag;
 };
 
 #endif
