@@ -98,6 +98,12 @@ void featureOf(const ModelParams &p, const State &x, Vec3 &n, double &r)
 {
   const Vec3 pC = p.R_BC.transpose() * (x.R.transpose() * x.rho - p.p_BC);
   r = pC.norm();
+  // A predicted trajectory may pass through the target: keep the bearing defined (and the residuals finite).
+  if (!(r > 1e-12)) {
+    r = 1e-12;
+    n = Vec3::UnitZ();
+    return;
+  }
   n = pC / r;
 }
 

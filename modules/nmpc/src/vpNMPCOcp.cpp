@@ -57,8 +57,10 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
   const Mat3 RcT = p.R_BC.transpose();
   const Vec3 bodyRho = RT * x.rho;
   const Vec3 pC = RcT * (bodyRho - p.p_BC);
-  const double r = pC.norm();
-  const Vec3 n = pC / r;
+  const double rRaw = pC.norm();
+  const bool degenerate = !(rRaw > 1e-12); // a plan through the target: keep everything finite
+  const double r = degenerate ? 1e-12 : rRaw;
+  const Vec3 n = degenerate ? Vec3::UnitZ() : Vec3(pC / r);
   const Vec3 vRel = x.v - p.vT;
 
   // Position (attitude-compensated relative position) and velocity relative to the target.

@@ -18,13 +18,21 @@ namespace {
   throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s", what);
 }
 
-Vec3 toVec3(const vpColVector &v, const char *name)
+// Physical plausibility limits of the inputs: beyond them the rollout can overflow (a finite command with a
+// non-finite predicted trajectory), so they are rejected like non-finite values.
+constexpr double kMaxSpeed = 1e3;  // m/s, velocities (vehicle, target)
+constexpr double kMaxLength = 1e6; // m, ranges and reference positions
+constexpr double kMinRange = 1e-6; // m
+
+Vec3 toVec3(const vpColVector &v, const char *name, double maxNorm = kMaxLength)
 {
   if (v.size() != 3)
     throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must have 3 elements", name);
   const Vec3 e(v[0], v[1], v[2]);
   if (!e.allFinite())
     throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must be finite", name);
+  if (e.norm() > maxNorm)
+    throw vpServoException(vpServoException::servoError, "vpServoNMPC: |%s| must not exceed %g", name, maxNorm);
   return e;
 }
 
@@ -356,8 +364,8 @@ void vpServoNMPC::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
   std::vector<Vec3> ref(P_star.getRows());
   for (unsigned int k = 0; k < P_star.getRows(); ++k) {
     ref[k] = Vec3(P_star[k][0], P_star[k][1], P_star[k][2]);
-    if (!ref[k].allFinite())
-      fail("the reference horizon must be finite");
+    if (!ref[k].allFinite() || ref[k].norm() > kMaxLength)
+      fail("the reference horizon must be finite (and below 1e6 m)");
   }
   m_impl->pRefHorizon = ref;
   m_impl->solver.settings().pRef = ref;
@@ -365,7 +373,7 @@ void vpServoNMPC::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
 
 void vpServoNMPC::setTargetVelocity(const vpColVector &v_T_W)
 {
-  m_impl->vT = toVec3(v_T_W, "v_T_W");
+  m_impl->vT = toVec3(v_T_W, "v_T_W", kMaxSpeed);
   m_impl->solver.settings().model.vT = m_impl->vT;
 }
 
@@ -400,9 +408,9 @@ vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, do
   const Vec3 n = toVec3(n_C, "bearing");
   if (n.norm() < 1e-9)
     fail("the bearing must not be zero");
-  if (!std::isfinite(r) || r <= 0)
-    fail("the range must be finite and > 0");
-  const Vec3 v = toVec3(v_W, "v_W");
+  if (!std::isfinite(r) || r < kMinRange || r > kMaxLength)
+    fail("the range must be finite and within [1e-6, 1e6] m");
+  const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
   const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
 
   Impl &m = *m_impl;
@@ -422,7 +430,7 @@ vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, do
 vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuaternionVector &q_WB)
 {
   const auto t0 = std::chrono::steady_clock::now();
-  const Vec3 v = toVec3(v_W, "v_W");
+  const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
   const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
   Impl &m = *m_impl;
   m.summary = vpServoNMPCSummary();

@@ -73,6 +73,12 @@ void vpServoNMPCConfig::validate() const
   checkNonNeg(weightTtc, "weightTtc");
   checkNonNeg(weightDistance, "weightDistance");
   checkNonNeg(terminalWeight, "terminalWeight");
+  if (constraint != CONSTRAINT_NONE && constraint != CONSTRAINT_TTC && constraint != CONSTRAINT_DISTANCE)
+    fail("constraint must be CONSTRAINT_NONE, CONSTRAINT_TTC or CONSTRAINT_DISTANCE");
+  if (visibility != VISIBILITY_OFF && visibility != VISIBILITY_ACTUAL && visibility != VISIBILITY_VIRTUAL)
+    fail("visibility must be VISIBILITY_OFF, VISIBILITY_ACTUAL or VISIBILITY_VIRTUAL");
+  if (outageMode != OUTAGE_REPLAY && outageMode != OUTAGE_PROPAGATE)
+    fail("outageMode must be OUTAGE_REPLAY or OUTAGE_PROPAGATE");
   if (!std::isfinite(tcMin) || tcMin <= 0)
     fail("tcMin must be > 0");
   if (!std::isfinite(distanceMin) || distanceMin < 0)
@@ -88,5 +94,7 @@ void vpServoNMPCConfig::validate() const
   if (!std::isfinite(outageTimeout) || outageTimeout < 0)
     fail("outageTimeout must be >= 0");
   checkVec(desiredRelativePosition, "desiredRelativePosition", false);
+  if (desiredRelativePosition.frobeniusNorm() > 1e6)
+    fail("desiredRelativePosition must be smaller than 1e6 m");
   checkVec(drag, "drag", true);
 }

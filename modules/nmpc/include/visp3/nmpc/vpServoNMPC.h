@@ -47,8 +47,9 @@
   commands a safe hover: \f$ c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the thrust limits), roll/pitch
   rates \f$ \omega_{xy} = 2\,(e_z \times R_{WB}^T e_z)_{xy} \f$ levelling the vehicle (clamped), \f$\omega_z = 0\f$.
 
-  <b>Errors</b>: invalid configuration or input (non-finite values, r <= 0, zero bearing, a quaternion whose norm
-  differs from 1 by more than 1e-3, N = 0, dt <= 0, negative weights, c_min > c_max, ...) throws vpServoException and
+  <b>Errors</b>: invalid configuration or input (non-finite values, a range outside [1e-6, 1e6] m, a velocity above
+  1e3 m/s, zero bearing, a quaternion whose norm differs from 1 by more than 1e-3, N = 0, dt <= 0, negative weights,
+  c_min > c_max, an unknown enumerator, ...) throws vpServoException and
   leaves the task unchanged. A failed or non-finite solve falls back to the shifted previous plan
   (vpServoNMPCSummary::STATUS_FALLBACK); the returned command is always finite and within the limits.
 
