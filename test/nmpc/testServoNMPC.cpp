@@ -158,6 +158,10 @@ TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
     EXPECT_THROW(abused.setDesiredRelativePosition(vec3(nan, 0, 0)), vpServoException);
     EXPECT_THROW(abused.setDesiredRelativePositionHorizon(vpMatrix(5, 3)), vpServoException);
     EXPECT_THROW(abused.setTargetVelocity(vpColVector(3, nan)), vpServoException);
+    EXPECT_THROW(abused.computeControlLaw(s, vec3(0, 0, -1e184), plant.q()), vpServoException); // rollout overflow
+    EXPECT_THROW(abused.computeControlLaw(s, 1e-149, plant.v, plant.q()), vpServoException);
+    EXPECT_THROW(abused.setVisibility(static_cast<vpServoNMPCConfig::vpVisibilityType>(42)), vpServoException);
+    EXPECT_THROW(abused.setConstraint(static_cast<vpServoNMPCConfig::vpConstraintType>(42), 1.0), vpServoException);
     vpServoNMPCConfig bad = nmpcTestConfig();
     bad.thrustMin = 30.0;
     EXPECT_THROW(vpServoNMPC{bad}, vpServoException);
