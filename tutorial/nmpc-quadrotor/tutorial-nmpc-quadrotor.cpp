@@ -18,6 +18,7 @@
 
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
+#include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpFlightMetrics.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
@@ -49,7 +50,7 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
     return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
   }
   if (name == "nmpc") {
-    throw std::runtime_error("nmpc controller not available yet (it arrives with the NMPC issue)");
+    return std::make_unique<vpQuadrotorNMPCController>(sc);
   }
   throw UsageError("unknown controller '" + name + "' (expected ibvs or nmpc)");
 }

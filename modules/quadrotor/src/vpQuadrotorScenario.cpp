@@ -64,7 +64,9 @@ const NumSpec kNum[] = {{"target_x", -inf, inf, false, false},
                         {"ibvs_katt", 0, inf, true, false},
                         {"ibvs_max_speed", 0, inf, true, false},
                         {"ibvs_max_tilt_deg", 0, 80, true, false},
-                        {"ibvs_motion_comp", 0, 1, false, true}};
+                        {"ibvs_motion_comp", 0, 1, false, true},
+                        {"nmpc_horizon", 1, 500, false, true},
+                        {"nmpc_motion_comp", 0, 1, false, true}};
 
 struct ChoiceSpec
 {
@@ -153,7 +155,9 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"ibvs_katt", nan},
            {"ibvs_max_speed", nan},
            {"ibvs_max_tilt_deg", nan},
-           {"ibvs_motion_comp", nan}};
+           {"ibvs_motion_comp", nan},
+           {"nmpc_horizon", 20},
+           {"nmpc_motion_comp", 1}};
   m_choice = {{"constraint", "ttc"}, {"visibility", "actual"}};
   if (name == "stationary") {
     // defaults above

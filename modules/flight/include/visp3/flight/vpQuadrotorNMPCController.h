@@ -1,0 +1,84 @@
+/*
+ * ViSP-NMPC: vpServoNMPC behind the simulator's controller interface. GPL-2.0-or-later.
+ */
+#ifndef VP_QUADROTOR_NMPC_CONTROLLER_H
+#define VP_QUADROTOR_NMPC_CONTROLLER_H
+
+#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/quadrotor/vpQuadrotorController.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+
+/*!
+  \class vpQuadrotorNMPCController
+  \ingroup group_nmpc
+  \brief Flies vpServoNMPC in a vpQuadrotorScenario (scenario runner, Monte-Carlo, recorder).
+
+  The task is configured from the scenario: intrinsics, image bound (centred, \c bound_w x \c bound_h px),
+  extrinsics \f$(p_{BC}, R_{BC})\f$ from the simulated camera's \f$ {}^B M_C \f$ (tilt included), \f$ t_{c,min} \f$,
+  the constraint and visibility choices and the horizon (\c nmpc_horizon). The desired relative position is
+  \f$ p^* = (r^* + p_{BC,x}, 0, 0) \f$ in world-aligned axes, so that the camera-to-target range, which every metric
+  uses, settles at \f$ r^* \f$ (p is measured from the body origin).
+
+  <b>Target motion</b> (\c nmpc_motion_comp = 1, default): without localisation the target velocity is not measured,
+  but it is observable from the measurements: with the attitude-compensated relative position
+  \f$ p = R_{WB}(R_{BC}\, n\, r + p_{BC}) \f$ (DESIGN.md section 5), \f$ v_T = v_W + \dot p \f$. The adapter
+  differentiates p between consecutive fresh measurements, low-pass filters it (time constant \c kTau) and gives the
+  estimate to the task (vpServoNMPC::setTargetVelocity). This is the counterpart of the classical baseline's
+  image-drift term. When the scenario shares the true target velocity (\c share_target_velocity = 1) that value is
+  used instead.
+
+  lastSolveOk() is false when the task fell back to its previous plan, hovered after an outage, or had no fresh
+  measurement.
+
+  \code
+  vpQuadrotorScenario sc("stationary");
+  vpQuadrotorNMPCController nmpc(sc);
+  std::vector<vpFlightRecord> log = sc.run(nmpc);
+  \endcode
+*/
+class vpQuadrotorNMPCController : public vpQuadrotorController
+{
+public:
+  /*!
+    Configures the task from \e sc; throws vpException on an invalid configuration.
+    \param sc : scenario (camera, bound, r*, constraint, visibility, nmpc_* parameters).
+    \param tuneAllocator : let vpServoNMPC tune glibc's allocator (process-wide: pass false from worker threads).
+  */
+  explicit vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, bool tuneAllocator = true);
+
+  /*!
+    [c, wx, wy, wz] from a fresh measurement (feature + range) or, without one, the task's outage behaviour.
+    Throws vpException on non-finite observations; the task keeps its last good state.
+  */
+  vpColVector computeCommand(const vpQuadrotorObservation &obs, double t) override;
+  //! True when the last command came from a converged or capped solve on a fresh measurement.
+  bool lastSolveOk() const override { return m_ok; }
+  //! "nmpc".
+  std::string name() const override { return "nmpc"; }
+  //! Forgets the plan and the target-velocity estimate.
+  void reset() override;
+
+  //! The wrapped task (read-only: summaries, predictions).
+  const vpServoNMPC &task() const { return m_task; }
+  //! Current target-velocity estimate in W [m/s] (zero before two measurements).
+  vpColVector getTargetVelocityEstimate() const { return m_vT_W; }
+
+  //! Low-pass time constant of the target-velocity estimate [s].
+  static constexpr double kTau = 0.4;
+
+private:
+  static vpServoNMPCConfig makeConfig(const vpQuadrotorScenario &sc, bool tuneAllocator);
+  void updateTargetVelocity(const vpQuadrotorObservation &obs);
+
+  vpServoNMPC m_task;
+  vpColVector m_p_BC;
+  vpRotationMatrix m_R_BC;
+  bool m_estimateTargetVelocity;
+  bool m_havePrev = false;
+  double m_tPrev = 0.0;
+  vpColVector m_pPrev; // previous relative position, world-aligned axes
+  vpColVector m_vT_W;
+  bool m_ok = false;
+};
+
+#endif

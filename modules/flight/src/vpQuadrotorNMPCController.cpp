@@ -1,0 +1,91 @@
+/*
+ * ViSP-NMPC: vpServoNMPC behind the simulator's controller interface. GPL-2.0-or-later.
+ */
+#include <visp3/flight/vpQuadrotorNMPCController.h>
+
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/sphere/vpFeatureSphereSO3.h>
+
+vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenario &sc, bool tuneAllocator)
+{
+  vpServoNMPCConfig cfg;
+  cfg.dt = sc.dt();
+  cfg.horizon = static_cast<unsigned int>(sc.get("nmpc_horizon"));
+  cfg.cam = sc.cameraParameters();
+  const double u0 = sc.get("u0"), v0 = sc.get("v0");
+  cfg.boundUMin = u0 - 0.5 * sc.get("bound_w");
+  cfg.boundUMax = u0 + 0.5 * sc.get("bound_w");
+  cfg.boundVMin = v0 - 0.5 * sc.get("bound_h");
+  cfg.boundVMax = v0 + 0.5 * sc.get("bound_h");
+  const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
+  cfg.p_BC = vpColVector(bMc.getTranslationVector());
+  cfg.R_BC = bMc.getRotationMatrix();
+  const double rStar = sc.get("r_star");
+  cfg.desiredRelativePosition = vpColVector({rStar + cfg.p_BC[0], 0.0, 0.0});
+  cfg.tcMin = sc.get("tc_min");
+  cfg.distanceMin = rStar;
+  const std::string c = sc.getChoice("constraint");
+  cfg.constraint = c == "ttc"        ? vpServoNMPCConfig::CONSTRAINT_TTC
+                   : c == "distance" ? vpServoNMPCConfig::CONSTRAINT_DISTANCE
+                                     : vpServoNMPCConfig::CONSTRAINT_NONE;
+  const std::string v = sc.getChoice("visibility");
+  cfg.visibility = v == "actual"    ? vpServoNMPCConfig::VISIBILITY_ACTUAL
+                   : v == "virtual" ? vpServoNMPCConfig::VISIBILITY_VIRTUAL
+                                    : vpServoNMPCConfig::VISIBILITY_OFF;
+  cfg.tuneAllocator = tuneAllocator;
+  return cfg;
+}
+
+vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, bool tuneAllocator)
+  : m_task(makeConfig(sc, tuneAllocator)), m_p_BC(m_task.getConfig().p_BC), m_R_BC(m_task.getConfig().R_BC),
+    m_estimateTargetVelocity(sc.get("nmpc_motion_comp") > 0.5), m_pPrev(3, 0.0), m_vT_W(3, 0.0)
+{
+}
+
+void vpQuadrotorNMPCController::reset()
+{
+  m_task.reset();
+  m_task.resetTargetVelocity();
+  m_havePrev = false;
+  m_vT_W = 0.0;
+  m_ok = false;
+}
+
+void vpQuadrotorNMPCController::updateTargetVelocity(const vpQuadrotorObservation &obs)
+{
+  // p = R_WB (R_BC n r + p_BC): body-to-target vector in world-aligned axes; v_T = v_W + dp/dt.
+  const vpRotationMatrix R_WB(obs.q_WB);
+  const vpColVector p = static_cast<vpMatrix>(R_WB) * (static_cast<vpMatrix>(m_R_BC) * obs.bearing * obs.range + m_p_BC);
+  if (m_havePrev && obs.time > m_tPrev) {
+    const double h = obs.time - m_tPrev;
+    const vpColVector vRaw = obs.v_W + (p - m_pPrev) / h;
+    const double alpha = h / (kTau + h); // first-order low pass, exact for a constant target velocity
+    m_vT_W = m_vT_W + alpha * (vRaw - m_vT_W);
+  }
+  m_pPrev = p;
+  m_tPrev = obs.time;
+  m_havePrev = true;
+}
+
+vpColVector vpQuadrotorNMPCController::computeCommand(const vpQuadrotorObservation &obs, double)
+{
+  m_ok = false;
+  vpColVector u;
+  if (obs.measurementValid) {
+    vpFeatureSphereSO3 s;
+    s.buildFrom(obs.bearing, obs.range); // validates the measurement before anything is stored
+    if (obs.targetVelocityKnown) {
+      m_task.setTargetVelocity(obs.targetVelocity_W);
+    } else if (m_estimateTargetVelocity) {
+      updateTargetVelocity(obs);
+      m_task.setTargetVelocity(m_vT_W);
+    }
+    u = m_task.computeControlLaw(s, obs.v_W, obs.q_WB);
+  } else {
+    u = m_task.computeControlLaw(obs.v_W, obs.q_WB);
+  }
+  const vpServoNMPCSummary::vpStatus st = m_task.getLastSolveStatus();
+  m_ok = obs.measurementValid && st != vpServoNMPCSummary::STATUS_FALLBACK && st != vpServoNMPCSummary::STATUS_HOVER;
+  return u;
+}
