@@ -25,8 +25,21 @@ list(LENGTH lines n)
 if(NOT n EQUAL 61) # header + 3 s at 20 Hz
   message(FATAL_ERROR "log.csv has ${n} lines, expected 61")
 endif()
-# Unknown name, bad value and the missing nmpc controller: exit code 2 and a message naming the culprit.
-foreach(args "--set;no_such_param=1" "--set;r_star=abc" "--set;dropout=1.5" "--controller;nmpc")
+# The NMPC flies the same scenario through the same runner: no NaN command, metrics keyed the same way.
+execute_process(COMMAND ${RUNNER} --scenario stationary --controller nmpc --out ${OUT}/nmpc --set duration=3 --no-plots
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "runner with --controller nmpc failed: ${rc}")
+endif()
+file(READ ${OUT}/nmpc/metrics.json json)
+string(JSON ctrl GET "${json}" controller)
+string(JSON nan GET "${json}" nan_commands)
+string(JSON vis GET "${json}" visible_fraction)
+if(NOT ctrl STREQUAL "nmpc" OR NOT nan EQUAL 0 OR vis LESS 0.99)
+  message(FATAL_ERROR "unexpected nmpc metrics: controller=${ctrl} nan=${nan} visible_fraction=${vis}")
+endif()
+# Unknown name, bad value, unknown controller: exit code 2 and a message naming the culprit.
+foreach(args "--set;no_such_param=1" "--set;r_star=abc" "--set;dropout=1.5" "--controller;lqr" "--set;nmpc_horizon=0")
   execute_process(COMMAND ${RUNNER} --scenario stationary --out ${OUT}/err ${args} --no-plots
                   RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
   if(NOT rc EQUAL 2)
