@@ -27,7 +27,10 @@ def load(d):
     name = os.path.basename(os.path.normpath(d))
     try:
         with open(os.path.join(d, "summary.json")) as f:
-            name = json.load(f).get("controller", name)
+            summary = json.load(f)
+        name = summary.get("controller", name)
+        if summary.get("disturbances") is False:
+            name += ", no disturbances"
     except (OSError, ValueError):
         pass
     return name, rows

@@ -19,6 +19,21 @@ file(GLOB _corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*)
 add_test(NAME fuzz_feature_task_replay COMMAND fuzz_feature_task_replay ${_corpus})
 set_tests_properties(fuzz_feature_task_replay PROPERTIES TIMEOUT 300)
 
+# Optional ctest in an ordinary (e.g. GCC) build: builds the clang fuzz build directory through run_fuzz.sh and
+# fuzzes for 60 s. Off by default: the clang ASan build of the modules takes several minutes on the 2-core machine,
+# which would exceed the 10-minute budget of ./run test; the run itself is 60 s.
+option(VISPNMPC_FUZZ_CTEST "Register ctest fuzz_feature_task_60s (needs clang++; builds build-fuzz on first run)" OFF)
+if(VISPNMPC_FUZZ_CTEST AND NOT VISPNMPC_BUILD_FUZZERS)
+  find_program(VISPNMPC_CLANGXX NAMES clang++ clang++-14)
+  if(VISPNMPC_CLANGXX)
+    add_test(NAME fuzz_feature_task_60s
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 60 ${CMAKE_BINARY_DIR}/fuzz-build 2)
+    set_tests_properties(fuzz_feature_task_60s PROPERTIES TIMEOUT 1800 LABELS fuzz)
+  else()
+    message(STATUS "clang++ not found: ctest fuzz_feature_task_60s skipped")
+  endif()
+endif()
+
 if(VISPNMPC_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "VISPNMPC_BUILD_FUZZERS needs clang (configure with -DCMAKE_CXX_COMPILER=clang++)")

@@ -20,6 +20,11 @@
 #include <visp3/sphere/vpSphereSO3.h>
 #include <visp3/vs/vpServo.h>
 
+#if __has_include(<glog/logging.h>)
+#include <glog/logging.h> // only to silence Ceres' error log lines (one per rejected solve): they cost throughput
+#define FUZZ_HAVE_GLOG 1
+#endif
+
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -133,12 +138,6 @@ void checkFeature(vpFeatureSphereSO3 &s)
   checkSphere(s.getSphereElement());
   FUZZ_CHECK(std::isfinite(s.getRange()) && s.getRange() > 0);
   FUZZ_CHECK(finite(s.get_s()));
-#ifndef VISPNMPC_FUZZ_REPORT_KNOWN_BUGS
-  // Known bug (reported to visp_sphere, test BadInputWalk.DISABLED_FeatureSphereSO3DenormalRange): a range whose
-  // inverse overflows (e.g. 7.9e-323 from buildFrom(x, y, Z)) is accepted and interaction() holds inf.
-  if (!std::isfinite(1.0 / s.getRange()))
-    return;
-#endif
   FUZZ_CHECK(finite(s.interaction()));
 }
 
@@ -256,6 +255,13 @@ vpServoNMPC &sharedTask()
 {
   // One task for the whole fuzzing session (building one per input would dominate the run time); it is reset to the
   // base configuration at the start of every input so that an input's outcome does not depend on its predecessors.
+#ifdef FUZZ_HAVE_GLOG
+  static const bool quiet = [] {
+    FLAGS_minloglevel = 3; // FATAL only
+    return true;
+  }();
+  (void)quiet;
+#endif
   static vpServoNMPC task(baseConfig());
   return task;
 }
@@ -300,12 +306,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         g_op = "vpSphereSO3::boxplus";
       {
         const vpColVector a = b.vec(2 + (b.byte() == 255 ? 1 : 0));
-#ifndef VISPNMPC_FUZZ_REPORT_KNOWN_BUGS
-        // Known bug (reported to visp_sphere, test BadInputWalk.DISABLED_SphereSO3BoxplusOverflowingTangentVector):
-        // a tangent vector whose squared norm overflows gives a NaN element. Skipped so the fuzzer looks further.
-        if (a.size() == 2 && std::isfinite(a[0]) && std::isfinite(a[1]) && !std::isfinite(a[0] * a[0] + a[1] * a[1]))
-          break;
-#endif
         q2 = q1.boxplus(a);
         checkSphere(q2);
         break;
@@ -351,10 +351,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         const unsigned select = b.byte() & 7u;
         const vpColVector e = s.error(sStar, select ? select : static_cast<unsigned>(vpBasicFeature::FEATURE_ALL));
         FUZZ_CHECK(finite(e));
-#ifndef VISPNMPC_FUZZ_REPORT_KNOWN_BUGS
-        if (!std::isfinite(1.0 / s.getRange())) // known bug, see checkFeature()
-          break;
-#endif
         FUZZ_CHECK(finite(s.interaction(select ? select : static_cast<unsigned>(vpBasicFeature::FEATURE_ALL))));
         break;
       }

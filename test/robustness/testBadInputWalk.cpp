@@ -106,10 +106,8 @@ TEST(BadInputWalk, SphereSO3ExtremeFiniteInputGivesFiniteElements)
   }
 }
 
-// BUG (visp_sphere, reported): vpSphereSO3::boxplus with a finite tangent vector whose squared norm overflows returns
-// a NaN element: expSO3() in modules/sphere/src/vpSphereSO3.cpp computes angle = w.norm() = inf, then
-// AngleAxisd(inf, w / inf) is NaN. Disabled so that CI stays green until the owner fixes it (reject, or use a
-// stable norm and wrap the angle).
+// Regression (found here, fixed in visp_sphere 6d59205): boxplus with a finite tangent vector whose squared norm
+// overflows used to return a NaN element (angle = w.norm() = inf in expSO3()).
 TEST(BadInputWalk, SphereSO3BoxplusOverflowingTangentVector)
 {
   const vpSphereSO3 good = vpSphereSO3::fromBearing(vec(0.2, -0.1, 1.0));
@@ -432,9 +430,8 @@ TEST(BadInputWalk, DISABLED_NMPCPredictionFiniteForHugeVelocity)
   expectFinitePredictionOrRejection(vec(0, 0, 1), 3.0, vec(14, 8, -1.6e184));
 }
 
-// BUG (visp_sphere, reported; found by the fuzzer): vpFeatureSphereSO3 accepts a range whose inverse overflows
-// (denormal, e.g. buildFrom(x, y, Z) with Z = 7.9e-323), and interaction() then contains inf (1/r terms). Reject such
-// ranges (e.g. require std::isfinite(1 / r)) or keep L finite. Disabled until the owner fixes it.
+// Regression (found by the fuzzer, fixed in visp_sphere 6d59205): a range whose inverse overflows (denormal, e.g.
+// buildFrom(x, y, Z) with Z = 7.9e-323) used to be accepted, and interaction() then contained inf (1/r terms).
 TEST(BadInputWalk, FeatureSphereSO3DenormalRange)
 {
   for (double r : {4.9e-324, 7.9e-323, 1e-310}) {
