@@ -1,13 +1,26 @@
 #!/usr/bin/env bash
 # ./run demo calls: tools/demo.sh BUILD_DIR OUT_DIR PYTHON
-# Runs the classical IBVS example (vpFeatureSphereSO3 vs vpFeaturePoint) into OUT_DIR/example and draws its figure.
+# 1. The main job: the stationary scenario (DESIGN.md section 6) flown by the NMPC and by the classical IBVS
+#    baseline, with their figures and the comparison figure, into OUT_DIR/demo.
+# 2. The classical IBVS example (vpFeatureSphereSO3 vs vpFeaturePoint, 150 deg about the optical axis) into
+#    OUT_DIR/example.
 set -euo pipefail
 BUILD_DIR="${1:?usage: demo.sh BUILD_DIR OUT_DIR PYTHON}"
 OUT_DIR="${2:?usage: demo.sh BUILD_DIR OUT_DIR PYTHON}"
 PY="${3:-/usr/bin/python3}"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
+DEMO="$OUT_DIR/demo"
+rm -rf "$DEMO"; mkdir -p "$DEMO"
+for c in nmpc ibvs; do
+  "$BUILD_DIR/bin/tutorial-nmpc-quadrotor" --scenario stationary --controller "$c" --out "$DEMO/$c-stationary"
+done
+"$PY" "$ROOT/tools/make_report.py" --compare "$DEMO/nmpc-stationary" "$DEMO/ibvs-stationary" \
+  --png "$DEMO/compare_stationary.png"
+
 mkdir -p "$OUT_DIR/example"
 "$BUILD_DIR/bin/servoSimuSphereSO3FourPointsCamVelocity" --out "$OUT_DIR/example"
 "$PY" "$ROOT/tools/plot_example_trajectories.py" "$OUT_DIR/example"
-echo "[demo] example outputs: $OUT_DIR/example (metrics.json, trajectory.csv, image_trajectories.png)"
+
+echo "[demo] stationary scenario, NMPC vs IBVS: $DEMO (metrics.json, log.csv, figures, compare_stationary.png)"
+echo "[demo] classical IBVS example, sphere vs point feature: $OUT_DIR/example"

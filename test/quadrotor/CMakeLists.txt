@@ -9,6 +9,10 @@ if(TARGET visp_quadrotor)
       COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:tutorial-nmpc-quadrotor> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runner-out
               -P ${CMAKE_CURRENT_SOURCE_DIR}/check_runner.cmake)
     set_tests_properties(quadrotor-runner-stationary PROPERTIES TIMEOUT 60)
+    add_test(NAME quadrotor-runner-apriltag
+      COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:tutorial-nmpc-quadrotor> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/runner-at
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_runner_apriltag.cmake)
+    set_tests_properties(quadrotor-runner-apriltag PROPERTIES TIMEOUT 120)
   endif()
 endif()
 

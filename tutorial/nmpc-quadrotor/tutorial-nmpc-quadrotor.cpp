@@ -7,6 +7,7 @@
  *
  * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
  */
+#include <algorithm>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -22,6 +23,7 @@
 #include <visp3/quadrotor/vpFlightMetrics.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/rendering/vpAprilTagMeasurement.h>
 
 #ifndef VISPNMPC_TOOLS_DIR
 #define VISPNMPC_TOOLS_DIR "tools"
@@ -36,7 +38,10 @@ struct UsageError : std::runtime_error
 void usage(std::ostream &os)
 {
   os << "Usage: tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR\n"
-        "                               [--set name=value]... [--no-plots]\n"
+        "                               [--target point|apriltag] [--set name=value]... [--no-plots]\n"
+        "  --target point     the camera measures the target point with the configured noise model (default)\n"
+        "  --target apriltag  every step renders the camera image of an AprilTag target and detects it\n"
+        "                     (vpDetectorAprilTag); undetected frames are outages\n"
         "Parameters for --set:";
   for (const std::string &n : vpQuadrotorScenario::parameterNames())
     os << " " << n;
@@ -55,6 +60,49 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
   throw UsageError("unknown controller '" + name + "' (expected ibvs or nmpc)");
 }
 
+/// Image-in-the-loop measurement statistics (--target apriltag).
+struct DetectionStats
+{
+  int steps = 0;
+  int detections = 0;
+  std::vector<double> detectMs;
+  double detectionRate() const { return steps > 0 ? static_cast<double>(detections) / steps : 0.0; }
+  double detectMsMedian() const
+  {
+    if (detectMs.empty())
+      return 0.0;
+    std::vector<double> v = detectMs;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  }
+};
+
+/// Renders and detects the AprilTag target each step; converts the detection into the simulator's measurement type.
+vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorScenario &sc, DetectionStats &stats)
+{
+  const vpSimulatedCamera camera = sc.makeCamera();
+  auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
+  tagCam->setTag(sc.getName() == "gate" ? 0.5 : 1.0); // the gate is met at ~2 m: a smaller tag stays in the image
+  const vpHomogeneousMatrix bMc = camera.get_bMc();
+  return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
+    const vpAprilTagMeasurementResult &m = tagCam->measure(wMb * bMc, vpAprilTagMeasurement::targetPose(p_W));
+    ++stats.steps;
+    stats.detectMs.push_back(m.detectMs);
+    vpCameraMeasurement out;
+    out.inFront = m.trueInFront;
+    out.inImage = m.trueInImage;
+    if (m.valid) {
+      ++stats.detections;
+      out.valid = true;
+      out.u = m.u;
+      out.v = m.v;
+      out.bearing = m.bearing;
+      out.range = m.range;
+    }
+    return out;
+  };
+}
+
 std::string jsonEscape(const std::string &s)
 {
   std::string o;
@@ -67,7 +115,7 @@ std::string jsonEscape(const std::string &s)
 }
 
 void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const std::string &controller,
-                  const vpFlightMetrics &m)
+                  const vpFlightMetrics &m, const std::string &target, const DetectionStats *detection)
 {
   std::ofstream f(path);
   if (!f)
@@ -76,6 +124,11 @@ void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const 
   f << "  \"scenario\": \"" << sc.getName() << "\",\n";
   f << "  \"controller\": \"" << jsonEscape(controller) << "\",\n";
   f << "  \"dt\": " << sc.dt() << ",\n";
+  if (detection) { // image-in-the-loop only: keeps the point-target file to exactly the keys of DESIGN.md section 7
+    f << "  \"target\": \"" << target << "\",\n";
+    f << "  \"detection_rate\": " << detection->detectionRate() << ",\n";
+    f << "  \"detect_ms_median\": " << detection->detectMsMedian() << ",\n";
+  }
   f << "  \"parameters\": {\n";
   const auto params = sc.effectiveParameters();
   for (size_t i = 0; i < params.size(); ++i) {
@@ -89,7 +142,7 @@ void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const 
 
 int main(int argc, char **argv)
 {
-  std::string scenarioName = "stationary", controllerName = "ibvs", outDir;
+  std::string scenarioName = "stationary", controllerName = "ibvs", outDir, targetName = "point";
   std::vector<std::pair<std::string, std::string>> sets;
   bool plots = true;
   std::unique_ptr<vpQuadrotorScenario> sc;
@@ -106,6 +159,10 @@ int main(int argc, char **argv)
         scenarioName = next("--scenario");
       } else if (a == "--controller") {
         controllerName = next("--controller");
+      } else if (a == "--target") {
+        targetName = next("--target");
+        if (targetName != "point" && targetName != "apriltag")
+          throw UsageError("unknown --target '" + targetName + "' (expected point or apriltag)");
       } else if (a == "--out") {
         outDir = next("--out");
       } else if (a == "--set") {
@@ -150,11 +207,14 @@ int main(int argc, char **argv)
   try {
     vpIoTools::makeDirectory(outDir);
     const std::clock_t c0 = std::clock();
-    const std::vector<vpFlightRecord> log = sc->run(*controller);
+    DetectionStats detection;
+    const bool apriltag = targetName == "apriltag";
+    const std::vector<vpFlightRecord> log =
+        apriltag ? sc->run(*controller, makeAprilTagSource(*sc, detection)) : sc->run(*controller);
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const vpFlightMetrics m = sc->metrics(log);
 
-    writeMetrics(outDir + "/metrics.json", *sc, controller->name(), m);
+    writeMetrics(outDir + "/metrics.json", *sc, controller->name(), m, targetName, apriltag ? &detection : nullptr);
     std::ofstream csv(outDir + "/log.csv");
     if (!csv)
       throw std::runtime_error("cannot write " + outDir + "/log.csv");
@@ -163,6 +223,9 @@ int main(int argc, char **argv)
 
     std::cout << "scenario " << sc->getName() << ", controller " << controller->name() << ", " << log.size()
               << " steps, simulation CPU " << cpu << " s\n"
+              << (apriltag ? "AprilTag detection rate " + std::to_string(detection.detectionRate()) +
+                                 ", detect median " + std::to_string(detection.detectMsMedian()) + " ms\n"
+                           : std::string())
               << m.toJson();
     if (plots) {
       const std::string cmd = "/usr/bin/python3 \"" VISPNMPC_TOOLS_DIR "/plot_flight.py\" \"" + outDir + "\"";

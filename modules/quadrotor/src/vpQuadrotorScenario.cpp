@@ -336,6 +336,12 @@ vpQuadrotorIbvsGains vpQuadrotorScenario::ibvsGains() const
 
 std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &controller) const
 {
+  return run(controller, vpMeasurementSource());
+}
+
+std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &controller,
+                                                     const vpMeasurementSource &source) const
+{
   validate();
   vpQuadrotorSimulator sim(m_vehicle);
   sim.setState(startState());
@@ -363,7 +369,7 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
     const vpHomogeneousMatrix wMb = x.wMb();
     const vpColVector pT = target.position(t), vT = target.velocity(t);
     const vpCameraMeasurement truth = camera.project(wMb, pT);
-    const vpCameraMeasurement meas = camera.measure(wMb, pT);
+    const vpCameraMeasurement meas = source ? source(wMb, pT, t) : camera.measure(wMb, pT);
 
     obs.time = t;
     obs.measurementValid = meas.valid;

@@ -4,6 +4,7 @@
 #ifndef VP_QUADROTOR_SCENARIO_H
 #define VP_QUADROTOR_SCENARIO_H
 
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -97,6 +98,21 @@ public:
 
   //! Flies the scenario with \p controller (reset first) and returns one record per control step.
   std::vector<vpFlightRecord> run(vpQuadrotorController &controller) const;
+
+  /*!
+    A replacement for the point camera's measurement model, called once per control step with the true body pose
+    \f$ {}^W M_B \f$, the true target position \f$ p_W \f$ and the time; e.g. image-in-the-loop detection of an
+    AprilTag (vpAprilTagMeasurement). The returned measurement is given to the controller; the log's true pixel and
+    range still come from the noise-free projection.
+  */
+  using vpMeasurementSource =
+      std::function<vpCameraMeasurement(const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double t)>;
+
+  /*!
+    Same as run(vpQuadrotorController &) with the target measured by \e source instead of the point camera's
+    noise, dropout and latency model (which is then not applied).
+  */
+  std::vector<vpFlightRecord> run(vpQuadrotorController &controller, const vpMeasurementSource &source) const;
   //! Metrics of a log of this scenario (r*, image size and bound of the scenario).
   vpFlightMetrics metrics(const std::vector<vpFlightRecord> &log) const;
 

@@ -1,0 +1,284 @@
+#!/usr/bin/env python3
+"""Builds the reproduction report (tables + comparison figures) from the runs written by tools/reproduce.sh.
+
+Usage: make_report.py --runs OUT/reproduce --doc doc
+Writes OUT/reproduce/report.md, OUT/reproduce/*.png, and regenerates doc/reproduction.md with copies of the figures
+in doc/images/. Every number comes from the runs' metrics.json / log.csv; nothing is typed in except the paper's
+published values, which are labelled as such.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PAPER = {  # values printed in the paper (Qin, Yu, Liu), for reference only
+    "stationary": {"max_pitch_deg": 26.78, "max_speed_mps": 6.88},
+    "moving": {"max_roll_deg": 41.62, "max_pitch_deg": 24.26, "max_speed_mps": 6.15},
+    "ttc": {"ttc": 0.02, "distance": 0.55, "none": 0.82},
+}
+METRICS = ["visible_fraction", "in_bound_fraction", "max_speed_mps", "max_roll_deg", "max_pitch_deg", "overshoot_m",
+           "final_range_error_m", "settle_time_s", "min_range_m", "nan_commands", "solve_ms_median", "solve_ms_p99"]
+
+
+def load(runs, name):
+    d = os.path.join(runs, name)
+    with open(os.path.join(d, "metrics.json")) as f:
+        m = json.load(f)
+    with open(os.path.join(d, "log.csv")) as f:
+        rows = list(csv.DictReader(f))
+    log = {k: [float(r[k]) for r in rows] for k in rows[0].keys()}
+    return m, log
+
+
+def fmt(v, nd=3):
+    if v is None:
+        return "never"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if abs(v) >= 100:
+            return f"{v:.1f}"
+        return f"{v:.{nd}f}"
+    return str(v)
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(fmt(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def tracking_error(m, log, skip_s=2.0):
+    """Mean |r_true - r*| after the first skip_s seconds (gate tracking error)."""
+    r_star = m["parameters"]["r_star"]
+    err = [abs(r - r_star) for t, r in zip(log["t"], log["true_range"]) if t >= skip_s]
+    return sum(err) / len(err) if err else float("nan")
+
+
+def image_box(ax, p):
+    w, h = p["image_w"], p["image_h"]
+    bw, bh = p["bound_w"], p["bound_h"]
+    ax.add_patch(plt.Rectangle((0, 0), w, h, fill=False, color="k", lw=1.0, label="image"))
+    ax.add_patch(plt.Rectangle(((w - bw) / 2, (h - bh) / 2), bw, bh, fill=False, color="g", lw=1.0, ls="--",
+                               label="bound"))
+    ax.set_xlim(-0.1 * w, 1.1 * w)
+    ax.set_ylim(1.1 * h, -0.1 * h)
+    ax.set_aspect("equal")
+    ax.set_xlabel("u (px)")
+    ax.set_ylabel("v (px)")
+
+
+def in_front(log):
+    return [i for i, f in enumerate(log["true_in_front"]) if f > 0.5]
+
+
+def fig_compare(runs, scenario, out_png):
+    fig_compare_dirs(os.path.join(runs, f"nmpc-{scenario}"), os.path.join(runs, f"ibvs-{scenario}"), scenario, out_png)
+
+
+def fig_compare_dirs(nmpc_dir, ibvs_dir, scenario, out_png):
+    (mn, ln), (mi, li) = load(nmpc_dir, ""), load(ibvs_dir, "")
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.2))
+    image_box(axs[0], mn["parameters"])
+    for log, lab, col in ((ln, "NMPC", "tab:blue"), (li, "IBVS", "tab:red")):
+        idx = in_front(log)
+        axs[0].plot([log["true_u"][i] for i in idx], [log["true_v"][i] for i in idx], ".", ms=2, color=col, label=lab)
+        axs[1].plot(log["t"], log["true_range"], color=col, label=lab)
+    axs[1].axhline(mn["parameters"]["r_star"], color="k", ls=":", label="r*")
+    axs[0].set_title(f"{scenario}: true target in the image")
+    axs[0].legend(loc="upper right", fontsize=8)
+    axs[1].set_xlabel("t (s)")
+    axs[1].set_ylabel("range camera-target (m)")
+    axs[1].set_title(f"{scenario}: range")
+    axs[1].legend()
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
+def fig_ttc(runs, out_png):
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4))
+    for c, col in (("ttc", "tab:blue"), ("distance", "tab:orange"), ("none", "tab:red")):
+        m, log = load(runs, f"ttc-compare-{c}")
+        axs[0].plot(log["t"], log["pitch"], color=col, label=c)
+        axs[1].plot(log["t"], log["true_range"], color=col, label=f"{c} (overshoot {m['overshoot_m']:.2f} m)")
+    axs[1].axhline(m["parameters"]["r_star"], color="k", ls=":")
+    axs[0].set_xlabel("t (s)")
+    axs[0].set_ylabel("pitch (deg)")
+    axs[0].set_title("Pitch angle, stationary approach (cf. paper Fig. 8)")
+    axs[0].legend()
+    axs[1].set_xlabel("t (s)")
+    axs[1].set_ylabel("range (m)")
+    axs[1].set_ylim(0, None)
+    axs[1].set_title("Range")
+    axs[1].legend()
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
+def fig_ablation(runs, out_png):
+    fig, ax = plt.subplots(1, 1, figsize=(7, 4.6))
+    m0, _ = load(runs, "visibility-actual")
+    image_box(ax, m0["parameters"])
+    for v, col in (("actual", "tab:blue"), ("virtual", "tab:orange"), ("off", "tab:red")):
+        m, log = load(runs, f"visibility-{v}")
+        idx = in_front(log)
+        ax.plot([log["true_u"][i] for i in idx], [log["true_v"][i] for i in idx], ".", ms=2, color=col,
+                label=f"{v} (in bound {m['in_bound_fraction']:.3f})")
+    ax.set_title("moving: visibility constraint in the actual vs virtual image plane")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", help="folder of the runs written by tools/reproduce.sh")
+    ap.add_argument("--doc", help="doc folder whose reproduction.md and images/ are regenerated")
+    ap.add_argument("--compare", nargs=2, metavar=("NMPC_DIR", "IBVS_DIR"),
+                    help="only draw the NMPC vs IBVS comparison figure of two runner outputs")
+    ap.add_argument("--png", help="output of --compare")
+    a = ap.parse_args()
+    if a.compare:
+        if not a.png:
+            ap.error("--compare needs --png")
+        scenario = load(a.compare[0], "")[0]["scenario"]
+        fig_compare_dirs(a.compare[0], a.compare[1], scenario, a.png)
+        return
+    if not a.runs or not a.doc:
+        ap.error("--runs and --doc are required")
+    runs = a.runs
+    figs = []
+
+    def save(name, fn, *args):
+        path = os.path.join(runs, name)
+        fn(runs, *args, path)
+        figs.append(name)
+
+    for s in ("stationary", "moving", "gate"):
+        save(f"compare_{s}.png", fig_compare, s)
+    save("ttc_pitch.png", fig_ttc)
+    save("visibility_ablation.png", fig_ablation)
+    # The paper's Fig. 5-7 views of the NMPC flights, with the runner's own plotting script.
+    here = os.path.dirname(os.path.abspath(__file__))
+    for s in ("stationary", "moving", "gate"):
+        d = os.path.join(runs, f"nmpc-{s}")
+        subprocess.run([sys.executable, os.path.join(here, "plot_flight.py"), d], check=True)
+        for f in ("image_plane.png", "trajectory.png", "attitude_speed.png"):
+            if os.path.exists(os.path.join(d, f)):
+                name = f"nmpc_{s}_{f}"
+                shutil.copy(os.path.join(d, f), os.path.join(runs, name))
+                figs.append(name)
+
+    M = {}
+    for name in [f"{c}-{s}" for c in ("nmpc", "ibvs") for s in ("stationary", "moving", "gate")] + \
+                [f"ttc-compare-{c}" for c in ("ttc", "distance", "none")] + \
+                [f"visibility-{v}" for v in ("actual", "virtual", "off")]:
+        M[name] = load(runs, name)
+
+    st, _ = M["nmpc-stationary"]
+    mv, _ = M["nmpc-moving"]
+    gm, gl = M["nmpc-gate"]
+    goals = [
+        ["stationary visible_fraction = 1.0", st["visible_fraction"], st["visible_fraction"] >= 1.0],
+        ["stationary in_bound_fraction >= 0.98", st["in_bound_fraction"], st["in_bound_fraction"] >= 0.98],
+        ["stationary max speed >= 6 m/s", st["max_speed_mps"], st["max_speed_mps"] >= 6.0],
+        ["stationary overshoot <= 0.05 m", st["overshoot_m"], st["overshoot_m"] <= 0.05],
+        ["moving visible_fraction = 1.0", mv["visible_fraction"], mv["visible_fraction"] >= 1.0],
+    ]
+    ov = {c: M[f"ttc-compare-{c}"][0]["overshoot_m"] for c in ("ttc", "distance", "none")}
+    goals.append(["TTC overshoot <= 0.05 m", ov["ttc"], ov["ttc"] <= 0.05])
+    goals.append(["overshoot ordering ttc < distance < none",
+                  f"{ov['ttc']:.3f} / {ov['distance']:.3f} / {ov['none']:.3f}",
+                  ov["ttc"] < ov["distance"] < ov["none"]])
+    gate_err = {c: tracking_error(*M[f"{c}-gate"]) for c in ("nmpc", "ibvs")}
+
+    repro = table(["scenario", "metric", "paper", "measured (NMPC)"], [
+        ["stationary", "max pitch (deg)", PAPER["stationary"]["max_pitch_deg"], st["max_pitch_deg"]],
+        ["stationary", "max speed (m/s)", PAPER["stationary"]["max_speed_mps"], st["max_speed_mps"]],
+        ["stationary", "visible fraction", "1 (never left)", st["visible_fraction"]],
+        ["moving", "max roll (deg)", PAPER["moving"]["max_roll_deg"], mv["max_roll_deg"]],
+        ["moving", "max pitch (deg)", PAPER["moving"]["max_pitch_deg"], mv["max_pitch_deg"]],
+        ["moving", "max speed (m/s)", PAPER["moving"]["max_speed_mps"], mv["max_speed_mps"]],
+        ["moving", "visible fraction", "1 (always visible)", mv["visible_fraction"]],
+        ["ttc-compare", "overshoot TTC (m)", PAPER["ttc"]["ttc"], ov["ttc"]],
+        ["ttc-compare", "overshoot distance (m)", PAPER["ttc"]["distance"], ov["distance"]],
+        ["ttc-compare", "overshoot none (m)", PAPER["ttc"]["none"], ov["none"]],
+        ["gate", "mean abs range error after 2 s (m)", "-", gate_err["nmpc"]],
+        ["gate", "visible fraction", "-", gm["visible_fraction"]],
+    ])
+    goal_tab = table(["goal (issue 5)", "measured", "met"], goals)
+    abl = table(["visibility constraint (moving)"] + METRICS[:9],
+                [[v] + [M[f"visibility-{v}"][0][k] for k in METRICS[:9]] for v in ("actual", "virtual", "off")])
+    ttc_tab = table(["constraint (stationary)"] + METRICS[:9],
+                    [[c] + [M[f"ttc-compare-{c}"][0][k] for k in METRICS[:9]] for c in ("ttc", "distance", "none")])
+    cmp_rows = []
+    for s in ("stationary", "moving", "gate"):
+        for c in ("nmpc", "ibvs"):
+            m, log = M[f"{c}-{s}"]
+            cmp_rows.append([s, c.upper()] + [m[k] for k in METRICS] + [tracking_error(m, log)])
+    cmp_tab = table(["scenario", "controller"] + METRICS + ["mean_range_err_after_2s_m"], cmp_rows)
+
+    body = f"""# Reproduction of the paper's results, and NMPC vs classical IBVS {{#page_reproduction}}
+
+Generated by `./run reproduce` (tools/reproduce.sh + tools/make_report.py); do not edit by hand. Every measured
+number below comes from the simulator runs in `out/reproduce/` (truth simulator of doc/simulator.md, scenario
+defaults of DESIGN.md section 6, no sensor noise). Paper values are the ones printed in the paper.
+
+## Paper figures vs this implementation
+
+{repro}
+
+## Goals
+
+{goal_tab}
+
+## Time to collision vs distance vs no constraint (stationary approach)
+
+{ttc_tab}
+
+![pitch traces](images/ttc_pitch.png)
+
+## Ablation: visibility in the actual vs the virtual (yaw-only) image plane (moving scenario)
+
+{abl}
+
+![ablation](images/visibility_ablation.png)
+
+## NMPC vs classical IBVS (all metrics of DESIGN.md section 7)
+
+{cmp_tab}
+
+![stationary](images/compare_stationary.png)
+![moving](images/compare_moving.png)
+![gate](images/compare_gate.png)
+
+## NMPC flights (paper Figs. 5-7)
+
+""" + "\n".join(f"![{f}](images/{f})" for f in figs if f.startswith("nmpc_")) + "\n"
+    with open(os.path.join(runs, "report.md"), "w") as f:
+        f.write(body)
+    img = os.path.join(a.doc, "images")
+    os.makedirs(img, exist_ok=True)
+    for f in figs:
+        shutil.copy(os.path.join(runs, f), os.path.join(img, f))
+    with open(os.path.join(a.doc, "reproduction.md"), "w") as f:
+        f.write(body)
+    print(body)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Regenerates every number, table and figure of the paper reproduction (issue 5) into OUT/reproduce and the
+# doc page doc/reproduction.md (+ doc/images/). Usage: tools/reproduce.sh BUILD_DIR OUT_DIR PYTHON
+set -euo pipefail
+BUILD="$1"; OUT="$2/reproduce"; PY="${3:-/usr/bin/python3}"
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+RUNNER="$BUILD/bin/tutorial-nmpc-quadrotor"
+rm -rf "$OUT"; mkdir -p "$OUT"
+
+fly() { # name scenario controller [--set ...]
+  local name="$1" scenario="$2" controller="$3"; shift 3
+  echo "[reproduce] $name" >&2
+  "$RUNNER" --scenario "$scenario" --controller "$controller" --out "$OUT/$name" --no-plots "$@" > "$OUT/$name.stdout"
+}
+
+for s in stationary moving gate; do
+  fly "nmpc-$s" "$s" nmpc
+  fly "ibvs-$s" "$s" ibvs
+done
+for c in ttc distance none; do
+  fly "ttc-compare-$c" stationary nmpc --set constraint=$c
+done
+for v in actual virtual off; do
+  fly "visibility-$v" moving nmpc --set visibility=$v
+done
+
+"$PY" "$ROOT/tools/make_report.py" --runs "$OUT" --doc "$ROOT/doc"
+echo "[reproduce] report: $OUT/report.md, doc page: doc/reproduction.md" >&2
