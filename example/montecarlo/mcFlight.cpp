@@ -65,7 +65,8 @@ void configure(vpQuadrotorScenario &sc, const mcRunParameters &p)
   sc.validate();
 }
 
-std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc)
+std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc,
+                                                      double nmpcTimeCap)
 {
   if (name == "ibvs") {
     // The baseline in its documented default configuration: it estimates the target motion from the image-error
@@ -75,7 +76,7 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
     return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), g);
   }
   if (name == "nmpc")
-    return std::make_unique<mcNmpcController>(sc);
+    return std::make_unique<mcNmpcController>(sc, nmpcTimeCap);
   throw vpException(vpException::badValue, "unknown controller '%s' (expected ibvs or nmpc)", name.c_str());
 }
 
@@ -289,7 +290,7 @@ mcRunResult mcFly(const mcRunParameters &p, const std::string &controller)
   try {
     vpQuadrotorScenario sc(p.scenario);
     configure(sc, p);
-    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc);
+    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, p.nmpcTimeCap);
     const std::vector<vpFlightRecord> log = flyWithMismatch(sc, p, *ctrl, res);
     const vpFlightMetrics m = sc.metrics(log);
     res.steps = static_cast<int>(log.size());

@@ -32,6 +32,9 @@ struct mcRunParameters {
   double massScale = 1, thrustConstantScale = 1, dragScale = 1;
   double duration = 0; //!< flight duration [s] (scenario default unless overridden)
   bool shareTargetVelocity = true; //!< moving targets: the observation carries the true target velocity
+  //! NMPC wall-time cap per solve [s]; <= 0: none (the iteration cap alone bounds the work, so that the results do
+  //! not depend on the machine load or the thread count)
+  double nmpcTimeCap = 0;
 
   //! Effective gain between the commanded and the applied mass-normalised thrust.
   double thrustGain() const { return thrustConstantScale / massScale; }

@@ -6,9 +6,11 @@
 #include <visp3/core/vpException.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
-vpServoNMPCConfig mcNmpcController::makeConfig(const vpQuadrotorScenario &sc)
+vpServoNMPCConfig mcNmpcController::makeConfig(const vpQuadrotorScenario &sc, double maxSolveTime)
 {
   vpServoNMPCConfig cfg;
+  // A wall-time cap makes the plan depend on the machine load (and so on the number of worker threads).
+  cfg.maxSolveTime = maxSolveTime > 0 ? maxSolveTime : 1e3;
   cfg.dt = sc.dt();
   cfg.cam = sc.cameraParameters();
   const double u0 = sc.get("u0"), v0 = sc.get("v0");
@@ -36,7 +38,10 @@ vpServoNMPCConfig mcNmpcController::makeConfig(const vpQuadrotorScenario &sc)
   return cfg;
 }
 
-mcNmpcController::mcNmpcController(const vpQuadrotorScenario &sc) : m_task(makeConfig(sc)) {}
+mcNmpcController::mcNmpcController(const vpQuadrotorScenario &sc, double maxSolveTime)
+    : m_task(makeConfig(sc, maxSolveTime))
+{
+}
 
 void mcNmpcController::reset()
 {

@@ -28,8 +28,12 @@
 class mcNmpcController : public vpQuadrotorController
 {
 public:
-  //! Configures the task from \e sc; throws vpException on an invalid configuration.
-  explicit mcNmpcController(const vpQuadrotorScenario &sc);
+  /*!
+    Configures the task from \e sc; throws vpException on an invalid configuration.
+    \param sc : scenario.
+    \param maxSolveTime : wall-time cap of one solve [s]; <= 0 keeps only the iteration cap (deterministic results).
+  */
+  explicit mcNmpcController(const vpQuadrotorScenario &sc, double maxSolveTime = 0.0);
 
   //! [c, wx, wy, wz]; throws vpException on a non-finite observation (the task keeps its state).
   vpColVector computeCommand(const vpQuadrotorObservation &obs, double t) override;
@@ -41,7 +45,7 @@ public:
   const vpServoNMPC &task() const { return m_task; }
 
 private:
-  static vpServoNMPCConfig makeConfig(const vpQuadrotorScenario &sc);
+  static vpServoNMPCConfig makeConfig(const vpQuadrotorScenario &sc, double maxSolveTime);
   vpServoNMPC m_task;
   bool m_ok = false;
 };

@@ -9,6 +9,8 @@
  * NMPC uses it in its prediction, the IBVS baseline estimates the target motion itself and ignores it).
  * --no-disturbances: same scenarios, starts and target paths, but no camera noise, dropouts, latency or model
  * mismatch (separates what the controller cannot do at all from what the disturbances cost).
+ * --nmpc-time-cap S: wall-time cap of one NMPC solve (default 0 = none: only its iteration cap bounds the work, which
+ * keeps the results independent of machine load and thread count; 0.04 reproduces the real-time configuration).
  * Each run's parameters and camera noise come from (S, run index) only, and the outputs are written in run order:
  * the files are identical for any thread count (except the timing columns).
  */
@@ -47,12 +49,13 @@ struct Options {
   bool plot = true;
   bool shareTargetVelocity = true;
   bool disturbances = true;
+  double nmpcTimeCap = 0;
 };
 
 [[noreturn]] void usage(const std::string &msg)
 {
   throw std::invalid_argument(msg + "\nusage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR "
-                                    "[--threads T] [--duration D] [--target-velocity shared|none] [--no-disturbances] [--no-plot]");
+                                    "[--threads T] [--duration D] [--target-velocity shared|none] [--no-disturbances] [--nmpc-time-cap S] [--no-plot]");
 }
 
 long parseInt(const std::string &s, const char *what, long lo, long hi)
@@ -97,6 +100,12 @@ Options parse(int argc, char **argv)
       if (v != "shared" && v != "none")
         usage("bad value '" + v + "' for --target-velocity (expected shared or none)");
       o.shareTargetVelocity = v == "shared";
+    } else if (a == "--nmpc-time-cap") {
+      const std::string v = value();
+      char *end = nullptr;
+      o.nmpcTimeCap = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(o.nmpcTimeCap) || o.nmpcTimeCap < 0)
+        usage("bad value '" + v + "' for --nmpc-time-cap");
     } else if (a == "--no-disturbances")
       o.disturbances = false;
     else if (a == "--no-plot")
@@ -186,6 +195,7 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
     << "  \"solve_ms_p99\": " << fmt(percentile(ms, 0.99)) << ",\n"
     << "  \"solve_ms_max\": " << fmt(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())) << ",\n"
     << "  \"duration_override_s\": " << fmt(o.duration) << ",\n"
+    << "  \"nmpc_time_cap_s\": " << fmt(o.nmpcTimeCap) << ",\n"
     << "  \"disturbances\": " << (o.disturbances ? "true" : "false") << ",\n"
     << "  \"target_velocity\": \"" << (o.shareTargetVelocity ? "shared" : "none") << "\",\n"
     << "  \"threads\": " << o.threads << ",\n"
@@ -211,6 +221,7 @@ int main(int argc, char **argv)
     {
       P[static_cast<size_t>(k)] = mcRunParameters::sample(o.seed, k, o.duration);
       P[static_cast<size_t>(k)].shareTargetVelocity = o.shareTargetVelocity;
+      P[static_cast<size_t>(k)].nmpcTimeCap = o.nmpcTimeCap;
       if (!o.disturbances)
         P[static_cast<size_t>(k)].removeDisturbances();
     }
