@@ -81,3 +81,40 @@ TEST(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
   }
   EXPECT_NEAR(r, 2.0, 0.1);
 }
+
+#if defined(VISPNMPC_HAVE_FLIGHT)
+#include <visp3/flight/vpQuadrotorNMPCController.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+
+// Regression: the exact runner setup of the gate scenario (target oscillating +-1.5 m at 2 m/s peak, r* = 2, start
+// 4 m away, 20 s). Before the fix the NMPC climbed while braking, the approaching target passed below it, it pitched
+// nose down past 90 deg to keep it in view and stayed inverted (max roll 180 deg, 110 m/s); with only the tilt limit it
+// no longer flipped but still climbed until the target left the image (visible 0.09). Truth from the simulator's log.
+TEST(NMPCSimulator, GateScenarioNeverFlipsAndKeepsTheTargetVisible)
+{
+  const vpQuadrotorScenario sc("gate");
+  vpQuadrotorNMPCController ctrl(sc, false);
+  const std::vector<vpFlightRecord> log = sc.run(ctrl);
+  const vpFlightMetrics m = sc.metrics(log);
+  double maxTiltDeg = 0, maxAltitudeError = 0;
+  for (const vpFlightRecord &r : log) {
+    // Tilt from the logged attitude: angle between body z and world z, (R e_z)_z = 1 - 2 (qx^2 + qy^2).
+    const double x = r.q[0], y = r.q[1];
+    const double zz = 1 - 2 * (x * x + y * y);
+    maxTiltDeg = std::max(maxTiltDeg, vpMath::deg(std::acos(std::max(-1.0, std::min(1.0, zz)))));
+    maxAltitudeError = std::max(maxAltitudeError, std::abs(r.p[2] - r.target[2]));
+  }
+  std::cout << "gate: max tilt " << maxTiltDeg << " deg, visible " << m.visibleFraction << ", in bound "
+            << m.inBoundFraction << ", max speed " << m.maxSpeed << " m/s, min range " << m.minRange
+            << " m, max |z - z_T| " << maxAltitudeError << " m" << std::endl;
+  EXPECT_EQ(m.nanCommands, 0);
+  EXPECT_LT(maxTiltDeg, 60.0);
+  EXPECT_LT(m.maxRollDeg, 60.0);
+  EXPECT_LT(m.maxPitchDeg, 60.0);
+  EXPECT_GE(m.visibleFraction, 0.98);
+  EXPECT_GE(m.inBoundFraction, 0.9);
+  EXPECT_LT(m.maxSpeed, 6.0);        // the target never exceeds 2 m/s
+  EXPECT_LT(maxAltitudeError, 1.0);  // no climb over the target
+  EXPECT_LT(m.finalRangeError, 1.5); // still following it at the end
+}
+#endif

@@ -17,6 +17,22 @@ inline double smoothHinge(double g, double eps, double &dg)
   return 0.5 * (g + s);
 }
 
+// C1 hinge: 0 for g <= 0, g^2 / (2 eps) on [0, eps], g - eps/2 beyond. Exactly zero on the feasible side, unlike
+// smoothHinge(), whose eps^2 / (4 |g|) tail would leak into the cost when multiplied by a very large weight.
+inline double c1Hinge(double g, double eps, double &dg)
+{
+  if (g <= 0) {
+    dg = 0;
+    return 0;
+  }
+  if (g < eps) {
+    dg = g / eps;
+    return 0.5 * g * g / eps;
+  }
+  dg = 1;
+  return g - 0.5 * eps;
+}
+
 // Penalty of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, DESIGN.md section 5),
 // with its gradient w.r.t. (a, nz).
 inline double pairHinge(double a, double nz, double lo, double hi, double eps, double &da, double &dnz)
@@ -47,9 +63,10 @@ double virtualVisibility(const OcpSettings &s, const Mat3 &R, const Vec3 &rho, i
 }
 } // namespace
 
-void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, double *res,
-                    Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 3> *H)
+void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res,
+                    Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 4> *H)
 {
+  const Vec3 w = u.tail<3>();
   const ModelParams &p = s.model;
   const double tf = (k == s.N) ? s.terminal : 1.0;
   const Vec3 &pRef = s.pRef[static_cast<size_t>(k - 1)];
@@ -103,10 +120,30 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
     res[11] = s.sDist * smoothHinge(s.rMin - r, s.epsDist, dC);
   }
 
+  // Tilt limit, soft: phi(tilt - tiltMax) on the tilt ANGLE, tilt = atan2(|z_xy|, z_z). Its gradient w.r.t. the
+  // attitude has unit norm at every tilt (the 2 sin(tilt/2) term above flattens out towards 180 deg, and any function
+  // of z_z alone has zero gradient when upside down), so an over-tilted plan is always pushed back towards level.
+  // Weighted far above the bounded visibility penalty: keeping the target in view never justifies a flip.
+  const double sXY = std::hypot(zB.x(), zB.y());
+  const double tilt = std::atan2(sXY, zB.z());
+  double dTiltLim = 0;
+  res[kTiltLimitRow] = s.sTiltLimit * c1Hinge(tilt - s.tiltMax, s.epsTilt, dTiltLim);
+
   if (!G)
     return;
   G->setZero();
   H->setZero();
+  {
+    // d tilt / d zB = (z_z e, -|z_xy|) with e = z_xy/|z_xy|; at exactly level or inverted e is undefined: take e_x
+    // so the gradient stays non-zero (any horizontal direction is a descent direction there).
+    const Eigen::Vector2d e = sXY > 1e-9 ? Eigen::Vector2d(zB.x() / sXY, zB.y() / sXY) : Eigen::Vector2d(1.0, 0.0);
+    const RowJ dTiltdz(zB.z() * e.x(), zB.z() * e.y(), -sXY);
+    const RowJ dTiltdth = dTiltdz * (-x.R * skew(Vec3::UnitZ()));
+    const RowJ row = s.sTiltLimit * dTiltLim * dTiltdth;
+    (*G)(kTiltLimitRow, 3) = row(0);
+    (*G)(kTiltLimitRow, 4) = row(1);
+    (*G)(kTiltLimitRow, 5) = row(2);
+  }
   // d pC / d(dtheta, rho), then bearing and range.
   Eigen::Matrix<double, 3, 6> dpC;
   dpC.leftCols<3>() = RcT * skew(bodyRho);
@@ -157,7 +194,7 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, 
     Eigen::Matrix<double, 1, 6> dg = vC.transpose() * dn - dr / s.tcMin;
     dg.leftCols<3>() += nT * RcT * skew(RT * vRel);
     G->block<1, 6>(11, 3) += f * dg;
-    H->row(11) = f * nT * RcT * (-skew(p.p_BC));
+    H->block<1, 3>(11, 1) = f * nT * RcT * (-skew(p.p_BC));
   } else if (activeC && s.constraint == Constraint::Distance) {
     G->block<1, 6>(11, 3) = -s.sDist * dC * dr;
   }
@@ -183,7 +220,7 @@ bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, d
   State x = *m_x0, xn;
   StepJacobian SJ;
   Eigen::Matrix<double, kStateRows, 9> G;
-  Eigen::Matrix<double, kStateRows, 3> H;
+  Eigen::Matrix<double, kStateRows, 4> H;
   for (int k = 0; k < N; ++k) {
     const Eigen::Map<const Vec4> u(U + 4 * k);
     step(s.model, x, u, xn, jac ? &SJ : nullptr);
@@ -197,14 +234,14 @@ bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, d
     }
     x = xn;
     double *res = residuals + kStageRows * k;
-    stageResiduals(s, k + 1, x, u.tail<3>(), res, jac ? &G : nullptr, jac ? &H : nullptr);
+    stageResiduals(s, k + 1, x, u, res, jac ? &G : nullptr, jac ? &H : nullptr);
     const double cRes[4] = {s.sThrust * (u[0] - s.cHover), s.sRate[0] * u[1], s.sRate[1] * u[2], s.sRate[2] * u[3]};
     for (int i = 0; i < 4; ++i)
       res[kStateRows + i] = cRes[i];
     if (jac) {
       const int row = kStageRows * k, nc = 4 * (k + 1);
       J.block(row, 0, kStateRows, nc).noalias() = G * m_S.leftCols(nc);
-      J.block(row, 4 * k + 1, kStateRows, 3) += H;
+      J.block(row, 4 * k, kStateRows, 4) += H;
       J.block(row + kStateRows, 0, 4, nc).setZero();
       J(row + kStateRows, 4 * k) = s.sThrust;
       for (int i = 0; i < 3; ++i)

@@ -28,9 +28,11 @@ enum class Visibility
   Virtual
 };
 
-//! Rows of one stage: 12 state rows then the 4 input rows of the control applied over the preceding step.
-constexpr int kStateRows = 12;
-constexpr int kStageRows = 16;
+//! Rows of one stage: 13 state rows then the 4 input rows of the control applied over the preceding step.
+constexpr int kStateRows = 13;
+constexpr int kStageRows = 17;
+//! Row of the tilt-limit penalty within a stage.
+constexpr int kTiltLimitRow = 12;
 
 //! Everything the cost needs; weights are already square-rooted.
 struct OcpSettings
@@ -38,22 +40,25 @@ struct OcpSettings
   int N = 20;
   ModelParams model;
   Vec3 sPos = Vec3::Ones(), sVel = Vec3::Ones();
-  double sTilt = 1, sPerc = 1, sVis = 1, sTtc = 1, sDist = 1, sThrust = 1, terminal = 1;
+  double sTilt = 1, sTiltLimit = 1, sPerc = 1, sVis = 1, sTtc = 1, sDist = 1, sThrust = 1, terminal = 1;
   Vec3 sRate = Vec3::Ones();
   Constraint constraint = Constraint::Ttc;
   Visibility visibility = Visibility::Actual;
   double xMin = -0.74, xMax = 0.74, yMin = -0.45, yMax = 0.45; //!< image bound, normalised coordinates
   double tcMin = 2.0, rMin = 2.0;
+  double tiltMax = 0.8727; //!< tilt limit of the soft barrier, rad
   double cHover = 9.81;
   double percDelta = 0.1;                              //!< smoothing of n_z in the perception term
   double epsVis = 0.02, epsTtc = 0.05, epsDist = 0.01; //!< widths of the smooth penalties (normalised, m/s, m)
+  double epsTilt = 0.02;                               //!< width of the smooth tilt-limit penalty, rad
   std::vector<Vec3> pRef;                              //!< p*_k, k = 1..N (index k-1)
   Vec3 vRef = Vec3::Zero();                            //!< velocity relative to the target
 };
 
-//! Stage residuals at state x (stage k >= 1), w = body rate applied over the step ending at x (TTC uses it).
-void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec3 &w, double *res,
-                    Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 3> *H);
+//! Stage residuals at state x (stage k >= 1), u = [c, w] applied over the step ending at x (TTC uses w).
+//! G: d res / d(error state), H: d res / d u.
+void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res,
+                    Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 4> *H);
 
 //! The whole horizon as one cost block: parameters U = [u_0 .. u_{N-1}] (4N), residuals 16N.
 class HorizonCost final : public ceres::CostFunction

@@ -74,6 +74,7 @@ struct vpServoNMPC::Impl
   std::vector<State> predicted;
   std::vector<Eigen::Quaterniond> predictedFeat;
   double outage = 0;
+  bool tiltGuard = false; // the last solve was rejected by the tilt safety net
   vpServoNMPCSummary summary;
 
   explicit Impl(const vpServoNMPCConfig &c) { apply(c); }
@@ -104,6 +105,8 @@ struct vpServoNMPC::Impl
     s.sTtc = std::sqrt(c.weightTtc);
     s.sDist = std::sqrt(c.weightDistance);
     s.terminal = std::sqrt(c.terminalWeight);
+    s.sTiltLimit = std::sqrt(c.weightTiltLimit);
+    s.tiltMax = c.tiltMax;
     s.constraint = c.constraint == vpServoNMPCConfig::CONSTRAINT_TTC        ? Constraint::Ttc
                    : c.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE ? Constraint::Distance
                                                                             : Constraint::None;
@@ -170,13 +173,28 @@ struct vpServoNMPC::Impl
   Vec4 firstInput() const { return Eigen::Map<const Vec4>(solver.controls().data()); }
 
   // Safe hover: thrust compensating gravity for the current tilt, rates levelling the vehicle, no yaw rate.
+  // The levelling rate is 2 rad/s per rad of tilt about the horizontal axis e_z x up_B, so it does not vanish near
+  // upside down (where e_z x up_B does: then any horizontal axis is taken). Beyond ~80 deg the thrust would mostly
+  // push sideways or down, so it drops to the minimum until the vehicle is upright again.
   Vec4 hoverCommand(const Mat3 &R) const
   {
     const Vec3 up = R.transpose() * Vec3::UnitZ();
-    const double cosTilt = std::max(up.z(), 0.5);
     const Vec3 axis = Vec3::UnitZ().cross(up);
-    Vec4 u(9.81 / cosTilt, 2.0 * axis.x(), 2.0 * axis.y(), 0.0);
+    const double s = axis.norm();
+    const double tilt = std::atan2(s, up.z());
+    const Vec3 dir = s > 1e-6 ? Vec3(axis / s) : Vec3::UnitX();
+    const double c = up.z() > 0.2 ? 9.81 / std::max(up.z(), 0.5) : uMin[0];
+    Vec4 u(c, 2.0 * tilt * dir.x(), 2.0 * tilt * dir.y(), 0.0);
     return u.cwiseMax(uMin).cwiseMin(uMax);
+  }
+
+  // Largest tilt angle of the measured state and of the predicted stages.
+  double maxPredictedTilt() const
+  {
+    double m = 0;
+    for (const State &x : predicted)
+      m = std::max(m, std::atan2(std::hypot(x.R(0, 2), x.R(1, 2)), x.R(2, 2)));
+    return m;
   }
 
   void updatePrediction()
@@ -225,7 +243,19 @@ struct vpServoNMPC::Impl
     clampPlan();
     planValid = true;
     updatePrediction();
+    // Safety net: never fly a plan (or keep flying a state) beyond the safety tilt. The plan is reset to hover so the
+    // next warm start does not carry it; the command levels the vehicle.
+    tiltGuard = maxPredictedTilt() > cfg.tiltSafety;
+    if (tiltGuard) {
+      resetPlan();
+      updatePrediction();
+      summary.status = vpServoNMPCSummary::STATUS_TILT_GUARD;
+      summary.message = "measured or predicted tilt beyond tiltSafety: levelling command, plan reset to hover";
+    }
   }
+
+  // The command of this step: the first planned control, or the levelling command when the tilt guard fired.
+  Vec4 command() const { return tiltGuard ? hoverCommand(x0.R) : firstInput(); }
 };
 
 vpServoNMPC::vpServoNMPC() : vpServoNMPC(vpServoNMPCConfig()) {}
@@ -424,7 +454,7 @@ vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, do
   m.solveNow();
   m.summary.outageDuration = 0;
   m.summary.solveTime = seconds(t0);
-  return toVp(m.firstInput());
+  return toVp(m.command());
 }
 
 vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuaternionVector &q_WB)
@@ -464,22 +494,25 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   m.x0 = x;
   m.shiftPlan();
   if (m.cfg.outageMode == vpServoNMPCConfig::OUTAGE_REPLAY) {
+    m.tiltGuard = false;
     m.clampPlan();
     m.updatePrediction();
     m.summary.status = vpServoNMPCSummary::STATUS_OUTAGE_REPLAY;
   } else {
     m.solveNow();
-    if (m.summary.status != vpServoNMPCSummary::STATUS_FALLBACK)
+    if (m.summary.status != vpServoNMPCSummary::STATUS_FALLBACK &&
+        m.summary.status != vpServoNMPCSummary::STATUS_TILT_GUARD)
       m.summary.status = vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED;
   }
   m.summary.outageDuration = m.outage;
   m.summary.solveTime = seconds(t0);
-  return toVp(m.firstInput());
+  return toVp(m.command());
 }
 
 void vpServoNMPC::reset()
 {
   m_impl->planValid = false;
+  m_impl->tiltGuard = false;
   m_impl->outage = 0;
   m_impl->resetPlan();
   m_impl->predicted.clear();

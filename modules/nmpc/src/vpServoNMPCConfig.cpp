@@ -28,12 +28,14 @@ vpServoNMPCConfig::vpServoNMPCConfig()
     : horizon(20), dt(0.05), cam(376.0, 376.0, 376.0, 240.0), boundUMin(376.0 - 278.5), boundUMax(376.0 + 278.5),
       boundVMin(240.0 - 168.0), boundVMax(240.0 + 168.0), p_BC(3, 0.0), R_BC(), weightPosition(3, 1.0),
       weightVelocity(3, 0.2), weightTilt(5.0), weightPerception(1.0), weightThrust(0.05), weightRates(3, 0.05),
-      weightVisibility(3.0e4), weightTtc(500.0), weightDistance(500.0), terminalWeight(1.0), constraint(CONSTRAINT_TTC),
+      weightVisibility(3.0e4), weightTtc(500.0), weightDistance(500.0), terminalWeight(1.0), weightTiltLimit(1.0e7),
+      tiltMax(50.0 * M_PI / 180.0), tiltSafety(75.0 * M_PI / 180.0), constraint(CONSTRAINT_TTC),
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(2.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(6.0),
       rateZMax(2.0), maxIterations(5), maxSolveTime(0.04), outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0),
       tuneAllocator(true), desiredRelativePosition(3, 0.0), drag(3, 0.0)
 {
   p_BC[0] = 0.1;
+  weightPosition[2] = 20.0;
   desiredRelativePosition[0] = 2.0;
   const double r[9] = {0, 0, 1, -1, 0, 0, 0, -1, 0};
   for (unsigned int i = 0; i < 3; ++i)
@@ -73,6 +75,11 @@ void vpServoNMPCConfig::validate() const
   checkNonNeg(weightTtc, "weightTtc");
   checkNonNeg(weightDistance, "weightDistance");
   checkNonNeg(terminalWeight, "terminalWeight");
+  checkNonNeg(weightTiltLimit, "weightTiltLimit");
+  if (!std::isfinite(tiltMax) || tiltMax <= 0 || tiltMax >= M_PI)
+    fail("tiltMax must be in (0, pi) rad");
+  if (!std::isfinite(tiltSafety) || tiltSafety <= 0)
+    fail("tiltSafety must be finite and > 0 rad");
   if (constraint != CONSTRAINT_NONE && constraint != CONSTRAINT_TTC && constraint != CONSTRAINT_DISTANCE)
     fail("constraint must be CONSTRAINT_NONE, CONSTRAINT_TTC or CONSTRAINT_DISTANCE");
   if (visibility != VISIBILITY_OFF && visibility != VISIBILITY_ACTUAL && visibility != VISIBILITY_VIRTUAL)

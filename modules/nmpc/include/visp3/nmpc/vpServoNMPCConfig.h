@@ -34,8 +34,17 @@
     \f$ \frac{u_{min}-u_0}{f_x} n_z \le n_x \le \frac{u_{max}-u_0}{f_x} n_z \f$, same for y with v, p_y, f_y;
     violated whenever \f$ n_z \le 0 \f$;
   - time to collision: \f$ -\dot r \le r / t_{c,min} \f$ with \f$ \dot r = -n^T v_C \f$;
-  - distance: \f$ r \ge r_{min} \f$.
+  - distance: \f$ r \ge r_{min} \f$;
+  - tilt limit: \f$ \theta_k \le \theta_{max} \f$ on the tilt angle, with the exactly-zero-when-feasible C1 hinge
+    (0, then \f$ g^2/2\epsilon \f$, then \f$ g - \epsilon/2 \f$, \f$ \epsilon \f$ = 0.02 rad) and a weight above every other
+    penalty, plus a safety net on the measured and predicted tilt (\e tiltSafety).
   The position and velocity terms of the last stage are multiplied by \e terminalWeight.
+
+  Why \f$ Q_p = (1, 1, 20) \f$: when braking or accelerating is limited by the image bound (the tilt that keeps the
+  target in view), extra thrust at that tilt and vertical motion (which also lowers the closing speed towards a target
+  below) are the cheapest way to satisfy the TTC / distance penalty; with a weak vertical weight the vehicle climbed,
+  the target sank out of the image, and once it was beneath the vehicle the visibility penalty pitched it over.
+  (The tilt term is actually \f$ w_t\,\|2 \sin(\theta/2)\|^2 \f$ along \f$ (R e_z)_{xy} \f$, monotonic up to inverted.)
 
   Usage:
   \code
@@ -88,7 +97,7 @@ public:
   vpRotationMatrix R_BC;  //!< camera axes in the body frame (default front looking [[0,0,1],[-1,0,0],[0,-1,0]])
 
   // Weights (all >= 0)
-  vpColVector weightPosition; //!< \f$ Q_p \f$ diagonal (default (1, 1, 1))
+  vpColVector weightPosition; //!< \f$ Q_p \f$ diagonal (default (1, 1, 20), see the class description)
   vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.2, 0.2, 0.2))
   double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 5)
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
@@ -98,6 +107,15 @@ public:
   double weightTtc;           //!< TTC penalty w (default 500; violation in m/s)
   double weightDistance;      //!< distance penalty w (default 500; violation in m)
   double terminalWeight;      //!< factor on the last stage's position and velocity terms (default 1)
+  //! Tilt-limit penalty w on \f$ \phi(\theta - \theta_{max})^2 \f$, \f$ \theta = \mathrm{atan2}(|(R_{WB} e_z)_{xy}|,
+  //! (R_{WB} e_z)_z) \f$ the tilt angle in rad (default 1e7: it must dominate the bounded visibility penalty, so that
+  //! the plan never trades a flip for visibility).
+  double weightTiltLimit;
+  double tiltMax; //!< \f$ \theta_{max} \f$ of the tilt-limit penalty, rad, in (0, pi) (default 50 deg)
+  //! Safety net: when the measured tilt or the tilt of any predicted stage exceeds this angle (rad, default 75 deg),
+  //! the solve is rejected, a levelling command is returned (status STATUS_TILT_GUARD) and the plan is reset to hover
+  //! so that the next warm start does not carry it. Set it to pi or more to disable.
+  double tiltSafety;
 
   // Constraints
   vpConstraintType constraint; //!< default CONSTRAINT_TTC

@@ -30,7 +30,8 @@ public:
     STATUS_FALLBACK,          //!< the solver failed or gave a non-finite result: the shifted previous plan is used
     STATUS_OUTAGE_REPLAY,     //!< no measurement: the next stored control was replayed (no solve)
     STATUS_OUTAGE_PROPAGATED, //!< no measurement: solved from the feature propagated by the model
-    STATUS_HOVER              //!< no measurement for longer than the timeout: safe hover command
+    STATUS_HOVER,             //!< no measurement for longer than the timeout: safe hover command
+    STATUS_TILT_GUARD         //!< measured or predicted tilt beyond vpServoNMPCConfig::tiltSafety: levelling command
   };
 
   vpStatus status = STATUS_NONE; //!< outcome
