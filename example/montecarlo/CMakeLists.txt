@@ -1,7 +1,7 @@
 # Monte-Carlo robustness evaluation (issue 7): nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR.
 # Its ctest lives in test/robustness/.
-if(TARGET visp_quadrotor AND TARGET visp_nmpc)
-  vispnmpc_add_program(nmpc-montecarlo nmpc-montecarlo.cpp mcFlight.cpp mcNmpcController.cpp
-    LIBS visp_quadrotor visp_nmpc visp_sphere Threads::Threads)
+if(TARGET visp_flight)
+  vispnmpc_add_program(nmpc-montecarlo nmpc-montecarlo.cpp mcFlight.cpp
+    LIBS visp_flight Threads::Threads)
   target_compile_definitions(nmpc-montecarlo PRIVATE VISPNMPC_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 endif()

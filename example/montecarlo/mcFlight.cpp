@@ -2,7 +2,7 @@
  * One randomised Monte-Carlo flight. GPL-2.0-or-later.
  */
 #include "mcFlight.h"
-#include "mcNmpcController.h"
+#include <visp3/flight/vpQuadrotorNMPCController.h>
 
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpMath.h>
@@ -75,8 +75,13 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
     g.useTargetVelocity = false;
     return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), g);
   }
-  if (name == "nmpc")
-    return std::make_unique<mcNmpcController>(sc, nmpcTimeCap);
+  if (name == "nmpc") {
+    vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
+    // A wall-time cap makes the plan depend on the machine load (and so on the number of worker threads).
+    cfg.maxSolveTime = nmpcTimeCap > 0 ? nmpcTimeCap : 1e3;
+    cfg.tuneAllocator = false; // process-wide mallopt: not from worker threads
+    return std::make_unique<vpQuadrotorNMPCController>(sc, cfg);
+  }
   throw vpException(vpException::badValue, "unknown controller '%s' (expected ibvs or nmpc)", name.c_str());
 }
 

@@ -7,5 +7,6 @@ add_test(NAME install.downstream
           -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/downstream
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/downstream-build
           -DCONFIG=$<CONFIG>
+          "-DLINK_FLAGS=$<$<BOOL:${VISPNMPC_SANITIZE}>:-fsanitize=address,undefined>"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/runDownstream.cmake)
 set_tests_properties(install.downstream PROPERTIES TIMEOUT 600)

@@ -15,6 +15,8 @@ run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX} ${_cfg})
 if(NOT EXISTS ${PREFIX}/include/visp3/sphere/vpFeatureSphereSO3.h)
   message(FATAL_ERROR "headers not installed under ${PREFIX}/include")
 endif()
-run(${CMAKE_COMMAND} -S ${SRC} -B ${WORK} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${PREFIX})
+# A sanitizer build installs instrumented libraries: the downstream program must link the same runtime.
+run(${CMAKE_COMMAND} -S ${SRC} -B ${WORK} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${PREFIX}
+    "-DCMAKE_EXE_LINKER_FLAGS=${LINK_FLAGS}")
 run(${CMAKE_COMMAND} --build ${WORK} -j 2)
 run(${WORK}/downstream_sphere)

@@ -7,7 +7,7 @@
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
-vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenario &sc, bool tuneAllocator)
+vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenario &sc)
 {
   vpServoNMPCConfig cfg;
   cfg.dt = sc.dt();
@@ -33,12 +33,16 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   cfg.visibility = v == "actual"    ? vpServoNMPCConfig::VISIBILITY_ACTUAL
                    : v == "virtual" ? vpServoNMPCConfig::VISIBILITY_VIRTUAL
                                     : vpServoNMPCConfig::VISIBILITY_OFF;
-  cfg.tuneAllocator = tuneAllocator;
   return cfg;
 }
 
-vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, bool tuneAllocator)
-  : m_task(makeConfig(sc, tuneAllocator)), m_p_BC(m_task.getConfig().p_BC), m_R_BC(m_task.getConfig().R_BC),
+vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc)
+  : vpQuadrotorNMPCController(sc, makeConfig(sc))
+{
+}
+
+vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg)
+  : m_task(cfg), m_p_BC(m_task.getConfig().p_BC), m_R_BC(m_task.getConfig().R_BC),
     m_estimateTargetVelocity(sc.get("nmpc_motion_comp") > 0.5), m_pPrev(3, 0.0), m_vT_W(3, 0.0)
 {
 }

@@ -39,12 +39,18 @@
 class vpQuadrotorNMPCController : public vpQuadrotorController
 {
 public:
+  //! Configures the task with makeConfig(sc); throws vpException on an invalid configuration.
+  explicit vpQuadrotorNMPCController(const vpQuadrotorScenario &sc);
+
   /*!
-    Configures the task from \e sc; throws vpException on an invalid configuration.
-    \param sc : scenario (camera, bound, r*, constraint, visibility, nmpc_* parameters).
-    \param tuneAllocator : let vpServoNMPC tune glibc's allocator (process-wide: pass false from worker threads).
+    Flies \e sc with an explicit task configuration, typically makeConfig(sc) with a few fields changed (e.g.
+    \c maxSolveTime, or \c tuneAllocator = false when controllers run in worker threads: it is process-wide).
+    Throws vpException on an invalid configuration.
   */
-  explicit vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, bool tuneAllocator = true);
+  vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg);
+
+  //! The task configuration that matches the scenario (camera, bound, extrinsics, p*, constraint, visibility, N).
+  static vpServoNMPCConfig makeConfig(const vpQuadrotorScenario &sc);
 
   /*!
     [c, wx, wy, wz] from a fresh measurement (feature + range) or, without one, the task's outage behaviour.
@@ -67,7 +73,6 @@ public:
   static constexpr double kTau = 0.4;
 
 private:
-  static vpServoNMPCConfig makeConfig(const vpQuadrotorScenario &sc, bool tuneAllocator);
   void updateTargetVelocity(const vpQuadrotorObservation &obs);
 
   vpServoNMPC m_task;
