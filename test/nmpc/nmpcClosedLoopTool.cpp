@@ -38,6 +38,12 @@ int main(int argc, char **argv)
     const double v = std::atof(a.substr(eq + 1).c_str());
     if (k == "pos")
       cfg.weightPosition = vpColVector(3, v);
+    else if (k == "posz") // after pos=: the vertical weight alone (default 20)
+      cfg.weightPosition[2] = v;
+    else if (k == "tiltlimit")
+      cfg.weightTiltLimit = v;
+    else if (k == "tiltmax") // degrees
+      cfg.tiltMax = vpMath::rad(v);
     else if (k == "vel")
       cfg.weightVelocity = vpColVector(3, v);
     else if (k == "tilt")

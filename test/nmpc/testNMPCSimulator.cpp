@@ -93,7 +93,7 @@ TEST(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
 TEST(NMPCSimulator, GateScenarioNeverFlipsAndKeepsTheTargetVisible)
 {
   const vpQuadrotorScenario sc("gate");
-  vpQuadrotorNMPCController ctrl(sc, false);
+  vpQuadrotorNMPCController ctrl(sc);
   const std::vector<vpFlightRecord> log = sc.run(ctrl);
   const vpFlightMetrics m = sc.metrics(log);
   double maxTiltDeg = 0, maxAltitudeError = 0;

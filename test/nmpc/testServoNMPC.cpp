@@ -263,3 +263,33 @@ TEST(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
   follow.computeControlLaw(featureOf(plant), plant.v, plant.q());
   EXPECT_GT(follow.getPredictedStates()[20][3 + 8], 5.0); // range column 11
 }
+
+TEST(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
+{
+  // Upside down (roll 180 deg) and 5 deg off, the target 6 m ahead along world x: before the tilt guard the solver kept
+  // such a vehicle inverted (the tilt residual's gradient vanishes at 180 deg) and thrust pushed it down.
+  vpServoNMPC task(nmpcTestConfig());
+  nmpcTestPlant plant;
+  plant.pT = vec3(6.0, 0.0, 1.0);
+  plant.R = vpRotationMatrix(vpThetaUVector(vpMath::rad(180.0), vpMath::rad(5.0), 0.0));
+  const vpColVector u = task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_TILT_GUARD);
+  EXPECT_DOUBLE_EQ(u[0], task.getConfig().thrustMin); // no thrust towards the ground
+  EXPECT_GT(std::hypot(u[1], u[2]), 1.0);              // levelling rate, even when exactly inverted
+  EXPECT_DOUBLE_EQ(u[3], 0.0);
+  // Flown on the truth plant (measurement whenever the target is in front of the camera): upright within 1.5 s, and the
+  // solver takes over again.
+  vpColVector uk = u;
+  double tiltDeg = 180;
+  for (int i = 0; i < 30; ++i) {
+    plant.step(uk, 0.05);
+    tiltDeg = vpMath::deg(std::acos(std::max(-1.0, std::min(1.0, plant.R[2][2]))));
+    uk = plant.cameraPoint()[2] > 0 ? task.computeControlLaw(featureOf(plant), plant.v, plant.q())
+                                    : task.computeControlLaw(plant.v, plant.q());
+    ASSERT_TRUE(finite(uk));
+  }
+  EXPECT_LT(tiltDeg, 20.0);
+  EXPECT_GT(plant.p[2], -10.0); // fell less than 11 m while righting itself
+  task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  EXPECT_NE(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_TILT_GUARD);
+}
