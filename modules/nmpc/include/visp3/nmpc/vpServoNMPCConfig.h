@@ -35,9 +35,9 @@
     violated whenever \f$ n_z \le 0 \f$;
   - time to collision: \f$ -\dot r \le r / t_{c,min} \f$ with \f$ \dot r = -n^T v_C \f$;
   - distance: \f$ r \ge r_{min} \f$;
-  - tilt limit: \f$ \theta_k \le \theta_{max} \f$ on the tilt angle, with the exactly-zero-when-feasible C1 hinge
-    (0, then \f$ g^2/2\epsilon \f$, then \f$ g - \epsilon/2 \f$, \f$ \epsilon \f$ = 0.02 rad) and a weight above every other
-    penalty, plus a safety net on the measured and predicted tilt (\e tiltSafety).
+  - tilt limit: \f$ \theta_k \le \theta_{max} \f$ on the tilt angle, C1 hinge exactly zero when feasible
+    (\f$ \epsilon \f$ = 0.02 rad), weighted above every other penalty; plus a safety net (\e tiltSafety).
+
   The position and velocity terms of the last stage are multiplied by \e terminalWeight.
 
   Why \f$ Q_p = (1, 1, 20) \f$: when braking or accelerating is limited by the image bound (the tilt that keeps the
@@ -111,7 +111,7 @@ public:
   //! (R_{WB} e_z)_z) \f$ the tilt angle in rad (default 1e7: it must dominate the bounded visibility penalty, so that
   //! the plan never trades a flip for visibility).
   double weightTiltLimit;
-  double tiltMax; //!< \f$ \theta_{max} \f$ of the tilt-limit penalty, rad, in (0, pi) (default 50 deg)
+  double tiltMax; //!< \f$ \theta_{max} \f$ of the tilt-limit penalty, rad, in (0, pi) (default 45 deg)
   //! Safety net: when the measured tilt or the tilt of any predicted stage exceeds this angle (rad, default 75 deg),
   //! the solve is rejected, a levelling command is returned (status STATUS_TILT_GUARD) and the plan is reset to hover
   //! so that the next warm start does not carry it. Set it to pi or more to disable.
