@@ -229,8 +229,10 @@ def main():
     for s in ("stationary", "moving", "gate"):
         for c in ("nmpc", "ibvs"):
             m, log = M[f"{c}-{s}"]
-            cmp_rows.append([s, c.upper()] + [m[k] for k in METRICS] + [tracking_error(m, log)])
-    cmp_tab = table(["scenario", "controller"] + METRICS + ["mean_range_err_after_2s_m"], cmp_rows)
+            # The mean range error after 2 s is a tracking measure: meaningful for the gate only (the stationary
+            # approach takes ~8 s, the moving target is a pursuit whose lag shows in final_range_error_m).
+            cmp_rows.append([s, c.upper()] + [m[k] for k in METRICS] + [tracking_error(m, log) if s == "gate" else "-"])
+    cmp_tab = table(["scenario", "controller"] + METRICS + ["gate_mean_range_err_after_2s_m"], cmp_rows)
 
     body = f"""# Reproduction of the paper's results, and NMPC vs classical IBVS {{#page_reproduction}}
 

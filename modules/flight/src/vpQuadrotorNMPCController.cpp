@@ -90,6 +90,7 @@ vpColVector vpQuadrotorNMPCController::computeCommand(const vpQuadrotorObservati
     u = m_task.computeControlLaw(obs.v_W, obs.q_WB);
   }
   const vpServoNMPCSummary::vpStatus st = m_task.getLastSolveStatus();
-  m_ok = obs.measurementValid && st != vpServoNMPCSummary::STATUS_FALLBACK && st != vpServoNMPCSummary::STATUS_HOVER;
+  m_ok = obs.measurementValid && st != vpServoNMPCSummary::STATUS_FALLBACK && st != vpServoNMPCSummary::STATUS_HOVER &&
+         st != vpServoNMPCSummary::STATUS_TILT_GUARD;
   return u;
 }

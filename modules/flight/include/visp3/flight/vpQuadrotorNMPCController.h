@@ -57,7 +57,8 @@ public:
     Throws vpException on non-finite observations; the task keeps its last good state.
   */
   vpColVector computeCommand(const vpQuadrotorObservation &obs, double t) override;
-  //! True when the last command came from a converged or capped solve on a fresh measurement.
+  //! True when the last command came from a converged or capped solve on a fresh measurement (not a fallback,
+  //! an outage hover or the tilt guard).
   bool lastSolveOk() const override { return m_ok; }
   //! "nmpc".
   std::string name() const override { return "nmpc"; }
