@@ -111,7 +111,7 @@ def fig_ttc(runs, out_png):
     fig, axs = plt.subplots(1, 2, figsize=(12, 4))
     for c, col in (("ttc", "tab:blue"), ("distance", "tab:orange"), ("none", "tab:red")):
         m, log = load(runs, f"ttc-compare-{c}")
-        axs[0].plot(log["t"], log["pitch"], color=col, label=c)
+        axs[0].plot(log["t"], [math.degrees(p) for p in log["pitch"]], color=col, label=c)  # log.csv: radians
         axs[1].plot(log["t"], log["true_range"], color=col, label=f"{c} (overshoot {m['overshoot_m']:.2f} m)")
     axs[1].axhline(m["parameters"]["r_star"], color="k", ls=":")
     axs[0].set_xlabel("t (s)")
