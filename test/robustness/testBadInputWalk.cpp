@@ -385,11 +385,8 @@ TEST(BadInputWalk, NMPCControlLawRejectsBadInput)
 }
 
 // Out-of-range enumerators (e.g. a value cast from a config file) must be rejected too, not silently mapped.
-// BUG (visp_nmpc, reported): vpServoNMPCConfig::validate() (modules/nmpc/src/vpServoNMPCConfig.cpp) does not check
-// constraint, visibility and outageMode; vpServoNMPC::Impl::apply() then maps an unknown value to
-// CONSTRAINT_NONE / VISIBILITY_OFF silently, and the task changes behaviour without an exception. Disabled so that CI
-// stays green until the owner adds the check.
-TEST(BadInputWalk, DISABLED_NMPCRejectsOutOfRangeEnumerators)
+// Found by this walk: vpServoNMPCConfig::validate() used to map unknown enumerators silently to NONE/OFF (fixed).
+TEST(BadInputWalk, NMPCRejectsOutOfRangeEnumerators)
 {
   checkRejected("setVisibility(42)",
                 [](vpServoNMPC &t) { t.setVisibility(static_cast<vpServoNMPCConfig::vpVisibilityType>(42)); });
@@ -425,7 +422,7 @@ void expectFinitePredictionOrRejection(const vpColVector &n, double r, const vpC
 }
 } // namespace
 
-TEST(BadInputWalk, DISABLED_NMPCPredictionFiniteForHugeVelocity)
+TEST(BadInputWalk, NMPCPredictionFiniteForHugeVelocity)
 {
   expectFinitePredictionOrRejection(vec(0, 0, 1), 3.0, vec(14, 8, -1.6e184));
 }
