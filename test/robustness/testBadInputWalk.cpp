@@ -404,8 +404,8 @@ TEST(BadInputWalk, NMPCRejectsOutOfRangeEnumerators)
 // non-finite predicted trajectory (getPredictedStates). Huge velocity: the rollout overflows. A tiny range
 // (1.25e-149, after a previous solve; reproducer test/fuzz/corpus/known_nmpc_tiny_range_prediction, replay with
 // -DVISPNMPC_FUZZ_REPORT_KNOWN_BUGS) gives NaN predicted feature quaternions: the bearing re-derived from the relative
-// position in Impl::updatePrediction() (modules/nmpc/src/vpServoNMPC.cpp) is 0/0 below the precision of p_BC. Either
-// reject such input (vpServoException) or keep the prediction finite. Disabled until the owner fixes it.
+// position in Impl::updatePrediction() (modules/nmpc/src/vpServoNMPC.cpp) is 0/0 below the precision of p_BC. Fixed:
+// such input is rejected (|v| > 1e3 m/s, r outside [1e-6, 1e6] m) and the prediction stays finite.
 namespace
 {
 void expectFinitePredictionOrRejection(const vpColVector &n, double r, const vpColVector &v)
