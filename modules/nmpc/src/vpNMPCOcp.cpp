@@ -33,6 +33,12 @@ inline double c1Hinge(double g, double eps, double &dg)
   return g - 0.5 * eps;
 }
 
+// Compact-support smooth max(0, g): 0 for g <= -a, (g + a)^2 / (4 a) on [-a, a], g beyond a (the C1 hinge centred
+// on the bound). Used for the TTC row: smoothHinge()'s tail (eps^2 / (4 |g|)) never vanishes, so with a width wide
+// enough to stop the on/off chattering between control steps (~0.15 m/s) it leaked into the hover equilibrium
+// (final range error 3.5 cm); this one ramps in over 2a around the bound and is exactly zero well inside it.
+inline double centredHinge(double g, double a, double &dg) { return c1Hinge(g + a, 2 * a, dg); }
+
 // Penalty of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, DESIGN.md section 5),
 // with its gradient w.r.t. (a, nz).
 inline double pairHinge(double a, double nz, double lo, double hi, double eps, double &da, double &dnz)
@@ -115,7 +121,7 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, 
   res[11] = 0;
   if (s.constraint == Constraint::Ttc) {
     vC = RcT * (RT * vRel + w.cross(p.p_BC));
-    res[11] = s.sTtc * smoothHinge(n.dot(vC) - r / s.tcMin, s.epsTtc, dC); // -rdot - r/tc, rdot = -n^T v_C
+    res[11] = s.sTtc * centredHinge(n.dot(vC) - r / s.tcMin, s.epsTtc, dC); // -rdot - r/tc, rdot = -n^T v_C
   } else if (s.constraint == Constraint::Distance) {
     res[11] = s.sDist * smoothHinge(s.rMin - r, s.epsDist, dC);
   }

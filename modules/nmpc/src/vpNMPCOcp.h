@@ -49,7 +49,7 @@ struct OcpSettings
   double tiltMax = 0.8727; //!< tilt limit of the soft barrier, rad
   double cHover = 9.81;
   double percDelta = 0.1;                              //!< smoothing of n_z in the perception term
-  double epsVis = 0.02, epsTtc = 0.05, epsDist = 0.01; //!< widths of the smooth penalties (normalised, m/s, m)
+  double epsVis = 0.02, epsTtc = 0.5, epsDist = 0.01; //!< widths of the smooth penalties (normalised, m/s half-width, m)
   double epsTilt = 0.02;                               //!< width of the smooth tilt-limit penalty, rad
   std::vector<Vec3> pRef;                              //!< p*_k, k = 1..N (index k-1)
   Vec3 vRef = Vec3::Zero();                            //!< velocity relative to the target

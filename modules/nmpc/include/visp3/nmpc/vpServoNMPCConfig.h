@@ -28,8 +28,10 @@
   positive version of \f$ n_z \f$ so the perception term stays bounded when the target is beside or behind the
   camera). Soft constraints \f$ g \le 0 \f$ enter as residuals \f$ \sqrt{w}\,\phi(g) \f$ with the smooth hinge
   \f$ \phi(g) = \tfrac12 (g + \sqrt{g^2 + \epsilon^2}) \approx \max(0, g) \f$ (\f$\epsilon\f$ = 0.02 normalised image
-  units, 0.05 m/s for TTC, 0.01 m for the distance), smooth so that the Gauss-Newton model sees a constraint
-  before it is crossed:
+  units, 0.01 m for the distance), smooth so that the Gauss-Newton model sees a constraint before it is crossed;
+  the TTC row uses instead the compact-support hinge \f$ (g + a)^2 / (4a) \f$ on \f$ [-a, a] \f$ (0 below,
+  \f$ g \f$ above, \f$ a \f$ = 0.5 m/s), wide enough not to switch on and off between control steps and exactly
+  zero at rest:
   - visibility (actual image plane, division free):
     \f$ \frac{u_{min}-u_0}{f_x} n_z \le n_x \le \frac{u_{max}-u_0}{f_x} n_z \f$, same for y with v, p_y, f_y;
     violated whenever \f$ n_z \le 0 \f$;
@@ -102,7 +104,7 @@ public:
   double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 5)
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
   double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
-  vpColVector weightRates;    //!< on \f$ \omega_B^2 \f$ (default (0.05, 0.05, 0.05))
+  vpColVector weightRates;    //!< on \f$ \omega_B^2 \f$ (default (0.2, 0.2, 0.2): damps the step-to-step pitch chattering)
   double weightVisibility;    //!< visibility penalty w (default 3e4; the violation is in normalised image units)
   double weightTtc;           //!< TTC penalty w (default 500; violation in m/s)
   double weightDistance;      //!< distance penalty w (default 500; violation in m)
