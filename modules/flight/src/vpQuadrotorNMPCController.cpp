@@ -3,6 +3,8 @@
  */
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 
+#include <cmath>
+
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
@@ -43,7 +45,8 @@ vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &
 
 vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg)
   : m_task(cfg), m_p_BC(m_task.getConfig().p_BC), m_R_BC(m_task.getConfig().R_BC),
-    m_estimateTargetVelocity(sc.get("nmpc_motion_comp") > 0.5), m_pPrev(3, 0.0), m_vT_W(3, 0.0)
+    m_estimateTargetVelocity(sc.get("nmpc_motion_comp") > 0.5), m_pPrev(3, 0.0), m_vT_W(3, 0.0),
+    m_latencySteps(static_cast<unsigned int>(sc.get("latency_steps"))), m_dt(sc.dt())
 {
 }
 
@@ -53,6 +56,7 @@ void vpQuadrotorNMPCController::reset()
   m_task.resetTargetVelocity();
   m_havePrev = false;
   m_vT_W = 0.0;
+  m_history.clear();
   m_ok = false;
 }
 
@@ -72,6 +76,24 @@ void vpQuadrotorNMPCController::updateTargetVelocity(const vpQuadrotorObservatio
   m_havePrev = true;
 }
 
+void vpQuadrotorNMPCController::compensateLatency(const vpQuadrotorObservation &obs, vpColVector &n_C,
+                                                  double &r) const
+{
+  if (m_latencySteps == 0 || m_history.size() < m_latencySteps + 1)
+    return; // nothing to do, or not enough history yet (first steps): use the measurement as it is
+  const vpMatrix R_BC = static_cast<vpMatrix>(m_R_BC);
+  vpColVector p = static_cast<vpMatrix>(m_history.front().second) * (R_BC * n_C * r + m_p_BC);
+  const vpColVector vT = obs.targetVelocityKnown ? obs.targetVelocity_W : m_vT_W;
+  for (size_t j = 0; j + 1 < m_history.size(); ++j)
+    p += (vT - m_history[j].first) * m_dt;
+  const vpColVector c_p = R_BC.t() * (static_cast<vpMatrix>(m_history.back().second).t() * p - m_p_BC);
+  const double rNow = c_p.frobeniusNorm();
+  if (std::isfinite(rNow) && rNow > 1e-6) {
+    n_C = c_p / rNow;
+    r = rNow;
+  }
+}
+
 vpColVector vpQuadrotorNMPCController::computeCommand(const vpQuadrotorObservation &obs, double)
 {
   m_ok = false;
@@ -79,12 +101,31 @@ vpColVector vpQuadrotorNMPCController::computeCommand(const vpQuadrotorObservati
   if (obs.measurementValid) {
     vpFeatureSphereSO3 s;
     s.buildFrom(obs.bearing, obs.range); // validates the measurement before anything is stored
+  }
+  // Reject a bad vehicle state before it enters the history (the task itself checks it again).
+  bool finite = obs.v_W.size() == 3 && obs.q_WB.size() == 4;
+  for (unsigned int i = 0; finite && i < 3; ++i)
+    finite = std::isfinite(obs.v_W[i]);
+  for (unsigned int i = 0; finite && i < 4; ++i)
+    finite = std::isfinite(obs.q_WB[i]);
+  const double qNorm = finite ? std::sqrt(obs.q_WB.sumSquare()) : 0.0;
+  if (!finite || std::fabs(qNorm - 1.0) > 1e-3)
+    throw vpException(vpException::badValue, "vpQuadrotorNMPCController: non-finite velocity or non-unit attitude");
+  m_history.emplace_back(obs.v_W, vpRotationMatrix(obs.q_WB));
+  while (m_history.size() > m_latencySteps + 1)
+    m_history.pop_front();
+  if (obs.measurementValid) {
     if (obs.targetVelocityKnown) {
       m_task.setTargetVelocity(obs.targetVelocity_W);
     } else if (m_estimateTargetVelocity) {
       updateTargetVelocity(obs);
       m_task.setTargetVelocity(m_vT_W);
     }
+    vpColVector n_C = obs.bearing;
+    double r = obs.range;
+    compensateLatency(obs, n_C, r);
+    vpFeatureSphereSO3 s;
+    s.buildFrom(n_C, r);
     u = m_task.computeControlLaw(s, obs.v_W, obs.q_WB);
   } else {
     u = m_task.computeControlLaw(obs.v_W, obs.q_WB);

@@ -4,6 +4,9 @@
 #ifndef VP_QUADROTOR_NMPC_CONTROLLER_H
 #define VP_QUADROTOR_NMPC_CONTROLLER_H
 
+#include <deque>
+#include <utility>
+
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
@@ -26,6 +29,13 @@
   estimate to the task (vpServoNMPC::setTargetVelocity). This is the counterpart of the classical baseline's
   image-drift term. When the scenario shares the true target velocity (\c share_target_velocity = 1) that value is
   used instead.
+
+  <b>Measurement latency</b> (\c latency_steps = L of the scenario, a calibrated camera-pipeline delay): a measurement
+  that arrives at step k was taken at step k − L, while the vehicle velocity and attitude (IMU/VIO) are current. The
+  adapter keeps the last L + 1 vehicle states and moves the measured relative position to the present before the
+  task sees it: \f$ p_k = R_{WB,k-L}(R_{BC} n r + p_{BC}) + \sum_{j=k-L}^{k-1} (v_T - v_{W,j})\,\Delta t \f$, then
+  \f$ n r = R_{BC}^T (R_{WB,k}^T p_k - p_{BC}) \f$. Without it the NMPC plans from a stale bearing and, with an
+  aggressive plan, loses the target (measured: gate with L = 1 visible 0.09).
 
   lastSolveOk() is false when the task fell back to its previous plan, hovered after an outage, or had no fresh
   measurement.
@@ -75,6 +85,8 @@ public:
 
 private:
   void updateTargetVelocity(const vpQuadrotorObservation &obs);
+  //! Brings a measurement taken latency steps ago to the present (bearing and range, camera frame).
+  void compensateLatency(const vpQuadrotorObservation &obs, vpColVector &n_C, double &r) const;
 
   vpServoNMPC m_task;
   vpColVector m_p_BC;
@@ -84,6 +96,9 @@ private:
   double m_tPrev = 0.0;
   vpColVector m_pPrev; // previous relative position, world-aligned axes
   vpColVector m_vT_W;
+  unsigned int m_latencySteps = 0;
+  double m_dt = 0.05;
+  std::deque<std::pair<vpColVector, vpRotationMatrix>> m_history; // (v_W, R_WB), newest last, latency + 1 entries
   bool m_ok = false;
 };
 
