@@ -1,4 +1,4 @@
-// vpServoNMPC against helper B's truth simulator (vpQuadrotorSimulator: rate PID, actuator lags, drag): the model's
+// vpServoNMPC against the truth simulator (vpQuadrotorSimulator: rate PID, actuator lags, drag): the model's
 // short-horizon prediction drifts only a little from the truth, and the closed loop still converges.
 #include "nmpcClosedLoop.h"
 
