@@ -121,7 +121,9 @@ vpColVector vpQuadrotorIbvsController::computeCommand(const vpQuadrotorObservati
       m_s.buildFrom(x, y, Z);
       m_sZ.buildFrom(x, y, Z, std::log(Z / m_rStar));
       vpColVector qdot = m_task.computeControlLaw();
-      if (m_gains.compensateTargetMotion) {
+      // With the target velocity fed forward below, the drift estimate would count the target motion twice.
+      const bool feedForward = m_gains.useTargetVelocity && obs.targetVelocityKnown && finite3(obs.targetVelocity_W);
+      if (m_gains.compensateTargetMotion && !feedForward) {
         // Chaumette & Hutchinson's moving-target term: the part of the error rate not explained by our own motion,
         // de/dt_target = (e_k - e_{k-1}) / dt - J qdot_measured, low-pass filtered, is cancelled by -J^+ de/dt.
         const vpColVector e = m_task.getError();
