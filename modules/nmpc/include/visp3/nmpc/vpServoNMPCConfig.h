@@ -60,21 +60,21 @@ class vpServoNMPCConfig
 {
 public:
   //! Which range-related soft constraint is active.
-  enum vpConstraintType
+  enum vpConstraintType : int // fixed underlying type: any int read from a file is a valid value, validate() rejects it
   {
     CONSTRAINT_NONE,    //!< no range constraint
     CONSTRAINT_TTC,     //!< time to collision, \f$ -\dot r \le r/t_{c,min} \f$ (default)
     CONSTRAINT_DISTANCE //!< distance, \f$ r \ge r_{min} \f$
   };
   //! Where the visibility constraint is evaluated.
-  enum vpVisibilityType
+  enum vpVisibilityType : int
   {
     VISIBILITY_OFF,    //!< no visibility constraint
     VISIBILITY_ACTUAL, //!< actual (tilted) image plane (default, the paper's proposal)
     VISIBILITY_VIRTUAL //!< virtual roll/pitch-free (yaw-only) camera, for the ablation
   };
   //! What computeControlLaw() without a measurement does.
-  enum vpOutageMode
+  enum vpOutageMode : int
   {
     OUTAGE_REPLAY,   //!< play the stored control sequence in order (the paper)
     OUTAGE_PROPAGATE //!< propagate the feature with the model from the applied controls and keep solving (default)
