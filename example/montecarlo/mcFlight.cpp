@@ -9,7 +9,6 @@
 #include <visp3/quadrotor/vpFlightMetrics.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/quadrotor/vpQuadrotorSimulator.h>
 
 #include <algorithm>
 #include <chrono>
@@ -45,6 +44,9 @@ void configure(vpQuadrotorScenario &sc, const mcRunParameters &p)
   set("start_y", sc.get("start_y") + p.startDy);
   set("start_z", sc.get("start_z") + p.startDz);
   set("start_yaw_deg", p.startYawDeg);
+  set("start_vx", p.startVx);
+  set("start_vy", p.startVy);
+  set("start_vz", p.startVz);
   set("target_x", p.targetX);
   set("target_y", p.targetY);
   set("target_z", p.targetZ);
@@ -85,102 +87,23 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
   throw vpException(vpException::badValue, "unknown controller '%s' (expected ibvs or nmpc)", name.c_str());
 }
 
-// The scenario's closed loop (vpQuadrotorScenario::run) with the truth model perturbed: the applied thrust is the
-// command times thrustGain(), drag and mass are scaled. Same observation and logging rules as the scenario runner.
-std::vector<vpFlightRecord> flyWithMismatch(const vpQuadrotorScenario &sc, const mcRunParameters &p,
+// The scenario's closed loop (vpQuadrotorScenario::run) with the truth model perturbed: mass and drag scaled, the
+// applied thrust is the command times thrustGain(). The controller is not told.
+std::vector<vpFlightRecord> flyWithMismatch(vpQuadrotorScenario &sc, const mcRunParameters &p,
                                             vpQuadrotorController &controller, mcRunResult &res)
 {
   vpQuadrotorParameters truth = sc.vehicleParameters();
   truth.mass *= p.massScale;
   truth.dragCoefficients *= p.dragScale;
-  vpQuadrotorSimulator sim(truth);
-  vpQuadrotorState x0 = sc.startState();
-  x0.v_W = vpColVector({p.startVx, p.startVy, p.startVz});
-  sim.setState(x0);
-  vpSimulatedCamera camera = sc.makeCamera();
-  const vpSimulatedTarget target = sc.makeTarget();
-  controller.reset();
-
-  const double dt = sc.dt();
-  const int n = std::max(1, static_cast<int>(std::lround(sc.get("duration") / dt)));
-  const bool shareTargetVel = sc.get("share_target_velocity") > 0.5;
-  vpColVector hover(4, 0.0);
-  hover[0] = truth.gravity;
-  std::vector<vpFlightRecord> log;
-  log.reserve(static_cast<size_t>(n));
-  vpQuadrotorObservation obs;
-  for (int k = 0; k < n; ++k) {
-    const double t = k * dt;
-    const vpQuadrotorState x = sim.getState();
-    const vpHomogeneousMatrix wMb = x.wMb();
-    const vpColVector pT = target.position(t), vT = target.velocity(t);
-    const vpCameraMeasurement truthMeas = camera.project(wMb, pT);
-    const vpCameraMeasurement meas = camera.measure(wMb, pT);
-    obs.time = t;
-    obs.measurementValid = meas.valid;
-    if (meas.valid) {
-      obs.u = meas.u;
-      obs.v = meas.v;
-      obs.bearing = meas.bearing;
-      obs.range = meas.range;
-    }
-    obs.v_W = x.v_W;
-    obs.q_WB = x.q_WB;
-    obs.targetVelocityKnown = shareTargetVel;
-    obs.targetVelocity_W = shareTargetVel ? vT : vpColVector(3, 0.0);
-
-    vpColVector u;
-    bool ok = true;
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      u = controller.computeCommand(obs, t);
-      ok = controller.lastSolveOk();
-    } catch (const vpException &) {
-      u = hover;
-      ok = false;
-      ++res.controllerExceptions;
-    }
-    const auto t1 = std::chrono::steady_clock::now();
-
-    vpFlightRecord r;
-    r.t = t;
-    const vpColVector rpy = x.rollPitchYaw();
-    for (unsigned int i = 0; i < 3; ++i) {
-      r.p[i] = x.p_W[i];
-      r.v[i] = x.v_W[i];
-      r.rpy[i] = rpy[i];
-      r.w[i] = x.w_B[i];
-      r.target[i] = pT[i];
-      r.targetVel[i] = vT[i];
-    }
-    r.q[0] = x.q_WB.x();
-    r.q[1] = x.q_WB.y();
-    r.q[2] = x.q_WB.z();
-    r.q[3] = x.q_WB.w();
-    r.thrust = x.thrust;
-    r.trueInFront = truthMeas.inFront;
-    r.trueU = truthMeas.u;
-    r.trueV = truthMeas.v;
-    r.trueRange = truthMeas.range;
-    r.measValid = meas.valid;
-    r.measU = meas.u;
-    r.measV = meas.v;
-    r.measRange = meas.range;
-    bool finite = u.size() == 4;
-    for (unsigned int i = 0; i < 4; ++i) {
-      r.cmd[i] = (i < u.size()) ? u[i] : std::numeric_limits<double>::quiet_NaN();
-      finite = finite && std::isfinite(r.cmd[i]);
-    }
-    r.solveMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    r.solveOk = ok && finite;
-    log.push_back(r);
+  truth.thrustGain = p.thrustGain();
+  sc.setVehicleParameters(truth);
+  const std::vector<vpFlightRecord> log = sc.run(controller);
+  for (const vpFlightRecord &r : log) {
     res.solveMs.push_back(r.solveMs);
     if (!r.solveOk)
       ++res.solveFailures;
-
-    vpColVector applied = finite ? u : hover;
-    applied[0] *= p.thrustGain();
-    sim.step(applied, dt);
+    if (r.controllerThrew)
+      ++res.controllerExceptions;
   }
   return log;
 }

@@ -39,7 +39,7 @@ vpQuadrotorParameters::vpQuadrotorParameters()
     : mass(0.68), inertia(vec3(0.007, 0.007, 0.012)), gravity(9.81), thrustMin(0.0), thrustMax(25.0),
       thrustTimeConstant(0.03), rateMax(vec3(10.0, 10.0, 4.0)), torqueMax(vec3(1.0, 1.0, 0.2)),
       torqueTimeConstant(0.02), rateKp(vec3(20.0, 20.0, 10.0)), rateKi(vec3(0.0, 0.0, 0.0)),
-      rateKd(vec3(0.0, 0.0, 0.0)), dragCoefficients(vec3(0.10, 0.10, 0.05)), innerRate(1000.0)
+      rateKd(vec3(0.0, 0.0, 0.0)), dragCoefficients(vec3(0.10, 0.10, 0.05)), innerRate(1000.0), thrustGain(1.0)
 {
 }
 
@@ -63,6 +63,7 @@ void vpQuadrotorParameters::validate() const
   checkVec3(rateKi, "rateKi", false);
   checkVec3(rateKd, "rateKd", false);
   checkVec3(dragCoefficients, "dragCoefficients", false);
+  checkPositive(thrustGain, "thrustGain");
   if (!std::isfinite(innerRate) || innerRate < 500.0) {
     throw vpException(vpException::badValue, "vpQuadrotorParameters: innerRate must be >= 500 Hz (got %g)", innerRate);
   }

@@ -30,6 +30,9 @@ const NumSpec kNum[] = {{"target_x", -inf, inf, false, false},
                         {"start_y", -inf, inf, false, false},
                         {"start_z", -inf, inf, false, false},
                         {"start_yaw_deg", -360, 360, false, false},
+                        {"start_vx", -50, 50, false, false},
+                        {"start_vy", -50, 50, false, false},
+                        {"start_vz", -50, 50, false, false},
                         {"r_star", 0, inf, true, false},
                         {"tc_min", 0, inf, true, false},
                         {"target_speed", 0, 50, false, false},
@@ -121,6 +124,9 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"start_y", 0},
            {"start_z", 1},
            {"start_yaw_deg", 0},
+           {"start_vx", 0},
+           {"start_vy", 0},
+           {"start_vz", 0},
            {"r_star", 2},
            {"tc_min", 2},
            {"target_speed", 0},
@@ -307,8 +313,12 @@ vpSimulatedTarget vpQuadrotorScenario::makeTarget() const
 
 vpQuadrotorState vpQuadrotorScenario::startState() const
 {
-  return vpQuadrotorState::atRest(get("start_x"), get("start_y"), get("start_z"), vpMath::rad(get("start_yaw_deg")),
-                                  m_vehicle.gravity);
+  vpQuadrotorState x = vpQuadrotorState::atRest(get("start_x"), get("start_y"), get("start_z"),
+                                                vpMath::rad(get("start_yaw_deg")), m_vehicle.gravity);
+  x.v_W[0] = get("start_vx");
+  x.v_W[1] = get("start_vy");
+  x.v_W[2] = get("start_vz");
+  return x;
 }
 
 vpQuadrotorIbvsGains vpQuadrotorScenario::ibvsGains() const
@@ -391,7 +401,7 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
     obs.targetVelocity_W = shareTargetVel ? vT : vpColVector(3, 0.0);
 
     vpColVector u;
-    bool ok = true;
+    bool ok = true, threw = false;
     const auto t0 = std::chrono::steady_clock::now();
     try {
       u = controller.computeCommand(obs, t);
@@ -399,6 +409,7 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
     } catch (const vpException &) {
       u = hover;
       ok = false;
+      threw = true;
     }
     const auto t1 = std::chrono::steady_clock::now();
 
@@ -433,6 +444,7 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
     }
     r.solveMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
     r.solveOk = ok && finite;
+    r.controllerThrew = threw;
     log.push_back(r);
 
     sim.step(finite ? u : hover, dt);

@@ -85,7 +85,7 @@ void vpQuadrotorSimulator::step(const vpColVector &u, double dt)
   }
   // Saturate the command once: the on-board controller never sees values outside its limits.
   double cmd[4];
-  cmd[0] = std::max(m_params.thrustMin, std::min(m_params.thrustMax, u[0]));
+  cmd[0] = std::max(m_params.thrustMin, std::min(m_params.thrustMax, m_params.thrustGain * u[0]));
   for (unsigned int i = 0; i < 3; ++i)
     cmd[i + 1] = clampAbs(u[i + 1], m_params.rateMax[i]);
 

@@ -54,6 +54,9 @@ public:
   vpColVector rateKd;           //!< Body-rate PID derivative gains [-] (0, 0, 0).
   vpColVector dragCoefficients; //!< Linear drag, body axes (x, y, z) [1/s] (0.10, 0.10, 0.05).
   double innerRate;             //!< Inner integration and body-rate PID rate [Hz] (1000, must be >= 500).
+  //! Actuator gain mismatch for robustness studies: the collective thrust command is multiplied by it before the
+  //! saturation (1: the vehicle produces what is commanded).
+  double thrustGain;
 };
 
 #endif

@@ -91,6 +91,15 @@ public:
   vpQuadrotorState startState() const;
   //! Physical parameters of the vehicle (the documented defaults).
   vpQuadrotorParameters vehicleParameters() const { return m_vehicle; }
+  /*!
+    Replaces the truth model's vehicle parameters (model-mismatch studies: mass, drag, thrust gain); the
+    controllers are not told. Throws vpException if \e p is invalid (the scenario is then unchanged).
+  */
+  void setVehicleParameters(const vpQuadrotorParameters &p)
+  {
+    p.validate();
+    m_vehicle = p;
+  }
   //! Gains of the IBVS baseline: vpQuadrotorIbvsGains defaults overridden by the ibvs_* parameters that were set.
   vpQuadrotorIbvsGains ibvsGains() const;
   //! Control period [s].
