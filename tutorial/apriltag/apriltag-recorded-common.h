@@ -161,6 +161,43 @@ inline bool isSavedFrame(int k, int nFrames, int nSave)
       return true;
   return false;
 }
+
+//! Writes the annotated frame \e k as OUT/annotated_%06d.png.
+inline void saveAnnotatedFrame(const vpImage<vpRGBa> &C, const std::string &out, int k)
+{
+  char name[40];
+  std::snprintf(name, sizeof(name), "annotated_%06d.png", k);
+  vpImageIo::write(C, vpIoTools::createFilePath(out, name));
+}
+
+//! Per-sequence counters of a recorded-sequence tutorial; write() gives summary.json and the console line.
+struct Summary
+{
+  int frames = 0;
+  int detections = 0;
+  int nanCommands = 0;
+  std::vector<double> detectMs;
+  std::vector<double> solveMs;
+  bool hasSolver = false; //!< the controller solves an optimisation: solve_ms_median is reported
+
+  void write(const std::string &out) const
+  {
+    const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
+    const bool solver = hasSolver;
+    std::ofstream js(vpIoTools::createFilePath(out, "summary.json"));
+    js << "{\n  \"frames\": " << frames << ",\n  \"detections\": " << detections
+       << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands;
+    if (solver)
+      js << ",\n  \"solve_ms_median\": " << num(median(solveMs));
+    js << ",\n  \"detect_ms_median\": " << num(median(detectMs)) << "\n}\n";
+    std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
+              << nanCommands;
+    if (solver)
+      std::cout << ", solve " << median(solveMs) << " ms, detect " << median(detectMs) << " ms (medians)" << std::endl;
+    else
+      std::cout << ", detect " << median(detectMs) << " ms (median)" << std::endl;
+  }
+};
 } // namespace apriltag_recorded
 
 #endif

@@ -135,22 +135,18 @@ int main(int argc, char **argv)
         }
         annotate(I, C, bound, found, d, x.trueU, x.trueV, path);
         viewer.show(C);
-        if (save) {
-          char name[40];
-          std::snprintf(name, sizeof(name), "annotated_%06d.png", k);
-          vpImageIo::write(C, vpIoTools::createFilePath(o.out, name));
-        }
+        if (save)
+          saveAnnotatedFrame(C, o.out, k);
       }
     }
-    const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
-    std::ofstream js(vpIoTools::createFilePath(o.out, "summary.json"));
-    js << "{\n  \"frames\": " << frames << ",\n  \"detections\": " << detections
-       << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
-       << ",\n  \"solve_ms_median\": " << num(median(solveMs)) << ",\n  \"detect_ms_median\": " << num(median(detectMs))
-       << "\n}\n";
-    std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
-              << nanCommands << ", solve " << median(solveMs) << " ms, detect " << median(detectMs) << " ms (medians)"
-              << std::endl;
+    Summary summary;
+    summary.frames = frames;
+    summary.detections = detections;
+    summary.nanCommands = nanCommands;
+    summary.detectMs = detectMs;
+    summary.solveMs = solveMs;
+    summary.hasSolver = true;
+    summary.write(o.out);
     return EXIT_SUCCESS;
   } catch (const vpException &e) {
     std::cerr << "error: " << e.getStringMessage() << std::endl;
