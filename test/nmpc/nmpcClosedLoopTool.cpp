@@ -72,6 +72,10 @@ int main(int argc, char **argv)
       opt.duration = v;
     else if (k == "tc")
       cfg.tcMin = v;
+    else if (k == "ms") // 1: multiple shooting, 0: single shooting
+      cfg.shooting = v > 0 ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
+    else if (k == "cw")
+      cfg.continuityWeight = v;
     else {
       std::cerr << "unknown key " << k << std::endl;
       return 1;

@@ -132,7 +132,7 @@ void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const 
   f << "  \"parameters\": {\n";
   const auto params = sc.effectiveParameters();
   for (size_t i = 0; i < params.size(); ++i) {
-    const bool isChoice = params[i].first == "constraint" || params[i].first == "visibility";
+    const bool isChoice = sc.isChoice(params[i].first);
     f << "    \"" << params[i].first << "\": " << (isChoice ? "\"" + params[i].second + "\"" : params[i].second)
       << (i + 1 < params.size() ? ",\n" : "\n");
   }

@@ -35,18 +35,20 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   cfg.visibility = v == "actual"    ? vpServoNMPCConfig::VISIBILITY_ACTUAL
                    : v == "virtual" ? vpServoNMPCConfig::VISIBILITY_VIRTUAL
                                     : vpServoNMPCConfig::VISIBILITY_OFF;
+  cfg.shooting = sc.getChoice("nmpc_shooting") == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE
+                                                             : vpServoNMPCConfig::SHOOTING_SINGLE;
   return cfg;
 }
 
 vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc)
-  : vpQuadrotorNMPCController(sc, makeConfig(sc))
+    : vpQuadrotorNMPCController(sc, makeConfig(sc))
 {
 }
 
 vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg)
-  : m_task(cfg), m_p_BC(m_task.getConfig().p_BC), m_R_BC(m_task.getConfig().R_BC),
-    m_estimateTargetVelocity(sc.get("nmpc_motion_comp") > 0.5), m_pPrev(3, 0.0), m_vT_W(3, 0.0),
-    m_latencySteps(static_cast<unsigned int>(sc.get("latency_steps"))), m_dt(sc.dt())
+    : m_task(cfg), m_p_BC(m_task.getConfig().p_BC), m_R_BC(m_task.getConfig().R_BC),
+      m_estimateTargetVelocity(sc.get("nmpc_motion_comp") > 0.5), m_pPrev(3, 0.0), m_vT_W(3, 0.0),
+      m_latencySteps(static_cast<unsigned int>(sc.get("latency_steps"))), m_dt(sc.dt())
 {
 }
 
@@ -64,7 +66,8 @@ void vpQuadrotorNMPCController::updateTargetVelocity(const vpQuadrotorObservatio
 {
   // p = R_WB (R_BC n r + p_BC): body-to-target vector in world-aligned axes; v_T = v_W + dp/dt.
   const vpRotationMatrix R_WB(obs.q_WB);
-  const vpColVector p = static_cast<vpMatrix>(R_WB) * (static_cast<vpMatrix>(m_R_BC) * obs.bearing * obs.range + m_p_BC);
+  const vpColVector p =
+      static_cast<vpMatrix>(R_WB) * (static_cast<vpMatrix>(m_R_BC) * obs.bearing * obs.range + m_p_BC);
   if (m_havePrev && obs.time > m_tPrev) {
     const double h = obs.time - m_tPrev;
     const vpColVector vRaw = obs.v_W + (p - m_pPrev) / h;
@@ -76,8 +79,7 @@ void vpQuadrotorNMPCController::updateTargetVelocity(const vpQuadrotorObservatio
   m_havePrev = true;
 }
 
-void vpQuadrotorNMPCController::compensateLatency(const vpQuadrotorObservation &obs, vpColVector &n_C,
-                                                  double &r) const
+void vpQuadrotorNMPCController::compensateLatency(const vpQuadrotorObservation &obs, vpColVector &n_C, double &r) const
 {
   if (m_latencySteps == 0 || m_history.size() < m_latencySteps + 1)
     return; // nothing to do, or not enough history yet (first steps): use the measurement as it is

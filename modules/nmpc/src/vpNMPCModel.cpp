@@ -42,6 +42,36 @@ Mat3 rightJacobianSO3(const Vec3 &phi)
   return Mat3::Identity() - a * K + b * K * K;
 }
 
+Vec3 logSO3(const Mat3 &R)
+{
+  // Eigen's AngleAxis goes through a quaternion, which is accurate at every angle (incl. near pi).
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Mat3 rightJacobianInvSO3(const Vec3 &phi)
+{
+  const double t2 = phi.squaredNorm();
+  const Mat3 K = skew(phi);
+  double b; // Jr^-1 = I + K/2 + b K^2
+  if (t2 < 1e-8) {
+    b = 1.0 / 12.0 + t2 / 720.0;
+  } else {
+    const double t = std::sqrt(t2);
+    b = 1.0 / t2 - (1.0 + std::cos(t)) / (2.0 * t * std::sin(t));
+  }
+  return Mat3::Identity() + 0.5 * K + b * K * K;
+}
+
+State boxplus(const State &x, const Eigen::Matrix<double, 9, 1> &d)
+{
+  State y;
+  y.v = x.v + d.head<3>();
+  y.R = x.R * expSO3(d.segment<3>(3));
+  y.rho = x.rho + d.tail<3>();
+  return y;
+}
+
 void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJacobian *J)
 {
   const double dt = p.dt;

@@ -20,6 +20,10 @@ Mat3 skew(const Vec3 &v);
 Mat3 expSO3(const Vec3 &phi);
 //! Right Jacobian of SO(3): Exp(phi + d) ~ Exp(phi) Exp(Jr(phi) d).
 Mat3 rightJacobianSO3(const Vec3 &phi);
+//! SO(3) logarithm, angle in [0, pi].
+Vec3 logSO3(const Mat3 &R);
+//! Inverse of the right Jacobian: Log(Exp(phi) Exp(d)) ~ phi + Jr^-1(phi) d (|phi| < pi).
+Mat3 rightJacobianInvSO3(const Vec3 &phi);
 
 /*!
   Model state at one stage. The feature (bearing n and range r in the camera) is carried through the quantity the
@@ -34,6 +38,9 @@ struct State
   Mat3 R = Mat3::Identity(); //!< R_WB
   Vec3 rho = Vec3::Zero();   //!< target minus body origin, world axes
 };
+
+//! x [+] d with d in the error-state coordinates below: (v + dv, R Exp(dtheta), rho + drho).
+State boxplus(const State &x, const Eigen::Matrix<double, 9, 1> &d);
 
 //! Error-state coordinates used by the Jacobians: [dv (3), dtheta (3, right perturbation R Exp(dtheta)), drho (3)].
 struct StepJacobian

@@ -1,4 +1,5 @@
 #include "vpNMPCOcp.h"
+#include "vpNMPCMultipleShooting.h"
 
 #include <algorithm>
 #include <cmath>
@@ -37,7 +38,10 @@ inline double c1Hinge(double g, double eps, double &dg)
 // on the bound). Used for the TTC row: smoothHinge()'s tail (eps^2 / (4 |g|)) never vanishes, so with a width wide
 // enough to stop the on/off chattering between control steps (~0.15 m/s) it leaked into the hover equilibrium
 // (final range error 3.5 cm); this one ramps in over 2a around the bound and is exactly zero well inside it.
-inline double centredHinge(double g, double a, double &dg) { return c1Hinge(g + a, 2 * a, dg); }
+inline double centredHinge(double g, double a, double &dg)
+{
+  return c1Hinge(g + a, 2 * a, dg);
+}
 
 // Penalty of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, DESIGN.md section 5),
 // with its gradient w.r.t. (a, nz).
@@ -262,32 +266,63 @@ bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, d
   return true;
 }
 
+void OcpSolver::build()
+{
+  const int N = m_s.N;
+  m_problem.reset();
+  m_cost.reset();
+  m_stageCosts.clear();
+  m_U.assign(static_cast<size_t>(4 * N), 0.0);
+  for (int k = 0; k < N; ++k)
+    m_U[static_cast<size_t>(4 * k)] = m_s.cHover;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP; // owned here, reused across solves
+  po.enable_fast_removal = false;
+  m_problem = std::make_unique<ceres::Problem>(po);
+  if (!m_s.multipleShooting) {
+    m_cost = std::make_unique<HorizonCost>(&m_s, &m_x0);
+    m_problem->AddResidualBlock(m_cost.get(), nullptr, m_U.data());
+  } else {
+    m_xbar.assign(static_cast<size_t>(N + 1), State());
+    m_D.assign(static_cast<size_t>(9 * N), 0.0);
+    for (int k = 1; k <= N; ++k) {
+      m_stageCosts.push_back(std::make_unique<ShootingStageCost>(&m_s, k, &m_x0, &m_xbar));
+      double *u = m_U.data() + 4 * (k - 1), *d = m_D.data() + 9 * (k - 1);
+      if (k == 1)
+        m_problem->AddResidualBlock(m_stageCosts.back().get(), nullptr, u, d);
+      else
+        m_problem->AddResidualBlock(m_stageCosts.back().get(), nullptr, d - 9, u, d);
+    }
+  }
+  m_builtN = N;
+  m_builtMultiple = m_s.multipleShooting;
+}
+
 void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, int maxIterations, double maxTime)
 {
   m_s = s;
-  if (m_builtN != s.N) {
-    m_problem.reset();
-    m_U.assign(static_cast<size_t>(4 * s.N), 0.0);
-    for (int k = 0; k < s.N; ++k)
-      m_U[static_cast<size_t>(4 * k)] = s.cHover;
-    m_cost = std::make_unique<HorizonCost>(&m_s, &m_x0);
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP; // owned here, reused across solves
-    po.enable_fast_removal = false;
-    m_problem = std::make_unique<ceres::Problem>(po);
-    m_problem->AddResidualBlock(m_cost.get(), nullptr, m_U.data());
-    m_builtN = s.N;
-  }
-  for (int k = 0; k < s.N; ++k)
+  if (m_builtN != s.N || m_builtMultiple != s.multipleShooting)
+    build();
+  for (int k = 0; k < s.N; ++k) {
+    double *u = m_U.data() + (m_s.multipleShooting ? 4 * k : 0);
+    const int off = m_s.multipleShooting ? 0 : 4 * k;
     for (int i = 0; i < 4; ++i) {
-      m_problem->SetParameterLowerBound(m_U.data(), 4 * k + i, uMin[i]);
-      m_problem->SetParameterUpperBound(m_U.data(), 4 * k + i, uMax[i]);
+      m_problem->SetParameterLowerBound(u, off + i, uMin[i]);
+      m_problem->SetParameterUpperBound(u, off + i, uMax[i]);
     }
+  }
   ceres::Solver::Options &o = m_options;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  o.dense_linear_algebra_library_type = ceres::EIGEN;
+  if (s.multipleShooting) {
+    o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    o.sparse_linear_algebra_library_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)
+                                               ? ceres::EIGEN_SPARSE
+                                               : ceres::SUITE_SPARSE;
+  } else {
+    o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    o.dense_linear_algebra_library_type = ceres::EIGEN;
+  }
   o.num_threads = 1;
   o.max_num_iterations = maxIterations;
   o.max_solver_time_in_seconds = maxTime;
@@ -298,13 +333,29 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
   o.parameter_tolerance = 1e-6;
   o.initial_trust_region_radius = 1e3;
   o.jacobi_scaling = true;
+  if (s.multipleShooting) {
+    // Plain Levenberg damping (D = I, no column scaling) for multiple shooting. The state columns are dominated by
+    // the stiff continuity rows, so Marquardt's diag(J^T J) damping and Jacobi scaling both damp (and squash) the
+    // one direction that matters, controls and states moving together along the dynamics; with them the first step
+    // from hover was often tiny and Ceres stopped on the function tolerance, never leaving hover (measured in the
+    // runner's stationary scenario). With D = I the radius bounds the step in the variables' own units.
+    o.jacobi_scaling = false;
+    o.min_lm_diagonal = 1.0;
+    o.max_lm_diagonal = 1.0;
+  }
 }
 
 SolveReport OcpSolver::solve(const State &x0)
 {
   m_x0 = x0;
+  if (m_s.multipleShooting) {
+    // Nominal states from the warm start: the first iterate is the single-shooting one (zero defects).
+    rollout(x0, m_U, m_xbar);
+    std::fill(m_D.begin(), m_D.end(), 0.0);
+  }
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);
+
   SolveReport rep;
   rep.usable = sum.IsSolutionUsable();
   rep.iterations = static_cast<int>(sum.iterations.size()) - 1;
@@ -316,8 +367,26 @@ SolveReport OcpSolver::solve(const State &x0)
   rep.residualTime = sum.residual_evaluation_time_in_seconds;
   rep.linearSolverTime = sum.linear_solver_time_in_seconds;
   rep.termination = ceres::TerminationTypeToString(sum.termination_type);
+  if (m_s.multipleShooting)
+    rep.maxDefect = maxContinuityDefect();
   rep.message = sum.message;
   return rep;
+}
+
+double OcpSolver::maxContinuityDefect() const
+{
+  double worst = 0;
+  State prev = m_x0, f;
+  for (int k = 1; k <= m_s.N; ++k) {
+    const State x = boxplus(m_xbar[static_cast<size_t>(k)],
+                            Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m_D.data() + 9 * (k - 1)));
+    step(m_s.model, prev, Eigen::Map<const Vec4>(m_U.data() + 4 * (k - 1)), f);
+    Eigen::Matrix<double, 9, 1> e;
+    e << x.v - f.v, logSO3(f.R.transpose() * x.R), x.rho - f.rho;
+    worst = std::max(worst, e.lpNorm<Eigen::Infinity>());
+    prev = x;
+  }
+  return worst;
 }
 
 void OcpSolver::rollout(const State &x0, const std::vector<double> &U, std::vector<State> &states) const

@@ -48,11 +48,14 @@ struct OcpSettings
   double tcMin = 2.0, rMin = 2.0;
   double tiltMax = 0.8727; //!< tilt limit of the soft barrier, rad
   double cHover = 9.81;
-  double percDelta = 0.1;                              //!< smoothing of n_z in the perception term
-  double epsVis = 0.02, epsTtc = 0.5, epsDist = 0.01; //!< widths of the smooth penalties (normalised, m/s half-width, m)
-  double epsTilt = 0.02;                               //!< width of the smooth tilt-limit penalty, rad
-  std::vector<Vec3> pRef;                              //!< p*_k, k = 1..N (index k-1)
-  Vec3 vRef = Vec3::Zero();                            //!< velocity relative to the target
+  double percDelta = 0.1; //!< smoothing of n_z in the perception term
+  double epsVis = 0.02, epsTtc = 0.5,
+         epsDist = 0.01;         //!< widths of the smooth penalties (normalised, m/s half-width, m)
+  double epsTilt = 0.02;         //!< width of the smooth tilt-limit penalty, rad
+  std::vector<Vec3> pRef;        //!< p*_k, k = 1..N (index k-1)
+  Vec3 vRef = Vec3::Zero();      //!< velocity relative to the target
+  bool multipleShooting = false; //!< solve form: see vpNMPCMultipleShooting.h
+  double sDefect = 1e3;          //!< sqrt weight of the multiple-shooting continuity rows
 };
 
 //! Stage residuals at state x (stage k >= 1), u = [c, w] applied over the step ending at x (TTC uses w).
@@ -79,6 +82,7 @@ struct SolveReport
   int iterations = 0;
   double initialCost = 0, finalCost = 0;
   double totalTime = 0, preprocessorTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0;
+  double maxDefect = 0; //!< multiple shooting: largest |x_k [-] f(x_{k-1}, u_{k-1})| component of the solution
   std::string termination;
   std::string message;
 };
@@ -99,14 +103,24 @@ public:
   //! Total cost 1/2 |r|^2 of U from x0 (used by tests).
   double cost(const State &x0, const std::vector<double> &U) const;
 
+  //! Multiple shooting: largest continuity defect component of the current (x, u) iterate (0 in single shooting).
+  double maxContinuityDefect() const;
+
 private:
+  void build();
+
   OcpSettings m_s;
   State m_x0;
   std::vector<double> m_U;
   std::unique_ptr<HorizonCost> m_cost;
+  // Multiple shooting: nominal states x_0..x_N (rollout of the warm start), state offsets d_1..d_N, stage blocks.
+  std::vector<State> m_xbar;
+  std::vector<double> m_D;
+  std::vector<std::unique_ptr<ceres::CostFunction>> m_stageCosts;
   std::unique_ptr<ceres::Problem> m_problem;
   ceres::Solver::Options m_options;
   int m_builtN = -1;
+  bool m_builtMultiple = false;
 };
 
 } // namespace vpNMPCInternal

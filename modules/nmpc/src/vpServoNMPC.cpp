@@ -82,7 +82,7 @@ struct vpServoNMPC::Impl
   // Translate the public configuration into the internal settings (the caller validated it).
   void apply(const vpServoNMPCConfig &c)
   {
-    const bool newN = c.horizon != cfg.horizon || !planValid;
+    const bool newN = c.horizon != cfg.horizon || c.shooting != cfg.shooting || !planValid;
     cfg = c;
     OcpSettings s;
     s.N = static_cast<int>(c.horizon);
@@ -107,6 +107,8 @@ struct vpServoNMPC::Impl
     s.terminal = std::sqrt(c.terminalWeight);
     s.sTiltLimit = std::sqrt(c.weightTiltLimit);
     s.tiltMax = c.tiltMax;
+    s.multipleShooting = c.shooting == vpServoNMPCConfig::SHOOTING_MULTIPLE;
+    s.sDefect = std::sqrt(c.continuityWeight);
     s.constraint = c.constraint == vpServoNMPCConfig::CONSTRAINT_TTC        ? Constraint::Ttc
                    : c.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE ? Constraint::Distance
                                                                             : Constraint::None;
@@ -227,6 +229,7 @@ struct vpServoNMPC::Impl
     summary.jacobianTime = rep.jacobianTime;
     summary.residualTime = rep.residualTime;
     summary.linearSolverTime = rep.linearSolverTime;
+    summary.continuityDefect = rep.maxDefect;
     summary.termination = rep.termination;
     summary.message = rep.message;
     bool finite = true;

@@ -31,8 +31,9 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       weightVisibility(3.0e4), weightTtc(500.0), weightDistance(500.0), terminalWeight(1.0), weightTiltLimit(1.0e7),
       tiltMax(45.0 * M_PI / 180.0), tiltSafety(75.0 * M_PI / 180.0), constraint(CONSTRAINT_TTC),
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(2.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(6.0),
-      rateZMax(2.0), maxIterations(5), maxSolveTime(0.04), outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0),
-      tuneAllocator(true), desiredRelativePosition(3, 0.0), drag(3, 0.0)
+      rateZMax(2.0), maxIterations(5), maxSolveTime(0.04), shooting(SHOOTING_SINGLE), continuityWeight(1e4),
+      outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), tuneAllocator(true), desiredRelativePosition(3, 0.0),
+      drag(3, 0.0)
 {
   p_BC[0] = 0.1;
   weightPosition[2] = 20.0;
@@ -84,6 +85,10 @@ void vpServoNMPCConfig::validate() const
     fail("constraint must be CONSTRAINT_NONE, CONSTRAINT_TTC or CONSTRAINT_DISTANCE");
   if (visibility != VISIBILITY_OFF && visibility != VISIBILITY_ACTUAL && visibility != VISIBILITY_VIRTUAL)
     fail("visibility must be VISIBILITY_OFF, VISIBILITY_ACTUAL or VISIBILITY_VIRTUAL");
+  if (shooting != SHOOTING_SINGLE && shooting != SHOOTING_MULTIPLE)
+    fail("shooting must be SHOOTING_SINGLE or SHOOTING_MULTIPLE");
+  if (!std::isfinite(continuityWeight) || continuityWeight <= 0)
+    fail("continuityWeight must be finite and > 0");
   if (outageMode != OUTAGE_REPLAY && outageMode != OUTAGE_PROPAGATE)
     fail("outageMode must be OUTAGE_REPLAY or OUTAGE_PROPAGATE");
   if (!std::isfinite(tcMin) || tcMin <= 0)

@@ -77,7 +77,8 @@ struct ChoiceSpec
   std::vector<std::string> values;
 };
 const ChoiceSpec kChoice[] = {{"constraint", {"ttc", "distance", "none"}},
-                              {"visibility", {"actual", "virtual", "off"}}};
+                              {"visibility", {"actual", "virtual", "off"}},
+                              {"nmpc_shooting", {"single", "multiple"}}};
 
 const NumSpec *findNum(const std::string &name)
 {
@@ -164,7 +165,7 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"ibvs_motion_comp", nan},
            {"nmpc_horizon", 20},
            {"nmpc_motion_comp", 1}};
-  m_choice = {{"constraint", "ttc"}, {"visibility", "actual"}};
+  m_choice = {{"constraint", "ttc"}, {"visibility", "actual"}, {"nmpc_shooting", "single"}};
   if (name == "stationary") {
     // defaults above
   } else if (name == "moving") {

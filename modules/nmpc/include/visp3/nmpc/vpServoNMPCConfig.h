@@ -74,6 +74,13 @@ public:
     VISIBILITY_VIRTUAL //!< virtual roll/pitch-free (yaw-only) camera, for the ablation
   };
   //! What computeControlLaw() without a measurement does.
+  //! How the horizon is transcribed into the Ceres problem.
+  enum vpShootingType : int
+  {
+    SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout: a dense Jacobian, O(N^3) per iteration
+    SHOOTING_MULTIPLE //!< states are decision variables too, continuity as weighted residuals: banded, O(N)
+  };
+
   enum vpOutageMode : int
   {
     OUTAGE_REPLAY,   //!< play the stored control sequence in order (the paper)
@@ -134,6 +141,17 @@ public:
   // Solver
   unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 5)
   double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
+  //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
+  //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
+  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N) (bench-nmpc: N = 40 costs about
+  //! 2x N = 20, against 5x for single shooting). Not the default: the dynamics hold only up to the penalty, and at
+  //! N = 40 the gate scenario keeps the target in view less (doc/nmpc.md, "Multiple shooting").
+  vpShootingType shooting;
+  //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e4). The solved plan's defects are of
+  //! the order of (cost gradient) / \f$ w_c \f$ (reported in vpServoNMPCSummary::continuityDefect); larger values
+  //! tighten the dynamics but make the Levenberg-Marquardt steps stiffer (measured: 3e4 and above lost the gate
+  //! scenario at N = 40). The applied command and the predicted states are always those of the exact rollout.
+  double continuityWeight;
 
   // Outage handling
   vpOutageMode outageMode; //!< default OUTAGE_PROPAGATE

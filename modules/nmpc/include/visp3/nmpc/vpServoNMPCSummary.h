@@ -44,6 +44,11 @@ public:
   double jacobianTime = 0;       //!< time in Jacobian evaluations, s
   double residualTime = 0;       //!< time in residual-only evaluations, s
   double linearSolverTime = 0;   //!< time in the linear solver, s
+  //! Multiple shooting: largest component of the solved plan's continuity defects
+  //! \f$ x_k \boxminus f(x_{k-1}, u_{k-1}) \f$ (m/s, rad, m); 0 in single shooting. The predicted states returned
+  //! by vpServoNMPC are always the exact rollout of the planned controls, so this says how far the optimiser's own
+  //! state iterate was from it.
+  double continuityDefect = 0;
   std::string termination;       //!< Ceres termination type ("CONVERGENCE", "NO_CONVERGENCE", ...)
   std::string message;           //!< Ceres message or the reason of a fallback
   double outageDuration = 0;     //!< time since the last measurement, s

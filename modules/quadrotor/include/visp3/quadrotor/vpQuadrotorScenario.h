@@ -68,6 +68,8 @@ public:
   double get(const std::string &name) const;
   //! Value of a choice parameter (constraint, visibility). \exception vpException::badValue if unknown.
   std::string getChoice(const std::string &name) const;
+  //! True for a choice (string-valued) parameter such as \c constraint, false for a numeric one or an unknown name.
+  bool isChoice(const std::string &name) const { return m_choice.count(name) > 0; }
   //! Scenario name.
   const std::string &getName() const { return m_name; }
   //! Every parameter name, numeric ones first, in a fixed order.
