@@ -1,9 +1,10 @@
 // bench-nmpc: wall time of vpServoNMPC::computeControlLaw() per control step, measured inside closed-loop flights
 // (stationary and moving scenarios of DESIGN.md section 6, flown against the 1 kHz truth plant of test/nmpc), for
-// N = 10, 20, 40, single thread. Each benchmark flies the scenario `kFlights` times and pools the per-step times;
-// the reported time is the median step, counters give p99, mean, max, mean Ceres iterations and where the time
-// went (Ceres preprocessor, Jacobian evaluations incl. Ceres' own passes, linear solver), all in ms. cpu_* are the
-// same statistics in thread CPU time, which the other processes sharing the machine do not inflate.
+// N = 10, 20, 40, single thread, for both transcriptions (single shooting, the default, and multiple shooting). Each
+// benchmark flies the scenario `kFlights` times and pools the per-step times; the reported time is the median step,
+// counters give p99, mean, max, mean Ceres iterations and where the time went (Ceres preprocessor, Jacobian evaluations
+// incl. Ceres' own passes, linear solver), all in ms. cpu_* are the same statistics in thread CPU time, which the other
+// processes sharing the machine do not inflate.
 #include "nmpcClosedLoop.h"
 
 #include <benchmark/benchmark.h>
@@ -26,7 +27,7 @@ double mean(const std::vector<double> &v)
   return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
 }
 
-void BM_NMPC(benchmark::State &state, bool moving)
+void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting)
 {
   const unsigned N = static_cast<unsigned>(state.range(0));
   std::vector<double> ms, cpu, pre, jac, lin;
@@ -37,6 +38,7 @@ void BM_NMPC(benchmark::State &state, bool moving)
     for (int f = 0; f < kFlights; ++f) {
       vpServoNMPCConfig cfg;
       cfg.horizon = N;
+      cfg.shooting = multipleShooting ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
       if (N < 20)
         cfg.weightVelocity = vpColVector(3, 0.5); // a 0.5 s horizon needs more damping (doc/nmpc.md, tuning)
       nmpcLoopOptions opt;
@@ -74,14 +76,28 @@ void BM_NMPC(benchmark::State &state, bool moving)
 }
 } // namespace
 
-BENCHMARK_CAPTURE(BM_NMPC, stationary, false)
+BENCHMARK_CAPTURE(BM_NMPC, stationary, false, false)
     ->Arg(10)
     ->Arg(20)
     ->Arg(40)
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_NMPC, moving, true)
+BENCHMARK_CAPTURE(BM_NMPC, moving, true, false)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NMPC, stationary_multiple_shooting, false, true)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NMPC, moving_multiple_shooting, true, true)
     ->Arg(10)
     ->Arg(20)
     ->Arg(40)

@@ -2,6 +2,8 @@
 vispnmpc_add_program(nmpc-closed-loop nmpcClosedLoopTool.cpp LIBS visp_nmpc)
 vispnmpc_add_gtest(test_nmpc testNMPCModel.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+vispnmpc_add_gtest(test_nmpc_multiple_shooting testNMPCMultipleShooting.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(test_nmpc_multiple_shooting PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 vispnmpc_add_gtest(test_servo_nmpc testServoNMPC.cpp LIBS visp_nmpc)
 if(TARGET visp_quadrotor)
   vispnmpc_add_gtest(test_nmpc_simulator testNMPCSimulator.cpp LIBS visp_nmpc visp_quadrotor)
