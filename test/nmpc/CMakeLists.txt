@@ -5,6 +5,9 @@ target_include_directories(test_nmpc PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/sr
 vispnmpc_add_gtest(test_nmpc_multiple_shooting testNMPCMultipleShooting.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_multiple_shooting PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 vispnmpc_add_gtest(test_servo_nmpc testServoNMPC.cpp LIBS visp_nmpc)
+# The same behaviour tests (constraints, outage, bad input, tilt guard, ...) on the multiple-shooting transcription.
+gtest_discover_tests(test_servo_nmpc TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)
 if(TARGET visp_quadrotor)
   vispnmpc_add_gtest(test_nmpc_simulator testNMPCSimulator.cpp LIBS visp_nmpc visp_quadrotor)
   if(TARGET visp_flight)
@@ -12,4 +15,6 @@ if(TARGET visp_quadrotor)
     target_link_libraries(test_nmpc_simulator PRIVATE visp_flight)
     target_compile_definitions(test_nmpc_simulator PRIVATE VISPNMPC_HAVE_FLIGHT)
   endif()
+  gtest_discover_tests(test_nmpc_simulator TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)
 endif()

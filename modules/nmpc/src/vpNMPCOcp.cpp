@@ -272,6 +272,7 @@ void OcpSolver::build()
   m_problem.reset();
   m_cost.reset();
   m_stageCosts.clear();
+  m_statesValid = false;
   m_U.assign(static_cast<size_t>(4 * N), 0.0);
   for (int k = 0; k < N; ++k)
     m_U[static_cast<size_t>(4 * k)] = m_s.cHover;
@@ -314,7 +315,7 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
   ceres::Solver::Options &o = m_options;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  if (s.multipleShooting) {
+  if (m_s.multipleShooting) {
     o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     o.sparse_linear_algebra_library_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)
                                                ? ceres::EIGEN_SPARSE
@@ -333,7 +334,7 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
   o.parameter_tolerance = 1e-6;
   o.initial_trust_region_radius = 1e3;
   o.jacobi_scaling = true;
-  if (s.multipleShooting) {
+  if (m_s.multipleShooting) {
     // Plain Levenberg damping (D = I, no column scaling) for multiple shooting. The state columns are dominated by
     // the stiff continuity rows, so Marquardt's diag(J^T J) damping and Jacobi scaling both damp (and squash) the
     // one direction that matters, controls and states moving together along the dynamics; with them the first step
@@ -342,6 +343,10 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
     o.jacobi_scaling = false;
     o.min_lm_diagonal = 1.0;
     o.max_lm_diagonal = 1.0;
+    // The continuity rows dominate the cost far from a solution, so a relative cost change of 1e-4 is not a sign of
+    // convergence there: with it, the first solve from hover could stop after one short step and stay at hover
+    // (measured with continuityWeight >= 3e5; at 1e4 it also cost visibility margin in the closed loop).
+    o.function_tolerance = 1e-6;
   }
 }
 
@@ -349,8 +354,11 @@ SolveReport OcpSolver::solve(const State &x0)
 {
   m_x0 = x0;
   if (m_s.multipleShooting) {
-    // Nominal states from the warm start: the first iterate is the single-shooting one (zero defects).
-    rollout(x0, m_U, m_xbar);
+    if (!m_statesValid) {
+      // No previous states: start from the rollout of the warm-start controls (zero defects).
+      rollout(x0, m_U, m_xbar);
+    }
+    m_xbar[0] = x0;
     std::fill(m_D.begin(), m_D.end(), 0.0);
   }
   ceres::Solver::Summary sum;
@@ -367,10 +375,31 @@ SolveReport OcpSolver::solve(const State &x0)
   rep.residualTime = sum.residual_evaluation_time_in_seconds;
   rep.linearSolverTime = sum.linear_solver_time_in_seconds;
   rep.termination = ceres::TerminationTypeToString(sum.termination_type);
-  if (m_s.multipleShooting)
+  if (m_s.multipleShooting) {
     rep.maxDefect = maxContinuityDefect();
+    // Keep the solved states (x = xbar [+] d) as the next warm start.
+    for (int k = 1; k <= m_s.N; ++k)
+      m_xbar[static_cast<size_t>(k)] = boxplus(m_xbar[static_cast<size_t>(k)],
+                                               Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m_D.data() + 9 * (k - 1)));
+    std::fill(m_D.begin(), m_D.end(), 0.0);
+    m_statesValid = rep.usable;
+  }
   rep.message = sum.message;
   return rep;
+}
+
+void OcpSolver::shiftStates()
+{
+  if (!m_s.multipleShooting || !m_statesValid)
+    return;
+  const int N = m_s.N;
+  for (int k = 1; k < N; ++k)
+    m_xbar[static_cast<size_t>(k)] = m_xbar[static_cast<size_t>(k + 1)];
+  // The new last stage: the model from the (shifted) last state with the repeated last control.
+  State last;
+  step(m_s.model, m_xbar[static_cast<size_t>(N > 1 ? N - 1 : 0)], Eigen::Map<const Vec4>(m_U.data() + 4 * (N - 1)),
+       last);
+  m_xbar[static_cast<size_t>(N)] = last;
 }
 
 double OcpSolver::maxContinuityDefect() const

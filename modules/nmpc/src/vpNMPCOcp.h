@@ -103,6 +103,11 @@ public:
   //! Total cost 1/2 |r|^2 of U from x0 (used by tests).
   double cost(const State &x0, const std::vector<double> &U) const;
 
+  //! Multiple shooting: drop the first state of the last solution (the caller shifted the controls alike); the next
+  //! solve starts from the shifted states, the new last one predicted by the model. No-op in single shooting.
+  void shiftStates();
+  //! Multiple shooting: the next solve starts its states from the rollout of the controls (after a reset/fallback).
+  void forgetStates() { m_statesValid = false; }
   //! Multiple shooting: largest continuity defect component of the current (x, u) iterate (0 in single shooting).
   double maxContinuityDefect() const;
 
@@ -113,7 +118,8 @@ private:
   State m_x0;
   std::vector<double> m_U;
   std::unique_ptr<HorizonCost> m_cost;
-  // Multiple shooting: nominal states x_0..x_N (rollout of the warm start), state offsets d_1..d_N, stage blocks.
+  // Multiple shooting: nominal states x_0..x_N (the shifted last solution, or the rollout of the warm-start
+  // controls), state offsets d_1..d_N (zero at the start of each solve), one residual block per stage.
   std::vector<State> m_xbar;
   std::vector<double> m_D;
   std::vector<std::unique_ptr<ceres::CostFunction>> m_stageCosts;
@@ -121,6 +127,7 @@ private:
   ceres::Solver::Options m_options;
   int m_builtN = -1;
   bool m_builtMultiple = false;
+  bool m_statesValid = false; // m_xbar [+] m_D holds the (shifted) states of the last solve
 };
 
 } // namespace vpNMPCInternal

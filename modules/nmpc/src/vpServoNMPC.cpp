@@ -149,6 +149,7 @@ struct vpServoNMPC::Impl
     const Vec4 h = hoverInput();
     for (size_t k = 0; k < U.size() / 4; ++k)
       Eigen::Map<Vec4>(U.data() + 4 * k) = h;
+    solver.forgetStates();
   }
 
   // Drop the applied first control: u_k <- u_{k+1}, last one repeated.
@@ -158,6 +159,7 @@ struct vpServoNMPC::Impl
     if (U.size() > 4) {
       std::copy(U.begin() + 4, U.end(), U.begin());
     }
+    solver.shiftStates();
   }
 
   void clampPlan()
@@ -237,6 +239,7 @@ struct vpServoNMPC::Impl
       finite = finite && std::isfinite(v);
     if (!rep.usable || !finite) {
       solver.controls() = warm;
+      solver.forgetStates();
       summary.status = vpServoNMPCSummary::STATUS_FALLBACK;
       summary.message = "solver failed (" + rep.termination + ": " + rep.message + "), shifted previous plan used";
     } else {
