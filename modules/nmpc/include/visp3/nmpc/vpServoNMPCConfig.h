@@ -111,11 +111,11 @@ public:
   double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 5)
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
   double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
-  vpColVector weightRates;    //!< on \f$ \omega_B^2 \f$ (default (0.2, 0.2, 0.2): damps the step-to-step pitch chattering)
-  double weightVisibility;    //!< visibility penalty w (default 3e4; the violation is in normalised image units)
-  double weightTtc;           //!< TTC penalty w (default 500; violation in m/s)
-  double weightDistance;      //!< distance penalty w (default 500; violation in m)
-  double terminalWeight;      //!< factor on the last stage's position and velocity terms (default 1)
+  vpColVector weightRates; //!< on \f$ \omega_B^2 \f$ (default (0.2, 0.2, 0.2): damps the step-to-step pitch chattering)
+  double weightVisibility; //!< visibility penalty w (default 3e4; the violation is in normalised image units)
+  double weightTtc;        //!< TTC penalty w (default 500; violation in m/s)
+  double weightDistance;   //!< distance penalty w (default 500; violation in m)
+  double terminalWeight;   //!< factor on the last stage's position and velocity terms (default 1)
   //! Tilt-limit penalty w on \f$ \phi(\theta - \theta_{max})^2 \f$, \f$ \theta = \mathrm{atan2}(|(R_{WB} e_z)_{xy}|,
   //! (R_{WB} e_z)_z) \f$ the tilt angle in rad (default 1e7: it must dominate the bounded visibility penalty, so that
   //! the plan never trades a flip for visibility).
@@ -143,14 +143,15 @@ public:
   double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
   //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
   //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
-  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N) (bench-nmpc: N = 40 costs about
-  //! 2x N = 20, against 5x for single shooting). Not the default: the dynamics hold only up to the penalty, and at
-  //! N = 40 the gate scenario keeps the target in view less (doc/nmpc.md, "Multiple shooting").
+  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N): in bench-nmpc N = 40 costs 2x
+  //! N = 20 (single shooting: 5-6x), and at N = 40 it is 2-3x faster than single shooting. Use it for long horizons;
+  //! at N <= 20 single shooting is as fast or faster, and it is the more robust of the two in the close-range gate
+  //! scenario (doc/nmpc.md, "Multiple shooting").
   vpShootingType shooting;
-  //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e4). The solved plan's defects are of
-  //! the order of (cost gradient) / \f$ w_c \f$ (reported in vpServoNMPCSummary::continuityDefect); larger values
-  //! tighten the dynamics but make the Levenberg-Marquardt steps stiffer (measured: 3e4 and above lost the gate
-  //! scenario at N = 40). The applied command and the predicted states are always those of the exact rollout.
+  //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e5). The solved plan's defects are of
+  //! the order of (cost gradient) / \f$ w_c \f$ (vpServoNMPCSummary::continuityDefect). Lower values let the plan
+  //! "cheat" the dynamics where a penalty is active (1e4: less visibility margin in the closed loop); the applied
+  //! command and the predicted states are always those of the exact rollout of the planned controls.
   double continuityWeight;
 
   // Outage handling

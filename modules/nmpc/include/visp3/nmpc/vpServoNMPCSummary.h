@@ -49,9 +49,9 @@ public:
   //! by vpServoNMPC are always the exact rollout of the planned controls, so this says how far the optimiser's own
   //! state iterate was from it.
   double continuityDefect = 0;
-  std::string termination;       //!< Ceres termination type ("CONVERGENCE", "NO_CONVERGENCE", ...)
-  std::string message;           //!< Ceres message or the reason of a fallback
-  double outageDuration = 0;     //!< time since the last measurement, s
+  std::string termination;   //!< Ceres termination type ("CONVERGENCE", "NO_CONVERGENCE", ...)
+  std::string message;       //!< Ceres message or the reason of a fallback
+  double outageDuration = 0; //!< time since the last measurement, s
 };
 
 #endif
