@@ -55,7 +55,7 @@ struct OcpSettings
   std::vector<Vec3> pRef;        //!< p*_k, k = 1..N (index k-1)
   Vec3 vRef = Vec3::Zero();      //!< velocity relative to the target
   bool multipleShooting = false; //!< solve form: see vpNMPCMultipleShooting.h
-  double sDefect = 1e3;          //!< sqrt weight of the multiple-shooting continuity rows
+  double sDefect = 316.2;        //!< sqrt weight of the continuity rows (sqrt of the default continuityWeight 1e5)
 };
 
 //! Stage residuals at state x (stage k >= 1), u = [c, w] applied over the step ending at x (TTC uses w).
