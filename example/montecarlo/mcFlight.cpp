@@ -18,8 +18,7 @@
 #include <random>
 #include <sstream>
 
-namespace
-{
+namespace {
 // SplitMix64 finaliser: decorrelates neighbouring (seed, index) pairs.
 std::uint64_t mix(std::uint64_t z)
 {
@@ -68,7 +67,7 @@ void configure(vpQuadrotorScenario &sc, const mcRunParameters &p)
 }
 
 std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc,
-                                                      double nmpcTimeCap)
+                                                      const mcRunParameters &p)
 {
   if (name == "ibvs") {
     // The baseline in its documented default configuration: it estimates the target motion from the image-error
@@ -80,7 +79,11 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
   if (name == "nmpc") {
     vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
     // A wall-time cap makes the plan depend on the machine load (and so on the number of worker threads).
-    cfg.maxSolveTime = nmpcTimeCap > 0 ? nmpcTimeCap : 1e3;
+    cfg.maxSolveTime = p.nmpcTimeCap > 0 ? p.nmpcTimeCap : 1e3;
+    cfg.shooting =
+        p.nmpcShooting == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
+    if (p.nmpcHorizon > 0)
+      cfg.horizon = p.nmpcHorizon;
     cfg.tuneAllocator = false; // process-wide mallopt: not from worker threads
     return std::make_unique<vpQuadrotorNMPCController>(sc, cfg);
   }
@@ -168,35 +171,73 @@ void mcRunParameters::removeDisturbances()
 
 std::vector<std::string> mcRunParameters::csvColumns()
 {
-  return {"run",          "scenario",      "camera_seed",      "start_dx",      "start_dy",
-          "start_dz",     "start_yaw_deg", "start_vx",         "start_vy",      "start_vz",
-          "target_x",     "target_y",      "target_z",         "target_speed",  "target_amplitude",
-          "target_period", "pixel_noise",  "range_noise",      "dropout",       "dropout_burst_s",
-          "latency_steps", "mass_scale",   "thrust_const_scale", "drag_scale",  "thrust_gain",
-          "duration"};
+  return {"run",           "scenario",        "camera_seed",      "start_dx",      "start_dy",           "start_dz",
+          "start_yaw_deg", "start_vx",        "start_vy",         "start_vz",      "target_x",           "target_y",
+          "target_z",      "target_speed",    "target_amplitude", "target_period", "pixel_noise",        "range_noise",
+          "dropout",       "dropout_burst_s", "latency_steps",    "mass_scale",    "thrust_const_scale", "drag_scale",
+          "thrust_gain",   "duration"};
 }
 
 std::vector<std::string> mcRunParameters::csvValues() const
 {
-  return {std::to_string(index), scenario,        std::to_string(cameraSeed), num(startDx),
-          num(startDy),          num(startDz),    num(startYawDeg),           num(startVx),
-          num(startVy),          num(startVz),    num(targetX),               num(targetY),
-          num(targetZ),          num(targetSpeed), num(targetAmplitude),      num(targetPeriod),
-          num(pixelNoise),       num(rangeNoise), num(dropout),               num(0.05 * dropoutBurst),
-          std::to_string(latencySteps), num(massScale), num(thrustConstantScale), num(dragScale),
-          num(thrustGain()),     num(duration)};
+  return {std::to_string(index),
+          scenario,
+          std::to_string(cameraSeed),
+          num(startDx),
+          num(startDy),
+          num(startDz),
+          num(startYawDeg),
+          num(startVx),
+          num(startVy),
+          num(startVz),
+          num(targetX),
+          num(targetY),
+          num(targetZ),
+          num(targetSpeed),
+          num(targetAmplitude),
+          num(targetPeriod),
+          num(pixelNoise),
+          num(rangeNoise),
+          num(dropout),
+          num(0.05 * dropoutBurst),
+          std::to_string(latencySteps),
+          num(massScale),
+          num(thrustConstantScale),
+          num(dragScale),
+          num(thrustGain()),
+          num(duration)};
 }
 
-bool mcRunResult::success() const { return !crashed && visibleFraction >= 0.99 && finalRangeError <= 0.3; }
+bool mcRunResult::success() const
+{
+  return !crashed && visibleFraction >= 0.99 && finalRangeError <= 0.3;
+}
 
-bool mcRunResult::collision() const { return !crashed && minRange < 0.3; }
+bool mcRunResult::collision() const
+{
+  return !crashed && minRange < 0.3;
+}
 
 std::vector<std::string> mcRunResult::csvColumns()
 {
-  return {"crashed",           "steps",          "nan_commands",  "controller_exceptions", "solve_failures",
-          "visible_fraction",  "in_bound_fraction", "final_range_error_m", "min_range_m", "max_speed_mps",
-          "max_roll_deg",      "max_pitch_deg",  "overshoot_m",   "success",               "collision",
-          "solve_ms_max",      "wall_s",         "error"};
+  return {"crashed",
+          "steps",
+          "nan_commands",
+          "controller_exceptions",
+          "solve_failures",
+          "visible_fraction",
+          "in_bound_fraction",
+          "final_range_error_m",
+          "min_range_m",
+          "max_speed_mps",
+          "max_roll_deg",
+          "max_pitch_deg",
+          "overshoot_m",
+          "success",
+          "collision",
+          "solve_ms_max",
+          "wall_s",
+          "error"};
 }
 
 std::vector<std::string> mcRunResult::csvValues() const
@@ -205,10 +246,24 @@ std::vector<std::string> mcRunResult::csvValues() const
   std::string e = error;
   std::replace(e.begin(), e.end(), ',', ';');
   std::replace(e.begin(), e.end(), '\n', ' ');
-  return {crashed ? "1" : "0", std::to_string(steps), std::to_string(nanCommands), std::to_string(controllerExceptions),
-          std::to_string(solveFailures), num(visibleFraction), num(inBoundFraction), num(finalRangeError),
-          num(minRange), num(maxSpeed), num(maxRollDeg), num(maxPitchDeg), num(overshoot),
-          success() ? "1" : "0", collision() ? "1" : "0", num(mx), num(wallSeconds), "\"" + e + "\""};
+  return {crashed ? "1" : "0",
+          std::to_string(steps),
+          std::to_string(nanCommands),
+          std::to_string(controllerExceptions),
+          std::to_string(solveFailures),
+          num(visibleFraction),
+          num(inBoundFraction),
+          num(finalRangeError),
+          num(minRange),
+          num(maxSpeed),
+          num(maxRollDeg),
+          num(maxPitchDeg),
+          num(overshoot),
+          success() ? "1" : "0",
+          collision() ? "1" : "0",
+          num(mx),
+          num(wallSeconds),
+          "\"" + e + "\""};
 }
 
 mcRunResult mcFly(const mcRunParameters &p, const std::string &controller)
@@ -218,7 +273,7 @@ mcRunResult mcFly(const mcRunParameters &p, const std::string &controller)
   try {
     vpQuadrotorScenario sc(p.scenario);
     configure(sc, p);
-    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, p.nmpcTimeCap);
+    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, p);
     const std::vector<vpFlightRecord> log = flyWithMismatch(sc, p, *ctrl, res);
     const vpFlightMetrics m = sc.metrics(log);
     res.steps = static_cast<int>(log.size());

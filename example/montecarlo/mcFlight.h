@@ -20,7 +20,8 @@
   0 .. 2 steps; truth-model mismatch: mass U(0.9, 1.1) x nominal, thrust constant U(0.95, 1.05) x nominal (the
   commanded mass-normalised thrust reaches the vehicle scaled by k_T / (m / m_0)), drag U(0.5, 2) x nominal.
 */
-struct mcRunParameters {
+struct mcRunParameters
+{
   int index = 0;
   std::string scenario = "stationary";
   unsigned int cameraSeed = 1;
@@ -30,11 +31,15 @@ struct mcRunParameters {
   double pixelNoise = 0, rangeNoise = 0, dropout = 0;
   unsigned int dropoutBurst = 1, latencySteps = 0;
   double massScale = 1, thrustConstantScale = 1, dragScale = 1;
-  double duration = 0; //!< flight duration [s] (scenario default unless overridden)
+  double duration = 0;             //!< flight duration [s] (scenario default unless overridden)
   bool shareTargetVelocity = true; //!< moving targets: the observation carries the true target velocity
   //! NMPC wall-time cap per solve [s]; <= 0: none (the iteration cap alone bounds the work, so that the results do
   //! not depend on the machine load or the thread count)
   double nmpcTimeCap = 0;
+  //! NMPC transcription (vpServoNMPCConfig::shooting): "single" (default) or "multiple"
+  std::string nmpcShooting = "single";
+  //! NMPC horizon N (0: the scenario's nmpc_horizon, 20)
+  unsigned int nmpcHorizon = 0;
 
   //! Effective gain between the commanded and the applied mass-normalised thrust.
   double thrustGain() const { return thrustConstantScale / massScale; }
@@ -48,13 +53,14 @@ struct mcRunParameters {
 };
 
 //! Outcome of one flight.
-struct mcRunResult {
-  bool crashed = false;     //!< an exception escaped the flight
-  std::string error;        //!< its message
+struct mcRunResult
+{
+  bool crashed = false; //!< an exception escaped the flight
+  std::string error;    //!< its message
   int steps = 0;
-  int nanCommands = 0;      //!< non-finite commands (replaced by hover in the simulation)
+  int nanCommands = 0;          //!< non-finite commands (replaced by hover in the simulation)
   int controllerExceptions = 0; //!< vpException thrown by computeCommand (replaced by hover)
-  int solveFailures = 0;    //!< steps with lastSolveOk() false (includes dropouts)
+  int solveFailures = 0;        //!< steps with lastSolveOk() false (includes dropouts)
   double visibleFraction = 0, inBoundFraction = 0, finalRangeError = 0, minRange = 0;
   double maxSpeed = 0, maxRollDeg = 0, maxPitchDeg = 0, overshoot = 0;
   double wallSeconds = 0;

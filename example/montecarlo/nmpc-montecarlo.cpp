@@ -11,6 +11,7 @@
  * mismatch (separates what the controller cannot do at all from what the disturbances cost).
  * --nmpc-time-cap S: wall-time cap of one NMPC solve (default 0 = none: only its iteration cap bounds the work, which
  * keeps the results independent of machine load and thread count; 0.04 reproduces the real-time configuration).
+ * --nmpc-shooting single|multiple, --nmpc-horizon N: the NMPC's transcription and horizon (defaults single, 20).
  * Each run's parameters and camera noise come from (S, run index) only, and the outputs are written in run order:
  * the files are identical for any thread count (except the timing columns).
  */
@@ -37,9 +38,9 @@
 #define VISPNMPC_TOOLS_DIR "tools"
 #endif
 
-namespace
+namespace {
+struct Options
 {
-struct Options {
   int runs = 200;
   std::uint64_t seed = 1;
   std::string controller = "nmpc";
@@ -50,12 +51,16 @@ struct Options {
   bool shareTargetVelocity = true;
   bool disturbances = true;
   double nmpcTimeCap = 0;
+  std::string nmpcShooting = "single";
+  unsigned int nmpcHorizon = 0;
 };
 
 [[noreturn]] void usage(const std::string &msg)
 {
-  throw std::invalid_argument(msg + "\nusage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR "
-                                    "[--threads T] [--duration D] [--target-velocity shared|none] [--no-disturbances] [--nmpc-time-cap S] [--no-plot]");
+  throw std::invalid_argument(msg +
+                              "\nusage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR "
+                              "[--threads T] [--duration D] [--target-velocity shared|none] [--no-disturbances] "
+                              "[--nmpc-time-cap S] [--nmpc-shooting single|multiple] [--nmpc-horizon N] [--no-plot]");
 }
 
 long parseInt(const std::string &s, const char *what, long lo, long hi)
@@ -106,6 +111,17 @@ Options parse(int argc, char **argv)
       o.nmpcTimeCap = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || !std::isfinite(o.nmpcTimeCap) || o.nmpcTimeCap < 0)
         usage("bad value '" + v + "' for --nmpc-time-cap");
+    } else if (a == "--nmpc-shooting") {
+      o.nmpcShooting = value();
+      if (o.nmpcShooting != "single" && o.nmpcShooting != "multiple")
+        usage("bad value '" + o.nmpcShooting + "' for --nmpc-shooting (expected single or multiple)");
+    } else if (a == "--nmpc-horizon") {
+      const std::string v = value();
+      char *end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 1 || n > 500)
+        usage("bad value '" + v + "' for --nmpc-horizon (expected an integer in [1, 500])");
+      o.nmpcHorizon = static_cast<unsigned int>(n);
     } else if (a == "--no-disturbances")
       o.disturbances = false;
     else if (a == "--no-plot")
@@ -196,6 +212,8 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
     << "  \"solve_ms_max\": " << fmt(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())) << ",\n"
     << "  \"duration_override_s\": " << fmt(o.duration) << ",\n"
     << "  \"nmpc_time_cap_s\": " << fmt(o.nmpcTimeCap) << ",\n"
+    << "  \"nmpc_shooting\": \"" << o.nmpcShooting << "\",\n"
+    << "  \"nmpc_horizon\": " << (o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u) << ",\n"
     << "  \"disturbances\": " << (o.disturbances ? "true" : "false") << ",\n"
     << "  \"target_velocity\": \"" << (o.shareTargetVelocity ? "shared" : "none") << "\",\n"
     << "  \"threads\": " << o.threads << ",\n"
@@ -215,13 +233,16 @@ int main(int argc, char **argv)
   }
   try {
     vpIoTools::makeDirectory(o.out);
-    { vpServoNMPC allocatorTuning; } // applies the NMPC's process-wide allocator tuning once, before the threads
-    std::vector<mcRunParameters> P(static_cast<size_t>(o.runs));
-    for (int k = 0; k < o.runs; ++k)
     {
+      vpServoNMPC allocatorTuning;
+    } // applies the NMPC's process-wide allocator tuning once, before the threads
+    std::vector<mcRunParameters> P(static_cast<size_t>(o.runs));
+    for (int k = 0; k < o.runs; ++k) {
       P[static_cast<size_t>(k)] = mcRunParameters::sample(o.seed, k, o.duration);
       P[static_cast<size_t>(k)].shareTargetVelocity = o.shareTargetVelocity;
       P[static_cast<size_t>(k)].nmpcTimeCap = o.nmpcTimeCap;
+      P[static_cast<size_t>(k)].nmpcShooting = o.nmpcShooting;
+      P[static_cast<size_t>(k)].nmpcHorizon = o.nmpcHorizon;
       if (!o.disturbances)
         P[static_cast<size_t>(k)].removeDisturbances();
     }
@@ -239,8 +260,8 @@ int main(int argc, char **argv)
         crashes += R[static_cast<size_t>(k)].crashed ? 1 : 0;
         successes += R[static_cast<size_t>(k)].success() ? 1 : 0;
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cerr << "\r[nmpc-montecarlo] " << o.controller << " " << done << "/" << o.runs << " runs, "
-                  << successes << " successes, " << crashes << " crashes, " << fmt(el) << " s elapsed, ETA "
+        std::cerr << "\r[nmpc-montecarlo] " << o.controller << " " << done << "/" << o.runs << " runs, " << successes
+                  << " successes, " << crashes << " crashes, " << fmt(el) << " s elapsed, ETA "
                   << fmt(el / done * (o.runs - done)) << " s   " << std::flush;
       }
     };
