@@ -256,3 +256,42 @@ TEST(NMPCMultipleShooting, SwitchingTranscriptionAndBadWeightAreHandled)
   EXPECT_GT(task.getLastSolveSummary().continuityDefect, 0.0);
   EXPECT_EQ(task.getPredictedStates().getRows(), ms.horizon + 1);
 }
+
+TEST(NMPCMultipleShooting, WarmStatesFollowANewTargetVelocity)
+{
+  // Solve to convergence, then change the target velocity: the next solve starts from the kept states corrected for
+  // the new velocity, so its initial cost must be the cost of the same controls rolled out with the new model (as
+  // if the states had been recomputed), not a cost inflated by k dt |dv_T| continuity defects.
+  const int N = 20;
+  OcpSettings s = activeSettings(N);
+  s.xMin = -0.74;
+  s.xMax = 0.74;
+  s.tcMin = 2.0;
+  s.sDefect = 316.2;
+  s.pRef.assign(N, Vec3(2.1, 0, 0));
+  s.model.vT = Vec3(0.5, 0, 0);
+  State x0;
+  x0.v = Vec3(2.0, 0.3, 0.0);
+  x0.R = expSO3(Vec3(0.05, 0.1, 0.05));
+  x0.rho = Vec3(8.0, 0.5, -0.3);
+  OcpSolver solver;
+  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 100, 10.0);
+  for (int k = 0; k < N; ++k)
+    Eigen::Map<Vec4>(solver.controls().data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+  const SolveReport first = solver.solve(x0);
+  ASSERT_TRUE(first.usable);
+  ASSERT_LT(first.maxDefect, 0.01);
+  const std::vector<double> U = solver.controls();
+
+  s.model.vT = Vec3(-1.0, 2.0, 0.5);
+  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 1, 10.0);
+  const double rolledOut = solver.cost(x0, U); // single-shooting cost of the same controls, new model
+  const SolveReport second = solver.solve(x0);
+  // The kept states carry the converged defects (< 0.01): their continuity rows add at most N * 9 * (w 0.01)^2 / 2.
+  EXPECT_NEAR(second.initialCost, rolledOut, 0.05 * rolledOut + 10.0);
+  // Without the correction the rho rows alone would start at 1/2 w^2 sum_k (k dt |dv_T|)^2.
+  double uncorrected = 0;
+  for (int k = 1; k <= N; ++k)
+    uncorrected += 0.5 * s.sDefect * s.sDefect * std::pow(k * s.model.dt * Vec3(-1.5, 2.0, 0.5).norm(), 2);
+  EXPECT_LT(second.initialCost, 1e-3 * uncorrected);
+}

@@ -357,7 +357,15 @@ SolveReport OcpSolver::solve(const State &x0)
     if (!m_statesValid) {
       // No previous states: start from the rollout of the warm-start controls (zero defects).
       rollout(x0, m_U, m_xbar);
+    } else {
+      // The target velocity enters the model only through rho_{k+1} = rho_k + dt (v_T - v_k) + ..., so a new estimate
+      // shifts the states of the same controls by k dt (v_T,new - v_T,old): applied, the warm start stays consistent
+      // (without it a jumpy estimate left continuity defects of 1-2.6 and the Monte-Carlo flights lost the target).
+      const Vec3 dvT = m_s.model.vT - m_vTStates;
+      for (int k = 1; k <= m_s.N; ++k)
+        m_xbar[static_cast<size_t>(k)].rho += (k * m_s.model.dt) * dvT;
     }
+    m_vTStates = m_s.model.vT;
     m_xbar[0] = x0;
     std::fill(m_D.begin(), m_D.end(), 0.0);
   }

@@ -127,7 +127,8 @@ private:
   ceres::Solver::Options m_options;
   int m_builtN = -1;
   bool m_builtMultiple = false;
-  bool m_statesValid = false; // m_xbar [+] m_D holds the (shifted) states of the last solve
+  bool m_statesValid = false;     // m_xbar [+] m_D holds the (shifted) states of the last solve
+  Vec3 m_vTStates = Vec3::Zero(); // target velocity of the model those states were solved with
 };
 
 } // namespace vpNMPCInternal
