@@ -2,7 +2,9 @@
 #include "vpNMPCMultipleShooting.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace vpNMPCInternal {
 namespace {
@@ -368,6 +370,16 @@ SolveReport OcpSolver::solve(const State &x0)
     m_vTStates = m_s.model.vT;
     m_xbar[0] = x0;
     std::fill(m_D.begin(), m_D.end(), 0.0);
+    // Of the two starting points, kept states or the rollout of the same controls, take the cheaper. The kept states
+    // are the better start while the plan stays valid; when the measurements jump (noise, latency, a wild target
+    // velocity estimate) their continuity defects can make them far worse (measured in the Monte-Carlo campaign:
+    // defects of 5 m/s and a warm-start cost 1000x the rollout's, ending in a lost target).
+    if (m_statesValid) {
+      const double kept = liftedCost();
+      const double rolled = cost(x0, m_U);
+      if (rolled < kept)
+        rollout(x0, m_U, m_xbar);
+    }
   }
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);
@@ -394,6 +406,21 @@ SolveReport OcpSolver::solve(const State &x0)
   }
   rep.message = sum.message;
   return rep;
+}
+
+double OcpSolver::liftedCost() const
+{
+  double c = 0;
+  std::array<double, kShootingRows> r;
+  for (size_t k = 0; k < m_stageCosts.size(); ++k) {
+    const double *u = m_U.data() + 4 * k, *d = m_D.data() + 9 * k;
+    const double *pFirst[2] = {u, d}, *pNext[3] = {d - 9, u, d};
+    if (!m_stageCosts[k]->Evaluate(k == 0 ? pFirst : pNext, r.data(), nullptr))
+      return std::numeric_limits<double>::infinity();
+    for (double v : r)
+      c += 0.5 * v * v;
+  }
+  return c;
 }
 
 void OcpSolver::shiftStates()

@@ -113,6 +113,8 @@ public:
 
 private:
   void build();
+  //! Multiple shooting: cost 1/2 |r|^2 of the current lifted iterate (controls, xbar [+] d).
+  double liftedCost() const;
 
   OcpSettings m_s;
   State m_x0;
