@@ -295,3 +295,36 @@ TEST(NMPCMultipleShooting, WarmStatesFollowANewTargetVelocity)
     uncorrected += 0.5 * s.sDefect * s.sDefect * std::pow(k * s.model.dt * Vec3(-1.5, 2.0, 0.5).norm(), 2);
   EXPECT_LT(second.initialCost, 1e-3 * uncorrected);
 }
+
+TEST(NMPCMultipleShooting, JumpInTheMeasurementRestartsFromTheRollout)
+{
+  // After a converged solve the measured state jumps (a noisy or late measurement): keeping the states would start
+  // with a large first-stage continuity defect; the solve must start from the rollout of the same controls instead,
+  // whose cost is the single-shooting cost of those controls from the new state.
+  const int N = 20;
+  OcpSettings s = activeSettings(N);
+  s.xMin = -0.74;
+  s.xMax = 0.74;
+  s.tcMin = 2.0;
+  s.sDefect = 316.2;
+  s.pRef.assign(N, Vec3(2.1, 0, 0));
+  State x0;
+  x0.v = Vec3(2.0, 0.3, 0.0);
+  x0.R = expSO3(Vec3(0.05, 0.1, 0.05));
+  x0.rho = Vec3(8.0, 0.5, -0.3);
+  OcpSolver solver;
+  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 100, 10.0);
+  for (int k = 0; k < N; ++k)
+    Eigen::Map<Vec4>(solver.controls().data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+  ASSERT_TRUE(solver.solve(x0).usable);
+  const std::vector<double> U = solver.controls();
+
+  State jumped = x0;
+  jumped.v += Vec3(-3.0, 2.0, 1.0);
+  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 1, 10.0);
+  const double rolledOut = solver.cost(jumped, U);
+  const SolveReport rep = solver.solve(jumped);
+  EXPECT_LE(rep.initialCost, rolledOut * (1 + 1e-9));
+  // The kept states would have started with the velocity jump as a first-stage defect: 1/2 w^2 |dv|^2.
+  EXPECT_LT(rolledOut, 0.5 * s.sDefect * s.sDefect * 14.0) << "the jump must make the kept states the worse start";
+}
