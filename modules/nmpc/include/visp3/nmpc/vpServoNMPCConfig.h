@@ -144,9 +144,9 @@ public:
   //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
   //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
   //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N): in bench-nmpc N = 40 costs 2x
-  //! N = 20 (single shooting: 5-6x), and at N = 40 it is 2-3x faster than single shooting. Use it for long horizons;
-  //! at N <= 20 single shooting is as fast or faster, and it is the more robust of the two in the close-range gate
-  //! scenario (doc/nmpc.md, "Multiple shooting").
+  //! N = 20 (single shooting: 5x), and at N = 40 it is 2-3x faster than single shooting. For long horizons in clean
+  //! conditions; single shooting is as fast at N <= 20 and loses the target less often under heavy disturbances and
+  //! in the close-range gate (doc/nmpc.md, "Multiple shooting").
   vpShootingType shooting;
   //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e5). The solved plan's defects are of
   //! the order of (cost gradient) / \f$ w_c \f$ (vpServoNMPCSummary::continuityDefect). Lower values let the plan
