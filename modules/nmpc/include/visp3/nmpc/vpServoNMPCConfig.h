@@ -73,14 +73,13 @@ public:
     VISIBILITY_ACTUAL, //!< actual (tilted) image plane (default, the paper's proposal)
     VISIBILITY_VIRTUAL //!< virtual roll/pitch-free (yaw-only) camera, for the ablation
   };
-  //! What computeControlLaw() without a measurement does.
   //! How the horizon is transcribed into the Ceres problem.
   enum vpShootingType : int
   {
     SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout: a dense Jacobian, O(N^3) per iteration
     SHOOTING_MULTIPLE //!< states are decision variables too, continuity as weighted residuals: banded, O(N)
   };
-
+  //! What computeControlLaw() without a measurement does.
   enum vpOutageMode : int
   {
     OUTAGE_REPLAY,   //!< play the stored control sequence in order (the paper)
