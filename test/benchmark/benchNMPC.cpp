@@ -74,35 +74,26 @@ void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting)
   state.counters["lin_ms"] = mean(lin);
   state.counters["steps"] = static_cast<double>(ms.size());
 }
-} // namespace
 
-BENCHMARK_CAPTURE(BM_NMPC, stationary, false, false)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(40)
-    ->Iterations(1)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_NMPC, moving, true, false)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(40)
-    ->Iterations(1)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_NMPC, stationary_multiple_shooting, false, true)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(40)
-    ->Iterations(1)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_NMPC, moving_multiple_shooting, true, true)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(40)
-    ->Iterations(1)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+// BM_NMPC/<scenario>[_multiple_shooting]/<N>: both scenarios, both transcriptions, N = 10, 20, 40.
+const bool kRegistered = [] {
+  struct Case
+  {
+    const char *name;
+    bool moving, multipleShooting;
+  };
+  for (const Case &c : {Case{"BM_NMPC/stationary", false, false}, Case{"BM_NMPC/moving", true, false},
+                        Case{"BM_NMPC/stationary_multiple_shooting", false, true},
+                        Case{"BM_NMPC/moving_multiple_shooting", true, true}})
+    benchmark::RegisterBenchmark(c.name, BM_NMPC, c.moving, c.multipleShooting)
+        ->Arg(10)
+        ->Arg(20)
+        ->Arg(40)
+        ->Iterations(1)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+  return true;
+}();
+} // namespace
 
 BENCHMARK_MAIN();

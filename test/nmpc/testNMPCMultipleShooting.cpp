@@ -42,6 +42,35 @@ OcpSettings activeSettings(int N)
   s.sDefect = 100;
   return s;
 }
+
+// A 20-step approach with the runner's image bound and TTC, and a state 8 m from the target, moving.
+OcpSettings approachSettings(int N)
+{
+  OcpSettings s = activeSettings(N);
+  s.xMin = -0.74;
+  s.xMax = 0.74;
+  s.tcMin = 2.0;
+  s.sDefect = 316.2;
+  s.pRef.assign(static_cast<size_t>(N), Vec3(2.1, 0, 0));
+  return s;
+}
+State approachState()
+{
+  State x0;
+  x0.v = Vec3(2.0, 0.3, 0.0);
+  x0.R = expSO3(Vec3(0.05, 0.1, 0.05));
+  x0.rho = Vec3(8.0, 0.5, -0.3);
+  return x0;
+}
+const Vec4 kLo(2, -6, -6, -2), kHi(20, 6, 6, 2);
+// Solve from a hover warm start with up to maxIterations iterations.
+SolveReport solveFromHover(OcpSolver &solver, const OcpSettings &s, const State &x0, int maxIterations)
+{
+  solver.setup(s, kLo, kHi, maxIterations, 10.0);
+  for (int k = 0; k < s.N; ++k)
+    Eigen::Map<Vec4>(solver.controls().data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+  return solver.solve(x0);
+}
 } // namespace
 
 TEST(NMPCMultipleShooting, LogInvertsExpAndInverseRightJacobianMatchesFiniteDifferences)
@@ -169,27 +198,15 @@ TEST(NMPCMultipleShooting, ConvergedPlanMatchesSingleShootingAndTightensWithTheW
 {
   // Same problem, both transcriptions iterated to convergence from the same hover warm start: the multiple-shooting
   // optimum approaches the single-shooting one as the continuity weight grows.
-  std::mt19937 rng(3);
   const int N = 20;
-  OcpSettings s = activeSettings(N);
-  s.xMin = -0.74;
-  s.xMax = 0.74;
-  s.tcMin = 2.0;
-  s.pRef.assign(N, Vec3(2.1, 0, 0));
-  State x0;
-  x0.v = Vec3(2.0, 0.3, 0.0);
-  x0.R = expSO3(Vec3(0.05, 0.1, 0.05));
-  x0.rho = Vec3(8.0, 0.5, -0.3);
-  const Vec4 lo(2, -6, -6, -2), hi(20, 6, 6, 2);
+  const OcpSettings s = approachSettings(N);
+  const State x0 = approachState();
   auto solve = [&](bool multiple, double sDefect) {
     OcpSettings c = s;
     c.multipleShooting = multiple;
     c.sDefect = sDefect;
     OcpSolver solver;
-    solver.setup(c, lo, hi, 200, 10.0);
-    for (int k = 0; k < N; ++k)
-      Eigen::Map<Vec4>(solver.controls().data() + 4 * k) = Vec4(9.81, 0, 0, 0);
-    const SolveReport rep = solver.solve(x0);
+    const SolveReport rep = solveFromHover(solver, c, x0, 200);
     EXPECT_TRUE(rep.usable);
     return std::make_pair(solver.controls(), rep.maxDefect);
   };
@@ -263,28 +280,17 @@ TEST(NMPCMultipleShooting, WarmStatesFollowANewTargetVelocity)
   // the new velocity, so its initial cost must be the cost of the same controls rolled out with the new model (as
   // if the states had been recomputed), not a cost inflated by k dt |dv_T| continuity defects.
   const int N = 20;
-  OcpSettings s = activeSettings(N);
-  s.xMin = -0.74;
-  s.xMax = 0.74;
-  s.tcMin = 2.0;
-  s.sDefect = 316.2;
-  s.pRef.assign(N, Vec3(2.1, 0, 0));
+  OcpSettings s = approachSettings(N);
   s.model.vT = Vec3(0.5, 0, 0);
-  State x0;
-  x0.v = Vec3(2.0, 0.3, 0.0);
-  x0.R = expSO3(Vec3(0.05, 0.1, 0.05));
-  x0.rho = Vec3(8.0, 0.5, -0.3);
+  const State x0 = approachState();
   OcpSolver solver;
-  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 100, 10.0);
-  for (int k = 0; k < N; ++k)
-    Eigen::Map<Vec4>(solver.controls().data() + 4 * k) = Vec4(9.81, 0, 0, 0);
-  const SolveReport first = solver.solve(x0);
+  const SolveReport first = solveFromHover(solver, s, x0, 100);
   ASSERT_TRUE(first.usable);
   ASSERT_LT(first.maxDefect, 0.01);
   const std::vector<double> U = solver.controls();
 
   s.model.vT = Vec3(-1.0, 2.0, 0.5);
-  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 1, 10.0);
+  solver.setup(s, kLo, kHi, 1, 10.0);
   const double rolledOut = solver.cost(x0, U); // single-shooting cost of the same controls, new model
   const SolveReport second = solver.solve(x0);
   // The kept states carry the converged defects (< 0.01): their continuity rows add at most N * 9 * (w 0.01)^2 / 2.
@@ -301,27 +307,15 @@ TEST(NMPCMultipleShooting, JumpInTheMeasurementRestartsFromTheRollout)
   // After a converged solve the measured state jumps (a noisy or late measurement): keeping the states would start
   // with a large first-stage continuity defect; the solve must start from the rollout of the same controls instead,
   // whose cost is the single-shooting cost of those controls from the new state.
-  const int N = 20;
-  OcpSettings s = activeSettings(N);
-  s.xMin = -0.74;
-  s.xMax = 0.74;
-  s.tcMin = 2.0;
-  s.sDefect = 316.2;
-  s.pRef.assign(N, Vec3(2.1, 0, 0));
-  State x0;
-  x0.v = Vec3(2.0, 0.3, 0.0);
-  x0.R = expSO3(Vec3(0.05, 0.1, 0.05));
-  x0.rho = Vec3(8.0, 0.5, -0.3);
+  const OcpSettings s = approachSettings(20);
+  const State x0 = approachState();
   OcpSolver solver;
-  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 100, 10.0);
-  for (int k = 0; k < N; ++k)
-    Eigen::Map<Vec4>(solver.controls().data() + 4 * k) = Vec4(9.81, 0, 0, 0);
-  ASSERT_TRUE(solver.solve(x0).usable);
+  ASSERT_TRUE(solveFromHover(solver, s, x0, 100).usable);
   const std::vector<double> U = solver.controls();
 
   State jumped = x0;
   jumped.v += Vec3(-3.0, 2.0, 1.0);
-  solver.setup(s, Vec4(2, -6, -6, -2), Vec4(20, 6, 6, 2), 1, 10.0);
+  solver.setup(s, kLo, kHi, 1, 10.0);
   const double rolledOut = solver.cost(jumped, U);
   const SolveReport rep = solver.solve(jumped);
   EXPECT_LE(rep.initialCost, rolledOut * (1 + 1e-9));
