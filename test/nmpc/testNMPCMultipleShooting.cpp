@@ -192,6 +192,16 @@ TEST(NMPCMultipleShooting, ZeroDefectOnARolloutAndSameCostAsSingleShooting)
   s.multipleShooting = false;
   solver.setup(s, Vec4(0, -10, -10, -10), Vec4(30, 10, 10, 10), 5, 1.0);
   EXPECT_NEAR(msCost, solver.cost(x0, U), 1e-9 * (1 + msCost));
+  // ... and the cost Ceres sees for single shooting (the horizon block's residuals) is the same number.
+  State x0copy = x0;
+  HorizonCost horizon(&s, &x0copy);
+  std::vector<double> rh(static_cast<size_t>(kStageRows * N));
+  const double *ph[1] = {U.data()};
+  ASSERT_TRUE(horizon.Evaluate(ph, rh.data(), nullptr));
+  double ssCost = 0;
+  for (double v : rh)
+    ssCost += 0.5 * v * v;
+  EXPECT_NEAR(ssCost, solver.cost(x0, U), 1e-9 * (1 + ssCost));
 }
 
 TEST(NMPCMultipleShooting, ConvergedPlanMatchesSingleShootingAndTightensWithTheWeight)

@@ -464,16 +464,22 @@ void OcpSolver::rollout(const State &x0, const std::vector<double> &U, std::vect
 
 double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
 {
-  State x = x0;
-  HorizonCost c(&m_s, &x);
-  std::vector<double> r(static_cast<size_t>(kStageRows * m_s.N));
-  const double *p[1] = {U.data()};
-  if (!c.Evaluate(p, r.data(), nullptr))
-    return std::numeric_limits<double>::infinity();
+  // The residuals of HorizonCost::Evaluate() without its Jacobian buffers: called every multiple-shooting step.
+  State x = x0, xn;
+  std::array<double, kStageRows> r;
   double sum = 0;
-  for (double v : r)
-    sum += v * v;
-  return 0.5 * sum;
+  for (int k = 0; k < m_s.N; ++k) {
+    const Eigen::Map<const Vec4> u(U.data() + 4 * k);
+    step(m_s.model, x, u, xn);
+    x = xn;
+    stageResiduals(m_s, k + 1, x, u, r.data(), nullptr, nullptr);
+    r[kStateRows] = m_s.sThrust * (u[0] - m_s.cHover);
+    for (int i = 0; i < 3; ++i)
+      r[static_cast<size_t>(kStateRows + 1 + i)] = m_s.sRate[i] * u[1 + i];
+    for (double v : r)
+      sum += v * v;
+  }
+  return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
 }
 
 } // namespace vpNMPCInternal
