@@ -72,6 +72,13 @@ State boxplus(const State &x, const Eigen::Matrix<double, 9, 1> &d)
   return y;
 }
 
+Eigen::Matrix<double, 9, 1> boxminus(const State &x, const State &y)
+{
+  Eigen::Matrix<double, 9, 1> d;
+  d << x.v - y.v, logSO3(y.R.transpose() * x.R), x.rho - y.rho;
+  return d;
+}
+
 void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJacobian *J)
 {
   const double dt = p.dt;

@@ -41,6 +41,8 @@ struct State
 
 //! x [+] d with d in the error-state coordinates below: (v + dv, R Exp(dtheta), rho + drho).
 State boxplus(const State &x, const Eigen::Matrix<double, 9, 1> &d);
+//! x [-] y = (v_x - v_y, Log(R_y^T R_x), rho_x - rho_y), so that y [+] (x [-] y) = x.
+Eigen::Matrix<double, 9, 1> boxminus(const State &x, const State &y);
 
 //! Error-state coordinates used by the Jacobians: [dv (3), dtheta (3, right perturbation R Exp(dtheta)), drho (3)].
 struct StepJacobian

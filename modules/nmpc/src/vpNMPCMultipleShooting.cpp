@@ -47,13 +47,10 @@ bool ShootingStageCost::Evaluate(double const *const *parameters, double *residu
   Eigen::Matrix<double, kStateRows, 9> G;
   Eigen::Matrix<double, kStateRows, 4> H;
   stageResiduals(s, m_k, x, u, residuals, jac ? &G : nullptr, jac ? &H : nullptr);
-  double *inRes = residuals + kStateRows;
-  inRes[0] = s.sThrust * (u[0] - s.cHover);
-  for (int i = 0; i < 3; ++i)
-    inRes[1 + i] = s.sRate[i] * u[1 + i];
-  const Vec3 eTh = logSO3(f.R.transpose() * x.R);
+  inputResiduals(s, u, residuals + kStateRows);
+  const Vec9 e = boxminus(x, f);
   Eigen::Map<Vec9> defect(residuals + kStageRows);
-  defect << s.sDefect * (x.v - f.v), s.sDefect * eTh, s.sDefect * (x.rho - f.rho);
+  defect = s.sDefect * e;
   for (int i = 0; i < kShootingRows; ++i)
     if (!std::isfinite(residuals[i]))
       return false;
@@ -62,7 +59,7 @@ bool ShootingStageCost::Evaluate(double const *const *parameters, double *residu
 
   // d defect / d(error state of x_k) = w diag(I, Jr^-1(e), I); / d(error state of f) = -w diag(I, Jl^-1(e), I),
   // Jl^-1(e) = Jr^-1(e)^T.
-  const Mat3 JrInv = rightJacobianInvSO3(eTh);
+  const Mat3 JrInv = rightJacobianInvSO3(e.segment<3>(3));
   Mat9 Dx = Mat9::Identity(), Df = Mat9::Identity();
   Dx.block<3, 3>(3, 3) = JrInv;
   Df.block<3, 3>(3, 3) = JrInv.transpose();
@@ -82,10 +79,7 @@ bool ShootingStageCost::Evaluate(double const *const *parameters, double *residu
   if (Ju) {
     Eigen::Map<Eigen::Matrix<double, kShootingRows, 4, Eigen::RowMajor>> M(Ju);
     M.topRows<kStateRows>() = H;
-    M.middleRows<4>(kStateRows).setZero();
-    M(kStateRows, 0) = s.sThrust;
-    for (int i = 0; i < 3; ++i)
-      M(kStateRows + 1 + i, 1 + i) = s.sRate[i];
+    M.middleRows<4>(kStateRows) = inputWeights(s).asDiagonal();
     M.bottomRows<kDefectRows>().noalias() = Df * SJ.B;
   }
   if (Jprev) {

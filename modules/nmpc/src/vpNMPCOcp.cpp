@@ -212,6 +212,17 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, 
   }
 }
 
+Vec4 inputWeights(const OcpSettings &s)
+{
+  return Vec4(s.sThrust, s.sRate[0], s.sRate[1], s.sRate[2]);
+}
+
+void inputResiduals(const OcpSettings &s, const Vec4 &u, double *res)
+{
+  Eigen::Map<Vec4> out(res);
+  out = inputWeights(s).cwiseProduct(u - Vec4(s.cHover, 0, 0, 0));
+}
+
 HorizonCost::HorizonCost(const OcpSettings *s, const State *x0) : m_s(s), m_x0(x0)
 {
   set_num_residuals(kStageRows * s->N);
@@ -247,17 +258,13 @@ bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, d
     x = xn;
     double *res = residuals + kStageRows * k;
     stageResiduals(s, k + 1, x, u, res, jac ? &G : nullptr, jac ? &H : nullptr);
-    const double cRes[4] = {s.sThrust * (u[0] - s.cHover), s.sRate[0] * u[1], s.sRate[1] * u[2], s.sRate[2] * u[3]};
-    for (int i = 0; i < 4; ++i)
-      res[kStateRows + i] = cRes[i];
+    inputResiduals(s, u, res + kStateRows);
     if (jac) {
       const int row = kStageRows * k, nc = 4 * (k + 1);
       J.block(row, 0, kStateRows, nc).noalias() = G * m_S.leftCols(nc);
       J.block(row, 4 * k, kStateRows, 4) += H;
       J.block(row + kStateRows, 0, 4, nc).setZero();
-      J(row + kStateRows, 4 * k) = s.sThrust;
-      for (int i = 0; i < 3; ++i)
-        J(row + kStateRows + 1 + i, 4 * k + 1 + i) = s.sRate[i];
+      J.block<4, 4>(row + kStateRows, 4 * k) = inputWeights(s).asDiagonal();
       if (nc < nU)
         J.block(row, nc, kStageRows, nU - nc).setZero();
     }
@@ -396,12 +403,12 @@ SolveReport OcpSolver::solve(const State &x0)
   rep.linearSolverTime = sum.linear_solver_time_in_seconds;
   rep.termination = ceres::TerminationTypeToString(sum.termination_type);
   if (m_s.multipleShooting) {
-    rep.maxDefect = maxContinuityDefect();
     // Keep the solved states (x = xbar [+] d) as the next warm start.
     for (int k = 1; k <= m_s.N; ++k)
       m_xbar[static_cast<size_t>(k)] = boxplus(m_xbar[static_cast<size_t>(k)],
                                                Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m_D.data() + 9 * (k - 1)));
     std::fill(m_D.begin(), m_D.end(), 0.0);
+    rep.maxDefect = maxContinuityDefect();
     m_statesValid = rep.usable;
   }
   rep.message = sum.message;
@@ -440,15 +447,10 @@ void OcpSolver::shiftStates()
 double OcpSolver::maxContinuityDefect() const
 {
   double worst = 0;
-  State prev = m_x0, f;
+  State f;
   for (int k = 1; k <= m_s.N; ++k) {
-    const State x = boxplus(m_xbar[static_cast<size_t>(k)],
-                            Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m_D.data() + 9 * (k - 1)));
-    step(m_s.model, prev, Eigen::Map<const Vec4>(m_U.data() + 4 * (k - 1)), f);
-    Eigen::Matrix<double, 9, 1> e;
-    e << x.v - f.v, logSO3(f.R.transpose() * x.R), x.rho - f.rho;
-    worst = std::max(worst, e.lpNorm<Eigen::Infinity>());
-    prev = x;
+    step(m_s.model, m_xbar[static_cast<size_t>(k - 1)], Eigen::Map<const Vec4>(m_U.data() + 4 * (k - 1)), f);
+    worst = std::max(worst, boxminus(m_xbar[static_cast<size_t>(k)], f).lpNorm<Eigen::Infinity>());
   }
   return worst;
 }
@@ -473,9 +475,7 @@ double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
     step(m_s.model, x, u, xn);
     x = xn;
     stageResiduals(m_s, k + 1, x, u, r.data(), nullptr, nullptr);
-    r[kStateRows] = m_s.sThrust * (u[0] - m_s.cHover);
-    for (int i = 0; i < 3; ++i)
-      r[static_cast<size_t>(kStateRows + 1 + i)] = m_s.sRate[i] * u[1 + i];
+    inputResiduals(m_s, u, r.data() + kStateRows);
     for (double v : r)
       sum += v * v;
   }

@@ -63,6 +63,11 @@ struct OcpSettings
 void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res,
                     Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 4> *H);
 
+//! The 4 input rows of a stage, sqrt-weighted u - u_hover with u_hover = (cHover, 0, 0, 0). Their Jacobian w.r.t. u
+//! is diag(inputWeights(s)).
+void inputResiduals(const OcpSettings &s, const Vec4 &u, double *res);
+Vec4 inputWeights(const OcpSettings &s);
+
 //! The whole horizon as one cost block: parameters U = [u_0 .. u_{N-1}] (4N), residuals 16N.
 class HorizonCost final : public ceres::CostFunction
 {
@@ -108,7 +113,7 @@ public:
   void shiftStates();
   //! Multiple shooting: the next solve starts its states from the rollout of the controls (after a reset/fallback).
   void forgetStates() { m_statesValid = false; }
-  //! Multiple shooting: largest continuity defect component of the current (x, u) iterate (0 in single shooting).
+  //! Multiple shooting: largest continuity defect component of the states xbar (offsets folded in) and controls.
   double maxContinuityDefect() const;
 
 private:
