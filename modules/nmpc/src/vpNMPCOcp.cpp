@@ -430,8 +430,23 @@ double OcpSolver::liftedCost() const
   return c;
 }
 
-void OcpSolver::shiftStates()
+void OcpSolver::setControls(const Vec4 &u)
 {
+  for (size_t k = 0; k < m_U.size() / 4; ++k)
+    Eigen::Map<Vec4>(m_U.data() + 4 * k) = u;
+  m_statesValid = false;
+}
+
+void OcpSolver::setControls(const std::vector<double> &U)
+{
+  m_U = U;
+  m_statesValid = false;
+}
+
+void OcpSolver::shiftPlan()
+{
+  if (m_U.size() > 4)
+    std::copy(m_U.begin() + 4, m_U.end(), m_U.begin());
   if (!m_s.multipleShooting || !m_statesValid)
     return;
   const int N = m_s.N;

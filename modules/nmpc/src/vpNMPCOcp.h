@@ -108,11 +108,13 @@ public:
   //! Total cost 1/2 |r|^2 of U from x0 (used by tests).
   double cost(const State &x0, const std::vector<double> &U) const;
 
-  //! Multiple shooting: drop the first state of the last solution (the caller shifted the controls alike); the next
-  //! solve starts from the shifted states, the new last one predicted by the model. No-op in single shooting.
-  void shiftStates();
-  //! Multiple shooting: the next solve starts its states from the rollout of the controls (after a reset/fallback).
-  void forgetStates() { m_statesValid = false; }
+  //! Warm start for the next period: drop the applied first control (the last one is repeated) and, in multiple
+  //! shooting, the first state of the last solution (the new last state predicted by the model).
+  void shiftPlan();
+  //! Replace the plan (every stage = u, or the given controls); in multiple shooting the next solve then starts its
+  //! states from the rollout of these controls.
+  void setControls(const Vec4 &u);
+  void setControls(const std::vector<double> &U);
   //! Multiple shooting: largest continuity defect component of the states xbar (offsets folded in) and controls.
   double maxContinuityDefect() const;
 

@@ -143,24 +143,10 @@ struct vpServoNMPC::Impl
     return u.cwiseMax(uMin).cwiseMin(uMax);
   }
 
-  void resetPlan()
-  {
-    std::vector<double> &U = solver.controls();
-    const Vec4 h = hoverInput();
-    for (size_t k = 0; k < U.size() / 4; ++k)
-      Eigen::Map<Vec4>(U.data() + 4 * k) = h;
-    solver.forgetStates();
-  }
+  void resetPlan() { solver.setControls(hoverInput()); }
 
   // Drop the applied first control: u_k <- u_{k+1}, last one repeated.
-  void shiftPlan()
-  {
-    std::vector<double> &U = solver.controls();
-    if (U.size() > 4) {
-      std::copy(U.begin() + 4, U.end(), U.begin());
-    }
-    solver.shiftStates();
-  }
+  void shiftPlan() { solver.shiftPlan(); }
 
   void clampPlan()
   {
@@ -238,8 +224,7 @@ struct vpServoNMPC::Impl
     for (double v : solver.controls())
       finite = finite && std::isfinite(v);
     if (!rep.usable || !finite) {
-      solver.controls() = warm;
-      solver.forgetStates();
+      solver.setControls(warm);
       summary.status = vpServoNMPCSummary::STATUS_FALLBACK;
       summary.message = "solver failed (" + rep.termination + ": " + rep.message + "), shifted previous plan used";
     } else {
