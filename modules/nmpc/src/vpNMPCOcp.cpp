@@ -454,8 +454,7 @@ void OcpSolver::shiftPlan()
     m_xbar[static_cast<size_t>(k)] = m_xbar[static_cast<size_t>(k + 1)];
   // The new last stage: the model from the (shifted) last state with the repeated last control.
   State last;
-  step(m_s.model, m_xbar[static_cast<size_t>(N > 1 ? N - 1 : 0)], Eigen::Map<const Vec4>(m_U.data() + 4 * (N - 1)),
-       last);
+  step(m_s.model, m_xbar[static_cast<size_t>(N - 1)], Eigen::Map<const Vec4>(m_U.data() + 4 * (N - 1)), last);
   m_xbar[static_cast<size_t>(N)] = last;
 }
 

@@ -55,6 +55,14 @@ vpColVector toVp(const Vec4 &u)
   return v;
 }
 
+// The setters: copy the configuration, change it, and set it as a whole (validated, the task untouched on error).
+template <typename Edit> void editConfig(vpServoNMPC &task, Edit edit)
+{
+  vpServoNMPCConfig c = task.getConfig();
+  edit(c);
+  task.setConfig(c);
+}
+
 double seconds(std::chrono::steady_clock::time_point t0)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -288,94 +296,90 @@ const vpServoNMPCConfig &vpServoNMPC::getConfig() const
 
 void vpServoNMPC::setCameraExtrinsics(const vpColVector &p_BC, const vpRotationMatrix &R_BC)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.p_BC = p_BC;
-  c.R_BC = R_BC;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.p_BC = p_BC;
+    c.R_BC = R_BC;
+  });
 }
 
 void vpServoNMPC::setCameraParameters(const vpCameraParameters &cam)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.cam = cam;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) { c.cam = cam; });
 }
 
 void vpServoNMPC::setImageBound(double uMin, double uMax, double vMin, double vMax)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.boundUMin = uMin;
-  c.boundUMax = uMax;
-  c.boundVMin = vMin;
-  c.boundVMax = vMax;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.boundUMin = uMin;
+    c.boundUMax = uMax;
+    c.boundVMin = vMin;
+    c.boundVMax = vMax;
+  });
 }
 
 void vpServoNMPC::setHorizon(unsigned int N, double dt)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.horizon = N;
-  c.dt = dt;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.horizon = N;
+    c.dt = dt;
+  });
 }
 
 void vpServoNMPC::setLimits(double thrustMin, double thrustMax, double rateXYMax, double rateZMax)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.thrustMin = thrustMin;
-  c.thrustMax = thrustMax;
-  c.rateXYMax = rateXYMax;
-  c.rateZMax = rateZMax;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.thrustMin = thrustMin;
+    c.thrustMax = thrustMax;
+    c.rateXYMax = rateXYMax;
+    c.rateZMax = rateZMax;
+  });
 }
 
 void vpServoNMPC::setWeights(const vpColVector &Qp, const vpColVector &Qv, double tilt, double perception,
                              double thrust, const vpColVector &rates)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.weightPosition = Qp;
-  c.weightVelocity = Qv;
-  c.weightTilt = tilt;
-  c.weightPerception = perception;
-  c.weightThrust = thrust;
-  c.weightRates = rates;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.weightPosition = Qp;
+    c.weightVelocity = Qv;
+    c.weightTilt = tilt;
+    c.weightPerception = perception;
+    c.weightThrust = thrust;
+    c.weightRates = rates;
+  });
 }
 
 void vpServoNMPC::setPenaltyWeights(double visibility, double ttc, double distance)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.weightVisibility = visibility;
-  c.weightTtc = ttc;
-  c.weightDistance = distance;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.weightVisibility = visibility;
+    c.weightTtc = ttc;
+    c.weightDistance = distance;
+  });
 }
 
 void vpServoNMPC::setConstraint(vpServoNMPCConfig::vpConstraintType type, double value)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.constraint = type;
-  if (type == vpServoNMPCConfig::CONSTRAINT_TTC)
-    c.tcMin = value;
-  else if (type == vpServoNMPCConfig::CONSTRAINT_DISTANCE)
-    c.distanceMin = value;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.constraint = type;
+    if (type == vpServoNMPCConfig::CONSTRAINT_TTC)
+      c.tcMin = value;
+    else if (type == vpServoNMPCConfig::CONSTRAINT_DISTANCE)
+      c.distanceMin = value;
+  });
 }
 
 void vpServoNMPC::setVisibility(vpServoNMPCConfig::vpVisibilityType type)
 {
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.visibility = type;
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) { c.visibility = type; });
 }
 
 void vpServoNMPC::setDesiredRelativePosition(const vpColVector &p_star)
 {
   toVec3(p_star, "p_star");
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.desiredRelativePosition = p_star;
-  m_impl->pRefHorizon.clear();
-  setConfig(c);
+  editConfig(*this, [&](vpServoNMPCConfig &c) {
+    c.desiredRelativePosition = p_star;
+    m_impl->pRefHorizon.clear();
+  });
 }
 
 void vpServoNMPC::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
