@@ -27,7 +27,9 @@
 #include <visp3/gui/vpDisplayX.h>
 #include <visp3/io/vpImageIo.h>
 
+#include <visp3/io/vpVideoReader.h>
 #include <visp3/rendering/vpAprilTagDetection.h>
+#include <visp3/rendering/vpAprilTagSequence.h>
 
 namespace apriltag_recorded {
 struct Options
@@ -81,6 +83,43 @@ template <typename Extra> bool parse(int argc, char **argv, Options &o, void (*u
   if (!vpIoTools::checkDirectory(o.input))
     throw vpException(vpException::ioError, "input directory \"%s\" does not exist", o.input.c_str());
   return true;
+}
+
+//! Opens the sequence's frames into I; returns how many to process (all of them, or at most maxFrames when > 0).
+inline int openFrames(const vpAprilTagSequence &seq, int maxFrames, vpVideoReader &reader, vpImage<unsigned char> &I)
+{
+  reader.setFileName(seq.getFramePattern());
+  reader.setFirstFrameIndex(0);
+  reader.open(I);
+  return maxFrames > 0 ? std::min<int>(maxFrames, seq.getNbFrames()) : seq.getNbFrames();
+}
+
+//! The sequence's image bound (u_min, u_max, v_min, v_max) as a rectangle.
+inline vpRect boundRect(const vpAprilTagSequence &seq)
+{
+  const vpColVector b = seq.getImageBound();
+  return vpRect(vpImagePoint(b[2], b[0]), vpImagePoint(b[3], b[1]));
+}
+
+inline bool allFinite(const vpColVector &v)
+{
+  for (unsigned int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      return false;
+  return true;
+}
+
+//! Runs a tutorial's main body; an exception escaping it is printed and gives EXIT_FAILURE.
+template <typename Body> int runReportingErrors(Body body)
+{
+  try {
+    return body();
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << std::endl;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << std::endl;
+  }
+  return EXIT_FAILURE;
 }
 
 inline double median(std::vector<double> v)

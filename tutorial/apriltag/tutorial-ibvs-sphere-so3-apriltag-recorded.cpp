@@ -41,7 +41,7 @@ void usage(const char *name)
 int main(int argc, char **argv)
 {
   using namespace apriltag_recorded;
-  try {
+  return runReportingErrors([&]() {
     Options o;
     double lambda = 0.5;
     if (!parse(argc, argv, o, usage, [&](const std::string &a, const std::string &v) {
@@ -57,11 +57,8 @@ int main(int argc, char **argv)
     const vpAprilTagSequence seq(o.input);
     vpIoTools::makeDirectory(o.out);
     vpVideoReader reader;
-    reader.setFileName(seq.getFramePattern());
-    reader.setFirstFrameIndex(0);
     vpImage<unsigned char> I;
-    reader.open(I);
-    const int nFrames = o.maxFrames > 0 ? std::min<int>(o.maxFrames, seq.getNbFrames()) : seq.getNbFrames();
+    const int nFrames = openFrames(seq, o.maxFrames, reader, I);
 
     vpAprilTagFeatureDetector detector(seq.getCameraParameters(), seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s, sStar;
@@ -72,8 +69,7 @@ int main(int argc, char **argv)
     task.setLambda(lambda);
     task.addFeature(s, sStar);
 
-    const vpColVector b = seq.getImageBound();
-    const vpRect bound(vpImagePoint(b[2], b[0]), vpImagePoint(b[3], b[1]));
+    const vpRect bound = boundRect(seq);
     vpImage<vpRGBa> C(I.getHeight(), I.getWidth());
     Viewer viewer;
     viewer.open(C, o.display);
@@ -96,10 +92,7 @@ int main(int argc, char **argv)
         v = task.computeControlLaw();
         errorNorm = task.getError().frobeniusNorm();
       }
-      bool finite = true;
-      for (unsigned int i = 0; i < v.size(); ++i)
-        finite = finite && std::isfinite(v[i]);
-      if (!finite)
+      if (!allFinite(v))
         ++nanCommands;
       ++frames;
       csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
@@ -123,11 +116,5 @@ int main(int argc, char **argv)
     summary.detectMs = detectMs;
     summary.write(o.out);
     return EXIT_SUCCESS;
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
-    return EXIT_FAILURE;
-  } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << std::endl;
-    return EXIT_FAILURE;
-  }
+  });
 }

@@ -42,7 +42,7 @@ void usage(const char *name)
 int main(int argc, char **argv)
 {
   using namespace apriltag_recorded;
-  try {
+  return runReportingErrors([&]() {
     Options o;
     int horizon = -1;
     if (!parse(argc, argv, o, usage, [&](const std::string &a, const std::string &v) {
@@ -56,11 +56,8 @@ int main(int argc, char **argv)
     const vpAprilTagSequence seq(o.input);
     vpIoTools::makeDirectory(o.out);
     vpVideoReader reader;
-    reader.setFileName(seq.getFramePattern());
-    reader.setFirstFrameIndex(0);
     vpImage<unsigned char> I;
-    reader.open(I);
-    const int nFrames = o.maxFrames > 0 ? std::min<int>(o.maxFrames, seq.getNbFrames()) : seq.getNbFrames();
+    const int nFrames = openFrames(seq, o.maxFrames, reader, I);
     const vpCameraParameters &cam = seq.getCameraParameters();
 
     vpServoNMPCConfig cfg;
@@ -81,7 +78,7 @@ int main(int argc, char **argv)
 
     vpAprilTagFeatureDetector detector(cam, seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s;
-    const vpRect bound(vpImagePoint(b[2], b[0]), vpImagePoint(b[3], b[1]));
+    const vpRect bound = boundRect(seq);
     vpImage<vpRGBa> C(I.getHeight(), I.getWidth());
     Viewer viewer;
     viewer.open(C, o.display);
@@ -106,10 +103,7 @@ int main(int argc, char **argv)
         u = task.computeControlLaw(x.v_W, x.q_WB);
       }
       solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      bool finite = u.size() == 4;
-      for (unsigned int i = 0; finite && i < u.size(); ++i)
-        finite = std::isfinite(u[i]);
-      if (!finite)
+      if (u.size() != 4 || !allFinite(u))
         ++nanCommands;
       ++frames;
       const vpServoNMPCSummary &sum = task.getLastSolveSummary();
@@ -148,11 +142,5 @@ int main(int argc, char **argv)
     summary.hasSolver = true;
     summary.write(o.out);
     return EXIT_SUCCESS;
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
-    return EXIT_FAILURE;
-  } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << std::endl;
-    return EXIT_FAILURE;
-  }
+  });
 }
