@@ -63,6 +63,9 @@ void configure(vpQuadrotorScenario &sc, const mcRunParameters &p)
   set("latency_steps", p.latencySteps);
   set("seed", p.cameraSeed);
   set("duration", p.duration);
+  if (p.nmpcHorizon > 0)
+    set("nmpc_horizon", p.nmpcHorizon);
+  sc.set("nmpc_shooting", p.nmpcShooting);
   sc.validate();
 }
 
@@ -80,10 +83,6 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
     vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
     // A wall-time cap makes the plan depend on the machine load (and so on the number of worker threads).
     cfg.maxSolveTime = p.nmpcTimeCap > 0 ? p.nmpcTimeCap : 1e3;
-    cfg.shooting =
-        p.nmpcShooting == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
-    if (p.nmpcHorizon > 0)
-      cfg.horizon = p.nmpcHorizon;
     cfg.tuneAllocator = false; // process-wide mallopt: not from worker threads
     return std::make_unique<vpQuadrotorNMPCController>(sc, cfg);
   }
