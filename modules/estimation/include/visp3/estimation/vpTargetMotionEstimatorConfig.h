@@ -1,0 +1,67 @@
+/*
+ * Configuration of vpTargetMotionEstimator (Kalman filter of a moving target seen by the quadrotor camera).
+ * GPL-2.0-or-later.
+ */
+#ifndef VP_TARGET_MOTION_ESTIMATOR_CONFIG_H
+#define VP_TARGET_MOTION_ESTIMATOR_CONFIG_H
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpRotationMatrix.h>
+
+/*!
+  \class vpTargetMotionEstimatorConfig
+  \ingroup group_estimation
+  \brief All parameters of vpTargetMotionEstimator, with documented defaults.
+
+  Frames: world W z up, body B x forward / y left / z up, camera C (ViSP: z optical axis, x right, y down).
+  Units: metres, seconds, pixels.
+
+  Motion model (per world axis, Singer): \f$\dot p = v_T - v_W\f$, \f$\dot v_T = a_T\f$,
+  \f$\dot a_T = -a_T/\tau + w\f$ with \f$w\f$ white of spectral density \f$2\sigma_a^2/\tau\f$, so that the
+  stationary standard deviation of \f$a_T\f$ is \f$\sigma_a\f$ (\e sigmaAcceleration).
+
+  Measurement noise: pixel noise \f$\sigma_{px}\f$ on u and v (\e pixelNoise) and a relative range noise
+  \f$\sigma_r\f$ (\e rangeNoise), \f$r \leftarrow r (1 + \sigma_r \epsilon)\f$. Both must be > 0 so that the
+  measurement covariance is positive definite at any range.
+
+  \code
+  vpTargetMotionEstimatorConfig cfg;   // defaults: 20 Hz, tau = 1 s, sigma_a = 3 m/s^2, front camera
+  cfg.pixelNoise = 1.7;
+  cfg.rangeNoise = 0.088;
+  cfg.maxLatencySteps = 5;
+  cfg.validate();                      // throws vpException (badValue) naming the first bad field
+  vpTargetMotionEstimator estimator(cfg);
+  \endcode
+*/
+class vpTargetMotionEstimatorConfig
+{
+public:
+  //! Defaults as documented per field; camera px = py = 448.1, u0 = 376, v0 = 240, front-looking extrinsics.
+  vpTargetMotionEstimatorConfig();
+
+  double dt = 0.05;                        //!< Step of propagate() [s], > 0.
+  double tau = 1.0;                        //!< Singer time constant of the target acceleration [s], > 0.
+  double sigmaAcceleration = 3.0;          //!< Stationary std of the target acceleration [m/s^2], >= 0.
+  double pixelNoise = 1.0;                 //!< Pixel noise std per image axis [px], > 0.
+  double rangeNoise = 0.03;                //!< Relative range noise std [-], > 0.
+  double velocityNoise = 0.05;             //!< Std of the vehicle-velocity input per axis [m/s], >= 0.
+  vpCameraParameters cam;                  //!< Intrinsics (perspective, no distortion): px, py > 0.
+  vpColVector p_BC;                        //!< Camera centre in the body frame [m] (3), default (0.1, 0, 0).
+  vpRotationMatrix R_BC;                   //!< Camera-to-body rotation, default [[0,0,1],[-1,0,0],[0,-1,0]].
+  double initialVelocityStd = 3.0;         //!< Prior std of the target velocity at initialisation [m/s], >= 0.
+  double initialAccelerationStd = 3.0;     //!< Prior std of the target acceleration at initialisation [m/s^2], >= 0.
+  unsigned int maxLatencySteps = 20;       //!< Delayed measurements accepted up to this many steps old, <= 10000.
+  double gateThreshold = 16.27;            //!< Chi-square (3 dof) gate on the NIS, > 0 (+inf disables the gate).
+  unsigned int maxConsecutiveOutliers = 5; //!< After this many consecutive gated measurements, re-initialise.
+  double maxPositionStd = 1.0;             //!< isTrustworthy() is false above this position std [m], > 0.
+
+  /*!
+    Checks every field.
+    \exception vpException::badValue naming the first invalid field (non-finite, out of range, p_BC not a 3-vector,
+    R_BC not a rotation, invalid intrinsics).
+  */
+  void validate() const;
+};
+
+#endif

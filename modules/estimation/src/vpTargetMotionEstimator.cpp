@@ -1,0 +1,460 @@
+#include <visp3/estimation/vpTargetMotionEstimator.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <visp3/core/vpException.h>
+
+namespace {
+using Vec3 = Eigen::Matrix<double, 3, 1>;
+using Mat3 = Eigen::Matrix<double, 3, 3>;
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Mat93 = Eigen::Matrix<double, 9, 3>;
+
+//! (1 - e^{-a t}) / a, accurate for any a t >= 0.
+double singerC1(double alpha, double t)
+{
+  return -std::expm1(-alpha * t) / alpha;
+}
+
+//! (a t - 1 + e^{-a t}) / a^2, accurate for any a t >= 0 (series where the closed form cancels).
+double singerC2(double alpha, double t)
+{
+  const double x = alpha * t;
+  if (x < 1e-2)
+    return t * t * (0.5 - x / 6.0 + x * x / 24.0 - x * x * x / 120.0 + x * x * x * x / 720.0);
+  return (std::expm1(-x) + x) / (alpha * alpha);
+}
+
+//! Per-axis Singer transition over T.
+Mat3 singerTransition(double alpha, double T)
+{
+  Mat3 F;
+  F << 1.0, T, singerC2(alpha, T), 0.0, 1.0, singerC1(alpha, T), 0.0, 0.0, std::exp(-alpha * T);
+  return F;
+}
+
+/*!
+  Per-axis Singer process noise over T by Van Loan's method: with C = [[-A, G q G^T], [0, A^T]] h,
+  expm(C) = [[., Phi^{-1} Q], [0, Phi^T]]. The -A block grows as e^{alpha h}, so it is evaluated on h = T / 2^k with
+  alpha h <= 0.5 and doubled exactly k times: Q(2h) = Phi(h) Q(h) Phi(h)^T + Q(h), Phi(2h) = Phi(h)^2.
+*/
+Mat3 singerProcessNoise(double alpha, double sigma, double T)
+{
+  unsigned int k = 0;
+  double h = T;
+  while (alpha * h > 0.5 && k < 200) {
+    h *= 0.5;
+    ++k;
+  }
+  Mat3 A;
+  A << 0, 1, 0, 0, 0, 1, 0, 0, -alpha;
+  Mat3 Qc = Mat3::Zero();
+  Qc(2, 2) = 2.0 * sigma * sigma * alpha;
+  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
+  C.block<3, 3>(0, 0) = -A * h;
+  C.block<3, 3>(0, 3) = Qc * h;
+  C.block<3, 3>(3, 3) = A.transpose() * h;
+  const Eigen::Matrix<double, 6, 6> E = C.exp();
+  Mat3 F = E.block<3, 3>(3, 3).transpose();
+  Mat3 Q = F * E.block<3, 3>(0, 3);
+  Q = 0.5 * (Q + Q.transpose());
+  for (unsigned int i = 0; i < k; ++i) {
+    Q = F * Q * F.transpose() + Q;
+    F = F * F;
+  }
+  return 0.5 * (Q + Q.transpose());
+}
+
+//! Kronecker product B (x) I_3, i.e. the per-axis matrix applied to the blocks [p, v_T, a_T].
+Mat9 perAxis(const Mat3 &B)
+{
+  Mat9 M = Mat9::Zero();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      M.block<3, 3>(3 * i, 3 * j) = B(i, j) * Mat3::Identity();
+  return M;
+}
+
+bool finite3(const vpColVector &v)
+{
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+void fail(const char *msg)
+{
+  throw vpException(vpException::badValue, msg);
+}
+} // namespace
+
+struct vpTargetMotionEstimator::Impl
+{
+  //! One control step of history.
+  struct Entry
+  {
+    Vec9 x = Vec9::Zero();  // posterior at this step
+    Mat9 P = Mat9::Zero();  // its covariance
+    Vec3 vW = Vec3::Zero(); // vehicle velocity at this step
+    Mat3 RWB = Mat3::Identity();
+    bool hasState = false; // false before the filter was initialised
+  };
+
+  vpTargetMotionEstimatorConfig config;
+  double alpha = 1.0;
+  Mat9 Phi = Mat9::Identity();
+  Mat9 Q = Mat9::Zero();
+  Mat3 RBC = Mat3::Identity();
+  Vec3 pBC = Vec3::Zero();
+  double sigmaX = 0.0, sigmaY = 0.0;
+
+  std::vector<Entry> ring; // capacity maxLatencySteps + 1, allocated by configure()
+  unsigned int head = 0;   // index of the latest step
+  unsigned int count = 0;  // steps recorded (<= ring.size())
+  long long step = -1;     // absolute index of the latest step (0 = first propagate())
+  long long lastFusedStep = -1;
+  double lastNIS = 0.0;
+  unsigned int outlierCount = 0;
+  unsigned int updateCount = 0;
+  unsigned int consecutiveOutliers = 0;
+  unsigned int stepsSinceUpdate = 0;
+
+  void configure(const vpTargetMotionEstimatorConfig &cfg)
+  {
+    cfg.validate();
+    // Everything is computed into locals first so that a failure leaves the object unchanged.
+    const double a = 1.0 / cfg.tau;
+    Mat9 Q9 = perAxis(singerProcessNoise(a, cfg.sigmaAcceleration, cfg.dt));
+    Q9.block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
+    std::vector<Entry> newRing(cfg.maxLatencySteps + 1);
+    Mat3 Rbc;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        Rbc(i, j) = cfg.R_BC[static_cast<unsigned int>(i)][static_cast<unsigned int>(j)];
+
+    config = cfg;
+    alpha = a;
+    Phi = perAxis(singerTransition(a, cfg.dt));
+    Q = Q9;
+    RBC = Rbc;
+    pBC = Vec3(cfg.p_BC[0], cfg.p_BC[1], cfg.p_BC[2]);
+    sigmaX = cfg.pixelNoise / cfg.cam.get_px();
+    sigmaY = cfg.pixelNoise / cfg.cam.get_py();
+    ring.swap(newRing);
+    clear();
+  }
+
+  void clear()
+  {
+    for (Entry &e : ring)
+      e = Entry();
+    head = 0;
+    count = 0;
+    step = -1;
+    lastFusedStep = -1;
+    lastNIS = 0.0;
+    outlierCount = 0;
+    updateCount = 0;
+    consecutiveOutliers = 0;
+    stepsSinceUpdate = 0;
+  }
+
+  unsigned int indexAgo(unsigned int ago) const
+  {
+    const unsigned int cap = static_cast<unsigned int>(ring.size());
+    return (head + cap - ago) % cap;
+  }
+
+  const Entry *current() const { return (count > 0 && ring[head].hasState) ? &ring[head] : nullptr; }
+
+  //! Prediction from entry \p from to entry \p to (the next step), with the inputs recorded in both.
+  void predict(const Entry &from, Entry &to) const
+  {
+    to.x = Phi * from.x;
+    to.x.head<3>() -= 0.5 * config.dt * (from.vW + to.vW);
+    to.P = Phi * from.P * Phi.transpose() + Q;
+    to.P = 0.5 * (to.P + to.P.transpose());
+    to.hasState = true;
+  }
+
+  //! Re-propagates the posterior of the entry \p ago steps old up to the latest step.
+  void repropagate(unsigned int ago)
+  {
+    for (unsigned int s = ago; s > 0; --s)
+      predict(ring[indexAgo(s)], ring[indexAgo(s - 1)]);
+  }
+
+  void initialiseAt(Entry &e, const Vec3 &z, const Mat3 &R) const
+  {
+    e.x.setZero();
+    e.x.head<3>() = z;
+    e.P.setZero();
+    e.P.block<3, 3>(0, 0) = R;
+    e.P.block<3, 3>(3, 3) = config.initialVelocityStd * config.initialVelocityStd * Mat3::Identity();
+    e.P.block<3, 3>(6, 6) = config.initialAccelerationStd * config.initialAccelerationStd * Mat3::Identity();
+    e.hasState = true;
+  }
+};
+
+vpTargetMotionEstimator::vpTargetMotionEstimator() : m_impl(new Impl)
+{
+  m_impl->configure(m_impl->config);
+}
+
+vpTargetMotionEstimator::vpTargetMotionEstimator(const vpTargetMotionEstimatorConfig &config) : m_impl(new Impl)
+{
+  m_impl->configure(config);
+}
+
+vpTargetMotionEstimator::vpTargetMotionEstimator(const vpTargetMotionEstimator &other) : m_impl(new Impl(*other.m_impl))
+{
+}
+
+vpTargetMotionEstimator &vpTargetMotionEstimator::operator=(const vpTargetMotionEstimator &other)
+{
+  if (this != &other)
+    m_impl.reset(new Impl(*other.m_impl));
+  return *this;
+}
+
+vpTargetMotionEstimator::vpTargetMotionEstimator(vpTargetMotionEstimator &&other) noexcept = default;
+vpTargetMotionEstimator &vpTargetMotionEstimator::operator=(vpTargetMotionEstimator &&other) noexcept = default;
+vpTargetMotionEstimator::~vpTargetMotionEstimator() = default;
+
+void vpTargetMotionEstimator::setConfig(const vpTargetMotionEstimatorConfig &config)
+{
+  m_impl->configure(config);
+}
+
+const vpTargetMotionEstimatorConfig &vpTargetMotionEstimator::getConfig() const
+{
+  return m_impl->config;
+}
+
+void vpTargetMotionEstimator::propagate(const vpColVector &v_W, const vpQuaternionVector &q_WB)
+{
+  if (v_W.size() != 3 || !finite3(v_W))
+    fail("vpTargetMotionEstimator::propagate: v_W must be a finite 3-vector");
+  if (q_WB.size() != 4)
+    fail("vpTargetMotionEstimator::propagate: q_WB must have 4 components");
+  const double qx = q_WB.x(), qy = q_WB.y(), qz = q_WB.z(), qw = q_WB.w();
+  const double qn = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
+  if (!std::isfinite(qn) || std::fabs(qn - 1.0) > 1e-3)
+    fail("vpTargetMotionEstimator::propagate: q_WB must be a finite unit quaternion (| |q| - 1 | <= 1e-3)");
+  const double x = qx / qn, y = qy / qn, z = qz / qn, w = qw / qn;
+  Mat3 R;
+  R << 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w), 2 * (x * y + z * w), 1 - 2 * (x * x + z * z),
+      2 * (y * z - x * w), 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y);
+
+  Impl &d = *m_impl;
+  const unsigned int cap = static_cast<unsigned int>(d.ring.size());
+  const unsigned int prev = d.head;
+  const bool first = d.count == 0;
+  d.head = first ? 0 : (d.head + 1) % cap;
+  if (d.count < cap)
+    ++d.count;
+  Impl::Entry &e = d.ring[d.head];
+  e.vW = Vec3(v_W[0], v_W[1], v_W[2]);
+  e.RWB = R;
+  e.hasState = false;
+  ++d.step;
+  if (first)
+    return;
+  ++d.stepsSinceUpdate;
+  if (d.ring[prev].hasState)
+    d.predict(d.ring[prev], e);
+}
+
+vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vpColVector &n_C, double r,
+                                                                        unsigned int stepsAgo)
+{
+  Impl &d = *m_impl;
+  if (n_C.size() != 3 || !finite3(n_C))
+    fail("vpTargetMotionEstimator::update: n_C must be a finite 3-vector");
+  const double nn = std::sqrt(n_C[0] * n_C[0] + n_C[1] * n_C[1] + n_C[2] * n_C[2]);
+  if (!(nn > 1e-12))
+    fail("vpTargetMotionEstimator::update: n_C must not be zero");
+  const Vec3 n(n_C[0] / nn, n_C[1] / nn, n_C[2] / nn);
+  if (!(n[2] > 1e-6))
+    fail("vpTargetMotionEstimator::update: n_C must point in front of the camera (n_z > 0)");
+  if (!std::isfinite(r) || !(r > 0.0) || r > 1e6)
+    fail("vpTargetMotionEstimator::update: r must be finite, > 0 and <= 1e6");
+  if (d.count == 0)
+    fail("vpTargetMotionEstimator::update: no vehicle attitude recorded yet (call propagate() first)");
+
+  const unsigned int cap = static_cast<unsigned int>(d.ring.size());
+  const unsigned int kept = std::min(d.count, cap) - 1;
+  if (stepsAgo > kept)
+    return UPDATE_TOO_OLD;
+  const long long measStep = d.step - static_cast<long long>(stepsAgo);
+  if (measStep < d.lastFusedStep)
+    return UPDATE_TOO_OLD;
+
+  Impl::Entry &e = d.ring[d.indexAgo(stepsAgo)];
+
+  // Converted measurement and its covariance (camera frame, then world).
+  const Mat3 RWC = e.RWB * d.RBC;
+  const Vec3 zW = e.RWB * (d.RBC * (n * r) + d.pBC);
+  const Mat3 Pt = Mat3::Identity() - n * n.transpose();
+  Mat3 D = Mat3::Zero();
+  D(0, 0) = d.sigmaX * d.sigmaX;
+  D(1, 1) = d.sigmaY * d.sigmaY;
+  const double sr = d.config.rangeNoise * r;
+  Mat3 Rc = (r * n[2]) * (r * n[2]) * (Pt * D * Pt) + sr * sr * (n * n.transpose());
+  Mat3 Rw = RWC * Rc * RWC.transpose();
+  Rw = 0.5 * (Rw + Rw.transpose());
+  Rw.diagonal().array() += 1e-12; // numerical floor (1e-6 m std), negligible at any usable range
+
+  vpUpdateStatus status;
+  if (!e.hasState) {
+    d.initialiseAt(e, zW, Rw);
+    d.lastNIS = 0.0;
+    d.consecutiveOutliers = 0;
+    status = UPDATE_INITIALISED;
+  } else {
+    const Vec3 y = zW - e.x.head<3>();
+    Mat3 S = e.P.block<3, 3>(0, 0) + Rw;
+    S = 0.5 * (S + S.transpose());
+    const Eigen::LLT<Mat3> llt(S);
+    if (llt.info() != Eigen::Success)
+      fail("vpTargetMotionEstimator::update: innovation covariance is not positive definite");
+    const double nis = y.dot(llt.solve(y));
+    if (nis > d.config.gateThreshold) {
+      if (d.consecutiveOutliers < d.config.maxConsecutiveOutliers) {
+        ++d.consecutiveOutliers;
+        ++d.outlierCount;
+        d.lastNIS = nis;
+        return UPDATE_REJECTED_OUTLIER;
+      }
+      d.initialiseAt(e, zW, Rw);
+      status = UPDATE_REINITIALISED;
+    } else {
+      // K = P H^T S^-1 (H = [I 0 0]), Joseph form.
+      const Mat93 PHt = e.P.block<9, 3>(0, 0);
+      const Mat93 K = llt.solve(PHt.transpose()).transpose();
+      e.x += K * y;
+      Mat9 IKH = Mat9::Identity();
+      IKH.block<9, 3>(0, 0) -= K;
+      e.P = IKH * e.P * IKH.transpose() + K * Rw * K.transpose();
+      e.P = 0.5 * (e.P + e.P.transpose());
+      status = UPDATE_ACCEPTED;
+    }
+    d.lastNIS = nis;
+    d.consecutiveOutliers = 0;
+  }
+  d.repropagate(stepsAgo);
+  d.lastFusedStep = measStep;
+  d.stepsSinceUpdate = stepsAgo;
+  ++d.updateCount;
+  return status;
+}
+
+void vpTargetMotionEstimator::reset()
+{
+  m_impl->clear();
+}
+
+bool vpTargetMotionEstimator::isInitialised() const
+{
+  return m_impl->current() != nullptr;
+}
+
+bool vpTargetMotionEstimator::isTrustworthy() const
+{
+  return isInitialised() && getPositionStd() <= m_impl->config.maxPositionStd;
+}
+
+vpColVector vpTargetMotionEstimator::getRelativePosition() const
+{
+  vpColVector out(3, 0.0);
+  if (const Impl::Entry *e = m_impl->current())
+    for (unsigned int i = 0; i < 3; ++i)
+      out[i] = e->x[i];
+  return out;
+}
+
+vpColVector vpTargetMotionEstimator::getTargetVelocity() const
+{
+  vpColVector out(3, 0.0);
+  if (const Impl::Entry *e = m_impl->current())
+    for (unsigned int i = 0; i < 3; ++i)
+      out[i] = e->x[3 + i];
+  return out;
+}
+
+vpColVector vpTargetMotionEstimator::getTargetAcceleration() const
+{
+  vpColVector out(3, 0.0);
+  if (const Impl::Entry *e = m_impl->current())
+    for (unsigned int i = 0; i < 3; ++i)
+      out[i] = e->x[6 + i];
+  return out;
+}
+
+vpMatrix vpTargetMotionEstimator::getCovariance() const
+{
+  vpMatrix out(9, 9, 0.0);
+  if (const Impl::Entry *e = m_impl->current())
+    for (unsigned int i = 0; i < 9; ++i)
+      for (unsigned int j = 0; j < 9; ++j)
+        out[i][j] = e->P(i, j);
+  return out;
+}
+
+double vpTargetMotionEstimator::getPositionStd() const
+{
+  const Impl::Entry *e = m_impl->current();
+  if (!e)
+    return std::numeric_limits<double>::infinity();
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(e->P.block<3, 3>(0, 0), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues()[2]));
+}
+
+vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt) const
+{
+  if (!std::isfinite(dt) || !(dt > 0.0))
+    fail("vpTargetMotionEstimator::predictTargetMotion: dt must be finite and > 0");
+  if (N > 100000)
+    fail("vpTargetMotionEstimator::predictTargetMotion: N must be <= 100000");
+  vpMatrix out(N + 1, 6, 0.0);
+  const Impl::Entry *e = m_impl->current();
+  if (!e)
+    return out;
+  const double a = m_impl->alpha;
+  for (unsigned int k = 0; k <= N; ++k) {
+    const double t = k * dt;
+    const double c1 = singerC1(a, t), c2 = singerC2(a, t);
+    for (unsigned int i = 0; i < 3; ++i) {
+      const double v0 = e->x[3 + i], a0 = e->x[6 + i];
+      out[k][i] = v0 * t + a0 * c2;
+      out[k][3 + i] = v0 + a0 * c1;
+    }
+  }
+  return out;
+}
+
+double vpTargetMotionEstimator::getLastNIS() const
+{
+  return m_impl->lastNIS;
+}
+
+unsigned int vpTargetMotionEstimator::getOutlierCount() const
+{
+  return m_impl->outlierCount;
+}
+
+unsigned int vpTargetMotionEstimator::getUpdateCount() const
+{
+  return m_impl->updateCount;
+}
+
+unsigned int vpTargetMotionEstimator::getStepsSinceUpdate() const
+{
+  return m_impl->stepsSinceUpdate;
+}

@@ -1,0 +1,79 @@
+#include <visp3/estimation/vpTargetMotionEstimatorConfig.h>
+
+#include <cmath>
+#include <string>
+
+#include <visp3/core/vpException.h>
+
+vpTargetMotionEstimatorConfig::vpTargetMotionEstimatorConfig() : cam(), p_BC(3, 0.0), R_BC()
+{
+  cam.initPersProjWithoutDistortion(448.1, 448.1, 376.0, 240.0);
+  p_BC[0] = 0.1;
+  // Front-looking camera: z_C = x_B (optical axis forward), x_C = -y_B (right), y_C = -z_B (down).
+  R_BC[0][0] = 0;
+  R_BC[0][1] = 0;
+  R_BC[0][2] = 1;
+  R_BC[1][0] = -1;
+  R_BC[1][1] = 0;
+  R_BC[1][2] = 0;
+  R_BC[2][0] = 0;
+  R_BC[2][1] = -1;
+  R_BC[2][2] = 0;
+}
+
+namespace {
+void fail(const std::string &field, const std::string &what)
+{
+  throw vpException(vpException::badValue, "vpTargetMotionEstimatorConfig: " + field + " " + what);
+}
+} // namespace
+
+void vpTargetMotionEstimatorConfig::validate() const
+{
+  if (!std::isfinite(dt) || !(dt > 0.0))
+    fail("dt", "must be finite and > 0");
+  if (!std::isfinite(tau) || !(tau > 0.0))
+    fail("tau", "must be finite and > 0");
+  if (!std::isfinite(sigmaAcceleration) || sigmaAcceleration < 0.0)
+    fail("sigmaAcceleration", "must be finite and >= 0");
+  if (!std::isfinite(pixelNoise) || !(pixelNoise > 0.0))
+    fail("pixelNoise", "must be finite and > 0 (it keeps the measurement covariance positive definite)");
+  if (!std::isfinite(rangeNoise) || !(rangeNoise > 0.0))
+    fail("rangeNoise", "must be finite and > 0 (it keeps the measurement covariance positive definite)");
+  if (!std::isfinite(velocityNoise) || velocityNoise < 0.0)
+    fail("velocityNoise", "must be finite and >= 0");
+  if (!std::isfinite(cam.get_px()) || !(cam.get_px() > 0.0) || !std::isfinite(cam.get_py()) || !(cam.get_py() > 0.0) ||
+      !std::isfinite(cam.get_u0()) || !std::isfinite(cam.get_v0()))
+    fail("cam", "must have finite intrinsics with px, py > 0");
+  if (p_BC.size() != 3 || !std::isfinite(p_BC[0]) || !std::isfinite(p_BC[1]) || !std::isfinite(p_BC[2]))
+    fail("p_BC", "must be a finite 3-vector");
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      if (!std::isfinite(R_BC[i][j]))
+        fail("R_BC", "must be finite");
+  // Orthonormal with determinant +1 (to 1e-6).
+  for (unsigned int i = 0; i < 3; ++i) {
+    for (unsigned int j = 0; j < 3; ++j) {
+      double d = 0.0;
+      for (unsigned int k = 0; k < 3; ++k)
+        d += R_BC[k][i] * R_BC[k][j];
+      if (std::fabs(d - (i == j ? 1.0 : 0.0)) > 1e-6)
+        fail("R_BC", "must be a rotation matrix (orthonormal)");
+    }
+  }
+  const double det = R_BC[0][0] * (R_BC[1][1] * R_BC[2][2] - R_BC[1][2] * R_BC[2][1]) -
+                     R_BC[0][1] * (R_BC[1][0] * R_BC[2][2] - R_BC[1][2] * R_BC[2][0]) +
+                     R_BC[0][2] * (R_BC[1][0] * R_BC[2][1] - R_BC[1][1] * R_BC[2][0]);
+  if (std::fabs(det - 1.0) > 1e-6)
+    fail("R_BC", "must be a rotation matrix (determinant +1)");
+  if (!std::isfinite(initialVelocityStd) || initialVelocityStd < 0.0)
+    fail("initialVelocityStd", "must be finite and >= 0");
+  if (!std::isfinite(initialAccelerationStd) || initialAccelerationStd < 0.0)
+    fail("initialAccelerationStd", "must be finite and >= 0");
+  if (maxLatencySteps > 10000)
+    fail("maxLatencySteps", "must be <= 10000");
+  if (std::isnan(gateThreshold) || !(gateThreshold > 0.0))
+    fail("gateThreshold", "must be > 0 (+inf disables the gate)");
+  if (std::isnan(maxPositionStd) || !(maxPositionStd > 0.0))
+    fail("maxPositionStd", "must be > 0");
+}
