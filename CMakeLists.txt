@@ -77,6 +77,8 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/VISPNMPCConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/VISPNMPCConfig.cmake ${CMAKE_BINARY_DIR}/VISPNMPCConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/VISPNMPC)
 
+# Helpers shared by the programs (output folders, running the plotting scripts).
+add_subdirectory(common)
 add_subdirectory(example)
 add_subdirectory(tutorial)
 if(VISPNMPC_BUILD_TESTS)

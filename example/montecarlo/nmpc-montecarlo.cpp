@@ -17,6 +17,7 @@
  */
 #include "mcFlight.h"
 
+#include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/nmpc/vpServoNMPC.h>
 
@@ -282,9 +283,11 @@ int main(int argc, char **argv)
     std::ifstream s(o.out + "/summary.json");
     std::cout << s.rdbuf();
     if (o.plot) {
-      const std::string cmd = "/usr/bin/python3 \"" VISPNMPC_TOOLS_DIR "/plot_montecarlo.py\" \"" + o.out + "\"";
-      if (std::system(cmd.c_str()) != 0) {
-        std::cerr << "error: plotting failed (" << cmd << ")\n";
+      // No shell: the output folder reaches the script as one argument, whatever characters it holds.
+      const std::vector<std::string> cmd = {"/usr/bin/python3", VISPNMPC_TOOLS_DIR "/plot_montecarlo.py", o.out};
+      const int rc = vpSpawnAndWait(cmd);
+      if (rc != 0) {
+        std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
         return 1;
       }
     }

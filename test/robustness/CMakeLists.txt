@@ -13,3 +13,14 @@ if(TARGET nmpc-montecarlo)
     set_tests_properties(montecarlo_${_c}_smoke PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
+
+# Command-line behaviour on bad inputs (cli_checks.sh): one case per defect class.
+if(TARGET tutorial-nmpc-quadrotor AND TARGET nmpc-montecarlo AND TARGET tutorial-nmpc-apriltag-recorded)
+  set(VISPNMPC_CLI_CASES shell-injection)
+  foreach(_case ${VISPNMPC_CLI_CASES})
+    add_test(NAME cli-${_case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.sh ${_case} ${CMAKE_BINARY_DIR}/bin
+              ${CMAKE_CURRENT_BINARY_DIR}/cli ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli-${_case} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
@@ -228,10 +229,11 @@ int main(int argc, char **argv)
                            : std::string())
               << m.toJson();
     if (plots) {
-      const std::string cmd = "/usr/bin/python3 \"" VISPNMPC_TOOLS_DIR "/plot_flight.py\" \"" + outDir + "\"";
-      const int rc = std::system(cmd.c_str());
+      // No shell: the output folder reaches the script as one argument, whatever characters it holds.
+      const std::vector<std::string> cmd = {"/usr/bin/python3", VISPNMPC_TOOLS_DIR "/plot_flight.py", outDir};
+      const int rc = vpSpawnAndWait(cmd);
       if (rc != 0) {
-        std::cerr << "error: plotting failed (" << cmd << ")\n";
+        std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
         return 1;
       }
     }

@@ -1,0 +1,29 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+/*!
+  \file vpProgramSpawn.h
+  \brief Runs a helper program (e.g. a plotting script) from an argument vector, without a shell.
+*/
+#ifndef VP_PROGRAM_SPAWN_H
+#define VP_PROGRAM_SPAWN_H
+
+#include <string>
+#include <vector>
+
+/*!
+  Runs \e argv[0] (looked up in PATH when it has no '/') with the arguments \e argv[1..] and waits for it. The
+  arguments reach the program verbatim: no shell parses them, so quotes, `$(...)`, `;` or spaces in a path are just
+  characters of that path.
+
+  \return the program's exit status (0 on success), 128 + the signal number when a signal ended it, or 127 when it
+  could not be started.
+  \exception vpException::badValue if \e argv is empty.
+*/
+int vpSpawnAndWait(const std::vector<std::string> &argv);
+
+//! \e argv as one line for messages, each argument single-quoted as a POSIX shell would need it (display only).
+std::string vpQuoteCommandLine(const std::vector<std::string> &argv);
+
+#endif

@@ -1,0 +1,40 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <visp3/common_app/vpProgramArgs.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include <visp3/core/vpException.h>
+
+double vpParseNumber(const std::string &opt, const std::string &text, double lo, double hi)
+{
+  const char *begin = text.c_str();
+  char *end = nullptr;
+  errno = 0;
+  const double x = std::strtod(begin, &end);
+  if (text.empty() || end == begin || *end != '\0' || !std::isfinite(x))
+    throw vpException(vpException::badValue, "option %s expects a finite number, got \"%s\"", opt.c_str(),
+                      text.c_str());
+  if (!(x >= lo && x <= hi))
+    throw vpException(vpException::badValue, "option %s: %s is out of range [%g, %g]", opt.c_str(), text.c_str(), lo,
+                      hi);
+  return x;
+}
+
+long long vpParseInteger(const std::string &opt, const std::string &text, long long lo, long long hi)
+{
+  const char *begin = text.c_str();
+  char *end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(begin, &end, 10);
+  if (text.empty() || end == begin || *end != '\0')
+    throw vpException(vpException::badValue, "option %s expects an integer, got \"%s\"", opt.c_str(), text.c_str());
+  if (errno == ERANGE || v < lo || v > hi)
+    throw vpException(vpException::badValue, "option %s: %s is out of range [%lld, %lld]", opt.c_str(), text.c_str(),
+                      lo, hi);
+  return v;
+}
