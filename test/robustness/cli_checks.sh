@@ -2,7 +2,7 @@
 # Behaviour checks of the programs on bad inputs: exit code, the message naming the input, files written or not.
 # Usage: cli_checks.sh CASE BIN_DIR WORK_DIR SOURCE_DIR   (one ctest per CASE, see CMakeLists.txt)
 set -uo pipefail
-CASE="$1"; BIN="$2"; WORK="$3/$1"; SRC="$4"
+CASE="$1"; BIN="$(cd "$2" && pwd)"; WORK="$3/$1"; SRC="$(cd "$4" && pwd)"
 rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK" || exit 1
 RUNNER="$BIN/tutorial-nmpc-quadrotor"; MC="$BIN/nmpc-montecarlo"
 NMPCREC="$BIN/tutorial-nmpc-apriltag-recorded"; IBVSREC="$BIN/tutorial-ibvs-sphere-so3-apriltag-recorded"
@@ -52,6 +52,31 @@ case "$CASE" in
       [ -f "mc-$out/summary.json" ] || fail "montecarlo --out $out: no summary.json there"
     done
     [ -e PWNED ] && fail "a shell ran text of --out (PWNED exists)"
+    ;;
+  frame-pairing)
+    # A missing or unreadable frame is an outage of that frame only: frame k stays paired with state row k.
+    copy_seq full 6
+    cp -r full damaged
+    rm damaged/000002.png
+    echo "not a png" > damaged/000004.png
+    for p in "$NMPCREC" "$IBVSREC"; do
+      n=$(basename "$p")
+      expect_ok "$n full" -- "$p" --input full --out "out-$n-full"
+      expect_ok "$n damaged" -- "$p" --input damaged --out "out-$n-damaged"
+      grep -q "frame 2 (.*000002.png): missing" "$WORK/stderr" || fail "$n: frame 2 not reported"
+      grep -q "frame 4 (.*000004.png): unreadable" "$WORK/stderr" || fail "$n: frame 4 not reported"
+      grep -q '"bad_frames": 2' "out-$n-damaged/summary.json" || fail "$n: summary.json does not count 2 bad frames"
+      # Columns frame..range of the frames that are still there are those of the complete sequence.
+      for k in 0 1 3 5; do
+        a=$(awk -F, -v k=$k '$1 == k {print $1","$3","$4","$5}' "out-$n-full/commands.csv")
+        b=$(awk -F, -v k=$k '$1 == k {print $1","$3","$4","$5}' "out-$n-damaged/commands.csv")
+        [ -n "$a" ] && [ "$a" = "$b" ] || fail "$n: frame $k paired with another image ($a vs $b)"
+      done
+      for k in 2 4; do
+        awk -F, -v k=$k '$1 == k' "out-$n-damaged/commands.csv" | grep -q ',0,nan,nan,nan,' ||
+          fail "$n: bad frame $k is not an outage row"
+      done
+    done
     ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;

@@ -27,7 +27,6 @@
 #include <visp3/gui/vpDisplayX.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <visp3/io/vpVideoReader.h>
 #include <visp3/rendering/vpAprilTagDetection.h>
 #include <visp3/rendering/vpAprilTagSequence.h>
 
@@ -85,13 +84,53 @@ template <typename Extra> bool parse(int argc, char **argv, Options &o, void (*u
   return true;
 }
 
-//! Opens the sequence's frames into I; returns how many to process (all of them, or at most maxFrames when > 0).
-inline int openFrames(const vpAprilTagSequence &seq, int maxFrames, vpVideoReader &reader, vpImage<unsigned char> &I)
+//! Number of frames to process: all of the sequence's, or at most maxFrames when > 0.
+inline int frameCount(const vpAprilTagSequence &seq, int maxFrames)
 {
-  reader.setFileName(seq.getFramePattern());
-  reader.setFirstFrameIndex(0);
-  reader.open(I);
-  return maxFrames > 0 ? std::min<int>(maxFrames, seq.getNbFrames()) : seq.getNbFrames();
+  return maxFrames > 0 ? std::min<int>(maxFrames, static_cast<int>(seq.getNbFrames())) : seq.getNbFrames();
+}
+
+/*!
+  Reads frame \e k (file seq.getFramePath(k)) into I. Frames are addressed by their index, so that frame k is always
+  paired with state row k: a missing, unreadable or wrongly sized frame is not skipped but reported, and the caller
+  treats it as an outage. Returns an empty string on success, else why the frame cannot be used.
+*/
+inline std::string readFrame(const vpAprilTagSequence &seq, unsigned int k, vpImage<unsigned char> &I)
+{
+  const std::string path = seq.getFramePath(k);
+  if (!vpIoTools::checkFilename(path))
+    return "missing";
+  try {
+    vpImageIo::read(I, path);
+  } catch (const vpException &e) {
+    return "unreadable (" + e.getStringMessage() + ")";
+  } catch (const std::exception &e) {
+    return std::string("unreadable (") + e.what() + ")";
+  }
+  if (I.getWidth() != seq.getWidth() || I.getHeight() != seq.getHeight()) {
+    std::ostringstream os;
+    os << "wrong size " << I.getWidth() << "x" << I.getHeight() << " (camera.xml: " << seq.getWidth() << "x"
+       << seq.getHeight() << ")";
+    return os.str();
+  }
+  return std::string();
+}
+
+//! The short status of a frame for commands.csv: ok, or the first word of the reason readFrame() gave.
+inline std::string frameStatusToken(const std::string &reason)
+{
+  if (reason.empty())
+    return "ok";
+  std::string t = reason.substr(0, reason.find(" ("));
+  std::replace(t.begin(), t.end(), ' ', '_');
+  return t;
+}
+
+//! Reports a frame that cannot be used (stderr): it counts as an outage.
+inline void reportBadFrame(const vpAprilTagSequence &seq, unsigned int k, const std::string &reason)
+{
+  std::cerr << "warning: frame " << k << " (" << seq.getFramePath(k) << "): " << reason << "; counted as an outage"
+            << std::endl;
 }
 
 //! The sequence's image bound (u_min, u_max, v_min, v_max) as a rectangle.
@@ -215,6 +254,7 @@ struct Summary
   int frames = 0;
   int detections = 0;
   int nanCommands = 0;
+  int badFrames = 0; //!< frames that could not be used (missing, unreadable, wrong size): outages
   std::vector<double> detectMs;
   std::vector<double> solveMs;
   bool hasSolver = false; //!< the controller solves an optimisation: solve_ms_median is reported
@@ -225,12 +265,13 @@ struct Summary
     const bool solver = hasSolver;
     std::ofstream js(vpIoTools::createFilePath(out, "summary.json"));
     js << "{\n  \"frames\": " << frames << ",\n  \"detections\": " << detections
-       << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands;
+       << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
+       << ",\n  \"bad_frames\": " << badFrames;
     if (solver)
       js << ",\n  \"solve_ms_median\": " << num(median(solveMs));
     js << ",\n  \"detect_ms_median\": " << num(median(detectMs)) << "\n}\n";
     std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
-              << nanCommands;
+              << nanCommands << ", bad frames " << badFrames;
     if (solver)
       std::cout << ", solve " << median(solveMs) << " ms, detect " << median(detectMs) << " ms (medians)" << std::endl;
     else

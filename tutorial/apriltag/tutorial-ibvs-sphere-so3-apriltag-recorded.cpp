@@ -12,7 +12,6 @@
 
 #include <chrono>
 
-#include <visp3/io/vpVideoReader.h>
 #include <visp3/vs/vpServo.h>
 
 #include <visp3/rendering/vpAprilTagFeatureDetector.h>
@@ -30,6 +29,9 @@ void usage(const char *name)
                "Writes OUT/commands.csv (one row per frame: camera velocity, zero on an outage), OUT/summary.json\n"
                "(frames, detections, detection_rate, nan_commands, detect_ms_median) and, headless, a few annotated\n"
                "frames OUT/annotated_%06d.png (yellow: image bound, green: detection, blue: true target).\n"
+               "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
+               "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
+               "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.\n"
                "\n"
                "  --lambda L        vpServo gain (default 0.5)\n"
                "  --max-frames N    stop after N frames\n"
@@ -56,9 +58,8 @@ int main(int argc, char **argv)
 
     const vpAprilTagSequence seq(o.input);
     vpIoTools::makeDirectory(o.out);
-    vpVideoReader reader;
-    vpImage<unsigned char> I;
-    const int nFrames = openFrames(seq, o.maxFrames, reader, I);
+    vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());
+    const int nFrames = frameCount(seq, o.maxFrames);
 
     vpAprilTagFeatureDetector detector(seq.getCameraParameters(), seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s, sStar;
@@ -70,20 +71,28 @@ int main(int argc, char **argv)
     task.addFeature(s, sStar);
 
     const vpRect bound = boundRect(seq);
-    vpImage<vpRGBa> C(I.getHeight(), I.getWidth());
+    vpImage<vpRGBa> C(seq.getHeight(), seq.getWidth());
     Viewer viewer;
     viewer.open(C, o.display);
 
     std::ofstream csv(vpIoTools::createFilePath(o.out, "commands.csv"));
-    csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms\n";
-    int detections = 0, nanCommands = 0, frames = 0;
+    csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms,frame_status\n";
+    int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
     std::vector<double> detectMs;
-    for (int k = 0; k < nFrames && !reader.end(); ++k) {
-      reader.acquire(I);
+    for (int k = 0; k < nFrames; ++k) {
       const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
+      const std::string frameProblem = readFrame(seq, static_cast<unsigned int>(k), I);
+      const bool frameOk = frameProblem.empty();
+      if (!frameOk) {
+        reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
+        ++badFrames;
+      }
       vpAprilTagDetection d;
-      const bool found = detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
-      detectMs.push_back(detector.getLastDetectionTime());
+      const bool found =
+          frameOk && detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
+      const double detectTime = frameOk ? detector.getLastDetectionTime() : NAN;
+      if (frameOk)
+        detectMs.push_back(detectTime);
       vpColVector v(6, 0.0);
       double errorNorm = std::numeric_limits<double>::quiet_NaN();
       if (found) {
@@ -99,10 +108,10 @@ int main(int argc, char **argv)
           << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN) << "," << num(errorNorm);
       for (unsigned int i = 0; i < 6; ++i)
         csv << "," << num(v[i]);
-      csv << "," << num(detectMs.back()) << "\n";
+      csv << "," << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
 
-      const bool save = !o.display && isSavedFrame(k, nFrames, o.saveFrames);
-      if (o.display || save) {
+      const bool save = frameOk && !o.display && isSavedFrame(k, nFrames, o.saveFrames);
+      if (frameOk && (o.display || save)) {
         annotate(I, C, bound, found, d, x.trueU, x.trueV, {});
         viewer.show(C);
         if (save)
@@ -113,6 +122,7 @@ int main(int argc, char **argv)
     summary.frames = frames;
     summary.detections = detections;
     summary.nanCommands = nanCommands;
+    summary.badFrames = badFrames;
     summary.detectMs = detectMs;
     summary.write(o.out);
     return EXIT_SUCCESS;

@@ -11,7 +11,6 @@
 #include "apriltag-recorded-common.h"
 
 #include <visp3/core/vpMeterPixelConversion.h>
-#include <visp3/io/vpVideoReader.h>
 
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/rendering/vpAprilTagFeatureDetector.h>
@@ -31,6 +30,9 @@ void usage(const char *name)
                "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
                "solve_ms_median, detect_ms_median) and, headless, a few annotated frames OUT/annotated_%06d.png\n"
                "(yellow: image bound, green: detection, blue: true target, red: predicted feature path).\n"
+               "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
+               "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
+               "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.\n"
                "\n"
                "  --horizon N       NMPC horizon (default: vpServoNMPCConfig's, 20)\n"
                "  --max-frames N    stop after N frames\n"
@@ -55,9 +57,8 @@ int main(int argc, char **argv)
 
     const vpAprilTagSequence seq(o.input);
     vpIoTools::makeDirectory(o.out);
-    vpVideoReader reader;
-    vpImage<unsigned char> I;
-    const int nFrames = openFrames(seq, o.maxFrames, reader, I);
+    vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());
+    const int nFrames = frameCount(seq, o.maxFrames);
     const vpCameraParameters &cam = seq.getCameraParameters();
 
     vpServoNMPCConfig cfg;
@@ -79,20 +80,28 @@ int main(int argc, char **argv)
     vpAprilTagFeatureDetector detector(cam, seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s;
     const vpRect bound = boundRect(seq);
-    vpImage<vpRGBa> C(I.getHeight(), I.getWidth());
+    vpImage<vpRGBa> C(seq.getHeight(), seq.getWidth());
     Viewer viewer;
     viewer.open(C, o.display);
 
     std::ofstream csv(vpIoTools::createFilePath(o.out, "commands.csv"));
-    csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms\n";
-    int detections = 0, nanCommands = 0, frames = 0;
+    csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms,frame_status\n";
+    int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
     std::vector<double> detectMs, solveMs;
-    for (int k = 0; k < nFrames && !reader.end(); ++k) {
-      reader.acquire(I);
+    for (int k = 0; k < nFrames; ++k) {
       const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
+      const std::string frameProblem = readFrame(seq, static_cast<unsigned int>(k), I);
+      const bool frameOk = frameProblem.empty();
+      if (!frameOk) {
+        reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
+        ++badFrames;
+      }
       vpAprilTagDetection d;
-      const bool found = detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
-      detectMs.push_back(detector.getLastDetectionTime());
+      const bool found =
+          frameOk && detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
+      const double detectTime = frameOk ? detector.getLastDetectionTime() : NAN;
+      if (frameOk)
+        detectMs.push_back(detectTime);
       const auto t0 = std::chrono::steady_clock::now();
       vpColVector u;
       if (found) {
@@ -112,10 +121,10 @@ int main(int argc, char **argv)
       for (unsigned int i = 0; i < 4; ++i)
         csv << "," << num(i < u.size() ? u[i] : NAN);
       csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveMs.back()) << ","
-          << num(detectMs.back()) << "\n";
+          << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
 
-      const bool save = !o.display && isSavedFrame(k, nFrames, o.saveFrames);
-      if (o.display || save) {
+      const bool save = frameOk && !o.display && isSavedFrame(k, nFrames, o.saveFrames);
+      if (frameOk && (o.display || save)) {
         // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
         std::vector<vpImagePoint> path;
         const vpMatrix X = task.getPredictedStates();
@@ -137,6 +146,7 @@ int main(int argc, char **argv)
     summary.frames = frames;
     summary.detections = detections;
     summary.nanCommands = nanCommands;
+    summary.badFrames = badFrames;
     summary.detectMs = detectMs;
     summary.solveMs = solveMs;
     summary.hasSolver = true;

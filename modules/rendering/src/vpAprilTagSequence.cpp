@@ -5,6 +5,7 @@
 #include <visp3/rendering/vpAprilTagSequence.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -156,6 +157,13 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
 std::string vpAprilTagSequence::getFramePattern() const
 {
   return vpIoTools::createFilePath(m_dir, "%06d.png");
+}
+
+std::string vpAprilTagSequence::getFramePath(unsigned int k) const
+{
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06u.png", k);
+  return vpIoTools::createFilePath(m_dir, name);
 }
 
 const vpAprilTagSequence::vpFrameState &vpAprilTagSequence::getState(unsigned int k) const

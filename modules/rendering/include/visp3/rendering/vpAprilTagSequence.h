@@ -28,17 +28,14 @@
   - `states.csv`: per frame the time, \f$\mathbf{v}_W\f$, \f$\mathbf{q}_{WB}\f$ (x, y, z, w),
   \f$\boldsymbol{\omega}_B\f$, and the true target pixel and range.
 
-  The frames themselves are `%06d.png`, read with vpVideoReader (see getFramePattern()).
+  The frames themselves are `%06d.png` (getFramePath()).
 
   \code
   vpAprilTagSequence seq("data/gate");
-  vpVideoReader reader;
-  reader.setFileName(seq.getFramePattern());
   vpImage<unsigned char> I;
-  reader.open(I);
-  while (!reader.end()) {
-    reader.acquire(I);
-    const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(reader.getFrameIndex()));
+  for (unsigned int k = 0; k < seq.getNbFrames(); ++k) {
+    vpImageIo::read(I, seq.getFramePath(k)); // frame k, whatever happened to the others
+    const vpAprilTagSequence::vpFrameState &x = seq.getState(k);
   }
   \endcode
 */
@@ -66,6 +63,8 @@ public:
 
   //! Pattern for vpVideoReader::setFileName(): dir/%06d.png.
   std::string getFramePattern() const;
+  //! Path of frame \e k: dir/%06d.png with k. Reading frames by index keeps frame k paired with getState(k).
+  std::string getFramePath(unsigned int k) const;
   //! Number of frames listed in states.csv.
   unsigned int getNbFrames() const { return static_cast<unsigned int>(m_states.size()); }
   /*!
