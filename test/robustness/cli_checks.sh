@@ -78,6 +78,29 @@ case "$CASE" in
       done
     done
     ;;
+  crashes)
+    # Inputs that used to crash or abort inside ViSP/AprilTag/GSL: a clear error naming the input instead.
+    expect_error "recorder --blur 50" 1 "blur sigma 50" -- "$RECORDER" --scenario gate --out rec --blur 50
+    [ -e rec ] && fail "recorder --blur 50 created its output folder"
+    expect_error "runner image_w=33000" nz "33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
+      --target apriltag --set image_w=33000 --set duration=0.1 --no-plots --out r1
+    expect_error "runner 100000x100000" nz "100000x100000" -- "$RUNNER" --scenario stationary --controller ibvs \
+      --target apriltag --set image_w=100000 --set image_h=100000 --set duration=0.1 --no-plots --out r2
+    I=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
+    expect_error "feature --tag-size 1e-300" 1 "tag size 1e-300" -- "$FEATURE" --image "$I" --tag-size 1e-300 \
+      --fx 615 --fy 615 --u0 312 --v0 243
+    { printf 'P5\n40000 8\n255\n'; head -c 320000 /dev/zero; } > wide.pgm
+    expect_error "feature on a 40000x8 image" 1 "40000x8" -- "$FEATURE" --image wide.pgm --tag-size 0.05 \
+      --fx 615 --fy 615 --u0 1 --v0 1
+    copy_seq nanpx 2
+    sed -i 's#<px>188</px>#<px>nan</px>#' nanpx/camera.xml
+    copy_seq tinytag 2
+    sed -i 's/"tag_size": 0.5/"tag_size": 1e-300/' tinytag/sequence.json
+    for p in "$NMPCREC" "$IBVSREC"; do
+      expect_error "$(basename "$p") camera.xml px=nan" 1 "px = nan|px" -- "$p" --input nanpx --out o1
+      expect_error "$(basename "$p") tag_size 1e-300" 1 "tag.size 1e-300" -- "$p" --input tinytag --out o2
+    done
+    ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;
 esac

@@ -33,12 +33,34 @@ vpImagePoint diagonalIntersection(const std::vector<vpImagePoint> &c, const vpIm
 }
 } // namespace
 
+void vpAprilTagFeatureDetector::checkImageSize(unsigned int width, unsigned int height, const char *what)
+{
+  if (width == 0 || height == 0 || width > maxImageSide || height > maxImageSide ||
+      static_cast<unsigned long long>(width) * height > maxImagePixels)
+    throw vpException(vpException::badValue,
+                      "%s: image size %ux%u is not supported (each side in [1, %u], at most %llu pixels)", what, width,
+                      height, maxImageSide, maxImagePixels);
+}
+
+void vpAprilTagFeatureDetector::checkCamera(const vpCameraParameters &cam, const char *what)
+{
+  const double px = cam.get_px(), py = cam.get_py(), u0 = cam.get_u0(), v0 = cam.get_v0();
+  if (!(px > 0.0 && px <= maxFocal) || !(py > 0.0 && py <= maxFocal))
+    throw vpException(vpException::badValue, "%s: focal lengths px = %g, py = %g must be finite in (0, %g] pixels",
+                      what, px, py, maxFocal);
+  if (!(std::fabs(u0) <= maxPrincipalPoint) || !(std::fabs(v0) <= maxPrincipalPoint))
+    throw vpException(vpException::badValue, "%s: principal point u0 = %g, v0 = %g must be finite, |.| <= %g pixels",
+                      what, u0, v0, maxPrincipalPoint);
+}
+
 vpAprilTagFeatureDetector::vpAprilTagFeatureDetector(const vpCameraParameters &cam, double tagSize,
                                                      vpDetectorAprilTag::vpAprilTagFamily family)
     : m_cam(cam), m_tagSize(tagSize), m_detector(family)
 {
-  if (!std::isfinite(tagSize) || tagSize <= 0.0)
-    throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: tag size must be finite and > 0");
+  checkCamera(cam, "vpAprilTagFeatureDetector");
+  if (!(tagSize >= minTagSize && tagSize <= maxTagSize))
+    throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: tag size %g m is not in [%g, %g] m", tagSize,
+                      minTagSize, maxTagSize);
   m_detector.setAprilTagNbThreads(1);
 }
 
@@ -46,6 +68,8 @@ const std::vector<vpAprilTagDetection> &vpAprilTagFeatureDetector::detect(const 
 {
   const auto t0 = std::chrono::steady_clock::now();
   m_detections.clear();
+  if (I.getSize() > 0)
+    checkImageSize(I.getWidth(), I.getHeight(), "vpAprilTagFeatureDetector::detect");
   if (I.getSize() > 0 && m_detector.detect(I)) {
     const std::vector<int> ids = m_detector.getTagsId();
     const std::vector<std::vector<vpImagePoint>> corners = m_detector.getTagsCorners();

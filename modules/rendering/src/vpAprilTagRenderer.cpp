@@ -13,13 +13,14 @@
 #include <visp3/core/vpIoTools.h>
 #include <visp3/io/vpImageIo.h>
 
+#include <visp3/rendering/vpAprilTagFeatureDetector.h>
 #include <visp3/rendering/vpAprilTagTexture.h>
 
 vpAprilTagRenderer::vpAprilTagRenderer(const vpCameraParameters &cam, unsigned int width, unsigned int height)
     : m_cam(cam), m_width(width), m_height(height), m_rng(1)
 {
-  if (width == 0 || height == 0)
-    throw vpException(vpException::badValue, "vpAprilTagRenderer: image size must be > 0");
+  vpAprilTagFeatureDetector::checkImageSize(width, height, "vpAprilTagRenderer");
+  vpAprilTagFeatureDetector::checkCamera(cam, "vpAprilTagRenderer");
   setTarget(m_family, m_id, m_tagSize, m_targetSize);
   setBackground("", m_bgSize, m_bgBehind);
 }
@@ -113,10 +114,23 @@ void vpAprilTagRenderer::setBackground(const std::string &imagePath, double size
   m_bgSim = makePlane(m_bgTexture, 0.5 * m_bgSize, m_bgBehind);
 }
 
+unsigned int vpAprilTagRenderer::blurKernelSize(double sigma)
+{
+  // Kernel covering +-3 sigma, odd size as vpImageFilter requires.
+  return std::max(3u, static_cast<unsigned int>(2 * std::ceil(3.0 * std::min(sigma, 1e6)) + 1));
+}
+
 void vpAprilTagRenderer::setBlur(double sigma)
 {
   if (!std::isfinite(sigma) || sigma < 0.0)
     throw vpException(vpException::badValue, "vpAprilTagRenderer: blur sigma must be finite and >= 0");
+  // The +-3 sigma kernel of render() must fit in the image (vpImageFilter reads past a smaller one).
+  if (sigma > 0.0 && blurKernelSize(sigma) > std::min(m_width, m_height))
+    throw vpException(vpException::badValue,
+                      "vpAprilTagRenderer: blur sigma %g px needs a %g px kernel, larger than the %ux%u image "
+                      "(at most sigma = %g px)",
+                      sigma, 2.0 * std::ceil(3.0 * sigma) + 1.0, m_width, m_height,
+                      std::floor((std::min(m_width, m_height) - 1) / 2) / 3.0);
   m_blurSigma = sigma;
 }
 
@@ -146,9 +160,7 @@ void vpAprilTagRenderer::render(const vpHomogeneousMatrix &cMo, vpImage<unsigned
   }
 
   if (m_blurSigma > 0.0) {
-    // Kernel covering +-3 sigma, odd size as vpImageFilter requires.
-    unsigned int size = static_cast<unsigned int>(2 * std::ceil(3.0 * m_blurSigma) + 1);
-    size = std::max(3u, size);
+    const unsigned int size = blurKernelSize(m_blurSigma);
     vpImage<double> G;
     vpImageFilter::gaussianBlur(I, G, size, m_blurSigma);
     for (unsigned int k = 0; k < I.getSize(); ++k)

@@ -45,19 +45,39 @@
 class vpAprilTagFeatureDetector
 {
 public:
+  //! Largest image side the AprilTag library accepts (it asserts w, h < 32768).
+  static constexpr unsigned int maxImageSide = 32767;
+  //! Largest image (pixels) the detector and the renderer accept: 64 Mpixel, bounds their memory.
+  static constexpr unsigned long long maxImagePixels = 1ULL << 26;
+  //! Tag sizes (m) accepted: outside, the pose estimation is numerically meaningless (1e-300 aborts in the SVD).
+  static constexpr double minTagSize = 1e-4, maxTagSize = 1e4;
+  //! Largest focal length (pixels) and principal-point magnitude (pixels) accepted.
+  static constexpr double maxFocal = 1e7, maxPrincipalPoint = 1e7;
+
   /*!
-    \param cam : camera intrinsics without distortion.
-    \param tagSize : black border side \f$d\f$ (m) of every tag, > 0.
+    Check an image size against maxImageSide and maxImagePixels.
+    \exception vpException::badValue naming \e what and the size.
+  */
+  static void checkImageSize(unsigned int width, unsigned int height, const char *what);
+  /*!
+    Check pinhole intrinsics: px, py finite in (0, maxFocal], u0, v0 finite with |u0|, |v0| <= maxPrincipalPoint.
+    \exception vpException::badValue naming \e what and the bad value.
+  */
+  static void checkCamera(const vpCameraParameters &cam, const char *what);
+
+  /*!
+    \param cam : camera intrinsics without distortion (checkCamera()).
+    \param tagSize : black border side \f$d\f$ (m) of every tag, in [minTagSize, maxTagSize].
     \param family : tag family.
-    \exception vpException::badValue on a non-positive or non-finite tag size.
+    \exception vpException::badValue on bad intrinsics or a tag size out of range or non-finite.
   */
   vpAprilTagFeatureDetector(const vpCameraParameters &cam, double tagSize,
                             vpDetectorAprilTag::vpAprilTagFamily family = vpDetectorAprilTag::TAG_36h11);
 
   /*!
-    Detect every tag in \e I. Detections whose pose fails keep rangePose = NaN and poseValid = false; detections
-    touching the image border are dropped (setBorderMargin()).
-    \return the detections of this image (valid until the next call).
+    Detect every tag in \e I (an empty image has none). Detections whose pose fails keep rangePose = NaN and poseValid =
+    false; detections touching the image border are dropped (setBorderMargin()). \return the detections of this image
+    (valid until the next call). \exception vpException::badValue if the image is larger than checkImageSize() accepts.
   */
   const std::vector<vpAprilTagDetection> &detect(const vpImage<unsigned char> &I);
 

@@ -54,7 +54,8 @@ public:
   /*!
     Camera without distortion and image size (pixels). The target defaults to a 36h11 tag, id 0, black border
     0.16 m on a 0.30 m white square; the background to a 12 m square 1 m behind the target.
-    \exception vpException::badValue on a zero image size.
+    \exception vpException::badValue on an image size or intrinsics that vpAprilTagFeatureDetector::checkImageSize()
+    or vpAprilTagFeatureDetector::checkCamera() refuse.
   */
   vpAprilTagRenderer(const vpCameraParameters &cam, unsigned int width, unsigned int height);
 
@@ -83,7 +84,8 @@ public:
 
   /*!
     Gaussian blur of standard deviation \e sigma pixels (0 disables it, the default).
-    \exception vpException::badValue on a negative or non-finite sigma.
+    \exception vpException::badValue on a negative or non-finite sigma, or one whose +-3 sigma kernel is larger
+    than the image.
   */
   void setBlur(double sigma);
 
@@ -122,6 +124,7 @@ public:
   static vpImage<unsigned char> generatedBackground(unsigned int side = 512);
 
 private:
+  static unsigned int blurKernelSize(double sigma);
   static bool inFrontOfCamera(const vpHomogeneousMatrix &cMo, double half, double z);
   static std::unique_ptr<vpImageSimulator> makePlane(const vpImage<unsigned char> &texture, double half, double z);
 
