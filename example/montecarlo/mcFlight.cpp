@@ -209,7 +209,7 @@ std::vector<std::string> mcRunParameters::csvValues() const
 
 bool mcRunResult::success() const
 {
-  return !crashed && visibleFraction >= 0.99 && finalRangeError <= 0.3;
+  return !crashed && visibleFraction >= 0.99 && rangeErrorMean <= 0.3;
 }
 
 bool mcRunResult::collision() const
@@ -227,6 +227,9 @@ std::vector<std::string> mcRunResult::csvColumns()
           "visible_fraction",
           "in_bound_fraction",
           "final_range_error_m",
+          "range_error_mean_m",
+          "range_error_max_m",
+          "image_error_rms_px",
           "min_range_m",
           "max_speed_mps",
           "max_roll_deg",
@@ -253,6 +256,9 @@ std::vector<std::string> mcRunResult::csvValues() const
           num(visibleFraction),
           num(inBoundFraction),
           num(finalRangeError),
+          num(rangeErrorMean),
+          num(rangeErrorMax),
+          num(imageErrorRms),
           num(minRange),
           num(maxSpeed),
           num(maxRollDeg),
@@ -280,6 +286,9 @@ mcRunResult mcFly(const mcRunParameters &p, const std::string &controller)
     res.visibleFraction = m.visibleFraction;
     res.inBoundFraction = m.inBoundFraction;
     res.finalRangeError = m.finalRangeError;
+    res.rangeErrorMean = m.rangeErrorMean;
+    res.rangeErrorMax = m.rangeErrorMax;
+    res.imageErrorRms = m.imageErrorRms;
     res.minRange = m.minRange;
     res.maxSpeed = m.maxSpeed;
     res.maxRollDeg = m.maxRollDeg;

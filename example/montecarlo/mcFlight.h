@@ -62,10 +62,12 @@ struct mcRunResult
   int controllerExceptions = 0; //!< vpException thrown by computeCommand (replaced by hover)
   int solveFailures = 0;        //!< steps with lastSolveOk() false (includes dropouts)
   double visibleFraction = 0, inBoundFraction = 0, finalRangeError = 0, minRange = 0;
+  double rangeErrorMean = 0, rangeErrorMax = 0, imageErrorRms = 0; //!< tracking over the second half of the flight
   double maxSpeed = 0, maxRollDeg = 0, maxPitchDeg = 0, overshoot = 0;
   double wallSeconds = 0;
   std::vector<double> solveMs; //!< wall time of every computeCommand() call
-  bool success() const;        //!< visible >= 99 % of the steps and final range error <= 0.3 m
+  //! visible >= 99 % of the steps and mean |r - r*| over the second half of the flight (range_error_mean_m) <= 0.3 m
+  bool success() const;
   bool collision() const;      //!< true camera-to-target range < 0.3 m at some step
   static std::vector<std::string> csvColumns();
   std::vector<std::string> csvValues() const;

@@ -18,3 +18,8 @@ if(TARGET visp_quadrotor)
   gtest_discover_tests(test_nmpc_simulator TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)
 endif()
+# Per-stage target prediction (setTargetPrediction), both transcriptions.
+vispnmpc_add_gtest(test_nmpc_target_prediction testNMPCTargetPrediction.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(test_nmpc_target_prediction PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+gtest_discover_tests(test_nmpc_target_prediction TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)

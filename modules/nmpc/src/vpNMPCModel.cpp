@@ -79,7 +79,9 @@ Eigen::Matrix<double, 9, 1> boxminus(const State &x, const State &y)
   return d;
 }
 
-void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJacobian *J)
+namespace {
+// The step with the target displacement dpT, or (dpT == nullptr) with the constant target velocity p.vT.
+void stepImpl(const ModelParams &p, const State &x, const Vec4 &u, const Vec3 *dpT, State &xn, StepJacobian *J)
 {
   const double dt = p.dt;
   const double c = u[0];
@@ -96,7 +98,8 @@ void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJa
   const Vec3 DwB = p.drag.cwiseProduct(wB);
   const Vec3 aDrag = -(x.R * DwB);
   xn.v = x.v + dt * p.g + c * RIv + dt * aDrag;
-  xn.rho = x.rho + dt * (p.vT - x.v) - 0.5 * dt * dt * p.g - c * RIp - 0.5 * dt * dt * aDrag;
+  xn.rho = (dpT ? Vec3(x.rho + *dpT - dt * x.v) : Vec3(x.rho + dt * (p.vT - x.v))) - 0.5 * dt * dt * p.g - c * RIp -
+           0.5 * dt * dt * aDrag;
   xn.R = x.R * Exp1;
 
   if (J) {
@@ -129,6 +132,18 @@ void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJa
     J->B.block<3, 1>(6, 0) = -RIp;
     J->B.block<3, 3>(6, 1) = -c * x.R * dIp;
   }
+}
+
+} // namespace
+
+void step(const ModelParams &p, const State &x, const Vec4 &u, const Vec3 &dpT, State &xn, StepJacobian *J)
+{
+  stepImpl(p, x, u, &dpT, xn, J);
+}
+
+void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJacobian *J)
+{
+  stepImpl(p, x, u, nullptr, xn, J);
 }
 
 void featureOf(const ModelParams &p, const State &x, Vec3 &n, double &r)

@@ -55,7 +55,7 @@ struct ModelParams
 {
   double dt = 0.05;
   Vec3 g = Vec3(0, 0, -9.81);
-  Vec3 vT = Vec3::Zero();   //!< target velocity (world), constant over the horizon
+  Vec3 vT = Vec3::Zero();   //!< constant target velocity (world) of step() without a per-step target displacement
   Vec3 drag = Vec3::Zero(); //!< linear drag, body axes (1/s): a_drag = -R D R^T v
   Vec3 p_BC = Vec3(0.1, 0, 0);
   Mat3 R_BC = (Mat3() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();
@@ -64,11 +64,15 @@ struct ModelParams
 /*!
   One control step with u = [c, w] held constant over dt: R+ = R Exp(w dt) exactly; velocity and relative position
   integrate the thrust direction R Exp(w tau) e_z with Simpson's rule (4th order):
-  v+ = v + dt g + c R Iv,  rho+ = rho + dt (vT - v) - dt^2/2 g - c R Ip,
+  v+ = v + dt g + c R Iv,  rho+ = rho + dpT - dt v - dt^2/2 g - c R Ip,
   Iv = dt/6 (e_z + 4 E(dt/2) + E(dt)),  Ip = dt^2/6 (e_z + 2 E(dt/2)),  E(tau) = Exp(w tau) e_z.
   Optional linear drag a_d = -R D R^T v (D = diag(drag)) is added with the start-of-step value (explicit, D dt << 1):
   v+ += dt a_d, rho+ -= dt^2/2 a_d.
+  dpT is the target's own displacement over the step (world): exact for any target motion, since the relative
+  position integrates rho_dot = v_T - v_W. The Jacobians do not depend on it.
 */
+void step(const ModelParams &p, const State &x, const Vec4 &u, const Vec3 &dpT, State &xn, StepJacobian *J = nullptr);
+//! step() for a target moving with the constant velocity p.vT (dpT = dt p.vT).
 void step(const ModelParams &p, const State &x, const Vec4 &u, State &xn, StepJacobian *J = nullptr);
 
 //! Camera-frame target point p_C = R_BC^T (R^T rho - p_BC), bearing n = p_C/|p_C|, range r = |p_C|.

@@ -42,7 +42,7 @@ bool ShootingStageCost::Evaluate(double const *const *parameters, double *residu
   const bool jac = J != nullptr;
   StepJacobian SJ;
   State f;
-  step(s.model, xPrev, u, f, jac ? &SJ : nullptr);
+  stageStep(s, m_k - 1, xPrev, u, f, jac ? &SJ : nullptr);
 
   Eigen::Matrix<double, kStateRows, 9> G;
   Eigen::Matrix<double, kStateRows, 4> H;

@@ -75,6 +75,14 @@ double virtualVisibility(const OcpSettings &s, const Mat3 &R, const Vec3 &rho, i
 }
 } // namespace
 
+void stageStep(const OcpSettings &s, int k, const State &x, const Vec4 &u, State &xn, StepJacobian *J)
+{
+  if (s.targetStep.empty())
+    step(s.model, x, u, xn, J);
+  else
+    step(s.model, x, u, s.targetStep[static_cast<size_t>(k)], xn, J);
+}
+
 void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res,
                     Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 4> *H)
 {
@@ -90,7 +98,7 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, 
   const bool degenerate = !(rRaw > 1e-12); // a plan through the target: keep everything finite
   const double r = degenerate ? 1e-12 : rRaw;
   const Vec3 n = degenerate ? Vec3::UnitZ() : Vec3(pC / r);
-  const Vec3 vRel = x.v - p.vT;
+  const Vec3 vRel = x.v - s.targetVelocity(k);
 
   // Position (attitude-compensated relative position) and velocity relative to the target.
   for (int i = 0; i < 3; ++i) {
@@ -246,7 +254,7 @@ bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, d
   Eigen::Matrix<double, kStateRows, 4> H;
   for (int k = 0; k < N; ++k) {
     const Eigen::Map<const Vec4> u(U + 4 * k);
-    step(s.model, x, u, xn, jac ? &SJ : nullptr);
+    stageStep(s, k, x, u, xn, jac ? &SJ : nullptr);
     if (jac) {
       // Block-lower-triangular sensitivities: S_{k+1} = A_k S_k (columns of u_0..u_{k-1}) and B_k for u_k.
       if (k > 0) {
@@ -295,6 +303,8 @@ void OcpSolver::build()
   } else {
     m_xbar.assign(static_cast<size_t>(N + 1), State());
     m_D.assign(static_cast<size_t>(9 * N), 0.0);
+    m_targetPosStates.assign(static_cast<size_t>(N + 1), Vec3::Zero());
+    m_targetPosNew.assign(static_cast<size_t>(N + 1), Vec3::Zero());
     for (int k = 1; k <= N; ++k) {
       m_stageCosts.push_back(std::make_unique<ShootingStageCost>(&m_s, k, &m_x0, &m_xbar));
       double *u = m_U.data() + 4 * (k - 1), *d = m_D.data() + 9 * (k - 1);
@@ -367,14 +377,15 @@ SolveReport OcpSolver::solve(const State &x0)
       // No previous states: start from the rollout of the warm-start controls (zero defects).
       rollout(x0, m_U, m_xbar);
     } else {
-      // The target velocity enters the model only through rho_{k+1} = rho_k + dt (v_T - v_k) + ..., so a new estimate
-      // shifts the states of the same controls by k dt (v_T,new - v_T,old): applied, the warm start stays consistent
-      // (without it a jumpy estimate left continuity defects of 1-2.6 and the Monte-Carlo flights lost the target).
-      const Vec3 dvT = m_s.model.vT - m_vTStates;
+      // The target motion enters the model only through rho_{k+1} = rho_k + dpT_k - dt v_k + ..., so a new prediction
+      // moves the states of the same controls by the change of the target's displacement D_k from stage 0: applied,
+      // the warm start stays consistent (without it a jumpy estimate left continuity defects of 1-2.6 and the
+      // Monte-Carlo flights lost the target).
+      targetPositions(m_targetPosNew);
       for (int k = 1; k <= m_s.N; ++k)
-        m_xbar[static_cast<size_t>(k)].rho += (k * m_s.model.dt) * dvT;
+        m_xbar[static_cast<size_t>(k)].rho += m_targetPosNew[static_cast<size_t>(k)] - m_targetPosStates[static_cast<size_t>(k)];
     }
-    m_vTStates = m_s.model.vT;
+    targetPositions(m_targetPosStates);
     m_xbar[0] = x0;
     std::fill(m_D.begin(), m_D.end(), 0.0);
     // Of the two starting points, kept states or the rollout of the same controls, take the cheaper. The kept states
@@ -450,12 +461,24 @@ void OcpSolver::shiftPlan()
   if (!m_s.multipleShooting || !m_statesValid)
     return;
   const int N = m_s.N;
-  for (int k = 1; k < N; ++k)
+  const Vec3 origin = m_targetPosStates[1]; // stage 1 becomes stage 0
+  for (int k = 1; k < N; ++k) {
     m_xbar[static_cast<size_t>(k)] = m_xbar[static_cast<size_t>(k + 1)];
+    m_targetPosStates[static_cast<size_t>(k)] = m_targetPosStates[static_cast<size_t>(k + 1)] - origin;
+  }
   // The new last stage: the model from the (shifted) last state with the repeated last control.
   State last;
-  step(m_s.model, m_xbar[static_cast<size_t>(N - 1)], Eigen::Map<const Vec4>(m_U.data() + 4 * (N - 1)), last);
+  stageStep(m_s, N - 1, m_xbar[static_cast<size_t>(N - 1)], Eigen::Map<const Vec4>(m_U.data() + 4 * (N - 1)), last);
   m_xbar[static_cast<size_t>(N)] = last;
+  m_targetPosStates[static_cast<size_t>(N)] = m_targetPosStates[static_cast<size_t>(N - 1)] + m_s.targetStepAt(N - 1);
+}
+
+void OcpSolver::targetPositions(std::vector<Vec3> &out) const
+{
+  out.resize(static_cast<size_t>(m_s.N + 1));
+  out[0].setZero();
+  for (int k = 0; k < m_s.N; ++k)
+    out[static_cast<size_t>(k + 1)] = out[static_cast<size_t>(k)] + m_s.targetStepAt(k);
 }
 
 double OcpSolver::maxContinuityDefect() const
@@ -463,7 +486,7 @@ double OcpSolver::maxContinuityDefect() const
   double worst = 0;
   State f;
   for (int k = 1; k <= m_s.N; ++k) {
-    step(m_s.model, m_xbar[static_cast<size_t>(k - 1)], Eigen::Map<const Vec4>(m_U.data() + 4 * (k - 1)), f);
+    stageStep(m_s, k - 1, m_xbar[static_cast<size_t>(k - 1)], Eigen::Map<const Vec4>(m_U.data() + 4 * (k - 1)), f);
     worst = std::max(worst, boxminus(m_xbar[static_cast<size_t>(k)], f).lpNorm<Eigen::Infinity>());
   }
   return worst;
@@ -474,8 +497,8 @@ void OcpSolver::rollout(const State &x0, const std::vector<double> &U, std::vect
   states.resize(static_cast<size_t>(m_s.N + 1));
   states[0] = x0;
   for (int k = 0; k < m_s.N; ++k)
-    step(m_s.model, states[static_cast<size_t>(k)], Eigen::Map<const Vec4>(U.data() + 4 * k),
-         states[static_cast<size_t>(k + 1)]);
+    stageStep(m_s, k, states[static_cast<size_t>(k)], Eigen::Map<const Vec4>(U.data() + 4 * k),
+              states[static_cast<size_t>(k + 1)]);
 }
 
 double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
@@ -486,7 +509,7 @@ double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
   double sum = 0;
   for (int k = 0; k < m_s.N; ++k) {
     const Eigen::Map<const Vec4> u(U.data() + 4 * k);
-    step(m_s.model, x, u, xn);
+    stageStep(m_s, k, x, u, xn);
     x = xn;
     stageResiduals(m_s, k + 1, x, u, r.data(), nullptr, nullptr);
     inputResiduals(m_s, u, r.data() + kStateRows);

@@ -54,9 +54,23 @@ struct OcpSettings
   double epsTilt = 0.02;         //!< width of the smooth tilt-limit penalty, rad
   std::vector<Vec3> pRef;        //!< p*_k, k = 1..N (index k-1)
   Vec3 vRef = Vec3::Zero();      //!< velocity relative to the target
+  //! Per-stage prediction of the target's own motion (vpServoNMPC::setTargetPrediction): targetStep[k] is its
+  //! displacement over step k -> k+1 (N entries), targetVel[k] its velocity at stage k (N + 1 entries). Empty: the
+  //! target moves with the constant model.vT.
+  std::vector<Vec3> targetStep, targetVel;
+  //! Target velocity at stage k (0..N).
+  Vec3 targetVelocity(int k) const { return targetVel.empty() ? model.vT : targetVel[static_cast<size_t>(k)]; }
+  //! Target displacement over step k -> k+1 (0..N-1).
+  Vec3 targetStepAt(int k) const
+  {
+    return targetStep.empty() ? Vec3(model.dt * model.vT) : targetStep[static_cast<size_t>(k)];
+  }
   bool multipleShooting = false; //!< solve form: see vpNMPCMultipleShooting.h
   double sDefect = 316.2;        //!< sqrt weight of the continuity rows (sqrt of the default continuityWeight 1e5)
 };
+
+//! The model step k -> k+1 (k = 0..N-1) with the target motion of that step.
+void stageStep(const OcpSettings &s, int k, const State &x, const Vec4 &u, State &xn, StepJacobian *J = nullptr);
 
 //! Stage residuals at state x (stage k >= 1), u = [c, w] applied over the step ending at x (TTC uses w).
 //! G: d res / d(error state), H: d res / d u.
@@ -137,7 +151,11 @@ private:
   int m_builtN = -1;
   bool m_builtMultiple = false;
   bool m_statesValid = false;     // m_xbar [+] m_D holds the (shifted) states of the last solve
-  Vec3 m_vTStates = Vec3::Zero(); // target velocity of the model those states were solved with
+  // Target displacement from stage 0 to stage k (k = 0..N) of the target motion those states were computed with, so
+  // that a new target prediction moves them along (rho_k depends on the target only through it).
+  std::vector<Vec3> m_targetPosStates, m_targetPosNew;
+  //! Target displacement from stage 0 to stage k (k = 0..N) under the current settings, into \e out.
+  void targetPositions(std::vector<Vec3> &out) const;
 };
 
 } // namespace vpNMPCInternal

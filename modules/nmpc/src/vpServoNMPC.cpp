@@ -75,7 +75,9 @@ struct vpServoNMPC::Impl
   OcpSolver solver;
   Vec4 uMin, uMax;
   Vec3 vT = Vec3::Zero();
-  std::vector<Vec3> pRefHorizon; // empty: constant reference
+  std::vector<Vec3> targetStep, targetVel; // per-stage target prediction (empty: constant vT)
+  Vec3 nextTargetStep = Vec3::Zero();      // target displacement over the step after the last call
+  std::vector<Vec3> pRefHorizon;           // empty: constant reference
   bool planValid = false;
   State x0;                             // state of the last call
   Eigen::Quaterniond feat0{1, 0, 0, 0}; // SO(3) feature representation of the last call
@@ -96,6 +98,16 @@ struct vpServoNMPC::Impl
     s.N = static_cast<int>(c.horizon);
     s.model.dt = c.dt;
     s.model.vT = vT;
+    if (targetVel.size() != c.horizon + 1) {
+      // A prediction of another horizon length does not apply: hold its current velocity constant.
+      if (!targetVel.empty())
+        vT = targetVel.front();
+      s.model.vT = vT;
+      targetStep.clear();
+      targetVel.clear();
+    }
+    s.targetStep = targetStep;
+    s.targetVel = targetVel;
     s.model.p_BC = Vec3(c.p_BC[0], c.p_BC[1], c.p_BC[2]);
     s.model.drag = Vec3(c.drag[0], c.drag[1], c.drag[2]);
     for (int i = 0; i < 3; ++i)
@@ -143,6 +155,17 @@ struct vpServoNMPC::Impl
       planValid = false;
       resetPlan();
     }
+  }
+
+  // Per-stage target motion (both empty: the constant vT) into the task and the solver settings.
+  void setTargetMotion(std::vector<Vec3> steps, std::vector<Vec3> vel)
+  {
+    targetStep = std::move(steps);
+    targetVel = std::move(vel);
+    OcpSettings &s = solver.settings();
+    s.model.vT = vT;
+    s.targetStep = targetStep;
+    s.targetVel = targetVel;
   }
 
   Vec4 hoverInput() const
@@ -399,13 +422,34 @@ void vpServoNMPC::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
 void vpServoNMPC::setTargetVelocity(const vpColVector &v_T_W)
 {
   m_impl->vT = toVec3(v_T_W, "v_T_W", kMaxSpeed);
-  m_impl->solver.settings().model.vT = m_impl->vT;
+  m_impl->setTargetMotion({}, {});
+}
+
+void vpServoNMPC::setTargetPrediction(const vpMatrix &D_T)
+{
+  const unsigned int N = m_impl->cfg.horizon;
+  if (D_T.getRows() != N + 1 || D_T.getCols() != 6)
+    fail("the target prediction must be an (N+1) x 6 matrix [d_k, v_T,k]");
+  std::vector<Vec3> d(N + 1), v(N + 1);
+  for (unsigned int k = 0; k <= N; ++k) {
+    d[k] = Vec3(D_T[k][0], D_T[k][1], D_T[k][2]);
+    v[k] = Vec3(D_T[k][3], D_T[k][4], D_T[k][5]);
+    if (!d[k].allFinite() || !v[k].allFinite())
+      fail("the target prediction must be finite");
+    if (d[k].norm() > kMaxLength || v[k].norm() > kMaxSpeed)
+      fail("the target prediction must stay below 1e6 m and 1e3 m/s");
+  }
+  std::vector<Vec3> steps(N);
+  for (unsigned int k = 0; k < N; ++k)
+    steps[k] = d[k + 1] - d[k];
+  m_impl->vT = v[0];
+  m_impl->setTargetMotion(steps, v);
 }
 
 void vpServoNMPC::resetTargetVelocity()
 {
   m_impl->vT.setZero();
-  m_impl->solver.settings().model.vT.setZero();
+  m_impl->setTargetMotion({}, {});
 }
 
 vpColVector vpServoNMPC::computeControlLaw(const vpFeatureSphereSO3 &s, const vpColVector &v_W,
@@ -446,6 +490,7 @@ vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, do
   if (m.planValid)
     m.shiftPlan();
   m.outage = 0;
+  m.nextTargetStep = m.solver.settings().targetStepAt(0);
   m.solveNow();
   m.summary.outageDuration = 0;
   m.summary.solveTime = seconds(t0);
@@ -469,7 +514,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   m.summary.outageDuration = m.outage;
   // Relative position propagated with the measured velocity (trapezoid), feature re-derived with the new attitude.
   State x = m.x0;
-  x.rho += m.cfg.dt * (m.vT - 0.5 * (m.x0.v + v));
+  x.rho += m.nextTargetStep - m.cfg.dt * 0.5 * (m.x0.v + v);
   x.v = v;
   x.R = R;
   Vec3 nNew;
@@ -487,6 +532,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   featureOf(m.solver.settings().model, m.x0, nOld, rOld);
   m.feat0 = (Eigen::Quaterniond::FromTwoVectors(nOld, nNew) * m.feat0).normalized();
   m.x0 = x;
+  m.nextTargetStep = m.solver.settings().targetStepAt(0);
   m.shiftPlan();
   if (m.cfg.outageMode == vpServoNMPCConfig::OUTAGE_REPLAY) {
     m.tiltGuard = false;

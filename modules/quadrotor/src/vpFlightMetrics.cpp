@@ -36,7 +36,8 @@ std::string num(double v)
 } // namespace
 
 vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log, double rStar, double width,
-                                         double height, double boundW, double boundH)
+                                         double height, double boundW, double boundH, double desiredU,
+                                         double desiredV)
 {
   if (log.empty())
     throw vpException(vpException::badValue, "vpFlightMetrics: empty log");
@@ -80,6 +81,27 @@ vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log,
   }
   m.finalRangeError = sum / cnt;
 
+  // Tracking over the second half of the flight.
+  const double uStar = std::isfinite(desiredU) ? desiredU : 0.5 * width;
+  const double vStar = std::isfinite(desiredV) ? desiredV : 0.5 * height;
+  const double tHalf = log.front().t + 0.5 * (tEnd - log.front().t);
+  double rangeSum = 0.0, pixSq = 0.0;
+  size_t nHalf = 0, nFront = 0;
+  for (const vpFlightRecord &r : log) {
+    if (r.t < tHalf - 1e-9)
+      continue;
+    const double e = std::fabs(r.trueRange - rStar);
+    rangeSum += e;
+    m.rangeErrorMax = std::max(m.rangeErrorMax, e);
+    ++nHalf;
+    if (r.trueInFront) {
+      pixSq += (r.trueU - uStar) * (r.trueU - uStar) + (r.trueV - vStar) * (r.trueV - vStar);
+      ++nFront;
+    }
+  }
+  m.rangeErrorMean = rangeSum / static_cast<double>(nHalf);
+  m.imageErrorRms = nFront > 0 ? std::sqrt(pixSq / static_cast<double>(nFront)) : std::nan("");
+
   // Settle time: scan backwards for the start of the final run of steps satisfying both conditions.
   m.settleTime = -1.0;
   for (size_t i = log.size(); i-- > 0;) {
@@ -108,7 +130,10 @@ std::string vpFlightMetrics::toJsonFields(const std::string &indent) const
   os << indent << "\"min_range_m\": " << num(minRange) << ",\n";
   os << indent << "\"nan_commands\": " << nanCommands << ",\n";
   os << indent << "\"solve_ms_median\": " << num(solveMsMedian) << ",\n";
-  os << indent << "\"solve_ms_p99\": " << num(solveMsP99);
+  os << indent << "\"solve_ms_p99\": " << num(solveMsP99) << ",\n";
+  os << indent << "\"range_error_mean_m\": " << num(rangeErrorMean) << ",\n";
+  os << indent << "\"range_error_max_m\": " << num(rangeErrorMax) << ",\n";
+  os << indent << "\"image_error_rms_px\": " << num(imageErrorRms);
   return os.str();
 }
 

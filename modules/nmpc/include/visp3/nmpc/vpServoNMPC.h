@@ -28,7 +28,7 @@
   and the spherical feature \f$ q \in SO(3) \f$ with bearing \f$ n(q) = C(q) e_z \f$ and range \f$ r \f$ follow
   \f$ \dot a = N(q)^T(-[n]_\times v_C / r - \omega_C) \f$, \f$ \dot r = -n^T v_C \f$ with the camera twist
   \f$ v_C = R_{BC}^T(R_{WB}^T (v_W - v_T) + \omega_B \times p_{BC}) \f$, \f$ \omega_C = R_{BC}^T \omega_B \f$
-  (\f$ v_T \f$ = target velocity, 0 unless setTargetVelocity()). Internally the feature is integrated through
+  (\f$ v_T \f$ = target velocity: 0, a constant setTargetVelocity(), or per stage setTargetPrediction()). Internally the feature is integrated through
   \f$ \rho_W = R_{WB}(R_{BC} n r + p_{BC}) \f$, for which these kinematics reduce exactly to
   \f$ \dot\rho_W = v_T - v_W \f$; the attitude uses the exact exponential \f$ R_{k+1} = R_k \mathrm{Exp}(\omega\Delta t)
   \f$ and the velocity Simpson's rule on the rotating thrust direction, with controls held over each step.
@@ -42,7 +42,8 @@
 
   <b>Outage</b>: computeControlLaw(v_W, q_WB) (no new measurement) either replays the stored plan in order
   (OUTAGE_REPLAY) or propagates the relative position with the measured velocity,
-  \f$ \rho \leftarrow \rho + \Delta t (v_T - \tfrac12 (v_{prev} + v_W)) \f$, re-derives the feature with the measured
+  \f$ \rho \leftarrow \rho + d_1 - \tfrac{\Delta t}{2} (v_{prev} + v_W) \f$ (\f$ d_1 \f$ the target displacement over
+  the first step of the target motion in force at the previous call, \f$ \Delta t\, v_T \f$ for a constant velocity), re-derives the feature with the measured
   attitude and keeps solving (OUTAGE_PROPAGATE). After vpServoNMPCConfig::outageTimeout seconds without measurement it
   commands a safe hover: \f$ c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the thrust limits), roll/pitch
   rates \f$ \omega_{xy} = 2\,(e_z \times R_{WB}^T e_z)_{xy} \f$ levelling the vehicle (clamped), \f$\omega_z = 0\f$.
@@ -109,9 +110,22 @@ public:
   //! Time-varying reference: N x 3 matrix, row k is \f$ p^* \f$ at stage k+1. Kept until replaced or a constant is
   //! set; the caller shifts it each control period.
   void setDesiredRelativePositionHorizon(const vpMatrix &P_star);
-  //! Target velocity estimate \f$ v_T \f$ (3, world, m/s): prediction and velocity objective become relative.
+  //! Target velocity estimate \f$ v_T \f$ (3, world, m/s), constant over the horizon: prediction and velocity
+  //! objective become relative. Replaces a per-stage prediction.
   void setTargetVelocity(const vpColVector &v_T_W);
-  //! Back to the static-target assumption \f$ v_T = 0 \f$.
+  /*!
+    Per-stage prediction of the target's own motion over the horizon, e.g. vpTargetMotionEstimator's
+    predictTargetMotion(N, dt): an (N+1) x 6 matrix whose row k = 0..N is \f$ [d_k, v_{T,k}] \f$, with \f$ d_k \f$
+    the target displacement from now at \f$ t = k\,\Delta t \f$ (world, m) and \f$ v_{T,k} \f$ its velocity
+    (world, m/s). The model then integrates \f$ \rho_{k+1} = \rho_k + (d_{k+1} - d_k) - \int v_W \f$ (exact for any
+    target motion), and the velocity objective and the TTC constraint of stage k use \f$ v_{T,k} \f$. Kept until
+    replaced (the caller re-predicts each control period: it is not shifted), by setTargetVelocity() or
+    resetTargetVelocity(); a new horizon length drops it (back to \f$ v_{T,0} \f$ held constant). Throws
+    vpServoException (task unchanged) on a wrong size, non-finite values, \f$|d_k| > 10^6\f$ m or
+    \f$|v_{T,k}| > 10^3\f$ m/s.
+  */
+  void setTargetPrediction(const vpMatrix &D_T);
+  //! Back to the static-target assumption \f$ v_T = 0 \f$ (drops a per-stage prediction too).
   void resetTargetVelocity();
 
   /*!

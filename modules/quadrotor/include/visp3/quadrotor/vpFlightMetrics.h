@@ -4,6 +4,7 @@
 #ifndef VP_FLIGHT_METRICS_H
 #define VP_FLIGHT_METRICS_H
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,11 @@
   - settle_time_s: first \f$t_k\f$ from which \f$|r_j - r^*| < 0.1\f$ m and \f$|v_W - v_T| < 0.2\f$ m/s hold for
     every \f$j \ge k\f$ (negative, written null, if never);
   - min_range_m; nan_commands: steps with a non-finite command; solve_ms_median, solve_ms_p99 (nearest-rank
-    percentile of the per-step controller wall time).
+    percentile of the per-step controller wall time);
+  - tracking, over the second half of the flight (steps with \f$t_k \ge t_{end}/2\f$): range_error_mean_m and
+    range_error_max_m, the mean and maximum of \f$|r_k - r^*|\f$; image_error_rms_px, the RMS distance of the true
+    target pixel from the desired pixel \f$(u^*, v^*)\f$ (the image centre unless given) over the steps of that half
+    whose target is in front of the camera (null if none is; visible_fraction tells how many were not).
 
   \code
   vpFlightMetrics m = vpFlightMetrics::compute(log, 2.0, 752, 480, 557, 336);
@@ -38,10 +43,12 @@ public:
     \param rStar : desired range [m].
     \param width, height : image size [px].
     \param boundW, boundH : image bound size [px], centred in the image.
+    \param desiredU, desiredV : desired target pixel of image_error_rms_px [px]; NaN (default) means the image centre.
     \exception vpException::badValue on an empty log or non-positive sizes.
   */
   static vpFlightMetrics compute(const std::vector<vpFlightRecord> &log, double rStar, double width, double height,
-                                 double boundW, double boundH);
+                                 double boundW, double boundH, double desiredU = std::nan(""),
+                                 double desiredV = std::nan(""));
 
   //! The keys of DESIGN.md section 7 as a JSON object body ("key": value pairs, comma separated, no braces).
   std::string toJsonFields(const std::string &indent = "  ") const;
@@ -60,6 +67,9 @@ public:
   int nanCommands = 0;          //!< nan_commands.
   double solveMsMedian = 0.0;   //!< solve_ms_median.
   double solveMsP99 = 0.0;      //!< solve_ms_p99.
+  double rangeErrorMean = 0.0;  //!< range_error_mean_m (second half).
+  double rangeErrorMax = 0.0;   //!< range_error_max_m (second half).
+  double imageErrorRms = 0.0;   //!< image_error_rms_px (second half), NaN (null in JSON) if never in front.
 };
 
 #endif

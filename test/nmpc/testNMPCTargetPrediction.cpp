@@ -1,0 +1,274 @@
+// Per-stage target prediction of vpServoNMPC (setTargetPrediction) against independent truths: superposition of the
+// relative-position kinematics, the constant-velocity special case, the multiple-shooting warm start, and the closed
+// loop against a truth plant whose target accelerates.
+#include "nmpcClosedLoop.h"
+#include "vpNMPCModel.h"
+#include "vpNMPCOcp.h"
+
+#include <gtest/gtest.h>
+#include <visp3/vs/vpServoException.h>
+
+#include <cmath>
+#include <iostream>
+
+using namespace vpNMPCInternal;
+
+namespace {
+// A target on a circle of radius a (angular rate w) seen from the start: displacement and velocity at time t.
+Vec3 circleDisplacement(double t, double a, double w) { return Vec3(a * std::sin(w * t), a * (1 - std::cos(w * t)), 0); }
+Vec3 circleVelocity(double t, double a, double w) { return Vec3(a * w * std::cos(w * t), a * w * std::sin(w * t), 0); }
+
+vpMatrix circlePrediction(unsigned int N, double dt, double t0, double a, double w)
+{
+  vpMatrix D(N + 1, 6);
+  const Vec3 d0 = circleDisplacement(t0, a, w);
+  for (unsigned int k = 0; k <= N; ++k) {
+    const Vec3 d = circleDisplacement(t0 + k * dt, a, w) - d0, v = circleVelocity(t0 + k * dt, a, w);
+    for (unsigned int j = 0; j < 3; ++j) {
+      D[k][j] = d[static_cast<int>(j)];
+      D[k][3 + j] = v[static_cast<int>(j)];
+    }
+  }
+  return D;
+}
+
+vpMatrix constantPrediction(unsigned int N, double dt, const vpColVector &v)
+{
+  vpMatrix D(N + 1, 6);
+  for (unsigned int k = 0; k <= N; ++k)
+    for (unsigned int j = 0; j < 3; ++j) {
+      D[k][j] = k * dt * v[j];
+      D[k][3 + j] = v[j];
+    }
+  return D;
+}
+
+OcpSettings someSettings(int N, bool multiple)
+{
+  OcpSettings s;
+  s.N = N;
+  s.pRef.assign(static_cast<size_t>(N), Vec3(2.1, 0, 0));
+  s.multipleShooting = multiple;
+  return s;
+}
+
+State someState()
+{
+  State x;
+  x.v = Vec3(2.0, 0.3, -0.1);
+  x.R = expSO3(Vec3(0.05, -0.2, 0.1));
+  x.rho = Vec3(6.0, 0.5, 0.2);
+  return x;
+}
+
+std::vector<double> someControls(int N)
+{
+  std::vector<double> U(static_cast<size_t>(4 * N));
+  for (int k = 0; k < N; ++k) {
+    U[static_cast<size_t>(4 * k)] = 9.81 + 0.3 * std::sin(0.3 * k);
+    U[static_cast<size_t>(4 * k + 1)] = 0.2 * std::cos(0.2 * k);
+    U[static_cast<size_t>(4 * k + 2)] = -0.3 + 0.05 * k;
+    U[static_cast<size_t>(4 * k + 3)] = 0.1;
+  }
+  return U;
+}
+} // namespace
+
+TEST(NMPCTargetPrediction, RolloutIsTheStaticRolloutPlusTheTargetDisplacement)
+{
+  // rho = p_T - p_B: the body trajectory does not depend on the target, so with any target motion the predicted
+  // relative position must be the static-target one shifted by the target's displacement, and v, R unchanged.
+  const int N = 20;
+  OcpSettings s = someSettings(N, false);
+  const double dt = s.model.dt;
+  std::vector<Vec3> D(static_cast<size_t>(N + 1));
+  for (int k = 0; k <= N; ++k)
+    D[static_cast<size_t>(k)] = circleDisplacement(k * dt, 1.5, 2.0) + Vec3(0, 0, 0.3 * k * dt * k * dt);
+  OcpSolver still, moving;
+  still.setup(s, Vec4::Constant(-100), Vec4::Constant(100), 1, 1.0);
+  for (int k = 0; k < N; ++k) {
+    s.targetStep.push_back(D[static_cast<size_t>(k + 1)] - D[static_cast<size_t>(k)]);
+    s.targetVel.push_back(Vec3::Zero()); // not used by the rollout
+  }
+  s.targetVel.push_back(Vec3::Zero());
+  moving.setup(s, Vec4::Constant(-100), Vec4::Constant(100), 1, 1.0);
+  const State x0 = someState();
+  const std::vector<double> U = someControls(N);
+  std::vector<State> a, b;
+  still.rollout(x0, U, a);
+  moving.rollout(x0, U, b);
+  for (int k = 0; k <= N; ++k) {
+    const size_t i = static_cast<size_t>(k);
+    EXPECT_LT((b[i].rho - (a[i].rho + D[i])).norm(), 1e-12) << "stage " << k;
+    EXPECT_LT((b[i].v - a[i].v).norm(), 1e-15);
+    EXPECT_LT((b[i].R - a[i].R).norm(), 1e-15);
+  }
+}
+
+TEST(NMPCTargetPrediction, ConstantPredictionFliesLikeAConstantVelocity)
+{
+  // A per-stage prediction of a constant velocity is the constant-velocity model: same commands, same plan.
+  vpServoNMPCConfig cfg = nmpcTestConfig();
+  vpServoNMPC a(cfg), b(cfg);
+  const vpColVector vT{1.5, -0.8, 0.2};
+  a.setTargetVelocity(vT);
+  b.setTargetPrediction(constantPrediction(cfg.horizon, cfg.dt, vT));
+  nmpcTestPlant plant;
+  plant.pT = vpColVector{8.0, 1.0, 1.0};
+  plant.vT = vT;
+  for (int i = 0; i < 30; ++i) {
+    vpFeatureSphereSO3 s;
+    s.buildFrom(plant.bearing(), plant.range());
+    const vpColVector ua = a.computeControlLaw(s, plant.v, plant.q());
+    const vpColVector ub = b.computeControlLaw(s, plant.v, plant.q());
+    for (unsigned j = 0; j < 4; ++j)
+      ASSERT_NEAR(ua[j], ub[j], 1e-6) << "step " << i << " input " << j;
+    plant.step(ua, cfg.dt);
+  }
+  const vpMatrix Pa = a.getPredictedRelativePositions(), Pb = b.getPredictedRelativePositions();
+  for (unsigned k = 0; k < Pa.getRows(); ++k)
+    for (unsigned j = 0; j < 3; ++j)
+      EXPECT_NEAR(Pa[k][j], Pb[k][j], 1e-6);
+}
+
+TEST(NMPCTargetPrediction, PlanMatchesTheTruthPlantUnderThePredictedTargetMotion)
+{
+  // Independent truth: the 1 kHz plant flying the planned inputs while its target follows the S path. With the
+  // target's true future motion as the prediction, the plan's relative positions must be where the plant puts them.
+  vpServoNMPC task(nmpcTestConfig());
+  const unsigned N = task.getConfig().horizon;
+  const double dt = task.getConfig().dt;
+  nmpcTestPlant plant;
+  plant.moving = true;
+  plant.pT = vpColVector{3.0, 0.0, 1.0};
+  plant.p = vpColVector{-0.1, 0.0, 1.0};
+  plant.step(vpColVector{9.81, 0, 0, 0}, 1.2); // target well into its turn (lateral acceleration)
+  nmpcTestPlant future = plant;
+  vpMatrix D(N + 1, 6);
+  for (unsigned k = 0; k <= N; ++k) {
+    for (unsigned j = 0; j < 3; ++j) {
+      D[k][j] = future.pT[j] - plant.pT[j];
+      D[k][3 + j] = future.vT[j];
+    }
+    future.step(vpColVector{9.81, 0, 0, 0}, dt);
+  }
+  task.setTargetPrediction(D);
+  vpFeatureSphereSO3 s;
+  s.buildFrom(plant.bearing(), plant.range());
+  task.computeControlLaw(s, plant.v, plant.q());
+  const vpMatrix P = task.getPredictedRelativePositions(), U = task.getPredictedInputs();
+  nmpcTestPlant truth = plant;
+  double worst = 0, moved = 0;
+  for (unsigned k = 0; k <= N; ++k) {
+    const vpColVector rho = truth.pT - truth.p;
+    for (unsigned j = 0; j < 3; ++j)
+      worst = std::max(worst, std::abs(P[k][j] - rho[j]));
+    moved = std::max(moved, std::abs(D[k][1]));
+    if (k < N)
+      truth.step(vpColVector{U[k][0], U[k][1], U[k][2], U[k][3]}, dt);
+  }
+  ASSERT_GT(moved, 1.0) << "the target must move laterally over the horizon for the test to mean anything";
+  EXPECT_LT(worst, 2e-3) << "largest plan-vs-truth relative-position error (m)";
+}
+
+TEST(NMPCTargetPrediction, WarmStatesFollowANewPrediction)
+{
+  // Multiple shooting keeps the solved states as the next warm start; a new target prediction moves them by the
+  // change of the target displacement, so the next solve's initial cost is that of the same controls rolled out
+  // under the new prediction (as if recomputed), not one inflated by continuity defects.
+  const int N = 20;
+  OcpSettings s = someSettings(N, true);
+  const double dt = s.model.dt;
+  auto predict = [&](double a, double w) {
+    s.targetStep.clear();
+    s.targetVel.clear();
+    for (int k = 0; k <= N; ++k) {
+      if (k < N)
+        s.targetStep.push_back(circleDisplacement((k + 1) * dt, a, w) - circleDisplacement(k * dt, a, w));
+      s.targetVel.push_back(circleVelocity(k * dt, a, w));
+    }
+  };
+  const Vec4 lo(2, -6, -6, -2), hi(20, 6, 6, 2);
+  predict(1.0, 1.0);
+  OcpSolver solver;
+  solver.setup(s, lo, hi, 100, 10.0);
+  solver.setControls(Vec4(9.81, 0, 0, 0));
+  const State x0 = someState();
+  ASSERT_TRUE(solver.solve(x0).usable);
+  const std::vector<double> U = solver.controls();
+  predict(2.0, -1.5);
+  solver.setup(s, lo, hi, 1, 10.0);
+  const double rolledOut = solver.cost(x0, U);
+  const SolveReport rep = solver.solve(x0);
+  EXPECT_NEAR(rep.initialCost, rolledOut, 0.05 * rolledOut + 10.0);
+}
+
+TEST(NMPCTargetPrediction, BadPredictionThrowsAndLeavesTheTaskUnchanged)
+{
+  vpServoNMPCConfig cfg = nmpcTestConfig();
+  vpServoNMPC task(cfg), ref(cfg);
+  const vpMatrix good = circlePrediction(cfg.horizon, cfg.dt, 0, 1, 1);
+  task.setTargetPrediction(good);
+  ref.setTargetPrediction(good);
+  vpMatrix wrongRows(cfg.horizon, 6), wrongCols(cfg.horizon + 1, 3), nan = good, huge = good, fast = good;
+  nan[3][1] = std::nan("");
+  huge[2][0] = 2e6;
+  fast[5][4] = 2e3;
+  for (const vpMatrix *bad : {&wrongRows, &wrongCols, &nan, &huge, &fast})
+    EXPECT_THROW(task.setTargetPrediction(*bad), vpServoException);
+  nmpcTestPlant plant;
+  plant.pT = vpColVector{6.0, 0.5, 1.0};
+  vpFeatureSphereSO3 s;
+  s.buildFrom(plant.bearing(), plant.range());
+  const vpColVector u = task.computeControlLaw(s, plant.v, plant.q()), uRef = ref.computeControlLaw(s, plant.v, plant.q());
+  for (unsigned j = 0; j < 4; ++j)
+    EXPECT_DOUBLE_EQ(u[j], uRef[j]);
+}
+
+TEST(NMPCTargetPrediction, PredictionOfAnAcceleratingTargetTracksCloser)
+{
+  // Truth plant, S-path target (lateral acceleration up to ~7 m/s^2): feeding the horizon the target's true future
+  // motion must track the standoff better than holding its true current velocity constant over the horizon.
+  auto fly = [](bool perStage) {
+    vpServoNMPC task(nmpcTestConfig());
+    nmpcTestPlant plant;
+    plant.moving = true;
+    plant.pT = vpColVector{3.0, 0.0, 1.0};
+    const double rStar = 3.0, dt = task.getConfig().dt;
+    const unsigned N = task.getConfig().horizon;
+    plant.p = vpColVector{3.0 - rStar - task.getConfig().p_BC[0], 0.0, 1.0};
+    task.setDesiredRelativePosition(vpColVector{rStar + task.getConfig().p_BC[0], 0.0, 0.0});
+    const int steps = 300;
+    double err = 0;
+    int n = 0;
+    for (int i = 0; i < steps; ++i) {
+      if (perStage) {
+        nmpcTestPlant future = plant; // the target motion does not depend on the vehicle: step a copy
+        vpMatrix D(N + 1, 6);
+        for (unsigned k = 0; k <= N; ++k) {
+          for (unsigned j = 0; j < 3; ++j) {
+            D[k][j] = future.pT[j] - plant.pT[j];
+            D[k][3 + j] = future.vT[j];
+          }
+          future.step(vpColVector{9.81, 0, 0, 0}, dt);
+        }
+        task.setTargetPrediction(D);
+      } else {
+        task.setTargetVelocity(plant.vT);
+      }
+      vpFeatureSphereSO3 s;
+      s.buildFrom(plant.bearing(), plant.range());
+      const vpColVector u = task.computeControlLaw(s, plant.v, plant.q());
+      plant.step(u, dt);
+      if (i >= steps / 2) {
+        err += std::abs(plant.range() - rStar);
+        ++n;
+      }
+    }
+    return err / n;
+  };
+  const double constant = fly(false), perStage = fly(true);
+  std::cout << "S path, mean |r - r*| over the second half: constant velocity " << constant << " m, per-stage "
+            << perStage << " m" << std::endl;
+  EXPECT_LT(perStage, 0.7 * constant);
+}
