@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpProgramArgs.h>
 #include <visp3/core/vpConfig.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
@@ -116,17 +117,17 @@ bool parse(int argc, char **argv, Options &o)
     } else if (a == "--out") {
       o.out = next("--out");
     } else if (a == "--rotation") {
-      o.rotationDeg = std::stod(next("--rotation"));
+      o.rotationDeg = vpParseNumber(a, next("--rotation"), -3600.0, 3600.0);
     } else if (a == "--depth") {
-      o.depth = std::stod(next("--depth"));
+      o.depth = vpParseNumber(a, next("--depth"), 1e-3, 1e3);
     } else if (a == "--lambda") {
-      o.lambda = std::stod(next("--lambda"));
+      o.lambda = vpParseNumber(a, next("--lambda"), 1e-6, 1e3);
     } else if (a == "--dt") {
-      o.dt = std::stod(next("--dt"));
+      o.dt = vpParseNumber(a, next("--dt"), 1e-6, 10.0);
     } else if (a == "--tol") {
-      o.tol = std::stod(next("--tol"));
+      o.tol = vpParseNumber(a, next("--tol"), 1e-15, 1e3);
     } else if (a == "--max-iter") {
-      o.maxIter = std::stoi(next("--max-iter"));
+      o.maxIter = static_cast<int>(vpParseInteger(a, next("--max-iter"), 1, 100000000));
     } else if (a == "--display") {
       o.display = true;
     } else {
@@ -358,9 +359,9 @@ int main(int argc, char **argv)
     std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv, image_trajectories_visp.png" << std::endl;
     return EXIT_SUCCESS;
   } catch (const vpException &e) {
-    std::cerr << "ViSP exception: " << e.getStringMessage() << std::endl;
+    std::cerr << "error: " << e.getStringMessage() << std::endl;
   } catch (const std::exception &e) {
-    std::cerr << "Error: " << e.what() << std::endl;
+    std::cerr << "error: " << e.what() << std::endl;
   }
   return EXIT_FAILURE;
 }

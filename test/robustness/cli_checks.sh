@@ -101,6 +101,60 @@ case "$CASE" in
       expect_error "$(basename "$p") tag_size 1e-300" 1 "tag.size 1e-300" -- "$p" --input tinytag --out o2
     done
     ;;
+  silent-garbage)
+    # Values that used to run to a wrong result with exit 0: refused with a message naming them.
+    R=("$RUNNER" --scenario stationary --controller ibvs --no-plots)
+    expect_error "runner dt=1e-9" 2 "'duration'.*'dt'.*steps" -- "${R[@]}" --set duration=3 --set dt=1e-9 --out a
+    expect_error "runner duration=2 dt=1e-9" 2 "steps" -- "${R[@]}" --set duration=2 --set dt=1e-9 --out a
+    expect_error "runner target_x=1e308" 2 "target_x" -- "${R[@]}" --set target_x=1e308 --out a
+    expect_error "runner pixel_noise=1e308" 2 "pixel_noise" -- "${R[@]}" --set pixel_noise=1e308 --out a
+    [ -e a ] && fail "runner created its output folder for a refused parameter"
+    I=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
+    expect_error "feature --u0 1e308" 1 "u0 = 1e\\+308" -- "$FEATURE" --image "$I" --tag-size 0.05 --fx 615 --fy 615 \
+      --u0 1e308 --v0 243
+    expect_error "servoSimu --rotation 30deg" 1 "--rotation.*30deg" -- "$SERVO" --rotation 30deg --out s
+    expect_error "servoSimu --max-iter 5.9xyz" 1 "--max-iter.*5.9xyz" -- "$SERVO" --max-iter 5.9xyz --out s
+    expect_error "recorder --duration 0" 1 "--duration" -- "$RECORDER" --scenario gate --out rec --duration 0
+    expect_error "recorder --duration -1" 1 "--duration" -- "$RECORDER" --scenario gate --out rec --duration -1
+    expect_error "recorder --seed -1" 1 "--seed.*-1" -- "$RECORDER" --scenario gate --out rec --seed -1
+    expect_error "recorder --background missing" 1 "missing.png" -- "$RECORDER" --scenario gate --out rec \
+      --background "$WORK/missing.png"
+    [ -e rec ] && fail "recorder created its output folder for a refused option"
+    copy_seq seq 3
+    for h in 0 -1 1e12 2.5; do
+      expect_error "nmpc --horizon $h" 1 "--horizon.*$h" -- "$NMPCREC" --input seq --out o --horizon "$h"
+    done
+    for p in "$NMPCREC" "$IBVSREC"; do
+      n=$(basename "$p")
+      for m in -3 1e20 0; do
+        expect_error "$n --max-frames $m" 1 "--max-frames.*$m" -- "$p" --input seq --out o --max-frames "$m"
+      done
+      # edit_seq NAME COMMAND: a copy of seq changed by COMMAND (run inside the copy); the program must refuse it.
+      edit_seq() {
+        rm -rf "bad-$1"; cp -r seq "bad-$1"; (cd "bad-$1" && eval "$2")
+        expect_error "$n: $1" 1 "$3" -- "$p" --input "bad-$1" --out "o-$1"
+      }
+      edit_seq tag-id 'sed -i "s/\"tag_id\": 0/\"tag_id\": 1e20/" sequence.json' "tag_id"
+      edit_seq r-star-0 'sed -i "s/\"r_star\": 2/\"r_star\": 0/" sequence.json' "r_star"
+      edit_seq r-star-neg 'sed -i "s/\"r_star\": 2/\"r_star\": -2/" sequence.json' "r_star"
+      edit_seq px-neg 'sed -i "s#<px>188</px>#<px>-188</px>#" camera.xml' "px = -188"
+      edit_seq no-v_z "cut -d, -f5 --complement states.csv > s && mv s states.csv" "missing column v_z"
+      edit_seq extra-col "sed -i 's/^\\([^,]*,[^,]*,[^,]*\\),/\\1,extra,/' states.csv" "not a number|column"
+      edit_seq dup-col "sed -i '1s/true_u/v_x/' states.csv" "appears twice|missing column true_u"
+      edit_seq short-row "sed -i '3s/,[^,]*\$//' states.csv" "line 3: 25 cells"
+      edit_seq fewer-rows "sed -i '\$d' states.csv" "2 rows but sequence.json says .frames.: 3"
+      edit_seq swapped "awk 'NR == 2 {a = \$0; next} NR == 3 {print; print a; next} {print}' states.csv > s && mv s states.csv" "frame 1 where frame 0"
+      edit_seq dup-header "sed -i '3i $(head -1 seq/states.csv)' states.csv" "line 3: column 1 is .frame., not a number"
+      # Columns are found by name: moving v_x last or inserting a column changes nothing.
+      expect_ok "$n: original" -- "$p" --input seq --out o-orig
+      rm -rf moved; cp -r seq moved
+      awk -F, -v OFS=, '{t = $3; for (i = 3; i < NF; ++i) $i = $(i + 1); $NF = t; print}' seq/states.csv |
+        awk -F, -v OFS=, '{$2 = $2 "," (NR == 1 ? "note" : 0); print}' > moved/states.csv
+      expect_ok "$n: v_x last, column inserted" -- "$p" --input moved --out o-moved
+      [ "$(cut -d, -f1-10 o-orig/commands.csv)" = "$(cut -d, -f1-10 o-moved/commands.csv)" ] ||
+        fail "$n: reordered states.csv columns change the commands"
+    done
+    ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;
 esac

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpProgramArgs.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImageConvert.h>
 #include <visp3/core/vpImageDraw.h>
@@ -34,7 +35,7 @@ namespace apriltag_recorded {
 struct Options
 {
   std::string input, out;
-  int maxFrames = -1;
+  int maxFrames = -1; // all frames
   bool display = false;
   int saveFrames = 4; // annotated frames written headless, evenly spaced
 };
@@ -71,7 +72,7 @@ template <typename Extra> bool parse(int argc, char **argv, Options &o, void (*u
     else if (a == "--out")
       o.out = val;
     else if (a == "--max-frames")
-      o.maxFrames = static_cast<int>(parseNumber(a, val));
+      o.maxFrames = static_cast<int>(vpParseInteger(a, val, 1, 10000000));
     else if (a == "--save-frames")
       o.saveFrames = static_cast<int>(parseNumber(a, val));
     else if (!extra(a, val))

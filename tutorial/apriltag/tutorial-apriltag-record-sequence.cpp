@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpProgramArgs.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/core/vpXmlParserCamera.h>
@@ -53,7 +54,7 @@ void usage(const char *name)
          "\n"
          "Options:\n"
          "  --controller NAME   ibvs (default) or nmpc (vpServoNMPC with the scenario's camera and r*)\n"
-         "  --duration S        seconds to record (default: the scenario's)\n"
+         "  --duration S        seconds to record, > 0 (default: the scenario's)\n"
          "  --scale K           render at 1/K of the scenario's resolution with the intrinsics scaled to match\n"
          "                      (default 2: 376x240, fx = 188)\n"
          "  --tag-size S        black border of the tag, m (default 1.0); the white target is 1.5 S\n"
@@ -61,7 +62,7 @@ void usage(const char *name)
          "                      \"generated\" forces the generated pattern, which compresses better)\n"
          "  --noise SIGMA       Gaussian pixel noise, grey levels (default 0)\n"
          "  --blur SIGMA        Gaussian blur, pixels (default 0)\n"
-         "  --seed N            seed of the image noise (default 1)\n"
+         "  --seed N            seed of the image noise, an integer in [0, 4294967295] (default 1)\n"
          "  --set NAME=VALUE    override a scenario parameter (repeatable; see vpQuadrotorScenario)\n"
          "  -h, --help          this help\n";
 }
@@ -78,16 +79,6 @@ void writePng(const vpImage<unsigned char> &I, const std::string &path)
 #else
   vpImageIo::write(I, path);
 #endif
-}
-
-double parseNumber(const std::string &opt, const std::string &value)
-{
-  char *end = nullptr;
-  const double x = std::strtod(value.c_str(), &end);
-  if (end == value.c_str() || *end != '\0' || !std::isfinite(x))
-    throw vpException(vpException::badValue, "option %s expects a finite number, got \"%s\"", opt.c_str(),
-                      value.c_str());
-  return x;
 }
 
 double median(std::vector<double> v)
@@ -133,20 +124,22 @@ int main(int argc, char **argv)
         controllerName = val;
       else if (a == "--background")
         background = val;
-      else if (a == "--duration")
-        duration = parseNumber(a, val);
-      else if (a == "--scale")
-        scale = static_cast<int>(parseNumber(a, val));
+      else if (a == "--duration") {
+        duration = vpParseNumber(a, val, 0.0, 3600.0);
+        if (!(duration > 0.0))
+          throw vpException(vpException::badValue, "option --duration must be > 0 s, got \"%s\"", val.c_str());
+      } else if (a == "--scale")
+        scale = static_cast<int>(vpParseInteger(a, val, 1, 8));
       else if (a == "--tag-size")
-        tagSize = parseNumber(a, val);
+        tagSize = vpParseNumber(a, val, 1e-4, 1e4);
       else if (a == "--quad-decimate")
-        decimate = parseNumber(a, val);
+        decimate = vpParseNumber(a, val, 1.0, 100.0);
       else if (a == "--noise")
-        noise = parseNumber(a, val);
+        noise = vpParseNumber(a, val, 0.0, 1e3);
       else if (a == "--blur")
-        blur = parseNumber(a, val);
+        blur = vpParseNumber(a, val, 0.0, 1e3);
       else if (a == "--seed")
-        seed = static_cast<unsigned int>(parseNumber(a, val));
+        seed = static_cast<unsigned int>(vpParseInteger(a, val, 0, 4294967295LL));
       else if (a == "--set") {
         const size_t eq = val.find('=');
         if (eq == std::string::npos)
@@ -193,6 +186,19 @@ int main(int argc, char **argv)
     if (!(decimate >= 1.0))
       throw vpException(vpException::badValue, "--quad-decimate must be >= 1");
     meas.getDetector().getDetector().setAprilTagQuadDecimate(static_cast<float>(decimate));
+    if (!background.empty() && background != "generated") {
+      // An explicit file must be an image: the renderer's silent fallback to the generated pattern is for the
+      // default (ViSP's Klimt image may not be installed), not for a mistyped path.
+      vpImage<unsigned char> B;
+      try {
+        vpImageIo::read(B, background);
+      } catch (const vpException &e) {
+        throw vpException(vpException::ioError, "--background \"%s\": cannot read the image (%s)", background.c_str(),
+                          e.getStringMessage().c_str());
+      }
+      if (B.getSize() == 0)
+        throw vpException(vpException::ioError, "--background \"%s\": empty image", background.c_str());
+    }
     if (!background.empty())
       meas.getRenderer().setBackground(background == "generated" ? "/nonexistent/use-generated" : background, 30.0,
                                        3.0);

@@ -34,7 +34,7 @@ void usage(const char *name)
                "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.\n"
                "\n"
                "  --lambda L        vpServo gain (default 0.5)\n"
-               "  --max-frames N    stop after N frames\n"
+               "  --max-frames N    stop after N frames (an integer >= 1)\n"
                "  --save-frames N   annotated frames to write (default 4)\n"
                "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
 }
@@ -81,7 +81,8 @@ int main(int argc, char **argv)
     std::vector<double> detectMs;
     for (int k = 0; k < nFrames; ++k) {
       const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
-      const std::string frameProblem = readFrame(seq, static_cast<unsigned int>(k), I);
+      const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
+                                               : "bad_state (non-finite or non-unit vehicle state in states.csv)";
       const bool frameOk = frameProblem.empty();
       if (!frameOk) {
         reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);

@@ -34,8 +34,8 @@ void usage(const char *name)
                "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
                "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.\n"
                "\n"
-               "  --horizon N       NMPC horizon (default: vpServoNMPCConfig's, 20)\n"
-               "  --max-frames N    stop after N frames\n"
+               "  --horizon N       NMPC horizon, an integer in [1, 500] (default: vpServoNMPCConfig's, 20)\n"
+               "  --max-frames N    stop after N frames (an integer >= 1)\n"
                "  --save-frames N   annotated frames to write (default 4)\n"
                "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
 }
@@ -50,7 +50,7 @@ int main(int argc, char **argv)
     if (!parse(argc, argv, o, usage, [&](const std::string &a, const std::string &v) {
           if (a != "--horizon")
             return false;
-          horizon = static_cast<int>(parseNumber(a, v));
+          horizon = static_cast<int>(vpParseInteger(a, v, 1, 500));
           return true;
         }))
       return EXIT_SUCCESS;
@@ -90,7 +90,8 @@ int main(int argc, char **argv)
     std::vector<double> detectMs, solveMs;
     for (int k = 0; k < nFrames; ++k) {
       const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
-      const std::string frameProblem = readFrame(seq, static_cast<unsigned int>(k), I);
+      const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
+                                               : "bad_state (non-finite or non-unit vehicle state in states.csv)";
       const bool frameOk = frameProblem.empty();
       if (!frameOk) {
         reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
@@ -103,24 +104,30 @@ int main(int argc, char **argv)
       if (frameOk)
         detectMs.push_back(detectTime);
       const auto t0 = std::chrono::steady_clock::now();
-      vpColVector u;
+      vpColVector u(4, NAN);
       if (found) {
         ++detections;
         detector.buildFeature(d, s);
         u = task.computeControlLaw(s, x.v_W, x.q_WB);
-      } else {
+      } else if (x.valid) {
         u = task.computeControlLaw(x.v_W, x.q_WB);
+      } // else no vehicle state: no command for this frame (frame_status bad_state)
+      const double solveTime =
+          x.valid ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : NAN;
+      if (x.valid) {
+        solveMs.push_back(solveTime);
+        if (u.size() != 4 || !allFinite(u))
+          ++nanCommands;
       }
-      solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      if (u.size() != 4 || !allFinite(u))
-        ++nanCommands;
       ++frames;
-      const vpServoNMPCSummary &sum = task.getLastSolveSummary();
+      vpServoNMPCSummary sum = task.getLastSolveSummary();
+      if (!x.valid)
+        sum = vpServoNMPCSummary();
       csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
           << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN);
       for (unsigned int i = 0; i < 4; ++i)
         csv << "," << num(i < u.size() ? u[i] : NAN);
-      csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveMs.back()) << ","
+      csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveTime) << ","
           << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
 
       const bool save = frameOk && !o.display && isSavedFrame(k, nFrames, o.saveFrames);

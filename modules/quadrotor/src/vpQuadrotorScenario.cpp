@@ -282,6 +282,25 @@ void vpQuadrotorScenario::validate() const
     throw vpException(vpException::badValue, "bad value for parameter 'bound_h' (larger than image_h)");
   if (m_name == "gate" && get("target_amplitude") <= 0.0)
     throw vpException(vpException::badValue, "bad value for parameter 'target_amplitude'");
+  // Parameters without a finite table bound: beyond 1e6 the products of the simulation (positions, pixels,
+  // ranges) overflow to inf and the run would log garbage as valid measurements.
+  const double maxMagnitude = 1e6;
+  for (const NumSpec &s : kNum) {
+    if (std::isfinite(s.lo) && std::isfinite(s.hi))
+      continue;
+    const double x = get(s.name);
+    if (std::isnan(x))
+      continue; // not set: derived from other parameters (set() refuses non-finite values)
+    if (!(std::fabs(x) <= maxMagnitude))
+      throw vpException(vpException::badValue, "bad value %g for parameter '%s' (|value| must be <= %g)", x, s.name,
+                        maxMagnitude);
+  }
+  // The step count is an int and the log holds every step: bound it before it overflows or exhausts memory.
+  const double maxSteps = 1e7, steps = std::round(get("duration") / get("dt"));
+  if (!(steps >= 1.0 && steps <= maxSteps))
+    throw vpException(vpException::badValue,
+                      "bad values for parameters 'duration' (%g) and 'dt' (%g): %g steps (allowed 1 to %g)",
+                      get("duration"), get("dt"), steps, maxSteps);
 }
 
 vpCameraParameters vpQuadrotorScenario::cameraParameters() const

@@ -42,15 +42,15 @@ vpSimulatedCamera::vpSimulatedCamera(const vpCameraParameters &cam, unsigned int
 
 void vpSimulatedCamera::setPixelNoise(double sigmaPx)
 {
-  if (!std::isfinite(sigmaPx) || sigmaPx < 0.0)
-    throw vpException(vpException::badValue, "vpSimulatedCamera: pixel_noise must be >= 0");
+  if (!std::isfinite(sigmaPx) || sigmaPx < 0.0 || sigmaPx > 1e6)
+    throw vpException(vpException::badValue, "vpSimulatedCamera: pixel_noise %g must be in [0, 1e6] px", sigmaPx);
   m_pixelNoise = sigmaPx;
 }
 
 void vpSimulatedCamera::setRangeNoise(double sigmaRel)
 {
-  if (!std::isfinite(sigmaRel) || sigmaRel < 0.0)
-    throw vpException(vpException::badValue, "vpSimulatedCamera: range_noise must be >= 0");
+  if (!std::isfinite(sigmaRel) || sigmaRel < 0.0 || sigmaRel > 1e3)
+    throw vpException(vpException::badValue, "vpSimulatedCamera: range_noise %g must be in [0, 1e3]", sigmaRel);
   m_rangeNoise = sigmaRel;
 }
 
@@ -103,6 +103,10 @@ vpCameraMeasurement vpSimulatedCamera::project(const vpHomogeneousMatrix &wMb, c
     m.v = ip.get_v();
     m.inImage = m.u >= 0.0 && m.u <= m_width && m.v >= 0.0 && m.v <= m_height;
   }
+  // A point so far away that its range or pixel overflows is not a measurement.
+  if (!std::isfinite(m.range) || !std::isfinite(m.u) || !std::isfinite(m.v)) {
+    m.inFront = m.inImage = false;
+  }
   m.valid = m.inImage;
   m.stepIndex = m_step;
   return m;
@@ -130,6 +134,9 @@ vpCameraMeasurement vpSimulatedCamera::measure(const vpHomogeneousMatrix &wMb, c
     m.bearing[0] = x / nrm;
     m.bearing[1] = y / nrm;
     m.bearing[2] = 1.0 / nrm;
+    // Noise that overflows the pixel or the range leaves no usable measurement.
+    if (!std::isfinite(m.u) || !std::isfinite(m.v) || !std::isfinite(m.range) || !std::isfinite(nrm))
+      m.inImage = false;
   }
 
   // Dropout bursts: start probability chosen so that the long-run dropped fraction is m_dropoutFraction.

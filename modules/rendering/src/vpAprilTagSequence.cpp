@@ -15,6 +15,7 @@
 #include <visp3/core/vpIoTools.h>
 #include <visp3/core/vpXmlParserCamera.h>
 
+#include <visp3/rendering/vpAprilTagFeatureDetector.h>
 #include <visp3/rendering/vpAprilTagTexture.h>
 
 namespace {
@@ -25,6 +26,7 @@ class FlatJson
 public:
   explicit FlatJson(const std::string &text) : m_text(text) {}
 
+  bool has(const std::string &key) const { return m_text.find("\"" + key + "\"") != std::string::npos; }
   size_t valuePos(const std::string &key) const
   {
     const size_t k = m_text.find("\"" + key + "\"");
@@ -84,29 +86,92 @@ std::string readFile(const std::string &path)
 }
 } // namespace
 
+namespace {
+// Number of codes of a family (ids 0 .. n - 1).
+int familyCodes(vpDetectorAprilTag::vpAprilTagFamily family)
+{
+  switch (family) {
+  case vpDetectorAprilTag::TAG_36h11:
+    return 587;
+  case vpDetectorAprilTag::TAG_25h9:
+    return 35;
+  case vpDetectorAprilTag::TAG_16h5:
+    return 30;
+  default:
+    return 0;
+  }
+}
+
+double integerIn(const FlatJson &js, const char *key, double lo, double hi)
+{
+  const double x = js.number(key);
+  if (x != std::floor(x) || x < lo || x > hi)
+    throw vpException(vpException::ioError, "sequence.json: \"%s\" = %g must be an integer in [%g, %g]", key, x, lo,
+                      hi);
+  return x;
+}
+
+// One states.csv cell: a number ("nan" and "inf" included, the recorder writes "nan" for undefined truth values).
+bool parseCell(const std::string &cell, double &x)
+{
+  const char *begin = cell.c_str();
+  char *end = nullptr;
+  x = std::strtod(begin, &end);
+  if (end == begin)
+    return false;
+  while (*end == ' ' || *end == '\r')
+    ++end;
+  return *end == '\0';
+}
+
+bool finite(const vpColVector &v)
+{
+  for (unsigned int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      return false;
+  return true;
+}
+} // namespace
+
 vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_bound(4, 0.0)
 {
   const FlatJson js(readFile(vpIoTools::createFilePath(dir, "sequence.json")));
-  m_width = static_cast<unsigned int>(js.number("image_width"));
-  m_height = static_cast<unsigned int>(js.number("image_height"));
-  m_tagSize = js.number("tag_size");
-  m_tagId = static_cast<int>(js.number("tag_id"));
+  m_width = static_cast<unsigned int>(integerIn(js, "image_width", 1, vpAprilTagFeatureDetector::maxImageSide));
+  m_height = static_cast<unsigned int>(integerIn(js, "image_height", 1, vpAprilTagFeatureDetector::maxImageSide));
+  vpAprilTagFeatureDetector::checkImageSize(m_width, m_height, "sequence.json: image_width x image_height");
   m_family = vpAprilTagTexture::familyFromString(js.string("tag_family"));
+  m_tagSize = js.number("tag_size");
+  if (!(m_tagSize >= vpAprilTagFeatureDetector::minTagSize && m_tagSize <= vpAprilTagFeatureDetector::maxTagSize))
+    throw vpException(vpException::ioError, "sequence.json: tag_size %g m is not in [%g, %g] m", m_tagSize,
+                      vpAprilTagFeatureDetector::minTagSize, vpAprilTagFeatureDetector::maxTagSize);
+  m_tagId = static_cast<int>(integerIn(js, "tag_id", 0, familyCodes(m_family) - 1));
   m_dt = js.number("dt");
+  if (!(m_dt > 0.0 && m_dt <= 10.0))
+    throw vpException(vpException::ioError, "sequence.json: dt = %g s must be in (0, 10]", m_dt);
   m_rStar = js.number("r_star");
+  if (!(m_rStar > 0.0 && m_rStar <= 1e4))
+    throw vpException(vpException::ioError, "sequence.json: r_star = %g m must be in (0, 1e4]", m_rStar);
   const std::vector<double> b = js.array("bMc");
   if (b.size() != 16)
     throw vpException(vpException::ioError, "sequence.json: bMc must have 16 numbers");
   for (unsigned int i = 0; i < 4; ++i)
     for (unsigned int j = 0; j < 4; ++j)
       m_bMc[i][j] = b[4 * i + j];
+  bool bMcOk = true;
+  for (double x : b)
+    bMcOk = bMcOk && std::isfinite(x) && std::fabs(x) <= 1e3;
+  if (!bMcOk || !m_bMc.isAnHomogeneousMatrix(1e-4))
+    throw vpException(vpException::ioError, "sequence.json: bMc is not a finite homogeneous transformation");
   const std::vector<double> bound = js.array("image_bound");
   if (bound.size() != 4)
     throw vpException(vpException::ioError, "sequence.json: image_bound must have 4 numbers");
   for (unsigned int i = 0; i < 4; ++i)
     m_bound[i] = bound[i];
-  if (!(m_tagSize > 0.0) || !(m_dt > 0.0) || m_width == 0 || m_height == 0)
-    throw vpException(vpException::ioError, "sequence.json: invalid tag size, dt or image size");
+  if (!(bound[0] >= 0.0 && bound[0] < bound[1] && bound[1] <= m_width && bound[2] >= 0.0 && bound[2] < bound[3] &&
+        bound[3] <= m_height))
+    throw vpException(vpException::ioError,
+                      "sequence.json: image_bound [%g, %g, %g, %g] must be increasing pairs inside the %ux%u image",
+                      bound[0], bound[1], bound[2], bound[3], m_width, m_height);
 
   const std::string xmlPath = vpIoTools::createFilePath(dir, "camera.xml");
   if (!vpIoTools::checkFilename(xmlPath))
@@ -115,43 +180,89 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
   if (xml.parse(m_cam, xmlPath, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, m_width, m_height) !=
       vpXmlParserCamera::SEQUENCE_OK)
     throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u", xmlPath.c_str(), m_width, m_height);
+  vpAprilTagFeatureDetector::checkCamera(m_cam, xmlPath.c_str());
+  if (!(m_cam.get_u0() >= 0.0 && m_cam.get_u0() <= m_width && m_cam.get_v0() >= 0.0 && m_cam.get_v0() <= m_height))
+    throw vpException(vpException::ioError, "%s: principal point (%g, %g) is outside the %ux%u image", xmlPath.c_str(),
+                      m_cam.get_u0(), m_cam.get_v0(), m_width, m_height);
 
+  // states.csv: every column is found by its name, every row has exactly the header's cells, all of them numbers,
+  // and row k is frame k (a reordered, duplicated or missing row is an error, not a silent re-pairing).
   std::istringstream csv(readFile(vpIoTools::createFilePath(dir, "states.csv")));
   std::string line;
   std::getline(csv, line); // header
+  if (!line.empty() && line.back() == '\r')
+    line.pop_back();
   std::map<std::string, size_t> col;
+  size_t nCols = 0;
   {
     std::istringstream h(line);
     std::string name;
-    for (size_t i = 0; std::getline(h, name, ','); ++i)
-      col[name] = i;
+    for (; std::getline(h, name, ','); ++nCols)
+      if (!col.emplace(name, nCols).second)
+        throw vpException(vpException::ioError, "states.csv: column \"%s\" appears twice in the header", name.c_str());
   }
-  for (const char *c : {"time", "v_x", "q_x", "w_x", "true_u", "true_v", "true_range", "true_in_image"})
-    if (!col.count(c))
+  const char *needed[] = {"frame", "time", "v_x", "v_y", "v_z",    "q_x",    "q_y",        "q_z",
+                          "q_w",   "w_x",  "w_y", "w_z", "true_u", "true_v", "true_range", "true_in_image"};
+  std::map<std::string, size_t> at;
+  for (const char *c : needed) {
+    auto it = col.find(c);
+    if (it == col.end())
       throw vpException(vpException::ioError, "states.csv: missing column %s", c);
+    at[c] = it->second;
+  }
+  size_t lineNo = 1;
+  std::vector<double> v(nCols);
   while (std::getline(csv, line)) {
+    ++lineNo;
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
     if (line.empty())
       continue;
-    std::vector<double> v;
     std::istringstream r(line);
     std::string cell;
-    while (std::getline(r, cell, ','))
-      v.push_back(std::strtod(cell.c_str(), nullptr)); // "nan" parses as NaN
-    if (v.size() < col.size())
-      throw vpException(vpException::ioError, "states.csv: short row %zu", m_states.size() + 1);
+    size_t n = 0;
+    while (std::getline(r, cell, ',')) {
+      if (n < nCols && !parseCell(cell, v[n]))
+        throw vpException(vpException::ioError, "states.csv line %zu: column %zu is \"%s\", not a number", lineNo,
+                          n + 1, cell.c_str());
+      ++n;
+    }
+    if (!line.empty() && line.back() == ',')
+      ++n; // a trailing empty cell
+    if (n != nCols)
+      throw vpException(vpException::ioError, "states.csv line %zu: %zu cells, the header has %zu", lineNo, n, nCols);
+    const double frame = v[at["frame"]];
+    if (frame != static_cast<double>(m_states.size()))
+      throw vpException(vpException::ioError,
+                        "states.csv line %zu: frame %g where frame %zu is expected (rows must "
+                        "list frames 0, 1, 2, ... in order)",
+                        lineNo, frame, m_states.size());
     vpFrameState s;
-    s.time = v[col["time"]];
-    s.v_W = vpColVector({v[col["v_x"]], v[col["v_x"] + 1], v[col["v_x"] + 2]});
-    s.q_WB = vpQuaternionVector(v[col["q_x"]], v[col["q_x"] + 1], v[col["q_x"] + 2], v[col["q_x"] + 3]);
-    s.w_B = vpColVector({v[col["w_x"]], v[col["w_x"] + 1], v[col["w_x"] + 2]});
-    s.trueU = v[col["true_u"]];
-    s.trueV = v[col["true_v"]];
-    s.trueRange = v[col["true_range"]];
-    s.trueInImage = v[col["true_in_image"]] != 0.0;
+    s.time = v[at["time"]];
+    s.v_W = vpColVector({v[at["v_x"]], v[at["v_y"]], v[at["v_z"]]});
+    s.q_WB = vpQuaternionVector(v[at["q_x"]], v[at["q_y"]], v[at["q_z"]], v[at["q_w"]]);
+    s.w_B = vpColVector({v[at["w_x"]], v[at["w_y"]], v[at["w_z"]]});
+    s.trueU = v[at["true_u"]];
+    s.trueV = v[at["true_v"]];
+    s.trueRange = v[at["true_range"]];
+    s.trueInImage = v[at["true_in_image"]] != 0.0;
+    // A row whose vehicle state is unusable is kept (it is one bad frame, not a bad sequence) and marked.
+    const double qn = std::sqrt(s.q_WB.sumSquare());
+    s.valid = std::isfinite(s.time) && finite(s.v_W) && finite(s.w_B) && std::isfinite(qn) &&
+              std::fabs(qn - 1.0) < 1e-3 && s.v_W.frobeniusNorm() < 1e3 && s.w_B.frobeniusNorm() < 1e3;
+    if (!m_states.empty() && std::isfinite(s.time) && std::isfinite(m_states.back().time) &&
+        !(s.time > m_states.back().time))
+      throw vpException(vpException::ioError, "states.csv line %zu: time %g does not increase", lineNo, s.time);
     m_states.push_back(s);
   }
   if (m_states.empty())
     throw vpException(vpException::ioError, "states.csv in %s has no frame", dir.c_str());
+  if (js.has("frames")) {
+    const double frames = integerIn(js, "frames", 1, 1e9);
+    if (frames != static_cast<double>(m_states.size()))
+      throw vpException(vpException::ioError, "states.csv has %zu rows but sequence.json says \"frames\": %g",
+                        m_states.size(), frames);
+  }
 }
 
 std::string vpAprilTagSequence::getFramePattern() const

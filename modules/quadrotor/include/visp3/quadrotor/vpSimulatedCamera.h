@@ -55,9 +55,9 @@ public:
   vpSimulatedCamera(const vpCameraParameters &cam, unsigned int width, unsigned int height, const vpColVector &p_BC,
                     double tiltDeg);
 
-  //! Pixel noise standard deviation [px] (>= 0). \exception vpException::badValue if negative or non-finite.
+  //! Pixel noise standard deviation [px] in [0, 1e6]. \exception vpException::badValue if out of range or non-finite.
   void setPixelNoise(double sigmaPx);
-  //! Relative range noise standard deviation [-] (>= 0). \exception vpException::badValue if invalid.
+  //! Relative range noise standard deviation [-] in [0, 1e3]. \exception vpException::badValue if invalid.
   void setRangeNoise(double sigmaRel);
   /*!
     Dropout model: long-run dropped fraction \p fraction in [0, 1) and burst length \p burst >= 1 steps.

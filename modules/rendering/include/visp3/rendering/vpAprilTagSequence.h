@@ -53,11 +53,17 @@ public:
     double trueV = 0.0;       //!< true tag-centre pixel row
     double trueRange = 0.0;   //!< true camera-to-tag range, m
     bool trueInImage = false; //!< the true centre projects inside the image
+    //! the vehicle state is usable: finite time, v_W, w_B and a unit q_WB (a bad row is one bad frame)
+    bool valid = true;
   };
 
   /*!
-    Read the sequence description in \e dir.
-    \exception vpException::ioError if a file is missing or malformed.
+    Read the sequence description in \e dir. Everything is checked before use: image size, tag family/id/size, dt,
+    r* > 0, bMc, image bound and the camera intrinsics (positive focal lengths, principal point in the image);
+    states.csv columns are found by name (each needed one must be there, none twice), every row has the header's
+    number of cells, all numbers, row k is frame k, time increases, and the number of rows equals sequence.json's
+    "frames". A row whose vehicle state is not finite is kept with vpFrameState::valid = false.
+    \exception vpException::ioError if a file is missing or malformed (the message names the file and the value).
   */
   explicit vpAprilTagSequence(const std::string &dir);
 
