@@ -155,6 +155,18 @@ case "$CASE" in
         fail "$n: reordered states.csv columns change the commands"
     done
     ;;
+  hang)
+    # A huge --save-frames used to loop for minutes per frame: now each frame is saved at most once.
+    copy_seq seq 3
+    for p in "$NMPCREC" "$IBVSREC"; do
+      n=$(basename "$p")
+      SECONDS=0
+      expect_ok "$n --save-frames 2000000000" -- "$p" --input seq --out "o-$n" --save-frames 2000000000
+      [ "$SECONDS" -le 20 ] || fail "$n --save-frames 2000000000 took $SECONDS s"
+      [ "$(ls "o-$n"/annotated_*.png | wc -l)" = 3 ] || fail "$n: expected one annotated frame per frame"
+      expect_error "$n --save-frames 1e20" 1 "--save-frames.*1e20" -- "$p" --input seq --out "o2-$n" --save-frames 1e20
+    done
+    ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;
 esac

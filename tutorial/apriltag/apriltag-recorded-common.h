@@ -74,7 +74,7 @@ template <typename Extra> bool parse(int argc, char **argv, Options &o, void (*u
     else if (a == "--max-frames")
       o.maxFrames = static_cast<int>(vpParseInteger(a, val, 1, 10000000));
     else if (a == "--save-frames")
-      o.saveFrames = static_cast<int>(parseNumber(a, val));
+      o.saveFrames = static_cast<int>(vpParseInteger(a, val, 0, 2147483647));
     else if (!extra(a, val))
       throw vpException(vpException::badValue, "unknown option %s (see -h)", a.c_str());
   }
@@ -231,14 +231,15 @@ private:
 #endif
 };
 
-inline bool isSavedFrame(int k, int nFrames, int nSave)
+//! Which of the nFrames frames get an annotated copy: nSave of them (at most all), evenly spaced, first and last
+//! included. Computed once, O(min(nSave, nFrames)).
+inline std::vector<bool> savedFrames(int nFrames, int nSave)
 {
-  if (nSave <= 0 || nFrames <= 0)
-    return false;
-  for (int i = 0; i < nSave; ++i)
-    if (k == (i * (nFrames - 1)) / std::max(1, nSave - 1))
-      return true;
-  return false;
+  std::vector<bool> saved(static_cast<size_t>(std::max(0, nFrames)), false);
+  const int n = std::min(nSave, nFrames);
+  for (int i = 0; i < n; ++i)
+    saved[static_cast<size_t>(n > 1 ? static_cast<long long>(i) * (nFrames - 1) / (n - 1) : 0)] = true;
+  return saved;
 }
 
 //! Writes the annotated frame \e k as OUT/annotated_%06d.png.

@@ -35,7 +35,7 @@ void usage(const char *name)
                "\n"
                "  --lambda L        vpServo gain (default 0.5)\n"
                "  --max-frames N    stop after N frames (an integer >= 1)\n"
-               "  --save-frames N   annotated frames to write (default 4)\n"
+               "  --save-frames N   annotated frames to write, evenly spaced (default 4; at most one per frame)\n"
                "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
 }
 } // namespace
@@ -79,6 +79,7 @@ int main(int argc, char **argv)
     csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms,frame_status\n";
     int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
     std::vector<double> detectMs;
+    const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
     for (int k = 0; k < nFrames; ++k) {
       const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
       const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
@@ -111,7 +112,7 @@ int main(int argc, char **argv)
         csv << "," << num(v[i]);
       csv << "," << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
 
-      const bool save = frameOk && !o.display && isSavedFrame(k, nFrames, o.saveFrames);
+      const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
       if (frameOk && (o.display || save)) {
         annotate(I, C, bound, found, d, x.trueU, x.trueV, {});
         viewer.show(C);

@@ -36,7 +36,7 @@ void usage(const char *name)
                "\n"
                "  --horizon N       NMPC horizon, an integer in [1, 500] (default: vpServoNMPCConfig's, 20)\n"
                "  --max-frames N    stop after N frames (an integer >= 1)\n"
-               "  --save-frames N   annotated frames to write (default 4)\n"
+               "  --save-frames N   annotated frames to write, evenly spaced (default 4; at most one per frame)\n"
                "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
 }
 } // namespace
@@ -88,6 +88,7 @@ int main(int argc, char **argv)
     csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms,frame_status\n";
     int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
     std::vector<double> detectMs, solveMs;
+    const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
     for (int k = 0; k < nFrames; ++k) {
       const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
       const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
@@ -130,7 +131,7 @@ int main(int argc, char **argv)
       csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveTime) << ","
           << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
 
-      const bool save = frameOk && !o.display && isSavedFrame(k, nFrames, o.saveFrames);
+      const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
       if (frameOk && (o.display || save)) {
         // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
         std::vector<vpImagePoint> path;
