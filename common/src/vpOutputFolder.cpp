@@ -67,11 +67,12 @@ vpOutputFolder::vpOutputFolder(const std::string &dir, const std::string &progra
   if (dir.empty())
     throw vpException(vpException::badValue, "empty output folder name");
   m_outputs.push_back(incompleteMarker());
-  m_outputs.push_back("*.partial");
 }
 
 bool vpOutputFolder::owned(const std::string &entry) const
 {
+  if (isPartial(entry))
+    return true;
   for (const std::string &p : m_outputs)
     if (fnmatch(p.c_str(), entry.c_str(), FNM_PERIOD) == 0)
       return true;
@@ -85,7 +86,16 @@ std::string vpOutputFolder::path(const std::string &name) const
 
 std::string vpOutputFolder::partialPath(const std::string &name) const
 {
-  return path(name) + ".partial";
+  // stem.partial.ext keeps the extension, which image writers use to choose the format.
+  const size_t dot = name.rfind('.');
+  if (dot == std::string::npos || dot == 0)
+    return path(name) + ".partial";
+  return path(name.substr(0, dot) + ".partial" + name.substr(dot));
+}
+
+bool vpOutputFolder::isPartial(const std::string &entry)
+{
+  return fnmatch("*.partial", entry.c_str(), FNM_PERIOD) == 0 || fnmatch("*.partial.*", entry.c_str(), FNM_PERIOD) == 0;
 }
 
 void vpOutputFolder::prepare()
@@ -165,7 +175,7 @@ void vpOutputFolder::fail(const std::string &reason) noexcept
   try {
     bool onlyMarker = true;
     for (const std::string &n : entries(m_dir)) {
-      if (fnmatch("*.partial", n.c_str(), FNM_PERIOD) == 0)
+      if (isPartial(n))
         std::remove(path(n).c_str());
       else if (n != incompleteMarker())
         onlyMarker = false;

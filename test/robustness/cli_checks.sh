@@ -146,12 +146,12 @@ case "$CASE" in
       edit_seq swapped "awk 'NR == 2 {a = \$0; next} NR == 3 {print; print a; next} {print}' states.csv > s && mv s states.csv" "frame 1 where frame 0"
       edit_seq dup-header "sed -i '3i $(head -1 seq/states.csv)' states.csv" "line 3: column 1 is .frame., not a number"
       # Columns are found by name: moving v_x last or inserting a column changes nothing.
-      expect_ok "$n: original" -- "$p" --input seq --out o-orig
+      expect_ok "$n: original" -- "$p" --input seq --out "o-orig-$n"
       rm -rf moved; cp -r seq moved
       awk -F, -v OFS=, '{t = $3; for (i = 3; i < NF; ++i) $i = $(i + 1); $NF = t; print}' seq/states.csv |
         awk -F, -v OFS=, '{$2 = $2 "," (NR == 1 ? "note" : 0); print}' > moved/states.csv
-      expect_ok "$n: v_x last, column inserted" -- "$p" --input moved --out o-moved
-      [ "$(cut -d, -f1-10 o-orig/commands.csv)" = "$(cut -d, -f1-10 o-moved/commands.csv)" ] ||
+      expect_ok "$n: v_x last, column inserted" -- "$p" --input moved --out "o-moved-$n"
+      [ "$(cut -d, -f1-10 "o-orig-$n/commands.csv")" = "$(cut -d, -f1-10 "o-moved-$n/commands.csv")" ] ||
         fail "$n: reordered states.csv columns change the commands"
     done
     ;;
@@ -166,6 +166,64 @@ case "$CASE" in
       [ "$(ls "o-$n"/annotated_*.png | wc -l)" = 3 ] || fail "$n: expected one annotated frame per frame"
       expect_error "$n --save-frames 1e20" 1 "--save-frames.*1e20" -- "$p" --input seq --out "o2-$n" --save-frames 1e20
     done
+    ;;
+  atomic-outputs)
+    # A killed run is marked and leaves no complete-looking result; earlier results do not mix with new ones.
+    expect_ok "nmpc recorded, complete run" -- "$NMPCREC" --input "$SRC/data/gate" --out run --max-frames 5
+    [ -f run/summary.json ] && [ ! -e run/INCOMPLETE ] || fail "complete run: no summary.json or INCOMPLETE left"
+    [ -f run/annotated_000004.png ] || fail "complete run: annotated_000004.png missing"
+    "$NMPCREC" --input "$SRC/data/gate" --out run > /dev/null 2>&1 &
+    pid=$!
+    for _ in $(seq 50); do [ -e run/commands.partial.csv ] && break; sleep 0.1; done
+    kill -KILL "$pid"; wait "$pid" 2> /dev/null
+    [ -e run/INCOMPLETE ] || fail "killed run: no INCOMPLETE marker"
+    [ -e run/summary.json ] && fail "killed run: the previous summary.json is still there"
+    [ -e run/commands.csv ] && fail "killed run: commands.csv looks complete"
+    [ -e run/annotated_000004.png ] && fail "killed run: stale annotated frame of the previous run"
+    expect_ok "nmpc recorded, after the killed run" -- "$NMPCREC" --input "$SRC/data/gate" --out run --max-frames 3
+    [ -e run/INCOMPLETE ] || [ -e run/commands.partial.csv ] && fail "rerun: marker or partial file left"
+    [ "$(ls run | sort | tr '\n' ' ')" = "annotated_000000.png annotated_000001.png annotated_000002.png commands.csv summary.json " ] ||
+      fail "rerun: unexpected files $(ls run | tr '\n' ' ')"
+    grep -q '"complete": true' run/summary.json || fail "summary.json does not say complete"
+    # A folder holding anything else is refused and left as it was.
+    mkdir mine && echo keep > mine/notes.txt
+    for p in "$NMPCREC" "$IBVSREC"; do
+      expect_error "$(basename "$p") into a foreign folder" 1 "notes.txt" -- "$p" --input "$SRC/data/gate" --out mine
+    done
+    expect_error "runner into a foreign folder" 1 "notes.txt" -- "$RUNNER" --scenario stationary --controller ibvs \
+      --set duration=0.5 --no-plots --out mine
+    expect_error "montecarlo into a foreign folder" 1 "notes.txt" -- "$MC" --runs 1 --seed 1 --controller ibvs \
+      --duration 0.5 --threads 1 --no-plot --out mine
+    expect_error "recorder into a foreign folder" 1 "notes.txt" -- "$RECORDER" --scenario gate --duration 0.1 \
+      --out mine
+    [ "$(ls mine)" = notes.txt ] || fail "a refused folder was changed: $(ls mine | tr '\n' ' ')"
+    # The recorder replaces a previous, longer recording entirely.
+    expect_ok "recorder 0.25 s" -- "$RECORDER" --scenario gate --duration 0.25 --out rec
+    expect_ok "recorder 0.1 s" -- "$RECORDER" --scenario gate --duration 0.1 --out rec
+    [ "$(ls rec | sort | tr '\n' ' ')" = "000000.png 000001.png camera.xml sequence.json states.csv " ] ||
+      fail "recorder rerun: unexpected files $(ls rec | tr '\n' ' ')"
+    # One bad state row (NaN quaternion) is one bad frame, not an aborted run.
+    copy_seq nanq 4
+    awk -F, -v OFS=, 'NR == 3 {$6 = "nan"} {print}' "$SRC/data/gate/states.csv" | head -n 5 > nanq/states.csv
+    for p in "$NMPCREC" "$IBVSREC"; do
+      n=$(basename "$p")
+      expect_ok "$n NaN quaternion row" -- "$p" --input nanq --out "q-$n"
+      grep -q "frame 1 .*bad_state" "$WORK/stderr" || fail "$n: bad state row not reported"
+      grep -q '"bad_frames": 1' "q-$n/summary.json" || fail "$n: bad state row not counted"
+      [ "$(wc -l < "q-$n/commands.csv")" = 5 ] || fail "$n: commands.csv does not have the 4 frames"
+    done
+    ;;
+  small)
+    # nmpc-montecarlo -h is help (exit 0), no arguments is a usage error, not a 200-run campaign in ./montecarlo.
+    expect_ok "montecarlo -h" -- "$MC" -h
+    grep -q "usage: nmpc-montecarlo" "$WORK/stdout" || fail "montecarlo -h prints no usage"
+    grep -q "error" "$WORK/stdout" "$WORK/stderr" && fail "montecarlo -h prints an error"
+    expect_error "montecarlo without arguments" 2 "usage: nmpc-montecarlo" -- "$MC"
+    [ -e montecarlo ] && fail "montecarlo without arguments created ./montecarlo"
+    # A runner run that fails does not leave an empty output folder behind.
+    expect_error "runner failing at run time" 1 "33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
+      --target apriltag --set image_w=33000 --set duration=0.1 --no-plots --out failed
+    [ -e failed ] && fail "failed runner run left its output folder"
     ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramArgs.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImageConvert.h>
@@ -243,11 +244,44 @@ inline std::vector<bool> savedFrames(int nFrames, int nSave)
 }
 
 //! Writes the annotated frame \e k as OUT/annotated_%06d.png.
-inline void saveAnnotatedFrame(const vpImage<vpRGBa> &C, const std::string &out, int k)
+inline void saveAnnotatedFrame(const vpImage<vpRGBa> &C, vpOutputFolder &out, int k)
 {
   char name[40];
   std::snprintf(name, sizeof(name), "annotated_%06d.png", k);
-  vpImageIo::write(C, vpIoTools::createFilePath(out, name));
+  vpImageIo::write(C, out.partialPath(name));
+  out.commit(name);
+}
+
+//! The files a recorded-sequence tutorial writes in its output folder (see outputFolderHelp()).
+inline vpOutputFolder outputFolder(const std::string &out, const std::string &program)
+{
+  return vpOutputFolder(out, program, {"commands.csv", "summary.json", "annotated_*.png"}, "summary.json");
+}
+
+//! The output-folder behaviour, for -h.
+inline const char *outputFolderHelp()
+{
+  return "Output folder: created if needed; an existing one must be empty or hold only a previous run of the same\n"
+         "program (commands.csv, summary.json naming this program, annotated_*.png), whose files are deleted first;\n"
+         "anything else is refused. commands.csv is written under a temporary name and renamed when complete,\n"
+         "summary.json is written last; until then the folder holds INCOMPLETE (a killed or failed run keeps it).\n";
+}
+
+//! Runs \e body (which writes the outputs) in the prepared folder: on an exception the folder is marked failed (see
+//! vpOutputFolder::fail()) and the exception goes on; on success the INCOMPLETE marker is removed.
+template <typename Body> void writeOutputs(vpOutputFolder &folder, Body body)
+{
+  folder.prepare();
+  try {
+    body();
+  } catch (const vpException &e) {
+    folder.fail(e.getStringMessage());
+    throw;
+  } catch (const std::exception &e) {
+    folder.fail(e.what());
+    throw;
+  }
+  folder.finish();
 }
 
 //! Per-sequence counters of a recorded-sequence tutorial; write() gives summary.json and the console line.
@@ -261,17 +295,19 @@ struct Summary
   std::vector<double> solveMs;
   bool hasSolver = false; //!< the controller solves an optimisation: solve_ms_median is reported
 
-  void write(const std::string &out) const
+  //! Writes summary.json (atomically, naming \e program, "complete": true) and prints the console line.
+  void write(vpOutputFolder &out, const std::string &program) const
   {
     const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
     const bool solver = hasSolver;
-    std::ofstream js(vpIoTools::createFilePath(out, "summary.json"));
-    js << "{\n  \"frames\": " << frames << ",\n  \"detections\": " << detections
-       << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
-       << ",\n  \"bad_frames\": " << badFrames;
+    std::ostringstream js;
+    js << "{\n  \"program\": \"" << program << "\",\n  \"complete\": true,\n  \"frames\": " << frames
+       << ",\n  \"detections\": " << detections << ",\n  \"detection_rate\": " << num(rate)
+       << ",\n  \"nan_commands\": " << nanCommands << ",\n  \"bad_frames\": " << badFrames;
     if (solver)
       js << ",\n  \"solve_ms_median\": " << num(median(solveMs));
     js << ",\n  \"detect_ms_median\": " << num(median(detectMs)) << "\n}\n";
+    out.writeFile("summary.json", js.str());
     std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
               << nanCommands << ", bad frames " << badFrames;
     if (solver)

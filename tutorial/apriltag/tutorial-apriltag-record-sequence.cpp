@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramArgs.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
@@ -64,7 +65,12 @@ void usage(const char *name)
          "  --blur SIGMA        Gaussian blur, pixels (default 0)\n"
          "  --seed N            seed of the image noise, an integer in [0, 4294967295] (default 1)\n"
          "  --set NAME=VALUE    override a scenario parameter (repeatable; see vpQuadrotorScenario)\n"
-         "  -h, --help          this help\n";
+         "  -h, --help          this help\n"
+         "\n"
+         "Output folder: created if needed; an existing one must be empty or hold only a previous recording\n"
+         "(%06d.png, camera.xml, states.csv, sequence.json), whose files are deleted first; anything else is\n"
+         "refused. Each file is written under a temporary name and renamed when complete, sequence.json last;\n"
+         "until then the folder holds INCOMPLETE (a killed or failed recording keeps it).\n";
 }
 
 // PNG at the highest zlib level when OpenCV is there (about 30 % smaller than vpImageIo's default), vpImageIo
@@ -101,6 +107,7 @@ std::string num(double x)
 
 int main(int argc, char **argv)
 {
+  std::unique_ptr<vpOutputFolder> folder;
   try {
     std::string scenarioName, outDir, controllerName = "ibvs", background;
     double duration = -1.0, tagSize = 1.0, noise = 0.0, blur = 0.0, decimate = 1.0;
@@ -228,16 +235,18 @@ int main(int argc, char **argv)
     }
 #endif
 
-    vpIoTools::makeDirectory(outDir);
+    // Outputs only now that every option has been checked (see -h for the output-folder behaviour).
+    folder = std::make_unique<vpOutputFolder>(
+        outDir, "tutorial-apriltag-record-sequence",
+        std::vector<std::string>{"[0-9][0-9][0-9][0-9][0-9][0-9].png", "camera.xml", "states.csv", "sequence.json"});
+    folder->prepare(); // also removes the frames of an earlier, longer recording
     vpXmlParserCamera xml;
-    // vpXmlParserCamera refuses to overwrite a camera of the same name: start from a fresh file.
-    if (vpIoTools::checkFilename(vpIoTools::createFilePath(outDir, "camera.xml")))
-      vpIoTools::remove(vpIoTools::createFilePath(outDir, "camera.xml"));
-    if (xml.save(cam, vpIoTools::createFilePath(outDir, "camera.xml").c_str(), "Camera", W, H) !=
-        vpXmlParserCamera::SEQUENCE_OK)
-      throw vpException(vpException::ioError, "cannot write %s/camera.xml", outDir.c_str());
+    // vpXmlParserCamera refuses to overwrite a camera of the same name: prepare() left no partial file.
+    if (xml.save(cam, folder->partialPath("camera.xml").c_str(), "Camera", W, H) != vpXmlParserCamera::SEQUENCE_OK)
+      throw vpException(vpException::ioError, "cannot write %s", folder->partialPath("camera.xml").c_str());
+    folder->commit("camera.xml");
 
-    std::ofstream csv(vpIoTools::createFilePath(outDir, "states.csv"));
+    std::ofstream csv(folder->partialPath("states.csv"));
     csv << "frame,time,v_x,v_y,v_z,q_x,q_y,q_z,q_w,w_x,w_y,w_z,p_x,p_y,p_z,target_x,target_y,target_z,"
            "true_u,true_v,true_range,true_in_image,detected,det_u,det_v,det_range\n";
 
@@ -254,7 +263,8 @@ int main(int argc, char **argv)
       std::snprintf(name, sizeof(name), "%06d.png", f);
       detectMs.push_back(m.detectMs);
       renderMs.push_back(m.renderMs);
-      writePng(meas.getImage(), vpIoTools::createFilePath(outDir, name));
+      writePng(meas.getImage(), folder->partialPath(name));
+      folder->commit(name);
 
       csv << f << "," << num(t);
       for (unsigned int i = 0; i < 3; ++i)
@@ -311,7 +321,12 @@ int main(int argc, char **argv)
       maxSpeed = std::max(maxSpeed, x.v_W.frobeniusNorm());
     }
 
-    std::ofstream js(vpIoTools::createFilePath(outDir, "sequence.json"));
+    csv.close();
+    if (!csv)
+      throw vpException(vpException::ioError, "cannot write %s", folder->partialPath("states.csv").c_str());
+    folder->commit("states.csv");
+
+    std::ostringstream js; // written last: a sequence without sequence.json is not complete
     js << "{\n  \"scenario\": \"" << scenarioName << "\",\n  \"frames\": " << steps << ",\n  \"dt\": " << num(dt)
        << ",\n  \"image_width\": " << W << ",\n  \"image_height\": " << H << ",\n  \"scale\": " << scale
        << ",\n  \"tag_family\": \"36h11\",\n  \"tag_id\": 0,\n  \"tag_size\": " << num(tagSize)
@@ -329,15 +344,21 @@ int main(int argc, char **argv)
        << ",\n  \"max_roll_deg\": " << num(vpMath::deg(maxRoll))
        << ",\n  \"max_pitch_deg\": " << num(vpMath::deg(maxPitch)) << ",\n  \"max_speed_mps\": " << num(maxSpeed)
        << "\n}\n";
+    folder->writeFile("sequence.json", js.str());
+    folder->finish();
     std::cout << "recorded " << steps << " frames (" << W << "x" << H << ") in " << outDir << ", detections "
               << detections << ", max roll " << vpMath::deg(maxRoll) << " deg, max pitch " << vpMath::deg(maxPitch)
               << " deg, max speed " << maxSpeed << " m/s, median detect " << median(detectMs) << " ms, render "
               << median(renderMs) << " ms" << std::endl;
     return EXIT_SUCCESS;
   } catch (const vpException &e) {
+    if (folder)
+      folder->fail(e.getStringMessage());
     std::cerr << "error: " << e.getStringMessage() << std::endl;
     return EXIT_FAILURE;
   } catch (const std::exception &e) {
+    if (folder)
+      folder->fail(e.what());
     std::cerr << "error: " << e.what() << std::endl;
     return EXIT_FAILURE;
   }

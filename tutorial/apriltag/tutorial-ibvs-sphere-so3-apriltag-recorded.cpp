@@ -36,7 +36,9 @@ void usage(const char *name)
                "  --lambda L        vpServo gain (default 0.5)\n"
                "  --max-frames N    stop after N frames (an integer >= 1)\n"
                "  --save-frames N   annotated frames to write, evenly spaced (default 4; at most one per frame)\n"
-               "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
+               "  --display         show the frames in a vpDisplayX window (needs an X server)\n"
+            << "\n"
+            << apriltag_recorded::outputFolderHelp();
 }
 } // namespace
 
@@ -57,7 +59,6 @@ int main(int argc, char **argv)
       throw vpException(vpException::badValue, "--lambda must be > 0");
 
     const vpAprilTagSequence seq(o.input);
-    vpIoTools::makeDirectory(o.out);
     vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());
     const int nFrames = frameCount(seq, o.maxFrames);
 
@@ -75,58 +76,66 @@ int main(int argc, char **argv)
     Viewer viewer;
     viewer.open(C, o.display);
 
-    std::ofstream csv(vpIoTools::createFilePath(o.out, "commands.csv"));
-    csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms,frame_status\n";
-    int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
-    std::vector<double> detectMs;
-    const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
-    for (int k = 0; k < nFrames; ++k) {
-      const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
-      const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
-                                               : "bad_state (non-finite or non-unit vehicle state in states.csv)";
-      const bool frameOk = frameProblem.empty();
-      if (!frameOk) {
-        reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
-        ++badFrames;
-      }
-      vpAprilTagDetection d;
-      const bool found =
-          frameOk && detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
-      const double detectTime = frameOk ? detector.getLastDetectionTime() : NAN;
-      if (frameOk)
-        detectMs.push_back(detectTime);
-      vpColVector v(6, 0.0);
-      double errorNorm = std::numeric_limits<double>::quiet_NaN();
-      if (found) {
-        ++detections;
-        detector.buildFeature(d, s);
-        v = task.computeControlLaw();
-        errorNorm = task.getError().frobeniusNorm();
-      }
-      if (!allFinite(v))
-        ++nanCommands;
-      ++frames;
-      csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
-          << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN) << "," << num(errorNorm);
-      for (unsigned int i = 0; i < 6; ++i)
-        csv << "," << num(v[i]);
-      csv << "," << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
+    // Outputs only after every input has been checked: a refused input leaves the output folder untouched.
+    vpOutputFolder folder = outputFolder(o.out, "tutorial-ibvs-sphere-so3-apriltag-recorded");
+    writeOutputs(folder, [&]() {
+      std::ofstream csv(folder.partialPath("commands.csv"));
+      csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms,frame_status\n";
+      int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
+      std::vector<double> detectMs;
+      const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
+      for (int k = 0; k < nFrames; ++k) {
+        const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
+        const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
+                                                 : "bad_state (non-finite or non-unit vehicle state in states.csv)";
+        const bool frameOk = frameProblem.empty();
+        if (!frameOk) {
+          reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
+          ++badFrames;
+        }
+        vpAprilTagDetection d;
+        const bool found =
+            frameOk && detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
+        const double detectTime = frameOk ? detector.getLastDetectionTime() : NAN;
+        if (frameOk)
+          detectMs.push_back(detectTime);
+        vpColVector v(6, 0.0);
+        double errorNorm = std::numeric_limits<double>::quiet_NaN();
+        if (found) {
+          ++detections;
+          detector.buildFeature(d, s);
+          v = task.computeControlLaw();
+          errorNorm = task.getError().frobeniusNorm();
+        }
+        if (!allFinite(v))
+          ++nanCommands;
+        ++frames;
+        csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
+            << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN) << "," << num(errorNorm);
+        for (unsigned int i = 0; i < 6; ++i)
+          csv << "," << num(v[i]);
+        csv << "," << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
 
-      const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
-      if (frameOk && (o.display || save)) {
-        annotate(I, C, bound, found, d, x.trueU, x.trueV, {});
-        viewer.show(C);
-        if (save)
-          saveAnnotatedFrame(C, o.out, k);
+        const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
+        if (frameOk && (o.display || save)) {
+          annotate(I, C, bound, found, d, x.trueU, x.trueV, {});
+          viewer.show(C);
+          if (save)
+            saveAnnotatedFrame(C, folder, k);
+        }
       }
-    }
-    Summary summary;
-    summary.frames = frames;
-    summary.detections = detections;
-    summary.nanCommands = nanCommands;
-    summary.badFrames = badFrames;
-    summary.detectMs = detectMs;
-    summary.write(o.out);
+      csv.close();
+      if (!csv)
+        throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
+      folder.commit("commands.csv");
+      Summary summary;
+      summary.frames = frames;
+      summary.detections = detections;
+      summary.nanCommands = nanCommands;
+      summary.badFrames = badFrames;
+      summary.detectMs = detectMs;
+      summary.write(folder, "tutorial-ibvs-sphere-so3-apriltag-recorded");
+    });
     return EXIT_SUCCESS;
   });
 }

@@ -37,7 +37,9 @@ void usage(const char *name)
                "  --horizon N       NMPC horizon, an integer in [1, 500] (default: vpServoNMPCConfig's, 20)\n"
                "  --max-frames N    stop after N frames (an integer >= 1)\n"
                "  --save-frames N   annotated frames to write, evenly spaced (default 4; at most one per frame)\n"
-               "  --display         show the frames in a vpDisplayX window (needs an X server)\n";
+               "  --display         show the frames in a vpDisplayX window (needs an X server)\n"
+            << "\n"
+            << apriltag_recorded::outputFolderHelp();
 }
 } // namespace
 
@@ -56,7 +58,6 @@ int main(int argc, char **argv)
       return EXIT_SUCCESS;
 
     const vpAprilTagSequence seq(o.input);
-    vpIoTools::makeDirectory(o.out);
     vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());
     const int nFrames = frameCount(seq, o.maxFrames);
     const vpCameraParameters &cam = seq.getCameraParameters();
@@ -84,81 +85,89 @@ int main(int argc, char **argv)
     Viewer viewer;
     viewer.open(C, o.display);
 
-    std::ofstream csv(vpIoTools::createFilePath(o.out, "commands.csv"));
-    csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms,frame_status\n";
-    int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
-    std::vector<double> detectMs, solveMs;
-    const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
-    for (int k = 0; k < nFrames; ++k) {
-      const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
-      const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
-                                               : "bad_state (non-finite or non-unit vehicle state in states.csv)";
-      const bool frameOk = frameProblem.empty();
-      if (!frameOk) {
-        reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
-        ++badFrames;
-      }
-      vpAprilTagDetection d;
-      const bool found =
-          frameOk && detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
-      const double detectTime = frameOk ? detector.getLastDetectionTime() : NAN;
-      if (frameOk)
-        detectMs.push_back(detectTime);
-      const auto t0 = std::chrono::steady_clock::now();
-      vpColVector u(4, NAN);
-      if (found) {
-        ++detections;
-        detector.buildFeature(d, s);
-        u = task.computeControlLaw(s, x.v_W, x.q_WB);
-      } else if (x.valid) {
-        u = task.computeControlLaw(x.v_W, x.q_WB);
-      } // else no vehicle state: no command for this frame (frame_status bad_state)
-      const double solveTime =
-          x.valid ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : NAN;
-      if (x.valid) {
-        solveMs.push_back(solveTime);
-        if (u.size() != 4 || !allFinite(u))
-          ++nanCommands;
-      }
-      ++frames;
-      vpServoNMPCSummary sum = task.getLastSolveSummary();
-      if (!x.valid)
-        sum = vpServoNMPCSummary();
-      csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
-          << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN);
-      for (unsigned int i = 0; i < 4; ++i)
-        csv << "," << num(i < u.size() ? u[i] : NAN);
-      csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveTime) << ","
-          << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
-
-      const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
-      if (frameOk && (o.display || save)) {
-        // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
-        std::vector<vpImagePoint> path;
-        const vpMatrix X = task.getPredictedStates();
-        for (unsigned int i = 0; i < X.getRows(); ++i) {
-          const vpColVector n = vpSphereSO3(vpQuaternionVector(X[i][7], X[i][8], X[i][9], X[i][10])).bearing();
-          if (n[2] > 1e-3) {
-            double pu = 0.0, pv = 0.0;
-            vpMeterPixelConversion::convertPoint(cam, n[0] / n[2], n[1] / n[2], pu, pv);
-            path.emplace_back(pv, pu);
-          }
+    // Outputs only after every input has been checked: a refused input leaves the output folder untouched.
+    vpOutputFolder folder = outputFolder(o.out, "tutorial-nmpc-apriltag-recorded");
+    writeOutputs(folder, [&]() {
+      std::ofstream csv(folder.partialPath("commands.csv"));
+      csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms,frame_status\n";
+      int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
+      std::vector<double> detectMs, solveMs;
+      const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
+      for (int k = 0; k < nFrames; ++k) {
+        const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
+        const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
+                                                 : "bad_state (non-finite or non-unit vehicle state in states.csv)";
+        const bool frameOk = frameProblem.empty();
+        if (!frameOk) {
+          reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
+          ++badFrames;
         }
-        annotate(I, C, bound, found, d, x.trueU, x.trueV, path);
-        viewer.show(C);
-        if (save)
-          saveAnnotatedFrame(C, o.out, k);
+        vpAprilTagDetection d;
+        const bool found =
+            frameOk && detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
+        const double detectTime = frameOk ? detector.getLastDetectionTime() : NAN;
+        if (frameOk)
+          detectMs.push_back(detectTime);
+        const auto t0 = std::chrono::steady_clock::now();
+        vpColVector u(4, NAN);
+        if (found) {
+          ++detections;
+          detector.buildFeature(d, s);
+          u = task.computeControlLaw(s, x.v_W, x.q_WB);
+        } else if (x.valid) {
+          u = task.computeControlLaw(x.v_W, x.q_WB);
+        } // else no vehicle state: no command for this frame (frame_status bad_state)
+        const double solveTime =
+            x.valid ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : NAN;
+        if (x.valid) {
+          solveMs.push_back(solveTime);
+          if (u.size() != 4 || !allFinite(u))
+            ++nanCommands;
+        }
+        ++frames;
+        vpServoNMPCSummary sum = task.getLastSolveSummary();
+        if (!x.valid)
+          sum = vpServoNMPCSummary();
+        csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
+            << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN);
+        for (unsigned int i = 0; i < 4; ++i)
+          csv << "," << num(i < u.size() ? u[i] : NAN);
+        csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveTime) << ","
+            << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
+
+        const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
+        if (frameOk && (o.display || save)) {
+          // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
+          std::vector<vpImagePoint> path;
+          const vpMatrix X = task.getPredictedStates();
+          for (unsigned int i = 0; i < X.getRows(); ++i) {
+            const vpColVector n = vpSphereSO3(vpQuaternionVector(X[i][7], X[i][8], X[i][9], X[i][10])).bearing();
+            if (n[2] > 1e-3) {
+              double pu = 0.0, pv = 0.0;
+              vpMeterPixelConversion::convertPoint(cam, n[0] / n[2], n[1] / n[2], pu, pv);
+              path.emplace_back(pv, pu);
+            }
+          }
+          annotate(I, C, bound, found, d, x.trueU, x.trueV, path);
+          viewer.show(C);
+          if (save)
+            saveAnnotatedFrame(C, folder, k);
+        }
       }
-    }
-    Summary summary;
-    summary.frames = frames;
-    summary.detections = detections;
-    summary.nanCommands = nanCommands;
-    summary.badFrames = badFrames;
-    summary.detectMs = detectMs;
-    summary.solveMs = solveMs;
-    summary.hasSolver = true;
-    summary.write(o.out);
+      csv.close();
+      if (!csv)
+        throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
+      folder.commit("commands.csv");
+      Summary summary;
+      summary.frames = frames;
+      summary.detections = detections;
+      summary.nanCommands = nanCommands;
+      summary.badFrames = badFrames;
+      summary.detectMs = detectMs;
+      summary.solveMs = solveMs;
+      summary.hasSolver = true;
+      summary.write(folder, "tutorial-nmpc-apriltag-recorded");
+    });
     return EXIT_SUCCESS;
   });
 }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
@@ -46,7 +47,11 @@ void usage(std::ostream &os)
         "Parameters for --set:";
   for (const std::string &n : vpQuadrotorScenario::parameterNames())
     os << " " << n;
-  os << "\n";
+  os << "\n"
+        "Output folder DIR: created if needed; an existing one must be empty or hold only a previous run of this\n"
+        "program (metrics.json, log.csv, *.png), whose files are deleted first; anything else is refused. log.csv\n"
+        "then metrics.json are written under temporary names and renamed when complete; until the run (plots\n"
+        "included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.\n";
 }
 
 // The controller factory: add a controller here (e.g. the NMPC adapter) and nowhere else.
@@ -205,8 +210,9 @@ int main(int argc, char **argv)
     return 2;
   }
 
+  vpOutputFolder folder(outDir, "tutorial-nmpc-quadrotor", {"metrics.json", "log.csv", "*.png"});
   try {
-    vpIoTools::makeDirectory(outDir);
+    folder.prepare();
     const std::clock_t c0 = std::clock();
     DetectionStats detection;
     const bool apriltag = targetName == "apriltag";
@@ -215,12 +221,16 @@ int main(int argc, char **argv)
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const vpFlightMetrics m = sc->metrics(log);
 
-    writeMetrics(outDir + "/metrics.json", *sc, controller->name(), m, targetName, apriltag ? &detection : nullptr);
-    std::ofstream csv(outDir + "/log.csv");
-    if (!csv)
-      throw std::runtime_error("cannot write " + outDir + "/log.csv");
+    std::ofstream csv(folder.partialPath("log.csv"));
     vpFlightRecord::writeCsv(csv, log);
     csv.close();
+    if (!csv)
+      throw std::runtime_error("cannot write " + folder.partialPath("log.csv"));
+    folder.commit("log.csv");
+    // metrics.json (the summary) after the log it summarises, each complete under its final name.
+    writeMetrics(folder.partialPath("metrics.json"), *sc, controller->name(), m, targetName,
+                 apriltag ? &detection : nullptr);
+    folder.commit("metrics.json");
 
     std::cout << "scenario " << sc->getName() << ", controller " << controller->name() << ", " << log.size()
               << " steps, simulation CPU " << cpu << " s\n"
@@ -234,14 +244,18 @@ int main(int argc, char **argv)
       const int rc = vpSpawnAndWait(cmd);
       if (rc != 0) {
         std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
+        folder.fail("plotting failed");
         return 1;
       }
     }
+    folder.finish();
   } catch (const vpException &e) {
     std::cerr << "error: " << e.getStringMessage() << "\n";
+    folder.fail(e.getStringMessage());
     return 1;
   } catch (const std::exception &e) {
     std::cerr << "error: " << e.what() << "\n";
+    folder.fail(e.what());
     return 1;
   }
   return 0;

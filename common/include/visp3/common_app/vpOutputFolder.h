@@ -23,7 +23,7 @@
     (another program's files, a subfolder, a file of the user) makes prepare() throw, naming the folder and the entry.
     When \e identityFile is given and exists, it must contain `"program": "<program>"` (two programs writing the same
     file names are told apart). prepare() then writes the marker file `INCOMPLETE`.
-  - Files are written as `NAME.partial` (partialPath()) and renamed by commit(), so that a reader never sees a
+  - Files are written under a partial name (partialPath()) and renamed by commit(), so that a reader never sees a
     half-written `NAME`; writeFile() does both.
   - finish() removes `INCOMPLETE`: a folder that still has it holds an interrupted or failed run.
   - fail() records why in `INCOMPLETE` and deletes the partial files; a folder prepare() created is removed when
@@ -45,11 +45,12 @@ public:
   void prepare();
   //! DIR/name.
   std::string path(const std::string &name) const;
-  //! DIR/name.partial, where \e name is written before commit().
+  //! Where \e name is written before commit(): DIR/stem.partial.ext for stem.ext (the extension stays last, image
+  //! writers choose the format from it), DIR/name.partial without extension.
   std::string partialPath(const std::string &name) const;
-  //! Renames DIR/name.partial to DIR/name (atomic within the folder). \exception vpException::ioError
+  //! Renames partialPath(name) to DIR/name (atomic within the folder). \exception vpException::ioError
   void commit(const std::string &name);
-  //! Writes \e content to DIR/name.partial and commits it. \exception vpException::ioError
+  //! Writes \e content to partialPath(name) and commits it. \exception vpException::ioError
   void writeFile(const std::string &name, const std::string &content);
   //! The run is complete: removes the `INCOMPLETE` marker.
   void finish();
@@ -60,6 +61,7 @@ public:
   const std::string &getDirectory() const { return m_dir; }
 
 private:
+  static bool isPartial(const std::string &entry);
   bool owned(const std::string &entry) const;
 
   std::string m_dir;
