@@ -17,6 +17,7 @@
  */
 #include "mcFlight.h"
 
+#include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/nmpc/vpServoNMPC.h>
@@ -56,12 +57,24 @@ struct Options
   unsigned int nmpcHorizon = 0;
 };
 
+const char *usageText()
+{
+  return "usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR [--threads T] [--duration D]\n"
+         "                       [--target-velocity shared|none] [--no-disturbances] [--nmpc-time-cap S]\n"
+         "                       [--nmpc-shooting single|multiple] [--nmpc-horizon N] [--no-plot] [-h]\n"
+         "Output folder DIR: created if needed; an existing one must be empty or hold only a previous run of this\n"
+         "program (summary.json, runs.csv, *.png), whose files are deleted first; anything else is refused.\n"
+         "runs.csv then summary.json are written under temporary names and renamed when complete; until the run\n"
+         "(plot included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.\n";
+}
+
+struct HelpRequested
+{
+};
+
 [[noreturn]] void usage(const std::string &msg)
 {
-  throw std::invalid_argument(msg +
-                              "\nusage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR "
-                              "[--threads T] [--duration D] [--target-velocity shared|none] [--no-disturbances] "
-                              "[--nmpc-time-cap S] [--nmpc-shooting single|multiple] [--nmpc-horizon N] [--no-plot]");
+  throw std::invalid_argument(msg + "\n" + usageText());
 }
 
 long parseInt(const std::string &s, const char *what, long lo, long hi)
@@ -128,7 +141,7 @@ Options parse(int argc, char **argv)
     else if (a == "--no-plot")
       o.plot = false;
     else if (a == "-h" || a == "--help")
-      usage("");
+      throw HelpRequested();
     else
       usage("unknown option '" + a + "'");
   }
@@ -227,13 +240,19 @@ int main(int argc, char **argv)
 {
   Options o;
   try {
+    if (argc < 2) // a 200-run campaign needs to be asked for: no arguments prints the usage
+      usage("no arguments");
     o = parse(argc, argv);
+  } catch (const HelpRequested &) {
+    std::cout << usageText();
+    return 0;
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << e.what();
     return 2;
   }
+  vpOutputFolder folder(o.out, "nmpc-montecarlo", {"summary.json", "runs.csv", "*.png"});
   try {
-    vpIoTools::makeDirectory(o.out);
+    folder.prepare();
     {
       vpServoNMPC allocatorTuning;
     } // applies the NMPC's process-wide allocator tuning once, before the threads
@@ -275,8 +294,10 @@ int main(int argc, char **argv)
     std::cerr << "\n";
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    writeCsv(o.out + "/runs.csv", P, R);
-    writeSummary(o.out + "/summary.json", o, R, wall);
+    writeCsv(folder.partialPath("runs.csv"), P, R);
+    folder.commit("runs.csv");
+    writeSummary(folder.partialPath("summary.json"), o, R, wall); // last: the summary of complete results
+    folder.commit("summary.json");
     for (const mcRunResult &r : R)
       if (r.crashed)
         std::cerr << "crash: " << r.error << "\n";
@@ -288,11 +309,18 @@ int main(int argc, char **argv)
       const int rc = vpSpawnAndWait(cmd);
       if (rc != 0) {
         std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
+        folder.fail("plotting failed");
         return 1;
       }
     }
+    folder.finish();
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << "\n";
+    folder.fail(e.getStringMessage());
+    return 1;
   } catch (const std::exception &e) {
     std::cerr << "error: " << e.what() << "\n";
+    folder.fail(e.what());
     return 1;
   }
   return 0;
