@@ -190,14 +190,84 @@ struct vpTargetMotionEstimator::Impl
       predict(ring[indexAgo(s)], ring[indexAgo(s - 1)]);
   }
 
-  void initialiseAt(Entry &e, const Vec3 &z, const Mat3 &R) const
+  /*!
+    Camera-frame covariance of the converted measurement r n for the bearing \p n and range \p rho:
+    rho^2 n_z^2 (I - nn^T) D (I - nn^T) + (sigma_r rho)^2 nn^T, D = diag(sigma_x^2, sigma_y^2, 0).
+    With \p dm >= 0, instead its derivative with respect to the normalised image coordinate dm (0: x, 1: y), the
+    bearing moving by dn = n_z (I - nn^T) e_dm.
+  */
+  Mat3 cameraCovariance(const Vec3 &n, double rho, int dm = -1) const
   {
-    e.x.setZero();
+    const Mat3 nnT = n * n.transpose();
+    const Mat3 Pt = Mat3::Identity() - nnT;
+    Mat3 D = Mat3::Zero();
+    D(0, 0) = sigmaX * sigmaX;
+    D(1, 1) = sigmaY * sigmaY;
+    const double sr2 = config.rangeNoise * config.rangeNoise * rho * rho;
+    if (dm < 0)
+      return (rho * n[2]) * (rho * n[2]) * (Pt * D * Pt) + sr2 * nnT;
+    const Vec3 dn = n[2] * Pt.col(dm);
+    const Mat3 dnnT = dn * n.transpose() + n * dn.transpose();
+    return rho * rho * (2.0 * n[2] * dn[2] * (Pt * D * Pt) - n[2] * n[2] * (dnnT * D * Pt + Pt * D * dnnT)) +
+           sr2 * dnnT;
+  }
+
+  //! World covariance R_WC Rc R_WC^T, symmetrised, with a numerical floor of (1e-6 m)^2.
+  Mat3 worldCovariance(const Mat3 &RWC, const Vec3 &n, double rho) const
+  {
+    Mat3 Rw = RWC * cameraCovariance(n, rho) * RWC.transpose();
+    Rw = 0.5 * (Rw + Rw.transpose());
+    Rw.diagonal().array() += 1e-12;
+    return Rw;
+  }
+
+  /*!
+    First-order correction of the bias that comes from evaluating R at the measured bearing: the bearing error
+    dm (normalised image coordinates, covariance D) tilts the long radial axis of R and moves the converted point
+    tangentially by rho n_z (I - nn^T) dm, so the gain K(dm) is correlated with the error it multiplies. To first
+    order, E[K(dm) (z - p)] = sum_j dK/dm_j E[dm_j (z - p)] with dK/dm_j = -K (dR/dm_j) S^-1 and
+    E[dm_j (z - p)] = rho sigma_j^2 J_j, J_j = n_z (I - nn^T) e_j; the posterior mean is shifted by minus that
+    (without it, the spurious range information of the tilted axis pulls the estimate towards the camera by about
+    2 sigma_r^2 (1 - K_tangential) of the range).
+  */
+  Vec9 bearingCorrelationCorrection(const Mat3 &RWC, const Vec3 &n, double rho, const Mat93 &K,
+                                    const Eigen::LLT<Mat3> &llt) const
+  {
+    const Mat3 Pt = Mat3::Identity() - n * n.transpose();
+    const double sig2[2] = {sigmaX * sigmaX, sigmaY * sigmaY};
+    Vec3 v = Vec3::Zero();
+    for (int j = 0; j < 2; ++j) {
+      const Mat3 dR = RWC * cameraCovariance(n, rho, j) * RWC.transpose();
+      const Vec3 Jj = RWC * (n[2] * Pt.col(j));
+      v += rho * sig2[j] * (dR * llt.solve(Jj));
+    }
+    return K * v;
+  }
+
+  /*!
+    Initialisation from the converted measurement \p z (covariance \p R). With \p keepMotion (re-initialisation
+    of a track), the previous v_T, a_T estimates are kept with their covariance increased by the prior variances:
+    after a jump of the measured position, the target's motion is still the best guess, and the added prior lets the
+    next measurements correct it; otherwise v_T = a_T = 0 with the prior covariance.
+  */
+  void initialiseAt(Entry &e, const Vec3 &z, const Mat3 &R, bool keepMotion = false) const
+  {
+    const double sv2 = config.initialVelocityStd * config.initialVelocityStd;
+    const double sa2 = config.initialAccelerationStd * config.initialAccelerationStd;
+    if (keepMotion) {
+      const Eigen::Matrix<double, 6, 6> Pm = e.P.block<6, 6>(3, 3);
+      e.P.setZero();
+      e.P.block<6, 6>(3, 3) = Pm;
+      e.P.block<3, 3>(3, 3) += sv2 * Mat3::Identity();
+      e.P.block<3, 3>(6, 6) += sa2 * Mat3::Identity();
+    } else {
+      e.x.setZero();
+      e.P.setZero();
+      e.P.block<3, 3>(3, 3) = sv2 * Mat3::Identity();
+      e.P.block<3, 3>(6, 6) = sa2 * Mat3::Identity();
+    }
     e.x.head<3>() = z;
-    e.P.setZero();
     e.P.block<3, 3>(0, 0) = R;
-    e.P.block<3, 3>(3, 3) = config.initialVelocityStd * config.initialVelocityStd * Mat3::Identity();
-    e.P.block<3, 3>(6, 6) = config.initialAccelerationStd * config.initialAccelerationStd * Mat3::Identity();
     e.hasState = true;
   }
 };
@@ -298,26 +368,23 @@ vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vp
 
   Impl::Entry &e = d.ring[d.indexAgo(stepsAgo)];
 
-  // Converted measurement and its covariance (camera frame, then world).
+  // Converted measurement (world). Its covariance is evaluated at the measured bearing and, once initialised, at the
+  // predicted range: a covariance scaled by the measured range gives short readings more weight, which biases the
+  // estimate towards the camera (by about 2 % of the range at 20 m and 8.8 % range noise). The residual correlation
+  // of the covariance with the bearing error is removed to first order by bearingCorrelationCorrection().
   const Mat3 RWC = e.RWB * d.RBC;
   const Vec3 zW = e.RWB * (d.RBC * (n * r) + d.pBC);
-  const Mat3 Pt = Mat3::Identity() - n * n.transpose();
-  Mat3 D = Mat3::Zero();
-  D(0, 0) = d.sigmaX * d.sigmaX;
-  D(1, 1) = d.sigmaY * d.sigmaY;
-  const double sr = d.config.rangeNoise * r;
-  Mat3 Rc = (r * n[2]) * (r * n[2]) * (Pt * D * Pt) + sr * sr * (n * n.transpose());
-  Mat3 Rw = RWC * Rc * RWC.transpose();
-  Rw = 0.5 * (Rw + Rw.transpose());
-  Rw.diagonal().array() += 1e-12; // numerical floor (1e-6 m std), negligible at any usable range
 
   vpUpdateStatus status;
   if (!e.hasState) {
-    d.initialiseAt(e, zW, Rw);
+    d.initialiseAt(e, zW, d.worldCovariance(RWC, n, r));
     d.lastNIS = 0.0;
     d.consecutiveOutliers = 0;
     status = UPDATE_INITIALISED;
   } else {
+    const double rPred = (d.RBC.transpose() * (e.RWB.transpose() * e.x.head<3>() - d.pBC)).norm();
+    const double rho = rPred > 1e-6 ? rPred : r;
+    const Mat3 Rw = d.worldCovariance(RWC, n, rho);
     const Vec3 y = zW - e.x.head<3>();
     Mat3 S = e.P.block<3, 3>(0, 0) + Rw;
     S = 0.5 * (S + S.transpose());
@@ -332,13 +399,13 @@ vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vp
         d.lastNIS = nis;
         return UPDATE_REJECTED_OUTLIER;
       }
-      d.initialiseAt(e, zW, Rw);
+      d.initialiseAt(e, zW, d.worldCovariance(RWC, n, r), true);
       status = UPDATE_REINITIALISED;
     } else {
       // K = P H^T S^-1 (H = [I 0 0]), Joseph form.
       const Mat93 PHt = e.P.block<9, 3>(0, 0);
       const Mat93 K = llt.solve(PHt.transpose()).transpose();
-      e.x += K * y;
+      e.x += K * y + d.bearingCorrelationCorrection(RWC, n, rho, K, llt);
       Mat9 IKH = Mat9::Identity();
       IKH.block<9, 3>(0, 0) -= K;
       e.P = IKH * e.P * IKH.transpose() + K * Rw * K.transpose();

@@ -1,0 +1,666 @@
+// vpTargetMotionEstimator against independent truths: a Monte-Carlo of the Singer model itself (NEES / NIS
+// consistency), the continuous process integrated with fine steps (transition and process noise), the scenario
+// targets of visp_quadrotor seen by vpSimulatedCamera (RMS errors), and exact replays for latency, outage, gating,
+// initialisation, reset and bad input.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <new>
+#include <random>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpRzyxVector.h>
+#include <visp3/estimation/vpTargetMotionEstimator.h>
+#include <visp3/quadrotor/vpSimulatedCamera.h>
+#include <visp3/quadrotor/vpSimulatedTarget.h>
+
+// Counts heap allocations while g_countAllocations is set (to check that propagate() and update() do not allocate).
+static std::atomic<bool> g_countAllocations(false);
+static std::atomic<long> g_allocations(0);
+void *operator new(std::size_t n)
+{
+  if (g_countAllocations.load())
+    ++g_allocations;
+  if (void *p = std::malloc(n == 0 ? 1 : n))
+    return p;
+  throw std::bad_alloc();
+}
+void operator delete(void *p) noexcept
+{
+  std::free(p);
+}
+void operator delete(void *p, std::size_t) noexcept
+{
+  std::free(p);
+}
+
+namespace {
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Status = vpTargetMotionEstimator::vpUpdateStatus;
+
+vpColVector col(const Vec3 &v)
+{
+  vpColVector c(3);
+  for (unsigned int i = 0; i < 3; ++i)
+    c[i] = v[i];
+  return c;
+}
+Vec3 eig(const vpColVector &c)
+{
+  return Vec3(c[0], c[1], c[2]);
+}
+Mat3 eig(const vpRotationMatrix &R)
+{
+  Mat3 M;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      M(i, j) = R[i][j];
+  return M;
+}
+Mat9 eig9(const vpMatrix &P)
+{
+  Mat9 M;
+  for (unsigned int i = 0; i < 9; ++i)
+    for (unsigned int j = 0; j < 9; ++j)
+      M(i, j) = P[i][j];
+  return M;
+}
+Vec9 stateOf(const vpTargetMotionEstimator &e)
+{
+  Vec9 x;
+  x << eig(e.getRelativePosition()), eig(e.getTargetVelocity()), eig(e.getTargetAcceleration());
+  return x;
+}
+
+//! Vehicle attitude from yaw, pitch, roll (R = Rz Ry Rx), as a ViSP rotation and quaternion.
+struct Attitude
+{
+  vpRotationMatrix R;
+  vpQuaternionVector q;
+};
+Attitude attitude(double yaw, double pitch, double roll)
+{
+  Attitude a;
+  a.R = vpRotationMatrix(vpRzyxVector(yaw, pitch, roll));
+  a.q = vpQuaternionVector(a.R);
+  return a;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Chi-square quantiles (Wilson-Hilferty) for the consistency intervals.
+
+double normalQuantile(double p)
+{
+  // Bisection on the normal CDF 0.5 erfc(-z / sqrt 2): exact to double precision after 200 halvings.
+  double lo = -40.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double chiSquareQuantile(double p, double dof)
+{
+  const double z = normalQuantile(p), c = 2.0 / (9.0 * dof);
+  const double s = 1.0 - c + z * std::sqrt(c);
+  return dof * s * s * s;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Truth measurement, exactly as vpSimulatedCamera: project, add pixel noise to u and v, multiply the range by
+// max(1e-3, 1 + sigma_r N), bearing from the noisy pixel.
+
+struct Measurement
+{
+  vpColVector n;
+  double r = 0.0;
+  bool valid = false;
+};
+
+Measurement measure(const vpTargetMotionEstimatorConfig &cfg, const Vec3 &pRel_W, const vpRotationMatrix &R_WB,
+                    double sigmaPx, double sigmaR, std::mt19937_64 &rng)
+{
+  std::normal_distribution<double> N(0.0, 1.0);
+  const Mat3 RWB = eig(R_WB), RBC = eig(cfg.R_BC);
+  const Vec3 pC = RBC.transpose() * (RWB.transpose() * pRel_W - eig(cfg.p_BC));
+  Measurement m;
+  const double nu = N(rng), nv = N(rng), nr = N(rng);
+  if (pC[2] <= 1e-6)
+    return m;
+  const double u = cfg.cam.get_u0() + cfg.cam.get_px() * pC[0] / pC[2] + sigmaPx * nu;
+  const double v = cfg.cam.get_v0() + cfg.cam.get_py() * pC[1] / pC[2] + sigmaPx * nv;
+  const double x = (u - cfg.cam.get_u0()) / cfg.cam.get_px(), y = (v - cfg.cam.get_v0()) / cfg.cam.get_py();
+  const double nrm = std::sqrt(x * x + y * y + 1.0);
+  m.n = col(Vec3(x / nrm, y / nrm, 1.0 / nrm));
+  m.r = pC.norm() * std::max(1e-3, 1.0 + sigmaR * nr);
+  m.valid = true;
+  return m;
+}
+
+//! Converted measurement z = R_WB (R_BC n r + p_BC), the raw quantity the filter should improve on.
+Vec3 converted(const vpTargetMotionEstimatorConfig &cfg, const Measurement &m, const vpRotationMatrix &R_WB)
+{
+  return eig(R_WB) * (eig(cfg.R_BC) * eig(m.n) * m.r + eig(cfg.p_BC));
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Singer truth: exact discrete sampling, per axis. Transition in closed form, process noise by composite Simpson
+// quadrature of q g(s) g(s)^T with g(s) = e^{As} G (written independently of the estimator's Van Loan method).
+
+struct SingerTruth
+{
+  Mat3 F, Q, L;
+  SingerTruth(double tau, double sigma, double T)
+  {
+    const double a = 1.0 / tau;
+    auto g = [a](double s) {
+      return Vec3((a * s - 1.0 + std::exp(-a * s)) / (a * a), (1.0 - std::exp(-a * s)) / a, std::exp(-a * s));
+    };
+    F << 1.0, T, g(T)[0], 0.0, 1.0, g(T)[1], 0.0, 0.0, g(T)[2];
+    const int n = 2000; // even
+    Q.setZero();
+    for (int i = 0; i <= n; ++i) {
+      const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+      const Vec3 gi = g(T * i / n);
+      Q += w * gi * gi.transpose();
+    }
+    Q *= 2.0 * sigma * sigma * a * T / (3.0 * n);
+    L = Q.llt().matrixL();
+  }
+  //! One step of the three axes; x = [p(3), v(3), a(3)].
+  void step(Vec9 &x, std::mt19937_64 &rng) const
+  {
+    std::normal_distribution<double> N(0.0, 1.0);
+    for (int ax = 0; ax < 3; ++ax) {
+      const Vec3 s(x[ax], x[3 + ax], x[6 + ax]);
+      const Vec3 s1 = F * s + L * Vec3(N(rng), N(rng), N(rng));
+      x[ax] = s1[0];
+      x[3 + ax] = s1[1];
+      x[6 + ax] = s1[2];
+    }
+  }
+};
+
+// ---------------------------------------------------------------------------------------------------------------
+// 1. Consistency: Monte-Carlo with the matched model.
+
+//! Camera-frame covariance of the converted measurement for bearing n and range r (the documented model).
+Mat3 convertedCovariance(const vpTargetMotionEstimatorConfig &cfg, const Vec3 &n, double r)
+{
+  const Mat3 Pt = Mat3::Identity() - n * n.transpose();
+  Mat3 D = Mat3::Zero();
+  D(0, 0) = std::pow(cfg.pixelNoise / cfg.cam.get_px(), 2);
+  D(1, 1) = std::pow(cfg.pixelNoise / cfg.cam.get_py(), 2);
+  return r * r * n[2] * n[2] * Pt * D * Pt + std::pow(cfg.rangeNoise * r, 2) * n * n.transpose();
+}
+
+/*!
+  Reference: the textbook converted-measurement Kalman filter, R evaluated at the measured bearing and range, no
+  gate, no correction; written here from the test's own Singer discretisation. It runs on the same data to show what
+  the estimator's choices buy.
+*/
+struct ReferenceFilter
+{
+  Mat9 F, Q;
+  Vec9 x = Vec9::Zero();
+  Mat9 P = Mat9::Zero();
+  Vec3 vPrev = Vec3::Zero();
+  bool init = false;
+  ReferenceFilter(const SingerTruth &truth, const vpTargetMotionEstimatorConfig &cfg)
+  {
+    F.setZero();
+    Q.setZero();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        F.block<3, 3>(3 * i, 3 * j) = truth.F(i, j) * Mat3::Identity();
+        Q.block<3, 3>(3 * i, 3 * j) = truth.Q(i, j) * Mat3::Identity();
+      }
+    Q.block<3, 3>(0, 0) += std::pow(cfg.velocityNoise * cfg.dt, 2) * Mat3::Identity();
+  }
+  void step(const vpTargetMotionEstimatorConfig &cfg, const Vec3 &v, const Measurement &m, const vpRotationMatrix &RWB)
+  {
+    const Mat3 RWC = eig(RWB) * eig(cfg.R_BC);
+    const Vec3 n = eig(m.n);
+    const Vec3 z = eig(RWB) * (eig(cfg.R_BC) * n * m.r + eig(cfg.p_BC));
+    const Mat3 R = RWC * convertedCovariance(cfg, n, m.r) * RWC.transpose();
+    if (!init) {
+      x.setZero();
+      x.head<3>() = z;
+      P.setZero();
+      P.block<3, 3>(0, 0) = R;
+      P.block<3, 3>(3, 3) = std::pow(cfg.initialVelocityStd, 2) * Mat3::Identity();
+      P.block<3, 3>(6, 6) = std::pow(cfg.initialAccelerationStd, 2) * Mat3::Identity();
+      init = true;
+    } else {
+      x = F * x;
+      x.head<3>() -= 0.5 * cfg.dt * (vPrev + v);
+      P = F * P * F.transpose() + Q;
+      const Mat3 S = P.block<3, 3>(0, 0) + R;
+      const Eigen::Matrix<double, 9, 3> K = P.block<9, 3>(0, 0) * S.inverse();
+      x += K * (z - x.head<3>());
+      P = P - K * P.block<3, 9>(0, 0);
+      P = 0.5 * (P + P.transpose());
+    }
+    vPrev = v;
+  }
+};
+
+struct ConsistencyResult
+{
+  std::vector<double> nees, nis, neesReference; // per step, averaged over the runs (nis[0]: initialisation, unused)
+  double neesFractionInside = 0.0, nisFractionInside = 0.0, referenceFractionInside = 0.0;
+  double neesLo = 0.0, neesHi = 0.0, nisLo = 0.0, nisHi = 0.0;
+  double neesMean = 0.0, nisMean = 0.0, referenceMean = 0.0;
+  double neesMeanNear = 0.0, neesMeanFar = 0.0; // steps with desired range < 8 m / > 14 m
+  int rejected = 0, reinitialised = 0;
+};
+
+/*!
+  M runs of K steps. Truth target: Singer with the configuration's tau and sigma_a, initial v and a drawn from the
+  priors. Vehicle: follows the target at the desired relative position d(t) = r_d(t) (cos psi_d, sin psi_d, 0) with
+  r_d sweeping 2 -> 20 -> 2 m over the run (feed-forward v_T + d_dot, gain 1/s), yaw towards the target, pitch and
+  roll oscillating by 0.15 rad; its position integrates v_W with the trapezoid plus an input noise of std
+  velocityNoise dt per step (the filter's input model). Measurements as vpSimulatedCamera, every step.
+*/
+ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M, int K, double sigmaPx, double sigmaR,
+                                 unsigned int seed)
+{
+  ConsistencyResult res;
+  res.nees.assign(K, 0.0);
+  res.nis.assign(K, 0.0);
+  res.neesReference.assign(K, 0.0);
+  const SingerTruth truth(cfg.tau, cfg.sigmaAcceleration, cfg.dt);
+  const double Trun = K * cfg.dt;
+  auto rDes = [Trun](double t) { return 11.0 - 9.0 * std::cos(2.0 * M_PI * t / Trun); };
+  auto rDesDot = [Trun](double t) { return 9.0 * 2.0 * M_PI / Trun * std::sin(2.0 * M_PI * t / Trun); };
+  auto psiDes = [](double t) { return 0.3 * std::sin(0.5 * t); };
+  auto psiDesDot = [](double t) { return 0.15 * std::cos(0.5 * t); };
+  auto dDes = [&](double t) { return Vec3(rDes(t) * std::cos(psiDes(t)), rDes(t) * std::sin(psiDes(t)), 0.0); };
+  auto dDesDot = [&](double t) {
+    const double r = rDes(t), rd = rDesDot(t), p = psiDes(t), pd = psiDesDot(t);
+    return Vec3(rd * std::cos(p) - r * pd * std::sin(p), rd * std::sin(p) + r * pd * std::cos(p), 0.0);
+  };
+
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (int m = 0; m < M; ++m) {
+    vpTargetMotionEstimator est(cfg);
+    ReferenceFilter ref(truth, cfg);
+    Vec9 xT = Vec9::Zero(); // target [p_T, v_T, a_T] (world)
+    for (int i = 0; i < 3; ++i) {
+      xT[3 + i] = cfg.initialVelocityStd * N(rng);
+      xT[6 + i] = cfg.initialAccelerationStd * N(rng);
+    }
+    Vec3 pV = xT.head<3>() - dDes(0.0), v = xT.segment<3>(3) - dDesDot(0.0);
+    const double ph1 = 6.0 * N(rng), ph2 = 6.0 * N(rng);
+    for (int k = 0; k < K; ++k) {
+      const double t = k * cfg.dt;
+      if (k > 0) {
+        const Vec3 pRelPrev = xT.head<3>() - pV;
+        truth.step(xT, rng);
+        const Vec3 vNew = xT.segment<3>(3) - dDesDot(t) + 1.0 * (pRelPrev - dDes(t - cfg.dt));
+        pV += 0.5 * cfg.dt * (v + vNew) + cfg.velocityNoise * cfg.dt * Vec3(N(rng), N(rng), N(rng));
+        v = vNew;
+      }
+      const Vec3 pRel = xT.head<3>() - pV;
+      const Attitude att =
+          attitude(std::atan2(pRel[1], pRel[0]), 0.15 * std::sin(1.3 * t + ph1), 0.15 * std::sin(0.9 * t + ph2));
+      est.propagate(col(v), att.q);
+      const Measurement z = measure(cfg, pRel, att.R, sigmaPx, sigmaR, rng);
+      EXPECT_TRUE(z.valid);
+      const Status st = est.update(z.n, z.r);
+      res.rejected += (st == vpTargetMotionEstimator::UPDATE_REJECTED_OUTLIER);
+      res.reinitialised += (st == vpTargetMotionEstimator::UPDATE_REINITIALISED);
+      ref.step(cfg, v, z, att.R);
+      Vec9 x;
+      x << pRel, xT.segment<3>(3), xT.segment<3>(6);
+      const Vec9 e = x - stateOf(est), eRef = x - ref.x;
+      res.nees[k] += e.dot(eig9(est.getCovariance()).ldlt().solve(e)) / M;
+      res.neesReference[k] += eRef.dot(ref.P.ldlt().solve(eRef)) / M;
+      if (k > 0)
+        res.nis[k] += est.getLastNIS() / M;
+    }
+  }
+  res.neesLo = chiSquareQuantile(0.025, 9.0 * M) / M;
+  res.neesHi = chiSquareQuantile(0.975, 9.0 * M) / M;
+  res.nisLo = chiSquareQuantile(0.025, 3.0 * M) / M;
+  res.nisHi = chiSquareQuantile(0.975, 3.0 * M) / M;
+  int inNees = 0, inNis = 0, inRef = 0, nNear = 0, nFar = 0;
+  for (int k = 0; k < K; ++k) {
+    inNees += (res.nees[k] >= res.neesLo && res.nees[k] <= res.neesHi);
+    inRef += (res.neesReference[k] >= res.neesLo && res.neesReference[k] <= res.neesHi);
+    res.neesMean += res.nees[k] / K;
+    res.referenceMean += res.neesReference[k] / K;
+    const double r = rDes(k * cfg.dt);
+    if (r < 8.0) {
+      res.neesMeanNear += res.nees[k];
+      ++nNear;
+    }
+    if (r > 14.0) {
+      res.neesMeanFar += res.nees[k];
+      ++nFar;
+    }
+    if (k > 0) {
+      inNis += (res.nis[k] >= res.nisLo && res.nis[k] <= res.nisHi);
+      res.nisMean += res.nis[k] / (K - 1);
+    }
+  }
+  res.neesMeanNear /= std::max(1, nNear);
+  res.neesMeanFar /= std::max(1, nFar);
+  res.neesFractionInside = static_cast<double>(inNees) / K;
+  res.referenceFractionInside = static_cast<double>(inRef) / K;
+  res.nisFractionInside = static_cast<double>(inNis) / (K - 1);
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Scenario flights: a target of visp_quadrotor seen by vpSimulatedCamera from a vehicle following behind.
+
+struct FlightResult
+{
+  double rmsPosition = 0.0, rmsVelocity = 0.0, rmsRaw = 0.0, rmsSpeed = 0.0;
+  double meanStdPosition = 0.0, meanStdVelocity = 0.0; // filter-reported sqrt(mean trace): comparable to the RMS
+  int used = 0, rejected = 0;
+};
+
+/*!
+  Vehicle kinematics: v_W = v_T(t) + k (p_T - p_V - d*) with d* = (3, 0, 0) m (3 m behind along x), k = 1.5 /s, its
+  position integrated with the trapezoid (so the filter's input is exact), yaw towards the target, pitch and roll
+  from the target's acceleration (a quadrotor tilts to accelerate: pitch = atan(a_fwd / g), roll = -atan(a_left /
+  g)). Measurements from vpSimulatedCamera (752 x 480, invalid when out of the image), fused with their latency
+  (or with stepsAgo = 0 when ignoreLatency). Errors accumulated after the first second.
+*/
+FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target, double duration,
+                 unsigned int latency, bool ignoreLatency, unsigned int seed)
+{
+  vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
+  camera.setPixelNoise(1.0);
+  camera.setRangeNoise(0.03);
+  camera.setLatency(latency);
+  camera.setSeed(seed);
+  vpTargetMotionEstimator est(cfg);
+  const Vec3 dStar(3.0, 0.0, 0.0);
+  const double kGain = 1.5, g = 9.81;
+  Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = eig(target.velocity(0.0));
+  std::vector<Mat3> RWBhistory;
+  std::vector<Vec3> pVhistory;
+  FlightResult res;
+  double sp = 0, sv = 0, sr = 0, ss = 0, stdp = 0, stdv = 0;
+  int nRaw = 0;
+  const int K = static_cast<int>(std::lround(duration / cfg.dt));
+  for (int k = 0; k < K; ++k) {
+    const double t = k * cfg.dt;
+    if (k > 0) {
+      const Vec3 pRelPrev = eig(target.position(t - cfg.dt)) - pV;
+      const Vec3 v = eig(target.velocity(t)) + kGain * (pRelPrev - dStar);
+      pV += 0.5 * cfg.dt * (vPrev + v);
+      vPrev = v;
+    }
+    const Vec3 pT = eig(target.position(t)), vT = eig(target.velocity(t));
+    const Vec3 aT = (eig(target.velocity(t + 1e-3)) - eig(target.velocity(t - 1e-3))) / 2e-3;
+    const Vec3 pRel = pT - pV;
+    const double yaw = std::atan2(pRel[1], pRel[0]);
+    const double aFwd = std::cos(yaw) * aT[0] + std::sin(yaw) * aT[1];
+    const double aLeft = -std::sin(yaw) * aT[0] + std::cos(yaw) * aT[1];
+    const Attitude att = attitude(yaw, std::atan(aFwd / g), -std::atan(aLeft / g));
+    est.propagate(col(vPrev), att.q);
+    const vpHomogeneousMatrix wMb(vpTranslationVector(pV[0], pV[1], pV[2]), att.R);
+    RWBhistory.push_back(eig(att.R));
+    pVhistory.push_back(pV);
+    const vpCameraMeasurement m = camera.measure(wMb, col(pT));
+    if (m.valid) {
+      const unsigned int ago = static_cast<unsigned int>(k - m.stepIndex);
+      const Status st = est.update(m.bearing, m.range, ignoreLatency ? 0u : ago);
+      res.rejected += (st == vpTargetMotionEstimator::UPDATE_REJECTED_OUTLIER);
+      if (t >= 1.0) {
+        // Raw converted measurement against the truth of the step it was taken at.
+        const Vec3 z = RWBhistory[m.stepIndex] * (eig(cfg.R_BC) * eig(m.bearing) * m.range + eig(cfg.p_BC));
+        sr += (z - (eig(target.position(m.stepIndex * cfg.dt)) - pVhistory[m.stepIndex])).squaredNorm();
+        ++nRaw;
+      }
+    }
+    if (t >= 1.0 && est.isInitialised()) {
+      sp += (eig(est.getRelativePosition()) - pRel).squaredNorm();
+      sv += (eig(est.getTargetVelocity()) - vT).squaredNorm();
+      ss += vT.squaredNorm();
+      const Mat9 P = eig9(est.getCovariance());
+      stdp += P.block<3, 3>(0, 0).trace();
+      stdv += P.block<3, 3>(3, 3).trace();
+      ++res.used;
+    }
+  }
+  res.rmsRaw = std::sqrt(sr / std::max(1, nRaw));
+  res.rmsPosition = std::sqrt(sp / res.used);
+  res.rmsVelocity = std::sqrt(sv / res.used);
+  res.rmsSpeed = std::sqrt(ss / res.used);
+  res.meanStdPosition = std::sqrt(stdp / res.used);
+  res.meanStdVelocity = std::sqrt(stdv / res.used);
+  return res;
+}
+} // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+
+TEST(TargetMotionEstimator, ChiSquareQuantilesMatchTables)
+{
+  EXPECT_NEAR(normalQuantile(0.975), 1.959964, 1e-6);
+  EXPECT_NEAR(normalQuantile(0.999), 3.090232, 1e-6);
+  // Tabulated chi-square quantiles; Wilson-Hilferty is within 1 % from 10 dof (the intervals use >= 150 dof).
+  const struct
+  {
+    double p, dof, value;
+  } table[] = {{0.025, 10, 3.247},    {0.975, 10, 20.483},   {0.025, 100, 74.222}, {0.975, 100, 129.561},
+               {0.025, 500, 439.936}, {0.975, 500, 563.852}, {0.999, 30, 59.703},  {0.5, 50, 49.335}};
+  for (const auto &row : table)
+    EXPECT_NEAR(chiSquareQuantile(row.p, row.dof), row.value, 0.01 * row.value) << row.p << " " << row.dof;
+}
+
+TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
+{
+  const int M = 100, K = 200; // 10 s runs, range sweeping 2 -> 20 -> 2 m
+  const struct
+  {
+    const char *name;
+    double sigmaPx, sigmaR;
+  } levels[] = {{"worst", 1.7, 0.088}, {"mild", 0.5, 0.01}};
+  for (const auto &level : levels) {
+    vpTargetMotionEstimatorConfig cfg;
+    cfg.pixelNoise = level.sigmaPx;
+    cfg.rangeNoise = level.sigmaR;
+    const ConsistencyResult r = runConsistency(cfg, M, K, level.sigmaPx, level.sigmaR, 7u);
+    std::printf("[consistency %s: sigma_px %.2f, sigma_r %.3f, M %d runs, K %d steps] NEES (9 dof): mean %.2f, "
+                "95%% band [%.2f, %.2f], inside at %.1f %% of the steps; mean %.2f where r < 8 m, %.2f where r > 14 m "
+                "| NIS (3 dof): mean %.2f, band [%.2f, %.2f], inside at %.1f %% | gated %d, re-initialised %d of %d "
+                "| textbook converted-measurement KF (R at the measured point): NEES mean %.2f, inside at %.1f %%\n",
+                level.name, level.sigmaPx, level.sigmaR, M, K, r.neesMean, r.neesLo, r.neesHi,
+                100.0 * r.neesFractionInside, r.neesMeanNear, r.neesMeanFar, r.nisMean, r.nisLo, r.nisHi,
+                100.0 * r.nisFractionInside, r.rejected, r.reinitialised, M * (K - 1), r.referenceMean,
+                100.0 * r.referenceFractionInside);
+    EXPECT_GE(r.neesFractionInside, 0.9) << level.name;
+    EXPECT_GE(r.nisFractionInside, 0.9) << level.name;
+  }
+}
+
+//! Integrates dx/dt = A x - [v_W(t); 0; 0] and dP/dt = A P + P A^T + G q G^T (per axis, A the Singer matrix) over T
+//! with RK4 and n steps, v_W linear between v0 and v1.
+void integrateSinger(double tau, double sigma, double T, const Vec3 &v0, const Vec3 &v1, int n, Vec9 &x, Mat9 &P)
+{
+  Mat9 A = Mat9::Zero();
+  A.block<3, 3>(0, 3).setIdentity();
+  A.block<3, 3>(3, 6).setIdentity();
+  A.block<3, 3>(6, 6) = -Mat3::Identity() / tau;
+  Mat9 Qc = Mat9::Zero();
+  Qc.block<3, 3>(6, 6) = 2.0 * sigma * sigma / tau * Mat3::Identity();
+  auto fx = [&](double t, const Vec9 &s) {
+    Vec9 d = A * s;
+    d.head<3>() -= v0 + (v1 - v0) * (t / T);
+    return d;
+  };
+  auto fP = [&](const Mat9 &S) -> Mat9 { return A * S + S * A.transpose() + Qc; };
+  const double h = T / n;
+  for (int i = 0; i < n; ++i) {
+    const double t = i * h;
+    const Vec9 k1 = fx(t, x), k2 = fx(t + h / 2, x + h / 2 * k1), k3 = fx(t + h / 2, x + h / 2 * k2),
+               k4 = fx(t + h, x + h * k3);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    const Mat9 l1 = fP(P), l2 = fP(P + h / 2 * l1), l3 = fP(P + h / 2 * l2), l4 = fP(P + h * l3);
+    P += h / 6 * (l1 + 2 * l2 + 2 * l3 + l4);
+  }
+}
+
+//! Feeds \p est a few measurements of a target accelerating along a curve so that x and P are full.
+void warmUp(vpTargetMotionEstimator &est, int steps = 30)
+{
+  const vpTargetMotionEstimatorConfig &cfg = est.getConfig();
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * cfg.dt;
+    const Vec3 pRel(6.0 + std::sin(t), 0.5 * t * t, 0.3 * std::cos(2 * t));
+    const Attitude att = attitude(0.1 * t, 0.05, -0.04);
+    est.propagate(col(Vec3(0.2, 0.1 * t, 0.0)), att.q);
+    const Measurement z = measure(cfg, pRel, att.R, cfg.pixelNoise, cfg.rangeNoise, rng);
+    est.update(z.n, z.r);
+  }
+}
+
+TEST(TargetMotionEstimator, PropagationEqualsTheContinuousModelIntegrated)
+{
+  // Transition, input and process noise against RK4 on the mean and the covariance (Lyapunov) ODE; tau from much
+  // shorter than dt (alpha dt = 5) to nearly constant acceleration.
+  const struct
+  {
+    double tau, sigma, dt;
+  } cases[] = {{1.0, 3.0, 0.05}, {0.01, 3.0, 0.05}, {1000.0, 0.5, 0.05}, {2.0, 1.0, 0.5}};
+  for (const auto &c : cases) {
+    vpTargetMotionEstimatorConfig cfg;
+    cfg.tau = c.tau;
+    cfg.sigmaAcceleration = c.sigma;
+    cfg.dt = c.dt;
+    cfg.velocityNoise = 0.0;
+    cfg.gateThreshold = std::numeric_limits<double>::infinity();
+    vpTargetMotionEstimator est(cfg);
+    warmUp(est);
+    Vec9 x = stateOf(est);
+    Mat9 P = eig9(est.getCovariance());
+    const Vec3 v0 = Vec3(0.2, 0.1 * 29 * cfg.dt, 0.0), v1(-1.0, 2.0, 0.5);
+    est.propagate(col(v1), attitude(0, 0, 0).q);
+    integrateSinger(c.tau, c.sigma, c.dt, v0, v1, 4000, x, P);
+    const Vec9 xe = stateOf(est);
+    const Mat9 Pe = eig9(est.getCovariance());
+    for (int i = 0; i < 9; ++i) {
+      EXPECT_NEAR(xe[i], x[i], 1e-9 * (1.0 + std::fabs(x[i]))) << "tau " << c.tau << " x" << i;
+      for (int j = 0; j < 9; ++j)
+        EXPECT_NEAR(Pe(i, j), P(i, j), 1e-9 * std::sqrt(P(i, i) * P(j, j))) << "tau " << c.tau << " P" << i << j;
+    }
+  }
+  // The input noise adds velocityNoise^2 dt^2 to the position block only.
+  vpTargetMotionEstimatorConfig cfg;
+  cfg.velocityNoise = 0.0;
+  vpTargetMotionEstimator a(cfg);
+  cfg.velocityNoise = 0.4;
+  vpTargetMotionEstimator b(cfg);
+  warmUp(a, 1);
+  warmUp(b, 1);
+  a.propagate(col(Vec3(1, 2, 3)), attitude(0, 0, 0).q);
+  b.propagate(col(Vec3(1, 2, 3)), attitude(0, 0, 0).q);
+  const Mat9 D = eig9(b.getCovariance()) - eig9(a.getCovariance());
+  Mat9 expected = Mat9::Zero();
+  expected.block<3, 3>(0, 0) = 0.4 * 0.4 * cfg.dt * cfg.dt * Mat3::Identity();
+  EXPECT_LT((D - expected).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(TargetMotionEstimator, ProcessNoiseMatchesMonteCarloOfTheContinuousProcess)
+{
+  // Start from a (numerically) known state: tiny measurement noise and zero prior stds, so that the covariance
+  // after one propagate() is Q. The truth: Euler-Maruyama of the continuous Singer SDE with 1000 sub-steps.
+  for (double tau : {1.0, 0.02}) {
+    vpTargetMotionEstimatorConfig cfg;
+    cfg.tau = tau;
+    cfg.pixelNoise = 1e-6;
+    cfg.rangeNoise = 1e-9;
+    cfg.velocityNoise = 0.0;
+    cfg.initialVelocityStd = 0.0;
+    cfg.initialAccelerationStd = 0.0;
+    vpTargetMotionEstimator est(cfg);
+    const Attitude att = attitude(0, 0, 0);
+    est.propagate(col(Vec3::Zero()), att.q);
+    ASSERT_EQ(est.update(col(Vec3(0, 0, 1)), 5.0), vpTargetMotionEstimator::UPDATE_INITIALISED);
+    est.propagate(col(Vec3::Zero()), att.q);
+    const Mat9 Q = eig9(est.getCovariance());
+    const Vec9 x0 = Vec9::Zero(); // the covariance does not depend on the mean
+    const int runs = 20000, sub = 1000;
+    const double h = cfg.dt / sub, q = 2.0 * cfg.sigmaAcceleration * cfg.sigmaAcceleration / tau;
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> N(0.0, 1.0);
+    Mat9 S = Mat9::Zero();
+    for (int m = 0; m < runs; ++m) {
+      Vec9 x = x0;
+      for (int i = 0; i < sub; ++i) {
+        const Vec9 xp = x;
+        for (int ax = 0; ax < 3; ++ax) {
+          x[ax] += h * xp[3 + ax];
+          x[3 + ax] += h * xp[6 + ax];
+          x[6 + ax] += -h * xp[6 + ax] / tau + std::sqrt(q * h) * N(rng);
+        }
+      }
+      S += x * x.transpose() / runs;
+    }
+    // Sample-covariance standard error sqrt((Q_ii Q_jj + Q_ij^2) / runs); 5 of them.
+    int checked = 0;
+    for (int i = 0; i < 9; ++i)
+      for (int j = 0; j < 9; ++j) {
+        const double se = std::sqrt((Q(i, i) * Q(j, j) + Q(i, j) * Q(i, j)) / runs);
+        EXPECT_NEAR(S(i, j), Q(i, j), 5.0 * se) << "tau " << tau << " Q" << i << j;
+        ++checked;
+      }
+    std::printf("[process noise, tau %.2f] Q_pp %.4e (MC %.4e), Q_pv %.4e (MC %.4e), Q_vv %.4e (MC %.4e), Q_aa "
+                "%.4e (MC %.4e), %d elements within 5 standard errors\n",
+                tau, Q(0, 0), S(0, 0), Q(0, 3), S(0, 3), Q(3, 3), S(3, 3), Q(6, 6), S(6, 6), checked);
+  }
+}
+
+TEST(TargetMotionEstimator, AccuracyOnTheScenarioTargets)
+{
+  // Vehicle following 3 m behind, 1 px / 3 % noise, 20 s, errors after the first second.
+  vpTargetMotionEstimatorConfig cfg;
+  vpColVector p0(3, 0.0);
+  p0[2] = 1.0;
+  vpColVector v(3, 0.0);
+  const struct
+  {
+    const char *name;
+    vpSimulatedTarget target;
+  } targets[] = {{"stationary", vpSimulatedTarget::stationary(p0)},
+                 {"constant velocity", vpSimulatedTarget::sPath(p0, 2.0, 0.0, 4.0, 0.0)},
+                 {"sPath", vpSimulatedTarget::sPath(p0, 3.6, 3.0, 4.0, 1.0)},
+                 {"gate", vpSimulatedTarget::gate(p0, 1.5, 2.0)}};
+  for (const auto &tg : targets) {
+    const FlightResult r = fly(cfg, tg.target, 20.0, 0, false, 5u);
+    std::printf("[accuracy %s] RMS position %.3f m (raw measurement %.3f m, filter std %.3f m), RMS velocity %.3f "
+                "m/s (filter std %.3f m/s, target RMS speed %.2f m/s), gated %d, %d steps\n",
+                tg.name, r.rmsPosition, r.rmsRaw, r.meanStdPosition, r.rmsVelocity, r.meanStdVelocity, r.rmsSpeed,
+                r.rejected, r.used);
+    EXPECT_LT(r.rmsPosition, r.rmsRaw) << tg.name;
+    EXPECT_LT(r.rmsPosition, 2.0 * r.meanStdPosition) << tg.name;
+    EXPECT_LT(r.rmsVelocity, 2.0 * r.meanStdVelocity) << tg.name;
+  }
+}
