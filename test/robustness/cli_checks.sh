@@ -92,6 +92,10 @@ case "$CASE" in
     { printf 'P5\n40000 8\n255\n'; head -c 320000 /dev/zero; } > wide.pgm
     expect_error "feature on a 40000x8 image" 1 "40000x8" -- "$FEATURE" --image wide.pgm --tag-size 0.05 \
       --fx 615 --fy 615 --u0 1 --v0 1
+    # A small PNG that declares a 100000x100000 image is refused before it is decoded.
+    cp "$SRC/test/fuzz/corpus-png_frame/declares_huge" huge.png
+    expect_error "feature on a PNG declaring 100000x100000" 1 "100000x100000" -- "$FEATURE" --image huge.png \
+      --tag-size 0.05 --fx 615 --fy 615 --u0 1 --v0 1
     copy_seq nanpx 2
     sed -i 's#<px>188</px>#<px>nan</px>#' nanpx/camera.xml
     copy_seq tinytag 2

@@ -103,11 +103,9 @@ inline std::string readFrame(const vpAprilTagSequence &seq, unsigned int k, vpIm
   if (!vpIoTools::checkFilename(path))
     return "missing";
   try {
-    vpImageIo::read(I, path);
+    vpAprilTagSequence::readImage(path, I);
   } catch (const vpException &e) {
     return "unreadable (" + e.getStringMessage() + ")";
-  } catch (const std::exception &e) {
-    return std::string("unreadable (") + e.what() + ")";
   }
   if (I.getWidth() != seq.getWidth() || I.getHeight() != seq.getHeight()) {
     std::ostringstream os;

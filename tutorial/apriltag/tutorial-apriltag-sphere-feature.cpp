@@ -17,6 +17,7 @@
 #include <visp3/io/vpImageIo.h>
 
 #include <visp3/rendering/vpAprilTagFeatureDetector.h>
+#include <visp3/rendering/vpAprilTagSequence.h>
 #include <visp3/rendering/vpAprilTagTexture.h>
 
 namespace {
@@ -96,11 +97,8 @@ int main(int argc, char **argv)
       throw vpException(vpException::badValue, "--fx and --fy are required and must be > 0");
     if (!std::isfinite(u0) || !std::isfinite(v0))
       throw vpException(vpException::badValue, "--u0 and --v0 are required");
-    if (!vpIoTools::checkFilename(image))
-      throw vpException(vpException::ioError, "cannot read image \"%s\"", image.c_str());
-
     vpImage<unsigned char> I;
-    vpImageIo::read(I, image);
+    vpAprilTagSequence::readImage(image, I); // checks the declared size before decoding
     const vpCameraParameters cam(fx, fy, u0, v0);
     vpAprilTagFeatureDetector detector(cam, tagSize, vpAprilTagTexture::familyFromString(family));
     for (const vpAprilTagDetection &d : detector.detect(I)) {
@@ -113,6 +111,9 @@ int main(int argc, char **argv)
     return EXIT_SUCCESS;
   } catch (const vpException &e) {
     std::cerr << "error: " << e.getStringMessage() << std::endl;
+    return EXIT_FAILURE;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << std::endl;
     return EXIT_FAILURE;
   }
 }

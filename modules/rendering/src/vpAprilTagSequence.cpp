@@ -4,6 +4,7 @@
  */
 #include <visp3/rendering/vpAprilTagSequence.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/core/vpXmlParserCamera.h>
+#include <visp3/io/vpImageIo.h>
 
 #include <visp3/rendering/vpAprilTagFeatureDetector.h>
 #include <visp3/rendering/vpAprilTagTexture.h>
@@ -268,6 +270,65 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
 std::string vpAprilTagSequence::getFramePattern() const
 {
   return vpIoTools::createFilePath(m_dir, "%06d.png");
+}
+
+namespace {
+// Image size declared by a PNG (IHDR) or binary/ASCII PNM header; false when the header is neither.
+bool declaredSize(const std::string &path, unsigned long long &w, unsigned long long &h)
+{
+  std::ifstream f(path, std::ios::binary);
+  char head[512] = {0};
+  f.read(head, sizeof(head));
+  const std::streamsize n = f.gcount();
+  const unsigned char *u = reinterpret_cast<const unsigned char *>(head);
+  if (n >= 24 && std::string(head + 1, 3) == "PNG") {
+    w = (static_cast<unsigned long long>(u[16]) << 24) | (u[17] << 16) | (u[18] << 8) | u[19];
+    h = (static_cast<unsigned long long>(u[20]) << 24) | (u[21] << 16) | (u[22] << 8) | u[23];
+    return true;
+  }
+  if (n >= 2 && head[0] == 'P' && head[1] >= '1' && head[1] <= '6') {
+    // Magic, then width and height as decimal numbers, with whitespace and # comments in between.
+    unsigned long long v[2] = {0, 0};
+    std::streamsize i = 2;
+    for (int k = 0; k < 2; ++k) {
+      while (i < n && (std::isspace(u[i]) || head[i] == '#')) {
+        if (head[i] == '#')
+          while (i < n && head[i] != '\n')
+            ++i;
+        else
+          ++i;
+      }
+      if (i >= n || !std::isdigit(u[i]))
+        return false;
+      while (i < n && std::isdigit(u[i]) && v[k] < 100000000ULL)
+        v[k] = 10 * v[k] + static_cast<unsigned long long>(head[i++] - '0');
+    }
+    w = v[0];
+    h = v[1];
+    return true;
+  }
+  return false;
+}
+} // namespace
+
+void vpAprilTagSequence::readImage(const std::string &path, vpImage<unsigned char> &I)
+{
+  if (!vpIoTools::checkFilename(path))
+    throw vpException(vpException::ioError, "cannot read image \"%s\"", path.c_str());
+  unsigned long long w = 0, h = 0;
+  if (declaredSize(path, w, h) &&
+      (w == 0 || h == 0 || w > vpAprilTagFeatureDetector::maxImageSide || h > vpAprilTagFeatureDetector::maxImageSide ||
+       w * h > vpAprilTagFeatureDetector::maxImagePixels))
+    throw vpException(vpException::ioError, "image \"%s\" declares an unsupported size %llux%llu", path.c_str(), w, h);
+  try {
+    vpImageIo::read(I, path);
+  } catch (const vpException &) {
+    throw;
+  } catch (const std::exception &e) {
+    throw vpException(vpException::ioError, "cannot decode image \"%s\" (%s)", path.c_str(), e.what());
+  }
+  if (I.getSize() == 0)
+    throw vpException(vpException::ioError, "image \"%s\" is empty", path.c_str());
 }
 
 std::string vpAprilTagSequence::getFramePath(unsigned int k) const

@@ -15,6 +15,7 @@
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
@@ -71,6 +72,14 @@ public:
   std::string getFramePattern() const;
   //! Path of frame \e k: dir/%06d.png with k. Reading frames by index keeps frame k paired with getState(k).
   std::string getFramePath(unsigned int k) const;
+  /*!
+    Read a grayscale image as the frames are read. The size in a PNG or PGM/PPM header is checked with
+    vpAprilTagFeatureDetector::checkImageSize() before anything is decoded (a small file can declare a huge image).
+    \exception vpException::ioError if the file cannot be read or decoded, or declares an unsupported size; any
+    decoder exception comes out as a vpException.
+  */
+  static void readImage(const std::string &path, vpImage<unsigned char> &I);
+
   //! Number of frames listed in states.csv.
   unsigned int getNbFrames() const { return static_cast<unsigned int>(m_states.size()); }
   /*!
