@@ -6,6 +6,32 @@
 #   -fsanitize=fuzzer-no-link,address,undefined; ctest "fuzz_feature_task_60s" runs it for 60 s.
 option(VISPNMPC_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 
+# Sequence files (fuzz_sequence_files.cpp, one executable per file the recorded-sequence programs read): the input
+# replaces camera.xml, sequence.json, states.csv or the PNG frame of a valid one-frame sequence. Replays of the
+# corpora (test/fuzz/corpus-<file>/) run in ctest; the libFuzzer forms run in ./run fuzz.
+if(TARGET visp_rendering)
+  set(VISPNMPC_SEQUENCE_FUZZ_FILES camera_xml sequence_json states_csv png_frame)
+  set(_i 0)
+  foreach(_f ${VISPNMPC_SEQUENCE_FUZZ_FILES})
+    add_executable(fuzz_${_f}_replay fuzz_sequence_files.cpp fuzz_replay_main.cpp)
+    target_link_libraries(fuzz_${_f}_replay PRIVATE visp_rendering ${VISP_LIBRARIES})
+    target_compile_definitions(fuzz_${_f}_replay PRIVATE FUZZ_SEQUENCE_FILE=${_i})
+    target_compile_options(fuzz_${_f}_replay PRIVATE -Wall -Wextra)
+    file(GLOB _corpus_${_f} ${CMAKE_CURRENT_SOURCE_DIR}/corpus-${_f}/*)
+    add_test(NAME fuzz_${_f}_replay COMMAND fuzz_${_f}_replay ${_corpus_${_f}})
+    set_tests_properties(fuzz_${_f}_replay PROPERTIES TIMEOUT 120)
+    if(VISPNMPC_BUILD_FUZZERS)
+      add_executable(fuzz_${_f} fuzz_sequence_files.cpp)
+      target_link_libraries(fuzz_${_f} PRIVATE visp_rendering ${VISP_LIBRARIES})
+      target_compile_definitions(fuzz_${_f} PRIVATE FUZZ_SEQUENCE_FILE=${_i})
+      target_compile_options(fuzz_${_f} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+      target_link_options(fuzz_${_f} PRIVATE -fsanitize=fuzzer,address,undefined)
+      set_target_properties(fuzz_${_f} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+    endif()
+    math(EXPR _i "${_i} + 1")
+  endforeach()
+endif()
+
 if(NOT (TARGET visp_nmpc AND TARGET visp_sphere))
   return()
 endif()

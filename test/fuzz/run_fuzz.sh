@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer target with clang (ASan + UBSan + libFuzzer) in its own build directory and runs it for a
-# bounded time.  Usage: test/fuzz/run_fuzz.sh [SECONDS (default 60)] [BUILD_DIR (default build-fuzz)] [JOBS (default 2)]
-# Findings: crash-*/leak-*/timeout-* files in the fuzz working directory (BUILD_DIR/fuzz-out); exit code != 0.
+# Builds the libFuzzer targets with clang (ASan + UBSan + libFuzzer) in their own build directory and runs each of
+# them for a bounded time, one after the other:
+#   fuzz_feature_task                      the feature and NMPC task APIs (corpus test/fuzz/corpus)
+#   fuzz_camera_xml, fuzz_sequence_json,   every file the recorded-sequence programs read
+#   fuzz_states_csv, fuzz_png_frame        (corpora test/fuzz/corpus-<file>)
+# Usage: test/fuzz/run_fuzz.sh [SECONDS per target (default 60)] [BUILD_DIR (default build-fuzz)] [JOBS (default 2)]
+# Findings: crash-*/leak-*/timeout-*/oom-* files in BUILD_DIR/fuzz-out/<target>; exit code != 0 if any target found one.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 SECONDS_MAX="${1:-60}"
@@ -13,18 +17,31 @@ if [ -z "$CXX_BIN" ] || [ -z "$CC_BIN" ]; then
   echo "[fuzz] clang not found: apt-get install clang libclang-rt-14-dev" >&2
   exit 2
 fi
-# Everything instrumented for coverage and the sanitizers; only the fuzz target links libFuzzer's main.
+# Everything instrumented for coverage and the sanitizers; only the fuzz targets link libFuzzer's main.
 FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1"
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER="$CC_BIN" \
     -DCMAKE_CXX_COMPILER="$CXX_BIN" -DCMAKE_CXX_FLAGS="$FLAGS" -DCMAKE_C_FLAGS="$FLAGS" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DVISPNMPC_BUILD_FUZZERS=ON
 fi
-cmake --build "$BUILD_DIR" -j "$JOBS" --target fuzz_feature_task
-OUT="$BUILD_DIR/fuzz-out"
-mkdir -p "$OUT/corpus"
-cd "$OUT"
+TARGETS=(fuzz_feature_task fuzz_camera_xml fuzz_sequence_json fuzz_states_csv fuzz_png_frame)
+cmake --build "$BUILD_DIR" -j "$JOBS" --target "${TARGETS[@]}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-"$BUILD_DIR/bin/fuzz_feature_task" -max_total_time="$SECONDS_MAX" -rss_limit_mb=4096 -print_final_stats=1 \
-  "$OUT/corpus" "$ROOT/test/fuzz/corpus"
+status=0
+for t in "${TARGETS[@]}"; do
+  seeds="$ROOT/test/fuzz/corpus"
+  [ "$t" = fuzz_feature_task ] || seeds="$ROOT/test/fuzz/corpus-${t#fuzz_}"
+  OUT="$BUILD_DIR/fuzz-out/$t"
+  mkdir -p "$OUT/corpus"
+  echo "[fuzz] $t for $SECONDS_MAX s (seeds $seeds)" >&2
+  if ! (cd "$OUT" && "$BUILD_DIR/bin/$t" -max_total_time="$SECONDS_MAX" -rss_limit_mb=4096 -print_final_stats=1 \
+    "$OUT/corpus" "$seeds" > "$OUT/log.txt" 2>&1); then
+    echo "[fuzz] $t: FINDING (see $OUT/log.txt and $OUT/crash-*)" >&2
+    tail -40 "$OUT/log.txt" >&2
+    status=1
+  else
+    echo "[fuzz] $t: $(grep -E 'stat::number_of_executed_units' "$OUT/log.txt" | tail -1), no finding" >&2
+  fi
+done
+exit "$status"
