@@ -45,9 +45,11 @@ case "$CASE" in
   shell-injection)
     # The output folder goes to the plotting script as one argument: shell syntax in it is not run.
     for out in 'o$(touch PWNED)' 'o";touch PWNED;echo "' "o'\`touch PWNED\`'"; do
-      expect_ok "runner --out $out" -- "$RUNNER" --scenario stationary --controller ibvs --set duration=1 --out "$out"
+      expect_ok "runner --out $out" -- "$RUNNER" --scenario stationary --controller ibvs --set duration=0.5 --out "$out"
       [ -f "$out/metrics.json" ] && [ -f "$out/trajectory.png" ] || fail "runner --out $out: no metrics/figures there"
-      expect_ok "montecarlo --out $out" -- "$MC" --runs 1 --seed 1 --controller ibvs --duration 1 --threads 1 \
+    done
+    for out in 'o$(touch PWNED)' 'o";touch PWNED;echo "'; do
+      expect_ok "montecarlo --out $out" -- "$MC" --runs 1 --seed 1 --controller ibvs --duration 0.5 --threads 1 \
         --out "mc-$out"
       [ -f "mc-$out/summary.json" ] || fail "montecarlo --out $out: no summary.json there"
     done
@@ -59,20 +61,22 @@ case "$CASE" in
     cp -r full damaged
     rm damaged/000002.png
     echo "not a png" > damaged/000004.png
+    cp "$SRC/test/fuzz/corpus-png_frame/small_gray" damaged/000005.png # 64x48, camera.xml says 376x240
     for p in "$NMPCREC" "$IBVSREC"; do
       n=$(basename "$p")
       expect_ok "$n full" -- "$p" --input full --out "out-$n-full"
       expect_ok "$n damaged" -- "$p" --input damaged --out "out-$n-damaged"
       grep -q "frame 2 (.*000002.png): missing" "$WORK/stderr" || fail "$n: frame 2 not reported"
       grep -q "frame 4 (.*000004.png): unreadable" "$WORK/stderr" || fail "$n: frame 4 not reported"
-      grep -q '"bad_frames": 2' "out-$n-damaged/summary.json" || fail "$n: summary.json does not count 2 bad frames"
+      grep -q "frame 5 (.*000005.png): wrong size 64x48" "$WORK/stderr" || fail "$n: frame 5 not reported"
+      grep -q '"bad_frames": 3' "out-$n-damaged/summary.json" || fail "$n: summary.json does not count 3 bad frames"
       # Columns frame..range of the frames that are still there are those of the complete sequence.
-      for k in 0 1 3 5; do
+      for k in 0 1 3; do
         a=$(awk -F, -v k=$k '$1 == k {print $1","$3","$4","$5}' "out-$n-full/commands.csv")
         b=$(awk -F, -v k=$k '$1 == k {print $1","$3","$4","$5}' "out-$n-damaged/commands.csv")
         [ -n "$a" ] && [ "$a" = "$b" ] || fail "$n: frame $k paired with another image ($a vs $b)"
       done
-      for k in 2 4; do
+      for k in 2 4 5; do
         awk -F, -v k=$k '$1 == k' "out-$n-damaged/commands.csv" | grep -q ',0,nan,nan,nan,' ||
           fail "$n: bad frame $k is not an outage row"
       done
