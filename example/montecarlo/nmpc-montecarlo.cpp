@@ -104,9 +104,11 @@ Options parse(int argc, char **argv)
       o.controller = value();
       if (o.controller != "nmpc" && o.controller != "ibvs")
         usage("unknown controller '" + o.controller + "'");
-    } else if (a == "--out")
+    } else if (a == "--out") {
       o.out = value();
-    else if (a == "--threads")
+      if (o.out.empty())
+        usage("--out needs a folder name");
+    } else if (a == "--threads")
       o.threads = static_cast<unsigned int>(parseInt(value(), "--threads", 1, 256));
     else if (a == "--duration") {
       const std::string s = value();

@@ -228,6 +228,7 @@ case "$CASE" in
     grep -q "error" "$WORK/stdout" "$WORK/stderr" && fail "montecarlo -h prints an error"
     expect_error "montecarlo without arguments" 2 "usage: nmpc-montecarlo" -- "$MC"
     [ -e montecarlo ] && fail "montecarlo without arguments created ./montecarlo"
+    expect_error "montecarlo --out ''" 2 "--out needs a folder name" -- "$MC" --runs 1 --out ""
     # A runner run that fails does not leave an empty output folder behind.
     expect_error "runner failing at run time" 1 "33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
       --target apriltag --set image_w=33000 --set duration=0.1 --no-plots --out failed
