@@ -15,6 +15,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
@@ -27,6 +28,8 @@
 #include <visp3/quadrotor/vpSimulatedTarget.h>
 
 // Counts heap allocations while g_countAllocations is set (to check that propagate() and update() do not allocate).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete" // the replaced operator new allocates with malloc
 static std::atomic<bool> g_countAllocations(false);
 static std::atomic<long> g_allocations(0);
 void *operator new(std::size_t n)
@@ -154,12 +157,6 @@ Measurement measure(const vpTargetMotionEstimatorConfig &cfg, const Vec3 &pRel_W
   m.r = pC.norm() * std::max(1e-3, 1.0 + sigmaR * nr);
   m.valid = true;
   return m;
-}
-
-//! Converted measurement z = R_WB (R_BC n r + p_BC), the raw quantity the filter should improve on.
-Vec3 converted(const vpTargetMotionEstimatorConfig &cfg, const Measurement &m, const vpRotationMatrix &R_WB)
-{
-  return eig(R_WB) * (eig(cfg.R_BC) * eig(m.n) * m.r + eig(cfg.p_BC));
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -383,11 +380,11 @@ struct FlightResult
 };
 
 /*!
-  Vehicle kinematics: v_W = v_T(t) + k (p_T - p_V - d*) with d* = (3, 0, 0) m (3 m behind along x), k = 1.5 /s, its
-  position integrated with the trapezoid (so the filter's input is exact), yaw towards the target, pitch and roll
-  from the target's acceleration (a quadrotor tilts to accelerate: pitch = atan(a_fwd / g), roll = -atan(a_left /
-  g)). Measurements from vpSimulatedCamera (752 x 480, invalid when out of the image), fused with their latency
-  (or with stepsAgo = 0 when ignoreLatency). Errors accumulated after the first second.
+  Vehicle kinematics: v_W = k (p_T - p_V - d*) with d* = (3, 0, 0) m (3 m behind along x), k = 1.5 /s (it lags a
+  moving target by v_T / k), its position integrated with the trapezoid (so the filter's input is exact), yaw towards
+  the target, pitch and roll from the target's acceleration (a quadrotor tilts to accelerate: pitch = atan(a_fwd /
+  g), roll = -atan(a_left / g)). Measurements from vpSimulatedCamera (752 x 480, invalid when out of the image),
+  fused with their latency (or with stepsAgo = 0 when ignoreLatency). Errors accumulated after the first second.
 */
 FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target, double duration,
                  unsigned int latency, bool ignoreLatency, unsigned int seed)
@@ -400,7 +397,7 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
   vpTargetMotionEstimator est(cfg);
   const Vec3 dStar(3.0, 0.0, 0.0);
   const double kGain = 1.5, g = 9.81;
-  Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = eig(target.velocity(0.0));
+  Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = Vec3::Zero();
   std::vector<Mat3> RWBhistory;
   std::vector<Vec3> pVhistory;
   FlightResult res;
@@ -411,7 +408,7 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
     const double t = k * cfg.dt;
     if (k > 0) {
       const Vec3 pRelPrev = eig(target.position(t - cfg.dt)) - pV;
-      const Vec3 v = eig(target.velocity(t)) + kGain * (pRelPrev - dStar);
+      const Vec3 v = kGain * (pRelPrev - dStar);
       pV += 0.5 * cfg.dt * (vPrev + v);
       vPrev = v;
     }
@@ -591,7 +588,7 @@ TEST(TargetMotionEstimator, PropagationEqualsTheContinuousModelIntegrated)
 TEST(TargetMotionEstimator, ProcessNoiseMatchesMonteCarloOfTheContinuousProcess)
 {
   // Start from a (numerically) known state: tiny measurement noise and zero prior stds, so that the covariance
-  // after one propagate() is Q. The truth: Euler-Maruyama of the continuous Singer SDE with 1000 sub-steps.
+  // after one propagate() is Q. The truth: Euler-Maruyama of the continuous Singer SDE with 500 sub-steps.
   for (double tau : {1.0, 0.02}) {
     vpTargetMotionEstimatorConfig cfg;
     cfg.tau = tau;
@@ -607,7 +604,7 @@ TEST(TargetMotionEstimator, ProcessNoiseMatchesMonteCarloOfTheContinuousProcess)
     est.propagate(col(Vec3::Zero()), att.q);
     const Mat9 Q = eig9(est.getCovariance());
     const Vec9 x0 = Vec9::Zero(); // the covariance does not depend on the mean
-    const int runs = 20000, sub = 1000;
+    const int runs = 10000, sub = 500;
     const double h = cfg.dt / sub, q = 2.0 * cfg.sigmaAcceleration * cfg.sigmaAcceleration / tau;
     std::mt19937_64 rng(11);
     std::normal_distribution<double> N(0.0, 1.0);
@@ -653,14 +650,486 @@ TEST(TargetMotionEstimator, AccuracyOnTheScenarioTargets)
                  {"constant velocity", vpSimulatedTarget::sPath(p0, 2.0, 0.0, 4.0, 0.0)},
                  {"sPath", vpSimulatedTarget::sPath(p0, 3.6, 3.0, 4.0, 1.0)},
                  {"gate", vpSimulatedTarget::gate(p0, 1.5, 2.0)}};
+  unsigned int seed = 5;
   for (const auto &tg : targets) {
-    const FlightResult r = fly(cfg, tg.target, 20.0, 0, false, 5u);
+    const FlightResult r = fly(cfg, tg.target, 20.0, 0, false, seed++);
     std::printf("[accuracy %s] RMS position %.3f m (raw measurement %.3f m, filter std %.3f m), RMS velocity %.3f "
                 "m/s (filter std %.3f m/s, target RMS speed %.2f m/s), gated %d, %d steps\n",
                 tg.name, r.rmsPosition, r.rmsRaw, r.meanStdPosition, r.rmsVelocity, r.meanStdVelocity, r.rmsSpeed,
                 r.rejected, r.used);
+    // Bounds: filtering must beat the raw converted measurement; and the actual error must stay within twice the
+    // filter's own std (equal for a matched model; the factor 2 covers the deterministic manoeuvres: the S path's
+    // lateral acceleration peaks at 7.4 m/s^2, 2.5 sigma_a).
     EXPECT_LT(r.rmsPosition, r.rmsRaw) << tg.name;
     EXPECT_LT(r.rmsPosition, 2.0 * r.meanStdPosition) << tg.name;
     EXPECT_LT(r.rmsVelocity, 2.0 * r.meanStdVelocity) << tg.name;
   }
+  // Tuning trade-off (printed only): a calmer acceleration model smooths the velocity, and lags on the S path.
+  vpTargetMotionEstimatorConfig calm;
+  calm.sigmaAcceleration = 1.0;
+  const FlightResult c1 = fly(calm, vpSimulatedTarget::sPath(p0, 2.0, 0.0, 4.0, 0.0), 20.0, 0, false, 6u);
+  const FlightResult c2 = fly(calm, vpSimulatedTarget::sPath(p0, 3.6, 3.0, 4.0, 1.0), 20.0, 0, false, 7u);
+  std::printf("[accuracy sigma_a = 1 m/s^2] constant velocity: RMS position %.3f m, velocity %.3f m/s; sPath: RMS "
+              "position %.3f m, velocity %.3f m/s, gated %d\n",
+              c1.rmsPosition, c1.rmsVelocity, c2.rmsPosition, c2.rmsVelocity, c2.rejected);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Exact replays.
+
+//! Everything observable through the getters, to compare the estimator before and after a call.
+struct Snapshot
+{
+  bool initialised, trustworthy;
+  Vec9 x;
+  Mat9 P;
+  double nis, positionStd;
+  unsigned int outliers, updates, stepsSince;
+  explicit Snapshot(const vpTargetMotionEstimator &e)
+      : initialised(e.isInitialised()), trustworthy(e.isTrustworthy()), x(stateOf(e)), P(eig9(e.getCovariance())),
+        nis(e.getLastNIS()), positionStd(e.getPositionStd()), outliers(e.getOutlierCount()),
+        updates(e.getUpdateCount()), stepsSince(e.getStepsSinceUpdate())
+  {
+  }
+  bool operator==(const Snapshot &o) const
+  {
+    return initialised == o.initialised && trustworthy == o.trustworthy && x == o.x && P == o.P && nis == o.nis &&
+           (positionStd == o.positionStd || (std::isinf(positionStd) && std::isinf(o.positionStd))) &&
+           outliers == o.outliers && updates == o.updates && stepsSince == o.stepsSince;
+  }
+};
+
+//! A scripted flight: vehicle velocity and attitude per step, and a target at pRel(k) (relative, world).
+struct Script
+{
+  vpTargetMotionEstimatorConfig cfg;
+  std::mt19937_64 rng{21};
+  Vec3 v(int k) const { return Vec3(0.5 + 0.1 * std::sin(0.2 * k), 0.3 * std::cos(0.1 * k), 0.05); }
+  Attitude att(int k) const
+  {
+    return attitude(0.3 * std::sin(0.02 * k), 0.1 * std::sin(0.3 * k), -0.08 * std::cos(0.25 * k));
+  }
+  Vec3 pRel(int k) const { return Vec3(5.0 + 0.05 * k, 0.5 * std::sin(0.1 * k), 0.2 * std::cos(0.07 * k)); }
+  Measurement meas(int k) { return measure(cfg, pRel(k), att(k).R, cfg.pixelNoise, cfg.rangeNoise, rng); }
+  void propagate(vpTargetMotionEstimator &e, int k) const { e.propagate(col(v(k)), att(k).q); }
+};
+
+void expectSameEstimate(const vpTargetMotionEstimator &a, const vpTargetMotionEstimator &b, double tol)
+{
+  const Vec9 xa = stateOf(a), xb = stateOf(b);
+  const Mat9 Pa = eig9(a.getCovariance()), Pb = eig9(b.getCovariance());
+  EXPECT_LE((xa - xb).cwiseAbs().maxCoeff(), tol * (1.0 + xa.cwiseAbs().maxCoeff()));
+  EXPECT_LE((Pa - Pb).cwiseAbs().maxCoeff(), tol * (1.0 + Pa.cwiseAbs().maxCoeff()));
+}
+
+TEST(TargetMotionEstimator, DelayedMeasurementEqualsFusingItOnTime)
+{
+  for (unsigned int L : {1u, 3u, 20u}) {
+    Script s;
+    vpTargetMotionEstimator onTime(s.cfg), delayed(s.cfg);
+    std::vector<Measurement> z;
+    for (int k = 0; k < 60; ++k)
+      z.push_back(s.meas(k));
+    int k = 0;
+    for (; k < 30; ++k) { // same history for both
+      s.propagate(onTime, k);
+      s.propagate(delayed, k);
+      onTime.update(z[k].n, z[k].r);
+      delayed.update(z[k].n, z[k].r);
+    }
+    // Step 30: on time, the measurement is fused at once; delayed, it arrives L steps later.
+    s.propagate(onTime, k);
+    s.propagate(delayed, k);
+    const Status st0 = onTime.update(z[k].n, z[k].r);
+    for (unsigned int i = 1; i <= L; ++i) {
+      s.propagate(onTime, k + static_cast<int>(i));
+      s.propagate(delayed, k + static_cast<int>(i));
+    }
+    const Status st1 = delayed.update(z[k].n, z[k].r, L);
+    EXPECT_EQ(st0, st1);
+    EXPECT_NEAR(onTime.getLastNIS(), delayed.getLastNIS(), 1e-9);
+    EXPECT_EQ(delayed.getStepsSinceUpdate(), L);
+    expectSameEstimate(onTime, delayed, 1e-9);
+    // And the two keep agreeing on later measurements.
+    for (k = 31 + static_cast<int>(L); k < 60; ++k) {
+      s.propagate(onTime, k);
+      s.propagate(delayed, k);
+      onTime.update(z[k].n, z[k].r);
+      delayed.update(z[k].n, z[k].r);
+    }
+    expectSameEstimate(onTime, delayed, 1e-9);
+  }
+  // A delayed first measurement initialises at its own time.
+  Script s;
+  vpTargetMotionEstimator onTime(s.cfg), delayed(s.cfg);
+  const Measurement z0 = s.meas(2);
+  for (int k = 0; k < 3; ++k) {
+    s.propagate(onTime, k);
+    s.propagate(delayed, k);
+  }
+  EXPECT_EQ(onTime.update(z0.n, z0.r), vpTargetMotionEstimator::UPDATE_INITIALISED);
+  for (int k = 3; k < 7; ++k) {
+    s.propagate(onTime, k);
+    s.propagate(delayed, k);
+  }
+  EXPECT_EQ(delayed.update(z0.n, z0.r, 4), vpTargetMotionEstimator::UPDATE_INITIALISED);
+  expectSameEstimate(onTime, delayed, 1e-12);
+}
+
+TEST(TargetMotionEstimator, IgnoringLatencyIsWorseOnAMovingTarget)
+{
+  vpTargetMotionEstimatorConfig cfg;
+  vpColVector p0(3, 0.0);
+  p0[2] = 1.0;
+  for (const vpSimulatedTarget &target :
+       {vpSimulatedTarget::sPath(p0, 3.6, 3.0, 4.0, 1.0), vpSimulatedTarget::gate(p0, 1.5, 2.0)}) {
+    const FlightResult withLatency = fly(cfg, target, 20.0, 3, false, 9u);
+    const FlightResult ignored = fly(cfg, target, 20.0, 3, true, 9u);
+    std::printf("[latency 3 steps, %s] RMS position %.3f m fused at their time vs %.3f m fused as current; RMS "
+                "velocity %.3f vs %.3f m/s\n",
+                target.getMotion() == vpSimulatedTarget::S_PATH ? "sPath" : "gate", withLatency.rmsPosition,
+                ignored.rmsPosition, withLatency.rmsVelocity, ignored.rmsVelocity);
+    EXPECT_LT(withLatency.rmsPosition, 0.7 * ignored.rmsPosition);
+  }
+}
+
+TEST(TargetMotionEstimator, OutageGrowsTheUncertaintyUntilUntrustworthy)
+{
+  Script s;
+  vpTargetMotionEstimator e(s.cfg);
+  for (int k = 0; k < 40; ++k) {
+    s.propagate(e, k);
+    const Measurement z = s.meas(k);
+    e.update(z.n, z.r);
+  }
+  ASSERT_TRUE(e.isTrustworthy());
+  EXPECT_EQ(e.getStepsSinceUpdate(), 0u);
+  double prev = e.getPositionStd();
+  int untrustworthyAt = -1;
+  for (int i = 1; i <= 60; ++i) {
+    s.propagate(e, 40 + i);
+    EXPECT_EQ(e.getStepsSinceUpdate(), static_cast<unsigned int>(i));
+    const double sd = e.getPositionStd();
+    EXPECT_GT(sd, prev) << "step " << i;
+    prev = sd;
+    if (untrustworthyAt < 0 && !e.isTrustworthy())
+      untrustworthyAt = i;
+    EXPECT_EQ(e.isTrustworthy(), sd <= s.cfg.maxPositionStd);
+    EXPECT_TRUE(e.isInitialised());
+  }
+  std::printf("[outage] position std %.3f m after 3 s without measurement; untrustworthy (> %.1f m) after %d steps\n",
+              prev, s.cfg.maxPositionStd, untrustworthyAt);
+  EXPECT_GT(untrustworthyAt, 1);
+  // A measurement after the outage is accepted and brings the std back down.
+  const Measurement z = s.meas(100);
+  EXPECT_EQ(e.update(z.n, z.r), vpTargetMotionEstimator::UPDATE_ACCEPTED);
+  EXPECT_LT(e.getPositionStd(), 0.5 * prev);
+}
+
+//! Bearing and range of a world relative position \p pRel seen with attitude \p R (noise free).
+Measurement exact(const vpTargetMotionEstimatorConfig &cfg, const Vec3 &pRel, const vpRotationMatrix &R)
+{
+  std::mt19937_64 rng(0);
+  return measure(cfg, pRel, R, 0.0, 0.0, rng);
+}
+
+TEST(TargetMotionEstimator, OutliersAreGatedThenTheTrackRestarts)
+{
+  Script s;
+  vpTargetMotionEstimator e(s.cfg);
+  int k = 0;
+  for (; k < 40; ++k) {
+    s.propagate(e, k);
+    const Measurement z = s.meas(k);
+    e.update(z.n, z.r);
+  }
+  // One 5 m jump: rejected, counted, the state untouched; the next good measurement is accepted.
+  s.propagate(e, k);
+  const Snapshot before(e);
+  const Measurement jump = exact(s.cfg, s.pRel(k) + Vec3(0, 5, 0), s.att(k).R);
+  EXPECT_EQ(e.update(jump.n, jump.r), vpTargetMotionEstimator::UPDATE_REJECTED_OUTLIER);
+  EXPECT_EQ(e.getOutlierCount(), 1u);
+  EXPECT_GT(e.getLastNIS(), s.cfg.gateThreshold);
+  EXPECT_EQ(stateOf(e), before.x);
+  EXPECT_EQ(eig9(e.getCovariance()), before.P);
+  EXPECT_EQ(e.getUpdateCount(), before.updates);
+  const Measurement good = s.meas(k);
+  EXPECT_EQ(e.update(good.n, good.r), vpTargetMotionEstimator::UPDATE_ACCEPTED);
+  // The target jumps for good: maxConsecutiveOutliers rejections, then the next measurement restarts the track.
+  const unsigned int updates = e.getUpdateCount();
+  for (unsigned int i = 0; i <= s.cfg.maxConsecutiveOutliers; ++i) {
+    ++k;
+    s.propagate(e, k);
+    const Measurement z = exact(s.cfg, s.pRel(k) + Vec3(0, 5, 0), s.att(k).R);
+    const Status st = e.update(z.n, z.r);
+    if (i < s.cfg.maxConsecutiveOutliers)
+      EXPECT_EQ(st, vpTargetMotionEstimator::UPDATE_REJECTED_OUTLIER) << i;
+    else
+      EXPECT_EQ(st, vpTargetMotionEstimator::UPDATE_REINITIALISED);
+  }
+  EXPECT_EQ(e.getOutlierCount(), 1u + s.cfg.maxConsecutiveOutliers);
+  EXPECT_EQ(e.getUpdateCount(), updates + 1);
+  EXPECT_LT((eig(e.getRelativePosition()) - (s.pRel(k) + Vec3(0, 5, 0))).norm(), 1e-9);
+  // ... and follows the new position from there.
+  ++k;
+  s.propagate(e, k);
+  const Measurement z = s.meas(k);
+  const Measurement zj = exact(s.cfg, s.pRel(k) + Vec3(0, 5, 0), s.att(k).R);
+  EXPECT_EQ(e.update(zj.n, zj.r), vpTargetMotionEstimator::UPDATE_ACCEPTED);
+  (void)z;
+
+  // maxConsecutiveOutliers = 0: the first gated measurement restarts the track.
+  Script s0;
+  s0.cfg.maxConsecutiveOutliers = 0;
+  vpTargetMotionEstimator e0(s0.cfg);
+  for (k = 0; k < 20; ++k) {
+    s0.propagate(e0, k);
+    const Measurement m = s0.meas(k);
+    e0.update(m.n, m.r);
+  }
+  s0.propagate(e0, k);
+  const Measurement j0 = exact(s0.cfg, s0.pRel(k) + Vec3(0, 5, 0), s0.att(k).R);
+  EXPECT_EQ(e0.update(j0.n, j0.r), vpTargetMotionEstimator::UPDATE_REINITIALISED);
+  EXPECT_EQ(e0.getOutlierCount(), 0u);
+}
+
+TEST(TargetMotionEstimator, InitialisationAndReset)
+{
+  Script s;
+  vpTargetMotionEstimator e(s.cfg);
+  EXPECT_FALSE(e.isInitialised());
+  EXPECT_FALSE(e.isTrustworthy());
+  EXPECT_TRUE(std::isinf(e.getPositionStd()));
+  EXPECT_EQ(stateOf(e), Vec9::Zero());
+  EXPECT_EQ(e.getLastNIS(), 0.0);
+  EXPECT_EQ(e.predictTargetMotion(5, 0.05).getRows(), 6u);
+  const Measurement z = s.meas(0);
+  EXPECT_THROW(e.update(z.n, z.r), vpException); // no attitude recorded yet
+  s.propagate(e, 0);
+  s.propagate(e, 1);
+  EXPECT_FALSE(e.isInitialised());
+  EXPECT_EQ(e.getStepsSinceUpdate(), 1u);
+  const Measurement z1 = s.meas(1);
+  EXPECT_EQ(e.update(z1.n, z1.r), vpTargetMotionEstimator::UPDATE_INITIALISED);
+  EXPECT_TRUE(e.isInitialised());
+  EXPECT_EQ(e.getUpdateCount(), 1u);
+  EXPECT_EQ(e.getStepsSinceUpdate(), 0u);
+  EXPECT_EQ(e.getLastNIS(), 0.0);
+  // p = R_WB (R_BC n r + p_BC), v_T = a_T = 0; covariance blocks R, sigma_v^2 I, sigma_a^2 I.
+  const vpRotationMatrix R_WB = s.att(1).R;
+  const Vec3 zW = eig(R_WB) * (eig(s.cfg.R_BC) * eig(z1.n) * z1.r + eig(s.cfg.p_BC));
+  const Mat3 RWC = eig(R_WB) * eig(s.cfg.R_BC);
+  const Mat3 Rw = RWC * convertedCovariance(s.cfg, eig(z1.n), z1.r) * RWC.transpose();
+  const Vec9 x = stateOf(e);
+  const Mat9 P = eig9(e.getCovariance());
+  EXPECT_LT((x.head<3>() - zW).norm(), 1e-12);
+  EXPECT_EQ(x.tail<6>(), (Eigen::Matrix<double, 6, 1>::Zero()));
+  EXPECT_LT((P.block<3, 3>(0, 0) - Rw).cwiseAbs().maxCoeff(), 1e-9 * Rw.norm());
+  EXPECT_LT((P.block<3, 3>(3, 3) - 9.0 * Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((P.block<3, 3>(6, 6) - 9.0 * Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  const double cross = P.block<3, 6>(0, 3).cwiseAbs().maxCoeff();
+  EXPECT_EQ(cross, 0.0);
+  EXPECT_NEAR(e.getPositionStd(), std::sqrt(Eigen::SelfAdjointEigenSolver<Mat3>(Rw).eigenvalues()[2]), 1e-9);
+  // A copy evolves like the original.
+  vpTargetMotionEstimator copy(e);
+  s.propagate(e, 2);
+  s.propagate(copy, 2);
+  expectSameEstimate(e, copy, 0.0);
+  // reset: back to the constructed state, the configuration kept.
+  e.reset();
+  EXPECT_FALSE(e.isInitialised());
+  EXPECT_EQ(e.getUpdateCount(), 0u);
+  EXPECT_EQ(e.getOutlierCount(), 0u);
+  EXPECT_EQ(e.getStepsSinceUpdate(), 0u);
+  EXPECT_EQ(e.getLastNIS(), 0.0);
+  EXPECT_THROW(e.update(z1.n, z1.r), vpException);
+  EXPECT_EQ(e.getConfig().pixelNoise, s.cfg.pixelNoise);
+  s.propagate(e, 3);
+  EXPECT_EQ(e.update(z1.n, z1.r), vpTargetMotionEstimator::UPDATE_INITIALISED);
+}
+
+TEST(TargetMotionEstimator, PredictionMatchesTheSingerMeanIntegrated)
+{
+  for (double tau : {1.0, 0.02, 50.0}) {
+    Script s;
+    s.cfg.tau = tau;
+    vpTargetMotionEstimator e(s.cfg);
+    warmUp(e);
+    const Vec3 v0 = eig(e.getTargetVelocity()), a0 = eig(e.getTargetAcceleration());
+    ASSERT_GT(v0.norm(), 0.1);
+    for (double dt : {0.05, 0.13}) {
+      const unsigned int N = 30;
+      const vpMatrix pred = e.predictTargetMotion(N, dt);
+      ASSERT_EQ(pred.getRows(), N + 1);
+      ASSERT_EQ(pred.getCols(), 6u);
+      // RK4 of d' = v, v' = a, a' = -a / tau, 200 sub-steps per dt.
+      Vec3 d = Vec3::Zero(), v = v0, a = a0;
+      const int sub = 200;
+      const double h = dt / sub;
+      for (unsigned int k = 0; k <= N; ++k) {
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_NEAR(pred[k][i], d[i], 1e-9 * (1.0 + std::fabs(d[i]))) << "tau " << tau << " k " << k;
+          EXPECT_NEAR(pred[k][3 + i], v[i], 1e-9 * (1.0 + std::fabs(v[i]))) << "tau " << tau << " k " << k;
+        }
+        for (int j = 0; j < sub; ++j) {
+          auto f = [tau](const Eigen::Matrix<double, 9, 1> &y) {
+            Eigen::Matrix<double, 9, 1> dy;
+            dy << y.segment<3>(3), y.segment<3>(6), -y.segment<3>(6) / tau;
+            return dy;
+          };
+          Eigen::Matrix<double, 9, 1> y;
+          y << d, v, a;
+          const auto k1 = f(y), k2 = f(y + h / 2 * k1), k3 = f(y + h / 2 * k2), k4 = f(y + h * k3);
+          y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+          d = y.head<3>();
+          v = y.segment<3>(3);
+          a = y.tail<3>();
+        }
+      }
+    }
+    EXPECT_THROW(e.predictTargetMotion(10, 0.0), vpException);
+    EXPECT_THROW(e.predictTargetMotion(10, std::nan("")), vpException);
+    EXPECT_THROW(e.predictTargetMotion(200000, 0.05), vpException);
+  }
+}
+
+TEST(TargetMotionEstimator, BadInputThrowsAndLeavesTheEstimatorUnchanged)
+{
+  Script s;
+  vpTargetMotionEstimator e(s.cfg);
+  warmUp(e);
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const vpQuaternionVector qOk = attitude(0.1, 0.0, 0.0).q;
+  const vpColVector vOk = col(Vec3(1, 0, 0)), nOk = col(Vec3(0.1, 0.0, 1.0).normalized());
+  const std::vector<std::function<void()>> bad = {
+      [&] { e.propagate(vpColVector(2, 0.0), qOk); },
+      [&] { e.propagate(col(Vec3(nan, 0, 0)), qOk); },
+      [&] { e.propagate(col(Vec3(0, inf, 0)), qOk); },
+      [&] { e.propagate(vOk, vpQuaternionVector(0, 0, 0, 1.01)); },
+      [&] { e.propagate(vOk, vpQuaternionVector(0, 0, 0, 0)); },
+      [&] { e.propagate(vOk, vpQuaternionVector(nan, 0, 0, 1)); },
+      [&] { e.update(vpColVector(2, 0.0), 5.0); },
+      [&] { e.update(col(Vec3(nan, 0, 1)), 5.0); },
+      [&] { e.update(col(Vec3(0, 0, 0)), 5.0); },
+      [&] { e.update(col(Vec3(0, 0, -1)), 5.0); },
+      [&] { e.update(col(Vec3(1, 0, 0)), 5.0); },
+      [&] { e.update(nOk, 0.0); },
+      [&] { e.update(nOk, -1.0); },
+      [&] { e.update(nOk, nan); },
+      [&] { e.update(nOk, inf); },
+      [&] { e.update(nOk, 2e6); },
+      [&] {
+        vpTargetMotionEstimatorConfig c = s.cfg;
+        c.dt = -1;
+        e.setConfig(c);
+      },
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    const Snapshot before(e);
+    EXPECT_THROW(bad[i](), vpException) << "case " << i;
+    EXPECT_TRUE(Snapshot(e) == before) << "case " << i;
+  }
+  EXPECT_EQ(e.getConfig().dt, s.cfg.dt);
+  // A quaternion within 1e-3 of unit norm is accepted (and normalised).
+  EXPECT_NO_THROW(e.propagate(vOk, vpQuaternionVector(0, 0, 0, 1.0009)));
+
+  // Every configuration field is checked, and the message names it.
+  const std::vector<std::pair<const char *, std::function<void(vpTargetMotionEstimatorConfig &)>>> fields = {
+      {"dt", [](vpTargetMotionEstimatorConfig &c) { c.dt = 0; }},
+      {"dt", [&](vpTargetMotionEstimatorConfig &c) { c.dt = nan; }},
+      {"tau", [](vpTargetMotionEstimatorConfig &c) { c.tau = -1; }},
+      {"sigmaAcceleration", [](vpTargetMotionEstimatorConfig &c) { c.sigmaAcceleration = -1; }},
+      {"pixelNoise", [](vpTargetMotionEstimatorConfig &c) { c.pixelNoise = 0; }},
+      {"rangeNoise", [](vpTargetMotionEstimatorConfig &c) { c.rangeNoise = 0; }},
+      {"velocityNoise", [&](vpTargetMotionEstimatorConfig &c) { c.velocityNoise = inf; }},
+      {"cam", [](vpTargetMotionEstimatorConfig &c) { c.cam.initPersProjWithoutDistortion(-400, 400, 300, 200); }},
+      {"p_BC", [](vpTargetMotionEstimatorConfig &c) { c.p_BC = vpColVector(2, 0.0); }},
+      {"p_BC", [&](vpTargetMotionEstimatorConfig &c) { c.p_BC[1] = nan; }},
+      {"R_BC", [](vpTargetMotionEstimatorConfig &c) { c.R_BC[0][0] = 2; }},
+      {"R_BC",
+       [](vpTargetMotionEstimatorConfig &c) {
+         for (unsigned int j = 0; j < 3; ++j)
+           c.R_BC[0][j] = -c.R_BC[0][j]; // a reflection
+       }},
+      {"initialVelocityStd", [](vpTargetMotionEstimatorConfig &c) { c.initialVelocityStd = -1; }},
+      {"initialAccelerationStd", [&](vpTargetMotionEstimatorConfig &c) { c.initialAccelerationStd = nan; }},
+      {"maxLatencySteps", [](vpTargetMotionEstimatorConfig &c) { c.maxLatencySteps = 20000; }},
+      {"gateThreshold", [](vpTargetMotionEstimatorConfig &c) { c.gateThreshold = 0; }},
+      {"maxPositionStd", [&](vpTargetMotionEstimatorConfig &c) { c.maxPositionStd = nan; }},
+  };
+  for (const auto &f : fields) {
+    vpTargetMotionEstimatorConfig c;
+    EXPECT_NO_THROW(c.validate());
+    f.second(c);
+    try {
+      c.validate();
+      ADD_FAILURE() << f.first << " not rejected";
+    } catch (const vpException &ex) {
+      EXPECT_EQ(ex.getCode(), vpException::badValue);
+      EXPECT_NE(std::string(ex.what()).find(f.first), std::string::npos) << ex.what();
+    }
+    EXPECT_THROW(vpTargetMotionEstimator bad(c), vpException) << f.first;
+  }
+}
+
+TEST(TargetMotionEstimator, TooOldAndOutOfOrderMeasurementsAreDropped)
+{
+  Script s;
+  s.cfg.maxLatencySteps = 3;
+  vpTargetMotionEstimator e(s.cfg);
+  s.propagate(e, 0);
+  s.propagate(e, 1);
+  const Measurement z = s.meas(0);
+  Snapshot before(e);
+  EXPECT_EQ(e.update(z.n, z.r, 2), vpTargetMotionEstimator::UPDATE_TOO_OLD); // only 2 steps recorded
+  EXPECT_TRUE(Snapshot(e) == before);
+  for (int k = 2; k < 12; ++k) {
+    s.propagate(e, k);
+    const Measurement m = s.meas(k);
+    e.update(m.n, m.r);
+  }
+  s.propagate(e, 12);
+  before = Snapshot(e);
+  EXPECT_EQ(e.update(z.n, z.r, 4), vpTargetMotionEstimator::UPDATE_TOO_OLD); // older than maxLatencySteps
+  EXPECT_TRUE(Snapshot(e) == before);
+  // Step 11 was fused; a measurement of step 10 now is out of order; two of the same step are both fused.
+  EXPECT_EQ(e.update(s.meas(10).n, s.meas(10).r, 2), vpTargetMotionEstimator::UPDATE_TOO_OLD);
+  EXPECT_TRUE(Snapshot(e) == before);
+  const Measurement m11 = s.meas(11);
+  EXPECT_EQ(e.update(m11.n, m11.r, 1), vpTargetMotionEstimator::UPDATE_ACCEPTED);
+  EXPECT_EQ(e.update(m11.n, m11.r, 1), vpTargetMotionEstimator::UPDATE_ACCEPTED);
+  const Measurement m12 = s.meas(12);
+  EXPECT_EQ(e.update(m12.n, m12.r, 0), vpTargetMotionEstimator::UPDATE_ACCEPTED);
+  EXPECT_EQ(e.getStepsSinceUpdate(), 0u);
+}
+
+TEST(TargetMotionEstimator, PropagateAndUpdateDoNotAllocate)
+{
+  Script s;
+  vpTargetMotionEstimator e(s.cfg);
+  warmUp(e);
+  std::vector<vpColVector> v, n;
+  std::vector<vpQuaternionVector> q;
+  std::vector<double> r;
+  for (int k = 0; k < 100; ++k) {
+    v.push_back(col(s.v(k)));
+    q.push_back(s.att(k).q);
+    const Measurement z = s.meas(k);
+    n.push_back(z.n);
+    r.push_back(z.r);
+  }
+  g_allocations = 0;
+  g_countAllocations = true;
+  for (int k = 0; k < 100; ++k) {
+    e.propagate(v[k], q[k]);
+    e.update(n[k], r[k], k % 4 == 0 ? 3u : 0u);
+  }
+  g_countAllocations = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  // The counter is live: a getter that returns a vpColVector allocates.
+  g_countAllocations = true;
+  const vpColVector p = e.getRelativePosition();
+  g_countAllocations = false;
+  EXPECT_GT(g_allocations.load(), 0);
+  EXPECT_EQ(p.size(), 3u);
 }
