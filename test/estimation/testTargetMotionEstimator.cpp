@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
-#include <new>
 #include <random>
 #include <vector>
 
@@ -27,27 +26,37 @@
 #include <visp3/quadrotor/vpSimulatedCamera.h>
 #include <visp3/quadrotor/vpSimulatedTarget.h>
 
-// Counts heap allocations while g_countAllocations is set (to check that propagate() and update() do not allocate).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete" // the replaced operator new allocates with malloc
+// Counts heap allocations while g_countAllocations is set, to check that propagate() and update() do not allocate.
+// ViSP arrays and Eigen allocate with malloc/realloc and operator new ends in malloc, so the C allocator is
+// interposed (glibc's __libc_* entry points); not under AddressSanitizer, which owns the allocator.
 static std::atomic<bool> g_countAllocations(false);
 static std::atomic<long> g_allocations(0);
-void *operator new(std::size_t n)
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define VP_TEST_COUNT_ALLOCATIONS 1
+extern "C" {
+void *__libc_malloc(std::size_t);
+void *__libc_calloc(std::size_t, std::size_t);
+void *__libc_realloc(void *, std::size_t);
+void *malloc(std::size_t n)
 {
-  if (g_countAllocations.load())
+  if (g_countAllocations.load(std::memory_order_relaxed))
     ++g_allocations;
-  if (void *p = std::malloc(n == 0 ? 1 : n))
-    return p;
-  throw std::bad_alloc();
+  return __libc_malloc(n);
 }
-void operator delete(void *p) noexcept
+void *calloc(std::size_t n, std::size_t m)
 {
-  std::free(p);
+  if (g_countAllocations.load(std::memory_order_relaxed))
+    ++g_allocations;
+  return __libc_calloc(n, m);
 }
-void operator delete(void *p, std::size_t) noexcept
+void *realloc(void *p, std::size_t n)
 {
-  std::free(p);
+  if (g_countAllocations.load(std::memory_order_relaxed))
+    ++g_allocations;
+  return __libc_realloc(p, n);
 }
+}
+#endif
 
 namespace {
 using Vec3 = Eigen::Vector3d;
@@ -1105,6 +1114,9 @@ TEST(TargetMotionEstimator, TooOldAndOutOfOrderMeasurementsAreDropped)
 
 TEST(TargetMotionEstimator, PropagateAndUpdateDoNotAllocate)
 {
+#ifndef VP_TEST_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
+#endif
   Script s;
   vpTargetMotionEstimator e(s.cfg);
   warmUp(e);
