@@ -503,6 +503,8 @@ TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
                 100.0 * r.referenceFractionInside);
     EXPECT_GE(r.neesFractionInside, 0.9) << level.name;
     EXPECT_GE(r.nisFractionInside, 0.9) << level.name;
+    // The estimator's covariance choices are never worse than the textbook filter on the same data.
+    EXPECT_LE(std::fabs(r.neesMean - 9.0), std::fabs(r.referenceMean - 9.0) + 0.1) << level.name;
   }
 }
 

@@ -32,19 +32,25 @@
   \f[ x_{k+1} = \Phi x_k - \begin{bmatrix} T (v_{W,k} + v_{W,k+1})/2 \\ 0 \\ 0 \end{bmatrix} + w_k,\quad
       \Phi = \begin{bmatrix} 1 & T & (\alpha T - 1 + e^{-\alpha T})/\alpha^2 \\ 0 & 1 & (1 - e^{-\alpha T})/\alpha
              \\ 0 & 0 & e^{-\alpha T} \end{bmatrix} \otimes I_3, \f]
-  \f$w_k \sim N(0, Q)\f$, \f$Q = \int_0^T e^{As} G\, 2\sigma_a^2\alpha\, G^\top e^{A^\top s} ds \otimes I_3\f$ (Van
-  Loan's matrix exponential, computed once per configuration) plus \f$\sigma_v^2 T^2 I_3\f$ on the position block for
-  the noise of the velocity input.
+  \f$w_k \sim N(0, Q)\f$, \f$Q = \int_0^T e^{As} G\, 2\sigma_a^2\alpha\, G^\top e^{A^\top s} ds \otimes I_3\f$ with
+  \f$A = [[0,1,0],[0,0,1],[0,0,-\alpha]]\f$, \f$G = (0,0,1)\f$ (Van Loan's matrix exponential, computed once per
+  configuration), plus \f$\sigma_v^2 T^2 I_3\f$ on the position block for the noise of the velocity input.
 
   Measurement (converted to a position, \f$H = [I\ 0\ 0]\f$): bearing \f$n_C\f$ and range \f$r\f$ give
   \f$z = R_{WB}(R_{BC}\, n_C\, r + p_{BC})\f$, \f$R_{WB}\f$ the attitude recorded for the step the image was taken.
   With \f$m = n_C / n_{C,z} = (x, y, 1)\f$ and \f$\sigma_x = \sigma_{px}/f_x\f$, \f$\sigma_y = \sigma_{px}/f_y\f$:
-  \f[ R = R_{WC}\Big(\frac{r^2}{\|m\|^2}(I - nn^\top)(\sigma_x^2 e_x e_x^\top + \sigma_y^2 e_y e_y^\top)
-      (I - nn^\top) + \sigma_r^2 r^2 nn^\top\Big) R_{WC}^\top,\quad R_{WC} = R_{WB} R_{BC}. \f]
+  \f[ R = R_{WC}\Big(\frac{\rho^2}{\|m\|^2}(I - nn^\top)(\sigma_x^2 e_x e_x^\top + \sigma_y^2 e_y e_y^\top)
+      (I - nn^\top) + \sigma_r^2 \rho^2 nn^\top\Big) R_{WC}^\top,\quad R_{WC} = R_{WB} R_{BC}, \f]
+  evaluated at the measured bearing \f$n = n_C\f$ and, once initialised, at the predicted range \f$\rho =
+  \|R_{BC}^\top(R_{WB}^\top \hat p - p_{BC})\|\f$ (the measured range at initialisation): a covariance scaled
+  by the measured range weights short readings more and biases the estimate towards the camera. The remaining
+  correlation between R (through the measured bearing) and the measurement error is removed to first order from the
+  updated mean (see \ref target_estimation).
 
   Update: innovation \f$y = z - p\f$, \f$S = P_{pp} + R\f$, \f$\text{NIS} = y^\top S^{-1} y\f$; gated when
   NIS > \e gateThreshold (state unchanged); after \e maxConsecutiveOutliers consecutive gated measurements, the next
-  gated one re-initialises the filter. Joseph-form covariance update.
+  gated one re-initialises the track: p from it, the previous \f$v_T, a_T\f$ kept with the prior variances added.
+  Joseph-form covariance update.
 
   Latency: a ring buffer keeps, for the last \e maxLatencySteps + 1 steps, the posterior (x, P), \f$v_W\f$ and
   \f$R_{WB}\f$; a measurement \e stepsAgo steps old is fused at its own time and the state is re-propagated to now
