@@ -199,6 +199,8 @@ TEST(NMPCModel, FeatureKinematicsOfDesignSection3Agree)
 TEST(NMPCModel, HorizonJacobianMatchesFiniteDifferences)
 {
   std::mt19937 rng(3);
+  // perStage: a per-stage target prediction with tilt and thrust references that follow it.
+  for (bool perStage : {false, true})
   for (auto vis : {Visibility::Actual, Visibility::Virtual}) {
     for (auto con : {Constraint::Ttc, Constraint::Distance}) {
       OcpSettings s;
@@ -216,6 +218,16 @@ TEST(NMPCModel, HorizonJacobianMatchesFiniteDifferences)
       s.pRef.assign(6, Vec3(2, 0, 0));
       s.sPos = Vec3(1, 2, 3);
       s.sVis = 3;
+      if (perStage) {
+        for (int k = 0; k <= s.N; ++k) {
+          s.targetVel.push_back(Vec3(0.5 + 0.3 * k, 0.2 - 0.1 * k, 0.05 * k));
+          if (k < s.N) {
+            s.targetStep.push_back(s.model.dt * s.targetVel.back());
+            s.tiltRefT.push_back(expSO3(Vec3(0.1 * k, -0.2, 0.05)).transpose());
+            s.thrustRef.push_back(9.81 + 0.5 * k);
+          }
+        }
+      }
       State x0 = randomState(rng);
       x0.R = expSO3(Vec3(0.2, 0.3, 0.1)); // keep the target in front
       x0.v = Vec3(4, 1, 0);

@@ -272,3 +272,55 @@ TEST(NMPCTargetPrediction, PredictionOfAnAcceleratingTargetTracksCloser)
             << perStage << " m" << std::endl;
   EXPECT_LT(perStage, 0.7 * constant);
 }
+
+TEST(NMPCTargetPrediction, FollowingTheTargetAccelerationKeepsTheStandoff)
+{
+  // Truth plant, target accelerating sideways and forward at a constant 3 m/s^2 for 2.5 s, its exact future motion
+  // given to the horizon. Keeping up needs a steady tilt; with the tilt and thrust references following the target's
+  // acceleration it costs nothing, with level references the plan trades standoff for tilt.
+  auto fly = [](bool follow) {
+    vpServoNMPCConfig cfg = nmpcTestConfig();
+    cfg.followTargetAcceleration = follow;
+    vpServoNMPC task(cfg);
+    const double dt = cfg.dt, rStar = 3.0;
+    const unsigned N = cfg.horizon;
+    const vpColVector a{2.0, 2.2, 0.0}, p0{3.0, 0.0, 1.0};
+    auto targetAt = [&](double t, vpColVector &p, vpColVector &v) {
+      p = p0 + 0.5 * t * t * a;
+      v = t * a;
+    };
+    nmpcTestPlant plant;
+    plant.p = vpColVector{3.0 - rStar - cfg.p_BC[0], 0.0, 1.0};
+    task.setDesiredRelativePosition(vpColVector{rStar + cfg.p_BC[0], 0.0, 0.0});
+    double err = 0;
+    int n = 0;
+    const int steps = 50;
+    for (int i = 0; i < steps; ++i) {
+      const double t = i * dt;
+      targetAt(t, plant.pT, plant.vT);
+      vpMatrix D(N + 1, 6);
+      for (unsigned k = 0; k <= N; ++k) {
+        vpColVector p, v;
+        targetAt(t + k * dt, p, v);
+        for (unsigned j = 0; j < 3; ++j) {
+          D[k][j] = p[j] - plant.pT[j];
+          D[k][3 + j] = v[j];
+        }
+      }
+      task.setTargetPrediction(D);
+      vpFeatureSphereSO3 s;
+      s.buildFrom(plant.bearing(), plant.range());
+      plant.step(task.computeControlLaw(s, plant.v, plant.q()), dt);
+      targetAt(t + dt, plant.pT, plant.vT);
+      if (i >= steps / 2) {
+        err += std::abs(plant.range() - rStar);
+        ++n;
+      }
+    }
+    return err / n;
+  };
+  const double level = fly(false), follow = fly(true);
+  std::cout << "constant 3 m/s^2 target, mean |r - r*| over the second half: level references " << level
+            << " m, references following the target " << follow << " m" << std::endl;
+  EXPECT_LT(follow, 0.5 * level);
+}

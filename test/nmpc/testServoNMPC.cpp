@@ -195,20 +195,30 @@ TEST(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
       EXPECT_DOUBLE_EQ(u[j], plan[k][j]) << "replayed stage " << k;
     plant.step(u, 0.05);
   }
-  // Past the timeout: safe hover, thrust compensating the tilt, levelling rates, no yaw rate.
+  // Past the timeout: safe hover, no yaw rate.
   const vpColVector h = task.computeControlLaw(plant.v, plant.q());
   EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
   EXPECT_GT(task.getLastSolveSummary().outageDuration, 0.2);
-  const double cosTilt = plant.R[2][2];
-  EXPECT_NEAR(h[0], 9.81 / std::max(cosTilt, 0.5), 1e-9);
   EXPECT_DOUBLE_EQ(h[3], 0.0);
-  // Levelling: flying the hover command for 2 s brings the vehicle back level.
-  vpColVector uh = h;
-  for (int i = 0; i < 40; ++i) {
-    plant.step(uh, 0.05);
-    uh = task.computeControlLaw(plant.v, plant.q());
-  }
+  // Flying the hover command brings the vehicle to rest and level, within 4 s from the replay's motion and 6 s from a
+  // fast flight (6 m/s forward, 2 m/s up, tilted): braking, not only levelling.
+  auto hoverFor = [&](nmpcTestPlant &p, double seconds) {
+    vpColVector uh = task.computeControlLaw(p.v, p.q());
+    for (int i = 0; i < static_cast<int>(seconds / 0.05); ++i) {
+      p.step(uh, 0.05);
+      uh = task.computeControlLaw(p.v, p.q());
+      EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
+    }
+  };
+  hoverFor(plant, 4.0);
   EXPECT_GT(plant.R[2][2], std::cos(vpMath::rad(2.0)));
+  EXPECT_LT(plant.v.frobeniusNorm(), 0.1);
+  nmpcTestPlant fast = plant;
+  fast.v = vpColVector{6.0, 0.0, 2.0};
+  fast.R = vpRotationMatrix(vpThetaUVector(0.2, 0.3, 0.0));
+  hoverFor(fast, 6.0);
+  EXPECT_GT(fast.R[2][2], std::cos(vpMath::rad(2.0)));
+  EXPECT_LT(fast.v.frobeniusNorm(), 0.1);
   // A new measurement resumes solving.
   task.computeControlLaw(featureOf(plant), plant.v, plant.q());
   EXPECT_NE(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);

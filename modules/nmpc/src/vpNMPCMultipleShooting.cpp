@@ -47,7 +47,7 @@ bool ShootingStageCost::Evaluate(double const *const *parameters, double *residu
   Eigen::Matrix<double, kStateRows, 9> G;
   Eigen::Matrix<double, kStateRows, 4> H;
   stageResiduals(s, m_k, x, u, residuals, jac ? &G : nullptr, jac ? &H : nullptr);
-  inputResiduals(s, u, residuals + kStateRows);
+  inputResiduals(s, m_k, u, residuals + kStateRows);
   const Vec9 e = boxminus(x, f);
   Eigen::Map<Vec9> defect(residuals + kStageRows);
   defect = s.sDefect * e;

@@ -107,11 +107,14 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, 
   }
   // Tilt, yaw-free: sqrt(2) z_xy / sqrt(1 + z_z), z = R e_z, whose norm is 2 sin(tilt/2) ~ tilt. Monotonic up to
   // upside down: the plain z_xy (norm sin(tilt)) would make an inverted vehicle a zero-cost attitude.
+  // With a tilt reference the same measure is taken in the reference frame (zT = R_ref^T zB).
   const Vec3 zB = x.R.col(2);
-  const double onePlusZ = std::max(1.0 + zB.z(), 1e-6);
+  const bool tiltRef = !s.tiltRefT.empty();
+  const Vec3 zT = tiltRef ? Vec3(s.tiltRefT[static_cast<size_t>(k - 1)] * zB) : zB;
+  const double onePlusZ = std::max(1.0 + zT.z(), 1e-6);
   const double tiltScale = s.sTilt * std::sqrt(2.0 / onePlusZ);
-  res[6] = tiltScale * zB.x();
-  res[7] = tiltScale * zB.y();
+  res[6] = tiltScale * zT.x();
+  res[7] = tiltScale * zT.y();
   // Perception: n_x / h(n_z) with h a smooth positive max(n_z, delta): equals n_x/n_z in front of the camera and
   // stays bounded (|.| <= 1/h) when n_z -> 0 or < 0.
   const double d2 = 4 * s.percDelta * s.percDelta;
@@ -179,9 +182,12 @@ void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, 
   const Mat3 dzB = -x.R * skew(Vec3::UnitZ());
   Eigen::Matrix<double, 2, 3> dTilt = Eigen::Matrix<double, 2, 3>::Zero();
   dTilt(0, 0) = dTilt(1, 1) = tiltScale;
-  dTilt(0, 2) = -0.5 * tiltScale * zB.x() / onePlusZ;
-  dTilt(1, 2) = -0.5 * tiltScale * zB.y() / onePlusZ;
-  G->block<2, 3>(6, 3) = dTilt * dzB;
+  dTilt(0, 2) = -0.5 * tiltScale * zT.x() / onePlusZ;
+  dTilt(1, 2) = -0.5 * tiltScale * zT.y() / onePlusZ;
+  if (tiltRef)
+    G->block<2, 3>(6, 3) = dTilt * (s.tiltRefT[static_cast<size_t>(k - 1)] * dzB);
+  else
+    G->block<2, 3>(6, 3) = dTilt * dzB;
   const RowJ dPerc(1.0 / h, 0.0, -n.x() * dh / (h * h));
   G->block<1, 6>(8, 3) = s.sPerc * dPerc * dn;
   if (s.visibility == Visibility::Actual) {
@@ -225,10 +231,11 @@ Vec4 inputWeights(const OcpSettings &s)
   return Vec4(s.sThrust, s.sRate[0], s.sRate[1], s.sRate[2]);
 }
 
-void inputResiduals(const OcpSettings &s, const Vec4 &u, double *res)
+void inputResiduals(const OcpSettings &s, int k, const Vec4 &u, double *res)
 {
   Eigen::Map<Vec4> out(res);
-  out = inputWeights(s).cwiseProduct(u - Vec4(s.cHover, 0, 0, 0));
+  const double c = s.thrustRef.empty() ? s.cHover : s.thrustRef[static_cast<size_t>(k - 1)];
+  out = inputWeights(s).cwiseProduct(u - Vec4(c, 0, 0, 0));
 }
 
 HorizonCost::HorizonCost(const OcpSettings *s, const State *x0) : m_s(s), m_x0(x0)
@@ -266,7 +273,7 @@ bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, d
     x = xn;
     double *res = residuals + kStageRows * k;
     stageResiduals(s, k + 1, x, u, res, jac ? &G : nullptr, jac ? &H : nullptr);
-    inputResiduals(s, u, res + kStateRows);
+    inputResiduals(s, k + 1, u, res + kStateRows);
     if (jac) {
       const int row = kStageRows * k, nc = 4 * (k + 1);
       J.block(row, 0, kStateRows, nc).noalias() = G * m_S.leftCols(nc);
@@ -512,7 +519,7 @@ double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
     stageStep(m_s, k, x, u, xn);
     x = xn;
     stageResiduals(m_s, k + 1, x, u, r.data(), nullptr, nullptr);
-    inputResiduals(m_s, u, r.data() + kStateRows);
+    inputResiduals(m_s, k + 1, u, r.data() + kStateRows);
     for (double v : r)
       sum += v * v;
   }

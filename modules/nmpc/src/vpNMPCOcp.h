@@ -58,6 +58,12 @@ struct OcpSettings
   //! displacement over step k -> k+1 (N entries), targetVel[k] its velocity at stage k (N + 1 entries). Empty: the
   //! target moves with the constant model.vT.
   std::vector<Vec3> targetStep, targetVel;
+  //! Tilt and thrust references that follow the target's predicted acceleration (empty: level, hover thrust): the
+  //! tilt term of stage k measures the body z axis in the frame tiltRefT[k-1] (R_ref^T, R_ref taking e_z to the
+  //! specific force that matches the target's acceleration), and the thrust row of the input of stage k is taken
+  //! about thrustRef[k-1].
+  std::vector<Mat3> tiltRefT;
+  std::vector<double> thrustRef;
   //! Target velocity at stage k (0..N).
   Vec3 targetVelocity(int k) const { return targetVel.empty() ? model.vT : targetVel[static_cast<size_t>(k)]; }
   //! Target displacement over step k -> k+1 (0..N-1).
@@ -77,9 +83,9 @@ void stageStep(const OcpSettings &s, int k, const State &x, const Vec4 &u, State
 void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res,
                     Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 4> *H);
 
-//! The 4 input rows of a stage, sqrt-weighted u - u_hover with u_hover = (cHover, 0, 0, 0). Their Jacobian w.r.t. u
+//! The 4 input rows of stage k (1..N), sqrt-weighted u - u_ref with u_ref = (cHover or thrustRef[k-1], 0, 0, 0). Their Jacobian w.r.t. u
 //! is diag(inputWeights(s)).
-void inputResiduals(const OcpSettings &s, const Vec4 &u, double *res);
+void inputResiduals(const OcpSettings &s, int k, const Vec4 &u, double *res);
 Vec4 inputWeights(const OcpSettings &s);
 
 //! The whole horizon as one cost block: parameters U = [u_0 .. u_{N-1}] (4N), residuals 16N.

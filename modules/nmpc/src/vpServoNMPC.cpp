@@ -150,6 +150,7 @@ struct vpServoNMPC::Impl
       s.pRef = pRefHorizon;
     uMin = Vec4(c.thrustMin, -c.rateXYMax, -c.rateXYMax, -c.rateZMax);
     uMax = Vec4(c.thrustMax, c.rateXYMax, c.rateXYMax, c.rateZMax);
+    updateFeedForward(s);
     solver.setup(s, uMin, uMax, static_cast<int>(c.maxIterations), c.maxSolveTime);
     if (newN) {
       planValid = false;
@@ -166,6 +167,39 @@ struct vpServoNMPC::Impl
     s.model.vT = vT;
     s.targetStep = targetStep;
     s.targetVel = targetVel;
+    updateFeedForward(s);
+  }
+
+  // Tilt and thrust references of each stage from the predicted target acceleration (see
+  // vpServoNMPCConfig::followTargetAcceleration).
+  void updateFeedForward(OcpSettings &s) const
+  {
+    s.tiltRefT.clear();
+    s.thrustRef.clear();
+    if (!cfg.followTargetAcceleration || targetVel.size() != cfg.horizon + 1)
+      return;
+    const int N = static_cast<int>(cfg.horizon);
+    const double maxTilt = 0.5 * cfg.tiltMax;
+    auto force = [&](int j) { // specific force matching the target's acceleration over step j -> j+1
+      Vec3 f = (targetVel[static_cast<size_t>(j + 1)] - targetVel[static_cast<size_t>(j)]) / cfg.dt - s.model.g;
+      f.z() = std::max(f.z(), 1e-3);
+      const double h = std::hypot(f.x(), f.y()), hMax = f.z() * std::tan(maxTilt);
+      if (h > hMax) {
+        f.x() *= hMax / h;
+        f.y() *= hMax / h;
+      }
+      return f;
+    };
+    s.tiltRefT.resize(static_cast<size_t>(N));
+    s.thrustRef.resize(static_cast<size_t>(N));
+    for (int k = 1; k <= N; ++k) {
+      // The attitude of stage k acts over step k -> k+1 (the last stage repeats the last step); the input of stage k
+      // is the control of step k-1 -> k.
+      const Vec3 f = force(std::min(k, N - 1));
+      s.tiltRefT[static_cast<size_t>(k - 1)] =
+          Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), f).toRotationMatrix().transpose();
+      s.thrustRef[static_cast<size_t>(k - 1)] = std::min(std::max(force(k - 1).norm(), uMin[0]), uMax[0]);
+    }
   }
 
   Vec4 hoverInput() const
@@ -193,18 +227,28 @@ struct vpServoNMPC::Impl
 
   Vec4 firstInput() const { return Eigen::Map<const Vec4>(solver.controls().data()); }
 
-  // Safe hover: thrust compensating gravity for the current tilt, rates levelling the vehicle, no yaw rate.
-  // The levelling rate is 2 rad/s per rad of tilt about the horizontal axis e_z x up_B, so it does not vanish near
-  // upside down (where e_z x up_B does: then any horizontal axis is taken). Beyond ~80 deg the thrust would mostly
-  // push sideways or down, so it drops to the minimum until the vehicle is upright again.
-  Vec4 hoverCommand(const Mat3 &R) const
+  // Safe hover: brake to rest and level. The desired acceleration is a = -v / 1 s, each of its horizontal and
+  // vertical parts capped at 3 m/s^2 (about 17 deg of tilt), so the body z axis is turned towards the specific force
+  // f = a - g at 2 rad/s per rad about the horizontal axis e_z x f_B, and the thrust gives the vertical part of a at
+  // the current tilt; at rest (v = 0) this is the levelling hover: rates towards level, thrust 9.81 / cos(tilt). The
+  // axis does not vanish near upside down (then any horizontal axis is taken). Beyond ~80 deg the thrust would
+  // mostly push sideways or down, so it drops to the minimum until the vehicle is upright again. No yaw rate.
+  Vec4 hoverCommand(const Mat3 &R, const Vec3 &v = Vec3::Zero()) const
   {
-    const Vec3 up = R.transpose() * Vec3::UnitZ();
-    const Vec3 axis = Vec3::UnitZ().cross(up);
+    constexpr double kBrakeTime = 1.0, kBrakeAccel = 3.0;
+    Vec3 a = -v / kBrakeTime;
+    const double h = std::hypot(a.x(), a.y());
+    if (h > kBrakeAccel)
+      a.head<2>() *= kBrakeAccel / h;
+    a.z() = std::min(std::max(a.z(), -kBrakeAccel), kBrakeAccel);
+    const Vec3 f = (a + Vec3(0, 0, 9.81)).normalized();
+    const Vec3 fB = R.transpose() * f;
+    const Vec3 axis = Vec3::UnitZ().cross(fB);
     const double s = axis.norm();
-    const double tilt = std::atan2(s, up.z());
+    const double tilt = std::atan2(s, fB.z());
     const Vec3 dir = s > 1e-6 ? Vec3(axis / s) : Vec3::UnitX();
-    const double c = up.z() > 0.2 ? 9.81 / std::max(up.z(), 0.5) : uMin[0];
+    const double upZ = R(2, 2);
+    const double c = upZ > 0.2 ? (9.81 + a.z()) / std::max(upZ, 0.5) : uMin[0];
     Vec4 u(c, 2.0 * tilt * dir.x(), 2.0 * tilt * dir.y(), 0.0);
     return u.cwiseMax(uMin).cwiseMin(uMax);
   }
@@ -508,7 +552,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
     m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
     m.summary.message = "no measurement yet";
     m.summary.solveTime = seconds(t0);
-    return toVp(m.hoverCommand(R));
+    return toVp(m.hoverCommand(R, v));
   }
   m.outage += m.cfg.dt;
   m.summary.outageDuration = m.outage;
@@ -523,9 +567,9 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   if (m.outage > m.cfg.outageTimeout + 1e-9 || !(rNew > 1e-6) || !x.rho.allFinite()) {
     m.x0 = x;
     m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
-    m.summary.message = "measurement outage longer than the timeout: safe hover";
+    m.summary.message = "measurement outage longer than the timeout: safe hover (braking to rest)";
     m.summary.solveTime = seconds(t0);
-    return toVp(m.hoverCommand(R));
+    return toVp(m.hoverCommand(R, v));
   }
   Vec3 nOld;
   double rOld;

@@ -33,7 +33,7 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(2.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(6.0),
       rateZMax(2.0), maxIterations(5), maxSolveTime(0.04), shooting(SHOOTING_SINGLE), continuityWeight(1e5),
       outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), tuneAllocator(true), desiredRelativePosition(3, 0.0),
-      drag(3, 0.0)
+      drag(3, 0.0), followTargetAcceleration(true)
 {
   p_BC[0] = 0.1;
   weightPosition[2] = 20.0;

@@ -44,9 +44,13 @@
   (OUTAGE_REPLAY) or propagates the relative position with the measured velocity,
   \f$ \rho \leftarrow \rho + d_1 - \tfrac{\Delta t}{2} (v_{prev} + v_W) \f$ (\f$ d_1 \f$ the target displacement over
   the first step of the target motion in force at the previous call, \f$ \Delta t\, v_T \f$ for a constant velocity), re-derives the feature with the measured
-  attitude and keeps solving (OUTAGE_PROPAGATE). After vpServoNMPCConfig::outageTimeout seconds without measurement it
-  commands a safe hover: \f$ c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the thrust limits), roll/pitch
-  rates \f$ \omega_{xy} = 2\,(e_z \times R_{WB}^T e_z)_{xy} \f$ levelling the vehicle (clamped), \f$\omega_z = 0\f$.
+  attitude and keeps solving (OUTAGE_PROPAGATE). After vpServoNMPCConfig::outageTimeout seconds without measurement (and
+  before the first one) it commands a safe hover that brakes to rest and levels the vehicle: desired acceleration
+  \f$ a = -v_W / (1\,s) \f$ (horizontal and vertical parts each capped at 3 m/s^2), roll/pitch rates
+  \f$ \omega_{xy} = 2\,\alpha\, (e_z \times f_B)_{xy} / |e_z \times f_B| \f$ turning the body z axis by the angle
+  \f$ \alpha \f$ towards the specific force \f$ f = a - g_W \f$ (\f$ f_B \f$ in body axes), thrust
+  \f$ c = (9.81 + a_z) / \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the limits), \f$ \omega_z = 0 \f$. At rest it
+  is the levelling hover \f$ c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$.
 
   <b>Errors</b>: invalid configuration or input (non-finite values, a range outside [1e-6, 1e6] m, a velocity above
   1e3 m/s, zero bearing, a quaternion whose norm differs from 1 by more than 1e-3, N = 0, dt <= 0, negative weights,

@@ -168,6 +168,17 @@ public:
   //! \f$, \f$ D = \mathrm{diag}(drag) \f$ (default (0, 0, 0): the paper's model). Set it to the vehicle's drag to
   //! remove the steady lag when chasing a moving target.
   vpColVector drag;
+
+  /*!
+    With a per-stage target prediction (vpServoNMPC::setTargetPrediction()), reference the tilt and thrust terms to
+    the attitude and thrust that give the vehicle the target's predicted acceleration \f$ a_{T,k} \f$ (default true):
+    the tilt term measures the body z axis from \f$ f_k / |f_k| \f$ and the thrust row is taken about
+    \f$ |f_k| \f$, with the specific force \f$ f_k = a_{T,k} - g_W \f$ (its tilt capped at \e tiltMax / 2, its norm
+    clamped to the thrust limits), \f$ a_{T,k} \f$ the finite difference of the predicted velocities over the step.
+    Without it the level-hover references charge every manoeuvre that following an accelerating target needs, and
+    the plan trades standoff for tilt (doc/nmpc.md, "Tracking a manoeuvring target").
+  */
+  bool followTargetAcceleration;
 };
 
 #endif
