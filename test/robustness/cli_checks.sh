@@ -137,31 +137,33 @@ case "$CASE" in
       for m in -3 1e20 0; do
         expect_error "$n --max-frames $m" 1 "--max-frames.*$m" -- "$p" --input seq --out o --max-frames "$m"
       done
-      # edit_seq NAME COMMAND: a copy of seq changed by COMMAND (run inside the copy); the program must refuse it.
-      edit_seq() {
-        rm -rf "bad-$1"; cp -r seq "bad-$1"; (cd "bad-$1" && eval "$2")
-        expect_error "$n: $1" 1 "$3" -- "$p" --input "bad-$1" --out "o-$1"
-      }
-      edit_seq tag-id 'sed -i "s/\"tag_id\": 0/\"tag_id\": 1e20/" sequence.json' "tag_id"
-      edit_seq r-star-0 'sed -i "s/\"r_star\": 2/\"r_star\": 0/" sequence.json' "r_star"
-      edit_seq r-star-neg 'sed -i "s/\"r_star\": 2/\"r_star\": -2/" sequence.json' "r_star"
-      edit_seq px-neg 'sed -i "s#<px>188</px>#<px>-188</px>#" camera.xml' "px = -188"
-      edit_seq no-v_z "cut -d, -f5 --complement states.csv > s && mv s states.csv" "missing column v_z"
-      edit_seq extra-col "sed -i 's/^\\([^,]*,[^,]*,[^,]*\\),/\\1,extra,/' states.csv" "not a number|column"
-      edit_seq dup-col "sed -i '1s/true_u/v_x/' states.csv" "appears twice|missing column true_u"
-      edit_seq short-row "sed -i '3s/,[^,]*\$//' states.csv" "line 3: 25 cells"
-      edit_seq fewer-rows "sed -i '\$d' states.csv" "2 rows but sequence.json says .frames.: 3"
-      edit_seq swapped "awk 'NR == 2 {a = \$0; next} NR == 3 {print; print a; next} {print}' states.csv > s && mv s states.csv" "frame 1 where frame 0"
-      edit_seq dup-header "sed -i '3i $(head -1 seq/states.csv)' states.csv" "line 3: column 1 is .frame., not a number"
-      # Columns are found by name: moving v_x last or inserting a column changes nothing.
-      expect_ok "$n: original" -- "$p" --input seq --out "o-orig-$n"
-      rm -rf moved; cp -r seq moved
-      awk -F, -v OFS=, '{t = $3; for (i = 3; i < NF; ++i) $i = $(i + 1); $NF = t; print}' seq/states.csv |
-        awk -F, -v OFS=, '{$2 = $2 "," (NR == 1 ? "note" : 0); print}' > moved/states.csv
-      expect_ok "$n: v_x last, column inserted" -- "$p" --input moved --out "o-moved-$n"
-      [ "$(cut -d, -f1-10 "o-orig-$n/commands.csv")" = "$(cut -d, -f1-10 "o-moved-$n/commands.csv")" ] ||
-        fail "$n: reordered states.csv columns change the commands"
     done
+    # The sequence files are checked by vpAprilTagSequence, the same for both tutorials: one of them here.
+    p="$NMPCREC"; n=$(basename "$p")
+    # edit_seq NAME COMMAND: a copy of seq changed by COMMAND (run inside the copy); the program must refuse it.
+    edit_seq() {
+      rm -rf "bad-$1"; cp -r seq "bad-$1"; (cd "bad-$1" && eval "$2")
+      expect_error "$n: $1" 1 "$3" -- "$p" --input "bad-$1" --out "o-$1"
+    }
+    edit_seq tag-id 'sed -i "s/\"tag_id\": 0/\"tag_id\": 1e20/" sequence.json' "tag_id"
+    edit_seq r-star-0 'sed -i "s/\"r_star\": 2/\"r_star\": 0/" sequence.json' "r_star"
+    edit_seq r-star-neg 'sed -i "s/\"r_star\": 2/\"r_star\": -2/" sequence.json' "r_star"
+    edit_seq px-neg 'sed -i "s#<px>188</px>#<px>-188</px>#" camera.xml' "px = -188"
+    edit_seq no-v_z "cut -d, -f5 --complement states.csv > s && mv s states.csv" "missing column v_z"
+    edit_seq extra-col "sed -i 's/^\\([^,]*,[^,]*,[^,]*\\),/\\1,extra,/' states.csv" "not a number|column"
+    edit_seq dup-col "sed -i '1s/true_u/v_x/' states.csv" "appears twice|missing column true_u"
+    edit_seq short-row "sed -i '3s/,[^,]*\$//' states.csv" "line 3: 25 cells"
+    edit_seq fewer-rows "sed -i '\$d' states.csv" "2 rows but sequence.json says .frames.: 3"
+    edit_seq swapped "awk 'NR == 2 {a = \$0; next} NR == 3 {print; print a; next} {print}' states.csv > s && mv s states.csv" "frame 1 where frame 0"
+    edit_seq dup-header "sed -i '3i $(head -1 seq/states.csv)' states.csv" "line 3: column 1 is .frame., not a number"
+    # Columns are found by name: moving v_x last or inserting a column changes nothing.
+    expect_ok "$n: original" -- "$p" --input seq --out "o-orig-$n"
+    rm -rf moved; cp -r seq moved
+    awk -F, -v OFS=, '{t = $3; for (i = 3; i < NF; ++i) $i = $(i + 1); $NF = t; print}' seq/states.csv |
+      awk -F, -v OFS=, '{$2 = $2 "," (NR == 1 ? "note" : 0); print}' > moved/states.csv
+    expect_ok "$n: v_x last, column inserted" -- "$p" --input moved --out "o-moved-$n"
+    [ "$(cut -d, -f1-10 "o-orig-$n/commands.csv")" = "$(cut -d, -f1-10 "o-moved-$n/commands.csv")" ] ||
+      fail "$n: reordered states.csv columns change the commands"
     ;;
   hang)
     # A huge --save-frames used to loop for minutes per frame: now each frame is saved at most once.

@@ -34,8 +34,11 @@ public:
     const size_t k = m_text.find("\"" + key + "\"");
     if (k == std::string::npos)
       throw vpException(vpException::ioError, "sequence.json: missing key \"%s\"", key.c_str());
-    const size_t colon = m_text.find(':', k);
-    return m_text.find_first_not_of(" \t\r\n", colon + 1);
+    const size_t colon = m_text.find_first_not_of(" \t\r\n", k + key.size() + 2);
+    const size_t p = colon == std::string::npos ? colon : m_text.find_first_not_of(" \t\r\n", colon + 1);
+    if (colon == std::string::npos || m_text[colon] != ':' || p == std::string::npos)
+      throw vpException(vpException::ioError, "sequence.json: key \"%s\" has no value", key.c_str());
+    return p;
   }
   double number(const std::string &key) const
   {
@@ -60,6 +63,8 @@ public:
     if (m_text[p] != '[')
       throw vpException(vpException::ioError, "sequence.json: \"%s\" is not an array", key.c_str());
     const size_t close = m_text.find(']', p);
+    if (close == std::string::npos)
+      throw vpException(vpException::ioError, "sequence.json: \"%s\" is not a closed array", key.c_str());
     std::vector<double> v;
     ++p;
     while (p < close) {
@@ -179,8 +184,16 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
   if (!vpIoTools::checkFilename(xmlPath))
     throw vpException(vpException::ioError, "cannot read %s", xmlPath.c_str());
   vpXmlParserCamera xml;
-  if (xml.parse(m_cam, xmlPath, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, m_width, m_height) !=
-      vpXmlParserCamera::SEQUENCE_OK)
+  int parsed = vpXmlParserCamera::SEQUENCE_ERROR;
+  try {
+    parsed =
+        xml.parse(m_cam, xmlPath, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, m_width, m_height);
+  } catch (const vpException &) {
+    throw;
+  } catch (const std::exception &e) {
+    throw vpException(vpException::ioError, "%s: cannot parse (%s)", xmlPath.c_str(), e.what());
+  }
+  if (parsed != vpXmlParserCamera::SEQUENCE_OK)
     throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u", xmlPath.c_str(), m_width, m_height);
   vpAprilTagFeatureDetector::checkCamera(m_cam, xmlPath.c_str());
   if (!(m_cam.get_u0() >= 0.0 && m_cam.get_u0() <= m_width && m_cam.get_v0() >= 0.0 && m_cam.get_v0() <= m_height))
