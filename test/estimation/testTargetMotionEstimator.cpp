@@ -385,6 +385,7 @@ struct FlightResult
 {
   double rmsPosition = 0.0, rmsVelocity = 0.0, rmsRaw = 0.0, rmsSpeed = 0.0;
   double meanStdPosition = 0.0, meanStdVelocity = 0.0; // filter-reported sqrt(mean trace): comparable to the RMS
+  double muManoeuvring = 0.0, muQuiet = 0.0; // mean manoeuvre probability where |a_T| > 2 m/s^2 / < 0.5 m/s^2
   int used = 0, rejected = 0;
 };
 
@@ -396,11 +397,11 @@ struct FlightResult
   fused with their latency (or with stepsAgo = 0 when ignoreLatency). Errors accumulated after the first second.
 */
 FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target, double duration,
-                 unsigned int latency, bool ignoreLatency, unsigned int seed)
+                 unsigned int latency, bool ignoreLatency, unsigned int seed, double sigmaPx = 1.0, double sigmaR = 0.03)
 {
   vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
-  camera.setPixelNoise(1.0);
-  camera.setRangeNoise(0.03);
+  camera.setPixelNoise(sigmaPx);
+  camera.setRangeNoise(sigmaR);
   camera.setLatency(latency);
   camera.setSeed(seed);
   vpTargetMotionEstimator est(cfg);
@@ -410,8 +411,8 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
   std::vector<Mat3> RWBhistory;
   std::vector<Vec3> pVhistory;
   FlightResult res;
-  double sp = 0, sv = 0, sr = 0, ss = 0, stdp = 0, stdv = 0;
-  int nRaw = 0;
+  double sp = 0, sv = 0, sr = 0, ss = 0, stdp = 0, stdv = 0, muM = 0, muQ = 0;
+  int nRaw = 0, nM = 0, nQ = 0;
   const int K = static_cast<int>(std::lround(duration / cfg.dt));
   for (int k = 0; k < K; ++k) {
     const double t = k * cfg.dt;
@@ -452,6 +453,13 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
       stdp += P.block<3, 3>(0, 0).trace();
       stdv += P.block<3, 3>(3, 3).trace();
       ++res.used;
+      if (aT.norm() > 2.0) {
+        muM += est.getManoeuvreProbability();
+        ++nM;
+      } else if (aT.norm() < 0.5) {
+        muQ += est.getManoeuvreProbability();
+        ++nQ;
+      }
     }
   }
   res.rmsRaw = std::sqrt(sr / std::max(1, nRaw));
@@ -460,6 +468,8 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
   res.rmsSpeed = std::sqrt(ss / res.used);
   res.meanStdPosition = std::sqrt(stdp / res.used);
   res.meanStdVelocity = std::sqrt(stdv / res.used);
+  res.muManoeuvring = nM ? muM / nM : std::nan("");
+  res.muQuiet = nQ ? muQ / nQ : std::nan("");
   return res;
 }
 } // namespace
@@ -490,6 +500,8 @@ TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
   } levels[] = {{"worst", 1.7, 0.088}, {"mild", 0.5, 0.01}};
   for (const auto &level : levels) {
     vpTargetMotionEstimatorConfig cfg;
+    cfg.interactingModels = false; // the single Singer filter on its own model
+    cfg.sigmaAcceleration = 3.0;
     cfg.pixelNoise = level.sigmaPx;
     cfg.rangeNoise = level.sigmaR;
     const ConsistencyResult r = runConsistency(cfg, M, K, level.sigmaPx, level.sigmaR, 7u);
@@ -560,6 +572,7 @@ TEST(TargetMotionEstimator, PropagationEqualsTheContinuousModelIntegrated)
   } cases[] = {{1.0, 3.0, 0.05}, {0.01, 3.0, 0.05}, {1000.0, 0.5, 0.05}, {2.0, 1.0, 0.5}};
   for (const auto &c : cases) {
     vpTargetMotionEstimatorConfig cfg;
+    cfg.interactingModels = false; // one Singer model (the IMM's models are each this, see the IMM tests)
     cfg.tau = c.tau;
     cfg.sigmaAcceleration = c.sigma;
     cfg.dt = c.dt;
@@ -582,6 +595,7 @@ TEST(TargetMotionEstimator, PropagationEqualsTheContinuousModelIntegrated)
   }
   // The input noise adds velocityNoise^2 dt^2 to the position block only.
   vpTargetMotionEstimatorConfig cfg;
+  cfg.interactingModels = false;
   cfg.velocityNoise = 0.0;
   vpTargetMotionEstimator a(cfg);
   cfg.velocityNoise = 0.4;
@@ -602,6 +616,7 @@ TEST(TargetMotionEstimator, ProcessNoiseMatchesMonteCarloOfTheContinuousProcess)
   // after one propagate() is Q. The truth: Euler-Maruyama of the continuous Singer SDE with 500 sub-steps.
   for (double tau : {1.0, 0.02}) {
     vpTargetMotionEstimatorConfig cfg;
+    cfg.interactingModels = false;
     cfg.tau = tau;
     cfg.pixelNoise = 1e-6;
     cfg.rangeNoise = 1e-9;
@@ -677,6 +692,7 @@ TEST(TargetMotionEstimator, AccuracyOnTheScenarioTargets)
   }
   // Tuning trade-off (printed only): a calmer acceleration model smooths the velocity, and lags on the S path.
   vpTargetMotionEstimatorConfig calm;
+  calm.interactingModels = false;
   calm.sigmaAcceleration = 1.0;
   const FlightResult c1 = fly(calm, vpSimulatedTarget::sPath(p0, 2.0, 0.0, 4.0, 0.0), 20.0, 0, false, 6u);
   const FlightResult c2 = fly(calm, vpSimulatedTarget::sPath(p0, 3.6, 3.0, 4.0, 1.0), 20.0, 0, false, 7u);
@@ -694,11 +710,12 @@ struct Snapshot
   bool initialised, trustworthy;
   Vec9 x;
   Mat9 P;
-  double nis, positionStd;
+  double nis, positionStd, manoeuvre;
   unsigned int outliers, updates, stepsSince;
   explicit Snapshot(const vpTargetMotionEstimator &e)
       : initialised(e.isInitialised()), trustworthy(e.isTrustworthy()), x(stateOf(e)), P(eig9(e.getCovariance())),
-        nis(e.getLastNIS()), positionStd(e.getPositionStd()), outliers(e.getOutlierCount()),
+        nis(e.getLastNIS()), positionStd(e.getPositionStd()), manoeuvre(e.getManoeuvreProbability()),
+        outliers(e.getOutlierCount()),
         updates(e.getUpdateCount()), stepsSince(e.getStepsSinceUpdate())
   {
   }
@@ -706,7 +723,7 @@ struct Snapshot
   {
     return initialised == o.initialised && trustworthy == o.trustworthy && x == o.x && P == o.P && nis == o.nis &&
            (positionStd == o.positionStd || (std::isinf(positionStd) && std::isinf(o.positionStd))) &&
-           outliers == o.outliers && updates == o.updates && stepsSince == o.stepsSince;
+           manoeuvre == o.manoeuvre && outliers == o.outliers && updates == o.updates && stepsSince == o.stepsSince;
   }
 };
 

@@ -96,11 +96,17 @@ void fail(const char *msg)
 
 struct vpTargetMotionEstimator::Impl
 {
+  //! Prior mode probabilities (quiet, manoeuvring) at initialisation and re-initialisation.
+  static constexpr double priorManoeuvre = 0.5;
+
   //! One control step of history.
   struct Entry
   {
-    Vec9 x = Vec9::Zero();  // posterior at this step
+    Vec9 x = Vec9::Zero();  // combined (moment-matched) posterior at this step
     Mat9 P = Mat9::Zero();  // its covariance
+    Vec9 xm[2] = {Vec9::Zero(), Vec9::Zero()}; // per-model posteriors (IMM: 0 quiet, 1 manoeuvring)
+    Mat9 Pm[2] = {Mat9::Zero(), Mat9::Zero()};
+    double mu[2] = {1.0, 0.0}; // mode probabilities
     Vec3 vW = Vec3::Zero(); // vehicle velocity at this step
     Mat3 RWB = Mat3::Identity();
     bool hasState = false; // false before the filter was initialised
@@ -109,7 +115,9 @@ struct vpTargetMotionEstimator::Impl
   vpTargetMotionEstimatorConfig config;
   double alpha = 1.0;
   Mat9 Phi = Mat9::Identity();
-  Mat9 Q = Mat9::Zero();
+  Mat9 Qm[2] = {Mat9::Zero(), Mat9::Zero()}; // process noise per model (single model: Qm[0])
+  int nModels = 1;
+  double pSwitch = 0.0; // per-step switch probability 1 - exp(-rate dt)
   Mat3 RBC = Mat3::Identity();
   Vec3 pBC = Vec3::Zero();
   double sigmaX = 0.0, sigmaY = 0.0;
@@ -130,8 +138,13 @@ struct vpTargetMotionEstimator::Impl
     cfg.validate();
     // Everything is computed into locals first so that a failure leaves the object unchanged.
     const double a = 1.0 / cfg.tau;
-    Mat9 Q9 = perAxis(singerProcessNoise(a, cfg.sigmaAcceleration, cfg.dt));
-    Q9.block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
+    const int nm = cfg.interactingModels ? 2 : 1;
+    const double sigmas[2] = {nm == 2 ? cfg.sigmaAccelerationQuiet : cfg.sigmaAcceleration, cfg.sigmaAcceleration};
+    Mat9 Q9[2];
+    for (int j = 0; j < 2; ++j) {
+      Q9[j] = perAxis(singerProcessNoise(a, sigmas[j], cfg.dt));
+      Q9[j].block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
+    }
     std::vector<Entry> newRing(cfg.maxLatencySteps + 1);
     Mat3 Rbc;
     for (int i = 0; i < 3; ++i)
@@ -141,7 +154,10 @@ struct vpTargetMotionEstimator::Impl
     config = cfg;
     alpha = a;
     Phi = perAxis(singerTransition(a, cfg.dt));
-    Q = Q9;
+    Qm[0] = Q9[0];
+    Qm[1] = Q9[1];
+    nModels = nm;
+    pSwitch = -std::expm1(-cfg.modeSwitchRate * cfg.dt);
     RBC = Rbc;
     pBC = Vec3(cfg.p_BC[0], cfg.p_BC[1], cfg.p_BC[2]);
     sigmaX = cfg.pixelNoise / cfg.cam.get_px();
@@ -173,13 +189,64 @@ struct vpTargetMotionEstimator::Impl
 
   const Entry *current() const { return (count > 0 && ring[head].hasState) ? &ring[head] : nullptr; }
 
-  //! Prediction from entry \p from to entry \p to (the next step), with the inputs recorded in both.
+  //! Combined estimate of \p e: mean and covariance of the mixture of its models (a copy with one model).
+  void combine(Entry &e) const
+  {
+    if (nModels == 1) {
+      e.x = e.xm[0];
+      e.P = e.Pm[0];
+      return;
+    }
+    e.x = e.mu[0] * e.xm[0] + e.mu[1] * e.xm[1];
+    e.P.setZero();
+    for (int j = 0; j < 2; ++j) {
+      const Vec9 d = e.xm[j] - e.x;
+      e.P += e.mu[j] * (e.Pm[j] + d * d.transpose());
+    }
+    e.P = 0.5 * (e.P + e.P.transpose());
+  }
+
+  /*!
+    Prediction from entry \p from to entry \p to (the next step), with the inputs recorded in both. IMM: mixing
+    first (model j starts from the mixture of the models weighted by mu_{i|j} = Pi_ij mu_i / c_j, c_j = sum_i Pi_ij
+    mu_i), then each model's Singer prediction; the predicted mode probabilities are c.
+  */
   void predict(const Entry &from, Entry &to) const
   {
-    to.x = Phi * from.x;
-    to.x.head<3>() -= 0.5 * config.dt * (from.vW + to.vW);
-    to.P = Phi * from.P * Phi.transpose() + Q;
-    to.P = 0.5 * (to.P + to.P.transpose());
+    const Vec3 u = 0.5 * config.dt * (from.vW + to.vW);
+    if (nModels == 1) {
+      to.xm[0] = Phi * from.xm[0];
+      to.xm[0].head<3>() -= u;
+      to.Pm[0] = Phi * from.Pm[0] * Phi.transpose() + Qm[0];
+      to.Pm[0] = 0.5 * (to.Pm[0] + to.Pm[0].transpose());
+      to.mu[0] = 1.0;
+      to.mu[1] = 0.0;
+    } else {
+      const double Pi[2][2] = {{1.0 - pSwitch, pSwitch}, {pSwitch, 1.0 - pSwitch}};
+      double c[2];
+      for (int j = 0; j < 2; ++j) {
+        c[j] = Pi[0][j] * from.mu[0] + Pi[1][j] * from.mu[1];
+        Vec9 x0;
+        Mat9 P0;
+        if (c[j] > 1e-300) {
+          const double w0 = Pi[0][j] * from.mu[0] / c[j], w1 = 1.0 - w0;
+          x0 = w0 * from.xm[0] + w1 * from.xm[1];
+          const Vec9 d0 = from.xm[0] - x0, d1 = from.xm[1] - x0;
+          P0 = w0 * (from.Pm[0] + d0 * d0.transpose()) + w1 * (from.Pm[1] + d1 * d1.transpose());
+        } else { // no probability flows into model j: it keeps its own estimate
+          x0 = from.xm[j];
+          P0 = from.Pm[j];
+        }
+        to.xm[j] = Phi * x0;
+        to.xm[j].head<3>() -= u;
+        to.Pm[j] = Phi * P0 * Phi.transpose() + Qm[j];
+        to.Pm[j] = 0.5 * (to.Pm[j] + to.Pm[j].transpose());
+      }
+      const double sc = c[0] + c[1];
+      to.mu[0] = c[0] / sc;
+      to.mu[1] = c[1] / sc;
+    }
+    combine(to);
     to.hasState = true;
   }
 
@@ -268,6 +335,12 @@ struct vpTargetMotionEstimator::Impl
     }
     e.x.head<3>() = z;
     e.P.block<3, 3>(0, 0) = R;
+    for (int j = 0; j < 2; ++j) {
+      e.xm[j] = e.x;
+      e.Pm[j] = e.P;
+    }
+    e.mu[0] = nModels == 1 ? 1.0 : 1.0 - priorManoeuvre;
+    e.mu[1] = nModels == 1 ? 0.0 : priorManoeuvre;
     e.hasState = true;
   }
 };
@@ -402,14 +475,39 @@ vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vp
       d.initialiseAt(e, zW, d.worldCovariance(RWC, n, r), true);
       status = UPDATE_REINITIALISED;
     } else {
-      // K = P H^T S^-1 (H = [I 0 0]), Joseph form.
-      const Mat93 PHt = e.P.block<9, 3>(0, 0);
-      const Mat93 K = llt.solve(PHt.transpose()).transpose();
-      e.x += K * y + d.bearingCorrelationCorrection(RWC, n, rho, K, llt);
-      Mat9 IKH = Mat9::Identity();
-      IKH.block<9, 3>(0, 0) -= K;
-      e.P = IKH * e.P * IKH.transpose() + K * Rw * K.transpose();
-      e.P = 0.5 * (e.P + e.P.transpose());
+      // Per model: K = P H^T S^-1 (H = [I 0 0]), Joseph form, with the same R (evaluated at the combined prediction).
+      // Every factorisation is checked before anything is written. IMM: mu_j <- mu_j N(y_j; 0, S_j), normalised.
+      Eigen::LLT<Mat3> lltm[2];
+      double logLik[2] = {0.0, 0.0};
+      for (int j = 0; j < d.nModels; ++j) {
+        Mat3 Sj = e.Pm[j].block<3, 3>(0, 0) + Rw;
+        Sj = 0.5 * (Sj + Sj.transpose());
+        lltm[j].compute(Sj);
+        if (lltm[j].info() != Eigen::Success)
+          fail("vpTargetMotionEstimator::update: innovation covariance is not positive definite");
+        const Vec3 yj = zW - e.xm[j].head<3>();
+        const Mat3 L = lltm[j].matrixL();
+        logLik[j] = -0.5 * yj.dot(lltm[j].solve(yj)) - (std::log(L(0, 0)) + std::log(L(1, 1)) + std::log(L(2, 2)));
+      }
+      for (int j = 0; j < d.nModels; ++j) {
+        const Vec3 yj = zW - e.xm[j].head<3>();
+        const Mat93 PHt = e.Pm[j].block<9, 3>(0, 0);
+        const Mat93 K = lltm[j].solve(PHt.transpose()).transpose();
+        e.xm[j] += K * yj + d.bearingCorrelationCorrection(RWC, n, rho, K, lltm[j]);
+        Mat9 IKH = Mat9::Identity();
+        IKH.block<9, 3>(0, 0) -= K;
+        e.Pm[j] = IKH * e.Pm[j] * IKH.transpose() + K * Rw * K.transpose();
+        e.Pm[j] = 0.5 * (e.Pm[j] + e.Pm[j].transpose());
+      }
+      if (d.nModels == 2) {
+        const double lmax = std::max(logLik[0], logLik[1]);
+        const double w0 = e.mu[0] * std::exp(logLik[0] - lmax), w1 = e.mu[1] * std::exp(logLik[1] - lmax);
+        if (w0 + w1 > 0.0) {
+          e.mu[0] = w0 / (w0 + w1);
+          e.mu[1] = w1 / (w0 + w1);
+        }
+      }
+      d.combine(e);
       status = UPDATE_ACCEPTED;
     }
     d.lastNIS = nis;
@@ -504,6 +602,14 @@ vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt)
     }
   }
   return out;
+}
+
+double vpTargetMotionEstimator::getManoeuvreProbability() const
+{
+  const Impl::Entry *e = m_impl->current();
+  if (!e)
+    return 0.0;
+  return m_impl->nModels == 1 ? 1.0 : e->mu[1];
 }
 
 double vpTargetMotionEstimator::getLastNIS() const

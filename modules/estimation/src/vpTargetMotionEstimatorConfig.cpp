@@ -36,6 +36,10 @@ void vpTargetMotionEstimatorConfig::validate() const
     fail("tau", "must be finite and > 0");
   if (!std::isfinite(sigmaAcceleration) || sigmaAcceleration < 0.0)
     fail("sigmaAcceleration", "must be finite and >= 0");
+  if (!std::isfinite(sigmaAccelerationQuiet) || sigmaAccelerationQuiet < 0.0)
+    fail("sigmaAccelerationQuiet", "must be finite and >= 0");
+  if (!std::isfinite(modeSwitchRate) || modeSwitchRate < 0.0)
+    fail("modeSwitchRate", "must be finite and >= 0");
   if (!std::isfinite(pixelNoise) || !(pixelNoise > 0.0))
     fail("pixelNoise", "must be finite and > 0 (it keeps the measurement covariance positive definite)");
   if (!std::isfinite(rangeNoise) || !(rangeNoise > 0.0))

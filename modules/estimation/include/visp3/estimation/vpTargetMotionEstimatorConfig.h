@@ -19,14 +19,24 @@
 
   Motion model (per world axis, Singer): \f$\dot p = v_T - v_W\f$, \f$\dot v_T = a_T\f$,
   \f$\dot a_T = -a_T/\tau + w\f$ with \f$w\f$ white of spectral density \f$2\sigma_a^2/\tau\f$, so that the
-  stationary standard deviation of \f$a_T\f$ is \f$\sigma_a\f$ (\e sigmaAcceleration).
+  stationary standard deviation of \f$a_T\f$ is \f$\sigma_a\f$.
+
+  Two such models share \f$\tau\f$ and are combined by an Interacting Multiple Model filter (\e interactingModels):
+  a quiet one (\f$\sigma_a\f$ = \e sigmaAccelerationQuiet) and a manoeuvring one (\f$\sigma_a\f$ =
+  \e sigmaAcceleration), with Markov switching at \e modeSwitchRate. Why two: a target at rest seen with heavy
+  noise (1.7 px, 8.8 % of range at 20 m) needs \f$\sigma_a \approx\f$ 0.3 m/s^2, or the velocity and acceleration
+  estimates are so noisy that the controller chases them; an aggressive manoeuvre (S path with 7.4 m/s^2 of lateral
+  acceleration, a gate reversing with 3-5 m/s^2) needs \f$\sigma_a \approx\f$ 6 m/s^2, or the velocity lags by more
+  than 1 m/s in the reversals. One Singer model cannot do both; the IMM weights them by their measurement likelihood.
+  This is also why \e sigmaAcceleration defaults to 6 m/s^2 (it was 3 m/s^2 for the single model, a compromise
+  between the two cases): it is now the manoeuvring model only, the quiet model covers the target at rest.
 
   Measurement noise: pixel noise \f$\sigma_{px}\f$ on u and v (\e pixelNoise) and a relative range noise
   \f$\sigma_r\f$ (\e rangeNoise), \f$r \leftarrow r (1 + \sigma_r \epsilon)\f$. Both must be > 0 so that the
   measurement covariance is positive definite at any range.
 
   \code
-  vpTargetMotionEstimatorConfig cfg;   // defaults: 20 Hz, tau = 1 s, sigma_a = 3 m/s^2, front camera
+  vpTargetMotionEstimatorConfig cfg;   // defaults: 20 Hz, tau = 1 s, IMM of sigma_a = 0.3 / 6 m/s^2, front camera
   cfg.pixelNoise = 1.7;
   cfg.rangeNoise = 0.088;
   cfg.maxLatencySteps = 5;
@@ -42,7 +52,16 @@ public:
 
   double dt = 0.05;                        //!< Step of propagate() [s], > 0.
   double tau = 1.0;                        //!< Singer time constant of the target acceleration [s], > 0.
-  double sigmaAcceleration = 3.0;          //!< Stationary std of the target acceleration [m/s^2], >= 0.
+  //! Stationary std of the target acceleration of the manoeuvring model (the only model when interactingModels is
+  //! false) [m/s^2], >= 0. Default 6: the S path and gate manoeuvres (up to 7.4 m/s^2) need it, see above.
+  double sigmaAcceleration = 6.0;
+  //! Stationary std of the target acceleration of the quiet model [m/s^2], >= 0 (unused without interactingModels).
+  double sigmaAccelerationQuiet = 0.3;
+  //! Rate of the Markov mode switching [1/s], >= 0: per step, a model switches to the other with probability
+  //! 1 - exp(-modeSwitchRate dt) (0.5/s: mean dwell 2 s, 2.5 % per 50 ms step).
+  double modeSwitchRate = 0.5;
+  //! true: IMM of the quiet and manoeuvring models; false: the single Singer filter with sigmaAcceleration.
+  bool interactingModels = true;
   double pixelNoise = 1.0;                 //!< Pixel noise std per image axis [px], > 0.
   double rangeNoise = 0.03;                //!< Relative range noise std [-], > 0.
   double velocityNoise = 0.05;             //!< Std of the vehicle-velocity input per axis [m/s], >= 0.
