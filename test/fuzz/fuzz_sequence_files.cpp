@@ -72,16 +72,18 @@ const char *kNames[] = {"camera.xml", "sequence.json", "states.csv", "000000.png
   std::abort();
 }
 
+// The private folder, created on the first input; never destroyed, so that the exit handler removing the files can
+// still use its name after the static destructors have run.
 const std::string &folder()
 {
-  static const std::string dir = [] {
+  static const std::string *dir = [] {
     char tmpl[] = "/tmp/fuzz-sequence-XXXXXX";
     if (!mkdtemp(tmpl))
       finding("cannot create a temporary folder");
-    const std::string d = tmpl;
-    std::ofstream(d + "/camera.xml") << kCameraXml;
-    std::ofstream(d + "/sequence.json") << kSequenceJson;
-    std::ofstream(d + "/states.csv") << kStatesCsv;
+    const std::string *d = new std::string(tmpl);
+    std::ofstream(*d + "/camera.xml") << kCameraXml;
+    std::ofstream(*d + "/sequence.json") << kSequenceJson;
+    std::ofstream(*d + "/states.csv") << kStatesCsv;
     std::atexit([] {
       for (const char *n : kNames)
         std::remove((folder() + "/" + n).c_str());
@@ -89,7 +91,7 @@ const std::string &folder()
     });
     return d;
   }();
-  return dir;
+  return *dir;
 }
 
 bool finite(const vpColVector &v)

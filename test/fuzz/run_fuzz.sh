@@ -24,7 +24,8 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     -DCMAKE_CXX_COMPILER="$CXX_BIN" -DCMAKE_CXX_FLAGS="$FLAGS" -DCMAKE_C_FLAGS="$FLAGS" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DVISPNMPC_BUILD_FUZZERS=ON
 fi
-TARGETS=(fuzz_feature_task fuzz_camera_xml fuzz_sequence_json fuzz_states_csv fuzz_png_frame)
+# FUZZ_TARGETS="fuzz_png_frame ..." runs a subset.
+read -r -a TARGETS <<< "${FUZZ_TARGETS:-fuzz_feature_task fuzz_camera_xml fuzz_sequence_json fuzz_states_csv fuzz_png_frame}"
 cmake --build "$BUILD_DIR" -j "$JOBS" --target "${TARGETS[@]}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
