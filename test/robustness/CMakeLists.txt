@@ -21,6 +21,6 @@ if(TARGET tutorial-nmpc-quadrotor AND TARGET nmpc-montecarlo AND TARGET tutorial
     add_test(NAME cli-${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.sh ${_case} ${CMAKE_BINARY_DIR}/bin
               ${CMAKE_CURRENT_BINARY_DIR}/cli ${PROJECT_SOURCE_DIR})
-    set_tests_properties(cli-${_case} PROPERTIES TIMEOUT 120)
+    set_tests_properties(cli-${_case} PROPERTIES TIMEOUT 600) # generous: sanitizer builds run the programs 5-10x slower
   endforeach()
 endif()
