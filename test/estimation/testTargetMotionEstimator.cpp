@@ -278,6 +278,9 @@ struct ConsistencyResult
   double neesMean = 0.0, nisMean = 0.0, referenceMean = 0.0;
   double neesMeanNear = 0.0, neesMeanFar = 0.0; // steps with desired range < 8 m / > 14 m
   int rejected = 0, reinitialised = 0;
+  double modeFraction = 0.0;                   // fraction of the steps the truth is in the manoeuvring mode
+  double manoeuvreProbability[2] = {0.0, 0.0}; // mean getManoeuvreProbability() while the truth is in mode 0 / 1
+  int modeSteps[2] = {0, 0};
 };
 
 /*!
@@ -288,13 +291,20 @@ struct ConsistencyResult
   velocityNoise dt per step (the filter's input model). Measurements as vpSimulatedCamera, every step.
 */
 ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M, int K, double sigmaPx, double sigmaR,
-                                 unsigned int seed)
+                                 unsigned int seed, bool switchingTruth = false)
 {
   ConsistencyResult res;
   res.nees.assign(K, 0.0);
   res.nis.assign(K, 0.0);
   res.neesReference.assign(K, 0.0);
   const SingerTruth truth(cfg.tau, cfg.sigmaAcceleration, cfg.dt);
+  // Switching truth (the IMM's assumption): the Singer model of sigmaAccelerationQuiet (mode 0) or sigmaAcceleration
+  // (mode 1), the mode a Markov chain switching with probability 1 - exp(-modeSwitchRate dt) per step, drawn 0.5 / 0.5
+  // at the start; its own generator so that the single-model runs draw the same numbers as without it.
+  const SingerTruth quietTruth(cfg.tau, cfg.sigmaAccelerationQuiet, cfg.dt);
+  const double pSwitch = 1.0 - std::exp(-cfg.modeSwitchRate * cfg.dt);
+  std::mt19937_64 modeRng(seed + 1000u);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
   const double Trun = K * cfg.dt;
   auto rDes = [Trun](double t) { return 11.0 - 9.0 * std::cos(2.0 * M_PI * t / Trun); };
   auto rDesDot = [Trun](double t) { return 9.0 * 2.0 * M_PI / Trun * std::sin(2.0 * M_PI * t / Trun); };
@@ -318,11 +328,14 @@ ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M
     }
     Vec3 pV = xT.head<3>() - dDes(0.0), v = xT.segment<3>(3) - dDesDot(0.0);
     const double ph1 = 6.0 * N(rng), ph2 = 6.0 * N(rng);
+    int mode = (switchingTruth && U(modeRng) < 0.5) ? 0 : 1;
     for (int k = 0; k < K; ++k) {
       const double t = k * cfg.dt;
       if (k > 0) {
         const Vec3 pRelPrev = xT.head<3>() - pV;
-        truth.step(xT, rng);
+        if (switchingTruth && U(modeRng) < pSwitch)
+          mode = 1 - mode;
+        (mode == 0 ? quietTruth : truth).step(xT, rng);
         const Vec3 vNew = xT.segment<3>(3) - dDesDot(t) + 1.0 * (pRelPrev - dDes(t - cfg.dt));
         pV += 0.5 * cfg.dt * (v + vNew) + cfg.velocityNoise * cfg.dt * Vec3(N(rng), N(rng), N(rng));
         v = vNew;
@@ -337,6 +350,9 @@ ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M
       res.rejected += (st == vpTargetMotionEstimator::UPDATE_REJECTED_OUTLIER);
       res.reinitialised += (st == vpTargetMotionEstimator::UPDATE_REINITIALISED);
       ref.step(cfg, v, z, att.R);
+      res.modeFraction += (mode == 1 ? 1.0 : 0.0) / (M * K);
+      res.manoeuvreProbability[mode] += est.getManoeuvreProbability();
+      ++res.modeSteps[mode];
       Vec9 x;
       x << pRel, xT.segment<3>(3), xT.segment<3>(6);
       const Vec9 e = x - stateOf(est), eRef = x - ref.x;
@@ -370,6 +386,8 @@ ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M
       res.nisMean += res.nis[k] / (K - 1);
     }
   }
+  for (int j = 0; j < 2; ++j)
+    res.manoeuvreProbability[j] /= std::max(1, res.modeSteps[j]);
   res.neesMeanNear /= std::max(1, nNear);
   res.neesMeanFar /= std::max(1, nFar);
   res.neesFractionInside = static_cast<double>(inNees) / K;
@@ -385,7 +403,7 @@ struct FlightResult
 {
   double rmsPosition = 0.0, rmsVelocity = 0.0, rmsRaw = 0.0, rmsSpeed = 0.0;
   double meanStdPosition = 0.0, meanStdVelocity = 0.0; // filter-reported sqrt(mean trace): comparable to the RMS
-  double muManoeuvring = 0.0, muQuiet = 0.0; // mean manoeuvre probability where |a_T| > 2 m/s^2 / < 0.5 m/s^2
+  double muManoeuvring = 0.0, muQuiet = 0.0;           // mean manoeuvre probability where |a_T| > 2 m/s^2 / < 0.5 m/s^2
   int used = 0, rejected = 0;
 };
 
@@ -397,7 +415,8 @@ struct FlightResult
   fused with their latency (or with stepsAgo = 0 when ignoreLatency). Errors accumulated after the first second.
 */
 FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target, double duration,
-                 unsigned int latency, bool ignoreLatency, unsigned int seed, double sigmaPx = 1.0, double sigmaR = 0.03)
+                 unsigned int latency, bool ignoreLatency, unsigned int seed, double sigmaPx = 1.0,
+                 double sigmaR = 0.03)
 {
   vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
   camera.setPixelNoise(sigmaPx);
@@ -715,8 +734,7 @@ struct Snapshot
   explicit Snapshot(const vpTargetMotionEstimator &e)
       : initialised(e.isInitialised()), trustworthy(e.isTrustworthy()), x(stateOf(e)), P(eig9(e.getCovariance())),
         nis(e.getLastNIS()), positionStd(e.getPositionStd()), manoeuvre(e.getManoeuvreProbability()),
-        outliers(e.getOutlierCount()),
-        updates(e.getUpdateCount()), stepsSince(e.getStepsSinceUpdate())
+        outliers(e.getOutlierCount()), updates(e.getUpdateCount()), stepsSince(e.getStepsSinceUpdate())
   {
   }
   bool operator==(const Snapshot &o) const
@@ -742,51 +760,56 @@ struct Script
   void propagate(vpTargetMotionEstimator &e, int k) const { e.propagate(col(v(k)), att(k).q); }
 };
 
-void expectSameEstimate(const vpTargetMotionEstimator &a, const vpTargetMotionEstimator &b, double tol)
+void expectSameEstimate(const vpTargetMotionEstimator &a, const vpTargetMotionEstimator &b, double tol,
+                        bool compareModeProbability = true)
 {
   const Vec9 xa = stateOf(a), xb = stateOf(b);
   const Mat9 Pa = eig9(a.getCovariance()), Pb = eig9(b.getCovariance());
   EXPECT_LE((xa - xb).cwiseAbs().maxCoeff(), tol * (1.0 + xa.cwiseAbs().maxCoeff()));
   EXPECT_LE((Pa - Pb).cwiseAbs().maxCoeff(), tol * (1.0 + Pa.cwiseAbs().maxCoeff()));
+  if (compareModeProbability)
+    EXPECT_LE(std::fabs(a.getManoeuvreProbability() - b.getManoeuvreProbability()), tol);
 }
 
 TEST(TargetMotionEstimator, DelayedMeasurementEqualsFusingItOnTime)
 {
-  for (unsigned int L : {1u, 3u, 20u}) {
-    Script s;
-    vpTargetMotionEstimator onTime(s.cfg), delayed(s.cfg);
-    std::vector<Measurement> z;
-    for (int k = 0; k < 60; ++k)
-      z.push_back(s.meas(k));
-    int k = 0;
-    for (; k < 30; ++k) { // same history for both
+  for (bool imm : {true, false})
+    for (unsigned int L : {1u, 3u, 20u}) {
+      Script s;
+      s.cfg.interactingModels = imm;
+      vpTargetMotionEstimator onTime(s.cfg), delayed(s.cfg);
+      std::vector<Measurement> z;
+      for (int k = 0; k < 60; ++k)
+        z.push_back(s.meas(k));
+      int k = 0;
+      for (; k < 30; ++k) { // same history for both
+        s.propagate(onTime, k);
+        s.propagate(delayed, k);
+        onTime.update(z[k].n, z[k].r);
+        delayed.update(z[k].n, z[k].r);
+      }
+      // Step 30: on time, the measurement is fused at once; delayed, it arrives L steps later.
       s.propagate(onTime, k);
       s.propagate(delayed, k);
-      onTime.update(z[k].n, z[k].r);
-      delayed.update(z[k].n, z[k].r);
+      const Status st0 = onTime.update(z[k].n, z[k].r);
+      for (unsigned int i = 1; i <= L; ++i) {
+        s.propagate(onTime, k + static_cast<int>(i));
+        s.propagate(delayed, k + static_cast<int>(i));
+      }
+      const Status st1 = delayed.update(z[k].n, z[k].r, L);
+      EXPECT_EQ(st0, st1);
+      EXPECT_NEAR(onTime.getLastNIS(), delayed.getLastNIS(), 1e-9);
+      EXPECT_EQ(delayed.getStepsSinceUpdate(), L);
+      expectSameEstimate(onTime, delayed, 1e-9);
+      // And the two keep agreeing on later measurements.
+      for (k = 31 + static_cast<int>(L); k < 60; ++k) {
+        s.propagate(onTime, k);
+        s.propagate(delayed, k);
+        onTime.update(z[k].n, z[k].r);
+        delayed.update(z[k].n, z[k].r);
+      }
+      expectSameEstimate(onTime, delayed, 1e-9);
     }
-    // Step 30: on time, the measurement is fused at once; delayed, it arrives L steps later.
-    s.propagate(onTime, k);
-    s.propagate(delayed, k);
-    const Status st0 = onTime.update(z[k].n, z[k].r);
-    for (unsigned int i = 1; i <= L; ++i) {
-      s.propagate(onTime, k + static_cast<int>(i));
-      s.propagate(delayed, k + static_cast<int>(i));
-    }
-    const Status st1 = delayed.update(z[k].n, z[k].r, L);
-    EXPECT_EQ(st0, st1);
-    EXPECT_NEAR(onTime.getLastNIS(), delayed.getLastNIS(), 1e-9);
-    EXPECT_EQ(delayed.getStepsSinceUpdate(), L);
-    expectSameEstimate(onTime, delayed, 1e-9);
-    // And the two keep agreeing on later measurements.
-    for (k = 31 + static_cast<int>(L); k < 60; ++k) {
-      s.propagate(onTime, k);
-      s.propagate(delayed, k);
-      onTime.update(z[k].n, z[k].r);
-      delayed.update(z[k].n, z[k].r);
-    }
-    expectSameEstimate(onTime, delayed, 1e-9);
-  }
   // A delayed first measurement initialises at its own time.
   Script s;
   vpTargetMotionEstimator onTime(s.cfg), delayed(s.cfg);
@@ -1067,6 +1090,10 @@ TEST(TargetMotionEstimator, BadInputThrowsAndLeavesTheEstimatorUnchanged)
       {"dt", [&](vpTargetMotionEstimatorConfig &c) { c.dt = nan; }},
       {"tau", [](vpTargetMotionEstimatorConfig &c) { c.tau = -1; }},
       {"sigmaAcceleration", [](vpTargetMotionEstimatorConfig &c) { c.sigmaAcceleration = -1; }},
+      {"sigmaAccelerationQuiet", [](vpTargetMotionEstimatorConfig &c) { c.sigmaAccelerationQuiet = -0.1; }},
+      {"sigmaAccelerationQuiet", [&](vpTargetMotionEstimatorConfig &c) { c.sigmaAccelerationQuiet = inf; }},
+      {"modeSwitchRate", [](vpTargetMotionEstimatorConfig &c) { c.modeSwitchRate = -1; }},
+      {"modeSwitchRate", [&](vpTargetMotionEstimatorConfig &c) { c.modeSwitchRate = nan; }},
       {"pixelNoise", [](vpTargetMotionEstimatorConfig &c) { c.pixelNoise = 0; }},
       {"rangeNoise", [](vpTargetMotionEstimatorConfig &c) { c.rangeNoise = 0; }},
       {"velocityNoise", [&](vpTargetMotionEstimatorConfig &c) { c.velocityNoise = inf; }},
@@ -1163,4 +1190,219 @@ TEST(TargetMotionEstimator, PropagateAndUpdateDoNotAllocate)
   g_countAllocations = false;
   EXPECT_GT(g_allocations.load(), 0);
   EXPECT_EQ(p.size(), 3u);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Interacting Multiple Model: quiet (sigma_a = sigmaAccelerationQuiet) + manoeuvring (sigmaAcceleration) Singer models.
+
+namespace {
+//! The three filters compared: the single Singer filter with sigma_a = 0.3 and with 6 m/s^2, and the IMM of both.
+struct Filters
+{
+  vpTargetMotionEstimatorConfig quiet, manoeuvring, imm;
+  Filters(double pixelNoise, double rangeNoise)
+  {
+    imm.pixelNoise = pixelNoise;
+    imm.rangeNoise = rangeNoise;
+    quiet = manoeuvring = imm;
+    quiet.interactingModels = manoeuvring.interactingModels = false;
+    quiet.sigmaAcceleration = imm.sigmaAccelerationQuiet;
+  }
+};
+
+struct RestResult
+{
+  double rmsPosition = 0.0, rmsVelocity = 0.0, rmsAcceleration = 0.0, meanManoeuvre = 0.0, fractionManoeuvre = 0.0;
+};
+
+/*!
+  Target at rest, vehicle approaching it from 20 m to 2 m in \p duration (r(t) = 11 + 9 cos(pi t / T), along x, with
+  a small lateral and vertical offset), yawing towards it with +-0.1 rad of pitch and roll; its position integrates
+  its velocity with the trapezoid (the filter's input model). Measurements as vpSimulatedCamera with the given noise
+  every step. Errors of the target velocity and acceleration (truth 0) after the first second, over \p M runs.
+*/
+RestResult restApproach(const vpTargetMotionEstimatorConfig &cfg, double sigmaPx, double sigmaR, int M, double duration,
+                        unsigned int seed)
+{
+  RestResult res;
+  std::mt19937_64 rng(seed);
+  const int K = static_cast<int>(std::lround(duration / cfg.dt));
+  const Vec3 pT(0.0, 0.0, 1.0);
+  auto pVof = [duration](double t) {
+    return Vec3(-(11.0 + 9.0 * std::cos(M_PI * t / duration)), 0.5 * std::sin(0.3 * t), 0.8);
+  };
+  auto vVof = [duration](double t) {
+    return Vec3(9.0 * M_PI / duration * std::sin(M_PI * t / duration), 0.15 * std::cos(0.3 * t), 0.0);
+  };
+  double sp = 0, sv = 0, sa = 0, mu = 0, above = 0;
+  int n = 0;
+  for (int m = 0; m < M; ++m) {
+    vpTargetMotionEstimator est(cfg);
+    Vec3 pV = pVof(0.0);
+    for (int k = 0; k < K; ++k) {
+      const double t = k * cfg.dt;
+      if (k > 0)
+        pV += 0.5 * cfg.dt * (vVof(t - cfg.dt) + vVof(t));
+      const Vec3 pRel = pT - pV;
+      const Attitude att = attitude(std::atan2(pRel[1], pRel[0]), 0.1 * std::sin(1.1 * t + m), 0.1 * std::sin(0.7 * t));
+      est.propagate(col(vVof(t)), att.q);
+      const Measurement z = measure(cfg, pRel, att.R, sigmaPx, sigmaR, rng);
+      if (z.valid)
+        est.update(z.n, z.r);
+      if (t >= 1.0) {
+        sp += (eig(est.getRelativePosition()) - pRel).squaredNorm();
+        sv += eig(est.getTargetVelocity()).squaredNorm();
+        sa += eig(est.getTargetAcceleration()).squaredNorm();
+        mu += est.getManoeuvreProbability();
+        above += est.getManoeuvreProbability() > 0.5;
+        ++n;
+      }
+    }
+  }
+  res.rmsPosition = std::sqrt(sp / n);
+  res.rmsVelocity = std::sqrt(sv / n);
+  res.rmsAcceleration = std::sqrt(sa / n);
+  res.meanManoeuvre = mu / n;
+  res.fractionManoeuvre = above / n;
+  return res;
+}
+} // namespace
+
+TEST(TargetMotionEstimator, ImmKeepsATargetAtRestQuietUnderHeavyNoise)
+{
+  // Worst noise: 1.7 px, 8.8 % of the range, the vehicle approaching from 20 m to 2 m over 15 s; 8 runs.
+  const Filters f(1.7, 0.088);
+  const RestResult q = restApproach(f.quiet, 1.7, 0.088, 8, 15.0, 31u);
+  const RestResult m = restApproach(f.manoeuvring, 1.7, 0.088, 8, 15.0, 31u);
+  const RestResult i = restApproach(f.imm, 1.7, 0.088, 8, 15.0, 31u);
+  std::printf("[IMM at rest, 1.7 px / 8.8 %%, 20 -> 2 m] RMS position / velocity / acceleration: single 0.3 %.3f m "
+              "%.3f m/s %.3f m/s^2 | single 6 %.3f m %.3f m/s %.3f m/s^2 | IMM %.3f m %.3f m/s %.3f m/s^2; manoeuvre "
+              "probability mean %.3f, > 0.5 at %.1f %% of the steps\n",
+              q.rmsPosition, q.rmsVelocity, q.rmsAcceleration, m.rmsPosition, m.rmsVelocity, m.rmsAcceleration,
+              i.rmsPosition, i.rmsVelocity, i.rmsAcceleration, i.meanManoeuvre, 100.0 * i.fractionManoeuvre);
+  EXPECT_LT(i.rmsVelocity, 0.5 * m.rmsVelocity);
+  EXPECT_LT(i.rmsAcceleration, 0.5 * m.rmsAcceleration);
+  EXPECT_LT(i.rmsPosition, m.rmsPosition);
+  EXPECT_LT(i.meanManoeuvre, 0.2);
+  EXPECT_LT(i.fractionManoeuvre, 0.1);
+}
+
+TEST(TargetMotionEstimator, ImmFollowsTheManoeuvresLikeTheManoeuvringModel)
+{
+  // Vehicle following 3 m behind (as AccuracyOnTheScenarioTargets), 20 s, errors after the first second. S path:
+  // lateral acceleration up to 7.4 m/s^2; gate: 1 m amplitude, 2 m/s peak speed, reversing at 4 m/s^2.
+  vpColVector p0(3, 0.0);
+  p0[2] = 1.0;
+  const struct
+  {
+    const char *name;
+    vpSimulatedTarget target;
+  } targets[] = {{"sPath", vpSimulatedTarget::sPath(p0, 3.6, 3.0, 4.0, 1.0)},
+                 {"gate", vpSimulatedTarget::gate(p0, 1.0, 2.0)}};
+  const struct
+  {
+    const char *name;
+    double camPx, camR, filterPx, filterR;
+  } noises[] = {{"noise-free (filter floors 0.5 px / 0.5 %)", 0.0, 0.0, 0.5, 0.005},
+                {"1 px / 3 %", 1.0, 0.03, 1.0, 0.03}};
+  for (const auto &nz : noises) {
+    const Filters f(nz.filterPx, nz.filterR);
+    for (const auto &tg : targets) {
+      const FlightResult q = fly(f.quiet, tg.target, 20.0, 0, false, 41u, nz.camPx, nz.camR);
+      const FlightResult m = fly(f.manoeuvring, tg.target, 20.0, 0, false, 41u, nz.camPx, nz.camR);
+      const FlightResult i = fly(f.imm, tg.target, 20.0, 0, false, 41u, nz.camPx, nz.camR);
+      std::printf("[IMM %s, %s] RMS position / velocity: single 0.3 %.3f m %.3f m/s (gated %d) | single 6 %.3f m "
+                  "%.3f m/s (gated %d) | IMM %.3f m %.3f m/s (gated %d); manoeuvre probability %.2f where |a_T| > 2 "
+                  "m/s^2, %.2f where < 0.5\n",
+                  tg.name, nz.name, q.rmsPosition, q.rmsVelocity, q.rejected, m.rmsPosition, m.rmsVelocity, m.rejected,
+                  i.rmsPosition, i.rmsVelocity, i.rejected, i.muManoeuvring, i.muQuiet);
+      // Measured (see doc/target_estimation.md): with 1 px / 3 % the IMM is within 1.45x of the single sigma_a = 6
+      // filter (better on the S path); noise-free, its velocity error is 1.7x (S path) to 4.3x (gate) that of the
+      // sigma_a = 6 filter, whose errors there are tiny, because measurements better than the assumed floors cannot
+      // tell the quiet model wrong. Always better than the single sigma_a = 0.3 filter.
+      EXPECT_LT(i.rmsVelocity, q.rmsVelocity) << tg.name << " " << nz.name;
+      EXPECT_LT(i.rmsPosition, q.rmsPosition) << tg.name << " " << nz.name;
+      if (nz.camPx > 0.0) {
+        EXPECT_LT(i.rmsPosition, 1.5 * m.rmsPosition) << tg.name << " " << nz.name;
+        EXPECT_LT(i.rmsVelocity, 1.45 * m.rmsVelocity) << tg.name << " " << nz.name;
+        EXPECT_LT(i.rmsVelocity, 0.6 * q.rmsVelocity) << tg.name << " " << nz.name;
+      }
+      EXPECT_GT(i.muManoeuvring, 0.2) << tg.name << " " << nz.name;
+    }
+  }
+}
+
+TEST(TargetMotionEstimator, ImmIsApproximatelyConsistentOnASwitchingTruth)
+{
+  // The truth switches between the two Singer models as the assumed Markov chain (0.5/s, sigma_a 0.3 and 6 m/s^2),
+  // the range sweeping 2 -> 20 -> 2 m as in ConsistentOnTheMatchedModel; worst noise.
+  const int M = 100, K = 200;
+  vpTargetMotionEstimatorConfig cfg;
+  cfg.pixelNoise = 1.7;
+  cfg.rangeNoise = 0.088;
+  const ConsistencyResult r = runConsistency(cfg, M, K, 1.7, 0.088, 17u, true);
+  std::printf("[IMM consistency, switching truth, 1.7 px / 8.8 %%, M %d, K %d] NEES (9 dof): mean %.2f (exact-filter "
+              "95%% band [%.2f, %.2f], inside at %.1f %% of the steps) | NIS (3 dof): mean %.2f, inside [%.2f, %.2f] "
+              "at %.1f %% | truth manoeuvring %.1f %% of the time; manoeuvre probability %.2f in the quiet mode, %.2f "
+              "in the manoeuvring one | gated %d, re-initialised %d\n",
+              M, K, r.neesMean, r.neesLo, r.neesHi, 100.0 * r.neesFractionInside, r.nisMean, r.nisLo, r.nisHi,
+              100.0 * r.nisFractionInside, 100.0 * r.modeFraction, r.manoeuvreProbability[0], r.manoeuvreProbability[1],
+              r.rejected, r.reinitialised);
+  EXPECT_GT(r.neesMean, 0.85 * 9.0);
+  EXPECT_LT(r.neesMean, 1.2 * 9.0);
+  EXPECT_GT(r.nisMean, 0.85 * 3.0);
+  EXPECT_LT(r.nisMean, 1.2 * 3.0);
+  EXPECT_LT(r.manoeuvreProbability[0], r.manoeuvreProbability[1]);
+}
+
+TEST(TargetMotionEstimator, ImmOfTwoEqualModelsIsTheSingleFilter)
+{
+  // With sigmaAccelerationQuiet = sigmaAcceleration, mixing, per-model update and combination must give back the
+  // single Singer filter (and probabilities that stay at the prior).
+  Script s;
+  s.cfg.sigmaAccelerationQuiet = s.cfg.sigmaAcceleration;
+  vpTargetMotionEstimatorConfig single = s.cfg;
+  single.interactingModels = false;
+  vpTargetMotionEstimator a(s.cfg), b(single);
+  for (int k = 0; k < 60; ++k) {
+    s.propagate(a, k);
+    s.propagate(b, k);
+    const Measurement z = s.meas(k);
+    EXPECT_EQ(a.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u), b.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u));
+    EXPECT_NEAR(a.getLastNIS(), b.getLastNIS(), 1e-9 * (1.0 + b.getLastNIS()));
+  }
+  expectSameEstimate(a, b, 1e-9, false);
+  EXPECT_NEAR(a.getManoeuvreProbability(), 0.5, 1e-12);
+  EXPECT_EQ(b.getManoeuvreProbability(), 1.0);
+}
+
+TEST(TargetMotionEstimator, ImmModeProbabilitiesAtInitialisationAndRestart)
+{
+  Script s;
+  vpTargetMotionEstimator e(s.cfg);
+  EXPECT_EQ(e.getManoeuvreProbability(), 0.0);
+  s.propagate(e, 0);
+  const Measurement z = s.meas(0);
+  ASSERT_EQ(e.update(z.n, z.r), vpTargetMotionEstimator::UPDATE_INITIALISED);
+  EXPECT_EQ(e.getManoeuvreProbability(), 0.5);
+  int k = 1;
+  for (; k < 40; ++k) {
+    s.propagate(e, k);
+    const Measurement m = s.meas(k);
+    e.update(m.n, m.r);
+    EXPECT_GE(e.getManoeuvreProbability(), 0.0);
+    EXPECT_LE(e.getManoeuvreProbability(), 1.0);
+  }
+  EXPECT_NE(e.getManoeuvreProbability(), 0.5);
+  // A persistent 5 m jump: rejected maxConsecutiveOutliers times, then the track restarts at the prior 0.5 / 0.5.
+  for (unsigned int i = 0; i <= s.cfg.maxConsecutiveOutliers; ++i, ++k) {
+    s.propagate(e, k);
+    const Measurement j = exact(s.cfg, s.pRel(k) + Vec3(0, 5, 0), s.att(k).R);
+    const Status st = e.update(j.n, j.r);
+    EXPECT_EQ(st, i < s.cfg.maxConsecutiveOutliers ? vpTargetMotionEstimator::UPDATE_REJECTED_OUTLIER
+                                                   : vpTargetMotionEstimator::UPDATE_REINITIALISED);
+  }
+  EXPECT_EQ(e.getManoeuvreProbability(), 0.5);
+  e.reset();
+  EXPECT_EQ(e.getManoeuvreProbability(), 0.0);
 }

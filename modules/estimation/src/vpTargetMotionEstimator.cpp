@@ -102,12 +102,12 @@ struct vpTargetMotionEstimator::Impl
   //! One control step of history.
   struct Entry
   {
-    Vec9 x = Vec9::Zero();  // combined (moment-matched) posterior at this step
-    Mat9 P = Mat9::Zero();  // its covariance
+    Vec9 x = Vec9::Zero();                     // combined (moment-matched) posterior at this step
+    Mat9 P = Mat9::Zero();                     // its covariance
     Vec9 xm[2] = {Vec9::Zero(), Vec9::Zero()}; // per-model posteriors (IMM: 0 quiet, 1 manoeuvring)
     Mat9 Pm[2] = {Mat9::Zero(), Mat9::Zero()};
     double mu[2] = {1.0, 0.0}; // mode probabilities
-    Vec3 vW = Vec3::Zero(); // vehicle velocity at this step
+    Vec3 vW = Vec3::Zero();    // vehicle velocity at this step
     Mat3 RWB = Mat3::Identity();
     bool hasState = false; // false before the filter was initialised
   };

@@ -50,8 +50,8 @@ public:
   //! Defaults as documented per field; camera px = py = 448.1, u0 = 376, v0 = 240, front-looking extrinsics.
   vpTargetMotionEstimatorConfig();
 
-  double dt = 0.05;                        //!< Step of propagate() [s], > 0.
-  double tau = 1.0;                        //!< Singer time constant of the target acceleration [s], > 0.
+  double dt = 0.05; //!< Step of propagate() [s], > 0.
+  double tau = 1.0; //!< Singer time constant of the target acceleration [s], > 0.
   //! Stationary std of the target acceleration of the manoeuvring model (the only model when interactingModels is
   //! false) [m/s^2], >= 0. Default 6: the S path and gate manoeuvres (up to 7.4 m/s^2) need it, see above.
   double sigmaAcceleration = 6.0;
