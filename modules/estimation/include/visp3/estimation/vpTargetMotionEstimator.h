@@ -65,9 +65,8 @@
   accepted measurement updates each model (Joseph form, R evaluated once at the combined prediction).
 
   Latency: a ring buffer keeps, for the last \e maxLatencySteps + 1 steps, the posteriors (x, P) of both models, the
-  mode probabilities, \f$v_W\f$ and
-  \f$R_{WB}\f$; a measurement \e stepsAgo steps old is fused at its own time and the state is re-propagated to now
-  with the recorded inputs. Measurements must arrive in time order; one older than the last fused measurement is
+  mode probabilities, \f$v_W\f$ and \f$R_{WB}\f$; a measurement \e stepsAgo steps old is fused at its own time and
+  the state is re-propagated to now with the recorded inputs. Measurements must arrive in time order; one older than the last fused measurement is
   dropped (UPDATE_TOO_OLD).
 
   Bad input (non-finite values, wrong sizes, zero bearing or one not in front of the camera, range <= 0 or > 1e6,
