@@ -1,6 +1,8 @@
 # Rendered AprilTag detection: render a tag for known poses, detect it, compare with the true geometry.
 if(TARGET visp_rendering)
   vispnmpc_add_gtest(test_rendering testAprilTagRendering.cpp LIBS visp_rendering)
+  vispnmpc_add_gtest(test_rendering_sequence testAprilTagSequence.cpp LIBS visp_rendering)
+  target_compile_definitions(test_rendering_sequence PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
 # The recorded-sequence tutorials on the committed data (first 40 frames). Measured detection rates over those

@@ -334,7 +334,8 @@ void vpAprilTagSequence::readImage(const std::string &path, vpImage<unsigned cha
        w * h > vpAprilTagFeatureDetector::maxImagePixels))
     throw vpException(vpException::ioError, "image \"%s\" declares an unsupported size %llux%llu", path.c_str(), w, h);
   try {
-    vpImageIo::read(I, path);
+    // OpenCV's decoder: ViSP 3.5's own libpng reader leaks its row buffers on a truncated PNG.
+    vpImageIo::read(I, path, vpImageIo::IO_OPENCV_BACKEND);
   } catch (const vpException &) {
     throw;
   } catch (const std::exception &e) {
