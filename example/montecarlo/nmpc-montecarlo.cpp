@@ -5,8 +5,9 @@
  *
  * Usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR [--threads T] [--duration D]
  *                        [--target-velocity shared|none] [--no-plot]
- * --target-velocity: whether the observation of a moving target carries its true velocity (default shared; the
- * NMPC uses it in its prediction, the IBVS baseline estimates the target motion itself and ignores it).
+ * --target-velocity: whether the observation of a moving target carries its true velocity (default none: both
+ * controllers estimate the target's motion from the measurements; with shared the NMPC holds the true velocity
+ * constant over its horizon, the IBVS baseline ignores it).
  * --no-disturbances: same scenarios, starts and target paths, but no camera noise, dropouts, latency or model
  * mismatch (separates what the controller cannot do at all from what the disturbances cost).
  * --nmpc-time-cap S: wall-time cap of one NMPC solve (default 0 = none: only its iteration cap bounds the work, which
@@ -50,7 +51,7 @@ struct Options
   unsigned int threads = std::max(1u, std::thread::hardware_concurrency());
   double duration = 0; // scenario default
   bool plot = true;
-  bool shareTargetVelocity = true;
+  bool shareTargetVelocity = false;
   bool disturbances = true;
   double nmpcTimeCap = 0;
   std::string nmpcShooting = "single";

@@ -865,7 +865,8 @@ TEST(TargetMotionEstimator, OutageGrowsTheUncertaintyUntilUntrustworthy)
     prev = sd;
     if (untrustworthyAt < 0 && !e.isTrustworthy())
       untrustworthyAt = i;
-    EXPECT_EQ(e.isTrustworthy(), sd <= s.cfg.maxPositionStd);
+    const double range = std::sqrt(e.getRelativePosition().sumSquare());
+    EXPECT_EQ(e.isTrustworthy(), sd <= std::max(s.cfg.maxPositionStd, s.cfg.maxRelativePositionStd * range));
     EXPECT_TRUE(e.isInitialised());
   }
   std::printf("[outage] position std %.3f m after 3 s without measurement; untrustworthy (> %.1f m) after %d steps\n",
@@ -1111,6 +1112,7 @@ TEST(TargetMotionEstimator, BadInputThrowsAndLeavesTheEstimatorUnchanged)
       {"maxLatencySteps", [](vpTargetMotionEstimatorConfig &c) { c.maxLatencySteps = 20000; }},
       {"gateThreshold", [](vpTargetMotionEstimatorConfig &c) { c.gateThreshold = 0; }},
       {"maxPositionStd", [&](vpTargetMotionEstimatorConfig &c) { c.maxPositionStd = nan; }},
+      {"maxRelativePositionStd", [&](vpTargetMotionEstimatorConfig &c) { c.maxRelativePositionStd = -0.1; }},
   };
   for (const auto &f : fields) {
     vpTargetMotionEstimatorConfig c;

@@ -1,8 +1,9 @@
 /*
- * vpQuadrotorNMPCController in the truth simulator: latency compensation and bad-input behaviour.
+ * vpQuadrotorNMPCController in the truth simulator: target-motion estimation, latency, bad-input behaviour.
  * GPL-2.0-or-later.
  */
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -13,11 +14,13 @@
 
 namespace
 {
-vpFlightMetrics fly(const std::string &scenario, unsigned int latency, double duration)
+vpFlightMetrics fly(const std::string &scenario, unsigned int latency, double duration,
+                    const std::string &targetModel = "estimator")
 {
   vpQuadrotorScenario sc(scenario);
   sc.set("latency_steps", std::to_string(latency));
   sc.set("duration", std::to_string(duration));
+  sc.set("nmpc_target_model", targetModel);
   vpQuadrotorNMPCController nmpc(sc);
   return sc.metrics(sc.run(nmpc));
 }
@@ -39,6 +42,38 @@ TEST(QuadrotorNMPCController, MovingTargetWithLatency)
   const vpFlightMetrics m = fly("moving", 1, 10.0);
   EXPECT_EQ(m.nanCommands, 0);
   EXPECT_GE(m.visibleFraction, 0.99);
+}
+
+// The gate (a target reversing every 2.4 s), its motion never given to the controller: with the estimator's per-stage
+// prediction the standoff is held far better than with the low-passed velocity held constant over the horizon
+// (measured on 12 s: mean |r - r*| over the second half 0.48 vs 1.01 m, min range 1.33 vs 0.42 m).
+TEST(QuadrotorNMPCController, EstimatorTracksTheReversingGate)
+{
+  const vpFlightMetrics est = fly("gate", 0, 12.0), lowpass = fly("gate", 0, 12.0, "lowpass");
+  std::printf("gate, 12 s: range_error_mean_m estimator %.3f, lowpass %.3f; min range %.2f vs %.2f m\n",
+              est.rangeErrorMean, lowpass.rangeErrorMean, est.minRange, lowpass.minRange);
+  EXPECT_EQ(est.nanCommands, 0);
+  EXPECT_LT(est.rangeErrorMean, 0.5 * lowpass.rangeErrorMean);
+  EXPECT_GT(est.minRange, lowpass.minRange);
+  EXPECT_GE(est.visibleFraction, 0.98);
+}
+
+// A measured bearing behind the camera is rejected before anything is stored.
+TEST(QuadrotorNMPCController, BearingBehindTheCameraThrows)
+{
+  vpQuadrotorScenario sc("stationary");
+  vpQuadrotorNMPCController nmpc(sc);
+  vpQuadrotorObservation obs;
+  obs.measurementValid = true;
+  obs.bearing = vpColVector({0.0, 0.0, -1.0});
+  obs.range = 5.0;
+  obs.v_W = vpColVector(3, 0.0);
+  obs.q_WB = vpQuaternionVector(0, 0, 0, 1);
+  EXPECT_THROW(nmpc.computeCommand(obs, 0.0), vpException);
+  EXPECT_FALSE(nmpc.estimator().isInitialised());
+  obs.bearing = vpColVector({0.0, 0.0, 1.0});
+  nmpc.computeCommand(obs, 0.0);
+  EXPECT_TRUE(nmpc.estimator().isInitialised());
 }
 
 // A non-finite observation throws and leaves the controller usable: the next valid call returns a finite command.

@@ -1,5 +1,6 @@
 #include <visp3/estimation/vpTargetMotionEstimator.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -532,7 +533,11 @@ bool vpTargetMotionEstimator::isInitialised() const
 
 bool vpTargetMotionEstimator::isTrustworthy() const
 {
-  return isInitialised() && getPositionStd() <= m_impl->config.maxPositionStd;
+  if (!isInitialised())
+    return false;
+  const vpColVector p = getRelativePosition();
+  const double range = std::sqrt(p.sumSquare());
+  return getPositionStd() <= std::max(m_impl->config.maxPositionStd, m_impl->config.maxRelativePositionStd * range);
 }
 
 vpColVector vpTargetMotionEstimator::getRelativePosition() const

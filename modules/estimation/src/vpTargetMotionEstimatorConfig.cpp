@@ -80,4 +80,6 @@ void vpTargetMotionEstimatorConfig::validate() const
     fail("gateThreshold", "must be > 0 (+inf disables the gate)");
   if (std::isnan(maxPositionStd) || !(maxPositionStd > 0.0))
     fail("maxPositionStd", "must be > 0");
+  if (!std::isfinite(maxRelativePositionStd) || maxRelativePositionStd < 0.0)
+    fail("maxRelativePositionStd", "must be finite and >= 0");
 }

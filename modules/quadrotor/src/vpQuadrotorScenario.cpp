@@ -69,7 +69,10 @@ const NumSpec kNum[] = {{"target_x", -inf, inf, false, false},
                         {"ibvs_max_tilt_deg", 0, 80, true, false},
                         {"ibvs_motion_comp", 0, 1, false, true},
                         {"nmpc_horizon", 1, 500, false, true},
-                        {"nmpc_motion_comp", 0, 1, false, true}};
+                        {"nmpc_motion_comp", 0, 1, false, true},
+                        {"est_tau", 0, 100, true, false},
+                        {"est_sigma_a", 0, 100, true, false},
+                        {"est_sigma_a_quiet", 0, 100, false, false}};
 
 struct ChoiceSpec
 {
@@ -78,7 +81,8 @@ struct ChoiceSpec
 };
 const ChoiceSpec kChoice[] = {{"constraint", {"ttc", "distance", "none"}},
                               {"visibility", {"actual", "virtual", "off"}},
-                              {"nmpc_shooting", {"single", "multiple"}}};
+                              {"nmpc_shooting", {"single", "multiple"}},
+                              {"nmpc_target_model", {"estimator", "lowpass"}}};
 
 const NumSpec *findNum(const std::string &name)
 {
@@ -164,8 +168,14 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"ibvs_max_tilt_deg", nan},
            {"ibvs_motion_comp", nan},
            {"nmpc_horizon", 20},
-           {"nmpc_motion_comp", 1}};
-  m_choice = {{"constraint", "ttc"}, {"visibility", "actual"}, {"nmpc_shooting", "single"}};
+           {"nmpc_motion_comp", 1},
+           {"est_tau", 1.0},
+           {"est_sigma_a", 6.0},
+           {"est_sigma_a_quiet", 0.3}};
+  m_choice = {{"constraint", "ttc"},
+              {"visibility", "actual"},
+              {"nmpc_shooting", "single"},
+              {"nmpc_target_model", "estimator"}};
   if (name == "stationary") {
     // defaults above
   } else if (name == "moving") {
@@ -474,5 +484,8 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
 
 vpFlightMetrics vpQuadrotorScenario::metrics(const std::vector<vpFlightRecord> &log) const
 {
-  return vpFlightMetrics::compute(log, get("r_star"), get("image_w"), get("image_h"), get("bound_w"), get("bound_h"));
+  // The desired feature is on the optical axis: the principal point.
+  const vpCameraParameters cam = cameraParameters();
+  return vpFlightMetrics::compute(log, get("r_star"), get("image_w"), get("image_h"), get("bound_w"), get("bound_h"),
+                                  cam.get_u0(), cam.get_v0());
 }

@@ -149,7 +149,7 @@ public:
 
   //! True once a measurement has initialised the filter.
   bool isInitialised() const;
-  //! Initialised and getPositionStd() <= maxPositionStd.
+  //! Initialised and getPositionStd() <= max(maxPositionStd, maxRelativePositionStd |p|).
   bool isTrustworthy() const;
 
   /*!

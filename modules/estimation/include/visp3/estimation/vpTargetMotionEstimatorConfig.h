@@ -73,7 +73,10 @@ public:
   unsigned int maxLatencySteps = 20;       //!< Delayed measurements accepted up to this many steps old, <= 10000.
   double gateThreshold = 16.27;            //!< Chi-square (3 dof) gate on the NIS, > 0 (+inf disables the gate).
   unsigned int maxConsecutiveOutliers = 5; //!< After this many consecutive gated measurements, re-initialise.
-  double maxPositionStd = 1.0;             //!< isTrustworthy() is false above this position std [m], > 0.
+  double maxPositionStd = 1.0;             //!< isTrustworthy() is false above this position std [m], > 0 ...
+  //! ... unless it is within this fraction of the estimated range (>= 0): a far target seen with a relative range
+  //! noise keeps a position std proportional to its range, yet its bearing and range are as useful (0.2 = 20 %).
+  double maxRelativePositionStd = 0.2;
 
   /*!
     Checks every field.

@@ -7,6 +7,7 @@
 #include <deque>
 #include <utility>
 
+#include <visp3/estimation/vpTargetMotionEstimator.h>
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
@@ -22,20 +23,31 @@
   \f$ p^* = (r^* + p_{BC,x}, 0, 0) \f$ in world-aligned axes, so that the camera-to-target range, which every metric
   uses, settles at \f$ r^* \f$ (p is measured from the body origin).
 
-  <b>Target motion</b> (\c nmpc_motion_comp = 1, default): without localisation the target velocity is not measured,
-  but it is observable from the measurements: with the attitude-compensated relative position
-  \f$ p = R_{WB}(R_{BC}\, n\, r + p_{BC}) \f$ (DESIGN.md section 5), \f$ v_T = v_W + \dot p \f$. The adapter
-  differentiates p between consecutive fresh measurements, low-pass filters it (time constant \c kTau) and gives the
-  estimate to the task (vpServoNMPC::setTargetVelocity). This is the counterpart of the classical baseline's
-  image-drift term. When the scenario shares the true target velocity (\c share_target_velocity = 1) that value is
-  used instead.
+  <b>Target motion</b> (\c nmpc_motion_comp = 1, default): without localisation the target's motion is not measured,
+  but it is observable from the measurements through the attitude-compensated relative position
+  \f$ p = R_{WB}(R_{BC}\, n\, r + p_{BC}) \f$, whose rate is \f$ v_T - v_W \f$.
+  - \c nmpc_target_model = \c estimator (default): a vpTargetMotionEstimator (Singer acceleration model, time
+    constant \c est_tau, acceleration std \c est_sigma_a; measurement noise from the scenario's \c pixel_noise and
+    \c range_noise with floors of kPixelNoiseFloor px and kRangeNoiseFloor, vehicle-velocity noise from
+    \c velocity_noise) is propagated every control step with the measured vehicle velocity and attitude and updated
+    with each fresh measurement. The task then plans from the filtered relative position brought to the present
+    (bearing and range re-derived with the current attitude) and with the estimator's mean prediction of the
+    target over the horizon (vpServoNMPC::setTargetPrediction). During a detection outage the task keeps planning
+    from the estimator's prediction while it is trustworthy (vpTargetMotionEstimator::isTrustworthy()); after that
+    it falls back to the task's own outage behaviour.
+  - \c nmpc_target_model = \c lowpass: the earlier estimate, kept for comparison: p differentiated between
+    consecutive fresh measurements, low-pass filtered (time constant \c kTau), given to the task as a constant
+    velocity (vpServoNMPC::setTargetVelocity); the task plans from the raw measurement.
+  When the scenario shares the true target velocity (\c share_target_velocity = 1) that value is used instead, held
+  constant over the horizon.
 
   <b>Measurement latency</b> (\c latency_steps = L of the scenario, a calibrated camera-pipeline delay): a measurement
   that arrives at step k was taken at step k − L, while the vehicle velocity and attitude (IMU/VIO) are current. The
-  adapter keeps the last L + 1 vehicle states and moves the measured relative position to the present before the
-  task sees it: \f$ p_k = R_{WB,k-L}(R_{BC} n r + p_{BC}) + \sum_{j=k-L}^{k-1} (v_T - v_{W,j})\,\Delta t \f$, then
-  \f$ n r = R_{BC}^T (R_{WB,k}^T p_k - p_{BC}) \f$. Without it the NMPC plans from a stale bearing and, with an
-  aggressive plan, loses the target (measured: gate with L = 1 visible 0.09).
+  estimator fuses it at the time it was taken (with the attitude of that time) and predicts it to the present. In
+  the \c lowpass mode the adapter instead keeps the last L + 1 vehicle states and moves the measured relative
+  position to the present: \f$ p_k = R_{WB,k-L}(R_{BC} n r + p_{BC}) + \sum_{j=k-L}^{k-1} (v_T - v_{W,j})\,\Delta t
+  \f$, then \f$ n r = R_{BC}^T (R_{WB,k}^T p_k - p_{BC}) \f$. Without either the NMPC plans from a stale bearing
+  and, with an aggressive plan, loses the target (measured: gate with L = 1 visible 0.09).
 
   lastSolveOk() is false when the task fell back to its previous plan, hovered after an outage, or had no fresh
   measurement.
@@ -77,18 +89,33 @@ public:
 
   //! The wrapped task (read-only: summaries, predictions).
   const vpServoNMPC &task() const { return m_task; }
-  //! Current target-velocity estimate in W [m/s] (zero before two measurements).
-  vpColVector getTargetVelocityEstimate() const { return m_vT_W; }
+  //! Current target-velocity estimate in W [m/s] (zero before the first measurements).
+  vpColVector getTargetVelocityEstimate() const;
+  //! The target-motion estimator (\c nmpc_target_model = estimator).
+  const vpTargetMotionEstimator &estimator() const { return m_estimator; }
+  //! The estimator configuration that matches the scenario (camera, extrinsics, noise, motion model).
+  static vpTargetMotionEstimatorConfig makeEstimatorConfig(const vpQuadrotorScenario &sc);
 
-  //! Low-pass time constant of the target-velocity estimate [s].
+  //! Low-pass time constant of the target-velocity estimate of the \c lowpass mode [s].
   static constexpr double kTau = 0.4;
+  //! Smallest pixel noise the estimator assumes [px]: detection is never exact. Rendered AprilTag detection measured
+  //! 0.05-0.12 px std of the tag centre (gate and moving scenarios), so this floor is conservative by ~4x.
+  static constexpr double kPixelNoiseFloor = 0.5;
+  //! Smallest relative range noise the estimator assumes. Rendered AprilTag pose ranges measured 0.05-0.18 % std
+  //! (max 1 %); a larger floor makes the estimator lag an accelerating target (gate: mean range error 0.36 m with
+  //! 2 %, 0.22 m with 0.5 %).
+  static constexpr double kRangeNoiseFloor = 0.005;
 
 private:
+  vpColVector commandLowPass(const vpQuadrotorObservation &obs);
+  vpColVector commandEstimator(const vpQuadrotorObservation &obs);
   void updateTargetVelocity(const vpQuadrotorObservation &obs);
   //! Brings a measurement taken latency steps ago to the present (bearing and range, camera frame).
   void compensateLatency(const vpQuadrotorObservation &obs, vpColVector &n_C, double &r) const;
 
   vpServoNMPC m_task;
+  vpTargetMotionEstimator m_estimator;
+  bool m_useEstimator;
   vpColVector m_p_BC;
   vpRotationMatrix m_R_BC;
   bool m_estimateTargetVelocity;

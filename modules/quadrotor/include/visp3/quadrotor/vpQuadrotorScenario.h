@@ -32,7 +32,9 @@
   dropout dropout_burst latency_steps seed velocity_noise attitude_noise_deg, duration dt share_target_velocity,
   the IBVS baseline gains ibvs_lambda0 ibvs_lambda_inf ibvs_lambda_slope ibvs_ki ibvs_kv ibvs_katt ibvs_max_speed
   ibvs_max_tilt_deg ibvs_motion_comp (unset: vpQuadrotorIbvsGains defaults), and the NMPC options constraint =
-  ttc|distance|none, visibility = actual|virtual|off. u0 and v0 default to the image centre.
+  ttc|distance|none, visibility = actual|virtual|off, nmpc_shooting = single|multiple, nmpc_horizon,
+  nmpc_motion_comp, nmpc_target_model = estimator|lowpass with the estimator's est_tau, est_sigma_a,
+  est_sigma_a_quiet (see vpQuadrotorNMPCController). u0 and v0 default to the image centre.
 
   Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpSimulatedCamera::measure())
   and the state (optional Gaussian noise), call the controller (wall time recorded), log one vpFlightRecord, hold
