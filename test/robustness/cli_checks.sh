@@ -96,6 +96,10 @@ case "$CASE" in
     { printf 'P5\n40000 8\n255\n'; head -c 320000 /dev/zero; } > wide.pgm
     expect_error "feature on a 40000x8 image" 1 "40000x8" -- "$FEATURE" --image wide.pgm --tag-size 0.05 \
       --fx 615 --fy 615 --u0 1 --v0 1
+    # Images AprilTag cannot handle (1x1: endless loop, 6x2: crash) are refused.
+    { printf 'P5\n1 1\n255\n'; printf 'x'; } > one.pgm
+    expect_error "feature on a 1x1 image" 1 "1x1" -- "$FEATURE" --image one.pgm --tag-size 0.05 --fx 615 --fy 615 \
+      --u0 1 --v0 1
     # A small PNG that declares a 100000x100000 image is refused before it is decoded.
     cp "$SRC/test/fuzz/corpus-png_frame/declares_huge" huge.png
     expect_error "feature on a PNG declaring 100000x100000" 1 "100000x100000" -- "$FEATURE" --image huge.png \

@@ -35,11 +35,11 @@ vpImagePoint diagonalIntersection(const std::vector<vpImagePoint> &c, const vpIm
 
 void vpAprilTagFeatureDetector::checkImageSize(unsigned int width, unsigned int height, const char *what)
 {
-  if (width == 0 || height == 0 || width > maxImageSide || height > maxImageSide ||
+  if (width < minImageSide || height < minImageSide || width > maxImageSide || height > maxImageSide ||
       static_cast<unsigned long long>(width) * height > maxImagePixels)
     throw vpException(vpException::badValue,
-                      "%s: image size %ux%u is not supported (each side in [1, %u], at most %llu pixels)", what, width,
-                      height, maxImageSide, maxImagePixels);
+                      "%s: image size %ux%u is not supported (each side in [%u, %u], at most %llu pixels)", what, width,
+                      height, minImageSide, maxImageSide, maxImagePixels);
 }
 
 void vpAprilTagFeatureDetector::checkCamera(const vpCameraParameters &cam, const char *what)

@@ -330,7 +330,7 @@ void vpAprilTagSequence::readImage(const std::string &path, vpImage<unsigned cha
     throw vpException(vpException::ioError, "cannot read image \"%s\"", path.c_str());
   unsigned long long w = 0, h = 0;
   if (declaredSize(path, w, h) &&
-      (w == 0 || h == 0 || w > vpAprilTagFeatureDetector::maxImageSide || h > vpAprilTagFeatureDetector::maxImageSide ||
+      (w > vpAprilTagFeatureDetector::maxImageSide || h > vpAprilTagFeatureDetector::maxImageSide ||
        w * h > vpAprilTagFeatureDetector::maxImagePixels))
     throw vpException(vpException::ioError, "image \"%s\" declares an unsupported size %llux%llu", path.c_str(), w, h);
   try {

@@ -47,6 +47,9 @@ class vpAprilTagFeatureDetector
 public:
   //! Largest image side the AprilTag library accepts (it asserts w, h < 32768).
   static constexpr unsigned int maxImageSide = 32767;
+  //! Smallest image side accepted: the AprilTag library loops forever on a 1x1 image and crashes on a 6x2 one, and
+  //! no tag fits in fewer pixels.
+  static constexpr unsigned int minImageSide = 32;
   //! Largest image (pixels) the detector and the renderer accept: 64 Mpixel, bounds their memory.
   static constexpr unsigned long long maxImagePixels = 1ULL << 26;
   //! Tag sizes (m) accepted: outside, the pose estimation is numerically meaningless (1e-300 aborts in the SVD).
@@ -55,7 +58,7 @@ public:
   static constexpr double maxFocal = 1e7, maxPrincipalPoint = 1e7;
 
   /*!
-    Check an image size against maxImageSide and maxImagePixels.
+    Check an image size against minImageSide, maxImageSide and maxImagePixels.
     \exception vpException::badValue naming \e what and the size.
   */
   static void checkImageSize(unsigned int width, unsigned int height, const char *what);
