@@ -27,7 +27,7 @@ double mean(const std::vector<double> &v)
   return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
 }
 
-void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting)
+void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting, bool predicted)
 {
   const unsigned N = static_cast<unsigned>(state.range(0));
   std::vector<double> ms, cpu, pre, jac, lin;
@@ -44,6 +44,7 @@ void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting)
       nmpcLoopOptions opt;
       if (moving) {
         opt.moving = true;
+        opt.predictTarget = predicted;
         opt.rStar = 3.0;
         opt.duration = 20.0;
         cfg.distanceMin = 3.0;
@@ -80,12 +81,17 @@ const bool kRegistered = [] {
   struct Case
   {
     const char *name;
-    bool moving, multipleShooting;
+    bool moving, multipleShooting, predicted;
   };
-  for (const Case &c : {Case{"BM_NMPC/stationary", false, false}, Case{"BM_NMPC/moving", true, false},
-                        Case{"BM_NMPC/stationary_multiple_shooting", false, true},
-                        Case{"BM_NMPC/moving_multiple_shooting", true, true}})
-    benchmark::RegisterBenchmark(c.name, BM_NMPC, c.moving, c.multipleShooting)
+  // moving: the target's current velocity held over the horizon; moving_predicted: its per-stage future motion
+  // (setTargetPrediction, with the tilt and thrust references that follow its acceleration).
+  for (const Case &c :
+       {Case{"BM_NMPC/stationary", false, false, false}, Case{"BM_NMPC/moving", true, false, false},
+        Case{"BM_NMPC/moving_predicted", true, false, true},
+        Case{"BM_NMPC/stationary_multiple_shooting", false, true, false},
+        Case{"BM_NMPC/moving_multiple_shooting", true, true, false},
+        Case{"BM_NMPC/moving_predicted_multiple_shooting", true, true, true}})
+    benchmark::RegisterBenchmark(c.name, BM_NMPC, c.moving, c.multipleShooting, c.predicted)
         ->Arg(10)
         ->Arg(20)
         ->Arg(40)

@@ -43,6 +43,7 @@ struct nmpcLoopOptions
   double rStar = 2.0;
   bool moving = false;
   bool giveTargetVelocity = true;        // feed the true target velocity as the estimate (moving scenario)
+  bool predictTarget = false;            // moving: feed the target's true future motion per stage instead
   double startDistance = 20.0;           // stationary: target this far ahead
   double startSpeed = 0.0;               // stationary: initial forward speed (shortened approach)
   int outageStart = -1, outageSteps = 0; // drop the measurement for these steps
@@ -69,8 +70,22 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
   for (int i = 0; i < steps; ++i) {
     vpFeatureSphereSO3 s;
     s.buildFrom(plant.bearing(), plant.range());
-    if (opt.moving && opt.giveTargetVelocity)
+    if (opt.moving && opt.predictTarget) {
+      // The target's motion does not depend on the vehicle: a copy of the plant stepped ahead gives its future.
+      const unsigned N = task.getConfig().horizon;
+      nmpcTestPlant future = plant;
+      vpMatrix D(N + 1, 6);
+      for (unsigned k = 0; k <= N; ++k) {
+        for (unsigned j = 0; j < 3; ++j) {
+          D[k][j] = future.pT[j] - plant.pT[j];
+          D[k][3 + j] = future.vT[j];
+        }
+        future.step(vpColVector{9.81, 0, 0, 0}, dt);
+      }
+      task.setTargetPrediction(D);
+    } else if (opt.moving && opt.giveTargetVelocity) {
       task.setTargetVelocity(plant.vT);
+    }
     timespec c0, c1;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     const auto t0 = std::chrono::steady_clock::now();
