@@ -52,10 +52,14 @@ public:
   static constexpr unsigned int minImageSide = 32;
   //! Largest image (pixels) the detector and the renderer accept: 64 Mpixel, bounds their memory.
   static constexpr unsigned long long maxImagePixels = 1ULL << 26;
-  //! Tag sizes (m) accepted: outside, the pose estimation is numerically meaningless (1e-300 aborts in the SVD).
-  static constexpr double minTagSize = 1e-4, maxTagSize = 1e4;
-  //! Largest focal length (pixels) and principal-point magnitude (pixels) accepted.
-  static constexpr double maxFocal = 1e7, maxPrincipalPoint = 1e7;
+  //! Smallest tag size (m) accepted: below, the pose estimation is numerically meaningless (1e-300 aborts in the SVD).
+  static constexpr double minTagSize = 1e-4;
+  //! Largest tag size (m) accepted.
+  static constexpr double maxTagSize = 1e4;
+  //! Largest focal length (pixels) accepted.
+  static constexpr double maxFocal = 1e7;
+  //! Largest principal-point magnitude (pixels) accepted.
+  static constexpr double maxPrincipalPoint = 1e7;
 
   /*!
     Check an image size against minImageSide, maxImageSide and maxImagePixels.
