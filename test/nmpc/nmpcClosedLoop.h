@@ -71,18 +71,7 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
     vpFeatureSphereSO3 s;
     s.buildFrom(plant.bearing(), plant.range());
     if (opt.moving && opt.predictTarget) {
-      // The target's motion does not depend on the vehicle: a copy of the plant stepped ahead gives its future.
-      const unsigned N = task.getConfig().horizon;
-      nmpcTestPlant future = plant;
-      vpMatrix D(N + 1, 6);
-      for (unsigned k = 0; k <= N; ++k) {
-        for (unsigned j = 0; j < 3; ++j) {
-          D[k][j] = future.pT[j] - plant.pT[j];
-          D[k][3 + j] = future.vT[j];
-        }
-        future.step(vpColVector{9.81, 0, 0, 0}, dt);
-      }
-      task.setTargetPrediction(D);
+      task.setTargetPrediction(plant.futureTargetMotion(task.getConfig().horizon, dt));
     } else if (opt.moving && opt.giveTargetVelocity) {
       task.setTargetVelocity(plant.vT);
     }

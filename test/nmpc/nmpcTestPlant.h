@@ -7,6 +7,7 @@
 #define NMPC_TEST_PLANT_H
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpThetaUVector.h>
@@ -56,6 +57,21 @@ struct nmpcTestPlant
   vpQuaternionVector q() const { return vpQuaternionVector(R); }
   double pitchDeg() const { return vpMath::deg(std::asin(std::max(-1.0, std::min(1.0, -R[2][0])))); }
   double rollDeg() const { return vpMath::deg(std::atan2(R[2][1], R[2][2])); }
+  // The target's own future motion over N steps of dt, in the form of vpServoNMPC::setTargetPrediction(): row k =
+  // [displacement from now, velocity] at t + k dt. The target does not depend on the vehicle: a copy is stepped.
+  vpMatrix futureTargetMotion(unsigned int N, double dt) const
+  {
+    nmpcTestPlant future = *this;
+    vpMatrix D(N + 1, 6);
+    for (unsigned int k = 0; k <= N; ++k) {
+      for (unsigned int j = 0; j < 3; ++j) {
+        D[k][j] = future.pT[j] - pT[j];
+        D[k][3 + j] = future.vT[j];
+      }
+      future.step(vpColVector{9.81, 0, 0, 0}, dt);
+    }
+    return D;
+  }
   // Pixel of the target for fx = fy = 376, 752 x 480, and whether it lies inside the 557 x 336 bound.
   bool inBound() const
   {

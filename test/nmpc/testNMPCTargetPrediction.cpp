@@ -143,15 +143,7 @@ TEST(NMPCTargetPrediction, PlanMatchesTheTruthPlantUnderThePredictedTargetMotion
   plant.pT = vpColVector{3.0, 0.0, 1.0};
   plant.p = vpColVector{-0.1, 0.0, 1.0};
   plant.step(vpColVector{9.81, 0, 0, 0}, 1.2); // target well into its turn (lateral acceleration)
-  nmpcTestPlant future = plant;
-  vpMatrix D(N + 1, 6);
-  for (unsigned k = 0; k <= N; ++k) {
-    for (unsigned j = 0; j < 3; ++j) {
-      D[k][j] = future.pT[j] - plant.pT[j];
-      D[k][3 + j] = future.vT[j];
-    }
-    future.step(vpColVector{9.81, 0, 0, 0}, dt);
-  }
+  const vpMatrix D = plant.futureTargetMotion(N, dt);
   task.setTargetPrediction(D);
   vpFeatureSphereSO3 s;
   s.buildFrom(plant.bearing(), plant.range());
@@ -243,16 +235,7 @@ TEST(NMPCTargetPrediction, PredictionOfAnAcceleratingTargetTracksCloser)
     int n = 0;
     for (int i = 0; i < steps; ++i) {
       if (perStage) {
-        nmpcTestPlant future = plant; // the target motion does not depend on the vehicle: step a copy
-        vpMatrix D(N + 1, 6);
-        for (unsigned k = 0; k <= N; ++k) {
-          for (unsigned j = 0; j < 3; ++j) {
-            D[k][j] = future.pT[j] - plant.pT[j];
-            D[k][3 + j] = future.vT[j];
-          }
-          future.step(vpColVector{9.81, 0, 0, 0}, dt);
-        }
-        task.setTargetPrediction(D);
+        task.setTargetPrediction(plant.futureTargetMotion(N, dt));
       } else {
         task.setTargetVelocity(plant.vT);
       }

@@ -133,6 +133,36 @@ inline void reportBadFrame(const vpAprilTagSequence &seq, unsigned int k, const 
             << std::endl;
 }
 
+//! One frame of a recorded sequence, read and detected: problem is empty when the frame (image and state row) is
+//! usable, found when the tag was detected with a usable range; detectMs is the detection time (NaN if not run).
+struct FrameDetection
+{
+  std::string problem;
+  bool ok = false, found = false;
+  double detectMs = NAN;
+};
+
+//! Reads frame k into I (a bad state row or image is reported and counted in badFrames), detects the tag into d and
+//! records the detection time in detectMs.
+template <typename Detector>
+FrameDetection detectFrame(const vpAprilTagSequence &seq, unsigned int k, Detector &detector, vpImage<unsigned char> &I,
+                           vpAprilTagDetection &d, int &badFrames, std::vector<double> &detectMs)
+{
+  FrameDetection f;
+  f.problem = seq.getState(k).valid ? readFrame(seq, k, I)
+                                    : "bad_state (non-finite or non-unit vehicle state in states.csv)";
+  f.ok = f.problem.empty();
+  if (!f.ok) {
+    reportBadFrame(seq, k, f.problem);
+    ++badFrames;
+    return f;
+  }
+  f.found = detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
+  f.detectMs = detector.getLastDetectionTime();
+  detectMs.push_back(f.detectMs);
+  return f;
+}
+
 //! The sequence's image bound (u_min, u_max, v_min, v_max) as a rectangle.
 inline vpRect boundRect(const vpAprilTagSequence &seq)
 {

@@ -95,19 +95,11 @@ int main(int argc, char **argv)
       const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
       for (int k = 0; k < nFrames; ++k) {
         const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
-        const std::string frameProblem = x.valid ? readFrame(seq, static_cast<unsigned int>(k), I)
-                                                 : "bad_state (non-finite or non-unit vehicle state in states.csv)";
-        const bool frameOk = frameProblem.empty();
-        if (!frameOk) {
-          reportBadFrame(seq, static_cast<unsigned int>(k), frameProblem);
-          ++badFrames;
-        }
         vpAprilTagDetection d;
-        const bool found =
-            frameOk && detector.detect(I, seq.getTagId(), d) && (d.poseValid || std::isfinite(d.rangeSize));
-        const double detectTime = frameOk ? detector.getLastDetectionTime() : NAN;
-        if (frameOk)
-          detectMs.push_back(detectTime);
+        const FrameDetection fd = detectFrame(seq, static_cast<unsigned int>(k), detector, I, d, badFrames, detectMs);
+        const std::string &frameProblem = fd.problem;
+        const bool frameOk = fd.ok, found = fd.found;
+        const double detectTime = fd.detectMs;
         const auto t0 = std::chrono::steady_clock::now();
         vpColVector u(4, NAN);
         if (found) {
