@@ -344,6 +344,17 @@ struct Summary
       std::cout << ", detect " << median(detectMs) << " ms (median)" << std::endl;
   }
 };
+
+//! Closes commands.csv (an I/O error throws), renames it into place, then writes the summary: last, so that a
+//! complete summary.json always comes with complete results.
+inline void finishRun(std::ofstream &csv, vpOutputFolder &folder, const Summary &summary, const std::string &program)
+{
+  csv.close();
+  if (!csv)
+    throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
+  folder.commit("commands.csv");
+  summary.write(folder, program);
+}
 } // namespace apriltag_recorded
 
 #endif

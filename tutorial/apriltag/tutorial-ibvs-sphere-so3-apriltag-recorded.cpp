@@ -116,17 +116,8 @@ int main(int argc, char **argv)
             saveAnnotatedFrame(C, folder, k);
         }
       }
-      csv.close();
-      if (!csv)
-        throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
-      folder.commit("commands.csv");
-      Summary summary;
-      summary.frames = frames;
-      summary.detections = detections;
-      summary.nanCommands = nanCommands;
-      summary.badFrames = badFrames;
-      summary.detectMs = detectMs;
-      summary.write(folder, "tutorial-ibvs-sphere-so3-apriltag-recorded");
+      finishRun(csv, folder, Summary{frames, detections, nanCommands, badFrames, detectMs, {}, false},
+                "tutorial-ibvs-sphere-so3-apriltag-recorded");
     });
     return EXIT_SUCCESS;
   });

@@ -146,19 +146,8 @@ int main(int argc, char **argv)
             saveAnnotatedFrame(C, folder, k);
         }
       }
-      csv.close();
-      if (!csv)
-        throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
-      folder.commit("commands.csv");
-      Summary summary;
-      summary.frames = frames;
-      summary.detections = detections;
-      summary.nanCommands = nanCommands;
-      summary.badFrames = badFrames;
-      summary.detectMs = detectMs;
-      summary.solveMs = solveMs;
-      summary.hasSolver = true;
-      summary.write(folder, "tutorial-nmpc-apriltag-recorded");
+      finishRun(csv, folder, Summary{frames, detections, nanCommands, badFrames, detectMs, solveMs, true},
+                "tutorial-nmpc-apriltag-recorded");
     });
     return EXIT_SUCCESS;
   });
