@@ -42,7 +42,7 @@ function(vispnmpc_add_module name)
   target_include_directories(visp_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  # Debian's exported ViSP targets omit the multiarch include path; add it explicitly (DESIGN.md section 10).
+  # Debian's exported ViSP targets omit the multiarch include path; add it explicitly.
   target_include_directories(visp_${name} SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
   target_link_libraries(visp_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   target_compile_options(visp_${name} PRIVATE -Wall -Wextra)

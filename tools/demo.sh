@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ./run demo calls: tools/demo.sh BUILD_DIR OUT_DIR PYTHON
-# 1. The main job: the stationary scenario (DESIGN.md section 6) flown by the NMPC and by the classical IBVS
+# 1. The main job: the stationary scenario (doc/simulator.md) flown by the NMPC and by the classical IBVS
 #    baseline, with their figures and the comparison figure, into OUT_DIR/demo.
 # 2. The classical IBVS example (vpFeatureSphereSO3 vs vpFeaturePoint, 150 deg about the optical axis) into
 #    OUT_DIR/example.

@@ -229,7 +229,7 @@ def main():
         ["gate", "mean abs range error after 2 s (m)", "-", gate_err["nmpc"]],
         ["gate", "visible fraction", "-", gm["visible_fraction"]],
     ])
-    goal_tab = table(["goal (issue 5)", "measured", "met"], goals)
+    goal_tab = table(["goal", "measured", "met"], goals)
     abl = table(["visibility constraint (moving)"] + METRICS[:9],
                 [[v] + [M[f"visibility-{v}"][0][k] for k in METRICS[:9]] for v in ("actual", "virtual", "off")])
     ttc_tab = table(["constraint (stationary)"] + METRICS[:9],

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the committed AprilTag image sequences in data/ (deterministic: same bytes for the same build).
 #   tools/record_sequences.sh [BUILD_DIR] [DATA_DIR]
-# gate:      the gate scenario (DESIGN.md section 6), classical IBVS baseline, 8 s at 20 Hz.
+# gate:      the gate scenario (doc/simulator.md), classical IBVS baseline, 8 s at 20 Hz.
 # fast-pass: the moving (S path) scenario with the IBVS tilt limit raised to 40 deg, 6 s at 20 Hz: roll and pitch
 #            above 40 deg, the tag leaves the image several times (outages).
 # Both: 376x240 grayscale (the 752x480 camera at half resolution, intrinsics scaled), 36h11 tag id 0 with a 0.5 m

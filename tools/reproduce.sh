@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every number, table and figure of the paper reproduction (issue 5) into OUT/reproduce and the
+# Regenerates every number, table and figure of the paper reproduction into OUT/reproduce and the
 # doc page doc/reproduction.md (+ doc/images/). Usage: tools/reproduce.sh BUILD_DIR OUT_DIR PYTHON
 set -euo pipefail
 BUILD="$1"; OUT="$2/reproduce"; PY="${3:-/usr/bin/python3}"

@@ -1,4 +1,4 @@
-# Monte-Carlo robustness evaluation (issue 7): nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR.
+# Monte-Carlo robustness evaluation: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR.
 # Its ctest lives in test/robustness/.
 if(TARGET visp_flight)
   vispnmpc_add_program(nmpc-montecarlo nmpc-montecarlo.cpp mcFlight.cpp

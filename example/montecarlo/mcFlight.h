@@ -13,7 +13,7 @@
   \brief Parameters of one randomised flight, all drawn from a generator seeded by (seed, run index) only, so that
   a run is reproducible and independent of the thread that flies it.
 
-  Ranges (issue 7): scenario uniform in {stationary, moving, gate}; start position offset U(-0.5, 0.5) m per axis
+  Ranges: scenario uniform in {stationary, moving, gate}; start position offset U(-0.5, 0.5) m per axis
   (z: U(-0.3, 0.3)), yaw U(-10, 10) deg, start velocity U(-0.5, 0.5) m/s per horizontal axis and U(-0.3, 0.3) m/s
   vertically; target path parameters per scenario (see sample()); pixel noise sigma U(0, 2) px, relative range
   noise sigma U(0, 0.1), dropout fraction U(0, 0.3) with bursts of 1 .. 10 steps (<= 0.5 s at 20 Hz), latency

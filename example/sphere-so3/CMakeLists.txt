@@ -1,3 +1,3 @@
-# Classical IBVS with the spherical feature vs. image points (issue 2). Its ctest lives in test/sphere/.
+# Classical IBVS with the spherical feature vs. image points. Its ctest lives in test/sphere/.
 vispnmpc_add_program(servoSimuSphereSO3FourPointsCamVelocity servoSimuSphereSO3FourPointsCamVelocity.cpp
   LIBS visp_sphere vispnmpc_app)

@@ -1,4 +1,4 @@
-# Fuzzing (issue 7). Two forms of the same target test/fuzz/fuzz_feature_task.cpp:
+# Fuzzing. Two forms of the same target test/fuzz/fuzz_feature_task.cpp:
 # - fuzz_feature_task_replay (any compiler, always built with the tests): replays the seed corpus and fixed
 #   pseudo-random inputs; registered with ctest.
 # - fuzz_feature_task (libFuzzer): only with clang and -DVISPNMPC_BUILD_FUZZERS=ON, in a separate build directory,

@@ -1,5 +1,5 @@
 /*
- * libFuzzer target (issue 7): arbitrary bytes -> feature / state / configuration -> the public API of vpSphereSO3,
+ * libFuzzer target: arbitrary bytes -> feature / state / configuration -> the public API of vpSphereSO3,
  * vpFeatureSphereSO3 (also inside a classical vpServo task) and vpServoNMPC.
  *
  * Contract checked on every call: either a vpException-derived exception, or finite output (unit bearings, finite
@@ -356,7 +356,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
       }
       case 10: {
         g_op = "vpServo with vpFeatureSphereSO3";
-        // Classical task with the spherical feature (DESIGN.md section 3: current interaction matrix).
+        // Classical task with the spherical feature (doc/sphere_so3.md: current interaction matrix).
         vpFeatureSphereSO3 cur = s, des = sStar;
         if (g_trace)
           std::fprintf(stderr, "vpServo: s = (%g %g %g), n = (%g %g %g), s* = (%g %g %g), |L| = %g\n", s.get_s()[0],

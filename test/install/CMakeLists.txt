@@ -1,5 +1,5 @@
 # Installs this build into a temporary prefix, then configures, builds and runs a tiny downstream ViSP project that
-# does find_package(VISPNMPC) and links VISPNMPC::visp_nmpc_all (issue 2). Needs the whole project built first.
+# does find_package(VISPNMPC) and links VISPNMPC::visp_nmpc_all. Needs the whole project built first.
 add_test(NAME install.downstream
   COMMAND ${CMAKE_COMMAND}
           -DBUILD_DIR=${CMAKE_BINARY_DIR}

@@ -1,5 +1,5 @@
 /*
- * Closed loop vpServoNMPC + nmpcTestPlant (tests, tuning and the benchmark). Metrics follow DESIGN.md section 7.
+ * Closed loop vpServoNMPC + nmpcTestPlant (tests, tuning and the benchmark). Metrics follow doc/simulator.md.
  */
 #ifndef NMPC_CLOSED_LOOP_H
 #define NMPC_CLOSED_LOOP_H

@@ -22,7 +22,7 @@ struct nmpcTestPlant
   vpRotationMatrix R;           // R_WB
   vpColVector pT{20.0, 0.0, 1.0};
   vpColVector vT{0.0, 0.0, 0.0};
-  bool moving = false; // moving scenario of DESIGN.md section 6 (S path, speed ramped in over 1 s), else vT constant
+  bool moving = false; // moving scenario of doc/simulator.md (S path, speed ramped in over 1 s), else vT constant
   double t = 0;
   vpColVector p_BC{0.1, 0.0, 0.0};
   vpRotationMatrix R_BC{0, 0, 1, -1, 0, 0, 0, -1, 0};

@@ -174,7 +174,7 @@ TEST(NMPCModel, FeaturePropagationMatchesTrueGeometry)
 
 TEST(NMPCModel, FeatureKinematicsOfDesignSection3Agree)
 {
-  // DESIGN.md section 3: rdot = -n^T v_C and the bearing rate w = -[n]x v_C / r - (I - n n^T) w_C, compared with a
+  // doc/sphere_so3.md: rdot = -n^T v_C and the bearing rate w = -[n]x v_C / r - (I - n n^T) w_C, compared with a
   // finite difference of the model's (n, r) along a short step.
   ModelParams p;
   p.dt = 1e-5;

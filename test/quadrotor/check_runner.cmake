@@ -1,4 +1,4 @@
-# Runs the scenario runner briefly and checks metrics.json (DESIGN.md section 7 keys), log.csv and the error paths.
+# Runs the scenario runner briefly and checks metrics.json (doc/simulator.md keys), log.csv and the error paths.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${RUNNER} --scenario stationary --controller ibvs --out ${OUT} --set duration=3 --no-plots
                 RESULT_VARIABLE rc OUTPUT_QUIET)

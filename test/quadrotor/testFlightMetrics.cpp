@@ -1,4 +1,4 @@
-// Metrics of DESIGN.md section 7 on a synthetic log whose values were computed by hand.
+// Metrics of doc/simulator.md on a synthetic log whose values were computed by hand.
 #include <cmath>
 #include <string>
 

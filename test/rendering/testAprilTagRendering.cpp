@@ -21,7 +21,7 @@
 #include <visp3/rendering/vpAprilTagTexture.h>
 
 namespace {
-const vpCameraParameters kCam(376.0, 376.0, 376.0, 240.0); // DESIGN.md section 6 camera
+const vpCameraParameters kCam(376.0, 376.0, 376.0, 240.0); // doc/simulator.md camera
 constexpr unsigned int kW = 752, kH = 480;
 constexpr double kTag = 0.16, kTarget = 0.30;
 
@@ -207,7 +207,7 @@ TEST(vpAprilTagRenderer, MissingBackgroundFallsBackToGeneratedTexture)
   EXPECT_THROW(vpAprilTagRenderer(kCam, 0, 10), vpException);
 }
 
-// The runner's use: camera pose in W from a level front-looking camera (R_WC = R_BC, DESIGN.md section 2), target
+// The runner's use: camera pose in W from a level front-looking camera (R_WC = R_BC, the main page's conventions (doc/mainpage.md)), target
 // from targetPose(). Truth: the poses.
 TEST(vpAprilTagMeasurement, MeasuresScenarioTargetFromWorldPoses)
 {

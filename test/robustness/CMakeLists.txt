@@ -1,4 +1,4 @@
-# Robustness (issue 7): failure behaviour of the feature and the NMPC task, and a short Monte-Carlo smoke run.
+# Robustness: failure behaviour of the feature and the NMPC task, and a short Monte-Carlo smoke run.
 if(TARGET visp_nmpc AND TARGET visp_sphere)
   vispnmpc_add_gtest(testRobustness testNMPCOutage.cpp testNMPCSolverTrouble.cpp testBadInputWalk.cpp
     LIBS visp_nmpc visp_sphere ${VISP_LIBRARIES})

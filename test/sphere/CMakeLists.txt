@@ -2,7 +2,7 @@
 vispnmpc_add_gtest(testSphereSO3 testSphereSO3.cpp LIBS visp_sphere)
 vispnmpc_add_gtest(testFeatureSphereSO3 testFeatureSphereSO3.cpp LIBS visp_sphere)
 
-# The example of issue 2 with a short budget: metrics.json exists and the sphere feature converged.
+# The example with a short budget: metrics.json exists and the sphere feature converged.
 add_test(NAME example.servoSimuSphereSO3FourPointsCamVelocity
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:servoSimuSphereSO3FourPointsCamVelocity>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example-out -P ${CMAKE_CURRENT_SOURCE_DIR}/checkExampleMetrics.cmake)

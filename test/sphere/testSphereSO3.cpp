@@ -181,7 +181,7 @@ TEST(vpSphereSO3, BearingJacobianMatchesCentralDifferences)
         EXPECT_NEAR(J[i][j], fd[i], 1e-8);
       }
     }
-    // And the closed form -[n]x N of DESIGN.md section 3.
+    // And the closed form -[n]x N of doc/sphere_so3.md.
     const vpMatrix N = q.tangentBasis();
     const vpColVector n = q.bearing();
     const vpMatrix expected = -1.0 * (vpColVector::skew(n) * N);

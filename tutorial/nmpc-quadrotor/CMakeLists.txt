@@ -1,4 +1,4 @@
-# Scenario runner: flies a scenario of DESIGN.md section 6 with a controller, writes metrics.json, log.csv and figures.
+# Scenario runner: flies a scenario of doc/simulator.md with a controller, writes metrics.json, log.csv and figures.
 if(TARGET visp_flight AND TARGET visp_rendering)
   vispnmpc_add_program(tutorial-nmpc-quadrotor tutorial-nmpc-quadrotor.cpp
     LIBS visp_flight visp_rendering vispnmpc_app)

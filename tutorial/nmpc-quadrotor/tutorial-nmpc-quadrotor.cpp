@@ -1,5 +1,5 @@
 /*
- * Scenario runner: flies one scenario of DESIGN.md section 6 with a chosen controller on the quadrotor + camera
+ * Scenario runner: flies one scenario of doc/simulator.md with a chosen controller on the quadrotor + camera
  * simulator, and writes DIR/metrics.json, DIR/log.csv and the figures (tools/plot_flight.py).
  *
  *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR
@@ -130,7 +130,7 @@ void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const 
   f << "  \"scenario\": \"" << sc.getName() << "\",\n";
   f << "  \"controller\": \"" << jsonEscape(controller) << "\",\n";
   f << "  \"dt\": " << sc.dt() << ",\n";
-  if (detection) { // image-in-the-loop only: keeps the point-target file to exactly the keys of DESIGN.md section 7
+  if (detection) { // image-in-the-loop only: keeps the point-target file to exactly the keys of doc/simulator.md
     f << "  \"target\": \"" << target << "\",\n";
     f << "  \"detection_rate\": " << detection->detectionRate() << ",\n";
     f << "  \"detect_ms_median\": " << detection->detectMsMedian() << ",\n";

@@ -121,7 +121,7 @@ vpColVector vec3(double a, double b, double c)
 vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name), m_num(), m_choice(), m_vehicle()
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  // Common defaults (DESIGN.md section 6): 752 x 480 camera, fx = fy = 376, bound 557 x 336, 20 Hz.
+  // Common defaults (doc/simulator.md): 752 x 480 camera, fx = fy = 376, bound 557 x 336, 20 Hz.
   m_num = {{"target_x", 20},
            {"target_y", 0},
            {"target_z", 1},

@@ -49,7 +49,7 @@ Eigen::Quaterniond expSO3(const Eigen::Vector3d &w)
   return Eigen::Quaterniond(Eigen::AngleAxisd(std::fmod(angle, 4.0 * M_PI), w / angle));
 }
 
-// Minimal rotation vector turning unit a onto unit b (DESIGN.md section 3). For antipodal input the axis is
+// Minimal rotation vector turning unit a onto unit b (doc/sphere_so3.md). For antipodal input the axis is
 // `fallback`, which must be a unit vector orthogonal to a.
 Eigen::Vector3d thetaTo(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Eigen::Vector3d &fallback)
 {

@@ -12,7 +12,7 @@
 /*!
   \class vpServoNMPCConfig
   \ingroup group_nmpc
-  \brief All parameters of vpServoNMPC, with documented defaults (DESIGN.md sections 4 to 6).
+  \brief All parameters of vpServoNMPC, with documented defaults (doc/nmpc.md and doc/simulator.md).
 
   Frames: world W z up, body B x forward / y left / z up, camera C (ViSP: z optical axis, x right, y down).
   Units: metres, seconds, radians, pixels; thrust is mass-normalised (m/s^2).

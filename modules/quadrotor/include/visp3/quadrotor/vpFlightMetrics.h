@@ -1,5 +1,5 @@
 /*
- * Scalar metrics of a simulated flight (DESIGN.md section 7).
+ * Scalar metrics of a simulated flight (doc/simulator.md).
  */
 #ifndef VP_FLIGHT_METRICS_H
 #define VP_FLIGHT_METRICS_H
@@ -13,7 +13,7 @@
 /*!
   \class vpFlightMetrics
   \ingroup group_quadrotor
-  \brief The metrics of DESIGN.md section 7, computed from a flight log.
+  \brief The metrics of doc/simulator.md, computed from a flight log.
 
   With \f$r_k\f$ the true camera-to-target range at control step k:
   - visible_fraction: steps whose true target is in front of the camera and inside [0, W] x [0, H], over all steps;
@@ -50,7 +50,7 @@ public:
                                  double boundW, double boundH, double desiredU = std::nan(""),
                                  double desiredV = std::nan(""));
 
-  //! The keys of DESIGN.md section 7 as a JSON object body ("key": value pairs, comma separated, no braces).
+  //! The keys of doc/simulator.md as a JSON object body ("key": value pairs, comma separated, no braces).
   std::string toJsonFields(const std::string &indent = "  ") const;
   //! The same wrapped in braces.
   std::string toJson() const;

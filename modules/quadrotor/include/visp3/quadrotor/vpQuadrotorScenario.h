@@ -23,7 +23,7 @@
 /*!
   \class vpQuadrotorScenario
   \ingroup group_quadrotor
-  \brief One of the scenarios of DESIGN.md section 6 ("stationary", "moving", "gate") with every parameter
+  \brief One of the scenarios of doc/simulator.md ("stationary", "moving", "gate") with every parameter
   overridable by name, and the closed loop that flies it with a vpQuadrotorController.
 
   Parameter names (doc/simulator.md lists defaults and meaning): target_x target_y target_z, start_x start_y

@@ -9,7 +9,7 @@
 /*!
   \class vpSimulatedTarget
   \ingroup group_quadrotor
-  \brief Point target moving as a closed-form function of time (DESIGN.md section 6): position and velocity.
+  \brief Point target moving as a closed-form function of time (doc/simulator.md): position and velocity.
 
   With \f$\sigma(t)\f$ the smoothstep ramp over \f$[0, T_r]\f$ (\f$\sigma = 3s^2 - 2s^3,\ s = t/T_r\f$, then 1):
   - stationary: \f$p_T(t) = p_0\f$;

@@ -28,7 +28,7 @@
   {}^W\mathbf{M}_C^{-1}\,{}^W\mathbf{M}_O\f$), detects the tag (vpAprilTagFeatureDetector) and returns pixel, bearing,
   range, validity and timings, next to the true values (vpAprilTagMeasurementResult).
 
-  Defaults sized for the scenarios of DESIGN.md section 6 (a 20 m approach down to r* = 2 m): tag 36h11 id 0 with a
+  Defaults sized for the scenarios of doc/simulator.md (a 20 m approach down to r* = 2 m): tag 36h11 id 0 with a
   1.0 m black border on a 1.5 m white square (about 19 px wide at 20 m with fx = 376, 190 px at 2 m), background
   30 m square 3 m behind the target, range from the tag pose. Change them through getRenderer() (setTarget(), then
   call setTagSize() so that the detector uses the same size, or simply setTag()) and setRangeMethod().
