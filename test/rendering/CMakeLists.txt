@@ -2,6 +2,7 @@
 if(TARGET visp_rendering)
   vispnmpc_add_gtest(test_rendering testAprilTagRendering.cpp LIBS visp_rendering)
   vispnmpc_add_gtest(test_rendering_sequence testAprilTagSequence.cpp LIBS visp_rendering)
+  vispnmpc_add_gtest(test_rendering_roi testAprilTagRoi.cpp LIBS visp_rendering)
   target_compile_definitions(test_rendering_sequence PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
@@ -34,4 +35,17 @@ if(TARGET tutorial-apriltag-sphere-feature)
     PASS_REGULAR_EXPRESSION "\\{\"id\": [0-9]+, \"u\": [-0-9.e]+, \"v\": [-0-9.e]+, \"bearing\": \\[")
   add_test(NAME tutorial-apriltag-sphere-feature-bad-args COMMAND tutorial-apriltag-sphere-feature --tag-size -1)
   set_tests_properties(tutorial-apriltag-sphere-feature-bad-args PROPERTIES WILL_FAIL TRUE)
+endif()
+
+# The live tutorial on a video file made from data/gate during the test (OpenCV VideoWriter, MJPG), compared with
+# the PNG tutorial on the same frames.
+if(TARGET tutorial-nmpc-apriltag-live AND TARGET tutorial-nmpc-apriltag-recorded)
+  find_package(OpenCV REQUIRED COMPONENTS core videoio) # found already for the tutorial
+  vispnmpc_add_gtest(test_apriltag_live testAprilTagLive.cpp LIBS visp_rendering vispnmpc_app opencv_core
+    opencv_videoio)
+  target_include_directories(test_apriltag_live SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(test_apriltag_live PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    VISPNMPC_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/apriltag-live"
+    VISPNMPC_LIVE_TUTORIAL="$<TARGET_FILE:tutorial-nmpc-apriltag-live>"
+    VISPNMPC_PNG_TUTORIAL="$<TARGET_FILE:tutorial-nmpc-apriltag-recorded>")
 endif()

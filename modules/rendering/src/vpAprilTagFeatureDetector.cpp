@@ -4,8 +4,10 @@
  */
 #include <visp3/rendering/vpAprilTagFeatureDetector.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <visp3/core/vpException.h>
@@ -61,53 +63,211 @@ vpAprilTagFeatureDetector::vpAprilTagFeatureDetector(const vpCameraParameters &c
   if (!(tagSize >= minTagSize && tagSize <= maxTagSize))
     throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: tag size %g m is not in [%g, %g] m", tagSize,
                       minTagSize, maxTagSize);
-  m_detector.setAprilTagNbThreads(1);
+  m_options.family = family;
+  m_options.validate();
+  applyOptions();
+}
+
+vpAprilTagFeatureDetector::vpAprilTagFeatureDetector(const vpCameraParameters &cam, double tagSize,
+                                                     const vpAprilTagDetectorOptions &options)
+    : vpAprilTagFeatureDetector(cam, tagSize, options.family)
+{
+  setOptions(options);
+}
+
+void vpAprilTagFeatureDetector::applyOptions()
+{
+  m_detector.setAprilTagNbThreads(m_options.threads);
+  m_detector.setAprilTagRefineEdges(m_options.refineEdges);
+  m_currentDecimation = static_cast<float>(m_options.decimation);
+  m_detector.setAprilTagQuadDecimate(m_currentDecimation);
+}
+
+void vpAprilTagFeatureDetector::setOptions(const vpAprilTagDetectorOptions &options)
+{
+  options.validate();
+  if (options.family != m_options.family)
+    m_detector = vpDetectorAprilTag(options.family);
+  m_options = options;
+  applyOptions();
+  resetRoi();
+}
+
+void vpAprilTagFeatureDetector::setRoiHint(const vpImagePoint &centre, double radius)
+{
+  if (!std::isfinite(centre.get_u()) || !std::isfinite(centre.get_v()) || !std::isfinite(radius) || radius <= 0.0)
+    throw vpException(vpException::badValue,
+                      "vpAprilTagFeatureDetector::setRoiHint: centre (%g, %g) must be finite and radius %g finite "
+                      "and > 0",
+                      centre.get_u(), centre.get_v(), radius);
+  m_hasHint = true;
+  m_hintCentre = centre;
+  m_hintRadius = radius;
+}
+
+void vpAprilTagFeatureDetector::resetRoi()
+{
+  m_hasHint = m_hasTrack = m_hasPrevTrack = false;
+  m_trackAge = 0;
+}
+
+void vpAprilTagFeatureDetector::detectIn(const vpImage<unsigned char> &I, unsigned int u0, unsigned int v0, float dec)
+{
+  if (dec != m_currentDecimation) {
+    m_detector.setAprilTagQuadDecimate(dec);
+    m_currentDecimation = dec;
+  }
+  if (!m_detector.detect(I))
+    return;
+  // The crop is the same camera with its principal point moved by the crop origin: same pose, same pixels.
+  vpCameraParameters cam(m_cam.get_px(), m_cam.get_py(), m_cam.get_u0() - u0, m_cam.get_v0() - v0);
+  const vpImagePoint origin(v0, u0);
+  const std::vector<int> ids = m_detector.getTagsId();
+  const std::vector<std::vector<vpImagePoint>> corners = m_detector.getTagsCorners();
+  for (size_t i = 0; i < m_detector.getNbObjects(); ++i) {
+    vpAprilTagDetection d;
+    d.id = i < ids.size() ? ids[i] : -1;
+    // The apriltag library puts pixel centres at +0.5 (pixel (0, 0) covers [0, 1]^2); ViSP puts them at integers.
+    d.corners = corners[i];
+    for (vpImagePoint &c : d.corners)
+      c.set_uv(c.get_u() - 0.5, c.get_v() - 0.5);
+    // Border of I: the image border, or a ROI edge that may cut the tag.
+    bool nearBorder = false;
+    for (const vpImagePoint &c : d.corners)
+      nearBorder = nearBorder || c.get_u() < m_borderMargin || c.get_v() < m_borderMargin ||
+                   c.get_u() > I.getWidth() - 1.0 - m_borderMargin || c.get_v() > I.getHeight() - 1.0 - m_borderMargin;
+    if (nearBorder)
+      continue;
+    d.centre = diagonalIntersection(d.corners, m_detector.getCog(i) - vpImagePoint(0.5, 0.5));
+    d.poseValid = m_detector.getPose(i, m_tagSize, cam, d.cMo);
+    for (vpImagePoint &c : d.corners)
+      c += origin;
+    d.centre += origin;
+    double x = 0.0, y = 0.0;
+    vpPixelMeterConversion::convertPoint(m_cam, d.centre, x, y);
+    const double nrm = std::sqrt(x * x + y * y + 1.0);
+    d.bearing = vpColVector({x / nrm, y / nrm, 1.0 / nrm});
+    d.rangePose = d.poseValid ? d.cMo.getTranslationVector().frobeniusNorm() : std::numeric_limits<double>::quiet_NaN();
+    if (!std::isfinite(d.rangePose) || d.rangePose <= 0.0) {
+      d.poseValid = false;
+      d.rangePose = std::numeric_limits<double>::quiet_NaN();
+    }
+    try {
+      d.rangeSize = vpFeatureBuilderSphereSO3::rangeFromApparentSize(m_cam, d.centre, d.corners, m_tagSize);
+    } catch (const vpException &) {
+      d.rangeSize = std::numeric_limits<double>::quiet_NaN(); // degenerate box: not usable
+    }
+    m_detections.push_back(d);
+  }
+}
+
+bool vpAprilTagFeatureDetector::hasWanted(int id) const
+{
+  for (const vpAprilTagDetection &d : m_detections)
+    if (id < 0 || d.id == id)
+      return true;
+  return false;
+}
+
+bool vpAprilTagFeatureDetector::roiFor(unsigned int W, unsigned int H, vpRect &roi) const
+{
+  vpImagePoint c;
+  double h = 0.0;
+  if (m_hasHint) {
+    c = m_hintCentre;
+    h = m_hintRadius;
+  } else if (m_hasTrack && m_trackAge <= m_options.roiMaxAge) {
+    c = m_trackCentre;
+    if (m_options.roiPredictMotion && m_hasPrevTrack && m_trackAge == 1)
+      c += m_trackCentre - m_prevTrackCentre;
+    h = 0.5 * m_trackSide * (1.0 + m_options.roiGrowth) + m_options.roiMarginPx;
+  } else {
+    return false;
+  }
+  h = std::max(h, 0.5 * m_options.roiMinSide);
+  const double u0 = std::max(0.0, std::floor(c.get_u() - h)), v0 = std::max(0.0, std::floor(c.get_v() - h));
+  const double u1 = std::min(W - 1.0, std::ceil(c.get_u() + h)), v1 = std::min(H - 1.0, std::ceil(c.get_v() + h));
+  // Too small to hold a tag (or entirely outside the image): no ROI.
+  if (!(u1 - u0 + 1.0 >= minImageSide && v1 - v0 + 1.0 >= minImageSide))
+    return false;
+  roi = vpRect(u0, v0, u1 - u0 + 1.0, v1 - v0 + 1.0);
+  return true;
+}
+
+void vpAprilTagFeatureDetector::track(int id)
+{
+  bool found = false;
+  double umin = 0, umax = 0, vmin = 0, vmax = 0;
+  for (const vpAprilTagDetection &d : m_detections) {
+    if (id >= 0 && d.id != id)
+      continue;
+    for (const vpImagePoint &c : d.corners) {
+      if (!found) {
+        umin = umax = c.get_u();
+        vmin = vmax = c.get_v();
+        found = true;
+      }
+      umin = std::min(umin, c.get_u());
+      umax = std::max(umax, c.get_u());
+      vmin = std::min(vmin, c.get_v());
+      vmax = std::max(vmax, c.get_v());
+    }
+  }
+  if (!found) {
+    m_hasPrevTrack = false;
+    ++m_trackAge;
+    return;
+  }
+  const vpImagePoint c(0.5 * (vmin + vmax), 0.5 * (umin + umax));
+  m_hasPrevTrack = m_hasTrack && m_trackAge == 1;
+  m_prevTrackCentre = m_trackCentre;
+  m_hasTrack = true;
+  m_trackCentre = c;
+  m_trackSide = std::max(umax - umin, vmax - vmin);
+  m_trackAge = 1;
+}
+
+void vpAprilTagFeatureDetector::run(const vpImage<unsigned char> &I, int id)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  m_detections.clear();
+  m_lastRoi = vpRect();
+  m_lastMode = DETECTION_NONE;
+  if (I.getSize() > 0) {
+    checkImageSize(I.getWidth(), I.getHeight(), "vpAprilTagFeatureDetector::detect");
+    vpRect roi;
+    const bool useRoi = m_options.useRoi && roiFor(I.getWidth(), I.getHeight(), roi);
+    m_hasHint = false; // a hint serves one image
+    bool done = false;
+    if (useRoi) {
+      m_lastRoi = roi;
+      const unsigned int u0 = static_cast<unsigned int>(roi.getLeft()), v0 = static_cast<unsigned int>(roi.getTop());
+      const unsigned int w = static_cast<unsigned int>(roi.getWidth()), h = static_cast<unsigned int>(roi.getHeight());
+      if (w == I.getWidth() && h == I.getHeight()) {
+        detectIn(I, 0, 0, static_cast<float>(m_options.roiDecimation));
+      } else {
+        m_crop.resize(h, w, false);
+        for (unsigned int r = 0; r < h; ++r)
+          std::memcpy(m_crop[r], I[v0 + r] + u0, w);
+        detectIn(m_crop, u0, v0, static_cast<float>(m_options.roiDecimation));
+      }
+      done = hasWanted(id);
+      m_lastMode = done ? DETECTION_ROI : DETECTION_ROI_MISSED;
+      if (!done)
+        m_detections.clear();
+    }
+    if (!done && (!useRoi || m_options.fallbackFullFrame)) {
+      detectIn(I, 0, 0, static_cast<float>(m_options.decimation));
+      m_lastMode = useRoi ? DETECTION_ROI_FULL_FRAME : DETECTION_FULL_FRAME;
+    }
+    track(id);
+  }
+  m_lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 const std::vector<vpAprilTagDetection> &vpAprilTagFeatureDetector::detect(const vpImage<unsigned char> &I)
 {
-  const auto t0 = std::chrono::steady_clock::now();
-  m_detections.clear();
-  if (I.getSize() > 0)
-    checkImageSize(I.getWidth(), I.getHeight(), "vpAprilTagFeatureDetector::detect");
-  if (I.getSize() > 0 && m_detector.detect(I)) {
-    const std::vector<int> ids = m_detector.getTagsId();
-    const std::vector<std::vector<vpImagePoint>> corners = m_detector.getTagsCorners();
-    for (size_t i = 0; i < m_detector.getNbObjects(); ++i) {
-      vpAprilTagDetection d;
-      d.id = i < ids.size() ? ids[i] : -1;
-      // The apriltag library puts pixel centres at +0.5 (pixel (0, 0) covers [0, 1]^2); ViSP puts them at integers.
-      d.corners = corners[i];
-      for (vpImagePoint &c : d.corners)
-        c.set_uv(c.get_u() - 0.5, c.get_v() - 0.5);
-      bool nearBorder = false;
-      for (const vpImagePoint &c : d.corners)
-        nearBorder = nearBorder || c.get_u() < m_borderMargin || c.get_v() < m_borderMargin ||
-                     c.get_u() > I.getWidth() - 1.0 - m_borderMargin ||
-                     c.get_v() > I.getHeight() - 1.0 - m_borderMargin;
-      if (nearBorder)
-        continue;
-      d.centre = diagonalIntersection(d.corners, m_detector.getCog(i) - vpImagePoint(0.5, 0.5));
-      double x = 0.0, y = 0.0;
-      vpPixelMeterConversion::convertPoint(m_cam, d.centre, x, y);
-      const double nrm = std::sqrt(x * x + y * y + 1.0);
-      d.bearing = vpColVector({x / nrm, y / nrm, 1.0 / nrm});
-      d.poseValid = m_detector.getPose(i, m_tagSize, m_cam, d.cMo);
-      d.rangePose =
-          d.poseValid ? d.cMo.getTranslationVector().frobeniusNorm() : std::numeric_limits<double>::quiet_NaN();
-      if (!std::isfinite(d.rangePose) || d.rangePose <= 0.0) {
-        d.poseValid = false;
-        d.rangePose = std::numeric_limits<double>::quiet_NaN();
-      }
-      try {
-        d.rangeSize = vpFeatureBuilderSphereSO3::rangeFromApparentSize(m_cam, d.centre, d.corners, m_tagSize);
-      } catch (const vpException &) {
-        d.rangeSize = std::numeric_limits<double>::quiet_NaN(); // degenerate box: not usable
-      }
-      m_detections.push_back(d);
-    }
-  }
-  m_lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  run(I, -1);
   return m_detections;
 }
 
@@ -120,7 +280,8 @@ void vpAprilTagFeatureDetector::setBorderMargin(double px)
 
 bool vpAprilTagFeatureDetector::detect(const vpImage<unsigned char> &I, int id, vpAprilTagDetection &d)
 {
-  for (const vpAprilTagDetection &det : detect(I)) {
+  run(I, id);
+  for (const vpAprilTagDetection &det : m_detections) {
     if (id < 0 || det.id == id) {
       d = det;
       return true;

@@ -29,14 +29,30 @@ void vpAprilTagMeasurement::setTag(double tagSize, int id)
 {
   if (!std::isfinite(tagSize) || tagSize <= 0.0)
     throw vpException(vpException::badValue, "vpAprilTagMeasurement::setTag: tag size must be finite and > 0");
-  vpAprilTagFeatureDetector detector(m_renderer.getCameraParameters(), tagSize, vpDetectorAprilTag::TAG_36h11);
+  vpAprilTagDetectorOptions o = m_detector.getOptions();
+  o.family = vpDetectorAprilTag::TAG_36h11;
+  vpAprilTagFeatureDetector detector(m_renderer.getCameraParameters(), tagSize, o);
+  detector.setBorderMargin(m_detector.getBorderMargin());
   m_renderer.setTarget(vpDetectorAprilTag::TAG_36h11, id, tagSize, 1.5 * tagSize); // throws before any change
   m_detector = detector;
 }
 
 void vpAprilTagMeasurement::setTagSize(double tagSize)
 {
-  m_detector = vpAprilTagFeatureDetector(m_renderer.getCameraParameters(), tagSize, m_renderer.getFamily()); // throws
+  vpAprilTagDetectorOptions o = m_detector.getOptions();
+  o.family = m_renderer.getFamily();
+  vpAprilTagFeatureDetector detector(m_renderer.getCameraParameters(), tagSize, o); // throws
+  detector.setBorderMargin(m_detector.getBorderMargin());
+  m_detector = detector;
+}
+
+void vpAprilTagMeasurement::setDetectorOptions(const vpAprilTagDetectorOptions &options)
+{
+  options.validate();
+  if (options.family != m_renderer.getFamily())
+    throw vpException(vpException::badValue,
+                      "vpAprilTagMeasurement::setDetectorOptions: the family must be the rendered tag's");
+  m_detector.setOptions(options);
 }
 
 vpHomogeneousMatrix vpAprilTagMeasurement::targetPose(const vpColVector &p_W, double yaw)
@@ -84,6 +100,7 @@ const vpAprilTagMeasurementResult &vpAprilTagMeasurement::measure(const vpHomoge
   vpAprilTagDetection d;
   const bool found = m_detector.detect(m_I, m_renderer.getTagId(), d);
   r.detectMs = m_detector.getLastDetectionTime();
+  r.roi = m_detector.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI;
   r.u = r.v = r.range = r.rangePose = r.rangeSize = nan;
   r.bearing = vpColVector(3, nan);
   if (found) {

@@ -13,11 +13,13 @@
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpImage.h>
+#include <visp3/core/vpRect.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 #include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
 #include <visp3/rendering/vpAprilTagDetection.h>
+#include <visp3/rendering/vpAprilTagDetectorOptions.h>
 
 /*!
   \class vpAprilTagFeatureDetector
@@ -29,8 +31,10 @@
   buildFeature() with vpFeatureBuilderSphereSO3. The wall time of the last detect() (quad detection, decoding and
   pose estimation for every tag) is getLastDetectionTime().
 
-  The wrapped vpDetectorAprilTag runs single-threaded (the machine is shared) with ViSP's defaults otherwise
-  (quad decimate 1, pose HOMOGRAPHY_VIRTUAL_VS); getDetector() gives access to its settings.
+  The wrapped vpDetectorAprilTag is configured by vpAprilTagDetectorOptions (defaults: family 36h11, one thread,
+  quad decimate 1, edge refinement, no ROI; pose HOMOGRAPHY_VIRTUAL_VS). With \c useRoi, detect() first searches a
+  region of interest around the expected tag (setRoiHint(), else the last detection, see vpAprilTagDetectorOptions)
+  and falls back to the full frame when the ROI misses; getLastDetectionMode() and getLastRoi() tell what was done.
 
   \code
   vpCameraParameters cam(376, 376, 376, 240);
@@ -80,16 +84,53 @@ public:
   */
   vpAprilTagFeatureDetector(const vpCameraParameters &cam, double tagSize,
                             vpDetectorAprilTag::vpAprilTagFamily family = vpDetectorAprilTag::TAG_36h11);
+  /*!
+    As above with every setting from \e options (its family included).
+    \exception vpException::badValue on bad intrinsics, tag size or options (vpAprilTagDetectorOptions::validate()).
+  */
+  vpAprilTagFeatureDetector(const vpCameraParameters &cam, double tagSize, const vpAprilTagDetectorOptions &options);
+
+  //! How the last detect() found its result.
+  enum vpDetectionMode
+  {
+    DETECTION_NONE,           //!< no detect() yet, or an empty image
+    DETECTION_FULL_FRAME,     //!< full frame only (no ROI: useRoi off or nothing to seed it)
+    DETECTION_ROI,            //!< the ROI gave the wanted tag
+    DETECTION_ROI_FULL_FRAME, //!< the ROI missed, the full frame was detected
+    DETECTION_ROI_MISSED      //!< the ROI missed and fallbackFullFrame is off
+  };
+
+  /*!
+    Apply \e options (validated first: on error nothing changes). A new family recreates the wrapped detector;
+    the ROI track is forgotten.
+    \exception vpException::badValue from vpAprilTagDetectorOptions::validate().
+  */
+  void setOptions(const vpAprilTagDetectorOptions &options);
+  //! The current options.
+  const vpAprilTagDetectorOptions &getOptions() const { return m_options; }
+
+  /*!
+    Expected position of the tag in the next image (used by the next detect() only, when useRoi is on): the ROI is
+    the square of half side \e radius (pixels, already grown by the caller's uncertainty; at least roiMinSide / 2)
+    centred on \e centre (full-image pixels). It replaces the ROI seeded by the last detection.
+    \exception vpException::badValue on a non-finite centre or a radius not finite and > 0 (no hint kept).
+  */
+  void setRoiHint(const vpImagePoint &centre, double radius);
+  //! Drop a hint given by setRoiHint() and the last detections: the next detect() searches the full frame.
+  void resetRoi();
 
   /*!
     Detect every tag in \e I (an empty image has none). Detections whose pose fails keep rangePose = NaN and poseValid =
-    false; detections touching the image border are dropped (setBorderMargin()). \return the detections of this image
-    (valid until the next call). \exception vpException::badValue if the image is larger than checkImageSize() accepts.
+    false; detections touching the image border are dropped (setBorderMargin()). With useRoi, the ROI is accepted
+    when it holds at least one tag (the ROI follows all the tags of the last detection). \return the detections of
+    this image (valid until the next call). \exception vpException::badValue if the image is larger than
+    checkImageSize() accepts.
   */
   const std::vector<vpAprilTagDetection> &detect(const vpImage<unsigned char> &I);
 
   /*!
     Detect the tags in \e I and return the one with \e id (any tag when id < 0, the first in detector order).
+    With useRoi, the ROI follows that tag and is accepted only when it holds it.
     \return true if found; \e d is unchanged otherwise.
   */
   bool detect(const vpImage<unsigned char> &I, int id, vpAprilTagDetection &d);
@@ -112,11 +153,16 @@ public:
   //! Border margin (pixels), see setBorderMargin().
   double getBorderMargin() const { return m_borderMargin; }
 
+  //! How the last detect() found its result (vpDetectionMode).
+  vpDetectionMode getLastDetectionMode() const { return m_lastMode; }
+  //! ROI of the last detect() in full-image pixels (empty when no ROI was searched).
+  const vpRect &getLastRoi() const { return m_lastRoi; }
+
   //! Wall time of the last detect() call (ms).
   double getLastDetectionTime() const { return m_lastMs; }
   //! Detections of the last detect() call.
   const std::vector<vpAprilTagDetection> &getDetections() const { return m_detections; }
-  //! The wrapped ViSP detector (settings, display of the tags).
+  //! The wrapped ViSP detector (display of the tags; prefer setOptions() for its settings, which it overrides).
   vpDetectorAprilTag &getDetector() { return m_detector; }
   //! Camera intrinsics.
   const vpCameraParameters &getCameraParameters() const { return m_cam; }
@@ -124,12 +170,34 @@ public:
   double getTagSize() const { return m_tagSize; }
 
 private:
+  void applyOptions();
+  // Detect in I (origin (u0, v0) of I in the full image, full size W x H) at decimation dec; appends the accepted
+  // detections, in full-image pixels, to m_detections.
+  void detectIn(const vpImage<unsigned char> &I, unsigned int u0, unsigned int v0, float dec);
+  bool hasWanted(int id) const;
+  bool roiFor(unsigned int W, unsigned int H, vpRect &roi) const;
+  void track(int id);
+  void run(const vpImage<unsigned char> &I, int id);
+
   vpCameraParameters m_cam;
   double m_tagSize;
+  vpAprilTagDetectorOptions m_options;
   vpDetectorAprilTag m_detector;
   std::vector<vpAprilTagDetection> m_detections;
   double m_lastMs = 0.0;
   double m_borderMargin = 2.0;
+  // ROI state: the hint of the next detect(), the last two tracked centres and box sides, the frames since.
+  bool m_hasHint = false;
+  vpImagePoint m_hintCentre;
+  double m_hintRadius = 0.0;
+  bool m_hasTrack = false, m_hasPrevTrack = false;
+  vpImagePoint m_trackCentre, m_prevTrackCentre;
+  double m_trackSide = 0.0;
+  unsigned int m_trackAge = 0;
+  vpDetectionMode m_lastMode = DETECTION_NONE;
+  vpRect m_lastRoi;
+  vpImage<unsigned char> m_crop;
+  float m_currentDecimation = 1.0f;
 };
 
 #endif

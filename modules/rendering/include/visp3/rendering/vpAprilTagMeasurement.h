@@ -91,6 +91,18 @@ public:
     \exception vpException::badValue on a non-positive size.
   */
   void setTagSize(double tagSize);
+  /*!
+    Detector settings (vpAprilTagDetectorOptions: decimation, threads, edge refinement, family, ROI), kept by
+    setTag() and setTagSize(). The family must be the rendered one (getRenderer().getFamily()).
+    \exception vpException::badValue on invalid options or another family than the renderer's (nothing changed).
+  */
+  void setDetectorOptions(const vpAprilTagDetectorOptions &options);
+  /*!
+    Expected tag position in the next image (full-image pixels) and the ROI half side \e radius (pixels), used by
+    the next measure() when the ROI is on (vpAprilTagFeatureDetector::setRoiHint()).
+    \exception vpException::badValue on a non-finite centre or a radius not finite and > 0.
+  */
+  void setRoiHint(const vpImagePoint &centre, double radius) { m_detector.setRoiHint(centre, radius); }
   //! Range used in results and features: from the pose (default) or from the apparent size.
   void setRangeMethod(vpFeatureBuilderSphereSO3::vpRangeMethod method) { m_method = method; }
 

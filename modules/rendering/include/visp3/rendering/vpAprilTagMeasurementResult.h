@@ -33,6 +33,7 @@ public:
   double rangeSize = 0.0; //!< range from the apparent size (m)
   double detectMs = 0.0;  //!< wall time of the detection (ms)
   double renderMs = 0.0;  //!< wall time of the rendering (ms)
+  bool roi = false;       //!< the detection came from the region of interest alone (no full-frame search)
 
   double trueU = 0.0;       //!< true projection of the tag centre, pixel column (meaningless if !trueInFront)
   double trueV = 0.0;       //!< true projection of the tag centre, pixel row
