@@ -115,10 +115,13 @@ TEST(vpAprilTagFeatureDetector, RoiTrackingKeepsFullImageSubPixelResults)
   vpAprilTagDetectorOptions o;
   o.useRoi = true;
   vpAprilTagFeatureDetector roi(kCam, kTag, o);
+  // Adaptive ROI decimation: boxes over 48 px (here from about 4 m on) are searched at decimation 2, then 3.
+  o.roiDecimationSide = 24.0;
+  vpAprilTagFeatureDetector adaptive(kCam, kTag, o);
   vpImage<unsigned char> I;
   const int n = 40;
-  int inRoi = 0;
-  std::vector<double> centreErr, fullCentreErr, cornerErr, agreement;
+  int inRoi = 0, adaptiveInRoi = 0;
+  std::vector<double> centreErr, fullCentreErr, cornerErr, agreement, adaptiveErr;
   double worstRange = 0.0;
   for (int k = 0; k < n; ++k) {
     const vpHomogeneousMatrix cMo = approachPose(k, n);
@@ -136,6 +139,10 @@ TEST(vpAprilTagFeatureDetector, RoiTrackingKeepsFullImageSubPixelResults)
       EXPECT_TRUE(r.isInside(dr.centre)) << "frame " << k;
     }
     const vpImagePoint truth = project(cMo, 0.0, 0.0);
+    vpAprilTagDetection da;
+    ASSERT_TRUE(adaptive.detect(I, 0, da)) << "frame " << k;
+    adaptiveInRoi += adaptive.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI ? 1 : 0;
+    adaptiveErr.push_back(vpImagePoint::distance(da.centre, truth));
     centreErr.push_back(vpImagePoint::distance(dr.centre, truth));
     fullCentreErr.push_back(vpImagePoint::distance(df.centre, truth));
     cornerErr.push_back(cornerError(dr, cMo));
@@ -150,6 +157,10 @@ TEST(vpAprilTagFeatureDetector, RoiTrackingKeepsFullImageSubPixelResults)
               "%.3f px, worst ROI vs full-frame centre %.3f px, worst range error %.2f %%\n",
               inRoi, n, median(centreErr), median(fullCentreErr),
               *std::max_element(cornerErr.begin(), cornerErr.end()), worstAgreement, 100.0 * worstRange);
+  std::printf("[roi] adaptive decimation: %d/%d frames in the ROI, centre error median %.3f px, worst %.3f px\n",
+              adaptiveInRoi, n, median(adaptiveErr), *std::max_element(adaptiveErr.begin(), adaptiveErr.end()));
+  EXPECT_EQ(adaptiveInRoi, n - 1);
+  EXPECT_LE(median(adaptiveErr), 0.3);
   EXPECT_EQ(inRoi, n - 1);
   EXPECT_LE(median(centreErr), 0.3);
   EXPECT_LE(median(centreErr), median(fullCentreErr) + 0.05);
@@ -181,7 +192,8 @@ TEST(vpAprilTagFeatureDetector, RoiHintAndFallbackToFullFrame)
   roi.setRoiHint(truth + vpImagePoint(3.0, -4.0), 60.0);
   ASSERT_TRUE(roi.detect(I, 0, d));
   EXPECT_EQ(roi.getLastDetectionMode(), vpAprilTagFeatureDetector::DETECTION_ROI);
-  EXPECT_NEAR(roi.getLastRoi().getWidth(), 121.0, 2.0);
+  EXPECT_GE(roi.getLastRoi().getWidth(), 120.0); // 2 x 60 + 1, origin moved down to a multiple of 8
+  EXPECT_LE(roi.getLastRoi().getWidth(), 129.0);
   EXPECT_LT(vpImagePoint::distance(d.centre, truth), 0.3);
   EXPECT_LT(vpImagePoint::distance(d.centre, df.centre), 0.1);
 

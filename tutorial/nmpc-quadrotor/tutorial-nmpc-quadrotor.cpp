@@ -89,6 +89,11 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
   const vpSimulatedCamera camera = sc.makeCamera();
   auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
   tagCam->setTag(sc.getName() == "gate" ? 0.5 : 1.0); // the gate is met at ~2 m: a smaller tag stays in the image
+  // Detect in a region of interest around the previous detection (moved by its last image displacement), the full
+  // frame at decimation 1 when the ROI misses: the same detections at a fraction of the cost.
+  vpAprilTagDetectorOptions detectorOptions;
+  detectorOptions.useRoi = true;
+  tagCam->setDetectorOptions(detectorOptions);
   const vpHomogeneousMatrix bMc = camera.get_bMc();
   return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
     const vpAprilTagMeasurementResult &m = tagCam->measure(wMb * bMc, vpAprilTagMeasurement::targetPose(p_W));

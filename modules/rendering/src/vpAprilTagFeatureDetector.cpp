@@ -185,7 +185,10 @@ bool vpAprilTagFeatureDetector::roiFor(unsigned int W, unsigned int H, vpRect &r
     return false;
   }
   h = std::max(h, 0.5 * m_options.roiMinSide);
-  const double u0 = std::max(0.0, std::floor(c.get_u() - h)), v0 = std::max(0.0, std::floor(c.get_v() - h));
+  // The origin on a multiple of 8 px: the library thresholds the image by 4 x 4 tiles from its origin (8 x 8 at
+  // decimation 2), so the ROI sees the same tiles, hence the same pixels, as the full frame around the tag.
+  const double u0 = std::max(0.0, 8.0 * std::floor((c.get_u() - h) / 8.0)),
+               v0 = std::max(0.0, 8.0 * std::floor((c.get_v() - h) / 8.0));
   const double u1 = std::min(W - 1.0, std::ceil(c.get_u() + h)), v1 = std::min(H - 1.0, std::ceil(c.get_v() + h));
   // Too small to hold a tag (or entirely outside the image): no ROI.
   if (!(u1 - u0 + 1.0 >= minImageSide && v1 - v0 + 1.0 >= minImageSide))
@@ -241,15 +244,18 @@ void vpAprilTagFeatureDetector::run(const vpImage<unsigned char> &I, int id)
     bool done = false;
     if (useRoi) {
       m_lastRoi = roi;
+      double dec = m_options.roiDecimation;
+      if (m_options.roiDecimationSide > 0.0 && m_hasTrack && m_trackSide > 2.0 * m_options.roiDecimationSide)
+        dec = std::max(dec, std::min(4.0, std::floor(m_trackSide / m_options.roiDecimationSide)));
       const unsigned int u0 = static_cast<unsigned int>(roi.getLeft()), v0 = static_cast<unsigned int>(roi.getTop());
       const unsigned int w = static_cast<unsigned int>(roi.getWidth()), h = static_cast<unsigned int>(roi.getHeight());
       if (w == I.getWidth() && h == I.getHeight()) {
-        detectIn(I, 0, 0, static_cast<float>(m_options.roiDecimation));
+        detectIn(I, 0, 0, static_cast<float>(dec));
       } else {
         m_crop.resize(h, w, false);
         for (unsigned int r = 0; r < h; ++r)
           std::memcpy(m_crop[r], I[v0 + r] + u0, w);
-        detectIn(m_crop, u0, v0, static_cast<float>(m_options.roiDecimation));
+        detectIn(m_crop, u0, v0, static_cast<float>(dec));
       }
       done = hasWanted(id);
       m_lastMode = done ? DETECTION_ROI : DETECTION_ROI_MISSED;

@@ -26,7 +26,9 @@
     displacement when \c roiPredictMotion and the two previous frames were both detected, and
     \f$h = \frac{s}{2}(1 + \mathrm{roiGrowth}) + \mathrm{roiMarginPx}\f$; the last detection seeds the ROI for at
     most \c roiMaxAge frames after it.
-  - \f$h \ge \mathrm{roiMinSide}/2\f$; the square is clipped to the image;
+  - \f$h \ge \mathrm{roiMinSide}/2\f$; the square's origin is moved down to a multiple of 8 pixels (the AprilTag
+    library thresholds by 4 x 4 tiles counted from the image origin: aligned, the ROI sees the tiles of the full
+    frame and, at the same decimation, gives the full frame's detection of a tag inside it); clipped to the image;
   - the ROI is detected at \c roiDecimation; a tag with a corner closer than the border margin to the ROI's edge is
     not accepted (it may be cut by the ROI), and neither is a ROI without the wanted tag: then, with
     \c fallbackFullFrame, the full frame is detected at \c decimation.
@@ -60,6 +62,11 @@ public:
   double roiDecimation = 1.0;
   //! Fixed margin (pixels, in [0, 10000]) added to the half side of a ROI seeded by the last detection.
   double roiMarginPx = 24.0;
+  //! Adaptive ROI decimation (pixels, 0 = off, else in [16, 10000]): when the last detection's box side \f$s\f$ is
+  //! larger than twice this value, the ROI is searched at decimation \f$\max(\mathrm{roiDecimation},
+  //! \min(4, \lfloor s / \mathrm{roiDecimationSide} \rfloor))\f$, a near tag costing about as much as a far one; the
+  //! corners are then refined on the full-resolution pixels (\c refineEdges).
+  double roiDecimationSide = 0.0;
   //! Relative growth (in [0, 100]) of a ROI seeded by the last detection: the half side is (1 + roiGrowth) times
   //! half the box side, plus roiMarginPx.
   double roiGrowth = 0.5;

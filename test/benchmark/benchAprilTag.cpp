@@ -1,0 +1,149 @@
+// bench-apriltag: wall time of vpAprilTagFeatureDetector::detect() on rendered camera frames of the three scenarios
+// of doc/simulator.md (gate, moving, stationary, flown once each by the NMPC controller on the point target; every
+// control step, 20 Hz, is one frame), at 376 x 240, 752 x 480 and 1280 x 640 (intrinsics scaled from the 752 x 480
+// camera), full frame at quad decimation 1 and 2 versus the region of interest (vpAprilTagDetectorOptions::useRoi,
+// seeded by the previous frame's detection, full-frame fallback at decimation 1), at decimation 1 (roi) and with
+// the adaptive ROI decimation (roi_adaptive: roiDecimationSide = 64 px). The frames are rendered inside the
+// loop (not timed); the reported time is the median detection, counters give p99 and mean (ms), the detection rate
+// over all frames, the median error of the detected centre against the true projection of the tag centre (px), and
+// for the ROI the fraction of frames the ROI answered alone.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpQuaternionVector.h>
+#include <visp3/flight/vpQuadrotorNMPCController.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/rendering/vpAprilTagMeasurement.h>
+
+namespace {
+struct Frame
+{
+  vpHomogeneousMatrix wMc, wMo;
+};
+struct Flight
+{
+  std::string scenario;
+  double tagSize = 1.0;
+  std::vector<Frame> frames;
+};
+
+// The three scenarios, flown once (NMPC, point target) and kept: the camera and target poses of every step.
+const std::vector<Flight> &flights()
+{
+  static const std::vector<Flight> all = [] {
+    std::vector<Flight> out;
+    for (const char *name : {"gate", "moving", "stationary"}) {
+      vpQuadrotorScenario sc(name);
+      sc.validate();
+      vpQuadrotorNMPCController controller(sc);
+      const std::vector<vpFlightRecord> log = sc.run(controller);
+      const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
+      Flight f;
+      f.scenario = name;
+      f.tagSize = f.scenario == "gate" ? 0.5 : 1.0; // as tutorial-nmpc-quadrotor --target apriltag
+      for (const vpFlightRecord &r : log) {
+        const vpHomogeneousMatrix wMb(vpTranslationVector(r.p[0], r.p[1], r.p[2]),
+                                      vpQuaternionVector(r.q[0], r.q[1], r.q[2], r.q[3]));
+        f.frames.push_back(
+            {wMb * bMc, vpAprilTagMeasurement::targetPose(vpColVector({r.target[0], r.target[1], r.target[2]}))});
+      }
+      out.push_back(f);
+    }
+    return out;
+  }();
+  return all;
+}
+
+double quantile(std::vector<double> v, double q)
+{
+  if (v.empty())
+    return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  return v[i];
+}
+
+enum Mode
+{
+  FULL_DEC1,
+  FULL_DEC2,
+  ROI,
+  ROI_ADAPTIVE
+};
+
+void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int height, Mode mode)
+{
+  const double s = width / 752.0; // intrinsics scaled from the scenarios' 752 x 480, fx = 376 camera
+  const vpCameraParameters cam(376.0 * s, 376.0 * s, 0.5 * width, 0.5 * height);
+  vpAprilTagDetectorOptions o;
+  o.decimation = mode == FULL_DEC2 ? 2.0 : 1.0;
+  o.useRoi = mode == ROI || mode == ROI_ADAPTIVE;
+  if (mode == ROI_ADAPTIVE)
+    o.roiDecimationSide = 64.0; // a box over 128 px is searched at decimation 2, over 192 px at 3
+  std::vector<double> ms, err;
+  int frames = 0, detections = 0, roiOnly = 0;
+  for (auto _ : state) {
+    ms.clear();
+    err.clear();
+    frames = detections = roiOnly = 0;
+    for (const Flight &f : flights()) {
+      vpAprilTagMeasurement camera(cam, width, height);
+      camera.setTag(f.tagSize);
+      camera.setDetectorOptions(o);
+      for (const Frame &fr : f.frames) {
+        const vpAprilTagMeasurementResult &m = camera.measure(fr.wMc, fr.wMo);
+        ms.push_back(m.detectMs);
+        ++frames;
+        if (m.valid) {
+          ++detections;
+          err.push_back(std::hypot(m.u - m.trueU, m.v - m.trueV));
+        }
+        if (camera.getDetector().getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI)
+          ++roiOnly;
+      }
+    }
+    state.SetIterationTime(1e-3 * quantile(ms, 0.5));
+  }
+  state.counters["median_ms"] = quantile(ms, 0.5);
+  state.counters["p99_ms"] = quantile(ms, 0.99);
+  state.counters["mean_ms"] = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
+  state.counters["frames"] = frames;
+  state.counters["det_rate"] = static_cast<double>(detections) / frames;
+  state.counters["centre_err_px"] = quantile(err, 0.5);
+  if (o.useRoi)
+    state.counters["roi_only"] = static_cast<double>(roiOnly) / frames;
+}
+
+void registerAll()
+{
+  const unsigned int sizes[3][2] = {{376, 240}, {752, 480}, {1280, 640}};
+  for (const auto &sz : sizes) {
+    const std::string res = std::to_string(sz[0]) + "x" + std::to_string(sz[1]);
+    for (Mode m : {FULL_DEC1, FULL_DEC2, ROI, ROI_ADAPTIVE}) {
+      const char *names[] = {"full_dec1", "full_dec2", "roi", "roi_adaptive"};
+      const char *name = names[m];
+      benchmark::RegisterBenchmark(("BM_AprilTag/" + res + "/" + name).c_str(), BM_AprilTag, sz[0], sz[1], m)
+          ->Iterations(1)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  registerAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+    return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,320 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+//! \example tutorial-nmpc-apriltag-live.cpp
+//! vpServoNMPC on live images: frames from a camera (OpenCV VideoCapture: a V4L2 device index or path) or from a
+//! video file; per frame, detect the tag (region of interest around the last detection, full-frame fallback),
+//! estimate the target motion (vpTargetMotionEstimator), solve the NMPC and write the command with the per-frame
+//! timings: detection, estimation, solve and the frame -> command latency (from the moment the frame was grabbed).
+//! Without an IMU the vehicle is taken at rest (v_W = 0, level attitude): a hand-held or bench camera.
+#include "apriltag-recorded-common.h"
+
+#include <unistd.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <visp3/core/vpXmlParserCamera.h>
+#include <visp3/estimation/vpTargetMotionEstimator.h>
+#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/rendering/vpAprilTagFeatureDetector.h>
+#include <visp3/rendering/vpAprilTagTexture.h>
+
+namespace {
+void usage(const char *name)
+{
+  std::cout
+      << "Usage: " << name
+      << " (--device N|PATH | --video FILE) --out DIR [--camera-xml FILE] [--fx F] [--tag-size M] [--tag-id N]\n"
+         "       [--family NAME] [--r-star M] [--dt S] [--horizon N] [--decimation D] [--no-roi] [--max-frames N]\n"
+         "       [--display] [-h]\n"
+         "\n"
+         "Reads frames from a camera (OpenCV VideoCapture: --device 0 for /dev/video0, or a device path) or from a\n"
+         "video file (--video, any format OpenCV reads), detects the AprilTag in each frame, feeds the bearing and\n"
+         "range to vpTargetMotionEstimator and solves vpServoNMPC (desired relative position (r*, 0, 0), front\n"
+         "camera, image bound 13 % / 15 % inside the image borders), the vehicle taken at rest and level (no IMU).\n"
+         "Writes OUT/commands.csv (one row per frame: detection, command [c, wx, wy, wz], solver status, and the\n"
+         "times detect_ms, estimate_ms, solve_ms and latency_ms from the frame grab to the command) and\n"
+         "OUT/summary.json (frames, detections, detection_rate, nan_commands and the timing medians).\n"
+         "\n"
+         "  --device N|PATH   camera: a V4L2 index (0 = /dev/video0) or a device path; an absent device is an error\n"
+         "  --video FILE      video file instead of a camera\n"
+         "  --camera-xml FILE intrinsics (ViSP XML, camera \"Camera\", perspective without distortion, at the frame\n"
+         "                    size); default: fx = fy = --fx, principal point at the image centre\n"
+         "  --fx F            focal length (pixels) without --camera-xml (default: the frame width / 2)\n"
+         "  --tag-size M      black border side of the tag (m, default 0.5)\n"
+         "  --tag-id N        tag id to track (default 0)\n"
+         "  --family NAME     tag family (default 36h11)\n"
+         "  --r-star M        desired range (m, default 2)\n"
+         "  --dt S            control period (s, default: 1 / the stream's frame rate, else 0.05)\n"
+         "  --horizon N       NMPC horizon in [1, 500] (default 20)\n"
+         "  --decimation D    full-frame quad decimation in [1, 8] (default 1)\n"
+         "  --no-roi          detect the full frame every time\n"
+         "  --max-frames N    stop after N frames (default: until the stream ends)\n"
+         "  --display         show the frames, the detection and the image bound (needs an X server)\n"
+      << "\n"
+      << "Output folder: created if needed; an existing one must be empty or hold only a previous run of this\n"
+         "program, whose files are deleted first. summary.json is written last.\n";
+}
+
+struct LiveOptions
+{
+  std::string device, video, out, cameraXml, family = "36h11";
+  double fx = -1.0, tagSize = 0.5, rStar = 2.0, dt = -1.0, decimation = 1.0;
+  int tagId = 0, horizon = 20, maxFrames = -1;
+  bool roi = true, display = false;
+};
+
+bool parseLive(int argc, char **argv, LiveOptions &o)
+{
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      usage(argv[0]);
+      return false;
+    }
+    if (a == "--display") {
+      o.display = true;
+      continue;
+    }
+    if (a == "--no-roi") {
+      o.roi = false;
+      continue;
+    }
+    if (i + 1 >= argc)
+      throw vpException(vpException::badValue, "option %s needs a value (see -h)", a.c_str());
+    const std::string v = argv[++i];
+    if (a == "--device")
+      o.device = v;
+    else if (a == "--video")
+      o.video = v;
+    else if (a == "--out")
+      o.out = v;
+    else if (a == "--camera-xml")
+      o.cameraXml = v;
+    else if (a == "--family")
+      o.family = v;
+    else if (a == "--fx")
+      o.fx = vpParseNumber(a, v, 1e-3, 1e7);
+    else if (a == "--tag-size")
+      o.tagSize = vpParseNumber(a, v, vpAprilTagFeatureDetector::minTagSize, vpAprilTagFeatureDetector::maxTagSize);
+    else if (a == "--r-star")
+      o.rStar = vpParseNumber(a, v, 0.1, 1000.0);
+    else if (a == "--dt")
+      o.dt = vpParseNumber(a, v, 1e-3, 10.0);
+    else if (a == "--decimation")
+      o.decimation = vpParseNumber(a, v, 1.0, 8.0);
+    else if (a == "--tag-id")
+      o.tagId = static_cast<int>(vpParseInteger(a, v, 0, 1000000));
+    else if (a == "--horizon")
+      o.horizon = static_cast<int>(vpParseInteger(a, v, 1, 500));
+    else if (a == "--max-frames")
+      o.maxFrames = static_cast<int>(vpParseInteger(a, v, 1, 10000000));
+    else
+      throw vpException(vpException::badValue, "unknown option %s (see -h)", a.c_str());
+  }
+  if (o.device.empty() == o.video.empty())
+    throw vpException(vpException::badValue, "give exactly one of --device N|PATH and --video FILE (see -h)");
+  if (o.out.empty())
+    throw vpException(vpException::badValue, "--out DIR is required (see -h)");
+  return true;
+}
+
+// Opens the stream; a missing device or an unreadable file is a clear error.
+void openStream(const LiveOptions &o, cv::VideoCapture &cap)
+{
+  if (!o.video.empty()) {
+    if (!vpIoTools::checkFilename(o.video))
+      throw vpException(vpException::ioError, "video file \"%s\" does not exist", o.video.c_str());
+    if (!cap.open(o.video, cv::CAP_ANY) || !cap.isOpened())
+      throw vpException(vpException::ioError, "OpenCV cannot read the video file \"%s\"", o.video.c_str());
+    return;
+  }
+  const bool isIndex = o.device.find_first_not_of("0123456789") == std::string::npos && o.device.size() < 6;
+  const std::string path = isIndex ? "/dev/video" + o.device : o.device;
+  if (::access(path.c_str(), F_OK) != 0) // a character device is not a regular file: test that it exists at all
+    throw vpException(vpException::ioError, "camera device %s is not present (no such device)", path.c_str());
+  const bool opened = isIndex ? cap.open(std::stoi(o.device), cv::CAP_V4L2) : cap.open(path, cv::CAP_V4L2);
+  if (!opened || !cap.isOpened())
+    throw vpException(vpException::ioError, "cannot open camera device %s (busy, or not a V4L2 capture device)",
+                      path.c_str());
+}
+
+void toGray(const cv::Mat &frame, cv::Mat &gray, vpImage<unsigned char> &I)
+{
+  if (frame.channels() == 1)
+    gray = frame;
+  else if (frame.channels() == 3)
+    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+  else
+    cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+  if (gray.depth() != CV_8U)
+    throw vpException(vpException::badValue, "frames must have 8-bit channels");
+  I.resize(static_cast<unsigned int>(gray.rows), static_cast<unsigned int>(gray.cols), false);
+  for (int r = 0; r < gray.rows; ++r)
+    std::memcpy(I[r], gray.ptr<unsigned char>(r), static_cast<size_t>(gray.cols));
+}
+
+double msSince(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  using namespace apriltag_recorded;
+  return runReportingErrors([&]() {
+    LiveOptions o;
+    if (!parseLive(argc, argv, o))
+      return EXIT_SUCCESS;
+    const vpDetectorAprilTag::vpAprilTagFamily family = vpAprilTagTexture::familyFromString(o.family);
+
+    cv::VideoCapture cap;
+    openStream(o, cap);
+    cv::Mat frame, gray;
+    vpImage<unsigned char> I;
+    auto tGrab = std::chrono::steady_clock::now();
+    if (!cap.read(frame) || frame.empty())
+      throw vpException(vpException::ioError, "the stream gave no frame");
+    toGray(frame, gray, I);
+    const unsigned int W = I.getWidth(), H = I.getHeight();
+    vpAprilTagFeatureDetector::checkImageSize(W, H, "frame");
+
+    vpCameraParameters cam(o.fx > 0 ? o.fx : 0.5 * W, o.fx > 0 ? o.fx : 0.5 * W, 0.5 * W, 0.5 * H);
+    if (!o.cameraXml.empty()) {
+      vpXmlParserCamera xml;
+      if (!vpIoTools::checkFilename(o.cameraXml) ||
+          xml.parse(cam, o.cameraXml, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, W, H) !=
+              vpXmlParserCamera::SEQUENCE_OK)
+        throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u without distortion",
+                          o.cameraXml.c_str(), W, H);
+    }
+    vpAprilTagFeatureDetector::checkCamera(cam, "camera");
+    double dt = o.dt;
+    if (dt <= 0.0) {
+      const double fps = cap.get(cv::CAP_PROP_FPS);
+      dt = (fps >= 1.0 && fps <= 1000.0) ? 1.0 / fps : 0.05;
+    }
+
+    vpServoNMPCConfig cfg;
+    cfg.horizon = static_cast<unsigned int>(o.horizon);
+    cfg.dt = dt;
+    cfg.cam = cam;
+    cfg.boundUMin = 0.13 * W;
+    cfg.boundUMax = 0.87 * W;
+    cfg.boundVMin = 0.15 * H;
+    cfg.boundVMax = 0.85 * H;
+    cfg.desiredRelativePosition = vpColVector({o.rStar, 0.0, 0.0});
+    vpServoNMPC task(cfg); // validates cfg
+
+    vpTargetMotionEstimatorConfig ecfg;
+    ecfg.dt = dt;
+    ecfg.cam = cam;
+    ecfg.p_BC = cfg.p_BC;
+    ecfg.R_BC = cfg.R_BC;
+    vpTargetMotionEstimator estimator(ecfg);
+
+    vpAprilTagDetectorOptions dopt;
+    dopt.family = family;
+    dopt.decimation = o.decimation;
+    dopt.useRoi = o.roi;
+    vpAprilTagFeatureDetector detector(cam, o.tagSize, dopt);
+
+    const vpColVector v_W(3, 0.0); // no IMU: at rest and level
+    const vpQuaternionVector q_WB(0.0, 0.0, 0.0, 1.0);
+    vpImage<vpRGBa> C(H, W);
+    Viewer viewer;
+    viewer.open(C, o.display);
+    const vpRect bound(vpImagePoint(cfg.boundVMin, cfg.boundUMin), vpImagePoint(cfg.boundVMax, cfg.boundUMax));
+
+    vpOutputFolder folder(o.out, "tutorial-nmpc-apriltag-live", {"commands.csv", "summary.json"}, "summary.json");
+    writeOutputs(folder, [&]() {
+      std::ofstream csv(folder.partialPath("commands.csv"));
+      csv << "frame,detected,u,v,range,roi,c,w_x,w_y,w_z,status,detect_ms,estimate_ms,solve_ms,latency_ms\n";
+      int frames = 0, detections = 0, nanCommands = 0;
+      std::vector<double> detectMs, estimateMs, solveMs, latencyMs;
+      bool haveFrame = true;
+      while (haveFrame && (o.maxFrames < 0 || frames < o.maxFrames)) {
+        if (frames > 0) {
+          if (!cap.read(frame) || frame.empty())
+            break;
+          tGrab = std::chrono::steady_clock::now(); // the frame is in memory: latency starts here
+          toGray(frame, gray, I);
+          if (I.getWidth() != W || I.getHeight() != H)
+            throw vpException(vpException::badValue, "frame %d is %ux%u, the stream started at %ux%u", frames,
+                              I.getWidth(), I.getHeight(), W, H);
+        }
+        vpAprilTagDetection d;
+        const bool found = detector.detect(I, o.tagId, d) && (d.poseValid || std::isfinite(d.rangeSize));
+        const double tDetect = detector.getLastDetectionTime();
+        const double range = found ? (d.poseValid ? d.rangePose : d.rangeSize) : NAN;
+
+        auto t1 = std::chrono::steady_clock::now();
+        estimator.propagate(v_W, q_WB);
+        if (found)
+          estimator.update(d.bearing, range, 0);
+        const bool trusted = estimator.isInitialised() && estimator.isTrustworthy();
+        vpColVector c_n, p;
+        double r = 0.0;
+        if (trusted) {
+          task.setTargetPrediction(estimator.predictTargetMotion(cfg.horizon, cfg.dt));
+          p = estimator.getRelativePosition(); // world axes; the vehicle is level: camera = R_BC^T (p - p_BC)
+          const vpColVector c_p = static_cast<vpMatrix>(cfg.R_BC).t() * (p - cfg.p_BC);
+          r = c_p.frobeniusNorm();
+          if (r > 1e-6)
+            c_n = c_p / r;
+        }
+        const double tEstimate = msSince(t1);
+
+        t1 = std::chrono::steady_clock::now();
+        const vpColVector u = (trusted && r > 1e-6) ? task.computeControlLawFromBearing(c_n, r, v_W, q_WB)
+                                                    : task.computeControlLaw(v_W, q_WB);
+        const double tSolve = msSince(t1);
+        const double latency = msSince(tGrab);
+        ++frames;
+        detections += found ? 1 : 0;
+        if (u.size() != 4 || !allFinite(u))
+          ++nanCommands;
+        detectMs.push_back(tDetect);
+        estimateMs.push_back(tEstimate);
+        solveMs.push_back(tSolve);
+        latencyMs.push_back(latency);
+        const vpServoNMPCSummary sum = task.getLastSolveSummary();
+        csv << frames - 1 << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
+            << num(found ? d.centre.get_v() : NAN) << "," << num(range) << ","
+            << (detector.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI ? 1 : 0);
+        for (unsigned int i = 0; i < 4; ++i)
+          csv << "," << num(i < u.size() ? u[i] : NAN);
+        csv << "," << static_cast<int>(sum.status) << "," << num(tDetect) << "," << num(tEstimate) << ","
+            << num(tSolve) << "," << num(latency) << "\n";
+        if (o.display) {
+          annotate(I, C, bound, found, d, NAN, NAN, {});
+          viewer.show(C);
+        }
+      }
+      csv.close();
+      if (!csv)
+        throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
+      folder.commit("commands.csv");
+      const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
+      std::ostringstream js;
+      js << "{\n  \"program\": \"tutorial-nmpc-apriltag-live\",\n  \"complete\": true,\n  \"frames\": " << frames
+         << ",\n  \"width\": " << W << ",\n  \"height\": " << H << ",\n  \"detections\": " << detections
+         << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
+         << ",\n  \"detect_ms_median\": " << num(median(detectMs)) << ",\n  \"estimate_ms_median\": "
+         << num(median(estimateMs)) << ",\n  \"solve_ms_median\": " << num(median(solveMs))
+         << ",\n  \"latency_ms_median\": " << num(median(latencyMs)) << "\n}\n";
+      folder.writeFile("summary.json", js.str());
+      std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
+                << nanCommands << ", medians: detect " << median(detectMs) << " ms, estimate " << median(estimateMs)
+                << " ms, solve " << median(solveMs) << " ms, frame->command " << median(latencyMs) << " ms"
+                << std::endl;
+      if (frames == 0)
+        throw vpException(vpException::ioError, "no frame processed");
+    });
+    return EXIT_SUCCESS;
+  });
+}
