@@ -3,7 +3,7 @@
 // control step, 20 Hz, is one frame), at 376 x 240, 752 x 480 and 1280 x 640 (intrinsics scaled from the 752 x 480
 // camera), full frame at quad decimation 1 and 2 versus the region of interest (vpAprilTagDetectorOptions::useRoi,
 // seeded by the previous frame's detection, full-frame fallback at decimation 1), at decimation 1 (roi) and with
-// the adaptive ROI decimation (roi_adaptive: roiDecimationSide = 64 px). The frames are rendered inside the
+// the adaptive ROI decimation (roi_adaptive: adaptiveDecimationSide = 64 px). The frames are rendered inside the
 // loop (not timed); the reported time is the median detection, counters give p99 and mean (ms), the detection rate
 // over all frames, the median error of the detected centre against the true projection of the tag centre (px), and
 // for the ROI the fraction of frames the ROI answered alone.
@@ -85,7 +85,7 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   o.decimation = mode == FULL_DEC2 ? 2.0 : 1.0;
   o.useRoi = mode == ROI || mode == ROI_ADAPTIVE;
   if (mode == ROI_ADAPTIVE)
-    o.roiDecimationSide = 64.0; // a box over 128 px is searched at decimation 2, over 192 px at 3
+    o.adaptiveDecimationSide = 64.0; // a box over 128 px is searched at decimation 2, over 192 px at 3
   std::vector<double> ms, err;
   int frames = 0, detections = 0, roiOnly = 0;
   for (auto _ : state) {

@@ -116,7 +116,7 @@ TEST(vpAprilTagFeatureDetector, RoiTrackingKeepsFullImageSubPixelResults)
   o.useRoi = true;
   vpAprilTagFeatureDetector roi(kCam, kTag, o);
   // Adaptive ROI decimation: boxes over 48 px (here from about 4 m on) are searched at decimation 2, then 3.
-  o.roiDecimationSide = 24.0;
+  o.adaptiveDecimationSide = 24.0;
   vpAprilTagFeatureDetector adaptive(kCam, kTag, o);
   vpImage<unsigned char> I;
   const int n = 40;

@@ -42,8 +42,8 @@ void vpAprilTagDetectorOptions::validate() const
   checkRange(roiDecimation, 1.0, 8.0, "roiDecimation");
   checkRange(roiMarginPx, 0.0, 1e4, "roiMarginPx");
   checkRange(roiGrowth, 0.0, 100.0, "roiGrowth");
-  if (roiDecimationSide != 0.0)
-    checkRange(roiDecimationSide, 16.0, 1e4, "roiDecimationSide");
+  if (adaptiveDecimationSide != 0.0)
+    checkRange(adaptiveDecimationSide, 16.0, 1e4, "adaptiveDecimationSide");
   checkRange(roiMinSide, 8.0, 32767.0, "roiMinSide");
   if (roiMaxAge < 1 || roiMaxAge > 1000)
     throw vpException(vpException::badValue, "vpAprilTagDetectorOptions: roiMaxAge = %u is not in [1, 1000]",

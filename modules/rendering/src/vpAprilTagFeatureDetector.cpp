@@ -230,6 +230,14 @@ void vpAprilTagFeatureDetector::track(int id)
   m_trackAge = 1;
 }
 
+double vpAprilTagFeatureDetector::adaptiveDecimation(double base) const
+{
+  if (m_options.adaptiveDecimationSide > 0.0 && m_hasTrack && m_trackAge <= 20 &&
+      m_trackSide > 2.0 * m_options.adaptiveDecimationSide)
+    return std::max(base, std::min(4.0, std::floor(m_trackSide / m_options.adaptiveDecimationSide)));
+  return base;
+}
+
 void vpAprilTagFeatureDetector::run(const vpImage<unsigned char> &I, int id)
 {
   const auto t0 = std::chrono::steady_clock::now();
@@ -244,9 +252,7 @@ void vpAprilTagFeatureDetector::run(const vpImage<unsigned char> &I, int id)
     bool done = false;
     if (useRoi) {
       m_lastRoi = roi;
-      double dec = m_options.roiDecimation;
-      if (m_options.roiDecimationSide > 0.0 && m_hasTrack && m_trackSide > 2.0 * m_options.roiDecimationSide)
-        dec = std::max(dec, std::min(4.0, std::floor(m_trackSide / m_options.roiDecimationSide)));
+      const double dec = adaptiveDecimation(m_options.roiDecimation);
       const unsigned int u0 = static_cast<unsigned int>(roi.getLeft()), v0 = static_cast<unsigned int>(roi.getTop());
       const unsigned int w = static_cast<unsigned int>(roi.getWidth()), h = static_cast<unsigned int>(roi.getHeight());
       if (w == I.getWidth() && h == I.getHeight()) {
@@ -263,7 +269,7 @@ void vpAprilTagFeatureDetector::run(const vpImage<unsigned char> &I, int id)
         m_detections.clear();
     }
     if (!done && (!useRoi || m_options.fallbackFullFrame)) {
-      detectIn(I, 0, 0, static_cast<float>(m_options.decimation));
+      detectIn(I, 0, 0, static_cast<float>(adaptiveDecimation(m_options.decimation)));
       m_lastMode = useRoi ? DETECTION_ROI_FULL_FRAME : DETECTION_FULL_FRAME;
     }
     track(id);

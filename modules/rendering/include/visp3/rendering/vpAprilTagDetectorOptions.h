@@ -62,11 +62,12 @@ public:
   double roiDecimation = 1.0;
   //! Fixed margin (pixels, in [0, 10000]) added to the half side of a ROI seeded by the last detection.
   double roiMarginPx = 24.0;
-  //! Adaptive ROI decimation (pixels, 0 = off, else in [16, 10000]): when the last detection's box side \f$s\f$ is
-  //! larger than twice this value, the ROI is searched at decimation \f$\max(\mathrm{roiDecimation},
-  //! \min(4, \lfloor s / \mathrm{roiDecimationSide} \rfloor))\f$, a near tag costing about as much as a far one; the
-  //! corners are then refined on the full-resolution pixels (\c refineEdges).
-  double roiDecimationSide = 0.0;
+  //! Adaptive decimation (pixels; 0 = off, else in [16, 10000]): while the last detection (at most 20 frames old)
+  //! has a box side \f$s\f$ larger than twice this value, the ROI and the full-frame fallback are searched at
+  //! decimation \f$\max(d, \min(4, \lfloor s / \mathrm{adaptiveDecimationSide} \rfloor))\f$, \f$d\f$ being
+  //! roiDecimation or decimation: a near tag then costs about what a far one does, and a frame that lost a near tag
+  //! is searched at that decimation too. Corners are refined on the full-resolution pixels (\c refineEdges).
+  double adaptiveDecimationSide = 0.0;
   //! Relative growth (in [0, 100]) of a ROI seeded by the last detection: the half side is (1 + roiGrowth) times
   //! half the box side, plus roiMarginPx.
   double roiGrowth = 0.5;

@@ -175,6 +175,7 @@ private:
   // detections, in full-image pixels, to m_detections.
   void detectIn(const vpImage<unsigned char> &I, unsigned int u0, unsigned int v0, float dec);
   bool hasWanted(int id) const;
+  double adaptiveDecimation(double base) const;
   bool roiFor(unsigned int W, unsigned int H, vpRect &roi) const;
   void track(int id);
   void run(const vpImage<unsigned char> &I, int id);
