@@ -3,23 +3,28 @@
 // control step, 20 Hz, is one frame), at 376 x 240, 752 x 480 and 1280 x 640 (intrinsics scaled from the 752 x 480
 // camera), full frame at quad decimation 1 and 2 versus the region of interest (vpAprilTagDetectorOptions::useRoi,
 // seeded by the previous frame's detection, full-frame fallback at decimation 1), at decimation 1 (roi) and with
-// the adaptive ROI decimation (roi_adaptive: adaptiveDecimationSide = 64 px). The frames are rendered inside the
-// loop (not timed); the reported time is the median detection, counters give p99 and mean (ms), the detection rate
-// over all frames, the median error of the detected centre against the true projection of the tag centre (px), and
-// for the ROI the fraction of frames the ROI answered alone.
+// the adaptive decimation (roi_adaptive: adaptiveDecimationSide = 48 px). The frames are rendered inside the
+// loop (not timed); the reported time is the median detection (wall), counters give p99 and mean (ms), the same
+// median and p99 in thread CPU time (cpu_*, which the other processes of a shared machine do not inflate), the
+// detection rate over all frames, the median error of the detected centre against the true projection of the tag centre
+// (px), and for the ROI the fraction of frames the ROI answered alone.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <numeric>
 #include <string>
 #include <vector>
 
+#include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/rendering/vpAprilTagFeatureDetector.h>
 #include <visp3/rendering/vpAprilTagMeasurement.h>
+#include <visp3/rendering/vpAprilTagRenderer.h>
 
 namespace {
 struct Frame
@@ -77,6 +82,13 @@ enum Mode
   ROI_ADAPTIVE
 };
 
+double threadCpuMs()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int height, Mode mode)
 {
   const double s = width / 752.0; // intrinsics scaled from the scenarios' 752 x 480, fx = 376 camera
@@ -85,26 +97,37 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   o.decimation = mode == FULL_DEC2 ? 2.0 : 1.0;
   o.useRoi = mode == ROI || mode == ROI_ADAPTIVE;
   if (mode == ROI_ADAPTIVE)
-    o.adaptiveDecimationSide = 64.0; // a box over 128 px is searched at decimation 2, over 192 px at 3
-  std::vector<double> ms, err;
+    o.adaptiveDecimationSide = 48.0; // a box over 96 px is searched at decimation 2, over 144 px at 3
+  std::vector<double> ms, cpu, err;
   int frames = 0, detections = 0, roiOnly = 0;
+  vpImage<unsigned char> I;
   for (auto _ : state) {
     ms.clear();
+    cpu.clear();
     err.clear();
     frames = detections = roiOnly = 0;
     for (const Flight &f : flights()) {
-      vpAprilTagMeasurement camera(cam, width, height);
-      camera.setTag(f.tagSize);
-      camera.setDetectorOptions(o);
+      vpAprilTagRenderer renderer(cam, width, height);
+      renderer.setTarget(vpDetectorAprilTag::TAG_36h11, 0, f.tagSize, 1.5 * f.tagSize);
+      renderer.setBackground("", 30.0, 3.0); // as vpAprilTagMeasurement
+      vpAprilTagFeatureDetector detector(cam, f.tagSize, o);
       for (const Frame &fr : f.frames) {
-        const vpAprilTagMeasurementResult &m = camera.measure(fr.wMc, fr.wMo);
-        ms.push_back(m.detectMs);
+        const vpHomogeneousMatrix cMo = fr.wMc.inverse() * fr.wMo;
+        renderer.render(cMo, I);
+        vpAprilTagDetection d;
+        const double c0 = threadCpuMs();
+        const bool found = detector.detect(I, 0, d) && (d.poseValid || std::isfinite(d.rangeSize));
+        cpu.push_back(threadCpuMs() - c0);
+        ms.push_back(detector.getLastDetectionTime());
         ++frames;
-        if (m.valid) {
+        if (found) {
           ++detections;
-          err.push_back(std::hypot(m.u - m.trueU, m.v - m.trueV));
+          const vpTranslationVector t = cMo.getTranslationVector();
+          double u = 0.0, v = 0.0;
+          vpMeterPixelConversion::convertPoint(cam, t[0] / t[2], t[1] / t[2], u, v);
+          err.push_back(std::hypot(d.centre.get_u() - u, d.centre.get_v() - v));
         }
-        if (camera.getDetector().getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI)
+        if (detector.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI)
           ++roiOnly;
       }
     }
@@ -113,6 +136,8 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   state.counters["median_ms"] = quantile(ms, 0.5);
   state.counters["p99_ms"] = quantile(ms, 0.99);
   state.counters["mean_ms"] = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
+  state.counters["cpu_median_ms"] = quantile(cpu, 0.5);
+  state.counters["cpu_p99_ms"] = quantile(cpu, 0.99);
   state.counters["frames"] = frames;
   state.counters["det_rate"] = static_cast<double>(detections) / frames;
   state.counters["centre_err_px"] = quantile(err, 0.5);

@@ -110,9 +110,9 @@ TEST(tutorialNmpcAprilTagLive, VideoFileMatchesThePngTutorial)
   std::printf("[live] %d/%d frames with the same detection outcome, %d detected by both (%d in the ROI); centre "
               "difference median %.3f px, max %.3f px (MJPG compression)\n",
               same, kFrames, bothDetected, roi, du[du.size() / 2], du.back());
-  EXPECT_GE(same, kFrames - 1);       // measured: 40/40
-  EXPECT_GE(bothDetected, 28);        // the PNG tutorial detects 31 of these 40 frames
-  EXPECT_LE(du[du.size() / 2], 0.5);  // MJPG at OpenCV's default quality
+  EXPECT_GE(same, kFrames - 1);      // measured: 40/40
+  EXPECT_GE(bothDetected, 28);       // the PNG tutorial detects 31 of these 40 frames
+  EXPECT_LE(du[du.size() / 2], 0.5); // MJPG at OpenCV's default quality
   EXPECT_LE(du.back(), 2.0);
 }
 

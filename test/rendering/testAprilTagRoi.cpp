@@ -129,8 +129,8 @@ TEST(vpAprilTagFeatureDetector, RoiTrackingKeepsFullImageSubPixelResults)
     vpAprilTagDetection df, dr;
     ASSERT_TRUE(full.detect(I, 0, df)) << "frame " << k;
     ASSERT_TRUE(roi.detect(I, 0, dr)) << "frame " << k;
-    EXPECT_EQ(roi.getLastDetectionMode(), k == 0 ? vpAprilTagFeatureDetector::DETECTION_FULL_FRAME
-                                                 : vpAprilTagFeatureDetector::DETECTION_ROI)
+    EXPECT_EQ(roi.getLastDetectionMode(),
+              k == 0 ? vpAprilTagFeatureDetector::DETECTION_FULL_FRAME : vpAprilTagFeatureDetector::DETECTION_ROI)
         << "frame " << k;
     if (roi.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI) {
       ++inRoi;
@@ -155,8 +155,8 @@ TEST(vpAprilTagFeatureDetector, RoiTrackingKeepsFullImageSubPixelResults)
   const double worstAgreement = *std::max_element(agreement.begin(), agreement.end());
   std::printf("[roi] %d/%d frames in the ROI; centre error median %.3f px (full frame %.3f), worst corner error "
               "%.3f px, worst ROI vs full-frame centre %.3f px, worst range error %.2f %%\n",
-              inRoi, n, median(centreErr), median(fullCentreErr),
-              *std::max_element(cornerErr.begin(), cornerErr.end()), worstAgreement, 100.0 * worstRange);
+              inRoi, n, median(centreErr), median(fullCentreErr), *std::max_element(cornerErr.begin(), cornerErr.end()),
+              worstAgreement, 100.0 * worstRange);
   std::printf("[roi] adaptive decimation: %d/%d frames in the ROI, centre error median %.3f px, worst %.3f px\n",
               adaptiveInRoi, n, median(adaptiveErr), *std::max_element(adaptiveErr.begin(), adaptiveErr.end()));
   EXPECT_EQ(adaptiveInRoi, n - 1);

@@ -40,7 +40,7 @@ void usage(const char *name)
          "OUT/summary.json (frames, detections, detection_rate, nan_commands and the timing medians).\n"
          "\n"
          "  --device N|PATH   camera: a V4L2 index (0 = /dev/video0) or a device path; an absent device is an error\n"
-         "  --video FILE      video file instead of a camera\n"
+         "  --video FILE      video file instead of a camera (or an image sequence pattern, e.g. DIR/%06d.png)\n"
          "  --camera-xml FILE intrinsics (ViSP XML, camera \"Camera\", perspective without distortion, at the frame\n"
          "                    size); default: fx = fy = --fx, principal point at the image centre\n"
          "  --fx F            focal length (pixels) without --camera-xml (default: the frame width / 2)\n"
@@ -126,7 +126,8 @@ bool parseLive(int argc, char **argv, LiveOptions &o)
 void openStream(const LiveOptions &o, cv::VideoCapture &cap)
 {
   if (!o.video.empty()) {
-    if (!vpIoTools::checkFilename(o.video))
+    // An image sequence (OpenCV's printf-style pattern, e.g. DIR/%06d.png) is no single file.
+    if (o.video.find('%') == std::string::npos && !vpIoTools::checkFilename(o.video))
       throw vpException(vpException::ioError, "video file \"%s\" does not exist", o.video.c_str());
     if (!cap.open(o.video, cv::CAP_ANY) || !cap.isOpened())
       throw vpException(vpException::ioError, "OpenCV cannot read the video file \"%s\"", o.video.c_str());
@@ -288,8 +289,8 @@ int main(int argc, char **argv)
             << (detector.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI ? 1 : 0);
         for (unsigned int i = 0; i < 4; ++i)
           csv << "," << num(i < u.size() ? u[i] : NAN);
-        csv << "," << static_cast<int>(sum.status) << "," << num(tDetect) << "," << num(tEstimate) << ","
-            << num(tSolve) << "," << num(latency) << "\n";
+        csv << "," << static_cast<int>(sum.status) << "," << num(tDetect) << "," << num(tEstimate) << "," << num(tSolve)
+            << "," << num(latency) << "\n";
         if (o.display) {
           annotate(I, C, bound, found, d, NAN, NAN, {});
           viewer.show(C);
@@ -304,8 +305,9 @@ int main(int argc, char **argv)
       js << "{\n  \"program\": \"tutorial-nmpc-apriltag-live\",\n  \"complete\": true,\n  \"frames\": " << frames
          << ",\n  \"width\": " << W << ",\n  \"height\": " << H << ",\n  \"detections\": " << detections
          << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
-         << ",\n  \"detect_ms_median\": " << num(median(detectMs)) << ",\n  \"estimate_ms_median\": "
-         << num(median(estimateMs)) << ",\n  \"solve_ms_median\": " << num(median(solveMs))
+         << ",\n  \"detect_ms_median\": " << num(median(detectMs))
+         << ",\n  \"estimate_ms_median\": " << num(median(estimateMs))
+         << ",\n  \"solve_ms_median\": " << num(median(solveMs))
          << ",\n  \"latency_ms_median\": " << num(median(latencyMs)) << "\n}\n";
       folder.writeFile("summary.json", js.str());
       std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
