@@ -1,5 +1,5 @@
 // Camera measurement model: projection geometry against ViSP's own projection and the frame conventions of
-// the main page's conventions (doc/mainpage.md), noise statistics, dropouts and latency; scenario start geometry.
+// the frames of doc/design.md, noise statistics, dropouts and latency; scenario start geometry.
 #include <cmath>
 #include <random>
 

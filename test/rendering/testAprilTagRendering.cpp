@@ -207,7 +207,7 @@ TEST(vpAprilTagRenderer, MissingBackgroundFallsBackToGeneratedTexture)
   EXPECT_THROW(vpAprilTagRenderer(kCam, 0, 10), vpException);
 }
 
-// The runner's use: camera pose in W from a level front-looking camera (R_WC = R_BC, the main page's conventions (doc/mainpage.md)), target
+// The runner's use: camera pose in W from a level front-looking camera (R_WC = R_BC, frames of doc/design.md), target
 // from targetPose(). Truth: the poses.
 TEST(vpAprilTagMeasurement, MeasuresScenarioTargetFromWorldPoses)
 {

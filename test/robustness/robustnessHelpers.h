@@ -18,7 +18,7 @@ namespace robust
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-// Front-looking camera, the main page's conventions (doc/mainpage.md): columns are C's axes in B.
+// Front-looking camera of doc/design.md: columns are C's axes in B.
 inline vpRotationMatrix R_BC()
 {
   vpRotationMatrix R;

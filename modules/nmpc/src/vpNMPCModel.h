@@ -29,7 +29,7 @@ Mat3 rightJacobianInvSO3(const Vec3 &phi);
   Model state at one stage. The feature (bearing n and range r in the camera) is carried through the quantity the
   objective uses anyway, rho_W = R_WB (R_BC n r + p_BC), the target position relative to the body origin in
   world-aligned axes (the paper's attitude-compensated relative position). Given the attitude, (n, r) <-> rho_W is a
-  bijection, and doc/sphere_so3.md's feature/range kinematics with the camera twist of section 4 are exactly
+  bijection, and doc/sphere_so3.md's feature/range kinematics with the camera twist of doc/design.md are exactly
   rho_dot = v_T - v_W, which integrates without discretisation error; n, r are recovered by featureOf().
 */
 struct State

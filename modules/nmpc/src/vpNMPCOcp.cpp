@@ -45,7 +45,7 @@ inline double centredHinge(double g, double a, double &dg)
   return c1Hinge(g + a, 2 * a, dg);
 }
 
-// Penalty of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, doc/nmpc.md),
+// Penalty of a pair of one-sided bounds lo*nz <= a <= hi*nz (division-free image bound, doc/design.md),
 // with its gradient w.r.t. (a, nz).
 inline double pairHinge(double a, double nz, double lo, double hi, double eps, double &da, double &dnz)
 {

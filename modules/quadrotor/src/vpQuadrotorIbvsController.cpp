@@ -21,7 +21,7 @@ Mat3 toEigen(const vpRotationMatrix &R)
   return M;
 }
 
-Mat3 frontCamera() // R_BC^0 of the main page's conventions (doc/mainpage.md)
+Mat3 frontCamera() // R_BC^0, the untilted front camera (doc/design.md, frames)
 {
   Mat3 R;
   R << 0, 0, 1, -1, 0, 0, 0, -1, 0;

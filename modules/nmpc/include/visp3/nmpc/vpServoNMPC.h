@@ -22,7 +22,7 @@
   \brief Nonlinear model predictive visual servoing task (Qin, Yu, Liu, "model predictive spherical IBVS on SO(3)"),
   solved each control period as one Ceres nonlinear least-squares problem.
 
-  <b>Model</b> (doc/nmpc.md). State \f$ x = [v_W, q_{WB}, q, r] \f$, input \f$ u = [c, \omega_B] \f$ (mass
+  <b>Model</b> (\ref design "doc/design.md"). State \f$ x = [v_W, q_{WB}, q, r] \f$, input \f$ u = [c, \omega_B] \f$ (mass
   normalised thrust along \f$ +z_B \f$, body rates; body x forward, y left, z up):
   \f[ \dot v_W = R_{WB}(0,0,c)^T + g_W, \quad \dot q_{WB} = \tfrac12 q_{WB} \otimes (0, \omega_B), \f]
   and the spherical feature \f$ q \in SO(3) \f$ with bearing \f$ n(q) = C(q) e_z \f$ and range \f$ r \f$ follow
@@ -33,7 +33,7 @@
   \f$ \dot\rho_W = v_T - v_W \f$; the attitude uses the exact exponential \f$ R_{k+1} = R_k \mathrm{Exp}(\omega\Delta t)
   \f$ and the velocity Simpson's rule on the rotating thrust direction, with controls held over each step.
 
-  <b>Optimal control problem</b> (doc/nmpc.md): single shooting over N steps of \f$\Delta t\f$; the 4N
+  <b>Optimal control problem</b> (\ref design "doc/design.md", term by term): single shooting over N steps of \f$\Delta t\f$; the 4N
   controls are the variables with hard bounds \f$ c \in [c_{min}, c_{max}] \f$, \f$|\omega_{x,y}| \le
   \omega_{xy,max}\f$, \f$|\omega_z| \le \omega_{z,max}\f$; the objective and soft constraints are documented in
   vpServoNMPCConfig. Levenberg-Marquardt (Ceres, DENSE_NORMAL_CHOLESKY) on one cost block for the whole horizon with

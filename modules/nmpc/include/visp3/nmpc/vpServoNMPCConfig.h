@@ -12,7 +12,8 @@
 /*!
   \class vpServoNMPCConfig
   \ingroup group_nmpc
-  \brief All parameters of vpServoNMPC, with documented defaults (doc/nmpc.md and doc/simulator.md).
+  \brief All parameters of vpServoNMPC, with documented defaults (each cost term in \ref design "doc/design.md",
+  the tuning in doc/nmpc.md).
 
   Frames: world W z up, body B x forward / y left / z up, camera C (ViSP: z optical axis, x right, y down).
   Units: metres, seconds, radians, pixels; thrust is mass-normalised (m/s^2).

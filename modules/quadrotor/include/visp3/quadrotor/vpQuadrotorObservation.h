@@ -13,7 +13,7 @@
   \brief Input of a vpQuadrotorController at one control step: the (possibly noisy, delayed, missing) target
   measurement and the vehicle's measured velocity and attitude.
 
-  Frames (the main page's conventions (doc/mainpage.md)): \c bearing in the camera frame C (unit), \c v_W in W, \c q_WB maps B into W.
+  Frames (\ref design "doc/design.md"): \c bearing in the camera frame C (unit), \c v_W in W, \c q_WB maps B into W.
   When \c measurementValid is false, \c u, \c v, \c bearing and \c range hold the last delivered values and must
   not be used as fresh information.
 

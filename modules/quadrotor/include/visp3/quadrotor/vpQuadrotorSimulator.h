@@ -16,7 +16,7 @@
   \brief Rigid-body quadrotor truth model: collective thrust and body-rate commands tracked by an on-board body-rate
   PID, with actuator lags, saturations and linear drag.
 
-  The model is deliberately richer than the NMPC's prediction model (doc/nmpc.md), so that a comparison is
+  The model is deliberately richer than the NMPC's prediction model (\ref design "doc/design.md"), so that a comparison is
   honest. At each inner step \f$h = 1/f_{inner}\f$ (1 kHz by default):
   \f[
   \begin{aligned}

@@ -12,7 +12,8 @@
 /*!
   \class vpQuadrotorState
   \ingroup group_quadrotor
-  \brief Truth state of the simulated quadrotor (the main page's conventions (doc/mainpage.md) frames: W z up, B x forward, y left, z up).
+  \brief Truth state of the simulated quadrotor (frames of \ref design "doc/design.md": W z up, B x forward, y left,
+  z up).
 
   Position \f$p_W\f$, velocity \f$v_W\f$, attitude \f$q_{WB}\f$ (Hamilton, maps body vectors into W), body rates
   \f$\omega_B\f$, and the actuator states: the actual mass-normalised collective thrust (after its lag) and the

@@ -18,7 +18,7 @@
   \brief Pinhole camera on the quadrotor: extrinsics, intrinsics, image size and a measurement model of a point
   target with pixel noise, relative range noise, dropouts in bursts and latency.
 
-  Extrinsics (the main page's conventions (doc/mainpage.md)): \f$^B M_C = (R_{BC}, p_{BC})\f$ with
+  Extrinsics (frames of \ref design "doc/design.md"): \f$^B M_C = (R_{BC}, p_{BC})\f$ with
   \f$R_{BC} = R_y(-\text{tilt})\,R_{BC}^0\f$, \f$R_{BC}^0 = [[0,0,1],[-1,0,0],[0,-1,0]]\f$; a positive tilt raises the
   optical axis towards \f$+z_B\f$. The target in the camera frame is
   \f$^C p = R_{WC}^\top (p_T - p_{WC})\f$ with \f$^W M_C = {}^W M_B\,{}^B M_C\f$.
