@@ -57,7 +57,7 @@ TEST(SimulatedCamera, OpticalAxisProjectsToPrincipalPoint)
 
 TEST(SimulatedCamera, FrameConventionsOfDesign)
 {
-  // Level, yaw 0, no tilt: ahead -> centre, left (+y_B) -> u < u0, up (+z_B) -> v < v0.
+  // The frames of doc/design.md. Level, yaw 0, no tilt: ahead -> centre, left (+y_B) -> u < u0, up (+z_B) -> v < v0.
   vpSimulatedCamera cam(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0.1, 0, 0), 0.0);
   const vpHomogeneousMatrix wMb = pose(0, 0, 1, 0, 0, 0);
   const vpCameraMeasurement ahead = cam.project(wMb, vec3(10.1, 0, 1));
