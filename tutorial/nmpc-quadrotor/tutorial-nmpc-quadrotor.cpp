@@ -88,7 +88,7 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
 {
   const vpSimulatedCamera camera = sc.makeCamera();
   auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
-  tagCam->setTag(sc.getName() == "gate" ? 0.5 : 1.0); // the gate is met at ~2 m: a smaller tag stays in the image
+  tagCam->setTag(sc.get("tag_size"));
   const vpHomogeneousMatrix bMc = camera.get_bMc();
   return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
     const vpAprilTagMeasurementResult &m = tagCam->measure(wMb * bMc, vpAprilTagMeasurement::targetPose(p_W));

@@ -28,7 +28,11 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   const double rStar = sc.get("r_star");
   cfg.desiredRelativePosition = vpColVector({rStar + cfg.p_BC[0], 0.0, 0.0});
   cfg.tcMin = sc.get("tc_min");
-  cfg.distanceMin = rStar;
+  cfg.distanceMin = sc.get("r_min");
+  cfg.rateXYMax = sc.get("rate_xy_max");
+  cfg.rateZMax = sc.get("rate_z_max");
+  cfg.thrustMax = sc.get("thrust_max");
+  cfg.maxIterations = static_cast<unsigned int>(sc.get("nmpc_max_iterations"));
   const std::string c = sc.getChoice("constraint");
   cfg.constraint = c == "ttc"        ? vpServoNMPCConfig::CONSTRAINT_TTC
                    : c == "distance" ? vpServoNMPCConfig::CONSTRAINT_DISTANCE

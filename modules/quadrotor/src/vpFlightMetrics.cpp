@@ -111,9 +111,64 @@ vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log,
     else
       break;
   }
+  // Terminal stage: 3 s from the first step closer than r* + 3 m.
+  size_t first = 0;
+  while (first < log.size() && !(log[first].trueRange < rStar + 3.0))
+    ++first;
+  if (first == log.size())
+    first = 0;
+  std::vector<double> pitch;
+  for (size_t i = first; i < log.size() && log[i].t <= log[first].t + 3.0 + 1e-9; ++i)
+    pitch.push_back(log[i].rpy[1] * rad2deg);
+  for (size_t i = 1; i < pitch.size(); ++i)
+    m.terminalPitchVariationDeg += std::fabs(pitch[i] - pitch[i - 1]);
+  // Monotone runs between turning points, with a 0.5 deg hysteresis: a run ends where the pitch has moved back by
+  // more than 0.5 deg from the run's extreme.
+  const double hysteresis = 0.5;
+  std::vector<double> runs;
+  if (!pitch.empty()) {
+    double start = pitch[0], extreme = pitch[0];
+    int dir = 0;
+    for (size_t i = 1; i < pitch.size(); ++i) {
+      const double x = pitch[i];
+      if (dir == 0) {
+        if (std::fabs(x - start) > hysteresis) {
+          dir = x > start ? 1 : -1;
+          extreme = x;
+        }
+      } else if ((x - extreme) * dir > 0) {
+        extreme = x;
+      } else if ((extreme - x) * dir > hysteresis) {
+        runs.push_back(std::fabs(extreme - start));
+        start = extreme;
+        extreme = x;
+        dir = -dir;
+      }
+    }
+    if (dir != 0)
+      runs.push_back(std::fabs(extreme - start));
+  }
+  for (size_t i = 1; i < runs.size(); ++i)
+    m.terminalPitchMaxReversalDeg = std::max(m.terminalPitchMaxReversalDeg, runs[i]);
+
   m.solveMsMedian = median(solve);
   m.solveMsP99 = percentile(solve, 99.0);
   return m;
+}
+
+int vpFlightMetrics::countRoomViolations(const std::vector<vpFlightRecord> &log, const vpColVector &lo,
+                                         const vpColVector &hi)
+{
+  if (lo.size() != 3 || hi.size() != 3 || !(lo[0] < hi[0]) || !(lo[1] < hi[1]) || !(lo[2] < hi[2]))
+    throw vpException(vpException::badValue, "vpFlightMetrics: the room corners must be 3-vectors with lo < hi");
+  int n = 0;
+  for (const vpFlightRecord &r : log) {
+    bool inside = true;
+    for (unsigned int i = 0; i < 3; ++i)
+      inside = inside && r.p[i] >= lo[i] && r.p[i] <= hi[i];
+    n += inside ? 0 : 1;
+  }
+  return n;
 }
 
 std::string vpFlightMetrics::toJsonFields(const std::string &indent) const
@@ -133,7 +188,10 @@ std::string vpFlightMetrics::toJsonFields(const std::string &indent) const
   os << indent << "\"solve_ms_p99\": " << num(solveMsP99) << ",\n";
   os << indent << "\"range_error_mean_m\": " << num(rangeErrorMean) << ",\n";
   os << indent << "\"range_error_max_m\": " << num(rangeErrorMax) << ",\n";
-  os << indent << "\"image_error_rms_px\": " << num(imageErrorRms);
+  os << indent << "\"image_error_rms_px\": " << num(imageErrorRms) << ",\n";
+  os << indent << "\"terminal_pitch_variation_deg\": " << num(terminalPitchVariationDeg) << ",\n";
+  os << indent << "\"terminal_pitch_max_reversal_deg\": " << num(terminalPitchMaxReversalDeg) << ",\n";
+  os << indent << "\"room_violations\": " << roomViolations;
   return os.str();
 }
 

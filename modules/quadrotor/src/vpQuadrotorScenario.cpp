@@ -1,6 +1,7 @@
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -38,6 +39,8 @@ const NumSpec kNum[] = {{"target_x", -inf, inf, false, false},
                         {"target_speed", 0, 50, false, false},
                         {"target_amplitude", 0, inf, true, false},
                         {"target_period", 0, inf, true, false},
+                        {"target_heading_deg", -360, 360, false, false},
+                        {"target_ramp", 0, 3600, false, false},
                         {"fx", 0, inf, true, false},
                         {"fy", 0, inf, true, false},
                         {"u0", -inf, inf, false, false},
@@ -70,9 +73,21 @@ const NumSpec kNum[] = {{"target_x", -inf, inf, false, false},
                         {"ibvs_motion_comp", 0, 1, false, true},
                         {"nmpc_horizon", 1, 500, false, true},
                         {"nmpc_motion_comp", 0, 1, false, true},
+                        {"nmpc_max_iterations", 1, 1000, false, true},
                         {"est_tau", 0, 100, true, false},
                         {"est_sigma_a", 0, 100, true, false},
-                        {"est_sigma_a_quiet", 0, 100, false, false}};
+                        {"est_sigma_a_quiet", 0, 100, false, false},
+                        {"r_min", 0, inf, false, false},
+                        {"rate_xy_max", 0, 100, true, false},
+                        {"rate_z_max", 0, 100, true, false},
+                        {"thrust_max", 0, 1000, true, false},
+                        {"tag_size", 0, inf, true, false},
+                        {"room_x_min", -inf, inf, false, false},
+                        {"room_x_max", -inf, inf, false, false},
+                        {"room_y_min", -inf, inf, false, false},
+                        {"room_y_max", -inf, inf, false, false},
+                        {"room_z_min", -inf, inf, false, false},
+                        {"room_z_max", -inf, inf, false, false}};
 
 struct ChoiceSpec
 {
@@ -102,6 +117,8 @@ const ChoiceSpec *findChoice(const std::string &name)
 
 std::string fmt(double v)
 {
+  if (std::isnan(v))
+    return "null"; // an unset optional parameter (the room of a scenario without one)
   std::ostringstream os;
   os.precision(12);
   os << v;
@@ -121,7 +138,8 @@ vpColVector vec3(double a, double b, double c)
 vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name), m_num(), m_choice(), m_vehicle()
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  // Common defaults (doc/simulator.md): 752 x 480 camera, fx = fy = 376, bound 557 x 336, 20 Hz.
+  // Common defaults (doc/simulator.md): 752 x 480 camera with an 80 deg horizontal field of view (fx = fy = 448.1),
+  // bound 557 x 336, 20 Hz, body rates within 3 rad/s (roll, pitch) and 1.5 rad/s (yaw), thrust within 20 m/s^2.
   m_num = {{"target_x", 20},
            {"target_y", 0},
            {"target_z", 1},
@@ -137,8 +155,10 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"target_speed", 0},
            {"target_amplitude", 3},
            {"target_period", 4},
-           {"fx", 376},
-           {"fy", 376},
+           {"target_heading_deg", 0},
+           {"target_ramp", 1},
+           {"fx", 448.1},
+           {"fy", 448.1},
            {"u0", nan},
            {"v0", nan},
            {"image_w", 752},
@@ -169,9 +189,21 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"ibvs_motion_comp", nan},
            {"nmpc_horizon", 20},
            {"nmpc_motion_comp", 1},
+           {"nmpc_max_iterations", 5},
            {"est_tau", 1.0},
            {"est_sigma_a", 6.0},
-           {"est_sigma_a_quiet", 0.3}};
+           {"est_sigma_a_quiet", 0.3},
+           {"r_min", 1.0},
+           {"rate_xy_max", 3.0},
+           {"rate_z_max", 1.5},
+           {"thrust_max", 20.0},
+           {"tag_size", 1.0},
+           {"room_x_min", nan},
+           {"room_x_max", nan},
+           {"room_y_min", nan},
+           {"room_y_max", nan},
+           {"room_z_min", nan},
+           {"room_z_max", nan}};
   m_choice = {{"constraint", "ttc"},
               {"visibility", "actual"},
               {"nmpc_shooting", "single"},
@@ -193,8 +225,41 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
     m_num["target_speed"] = 2;
     m_num["target_amplitude"] = 1.5;
     m_num["duration"] = 20;
+    m_num["tag_size"] = 0.5; // met at ~2 m: a smaller tag stays in the image
+  } else if (name == "experiment") {
+    // An indoor test: a 5 m x 4.3 m x 3 m room, a 0.75 m target moved back and forth by hand (here a sinusoid
+    // across the line of sight, amplitude 1.5 m, peak 2 m/s: 2.7 m/s^2, what a 15 deg roll gives), the left imager of a RealSense D435i at 1280 x 640 (fx = fy = 674.6:
+    // the datasheet's 87 deg horizontal field of view over 1280 px; 640 of its 720 rows), velocity from a tracking
+    // camera (0.03 m/s noise), bearing and range from the detection (1 px, 2 %), one frame of latency.
+    m_num["room_x_min"] = 0.0;
+    m_num["room_x_max"] = 5.0;
+    m_num["room_y_min"] = -2.15;
+    m_num["room_y_max"] = 2.15;
+    m_num["room_z_min"] = 0.0;
+    m_num["room_z_max"] = 3.0;
+    m_num["target_x"] = 3.2;
+    m_num["target_z"] = 1.5;
+    m_num["target_heading_deg"] = 90;
+    m_num["start_x"] = 1.1;
+    m_num["start_z"] = 1.5;
+    m_num["r_star"] = 2;
+    m_num["target_speed"] = 2;
+    m_num["target_amplitude"] = 1.5;
+    m_num["target_ramp"] = 3; // a hand starts gently: 3 s to full amplitude
+    m_num["image_w"] = 1280;
+    m_num["image_h"] = 640;
+    m_num["fx"] = 674.6;
+    m_num["fy"] = 674.6;
+    m_num["bound_w"] = 948;
+    m_num["bound_h"] = 448;
+    m_num["pixel_noise"] = 1.0;
+    m_num["range_noise"] = 0.02;
+    m_num["latency_steps"] = 1;
+    m_num["velocity_noise"] = 0.03;
+    m_num["tag_size"] = 0.75;
+    m_num["duration"] = 20;
   } else {
-    throw vpException(vpException::badValue, "unknown scenario '%s' (expected stationary, moving or gate)",
+    throw vpException(vpException::badValue, "unknown scenario '%s' (expected stationary, moving, gate or experiment)",
                       name.c_str());
   }
 }
@@ -290,8 +355,17 @@ void vpQuadrotorScenario::validate() const
     throw vpException(vpException::badValue, "bad value for parameter 'bound_w' (larger than image_w)");
   if (get("bound_h") > get("image_h"))
     throw vpException(vpException::badValue, "bad value for parameter 'bound_h' (larger than image_h)");
-  if (m_name == "gate" && get("target_amplitude") <= 0.0)
+  if ((m_name == "gate" || m_name == "experiment") && get("target_amplitude") <= 0.0)
     throw vpException(vpException::badValue, "bad value for parameter 'target_amplitude'");
+  if (getChoice("constraint") == "distance" && !(get("r_min") < get("r_star")))
+    throw vpException(vpException::badValue,
+                      "bad value %g for parameter 'r_min' (the safety distance must be below r_star = %g)",
+                      get("r_min"), get("r_star"));
+  const char *room[3][2] = {{"room_x_min", "room_x_max"}, {"room_y_min", "room_y_max"}, {"room_z_min", "room_z_max"}};
+  for (const auto &axis : room)
+    if (std::isnan(get(axis[0])) != std::isnan(get(axis[1])) || get(axis[0]) >= get(axis[1]))
+      throw vpException(vpException::badValue, "bad values for parameters '%s' and '%s' (need both, min < max)",
+                        axis[0], axis[1]);
   // Parameters without a finite table bound: beyond 1e6 the products of the simulation (positions, pixels,
   // ranges) overflow to inf and the run would log garbage as valid measurements.
   const double maxMagnitude = 1e6;
@@ -335,9 +409,11 @@ vpSimulatedTarget vpQuadrotorScenario::makeTarget() const
 {
   const vpColVector p0 = vec3(get("target_x"), get("target_y"), get("target_z"));
   if (m_name == "moving")
-    return vpSimulatedTarget::sPath(p0, get("target_speed"), get("target_amplitude"), get("target_period"), 1.0);
-  if (m_name == "gate")
-    return vpSimulatedTarget::gate(p0, get("target_amplitude"), get("target_speed"), 1.0);
+    return vpSimulatedTarget::sPath(p0, get("target_speed"), get("target_amplitude"), get("target_period"),
+                                    get("target_ramp"));
+  if (m_name == "gate" || m_name == "experiment")
+    return vpSimulatedTarget::gate(p0, get("target_amplitude"), get("target_speed"), get("target_ramp"),
+                                   vpMath::rad(get("target_heading_deg")));
   return vpSimulatedTarget::stationary(p0);
 }
 
@@ -367,6 +443,9 @@ vpQuadrotorIbvsGains vpQuadrotorScenario::ibvsGains() const
   over("ibvs_katt", g.attitudeGain);
   over("ibvs_max_speed", g.maxSpeed);
   over("ibvs_max_tilt_deg", g.maxTilt, M_PI / 180.0);
+  g.maxRate = get("rate_xy_max");
+  g.maxYawRate = get("rate_z_max");
+  g.maxThrust = get("thrust_max");
   if (!std::isnan(m_num.at("ibvs_motion_comp")))
     g.compensateTargetMotion = m_num.at("ibvs_motion_comp") > 0.5;
   g.useTargetVelocity = get("share_target_velocity") > 0.5;
@@ -398,6 +477,8 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
   const int n = std::max(1, static_cast<int>(std::lround(get("duration") / dt)));
   const double g = m_vehicle.gravity;
 
+  const size_t latency = static_cast<size_t>(get("latency_steps"));
+  std::deque<vpCameraMeasurement> sourceDelay;
   std::vector<vpFlightRecord> log;
   log.reserve(static_cast<size_t>(n));
   vpQuadrotorObservation obs;
@@ -409,7 +490,18 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
     const vpHomogeneousMatrix wMb = x.wMb();
     const vpColVector pT = target.position(t), vT = target.velocity(t);
     const vpCameraMeasurement truth = camera.project(wMb, pT);
-    const vpCameraMeasurement meas = source ? source(wMb, pT, t) : camera.measure(wMb, pT);
+    // A measurement source (image in the loop) is delayed by latency_steps like the simulated camera's own
+    // measurements, so that the controller's latency model holds whichever source measures.
+    vpCameraMeasurement meas;
+    if (source) {
+      sourceDelay.push_back(source(wMb, pT, t));
+      if (sourceDelay.size() > latency) {
+        meas = sourceDelay.front();
+        sourceDelay.pop_front();
+      } // else: nothing has arrived yet (meas.valid is false)
+    } else {
+      meas = camera.measure(wMb, pT);
+    }
 
     obs.time = t;
     obs.measurementValid = meas.valid;
@@ -486,6 +578,11 @@ vpFlightMetrics vpQuadrotorScenario::metrics(const std::vector<vpFlightRecord> &
 {
   // The desired feature is on the optical axis: the principal point.
   const vpCameraParameters cam = cameraParameters();
-  return vpFlightMetrics::compute(log, get("r_star"), get("image_w"), get("image_h"), get("bound_w"), get("bound_h"),
-                                  cam.get_u0(), cam.get_v0());
+  vpFlightMetrics m = vpFlightMetrics::compute(log, get("r_star"), get("image_w"), get("image_h"), get("bound_w"),
+                                               get("bound_h"), cam.get_u0(), cam.get_v0());
+  if (!std::isnan(get("room_x_min")))
+    m.roomViolations = vpFlightMetrics::countRoomViolations(
+        log, vec3(get("room_x_min"), get("room_y_min"), get("room_z_min")),
+        vec3(get("room_x_max"), get("room_y_max"), get("room_z_max")));
+  return m;
 }

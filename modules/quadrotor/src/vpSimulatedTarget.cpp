@@ -32,7 +32,8 @@ void ramp(double t, double T, double &s, double &ds, double &is)
 } // namespace
 
 vpSimulatedTarget::vpSimulatedTarget()
-    : m_motion(STATIONARY), m_p0{0, 0, 0}, m_speed(0.0), m_amplitude(0.0), m_period(1.0), m_ramp(0.0)
+    : m_motion(STATIONARY), m_p0{0, 0, 0}, m_speed(0.0), m_amplitude(0.0), m_period(1.0), m_ramp(0.0),
+      m_heading{1.0, 0.0}
 {
 }
 
@@ -61,17 +62,20 @@ vpSimulatedTarget vpSimulatedTarget::sPath(const vpColVector &p0, double speed, 
   return t;
 }
 
-vpSimulatedTarget vpSimulatedTarget::gate(const vpColVector &p0, double amplitude, double peakSpeed, double rampTime)
+vpSimulatedTarget vpSimulatedTarget::gate(const vpColVector &p0, double amplitude, double peakSpeed, double rampTime,
+                                           double headingRad)
 {
   checkPoint(p0);
   if (!std::isfinite(amplitude) || amplitude <= 0.0 || !std::isfinite(peakSpeed) || peakSpeed < 0.0 ||
-      !std::isfinite(rampTime) || rampTime < 0.0)
-    throw vpException(vpException::badValue, "vpSimulatedTarget::gate: invalid amplitude, peak speed or ramp");
+      !std::isfinite(rampTime) || rampTime < 0.0 || !std::isfinite(headingRad))
+    throw vpException(vpException::badValue, "vpSimulatedTarget::gate: invalid amplitude, peak speed, ramp or heading");
   vpSimulatedTarget t = stationary(p0);
   t.m_motion = GATE;
   t.m_speed = peakSpeed;
   t.m_amplitude = amplitude;
   t.m_ramp = rampTime;
+  t.m_heading[0] = std::cos(headingRad);
+  t.m_heading[1] = std::sin(headingRad);
   return t;
 }
 
@@ -87,8 +91,9 @@ vpColVector vpSimulatedTarget::position(double t) const
     p[0] += m_speed * is;
     p[1] += m_amplitude * s * std::sin(w * t);
   } else if (m_motion == GATE) {
-    const double w = m_speed / m_amplitude;
-    p[0] += m_amplitude * s * std::sin(w * t);
+    const double w = m_speed / m_amplitude, d = m_amplitude * s * std::sin(w * t);
+    p[0] += d * m_heading[0];
+    p[1] += d * m_heading[1];
   }
   return p;
 }
@@ -103,8 +108,9 @@ vpColVector vpSimulatedTarget::velocity(double t) const
     v[0] = m_speed * s;
     v[1] = m_amplitude * (ds * std::sin(w * t) + s * w * std::cos(w * t));
   } else if (m_motion == GATE) {
-    const double w = m_speed / m_amplitude;
-    v[0] = m_amplitude * (ds * std::sin(w * t) + s * w * std::cos(w * t));
+    const double w = m_speed / m_amplitude, dd = m_amplitude * (ds * std::sin(w * t) + s * w * std::cos(w * t));
+    v[0] = dd * m_heading[0];
+    v[1] = dd * m_heading[1];
   }
   return v;
 }

@@ -97,7 +97,7 @@ public:
   double dt;            //!< control step \f$\Delta t\f$ in s (default 0.05)
 
   // Camera
-  vpCameraParameters cam; //!< intrinsics (default fx = fy = 376, u0 = 376, v0 = 240: 752x480 px, 90 deg HFOV)
+  vpCameraParameters cam; //!< intrinsics (default fx = fy = 448.1, u0 = 376, v0 = 240: 752x480 px, 80 deg HFOV)
   double boundUMin;       //!< image bound, pixels (default 97.5: a 557 px wide bound centred in 752)
   double boundUMax;       //!< default 654.5
   double boundVMin;       //!< default 72 (336 px high bound centred in 480)
@@ -130,13 +130,16 @@ public:
   vpConstraintType constraint; //!< default CONSTRAINT_TTC
   vpVisibilityType visibility; //!< default VISIBILITY_ACTUAL
   double tcMin;                //!< minimum time to collision \f$ t_{c,min} \f$, s (default 2)
-  double distanceMin;          //!< \f$ r_{min} \f$ of the distance constraint, m (default 2)
+  //! \f$ r_{min} \f$ of the distance constraint, m (default 1): a safety distance that keeps the vehicle from coming
+  //! too close, below the standoff (the default desired range is 2 m); the standoff itself is the position
+  //! objective's job, so an approach may overshoot the standoff down to \f$ r_{min} \f$.
+  double distanceMin;
 
   // Actuation limits (hard bounds of the decision variables)
   double thrustMin; //!< c_min, m/s^2 (default 2)
   double thrustMax; //!< c_max, m/s^2 (default 20)
-  double rateXYMax; //!< \f$ |\omega_x|, |\omega_y| \f$ limit, rad/s (default 6)
-  double rateZMax;  //!< \f$ |\omega_z| \f$ limit, rad/s (default 2)
+  double rateXYMax; //!< \f$ |\omega_x|, |\omega_y| \f$ limit, rad/s (default 3)
+  double rateZMax;  //!< \f$ |\omega_z| \f$ limit, rad/s (default 1.5)
 
   // Solver
   unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 5)

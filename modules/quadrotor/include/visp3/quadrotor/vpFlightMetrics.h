@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/core/vpColVector.h>
 #include <visp3/quadrotor/vpFlightRecord.h>
 
 /*!
@@ -28,7 +29,15 @@
   - tracking, over the second half of the flight (steps with \f$t_k \ge t_{end}/2\f$): range_error_mean_m and
     range_error_max_m, the mean and maximum of \f$|r_k - r^*|\f$; image_error_rms_px, the RMS distance of the true
     target pixel from the desired pixel \f$(u^*, v^*)\f$ (the image centre unless given) over the steps of that half
-    whose target is in front of the camera (null if none is; visible_fraction tells how many were not).
+    whose target is in front of the camera (null if none is; visible_fraction tells how many were not);
+  - terminal stage, the 3 s from the first step with \f$r_k < r^* + 3\f$ m (or the whole flight if it never is):
+    terminal_pitch_variation_deg, the total variation \f$\sum_k |\theta_{k+1} - \theta_k|\f$ of the pitch over it;
+    terminal_pitch_max_reversal_deg, the largest pitch swing in it that follows a change of the pitch's direction
+    (swings are the monotone runs between turning points, runs under 0.5 deg merged into their neighbours; the
+    window's first run is not a reversal): 0 for a monotone pitch, the overshoot of a return to level, the amplitude
+    of an oscillation;
+  - room_violations: steps whose vehicle position lies outside an axis-aligned room (countRoomViolations(); 0
+    when the scenario has no room).
 
   \code
   vpFlightMetrics m = vpFlightMetrics::compute(log, 2.0, 752, 480, 557, 336);
@@ -50,6 +59,12 @@ public:
                                  double boundW, double boundH, double desiredU = std::nan(""),
                                  double desiredV = std::nan(""));
 
+  /*!
+    Number of records whose vehicle position \f$p_W\f$ lies outside the box [\p lo, \p hi] (3-vectors, m).
+    \exception vpException::badValue if the corners are not 3-vectors with lo < hi on every axis.
+  */
+  static int countRoomViolations(const std::vector<vpFlightRecord> &log, const vpColVector &lo, const vpColVector &hi);
+
   //! The keys of doc/simulator.md as a JSON object body ("key": value pairs, comma separated, no braces).
   std::string toJsonFields(const std::string &indent = "  ") const;
   //! The same wrapped in braces.
@@ -70,6 +85,9 @@ public:
   double rangeErrorMean = 0.0;  //!< range_error_mean_m (second half).
   double rangeErrorMax = 0.0;   //!< range_error_max_m (second half).
   double imageErrorRms = 0.0;   //!< image_error_rms_px (second half), NaN (null in JSON) if never in front.
+  double terminalPitchVariationDeg = 0.0;   //!< terminal_pitch_variation_deg.
+  double terminalPitchMaxReversalDeg = 0.0; //!< terminal_pitch_max_reversal_deg.
+  int roomViolations = 0;                   //!< room_violations (set by the caller that knows the room).
 };
 
 #endif

@@ -29,11 +29,11 @@ public:
   bool compensateTargetMotion = true; //!< Add the estimated error drift term -J^+ de/dt (textbook moving-target IBVS).
   double motionFilterTimeConstant = 0.3; //!< Low-pass time constant of the de/dt estimate [s].
   double maxSpeed = 6.0;                 //!< Velocity reference norm limit [m/s].
-  double maxYawRate = 2.0;               //!< Yaw-rate reference limit [rad/s].
+  double maxYawRate = 1.5;               //!< Yaw-rate reference limit [rad/s].
   double velocityGain = 4.0;             //!< K_v [1/s].
   double maxTilt = 0.4363323129985824;   //!< Tilt limit of the thrust direction [rad] (25 deg).
   double attitudeGain = 8.0;             //!< K_R [1/s].
-  double maxRate = 6.0;                  //!< Roll/pitch-rate command limit [rad/s].
+  double maxRate = 3.0;                  //!< Roll/pitch-rate command limit [rad/s].
   double maxThrust = 20.0;               //!< Collective thrust command limit [m/s^2].
   double holdTimeout = 0.5;              //!< Hold the last reference this long without measurement [s].
   bool useTargetVelocity = false;        //!< Feed the target velocity forward when the observation knows it.

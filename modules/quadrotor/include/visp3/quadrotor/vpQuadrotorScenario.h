@@ -76,7 +76,7 @@ public:
   const std::string &getName() const { return m_name; }
   //! Every parameter name, numeric ones first, in a fixed order.
   static std::vector<std::string> parameterNames();
-  //! (name, value as text) of every parameter, effective values.
+  //! (name, value as text) of every parameter, effective values ("null" for an unset optional one: the room).
   std::vector<std::pair<std::string, std::string>> effectiveParameters() const;
 
   /*!
@@ -123,7 +123,8 @@ public:
 
   /*!
     Same as run(vpQuadrotorController &) with the target measured by \e source instead of the point camera's
-    noise, dropout and latency model (which is then not applied).
+    noise and dropout model (which is then not applied); the source's measurements are delayed by latency_steps
+    control steps, as the point camera's are (none before the first has arrived).
   */
   std::vector<vpFlightRecord> run(vpQuadrotorController &controller, const vpMeasurementSource &source) const;
   //! Metrics of a log of this scenario (r*, image size and bound of the scenario).

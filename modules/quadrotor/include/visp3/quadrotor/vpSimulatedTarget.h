@@ -15,8 +15,9 @@
   - stationary: \f$p_T(t) = p_0\f$;
   - S path: \f$x_T = x_0 + V \int_0^t \sigma\f$, \f$y_T = y_0 + A\,\sigma(t) \sin(2\pi t/T)\f$, \f$z_T = z_0\f$
     (defaults V = 3.6 m/s, A = 3 m, T = 4 s, \f$T_r\f$ = 1 s: peak speed about 6 m/s);
-  - gate: \f$x_T = x_0 + A\,\sigma(t) \sin(\Omega t)\f$ with \f$\Omega = V_{peak} / A\f$ (A = 1.5 m, \f$V_{peak}\f$ =
-    2 m/s).
+  - gate: \f$p_T = p_0 + A\,\sigma(t) \sin(\Omega t)\,(\cos\psi, \sin\psi, 0)\f$ with
+    \f$\Omega = V_{peak} / A\f$ (A = 1.5 m, \f$V_{peak}\f$ = 2 m/s), a back-and-forth motion along the horizontal
+    heading \f$\psi\f$ (default 0: along x, towards and away from a camera looking along x).
   The velocity is the exact time derivative of the position.
 
   \code
@@ -48,11 +49,12 @@ public:
   static vpSimulatedTarget sPath(const vpColVector &p0, double speed = 3.6, double amplitude = 3.0, double period = 4.0,
                                  double rampTime = 1.0);
   /*!
-    Oscillation along x about \p p0 with \p amplitude [m] and peak speed \p peakSpeed [m/s], ramped in over
-    \p rampTime. \exception vpException::badValue on amplitude <= 0 or invalid values.
+    Oscillation about \p p0 along the horizontal heading \p headingRad (0: along x) with \p amplitude [m] and peak
+    speed \p peakSpeed [m/s], ramped in over \p rampTime. \exception vpException::badValue on amplitude <= 0 or
+    invalid values.
   */
   static vpSimulatedTarget gate(const vpColVector &p0, double amplitude = 1.5, double peakSpeed = 2.0,
-                                double rampTime = 1.0);
+                                double rampTime = 1.0, double headingRad = 0.0);
 
   //! Position in W at time \p t [m] (3).
   vpColVector position(double t) const;
@@ -68,6 +70,7 @@ private:
   double m_amplitude;
   double m_period;
   double m_ramp;
+  double m_heading[2]; // unit horizontal direction of the gate motion
 };
 
 #endif
