@@ -23,3 +23,6 @@ vispnmpc_add_gtest(test_nmpc_target_prediction testNMPCTargetPrediction.cpp LIBS
 target_include_directories(test_nmpc_target_prediction PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 gtest_discover_tests(test_nmpc_target_prediction TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)
+# Every term of the optimal control problem against finite differences, in both transcriptions; per-term costs.
+vispnmpc_add_gtest(test_nmpc_terms testNMPCTerms.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(test_nmpc_terms PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
 using namespace vpNMPCInternal;
 
@@ -242,9 +243,23 @@ TEST(NMPCModel, HorizonJacobianMatchesFiniteDifferences)
       const double *par[1] = {U.data()};
       double *jac[1] = {J.data()};
       ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
+      // Rows of the active visibility and constraint terms.
+      TermSlot visRows, conRows;
+      for (const TermSlot &t : termSlots(s)) {
+        const std::string name = t.name ? t.name : "";
+        if (name == "visibility" || name == "virtual_visibility")
+          visRows = t;
+        if (name == "ttc" || name == "distance")
+          conRows = t;
+      }
+      ASSERT_EQ(visRows.rows, 2);
+      ASSERT_EQ(conRows.rows, 1);
       int active = 0;
-      for (int k = 0; k < s.N; ++k)
-        active += (r[kStageRows * k + 9] != 0) + (r[kStageRows * k + 10] != 0) + 2 * (r[kStageRows * k + 11] != 0);
+      for (int k = 0; k < s.N; ++k) {
+        for (int i = 0; i < visRows.rows; ++i)
+          active += r[kStageRows * k + visRows.row + i] != 0;
+        active += 2 * (r[kStageRows * k + conRows.row] != 0);
+      }
       EXPECT_GE(active, 3) << "the test must exercise the penalties";
       const double h = 1e-6;
       for (int j = 0; j < n; ++j) {

@@ -44,10 +44,8 @@ bool ShootingStageCost::Evaluate(double const *const *parameters, double *residu
   State f;
   stageStep(s, m_k - 1, xPrev, u, f, jac ? &SJ : nullptr);
 
-  Eigen::Matrix<double, kStateRows, 9> G;
-  Eigen::Matrix<double, kStateRows, 4> H;
-  stageResiduals(s, m_k, x, u, residuals, jac ? &G : nullptr, jac ? &H : nullptr);
-  inputResiduals(s, m_k, u, residuals + kStateRows);
+  StageJacobian G;
+  evaluateStage(s, m_k, x, u, residuals, jac ? &G : nullptr);
   const Vec9 e = boxminus(x, f);
   Eigen::Map<Vec9> defect(residuals + kStageRows);
   defect = s.sDefect * e;
@@ -72,14 +70,14 @@ bool ShootingStageCost::Evaluate(double const *const *parameters, double *residu
   if (Jcur) {
     Eigen::Map<Eigen::Matrix<double, kShootingRows, 9, Eigen::RowMajor>> M(Jcur);
     const Mat9 P = boxplusJacobian(dCur);
-    M.topRows<kStateRows>().noalias() = G * P;
-    M.middleRows<4>(kStateRows).setZero();
+    M.topRows<kStateRows>().noalias() = G.G * P;
+    M.middleRows<kInputRows>(kStateRows).setZero();
     M.bottomRows<kDefectRows>().noalias() = Dx * P;
   }
   if (Ju) {
     Eigen::Map<Eigen::Matrix<double, kShootingRows, 4, Eigen::RowMajor>> M(Ju);
-    M.topRows<kStateRows>() = H;
-    M.middleRows<4>(kStateRows) = inputWeights(s).asDiagonal();
+    M.topRows<kStateRows>() = G.H;
+    M.middleRows<kInputRows>(kStateRows) = G.Hu;
     M.bottomRows<kDefectRows>().noalias() = Df * SJ.B;
   }
   if (Jprev) {

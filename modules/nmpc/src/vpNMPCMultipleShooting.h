@@ -18,7 +18,8 @@ constexpr int kShootingRows = kStageRows + kDefectRows;
 /*!
   Stage k (1..N) of the multiple-shooting problem. The state x_j is parametrised as xbar_j [+] d_j around a nominal
   xbar_j that stays fixed during one Solve() (so Ceres sees plain Euclidean 9-vectors d_j); x_0 is the measurement.
-  Residuals: the 13 stage rows at x_k and the 4 input rows of u_{k-1} (exactly those of single shooting), then
+  Residuals: the kStateRows state-term rows at x_k and the kInputRows input-term rows of u_{k-1} (evaluateStage(),
+  exactly those of single shooting), then
   sqrt-weighted continuity rows  w (x_k [-] f(x_{k-1}, u_{k-1})) = w (v_k - f_v, Log(f_R^T R_k), rho_k - f_rho).
   Parameter blocks: (u_0, d_1) for k = 1, (d_{k-1}, u_{k-1}, d_k) otherwise.
 */

@@ -1,12 +1,13 @@
 /*
  * Internal (not installed): the single-shooting optimal control problem of vpServoNMPC as one Ceres cost function
  * over the whole horizon, with analytic stage-wise sensitivities, and the solver wrapper that keeps one
- * ceres::Problem alive between control steps.
+ * ceres::Problem alive between control steps. The rows of a stage are the terms of vpNMPCTerms.h.
  */
 #ifndef VP_NMPC_OCP_INTERNAL_H
 #define VP_NMPC_OCP_INTERNAL_H
 
 #include "vpNMPCModel.h"
+#include "vpNMPCTerms.h"
 
 #include <ceres/ceres.h>
 
@@ -27,12 +28,6 @@ enum class Visibility
   Actual,
   Virtual
 };
-
-//! Rows of one stage: 13 state rows then the 4 input rows of the control applied over the preceding step.
-constexpr int kStateRows = 13;
-constexpr int kStageRows = 17;
-//! Row of the tilt-limit penalty within a stage.
-constexpr int kTiltLimitRow = 12;
 
 //! Everything the cost needs; weights are already square-rooted.
 struct OcpSettings
@@ -78,16 +73,6 @@ struct OcpSettings
 //! The model step k -> k+1 (k = 0..N-1) with the target motion of that step.
 void stageStep(const OcpSettings &s, int k, const State &x, const Vec4 &u, State &xn, StepJacobian *J = nullptr);
 
-//! Stage residuals at state x (stage k >= 1), u = [c, w] applied over the step ending at x (TTC uses w).
-//! G: d res / d(error state), H: d res / d u.
-void stageResiduals(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res,
-                    Eigen::Matrix<double, kStateRows, 9> *G, Eigen::Matrix<double, kStateRows, 4> *H);
-
-//! The 4 input rows of stage k (1..N), sqrt-weighted u - u_ref with u_ref = (cHover or thrustRef[k-1], 0, 0, 0). Their Jacobian w.r.t. u
-//! is diag(inputWeights(s)).
-void inputResiduals(const OcpSettings &s, int k, const Vec4 &u, double *res);
-Vec4 inputWeights(const OcpSettings &s);
-
 //! The whole horizon as one cost block: parameters U = [u_0 .. u_{N-1}] (4N), residuals 16N.
 class HorizonCost final : public ceres::CostFunction
 {
@@ -127,6 +112,9 @@ public:
   void rollout(const State &x0, const std::vector<double> &U, std::vector<State> &states) const;
   //! Total cost 1/2 |r|^2 of U from x0 (used by tests).
   double cost(const State &x0, const std::vector<double> &U) const;
+  //! Cost 1/2 |rows|^2 of each term slot (termSlots() order) summed over the stages of the rollout of U from x0,
+  //! into cost[0 .. kTermSlots-1]; their sum is cost(x0, U). Allocation free.
+  void termCosts(const State &x0, const std::vector<double> &U, double *cost) const;
 
   //! Warm start for the next period: drop the applied first control (the last one is repeated) and, in multiple
   //! shooting, the first state of the last solution (the new last state predicted by the model).

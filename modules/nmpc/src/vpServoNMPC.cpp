@@ -4,6 +4,7 @@
 #include "vpNMPCOcp.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #if defined(__GLIBC__)
@@ -278,6 +279,22 @@ struct vpServoNMPC::Impl
     }
   }
 
+  // The cost of each active term in the current plan, by name, into the summary.
+  void reportTermCosts()
+  {
+    static_assert(kTermSlots <= static_cast<int>(vpServoNMPCSummary::MAX_TERMS), "vpServoNMPCSummary::MAX_TERMS");
+    std::array<double, kTermSlots> cost;
+    solver.termCosts(x0, solver.controls(), cost.data());
+    const std::array<TermSlot, kTermSlots> slots = termSlots(solver.settings());
+    summary.nbTerms = 0;
+    for (size_t i = 0; i < slots.size(); ++i)
+      if (slots[i].name != nullptr) {
+        summary.terms[summary.nbTerms].name = slots[i].name;
+        summary.terms[summary.nbTerms].cost = cost[i];
+        ++summary.nbTerms;
+      }
+  }
+
   // Solve from x0 with the (already shifted) warm start; falls back to the warm start on failure.
   void solveNow()
   {
@@ -309,6 +326,7 @@ struct vpServoNMPC::Impl
     clampPlan();
     planValid = true;
     updatePrediction();
+    reportTermCosts();
     // Safety net: never fly a plan (or keep flying a state) beyond the safety tilt. The plan is reset to hover so the
     // next warm start does not carry it; the command levels the vehicle.
     tiltGuard = maxPredictedTilt() > cfg.tiltSafety;

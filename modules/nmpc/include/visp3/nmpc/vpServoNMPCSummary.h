@@ -4,18 +4,39 @@
 #ifndef VP_SERVO_NMPC_SUMMARY_H
 #define VP_SERVO_NMPC_SUMMARY_H
 
+#include <visp3/core/vpException.h>
+
 #include <string>
+#include <vector>
 
 /*!
   \class vpServoNMPCSummary
   \ingroup group_nmpc
-  \brief What happened in the last vpServoNMPC::computeControlLaw() call: status and a copy of the Ceres solver
-  summary (iterations, cost, termination, times).
+  \brief What happened in the last vpServoNMPC::computeControlLaw() call: status, a copy of the Ceres solver
+  summary (iterations, cost, termination, times) and the cost of each term of the optimal control problem.
 
   \code
   vpColVector u = task.computeControlLaw(s, v_W, q_WB);
   const vpServoNMPCSummary &sum = task.getLastSolveSummary();
   if (sum.status == vpServoNMPCSummary::STATUS_FALLBACK) std::cerr << sum.message << std::endl;
+  \endcode
+
+  <b>Cost of each term.</b> After every step that solved (every status but STATUS_NONE, STATUS_OUTAGE_REPLAY and
+  STATUS_HOVER) the summary lists the terms the problem is built from, in residual-row order, each with its cost
+  \f$\tfrac12\sum_{k=1}^{N} \|w\,\psi(e(x_k, u_{k-1}))\|^2\f$ in the plan this step chose (the solution, or the
+  shifted previous plan on STATUS_FALLBACK, clamped to the limits; before the tilt guard, which replaces the command
+  but keeps the reason), evaluated on the rollout of its controls from the measured state. The names are
+  "position", "velocity", "tilt", "perception", "visibility" (or "virtual_visibility"), "ttc" (or "distance"),
+  "tilt_limit", "thrust" and "rates"; a term the configuration switches off (VISIBILITY_OFF, CONSTRAINT_NONE) is
+  not listed. In single shooting the costs sum to finalCost (up to rounding); in multiple shooting finalCost also
+  holds the continuity rows of the optimiser's own state iterate. See doc/design.md, section 4, for each term.
+
+  \code
+  task.computeControlLaw(s, v_W, q_WB);
+  const vpServoNMPCSummary &sum = task.getLastSolveSummary();
+  for (const std::string &name : sum.termNames())
+    std::cout << name << ": " << sum.termCost(name) << std::endl; // e.g. "ttc: 12.5" while braking
+  double vis = sum.termCost("visibility");                        // throws if the term is not in this problem
   \endcode
 */
 class vpServoNMPCSummary
@@ -52,6 +73,39 @@ public:
   std::string termination;   //!< Ceres termination type ("CONVERGENCE", "NO_CONVERGENCE", ...)
   std::string message;       //!< Ceres message or the reason of a fallback
   double outageDuration = 0; //!< time since the last measurement, s
+
+  //! Largest number of terms a problem has.
+  static const unsigned int MAX_TERMS = 12;
+  //! One term of the optimal control problem and its cost.
+  struct vpTermCost
+  {
+    const char *name = ""; //!< term name (a static string of the library)
+    double cost = 0;       //!< its cost in the plan of this step
+  };
+  unsigned int nbTerms = 0;     //!< number of valid entries of terms (0 when this step did not solve)
+  vpTermCost terms[MAX_TERMS]; //!< the terms in residual-row order, entries 0 .. nbTerms-1
+
+  //! Names of the terms of this step's problem, in residual-row order (empty when this step did not solve).
+  std::vector<std::string> termNames() const
+  {
+    std::vector<std::string> names;
+    for (unsigned int i = 0; i < nbTerms; ++i)
+      names.emplace_back(terms[i].name);
+    return names;
+  }
+
+  /*!
+    Cost of the term \e name in the plan of this step.
+    \exception vpException::badValue : \e name is not a term of this step's problem (see termNames()).
+  */
+  double termCost(const std::string &name) const
+  {
+    for (unsigned int i = 0; i < nbTerms; ++i)
+      if (name == terms[i].name)
+        return terms[i].cost;
+    throw vpException(vpException::badValue, "vpServoNMPCSummary::termCost(): no term \"%s\" in this step's problem",
+                      name.c_str());
+  }
 };
 
 #endif

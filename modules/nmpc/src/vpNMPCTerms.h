@@ -1,0 +1,253 @@
+/*
+ * Internal (not installed): the terms of vpServoNMPC's optimal control problem. Each objective and soft constraint
+ * is a small term, a residual e (with its Jacobian), an activation psi and a (square-rooted) weight w, whose rows are
+ * w psi(e); Ceres minimises half their sum of squares. The terms of a stage are listed once, in row order, in
+ * StageTerms (functions of the state x_k and the input u_{k-1}) and InputTerms (functions of u_{k-1} only); their
+ * row offsets and the stage's row counts are derived from that list at compile time.
+ */
+#ifndef VP_NMPC_TERMS_INTERNAL_H
+#define VP_NMPC_TERMS_INTERNAL_H
+
+#include "vpNMPCModel.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace vpNMPCInternal {
+struct OcpSettings;
+
+// ---------------------------------------------------------------------------------------------------------------
+// Activations: scalar functions of the residual g (g <= 0 is feasible for the one-sided ones), returning psi(g) and
+// writing d psi / d g into dg. A term names its activation in one line, so changing a term's shape is a one-line edit.
+
+//! Smooth one-sided penalty phi(g) = (g + sqrt(g^2 + eps^2)) / 2 ~ max(0, g): C-infinity, with a small slope on the
+//! feasible side so that the Gauss-Newton model "sees" a constraint before it is crossed (with a plain hinge the
+//! linearised model is blind to inactive constraints, and LM wasted its iterations on rejected steps).
+inline double smoothHinge(double g, double eps, double &dg)
+{
+  const double s = std::sqrt(g * g + eps * eps);
+  dg = 0.5 * (1 + g / s);
+  return 0.5 * (g + s);
+}
+
+//! C1 hinge: 0 for g <= 0, g^2 / (2 eps) on [0, eps], g - eps/2 beyond. Exactly zero on the feasible side, unlike
+//! smoothHinge(), whose eps^2 / (4 |g|) tail would leak into the cost when multiplied by a very large weight.
+inline double c1Hinge(double g, double eps, double &dg)
+{
+  if (g <= 0) {
+    dg = 0;
+    return 0;
+  }
+  if (g < eps) {
+    dg = g / eps;
+    return 0.5 * g * g / eps;
+  }
+  dg = 1;
+  return g - 0.5 * eps;
+}
+
+//! Compact-support smooth max(0, g): 0 for g <= -a, (g + a)^2 / (4 a) on [-a, a], g beyond a (the C1 hinge centred
+//! on the bound). smoothHinge()'s tail (eps^2 / (4 |g|)) never vanishes, so with a width wide enough to stop on/off
+//! chattering between control steps (~0.15 m/s) it leaked into the hover equilibrium of the TTC term (final range
+//! error 3.5 cm); this one ramps in over 2a around the bound and is exactly zero well inside it.
+inline double centredHinge(double g, double a, double &dg) { return c1Hinge(g + a, 2 * a, dg); }
+
+//! Pair of one-sided bounds lo*nz <= a <= hi*nz (the division-free image bound, doc/design.md): smoothHinge() of
+//! each side, summed, with the gradient w.r.t. (a, nz).
+inline double pairHinge(double a, double nz, double lo, double hi, double eps, double &da, double &dnz)
+{
+  double d1, d2;
+  const double p1 = smoothHinge(lo * nz - a, eps, d1), p2 = smoothHinge(a - hi * nz, eps, d2);
+  da = -d1 + d2;
+  dnz = lo * d1 - hi * d2;
+  return p1 + p2;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+//! The quantities of stage k that several terms share, computed once per stage evaluation (the camera-frame target
+//! point, bearing, range, relative velocity, body z axis and, for a Jacobian, the bearing and range derivatives
+//! w.r.t. the error state (dtheta, drho)).
+struct StagePoint
+{
+  StagePoint(const OcpSettings &s, int k, const State &x, const Vec4 &u, bool jacobian);
+  const OcpSettings &s;
+  const int k;      //!< stage, 1..N
+  const State &x;   //!< x_k
+  const Vec4 &u;    //!< u_{k-1} = [c, w], applied over the step ending at x_k
+  double tf;        //!< terminal factor: s.terminal at k = N, else 1
+  Mat3 RT, RcT;     //!< R_WB^T, R_BC^T
+  Vec3 bodyRho, pC; //!< R^T rho, camera-frame target point
+  double r;         //!< range |pC| (1e-12 for a plan through the target, which keeps everything finite)
+  Vec3 n;           //!< bearing pC / r
+  Vec3 vRel;        //!< v - v_T,k
+  Vec3 zB;          //!< body z axis R e_z
+  Eigen::Matrix<double, 3, 6> dpC, dn; //!< d pC, d n / d(dtheta, drho) (jacobian only)
+  Eigen::Matrix<double, 1, 6> dr;      //!< d r / d(dtheta, drho) (jacobian only)
+};
+
+//! Jacobian of a term of R rows: w.r.t. the error state of x_k [dv, dtheta, drho] and w.r.t. u_{k-1}.
+template <int R> struct TermJacobian
+{
+  Eigen::Matrix<double, R, 9> dx;
+  Eigen::Matrix<double, R, 4> du;
+};
+
+/*
+ * A term: kName (the name vpServoNMPCSummary reports), kRows, active(s) (whether the settings use it; fixed for a
+ * problem setup) and evaluate(p, res, J), which writes its kRows rows into res and, when J is not null, every entry
+ * of their Jacobian. Its comment states residual, activation and weight.
+ */
+//! rho_k - p*_k, quadratic, weight sPos (times the terminal factor at k = N).
+struct PositionTerm
+{
+  static constexpr const char *kName = "position";
+  static constexpr int kRows = 3;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! (v_k - v_T,k) - v*, quadratic, weight sVel (times the terminal factor at k = N).
+struct VelocityTerm
+{
+  static constexpr const char *kName = "velocity";
+  static constexpr int kRows = 3;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! sqrt(2) zT_xy / sqrt(1 + zT_z), zT = R_ref^T R e_z (norm 2 sin(tilt/2), yaw free), quadratic, weight sTilt.
+struct TiltTerm
+{
+  static constexpr const char *kName = "tilt";
+  static constexpr int kRows = 2;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! n_x / h(n_z), h a smooth positive max(n_z, delta), quadratic, weight sPerc.
+struct PerceptionTerm
+{
+  static constexpr const char *kName = "perception";
+  static constexpr int kRows = 1;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! (x_min n_z <= n_x <= x_max n_z, the same in y), pairHinge() with epsVis, weight sVis (visibility = Actual).
+struct VisibilityTerm
+{
+  static constexpr const char *kName = "visibility";
+  static constexpr int kRows = 2;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! VisibilityTerm on the bearing in the yaw-only virtual camera (visibility = Virtual; Jacobian by central
+//! differences, an ablation variant).
+struct VirtualVisibilityTerm
+{
+  static constexpr const char *kName = "virtual_visibility";
+  static constexpr int kRows = 2;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! Closing speed n^T v_C - r / tcMin (-rdot <= r / tcMin), centredHinge() with epsTtc, weight sTtc (constraint = Ttc).
+struct TtcTerm
+{
+  static constexpr const char *kName = "ttc";
+  static constexpr int kRows = 1;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! rMin - r, smoothHinge() with epsDist, weight sDist (constraint = Distance).
+struct DistanceTerm
+{
+  static constexpr const char *kName = "distance";
+  static constexpr int kRows = 1;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! tilt - tiltMax on the tilt angle atan2(|z_xy|, z_z), c1Hinge() with epsTilt, weight sTiltLimit.
+struct TiltLimitTerm
+{
+  static constexpr const char *kName = "tilt_limit";
+  static constexpr int kRows = 1;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! c_{k-1} - c_ref,k (cHover or thrustRef), quadratic, weight sThrust.
+struct ThrustTerm
+{
+  static constexpr const char *kName = "thrust";
+  static constexpr int kRows = 1;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+//! w_{k-1} (body rates), quadratic, weight sRate.
+struct RatesTerm
+{
+  static constexpr const char *kName = "rates";
+  static constexpr int kRows = 3;
+  static bool active(const OcpSettings &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
+
+//! Alternatives sharing the same rows: at most one is active for a given setup (the first active one is evaluated);
+//! with none active the rows are zero. Keeps the residual layout, and with it the solver's arithmetic, the same for
+//! every choice of constraint or visibility variant.
+template <class... Alt> struct OneOf
+{
+  static constexpr int kRows = std::max({Alt::kRows...});
+};
+
+//! The terms of one stage, in row order. Adding a term: write it (above and in vpNMPCTerms.cpp) and list it here.
+template <class... Terms> struct TermList
+{
+  static constexpr int kCount = sizeof...(Terms);
+  static constexpr int kRows = (0 + ... + Terms::kRows);
+  //! Row of each term within the list.
+  static constexpr std::array<int, kCount> offsets()
+  {
+    std::array<int, kCount> o{};
+    const int rows[] = {Terms::kRows...};
+    for (int i = 1; i < kCount; ++i)
+      o[static_cast<size_t>(i)] = o[static_cast<size_t>(i - 1)] + rows[i - 1];
+    return o;
+  }
+};
+
+using StageTerms = TermList<PositionTerm, VelocityTerm, TiltTerm, PerceptionTerm,
+                            OneOf<VisibilityTerm, VirtualVisibilityTerm>, OneOf<TtcTerm, DistanceTerm>, TiltLimitTerm>;
+using InputTerms = TermList<ThrustTerm, RatesTerm>;
+
+//! Rows of one stage: the state terms at x_k, then the input terms of the control applied over the preceding step.
+constexpr int kStateRows = StageTerms::kRows;
+constexpr int kInputRows = InputTerms::kRows;
+constexpr int kStageRows = kStateRows + kInputRows;
+//! Term slots of a stage (an OneOf counts once), state terms first.
+constexpr int kTermSlots = StageTerms::kCount + InputTerms::kCount;
+
+//! Jacobian of the rows of one stage: state rows w.r.t. the error state of x_k (G) and u_{k-1} (H), input rows
+//! w.r.t. u_{k-1} (Hu).
+struct StageJacobian
+{
+  Eigen::Matrix<double, kStateRows, 9> G;
+  Eigen::Matrix<double, kStateRows, 4> H;
+  Eigen::Matrix<double, kInputRows, 4> Hu;
+};
+
+//! The kStageRows rows of stage k (1..N) at state x = x_k with u = u_{k-1}, into res; their Jacobian into J when
+//! not null. Allocation free.
+void evaluateStage(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res, StageJacobian *J);
+
+//! One term slot of a stage: the name of its active term (nullptr if no term of the slot is active for these
+//! settings), its first row within the stage and its row count.
+struct TermSlot
+{
+  const char *name = nullptr;
+  int row = 0;
+  int rows = 0;
+};
+//! The slots of a stage in row order, for settings s.
+std::array<TermSlot, kTermSlots> termSlots(const OcpSettings &s);
+//! Adds each slot's cost 1/2 |rows|^2 of the stage rows \e res (as given by evaluateStage()) to cost[slot].
+void accumulateTermCosts(const double *res, double *cost);
+
+} // namespace vpNMPCInternal
+#endif
