@@ -98,7 +98,10 @@ struct TermCase
 };
 
 // gtest prints a failing parameter with this (instead of its bytes).
-void PrintTo(const TermCase &c, std::ostream *os) { *os << c.label; }
+void PrintTo(const TermCase &c, std::ostream *os)
+{
+  *os << c.label;
+}
 
 void noChange(OcpSettings &, int) {}
 
@@ -185,7 +188,10 @@ TermSlot slotOf(const OcpSettings &s, const std::string &name)
   return TermSlot();
 }
 
-double tolerance(double ana) { return 2e-4 * (1 + std::abs(ana)); }
+double tolerance(double ana)
+{
+  return 2e-4 * (1 + std::abs(ana));
+}
 
 class NMPCTermJacobian : public ::testing::TestWithParam<TermCase>
 {
@@ -287,7 +293,8 @@ TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
     std::vector<State> xs(N + 1);
     xs[0] = x0;
     for (int k = 0; k < N; ++k)
-      stageStep(s, k, xs[static_cast<size_t>(k)], Eigen::Map<const Vec4>(U.data() + 4 * k), xs[static_cast<size_t>(k + 1)]);
+      stageStep(s, k, xs[static_cast<size_t>(k)], Eigen::Map<const Vec4>(U.data() + 4 * k),
+                xs[static_cast<size_t>(k + 1)]);
     if (tc.nearKink && t % 2 == 1) // the hinge of stage 2 next to its kink
       tc.nearKink(s, 2, xs[2], Eigen::Map<const Vec4>(U.data() + 4), 0.5 * (tc.gLo + tc.gHi));
     const TermSlot slot = slotOf(s, tc.name);
@@ -310,7 +317,8 @@ TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
         for (int k = 0; k < N; ++k)
           for (int i = 0; i < slot.rows; ++i) {
             const size_t row = static_cast<size_t>(kStageRows * k + slot.row + i);
-            const double num = (rp[row] - rm[row]) / (2 * h), ana = J[row * static_cast<size_t>(n) + static_cast<size_t>(j)];
+            const double num = (rp[row] - rm[row]) / (2 * h),
+                         ana = J[row * static_cast<size_t>(n) + static_cast<size_t>(j)];
             nonzero += ana != 0;
             EXPECT_NEAR(num, ana, tolerance(ana)) << tc.label << " stage " << k + 1 << " row " << i << " control " << j;
           }
@@ -366,8 +374,8 @@ TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
             const size_t row = static_cast<size_t>(slot.row + i);
             const double num = (rp[row] - rm[row]) / (2 * h), ana = J[b][row * par[b].size() + j];
             nonzero += ana != 0;
-            EXPECT_NEAR(num, ana, tolerance(ana)) << tc.label << " stage " << k << " block " << b << " row " << i
-                                                  << " column " << j;
+            EXPECT_NEAR(num, ana, tolerance(ana))
+                << tc.label << " stage " << k << " block " << b << " row " << i << " column " << j;
           }
         }
     }

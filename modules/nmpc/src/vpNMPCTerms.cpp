@@ -96,8 +96,7 @@ template <class... Alt> struct Slot<OneOf<Alt...>>
 };
 
 template <class... T, size_t... I, int NR>
-void evalList(TermList<T...> *, std::index_sequence<I...>, const StagePoint &p, double *res, Gmat<NR> *G,
-              Hmat<NR> *H)
+void evalList(TermList<T...> *, std::index_sequence<I...>, const StagePoint &p, double *res, Gmat<NR> *G, Hmat<NR> *H)
 {
   constexpr auto off = TermList<T...>::offsets();
   (Slot<T>::eval(p, res, off[I], G, H), ...);
@@ -121,7 +120,7 @@ template <class List> void slotsOf(const OcpSettings &s, int row0, TermSlot *out
 
 // ---- shared stage quantities ------------------------------------------------------------------------------------
 StagePoint::StagePoint(const OcpSettings &s_, int k_, const State &x_, const Vec4 &u_, bool jacobian)
-  : s(s_), k(k_), x(x_), u(u_)
+    : s(s_), k(k_), x(x_), u(u_)
 {
   const ModelParams &p = s.model;
   tf = (k == s.N) ? s.terminal : 1.0;
@@ -146,7 +145,10 @@ StagePoint::StagePoint(const OcpSettings &s_, int k_, const State &x_, const Vec
 }
 
 // ---- the terms ----------------------------------------------------------------------------------------------------
-bool PositionTerm::active(const OcpSettings &) { return true; }
+bool PositionTerm::active(const OcpSettings &)
+{
+  return true;
+}
 void PositionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -160,7 +162,10 @@ void PositionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows
     J->dx(i, 6 + i) = p.tf * s.sPos[i];
 }
 
-bool VelocityTerm::active(const OcpSettings &) { return true; }
+bool VelocityTerm::active(const OcpSettings &)
+{
+  return true;
+}
 void VelocityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -176,7 +181,10 @@ void VelocityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows
 // Tilt, yaw-free: sqrt(2) z_xy / sqrt(1 + z_z), z = R e_z, whose norm is 2 sin(tilt/2) ~ tilt. Monotonic up to upside
 // down: the plain z_xy (norm sin(tilt)) would make an inverted vehicle a zero-cost attitude. With a tilt reference
 // the same measure is taken in the reference frame (zT = R_ref^T zB).
-bool TiltTerm::active(const OcpSettings &) { return true; }
+bool TiltTerm::active(const OcpSettings &)
+{
+  return true;
+}
 void TiltTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -202,7 +210,10 @@ void TiltTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J
 
 // Perception: n_x / h(n_z) with h a smooth positive max(n_z, delta): equals n_x/n_z in front of the camera and stays
 // bounded (|.| <= 1/h) when n_z -> 0 or < 0.
-bool PerceptionTerm::active(const OcpSettings &) { return true; }
+bool PerceptionTerm::active(const OcpSettings &)
+{
+  return true;
+}
 void PerceptionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -218,7 +229,10 @@ void PerceptionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRo
   J->dx.block<1, 6>(0, 3) = s.sPerc * dPerc * p.dn;
 }
 
-bool VisibilityTerm::active(const OcpSettings &s) { return s.visibility == Visibility::Actual; }
+bool VisibilityTerm::active(const OcpSettings &s)
+{
+  return s.visibility == Visibility::Actual;
+}
 void VisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -233,7 +247,10 @@ void VisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRo
   J->dx.block<1, 6>(1, 3) = s.sVis * (day * p.dn.row(1) + dnzy * p.dn.row(2));
 }
 
-bool VirtualVisibilityTerm::active(const OcpSettings &s) { return s.visibility == Visibility::Virtual; }
+bool VirtualVisibilityTerm::active(const OcpSettings &s)
+{
+  return s.visibility == Visibility::Virtual;
+}
 void VirtualVisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -263,7 +280,10 @@ void VirtualVisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacob
 }
 
 // Closing speed: g = n^T v_C - r / tcMin, i.e. -rdot - r/tc with rdot = -n^T v_C, v_C = R_BC^T (R^T vRel + w x p_BC).
-bool TtcTerm::active(const OcpSettings &s) { return s.constraint == Constraint::Ttc; }
+bool TtcTerm::active(const OcpSettings &s)
+{
+  return s.constraint == Constraint::Ttc;
+}
 void TtcTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -283,7 +303,10 @@ void TtcTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
   J->du.block<1, 3>(0, 1) = f * nT * p.RcT * (-skew(s.model.p_BC));
 }
 
-bool DistanceTerm::active(const OcpSettings &s) { return s.constraint == Constraint::Distance; }
+bool DistanceTerm::active(const OcpSettings &s)
+{
+  return s.constraint == Constraint::Distance;
+}
 void DistanceTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -299,7 +322,10 @@ void DistanceTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows
 // attitude has unit norm at every tilt (the 2 sin(tilt/2) of TiltTerm flattens out towards 180 deg, and any function
 // of z_z alone has zero gradient when upside down), so an over-tilted plan is always pushed back towards level.
 // Weighted far above the bounded visibility penalty: keeping the target in view never justifies a flip.
-bool TiltLimitTerm::active(const OcpSettings &) { return true; }
+bool TiltLimitTerm::active(const OcpSettings &)
+{
+  return true;
+}
 void TiltLimitTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -319,7 +345,10 @@ void TiltLimitTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRow
   J->dx.block<1, 3>(0, 3) = s.sTiltLimit * dTiltLim * dTiltdth;
 }
 
-bool ThrustTerm::active(const OcpSettings &) { return true; }
+bool ThrustTerm::active(const OcpSettings &)
+{
+  return true;
+}
 void ThrustTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;
@@ -331,7 +360,10 @@ void ThrustTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> 
   J->du(0, 0) = s.sThrust;
 }
 
-bool RatesTerm::active(const OcpSettings &) { return true; }
+bool RatesTerm::active(const OcpSettings &)
+{
+  return true;
+}
 void RatesTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
   const OcpSettings &s = p.s;

@@ -51,7 +51,10 @@ inline double c1Hinge(double g, double eps, double &dg)
 //! on the bound). smoothHinge()'s tail (eps^2 / (4 |g|)) never vanishes, so with a width wide enough to stop on/off
 //! chattering between control steps (~0.15 m/s) it leaked into the hover equilibrium of the TTC term (final range
 //! error 3.5 cm); this one ramps in over 2a around the bound and is exactly zero well inside it.
-inline double centredHinge(double g, double a, double &dg) { return c1Hinge(g + a, 2 * a, dg); }
+inline double centredHinge(double g, double a, double &dg)
+{
+  return c1Hinge(g + a, 2 * a, dg);
+}
 
 //! Pair of one-sided bounds lo*nz <= a <= hi*nz (the division-free image bound, doc/design.md): smoothHinge() of
 //! each side, summed, with the gradient w.r.t. (a, nz).

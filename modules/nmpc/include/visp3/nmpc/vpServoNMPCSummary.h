@@ -82,7 +82,7 @@ public:
     const char *name = ""; //!< term name (a static string of the library)
     double cost = 0;       //!< its cost in the plan of this step
   };
-  unsigned int nbTerms = 0;     //!< number of valid entries of terms (0 when this step did not solve)
+  unsigned int nbTerms = 0;    //!< number of valid entries of terms (0 when this step did not solve)
   vpTermCost terms[MAX_TERMS]; //!< the terms in residual-row order, entries 0 .. nbTerms-1
 
   //! Names of the terms of this step's problem, in residual-row order (empty when this step did not solve).
