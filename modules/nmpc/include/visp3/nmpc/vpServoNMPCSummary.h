@@ -75,7 +75,7 @@ public:
   double outageDuration = 0; //!< time since the last measurement, s
 
   //! Largest number of terms a problem has.
-  static const unsigned int MAX_TERMS = 12;
+  static constexpr unsigned int MAX_TERMS = 12;
   //! One term of the optimal control problem and its cost.
   struct vpTermCost
   {
