@@ -28,6 +28,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.0 REQUIRED)
 find_package(apriltag REQUIRED)
 find_package(Threads REQUIRED)
+# Programs only (command lines and JSON files of example/, tutorial/, common/): header-only, not exported.
+find_package(CLI11 2.1 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -1,7 +1,9 @@
-# Helpers shared by the programs of example/ and tutorial/ (not installed): running a helper program without a shell
-# and the output-folder policy (refuse foreign folders, atomic files, interrupted-run marker).
-add_library(vispnmpc_app STATIC src/vpProgramSpawn.cpp src/vpOutputFolder.cpp src/vpProgramArgs.cpp)
+# Helpers shared by the programs of example/ and tutorial/ (not installed): running a helper program without a shell,
+# the output-folder policy (refuse foreign folders, atomic files, interrupted-run marker), the command line (CLI11)
+# and JSON (nlohmann-json).
+add_library(vispnmpc_app STATIC src/vpProgramSpawn.cpp src/vpOutputFolder.cpp src/vpProgramArgs.cpp src/vpProgramCli.cpp
+  src/vpProgramJson.cpp)
 target_include_directories(vispnmpc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vispnmpc_app SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
-target_link_libraries(vispnmpc_app PUBLIC ${VISP_LIBRARIES})
+target_link_libraries(vispnmpc_app PUBLIC ${VISP_LIBRARIES} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(vispnmpc_app PRIVATE -Wall -Wextra)

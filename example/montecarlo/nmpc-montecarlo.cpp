@@ -4,7 +4,8 @@
  * GPL-2.0-or-later.
  *
  * Usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR [--threads T] [--duration D]
- *                        [--target-velocity shared|none] [--no-plot]
+ *                        [--target-velocity shared|none] [--no-plot] [--shard I/N]
+ *        nmpc-montecarlo --merge DIR_1 ... DIR_N --out DIR [--no-plot]
  * --target-velocity: whether the observation of a moving target carries its true velocity (default none: both
  * controllers estimate the target's motion from the measurements; with shared the NMPC holds the true velocity
  * constant over its horizon, the IBVS baseline ignores it).
@@ -15,15 +16,21 @@
  * --nmpc-shooting single|multiple, --nmpc-horizon N: the NMPC's transcription and horizon (defaults single, 20).
  * Each run's parameters and camera noise come from (S, run index) only, and the outputs are written in run order:
  * the files are identical for any thread count (except the timing columns).
+ * --shard I/N flies only runs floor((I-1) K / N) .. floor(I K / N) - 1 and adds shard.json (campaign, shard, exact
+ * per-run values); --merge checks that the N shard folders are complete parts of one campaign and writes the runs.csv
+ * and summary.json of the unsharded campaign (identical but for the timing values).
  */
 #include "mcFlight.h"
 
 #include <visp3/common_app/vpOutputFolder.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpProgramJson.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/nmpc/vpServoNMPC.h>
 
 #include <algorithm>
+#include <climits>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -36,6 +43,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <stdlib.h>
 
 #ifndef VISPNMPC_TOOLS_DIR
 #define VISPNMPC_TOOLS_DIR "tools"
@@ -56,99 +65,74 @@ struct Options
   double nmpcTimeCap = 0;
   std::string nmpcShooting = "single";
   unsigned int nmpcHorizon = 0;
+  int shardIndex = 0; //!< 1-based; 0: the whole campaign
+  int shardCount = 0;
+  std::vector<std::string> merge; //!< shard folders to merge (merge mode)
 };
 
-const char *usageText()
+const char *footerText()
 {
-  return "usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR [--threads T] [--duration D]\n"
-         "                       [--target-velocity shared|none] [--no-disturbances] [--nmpc-time-cap S]\n"
-         "                       [--nmpc-shooting single|multiple] [--nmpc-horizon N] [--no-plot] [-h]\n"
+  return "Sharding: --shard I/N (1 <= I <= N <= runs) flies runs floor((I-1) K / N) .. floor(I K / N) - 1 of the\n"
+         "K-run campaign and writes them with shard.json; every run's draw depends on (seed, run index) only, so\n"
+         "nmpc-montecarlo --merge DIR_1 ... DIR_N --out DIR writes the runs.csv and summary.json of the unsharded\n"
+         "campaign (timings aside). --merge refuses shards of different campaigns, missing or duplicate shards or\n"
+         "runs, and folders that are incomplete.\n"
          "Output folder DIR: created if needed; an existing one must be empty or hold only a previous run of this\n"
-         "program (summary.json, runs.csv, *.png), whose files are deleted first; anything else is refused.\n"
-         "runs.csv then summary.json are written under temporary names and renamed when complete; until the run\n"
-         "(plot included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.\n";
+         "program (summary.json, runs.csv, shard.json, *.png), whose files are deleted first; anything else is\n"
+         "refused. runs.csv then summary.json are written under temporary names and renamed when complete; until the\n"
+         "run (plot included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.";
 }
 
-struct HelpRequested
+//! "I/N" -> (I, N), 1 <= I <= N <= 1000000.
+void parseShard(const std::string &text, Options &o)
 {
-};
-
-[[noreturn]] void usage(const std::string &msg)
-{
-  throw std::invalid_argument(msg + "\n" + usageText());
-}
-
-long parseInt(const std::string &s, const char *what, long lo, long hi)
-{
-  char *end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || v < lo || v > hi)
-    usage(std::string("bad value '") + s + "' for " + what);
-  return v;
-}
-
-Options parse(int argc, char **argv)
-{
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc)
-        usage("missing value after " + a);
-      return argv[++i];
-    };
-    if (a == "--runs")
-      o.runs = static_cast<int>(parseInt(value(), "--runs", 1, 1000000));
-    else if (a == "--seed")
-      o.seed = static_cast<std::uint64_t>(parseInt(value(), "--seed", 0, 2147483647L));
-    else if (a == "--controller") {
-      o.controller = value();
-      if (o.controller != "nmpc" && o.controller != "ibvs")
-        usage("unknown controller '" + o.controller + "'");
-    } else if (a == "--out") {
-      o.out = value();
-      if (o.out.empty())
-        usage("--out needs a folder name");
-    } else if (a == "--threads")
-      o.threads = static_cast<unsigned int>(parseInt(value(), "--threads", 1, 256));
-    else if (a == "--duration") {
-      const std::string s = value();
-      char *end = nullptr;
-      o.duration = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0' || !std::isfinite(o.duration) || o.duration <= 0 || o.duration > 3600)
-        usage("bad value '" + s + "' for --duration");
-    } else if (a == "--target-velocity") {
-      const std::string v = value();
-      if (v != "shared" && v != "none")
-        usage("bad value '" + v + "' for --target-velocity (expected shared or none)");
-      o.shareTargetVelocity = v == "shared";
-    } else if (a == "--nmpc-time-cap") {
-      const std::string v = value();
-      char *end = nullptr;
-      o.nmpcTimeCap = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(o.nmpcTimeCap) || o.nmpcTimeCap < 0)
-        usage("bad value '" + v + "' for --nmpc-time-cap");
-    } else if (a == "--nmpc-shooting") {
-      o.nmpcShooting = value();
-      if (o.nmpcShooting != "single" && o.nmpcShooting != "multiple")
-        usage("bad value '" + o.nmpcShooting + "' for --nmpc-shooting (expected single or multiple)");
-    } else if (a == "--nmpc-horizon") {
-      const std::string v = value();
-      char *end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 1 || n > 500)
-        usage("bad value '" + v + "' for --nmpc-horizon (expected an integer in [1, 500])");
-      o.nmpcHorizon = static_cast<unsigned int>(n);
-    } else if (a == "--no-disturbances")
-      o.disturbances = false;
-    else if (a == "--no-plot")
-      o.plot = false;
-    else if (a == "-h" || a == "--help")
-      throw HelpRequested();
-    else
-      usage("unknown option '" + a + "'");
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos)
+    throw CLI::ValidationError("--shard expects I/N (e.g. 2/4), got \"" + text + "\"");
+  try {
+    o.shardCount = static_cast<int>(vpParseInteger("--shard (N of I/N)", text.substr(slash + 1), 1, 1000000));
+    o.shardIndex = static_cast<int>(vpParseInteger("--shard (I of I/N)", text.substr(0, slash), 1, o.shardCount));
+  } catch (const vpException &e) {
+    throw CLI::ValidationError(e.getStringMessage());
   }
-  return o;
+}
+
+void buildCommandLine(CLI::App &app, Options &o)
+{
+  app.footer(footerText());
+  vpAddIntegerOption(app, "--runs", o.runs, 1, 1000000, "number of randomised flights K");
+  vpAddIntegerOption(app, "--seed", o.seed, 0, 2147483647LL, "campaign seed S");
+  app.add_option("--controller", o.controller, "controller (default nmpc)")
+      ->check(CLI::IsMember({"nmpc", "ibvs"}))
+      ->type_name("nmpc|ibvs");
+  app.add_option("--out", o.out, "output folder (default montecarlo)")->type_name("DIR");
+  vpAddIntegerOption(app, "--threads", o.threads, 1, 256, "worker threads (results do not depend on it)");
+  vpAddNumberOption(app, "--duration", o.duration, 0, 3600, "flight duration [s] instead of the scenario's");
+  app.add_option_function<std::string>(
+         "--target-velocity", [&o](const std::string &v) { o.shareTargetVelocity = v == "shared"; },
+         "whether the observation of a moving target carries its true velocity (default none)")
+      ->check(CLI::IsMember({"shared", "none"}))
+      ->type_name("shared|none");
+  app.add_flag_callback(
+      "--no-disturbances", [&o]() { o.disturbances = false; },
+      "no camera noise, dropouts, latency or model mismatch (same scenarios, starts and target paths)");
+  vpAddNumberOption(app, "--nmpc-time-cap", o.nmpcTimeCap, 0, 1e6,
+                    "wall-time cap of one NMPC solve [s], 0 = none (results then independent of load and threads)");
+  app.add_option("--nmpc-shooting", o.nmpcShooting, "NMPC transcription (default single)")
+      ->check(CLI::IsMember({"single", "multiple"}))
+      ->type_name("single|multiple");
+  vpAddIntegerOption(app, "--nmpc-horizon", o.nmpcHorizon, 1, 500, "NMPC horizon N (0 = the scenario's, 20)");
+  CLI::Option *shard = app.add_option_function<std::string>(
+                             "--shard", [&o](const std::string &v) { parseShard(v, o); },
+                             "fly only shard I of N of the campaign (see below)")
+                           ->type_name("I/N");
+  CLI::Option *merge = app.add_option("--merge", o.merge,
+                                      "merge the shard folders DIR... of one campaign into --out (the campaign "
+                                      "options come from the shards)")
+                           ->type_name("DIR...")
+                           ->expected(1, 1000000);
+  merge->excludes(shard);
+  app.add_flag_callback("--no-plot", [&o]() { o.plot = false; }, "do not draw success_vs_noise.png");
 }
 
 double percentile(std::vector<double> v, double p)
@@ -168,27 +152,89 @@ std::string fmt(double v)
   return o.str();
 }
 
-void writeCsv(const std::string &path, const std::vector<mcRunParameters> &P, const std::vector<mcRunResult> &R)
+std::string csvHeader()
+{
+  std::vector<std::string> cols = mcRunParameters::csvColumns();
+  for (const std::string &c : mcRunResult::csvColumns())
+    cols.push_back(c);
+  std::string h;
+  for (size_t i = 0; i < cols.size(); ++i)
+    h += (i ? "," : "") + cols[i];
+  return h;
+}
+
+std::string csvRow(const mcRunParameters &p, const mcRunResult &r)
+{
+  std::vector<std::string> v = p.csvValues();
+  for (const std::string &s : r.csvValues())
+    v.push_back(s);
+  std::string row;
+  for (size_t i = 0; i < v.size(); ++i)
+    row += (i ? "," : "") + v[i];
+  return row;
+}
+
+void writeLines(const std::string &path, const std::string &header, const std::vector<std::string> &rows)
 {
   std::ofstream f(path);
   if (!f)
     throw std::runtime_error("cannot write " + path);
-  std::vector<std::string> cols = mcRunParameters::csvColumns();
-  for (const std::string &c : mcRunResult::csvColumns())
-    cols.push_back(c);
-  for (size_t i = 0; i < cols.size(); ++i)
-    f << (i ? "," : "") << cols[i];
-  f << "\n";
-  for (size_t k = 0; k < P.size(); ++k) {
-    std::vector<std::string> v = P[k].csvValues();
-    for (const std::string &s : R[k].csvValues())
-      v.push_back(s);
-    for (size_t i = 0; i < v.size(); ++i)
-      f << (i ? "," : "") << v[i];
-    f << "\n";
-  }
+  f << header << "\n";
+  for (const std::string &r : rows)
+    f << r << "\n";
+  if (!f)
+    throw std::runtime_error("cannot write " + path);
 }
 
+//! The runs [first, end) of the campaign that shard I/N flies (all of them without --shard).
+struct RunRange
+{
+  int first = 0, end = 0;
+};
+
+RunRange shardRange(int runs, int index, int count)
+{
+  if (count <= 0)
+    return {0, runs};
+  return {static_cast<int>(static_cast<long long>(index - 1) * runs / count),
+          static_cast<int>(static_cast<long long>(index) * runs / count)};
+}
+
+//! What makes two shards parts of the same campaign: every option that changes a run's result.
+vpJson campaignJson(const Options &o)
+{
+  vpJson c;
+  c["controller"] = o.controller;
+  c["seed"] = o.seed;
+  c["runs"] = o.runs;
+  c["duration_override_s"] = o.duration;
+  c["nmpc_time_cap_s"] = o.nmpcTimeCap;
+  c["nmpc_shooting"] = o.nmpcShooting;
+  c["nmpc_horizon"] = o.nmpcHorizon;
+  c["disturbances"] = o.disturbances;
+  c["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  return c;
+}
+
+Options optionsOfCampaign(const vpJson &c)
+{
+  Options o;
+  o.controller = c.at("controller").get<std::string>();
+  o.seed = c.at("seed").get<std::uint64_t>();
+  o.runs = c.at("runs").get<int>();
+  o.duration = c.at("duration_override_s").get<double>();
+  o.nmpcTimeCap = c.at("nmpc_time_cap_s").get<double>();
+  o.nmpcShooting = c.at("nmpc_shooting").get<std::string>();
+  o.nmpcHorizon = c.at("nmpc_horizon").get<unsigned int>();
+  o.disturbances = c.at("disturbances").get<bool>();
+  o.shareTargetVelocity = c.at("target_velocity").get<std::string>() == "shared";
+  return o;
+}
+
+/*!
+  summary.json: the same keys as always (a shard adds "shard" and "campaign_runs"); numbers with the 6 significant
+  digits of earlier versions. solve_ms_* are over all steps of all runs (nearest rank).
+*/
 void writeSummary(const std::string &path, const Options &o, const std::vector<mcRunResult> &R, double wall)
 {
   int crashes = 0, nan = 0, success = 0, collisions = 0, exceptions = 0, flown = 0;
@@ -209,65 +255,306 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
     rangeMin = std::min(rangeMin, r.minRange);
     ms.insert(ms.end(), r.solveMs.begin(), r.solveMs.end());
   }
-  std::ofstream f(path);
-  if (!f)
-    throw std::runtime_error("cannot write " + path);
-  f << "{\n"
-    << "  \"controller\": \"" << o.controller << "\",\n"
-    << "  \"seed\": " << o.seed << ",\n"
-    << "  \"runs\": " << R.size() << ",\n"
-    << "  \"crashes\": " << crashes << ",\n"
-    << "  \"nan_commands\": " << nan << ",\n"
-    << "  \"controller_exceptions\": " << exceptions << ",\n"
-    << "  \"success_rate\": " << fmt(R.empty() ? 0.0 : static_cast<double>(success) / R.size()) << ",\n"
-    << "  \"visible_fraction_min\": " << fmt(flown ? visMin : 0.0) << ",\n"
-    << "  \"visible_fraction_mean\": " << fmt(flown ? visSum / flown : 0.0) << ",\n"
-    << "  \"min_range_m_min\": " << fmt(flown ? rangeMin : 0.0) << ",\n"
-    << "  \"collisions\": " << collisions << ",\n"
-    << "  \"solve_ms_p50\": " << fmt(percentile(ms, 0.5)) << ",\n"
-    << "  \"solve_ms_p99\": " << fmt(percentile(ms, 0.99)) << ",\n"
-    << "  \"solve_ms_max\": " << fmt(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())) << ",\n"
-    << "  \"duration_override_s\": " << fmt(o.duration) << ",\n"
-    << "  \"nmpc_time_cap_s\": " << fmt(o.nmpcTimeCap) << ",\n"
-    << "  \"nmpc_shooting\": \"" << o.nmpcShooting << "\",\n"
-    << "  \"nmpc_horizon\": " << (o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u) << ",\n"
-    << "  \"disturbances\": " << (o.disturbances ? "true" : "false") << ",\n"
-    << "  \"target_velocity\": \"" << (o.shareTargetVelocity ? "shared" : "none") << "\",\n"
-    << "  \"threads\": " << o.threads << ",\n"
-    << "  \"wall_s\": " << fmt(wall) << "\n"
-    << "}\n";
-}
-} // namespace
-
-int main(int argc, char **argv)
-{
-  Options o;
-  try {
-    if (argc < 2) // a 200-run campaign needs to be asked for: no arguments prints the usage
-      usage("no arguments");
-    o = parse(argc, argv);
-  } catch (const HelpRequested &) {
-    std::cout << usageText();
-    return 0;
-  } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what();
-    return 2;
+  vpJson j;
+  j["controller"] = o.controller;
+  j["seed"] = o.seed;
+  j["runs"] = R.size();
+  j["crashes"] = crashes;
+  j["nan_commands"] = nan;
+  j["controller_exceptions"] = exceptions;
+  j["success_rate"] = vpJsonNumber(R.empty() ? 0.0 : static_cast<double>(success) / R.size());
+  j["visible_fraction_min"] = vpJsonNumber(flown ? visMin : 0.0);
+  j["visible_fraction_mean"] = vpJsonNumber(flown ? visSum / flown : 0.0);
+  j["min_range_m_min"] = vpJsonNumber(flown ? rangeMin : 0.0);
+  j["collisions"] = collisions;
+  j["solve_ms_p50"] = vpJsonNumber(percentile(ms, 0.5));
+  j["solve_ms_p99"] = vpJsonNumber(percentile(ms, 0.99));
+  j["solve_ms_max"] = vpJsonNumber(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()));
+  j["duration_override_s"] = vpJsonNumber(o.duration);
+  j["nmpc_time_cap_s"] = vpJsonNumber(o.nmpcTimeCap);
+  j["nmpc_shooting"] = o.nmpcShooting;
+  j["nmpc_horizon"] = o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u;
+  j["disturbances"] = o.disturbances;
+  j["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  j["threads"] = o.threads;
+  j["wall_s"] = vpJsonNumber(wall);
+  if (o.shardCount > 0) {
+    j["shard"] = std::to_string(o.shardIndex) + "/" + std::to_string(o.shardCount);
+    j["campaign_runs"] = o.runs;
   }
-  vpOutputFolder folder(o.out, "nmpc-montecarlo", {"summary.json", "runs.csv", "*.png"});
+  vpWriteJsonFile(path, j);
+}
+
+/*!
+  shard.json: the campaign (campaignJson), the shard (index, count, its runs [first_run, end_run)), and the exact
+  per-run values the summary is computed from (full double precision, every solve time), so that the merged summary
+  is the unsharded one.
+*/
+vpJson shardJson(const Options &o, const RunRange &range, const std::vector<mcRunResult> &R,
+                                 double wall)
+{
+  vpJson j;
+  j["program"] = "nmpc-montecarlo";
+  j["format"] = 1;
+  j["campaign"] = campaignJson(o);
+  j["shard"] = {{"index", o.shardIndex}, {"count", o.shardCount}, {"first_run", range.first}, {"end_run", range.end}};
+  j["threads"] = o.threads;
+  j["wall_s"] = wall;
+  vpJson runs = vpJson::array();
+  for (size_t k = 0; k < R.size(); ++k) {
+    const mcRunResult &r = R[k];
+    runs.push_back({{"run", range.first + static_cast<int>(k)},
+                    {"crashed", r.crashed},
+                    {"nan_commands", r.nanCommands},
+                    {"controller_exceptions", r.controllerExceptions},
+                    {"visible_fraction", r.visibleFraction},
+                    {"range_error_mean_m", r.rangeErrorMean},
+                    {"min_range_m", r.minRange},
+                    {"solve_ms", r.solveMs}});
+  }
+  j["results"] = std::move(runs);
+  return j;
+}
+
+const std::vector<std::string> &outputFiles()
+{
+  static const std::vector<std::string> f = {"summary.json", "runs.csv", "shard.json", "*.png"};
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Merging shard folders
+
+struct Shard
+{
+  std::string dir;
+  vpJson campaign;
+  int index = 0, count = 0;
+  RunRange range;
+  unsigned int threads = 1;
+  double wall = 0;
+  std::vector<std::string> rows; //!< runs.csv without its header, in run order
+  std::vector<mcRunResult> results;
+};
+
+[[noreturn]] void mergeError(const std::string &msg)
+{
+  throw std::runtime_error("--merge: " + msg);
+}
+
+Shard readShard(const std::string &dir)
+{
+  Shard s;
+  s.dir = dir;
+  if (!vpIoTools::checkDirectory(dir))
+    mergeError(dir + ": not a folder");
+  const std::string marker = dir + "/" + vpOutputFolder::incompleteMarker();
+  if (vpIoTools::checkFilename(marker)) {
+    std::ifstream m(marker);
+    std::string why;
+    std::getline(m, why);
+    mergeError(dir + ": incomplete shard folder (it holds INCOMPLETE: the shard has not finished or failed" +
+               (why.empty() ? std::string(")") : ": " + why + ")"));
+  }
+  const std::string shardFile = dir + "/shard.json";
+  if (!vpIoTools::checkFilename(shardFile))
+    mergeError(dir + ": not a shard folder (no shard.json; shards are written by nmpc-montecarlo --shard I/N)");
+  for (const char *name : {"runs.csv", "summary.json"})
+    if (!vpIoTools::checkFilename(dir + "/" + name))
+      mergeError(dir + ": incomplete shard folder (no " + name + ")");
+  try {
+    const vpJson j = vpReadJsonFile(shardFile);
+    if (j.at("program") != "nmpc-montecarlo" || j.at("format") != 1)
+      mergeError(shardFile + ": not a shard.json of this version of nmpc-montecarlo");
+    s.campaign = j.at("campaign");
+    optionsOfCampaign(s.campaign); // all keys present, right types
+    const vpJson &sh = j.at("shard");
+    s.index = sh.at("index").get<int>();
+    s.count = sh.at("count").get<int>();
+    s.range = {sh.at("first_run").get<int>(), sh.at("end_run").get<int>()};
+    const int runs = s.campaign.at("runs").get<int>();
+    const RunRange want = shardRange(runs, s.index, s.count);
+    if (s.count < 1 || s.index < 1 || s.index > s.count || s.count > runs || s.range.first != want.first ||
+        s.range.end != want.end)
+      mergeError(shardFile + ": shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " of " +
+                 std::to_string(runs) + " runs cannot hold runs " + std::to_string(s.range.first) + ".." +
+                 std::to_string(s.range.end - 1));
+    s.threads = j.at("threads").get<unsigned int>();
+    s.wall = j.at("wall_s").get<double>();
+    const vpJson &res = j.at("results");
+    const size_t n = static_cast<size_t>(s.range.end - s.range.first);
+    if (!res.is_array() || res.size() != n)
+      mergeError(shardFile + ": " + std::to_string(res.size()) + " results, expected " + std::to_string(n) +
+                 " (runs " + std::to_string(s.range.first) + ".." + std::to_string(s.range.end - 1) + ")");
+    for (size_t k = 0; k < n; ++k) {
+      const vpJson &e = res[k];
+      const int run = e.at("run").get<int>();
+      if (run != s.range.first + static_cast<int>(k))
+        mergeError(shardFile + ": result " + std::to_string(k) + " is run " + std::to_string(run) + ", expected run " +
+                   std::to_string(s.range.first + static_cast<int>(k)) + " (missing or duplicate run)");
+      mcRunResult r;
+      r.crashed = e.at("crashed").get<bool>();
+      r.nanCommands = e.at("nan_commands").get<int>();
+      r.controllerExceptions = e.at("controller_exceptions").get<int>();
+      r.visibleFraction = e.at("visible_fraction").get<double>();
+      r.rangeErrorMean = e.at("range_error_mean_m").get<double>();
+      r.minRange = e.at("min_range_m").get<double>();
+      r.solveMs = e.at("solve_ms").get<std::vector<double>>();
+      s.results.push_back(std::move(r));
+    }
+  } catch (const nlohmann::json::exception &e) {
+    mergeError(shardFile + ": " + e.what());
+  } catch (const vpException &e) {
+    mergeError(e.getStringMessage());
+  }
+  std::ifstream csv(dir + "/runs.csv");
+  std::string line;
+  if (!std::getline(csv, line) || line != csvHeader())
+    mergeError(dir + "/runs.csv: not the header of this version of nmpc-montecarlo");
+  while (std::getline(csv, line)) {
+    const int want = s.range.first + static_cast<int>(s.rows.size());
+    const std::string run = line.substr(0, line.find(','));
+    if (run != std::to_string(want))
+      mergeError(dir + "/runs.csv: row " + std::to_string(s.rows.size() + 1) + " is run " + run + ", expected run " +
+                 std::to_string(want) + " (missing or duplicate run)");
+    s.rows.push_back(line);
+  }
+  if (s.rows.size() != s.results.size())
+    mergeError(dir + "/runs.csv: " + std::to_string(s.rows.size()) + " runs, shard.json has " +
+               std::to_string(s.results.size()) + " (runs " + std::to_string(s.range.first) + ".." +
+               std::to_string(s.range.end - 1) + ")");
+  return s;
+}
+
+//! The keys of two campaign descriptions that differ, as "key a vs b".
+std::string campaignDifference(const vpJson &a, const vpJson &b)
+{
+  std::string d;
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (!b.contains(it.key()) || b.at(it.key()) != it.value())
+      d += (d.empty() ? "" : ", ") + it.key() + " " + it.value().dump() + " vs " +
+           (b.contains(it.key()) ? b.at(it.key()).dump() : std::string("(none)"));
+  return d;
+}
+
+std::string canonicalPath(const std::string &p)
+{
+  char buf[PATH_MAX];
+  return realpath(p.c_str(), buf) ? std::string(buf) : p;
+}
+
+//! Reads and checks the shard folders; returns them in shard order, complete and of one campaign.
+std::vector<Shard> readShards(const std::vector<std::string> &dirs, const std::string &out)
+{
+  std::vector<Shard> shards;
+  for (const std::string &d : dirs) {
+    if (vpIoTools::checkDirectory(out) && canonicalPath(d) == canonicalPath(out))
+      mergeError("the output folder " + out + " is one of the shard folders");
+    shards.push_back(readShard(d));
+  }
+  const Shard &a = shards.front();
+  std::vector<const Shard *> byIndex(static_cast<size_t>(a.count) + 1, nullptr);
+  for (const Shard &s : shards) {
+    const std::string diff = campaignDifference(a.campaign, s.campaign);
+    if (!diff.empty())
+      mergeError(s.dir + " is a shard of another campaign than " + a.dir + ": " + diff);
+    if (s.count != a.count)
+      mergeError(s.dir + " is shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + ", " + a.dir +
+                 " is shard " + std::to_string(a.index) + "/" + std::to_string(a.count) +
+                 " (a campaign is merged from the shards of one split)");
+    const Shard *&slot = byIndex[static_cast<size_t>(s.index)];
+    if (slot)
+      mergeError("shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " is given twice: " +
+                 slot->dir + " and " + s.dir);
+    slot = &s;
+  }
+  std::string missing;
+  for (int i = 1; i <= a.count; ++i)
+    if (!byIndex[static_cast<size_t>(i)])
+      missing += (missing.empty() ? "" : ", ") + std::to_string(i) + "/" + std::to_string(a.count);
+  if (!missing.empty())
+    mergeError("missing shard(s) " + missing + " of the campaign in " + a.dir);
+  std::vector<Shard> ordered;
+  for (int i = 1; i <= a.count; ++i)
+    ordered.push_back(*byIndex[static_cast<size_t>(i)]);
+  return ordered;
+}
+
+int plotAndFinish(vpOutputFolder &folder, const Options &o)
+{
+  std::ifstream s(o.out + "/summary.json");
+  std::cout << s.rdbuf();
+  if (o.plot) {
+    // No shell: the output folder reaches the script as one argument, whatever characters it holds.
+    const std::vector<std::string> cmd = {"/usr/bin/python3", VISPNMPC_TOOLS_DIR "/plot_montecarlo.py", o.out};
+    const int rc = vpSpawnAndWait(cmd);
+    if (rc != 0) {
+      std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
+      folder.fail("plotting failed");
+      return vpExitFailure;
+    }
+  }
+  folder.finish();
+  return vpExitSuccess;
+}
+
+int mergeMain(const Options &cli)
+{
+  const std::vector<Shard> shards = readShards(cli.merge, cli.out); // before the output folder is touched
+  Options o = optionsOfCampaign(shards.front().campaign);
+  o.out = cli.out;
+  o.plot = cli.plot;
+  o.threads = 0;
+  double wall = 0; // total compute time of the shards
+  std::vector<std::string> rows;
+  std::vector<mcRunResult> R;
+  for (const Shard &s : shards) {
+    o.threads = std::max(o.threads, s.threads);
+    wall += s.wall;
+    rows.insert(rows.end(), s.rows.begin(), s.rows.end());
+    R.insert(R.end(), s.results.begin(), s.results.end());
+  }
+  vpOutputFolder folder(o.out, "nmpc-montecarlo", outputFiles());
+  try {
+    folder.prepare();
+    writeLines(folder.partialPath("runs.csv"), csvHeader(), rows);
+    folder.commit("runs.csv");
+    writeSummary(folder.partialPath("summary.json"), o, R, wall);
+    folder.commit("summary.json");
+    std::cerr << "[nmpc-montecarlo] merged " << shards.size() << " shards, " << R.size() << " runs into " << o.out
+              << "\n";
+    return plotAndFinish(folder, o);
+  } catch (const std::exception &e) {
+    folder.fail(e.what());
+    throw;
+  }
+}
+
+int campaignMain(const Options &o)
+{
+  const RunRange range = shardRange(o.runs, o.shardIndex, o.shardCount);
+  const int n = range.end - range.first;
+  const std::string label =
+      o.controller + (o.shardCount > 0 ? " shard " + std::to_string(o.shardIndex) + "/" +
+                                             std::to_string(o.shardCount) + " (runs " + std::to_string(range.first) +
+                                             ".." + std::to_string(range.end - 1) + ")"
+                                       : std::string());
+  vpOutputFolder folder(o.out, "nmpc-montecarlo", outputFiles());
   try {
     folder.prepare();
     {
       vpServoNMPC allocatorTuning;
     } // applies the NMPC's process-wide allocator tuning once, before the threads
-    std::vector<mcRunParameters> P(static_cast<size_t>(o.runs));
-    for (int k = 0; k < o.runs; ++k) {
-      P[static_cast<size_t>(k)] = mcRunParameters::sample(o.seed, k, o.duration);
-      P[static_cast<size_t>(k)].shareTargetVelocity = o.shareTargetVelocity;
-      P[static_cast<size_t>(k)].nmpcTimeCap = o.nmpcTimeCap;
-      P[static_cast<size_t>(k)].nmpcShooting = o.nmpcShooting;
-      P[static_cast<size_t>(k)].nmpcHorizon = o.nmpcHorizon;
+    std::vector<mcRunParameters> P(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      mcRunParameters &p = P[static_cast<size_t>(k)];
+      p = mcRunParameters::sample(o.seed, range.first + k, o.duration); // depends on (seed, run index) only
+      p.shareTargetVelocity = o.shareTargetVelocity;
+      p.nmpcTimeCap = o.nmpcTimeCap;
+      p.nmpcShooting = o.nmpcShooting;
+      p.nmpcHorizon = o.nmpcHorizon;
       if (!o.disturbances)
-        P[static_cast<size_t>(k)].removeDisturbances();
+        p.removeDisturbances();
     }
     std::vector<mcRunResult> R(P.size());
 
@@ -276,19 +563,19 @@ int main(int argc, char **argv)
     int done = 0, crashes = 0, successes = 0;
     const auto t0 = std::chrono::steady_clock::now();
     auto worker = [&]() {
-      for (int k = next++; k < o.runs; k = next++) {
+      for (int k = next++; k < n; k = next++) {
         R[static_cast<size_t>(k)] = mcFly(P[static_cast<size_t>(k)], o.controller);
         std::lock_guard<std::mutex> lock(progressMutex);
         ++done;
         crashes += R[static_cast<size_t>(k)].crashed ? 1 : 0;
         successes += R[static_cast<size_t>(k)].success() ? 1 : 0;
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cerr << "\r[nmpc-montecarlo] " << o.controller << " " << done << "/" << o.runs << " runs, " << successes
+        std::cerr << "\r[nmpc-montecarlo] " << label << " " << done << "/" << n << " runs, " << successes
                   << " successes, " << crashes << " crashes, " << fmt(el) << " s elapsed, ETA "
-                  << fmt(el / done * (o.runs - done)) << " s   " << std::flush;
+                  << fmt(el / done * (n - done)) << " s   " << std::flush;
       }
     };
-    const unsigned int nt = std::min<unsigned int>(o.threads, static_cast<unsigned int>(o.runs));
+    const unsigned int nt = std::min<unsigned int>(o.threads, static_cast<unsigned int>(n));
     std::vector<std::thread> pool;
     for (unsigned int i = 0; i < nt; ++i)
       pool.emplace_back(worker);
@@ -297,34 +584,61 @@ int main(int argc, char **argv)
     std::cerr << "\n";
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    writeCsv(folder.partialPath("runs.csv"), P, R);
+    std::vector<std::string> rows;
+    for (size_t k = 0; k < P.size(); ++k)
+      rows.push_back(csvRow(P[k], R[k]));
+    writeLines(folder.partialPath("runs.csv"), csvHeader(), rows);
     folder.commit("runs.csv");
+    if (o.shardCount > 0) {
+      vpWriteJsonFile(folder.partialPath("shard.json"), shardJson(o, range, R, wall));
+      folder.commit("shard.json");
+    }
     writeSummary(folder.partialPath("summary.json"), o, R, wall); // last: the summary of complete results
     folder.commit("summary.json");
     for (const mcRunResult &r : R)
       if (r.crashed)
         std::cerr << "crash: " << r.error << "\n";
-    std::ifstream s(o.out + "/summary.json");
-    std::cout << s.rdbuf();
-    if (o.plot) {
-      // No shell: the output folder reaches the script as one argument, whatever characters it holds.
-      const std::vector<std::string> cmd = {"/usr/bin/python3", VISPNMPC_TOOLS_DIR "/plot_montecarlo.py", o.out};
-      const int rc = vpSpawnAndWait(cmd);
-      if (rc != 0) {
-        std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
-        folder.fail("plotting failed");
-        return 1;
-      }
-    }
-    folder.finish();
+    return plotAndFinish(folder, o);
+  } catch (const std::exception &e) {
+    folder.fail(e.what());
+    throw;
+  }
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  Options o;
+  CLI::App app{"nmpc-montecarlo: K randomised flights (scenario, start, target path, camera noise, dropouts, "
+               "latency, truth-model mismatch) with the NMPC or the IBVS baseline; writes summary.json, runs.csv "
+               "and success_vs_noise.png.",
+               "nmpc-montecarlo"};
+  buildCommandLine(app, o);
+  if (argc < 2) { // a 200-run campaign needs to be asked for: no arguments prints the usage
+    std::cerr << app.help();
+    return vpReportUsageError(app, "no arguments");
+  }
+  if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
+    return rc;
+  if (o.out.empty())
+    return vpReportUsageError(app, "--out needs a folder name");
+  if (app.count("--duration") && !(o.duration > 0))
+    return vpReportUsageError(app, "--duration must be > 0, got " + fmt(o.duration));
+  if (!o.merge.empty())
+    for (const char *name : {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity",
+                             "--no-disturbances", "--nmpc-time-cap", "--nmpc-shooting", "--nmpc-horizon"})
+      if (app.count(name))
+        return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
+                                           " cannot be given with it");
+  if (o.shardCount > o.runs)
+    return vpReportUsageError(app, "--shard " + std::to_string(o.shardIndex) + "/" + std::to_string(o.shardCount) +
+                                       ": more shards than the " + std::to_string(o.runs) + " runs");
+  try {
+    return o.merge.empty() ? campaignMain(o) : mergeMain(o);
   } catch (const vpException &e) {
     std::cerr << "error: " << e.getStringMessage() << "\n";
-    folder.fail(e.getStringMessage());
-    return 1;
   } catch (const std::exception &e) {
     std::cerr << "error: " << e.what() << "\n";
-    folder.fail(e.what());
-    return 1;
   }
-  return 0;
+  return vpExitFailure;
 }

@@ -12,6 +12,11 @@ if(TARGET nmpc-montecarlo)
               -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_${_c} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_montecarlo.cmake)
     set_tests_properties(montecarlo_${_c}_smoke PROPERTIES TIMEOUT 300)
   endforeach()
+  # 4 shards of a 6-run campaign merged equal the unsharded campaign (timings aside); bad merges are refused.
+  add_test(NAME montecarlo_shards
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nmpc-montecarlo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_shards
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_montecarlo_shards.cmake)
+  set_tests_properties(montecarlo_shards PROPERTIES TIMEOUT 300)
 endif()
 
 # Command-line behaviour on bad inputs (cli_checks.sh): one case per defect class.

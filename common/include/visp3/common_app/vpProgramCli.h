@@ -1,0 +1,79 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+/*!
+  \file vpProgramCli.h
+  \brief The command line of every program (CLI11): numeric options parsed whole and range-checked, and one rule for
+  help, errors and exit codes.
+*/
+#ifndef VP_PROGRAM_CLI_H
+#define VP_PROGRAM_CLI_H
+
+#include <CLI/CLI.hpp>
+
+#include <visp3/common_app/vpProgramArgs.h>
+#include <visp3/core/vpException.h>
+
+#include <string>
+
+/*!
+  Exit codes shared by the programs: 0 success or `-h`, 1 a run that failed (bad input file, error at run time),
+  2 a command-line error (unknown option, missing or malformed value, value out of range).
+*/
+enum vpProgramExit { vpExitSuccess = 0, vpExitFailure = 1, vpExitUsage = 2 };
+
+/*!
+  Parses the command line with \e app. `-h` / `--help` prints the help on stdout (return 0); a command-line error
+  prints `error: <message>` and `Run with --help for more information.` on stderr (return 2).
+
+  \return -1 when the program should go on, else the exit code to return from main().
+
+  \code
+  CLI::App app{"What the program does", "my-program"};
+  double duration = 10;
+  vpAddNumberOption(app, "--duration", duration, 1e-3, 3600, "flight duration [s]");
+  if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
+    return rc;
+  \endcode
+*/
+int vpParseCommandLine(CLI::App &app, int argc, char **argv);
+
+//! Prints `error: <message>` and the help hint on stderr, as vpParseCommandLine() does; returns 2.
+int vpReportUsageError(const CLI::App &app, const std::string &message);
+
+/*!
+  Adds option \e name whose value is a finite number in [lo, hi], parsed whole by vpParseNumber() ("30deg", "nan",
+  "" are refused with a message naming the option and the text). \e value keeps its default when the option is
+  absent; the help shows the default and the range.
+*/
+CLI::Option *vpAddNumberOption(CLI::App &app, const std::string &name, double &value, double lo, double hi,
+                               const std::string &help);
+
+//! Adds option \e name whose value is any finite number (vpParseNumber()); a NaN \e value means "no default".
+CLI::Option *vpAddNumberOption(CLI::App &app, const std::string &name, double &value, const std::string &help);
+
+/*!
+  Adds option \e name whose value is a decimal integer in [lo, hi] (vpParseInteger(): "2.5", "1e3", "0x10",
+  "5xyz" are refused).
+*/
+template <typename Int>
+CLI::Option *vpAddIntegerOption(CLI::App &app, const std::string &name, Int &value, long long lo, long long hi,
+                                const std::string &help)
+{
+  CLI::Option *opt = app.add_option_function<std::string>(
+      name,
+      [&value, name, lo, hi](const std::string &text) {
+        try {
+          value = static_cast<Int>(vpParseInteger(name, text, lo, hi));
+        } catch (const vpException &e) {
+          throw CLI::ValidationError(e.getStringMessage());
+        }
+      },
+      help + " (integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], default " +
+          std::to_string(value) + ")");
+  opt->type_name("INT");
+  return opt;
+}
+
+#endif

@@ -1,0 +1,44 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+/*!
+  \file vpProgramJson.h
+  \brief JSON output of the programs (nlohmann-json): numbers with a stated precision, key order as written.
+*/
+#ifndef VP_PROGRAM_JSON_H
+#define VP_PROGRAM_JSON_H
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+//! A JSON object that keeps its keys in insertion order (the order the files document).
+using vpJson = nlohmann::ordered_json;
+
+/*!
+  \e v with \e digits significant digits: the number `std::ostream << std::setprecision(digits) << v` writes (so a
+  file keeps the values of its earlier hand-written form); an integer when that text is one ("0", "2"); null when \e v
+  is not finite.
+*/
+vpJson vpJsonNumber(double v, int digits = 6);
+
+/*!
+  The JSON value of a number given as text: an integer when the text is one ("3" -> 3), else the double it denotes
+  ("0.05" -> 0.05); a text that is not a number stays a string.
+*/
+vpJson vpJsonFromText(const std::string &text);
+
+//! \e j indented by two spaces and a final newline.
+std::string vpJsonText(const vpJson &j);
+
+//! Writes vpJsonText(j) to \e path. \exception vpException::ioError when the file cannot be written.
+void vpWriteJsonFile(const std::string &path, const vpJson &j);
+
+/*!
+  Reads and parses the JSON file \e path.
+  \exception vpException::ioError naming the file when it cannot be read or is not valid JSON.
+*/
+vpJson vpReadJsonFile(const std::string &path);
+
+#endif
