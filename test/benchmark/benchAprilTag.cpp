@@ -1,13 +1,13 @@
 // bench-apriltag: wall time of vpAprilTagFeatureDetector::detect() on rendered camera frames of the three scenarios
 // of doc/simulator.md (gate, moving, stationary, flown once each by the NMPC controller on the point target; every
-// control step, 20 Hz, is one frame), at 376 x 240, 752 x 480 and 1280 x 640 (intrinsics scaled from the 752 x 480
-// camera), full frame at quad decimation 1 and 2 versus the region of interest (vpAprilTagDetectorOptions::useRoi,
-// seeded by the previous frame's detection, full-frame fallback at decimation 1), at decimation 1 (roi) and with
-// the adaptive decimation (roi_adaptive: adaptiveDecimationSide = 48 px). The frames are rendered inside the
-// loop (not timed); the reported time is the median detection (wall), counters give p99 and mean (ms), the same
-// median and p99 in thread CPU time (cpu_*, which the other processes of a shared machine do not inflate), the
-// detection rate over all frames, the median error of the detected centre against the true projection of the tag centre
-// (px), and for the ROI the fraction of frames the ROI answered alone.
+// control step, 20 Hz, is one frame), at 376 x 240, 752 x 480 and 1280 x 640 (the scenario's own intrinsics,
+// vpQuadrotorScenario::cameraParameters(), scaled by the width ratio), full frame at quad decimation 1 and 2 versus the
+// region of interest (vpAprilTagDetectorOptions::useRoi, seeded by the previous frame's detection, full-frame fallback
+// at decimation 1), at decimation 1 (roi) and with the adaptive decimation (roi_adaptive: adaptiveDecimationSide = 48
+// px). The frames are rendered inside the loop (not timed); the reported time is the median detection (wall), counters
+// give p99 and mean (ms), the same median and p99 in thread CPU time (cpu_*, which the other processes of a shared
+// machine do not inflate), the detection rate over all frames, the median error of the detected centre against the true
+// projection of the tag centre (px), and for the ROI the fraction of frames the ROI answered alone.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -35,6 +35,8 @@ struct Flight
 {
   std::string scenario;
   double tagSize = 1.0;
+  vpCameraParameters cam; // the scenario's camera
+  unsigned int width = 0, height = 0;
   std::vector<Frame> frames;
 };
 
@@ -51,7 +53,10 @@ const std::vector<Flight> &flights()
       const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
       Flight f;
       f.scenario = name;
-      f.tagSize = f.scenario == "gate" ? 0.5 : 1.0; // as tutorial-nmpc-quadrotor --target apriltag
+      f.tagSize = sc.get("tag_size"); // as tutorial-nmpc-quadrotor --target apriltag
+      f.cam = sc.cameraParameters();
+      f.width = static_cast<unsigned int>(sc.get("image_w"));
+      f.height = static_cast<unsigned int>(sc.get("image_h"));
       for (const vpFlightRecord &r : log) {
         const vpHomogeneousMatrix wMb(vpTranslationVector(r.p[0], r.p[1], r.p[2]),
                                       vpQuaternionVector(r.q[0], r.q[1], r.q[2], r.q[3]));
@@ -91,8 +96,6 @@ double threadCpuMs()
 
 void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int height, Mode mode)
 {
-  const double s = width / 752.0; // intrinsics scaled from the scenarios' 752 x 480, fx = 376 camera
-  const vpCameraParameters cam(376.0 * s, 376.0 * s, 0.5 * width, 0.5 * height);
   vpAprilTagDetectorOptions o;
   o.decimation = mode == FULL_DEC2 ? 2.0 : 1.0;
   o.useRoi = mode == ROI || mode == ROI_ADAPTIVE;
@@ -107,6 +110,10 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
     err.clear();
     frames = detections = roiOnly = 0;
     for (const Flight &f : flights()) {
+      // The scenario's intrinsics scaled to the benchmarked width (same field of view; the principal point keeps
+      // its relative place, the vertical one follows the height).
+      const double sx = static_cast<double>(width) / f.width, sy = static_cast<double>(height) / f.height;
+      const vpCameraParameters cam(f.cam.get_px() * sx, f.cam.get_py() * sx, f.cam.get_u0() * sx, f.cam.get_v0() * sy);
       vpAprilTagRenderer renderer(cam, width, height);
       renderer.setTarget(vpDetectorAprilTag::TAG_36h11, 0, f.tagSize, 1.5 * f.tagSize);
       renderer.setBackground("", 30.0, 3.0); // as vpAprilTagMeasurement

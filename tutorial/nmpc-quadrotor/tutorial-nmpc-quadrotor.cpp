@@ -43,7 +43,8 @@ void usage(std::ostream &os)
         "                               [--target point|apriltag] [--set name=value]... [--no-plots]\n"
         "  --target point     the camera measures the target point with the configured noise model (default)\n"
         "  --target apriltag  every step renders the camera image of an AprilTag target and detects it\n"
-        "                     (vpDetectorAprilTag); undetected frames are outages\n"
+        "                     (vpDetectorAprilTag); undetected frames are outages; --set tag_detection=full\n"
+        "                     detects every full frame instead of a region of interest around the last detection\n"
         "Parameters for --set:";
   for (const std::string &n : vpQuadrotorScenario::parameterNames())
     os << " " << n;
@@ -88,11 +89,12 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
 {
   const vpSimulatedCamera camera = sc.makeCamera();
   auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
-  tagCam->setTag(sc.getName() == "gate" ? 0.5 : 1.0); // the gate is met at ~2 m: a smaller tag stays in the image
-  // Detect in a region of interest around the previous detection (moved by its last image displacement), the full
-  // frame at decimation 1 when the ROI misses: the same detections at a fraction of the cost.
+  tagCam->setTag(sc.get("tag_size"));
+  // tag_detection = roi (default): detect in a region of interest around the previous detection (moved by its last
+  // image displacement), the full frame at decimation 1 when the ROI misses: the same detections at a fraction of
+  // the cost. tag_detection = full: every frame is detected in full at decimation 1.
   vpAprilTagDetectorOptions detectorOptions;
-  detectorOptions.useRoi = true;
+  detectorOptions.useRoi = sc.getChoice("tag_detection") == "roi";
   tagCam->setDetectorOptions(detectorOptions);
   const vpHomogeneousMatrix bMc = camera.get_bMc();
   return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
