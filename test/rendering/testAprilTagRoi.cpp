@@ -24,7 +24,7 @@
 #include <visp3/rendering/vpAprilTagRenderer.h>
 
 namespace {
-const vpCameraParameters kCam(376.0, 376.0, 376.0, 240.0); // doc/simulator.md camera
+const vpCameraParameters kCam(376.0, 376.0, 376.0, 240.0); // 752 x 480, 90 deg horizontal field of view
 constexpr unsigned int kW = 752, kH = 480;
 constexpr double kTag = 0.5, kTarget = 0.75;
 
