@@ -1,13 +1,18 @@
-// bench-apriltag: wall time of vpAprilTagFeatureDetector::detect() on rendered camera frames of the three scenarios
-// of doc/simulator.md (gate, moving, stationary, flown once each by the NMPC controller on the point target; every
+// bench-apriltag: time of vpAprilTagFeatureDetector::detect() on rendered camera frames of the three scenarios of
+// doc/simulator.md (gate, moving, stationary, flown once each by the NMPC controller on the point target; every
 // control step, 20 Hz, is one frame), at 376 x 240, 752 x 480 and 1280 x 640 (the scenario's own intrinsics,
-// vpQuadrotorScenario::cameraParameters(), scaled by the width ratio), full frame at quad decimation 1 and 2 versus the
-// region of interest (vpAprilTagDetectorOptions::useRoi, seeded by the previous frame's detection, full-frame fallback
-// at decimation 1), at decimation 1 (roi) and with the adaptive decimation (roi_adaptive: adaptiveDecimationSide = 48
-// px). The frames are rendered inside the loop (not timed); the reported time is the median detection (wall), counters
-// give p99 and mean (ms), the same median and p99 in thread CPU time (cpu_*, which the other processes of a shared
-// machine do not inflate), the detection rate over all frames, the median error of the detected centre against the true
-// projection of the tag centre (px), and for the ROI the fraction of frames the ROI answered alone.
+// vpQuadrotorScenario::cameraParameters(), scaled by the width ratio: same horizontal field of view), in four modes:
+// - full_dec1, full_dec2: the full frame at quad decimation 1, 2;
+// - roi: the region of interest (vpAprilTagDetectorOptions::useRoi) seeded by the previous frame's detection,
+//   searched at decimation 1, full-frame fallback at decimation 1;
+// - roi_adaptive: the same with adaptiveDecimationSide = 48 px and the full-frame fallback at the decimation that
+//   leaves about 376 px of width (1, 2, 3).
+// The frames are rendered inside the loop (not timed). Reported: the median detection time (wall, ms) as the time,
+// counters median_ms, p99_ms, mean_ms (wall), cpu_median_ms, cpu_p99_ms (thread CPU time, which the other processes
+// of a shared machine do not inflate), det_rate (frames with the tag detected), in_image (frames whose four tag
+// corners project inside the image: the truth's upper bound of det_rate), centre_err_px (median distance of the
+// detected centre to the true projection of the tag centre) and, for the ROI modes, roi_only (frames the ROI answered
+// without the full frame).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -79,6 +84,25 @@ double quantile(std::vector<double> v, double q)
   return v[i];
 }
 
+// The four corners of the tag's black border project in front of the camera and inside the image, 2 px from its
+// border (the detector's margin).
+bool tagInImage(const vpCameraParameters &cam, unsigned int W, unsigned int H, const vpHomogeneousMatrix &cMo,
+                double tagSize)
+{
+  const double h = 0.5 * tagSize;
+  for (const double X : {-h, h})
+    for (const double Y : {-h, h}) {
+      const vpColVector p = cMo * vpColVector({X, Y, 0.0, 1.0});
+      if (!(p[2] > 0.0))
+        return false;
+      double u = 0.0, v = 0.0;
+      vpMeterPixelConversion::convertPoint(cam, p[0] / p[2], p[1] / p[2], u, v);
+      if (u < 2.0 || v < 2.0 || u > W - 3.0 || v > H - 3.0)
+        return false;
+    }
+  return true;
+}
+
 enum Mode
 {
   FULL_DEC1,
@@ -99,16 +123,20 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   vpAprilTagDetectorOptions o;
   o.decimation = mode == FULL_DEC2 ? 2.0 : 1.0;
   o.useRoi = mode == ROI || mode == ROI_ADAPTIVE;
-  if (mode == ROI_ADAPTIVE)
+  if (mode == ROI_ADAPTIVE) {
     o.adaptiveDecimationSide = 48.0; // a box over 96 px is searched at decimation 2, over 144 px at 3
+    // The full-frame fallback at the decimation that leaves about 376 px of width (1, 2, 3 here): the tags a
+    // 376 px wide frame detects at decimation 1 stay detectable, and a frame without the tag costs a quarter.
+    o.decimation = std::max(1.0, std::floor(width / 376.0));
+  }
   std::vector<double> ms, cpu, err;
-  int frames = 0, detections = 0, roiOnly = 0;
+  int frames = 0, detections = 0, roiOnly = 0, inImage = 0;
   vpImage<unsigned char> I;
   for (auto _ : state) {
     ms.clear();
     cpu.clear();
     err.clear();
-    frames = detections = roiOnly = 0;
+    frames = detections = roiOnly = inImage = 0;
     for (const Flight &f : flights()) {
       // The scenario's intrinsics scaled to the benchmarked width (same field of view; the principal point keeps
       // its relative place, the vertical one follows the height).
@@ -127,6 +155,7 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
         cpu.push_back(threadCpuMs() - c0);
         ms.push_back(detector.getLastDetectionTime());
         ++frames;
+        inImage += tagInImage(cam, width, height, cMo, f.tagSize) ? 1 : 0;
         if (found) {
           ++detections;
           const vpTranslationVector t = cMo.getTranslationVector();
@@ -147,6 +176,7 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   state.counters["cpu_p99_ms"] = quantile(cpu, 0.99);
   state.counters["frames"] = frames;
   state.counters["det_rate"] = static_cast<double>(detections) / frames;
+  state.counters["in_image"] = static_cast<double>(inImage) / frames;
   state.counters["centre_err_px"] = quantile(err, 0.5);
   if (o.useRoi)
     state.counters["roi_only"] = static_cast<double>(roiOnly) / frames;

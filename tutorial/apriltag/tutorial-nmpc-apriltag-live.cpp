@@ -4,7 +4,8 @@
  */
 //! \example tutorial-nmpc-apriltag-live.cpp
 //! vpServoNMPC on live images: frames from a camera (OpenCV VideoCapture: a V4L2 device index or path) or from a
-//! video file; per frame, detect the tag (region of interest around the last detection, full-frame fallback),
+//! video file; per frame, detect the tag (region of interest around the last detection, or after a missed frame
+//! around the estimator's prediction grown by its uncertainty; full-frame fallback),
 //! estimate the target motion (vpTargetMotionEstimator), solve the NMPC and write the command with the per-frame
 //! timings: detection, estimation, solve and the frame -> command latency (from the moment the frame was grabbed).
 //! Without an IMU the vehicle is taken at rest (v_W = 0, level attitude): a hand-held or bench camera.
@@ -37,7 +38,10 @@ void usage(const char *name)
          "camera, image bound 13 % / 15 % inside the image borders), the vehicle taken at rest and level (no IMU).\n"
          "Writes OUT/commands.csv (one row per frame: detection, command [c, wx, wy, wz], solver status, and the\n"
          "times detect_ms, estimate_ms, solve_ms and latency_ms from the frame grab to the command) and\n"
-         "OUT/summary.json (frames, detections, detection_rate, nan_commands and the timing medians).\n"
+         "OUT/summary.json (frames, detections, detection_rate, roi_hints, nan_commands and the timing medians).\n"
+         "The tag is searched in a region of interest around the last detection; after a missed frame, around the\n"
+         "estimator's predicted tag centre grown by its uncertainty (roi_hints counts those frames); the full frame\n"
+         "when the region misses.\n"
          "\n"
          "  --device N|PATH   camera: a V4L2 index (0 = /dev/video0) or a device path; an absent device is an error\n"
          "  --video FILE      video file instead of a camera (or an image sequence pattern, e.g. DIR/%06d.png)\n"
@@ -158,6 +162,32 @@ void toGray(const cv::Mat &frame, cv::Mat &gray, vpImage<unsigned char> &I)
     std::memcpy(I[r], gray.ptr<unsigned char>(r), static_cast<size_t>(gray.cols));
 }
 
+// The region of interest the estimator predicts for this frame (the vehicle at rest and level: camera axes =
+// R_BC^T world axes): the projected tag centre c, and a radius of the tag's projected half diagonal
+// (f s / (sqrt(2) Z)) plus three predicted standard deviations of the centre (f sigma / Z, sigma the largest lateral
+// position standard deviation) plus 24 px. False when the estimator is not trustworthy or the target is not ahead.
+bool roiHint(const vpTargetMotionEstimator &estimator, const vpServoNMPCConfig &cfg, const vpCameraParameters &cam,
+             double tagSize, unsigned int W, unsigned int H, vpImagePoint &c, double &radius)
+{
+  if (!estimator.isInitialised() || !estimator.isTrustworthy())
+    return false;
+  const vpMatrix R_CB = static_cast<vpMatrix>(cfg.R_BC).t();
+  const vpColVector c_p = R_CB * (estimator.getRelativePosition() - cfg.p_BC);
+  if (!(c_p[2] > 0.1))
+    return false;
+  const vpMatrix P = estimator.getCovariance();
+  vpMatrix Ppp(3, 3);
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      Ppp[i][j] = P[i][j];
+  const vpMatrix Pc = R_CB * Ppp * R_CB.t();
+  const double sigma = std::sqrt(std::max(0.0, std::max(Pc[0][0], Pc[1][1])));
+  const double f = std::max(cam.get_px(), cam.get_py());
+  c.set_uv(cam.get_u0() + cam.get_px() * c_p[0] / c_p[2], cam.get_v0() + cam.get_py() * c_p[1] / c_p[2]);
+  radius = std::min(static_cast<double>(std::max(W, H)), f * (tagSize / std::sqrt(2.0) + 3.0 * sigma) / c_p[2] + 24.0);
+  return std::isfinite(c.get_u()) && std::isfinite(c.get_v()) && std::isfinite(radius) && radius > 0.0;
+}
+
 double msSince(std::chrono::steady_clock::time_point t0)
 {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -237,7 +267,8 @@ int main(int argc, char **argv)
       csv << "frame,detected,u,v,range,roi,c,w_x,w_y,w_z,status,detect_ms,estimate_ms,solve_ms,latency_ms\n";
       int frames = 0, detections = 0, nanCommands = 0;
       std::vector<double> detectMs, estimateMs, solveMs, latencyMs;
-      bool haveFrame = true;
+      bool haveFrame = true, prevFound = true; // frame 0: nothing to predict from
+      int hints = 0;
       while (haveFrame && (o.maxFrames < 0 || frames < o.maxFrames)) {
         if (frames > 0) {
           if (!cap.read(frame) || frame.empty())
@@ -248,13 +279,26 @@ int main(int argc, char **argv)
             throw vpException(vpException::badValue, "frame %d is %ux%u, the stream started at %ux%u", frames,
                               I.getWidth(), I.getHeight(), W, H);
         }
+        // The estimator's prediction for this frame; after a missed frame (the detector's own ROI seed is then
+        // stale) it seeds the ROI: the predicted tag centre, grown by its uncertainty (roiHint()).
+        auto t1 = std::chrono::steady_clock::now();
+        estimator.propagate(v_W, q_WB);
+        vpImagePoint hintCentre;
+        double hintRadius = 0.0;
+        const bool hinted =
+            o.roi && !prevFound && roiHint(estimator, cfg, cam, o.tagSize, W, H, hintCentre, hintRadius);
+        if (hinted)
+          detector.setRoiHint(hintCentre, hintRadius);
+        double tEstimate = msSince(t1);
+
         vpAprilTagDetection d;
         const bool found = detector.detect(I, o.tagId, d) && (d.poseValid || std::isfinite(d.rangeSize));
         const double tDetect = detector.getLastDetectionTime();
         const double range = found ? (d.poseValid ? d.rangePose : d.rangeSize) : NAN;
+        prevFound = found;
+        hints += hinted ? 1 : 0;
 
-        auto t1 = std::chrono::steady_clock::now();
-        estimator.propagate(v_W, q_WB);
+        t1 = std::chrono::steady_clock::now();
         if (found)
           estimator.update(d.bearing, range, 0);
         const bool trusted = estimator.isInitialised() && estimator.isTrustworthy();
@@ -268,7 +312,7 @@ int main(int argc, char **argv)
           if (r > 1e-6)
             c_n = c_p / r;
         }
-        const double tEstimate = msSince(t1);
+        tEstimate += msSince(t1);
 
         t1 = std::chrono::steady_clock::now();
         const vpColVector u = (trusted && r > 1e-6) ? task.computeControlLawFromBearing(c_n, r, v_W, q_WB)
@@ -304,8 +348,8 @@ int main(int argc, char **argv)
       std::ostringstream js;
       js << "{\n  \"program\": \"tutorial-nmpc-apriltag-live\",\n  \"complete\": true,\n  \"frames\": " << frames
          << ",\n  \"width\": " << W << ",\n  \"height\": " << H << ",\n  \"detections\": " << detections
-         << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"nan_commands\": " << nanCommands
-         << ",\n  \"detect_ms_median\": " << num(median(detectMs))
+         << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"roi_hints\": " << hints
+         << ",\n  \"nan_commands\": " << nanCommands << ",\n  \"detect_ms_median\": " << num(median(detectMs))
          << ",\n  \"estimate_ms_median\": " << num(median(estimateMs))
          << ",\n  \"solve_ms_median\": " << num(median(solveMs))
          << ",\n  \"latency_ms_median\": " << num(median(latencyMs)) << "\n}\n";
