@@ -5,8 +5,9 @@
 // - full_dec1, full_dec2: the full frame at quad decimation 1, 2;
 // - roi: the region of interest (vpAprilTagDetectorOptions::useRoi) seeded by the previous frame's detection,
 //   searched at decimation 1, full-frame fallback at decimation 1;
-// - roi_adaptive: the same with adaptiveDecimationSide = 48 px and the full-frame fallback at the decimation that
-//   leaves about 376 px of width (1, 2, 3).
+// - roi_adaptive: the same with adaptiveDecimationSide = 48 px (tutorial-nmpc-quadrotor --target apriltag);
+// - roi_fast: roi_adaptive with the full-frame fallback at the decimation that leaves about 376 px of width
+//   (1, 2, 3 at the three sizes).
 // The frames are rendered inside the loop (not timed). Reported: the median detection time (wall, ms) as the time,
 // counters median_ms, p99_ms, mean_ms (wall), cpu_median_ms, cpu_p99_ms (thread CPU time, which the other processes
 // of a shared machine do not inflate), det_rate (frames with the tag detected), in_image (frames whose four tag
@@ -108,7 +109,8 @@ enum Mode
   FULL_DEC1,
   FULL_DEC2,
   ROI,
-  ROI_ADAPTIVE
+  ROI_ADAPTIVE,
+  ROI_FAST
 };
 
 double threadCpuMs()
@@ -122,13 +124,13 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
 {
   vpAprilTagDetectorOptions o;
   o.decimation = mode == FULL_DEC2 ? 2.0 : 1.0;
-  o.useRoi = mode == ROI || mode == ROI_ADAPTIVE;
-  if (mode == ROI_ADAPTIVE) {
+  o.useRoi = mode == ROI || mode == ROI_ADAPTIVE || mode == ROI_FAST;
+  if (mode == ROI_ADAPTIVE || mode == ROI_FAST)
     o.adaptiveDecimationSide = 48.0; // a box over 96 px is searched at decimation 2, over 144 px at 3
-    // The full-frame fallback at the decimation that leaves about 376 px of width (1, 2, 3 here): the tags a
-    // 376 px wide frame detects at decimation 1 stay detectable, and a frame without the tag costs a quarter.
+  // The full-frame fallback at the decimation that leaves about 376 px of width (1, 2, 3 here): the tags a 376 px
+  // wide frame detects at decimation 1 stay detectable, and a frame without the tag costs about a quarter.
+  if (mode == ROI_FAST)
     o.decimation = std::max(1.0, std::floor(width / 376.0));
-  }
   std::vector<double> ms, cpu, err;
   int frames = 0, detections = 0, roiOnly = 0, inImage = 0;
   vpImage<unsigned char> I;
@@ -187,8 +189,8 @@ void registerAll()
   const unsigned int sizes[3][2] = {{376, 240}, {752, 480}, {1280, 640}};
   for (const auto &sz : sizes) {
     const std::string res = std::to_string(sz[0]) + "x" + std::to_string(sz[1]);
-    for (Mode m : {FULL_DEC1, FULL_DEC2, ROI, ROI_ADAPTIVE}) {
-      const char *names[] = {"full_dec1", "full_dec2", "roi", "roi_adaptive"};
+    for (Mode m : {FULL_DEC1, FULL_DEC2, ROI, ROI_ADAPTIVE, ROI_FAST}) {
+      const char *names[] = {"full_dec1", "full_dec2", "roi", "roi_adaptive", "roi_fast"};
       const char *name = names[m];
       benchmark::RegisterBenchmark(("BM_AprilTag/" + res + "/" + name).c_str(), BM_AprilTag, sz[0], sz[1], m)
           ->Iterations(1)

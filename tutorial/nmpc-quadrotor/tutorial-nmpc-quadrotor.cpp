@@ -8,7 +8,6 @@
  * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
  */
 #include <algorithm>
-#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -92,16 +91,14 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
   auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
   tagCam->setTag(sc.get("tag_size"));
   // tag_detection = roi (default): detect in a region of interest around the previous detection (moved by its last
-  // image displacement) at a decimation suited to the last detection's size (adaptiveDecimationSide: 2 over a
-  // 96 px box, 3 over 144 px; corners refined at full resolution), and when the ROI misses, the full frame at the
-  // decimation that leaves about 376 px of width (2 at 752 x 480): the same detections at a fraction of the cost
-  // (doc/latency.md). tag_detection = full: every frame is detected in full at decimation 1.
+  // image displacement), the full frame when the ROI misses, both at a decimation suited to the last detection's
+  // size (adaptiveDecimationSide: 2 over a 96 px box, 3 over 144 px; corners refined at full resolution), else at
+  // decimation 1: the same detections at a fraction of the cost (doc/latency.md). tag_detection = full: every frame
+  // is detected in full at decimation 1.
   vpAprilTagDetectorOptions detectorOptions;
   detectorOptions.useRoi = sc.getChoice("tag_detection") == "roi";
-  if (detectorOptions.useRoi) {
+  if (detectorOptions.useRoi)
     detectorOptions.adaptiveDecimationSide = 48.0;
-    detectorOptions.decimation = std::max(1.0, std::floor(camera.getWidth() / 376.0));
-  }
   tagCam->setDetectorOptions(detectorOptions);
   const vpHomogeneousMatrix bMc = camera.get_bMc();
   return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
