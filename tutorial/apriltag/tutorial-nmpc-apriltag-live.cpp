@@ -29,8 +29,8 @@ void usage(const char *name)
   std::cout
       << "Usage: " << name
       << " (--device N|PATH | --video FILE) --out DIR [--camera-xml FILE] [--fx F] [--tag-size M] [--tag-id N]\n"
-         "       [--family NAME] [--r-star M] [--dt S] [--horizon N] [--decimation D] [--no-roi] [--max-frames N]\n"
-         "       [--display] [-h]\n"
+         "       [--family NAME] [--r-star M] [--dt S] [--horizon N] [--decimation D] [--no-roi] [--adaptive-side PX]\n"
+         "       [--max-frames N] [--display] [-h]\n"
          "\n"
          "Reads frames from a camera (OpenCV VideoCapture: --device 0 for /dev/video0, or a device path) or from a\n"
          "video file (--video, any format OpenCV reads), detects the AprilTag in each frame, feeds the bearing and\n"
@@ -56,6 +56,9 @@ void usage(const char *name)
          "  --horizon N       NMPC horizon in [1, 500] (default 20)\n"
          "  --decimation D    full-frame quad decimation in [1, 8] (default 1)\n"
          "  --no-roi          detect the full frame every time\n"
+         "  --adaptive-side PX adaptive decimation with the ROI (vpAprilTagDetectorOptions::adaptiveDecimationSide:\n"
+         "                    a tag box over 2 PX is searched at decimation floor(side / PX), at most 4; 0 = off;\n"
+         "                    default 48)\n"
          "  --max-frames N    stop after N frames (default: until the stream ends)\n"
          "  --display         show the frames, the detection and the image bound (needs an X server)\n"
       << "\n"
@@ -66,7 +69,7 @@ void usage(const char *name)
 struct LiveOptions
 {
   std::string device, video, out, cameraXml, family = "36h11";
-  double fx = -1.0, tagSize = 0.5, rStar = 2.0, dt = -1.0, decimation = 1.0;
+  double fx = -1.0, tagSize = 0.5, rStar = 2.0, dt = -1.0, decimation = 1.0, adaptiveSide = 48.0;
   int tagId = 0, horizon = 20, maxFrames = -1;
   bool roi = true, display = false;
 };
@@ -110,7 +113,11 @@ bool parseLive(int argc, char **argv, LiveOptions &o)
       o.dt = vpParseNumber(a, v, 1e-3, 10.0);
     else if (a == "--decimation")
       o.decimation = vpParseNumber(a, v, 1.0, 8.0);
-    else if (a == "--tag-id")
+    else if (a == "--adaptive-side") {
+      o.adaptiveSide = vpParseNumber(a, v, 0.0, 10000.0);
+      if (o.adaptiveSide > 0.0 && o.adaptiveSide < 16.0)
+        throw vpException(vpException::badValue, "--adaptive-side must be 0 or in [16, 10000], got %g", o.adaptiveSide);
+    } else if (a == "--tag-id")
       o.tagId = static_cast<int>(vpParseInteger(a, v, 0, 1000000));
     else if (a == "--horizon")
       o.horizon = static_cast<int>(vpParseInteger(a, v, 1, 500));
@@ -251,6 +258,8 @@ int main(int argc, char **argv)
     vpAprilTagDetectorOptions dopt;
     dopt.family = family;
     dopt.decimation = o.decimation;
+    if (o.roi)
+      dopt.adaptiveDecimationSide = o.adaptiveSide;
     dopt.useRoi = o.roi;
     vpAprilTagFeatureDetector detector(cam, o.tagSize, dopt);
 
