@@ -33,6 +33,8 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   cfg.rateZMax = sc.get("rate_z_max");
   cfg.thrustMax = sc.get("thrust_max");
   cfg.maxIterations = static_cast<unsigned int>(sc.get("nmpc_max_iterations"));
+  if (std::isfinite(sc.get("nmpc_visibility_weight")))
+    cfg.weightVisibility = sc.get("nmpc_visibility_weight");
   const std::string c = sc.getChoice("constraint");
   cfg.constraint = c == "ttc"        ? vpServoNMPCConfig::CONSTRAINT_TTC
                    : c == "distance" ? vpServoNMPCConfig::CONSTRAINT_DISTANCE

@@ -112,12 +112,12 @@ public:
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
   double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
   vpColVector weightRates; //!< on \f$ \omega_B^2 \f$ (default (0.2, 0.2, 0.2): damps the step-to-step pitch chattering)
-  double weightVisibility; //!< visibility penalty w (default 3e4; the violation is in normalised image units)
+  double weightVisibility; //!< visibility penalty w (default 3e5; the violation is in normalised image units)
   double weightTtc;        //!< TTC penalty w (default 500; violation in m/s)
   double weightDistance;   //!< distance penalty w (default 500; violation in m)
   double terminalWeight;   //!< factor on the last stage's position and velocity terms (default 1)
   //! Tilt-limit penalty w on \f$ \phi(\theta - \theta_{max})^2 \f$, \f$ \theta = \mathrm{atan2}(|(R_{WB} e_z)_{xy}|,
-  //! (R_{WB} e_z)_z) \f$ the tilt angle in rad (default 1e7: it must dominate the bounded visibility penalty, so that
+  //! (R_{WB} e_z)_z) \f$ the tilt angle in rad (default 1e8: it must dominate the bounded visibility penalty, so that
   //! the plan never trades a flip for visibility).
   double weightTiltLimit;
   double tiltMax; //!< \f$ \theta_{max} \f$ of the tilt-limit penalty, rad, in (0, pi) (default 45 deg)
@@ -142,7 +142,7 @@ public:
   double rateZMax;  //!< \f$ |\omega_z| \f$ limit, rad/s (default 1.5)
 
   // Solver
-  unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 5)
+  unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 10)
   double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
   //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
   //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
