@@ -23,11 +23,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 PAPER = {  # values printed in the paper (Qin, Yu, Liu), for reference only
     "stationary": {"max_pitch_deg": 26.78, "max_speed_mps": 6.88},
     "moving": {"max_roll_deg": 41.62, "max_pitch_deg": 24.26, "max_speed_mps": 6.15},
-    "ttc": {"ttc": 0.02, "distance": 0.55, "none": 0.82},
+    "ttc": {"ttc": 0.02, "distance": 0.55, "none": 0.82, "min_max_speed_mps": 6.0},
+    # The real indoor experiment (moving gate, 5 m x 4.3 m x 3 m room), flown with the paper's NMPC only.
+    "experiment": {"max_roll_deg": 14.93, "max_pitch_deg": 11.99, "max_speed_mps": 1.92},
 }
+NOT_IN_PAPER = "not in the paper"
 METRICS = ["visible_fraction", "in_bound_fraction", "max_speed_mps", "max_roll_deg", "max_pitch_deg", "overshoot_m",
            "final_range_error_m", "settle_time_s", "min_range_m", "nan_commands", "solve_ms_median", "solve_ms_p99",
-           "range_error_mean_m", "range_error_max_m", "image_error_rms_px"]
+           "range_error_mean_m", "range_error_max_m", "image_error_rms_px", "terminal_pitch_variation_deg",
+           "terminal_pitch_max_reversal_deg", "room_violations"]
+# The terminal stage of the approach (doc/simulator.md, metrics): what the TTC comparison is about.
+TERMINAL = ["overshoot_m", "min_range_m", "max_speed_mps", "max_pitch_deg", "terminal_pitch_variation_deg",
+            "terminal_pitch_max_reversal_deg", "visible_fraction", "in_bound_fraction"]
+SCENARIOS = ("stationary", "moving", "gate", "experiment")
 # Tracking over the second half of the flight (doc/simulator.md, metrics).
 TRACKING = ["range_error_mean_m", "range_error_max_m", "image_error_rms_px", "min_range_m", "visible_fraction"]
 
@@ -119,7 +127,7 @@ def fig_ttc(runs, out_png):
     axs[1].axhline(m["parameters"]["r_star"], color="k", ls=":")
     axs[0].set_xlabel("t (s)")
     axs[0].set_ylabel("pitch (deg)")
-    axs[0].set_title("Pitch angle, stationary approach (cf. paper Fig. 8)")
+    axs[0].set_title("Pitch angle, stationary approach (cf. paper Fig. 9)")
     axs[0].legend()
     axs[1].set_xlabel("t (s)")
     axs[1].set_ylabel("range (m)")
@@ -171,13 +179,14 @@ def main():
         fn(runs, *args, path)
         figs.append(name)
 
-    for s in ("stationary", "moving", "gate"):
+    for s in SCENARIOS:
         save(f"compare_{s}.png", fig_compare, s)
     save("ttc_pitch.png", fig_ttc)
     save("visibility_ablation.png", fig_ablation)
-    # The paper's Fig. 5-7 views of the NMPC flights, with the runner's own plotting script.
+    # The paper's Fig. 6-8 views of the NMPC flights (and Fig. 11 for the experiment), with the runner's own
+    # plotting script.
     here = os.path.dirname(os.path.abspath(__file__))
-    for s in ("stationary", "moving", "gate"):
+    for s in SCENARIOS:
         d = os.path.join(runs, f"nmpc-{s}")
         subprocess.run([sys.executable, os.path.join(here, "plot_flight.py"), d], check=True)
         for f in ("image_plane.png", "trajectory.png", "attitude_speed.png"):
@@ -187,7 +196,8 @@ def main():
                 figs.append(name)
 
     M = {}
-    for name in [f"{c}-{s}" for c in ("nmpc", "ibvs") for s in ("stationary", "moving", "gate")] + \
+    for name in [f"{c}-{s}" for c in ("nmpc", "ibvs") for s in SCENARIOS] + \
+                [f"{c}-experiment-apriltag" for c in ("nmpc", "ibvs")] + \
                 [f"ttc-compare-{c}" for c in ("ttc", "distance", "none")] + \
                 [f"visibility-{v}" for v in ("actual", "virtual", "off")]:
         M[name] = load(runs, name)
@@ -195,47 +205,80 @@ def main():
     st, _ = M["nmpc-stationary"]
     mv, _ = M["nmpc-moving"]
     gm, gl = M["nmpc-gate"]
+    TC = {c: M[f"ttc-compare-{c}"][0] for c in ("ttc", "distance", "none")}
+    ov = {c: TC[c]["overshoot_m"] for c in TC}
+    tpv = {c: TC[c]["terminal_pitch_variation_deg"] for c in TC}
+    exp_runs = {f"{c}-experiment{t}": M[f"{c}-experiment{t}"][0] for c in ("nmpc", "ibvs") for t in ("", "-apriltag")}
     goals = [
         ["stationary visible_fraction = 1.0", st["visible_fraction"], st["visible_fraction"] >= 1.0],
         ["stationary in_bound_fraction >= 0.98", st["in_bound_fraction"], st["in_bound_fraction"] >= 0.98],
         ["stationary max speed >= 6 m/s", st["max_speed_mps"], st["max_speed_mps"] >= 6.0],
         ["stationary overshoot <= 0.05 m", st["overshoot_m"], st["overshoot_m"] <= 0.05],
         ["moving visible_fraction = 1.0", mv["visible_fraction"], mv["visible_fraction"] >= 1.0],
-    ]
-    goals += [
         ["gate range_error_mean_m <= 0.25 m", gm["range_error_mean_m"], gm["range_error_mean_m"] <= 0.25],
         ["gate min_range_m >= 1.5 m", gm["min_range_m"], gm["min_range_m"] >= 1.5],
         ["gate visible_fraction = 1.0", gm["visible_fraction"], gm["visible_fraction"] >= 1.0],
         ["moving range_error_mean_m <= 0.3 m", mv["range_error_mean_m"], mv["range_error_mean_m"] <= 0.3],
+        ["TTC overshoot <= 0.05 m", ov["ttc"], ov["ttc"] <= 0.05],
+        ["TTC terminal pitch variation lowest of ttc / distance / none",
+         f"{tpv['ttc']:.1f} / {tpv['distance']:.1f} / {tpv['none']:.1f} deg", tpv["ttc"] < min(tpv["distance"], tpv["none"])],
+        ["TTC terminal pitch reversal <= 5 deg", TC["ttc"]["terminal_pitch_max_reversal_deg"],
+         TC["ttc"]["terminal_pitch_max_reversal_deg"] <= 5.0],
     ]
-    ov = {c: M[f"ttc-compare-{c}"][0]["overshoot_m"] for c in ("ttc", "distance", "none")}
-    goals.append(["TTC overshoot <= 0.05 m", ov["ttc"], ov["ttc"] <= 0.05])
-    goals.append(["overshoot ordering ttc < distance < none",
-                  f"{ov['ttc']:.3f} / {ov['distance']:.3f} / {ov['none']:.3f}",
-                  ov["ttc"] < ov["distance"] < ov["none"]])
+    for t, lab in (("", "point"), ("-apriltag", "apriltag")):
+        e = exp_runs[f"nmpc-experiment{t}"]
+        goals.append([f"experiment ({lab} target) NMPC room_violations = 0", e["room_violations"],
+                      e["room_violations"] == 0])
+        goals.append([f"experiment ({lab} target) NMPC visible_fraction >= 0.99", e["visible_fraction"],
+                      e["visible_fraction"] >= 0.99])
+    # Reported as measured (the safety distance r_min is not tuned to produce it).
+    ordering = [["ttc < distance < none", f"{ov['ttc']:.3f} / {ov['distance']:.3f} / {ov['none']:.3f}",
+                 "yes" if ov["ttc"] < ov["distance"] < ov["none"] else "no",
+                 f"{PAPER['ttc']['ttc']} / {PAPER['ttc']['distance']} / {PAPER['ttc']['none']}"]]
     gate_err = {c: tracking_error(*M[f"{c}-gate"]) for c in ("nmpc", "ibvs")}
 
-    repro = table(["scenario", "metric", "paper", "measured (NMPC)"], [
-        ["stationary", "max pitch (deg)", PAPER["stationary"]["max_pitch_deg"], st["max_pitch_deg"]],
-        ["stationary", "max speed (m/s)", PAPER["stationary"]["max_speed_mps"], st["max_speed_mps"]],
-        ["stationary", "visible fraction", "1 (never left)", st["visible_fraction"]],
-        ["moving", "max roll (deg)", PAPER["moving"]["max_roll_deg"], mv["max_roll_deg"]],
-        ["moving", "max pitch (deg)", PAPER["moving"]["max_pitch_deg"], mv["max_pitch_deg"]],
-        ["moving", "max speed (m/s)", PAPER["moving"]["max_speed_mps"], mv["max_speed_mps"]],
-        ["moving", "visible fraction", "1 (always visible)", mv["visible_fraction"]],
-        ["ttc-compare", "overshoot TTC (m)", PAPER["ttc"]["ttc"], ov["ttc"]],
-        ["ttc-compare", "overshoot distance (m)", PAPER["ttc"]["distance"], ov["distance"]],
-        ["ttc-compare", "overshoot none (m)", PAPER["ttc"]["none"], ov["none"]],
-        ["gate", "mean abs range error after 2 s (m)", "-", gate_err["nmpc"]],
-        ["gate", "visible fraction", "-", gm["visible_fraction"]],
+    def both(s, k):
+        return [M[f"nmpc-{s}"][0][k], M[f"ibvs-{s}"][0][k]]
+
+    repro = table(["scenario", "metric", "paper (NMPC)", "measured NMPC", "measured IBVS"], [
+        ["stationary", "max pitch (deg)", PAPER["stationary"]["max_pitch_deg"]] + both("stationary", "max_pitch_deg"),
+        ["stationary", "max speed (m/s)", PAPER["stationary"]["max_speed_mps"]] + both("stationary", "max_speed_mps"),
+        ["stationary", "visible fraction", "1 (never left the image)"] + both("stationary", "visible_fraction"),
+        ["stationary", "in-bound fraction", "< 1 (left the bound when accelerating and braking)"]
+        + both("stationary", "in_bound_fraction"),
+        ["moving", "max roll (deg)", PAPER["moving"]["max_roll_deg"]] + both("moving", "max_roll_deg"),
+        ["moving", "max pitch (deg)", PAPER["moving"]["max_pitch_deg"]] + both("moving", "max_pitch_deg"),
+        ["moving", "max speed (m/s)", PAPER["moving"]["max_speed_mps"]] + both("moving", "max_speed_mps"),
+        ["moving", "visible fraction", "1 (visible at all times)"] + both("moving", "visible_fraction"),
+        ["ttc-compare", "overshoot TTC (m)", PAPER["ttc"]["ttc"], ov["ttc"], "-"],
+        ["ttc-compare", "overshoot distance (m)", PAPER["ttc"]["distance"], ov["distance"], "-"],
+        ["ttc-compare", "overshoot none (m)", PAPER["ttc"]["none"], ov["none"], "-"],
+        ["ttc-compare", "min of the three max speeds (m/s)", f"> {PAPER['ttc']['min_max_speed_mps']}",
+         min(TC[c]["max_speed_mps"] for c in TC), "-"],
+        ["ttc-compare", "terminal pitch variation TTC / distance / none (deg)",
+         "TTC smooth, distance varies intensely (Fig. 9)",
+         f"{tpv['ttc']:.1f} / {tpv['distance']:.1f} / {tpv['none']:.1f}", "-"],
+        ["gate", "mean abs range error after 2 s (m)", NOT_IN_PAPER, gate_err["nmpc"], gate_err["ibvs"]],
+        ["gate", "visible fraction", NOT_IN_PAPER] + both("gate", "visible_fraction"),
+        ["experiment", "max roll (deg)", PAPER["experiment"]["max_roll_deg"]] + both("experiment", "max_roll_deg"),
+        ["experiment", "max pitch (deg)", PAPER["experiment"]["max_pitch_deg"]] + both("experiment", "max_pitch_deg"),
+        ["experiment", "max speed (m/s)", PAPER["experiment"]["max_speed_mps"]] + both("experiment", "max_speed_mps"),
+        ["experiment", "visible fraction", "1 (kept inside the FOV)"] + both("experiment", "visible_fraction"),
+        ["experiment", "room violations", "0 (stayed in the room)"] + both("experiment", "room_violations"),
     ])
     goal_tab = table(["goal", "measured", "met"], goals)
+    order_tab = table(["overshoot ordering", "measured ttc / distance / none (m)", "holds", "paper (m)"], ordering)
     abl = table(["visibility constraint (moving)"] + METRICS[:9],
                 [[v] + [M[f"visibility-{v}"][0][k] for k in METRICS[:9]] for v in ("actual", "virtual", "off")])
-    ttc_tab = table(["constraint (stationary)"] + METRICS[:9],
-                    [[c] + [M[f"ttc-compare-{c}"][0][k] for k in METRICS[:9]] for c in ("ttc", "distance", "none")])
+    ttc_tab = table(["constraint (stationary)"] + TERMINAL, [[c] + [TC[c][k] for k in TERMINAL] for c in TC])
+    r_min = TC["distance"]["parameters"]["r_min"]
+    exp_keys = ["visible_fraction", "in_bound_fraction", "room_violations", "max_roll_deg", "max_pitch_deg",
+                "max_speed_mps", "range_error_mean_m", "min_range_m", "detection_rate", "detect_ms_median"]
+    exp_tab = table(["run"] + exp_keys, [[n] + [m.get(k, "-") if m.get(k) is not None else "-" for k in exp_keys]
+                                          for n, m in exp_runs.items()])
+    ep = exp_runs["nmpc-experiment"]["parameters"]
     cmp_rows = []
-    for s in ("stationary", "moving", "gate"):
+    for s in SCENARIOS:
         for c in ("nmpc", "ibvs"):
             m, log = M[f"{c}-{s}"]
             # The mean range error after 2 s is a tracking measure: meaningful for the gate only (the stationary
@@ -244,7 +287,7 @@ def main():
     cmp_tab = table(["scenario", "controller"] + METRICS + ["gate_mean_range_err_after_2s_m"], cmp_rows)
     track_tab = table(["scenario", "controller"] + TRACKING,
                       [[s, c.upper()] + [M[f"{c}-{s}"][0][k] for k in TRACKING]
-                       for s in ("moving", "gate") for c in ("nmpc", "ibvs")])
+                       for s in ("moving", "gate", "experiment") for c in ("nmpc", "ibvs")])
 
     body = f"""# Reproduction of the paper's results, and NMPC vs classical IBVS {{#page_reproduction}}
 
@@ -260,11 +303,17 @@ defaults of doc/simulator.md, no sensor noise). Paper values are the ones printe
 
 {goal_tab}
 
+{order_tab}
+
 ## Tracking a moving target (second half of the flight; the target's motion is estimated, never given)
 
 {track_tab}
 
 ## Time to collision vs distance vs no constraint (stationary approach)
+
+The distance constraint is the safety bound r >= r_min = {r_min:g} m (below the standoff r* =
+{TC["distance"]["parameters"]["r_star"]:g} m); the terminal stage runs from the first step with r < r* + 3 m to 3 s
+later (doc/simulator.md, metrics).
 
 {ttc_tab}
 
@@ -284,7 +333,19 @@ defaults of doc/simulator.md, no sensor noise). Paper values are the ones printe
 ![moving](images/compare_moving.png)
 ![gate](images/compare_gate.png)
 
-## NMPC flights (paper Figs. 5-7)
+## The indoor experiment (paper Section V, Fig. 11)
+
+A {ep["room_x_max"] - ep["room_x_min"]:g} m x {ep["room_y_max"] - ep["room_y_min"]:g} m x
+{ep["room_z_max"] - ep["room_z_min"]:g} m room, a {ep["tag_size"]:g} m target moved sideways by hand (peak
+{ep["target_speed"]:g} m/s), r* = {ep["r_star"]:g} m, a {ep["image_w"]:g} x {ep["image_h"]:g} camera with fx = fy =
+{ep["fx"]:g} px, velocity from a tracking camera with {ep["velocity_noise"]:g} m/s noise; `-apriltag`: the tag is
+rendered and detected every step (range from the detection, {ep["latency_steps"]:g} step latency).
+
+{exp_tab}
+
+![experiment](images/compare_experiment.png)
+
+## NMPC flights (paper Figs. 6-8, 11)
 
 """ + "\n".join(f"![{f}](images/{f})" for f in figs if f.startswith("nmpc_")) + "\n"
     with open(os.path.join(runs, "report.md"), "w") as f:

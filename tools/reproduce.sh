@@ -13,10 +13,13 @@ fly() { # name scenario controller [--set ...]
   "$RUNNER" --scenario "$scenario" --controller "$controller" --out "$OUT/$name" --no-plots "$@" > "$OUT/$name.stdout"
 }
 
-for s in stationary moving gate; do
+for s in stationary moving gate experiment; do
   fly "nmpc-$s" "$s" nmpc
   fly "ibvs-$s" "$s" ibvs
 done
+# The indoor experiment with the camera image rendered and the tag detected every step.
+fly "nmpc-experiment-apriltag" experiment nmpc --target apriltag
+fly "ibvs-experiment-apriltag" experiment ibvs --target apriltag
 for c in ttc distance none; do
   fly "ttc-compare-$c" stationary nmpc --set constraint=$c
 done

@@ -1,4 +1,5 @@
 // Metrics of doc/simulator.md on a synthetic log whose values were computed by hand.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -78,4 +79,65 @@ TEST(FlightMetrics, RejectsEmptyLogAndBadSizes)
   std::vector<vpFlightRecord> log = {rec(0.0, 2.0, 376, 240, true)};
   EXPECT_THROW(vpFlightMetrics::compute(log, 0.0, 752, 480, 557, 336), vpException);
   EXPECT_THROW(vpFlightMetrics::compute(log, 2.0, 752, 480, 0, 336), vpException);
+}
+
+// Terminal stage on a log whose pitch was laid out by hand: range 10 m falling 0.1 m per step (r* = 2: the terminal
+// stage starts at the first step with r < 5 m, step 51, t = 2.55 s, and ends 3 s later, step 111). Outside it the
+// pitch swings by +-20 deg (excluded). Inside: 0 -> -10 deg (the first run, not a reversal), up to +2 deg (a 12 deg
+// reversal) with a 0.3 deg wiggle at the top (under the 0.5 deg hysteresis: not a turning point), down to 0.
+TEST(FlightMetrics, TerminalPitchVariationAndReversalOverTheTerminalStage)
+{
+  const double deg = M_PI / 180.0;
+  std::vector<vpFlightRecord> log;
+  for (int k = 0; k < 200; ++k) {
+    vpFlightRecord r = rec(0.05 * k, std::max(10.05 - 0.1 * k, 2.0), 376, 240, true);
+    double p = (k % 2 ? 20.0 : -20.0); // outside the window
+    if (k >= 51 && k <= 111) {
+      if (k <= 61)
+        p = -(k - 51);           // 0 .. -10
+      else if (k <= 67)
+        p = -10.0 + 2.0 * (k - 61); // .. +2
+      else if (k == 68)
+        p = 1.7;
+      else if (k == 69)
+        p = 2.0;
+      else if (k == 70)
+        p = 1.0;
+      else
+        p = 0.0;
+    }
+    r.rpy[1] = p * deg;
+    log.push_back(r);
+  }
+  const vpFlightMetrics m = vpFlightMetrics::compute(log, 2.0, 752, 480, 557, 336);
+  EXPECT_NEAR(m.terminalPitchVariationDeg, 10.0 + 12.0 + 0.3 + 0.3 + 2.0, 1e-9);
+  EXPECT_NEAR(m.terminalPitchMaxReversalDeg, 12.0, 1e-9);
+  const std::string json = m.toJson();
+  for (const char *key : {"terminal_pitch_variation_deg", "terminal_pitch_max_reversal_deg", "room_violations"})
+    EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
+
+  // A monotone pitch has no reversal; a flight that never comes within r* + 3 m is its own terminal stage.
+  std::vector<vpFlightRecord> far;
+  for (int k = 0; k < 20; ++k) {
+    far.push_back(rec(0.05 * k, 9.0, 376, 240, true));
+    far.back().rpy[1] = -0.5 * k * deg;
+  }
+  const vpFlightMetrics f = vpFlightMetrics::compute(far, 2.0, 752, 480, 557, 336);
+  EXPECT_NEAR(f.terminalPitchVariationDeg, 9.5, 1e-9);
+  EXPECT_DOUBLE_EQ(f.terminalPitchMaxReversalDeg, 0.0);
+}
+
+TEST(FlightMetrics, RoomViolationsCountStepsOutsideTheWalls)
+{
+  std::vector<vpFlightRecord> log;
+  const double pos[][3] = {{1, 0, 1}, {5.2, 0, 1}, {4.99, -2.1, 2.9}, {2, 2.2, 1}, {2, 0, -0.1}, {0, -2.15, 3}};
+  for (const auto &p : pos) {
+    log.push_back(rec(0.05 * log.size(), 2.0, 376, 240, true));
+    for (int i = 0; i < 3; ++i)
+      log.back().p[i] = p[i];
+  }
+  const vpColVector lo{0.0, -2.15, 0.0}, hi{5.0, 2.15, 3.0};
+  EXPECT_EQ(vpFlightMetrics::countRoomViolations(log, lo, hi), 3); // x 5.2, y 2.2, z -0.1; walls themselves inside
+  EXPECT_THROW(vpFlightMetrics::countRoomViolations(log, hi, lo), vpException);
+  EXPECT_THROW(vpFlightMetrics::countRoomViolations(log, vpColVector(2), hi), vpException);
 }

@@ -235,3 +235,71 @@ TEST(QuadrotorScenario, ParametersAreValidatedByName)
   EXPECT_EQ(sc.getChoice("constraint"), "distance");
   EXPECT_THROW(vpQuadrotorScenario("nowhere"), vpException);
 }
+
+// The indoor experiment: its room and camera, and the checks of the parameters it introduced.
+TEST(QuadrotorScenario, ExperimentRoomAndSafetyDistanceAreValidated)
+{
+  vpQuadrotorScenario sc("experiment");
+  EXPECT_DOUBLE_EQ(sc.get("room_x_max") - sc.get("room_x_min"), 5.0);
+  EXPECT_DOUBLE_EQ(sc.get("room_y_max") - sc.get("room_y_min"), 4.3);
+  EXPECT_DOUBLE_EQ(sc.get("room_z_max") - sc.get("room_z_min"), 3.0);
+  EXPECT_DOUBLE_EQ(sc.get("image_w"), 1280.0);
+  EXPECT_DOUBLE_EQ(sc.get("image_h"), 640.0);
+  EXPECT_NO_THROW(sc.validate());
+  vpQuadrotorScenario s2 = sc;
+  s2.set("constraint", "distance");
+  s2.set("r_min", "2"); // not below r* = 2
+  EXPECT_THROW(s2.validate(), vpException);
+  s2.set("r_min", "1.5");
+  EXPECT_NO_THROW(s2.validate());
+  vpQuadrotorScenario s3 = sc;
+  s3.set("room_x_max", "-1"); // max below min
+  EXPECT_THROW(s3.validate(), vpException);
+  vpQuadrotorScenario s4("stationary"); // no room: setting one wall only is refused
+  s4.set("room_z_min", "0");
+  EXPECT_THROW(s4.validate(), vpException);
+  s4.set("room_z_max", "3");
+  EXPECT_NO_THROW(s4.validate());
+}
+
+// A heading of 90 deg moves the gate sideways (along y) with the same speed profile as along x.
+TEST(SimulatedTarget, GateHeadingTurnsTheOscillation)
+{
+  const vpColVector p0{3.0, 0.5, 1.5};
+  const vpSimulatedTarget along = vpSimulatedTarget::gate(p0, 1.5, 2.0, 1.0, 0.0);
+  const vpSimulatedTarget side = vpSimulatedTarget::gate(p0, 1.5, 2.0, 1.0, M_PI / 2);
+  for (double t : {0.3, 1.1, 2.7, 4.0}) {
+    const vpColVector a = along.position(t), b = side.position(t), va = along.velocity(t), vb = side.velocity(t);
+    EXPECT_NEAR(b[0], p0[0], 1e-12) << t;
+    EXPECT_NEAR(b[1] - p0[1], a[0] - p0[0], 1e-12) << t;
+    EXPECT_NEAR(b[2], a[2], 1e-12) << t;
+    EXPECT_NEAR(vb[0], 0.0, 1e-12) << t;
+    EXPECT_NEAR(vb[1], va[0], 1e-12) << t;
+    // velocity() is the derivative of position() (central difference)
+    const double h = 1e-5;
+    EXPECT_NEAR(vb[1], (side.position(t + h)[1] - side.position(t - h)[1]) / (2 * h), 1e-6) << t;
+  }
+}
+
+// A measurement source is delayed by latency_steps like the point camera: the controller sees at step k what the
+// source returned at step k - L, and nothing before step L.
+TEST(QuadrotorScenario, MeasurementSourceIsDelayedByTheLatency)
+{
+  vpQuadrotorScenario sc("stationary");
+  sc.set("duration", "1");
+  sc.set("latency_steps", "3");
+  const vpSimulatedCamera cam = sc.makeCamera();
+  auto source = [&](const vpHomogeneousMatrix &wMb, const vpColVector &pT, double t) {
+    vpCameraMeasurement m = cam.project(wMb, pT);
+    m.u = 1000.0 * t; // a time stamp
+    return m;
+  };
+  vpQuadrotorIbvsController ibvs(cam.get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  const std::vector<vpFlightRecord> log = sc.run(ibvs, source);
+  ASSERT_EQ(log.size(), 20u);
+  for (size_t k = 0; k < log.size(); ++k) {
+    EXPECT_EQ(log[k].measValid, k >= 3) << k;
+    if (k >= 3)
+      EXPECT_NEAR(log[k].measU, 1000.0 * log[k - 3].t, 1e-9) << k;
+  }
+}

@@ -2,7 +2,7 @@
  * Scenario runner: flies one scenario of doc/simulator.md with a chosen controller on the quadrotor + camera
  * simulator, and writes DIR/metrics.json, DIR/log.csv and the figures (tools/plot_flight.py).
  *
- *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR
+ *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate|experiment --controller ibvs|nmpc --out DIR
  *                           [--set name=value]... [--no-plots]
  *
  * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
@@ -39,7 +39,7 @@ struct UsageError : std::runtime_error
 
 void usage(std::ostream &os)
 {
-  os << "Usage: tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR\n"
+  os << "Usage: tutorial-nmpc-quadrotor --scenario stationary|moving|gate|experiment --controller ibvs|nmpc --out DIR\n"
         "                               [--target point|apriltag] [--set name=value]... [--no-plots]\n"
         "  --target point     the camera measures the target point with the configured noise model (default)\n"
         "  --target apriltag  every step renders the camera image of an AprilTag target and detects it\n"

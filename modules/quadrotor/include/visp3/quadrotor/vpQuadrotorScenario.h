@@ -23,18 +23,24 @@
 /*!
   \class vpQuadrotorScenario
   \ingroup group_quadrotor
-  \brief One of the scenarios of doc/simulator.md ("stationary", "moving", "gate") with every parameter
+  \brief One of the scenarios of doc/simulator.md ("stationary", "moving", "gate", "experiment") with every parameter
   overridable by name, and the closed loop that flies it with a vpQuadrotorController.
 
   Parameter names (doc/simulator.md lists defaults and meaning): target_x target_y target_z, start_x start_y
   start_z start_yaw_deg, r_star, tc_min, target_speed (S path forward speed / gate peak speed), target_amplitude,
-  target_period, fx fy u0 v0 image_w image_h bound_w bound_h camera_tilt_deg camera_x, pixel_noise range_noise
+  target_period, target_heading_deg (direction of the gate's oscillation, 0 = along x), target_ramp (seconds to
+  reach the full target speed), tag_size (AprilTag side, m), room_x_min .. room_z_max (the walls of a room, unset:
+  none; counted in vpFlightMetrics::roomViolations), fx fy u0 v0 image_w image_h bound_w bound_h camera_tilt_deg
+  camera_x, pixel_noise range_noise
   dropout dropout_burst latency_steps seed velocity_noise attitude_noise_deg, duration dt share_target_velocity,
   the IBVS baseline gains ibvs_lambda0 ibvs_lambda_inf ibvs_lambda_slope ibvs_ki ibvs_kv ibvs_katt ibvs_max_speed
   ibvs_max_tilt_deg ibvs_motion_comp (unset: vpQuadrotorIbvsGains defaults), and the NMPC options constraint =
   ttc|distance|none, visibility = actual|virtual|off, nmpc_shooting = single|multiple, nmpc_horizon,
-  nmpc_motion_comp, nmpc_target_model = estimator|lowpass with the estimator's est_tau, est_sigma_a,
-  est_sigma_a_quiet (see vpQuadrotorNMPCController). u0 and v0 default to the image centre.
+  nmpc_motion_comp, nmpc_max_iterations, nmpc_visibility_weight (unset: vpServoNMPCConfig's default),
+  nmpc_target_model = estimator|lowpass with the estimator's est_tau, est_sigma_a, est_sigma_a_quiet (see
+  vpQuadrotorNMPCController), and the vehicle limits both controllers respect: rate_xy_max, rate_z_max (body rates,
+  rad/s), thrust_max (m/s^2), r_min (safety distance of constraint = distance, below r_star). u0 and v0 default to
+  the image centre.
 
   Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpSimulatedCamera::measure())
   and the state (optional Gaussian noise), call the controller (wall time recorded), log one vpFlightRecord, hold
@@ -54,7 +60,7 @@ class VISP_EXPORT vpQuadrotorScenario
 public:
   /*!
     Defaults of the named scenario.
-    \exception vpException::badValue if \p name is not stationary, moving or gate.
+    \exception vpException::badValue if \p name is not stationary, moving, gate or experiment.
   */
   explicit vpQuadrotorScenario(const std::string &name = "stationary");
 
