@@ -31,10 +31,10 @@ NOT_IN_PAPER = "not in the paper"
 METRICS = ["visible_fraction", "in_bound_fraction", "max_speed_mps", "max_roll_deg", "max_pitch_deg", "overshoot_m",
            "final_range_error_m", "settle_time_s", "min_range_m", "nan_commands", "solve_ms_median", "solve_ms_p99",
            "range_error_mean_m", "range_error_max_m", "image_error_rms_px", "terminal_pitch_variation_deg",
-           "terminal_pitch_max_reversal_deg", "room_violations"]
+           "terminal_pitch_oscillation_deg", "room_violations"]
 # The terminal stage of the approach (doc/simulator.md, metrics): what the TTC comparison is about.
 TERMINAL = ["overshoot_m", "min_range_m", "max_speed_mps", "max_pitch_deg", "terminal_pitch_variation_deg",
-            "terminal_pitch_max_reversal_deg", "visible_fraction", "in_bound_fraction"]
+            "terminal_pitch_oscillation_deg", "visible_fraction", "in_bound_fraction"]
 SCENARIOS = ("stationary", "moving", "gate", "experiment")
 # Tracking over the second half of the flight (doc/simulator.md, metrics).
 TRACKING = ["range_error_mean_m", "range_error_max_m", "image_error_rms_px", "min_range_m", "visible_fraction"]
@@ -222,8 +222,8 @@ def main():
         ["TTC overshoot <= 0.05 m", ov["ttc"], ov["ttc"] <= 0.05],
         ["TTC terminal pitch variation lowest of ttc / distance / none",
          f"{tpv['ttc']:.1f} / {tpv['distance']:.1f} / {tpv['none']:.1f} deg", tpv["ttc"] < min(tpv["distance"], tpv["none"])],
-        ["TTC terminal pitch reversal <= 5 deg", TC["ttc"]["terminal_pitch_max_reversal_deg"],
-         TC["ttc"]["terminal_pitch_max_reversal_deg"] <= 5.0],
+        ["TTC terminal pitch reversal <= 5 deg", TC["ttc"]["terminal_pitch_oscillation_deg"],
+         TC["ttc"]["terminal_pitch_oscillation_deg"] <= 5.0],
     ]
     for t, lab in (("", "point"), ("-apriltag", "apriltag")):
         e = exp_runs[f"nmpc-experiment{t}"]

@@ -2,6 +2,7 @@
  * vpQuadrotorNMPCController in the truth simulator: target-motion estimation, latency, bad-input behaviour.
  * GPL-2.0-or-later.
  */
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <visp3/core/vpException.h>
+#include <visp3/core/vpMath.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
@@ -109,4 +111,91 @@ TEST(QuadrotorNMPCController, BadObservationThrowsAndNextCallWorks)
       EXPECT_TRUE(std::isfinite(u[i]));
     EXPECT_GT(u[0], 0.0); // thrust pushes up
   }
+}
+
+// The target is lost for good in the middle of the gate flight (every measurement after t = 3 s is missing): after
+// the outage timeout the vehicle brakes to rest instead of chasing the estimator's prediction.
+TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
+{
+  vpQuadrotorScenario sc("gate");
+  sc.set("duration", "9");
+  const vpSimulatedCamera cam = sc.makeCamera();
+  auto source = [&](const vpHomogeneousMatrix &wMb, const vpColVector &pT, double t) {
+    vpCameraMeasurement m = cam.project(wMb, pT);
+    if (t >= 3.0)
+      m.valid = false;
+    return m;
+  };
+  vpQuadrotorNMPCController nmpc(sc);
+  const std::vector<vpFlightRecord> log = sc.run(nmpc, source);
+  double maxSpeedAfter = 0, speedAtLoss = 0;
+  vpColVector pLoss(3, 0.0);
+  for (const vpFlightRecord &r : log) {
+    const double s = std::sqrt(r.v[0] * r.v[0] + r.v[1] * r.v[1] + r.v[2] * r.v[2]);
+    if (std::fabs(r.t - 3.0) < 1e-9) {
+      speedAtLoss = s;
+      pLoss = vpColVector({r.p[0], r.p[1], r.p[2]});
+    }
+    if (r.t > 3.0)
+      maxSpeedAfter = std::max(maxSpeedAfter, s);
+  }
+  const vpFlightRecord &last = log.back();
+  const double finalSpeed = std::sqrt(last.v[0] * last.v[0] + last.v[1] * last.v[1] + last.v[2] * last.v[2]);
+  const double drift = (vpColVector({last.p[0], last.p[1], last.p[2]}) - pLoss).frobeniusNorm();
+  std::printf("target lost at t = 3 s at %.2f m/s: max speed after %.2f m/s, final speed %.3f m/s, %.2f m from "
+              "where it was lost, final tilt %.2f deg\n",
+              speedAtLoss, maxSpeedAfter, finalSpeed, drift,
+              vpMath::deg(std::acos(std::cos(last.rpy[0]) * std::cos(last.rpy[1]))));
+  EXPECT_LT(maxSpeedAfter, speedAtLoss + 3.0); // at most 1 s of the plan, then braking
+  EXPECT_LT(finalSpeed, 0.3);
+  EXPECT_LT(drift, 10.0);
+  EXPECT_LT(std::fabs(last.rpy[0]) + std::fabs(last.rpy[1]), vpMath::rad(5.0));
+}
+
+// A flight that loses the target while the estimator still trusts its prediction: with a ten times weaker visibility
+// penalty the gate flight pitches the target out of the image at t ~ 2.3 s, and the estimator's trust threshold
+// grows with the predicted range as the vehicle chases the prediction. Measured before the outage timeout applied to
+// the estimator path: the vehicle flew off at 35 m/s. Now it brakes to rest.
+TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
+{
+  vpQuadrotorScenario sc("gate");
+  sc.set("duration", "12");
+  sc.set("nmpc_visibility_weight", "3e4");
+  vpQuadrotorNMPCController nmpc(sc);
+  const std::vector<vpFlightRecord> log = sc.run(nmpc);
+  double maxSpeed = 0;
+  for (const vpFlightRecord &r : log)
+    maxSpeed = std::max(maxSpeed, std::sqrt(r.v[0] * r.v[0] + r.v[1] * r.v[1] + r.v[2] * r.v[2]));
+  const vpFlightRecord &last = log.back();
+  const double finalSpeed = std::sqrt(last.v[0] * last.v[0] + last.v[1] * last.v[1] + last.v[2] * last.v[2]);
+  std::printf("lost target: max speed %.2f m/s, final speed %.3f m/s, final position (%.1f, %.1f, %.1f) m\n", maxSpeed,
+              finalSpeed, last.p[0], last.p[1], last.p[2]);
+  EXPECT_LT(finalSpeed, 0.3);
+  EXPECT_LT(maxSpeed, 12.0);
+}
+
+// The truth vehicle's body-rate loop lags the commanded rates by ~1 / K_p = 0.05 s, which the prediction model does
+// not know: riding the TTC constraint while braking, the plan's rates then excite a pitch oscillation. Starting each
+// solve from the state predicted that lag ahead removes it (measured on the 15 s approach: total pitch variation of
+// the braking 129 -> 30 deg, oscillation 15 -> 0.7 deg, overshoot 0.034 m either way).
+TEST(QuadrotorNMPCController, ActuationLagCompensationSmoothsTheTtcBraking)
+{
+  auto fly = [](const char *delay) {
+    vpQuadrotorScenario sc("stationary");
+    if (delay)
+      sc.set("nmpc_actuation_delay", delay);
+    vpQuadrotorNMPCController nmpc(sc);
+    return sc.metrics(sc.run(nmpc));
+  };
+  const vpFlightMetrics lag = fly("0"), comp = fly(nullptr);
+  std::printf("TTC braking without / with the lag compensation: pitch variation %.1f / %.1f deg, oscillation %.1f / "
+              "%.1f deg, overshoot %.3f / %.3f m, in bound %.3f / %.3f\n",
+              lag.terminalPitchVariationDeg, comp.terminalPitchVariationDeg, lag.terminalPitchOscillationDeg,
+              comp.terminalPitchOscillationDeg, lag.overshoot, comp.overshoot, lag.inBoundFraction,
+              comp.inBoundFraction);
+  EXPECT_LT(comp.terminalPitchVariationDeg, 0.5 * lag.terminalPitchVariationDeg);
+  EXPECT_LT(comp.terminalPitchOscillationDeg, 5.0);
+  EXPECT_GT(lag.terminalPitchOscillationDeg, 5.0);
+  EXPECT_LE(comp.overshoot, 0.05);
+  EXPECT_GE(comp.visibleFraction, 1.0);
 }

@@ -167,6 +167,11 @@ TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
     bad.thrustMin = 30.0;
     EXPECT_THROW(vpServoNMPC{bad}, vpServoException);
     EXPECT_THROW(abused.setConfig(bad), vpServoException);
+    for (double delay : {-0.01, 0.051, nan}) {
+      vpServoNMPCConfig badDelay = nmpcTestConfig();
+      badDelay.actuationDelay = delay; // must lie in [0, dt]
+      EXPECT_THROW(abused.setConfig(badDelay), vpServoException);
+    }
 
     const vpColVector a = clean.computeControlLaw(s, plant.v, plant.q());
     const vpColVector b = abused.computeControlLaw(s, plant.v, plant.q());

@@ -81,27 +81,28 @@ TEST(FlightMetrics, RejectsEmptyLogAndBadSizes)
   EXPECT_THROW(vpFlightMetrics::compute(log, 2.0, 752, 480, 0, 336), vpException);
 }
 
-// Terminal stage on a log whose pitch was laid out by hand: range 10 m falling 0.1 m per step (r* = 2: the terminal
-// stage starts at the first step with r < 5 m, step 51, t = 2.55 s, and ends 3 s later, step 111). Outside it the
-// pitch swings by +-20 deg (excluded). Inside: 0 -> -10 deg (the first run, not a reversal), up to +2 deg (a 12 deg
-// reversal) with a 0.3 deg wiggle at the top (under the 0.5 deg hysteresis: not a turning point), down to 0.
-TEST(FlightMetrics, TerminalPitchVariationAndReversalOverTheTerminalStage)
+// Terminal stage on a log laid out by hand: the speed peaks at step 40 (the braking starts) and the flight settles at
+// step 120 (|r - r*| < 0.1 m, at rest, from then on), so the terminal stage is steps 40..120. Outside it the pitch
+// swings by +-20 deg (excluded). Inside: +10 -> -10 deg (the brake), up to +2 deg (the return past level) with a
+// 0.3 deg wiggle at the top (under the 0.5 deg hysteresis: not a turning point), down to 0: runs 20, 12, 2.
+TEST(FlightMetrics, TerminalPitchVariationAndOscillationOverTheBraking)
 {
   const double deg = M_PI / 180.0;
   std::vector<vpFlightRecord> log;
   for (int k = 0; k < 200; ++k) {
-    vpFlightRecord r = rec(0.05 * k, std::max(10.05 - 0.1 * k, 2.0), 376, 240, true);
-    double p = (k % 2 ? 20.0 : -20.0); // outside the window
-    if (k >= 51 && k <= 111) {
-      if (k <= 61)
-        p = -(k - 51);           // 0 .. -10
-      else if (k <= 67)
-        p = -10.0 + 2.0 * (k - 61); // .. +2
-      else if (k == 68)
+    vpFlightRecord r = rec(0.05 * k, k < 120 ? 2.5 : 2.0, 376, 240, true);
+    r.v[0] = k < 90 ? 5.0 - 0.1 * std::abs(k - 40) : 0.0;
+    double p = (k % 2 ? 20.0 : -20.0); // outside the terminal stage
+    if (k >= 40 && k <= 120) {
+      if (k <= 60)
+        p = 10.0 - (k - 40); // +10 .. -10
+      else if (k <= 66)
+        p = -10.0 + 2.0 * (k - 60); // .. +2
+      else if (k == 67)
         p = 1.7;
-      else if (k == 69)
+      else if (k == 68)
         p = 2.0;
-      else if (k == 70)
+      else if (k == 69)
         p = 1.0;
       else
         p = 0.0;
@@ -110,21 +111,29 @@ TEST(FlightMetrics, TerminalPitchVariationAndReversalOverTheTerminalStage)
     log.push_back(r);
   }
   const vpFlightMetrics m = vpFlightMetrics::compute(log, 2.0, 752, 480, 557, 336);
-  EXPECT_NEAR(m.terminalPitchVariationDeg, 10.0 + 12.0 + 0.3 + 0.3 + 2.0, 1e-9);
-  EXPECT_NEAR(m.terminalPitchMaxReversalDeg, 12.0, 1e-9);
+  ASSERT_DOUBLE_EQ(m.settleTime, 0.05 * 120);
+  EXPECT_NEAR(m.terminalPitchVariationDeg, 20.0 + 12.0 + 0.3 + 0.3 + 2.0, 1e-9);
+  EXPECT_NEAR(m.terminalPitchOscillationDeg, 2.0, 1e-9);
   const std::string json = m.toJson();
-  for (const char *key : {"terminal_pitch_variation_deg", "terminal_pitch_max_reversal_deg", "room_violations"})
+  for (const char *key : {"terminal_pitch_variation_deg", "terminal_pitch_oscillation_deg", "room_violations"})
     EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
 
-  // A monotone pitch has no reversal; a flight that never comes within r* + 3 m is its own terminal stage.
-  std::vector<vpFlightRecord> far;
+  // A pitch zigzag of +-8 deg after the peak speed is an oscillation of 16 deg; a monotone pitch has none. A flight
+  // that never settles is its own terminal stage from the peak speed on (here the first step).
+  std::vector<vpFlightRecord> zig, mono;
   for (int k = 0; k < 20; ++k) {
-    far.push_back(rec(0.05 * k, 9.0, 376, 240, true));
-    far.back().rpy[1] = -0.5 * k * deg;
+    zig.push_back(rec(0.05 * k, 9.0, 376, 240, true));
+    zig.back().v[0] = 3.0 - 0.1 * k;
+    zig.back().rpy[1] = (k == 0 ? 0.0 : (k % 2 ? 8.0 : -8.0)) * deg;
+    mono.push_back(zig.back());
+    mono.back().rpy[1] = -0.5 * k * deg;
   }
-  const vpFlightMetrics f = vpFlightMetrics::compute(far, 2.0, 752, 480, 557, 336);
+  const vpFlightMetrics z = vpFlightMetrics::compute(zig, 2.0, 752, 480, 557, 336);
+  EXPECT_NEAR(z.terminalPitchOscillationDeg, 16.0, 1e-9);
+  EXPECT_NEAR(z.terminalPitchVariationDeg, 8.0 + 18 * 16.0, 1e-9);
+  const vpFlightMetrics f = vpFlightMetrics::compute(mono, 2.0, 752, 480, 557, 336);
   EXPECT_NEAR(f.terminalPitchVariationDeg, 9.5, 1e-9);
-  EXPECT_DOUBLE_EQ(f.terminalPitchMaxReversalDeg, 0.0);
+  EXPECT_DOUBLE_EQ(f.terminalPitchOscillationDeg, 0.0);
 }
 
 TEST(FlightMetrics, RoomViolationsCountStepsOutsideTheWalls)

@@ -33,6 +33,11 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   cfg.rateZMax = sc.get("rate_z_max");
   cfg.thrustMax = sc.get("thrust_max");
   cfg.maxIterations = static_cast<unsigned int>(sc.get("nmpc_max_iterations"));
+  // The vehicle's body-rate loop (PID gain K_p, motor lag tau_m) reaches a commanded rate after a first-order
+  // equivalent lag of 1 / K_p (roll/pitch gain): the plan starts from the state that lag ahead.
+  cfg.actuationDelay = std::isfinite(sc.get("nmpc_actuation_delay"))
+                           ? sc.get("nmpc_actuation_delay")
+                           : std::min(cfg.dt, 1.0 / sc.vehicleParameters().rateKp[1]);
   if (std::isfinite(sc.get("nmpc_visibility_weight")))
     cfg.weightVisibility = sc.get("nmpc_visibility_weight");
   const std::string c = sc.getChoice("constraint");
@@ -89,6 +94,7 @@ void vpQuadrotorNMPCController::reset()
   m_task.resetTargetVelocity();
   m_estimator.reset();
   m_havePrev = false;
+  m_sinceMeasurement = 0.0;
   m_vT_W = 0.0;
   m_history.clear();
   m_ok = false;
@@ -164,6 +170,12 @@ vpColVector vpQuadrotorNMPCController::commandEstimator(const vpQuadrotorObserva
   m_estimator.propagate(obs.v_W, obs.q_WB);
   if (obs.measurementValid)
     m_estimator.update(obs.bearing, obs.range, m_latencySteps);
+  m_sinceMeasurement = obs.measurementValid ? 0.0 : m_sinceMeasurement + m_dt;
+  // An outage longer than the task's timeout ends in the safe hover whatever the estimator says: its prediction has
+  // no measurement left to hold it, and a vehicle chasing a predicted target can run after its own motion (the
+  // trust threshold grows with the predicted range).
+  if (m_estimator.isInitialised() && m_sinceMeasurement > m_task.getConfig().outageTimeout + 1e-9)
+    return m_task.computeSafeHover(obs.v_W, obs.q_WB);
   if (!m_estimator.isInitialised() || !m_estimator.isTrustworthy())
     return m_task.computeControlLaw(obs.v_W, obs.q_WB); // the task's outage behaviour (hover before any measurement)
   if (obs.targetVelocityKnown)

@@ -81,6 +81,12 @@ struct vpServoNMPC::Impl
   std::vector<Vec3> pRefHorizon;           // empty: constant reference
   bool planValid = false;
   State x0;                             // state of the last call
+  // Actuation lag (vpServoNMPCConfig::actuationDelay): the solve starts from xStart, x0 predicted actuationDelay
+  // ahead with the command in force (lastCommand) and the target's displacement over that time (delayStep).
+  State xStart;
+  Vec4 lastCommand = Vec4(9.81, 0, 0, 0);
+  bool lastCommandValid = false;
+  Vec3 delayStep = Vec3::Zero();
   Eigen::Quaterniond feat0{1, 0, 0, 0}; // SO(3) feature representation of the last call
   std::vector<State> predicted;
   std::vector<Eigen::Quaterniond> predictedFeat;
@@ -107,6 +113,8 @@ struct vpServoNMPC::Impl
       targetStep.clear();
       targetVel.clear();
     }
+    if (targetVel.empty())
+      delayStep = c.actuationDelay * vT;
     s.targetStep = targetStep;
     s.targetVel = targetVel;
     s.model.p_BC = Vec3(c.p_BC[0], c.p_BC[1], c.p_BC[2]);
@@ -257,15 +265,34 @@ struct vpServoNMPC::Impl
   // Largest tilt angle of the measured state and of the predicted stages.
   double maxPredictedTilt() const
   {
-    double m = 0;
+    double m = std::atan2(std::hypot(x0.R(0, 2), x0.R(1, 2)), x0.R(2, 2));
     for (const State &x : predicted)
       m = std::max(m, std::atan2(std::hypot(x.R(0, 2), x.R(1, 2)), x.R(2, 2)));
     return m;
   }
 
+  // xStart from x0: the state when the next command starts to act.
+  void updateStart()
+  {
+    xStart = x0;
+    if (cfg.actuationDelay > 0 && lastCommandValid) {
+      ModelParams p = solver.settings().model;
+      p.dt = cfg.actuationDelay;
+      step(p, x0, lastCommand, delayStep, xStart);
+    }
+  }
+
+  // The command handed out: remembered as the one in force during the next actuation lag.
+  Vec4 issue(const Vec4 &u)
+  {
+    lastCommand = u;
+    lastCommandValid = true;
+    return u;
+  }
+
   void updatePrediction()
   {
-    solver.rollout(x0, solver.controls(), predicted);
+    solver.rollout(xStart, solver.controls(), predicted);
     predictedFeat.resize(predicted.size());
     predictedFeat[0] = feat0;
     Vec3 nPrev, n;
@@ -284,7 +311,7 @@ struct vpServoNMPC::Impl
   {
     static_assert(kTermSlots <= static_cast<int>(vpServoNMPCSummary::MAX_TERMS), "vpServoNMPCSummary::MAX_TERMS");
     std::array<double, kTermSlots> cost;
-    solver.termCosts(x0, solver.controls(), cost.data());
+    solver.termCosts(xStart, solver.controls(), cost.data());
     const std::array<TermSlot, kTermSlots> slots = termSlots(solver.settings());
     summary.nbTerms = 0;
     for (size_t i = 0; i < slots.size(); ++i)
@@ -300,7 +327,8 @@ struct vpServoNMPC::Impl
   {
     clampPlan();
     const std::vector<double> warm = solver.controls();
-    const SolveReport rep = solver.solve(x0);
+    updateStart();
+    const SolveReport rep = solver.solve(xStart);
     summary.iterations = rep.iterations;
     summary.initialCost = rep.initialCost;
     summary.finalCost = rep.finalCost;
@@ -484,6 +512,7 @@ void vpServoNMPC::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
 void vpServoNMPC::setTargetVelocity(const vpColVector &v_T_W)
 {
   m_impl->vT = toVec3(v_T_W, "v_T_W", kMaxSpeed);
+  m_impl->delayStep = m_impl->cfg.actuationDelay * m_impl->vT;
   m_impl->setTargetMotion({}, {});
 }
 
@@ -501,16 +530,30 @@ void vpServoNMPC::setTargetPrediction(const vpMatrix &D_T)
     if (d[k].norm() > kMaxLength || v[k].norm() > kMaxSpeed)
       fail("the target prediction must stay below 1e6 m and 1e3 m/s");
   }
+  // Re-timed by the actuation lag: stage k of the plan is at t + tau + k dt (linear interpolation between the given
+  // stages, the last interval extended beyond stage N).
+  const double a = m_impl->cfg.actuationDelay / m_impl->cfg.dt;
+  auto at = [N](const std::vector<Vec3> &y, double x) {
+    const unsigned int k = std::min(static_cast<unsigned int>(x), N - 1);
+    return Vec3(y[k] + (x - k) * (y[k + 1] - y[k]));
+  };
+  std::vector<Vec3> pos(N + 1), vel(N + 1);
+  for (unsigned int k = 0; k <= N; ++k) {
+    pos[k] = a > 0 ? at(d, k + a) : d[k];
+    vel[k] = a > 0 ? at(v, k + a) : v[k];
+  }
   std::vector<Vec3> steps(N);
   for (unsigned int k = 0; k < N; ++k)
-    steps[k] = d[k + 1] - d[k];
+    steps[k] = pos[k + 1] - pos[k];
+  m_impl->delayStep = pos[0] - d[0];
   m_impl->vT = v[0];
-  m_impl->setTargetMotion(steps, v);
+  m_impl->setTargetMotion(steps, vel);
 }
 
 void vpServoNMPC::resetTargetVelocity()
 {
   m_impl->vT.setZero();
+  m_impl->delayStep.setZero();
   m_impl->setTargetMotion({}, {});
 }
 
@@ -556,7 +599,7 @@ vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, do
   m.solveNow();
   m.summary.outageDuration = 0;
   m.summary.solveTime = seconds(t0);
-  return toVp(m.command());
+  return toVp(m.issue(m.command()));
 }
 
 vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuaternionVector &q_WB)
@@ -570,7 +613,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
     m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
     m.summary.message = "no measurement yet";
     m.summary.solveTime = seconds(t0);
-    return toVp(m.hoverCommand(R, v));
+    return toVp(m.issue(m.hoverCommand(R, v)));
   }
   m.outage += m.cfg.dt;
   m.summary.outageDuration = m.outage;
@@ -587,7 +630,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
     m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
     m.summary.message = "measurement outage longer than the timeout: safe hover (braking to rest)";
     m.summary.solveTime = seconds(t0);
-    return toVp(m.hoverCommand(R, v));
+    return toVp(m.issue(m.hoverCommand(R, v)));
   }
   Vec3 nOld;
   double rOld;
@@ -599,6 +642,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   if (m.cfg.outageMode == vpServoNMPCConfig::OUTAGE_REPLAY) {
     m.tiltGuard = false;
     m.clampPlan();
+    m.updateStart();
     m.updatePrediction();
     m.summary.status = vpServoNMPCSummary::STATUS_OUTAGE_REPLAY;
   } else {
@@ -609,13 +653,27 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   }
   m.summary.outageDuration = m.outage;
   m.summary.solveTime = seconds(t0);
-  return toVp(m.command());
+  return toVp(m.issue(m.command()));
+}
+
+vpColVector vpServoNMPC::computeSafeHover(const vpColVector &v_W, const vpQuaternionVector &q_WB)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
+  const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
+  Impl &m = *m_impl;
+  m.summary = vpServoNMPCSummary();
+  m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
+  m.summary.message = "safe hover requested (braking to rest)";
+  m.summary.solveTime = seconds(t0);
+  return toVp(m.issue(m.hoverCommand(R, v)));
 }
 
 void vpServoNMPC::reset()
 {
   m_impl->planValid = false;
   m_impl->tiltGuard = false;
+  m_impl->lastCommandValid = false;
   m_impl->outage = 0;
   m_impl->resetPlan();
   m_impl->predicted.clear();

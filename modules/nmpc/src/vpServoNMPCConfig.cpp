@@ -33,7 +33,7 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(1.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(3.0),
       rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), shooting(SHOOTING_SINGLE), continuityWeight(1e5),
       outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), tuneAllocator(true), desiredRelativePosition(3, 0.0),
-      drag(3, 0.0), followTargetAcceleration(true)
+      drag(3, 0.0), followTargetAcceleration(true), actuationDelay(0.0)
 {
   p_BC[0] = 0.1;
   weightPosition[2] = 20.0;
@@ -109,4 +109,6 @@ void vpServoNMPCConfig::validate() const
   if (desiredRelativePosition.frobeniusNorm() > 1e6)
     fail("desiredRelativePosition must be smaller than 1e6 m");
   checkVec(drag, "drag", true);
+  if (!std::isfinite(actuationDelay) || actuationDelay < 0 || actuationDelay > dt)
+    fail("actuationDelay must be in [0, dt]");
 }

@@ -111,14 +111,14 @@ vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log,
     else
       break;
   }
-  // Terminal stage: 3 s from the first step closer than r* + 3 m.
+  // Terminal stage: the braking of the approach, from the step of the highest speed to the settle time (or the end).
   size_t first = 0;
-  while (first < log.size() && !(log[first].trueRange < rStar + 3.0))
-    ++first;
-  if (first == log.size())
-    first = 0;
+  for (size_t i = 1; i < log.size(); ++i)
+    if (log[i].speed() > log[first].speed())
+      first = i;
+  const double tBrakeEnd = m.settleTime >= 0.0 ? m.settleTime : log.back().t;
   std::vector<double> pitch;
-  for (size_t i = first; i < log.size() && log[i].t <= log[first].t + 3.0 + 1e-9; ++i)
+  for (size_t i = first; i < log.size() && log[i].t <= tBrakeEnd + 1e-9; ++i)
     pitch.push_back(log[i].rpy[1] * rad2deg);
   for (size_t i = 1; i < pitch.size(); ++i)
     m.terminalPitchVariationDeg += std::fabs(pitch[i] - pitch[i - 1]);
@@ -148,8 +148,11 @@ vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log,
     if (dir != 0)
       runs.push_back(std::fabs(extreme - start));
   }
-  for (size_t i = 1; i < runs.size(); ++i)
-    m.terminalPitchMaxReversalDeg = std::max(m.terminalPitchMaxReversalDeg, runs[i]);
+  // An oscillation swings back and forth: the smallest of three consecutive runs. A brake and a return to level (two
+  // runs) is none; an overshoot of the level counts as its size.
+  for (size_t i = 2; i < runs.size(); ++i)
+    m.terminalPitchOscillationDeg =
+        std::max(m.terminalPitchOscillationDeg, std::min(runs[i - 2], std::min(runs[i - 1], runs[i])));
 
   m.solveMsMedian = median(solve);
   m.solveMsP99 = percentile(solve, 99.0);
@@ -190,7 +193,7 @@ std::string vpFlightMetrics::toJsonFields(const std::string &indent) const
   os << indent << "\"range_error_max_m\": " << num(rangeErrorMax) << ",\n";
   os << indent << "\"image_error_rms_px\": " << num(imageErrorRms) << ",\n";
   os << indent << "\"terminal_pitch_variation_deg\": " << num(terminalPitchVariationDeg) << ",\n";
-  os << indent << "\"terminal_pitch_max_reversal_deg\": " << num(terminalPitchMaxReversalDeg) << ",\n";
+  os << indent << "\"terminal_pitch_oscillation_deg\": " << num(terminalPitchOscillationDeg) << ",\n";
   os << indent << "\"room_violations\": " << roomViolations;
   return os.str();
 }

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <deque>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -75,6 +74,7 @@ const NumSpec kNum[] = {{"target_x", -inf, inf, false, false},
                         {"nmpc_motion_comp", 0, 1, false, true},
                         {"nmpc_max_iterations", 1, 1000, false, true},
                         {"nmpc_visibility_weight", 0, inf, false, false},
+                        {"nmpc_actuation_delay", 0, 1, false, false},
                         {"est_tau", 0, 100, true, false},
                         {"est_sigma_a", 0, 100, true, false},
                         {"est_sigma_a_quiet", 0, 100, false, false},
@@ -192,6 +192,7 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"nmpc_motion_comp", 1},
            {"nmpc_max_iterations", 10},
            {"nmpc_visibility_weight", nan},
+           {"nmpc_actuation_delay", nan},
            {"est_tau", 1.0},
            {"est_sigma_a", 6.0},
            {"est_sigma_a_quiet", 0.3},
@@ -230,9 +231,10 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
     m_num["tag_size"] = 0.5; // met at ~2 m: a smaller tag stays in the image
   } else if (name == "experiment") {
     // An indoor test: a 5 m x 4.3 m x 3 m room, a 0.75 m target moved back and forth by hand (here a sinusoid
-    // across the line of sight, amplitude 1.5 m, peak 2 m/s: 2.7 m/s^2, what a 15 deg roll gives), the left imager of a RealSense D435i at 1280 x 640 (fx = fy = 674.6:
-    // the datasheet's 87 deg horizontal field of view over 1280 px; 640 of its 720 rows), velocity from a tracking
-    // camera (0.03 m/s noise), bearing and range from the detection (1 px, 2 %), one frame of latency.
+    // across the line of sight, amplitude 1.5 m, peak 2 m/s: 2.7 m/s^2, what a 15 deg roll gives), the left imager
+    // of a RealSense D435i at 1280 x 640 (fx = fy = 640 / tan(43.5 deg) = 674.4: the datasheet's 87 deg horizontal
+    // field of view over 1280 px; 640 of its 720 rows), velocity from a tracking camera (0.03 m/s noise), bearing
+    // and range from the detection (1 px, 2 %), one frame of latency.
     m_num["room_x_min"] = 0.0;
     m_num["room_x_max"] = 5.0;
     m_num["room_y_min"] = -2.15;
@@ -250,8 +252,8 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
     m_num["target_ramp"] = 3; // a hand starts gently: 3 s to full amplitude
     m_num["image_w"] = 1280;
     m_num["image_h"] = 640;
-    m_num["fx"] = 674.6;
-    m_num["fy"] = 674.6;
+    m_num["fx"] = 674.4;
+    m_num["fy"] = 674.4;
     m_num["bound_w"] = 948;
     m_num["bound_h"] = 448;
     m_num["pixel_noise"] = 1.0;

@@ -127,6 +127,7 @@ private:
   double m_dt = 0.05;
   std::deque<std::pair<vpColVector, vpRotationMatrix>> m_history; // (v_W, R_WB), newest last, latency + 1 entries
   bool m_ok = false;
+  double m_sinceMeasurement = 0.0; // time since the last valid measurement (estimator mode), s
 };
 
 #endif

@@ -148,6 +148,12 @@ public:
     propagate-and-solve, safe hover after the timeout. Before any measurement it returns the hover command.
   */
   vpColVector computeControlLaw(const vpColVector &v_W, const vpQuaternionVector &q_WB);
+  /*!
+    The safe hover command, as after an outage longer than the timeout: brake to rest (a = -v / 1 s, capped at
+    3 m/s^2) and level, no yaw rate (status STATUS_HOVER). For a caller whose own policy decides that the target is
+    lost. The plan is kept (the next measurement warm-starts from it).
+  */
+  vpColVector computeSafeHover(const vpColVector &v_W, const vpQuaternionVector &q_WB);
 
   //! Forget the plan and the outage state (next call starts from hover controls).
   void reset();

@@ -183,6 +183,14 @@ public:
     the plan trades standoff for tilt (doc/nmpc.md, "Tracking a manoeuvring target").
   */
   bool followTargetAcceleration;
+  //! Lag of the vehicle's body-rate loop, s, in [0, dt] (default 0: the rates are reached at once, as the prediction
+  //! model assumes). A real rate loop reaches a commanded rate only after a lag, so the state in which the new command
+  //! starts to act is not the measured one: the solve then starts from the state predicted \f$\tau\f$ ahead with the
+  //! command in force (the previous one), and the target prediction is re-timed by \f$\tau\f$. For a rate loop
+  //! \f$\tau_m \ddot\omega + \dot\omega = K_p (\omega_c - \omega)\f$ (motor lag \f$\tau_m\f$, proportional gain
+  //! \f$K_p\f$) the first-order equivalent lag is \f$1 / K_p\f$. Without it, riding the TTC constraint while braking
+  //! made the pitch oscillate (doc/nmpc.md, "Actuation lag").
+  double actuationDelay;
 };
 
 #endif

@@ -30,12 +30,12 @@
     range_error_max_m, the mean and maximum of \f$|r_k - r^*|\f$; image_error_rms_px, the RMS distance of the true
     target pixel from the desired pixel \f$(u^*, v^*)\f$ (the image centre unless given) over the steps of that half
     whose target is in front of the camera (null if none is; visible_fraction tells how many were not);
-  - terminal stage, the 3 s from the first step with \f$r_k < r^* + 3\f$ m (or the whole flight if it never is):
-    terminal_pitch_variation_deg, the total variation \f$\sum_k |\theta_{k+1} - \theta_k|\f$ of the pitch over it;
-    terminal_pitch_max_reversal_deg, the largest pitch swing in it that follows a change of the pitch's direction
-    (swings are the monotone runs between turning points, runs under 0.5 deg merged into their neighbours; the
-    window's first run is not a reversal): 0 for a monotone pitch, the overshoot of a return to level, the amplitude
-    of an oscillation;
+  - terminal stage, the braking of the approach: from the step of the highest speed to settle_time_s (the end of
+    the flight if it never settles): terminal_pitch_variation_deg, the total variation
+    \f$\sum_k |\theta_{k+1} - \theta_k|\f$ of the pitch over it; terminal_pitch_oscillation_deg, the largest
+    back-and-forth swing of the pitch in it: the pitch is cut into monotone runs between turning points (runs under
+    0.5 deg merged into their neighbours) and the oscillation is the largest minimum of three consecutive runs: 0 for a brake and
+    a return to level, the overshoot for a return past level, the amplitude of an oscillation;
   - room_violations: steps whose vehicle position lies outside an axis-aligned room (countRoomViolations(); 0
     when the scenario has no room).
 
@@ -86,7 +86,7 @@ public:
   double rangeErrorMax = 0.0;   //!< range_error_max_m (second half).
   double imageErrorRms = 0.0;   //!< image_error_rms_px (second half), NaN (null in JSON) if never in front.
   double terminalPitchVariationDeg = 0.0;   //!< terminal_pitch_variation_deg.
-  double terminalPitchMaxReversalDeg = 0.0; //!< terminal_pitch_max_reversal_deg.
+  double terminalPitchOscillationDeg = 0.0; //!< terminal_pitch_oscillation_deg.
   int roomViolations = 0;                   //!< room_violations (set by the caller that knows the room).
 };
 
