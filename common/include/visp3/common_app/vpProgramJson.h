@@ -29,8 +29,15 @@ vpJson vpJsonNumber(double v, int digits = 6);
 */
 vpJson vpJsonFromText(const std::string &text);
 
-//! \e j indented by two spaces and a final newline.
+/*!
+  \e j as the programs' JSON files are laid out, with a final newline: one object member per line, indented by two
+  spaces; an array of numbers, strings or literals on one line (`"bMc": [0, 0, 1, 0.1, ...]`); an array of objects or
+  arrays one element per line.
+*/
 std::string vpJsonText(const vpJson &j);
+
+//! \e j on one line with `", "` between members and `": "` after keys, e.g. `{"id": 3, "bearing": [0, 0, 1]}`.
+std::string vpJsonLine(const vpJson &j);
 
 //! Writes vpJsonText(j) to \e path. \exception vpException::ioError when the file cannot be written.
 void vpWriteJsonFile(const std::string &path, const vpJson &j);
