@@ -103,7 +103,7 @@ void buildCommandLine(CLI::App &app, Options &o)
   vpAddIntegerOption(app, "--runs", o.runs, 1, 1000000, "number of randomised flights K");
   vpAddIntegerOption(app, "--seed", o.seed, 0, 2147483647LL, "campaign seed S");
   app.add_option("--controller", o.controller, "controller (default nmpc)")
-      ->check(CLI::IsMember({"nmpc", "ibvs"}))
+      ->check(CLI::IsMember({"nmpc", "ibvs"}).description(""))
       ->type_name("nmpc|ibvs");
   app.add_option("--out", o.out, "output folder (default montecarlo)")->type_name("DIR");
   vpAddIntegerOption(app, "--threads", o.threads, 1, 256, "worker threads (results do not depend on it)");
@@ -111,7 +111,7 @@ void buildCommandLine(CLI::App &app, Options &o)
   app.add_option_function<std::string>(
          "--target-velocity", [&o](const std::string &v) { o.shareTargetVelocity = v == "shared"; },
          "whether the observation of a moving target carries its true velocity (default none)")
-      ->check(CLI::IsMember({"shared", "none"}))
+      ->check(CLI::IsMember({"shared", "none"}).description(""))
       ->type_name("shared|none");
   app.add_flag_callback(
       "--no-disturbances", [&o]() { o.disturbances = false; },
@@ -119,7 +119,7 @@ void buildCommandLine(CLI::App &app, Options &o)
   vpAddNumberOption(app, "--nmpc-time-cap", o.nmpcTimeCap, 0, 1e6,
                     "wall-time cap of one NMPC solve [s], 0 = none (results then independent of load and threads)");
   app.add_option("--nmpc-shooting", o.nmpcShooting, "NMPC transcription (default single)")
-      ->check(CLI::IsMember({"single", "multiple"}))
+      ->check(CLI::IsMember({"single", "multiple"}).description(""))
       ->type_name("single|multiple");
   vpAddIntegerOption(app, "--nmpc-horizon", o.nmpcHorizon, 1, 500, "NMPC horizon N (0 = the scenario's, 20)");
   CLI::Option *shard = app.add_option_function<std::string>(

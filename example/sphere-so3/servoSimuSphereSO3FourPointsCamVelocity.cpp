@@ -24,7 +24,8 @@
 #include <string>
 #include <vector>
 
-#include <visp3/common_app/vpProgramArgs.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpConfig.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
@@ -84,60 +85,21 @@ enum class Kind
   Point
 };
 
-void usage(const char *name)
+//! The command line; returns -1 to go on, else the exit code (0 after -h, 2 after a command-line error).
+int parse(int argc, char **argv, Options &o)
 {
-  std::cout << "Usage: " << name << " [--out DIR] [--rotation DEG] [--depth M] [--lambda L] [--dt S] [--tol E]\n"
-            << "       [--max-iter N] [--display] [-h]\n"
-            << "Classical IBVS on 4 points: vpFeatureSphereSO3 vs vpFeaturePoint from a rotation about the optical "
-               "axis.\n"
-            << "  --out DIR      output directory (default out-servoSimuSphereSO3)\n"
-            << "  --rotation DEG initial rotation about the optical axis (default 150)\n"
-            << "  --depth M      target depth at the initial and desired poses (default 1)\n"
-            << "  --lambda L     control gain (default 0.5)\n"
-            << "  --dt S         sampling time (default 0.04)\n"
-            << "  --tol E        convergence threshold on the task error norm (default 1e-4)\n"
-            << "  --max-iter N   iteration budget per feature (default 2000)\n"
-            << "  --display      show the image (X11) while servoing\n"
-            << "  -h, --help     this help\n";
-}
-
-bool parse(int argc, char **argv, Options &o)
-{
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&](const char *what) -> std::string {
-      if (i + 1 >= argc) {
-        throw std::runtime_error(std::string("missing value after ") + what);
-      }
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      usage(argv[0]);
-      return false;
-    } else if (a == "--out") {
-      o.out = next("--out");
-    } else if (a == "--rotation") {
-      o.rotationDeg = vpParseNumber(a, next("--rotation"), -3600.0, 3600.0);
-    } else if (a == "--depth") {
-      o.depth = vpParseNumber(a, next("--depth"), 1e-3, 1e3);
-    } else if (a == "--lambda") {
-      o.lambda = vpParseNumber(a, next("--lambda"), 1e-6, 1e3);
-    } else if (a == "--dt") {
-      o.dt = vpParseNumber(a, next("--dt"), 1e-6, 10.0);
-    } else if (a == "--tol") {
-      o.tol = vpParseNumber(a, next("--tol"), 1e-15, 1e3);
-    } else if (a == "--max-iter") {
-      o.maxIter = static_cast<int>(vpParseInteger(a, next("--max-iter"), 1, 100000000));
-    } else if (a == "--display") {
-      o.display = true;
-    } else {
-      throw std::runtime_error("unknown option " + a + " (see -h)");
-    }
-  }
-  if (!(o.depth > 0.0) || !(o.lambda > 0.0) || !(o.dt > 0.0) || !(o.tol > 0.0) || o.maxIter <= 0) {
-    throw std::runtime_error("--depth, --lambda, --dt, --tol and --max-iter must be > 0");
-  }
-  return true;
+  CLI::App app{"Classical IBVS on 4 points: vpFeatureSphereSO3 vs vpFeaturePoint from a rotation about the optical "
+               "axis.",
+               "servoSimuSphereSO3FourPointsCamVelocity"};
+  app.add_option("--out", o.out, "output directory (default out-servoSimuSphereSO3)")->type_name("DIR");
+  vpAddNumberOption(app, "--rotation", o.rotationDeg, -3600.0, 3600.0, "initial rotation about the optical axis [deg]");
+  vpAddNumberOption(app, "--depth", o.depth, 1e-3, 1e3, "target depth at the initial and desired poses [m]");
+  vpAddNumberOption(app, "--lambda", o.lambda, 1e-6, 1e3, "control gain");
+  vpAddNumberOption(app, "--dt", o.dt, 1e-6, 10.0, "sampling time [s]");
+  vpAddNumberOption(app, "--tol", o.tol, 1e-15, 1e3, "convergence threshold on the task error norm");
+  vpAddIntegerOption(app, "--max-iter", o.maxIter, 1, 100000000, "iteration budget per feature");
+  app.add_flag("--display", o.display, "show the image (X11) while servoing");
+  return vpParseCommandLine(app, argc, argv);
 }
 
 RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
@@ -249,12 +211,13 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   return res;
 }
 
-void writeMetrics(std::ostream &os, const char *name, const RunResult &r, bool last)
+vpJson metricsJson(const RunResult &r)
 {
-  os << "  \"" << name << "\": {\"converged\": " << (r.converged ? "true" : "false")
-     << ", \"iterations\": " << r.iterations << ", \"final_error\": " << r.finalError
-     << ", \"max_retreat_m\": " << r.maxRetreat << ", \"min_distance_m\": " << r.minDistance << "}"
-     << (last ? "\n" : ",\n");
+  return {{"converged", r.converged},
+          {"iterations", r.iterations},
+          {"final_error", vpJsonNumber(r.finalError, 10)},
+          {"max_retreat_m", vpJsonNumber(r.maxRetreat, 10)},
+          {"min_distance_m", vpJsonNumber(r.minDistance, 10)}};
 }
 
 void writeCsv(std::ostream &os, const char *name, const RunResult &r)
@@ -285,8 +248,8 @@ int main(int argc, char **argv)
 {
   try {
     Options o;
-    if (!parse(argc, argv, o)) {
-      return EXIT_SUCCESS;
+    if (const int rc = parse(argc, argv, o); rc >= 0) {
+      return rc;
     }
     vpIoTools::makeDirectory(o.out);
 
@@ -311,18 +274,16 @@ int main(int argc, char **argv)
     const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam, I);
 
     {
-      std::ofstream f(o.out + "/metrics.json");
-      f << std::setprecision(10);
-      f << "{\n";
-      f << "  \"scenario\": {\"rotation_deg\": " << o.rotationDeg << ", \"depth_m\": " << o.depth
-        << ", \"lambda\": " << o.lambda << ", \"dt_s\": " << o.dt << ", \"tol\": " << o.tol
-        << ", \"max_iter\": " << o.maxIter << "},\n";
-      writeMetrics(f, "sphere", sphere, false);
-      writeMetrics(f, "point", point, true);
-      f << "}\n";
-      if (!f) {
-        throw std::runtime_error("cannot write " + o.out + "/metrics.json");
-      }
+      vpJson j;
+      j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
+                       {"depth_m", vpJsonNumber(o.depth, 10)},
+                       {"lambda", vpJsonNumber(o.lambda, 10)},
+                       {"dt_s", vpJsonNumber(o.dt, 10)},
+                       {"tol", vpJsonNumber(o.tol, 10)},
+                       {"max_iter", o.maxIter}};
+      j["sphere"] = metricsJson(sphere);
+      j["point"] = metricsJson(point);
+      vpWriteJsonFile(o.out + "/metrics.json", j);
     }
     {
       std::ofstream f(o.out + "/trajectory.csv");

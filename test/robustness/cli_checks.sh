@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Behaviour checks of the programs on bad inputs: exit code, the message naming the input, files written or not.
+# Exit codes of every program: 2 for a bad command line (unknown option, malformed or out-of-range value), 1 for a
+# run that fails (unreadable or inconsistent input files, run-time errors).
 # Usage: cli_checks.sh CASE BIN_DIR WORK_DIR SOURCE_DIR   (one ctest per CASE, see CMakeLists.txt)
 set -uo pipefail
 CASE="$1"; BIN="$(cd "$2" && pwd)"; WORK="$3/$1"; SRC="$(cd "$4" && pwd)"
@@ -124,22 +126,22 @@ case "$CASE" in
     I=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
     expect_error "feature --u0 1e308" 1 "u0 = 1e\\+308" -- "$FEATURE" --image "$I" --tag-size 0.05 --fx 615 --fy 615 \
       --u0 1e308 --v0 243
-    expect_error "servoSimu --rotation 30deg" 1 "--rotation.*30deg" -- "$SERVO" --rotation 30deg --out s
-    expect_error "servoSimu --max-iter 5.9xyz" 1 "--max-iter.*5.9xyz" -- "$SERVO" --max-iter 5.9xyz --out s
-    expect_error "recorder --duration 0" 1 "--duration" -- "$RECORDER" --scenario gate --out rec --duration 0
-    expect_error "recorder --duration -1" 1 "--duration" -- "$RECORDER" --scenario gate --out rec --duration -1
-    expect_error "recorder --seed -1" 1 "--seed.*-1" -- "$RECORDER" --scenario gate --out rec --seed -1
+    expect_error "servoSimu --rotation 30deg" 2 "--rotation.*30deg" -- "$SERVO" --rotation 30deg --out s
+    expect_error "servoSimu --max-iter 5.9xyz" 2 "--max-iter.*5.9xyz" -- "$SERVO" --max-iter 5.9xyz --out s
+    expect_error "recorder --duration 0" 2 "--duration" -- "$RECORDER" --scenario gate --out rec --duration 0
+    expect_error "recorder --duration -1" 2 "--duration" -- "$RECORDER" --scenario gate --out rec --duration -1
+    expect_error "recorder --seed -1" 2 "--seed.*-1" -- "$RECORDER" --scenario gate --out rec --seed -1
     expect_error "recorder --background missing" 1 "missing.png" -- "$RECORDER" --scenario gate --out rec \
       --background "$WORK/missing.png"
     [ -e rec ] && fail "recorder created its output folder for a refused option"
     copy_seq seq 3
     for h in 0 -1 1e12 2.5; do
-      expect_error "nmpc --horizon $h" 1 "--horizon.*$h" -- "$NMPCREC" --input seq --out o --horizon "$h"
+      expect_error "nmpc --horizon $h" 2 "--horizon.*$h" -- "$NMPCREC" --input seq --out o --horizon "$h"
     done
     for p in "$NMPCREC" "$IBVSREC"; do
       n=$(basename "$p")
       for m in -3 1e20 0; do
-        expect_error "$n --max-frames $m" 1 "--max-frames.*$m" -- "$p" --input seq --out o --max-frames "$m"
+        expect_error "$n --max-frames $m" 2 "--max-frames.*$m" -- "$p" --input seq --out o --max-frames "$m"
       done
     done
     # The sequence files are checked by vpAprilTagSequence, the same for both tutorials: one of them here.
@@ -176,7 +178,7 @@ case "$CASE" in
       expect_ok "$n --save-frames 2000000000" -- "$p" --input seq --out "o-$n" --save-frames 2000000000
       [ "$SECONDS" -le 20 ] || fail "$n --save-frames 2000000000 took $SECONDS s"
       [ "$(ls "o-$n"/annotated_*.png | wc -l)" = 3 ] || fail "$n: expected one annotated frame per frame"
-      expect_error "$n --save-frames 1e20" 1 "--save-frames.*1e20" -- "$p" --input seq --out "o2-$n" --save-frames 1e20
+      expect_error "$n --save-frames 1e20" 2 "--save-frames.*1e20" -- "$p" --input seq --out "o2-$n" --save-frames 1e20
     done
     ;;
   atomic-outputs)
@@ -228,11 +230,20 @@ case "$CASE" in
   small)
     # nmpc-montecarlo -h is help (exit 0), no arguments is a usage error, not a 200-run campaign in ./montecarlo.
     expect_ok "montecarlo -h" -- "$MC" -h
-    grep -q "usage: nmpc-montecarlo" "$WORK/stdout" || fail "montecarlo -h prints no usage"
+    grep -q "Usage: nmpc-montecarlo" "$WORK/stdout" || fail "montecarlo -h prints no usage"
     grep -q "error" "$WORK/stdout" "$WORK/stderr" && fail "montecarlo -h prints an error"
-    expect_error "montecarlo without arguments" 2 "usage: nmpc-montecarlo" -- "$MC"
+    expect_error "montecarlo without arguments" 2 "Usage: nmpc-montecarlo" -- "$MC"
     [ -e montecarlo ] && fail "montecarlo without arguments created ./montecarlo"
     expect_error "montecarlo --out ''" 2 "--out needs a folder name" -- "$MC" --runs 1 --out ""
+    # --shard I/N and --merge: malformed or impossible shards and mixed modes are command-line errors.
+    for sh in 0/4 5/4 3 a/4 2/0; do
+      expect_error "montecarlo --shard $sh" 2 "--shard" -- "$MC" --runs 4 --shard "$sh" --out sh
+    done
+    expect_error "montecarlo --shard 2/8 of 4 runs" 2 "more shards than the 4 runs" -- "$MC" --runs 4 --shard 2/8 \
+      --out sh
+    expect_error "montecarlo --merge with --seed" 2 "--merge .*--seed cannot be given" -- "$MC" --merge a b --seed 3 \
+      --out sh
+    [ -e sh ] && fail "montecarlo created its output folder for a refused --shard/--merge"
     # A runner run that fails does not leave an empty output folder behind.
     expect_error "runner failing at run time" 1 "33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
       --target apriltag --set image_w=33000 --set duration=0.1 --no-plots --out failed

@@ -1,7 +1,8 @@
 # AprilTag tutorials: one image to spherical features, recorded-sequence servoing (classical and NMPC), and the tool
 # that records the sequences in data/.
 if(TARGET visp_rendering)
-  vispnmpc_add_program(tutorial-apriltag-sphere-feature tutorial-apriltag-sphere-feature.cpp LIBS visp_rendering)
+  vispnmpc_add_program(tutorial-apriltag-sphere-feature tutorial-apriltag-sphere-feature.cpp
+    LIBS visp_rendering vispnmpc_app)
 endif()
 if(TARGET visp_rendering AND TARGET visp_quadrotor)
   vispnmpc_add_program(tutorial-apriltag-record-sequence tutorial-apriltag-record-sequence.cpp

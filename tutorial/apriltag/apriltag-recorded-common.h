@@ -2,7 +2,7 @@
  * ViSP extension: model-predictive spherical IBVS on SO(3).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-// Shared by the two recorded-sequence tutorials: command line, annotated frames, display and summary helpers.
+// Shared by the two recorded-sequence tutorials: command line (CLI11), annotated frames, display and summary helpers.
 #ifndef APRILTAG_RECORDED_COMMON_H
 #define APRILTAG_RECORDED_COMMON_H
 
@@ -20,7 +20,8 @@
 #include <vector>
 
 #include <visp3/common_app/vpOutputFolder.h>
-#include <visp3/common_app/vpProgramArgs.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImageConvert.h>
 #include <visp3/core/vpImageDraw.h>
@@ -33,6 +34,8 @@
 #include <visp3/rendering/vpAprilTagSequence.h>
 
 namespace apriltag_recorded {
+inline const char *outputFolderHelp();
+
 struct Options
 {
   std::string input, out;
@@ -41,49 +44,32 @@ struct Options
   int saveFrames = 4; // annotated frames written headless, evenly spaced
 };
 
-inline double parseNumber(const std::string &opt, const std::string &value)
+//! Adds the options both recorded-sequence tutorials have (--input, --out, --max-frames, --save-frames, --display).
+inline void addCommonOptions(CLI::App &app, Options &o)
 {
-  char *end = nullptr;
-  const double x = std::strtod(value.c_str(), &end);
-  if (end == value.c_str() || *end != '\0' || !std::isfinite(x))
-    throw vpException(vpException::badValue, "option %s expects a finite number, got \"%s\"", opt.c_str(),
-                      value.c_str());
-  return x;
+  app.add_option("--input", o.input, "recorded sequence folder (required)")->type_name("DIR");
+  app.add_option("--out", o.out, "output folder (required)")->type_name("DIR");
+  vpAddIntegerOption(app, "--max-frames", o.maxFrames, 1, 10000000, "stop after N frames (-1: all)");
+  vpAddIntegerOption(app, "--save-frames", o.saveFrames, 0, 2147483647,
+                     "annotated frames to write, evenly spaced (at most one per frame)");
+  app.add_flag("--display", o.display, "show the frames in a vpDisplayX window (needs an X server)");
+  app.footer(outputFolderHelp());
 }
 
-// Parses the common options; returns false when -h was given. \e extra handles program-specific options (returns
-// true if it consumed the option and its value).
-template <typename Extra> bool parse(int argc, char **argv, Options &o, void (*usage)(const char *), Extra extra)
+/*!
+  Parses the command line (vpParseCommandLine()) and checks the common options: returns -1 to go on, else the exit
+  code (0 after -h, 2 after a command-line error such as a missing --input or --out).
+  \exception vpException::ioError when the input folder does not exist.
+*/
+inline int parseCommandLine(CLI::App &app, int argc, char **argv, const Options &o)
 {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      usage(argv[0]);
-      return false;
-    }
-    if (a == "--display") {
-      o.display = true;
-      continue;
-    }
-    if (i + 1 >= argc)
-      throw vpException(vpException::badValue, "option %s needs a value (see -h)", a.c_str());
-    const std::string val = argv[++i];
-    if (a == "--input")
-      o.input = val;
-    else if (a == "--out")
-      o.out = val;
-    else if (a == "--max-frames")
-      o.maxFrames = static_cast<int>(vpParseInteger(a, val, 1, 10000000));
-    else if (a == "--save-frames")
-      o.saveFrames = static_cast<int>(vpParseInteger(a, val, 0, 2147483647));
-    else if (!extra(a, val))
-      throw vpException(vpException::badValue, "unknown option %s (see -h)", a.c_str());
-  }
+  if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
+    return rc;
   if (o.input.empty() || o.out.empty())
-    throw vpException(vpException::badValue, "--input DIR and --out DIR are required (see -h)");
+    return vpReportUsageError(app, "--input DIR and --out DIR are required");
   if (!vpIoTools::checkDirectory(o.input))
     throw vpException(vpException::ioError, "input directory \"%s\" does not exist", o.input.c_str());
-  return true;
+  return -1;
 }
 
 //! Number of frames to process: all of the sequence's, or at most maxFrames when > 0.
@@ -328,14 +314,18 @@ struct Summary
   {
     const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
     const bool solver = hasSolver;
-    std::ostringstream js;
-    js << "{\n  \"program\": \"" << program << "\",\n  \"complete\": true,\n  \"frames\": " << frames
-       << ",\n  \"detections\": " << detections << ",\n  \"detection_rate\": " << num(rate)
-       << ",\n  \"nan_commands\": " << nanCommands << ",\n  \"bad_frames\": " << badFrames;
+    vpJson js;
+    js["program"] = program;
+    js["complete"] = true;
+    js["frames"] = frames;
+    js["detections"] = detections;
+    js["detection_rate"] = vpJsonNumber(rate, 9);
+    js["nan_commands"] = nanCommands;
+    js["bad_frames"] = badFrames;
     if (solver)
-      js << ",\n  \"solve_ms_median\": " << num(median(solveMs));
-    js << ",\n  \"detect_ms_median\": " << num(median(detectMs)) << "\n}\n";
-    out.writeFile("summary.json", js.str());
+      js["solve_ms_median"] = vpJsonNumber(median(solveMs), 9);
+    js["detect_ms_median"] = vpJsonNumber(median(detectMs), 9);
+    out.writeFile("summary.json", vpJsonText(js));
     std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
               << nanCommands << ", bad frames " << badFrames;
     if (solver)

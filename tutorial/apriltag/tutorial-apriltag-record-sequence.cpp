@@ -21,7 +21,8 @@
 #include <vector>
 
 #include <visp3/common_app/vpOutputFolder.h>
-#include <visp3/common_app/vpProgramArgs.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/core/vpXmlParserCamera.h>
@@ -40,37 +41,22 @@
 #endif
 
 namespace {
-void usage(const char *name)
+const char *description()
 {
-  std::cout
-      << "Usage: " << name
-      << " --scenario gate|moving|stationary --out DIR [options]\n"
-         "\n"
-         "Flies the scenario closed loop with the classical IBVS baseline (vpQuadrotorIbvsController) on AprilTag\n"
+  return "Flies the scenario closed loop with the classical IBVS baseline (vpQuadrotorIbvsController) on AprilTag\n"
          "detections in rendered images and records the sequence in DIR:\n"
          "  %06d.png       grayscale frames (vpVideoReader reads DIR/%06d.png)\n"
          "  camera.xml     intrinsics of the frames (vpXmlParserCamera, camera \"Camera\", no distortion)\n"
          "  states.csv     per frame: time, v_W, q_WB (x y z w), w_B, p_W, target position, true pixel and range\n"
-         "  sequence.json  tag family/id/size, camera extrinsics bMc, dt, r*, image size\n"
-         "\n"
-         "Options:\n"
-         "  --controller NAME   ibvs (default) or nmpc (vpServoNMPC with the scenario's camera and r*)\n"
-         "  --duration S        seconds to record, > 0 (default: the scenario's)\n"
-         "  --scale K           render at 1/K of the scenario's resolution with the intrinsics scaled to match\n"
-         "                      (default 2: 376x240, fx = 188)\n"
-         "  --tag-size S        black border of the tag, m (default 1.0); the white target is 1.5 S\n"
-         "  --background F      background image (default: ViSP's Klimt image, or a generated pattern if missing;\n"
-         "                      \"generated\" forces the generated pattern, which compresses better)\n"
-         "  --noise SIGMA       Gaussian pixel noise, grey levels (default 0)\n"
-         "  --blur SIGMA        Gaussian blur, pixels (default 0)\n"
-         "  --seed N            seed of the image noise, an integer in [0, 4294967295] (default 1)\n"
-         "  --set NAME=VALUE    override a scenario parameter (repeatable; see vpQuadrotorScenario)\n"
-         "  -h, --help          this help\n"
-         "\n"
-         "Output folder: created if needed; an existing one must be empty or hold only a previous recording\n"
+         "  sequence.json  tag family/id/size, camera extrinsics bMc, dt, r*, image size";
+}
+
+const char *footerText()
+{
+  return "Output folder: created if needed; an existing one must be empty or hold only a previous recording\n"
          "(%06d.png, camera.xml, states.csv, sequence.json), whose files are deleted first; anything else is\n"
          "refused. Each file is written under a temporary name and renamed when complete, sequence.json last;\n"
-         "until then the folder holds INCOMPLETE (a killed or failed recording keeps it).\n";
+         "until then the folder holds INCOMPLETE (a killed or failed recording keeps it).";
 }
 
 // PNG at the highest zlib level when OpenCV is there (about 30 % smaller than vpImageIo's default), vpImageIo
@@ -113,52 +99,43 @@ int main(int argc, char **argv)
     double duration = -1.0, tagSize = 1.0, noise = 0.0, blur = 0.0, decimate = 1.0;
     int scale = 2;
     unsigned int seed = 1;
-    std::vector<std::pair<std::string, std::string>> overrides;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        usage(argv[0]);
-        return EXIT_SUCCESS;
-      }
-      if (i + 1 >= argc)
-        throw vpException(vpException::badValue, "option %s needs a value (see -h)", a.c_str());
-      const std::string val = argv[++i];
-      if (a == "--scenario")
-        scenarioName = val;
-      else if (a == "--out")
-        outDir = val;
-      else if (a == "--controller")
-        controllerName = val;
-      else if (a == "--background")
-        background = val;
-      else if (a == "--duration") {
-        duration = vpParseNumber(a, val, 0.0, 3600.0);
-        if (!(duration > 0.0))
-          throw vpException(vpException::badValue, "option --duration must be > 0 s, got \"%s\"", val.c_str());
-      } else if (a == "--scale")
-        scale = static_cast<int>(vpParseInteger(a, val, 1, 8));
-      else if (a == "--tag-size")
-        tagSize = vpParseNumber(a, val, 1e-4, 1e4);
-      else if (a == "--quad-decimate")
-        decimate = vpParseNumber(a, val, 1.0, 100.0);
-      else if (a == "--noise")
-        noise = vpParseNumber(a, val, 0.0, 1e3);
-      else if (a == "--blur")
-        blur = vpParseNumber(a, val, 0.0, 1e3);
-      else if (a == "--seed")
-        seed = static_cast<unsigned int>(vpParseInteger(a, val, 0, 4294967295LL));
-      else if (a == "--set") {
-        const size_t eq = val.find('=');
-        if (eq == std::string::npos)
-          throw vpException(vpException::badValue, "--set expects NAME=VALUE, got \"%s\"", val.c_str());
-        overrides.emplace_back(val.substr(0, eq), val.substr(eq + 1));
-      } else
-        throw vpException(vpException::badValue, "unknown option %s (see -h)", a.c_str());
-    }
+    std::vector<std::string> overrides;
+    CLI::App app{description(), "tutorial-apriltag-record-sequence"};
+    app.footer(footerText());
+    app.add_option("--scenario", scenarioName, "scenario to fly (required)")->type_name("gate|moving|stationary");
+    app.add_option("--out", outDir, "output folder (required)")->type_name("DIR");
+    app.add_option("--controller", controllerName,
+                   "ibvs (default) or nmpc (vpServoNMPC with the scenario's camera and r*)")
+        ->check(CLI::IsMember({"ibvs", "nmpc"}).description(""))
+        ->type_name("NAME");
+    vpAddNumberOption(app, "--duration", duration, 0.0, 3600.0, "seconds to record, > 0 (-1: the scenario's)");
+    vpAddIntegerOption(app, "--scale", scale, 1, 8,
+                       "render at 1/K of the scenario's resolution with the intrinsics scaled to match (2: 376x240, "
+                       "fx = 188)");
+    vpAddNumberOption(app, "--tag-size", tagSize, 1e-4, 1e4, "black border of the tag [m]; the white target is 1.5 S");
+    vpAddNumberOption(app, "--quad-decimate", decimate, 1.0, 100.0, "AprilTag quad decimation of the detector");
+    app.add_option("--background", background,
+                   "background image (default: ViSP's Klimt image, or a generated pattern if missing; \"generated\" "
+                   "forces the generated pattern, which compresses better)")
+        ->type_name("F");
+    vpAddNumberOption(app, "--noise", noise, 0.0, 1e3, "Gaussian pixel noise [grey levels]");
+    vpAddNumberOption(app, "--blur", blur, 0.0, 1e3, "Gaussian blur [px]");
+    vpAddIntegerOption(app, "--seed", seed, 0, 4294967295LL, "seed of the image noise");
+    app.add_option("--set", overrides, "override a scenario parameter (repeatable; see vpQuadrotorScenario)")
+        ->type_name("NAME=VALUE")
+        ->expected(1)
+        ->take_all()
+        ->check(CLI::Validator(
+            [](std::string &kv) {
+              return kv.find('=') == std::string::npos ? "expects NAME=VALUE, got \"" + kv + "\"" : std::string();
+            },
+            ""));
+    if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
+      return rc;
     if (scenarioName.empty() || outDir.empty())
-      throw vpException(vpException::badValue, "--scenario and --out are required (see -h)");
-    if (controllerName != "ibvs" && controllerName != "nmpc")
-      throw vpException(vpException::badValue, "--controller must be ibvs or nmpc");
+      return vpReportUsageError(app, "--scenario and --out are required");
+    if (app.count("--duration") && !(duration > 0.0))
+      return vpReportUsageError(app, "option --duration must be > 0 s, got " + num(duration));
 #if !defined(VISPNMPC_HAVE_NMPC)
     if (controllerName == "nmpc")
       throw vpException(vpException::badValue, "this build has no vpServoNMPC (module visp_nmpc)");
@@ -169,8 +146,10 @@ int main(int argc, char **argv)
       throw vpException(vpException::badValue, "--tag-size must be > 0");
 
     vpQuadrotorScenario sc(scenarioName);
-    for (const auto &kv : overrides)
-      sc.set(kv.first, kv.second);
+    for (const std::string &kv : overrides) {
+      const size_t eq = kv.find('=');
+      sc.set(kv.substr(0, eq), kv.substr(eq + 1));
+    }
     if (duration > 0.0)
       sc.set("duration", num(duration));
     sc.validate();
@@ -326,25 +305,37 @@ int main(int argc, char **argv)
       throw vpException(vpException::ioError, "cannot write %s", folder->partialPath("states.csv").c_str());
     folder->commit("states.csv");
 
-    std::ostringstream js; // written last: a sequence without sequence.json is not complete
-    js << "{\n  \"scenario\": \"" << scenarioName << "\",\n  \"frames\": " << steps << ",\n  \"dt\": " << num(dt)
-       << ",\n  \"image_width\": " << W << ",\n  \"image_height\": " << H << ",\n  \"scale\": " << scale
-       << ",\n  \"tag_family\": \"36h11\",\n  \"tag_id\": 0,\n  \"tag_size\": " << num(tagSize)
-       << ",\n  \"background\": \"" << (meas.getRenderer().usesGeneratedBackground() ? "generated" : "image")
-       << "\",\n  \"target_size\": " << num(meas.getRenderer().getTargetSize())
-       << ",\n  \"r_star\": " << num(sc.get("r_star")) << ",\n  \"image_bound\": ["
-       << num(cam.get_u0() - 0.5 * sc.get("bound_w") * k) << ", " << num(cam.get_u0() + 0.5 * sc.get("bound_w") * k)
-       << ", " << num(cam.get_v0() - 0.5 * sc.get("bound_h") * k) << ", "
-       << num(cam.get_v0() + 0.5 * sc.get("bound_h") * k) << "],\n  \"bMc\": [";
+    vpJson js; // written last: a sequence without sequence.json is not complete
+    js["scenario"] = scenarioName;
+    js["frames"] = steps;
+    js["dt"] = vpJsonNumber(dt, 9);
+    js["image_width"] = W;
+    js["image_height"] = H;
+    js["scale"] = scale;
+    js["tag_family"] = "36h11";
+    js["tag_id"] = 0;
+    js["tag_size"] = vpJsonNumber(tagSize, 9);
+    js["background"] = meas.getRenderer().usesGeneratedBackground() ? "generated" : "image";
+    js["target_size"] = vpJsonNumber(meas.getRenderer().getTargetSize(), 9);
+    js["r_star"] = vpJsonNumber(sc.get("r_star"), 9);
+    js["image_bound"] = {vpJsonNumber(cam.get_u0() - 0.5 * sc.get("bound_w") * k, 9),
+                         vpJsonNumber(cam.get_u0() + 0.5 * sc.get("bound_w") * k, 9),
+                         vpJsonNumber(cam.get_v0() - 0.5 * sc.get("bound_h") * k, 9),
+                         vpJsonNumber(cam.get_v0() + 0.5 * sc.get("bound_h") * k, 9)};
+    vpJson m = vpJson::array();
     for (unsigned int i = 0; i < 4; ++i)
       for (unsigned int j = 0; j < 4; ++j)
-        js << num(bMc[i][j]) << (i == 3 && j == 3 ? "" : ", ");
-    js << "],\n  \"noise\": " << num(noise) << ",\n  \"blur\": " << num(blur) << ",\n  \"seed\": " << seed
-       << ",\n  \"recording_controller\": \"" << controllerName << "\",\n  \"detections\": " << detections
-       << ",\n  \"max_roll_deg\": " << num(vpMath::deg(maxRoll))
-       << ",\n  \"max_pitch_deg\": " << num(vpMath::deg(maxPitch)) << ",\n  \"max_speed_mps\": " << num(maxSpeed)
-       << "\n}\n";
-    folder->writeFile("sequence.json", js.str());
+        m.push_back(vpJsonNumber(bMc[i][j], 9));
+    js["bMc"] = std::move(m);
+    js["noise"] = vpJsonNumber(noise, 9);
+    js["blur"] = vpJsonNumber(blur, 9);
+    js["seed"] = seed;
+    js["recording_controller"] = controllerName;
+    js["detections"] = detections;
+    js["max_roll_deg"] = vpJsonNumber(vpMath::deg(maxRoll), 9);
+    js["max_pitch_deg"] = vpJsonNumber(vpMath::deg(maxPitch), 9);
+    js["max_speed_mps"] = vpJsonNumber(maxSpeed, 9);
+    folder->writeFile("sequence.json", vpJsonText(js));
     folder->finish();
     std::cout << "recorded " << steps << " frames (" << W << "x" << H << ") in " << outDir << ", detections "
               << detections << ", max roll " << vpMath::deg(maxRoll) << " deg, max pitch " << vpMath::deg(maxPitch)

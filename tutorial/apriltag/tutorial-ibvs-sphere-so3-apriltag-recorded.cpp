@@ -18,27 +18,17 @@
 #include <visp3/rendering/vpAprilTagSequence.h>
 
 namespace {
-void usage(const char *name)
+const char *description()
 {
-  std::cout << "Usage: " << name
-            << " --input DIR --out DIR [--lambda L] [--max-frames N] [--save-frames N] [--display] [-h]\n"
-               "\n"
-               "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
-               "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and runs\n"
-               "vpServo (EYEINHAND_CAMERA, CURRENT interaction matrix) towards the tag on the optical axis at r*.\n"
-               "Writes OUT/commands.csv (one row per frame: camera velocity, zero on an outage), OUT/summary.json\n"
-               "(frames, detections, detection_rate, nan_commands, detect_ms_median) and, headless, a few annotated\n"
-               "frames OUT/annotated_%06d.png (yellow: image bound, green: detection, blue: true target).\n"
-               "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
-               "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
-               "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.\n"
-               "\n"
-               "  --lambda L        vpServo gain (default 0.5)\n"
-               "  --max-frames N    stop after N frames (an integer >= 1)\n"
-               "  --save-frames N   annotated frames to write, evenly spaced (default 4; at most one per frame)\n"
-               "  --display         show the frames in a vpDisplayX window (needs an X server)\n"
-            << "\n"
-            << apriltag_recorded::outputFolderHelp();
+  return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
+         "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and runs\n"
+         "vpServo (EYEINHAND_CAMERA, CURRENT interaction matrix) towards the tag on the optical axis at r*.\n"
+         "Writes OUT/commands.csv (one row per frame: camera velocity, zero on an outage), OUT/summary.json\n"
+         "(frames, detections, detection_rate, nan_commands, detect_ms_median) and, headless, a few annotated\n"
+         "frames OUT/annotated_%06d.png (yellow: image bound, green: detection, blue: true target).\n"
+         "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
+         "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
+         "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.";
 }
 } // namespace
 
@@ -48,15 +38,11 @@ int main(int argc, char **argv)
   return runReportingErrors([&]() {
     Options o;
     double lambda = 0.5;
-    if (!parse(argc, argv, o, usage, [&](const std::string &a, const std::string &v) {
-          if (a != "--lambda")
-            return false;
-          lambda = parseNumber(a, v);
-          return true;
-        }))
-      return EXIT_SUCCESS;
-    if (!(lambda > 0.0))
-      throw vpException(vpException::badValue, "--lambda must be > 0");
+    CLI::App app{description(), "tutorial-ibvs-sphere-so3-apriltag-recorded"};
+    addCommonOptions(app, o);
+    vpAddNumberOption(app, "--lambda", lambda, 1e-6, 1e3, "vpServo gain");
+    if (const int rc = parseCommandLine(app, argc, argv, o); rc >= 0)
+      return rc;
 
     const vpAprilTagSequence seq(o.input);
     vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());

@@ -18,28 +18,18 @@
 #include <visp3/sphere/vpSphereSO3.h>
 
 namespace {
-void usage(const char *name)
+const char *description()
 {
-  std::cout << "Usage: " << name
-            << " --input DIR --out DIR [--horizon N] [--max-frames N] [--save-frames N] [--display] [-h]\n"
-               "\n"
-               "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
-               "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
-               "vpServoNMPC (desired relative position (r*, 0, 0), the sequence's camera, extrinsics and image bound)\n"
-               "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
-               "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
-               "solve_ms_median, detect_ms_median) and, headless, a few annotated frames OUT/annotated_%06d.png\n"
-               "(yellow: image bound, green: detection, blue: true target, red: predicted feature path).\n"
-               "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
-               "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
-               "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.\n"
-               "\n"
-               "  --horizon N       NMPC horizon, an integer in [1, 500] (default: vpServoNMPCConfig's, 20)\n"
-               "  --max-frames N    stop after N frames (an integer >= 1)\n"
-               "  --save-frames N   annotated frames to write, evenly spaced (default 4; at most one per frame)\n"
-               "  --display         show the frames in a vpDisplayX window (needs an X server)\n"
-            << "\n"
-            << apriltag_recorded::outputFolderHelp();
+  return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
+         "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
+         "vpServoNMPC (desired relative position (r*, 0, 0), the sequence's camera, extrinsics and image bound)\n"
+         "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
+         "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
+         "solve_ms_median, detect_ms_median) and, headless, a few annotated frames OUT/annotated_%06d.png\n"
+         "(yellow: image bound, green: detection, blue: true target, red: predicted feature path).\n"
+         "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
+         "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
+         "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.";
 }
 } // namespace
 
@@ -49,13 +39,11 @@ int main(int argc, char **argv)
   return runReportingErrors([&]() {
     Options o;
     int horizon = -1;
-    if (!parse(argc, argv, o, usage, [&](const std::string &a, const std::string &v) {
-          if (a != "--horizon")
-            return false;
-          horizon = static_cast<int>(vpParseInteger(a, v, 1, 500));
-          return true;
-        }))
-      return EXIT_SUCCESS;
+    CLI::App app{description(), "tutorial-nmpc-apriltag-recorded"};
+    addCommonOptions(app, o);
+    vpAddIntegerOption(app, "--horizon", horizon, 1, 500, "NMPC horizon (-1: vpServoNMPCConfig's, 20)");
+    if (const int rc = parseCommandLine(app, argc, argv, o); rc >= 0)
+      return rc;
 
     const vpAprilTagSequence seq(o.input);
     vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());

@@ -13,11 +13,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <visp3/common_app/vpOutputFolder.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpProgramJson.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
@@ -32,26 +34,18 @@
 #endif
 
 namespace {
-struct UsageError : std::runtime_error
+//! What -h prints after the options: the scenario parameters and the output-folder policy.
+std::string footerText()
 {
-  using std::runtime_error::runtime_error;
-};
-
-void usage(std::ostream &os)
-{
-  os << "Usage: tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR\n"
-        "                               [--target point|apriltag] [--set name=value]... [--no-plots]\n"
-        "  --target point     the camera measures the target point with the configured noise model (default)\n"
-        "  --target apriltag  every step renders the camera image of an AprilTag target and detects it\n"
-        "                     (vpDetectorAprilTag); undetected frames are outages\n"
-        "Parameters for --set:";
+  std::string t = "Parameters for --set:";
   for (const std::string &n : vpQuadrotorScenario::parameterNames())
-    os << " " << n;
-  os << "\n"
-        "Output folder DIR: created if needed; an existing one must be empty or hold only a previous run of this\n"
-        "program (metrics.json, log.csv, *.png), whose files are deleted first; anything else is refused. log.csv\n"
-        "then metrics.json are written under temporary names and renamed when complete; until the run (plots\n"
-        "included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.\n";
+    t += " " + n;
+  return t +
+         "\n"
+         "Output folder DIR: created if needed; an existing one must be empty or hold only a previous run of this\n"
+         "program (metrics.json, log.csv, *.png), whose files are deleted first; anything else is refused. log.csv\n"
+         "then metrics.json are written under temporary names and renamed when complete; until the run (plots\n"
+         "included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.";
 }
 
 // The controller factory: add a controller here (e.g. the NMPC adapter) and nowhere else.
@@ -63,7 +57,7 @@ std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, c
   if (name == "nmpc") {
     return std::make_unique<vpQuadrotorNMPCController>(sc);
   }
-  throw UsageError("unknown controller '" + name + "' (expected ibvs or nmpc)");
+  throw std::invalid_argument("unknown controller '" + name + "' (expected ibvs or nmpc)");
 }
 
 /// Image-in-the-loop measurement statistics (--target apriltag).
@@ -109,105 +103,80 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
   };
 }
 
-std::string jsonEscape(const std::string &s)
-{
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\')
-      o += '\\';
-    o += c;
-  }
-  return o;
-}
-
 void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const std::string &controller,
                   const vpFlightMetrics &m, const std::string &target, const DetectionStats *detection)
 {
-  std::ofstream f(path);
-  if (!f)
-    throw std::runtime_error("cannot write " + path);
-  f << "{\n" << m.toJsonFields() << ",\n";
-  f << "  \"scenario\": \"" << sc.getName() << "\",\n";
-  f << "  \"controller\": \"" << jsonEscape(controller) << "\",\n";
-  f << "  \"dt\": " << sc.dt() << ",\n";
+  vpJson j = vpJson::parse(m.toJson()); // the keys of doc/simulator.md
+  j["scenario"] = sc.getName();
+  j["controller"] = controller;
+  j["dt"] = vpJsonNumber(sc.dt());
   if (detection) { // image-in-the-loop only: keeps the point-target file to exactly the keys of doc/simulator.md
-    f << "  \"target\": \"" << target << "\",\n";
-    f << "  \"detection_rate\": " << detection->detectionRate() << ",\n";
-    f << "  \"detect_ms_median\": " << detection->detectMsMedian() << ",\n";
+    j["target"] = target;
+    j["detection_rate"] = vpJsonNumber(detection->detectionRate());
+    j["detect_ms_median"] = vpJsonNumber(detection->detectMsMedian());
   }
-  f << "  \"parameters\": {\n";
-  const auto params = sc.effectiveParameters();
-  for (size_t i = 0; i < params.size(); ++i) {
-    const bool isChoice = sc.isChoice(params[i].first);
-    f << "    \"" << params[i].first << "\": " << (isChoice ? "\"" + params[i].second + "\"" : params[i].second)
-      << (i + 1 < params.size() ? ",\n" : "\n");
-  }
-  f << "  }\n}\n";
+  vpJson params = vpJson::object();
+  for (const auto &p : sc.effectiveParameters())
+    params[p.first] = sc.isChoice(p.first) ? vpJson(p.second) : vpJsonFromText(p.second);
+  j["parameters"] = std::move(params);
+  vpWriteJsonFile(path, j);
 }
 } // namespace
 
 int main(int argc, char **argv)
 {
   std::string scenarioName = "stationary", controllerName = "ibvs", outDir, targetName = "point";
-  std::vector<std::pair<std::string, std::string>> sets;
+  std::vector<std::string> sets;
   bool plots = true;
   std::unique_ptr<vpQuadrotorScenario> sc;
   std::unique_ptr<vpQuadrotorController> controller;
+
+  CLI::App app{"Flies one scenario of doc/simulator.md with a chosen controller on the quadrotor + camera simulator "
+               "and writes DIR/metrics.json, DIR/log.csv and the figures (tools/plot_flight.py).",
+               "tutorial-nmpc-quadrotor"};
+  app.footer(footerText());
+  app.add_option("--scenario", scenarioName, "scenario (default stationary)")->type_name("stationary|moving|gate");
+  app.add_option("--controller", controllerName, "controller (default ibvs)")
+      ->check(CLI::IsMember({"ibvs", "nmpc"}).description(""))
+      ->type_name("ibvs|nmpc");
+  app.add_option("--target", targetName,
+                 "point: the camera measures the target point with the configured noise model (default); apriltag: "
+                 "every step renders the camera image of an AprilTag target and detects it (vpDetectorAprilTag), "
+                 "undetected frames are outages")
+      ->check(CLI::IsMember({"point", "apriltag"}).description(""))
+      ->type_name("point|apriltag");
+  app.add_option("--out", outDir, "output folder (required)")->type_name("DIR");
+  app.add_option("--set", sets, "override a scenario parameter (repeatable, see below)")
+      ->type_name("name=value")
+      ->expected(1)
+      ->take_all()
+      ->check(CLI::Validator(
+          [](std::string &kv) {
+            const size_t eq = kv.find('=');
+            return eq == std::string::npos || eq == 0 ? "expects name=value, got '" + kv + "'" : std::string();
+          },
+          ""));
+  app.add_flag_callback(
+      "--no-plots", [&plots]() { plots = false; }, "do not draw the figures");
+  if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
+    return rc;
+  if (outDir.empty())
+    return vpReportUsageError(app, "--out DIR is required");
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&](const char *what) -> std::string {
-        if (i + 1 >= argc)
-          throw UsageError(std::string("missing value after ") + what);
-        return argv[++i];
-      };
-      if (a == "--scenario") {
-        scenarioName = next("--scenario");
-      } else if (a == "--controller") {
-        controllerName = next("--controller");
-      } else if (a == "--target") {
-        targetName = next("--target");
-        if (targetName != "point" && targetName != "apriltag")
-          throw UsageError("unknown --target '" + targetName + "' (expected point or apriltag)");
-      } else if (a == "--out") {
-        outDir = next("--out");
-      } else if (a == "--set") {
-        const std::string kv = next("--set");
-        const size_t eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0)
-          throw UsageError("--set expects name=value, got '" + kv + "'");
-        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-      } else if (a == "--no-plots") {
-        plots = false;
-      } else if (a == "--help" || a == "-h") {
-        usage(std::cout);
-        return 0;
-      } else {
-        throw UsageError("unknown option '" + a + "'");
-      }
-    }
-    if (outDir.empty())
-      throw UsageError("--out DIR is required");
     sc = std::make_unique<vpQuadrotorScenario>(scenarioName);
-    for (const auto &kv : sets)
-      sc->set(kv.first, kv.second);
+    for (const std::string &kv : sets) {
+      const size_t eq = kv.find('=');
+      sc->set(kv.substr(0, eq), kv.substr(eq + 1));
+    }
     sc->validate();
-    if (controllerName != "ibvs" && controllerName != "nmpc")
-      throw UsageError("unknown controller '" + controllerName + "' (expected ibvs or nmpc)");
-  } catch (const UsageError &e) {
-    std::cerr << "error: " << e.what() << "\n";
-    usage(std::cerr);
-    return 2;
   } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << "\n";
-    return 2;
+    return vpReportUsageError(app, e.getStringMessage());
   }
 
   try {
     controller = makeController(controllerName, *sc);
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return vpReportUsageError(app, e.what());
   }
 
   vpOutputFolder folder(outDir, "tutorial-nmpc-quadrotor", {"metrics.json", "log.csv", "*.png"});

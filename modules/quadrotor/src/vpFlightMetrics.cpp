@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include <visp3/core/vpException.h>
+
+#include <nlohmann/json.hpp>
 
 namespace {
 // Nearest-rank percentile (p in (0, 100]) of a non-empty sample.
@@ -24,14 +27,18 @@ double median(std::vector<double> x)
   return (n % 2) ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
-std::string num(double v)
+// The value the 10-significant-digit text of v denotes (an integer when that text is one); null if not finite.
+nlohmann::ordered_json num(double v)
 {
   if (!std::isfinite(v))
-    return "null";
+    return nullptr;
   std::ostringstream os;
   os.precision(10);
   os << v;
-  return os.str();
+  const std::string t = os.str();
+  if (t.find_first_not_of("-0123456789") == std::string::npos)
+    return std::strtoll(t.c_str(), nullptr, 10);
+  return std::strtod(t.c_str(), nullptr);
 }
 } // namespace
 
@@ -116,28 +123,23 @@ vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log,
   return m;
 }
 
-std::string vpFlightMetrics::toJsonFields(const std::string &indent) const
-{
-  std::ostringstream os;
-  os << indent << "\"visible_fraction\": " << num(visibleFraction) << ",\n";
-  os << indent << "\"in_bound_fraction\": " << num(inBoundFraction) << ",\n";
-  os << indent << "\"max_speed_mps\": " << num(maxSpeed) << ",\n";
-  os << indent << "\"max_roll_deg\": " << num(maxRollDeg) << ",\n";
-  os << indent << "\"max_pitch_deg\": " << num(maxPitchDeg) << ",\n";
-  os << indent << "\"overshoot_m\": " << num(overshoot) << ",\n";
-  os << indent << "\"final_range_error_m\": " << num(finalRangeError) << ",\n";
-  os << indent << "\"settle_time_s\": " << (settleTime < 0.0 ? std::string("null") : num(settleTime)) << ",\n";
-  os << indent << "\"min_range_m\": " << num(minRange) << ",\n";
-  os << indent << "\"nan_commands\": " << nanCommands << ",\n";
-  os << indent << "\"solve_ms_median\": " << num(solveMsMedian) << ",\n";
-  os << indent << "\"solve_ms_p99\": " << num(solveMsP99) << ",\n";
-  os << indent << "\"range_error_mean_m\": " << num(rangeErrorMean) << ",\n";
-  os << indent << "\"range_error_max_m\": " << num(rangeErrorMax) << ",\n";
-  os << indent << "\"image_error_rms_px\": " << num(imageErrorRms);
-  return os.str();
-}
-
 std::string vpFlightMetrics::toJson() const
 {
-  return "{\n" + toJsonFields() + "\n}\n";
+  nlohmann::ordered_json j;
+  j["visible_fraction"] = num(visibleFraction);
+  j["in_bound_fraction"] = num(inBoundFraction);
+  j["max_speed_mps"] = num(maxSpeed);
+  j["max_roll_deg"] = num(maxRollDeg);
+  j["max_pitch_deg"] = num(maxPitchDeg);
+  j["overshoot_m"] = num(overshoot);
+  j["final_range_error_m"] = num(finalRangeError);
+  j["settle_time_s"] = settleTime < 0.0 ? nlohmann::ordered_json(nullptr) : num(settleTime);
+  j["min_range_m"] = num(minRange);
+  j["nan_commands"] = nanCommands;
+  j["solve_ms_median"] = num(solveMsMedian);
+  j["solve_ms_p99"] = num(solveMsP99);
+  j["range_error_mean_m"] = num(rangeErrorMean);
+  j["range_error_max_m"] = num(rangeErrorMax);
+  j["image_error_rms_px"] = num(imageErrorRms);
+  return j.dump(2) + "\n";
 }

@@ -20,66 +20,67 @@
 #include <visp3/rendering/vpAprilTagFeatureDetector.h>
 #include <visp3/rendering/vpAprilTagTexture.h>
 
+#include <nlohmann/json.hpp>
+
 namespace {
-// sequence.json is flat (numbers, strings, one array of numbers), written by the recorder: a small scanner is
-// enough and avoids a JSON dependency.
+// sequence.json, parsed with nlohmann-json: every malformed document, missing key or wrongly typed value is a
+// vpException naming the key.
 class FlatJson
 {
 public:
-  explicit FlatJson(const std::string &text) : m_text(text) {}
-
-  bool has(const std::string &key) const { return m_text.find("\"" + key + "\"") != std::string::npos; }
-  size_t valuePos(const std::string &key) const
+  explicit FlatJson(const std::string &text)
   {
-    const size_t k = m_text.find("\"" + key + "\"");
-    if (k == std::string::npos)
+    try {
+      m_json = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception &e) {
+      throw vpException(vpException::ioError, "sequence.json: not valid JSON (%s)", e.what());
+    }
+    if (!m_json.is_object())
+      throw vpException(vpException::ioError, "sequence.json: not a JSON object");
+  }
+
+  bool has(const std::string &key) const { return m_json.contains(key); }
+  const nlohmann::json &value(const std::string &key) const
+  {
+    const auto it = m_json.find(key);
+    if (it == m_json.end())
       throw vpException(vpException::ioError, "sequence.json: missing key \"%s\"", key.c_str());
-    const size_t colon = m_text.find_first_not_of(" \t\r\n", k + key.size() + 2);
-    const size_t p = colon == std::string::npos ? colon : m_text.find_first_not_of(" \t\r\n", colon + 1);
-    if (colon == std::string::npos || m_text[colon] != ':' || p == std::string::npos)
+    if (it->is_null())
       throw vpException(vpException::ioError, "sequence.json: key \"%s\" has no value", key.c_str());
-    return p;
+    return *it;
   }
   double number(const std::string &key) const
   {
-    const size_t p = valuePos(key);
-    char *end = nullptr;
-    const double x = std::strtod(m_text.c_str() + p, &end);
-    if (end == m_text.c_str() + p || !std::isfinite(x))
+    const nlohmann::json &v = value(key);
+    const double x = v.is_number() ? v.get<double>() : std::nan("");
+    if (!std::isfinite(x))
       throw vpException(vpException::ioError, "sequence.json: \"%s\" is not a finite number", key.c_str());
     return x;
   }
   std::string string(const std::string &key) const
   {
-    const size_t p = valuePos(key);
-    const size_t q = m_text.find('"', p + 1);
-    if (m_text[p] != '"' || q == std::string::npos)
+    const nlohmann::json &v = value(key);
+    if (!v.is_string())
       throw vpException(vpException::ioError, "sequence.json: \"%s\" is not a string", key.c_str());
-    return m_text.substr(p + 1, q - p - 1);
+    return v.get<std::string>();
   }
+  //! The leading numbers of array \e key (the callers check the count).
   std::vector<double> array(const std::string &key) const
   {
-    size_t p = valuePos(key);
-    if (m_text[p] != '[')
+    const nlohmann::json &a = value(key);
+    if (!a.is_array())
       throw vpException(vpException::ioError, "sequence.json: \"%s\" is not an array", key.c_str());
-    const size_t close = m_text.find(']', p);
-    if (close == std::string::npos)
-      throw vpException(vpException::ioError, "sequence.json: \"%s\" is not a closed array", key.c_str());
     std::vector<double> v;
-    ++p;
-    while (p < close) {
-      char *end = nullptr;
-      const double x = std::strtod(m_text.c_str() + p, &end);
-      if (end == m_text.c_str() + p)
+    for (const nlohmann::json &x : a) {
+      if (!x.is_number())
         break;
-      v.push_back(x);
-      p = m_text.find_first_not_of(" ,\t\r\n", static_cast<size_t>(end - m_text.c_str()));
+      v.push_back(x.get<double>());
     }
     return v;
   }
 
 private:
-  std::string m_text;
+  nlohmann::json m_json;
 };
 
 std::string readFile(const std::string &path)

@@ -50,9 +50,7 @@ public:
                                  double boundW, double boundH, double desiredU = std::nan(""),
                                  double desiredV = std::nan(""));
 
-  //! The keys of doc/simulator.md as a JSON object body ("key": value pairs, comma separated, no braces).
-  std::string toJsonFields(const std::string &indent = "  ") const;
-  //! The same wrapped in braces.
+  //! The keys of doc/simulator.md as a JSON object (numbers with 10 significant digits, null when undefined).
   std::string toJson() const;
 
   double visibleFraction = 0.0; //!< visible_fraction.
