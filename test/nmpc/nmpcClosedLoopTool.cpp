@@ -4,103 +4,145 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <string>
+#include <vector>
+
+#include <visp3/common_app/vpProgramCli.h>
+
+namespace {
+// The key=value overrides, applied in the order given (posz after pos sets the vertical weight alone).
+std::map<std::string, std::function<void(double, vpServoNMPCConfig &, nmpcLoopOptions &)>> overrides()
+{
+  using C = vpServoNMPCConfig;
+  using O = nmpcLoopOptions;
+  return {{"pos", [](double v, C &c, O &) { c.weightPosition = vpColVector(3, v); }},
+          {"posz", [](double v, C &c, O &) { c.weightPosition[2] = v; }}, // after pos=: the vertical weight alone
+          {"tiltlimit", [](double v, C &c, O &) { c.weightTiltLimit = v; }},
+          {"tiltmax", [](double v, C &c, O &) { c.tiltMax = vpMath::rad(v); }}, // degrees
+          {"vel", [](double v, C &c, O &) { c.weightVelocity = vpColVector(3, v); }},
+          {"tilt", [](double v, C &c, O &) { c.weightTilt = v; }},
+          {"perc", [](double v, C &c, O &) { c.weightPerception = v; }},
+          {"thrust", [](double v, C &c, O &) { c.weightThrust = v; }},
+          {"rates", [](double v, C &c, O &) { c.weightRates = vpColVector(3, v); }},
+          {"vis", [](double v, C &c, O &) { c.weightVisibility = v; }},
+          {"ttc", [](double v, C &c, O &) { c.weightTtc = v; }},
+          {"dist", [](double v, C &c, O &) { c.weightDistance = v; }},
+          {"term", [](double v, C &c, O &) { c.terminalWeight = v; }},
+          {"iters", [](double v, C &c, O &) { c.maxIterations = static_cast<unsigned>(v); }},
+          {"start", [](double v, C &, O &o) { o.startDistance = v; }},
+          {"v0", [](double v, C &, O &o) { o.startSpeed = v; }},
+          {"dur", [](double v, C &, O &o) { o.duration = v; }},
+          {"tc", [](double v, C &c, O &) { c.tcMin = v; }},
+          {"ms", // 1: multiple shooting, 0: single shooting
+           [](double v, C &c, O &) { c.shooting = v > 0 ? C::SHOOTING_MULTIPLE : C::SHOOTING_SINGLE; }},
+          {"cw", [](double v, C &c, O &) { c.continuityWeight = v; }}};
+}
+} // namespace
 
 int main(int argc, char **argv)
 {
   vpServoNMPCConfig cfg;
   nmpcLoopOptions opt;
-  if (argc > 1 && std::string(argv[1]) == "moving") {
+  std::string scenario = "stationary", constraint, visibility;
+  unsigned int horizon = cfg.horizon;
+  std::vector<std::string> sets;
+  const auto table = overrides();
+  std::string keys;
+  for (const auto &kv : table)
+    keys += (keys.empty() ? "" : " ") + kv.first;
+
+  CLI::App app{"Development tool: runs the model-only closed loop of vpServoNMPC (stationary or moving target) and "
+               "prints the metrics. NMPC_TRACE=1 in the environment adds one line per NMPC_EVERY (default 5) steps.",
+               "nmpc-closed-loop"};
+  app.add_option("scenario", scenario, "stationary (default) or moving (r* = 3 m, 20 s, distance bound 3 m)")
+      ->check(CLI::IsMember({"stationary", "moving"}).description(""))
+      ->type_name("stationary|moving");
+  vpAddIntegerOption(app, "horizon", horizon, 1, 500, "NMPC horizon N");
+  app.add_option("constraint", constraint, "range constraint (default: vpServoNMPCConfig's)")
+      ->check(CLI::IsMember({"ttc", "distance", "none"}).description(""))
+      ->type_name("ttc|distance|none");
+  app.add_option("visibility", visibility, "visibility term (default: vpServoNMPCConfig's)")
+      ->check(CLI::IsMember({"actual", "virtual", "off"}).description(""))
+      ->type_name("actual|virtual|off");
+  app.add_option("overrides", sets, "weights and loop options, in order; keys: " + keys)
+      ->type_name("key=value")
+      ->check(CLI::Validator(
+          [&table](std::string &kv) {
+            const size_t eq = kv.find('=');
+            if (eq == std::string::npos)
+              return "expects key=value, got '" + kv + "'";
+            if (!table.count(kv.substr(0, eq)))
+              return "unknown key '" + kv.substr(0, eq) + "'";
+            try {
+              vpParseNumber(kv.substr(0, eq), kv.substr(eq + 1), -1e12, 1e12);
+            } catch (const vpException &e) {
+              return e.getStringMessage();
+            }
+            return std::string();
+          },
+          ""));
+  if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
+    return rc;
+  size_t every = 5;
+  if (const char *e = std::getenv("NMPC_EVERY")) {
+    try {
+      every = static_cast<size_t>(vpParseInteger("NMPC_EVERY", e, 1, 1000000));
+    } catch (const vpException &ex) {
+      return vpReportUsageError(app, ex.getStringMessage());
+    }
+  }
+
+  if (scenario == "moving") {
     opt.moving = true;
     opt.rStar = 3.0;
     opt.duration = 20.0;
     cfg.distanceMin = 3.0;
   }
-  if (argc > 2)
-    cfg.horizon = static_cast<unsigned>(std::atoi(argv[2]));
-  if (argc > 3) {
-    const std::string c = argv[3];
-    cfg.constraint = c == "ttc"        ? vpServoNMPCConfig::CONSTRAINT_TTC
-                     : c == "distance" ? vpServoNMPCConfig::CONSTRAINT_DISTANCE
-                                       : vpServoNMPCConfig::CONSTRAINT_NONE;
+  cfg.horizon = horizon;
+  if (!constraint.empty())
+    cfg.constraint = constraint == "ttc"        ? vpServoNMPCConfig::CONSTRAINT_TTC
+                     : constraint == "distance" ? vpServoNMPCConfig::CONSTRAINT_DISTANCE
+                                                : vpServoNMPCConfig::CONSTRAINT_NONE;
+  if (!visibility.empty())
+    cfg.visibility = visibility == "actual"    ? vpServoNMPCConfig::VISIBILITY_ACTUAL
+                     : visibility == "virtual" ? vpServoNMPCConfig::VISIBILITY_VIRTUAL
+                                               : vpServoNMPCConfig::VISIBILITY_OFF;
+  for (const std::string &kv : sets) {
+    const size_t eq = kv.find('=');
+    table.at(kv.substr(0, eq))(vpParseNumber(kv.substr(0, eq), kv.substr(eq + 1), -1e12, 1e12), cfg, opt);
   }
-  if (argc > 4) {
-    const std::string c = argv[4];
-    cfg.visibility = c == "actual"    ? vpServoNMPCConfig::VISIBILITY_ACTUAL
-                     : c == "virtual" ? vpServoNMPCConfig::VISIBILITY_VIRTUAL
-                                      : vpServoNMPCConfig::VISIBILITY_OFF;
+  try {
+    vpServoNMPC task(cfg);
+    const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
+    if (r.solveMs.empty())
+      throw vpException(vpException::badValue, "the closed loop ran no step (dur=%g)", opt.duration);
+    std::vector<double> t = r.solveMs;
+    std::sort(t.begin(), t.end());
+    const double med = t[t.size() / 2], p99 = t[std::min(t.size() - 1, static_cast<size_t>(0.99 * t.size()))];
+    double it = 0;
+    for (int i : r.iterations)
+      it += i;
+    std::cout << "max_pitch_deg " << r.maxPitchDeg << " max_roll_deg " << r.maxRollDeg << " max_speed " << r.maxSpeed
+              << " overshoot " << r.overshoot << " min_range " << r.minRange << " in_bound " << r.inBoundFraction
+              << " final_err " << r.finalRangeError << " nan " << r.nanCommands << " fallbacks " << r.fallbacks
+              << "\nsolve_ms median " << med << " p99 " << p99 << " max " << t.back() << " mean_iters "
+              << it / r.iterations.size() << std::endl;
+    if (std::getenv("NMPC_TRACE"))
+      for (size_t i = 0; i < r.rangeHistory.size(); i += every)
+        std::cout << i * cfg.dt << " r=" << r.rangeHistory[i] << " pitch=" << r.pitchHistory[i]
+                  << " v=" << r.speedHistory[i] << " in=" << r.inBoundHistory[i] << " c=" << r.thrustHistory[i]
+                  << " it=" << r.iterations[i] << " ms=" << r.solveMs[i] << " ceres=" << r.ceresMs[i]
+                  << " pre=" << r.preMs[i] << " jac=" << r.jacMs[i] << " res=" << r.resMs[i] << " lin=" << r.linMs[i]
+                  << " cost=" << r.cost[i] << "\n";
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << std::endl;
+    return vpExitFailure;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return vpExitFailure;
   }
-  for (int i = 5; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto eq = a.find('=');
-    const std::string k = a.substr(0, eq);
-    const double v = std::atof(a.substr(eq + 1).c_str());
-    if (k == "pos")
-      cfg.weightPosition = vpColVector(3, v);
-    else if (k == "posz") // after pos=: the vertical weight alone (default 20)
-      cfg.weightPosition[2] = v;
-    else if (k == "tiltlimit")
-      cfg.weightTiltLimit = v;
-    else if (k == "tiltmax") // degrees
-      cfg.tiltMax = vpMath::rad(v);
-    else if (k == "vel")
-      cfg.weightVelocity = vpColVector(3, v);
-    else if (k == "tilt")
-      cfg.weightTilt = v;
-    else if (k == "perc")
-      cfg.weightPerception = v;
-    else if (k == "thrust")
-      cfg.weightThrust = v;
-    else if (k == "rates")
-      cfg.weightRates = vpColVector(3, v);
-    else if (k == "vis")
-      cfg.weightVisibility = v;
-    else if (k == "ttc")
-      cfg.weightTtc = v;
-    else if (k == "dist")
-      cfg.weightDistance = v;
-    else if (k == "term")
-      cfg.terminalWeight = v;
-    else if (k == "iters")
-      cfg.maxIterations = static_cast<unsigned>(v);
-    else if (k == "start")
-      opt.startDistance = v;
-    else if (k == "v0")
-      opt.startSpeed = v;
-    else if (k == "dur")
-      opt.duration = v;
-    else if (k == "tc")
-      cfg.tcMin = v;
-    else if (k == "ms") // 1: multiple shooting, 0: single shooting
-      cfg.shooting = v > 0 ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
-    else if (k == "cw")
-      cfg.continuityWeight = v;
-    else {
-      std::cerr << "unknown key " << k << std::endl;
-      return 1;
-    }
-  }
-  vpServoNMPC task(cfg);
-  const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
-  std::vector<double> t = r.solveMs;
-  std::sort(t.begin(), t.end());
-  const double med = t[t.size() / 2], p99 = t[std::min(t.size() - 1, static_cast<size_t>(0.99 * t.size()))];
-  double it = 0;
-  for (int i : r.iterations)
-    it += i;
-  std::cout << "max_pitch_deg " << r.maxPitchDeg << " max_roll_deg " << r.maxRollDeg << " max_speed " << r.maxSpeed
-            << " overshoot " << r.overshoot << " min_range " << r.minRange << " in_bound " << r.inBoundFraction
-            << " final_err " << r.finalRangeError << " nan " << r.nanCommands << " fallbacks " << r.fallbacks
-            << "\nsolve_ms median " << med << " p99 " << p99 << " max " << t.back() << " mean_iters "
-            << it / r.iterations.size() << std::endl;
-  if (std::getenv("NMPC_TRACE"))
-    for (size_t i = 0; i < r.rangeHistory.size();
-         i += (std::getenv("NMPC_EVERY") ? std::atoi(std::getenv("NMPC_EVERY")) : 5))
-      std::cout << i * cfg.dt << " r=" << r.rangeHistory[i] << " pitch=" << r.pitchHistory[i]
-                << " v=" << r.speedHistory[i] << " in=" << r.inBoundHistory[i] << " c=" << r.thrustHistory[i]
-                << " it=" << r.iterations[i] << " ms=" << r.solveMs[i] << " ceres=" << r.ceresMs[i]
-                << " pre=" << r.preMs[i] << " jac=" << r.jacMs[i] << " res=" << r.resMs[i] << " lin=" << r.linMs[i]
-                << " cost=" << r.cost[i] << "\n";
-  return 0;
+  return vpExitSuccess;
 }

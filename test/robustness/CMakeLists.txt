@@ -21,7 +21,7 @@ endif()
 
 # Command-line behaviour on bad inputs (cli_checks.sh): one case per defect class.
 if(TARGET tutorial-nmpc-quadrotor AND TARGET nmpc-montecarlo AND TARGET tutorial-nmpc-apriltag-recorded)
-  set(VISPNMPC_CLI_CASES shell-injection frame-pairing crashes silent-garbage hang atomic-outputs small)
+  set(VISPNMPC_CLI_CASES shell-injection frame-pairing crashes silent-garbage hang atomic-outputs small uniform)
   foreach(_case ${VISPNMPC_CLI_CASES})
     add_test(NAME cli-${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.sh ${_case} ${CMAKE_BINARY_DIR}/bin

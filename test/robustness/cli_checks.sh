@@ -227,6 +227,52 @@ case "$CASE" in
       [ "$(wc -l < "q-$n/commands.csv")" = 5 ] || fail "$n: commands.csv does not have the 4 frames"
     done
     ;;
+  uniform)
+    # Every program's command line behaves alike (CLI11, common/vpProgramCli.h): -h and --help print the usage on
+    # stdout and exit 0; an unknown option, a stray argument, a missing value or a malformed number prints
+    # "error: ..." naming it and the help hint on stderr and exits 2, and nothing is written.
+    CLOSEDLOOP="$BIN/nmpc-closed-loop"
+    # uniform_cli PROGRAM OPTION_TAKING_A_NUMBER PATTERN_OF_ITS_ERROR (empty: no such option)
+    uniform_cli() {
+      local p="$1" opt="$2" n; n=$(basename "$1")
+      [ -x "$p" ] || { fail "$n: not built"; return; }
+      for h in -h --help; do
+        expect_ok "$n $h" -- "$p" "$h"
+        grep -q "^Usage: $n" "$WORK/stdout" || fail "$n $h: no 'Usage: $n' on stdout"
+        grep -q -- "-h,--help" "$WORK/stdout" || fail "$n $h: the usage does not list -h,--help"
+        [ -s "$WORK/stderr" ] && fail "$n $h: prints on stderr: $(head -3 "$WORK/stderr")"
+      done
+      rm -rf "$WORK/empty"; mkdir "$WORK/empty"; cd "$WORK/empty" || return
+      expect_error "$n --no-such-option" 2 "^error: .*--no-such-option" -- "$p" --no-such-option
+      grep -q "^Run $n --help for more information" "$WORK/stderr" || fail "$n: no help hint after an error"
+      expect_error "$n stray arguments" 2 "^error: .*(not expected|stray)" -- "$p" stray1 stray2 stray3 stray4 \
+        stray5 stray6
+      if [ -n "$opt" ]; then
+        expect_error "$n $opt 12abc" 2 "^error: .*$opt.*12abc" -- "$p" "$opt" 12abc
+        expect_error "$n $opt without its value" 2 "^error: .*$opt" -- "$p" "$opt"
+      fi
+      [ -z "$(ls -A)" ] && ! grep -q . "$WORK/stdout" || fail "$n: a refused command line wrote $(ls -A) $(head -3 "$WORK/stdout")"
+      cd "$WORK" || exit 1
+    }
+    uniform_cli "$RUNNER" --target
+    uniform_cli "$MC" --runs
+    uniform_cli "$NMPCREC" --max-frames
+    uniform_cli "$IBVSREC" --lambda
+    uniform_cli "$RECORDER" --noise
+    uniform_cli "$FEATURE" --fx
+    uniform_cli "$SERVO" --dt
+    uniform_cli "$CLOSEDLOOP" ""
+    # Values out of range and malformed parameters are errors (exit 2) too, naming the option.
+    expect_error "runner --set duration=12abc" 2 "12abc.*duration" -- "$RUNNER" --set duration=12abc --out o
+    expect_error "runner --set nothing" 2 "--set.*name=value" -- "$RUNNER" --set nothing --out o
+    expect_error "runner --controller pid" 2 "--controller.*pid" -- "$RUNNER" --controller pid --out o
+    expect_error "servoSimu --depth 0" 2 "--depth.*0" -- "$SERVO" --depth 0 --out o
+    expect_error "closed-loop horizon 0" 2 "horizon.*0" -- "$CLOSEDLOOP" stationary 0
+    expect_error "closed-loop unknown key" 2 "unknown key 'wat'" -- "$CLOSEDLOOP" stationary 10 ttc actual wat=1
+    expect_error "closed-loop bad value" 2 "dur.*2s" -- "$CLOSEDLOOP" stationary 10 ttc actual dur=2s
+    expect_error "closed-loop bad constraint" 2 "constraint.*tcc" -- "$CLOSEDLOOP" stationary 10 tcc
+    [ -e o ] && fail "a refused command line created its output folder"
+    ;;
   small)
     # nmpc-montecarlo -h is help (exit 0), no arguments is a usage error, not a 200-run campaign in ./montecarlo.
     expect_ok "montecarlo -h" -- "$MC" -h
