@@ -28,6 +28,8 @@ vpJson vpJsonNumber(double v, int digits)
 
 vpJson vpJsonFromText(const std::string &text)
 {
+  if (text == "null")
+    return nullptr;
   const char *b = text.c_str();
   char *end = nullptr;
   errno = 0;

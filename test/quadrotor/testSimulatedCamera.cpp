@@ -1,5 +1,5 @@
 // Camera measurement model: projection geometry against ViSP's own projection and the frame conventions of
-// the main page's conventions (doc/mainpage.md), noise statistics, dropouts and latency; scenario start geometry.
+// the frames of doc/design.md, noise statistics, dropouts and latency; scenario start geometry.
 #include <cmath>
 #include <random>
 
@@ -57,7 +57,7 @@ TEST(SimulatedCamera, OpticalAxisProjectsToPrincipalPoint)
 
 TEST(SimulatedCamera, FrameConventionsOfDesign)
 {
-  // Level, yaw 0, no tilt: ahead -> centre, left (+y_B) -> u < u0, up (+z_B) -> v < v0.
+  // The frames of doc/design.md. Level, yaw 0, no tilt: ahead -> centre, left (+y_B) -> u < u0, up (+z_B) -> v < v0.
   vpSimulatedCamera cam(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0.1, 0, 0), 0.0);
   const vpHomogeneousMatrix wMb = pose(0, 0, 1, 0, 0, 0);
   const vpCameraMeasurement ahead = cam.project(wMb, vec3(10.1, 0, 1));

@@ -2,7 +2,7 @@
  * Scenario runner: flies one scenario of doc/simulator.md with a chosen controller on the quadrotor + camera
  * simulator, and writes DIR/metrics.json, DIR/log.csv and the figures (tools/plot_flight.py).
  *
- *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate --controller ibvs|nmpc --out DIR
+ *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate|experiment --controller ibvs|nmpc --out DIR
  *                           [--set name=value]... [--no-plots]
  *
  * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
@@ -82,7 +82,7 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
 {
   const vpSimulatedCamera camera = sc.makeCamera();
   auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
-  tagCam->setTag(sc.getName() == "gate" ? 0.5 : 1.0); // the gate is met at ~2 m: a smaller tag stays in the image
+  tagCam->setTag(sc.get("tag_size"));
   const vpHomogeneousMatrix bMc = camera.get_bMc();
   return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
     const vpAprilTagMeasurementResult &m = tagCam->measure(wMb * bMc, vpAprilTagMeasurement::targetPose(p_W));
@@ -135,7 +135,8 @@ int main(int argc, char **argv)
                "and writes DIR/metrics.json, DIR/log.csv and the figures (tools/plot_flight.py).",
                "tutorial-nmpc-quadrotor"};
   app.footer(footerText());
-  app.add_option("--scenario", scenarioName, "scenario (default stationary)")->type_name("stationary|moving|gate");
+  app.add_option("--scenario", scenarioName, "scenario (default stationary)")
+      ->type_name("stationary|moving|gate|experiment");
   app.add_option("--controller", controllerName, "controller (default ibvs)")
       ->check(CLI::IsMember({"ibvs", "nmpc"}).description(""))
       ->type_name("ibvs|nmpc");

@@ -25,7 +25,7 @@ vpJson vpJsonNumber(double v, int digits = 6);
 
 /*!
   The JSON value of a number given as text: an integer when the text is one ("3" -> 3), else the double it denotes
-  ("0.05" -> 0.05); a text that is not a number stays a string.
+  ("0.05" -> 0.05); "null" is null (an unset optional value); any other text that is not a number stays a string.
 */
 vpJson vpJsonFromText(const std::string &text);
 
