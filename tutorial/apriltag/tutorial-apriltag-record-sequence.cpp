@@ -102,7 +102,8 @@ int main(int argc, char **argv)
     std::vector<std::string> overrides;
     CLI::App app{description(), "tutorial-apriltag-record-sequence"};
     app.footer(footerText());
-    app.add_option("--scenario", scenarioName, "scenario to fly (required)")->type_name("gate|moving|stationary");
+    app.add_option("--scenario", scenarioName, "scenario to fly (required)")
+        ->type_name("gate|moving|stationary|experiment");
     app.add_option("--out", outDir, "output folder (required)")->type_name("DIR");
     app.add_option("--controller", controllerName,
                    "ibvs (default) or nmpc (vpServoNMPC with the scenario's camera and r*)")
