@@ -229,6 +229,30 @@ TEST(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
   EXPECT_NE(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
 }
 
+// computeSafeHover(): the same braking hover on request, whatever the outage state; bad input throws.
+TEST(ServoNMPC, SafeHoverOnRequestBrakesToRest)
+{
+  vpServoNMPC task(nmpcTestConfig());
+  nmpcTestPlant plant;
+  task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  plant.v = vpColVector{5.0, -1.0, 1.0};
+  plant.R = vpRotationMatrix(vpThetaUVector(-0.2, 0.25, 0.0));
+  for (int i = 0; i < 120; ++i) { // 6 s
+    const vpColVector u = task.computeSafeHover(plant.v, plant.q());
+    ASSERT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
+    EXPECT_DOUBLE_EQ(u[3], 0.0);
+    plant.step(u, 0.05);
+  }
+  EXPECT_LT(plant.v.frobeniusNorm(), 0.1);
+  EXPECT_GT(plant.R[2][2], std::cos(vpMath::rad(2.0)));
+  EXPECT_THROW(task.computeSafeHover(vpColVector(3, std::numeric_limits<double>::quiet_NaN()), plant.q()),
+               vpServoException);
+  EXPECT_THROW(task.computeSafeHover(plant.v, vpQuaternionVector(0, 0, 0, 2)), vpServoException);
+  // A measurement afterwards solves again.
+  task.computeControlLaw(featureOf(plant), plant.v, plant.q());
+  EXPECT_NE(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
+}
+
 TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
 {
   // Drop 0.5 s of measurements in the middle of the approach: the propagated feature must stay close to the truth,

@@ -290,6 +290,15 @@ struct vpServoNMPC::Impl
     return u;
   }
 
+  // The safe hover handed out, with its status and reason in the summary.
+  Vec4 issueHover(const Mat3 &R, const Vec3 &v, const char *why, std::chrono::steady_clock::time_point t0)
+  {
+    summary.status = vpServoNMPCSummary::STATUS_HOVER;
+    summary.message = why;
+    summary.solveTime = seconds(t0);
+    return issue(hoverCommand(R, v));
+  }
+
   void updatePrediction()
   {
     solver.rollout(xStart, solver.controls(), predicted);
@@ -610,10 +619,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   Impl &m = *m_impl;
   m.summary = vpServoNMPCSummary();
   if (!m.planValid) {
-    m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
-    m.summary.message = "no measurement yet";
-    m.summary.solveTime = seconds(t0);
-    return toVp(m.issue(m.hoverCommand(R, v)));
+    return toVp(m.issueHover(R, v, "no measurement yet", t0));
   }
   m.outage += m.cfg.dt;
   m.summary.outageDuration = m.outage;
@@ -627,10 +633,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpColVector &v_W, const vpQuate
   featureOf(m.solver.settings().model, x, nNew, rNew);
   if (m.outage > m.cfg.outageTimeout + 1e-9 || !(rNew > 1e-6) || !x.rho.allFinite()) {
     m.x0 = x;
-    m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
-    m.summary.message = "measurement outage longer than the timeout: safe hover (braking to rest)";
-    m.summary.solveTime = seconds(t0);
-    return toVp(m.issue(m.hoverCommand(R, v)));
+    return toVp(m.issueHover(R, v, "measurement outage longer than the timeout: safe hover (braking to rest)", t0));
   }
   Vec3 nOld;
   double rOld;
@@ -663,10 +666,7 @@ vpColVector vpServoNMPC::computeSafeHover(const vpColVector &v_W, const vpQuater
   const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
   Impl &m = *m_impl;
   m.summary = vpServoNMPCSummary();
-  m.summary.status = vpServoNMPCSummary::STATUS_HOVER;
-  m.summary.message = "safe hover requested (braking to rest)";
-  m.summary.solveTime = seconds(t0);
-  return toVp(m.issue(m.hoverCommand(R, v)));
+  return toVp(m.issueHover(R, v, "safe hover requested (braking to rest)", t0));
 }
 
 void vpServoNMPC::reset()
