@@ -65,9 +65,7 @@ public:
   */
   static int countRoomViolations(const std::vector<vpFlightRecord> &log, const vpColVector &lo, const vpColVector &hi);
 
-  //! The keys of doc/simulator.md as a JSON object body ("key": value pairs, comma separated, no braces).
-  std::string toJsonFields(const std::string &indent = "  ") const;
-  //! The same wrapped in braces.
+  //! The keys of doc/simulator.md as a JSON object (numbers with 10 significant digits, null when undefined).
   std::string toJson() const;
 
   double visibleFraction = 0.0; //!< visible_fraction.
