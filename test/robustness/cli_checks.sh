@@ -10,6 +10,7 @@ RUNNER="$BIN/tutorial-nmpc-quadrotor"; MC="$BIN/nmpc-montecarlo"
 NMPCREC="$BIN/tutorial-nmpc-apriltag-recorded"; IBVSREC="$BIN/tutorial-ibvs-sphere-so3-apriltag-recorded"
 RECORDER="$BIN/tutorial-apriltag-record-sequence"; FEATURE="$BIN/tutorial-apriltag-sphere-feature"
 SERVO="$BIN/servoSimuSphereSO3FourPointsCamVelocity"
+LIVE="$BIN/tutorial-nmpc-apriltag-live" # built when OpenCV videoio is found
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 
@@ -262,6 +263,7 @@ case "$CASE" in
     uniform_cli "$FEATURE" --fx
     uniform_cli "$SERVO" --dt
     uniform_cli "$CLOSEDLOOP" ""
+    [ -x "$LIVE" ] && uniform_cli "$LIVE" --max-frames
     # Values out of range and malformed parameters are errors (exit 2) too, naming the option.
     expect_error "runner --set duration=12abc" 2 "12abc.*duration" -- "$RUNNER" --set duration=12abc --out o
     expect_error "runner --set nothing" 2 "--set.*name=value" -- "$RUNNER" --set nothing --out o

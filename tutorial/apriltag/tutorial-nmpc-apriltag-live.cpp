@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <visp3/common_app/vpProgramCli.h>
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/estimation/vpTargetMotionEstimator.h>
 #include <visp3/nmpc/vpServoNMPC.h>
@@ -24,15 +25,9 @@
 #include <visp3/rendering/vpAprilTagTexture.h>
 
 namespace {
-void usage(const char *name)
+const char *description()
 {
-  std::cout
-      << "Usage: " << name
-      << " (--device N|PATH | --video FILE) --out DIR [--camera-xml FILE] [--fx F] [--tag-size M] [--tag-id N]\n"
-         "       [--family NAME] [--r-star M] [--dt S] [--horizon N] [--decimation D] [--no-roi] [--adaptive-side PX]\n"
-         "       [--max-frames N] [--display] [-h]\n"
-         "\n"
-         "Reads frames from a camera (OpenCV VideoCapture: --device 0 for /dev/video0, or a device path) or from a\n"
+  return "Reads frames from a camera (OpenCV VideoCapture: --device 0 for /dev/video0, or a device path) or from a\n"
          "video file (--video, any format OpenCV reads), detects the AprilTag in each frame, feeds the bearing and\n"
          "range to vpTargetMotionEstimator and solves vpServoNMPC (desired relative position (r*, 0, 0), front\n"
          "camera, image bound 13 % / 15 % inside the image borders), the vehicle taken at rest and level (no IMU).\n"
@@ -41,29 +36,7 @@ void usage(const char *name)
          "OUT/summary.json (frames, detections, detection_rate, roi_hints, nan_commands and the timing medians).\n"
          "The tag is searched in a region of interest around the last detection; after a missed frame, around the\n"
          "estimator's predicted tag centre grown by its uncertainty (roi_hints counts those frames); the full frame\n"
-         "when the region misses.\n"
-         "\n"
-         "  --device N|PATH   camera: a V4L2 index (0 = /dev/video0) or a device path; an absent device is an error\n"
-         "  --video FILE      video file instead of a camera (or an image sequence pattern, e.g. DIR/%06d.png)\n"
-         "  --camera-xml FILE intrinsics (ViSP XML, camera \"Camera\", perspective without distortion, at the frame\n"
-         "                    size); default: fx = fy = --fx, principal point at the image centre\n"
-         "  --fx F            focal length (pixels) without --camera-xml (default: the frame width / 2)\n"
-         "  --tag-size M      black border side of the tag (m, default 0.5)\n"
-         "  --tag-id N        tag id to track (default 0)\n"
-         "  --family NAME     tag family (default 36h11)\n"
-         "  --r-star M        desired range (m, default 2)\n"
-         "  --dt S            control period (s, default: 1 / the stream's frame rate, else 0.05)\n"
-         "  --horizon N       NMPC horizon in [1, 500] (default 20)\n"
-         "  --decimation D    full-frame quad decimation in [1, 8] (default 1)\n"
-         "  --no-roi          detect the full frame every time\n"
-         "  --adaptive-side PX adaptive decimation with the ROI (vpAprilTagDetectorOptions::adaptiveDecimationSide:\n"
-         "                    a tag box over 2 PX is searched at decimation floor(side / PX), at most 4; 0 = off;\n"
-         "                    default 48)\n"
-         "  --max-frames N    stop after N frames (default: until the stream ends)\n"
-         "  --display         show the frames, the detection and the image bound (needs an X server)\n"
-      << "\n"
-      << "Output folder: created if needed; an existing one must be empty or hold only a previous run of this\n"
-         "program, whose files are deleted first. summary.json is written last.\n";
+         "when the region misses.";
 }
 
 struct LiveOptions
@@ -71,66 +44,59 @@ struct LiveOptions
   std::string device, video, out, cameraXml, family = "36h11";
   double fx = -1.0, tagSize = 0.5, rStar = 2.0, dt = -1.0, decimation = 1.0, adaptiveSide = 48.0;
   int tagId = 0, horizon = 20, maxFrames = -1;
-  bool roi = true, display = false;
+  bool noRoi = false, display = false;
 };
 
-bool parseLive(int argc, char **argv, LiveOptions &o)
+// The command line (CLI11, vpParseCommandLine()): -1 to go on, else the exit code (0 after -h, 2 on an error).
+int parseLive(int argc, char **argv, LiveOptions &o)
 {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      usage(argv[0]);
-      return false;
-    }
-    if (a == "--display") {
-      o.display = true;
-      continue;
-    }
-    if (a == "--no-roi") {
-      o.roi = false;
-      continue;
-    }
-    if (i + 1 >= argc)
-      throw vpException(vpException::badValue, "option %s needs a value (see -h)", a.c_str());
-    const std::string v = argv[++i];
-    if (a == "--device")
-      o.device = v;
-    else if (a == "--video")
-      o.video = v;
-    else if (a == "--out")
-      o.out = v;
-    else if (a == "--camera-xml")
-      o.cameraXml = v;
-    else if (a == "--family")
-      o.family = v;
-    else if (a == "--fx")
-      o.fx = vpParseNumber(a, v, 1e-3, 1e7);
-    else if (a == "--tag-size")
-      o.tagSize = vpParseNumber(a, v, vpAprilTagFeatureDetector::minTagSize, vpAprilTagFeatureDetector::maxTagSize);
-    else if (a == "--r-star")
-      o.rStar = vpParseNumber(a, v, 0.1, 1000.0);
-    else if (a == "--dt")
-      o.dt = vpParseNumber(a, v, 1e-3, 10.0);
-    else if (a == "--decimation")
-      o.decimation = vpParseNumber(a, v, 1.0, 8.0);
-    else if (a == "--adaptive-side") {
-      o.adaptiveSide = vpParseNumber(a, v, 0.0, 10000.0);
-      if (o.adaptiveSide > 0.0 && o.adaptiveSide < 16.0)
-        throw vpException(vpException::badValue, "--adaptive-side must be 0 or in [16, 10000], got %g", o.adaptiveSide);
-    } else if (a == "--tag-id")
-      o.tagId = static_cast<int>(vpParseInteger(a, v, 0, 1000000));
-    else if (a == "--horizon")
-      o.horizon = static_cast<int>(vpParseInteger(a, v, 1, 500));
-    else if (a == "--max-frames")
-      o.maxFrames = static_cast<int>(vpParseInteger(a, v, 1, 10000000));
-    else
-      throw vpException(vpException::badValue, "unknown option %s (see -h)", a.c_str());
-  }
+  CLI::App app{description(), "tutorial-nmpc-apriltag-live"};
+  app.add_option("--device", o.device,
+                 "camera: a V4L2 index (0 = /dev/video0) or a device path; an absent device is an error")
+      ->type_name("N|PATH");
+  app.add_option("--video", o.video,
+                 "video file instead of a camera (or an image sequence pattern, e.g. "
+                 "DIR/%06d.png)")
+      ->type_name("FILE");
+  app.add_option("--out", o.out, "output folder (required)")->type_name("DIR");
+  app.add_option("--camera-xml", o.cameraXml,
+                 "intrinsics (ViSP XML, camera \"Camera\", perspective without distortion, at the frame size); "
+                 "default: fx = fy = --fx, principal point at the image centre")
+      ->type_name("FILE");
+  vpAddNumberOption(app, "--fx", o.fx, -1.0, 1e7,
+                    "focal length (pixels) without --camera-xml (-1: the frame width / 2)");
+  vpAddNumberOption(app, "--tag-size", o.tagSize, vpAprilTagFeatureDetector::minTagSize,
+                    vpAprilTagFeatureDetector::maxTagSize, "black border side of the tag (m)");
+  vpAddIntegerOption(app, "--tag-id", o.tagId, 0, 1000000, "tag id to track");
+  app.add_option("--family", o.family, "tag family (default 36h11)")->type_name("NAME");
+  vpAddNumberOption(app, "--r-star", o.rStar, 0.1, 1000.0, "desired range (m)");
+  vpAddNumberOption(app, "--dt", o.dt, -1.0, 10.0, "control period (s; -1: 1 / the stream's frame rate, else 0.05)");
+  vpAddIntegerOption(app, "--horizon", o.horizon, 1, 500, "NMPC horizon");
+  vpAddNumberOption(app, "--decimation", o.decimation, 1.0, 8.0, "full-frame quad decimation");
+  app.add_flag("--no-roi", o.noRoi, "detect the full frame every time");
+  vpAddNumberOption(app, "--adaptive-side", o.adaptiveSide, 0.0, 10000.0,
+                    "adaptive decimation with the ROI (vpAprilTagDetectorOptions::adaptiveDecimationSide: a tag box "
+                    "over 2 PX is searched at decimation floor(side / PX), at most 4; 0 = off, else >= 16)");
+  vpAddIntegerOption(app, "--max-frames", o.maxFrames, -1, 10000000, "stop after N frames (-1: at the stream's end)");
+  app.add_flag("--display", o.display, "show the frames, the detection and the image bound (needs an X server)");
+  app.footer("Output folder: created if needed; an existing one must be empty or hold only a previous run of this\n"
+             "program, whose files are deleted first. summary.json is written last.");
+  if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
+    return rc;
   if (o.device.empty() == o.video.empty())
-    throw vpException(vpException::badValue, "give exactly one of --device N|PATH and --video FILE (see -h)");
+    return vpReportUsageError(app, "give exactly one of --device N|PATH and --video FILE");
   if (o.out.empty())
-    throw vpException(vpException::badValue, "--out DIR is required (see -h)");
-  return true;
+    return vpReportUsageError(app, "--out DIR is required");
+  if (o.adaptiveSide > 0.0 && o.adaptiveSide < 16.0)
+    return vpReportUsageError(app,
+                              "--adaptive-side must be 0 or in [16, 10000], got " + std::to_string(o.adaptiveSide));
+  if (o.maxFrames == 0)
+    return vpReportUsageError(app, "--max-frames must be -1 or >= 1");
+  if (!(o.fx == -1.0 || o.fx >= 1e-3))
+    return vpReportUsageError(app, "--fx must be -1 or >= 0.001");
+  if (!(o.dt == -1.0 || o.dt >= 1e-3))
+    return vpReportUsageError(app, "--dt must be -1 or >= 0.001");
+  return -1;
 }
 
 // Opens the stream; a missing device or an unreadable file is a clear error.
@@ -206,8 +172,8 @@ int main(int argc, char **argv)
   using namespace apriltag_recorded;
   return runReportingErrors([&]() {
     LiveOptions o;
-    if (!parseLive(argc, argv, o))
-      return EXIT_SUCCESS;
+    if (const int rc = parseLive(argc, argv, o); rc >= 0)
+      return rc;
     const vpDetectorAprilTag::vpAprilTagFamily family = vpAprilTagTexture::familyFromString(o.family);
 
     cv::VideoCapture cap;
@@ -258,9 +224,9 @@ int main(int argc, char **argv)
     vpAprilTagDetectorOptions dopt;
     dopt.family = family;
     dopt.decimation = o.decimation;
-    if (o.roi)
+    if (!o.noRoi)
       dopt.adaptiveDecimationSide = o.adaptiveSide;
-    dopt.useRoi = o.roi;
+    dopt.useRoi = !o.noRoi;
     vpAprilTagFeatureDetector detector(cam, o.tagSize, dopt);
 
     const vpColVector v_W(3, 0.0); // no IMU: at rest and level
@@ -295,7 +261,7 @@ int main(int argc, char **argv)
         vpImagePoint hintCentre;
         double hintRadius = 0.0;
         const bool hinted =
-            o.roi && !prevFound && roiHint(estimator, cfg, cam, o.tagSize, W, H, hintCentre, hintRadius);
+            !o.noRoi && !prevFound && roiHint(estimator, cfg, cam, o.tagSize, W, H, hintCentre, hintRadius);
         if (hinted)
           detector.setRoiHint(hintCentre, hintRadius);
         double tEstimate = msSince(t1);
