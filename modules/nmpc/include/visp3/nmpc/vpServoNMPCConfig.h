@@ -112,7 +112,7 @@ public:
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
   double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
   vpColVector weightRates; //!< on \f$ \omega_B^2 \f$ (default (0.2, 0.2, 0.2): damps the step-to-step pitch chattering)
-  double weightVisibility; //!< visibility penalty w (default 1e5; the violation is in normalised image units)
+  double weightVisibility; //!< visibility penalty w (default 3e5; the violation is in normalised image units)
   double weightTtc;        //!< TTC penalty w (default 500; violation in m/s)
   double weightDistance;   //!< distance penalty w (default 500; violation in m)
   double terminalWeight;   //!< factor on the last stage's position and velocity terms (default 1)
