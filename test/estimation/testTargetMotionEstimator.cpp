@@ -767,8 +767,9 @@ void expectSameEstimate(const vpTargetMotionEstimator &a, const vpTargetMotionEs
   const Mat9 Pa = eig9(a.getCovariance()), Pb = eig9(b.getCovariance());
   EXPECT_LE((xa - xb).cwiseAbs().maxCoeff(), tol * (1.0 + xa.cwiseAbs().maxCoeff()));
   EXPECT_LE((Pa - Pb).cwiseAbs().maxCoeff(), tol * (1.0 + Pa.cwiseAbs().maxCoeff()));
-  if (compareModeProbability)
+  if (compareModeProbability) {
     EXPECT_LE(std::fabs(a.getManoeuvreProbability() - b.getManoeuvreProbability()), tol);
+  }
 }
 
 TEST(TargetMotionEstimator, DelayedMeasurementEqualsFusingItOnTime)
