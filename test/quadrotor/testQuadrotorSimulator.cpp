@@ -299,7 +299,8 @@ TEST(QuadrotorScenario, MeasurementSourceIsDelayedByTheLatency)
   ASSERT_EQ(log.size(), 20u);
   for (size_t k = 0; k < log.size(); ++k) {
     EXPECT_EQ(log[k].measValid, k >= 3) << k;
-    if (k >= 3)
+    if (k >= 3) {
       EXPECT_NEAR(log[k].measU, 1000.0 * log[k - 3].t, 1e-9) << k;
+    }
   }
 }
