@@ -8,12 +8,18 @@
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <visp3/core/vpException.h>
 
 extern char **environ;
 
-int vpSpawnAndWait(const std::vector<std::string> &argv)
+namespace
+{
+// Spawns argv (PATH lookup) with the given file actions, waits, and maps the status as vpSpawnAndWait() documents;
+// \p whileRunning is called after the spawn and before the wait (e.g. to drain a pipe).
+template <typename F>
+int spawnWait(const std::vector<std::string> &argv, const posix_spawn_file_actions_t *actions, F whileRunning)
 {
   if (argv.empty() || argv[0].empty())
     throw vpException(vpException::badValue, "vpSpawnAndWait: empty command");
@@ -23,8 +29,9 @@ int vpSpawnAndWait(const std::vector<std::string> &argv)
     args.push_back(const_cast<char *>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
-  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0)
+  if (posix_spawnp(&pid, args[0], actions, nullptr, args.data(), environ) != 0)
     return 127;
+  whileRunning();
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR)
@@ -35,6 +42,47 @@ int vpSpawnAndWait(const std::vector<std::string> &argv)
   if (WIFSIGNALED(status))
     return 128 + WTERMSIG(status);
   return 127;
+}
+} // namespace
+
+int vpSpawnAndWait(const std::vector<std::string> &argv)
+{
+  return spawnWait(argv, nullptr, [] {});
+}
+
+int vpSpawnAndCapture(const std::vector<std::string> &argv, std::string &output)
+{
+  output.clear();
+  if (argv.empty() || argv[0].empty())
+    throw vpException(vpException::badValue, "vpSpawnAndCapture: empty command");
+  int fd[2];
+  if (pipe(fd) != 0)
+    return 127;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fd[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, fd[1], 2);
+  posix_spawn_file_actions_addclose(&actions, fd[0]);
+  posix_spawn_file_actions_addclose(&actions, fd[1]);
+  const int rc = spawnWait(argv, &actions, [&] {
+    close(fd[1]);
+    fd[1] = -1;
+    char buf[512];
+    ssize_t n;
+    while ((n = read(fd[0], buf, sizeof buf)) != 0) {
+      if (n < 0) {
+        if (errno == EINTR)
+          continue;
+        break;
+      }
+      output.append(buf, static_cast<size_t>(n));
+    }
+  });
+  posix_spawn_file_actions_destroy(&actions);
+  if (fd[1] >= 0)
+    close(fd[1]);
+  close(fd[0]);
+  return rc;
 }
 
 std::string vpQuoteCommandLine(const std::vector<std::string> &argv)

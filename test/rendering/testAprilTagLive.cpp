@@ -18,7 +18,6 @@
 #include <vector>
 
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
@@ -49,20 +48,6 @@ std::map<std::string, std::vector<std::string>> readCsv(const std::string &path)
       cols[names[i]].push_back(v);
   }
   return cols;
-}
-
-// Runs a command line through the shell; returns its exit status and, in \p output, what it wrote on stdout and stderr.
-int runCapturing(const std::string &cmd, std::string &output)
-{
-  output.clear();
-  FILE *p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p)
-    return -1;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p))
-    output += buf;
-  const int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 std::string freshDir(const std::string &name)
@@ -142,14 +127,11 @@ TEST(tutorialNmpcAprilTagLive, AbsentDeviceIsAClearError)
   EXPECT_NE(vpSpawnAndWait({VISPNMPC_LIVE_TUTORIAL, "--out", out}), 0); // no input at all
   // The message names the device; on a machine without a camera, --device 0 gives the same error for /dev/video0.
   std::string msg;
-  EXPECT_EQ(runCapturing(std::string("'") + VISPNMPC_LIVE_TUTORIAL + "' --device /dev/video-absent-device --out '" +
-                             out + "'",
-                         msg),
-            1);
+  EXPECT_EQ(vpSpawnAndCapture({VISPNMPC_LIVE_TUTORIAL, "--device", "/dev/video-absent-device", "--out", out}, msg), 1);
   EXPECT_NE(msg.find("camera device /dev/video-absent-device is not present"), std::string::npos) << msg;
   struct stat st;
   if (stat("/dev/video0", &st) != 0) {
-    EXPECT_EQ(runCapturing(std::string("'") + VISPNMPC_LIVE_TUTORIAL + "' --device 0 --out '" + out + "'", msg), 1);
+    EXPECT_EQ(vpSpawnAndCapture({VISPNMPC_LIVE_TUTORIAL, "--device", "0", "--out", out}, msg), 1);
     EXPECT_NE(msg.find("camera device /dev/video0 is not present"), std::string::npos) << msg;
   }
   EXPECT_FALSE(vpIoTools::checkDirectory(out));

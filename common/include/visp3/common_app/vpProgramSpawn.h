@@ -23,6 +23,12 @@
 */
 int vpSpawnAndWait(const std::vector<std::string> &argv);
 
+/*!
+  As vpSpawnAndWait(), with the program's standard output and standard error captured into \e output (interleaved
+  as written). Same return values.
+*/
+int vpSpawnAndCapture(const std::vector<std::string> &argv, std::string &output);
+
 //! \e argv as one line for messages, each argument single-quoted as a POSIX shell would need it (display only).
 std::string vpQuoteCommandLine(const std::vector<std::string> &argv);
 
