@@ -26,3 +26,8 @@ gtest_discover_tests(test_nmpc_target_prediction TEST_PREFIX "MultipleShooting."
 # Every term of the optimal control problem against finite differences, in both transcriptions; per-term costs.
 vispnmpc_add_gtest(test_nmpc_terms testNMPCTerms.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_terms PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+# vpServoNMPCCamera (velocity-controlled camera): model vs vpSimulatorCamera, Jacobians vs finite differences, API.
+vispnmpc_add_gtest(test_servo_nmpc_camera testServoNMPCCamera.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(test_servo_nmpc_camera PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+# The hard initial poses flown by vpServoNMPCCamera and the two classical vpServo controllers (doc/nmpc_camera.md).
+vispnmpc_add_gtest(test_servo_nmpc_camera_hard_poses testServoNMPCCameraHardPoses.cpp LIBS visp_nmpc)

@@ -1,0 +1,63 @@
+// The hard initial poses of doc/nmpc_camera.md flown on vpSimulatorCamera by vpServoNMPCCamera and by the classical
+// vpServo with vpFeatureSphereSO3 and with vpFeaturePoint. For the NMPC the test asserts convergence, every point
+// inside the image bound at every step and no twist beyond its bound; for the classical controllers it records
+// (prints) the same metrics, which the comparison table of doc/nmpc_camera.md reports.
+#include "nmpcCameraLoop.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <ostream>
+
+//! gtest prints the pose by its name.
+inline void PrintTo(const camLoopPose &p, std::ostream *os)
+{
+  *os << p.name;
+}
+
+namespace {
+class HardPose : public ::testing::TestWithParam<camLoopPose>
+{
+};
+
+void print(const char *pose, camLoopController c, const camLoopResult &r)
+{
+  std::printf("| %-16s | %-6s | %-3s | %5d | %.1e | %6.3f | %6.3f | %6.3f | %5.3f | %7.1f | %5.3f | %5.3f |\n", pose,
+              camLoopName(c), r.converged ? "yes" : "no", r.iterations, r.finalError, r.maxRetreat, r.minDistance,
+              r.minPointRange, r.inBoundFraction, r.worstBoundExcess, r.maxTranslation, r.maxRotation);
+}
+} // namespace
+
+TEST_P(HardPose, NmpcConvergesInBoundWithinLimits)
+{
+  const camLoopPose pose = GetParam();
+  const camLoopOptions o;
+  // The initial pose itself has every point inside the bound (else the in-bound assertion would be meaningless).
+  {
+    camLoopOptions o0 = o;
+    o0.maxIter = 0;
+    const camLoopResult r0 = camLoopRun(camLoopController::Sphere, pose, o0);
+    ASSERT_TRUE(r0.alwaysInBound) << pose.name << ": initial pose out of the bound";
+  }
+  const camLoopResult n = camLoopRun(camLoopController::Nmpc, pose, o);
+  const camLoopResult s = camLoopRun(camLoopController::Sphere, pose, o);
+  const camLoopResult p = camLoopRun(camLoopController::Point, pose, o);
+  print(pose.name, camLoopController::Nmpc, n);
+  print(pose.name, camLoopController::Sphere, s);
+  print(pose.name, camLoopController::Point, p);
+  EXPECT_TRUE(n.converged) << pose.name << ": final error " << n.finalError << " after " << n.iterations;
+  EXPECT_TRUE(n.alwaysInBound) << pose.name << ": in bound " << n.inBoundFraction << ", worst excess "
+                               << n.worstBoundExcess << " px";
+  EXPECT_LE(n.maxTwistRatio, 1.0 + 1e-12) << pose.name;
+  EXPECT_EQ(n.nmpcFallbacks, 0) << pose.name;
+  EXPECT_GE(n.minPointRange, o.nmpc.distanceMin) << pose.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(NMPCCamera, HardPose, ::testing::ValuesIn(camLoopHardPoses()),
+                         [](const ::testing::TestParamInfo<camLoopPose> &info) {
+                           std::string n = info.param.name;
+                           for (char &c : n)
+                             if (c == '-')
+                               c = '_';
+                           return n;
+                         });
