@@ -21,6 +21,10 @@ done
 mkdir -p "$OUT_DIR/example"
 "$BUILD_DIR/bin/servoSimuSphereSO3FourPointsCamVelocity" --out "$OUT_DIR/example"
 "$PY" "$ROOT/tools/plot_example_trajectories.py" "$OUT_DIR/example"
+mkdir -p "$OUT_DIR/example-nmpc"
+"$BUILD_DIR/bin/servoSimuSphereSO3FourPointsNMPCCamVelocity" --out "$OUT_DIR/example-nmpc"
+"$PY" "$ROOT/tools/plot_example_trajectories.py" "$OUT_DIR/example-nmpc"
 
 echo "[demo] stationary scenario, NMPC vs IBVS: $DEMO (metrics.json, log.csv, figures, compare_stationary.png)"
 echo "[demo] classical IBVS example, sphere vs point feature: $OUT_DIR/example"
+echo "[demo] eye-in-hand NMPC example, vpServoNMPCCamera vs classical sphere and point IBVS: $OUT_DIR/example-nmpc"

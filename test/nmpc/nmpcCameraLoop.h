@@ -24,9 +24,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <string>
 #include <vector>
+
+inline double camLoopThreadCpuMs()
+{
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 enum class camLoopController
 {
@@ -82,7 +90,9 @@ struct camLoopResult
   double maxTwistRatio = 0;    //!< max over steps and axes of |v_j| / limit_j of the applied twist
   double maxTranslation = 0, maxRotation = 0; //!< largest applied |v_j| (m/s), |w_j| (rad/s)
   int nmpcFallbacks = 0;
-  std::vector<double> solveMs; //!< NMPC: wall time of each computeControlLaw()
+  std::vector<double> solveMs;   //!< NMPC: wall time of each computeControlLaw(), ms
+  std::vector<double> cpuMs;     //!< NMPC: thread CPU time of each computeControlLaw(), ms
+  std::vector<int> iterationsLM; //!< NMPC: Ceres iterations of each solve
   //! per step: pixel coordinates of the 4 points (u0, v0, ..., u3, v3), NaN behind the camera
   std::vector<std::vector<double>> pixels;
 };
@@ -200,8 +210,11 @@ inline camLoopResult camLoopRun(camLoopController ctrl, const vpHomogeneousMatri
     vpColVector v;
     if (ctrl == camLoopController::Nmpc) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = camLoopThreadCpuMs();
       v = nmpc.computeControlLaw();
+      res.cpuMs.push_back(camLoopThreadCpuMs() - c0);
       res.solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      res.iterationsLM.push_back(nmpc.getLastSolveSummary().iterations);
       if (nmpc.getLastSolveSummary().status == vpServoNMPCSummary::STATUS_FALLBACK)
         ++res.nmpcFallbacks;
     } else {

@@ -75,6 +75,7 @@ CameraSettings randomSettings(std::mt19937 &g, int N)
     r.rStar = 0.8 + 0.2 * u(g);
     s.points.push_back(r);
   }
+  prepareInputFactor(s);
   return s;
 }
 } // namespace
@@ -186,13 +187,20 @@ TEST(NMPCCameraOcp, HorizonJacobianMatchesFiniteDifferences)
     const double *par[1] = {U.data()};
     double *jac[1] = {J.data()};
     ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
-    const int rows = stageRows(s.M());
-    for (int k = 0; k < N; ++k)
-      for (int i = 0; i < s.M(); ++i) {
-        const int o = rows * k + kPointRows * i;
-        activeImage += r[static_cast<size_t>(o + 3)] != 0 ? 1 : 0;
-        activeDist += r[static_cast<size_t>(o + 4)] != 0 ? 1 : 0;
+    {
+      Pose T, Tn;
+      constexpr auto off = PointTerms::offsets();
+      for (int k = 0; k < N; ++k) {
+        stepPose(T, Eigen::Map<const Vec6>(U.data() + 6 * k), s.dt, Tn);
+        T = Tn;
+        for (const PointRef &ref : s.points) {
+          double pr[kPointRows];
+          evaluatePoint(s, k + 1, ref, T.apply(ref.p0), pr, nullptr);
+          activeImage += pr[off[2]] != 0 ? 1 : 0;
+          activeDist += pr[off[3]] != 0 ? 1 : 0;
+        }
       }
+    }
     const double h = 1e-6;
     double worst = 0;
     for (int c = 0; c < nU; ++c) {
@@ -213,6 +221,41 @@ TEST(NMPCCameraOcp, HorizonJacobianMatchesFiniteDifferences)
   // The random setups exercise the hinges (not only their zero side).
   EXPECT_GT(activeImage, 10);
   EXPECT_GT(activeDist, 10);
+}
+
+TEST(NMPCCameraOcp, SolverRowsHaveTheCostOfTheTerms)
+{
+  // Half the squared Ceres rows (merged constraint row, factored input rows) differ from the cost of the terms by a
+  // constant: same minimiser, same Gauss-Newton model.
+  std::mt19937 g(6);
+  for (int trial = 0; trial < 5; ++trial) {
+    const CameraSettings s = randomSettings(g, 4 + 2 * trial);
+    CameraOcpSolver solver;
+    solver.setup(s, Vec6::Constant(100.0), 10, 1.0);
+    CameraHorizonCost cost(&solver.settings());
+    std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
+    double offset = 0;
+    for (int rep = 0; rep < 4; ++rep) {
+      std::vector<double> U(static_cast<size_t>(6 * s.N));
+      for (double &u : U)
+        u = std::uniform_real_distribution<double>(-1, 1)(g);
+      const double *par[1] = {U.data()};
+      ASSERT_TRUE(cost.Evaluate(par, r.data(), nullptr));
+      double half = 0;
+      for (double v : r)
+        half += 0.5 * v * v;
+      double terms[kTermSlots];
+      const double c = solver.cost(U, terms);
+      double sumTerms = 0;
+      for (double t : terms)
+        sumTerms += t;
+      EXPECT_NEAR(sumTerms, c, 1e-9 * (1 + c));
+      if (rep == 0)
+        offset = c - half;
+      else
+        EXPECT_NEAR(c - half, offset, 1e-9 * (1 + c));
+    }
+  }
 }
 
 TEST(NMPCCameraOcp, TangentErrorIsTheClassicalErrorNorm)

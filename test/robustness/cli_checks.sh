@@ -10,6 +10,7 @@ RUNNER="$BIN/tutorial-nmpc-quadrotor"; MC="$BIN/nmpc-montecarlo"
 NMPCREC="$BIN/tutorial-nmpc-apriltag-recorded"; IBVSREC="$BIN/tutorial-ibvs-sphere-so3-apriltag-recorded"
 RECORDER="$BIN/tutorial-apriltag-record-sequence"; FEATURE="$BIN/tutorial-apriltag-sphere-feature"
 SERVO="$BIN/servoSimuSphereSO3FourPointsCamVelocity"
+SERVONMPC="$BIN/servoSimuSphereSO3FourPointsNMPCCamVelocity"
 LIVE="$BIN/tutorial-nmpc-apriltag-live" # built when OpenCV videoio is found
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
@@ -262,6 +263,7 @@ case "$CASE" in
     uniform_cli "$RECORDER" --noise
     uniform_cli "$FEATURE" --fx
     uniform_cli "$SERVO" --dt
+    uniform_cli "$SERVONMPC" --horizon
     uniform_cli "$CLOSEDLOOP" ""
     [ -x "$LIVE" ] && uniform_cli "$LIVE" --max-frames
     # Values out of range and malformed parameters are errors (exit 2) too, naming the option.
@@ -269,6 +271,8 @@ case "$CASE" in
     expect_error "runner --set nothing" 2 "--set.*name=value" -- "$RUNNER" --set nothing --out o
     expect_error "runner --controller pid" 2 "--controller.*pid" -- "$RUNNER" --controller pid --out o
     expect_error "servoSimu --depth 0" 2 "--depth.*0" -- "$SERVO" --depth 0 --out o
+    expect_error "servoSimuNMPC --horizon 0" 2 "--horizon.*0" -- "$SERVONMPC" --horizon 0 --out o
+    expect_error "servoSimuNMPC --vmax 1x" 2 "--vmax.*1x" -- "$SERVONMPC" --vmax 1x --out o
     expect_error "closed-loop horizon 0" 2 "horizon.*0" -- "$CLOSEDLOOP" stationary 0
     expect_error "closed-loop unknown key" 2 "unknown key 'wat'" -- "$CLOSEDLOOP" stationary 10 ttc actual wat=1
     expect_error "closed-loop bad value" 2 "dur.*2s" -- "$CLOSEDLOOP" stationary 10 ttc actual dur=2s

@@ -7,6 +7,13 @@ add_test(NAME example.servoSimuSphereSO3FourPointsCamVelocity
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:servoSimuSphereSO3FourPointsCamVelocity>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example-out -P ${CMAKE_CURRENT_SOURCE_DIR}/checkExampleMetrics.cmake)
 set_tests_properties(example.servoSimuSphereSO3FourPointsCamVelocity PROPERTIES TIMEOUT 120)
+# The NMPC example (vpServoNMPCCamera vs the two classical controllers from the same pose).
+if(TARGET servoSimuSphereSO3FourPointsNMPCCamVelocity)
+  add_test(NAME example.servoSimuSphereSO3FourPointsNMPCCamVelocity
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:servoSimuSphereSO3FourPointsNMPCCamVelocity>
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example-nmpc-out -P ${CMAKE_CURRENT_SOURCE_DIR}/checkExampleNMPCMetrics.cmake)
+  set_tests_properties(example.servoSimuSphereSO3FourPointsNMPCCamVelocity PROPERTIES TIMEOUT 120)
+endif()
 
 # Builders; the AprilTag test renders tags with the apriltag library (ViSP's detector does not export it);
 vispnmpc_add_gtest(testFeatureBuilderSphereSO3 testFeatureBuilderSphereSO3.cpp LIBS visp_sphere apriltag::apriltag

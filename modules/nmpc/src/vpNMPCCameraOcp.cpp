@@ -240,13 +240,32 @@ void evaluatePoint(const CameraSettings &s, int k, const PointRef &ref, const Ve
 }
 
 // ---------------------------------------------------------------------------------------------------------------
+void prepareInputFactor(CameraSettings &s)
+{
+  const int N = s.N;
+  s.inDiag.assign(static_cast<size_t>(6 * N), 0.0);
+  s.inOff.assign(static_cast<size_t>(6 * N), 0.0);
+  for (int j = 0; j < 6; ++j) {
+    // H = tridiag(-c, a + c (+ c below the last stage), -c), a = sEffort^2, c = sChange^2; H = L L^T.
+    const double a = s.sEffort[j] * s.sEffort[j], c = s.sChange[j] * s.sChange[j];
+    double prevOff = 0;
+    for (int k = 0; k < N; ++k) {
+      const double h = a + c + (k + 1 < N ? c : 0.0);
+      const double l = std::sqrt(std::max(h - prevOff * prevOff, 1e-300));
+      s.inDiag[static_cast<size_t>(6 * k + j)] = l;
+      prevOff = k + 1 < N ? -c / l : 0.0;
+      s.inOff[static_cast<size_t>(6 * k + j)] = prevOff;
+    }
+  }
+}
+
 CameraHorizonCost::CameraHorizonCost(const CameraSettings *s) : m_s(s)
 {
   set_num_residuals(stageRows(s->M()) * s->N);
   mutable_parameter_block_sizes()->push_back(6 * s->N);
   m_S.setZero(6, 6 * s->N);
   m_Stmp.setZero(6, 6 * s->N);
-  m_Gp.setZero(kPointRows, 6);
+  m_Gp.setZero(kSolverPointRows, 6);
 }
 
 bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residuals, double **jacobians) const
@@ -260,12 +279,15 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
   if (jac)
     J.setZero();
 
-  constexpr auto offIn = InputTerms::offsets();
+  constexpr auto off = PointTerms::offsets();
   Pose T, Tn;
   Mat6 A, B;
+  double pr[kPointRows];
   Eigen::Matrix<double, kPointRows, 3> Jp;
+  Eigen::Matrix<double, kSolverPointRows, 3> Js;
   Eigen::Matrix<double, 3, 6> dpdd;
   dpdd.leftCols<3>().setIdentity();
+  Vec6 d = Vec6::Zero(); // L d = b per axis, forward substitution along the stages
   for (int k = 0; k < N; ++k) {
     const Eigen::Map<const Vec6> xi(U + 6 * k);
     stepPose(T, xi, s.dt, Tn, jac ? &A : nullptr, jac ? &B : nullptr);
@@ -281,24 +303,39 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
     for (int i = 0; i < M; ++i) {
       const PointRef &ref = s.points[static_cast<size_t>(i)];
       const Vec3 p = T.apply(ref.p0);
-      evaluatePoint(s, k + 1, ref, p, residuals + row0 + kPointRows * i, jac ? &Jp : nullptr);
+      evaluatePoint(s, k + 1, ref, p, pr, jac ? &Jp : nullptr);
+      double *r = residuals + row0 + kSolverPointRows * i;
+      r[0] = pr[off[0]];
+      r[1] = pr[off[0] + 1];
+      r[2] = pr[off[1]];
+      const double img = pr[off[2]], dist = pr[off[3]], con = std::hypot(img, dist);
+      r[3] = con;
       if (jac) {
+        Js.topRows<2>() = Jp.middleRows<2>(off[0]);
+        Js.row(2) = Jp.row(off[1]);
+        if (con > 0)
+          Js.row(3) = (img * Jp.row(off[2]) + dist * Jp.row(off[3])) / con;
+        else
+          Js.row(3).setZero();
         dpdd.rightCols<3>() = -hat<double>(p);
-        m_Gp.noalias() = Jp * dpdd;
-        J.block(row0 + kPointRows * i, 0, kPointRows, nc).noalias() = m_Gp * m_S.leftCols(nc);
+        m_Gp.noalias() = Js * dpdd;
+        J.block(row0 + kSolverPointRows * i, 0, kSolverPointRows, nc).noalias() = m_Gp * m_S.leftCols(nc);
       }
     }
-    const Vec6 xiPrev = k == 0 ? s.xiPrev : Vec6(Eigen::Map<const Vec6>(U + 6 * (k - 1)));
-    double *resIn = residuals + row0 + kPointRows * M;
-    TwistEffortTerm::evaluate(s, xi, xiPrev, resIn + offIn[0]);
-    TwistChangeTerm::evaluate(s, xi, xiPrev, resIn + offIn[1]);
-    if (jac) {
-      const int r = row0 + kPointRows * M;
-      for (int j = 0; j < 6; ++j) {
-        J(r + offIn[0] + j, 6 * k + j) = s.sEffort[j];
-        J(r + offIn[1] + j, 6 * k + j) = s.sChange[j];
-        if (k > 0)
-          J(r + offIn[1] + j, 6 * (k - 1) + j) = -s.sChange[j];
+    // Input rows of stage k+1, one per axis: l_kk x_k + l_(k+1)k x_(k+1) - d_k.
+    const int rIn = row0 + kSolverPointRows * M;
+    for (int j = 0; j < 6; ++j) {
+      const size_t q = static_cast<size_t>(6 * k + j);
+      const double c = s.sChange[j] * s.sChange[j];
+      d[j] = k == 0 ? c * s.xiPrev[j] / s.inDiag[q] : -s.inOff[q - 6] * d[j] / s.inDiag[q];
+      double v = s.inDiag[q] * U[q] - d[j];
+      if (k + 1 < N)
+        v += s.inOff[q] * U[q + 6];
+      residuals[rIn + j] = v;
+      if (jac) {
+        J(rIn + j, 6 * k + j) = s.inDiag[q];
+        if (k + 1 < N)
+          J(rIn + j, 6 * (k + 1) + j) = s.inOff[q];
       }
     }
   }
@@ -313,6 +350,7 @@ void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxI
 {
   const bool rebuild = m_builtN != s.N || m_builtM != s.M();
   m_s = s;
+  prepareInputFactor(m_s);
   if (rebuild) {
     m_problem.reset();
     m_cost.reset();
@@ -322,7 +360,7 @@ void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxI
     m_problem = std::make_unique<ceres::Problem>(po);
     m_cost = std::make_unique<CameraHorizonCost>(&m_s);
     m_problem->AddResidualBlock(m_cost.get(), nullptr, m_U.data());
-    m_res.assign(static_cast<size_t>(stageRows(s.M())), 0.0);
+    m_res.assign(static_cast<size_t>(kPointRows * s.M() + kInputRows), 0.0);
     m_builtN = s.N;
     m_builtM = s.M();
   }
@@ -396,7 +434,7 @@ void CameraOcpSolver::rollout(const std::vector<double> &U, std::vector<Pose> &T
 double CameraOcpSolver::cost(const std::vector<double> &U, double *termCost) const
 {
   const int M = m_s.M();
-  m_res.resize(static_cast<size_t>(stageRows(M)));
+  m_res.resize(static_cast<size_t>(kPointRows * M + kInputRows));
   if (termCost)
     std::fill(termCost, termCost + kTermSlots, 0.0);
   constexpr auto offP = PointTerms::offsets();

@@ -12,9 +12,15 @@
  * d_{k+1} = Ad(E_k^{-1}) d_k + B_k dxi_k, B_k the left Jacobian of xi -> E(xi)^{-1} (evaluated with 6-dimensional
  * Ceres jets on the closed-form exponential), and d p_{i,k} / d d_k = [I, -[p_{i,k}]x].
  *
- * Rows of stage k = 1..N: for each point i the PointTerms (tangent error 2, range error 1, image bound 1, distance 1),
- * then the InputTerms of xi_{k-1} (twist effort 6, twist change 6); each row is sqrt(w) psi(e) and Ceres minimises
- * half their sum of squares (the activations of vpNMPCActivations.h, the row layout of vpNMPCTerms.h's TermList).
+ * Terms of stage k = 1..N: for each point i the PointTerms (tangent error 2, range error 1, image bound 1, distance 1),
+ * then the InputTerms of xi_{k-1} (twist effort 6, twist change 6); each row is sqrt(w) psi(e) (the activations of
+ * vpNMPCActivations.h, the row layout of vpNMPCTerms.h's TermList), and the cost is half their sum of squares.
+ *
+ * Rows given to Ceres (fewer, same minimiser: the solve time is dominated by forming J^T J, linear in the rows): per
+ * point the tangent and range rows and one constraint row sqrt(image^2 + distance^2); per stage 6 input rows, the
+ * rows of L^T U_j - d_j for each axis j, with L L^T = H_j the (tridiagonal) Hessian of the axis' effort + change
+ * cost over the horizon and L d_j = its linear term (from the twist applied before stage 0): half their squares is
+ * the input cost up to a constant.
  */
 #ifndef VP_NMPC_CAMERA_OCP_INTERNAL_H
 #define VP_NMPC_CAMERA_OCP_INTERNAL_H
@@ -73,6 +79,9 @@ struct CameraSettings
   double rMin = 0.1, epsDist = 0.02;                       //!< distance bound and its hinge half-width (m)
   std::vector<PointRef> points;
   Vec6 xiPrev = Vec6::Zero(); //!< twist applied before stage 0 (for the twist-change rows of stage 1)
+  //! Cholesky factor of the input cost per axis (prepareInputFactor()): L(k, k) = inDiag[6k + j], L(k + 1, k) =
+  //! inOff[6k + j].
+  std::vector<double> inDiag, inOff;
   int M() const { return static_cast<int>(points.size()); }
 };
 
@@ -147,11 +156,16 @@ constexpr int kInputRows = InputTerms::kRows;
 constexpr int kTermSlots = PointTerms::kCount + InputTerms::kCount;
 //! Names of the term slots in row order (point terms, summed over the points, then input terms).
 std::array<const char *, kTermSlots> termNames();
-//! Rows of one stage for M points.
+//! Rows given to Ceres per point (tangent 2, range 1, constraint 1) and per stage (input 6).
+constexpr int kSolverPointRows = 4;
+constexpr int kSolverInputRows = 6;
+//! Ceres rows of one stage for M points.
 inline int stageRows(int M)
 {
-  return kPointRows * M + kInputRows;
+  return kSolverPointRows * M + kSolverInputRows;
 }
+//! Fill s.inDiag, s.inOff from s.N, s.sEffort, s.sChange.
+void prepareInputFactor(CameraSettings &s);
 
 //! The point rows of point i at stage k (1..N) seen at p; Jacobian w.r.t. p into J when not null.
 void evaluatePoint(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *res,

@@ -67,8 +67,11 @@ public:
   vpColVector twistMax = defaultTwistMax();
 
   // Solver
-  unsigned int maxIterations = 10; //!< Levenberg-Marquardt iteration cap per control step, in [1, 1000]
-  double maxSolveTime = 0.02;      //!< wall-time cap of one solve, s (> 0)
+  //! Levenberg-Marquardt iteration cap per control step, in [1, 1000] (default 5: the warm-started solve takes
+  //! about one iteration; the cap bounds the few long solves, and the hard-pose flights of doc/nmpc_camera.md are
+  //! the same with 10)
+  unsigned int maxIterations = 5;
+  double maxSolveTime = 0.02; //!< wall-time cap of one solve, s (> 0)
 };
 
 #endif

@@ -1,0 +1,339 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+/*!
+  \example servoSimuSphereSO3FourPointsNMPCCamVelocity.cpp
+  Model predictive IBVS of a simulated 6-DOF camera (vpSimulatorCamera) on the four corners of a square, from the
+  initial pose of servoSimuSphereSO3FourPointsCamVelocity (a large rotation about the optical axis), flown three
+  times: by vpServoNMPCCamera on four vpFeatureSphereSO3, by the classical vpServo on the same features and by the
+  classical vpServo on four vpFeaturePoint. Every controller's twist is saturated to the same limits (the NMPC's
+  hard bounds; vpSimulatorCamera scales a classical twist down as a whole). Writes to --out DIR:
+  - metrics.json: for "nmpc", "sphere" and "point": converged, iterations, final_error (norm of the
+    vpFeatureSphereSO3 task error, the convergence measure of all three), max_retreat_m, min_distance_m (camera
+    centre to target centre), min_point_range_m, in_bound_fraction (steps with every point inside the image bound),
+    max_translation_mps / max_rotation_radps (largest applied twist component) and, for the NMPC, the median and
+    largest solve time;
+  - trajectory.csv: per iteration and controller, the pixels of the four points, the camera position, the error;
+  tools/plot_example_trajectories.py draws image_trajectories.png from them.
+*/
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpProgramJson.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpIoTools.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpMeterPixelConversion.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/robot/vpRobot.h>
+#include <visp3/robot/vpSimulatorCamera.h>
+#include <visp3/visual_features/vpFeatureBuilder.h>
+#include <visp3/visual_features/vpFeaturePoint.h>
+#include <visp3/vs/vpServo.h>
+
+#include <visp3/nmpc/vpServoNMPCCamera.h>
+#include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
+#include <visp3/sphere/vpFeatureSphereSO3.h>
+
+namespace {
+struct Options
+{
+  std::string out = "out-servoSimuSphereSO3NMPC";
+  double rotationDeg = 150.0; // initial rotation about the optical axis
+  double depth = 1.0;         // desired and initial depth of the target (m)
+  double lambda = 0.5;        // gain of the classical controllers
+  double dt = 0.04;
+  double tol = 1e-4; // convergence: norm of the vpFeatureSphereSO3 task error
+  int maxIter = 2000;
+  double vMax = 0.5, wMax = 1.0; // twist limits per axis (m/s, rad/s)
+  unsigned int horizon = 10;
+};
+
+enum class Kind
+{
+  Nmpc,
+  Sphere,
+  Point
+};
+
+struct Sample
+{
+  int iter;
+  double t;
+  double u[4], v[4];
+  double cx, cy, cz, retreat, distance, error;
+};
+
+struct RunResult
+{
+  bool converged = false;
+  int iterations = 0;
+  double finalError = 0, maxRetreat = 0, minDistance = 1e9, minPointRange = 1e9, inBoundFraction = 0;
+  double maxTranslation = 0, maxRotation = 0;
+  std::vector<double> solveMs;
+  std::vector<Sample> samples;
+};
+
+int parse(int argc, char **argv, Options &o)
+{
+  CLI::App app{"Eye-in-hand IBVS on 4 points from a rotation about the optical axis: vpServoNMPCCamera vs classical "
+               "vpServo with vpFeatureSphereSO3 and with vpFeaturePoint.",
+               "servoSimuSphereSO3FourPointsNMPCCamVelocity"};
+  app.add_option("--out", o.out, "output directory (default out-servoSimuSphereSO3NMPC)")->type_name("DIR");
+  vpAddNumberOption(app, "--rotation", o.rotationDeg, -3600.0, 3600.0, "initial rotation about the optical axis [deg]");
+  vpAddNumberOption(app, "--depth", o.depth, 0.3, 100.0, "target depth at the initial and desired poses [m]");
+  vpAddNumberOption(app, "--lambda", o.lambda, 1e-6, 1e3, "gain of the classical controllers");
+  vpAddNumberOption(app, "--dt", o.dt, 1e-3, 1.0, "sampling time [s]");
+  vpAddNumberOption(app, "--tol", o.tol, 1e-15, 1e3, "convergence threshold on the task error norm");
+  vpAddIntegerOption(app, "--max-iter", o.maxIter, 1, 100000000, "iteration budget per controller");
+  vpAddNumberOption(app, "--vmax", o.vMax, 1e-3, 1e3, "translation velocity limit per axis [m/s]");
+  vpAddNumberOption(app, "--wmax", o.wMax, 1e-3, 1e3, "rotation velocity limit per axis [rad/s]");
+  int N = static_cast<int>(o.horizon);
+  vpAddIntegerOption(app, "--horizon", N, 1, 200, "NMPC horizon N (steps of dt)");
+  const int rc = vpParseCommandLine(app, argc, argv);
+  o.horizon = static_cast<unsigned int>(N);
+  return rc;
+}
+
+RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
+              const vpHomogeneousMatrix &c0Mo, const vpCameraParameters &cam)
+{
+  const size_t n = target.size();
+  std::vector<vpPoint> P = target;
+  std::vector<vpFeatureSphereSO3> s(n), s_star(n);
+  std::vector<vpFeaturePoint> p(n), p_star(n);
+  const double uMin = 10, uMax = 630, vMin = 10, vMax = 470; // image bound, pixels
+
+  //! [NMPC setup]
+  vpServoNMPCCamera nmpc; // defaults: N = 10, dt = 0.04 s
+  nmpc.setCameraParameters(cam);
+  nmpc.setImageBound(uMin, uMax, vMin, vMax);
+  nmpc.setVelocityLimits(o.vMax, o.wMax);
+  nmpc.setHorizon(o.horizon, o.dt);
+  //! [NMPC setup]
+  //! [Classical setup]
+  vpServo task;
+  task.setServo(vpServo::EYEINHAND_CAMERA);
+  task.setInteractionMatrixType(vpServo::CURRENT); // the sphere error lives in the current tangent plane
+  task.setLambda(o.lambda);
+  //! [Classical setup]
+  vpServo sphereTask; // the vpFeatureSphereSO3 task error: the convergence measure of every controller
+  sphereTask.setServo(vpServo::EYEINHAND_CAMERA);
+  sphereTask.setInteractionMatrixType(vpServo::CURRENT);
+  for (size_t i = 0; i < n; ++i) {
+    P[i].track(cdMo);
+    vpFeatureBuilderSphereSO3::create(s_star[i], P[i]);
+    vpFeatureBuilder::create(p_star[i], P[i]);
+    P[i].track(c0Mo);
+    vpFeatureBuilderSphereSO3::create(s[i], P[i]);
+    vpFeatureBuilder::create(p[i], P[i]);
+    sphereTask.addFeature(s[i], s_star[i]);
+    if (kind == Kind::Nmpc) {
+      //! [NMPC features]
+      nmpc.addFeature(s[i], s_star[i]);
+      //! [NMPC features]
+    } else if (kind == Kind::Sphere) {
+      task.addFeature(s[i], s_star[i]);
+    } else {
+      task.addFeature(p[i], p_star[i]);
+    }
+  }
+
+  vpSimulatorCamera robot;
+  robot.setSamplingTime(o.dt);
+  robot.setMaxTranslationVelocity(o.vMax);
+  robot.setMaxRotationVelocity(o.wMax);
+  const vpHomogeneousMatrix wMo; // world = target frame
+  robot.setPosition(wMo * c0Mo.inverse());
+  vpColVector vLim(6);
+  for (unsigned int j = 0; j < 6; ++j) {
+    vLim[j] = j < 3 ? o.vMax : o.wMax;
+  }
+
+  RunResult res;
+  int inBound = 0;
+  for (int it = 0; it <= o.maxIter; ++it) {
+    const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
+    Sample smp{};
+    smp.iter = it;
+    smp.t = it * o.dt;
+    bool allIn = true;
+    for (size_t i = 0; i < n; ++i) {
+      P[i].track(cMo);
+      vpFeatureBuilderSphereSO3::create(s[i], P[i]);
+      vpFeatureBuilder::create(p[i], P[i]);
+      res.minPointRange =
+          std::min(res.minPointRange,
+                   std::sqrt(P[i].get_X() * P[i].get_X() + P[i].get_Y() * P[i].get_Y() + P[i].get_Z() * P[i].get_Z()));
+      double u = std::numeric_limits<double>::quiet_NaN(), v = u;
+      if (P[i].get_Z() > 0.0) {
+        vpMeterPixelConversion::convertPoint(cam, P[i].get_x(), P[i].get_y(), u, v);
+      }
+      allIn = allIn && u >= uMin && u <= uMax && v >= vMin && v <= vMax; // false for NaN
+      if (i < 4) {
+        smp.u[i] = u;
+        smp.v[i] = v;
+      }
+    }
+    inBound += allIn ? 1 : 0;
+    sphereTask.computeControlLaw();
+    const double err = sphereTask.getError().frobeniusNorm();
+    const vpHomogeneousMatrix oMc = cMo.inverse();
+    const vpHomogeneousMatrix c0Mc = c0Mo * oMc;
+    smp.cx = oMc[0][3];
+    smp.cy = oMc[1][3];
+    smp.cz = oMc[2][3];
+    smp.retreat = std::max(0.0, -c0Mc[2][3]);
+    smp.distance = cMo.getTranslationVector().frobeniusNorm();
+    smp.error = err;
+    res.samples.push_back(smp);
+    res.maxRetreat = std::max(res.maxRetreat, smp.retreat);
+    res.minDistance = std::min(res.minDistance, smp.distance);
+    res.iterations = it;
+    res.finalError = err;
+    if (!std::isfinite(err)) {
+      break;
+    }
+    if (err < o.tol) {
+      res.converged = true;
+      break;
+    }
+    vpColVector v_c;
+    if (kind == Kind::Nmpc) {
+      const auto t0 = std::chrono::steady_clock::now();
+      //! [NMPC loop]
+      // s[i].buildFrom(...) for every point (done above), then:
+      v_c = nmpc.computeControlLaw(); // (v, w) in the camera frame, within the bounds
+      robot.setVelocity(vpRobot::CAMERA_FRAME, v_c);
+      //! [NMPC loop]
+      res.solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    } else {
+      //! [Classical loop]
+      v_c = task.computeControlLaw();
+      v_c = vpRobot::saturateVelocities(v_c, vLim); // as vpSimulatorCamera would (silently here)
+      robot.setVelocity(vpRobot::CAMERA_FRAME, v_c);
+      //! [Classical loop]
+    }
+    for (unsigned int j = 0; j < 6; ++j) {
+      if (j < 3) {
+        res.maxTranslation = std::max(res.maxTranslation, std::fabs(v_c[j]));
+      } else {
+        res.maxRotation = std::max(res.maxRotation, std::fabs(v_c[j]));
+      }
+    }
+  }
+  res.inBoundFraction = static_cast<double>(inBound) / static_cast<double>(res.samples.size());
+  task.kill();
+  sphereTask.kill();
+  return res;
+}
+
+vpJson metricsJson(const RunResult &r)
+{
+  vpJson j = {{"converged", r.converged},
+              {"iterations", r.iterations},
+              {"final_error", vpJsonNumber(r.finalError, 10)},
+              {"max_retreat_m", vpJsonNumber(r.maxRetreat, 10)},
+              {"min_distance_m", vpJsonNumber(r.minDistance, 10)},
+              {"min_point_range_m", vpJsonNumber(r.minPointRange, 10)},
+              {"in_bound_fraction", vpJsonNumber(r.inBoundFraction, 10)},
+              {"max_translation_mps", vpJsonNumber(r.maxTranslation, 10)},
+              {"max_rotation_radps", vpJsonNumber(r.maxRotation, 10)}};
+  if (!r.solveMs.empty()) {
+    std::vector<double> t = r.solveMs;
+    std::sort(t.begin(), t.end());
+    j["solve_ms_median"] = vpJsonNumber(t[t.size() / 2], 6);
+    j["solve_ms_max"] = vpJsonNumber(t.back(), 6);
+  }
+  return j;
+}
+
+void writeCsv(std::ostream &os, const char *name, const RunResult &r)
+{
+  for (const Sample &s : r.samples) {
+    os << name << "," << s.iter << "," << s.t;
+    for (int i = 0; i < 4; ++i) {
+      os << "," << s.u[i] << "," << s.v[i];
+    }
+    os << "," << s.cx << "," << s.cy << "," << s.cz << "," << s.retreat << "," << s.distance << "," << s.error << "\n";
+  }
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  try {
+    Options o;
+    if (const int rc = parse(argc, argv, o); rc >= 0) {
+      return rc;
+    }
+    vpIoTools::makeDirectory(o.out);
+
+    const double L = 0.1; // half side of the square target (m)
+    const std::vector<vpPoint> target = {vpPoint(-L, -L, 0), vpPoint(L, -L, 0), vpPoint(L, L, 0), vpPoint(-L, L, 0)};
+    const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
+    const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
+    const vpCameraParameters cam(600.0, 600.0, 320.0, 240.0);
+
+    const RunResult nmpc = run(Kind::Nmpc, o, target, cdMo, c0Mo, cam);
+    const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam);
+    const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam);
+
+    vpJson j;
+    j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
+                     {"depth_m", vpJsonNumber(o.depth, 10)},
+                     {"lambda", vpJsonNumber(o.lambda, 10)},
+                     {"dt_s", vpJsonNumber(o.dt, 10)},
+                     {"tol", vpJsonNumber(o.tol, 10)},
+                     {"max_iter", o.maxIter},
+                     {"vmax_mps", vpJsonNumber(o.vMax, 10)},
+                     {"wmax_radps", vpJsonNumber(o.wMax, 10)},
+                     {"horizon", o.horizon},
+                     {"image_bound_px", {10, 630, 10, 470}},
+                     {"title", "Eye-in-hand IBVS, 4 points, " + std::to_string(static_cast<int>(o.rotationDeg)) +
+                                   " deg about the optical axis, twist limits " + vpJsonNumber(o.vMax, 3).dump() +
+                                   " m/s, " + vpJsonNumber(o.wMax, 3).dump() + " rad/s"}};
+    j["nmpc"] = metricsJson(nmpc);
+    j["sphere"] = metricsJson(sphere);
+    j["point"] = metricsJson(point);
+    vpWriteJsonFile(o.out + "/metrics.json", j);
+    {
+      std::ofstream f(o.out + "/trajectory.csv");
+      f << std::setprecision(10);
+      f << "feature,iter,t";
+      for (int i = 0; i < 4; ++i) {
+        f << ",u" << i << ",v" << i;
+      }
+      f << ",cam_x,cam_y,cam_z,retreat_m,distance_m,error\n";
+      writeCsv(f, "nmpc", nmpc);
+      writeCsv(f, "sphere", sphere);
+      writeCsv(f, "point", point);
+    }
+    auto report = [](const char *name, const RunResult &r) {
+      std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
+                << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
+                << " min_distance_m=" << r.minDistance << " in_bound=" << r.inBoundFraction
+                << " max_v=" << r.maxTranslation << " max_w=" << r.maxRotation << std::endl;
+    };
+    report("nmpc  ", nmpc);
+    report("sphere", sphere);
+    report("point ", point);
+    std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv" << std::endl;
+    return EXIT_SUCCESS;
+  } catch (const vpException &e) {
+    std::cerr << "error: " << e.getStringMessage() << std::endl;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << std::endl;
+  }
+  return EXIT_FAILURE;
+}
