@@ -90,6 +90,8 @@ struct camLoopResult
   double maxTwistRatio = 0;    //!< max over steps and axes of |v_j| / limit_j of the applied twist
   double maxTranslation = 0, maxRotation = 0; //!< largest applied |v_j| (m/s), |w_j| (rad/s)
   int nmpcFallbacks = 0;
+  int imageBoundActiveSteps = 0; //!< NMPC: steps whose plan has a non-zero image-bound cost
+  int distanceActiveSteps = 0;   //!< NMPC: steps whose plan has a non-zero distance cost
   std::vector<double> solveMs;   //!< NMPC: wall time of each computeControlLaw(), ms
   std::vector<double> cpuMs;     //!< NMPC: thread CPU time of each computeControlLaw(), ms
   std::vector<int> iterationsLM; //!< NMPC: Ceres iterations of each solve
@@ -215,8 +217,11 @@ inline camLoopResult camLoopRun(camLoopController ctrl, const vpHomogeneousMatri
       res.cpuMs.push_back(camLoopThreadCpuMs() - c0);
       res.solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       res.iterationsLM.push_back(nmpc.getLastSolveSummary().iterations);
-      if (nmpc.getLastSolveSummary().status == vpServoNMPCSummary::STATUS_FALLBACK)
+      const vpServoNMPCSummary &sum = nmpc.getLastSolveSummary();
+      if (sum.status == vpServoNMPCSummary::STATUS_FALLBACK)
         ++res.nmpcFallbacks;
+      res.imageBoundActiveSteps += sum.termCost("image_bound") > 0 ? 1 : 0;
+      res.distanceActiveSteps += sum.termCost("distance") > 0 ? 1 : 0;
     } else {
       v = classical.computeControlLaw();
     }

@@ -67,10 +67,10 @@ public:
   vpColVector twistMax = defaultTwistMax();
 
   // Solver
-  //! Levenberg-Marquardt iteration cap per control step, in [1, 1000] (default 5: the warm-started solve takes
+  //! Levenberg-Marquardt iteration cap per control step, in [1, 1000] (default 3: the warm-started solve takes
   //! about one iteration; the cap bounds the few long solves, and the hard-pose flights of doc/nmpc_camera.md are
-  //! the same with 10)
-  unsigned int maxIterations = 5;
+  //! the same with 2, 5 or 10, to a step or two)
+  unsigned int maxIterations = 3;
   double maxSolveTime = 0.02; //!< wall-time cap of one solve, s (> 0)
 };
 
