@@ -45,10 +45,11 @@
   \boldsymbol{\theta}(\mathbf{n}^*\rightarrow\mathbf{n}) \f$ the tangent error (its norm is the angle between the
   bearings, i.e. the norm of the error vpFeatureSphereSO3::error() gives the classical task), the image bound in the
   actual image plane written without division,
-  \f$ \psi_I = \psi(x_{min} n_z - n_x)^2 + \psi(n_x - x_{max} n_z)^2 \f$ plus the same in y (\f$ x_{min} =
-  (u_{min} - u_0)/p_x \f$, ...), and \f$ \psi \f$ the C1 hinge centred on the bound (zero further than the smoothing
-  width inside, linear beyond it outside). Levenberg-Marquardt (Ceres, DENSE_NORMAL_CHOLESKY) on one cost block with
-  analytic sensitivities, warm-started by the shifted previous plan, with an iteration and a time cap.
+  \f$ \psi_I = (\psi(x_{min} n_z - n_x) + \psi(n_x - x_{max} n_z))^2 \f$ plus the same in y, with
+  \f$ x_{min} = (u_{min} - u_0)/p_x \f$, ... (violated whenever \f$ n_z \le 0 \f$), and \f$ \psi \f$ the C1 hinge
+  centred on the bound (zero further than the smoothing width inside, linear beyond it outside).
+  Levenberg-Marquardt (Ceres, DENSE_NORMAL_CHOLESKY) on one cost block with analytic sensitivities, warm-started by
+  the shifted previous plan, with an iteration and a time cap.
 
   <b>Errors</b>: a bad configuration or input (no feature, a feature with a non-finite bearing or a range outside
   [1e-6, 1e6] m, an empty image bound, a non-positive bound, ...) throws vpServoException and leaves the task
