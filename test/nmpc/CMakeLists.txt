@@ -26,3 +26,6 @@ gtest_discover_tests(test_nmpc_target_prediction TEST_PREFIX "MultipleShooting."
 # Every term of the optimal control problem against finite differences, in both transcriptions; per-term costs.
 vispnmpc_add_gtest(test_nmpc_terms testNMPCTerms.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_terms PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+# The stage-wise single-shooting solver against the dense normal equations and ceres::Solve(); its allocation count.
+vispnmpc_add_gtest(test_nmpc_horizon_lm testNMPCHorizonLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(test_nmpc_horizon_lm PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)

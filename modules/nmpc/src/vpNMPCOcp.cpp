@@ -80,6 +80,7 @@ void OcpSolver::build()
   po.enable_fast_removal = false;
   m_problem = std::make_unique<ceres::Problem>(po);
   if (!m_s.multipleShooting) {
+    m_lm.resize(N);
     m_cost = std::make_unique<HorizonCost>(&m_s, &m_x0);
     m_problem->AddResidualBlock(m_cost.get(), nullptr, m_U.data());
   } else {
@@ -105,6 +106,8 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
   m_s = s;
   if (m_builtN != s.N || m_builtMultiple != s.multipleShooting)
     build();
+  m_uMin = uMin;
+  m_uMax = uMax;
   for (int k = 0; k < s.N; ++k) {
     double *u = m_U.data() + (m_s.multipleShooting ? 4 * k : 0);
     const int off = m_s.multipleShooting ? 0 : 4 * k;
@@ -149,6 +152,26 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
     // (measured with continuityWeight >= 3e5; at 1e4 it also cost visibility margin in the closed loop).
     o.function_tolerance = 1e-6;
   }
+  // The same iteration for the structured single-shooting solve.
+  HorizonLMOptions &l = m_lmOptions;
+  l.maxIterations = o.max_num_iterations;
+  l.maxTime = o.max_solver_time_in_seconds;
+  l.functionTolerance = o.function_tolerance;
+  l.gradientTolerance = o.gradient_tolerance;
+  l.parameterTolerance = o.parameter_tolerance;
+  l.initialRadius = o.initial_trust_region_radius;
+  l.maxRadius = o.max_trust_region_radius;
+  l.minRadius = o.min_trust_region_radius;
+  l.minDiagonal = o.min_lm_diagonal;
+  l.maxDiagonal = o.max_lm_diagonal;
+  l.minRelativeDecrease = o.min_relative_decrease;
+  l.maxConsecutiveInvalidSteps = o.max_num_consecutive_invalid_steps;
+  l.jacobiScaling = o.jacobi_scaling;
+  l.maxLineSearchIterations = o.max_num_line_search_step_size_iterations;
+  l.sufficientDecrease = o.line_search_sufficient_function_decrease;
+  l.maxStepContraction = o.max_line_search_step_contraction;
+  l.minStepContraction = o.min_line_search_step_contraction;
+  l.minStepSize = o.min_line_search_step_size;
 }
 
 SolveReport OcpSolver::solve(const State &x0)
@@ -180,6 +203,23 @@ SolveReport OcpSolver::solve(const State &x0)
       if (rolled < kept)
         rollout(x0, m_U, m_xbar);
     }
+  }
+  if (!m_s.multipleShooting && m_s.structuredSolve) {
+    const HorizonLMSummary ls = m_lm.solve(m_s, x0, m_uMin, m_uMax, m_U.data(), m_lmOptions);
+    SolveReport rep;
+    rep.usable = ls.termination != HorizonLMTermination::Failure;
+    rep.iterations = ls.iterations;
+    rep.initialCost = ls.initialCost;
+    rep.finalCost = ls.finalCost;
+    rep.totalTime = ls.totalTime;
+    rep.jacobianTime = ls.jacobianTime;
+    rep.residualTime = ls.residualTime;
+    rep.linearSolverTime = ls.linearSolverTime;
+    rep.termination = ls.termination == HorizonLMTermination::Convergence     ? "CONVERGENCE"
+                      : ls.termination == HorizonLMTermination::NoConvergence ? "NO_CONVERGENCE"
+                                                                              : "FAILURE";
+    rep.message = ls.message;
+    return rep;
   }
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);

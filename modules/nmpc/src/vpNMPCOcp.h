@@ -6,6 +6,7 @@
 #ifndef VP_NMPC_OCP_INTERNAL_H
 #define VP_NMPC_OCP_INTERNAL_H
 
+#include "vpNMPCHorizonLM.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCTerms.h"
 
@@ -68,6 +69,9 @@ struct OcpSettings
   }
   bool multipleShooting = false; //!< solve form: see vpNMPCMultipleShooting.h
   double sDefect = 316.2;        //!< sqrt weight of the continuity rows (sqrt of the default continuityWeight 1e5)
+  //! Single shooting: solve with HorizonLM (stage-wise linear algebra, vpNMPCHorizonLM.h) instead of ceres::Solve on
+  //! the dense horizon block. Same iteration, same result up to rounding.
+  bool structuredSolve = true;
 };
 
 //! The model step k -> k+1 (k = 0..N-1) with the target motion of that step.
@@ -142,6 +146,9 @@ private:
   std::vector<std::unique_ptr<ceres::CostFunction>> m_stageCosts;
   std::unique_ptr<ceres::Problem> m_problem;
   ceres::Solver::Options m_options;
+  HorizonLM m_lm;
+  HorizonLMOptions m_lmOptions;
+  Vec4 m_uMin = Vec4::Constant(-1e300), m_uMax = Vec4::Constant(1e300);
   int m_builtN = -1;
   bool m_builtMultiple = false;
   bool m_statesValid = false;     // m_xbar [+] m_D holds the (shifted) states of the last solve

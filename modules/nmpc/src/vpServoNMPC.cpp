@@ -137,6 +137,7 @@ struct vpServoNMPC::Impl
     s.sTiltLimit = std::sqrt(c.weightTiltLimit);
     s.tiltMax = c.tiltMax;
     s.multipleShooting = c.shooting == vpServoNMPCConfig::SHOOTING_MULTIPLE;
+    s.structuredSolve = c.solver == vpServoNMPCConfig::SOLVER_STRUCTURED;
     s.sDefect = std::sqrt(c.continuityWeight);
     s.constraint = c.constraint == vpServoNMPCConfig::CONSTRAINT_TTC        ? Constraint::Ttc
                    : c.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE ? Constraint::Distance

@@ -98,6 +98,7 @@ struct ChoiceSpec
 const ChoiceSpec kChoice[] = {{"constraint", {"ttc", "distance", "none"}},
                               {"visibility", {"actual", "virtual", "off"}},
                               {"nmpc_shooting", {"single", "multiple"}},
+                              {"nmpc_solver", {"structured", "ceres"}},
                               {"nmpc_target_model", {"estimator", "lowpass"}},
                               {"tag_detection", {"roi", "full"}}};
 
@@ -211,6 +212,7 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
   m_choice = {{"constraint", "ttc"},
               {"visibility", "actual"},
               {"nmpc_shooting", "single"},
+              {"nmpc_solver", "structured"},
               {"nmpc_target_model", "estimator"},
               {"tag_detection", "roi"}};
   if (name == "stationary") {

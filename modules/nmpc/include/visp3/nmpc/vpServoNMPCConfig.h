@@ -80,6 +80,15 @@ public:
     SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout: a dense Jacobian, O(N^3) per iteration
     SHOOTING_MULTIPLE //!< states are decision variables too, continuity as weighted residuals: banded, O(N)
   };
+  //! Which solver runs the Levenberg-Marquardt iteration of single shooting (multiple shooting always uses Ceres).
+  enum vpSolverType : int
+  {
+    //! Stage-wise linear algebra (default): the step (J^T J + D) du = -J^T r by a Riccati recursion over the
+    //! stages, O(N) per iteration, allocation free; otherwise the iteration of Ceres' Levenberg-Marquardt with the
+    //! same options (doc/nmpc.md, "Solver").
+    SOLVER_STRUCTURED,
+    SOLVER_CERES //!< ceres::Solve() on the dense 17N x 4N horizon block (DENSE_NORMAL_CHOLESKY), O(N^3)
+  };
   //! What computeControlLaw() without a measurement does.
   enum vpOutageMode : int
   {
@@ -151,6 +160,10 @@ public:
   //! conditions; single shooting is as fast at N <= 20 and loses the target less often under heavy disturbances and
   //! in the close-range gate (doc/nmpc.md, "Multiple shooting").
   vpShootingType shooting;
+  //! Single-shooting solver (default SOLVER_STRUCTURED; the same iterates as SOLVER_CERES up to rounding, 4-8x
+  //! faster at N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control
+  //! period from the shifted plan (doc/nmpc.md, "Timing").
+  vpSolverType solver;
   //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e5). The solved plan's defects are of
   //! the order of (cost gradient) / \f$ w_c \f$ (vpServoNMPCSummary::continuityDefect). Lower values let the plan
   //! "cheat" the dynamics where a penalty is active (1e4: less visibility margin in the closed loop); the applied

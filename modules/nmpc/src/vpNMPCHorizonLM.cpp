@@ -1,0 +1,521 @@
+#include "vpNMPCHorizonLM.h"
+#include "vpNMPCOcp.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace vpNMPCInternal {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Projection onto the box [uMin, uMax] of every stage: y = P(x + a d).
+void project(int N, const Vec4 &uMin, const Vec4 &uMax, const double *x, double a, const double *d, double *y)
+{
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 4; ++i) {
+      const int j = 4 * k + i;
+      y[j] = std::min(std::max(x[j] + a * d[j], uMin[i]), uMax[i]);
+    }
+}
+
+double norm(const std::vector<double> &v)
+{
+  double s = 0;
+  for (double e : v)
+    s += e * e;
+  return std::sqrt(s);
+}
+
+// A line-search sample: step size x, cost f and directional derivative g (each may be invalid).
+struct Sample
+{
+  double x = 0, f = 0, g = 0;
+  bool fValid = false, gValid = false;
+};
+
+using Poly = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>; // coefficients, highest degree first
+
+double evalPoly(const Poly &p, double x)
+{
+  double v = 0;
+  for (int i = 0; i < p.size(); ++i)
+    v = v * x + p[i];
+  return v;
+}
+
+// Real parts of the roots of p (Ceres' FindPolynomialRoots: leading zeros dropped, closed forms up to degree 2, the
+// eigenvalues of the companion matrix beyond). At most 5 roots.
+int polyRootsRealParts(Poly p, double *roots)
+{
+  int i = 0;
+  while (i < p.size() - 1 && p[i] == 0.0)
+    ++i;
+  const Poly q = p.tail(p.size() - i);
+  const int degree = static_cast<int>(q.size()) - 1;
+  if (degree <= 0)
+    return 0;
+  if (degree == 1) {
+    roots[0] = -q[1] / q[0];
+    return 1;
+  }
+  if (degree == 2) {
+    const double a = q[0], b = q[1], c = q[2], D = b * b - 4 * a * c, sq = std::sqrt(std::abs(D));
+    if (D >= 0) {
+      roots[0] = b >= 0 ? (-b - sq) / (2 * a) : (2 * c) / (-b + sq);
+      roots[1] = b >= 0 ? (2 * c) / (-b - sq) : (-b + sq) / (2 * a);
+    } else {
+      roots[0] = roots[1] = -b / (2 * a);
+    }
+    return 2;
+  }
+  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+  Companion C = Companion::Zero(degree, degree);
+  for (int r = 1; r < degree; ++r)
+    C(r, r - 1) = 1;
+  for (int r = 0; r < degree; ++r)
+    C(r, degree - 1) = -q[degree - r] / q[0];
+  Eigen::EigenSolver<Companion> es(C, false);
+  if (es.info() != Eigen::Success)
+    return 0;
+  for (int r = 0; r < degree; ++r)
+    roots[r] = es.eigenvalues()[r].real();
+  return degree;
+}
+
+// Ceres' LineSearch::InterpolatingPolynomialMinimizingStepSize for CUBIC interpolation: the polynomial through every
+// valid value and derivative of the samples, minimised over [lo, hi] (the midpoint, the ends, the stationary points,
+// the samples); half the step when the current value is invalid.
+double interpolatedStep(const Sample &lower, const Sample &previous, const Sample &current, double lo, double hi)
+{
+  if (!current.fValid)
+    return std::min(std::max(0.5 * current.x, lo), hi);
+  const Sample *samples[3] = {&lower, &current, &previous};
+  const int ns = previous.fValid ? 3 : 2;
+  int nc = 0;
+  for (int i = 0; i < ns; ++i)
+    nc += samples[i]->fValid + samples[i]->gValid;
+  const int degree = nc - 1;
+  using Mat6 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  Mat6 lhs = Mat6::Zero(nc, nc);
+  Poly rhs = Poly::Zero(nc);
+  int row = 0;
+  for (int i = 0; i < ns; ++i) {
+    const Sample &sm = *samples[i];
+    if (sm.fValid) {
+      for (int j = 0; j <= degree; ++j)
+        lhs(row, j) = std::pow(sm.x, degree - j);
+      rhs[row++] = sm.f;
+    }
+    if (sm.gValid) {
+      for (int j = 0; j < degree; ++j)
+        lhs(row, j) = (degree - j) * std::pow(sm.x, degree - j - 1);
+      rhs[row++] = sm.g;
+    }
+  }
+  Eigen::FullPivLU<Mat6> lu(lhs);
+  const Poly p = lu.setThreshold(0.0).solve(rhs);
+  double best = 0.5 * (lo + hi), vb = evalPoly(p, best);
+  auto consider = [&](double t) {
+    const double v = evalPoly(p, t);
+    if (v < vb) {
+      best = t;
+      vb = v;
+    }
+  };
+  consider(lo);
+  consider(hi);
+  if (p.size() > 2) {
+    Poly d(p.size() - 1);
+    for (int i = 0; i < d.size(); ++i)
+      d[i] = p[i] * static_cast<double>(p.size() - 1 - i);
+    double roots[5];
+    const int nr = polyRootsRealParts(d, roots);
+    for (int i = 0; i < nr; ++i)
+      if (roots[i] >= lo && roots[i] <= hi)
+        consider(roots[i]);
+  }
+  for (int i = 0; i < ns; ++i)
+    if (samples[i]->x >= lo && samples[i]->x <= hi)
+      consider(samples[i]->x);
+  return best;
+}
+} // namespace
+
+void HorizonLM::resize(int N)
+{
+  m_N = N;
+  const size_t n = static_cast<size_t>(N), nu = static_cast<size_t>(4 * N);
+  m_A.resize(n);
+  m_W.resize(n);
+  m_K9.resize(1);
+  m_B.resize(n);
+  m_J.resize(n);
+  m_C.resize(n);
+  m_K.resize(n);
+  m_R0.resize(n);
+  m_gx.resize(n);
+  m_gu.resize(n);
+  m_kff.resize(n);
+  m_res.resize(static_cast<size_t>(kStageRows * N));
+  for (std::vector<double> *v : {&m_g, &m_colNorm2, &m_x, &m_cand, &m_delta, &m_scale, &m_diag, &m_damp, &m_trial})
+    v->resize(nu);
+}
+
+bool HorizonLM::linearize(const OcpSettings &s, const State &x0, const double *U)
+{
+  const int N = m_N;
+  State x = x0, xn;
+  StepJacobian SJ;
+  double c = 0;
+  for (int k = 0; k < N; ++k) {
+    const size_t i = static_cast<size_t>(k);
+    const Eigen::Map<const Vec4> u(U + 4 * k);
+    stageStep(s, k, x, u, xn, &SJ);
+    m_A[i] = SJ.A;
+    m_B[i] = SJ.B;
+    x = xn;
+    double *res = m_res.data() + kStageRows * k;
+    StageJacobian &J = m_J[i];
+    evaluateStage(s, k + 1, x, u, res, &J);
+    const Eigen::Map<const Vec13> r(res);
+    const Eigen::Map<const Vec4r> ru(res + kStateRows);
+    m_W[i].noalias() = J.G.transpose() * J.G;
+    m_C[i].noalias() = J.H.transpose() * J.G;
+    m_R0[i].noalias() = J.H.transpose() * J.H;
+    m_R0[i].noalias() += J.Hu.transpose() * J.Hu;
+    m_gx[i].noalias() = J.G.transpose() * r;
+    m_gu[i].noalias() = J.H.transpose() * r;
+    m_gu[i].noalias() += J.Hu.transpose() * ru;
+    c += r.squaredNorm() + ru.squaredNorm();
+  }
+  m_cost = 0.5 * c;
+  if (!std::isfinite(m_cost))
+    return false;
+  // Backward: adjoint lambda (gradient) and Lyapunov L (column norms), both over the states x_N .. x_1.
+  Vec9 lambda = Vec9::Zero();
+  Mat9 &L = m_K9[0];
+  L.setZero();
+  for (int k = N - 1; k >= 0; --k) {
+    const size_t i = static_cast<size_t>(k);
+    if (k == N - 1) {
+      lambda = m_gx[i];
+      L = m_W[i];
+    } else {
+      const Mat9 &A = m_A[i + 1];
+      lambda = m_gx[i] + A.transpose() * lambda;
+      const Mat9 LA = L * A;
+      L.noalias() = A.transpose() * LA;
+      L += m_W[i];
+    }
+    const Mat94 &B = m_B[i];
+    Eigen::Map<Vec4>(m_g.data() + 4 * k).noalias() = B.transpose() * lambda + m_gu[i];
+    const Mat94 LB = L * B;
+    const Mat4 CB = m_C[i] * B;
+    for (int j = 0; j < 4; ++j)
+      m_colNorm2[static_cast<size_t>(4 * k + j)] = B.col(j).dot(LB.col(j)) + 2 * CB(j, j) + m_R0[i](j, j);
+  }
+  for (double v : m_g)
+    if (!std::isfinite(v))
+      return false;
+  return true;
+}
+
+bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecrease)
+{
+  const int N = m_N;
+  Mat9 P = Mat9::Zero();
+  Vec9 p = Vec9::Zero();
+  Eigen::LLT<Mat4> llt;
+  for (int k = N - 1; k >= 0; --k) {
+    const size_t i = static_cast<size_t>(k);
+    const Mat9 M = m_W[i] + P;
+    const Vec9 m = m_gx[i] + p;
+    const Mat94 &B = m_B[i];
+    const Mat94 MB = M * B;
+    const Mat4 CB = m_C[i] * B;
+    Mat4 Quu = B.transpose() * MB;
+    Quu += CB + CB.transpose() + m_R0[i];
+    for (int j = 0; j < 4; ++j)
+      Quu(j, j) += damping[4 * k + j];
+    const Vec4 qu = B.transpose() * m + m_gu[i];
+    llt.compute(Quu);
+    if (llt.info() != Eigen::Success)
+      return false;
+    m_kff[i] = -llt.solve(qu);
+    if (k == 0)
+      break; // dx_0 = 0: no feedback, no value function at x_0
+    const Mat9 &A = m_A[i];
+    const Mat49 F = MB.transpose() + m_C[i];
+    const Mat49 Qux = F * A;
+    m_K[i] = -llt.solve(Qux);
+    const Mat9 MA = M * A;
+    P.noalias() = A.transpose() * MA;
+    P.noalias() += Qux.transpose() * m_K[i];
+    P = 0.5 * (P + P.transpose()).eval();
+    p.noalias() = A.transpose() * m;
+    p.noalias() += Qux.transpose() * m_kff[i];
+  }
+  // Forward: the controls and states of the step, and the model decrease from J du stage by stage.
+  Vec9 dx = Vec9::Zero();
+  double dec = 0;
+  for (int k = 0; k < N; ++k) {
+    const size_t i = static_cast<size_t>(k);
+    Vec4 d = m_kff[i];
+    if (k > 0)
+      d.noalias() += m_K[i] * dx;
+    Eigen::Map<Vec4>(du + 4 * k) = d;
+    const Vec9 dxn = m_A[i] * dx + m_B[i] * d;
+    dx = dxn;
+    const StageJacobian &J = m_J[i];
+    const Vec13 z = J.G * dx + J.H * d;
+    const Vec4r zu = J.Hu * d;
+    const Eigen::Map<const Vec13> r(m_res.data() + kStageRows * k);
+    const Eigen::Map<const Vec4r> ru(m_res.data() + kStageRows * k + kStateRows);
+    dec -= z.dot(r + 0.5 * z) + zu.dot(ru + 0.5 * zu);
+  }
+  modelDecrease = dec;
+  for (int j = 0; j < 4 * N; ++j)
+    if (!std::isfinite(du[j]))
+      return false;
+  return std::isfinite(dec);
+}
+
+double HorizonLM::cost(const OcpSettings &s, const State &x0, const double *U) const
+{
+  State x = x0, xn;
+  std::array<double, kStageRows> r;
+  double sum = 0;
+  for (int k = 0; k < s.N; ++k) {
+    const Eigen::Map<const Vec4> u(U + 4 * k);
+    stageStep(s, k, x, u, xn);
+    x = xn;
+    evaluateStage(s, k + 1, x, u, r.data(), nullptr);
+    for (double v : r)
+      sum += v * v;
+  }
+  return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
+}
+
+double HorizonLM::directionalDerivative(const OcpSettings &s, const State &x0, const double *U, const double *d) const
+{
+  State x = x0, xn;
+  StepJacobian SJ;
+  StageJacobian J;
+  std::array<double, kStageRows> res;
+  Vec9 dx = Vec9::Zero();
+  double dd = 0;
+  for (int k = 0; k < s.N; ++k) {
+    const Eigen::Map<const Vec4> u(U + 4 * k), du(d + 4 * k);
+    stageStep(s, k, x, u, xn, &SJ);
+    x = xn;
+    const Vec9 dxn = SJ.A * dx + SJ.B * du;
+    dx = dxn;
+    evaluateStage(s, k + 1, x, u, res.data(), &J);
+    const Eigen::Map<const Vec13> r(res.data());
+    const Eigen::Map<const Vec4r> ru(res.data() + kStateRows);
+    dd += r.dot(J.G * dx + J.H * du) + ru.dot(J.Hu * du);
+  }
+  return std::isfinite(dd) ? dd : std::numeric_limits<double>::quiet_NaN();
+}
+
+HorizonLMSummary HorizonLM::solve(const OcpSettings &s, const State &x0, const Vec4 &uMin, const Vec4 &uMax, double *U,
+                                  const HorizonLMOptions &o)
+{
+  const auto t0 = Clock::now();
+  HorizonLMSummary sum;
+  const int N = m_N, n = 4 * N;
+  if (s.N != N) {
+    sum.message = "horizon changed without resize()";
+    return sum;
+  }
+  auto finish = [&](HorizonLMTermination t, const char *msg) {
+    sum.termination = t;
+    sum.message = msg;
+    sum.totalTime = since(t0);
+    return sum;
+  };
+  auto timedCost = [&](const double *y) {
+    const auto tc = Clock::now();
+    const double c = cost(s, x0, y);
+    sum.residualTime += since(tc);
+    ++sum.costEvaluations;
+    return c;
+  };
+  auto timedLinearize = [&]() {
+    const auto tj = Clock::now();
+    const bool ok = linearize(s, x0, m_x.data());
+    sum.jacobianTime += since(tj);
+    ++sum.jacobianEvaluations;
+    return ok;
+  };
+  auto gradientMaxNorm = [&]() {
+    double m = 0;
+    for (int j = 0; j < n; ++j) {
+      const int i = j % 4;
+      const double y = std::min(std::max(m_x[static_cast<size_t>(j)] - m_g[static_cast<size_t>(j)], uMin[i]), uMax[i]);
+      m = std::max(m, std::abs(m_x[static_cast<size_t>(j)] - y));
+    }
+    return m;
+  };
+
+  // Iteration zero: project the start onto the bounds, linearise.
+  for (int j = 0; j < n; ++j)
+    m_delta[static_cast<size_t>(j)] = 0;
+  project(N, uMin, uMax, U, 0.0, m_delta.data(), m_x.data());
+  double xNorm = norm(m_x);
+  if (!timedLinearize())
+    return finish(HorizonLMTermination::Failure, "Residual and Jacobian evaluation failed.");
+  double xCost = m_cost;
+  sum.initialCost = sum.finalCost = xCost;
+  for (int j = 0; j < n; ++j) {
+    const size_t i = static_cast<size_t>(j);
+    m_scale[i] = o.jacobiScaling ? 1.0 / (1.0 + std::sqrt(m_colNorm2[i])) : 1.0;
+  }
+  double gradMax = gradientMaxNorm();
+  double minCost = std::numeric_limits<double>::max();
+  double radius = o.initialRadius, decreaseFactor = 2;
+  bool reuseDiagonal = false, lastSuccessful = true;
+  int invalidSteps = 0;
+
+  for (int iteration = 0;; ++iteration) {
+    // End of the previous iteration (Ceres' FinalizeIterationAndCheckIfMinimizerCanContinue).
+    if (lastSuccessful) {
+      ++sum.successfulSteps;
+      if (xCost < minCost) {
+        minCost = xCost;
+        std::copy(m_x.begin(), m_x.end(), U);
+        sum.finalCost = xCost;
+      }
+    }
+    sum.iterations = iteration;
+    if (since(t0) >= o.maxTime)
+      return finish(HorizonLMTermination::NoConvergence, "Maximum solver time reached.");
+    if (iteration >= o.maxIterations)
+      return finish(HorizonLMTermination::NoConvergence, "Maximum number of iterations reached.");
+    if (lastSuccessful && gradMax <= o.gradientTolerance)
+      return finish(HorizonLMTermination::Convergence, "Gradient tolerance reached.");
+    if (radius <= o.minRadius)
+      return finish(HorizonLMTermination::Convergence, "Minimum trust region radius reached.");
+
+    // The LM step: damping diag(J_s^T J_s) (scaled columns, clamped) / radius, solved in the unscaled variables.
+    if (!reuseDiagonal)
+      for (int j = 0; j < n; ++j) {
+        const size_t i = static_cast<size_t>(j);
+        m_diag[i] = std::min(std::max(m_scale[i] * m_scale[i] * m_colNorm2[i], o.minDiagonal), o.maxDiagonal);
+      }
+    reuseDiagonal = true;
+    for (int j = 0; j < n; ++j) {
+      const size_t i = static_cast<size_t>(j);
+      m_damp[i] = m_diag[i] / (radius * m_scale[i] * m_scale[i]);
+    }
+    double modelDecrease = 0;
+    const auto tl = Clock::now();
+    const bool solved = dampedStep(m_damp.data(), m_delta.data(), modelDecrease);
+    sum.linearSolverTime += since(tl);
+    if (!solved || !(modelDecrease > 0)) {
+      if (++invalidSteps >= o.maxConsecutiveInvalidSteps)
+        return finish(HorizonLMTermination::Failure,
+                      "Number of consecutive invalid steps more than max_num_consecutive_invalid_steps.");
+      radius /= decreaseFactor;
+      decreaseFactor *= 2;
+      lastSuccessful = false;
+      continue;
+    }
+    invalidSteps = 0;
+
+    // Projected Armijo line search along the step (Ceres does one for bounded problems), cubic interpolation.
+    double candCost;
+    {
+      double g0 = 0, dMax = 0;
+      for (int j = 0; j < n; ++j) {
+        g0 += m_g[static_cast<size_t>(j)] * m_delta[static_cast<size_t>(j)];
+        dMax = std::max(dMax, std::abs(m_delta[static_cast<size_t>(j)]));
+      }
+      project(N, uMin, uMax, m_x.data(), 1.0, m_delta.data(), m_cand.data());
+      candCost = timedCost(m_cand.data());
+      Sample lower, previous, current;
+      lower.x = 0;
+      lower.f = xCost;
+      lower.g = g0;
+      lower.fValid = lower.gValid = true;
+      current.x = 1;
+      current.f = candCost;
+      current.fValid = std::isfinite(candCost);
+      bool gradientPending = true; // the directional derivative at current, computed only when interpolating
+      const double *trial = m_cand.data();
+      int it = 0;
+      bool ok = o.maxLineSearchIterations > 0;
+      while (ok && !(current.fValid && current.f <= xCost + o.sufficientDecrease * g0 * current.x)) {
+        if (++it >= o.maxLineSearchIterations) {
+          ok = false;
+          break;
+        }
+        if (gradientPending && current.fValid) {
+          current.g = directionalDerivative(s, x0, trial, m_delta.data());
+          current.gValid = std::isfinite(current.g);
+        }
+        const double next = interpolatedStep(lower, previous, current, o.maxStepContraction * current.x,
+                                             o.minStepContraction * current.x);
+        if (next * dMax < o.minStepSize) {
+          ok = false;
+          break;
+        }
+        previous = current;
+        current = Sample();
+        current.x = next;
+        project(N, uMin, uMax, m_x.data(), next, m_delta.data(), m_trial.data());
+        trial = m_trial.data();
+        current.f = timedCost(m_trial.data());
+        current.fValid = std::isfinite(current.f);
+        gradientPending = true;
+        ++sum.lineSearchSteps;
+      }
+      const double a = current.x, fa = current.f;
+      if (ok && a != 1.0) {
+        // The shortened step is the candidate (otherwise the full projected step stays, as in Ceres).
+        std::copy(m_trial.begin(), m_trial.end(), m_cand.begin());
+        candCost = fa;
+        for (double &d : m_delta)
+          d *= a;
+      }
+    }
+
+    // Convergence tests on the candidate, then accept or reject.
+    double stepNorm2 = 0;
+    for (int j = 0; j < n; ++j) {
+      const double d = m_x[static_cast<size_t>(j)] - m_cand[static_cast<size_t>(j)];
+      stepNorm2 += d * d;
+    }
+    if (std::sqrt(stepNorm2) <= o.parameterTolerance * (xNorm + o.parameterTolerance))
+      return finish(HorizonLMTermination::Convergence, "Parameter tolerance reached.");
+    const double costChange = xCost - candCost;
+    if (std::abs(costChange) <= o.functionTolerance * xCost)
+      return finish(HorizonLMTermination::Convergence, "Function tolerance reached.");
+    const double rho = costChange / modelDecrease;
+    if (rho > o.minRelativeDecrease) {
+      m_x.swap(m_cand);
+      xNorm = norm(m_x);
+      if (!timedLinearize())
+        return finish(HorizonLMTermination::Failure, "Residual and Jacobian evaluation failed.");
+      xCost = m_cost;
+      gradMax = gradientMaxNorm();
+      radius = std::min(o.maxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+      decreaseFactor = 2;
+      reuseDiagonal = false;
+      lastSuccessful = true;
+    } else {
+      radius /= decreaseFactor;
+      decreaseFactor *= 2;
+      lastSuccessful = false;
+    }
+  }
+}
+
+} // namespace vpNMPCInternal

@@ -1,0 +1,120 @@
+/*
+ * Internal (not installed): the single-shooting Levenberg-Marquardt solve of the horizon with a stage-wise (Riccati)
+ * linear solve, O(N) per iteration and allocation free once sized.
+ *
+ * The iteration is that of Ceres' TRUST_REGION minimizer with the LEVENBERG_MARQUARDT strategy, Jacobi scaling,
+ * DENSE_NORMAL_CHOLESKY and the actuation bounds as box constraints (projection of every trial point and Ceres'
+ * projected Armijo line search), with the same defaults and termination tests; only the linear algebra differs.
+ * Ceres forms J^T J of the dense 17N x 4N horizon Jacobian (O(N^3)); here the damped Gauss-Newton step
+ *
+ *   min_du 1/2 |r + J du|^2 + 1/2 du^T Lambda du,   Lambda = diag(J^T J) clamped, divided by the radius,
+ *
+ * is solved as the equivalent linear-quadratic problem over the error states dx_k (dx_0 = 0):
+ *
+ *   min sum_k 1/2 |G_k dx_k + H_k du_{k-1} + r_k|^2 + 1/2 |Hu_k du_{k-1} + ru_k|^2 + 1/2 du_{k-1}^T Lambda_k du_{k-1}
+ *   s.t. dx_{k+1} = A_k dx_k + B_k du_k,
+ *
+ * by a backward Riccati recursion (value function 1/2 dx^T P dx + p^T dx) and a forward pass, which gives the same
+ * step as the normal equations in exact arithmetic. The gradient J^T r is the adjoint recursion
+ * lambda_k = G_k^T r_k + A_k^T lambda_{k+1}, the column norms of J (Jacobi scaling and the LM diagonal) the
+ * Lyapunov recursion L_k = G_k^T G_k + A_k^T L_{k+1} A_k, and the model decrease uses J du from the forward pass:
+ * the dense Jacobian is never formed.
+ */
+#ifndef VP_NMPC_HORIZON_LM_INTERNAL_H
+#define VP_NMPC_HORIZON_LM_INTERNAL_H
+
+#include "vpNMPCModel.h"
+#include "vpNMPCTerms.h"
+
+#include <vector>
+
+namespace vpNMPCInternal {
+struct OcpSettings;
+
+//! Options of HorizonLM; the defaults are those of ceres::Solver::Options as set by OcpSolver::setup().
+struct HorizonLMOptions
+{
+  int maxIterations = 10;
+  double maxTime = 0.04;            //!< s, checked between iterations
+  double functionTolerance = 1e-4;  //!< |cost change| <= tol * cost: converged
+  double gradientTolerance = 1e-8;  //!< max |x - P(x - g)| <= tol: converged
+  double parameterTolerance = 1e-6; //!< |step| <= tol (|x| + tol): converged
+  double initialRadius = 1e3;       //!< trust region radius (LM damping 1 / radius)
+  double maxRadius = 1e16, minRadius = 1e-32;
+  double minDiagonal = 1e-6, maxDiagonal = 1e32; //!< clamp of the (scaled) LM diagonal
+  double minRelativeDecrease = 1e-3;             //!< step accepted when actual / model decrease exceeds it
+  int maxConsecutiveInvalidSteps = 5;
+  bool jacobiScaling = true;
+  int maxLineSearchIterations = 20; //!< projected Armijo line search on each step (0: off)
+  double sufficientDecrease = 1e-4, maxStepContraction = 1e-3, minStepContraction = 0.6, minStepSize = 1e-9;
+};
+
+enum class HorizonLMTermination
+{
+  Convergence,
+  NoConvergence,
+  Failure
+};
+
+struct HorizonLMSummary
+{
+  HorizonLMTermination termination = HorizonLMTermination::Failure;
+  const char *message = ""; //!< static text
+  int iterations = 0;       //!< completed iterations (Ceres' iterations.size() - 1)
+  int successfulSteps = 0, lineSearchSteps = 0, costEvaluations = 0, jacobianEvaluations = 0;
+  double initialCost = 0, finalCost = 0;
+  double totalTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0; //!< s
+};
+
+class HorizonLM
+{
+public:
+  //! Size the workspace for horizon N (the only place that allocates).
+  void resize(int N);
+  int horizon() const { return m_N; }
+  /*!
+    Minimise the single-shooting cost of s from x0 over U (4N values, in: warm start, out: the lowest-cost iterate)
+    within [uMin, uMax] per stage. Allocation free when resize(s.N) was called before.
+  */
+  HorizonLMSummary solve(const OcpSettings &s, const State &x0, const Vec4 &uMin, const Vec4 &uMax, double *U,
+                         const HorizonLMOptions &o);
+
+  //! Linearise at U (residuals, step and stage Jacobians, gradient, squared column norms of J). False if not finite.
+  bool linearize(const OcpSettings &s, const State &x0, const double *U);
+  //! After linearize(): the damped step (J^T J + diag(damping)) du = -J^T r and the model decrease
+  //! -(J du)^T (r + J du / 2). False if a stage's 4x4 block is not positive definite.
+  bool dampedStep(const double *damping, double *du, double &modelDecrease);
+  const std::vector<double> &gradient() const { return m_g; }
+  const std::vector<double> &columnNorms2() const { return m_colNorm2; }
+  double linearizedCost() const { return m_cost; }
+
+  //! Cost 1/2 |r|^2 at U, +inf if not finite.
+  double cost(const OcpSettings &s, const State &x0, const double *U) const;
+  //! Directional derivative of the cost at U along d (forward sensitivities, O(N)); NaN if not finite.
+  double directionalDerivative(const OcpSettings &s, const State &x0, const double *U, const double *d) const;
+
+private:
+  using Mat49 = Eigen::Matrix<double, 4, 9>;
+  using Mat4 = Eigen::Matrix4d;
+  using Vec9 = Eigen::Matrix<double, 9, 1>;
+  using Vec13 = Eigen::Matrix<double, kStateRows, 1>;
+  using Vec4r = Eigen::Matrix<double, kInputRows, 1>;
+
+  int m_N = 0;
+  double m_cost = 0;
+  // Linearisation, per step / stage k = 0..N-1 (step k: x_k -> x_{k+1} with u_k; stage k + 1 at x_{k+1}, u_k).
+  std::vector<Mat9> m_A, m_W, m_K9; // A_k; G^T G; scratch
+  std::vector<Mat94> m_B;           // B_k
+  std::vector<StageJacobian> m_J;   // G, H, Hu of stage k + 1
+  std::vector<Mat49> m_C, m_K;      // H^T G; feedback gain of the Riccati step
+  std::vector<Mat4> m_R0;           // H^T H + Hu^T Hu
+  std::vector<Vec9> m_gx;           // G^T r
+  std::vector<Vec4> m_gu, m_kff;    // H^T r + Hu^T ru; feed-forward of the Riccati step
+  std::vector<double> m_res;        // 17N residuals
+  std::vector<double> m_g, m_colNorm2;
+  // solve() iterates and scratch (4N each)
+  std::vector<double> m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial;
+};
+
+} // namespace vpNMPCInternal
+#endif

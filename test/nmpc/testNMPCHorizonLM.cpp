@@ -1,0 +1,277 @@
+// The stage-wise single-shooting solver (vpNMPCHorizonLM.h) against independent truths: the dense horizon Jacobian of
+// HorizonCost (itself checked against finite differences in test_nmpc) with Eigen's dense LDL^T of the damped normal
+// equations, ceres::Solve() on the same problem, and a count of the heap allocations of a warm-started solve.
+#include "vpNMPCHorizonLM.h"
+#include "vpNMPCModel.h"
+#include "vpNMPCOcp.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <malloc.h>
+#include <random>
+#include <vector>
+
+// ---- heap allocation counter: glibc's malloc family interposed in this test binary only ------------------------
+// Every C++ allocation (operator new), Eigen's aligned_malloc and the C library end up here; counting is switched on
+// only around the code under test.
+extern "C" void *__libc_malloc(size_t);
+extern "C" void *__libc_calloc(size_t, size_t);
+extern "C" void *__libc_realloc(void *, size_t);
+extern "C" void *__libc_memalign(size_t, size_t);
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void count()
+{
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+} // namespace
+extern "C" void *malloc(size_t n)
+{
+  count();
+  return __libc_malloc(n);
+}
+extern "C" void *calloc(size_t a, size_t b)
+{
+  count();
+  return __libc_calloc(a, b);
+}
+extern "C" void *realloc(void *p, size_t n)
+{
+  count();
+  return __libc_realloc(p, n);
+}
+extern "C" void *memalign(size_t a, size_t n)
+{
+  count();
+  return __libc_memalign(a, n);
+}
+extern "C" void *aligned_alloc(size_t a, size_t n)
+{
+  count();
+  return __libc_memalign(a, n);
+}
+extern "C" int posix_memalign(void **p, size_t a, size_t n)
+{
+  count();
+  *p = __libc_memalign(a, n);
+  return *p ? 0 : 12; // ENOMEM
+}
+
+using namespace vpNMPCInternal;
+
+namespace {
+struct Allocations
+{
+  Allocations()
+  {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  long stop()
+  {
+    g_counting = false;
+    return g_allocations.load();
+  }
+};
+
+// A horizon with active penalties: target prediction with its tilt / thrust references, drag, a narrow image bound
+// (visibility rows active) and the TTC or distance rows active.
+OcpSettings settings(int N, Constraint con)
+{
+  OcpSettings s;
+  s.N = N;
+  s.model.vT = Vec3(0.5, 0.2, 0);
+  s.model.drag = Vec3(0.1, 0.1, 0.05);
+  s.constraint = con;
+  s.rMin = 7.0;
+  s.tcMin = 0.5;
+  s.xMin = -0.05;
+  s.xMax = 0.03;
+  s.yMin = -0.05;
+  s.yMax = 0.2;
+  s.pRef.assign(static_cast<size_t>(N), Vec3(2, 0, 0));
+  s.sPos = Vec3(1, 1, std::sqrt(20.0));
+  s.sVis = std::sqrt(3e5);
+  s.sTtc = s.sDist = std::sqrt(500.0);
+  s.sTiltLimit = 1e4;
+  for (int k = 0; k <= N; ++k) {
+    s.targetVel.push_back(Vec3(0.5 + 0.05 * k, 0.2 - 0.02 * k, 0.01 * k));
+    if (k < N) {
+      s.targetStep.push_back(s.model.dt * s.targetVel.back());
+      s.tiltRefT.push_back(expSO3(Vec3(0.02 * k, -0.05, 0.01)).transpose());
+      s.thrustRef.push_back(9.81 + 0.1 * k);
+    }
+  }
+  return s;
+}
+
+State startState()
+{
+  State x0;
+  x0.v = Vec3(3, 0.5, -0.2);
+  x0.R = expSO3(Vec3(0.1, 0.15, 0.05));
+  x0.rho = Vec3(9, 1, -1);
+  return x0;
+}
+
+std::vector<double> randomControls(int N, std::mt19937 &rng)
+{
+  std::uniform_real_distribution<double> d(-1, 1);
+  std::vector<double> U;
+  for (int k = 0; k < N; ++k)
+    for (double v : {9.81 + 3 * d(rng), 1.0 * d(rng), 1.0 * d(rng), 0.5 * d(rng)})
+      U.push_back(v);
+  return U;
+}
+
+const Vec4 kMin(2, -3, -3, -1.5), kMax(20, 3, 3, 1.5);
+} // namespace
+
+TEST(NMPCHorizonLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
+{
+  std::mt19937 rng(7);
+  for (Constraint con : {Constraint::Ttc, Constraint::Distance})
+    for (int N : {1, 5, 20}) {
+      const OcpSettings s = settings(N, con);
+      const State x0 = startState();
+      const std::vector<double> U = randomControls(N, rng);
+      const int m = kStageRows * N, n = 4 * N;
+      // Truth: the dense Jacobian of the horizon cost and Eigen's dense solve.
+      HorizonCost cost(&s, &x0);
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(m, n);
+      Eigen::VectorXd r(m);
+      const double *par[1] = {U.data()};
+      double *jac[1] = {J.data()};
+      ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
+      const Eigen::MatrixXd JtJ = J.transpose() * J;
+      const Eigen::VectorXd g = J.transpose() * r;
+      Eigen::VectorXd damping(n);
+      for (int j = 0; j < n; ++j)
+        damping[j] = 1e-3 * std::max(JtJ(j, j), 1e-6) + 1e-9 * j;
+      Eigen::MatrixXd A = JtJ;
+      A.diagonal() += damping;
+      const Eigen::VectorXd du = A.ldlt().solve(-g);
+      const Eigen::VectorXd Jdu = J * du;
+      const double decrease = -Jdu.dot(r + 0.5 * Jdu);
+
+      HorizonLM lm;
+      lm.resize(N);
+      ASSERT_TRUE(lm.linearize(s, x0, U.data()));
+      EXPECT_NEAR(lm.linearizedCost(), 0.5 * r.squaredNorm(), 1e-12 * r.squaredNorm());
+      std::vector<double> step(static_cast<size_t>(n));
+      double dec = 0;
+      ASSERT_TRUE(lm.dampedStep(damping.data(), step.data(), dec));
+      for (int j = 0; j < n; ++j) {
+        const size_t i = static_cast<size_t>(j);
+        EXPECT_NEAR(lm.gradient()[i], g[j], 1e-9 * (1 + g.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
+        EXPECT_NEAR(lm.columnNorms2()[i], JtJ(j, j), 1e-9 * (1 + JtJ(j, j))) << "N " << N << " col " << j;
+        EXPECT_NEAR(step[i], du[j], 1e-7 * (1 + du.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
+      }
+      EXPECT_NEAR(dec, decrease, 1e-8 * (1 + std::abs(decrease)));
+      // The forward-sensitivity directional derivative is the same gradient.
+      EXPECT_NEAR(lm.directionalDerivative(s, x0, U.data(), du.data()), g.dot(du), 1e-8 * (1 + std::abs(g.dot(du))));
+    }
+}
+
+TEST(NMPCHorizonLM, SolveMatchesCeresOnTheDenseBlock)
+{
+  // The same iteration as ceres::Solve() (Levenberg-Marquardt, Jacobi scaling, bounds, projected line search) on
+  // HorizonCost with the options of OcpSolver::setup(): same iterate up to rounding, same iteration count.
+  std::mt19937 rng(11);
+  for (Constraint con : {Constraint::Ttc, Constraint::Distance})
+    for (int N : {5, 20}) {
+      const OcpSettings s = settings(N, con);
+      const State x0 = startState();
+      for (int trial = 0; trial < 2; ++trial) {
+        std::vector<double> U0(static_cast<size_t>(4 * N));
+        if (trial == 0)
+          for (int k = 0; k < N; ++k) // hover start, far from the optimum
+            Eigen::Map<Vec4>(U0.data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+        else
+          U0 = randomControls(N, rng);
+
+        OcpSolver ceresSolver;
+        OcpSettings sc = s;
+        sc.structuredSolve = false;
+        ceresSolver.setup(sc, kMin, kMax, 10, 10.0);
+        ceresSolver.setControls(U0);
+        const SolveReport rc = ceresSolver.solve(x0);
+
+        OcpSolver lmSolver;
+        lmSolver.setup(s, kMin, kMax, 10, 10.0);
+        lmSolver.setControls(U0);
+        const SolveReport rl = lmSolver.solve(x0);
+
+        ASSERT_TRUE(rc.usable);
+        ASSERT_TRUE(rl.usable);
+        EXPECT_EQ(rl.termination, rc.termination) << rl.message << " / " << rc.message;
+        EXPECT_EQ(rl.iterations, rc.iterations) << "N " << N << " trial " << trial;
+        EXPECT_NEAR(rl.initialCost, rc.initialCost, 1e-10 * rc.initialCost);
+        EXPECT_NEAR(rl.finalCost, rc.finalCost, 1e-6 * rc.finalCost);
+        EXPECT_LT(rl.finalCost, rl.initialCost);
+        const std::vector<double> &a = lmSolver.controls(), &b = ceresSolver.controls();
+        for (size_t j = 0; j < a.size(); ++j) {
+          EXPECT_NEAR(a[j], b[j], 1e-5 * (1 + std::abs(b[j]))) << "N " << N << " trial " << trial << " u " << j;
+          EXPECT_GE(a[j], kMin[static_cast<int>(j % 4)]);
+          EXPECT_LE(a[j], kMax[static_cast<int>(j % 4)]);
+        }
+      }
+    }
+}
+
+TEST(NMPCHorizonLM, BoundsHoldAndTheFirstSolveFromHoverMovesTowardsTheTarget)
+{
+  // Narrow bounds that the unconstrained optimum violates: every control within them, exactly.
+  const int N = 20;
+  const OcpSettings s = settings(N, Constraint::Ttc);
+  const Vec4 lo(8, -0.2, -0.2, -0.1), hi(12, 0.2, 0.2, 0.1);
+  OcpSolver solver;
+  solver.setup(s, lo, hi, 10, 10.0);
+  solver.setControls(Vec4(9.81, 0, 0, 0));
+  const SolveReport rep = solver.solve(startState());
+  ASSERT_TRUE(rep.usable);
+  EXPECT_LT(rep.finalCost, 0.9 * rep.initialCost);
+  int atBound = 0;
+  for (size_t j = 0; j < solver.controls().size(); ++j) {
+    const double u = solver.controls()[j];
+    const int i = static_cast<int>(j % 4);
+    EXPECT_GE(u, lo[i]);
+    EXPECT_LE(u, hi[i]);
+    atBound += u == lo[i] || u == hi[i];
+  }
+  EXPECT_GT(atBound, 0) << "the bounds must be active for this test";
+}
+
+TEST(NMPCHorizonLM, WarmStartedSolveDoesNotAllocate)
+{
+  for (int N : {10, 20, 40}) {
+    const OcpSettings s = settings(N, Constraint::Ttc);
+    HorizonLM lm;
+    lm.resize(N);
+    std::vector<double> U(static_cast<size_t>(4 * N));
+    for (int k = 0; k < N; ++k)
+      Eigen::Map<Vec4>(U.data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+    HorizonLMOptions o;
+    State x0 = startState();
+    lm.solve(s, x0, kMin, kMax, U.data(), o); // cold solve
+    // Shift the plan and move the state a little, as one control period does, then solve again and count.
+    std::copy(U.begin() + 4, U.end(), U.begin());
+    x0.rho -= 0.05 * x0.v;
+    Allocations a;
+    const HorizonLMSummary sum = lm.solve(s, x0, kMin, kMax, U.data(), o);
+    const long n = a.stop();
+    EXPECT_NE(sum.termination, HorizonLMTermination::Failure);
+    EXPECT_GE(sum.iterations + sum.costEvaluations, 1);
+    EXPECT_EQ(n, 0) << "heap allocations in a warm-started solve, N = " << N;
+  }
+  // The counter works: a vector allocation is seen.
+  Allocations a;
+  std::vector<double> *v = new std::vector<double>(100);
+  const long n = a.stop();
+  delete v;
+  EXPECT_GE(n, 2);
+}
