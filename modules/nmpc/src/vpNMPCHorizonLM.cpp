@@ -186,13 +186,13 @@ bool HorizonLM::linearize(const OcpSettings &s, const State &x0, const double *U
     evaluateStage(s, k + 1, x, u, res, &J);
     const Eigen::Map<const Vec13> r(res);
     const Eigen::Map<const Vec4r> ru(res + kStateRows);
-    m_W[i].noalias() = J.G.transpose() * J.G;
-    m_C[i].noalias() = J.H.transpose() * J.G;
-    m_R0[i].noalias() = J.H.transpose() * J.H;
-    m_R0[i].noalias() += J.Hu.transpose() * J.Hu;
-    m_gx[i].noalias() = J.G.transpose() * r;
-    m_gu[i].noalias() = J.H.transpose() * r;
-    m_gu[i].noalias() += J.Hu.transpose() * ru;
+    m_W[i].noalias() = J.G.transpose().lazyProduct(J.G);
+    m_C[i].noalias() = J.H.transpose().lazyProduct(J.G);
+    m_R0[i].noalias() = J.H.transpose().lazyProduct(J.H);
+    m_R0[i].noalias() += J.Hu.transpose().lazyProduct(J.Hu);
+    m_gx[i].noalias() = J.G.transpose().lazyProduct(r);
+    m_gu[i].noalias() = J.H.transpose().lazyProduct(r);
+    m_gu[i].noalias() += J.Hu.transpose().lazyProduct(ru);
     c += r.squaredNorm() + ru.squaredNorm();
   }
   m_cost = 0.5 * c;
@@ -209,15 +209,15 @@ bool HorizonLM::linearize(const OcpSettings &s, const State &x0, const double *U
       L = m_W[i];
     } else {
       const Mat9 &A = m_A[i + 1];
-      lambda = m_gx[i] + A.transpose() * lambda;
-      const Mat9 LA = L * A;
-      L.noalias() = A.transpose() * LA;
+      lambda = (m_gx[i] + A.transpose().lazyProduct(lambda)).eval();
+      const Mat9 LA = L.lazyProduct(A);
+      L.noalias() = A.transpose().lazyProduct(LA);
       L += m_W[i];
     }
     const Mat94 &B = m_B[i];
-    Eigen::Map<Vec4>(m_g.data() + 4 * k).noalias() = B.transpose() * lambda + m_gu[i];
-    const Mat94 LB = L * B;
-    const Mat4 CB = m_C[i] * B;
+    Eigen::Map<Vec4>(m_g.data() + 4 * k).noalias() = B.transpose().lazyProduct(lambda) + m_gu[i];
+    const Mat94 LB = L.lazyProduct(B);
+    const Mat4 CB = m_C[i].lazyProduct(B);
     for (int j = 0; j < 4; ++j)
       m_colNorm2[static_cast<size_t>(4 * k + j)] = B.col(j).dot(LB.col(j)) + 2 * CB(j, j) + m_R0[i](j, j);
   }
@@ -238,13 +238,13 @@ bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecre
     const Mat9 M = m_W[i] + P;
     const Vec9 m = m_gx[i] + p;
     const Mat94 &B = m_B[i];
-    const Mat94 MB = M * B;
-    const Mat4 CB = m_C[i] * B;
-    Mat4 Quu = B.transpose() * MB;
+    const Mat94 MB = M.lazyProduct(B);
+    const Mat4 CB = m_C[i].lazyProduct(B);
+    Mat4 Quu = B.transpose().lazyProduct(MB);
     Quu += CB + CB.transpose() + m_R0[i];
     for (int j = 0; j < 4; ++j)
       Quu(j, j) += damping[4 * k + j];
-    const Vec4 qu = B.transpose() * m + m_gu[i];
+    const Vec4 qu = B.transpose().lazyProduct(m) + m_gu[i];
     llt.compute(Quu);
     if (llt.info() != Eigen::Success)
       return false;
@@ -253,14 +253,14 @@ bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecre
       break; // dx_0 = 0: no feedback, no value function at x_0
     const Mat9 &A = m_A[i];
     const Mat49 F = MB.transpose() + m_C[i];
-    const Mat49 Qux = F * A;
+    const Mat49 Qux = F.lazyProduct(A);
     m_K[i] = -llt.solve(Qux);
-    const Mat9 MA = M * A;
-    P.noalias() = A.transpose() * MA;
-    P.noalias() += Qux.transpose() * m_K[i];
+    const Mat9 MA = M.lazyProduct(A);
+    P.noalias() = A.transpose().lazyProduct(MA);
+    P.noalias() += Qux.transpose().lazyProduct(m_K[i]);
     P = 0.5 * (P + P.transpose()).eval();
-    p.noalias() = A.transpose() * m;
-    p.noalias() += Qux.transpose() * m_kff[i];
+    p.noalias() = A.transpose().lazyProduct(m);
+    p.noalias() += Qux.transpose().lazyProduct(m_kff[i]);
   }
   // Forward: the controls and states of the step, and the model decrease from J du stage by stage.
   Vec9 dx = Vec9::Zero();
@@ -269,12 +269,12 @@ bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecre
     const size_t i = static_cast<size_t>(k);
     Vec4 d = m_kff[i];
     if (k > 0)
-      d.noalias() += m_K[i] * dx;
+      d.noalias() += m_K[i].lazyProduct(dx);
     Eigen::Map<Vec4>(du + 4 * k) = d;
-    const Vec9 dxn = m_A[i] * dx + m_B[i] * d;
+    const Vec9 dxn = m_A[i].lazyProduct(dx) + m_B[i].lazyProduct(d);
     dx = dxn;
     const StageJacobian &J = m_J[i];
-    const Vec13 z = J.G * dx + J.H * d;
+    const Vec13 z = J.G.lazyProduct(dx) + J.H.lazyProduct(d);
     const Vec4r zu = J.Hu * d;
     const Eigen::Map<const Vec13> r(m_res.data() + kStageRows * k);
     const Eigen::Map<const Vec4r> ru(m_res.data() + kStageRows * k + kStateRows);
@@ -315,12 +315,12 @@ double HorizonLM::directionalDerivative(const OcpSettings &s, const State &x0, c
     const Eigen::Map<const Vec4> u(U + 4 * k), du(d + 4 * k);
     stageStep(s, k, x, u, xn, &SJ);
     x = xn;
-    const Vec9 dxn = SJ.A * dx + SJ.B * du;
+    const Vec9 dxn = SJ.A.lazyProduct(dx) + SJ.B.lazyProduct(du);
     dx = dxn;
     evaluateStage(s, k + 1, x, u, res.data(), &J);
     const Eigen::Map<const Vec13> r(res.data());
     const Eigen::Map<const Vec4r> ru(res.data() + kStateRows);
-    dd += r.dot(J.G * dx + J.H * du) + ru.dot(J.Hu * du);
+    dd += r.dot(J.G.lazyProduct(dx) + J.H.lazyProduct(du)) + ru.dot(J.Hu * du);
   }
   return std::isfinite(dd) ? dd : std::numeric_limits<double>::quiet_NaN();
 }

@@ -36,8 +36,9 @@
   <b>Optimal control problem</b> (\ref design "doc/design.md", term by term): single shooting over N steps of \f$\Delta t\f$; the 4N
   controls are the variables with hard bounds \f$ c \in [c_{min}, c_{max}] \f$, \f$|\omega_{x,y}| \le
   \omega_{xy,max}\f$, \f$|\omega_z| \le \omega_{z,max}\f$; the objective and soft constraints are documented in
-  vpServoNMPCConfig. Levenberg-Marquardt (Ceres, DENSE_NORMAL_CHOLESKY) on one cost block for the whole horizon with
-  analytic block-lower-triangular sensitivities; the problem is built once and reused, warm-started by shifting the
+  vpServoNMPCConfig. Levenberg-Marquardt on one cost block for the whole horizon with analytic stage Jacobians: by
+  default Ceres' iteration with a stage-wise (Riccati) linear solve, O(N) per iteration and allocation free
+  (vpServoNMPCConfig::solver; SOLVER_CERES: ceres::Solve() with DENSE_NORMAL_CHOLESKY); warm-started by shifting the
   previous plan, with an iteration and a time cap.
 
   <b>Outage</b>: computeControlLaw(v_W, q_WB) (no new measurement) either replays the stored plan in order
