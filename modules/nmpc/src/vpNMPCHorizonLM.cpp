@@ -146,6 +146,51 @@ double interpolatedStep(const Sample &lower, const Sample &previous, const Sampl
       consider(samples[i]->x);
   return best;
 }
+
+// Products with a step Jacobian A, using its block structure (vpNMPCModel.cpp, step()): in the error state
+// [dv, dtheta, drho], A = [Avv Avt 0; 0 Att 0; Arv Art I] (velocity and relative position do not feed the attitude,
+// rho enters only itself). About half the flops of the dense 9x9 products; the dense-equality test of
+// test_nmpc_horizon_lm checks them.
+template <int R> using RowsBy9 = Eigen::Matrix<double, R, 9>;
+//! Y = X A
+template <int R> void timesA(const RowsBy9<R> &X, const Mat9 &A, RowsBy9<R> &Y)
+{
+  const auto Xv = X.template middleCols<3>(0), Xt = X.template middleCols<3>(3), Xr = X.template middleCols<3>(6);
+  Y.template middleCols<3>(0).noalias() = Xv.lazyProduct(A.block<3, 3>(0, 0)) + Xr.lazyProduct(A.block<3, 3>(6, 0));
+  Y.template middleCols<3>(3).noalias() =
+      Xv.lazyProduct(A.block<3, 3>(0, 3)) + Xt.lazyProduct(A.block<3, 3>(3, 3)) + Xr.lazyProduct(A.block<3, 3>(6, 3));
+  Y.template middleCols<3>(6) = Xr;
+}
+//! P = A^T Y (Y 9x9)
+void transposeATimes(const Mat9 &A, const Mat9 &Y, Mat9 &P)
+{
+  const auto Yv = Y.middleRows<3>(0), Yt = Y.middleRows<3>(3), Yr = Y.middleRows<3>(6);
+  P.middleRows<3>(0).noalias() =
+      A.block<3, 3>(0, 0).transpose().lazyProduct(Yv) + A.block<3, 3>(6, 0).transpose().lazyProduct(Yr);
+  P.middleRows<3>(3).noalias() = A.block<3, 3>(0, 3).transpose().lazyProduct(Yv) +
+                                 A.block<3, 3>(3, 3).transpose().lazyProduct(Yt) +
+                                 A.block<3, 3>(6, 3).transpose().lazyProduct(Yr);
+  P.middleRows<3>(6) = Yr;
+}
+//! A^T y
+Eigen::Matrix<double, 9, 1> transposeATimes(const Mat9 &A, const Eigen::Matrix<double, 9, 1> &y)
+{
+  Eigen::Matrix<double, 9, 1> z;
+  z.head<3>() = A.block<3, 3>(0, 0).transpose() * y.head<3>() + A.block<3, 3>(6, 0).transpose() * y.tail<3>();
+  z.segment<3>(3) = A.block<3, 3>(0, 3).transpose() * y.head<3>() + A.block<3, 3>(3, 3).transpose() * y.segment<3>(3) +
+                    A.block<3, 3>(6, 3).transpose() * y.tail<3>();
+  z.tail<3>() = y.tail<3>();
+  return z;
+}
+//! A x
+Eigen::Matrix<double, 9, 1> timesA(const Mat9 &A, const Eigen::Matrix<double, 9, 1> &x)
+{
+  Eigen::Matrix<double, 9, 1> z;
+  z.head<3>() = A.block<3, 3>(0, 0) * x.head<3>() + A.block<3, 3>(0, 3) * x.segment<3>(3);
+  z.segment<3>(3) = A.block<3, 3>(3, 3) * x.segment<3>(3);
+  z.tail<3>() = A.block<3, 3>(6, 0) * x.head<3>() + A.block<3, 3>(6, 3) * x.segment<3>(3) + x.tail<3>();
+  return z;
+}
 } // namespace
 
 void HorizonLM::resize(int N)
@@ -209,9 +254,10 @@ bool HorizonLM::linearize(const OcpSettings &s, const State &x0, const double *U
       L = m_W[i];
     } else {
       const Mat9 &A = m_A[i + 1];
-      lambda = (m_gx[i] + A.transpose().lazyProduct(lambda)).eval();
-      const Mat9 LA = L.lazyProduct(A);
-      L.noalias() = A.transpose().lazyProduct(LA);
+      lambda = m_gx[i] + transposeATimes(A, lambda);
+      Mat9 LA;
+      timesA<9>(L, A, LA);
+      transposeATimes(A, LA, L);
       L += m_W[i];
     }
     const Mat94 &B = m_B[i];
@@ -253,13 +299,15 @@ bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecre
       break; // dx_0 = 0: no feedback, no value function at x_0
     const Mat9 &A = m_A[i];
     const Mat49 F = MB.transpose() + m_C[i];
-    const Mat49 Qux = F.lazyProduct(A);
+    Mat49 Qux;
+    timesA<4>(F, A, Qux);
     m_K[i] = -llt.solve(Qux);
-    const Mat9 MA = M.lazyProduct(A);
-    P.noalias() = A.transpose().lazyProduct(MA);
+    Mat9 MA;
+    timesA<9>(M, A, MA);
+    transposeATimes(A, MA, P);
     P.noalias() += Qux.transpose().lazyProduct(m_K[i]);
     P = 0.5 * (P + P.transpose()).eval();
-    p.noalias() = A.transpose().lazyProduct(m);
+    p = transposeATimes(A, m);
     p.noalias() += Qux.transpose().lazyProduct(m_kff[i]);
   }
   // Forward: the controls and states of the step, and the model decrease from J du stage by stage.
@@ -271,7 +319,7 @@ bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecre
     if (k > 0)
       d.noalias() += m_K[i].lazyProduct(dx);
     Eigen::Map<Vec4>(du + 4 * k) = d;
-    const Vec9 dxn = m_A[i].lazyProduct(dx) + m_B[i].lazyProduct(d);
+    const Vec9 dxn = timesA(m_A[i], dx) + m_B[i].lazyProduct(d);
     dx = dxn;
     const StageJacobian &J = m_J[i];
     const Vec13 z = J.G.lazyProduct(dx) + J.H.lazyProduct(d);
@@ -315,7 +363,7 @@ double HorizonLM::directionalDerivative(const OcpSettings &s, const State &x0, c
     const Eigen::Map<const Vec4> u(U + 4 * k), du(d + 4 * k);
     stageStep(s, k, x, u, xn, &SJ);
     x = xn;
-    const Vec9 dxn = SJ.A.lazyProduct(dx) + SJ.B.lazyProduct(du);
+    const Vec9 dxn = timesA(SJ.A, dx) + SJ.B.lazyProduct(du);
     dx = dxn;
     evaluateStage(s, k + 1, x, u, res.data(), &J);
     const Eigen::Map<const Vec13> r(res.data());
