@@ -54,8 +54,8 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   cfg.drag = vpQuadrotorParameters().dragCoefficients;
   cfg.shooting = sc.getChoice("nmpc_shooting") == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE
                                                              : vpServoNMPCConfig::SHOOTING_SINGLE;
-  cfg.solver = sc.getChoice("nmpc_solver") == "ceres" ? vpServoNMPCConfig::SOLVER_CERES
-                                                      : vpServoNMPCConfig::SOLVER_STRUCTURED;
+  cfg.solver =
+      sc.getChoice("nmpc_solver") == "ceres" ? vpServoNMPCConfig::SOLVER_CERES : vpServoNMPCConfig::SOLVER_STRUCTURED;
   return cfg;
 }
 

@@ -77,7 +77,7 @@ public:
   //! How the horizon is transcribed into the Ceres problem.
   enum vpShootingType : int
   {
-    SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout: a dense Jacobian, O(N^3) per iteration
+    SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout (O(N) per iteration, see vpSolverType)
     SHOOTING_MULTIPLE //!< states are decision variables too, continuity as weighted residuals: banded, O(N)
   };
   //! Which solver runs the Levenberg-Marquardt iteration of single shooting (multiple shooting always uses Ceres).
@@ -155,12 +155,12 @@ public:
   double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
   //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
   //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
-  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N): in bench-nmpc N = 40 costs 2x
-  //! N = 20 (single shooting: 5x), and at N = 40 it is 2-3x faster than single shooting. For long horizons in clean
-  //! conditions; single shooting is as fast at N <= 20 and loses the target less often under heavy disturbances and
-  //! in the close-range gate (doc/nmpc.md, "Multiple shooting").
+  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N) (N = 40 costs 2x N = 20). Single
+  //! shooting with the default SOLVER_STRUCTURED is also O(N) per iteration and faster at every N measured, and it
+  //! loses the target less often under heavy disturbances and in the close-range gate (doc/nmpc.md, "Multiple
+  //! shooting", "Timing").
   vpShootingType shooting;
-  //! Single-shooting solver (default SOLVER_STRUCTURED; the same iterates as SOLVER_CERES up to rounding, 4-8x
+  //! Single-shooting solver (default SOLVER_STRUCTURED; the same iterates as SOLVER_CERES up to rounding, 4-7x
   //! faster at N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control
   //! period from the shifted plan (doc/nmpc.md, "Timing").
   vpSolverType solver;
