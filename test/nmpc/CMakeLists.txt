@@ -31,3 +31,6 @@ vispnmpc_add_gtest(test_servo_nmpc_camera testServoNMPCCamera.cpp LIBS visp_nmpc
 target_include_directories(test_servo_nmpc_camera PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 # The hard initial poses flown by vpServoNMPCCamera and the two classical vpServo controllers (doc/nmpc_camera.md).
 vispnmpc_add_gtest(test_servo_nmpc_camera_hard_poses testServoNMPCCameraHardPoses.cpp LIBS visp_nmpc)
+# The stage-wise single-shooting solver against the dense normal equations and ceres::Solve(); its allocation count.
+vispnmpc_add_gtest(test_nmpc_horizon_lm testNMPCHorizonLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(test_nmpc_horizon_lm PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)

@@ -77,8 +77,17 @@ public:
   //! How the horizon is transcribed into the Ceres problem.
   enum vpShootingType : int
   {
-    SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout: a dense Jacobian, O(N^3) per iteration
+    SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout (O(N) per iteration, see vpSolverType)
     SHOOTING_MULTIPLE //!< states are decision variables too, continuity as weighted residuals: banded, O(N)
+  };
+  //! Which solver runs the Levenberg-Marquardt iteration of single shooting (multiple shooting always uses Ceres).
+  enum vpSolverType : int
+  {
+    //! Stage-wise linear algebra (default): the step (J^T J + D) du = -J^T r by a Riccati recursion over the
+    //! stages, O(N) per iteration, allocation free; otherwise the iteration of Ceres' Levenberg-Marquardt with the
+    //! same options (doc/nmpc.md, "Solver").
+    SOLVER_STRUCTURED,
+    SOLVER_CERES //!< ceres::Solve() on the dense 17N x 4N horizon block (DENSE_NORMAL_CHOLESKY), O(N^3)
   };
   //! What computeControlLaw() without a measurement does.
   enum vpOutageMode : int
@@ -146,11 +155,15 @@ public:
   double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
   //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
   //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
-  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N): in bench-nmpc N = 40 costs 2x
-  //! N = 20 (single shooting: 5x), and at N = 40 it is 2-3x faster than single shooting. For long horizons in clean
-  //! conditions; single shooting is as fast at N <= 20 and loses the target less often under heavy disturbances and
-  //! in the close-range gate (doc/nmpc.md, "Multiple shooting").
+  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N) (N = 40 costs 2x N = 20). Single
+  //! shooting with the default SOLVER_STRUCTURED is also O(N) per iteration and faster at every N measured, and it
+  //! loses the target less often under heavy disturbances and in the close-range gate (doc/nmpc.md, "Multiple
+  //! shooting", "Timing").
   vpShootingType shooting;
+  //! Single-shooting solver (default SOLVER_STRUCTURED; the same iterates as SOLVER_CERES up to rounding, 4-7x
+  //! faster at N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control
+  //! period from the shifted plan (doc/nmpc.md, "Timing").
+  vpSolverType solver;
   //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e5). The solved plan's defects are of
   //! the order of (cost gradient) / \f$ w_c \f$ (vpServoNMPCSummary::continuityDefect). Lower values let the plan
   //! "cheat" the dynamics where a penalty is active (1e4: less visibility margin in the closed loop); the applied
