@@ -212,7 +212,7 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
   m_choice = {{"constraint", "ttc"},
               {"visibility", "actual"},
               {"nmpc_shooting", "single"},
-              {"nmpc_solver", "structured"},
+              {"nmpc_solver", "ceres"},
               {"nmpc_target_model", "estimator"},
               {"tag_detection", "roi"}};
   if (name == "stationary") {

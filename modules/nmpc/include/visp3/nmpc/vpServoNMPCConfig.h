@@ -83,11 +83,11 @@ public:
   //! Which solver runs the Levenberg-Marquardt iteration of single shooting (multiple shooting always uses Ceres).
   enum vpSolverType : int
   {
-    //! Stage-wise linear algebra (default): the step (J^T J + D) du = -J^T r by a Riccati recursion over the
-    //! stages, O(N) per iteration, allocation free; otherwise the iteration of Ceres' Levenberg-Marquardt with the
-    //! same options (doc/nmpc.md, "Solver").
+    //! Stage-wise linear algebra: the iteration of Ceres' Levenberg-Marquardt with the same options, the step
+    //! (J^T J + D) du = -J^T r by a Riccati recursion over the stages, O(N) per iteration, allocation free
+    //! (doc/nmpc.md, "Solver").
     SOLVER_STRUCTURED,
-    SOLVER_CERES //!< ceres::Solve() on the dense 17N x 4N horizon block (DENSE_NORMAL_CHOLESKY), O(N^3)
+    SOLVER_CERES //!< ceres::Solve() on the dense 17N x 4N horizon block (DENSE_NORMAL_CHOLESKY), O(N^3) (default)
   };
   //! What computeControlLaw() without a measurement does.
   enum vpOutageMode : int
@@ -156,12 +156,12 @@ public:
   //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
   //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
   //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N) (N = 40 costs 2x N = 20). Single
-  //! shooting with the default SOLVER_STRUCTURED is also O(N) per iteration and faster at every N measured, and it
+  //! shooting with SOLVER_STRUCTURED is also O(N) per iteration and faster at every N measured, and it
   //! loses the target less often under heavy disturbances and in the close-range gate (doc/nmpc.md, "Multiple
   //! shooting", "Timing").
   vpShootingType shooting;
-  //! Single-shooting solver (default SOLVER_STRUCTURED; the same iterates as SOLVER_CERES up to rounding, 4-7x
-  //! faster at N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control
+  //! Single-shooting solver (default SOLVER_CERES: the horizon is one Ceres problem; SOLVER_STRUCTURED gives the
+  //! same iterates up to rounding, 4-7x faster at N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control
   //! period from the shifted plan (doc/nmpc.md, "Timing").
   vpSolverType solver;
   //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e5). The solved plan's defects are of
