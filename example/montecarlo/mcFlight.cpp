@@ -2,6 +2,7 @@
  * One randomised Monte-Carlo flight. GPL-2.0-or-later.
  */
 #include "mcFlight.h"
+#include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 
 #include <visp3/core/vpException.h>
@@ -72,21 +73,13 @@ void configure(vpQuadrotorScenario &sc, const mcRunParameters &p)
 std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc,
                                                       const mcRunParameters &p)
 {
-  if (name == "ibvs") {
-    // The baseline in its documented default configuration: it estimates the target motion from the image-error
-    // drift and does not add the shared target velocity (adding it on top degrades it, see doc/robustness.md).
-    vpQuadrotorIbvsGains g = sc.ibvsGains();
-    g.useTargetVelocity = false;
-    return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), g);
-  }
-  if (name == "nmpc") {
-    vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
-    // A wall-time cap makes the plan depend on the machine load (and so on the number of worker threads).
-    cfg.maxSolveTime = p.nmpcTimeCap > 0 ? p.nmpcTimeCap : 1e3;
-    cfg.tuneAllocator = false; // process-wide mallopt: not from worker threads
-    return std::make_unique<vpQuadrotorNMPCController>(sc, cfg);
-  }
-  throw vpException(vpException::badValue, "unknown controller '%s' (expected ibvs or nmpc)", name.c_str());
+  vpQuadrotorControllerOptions o;
+  // The baseline in its documented default configuration: it estimates the target motion from the image-error
+  // drift and does not add the shared target velocity (adding it on top degrades it, see doc/robustness.md).
+  o.ibvsUseSharedTargetVelocity = false;
+  // A wall-time cap makes the plan depend on the machine load (and so on the number of worker threads).
+  o.nmpcMaxSolveTime = p.nmpcTimeCap > 0 ? p.nmpcTimeCap : 1e3;
+  return vpQuadrotorControllerFactory::create(name, sc, o);
 }
 
 // The scenario's closed loop (vpQuadrotorScenario::run) with the truth model perturbed: mass and drag scaled, the

@@ -204,6 +204,7 @@ void registerAll()
 int main(int argc, char **argv)
 {
   registerAll();
+  vpNMPCSolver::tuneProcessForRealTime(); // the closed-loop benchmarks fly the NMPC as a control program does
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv))
     return 1;

@@ -102,4 +102,13 @@ const bool kRegistered = [] {
 }();
 } // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char **argv)
+{
+  vpNMPCSolver::tuneProcessForRealTime(); // measured as a control program runs it (process-wide, explicit)
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+    return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -159,7 +159,6 @@ vpServoNMPCConfig baseConfig()
   vpServoNMPCConfig cfg;
   cfg.horizon = 6; // keep executions fast; setHorizon() may change it within an input
   cfg.maxIterations = 4;
-  cfg.tuneAllocator = false;
   return cfg;
 }
 
@@ -404,9 +403,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         break;
       }
       default: {
-        g_op = "vpServoNMPC::computeControlLaw(v_W, q_WB) (outage)";
+        g_op = "vpServoNMPC::computeControlLawWithoutMeasurement(v_W, q_WB) (outage)";
         const vpColVector v = b.vec(3);
-        const vpColVector u = task.computeControlLaw(v, quaternion(b));
+        const vpColVector u = task.computeControlLawWithoutMeasurement(v, quaternion(b));
         tainted = tainted || !plausible(v); // an outage step propagates from the previous state
         checkCommand(u, task, !tainted);
         break;

@@ -116,6 +116,7 @@ int main(int argc, char **argv)
   }
   try {
     vpServoNMPC task(cfg);
+    vpNMPCSolver::tuneProcessForRealTime(); // a development tool: one closed loop per process
     const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
     if (r.solveMs.empty())
       throw vpException(vpException::badValue, "the closed loop ran no step (dur=%g)", opt.duration);

@@ -39,18 +39,16 @@ TEST(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
   for (int i = 0; i < 20; ++i)
     sim.step(task.computeControlLaw(feature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB), 0.05);
   task.computeControlLaw(feature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB);
-  const vpMatrix X = task.getPredictedStates();
   const vpMatrix U = task.getPredictedInputs();
   double worstV = 0, worstR = 0, worstBearingDeg = 0;
   for (unsigned k = 0; k < 10; ++k) {
     sim.step(U.getRow(k).t(), 0.05);
     const vpQuadrotorState x = sim.getState();
     for (unsigned j = 0; j < 3; ++j)
-      worstV = std::max(worstV, std::abs(X[k + 1][j] - x.v_W[j]));
+      worstV = std::max(worstV, std::abs(task.getPlan().velocity(k + 1)[j] - x.v_W[j]));
     const vpColVector c = cameraPoint(x, pT);
-    worstR = std::max(worstR, std::abs(X[k + 1][11] - c.frobeniusNorm()));
-    const vpColVector n =
-        vpSphereSO3(vpQuaternionVector(X[k + 1][7], X[k + 1][8], X[k + 1][9], X[k + 1][10])).bearing();
+    worstR = std::max(worstR, std::abs(task.getPlan().range(k + 1) - c.frobeniusNorm()));
+    const vpColVector n = task.getPlan().feature(k + 1).getBearing();
     worstBearingDeg = std::max(worstBearingDeg,
                                vpMath::deg(std::acos(std::min(1.0, vpColVector::dotProd(n, c / c.frobeniusNorm())))));
   }

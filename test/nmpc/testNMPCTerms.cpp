@@ -495,7 +495,7 @@ TEST(NMPCTerms, SummaryReportsEachTermCost)
       }
       // A step without a solve reports no term.
       task.reset();
-      task.computeControlLaw(v_W, vpQuaternionVector(0, 0, 0, 1));
+      task.computeControlLawWithoutMeasurement(v_W, vpQuaternionVector(0, 0, 0, 1));
       EXPECT_EQ(task.getLastSolveSummary().nbTerms, 0u);
     }
 }

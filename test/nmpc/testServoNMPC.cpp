@@ -112,15 +112,15 @@ TEST(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)
   ASSERT_EQ(P.getRows(), 21u);
   for (unsigned j = 0; j < 4; ++j)
     EXPECT_DOUBLE_EQ(U[0][j], u[j]);
-  EXPECT_NEAR(X[0][11], plant.range(), 1e-9);
+  const vpNMPCPlan &plan = task.getPlan();
+  EXPECT_NEAR(plan.range(0), plant.range(), 1e-9);
   EXPECT_NEAR(P[0][0], 20.0, 1e-9); // target 20 m ahead of the body origin, same height
   plant.step(u, 0.05);
-  EXPECT_NEAR(X[1][11], plant.range(), 1e-3);
+  EXPECT_NEAR(plan.range(1), plant.range(), 1e-3);
   for (unsigned j = 0; j < 3; ++j)
-    EXPECT_NEAR(X[1][j], plant.v[j], 1e-3);
-  // Feature quaternion of stage 1 has the true bearing.
-  const vpSphereSO3 q1(vpQuaternionVector(X[1][7], X[1][8], X[1][9], X[1][10]));
-  const vpColVector n = q1.bearing(), nt = plant.bearing();
+    EXPECT_NEAR(plan.velocity(1)[j], plant.v[j], 1e-3);
+  // Feature of stage 1 has the true bearing.
+  const vpColVector n = plan.feature(1).getBearing(), nt = plant.bearing();
   EXPECT_NEAR((n - nt).frobeniusNorm(), 0, 1e-4);
   // Commands respect the documented limits.
   for (unsigned k = 0; k < U.getRows(); ++k) {
@@ -194,24 +194,24 @@ TEST(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
   const vpMatrix plan = task.getPredictedInputs();
   plant.step(u0, 0.05);
   for (unsigned k = 1; k <= 4; ++k) {
-    const vpColVector u = task.computeControlLaw(plant.v, plant.q());
+    const vpColVector u = task.computeControlLawWithoutMeasurement(plant.v, plant.q());
     EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_REPLAY);
     for (unsigned j = 0; j < 4; ++j)
       EXPECT_DOUBLE_EQ(u[j], plan[k][j]) << "replayed stage " << k;
     plant.step(u, 0.05);
   }
   // Past the timeout: safe hover, no yaw rate.
-  const vpColVector h = task.computeControlLaw(plant.v, plant.q());
+  const vpColVector h = task.computeControlLawWithoutMeasurement(plant.v, plant.q());
   EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
   EXPECT_GT(task.getLastSolveSummary().outageDuration, 0.2);
   EXPECT_DOUBLE_EQ(h[3], 0.0);
   // Flying the hover command brings the vehicle to rest and level, within 4 s from the replay's motion and 6 s from a
   // fast flight (6 m/s forward, 2 m/s up, tilted): braking, not only levelling.
   auto hoverFor = [&](nmpcTestPlant &p, double seconds) {
-    vpColVector uh = task.computeControlLaw(p.v, p.q());
+    vpColVector uh = task.computeControlLawWithoutMeasurement(p.v, p.q());
     for (int i = 0; i < static_cast<int>(seconds / 0.05); ++i) {
       p.step(uh, 0.05);
-      uh = task.computeControlLaw(p.v, p.q());
+      uh = task.computeControlLawWithoutMeasurement(p.v, p.q());
       EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
     }
   };
@@ -262,15 +262,14 @@ TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
   double worstRange = 0, worstBearing = 0;
   for (int i = 0; i < 300; ++i) {
     const bool dropped = i >= 30 && i < 40;
-    const vpColVector u = dropped ? task.computeControlLaw(plant.v, plant.q())
+    const vpColVector u = dropped ? task.computeControlLawWithoutMeasurement(plant.v, plant.q())
                                   : task.computeControlLaw(featureOf(plant), plant.v, plant.q());
     ASSERT_TRUE(finite(u));
     if (dropped) {
       EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED);
-      const vpMatrix X = task.getPredictedStates();
-      worstRange = std::max(worstRange, std::abs(X[0][11] - plant.range()));
-      const vpSphereSO3 q0(vpQuaternionVector(X[0][7], X[0][8], X[0][9], X[0][10]));
-      worstBearing = std::max(worstBearing, (q0.bearing() - plant.bearing()).frobeniusNorm());
+      const vpNMPCPlan &plan = task.getPlan();
+      worstRange = std::max(worstRange, std::abs(plan.range(0) - plant.range()));
+      worstBearing = std::max(worstBearing, (plan.feature(0).getBearing() - plant.bearing()).frobeniusNorm());
     }
     plant.step(u, 0.05);
   }
@@ -301,7 +300,7 @@ TEST(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
   follow.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
   follow.setTargetVelocity(vec3(2.0, 0.0, 0.0));
   follow.computeControlLaw(featureOf(plant), plant.v, plant.q());
-  EXPECT_GT(follow.getPredictedStates()[20][3 + 8], 5.0); // range column 11
+  EXPECT_GT(follow.getPlan().range(20), 5.0);
 }
 
 TEST(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
@@ -329,7 +328,7 @@ TEST(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
     if (firstUprightT >= 0)
       worstAfterDeg = std::max(worstAfterDeg, tiltDeg);
     uk = plant.cameraPoint()[2] > 0 ? task.computeControlLaw(featureOf(plant), plant.v, plant.q())
-                                    : task.computeControlLaw(plant.v, plant.q());
+                                    : task.computeControlLawWithoutMeasurement(plant.v, plant.q());
     ASSERT_TRUE(finite(uk));
   }
   std::cout << "inverted start: upright after " << firstUprightT << " s, then max tilt " << worstAfterDeg << " deg, z "

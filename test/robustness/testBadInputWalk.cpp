@@ -210,7 +210,6 @@ namespace
 vpServoNMPCConfig walkConfig()
 {
   vpServoNMPCConfig cfg;
-  cfg.tuneAllocator = false;
   cfg.horizon = 10;
   cfg.maxSolveTime = 10.0; // no wall-time cap: the twin comparison must be deterministic (sanitizer builds are slow)
   return cfg;
@@ -376,9 +375,9 @@ TEST(BadInputWalk, NMPCControlLawRejectsBadInput)
        [q0](vpServoNMPC &t) { t.computeControlLawFromBearing(vec(0, 0, 0), 2.0, vec(0, 0, 0), q0); }},
       {"computeControlLawFromBearing n size 2",
        [q0](vpServoNMPC &t) { t.computeControlLawFromBearing(vpColVector({0.0, 1.0}), 2.0, vec(0, 0, 0), q0); }},
-      {"computeControlLaw(outage) v_W inf", [q0](vpServoNMPC &t) { t.computeControlLaw(vec(0, kInf, 0), q0); }},
+      {"computeControlLaw(outage) v_W inf", [q0](vpServoNMPC &t) { t.computeControlLawWithoutMeasurement(vec(0, kInf, 0), q0); }},
       {"computeControlLaw(outage) q not unit",
-       [](vpServoNMPC &t) { t.computeControlLaw(vec(0, 0, 0), vpQuaternionVector(0.5, 0, 0, 0.5)); }},
+       [](vpServoNMPC &t) { t.computeControlLawWithoutMeasurement(vec(0, 0, 0), vpQuaternionVector(0.5, 0, 0, 0.5)); }},
   };
   for (const auto &c : calls)
     checkRejected(c.first, c.second);

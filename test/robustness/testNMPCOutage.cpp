@@ -21,7 +21,6 @@ vpServoNMPCConfig outageConfig(vpServoNMPCConfig::vpOutageMode mode, double time
   vpServoNMPCConfig cfg;
   cfg.outageMode = mode;
   cfg.outageTimeout = timeout;
-  cfg.tuneAllocator = false;
   return cfg;
 }
 
@@ -41,7 +40,7 @@ vpColVector measuredSolve(vpServoNMPC &task, const vpColVector &pT, const vpColV
 TEST(NMPCOutage, HoverBeforeAnyMeasurement)
 {
   vpServoNMPC task(outageConfig(vpServoNMPCConfig::OUTAGE_PROPAGATE, 1.0));
-  const vpColVector u = task.computeControlLaw(vec(0, 0, 0), attitude(0, 0, 0));
+  const vpColVector u = task.computeControlLawWithoutMeasurement(vec(0, 0, 0), attitude(0, 0, 0));
   EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
   ASSERT_EQ(u.size(), 4u);
   EXPECT_NEAR(u[0], 9.81, 1e-12); // level: hover thrust
@@ -67,7 +66,7 @@ TEST(NMPCOutage, ReplayPlaysStoredPlanInOrder)
       spread = std::max(spread, std::abs(plan[k][j] - plan[0][j]));
   ASSERT_GT(spread, 1e-3);
   for (unsigned k = 1; k < plan.getRows(); ++k) {
-    const vpColVector u = task.computeControlLaw(v, q);
+    const vpColVector u = task.computeControlLawWithoutMeasurement(v, q);
     ASSERT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_REPLAY) << "step " << k;
     for (unsigned j = 0; j < 4; ++j)
       EXPECT_DOUBLE_EQ(u[j], plan[k][j]) << "step " << k << " input " << j;
@@ -85,20 +84,20 @@ TEST(NMPCOutage, PropagatedFeatureFollowsTrueGeometry)
   const double dt = task.getConfig().dt;
   for (int k = 1; k <= 10; ++k) {
     pB += dt * v; // constant velocity: the truth the propagation must reproduce
-    const vpColVector u = task.computeControlLaw(v, q);
+    const vpColVector u = task.computeControlLawWithoutMeasurement(v, q);
     ASSERT_TRUE(allFinite(u));
     ASSERT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED) << "step " << k;
     vpColVector nTrue;
     double rTrue;
     trueFeature(pT, pB, q, task.getConfig().p_BC, nTrue, rTrue);
-    const vpMatrix X = task.getPredictedStates(); // row 0: the state the solve started from
-    EXPECT_NEAR(X[0][11], rTrue, 1e-9) << "step " << k;
-    const vpColVector n = bearingOf(X[0][7], X[0][8], X[0][9], X[0][10]);
+    const vpNMPCPlan &plan = task.getPlan(); // stage 0: the state the solve started from
+    EXPECT_NEAR(plan.range(0), rTrue, 1e-9) << "step " << k;
+    const vpColVector n = plan.feature(0).getBearing();
     for (unsigned i = 0; i < 3; ++i)
       EXPECT_NEAR(n[i], nTrue[i], 1e-9) << "step " << k;
     // The propagated state carries the measured attitude and velocity.
     for (unsigned i = 0; i < 3; ++i)
-      EXPECT_NEAR(X[0][i], v[i], 1e-12);
+      EXPECT_NEAR(plan.velocity(0)[i], v[i], 1e-12);
   }
 }
 
@@ -114,11 +113,11 @@ TEST(NMPCOutage, SafeHoverAfterTimeoutLevelsAndHoldsAltitude)
     const double dt = task.getConfig().dt;
     const int before = static_cast<int>(std::floor(timeout / dt + 1e-9));
     for (int k = 1; k <= before; ++k) {
-      task.computeControlLaw(v, qTilted);
+      task.computeControlLawWithoutMeasurement(v, qTilted);
       EXPECT_NE(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER) << "step " << k;
     }
     for (int k = 0; k < 5; ++k) {
-      const vpColVector u = task.computeControlLaw(v, qTilted);
+      const vpColVector u = task.computeControlLawWithoutMeasurement(v, qTilted);
       ASSERT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
       ASSERT_TRUE(allFinite(u));
       // Altitude: the vertical component of the thrust balances gravity.

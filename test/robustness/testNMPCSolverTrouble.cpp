@@ -40,7 +40,6 @@ vpFeatureSphereSO3 farTarget()
 TEST(NMPCSolverTrouble, IterationCapReported)
 {
   vpServoNMPCConfig cfg;
-  cfg.tuneAllocator = false;
   cfg.maxIterations = 1;
   vpServoNMPC task(cfg);
   const vpColVector u = task.computeControlLaw(farTarget(), vec(0, 0, 0), attitude(0, 0, 0));
@@ -55,7 +54,6 @@ TEST(NMPCSolverTrouble, IterationCapReported)
 TEST(NMPCSolverTrouble, TimeCapReported)
 {
   vpServoNMPCConfig cfg;
-  cfg.tuneAllocator = false;
   cfg.maxIterations = 100;
   cfg.maxSolveTime = 1e-7;
   vpServoNMPC task(cfg);
@@ -72,7 +70,6 @@ TEST(NMPCSolverTrouble, TimeCapReported)
 TEST(NMPCSolverTrouble, NonFiniteEvaluationFallsBackToShiftedPlan)
 {
   vpServoNMPCConfig cfg;
-  cfg.tuneAllocator = false;
   vpServoNMPC task(cfg);
   task.computeControlLaw(farTarget(), vec(0, 0, 0), attitude(0, 0, 0));
   const vpMatrix plan = task.getPredictedInputs();

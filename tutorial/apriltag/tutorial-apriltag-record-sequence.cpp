@@ -200,18 +200,13 @@ int main(int argc, char **argv)
     if (controllerName == "nmpc") {
       vpServoNMPCConfig cfg;
       cfg.dt = dt;
-      cfg.cam = cam;
-      // The scenario's image bound (centred), at the recorded resolution.
+      // The scenario's image bound (centred), at the recorded resolution; p* = (r* + p_BC,x, 0, 0).
       const double bw = sc.get("bound_w") * k, bh = sc.get("bound_h") * k;
-      cfg.boundUMin = cam.get_u0() - 0.5 * bw;
-      cfg.boundUMax = cam.get_u0() + 0.5 * bw;
-      cfg.boundVMin = cam.get_v0() - 0.5 * bh;
-      cfg.boundVMax = cam.get_v0() + 0.5 * bh;
-      cfg.p_BC = vpColVector({bMc[0][3], bMc[1][3], bMc[2][3]});
-      cfg.R_BC = bMc.getRotationMatrix();
+      cfg.buildFrom(cam, bMc, cam.get_u0() - 0.5 * bw, cam.get_u0() + 0.5 * bw, cam.get_v0() - 0.5 * bh,
+                    cam.get_v0() + 0.5 * bh, sc.get("r_star"));
       cfg.tcMin = sc.get("tc_min");
-      cfg.desiredRelativePosition = vpColVector({sc.get("r_star"), 0.0, 0.0});
       nmpc = std::make_unique<vpServoNMPC>(cfg);
+      vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers
     }
 #endif
 
@@ -282,7 +277,7 @@ int main(int argc, char **argv)
           meas.buildFeature(s);
           u = nmpc->computeControlLaw(s, x.v_W, x.q_WB);
         } else {
-          u = nmpc->computeControlLaw(x.v_W, x.q_WB);
+          u = nmpc->computeControlLawWithoutMeasurement(x.v_W, x.q_WB);
         }
       } else
 #endif

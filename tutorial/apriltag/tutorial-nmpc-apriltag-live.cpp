@@ -29,7 +29,7 @@ const char *description()
 {
   return "Reads frames from a camera (OpenCV VideoCapture: --device 0 for /dev/video0, or a device path) or from a\n"
          "video file (--video, any format OpenCV reads), detects the AprilTag in each frame, feeds the bearing and\n"
-         "range to vpTargetMotionEstimator and solves vpServoNMPC (desired relative position (r*, 0, 0), front\n"
+         "range to vpTargetMotionEstimator and solves vpServoNMPC (desired relative position (r* + 0.1, 0, 0), front\n"
          "camera, image bound 13 % / 15 % inside the image borders), the vehicle taken at rest and level (no IMU).\n"
          "Writes OUT/commands.csv (one row per frame: detection, command [c, wx, wy, wz], solver status, and the\n"
          "times detect_ms, estimate_ms, solve_ms and latency_ms from the frame grab to the command) and\n"
@@ -206,12 +206,10 @@ int main(int argc, char **argv)
     vpServoNMPCConfig cfg;
     cfg.horizon = static_cast<unsigned int>(o.horizon);
     cfg.dt = dt;
-    cfg.cam = cam;
-    cfg.boundUMin = 0.13 * W;
-    cfg.boundUMax = 0.87 * W;
-    cfg.boundVMin = 0.15 * H;
-    cfg.boundVMax = 0.85 * H;
-    cfg.desiredRelativePosition = vpColVector({o.rStar, 0.0, 0.0});
+    // Front-looking camera 0.1 m ahead of the body origin (vpServoNMPCConfig's default extrinsics); p* = (r* + 0.1,
+    // 0, 0).
+    const vpHomogeneousMatrix bMc(vpTranslationVector(cfg.p_BC[0], cfg.p_BC[1], cfg.p_BC[2]), cfg.R_BC);
+    cfg.buildFrom(cam, bMc, 0.13 * W, 0.87 * W, 0.15 * H, 0.85 * H, o.rStar);
     vpServoNMPC task(cfg); // validates cfg
 
     vpTargetMotionEstimatorConfig ecfg;
@@ -291,7 +289,7 @@ int main(int argc, char **argv)
 
         t1 = std::chrono::steady_clock::now();
         const vpColVector u = (trusted && r > 1e-6) ? task.computeControlLawFromBearing(c_n, r, v_W, q_WB)
-                                                    : task.computeControlLaw(v_W, q_WB);
+                                                    : task.computeControlLawWithoutMeasurement(v_W, q_WB);
         const double tSolve = msSince(t1);
         const double latency = msSince(tGrab);
         ++frames;

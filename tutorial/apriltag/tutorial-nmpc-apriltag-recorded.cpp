@@ -22,7 +22,7 @@ const char *description()
 {
   return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
          "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
-         "vpServoNMPC (desired relative position (r*, 0, 0), the sequence's camera, extrinsics and image bound)\n"
+         "vpServoNMPC (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and image bound)\n"
          "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
          "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
          "solve_ms_median, detect_ms_median) and, headless, a few annotated frames OUT/annotated_%06d.png\n"
@@ -54,17 +54,10 @@ int main(int argc, char **argv)
     if (horizon > 0)
       cfg.horizon = static_cast<unsigned int>(horizon);
     cfg.dt = seq.getDt();
-    cfg.cam = cam;
     const vpColVector b = seq.getImageBound();
-    cfg.boundUMin = b[0];
-    cfg.boundUMax = b[1];
-    cfg.boundVMin = b[2];
-    cfg.boundVMax = b[3];
-    const vpHomogeneousMatrix &bMc = seq.get_bMc();
-    cfg.p_BC = vpColVector({bMc[0][3], bMc[1][3], bMc[2][3]});
-    cfg.R_BC = bMc.getRotationMatrix();
-    cfg.desiredRelativePosition = vpColVector({seq.getRStar(), 0.0, 0.0});
+    cfg.buildFrom(cam, seq.get_bMc(), b[0], b[1], b[2], b[3], seq.getRStar()); // p* = (r* + p_BC,x, 0, 0)
     vpServoNMPC task(cfg); // validates cfg (throws vpServoException)
+    vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers
 
     vpAprilTagFeatureDetector detector(cam, seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s;
@@ -95,7 +88,7 @@ int main(int argc, char **argv)
           detector.buildFeature(d, s);
           u = task.computeControlLaw(s, x.v_W, x.q_WB);
         } else if (x.valid) {
-          u = task.computeControlLaw(x.v_W, x.q_WB);
+          u = task.computeControlLawWithoutMeasurement(x.v_W, x.q_WB);
         } // else no vehicle state: no command for this frame (frame_status bad_state)
         const double solveTime =
             x.valid ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : NAN;
@@ -119,9 +112,9 @@ int main(int argc, char **argv)
         if (frameOk && (o.display || save)) {
           // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
           std::vector<vpImagePoint> path;
-          const vpMatrix X = task.getPredictedStates();
-          for (unsigned int i = 0; i < X.getRows(); ++i) {
-            const vpColVector n = vpSphereSO3(vpQuaternionVector(X[i][7], X[i][8], X[i][9], X[i][10])).bearing();
+          const vpNMPCPlan &plan = task.getPlan();
+          for (unsigned int i = 0; !plan.empty() && i <= plan.getHorizon(); ++i) {
+            const vpColVector n = plan.feature(i).getBearing();
             if (n[2] > 1e-3) {
               double pu = 0.0, pv = 0.0;
               vpMeterPixelConversion::convertPoint(cam, n[0] / n[2], n[1] / n[2], pu, pv);

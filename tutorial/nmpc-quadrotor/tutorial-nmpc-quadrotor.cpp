@@ -23,9 +23,9 @@
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
-#include <visp3/flight/vpQuadrotorNMPCController.h>
+#include <visp3/flight/vpQuadrotorControllerFactory.h>
+#include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpFlightMetrics.h>
-#include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 #include <visp3/rendering/vpAprilTagMeasurement.h>
 
@@ -48,17 +48,6 @@ std::string footerText()
          "included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.";
 }
 
-// The controller factory: add a controller here (e.g. the NMPC adapter) and nowhere else.
-std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc)
-{
-  if (name == "ibvs") {
-    return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
-  }
-  if (name == "nmpc") {
-    return std::make_unique<vpQuadrotorNMPCController>(sc);
-  }
-  throw std::invalid_argument("unknown controller '" + name + "' (expected ibvs or nmpc)");
-}
 
 /// Image-in-the-loop measurement statistics (--target apriltag).
 struct DetectionStats
@@ -186,7 +175,9 @@ int main(int argc, char **argv)
   }
 
   try {
-    controller = makeController(controllerName, *sc);
+    controller = vpQuadrotorControllerFactory::create(controllerName, *sc);
+    if (controllerName == "nmpc")
+      vpNMPCSolver::tuneProcessForRealTime(); // one flight per process: keep Ceres' per-solve buffers
   } catch (const std::exception &e) {
     return vpReportUsageError(app, e.what());
   }

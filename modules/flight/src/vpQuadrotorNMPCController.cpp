@@ -16,17 +16,11 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   vpServoNMPCConfig cfg;
   cfg.dt = sc.dt();
   cfg.horizon = static_cast<unsigned int>(sc.get("nmpc_horizon"));
-  cfg.cam = sc.cameraParameters();
+  // Camera, centred bound, extrinsics and p* = (r* + p_BC,x, 0, 0): the same for every program.
   const double u0 = sc.get("u0"), v0 = sc.get("v0");
-  cfg.boundUMin = u0 - 0.5 * sc.get("bound_w");
-  cfg.boundUMax = u0 + 0.5 * sc.get("bound_w");
-  cfg.boundVMin = v0 - 0.5 * sc.get("bound_h");
-  cfg.boundVMax = v0 + 0.5 * sc.get("bound_h");
-  const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
-  cfg.p_BC = vpColVector(bMc.getTranslationVector());
-  cfg.R_BC = bMc.getRotationMatrix();
-  const double rStar = sc.get("r_star");
-  cfg.desiredRelativePosition = vpColVector({rStar + cfg.p_BC[0], 0.0, 0.0});
+  cfg.buildFrom(sc.cameraParameters(), sc.makeCamera().get_bMc(), u0 - 0.5 * sc.get("bound_w"),
+                u0 + 0.5 * sc.get("bound_w"), v0 - 0.5 * sc.get("bound_h"), v0 + 0.5 * sc.get("bound_h"),
+                sc.get("r_star"));
   cfg.tcMin = sc.get("tc_min");
   cfg.distanceMin = sc.get("r_min");
   cfg.rateXYMax = sc.get("rate_xy_max");
@@ -177,7 +171,7 @@ vpColVector vpQuadrotorNMPCController::commandEstimator(const vpQuadrotorObserva
   if (m_estimator.isInitialised() && m_sinceMeasurement > m_task.getConfig().outageTimeout + 1e-9)
     return m_task.computeSafeHover(obs.v_W, obs.q_WB);
   if (!m_estimator.isInitialised() || !m_estimator.isTrustworthy())
-    return m_task.computeControlLaw(obs.v_W, obs.q_WB); // the task's outage behaviour (hover before any measurement)
+    return m_task.computeControlLawWithoutMeasurement(obs.v_W, obs.q_WB); // the task's outage behaviour (hover before any measurement)
   if (obs.targetVelocityKnown)
     m_task.setTargetVelocity(obs.targetVelocity_W);
   else if (!m_estimateTargetVelocity)
@@ -190,7 +184,7 @@ vpColVector vpQuadrotorNMPCController::commandEstimator(const vpQuadrotorObserva
   const vpColVector c_p = static_cast<vpMatrix>(m_R_BC).t() * (R_WB.t() * p - m_p_BC);
   const double r = c_p.frobeniusNorm();
   if (!(r > 1e-6))
-    return m_task.computeControlLaw(obs.v_W, obs.q_WB);
+    return m_task.computeControlLawWithoutMeasurement(obs.v_W, obs.q_WB);
   return m_task.computeControlLawFromBearing(c_p / r, r, obs.v_W, obs.q_WB);
 }
 
@@ -214,7 +208,7 @@ vpColVector vpQuadrotorNMPCController::commandLowPass(const vpQuadrotorObservati
     s.buildFrom(n_C, r);
     u = m_task.computeControlLaw(s, obs.v_W, obs.q_WB);
   } else {
-    u = m_task.computeControlLaw(obs.v_W, obs.q_WB);
+    u = m_task.computeControlLawWithoutMeasurement(obs.v_W, obs.q_WB);
   }
   return u;
 }

@@ -32,8 +32,8 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       tiltMax(45.0 * M_PI / 180.0), tiltSafety(75.0 * M_PI / 180.0), constraint(CONSTRAINT_TTC),
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(1.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(3.0),
       rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), shooting(SHOOTING_SINGLE), continuityWeight(1e5),
-      outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), tuneAllocator(true), desiredRelativePosition(3, 0.0),
-      drag(3, 0.0), followTargetAcceleration(true), actuationDelay(0.0)
+      outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), desiredRelativePosition(3, 0.0), drag(3, 0.0),
+      followTargetAcceleration(true), actuationDelay(0.0)
 {
   p_BC[0] = 0.1;
   weightPosition[2] = 20.0;
@@ -111,4 +111,23 @@ void vpServoNMPCConfig::validate() const
   checkVec(drag, "drag", true);
   if (!std::isfinite(actuationDelay) || actuationDelay < 0 || actuationDelay > dt)
     fail("actuationDelay must be in [0, dt]");
+}
+
+void vpServoNMPCConfig::buildFrom(const vpCameraParameters &cam_, const vpHomogeneousMatrix &bMc, double uMin,
+                                  double uMax, double vMin, double vMax, double rStar)
+{
+  if (!std::isfinite(rStar) || !(rStar > 0.0))
+    throw vpServoException(vpServoException::servoError, "vpServoNMPCConfig::buildFrom(): rStar must be > 0 (got %g)",
+                           rStar);
+  vpServoNMPCConfig c = *this;
+  c.cam = cam_;
+  c.boundUMin = uMin;
+  c.boundUMax = uMax;
+  c.boundVMin = vMin;
+  c.boundVMax = vMax;
+  c.p_BC = vpColVector(bMc.getTranslationVector());
+  c.R_BC = bMc.getRotationMatrix();
+  c.desiredRelativePosition = vpColVector({rStar + c.p_BC[0], 0.0, 0.0});
+  c.validate();
+  *this = c;
 }

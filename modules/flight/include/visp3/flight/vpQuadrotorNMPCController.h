@@ -18,10 +18,10 @@
   \brief Flies vpServoNMPC in a vpQuadrotorScenario (scenario runner, Monte-Carlo, recorder).
 
   The task is configured from the scenario: intrinsics, image bound (centred, \c bound_w x \c bound_h px),
-  extrinsics \f$(p_{BC}, R_{BC})\f$ from the simulated camera's \f$ {}^B M_C \f$ (tilt included), \f$ t_{c,min} \f$,
-  the constraint and visibility choices and the horizon (\c nmpc_horizon). The desired relative position is
-  \f$ p^* = (r^* + p_{BC,x}, 0, 0) \f$ in world-aligned axes, so that the camera-to-target range, which every metric
-  uses, settles at \f$ r^* \f$ (p is measured from the body origin).
+  extrinsics \f$(p_{BC}, R_{BC})\f$ from the simulated camera's \f$ {}^B M_C \f$ (tilt included) and the desired
+  relative position \f$ p^* = (r^* + p_{BC,x}, 0, 0) \f$ through vpServoNMPCConfig::buildFrom() (so that the
+  camera-to-target range, which every metric uses, settles at \f$ r^* \f$), \f$ t_{c,min} \f$, the constraint and
+  visibility choices and the horizon (\c nmpc_horizon).
 
   <b>Target motion</b> (\c nmpc_motion_comp = 1, default): without localisation the target's motion is not measured,
   but it is observable from the measurements through the attitude-compensated relative position
@@ -66,7 +66,7 @@ public:
 
   /*!
     Flies \e sc with an explicit task configuration, typically makeConfig(sc) with a few fields changed (e.g.
-    \c maxSolveTime, or \c tuneAllocator = false when controllers run in worker threads: it is process-wide).
+    \c maxSolveTime).
     Throws vpException on an invalid configuration.
   */
   vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg);

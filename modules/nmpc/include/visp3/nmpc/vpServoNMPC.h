@@ -10,6 +10,8 @@
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpRotationMatrix.h>
+#include <visp3/nmpc/vpNMPCPlan.h>
+#include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/nmpc/vpServoNMPCConfig.h>
 #include <visp3/nmpc/vpServoNMPCSummary.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
@@ -21,6 +23,10 @@
   \ingroup group_nmpc
   \brief Nonlinear model predictive visual servoing task (Qin, Yu, Liu, "model predictive spherical IBVS on SO(3)"),
   solved each control period as one Ceres nonlinear least-squares problem.
+
+  The task is the flight policy around a vpNMPCSolver (the optimal control problem, its warm start and its plan):
+  what to command on a detection outage, after a failed solve, beyond the safety tilt, and the safe hover. Its plan
+  is getPlan() (a vpNMPCPlan with named accessors).
 
   <b>Model</b> (\ref design "doc/design.md"). State \f$ x = [v_W, q_{WB}, q, r] \f$, input \f$ u = [c, \omega_B] \f$ (mass
   normalised thrust along \f$ +z_B \f$, body rates; body x forward, y left, z up):
@@ -40,7 +46,7 @@
   analytic block-lower-triangular sensitivities; the problem is built once and reused, warm-started by shifting the
   previous plan, with an iteration and a time cap.
 
-  <b>Outage</b>: computeControlLaw(v_W, q_WB) (no new measurement) either replays the stored plan in order
+  <b>Outage</b>: computeControlLawWithoutMeasurement(v_W, q_WB) (no new measurement) either replays the stored plan in order
   (OUTAGE_REPLAY) or propagates the relative position with the measured velocity,
   \f$ \rho \leftarrow \rho + d_1 - \tfrac{\Delta t}{2} (v_{prev} + v_W) \f$ (\f$ d_1 \f$ the target displacement over
   the first step of the target motion in force at the previous call, \f$ \Delta t\, v_T \f$ for a constant velocity), re-derives the feature with the measured
@@ -66,8 +72,13 @@
   vpFeatureSphereSO3 s;
   s.buildFrom(ip, cam, range);                // detection + range estimate
   vpColVector u = task.computeControlLaw(s, v_W, q_WB); // u = [c, wx, wy, wz]
-  vpMatrix X = task.getPredictedStates();     // (N+1) x 12
+  vpFeatureSphereSO3 s5 = task.getPlan().feature(5); // the predicted feature 5 steps ahead
+  // a frame without detection:
+  u = task.computeControlLawWithoutMeasurement(v_W, q_WB);
   \endcode
+
+  No process-wide side effect: a program that wants glibc's allocator tuned for the solver calls
+  vpNMPCSolver::tuneProcessForRealTime() itself.
 */
 class vpServoNMPC
 {
@@ -146,8 +157,9 @@ public:
   /*!
     Control step without a new measurement (detection outage), see the class description: replay or
     propagate-and-solve, safe hover after the timeout. Before any measurement it returns the hover command.
+    Throws vpServoException (task unchanged) on a non-finite or too large \e v_W or a non-unit \e q_WB.
   */
-  vpColVector computeControlLaw(const vpColVector &v_W, const vpQuaternionVector &q_WB);
+  vpColVector computeControlLawWithoutMeasurement(const vpColVector &v_W, const vpQuaternionVector &q_WB);
   /*!
     The safe hover command, as after an outage longer than the timeout: brake to rest (a = -v / 1 s, capped at
     3 m/s^2) and level, no yaw rate (status STATUS_HOVER). For a caller whose own policy decides that the target is
@@ -158,7 +170,12 @@ public:
   //! Forget the plan and the outage state (next call starts from hover controls).
   void reset();
 
-  //! Predicted states of the current plan, (N+1) x 12: [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r].
+  //! The current plan: predicted stages and planned inputs, with named accessors (empty before the first solve).
+  const vpNMPCPlan &getPlan() const;
+  //! The wrapped solver (read-only).
+  const vpNMPCSolver &getSolver() const;
+  //! Predicted states of the current plan, (N+1) x 12: [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r]
+  //! (getPlan().getStates(); prefer the named accessors of getPlan()).
   vpMatrix getPredictedStates() const;
   //! Predicted relative positions \f$ p_k \f$, (N+1) x 3 (world-aligned, m).
   vpMatrix getPredictedRelativePositions() const;

@@ -7,6 +7,7 @@
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpRotationMatrix.h>
 
 /*!
@@ -92,6 +93,21 @@ public:
   //! Throws vpException (vpServoException) with a clear message if any parameter is invalid.
   void validate() const;
 
+  /*!
+    The camera part of the configuration, the same for every program: intrinsics \e cam, extrinsics from
+    \e bMc (\f$ p_{BC} \f$ its translation, \f$ R_{BC} \f$ its rotation), the image bound \f$ [u_{min}, u_{max}]
+    \times [v_{min}, v_{max}] \f$ (pixels) and the desired relative position for a camera-to-target range \e rStar
+    (m, > 0) with the target straight ahead: \f$ p^* = (r^* + p_{BC,x}, 0, 0) \f$, since \f$ p \f$ is measured
+    from the body origin while ranges (and every metric) are the camera's. The other fields keep their values.
+    Throws vpServoException (configuration unchanged) if the result is invalid.
+    \code
+    vpServoNMPCConfig cfg;
+    cfg.buildFrom(cam, bMc, 97.5, 654.5, 72, 408, 2.0); // p* = (2.1, 0, 0) for a camera 0.1 m ahead
+    \endcode
+  */
+  void buildFrom(const vpCameraParameters &cam, const vpHomogeneousMatrix &bMc, double uMin, double uMax, double vMin,
+                 double vMax, double rStar);
+
   // Horizon
   unsigned int horizon; //!< N, number of control intervals (default 20)
   double dt;            //!< control step \f$\Delta t\f$ in s (default 0.05)
@@ -160,10 +176,6 @@ public:
   // Outage handling
   vpOutageMode outageMode; //!< default OUTAGE_PROPAGATE
   double outageTimeout;    //!< after this many seconds without a measurement command a safe hover (default 1)
-
-  //! Tune glibc's allocator once at construction (keep freed memory instead of returning it to the OS) so the
-  //! buffers each Ceres Solve() allocates do not page-fault every control step. Process-wide (default true).
-  bool tuneAllocator;
 
   // Reference
   vpColVector desiredRelativePosition; //!< constant \f$ p^* \f$, world-aligned, m (default (2, 0, 0))

@@ -1,0 +1,61 @@
+/*
+ * ViSP-NMPC: the one place that builds the simulator's controllers by name. GPL-2.0-or-later.
+ */
+#ifndef VP_QUADROTOR_CONTROLLER_FACTORY_H
+#define VP_QUADROTOR_CONTROLLER_FACTORY_H
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <visp3/quadrotor/vpQuadrotorController.h>
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+
+/*!
+  \struct vpQuadrotorControllerOptions
+  \ingroup group_nmpc
+  \brief What a program may change in the controllers vpQuadrotorControllerFactory builds from a scenario; the
+  defaults build them exactly as the scenario describes.
+*/
+struct vpQuadrotorControllerOptions
+{
+  //! NMPC wall-time cap per solve, s (> 0); 0 keeps vpServoNMPCConfig's default (0.04 s). A cap makes the plan
+  //! depend on the machine load: reproducible runs set a large one (nmpc-montecarlo: 1e3 s).
+  double nmpcMaxSolveTime = 0.0;
+  //! The IBVS baseline adds the shared target velocity of \c share_target_velocity = 1 to its command (true) or
+  //! keeps estimating the target motion from the image-error drift (false, its documented default configuration:
+  //! adding it on top degrades it, doc/robustness.md).
+  bool ibvsUseSharedTargetVelocity = true;
+  //! Throws vpException::badValue naming the field if an option is out of range.
+  void validate() const;
+};
+
+/*!
+  \class vpQuadrotorControllerFactory
+  \ingroup group_nmpc
+  \brief Builds the controllers behind vpQuadrotorController by name from a vpQuadrotorScenario: "nmpc"
+  (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig()) and "ibvs" (vpQuadrotorIbvsController
+  with the scenario's extrinsics, \c r_star and vpQuadrotorScenario::ibvsGains()). Every program builds its
+  controllers here.
+
+  \code
+  vpQuadrotorScenario sc("gate");
+  std::unique_ptr<vpQuadrotorController> c = vpQuadrotorControllerFactory::create("nmpc", sc);
+  std::vector<vpFlightRecord> log = sc.run(*c);
+  \endcode
+*/
+class vpQuadrotorControllerFactory
+{
+public:
+  //! The controller names create() accepts: "nmpc", "ibvs".
+  static std::vector<std::string> names();
+  /*!
+    The controller \e name for the scenario \e sc with the options \e o.
+    \exception vpException::badValue on an unknown name or invalid options; the scenario's own errors otherwise.
+  */
+  static std::unique_ptr<vpQuadrotorController>
+  create(const std::string &name, const vpQuadrotorScenario &sc,
+         const vpQuadrotorControllerOptions &o = vpQuadrotorControllerOptions());
+};
+
+#endif

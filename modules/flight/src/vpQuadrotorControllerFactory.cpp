@@ -1,0 +1,43 @@
+/*
+ * ViSP-NMPC: the one place that builds the simulator's controllers by name. GPL-2.0-or-later.
+ */
+#include <visp3/flight/vpQuadrotorControllerFactory.h>
+
+#include <cmath>
+
+#include <visp3/core/vpException.h>
+#include <visp3/flight/vpQuadrotorNMPCController.h>
+#include <visp3/quadrotor/vpQuadrotorIbvsController.h>
+
+void vpQuadrotorControllerOptions::validate() const
+{
+  if (!std::isfinite(nmpcMaxSolveTime) || nmpcMaxSolveTime < 0.0)
+    throw vpException(vpException::badValue,
+                      "vpQuadrotorControllerOptions: nmpcMaxSolveTime must be finite and >= 0 (0: the default), got %g",
+                      nmpcMaxSolveTime);
+}
+
+std::vector<std::string> vpQuadrotorControllerFactory::names()
+{
+  return {"nmpc", "ibvs"};
+}
+
+std::unique_ptr<vpQuadrotorController> vpQuadrotorControllerFactory::create(const std::string &name,
+                                                                            const vpQuadrotorScenario &sc,
+                                                                            const vpQuadrotorControllerOptions &o)
+{
+  o.validate();
+  if (name == "ibvs") {
+    vpQuadrotorIbvsGains g = sc.ibvsGains();
+    if (!o.ibvsUseSharedTargetVelocity)
+      g.useTargetVelocity = false;
+    return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), g);
+  }
+  if (name == "nmpc") {
+    vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
+    if (o.nmpcMaxSolveTime > 0.0)
+      cfg.maxSolveTime = o.nmpcMaxSolveTime;
+    return std::make_unique<vpQuadrotorNMPCController>(sc, cfg);
+  }
+  throw vpException(vpException::badValue, "unknown controller '%s' (expected nmpc or ibvs)", name.c_str());
+}
