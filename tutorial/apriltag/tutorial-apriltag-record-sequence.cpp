@@ -33,8 +33,9 @@
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
 #include <visp3/rendering/vpAprilTagMeasurement.h>
-#if defined(VISPNMPC_HAVE_NMPC)
-#include <visp3/nmpc/vpServoNMPC.h>
+#if defined(VISPNMPC_HAVE_FLIGHT)
+#include <visp3/flight/vpQuadrotorControllerFactory.h>
+#include <visp3/nmpc/vpNMPCSolver.h>
 #endif
 #if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
 #include <opencv2/imgcodecs.hpp>
@@ -106,7 +107,7 @@ int main(int argc, char **argv)
         ->type_name("gate|moving|stationary|experiment");
     app.add_option("--out", outDir, "output folder (required)")->type_name("DIR");
     app.add_option("--controller", controllerName,
-                   "ibvs (default) or nmpc (vpServoNMPC with the scenario's camera and r*)")
+                   "ibvs (default) or nmpc (vpQuadrotorNMPCController, configured from the scenario as in the scenario runner)")
         ->check(CLI::IsMember({"ibvs", "nmpc"}).description(""))
         ->type_name("NAME");
     vpAddNumberOption(app, "--duration", duration, 0.0, 3600.0, "seconds to record, > 0 (-1: the scenario's)");
@@ -137,9 +138,9 @@ int main(int argc, char **argv)
       return vpReportUsageError(app, "--scenario and --out are required");
     if (app.count("--duration") && !(duration > 0.0))
       return vpReportUsageError(app, "option --duration must be > 0 s, got " + num(duration));
-#if !defined(VISPNMPC_HAVE_NMPC)
+#if !defined(VISPNMPC_HAVE_FLIGHT)
     if (controllerName == "nmpc")
-      throw vpException(vpException::badValue, "this build has no vpServoNMPC (module visp_nmpc)");
+      throw vpException(vpException::badValue, "this build has no NMPC controller (module visp_flight)");
 #endif
     if (scale < 1 || scale > 8)
       throw vpException(vpException::badValue, "--scale must be an integer in [1, 8]");
@@ -194,20 +195,14 @@ int main(int argc, char **argv)
 
     vpQuadrotorSimulator sim(sc.vehicleParameters());
     sim.setState(sc.startState());
-    vpQuadrotorIbvsController ibvs(bMc, sc.get("r_star"), sc.ibvsGains());
-#if defined(VISPNMPC_HAVE_NMPC)
-    std::unique_ptr<vpServoNMPC> nmpc;
-    if (controllerName == "nmpc") {
-      vpServoNMPCConfig cfg;
-      cfg.dt = dt;
-      // The scenario's image bound (centred), at the recorded resolution; p* = (r* + p_BC,x, 0, 0).
-      const double bw = sc.get("bound_w") * k, bh = sc.get("bound_h") * k;
-      cfg.buildFrom(cam, bMc, cam.get_u0() - 0.5 * bw, cam.get_u0() + 0.5 * bw, cam.get_v0() - 0.5 * bh,
-                    cam.get_v0() + 0.5 * bh, sc.get("r_star"));
-      cfg.tcMin = sc.get("tc_min");
-      nmpc = std::make_unique<vpServoNMPC>(cfg);
+    // The controller, built as every program builds it (vpQuadrotorControllerFactory: the scenario's configuration).
+#if defined(VISPNMPC_HAVE_FLIGHT)
+    const std::unique_ptr<vpQuadrotorController> controller = vpQuadrotorControllerFactory::create(controllerName, sc);
+    if (controllerName == "nmpc")
       vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers
-    }
+#else
+    const std::unique_ptr<vpQuadrotorController> controller =
+        std::make_unique<vpQuadrotorIbvsController>(bMc, sc.get("r_star"), sc.ibvsGains());
 #endif
 
     // Outputs only now that every option has been checked (see -h for the output-folder behaviour).
@@ -269,19 +264,7 @@ int main(int argc, char **argv)
       obs.v_W = x.v_W;
       obs.q_WB = x.q_WB;
       obs.targetVelocityKnown = false;
-      vpColVector u;
-#if defined(VISPNMPC_HAVE_NMPC)
-      if (nmpc) {
-        if (m.valid) {
-          vpFeatureSphereSO3 s;
-          meas.buildFeature(s);
-          u = nmpc->computeControlLaw(s, x.v_W, x.q_WB);
-        } else {
-          u = nmpc->computeControlLawWithoutMeasurement(x.v_W, x.q_WB);
-        }
-      } else
-#endif
-        u = ibvs.computeCommand(obs, t);
+      vpColVector u = controller->computeCommand(obs, t);
       bool finite = u.size() == 4;
       for (unsigned int i = 0; finite && i < u.size(); ++i)
         finite = std::isfinite(u[i]);
