@@ -161,7 +161,10 @@ TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
   vpQuadrotorScenario sc("gate");
   sc.set("duration", "12");
   sc.set("nmpc_visibility_weight", "3e4");
-  vpQuadrotorNMPCController nmpc(sc);
+  // No wall-time cap: the flight must not depend on the machine load (with the 0.04 s cap it did, run to run).
+  vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
+  cfg.maxSolveTime = 1e3;
+  vpQuadrotorNMPCController nmpc(sc, cfg);
   const std::vector<vpFlightRecord> log = sc.run(nmpc);
   double maxSpeed = 0;
   for (const vpFlightRecord &r : log)
