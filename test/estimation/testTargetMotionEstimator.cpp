@@ -172,6 +172,33 @@ Measurement measure(const vpTargetMotionEstimatorConfig &cfg, const Vec3 &pRel_W
 // Singer truth: exact discrete sampling, per axis. Transition in closed form, process noise by composite Simpson
 // quadrature of q g(s) g(s)^T with g(s) = e^{As} G (written independently of the estimator's Van Loan method).
 
+/*!
+  The Singer jerk process per axis, [p, v, a, j] with j' = -j / tau + w (w white, density 2 sigma^2 / tau), simulated
+  by Euler-Maruyama on 200 sub-steps per step: an independent truth for the filter's discretisation (Van Loan).
+  The jerk is its own state (x holds p, v, a).
+*/
+struct JerkTruth
+{
+  double alpha, sigma, T;
+  Vec3 j = Vec3::Zero();
+  JerkTruth(double tau, double sigma_, double T_) : alpha(1.0 / tau), sigma(sigma_), T(T_) {}
+  void step(Vec9 &x, std::mt19937_64 &rng)
+  {
+    std::normal_distribution<double> N(0.0, 1.0);
+    const int n = 200;
+    const double h = T / n, sq = std::sqrt(2.0 * sigma * sigma * alpha * h);
+    for (int i = 0; i < n; ++i)
+      for (int ax = 0; ax < 3; ++ax) {
+        const double p = x[ax], v = x[3 + ax], a = x[6 + ax], jj = j[ax];
+        // Exact for the chain p <- v <- a <- j over h with j held (the truncation error then only comes from j).
+        x[ax] = p + v * h + a * h * h / 2 + jj * h * h * h / 6;
+        x[3 + ax] = v + a * h + jj * h * h / 2;
+        x[6 + ax] = a + jj * h;
+        j[ax] = jj * std::exp(-alpha * h) + sq * N(rng);
+      }
+  }
+};
+
 struct SingerTruth
 {
   Mat3 F, Q, L;
@@ -291,7 +318,7 @@ struct ConsistencyResult
   velocityNoise dt per step (the filter's input model). Measurements as vpSimulatedCamera, every step.
 */
 ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M, int K, double sigmaPx, double sigmaR,
-                                 unsigned int seed, bool switchingTruth = false)
+                                 unsigned int seed, bool switchingTruth = false, JerkTruth *jerkTruth = nullptr)
 {
   ConsistencyResult res;
   res.nees.assign(K, 0.0);
@@ -326,6 +353,9 @@ ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M
       xT[3 + i] = cfg.initialVelocityStd * N(rng);
       xT[6 + i] = cfg.initialAccelerationStd * N(rng);
     }
+    if (jerkTruth)
+      for (int i = 0; i < 3; ++i)
+        jerkTruth->j[i] = cfg.initialJerkStd * N(rng);
     Vec3 pV = xT.head<3>() - dDes(0.0), v = xT.segment<3>(3) - dDesDot(0.0);
     const double ph1 = 6.0 * N(rng), ph2 = 6.0 * N(rng);
     int mode = (switchingTruth && U(modeRng) < 0.5) ? 0 : 1;
@@ -335,7 +365,10 @@ ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M
         const Vec3 pRelPrev = xT.head<3>() - pV;
         if (switchingTruth && U(modeRng) < pSwitch)
           mode = 1 - mode;
-        (mode == 0 ? quietTruth : truth).step(xT, rng);
+        if (jerkTruth)
+          jerkTruth->step(xT, rng);
+        else
+          (mode == 0 ? quietTruth : truth).step(xT, rng);
         const Vec3 vNew = xT.segment<3>(3) - dDesDot(t) + 1.0 * (pRelPrev - dDes(t - cfg.dt));
         pV += 0.5 * cfg.dt * (v + vNew) + cfg.velocityNoise * cfg.dt * Vec3(N(rng), N(rng), N(rng));
         v = vNew;
@@ -536,6 +569,83 @@ TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
     EXPECT_GE(r.nisFractionInside, 0.9) << level.name;
     // The estimator's covariance choices are never worse than the textbook filter on the same data.
     EXPECT_LE(std::fabs(r.neesMean - 9.0), std::fabs(r.referenceMean - 9.0) + 0.1) << level.name;
+  }
+}
+
+TEST(TargetMotionEstimator, JerkModelConsistentOnItsMatchedModel)
+{
+  // The Singer jerk model on a Monte-Carlo of its own continuous process (Euler-Maruyama): NEES of [p, v_T, a_T]
+  // (the jerk is not observable through getCovariance(); a consistent 12-state filter has a consistent marginal).
+  const int M = 100, K = 200;
+  vpTargetMotionEstimatorConfig cfg;
+  cfg.interactingModels = false;
+  cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK;
+  cfg.sigmaJerk = 5.0;
+  cfg.pixelNoise = 1.0;
+  cfg.rangeNoise = 0.03;
+  JerkTruth truth(cfg.tau, cfg.sigmaJerk, cfg.dt);
+  const ConsistencyResult r = runConsistency(cfg, M, K, cfg.pixelNoise, cfg.rangeNoise, 11u, false, &truth);
+  std::printf("[jerk model consistency: 1 px, 3 %%, M %d, K %d] NEES (9 dof): mean %.2f, band [%.2f, %.2f], inside "
+              "at %.1f %% | NIS (3 dof): mean %.2f, band [%.2f, %.2f], inside at %.1f %% | gated %d\n",
+              M, K, r.neesMean, r.neesLo, r.neesHi, 100.0 * r.neesFractionInside, r.nisMean, r.nisLo, r.nisHi,
+              100.0 * r.nisFractionInside, r.rejected);
+  EXPECT_GE(r.neesFractionInside, 0.9);
+  EXPECT_GE(r.nisFractionInside, 0.9);
+  EXPECT_NEAR(r.neesMean, 9.0, 0.6);
+}
+
+TEST(TargetMotionEstimator, JerkModelPredictsAReversingTargetBetter)
+{
+  // The gate (1.5 m, 2 m/s: a reversal every 2.4 s) and the S path seen through vpSimulatedCamera from a follower:
+  // the 1 s prediction of the target's displacement against the truth, jerk IMM vs the default acceleration IMM.
+  const vpSimulatedTarget targets[] = {vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.5, 2.0, 0.0, 0.0),
+                                       vpSimulatedTarget::sPath(vpColVector({10, 0, 1}), 3.6, 3.0, 4.0, 0.0)};
+  const char *names[] = {"gate", "S path"};
+  for (int ti = 0; ti < 2; ++ti) {
+    const vpSimulatedTarget &target = targets[ti];
+    double err[2] = {0.0, 0.0};
+    for (int model = 0; model < 2; ++model) {
+      vpTargetMotionEstimatorConfig cfg;
+      if (model == 1)
+        cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK;
+      vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
+      camera.setPixelNoise(0.5);
+      camera.setRangeNoise(0.01);
+      camera.setSeed(5);
+      vpTargetMotionEstimator est(cfg);
+      const Vec3 dStar(3.0, 0.0, 0.0);
+      Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = Vec3::Zero();
+      double se = 0.0;
+      int n = 0;
+      const int K = 400, H = 20;
+      for (int k = 0; k < K; ++k) {
+        const double t = k * cfg.dt;
+        if (k > 0) {
+          const Vec3 v = 1.5 * (eig(target.position(t - cfg.dt)) - pV - dStar);
+          pV += 0.5 * cfg.dt * (vPrev + v);
+          vPrev = v;
+        }
+        const Vec3 pRel = eig(target.position(t)) - pV;
+        const Attitude att = attitude(std::atan2(pRel[1], pRel[0]), 0.0, 0.0);
+        est.propagate(col(vPrev), att.q);
+        const vpCameraMeasurement m =
+            camera.measure(vpHomogeneousMatrix(vpTranslationVector(pV[0], pV[1], pV[2]), att.R), col(eig(target.position(t))));
+        if (m.valid)
+          est.update(m.bearing, m.range);
+        if (t >= 3.0 && est.isInitialised()) {
+          const vpMatrix D = est.predictTargetMotion(H, cfg.dt);
+          const Vec3 dTrue = eig(target.position(t + H * cfg.dt)) - eig(target.position(t));
+          se += (Vec3(D[H][0], D[H][1], D[H][2]) - dTrue).squaredNorm();
+          ++n;
+        }
+      }
+      err[model] = std::sqrt(se / n);
+    }
+    std::printf("[%s, 0.5 px / 1 %%] RMS error of the 1 s displacement prediction: acceleration IMM %.3f m, jerk IMM "
+                "%.3f m\n",
+                names[ti], err[0], err[1]);
+    // Measured: gate 1.21 -> 0.88 m, S path 1.95 -> 1.84 m (its 11.6 m/s^3 of jerk exceeds sigmaJerk).
+    EXPECT_LT(err[1], (ti == 0 ? 0.8 : 1.0) * err[0]) << names[ti];
   }
 }
 

@@ -152,26 +152,46 @@ TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
   EXPECT_LT(std::fabs(last.rpy[0]) + std::fabs(last.rpy[1]), vpMath::rad(5.0));
 }
 
-// A flight that loses the target while the estimator still trusts its prediction: with a ten times weaker visibility
-// penalty the gate flight pitches the target out of the image at t ~ 2.3 s, and the estimator's trust threshold
-// grows with the predicted range as the vehicle chases the prediction. Measured before the outage timeout applied to
-// the estimator path: the vehicle flew off at 35 m/s. Now it brakes to rest.
+// A flight that loses the target while the estimator still trusts its prediction: without the visibility
+// constraint the gate flight pitches the target out of the image for seconds at a time, and the estimator's trust
+// threshold grows with the predicted range as the vehicle chases the prediction. Measured before the outage timeout
+// applied to the estimator path: the vehicle flew off at 35 m/s. Now, once an outage outlasts the timeout, it brakes
+// (1 s into the safe hover it is slower than at the timeout) and never strays far.
 TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
 {
   vpQuadrotorScenario sc("gate");
   sc.set("duration", "12");
-  sc.set("nmpc_visibility_weight", "3e4");
+  sc.set("visibility", "off");
   vpQuadrotorNMPCController nmpc(sc);
   const std::vector<vpFlightRecord> log = sc.run(nmpc);
-  double maxSpeed = 0;
-  for (const vpFlightRecord &r : log)
-    maxSpeed = std::max(maxSpeed, std::sqrt(r.v[0] * r.v[0] + r.v[1] * r.v[1] + r.v[2] * r.v[2]));
-  const vpFlightRecord &last = log.back();
-  const double finalSpeed = std::sqrt(last.v[0] * last.v[0] + last.v[1] * last.v[1] + last.v[2] * last.v[2]);
-  std::printf("lost target: max speed %.2f m/s, final speed %.3f m/s, final position (%.1f, %.1f, %.1f) m\n", maxSpeed,
-              finalSpeed, last.p[0], last.p[1], last.p[2]);
-  EXPECT_LT(finalSpeed, 0.3);
+  const int timeoutSteps = static_cast<int>(std::lround(nmpc.task().getConfig().outageTimeout / sc.dt()));
+  double maxSpeed = 0, maxRange = 0;
+  int run = 0, longest = 0, braked = 0, hovered = 0, longOutages = 0;
+  double speedAtTimeout = 0;
+  for (size_t i = 0; i < log.size(); ++i) {
+    const vpFlightRecord &r = log[i];
+    maxSpeed = std::max(maxSpeed, r.speed());
+    maxRange = std::max(maxRange, r.trueRange);
+    run = r.measValid ? 0 : run + 1;
+    longest = std::max(longest, run);
+    if (run == timeoutSteps + 1)
+      speedAtTimeout = r.speed();
+    const bool ends = run > timeoutSteps && (i + 1 == log.size() || log[i + 1].measValid);
+    if (ends)
+      ++longOutages;
+    // After 1 s of the safe hover (levelling first, then braking at up to 3 m/s^2) the vehicle is slower.
+    if (run == 2 * timeoutSteps) {
+      ++hovered;
+      braked += (r.speed() < speedAtTimeout);
+    }
+  }
+  std::printf("target lost for up to %d steps (timeout %d): %d outages past the timeout, %d with 1 s of hover, "
+              "slower after it in %d; max speed %.2f m/s, max range %.2f m\n",
+              longest, timeoutSteps, longOutages, hovered, braked, maxSpeed, maxRange);
+  ASSERT_GE(longOutages, 1); // the premise: the target was lost for longer than the timeout
+  EXPECT_EQ(braked, hovered);
   EXPECT_LT(maxSpeed, 12.0);
+  EXPECT_LT(maxRange, 10.0);
 }
 
 // The truth vehicle's body-rate loop lags the commanded rates by ~1 / K_p = 0.05 s, which the prediction model does

@@ -15,9 +15,12 @@
 namespace {
 using Vec3 = Eigen::Matrix<double, 3, 1>;
 using Mat3 = Eigen::Matrix<double, 3, 3>;
-using Vec9 = Eigen::Matrix<double, 9, 1>;
-using Mat9 = Eigen::Matrix<double, 9, 9>;
-using Mat93 = Eigen::Matrix<double, 9, 3>;
+using Mat4 = Eigen::Matrix<double, 4, 4>;
+// Filter state [p, v_T, a_T, j_T] (12): the relative position, the target's velocity, acceleration and jerk. The
+// Singer acceleration model leaves the jerk block at zero (its rows of the transition and noise are zero).
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+using Mat123 = Eigen::Matrix<double, 12, 3>;
 
 //! (1 - e^{-a t}) / a, accurate for any a t >= 0.
 double singerC1(double alpha, double t)
@@ -34,20 +37,47 @@ double singerC2(double alpha, double t)
   return (std::expm1(-x) + x) / (alpha * alpha);
 }
 
-//! Per-axis Singer transition over T.
-Mat3 singerTransition(double alpha, double T)
+//! Per-axis generator of model \p jerk (false: Singer acceleration, [p, v, a] with a' = -alpha a; true: Singer
+//! jerk, [p, v, a, j] with j' = -alpha j). The jerk row and column of the acceleration model are zero.
+Mat4 perAxisGenerator(bool jerk, double alpha)
 {
-  Mat3 F;
-  F << 1.0, T, singerC2(alpha, T), 0.0, 1.0, singerC1(alpha, T), 0.0, 0.0, std::exp(-alpha * T);
-  return F;
+  Mat4 A = Mat4::Zero();
+  A(0, 1) = 1.0;
+  A(1, 2) = 1.0;
+  if (jerk) {
+    A(2, 3) = 1.0;
+    A(3, 3) = -alpha;
+  } else {
+    A(2, 2) = -alpha;
+  }
+  return A;
+}
+
+//! Per-axis transition exp(A T); the acceleration model's entries in closed form (the jerk block is the identity
+//! there, the state is held at zero by its zero covariance and zero initial value).
+Mat4 perAxisTransition(bool jerk, double alpha, double T)
+{
+  if (!jerk) {
+    Mat4 F = Mat4::Zero();
+    F(0, 0) = 1.0;
+    F(0, 1) = T;
+    F(0, 2) = singerC2(alpha, T);
+    F(1, 1) = 1.0;
+    F(1, 2) = singerC1(alpha, T);
+    F(2, 2) = std::exp(-alpha * T);
+    return F;
+  }
+  return (perAxisGenerator(true, alpha) * T).exp();
 }
 
 /*!
-  Per-axis Singer process noise over T by Van Loan's method: with C = [[-A, G q G^T], [0, A^T]] h,
+  Per-axis process noise over T by Van Loan's method: with C = [[-A, G q G^T], [0, A^T]] h,
   expm(C) = [[., Phi^{-1} Q], [0, Phi^T]]. The -A block grows as e^{alpha h}, so it is evaluated on h = T / 2^k with
-  alpha h <= 0.5 and doubled exactly k times: Q(2h) = Phi(h) Q(h) Phi(h)^T + Q(h), Phi(2h) = Phi(h)^2.
+  alpha h <= 0.5 and doubled exactly k times: Q(2h) = Phi(h) Q(h) Phi(h)^T + Q(h), Phi(2h) = Phi(h)^2. The white
+  noise drives the last state of the model (a or j) with spectral density 2 sigma^2 alpha, so that this state's
+  stationary std is sigma.
 */
-Mat3 singerProcessNoise(double alpha, double sigma, double T)
+Mat4 perAxisProcessNoise(bool jerk, double alpha, double sigma, double T)
 {
   unsigned int k = 0;
   double h = T;
@@ -55,31 +85,36 @@ Mat3 singerProcessNoise(double alpha, double sigma, double T)
     h *= 0.5;
     ++k;
   }
-  Mat3 A;
-  A << 0, 1, 0, 0, 0, 1, 0, 0, -alpha;
-  Mat3 Qc = Mat3::Zero();
-  Qc(2, 2) = 2.0 * sigma * sigma * alpha;
-  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
-  C.block<3, 3>(0, 0) = -A * h;
-  C.block<3, 3>(0, 3) = Qc * h;
-  C.block<3, 3>(3, 3) = A.transpose() * h;
-  const Eigen::Matrix<double, 6, 6> E = C.exp();
-  Mat3 F = E.block<3, 3>(3, 3).transpose();
-  Mat3 Q = F * E.block<3, 3>(0, 3);
+  const Mat4 A = perAxisGenerator(jerk, alpha);
+  Mat4 Qc = Mat4::Zero();
+  const int driven = jerk ? 3 : 2;
+  Qc(driven, driven) = 2.0 * sigma * sigma * alpha;
+  Eigen::Matrix<double, 8, 8> C = Eigen::Matrix<double, 8, 8>::Zero();
+  C.block<4, 4>(0, 0) = -A * h;
+  C.block<4, 4>(0, 4) = Qc * h;
+  C.block<4, 4>(4, 4) = A.transpose() * h;
+  const Eigen::Matrix<double, 8, 8> E = C.exp();
+  Mat4 F = E.block<4, 4>(4, 4).transpose();
+  Mat4 Q = F * E.block<4, 4>(0, 4);
   Q = 0.5 * (Q + Q.transpose());
   for (unsigned int i = 0; i < k; ++i) {
     Q = F * Q * F.transpose() + Q;
     F = F * F;
   }
-  return 0.5 * (Q + Q.transpose());
+  Q = 0.5 * (Q + Q.transpose());
+  if (!jerk) { // exact zeros in the unused jerk block
+    Q.row(3).setZero();
+    Q.col(3).setZero();
+  }
+  return Q;
 }
 
-//! Kronecker product B (x) I_3, i.e. the per-axis matrix applied to the blocks [p, v_T, a_T].
-Mat9 perAxis(const Mat3 &B)
+//! Kronecker product B (x) I_3, i.e. the per-axis matrix applied to the blocks [p, v_T, a_T, j_T].
+Mat12 perAxis(const Mat4 &B)
 {
-  Mat9 M = Mat9::Zero();
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
+  Mat12 M = Mat12::Zero();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
       M.block<3, 3>(3 * i, 3 * j) = B(i, j) * Mat3::Identity();
   return M;
 }
@@ -103,10 +138,10 @@ struct vpTargetMotionEstimator::Impl
   //! One control step of history.
   struct Entry
   {
-    Vec9 x = Vec9::Zero();                     // combined (moment-matched) posterior at this step
-    Mat9 P = Mat9::Zero();                     // its covariance
-    Vec9 xm[2] = {Vec9::Zero(), Vec9::Zero()}; // per-model posteriors (IMM: 0 quiet, 1 manoeuvring)
-    Mat9 Pm[2] = {Mat9::Zero(), Mat9::Zero()};
+    Vec12 x = Vec12::Zero();                     // combined (moment-matched) posterior at this step
+    Mat12 P = Mat12::Zero();                     // its covariance
+    Vec12 xm[2] = {Vec12::Zero(), Vec12::Zero()}; // per-model posteriors (IMM: 0 quiet, 1 manoeuvring)
+    Mat12 Pm[2] = {Mat12::Zero(), Mat12::Zero()};
     double mu[2] = {1.0, 0.0}; // mode probabilities
     Vec3 vW = Vec3::Zero();    // vehicle velocity at this step
     Mat3 RWB = Mat3::Identity();
@@ -115,8 +150,9 @@ struct vpTargetMotionEstimator::Impl
 
   vpTargetMotionEstimatorConfig config;
   double alpha = 1.0;
-  Mat9 Phi = Mat9::Identity();
-  Mat9 Qm[2] = {Mat9::Zero(), Mat9::Zero()}; // process noise per model (single model: Qm[0])
+  bool jerk[2] = {false, false};                      // model j has the jerk state (Singer jerk)
+  Mat12 Phim[2] = {Mat12::Identity(), Mat12::Identity()}; // transition over dt per model
+  Mat12 Qm[2] = {Mat12::Zero(), Mat12::Zero()}; // process noise per model (single model: Qm[0])
   int nModels = 1;
   double pSwitch = 0.0; // per-step switch probability 1 - exp(-rate dt)
   Mat3 RBC = Mat3::Identity();
@@ -140,11 +176,21 @@ struct vpTargetMotionEstimator::Impl
     // Everything is computed into locals first so that a failure leaves the object unchanged.
     const double a = 1.0 / cfg.tau;
     const int nm = cfg.interactingModels ? 2 : 1;
-    const double sigmas[2] = {nm == 2 ? cfg.sigmaAccelerationQuiet : cfg.sigmaAcceleration, cfg.sigmaAcceleration};
-    Mat9 Q9[2];
+    // Model 0 is the quiet one of the IMM (the only one without interactingModels: then it is the manoeuvring model).
+    bool jk[2];
+    double sigmas[2];
     for (int j = 0; j < 2; ++j) {
-      Q9[j] = perAxis(singerProcessNoise(a, sigmas[j], cfg.dt));
-      Q9[j].block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
+      const bool manoeuvring = nm == 1 || j == 1;
+      jk[j] = cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK ||
+              (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK && manoeuvring);
+      sigmas[j] = jk[j] ? (manoeuvring ? cfg.sigmaJerk : cfg.sigmaJerkQuiet)
+                        : (manoeuvring ? cfg.sigmaAcceleration : cfg.sigmaAccelerationQuiet);
+    }
+    Mat12 Q12[2], F12[2];
+    for (int j = 0; j < 2; ++j) {
+      F12[j] = perAxis(perAxisTransition(jk[j], a, cfg.dt));
+      Q12[j] = perAxis(perAxisProcessNoise(jk[j], a, sigmas[j], cfg.dt));
+      Q12[j].block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
     }
     std::vector<Entry> newRing(cfg.maxLatencySteps + 1);
     Mat3 Rbc;
@@ -154,9 +200,11 @@ struct vpTargetMotionEstimator::Impl
 
     config = cfg;
     alpha = a;
-    Phi = perAxis(singerTransition(a, cfg.dt));
-    Qm[0] = Q9[0];
-    Qm[1] = Q9[1];
+    for (int j = 0; j < 2; ++j) {
+      jerk[j] = jk[j];
+      Phim[j] = F12[j];
+      Qm[j] = Q12[j];
+    }
     nModels = nm;
     pSwitch = -std::expm1(-cfg.modeSwitchRate * cfg.dt);
     RBC = Rbc;
@@ -201,7 +249,7 @@ struct vpTargetMotionEstimator::Impl
     e.x = e.mu[0] * e.xm[0] + e.mu[1] * e.xm[1];
     e.P.setZero();
     for (int j = 0; j < 2; ++j) {
-      const Vec9 d = e.xm[j] - e.x;
+      const Vec12 d = e.xm[j] - e.x;
       e.P += e.mu[j] * (e.Pm[j] + d * d.transpose());
     }
     e.P = 0.5 * (e.P + e.P.transpose());
@@ -216,9 +264,9 @@ struct vpTargetMotionEstimator::Impl
   {
     const Vec3 u = 0.5 * config.dt * (from.vW + to.vW);
     if (nModels == 1) {
-      to.xm[0] = Phi * from.xm[0];
+      to.xm[0] = Phim[0] * from.xm[0];
       to.xm[0].head<3>() -= u;
-      to.Pm[0] = Phi * from.Pm[0] * Phi.transpose() + Qm[0];
+      to.Pm[0] = Phim[0] * from.Pm[0] * Phim[0].transpose() + Qm[0];
       to.Pm[0] = 0.5 * (to.Pm[0] + to.Pm[0].transpose());
       to.mu[0] = 1.0;
       to.mu[1] = 0.0;
@@ -227,20 +275,25 @@ struct vpTargetMotionEstimator::Impl
       double c[2];
       for (int j = 0; j < 2; ++j) {
         c[j] = Pi[0][j] * from.mu[0] + Pi[1][j] * from.mu[1];
-        Vec9 x0;
-        Mat9 P0;
+        Vec12 x0;
+        Mat12 P0;
         if (c[j] > 1e-300) {
           const double w0 = Pi[0][j] * from.mu[0] / c[j], w1 = 1.0 - w0;
           x0 = w0 * from.xm[0] + w1 * from.xm[1];
-          const Vec9 d0 = from.xm[0] - x0, d1 = from.xm[1] - x0;
+          const Vec12 d0 = from.xm[0] - x0, d1 = from.xm[1] - x0;
           P0 = w0 * (from.Pm[0] + d0 * d0.transpose()) + w1 * (from.Pm[1] + d1 * d1.transpose());
         } else { // no probability flows into model j: it keeps its own estimate
           x0 = from.xm[j];
           P0 = from.Pm[j];
         }
-        to.xm[j] = Phi * x0;
+        if (!jerk[j]) { // an acceleration model carries no jerk: drop what the mixing brought in
+          x0.tail<3>().setZero();
+          P0.bottomRows<3>().setZero();
+          P0.rightCols<3>().setZero();
+        }
+        to.xm[j] = Phim[j] * x0;
         to.xm[j].head<3>() -= u;
-        to.Pm[j] = Phi * P0 * Phi.transpose() + Qm[j];
+        to.Pm[j] = Phim[j] * P0 * Phim[j].transpose() + Qm[j];
         to.Pm[j] = 0.5 * (to.Pm[j] + to.Pm[j].transpose());
       }
       const double sc = c[0] + c[1];
@@ -298,7 +351,7 @@ struct vpTargetMotionEstimator::Impl
     (without it, the spurious range information of the tilted axis pulls the estimate towards the camera by about
     2 sigma_r^2 (1 - K_tangential) of the range).
   */
-  Vec9 bearingCorrelationCorrection(const Mat3 &RWC, const Vec3 &n, double rho, const Mat93 &K,
+  Vec12 bearingCorrelationCorrection(const Mat3 &RWC, const Vec3 &n, double rho, const Mat123 &K,
                                     const Eigen::LLT<Mat3> &llt) const
   {
     const Mat3 Pt = Mat3::Identity() - n * n.transpose();
@@ -322,26 +375,37 @@ struct vpTargetMotionEstimator::Impl
   {
     const double sv2 = config.initialVelocityStd * config.initialVelocityStd;
     const double sa2 = config.initialAccelerationStd * config.initialAccelerationStd;
+    const bool anyJerk = jerk[0] || jerk[1];
+    const double sj2 = anyJerk ? config.initialJerkStd * config.initialJerkStd : 0.0;
     if (keepMotion) {
-      const Eigen::Matrix<double, 6, 6> Pm = e.P.block<6, 6>(3, 3);
+      const Eigen::Matrix<double, 9, 9> Pm = e.P.block<9, 9>(3, 3);
       e.P.setZero();
-      e.P.block<6, 6>(3, 3) = Pm;
+      e.P.block<9, 9>(3, 3) = Pm;
       e.P.block<3, 3>(3, 3) += sv2 * Mat3::Identity();
       e.P.block<3, 3>(6, 6) += sa2 * Mat3::Identity();
+      e.P.block<3, 3>(9, 9) += sj2 * Mat3::Identity();
     } else {
       e.x.setZero();
       e.P.setZero();
       e.P.block<3, 3>(3, 3) = sv2 * Mat3::Identity();
       e.P.block<3, 3>(6, 6) = sa2 * Mat3::Identity();
+      e.P.block<3, 3>(9, 9) = sj2 * Mat3::Identity();
     }
     e.x.head<3>() = z;
     e.P.block<3, 3>(0, 0) = R;
     for (int j = 0; j < 2; ++j) {
       e.xm[j] = e.x;
       e.Pm[j] = e.P;
+      if (!jerk[j]) { // an acceleration model carries no jerk
+        e.xm[j].tail<3>().setZero();
+        e.Pm[j].bottomRows<3>().setZero();
+        e.Pm[j].rightCols<3>().setZero();
+      }
     }
     e.mu[0] = nModels == 1 ? 1.0 : 1.0 - priorManoeuvre;
     e.mu[1] = nModels == 1 ? 0.0 : priorManoeuvre;
+    if (anyJerk)
+      combine(e);
     e.hasState = true;
   }
 };
@@ -492,11 +556,11 @@ vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vp
       }
       for (int j = 0; j < d.nModels; ++j) {
         const Vec3 yj = zW - e.xm[j].head<3>();
-        const Mat93 PHt = e.Pm[j].block<9, 3>(0, 0);
-        const Mat93 K = lltm[j].solve(PHt.transpose()).transpose();
+        const Mat123 PHt = e.Pm[j].block<12, 3>(0, 0);
+        const Mat123 K = lltm[j].solve(PHt.transpose()).transpose();
         e.xm[j] += K * yj + d.bearingCorrelationCorrection(RWC, n, rho, K, lltm[j]);
-        Mat9 IKH = Mat9::Identity();
-        IKH.block<9, 3>(0, 0) -= K;
+        Mat12 IKH = Mat12::Identity();
+        IKH.block<12, 3>(0, 0) -= K;
         e.Pm[j] = IKH * e.Pm[j] * IKH.transpose() + K * Rw * K.transpose();
         e.Pm[j] = 0.5 * (e.Pm[j] + e.Pm[j].transpose());
       }
@@ -596,14 +660,34 @@ vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt)
   const Impl::Entry *e = m_impl->current();
   if (!e)
     return out;
-  const double a = m_impl->alpha;
-  for (unsigned int k = 0; k <= N; ++k) {
-    const double t = k * dt;
-    const double c1 = singerC1(a, t), c2 = singerC2(a, t);
-    for (unsigned int i = 0; i < 3; ++i) {
-      const double v0 = e->x[3 + i], a0 = e->x[6 + i];
-      out[k][i] = v0 * t + a0 * c2;
-      out[k][3 + i] = v0 + a0 * c1;
+  const Impl &d = *m_impl;
+  const double a = d.alpha;
+  if (!d.jerk[0] && !d.jerk[1]) { // Singer acceleration: the closed form of its mean on the combined estimate
+    for (unsigned int k = 0; k <= N; ++k) {
+      const double t = k * dt;
+      const double c1 = singerC1(a, t), c2 = singerC2(a, t);
+      for (unsigned int i = 0; i < 3; ++i) {
+        const double v0 = e->x[3 + i], a0 = e->x[6 + i];
+        out[k][i] = v0 * t + a0 * c2;
+        out[k][3 + i] = v0 + a0 * c1;
+      }
+    }
+    return out;
+  }
+  // Mixture of the models' means, each propagated with its own transition (no mode switch over the horizon). The
+  // target's own motion: the state [0, v, a, j] per axis, position = displacement from now.
+  for (int j = 0; j < d.nModels; ++j) {
+    const double w = d.nModels == 1 ? 1.0 : e->mu[j];
+    const Mat4 F = perAxisTransition(d.jerk[j], a, dt);
+    Mat4 Fk = Mat4::Identity();
+    for (unsigned int k = 0; k <= N; ++k) {
+      for (unsigned int i = 0; i < 3; ++i) {
+        const Eigen::Vector4d s0(0.0, e->xm[j][3 + i], e->xm[j][6 + i], e->xm[j][9 + i]);
+        const Eigen::Vector4d sk = Fk * s0;
+        out[k][i] += w * sk[0];
+        out[k][3 + i] += w * sk[1];
+      }
+      Fk = F * Fk;
     }
   }
   return out;

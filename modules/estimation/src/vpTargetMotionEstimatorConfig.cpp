@@ -38,6 +38,15 @@ void vpTargetMotionEstimatorConfig::validate() const
     fail("sigmaAcceleration", "must be finite and >= 0");
   if (!std::isfinite(sigmaAccelerationQuiet) || sigmaAccelerationQuiet < 0.0)
     fail("sigmaAccelerationQuiet", "must be finite and >= 0");
+  if (motionModel != MOTION_SINGER_ACCELERATION && motionModel != MOTION_SINGER_JERK &&
+      motionModel != MOTION_MANOEUVRE_JERK)
+    fail("motionModel", "must be one of the vpMotionModel enumerators");
+  if (!std::isfinite(sigmaJerk) || sigmaJerk < 0.0)
+    fail("sigmaJerk", "must be finite and >= 0");
+  if (!std::isfinite(sigmaJerkQuiet) || sigmaJerkQuiet < 0.0)
+    fail("sigmaJerkQuiet", "must be finite and >= 0");
+  if (!std::isfinite(initialJerkStd) || initialJerkStd < 0.0)
+    fail("initialJerkStd", "must be finite and >= 0");
   if (!std::isfinite(modeSwitchRate) || modeSwitchRate < 0.0)
     fail("modeSwitchRate", "must be finite and >= 0");
   if (!std::isfinite(pixelNoise) || !(pixelNoise > 0.0))

@@ -76,6 +76,10 @@ vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(con
   const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
   e.p_BC = vpColVector(bMc.getTranslationVector());
   e.R_BC = bMc.getRotationMatrix();
+  // An acceleration model and a jerk model: the horizon's prediction then carries the target's jerk, which a reversing
+  // (gate) or weaving (S path) target needs; with two acceleration models the plan lagged the reversals, with two jerk
+  // models the start of an abrupt manoeuvre was over-extrapolated (doc/target_estimation.md, "Jerk model").
+  e.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK;
   e.maxLatencySteps = std::max(e.maxLatencySteps, static_cast<unsigned int>(sc.get("latency_steps")) + 1);
   return e;
 }

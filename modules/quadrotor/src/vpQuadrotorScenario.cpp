@@ -196,7 +196,7 @@ vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name) : m_name(name)
            {"nmpc_actuation_delay", nan},
            {"est_tau", 1.0},
            {"est_sigma_a", 6.0},
-           {"est_sigma_a_quiet", 0.3},
+           {"est_sigma_a_quiet", 2.0},
            {"r_min", 1.0},
            {"rate_xy_max", 3.0},
            {"rate_z_max", 1.5},

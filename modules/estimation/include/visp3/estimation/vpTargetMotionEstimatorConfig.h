@@ -31,6 +31,14 @@
   This is also why \e sigmaAcceleration defaults to 6 m/s^2 (it was 3 m/s^2 for the single model, a compromise
   between the two cases): it is now the manoeuvring model only, the quiet model covers the target at rest.
 
+  Jerk model (\e motionModel = MOTION_SINGER_JERK): one more state per axis, \f$\dot a_T = j_T\f$,
+  \f$\dot j_T = -j_T/\tau + w\f$ (density \f$2\sigma_j^2/\tau\f$, stationary std of the jerk \f$\sigma_j\f$ =
+  \e sigmaJerk for the manoeuvring model, \e sigmaJerkQuiet for the quiet one). The prediction over a horizon then
+  carries the change of the acceleration: a target that reverses (a gate swinging back and forth) or weaves (an S
+  path) is predicted where it turns, where the acceleration model predicts its acceleration fading away.
+  MOTION_MANOEUVRE_JERK keeps the quiet model on the acceleration. The state is [p, v_T, a_T, j_T] in every case
+  (the acceleration models hold \f$j_T = 0\f$); getCovariance() returns the [p, v_T, a_T] block.
+
   Measurement noise: pixel noise \f$\sigma_{px}\f$ on u and v (\e pixelNoise) and a relative range noise
   \f$\sigma_r\f$ (\e rangeNoise), \f$r \leftarrow r (1 + \sigma_r \epsilon)\f$. Both must be > 0 so that the
   measurement covariance is positive definite at any range.
@@ -50,7 +58,21 @@ public:
   //! Defaults as documented per field; camera px = py = 448.1, u0 = 376, v0 = 240, front-looking extrinsics.
   vpTargetMotionEstimatorConfig();
 
+  //! Motion model of the target's acceleration.
+  enum vpMotionModel
+  {
+    MOTION_SINGER_ACCELERATION, //!< both models Singer on the acceleration (sigmaAcceleration, sigmaAccelerationQuiet)
+    MOTION_SINGER_JERK,         //!< both models Singer on the jerk (sigmaJerk, sigmaJerkQuiet)
+    MOTION_MANOEUVRE_JERK       //!< quiet model Singer on the acceleration, manoeuvring model Singer on the jerk
+  };
+
   double dt = 0.05; //!< Step of propagate() [s], > 0.
+  vpMotionModel motionModel = MOTION_SINGER_ACCELERATION; //!< Motion model (see the class description).
+  //! Stationary std of the target jerk of the manoeuvring jerk model [m/s^3], >= 0.
+  double sigmaJerk = 10.0;
+  //! Stationary std of the target jerk of the quiet jerk model (MOTION_SINGER_JERK) [m/s^3], >= 0.
+  double sigmaJerkQuiet = 3.0;
+  double initialJerkStd = 5.0; //!< Prior std of the target jerk at initialisation (jerk models) [m/s^3], >= 0.
   double tau = 1.0; //!< Singer time constant of the target acceleration [s], > 0.
   //! Stationary std of the target acceleration of the manoeuvring model (the only model when interactingModels is
   //! false) [m/s^2], >= 0. Default 6: the S path and gate manoeuvres (up to 7.4 m/s^2) need it, see above.

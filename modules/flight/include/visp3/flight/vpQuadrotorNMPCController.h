@@ -26,8 +26,9 @@
   <b>Target motion</b> (\c nmpc_motion_comp = 1, default): without localisation the target's motion is not measured,
   but it is observable from the measurements through the attitude-compensated relative position
   \f$ p = R_{WB}(R_{BC}\, n\, r + p_{BC}) \f$, whose rate is \f$ v_T - v_W \f$.
-  - \c nmpc_target_model = \c estimator (default): a vpTargetMotionEstimator (Singer acceleration model, time
-    constant \c est_tau, acceleration std \c est_sigma_a; measurement noise from the scenario's \c pixel_noise and
+  - \c nmpc_target_model = \c estimator (default): a vpTargetMotionEstimator (IMM of a Singer acceleration model,
+    acceleration std \c est_sigma_a_quiet, and a Singer jerk model, jerk std 10 m/s^3, time constant \c est_tau:
+    MOTION_MANOEUVRE_JERK, see doc/target_estimation.md "Jerk model"; measurement noise from the scenario's \c pixel_noise and
     \c range_noise with floors of kPixelNoiseFloor px and kRangeNoiseFloor, vehicle-velocity noise from
     \c velocity_noise) is propagated every control step with the measured vehicle velocity and attitude and updated
     with each fresh measurement. The task then plans from the filtered relative position brought to the present
