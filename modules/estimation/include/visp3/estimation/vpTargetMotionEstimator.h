@@ -1,6 +1,6 @@
 /*
  * Kalman filter of a moving target seen by the camera of a quadrotor: relative position, target velocity and
- * acceleration (IMM of two Singer models), delayed measurements, outlier gating.
+ * acceleration (IMM of Singer acceleration or jerk models), delayed measurements, outlier gating.
  * GPL-2.0-or-later.
  */
 #ifndef VP_TARGET_MOTION_ESTIMATOR_H
