@@ -1,4 +1,5 @@
 #include "vpNMPCCameraOcp.h"
+#include "vpNMPCCeresOptions.h"
 
 #include <ceres/jet.h>
 
@@ -372,23 +373,12 @@ void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxI
       m_problem->SetParameterUpperBound(m_U.data(), 6 * k + j, xiMax[j]);
     }
   ceres::Solver::Options &o = m_options;
-  o.minimizer_type = ceres::TRUST_REGION;
-  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  o.dense_linear_algebra_library_type = ceres::EIGEN;
-  o.num_threads = 1;
-  o.max_num_iterations = maxIterations;
-  o.max_solver_time_in_seconds = maxTime;
-  o.logging_type = ceres::SILENT;
-  o.minimizer_progress_to_stdout = false;
   // A relative cost change of 1e-4 ends the solve (as vpServoNMPC's single shooting): with 1e-6 the warm-started
   // solve took 2.8 instead of 1.0 iterations on average for the same closed-loop flights (iterations to converge,
   // retreat and image-bound margin unchanged on the 150 and 180 degree rotations and the lateral offset).
-  o.function_tolerance = 1e-4;
+  vpNMPCInternal::setHorizonSolverOptions(o, maxIterations, maxTime);
   o.gradient_tolerance = 1e-10;
   o.parameter_tolerance = 1e-8;
-  o.initial_trust_region_radius = 1e3;
-  o.jacobi_scaling = true;
 }
 
 CameraSolveReport CameraOcpSolver::solve()

@@ -1,4 +1,5 @@
 #include "vpNMPCOcp.h"
+#include "vpNMPCCeresOptions.h"
 #include "vpNMPCMultipleShooting.h"
 
 #include <algorithm>
@@ -117,27 +118,15 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
     }
   }
   ceres::Solver::Options &o = m_options;
-  o.minimizer_type = ceres::TRUST_REGION;
-  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  setHorizonSolverOptions(o, maxIterations, maxTime);
   if (m_s.multipleShooting) {
     o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     o.sparse_linear_algebra_library_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)
                                                ? ceres::EIGEN_SPARSE
                                                : ceres::SUITE_SPARSE;
-  } else {
-    o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    o.dense_linear_algebra_library_type = ceres::EIGEN;
   }
-  o.num_threads = 1;
-  o.max_num_iterations = maxIterations;
-  o.max_solver_time_in_seconds = maxTime;
-  o.logging_type = ceres::SILENT;
-  o.minimizer_progress_to_stdout = false;
-  o.function_tolerance = 1e-4;
   o.gradient_tolerance = 1e-8;
   o.parameter_tolerance = 1e-6;
-  o.initial_trust_region_radius = 1e3;
-  o.jacobi_scaling = true;
   if (m_s.multipleShooting) {
     // Plain Levenberg damping (D = I, no column scaling) for multiple shooting. The state columns are dominated by
     // the stiff continuity rows, so Marquardt's diag(J^T J) damping and Jacobi scaling both damp (and squash) the

@@ -1,0 +1,30 @@
+/*
+ * Internal (not installed): the Ceres options every horizon solve of the module shares: Levenberg-Marquardt in a
+ * trust region, dense normal Cholesky (Eigen), one thread, silent, Jacobi scaling, initial radius 1e3, relative cost
+ * change 1e-4 to stop, and the iteration and wall-time caps of the caller. The gradient and parameter tolerances and
+ * any other linear solver are set by the caller.
+ */
+#ifndef VP_NMPC_CERES_OPTIONS_INTERNAL_H
+#define VP_NMPC_CERES_OPTIONS_INTERNAL_H
+
+#include <ceres/ceres.h>
+
+namespace vpNMPCInternal {
+inline void setHorizonSolverOptions(ceres::Solver::Options &o, int maxIterations, double maxTime)
+{
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  o.dense_linear_algebra_library_type = ceres::EIGEN;
+  o.num_threads = 1;
+  o.max_num_iterations = maxIterations;
+  o.max_solver_time_in_seconds = maxTime;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  o.function_tolerance = 1e-4;
+  o.initial_trust_region_radius = 1e3;
+  o.jacobi_scaling = true;
+}
+} // namespace vpNMPCInternal
+
+#endif
