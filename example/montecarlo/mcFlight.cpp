@@ -153,12 +153,49 @@ mcRunParameters mcRunParameters::sample(std::uint64_t seed, int index, double du
   return p;
 }
 
-void mcRunParameters::removeDisturbances()
+void mcRunParameters::removeDisturbances() { keepDisturbances("none"); }
+
+namespace {
+// The entries of a comma-separated disturbance class list, each checked.
+std::vector<std::string> disturbanceClasses(const std::string &classes)
 {
-  pixelNoise = rangeNoise = dropout = 0.0;
-  dropoutBurst = 1;
-  latencySteps = 0;
-  massScale = thrustConstantScale = dragScale = 1.0;
+  std::vector<std::string> out;
+  std::stringstream in(classes);
+  std::string name;
+  while (std::getline(in, name, ','))
+    out.push_back(name);
+  if (out.empty())
+    throw vpException(vpException::badValue, "disturbance classes: empty list (expected all, none or a comma-separated "
+                                             "subset of noise, dropout, latency, mismatch)");
+  for (const std::string &c : out)
+    if (c != "noise" && c != "dropout" && c != "latency" && c != "mismatch" && !(out.size() == 1 && (c == "all" ||
+                                                                                                      c == "none")))
+      throw vpException(vpException::badValue,
+                        "disturbance classes: unknown or misplaced entry '%s' (expected all, none or a comma-separated "
+                        "subset of noise, dropout, latency, mismatch)",
+                        c.c_str());
+  return out;
+}
+} // namespace
+
+void mcRunParameters::checkDisturbanceClasses(const std::string &classes) { disturbanceClasses(classes); }
+
+void mcRunParameters::keepDisturbances(const std::string &classes)
+{
+  const std::vector<std::string> keep = disturbanceClasses(classes);
+  if (keep.front() == "all")
+    return;
+  auto kept = [&keep](const char *c) { return std::find(keep.begin(), keep.end(), c) != keep.end(); };
+  if (!kept("noise"))
+    pixelNoise = rangeNoise = 0.0;
+  if (!kept("dropout")) {
+    dropout = 0.0;
+    dropoutBurst = 1;
+  }
+  if (!kept("latency"))
+    latencySteps = 0;
+  if (!kept("mismatch"))
+    massScale = thrustConstantScale = dragScale = 1.0;
 }
 
 std::vector<std::string> mcRunParameters::csvColumns()

@@ -47,6 +47,15 @@ struct mcRunParameters
   static mcRunParameters sample(std::uint64_t seed, int index, double duration);
   //! No camera noise, dropouts, latency or model mismatch (the sampled scenario, start and target path are kept).
   void removeDisturbances();
+  /*!
+    Keeps only the disturbance classes named in \e classes, a comma-separated subset of noise (pixel and range
+    noise), dropout, latency, mismatch (truth mass, thrust constant, drag); "all" keeps every class, "none" none.
+    The others are removed as in removeDisturbances(); the sampled values of the kept ones are unchanged, so one
+    campaign flown with each class alone attributes the failures. Throws vpException on an unknown name.
+  */
+  void keepDisturbances(const std::string &classes);
+  //! Checks a class list for keepDisturbances() (throws vpException naming the bad entry).
+  static void checkDisturbanceClasses(const std::string &classes);
   //! CSV column names matching csvValues().
   static std::vector<std::string> csvColumns();
   std::vector<std::string> csvValues() const;

@@ -4,13 +4,15 @@
  * GPL-2.0-or-later.
  *
  * Usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR [--threads T] [--duration D]
- *                        [--target-velocity shared|none] [--no-plot] [--shard I/N]
+ *                        [--target-velocity shared|none] [--no-disturbances | --disturbances LIST] [--no-plot]
+ *                        [--shard I/N]
  *        nmpc-montecarlo --merge DIR_1 ... DIR_N --out DIR [--no-plot]
  * --target-velocity: whether the observation of a moving target carries its true velocity (default none: both
  * controllers estimate the target's motion from the measurements; with shared the NMPC holds the true velocity
  * constant over its horizon, the IBVS baseline ignores it).
  * --no-disturbances: same scenarios, starts and target paths, but no camera noise, dropouts, latency or model
- * mismatch (separates what the controller cannot do at all from what the disturbances cost).
+ * mismatch (separates what the controller cannot do at all from what the disturbances cost); --disturbances LIST
+ * keeps only some classes (noise, dropout, latency, mismatch), to attribute the failures to each.
  * --nmpc-time-cap S: wall-time cap of one NMPC solve (default 0 = none: only its iteration cap bounds the work, which
  * keeps the results independent of machine load and thread count; 0.04 reproduces the real-time configuration).
  * --nmpc-shooting single|multiple, --nmpc-horizon N: the NMPC's transcription and horizon (defaults single, 20).
@@ -61,7 +63,7 @@ struct Options
   double duration = 0; // scenario default
   bool plot = true;
   bool shareTargetVelocity = false;
-  bool disturbances = true;
+  std::string disturbances = "all"; //!< disturbance classes kept (mcRunParameters::keepDisturbances())
   double nmpcTimeCap = 0;
   std::string nmpcShooting = "single";
   unsigned int nmpcHorizon = 0;
@@ -113,9 +115,23 @@ void buildCommandLine(CLI::App &app, Options &o)
          "whether the observation of a moving target carries its true velocity (default none)")
       ->check(CLI::IsMember({"shared", "none"}).description(""))
       ->type_name("shared|none");
-  app.add_flag_callback(
-      "--no-disturbances", [&o]() { o.disturbances = false; },
+  CLI::Option *noDist = app.add_flag_callback(
+      "--no-disturbances", [&o]() { o.disturbances = "none"; },
       "no camera noise, dropouts, latency or model mismatch (same scenarios, starts and target paths)");
+  app.add_option_function<std::string>(
+         "--disturbances",
+         [&o](const std::string &v) {
+           try {
+             mcRunParameters::checkDisturbanceClasses(v);
+           } catch (const vpException &e) {
+             throw CLI::ValidationError(e.getStringMessage());
+           }
+           o.disturbances = v;
+         },
+         "disturbance classes kept: all (default), none, or a comma-separated subset of noise (pixel and range "
+         "noise), dropout, latency, mismatch (truth mass, thrust, drag)")
+      ->type_name("LIST")
+      ->excludes(noDist);
   vpAddNumberOption(app, "--nmpc-time-cap", o.nmpcTimeCap, 0, 1e6,
                     "wall-time cap of one NMPC solve [s], 0 = none (results then independent of load and threads)");
   app.add_option("--nmpc-shooting", o.nmpcShooting, "NMPC transcription (default single)")
@@ -211,7 +227,8 @@ vpJson campaignJson(const Options &o)
   c["nmpc_time_cap_s"] = o.nmpcTimeCap;
   c["nmpc_shooting"] = o.nmpcShooting;
   c["nmpc_horizon"] = o.nmpcHorizon;
-  c["disturbances"] = o.disturbances;
+  c["disturbances"] = o.disturbances == "all";
+  c["disturbance_classes"] = o.disturbances;
   c["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
   return c;
 }
@@ -226,7 +243,9 @@ Options optionsOfCampaign(const vpJson &c)
   o.nmpcTimeCap = c.at("nmpc_time_cap_s").get<double>();
   o.nmpcShooting = c.at("nmpc_shooting").get<std::string>();
   o.nmpcHorizon = c.at("nmpc_horizon").get<unsigned int>();
-  o.disturbances = c.at("disturbances").get<bool>();
+  o.disturbances = c.contains("disturbance_classes") ? c.at("disturbance_classes").get<std::string>()
+                  : c.at("disturbances").get<bool>()    ? "all"
+                                                         : "none";
   o.shareTargetVelocity = c.at("target_velocity").get<std::string>() == "shared";
   return o;
 }
@@ -274,7 +293,8 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
   j["nmpc_time_cap_s"] = vpJsonNumber(o.nmpcTimeCap);
   j["nmpc_shooting"] = o.nmpcShooting;
   j["nmpc_horizon"] = o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u;
-  j["disturbances"] = o.disturbances;
+  j["disturbances"] = o.disturbances == "all";
+  j["disturbance_classes"] = o.disturbances;
   j["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
   j["threads"] = o.threads;
   j["wall_s"] = vpJsonNumber(wall);
@@ -553,8 +573,7 @@ int campaignMain(const Options &o)
       p.nmpcTimeCap = o.nmpcTimeCap;
       p.nmpcShooting = o.nmpcShooting;
       p.nmpcHorizon = o.nmpcHorizon;
-      if (!o.disturbances)
-        p.removeDisturbances();
+      p.keepDisturbances(o.disturbances);
     }
     std::vector<mcRunResult> R(P.size());
 
@@ -626,7 +645,7 @@ int main(int argc, char **argv)
     return vpReportUsageError(app, "--duration must be > 0, got " + fmt(o.duration));
   if (!o.merge.empty())
     for (const char *name : {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity",
-                             "--no-disturbances", "--nmpc-time-cap", "--nmpc-shooting", "--nmpc-horizon"})
+                             "--no-disturbances", "--disturbances", "--nmpc-time-cap", "--nmpc-shooting", "--nmpc-horizon"})
       if (app.count(name))
         return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
                                            " cannot be given with it");

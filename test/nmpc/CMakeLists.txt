@@ -15,6 +15,8 @@ if(TARGET visp_quadrotor)
     target_link_libraries(test_nmpc_simulator PRIVATE visp_flight)
     target_compile_definitions(test_nmpc_simulator PRIVATE VISPNMPC_HAVE_FLIGHT)
   endif()
+  # Offset-free tracking: the disturbance estimate against a truth vehicle with a thrust gain / drag mismatch.
+  vispnmpc_add_gtest(test_nmpc_disturbance testNMPCDisturbance.cpp LIBS visp_nmpc visp_quadrotor)
   # vpNMPCSolver and vpNMPCPlan (accessors against the stage geometry, warm start, the task's outage call).
   vispnmpc_add_gtest(test_nmpc_solver testNMPCSolver.cpp LIBS visp_nmpc visp_quadrotor)
   gtest_discover_tests(test_nmpc_simulator TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60

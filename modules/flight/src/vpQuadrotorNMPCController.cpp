@@ -32,6 +32,9 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
   cfg.actuationDelay = std::isfinite(sc.get("nmpc_actuation_delay"))
                            ? sc.get("nmpc_actuation_delay")
                            : std::min(cfg.dt, 1.0 / sc.vehicleParameters().rateKp[1]);
+  // Offset-free: the plan carries the estimated unmodelled acceleration (a truth vehicle heavier, weaker or draggier
+  // than the nominal model would otherwise leave a steady offset and lag a moving target).
+  cfg.disturbanceTimeConstant = sc.get("nmpc_disturbance_tau");
   if (std::isfinite(sc.get("nmpc_visibility_weight")))
     cfg.weightVisibility = sc.get("nmpc_visibility_weight");
   const std::string c = sc.getChoice("constraint");

@@ -174,6 +174,7 @@ struct vpNMPCSolver::Impl
   OcpSolver solver;
   Vec4 uMin, uMax;
   Vec3 vT = Vec3::Zero();
+  Vec3 disturbance = Vec3::Zero(); // external acceleration of the vehicle, world axes (setDisturbanceAcceleration())
   std::vector<Vec3> targetStep, targetVel; // per-stage target prediction (empty: constant vT)
   std::vector<Vec3> pRefHorizon;           // empty: constant reference
   bool planValid = false;
@@ -202,6 +203,7 @@ struct vpNMPCSolver::Impl
     s.N = static_cast<int>(c.horizon);
     s.model.dt = c.dt;
     s.model.vT = vT;
+    setDisturbance(s);
     if (targetVel.size() != c.horizon + 1) {
       // A prediction of another horizon length does not apply: hold its current velocity constant.
       if (!targetVel.empty())
@@ -248,7 +250,6 @@ struct vpNMPCSolver::Impl
     s.yMax = (c.boundVMax - c.cam.get_v0()) / c.cam.get_py();
     s.tcMin = c.tcMin;
     s.rMin = c.distanceMin;
-    s.cHover = 9.81;
     if (pRefHorizon.size() != c.horizon)
       pRefHorizon.clear();
     s.pRef.assign(c.horizon,
@@ -263,6 +264,21 @@ struct vpNMPCSolver::Impl
       planValid = false;
       resetPlan();
     }
+  }
+
+  // A constant external acceleration enters the model exactly as a change of gravity (both are world-frame
+  // accelerations added to the thrust and the drag); the hover thrust and the thrust references follow.
+  void setDisturbance(OcpSettings &s) const
+  {
+    s.model.g = Vec3(0, 0, -9.81) + disturbance;
+    s.cHover = (-s.model.g).norm();
+  }
+
+  void applyDisturbance()
+  {
+    OcpSettings &s = solver.settings();
+    setDisturbance(s);
+    updateFeedForward(s);
   }
 
   // Per-stage target motion (both empty: the constant vT) into the solver settings.
@@ -617,6 +633,25 @@ bool vpNMPCSolver::hasState() const
   return m_impl->stateValid;
 }
 
+void vpNMPCSolver::setDisturbanceAcceleration(const vpColVector &a_W)
+{
+  if (a_W.size() != 3)
+    fail("the disturbance acceleration must have 3 elements");
+  const Vec3 a(a_W[0], a_W[1], a_W[2]);
+  if (!a.allFinite() || a.norm() > 9.81)
+    fail("the disturbance acceleration must be finite and at most 9.81 m/s^2 in norm");
+  m_impl->disturbance = a;
+  m_impl->applyDisturbance();
+}
+
+vpColVector vpNMPCSolver::getDisturbanceAcceleration() const
+{
+  vpColVector a(3);
+  for (unsigned int i = 0; i < 3; ++i)
+    a[i] = m_impl->disturbance[static_cast<int>(i)];
+  return a;
+}
+
 void vpNMPCSolver::setCommandInForce(const vpColVector &u)
 {
   if (u.size() != 4)
@@ -660,6 +695,8 @@ void vpNMPCSolver::reset()
   m_impl->planValid = false;
   m_impl->stateValid = false;
   m_impl->lastCommandValid = false;
+  m_impl->disturbance.setZero();
+  m_impl->applyDisturbance();
   m_impl->resetPlan();
   m_impl->predicted.clear();
   m_impl->plan.clear();

@@ -46,6 +46,11 @@ vpColVector toVp(const Vec4 &u)
   return vpColVector({u[0], u[1], u[2], u[3]});
 }
 
+vpColVector toVp3(const Vec3 &a)
+{
+  return vpColVector({a[0], a[1], a[2]});
+}
+
 double tiltOf(const Mat3 &R)
 {
   return std::atan2(std::hypot(R(0, 2), R(1, 2)), R(2, 2));
@@ -73,6 +78,12 @@ struct vpServoNMPC::Impl
   double nextTargetStep[3] = {0, 0, 0}; // target displacement over the step after the last solve
   double outage = 0;
   vpServoNMPCSummary summary;
+  // Offset-free tracking (vpServoNMPCConfig::disturbanceTimeConstant): the previous call's velocity, attitude and
+  // issued command, and the disturbance estimate.
+  bool haveObservation = false, haveIssued = false;
+  Vec3 vObs = Vec3::Zero(), dHat = Vec3::Zero();
+  Mat3 RObs = Mat3::Identity();
+  Vec4 uIssued = Vec4::Zero();
 
   explicit Impl(const vpServoNMPCConfig &c) : solver(c) {}
 
@@ -106,14 +117,14 @@ struct vpServoNMPC::Impl
     if (h > kBrakeAccel)
       a.head<2>() *= kBrakeAccel / h;
     a.z() = std::min(std::max(a.z(), -kBrakeAccel), kBrakeAccel);
-    const Vec3 f = (a + Vec3(0, 0, 9.81)).normalized();
+    const Vec3 f = (a + Vec3(0, 0, 9.81) - dHat).normalized();
     const Vec3 fB = R.transpose() * f;
     const Vec3 axis = Vec3::UnitZ().cross(fB);
     const double s = axis.norm();
     const double tilt = std::atan2(s, fB.z());
     const Vec3 dir = s > 1e-6 ? Vec3(axis / s) : Vec3::UnitX();
     const double upZ = R(2, 2);
-    const double cmd = upZ > 0.2 ? (9.81 + a.z()) / std::max(upZ, 0.5) : uMin[0];
+    const double cmd = upZ > 0.2 ? (9.81 + a.z() - dHat.z()) / std::max(upZ, 0.5) : uMin[0];
     Vec4 u(cmd, 2.0 * tilt * dir.x(), 2.0 * tilt * dir.y(), 0.0);
     return u.cwiseMax(uMin).cwiseMin(uMax);
   }
@@ -123,7 +134,37 @@ struct vpServoNMPC::Impl
   {
     const vpColVector c = toVp(u);
     solver.setCommandInForce(c);
+    uIssued = u;
+    haveIssued = true;
     return c;
+  }
+
+  // The measured vehicle state of this call (validated by the caller): updates the disturbance estimate from the
+  // velocity change since the previous call and hands it to the solver.
+  void observeVehicle(const Vec3 &v, const Mat3 &R)
+  {
+    const vpServoNMPCConfig &c = cfg();
+    if (c.disturbanceTimeConstant > 0 && haveObservation && haveIssued) {
+      const double dt = c.dt;
+      Vec3 zB = RObs.col(2) + R.col(2);
+      zB = zB.norm() > 1e-6 ? Vec3(zB.normalized()) : Vec3(R.col(2));
+      const Vec3 D(c.drag[0], c.drag[1], c.drag[2]);
+      const Vec3 aDrag = -RObs * D.asDiagonal() * RObs.transpose() * vObs;
+      const Vec3 e = (v - vObs) / dt - (Vec3(0, 0, -9.81) + uIssued[0] * zB + aDrag);
+      dHat += dt / (c.disturbanceTimeConstant + dt) * (e - dHat);
+      if (dHat.norm() > c.disturbanceMax)
+        dHat *= c.disturbanceMax / dHat.norm();
+      solver.setDisturbanceAcceleration(toVp3(dHat));
+    }
+    vObs = v;
+    RObs = R;
+    haveObservation = true;
+  }
+
+  void resetObservation()
+  {
+    haveObservation = haveIssued = false;
+    dHat.setZero();
   }
 
   // The safe hover handed out, with its status and reason in the summary.
@@ -174,6 +215,10 @@ vpServoNMPC &vpServoNMPC::operator=(vpServoNMPC &&) noexcept = default;
 void vpServoNMPC::setConfig(const vpServoNMPCConfig &cfg)
 {
   m_impl->solver.setConfig(cfg);
+  if (cfg.disturbanceTimeConstant <= 0) { // offset-free tracking off: no estimate left in the model
+    m_impl->resetObservation();
+    m_impl->solver.setDisturbanceAcceleration(vpColVector(3, 0.0));
+  }
 }
 
 const vpServoNMPCConfig &vpServoNMPC::getConfig() const
@@ -298,6 +343,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpFeatureSphereSO3 &s, double r
   Impl &m = *m_impl;
   m.solver.setState(s, r, v_W, q_WB); // validates everything before touching the task state
   const Mat3 R = toRotation(q_WB, "q_WB");
+  m.observeVehicle(toVec3(v_W, "v_W", kMaxSpeed), R);
   m.outage = 0;
   m.rememberState();
   const vpColVector u = m.solveAndIssue(R, vpServoNMPCSummary::STATUS_NONE);
@@ -313,6 +359,7 @@ vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, do
   Impl &m = *m_impl;
   m.solver.setState(n_C, r, v_W, q_WB); // validates everything before touching the task state
   const Mat3 R = toRotation(q_WB, "q_WB");
+  m.observeVehicle(toVec3(v_W, "v_W", kMaxSpeed), R);
   m.outage = 0;
   m.rememberState();
   const vpColVector u = m.solveAndIssue(R, vpServoNMPCSummary::STATUS_NONE);
@@ -327,6 +374,7 @@ vpColVector vpServoNMPC::computeControlLawWithoutMeasurement(const vpColVector &
   const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
   const Mat3 R = toRotation(q_WB, "q_WB");
   Impl &m = *m_impl;
+  m.observeVehicle(v, R);
   m.summary = vpServoNMPCSummary();
   if (!m.solver.hasPlan())
     return m.issueHover(R, v, "no measurement yet", t0);
@@ -366,6 +414,7 @@ vpColVector vpServoNMPC::computeSafeHover(const vpColVector &v_W, const vpQuater
   const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
   const Mat3 R = toRotation(q_WB, "q_WB");
   Impl &m = *m_impl;
+  m.observeVehicle(v, R);
   m.summary = vpServoNMPCSummary();
   return m.issueHover(R, v, "safe hover requested (braking to rest)", t0);
 }
@@ -374,6 +423,7 @@ void vpServoNMPC::reset()
 {
   m_impl->solver.reset();
   m_impl->outage = 0;
+  m_impl->resetObservation();
   m_impl->summary = vpServoNMPCSummary();
 }
 

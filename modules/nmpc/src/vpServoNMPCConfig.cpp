@@ -33,7 +33,8 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(1.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(3.0),
       rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), shooting(SHOOTING_SINGLE), solver(SOLVER_CERES),
       continuityWeight(1e5), outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), desiredRelativePosition(3, 0.0),
-      drag(3, 0.0), followTargetAcceleration(true), actuationDelay(0.0)
+      drag(3, 0.0), followTargetAcceleration(true), actuationDelay(0.0),
+      disturbanceTimeConstant(0.0), disturbanceMax(3.0)
 {
   p_BC[0] = 0.1;
   weightPosition[2] = 20.0;
@@ -113,6 +114,10 @@ void vpServoNMPCConfig::validate() const
   checkVec(drag, "drag", true);
   if (!std::isfinite(actuationDelay) || actuationDelay < 0 || actuationDelay > dt)
     fail("actuationDelay must be in [0, dt]");
+  if (!std::isfinite(disturbanceTimeConstant) || disturbanceTimeConstant < 0 || disturbanceTimeConstant > 1e3)
+    fail("disturbanceTimeConstant must be in [0, 1e3] s (0: off)");
+  if (!std::isfinite(disturbanceMax) || !(disturbanceMax > 0) || disturbanceMax > 9.81)
+    fail("disturbanceMax must be in (0, 9.81] m/s^2");
 }
 
 void vpServoNMPCConfig::buildFrom(const vpCameraParameters &cam_, const vpHomogeneousMatrix &bMc, double uMin,

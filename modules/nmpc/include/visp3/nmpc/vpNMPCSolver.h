@@ -114,6 +114,17 @@ public:
   //! True once a state was set.
   bool hasState() const;
 
+  /*!
+    A constant external acceleration \f$ a_d \f$ (3, world axes, m/s^2, norm at most 9.81) acting on the vehicle
+    over the whole horizon, added to the model: \f$ \dot v_W = R_{WB}(0,0,c)^T + g_W + a_d - R_{WB} D R_{WB}^T v_W
+    \f$. It stands for what the nominal model misses (a thrust constant or mass off by some percent, a drag
+    mismatch, wind), estimated by the caller (vpServoNMPC does, see vpServoNMPCConfig::disturbanceTimeConstant):
+    with it the plan is offset-free. Default zero; kept until replaced (reset() zeroes it).
+  */
+  void setDisturbanceAcceleration(const vpColVector &a_W);
+  //! The disturbance acceleration in the model (3, world axes, m/s^2).
+  vpColVector getDisturbanceAcceleration() const;
+
   //! The command \e u (4) the vehicle flies from now until the next command: the start of the actuation lag.
   void setCommandInForce(const vpColVector &u);
 

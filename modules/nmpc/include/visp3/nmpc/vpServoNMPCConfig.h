@@ -216,6 +216,20 @@ public:
   //! \f$K_p\f$) the first-order equivalent lag is \f$1 / K_p\f$. Without it, riding the TTC constraint while braking
   //! made the pitch oscillate (doc/nmpc.md, "Actuation lag").
   double actuationDelay;
+  /*!
+    Offset-free tracking (a policy setting of vpServoNMPC): time constant \f$ \tau_d \f$, s, of the estimate of the
+    vehicle's unmodelled acceleration (default 0: off). Each call of the control law compares the measured velocity
+    change since the previous call with the model's prediction from the command then issued,
+    \f$ e = (v_k - v_{k-1}) / \Delta t - (g_W + c_{k-1} \bar z_B - \bar R D \bar R^T v_{k-1}) \f$ (\f$ \bar z_B
+    \f$ the mean thrust axis of the two attitudes), low-passes it, \f$ \hat a_d \leftarrow \hat a_d + \frac{\Delta
+    t}{\tau_d + \Delta t}(e - \hat a_d) \f$, caps its norm at \e disturbanceMax and adds it to the model of the
+    next solve (vpNMPCSolver::setDisturbanceAcceleration()). A thrust constant or a mass a few percent off the
+    nominal, or a drag mismatch, otherwise leave a steady offset and a lag behind a moving target. It assumes one call
+    per control period \e dt (a longer gap restarts the estimate's difference, not its value).
+  */
+  double disturbanceTimeConstant;
+  //! Cap of the disturbance estimate's norm, m/s^2, in (0, 9.81] (default 3).
+  double disturbanceMax;
 };
 
 #endif

@@ -38,6 +38,7 @@
   ttc|distance|none, visibility = actual|virtual|off, nmpc_shooting = single|multiple, nmpc_horizon,
   nmpc_motion_comp, nmpc_max_iterations, nmpc_visibility_weight (unset: vpServoNMPCConfig's default),
   nmpc_actuation_delay (unset: 1 / K_p of the vehicle's body-rate loop, see vpServoNMPCConfig::actuationDelay),
+  nmpc_disturbance_tau (default 1 s, 0 = off: vpServoNMPCConfig::disturbanceTimeConstant),
   nmpc_target_model = estimator|lowpass with the estimator's est_tau, est_sigma_a, est_sigma_a_quiet (see
   vpQuadrotorNMPCController), and the vehicle limits both controllers respect: rate_xy_max, rate_z_max (body rates,
   rad/s), thrust_max (m/s^2), r_min (safety distance of constraint = distance, below r_star). u0 and v0 default to
