@@ -1519,3 +1519,55 @@ TEST(TargetMotionEstimator, ImmModeProbabilitiesAtInitialisationAndRestart)
   e.reset();
   EXPECT_EQ(e.getManoeuvreProbability(), 0.0);
 }
+
+namespace {
+/*!
+  Mean and RMS of the estimated minus the true range over \p M runs of \p K steps (after the first 2 s): a target
+  \p r0 ahead on the optical axis, the vehicle level and both moving with \p speed along x (the relative position
+  constant), bearing and range measured every step as vpSimulatedCamera.
+*/
+std::pair<double, double> rangeBias(const vpTargetMotionEstimatorConfig &cfg, double r0, double speed, double sigmaR,
+                                    int M, int K, unsigned int seed)
+{
+  std::mt19937_64 rng(seed);
+  const Attitude att = attitude(0.0, 0.0, 0.0);
+  const Vec3 pRel = eig(att.R) * (eig(cfg.R_BC) * Vec3(0, 0, r0) + eig(cfg.p_BC));
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (int m = 0; m < M; ++m) {
+    vpTargetMotionEstimator est(cfg);
+    for (int k = 0; k < K; ++k) {
+      est.propagate(col(Vec3(speed, 0, 0)), att.q);
+      const Measurement z = measure(cfg, pRel, att.R, 0.5, sigmaR, rng);
+      est.update(z.n, z.r);
+      if (k * cfg.dt >= 2.0) {
+        const Vec3 pC = eig(cfg.R_BC).transpose() * (eig(est.getRelativePosition()) - eig(cfg.p_BC));
+        const double e = pC.norm() - r0;
+        s += e;
+        s2 += e * e;
+        ++n;
+      }
+    }
+  }
+  return {s / n, std::sqrt(s2 / n)};
+}
+} // namespace
+
+TEST(TargetMotionEstimator, RangeEstimateIsUnbiasedUnderLargeRangeNoise)
+{
+  // 10 % range noise (the Monte-Carlo's worst), 3 m, target and vehicle at rest or both moving at 3.6 m/s.
+  for (auto model : {vpTargetMotionEstimatorConfig::MOTION_SINGER_ACCELERATION,
+                     vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK}) {
+    for (double speed : {0.0, 3.6}) {
+      vpTargetMotionEstimatorConfig cfg;
+      cfg.motionModel = model;
+      cfg.sigmaAccelerationQuiet = 2.0;
+      cfg.pixelNoise = 0.5;
+      cfg.rangeNoise = 0.1;
+      const std::pair<double, double> b = rangeBias(cfg, 3.0, speed, 0.1, 20, 200, 5u);
+      std::printf("[range bias, 10 %% noise, r = 3 m, model %d, speed %.1f] mean %+.3f m, RMS %.3f m\n",
+                  static_cast<int>(model), speed, b.first, b.second);
+      EXPECT_LT(std::abs(b.first), 0.05);
+    }
+  }
+}
