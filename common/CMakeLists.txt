@@ -7,3 +7,11 @@ target_include_directories(vispnmpc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_include_directories(vispnmpc_app SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(vispnmpc_app PUBLIC ${VISP_LIBRARIES} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(vispnmpc_app PRIVATE -Wall -Wextra)
+# The flight programs' name=value parameters (--set): one table mapping each name onto a field of the typed options
+# of visp_quadrotor and visp_flight.
+if(TARGET visp_flight)
+  add_library(vispnmpc_flight_app STATIC src/vpFlightParameters.cpp)
+  target_include_directories(vispnmpc_flight_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(vispnmpc_flight_app PUBLIC visp_flight visp_quadrotor)
+  target_compile_options(vispnmpc_flight_app PRIVATE -Wall -Wextra)
+endif()

@@ -2,6 +2,7 @@
  * One randomised Monte-Carlo flight. GPL-2.0-or-later.
  */
 #include "mcFlight.h"
+#include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 
@@ -17,6 +18,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <cstdlib>
 #include <sstream>
 
 namespace {
@@ -37,43 +39,50 @@ std::string num(double v)
   return o.str();
 }
 
-void configure(vpQuadrotorScenario &sc, const mcRunParameters &p)
+//! \e v rounded to the 10 significant digits runs.csv records (num()): a run replays from its CSV row.
+double recorded(double v)
 {
-  auto set = [&sc](const char *name, double v) { sc.set(name, num(v)); };
-  set("start_x", sc.get("start_x") + p.startDx);
-  set("start_y", sc.get("start_y") + p.startDy);
-  set("start_z", sc.get("start_z") + p.startDz);
-  set("start_yaw_deg", p.startYawDeg);
-  set("start_vx", p.startVx);
-  set("start_vy", p.startVy);
-  set("start_vz", p.startVz);
-  set("target_x", p.targetX);
-  set("target_y", p.targetY);
-  set("target_z", p.targetZ);
+  return std::strtod(num(v).c_str(), nullptr);
+}
+
+void configure(vpQuadrotorScenarioOptions &o, vpQuadrotorNMPCOptions &nmpc, const mcRunParameters &p)
+{
+  vpQuadrotorSimulationOptions &s = o.simulation;
+  vpSimulatedCameraOptions &c = o.camera;
+  vpSimulatedTargetOptions &t = o.target;
+  s.startX = recorded(s.startX + p.startDx);
+  s.startY = recorded(s.startY + p.startDy);
+  s.startZ = recorded(s.startZ + p.startDz);
+  s.startYawDeg = recorded(p.startYawDeg);
+  s.startVx = recorded(p.startVx);
+  s.startVy = recorded(p.startVy);
+  s.startVz = recorded(p.startVz);
+  t.x = recorded(p.targetX);
+  t.y = recorded(p.targetY);
+  t.z = recorded(p.targetZ);
   if (p.scenario != "stationary") {
-    set("target_speed", p.targetSpeed);
-    set("target_amplitude", p.targetAmplitude);
-    set("target_period", p.targetPeriod);
+    t.speed = recorded(p.targetSpeed);
+    t.amplitude = recorded(p.targetAmplitude);
+    t.period = recorded(p.targetPeriod);
   }
   // The observation carries the target velocity (moving targets); each controller decides whether it uses it.
-  set("share_target_velocity", p.shareTargetVelocity && p.scenario != "stationary" ? 1 : 0);
-  set("pixel_noise", p.pixelNoise);
-  set("range_noise", p.rangeNoise);
-  set("dropout", p.dropout);
-  set("dropout_burst", p.dropoutBurst);
-  set("latency_steps", p.latencySteps);
-  set("seed", p.cameraSeed);
-  set("duration", p.duration);
+  s.shareTargetVelocity = p.shareTargetVelocity && p.scenario != "stationary";
+  c.pixelNoise = recorded(p.pixelNoise);
+  c.rangeNoise = recorded(p.rangeNoise);
+  c.dropout = recorded(p.dropout);
+  c.dropoutBurst = p.dropoutBurst;
+  c.latencySteps = p.latencySteps;
+  s.seed = p.cameraSeed;
+  s.duration = recorded(p.duration);
   if (p.nmpcHorizon > 0)
-    set("nmpc_horizon", p.nmpcHorizon);
-  sc.set("nmpc_shooting", p.nmpcShooting);
-  sc.validate();
+    nmpc.horizon = p.nmpcHorizon;
+  nmpc.shooting = p.nmpcShooting == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
+  o.validate();
 }
 
 std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc,
-                                                      const mcRunParameters &p)
+                                                      const mcRunParameters &p, vpQuadrotorControllerOptions o)
 {
-  vpQuadrotorControllerOptions o;
   // The baseline in its documented default configuration: it estimates the target motion from the image-error
   // drift and does not add the shared target velocity (adding it on top degrades it, see doc/robustness.md).
   o.ibvsUseSharedTargetVelocity = false;
@@ -113,7 +122,7 @@ mcRunParameters mcRunParameters::sample(std::uint64_t seed, int index, double du
   p.index = index;
   static const char *const names[] = {"stationary", "moving", "gate"};
   p.scenario = names[I(0, 2)];
-  const vpQuadrotorScenario def(p.scenario);
+  const vpQuadrotorScenarioOptions def = vpQuadrotorScenarioOptions::preset(p.scenario);
   p.cameraSeed = static_cast<unsigned int>(rng() % 1000000007ULL);
   p.startDx = U(-0.5, 0.5);
   p.startDy = U(-0.5, 0.5);
@@ -127,19 +136,19 @@ mcRunParameters mcRunParameters::sample(std::uint64_t seed, int index, double du
     p.targetY = U(-2, 2);
     p.targetZ = U(0.5, 2);
   } else if (p.scenario == "moving") {
-    p.targetX = def.get("target_x");
-    p.targetY = def.get("target_y");
-    p.targetZ = def.get("target_z") + U(-0.3, 0.3);
+    p.targetX = def.target.x;
+    p.targetY = def.target.y;
+    p.targetZ = def.target.z + U(-0.3, 0.3);
     p.targetSpeed = U(2.5, 3.6);
     p.targetAmplitude = U(1.5, 3.0);
     p.targetPeriod = U(4.0, 6.0);
   } else {
-    p.targetX = def.get("target_x") + U(-0.5, 0.5);
-    p.targetY = def.get("target_y") + U(-0.3, 0.3);
-    p.targetZ = def.get("target_z") + U(-0.3, 0.3);
+    p.targetX = def.target.x + U(-0.5, 0.5);
+    p.targetY = def.target.y + U(-0.3, 0.3);
+    p.targetZ = def.target.z + U(-0.3, 0.3);
     p.targetSpeed = U(1.0, 2.0);
     p.targetAmplitude = U(0.8, 1.5);
-    p.targetPeriod = def.get("target_period");
+    p.targetPeriod = def.target.period;
   }
   p.pixelNoise = U(0, 2);
   p.rangeNoise = U(0, 0.1);
@@ -149,7 +158,7 @@ mcRunParameters mcRunParameters::sample(std::uint64_t seed, int index, double du
   p.massScale = U(0.9, 1.1);
   p.thrustConstantScale = U(0.95, 1.05);
   p.dragScale = U(0.5, 2.0);
-  p.duration = duration > 0 ? duration : def.get("duration");
+  p.duration = duration > 0 ? duration : def.simulation.duration;
   return p;
 }
 
@@ -269,9 +278,13 @@ mcRunResult mcFly(const mcRunParameters &p, const std::string &controller)
   mcRunResult res;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    vpQuadrotorScenario sc(p.scenario);
-    configure(sc, p);
-    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, p);
+    vpFlightConfiguration c = vpFlightConfiguration::preset(p.scenario);
+    for (const std::string &kv : p.sets)
+      vpFlightParameters::set(c, kv);
+    configure(c.scenario, c.controllers.nmpc, p);
+    c.validate();
+    vpQuadrotorScenario sc(c.scenario);
+    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, p, c.controllers);
     const std::vector<vpFlightRecord> log = flyWithMismatch(sc, p, *ctrl, res);
     const vpFlightMetrics m = sc.metrics(log);
     res.steps = static_cast<int>(log.size());

@@ -40,6 +40,8 @@ struct mcRunParameters
   std::string nmpcShooting = "single";
   //! NMPC horizon N (0: the scenario's nmpc_horizon, 20)
   unsigned int nmpcHorizon = 0;
+  //! name=value parameters (vpFlightParameters) applied to the preset before the sampled values, which override them
+  std::vector<std::string> sets;
 
   //! Effective gain between the commanded and the applied mass-normalised thrust.
   double thrustGain() const { return thrustConstantScale / massScale; }

@@ -14,6 +14,8 @@
  * --nmpc-time-cap S: wall-time cap of one NMPC solve (default 0 = none: only its iteration cap bounds the work, which
  * keeps the results independent of machine load and thread count; 0.04 reproduces the real-time configuration).
  * --nmpc-shooting single|multiple, --nmpc-horizon N: the NMPC's transcription and horizon (defaults single, 20).
+ * --set name=value (repeatable): a scenario or controller parameter of every run, the names of the scenario runner's
+ * --set (e.g. --set constraint=distance --set r_min=0.8); the sampled parameters of runs.csv override it.
  * Each run's parameters and camera noise come from (S, run index) only, and the outputs are written in run order:
  * the files are identical for any thread count (except the timing columns).
  * --shard I/N flies only runs floor((I-1) K / N) .. floor(I K / N) - 1 and adds shard.json (campaign, shard, exact
@@ -22,6 +24,7 @@
  */
 #include "mcFlight.h"
 
+#include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
@@ -65,6 +68,7 @@ struct Options
   double nmpcTimeCap = 0;
   std::string nmpcShooting = "single";
   unsigned int nmpcHorizon = 0;
+  std::vector<std::string> sets; //!< --set name=value, applied to every run's preset before the sampled values
   int shardIndex = 0; //!< 1-based; 0: the whole campaign
   int shardCount = 0;
   std::vector<std::string> merge; //!< shard folders to merge (merge mode)
@@ -122,6 +126,27 @@ void buildCommandLine(CLI::App &app, Options &o)
       ->check(CLI::IsMember({"single", "multiple"}).description(""))
       ->type_name("single|multiple");
   vpAddIntegerOption(app, "--nmpc-horizon", o.nmpcHorizon, 1, 500, "NMPC horizon N (0 = the scenario's, 20)");
+  app.add_option("--set", o.sets,
+                 "set a scenario or controller parameter of every run (repeatable; the names of tutorial-nmpc-quadrotor "
+                 "-h); the sampled parameters of runs.csv override it")
+      ->type_name("name=value")
+      ->expected(1)
+      ->take_all()
+      ->check(CLI::Validator(
+          [](std::string &kv) {
+            // Checked against every preset a run may fly: the same errors as the scenario runner's --set.
+            try {
+              for (const char *s : {"stationary", "moving", "gate"}) {
+                vpFlightConfiguration c = vpFlightConfiguration::preset(s);
+                vpFlightParameters::set(c, kv);
+                c.validate();
+              }
+            } catch (const vpException &e) {
+              return e.getStringMessage();
+            }
+            return std::string();
+          },
+          ""));
   CLI::Option *shard = app.add_option_function<std::string>(
                              "--shard", [&o](const std::string &v) { parseShard(v, o); },
                              "fly only shard I of N of the campaign (see below)")
@@ -213,6 +238,8 @@ vpJson campaignJson(const Options &o)
   c["nmpc_horizon"] = o.nmpcHorizon;
   c["disturbances"] = o.disturbances;
   c["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  if (!o.sets.empty())
+    c["set"] = o.sets;
   return c;
 }
 
@@ -228,6 +255,8 @@ Options optionsOfCampaign(const vpJson &c)
   o.nmpcHorizon = c.at("nmpc_horizon").get<unsigned int>();
   o.disturbances = c.at("disturbances").get<bool>();
   o.shareTargetVelocity = c.at("target_velocity").get<std::string>() == "shared";
+  if (c.contains("set"))
+    o.sets = c.at("set").get<std::vector<std::string>>();
   return o;
 }
 
@@ -276,6 +305,8 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
   j["nmpc_horizon"] = o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u;
   j["disturbances"] = o.disturbances;
   j["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  if (!o.sets.empty())
+    j["set"] = o.sets;
   j["threads"] = o.threads;
   j["wall_s"] = vpJsonNumber(wall);
   if (o.shardCount > 0) {
@@ -553,6 +584,7 @@ int campaignMain(const Options &o)
       p.nmpcTimeCap = o.nmpcTimeCap;
       p.nmpcShooting = o.nmpcShooting;
       p.nmpcHorizon = o.nmpcHorizon;
+      p.sets = o.sets;
       if (!o.disturbances)
         p.removeDisturbances();
     }
@@ -626,7 +658,7 @@ int main(int argc, char **argv)
     return vpReportUsageError(app, "--duration must be > 0, got " + fmt(o.duration));
   if (!o.merge.empty())
     for (const char *name : {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity",
-                             "--no-disturbances", "--nmpc-time-cap", "--nmpc-shooting", "--nmpc-horizon"})
+                             "--no-disturbances", "--nmpc-time-cap", "--nmpc-shooting", "--nmpc-horizon", "--set"})
       if (app.count(name))
         return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
                                            " cannot be given with it");

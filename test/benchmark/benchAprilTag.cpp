@@ -59,10 +59,10 @@ const std::vector<Flight> &flights()
       const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
       Flight f;
       f.scenario = name;
-      f.tagSize = sc.get("tag_size"); // as tutorial-nmpc-quadrotor --target apriltag
+      f.tagSize = sc.options().camera.tagSize; // as tutorial-nmpc-quadrotor --target apriltag
       f.cam = sc.cameraParameters();
-      f.width = static_cast<unsigned int>(sc.get("image_w"));
-      f.height = static_cast<unsigned int>(sc.get("image_h"));
+      f.width = sc.options().camera.imageWidth;
+      f.height = sc.options().camera.imageHeight;
       for (const vpFlightRecord &r : log) {
         const vpHomogeneousMatrix wMb(vpTranslationVector(r.p[0], r.p[1], r.p[2]),
                                       vpQuaternionVector(r.q[0], r.q[1], r.q[2], r.q[3]));

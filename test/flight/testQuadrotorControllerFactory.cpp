@@ -17,29 +17,34 @@
 
 TEST(QuadrotorControllerFactory, BuildsEachControllerFromTheScenario)
 {
-  vpQuadrotorScenario sc("gate");
-  sc.set("share_target_velocity", "1");
-  sc.set("nmpc_horizon", "15");
+  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
+  so.simulation.shareTargetVelocity = true;
+  const vpQuadrotorScenario sc(so);
+  vpQuadrotorControllerOptions o;
+  o.nmpc.horizon = 15;
+  o.ibvs.lambdaZero = 3.0;
   for (const std::string &name : vpQuadrotorControllerFactory::names())
-    EXPECT_EQ(vpQuadrotorControllerFactory::create(name, sc)->name(), name);
-  // The NMPC is configured by makeConfig(sc), the IBVS baseline by the scenario's gains.
-  const auto nmpc = vpQuadrotorControllerFactory::create("nmpc", sc);
+    EXPECT_EQ(vpQuadrotorControllerFactory::create(name, sc, o)->name(), name);
+  // The NMPC is configured by makeConfig(sc, o.nmpc), the IBVS baseline by o.ibvs and the scenario's limits.
+  const auto nmpc = vpQuadrotorControllerFactory::create("nmpc", sc, o);
   const auto *n = dynamic_cast<const vpQuadrotorNMPCController *>(nmpc.get());
   ASSERT_NE(n, nullptr);
   EXPECT_EQ(n->task().getConfig().horizon, 15u);
   EXPECT_EQ(n->task().getConfig().maxSolveTime, vpServoNMPCConfig().maxSolveTime);
-  const auto ibvs = vpQuadrotorControllerFactory::create("ibvs", sc);
+  const auto ibvs = vpQuadrotorControllerFactory::create("ibvs", sc, o);
   const auto *b = dynamic_cast<const vpQuadrotorIbvsController *>(ibvs.get());
   ASSERT_NE(b, nullptr);
   EXPECT_TRUE(b->getGains().useTargetVelocity); // share_target_velocity = 1
-  EXPECT_EQ(b->getGains().maxRate, sc.get("rate_xy_max"));
+  EXPECT_EQ(b->getGains().maxRate, so.simulation.rateXYMax);
+  EXPECT_EQ(b->getGains().lambdaZero, 3.0);
   EXPECT_THROW(vpQuadrotorControllerFactory::create("pid", sc), vpException);
 }
 
 TEST(QuadrotorControllerFactory, OptionsChangeOnlyWhatTheySay)
 {
-  vpQuadrotorScenario sc("moving");
-  sc.set("share_target_velocity", "1");
+  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::moving();
+  so.simulation.shareTargetVelocity = true;
+  const vpQuadrotorScenario sc(so);
   vpQuadrotorControllerOptions o;
   o.nmpcMaxSolveTime = 5.0;
   o.ibvsUseSharedTargetVelocity = false;
@@ -63,6 +68,20 @@ TEST(QuadrotorControllerFactory, ValidateRejectsBadOptions)
     EXPECT_THROW(o.validate(), vpException) << bad;
     EXPECT_THROW(vpQuadrotorControllerFactory::create("nmpc", sc, o), vpException) << bad;
   }
+  // The safety distance of the distance constraint must be below r* (2 m): refused by both controllers' factory.
+  vpQuadrotorControllerOptions d;
+  d.nmpc.constraint = vpServoNMPCConfig::CONSTRAINT_DISTANCE;
+  d.nmpc.rMin = 2.0;
+  for (const std::string &name : vpQuadrotorControllerFactory::names())
+    EXPECT_THROW(vpQuadrotorControllerFactory::create(name, sc, d), vpException) << name;
+  d.nmpc.rMin = 1.5;
+  EXPECT_NO_THROW(vpQuadrotorControllerFactory::create("nmpc", sc, d));
+  vpQuadrotorControllerOptions g;
+  g.ibvs.maxTilt = 1.5; // 86 deg
+  EXPECT_THROW(vpQuadrotorControllerFactory::create("ibvs", sc, g), vpException);
+  vpQuadrotorControllerOptions e;
+  e.estimator.tau = 0.0;
+  EXPECT_THROW(vpQuadrotorControllerFactory::create("nmpc", sc, e), vpException);
 }
 
 TEST(ServoNMPCConfigBuildFrom, DesiredPositionPutsTheCameraAtTheDesiredRange)
@@ -70,7 +89,7 @@ TEST(ServoNMPCConfigBuildFrom, DesiredPositionPutsTheCameraAtTheDesiredRange)
   // The camera 0.1 m ahead of the body origin, tilted by 10 deg (the simulated camera of the scenario).
   const vpQuadrotorScenario sc("stationary");
   vpQuadrotorScenario tilted(sc);
-  tilted.set("camera_tilt_deg", "10");
+  tilted.options().camera.tiltDeg = 10;
   const vpHomogeneousMatrix bMc = tilted.makeCamera().get_bMc();
   vpServoNMPCConfig cfg;
   cfg.buildFrom(sc.cameraParameters(), bMc, 100, 600, 80, 400, 3.0);

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
@@ -17,13 +19,15 @@
 namespace
 {
 vpFlightMetrics fly(const std::string &scenario, unsigned int latency, double duration,
-                    const std::string &targetModel = "estimator")
+                    vpQuadrotorNMPCOptions::vpTargetModel targetModel = vpQuadrotorNMPCOptions::TARGET_MODEL_ESTIMATOR)
 {
-  vpQuadrotorScenario sc(scenario);
-  sc.set("latency_steps", std::to_string(latency));
-  sc.set("duration", std::to_string(duration));
-  sc.set("nmpc_target_model", targetModel);
-  vpQuadrotorNMPCController nmpc(sc);
+  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::preset(scenario);
+  so.camera.latencySteps = latency;
+  so.simulation.duration = duration;
+  const vpQuadrotorScenario sc(so);
+  vpQuadrotorNMPCOptions o;
+  o.targetModel = targetModel;
+  vpQuadrotorNMPCController nmpc(sc, o);
   return sc.metrics(sc.run(nmpc));
 }
 } // namespace
@@ -52,7 +56,7 @@ TEST(QuadrotorNMPCController, MovingTargetWithLatency)
 // 0.41 m).
 TEST(QuadrotorNMPCController, EstimatorTracksTheReversingGate)
 {
-  const vpFlightMetrics est = fly("gate", 0, 12.0), lowpass = fly("gate", 0, 12.0, "lowpass");
+  const vpFlightMetrics est = fly("gate", 0, 12.0), lowpass = fly("gate", 0, 12.0, vpQuadrotorNMPCOptions::TARGET_MODEL_LOWPASS);
   std::printf("gate, 12 s: range_error_mean_m estimator %.3f, lowpass %.3f; min range %.2f vs %.2f m\n",
               est.rangeErrorMean, lowpass.rangeErrorMean, est.minRange, lowpass.minRange);
   EXPECT_EQ(est.nanCommands, 0);
@@ -82,8 +86,9 @@ TEST(QuadrotorNMPCController, BearingBehindTheCameraThrows)
 // A non-finite observation throws and leaves the controller usable: the next valid call returns a finite command.
 TEST(QuadrotorNMPCController, BadObservationThrowsAndNextCallWorks)
 {
-  vpQuadrotorScenario sc("stationary");
-  sc.set("latency_steps", "1");
+  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::stationary();
+  so.camera.latencySteps = 1;
+  const vpQuadrotorScenario sc(so);
   vpQuadrotorNMPCController nmpc(sc);
   vpQuadrotorObservation obs;
   obs.time = 0.0;
@@ -117,8 +122,9 @@ TEST(QuadrotorNMPCController, BadObservationThrowsAndNextCallWorks)
 // the outage timeout the vehicle brakes to rest instead of chasing the estimator's prediction.
 TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
 {
-  vpQuadrotorScenario sc("gate");
-  sc.set("duration", "9");
+  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
+  so.simulation.duration = 9;
+  const vpQuadrotorScenario sc(so);
   const vpSimulatedCamera cam = sc.makeCamera();
   auto source = [&](const vpHomogeneousMatrix &wMb, const vpColVector &pT, double t) {
     vpCameraMeasurement m = cam.project(wMb, pT);
@@ -159,13 +165,15 @@ TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
 // (1 s into the safe hover it is slower than at the timeout) and never strays far.
 TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
 {
-  vpQuadrotorScenario sc("gate");
-  sc.set("duration", "12");
-  sc.set("visibility", "off");
+  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
+  so.simulation.duration = 12;
+  const vpQuadrotorScenario sc(so);
+  vpQuadrotorNMPCOptions o;
+  o.visibility = vpServoNMPCConfig::VISIBILITY_OFF;
   // No wall-time cap: the flight must not depend on the machine load (with the 0.04 s cap it did, run to run).
-  vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
+  vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc, o);
   cfg.maxSolveTime = 1e3;
-  vpQuadrotorNMPCController nmpc(sc, cfg);
+  vpQuadrotorNMPCController nmpc(sc, cfg, o);
   const std::vector<vpFlightRecord> log = sc.run(nmpc);
   const int timeoutSteps = static_cast<int>(std::lround(nmpc.task().getConfig().outageTimeout / sc.dt()));
   double maxSpeed = 0, maxRange = 0;
@@ -203,14 +211,14 @@ TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
 // the braking 129 -> 30 deg, oscillation 15 -> 0.7 deg, overshoot 0.034 m either way).
 TEST(QuadrotorNMPCController, ActuationLagCompensationSmoothsTheTtcBraking)
 {
-  auto fly = [](const char *delay) {
-    vpQuadrotorScenario sc("stationary");
-    if (delay)
-      sc.set("nmpc_actuation_delay", delay);
-    vpQuadrotorNMPCController nmpc(sc);
+  auto fly = [](std::optional<double> delay) {
+    const vpQuadrotorScenario sc("stationary");
+    vpQuadrotorNMPCOptions o;
+    o.actuationDelay = delay; // unset: the body-rate loop's lag
+    vpQuadrotorNMPCController nmpc(sc, o);
     return sc.metrics(sc.run(nmpc));
   };
-  const vpFlightMetrics lag = fly("0"), comp = fly(nullptr);
+  const vpFlightMetrics lag = fly(0.0), comp = fly(std::nullopt);
   std::printf("TTC braking without / with the lag compensation: pitch variation %.1f / %.1f deg, oscillation %.1f / "
               "%.1f deg, overshoot %.3f / %.3f m, in bound %.3f / %.3f\n",
               lag.terminalPitchVariationDeg, comp.terminalPitchVariationDeg, lag.terminalPitchOscillationDeg,

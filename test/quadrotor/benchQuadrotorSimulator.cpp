@@ -7,9 +7,10 @@
 
 static void BM_Flight20s(benchmark::State &state, const char *scenario)
 {
-  vpQuadrotorScenario sc(scenario);
-  sc.set("duration", "20");
-  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::preset(scenario);
+  o.simulation.duration = 20;
+  const vpQuadrotorScenario sc(o);
+  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.rStar(), sc.ibvsGains());
   for (auto _ : state) {
     std::vector<vpFlightRecord> log = sc.run(ibvs);
     benchmark::DoNotOptimize(log.data());

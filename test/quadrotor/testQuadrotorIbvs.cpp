@@ -9,10 +9,11 @@
 
 TEST(QuadrotorIbvs, ReachesStandoffOnShortenedStationaryScenario)
 {
-  vpQuadrotorScenario sc("stationary");
-  sc.set("target_x", "8");
-  sc.set("duration", "8");
-  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::stationary();
+  o.target.x = 8;
+  o.simulation.duration = 8;
+  const vpQuadrotorScenario sc(o);
+  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.rStar(), sc.ibvsGains());
   const std::vector<vpFlightRecord> log = sc.run(ibvs);
   const vpFlightMetrics m = sc.metrics(log);
   EXPECT_NEAR(log.front().trueRange, 7.9, 1e-9);
@@ -26,14 +27,15 @@ TEST(QuadrotorIbvs, ReachesStandoffOnShortenedStationaryScenario)
 
 TEST(QuadrotorIbvs, ReducesRangeErrorWithNoisyDelayedMeasurements)
 {
-  vpQuadrotorScenario sc("stationary");
-  sc.set("target_x", "8");
-  sc.set("duration", "8");
-  sc.set("pixel_noise", "1");
-  sc.set("range_noise", "0.03");
-  sc.set("dropout", "0.1");
-  sc.set("latency_steps", "1");
-  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::stationary();
+  o.target.x = 8;
+  o.simulation.duration = 8;
+  o.camera.pixelNoise = 1;
+  o.camera.rangeNoise = 0.03;
+  o.camera.dropout = 0.1;
+  o.camera.latencySteps = 1;
+  const vpQuadrotorScenario sc(o);
+  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.rStar(), sc.ibvsGains());
   const vpFlightMetrics m = sc.metrics(sc.run(ibvs));
   EXPECT_LT(m.finalRangeError, 0.5);
   EXPECT_EQ(m.nanCommands, 0);
@@ -74,10 +76,12 @@ TEST(QuadrotorIbvs, TargetMotionCompensationReducesTrackingLag)
 {
   // On the S path a proportional servo lags the target; the estimated error-drift term must reduce that lag.
   auto finalError = [](bool compensate) {
-    vpQuadrotorScenario sc("moving");
-    sc.set("duration", "8");
-    sc.set("ibvs_motion_comp", compensate ? "1" : "0");
-    vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+    vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::moving();
+    o.simulation.duration = 8;
+    const vpQuadrotorScenario sc(o);
+    vpQuadrotorIbvsGains gains;
+    gains.compensateTargetMotion = compensate;
+    vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.rStar(), sc.ibvsGains(gains));
     return sc.metrics(sc.run(ibvs)).finalRangeError;
   };
   const double with = finalError(true), without = finalError(false);

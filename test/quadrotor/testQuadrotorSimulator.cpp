@@ -8,6 +8,8 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
+
+#include <limits>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
 
 namespace {
@@ -180,19 +182,20 @@ TEST(QuadrotorSimulator, RejectsBadInputAndKeepsState)
 
 TEST(QuadrotorScenario, DeterministicWithFixedSeed)
 {
-  auto fly = [](const std::string &seed) {
-    vpQuadrotorScenario sc("stationary");
-    sc.set("duration", "3");
-    sc.set("pixel_noise", "1.5");
-    sc.set("range_noise", "0.05");
-    sc.set("dropout", "0.2");
-    sc.set("dropout_burst", "3");
-    sc.set("velocity_noise", "0.05");
-    sc.set("seed", seed);
-    vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  auto fly = [](unsigned int seed) {
+    vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::stationary();
+    o.simulation.duration = 3;
+    o.camera.pixelNoise = 1.5;
+    o.camera.rangeNoise = 0.05;
+    o.camera.dropout = 0.2;
+    o.camera.dropoutBurst = 3;
+    o.simulation.velocityNoise = 0.05;
+    o.simulation.seed = seed;
+    const vpQuadrotorScenario sc(o);
+    vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.rStar(), sc.ibvsGains());
     return sc.run(ibvs);
   };
-  const auto a = fly("11"), b = fly("11"), c = fly("12");
+  const auto a = fly(11), b = fly(11), c = fly(12);
   ASSERT_EQ(a.size(), b.size());
   bool differs = false;
   for (size_t k = 0; k < a.size(); ++k) {
@@ -205,60 +208,72 @@ TEST(QuadrotorScenario, DeterministicWithFixedSeed)
   EXPECT_TRUE(differs);
 }
 
-TEST(QuadrotorScenario, ParametersAreValidatedByName)
+// The options refuse out-of-range and inconsistent values, naming the field.
+TEST(QuadrotorScenario, OptionsAreValidatedNamingTheField)
 {
-  vpQuadrotorScenario sc("gate");
-  EXPECT_DOUBLE_EQ(sc.get("r_star"), 2.0);
-  sc.set("r_star", "2.5");
-  EXPECT_DOUBLE_EQ(sc.get("r_star"), 2.5);
-  EXPECT_DOUBLE_EQ(sc.get("u0"), 376.0); // image centre by default
-  sc.set("image_w", "640");
-  EXPECT_DOUBLE_EQ(sc.get("u0"), 320.0);
-  try {
-    sc.set("no_such_name", "1");
-    FAIL() << "expected an exception";
-  } catch (const vpException &e) {
-    EXPECT_NE(e.getStringMessage().find("no_such_name"), std::string::npos);
-  }
-  for (const char *bad : {"abc", "1.5x", "", "nan", "inf", "-1"}) {
+  vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::gate();
+  EXPECT_DOUBLE_EQ(o.simulation.rStar, 2.0);
+  EXPECT_DOUBLE_EQ(o.camera.principalU(), 376.0); // image centre by default
+  o.camera.imageWidth = 640;
+  EXPECT_DOUBLE_EQ(o.camera.principalU(), 320.0);
+  o.camera.boundWidth = 600;
+  EXPECT_NO_THROW(o.validate());
+  auto expectRefused = [](const vpQuadrotorScenarioOptions &bad, const std::string &field) {
     try {
-      sc.set("r_star", bad);
-      FAIL() << "expected an exception for " << bad;
+      bad.validate();
+      ADD_FAILURE() << "expected an exception naming " << field;
     } catch (const vpException &e) {
-      EXPECT_NE(e.getStringMessage().find("r_star"), std::string::npos);
+      EXPECT_NE(e.getStringMessage().find(field), std::string::npos) << e.getStringMessage();
     }
+    EXPECT_THROW(vpQuadrotorScenario{bad}, vpException);
+  };
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    vpQuadrotorScenarioOptions b = o;
+    b.simulation.rStar = bad;
+    expectRefused(b, "rStar");
   }
-  EXPECT_DOUBLE_EQ(sc.get("r_star"), 2.5); // unchanged
-  EXPECT_THROW(sc.set("latency_steps", "1.5"), vpException);
-  EXPECT_THROW(sc.set("constraint", "maybe"), vpException);
-  sc.set("constraint", "distance");
-  EXPECT_EQ(sc.getChoice("constraint"), "distance");
+  vpQuadrotorScenarioOptions b = o;
+  b.camera.boundWidth = 641; // wider than the image
+  expectRefused(b, "boundWidth");
+  b = o;
+  b.camera.dropout = 1.0;
+  expectRefused(b, "dropout");
+  b = o;
+  b.target.speed = 51;
+  expectRefused(b, "speed");
+  b = o;
+  b.simulation.duration = 1e-3; // round(duration / dt) = 0 steps
+  expectRefused(b, "duration");
+  b = o;
+  b.target.x = 2e6; // products of the simulation would overflow
+  expectRefused(b, "target_x");
+  EXPECT_THROW(vpQuadrotorScenarioOptions::preset("nowhere"), vpException);
   EXPECT_THROW(vpQuadrotorScenario("nowhere"), vpException);
 }
 
-// The indoor experiment: its room and camera, and the checks of the parameters it introduced.
-TEST(QuadrotorScenario, ExperimentRoomAndSafetyDistanceAreValidated)
+// The indoor experiment: its room and camera, and the checks of the room.
+TEST(QuadrotorScenario, ExperimentRoomIsValidated)
 {
-  vpQuadrotorScenario sc("experiment");
-  EXPECT_DOUBLE_EQ(sc.get("room_x_max") - sc.get("room_x_min"), 5.0);
-  EXPECT_DOUBLE_EQ(sc.get("room_y_max") - sc.get("room_y_min"), 4.3);
-  EXPECT_DOUBLE_EQ(sc.get("room_z_max") - sc.get("room_z_min"), 3.0);
-  EXPECT_DOUBLE_EQ(sc.get("image_w"), 1280.0);
-  EXPECT_DOUBLE_EQ(sc.get("image_h"), 640.0);
-  EXPECT_NO_THROW(sc.validate());
-  vpQuadrotorScenario s2 = sc;
-  s2.set("constraint", "distance");
-  s2.set("r_min", "2"); // not below r* = 2
-  EXPECT_THROW(s2.validate(), vpException);
-  s2.set("r_min", "1.5");
-  EXPECT_NO_THROW(s2.validate());
-  vpQuadrotorScenario s3 = sc;
-  s3.set("room_x_max", "-1"); // max below min
+  const vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::experiment();
+  ASSERT_TRUE(o.simulation.hasRoom());
+  EXPECT_DOUBLE_EQ(*o.simulation.roomXMax - *o.simulation.roomXMin, 5.0);
+  EXPECT_DOUBLE_EQ(*o.simulation.roomYMax - *o.simulation.roomYMin, 4.3);
+  EXPECT_DOUBLE_EQ(*o.simulation.roomZMax - *o.simulation.roomZMin, 3.0);
+  EXPECT_EQ(o.camera.imageWidth, 1280u);
+  EXPECT_EQ(o.camera.imageHeight, 640u);
+  EXPECT_NO_THROW(o.validate());
+  vpQuadrotorScenarioOptions s3 = o;
+  s3.simulation.roomXMax = -1; // max below min
   EXPECT_THROW(s3.validate(), vpException);
-  vpQuadrotorScenario s4("stationary"); // no room: setting one wall only is refused
-  s4.set("room_z_min", "0");
+  vpQuadrotorScenarioOptions s4 = vpQuadrotorScenarioOptions::stationary(); // no room: one wall only is refused
+  s4.simulation.roomZMin = 0;
   EXPECT_THROW(s4.validate(), vpException);
-  s4.set("room_z_max", "3");
+  s4.simulation.roomZMax = 3; // one axis only
+  EXPECT_THROW(s4.validate(), vpException);
+  s4.simulation.roomXMin = 0;
+  s4.simulation.roomXMax = 5;
+  s4.simulation.roomYMin = -2;
+  s4.simulation.roomYMax = 2;
   EXPECT_NO_THROW(s4.validate());
 }
 
@@ -285,16 +300,17 @@ TEST(SimulatedTarget, GateHeadingTurnsTheOscillation)
 // source returned at step k - L, and nothing before step L.
 TEST(QuadrotorScenario, MeasurementSourceIsDelayedByTheLatency)
 {
-  vpQuadrotorScenario sc("stationary");
-  sc.set("duration", "1");
-  sc.set("latency_steps", "3");
+  vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::stationary();
+  o.simulation.duration = 1;
+  o.camera.latencySteps = 3;
+  const vpQuadrotorScenario sc(o);
   const vpSimulatedCamera cam = sc.makeCamera();
   auto source = [&](const vpHomogeneousMatrix &wMb, const vpColVector &pT, double t) {
     vpCameraMeasurement m = cam.project(wMb, pT);
     m.u = 1000.0 * t; // a time stamp
     return m;
   };
-  vpQuadrotorIbvsController ibvs(cam.get_bMc(), sc.get("r_star"), sc.ibvsGains());
+  vpQuadrotorIbvsController ibvs(cam.get_bMc(), sc.rStar(), sc.ibvsGains());
   const std::vector<vpFlightRecord> log = sc.run(ibvs, source);
   ASSERT_EQ(log.size(), 20u);
   for (size_t k = 0; k < log.size(); ++k) {

@@ -227,7 +227,7 @@ TEST(QuadrotorScenario, MovingStartsWithZeroImageAndRangeError)
   vpQuadrotorScenario sc("moving");
   const vpSimulatedCamera cam = sc.makeCamera();
   const vpCameraMeasurement m = cam.project(sc.startState().wMb(), sc.makeTarget().position(0.0));
-  EXPECT_NEAR(m.u, sc.get("u0"), 1e-9);
-  EXPECT_NEAR(m.v, sc.get("v0"), 1e-9);
-  EXPECT_NEAR(m.range, sc.get("r_star"), 1e-9);
+  EXPECT_NEAR(m.u, sc.cameraParameters().get_u0(), 1e-9);
+  EXPECT_NEAR(m.v, sc.cameraParameters().get_v0(), 1e-9);
+  EXPECT_NEAR(m.range, sc.rStar(), 1e-9);
 }

@@ -4,7 +4,8 @@
  */
 //! \example tutorial-apriltag-record-sequence.cpp
 //! Records an image-in-the-loop flight as a ViSP image sequence: the quadrotor of a scenario (vpQuadrotorScenario)
-//! flies closed loop on AprilTag detections in images rendered for its camera (vpAprilTagMeasurement); every
+//! flies the scenario's closed loop (vpQuadrotorScenario::run(), the scenario runner's, with its state-sensor noise
+//! and latency) on AprilTag detections in images rendered for its camera (vpAprilTagMeasurement); every
 //! control step writes a grayscale PNG frame %06d.png, and the sequence gets the camera as ViSP XML
 //! (vpXmlParserCamera), a CSV of the vehicle state (what an IMU/VIO gives) and of the true target pixel and range,
 //! and a sequence.json describing the tag and the camera mounting. Deterministic: the same command line writes the
@@ -28,15 +29,11 @@
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <visp3/quadrotor/vpQuadrotorIbvsController.h>
-#include <visp3/quadrotor/vpQuadrotorObservation.h>
-#include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/quadrotor/vpQuadrotorSimulator.h>
-#include <visp3/rendering/vpAprilTagMeasurement.h>
-#if defined(VISPNMPC_HAVE_FLIGHT)
+#include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
-#endif
+#include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/rendering/vpAprilTagMeasurement.h>
 #if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
 #include <opencv2/imgcodecs.hpp>
 #endif
@@ -123,7 +120,7 @@ int main(int argc, char **argv)
     vpAddNumberOption(app, "--noise", noise, 0.0, 1e3, "Gaussian pixel noise [grey levels]");
     vpAddNumberOption(app, "--blur", blur, 0.0, 1e3, "Gaussian blur [px]");
     vpAddIntegerOption(app, "--seed", seed, 0, 4294967295LL, "seed of the image noise");
-    app.add_option("--set", overrides, "override a scenario parameter (repeatable; see vpQuadrotorScenario)")
+    app.add_option("--set", overrides, "override a scenario or controller parameter (repeatable; the names of tutorial-nmpc-quadrotor -h)")
         ->type_name("NAME=VALUE")
         ->expected(1)
         ->take_all()
@@ -138,28 +135,22 @@ int main(int argc, char **argv)
       return vpReportUsageError(app, "--scenario and --out are required");
     if (app.count("--duration") && !(duration > 0.0))
       return vpReportUsageError(app, "option --duration must be > 0 s, got " + num(duration));
-#if !defined(VISPNMPC_HAVE_FLIGHT)
-    if (controllerName == "nmpc")
-      throw vpException(vpException::badValue, "this build has no NMPC controller (module visp_flight)");
-#endif
     if (scale < 1 || scale > 8)
       throw vpException(vpException::badValue, "--scale must be an integer in [1, 8]");
     if (!(tagSize > 0.0))
       throw vpException(vpException::badValue, "--tag-size must be > 0");
 
-    vpQuadrotorScenario sc(scenarioName);
-    for (const std::string &kv : overrides) {
-      const size_t eq = kv.find('=');
-      sc.set(kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    vpFlightConfiguration config = vpFlightConfiguration::preset(scenarioName);
+    for (const std::string &kv : overrides)
+      vpFlightParameters::set(config, kv);
     if (duration > 0.0)
-      sc.set("duration", num(duration));
-    sc.validate();
+      config.scenario.simulation.duration = duration;
+    config.validate();
+    const vpQuadrotorScenario sc(config.scenario);
     const double dt = sc.dt();
-    const int steps = static_cast<int>(std::lround(sc.get("duration") / dt));
+    const int steps = static_cast<int>(std::lround(sc.options().simulation.duration / dt));
 
-    vpSimulatedCamera camera = sc.makeCamera();
-    const vpSimulatedTarget target = sc.makeTarget();
+    const vpSimulatedCamera camera = sc.makeCamera();
     const vpHomogeneousMatrix bMc = camera.get_bMc();
     const vpCameraParameters camFull = sc.cameraParameters();
     const unsigned int W = camera.getWidth() / scale, H = camera.getHeight() / scale;
@@ -193,17 +184,11 @@ int main(int argc, char **argv)
     meas.getRenderer().setBlur(blur);
     meas.getRenderer().setNoise(noise, seed);
 
-    vpQuadrotorSimulator sim(sc.vehicleParameters());
-    sim.setState(sc.startState());
     // The controller, built as every program builds it (vpQuadrotorControllerFactory: the scenario's configuration).
-#if defined(VISPNMPC_HAVE_FLIGHT)
-    const std::unique_ptr<vpQuadrotorController> controller = vpQuadrotorControllerFactory::create(controllerName, sc);
+    const std::unique_ptr<vpQuadrotorController> controller =
+        vpQuadrotorControllerFactory::create(controllerName, sc, config.controllers);
     if (controllerName == "nmpc")
       vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers
-#else
-    const std::unique_ptr<vpQuadrotorController> controller =
-        std::make_unique<vpQuadrotorIbvsController>(bMc, sc.get("r_star"), sc.ibvsGains());
-#endif
 
     // Outputs only now that every option has been checked (see -h for the output-folder behaviour).
     folder = std::make_unique<vpOutputFolder>(
@@ -216,67 +201,61 @@ int main(int argc, char **argv)
       throw vpException(vpException::ioError, "cannot write %s", folder->partialPath("camera.xml").c_str());
     folder->commit("camera.xml");
 
-    std::ofstream csv(folder->partialPath("states.csv"));
-    csv << "frame,time,v_x,v_y,v_z,q_x,q_y,q_z,q_w,w_x,w_y,w_z,p_x,p_y,p_z,target_x,target_y,target_z,"
-           "true_u,true_v,true_range,true_in_image,detected,det_u,det_v,det_range\n";
-
-    int detections = 0;
+    // The scenario's closed loop (vpQuadrotorScenario::run, as the scenario runner's --target apriltag) with a
+    // measurement source that renders the frame, writes it and detects the tag: the controller only sees the
+    // detection (scaled pixels are mapped back to the scenario's full-resolution camera, which the IBVS baseline
+    // assumes; the bearing is resolution independent).
+    std::vector<vpAprilTagMeasurementResult> frames; // what each frame's detection gave, for states.csv
+    frames.reserve(static_cast<size_t>(steps));
     std::vector<double> detectMs, renderMs; // printed only: wall times would break the byte-identical outputs
-    double maxRoll = 0.0, maxPitch = 0.0, maxSpeed = 0.0;
-    vpQuadrotorObservation obs;
-    char name[32];
-    for (int f = 0; f < steps; ++f) {
-      const double t = f * dt;
-      const vpQuadrotorState x = sim.getState();
-      const vpColVector pT = target.position(t);
-      const vpAprilTagMeasurementResult &m = meas.measure(x.wMb() * bMc, vpAprilTagMeasurement::targetPose(pT));
-      std::snprintf(name, sizeof(name), "%06d.png", f);
+    int detections = 0;
+    auto source = [&](const vpHomogeneousMatrix &wMb, const vpColVector &pT, double) {
+      const vpAprilTagMeasurementResult &m = meas.measure(wMb * bMc, vpAprilTagMeasurement::targetPose(pT));
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06d.png", static_cast<int>(frames.size()));
       detectMs.push_back(m.detectMs);
       renderMs.push_back(m.renderMs);
       writePng(meas.getImage(), folder->partialPath(name));
       folder->commit(name);
-
-      csv << f << "," << num(t);
-      for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(x.v_W[i]);
-      for (unsigned int i = 0; i < 4; ++i)
-        csv << "," << num(x.q_WB[i]);
-      for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(x.w_B[i]);
-      for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(x.p_W[i]);
-      for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(pT[i]);
-      csv << "," << num(m.trueU) << "," << num(m.trueV) << "," << num(m.trueRange) << "," << (m.trueInImage ? 1 : 0)
-          << "," << (m.valid ? 1 : 0) << "," << num(m.u) << "," << num(m.v) << "," << num(m.range) << "\n";
-
-      // Image-in-the-loop: the controller only sees the detection (scaled pixels are mapped back to the scenario's
-      // full-resolution camera, which the IBVS baseline assumes; the bearing is resolution independent).
-      obs.time = t;
-      obs.measurementValid = m.valid;
+      frames.push_back(m);
+      vpCameraMeasurement out;
+      out.inFront = m.trueInFront;
+      out.inImage = m.trueInImage;
       if (m.valid) {
         ++detections;
-        obs.u = (m.u + 0.5) * scale - 0.5;
-        obs.v = (m.v + 0.5) * scale - 0.5;
-        obs.bearing = m.bearing;
-        obs.range = m.range;
+        out.valid = true;
+        out.u = (m.u + 0.5) * scale - 0.5;
+        out.v = (m.v + 0.5) * scale - 0.5;
+        out.bearing = m.bearing;
+        out.range = m.range;
       }
-      obs.v_W = x.v_W;
-      obs.q_WB = x.q_WB;
-      obs.targetVelocityKnown = false;
-      vpColVector u = controller->computeCommand(obs, t);
-      bool finite = u.size() == 4;
-      for (unsigned int i = 0; finite && i < u.size(); ++i)
-        finite = std::isfinite(u[i]);
-      if (!finite) {
-        u = vpColVector({9.81, 0.0, 0.0, 0.0});
-      }
-      sim.step(u, dt);
+      return out;
+    };
+    const std::vector<vpFlightRecord> log = sc.run(*controller, source);
 
-      const vpColVector rpy = x.rollPitchYaw();
-      maxRoll = std::max(maxRoll, std::fabs(rpy[0]));
-      maxPitch = std::max(maxPitch, std::fabs(rpy[1]));
-      maxSpeed = std::max(maxSpeed, x.v_W.frobeniusNorm());
+    std::ofstream csv(folder->partialPath("states.csv"));
+    csv << "frame,time,v_x,v_y,v_z,q_x,q_y,q_z,q_w,w_x,w_y,w_z,p_x,p_y,p_z,target_x,target_y,target_z,"
+           "true_u,true_v,true_range,true_in_image,detected,det_u,det_v,det_range\n";
+    double maxRoll = 0.0, maxPitch = 0.0, maxSpeed = 0.0;
+    for (size_t f = 0; f < log.size(); ++f) {
+      const vpFlightRecord &r = log[f];
+      const vpAprilTagMeasurementResult &m = frames[f];
+      csv << f << "," << num(r.t);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(r.v[i]);
+      for (unsigned int i = 0; i < 4; ++i)
+        csv << "," << num(r.q[i]);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(r.w[i]);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(r.p[i]);
+      for (unsigned int i = 0; i < 3; ++i)
+        csv << "," << num(r.target[i]);
+      csv << "," << num(m.trueU) << "," << num(m.trueV) << "," << num(m.trueRange) << "," << (m.trueInImage ? 1 : 0)
+          << "," << (m.valid ? 1 : 0) << "," << num(m.u) << "," << num(m.v) << "," << num(m.range) << "\n";
+      maxRoll = std::max(maxRoll, std::fabs(r.rpy[0]));
+      maxPitch = std::max(maxPitch, std::fabs(r.rpy[1]));
+      maxSpeed = std::max(maxSpeed, vpColVector({r.v[0], r.v[1], r.v[2]}).frobeniusNorm());
     }
 
     csv.close();
@@ -296,11 +275,12 @@ int main(int argc, char **argv)
     js["tag_size"] = vpJsonNumber(tagSize, 9);
     js["background"] = meas.getRenderer().usesGeneratedBackground() ? "generated" : "image";
     js["target_size"] = vpJsonNumber(meas.getRenderer().getTargetSize(), 9);
-    js["r_star"] = vpJsonNumber(sc.get("r_star"), 9);
-    js["image_bound"] = {vpJsonNumber(cam.get_u0() - 0.5 * sc.get("bound_w") * k, 9),
-                         vpJsonNumber(cam.get_u0() + 0.5 * sc.get("bound_w") * k, 9),
-                         vpJsonNumber(cam.get_v0() - 0.5 * sc.get("bound_h") * k, 9),
-                         vpJsonNumber(cam.get_v0() + 0.5 * sc.get("bound_h") * k, 9)};
+    const double boundW = sc.options().camera.boundWidth, boundH = sc.options().camera.boundHeight;
+    js["r_star"] = vpJsonNumber(sc.rStar(), 9);
+    js["image_bound"] = {vpJsonNumber(cam.get_u0() - 0.5 * boundW * k, 9),
+                         vpJsonNumber(cam.get_u0() + 0.5 * boundW * k, 9),
+                         vpJsonNumber(cam.get_v0() - 0.5 * boundH * k, 9),
+                         vpJsonNumber(cam.get_v0() + 0.5 * boundH * k, 9)};
     vpJson m = vpJson::array();
     for (unsigned int i = 0; i < 4; ++i)
       for (unsigned int j = 0; j < 4; ++j)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
@@ -37,11 +38,9 @@ namespace {
 //! What -h prints after the options: the scenario parameters and the output-folder policy.
 std::string footerText()
 {
-  std::string t = "Parameters for --set:";
-  for (const std::string &n : vpQuadrotorScenario::parameterNames())
-    t += " " + n;
-  return t +
-         "\n"
+  // Defaults of the stationary scenario; the other presets change some (doc/simulator.md).
+  return "Parameters for --set name=value (default of --scenario stationary, range, meaning):\n" +
+         vpFlightParameters::help(vpFlightConfiguration::preset("stationary")) +
          "Output folder DIR: created if needed; an existing one must be empty or hold only a previous run of this\n"
          "program (metrics.json, log.csv, *.png), whose files are deleted first; anything else is refused. log.csv\n"
          "then metrics.json are written under temporary names and renamed when complete; until the run (plots\n"
@@ -71,14 +70,14 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
 {
   const vpSimulatedCamera camera = sc.makeCamera();
   auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
-  tagCam->setTag(sc.get("tag_size"));
+  tagCam->setTag(sc.options().camera.tagSize);
   // tag_detection = roi (default): detect in a region of interest around the previous detection (moved by its last
   // image displacement), the full frame when the ROI misses, both at a decimation suited to the last detection's
   // size (adaptiveDecimationSide: 2 over a 96 px box, 3 over 144 px; corners refined at full resolution), else at
   // decimation 1: the same detections at a fraction of the cost (doc/latency.md). tag_detection = full: every frame
   // is detected in full at decimation 1.
   vpAprilTagDetectorOptions detectorOptions;
-  detectorOptions.useRoi = sc.getChoice("tag_detection") == "roi";
+  detectorOptions.useRoi = sc.options().camera.tagDetection == vpSimulatedCameraOptions::TAG_DETECTION_ROI;
   if (detectorOptions.useRoi)
     detectorOptions.adaptiveDecimationSide = 48.0;
   tagCam->setDetectorOptions(detectorOptions);
@@ -102,7 +101,8 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
   };
 }
 
-void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const std::string &controller,
+void writeMetrics(const std::string &path, const vpFlightConfiguration &config, const vpQuadrotorScenario &sc,
+                  const std::string &controller,
                   const vpFlightMetrics &m, const std::string &target, const DetectionStats *detection)
 {
   vpJson j = vpJson::parse(m.toJson()); // the keys of doc/simulator.md
@@ -115,8 +115,8 @@ void writeMetrics(const std::string &path, const vpQuadrotorScenario &sc, const 
     j["detect_ms_median"] = vpJsonNumber(detection->detectMsMedian());
   }
   vpJson params = vpJson::object();
-  for (const auto &p : sc.effectiveParameters())
-    params[p.first] = sc.isChoice(p.first) ? vpJson(p.second) : vpJsonFromText(p.second);
+  for (const auto &p : vpFlightParameters::effective(config))
+    params[p.first] = vpFlightParameters::isChoice(p.first) ? vpJson(p.second) : vpJsonFromText(p.second);
   j["parameters"] = std::move(params);
   vpWriteJsonFile(path, j);
 }
@@ -127,6 +127,7 @@ int main(int argc, char **argv)
   std::string scenarioName = "stationary", controllerName = "ibvs", outDir, targetName = "point";
   std::vector<std::string> sets;
   bool plots = true;
+  vpFlightConfiguration config;
   std::unique_ptr<vpQuadrotorScenario> sc;
   std::unique_ptr<vpQuadrotorController> controller;
 
@@ -164,18 +165,17 @@ int main(int argc, char **argv)
   if (outDir.empty())
     return vpReportUsageError(app, "--out DIR is required");
   try {
-    sc = std::make_unique<vpQuadrotorScenario>(scenarioName);
-    for (const std::string &kv : sets) {
-      const size_t eq = kv.find('=');
-      sc->set(kv.substr(0, eq), kv.substr(eq + 1));
-    }
-    sc->validate();
+    config = vpFlightConfiguration::preset(scenarioName);
+    for (const std::string &kv : sets)
+      vpFlightParameters::set(config, kv);
+    config.validate();
+    sc = std::make_unique<vpQuadrotorScenario>(config.scenario);
   } catch (const vpException &e) {
     return vpReportUsageError(app, e.getStringMessage());
   }
 
   try {
-    controller = vpQuadrotorControllerFactory::create(controllerName, *sc);
+    controller = vpQuadrotorControllerFactory::create(controllerName, *sc, config.controllers);
     if (controllerName == "nmpc")
       vpNMPCSolver::tuneProcessForRealTime(); // one flight per process: keep Ceres' per-solve buffers
   } catch (const std::exception &e) {
@@ -200,7 +200,7 @@ int main(int argc, char **argv)
       throw std::runtime_error("cannot write " + folder.partialPath("log.csv"));
     folder.commit("log.csv");
     // metrics.json (the summary) after the log it summarises, each complete under its final name.
-    writeMetrics(folder.partialPath("metrics.json"), *sc, controller->name(), m, targetName,
+    writeMetrics(folder.partialPath("metrics.json"), config, *sc, controller->name(), m, targetName,
                  apriltag ? &detection : nullptr);
     folder.commit("metrics.json");
 

@@ -15,6 +15,15 @@ void vpQuadrotorControllerOptions::validate() const
     throw vpException(vpException::badValue,
                       "vpQuadrotorControllerOptions: nmpcMaxSolveTime must be finite and >= 0 (0: the default), got %g",
                       nmpcMaxSolveTime);
+  ibvs.validate();
+  nmpc.validate();
+  estimator.validate();
+}
+
+void vpQuadrotorControllerOptions::validate(const vpQuadrotorScenario &sc) const
+{
+  validate();
+  nmpc.validate(sc.rStar());
 }
 
 std::vector<std::string> vpQuadrotorControllerFactory::names()
@@ -26,18 +35,19 @@ std::unique_ptr<vpQuadrotorController> vpQuadrotorControllerFactory::create(cons
                                                                             const vpQuadrotorScenario &sc,
                                                                             const vpQuadrotorControllerOptions &o)
 {
-  o.validate();
+  sc.validate();
+  o.validate(sc);
   if (name == "ibvs") {
-    vpQuadrotorIbvsGains g = sc.ibvsGains();
+    vpQuadrotorIbvsGains g = sc.ibvsGains(o.ibvs);
     if (!o.ibvsUseSharedTargetVelocity)
       g.useTargetVelocity = false;
-    return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.get("r_star"), g);
+    return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.rStar(), g);
   }
   if (name == "nmpc") {
-    vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
+    vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc, o.nmpc);
     if (o.nmpcMaxSolveTime > 0.0)
       cfg.maxSolveTime = o.nmpcMaxSolveTime;
-    return std::make_unique<vpQuadrotorNMPCController>(sc, cfg);
+    return std::make_unique<vpQuadrotorNMPCController>(sc, cfg, o.nmpc, o.estimator);
   }
   throw vpException(vpException::badValue, "unknown controller '%s' (expected nmpc or ibvs)", name.c_str());
 }

@@ -11,63 +11,60 @@
 #include <visp3/quadrotor/vpQuadrotorParameters.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
-vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenario &sc)
+vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenario &sc, const vpQuadrotorNMPCOptions &o)
 {
+  sc.validate();
+  o.validate(sc.rStar());
+  const vpSimulatedCameraOptions &c = sc.options().camera;
+  const vpQuadrotorSimulationOptions &s = sc.options().simulation;
   vpServoNMPCConfig cfg;
   cfg.dt = sc.dt();
-  cfg.horizon = static_cast<unsigned int>(sc.get("nmpc_horizon"));
+  cfg.horizon = o.horizon;
   // Camera, centred bound, extrinsics and p* = (r* + p_BC,x, 0, 0): the same for every program.
-  const double u0 = sc.get("u0"), v0 = sc.get("v0");
-  cfg.buildFrom(sc.cameraParameters(), sc.makeCamera().get_bMc(), u0 - 0.5 * sc.get("bound_w"),
-                u0 + 0.5 * sc.get("bound_w"), v0 - 0.5 * sc.get("bound_h"), v0 + 0.5 * sc.get("bound_h"),
-                sc.get("r_star"));
-  cfg.tcMin = sc.get("tc_min");
-  cfg.distanceMin = sc.get("r_min");
-  cfg.rateXYMax = sc.get("rate_xy_max");
-  cfg.rateZMax = sc.get("rate_z_max");
-  cfg.thrustMax = sc.get("thrust_max");
-  cfg.maxIterations = static_cast<unsigned int>(sc.get("nmpc_max_iterations"));
+  const double u0 = c.principalU(), v0 = c.principalV();
+  cfg.buildFrom(sc.cameraParameters(), sc.makeCamera().get_bMc(), u0 - 0.5 * c.boundWidth, u0 + 0.5 * c.boundWidth,
+                v0 - 0.5 * c.boundHeight, v0 + 0.5 * c.boundHeight, s.rStar);
+  cfg.tcMin = o.tcMin;
+  cfg.distanceMin = o.rMin;
+  cfg.rateXYMax = s.rateXYMax;
+  cfg.rateZMax = s.rateZMax;
+  cfg.thrustMax = s.thrustMax;
+  cfg.maxIterations = o.maxIterations;
   // The vehicle's body-rate loop (PID gain K_p, motor lag tau_m) reaches a commanded rate after a first-order
   // equivalent lag of 1 / K_p (roll/pitch gain): the plan starts from the state that lag ahead.
-  cfg.actuationDelay = std::isfinite(sc.get("nmpc_actuation_delay"))
-                           ? sc.get("nmpc_actuation_delay")
-                           : std::min(cfg.dt, 1.0 / sc.vehicleParameters().rateKp[1]);
-  if (std::isfinite(sc.get("nmpc_visibility_weight")))
-    cfg.weightVisibility = sc.get("nmpc_visibility_weight");
-  const std::string c = sc.getChoice("constraint");
-  cfg.constraint = c == "ttc"        ? vpServoNMPCConfig::CONSTRAINT_TTC
-                   : c == "distance" ? vpServoNMPCConfig::CONSTRAINT_DISTANCE
-                                     : vpServoNMPCConfig::CONSTRAINT_NONE;
-  const std::string v = sc.getChoice("visibility");
-  cfg.visibility = v == "actual"    ? vpServoNMPCConfig::VISIBILITY_ACTUAL
-                   : v == "virtual" ? vpServoNMPCConfig::VISIBILITY_VIRTUAL
-                                    : vpServoNMPCConfig::VISIBILITY_OFF;
+  cfg.actuationDelay = o.actuationDelay ? *o.actuationDelay : std::min(cfg.dt, 1.0 / sc.vehicleParameters().rateKp[1]);
+  if (o.visibilityWeight)
+    cfg.weightVisibility = *o.visibilityWeight;
+  cfg.constraint = o.constraint;
+  cfg.visibility = o.visibility;
   // The prediction model uses the nominal vehicle's linear drag (an identified vehicle constant, the same whatever
   // the scenario; model-mismatch studies perturb the truth vehicle, not this): without it the plan lags a fast
   // target by the drag it does not expect (moving scenario: mean range error 0.23 -> 0.11 m).
   cfg.drag = vpQuadrotorParameters().dragCoefficients;
-  cfg.shooting = sc.getChoice("nmpc_shooting") == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE
-                                                             : vpServoNMPCConfig::SHOOTING_SINGLE;
-  cfg.solver =
-      sc.getChoice("nmpc_solver") == "ceres" ? vpServoNMPCConfig::SOLVER_CERES : vpServoNMPCConfig::SOLVER_STRUCTURED;
+  cfg.shooting = o.shooting;
+  cfg.solver = o.solver;
   return cfg;
 }
 
-vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc)
-    : vpQuadrotorNMPCController(sc, makeConfig(sc))
+vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpQuadrotorNMPCOptions &o,
+                                                     const vpQuadrotorTargetEstimatorOptions &e)
+    : vpQuadrotorNMPCController(sc, makeConfig(sc, o), o, e)
 {
 }
 
-vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(const vpQuadrotorScenario &sc)
+vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(const vpQuadrotorScenario &sc,
+                                                                             const vpQuadrotorTargetEstimatorOptions &o)
 {
+  o.validate();
+  const vpSimulatedCameraOptions &c = sc.options().camera;
   vpTargetMotionEstimatorConfig e;
   e.dt = sc.dt();
-  e.tau = sc.get("est_tau");
-  e.sigmaAcceleration = sc.get("est_sigma_a");
-  e.sigmaAccelerationQuiet = sc.get("est_sigma_a_quiet");
-  e.pixelNoise = std::max(sc.get("pixel_noise"), kPixelNoiseFloor);
-  e.rangeNoise = std::max(sc.get("range_noise"), kRangeNoiseFloor);
-  e.velocityNoise = std::max(sc.get("velocity_noise"), e.velocityNoise);
+  e.tau = o.tau;
+  e.sigmaAcceleration = o.sigmaAcceleration;
+  e.sigmaAccelerationQuiet = o.sigmaAccelerationQuiet;
+  e.pixelNoise = std::max(c.pixelNoise, kPixelNoiseFloor);
+  e.rangeNoise = std::max(c.rangeNoise, kRangeNoiseFloor);
+  e.velocityNoise = std::max(sc.options().simulation.velocityNoise, e.velocityNoise);
   e.cam = sc.cameraParameters();
   const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
   e.p_BC = vpColVector(bMc.getTranslationVector());
@@ -76,16 +73,19 @@ vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(con
   // (gate) or weaving (S path) target needs; with two acceleration models the plan lagged the reversals, with two jerk
   // models the start of an abrupt manoeuvre was over-extrapolated (doc/target_estimation.md, "Jerk model").
   e.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK;
-  e.maxLatencySteps = std::max(e.maxLatencySteps, static_cast<unsigned int>(sc.get("latency_steps")) + 1);
+  e.maxLatencySteps = std::max(e.maxLatencySteps, c.latencySteps + 1);
   return e;
 }
 
-vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg)
-    : m_task(cfg), m_estimator(makeEstimatorConfig(sc)),
-      m_useEstimator(sc.getChoice("nmpc_target_model") == "estimator"), m_p_BC(m_task.getConfig().p_BC),
-      m_R_BC(m_task.getConfig().R_BC), m_estimateTargetVelocity(sc.get("nmpc_motion_comp") > 0.5), m_pPrev(3, 0.0),
-      m_vT_W(3, 0.0), m_latencySteps(static_cast<unsigned int>(sc.get("latency_steps"))), m_dt(sc.dt())
+vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg,
+                                                     const vpQuadrotorNMPCOptions &o,
+                                                     const vpQuadrotorTargetEstimatorOptions &e)
+    : m_task(cfg), m_estimator(makeEstimatorConfig(sc, e)),
+      m_useEstimator(o.targetModel == vpQuadrotorNMPCOptions::TARGET_MODEL_ESTIMATOR), m_p_BC(m_task.getConfig().p_BC),
+      m_R_BC(m_task.getConfig().R_BC), m_estimateTargetVelocity(o.motionCompensation), m_pPrev(3, 0.0),
+      m_vT_W(3, 0.0), m_latencySteps(sc.options().camera.latencySteps), m_dt(sc.dt())
 {
+  o.validate(sc.rStar());
 }
 
 void vpQuadrotorNMPCController::reset()

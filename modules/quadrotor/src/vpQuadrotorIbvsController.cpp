@@ -43,19 +43,7 @@ vpQuadrotorIbvsController::vpQuadrotorIbvsController(const vpHomogeneousMatrix &
 {
   if (!std::isfinite(rStar) || rStar <= 0.0)
     throw vpException(vpException::badValue, "vpQuadrotorIbvsController: r* must be > 0");
-  const double g[] = {gains.lambdaZero, gains.lambdaInfinity, gains.lambdaSlope, gains.maxSpeed,
-                      gains.maxYawRate, gains.velocityGain,   gains.maxTilt,     gains.attitudeGain,
-                      gains.maxRate,    gains.maxThrust,      gains.gravity};
-  for (double x : g)
-    if (!std::isfinite(x) || x <= 0.0)
-      throw vpException(vpException::badValue, "vpQuadrotorIbvsController: every gain and limit must be > 0");
-  if (!std::isfinite(gains.integralGain) || gains.integralGain < 0.0 || !std::isfinite(gains.integralLimit) ||
-      gains.integralLimit <= 0.0)
-    throw vpException(vpException::badValue, "vpQuadrotorIbvsController: invalid integral gain or limit");
-  if (!std::isfinite(gains.motionFilterTimeConstant) || gains.motionFilterTimeConstant < 0.0)
-    throw vpException(vpException::badValue, "vpQuadrotorIbvsController: invalid motion filter time constant");
-  if (!std::isfinite(gains.holdTimeout) || gains.holdTimeout < 0.0 || gains.maxTilt >= M_PI / 2)
-    throw vpException(vpException::badValue, "vpQuadrotorIbvsController: invalid holdTimeout or maxTilt");
+  gains.validate();
 
   // The servo runs in the level, yaw-only frame H (axes of B at zero roll/pitch) and its virtual camera V
   // (axes R_BC^0, origin p_BC): cVe is the twist transform from H to V.

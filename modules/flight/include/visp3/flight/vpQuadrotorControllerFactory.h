@@ -8,17 +8,27 @@
 #include <string>
 #include <vector>
 
+#include <visp3/flight/vpQuadrotorNMPCOptions.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
+#include <visp3/quadrotor/vpQuadrotorIbvsGains.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
 /*!
   \struct vpQuadrotorControllerOptions
   \ingroup group_nmpc
-  \brief What a program may change in the controllers vpQuadrotorControllerFactory builds from a scenario; the
-  defaults build them exactly as the scenario describes.
+  \brief The options of the controllers vpQuadrotorControllerFactory builds from a scenario: the IBVS baseline's
+  gains, the NMPC adapter's and its target estimator's options, and what a program changes for reproducibility.
+  The defaults are the documented configuration of each controller.
 */
 struct vpQuadrotorControllerOptions
 {
+  //! IBVS baseline gains (ibvs_* parameters); its limits, shared-velocity switch and gravity come from the
+  //! scenario (vpQuadrotorScenario::ibvsGains()).
+  vpQuadrotorIbvsGains ibvs;
+  //! NMPC adapter options (constraint, visibility, tc_min, r_min, nmpc_* parameters).
+  vpQuadrotorNMPCOptions nmpc;
+  //! Target-motion estimator of the NMPC adapter (est_* parameters).
+  vpQuadrotorTargetEstimatorOptions estimator;
   //! NMPC wall-time cap per solve, s (> 0); 0 keeps vpServoNMPCConfig's default (0.04 s). A cap makes the plan
   //! depend on the machine load: reproducible runs set a large one (nmpc-montecarlo: 1e3 s).
   double nmpcMaxSolveTime = 0.0;
@@ -26,16 +36,22 @@ struct vpQuadrotorControllerOptions
   //! keeps estimating the target motion from the image-error drift (false, its documented default configuration:
   //! adding it on top degrades it, doc/robustness.md).
   bool ibvsUseSharedTargetVelocity = true;
-  //! Throws vpException::badValue naming the field if an option is out of range.
+  /*!
+    Throws vpException::badValue naming the field if an option is out of range; with a scenario, also the checks
+    against it (rMin below r* under CONSTRAINT_DISTANCE).
+  */
   void validate() const;
+  //! \overload
+  void validate(const vpQuadrotorScenario &sc) const;
 };
 
 /*!
   \class vpQuadrotorControllerFactory
   \ingroup group_nmpc
   \brief Builds the controllers behind vpQuadrotorController by name from a vpQuadrotorScenario: "nmpc"
-  (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig()) and "ibvs" (vpQuadrotorIbvsController
-  with the scenario's extrinsics, \c r_star and vpQuadrotorScenario::ibvsGains()). Every program builds its
+  (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig() and the options' \c nmpc and
+  \c estimator) and "ibvs" (vpQuadrotorIbvsController with the scenario's extrinsics, r* and
+  vpQuadrotorScenario::ibvsGains() of the options' \c ibvs). Every program builds its
   controllers here.
 
   \code

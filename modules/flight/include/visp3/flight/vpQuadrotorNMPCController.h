@@ -8,6 +8,7 @@
 #include <utility>
 
 #include <visp3/estimation/vpTargetMotionEstimator.h>
+#include <visp3/flight/vpQuadrotorNMPCOptions.h>
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
@@ -62,18 +63,28 @@
 class vpQuadrotorNMPCController : public vpQuadrotorController
 {
 public:
-  //! Configures the task with makeConfig(sc); throws vpException on an invalid configuration.
-  explicit vpQuadrotorNMPCController(const vpQuadrotorScenario &sc);
+  //! Configures the task with makeConfig(sc, o); throws vpException on an invalid scenario or options.
+  explicit vpQuadrotorNMPCController(const vpQuadrotorScenario &sc,
+                                     const vpQuadrotorNMPCOptions &o = vpQuadrotorNMPCOptions(),
+                                     const vpQuadrotorTargetEstimatorOptions &e = vpQuadrotorTargetEstimatorOptions());
 
   /*!
-    Flies \e sc with an explicit task configuration, typically makeConfig(sc) with a few fields changed (e.g.
-    \c maxSolveTime).
+    Flies \e sc with an explicit task configuration, typically makeConfig(sc, o) with a few fields changed (e.g.
+    \c maxSolveTime); \e o still chooses the target-motion model and \e e the estimator's.
     Throws vpException on an invalid configuration.
   */
-  vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg);
+  vpQuadrotorNMPCController(const vpQuadrotorScenario &sc, const vpServoNMPCConfig &cfg,
+                            const vpQuadrotorNMPCOptions &o = vpQuadrotorNMPCOptions(),
+                            const vpQuadrotorTargetEstimatorOptions &e = vpQuadrotorTargetEstimatorOptions());
 
-  //! The task configuration that matches the scenario (camera, bound, extrinsics, p*, constraint, visibility, N).
-  static vpServoNMPCConfig makeConfig(const vpQuadrotorScenario &sc);
+  /*!
+    The task configuration that matches the scenario (camera, bound, extrinsics, p*, vehicle limits) and the
+    options \e o (constraint, visibility, horizon, solver...).
+    \exception vpException::badValue on invalid scenario options or \e o (rMin must be below r* under
+    CONSTRAINT_DISTANCE).
+  */
+  static vpServoNMPCConfig makeConfig(const vpQuadrotorScenario &sc,
+                                      const vpQuadrotorNMPCOptions &o = vpQuadrotorNMPCOptions());
 
   /*!
     [c, wx, wy, wz] from a fresh measurement (feature + range) or, without one, the task's outage behaviour.
@@ -94,8 +105,10 @@ public:
   vpColVector getTargetVelocityEstimate() const;
   //! The target-motion estimator (\c nmpc_target_model = estimator).
   const vpTargetMotionEstimator &estimator() const { return m_estimator; }
-  //! The estimator configuration that matches the scenario (camera, extrinsics, noise, motion model).
-  static vpTargetMotionEstimatorConfig makeEstimatorConfig(const vpQuadrotorScenario &sc);
+  //! The estimator configuration that matches the scenario (camera, extrinsics, noise) and the motion-model options.
+  static vpTargetMotionEstimatorConfig
+  makeEstimatorConfig(const vpQuadrotorScenario &sc,
+                      const vpQuadrotorTargetEstimatorOptions &o = vpQuadrotorTargetEstimatorOptions());
 
   //! Low-pass time constant of the target-velocity estimate of the \c lowpass mode [s].
   static constexpr double kTau = 0.4;

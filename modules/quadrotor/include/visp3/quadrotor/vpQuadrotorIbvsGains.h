@@ -10,7 +10,9 @@
   \class vpQuadrotorIbvsGains
   \ingroup group_quadrotor
   \brief Gains and limits of the classical IBVS cascade of vpQuadrotorIbvsController (defaults and their
-  justification in doc/ibvs_baseline.md).
+  justification in doc/ibvs_baseline.md): the options of the IBVS baseline. In a vpQuadrotorScenario the limits
+  maxRate, maxYawRate, maxThrust, the useTargetVelocity switch and gravity come from the scenario
+  (vpQuadrotorScenario::ibvsGains()).
 
   \code
   vpQuadrotorIbvsGains g;
@@ -38,6 +40,12 @@ public:
   double holdTimeout = 0.5;              //!< Hold the last reference this long without measurement [s].
   bool useTargetVelocity = false;        //!< Feed the target velocity forward when the observation knows it.
   double gravity = 9.81;                 //!< Gravity [m/s^2].
+
+  /*!
+    Throws vpException::badValue naming the field and its allowed range: every gain and limit finite and > 0
+    (maxTilt in (0, 80 deg]), integralGain, motionFilterTimeConstant and holdTimeout >= 0, all <= 1e6.
+  */
+  void validate() const;
 };
 
 #endif

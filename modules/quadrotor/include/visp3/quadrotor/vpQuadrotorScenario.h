@@ -5,9 +5,7 @@
 #define VP_QUADROTOR_SCENARIO_H
 
 #include <functional>
-#include <map>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
@@ -16,6 +14,7 @@
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsGains.h>
 #include <visp3/quadrotor/vpQuadrotorParameters.h>
+#include <visp3/quadrotor/vpQuadrotorScenarioOptions.h>
 #include <visp3/quadrotor/vpQuadrotorState.h>
 #include <visp3/quadrotor/vpSimulatedCamera.h>
 #include <visp3/quadrotor/vpSimulatedTarget.h>
@@ -23,25 +22,15 @@
 /*!
   \class vpQuadrotorScenario
   \ingroup group_quadrotor
-  \brief One of the scenarios of doc/simulator.md ("stationary", "moving", "gate", "experiment") with every parameter
-  overridable by name, and the closed loop that flies it with a vpQuadrotorController.
+  \brief One of the scenarios of doc/simulator.md ("stationary", "moving", "gate", "experiment"), described by typed
+  options (vpQuadrotorScenarioOptions: vpQuadrotorSimulationOptions, vpSimulatedCameraOptions,
+  vpSimulatedTargetOptions; the presets are vpQuadrotorScenarioOptions::preset()), and the closed loop that flies it
+  with a vpQuadrotorController.
 
-  Parameter names (doc/simulator.md lists defaults and meaning): target_x target_y target_z, start_x start_y
-  start_z start_yaw_deg, r_star, tc_min, target_speed (S path forward speed / gate peak speed), target_amplitude,
-  target_period, target_heading_deg (direction of the gate's oscillation, 0 = along x), target_ramp (seconds to
-  reach the full target speed), tag_size (AprilTag side, m), room_x_min .. room_z_max (the walls of a room, unset:
-  none; counted in vpFlightMetrics::roomViolations), fx fy u0 v0 image_w image_h bound_w bound_h camera_tilt_deg
-  camera_x, pixel_noise range_noise
-  dropout dropout_burst latency_steps seed velocity_noise attitude_noise_deg, duration dt share_target_velocity,
-  the IBVS baseline gains ibvs_lambda0 ibvs_lambda_inf ibvs_lambda_slope ibvs_ki ibvs_kv ibvs_katt ibvs_max_speed
-  ibvs_max_tilt_deg ibvs_motion_comp (unset: vpQuadrotorIbvsGains defaults), and the NMPC options constraint =
-  ttc|distance|none, visibility = actual|virtual|off, nmpc_shooting = single|multiple, nmpc_horizon,
-  nmpc_motion_comp, nmpc_max_iterations, nmpc_visibility_weight (unset: vpServoNMPCConfig's default),
-  nmpc_actuation_delay (unset: 1 / K_p of the vehicle's body-rate loop, see vpServoNMPCConfig::actuationDelay),
-  nmpc_target_model = estimator|lowpass with the estimator's est_tau, est_sigma_a, est_sigma_a_quiet (see
-  vpQuadrotorNMPCController), and the vehicle limits both controllers respect: rate_xy_max, rate_z_max (body rates,
-  rad/s), thrust_max (m/s^2), r_min (safety distance of constraint = distance, below r_star). u0 and v0 default to
-  the image centre.
+  The controllers' own options (vpQuadrotorIbvsGains, and in the flight module the NMPC and target-estimator
+  options) are not part of the scenario; the vehicle limits both controllers respect (rateXYMax, rateZMax,
+  thrustMax) and r* are. Programs map their <tt>--set name=value</tt> parameters onto these fields in one table
+  (common/, vpFlightParameters).
 
   Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpSimulatedCamera::measure())
   and the state (optional Gaussian noise), call the controller (wall time recorded), log one vpFlightRecord, hold
@@ -49,9 +38,10 @@
   the simulation; a controller exception is caught and also replaced by hover (solveOk = false).
 
   \code
-  vpQuadrotorScenario sc("stationary");
-  sc.set("duration", "5");
-  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.get("r_star"));
+  vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::stationary();
+  o.simulation.duration = 5.0;
+  vpQuadrotorScenario sc(o);
+  vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.rStar(), sc.ibvsGains());
   std::vector<vpFlightRecord> log = sc.run(ibvs);
   vpFlightMetrics m = sc.metrics(log);
   \endcode
@@ -60,45 +50,33 @@ class VISP_EXPORT vpQuadrotorScenario
 {
 public:
   /*!
-    Defaults of the named scenario.
+    The preset \p name (vpQuadrotorScenarioOptions::preset()).
     \exception vpException::badValue if \p name is not stationary, moving, gate or experiment.
   */
   explicit vpQuadrotorScenario(const std::string &name = "stationary");
-
   /*!
-    Sets parameter \p name from its text \p value.
-    \exception vpException::badValue naming the parameter if it is unknown or the value is not acceptable
-    (not a number, non-finite, out of range, not an integer where one is needed, not one of the choices).
-    On error the scenario is unchanged.
+    The scenario \p options (validated).
+    \exception vpException::badValue naming the offending field.
   */
-  void set(const std::string &name, const std::string &value);
+  explicit vpQuadrotorScenario(const vpQuadrotorScenarioOptions &options);
 
-  //! Numeric value of \p name (u0, v0 resolved to the image centre). \exception vpException::badValue if unknown.
-  double get(const std::string &name) const;
-  //! Value of a choice parameter (constraint, visibility). \exception vpException::badValue if unknown.
-  std::string getChoice(const std::string &name) const;
-  //! True for a choice (string-valued) parameter such as \c constraint, false for a numeric one or an unknown name.
-  bool isChoice(const std::string &name) const { return m_choice.count(name) > 0; }
+  //! The options.
+  const vpQuadrotorScenarioOptions &options() const { return m_options; }
+  //! The options, to change (validated by validate(), run() and the controllers built from the scenario).
+  vpQuadrotorScenarioOptions &options() { return m_options; }
   //! Scenario name.
-  const std::string &getName() const { return m_name; }
-  //! Every parameter name, numeric ones first, in a fixed order.
-  static std::vector<std::string> parameterNames();
-  //! (name, value as text) of every parameter, effective values ("null" for an unset optional one: the room).
-  std::vector<std::pair<std::string, std::string>> effectiveParameters() const;
+  const std::string &getName() const { return m_options.name; }
 
-  /*!
-    Checks the cross-parameter consistency (bound inside the image).
-    \exception vpException::badValue naming the offending parameter.
-  */
-  void validate() const;
+  //! vpQuadrotorScenarioOptions::validate(). \exception vpException::badValue naming the offending field.
+  void validate() const { m_options.validate(); }
 
-  //! Intrinsics from fx, fy, u0, v0.
-  vpCameraParameters cameraParameters() const;
+  //! Intrinsics from fx, fy, u0, v0 (u0, v0 unset: the image centre).
+  vpCameraParameters cameraParameters() const { return m_options.camera.cameraParameters(); }
   //! Camera with extrinsics, noise, dropout, latency and seed of the scenario.
   vpSimulatedCamera makeCamera() const;
   //! Target motion of the scenario.
   vpSimulatedTarget makeTarget() const;
-  //! Vehicle start state (at rest, level, hover thrust).
+  //! Vehicle start state (level, hover thrust, start velocity).
   vpQuadrotorState startState() const;
   //! Physical parameters of the vehicle (the documented defaults).
   vpQuadrotorParameters vehicleParameters() const { return m_vehicle; }
@@ -111,10 +89,15 @@ public:
     p.validate();
     m_vehicle = p;
   }
-  //! Gains of the IBVS baseline: vpQuadrotorIbvsGains defaults overridden by the ibvs_* parameters that were set.
-  vpQuadrotorIbvsGains ibvsGains() const;
+  /*!
+    Gains of the IBVS baseline: \e gains with the scenario's vehicle limits (rateXYMax, rateZMax, thrustMax), its
+    shareTargetVelocity switch and the vehicle's gravity.
+  */
+  vpQuadrotorIbvsGains ibvsGains(const vpQuadrotorIbvsGains &gains = vpQuadrotorIbvsGains()) const;
   //! Control period [s].
-  double dt() const { return get("dt"); }
+  double dt() const { return m_options.simulation.dt; }
+  //! Desired camera-to-target range r* [m].
+  double rStar() const { return m_options.simulation.rStar; }
 
   //! Flies the scenario with \p controller (reset first) and returns one record per control step.
   std::vector<vpFlightRecord> run(vpQuadrotorController &controller) const;
@@ -130,7 +113,7 @@ public:
 
   /*!
     Same as run(vpQuadrotorController &) with the target measured by \e source instead of the point camera's
-    noise and dropout model (which is then not applied); the source's measurements are delayed by latency_steps
+    noise and dropout model (which is then not applied); the source's measurements are delayed by latencySteps
     control steps, as the point camera's are (none before the first has arrived).
   */
   std::vector<vpFlightRecord> run(vpQuadrotorController &controller, const vpMeasurementSource &source) const;
@@ -138,9 +121,7 @@ public:
   vpFlightMetrics metrics(const std::vector<vpFlightRecord> &log) const;
 
 private:
-  std::string m_name;
-  std::map<std::string, double> m_num;
-  std::map<std::string, std::string> m_choice;
+  vpQuadrotorScenarioOptions m_options;
   vpQuadrotorParameters m_vehicle;
 };
 

@@ -1,0 +1,340 @@
+/*
+ * ViSP extension: model-predictive spherical IBVS on SO(3).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <visp3/common_app/vpFlightParameters.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include <visp3/core/vpException.h>
+
+namespace {
+using Cfg = vpFlightConfiguration;
+
+//! Bound of the fields without a physical one (the options' validate() use the same).
+const double M = 1e6;
+
+struct Entry
+{
+  const char *name;
+  // numeric parameters
+  double lo = 0, hi = 0;
+  bool loOpen = false, integer = false;
+  std::function<void(Cfg &, double)> setNum;
+  std::function<double(const Cfg &)> getNum; //!< effective value; NaN: unset ("null")
+  // choice parameters
+  std::vector<std::pair<std::string, int>> choices;
+  std::function<void(Cfg &, int)> setChoice;
+  std::function<int(const Cfg &)> getChoice;
+  const char *help = "";
+  bool isChoice() const { return !choices.empty(); }
+};
+
+void assign(double &dst, double v) { dst = v; }
+void assign(std::optional<double> &dst, double v) { dst = v; }
+void assign(unsigned int &dst, double v) { dst = static_cast<unsigned int>(v); }
+void assign(bool &dst, double v) { dst = v > 0.5; }
+double value(double x) { return x; }
+double value(const std::optional<double> &x) { return x ? *x : std::numeric_limits<double>::quiet_NaN(); }
+double value(unsigned int x) { return x; }
+double value(bool x) { return x ? 1.0 : 0.0; }
+template <class T> constexpr bool isInteger() { return std::is_same<T, unsigned int>::value || std::is_same<T, bool>::value; }
+
+//! A numeric parameter bound to the field \e f returns (a lambda Cfg & -> T &).
+template <class F> Entry num(const char *name, F f, double lo, double hi, bool loOpen, const char *help)
+{
+  using T = std::remove_reference_t<decltype(f(std::declval<Cfg &>()))>;
+  Entry e;
+  e.name = name;
+  e.lo = lo;
+  e.hi = hi;
+  e.loOpen = loOpen;
+  e.integer = isInteger<T>();
+  e.setNum = [f](Cfg &c, double v) { assign(f(c), v); };
+  e.getNum = [f](const Cfg &c) { return value(f(const_cast<Cfg &>(c))); };
+  e.help = help;
+  return e;
+}
+
+//! A numeric parameter with its own conversion (units, derived defaults).
+Entry custom(const char *name, std::function<void(Cfg &, double)> set, std::function<double(const Cfg &)> get,
+             double lo, double hi, bool loOpen, bool integer, const char *help)
+{
+  Entry e;
+  e.name = name;
+  e.lo = lo;
+  e.hi = hi;
+  e.loOpen = loOpen;
+  e.integer = integer;
+  e.setNum = std::move(set);
+  e.getNum = std::move(get);
+  e.help = help;
+  return e;
+}
+
+//! A choice parameter bound to the enum field \e f returns.
+template <class F> Entry choice(const char *name, F f, std::vector<std::pair<std::string, int>> choices, const char *help)
+{
+  using T = std::remove_reference_t<decltype(f(std::declval<Cfg &>()))>;
+  Entry e;
+  e.name = name;
+  e.choices = std::move(choices);
+  e.setChoice = [f](Cfg &c, int v) { f(c) = static_cast<T>(v); };
+  e.getChoice = [f](const Cfg &c) { return static_cast<int>(f(const_cast<Cfg &>(c))); };
+  e.help = help;
+  return e;
+}
+
+#define FIELD(path) [](Cfg & c) -> auto & { return c.path; }
+
+// The parameters, one line each, in the order of metrics.json (numeric ones first, then the choices).
+const std::vector<Entry> &table()
+{
+  using N = vpServoNMPCConfig;
+  static const std::vector<Entry> t = {
+      num("target_x", FIELD(scenario.target.x), -M, M, false, "target start / centre x [m]"),
+      num("target_y", FIELD(scenario.target.y), -M, M, false, "target start / centre y [m]"),
+      num("target_z", FIELD(scenario.target.z), -M, M, false, "target start / centre z [m]"),
+      num("start_x", FIELD(scenario.simulation.startX), -M, M, false, "vehicle start x [m]"),
+      num("start_y", FIELD(scenario.simulation.startY), -M, M, false, "vehicle start y [m]"),
+      num("start_z", FIELD(scenario.simulation.startZ), -M, M, false, "vehicle start z [m]"),
+      num("start_yaw_deg", FIELD(scenario.simulation.startYawDeg), -360, 360, false, "vehicle start yaw [deg]"),
+      num("start_vx", FIELD(scenario.simulation.startVx), -50, 50, false, "vehicle start velocity x [m/s]"),
+      num("start_vy", FIELD(scenario.simulation.startVy), -50, 50, false, "vehicle start velocity y [m/s]"),
+      num("start_vz", FIELD(scenario.simulation.startVz), -50, 50, false, "vehicle start velocity z [m/s]"),
+      num("r_star", FIELD(scenario.simulation.rStar), 0, M, true, "desired camera-to-target range [m]"),
+      num("tc_min", FIELD(controllers.nmpc.tcMin), 0, M, true, "NMPC minimum time to collision [s]"),
+      num("target_speed", FIELD(scenario.target.speed), 0, 50, false,
+          "S path forward speed / gate peak speed [m/s]"),
+      num("target_amplitude", FIELD(scenario.target.amplitude), 0, M, true, "S path / gate amplitude [m]"),
+      num("target_period", FIELD(scenario.target.period), 0, M, true, "S path period [s]"),
+      num("target_heading_deg", FIELD(scenario.target.headingDeg), -360, 360, false,
+          "direction of the gate's oscillation [deg], 0 = along x"),
+      num("target_ramp", FIELD(scenario.target.ramp), 0, 3600, false, "seconds to reach the full target speed"),
+      num("fx", FIELD(scenario.camera.fx), 0, M, true, "focal length along u [px]"),
+      num("fy", FIELD(scenario.camera.fy), 0, M, true, "focal length along v [px]"),
+      custom(
+          "u0", [](Cfg &c, double v) { c.scenario.camera.u0 = v; },
+          [](const Cfg &c) { return c.scenario.camera.principalU(); }, -M, M, false, false,
+          "principal point u [px] (default: image centre)"),
+      custom(
+          "v0", [](Cfg &c, double v) { c.scenario.camera.v0 = v; },
+          [](const Cfg &c) { return c.scenario.camera.principalV(); }, -M, M, false, false,
+          "principal point v [px] (default: image centre)"),
+      num("image_w", FIELD(scenario.camera.imageWidth), 1, 100000, false, "image width [px]"),
+      num("image_h", FIELD(scenario.camera.imageHeight), 1, 100000, false, "image height [px]"),
+      num("bound_w", FIELD(scenario.camera.boundWidth), 0, M, true, "centred image bound width [px], <= image_w"),
+      num("bound_h", FIELD(scenario.camera.boundHeight), 0, M, true, "centred image bound height [px], <= image_h"),
+      num("camera_tilt_deg", FIELD(scenario.camera.tiltDeg), -89, 89, false, "camera tilt (up > 0) [deg]"),
+      num("camera_x", FIELD(scenario.camera.offsetX), -M, M, false, "camera position on the body x axis [m]"),
+      num("pixel_noise", FIELD(scenario.camera.pixelNoise), 0, M, false, "pixel noise std [px]"),
+      num("range_noise", FIELD(scenario.camera.rangeNoise), 0, 1, false, "relative range noise std"),
+      num("dropout", FIELD(scenario.camera.dropout), 0, 0.99, false, "fraction of lost measurements"),
+      num("dropout_burst", FIELD(scenario.camera.dropoutBurst), 1, 100000, false, "mean dropout burst [steps]"),
+      num("latency_steps", FIELD(scenario.camera.latencySteps), 0, 1000, false, "measurement latency [steps]"),
+      num("seed", FIELD(scenario.simulation.seed), 0, 4294967295.0, false, "seed of the sensor noise"),
+      num("velocity_noise", FIELD(scenario.simulation.velocityNoise), 0, M, false,
+          "measured vehicle velocity noise std [m/s]"),
+      num("attitude_noise_deg", FIELD(scenario.simulation.attitudeNoiseDeg), 0, 90, false,
+          "measured attitude noise std [deg]"),
+      num("duration", FIELD(scenario.simulation.duration), 0, 3600, true, "flight duration [s]"),
+      num("dt", FIELD(scenario.simulation.dt), 0, 1, true, "control period [s]"),
+      num("share_target_velocity", FIELD(scenario.simulation.shareTargetVelocity), 0, 1, false,
+          "1: the observation carries the true target velocity"),
+      num("ibvs_lambda0", FIELD(controllers.ibvs.lambdaZero), 0, M, true, "IBVS gain at zero error [1/s]"),
+      num("ibvs_lambda_inf", FIELD(controllers.ibvs.lambdaInfinity), 0, M, true, "IBVS gain at large error [1/s]"),
+      num("ibvs_lambda_slope", FIELD(controllers.ibvs.lambdaSlope), 0, M, true, "IBVS adaptive-gain slope"),
+      num("ibvs_ki", FIELD(controllers.ibvs.integralGain), 0, M, false, "IBVS integral gain [1/s^2]"),
+      num("ibvs_kv", FIELD(controllers.ibvs.velocityGain), 0, M, true, "IBVS velocity gain [1/s]"),
+      num("ibvs_katt", FIELD(controllers.ibvs.attitudeGain), 0, M, true, "IBVS attitude gain [1/s]"),
+      num("ibvs_max_speed", FIELD(controllers.ibvs.maxSpeed), 0, M, true, "IBVS velocity reference limit [m/s]"),
+      custom(
+          "ibvs_max_tilt_deg", [](Cfg &c, double v) { c.controllers.ibvs.maxTilt = v * (M_PI / 180.0); },
+          [](const Cfg &c) { return c.controllers.ibvs.maxTilt * 180.0 / M_PI; }, 0, 80, true, false,
+          "IBVS tilt limit [deg]"),
+      num("ibvs_motion_comp", FIELD(controllers.ibvs.compensateTargetMotion), 0, 1, false,
+          "1: IBVS compensates the target motion (error drift)"),
+      num("nmpc_horizon", FIELD(controllers.nmpc.horizon), 1, 500, false, "NMPC horizon [steps]"),
+      num("nmpc_motion_comp", FIELD(controllers.nmpc.motionCompensation), 0, 1, false,
+          "1: NMPC estimates and predicts the target motion"),
+      num("nmpc_max_iterations", FIELD(controllers.nmpc.maxIterations), 1, 1000, false,
+          "NMPC solver iterations per solve"),
+      num("nmpc_visibility_weight", FIELD(controllers.nmpc.visibilityWeight), 0, M, false,
+          "NMPC visibility weight (default: vpServoNMPCConfig's)"),
+      num("nmpc_actuation_delay", FIELD(controllers.nmpc.actuationDelay), 0, 1, false,
+          "NMPC actuation delay [s] (default: min(dt, 1/K_p))"),
+      num("est_tau", FIELD(controllers.estimator.tau), 0, 100, true, "estimator Singer time constant [s]"),
+      num("est_sigma_a", FIELD(controllers.estimator.sigmaAcceleration), 0, 100, true, "estimator manoeuvre std"),
+      num("est_sigma_a_quiet", FIELD(controllers.estimator.sigmaAccelerationQuiet), 0, 100, false,
+          "estimator quiet-model acceleration std [m/s^2]"),
+      num("r_min", FIELD(controllers.nmpc.rMin), 0, M, false, "safety distance of constraint=distance [m], < r_star"),
+      num("rate_xy_max", FIELD(scenario.simulation.rateXYMax), 0, 100, true, "roll/pitch rate limit [rad/s]"),
+      num("rate_z_max", FIELD(scenario.simulation.rateZMax), 0, 100, true, "yaw rate limit [rad/s]"),
+      num("thrust_max", FIELD(scenario.simulation.thrustMax), 0, 1000, true, "thrust limit [m/s^2]"),
+      num("tag_size", FIELD(scenario.camera.tagSize), 0, M, true, "AprilTag side of --target apriltag [m]"),
+      num("room_x_min", FIELD(scenario.simulation.roomXMin), -M, M, false, "room wall [m] (default: no room)"),
+      num("room_x_max", FIELD(scenario.simulation.roomXMax), -M, M, false, "room wall [m]"),
+      num("room_y_min", FIELD(scenario.simulation.roomYMin), -M, M, false, "room wall [m]"),
+      num("room_y_max", FIELD(scenario.simulation.roomYMax), -M, M, false, "room wall [m]"),
+      num("room_z_min", FIELD(scenario.simulation.roomZMin), -M, M, false, "room wall [m]"),
+      num("room_z_max", FIELD(scenario.simulation.roomZMax), -M, M, false, "room wall [m]"),
+      choice("constraint", FIELD(controllers.nmpc.constraint),
+             {{"ttc", N::CONSTRAINT_TTC}, {"distance", N::CONSTRAINT_DISTANCE}, {"none", N::CONSTRAINT_NONE}},
+             "NMPC range constraint"),
+      choice("visibility", FIELD(controllers.nmpc.visibility),
+             {{"actual", N::VISIBILITY_ACTUAL}, {"virtual", N::VISIBILITY_VIRTUAL}, {"off", N::VISIBILITY_OFF}},
+             "NMPC visibility constraint"),
+      choice("nmpc_shooting", FIELD(controllers.nmpc.shooting),
+             {{"single", N::SHOOTING_SINGLE}, {"multiple", N::SHOOTING_MULTIPLE}}, "NMPC transcription"),
+      choice("nmpc_solver", FIELD(controllers.nmpc.solver),
+             {{"structured", N::SOLVER_STRUCTURED}, {"ceres", N::SOLVER_CERES}}, "NMPC single-shooting solver"),
+      choice("nmpc_target_model", FIELD(controllers.nmpc.targetModel),
+             {{"estimator", vpQuadrotorNMPCOptions::TARGET_MODEL_ESTIMATOR},
+              {"lowpass", vpQuadrotorNMPCOptions::TARGET_MODEL_LOWPASS}},
+             "NMPC target-motion model"),
+      choice("tag_detection", FIELD(scenario.camera.tagDetection),
+             {{"roi", vpSimulatedCameraOptions::TAG_DETECTION_ROI},
+              {"full", vpSimulatedCameraOptions::TAG_DETECTION_FULL}},
+             "AprilTag detection of --target apriltag")};
+  return t;
+}
+#undef FIELD
+
+const Entry *find(const std::string &name)
+{
+  for (const Entry &e : table())
+    if (name == e.name)
+      return &e;
+  return nullptr;
+}
+
+std::string fmt(double v)
+{
+  if (std::isnan(v))
+    return "null"; // an unset optional parameter (the room of a scenario without one)
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+std::string choicesText(const Entry &e)
+{
+  std::string allowed;
+  for (const auto &c : e.choices)
+    allowed += (allowed.empty() ? "" : "|") + c.first;
+  return allowed;
+}
+
+std::string rangeText(const Entry &e)
+{
+  std::ostringstream os;
+  os.precision(12);
+  os << (e.loOpen ? "(" : "[") << e.lo << ", " << e.hi << "]" << (e.integer ? " integer" : "");
+  return os.str();
+}
+} // namespace
+
+vpFlightConfiguration vpFlightConfiguration::preset(const std::string &scenarioName)
+{
+  vpFlightConfiguration c;
+  c.scenario = vpQuadrotorScenarioOptions::preset(scenarioName);
+  return c;
+}
+
+void vpFlightConfiguration::validate() const
+{
+  scenario.validate();
+  controllers.validate();
+  controllers.nmpc.validate(scenario.simulation.rStar);
+}
+
+std::vector<std::string> vpFlightParameters::names()
+{
+  std::vector<std::string> n;
+  for (const Entry &e : table())
+    n.emplace_back(e.name);
+  return n;
+}
+
+bool vpFlightParameters::isChoice(const std::string &name)
+{
+  const Entry *e = find(name);
+  return e && e->isChoice();
+}
+
+void vpFlightParameters::set(vpFlightConfiguration &c, const std::string &name, const std::string &value)
+{
+  const Entry *e = find(name);
+  if (!e)
+    throw vpException(vpException::badValue, "unknown parameter '%s'", name.c_str());
+  if (e->isChoice()) {
+    for (const auto &ch : e->choices) {
+      if (ch.first == value) {
+        e->setChoice(c, ch.second);
+        return;
+      }
+    }
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (expected %s)", value.c_str(),
+                      name.c_str(), choicesText(*e).c_str());
+  }
+  const char *begin = value.c_str();
+  char *end = nullptr;
+  const double x = std::strtod(begin, &end);
+  if (value.empty() || end == begin || *end != '\0' || !std::isfinite(x))
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (not a finite number)", value.c_str(),
+                      name.c_str());
+  if ((e->loOpen ? !(x > e->lo) : !(x >= e->lo)) || !(x <= e->hi))
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (allowed %s%g, %g])", value.c_str(),
+                      name.c_str(), e->loOpen ? "(" : "[", e->lo, e->hi);
+  if (e->integer && x != std::floor(x))
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (must be an integer)", value.c_str(),
+                      name.c_str());
+  e->setNum(c, x);
+}
+
+void vpFlightParameters::set(vpFlightConfiguration &c, const std::string &nameValue)
+{
+  const size_t eq = nameValue.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw vpException(vpException::badValue, "expects name=value, got '%s'", nameValue.c_str());
+  set(c, nameValue.substr(0, eq), nameValue.substr(eq + 1));
+}
+
+std::string vpFlightParameters::get(const vpFlightConfiguration &c, const std::string &name)
+{
+  const Entry *e = find(name);
+  if (!e)
+    throw vpException(vpException::badValue, "unknown parameter '%s'", name.c_str());
+  if (e->isChoice()) {
+    const int v = e->getChoice(c);
+    for (const auto &ch : e->choices)
+      if (ch.second == v)
+        return ch.first;
+    throw vpException(vpException::badValue, "parameter '%s' holds no valid choice (%d)", name.c_str(), v);
+  }
+  return fmt(e->getNum(c));
+}
+
+std::vector<std::pair<std::string, std::string>> vpFlightParameters::effective(const vpFlightConfiguration &c)
+{
+  std::vector<std::pair<std::string, std::string>> p;
+  for (const Entry &e : table())
+    p.emplace_back(e.name, get(c, e.name));
+  return p;
+}
+
+std::string vpFlightParameters::help(const vpFlightConfiguration &c)
+{
+  std::ostringstream os;
+  for (const Entry &e : table()) {
+    os << "  " << e.name << "=" << get(c, e.name) << "  " << (e.isChoice() ? choicesText(e) : rangeText(e)) << "  "
+       << e.help << "\n";
+  }
+  return os.str();
+}

@@ -1,0 +1,56 @@
+/*
+ * ViSP-NMPC: validation of the NMPC adapter's and its estimator's options. GPL-2.0-or-later.
+ */
+#include <visp3/flight/vpQuadrotorNMPCOptions.h>
+
+#include <visp3/core/vpException.h>
+
+namespace {
+void check(const char *owner, const char *field, const char *param, double x, double lo, double hi,
+           bool loOpen = false)
+{
+  if ((loOpen ? x > lo : x >= lo) && x <= hi)
+    return;
+  throw vpException(vpException::badValue, "bad value %g for %s::%s (parameter '%s'): allowed %s%g, %g]", x, owner,
+                    field, param, loOpen ? "(" : "[", lo, hi);
+}
+} // namespace
+
+void vpQuadrotorNMPCOptions::validate(double rStar) const
+{
+  const char *o = "vpQuadrotorNMPCOptions";
+  const double m = 1e6;
+  check(o, "tcMin", "tc_min", tcMin, 0, m, true);
+  check(o, "horizon", "nmpc_horizon", horizon, 1, 500);
+  check(o, "maxIterations", "nmpc_max_iterations", maxIterations, 1, 1000);
+  if (visibilityWeight)
+    check(o, "visibilityWeight", "nmpc_visibility_weight", *visibilityWeight, 0, m);
+  if (actuationDelay)
+    check(o, "actuationDelay", "nmpc_actuation_delay", *actuationDelay, 0, 1);
+  check(o, "rMin", "r_min", rMin, 0, m);
+  if (constraint != vpServoNMPCConfig::CONSTRAINT_NONE && constraint != vpServoNMPCConfig::CONSTRAINT_TTC &&
+      constraint != vpServoNMPCConfig::CONSTRAINT_DISTANCE)
+    throw vpException(vpException::badValue, "bad value %d for vpQuadrotorNMPCOptions::constraint", constraint);
+  if (visibility != vpServoNMPCConfig::VISIBILITY_OFF && visibility != vpServoNMPCConfig::VISIBILITY_ACTUAL &&
+      visibility != vpServoNMPCConfig::VISIBILITY_VIRTUAL)
+    throw vpException(vpException::badValue, "bad value %d for vpQuadrotorNMPCOptions::visibility", visibility);
+  if (shooting != vpServoNMPCConfig::SHOOTING_SINGLE && shooting != vpServoNMPCConfig::SHOOTING_MULTIPLE)
+    throw vpException(vpException::badValue, "bad value %d for vpQuadrotorNMPCOptions::shooting", shooting);
+  if (solver != vpServoNMPCConfig::SOLVER_STRUCTURED && solver != vpServoNMPCConfig::SOLVER_CERES)
+    throw vpException(vpException::badValue, "bad value %d for vpQuadrotorNMPCOptions::solver", solver);
+  if (targetModel != TARGET_MODEL_ESTIMATOR && targetModel != TARGET_MODEL_LOWPASS)
+    throw vpException(vpException::badValue, "bad value %d for vpQuadrotorNMPCOptions::targetModel", targetModel);
+  if (rStar > 0.0 && constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE && !(rMin < rStar))
+    throw vpException(vpException::badValue,
+                      "bad value %g for parameter 'r_min' (vpQuadrotorNMPCOptions::rMin: the safety distance must be "
+                      "below r_star = %g)",
+                      rMin, rStar);
+}
+
+void vpQuadrotorTargetEstimatorOptions::validate() const
+{
+  const char *o = "vpQuadrotorTargetEstimatorOptions";
+  check(o, "tau", "est_tau", tau, 0, 100, true);
+  check(o, "sigmaAcceleration", "est_sigma_a", sigmaAcceleration, 0, 100, true);
+  check(o, "sigmaAccelerationQuiet", "est_sigma_a_quiet", sigmaAccelerationQuiet, 0, 100);
+}

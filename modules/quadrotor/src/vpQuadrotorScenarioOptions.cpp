@@ -1,0 +1,206 @@
+#include <visp3/quadrotor/vpQuadrotorScenarioOptions.h>
+
+#include <cmath>
+
+#include <visp3/core/vpException.h>
+
+namespace {
+//! Largest magnitude of a field without a physical bound: beyond it the products of the simulation (positions,
+//! pixels, ranges) overflow to inf and a run would log garbage as valid measurements.
+const double kMaxMagnitude = 1e6;
+
+//! Throws naming owner::field (param) unless lo <= x <= hi (lo < x if loOpen); NaN is out of every range.
+void check(const char *owner, const char *field, const char *param, double x, double lo, double hi,
+           bool loOpen = false)
+{
+  if ((loOpen ? x > lo : x >= lo) && x <= hi)
+    return;
+  throw vpException(vpException::badValue, "bad value %g for %s::%s (parameter '%s'): allowed %s%g, %g]", x, owner,
+                    field, param, loOpen ? "(" : "[", lo, hi);
+}
+
+void checkRoomAxis(const char *minField, const char *maxField, const char *minParam, const char *maxParam,
+                   const std::optional<double> &lo, const std::optional<double> &hi)
+{
+  if (lo.has_value() != hi.has_value() || (lo && !(*lo < *hi)))
+    throw vpException(vpException::badValue,
+                      "bad values for vpQuadrotorSimulationOptions::%s and ::%s (parameters '%s' and '%s'): need both, "
+                      "min < max",
+                      minField, maxField, minParam, maxParam);
+  if (lo) {
+    check("vpQuadrotorSimulationOptions", minField, minParam, *lo, -kMaxMagnitude, kMaxMagnitude);
+    check("vpQuadrotorSimulationOptions", maxField, maxParam, *hi, -kMaxMagnitude, kMaxMagnitude);
+  }
+}
+} // namespace
+
+void vpQuadrotorSimulationOptions::validate() const
+{
+  const char *o = "vpQuadrotorSimulationOptions";
+  const double m = kMaxMagnitude;
+  check(o, "startX", "start_x", startX, -m, m);
+  check(o, "startY", "start_y", startY, -m, m);
+  check(o, "startZ", "start_z", startZ, -m, m);
+  check(o, "startYawDeg", "start_yaw_deg", startYawDeg, -360, 360);
+  check(o, "startVx", "start_vx", startVx, -50, 50);
+  check(o, "startVy", "start_vy", startVy, -50, 50);
+  check(o, "startVz", "start_vz", startVz, -50, 50);
+  check(o, "rStar", "r_star", rStar, 0, m, true);
+  check(o, "velocityNoise", "velocity_noise", velocityNoise, 0, m);
+  check(o, "attitudeNoiseDeg", "attitude_noise_deg", attitudeNoiseDeg, 0, 90);
+  check(o, "duration", "duration", duration, 0, 3600, true);
+  check(o, "dt", "dt", dt, 0, 1, true);
+  check(o, "rateXYMax", "rate_xy_max", rateXYMax, 0, 100, true);
+  check(o, "rateZMax", "rate_z_max", rateZMax, 0, 100, true);
+  check(o, "thrustMax", "thrust_max", thrustMax, 0, 1000, true);
+  checkRoomAxis("roomXMin", "roomXMax", "room_x_min", "room_x_max", roomXMin, roomXMax);
+  checkRoomAxis("roomYMin", "roomYMax", "room_y_min", "room_y_max", roomYMin, roomYMax);
+  checkRoomAxis("roomZMin", "roomZMax", "room_z_min", "room_z_max", roomZMin, roomZMax);
+  if (roomXMin.has_value() != roomYMin.has_value() || roomXMin.has_value() != roomZMin.has_value())
+    throw vpException(vpException::badValue, "bad room in vpQuadrotorSimulationOptions (parameters 'room_*'): set "
+                                             "the three axes or none");
+  // The step count is an int and the log holds every step: bound it before it overflows or exhausts memory.
+  const double maxSteps = 1e7, steps = std::round(duration / dt);
+  if (!(steps >= 1.0 && steps <= maxSteps))
+    throw vpException(vpException::badValue,
+                      "bad values for parameters 'duration' (%g) and 'dt' (%g): %g steps (allowed 1 to %g)", duration,
+                      dt, steps, maxSteps);
+}
+
+void vpSimulatedCameraOptions::validate() const
+{
+  const char *o = "vpSimulatedCameraOptions";
+  const double m = kMaxMagnitude;
+  check(o, "fx", "fx", fx, 0, m, true);
+  check(o, "fy", "fy", fy, 0, m, true);
+  if (u0)
+    check(o, "u0", "u0", *u0, -m, m);
+  if (v0)
+    check(o, "v0", "v0", *v0, -m, m);
+  check(o, "imageWidth", "image_w", imageWidth, 1, 100000);
+  check(o, "imageHeight", "image_h", imageHeight, 1, 100000);
+  check(o, "boundWidth", "bound_w", boundWidth, 0, imageWidth, true);
+  check(o, "boundHeight", "bound_h", boundHeight, 0, imageHeight, true);
+  check(o, "tiltDeg", "camera_tilt_deg", tiltDeg, -89, 89);
+  check(o, "offsetX", "camera_x", offsetX, -m, m);
+  check(o, "pixelNoise", "pixel_noise", pixelNoise, 0, m);
+  check(o, "rangeNoise", "range_noise", rangeNoise, 0, 1);
+  check(o, "dropout", "dropout", dropout, 0, 0.99);
+  check(o, "dropoutBurst", "dropout_burst", dropoutBurst, 1, 100000);
+  check(o, "latencySteps", "latency_steps", latencySteps, 0, 1000);
+  check(o, "tagSize", "tag_size", tagSize, 0, m, true);
+  if (tagDetection != TAG_DETECTION_ROI && tagDetection != TAG_DETECTION_FULL)
+    throw vpException(vpException::badValue, "bad value %d for vpSimulatedCameraOptions::tagDetection", tagDetection);
+}
+
+void vpSimulatedTargetOptions::validate() const
+{
+  const char *o = "vpSimulatedTargetOptions";
+  const double m = kMaxMagnitude;
+  if (motion != MOTION_STATIONARY && motion != MOTION_S_PATH && motion != MOTION_GATE)
+    throw vpException(vpException::badValue, "bad value %d for vpSimulatedTargetOptions::motion", motion);
+  check(o, "x", "target_x", x, -m, m);
+  check(o, "y", "target_y", y, -m, m);
+  check(o, "z", "target_z", z, -m, m);
+  check(o, "speed", "target_speed", speed, 0, 50);
+  check(o, "amplitude", "target_amplitude", amplitude, 0, m, true);
+  check(o, "period", "target_period", period, 0, m, true);
+  check(o, "headingDeg", "target_heading_deg", headingDeg, -360, 360);
+  check(o, "ramp", "target_ramp", ramp, 0, 3600);
+}
+
+void vpQuadrotorScenarioOptions::validate() const
+{
+  simulation.validate();
+  camera.validate();
+  target.validate();
+}
+
+vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::stationary()
+{
+  return vpQuadrotorScenarioOptions(); // the defaults at the declarations
+}
+
+vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::moving()
+{
+  // S path from (3, 0, 1); the camera (0.1 m ahead of the body origin) starts exactly r* = 3 m behind.
+  vpQuadrotorScenarioOptions o;
+  o.name = "moving";
+  o.target.motion = vpSimulatedTargetOptions::MOTION_S_PATH;
+  o.target.x = 3;
+  o.simulation.startX = -0.1;
+  o.simulation.rStar = 3;
+  o.target.speed = 3.6;
+  o.target.amplitude = 3;
+  o.target.period = 4;
+  o.simulation.duration = 20;
+  return o;
+}
+
+vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::gate()
+{
+  vpQuadrotorScenarioOptions o;
+  o.name = "gate";
+  o.target.motion = vpSimulatedTargetOptions::MOTION_GATE;
+  o.target.x = 4;
+  o.simulation.rStar = 2;
+  o.target.speed = 2;
+  o.target.amplitude = 1.5;
+  o.simulation.duration = 20;
+  o.camera.tagSize = 0.5; // met at ~2 m: a smaller tag stays in the image
+  return o;
+}
+
+vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::experiment()
+{
+  // An indoor test: a 5 m x 4.3 m x 3 m room, a 0.75 m target moved back and forth by hand (here a sinusoid
+  // across the line of sight, amplitude 1.5 m, peak 2 m/s: 2.7 m/s^2, what a 15 deg roll gives), the left imager
+  // of a RealSense D435i at 1280 x 640 (fx = fy = 640 / tan(43.5 deg) = 674.4: the datasheet's 87 deg horizontal
+  // field of view over 1280 px; 640 of its 720 rows), velocity from a tracking camera (0.03 m/s noise), bearing
+  // and range from the detection (1 px, 2 %), one frame of latency.
+  vpQuadrotorScenarioOptions o;
+  o.name = "experiment";
+  o.target.motion = vpSimulatedTargetOptions::MOTION_GATE;
+  o.simulation.roomXMin = 0.0;
+  o.simulation.roomXMax = 5.0;
+  o.simulation.roomYMin = -2.15;
+  o.simulation.roomYMax = 2.15;
+  o.simulation.roomZMin = 0.0;
+  o.simulation.roomZMax = 3.0;
+  o.target.x = 3.2;
+  o.target.z = 1.5;
+  o.target.headingDeg = 90;
+  o.simulation.startX = 1.1;
+  o.simulation.startZ = 1.5;
+  o.simulation.rStar = 2;
+  o.target.speed = 2;
+  o.target.amplitude = 1.5;
+  o.target.ramp = 3; // a hand starts gently: 3 s to full amplitude
+  o.camera.imageWidth = 1280;
+  o.camera.imageHeight = 640;
+  o.camera.fx = 674.4;
+  o.camera.fy = 674.4;
+  o.camera.boundWidth = 948;
+  o.camera.boundHeight = 448;
+  o.camera.pixelNoise = 1.0;
+  o.camera.rangeNoise = 0.02;
+  o.camera.latencySteps = 1;
+  o.simulation.velocityNoise = 0.03;
+  o.camera.tagSize = 0.75;
+  o.simulation.duration = 20;
+  return o;
+}
+
+vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::preset(const std::string &name)
+{
+  if (name == "stationary")
+    return stationary();
+  if (name == "moving")
+    return moving();
+  if (name == "gate")
+    return gate();
+  if (name == "experiment")
+    return experiment();
+  throw vpException(vpException::badValue, "unknown scenario '%s' (expected stationary, moving, gate or experiment)",
+                    name.c_str());
+}
