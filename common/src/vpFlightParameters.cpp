@@ -35,15 +35,42 @@ struct Entry
   bool isChoice() const { return !choices.empty(); }
 };
 
-void assign(double &dst, double v) { dst = v; }
-void assign(std::optional<double> &dst, double v) { dst = v; }
-void assign(unsigned int &dst, double v) { dst = static_cast<unsigned int>(v); }
-void assign(bool &dst, double v) { dst = v > 0.5; }
-double value(double x) { return x; }
-double value(const std::optional<double> &x) { return x ? *x : std::numeric_limits<double>::quiet_NaN(); }
-double value(unsigned int x) { return x; }
-double value(bool x) { return x ? 1.0 : 0.0; }
-template <class T> constexpr bool isInteger() { return std::is_same<T, unsigned int>::value || std::is_same<T, bool>::value; }
+void assign(double &dst, double v)
+{
+  dst = v;
+}
+void assign(std::optional<double> &dst, double v)
+{
+  dst = v;
+}
+void assign(unsigned int &dst, double v)
+{
+  dst = static_cast<unsigned int>(v);
+}
+void assign(bool &dst, double v)
+{
+  dst = v > 0.5;
+}
+double value(double x)
+{
+  return x;
+}
+double value(const std::optional<double> &x)
+{
+  return x ? *x : std::numeric_limits<double>::quiet_NaN();
+}
+double value(unsigned int x)
+{
+  return x;
+}
+double value(bool x)
+{
+  return x ? 1.0 : 0.0;
+}
+template <class T> constexpr bool isInteger()
+{
+  return std::is_same<T, unsigned int>::value || std::is_same<T, bool>::value;
+}
 
 //! A numeric parameter bound to the field \e f returns (a lambda Cfg & -> T &).
 template <class F> Entry num(const char *name, F f, double lo, double hi, bool loOpen, const char *help)
@@ -78,7 +105,8 @@ Entry custom(const char *name, std::function<void(Cfg &, double)> set, std::func
 }
 
 //! A choice parameter bound to the enum field \e f returns.
-template <class F> Entry choice(const char *name, F f, std::vector<std::pair<std::string, int>> choices, const char *help)
+template <class F>
+Entry choice(const char *name, F f, std::vector<std::pair<std::string, int>> choices, const char *help)
 {
   using T = std::remove_reference_t<decltype(f(std::declval<Cfg &>()))>;
   Entry e;
@@ -90,7 +118,11 @@ template <class F> Entry choice(const char *name, F f, std::vector<std::pair<std
   return e;
 }
 
-#define FIELD(path) [](Cfg & c) -> auto & { return c.path; }
+#define FIELD(path)                                                                                                    \
+  [](Cfg & c) -> auto &                                                                                                \
+  {                                                                                                                    \
+    return c.path;                                                                                                     \
+  }
 
 // The parameters, one line each, in the order of metrics.json (numeric ones first, then the choices).
 const std::vector<Entry> &table()
@@ -109,8 +141,7 @@ const std::vector<Entry> &table()
       num("start_vz", FIELD(scenario.simulation.startVz), -50, 50, false, "vehicle start velocity z [m/s]"),
       num("r_star", FIELD(scenario.simulation.rStar), 0, M, true, "desired camera-to-target range [m]"),
       num("tc_min", FIELD(controllers.nmpc.tcMin), 0, M, true, "NMPC minimum time to collision [s]"),
-      num("target_speed", FIELD(scenario.target.speed), 0, 50, false,
-          "S path forward speed / gate peak speed [m/s]"),
+      num("target_speed", FIELD(scenario.target.speed), 0, 50, false, "S path forward speed / gate peak speed [m/s]"),
       num("target_amplitude", FIELD(scenario.target.amplitude), 0, M, true, "S path / gate amplitude [m]"),
       num("target_period", FIELD(scenario.target.period), 0, M, true, "S path period [s]"),
       num("target_heading_deg", FIELD(scenario.target.headingDeg), -360, 360, false,

@@ -15,10 +15,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <random>
-#include <cstdlib>
 #include <sstream>
 
 namespace {
@@ -76,7 +76,8 @@ void configure(vpQuadrotorScenarioOptions &o, vpQuadrotorNMPCOptions &nmpc, cons
   s.duration = recorded(p.duration);
   if (p.nmpcHorizon > 0)
     nmpc.horizon = p.nmpcHorizon;
-  nmpc.shooting = p.nmpcShooting == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
+  nmpc.shooting =
+      p.nmpcShooting == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
   o.validate();
 }
 

@@ -126,27 +126,13 @@ void buildCommandLine(CLI::App &app, Options &o)
       ->check(CLI::IsMember({"single", "multiple"}).description(""))
       ->type_name("single|multiple");
   vpAddIntegerOption(app, "--nmpc-horizon", o.nmpcHorizon, 1, 500, "NMPC horizon N (0 = the scenario's, 20)");
-  app.add_option("--set", o.sets,
-                 "set a scenario or controller parameter of every run (repeatable; the names of tutorial-nmpc-quadrotor "
-                 "-h); the sampled parameters of runs.csv override it")
+  app.add_option(
+         "--set", o.sets,
+         "set a scenario or controller parameter of every run (repeatable; the names of tutorial-nmpc-quadrotor "
+         "-h); the sampled parameters of runs.csv override it")
       ->type_name("name=value")
       ->expected(1)
-      ->take_all()
-      ->check(CLI::Validator(
-          [](std::string &kv) {
-            // Checked against every preset a run may fly: the same errors as the scenario runner's --set.
-            try {
-              for (const char *s : {"stationary", "moving", "gate"}) {
-                vpFlightConfiguration c = vpFlightConfiguration::preset(s);
-                vpFlightParameters::set(c, kv);
-                c.validate();
-              }
-            } catch (const vpException &e) {
-              return e.getStringMessage();
-            }
-            return std::string();
-          },
-          ""));
+      ->take_all();
   CLI::Option *shard = app.add_option_function<std::string>(
                              "--shard", [&o](const std::string &v) { parseShard(v, o); },
                              "fly only shard I of N of the campaign (see below)")
@@ -662,6 +648,17 @@ int main(int argc, char **argv)
       if (app.count(name))
         return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
                                            " cannot be given with it");
+  // --set together, on every preset a run may fly: the same names, checks and errors as the scenario runner's.
+  try {
+    for (const char *scenario : {"stationary", "moving", "gate"}) {
+      vpFlightConfiguration c = vpFlightConfiguration::preset(scenario);
+      for (const std::string &kv : o.sets)
+        vpFlightParameters::set(c, kv);
+      c.validate();
+    }
+  } catch (const vpException &e) {
+    return vpReportUsageError(app, e.getStringMessage());
+  }
   if (o.shardCount > o.runs)
     return vpReportUsageError(app, "--shard " + std::to_string(o.shardIndex) + "/" + std::to_string(o.shardCount) +
                                        ": more shards than the " + std::to_string(o.runs) + " runs");

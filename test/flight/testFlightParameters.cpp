@@ -13,20 +13,80 @@
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/core/vpException.h>
 
-namespace
-{
+namespace {
 // The parameter names of metrics.json, in order, as the runner wrote them before the options were typed.
-const std::vector<std::string> kDocumentedNames = {
-    "target_x", "target_y", "target_z", "start_x", "start_y", "start_z", "start_yaw_deg", "start_vx", "start_vy",
-    "start_vz", "r_star", "tc_min", "target_speed", "target_amplitude", "target_period", "target_heading_deg",
-    "target_ramp", "fx", "fy", "u0", "v0", "image_w", "image_h", "bound_w", "bound_h", "camera_tilt_deg", "camera_x",
-    "pixel_noise", "range_noise", "dropout", "dropout_burst", "latency_steps", "seed", "velocity_noise",
-    "attitude_noise_deg", "duration", "dt", "share_target_velocity", "ibvs_lambda0", "ibvs_lambda_inf",
-    "ibvs_lambda_slope", "ibvs_ki", "ibvs_kv", "ibvs_katt", "ibvs_max_speed", "ibvs_max_tilt_deg", "ibvs_motion_comp",
-    "nmpc_horizon", "nmpc_motion_comp", "nmpc_max_iterations", "nmpc_visibility_weight", "nmpc_actuation_delay",
-    "est_tau", "est_sigma_a", "est_sigma_a_quiet", "r_min", "rate_xy_max", "rate_z_max", "thrust_max", "tag_size",
-    "room_x_min", "room_x_max", "room_y_min", "room_y_max", "room_z_min", "room_z_max", "constraint", "visibility",
-    "nmpc_shooting", "nmpc_solver", "nmpc_target_model", "tag_detection"};
+const std::vector<std::string> kDocumentedNames = {"target_x",
+                                                   "target_y",
+                                                   "target_z",
+                                                   "start_x",
+                                                   "start_y",
+                                                   "start_z",
+                                                   "start_yaw_deg",
+                                                   "start_vx",
+                                                   "start_vy",
+                                                   "start_vz",
+                                                   "r_star",
+                                                   "tc_min",
+                                                   "target_speed",
+                                                   "target_amplitude",
+                                                   "target_period",
+                                                   "target_heading_deg",
+                                                   "target_ramp",
+                                                   "fx",
+                                                   "fy",
+                                                   "u0",
+                                                   "v0",
+                                                   "image_w",
+                                                   "image_h",
+                                                   "bound_w",
+                                                   "bound_h",
+                                                   "camera_tilt_deg",
+                                                   "camera_x",
+                                                   "pixel_noise",
+                                                   "range_noise",
+                                                   "dropout",
+                                                   "dropout_burst",
+                                                   "latency_steps",
+                                                   "seed",
+                                                   "velocity_noise",
+                                                   "attitude_noise_deg",
+                                                   "duration",
+                                                   "dt",
+                                                   "share_target_velocity",
+                                                   "ibvs_lambda0",
+                                                   "ibvs_lambda_inf",
+                                                   "ibvs_lambda_slope",
+                                                   "ibvs_ki",
+                                                   "ibvs_kv",
+                                                   "ibvs_katt",
+                                                   "ibvs_max_speed",
+                                                   "ibvs_max_tilt_deg",
+                                                   "ibvs_motion_comp",
+                                                   "nmpc_horizon",
+                                                   "nmpc_motion_comp",
+                                                   "nmpc_max_iterations",
+                                                   "nmpc_visibility_weight",
+                                                   "nmpc_actuation_delay",
+                                                   "est_tau",
+                                                   "est_sigma_a",
+                                                   "est_sigma_a_quiet",
+                                                   "r_min",
+                                                   "rate_xy_max",
+                                                   "rate_z_max",
+                                                   "thrust_max",
+                                                   "tag_size",
+                                                   "room_x_min",
+                                                   "room_x_max",
+                                                   "room_y_min",
+                                                   "room_y_max",
+                                                   "room_z_min",
+                                                   "room_z_max",
+                                                   "constraint",
+                                                   "visibility",
+                                                   "nmpc_shooting",
+                                                   "nmpc_solver",
+                                                   "nmpc_target_model",
+                                                   "tag_detection"};
 
 std::string message(vpFlightConfiguration &c, const std::string &name, const std::string &value)
 {
@@ -89,8 +149,8 @@ TEST(FlightParameters, BadInputNamesTheParameterAndLeavesTheConfigurationUnchang
   EXPECT_NE(message(c, "dropout", "1.5").find("allowed [0, 0.99]"), std::string::npos);
   EXPECT_NE(message(c, "constraint", "maybe").find("expected ttc|distance|none"), std::string::npos);
   EXPECT_EQ(c.controllers.nmpc.constraint, vpServoNMPCConfig::CONSTRAINT_TTC);
-  EXPECT_THROW(vpFlightParameters::set(c, "r_star"), vpException);  // no '='
-  EXPECT_THROW(vpFlightParameters::set(c, "=2"), vpException);      // no name
+  EXPECT_THROW(vpFlightParameters::set(c, "r_star"), vpException); // no '='
+  EXPECT_THROW(vpFlightParameters::set(c, "=2"), vpException);     // no name
   EXPECT_THROW(vpFlightConfiguration::preset("nowhere"), vpException);
 }
 
@@ -118,12 +178,11 @@ TEST(FlightParameters, ConfigurationValidateChecksAcrossFields)
 // outside is refused by the table (the two range definitions agree at the accepted ends).
 TEST(FlightParameters, TableRangesAgreeWithTheOptionsValidate)
 {
-  const std::vector<std::string> coupled = {"image_w", "image_h", "bound_w", "bound_h", "room_x_min", "room_x_max",
-                                            "room_y_min", "room_y_max", "room_z_min", "room_z_max"};
+  const std::vector<std::string> coupled = {"image_w",    "image_h",    "bound_w",    "bound_h",    "room_x_min",
+                                            "room_x_max", "room_y_min", "room_y_max", "room_z_min", "room_z_max"};
   int checked = 0;
   for (const std::string &name : vpFlightParameters::names()) {
-    if (vpFlightParameters::isChoice(name) ||
-        std::find(coupled.begin(), coupled.end(), name) != coupled.end())
+    if (vpFlightParameters::isChoice(name) || std::find(coupled.begin(), coupled.end(), name) != coupled.end())
       continue;
     // The help line "name=value  [lo, hi]  ..." carries the table's range.
     const std::string help = vpFlightParameters::help(vpFlightConfiguration::preset("stationary"));

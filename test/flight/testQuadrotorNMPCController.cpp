@@ -56,7 +56,8 @@ TEST(QuadrotorNMPCController, MovingTargetWithLatency)
 // 0.41 m).
 TEST(QuadrotorNMPCController, EstimatorTracksTheReversingGate)
 {
-  const vpFlightMetrics est = fly("gate", 0, 12.0), lowpass = fly("gate", 0, 12.0, vpQuadrotorNMPCOptions::TARGET_MODEL_LOWPASS);
+  const vpFlightMetrics est = fly("gate", 0, 12.0),
+                        lowpass = fly("gate", 0, 12.0, vpQuadrotorNMPCOptions::TARGET_MODEL_LOWPASS);
   std::printf("gate, 12 s: range_error_mean_m estimator %.3f, lowpass %.3f; min range %.2f vs %.2f m\n",
               est.rangeErrorMean, lowpass.rangeErrorMean, est.minRange, lowpass.minRange);
   EXPECT_EQ(est.nanCommands, 0);

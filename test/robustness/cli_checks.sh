@@ -287,6 +287,12 @@ case "$CASE" in
     expect_error "montecarlo without arguments" 2 "Usage: nmpc-montecarlo" -- "$MC"
     [ -e montecarlo ] && fail "montecarlo without arguments created ./montecarlo"
     expect_error "montecarlo --out ''" 2 "--out needs a folder name" -- "$MC" --runs 1 --out ""
+    # --set: the scenario runner's names and checks, every preset a run may fly (r_min = 2.5 is not below gate's r*).
+    expect_error "montecarlo --set unknown" 2 "unknown parameter 'wat'" -- "$MC" --runs 1 --set wat=1 --out o
+    expect_error "montecarlo --set horizon 0" 2 "nmpc_horizon" -- "$MC" --runs 1 --set nmpc_horizon=0 --out o
+    expect_error "montecarlo --set r_min" 2 "r_min" -- "$MC" --runs 1 --set constraint=distance --set r_min=2.5 \
+      --out o
+    [ -e o ] && fail "montecarlo created its output folder for a refused --set"
     # --shard I/N and --merge: malformed or impossible shards and mixed modes are command-line errors.
     for sh in 0/4 5/4 3 a/4 2/0; do
       expect_error "montecarlo --shard $sh" 2 "--shard" -- "$MC" --runs 4 --shard "$sh" --out sh

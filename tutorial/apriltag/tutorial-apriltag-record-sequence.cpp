@@ -120,7 +120,8 @@ int main(int argc, char **argv)
     vpAddNumberOption(app, "--noise", noise, 0.0, 1e3, "Gaussian pixel noise [grey levels]");
     vpAddNumberOption(app, "--blur", blur, 0.0, 1e3, "Gaussian blur [px]");
     vpAddIntegerOption(app, "--seed", seed, 0, 4294967295LL, "seed of the image noise");
-    app.add_option("--set", overrides, "override a scenario or controller parameter (repeatable; the names of tutorial-nmpc-quadrotor -h)")
+    app.add_option("--set", overrides,
+                   "override a scenario or controller parameter (repeatable; the names of tutorial-nmpc-quadrotor -h)")
         ->type_name("NAME=VALUE")
         ->expected(1)
         ->take_all()
@@ -277,10 +278,9 @@ int main(int argc, char **argv)
     js["target_size"] = vpJsonNumber(meas.getRenderer().getTargetSize(), 9);
     const double boundW = sc.options().camera.boundWidth, boundH = sc.options().camera.boundHeight;
     js["r_star"] = vpJsonNumber(sc.rStar(), 9);
-    js["image_bound"] = {vpJsonNumber(cam.get_u0() - 0.5 * boundW * k, 9),
-                         vpJsonNumber(cam.get_u0() + 0.5 * boundW * k, 9),
-                         vpJsonNumber(cam.get_v0() - 0.5 * boundH * k, 9),
-                         vpJsonNumber(cam.get_v0() + 0.5 * boundH * k, 9)};
+    js["image_bound"] = {
+        vpJsonNumber(cam.get_u0() - 0.5 * boundW * k, 9), vpJsonNumber(cam.get_u0() + 0.5 * boundW * k, 9),
+        vpJsonNumber(cam.get_v0() - 0.5 * boundH * k, 9), vpJsonNumber(cam.get_v0() + 0.5 * boundH * k, 9)};
     vpJson m = vpJson::array();
     for (unsigned int i = 0; i < 4; ++i)
       for (unsigned int j = 0; j < 4; ++j)

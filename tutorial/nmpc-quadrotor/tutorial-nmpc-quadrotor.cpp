@@ -102,8 +102,8 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
 }
 
 void writeMetrics(const std::string &path, const vpFlightConfiguration &config, const vpQuadrotorScenario &sc,
-                  const std::string &controller,
-                  const vpFlightMetrics &m, const std::string &target, const DetectionStats *detection)
+                  const std::string &controller, const vpFlightMetrics &m, const std::string &target,
+                  const DetectionStats *detection)
 {
   vpJson j = vpJson::parse(m.toJson()); // the keys of doc/simulator.md
   j["scenario"] = sc.getName();

@@ -6,8 +6,7 @@
 #include <visp3/core/vpException.h>
 
 namespace {
-void check(const char *owner, const char *field, const char *param, double x, double lo, double hi,
-           bool loOpen = false)
+void check(const char *owner, const char *field, const char *param, double x, double lo, double hi, bool loOpen = false)
 {
   if ((loOpen ? x > lo : x >= lo) && x <= hi)
     return;

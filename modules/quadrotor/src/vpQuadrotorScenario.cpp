@@ -1,8 +1,8 @@
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
 #include <chrono>
-#include <deque>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <random>
 
@@ -22,7 +22,7 @@ vpColVector vec3(double a, double b, double c)
 } // namespace
 
 vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name)
-  : m_options(vpQuadrotorScenarioOptions::preset(name)), m_vehicle()
+    : m_options(vpQuadrotorScenarioOptions::preset(name)), m_vehicle()
 {
 }
 

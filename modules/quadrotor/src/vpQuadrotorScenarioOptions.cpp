@@ -10,8 +10,7 @@ namespace {
 const double kMaxMagnitude = 1e6;
 
 //! Throws naming owner::field (param) unless lo <= x <= hi (lo < x if loOpen); NaN is out of every range.
-void check(const char *owner, const char *field, const char *param, double x, double lo, double hi,
-           bool loOpen = false)
+void check(const char *owner, const char *field, const char *param, double x, double lo, double hi, bool loOpen = false)
 {
   if ((loOpen ? x > lo : x >= lo) && x <= hi)
     return;

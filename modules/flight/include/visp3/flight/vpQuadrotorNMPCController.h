@@ -18,10 +18,12 @@
   \ingroup group_nmpc
   \brief Flies vpServoNMPC in a vpQuadrotorScenario (scenario runner, Monte-Carlo, recorder).
 
-  The task is configured from the scenario: intrinsics, image bound (centred, \c bound_w x \c bound_h px),
-  extrinsics \f$(p_{BC}, R_{BC})\f$ from the simulated camera's \f$ {}^B M_C \f$ (tilt included) and the desired
-  relative position \f$ p^* = (r^* + p_{BC,x}, 0, 0) \f$ through vpServoNMPCConfig::buildFrom() (so that the
-  camera-to-target range, which every metric uses, settles at \f$ r^* \f$), \f$ t_{c,min} \f$, the constraint and
+  The task is configured from the scenario (vpQuadrotorScenarioOptions) and the adapter's options
+  (vpQuadrotorNMPCOptions, vpQuadrotorTargetEstimatorOptions; the parameter names below are those of their fields):
+  intrinsics, image bound (centred, \c bound_w x \c bound_h px), extrinsics \f$(p_{BC}, R_{BC})\f$ from the
+  simulated camera's \f$ {}^B M_C \f$ (tilt included) and the desired relative position
+  \f$ p^* = (r^* + p_{BC,x}, 0, 0) \f$ through vpServoNMPCConfig::buildFrom() (so that the camera-to-target range,
+  which every metric uses, settles at \f$ r^* \f$), the vehicle limits, \f$ t_{c,min} \f$, the constraint and
   visibility choices and the horizon (\c nmpc_horizon).
 
   <b>Target motion</b> (\c nmpc_motion_comp = 1, default): without localisation the target's motion is not measured,
@@ -29,14 +31,14 @@
   \f$ p = R_{WB}(R_{BC}\, n\, r + p_{BC}) \f$, whose rate is \f$ v_T - v_W \f$.
   - \c nmpc_target_model = \c estimator (default): a vpTargetMotionEstimator (IMM of a Singer acceleration model,
     acceleration std \c est_sigma_a_quiet, and a Singer jerk model, jerk std 10 m/s^3, time constant \c est_tau:
-    MOTION_MANOEUVRE_JERK, see doc/target_estimation.md "Jerk model"; measurement noise from the scenario's \c pixel_noise and
-    \c range_noise with floors of kPixelNoiseFloor px and kRangeNoiseFloor, vehicle-velocity noise from
-    \c velocity_noise) is propagated every control step with the measured vehicle velocity and attitude and updated
-    with each fresh measurement. The task then plans from the filtered relative position brought to the present
-    (bearing and range re-derived with the current attitude) and with the estimator's mean prediction of the
-    target over the horizon (vpServoNMPC::setTargetPrediction). During a detection outage the task keeps planning
-    from the estimator's prediction while it is trustworthy (vpTargetMotionEstimator::isTrustworthy()); after that
-    it falls back to the task's own outage behaviour.
+    MOTION_MANOEUVRE_JERK, see doc/target_estimation.md "Jerk model"; measurement noise from the scenario's \c
+  pixel_noise and \c range_noise with floors of kPixelNoiseFloor px and kRangeNoiseFloor, vehicle-velocity noise from \c
+  velocity_noise) is propagated every control step with the measured vehicle velocity and attitude and updated with each
+  fresh measurement. The task then plans from the filtered relative position brought to the present (bearing and range
+  re-derived with the current attitude) and with the estimator's mean prediction of the target over the horizon
+  (vpServoNMPC::setTargetPrediction). During a detection outage the task keeps planning from the estimator's prediction
+  while it is trustworthy (vpTargetMotionEstimator::isTrustworthy()); after that it falls back to the task's own outage
+  behaviour.
   - \c nmpc_target_model = \c lowpass: the earlier estimate, kept for comparison: p differentiated between
     consecutive fresh measurements, low-pass filtered (time constant \c kTau), given to the task as a constant
     velocity (vpServoNMPC::setTargetVelocity); the task plans from the raw measurement.
@@ -56,7 +58,9 @@
 
   \code
   vpQuadrotorScenario sc("stationary");
-  vpQuadrotorNMPCController nmpc(sc);
+  vpQuadrotorNMPCOptions o;
+  o.constraint = vpServoNMPCConfig::CONSTRAINT_DISTANCE;
+  vpQuadrotorNMPCController nmpc(sc, o);
   std::vector<vpFlightRecord> log = sc.run(nmpc);
   \endcode
 */

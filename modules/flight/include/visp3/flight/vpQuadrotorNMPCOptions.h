@@ -30,20 +30,20 @@ struct vpQuadrotorNMPCOptions
     TARGET_MODEL_ESTIMATOR, //!< vpTargetMotionEstimator (estimator, default)
     TARGET_MODEL_LOWPASS    //!< low-passed finite difference of the relative position (lowpass)
   };
-  double tcMin = 2.0;            //!< Minimum time to collision [s], > 0 (tc_min).
-  unsigned int horizon = 20;     //!< Horizon N [steps], in [1, 500] (nmpc_horizon).
-  bool motionCompensation = true; //!< Estimate and predict the target's motion (nmpc_motion_comp = 1).
+  double tcMin = 2.0;              //!< Minimum time to collision [s], > 0 (tc_min).
+  unsigned int horizon = 20;       //!< Horizon N [steps], in [1, 500] (nmpc_horizon).
+  bool motionCompensation = true;  //!< Estimate and predict the target's motion (nmpc_motion_comp = 1).
   unsigned int maxIterations = 10; //!< Solver iteration cap per solve, in [1, 1000] (nmpc_max_iterations).
   //! Weight of the visibility term, >= 0 (nmpc_visibility_weight); unset: vpServoNMPCConfig's default.
   std::optional<double> visibilityWeight;
   //! Actuation delay [s], in [0, 1] (nmpc_actuation_delay); unset: min(dt, 1 / K_p) of the vehicle's body-rate loop.
   std::optional<double> actuationDelay;
   double rMin = 1.0; //!< Safety distance of CONSTRAINT_DISTANCE [m], >= 0 and below r* (r_min).
-  vpServoNMPCConfig::vpConstraintType constraint = vpServoNMPCConfig::CONSTRAINT_TTC;  //!< (constraint)
+  vpServoNMPCConfig::vpConstraintType constraint = vpServoNMPCConfig::CONSTRAINT_TTC;    //!< (constraint)
   vpServoNMPCConfig::vpVisibilityType visibility = vpServoNMPCConfig::VISIBILITY_ACTUAL; //!< (visibility)
-  vpServoNMPCConfig::vpShootingType shooting = vpServoNMPCConfig::SHOOTING_SINGLE;      //!< (nmpc_shooting)
-  vpServoNMPCConfig::vpSolverType solver = vpServoNMPCConfig::SOLVER_CERES;             //!< (nmpc_solver)
-  vpTargetModel targetModel = TARGET_MODEL_ESTIMATOR;                                   //!< (nmpc_target_model)
+  vpServoNMPCConfig::vpShootingType shooting = vpServoNMPCConfig::SHOOTING_SINGLE;       //!< (nmpc_shooting)
+  vpServoNMPCConfig::vpSolverType solver = vpServoNMPCConfig::SOLVER_CERES;              //!< (nmpc_solver)
+  vpTargetModel targetModel = TARGET_MODEL_ESTIMATOR;                                    //!< (nmpc_target_model)
 
   /*!
     Throws vpException::badValue naming the field and its allowed range. \e rStar > 0 (the scenario's r*) is the

@@ -26,19 +26,19 @@
 */
 struct VISP_EXPORT vpQuadrotorSimulationOptions
 {
-  double startX = 0.0;       //!< Vehicle start position x in W [m] (start_x).
-  double startY = 0.0;       //!< Vehicle start position y in W [m] (start_y).
-  double startZ = 1.0;       //!< Vehicle start position z in W [m] (start_z).
-  double startYawDeg = 0.0;  //!< Vehicle start yaw [deg], in [-360, 360] (start_yaw_deg).
-  double startVx = 0.0;      //!< Vehicle start velocity x in W [m/s], in [-50, 50] (start_vx).
-  double startVy = 0.0;      //!< Vehicle start velocity y in W [m/s], in [-50, 50] (start_vy).
-  double startVz = 0.0;      //!< Vehicle start velocity z in W [m/s], in [-50, 50] (start_vz).
-  double rStar = 2.0;        //!< Desired camera-to-target range r* [m], > 0 (r_star).
+  double startX = 0.0;           //!< Vehicle start position x in W [m] (start_x).
+  double startY = 0.0;           //!< Vehicle start position y in W [m] (start_y).
+  double startZ = 1.0;           //!< Vehicle start position z in W [m] (start_z).
+  double startYawDeg = 0.0;      //!< Vehicle start yaw [deg], in [-360, 360] (start_yaw_deg).
+  double startVx = 0.0;          //!< Vehicle start velocity x in W [m/s], in [-50, 50] (start_vx).
+  double startVy = 0.0;          //!< Vehicle start velocity y in W [m/s], in [-50, 50] (start_vy).
+  double startVz = 0.0;          //!< Vehicle start velocity z in W [m/s], in [-50, 50] (start_vz).
+  double rStar = 2.0;            //!< Desired camera-to-target range r* [m], > 0 (r_star).
   double velocityNoise = 0.0;    //!< Std of the measured vehicle velocity per axis [m/s], >= 0 (velocity_noise).
   double attitudeNoiseDeg = 0.0; //!< Std of the measured attitude per axis [deg], in [0, 90] (attitude_noise_deg).
   double duration = 15.0;        //!< Flight duration [s], in (0, 3600] (duration).
   double dt = 0.05;              //!< Control period [s], in (0, 1] (dt).
-  unsigned int seed = 1; //!< Seed of the camera noise and dropouts; the state sensor uses seed + 7919 (seed).
+  unsigned int seed = 1;         //!< Seed of the camera noise and dropouts; the state sensor uses seed + 7919 (seed).
   //! The observation carries the true target velocity (share_target_velocity = 1).
   bool shareTargetVelocity = false;
   double rateXYMax = 3.0;  //!< Roll/pitch body-rate limit both controllers respect [rad/s], in (0, 100] (rate_xy_max).
@@ -75,22 +75,22 @@ struct VISP_EXPORT vpSimulatedCameraOptions
     TAG_DETECTION_ROI, //!< region of interest around the last detection, adaptive decimation, full-frame fallback (roi)
     TAG_DETECTION_FULL //!< every full frame at decimation 1 (full)
   };
-  double fx = 448.1;               //!< Focal length along u [px], > 0 (fx).
-  double fy = 448.1;               //!< Focal length along v [px], > 0 (fy).
-  std::optional<double> u0;        //!< Principal point u [px] (u0); unset: the image centre.
-  std::optional<double> v0;        //!< Principal point v [px] (v0); unset: the image centre.
-  unsigned int imageWidth = 752;   //!< Image width [px], in [1, 100000] (image_w).
-  unsigned int imageHeight = 480;  //!< Image height [px], in [1, 100000] (image_h).
-  double boundWidth = 557.0;       //!< Width of the centred image bound [px], in (0, image_w] (bound_w).
-  double boundHeight = 336.0;      //!< Height of the centred image bound [px], in (0, image_h] (bound_h).
-  double tiltDeg = 0.0;            //!< Camera tilt about the body y axis [deg], in [-89, 89] (camera_tilt_deg).
-  double offsetX = 0.1;            //!< Camera position along the body x axis [m] (camera_x).
-  double pixelNoise = 0.0;         //!< Pixel noise std [px], >= 0 (pixel_noise).
-  double rangeNoise = 0.0;         //!< Relative range noise std, in [0, 1] (range_noise).
-  double dropout = 0.0;            //!< Fraction of lost measurements, in [0, 0.99] (dropout).
-  unsigned int dropoutBurst = 1;   //!< Mean dropout burst length [steps], in [1, 100000] (dropout_burst).
-  unsigned int latencySteps = 0;   //!< Measurement latency [control steps], in [0, 1000] (latency_steps).
-  double tagSize = 1.0;            //!< AprilTag side of image-in-the-loop runs [m], > 0 (tag_size).
+  double fx = 448.1;              //!< Focal length along u [px], > 0 (fx).
+  double fy = 448.1;              //!< Focal length along v [px], > 0 (fy).
+  std::optional<double> u0;       //!< Principal point u [px] (u0); unset: the image centre.
+  std::optional<double> v0;       //!< Principal point v [px] (v0); unset: the image centre.
+  unsigned int imageWidth = 752;  //!< Image width [px], in [1, 100000] (image_w).
+  unsigned int imageHeight = 480; //!< Image height [px], in [1, 100000] (image_h).
+  double boundWidth = 557.0;      //!< Width of the centred image bound [px], in (0, image_w] (bound_w).
+  double boundHeight = 336.0;     //!< Height of the centred image bound [px], in (0, image_h] (bound_h).
+  double tiltDeg = 0.0;           //!< Camera tilt about the body y axis [deg], in [-89, 89] (camera_tilt_deg).
+  double offsetX = 0.1;           //!< Camera position along the body x axis [m] (camera_x).
+  double pixelNoise = 0.0;        //!< Pixel noise std [px], >= 0 (pixel_noise).
+  double rangeNoise = 0.0;        //!< Relative range noise std, in [0, 1] (range_noise).
+  double dropout = 0.0;           //!< Fraction of lost measurements, in [0, 0.99] (dropout).
+  unsigned int dropoutBurst = 1;  //!< Mean dropout burst length [steps], in [1, 100000] (dropout_burst).
+  unsigned int latencySteps = 0;  //!< Measurement latency [control steps], in [0, 1000] (latency_steps).
+  double tagSize = 1.0;           //!< AprilTag side of image-in-the-loop runs [m], > 0 (tag_size).
   vpTagDetection tagDetection = TAG_DETECTION_ROI; //!< AprilTag detection mode (tag_detection).
 
   //! u0, or the image centre when unset.
@@ -118,14 +118,14 @@ struct VISP_EXPORT vpSimulatedTargetOptions
     MOTION_GATE        //!< back and forth about (x, y, z) along headingDeg (vpSimulatedTarget::gate)
   };
   vpMotion motion = MOTION_STATIONARY; //!< Kind of motion (set by the scenario preset).
-  double x = 20.0;          //!< Initial / centre position x in W [m] (target_x).
-  double y = 0.0;           //!< Initial / centre position y in W [m] (target_y).
-  double z = 1.0;           //!< Initial / centre position z in W [m] (target_z).
-  double speed = 0.0;       //!< S path forward speed / gate peak speed [m/s], in [0, 50] (target_speed).
-  double amplitude = 3.0;   //!< S path lateral / gate amplitude [m], > 0 (target_amplitude).
-  double period = 4.0;      //!< S path period [s], > 0 (target_period).
-  double headingDeg = 0.0;  //!< Gate oscillation direction [deg], 0 = along x, in [-360, 360] (target_heading_deg).
-  double ramp = 1.0;        //!< Seconds to reach the full speed (smoothstep), in [0, 3600] (target_ramp).
+  double x = 20.0;                     //!< Initial / centre position x in W [m] (target_x).
+  double y = 0.0;                      //!< Initial / centre position y in W [m] (target_y).
+  double z = 1.0;                      //!< Initial / centre position z in W [m] (target_z).
+  double speed = 0.0;                  //!< S path forward speed / gate peak speed [m/s], in [0, 50] (target_speed).
+  double amplitude = 3.0;              //!< S path lateral / gate amplitude [m], > 0 (target_amplitude).
+  double period = 4.0;                 //!< S path period [s], > 0 (target_period).
+  double headingDeg = 0.0; //!< Gate oscillation direction [deg], 0 = along x, in [-360, 360] (target_heading_deg).
+  double ramp = 1.0;       //!< Seconds to reach the full speed (smoothstep), in [0, 3600] (target_ramp).
   //! \exception vpException::badValue naming the field and its allowed range.
   void validate() const;
 };
