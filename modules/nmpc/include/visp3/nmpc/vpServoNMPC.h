@@ -59,6 +59,13 @@
   \f$ c = (9.81 + a_z) / \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the limits), \f$ \omega_z = 0 \f$. At rest it
   is the levelling hover \f$ c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$.
 
+  <b>Offset-free tracking</b> (vpServoNMPCConfig::disturbanceTimeConstant > 0): every control-law call compares the
+  measured velocity change since the previous call with the model's prediction from the command then issued, low-passes
+  the difference into an estimate \f$ \hat a_d \f$ of the vehicle's unmodelled acceleration (a mass or thrust
+  constant off the nominal, a drag mismatch, wind) and adds it to the model of the next solve
+  (vpNMPCSolver::setDisturbanceAcceleration()) and to the safe hover (\f$ f = a - g_W - \hat a_d \f$): no steady
+  offset, less lag behind a moving target. It assumes one call per control period.
+
   <b>Errors</b>: invalid configuration or input (non-finite values, a range outside [1e-6, 1e6] m, a velocity above
   1e3 m/s, zero bearing, a quaternion whose norm differs from 1 by more than 1e-3, N = 0, dt <= 0, negative weights,
   c_min > c_max, an unknown enumerator, ...) throws vpServoException and
