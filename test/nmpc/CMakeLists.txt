@@ -36,3 +36,10 @@ vispnmpc_add_gtest(test_servo_nmpc_camera_hard_poses testServoNMPCCameraHardPose
 # The stage-wise single-shooting solver against the dense normal equations and ceres::Solve(); its allocation count.
 vispnmpc_add_gtest(test_nmpc_horizon_lm testNMPCHorizonLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_horizon_lm PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+# The tutorial (doc/tutorial-nmpc.md): its printed true range ends near r*.
+if(TARGET tutorial-nmpc-sphere-so3)
+  add_test(NAME tutorial-nmpc-sphere-so3
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:tutorial-nmpc-sphere-so3> -DDURATION=10
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/checkTutorialSphereSO3.cmake)
+  set_tests_properties(tutorial-nmpc-sphere-so3 PROPERTIES TIMEOUT 120)
+endif()
