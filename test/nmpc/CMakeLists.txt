@@ -4,10 +4,9 @@ vispnmpc_add_gtest(test_nmpc testNMPCModel.cpp LIBS visp_nmpc Ceres::ceres Eigen
 target_include_directories(test_nmpc PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 vispnmpc_add_gtest(test_nmpc_multiple_shooting testNMPCMultipleShooting.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_multiple_shooting PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+# The behaviour tests (constraints, outage, bad input, tilt guard, ...) run on both transcriptions: TEST_P over the
+# shooting mode (nmpcShootingParam.h), named Suite.Test/SingleShooting and Suite.Test/MultipleShooting.
 vispnmpc_add_gtest(test_servo_nmpc testServoNMPC.cpp LIBS visp_nmpc)
-# The same behaviour tests (constraints, outage, bad input, tilt guard, ...) on the multiple-shooting transcription.
-gtest_discover_tests(test_servo_nmpc TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)
 if(TARGET visp_quadrotor)
   vispnmpc_add_gtest(test_nmpc_simulator testNMPCSimulator.cpp LIBS visp_nmpc visp_quadrotor)
   if(TARGET visp_flight)
@@ -17,14 +16,10 @@ if(TARGET visp_quadrotor)
   endif()
   # vpNMPCSolver and vpNMPCPlan (accessors against the stage geometry, warm start, the task's outage call).
   vispnmpc_add_gtest(test_nmpc_solver testNMPCSolver.cpp LIBS visp_nmpc visp_quadrotor)
-  gtest_discover_tests(test_nmpc_simulator TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)
 endif()
 # Per-stage target prediction (setTargetPrediction), both transcriptions.
 vispnmpc_add_gtest(test_nmpc_target_prediction testNMPCTargetPrediction.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_target_prediction PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
-gtest_discover_tests(test_nmpc_target_prediction TEST_PREFIX "MultipleShooting." DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT VISPNMPC_TEST_SHOOTING=multiple)
 # Every term of the optimal control problem against finite differences, in both transcriptions; per-term costs.
 vispnmpc_add_gtest(test_nmpc_terms testNMPCTerms.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_terms PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)

@@ -9,21 +9,17 @@
 #include <visp3/nmpc/vpServoNMPC.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <ctime>
 #include <string>
 #include <vector>
 
-// Default configuration with a generous time cap: the tests must not depend on the machine load.
-// The tests' task configuration. VISPNMPC_TEST_SHOOTING=multiple runs the same behaviour tests on the multiple-shooting
-// transcription (CMake registers them a second time that way).
-inline vpServoNMPCConfig nmpcTestConfig()
+// The tests' task configuration: a generous time cap (the tests must not depend on the machine load) and the
+// transcription under test (nmpcShootingParam.h runs the behaviour tests on both).
+inline vpServoNMPCConfig nmpcTestConfig(vpServoNMPCConfig::vpShootingType shooting = vpServoNMPCConfig::SHOOTING_SINGLE)
 {
   vpServoNMPCConfig c;
   c.maxSolveTime = 1.0;
-  const char *shooting = std::getenv("VISPNMPC_TEST_SHOOTING");
-  if (shooting && std::string(shooting) == "multiple")
-    c.shooting = vpServoNMPCConfig::SHOOTING_MULTIPLE;
+  c.shooting = shooting;
   return c;
 }
 

@@ -1,6 +1,7 @@
 // vpServoNMPC against the truth simulator (vpQuadrotorSimulator: rate PID, actuator lags, drag): the model's
 // short-horizon prediction drifts only a little from the truth, and the closed loop still converges.
 #include "nmpcClosedLoop.h"
+#include "nmpcShootingParam.h"
 
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
@@ -28,12 +29,17 @@ vpFeatureSphereSO3 feature(const vpQuadrotorState &x, const vpColVector &pT)
 }
 } // namespace
 
-TEST(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
+class NMPCSimulator : public nmpcShootingTest
+{
+};
+NMPC_INSTANTIATE_SHOOTING(NMPCSimulator);
+
+TEST_P(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
 {
   const vpColVector pT{12.0, 1.0, 1.5};
   vpQuadrotorSimulator sim;
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
-  vpServoNMPC task(nmpcTestConfig());
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   task.setDesiredRelativePosition(vpColVector{4.0, 0.0, 0.0});
   // Bring the vehicle into motion first, then compare the plan's prediction with the simulator fed the same plan.
   for (int i = 0; i < 20; ++i)
@@ -61,12 +67,12 @@ TEST(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
   EXPECT_LT(worstBearingDeg, 10.0);
 }
 
-TEST(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
+TEST_P(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
 {
   const vpColVector pT{20.0, 0.0, 1.0};
   vpQuadrotorSimulator sim;
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
-  vpServoNMPC task(nmpcTestConfig());
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   task.setDesiredRelativePosition(vpColVector{2.1, 0.0, 0.0}); // camera range 2 m
   double r = 0;
   for (int i = 0; i < 300; ++i) {
@@ -88,7 +94,7 @@ TEST(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
 // 4 m away, 20 s). Before the fix the NMPC climbed while braking, the approaching target passed below it, it pitched
 // nose down past 90 deg to keep it in view and stayed inverted (max roll 180 deg, 110 m/s); with only the tilt limit it
 // no longer flipped but still climbed until the target left the image (visible 0.09). Truth from the simulator's log.
-TEST(NMPCSimulator, GateScenarioNeverFlipsAndKeepsTheTargetVisible)
+TEST(NMPCSimulatorRunner, GateScenarioNeverFlipsAndKeepsTheTargetVisible)
 {
   const vpQuadrotorScenario sc("gate");
   vpQuadrotorNMPCController ctrl(sc);

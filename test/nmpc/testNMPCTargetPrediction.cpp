@@ -2,6 +2,7 @@
 // relative-position kinematics, the constant-velocity special case, the multiple-shooting warm start, and the closed
 // loop against a truth plant whose target accelerates.
 #include "nmpcClosedLoop.h"
+#include "nmpcShootingParam.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCOcp.h"
 
@@ -74,7 +75,7 @@ std::vector<double> someControls(int N)
 }
 } // namespace
 
-TEST(NMPCTargetPrediction, RolloutIsTheStaticRolloutPlusTheTargetDisplacement)
+TEST(NMPCTargetPredictionOcp, RolloutIsTheStaticRolloutPlusTheTargetDisplacement)
 {
   // rho = p_T - p_B: the body trajectory does not depend on the target, so with any target motion the predicted
   // relative position must be the static-target one shifted by the target's displacement, and v, R unchanged.
@@ -105,10 +106,15 @@ TEST(NMPCTargetPrediction, RolloutIsTheStaticRolloutPlusTheTargetDisplacement)
   }
 }
 
-TEST(NMPCTargetPrediction, ConstantPredictionFliesLikeAConstantVelocity)
+class NMPCTargetPrediction : public nmpcShootingTest
+{
+};
+NMPC_INSTANTIATE_SHOOTING(NMPCTargetPrediction);
+
+TEST_P(NMPCTargetPrediction, ConstantPredictionFliesLikeAConstantVelocity)
 {
   // A per-stage prediction of a constant velocity is the constant-velocity model: same commands, same plan.
-  vpServoNMPCConfig cfg = nmpcTestConfig();
+  vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
   vpServoNMPC a(cfg), b(cfg);
   const vpColVector vT{1.5, -0.8, 0.2};
   a.setTargetVelocity(vT);
@@ -131,11 +137,11 @@ TEST(NMPCTargetPrediction, ConstantPredictionFliesLikeAConstantVelocity)
       EXPECT_NEAR(Pa[k][j], Pb[k][j], 1e-6);
 }
 
-TEST(NMPCTargetPrediction, PlanMatchesTheTruthPlantUnderThePredictedTargetMotion)
+TEST_P(NMPCTargetPrediction, PlanMatchesTheTruthPlantUnderThePredictedTargetMotion)
 {
   // Independent truth: the 1 kHz plant flying the planned inputs while its target follows the S path. With the
   // target's true future motion as the prediction, the plan's relative positions must be where the plant puts them.
-  vpServoNMPC task(nmpcTestConfig());
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   const unsigned N = task.getConfig().horizon;
   const double dt = task.getConfig().dt;
   nmpcTestPlant plant;
@@ -163,7 +169,7 @@ TEST(NMPCTargetPrediction, PlanMatchesTheTruthPlantUnderThePredictedTargetMotion
   EXPECT_LT(worst, 2e-3) << "largest plan-vs-truth relative-position error (m)";
 }
 
-TEST(NMPCTargetPrediction, WarmStatesFollowANewPrediction)
+TEST(NMPCTargetPredictionOcp, WarmStatesFollowANewPrediction)
 {
   // Multiple shooting keeps the solved states as the next warm start; a new target prediction moves them by the
   // change of the target displacement, so the next solve's initial cost is that of the same controls rolled out
@@ -195,9 +201,9 @@ TEST(NMPCTargetPrediction, WarmStatesFollowANewPrediction)
   EXPECT_NEAR(rep.initialCost, rolledOut, 0.05 * rolledOut + 10.0);
 }
 
-TEST(NMPCTargetPrediction, BadPredictionThrowsAndLeavesTheTaskUnchanged)
+TEST_P(NMPCTargetPrediction, BadPredictionThrowsAndLeavesTheTaskUnchanged)
 {
-  vpServoNMPCConfig cfg = nmpcTestConfig();
+  vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
   vpServoNMPC task(cfg), ref(cfg);
   const vpMatrix good = circlePrediction(cfg.horizon, cfg.dt, 0, 1, 1);
   task.setTargetPrediction(good);
@@ -217,12 +223,12 @@ TEST(NMPCTargetPrediction, BadPredictionThrowsAndLeavesTheTaskUnchanged)
     EXPECT_DOUBLE_EQ(u[j], uRef[j]);
 }
 
-TEST(NMPCTargetPrediction, PredictionOfAnAcceleratingTargetTracksCloser)
+TEST_P(NMPCTargetPrediction, PredictionOfAnAcceleratingTargetTracksCloser)
 {
   // Truth plant, S-path target (lateral acceleration up to ~7 m/s^2): feeding the horizon the target's true future
   // motion must track the standoff better than holding its true current velocity constant over the horizon.
   auto fly = [](bool perStage) {
-    vpServoNMPC task(nmpcTestConfig());
+    vpServoNMPC task(nmpcTestConfig(GetParam()));
     nmpcTestPlant plant;
     plant.moving = true;
     plant.pT = vpColVector{3.0, 0.0, 1.0};
@@ -256,14 +262,14 @@ TEST(NMPCTargetPrediction, PredictionOfAnAcceleratingTargetTracksCloser)
   EXPECT_LT(perStage, 0.7 * constant);
 }
 
-TEST(NMPCTargetPrediction, FollowingTheTargetAccelerationKeepsTheStandoff)
+TEST_P(NMPCTargetPrediction, FollowingTheTargetAccelerationKeepsTheStandoff)
 {
   // Truth plant, target accelerating sideways and forward at a constant 3 m/s^2 for 2.5 s, its exact future motion
   // given to the horizon. Keeping up needs a steady tilt; with the tilt and thrust references following the target's
   // acceleration it costs nothing, with level references the plan trades standoff for tilt (measured with the
   // default weights: mean |r - r*| 0.17 vs 0.28 m).
   auto fly = [](bool follow) {
-    vpServoNMPCConfig cfg = nmpcTestConfig();
+    vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
     cfg.followTargetAcceleration = follow;
     vpServoNMPC task(cfg);
     const double dt = cfg.dt, rStar = 3.0;

@@ -1,6 +1,7 @@
 // Behaviour of vpServoNMPC in closed loop against the independent 1 kHz truth plant (nmpcTestPlant.h), and its API
 // contract: bad input, outage replay / propagation, hover timeout, predicted trajectory.
 #include "nmpcClosedLoop.h"
+#include "nmpcShootingParam.h"
 
 #include <visp3/vs/vpServoException.h>
 
@@ -30,9 +31,14 @@ vpFeatureSphereSO3 featureOf(const nmpcTestPlant &p)
 }
 } // namespace
 
-TEST(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
+class ServoNMPC : public nmpcShootingTest
 {
-  vpServoNMPC task(nmpcTestConfig());
+};
+NMPC_INSTANTIATE_SHOOTING(ServoNMPC);
+
+TEST_P(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
+{
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   nmpcLoopOptions opt; // target 20 m ahead, r* = 2, at rest, 15 s
   const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
   EXPECT_EQ(r.nanCommands, 0);
@@ -43,9 +49,9 @@ TEST(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
   EXPECT_LT(r.overshoot, 0.1);
 }
 
-TEST(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
+TEST_P(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
 {
-  vpServoNMPCConfig cfg = nmpcTestConfig();
+  vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
   cfg.distanceMin = 3.0;
   vpServoNMPC task(cfg);
   nmpcLoopOptions opt;
@@ -62,14 +68,14 @@ TEST(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
   EXPECT_LT(worst, 1.0);
 }
 
-TEST(ServoNMPC, VisibilityConstraintKeepsTheTargetInTheBound)
+TEST_P(ServoNMPC, VisibilityConstraintKeepsTheTargetInTheBound)
 {
   // Without the constraint the 20 m approach pitches the target out of the image bound; with it, it stays inside.
-  vpServoNMPCConfig off = nmpcTestConfig();
+  vpServoNMPCConfig off = nmpcTestConfig(GetParam());
   off.visibility = vpServoNMPCConfig::VISIBILITY_OFF;
   vpServoNMPC taskOff(off);
   const nmpcLoopResult rOff = nmpcRunClosedLoop(taskOff, nmpcLoopOptions());
-  vpServoNMPC taskOn(nmpcTestConfig());
+  vpServoNMPC taskOn(nmpcTestConfig(GetParam()));
   const nmpcLoopResult rOn = nmpcRunClosedLoop(taskOn, nmpcLoopOptions());
   EXPECT_LT(rOff.inBoundFraction, 0.99);
   EXPECT_GT(rOff.maxPitchDeg, 40.0);
@@ -77,11 +83,11 @@ TEST(ServoNMPC, VisibilityConstraintKeepsTheTargetInTheBound)
   EXPECT_LT(rOn.maxPitchDeg, rOff.maxPitchDeg);
 }
 
-TEST(ServoNMPC, TimeToCollisionReducesOvershoot)
+TEST_P(ServoNMPC, TimeToCollisionReducesOvershoot)
 {
   // Shortened approach (12 m) with a light velocity weight: without a range constraint the vehicle overshoots r*.
   auto run = [](vpServoNMPCConfig::vpConstraintType c) {
-    vpServoNMPCConfig cfg = nmpcTestConfig();
+    vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
     cfg.constraint = c;
     cfg.weightVelocity = vpColVector(3, 0.1);
     vpServoNMPC task(cfg);
@@ -97,9 +103,9 @@ TEST(ServoNMPC, TimeToCollisionReducesOvershoot)
   EXPECT_LT(ttc.overshoot, 0.25 * none.overshoot);
 }
 
-TEST(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)
+TEST_P(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)
 {
-  vpServoNMPC task(nmpcTestConfig());
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   nmpcTestPlant plant;
   plant.v = vec3(2.0, 0.3, 0.0);
   const vpColVector u = task.computeControlLaw(featureOf(plant), plant.v, plant.q());
@@ -132,10 +138,10 @@ TEST(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)
   }
 }
 
-TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
+TEST_P(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
 {
   // Two tasks see the same valid measurements; one also gets invalid calls in between. Their outputs must agree.
-  vpServoNMPC clean(nmpcTestConfig()), abused(nmpcTestConfig());
+  vpServoNMPC clean(nmpcTestConfig(GetParam())), abused(nmpcTestConfig(GetParam()));
   nmpcTestPlant plant;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < 6; ++i) {
@@ -163,12 +169,12 @@ TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
     EXPECT_THROW(abused.computeControlLaw(s, 1e-149, plant.v, plant.q()), vpServoException);
     EXPECT_THROW(abused.setVisibility(static_cast<vpServoNMPCConfig::vpVisibilityType>(42)), vpServoException);
     EXPECT_THROW(abused.setConstraint(static_cast<vpServoNMPCConfig::vpConstraintType>(42), 1.0), vpServoException);
-    vpServoNMPCConfig bad = nmpcTestConfig();
+    vpServoNMPCConfig bad = nmpcTestConfig(GetParam());
     bad.thrustMin = 30.0;
     EXPECT_THROW(vpServoNMPC{bad}, vpServoException);
     EXPECT_THROW(abused.setConfig(bad), vpServoException);
     for (double delay : {-0.01, 0.051, nan}) {
-      vpServoNMPCConfig badDelay = nmpcTestConfig();
+      vpServoNMPCConfig badDelay = nmpcTestConfig(GetParam());
       badDelay.actuationDelay = delay; // must lie in [0, dt]
       EXPECT_THROW(abused.setConfig(badDelay), vpServoException);
     }
@@ -183,9 +189,9 @@ TEST(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
   EXPECT_EQ(abused.getConfig().horizon, 20u);
 }
 
-TEST(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
+TEST_P(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
 {
-  vpServoNMPCConfig cfg = nmpcTestConfig();
+  vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
   cfg.outageMode = vpServoNMPCConfig::OUTAGE_REPLAY;
   cfg.outageTimeout = 0.2; // 4 steps
   vpServoNMPC task(cfg);
@@ -230,9 +236,9 @@ TEST(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
 }
 
 // computeSafeHover(): the same braking hover on request, whatever the outage state; bad input throws.
-TEST(ServoNMPC, SafeHoverOnRequestBrakesToRest)
+TEST_P(ServoNMPC, SafeHoverOnRequestBrakesToRest)
 {
-  vpServoNMPC task(nmpcTestConfig());
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   nmpcTestPlant plant;
   task.computeControlLaw(featureOf(plant), plant.v, plant.q());
   plant.v = vpColVector{5.0, -1.0, 1.0};
@@ -253,11 +259,11 @@ TEST(ServoNMPC, SafeHoverOnRequestBrakesToRest)
   EXPECT_NE(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
 }
 
-TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
+TEST_P(ServoNMPC, OutagePropagationTracksTheTrueFeature)
 {
   // Drop 0.5 s of measurements in the middle of the approach: the propagated feature must stay close to the truth,
   // and the flight must still converge.
-  vpServoNMPC task(nmpcTestConfig()); // OUTAGE_PROPAGATE, 1 s timeout
+  vpServoNMPC task(nmpcTestConfig(GetParam())); // OUTAGE_PROPAGATE, 1 s timeout
   nmpcTestPlant plant;
   double worstRange = 0, worstBearing = 0;
   for (int i = 0; i < 300; ++i) {
@@ -278,9 +284,9 @@ TEST(ServoNMPC, OutagePropagationTracksTheTrueFeature)
   EXPECT_NEAR(plant.range(), 1.9, 0.05); // default p* = (2, 0, 0) from the body origin, camera 0.1 m ahead
 }
 
-TEST(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
+TEST_P(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
 {
-  vpServoNMPC task(nmpcTestConfig());
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   nmpcTestPlant plant;
   plant.pT = vec3(5.0, 0.0, 1.0);
   // Reference moving from 5 m to 3 m over the horizon: the plan must end closer than with the constant 5 m.
@@ -290,24 +296,24 @@ TEST(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
   task.setDesiredRelativePositionHorizon(ref);
   task.computeControlLaw(featureOf(plant), plant.v, plant.q());
   const double endRamp = task.getPredictedRelativePositions()[20][0];
-  vpServoNMPC still(nmpcTestConfig());
+  vpServoNMPC still(nmpcTestConfig(GetParam()));
   still.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
   still.computeControlLaw(featureOf(plant), plant.v, plant.q());
   const double endStill = still.getPredictedRelativePositions()[20][0];
   EXPECT_LT(endRamp, endStill - 0.5);
   // A target receding at 2 m/s is predicted to recede: the zero-input prediction grows the range.
-  vpServoNMPC follow(nmpcTestConfig());
+  vpServoNMPC follow(nmpcTestConfig(GetParam()));
   follow.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
   follow.setTargetVelocity(vec3(2.0, 0.0, 0.0));
   follow.computeControlLaw(featureOf(plant), plant.v, plant.q());
   EXPECT_GT(follow.getPlan().range(20), 5.0);
 }
 
-TEST(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
+TEST_P(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
 {
   // Upside down (roll 180 deg) and 5 deg off, the target 6 m ahead along world x: before the tilt guard the solver kept
   // such a vehicle inverted (the tilt residual's gradient vanishes at 180 deg) and thrust pushed it down.
-  vpServoNMPC task(nmpcTestConfig());
+  vpServoNMPC task(nmpcTestConfig(GetParam()));
   nmpcTestPlant plant;
   plant.pT = vec3(6.0, 0.0, 1.0);
   plant.R = vpRotationMatrix(vpThetaUVector(vpMath::rad(180.0), vpMath::rad(5.0), 0.0));
