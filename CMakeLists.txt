@@ -65,6 +65,18 @@ function(vispnmpc_add_program name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
+# vispnmpc_add_subdirectories(): add_subdirectory() of every sub-folder of the current source folder that has a
+# CMakeLists.txt, in name order (example/, tutorial/, apps/, test/: one folder per topic or program).
+function(vispnmpc_add_subdirectories)
+  file(GLOB _dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT _dirs)
+  foreach(_d ${_dirs})
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_d} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/CMakeLists.txt)
+      add_subdirectory(${_d})
+    endif()
+  endforeach()
+endfunction()
+
 add_subdirectory(modules)
 
 # One target a downstream project links: VISPNMPC::visp_nmpc_all (every module of this project).
@@ -80,10 +92,11 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/VISPNMPCConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/VISPNMPCConfig.cmake ${CMAKE_BINARY_DIR}/VISPNMPCConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/VISPNMPC)
 
-# Helpers shared by the programs (output folders, running the plotting scripts).
+# Helpers shared by the programs (output folders, running the plotting scripts, copied next to bin/).
 add_subdirectory(common)
 add_subdirectory(example)
 add_subdirectory(tutorial)
+add_subdirectory(apps)
 if(VISPNMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)

@@ -1,9 +1,17 @@
-# Helpers shared by the programs of example/ and tutorial/ (not installed): running a helper program without a shell,
-# the output-folder policy (refuse foreign folders, atomic files, interrupted-run marker), the command line (CLI11)
-# and JSON (nlohmann-json).
+# Helpers shared by the programs of example/, tutorial/ and apps/ (not installed): running a helper program without a
+# shell, the output-folder policy (refuse foreign folders, atomic files, interrupted-run marker), the command line
+# (CLI11) and JSON (nlohmann-json).
 add_library(vispnmpc_app STATIC src/vpProgramSpawn.cpp src/vpOutputFolder.cpp src/vpProgramArgs.cpp src/vpProgramCli.cpp
   src/vpProgramJson.cpp)
 target_include_directories(vispnmpc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vispnmpc_app SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(vispnmpc_app PUBLIC ${VISP_LIBRARIES} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(vispnmpc_app PRIVATE -Wall -Wextra)
+
+# The plotting scripts the programs run, copied to <build>/share/vispnmpc/tools/ where vpProgramScriptPath() finds
+# them relative to bin/ (re-copied whenever a script changes): no source path is compiled into a program.
+file(GLOB _vispnmpc_scripts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.py)
+foreach(_s ${_vispnmpc_scripts})
+  get_filename_component(_name ${_s} NAME)
+  configure_file(${_s} ${CMAKE_BINARY_DIR}/share/vispnmpc/tools/${_name} COPYONLY)
+endforeach()

@@ -5,6 +5,7 @@
 #include <visp3/common_app/vpProgramSpawn.h>
 
 #include <cerrno>
+#include <climits>
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -101,4 +102,17 @@ std::string vpQuoteCommandLine(const std::vector<std::string> &argv)
     line += '\'';
   }
   return line;
+}
+
+std::string vpProgramScriptPath(const std::string &name)
+{
+  char exe[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  std::string dir = ".";
+  if (n > 0) {
+    const std::string path(exe, static_cast<size_t>(n));
+    const size_t slash = path.rfind('/');
+    dir = slash == std::string::npos ? "." : path.substr(0, slash);
+  }
+  return dir + "/../share/vispnmpc/tools/" + name;
 }

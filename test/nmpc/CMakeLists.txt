@@ -1,5 +1,5 @@
-# vpServoNMPC tests (internals are tested through the module's private headers) and a closed-loop dev tool.
-vispnmpc_add_program(nmpc-closed-loop nmpcClosedLoopTool.cpp LIBS visp_nmpc vispnmpc_app)
+# vpServoNMPC tests (internals are tested through the module's private headers). The closed-loop development tool
+# built on nmpcClosedLoop.h is apps/nmpc-closed-loop/.
 vispnmpc_add_gtest(test_nmpc testNMPCModel.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 vispnmpc_add_gtest(test_nmpc_multiple_shooting testNMPCMultipleShooting.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)

@@ -29,6 +29,13 @@ int vpSpawnAndWait(const std::vector<std::string> &argv);
 */
 int vpSpawnAndCapture(const std::vector<std::string> &argv, std::string &output);
 
+/*!
+  Path of one of the project's helper scripts (e.g. "plot_flight.py"), relative to the running program:
+  <directory of the executable>/../share/vispnmpc/tools/<name>. The build copies tools/\*.py there, next to bin/,
+  so that no source path is compiled into a program.
+*/
+std::string vpProgramScriptPath(const std::string &name);
+
 //! \e argv as one line for messages, each argument single-quoted as a POSIX shell would need it (display only).
 std::string vpQuoteCommandLine(const std::vector<std::string> &argv);
 

@@ -46,10 +46,6 @@
 
 #include <stdlib.h>
 
-#ifndef VISPNMPC_TOOLS_DIR
-#define VISPNMPC_TOOLS_DIR "tools"
-#endif
-
 namespace {
 struct Options
 {
@@ -486,7 +482,7 @@ int plotAndFinish(vpOutputFolder &folder, const Options &o)
   std::cout << s.rdbuf();
   if (o.plot) {
     // No shell: the output folder reaches the script as one argument, whatever characters it holds.
-    const std::vector<std::string> cmd = {"/usr/bin/python3", VISPNMPC_TOOLS_DIR "/plot_montecarlo.py", o.out};
+    const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath("plot_montecarlo.py"), o.out};
     const int rc = vpSpawnAndWait(cmd);
     if (rc != 0) {
       std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";

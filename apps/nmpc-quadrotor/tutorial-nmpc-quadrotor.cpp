@@ -29,10 +29,6 @@
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 #include <visp3/rendering/vpAprilTagMeasurement.h>
 
-#ifndef VISPNMPC_TOOLS_DIR
-#define VISPNMPC_TOOLS_DIR "tools"
-#endif
-
 namespace {
 //! What -h prints after the options: the scenario parameters and the output-folder policy.
 std::string footerText()
@@ -212,7 +208,7 @@ int main(int argc, char **argv)
               << m.toJson();
     if (plots) {
       // No shell: the output folder reaches the script as one argument, whatever characters it holds.
-      const std::vector<std::string> cmd = {"/usr/bin/python3", VISPNMPC_TOOLS_DIR "/plot_flight.py", outDir};
+      const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath("plot_flight.py"), outDir};
       const int rc = vpSpawnAndWait(cmd);
       if (rc != 0) {
         std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
