@@ -1,4 +1,10 @@
-# GoogleTest suite and Google Benchmark programs. Each sub-folder adds its own tests with vispnmpc_add_gtest.
+# GoogleTest suite and Google Benchmark programs. The tests of a module live beside it, in modules/<name>/test/; this
+# folder holds what spans modules: benchmark/ (Google Benchmark programs), fuzz/ (libFuzzer targets and their corpus
+# replays), install/ (a downstream project against the installed package), robustness/ (failure behaviour, Monte-Carlo
+# smoke runs, command-line checks). Each folder adds its own tests with vispnmpc_add_gtest or add_test.
+#
+# Names: a test source is test<What>.cpp and its GoogleTest binary is named after it (testServoNMPC); a ctest that
+# checks a program is <program>-<case> (tutorial-nmpc-quadrotor-stationary); GoogleTest cases are Suite.Test.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 if(VISPNMPC_BUILD_BENCHMARKS)
@@ -15,3 +21,8 @@ function(vispnmpc_add_gtest name)
 endfunction()
 
 vispnmpc_add_subdirectories()
+foreach(_m sphere estimation quadrotor rendering nmpc flight)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/modules/${_m}/test/CMakeLists.txt)
+    add_subdirectory(${PROJECT_SOURCE_DIR}/modules/${_m}/test ${CMAKE_BINARY_DIR}/modules/${_m}/test)
+  endif()
+endforeach()

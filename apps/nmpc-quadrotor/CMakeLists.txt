@@ -1,5 +1,5 @@
 # Scenario runner: flies a scenario of doc/simulator.md with a controller, writes metrics.json, log.csv and figures
-# (tools/plot_flight.py, found through vpProgramScriptPath()). Its ctests live in test/quadrotor/ and test/robustness/.
+# (tools/plot_flight.py, found through vpProgramScriptPath()). Its ctests: modules/quadrotor/test/, test/robustness/.
 if(TARGET visp_flight AND TARGET visp_rendering)
   vispnmpc_add_program(tutorial-nmpc-quadrotor tutorial-nmpc-quadrotor.cpp
     LIBS visp_flight visp_rendering vispnmpc_app)

@@ -1,5 +1,5 @@
 // bench-nmpc: wall time of vpServoNMPC::computeControlLaw() per control step, measured inside closed-loop flights
-// (stationary and moving scenarios of doc/simulator.md, flown against the 1 kHz truth plant of test/nmpc), for
+// (stationary and moving scenarios of doc/simulator.md, flown against the 1 kHz truth plant of modules/nmpc/test), for
 // N = 10, 20, 40, single thread, for both transcriptions (single shooting, the default, and multiple shooting) and both
 // single-shooting solvers (the stage-wise default and Ceres on the dense block). Each benchmark flies the scenario
 // `kFlights` times and pools the per-step times; the reported time is the median step, counters give p99, mean, max,

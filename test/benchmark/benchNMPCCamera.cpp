@@ -1,5 +1,5 @@
 // bench-nmpc-camera: wall time of vpServoNMPCCamera::computeControlLaw() per control step (N = 10, dt = 0.04 s, four
-// points, single thread), measured inside the closed-loop flights of the hard initial poses (test/nmpc/
+// points, single thread), measured inside the closed-loop flights of the hard initial poses (modules/nmpc/test/
 // nmpcCameraLoop.h, vpSimulatorCamera) until convergence. Each benchmark iteration flies every pose once and pools
 // the per-step times; the reported time is the median step, counters give p99, mean, max, the same statistics in
 // thread CPU time (which other processes sharing the machine do not inflate) and the mean Ceres iterations, in ms.

@@ -7,16 +7,16 @@ endif()
 if(TARGET nmpc-montecarlo)
   # 4 short runs per controller, twice (1 and 2 threads): no crash, no NaN, identical runs.csv up to timing columns.
   foreach(_c ibvs nmpc)
-    add_test(NAME montecarlo_${_c}_smoke
+    add_test(NAME nmpc-montecarlo-${_c}-smoke
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nmpc-montecarlo> -DCONTROLLER=${_c}
-              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_${_c} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_montecarlo.cmake)
-    set_tests_properties(montecarlo_${_c}_smoke PROPERTIES TIMEOUT 300)
+              -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_${_c} -P ${CMAKE_CURRENT_SOURCE_DIR}/checkMonteCarlo.cmake)
+    set_tests_properties(nmpc-montecarlo-${_c}-smoke PROPERTIES TIMEOUT 300)
   endforeach()
   # 4 shards of a 6-run campaign merged equal the unsharded campaign (timings aside); bad merges are refused.
-  add_test(NAME montecarlo_shards
+  add_test(NAME nmpc-montecarlo-shards
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nmpc-montecarlo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_shards
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_montecarlo_shards.cmake)
-  set_tests_properties(montecarlo_shards PROPERTIES TIMEOUT 300)
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/checkMonteCarloShards.cmake)
+  set_tests_properties(nmpc-montecarlo-shards PROPERTIES TIMEOUT 300)
 endif()
 
 # Command-line behaviour on bad inputs (cli_checks.sh): one case per defect class.

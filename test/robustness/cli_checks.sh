@@ -165,7 +165,7 @@ case "$CASE" in
     edit_seq swapped "awk 'NR == 2 {a = \$0; next} NR == 3 {print; print a; next} {print}' states.csv > s && mv s states.csv" "frame 1 where frame 0"
     edit_seq dup-header "sed -i '3i $(head -1 seq/states.csv)' states.csv" "line 3: column 1 is .frame., not a number"
     # Columns are found by name: moving v_x last or inserting a column is accepted (the states are compared with the
-    # original ones in test_rendering_sequence; the NMPC commands are not bit-reproducible under its time cap).
+    # original ones in testAprilTagSequence; the NMPC commands are not bit-reproducible under its time cap).
     rm -rf moved; cp -r seq moved
     awk -F, -v OFS=, '{t = $3; for (i = 3; i < NF; ++i) $i = $(i + 1); $NF = t; print}' seq/states.csv |
       awk -F, -v OFS=, '{$2 = $2 "," (NR == 1 ? "note" : 0); print}' > moved/states.csv

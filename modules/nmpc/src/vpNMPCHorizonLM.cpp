@@ -150,7 +150,7 @@ double interpolatedStep(const Sample &lower, const Sample &previous, const Sampl
 // Products with a step Jacobian A, using its block structure (vpNMPCModel.cpp, step()): in the error state
 // [dv, dtheta, drho], A = [Avv Avt 0; 0 Att 0; Arv Art I] (velocity and relative position do not feed the attitude,
 // rho enters only itself). About half the flops of the dense 9x9 products; the dense-equality test of
-// test_nmpc_horizon_lm checks them.
+// testNMPCHorizonLM checks them.
 template <int R> using RowsBy9 = Eigen::Matrix<double, R, 9>;
 //! Y = X A
 template <int R> void timesA(const RowsBy9<R> &X, const Mat9 &A, RowsBy9<R> &Y)

@@ -1,9 +1,9 @@
 # Rendered AprilTag detection: render a tag for known poses, detect it, compare with the true geometry.
 if(TARGET visp_rendering)
-  vispnmpc_add_gtest(test_rendering testAprilTagRendering.cpp LIBS visp_rendering)
-  vispnmpc_add_gtest(test_rendering_sequence testAprilTagSequence.cpp LIBS visp_rendering)
-  vispnmpc_add_gtest(test_rendering_roi testAprilTagRoi.cpp LIBS visp_rendering)
-  target_compile_definitions(test_rendering_sequence PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  vispnmpc_add_gtest(testAprilTagRendering testAprilTagRendering.cpp LIBS visp_rendering)
+  vispnmpc_add_gtest(testAprilTagSequence testAprilTagSequence.cpp LIBS visp_rendering)
+  vispnmpc_add_gtest(testAprilTagRoi testAprilTagRoi.cpp LIBS visp_rendering)
+  target_compile_definitions(testAprilTagSequence PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
 # The recorded-sequence tutorials on the committed data (first 40 frames). Measured detection rates over those
@@ -41,10 +41,10 @@ endif()
 # the PNG tutorial on the same frames.
 if(TARGET tutorial-nmpc-apriltag-live AND TARGET tutorial-nmpc-apriltag-recorded)
   find_package(OpenCV REQUIRED COMPONENTS core videoio) # found already for the tutorial
-  vispnmpc_add_gtest(test_apriltag_live testAprilTagLive.cpp LIBS visp_rendering vispnmpc_app opencv_core
+  vispnmpc_add_gtest(testAprilTagLive testAprilTagLive.cpp LIBS visp_rendering vispnmpc_app opencv_core
     opencv_videoio)
-  target_include_directories(test_apriltag_live SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_compile_definitions(test_apriltag_live PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  target_include_directories(testAprilTagLive SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(testAprilTagLive PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     VISPNMPC_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/apriltag-live"
     VISPNMPC_LIVE_TUTORIAL="$<TARGET_FILE:tutorial-nmpc-apriltag-live>"
     VISPNMPC_PNG_TUTORIAL="$<TARGET_FILE:tutorial-nmpc-apriltag-recorded>")

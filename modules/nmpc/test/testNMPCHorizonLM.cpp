@@ -1,6 +1,6 @@
 // The stage-wise single-shooting solver (vpNMPCHorizonLM.h) against independent truths: the dense horizon Jacobian of
-// HorizonCost (itself checked against finite differences in test_nmpc) with Eigen's dense LDL^T of the damped normal
-// equations, ceres::Solve() on the same problem, and a count of the heap allocations of a warm-started solve.
+// HorizonCost (itself checked against finite differences in testNMPCModel) with Eigen's dense LDL^T of the damped
+// normal equations, ceres::Solve() on the same problem, and a count of the heap allocations of a warm-started solve.
 #include "vpNMPCHorizonLM.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCOcp.h"
