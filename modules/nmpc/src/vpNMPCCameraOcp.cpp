@@ -260,13 +260,53 @@ void prepareInputFactor(CameraSettings &s)
   }
 }
 
+void pointSolverRows(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *r,
+                     Eigen::Matrix<double, kSolverPointRows, 6> *G)
+{
+  constexpr auto off = PointTerms::offsets();
+  double pr[kPointRows];
+  Eigen::Matrix<double, kPointRows, 3> Jp;
+  evaluatePoint(s, k, ref, p, pr, G ? &Jp : nullptr);
+  r[0] = pr[off[0]];
+  r[1] = pr[off[0] + 1];
+  r[2] = pr[off[1]];
+  const double img = pr[off[2]], dist = pr[off[3]], con = std::hypot(img, dist);
+  r[3] = con;
+  if (G) {
+    Eigen::Matrix<double, kSolverPointRows, 3> Js;
+    Js.topRows<2>() = Jp.middleRows<2>(off[0]);
+    Js.row(2) = Jp.row(off[1]);
+    if (con > 0)
+      Js.row(3) = (img * Jp.row(off[2]) + dist * Jp.row(off[3])) / con;
+    else
+      Js.row(3).setZero();
+    // d p / d d = [I, -[p]x]
+    G->leftCols<3>() = Js;
+    G->rightCols<3>().noalias() = -Js * hat<double>(p);
+  }
+}
+
+void inputSolverRows(const CameraSettings &s, int k, const double *U, Vec6 &d, double *res)
+{
+  // Row of axis j: l_kk x_k + l_(k+1)k x_(k+1) - d_k.
+  const int N = s.N;
+  for (int j = 0; j < 6; ++j) {
+    const size_t q = static_cast<size_t>(6 * k + j);
+    const double c = s.sChange[j] * s.sChange[j];
+    d[j] = k == 0 ? c * s.xiPrev[j] / s.inDiag[q] : -s.inOff[q - 6] * d[j] / s.inDiag[q];
+    double v = s.inDiag[q] * U[q] - d[j];
+    if (k + 1 < N)
+      v += s.inOff[q] * U[q + 6];
+    res[j] = v;
+  }
+}
+
 CameraHorizonCost::CameraHorizonCost(const CameraSettings *s) : m_s(s)
 {
   set_num_residuals(stageRows(s->M()) * s->N);
   mutable_parameter_block_sizes()->push_back(6 * s->N);
   m_S.setZero(6, 6 * s->N);
   m_Stmp.setZero(6, 6 * s->N);
-  m_Gp.setZero(kSolverPointRows, 6);
 }
 
 bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residuals, double **jacobians) const
@@ -280,14 +320,9 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
   if (jac)
     J.setZero();
 
-  constexpr auto off = PointTerms::offsets();
   Pose T, Tn;
   Mat6 A, B;
-  double pr[kPointRows];
-  Eigen::Matrix<double, kPointRows, 3> Jp;
-  Eigen::Matrix<double, kSolverPointRows, 3> Js;
-  Eigen::Matrix<double, 3, 6> dpdd;
-  dpdd.leftCols<3>().setIdentity();
+  Eigen::Matrix<double, kSolverPointRows, 6> G;
   Vec6 d = Vec6::Zero(); // L d = b per axis, forward substitution along the stages
   for (int k = 0; k < N; ++k) {
     const Eigen::Map<const Vec6> xi(U + 6 * k);
@@ -303,42 +338,19 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
     const int row0 = rows * k, nc = 6 * (k + 1);
     for (int i = 0; i < M; ++i) {
       const PointRef &ref = s.points[static_cast<size_t>(i)];
-      const Vec3 p = T.apply(ref.p0);
-      evaluatePoint(s, k + 1, ref, p, pr, jac ? &Jp : nullptr);
-      double *r = residuals + row0 + kSolverPointRows * i;
-      r[0] = pr[off[0]];
-      r[1] = pr[off[0] + 1];
-      r[2] = pr[off[1]];
-      const double img = pr[off[2]], dist = pr[off[3]], con = std::hypot(img, dist);
-      r[3] = con;
-      if (jac) {
-        Js.topRows<2>() = Jp.middleRows<2>(off[0]);
-        Js.row(2) = Jp.row(off[1]);
-        if (con > 0)
-          Js.row(3) = (img * Jp.row(off[2]) + dist * Jp.row(off[3])) / con;
-        else
-          Js.row(3).setZero();
-        dpdd.rightCols<3>() = -hat<double>(p);
-        m_Gp.noalias() = Js * dpdd;
-        J.block(row0 + kSolverPointRows * i, 0, kSolverPointRows, nc).noalias() = m_Gp * m_S.leftCols(nc);
-      }
+      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), residuals + row0 + kSolverPointRows * i, jac ? &G : nullptr);
+      if (jac)
+        J.block(row0 + kSolverPointRows * i, 0, kSolverPointRows, nc).noalias() = G * m_S.leftCols(nc);
     }
-    // Input rows of stage k+1, one per axis: l_kk x_k + l_(k+1)k x_(k+1) - d_k.
     const int rIn = row0 + kSolverPointRows * M;
-    for (int j = 0; j < 6; ++j) {
-      const size_t q = static_cast<size_t>(6 * k + j);
-      const double c = s.sChange[j] * s.sChange[j];
-      d[j] = k == 0 ? c * s.xiPrev[j] / s.inDiag[q] : -s.inOff[q - 6] * d[j] / s.inDiag[q];
-      double v = s.inDiag[q] * U[q] - d[j];
-      if (k + 1 < N)
-        v += s.inOff[q] * U[q + 6];
-      residuals[rIn + j] = v;
-      if (jac) {
+    inputSolverRows(s, k, U, d, residuals + rIn);
+    if (jac)
+      for (int j = 0; j < 6; ++j) {
+        const size_t q = static_cast<size_t>(6 * k + j);
         J(rIn + j, 6 * k + j) = s.inDiag[q];
         if (k + 1 < N)
           J(rIn + j, 6 * (k + 1) + j) = s.inOff[q];
       }
-    }
   }
   for (int i = 0; i < rows * N; ++i)
     if (!std::isfinite(residuals[i]))
@@ -379,10 +391,51 @@ void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxI
   vpNMPCInternal::setHorizonSolverOptions(o, maxIterations, maxTime);
   o.gradient_tolerance = 1e-10;
   o.parameter_tolerance = 1e-8;
+  // The same iteration for the stage-wise solve.
+  if (m_lm.horizon() != s.N)
+    m_lm.resize(s.N);
+  m_xiMax = xiMax;
+  CameraLMOptions &l = m_lmOptions;
+  l.maxIterations = o.max_num_iterations;
+  l.maxTime = o.max_solver_time_in_seconds;
+  l.functionTolerance = o.function_tolerance;
+  l.gradientTolerance = o.gradient_tolerance;
+  l.parameterTolerance = o.parameter_tolerance;
+  l.initialRadius = o.initial_trust_region_radius;
+  l.maxRadius = o.max_trust_region_radius;
+  l.minRadius = o.min_trust_region_radius;
+  l.minDiagonal = o.min_lm_diagonal;
+  l.maxDiagonal = o.max_lm_diagonal;
+  l.minRelativeDecrease = o.min_relative_decrease;
+  l.maxConsecutiveInvalidSteps = o.max_num_consecutive_invalid_steps;
+  l.jacobiScaling = o.jacobi_scaling;
+  l.maxLineSearchIterations = o.max_num_line_search_step_size_iterations;
+  l.sufficientDecrease = o.line_search_sufficient_function_decrease;
+  l.maxStepContraction = o.max_line_search_step_contraction;
+  l.minStepContraction = o.min_line_search_step_contraction;
+  l.minStepSize = o.min_line_search_step_size;
 }
 
 CameraSolveReport CameraOcpSolver::solve()
 {
+  if (m_s.structuredSolve) {
+    const CameraLMSummary ls = m_lm.solve(m_s, m_xiMax, m_U.data(), m_lmOptions);
+    CameraSolveReport rep;
+    rep.usable = ls.termination != CameraLMTermination::Failure;
+    rep.converged = ls.termination == CameraLMTermination::Convergence;
+    rep.iterations = ls.iterations;
+    rep.initialCost = ls.initialCost;
+    rep.finalCost = ls.finalCost;
+    rep.totalTime = ls.totalTime;
+    rep.jacobianTime = ls.jacobianTime;
+    rep.residualTime = ls.residualTime;
+    rep.linearSolverTime = ls.linearSolverTime;
+    rep.termination = ls.termination == CameraLMTermination::Convergence     ? "CONVERGENCE"
+                      : ls.termination == CameraLMTermination::NoConvergence ? "NO_CONVERGENCE"
+                                                                             : "FAILURE";
+    rep.message = ls.message;
+    return rep;
+  }
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);
   CameraSolveReport rep;

@@ -16,11 +16,25 @@
  * then the InputTerms of xi_{k-1} (twist effort 6, twist change 6); each row is sqrt(w) psi(e) (the activations of
  * vpNMPCActivations.h, the row layout of vpNMPCTerms.h's TermList), and the cost is half their sum of squares.
  *
- * Rows given to Ceres (fewer, same minimiser: the solve time is dominated by forming J^T J, linear in the rows): per
- * point the tangent and range rows and one constraint row sqrt(image^2 + distance^2); per stage 6 input rows, the
- * rows of L^T U_j - d_j for each axis j, with L L^T = H_j the (tridiagonal) Hessian of the axis' effort + change
- * cost over the horizon and L d_j = its linear term (from the twist applied before stage 0): half their squares is
- * the input cost up to a constant.
+ * Solver rows (fewer, same minimiser): per point the tangent and range rows and one constraint row
+ * sqrt(image^2 + distance^2); per stage 6 input rows, the rows of L^T U_j - d_j for each axis j, with L L^T = H_j the
+ * (tridiagonal) Hessian of the axis' effort + change cost over the horizon and L d_j = its linear term (from the twist
+ * applied before stage 0): half their squares is the input cost up to a constant.
+ *
+ * Solve (CameraLM): the iteration of Ceres' TRUST_REGION minimizer with LEVENBERG_MARQUARDT, Jacobi scaling and the
+ * twist bounds as box constraints (projection of every trial point, projected Armijo line search), the iteration of
+ * vpNMPCHorizonLM.h, with a stage-wise linear algebra instead of the dense 6N-column Jacobian. The point rows of stage
+ * k depend on the pose perturbation d_k only (G_k, 4M x 6); the input rows couple neighbouring twists only. The damped
+ * Gauss-Newton step is the linear-quadratic problem
+ *
+ *   min_du sum_k [ g_k^T dd_k + 1/2 dd_k^T W_k dd_k ] + g_in^T du + 1/2 du^T (H_in + Lambda) du,
+ *   dd_{k+1} = A_k dd_k + B_k du_k, dd_0 = 0,
+ *
+ * with W_k = G_k^T G_k, g_k = G_k^T r_k, H_in = J_in^T J_in (block tridiagonal, diagonal blocks), solved by a backward
+ * Riccati recursion over the state (dd_k, du_{k-1}) (12, the previous twist carries the twist-change coupling) and a
+ * forward pass: the step of the normal equations in exact arithmetic, O(N) per iteration. The gradient is the adjoint
+ * recursion, the column norms of J (Jacobi scaling, LM diagonal) the Lyapunov recursion, as in vpNMPCHorizonLM.h.
+ * CameraHorizonCost (the same rows as one dense Ceres cost block) is kept as the reference the tests compare with.
  */
 #ifndef VP_NMPC_CAMERA_OCP_INTERNAL_H
 #define VP_NMPC_CAMERA_OCP_INTERNAL_H
@@ -79,6 +93,8 @@ struct CameraSettings
   double rMin = 0.1, epsDist = 0.02;                       //!< distance bound and its hinge half-width (m)
   std::vector<PointRef> points;
   Vec6 xiPrev = Vec6::Zero(); //!< twist applied before stage 0 (for the twist-change rows of stage 1)
+  //! Solve with CameraLM (stage-wise, default) or with ceres::Solve() on CameraHorizonCost (the reference).
+  bool structuredSolve = true;
   //! Cholesky factor of the input cost per axis (prepareInputFactor()): L(k, k) = inDiag[6k + j], L(k + 1, k) =
   //! inOff[6k + j].
   std::vector<double> inDiag, inOff;
@@ -171,6 +187,14 @@ void prepareInputFactor(CameraSettings &s);
 void evaluatePoint(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *res,
                    Eigen::Matrix<double, kPointRows, 3> *J);
 
+//! The solver rows of point i at stage k (1..N) seen at p: tangent (2), range, constraint (the norm of the image-bound
+//! and distance rows); their Jacobian w.r.t. the left perturbation d_k of the pose T_k into G when not null.
+void pointSolverRows(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *res,
+                     Eigen::Matrix<double, kSolverPointRows, 6> *G);
+//! The 6 input rows of stage k + 1 (k = 0..N-1) at U: L^T U - d per axis, d by forward substitution (d holds d_{k-1} on
+//! entry, d_k on return).
+void inputSolverRows(const CameraSettings &s, int k, const double *U, Vec6 &d, double *res);
+
 //! The whole horizon as one cost block: parameters U = [xi_0 .. xi_{N-1}] (6N), residuals N stageRows(M).
 class CameraHorizonCost final : public ceres::CostFunction
 {
@@ -180,8 +204,90 @@ public:
 
 private:
   const CameraSettings *m_s;
-  mutable Eigen::Matrix<double, 6, Eigen::Dynamic> m_S, m_Stmp;       // d d_k / d U, columns of xi_0..xi_{k-1}
-  mutable Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> m_Gp; // point rows of a stage w.r.t. d_k
+  mutable Eigen::Matrix<double, 6, Eigen::Dynamic> m_S, m_Stmp; // d d_k / d U, columns of xi_0..xi_{k-1}
+};
+
+//! Options of CameraLM; the defaults are those of ceres::Solver::Options as CameraOcpSolver::setup() sets them.
+struct CameraLMOptions
+{
+  int maxIterations = 3;
+  double maxTime = 0.02;            //!< s, checked between iterations
+  double functionTolerance = 1e-4;  //!< |cost change| <= tol * cost: converged
+  double gradientTolerance = 1e-10; //!< max |x - P(x - g)| <= tol: converged
+  double parameterTolerance = 1e-8; //!< |step| <= tol (|x| + tol): converged
+  double initialRadius = 1e3;       //!< trust region radius (LM damping 1 / radius)
+  double maxRadius = 1e16, minRadius = 1e-32;
+  double minDiagonal = 1e-6, maxDiagonal = 1e32; //!< clamp of the (scaled) LM diagonal
+  double minRelativeDecrease = 1e-3;             //!< step accepted when actual / model decrease exceeds it
+  int maxConsecutiveInvalidSteps = 5;
+  bool jacobiScaling = true;
+  int maxLineSearchIterations = 20; //!< projected Armijo line search on each step (0: off)
+  double sufficientDecrease = 1e-4, maxStepContraction = 1e-3, minStepContraction = 0.6, minStepSize = 1e-9;
+};
+
+enum class CameraLMTermination
+{
+  Convergence,
+  NoConvergence,
+  Failure
+};
+
+struct CameraLMSummary
+{
+  CameraLMTermination termination = CameraLMTermination::Failure;
+  const char *message = ""; //!< static text
+  int iterations = 0;       //!< completed iterations (Ceres' iterations.size() - 1)
+  int successfulSteps = 0, lineSearchSteps = 0, costEvaluations = 0, jacobianEvaluations = 0;
+  double initialCost = 0, finalCost = 0;
+  double totalTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0; //!< s
+};
+
+//! Levenberg-Marquardt on the solver rows of the horizon with the stage-wise linear algebra (file comment).
+class CameraLM
+{
+public:
+  //! Size the workspace for horizon N (the only place that allocates).
+  void resize(int N);
+  int horizon() const { return m_N; }
+  /*!
+    Minimise 1/2 |r(U)|^2 (the solver rows of s) over U (6N values, in: warm start, out: the lowest-cost iterate)
+    within |U_kj| <= xiMax[j]. Allocation free when resize(s.N) was called before.
+  */
+  CameraLMSummary solve(const CameraSettings &s, const Vec6 &xiMax, double *U, const CameraLMOptions &o);
+
+  //! Linearise at U (residual cost, stage Jacobians, gradient, squared column norms of J). False if not finite.
+  bool linearize(const CameraSettings &s, const double *U);
+  //! After linearize(): the damped step (J^T J + diag(damping)) du = -J^T r and the model decrease
+  //! -(J du)^T (r + J du / 2). False if a stage's 6x6 block is not positive definite.
+  bool dampedStep(const double *damping, double *du, double &modelDecrease);
+  const std::vector<double> &gradient() const { return m_g; }
+  const std::vector<double> &columnNorms2() const { return m_colNorm2; }
+  double linearizedCost() const { return m_cost; }
+
+  //! Cost 1/2 |r|^2 of the solver rows at U, +inf if not finite.
+  double cost(const CameraSettings &s, const double *U) const;
+  //! Directional derivative of the cost at U along d (forward sensitivities, O(N)); NaN if not finite.
+  double directionalDerivative(const CameraSettings &s, const double *U, const double *d) const;
+
+private:
+  using Mat12 = Eigen::Matrix<double, 12, 12>;
+  using Vec12 = Eigen::Matrix<double, 12, 1>;
+  using Mat6x12 = Eigen::Matrix<double, 6, 12>;
+
+  int m_N = 0;
+  double m_cost = 0;
+  // Linearisation, per step k = 0..N-1 (d_k -> d_{k+1} with xi_k; stage k + 1 at T_{k+1}).
+  std::vector<Mat6> m_A, m_B, m_W;     // A_k, B_k; G^T G of stage k + 1
+  std::vector<Vec6> m_gx;              // G^T r of stage k + 1
+  std::vector<Mat6x12> m_K;            // feedback gain of the Riccati step on (dd_k, du_{k-1})
+  std::vector<Vec6> m_kff;             // its feed-forward
+  std::vector<double> m_resIn;         // 6N input rows
+  std::vector<double> m_lDiag, m_lOff; // their Jacobian: row q = 6k + j is lDiag[q] at twist k, lOff[q] at k + 1
+  std::vector<double> m_hDiag, m_hOff; // H_in: diagonal, coupling of twists k and k + 1 (per axis)
+  std::vector<double> m_gIn;           // J_in^T r_in
+  std::vector<double> m_g, m_colNorm2; // gradient J^T r, squared column norms of J
+  // solve() iterates and scratch (6N each)
+  std::vector<double> m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial;
 };
 
 struct CameraSolveReport
@@ -222,6 +328,9 @@ private:
   std::unique_ptr<CameraHorizonCost> m_cost;
   std::unique_ptr<ceres::Problem> m_problem;
   ceres::Solver::Options m_options;
+  CameraLM m_lm;
+  CameraLMOptions m_lmOptions;
+  Vec6 m_xiMax = Vec6::Ones();
   int m_builtN = -1, m_builtM = -1;
 };
 

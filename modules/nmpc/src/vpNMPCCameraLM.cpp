@@ -1,0 +1,558 @@
+// CameraLM (vpNMPCCameraOcp.h): Levenberg-Marquardt on the solver rows of vpServoNMPCCamera's horizon with a
+// stage-wise (Riccati) linear solve. The outer iteration is that of vpNMPCHorizonLM.cpp (Ceres' trust-region
+// Levenberg-Marquardt with Jacobi scaling, box constraints by projection and Ceres' projected Armijo line search with
+// cubic interpolation); only the linearisation and the linear algebra are the camera model's.
+#include "vpNMPCCameraOcp.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace vpNMPCCameraInternal {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Projection onto |y_kj| <= xiMax[j] of every stage: y = P(x + a d).
+void project(int N, const Vec6 &xiMax, const double *x, double a, const double *d, double *y)
+{
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 6; ++i) {
+      const int j = 6 * k + i;
+      y[j] = std::min(std::max(x[j] + a * d[j], -xiMax[i]), xiMax[i]);
+    }
+}
+
+double norm(const std::vector<double> &v)
+{
+  double s = 0;
+  for (double e : v)
+    s += e * e;
+  return std::sqrt(s);
+}
+
+// A line-search sample: step size x, cost f and directional derivative g (each may be invalid).
+struct Sample
+{
+  double x = 0, f = 0, g = 0;
+  bool fValid = false, gValid = false;
+};
+
+using Poly = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>; // coefficients, highest degree first
+
+double evalPoly(const Poly &p, double x)
+{
+  double v = 0;
+  for (int i = 0; i < p.size(); ++i)
+    v = v * x + p[i];
+  return v;
+}
+
+// Real parts of the roots of p (Ceres' FindPolynomialRoots: leading zeros dropped, closed forms up to degree 2, the
+// eigenvalues of the companion matrix beyond). At most 5 roots.
+int polyRootsRealParts(Poly p, double *roots)
+{
+  int i = 0;
+  while (i < p.size() - 1 && p[i] == 0.0)
+    ++i;
+  const Poly q = p.tail(p.size() - i);
+  const int degree = static_cast<int>(q.size()) - 1;
+  if (degree <= 0)
+    return 0;
+  if (degree == 1) {
+    roots[0] = -q[1] / q[0];
+    return 1;
+  }
+  if (degree == 2) {
+    const double a = q[0], b = q[1], c = q[2], D = b * b - 4 * a * c, sq = std::sqrt(std::abs(D));
+    if (D >= 0) {
+      roots[0] = b >= 0 ? (-b - sq) / (2 * a) : (2 * c) / (-b + sq);
+      roots[1] = b >= 0 ? (2 * c) / (-b - sq) : (-b + sq) / (2 * a);
+    } else {
+      roots[0] = roots[1] = -b / (2 * a);
+    }
+    return 2;
+  }
+  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+  Companion C = Companion::Zero(degree, degree);
+  for (int r = 1; r < degree; ++r)
+    C(r, r - 1) = 1;
+  for (int r = 0; r < degree; ++r)
+    C(r, degree - 1) = -q[degree - r] / q[0];
+  Eigen::EigenSolver<Companion> es(C, false);
+  if (es.info() != Eigen::Success)
+    return 0;
+  for (int r = 0; r < degree; ++r)
+    roots[r] = es.eigenvalues()[r].real();
+  return degree;
+}
+
+// Ceres' LineSearch::InterpolatingPolynomialMinimizingStepSize for CUBIC interpolation: the polynomial through every
+// valid value and derivative of the samples, minimised over [lo, hi] (the midpoint, the ends, the stationary points,
+// the samples); half the step when the current value is invalid.
+double interpolatedStep(const Sample &lower, const Sample &previous, const Sample &current, double lo, double hi)
+{
+  if (!current.fValid)
+    return std::min(std::max(0.5 * current.x, lo), hi);
+  const Sample *samples[3] = {&lower, &current, &previous};
+  const int ns = previous.fValid ? 3 : 2;
+  int nc = 0;
+  for (int i = 0; i < ns; ++i)
+    nc += samples[i]->fValid + samples[i]->gValid;
+  const int degree = nc - 1;
+  using Mat6d = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  Mat6d lhs = Mat6d::Zero(nc, nc);
+  Poly rhs = Poly::Zero(nc);
+  int row = 0;
+  for (int i = 0; i < ns; ++i) {
+    const Sample &sm = *samples[i];
+    if (sm.fValid) {
+      for (int j = 0; j <= degree; ++j)
+        lhs(row, j) = std::pow(sm.x, degree - j);
+      rhs[row++] = sm.f;
+    }
+    if (sm.gValid) {
+      for (int j = 0; j < degree; ++j)
+        lhs(row, j) = (degree - j) * std::pow(sm.x, degree - j - 1);
+      rhs[row++] = sm.g;
+    }
+  }
+  Eigen::FullPivLU<Mat6d> lu(lhs);
+  const Poly p = lu.setThreshold(0.0).solve(rhs);
+  double best = 0.5 * (lo + hi), vb = evalPoly(p, best);
+  auto consider = [&](double t) {
+    const double v = evalPoly(p, t);
+    if (v < vb) {
+      best = t;
+      vb = v;
+    }
+  };
+  consider(lo);
+  consider(hi);
+  if (p.size() > 2) {
+    Poly d(p.size() - 1);
+    for (int i = 0; i < d.size(); ++i)
+      d[i] = p[i] * static_cast<double>(p.size() - 1 - i);
+    double roots[5];
+    const int nr = polyRootsRealParts(d, roots);
+    for (int i = 0; i < nr; ++i)
+      if (roots[i] >= lo && roots[i] <= hi)
+        consider(roots[i]);
+  }
+  for (int i = 0; i < ns; ++i)
+    if (samples[i]->x >= lo && samples[i]->x <= hi)
+      consider(samples[i]->x);
+  return best;
+}
+} // namespace
+
+void CameraLM::resize(int N)
+{
+  m_N = N;
+  const size_t n = static_cast<size_t>(N), nu = static_cast<size_t>(6 * N);
+  for (std::vector<Mat6> *v : {&m_A, &m_B, &m_W})
+    v->resize(n);
+  m_gx.resize(n);
+  m_K.resize(n);
+  m_kff.resize(n);
+  for (std::vector<double> *v : {&m_resIn, &m_lDiag, &m_lOff, &m_hDiag, &m_hOff, &m_gIn, &m_g, &m_colNorm2, &m_x,
+                                 &m_cand, &m_delta, &m_scale, &m_diag, &m_damp, &m_trial})
+    v->resize(nu);
+}
+
+bool CameraLM::linearize(const CameraSettings &s, const double *U)
+{
+  const int N = m_N, M = s.M();
+  Pose T, Tn;
+  Vec6 d = Vec6::Zero();
+  Eigen::Matrix<double, kSolverPointRows, 6> G;
+  double r[kSolverPointRows];
+  double c = 0;
+  for (int k = 0; k < N; ++k) {
+    const size_t i = static_cast<size_t>(k);
+    stepPose(T, Eigen::Map<const Vec6>(U + 6 * k), s.dt, Tn, &m_A[i], &m_B[i]);
+    T = Tn;
+    Mat6 &W = m_W[i];
+    Vec6 &gx = m_gx[i];
+    W.setZero();
+    gx.setZero();
+    for (int p = 0; p < M; ++p) {
+      const PointRef &ref = s.points[static_cast<size_t>(p)];
+      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, &G);
+      const Eigen::Map<const Eigen::Matrix<double, kSolverPointRows, 1>> rv(r);
+      W.noalias() += G.transpose() * G;
+      gx.noalias() += G.transpose() * rv;
+      c += rv.squaredNorm();
+    }
+    double *rin = m_resIn.data() + 6 * k;
+    inputSolverRows(s, k, U, d, rin);
+    for (int j = 0; j < 6; ++j)
+      c += rin[j] * rin[j];
+  }
+  m_cost = 0.5 * c;
+  if (!std::isfinite(m_cost))
+    return false;
+  // The input rows J_in = L^T per axis (row k: l_kk at twist k, l_(k+1)k at twist k + 1): J_in^T J_in = L L^T (its
+  // diagonal and the coupling of twists k and k + 1) and J_in^T r_in.
+  for (int k = 0; k < N; ++k)
+    for (int j = 0; j < 6; ++j) {
+      const size_t q = static_cast<size_t>(6 * k + j);
+      m_lDiag[q] = s.inDiag[q];
+      m_lOff[q] = k + 1 < N ? s.inOff[q] : 0.0;
+      m_hDiag[q] = s.inDiag[q] * s.inDiag[q] + (k > 0 ? s.inOff[q - 6] * s.inOff[q - 6] : 0.0);
+      m_hOff[q] = s.inDiag[q] * m_lOff[q];
+      m_gIn[q] = s.inDiag[q] * m_resIn[q] + (k > 0 ? s.inOff[q - 6] * m_resIn[q - 6] : 0.0);
+      m_g[q] = m_gIn[q];
+    }
+  // Backward: adjoint lambda (gradient) and Lyapunov L (column norms) over the stages N .. 1.
+  Vec6 lambda = Vec6::Zero();
+  Mat6 L = Mat6::Zero();
+  for (int k = N - 1; k >= 0; --k) {
+    const size_t i = static_cast<size_t>(k);
+    if (k == N - 1) {
+      lambda = m_gx[i];
+      L = m_W[i];
+    } else {
+      const Mat6 &A = m_A[i + 1];
+      lambda = m_gx[i] + A.transpose() * lambda;
+      const Mat6 LA = L * A;
+      L.noalias() = A.transpose() * LA;
+      L += m_W[i];
+    }
+    const Mat6 &B = m_B[i];
+    Eigen::Map<Vec6> g(m_g.data() + 6 * k);
+    g.noalias() += B.transpose() * lambda;
+    const Mat6 LB = L * B;
+    for (int j = 0; j < 6; ++j)
+      m_colNorm2[static_cast<size_t>(6 * k + j)] = B.col(j).dot(LB.col(j)) + m_hDiag[static_cast<size_t>(6 * k + j)];
+  }
+  for (double v : m_g)
+    if (!std::isfinite(v))
+      return false;
+  return true;
+}
+
+bool CameraLM::dampedStep(const double *damping, double *du, double &modelDecrease)
+{
+  const int N = m_N;
+  // Value function of the stages after k, 1/2 s^T P s + p^T s over s = (dd_{k+1}, du_k) (zero after stage N).
+  Mat12 P = Mat12::Zero();
+  Vec12 p = Vec12::Zero();
+  Eigen::LLT<Mat6> llt;
+  for (int k = N - 1; k >= 0; --k) {
+    const size_t i = static_cast<size_t>(k);
+    // The state cost of stage k + 1.
+    P.topLeftCorner<6, 6>() += m_W[i];
+    p.head<6>() += m_gx[i];
+    const Mat6 &A = m_A[i], &B = m_B[i];
+    // s' = (A dd_k + B du_k, du_k): Quu = [B; I]^T P [B; I] + H_in(k, k) + damping, qu = [B; I]^T p + g_in(k);
+    // M1 = [B; I]^T P restricted to the dd columns.
+    const Mat6 M1 = B.transpose() * P.topLeftCorner<6, 6>() + P.bottomLeftCorner<6, 6>();
+    Mat6 Quu = M1 * B + B.transpose() * P.topRightCorner<6, 6>() + P.bottomRightCorner<6, 6>();
+    Vec6 qu = B.transpose() * p.head<6>() + p.tail<6>();
+    for (int j = 0; j < 6; ++j) {
+      const size_t q = static_cast<size_t>(6 * k + j);
+      Quu(j, j) += m_hDiag[q] + damping[q];
+      qu[j] += m_gIn[q];
+    }
+    llt.compute(Quu);
+    if (llt.info() != Eigen::Success)
+      return false;
+    m_kff[i] = -llt.solve(qu);
+    if (k == 0)
+      break; // s_0 = 0: no feedback, no value function before stage 0
+    // Cross terms with s = (dd_k, du_{k-1}): [B; I]^T P [A 0; 0 0] = [M1 A, 0], and H_in(k, k - 1) on du_{k-1}.
+    Mat6x12 Qus;
+    Qus.leftCols<6>().noalias() = M1 * A;
+    Qus.rightCols<6>().setZero();
+    for (int j = 0; j < 6; ++j)
+      Qus(j, 6 + j) = m_hOff[static_cast<size_t>(6 * (k - 1) + j)];
+    m_K[i] = -llt.solve(Qus);
+    // P <- [A^T Pxx A, 0; 0, 0] + Qus^T K, p <- [A^T px; 0] + Qus^T kff.
+    const Mat6 PA = P.topLeftCorner<6, 6>() * A;
+    const Vec6 px = p.head<6>();
+    P.setZero();
+    P.topLeftCorner<6, 6>().noalias() = A.transpose() * PA;
+    P.noalias() += Qus.transpose() * m_K[i];
+    P = 0.5 * (P + P.transpose()).eval();
+    p.setZero();
+    p.head<6>().noalias() = A.transpose() * px;
+    p.noalias() += Qus.transpose() * m_kff[i];
+  }
+  // Forward: the twists of the step and the model decrease, stage by stage (point rows from their quadratic model
+  // g^T dd + 1/2 dd^T W dd, input rows from J_in du).
+  Vec12 st = Vec12::Zero();
+  double dec = 0;
+  for (int k = 0; k < N; ++k) {
+    const size_t i = static_cast<size_t>(k);
+    Vec6 d = m_kff[i];
+    if (k > 0)
+      d.noalias() += m_K[i] * st;
+    Eigen::Map<Vec6>(du + 6 * k) = d;
+    const Vec6 dd = m_A[i] * st.head<6>() + m_B[i] * d;
+    dec -= m_gx[i].dot(dd) + 0.5 * dd.dot(m_W[i] * dd);
+    st.head<6>() = dd;
+    st.tail<6>() = d;
+  }
+  for (int k = 0; k < N; ++k)
+    for (int j = 0; j < 6; ++j) {
+      const size_t q = static_cast<size_t>(6 * k + j);
+      const double z = m_lDiag[q] * du[q] + (k + 1 < N ? m_lOff[q] * du[q + 6] : 0.0);
+      dec -= z * (m_resIn[q] + 0.5 * z);
+    }
+  modelDecrease = dec;
+  for (int j = 0; j < 6 * N; ++j)
+    if (!std::isfinite(du[j]))
+      return false;
+  return std::isfinite(dec);
+}
+
+double CameraLM::cost(const CameraSettings &s, const double *U) const
+{
+  Pose T, Tn;
+  Vec6 d = Vec6::Zero();
+  double r[kSolverPointRows], rin[6];
+  double sum = 0;
+  for (int k = 0; k < s.N; ++k) {
+    stepPose(T, Eigen::Map<const Vec6>(U + 6 * k), s.dt, Tn);
+    T = Tn;
+    for (const PointRef &ref : s.points) {
+      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, nullptr);
+      for (double v : r)
+        sum += v * v;
+    }
+    inputSolverRows(s, k, U, d, rin);
+    for (double v : rin)
+      sum += v * v;
+  }
+  return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
+}
+
+double CameraLM::directionalDerivative(const CameraSettings &s, const double *U, const double *dU) const
+{
+  Pose T, Tn;
+  Mat6 A, B;
+  Vec6 d = Vec6::Zero(), dd = Vec6::Zero();
+  Eigen::Matrix<double, kSolverPointRows, 6> G;
+  double r[kSolverPointRows], rin[6];
+  double sum = 0;
+  for (int k = 0; k < s.N; ++k) {
+    stepPose(T, Eigen::Map<const Vec6>(U + 6 * k), s.dt, Tn, &A, &B);
+    T = Tn;
+    const Vec6 ddn = A * dd + B * Eigen::Map<const Vec6>(dU + 6 * k);
+    dd = ddn;
+    for (const PointRef &ref : s.points) {
+      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, &G);
+      sum += Eigen::Map<const Eigen::Matrix<double, kSolverPointRows, 1>>(r).dot(G * dd);
+    }
+    inputSolverRows(s, k, U, d, rin);
+    for (int j = 0; j < 6; ++j) {
+      const size_t q = static_cast<size_t>(6 * k + j);
+      sum += rin[j] * (s.inDiag[q] * dU[q] + (k + 1 < s.N ? s.inOff[q] * dU[q + 6] : 0.0));
+    }
+  }
+  return std::isfinite(sum) ? sum : std::numeric_limits<double>::quiet_NaN();
+}
+
+CameraLMSummary CameraLM::solve(const CameraSettings &s, const Vec6 &xiMax, double *U, const CameraLMOptions &o)
+{
+  const auto t0 = Clock::now();
+  CameraLMSummary sum;
+  const int N = m_N, n = 6 * N;
+  if (s.N != N) {
+    sum.message = "horizon changed without resize()";
+    return sum;
+  }
+  auto finish = [&](CameraLMTermination t, const char *msg) {
+    sum.termination = t;
+    sum.message = msg;
+    sum.totalTime = since(t0);
+    return sum;
+  };
+  auto timedCost = [&](const double *y) {
+    const auto tc = Clock::now();
+    const double c = cost(s, y);
+    sum.residualTime += since(tc);
+    ++sum.costEvaluations;
+    return c;
+  };
+  auto timedLinearize = [&]() {
+    const auto tj = Clock::now();
+    const bool ok = linearize(s, m_x.data());
+    sum.jacobianTime += since(tj);
+    ++sum.jacobianEvaluations;
+    return ok;
+  };
+  auto gradientMaxNorm = [&]() {
+    double m = 0;
+    for (int j = 0; j < n; ++j) {
+      const int i = j % 6;
+      const double y =
+          std::min(std::max(m_x[static_cast<size_t>(j)] - m_g[static_cast<size_t>(j)], -xiMax[i]), xiMax[i]);
+      m = std::max(m, std::abs(m_x[static_cast<size_t>(j)] - y));
+    }
+    return m;
+  };
+
+  // Iteration zero: project the start onto the bounds, linearise.
+  std::fill(m_delta.begin(), m_delta.end(), 0.0);
+  project(N, xiMax, U, 0.0, m_delta.data(), m_x.data());
+  double xNorm = norm(m_x);
+  if (!timedLinearize())
+    return finish(CameraLMTermination::Failure, "Residual and Jacobian evaluation failed.");
+  double xCost = m_cost;
+  sum.initialCost = sum.finalCost = xCost;
+  for (int j = 0; j < n; ++j) {
+    const size_t i = static_cast<size_t>(j);
+    m_scale[i] = o.jacobiScaling ? 1.0 / (1.0 + std::sqrt(m_colNorm2[i])) : 1.0;
+  }
+  double gradMax = gradientMaxNorm();
+  double minCost = std::numeric_limits<double>::max();
+  double radius = o.initialRadius, decreaseFactor = 2;
+  bool reuseDiagonal = false, lastSuccessful = true;
+  int invalidSteps = 0;
+
+  for (int iteration = 0;; ++iteration) {
+    // End of the previous iteration (Ceres' FinalizeIterationAndCheckIfMinimizerCanContinue).
+    if (lastSuccessful) {
+      ++sum.successfulSteps;
+      if (xCost < minCost) {
+        minCost = xCost;
+        std::copy(m_x.begin(), m_x.end(), U);
+        sum.finalCost = xCost;
+      }
+    }
+    sum.iterations = iteration;
+    if (since(t0) >= o.maxTime)
+      return finish(CameraLMTermination::NoConvergence, "Maximum solver time reached.");
+    if (iteration >= o.maxIterations)
+      return finish(CameraLMTermination::NoConvergence, "Maximum number of iterations reached.");
+    if (lastSuccessful && gradMax <= o.gradientTolerance)
+      return finish(CameraLMTermination::Convergence, "Gradient tolerance reached.");
+    if (radius <= o.minRadius)
+      return finish(CameraLMTermination::Convergence, "Minimum trust region radius reached.");
+
+    // The LM step: damping diag(J_s^T J_s) (scaled columns, clamped) / radius, solved in the unscaled variables.
+    if (!reuseDiagonal)
+      for (int j = 0; j < n; ++j) {
+        const size_t i = static_cast<size_t>(j);
+        m_diag[i] = std::min(std::max(m_scale[i] * m_scale[i] * m_colNorm2[i], o.minDiagonal), o.maxDiagonal);
+      }
+    reuseDiagonal = true;
+    for (int j = 0; j < n; ++j) {
+      const size_t i = static_cast<size_t>(j);
+      m_damp[i] = m_diag[i] / (radius * m_scale[i] * m_scale[i]);
+    }
+    double modelDecrease = 0;
+    const auto tl = Clock::now();
+    const bool solved = dampedStep(m_damp.data(), m_delta.data(), modelDecrease);
+    sum.linearSolverTime += since(tl);
+    if (!solved || !(modelDecrease > 0)) {
+      if (++invalidSteps >= o.maxConsecutiveInvalidSteps)
+        return finish(CameraLMTermination::Failure,
+                      "Number of consecutive invalid steps more than max_num_consecutive_invalid_steps.");
+      radius /= decreaseFactor;
+      decreaseFactor *= 2;
+      lastSuccessful = false;
+      continue;
+    }
+    invalidSteps = 0;
+
+    // Projected Armijo line search along the step (Ceres does one for bounded problems), cubic interpolation.
+    double candCost;
+    {
+      double g0 = 0, dMax = 0;
+      for (int j = 0; j < n; ++j) {
+        g0 += m_g[static_cast<size_t>(j)] * m_delta[static_cast<size_t>(j)];
+        dMax = std::max(dMax, std::abs(m_delta[static_cast<size_t>(j)]));
+      }
+      project(N, xiMax, m_x.data(), 1.0, m_delta.data(), m_cand.data());
+      candCost = timedCost(m_cand.data());
+      Sample lower, previous, current;
+      lower.x = 0;
+      lower.f = xCost;
+      lower.g = g0;
+      lower.fValid = lower.gValid = true;
+      current.x = 1;
+      current.f = candCost;
+      current.fValid = std::isfinite(candCost);
+      bool gradientPending = true; // the directional derivative at current, computed only when interpolating
+      const double *trial = m_cand.data();
+      int it = 0;
+      bool ok = o.maxLineSearchIterations > 0;
+      while (ok && !(current.fValid && current.f <= xCost + o.sufficientDecrease * g0 * current.x)) {
+        if (++it >= o.maxLineSearchIterations) {
+          ok = false;
+          break;
+        }
+        if (gradientPending && current.fValid) {
+          current.g = directionalDerivative(s, trial, m_delta.data());
+          current.gValid = std::isfinite(current.g);
+        }
+        const double next = interpolatedStep(lower, previous, current, o.maxStepContraction * current.x,
+                                             o.minStepContraction * current.x);
+        if (next * dMax < o.minStepSize) {
+          ok = false;
+          break;
+        }
+        previous = current;
+        current = Sample();
+        current.x = next;
+        project(N, xiMax, m_x.data(), next, m_delta.data(), m_trial.data());
+        trial = m_trial.data();
+        current.f = timedCost(m_trial.data());
+        current.fValid = std::isfinite(current.f);
+        gradientPending = true;
+        ++sum.lineSearchSteps;
+      }
+      const double a = current.x, fa = current.f;
+      if (ok && a != 1.0) {
+        // The shortened step is the candidate (otherwise the full projected step stays, as in Ceres).
+        std::copy(m_trial.begin(), m_trial.end(), m_cand.begin());
+        candCost = fa;
+        for (double &d : m_delta)
+          d *= a;
+      }
+    }
+
+    // Convergence tests on the candidate, then accept or reject.
+    double stepNorm2 = 0;
+    for (int j = 0; j < n; ++j) {
+      const double d = m_x[static_cast<size_t>(j)] - m_cand[static_cast<size_t>(j)];
+      stepNorm2 += d * d;
+    }
+    if (std::sqrt(stepNorm2) <= o.parameterTolerance * (xNorm + o.parameterTolerance))
+      return finish(CameraLMTermination::Convergence, "Parameter tolerance reached.");
+    const double costChange = xCost - candCost;
+    if (std::abs(costChange) <= o.functionTolerance * xCost)
+      return finish(CameraLMTermination::Convergence, "Function tolerance reached.");
+    const double rho = costChange / modelDecrease;
+    if (rho > o.minRelativeDecrease) {
+      m_x.swap(m_cand);
+      xNorm = norm(m_x);
+      if (!timedLinearize())
+        return finish(CameraLMTermination::Failure, "Residual and Jacobian evaluation failed.");
+      xCost = m_cost;
+      gradMax = gradientMaxNorm();
+      radius = std::min(o.maxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+      decreaseFactor = 2;
+      reuseDiagonal = false;
+      lastSuccessful = true;
+    } else {
+      radius /= decreaseFactor;
+      decreaseFactor *= 2;
+      lastSuccessful = false;
+    }
+  }
+}
+
+} // namespace vpNMPCCameraInternal
