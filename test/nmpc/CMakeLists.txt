@@ -36,3 +36,6 @@ vispnmpc_add_gtest(test_servo_nmpc_camera_hard_poses testServoNMPCCameraHardPose
 # The stage-wise single-shooting solver against the dense normal equations and ceres::Solve(); its allocation count.
 vispnmpc_add_gtest(test_nmpc_horizon_lm testNMPCHorizonLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(test_nmpc_horizon_lm PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+# The stage-wise solver of vpServoNMPCCamera against the dense normal equations and ceres::Solve(); its allocations.
+vispnmpc_add_gtest(test_nmpc_camera_lm testNMPCCameraLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(test_nmpc_camera_lm PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)

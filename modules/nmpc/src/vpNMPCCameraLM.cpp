@@ -495,7 +495,9 @@ CameraLMSummary CameraLM::solve(const CameraSettings &s, const Vec6 &xiMax, doub
           break;
         }
         if (gradientPending && current.fValid) {
+          const auto tg = Clock::now();
           current.g = directionalDerivative(s, trial, m_delta.data());
+          sum.jacobianTime += since(tg); // Ceres counts the gradient evaluations of its line search there too
           current.gValid = std::isfinite(current.g);
         }
         const double next = interpolatedStep(lower, previous, current, o.maxStepContraction * current.x,

@@ -1,0 +1,279 @@
+// The stage-wise solver of vpServoNMPCCamera (CameraLM, vpNMPCCameraOcp.h) against independent truths: the dense
+// horizon Jacobian of CameraHorizonCost (itself checked against finite differences in test_servo_nmpc_camera) with
+// Eigen's dense LDL^T of the damped normal equations, ceres::Solve() on the same rows, and a count of the heap
+// allocations of a warm-started solve.
+#include "vpNMPCCameraOcp.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <malloc.h>
+#include <random>
+#include <vector>
+
+// ---- heap allocation counter: glibc's malloc family interposed in this test binary only ------------------------
+extern "C" void *__libc_malloc(size_t);
+extern "C" void *__libc_calloc(size_t, size_t);
+extern "C" void *__libc_realloc(void *, size_t);
+extern "C" void *__libc_memalign(size_t, size_t);
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void count()
+{
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+} // namespace
+extern "C" void *malloc(size_t n)
+{
+  count();
+  return __libc_malloc(n);
+}
+extern "C" void *calloc(size_t a, size_t b)
+{
+  count();
+  return __libc_calloc(a, b);
+}
+extern "C" void *realloc(void *p, size_t n)
+{
+  count();
+  return __libc_realloc(p, n);
+}
+extern "C" void *memalign(size_t a, size_t n)
+{
+  count();
+  return __libc_memalign(a, n);
+}
+extern "C" void *aligned_alloc(size_t a, size_t n)
+{
+  count();
+  return __libc_memalign(a, n);
+}
+extern "C" int posix_memalign(void **p, size_t a, size_t n)
+{
+  count();
+  *p = __libc_memalign(a, n);
+  return *p ? 0 : 12; // ENOMEM
+}
+
+using namespace vpNMPCCameraInternal;
+
+namespace {
+struct Allocations
+{
+  Allocations()
+  {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  long stop()
+  {
+    g_counting = false;
+    return g_allocations.load();
+  }
+};
+
+//! Unit tangent basis of the sphere at n (any orthonormal pair orthogonal to n).
+Eigen::Matrix<double, 3, 2> tangentBasis(const Vec3 &n)
+{
+  const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = (a - a.dot(n) * n).normalized(), e2 = n.cross(e1);
+  Eigen::Matrix<double, 3, 2> N;
+  N << e1, e2;
+  return N;
+}
+
+/*!
+  A 4-point problem with the image-bound and distance hinges active along the horizon: points near the border of a
+  narrow bound and near the distance bound (random), or the default weights with the target turned by 150 degrees
+  about the optical axis (the first solve of the example, far from the goal).
+*/
+CameraSettings settings(std::mt19937 &g, int N, bool hinges)
+{
+  std::uniform_real_distribution<double> u(-1, 1);
+  CameraSettings s;
+  s.N = N;
+  s.dt = 0.04;
+  if (hinges) {
+    s.sTangent = 1.3;
+    s.sRange = 0.7;
+    s.terminal = 2.0;
+    s.sImage = 50;
+    s.sDist = 40;
+    for (int j = 0; j < 6; ++j) {
+      s.sEffort[j] = 0.2 + 0.1 * j;
+      s.sChange[j] = 0.5 + 0.05 * j;
+    }
+    s.xMin = -0.3;
+    s.xMax = 0.25;
+    s.yMin = -0.2;
+    s.yMax = 0.3;
+    s.epsImage = 0.05;
+    s.rMin = 0.55;
+    s.epsDist = 0.1;
+    for (int j = 0; j < 6; ++j)
+      s.xiPrev[j] = 0.3 * u(g);
+  } else {
+    s.sTangent = std::sqrt(2.0);
+    s.sRange = std::sqrt(2.0);
+    s.terminal = std::sqrt(10.0);
+    s.sImage = s.sDist = std::sqrt(2e5);
+    s.sEffort = Vec6::Constant(std::sqrt(0.04));
+    s.sChange = Vec6::Constant(1.0);
+    s.xMin = -310.0 / 600;
+    s.xMax = 310.0 / 600;
+    s.yMin = -230.0 / 600;
+    s.yMax = 230.0 / 600;
+    s.rMin = 0.2;
+  }
+  const double c = std::cos(150 * M_PI / 180), sn = std::sin(150 * M_PI / 180);
+  const double L = 0.1, corner[4][2] = {{-L, -L}, {L, -L}, {L, L}, {-L, L}};
+  for (int i = 0; i < 4; ++i) {
+    PointRef r;
+    const Vec3 goal(corner[i][0], corner[i][1], 1.0);
+    if (hinges)
+      r.p0 = Vec3(0.3 * u(g), 0.3 * u(g), 0.6 + 0.2 * u(g));
+    else
+      r.p0 = Vec3(c * goal.x() - sn * goal.y(), sn * goal.x() + c * goal.y(), 1.0);
+    r.nStar = hinges ? Vec3(0.2 * u(g), 0.2 * u(g), 1.0).normalized() : goal.normalized();
+    r.NStar = tangentBasis(r.nStar);
+    r.fallback = r.NStar.col(0);
+    r.rStar = hinges ? 0.8 + 0.2 * u(g) : goal.norm();
+    s.points.push_back(r);
+  }
+  prepareInputFactor(s);
+  return s;
+}
+
+std::vector<double> randomTwists(int N, std::mt19937 &g, double scale)
+{
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> U(static_cast<size_t>(6 * N));
+  for (double &v : U)
+    v = scale * u(g);
+  return U;
+}
+} // namespace
+
+TEST(NMPCCameraLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
+{
+  std::mt19937 g(3);
+  for (bool hinges : {true, false})
+    for (int N : {1, 2, 5, 10, 20}) {
+      const CameraSettings s = settings(g, N, hinges);
+      const std::vector<double> U = randomTwists(N, g, 0.8);
+      // Truth: the dense Jacobian of the solver rows and Eigen's dense solve.
+      CameraHorizonCost cost(&s);
+      const int m = cost.num_residuals(), n = 6 * N;
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(m, n);
+      Eigen::VectorXd r(m);
+      const double *par[1] = {U.data()};
+      double *jac[1] = {J.data()};
+      ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
+      const Eigen::MatrixXd JtJ = J.transpose() * J;
+      const Eigen::VectorXd gr = J.transpose() * r;
+      Eigen::VectorXd damping(n);
+      for (int j = 0; j < n; ++j)
+        damping[j] = 1e-3 * std::max(JtJ(j, j), 1e-6) + 1e-9 * j;
+      Eigen::MatrixXd A = JtJ;
+      A.diagonal() += damping;
+      const Eigen::VectorXd du = A.ldlt().solve(-gr);
+      const Eigen::VectorXd Jdu = J * du;
+      const double decrease = -Jdu.dot(r + 0.5 * Jdu);
+
+      CameraLM lm;
+      lm.resize(N);
+      ASSERT_TRUE(lm.linearize(s, U.data()));
+      EXPECT_NEAR(lm.linearizedCost(), 0.5 * r.squaredNorm(), 1e-12 * r.squaredNorm());
+      EXPECT_NEAR(lm.cost(s, U.data()), 0.5 * r.squaredNorm(), 1e-12 * r.squaredNorm());
+      std::vector<double> step(static_cast<size_t>(n));
+      double dec = 0;
+      ASSERT_TRUE(lm.dampedStep(damping.data(), step.data(), dec));
+      for (int j = 0; j < n; ++j) {
+        const size_t i = static_cast<size_t>(j);
+        EXPECT_NEAR(lm.gradient()[i], gr[j], 1e-9 * (1 + gr.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
+        EXPECT_NEAR(lm.columnNorms2()[i], JtJ(j, j), 1e-9 * (1 + JtJ(j, j))) << "N " << N << " col " << j;
+        EXPECT_NEAR(step[i], du[j], 1e-7 * (1 + du.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
+      }
+      EXPECT_NEAR(dec, decrease, 1e-8 * (1 + std::abs(decrease)));
+      // The forward-sensitivity directional derivative is the same gradient.
+      EXPECT_NEAR(lm.directionalDerivative(s, U.data(), du.data()), gr.dot(du), 1e-8 * (1 + std::abs(gr.dot(du))));
+    }
+}
+
+TEST(NMPCCameraLM, SolveMatchesCeresOnTheDenseBlock)
+{
+  // The same iteration as ceres::Solve() (Levenberg-Marquardt, Jacobi scaling, bounds, projected line search) on
+  // CameraHorizonCost with the options of CameraOcpSolver::setup(): same iterate up to rounding, same iteration count,
+  // from zero twists and from random plans, with twist bounds that the solution reaches.
+  std::mt19937 g(11);
+  int atBound = 0;
+  for (bool hinges : {true, false})
+    for (int N : {5, 10, 20})
+      for (int trial = 0; trial < 2; ++trial) {
+        CameraSettings s = settings(g, N, hinges);
+        const Vec6 xiMax = hinges ? Vec6::Constant(0.3) : (Vec6() << 0.5, 0.5, 0.5, 1, 1, 1).finished();
+        const std::vector<double> U0 =
+            trial == 0 ? std::vector<double>(static_cast<size_t>(6 * N), 0.0) : randomTwists(N, g, 0.25);
+        CameraOcpSolver solvers[2];
+        CameraSolveReport reports[2];
+        for (int v = 0; v < 2; ++v) {
+          s.structuredSolve = v == 1;
+          solvers[v].setup(s, xiMax, 10, 10.0);
+          solvers[v].controls() = U0;
+          reports[v] = solvers[v].solve();
+        }
+        const CameraSolveReport &rc = reports[0], &rl = reports[1];
+        const std::string what =
+            "N " + std::to_string(N) + (hinges ? " hinges" : " rot150") + " trial " + std::to_string(trial);
+        ASSERT_TRUE(rc.usable) << what;
+        ASSERT_TRUE(rl.usable) << what;
+        EXPECT_EQ(rl.termination, rc.termination) << what << ": " << rl.message << " / " << rc.message;
+        EXPECT_EQ(rl.iterations, rc.iterations) << what;
+        EXPECT_NEAR(rl.initialCost, rc.initialCost, 1e-10 * rc.initialCost) << what;
+        EXPECT_NEAR(rl.finalCost, rc.finalCost, 1e-6 * rc.finalCost) << what;
+        EXPECT_LT(rl.finalCost, rl.initialCost) << what;
+        const std::vector<double> &a = solvers[1].controls(), &b = solvers[0].controls();
+        for (size_t j = 0; j < a.size(); ++j) {
+          const double lim = xiMax[static_cast<int>(j % 6)];
+          EXPECT_NEAR(a[j], b[j], 1e-5 * (1 + std::abs(b[j]))) << what << " u " << j;
+          EXPECT_LE(std::abs(a[j]), lim);
+          atBound += std::abs(a[j]) == lim;
+        }
+      }
+  EXPECT_GT(atBound, 0) << "the twist bounds must be active somewhere for this test";
+}
+
+TEST(NMPCCameraLM, WarmStartedSolveDoesNotAllocate)
+{
+  std::mt19937 g(5);
+  for (int N : {10, 20, 40}) {
+    CameraSettings s = settings(g, N, false);
+    const Vec6 xiMax = (Vec6() << 0.5, 0.5, 0.5, 1, 1, 1).finished();
+    CameraLM lm;
+    lm.resize(N);
+    CameraLMOptions o;
+    std::vector<double> U(static_cast<size_t>(6 * N), 0.0);
+    lm.solve(s, xiMax, U.data(), o); // cold solve
+    // Shift the plan and move the points by the first twist, as one control period does, then solve again and count.
+    Pose E = expSE3(Eigen::Map<const Vec6>(U.data()), s.dt);
+    for (PointRef &p : s.points)
+      p.p0 = E.R.transpose() * (p.p0 - E.t);
+    s.xiPrev = Eigen::Map<const Vec6>(U.data());
+    std::copy(U.begin() + 6, U.end(), U.begin());
+    Allocations a;
+    const CameraLMSummary sum = lm.solve(s, xiMax, U.data(), o);
+    const long n = a.stop();
+    EXPECT_NE(sum.termination, CameraLMTermination::Failure);
+    EXPECT_GE(sum.iterations + sum.costEvaluations, 1);
+    EXPECT_EQ(n, 0) << "heap allocations in a warm-started solve, N = " << N;
+  }
+  // The counter works: a vector allocation is seen.
+  Allocations a;
+  std::vector<double> *v = new std::vector<double>(100);
+  const long n = a.stop();
+  delete v;
+  EXPECT_GE(n, 2);
+}
