@@ -19,7 +19,7 @@
   \ingroup group_nmpc
   \brief Nonlinear model predictive image-based visual servoing of a camera controlled in velocity (the model of
   vpSimulatorCamera and of a robot arm's eye-in-hand camera), on spherical point features vpFeatureSphereSO3 with
-  their ranges; each control period one Ceres nonlinear least-squares problem over the horizon.
+  their ranges; each control period one nonlinear least-squares problem over the horizon.
 
   Used like vpServo in eye-in-hand mode: add the features (current, desired) once, update the current ones each
   iteration, call computeControlLaw() and send the returned twist to the robot in the camera frame.
@@ -34,7 +34,7 @@
   of each vpFeatureSphereSO3); \f$ r_k = \|\mathbf{p}\| \f$, \f$ \mathbf{n} = \mathbf{p}/r \f$.
 
   <b>Optimal control problem</b>, single shooting over the 6N twists, with the hard per-axis bounds
-  \f$ |v_{c,j}| \le \f$ twistMax[j] (Ceres parameter bounds):
+  \f$ |v_{c,j}| \le \f$ twistMax[j] (box constraints of the solver):
   \f[
   \min \sum_{k=1}^{N} \Big( \tau_k \sum_i \big( w_t \|\mathbf{n}_{i,k} \boxminus \mathbf{n}^*_i\|^2
    + w_r (r_{i,k} - r^*_i)^2 \big) + \sum_i \big( w_I \psi_I(\mathbf{n}_{i,k}) + w_d\,\psi(r_{min} - r_{i,k})^2 \big)
@@ -48,8 +48,10 @@
   \f$ \psi_I = (\psi(x_{min} n_z - n_x) + \psi(n_x - x_{max} n_z))^2 \f$ plus the same in y, with
   \f$ x_{min} = (u_{min} - u_0)/p_x \f$, ... (violated whenever \f$ n_z \le 0 \f$), and \f$ \psi \f$ the C1 hinge
   centred on the bound (zero further than the smoothing width inside, linear beyond it outside).
-  Levenberg-Marquardt (Ceres, DENSE_NORMAL_CHOLESKY) on one cost block with analytic sensitivities, warm-started by
-  the shifted previous plan, with an iteration and a time cap.
+  Levenberg-Marquardt (the iteration of Ceres' trust-region minimizer: Jacobi scaling, projected line search on the
+  bounds) with analytic sensitivities and a stage-wise Riccati solve of each damped Gauss-Newton step (O(N), no heap
+  allocation), warm-started by the shifted previous plan, with an iteration cap (vpServoNMPCCameraConfig::maxIterations,
+  default 3) and a wall-time cap (maxSolveTime, default 20 ms, far above the 0.5 ms the longest solves take).
 
   <b>Errors</b>: a bad configuration or input (no feature, a feature with a non-finite bearing or a range outside
   [1e-6, 1e6] m, an empty image bound, a non-positive bound, ...) throws vpServoException and leaves the task
@@ -82,7 +84,7 @@ public:
   //! Task with \e cfg; throws vpServoException if \e cfg is invalid.
   explicit vpServoNMPCCamera(const vpServoNMPCCameraConfig &cfg);
   ~vpServoNMPCCamera();
-  //! Move (the task owns its Ceres problem; copying is disabled).
+  //! Move (the task owns its solver workspace; copying is disabled).
   vpServoNMPCCamera(vpServoNMPCCamera &&) noexcept;
   //! Move assignment.
   vpServoNMPCCamera &operator=(vpServoNMPCCamera &&) noexcept;
@@ -141,7 +143,7 @@ public:
   vpMatrix getPredictedImagePoints() const;
 
   /*!
-    Status, Ceres summary and cost of each term of the last call. Statuses used here: STATUS_NONE, STATUS_CONVERGED,
+    Status, solver summary (iterations, times; no preprocessor time) and cost of each term of the last call. Statuses used here: STATUS_NONE, STATUS_CONVERGED,
     STATUS_ITERATION_LIMIT, STATUS_FALLBACK. Terms, in residual-row order: "feature_tangent", "feature_range",
     "image_bound", "distance" (each summed over the points), "twist" (effort) and "twist_change" (smoothness).
   */

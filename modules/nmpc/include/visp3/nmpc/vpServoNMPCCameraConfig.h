@@ -68,10 +68,12 @@ public:
 
   // Solver
   //! Levenberg-Marquardt iteration cap per control step, in [1, 1000] (default 3: the warm-started solve takes
-  //! about one iteration; the cap bounds the few long solves, and the hard-pose flights of doc/nmpc_camera.md are
-  //! the same with 2, 5 or 10, to a step or two)
+  //! about one iteration; the cap bounds the few long solves, about 3 % of the control steps of the hard-pose
+  //! flights of doc/nmpc_camera.md, which are the same with 2, 5 or 10, to a step or two)
   unsigned int maxIterations = 3;
-  double maxSolveTime = 0.02; //!< wall-time cap of one solve, s (> 0)
+  //! Wall-time cap of one solve, s (> 0), checked between iterations: a safeguard only (default 20 ms; a capped
+  //! solve of N = 10 takes about 0.5 ms of CPU time), so the result does not depend on the machine's load.
+  double maxSolveTime = 0.02;
 };
 
 #endif
