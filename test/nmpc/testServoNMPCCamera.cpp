@@ -133,7 +133,9 @@ TEST(NMPCCameraModel, StepJacobiansMatchFiniteDifferences)
     Pose T;
     T.R = expSE3(randomTwist(g, 1, 10), 0.1).R;
     T.t = Vec3(0.1 * trial, -0.2, 0.5);
-    const Vec6 xi = randomTwist(g, 0.5, trial % 2 ? 1.0 : 1e-4);
+    // Rotations per step of 0 to 0.07 rad (the series branch of the closed forms) and up to 0.7 rad (the trigonometric
+    // one).
+    const Vec6 xi = randomTwist(g, 0.5, trial % 3 == 0 ? 1e-4 : (trial % 3 == 1 ? 1.0 : 10.0));
     Pose Tn;
     Mat6 A, B;
     stepPose(T, xi, 0.04, Tn, &A, &B);

@@ -153,6 +153,24 @@ double interpolatedStep(const Sample &lower, const Sample &previous, const Sampl
       consider(samples[i]->x);
   return best;
 }
+/*!
+  X <- (L L^T)^{-1} X for the Cholesky factor L (6x6, lower): forward then backward substitution, unrolled on the
+  fixed sizes (Eigen's LLT::solve() of a matrix right-hand side goes through its blocked triangular solver, whose
+  set-up costs more than this whole solve).
+*/
+template <int C> void cholSolveInPlace(const Mat6 &L, Eigen::Matrix<double, 6, C> &X)
+{
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < i; ++j)
+      X.row(i) -= L(i, j) * X.row(j);
+    X.row(i) /= L(i, i);
+  }
+  for (int i = 5; i >= 0; --i) {
+    for (int j = i + 1; j < 6; ++j)
+      X.row(i) -= L(j, i) * X.row(j);
+    X.row(i) /= L(i, i);
+  }
+}
 } // namespace
 
 void CameraLM::resize(int N)
@@ -267,7 +285,10 @@ bool CameraLM::dampedStep(const double *damping, double *du, double &modelDecrea
     llt.compute(Quu);
     if (llt.info() != Eigen::Success)
       return false;
-    m_kff[i] = -llt.solve(qu);
+    const Mat6 Lq = llt.matrixL();
+    Eigen::Matrix<double, 6, 1> kff = -qu;
+    cholSolveInPlace<1>(Lq, kff);
+    m_kff[i] = kff;
     if (k == 0)
       break; // s_0 = 0: no feedback, no value function before stage 0
     // Cross terms with s = (dd_k, du_{k-1}): [B; I]^T P [A 0; 0 0] = [M1 A, 0], and H_in(k, k - 1) on du_{k-1}.
@@ -276,13 +297,15 @@ bool CameraLM::dampedStep(const double *damping, double *du, double &modelDecrea
     Qus.rightCols<6>().setZero();
     for (int j = 0; j < 6; ++j)
       Qus(j, 6 + j) = m_hOff[static_cast<size_t>(6 * (k - 1) + j)];
-    m_K[i] = -llt.solve(Qus);
+    Mat6x12 &K = m_K[i];
+    K = -Qus;
+    cholSolveInPlace<12>(Lq, K);
     // P <- [A^T Pxx A, 0; 0, 0] + Qus^T K, p <- [A^T px; 0] + Qus^T kff.
     const Mat6 PA = P.topLeftCorner<6, 6>() * A;
     const Vec6 px = p.head<6>();
     P.setZero();
     P.topLeftCorner<6, 6>().noalias() = A.transpose() * PA;
-    P.noalias() += Qus.transpose() * m_K[i];
+    P.noalias() += Qus.transpose().lazyProduct(K); // coefficient-based: 12x6x12 would take Eigen's blocked GEMM
     P = 0.5 * (P + P.transpose()).eval();
     p.setZero();
     p.head<6>().noalias() = A.transpose() * px;

@@ -99,29 +99,34 @@ void stepPose(const Pose &T, const Vec6 &xi, double dt, Pose &Tn, Mat6 *A, Mat6 
     A->bottomRightCorner<3, 3>() = RF;
   }
   if (B) {
-    using Jet = ceres::Jet<double, 6>;
-    Eigen::Matrix<Jet, 6, 1> x;
-    for (int j = 0; j < 6; ++j)
-      x[j] = Jet(xi[j], j);
-    Eigen::Matrix<Jet, 3, 3> RJ;
-    Eigen::Matrix<Jet, 3, 1> tJ;
-    expSE3T<Jet>(x, dt, RJ, tJ);
-    const Eigen::Matrix<Jet, 3, 3> RFJ = RJ.transpose();
-    const Eigen::Matrix<Jet, 3, 1> tFJ = -(RFJ * tJ);
-    // F(xi + dxi) F(xi)^{-1} = Exp((dt_F + t_F x dphi, dphi)), [dphi]x = dR_F R_F^T.
-    for (int j = 0; j < 6; ++j) {
-      Mat3 dR;
-      Vec3 dt3;
-      for (int a = 0; a < 3; ++a) {
-        dt3[a] = tFJ[a].v[j];
-        for (int b = 0; b < 3; ++b)
-          dR(a, b) = RFJ(a, b).v[j];
-      }
-      const Mat3 W = dR * RF.transpose();
-      const Vec3 dphi(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
-      B->col(j).head<3>() = dt3 + tF.cross(dphi);
-      B->col(j).tail<3>() = dphi;
+    // F(xi) = Exp(zeta), zeta = (rho, phi) = -dt xi: F(xi + dxi) = Exp(J_l(zeta) (-dt dxi)) F(xi), so B = -dt J_l(zeta)
+    // with the left Jacobian of SE(3) J_l = [J, Q; 0, J] (J the left Jacobian of SO(3), the V of the exponential;
+    // Q Barfoot's coupling block), closed form with series below th^2 = 1e-2 as in expSE3T().
+    const Vec3 rho = -dt * xi.head<3>(), phi = -dt * xi.tail<3>();
+    const double th2 = phi.squaredNorm();
+    double a1, a2, c2,
+        c3; // (1 - cos)/th^2, (th - sin)/th^3, (th^2 + 2 cos - 2)/(2 th^4), (2 th - 3 sin + th cos)/(2 th^5)
+    if (th2 < 1e-2) {
+      const double x = th2, x2 = th2 * th2, x3 = x2 * th2;
+      a1 = 0.5 - x / 24.0 + x2 / 720.0 - x3 / 40320.0;
+      a2 = 1.0 / 6.0 - x / 120.0 + x2 / 5040.0 - x3 / 362880.0;
+      c2 = 1.0 / 24.0 - x / 720.0 + x2 / 40320.0 - x3 / 3628800.0;
+      c3 = 1.0 / 120.0 - x / 2520.0 + x2 / 120960.0 - x3 / 9979200.0;
+    } else {
+      const double th = std::sqrt(th2), sn = std::sin(th), cs = std::cos(th);
+      a1 = (1 - cs) / th2;
+      a2 = (th - sn) / (th2 * th);
+      c2 = (th2 + 2 * cs - 2) / (2 * th2 * th2);
+      c3 = (2 * th - 3 * sn + th * cs) / (2 * th2 * th2 * th);
     }
+    const Mat3 Ph = hat<double>(phi), Rh = hat<double>(rho), Ph2 = Ph * Ph;
+    const Mat3 J = Mat3::Identity() + a1 * Ph + a2 * Ph2;
+    const Mat3 PR = Ph * Rh, RP = Rh * Ph, PRP = PR * Ph;
+    const Mat3 Q = 0.5 * Rh + a2 * (PR + RP + PRP) + c2 * (Ph * PR + RP * Ph - 3 * PRP) + c3 * (PRP * Ph + Ph * PRP);
+    B->topLeftCorner<3, 3>() = -dt * J;
+    B->topRightCorner<3, 3>() = -dt * Q;
+    B->bottomLeftCorner<3, 3>().setZero();
+    B->bottomRightCorner<3, 3>() = -dt * J;
   }
 }
 
