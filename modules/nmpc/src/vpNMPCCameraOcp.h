@@ -9,8 +9,8 @@
  * features give p_{i,0} = r_i n_i.
  *
  * Sensitivities. Perturbing T_k on the left, T_k = Exp(d_k) T_k (d = (rho, phi), Exp(d) p ~ p + rho + phi x p):
- * d_{k+1} = Ad(E_k^{-1}) d_k + B_k dxi_k, B_k the left Jacobian of xi -> E(xi)^{-1} (evaluated with 6-dimensional
- * Ceres jets on the closed-form exponential), and d p_{i,k} / d d_k = [I, -[p_{i,k}]x].
+ * d_{k+1} = Ad(E_k^{-1}) d_k + B_k dxi_k, B_k = -dt J_l(-dt xi_k) with J_l the left Jacobian of SE(3) (closed form),
+ * and d p_{i,k} / d d_k = [I, -[p_{i,k}]x].
  *
  * Terms of stage k = 1..N: for each point i the PointTerms (tangent error 2, range error 1, image bound 1, distance 1),
  * then the InputTerms of xi_{k-1} (twist effort 6, twist change 6); each row is sqrt(w) psi(e) (the activations of
