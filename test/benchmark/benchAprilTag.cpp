@@ -5,23 +5,34 @@
 // - full_dec1, full_dec2: the full frame at quad decimation 1, 2;
 // - roi: the region of interest (vpAprilTagDetectorOptions::useRoi) seeded by the previous frame's detection,
 //   searched at decimation 1, full-frame fallback at decimation 1;
-// - roi_adaptive: the same with adaptiveDecimationSide = 48 px (tutorial-nmpc-quadrotor --target apriltag);
+// - roi_adaptive: the same with adaptiveDecimationSide = 48 px;
 // - roi_fast: roi_adaptive with the full-frame fallback at the decimation that leaves about 376 px of width
-//   (1, 2, 3 at the three sizes).
+//   (1, 2, 3 at the three sizes): what tutorial-nmpc-quadrotor --target apriltag uses.
 // The frames are rendered inside the loop (not timed). Reported: the median detection time (wall, ms) as the time,
 // counters median_ms, p99_ms, mean_ms (wall), cpu_median_ms, cpu_p99_ms (thread CPU time, which the other processes
 // of a shared machine do not inflate), det_rate (frames with the tag detected), in_image (frames whose four tag
 // corners project inside the image: the truth's upper bound of det_rate), centre_err_px (median distance of the
-// detected centre to the true projection of the tag centre) and, for the ROI modes, roi_only (frames the ROI answered
-// without the full frame).
+// detected centre to the true projection of the tag centre), preempted (frames whose wall time exceeds their thread
+// CPU time by more than 1 ms: the detection waited for a core) and, for the ROI modes, roi_only (frames the ROI
+// answered without the full frame).
+// --pace_ms=P (before the benchmark options) sleeps P ms before each detection, as a camera loop blocks until its
+// frame arrives; by default the frames are detected back to back (the process never sleeps).
+// --frames_csv=DIR (before the benchmark options) writes DIR/<resolution>_<mode>.csv, one row per frame: scenario,
+// frame, wall and thread CPU time (ms), detection mode, searched ROI, detected, tag in image, centre error, true tag
+// box side (px): which frames are slow, and whether they spent the time detecting (CPU) or waiting for a core.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <memory>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <visp3/core/vpMeterPixelConversion.h>
@@ -33,6 +44,9 @@
 #include <visp3/rendering/vpAprilTagRenderer.h>
 
 namespace {
+std::string g_framesDir; // --frames_csv=DIR, empty: no per-frame output
+double g_paceMs = 0.0;   // --pace_ms=P: sleep P ms before each detection (a camera loop waiting for its frame)
+
 struct Frame
 {
   vpHomogeneousMatrix wMc, wMo;
@@ -104,6 +118,26 @@ bool tagInImage(const vpCameraParameters &cam, unsigned int W, unsigned int H, c
   return true;
 }
 
+// Side (px) of the box of the tag's four projected corners (0 when a corner is behind the camera).
+double tagBoxSide(const vpCameraParameters &cam, const vpHomogeneousMatrix &cMo, double tagSize)
+{
+  const double h = 0.5 * tagSize;
+  double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
+  for (const double X : {-h, h})
+    for (const double Y : {-h, h}) {
+      const vpColVector p = cMo * vpColVector({X, Y, 0.0, 1.0});
+      if (!(p[2] > 0.0))
+        return 0.0;
+      double u = 0.0, v = 0.0;
+      vpMeterPixelConversion::convertPoint(cam, p[0] / p[2], p[1] / p[2], u, v);
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
+  return std::max(umax - umin, vmax - vmin);
+}
+
 enum Mode
 {
   FULL_DEC1,
@@ -120,7 +154,7 @@ double threadCpuMs()
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int height, Mode mode)
+void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int height, Mode mode, std::string csvName)
 {
   vpAprilTagDetectorOptions o;
   o.decimation = mode == FULL_DEC2 ? 2.0 : 1.0;
@@ -132,13 +166,23 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   if (mode == ROI_FAST)
     o.decimation = std::max(1.0, std::floor(width / 376.0));
   std::vector<double> ms, cpu, err;
-  int frames = 0, detections = 0, roiOnly = 0, inImage = 0;
+  int frames = 0, detections = 0, roiOnly = 0, inImage = 0, preempted = 0;
   vpImage<unsigned char> I;
+  std::unique_ptr<FILE, int (*)(FILE *)> csv(nullptr, &std::fclose);
+  if (!g_framesDir.empty()) {
+    csv.reset(std::fopen((g_framesDir + "/" + csvName + ".csv").c_str(), "w"));
+    if (!csv) {
+      state.SkipWithError(("cannot write " + g_framesDir + "/" + csvName + ".csv").c_str());
+      return;
+    }
+    std::fprintf(csv.get(), "scenario,frame,wall_ms,cpu_ms,mode,roi_u0,roi_v0,roi_w,roi_h,detected,in_image,"
+                            "centre_err_px,tag_side_px\n");
+  }
   for (auto _ : state) {
     ms.clear();
     cpu.clear();
     err.clear();
-    frames = detections = roiOnly = inImage = 0;
+    frames = detections = roiOnly = inImage = preempted = 0;
     for (const Flight &f : flights()) {
       // The scenario's intrinsics scaled to the benchmarked width (same field of view; the principal point keeps
       // its relative place, the vertical one follows the height).
@@ -148,25 +192,40 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
       renderer.setTarget(vpDetectorAprilTag::TAG_36h11, 0, f.tagSize, 1.5 * f.tagSize);
       renderer.setBackground("", 30.0, 3.0); // as vpAprilTagMeasurement
       vpAprilTagFeatureDetector detector(cam, f.tagSize, o);
+      int k = 0;
       for (const Frame &fr : f.frames) {
         const vpHomogeneousMatrix cMo = fr.wMc.inverse() * fr.wMo;
         renderer.render(cMo, I);
         vpAprilTagDetection d;
+        if (g_paceMs > 0.0)
+          std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(g_paceMs));
         const double c0 = threadCpuMs();
         const bool found = detector.detect(I, 0, d) && (d.poseValid || std::isfinite(d.rangeSize));
         cpu.push_back(threadCpuMs() - c0);
         ms.push_back(detector.getLastDetectionTime());
+        preempted += ms.back() > cpu.back() + 1.0 ? 1 : 0;
         ++frames;
-        inImage += tagInImage(cam, width, height, cMo, f.tagSize) ? 1 : 0;
+        const bool in = tagInImage(cam, width, height, cMo, f.tagSize);
+        inImage += in ? 1 : 0;
+        double e = NAN;
         if (found) {
           ++detections;
           const vpTranslationVector t = cMo.getTranslationVector();
           double u = 0.0, v = 0.0;
           vpMeterPixelConversion::convertPoint(cam, t[0] / t[2], t[1] / t[2], u, v);
-          err.push_back(std::hypot(d.centre.get_u() - u, d.centre.get_v() - v));
+          e = std::hypot(d.centre.get_u() - u, d.centre.get_v() - v);
+          err.push_back(e);
         }
         if (detector.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI)
           ++roiOnly;
+        if (csv) {
+          const vpRect &r = detector.getLastRoi();
+          std::fprintf(csv.get(), "%s,%d,%.4f,%.4f,%d,%.0f,%.0f,%.0f,%.0f,%d,%d,%.4f,%.1f\n", f.scenario.c_str(), k,
+                       ms.back(), cpu.back(), static_cast<int>(detector.getLastDetectionMode()), r.getLeft(),
+                       r.getTop(), r.getWidth(), r.getHeight(), found ? 1 : 0, in ? 1 : 0, e,
+                       tagBoxSide(cam, cMo, f.tagSize));
+        }
+        ++k;
       }
     }
     state.SetIterationTime(1e-3 * quantile(ms, 0.5));
@@ -180,6 +239,7 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   state.counters["det_rate"] = static_cast<double>(detections) / frames;
   state.counters["in_image"] = static_cast<double>(inImage) / frames;
   state.counters["centre_err_px"] = quantile(err, 0.5);
+  state.counters["preempted"] = static_cast<double>(preempted) / frames;
   if (o.useRoi)
     state.counters["roi_only"] = static_cast<double>(roiOnly) / frames;
 }
@@ -192,7 +252,8 @@ void registerAll()
     for (Mode m : {FULL_DEC1, FULL_DEC2, ROI, ROI_ADAPTIVE, ROI_FAST}) {
       const char *names[] = {"full_dec1", "full_dec2", "roi", "roi_adaptive", "roi_fast"};
       const char *name = names[m];
-      benchmark::RegisterBenchmark(("BM_AprilTag/" + res + "/" + name).c_str(), BM_AprilTag, sz[0], sz[1], m)
+      benchmark::RegisterBenchmark(("BM_AprilTag/" + res + "/" + name).c_str(), BM_AprilTag, sz[0], sz[1], m,
+                                   res + "_" + name)
           ->Iterations(1)
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond);
@@ -203,6 +264,18 @@ void registerAll()
 
 int main(int argc, char **argv)
 {
+  // Our own option first (Google Benchmark rejects the options it does not know).
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const char *prefix = "--frames_csv=", *pace = "--pace_ms=";
+    if (std::strncmp(argv[i], prefix, std::strlen(prefix)) == 0)
+      g_framesDir = argv[i] + std::strlen(prefix);
+    else if (std::strncmp(argv[i], pace, std::strlen(pace)) == 0)
+      g_paceMs = std::atof(argv[i] + std::strlen(pace));
+    else
+      argv[kept++] = argv[i];
+  }
+  argc = kept;
   registerAll();
   vpNMPCSolver::tuneProcessForRealTime(); // the closed-loop benchmarks fly the NMPC as a control program does
   benchmark::Initialize(&argc, argv);

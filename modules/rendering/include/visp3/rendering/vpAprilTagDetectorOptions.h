@@ -50,7 +50,11 @@ public:
   //! Tag family (vpDetectorAprilTag::vpAprilTagFamily).
   vpDetectorAprilTag::vpAprilTagFamily family = vpDetectorAprilTag::TAG_36h11;
   //! Quad decimation of a full-frame detection, in [1, 8]: 2 halves the image sides for the quad search (the edges
-  //! are then refined at full resolution when \c refineEdges); faster, misses smaller tags.
+  //! are then refined at full resolution when \c refineEdges); faster, misses smaller tags. With \c useRoi this is
+  //! the decimation of the frames without a recent detection (first frame, ROI missed, tag lost), the detector's
+  //! worst case. The decimation that leaves about 376 px of width (2 at 752 x 480, 3 at 1280 x 640) detects, on the
+  //! scenario flights of bench-apriltag, every frame decimation 1 does (the first frame of the stationary approach
+  //! included: a 22 px tag at 752 x 480) at a quarter to a sixth of its cost (doc/latency.md).
   double decimation = 1.0;
   //! Threads of the AprilTag library, in [1, 64] (1: the machine is shared; the pool is per detector).
   int threads = 1;
