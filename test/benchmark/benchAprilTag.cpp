@@ -5,9 +5,9 @@
 // - full_dec1, full_dec2: the full frame at quad decimation 1, 2;
 // - roi: the region of interest (vpAprilTagDetectorOptions::useRoi) seeded by the previous frame's detection,
 //   searched at decimation 1, full-frame fallback at decimation 1;
-// - roi_adaptive: the same with adaptiveDecimationSide = 48 px;
+// - roi_adaptive: the same with adaptiveDecimationSide = 48 px (tutorial-nmpc-quadrotor --target apriltag);
 // - roi_fast: roi_adaptive with the full-frame fallback at the decimation that leaves about 376 px of width
-//   (1, 2, 3 at the three sizes): what tutorial-nmpc-quadrotor --target apriltag uses.
+//   (1, 2, 3 at the three sizes).
 // The frames are rendered inside the loop (not timed). Reported: the median detection time (wall, ms) as the time,
 // counters median_ms, p99_ms, mean_ms (wall), cpu_median_ms, cpu_p99_ms (thread CPU time, which the other processes
 // of a shared machine do not inflate), det_rate (frames with the tag detected), in_image (frames whose four tag

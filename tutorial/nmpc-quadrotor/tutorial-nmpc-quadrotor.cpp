@@ -8,7 +8,6 @@
  * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
  */
 #include <algorithm>
-#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -49,6 +48,7 @@ std::string footerText()
          "included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.";
 }
 
+
 /// Image-in-the-loop measurement statistics (--target apriltag).
 struct DetectionStats
 {
@@ -74,17 +74,13 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
   tagCam->setTag(sc.get("tag_size"));
   // tag_detection = roi (default): detect in a region of interest around the previous detection (moved by its last
   // image displacement), the full frame when the ROI misses, both at a decimation suited to the last detection's
-  // size (adaptiveDecimationSide: 2 over a 96 px box, 3 over 144 px; corners refined at full resolution). A full
-  // frame without such a detection (the first one, a lost tag) is searched at the decimation that leaves about
-  // 376 px of width (1 at 376 x 240, 2 at 752 x 480): the same detections as decimation 1 at a fraction of the cost,
-  // a quarter for a frame without the tag (bench-apriltag roi_fast, doc/latency.md). tag_detection = full: every
-  // frame is detected in full at decimation 1.
+  // size (adaptiveDecimationSide: 2 over a 96 px box, 3 over 144 px; corners refined at full resolution), else at
+  // decimation 1: the same detections at a fraction of the cost (doc/latency.md). tag_detection = full: every frame
+  // is detected in full at decimation 1.
   vpAprilTagDetectorOptions detectorOptions;
   detectorOptions.useRoi = sc.getChoice("tag_detection") == "roi";
-  if (detectorOptions.useRoi) {
+  if (detectorOptions.useRoi)
     detectorOptions.adaptiveDecimationSide = 48.0;
-    detectorOptions.decimation = std::max(1.0, std::floor(camera.getWidth() / 376.0));
-  }
   tagCam->setDetectorOptions(detectorOptions);
   const vpHomogeneousMatrix bMc = camera.get_bMc();
   return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
