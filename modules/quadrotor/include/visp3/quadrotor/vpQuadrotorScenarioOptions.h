@@ -44,9 +44,17 @@ struct VISP_EXPORT vpQuadrotorSimulationOptions
   double rateXYMax = 3.0;  //!< Roll/pitch body-rate limit both controllers respect [rad/s], in (0, 100] (rate_xy_max).
   double rateZMax = 1.5;   //!< Yaw body-rate limit both controllers respect [rad/s], in (0, 100] (rate_z_max).
   double thrustMax = 20.0; //!< Mass-normalised thrust limit [m/s^2], in (0, 1000] (thrust_max).
+  //! \name Room
   //! Walls of a room in W [m] (room_x_min .. room_z_max): set all of an axis or none; unset: no room. Counted in
   //! vpFlightMetrics::roomViolations.
-  std::optional<double> roomXMin, roomXMax, roomYMin, roomYMax, roomZMin, roomZMax;
+  //! @{
+  std::optional<double> roomXMin; //!< Wall at the smallest x [m] (room_x_min).
+  std::optional<double> roomXMax; //!< Wall at the largest x [m] (room_x_max).
+  std::optional<double> roomYMin; //!< Wall at the smallest y [m] (room_y_min).
+  std::optional<double> roomYMax; //!< Wall at the largest y [m] (room_y_max).
+  std::optional<double> roomZMin; //!< Floor [m] (room_z_min).
+  std::optional<double> roomZMax; //!< Ceiling [m] (room_z_max).
+  //! @}
 
   //! True when the room is set.
   bool hasRoom() const { return roomXMin.has_value(); }
@@ -145,9 +153,9 @@ struct VISP_EXPORT vpSimulatedTargetOptions
 struct VISP_EXPORT vpQuadrotorScenarioOptions
 {
   std::string name = "stationary"; //!< Scenario name (written to metrics.json).
-  vpQuadrotorSimulationOptions simulation;
-  vpSimulatedCameraOptions camera;
-  vpSimulatedTargetOptions target;
+  vpQuadrotorSimulationOptions simulation; //!< Vehicle start, r*, sensors, duration, limits, room.
+  vpSimulatedCameraOptions camera;         //!< Intrinsics, image bound, mounting, measurement noise, latency.
+  vpSimulatedTargetOptions target;         //!< The target's path.
 
   //! Validates the three parts. \exception vpException::badValue naming the offending field.
   void validate() const;
