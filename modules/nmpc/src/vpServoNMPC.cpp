@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 namespace {
 using Vec3 = Eigen::Vector3d;
@@ -156,6 +157,29 @@ struct vpServoNMPC::Impl
     return issue(firstInput());
   }
 
+  // The end of both measured entry points, once the solver holds the validated measurement: the outage is over, the
+  // state is remembered for a later outage, the horizon is solved and its first input issued.
+  vpColVector solveMeasured(const vpQuaternionVector &q_WB, std::chrono::steady_clock::time_point t0)
+  {
+    const Mat3 R = toRotation(q_WB, "q_WB");
+    outage = 0;
+    rememberState();
+    const vpColVector u = solveAndIssue(R, vpServoNMPCSummary::STATUS_NONE);
+    summary.outageDuration = 0;
+    summary.solveTime = seconds(t0);
+    return u;
+  }
+
+  // The start of the entry points without a measurement (outage, hover): the measured velocity and attitude are
+  // validated (vpException on bad input) before anything changes, then this call's summary starts empty.
+  std::pair<Vec3, Mat3> beginWithoutMeasurement(const vpColVector &v_W, const vpQuaternionVector &q_WB)
+  {
+    const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
+    const Mat3 R = toRotation(q_WB, "q_WB");
+    summary = vpServoNMPCSummary();
+    return {v, R};
+  }
+
   Vec4 firstInput() const
   {
     const vpColVector u = solver.getPlan().input(0);
@@ -297,13 +321,7 @@ vpColVector vpServoNMPC::computeControlLaw(const vpFeatureSphereSO3 &s, double r
   const auto t0 = std::chrono::steady_clock::now();
   Impl &m = *m_impl;
   m.solver.setState(s, r, v_W, q_WB); // validates everything before touching the task state
-  const Mat3 R = toRotation(q_WB, "q_WB");
-  m.outage = 0;
-  m.rememberState();
-  const vpColVector u = m.solveAndIssue(R, vpServoNMPCSummary::STATUS_NONE);
-  m.summary.outageDuration = 0;
-  m.summary.solveTime = seconds(t0);
-  return u;
+  return m.solveMeasured(q_WB, t0);
 }
 
 vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, double r, const vpColVector &v_W,
@@ -312,22 +330,14 @@ vpColVector vpServoNMPC::computeControlLawFromBearing(const vpColVector &n_C, do
   const auto t0 = std::chrono::steady_clock::now();
   Impl &m = *m_impl;
   m.solver.setState(n_C, r, v_W, q_WB); // validates everything before touching the task state
-  const Mat3 R = toRotation(q_WB, "q_WB");
-  m.outage = 0;
-  m.rememberState();
-  const vpColVector u = m.solveAndIssue(R, vpServoNMPCSummary::STATUS_NONE);
-  m.summary.outageDuration = 0;
-  m.summary.solveTime = seconds(t0);
-  return u;
+  return m.solveMeasured(q_WB, t0);
 }
 
 vpColVector vpServoNMPC::computeControlLawWithoutMeasurement(const vpColVector &v_W, const vpQuaternionVector &q_WB)
 {
   const auto t0 = std::chrono::steady_clock::now();
-  const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
-  const Mat3 R = toRotation(q_WB, "q_WB");
   Impl &m = *m_impl;
-  m.summary = vpServoNMPCSummary();
+  const auto [v, R] = m.beginWithoutMeasurement(v_W, q_WB);
   if (!m.solver.hasPlan())
     return m.issueHover(R, v, "no measurement yet", t0);
   const double dt = m.cfg().dt;
@@ -363,10 +373,8 @@ vpColVector vpServoNMPC::computeControlLawWithoutMeasurement(const vpColVector &
 vpColVector vpServoNMPC::computeSafeHover(const vpColVector &v_W, const vpQuaternionVector &q_WB)
 {
   const auto t0 = std::chrono::steady_clock::now();
-  const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
-  const Mat3 R = toRotation(q_WB, "q_WB");
   Impl &m = *m_impl;
-  m.summary = vpServoNMPCSummary();
+  const auto [v, R] = m.beginWithoutMeasurement(v_W, q_WB);
   return m.issueHover(R, v, "safe hover requested (braking to rest)", t0);
 }
 
