@@ -2,5 +2,5 @@
 # Its ctests live in test/robustness/; its figures come from tools/plot_montecarlo.py (vpProgramScriptPath()).
 if(TARGET visp_flight)
   vispnmpc_add_program(nmpc-montecarlo nmpc-montecarlo.cpp mcFlight.cpp
-    LIBS visp_flight vispnmpc_app Threads::Threads)
+    LIBS visp_flight vispnmpc_app vispnmpc_flight_app Threads::Threads)
 endif()

@@ -2,5 +2,5 @@
 # (tools/plot_flight.py, found through vpProgramScriptPath()). Its ctests: modules/quadrotor/test/, test/robustness/.
 if(TARGET visp_flight AND TARGET visp_rendering)
   vispnmpc_add_program(tutorial-nmpc-quadrotor tutorial-nmpc-quadrotor.cpp
-    LIBS visp_flight visp_rendering vispnmpc_app)
+    LIBS visp_flight visp_rendering vispnmpc_app vispnmpc_flight_app)
 endif()

@@ -99,29 +99,34 @@ void stepPose(const Pose &T, const Vec6 &xi, double dt, Pose &Tn, Mat6 *A, Mat6 
     A->bottomRightCorner<3, 3>() = RF;
   }
   if (B) {
-    using Jet = ceres::Jet<double, 6>;
-    Eigen::Matrix<Jet, 6, 1> x;
-    for (int j = 0; j < 6; ++j)
-      x[j] = Jet(xi[j], j);
-    Eigen::Matrix<Jet, 3, 3> RJ;
-    Eigen::Matrix<Jet, 3, 1> tJ;
-    expSE3T<Jet>(x, dt, RJ, tJ);
-    const Eigen::Matrix<Jet, 3, 3> RFJ = RJ.transpose();
-    const Eigen::Matrix<Jet, 3, 1> tFJ = -(RFJ * tJ);
-    // F(xi + dxi) F(xi)^{-1} = Exp((dt_F + t_F x dphi, dphi)), [dphi]x = dR_F R_F^T.
-    for (int j = 0; j < 6; ++j) {
-      Mat3 dR;
-      Vec3 dt3;
-      for (int a = 0; a < 3; ++a) {
-        dt3[a] = tFJ[a].v[j];
-        for (int b = 0; b < 3; ++b)
-          dR(a, b) = RFJ(a, b).v[j];
-      }
-      const Mat3 W = dR * RF.transpose();
-      const Vec3 dphi(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
-      B->col(j).head<3>() = dt3 + tF.cross(dphi);
-      B->col(j).tail<3>() = dphi;
+    // F(xi) = Exp(zeta), zeta = (rho, phi) = -dt xi: F(xi + dxi) = Exp(J_l(zeta) (-dt dxi)) F(xi), so B = -dt J_l(zeta)
+    // with the left Jacobian of SE(3) J_l = [J, Q; 0, J] (J the left Jacobian of SO(3), the V of the exponential;
+    // Q Barfoot's coupling block), closed form with series below th^2 = 1e-2 as in expSE3T().
+    const Vec3 rho = -dt * xi.head<3>(), phi = -dt * xi.tail<3>();
+    const double th2 = phi.squaredNorm();
+    double a1, a2, c2,
+        c3; // (1 - cos)/th^2, (th - sin)/th^3, (th^2 + 2 cos - 2)/(2 th^4), (2 th - 3 sin + th cos)/(2 th^5)
+    if (th2 < 1e-2) {
+      const double x = th2, x2 = th2 * th2, x3 = x2 * th2;
+      a1 = 0.5 - x / 24.0 + x2 / 720.0 - x3 / 40320.0;
+      a2 = 1.0 / 6.0 - x / 120.0 + x2 / 5040.0 - x3 / 362880.0;
+      c2 = 1.0 / 24.0 - x / 720.0 + x2 / 40320.0 - x3 / 3628800.0;
+      c3 = 1.0 / 120.0 - x / 2520.0 + x2 / 120960.0 - x3 / 9979200.0;
+    } else {
+      const double th = std::sqrt(th2), sn = std::sin(th), cs = std::cos(th);
+      a1 = (1 - cs) / th2;
+      a2 = (th - sn) / (th2 * th);
+      c2 = (th2 + 2 * cs - 2) / (2 * th2 * th2);
+      c3 = (2 * th - 3 * sn + th * cs) / (2 * th2 * th2 * th);
     }
+    const Mat3 Ph = hat<double>(phi), Rh = hat<double>(rho), Ph2 = Ph * Ph;
+    const Mat3 J = Mat3::Identity() + a1 * Ph + a2 * Ph2;
+    const Mat3 PR = Ph * Rh, RP = Rh * Ph, PRP = PR * Ph;
+    const Mat3 Q = 0.5 * Rh + a2 * (PR + RP + PRP) + c2 * (Ph * PR + RP * Ph - 3 * PRP) + c3 * (PRP * Ph + Ph * PRP);
+    B->topLeftCorner<3, 3>() = -dt * J;
+    B->topRightCorner<3, 3>() = -dt * Q;
+    B->bottomLeftCorner<3, 3>().setZero();
+    B->bottomRightCorner<3, 3>() = -dt * J;
   }
 }
 
@@ -260,13 +265,53 @@ void prepareInputFactor(CameraSettings &s)
   }
 }
 
+void pointSolverRows(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *r,
+                     Eigen::Matrix<double, kSolverPointRows, 6> *G)
+{
+  constexpr auto off = PointTerms::offsets();
+  double pr[kPointRows];
+  Eigen::Matrix<double, kPointRows, 3> Jp;
+  evaluatePoint(s, k, ref, p, pr, G ? &Jp : nullptr);
+  r[0] = pr[off[0]];
+  r[1] = pr[off[0] + 1];
+  r[2] = pr[off[1]];
+  const double img = pr[off[2]], dist = pr[off[3]], con = std::hypot(img, dist);
+  r[3] = con;
+  if (G) {
+    Eigen::Matrix<double, kSolverPointRows, 3> Js;
+    Js.topRows<2>() = Jp.middleRows<2>(off[0]);
+    Js.row(2) = Jp.row(off[1]);
+    if (con > 0)
+      Js.row(3) = (img * Jp.row(off[2]) + dist * Jp.row(off[3])) / con;
+    else
+      Js.row(3).setZero();
+    // d p / d d = [I, -[p]x]
+    G->leftCols<3>() = Js;
+    G->rightCols<3>().noalias() = -Js * hat<double>(p);
+  }
+}
+
+void inputSolverRows(const CameraSettings &s, int k, const double *U, Vec6 &d, double *res)
+{
+  // Row of axis j: l_kk x_k + l_(k+1)k x_(k+1) - d_k.
+  const int N = s.N;
+  for (int j = 0; j < 6; ++j) {
+    const size_t q = static_cast<size_t>(6 * k + j);
+    const double c = s.sChange[j] * s.sChange[j];
+    d[j] = k == 0 ? c * s.xiPrev[j] / s.inDiag[q] : -s.inOff[q - 6] * d[j] / s.inDiag[q];
+    double v = s.inDiag[q] * U[q] - d[j];
+    if (k + 1 < N)
+      v += s.inOff[q] * U[q + 6];
+    res[j] = v;
+  }
+}
+
 CameraHorizonCost::CameraHorizonCost(const CameraSettings *s) : m_s(s)
 {
   set_num_residuals(stageRows(s->M()) * s->N);
   mutable_parameter_block_sizes()->push_back(6 * s->N);
   m_S.setZero(6, 6 * s->N);
   m_Stmp.setZero(6, 6 * s->N);
-  m_Gp.setZero(kSolverPointRows, 6);
 }
 
 bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residuals, double **jacobians) const
@@ -280,14 +325,9 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
   if (jac)
     J.setZero();
 
-  constexpr auto off = PointTerms::offsets();
   Pose T, Tn;
   Mat6 A, B;
-  double pr[kPointRows];
-  Eigen::Matrix<double, kPointRows, 3> Jp;
-  Eigen::Matrix<double, kSolverPointRows, 3> Js;
-  Eigen::Matrix<double, 3, 6> dpdd;
-  dpdd.leftCols<3>().setIdentity();
+  Eigen::Matrix<double, kSolverPointRows, 6> G;
   Vec6 d = Vec6::Zero(); // L d = b per axis, forward substitution along the stages
   for (int k = 0; k < N; ++k) {
     const Eigen::Map<const Vec6> xi(U + 6 * k);
@@ -303,42 +343,19 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
     const int row0 = rows * k, nc = 6 * (k + 1);
     for (int i = 0; i < M; ++i) {
       const PointRef &ref = s.points[static_cast<size_t>(i)];
-      const Vec3 p = T.apply(ref.p0);
-      evaluatePoint(s, k + 1, ref, p, pr, jac ? &Jp : nullptr);
-      double *r = residuals + row0 + kSolverPointRows * i;
-      r[0] = pr[off[0]];
-      r[1] = pr[off[0] + 1];
-      r[2] = pr[off[1]];
-      const double img = pr[off[2]], dist = pr[off[3]], con = std::hypot(img, dist);
-      r[3] = con;
-      if (jac) {
-        Js.topRows<2>() = Jp.middleRows<2>(off[0]);
-        Js.row(2) = Jp.row(off[1]);
-        if (con > 0)
-          Js.row(3) = (img * Jp.row(off[2]) + dist * Jp.row(off[3])) / con;
-        else
-          Js.row(3).setZero();
-        dpdd.rightCols<3>() = -hat<double>(p);
-        m_Gp.noalias() = Js * dpdd;
-        J.block(row0 + kSolverPointRows * i, 0, kSolverPointRows, nc).noalias() = m_Gp * m_S.leftCols(nc);
-      }
+      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), residuals + row0 + kSolverPointRows * i, jac ? &G : nullptr);
+      if (jac)
+        J.block(row0 + kSolverPointRows * i, 0, kSolverPointRows, nc).noalias() = G * m_S.leftCols(nc);
     }
-    // Input rows of stage k+1, one per axis: l_kk x_k + l_(k+1)k x_(k+1) - d_k.
     const int rIn = row0 + kSolverPointRows * M;
-    for (int j = 0; j < 6; ++j) {
-      const size_t q = static_cast<size_t>(6 * k + j);
-      const double c = s.sChange[j] * s.sChange[j];
-      d[j] = k == 0 ? c * s.xiPrev[j] / s.inDiag[q] : -s.inOff[q - 6] * d[j] / s.inDiag[q];
-      double v = s.inDiag[q] * U[q] - d[j];
-      if (k + 1 < N)
-        v += s.inOff[q] * U[q + 6];
-      residuals[rIn + j] = v;
-      if (jac) {
+    inputSolverRows(s, k, U, d, residuals + rIn);
+    if (jac)
+      for (int j = 0; j < 6; ++j) {
+        const size_t q = static_cast<size_t>(6 * k + j);
         J(rIn + j, 6 * k + j) = s.inDiag[q];
         if (k + 1 < N)
           J(rIn + j, 6 * (k + 1) + j) = s.inOff[q];
       }
-    }
   }
   for (int i = 0; i < rows * N; ++i)
     if (!std::isfinite(residuals[i]))
@@ -379,10 +396,51 @@ void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxI
   vpNMPCInternal::setHorizonSolverOptions(o, maxIterations, maxTime);
   o.gradient_tolerance = 1e-10;
   o.parameter_tolerance = 1e-8;
+  // The same iteration for the stage-wise solve.
+  if (m_lm.horizon() != s.N)
+    m_lm.resize(s.N);
+  m_xiMax = xiMax;
+  CameraLMOptions &l = m_lmOptions;
+  l.maxIterations = o.max_num_iterations;
+  l.maxTime = o.max_solver_time_in_seconds;
+  l.functionTolerance = o.function_tolerance;
+  l.gradientTolerance = o.gradient_tolerance;
+  l.parameterTolerance = o.parameter_tolerance;
+  l.initialRadius = o.initial_trust_region_radius;
+  l.maxRadius = o.max_trust_region_radius;
+  l.minRadius = o.min_trust_region_radius;
+  l.minDiagonal = o.min_lm_diagonal;
+  l.maxDiagonal = o.max_lm_diagonal;
+  l.minRelativeDecrease = o.min_relative_decrease;
+  l.maxConsecutiveInvalidSteps = o.max_num_consecutive_invalid_steps;
+  l.jacobiScaling = o.jacobi_scaling;
+  l.maxLineSearchIterations = o.max_num_line_search_step_size_iterations;
+  l.sufficientDecrease = o.line_search_sufficient_function_decrease;
+  l.maxStepContraction = o.max_line_search_step_contraction;
+  l.minStepContraction = o.min_line_search_step_contraction;
+  l.minStepSize = o.min_line_search_step_size;
 }
 
 CameraSolveReport CameraOcpSolver::solve()
 {
+  if (m_s.structuredSolve) {
+    const CameraLMSummary ls = m_lm.solve(m_s, m_xiMax, m_U.data(), m_lmOptions);
+    CameraSolveReport rep;
+    rep.usable = ls.termination != CameraLMTermination::Failure;
+    rep.converged = ls.termination == CameraLMTermination::Convergence;
+    rep.iterations = ls.iterations;
+    rep.initialCost = ls.initialCost;
+    rep.finalCost = ls.finalCost;
+    rep.totalTime = ls.totalTime;
+    rep.jacobianTime = ls.jacobianTime;
+    rep.residualTime = ls.residualTime;
+    rep.linearSolverTime = ls.linearSolverTime;
+    rep.termination = ls.termination == CameraLMTermination::Convergence     ? "CONVERGENCE"
+                      : ls.termination == CameraLMTermination::NoConvergence ? "NO_CONVERGENCE"
+                                                                             : "FAILURE";
+    rep.message = ls.message;
+    return rep;
+  }
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);
   CameraSolveReport rep;

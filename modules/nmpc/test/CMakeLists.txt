@@ -14,6 +14,8 @@ if(TARGET visp_quadrotor)
     target_link_libraries(testNMPCSimulator PRIVATE visp_flight)
     target_compile_definitions(testNMPCSimulator PRIVATE VISPNMPC_HAVE_FLIGHT)
   endif()
+  # Offset-free tracking: the disturbance estimate against a truth vehicle with a thrust gain mismatch.
+  vispnmpc_add_gtest(testNMPCDisturbance testNMPCDisturbance.cpp LIBS visp_nmpc visp_quadrotor)
   # vpNMPCSolver and vpNMPCPlan (accessors against the stage geometry, warm start, the task's outage call).
   vispnmpc_add_gtest(testNMPCSolver testNMPCSolver.cpp LIBS visp_nmpc visp_quadrotor)
 endif()
@@ -31,6 +33,9 @@ vispnmpc_add_gtest(testServoNMPCCameraHardPoses testServoNMPCCameraHardPoses.cpp
 # The stage-wise single-shooting solver against the dense normal equations and ceres::Solve(); its allocation count.
 vispnmpc_add_gtest(testNMPCHorizonLM testNMPCHorizonLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(testNMPCHorizonLM PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
+# The stage-wise solver of vpServoNMPCCamera against the dense normal equations and ceres::Solve(); its allocations.
+vispnmpc_add_gtest(testNMPCCameraLM testNMPCCameraLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
+target_include_directories(testNMPCCameraLM PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 # The tutorial (doc/tutorial-nmpc.md): its printed true range ends near r*.
 if(TARGET tutorial-nmpc-sphere-so3)
   add_test(NAME tutorial-nmpc-sphere-so3
