@@ -97,7 +97,9 @@ TEST_P(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
 TEST(NMPCSimulatorRunner, GateScenarioNeverFlipsAndKeepsTheTargetVisible)
 {
   const vpQuadrotorScenario sc("gate");
-  vpQuadrotorNMPCController ctrl(sc);
+  vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc, vpQuadrotorNMPCOptions());
+  cfg.maxSolveTime = 1e3; // the iteration cap alone: the flight does not depend on the machine load
+  vpQuadrotorNMPCController ctrl(sc, cfg);
   const std::vector<vpFlightRecord> log = sc.run(ctrl);
   const vpFlightMetrics m = sc.metrics(log);
   double maxTiltDeg = 0, maxAltitudeError = 0;
