@@ -293,6 +293,15 @@ case "$CASE" in
     expect_error "montecarlo --set r_min" 2 "r_min" -- "$MC" --runs 1 --set constraint=distance --set r_min=2.5 \
       --out o
     [ -e o ] && fail "montecarlo created its output folder for a refused --set"
+    # --disturbances LIST: unknown, misplaced or empty class lists, and together with --no-disturbances.
+    expect_error "montecarlo --disturbances foo" 2 "unknown or misplaced entry 'foo'" -- "$MC" --runs 1 \
+      --disturbances foo --out o
+    expect_error "montecarlo --disturbances noise,all" 2 "misplaced entry 'all'" -- "$MC" --runs 1 \
+      --disturbances noise,all --out o
+    expect_error "montecarlo --disturbances ''" 2 "empty list" -- "$MC" --runs 1 --disturbances "" --out o
+    expect_error "montecarlo --disturbances with --no-disturbances" 2 "excludes" -- "$MC" --runs 1 \
+      --disturbances noise --no-disturbances --out o
+    [ -e o ] && fail "montecarlo created its output folder for a refused --disturbances"
     # --shard I/N and --merge: malformed or impossible shards and mixed modes are command-line errors.
     for sh in 0/4 5/4 3 a/4 2/0; do
       expect_error "montecarlo --shard $sh" 2 "--shard" -- "$MC" --runs 4 --shard "$sh" --out sh
