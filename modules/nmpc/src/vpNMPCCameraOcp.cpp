@@ -400,25 +400,7 @@ void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxI
   if (m_lm.horizon() != s.N)
     m_lm.resize(s.N);
   m_xiMax = xiMax;
-  CameraLMOptions &l = m_lmOptions;
-  l.maxIterations = o.max_num_iterations;
-  l.maxTime = o.max_solver_time_in_seconds;
-  l.functionTolerance = o.function_tolerance;
-  l.gradientTolerance = o.gradient_tolerance;
-  l.parameterTolerance = o.parameter_tolerance;
-  l.initialRadius = o.initial_trust_region_radius;
-  l.maxRadius = o.max_trust_region_radius;
-  l.minRadius = o.min_trust_region_radius;
-  l.minDiagonal = o.min_lm_diagonal;
-  l.maxDiagonal = o.max_lm_diagonal;
-  l.minRelativeDecrease = o.min_relative_decrease;
-  l.maxConsecutiveInvalidSteps = o.max_num_consecutive_invalid_steps;
-  l.jacobiScaling = o.jacobi_scaling;
-  l.maxLineSearchIterations = o.max_num_line_search_step_size_iterations;
-  l.sufficientDecrease = o.line_search_sufficient_function_decrease;
-  l.maxStepContraction = o.max_line_search_step_contraction;
-  l.minStepContraction = o.min_line_search_step_contraction;
-  l.minStepSize = o.min_line_search_step_size;
+  vpNMPCInternal::setStagewiseLMOptions(o, m_lmOptions);
 }
 
 CameraSolveReport CameraOcpSolver::solve()

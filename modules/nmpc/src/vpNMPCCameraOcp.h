@@ -40,6 +40,7 @@
 #define VP_NMPC_CAMERA_OCP_INTERNAL_H
 
 #include "vpNMPCActivations.h"
+#include "vpNMPCLineSearch.h"
 #include "vpNMPCTerms.h" // TermList
 
 #include <Eigen/Core>
@@ -207,40 +208,9 @@ private:
   mutable Eigen::Matrix<double, 6, Eigen::Dynamic> m_S, m_Stmp; // d d_k / d U, columns of xi_0..xi_{k-1}
 };
 
-//! Options of CameraLM; the defaults are those of ceres::Solver::Options as CameraOcpSolver::setup() sets them.
-struct CameraLMOptions
-{
-  int maxIterations = 3;
-  double maxTime = 0.02;            //!< s, checked between iterations
-  double functionTolerance = 1e-4;  //!< |cost change| <= tol * cost: converged
-  double gradientTolerance = 1e-10; //!< max |x - P(x - g)| <= tol: converged
-  double parameterTolerance = 1e-8; //!< |step| <= tol (|x| + tol): converged
-  double initialRadius = 1e3;       //!< trust region radius (LM damping 1 / radius)
-  double maxRadius = 1e16, minRadius = 1e-32;
-  double minDiagonal = 1e-6, maxDiagonal = 1e32; //!< clamp of the (scaled) LM diagonal
-  double minRelativeDecrease = 1e-3;             //!< step accepted when actual / model decrease exceeds it
-  int maxConsecutiveInvalidSteps = 5;
-  bool jacobiScaling = true;
-  int maxLineSearchIterations = 20; //!< projected Armijo line search on each step (0: off)
-  double sufficientDecrease = 1e-4, maxStepContraction = 1e-3, minStepContraction = 0.6, minStepSize = 1e-9;
-};
-
-enum class CameraLMTermination
-{
-  Convergence,
-  NoConvergence,
-  Failure
-};
-
-struct CameraLMSummary
-{
-  CameraLMTermination termination = CameraLMTermination::Failure;
-  const char *message = ""; //!< static text
-  int iterations = 0;       //!< completed iterations (Ceres' iterations.size() - 1)
-  int successfulSteps = 0, lineSearchSteps = 0, costEvaluations = 0, jacobianEvaluations = 0;
-  double initialCost = 0, finalCost = 0;
-  double totalTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0; //!< s
-};
+using CameraLMOptions = vpNMPCLineSearch::StagewiseLMOptions;
+using CameraLMTermination = vpNMPCLineSearch::StagewiseLMTermination;
+using CameraLMSummary = vpNMPCLineSearch::StagewiseLMSummary;
 
 //! Levenberg-Marquardt on the solver rows of the horizon with the stage-wise linear algebra (file comment).
 class CameraLM

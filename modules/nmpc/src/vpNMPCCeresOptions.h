@@ -7,6 +7,8 @@
 #ifndef VP_NMPC_CERES_OPTIONS_INTERNAL_H
 #define VP_NMPC_CERES_OPTIONS_INTERNAL_H
 
+#include "vpNMPCLineSearch.h"
+
 #include <ceres/ceres.h>
 
 namespace vpNMPCInternal {
@@ -24,6 +26,29 @@ inline void setHorizonSolverOptions(ceres::Solver::Options &o, int maxIterations
   o.function_tolerance = 1e-4;
   o.initial_trust_region_radius = 1e3;
   o.jacobi_scaling = true;
+}
+
+//! The stage-wise LM solvers run the iteration ceres::Solve would run with \e o: every option copied.
+inline void setStagewiseLMOptions(const ceres::Solver::Options &o, vpNMPCLineSearch::StagewiseLMOptions &l)
+{
+  l.maxIterations = o.max_num_iterations;
+  l.maxTime = o.max_solver_time_in_seconds;
+  l.functionTolerance = o.function_tolerance;
+  l.gradientTolerance = o.gradient_tolerance;
+  l.parameterTolerance = o.parameter_tolerance;
+  l.initialRadius = o.initial_trust_region_radius;
+  l.maxRadius = o.max_trust_region_radius;
+  l.minRadius = o.min_trust_region_radius;
+  l.minDiagonal = o.min_lm_diagonal;
+  l.maxDiagonal = o.max_lm_diagonal;
+  l.minRelativeDecrease = o.min_relative_decrease;
+  l.maxConsecutiveInvalidSteps = o.max_num_consecutive_invalid_steps;
+  l.jacobiScaling = o.jacobi_scaling;
+  l.maxLineSearchIterations = o.max_num_line_search_step_size_iterations;
+  l.sufficientDecrease = o.line_search_sufficient_function_decrease;
+  l.maxStepContraction = o.max_line_search_step_contraction;
+  l.minStepContraction = o.min_line_search_step_contraction;
+  l.minStepSize = o.min_line_search_step_size;
 }
 } // namespace vpNMPCInternal
 

@@ -26,45 +26,16 @@
 #include "vpNMPCModel.h"
 #include "vpNMPCTerms.h"
 
+#include "vpNMPCLineSearch.h"
+
 #include <vector>
 
 namespace vpNMPCInternal {
 struct OcpSettings;
 
-//! Options of HorizonLM; the defaults are those of ceres::Solver::Options as set by OcpSolver::setup().
-struct HorizonLMOptions
-{
-  int maxIterations = 10;
-  double maxTime = 0.04;            //!< s, checked between iterations
-  double functionTolerance = 1e-4;  //!< |cost change| <= tol * cost: converged
-  double gradientTolerance = 1e-8;  //!< max |x - P(x - g)| <= tol: converged
-  double parameterTolerance = 1e-6; //!< |step| <= tol (|x| + tol): converged
-  double initialRadius = 1e3;       //!< trust region radius (LM damping 1 / radius)
-  double maxRadius = 1e16, minRadius = 1e-32;
-  double minDiagonal = 1e-6, maxDiagonal = 1e32; //!< clamp of the (scaled) LM diagonal
-  double minRelativeDecrease = 1e-3;             //!< step accepted when actual / model decrease exceeds it
-  int maxConsecutiveInvalidSteps = 5;
-  bool jacobiScaling = true;
-  int maxLineSearchIterations = 20; //!< projected Armijo line search on each step (0: off)
-  double sufficientDecrease = 1e-4, maxStepContraction = 1e-3, minStepContraction = 0.6, minStepSize = 1e-9;
-};
-
-enum class HorizonLMTermination
-{
-  Convergence,
-  NoConvergence,
-  Failure
-};
-
-struct HorizonLMSummary
-{
-  HorizonLMTermination termination = HorizonLMTermination::Failure;
-  const char *message = ""; //!< static text
-  int iterations = 0;       //!< completed iterations (Ceres' iterations.size() - 1)
-  int successfulSteps = 0, lineSearchSteps = 0, costEvaluations = 0, jacobianEvaluations = 0;
-  double initialCost = 0, finalCost = 0;
-  double totalTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0; //!< s
-};
+using HorizonLMOptions = vpNMPCLineSearch::StagewiseLMOptions;
+using HorizonLMTermination = vpNMPCLineSearch::StagewiseLMTermination;
+using HorizonLMSummary = vpNMPCLineSearch::StagewiseLMSummary;
 
 class HorizonLM
 {

@@ -1,7 +1,7 @@
 /*
- * Internal (not installed): the line-search pieces both stage-wise Levenberg-Marquardt solvers share
- * (vpNMPCHorizonLM.cpp for the quadrotor, vpNMPCCameraLM.cpp for the camera): Ceres 2.1's projected Armijo line
- * search with cubic interpolation, written out so that the solvers take the same steps as ceres::Solve.
+ * Internal (not installed): what both stage-wise Levenberg-Marquardt solvers share (vpNMPCHorizonLM.cpp for the
+ * quadrotor, vpNMPCCameraLM.cpp for the camera): their options, termination and summary, and Ceres 2.1's projected
+ * Armijo line search with cubic interpolation, written out so that the solvers take the same steps as ceres::Solve.
  */
 #ifndef VP_NMPC_LINE_SEARCH_INTERNAL_H
 #define VP_NMPC_LINE_SEARCH_INTERNAL_H
@@ -13,6 +13,42 @@
 #include <vector>
 
 namespace vpNMPCLineSearch {
+
+//! Options of a stage-wise LM solve; the OCP's setup() fills every field from its ceres::Solver::Options
+//! (setStagewiseLMOptions() in vpNMPCCeresOptions.h).
+struct StagewiseLMOptions
+{
+  int maxIterations = 10;
+  double maxTime = 0.04;            //!< s, checked between iterations
+  double functionTolerance = 1e-4;  //!< |cost change| <= tol * cost: converged
+  double gradientTolerance = 1e-8;  //!< max |x - P(x - g)| <= tol: converged
+  double parameterTolerance = 1e-6; //!< |step| <= tol (|x| + tol): converged
+  double initialRadius = 1e3;       //!< trust region radius (LM damping 1 / radius)
+  double maxRadius = 1e16, minRadius = 1e-32;
+  double minDiagonal = 1e-6, maxDiagonal = 1e32; //!< clamp of the (scaled) LM diagonal
+  double minRelativeDecrease = 1e-3;             //!< step accepted when actual / model decrease exceeds it
+  int maxConsecutiveInvalidSteps = 5;
+  bool jacobiScaling = true;
+  int maxLineSearchIterations = 20; //!< projected Armijo line search on each step (0: off)
+  double sufficientDecrease = 1e-4, maxStepContraction = 1e-3, minStepContraction = 0.6, minStepSize = 1e-9;
+};
+
+enum class StagewiseLMTermination
+{
+  Convergence,
+  NoConvergence,
+  Failure
+};
+
+struct StagewiseLMSummary
+{
+  StagewiseLMTermination termination = StagewiseLMTermination::Failure;
+  const char *message = ""; //!< static text
+  int iterations = 0;       //!< completed iterations (Ceres' iterations.size() - 1)
+  int successfulSteps = 0, lineSearchSteps = 0, costEvaluations = 0, jacobianEvaluations = 0;
+  double initialCost = 0, finalCost = 0;
+  double totalTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0; //!< s
+};
 
 inline double norm(const std::vector<double> &v)
 {

@@ -142,25 +142,7 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
     o.function_tolerance = 1e-6;
   }
   // The same iteration for the structured single-shooting solve.
-  HorizonLMOptions &l = m_lmOptions;
-  l.maxIterations = o.max_num_iterations;
-  l.maxTime = o.max_solver_time_in_seconds;
-  l.functionTolerance = o.function_tolerance;
-  l.gradientTolerance = o.gradient_tolerance;
-  l.parameterTolerance = o.parameter_tolerance;
-  l.initialRadius = o.initial_trust_region_radius;
-  l.maxRadius = o.max_trust_region_radius;
-  l.minRadius = o.min_trust_region_radius;
-  l.minDiagonal = o.min_lm_diagonal;
-  l.maxDiagonal = o.max_lm_diagonal;
-  l.minRelativeDecrease = o.min_relative_decrease;
-  l.maxConsecutiveInvalidSteps = o.max_num_consecutive_invalid_steps;
-  l.jacobiScaling = o.jacobi_scaling;
-  l.maxLineSearchIterations = o.max_num_line_search_step_size_iterations;
-  l.sufficientDecrease = o.line_search_sufficient_function_decrease;
-  l.maxStepContraction = o.max_line_search_step_contraction;
-  l.minStepContraction = o.min_line_search_step_contraction;
-  l.minStepSize = o.min_line_search_step_size;
+  setStagewiseLMOptions(o, m_lmOptions);
 }
 
 SolveReport OcpSolver::solve(const State &x0)
