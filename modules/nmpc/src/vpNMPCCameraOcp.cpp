@@ -408,19 +408,8 @@ CameraSolveReport CameraOcpSolver::solve()
   if (m_s.structuredSolve) {
     const CameraLMSummary ls = m_lm.solve(m_s, m_xiMax, m_U.data(), m_lmOptions);
     CameraSolveReport rep;
-    rep.usable = ls.termination != CameraLMTermination::Failure;
+    vpNMPCLineSearch::copySummary(ls, rep);
     rep.converged = ls.termination == CameraLMTermination::Convergence;
-    rep.iterations = ls.iterations;
-    rep.initialCost = ls.initialCost;
-    rep.finalCost = ls.finalCost;
-    rep.totalTime = ls.totalTime;
-    rep.jacobianTime = ls.jacobianTime;
-    rep.residualTime = ls.residualTime;
-    rep.linearSolverTime = ls.linearSolverTime;
-    rep.termination = ls.termination == CameraLMTermination::Convergence     ? "CONVERGENCE"
-                      : ls.termination == CameraLMTermination::NoConvergence ? "NO_CONVERGENCE"
-                                                                             : "FAILURE";
-    rep.message = ls.message;
     return rep;
   }
   ceres::Solver::Summary sum;

@@ -50,6 +50,23 @@ struct StagewiseLMSummary
   double totalTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0; //!< s
 };
 
+//! The fields an OCP's solve report shares with a stage-wise summary (the report types of both OCPs have them).
+template <typename Report> void copySummary(const StagewiseLMSummary &ls, Report &rep)
+{
+  rep.usable = ls.termination != StagewiseLMTermination::Failure;
+  rep.iterations = ls.iterations;
+  rep.initialCost = ls.initialCost;
+  rep.finalCost = ls.finalCost;
+  rep.totalTime = ls.totalTime;
+  rep.jacobianTime = ls.jacobianTime;
+  rep.residualTime = ls.residualTime;
+  rep.linearSolverTime = ls.linearSolverTime;
+  rep.termination = ls.termination == StagewiseLMTermination::Convergence     ? "CONVERGENCE"
+                    : ls.termination == StagewiseLMTermination::NoConvergence ? "NO_CONVERGENCE"
+                                                                              : "FAILURE";
+  rep.message = ls.message;
+}
+
 inline double norm(const std::vector<double> &v)
 {
   double s = 0;

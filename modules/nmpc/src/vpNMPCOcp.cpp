@@ -178,18 +178,7 @@ SolveReport OcpSolver::solve(const State &x0)
   if (!m_s.multipleShooting && m_s.structuredSolve) {
     const HorizonLMSummary ls = m_lm.solve(m_s, x0, m_uMin, m_uMax, m_U.data(), m_lmOptions);
     SolveReport rep;
-    rep.usable = ls.termination != HorizonLMTermination::Failure;
-    rep.iterations = ls.iterations;
-    rep.initialCost = ls.initialCost;
-    rep.finalCost = ls.finalCost;
-    rep.totalTime = ls.totalTime;
-    rep.jacobianTime = ls.jacobianTime;
-    rep.residualTime = ls.residualTime;
-    rep.linearSolverTime = ls.linearSolverTime;
-    rep.termination = ls.termination == HorizonLMTermination::Convergence     ? "CONVERGENCE"
-                      : ls.termination == HorizonLMTermination::NoConvergence ? "NO_CONVERGENCE"
-                                                                              : "FAILURE";
-    rep.message = ls.message;
+    vpNMPCLineSearch::copySummary(ls, rep);
     return rep;
   }
   ceres::Solver::Summary sum;
