@@ -37,27 +37,44 @@ double singerC2(double alpha, double t)
   return (std::expm1(-x) + x) / (alpha * alpha);
 }
 
-//! Per-axis generator of model \p jerk (false: Singer acceleration, [p, v, a] with a' = -alpha a; true: Singer
-//! jerk, [p, v, a, j] with j' = -alpha j). The jerk row and column of the acceleration model are zero.
-Mat4 perAxisGenerator(bool jerk, double alpha)
+//! One motion model of the filter, per axis.
+struct ModelSpec
+{
+  enum Kind
+  {
+    ACCELERATION, //!< Singer acceleration: [p, v, a], a' = -alpha a + w
+    JERK,         //!< Singer jerk: [p, v, a, j], j' = -alpha j + w
+    HARMONIC      //!< harmonic acceleration: [p, v, a, j], a'' = -omega^2 a + w (undamped)
+  };
+  Kind kind = ACCELERATION;
+  double sigma = 0.0; //!< white noise density 2 sigma^2 alpha on the driven state (a or j)
+  double omega = 0.0; //!< HARMONIC only [rad/s]
+  bool hasJerk() const { return kind != ACCELERATION; }
+};
+
+//! Per-axis generator of model \p m. The jerk row and column of the acceleration model are zero.
+Mat4 perAxisGenerator(const ModelSpec &m, double alpha)
 {
   Mat4 A = Mat4::Zero();
   A(0, 1) = 1.0;
   A(1, 2) = 1.0;
-  if (jerk) {
-    A(2, 3) = 1.0;
-    A(3, 3) = -alpha;
-  } else {
+  if (m.kind == ModelSpec::ACCELERATION) {
     A(2, 2) = -alpha;
+  } else {
+    A(2, 3) = 1.0;
+    if (m.kind == ModelSpec::JERK)
+      A(3, 3) = -alpha;
+    else
+      A(3, 2) = -m.omega * m.omega;
   }
   return A;
 }
 
 //! Per-axis transition exp(A T); the acceleration model's entries in closed form (the jerk block is the identity
 //! there, the state is held at zero by its zero covariance and zero initial value).
-Mat4 perAxisTransition(bool jerk, double alpha, double T)
+Mat4 perAxisTransition(const ModelSpec &m, double alpha, double T)
 {
-  if (!jerk) {
+  if (!m.hasJerk()) {
     Mat4 F = Mat4::Zero();
     F(0, 0) = 1.0;
     F(0, 1) = T;
@@ -67,7 +84,7 @@ Mat4 perAxisTransition(bool jerk, double alpha, double T)
     F(2, 2) = std::exp(-alpha * T);
     return F;
   }
-  return (perAxisGenerator(true, alpha) * T).exp();
+  return (perAxisGenerator(m, alpha) * T).exp();
 }
 
 /*!
@@ -75,17 +92,21 @@ Mat4 perAxisTransition(bool jerk, double alpha, double T)
   expm(C) = [[., Phi^{-1} Q], [0, Phi^T]]. The -A block grows as e^{alpha h}, so it is evaluated on h = T / 2^k with
   alpha h <= 0.5 and doubled exactly k times: Q(2h) = Phi(h) Q(h) Phi(h)^T + Q(h), Phi(2h) = Phi(h)^2. The white
   noise drives the last state of the model (a or j) with spectral density 2 sigma^2 alpha, so that this state's
-  stationary std is sigma.
+  stationary std is sigma (Singer models; the undamped harmonic model has no stationary jerk, the density is the
+  same). The harmonic model's generator grows as omega, so h also satisfies omega h <= 0.5.
 */
-Mat4 perAxisProcessNoise(bool jerk, double alpha, double sigma, double T)
+Mat4 perAxisProcessNoise(const ModelSpec &m, double alpha, double T)
 {
+  const bool jerk = m.hasJerk();
+  const double sigma = m.sigma;
+  const double rate = std::max(alpha, m.kind == ModelSpec::HARMONIC ? m.omega : 0.0);
   unsigned int k = 0;
   double h = T;
-  while (alpha * h > 0.5 && k < 200) {
+  while (rate * h > 0.5 && k < 200) {
     h *= 0.5;
     ++k;
   }
-  const Mat4 A = perAxisGenerator(jerk, alpha);
+  const Mat4 A = perAxisGenerator(m, alpha);
   Mat4 Qc = Mat4::Zero();
   const int driven = jerk ? 3 : 2;
   Qc(driven, driven) = 2.0 * sigma * sigma * alpha;
@@ -132,27 +153,38 @@ void fail(const char *msg)
 
 struct vpTargetMotionEstimator::Impl
 {
-  //! Prior mode probabilities (quiet, manoeuvring) at initialisation and re-initialisation.
+  //! Prior probability of the manoeuvring models together (shared equally) at initialisation and re-initialisation.
   static constexpr double priorManoeuvre = 0.5;
+  //! Models of the IMM: the quiet one and up to kMaxModels - 1 manoeuvring ones.
+  static constexpr int kMaxModels = 1 + vpTargetMotionEstimatorConfig::kMaxManoeuvreFrequencies;
 
   //! One control step of history.
   struct Entry
   {
-    Vec12 x = Vec12::Zero();                     // combined (moment-matched) posterior at this step
-    Mat12 P = Mat12::Zero();                     // its covariance
-    Vec12 xm[2] = {Vec12::Zero(), Vec12::Zero()}; // per-model posteriors (IMM: 0 quiet, 1 manoeuvring)
-    Mat12 Pm[2] = {Mat12::Zero(), Mat12::Zero()};
-    double mu[2] = {1.0, 0.0}; // mode probabilities
-    Vec3 vW = Vec3::Zero();    // vehicle velocity at this step
+    Vec12 x = Vec12::Zero(); // combined (moment-matched) posterior at this step
+    Mat12 P = Mat12::Zero(); // its covariance
+    Vec12 xm[kMaxModels];    // per-model posteriors (IMM: 0 quiet, 1.. manoeuvring)
+    Mat12 Pm[kMaxModels];
+    double mu[kMaxModels]; // mode probabilities
+    Vec3 vW = Vec3::Zero(); // vehicle velocity at this step
     Mat3 RWB = Mat3::Identity();
     bool hasState = false; // false before the filter was initialised
+    Entry()
+    {
+      for (int j = 0; j < kMaxModels; ++j) {
+        xm[j].setZero();
+        Pm[j].setZero();
+        mu[j] = j == 0 ? 1.0 : 0.0;
+      }
+    }
   };
 
   vpTargetMotionEstimatorConfig config;
   double alpha = 1.0;
-  bool jerk[2] = {false, false};                      // model j has the jerk state (Singer jerk)
-  Mat12 Phim[2] = {Mat12::Identity(), Mat12::Identity()}; // transition over dt per model
-  Mat12 Qm[2] = {Mat12::Zero(), Mat12::Zero()}; // process noise per model (single model: Qm[0])
+  ModelSpec model[kMaxModels]; // model j
+  bool jerk[kMaxModels] = {};  // model j has the jerk state
+  Mat12 Phim[kMaxModels];      // transition over dt per model
+  Mat12 Qm[kMaxModels];        // process noise per model
   int nModels = 1;
   double pSwitch = 0.0; // per-step switch probability 1 - exp(-rate dt)
   Mat3 RBC = Mat3::Identity();
@@ -175,21 +207,31 @@ struct vpTargetMotionEstimator::Impl
     cfg.validate();
     // Everything is computed into locals first so that a failure leaves the object unchanged.
     const double a = 1.0 / cfg.tau;
-    const int nm = cfg.interactingModels ? 2 : 1;
+    const bool harmonic = cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+    const int nManoeuvre = harmonic ? static_cast<int>(cfg.manoeuvreFrequencies.size()) : 1;
+    const int nm = cfg.interactingModels ? 1 + nManoeuvre : 1;
     // Model 0 is the quiet one of the IMM (the only one without interactingModels: then it is the manoeuvring model).
-    bool jk[2];
-    double sigmas[2];
-    for (int j = 0; j < 2; ++j) {
-      const bool manoeuvring = nm == 1 || j == 1;
-      jk[j] = cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK ||
-              (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK && manoeuvring);
-      sigmas[j] = jk[j] ? (manoeuvring ? cfg.sigmaJerk : cfg.sigmaJerkQuiet)
-                        : (manoeuvring ? cfg.sigmaAcceleration : cfg.sigmaAccelerationQuiet);
+    ModelSpec spec[kMaxModels];
+    for (int j = 0; j < nm; ++j) {
+      const bool manoeuvring = nm == 1 || j >= 1;
+      ModelSpec &m = spec[j];
+      if (harmonic && manoeuvring) {
+        m.kind = ModelSpec::HARMONIC;
+        m.omega = cfg.manoeuvreFrequencies[static_cast<size_t>(nm == 1 ? 0 : j - 1)];
+        m.sigma = cfg.sigmaJerkHarmonic;
+      } else if (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK ||
+                 (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK && manoeuvring)) {
+        m.kind = ModelSpec::JERK;
+        m.sigma = manoeuvring ? cfg.sigmaJerk : cfg.sigmaJerkQuiet;
+      } else {
+        m.kind = ModelSpec::ACCELERATION;
+        m.sigma = manoeuvring ? cfg.sigmaAcceleration : cfg.sigmaAccelerationQuiet;
+      }
     }
-    Mat12 Q12[2], F12[2];
-    for (int j = 0; j < 2; ++j) {
-      F12[j] = perAxis(perAxisTransition(jk[j], a, cfg.dt));
-      Q12[j] = perAxis(perAxisProcessNoise(jk[j], a, sigmas[j], cfg.dt));
+    Mat12 Q12[kMaxModels], F12[kMaxModels];
+    for (int j = 0; j < nm; ++j) {
+      F12[j] = perAxis(perAxisTransition(spec[j], a, cfg.dt));
+      Q12[j] = perAxis(perAxisProcessNoise(spec[j], a, cfg.dt));
       Q12[j].block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
     }
     std::vector<Entry> newRing(cfg.maxLatencySteps + 1);
@@ -200,10 +242,11 @@ struct vpTargetMotionEstimator::Impl
 
     config = cfg;
     alpha = a;
-    for (int j = 0; j < 2; ++j) {
-      jerk[j] = jk[j];
-      Phim[j] = F12[j];
-      Qm[j] = Q12[j];
+    for (int j = 0; j < kMaxModels; ++j) {
+      model[j] = spec[j];
+      jerk[j] = j < nm && spec[j].hasJerk();
+      Phim[j] = j < nm ? F12[j] : Mat12::Identity();
+      Qm[j] = j < nm ? Q12[j] : Mat12::Zero();
     }
     nModels = nm;
     pSwitch = -std::expm1(-cfg.modeSwitchRate * cfg.dt);
@@ -246,9 +289,11 @@ struct vpTargetMotionEstimator::Impl
       e.P = e.Pm[0];
       return;
     }
-    e.x = e.mu[0] * e.xm[0] + e.mu[1] * e.xm[1];
+    e.x.setZero();
+    for (int j = 0; j < nModels; ++j)
+      e.x += e.mu[j] * e.xm[j];
     e.P.setZero();
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < nModels; ++j) {
       const Vec12 d = e.xm[j] - e.x;
       e.P += e.mu[j] * (e.Pm[j] + d * d.transpose());
     }
@@ -271,17 +316,25 @@ struct vpTargetMotionEstimator::Impl
       to.mu[0] = 1.0;
       to.mu[1] = 0.0;
     } else {
-      const double Pi[2][2] = {{1.0 - pSwitch, pSwitch}, {pSwitch, 1.0 - pSwitch}};
-      double c[2];
-      for (int j = 0; j < 2; ++j) {
-        c[j] = Pi[0][j] * from.mu[0] + Pi[1][j] * from.mu[1];
-        Vec12 x0;
-        Mat12 P0;
+      // Markov switching: stay with 1 - pSwitch, go to each other model with pSwitch / (nModels - 1).
+      const double stay = 1.0 - pSwitch, go = pSwitch / (nModels - 1);
+      double c[kMaxModels];
+      for (int j = 0; j < nModels; ++j) {
+        c[j] = 0.0;
+        for (int i = 0; i < nModels; ++i)
+          c[j] += (i == j ? stay : go) * from.mu[i];
+        Vec12 x0 = Vec12::Zero();
+        Mat12 P0 = Mat12::Zero();
         if (c[j] > 1e-300) {
-          const double w0 = Pi[0][j] * from.mu[0] / c[j], w1 = 1.0 - w0;
-          x0 = w0 * from.xm[0] + w1 * from.xm[1];
-          const Vec12 d0 = from.xm[0] - x0, d1 = from.xm[1] - x0;
-          P0 = w0 * (from.Pm[0] + d0 * d0.transpose()) + w1 * (from.Pm[1] + d1 * d1.transpose());
+          double w[kMaxModels];
+          for (int i = 0; i < nModels; ++i) {
+            w[i] = (i == j ? stay : go) * from.mu[i] / c[j];
+            x0 += w[i] * from.xm[i];
+          }
+          for (int i = 0; i < nModels; ++i) {
+            const Vec12 di = from.xm[i] - x0;
+            P0 += w[i] * (from.Pm[i] + di * di.transpose());
+          }
         } else { // no probability flows into model j: it keeps its own estimate
           x0 = from.xm[j];
           P0 = from.Pm[j];
@@ -296,9 +349,11 @@ struct vpTargetMotionEstimator::Impl
         to.Pm[j] = Phim[j] * P0 * Phim[j].transpose() + Qm[j];
         to.Pm[j] = 0.5 * (to.Pm[j] + to.Pm[j].transpose());
       }
-      const double sc = c[0] + c[1];
-      to.mu[0] = c[0] / sc;
-      to.mu[1] = c[1] / sc;
+      double sc = 0.0;
+      for (int j = 0; j < nModels; ++j)
+        sc += c[j];
+      for (int j = 0; j < nModels; ++j)
+        to.mu[j] = c[j] / sc;
     }
     combine(to);
     to.hasState = true;
@@ -375,7 +430,9 @@ struct vpTargetMotionEstimator::Impl
   {
     const double sv2 = config.initialVelocityStd * config.initialVelocityStd;
     const double sa2 = config.initialAccelerationStd * config.initialAccelerationStd;
-    const bool anyJerk = jerk[0] || jerk[1];
+    bool anyJerk = false;
+    for (int j = 0; j < nModels; ++j)
+      anyJerk = anyJerk || jerk[j];
     const double sj2 = anyJerk ? config.initialJerkStd * config.initialJerkStd : 0.0;
     if (keepMotion) {
       const Eigen::Matrix<double, 9, 9> Pm = e.P.block<9, 9>(3, 3);
@@ -393,7 +450,7 @@ struct vpTargetMotionEstimator::Impl
     }
     e.x.head<3>() = z;
     e.P.block<3, 3>(0, 0) = R;
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < nModels; ++j) {
       e.xm[j] = e.x;
       e.Pm[j] = e.P;
       if (!jerk[j]) { // an acceleration model carries no jerk
@@ -401,9 +458,8 @@ struct vpTargetMotionEstimator::Impl
         e.Pm[j].bottomRows<3>().setZero();
         e.Pm[j].rightCols<3>().setZero();
       }
+      e.mu[j] = nModels == 1 ? 1.0 : (j == 0 ? 1.0 - priorManoeuvre : priorManoeuvre / (nModels - 1));
     }
-    e.mu[0] = nModels == 1 ? 1.0 : 1.0 - priorManoeuvre;
-    e.mu[1] = nModels == 1 ? 0.0 : priorManoeuvre;
     if (anyJerk)
       combine(e);
     e.hasState = true;
@@ -542,8 +598,8 @@ vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vp
     } else {
       // Per model: K = P H^T S^-1 (H = [I 0 0]), Joseph form, with the same R (evaluated at the combined prediction).
       // Every factorisation is checked before anything is written. IMM: mu_j <- mu_j N(y_j; 0, S_j), normalised.
-      Eigen::LLT<Mat3> lltm[2];
-      double logLik[2] = {0.0, 0.0};
+      Eigen::LLT<Mat3> lltm[Impl::kMaxModels];
+      double logLik[Impl::kMaxModels] = {};
       for (int j = 0; j < d.nModels; ++j) {
         Mat3 Sj = e.Pm[j].block<3, 3>(0, 0) + Rw;
         Sj = 0.5 * (Sj + Sj.transpose());
@@ -564,13 +620,18 @@ vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vp
         e.Pm[j] = IKH * e.Pm[j] * IKH.transpose() + K * Rw * K.transpose();
         e.Pm[j] = 0.5 * (e.Pm[j] + e.Pm[j].transpose());
       }
-      if (d.nModels == 2) {
-        const double lmax = std::max(logLik[0], logLik[1]);
-        const double w0 = e.mu[0] * std::exp(logLik[0] - lmax), w1 = e.mu[1] * std::exp(logLik[1] - lmax);
-        if (w0 + w1 > 0.0) {
-          e.mu[0] = w0 / (w0 + w1);
-          e.mu[1] = w1 / (w0 + w1);
+      if (d.nModels > 1) {
+        double lmax = logLik[0];
+        for (int j = 1; j < d.nModels; ++j)
+          lmax = std::max(lmax, logLik[j]);
+        double w[Impl::kMaxModels], sw = 0.0;
+        for (int j = 0; j < d.nModels; ++j) {
+          w[j] = e.mu[j] * std::exp(logLik[j] - lmax);
+          sw += w[j];
         }
+        if (sw > 0.0)
+          for (int j = 0; j < d.nModels; ++j)
+            e.mu[j] = w[j] / sw;
       }
       d.combine(e);
       status = UPDATE_ACCEPTED;
@@ -662,7 +723,10 @@ vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt)
     return out;
   const Impl &d = *m_impl;
   const double a = d.alpha;
-  if (!d.jerk[0] && !d.jerk[1]) { // Singer acceleration: the closed form of its mean on the combined estimate
+  bool anyJerk = false;
+  for (int j = 0; j < d.nModels; ++j)
+    anyJerk = anyJerk || d.jerk[j];
+  if (!anyJerk) { // Singer acceleration: the closed form of its mean on the combined estimate
     for (unsigned int k = 0; k <= N; ++k) {
       const double t = k * dt;
       const double c1 = singerC1(a, t), c2 = singerC2(a, t);
@@ -678,7 +742,7 @@ vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt)
   // target's own motion: the state [0, v, a, j] per axis, position = displacement from now.
   for (int j = 0; j < d.nModels; ++j) {
     const double w = d.nModels == 1 ? 1.0 : e->mu[j];
-    const Mat4 F = perAxisTransition(d.jerk[j], a, dt);
+    const Mat4 F = perAxisTransition(d.model[j], a, dt);
     Mat4 Fk = Mat4::Identity();
     for (unsigned int k = 0; k <= N; ++k) {
       for (unsigned int i = 0; i < 3; ++i) {
@@ -698,7 +762,12 @@ double vpTargetMotionEstimator::getManoeuvreProbability() const
   const Impl::Entry *e = m_impl->current();
   if (!e)
     return 0.0;
-  return m_impl->nModels == 1 ? 1.0 : e->mu[1];
+  if (m_impl->nModels == 1)
+    return 1.0;
+  double p = 0.0;
+  for (int j = 1; j < m_impl->nModels; ++j)
+    p += e->mu[j];
+  return p;
 }
 
 double vpTargetMotionEstimator::getLastNIS() const

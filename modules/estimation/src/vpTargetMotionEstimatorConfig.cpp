@@ -39,12 +39,23 @@ void vpTargetMotionEstimatorConfig::validate() const
   if (!std::isfinite(sigmaAccelerationQuiet) || sigmaAccelerationQuiet < 0.0)
     fail("sigmaAccelerationQuiet", "must be finite and >= 0");
   if (motionModel != MOTION_SINGER_ACCELERATION && motionModel != MOTION_SINGER_JERK &&
-      motionModel != MOTION_MANOEUVRE_JERK)
+      motionModel != MOTION_MANOEUVRE_JERK && motionModel != MOTION_MANOEUVRE_HARMONIC)
     fail("motionModel", "must be one of the vpMotionModel enumerators");
+  if (motionModel == MOTION_MANOEUVRE_HARMONIC) {
+    if (manoeuvreFrequencies.empty() || manoeuvreFrequencies.size() > static_cast<size_t>(kMaxManoeuvreFrequencies))
+      fail("manoeuvreFrequencies", "must have 1 to " + std::to_string(kMaxManoeuvreFrequencies) + " entries");
+    if (!interactingModels && manoeuvreFrequencies.size() != 1)
+      fail("manoeuvreFrequencies", "must have exactly one entry when interactingModels is false (one model)");
+    for (double w : manoeuvreFrequencies)
+      if (!std::isfinite(w) || w < 0.0 || w > 100.0)
+        fail("manoeuvreFrequencies", "entries must be finite and in [0, 100] rad/s");
+  }
   if (!std::isfinite(sigmaJerk) || sigmaJerk < 0.0)
     fail("sigmaJerk", "must be finite and >= 0");
   if (!std::isfinite(sigmaJerkQuiet) || sigmaJerkQuiet < 0.0)
     fail("sigmaJerkQuiet", "must be finite and >= 0");
+  if (!std::isfinite(sigmaJerkHarmonic) || sigmaJerkHarmonic < 0.0)
+    fail("sigmaJerkHarmonic", "must be finite and >= 0");
   if (!std::isfinite(initialJerkStd) || initialJerkStd < 0.0)
     fail("initialJerkStd", "must be finite and >= 0");
   if (!std::isfinite(modeSwitchRate) || modeSwitchRate < 0.0)

@@ -180,6 +180,7 @@ Measurement measure(const vpTargetMotionEstimatorConfig &cfg, const Vec3 &pRel_W
 struct JerkTruth
 {
   double alpha, sigma, T;
+  double omega = -1.0; // >= 0: the harmonic model j' = -omega^2 a + w (undamped) instead of the Singer jerk
   Vec3 j = Vec3::Zero();
   JerkTruth(double tau, double sigma_, double T_) : alpha(1.0 / tau), sigma(sigma_), T(T_) {}
   void step(Vec9 &x, std::mt19937_64 &rng)
@@ -194,7 +195,7 @@ struct JerkTruth
         x[ax] = p + v * h + a * h * h / 2 + jj * h * h * h / 6;
         x[3 + ax] = v + a * h + jj * h * h / 2;
         x[6 + ax] = a + jj * h;
-        j[ax] = jj * std::exp(-alpha * h) + sq * N(rng);
+        j[ax] = (omega >= 0.0 ? jj - omega * omega * a * h : jj * std::exp(-alpha * h)) + sq * N(rng);
       }
   }
 };
@@ -594,58 +595,109 @@ TEST(TargetMotionEstimator, JerkModelConsistentOnItsMatchedModel)
   EXPECT_NEAR(r.neesMean, 9.0, 0.6);
 }
 
+TEST(TargetMotionEstimator, HarmonicModelConsistentOnItsMatchedModel)
+{
+  // One harmonic-acceleration model (a'' = -omega^2 a + w) on a Monte-Carlo of its own continuous process
+  // (Euler-Maruyama, 200 sub-steps): NEES of [p, v_T, a_T] and NIS inside their 95 % bands.
+  const int M = 100, K = 200;
+  vpTargetMotionEstimatorConfig cfg;
+  cfg.interactingModels = false;
+  cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+  cfg.manoeuvreFrequencies = {1.5};
+  cfg.sigmaJerkHarmonic = 3.0;
+  cfg.pixelNoise = 1.0;
+  cfg.rangeNoise = 0.03;
+  JerkTruth truth(cfg.tau, cfg.sigmaJerkHarmonic, cfg.dt);
+  truth.omega = cfg.manoeuvreFrequencies[0];
+  const ConsistencyResult r = runConsistency(cfg, M, K, cfg.pixelNoise, cfg.rangeNoise, 13u, false, &truth);
+  std::printf("[harmonic model consistency: omega 1.5 rad/s, 1 px, 3 %%, M %d, K %d] NEES (9 dof): mean %.2f, band "
+              "[%.2f, %.2f], inside at %.1f %% | NIS (3 dof): mean %.2f, band [%.2f, %.2f], inside at %.1f %% | gated "
+              "%d\n",
+              M, K, r.neesMean, r.neesLo, r.neesHi, 100.0 * r.neesFractionInside, r.nisMean, r.nisLo, r.nisHi,
+              100.0 * r.nisFractionInside, r.rejected);
+  EXPECT_GE(r.neesFractionInside, 0.9);
+  EXPECT_GE(r.nisFractionInside, 0.9);
+  EXPECT_NEAR(r.neesMean, 9.0, 0.6);
+}
+
+/*!
+  RMS error of the 1 s prediction of the target's displacement against the truth: \p target seen through
+  vpSimulatedCamera (0.5 px, 1 % of the range) from a follower 3 m behind, over 20 s, errors from t = 3 s.
+*/
+double predictionError(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target)
+{
+  vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
+  camera.setPixelNoise(0.5);
+  camera.setRangeNoise(0.01);
+  camera.setSeed(5);
+  vpTargetMotionEstimator est(cfg);
+  const Vec3 dStar(3.0, 0.0, 0.0);
+  Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = Vec3::Zero();
+  double se = 0.0;
+  int n = 0;
+  const int K = 400, H = 20;
+  for (int k = 0; k < K; ++k) {
+    const double t = k * cfg.dt;
+    if (k > 0) {
+      const Vec3 v = 1.5 * (eig(target.position(t - cfg.dt)) - pV - dStar);
+      pV += 0.5 * cfg.dt * (vPrev + v);
+      vPrev = v;
+    }
+    const Vec3 pRel = eig(target.position(t)) - pV;
+    const Attitude att = attitude(std::atan2(pRel[1], pRel[0]), 0.0, 0.0);
+    est.propagate(col(vPrev), att.q);
+    const vpCameraMeasurement m =
+        camera.measure(vpHomogeneousMatrix(vpTranslationVector(pV[0], pV[1], pV[2]), att.R), col(eig(target.position(t))));
+    if (m.valid)
+      est.update(m.bearing, m.range);
+    if (t >= 3.0 && est.isInitialised()) {
+      const vpMatrix D = est.predictTargetMotion(H, cfg.dt);
+      const Vec3 dTrue = eig(target.position(t + H * cfg.dt)) - eig(target.position(t));
+      se += (Vec3(D[H][0], D[H][1], D[H][2]) - dTrue).squaredNorm();
+      ++n;
+    }
+  }
+  return std::sqrt(se / n);
+}
+
+//! The gate (1.5 m, 2 m/s: a reversal every 2.4 s, 1.33 rad/s) and the S path (3 m, period 4 s: 1.57 rad/s).
+const vpSimulatedTarget kManoeuvringTargets[] = {vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.5, 2.0, 0.0, 0.0),
+                                                 vpSimulatedTarget::sPath(vpColVector({10, 0, 1}), 3.6, 3.0, 4.0, 0.0)};
+const char *kManoeuvringTargetNames[] = {"gate", "S path"};
+
 TEST(TargetMotionEstimator, JerkModelPredictsAReversingTargetBetter)
 {
-  // The gate (1.5 m, 2 m/s: a reversal every 2.4 s) and the S path seen through vpSimulatedCamera from a follower:
-  // the 1 s prediction of the target's displacement against the truth, jerk IMM vs the default acceleration IMM.
-  const vpSimulatedTarget targets[] = {vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.5, 2.0, 0.0, 0.0),
-                                       vpSimulatedTarget::sPath(vpColVector({10, 0, 1}), 3.6, 3.0, 4.0, 0.0)};
-  const char *names[] = {"gate", "S path"};
+  // Jerk IMM vs the default acceleration IMM.
   for (int ti = 0; ti < 2; ++ti) {
-    const vpSimulatedTarget &target = targets[ti];
-    double err[2] = {0.0, 0.0};
-    for (int model = 0; model < 2; ++model) {
-      vpTargetMotionEstimatorConfig cfg;
-      if (model == 1)
-        cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK;
-      vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
-      camera.setPixelNoise(0.5);
-      camera.setRangeNoise(0.01);
-      camera.setSeed(5);
-      vpTargetMotionEstimator est(cfg);
-      const Vec3 dStar(3.0, 0.0, 0.0);
-      Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = Vec3::Zero();
-      double se = 0.0;
-      int n = 0;
-      const int K = 400, H = 20;
-      for (int k = 0; k < K; ++k) {
-        const double t = k * cfg.dt;
-        if (k > 0) {
-          const Vec3 v = 1.5 * (eig(target.position(t - cfg.dt)) - pV - dStar);
-          pV += 0.5 * cfg.dt * (vPrev + v);
-          vPrev = v;
-        }
-        const Vec3 pRel = eig(target.position(t)) - pV;
-        const Attitude att = attitude(std::atan2(pRel[1], pRel[0]), 0.0, 0.0);
-        est.propagate(col(vPrev), att.q);
-        const vpCameraMeasurement m =
-            camera.measure(vpHomogeneousMatrix(vpTranslationVector(pV[0], pV[1], pV[2]), att.R), col(eig(target.position(t))));
-        if (m.valid)
-          est.update(m.bearing, m.range);
-        if (t >= 3.0 && est.isInitialised()) {
-          const vpMatrix D = est.predictTargetMotion(H, cfg.dt);
-          const Vec3 dTrue = eig(target.position(t + H * cfg.dt)) - eig(target.position(t));
-          se += (Vec3(D[H][0], D[H][1], D[H][2]) - dTrue).squaredNorm();
-          ++n;
-        }
-      }
-      err[model] = std::sqrt(se / n);
-    }
+    vpTargetMotionEstimatorConfig acc, jerk;
+    jerk.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK;
+    const double err[2] = {predictionError(acc, kManoeuvringTargets[ti]), predictionError(jerk, kManoeuvringTargets[ti])};
     std::printf("[%s, 0.5 px / 1 %%] RMS error of the 1 s displacement prediction: acceleration IMM %.3f m, jerk IMM "
                 "%.3f m\n",
-                names[ti], err[0], err[1]);
+                kManoeuvringTargetNames[ti], err[0], err[1]);
     // Measured: gate 1.21 -> 0.88 m, S path 1.95 -> 1.84 m (its 11.6 m/s^3 of jerk exceeds sigmaJerk).
-    EXPECT_LT(err[1], (ti == 0 ? 0.8 : 1.0) * err[0]) << names[ti];
+    EXPECT_LT(err[1], (ti == 0 ? 0.8 : 1.0) * err[0]) << kManoeuvringTargetNames[ti];
+  }
+}
+
+TEST(TargetMotionEstimator, HarmonicBankPredictsReversingAndWeavingTargetsBest)
+{
+  // The bank of harmonic models (0.7, 1.4 rad/s: neither at the targets' own frequencies) against the Singer jerk IMM
+  // and the acceleration IMM, all with the quiet model of 2 m/s^2 that the flight adapter uses.
+  for (int ti = 0; ti < 2; ++ti) {
+    vpTargetMotionEstimatorConfig cfg[3];
+    cfg[1].motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK;
+    cfg[2].motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+    double err[3];
+    for (int m = 0; m < 3; ++m) {
+      cfg[m].sigmaAccelerationQuiet = 2.0;
+      err[m] = predictionError(cfg[m], kManoeuvringTargets[ti]);
+    }
+    std::printf("[%s, 0.5 px / 1 %%, quiet model 2 m/s^2] RMS error of the 1 s displacement prediction: acceleration "
+                "IMM %.3f m, jerk IMM %.3f m, harmonic IMM %.3f m\n",
+                kManoeuvringTargetNames[ti], err[0], err[1], err[2]);
+    EXPECT_LT(err[2], 0.6 * err[1]) << kManoeuvringTargetNames[ti];
+    EXPECT_LT(err[2], 0.6 * err[0]) << kManoeuvringTargetNames[ti];
   }
 }
 
@@ -1487,6 +1539,33 @@ TEST(TargetMotionEstimator, ImmOfTwoEqualModelsIsTheSingleFilter)
   expectSameEstimate(a, b, 1e-9, false);
   EXPECT_NEAR(a.getManoeuvreProbability(), 0.5, 1e-12);
   EXPECT_EQ(b.getManoeuvreProbability(), 1.0);
+}
+
+TEST(TargetMotionEstimator, BankOfEqualHarmonicModelsIsOneHarmonicModel)
+{
+  // Without mode switching, an IMM of the quiet model and two equal harmonic models must give back the IMM of the
+  // quiet model and one of them (the two copies share its prior probability and evolve alike): checks the update,
+  // likelihood normalisation, combination and prediction over more than two models.
+  Script s;
+  s.cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+  s.cfg.modeSwitchRate = 0.0;
+  vpTargetMotionEstimatorConfig two = s.cfg, three = s.cfg;
+  two.manoeuvreFrequencies = {1.4};
+  three.manoeuvreFrequencies = {1.4, 1.4};
+  vpTargetMotionEstimator a(three), b(two);
+  for (int k = 0; k < 60; ++k) {
+    s.propagate(a, k);
+    s.propagate(b, k);
+    const Measurement z = s.meas(k);
+    EXPECT_EQ(a.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u), b.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u));
+    EXPECT_NEAR(a.getLastNIS(), b.getLastNIS(), 1e-9 * (1.0 + b.getLastNIS()));
+  }
+  expectSameEstimate(a, b, 1e-9, false);
+  EXPECT_NEAR(a.getManoeuvreProbability(), b.getManoeuvreProbability(), 1e-9);
+  const vpMatrix Da = a.predictTargetMotion(20, 0.05), Db = b.predictTargetMotion(20, 0.05);
+  for (unsigned int k = 0; k <= 20; ++k)
+    for (unsigned int i = 0; i < 6; ++i)
+      EXPECT_NEAR(Da[k][i], Db[k][i], 1e-9) << k << " " << i;
 }
 
 TEST(TargetMotionEstimator, ImmModeProbabilitiesAtInitialisationAndRestart)

@@ -72,10 +72,11 @@ vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(con
   const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
   e.p_BC = vpColVector(bMc.getTranslationVector());
   e.R_BC = bMc.getRotationMatrix();
-  // An acceleration model and a jerk model: the horizon's prediction then carries the target's jerk, which a reversing
-  // (gate) or weaving (S path) target needs; with two acceleration models the plan lagged the reversals, with two jerk
-  // models the start of an abrupt manoeuvre was over-extrapolated (doc/target_estimation.md, "Jerk model").
-  e.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK;
+  // A quiet acceleration model and a bank of harmonic-acceleration models (default): the horizon's prediction then
+  // carries the turn of a reversing (gate) or weaving (S path) target; a Singer jerk model extrapolates the jerk and
+  // misses the reversal a second ahead (doc/target_estimation.md, "Harmonic models").
+  e.motionModel = o.motionModel;
+  e.sigmaJerkHarmonic = o.sigmaJerkHarmonic;
   e.maxLatencySteps = std::max(e.maxLatencySteps, c.latencySteps + 1);
   return e;
 }

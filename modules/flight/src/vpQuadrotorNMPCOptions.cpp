@@ -53,4 +53,11 @@ void vpQuadrotorTargetEstimatorOptions::validate() const
   check(o, "tau", "est_tau", tau, 0, 100, true);
   check(o, "sigmaAcceleration", "est_sigma_a", sigmaAcceleration, 0, 100, true);
   check(o, "sigmaAccelerationQuiet", "est_sigma_a_quiet", sigmaAccelerationQuiet, 0, 100);
+  check(o, "sigmaJerkHarmonic", "est_sigma_jh", sigmaJerkHarmonic, 0, 100);
+  if (motionModel != vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC &&
+      motionModel != vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK)
+    throw vpException(vpException::badValue,
+                      "bad value %d for vpQuadrotorTargetEstimatorOptions::motionModel (parameter 'est_model': "
+                      "harmonic or jerk)",
+                      motionModel);
 }

@@ -103,8 +103,9 @@ struct vpServoNMPC::Impl
 
   // Safe hover: brake to rest and level. The desired acceleration is a = -v / 1 s, each of its horizontal and
   // vertical parts capped at 3 m/s^2 (about 17 deg of tilt), so the body z axis is turned towards the specific force
-  // f = a - g at 2 rad/s per rad about the horizontal axis e_z x f_B, and the thrust gives the vertical part of a at
-  // the current tilt; at rest (v = 0) this is the levelling hover: rates towards level, thrust 9.81 / cos(tilt). The
+  // f = a - g at 5 rad/s per rad (within the rate limits; at 2 rad/s per rad a vehicle handed over at 45 deg of tilt
+  // kept accelerating sideways for 0.6 s), about the horizontal axis e_z x f_B, and the thrust gives the vertical part
+  // of a at the current tilt; at rest (v = 0) this is the levelling hover: rates towards level, thrust 9.81 / cos(tilt). The
   // axis does not vanish near upside down (then any horizontal axis is taken). Beyond ~80 deg the thrust would
   // mostly push sideways or down, so it drops to the minimum until the vehicle is upright again. No yaw rate.
   Vec4 hoverCommand(const Mat3 &R, const Vec3 &v = Vec3::Zero()) const
@@ -112,7 +113,7 @@ struct vpServoNMPC::Impl
     const vpServoNMPCConfig &c = cfg();
     const Vec4 uMin(c.thrustMin, -c.rateXYMax, -c.rateXYMax, -c.rateZMax);
     const Vec4 uMax(c.thrustMax, c.rateXYMax, c.rateXYMax, c.rateZMax);
-    constexpr double kBrakeTime = 1.0, kBrakeAccel = 3.0;
+    constexpr double kBrakeTime = 1.0, kBrakeAccel = 3.0, kTurnGain = 5.0;
     Vec3 a = -v / kBrakeTime;
     const double h = std::hypot(a.x(), a.y());
     if (h > kBrakeAccel)
@@ -126,7 +127,7 @@ struct vpServoNMPC::Impl
     const Vec3 dir = s > 1e-6 ? Vec3(axis / s) : Vec3::UnitX();
     const double upZ = R(2, 2);
     const double cmd = upZ > 0.2 ? (9.81 + a.z() - dHat.z()) / std::max(upZ, 0.5) : uMin[0];
-    Vec4 u(cmd, 2.0 * tilt * dir.x(), 2.0 * tilt * dir.y(), 0.0);
+    Vec4 u(cmd, kTurnGain * tilt * dir.x(), kTurnGain * tilt * dir.y(), 0.0);
     return u.cwiseMax(uMin).cwiseMin(uMax);
   }
 

@@ -9,6 +9,8 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpRotationMatrix.h>
 
+#include <vector>
+
 /*!
   \class vpTargetMotionEstimatorConfig
   \ingroup group_estimation
@@ -63,8 +65,11 @@ public:
   {
     MOTION_SINGER_ACCELERATION, //!< both models Singer on the acceleration (sigmaAcceleration, sigmaAccelerationQuiet)
     MOTION_SINGER_JERK,         //!< both models Singer on the jerk (sigmaJerk, sigmaJerkQuiet)
-    MOTION_MANOEUVRE_JERK       //!< quiet model Singer on the acceleration, manoeuvring model Singer on the jerk
+    MOTION_MANOEUVRE_JERK,      //!< quiet model Singer on the acceleration, manoeuvring model Singer on the jerk
+    MOTION_MANOEUVRE_HARMONIC   //!< quiet model Singer on the acceleration, one harmonic model per manoeuvreFrequencies
   };
+  //! Most entries of manoeuvreFrequencies.
+  static constexpr int kMaxManoeuvreFrequencies = 7;
 
   double dt = 0.05; //!< Step of propagate() [s], > 0.
   vpMotionModel motionModel = MOTION_SINGER_ACCELERATION; //!< Motion model (see the class description).
@@ -72,6 +77,14 @@ public:
   double sigmaJerk = 10.0;
   //! Stationary std of the target jerk of the quiet jerk model (MOTION_SINGER_JERK) [m/s^3], >= 0.
   double sigmaJerkQuiet = 3.0;
+  /*!
+    Angular frequencies \f$\omega\f$ of the harmonic manoeuvring models (MOTION_MANOEUVRE_HARMONIC) [rad/s]: 1 to
+    kMaxManoeuvreFrequencies entries, each finite and in [0, 100] (exactly one without interactingModels). Default
+    0.7 and 1.4 rad/s, an octave apart: periods of 9 and 4.5 s (doc/target_estimation.md, "Harmonic models").
+  */
+  std::vector<double> manoeuvreFrequencies = {0.7, 1.4};
+  //! Jerk noise of the harmonic models: white noise of density \f$2\sigma^2/\tau\f$ on \f$j_T\f$ [m/s^3], >= 0.
+  double sigmaJerkHarmonic = 3.0;
   double initialJerkStd = 5.0; //!< Prior std of the target jerk at initialisation (jerk models) [m/s^3], >= 0.
   double tau = 1.0; //!< Singer time constant of the target acceleration [s], > 0.
   //! Stationary std of the target acceleration of the manoeuvring model (the only model when interactingModels is

@@ -6,6 +6,7 @@
 
 #include <optional>
 
+#include <visp3/estimation/vpTargetMotionEstimatorConfig.h>
 #include <visp3/nmpc/vpServoNMPCConfig.h>
 
 /*!
@@ -66,6 +67,9 @@ struct vpQuadrotorTargetEstimatorOptions
   double tau = 1.0;                    //!< Singer time constant [s], in (0, 100] (est_tau).
   double sigmaAcceleration = 6.0;      //!< Manoeuvre-model std, in (0, 100] (est_sigma_a).
   double sigmaAccelerationQuiet = 2.0; //!< Quiet-model acceleration std [m/s^2], in [0, 100] (est_sigma_a_quiet).
+  //! Manoeuvring models (est_model): MOTION_MANOEUVRE_HARMONIC or MOTION_MANOEUVRE_JERK.
+  vpTargetMotionEstimatorConfig::vpMotionModel motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+  double sigmaJerkHarmonic = 3.0; //!< Harmonic models' jerk noise [m/s^3], in [0, 100] (est_sigma_jh).
 
   //! Throws vpException::badValue naming the field and its allowed range.
   void validate() const;
