@@ -21,7 +21,7 @@ function(vispnmpc_add_gtest name)
 endfunction()
 
 vispnmpc_add_subdirectories()
-foreach(_m sphere estimation quadrotor rendering nmpc flight)
+foreach(_m sphere estimation quadrotor apriltag nmpc flight)
   if(EXISTS ${PROJECT_SOURCE_DIR}/modules/${_m}/test/CMakeLists.txt)
     add_subdirectory(${PROJECT_SOURCE_DIR}/modules/${_m}/test ${CMAKE_BINARY_DIR}/modules/${_m}/test)
   endif()

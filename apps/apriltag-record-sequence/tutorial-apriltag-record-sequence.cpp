@@ -33,7 +33,7 @@
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/rendering/vpAprilTagMeasurement.h>
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
 #include <opencv2/imgcodecs.hpp>
 #endif

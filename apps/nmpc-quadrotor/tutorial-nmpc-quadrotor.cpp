@@ -28,7 +28,7 @@
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpFlightMetrics.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/rendering/vpAprilTagMeasurement.h>
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
 
 namespace {
 //! What -h prints after the options: the scenario parameters and the output-folder policy.

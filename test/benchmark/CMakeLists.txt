@@ -9,8 +9,8 @@ if(VISPNMPC_BUILD_BENCHMARKS)
   if(TARGET visp_quadrotor)
     vispnmpc_add_program(bench-quadrotor-simulator benchQuadrotorSimulator.cpp LIBS visp_quadrotor benchmark::benchmark)
   endif()
-  if(TARGET visp_rendering AND TARGET visp_flight)
-    vispnmpc_add_program(bench-apriltag benchAprilTag.cpp LIBS visp_rendering visp_flight visp_quadrotor
+  if(TARGET visp_apriltag AND TARGET visp_flight)
+    vispnmpc_add_program(bench-apriltag benchAprilTag.cpp LIBS visp_apriltag visp_flight visp_quadrotor
       benchmark::benchmark)
   endif()
 endif()

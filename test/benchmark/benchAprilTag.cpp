@@ -39,9 +39,9 @@
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagMeasurement.h>
-#include <visp3/rendering/vpAprilTagRenderer.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
+#include <visp3/apriltag/vpAprilTagRenderer.h>
 
 namespace {
 std::string g_framesDir; // --frames_csv=DIR, empty: no per-frame output

@@ -30,8 +30,8 @@
 #include <visp3/gui/vpDisplayX.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <visp3/rendering/vpAprilTagDetection.h>
-#include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/apriltag/vpAprilTagDetection.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
 
 namespace apriltag_recorded {
 inline const char *outputFolderHelp();

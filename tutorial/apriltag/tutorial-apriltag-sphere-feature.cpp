@@ -17,9 +17,9 @@
 #include <visp3/core/vpIoTools.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagSequence.h>
-#include <visp3/rendering/vpAprilTagTexture.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
+#include <visp3/apriltag/vpAprilTagTexture.h>
 
 int main(int argc, char **argv)
 {

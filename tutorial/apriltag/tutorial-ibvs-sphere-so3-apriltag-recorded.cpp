@@ -14,8 +14,8 @@
 
 #include <visp3/vs/vpServo.h>
 
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
 
 namespace {
 const char *description()

@@ -21,8 +21,8 @@
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/estimation/vpTargetMotionEstimator.h>
 #include <visp3/nmpc/vpServoNMPC.h>
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagTexture.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagTexture.h>
 
 namespace {
 const char *description()

@@ -13,8 +13,8 @@
 #include <visp3/core/vpMeterPixelConversion.h>
 
 #include <visp3/nmpc/vpServoNMPC.h>
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
 #include <visp3/sphere/vpSphereSO3.h>
 
 namespace {

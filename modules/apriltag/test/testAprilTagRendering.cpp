@@ -15,10 +15,10 @@
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpRotationMatrix.h>
 
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagMeasurement.h>
-#include <visp3/rendering/vpAprilTagRenderer.h>
-#include <visp3/rendering/vpAprilTagTexture.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
+#include <visp3/apriltag/vpAprilTagRenderer.h>
+#include <visp3/apriltag/vpAprilTagTexture.h>
 
 namespace {
 const vpCameraParameters kCam(376.0, 376.0, 376.0, 240.0); // doc/simulator.md camera

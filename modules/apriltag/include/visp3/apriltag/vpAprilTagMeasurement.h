@@ -16,13 +16,13 @@
 #include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagMeasurementResult.h>
-#include <visp3/rendering/vpAprilTagRenderer.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagMeasurementResult.h>
+#include <visp3/apriltag/vpAprilTagRenderer.h>
 
 /*!
   \class vpAprilTagMeasurement
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Replaces a point-target measurement by rendered images: for the camera pose \f${}^W\mathbf{M}_C\f$ and the
   target pose \f${}^W\mathbf{M}_O\f$ it renders the camera view (vpAprilTagRenderer, \f${}^C\mathbf{M}_O =
   {}^W\mathbf{M}_C^{-1}\,{}^W\mathbf{M}_O\f$), detects the tag (vpAprilTagFeatureDetector) and returns pixel, bearing,

@@ -14,7 +14,7 @@
 
 /*!
   \class vpAprilTagTexture
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Grayscale texture of a square planar target carrying one AprilTag centred on a white quiet zone.
 
   The tag bits come from the apriltag library (`apriltag_to_image()`); one bit is drawn as \e pixelsPerBit x

@@ -13,7 +13,7 @@
 
 /*!
   \class vpAprilTagDetectorOptions
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Every setting of vpAprilTagFeatureDetector in one place, with the defaults at the declaration.
 
   The defaults reproduce the detector's historic behaviour: full-frame detection at quad decimation 1, one thread,

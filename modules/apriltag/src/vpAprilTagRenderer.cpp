@@ -2,7 +2,7 @@
  * ViSP extension: model-predictive spherical IBVS on SO(3).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#include <visp3/rendering/vpAprilTagRenderer.h>
+#include <visp3/apriltag/vpAprilTagRenderer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +13,8 @@
 #include <visp3/core/vpIoTools.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagTexture.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagTexture.h>
 
 vpAprilTagRenderer::vpAprilTagRenderer(const vpCameraParameters &cam, unsigned int width, unsigned int height)
     : m_cam(cam), m_width(width), m_height(height), m_rng(1)

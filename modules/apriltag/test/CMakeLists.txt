@@ -1,8 +1,8 @@
 # Rendered AprilTag detection: render a tag for known poses, detect it, compare with the true geometry.
-if(TARGET visp_rendering)
-  vispnmpc_add_gtest(testAprilTagRendering testAprilTagRendering.cpp LIBS visp_rendering)
-  vispnmpc_add_gtest(testAprilTagSequence testAprilTagSequence.cpp LIBS visp_rendering)
-  vispnmpc_add_gtest(testAprilTagRoi testAprilTagRoi.cpp LIBS visp_rendering)
+if(TARGET visp_apriltag)
+  vispnmpc_add_gtest(testAprilTagRendering testAprilTagRendering.cpp LIBS visp_apriltag)
+  vispnmpc_add_gtest(testAprilTagSequence testAprilTagSequence.cpp LIBS visp_apriltag)
+  vispnmpc_add_gtest(testAprilTagRoi testAprilTagRoi.cpp LIBS visp_apriltag)
   target_compile_definitions(testAprilTagSequence PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
@@ -41,7 +41,7 @@ endif()
 # the PNG tutorial on the same frames.
 if(TARGET tutorial-nmpc-apriltag-live AND TARGET tutorial-nmpc-apriltag-recorded)
   find_package(OpenCV REQUIRED COMPONENTS core videoio) # found already for the tutorial
-  vispnmpc_add_gtest(testAprilTagLive testAprilTagLive.cpp LIBS visp_rendering vispnmpc_app opencv_core
+  vispnmpc_add_gtest(testAprilTagLive testAprilTagLive.cpp LIBS visp_apriltag vispnmpc_app opencv_core
     opencv_videoio)
   target_include_directories(testAprilTagLive SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(testAprilTagLive PRIVATE VISPNMPC_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -13,7 +13,7 @@
 
 /*!
   \class vpAprilTagMeasurementResult
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief What the image-in-the-loop camera measured at one step (detected values) and what it should have measured
   (true values from the poses), so that a log can record both.
 

@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include <visp3/core/vpException.h>
-#include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
 
 #ifndef VISPNMPC_DATA_DIR
 #error "VISPNMPC_DATA_DIR must name the data/ folder"

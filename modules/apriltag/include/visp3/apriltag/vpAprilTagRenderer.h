@@ -22,7 +22,7 @@
 
 /*!
   \class vpAprilTagRenderer
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Renders what a pinhole camera sees of a square AprilTag target: the tag (vpAprilTagTexture) with its white
   quiet zone, in front of a large textured background plane, over a uniform grey fill elsewhere.
 

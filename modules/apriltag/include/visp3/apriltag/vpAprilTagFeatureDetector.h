@@ -18,12 +18,12 @@
 #include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
-#include <visp3/rendering/vpAprilTagDetection.h>
-#include <visp3/rendering/vpAprilTagDetectorOptions.h>
+#include <visp3/apriltag/vpAprilTagDetection.h>
+#include <visp3/apriltag/vpAprilTagDetectorOptions.h>
 
 /*!
   \class vpAprilTagFeatureDetector
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Detects AprilTags of known size in a grayscale image and returns, per tag, the spherical measurement
   (vpAprilTagDetection): centre pixel, unit bearing, range from the tag pose and from the apparent size.
 

@@ -17,7 +17,7 @@
 
 /*!
   \class vpAprilTagDetection
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Value type filled by vpAprilTagFeatureDetector for each detected tag.
 
   - centre: pixel of the tag centre, the intersection of the imaged diagonals (exact under perspective, unlike the

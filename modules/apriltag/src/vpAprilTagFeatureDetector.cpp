@@ -2,7 +2,7 @@
  * ViSP extension: model-predictive spherical IBVS on SO(3).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
 
 #include <algorithm>
 #include <chrono>

@@ -18,10 +18,10 @@
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpRotationMatrix.h>
 
-#include <visp3/rendering/vpAprilTagDetectorOptions.h>
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagMeasurement.h>
-#include <visp3/rendering/vpAprilTagRenderer.h>
+#include <visp3/apriltag/vpAprilTagDetectorOptions.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
+#include <visp3/apriltag/vpAprilTagRenderer.h>
 
 namespace {
 const vpCameraParameters kCam(376.0, 376.0, 376.0, 240.0); // 752 x 480, 90 deg horizontal field of view

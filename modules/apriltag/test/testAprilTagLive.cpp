@@ -24,7 +24,7 @@
 
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpIoTools.h>
-#include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
 
 namespace {
 constexpr int kFrames = 40;

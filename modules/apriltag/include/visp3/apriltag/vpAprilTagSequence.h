@@ -21,7 +21,7 @@
 
 /*!
   \class vpAprilTagSequence
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Reads what tutorial-apriltag-record-sequence writes beside the frames of a sequence directory:
   - `camera.xml`: the intrinsics of the frames (vpXmlParserCamera, camera "Camera", no distortion);
   - `sequence.json`: tag family, id and black-border size, control period, r*, camera extrinsics

@@ -2,7 +2,7 @@
  * ViSP extension: model-predictive spherical IBVS on SO(3).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
 
 #include <cctype>
 #include <cmath>
@@ -17,8 +17,8 @@
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <visp3/rendering/vpAprilTagFeatureDetector.h>
-#include <visp3/rendering/vpAprilTagTexture.h>
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagTexture.h>
 
 #include <nlohmann/json.hpp>
 
