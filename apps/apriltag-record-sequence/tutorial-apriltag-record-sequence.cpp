@@ -151,7 +151,7 @@ int main(int argc, char **argv)
     const double dt = sc.dt();
     const int steps = static_cast<int>(std::lround(sc.options().simulation.duration / dt));
 
-    const vpSimulatedCamera camera = sc.makeCamera();
+    const vpCameraSensorModel camera = sc.makeCamera();
     const vpHomogeneousMatrix bMc = camera.get_bMc();
     const vpCameraParameters camFull = sc.cameraParameters();
     const unsigned int W = camera.getWidth() / scale, H = camera.getHeight() / scale;

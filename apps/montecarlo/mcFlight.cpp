@@ -48,7 +48,7 @@ double recorded(double v)
 void configure(vpQuadrotorScenarioOptions &o, vpQuadrotorNMPCOptions &nmpc, const mcRunParameters &p)
 {
   vpQuadrotorSimulationOptions &s = o.simulation;
-  vpSimulatedCameraOptions &c = o.camera;
+  vpCameraSensorModelOptions &c = o.camera;
   vpSimulatedTargetOptions &t = o.target;
   s.startX = recorded(s.startX + p.startDx);
   s.startY = recorded(s.startY + p.startDy);

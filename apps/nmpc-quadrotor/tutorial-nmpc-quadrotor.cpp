@@ -64,7 +64,7 @@ struct DetectionStats
 /// Renders and detects the AprilTag target each step; converts the detection into the simulator's measurement type.
 vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorScenario &sc, DetectionStats &stats)
 {
-  const vpSimulatedCamera camera = sc.makeCamera();
+  const vpCameraSensorModel camera = sc.makeCamera();
   auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
   tagCam->setTag(sc.options().camera.tagSize);
   // tag_detection = roi (default): detect in a region of interest around the previous detection (moved by its last
@@ -73,7 +73,7 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
   // decimation 1: the same detections at a fraction of the cost (doc/latency.md). tag_detection = full: every frame
   // is detected in full at decimation 1.
   vpAprilTagDetectorOptions detectorOptions;
-  detectorOptions.useRoi = sc.options().camera.tagDetection == vpSimulatedCameraOptions::TAG_DETECTION_ROI;
+  detectorOptions.useRoi = sc.options().camera.tagDetection == vpCameraSensorModelOptions::TAG_DETECTION_ROI;
   if (detectorOptions.useRoi)
     detectorOptions.adaptiveDecimationSide = 48.0;
   tagCam->setDetectorOptions(detectorOptions);

@@ -233,8 +233,8 @@ const std::vector<Entry> &table()
               {"lowpass", vpQuadrotorNMPCOptions::TARGET_MODEL_LOWPASS}},
              "NMPC target-motion model"),
       choice("tag_detection", FIELD(scenario.camera.tagDetection),
-             {{"roi", vpSimulatedCameraOptions::TAG_DETECTION_ROI},
-              {"full", vpSimulatedCameraOptions::TAG_DETECTION_FULL}},
+             {{"roi", vpCameraSensorModelOptions::TAG_DETECTION_ROI},
+              {"full", vpCameraSensorModelOptions::TAG_DETECTION_FULL}},
              "AprilTag detection of --target apriltag")};
   return t;
 }

@@ -17,8 +17,8 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpTranslationVector.h>
 #include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/quadrotor/vpCameraSensorModel.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
-#include <visp3/quadrotor/vpSimulatedCamera.h>
 #include <visp3/quadrotor/vpSimulatedTarget.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 //! [Include]
@@ -47,7 +47,7 @@ int main(int argc, char **argv)
     const vpSimulatedTarget target = vpSimulatedTarget::stationary(vpColVector({20.0, 0.0, 1.0}));
     // A front-looking 752x480 camera, 0.1 m ahead of the body origin, noise free.
     const vpCameraParameters cam(448.1, 448.1, 376.0, 240.0);
-    vpSimulatedCamera camera(cam, 752, 480, vpColVector({0.1, 0.0, 0.0}), 0.0);
+    vpCameraSensorModel camera(cam, 752, 480, vpColVector({0.1, 0.0, 0.0}), 0.0);
     //! [Simulator]
 
     //! [Task]

@@ -1,6 +1,6 @@
 // vpTargetMotionEstimator against independent truths: a Monte-Carlo of the Singer model itself (NEES / NIS
 // consistency), the continuous process integrated with fine steps (transition and process noise), the scenario
-// targets of visp_quadrotor seen by vpSimulatedCamera (RMS errors), and exact replays for latency, outage, gating,
+// targets of visp_quadrotor seen by vpCameraSensorModel (RMS errors), and exact replays for latency, outage, gating,
 // initialisation, reset and bad input.
 #include <algorithm>
 #include <atomic>
@@ -23,7 +23,7 @@
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpRzyxVector.h>
 #include <visp3/estimation/vpTargetMotionEstimator.h>
-#include <visp3/quadrotor/vpSimulatedCamera.h>
+#include <visp3/quadrotor/vpCameraSensorModel.h>
 #include <visp3/quadrotor/vpSimulatedTarget.h>
 
 // Counts heap allocations while g_countAllocations is set, to check that propagate() and update() do not allocate.
@@ -138,7 +138,7 @@ double chiSquareQuantile(double p, double dof)
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// Truth measurement, exactly as vpSimulatedCamera: project, add pixel noise to u and v, multiply the range by
+// Truth measurement, exactly as vpCameraSensorModel: project, add pixel noise to u and v, multiply the range by
 // max(1e-3, 1 + sigma_r N), bearing from the noisy pixel.
 
 struct Measurement
@@ -315,7 +315,7 @@ struct ConsistencyResult
   priors. Vehicle: follows the target at the desired relative position d(t) = r_d(t) (cos psi_d, sin psi_d, 0) with
   r_d sweeping 2 -> 20 -> 2 m over the run (feed-forward v_T + d_dot, gain 1/s), yaw towards the target, pitch and
   roll oscillating by 0.15 rad; its position integrates v_W with the trapezoid plus an input noise of std
-  velocityNoise dt per step (the filter's input model). Measurements as vpSimulatedCamera, every step.
+  velocityNoise dt per step (the filter's input model). Measurements as vpCameraSensorModel, every step.
 */
 ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M, int K, double sigmaPx, double sigmaR,
                                  unsigned int seed, bool switchingTruth = false, JerkTruth *jerkTruth = nullptr)
@@ -430,7 +430,7 @@ ConsistencyResult runConsistency(const vpTargetMotionEstimatorConfig &cfg, int M
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// Scenario flights: a target of visp_quadrotor seen by vpSimulatedCamera from a vehicle following behind.
+// Scenario flights: a target of visp_quadrotor seen by vpCameraSensorModel from a vehicle following behind.
 
 struct FlightResult
 {
@@ -444,14 +444,14 @@ struct FlightResult
   Vehicle kinematics: v_W = k (p_T - p_V - d*) with d* = (3, 0, 0) m (3 m behind along x), k = 1.5 /s (it lags a
   moving target by v_T / k), its position integrated with the trapezoid (so the filter's input is exact), yaw towards
   the target, pitch and roll from the target's acceleration (a quadrotor tilts to accelerate: pitch = atan(a_fwd /
-  g), roll = -atan(a_left / g)). Measurements from vpSimulatedCamera (752 x 480, invalid when out of the image),
+  g), roll = -atan(a_left / g)). Measurements from vpCameraSensorModel (752 x 480, invalid when out of the image),
   fused with their latency (or with stepsAgo = 0 when ignoreLatency). Errors accumulated after the first second.
 */
 FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target, double duration,
                  unsigned int latency, bool ignoreLatency, unsigned int seed, double sigmaPx = 1.0,
                  double sigmaR = 0.03)
 {
-  vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
+  vpCameraSensorModel camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
   camera.setPixelNoise(sigmaPx);
   camera.setRangeNoise(sigmaR);
   camera.setLatency(latency);
@@ -596,7 +596,7 @@ TEST(TargetMotionEstimator, JerkModelConsistentOnItsMatchedModel)
 
 TEST(TargetMotionEstimator, JerkModelPredictsAReversingTargetBetter)
 {
-  // The gate (1.5 m, 2 m/s: a reversal every 2.4 s) and the S path seen through vpSimulatedCamera from a follower:
+  // The gate (1.5 m, 2 m/s: a reversal every 2.4 s) and the S path seen through vpCameraSensorModel from a follower:
   // the 1 s prediction of the target's displacement against the truth, jerk IMM vs the default acceleration IMM.
   const vpSimulatedTarget targets[] = {vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.5, 2.0, 0.0, 0.0),
                                        vpSimulatedTarget::sPath(vpColVector({10, 0, 1}), 3.6, 3.0, 4.0, 0.0)};
@@ -608,7 +608,7 @@ TEST(TargetMotionEstimator, JerkModelPredictsAReversingTargetBetter)
       vpTargetMotionEstimatorConfig cfg;
       if (model == 1)
         cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK;
-      vpSimulatedCamera camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
+      vpCameraSensorModel camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
       camera.setPixelNoise(0.5);
       camera.setRangeNoise(0.01);
       camera.setSeed(5);
@@ -1331,7 +1331,7 @@ struct RestResult
 /*!
   Target at rest, vehicle approaching it from 20 m to 2 m in \p duration (r(t) = 11 + 9 cos(pi t / T), along x, with
   a small lateral and vertical offset), yawing towards it with +-0.1 rad of pitch and roll; its position integrates
-  its velocity with the trapezoid (the filter's input model). Measurements as vpSimulatedCamera with the given noise
+  its velocity with the trapezoid (the filter's input model). Measurements as vpCameraSensorModel with the given noise
   every step. Errors of the target velocity and acceleration (truth 0) after the first second, over \p M runs.
 */
 RestResult restApproach(const vpTargetMotionEstimatorConfig &cfg, double sigmaPx, double sigmaR, int M, double duration,
@@ -1524,7 +1524,7 @@ namespace {
 /*!
   Mean and RMS of the estimated minus the true range over \p M runs of \p K steps (after the first 2 s): a target
   \p r0 ahead on the optical axis, the vehicle level and both moving with \p speed along x (the relative position
-  constant), bearing and range measured every step as vpSimulatedCamera.
+  constant), bearing and range measured every step as vpCameraSensorModel.
 */
 std::pair<double, double> rangeBias(const vpTargetMotionEstimatorConfig &cfg, double r0, double speed, double sigmaR,
                                     int M, int K, unsigned int seed)

@@ -15,7 +15,7 @@ vpServoNMPCConfig vpQuadrotorNMPCController::makeConfig(const vpQuadrotorScenari
 {
   sc.validate();
   o.validate(sc.rStar());
-  const vpSimulatedCameraOptions &c = sc.options().camera;
+  const vpCameraSensorModelOptions &c = sc.options().camera;
   const vpQuadrotorSimulationOptions &s = sc.options().simulation;
   vpServoNMPCConfig cfg;
   cfg.dt = sc.dt();
@@ -59,7 +59,7 @@ vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(con
                                                                              const vpQuadrotorTargetEstimatorOptions &o)
 {
   o.validate();
-  const vpSimulatedCameraOptions &c = sc.options().camera;
+  const vpCameraSensorModelOptions &c = sc.options().camera;
   vpTargetMotionEstimatorConfig e;
   e.dt = sc.dt();
   e.tau = o.tau;

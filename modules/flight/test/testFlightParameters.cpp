@@ -128,7 +128,7 @@ TEST(FlightParameters, SetWritesTheTypedField)
   EXPECT_NEAR(c.controllers.ibvs.maxTilt, 30.0 * M_PI / 180.0, 1e-15);
   EXPECT_EQ(vpFlightParameters::get(c, "ibvs_max_tilt_deg"), "30");
   vpFlightParameters::set(c, "tag_detection", "full");
-  EXPECT_EQ(c.scenario.camera.tagDetection, vpSimulatedCameraOptions::TAG_DETECTION_FULL);
+  EXPECT_EQ(c.scenario.camera.tagDetection, vpCameraSensorModelOptions::TAG_DETECTION_FULL);
   // Unset optionals: the principal point resolves to the image centre, the room and the NMPC defaults are null.
   EXPECT_EQ(vpFlightParameters::get(c, "u0"), "376");
   vpFlightParameters::set(c, "image_w", "640");

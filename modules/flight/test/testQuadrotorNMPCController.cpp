@@ -126,7 +126,7 @@ TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
   vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
   so.simulation.duration = 9;
   const vpQuadrotorScenario sc(so);
-  const vpSimulatedCamera cam = sc.makeCamera();
+  const vpCameraSensorModel cam = sc.makeCamera();
   auto source = [&](const vpHomogeneousMatrix &wMb, const vpColVector &pT, double t) {
     vpCameraMeasurement m = cam.project(wMb, pT);
     if (t >= 3.0)

@@ -31,10 +31,10 @@ vpQuadrotorScenario::vpQuadrotorScenario(const vpQuadrotorScenarioOptions &optio
   m_options.validate();
 }
 
-vpSimulatedCamera vpQuadrotorScenario::makeCamera() const
+vpCameraSensorModel vpQuadrotorScenario::makeCamera() const
 {
-  const vpSimulatedCameraOptions &c = m_options.camera;
-  vpSimulatedCamera cam(cameraParameters(), c.imageWidth, c.imageHeight, vec3(c.offsetX, 0.0, 0.0), c.tiltDeg);
+  const vpCameraSensorModelOptions &c = m_options.camera;
+  vpCameraSensorModel cam(cameraParameters(), c.imageWidth, c.imageHeight, vec3(c.offsetX, 0.0, 0.0), c.tiltDeg);
   cam.setPixelNoise(c.pixelNoise);
   cam.setRangeNoise(c.rangeNoise);
   cam.setDropout(c.dropout, c.dropoutBurst);
@@ -91,7 +91,7 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
   validate();
   vpQuadrotorSimulator sim(m_vehicle);
   sim.setState(startState());
-  vpSimulatedCamera camera = makeCamera();
+  vpCameraSensorModel camera = makeCamera();
   const vpSimulatedTarget target = makeTarget();
   controller.reset();
 
@@ -206,7 +206,7 @@ vpFlightMetrics vpQuadrotorScenario::metrics(const std::vector<vpFlightRecord> &
 {
   // The desired feature is on the optical axis: the principal point.
   const vpCameraParameters cam = cameraParameters();
-  const vpSimulatedCameraOptions &c = m_options.camera;
+  const vpCameraSensorModelOptions &c = m_options.camera;
   const vpQuadrotorSimulationOptions &s = m_options.simulation;
   vpFlightMetrics m = vpFlightMetrics::compute(log, s.rStar, c.imageWidth, c.imageHeight, c.boundWidth, c.boundHeight,
                                                cam.get_u0(), cam.get_v0());

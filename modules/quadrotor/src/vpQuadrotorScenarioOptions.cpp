@@ -66,9 +66,9 @@ void vpQuadrotorSimulationOptions::validate() const
                       dt, steps, maxSteps);
 }
 
-void vpSimulatedCameraOptions::validate() const
+void vpCameraSensorModelOptions::validate() const
 {
-  const char *o = "vpSimulatedCameraOptions";
+  const char *o = "vpCameraSensorModelOptions";
   const double m = kMaxMagnitude;
   check(o, "fx", "fx", fx, 0, m, true);
   check(o, "fy", "fy", fy, 0, m, true);
@@ -89,7 +89,7 @@ void vpSimulatedCameraOptions::validate() const
   check(o, "latencySteps", "latency_steps", latencySteps, 0, 1000);
   check(o, "tagSize", "tag_size", tagSize, 0, m, true);
   if (tagDetection != TAG_DETECTION_ROI && tagDetection != TAG_DETECTION_FULL)
-    throw vpException(vpException::badValue, "bad value %d for vpSimulatedCameraOptions::tagDetection", tagDetection);
+    throw vpException(vpException::badValue, "bad value %d for vpCameraSensorModelOptions::tagDetection", tagDetection);
 }
 
 void vpSimulatedTargetOptions::validate() const

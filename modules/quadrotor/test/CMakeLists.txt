@@ -1,7 +1,7 @@
 # Tests of the quadrotor simulator, camera model, targets, metrics, IBVS baseline and the scenario runner.
 if(TARGET visp_quadrotor)
   vispnmpc_add_gtest(testQuadrotorSimulator testQuadrotorSimulator.cpp LIBS visp_quadrotor)
-  vispnmpc_add_gtest(testSimulatedCamera testSimulatedCamera.cpp LIBS visp_quadrotor)
+  vispnmpc_add_gtest(testCameraSensorModel testCameraSensorModel.cpp LIBS visp_quadrotor)
   vispnmpc_add_gtest(testFlightMetrics testFlightMetrics.cpp LIBS visp_quadrotor)
   vispnmpc_add_gtest(testQuadrotorIbvs testQuadrotorIbvs.cpp LIBS visp_quadrotor)
   if(TARGET tutorial-nmpc-quadrotor)

@@ -304,7 +304,7 @@ TEST(QuadrotorScenario, MeasurementSourceIsDelayedByTheLatency)
   o.simulation.duration = 1;
   o.camera.latencySteps = 3;
   const vpQuadrotorScenario sc(o);
-  const vpSimulatedCamera cam = sc.makeCamera();
+  const vpCameraSensorModel cam = sc.makeCamera();
   auto source = [&](const vpHomogeneousMatrix &wMb, const vpColVector &pT, double t) {
     vpCameraMeasurement m = cam.project(wMb, pT);
     m.u = 1000.0 * t; // a time stamp

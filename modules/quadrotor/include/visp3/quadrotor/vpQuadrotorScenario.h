@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
+#include <visp3/quadrotor/vpCameraSensorModel.h>
 #include <visp3/quadrotor/vpFlightMetrics.h>
 #include <visp3/quadrotor/vpFlightRecord.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
@@ -16,14 +17,13 @@
 #include <visp3/quadrotor/vpQuadrotorParameters.h>
 #include <visp3/quadrotor/vpQuadrotorScenarioOptions.h>
 #include <visp3/quadrotor/vpQuadrotorState.h>
-#include <visp3/quadrotor/vpSimulatedCamera.h>
 #include <visp3/quadrotor/vpSimulatedTarget.h>
 
 /*!
   \class vpQuadrotorScenario
   \ingroup group_quadrotor
   \brief One of the scenarios of doc/simulator.md ("stationary", "moving", "gate", "experiment"), described by typed
-  options (vpQuadrotorScenarioOptions: vpQuadrotorSimulationOptions, vpSimulatedCameraOptions,
+  options (vpQuadrotorScenarioOptions: vpQuadrotorSimulationOptions, vpCameraSensorModelOptions,
   vpSimulatedTargetOptions; the presets are vpQuadrotorScenarioOptions::preset()), and the closed loop that flies it
   with a vpQuadrotorController.
 
@@ -32,7 +32,7 @@
   thrustMax) and r* are. Programs map their <tt>--set name=value</tt> parameters onto these fields in one table
   (common/, vpFlightParameters).
 
-  Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpSimulatedCamera::measure())
+  Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpCameraSensorModel::measure())
   and the state (optional Gaussian noise), call the controller (wall time recorded), log one vpFlightRecord, hold
   the command for dt in vpQuadrotorSimulator. A non-finite command is counted in the log and replaced by hover for
   the simulation; a controller exception is caught and also replaced by hover (solveOk = false).
@@ -73,7 +73,7 @@ public:
   //! Intrinsics from fx, fy, u0, v0 (u0, v0 unset: the image centre).
   vpCameraParameters cameraParameters() const { return m_options.camera.cameraParameters(); }
   //! Camera with extrinsics, noise, dropout, latency and seed of the scenario.
-  vpSimulatedCamera makeCamera() const;
+  vpCameraSensorModel makeCamera() const;
   //! Target motion of the scenario.
   vpSimulatedTarget makeTarget() const;
   //! Vehicle start state (level, hover thrust, start velocity).

@@ -67,15 +67,15 @@ struct VISP_EXPORT vpQuadrotorSimulationOptions
 };
 
 /*!
-  \struct vpSimulatedCameraOptions
+  \struct vpCameraSensorModelOptions
   \ingroup group_quadrotor
   \brief Camera of a vpQuadrotorScenario: intrinsics, image and bound, mounting, and the measurement model (noise,
-  dropouts, latency) of vpSimulatedCamera, and the AprilTag target of image-in-the-loop runs.
+  dropouts, latency) of vpCameraSensorModel, and the AprilTag target of image-in-the-loop runs.
 
   Defaults: a 752 x 480 camera with an 80 deg horizontal field of view (fx = fy = 448.1), bound 557 x 336, principal
   point at the image centre, 0.1 m ahead of the body origin, level.
 */
-struct VISP_EXPORT vpSimulatedCameraOptions
+struct VISP_EXPORT vpCameraSensorModelOptions
 {
   //! AprilTag detection of image-in-the-loop runs (tag_detection).
   enum vpTagDetection
@@ -154,7 +154,7 @@ struct VISP_EXPORT vpQuadrotorScenarioOptions
 {
   std::string name = "stationary"; //!< Scenario name (written to metrics.json).
   vpQuadrotorSimulationOptions simulation; //!< Vehicle start, r*, sensors, duration, limits, room.
-  vpSimulatedCameraOptions camera;         //!< Intrinsics, image bound, mounting, measurement noise, latency.
+  vpCameraSensorModelOptions camera;       //!< Intrinsics, image bound, mounting, measurement noise, latency.
   vpSimulatedTargetOptions target;         //!< The target's path.
 
   //! Validates the three parts. \exception vpException::badValue naming the offending field.

@@ -9,8 +9,8 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPoint.h>
+#include <visp3/quadrotor/vpCameraSensorModel.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/quadrotor/vpSimulatedCamera.h>
 
 namespace {
 vpColVector vec3(double a, double b, double c)
@@ -22,9 +22,9 @@ vpColVector vec3(double a, double b, double c)
   return v;
 }
 
-vpSimulatedCamera makeCam(double tiltDeg = 0.0)
+vpCameraSensorModel makeCam(double tiltDeg = 0.0)
 {
-  return vpSimulatedCamera(vpCameraParameters(376, 380, 370, 250), 752, 480, vec3(0.1, 0.02, -0.03), tiltDeg);
+  return vpCameraSensorModel(vpCameraParameters(376, 380, 370, 250), 752, 480, vec3(0.1, 0.02, -0.03), tiltDeg);
 }
 
 vpHomogeneousMatrix pose(double x, double y, double z, double roll, double pitch, double yaw)
@@ -36,10 +36,10 @@ vpHomogeneousMatrix pose(double x, double y, double z, double roll, double pitch
 }
 } // namespace
 
-TEST(SimulatedCamera, OpticalAxisProjectsToPrincipalPoint)
+TEST(CameraSensorModel, OpticalAxisProjectsToPrincipalPoint)
 {
   for (double tilt : {0.0, 25.0, -10.0}) {
-    vpSimulatedCamera cam = makeCam(tilt);
+    vpCameraSensorModel cam = makeCam(tilt);
     const vpHomogeneousMatrix wMb = pose(1, 2, 3, 0.2, -0.3, 1.1);
     const vpHomogeneousMatrix wMc = wMb * cam.get_bMc();
     vpColVector p(3);
@@ -55,10 +55,10 @@ TEST(SimulatedCamera, OpticalAxisProjectsToPrincipalPoint)
   }
 }
 
-TEST(SimulatedCamera, FrameConventionsOfDesign)
+TEST(CameraSensorModel, FrameConventionsOfDesign)
 {
   // The frames of doc/design.md. Level, yaw 0, no tilt: ahead -> centre, left (+y_B) -> u < u0, up (+z_B) -> v < v0.
-  vpSimulatedCamera cam(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0.1, 0, 0), 0.0);
+  vpCameraSensorModel cam(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0.1, 0, 0), 0.0);
   const vpHomogeneousMatrix wMb = pose(0, 0, 1, 0, 0, 0);
   const vpCameraMeasurement ahead = cam.project(wMb, vec3(10.1, 0, 1));
   EXPECT_NEAR(ahead.u, 376, 1e-9);
@@ -73,16 +73,16 @@ TEST(SimulatedCamera, FrameConventionsOfDesign)
   EXPECT_FALSE(behind.inFront);
   EXPECT_FALSE(behind.valid);
   // Tilt 20 deg up: a point 20 deg above the body x axis is on the optical axis.
-  vpSimulatedCamera tilted(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0, 0, 0), 20.0);
+  vpCameraSensorModel tilted(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0, 0, 0), 20.0);
   const double a = vpMath::rad(20.0);
   const vpCameraMeasurement up = tilted.project(wMb, vec3(4 * std::cos(a), 0, 1 + 4 * std::sin(a)));
   EXPECT_NEAR(up.u, 376, 1e-9);
   EXPECT_NEAR(up.v, 240, 1e-9);
 }
 
-TEST(SimulatedCamera, OffAxisMatchesViSPProjection)
+TEST(CameraSensorModel, OffAxisMatchesViSPProjection)
 {
-  vpSimulatedCamera cam = makeCam(12.0);
+  vpCameraSensorModel cam = makeCam(12.0);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   int checked = 0;
@@ -108,9 +108,9 @@ TEST(SimulatedCamera, OffAxisMatchesViSPProjection)
   EXPECT_GT(checked, 50);
 }
 
-TEST(SimulatedCamera, NoiseHasConfiguredSpread)
+TEST(CameraSensorModel, NoiseHasConfiguredSpread)
 {
-  vpSimulatedCamera cam = makeCam();
+  vpCameraSensorModel cam = makeCam();
   cam.setPixelNoise(2.0);
   cam.setRangeNoise(0.05);
   cam.setSeed(9);
@@ -133,12 +133,12 @@ TEST(SimulatedCamera, NoiseHasConfiguredSpread)
   EXPECT_NEAR(std::sqrt(sr2 / n), 0.05, 0.003);
 }
 
-TEST(SimulatedCamera, DropoutsFollowFractionAndBurst)
+TEST(CameraSensorModel, DropoutsFollowFractionAndBurst)
 {
   const vpHomogeneousMatrix wMb = pose(0, 0, 1, 0, 0, 0);
   const vpColVector p = vec3(6, 0, 1);
   for (unsigned int burst : {1u, 5u}) {
-    vpSimulatedCamera cam = makeCam();
+    vpCameraSensorModel cam = makeCam();
     cam.setDropout(0.2, burst);
     cam.setSeed(4);
     const int n = 20000;
@@ -161,12 +161,12 @@ TEST(SimulatedCamera, DropoutsFollowFractionAndBurst)
   }
 }
 
-TEST(SimulatedCamera, LatencyDelaysBySteps)
+TEST(CameraSensorModel, LatencyDelaysBySteps)
 {
-  vpSimulatedCamera cam = makeCam();
+  vpCameraSensorModel cam = makeCam();
   cam.setLatency(3);
   cam.setSeed(1);
-  vpSimulatedCamera ref = makeCam();
+  vpCameraSensorModel ref = makeCam();
   for (int k = 0; k < 20; ++k) {
     const vpHomogeneousMatrix wMb = pose(0.1 * k, 0, 1, 0, 0, 0.02 * k);
     const vpColVector p = vec3(8, 0.5, 1);
@@ -184,11 +184,11 @@ TEST(SimulatedCamera, LatencyDelaysBySteps)
   }
 }
 
-TEST(SimulatedCamera, RejectsBadConfiguration)
+TEST(CameraSensorModel, RejectsBadConfiguration)
 {
-  EXPECT_THROW(vpSimulatedCamera(vpCameraParameters(376, 376, 376, 240), 0, 480, vec3(0, 0, 0), 0), vpException);
-  EXPECT_THROW(vpSimulatedCamera(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0, 0, 0), 95), vpException);
-  vpSimulatedCamera cam = makeCam();
+  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 0, 480, vec3(0, 0, 0), 0), vpException);
+  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0, 0, 0), 95), vpException);
+  vpCameraSensorModel cam = makeCam();
   EXPECT_THROW(cam.setPixelNoise(-1), vpException);
   EXPECT_THROW(cam.setDropout(1.0), vpException);
   EXPECT_THROW(cam.setDropout(0.1, 0), vpException);
@@ -225,7 +225,7 @@ TEST(SimulatedTarget, VelocityIsTheDerivativeOfPosition)
 TEST(QuadrotorScenario, MovingStartsWithZeroImageAndRangeError)
 {
   vpQuadrotorScenario sc("moving");
-  const vpSimulatedCamera cam = sc.makeCamera();
+  const vpCameraSensorModel cam = sc.makeCamera();
   const vpCameraMeasurement m = cam.project(sc.startState().wMb(), sc.makeTarget().position(0.0));
   EXPECT_NEAR(m.u, sc.cameraParameters().get_u0(), 1e-9);
   EXPECT_NEAR(m.v, sc.cameraParameters().get_v0(), 1e-9);

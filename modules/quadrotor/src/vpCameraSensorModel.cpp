@@ -1,4 +1,4 @@
-#include <visp3/quadrotor/vpSimulatedCamera.h>
+#include <visp3/quadrotor/vpCameraSensorModel.h>
 
 #include <cmath>
 
@@ -8,23 +8,23 @@
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 
-vpSimulatedCamera::vpSimulatedCamera(const vpCameraParameters &cam, unsigned int width, unsigned int height,
-                                     const vpColVector &p_BC, double tiltDeg)
+vpCameraSensorModel::vpCameraSensorModel(const vpCameraParameters &cam, unsigned int width, unsigned int height,
+                                         const vpColVector &p_BC, double tiltDeg)
     : m_cam(cam), m_width(width), m_height(height), m_bMc(), m_pixelNoise(0.0), m_rangeNoise(0.0),
       m_dropoutFraction(0.0), m_burst(1), m_latency(0), m_rng(0), m_normal(0.0, 1.0), m_uniform(0.0, 1.0),
       m_burstRemaining(0), m_step(0), m_delay()
 {
   if (width == 0 || height == 0) {
-    throw vpException(vpException::badValue, "vpSimulatedCamera: image size must be > 0");
+    throw vpException(vpException::badValue, "vpCameraSensorModel: image size must be > 0");
   }
   if (!(cam.get_px() > 0.0) || !(cam.get_py() > 0.0) || !std::isfinite(cam.get_u0()) || !std::isfinite(cam.get_v0())) {
-    throw vpException(vpException::badValue, "vpSimulatedCamera: invalid intrinsics");
+    throw vpException(vpException::badValue, "vpCameraSensorModel: invalid intrinsics");
   }
   if (p_BC.size() != 3 || !std::isfinite(p_BC[0]) || !std::isfinite(p_BC[1]) || !std::isfinite(p_BC[2])) {
-    throw vpException(vpException::badValue, "vpSimulatedCamera: p_BC must be a finite 3-vector");
+    throw vpException(vpException::badValue, "vpCameraSensorModel: p_BC must be a finite 3-vector");
   }
   if (!std::isfinite(tiltDeg) || std::fabs(tiltDeg) >= 90.0) {
-    throw vpException(vpException::badValue, "vpSimulatedCamera: camera tilt must be in (-90, 90) deg");
+    throw vpException(vpException::badValue, "vpCameraSensorModel: camera tilt must be in (-90, 90) deg");
   }
   vpRotationMatrix R0;
   R0[0][0] = 0;
@@ -40,37 +40,37 @@ vpSimulatedCamera::vpSimulatedCamera(const vpCameraParameters &cam, unsigned int
   m_bMc.buildFrom(vpTranslationVector(p_BC[0], p_BC[1], p_BC[2]), Rtilt * R0);
 }
 
-void vpSimulatedCamera::setPixelNoise(double sigmaPx)
+void vpCameraSensorModel::setPixelNoise(double sigmaPx)
 {
   if (!std::isfinite(sigmaPx) || sigmaPx < 0.0 || sigmaPx > 1e6)
-    throw vpException(vpException::badValue, "vpSimulatedCamera: pixel_noise %g must be in [0, 1e6] px", sigmaPx);
+    throw vpException(vpException::badValue, "vpCameraSensorModel: pixel_noise %g must be in [0, 1e6] px", sigmaPx);
   m_pixelNoise = sigmaPx;
 }
 
-void vpSimulatedCamera::setRangeNoise(double sigmaRel)
+void vpCameraSensorModel::setRangeNoise(double sigmaRel)
 {
   if (!std::isfinite(sigmaRel) || sigmaRel < 0.0 || sigmaRel > 1e3)
-    throw vpException(vpException::badValue, "vpSimulatedCamera: range_noise %g must be in [0, 1e3]", sigmaRel);
+    throw vpException(vpException::badValue, "vpCameraSensorModel: range_noise %g must be in [0, 1e3]", sigmaRel);
   m_rangeNoise = sigmaRel;
 }
 
-void vpSimulatedCamera::setDropout(double fraction, unsigned int burst)
+void vpCameraSensorModel::setDropout(double fraction, unsigned int burst)
 {
   if (!std::isfinite(fraction) || fraction < 0.0 || fraction >= 1.0)
-    throw vpException(vpException::badValue, "vpSimulatedCamera: dropout must be in [0, 1)");
+    throw vpException(vpException::badValue, "vpCameraSensorModel: dropout must be in [0, 1)");
   if (burst < 1)
-    throw vpException(vpException::badValue, "vpSimulatedCamera: dropout burst must be >= 1");
+    throw vpException(vpException::badValue, "vpCameraSensorModel: dropout burst must be >= 1");
   m_dropoutFraction = fraction;
   m_burst = burst;
 }
 
-void vpSimulatedCamera::setLatency(unsigned int steps)
+void vpCameraSensorModel::setLatency(unsigned int steps)
 {
   m_latency = steps;
   m_delay.clear();
 }
 
-void vpSimulatedCamera::setSeed(unsigned int seed)
+void vpCameraSensorModel::setSeed(unsigned int seed)
 {
   m_rng.seed(seed);
   m_normal.reset();
@@ -80,7 +80,7 @@ void vpSimulatedCamera::setSeed(unsigned int seed)
   m_delay.clear();
 }
 
-vpCameraMeasurement vpSimulatedCamera::project(const vpHomogeneousMatrix &wMb, const vpColVector &p_W) const
+vpCameraMeasurement vpCameraSensorModel::project(const vpHomogeneousMatrix &wMb, const vpColVector &p_W) const
 {
   vpCameraMeasurement m;
   const vpHomogeneousMatrix cMw = (wMb * m_bMc).inverse();
@@ -112,11 +112,11 @@ vpCameraMeasurement vpSimulatedCamera::project(const vpHomogeneousMatrix &wMb, c
   return m;
 }
 
-vpCameraMeasurement vpSimulatedCamera::measure(const vpHomogeneousMatrix &wMb, const vpColVector &p_W)
+vpCameraMeasurement vpCameraSensorModel::measure(const vpHomogeneousMatrix &wMb, const vpColVector &p_W)
 {
   if (p_W.size() != 3 || !std::isfinite(p_W[0]) || !std::isfinite(p_W[1]) || !std::isfinite(p_W[2]) ||
       !std::isfinite(wMb.getTranslationVector().sumSquare())) {
-    throw vpException(vpException::badValue, "vpSimulatedCamera::measure: non-finite pose or point");
+    throw vpException(vpException::badValue, "vpCameraSensorModel::measure: non-finite pose or point");
   }
   vpCameraMeasurement m = project(wMb, p_W);
 

@@ -1,8 +1,8 @@
 /*
  * Front-looking pinhole camera rigidly mounted on the quadrotor, with a noisy, delayed, lossy measurement model.
  */
-#ifndef VP_SIMULATED_CAMERA_H
-#define VP_SIMULATED_CAMERA_H
+#ifndef VP_CAMERA_SENSOR_MODEL_H
+#define VP_CAMERA_SENSOR_MODEL_H
 
 #include <deque>
 #include <random>
@@ -13,7 +13,7 @@
 #include <visp3/quadrotor/vpCameraMeasurement.h>
 
 /*!
-  \class vpSimulatedCamera
+  \class vpCameraSensorModel
   \ingroup group_quadrotor
   \brief Pinhole camera on the quadrotor: extrinsics, intrinsics, image size and a measurement model of a point
   target with pixel noise, relative range noise, dropouts in bursts and latency.
@@ -34,7 +34,7 @@
   \code
   vpCameraParameters cam(376, 376, 376, 240);
   vpColVector p_BC(3, 0.0); p_BC[0] = 0.1;
-  vpSimulatedCamera camera(cam, 752, 480, p_BC, 0.0);
+  vpCameraSensorModel camera(cam, 752, 480, p_BC, 0.0);
   camera.setPixelNoise(1.0);
   camera.setDropout(0.05, 3);
   camera.setLatency(1);
@@ -42,7 +42,7 @@
   vpCameraMeasurement m = camera.measure(wMb, p_W_target); // once per control step
   \endcode
 */
-class VISP_EXPORT vpSimulatedCamera
+class VISP_EXPORT vpCameraSensorModel
 {
 public:
   /*!
@@ -52,8 +52,8 @@ public:
     \param tiltDeg : upward tilt of the optical axis [deg], |tilt| < 90.
     \exception vpException::badValue on invalid values.
   */
-  vpSimulatedCamera(const vpCameraParameters &cam, unsigned int width, unsigned int height, const vpColVector &p_BC,
-                    double tiltDeg);
+  vpCameraSensorModel(const vpCameraParameters &cam, unsigned int width, unsigned int height, const vpColVector &p_BC,
+                      double tiltDeg);
 
   //! Pixel noise standard deviation [px] in [0, 1e6]. \exception vpException::badValue if out of range or non-finite.
   void setPixelNoise(double sigmaPx);
