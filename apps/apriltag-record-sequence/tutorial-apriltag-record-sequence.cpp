@@ -29,11 +29,11 @@
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/io/vpImageIo.h>
 
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
 #include <opencv2/imgcodecs.hpp>
 #endif

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
@@ -28,7 +29,6 @@
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpFlightMetrics.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/apriltag/vpAprilTagMeasurement.h>
 
 namespace {
 //! What -h prints after the options: the scenario parameters and the output-folder policy.

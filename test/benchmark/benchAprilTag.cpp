@@ -35,13 +35,13 @@
 #include <thread>
 #include <vector>
 
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
+#include <visp3/apriltag/vpAprilTagRenderer.h>
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
-#include <visp3/apriltag/vpAprilTagMeasurement.h>
-#include <visp3/apriltag/vpAprilTagRenderer.h>
 
 namespace {
 std::string g_framesDir; // --frames_csv=DIR, empty: no per-frame output

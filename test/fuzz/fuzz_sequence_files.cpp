@@ -9,11 +9,11 @@
  * intrinsics and sizes, tag id in range, states flagged valid only when finite) and detections with finite values.
  * Anything else (another exception, a NaN, a crash, a sanitizer report) is a finding.
  */
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagSequence.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/io/vpImageIo.h>
-#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
-#include <visp3/apriltag/vpAprilTagSequence.h>
 
 #include <cmath>
 #include <cstdint>

@@ -17,12 +17,12 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagTexture.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/estimation/vpTargetMotionEstimator.h>
 #include <visp3/nmpc/vpServoNMPC.h>
-#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
-#include <visp3/apriltag/vpAprilTagTexture.h>
 
 namespace {
 const char *description()

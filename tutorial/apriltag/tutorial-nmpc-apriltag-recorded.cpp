@@ -12,9 +12,9 @@
 
 #include <visp3/core/vpMeterPixelConversion.h>
 
-#include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/apriltag/vpAprilTagFeatureDetector.h>
 #include <visp3/apriltag/vpAprilTagSequence.h>
+#include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/sphere/vpSphereSO3.h>
 
 namespace {

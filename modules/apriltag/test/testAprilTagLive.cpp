@@ -22,9 +22,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <visp3/apriltag/vpAprilTagSequence.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpIoTools.h>
-#include <visp3/apriltag/vpAprilTagSequence.h>
 
 namespace {
 constexpr int kFrames = 40;

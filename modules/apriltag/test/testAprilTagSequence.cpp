@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <visp3/core/vpException.h>
 #include <visp3/apriltag/vpAprilTagSequence.h>
+#include <visp3/core/vpException.h>
 
 #ifndef VISPNMPC_DATA_DIR
 #error "VISPNMPC_DATA_DIR must name the data/ folder"
