@@ -35,8 +35,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# <visp3/vispnmpc_config.h>: the project's version and its export macro VISPNMPC_EXPORT, included by every public
+# header of the modules (the counterpart of ViSP's generated vpConfig.h).
+configure_file(cmake/vispnmpc_config.h.in ${PROJECT_BINARY_DIR}/include/visp3/vispnmpc_config.h @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/include/visp3/vispnmpc_config.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/visp3)
+
 # vispnmpc_add_module(<name> DEPS <targets...>): library visp_<name> from modules/<name>/src, headers in
-# modules/<name>/include/visp3/<name>/, exported as VISPNMPC::visp_<name>.
+# modules/<name>/include/visp3/<name>/ (and the generated <visp3/vispnmpc_config.h>), exported as
+# VISPNMPC::visp_<name>.
 function(vispnmpc_add_module name)
   cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB_RECURSE _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -44,6 +50,7 @@ function(vispnmpc_add_module name)
   add_library(VISPNMPC::visp_${name} ALIAS visp_${name})
   target_include_directories(visp_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   # Debian's exported ViSP targets omit the multiarch include path; add it explicitly.
   target_include_directories(visp_${name} SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})

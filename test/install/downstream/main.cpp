@@ -1,8 +1,11 @@
-// Uses the installed VISPNMPC package: builds a spherical feature and checks its error and interaction matrix.
+// Uses the installed VISPNMPC package: builds a spherical feature and checks its error and interaction matrix, and
+// validates the default AprilTag detector settings (module apriltag, generated <visp3/vispnmpc_config.h>).
 #include <cmath>
 #include <iostream>
 
+#include <visp3/apriltag/vpAprilTagDetectorOptions.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
+#include <visp3/vispnmpc_config.h>
 
 int main()
 {
@@ -13,6 +16,9 @@ int main()
   const vpMatrix L = s.interaction();
   const bool ok = e.size() == 3 && L.getRows() == 3 && L.getCols() == 6 && std::isfinite(e.frobeniusNorm()) &&
                   std::abs(e[2] - (s.getRange() - 0.5)) < 1e-12;
-  std::cout << "downstream: e = " << e.t() << (ok ? " OK" : " FAILED") << std::endl;
+  vpAprilTagDetectorOptions tagOptions;
+  tagOptions.validate(); // throws on bad defaults
+  std::cout << "downstream (VISPNMPC " << VISPNMPC_VERSION_STR << "): e = " << e.t() << (ok ? " OK" : " FAILED")
+            << std::endl;
   return ok ? 0 : 1;
 }

@@ -14,6 +14,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImagePoint.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagDetection
@@ -31,7 +32,7 @@
   - rangeSize: the paper's apparent-size estimate vpFeatureBuilderSphereSO3::rangeFromApparentSize() from the
     four corners' bounding box and the tag size.
 */
-class vpAprilTagDetection
+class VISPNMPC_EXPORT vpAprilTagDetection
 {
 public:
   int id = -1;                       //!< tag id decoded by the detector

@@ -10,6 +10,7 @@
 #define VP_APRILTAG_DETECTOR_OPTIONS_H
 
 #include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagDetectorOptions
@@ -44,7 +45,7 @@
   vpAprilTagFeatureDetector detector(cam, 0.5, o); // validates o
   \endcode
 */
-class vpAprilTagDetectorOptions
+class VISPNMPC_EXPORT vpAprilTagDetectorOptions
 {
 public:
   //! Tag family (vpDetectorAprilTag::vpAprilTagFamily).

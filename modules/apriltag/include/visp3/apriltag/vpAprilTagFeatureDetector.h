@@ -17,6 +17,7 @@
 #include <visp3/detection/vpDetectorAprilTag.h>
 #include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <visp3/apriltag/vpAprilTagDetection.h>
 #include <visp3/apriltag/vpAprilTagDetectorOptions.h>
@@ -46,7 +47,7 @@
   }
   \endcode
 */
-class vpAprilTagFeatureDetector
+class VISPNMPC_EXPORT vpAprilTagFeatureDetector
 {
 public:
   //! Largest image side the AprilTag library accepts (it asserts w, h < 32768).

@@ -15,6 +15,7 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/sphere/vpFeatureBuilderSphereSO3.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <visp3/apriltag/vpAprilTagFeatureDetector.h>
 #include <visp3/apriltag/vpAprilTagMeasurementResult.h>
@@ -47,7 +48,7 @@
   }
   \endcode
 */
-class vpAprilTagMeasurement
+class VISPNMPC_EXPORT vpAprilTagMeasurement
 {
 public:
   /*!

@@ -10,6 +10,7 @@
 #define VP_APRILTAG_MEASUREMENT_RESULT_H
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagMeasurementResult
@@ -20,7 +21,7 @@
   When \c valid is false (tag not detected: outside the image, too small, too oblique, or no usable range) the
   detected fields keep NaN and must not be used; the true fields are always filled.
 */
-class vpAprilTagMeasurementResult
+class VISPNMPC_EXPORT vpAprilTagMeasurementResult
 {
 public:
   bool valid = false;     //!< the tag was detected and has a usable range

@@ -19,6 +19,7 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 #include <visp3/robot/vpImageSimulator.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagRenderer
@@ -48,7 +49,7 @@
   renderer.render(vpHomogeneousMatrix(0.0, 0.0, 1.5, 0.0, 0.0, 0.0), I);
   \endcode
 */
-class vpAprilTagRenderer
+class VISPNMPC_EXPORT vpAprilTagRenderer
 {
 public:
   /*!

@@ -18,6 +18,7 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagSequence
@@ -40,7 +41,7 @@
   }
   \endcode
 */
-class vpAprilTagSequence
+class VISPNMPC_EXPORT vpAprilTagSequence
 {
 public:
   //! Recorded vehicle state and truth of one frame.

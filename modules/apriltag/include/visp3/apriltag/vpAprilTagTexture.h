@@ -11,6 +11,7 @@
 
 #include <visp3/core/vpImage.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagTexture
@@ -31,7 +32,7 @@
   vpImage<unsigned char> T = vpAprilTagTexture::generate(vpDetectorAprilTag::TAG_36h11, 0, 0.16, 0.30);
   \endcode
 */
-class vpAprilTagTexture
+class VISPNMPC_EXPORT vpAprilTagTexture
 {
 public:
   /*!

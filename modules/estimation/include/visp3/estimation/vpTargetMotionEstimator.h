@@ -12,6 +12,7 @@
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/estimation/vpTargetMotionEstimatorConfig.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \defgroup group_estimation Module estimation
@@ -87,7 +88,7 @@
   }
   \endcode
 */
-class VISP_EXPORT vpTargetMotionEstimator
+class VISPNMPC_EXPORT vpTargetMotionEstimator
 {
 public:
   //! Outcome of update().

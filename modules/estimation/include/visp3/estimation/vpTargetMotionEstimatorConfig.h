@@ -8,6 +8,7 @@
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpRotationMatrix.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpTargetMotionEstimatorConfig
@@ -52,7 +53,7 @@
   vpTargetMotionEstimator estimator(cfg);
   \endcode
 */
-class vpTargetMotionEstimatorConfig
+class VISPNMPC_EXPORT vpTargetMotionEstimatorConfig
 {
 public:
   //! Defaults as documented per field; camera px = py = 448.1, u0 = 376, v0 = 240, front-looking extrinsics.

@@ -12,6 +12,7 @@
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsGains.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \struct vpQuadrotorControllerOptions
@@ -20,7 +21,7 @@
   gains, the NMPC adapter's and its target estimator's options, and what a program changes for reproducibility.
   The defaults are the documented configuration of each controller.
 */
-struct vpQuadrotorControllerOptions
+struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
 {
   //! IBVS baseline gains (ibvs_* parameters); its limits, shared-velocity switch and gravity come from the
   //! scenario (vpQuadrotorScenario::ibvsGains()).
@@ -60,7 +61,7 @@ struct vpQuadrotorControllerOptions
   std::vector<vpFlightRecord> log = sc.run(*c);
   \endcode
 */
-class vpQuadrotorControllerFactory
+class VISPNMPC_EXPORT vpQuadrotorControllerFactory
 {
 public:
   //! The controller names create() accepts: "nmpc", "ibvs".

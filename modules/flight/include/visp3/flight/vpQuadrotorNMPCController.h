@@ -12,6 +12,7 @@
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorNMPCController
@@ -64,7 +65,7 @@
   std::vector<vpFlightRecord> log = sc.run(nmpc);
   \endcode
 */
-class vpQuadrotorNMPCController : public vpQuadrotorController
+class VISPNMPC_EXPORT vpQuadrotorNMPCController : public vpQuadrotorController
 {
 public:
   //! Configures the task with makeConfig(sc, o); throws vpException on an invalid scenario or options.

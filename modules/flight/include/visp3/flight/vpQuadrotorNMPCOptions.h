@@ -7,6 +7,7 @@
 #include <optional>
 
 #include <visp3/nmpc/vpServoNMPCConfig.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \struct vpQuadrotorNMPCOptions
@@ -22,7 +23,7 @@
   vpQuadrotorNMPCController nmpc(vpQuadrotorScenario("gate"), o);
   \endcode
 */
-struct vpQuadrotorNMPCOptions
+struct VISPNMPC_EXPORT vpQuadrotorNMPCOptions
 {
   //! How the adapter estimates the target's motion (nmpc_target_model).
   enum vpTargetModel
@@ -61,7 +62,7 @@ struct vpQuadrotorNMPCOptions
   \brief Motion model of the NMPC adapter's vpTargetMotionEstimator (vpQuadrotorNMPCController::makeEstimatorConfig();
   the measurement noise and camera come from the scenario). Parameter names in parentheses.
 */
-struct vpQuadrotorTargetEstimatorOptions
+struct VISPNMPC_EXPORT vpQuadrotorTargetEstimatorOptions
 {
   double tau = 1.0;                    //!< Singer time constant [s], in (0, 100] (est_tau).
   double sigmaAcceleration = 6.0;      //!< Manoeuvre-model std, in (0, 100] (est_sigma_a).

@@ -10,6 +10,7 @@
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <vector>
 
@@ -39,7 +40,7 @@
 
   Accessors throw vpException::dimensionError for a stage (input) index beyond N (N - 1) or on an empty plan.
 */
-class vpNMPCPlan
+class VISPNMPC_EXPORT vpNMPCPlan
 {
 public:
   //! Number of planned inputs N (stages 0..N); 0 for an empty plan.

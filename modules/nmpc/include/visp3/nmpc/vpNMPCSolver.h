@@ -12,6 +12,7 @@
 #include <visp3/nmpc/vpServoNMPCConfig.h>
 #include <visp3/nmpc/vpServoNMPCSummary.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <memory>
 
@@ -60,7 +61,7 @@
   solver.setCommandInForce(u0);            // what the vehicle flies until the next solve
   \endcode
 */
-class vpNMPCSolver
+class VISPNMPC_EXPORT vpNMPCSolver
 {
 public:
   //! Solver with the default vpServoNMPCConfig.

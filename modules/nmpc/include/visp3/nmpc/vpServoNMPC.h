@@ -15,6 +15,7 @@
 #include <visp3/nmpc/vpServoNMPCConfig.h>
 #include <visp3/nmpc/vpServoNMPCSummary.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <memory>
 
@@ -88,7 +89,7 @@
   No process-wide side effect: a program that wants glibc's allocator tuned for the solver calls
   vpNMPCSolver::tuneProcessForRealTime() itself.
 */
-class vpServoNMPC
+class VISPNMPC_EXPORT vpServoNMPC
 {
 public:
   //! Task with the default vpServoNMPCConfig.

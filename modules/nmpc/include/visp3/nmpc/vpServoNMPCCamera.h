@@ -11,6 +11,7 @@
 #include <visp3/nmpc/vpServoNMPCCameraConfig.h>
 #include <visp3/nmpc/vpServoNMPCSummary.h>
 #include <visp3/sphere/vpFeatureSphereSO3.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <memory>
 
@@ -76,7 +77,7 @@
   }
   \endcode
 */
-class vpServoNMPCCamera
+class VISPNMPC_EXPORT vpServoNMPCCamera
 {
 public:
   //! Task with the default vpServoNMPCCameraConfig.

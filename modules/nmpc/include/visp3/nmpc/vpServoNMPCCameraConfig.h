@@ -7,6 +7,7 @@
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpColVector.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpServoNMPCCameraConfig
@@ -24,7 +25,7 @@
   vpServoNMPCCamera task(cfg); // throws vpServoException if cfg is invalid
   \endcode
 */
-class vpServoNMPCCameraConfig
+class VISPNMPC_EXPORT vpServoNMPCCameraConfig
 {
 public:
   //! Throws vpServoException with a message naming the first invalid parameter.

@@ -9,6 +9,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpRotationMatrix.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpServoNMPCConfig
@@ -58,7 +59,7 @@
   vpServoNMPC task(cfg);               // throws vpException if cfg is invalid
   \endcode
 */
-class vpServoNMPCConfig
+class VISPNMPC_EXPORT vpServoNMPCConfig
 {
 public:
   //! Which range-related soft constraint is active.

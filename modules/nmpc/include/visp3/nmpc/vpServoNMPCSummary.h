@@ -5,6 +5,7 @@
 #define VP_SERVO_NMPC_SUMMARY_H
 
 #include <visp3/core/vpException.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <string>
 #include <vector>
@@ -39,7 +40,7 @@
   double vis = sum.termCost("visibility");                        // throws if the term is not in this problem
   \endcode
 */
-class vpServoNMPCSummary
+class VISPNMPC_EXPORT vpServoNMPCSummary
 {
 public:
   //! Outcome of a control step.

@@ -5,6 +5,7 @@
 #define VP_CAMERA_MEASUREMENT_H
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpCameraMeasurement
@@ -21,7 +22,7 @@
   if (m.valid) { double x = (m.u - cam.get_u0()) / cam.get_px(); }
   \endcode
 */
-class VISP_EXPORT vpCameraMeasurement
+class VISPNMPC_EXPORT vpCameraMeasurement
 {
 public:
   //! An invalid measurement (bearing (0,0,1), range 0).

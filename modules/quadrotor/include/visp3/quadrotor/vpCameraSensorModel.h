@@ -11,6 +11,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/quadrotor/vpCameraMeasurement.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpCameraSensorModel
@@ -42,7 +43,7 @@
   vpCameraMeasurement m = camera.measure(wMb, p_W_target); // once per control step
   \endcode
 */
-class VISP_EXPORT vpCameraSensorModel
+class VISPNMPC_EXPORT vpCameraSensorModel
 {
 public:
   /*!

@@ -10,6 +10,7 @@
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/quadrotor/vpFlightRecord.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpFlightMetrics
@@ -44,7 +45,7 @@
   std::cout << m.toJson() << std::endl;
   \endcode
 */
-class VISP_EXPORT vpFlightMetrics
+class VISPNMPC_EXPORT vpFlightMetrics
 {
 public:
   /*!

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <visp3/core/vpConfig.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpFlightRecord
@@ -24,7 +25,7 @@
   vpFlightRecord::writeCsv(f, log);
   \endcode
 */
-class VISP_EXPORT vpFlightRecord
+class VISPNMPC_EXPORT vpFlightRecord
 {
 public:
   double t = 0.0;                  //!< Control time [s].

@@ -8,6 +8,7 @@
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/quadrotor/vpQuadrotorObservation.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorController
@@ -29,7 +30,7 @@
   };
   \endcode
 */
-class VISP_EXPORT vpQuadrotorController
+class VISPNMPC_EXPORT vpQuadrotorController
 {
 public:
   virtual ~vpQuadrotorController() = default;

@@ -8,6 +8,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsGains.h>
+#include <visp3/vispnmpc_config.h>
 #include <visp3/visual_features/vpFeatureDepth.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 #include <visp3/vs/vpServo.h>
@@ -43,7 +44,7 @@
   vpColVector u = ibvs.computeCommand(obs, t); // [c, wx, wy, wz]
   \endcode
 */
-class VISP_EXPORT vpQuadrotorIbvsController : public vpQuadrotorController
+class VISPNMPC_EXPORT vpQuadrotorIbvsController : public vpQuadrotorController
 {
 public:
   /*!

@@ -5,6 +5,7 @@
 #define VP_QUADROTOR_IBVS_GAINS_H
 
 #include <visp3/core/vpConfig.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorIbvsGains
@@ -20,7 +21,7 @@
   vpQuadrotorIbvsController ibvs(bMc, 2.0, g);
   \endcode
 */
-class VISP_EXPORT vpQuadrotorIbvsGains
+class VISPNMPC_EXPORT vpQuadrotorIbvsGains
 {
 public:
   double lambdaZero = 4.0;            //!< Servo gain at zero error [1/s].

@@ -6,6 +6,7 @@
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpQuaternionVector.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorObservation
@@ -22,7 +23,7 @@
   if (obs.measurementValid) { std::cout << obs.range << std::endl; }
   \endcode
 */
-class VISP_EXPORT vpQuadrotorObservation
+class VISPNMPC_EXPORT vpQuadrotorObservation
 {
 public:
   //! Invalid measurement, zero velocity, identity attitude.

@@ -5,6 +5,7 @@
 #define VP_QUADROTOR_PARAMETERS_H
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorParameters
@@ -28,7 +29,7 @@
   vpQuadrotorSimulator sim(p);
   \endcode
 */
-class VISP_EXPORT vpQuadrotorParameters
+class VISPNMPC_EXPORT vpQuadrotorParameters
 {
 public:
   //! Builds the documented default values.

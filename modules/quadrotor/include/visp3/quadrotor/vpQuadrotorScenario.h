@@ -18,6 +18,7 @@
 #include <visp3/quadrotor/vpQuadrotorScenarioOptions.h>
 #include <visp3/quadrotor/vpQuadrotorState.h>
 #include <visp3/quadrotor/vpSimulatedTarget.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorScenario
@@ -46,7 +47,7 @@
   vpFlightMetrics m = sc.metrics(log);
   \endcode
 */
-class VISP_EXPORT vpQuadrotorScenario
+class VISPNMPC_EXPORT vpQuadrotorScenario
 {
 public:
   /*!

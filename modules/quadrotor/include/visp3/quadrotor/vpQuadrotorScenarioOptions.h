@@ -9,6 +9,7 @@
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpConfig.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \struct vpQuadrotorSimulationOptions
@@ -24,7 +25,7 @@
   o.validate();
   \endcode
 */
-struct VISP_EXPORT vpQuadrotorSimulationOptions
+struct VISPNMPC_EXPORT vpQuadrotorSimulationOptions
 {
   double startX = 0.0;           //!< Vehicle start position x in W [m] (start_x).
   double startY = 0.0;           //!< Vehicle start position y in W [m] (start_y).
@@ -75,7 +76,7 @@ struct VISP_EXPORT vpQuadrotorSimulationOptions
   Defaults: a 752 x 480 camera with an 80 deg horizontal field of view (fx = fy = 448.1), bound 557 x 336, principal
   point at the image centre, 0.1 m ahead of the body origin, level.
 */
-struct VISP_EXPORT vpCameraSensorModelOptions
+struct VISPNMPC_EXPORT vpCameraSensorModelOptions
 {
   //! AprilTag detection of image-in-the-loop runs (tag_detection).
   enum vpTagDetection
@@ -116,7 +117,7 @@ struct VISP_EXPORT vpCameraSensorModelOptions
   \ingroup group_quadrotor
   \brief Target motion of a vpQuadrotorScenario (vpSimulatedTarget).
 */
-struct VISP_EXPORT vpSimulatedTargetOptions
+struct VISPNMPC_EXPORT vpSimulatedTargetOptions
 {
   //! Kind of motion.
   enum vpMotion
@@ -150,7 +151,7 @@ struct VISP_EXPORT vpSimulatedTargetOptions
   vpQuadrotorScenario sc(o);
   \endcode
 */
-struct VISP_EXPORT vpQuadrotorScenarioOptions
+struct VISPNMPC_EXPORT vpQuadrotorScenarioOptions
 {
   std::string name = "stationary"; //!< Scenario name (written to metrics.json).
   vpQuadrotorSimulationOptions simulation; //!< Vehicle start, r*, sensors, duration, limits, room.

@@ -9,6 +9,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/quadrotor/vpQuadrotorParameters.h>
 #include <visp3/quadrotor/vpQuadrotorState.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorSimulator
@@ -42,7 +43,7 @@
   std::cout << sim.getState().p_W.t() << std::endl;
   \endcode
 */
-class VISP_EXPORT vpQuadrotorSimulator
+class VISPNMPC_EXPORT vpQuadrotorSimulator
 {
 public:
   /*!

@@ -8,6 +8,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpRotationMatrix.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorState
@@ -24,7 +25,7 @@
   vpRotationMatrix wRb = x.wRb();
   \endcode
 */
-class VISP_EXPORT vpQuadrotorState
+class VISPNMPC_EXPORT vpQuadrotorState
 {
 public:
   //! At rest at the origin, level, yaw 0, thrust state 9.81 (hover), zero torque.

@@ -5,6 +5,7 @@
 #define VP_SIMULATED_TARGET_H
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpSimulatedTarget
@@ -26,7 +27,7 @@
   vpColVector p = target.position(2.0), v = target.velocity(2.0);
   \endcode
 */
-class VISP_EXPORT vpSimulatedTarget
+class VISPNMPC_EXPORT vpSimulatedTarget
 {
 public:
   //! Kind of motion.

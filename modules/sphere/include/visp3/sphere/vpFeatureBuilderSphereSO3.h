@@ -15,6 +15,7 @@
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <visp3/sphere/vpFeatureSphereSO3.h>
 
@@ -43,7 +44,7 @@
   }
   \endcode
 */
-class vpFeatureBuilderSphereSO3
+class VISPNMPC_EXPORT vpFeatureBuilderSphereSO3
 {
 public:
   //! How the range of an AprilTag feature is obtained.

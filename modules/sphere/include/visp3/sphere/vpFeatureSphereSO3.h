@@ -14,6 +14,7 @@
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpPoint.h>
+#include <visp3/vispnmpc_config.h>
 #include <visp3/visual_features/vpBasicFeature.h>
 
 #include <visp3/sphere/vpSphereSO3.h>
@@ -73,7 +74,7 @@
   vpColVector v = task.computeControlLaw();
   \endcode
 */
-class vpFeatureSphereSO3 : public vpBasicFeature
+class VISPNMPC_EXPORT vpFeatureSphereSO3 : public vpBasicFeature
 {
 public:
   //! Identity element: bearing (0, 0, 1) and range 1.

@@ -18,6 +18,7 @@
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpRotationMatrix.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpSphereSO3
@@ -60,7 +61,7 @@
   vpColVector n = q2.boxplus(a).bearing();  // equals q1.bearing()
   \endcode
 */
-class vpSphereSO3
+class VISPNMPC_EXPORT vpSphereSO3
 {
 public:
   //! Identity element: bearing \f$\mathbf{e}_z = (0,0,1)\f$ (the optical axis), tangent basis \f$(\mathbf{e}_x,
