@@ -15,11 +15,6 @@
 #include <visp3/vispnmpc_config.h>
 
 /*!
-  \defgroup group_estimation Module estimation
-  \brief Estimation of the target's motion from camera measurements (vpTargetMotionEstimator).
-*/
-
-/*!
   \class vpTargetMotionEstimator
   \ingroup group_estimation
   \brief Kalman filter (an Interacting Multiple Model of two linear Singer filters) of the target's position relative

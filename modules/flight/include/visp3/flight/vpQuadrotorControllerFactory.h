@@ -16,7 +16,7 @@
 
 /*!
   \struct vpQuadrotorControllerOptions
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief The options of the controllers vpQuadrotorControllerFactory builds from a scenario: the IBVS baseline's
   gains, the NMPC adapter's and its target estimator's options, and what a program changes for reproducibility.
   The defaults are the documented configuration of each controller.
@@ -48,7 +48,7 @@ struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
 
 /*!
   \class vpQuadrotorControllerFactory
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief Builds the controllers behind vpQuadrotorController by name from a vpQuadrotorScenario: "nmpc"
   (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig() and the options' \c nmpc and
   \c estimator) and "ibvs" (vpQuadrotorIbvsController with the scenario's extrinsics, r* and

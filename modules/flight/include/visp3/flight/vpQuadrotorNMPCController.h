@@ -16,7 +16,7 @@
 
 /*!
   \class vpQuadrotorNMPCController
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief Flies vpServoNMPC in a vpQuadrotorScenario (scenario runner, Monte-Carlo, recorder).
 
   The task is configured from the scenario (vpQuadrotorScenarioOptions) and the adapter's options

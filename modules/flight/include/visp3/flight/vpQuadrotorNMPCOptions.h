@@ -11,7 +11,7 @@
 
 /*!
   \struct vpQuadrotorNMPCOptions
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief What vpQuadrotorNMPCController adds to a vpQuadrotorScenario to configure vpServoNMPC
   (vpQuadrotorNMPCController::makeConfig()) and its target-motion model. The name in parentheses after each field
   is its scenario parameter (doc/simulator.md, the runner's <tt>--set name=value</tt>).
@@ -58,7 +58,7 @@ struct VISPNMPC_EXPORT vpQuadrotorNMPCOptions
 
 /*!
   \struct vpQuadrotorTargetEstimatorOptions
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief Motion model of the NMPC adapter's vpTargetMotionEstimator (vpQuadrotorNMPCController::makeEstimatorConfig();
   the measurement noise and camera come from the scenario). Parameter names in parentheses.
 */
