@@ -40,7 +40,7 @@
   camera.setDropout(0.05, 3);
   camera.setLatency(1);
   camera.setSeed(42);
-  vpCameraMeasurement m = camera.measure(wMb, p_W_target); // once per control step
+  vpCameraMeasurement m = camera.measure(wMb, p_T); // target position p_T (world axes), once per control step
   \endcode
 */
 class VISPNMPC_EXPORT vpCameraSensorModel

@@ -104,10 +104,10 @@ public:
   std::vector<vpFlightRecord> run(vpQuadrotorController &controller) const;
 
   /*!
-    A replacement for the point camera's measurement model, called once per control step with the true body pose
-    \f$ {}^W M_B \f$, the true target position \f$ p_W \f$ and the time; e.g. image-in-the-loop detection of an
-    AprilTag (vpAprilTagMeasurement). The returned measurement is given to the controller; the log's true pixel and
-    range still come from the noise-free projection.
+    A replacement for the point camera's measurement model (vpCameraSensorModel), called once per control step with
+    the true body pose \f$ {}^W M_B \f$, the true target position \f$ p_T \f$ (world axes; argument \e p_W) and the
+    time; e.g. image-in-the-loop detection of an AprilTag (vpAprilTagMeasurement). The returned measurement is given
+    to the controller; the log's true pixel and range still come from the noise-free projection.
   */
   using vpMeasurementSource =
       std::function<vpCameraMeasurement(const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double t)>;
