@@ -27,7 +27,7 @@
     +0.5 px convention is removed (measured: a 0.45 px bias in u and v on rendered tags otherwise);
   - bearing: unit vector \f$\mathbf{n} = (x, y, 1)/\|(x, y, 1)\|\f$ in the camera frame, \f$(x, y)\f$ the
     normalized coordinates of the centre;
-  - rangePose: \f$\|{}^c\mathbf{t}_o\|\f$ of the pose from vpDetectorAprilTag::getPose() (NaN if the pose failed;
+  - rangePose: \f$\|p_{CO}\|\f$ of the pose from vpDetectorAprilTag::getPose() (NaN if the pose failed;
     ViSP computes it from the uncorrected corners, a 0.5 px shift that changes the range by far less than 1 %);
   - rangeSize: the paper's apparent-size estimate vpFeatureBuilderSphereSO3::rangeFromApparentSize() from the
     four corners' bounding box and the tag size.

@@ -27,9 +27,9 @@
   \brief Renders what a pinhole camera sees of a square AprilTag target: the tag (vpAprilTagTexture) with its white
   quiet zone, in front of a large textured background plane, over a uniform grey fill elsewhere.
 
-  Target frame O (the frame of \f${}^c\mathbf{M}_o\f$): origin at the tag centre, \f$x_O\f$ to the right and
+  Target frame O (the frame of \f${}^C M_O\f$): origin at the tag centre, \f$x_O\f$ to the right and
   \f$y_O\f$ down as a viewer in front of the tag sees it, \f$z_O = x_O \times y_O\f$ pointing away from that
-  viewer, into the target. A camera with \f${}^c\mathbf{M}_o = (\mathbf{I}, (0, 0, Z))\f$ sees the tag upright,
+  viewer, into the target. A camera with \f${}^C M_O = (\mathbf{I}, (0, 0, Z))\f$ sees the tag upright,
   centred, at distance \f$Z\f$. The target occupies \f$|x|, |y| \le D/2\f$ in the plane \f$z_O = 0\f$; the
   background is a square of side \f$B\f$ in the plane \f$z_O = b\f$ behind it (parallel, attached to the target).
 
@@ -98,7 +98,7 @@ public:
   void setNoise(double sigma, std::uint32_t seed = 1);
 
   /*!
-    Render the view for the target pose \f${}^c\mathbf{M}_o\f$. \e I is resized to the camera resolution.
+    Render the view for the target pose \f${}^C M_O\f$. \e I is resized to the camera resolution.
   */
   void render(const vpHomogeneousMatrix &cMo, vpImage<unsigned char> &I);
 

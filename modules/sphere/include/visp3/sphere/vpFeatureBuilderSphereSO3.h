@@ -26,7 +26,7 @@
 
   For an AprilTag the point is the tag centre (vpDetectorBase::getCog()) and the range comes from one of two
   methods (vpRangeMethod):
-  - RANGE_FROM_POSE: the norm of the translation of the tag pose \f${}^c\mathbf{M}_o\f$ estimated by
+  - RANGE_FROM_POSE: the norm of the translation of the tag pose \f${}^C M_O\f$ estimated by
     vpDetectorAprilTag::getPose();
   - RANGE_FROM_APPARENT_SIZE: the paper's estimate from the tag's axis-aligned bounding box of width \f$w\f$ and
     height \f$h\f$ (pixels), the tag size \f$d\f$ (m) and the focal lengths:
