@@ -29,11 +29,11 @@
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/io/vpImageIo.h>
 
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#include <visp3/rendering/vpAprilTagMeasurement.h>
 #if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
 #include <opencv2/imgcodecs.hpp>
 #endif
@@ -151,7 +151,7 @@ int main(int argc, char **argv)
     const double dt = sc.dt();
     const int steps = static_cast<int>(std::lround(sc.options().simulation.duration / dt));
 
-    const vpSimulatedCamera camera = sc.makeCamera();
+    const vpCameraSensorModel camera = sc.makeCamera();
     const vpHomogeneousMatrix bMc = camera.get_bMc();
     const vpCameraParameters camFull = sc.cameraParameters();
     const unsigned int W = camera.getWidth() / scale, H = camera.getHeight() / scale;

@@ -12,11 +12,7 @@
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/estimation/vpTargetMotionEstimatorConfig.h>
-
-/*!
-  \defgroup group_estimation Module estimation
-  \brief Estimation of the target's motion from camera measurements (vpTargetMotionEstimator).
-*/
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpTargetMotionEstimator
@@ -87,7 +83,7 @@
   }
   \endcode
 */
-class VISP_EXPORT vpTargetMotionEstimator
+class VISPNMPC_EXPORT vpTargetMotionEstimator
 {
 public:
   //! Outcome of update().

@@ -12,15 +12,16 @@
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsGains.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \struct vpQuadrotorControllerOptions
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief The options of the controllers vpQuadrotorControllerFactory builds from a scenario: the IBVS baseline's
   gains, the NMPC adapter's and its target estimator's options, and what a program changes for reproducibility.
   The defaults are the documented configuration of each controller.
 */
-struct vpQuadrotorControllerOptions
+struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
 {
   //! IBVS baseline gains (ibvs_* parameters); its limits, shared-velocity switch and gravity come from the
   //! scenario (vpQuadrotorScenario::ibvsGains()).
@@ -47,7 +48,7 @@ struct vpQuadrotorControllerOptions
 
 /*!
   \class vpQuadrotorControllerFactory
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief Builds the controllers behind vpQuadrotorController by name from a vpQuadrotorScenario: "nmpc"
   (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig() and the options' \c nmpc and
   \c estimator) and "ibvs" (vpQuadrotorIbvsController with the scenario's extrinsics, r* and
@@ -60,7 +61,7 @@ struct vpQuadrotorControllerOptions
   std::vector<vpFlightRecord> log = sc.run(*c);
   \endcode
 */
-class vpQuadrotorControllerFactory
+class VISPNMPC_EXPORT vpQuadrotorControllerFactory
 {
 public:
   //! The controller names create() accepts: "nmpc", "ibvs".

@@ -12,10 +12,11 @@
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorNMPCController
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief Flies vpServoNMPC in a vpQuadrotorScenario (scenario runner, Monte-Carlo, recorder).
 
   The task is configured from the scenario (vpQuadrotorScenarioOptions) and the adapter's options
@@ -64,7 +65,7 @@
   std::vector<vpFlightRecord> log = sc.run(nmpc);
   \endcode
 */
-class vpQuadrotorNMPCController : public vpQuadrotorController
+class VISPNMPC_EXPORT vpQuadrotorNMPCController : public vpQuadrotorController
 {
 public:
   //! Configures the task with makeConfig(sc, o); throws vpException on an invalid scenario or options.

@@ -8,10 +8,11 @@
 
 #include <visp3/estimation/vpTargetMotionEstimatorConfig.h>
 #include <visp3/nmpc/vpServoNMPCConfig.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \struct vpQuadrotorNMPCOptions
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief What vpQuadrotorNMPCController adds to a vpQuadrotorScenario to configure vpServoNMPC
   (vpQuadrotorNMPCController::makeConfig()) and its target-motion model. The name in parentheses after each field
   is its scenario parameter (doc/simulator.md, the runner's <tt>--set name=value</tt>).
@@ -23,7 +24,7 @@
   vpQuadrotorNMPCController nmpc(vpQuadrotorScenario("gate"), o);
   \endcode
 */
-struct vpQuadrotorNMPCOptions
+struct VISPNMPC_EXPORT vpQuadrotorNMPCOptions
 {
   //! How the adapter estimates the target's motion (nmpc_target_model).
   enum vpTargetModel
@@ -58,11 +59,11 @@ struct vpQuadrotorNMPCOptions
 
 /*!
   \struct vpQuadrotorTargetEstimatorOptions
-  \ingroup group_nmpc
+  \ingroup group_flight
   \brief Motion model of the NMPC adapter's vpTargetMotionEstimator (vpQuadrotorNMPCController::makeEstimatorConfig();
   the measurement noise and camera come from the scenario). Parameter names in parentheses.
 */
-struct vpQuadrotorTargetEstimatorOptions
+struct VISPNMPC_EXPORT vpQuadrotorTargetEstimatorOptions
 {
   double tau = 1.0;                    //!< Singer time constant [s], in (0, 100] (est_tau).
   double sigmaAcceleration = 6.0;      //!< Manoeuvre-model std, in (0, 100] (est_sigma_a).

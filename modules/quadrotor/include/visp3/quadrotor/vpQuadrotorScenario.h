@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
+#include <visp3/quadrotor/vpCameraSensorModel.h>
 #include <visp3/quadrotor/vpFlightMetrics.h>
 #include <visp3/quadrotor/vpFlightRecord.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
@@ -16,14 +17,14 @@
 #include <visp3/quadrotor/vpQuadrotorParameters.h>
 #include <visp3/quadrotor/vpQuadrotorScenarioOptions.h>
 #include <visp3/quadrotor/vpQuadrotorState.h>
-#include <visp3/quadrotor/vpSimulatedCamera.h>
 #include <visp3/quadrotor/vpSimulatedTarget.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpQuadrotorScenario
   \ingroup group_quadrotor
   \brief One of the scenarios of doc/simulator.md ("stationary", "moving", "gate", "experiment"), described by typed
-  options (vpQuadrotorScenarioOptions: vpQuadrotorSimulationOptions, vpSimulatedCameraOptions,
+  options (vpQuadrotorScenarioOptions: vpQuadrotorSimulationOptions, vpCameraSensorModelOptions,
   vpSimulatedTargetOptions; the presets are vpQuadrotorScenarioOptions::preset()), and the closed loop that flies it
   with a vpQuadrotorController.
 
@@ -32,7 +33,7 @@
   thrustMax) and r* are. Programs map their <tt>--set name=value</tt> parameters onto these fields in one table
   (common/, vpFlightParameters).
 
-  Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpSimulatedCamera::measure())
+  Closed loop, for k = 0 .. round(duration/dt) - 1, t = k dt: measure the target (vpCameraSensorModel::measure())
   and the state (optional Gaussian noise), call the controller (wall time recorded), log one vpFlightRecord, hold
   the command for dt in vpQuadrotorSimulator. A non-finite command is counted in the log and replaced by hover for
   the simulation; a controller exception is caught and also replaced by hover (solveOk = false).
@@ -46,7 +47,7 @@
   vpFlightMetrics m = sc.metrics(log);
   \endcode
 */
-class VISP_EXPORT vpQuadrotorScenario
+class VISPNMPC_EXPORT vpQuadrotorScenario
 {
 public:
   /*!
@@ -73,7 +74,7 @@ public:
   //! Intrinsics from fx, fy, u0, v0 (u0, v0 unset: the image centre).
   vpCameraParameters cameraParameters() const { return m_options.camera.cameraParameters(); }
   //! Camera with extrinsics, noise, dropout, latency and seed of the scenario.
-  vpSimulatedCamera makeCamera() const;
+  vpCameraSensorModel makeCamera() const;
   //! Target motion of the scenario.
   vpSimulatedTarget makeTarget() const;
   //! Vehicle start state (level, hover thrust, start velocity).
@@ -103,10 +104,10 @@ public:
   std::vector<vpFlightRecord> run(vpQuadrotorController &controller) const;
 
   /*!
-    A replacement for the point camera's measurement model, called once per control step with the true body pose
-    \f$ {}^W M_B \f$, the true target position \f$ p_W \f$ and the time; e.g. image-in-the-loop detection of an
-    AprilTag (vpAprilTagMeasurement). The returned measurement is given to the controller; the log's true pixel and
-    range still come from the noise-free projection.
+    A replacement for the point camera's measurement model (vpCameraSensorModel), called once per control step with
+    the true body pose \f$ {}^W M_B \f$, the true target position \f$ p_T \f$ (world axes; argument \e p_W) and the
+    time; e.g. image-in-the-loop detection of an AprilTag (vpAprilTagMeasurement). The returned measurement is given
+    to the controller; the log's true pixel and range still come from the noise-free projection.
   */
   using vpMeasurementSource =
       std::function<vpCameraMeasurement(const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double t)>;

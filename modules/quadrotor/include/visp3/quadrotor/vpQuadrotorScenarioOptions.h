@@ -9,6 +9,7 @@
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpConfig.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \struct vpQuadrotorSimulationOptions
@@ -24,7 +25,7 @@
   o.validate();
   \endcode
 */
-struct VISP_EXPORT vpQuadrotorSimulationOptions
+struct VISPNMPC_EXPORT vpQuadrotorSimulationOptions
 {
   double startX = 0.0;           //!< Vehicle start position x in W [m] (start_x).
   double startY = 0.0;           //!< Vehicle start position y in W [m] (start_y).
@@ -67,15 +68,15 @@ struct VISP_EXPORT vpQuadrotorSimulationOptions
 };
 
 /*!
-  \struct vpSimulatedCameraOptions
+  \struct vpCameraSensorModelOptions
   \ingroup group_quadrotor
   \brief Camera of a vpQuadrotorScenario: intrinsics, image and bound, mounting, and the measurement model (noise,
-  dropouts, latency) of vpSimulatedCamera, and the AprilTag target of image-in-the-loop runs.
+  dropouts, latency) of vpCameraSensorModel, and the AprilTag target of image-in-the-loop runs.
 
   Defaults: a 752 x 480 camera with an 80 deg horizontal field of view (fx = fy = 448.1), bound 557 x 336, principal
   point at the image centre, 0.1 m ahead of the body origin, level.
 */
-struct VISP_EXPORT vpSimulatedCameraOptions
+struct VISPNMPC_EXPORT vpCameraSensorModelOptions
 {
   //! AprilTag detection of image-in-the-loop runs (tag_detection).
   enum vpTagDetection
@@ -116,7 +117,7 @@ struct VISP_EXPORT vpSimulatedCameraOptions
   \ingroup group_quadrotor
   \brief Target motion of a vpQuadrotorScenario (vpSimulatedTarget).
 */
-struct VISP_EXPORT vpSimulatedTargetOptions
+struct VISPNMPC_EXPORT vpSimulatedTargetOptions
 {
   //! Kind of motion.
   enum vpMotion
@@ -150,11 +151,11 @@ struct VISP_EXPORT vpSimulatedTargetOptions
   vpQuadrotorScenario sc(o);
   \endcode
 */
-struct VISP_EXPORT vpQuadrotorScenarioOptions
+struct VISPNMPC_EXPORT vpQuadrotorScenarioOptions
 {
   std::string name = "stationary"; //!< Scenario name (written to metrics.json).
   vpQuadrotorSimulationOptions simulation; //!< Vehicle start, r*, sensors, duration, limits, room.
-  vpSimulatedCameraOptions camera;         //!< Intrinsics, image bound, mounting, measurement noise, latency.
+  vpCameraSensorModelOptions camera;       //!< Intrinsics, image bound, mounting, measurement noise, latency.
   vpSimulatedTargetOptions target;         //!< The target's path.
 
   //! Validates the three parts. \exception vpException::badValue naming the offending field.

@@ -10,17 +10,18 @@
 #define VP_APRILTAG_MEASUREMENT_RESULT_H
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagMeasurementResult
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief What the image-in-the-loop camera measured at one step (detected values) and what it should have measured
   (true values from the poses), so that a log can record both.
 
   When \c valid is false (tag not detected: outside the image, too small, too oblique, or no usable range) the
   detected fields keep NaN and must not be used; the true fields are always filled.
 */
-class vpAprilTagMeasurementResult
+class VISPNMPC_EXPORT vpAprilTagMeasurementResult
 {
 public:
   bool valid = false;     //!< the tag was detected and has a usable range

@@ -18,10 +18,11 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagSequence
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Reads what tutorial-apriltag-record-sequence writes beside the frames of a sequence directory:
   - `camera.xml`: the intrinsics of the frames (vpXmlParserCamera, camera "Camera", no distortion);
   - `sequence.json`: tag family, id and black-border size, control period, r*, camera extrinsics
@@ -40,7 +41,7 @@
   }
   \endcode
 */
-class vpAprilTagSequence
+class VISPNMPC_EXPORT vpAprilTagSequence
 {
 public:
   //! Recorded vehicle state and truth of one frame.

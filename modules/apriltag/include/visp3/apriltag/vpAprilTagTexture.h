@@ -11,10 +11,11 @@
 
 #include <visp3/core/vpImage.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagTexture
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Grayscale texture of a square planar target carrying one AprilTag centred on a white quiet zone.
 
   The tag bits come from the apriltag library (`apriltag_to_image()`); one bit is drawn as \e pixelsPerBit x
@@ -31,7 +32,7 @@
   vpImage<unsigned char> T = vpAprilTagTexture::generate(vpDetectorAprilTag::TAG_36h11, 0, 0.16, 0.30);
   \endcode
 */
-class vpAprilTagTexture
+class VISPNMPC_EXPORT vpAprilTagTexture
 {
 public:
   /*!

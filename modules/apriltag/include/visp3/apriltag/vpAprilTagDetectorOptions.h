@@ -10,10 +10,11 @@
 #define VP_APRILTAG_DETECTOR_OPTIONS_H
 
 #include <visp3/detection/vpDetectorAprilTag.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagDetectorOptions
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Every setting of vpAprilTagFeatureDetector in one place, with the defaults at the declaration.
 
   The defaults reproduce the detector's historic behaviour: full-frame detection at quad decimation 1, one thread,
@@ -44,7 +45,7 @@
   vpAprilTagFeatureDetector detector(cam, 0.5, o); // validates o
   \endcode
 */
-class vpAprilTagDetectorOptions
+class VISPNMPC_EXPORT vpAprilTagDetectorOptions
 {
 public:
   //! Tag family (vpDetectorAprilTag::vpAprilTagFamily).

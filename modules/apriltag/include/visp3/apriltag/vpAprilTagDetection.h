@@ -14,10 +14,11 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImagePoint.h>
+#include <visp3/vispnmpc_config.h>
 
 /*!
   \class vpAprilTagDetection
-  \ingroup group_rendering
+  \ingroup group_apriltag
   \brief Value type filled by vpAprilTagFeatureDetector for each detected tag.
 
   - centre: pixel of the tag centre, the intersection of the imaged diagonals (exact under perspective, unlike the
@@ -26,12 +27,12 @@
     +0.5 px convention is removed (measured: a 0.45 px bias in u and v on rendered tags otherwise);
   - bearing: unit vector \f$\mathbf{n} = (x, y, 1)/\|(x, y, 1)\|\f$ in the camera frame, \f$(x, y)\f$ the
     normalized coordinates of the centre;
-  - rangePose: \f$\|{}^c\mathbf{t}_o\|\f$ of the pose from vpDetectorAprilTag::getPose() (NaN if the pose failed;
+  - rangePose: \f$\|p_{CO}\|\f$ of the pose from vpDetectorAprilTag::getPose() (NaN if the pose failed;
     ViSP computes it from the uncorrected corners, a 0.5 px shift that changes the range by far less than 1 %);
   - rangeSize: the paper's apparent-size estimate vpFeatureBuilderSphereSO3::rangeFromApparentSize() from the
     four corners' bounding box and the tag size.
 */
-class vpAprilTagDetection
+class VISPNMPC_EXPORT vpAprilTagDetection
 {
 public:
   int id = -1;                       //!< tag id decoded by the detector
