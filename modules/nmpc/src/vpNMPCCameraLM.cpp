@@ -11,18 +11,12 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
 namespace vpNMPCCameraInternal {
 namespace {
 using namespace vpNMPCLineSearch;
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0)
-{
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // Projection onto |y_kj| <= xiMax[j] of every stage: y = P(x + a d).
 void project(int N, const Vec6 &xiMax, const double *x, double a, const double *d, double *y)
@@ -269,196 +263,31 @@ double CameraLM::directionalDerivative(const CameraSettings &s, const double *U,
 
 CameraLMSummary CameraLM::solve(const CameraSettings &s, const Vec6 &xiMax, double *U, const CameraLMOptions &o)
 {
-  const auto t0 = Clock::now();
-  CameraLMSummary sum;
-  const int N = m_N, n = 6 * N;
-  if (s.N != N) {
+  if (s.N != m_N) {
+    CameraLMSummary sum;
     sum.message = "horizon changed without resize()";
     return sum;
   }
-  auto finish = [&](CameraLMTermination t, const char *msg) {
-    sum.termination = t;
-    sum.message = msg;
-    sum.totalTime = since(t0);
-    return sum;
-  };
-  auto timedCost = [&](const double *y) {
-    const auto tc = Clock::now();
-    const double c = cost(s, y);
-    sum.residualTime += since(tc);
-    ++sum.costEvaluations;
-    return c;
-  };
-  auto timedLinearize = [&]() {
-    const auto tj = Clock::now();
-    const bool ok = linearize(s, m_x.data());
-    sum.jacobianTime += since(tj);
-    ++sum.jacobianEvaluations;
-    return ok;
-  };
-  auto gradientMaxNorm = [&]() {
-    double m = 0;
-    for (int j = 0; j < n; ++j) {
-      const int i = j % 6;
-      const double y =
-          std::min(std::max(m_x[static_cast<size_t>(j)] - m_g[static_cast<size_t>(j)], -xiMax[i]), xiMax[i]);
-      m = std::max(m, std::abs(m_x[static_cast<size_t>(j)] - y));
-    }
-    return m;
-  };
-
-  // Iteration zero: project the start onto the bounds, linearise.
-  std::fill(m_delta.begin(), m_delta.end(), 0.0);
-  project(N, xiMax, U, 0.0, m_delta.data(), m_x.data());
-  double xNorm = norm(m_x);
-  if (!timedLinearize())
-    return finish(CameraLMTermination::Failure, "Residual and Jacobian evaluation failed.");
-  double xCost = m_cost;
-  sum.initialCost = sum.finalCost = xCost;
-  for (int j = 0; j < n; ++j) {
-    const size_t i = static_cast<size_t>(j);
-    m_scale[i] = o.jacobiScaling ? 1.0 / (1.0 + std::sqrt(m_colNorm2[i])) : 1.0;
-  }
-  double gradMax = gradientMaxNorm();
-  double minCost = std::numeric_limits<double>::max();
-  double radius = o.initialRadius, decreaseFactor = 2;
-  bool reuseDiagonal = false, lastSuccessful = true;
-  int invalidSteps = 0;
-
-  for (int iteration = 0;; ++iteration) {
-    // End of the previous iteration (Ceres' FinalizeIterationAndCheckIfMinimizerCanContinue).
-    if (lastSuccessful) {
-      ++sum.successfulSteps;
-      if (xCost < minCost) {
-        minCost = xCost;
-        std::copy(m_x.begin(), m_x.end(), U);
-        sum.finalCost = xCost;
-      }
-    }
-    sum.iterations = iteration;
-    if (since(t0) >= o.maxTime)
-      return finish(CameraLMTermination::NoConvergence, "Maximum solver time reached.");
-    if (iteration >= o.maxIterations)
-      return finish(CameraLMTermination::NoConvergence, "Maximum number of iterations reached.");
-    if (lastSuccessful && gradMax <= o.gradientTolerance)
-      return finish(CameraLMTermination::Convergence, "Gradient tolerance reached.");
-    if (radius <= o.minRadius)
-      return finish(CameraLMTermination::Convergence, "Minimum trust region radius reached.");
-
-    // The LM step: damping diag(J_s^T J_s) (scaled columns, clamped) / radius, solved in the unscaled variables.
-    if (!reuseDiagonal)
-      for (int j = 0; j < n; ++j) {
-        const size_t i = static_cast<size_t>(j);
-        m_diag[i] = std::min(std::max(m_scale[i] * m_scale[i] * m_colNorm2[i], o.minDiagonal), o.maxDiagonal);
-      }
-    reuseDiagonal = true;
-    for (int j = 0; j < n; ++j) {
-      const size_t i = static_cast<size_t>(j);
-      m_damp[i] = m_diag[i] / (radius * m_scale[i] * m_scale[i]);
-    }
-    double modelDecrease = 0;
-    const auto tl = Clock::now();
-    const bool solved = dampedStep(m_damp.data(), m_delta.data(), modelDecrease);
-    sum.linearSolverTime += since(tl);
-    if (!solved || !(modelDecrease > 0)) {
-      if (++invalidSteps >= o.maxConsecutiveInvalidSteps)
-        return finish(CameraLMTermination::Failure,
-                      "Number of consecutive invalid steps more than max_num_consecutive_invalid_steps.");
-      radius /= decreaseFactor;
-      decreaseFactor *= 2;
-      lastSuccessful = false;
-      continue;
-    }
-    invalidSteps = 0;
-
-    // Projected Armijo line search along the step (Ceres does one for bounded problems), cubic interpolation.
-    double candCost;
+  // The camera's evaluations for the shared trust-region iteration (solveStagewiseLM()).
+  struct Problem
+  {
+    CameraLM &lm;
+    const CameraSettings &s;
+    const Vec6 &xiMax;
+    void project(const double *x, double a, const double *d, double *y) const
     {
-      double g0 = 0, dMax = 0;
-      for (int j = 0; j < n; ++j) {
-        g0 += m_g[static_cast<size_t>(j)] * m_delta[static_cast<size_t>(j)];
-        dMax = std::max(dMax, std::abs(m_delta[static_cast<size_t>(j)]));
-      }
-      project(N, xiMax, m_x.data(), 1.0, m_delta.data(), m_cand.data());
-      candCost = timedCost(m_cand.data());
-      Sample lower, previous, current;
-      lower.x = 0;
-      lower.f = xCost;
-      lower.g = g0;
-      lower.fValid = lower.gValid = true;
-      current.x = 1;
-      current.f = candCost;
-      current.fValid = std::isfinite(candCost);
-      bool gradientPending = true; // the directional derivative at current, computed only when interpolating
-      const double *trial = m_cand.data();
-      int it = 0;
-      bool ok = o.maxLineSearchIterations > 0;
-      while (ok && !(current.fValid && current.f <= xCost + o.sufficientDecrease * g0 * current.x)) {
-        if (++it >= o.maxLineSearchIterations) {
-          ok = false;
-          break;
-        }
-        if (gradientPending && current.fValid) {
-          const auto tg = Clock::now();
-          current.g = directionalDerivative(s, trial, m_delta.data());
-          sum.jacobianTime += since(tg); // Ceres counts the gradient evaluations of its line search there too
-          current.gValid = std::isfinite(current.g);
-        }
-        const double next = interpolatedStep(lower, previous, current, o.maxStepContraction * current.x,
-                                             o.minStepContraction * current.x);
-        if (next * dMax < o.minStepSize) {
-          ok = false;
-          break;
-        }
-        previous = current;
-        current = Sample();
-        current.x = next;
-        project(N, xiMax, m_x.data(), next, m_delta.data(), m_trial.data());
-        trial = m_trial.data();
-        current.f = timedCost(m_trial.data());
-        current.fValid = std::isfinite(current.f);
-        gradientPending = true;
-        ++sum.lineSearchSteps;
-      }
-      const double a = current.x, fa = current.f;
-      if (ok && a != 1.0) {
-        // The shortened step is the candidate (otherwise the full projected step stays, as in Ceres).
-        std::copy(m_trial.begin(), m_trial.end(), m_cand.begin());
-        candCost = fa;
-        for (double &d : m_delta)
-          d *= a;
-      }
+      vpNMPCCameraInternal::project(s.N, xiMax, x, a, d, y);
     }
-
-    // Convergence tests on the candidate, then accept or reject.
-    double stepNorm2 = 0;
-    for (int j = 0; j < n; ++j) {
-      const double d = m_x[static_cast<size_t>(j)] - m_cand[static_cast<size_t>(j)];
-      stepNorm2 += d * d;
-    }
-    if (std::sqrt(stepNorm2) <= o.parameterTolerance * (xNorm + o.parameterTolerance))
-      return finish(CameraLMTermination::Convergence, "Parameter tolerance reached.");
-    const double costChange = xCost - candCost;
-    if (std::abs(costChange) <= o.functionTolerance * xCost)
-      return finish(CameraLMTermination::Convergence, "Function tolerance reached.");
-    const double rho = costChange / modelDecrease;
-    if (rho > o.minRelativeDecrease) {
-      m_x.swap(m_cand);
-      xNorm = norm(m_x);
-      if (!timedLinearize())
-        return finish(CameraLMTermination::Failure, "Residual and Jacobian evaluation failed.");
-      xCost = m_cost;
-      gradMax = gradientMaxNorm();
-      radius = std::min(o.maxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
-      decreaseFactor = 2;
-      reuseDiagonal = false;
-      lastSuccessful = true;
-    } else {
-      radius /= decreaseFactor;
-      decreaseFactor *= 2;
-      lastSuccessful = false;
-    }
-  }
+    double clamp(int j, double v) const { return std::min(std::max(v, -xiMax[j % 6]), xiMax[j % 6]); }
+    bool linearize(const double *x) { return lm.linearize(s, x); }
+    double linearizedCost() const { return lm.linearizedCost(); }
+    const std::vector<double> &gradient() const { return lm.gradient(); }
+    const std::vector<double> &columnNorms2() const { return lm.columnNorms2(); }
+    bool dampedStep(const double *damping, double *du, double &dec) { return lm.dampedStep(damping, du, dec); }
+    double cost(const double *y) const { return lm.cost(s, y); }
+    double directionalDerivative(const double *y, const double *d) const { return lm.directionalDerivative(s, y, d); }
+  } p{*this, s, xiMax};
+  return solveStagewiseLM(p, 6 * m_N, U, o, {m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial});
 }
 
 } // namespace vpNMPCCameraInternal

@@ -1,7 +1,8 @@
 /*
  * Internal (not installed): what both stage-wise Levenberg-Marquardt solvers share (vpNMPCHorizonLM.cpp for the
- * quadrotor, vpNMPCCameraLM.cpp for the camera): their options, termination and summary, and Ceres 2.1's projected
- * Armijo line search with cubic interpolation, written out so that the solvers take the same steps as ceres::Solve.
+ * quadrotor, vpNMPCCameraLM.cpp for the camera): their options, termination and summary, Ceres 2.1's projected
+ * Armijo line search with cubic interpolation and the trust-region outer iteration around it (solveStagewiseLM()),
+ * written out so that the solvers take the same steps as ceres::Solve.
  */
 #ifndef VP_NMPC_LINE_SEARCH_INTERNAL_H
 #define VP_NMPC_LINE_SEARCH_INTERNAL_H
@@ -9,7 +10,9 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace vpNMPCLineSearch {
@@ -187,6 +190,229 @@ inline double interpolatedStep(const Sample &lower, const Sample &previous, cons
     if (samples[i]->x >= lo && samples[i]->x <= hi)
       consider(samples[i]->x);
   return best;
+}
+
+using Clock = std::chrono::steady_clock;
+inline double since(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+//! The iterate and scratch vectors of a stage-wise LM solve (n values each, sized by the solver's resize()).
+struct StagewiseLMVectors
+{
+  std::vector<double> &x, &cand, &delta, &scale, &diag, &damp, &trial;
+};
+
+/*!
+  The outer iteration of both stage-wise LM solvers: Ceres 2.1's TRUST_REGION minimizer with the LEVENBERG_MARQUARDT
+  strategy, Jacobi scaling, box constraints by projection and the projected Armijo line search (interpolatedStep()),
+  with Ceres' termination tests, over the n variables U (in: warm start, out: the lowest-cost iterate).
+
+  The problem p supplies what is model specific, allocation free:
+  - project(x, a, d, y): y = P(x + a d), P the projection onto the box; clamp(j, v): P of the value v of variable j;
+  - linearize(x) (false if not finite), then linearizedCost(), gradient() (J^T r) and columnNorms2() (of J);
+  - dampedStep(damping, du, modelDecrease): after linearize(), (J^T J + diag(damping)) du = -J^T r and
+    -(J du)^T (r + J du / 2), false if the system is not positive definite;
+  - cost(y): 1/2 |r(y)|^2, +inf if not finite; directionalDerivative(y, d): of the cost at y along d, NaN if not finite.
+
+  \code
+  struct Problem { ... }; // the calls above on the solver's linearisation
+  Problem p{*this, s};
+  StagewiseLMSummary sum = solveStagewiseLM(p, 6 * N, U, o, {m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial});
+  \endcode
+*/
+template <typename Problem>
+StagewiseLMSummary solveStagewiseLM(Problem &p, int n, double *U, const StagewiseLMOptions &o, StagewiseLMVectors w)
+{
+  const auto t0 = Clock::now();
+  StagewiseLMSummary sum;
+  auto finish = [&](StagewiseLMTermination t, const char *msg) {
+    sum.termination = t;
+    sum.message = msg;
+    sum.totalTime = since(t0);
+    return sum;
+  };
+  auto timedCost = [&](const double *y) {
+    const auto tc = Clock::now();
+    const double c = p.cost(y);
+    sum.residualTime += since(tc);
+    ++sum.costEvaluations;
+    return c;
+  };
+  auto timedLinearize = [&]() {
+    const auto tj = Clock::now();
+    const bool ok = p.linearize(w.x.data());
+    sum.jacobianTime += since(tj);
+    ++sum.jacobianEvaluations;
+    return ok;
+  };
+  auto gradientMaxNorm = [&]() {
+    const std::vector<double> &g = p.gradient();
+    double m = 0;
+    for (int j = 0; j < n; ++j) {
+      const size_t i = static_cast<size_t>(j);
+      m = std::max(m, std::abs(w.x[i] - p.clamp(j, w.x[i] - g[i])));
+    }
+    return m;
+  };
+
+  // Iteration zero: project the start onto the bounds, linearise.
+  std::fill(w.delta.begin(), w.delta.end(), 0.0);
+  p.project(U, 0.0, w.delta.data(), w.x.data());
+  double xNorm = norm(w.x);
+  if (!timedLinearize())
+    return finish(StagewiseLMTermination::Failure, "Residual and Jacobian evaluation failed.");
+  double xCost = p.linearizedCost();
+  sum.initialCost = sum.finalCost = xCost;
+  const std::vector<double> &colNorm2 = p.columnNorms2();
+  for (int j = 0; j < n; ++j) {
+    const size_t i = static_cast<size_t>(j);
+    w.scale[i] = o.jacobiScaling ? 1.0 / (1.0 + std::sqrt(colNorm2[i])) : 1.0;
+  }
+  double gradMax = gradientMaxNorm();
+  double minCost = std::numeric_limits<double>::max();
+  double radius = o.initialRadius, decreaseFactor = 2;
+  bool reuseDiagonal = false, lastSuccessful = true;
+  int invalidSteps = 0;
+
+  for (int iteration = 0;; ++iteration) {
+    // End of the previous iteration (Ceres' FinalizeIterationAndCheckIfMinimizerCanContinue).
+    if (lastSuccessful) {
+      ++sum.successfulSteps;
+      if (xCost < minCost) {
+        minCost = xCost;
+        std::copy(w.x.begin(), w.x.end(), U);
+        sum.finalCost = xCost;
+      }
+    }
+    sum.iterations = iteration;
+    if (since(t0) >= o.maxTime)
+      return finish(StagewiseLMTermination::NoConvergence, "Maximum solver time reached.");
+    if (iteration >= o.maxIterations)
+      return finish(StagewiseLMTermination::NoConvergence, "Maximum number of iterations reached.");
+    if (lastSuccessful && gradMax <= o.gradientTolerance)
+      return finish(StagewiseLMTermination::Convergence, "Gradient tolerance reached.");
+    if (radius <= o.minRadius)
+      return finish(StagewiseLMTermination::Convergence, "Minimum trust region radius reached.");
+
+    // The LM step: damping diag(J_s^T J_s) (scaled columns, clamped) / radius, solved in the unscaled variables.
+    if (!reuseDiagonal) {
+      const std::vector<double> &c2 = p.columnNorms2();
+      for (int j = 0; j < n; ++j) {
+        const size_t i = static_cast<size_t>(j);
+        w.diag[i] = std::min(std::max(w.scale[i] * w.scale[i] * c2[i], o.minDiagonal), o.maxDiagonal);
+      }
+    }
+    reuseDiagonal = true;
+    for (int j = 0; j < n; ++j) {
+      const size_t i = static_cast<size_t>(j);
+      w.damp[i] = w.diag[i] / (radius * w.scale[i] * w.scale[i]);
+    }
+    double modelDecrease = 0;
+    const auto tl = Clock::now();
+    const bool solved = p.dampedStep(w.damp.data(), w.delta.data(), modelDecrease);
+    sum.linearSolverTime += since(tl);
+    if (!solved || !(modelDecrease > 0)) {
+      if (++invalidSteps >= o.maxConsecutiveInvalidSteps)
+        return finish(StagewiseLMTermination::Failure,
+                      "Number of consecutive invalid steps more than max_num_consecutive_invalid_steps.");
+      radius /= decreaseFactor;
+      decreaseFactor *= 2;
+      lastSuccessful = false;
+      continue;
+    }
+    invalidSteps = 0;
+
+    // Projected Armijo line search along the step (Ceres does one for bounded problems), cubic interpolation.
+    double candCost;
+    {
+      const std::vector<double> &g = p.gradient();
+      double g0 = 0, dMax = 0;
+      for (int j = 0; j < n; ++j) {
+        g0 += g[static_cast<size_t>(j)] * w.delta[static_cast<size_t>(j)];
+        dMax = std::max(dMax, std::abs(w.delta[static_cast<size_t>(j)]));
+      }
+      p.project(w.x.data(), 1.0, w.delta.data(), w.cand.data());
+      candCost = timedCost(w.cand.data());
+      Sample lower, previous, current;
+      lower.x = 0;
+      lower.f = xCost;
+      lower.g = g0;
+      lower.fValid = lower.gValid = true;
+      current.x = 1;
+      current.f = candCost;
+      current.fValid = std::isfinite(candCost);
+      bool gradientPending = true; // the directional derivative at current, computed only when interpolating
+      const double *trial = w.cand.data();
+      int it = 0;
+      bool ok = o.maxLineSearchIterations > 0;
+      while (ok && !(current.fValid && current.f <= xCost + o.sufficientDecrease * g0 * current.x)) {
+        if (++it >= o.maxLineSearchIterations) {
+          ok = false;
+          break;
+        }
+        if (gradientPending && current.fValid) {
+          const auto tg = Clock::now();
+          current.g = p.directionalDerivative(trial, w.delta.data());
+          sum.jacobianTime += since(tg); // Ceres counts the gradient evaluations of its line search there too
+          current.gValid = std::isfinite(current.g);
+        }
+        const double next = interpolatedStep(lower, previous, current, o.maxStepContraction * current.x,
+                                             o.minStepContraction * current.x);
+        if (next * dMax < o.minStepSize) {
+          ok = false;
+          break;
+        }
+        previous = current;
+        current = Sample();
+        current.x = next;
+        p.project(w.x.data(), next, w.delta.data(), w.trial.data());
+        trial = w.trial.data();
+        current.f = timedCost(w.trial.data());
+        current.fValid = std::isfinite(current.f);
+        gradientPending = true;
+        ++sum.lineSearchSteps;
+      }
+      const double a = current.x, fa = current.f;
+      if (ok && a != 1.0) {
+        // The shortened step is the candidate (otherwise the full projected step stays, as in Ceres).
+        std::copy(w.trial.begin(), w.trial.end(), w.cand.begin());
+        candCost = fa;
+        for (double &d : w.delta)
+          d *= a;
+      }
+    }
+
+    // Convergence tests on the candidate, then accept or reject.
+    double stepNorm2 = 0;
+    for (int j = 0; j < n; ++j) {
+      const double d = w.x[static_cast<size_t>(j)] - w.cand[static_cast<size_t>(j)];
+      stepNorm2 += d * d;
+    }
+    if (std::sqrt(stepNorm2) <= o.parameterTolerance * (xNorm + o.parameterTolerance))
+      return finish(StagewiseLMTermination::Convergence, "Parameter tolerance reached.");
+    const double costChange = xCost - candCost;
+    if (std::abs(costChange) <= o.functionTolerance * xCost)
+      return finish(StagewiseLMTermination::Convergence, "Function tolerance reached.");
+    const double rho = costChange / modelDecrease;
+    if (rho > o.minRelativeDecrease) {
+      w.x.swap(w.cand);
+      xNorm = norm(w.x);
+      if (!timedLinearize())
+        return finish(StagewiseLMTermination::Failure, "Residual and Jacobian evaluation failed.");
+      xCost = p.linearizedCost();
+      gradMax = gradientMaxNorm();
+      radius = std::min(o.maxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+      decreaseFactor = 2;
+      reuseDiagonal = false;
+      lastSuccessful = true;
+    } else {
+      radius /= decreaseFactor;
+      decreaseFactor *= 2;
+      lastSuccessful = false;
+    }
+  }
 }
 
 } // namespace vpNMPCLineSearch
