@@ -128,10 +128,7 @@ bool CameraLM::linearize(const CameraSettings &s, const double *U)
     for (int j = 0; j < 6; ++j)
       m_colNorm2[static_cast<size_t>(6 * k + j)] = B.col(j).dot(LB.col(j)) + m_hDiag[static_cast<size_t>(6 * k + j)];
   }
-  for (double v : m_g)
-    if (!std::isfinite(v))
-      return false;
-  return true;
+  return allFinite(m_g);
 }
 
 bool CameraLM::dampedStep(const double *damping, double *du, double &modelDecrease)

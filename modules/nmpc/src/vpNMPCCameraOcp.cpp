@@ -415,18 +415,9 @@ CameraSolveReport CameraOcpSolver::solve()
   ceres::Solver::Summary sum;
   ceres::Solve(m_options, m_problem.get(), &sum);
   CameraSolveReport rep;
-  rep.usable = sum.IsSolutionUsable();
+  vpNMPCInternal::copyCeresSummary(sum, rep);
   rep.converged = sum.termination_type == ceres::CONVERGENCE;
   rep.iterations = std::max(0, static_cast<int>(sum.iterations.size()) - 1);
-  rep.initialCost = sum.initial_cost;
-  rep.finalCost = sum.final_cost;
-  rep.totalTime = sum.total_time_in_seconds;
-  rep.preprocessorTime = sum.preprocessor_time_in_seconds;
-  rep.jacobianTime = sum.jacobian_evaluation_time_in_seconds;
-  rep.residualTime = sum.residual_evaluation_time_in_seconds;
-  rep.linearSolverTime = sum.linear_solver_time_in_seconds;
-  rep.termination = ceres::TerminationTypeToString(sum.termination_type);
-  rep.message = sum.message;
   return rep;
 }
 

@@ -50,6 +50,22 @@ inline void setStagewiseLMOptions(const ceres::Solver::Options &o, vpNMPCLineSea
   l.minStepContraction = o.min_line_search_step_contraction;
   l.minStepSize = o.min_line_search_step_size;
 }
+//! The fields of an OCP's solve report taken from a ceres::Solver::Summary (the report types of both OCPs have them);
+//! the iteration count, whose convention differs, is the caller's.
+template <typename Report> void copyCeresSummary(const ceres::Solver::Summary &sum, Report &rep)
+{
+  rep.usable = sum.IsSolutionUsable();
+  rep.initialCost = sum.initial_cost;
+  rep.finalCost = sum.final_cost;
+  rep.totalTime = sum.total_time_in_seconds;
+  rep.preprocessorTime = sum.preprocessor_time_in_seconds;
+  rep.jacobianTime = sum.jacobian_evaluation_time_in_seconds;
+  rep.residualTime = sum.residual_evaluation_time_in_seconds;
+  rep.linearSolverTime = sum.linear_solver_time_in_seconds;
+  rep.termination = ceres::TerminationTypeToString(sum.termination_type);
+  rep.message = sum.message;
+}
+
 } // namespace vpNMPCInternal
 
 #endif

@@ -141,10 +141,7 @@ bool HorizonLM::linearize(const OcpSettings &s, const State &x0, const double *U
     for (int j = 0; j < 4; ++j)
       m_colNorm2[static_cast<size_t>(4 * k + j)] = B.col(j).dot(LB.col(j)) + 2 * CB(j, j) + m_R0[i](j, j);
   }
-  for (double v : m_g)
-    if (!std::isfinite(v))
-      return false;
-  return true;
+  return allFinite(m_g);
 }
 
 bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecrease)

@@ -78,6 +78,14 @@ inline double norm(const std::vector<double> &v)
   return std::sqrt(s);
 }
 
+inline bool allFinite(const std::vector<double> &v)
+{
+  for (double e : v)
+    if (!std::isfinite(e))
+      return false;
+  return true;
+}
+
 // A line-search sample: step size x, cost f and directional derivative g (each may be invalid).
 struct Sample
 {

@@ -159,7 +159,8 @@ SolveReport OcpSolver::solve(const State &x0)
       // Monte-Carlo flights lost the target).
       targetPositions(m_targetPosNew);
       for (int k = 1; k <= m_s.N; ++k)
-        m_xbar[static_cast<size_t>(k)].rho += m_targetPosNew[static_cast<size_t>(k)] - m_targetPosStates[static_cast<size_t>(k)];
+        m_xbar[static_cast<size_t>(k)].rho +=
+            m_targetPosNew[static_cast<size_t>(k)] - m_targetPosStates[static_cast<size_t>(k)];
     }
     targetPositions(m_targetPosStates);
     m_xbar[0] = x0;
@@ -185,16 +186,8 @@ SolveReport OcpSolver::solve(const State &x0)
   ceres::Solve(m_options, m_problem.get(), &sum);
 
   SolveReport rep;
-  rep.usable = sum.IsSolutionUsable();
+  copyCeresSummary(sum, rep);
   rep.iterations = static_cast<int>(sum.iterations.size()) - 1;
-  rep.initialCost = sum.initial_cost;
-  rep.finalCost = sum.final_cost;
-  rep.totalTime = sum.total_time_in_seconds;
-  rep.preprocessorTime = sum.preprocessor_time_in_seconds;
-  rep.jacobianTime = sum.jacobian_evaluation_time_in_seconds;
-  rep.residualTime = sum.residual_evaluation_time_in_seconds;
-  rep.linearSolverTime = sum.linear_solver_time_in_seconds;
-  rep.termination = ceres::TerminationTypeToString(sum.termination_type);
   if (m_s.multipleShooting) {
     // Keep the solved states (x = xbar [+] d) as the next warm start.
     for (int k = 1; k <= m_s.N; ++k)
@@ -204,7 +197,6 @@ SolveReport OcpSolver::solve(const State &x0)
     rep.maxDefect = maxContinuityDefect();
     m_statesValid = rep.usable;
   }
-  rep.message = sum.message;
   return rep;
 }
 
