@@ -29,7 +29,7 @@ target_include_directories(testNMPCTerms PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmp
 vispnmpc_add_gtest(testServoNMPCCamera testServoNMPCCamera.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(testServoNMPCCamera PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 # The hard initial poses flown by vpServoNMPCCamera and the two classical vpServo controllers (doc/nmpc_camera.md).
-vispnmpc_add_gtest(testServoNMPCCameraHardPoses testServoNMPCCameraHardPoses.cpp LIBS visp_nmpc)
+vispnmpc_add_gtest(testServoNMPCCameraHardPoses testServoNMPCCameraHardPoses.cpp LIBS visp_nmpc vispnmpc_app)
 # The stage-wise single-shooting solver against the dense normal equations and ceres::Solve(); its allocation count.
 vispnmpc_add_gtest(testNMPCHorizonLM testNMPCHorizonLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(testNMPCHorizonLM PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)

@@ -8,6 +8,7 @@
 #ifndef NMPC_CAMERA_LOOP_H
 #define NMPC_CAMERA_LOOP_H
 
+#include <visp3/common_app/vpFourPointsServo.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpMeterPixelConversion.h>
@@ -101,14 +102,13 @@ struct camLoopResult
 
 inline std::vector<vpPoint> camLoopTarget()
 {
-  const double L = 0.1;
-  return {vpPoint(-L, -L, 0), vpPoint(L, -L, 0), vpPoint(L, L, 0), vpPoint(-L, L, 0)};
+  return vpFourPointsTarget();
 }
 
 //! Camera parameters of the loop (640x480, f = 600 px).
 inline vpCameraParameters camLoopCamera()
 {
-  return vpCameraParameters(600.0, 600.0, 320.0, 240.0);
+  return vpFourPointsCamera();
 }
 
 inline camLoopResult camLoopRun(camLoopController ctrl, const vpHomogeneousMatrix &c0Mo, const camLoopOptions &o,
@@ -201,14 +201,8 @@ inline camLoopResult camLoopRun(camLoopController ctrl, const vpHomogeneousMatri
     const vpHomogeneousMatrix c0Mc = c0Mo * cMo.inverse();
     res.maxRetreat = std::max(res.maxRetreat, -c0Mc[2][3]);
     res.minDistance = std::min(res.minDistance, cMo.getTranslationVector().frobeniusNorm());
-    res.iterations = it;
-    res.finalError = err;
-    if (!std::isfinite(err))
+    if (vpFourPointsStepEnds(res, it, err, o.tol))
       break;
-    if (err < o.tol) {
-      res.converged = true;
-      break;
-    }
     vpColVector v;
     if (ctrl == camLoopController::Nmpc) {
       const auto t0 = std::chrono::steady_clock::now();

@@ -4,77 +4,18 @@
 // allocations of a warm-started solve.
 #include "vpNMPCCameraOcp.h"
 
+#include "nmpcAllocationCounter.h"
+#include "nmpcCameraHinges.h"
+#include "nmpcDenseStep.h"
+
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <malloc.h>
 #include <random>
 #include <vector>
-
-// ---- heap allocation counter: glibc's malloc family interposed in this test binary only ------------------------
-extern "C" void *__libc_malloc(size_t);
-extern "C" void *__libc_calloc(size_t, size_t);
-extern "C" void *__libc_realloc(void *, size_t);
-extern "C" void *__libc_memalign(size_t, size_t);
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void count()
-{
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-} // namespace
-extern "C" void *malloc(size_t n)
-{
-  count();
-  return __libc_malloc(n);
-}
-extern "C" void *calloc(size_t a, size_t b)
-{
-  count();
-  return __libc_calloc(a, b);
-}
-extern "C" void *realloc(void *p, size_t n)
-{
-  count();
-  return __libc_realloc(p, n);
-}
-extern "C" void *memalign(size_t a, size_t n)
-{
-  count();
-  return __libc_memalign(a, n);
-}
-extern "C" void *aligned_alloc(size_t a, size_t n)
-{
-  count();
-  return __libc_memalign(a, n);
-}
-extern "C" int posix_memalign(void **p, size_t a, size_t n)
-{
-  count();
-  *p = __libc_memalign(a, n);
-  return *p ? 0 : 12; // ENOMEM
-}
 
 using namespace vpNMPCCameraInternal;
 
 namespace {
-struct Allocations
-{
-  Allocations()
-  {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  long stop()
-  {
-    g_counting = false;
-    return g_allocations.load();
-  }
-};
-
 //! Unit tangent basis of the sphere at n (any orthonormal pair orthogonal to n).
 Eigen::Matrix<double, 3, 2> tangentBasis(const Vec3 &n)
 {
@@ -97,22 +38,7 @@ CameraSettings settings(std::mt19937 &g, int N, bool hinges)
   s.N = N;
   s.dt = 0.04;
   if (hinges) {
-    s.sTangent = 1.3;
-    s.sRange = 0.7;
-    s.terminal = 2.0;
-    s.sImage = 50;
-    s.sDist = 40;
-    for (int j = 0; j < 6; ++j) {
-      s.sEffort[j] = 0.2 + 0.1 * j;
-      s.sChange[j] = 0.5 + 0.05 * j;
-    }
-    s.xMin = -0.3;
-    s.xMax = 0.25;
-    s.yMin = -0.2;
-    s.yMax = 0.3;
-    s.epsImage = 0.05;
-    s.rMin = 0.55;
-    s.epsDist = 0.1;
+    nmpcSetHingeWeights(s);
     for (int j = 0; j < 6; ++j)
       s.xiPrev[j] = 0.3 * u(g);
   } else {
@@ -166,22 +92,10 @@ TEST(NMPCCameraLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
       const std::vector<double> U = randomTwists(N, g, 0.8);
       // Truth: the dense Jacobian of the solver rows and Eigen's dense solve.
       CameraHorizonCost cost(&s);
-      const int m = cost.num_residuals(), n = 6 * N;
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(m, n);
-      Eigen::VectorXd r(m);
-      const double *par[1] = {U.data()};
-      double *jac[1] = {J.data()};
-      ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
-      const Eigen::MatrixXd JtJ = J.transpose() * J;
-      const Eigen::VectorXd gr = J.transpose() * r;
-      Eigen::VectorXd damping(n);
-      for (int j = 0; j < n; ++j)
-        damping[j] = 1e-3 * std::max(JtJ(j, j), 1e-6) + 1e-9 * j;
-      Eigen::MatrixXd A = JtJ;
-      A.diagonal() += damping;
-      const Eigen::VectorXd du = A.ldlt().solve(-gr);
-      const Eigen::VectorXd Jdu = J * du;
-      const double decrease = -Jdu.dot(r + 0.5 * Jdu);
+      const int n = 6 * N;
+      nmpcDenseStep t;
+      ASSERT_TRUE(nmpcDenseDampedStep(cost, U, t));
+      const Eigen::VectorXd &r = t.r, &gr = t.gradient, &du = t.du;
 
       CameraLM lm;
       lm.resize(N);
@@ -190,14 +104,8 @@ TEST(NMPCCameraLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
       EXPECT_NEAR(lm.cost(s, U.data()), 0.5 * r.squaredNorm(), 1e-12 * r.squaredNorm());
       std::vector<double> step(static_cast<size_t>(n));
       double dec = 0;
-      ASSERT_TRUE(lm.dampedStep(damping.data(), step.data(), dec));
-      for (int j = 0; j < n; ++j) {
-        const size_t i = static_cast<size_t>(j);
-        EXPECT_NEAR(lm.gradient()[i], gr[j], 1e-9 * (1 + gr.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
-        EXPECT_NEAR(lm.columnNorms2()[i], JtJ(j, j), 1e-9 * (1 + JtJ(j, j))) << "N " << N << " col " << j;
-        EXPECT_NEAR(step[i], du[j], 1e-7 * (1 + du.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
-      }
-      EXPECT_NEAR(dec, decrease, 1e-8 * (1 + std::abs(decrease)));
+      ASSERT_TRUE(lm.dampedStep(t.damping.data(), step.data(), dec));
+      nmpcExpectSameStep(lm, step, dec, t, N);
       // The forward-sensitivity directional derivative is the same gradient.
       EXPECT_NEAR(lm.directionalDerivative(s, U.data(), du.data()), gr.dot(du), 1e-8 * (1 + std::abs(gr.dot(du))));
     }
@@ -263,7 +171,7 @@ TEST(NMPCCameraLM, WarmStartedSolveDoesNotAllocate)
       p.p0 = E.R.transpose() * (p.p0 - E.t);
     s.xiPrev = Eigen::Map<const Vec6>(U.data());
     std::copy(U.begin() + 6, U.end(), U.begin());
-    Allocations a;
+    nmpcAllocations a;
     const CameraLMSummary sum = lm.solve(s, xiMax, U.data(), o);
     const long n = a.stop();
     EXPECT_NE(sum.termination, CameraLMTermination::Failure);
@@ -271,7 +179,7 @@ TEST(NMPCCameraLM, WarmStartedSolveDoesNotAllocate)
     EXPECT_EQ(n, 0) << "heap allocations in a warm-started solve, N = " << N;
   }
   // The counter works: a vector allocation is seen.
-  Allocations a;
+  nmpcAllocations a;
   std::vector<double> *v = new std::vector<double>(100);
   const long n = a.stop();
   delete v;

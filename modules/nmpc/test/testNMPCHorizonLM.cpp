@@ -5,79 +5,17 @@
 #include "vpNMPCModel.h"
 #include "vpNMPCOcp.h"
 
+#include "nmpcAllocationCounter.h"
+#include "nmpcDenseStep.h"
+
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <malloc.h>
 #include <random>
 #include <vector>
-
-// ---- heap allocation counter: glibc's malloc family interposed in this test binary only ------------------------
-// Every C++ allocation (operator new), Eigen's aligned_malloc and the C library end up here; counting is switched on
-// only around the code under test.
-extern "C" void *__libc_malloc(size_t);
-extern "C" void *__libc_calloc(size_t, size_t);
-extern "C" void *__libc_realloc(void *, size_t);
-extern "C" void *__libc_memalign(size_t, size_t);
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void count()
-{
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-} // namespace
-extern "C" void *malloc(size_t n)
-{
-  count();
-  return __libc_malloc(n);
-}
-extern "C" void *calloc(size_t a, size_t b)
-{
-  count();
-  return __libc_calloc(a, b);
-}
-extern "C" void *realloc(void *p, size_t n)
-{
-  count();
-  return __libc_realloc(p, n);
-}
-extern "C" void *memalign(size_t a, size_t n)
-{
-  count();
-  return __libc_memalign(a, n);
-}
-extern "C" void *aligned_alloc(size_t a, size_t n)
-{
-  count();
-  return __libc_memalign(a, n);
-}
-extern "C" int posix_memalign(void **p, size_t a, size_t n)
-{
-  count();
-  *p = __libc_memalign(a, n);
-  return *p ? 0 : 12; // ENOMEM
-}
 
 using namespace vpNMPCInternal;
 
 namespace {
-struct Allocations
-{
-  Allocations()
-  {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  long stop()
-  {
-    g_counting = false;
-    return g_allocations.load();
-  }
-};
-
 // A horizon with active penalties: target prediction with its tilt / thrust references, drag, a narrow image bound
 // (visibility rows active) and the TTC or distance rows active.
 OcpSettings settings(int N, Constraint con)
@@ -139,24 +77,12 @@ TEST(NMPCHorizonLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
       const OcpSettings s = settings(N, con);
       const State x0 = startState();
       const std::vector<double> U = randomControls(N, rng);
-      const int m = kStageRows * N, n = 4 * N;
+      const int n = 4 * N;
       // Truth: the dense Jacobian of the horizon cost and Eigen's dense solve.
       HorizonCost cost(&s, &x0);
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(m, n);
-      Eigen::VectorXd r(m);
-      const double *par[1] = {U.data()};
-      double *jac[1] = {J.data()};
-      ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
-      const Eigen::MatrixXd JtJ = J.transpose() * J;
-      const Eigen::VectorXd g = J.transpose() * r;
-      Eigen::VectorXd damping(n);
-      for (int j = 0; j < n; ++j)
-        damping[j] = 1e-3 * std::max(JtJ(j, j), 1e-6) + 1e-9 * j;
-      Eigen::MatrixXd A = JtJ;
-      A.diagonal() += damping;
-      const Eigen::VectorXd du = A.ldlt().solve(-g);
-      const Eigen::VectorXd Jdu = J * du;
-      const double decrease = -Jdu.dot(r + 0.5 * Jdu);
+      nmpcDenseStep t;
+      ASSERT_TRUE(nmpcDenseDampedStep(cost, U, t));
+      const Eigen::VectorXd &r = t.r, &g = t.gradient, &du = t.du;
 
       HorizonLM lm;
       lm.resize(N);
@@ -164,14 +90,8 @@ TEST(NMPCHorizonLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
       EXPECT_NEAR(lm.linearizedCost(), 0.5 * r.squaredNorm(), 1e-12 * r.squaredNorm());
       std::vector<double> step(static_cast<size_t>(n));
       double dec = 0;
-      ASSERT_TRUE(lm.dampedStep(damping.data(), step.data(), dec));
-      for (int j = 0; j < n; ++j) {
-        const size_t i = static_cast<size_t>(j);
-        EXPECT_NEAR(lm.gradient()[i], g[j], 1e-9 * (1 + g.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
-        EXPECT_NEAR(lm.columnNorms2()[i], JtJ(j, j), 1e-9 * (1 + JtJ(j, j))) << "N " << N << " col " << j;
-        EXPECT_NEAR(step[i], du[j], 1e-7 * (1 + du.lpNorm<Eigen::Infinity>())) << "N " << N << " col " << j;
-      }
-      EXPECT_NEAR(dec, decrease, 1e-8 * (1 + std::abs(decrease)));
+      ASSERT_TRUE(lm.dampedStep(t.damping.data(), step.data(), dec));
+      nmpcExpectSameStep(lm, step, dec, t, N);
       // The forward-sensitivity directional derivative is the same gradient.
       EXPECT_NEAR(lm.directionalDerivative(s, x0, U.data(), du.data()), g.dot(du), 1e-8 * (1 + std::abs(g.dot(du))));
     }
@@ -261,7 +181,7 @@ TEST(NMPCHorizonLM, WarmStartedSolveDoesNotAllocate)
     // Shift the plan and move the state a little, as one control period does, then solve again and count.
     std::copy(U.begin() + 4, U.end(), U.begin());
     x0.rho -= 0.05 * x0.v;
-    Allocations a;
+    nmpcAllocations a;
     const HorizonLMSummary sum = lm.solve(s, x0, kMin, kMax, U.data(), o);
     const long n = a.stop();
     EXPECT_NE(sum.termination, HorizonLMTermination::Failure);
@@ -269,7 +189,7 @@ TEST(NMPCHorizonLM, WarmStartedSolveDoesNotAllocate)
     EXPECT_EQ(n, 0) << "heap allocations in a warm-started solve, N = " << N;
   }
   // The counter works: a vector allocation is seen.
-  Allocations a;
+  nmpcAllocations a;
   std::vector<double> *v = new std::vector<double>(100);
   const long n = a.stop();
   delete v;

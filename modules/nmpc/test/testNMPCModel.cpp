@@ -1,5 +1,6 @@
 // Model and Jacobian tests of the NMPC internals against independent truths: closed forms, finite differences of the
 // real geometry, and the 1 kHz rigid-body plant.
+#include "nmpcCostEvaluation.h"
 #include "nmpcTestPlant.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCOcp.h"
@@ -202,81 +203,76 @@ TEST(NMPCModel, HorizonJacobianMatchesFiniteDifferences)
   std::mt19937 rng(3);
   // perStage: a per-stage target prediction with tilt and thrust references that follow it.
   for (bool perStage : {false, true})
-  for (auto vis : {Visibility::Actual, Visibility::Virtual}) {
-    for (auto con : {Constraint::Ttc, Constraint::Distance}) {
-      OcpSettings s;
-      s.N = 6;
-      s.model.vT = Vec3(0.5, 0.2, 0);
-      s.model.drag = Vec3(0.1, 0.1, 0.05);
-      s.constraint = con;
-      s.visibility = vis;
-      s.rMin = 7.0; // active distance constraint
-      s.tcMin = 0.5;
-      s.xMin = -0.02; // narrow bound so the visibility penalty is active
-      s.xMax = 0.01;
-      s.yMin = -0.05;
-      s.yMax = 0.2;
-      s.pRef.assign(6, Vec3(2, 0, 0));
-      s.sPos = Vec3(1, 2, 3);
-      s.sVis = 3;
-      if (perStage) {
-        for (int k = 0; k <= s.N; ++k) {
-          s.targetVel.push_back(Vec3(0.5 + 0.3 * k, 0.2 - 0.1 * k, 0.05 * k));
-          if (k < s.N) {
-            s.targetStep.push_back(s.model.dt * s.targetVel.back());
-            s.tiltRefT.push_back(expSO3(Vec3(0.1 * k, -0.2, 0.05)).transpose());
-            s.thrustRef.push_back(9.81 + 0.5 * k);
+    for (auto vis : {Visibility::Actual, Visibility::Virtual}) {
+      for (auto con : {Constraint::Ttc, Constraint::Distance}) {
+        OcpSettings s;
+        s.N = 6;
+        s.model.vT = Vec3(0.5, 0.2, 0);
+        s.model.drag = Vec3(0.1, 0.1, 0.05);
+        s.constraint = con;
+        s.visibility = vis;
+        s.rMin = 7.0; // active distance constraint
+        s.tcMin = 0.5;
+        s.xMin = -0.02; // narrow bound so the visibility penalty is active
+        s.xMax = 0.01;
+        s.yMin = -0.05;
+        s.yMax = 0.2;
+        s.pRef.assign(6, Vec3(2, 0, 0));
+        s.sPos = Vec3(1, 2, 3);
+        s.sVis = 3;
+        if (perStage) {
+          for (int k = 0; k <= s.N; ++k) {
+            s.targetVel.push_back(Vec3(0.5 + 0.3 * k, 0.2 - 0.1 * k, 0.05 * k));
+            if (k < s.N) {
+              s.targetStep.push_back(s.model.dt * s.targetVel.back());
+              s.tiltRefT.push_back(expSO3(Vec3(0.1 * k, -0.2, 0.05)).transpose());
+              s.thrustRef.push_back(9.81 + 0.5 * k);
+            }
+          }
+        }
+        State x0 = randomState(rng);
+        x0.R = expSO3(Vec3(0.2, 0.3, 0.1)); // keep the target in front
+        x0.v = Vec3(4, 1, 0);
+        HorizonCost cost(&s, &x0);
+        std::vector<double> U;
+        for (int k = 0; k < s.N; ++k) {
+          const Vec4 u = randomInput(rng);
+          U.insert(U.end(), u.data(), u.data() + 4);
+        }
+        const int m = kStageRows * s.N, n = 4 * s.N;
+        std::vector<double> r(m), J(m * n), rp(m), rm(m);
+        const double *par[1] = {U.data()};
+        double *jac[1] = {J.data()};
+        ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
+        // Rows of the active visibility and constraint terms.
+        TermSlot visRows, conRows;
+        for (const TermSlot &t : termSlots(s)) {
+          const std::string name = t.name ? t.name : "";
+          if (name == "visibility" || name == "virtual_visibility")
+            visRows = t;
+          if (name == "ttc" || name == "distance")
+            conRows = t;
+        }
+        ASSERT_EQ(visRows.rows, 2);
+        ASSERT_EQ(conRows.rows, 1);
+        int active = 0;
+        for (int k = 0; k < s.N; ++k) {
+          for (int i = 0; i < visRows.rows; ++i)
+            active += r[kStageRows * k + visRows.row + i] != 0;
+          active += 2 * (r[kStageRows * k + conRows.row] != 0);
+        }
+        EXPECT_GE(active, 3) << "the test must exercise the penalties";
+        const double h = 1e-6;
+        for (int j = 0; j < n; ++j) {
+          nmpcEvaluateAround(cost, U, static_cast<size_t>(j), h, rp, rm);
+          for (int i = 0; i < m; ++i) {
+            // Hinges are non-differentiable at 0: skip rows whose activity changes within the difference.
+            if ((rp[i] == 0) != (rm[i] == 0))
+              continue;
+            EXPECT_NEAR((rp[i] - rm[i]) / (2 * h), J[i * n + j], 2e-5 * (1 + std::abs(J[i * n + j])))
+                << "row " << i << " (stage " << i / kStageRows << ", item " << i % kStageRows << ") col " << j;
           }
         }
       }
-      State x0 = randomState(rng);
-      x0.R = expSO3(Vec3(0.2, 0.3, 0.1)); // keep the target in front
-      x0.v = Vec3(4, 1, 0);
-      HorizonCost cost(&s, &x0);
-      std::vector<double> U;
-      for (int k = 0; k < s.N; ++k) {
-        const Vec4 u = randomInput(rng);
-        U.insert(U.end(), u.data(), u.data() + 4);
-      }
-      const int m = kStageRows * s.N, n = 4 * s.N;
-      std::vector<double> r(m), J(m * n), rp(m), rm(m);
-      const double *par[1] = {U.data()};
-      double *jac[1] = {J.data()};
-      ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
-      // Rows of the active visibility and constraint terms.
-      TermSlot visRows, conRows;
-      for (const TermSlot &t : termSlots(s)) {
-        const std::string name = t.name ? t.name : "";
-        if (name == "visibility" || name == "virtual_visibility")
-          visRows = t;
-        if (name == "ttc" || name == "distance")
-          conRows = t;
-      }
-      ASSERT_EQ(visRows.rows, 2);
-      ASSERT_EQ(conRows.rows, 1);
-      int active = 0;
-      for (int k = 0; k < s.N; ++k) {
-        for (int i = 0; i < visRows.rows; ++i)
-          active += r[kStageRows * k + visRows.row + i] != 0;
-        active += 2 * (r[kStageRows * k + conRows.row] != 0);
-      }
-      EXPECT_GE(active, 3) << "the test must exercise the penalties";
-      const double h = 1e-6;
-      for (int j = 0; j < n; ++j) {
-        std::vector<double> Up = U, Um = U;
-        Up[j] += h;
-        Um[j] -= h;
-        const double *pp[1] = {Up.data()}, *pm[1] = {Um.data()};
-        cost.Evaluate(pp, rp.data(), nullptr);
-        cost.Evaluate(pm, rm.data(), nullptr);
-        for (int i = 0; i < m; ++i) {
-          // Hinges are non-differentiable at 0: skip rows whose activity changes within the difference.
-          if ((rp[i] == 0) != (rm[i] == 0))
-            continue;
-          EXPECT_NEAR((rp[i] - rm[i]) / (2 * h), J[i * n + j], 2e-5 * (1 + std::abs(J[i * n + j])))
-              << "row " << i << " (stage " << i / kStageRows << ", item " << i % kStageRows << ") col " << j;
-        }
-      }
     }
-  }
 }

@@ -1,6 +1,7 @@
 // Multiple-shooting transcription of vpServoNMPC against independent truths: finite differences of the stage
 // residuals, the SO(3) log identities, the single-shooting solution of the same problem, and the closed loop.
 #include "nmpcClosedLoop.h"
+#include "nmpcCostEvaluation.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCMultipleShooting.h"
 #include "vpNMPCOcp.h"
@@ -116,16 +117,9 @@ TEST(NMPCMultipleShooting, StageJacobianMatchesFiniteDifferences)
                    0.1 * d(rng), 0.1 * d(rng)});
     const size_t nb = par.size();
     ASSERT_EQ(cost.parameter_block_sizes().size(), nb);
-    std::vector<const double *> p(nb);
-    std::vector<std::vector<double>> J(nb);
-    std::vector<double *> jp(nb);
-    for (size_t b = 0; b < nb; ++b) {
-      p[b] = par[b].data();
-      J[b].assign(kShootingRows * par[b].size(), 0.0);
-      jp[b] = J[b].data();
-    }
-    std::vector<double> r(kShootingRows), rp(kShootingRows), rm(kShootingRows);
-    ASSERT_TRUE(cost.Evaluate(p.data(), r.data(), jp.data()));
+    std::vector<std::vector<double>> J;
+    std::vector<double> r, rp, rm;
+    ASSERT_TRUE(nmpcEvaluate(cost, par, r, &J));
     double defect = 0;
     for (int i = kStageRows; i < kShootingRows; ++i)
       defect = std::max(defect, std::abs(r[static_cast<size_t>(i)]));
@@ -137,13 +131,8 @@ TEST(NMPCMultipleShooting, StageJacobianMatchesFiniteDifferences)
         std::vector<std::vector<double>> pp = par, pm = par;
         pp[b][j] += h;
         pm[b][j] -= h;
-        std::vector<const double *> ppp(nb), ppm(nb);
-        for (size_t c = 0; c < nb; ++c) {
-          ppp[c] = pp[c].data();
-          ppm[c] = pm[c].data();
-        }
-        ASSERT_TRUE(cost.Evaluate(ppp.data(), rp.data(), nullptr));
-        ASSERT_TRUE(cost.Evaluate(ppm.data(), rm.data(), nullptr));
+        ASSERT_TRUE(nmpcEvaluate(cost, pp, rp));
+        ASSERT_TRUE(nmpcEvaluate(cost, pm, rm));
         for (int i = 0; i < kShootingRows; ++i) {
           if ((rp[static_cast<size_t>(i)] == 0) != (rm[static_cast<size_t>(i)] == 0))
             continue; // hinge switching inside the difference

@@ -3,6 +3,7 @@
 // term's hinge moved next to its kink), and its rows inside both transcriptions (the single-shooting horizon block
 // w.r.t. the controls, the multiple-shooting stage blocks w.r.t. their state offsets and input). Then the per-term
 // costs vpServoNMPCSummary reports after a solve.
+#include "nmpcCostEvaluation.h"
 #include "vpNMPCMultipleShooting.h"
 #include "vpNMPCOcp.h"
 
@@ -308,12 +309,7 @@ TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
       double *jac[1] = {J.data()};
       ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
       for (int j = 0; j < n; ++j) {
-        std::vector<double> Up = U, Um = U;
-        Up[static_cast<size_t>(j)] += h;
-        Um[static_cast<size_t>(j)] -= h;
-        const double *pp[1] = {Up.data()}, *pm[1] = {Um.data()};
-        ASSERT_TRUE(cost.Evaluate(pp, rp.data(), nullptr));
-        ASSERT_TRUE(cost.Evaluate(pm, rm.data(), nullptr));
+        ASSERT_TRUE(nmpcEvaluateAround(cost, U, static_cast<size_t>(j), h, rp, rm));
         for (int k = 0; k < N; ++k)
           for (int i = 0; i < slot.rows; ++i) {
             const size_t row = static_cast<size_t>(kStageRows * k + slot.row + i);
@@ -348,28 +344,16 @@ TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
       par.emplace_back(U.begin() + 4 * (k - 1), U.begin() + 4 * k);
       par.push_back(offset());
       const size_t nb = par.size();
-      std::vector<const double *> p(nb);
-      std::vector<std::vector<double>> J(nb);
-      std::vector<double *> jp(nb);
-      for (size_t b = 0; b < nb; ++b) {
-        p[b] = par[b].data();
-        J[b].assign(kShootingRows * par[b].size(), 0.0);
-        jp[b] = J[b].data();
-      }
-      std::vector<double> r(kShootingRows), rp(kShootingRows), rm(kShootingRows);
-      ASSERT_TRUE(cost.Evaluate(p.data(), r.data(), jp.data()));
+      std::vector<std::vector<double>> J;
+      std::vector<double> r, rp, rm;
+      ASSERT_TRUE(nmpcEvaluate(cost, par, r, &J));
       for (size_t b = 0; b < nb; ++b)
         for (size_t j = 0; j < par[b].size(); ++j) {
           std::vector<std::vector<double>> pp = par, pm = par;
           pp[b][j] += h;
           pm[b][j] -= h;
-          std::vector<const double *> ppp(nb), ppm(nb);
-          for (size_t c = 0; c < nb; ++c) {
-            ppp[c] = pp[c].data();
-            ppm[c] = pm[c].data();
-          }
-          ASSERT_TRUE(cost.Evaluate(ppp.data(), rp.data(), nullptr));
-          ASSERT_TRUE(cost.Evaluate(ppm.data(), rm.data(), nullptr));
+          ASSERT_TRUE(nmpcEvaluate(cost, pp, rp));
+          ASSERT_TRUE(nmpcEvaluate(cost, pm, rm));
           for (int i = 0; i < slot.rows; ++i) {
             const size_t row = static_cast<size_t>(slot.row + i);
             const double num = (rp[row] - rm[row]) / (2 * h), ana = J[b][row * par[b].size() + j];

@@ -2,6 +2,9 @@
 // optimal control problem against central finite differences, term costs, the API's errors and outputs.
 #include "vpNMPCCameraOcp.h"
 
+#include "nmpcCameraHinges.h"
+#include "nmpcCostEvaluation.h"
+
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpPoint.h>
@@ -44,22 +47,7 @@ CameraSettings randomSettings(std::mt19937 &g, int N)
   CameraSettings s;
   s.N = N;
   s.dt = 0.04;
-  s.sTangent = 1.3;
-  s.sRange = 0.7;
-  s.terminal = 2.0;
-  s.sImage = 50;
-  s.sDist = 40;
-  for (int j = 0; j < 6; ++j) {
-    s.sEffort[j] = 0.2 + 0.1 * j;
-    s.sChange[j] = 0.5 + 0.05 * j;
-  }
-  s.xMin = -0.3;
-  s.xMax = 0.25;
-  s.yMin = -0.2;
-  s.yMax = 0.3;
-  s.epsImage = 0.05;
-  s.rMin = 0.55;
-  s.epsDist = 0.1;
+  nmpcSetHingeWeights(s);
   s.xiPrev = randomTwist(g, 0.2, 0.3);
   for (int i = 0; i < 4; ++i) {
     PointRef r;
@@ -206,12 +194,7 @@ TEST(NMPCCameraOcp, HorizonJacobianMatchesFiniteDifferences)
     const double h = 1e-6;
     double worst = 0;
     for (int c = 0; c < nU; ++c) {
-      std::vector<double> Up = U, Um = U;
-      Up[static_cast<size_t>(c)] += h;
-      Um[static_cast<size_t>(c)] -= h;
-      const double *pp[1] = {Up.data()}, *pm[1] = {Um.data()};
-      ASSERT_TRUE(cost.Evaluate(pp, rp.data(), nullptr));
-      ASSERT_TRUE(cost.Evaluate(pm, rm.data(), nullptr));
+      ASSERT_TRUE(nmpcEvaluateAround(cost, U, static_cast<size_t>(c), h, rp, rm));
       for (int row = 0; row < nR; ++row) {
         const double fd = (rp[static_cast<size_t>(row)] - rm[static_cast<size_t>(row)]) / (2 * h);
         const double an = J[static_cast<size_t>(row * nU + c)];
