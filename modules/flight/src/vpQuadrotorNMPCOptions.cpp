@@ -4,30 +4,21 @@
 #include <visp3/flight/vpQuadrotorNMPCOptions.h>
 
 #include <visp3/core/vpException.h>
-
-namespace {
-void check(const char *owner, const char *field, const char *param, double x, double lo, double hi, bool loOpen = false)
-{
-  if ((loOpen ? x > lo : x >= lo) && x <= hi)
-    return;
-  throw vpException(vpException::badValue, "bad value %g for %s::%s (parameter '%s'): allowed %s%g, %g]", x, owner,
-                    field, param, loOpen ? "(" : "[", lo, hi);
-}
-} // namespace
+#include <visp3/quadrotor/vpOptionCheck.h>
 
 void vpQuadrotorNMPCOptions::validate(double rStar) const
 {
   const char *o = "vpQuadrotorNMPCOptions";
   const double m = 1e6;
-  check(o, "tcMin", "tc_min", tcMin, 0, m, true);
-  check(o, "horizon", "nmpc_horizon", horizon, 1, 500);
-  check(o, "maxIterations", "nmpc_max_iterations", maxIterations, 1, 1000);
+  vpCheckOptionValue(o, "tcMin", "tc_min", tcMin, 0, m, true);
+  vpCheckOptionValue(o, "horizon", "nmpc_horizon", horizon, 1, 500);
+  vpCheckOptionValue(o, "maxIterations", "nmpc_max_iterations", maxIterations, 1, 1000);
   if (visibilityWeight)
-    check(o, "visibilityWeight", "nmpc_visibility_weight", *visibilityWeight, 0, m);
+    vpCheckOptionValue(o, "visibilityWeight", "nmpc_visibility_weight", *visibilityWeight, 0, m);
   if (actuationDelay)
-    check(o, "actuationDelay", "nmpc_actuation_delay", *actuationDelay, 0, 1);
-  check(o, "disturbanceTimeConstant", "nmpc_disturbance_tau", disturbanceTimeConstant, 0, 100);
-  check(o, "rMin", "r_min", rMin, 0, m);
+    vpCheckOptionValue(o, "actuationDelay", "nmpc_actuation_delay", *actuationDelay, 0, 1);
+  vpCheckOptionValue(o, "disturbanceTimeConstant", "nmpc_disturbance_tau", disturbanceTimeConstant, 0, 100);
+  vpCheckOptionValue(o, "rMin", "r_min", rMin, 0, m);
   if (constraint != vpServoNMPCConfig::CONSTRAINT_NONE && constraint != vpServoNMPCConfig::CONSTRAINT_TTC &&
       constraint != vpServoNMPCConfig::CONSTRAINT_DISTANCE)
     throw vpException(vpException::badValue, "bad value %d for vpQuadrotorNMPCOptions::constraint", constraint);
@@ -50,7 +41,7 @@ void vpQuadrotorNMPCOptions::validate(double rStar) const
 void vpQuadrotorTargetEstimatorOptions::validate() const
 {
   const char *o = "vpQuadrotorTargetEstimatorOptions";
-  check(o, "tau", "est_tau", tau, 0, 100, true);
-  check(o, "sigmaAcceleration", "est_sigma_a", sigmaAcceleration, 0, 100, true);
-  check(o, "sigmaAccelerationQuiet", "est_sigma_a_quiet", sigmaAccelerationQuiet, 0, 100);
+  vpCheckOptionValue(o, "tau", "est_tau", tau, 0, 100, true);
+  vpCheckOptionValue(o, "sigmaAcceleration", "est_sigma_a", sigmaAcceleration, 0, 100, true);
+  vpCheckOptionValue(o, "sigmaAccelerationQuiet", "est_sigma_a_quiet", sigmaAccelerationQuiet, 0, 100);
 }

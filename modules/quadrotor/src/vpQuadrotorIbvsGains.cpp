@@ -3,14 +3,12 @@
 #include <cmath>
 
 #include <visp3/core/vpException.h>
+#include <visp3/quadrotor/vpOptionCheck.h>
 
 namespace {
 void check(const char *field, double x, double lo, double hi, bool loOpen)
 {
-  if ((loOpen ? x > lo : x >= lo) && x <= hi)
-    return;
-  throw vpException(vpException::badValue, "bad value %g for vpQuadrotorIbvsGains::%s: allowed %s%g, %g]", x, field,
-                    loOpen ? "(" : "[", lo, hi);
+  vpCheckOptionValue("vpQuadrotorIbvsGains", field, nullptr, x, lo, hi, loOpen);
 }
 } // namespace
 

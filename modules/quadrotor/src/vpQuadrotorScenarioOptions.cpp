@@ -3,20 +3,12 @@
 #include <cmath>
 
 #include <visp3/core/vpException.h>
+#include <visp3/quadrotor/vpOptionCheck.h>
 
 namespace {
 //! Largest magnitude of a field without a physical bound: beyond it the products of the simulation (positions,
 //! pixels, ranges) overflow to inf and a run would log garbage as valid measurements.
 const double kMaxMagnitude = 1e6;
-
-//! Throws naming owner::field (param) unless lo <= x <= hi (lo < x if loOpen); NaN is out of every range.
-void check(const char *owner, const char *field, const char *param, double x, double lo, double hi, bool loOpen = false)
-{
-  if ((loOpen ? x > lo : x >= lo) && x <= hi)
-    return;
-  throw vpException(vpException::badValue, "bad value %g for %s::%s (parameter '%s'): allowed %s%g, %g]", x, owner,
-                    field, param, loOpen ? "(" : "[", lo, hi);
-}
 
 void checkRoomAxis(const char *minField, const char *maxField, const char *minParam, const char *maxParam,
                    const std::optional<double> &lo, const std::optional<double> &hi)
@@ -27,8 +19,8 @@ void checkRoomAxis(const char *minField, const char *maxField, const char *minPa
                       "min < max",
                       minField, maxField, minParam, maxParam);
   if (lo) {
-    check("vpQuadrotorSimulationOptions", minField, minParam, *lo, -kMaxMagnitude, kMaxMagnitude);
-    check("vpQuadrotorSimulationOptions", maxField, maxParam, *hi, -kMaxMagnitude, kMaxMagnitude);
+    vpCheckOptionValue("vpQuadrotorSimulationOptions", minField, minParam, *lo, -kMaxMagnitude, kMaxMagnitude);
+    vpCheckOptionValue("vpQuadrotorSimulationOptions", maxField, maxParam, *hi, -kMaxMagnitude, kMaxMagnitude);
   }
 }
 } // namespace
@@ -37,21 +29,21 @@ void vpQuadrotorSimulationOptions::validate() const
 {
   const char *o = "vpQuadrotorSimulationOptions";
   const double m = kMaxMagnitude;
-  check(o, "startX", "start_x", startX, -m, m);
-  check(o, "startY", "start_y", startY, -m, m);
-  check(o, "startZ", "start_z", startZ, -m, m);
-  check(o, "startYawDeg", "start_yaw_deg", startYawDeg, -360, 360);
-  check(o, "startVx", "start_vx", startVx, -50, 50);
-  check(o, "startVy", "start_vy", startVy, -50, 50);
-  check(o, "startVz", "start_vz", startVz, -50, 50);
-  check(o, "rStar", "r_star", rStar, 0, m, true);
-  check(o, "velocityNoise", "velocity_noise", velocityNoise, 0, m);
-  check(o, "attitudeNoiseDeg", "attitude_noise_deg", attitudeNoiseDeg, 0, 90);
-  check(o, "duration", "duration", duration, 0, 3600, true);
-  check(o, "dt", "dt", dt, 0, 1, true);
-  check(o, "rateXYMax", "rate_xy_max", rateXYMax, 0, 100, true);
-  check(o, "rateZMax", "rate_z_max", rateZMax, 0, 100, true);
-  check(o, "thrustMax", "thrust_max", thrustMax, 0, 1000, true);
+  vpCheckOptionValue(o, "startX", "start_x", startX, -m, m);
+  vpCheckOptionValue(o, "startY", "start_y", startY, -m, m);
+  vpCheckOptionValue(o, "startZ", "start_z", startZ, -m, m);
+  vpCheckOptionValue(o, "startYawDeg", "start_yaw_deg", startYawDeg, -360, 360);
+  vpCheckOptionValue(o, "startVx", "start_vx", startVx, -50, 50);
+  vpCheckOptionValue(o, "startVy", "start_vy", startVy, -50, 50);
+  vpCheckOptionValue(o, "startVz", "start_vz", startVz, -50, 50);
+  vpCheckOptionValue(o, "rStar", "r_star", rStar, 0, m, true);
+  vpCheckOptionValue(o, "velocityNoise", "velocity_noise", velocityNoise, 0, m);
+  vpCheckOptionValue(o, "attitudeNoiseDeg", "attitude_noise_deg", attitudeNoiseDeg, 0, 90);
+  vpCheckOptionValue(o, "duration", "duration", duration, 0, 3600, true);
+  vpCheckOptionValue(o, "dt", "dt", dt, 0, 1, true);
+  vpCheckOptionValue(o, "rateXYMax", "rate_xy_max", rateXYMax, 0, 100, true);
+  vpCheckOptionValue(o, "rateZMax", "rate_z_max", rateZMax, 0, 100, true);
+  vpCheckOptionValue(o, "thrustMax", "thrust_max", thrustMax, 0, 1000, true);
   checkRoomAxis("roomXMin", "roomXMax", "room_x_min", "room_x_max", roomXMin, roomXMax);
   checkRoomAxis("roomYMin", "roomYMax", "room_y_min", "room_y_max", roomYMin, roomYMax);
   checkRoomAxis("roomZMin", "roomZMax", "room_z_min", "room_z_max", roomZMin, roomZMax);
@@ -70,24 +62,24 @@ void vpSimulatedCameraOptions::validate() const
 {
   const char *o = "vpSimulatedCameraOptions";
   const double m = kMaxMagnitude;
-  check(o, "fx", "fx", fx, 0, m, true);
-  check(o, "fy", "fy", fy, 0, m, true);
+  vpCheckOptionValue(o, "fx", "fx", fx, 0, m, true);
+  vpCheckOptionValue(o, "fy", "fy", fy, 0, m, true);
   if (u0)
-    check(o, "u0", "u0", *u0, -m, m);
+    vpCheckOptionValue(o, "u0", "u0", *u0, -m, m);
   if (v0)
-    check(o, "v0", "v0", *v0, -m, m);
-  check(o, "imageWidth", "image_w", imageWidth, 1, 100000);
-  check(o, "imageHeight", "image_h", imageHeight, 1, 100000);
-  check(o, "boundWidth", "bound_w", boundWidth, 0, imageWidth, true);
-  check(o, "boundHeight", "bound_h", boundHeight, 0, imageHeight, true);
-  check(o, "tiltDeg", "camera_tilt_deg", tiltDeg, -89, 89);
-  check(o, "offsetX", "camera_x", offsetX, -m, m);
-  check(o, "pixelNoise", "pixel_noise", pixelNoise, 0, m);
-  check(o, "rangeNoise", "range_noise", rangeNoise, 0, 1);
-  check(o, "dropout", "dropout", dropout, 0, 0.99);
-  check(o, "dropoutBurst", "dropout_burst", dropoutBurst, 1, 100000);
-  check(o, "latencySteps", "latency_steps", latencySteps, 0, 1000);
-  check(o, "tagSize", "tag_size", tagSize, 0, m, true);
+    vpCheckOptionValue(o, "v0", "v0", *v0, -m, m);
+  vpCheckOptionValue(o, "imageWidth", "image_w", imageWidth, 1, 100000);
+  vpCheckOptionValue(o, "imageHeight", "image_h", imageHeight, 1, 100000);
+  vpCheckOptionValue(o, "boundWidth", "bound_w", boundWidth, 0, imageWidth, true);
+  vpCheckOptionValue(o, "boundHeight", "bound_h", boundHeight, 0, imageHeight, true);
+  vpCheckOptionValue(o, "tiltDeg", "camera_tilt_deg", tiltDeg, -89, 89);
+  vpCheckOptionValue(o, "offsetX", "camera_x", offsetX, -m, m);
+  vpCheckOptionValue(o, "pixelNoise", "pixel_noise", pixelNoise, 0, m);
+  vpCheckOptionValue(o, "rangeNoise", "range_noise", rangeNoise, 0, 1);
+  vpCheckOptionValue(o, "dropout", "dropout", dropout, 0, 0.99);
+  vpCheckOptionValue(o, "dropoutBurst", "dropout_burst", dropoutBurst, 1, 100000);
+  vpCheckOptionValue(o, "latencySteps", "latency_steps", latencySteps, 0, 1000);
+  vpCheckOptionValue(o, "tagSize", "tag_size", tagSize, 0, m, true);
   if (tagDetection != TAG_DETECTION_ROI && tagDetection != TAG_DETECTION_FULL)
     throw vpException(vpException::badValue, "bad value %d for vpSimulatedCameraOptions::tagDetection", tagDetection);
 }
@@ -98,14 +90,14 @@ void vpSimulatedTargetOptions::validate() const
   const double m = kMaxMagnitude;
   if (motion != MOTION_STATIONARY && motion != MOTION_S_PATH && motion != MOTION_GATE)
     throw vpException(vpException::badValue, "bad value %d for vpSimulatedTargetOptions::motion", motion);
-  check(o, "x", "target_x", x, -m, m);
-  check(o, "y", "target_y", y, -m, m);
-  check(o, "z", "target_z", z, -m, m);
-  check(o, "speed", "target_speed", speed, 0, 50);
-  check(o, "amplitude", "target_amplitude", amplitude, 0, m, true);
-  check(o, "period", "target_period", period, 0, m, true);
-  check(o, "headingDeg", "target_heading_deg", headingDeg, -360, 360);
-  check(o, "ramp", "target_ramp", ramp, 0, 3600);
+  vpCheckOptionValue(o, "x", "target_x", x, -m, m);
+  vpCheckOptionValue(o, "y", "target_y", y, -m, m);
+  vpCheckOptionValue(o, "z", "target_z", z, -m, m);
+  vpCheckOptionValue(o, "speed", "target_speed", speed, 0, 50);
+  vpCheckOptionValue(o, "amplitude", "target_amplitude", amplitude, 0, m, true);
+  vpCheckOptionValue(o, "period", "target_period", period, 0, m, true);
+  vpCheckOptionValue(o, "headingDeg", "target_heading_deg", headingDeg, -360, 360);
+  vpCheckOptionValue(o, "ramp", "target_ramp", ramp, 0, 3600);
 }
 
 void vpQuadrotorScenarioOptions::validate() const
