@@ -76,8 +76,7 @@ void configure(vpQuadrotorScenarioOptions &o, vpQuadrotorNMPCOptions &nmpc, cons
   s.duration = recorded(p.duration);
   if (p.nmpcHorizon > 0)
     nmpc.horizon = p.nmpcHorizon;
-  nmpc.shooting =
-      p.nmpcShooting == "multiple" ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
+  nmpc.shooting = p.nmpcShooting;
   o.validate();
 }
 
@@ -163,7 +162,10 @@ mcRunParameters mcRunParameters::sample(std::uint64_t seed, int index, double du
   return p;
 }
 
-void mcRunParameters::removeDisturbances() { keepDisturbances("none"); }
+void mcRunParameters::removeDisturbances()
+{
+  keepDisturbances("none");
+}
 
 namespace {
 // The entries of a comma-separated disturbance class list, each checked.
@@ -178,8 +180,8 @@ std::vector<std::string> disturbanceClasses(const std::string &classes)
     throw vpException(vpException::badValue, "disturbance classes: empty list (expected all, none or a comma-separated "
                                              "subset of noise, dropout, latency, mismatch)");
   for (const std::string &c : out)
-    if (c != "noise" && c != "dropout" && c != "latency" && c != "mismatch" && !(out.size() == 1 && (c == "all" ||
-                                                                                                      c == "none")))
+    if (c != "noise" && c != "dropout" && c != "latency" && c != "mismatch" &&
+        !(out.size() == 1 && (c == "all" || c == "none")))
       throw vpException(vpException::badValue,
                         "disturbance classes: unknown or misplaced entry '%s' (expected all, none or a comma-separated "
                         "subset of noise, dropout, latency, mismatch)",
@@ -188,7 +190,10 @@ std::vector<std::string> disturbanceClasses(const std::string &classes)
 }
 } // namespace
 
-void mcRunParameters::checkDisturbanceClasses(const std::string &classes) { disturbanceClasses(classes); }
+void mcRunParameters::checkDisturbanceClasses(const std::string &classes)
+{
+  disturbanceClasses(classes);
+}
 
 void mcRunParameters::keepDisturbances(const std::string &classes)
 {

@@ -5,6 +5,8 @@
 #ifndef MC_FLIGHT_H
 #define MC_FLIGHT_H
 
+#include <visp3/nmpc/vpServoNMPCConfig.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,8 +38,8 @@ struct mcRunParameters
   //! NMPC wall-time cap per solve [s]; <= 0: none (the iteration cap alone bounds the work, so that the results do
   //! not depend on the machine load or the thread count)
   double nmpcTimeCap = 0;
-  //! NMPC transcription (vpServoNMPCConfig::shooting): "single" (default) or "multiple"
-  std::string nmpcShooting = "single";
+  //! NMPC transcription (vpServoNMPCConfig::shooting)
+  vpServoNMPCConfig::vpShootingType nmpcShooting = vpServoNMPCConfig::SHOOTING_SINGLE;
   //! NMPC horizon N (0: the scenario's nmpc_horizon, 20)
   unsigned int nmpcHorizon = 0;
   //! name=value parameters (vpFlightParameters) applied to the preset before the sampled values, which override them
@@ -79,7 +81,7 @@ struct mcRunResult
   std::vector<double> solveMs; //!< wall time of every computeCommand() call
   //! visible >= 99 % of the steps and mean |r - r*| over the second half of the flight (range_error_mean_m) <= 0.3 m
   bool success() const;
-  bool collision() const;      //!< true camera-to-target range < 0.3 m at some step
+  bool collision() const; //!< true camera-to-target range < 0.3 m at some step
   static std::vector<std::string> csvColumns();
   std::vector<std::string> csvValues() const;
 };

@@ -35,13 +35,14 @@
 #include <visp3/nmpc/vpServoNMPC.h>
 
 #include <algorithm>
-#include <climits>
 #include <atomic>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -64,13 +65,37 @@ struct Options
   bool shareTargetVelocity = false;
   std::string disturbances = "all"; //!< disturbance classes kept (mcRunParameters::keepDisturbances())
   double nmpcTimeCap = 0;
-  std::string nmpcShooting = "single";
+  vpServoNMPCConfig::vpShootingType nmpcShooting = vpServoNMPCConfig::SHOOTING_SINGLE;
   unsigned int nmpcHorizon = 0;
   std::vector<std::string> sets; //!< --set name=value, applied to every run's preset before the sampled values
-  int shardIndex = 0; //!< 1-based; 0: the whole campaign
+  int shardIndex = 0;            //!< 1-based; 0: the whole campaign
   int shardCount = 0;
   std::vector<std::string> merge; //!< shard folders to merge (merge mode)
 };
+
+//! The names of the transcriptions on the command line and in the JSON files (nmpc_shooting of vpFlightParameters).
+const std::map<std::string, vpServoNMPCConfig::vpShootingType> &shootingNames()
+{
+  static const std::map<std::string, vpServoNMPCConfig::vpShootingType> names{
+      {"single", vpServoNMPCConfig::SHOOTING_SINGLE}, {"multiple", vpServoNMPCConfig::SHOOTING_MULTIPLE}};
+  return names;
+}
+
+std::string shootingName(vpServoNMPCConfig::vpShootingType t)
+{
+  for (const auto &kv : shootingNames())
+    if (kv.second == t)
+      return kv.first;
+  throw vpException(vpException::badValue, "nmpc-montecarlo: unknown NMPC transcription %d", static_cast<int>(t));
+}
+
+vpServoNMPCConfig::vpShootingType shootingOfName(const std::string &name)
+{
+  const auto it = shootingNames().find(name);
+  if (it == shootingNames().end())
+    throw vpException(vpException::badValue, "nmpc-montecarlo: unknown nmpc_shooting '%s'", name.c_str());
+  return it->second;
+}
 
 const char *footerText()
 {
@@ -135,7 +160,7 @@ void buildCommandLine(CLI::App &app, Options &o)
   vpAddNumberOption(app, "--nmpc-time-cap", o.nmpcTimeCap, 0, 1e6,
                     "wall-time cap of one NMPC solve [s], 0 = none (results then independent of load and threads)");
   app.add_option("--nmpc-shooting", o.nmpcShooting, "NMPC transcription (default single)")
-      ->check(CLI::IsMember({"single", "multiple"}).description(""))
+      ->transform(CLI::CheckedTransformer(shootingNames()).description(""))
       ->type_name("single|multiple");
   vpAddIntegerOption(app, "--nmpc-horizon", o.nmpcHorizon, 1, 500, "NMPC horizon N (0 = the scenario's, 20)");
   app.add_option(
@@ -146,8 +171,8 @@ void buildCommandLine(CLI::App &app, Options &o)
       ->expected(1)
       ->take_all();
   CLI::Option *shard = app.add_option_function<std::string>(
-                             "--shard", [&o](const std::string &v) { parseShard(v, o); },
-                             "fly only shard I of N of the campaign (see below)")
+                              "--shard", [&o](const std::string &v) { parseShard(v, o); },
+                              "fly only shard I of N of the campaign (see below)")
                            ->type_name("I/N");
   CLI::Option *merge = app.add_option("--merge", o.merge,
                                       "merge the shard folders DIR... of one campaign into --out (the campaign "
@@ -155,7 +180,8 @@ void buildCommandLine(CLI::App &app, Options &o)
                            ->type_name("DIR...")
                            ->expected(1, 1000000);
   merge->excludes(shard);
-  app.add_flag_callback("--no-plot", [&o]() { o.plot = false; }, "do not draw success_vs_noise.png");
+  app.add_flag_callback(
+      "--no-plot", [&o]() { o.plot = false; }, "do not draw success_vs_noise.png");
 }
 
 double percentile(std::vector<double> v, double p)
@@ -232,7 +258,7 @@ vpJson campaignJson(const Options &o)
   c["runs"] = o.runs;
   c["duration_override_s"] = o.duration;
   c["nmpc_time_cap_s"] = o.nmpcTimeCap;
-  c["nmpc_shooting"] = o.nmpcShooting;
+  c["nmpc_shooting"] = shootingName(o.nmpcShooting);
   c["nmpc_horizon"] = o.nmpcHorizon;
   c["disturbances"] = o.disturbances == "all";
   c["disturbance_classes"] = o.disturbances;
@@ -250,11 +276,11 @@ Options optionsOfCampaign(const vpJson &c)
   o.runs = c.at("runs").get<int>();
   o.duration = c.at("duration_override_s").get<double>();
   o.nmpcTimeCap = c.at("nmpc_time_cap_s").get<double>();
-  o.nmpcShooting = c.at("nmpc_shooting").get<std::string>();
+  o.nmpcShooting = shootingOfName(c.at("nmpc_shooting").get<std::string>());
   o.nmpcHorizon = c.at("nmpc_horizon").get<unsigned int>();
-  o.disturbances = c.contains("disturbance_classes") ? c.at("disturbance_classes").get<std::string>()
-                  : c.at("disturbances").get<bool>()    ? "all"
-                                                         : "none";
+  o.disturbances = c.contains("disturbance_classes")  ? c.at("disturbance_classes").get<std::string>()
+                   : c.at("disturbances").get<bool>() ? "all"
+                                                      : "none";
   o.shareTargetVelocity = c.at("target_velocity").get<std::string>() == "shared";
   if (c.contains("set"))
     o.sets = c.at("set").get<std::vector<std::string>>();
@@ -302,7 +328,7 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
   j["solve_ms_max"] = vpJsonNumber(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()));
   j["duration_override_s"] = vpJsonNumber(o.duration);
   j["nmpc_time_cap_s"] = vpJsonNumber(o.nmpcTimeCap);
-  j["nmpc_shooting"] = o.nmpcShooting;
+  j["nmpc_shooting"] = shootingName(o.nmpcShooting);
   j["nmpc_horizon"] = o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u;
   j["disturbances"] = o.disturbances == "all";
   j["disturbance_classes"] = o.disturbances;
@@ -323,8 +349,7 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
   per-run values the summary is computed from (full double precision, every solve time), so that the merged summary
   is the unsharded one.
 */
-vpJson shardJson(const Options &o, const RunRange &range, const std::vector<mcRunResult> &R,
-                                 double wall)
+vpJson shardJson(const Options &o, const RunRange &range, const std::vector<mcRunResult> &R, double wall)
 {
   vpJson j;
   j["program"] = "nmpc-montecarlo";
@@ -417,8 +442,8 @@ Shard readShard(const std::string &dir)
     const vpJson &res = j.at("results");
     const size_t n = static_cast<size_t>(s.range.end - s.range.first);
     if (!res.is_array() || res.size() != n)
-      mergeError(shardFile + ": " + std::to_string(res.size()) + " results, expected " + std::to_string(n) +
-                 " (runs " + std::to_string(s.range.first) + ".." + std::to_string(s.range.end - 1) + ")");
+      mergeError(shardFile + ": " + std::to_string(res.size()) + " results, expected " + std::to_string(n) + " (runs " +
+                 std::to_string(s.range.first) + ".." + std::to_string(s.range.end - 1) + ")");
     for (size_t k = 0; k < n; ++k) {
       const vpJson &e = res[k];
       const int run = e.at("run").get<int>();
@@ -497,8 +522,8 @@ std::vector<Shard> readShards(const std::vector<std::string> &dirs, const std::s
                  " (a campaign is merged from the shards of one split)");
     const Shard *&slot = byIndex[static_cast<size_t>(s.index)];
     if (slot)
-      mergeError("shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " is given twice: " +
-                 slot->dir + " and " + s.dir);
+      mergeError("shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " is given twice: " + slot->dir +
+                 " and " + s.dir);
     slot = &s;
   }
   std::string missing;
@@ -568,10 +593,10 @@ int campaignMain(const Options &o)
   const RunRange range = shardRange(o.runs, o.shardIndex, o.shardCount);
   const int n = range.end - range.first;
   const std::string label =
-      o.controller + (o.shardCount > 0 ? " shard " + std::to_string(o.shardIndex) + "/" +
-                                             std::to_string(o.shardCount) + " (runs " + std::to_string(range.first) +
-                                             ".." + std::to_string(range.end - 1) + ")"
-                                       : std::string());
+      o.controller + (o.shardCount > 0
+                          ? " shard " + std::to_string(o.shardIndex) + "/" + std::to_string(o.shardCount) + " (runs " +
+                                std::to_string(range.first) + ".." + std::to_string(range.end - 1) + ")"
+                          : std::string());
   vpOutputFolder folder(o.out, "nmpc-montecarlo", outputFiles());
   try {
     folder.prepare();
@@ -658,9 +683,9 @@ int main(int argc, char **argv)
   if (app.count("--duration") && !(o.duration > 0))
     return vpReportUsageError(app, "--duration must be > 0, got " + fmt(o.duration));
   if (!o.merge.empty())
-    for (const char *name : {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity",
-                             "--no-disturbances", "--disturbances", "--nmpc-time-cap", "--nmpc-shooting",
-                             "--nmpc-horizon", "--set"})
+    for (const char *name :
+         {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity", "--no-disturbances",
+          "--disturbances", "--nmpc-time-cap", "--nmpc-shooting", "--nmpc-horizon", "--set"})
       if (app.count(name))
         return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
                                            " cannot be given with it");
