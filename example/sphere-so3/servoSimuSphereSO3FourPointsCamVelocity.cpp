@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpFourPointsServo.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpConfig.h>
@@ -60,15 +61,6 @@ struct Options
   bool display = false;
 };
 
-struct Sample
-{
-  int iter;
-  double t;
-  double u[4], v[4];
-  double cx, cy, cz; // camera centre in the target frame
-  double retreat, distance, error;
-};
-
 struct RunResult
 {
   bool converged = false;
@@ -76,7 +68,7 @@ struct RunResult
   double finalError = 0.0;
   double maxRetreat = 0.0;
   double minDistance = 0.0;
-  std::vector<Sample> samples;
+  std::vector<vpFourPointsSample> samples;
 };
 
 enum class Kind
@@ -142,9 +134,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   res.minDistance = std::numeric_limits<double>::infinity();
   for (int it = 0; it <= o.maxIter; ++it) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-    Sample smp{};
-    smp.iter = it;
-    smp.t = it * o.dt;
+    vpFourPointsSample smp = vpFourPointsSampleAt(it, o.dt, cMo, c0Mo);
     for (size_t i = 0; i < n; ++i) {
       P[i].track(cMo);
       if (kind == Kind::Sphere) {
@@ -153,32 +143,16 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
         vpFeatureBuilder::create(p[i], P[i]);
       }
       if (i < 4) {
-        if (P[i].get_Z() > 0.0) {
-          double u = 0.0, v = 0.0;
-          vpMeterPixelConversion::convertPoint(cam, P[i].get_x(), P[i].get_y(), u, v);
-          smp.u[i] = u;
-          smp.v[i] = v;
-        } else {
-          smp.u[i] = smp.v[i] = std::numeric_limits<double>::quiet_NaN();
-        }
+        vpFourPointsPixel(cam, P[i], smp.u[i], smp.v[i]);
       }
     }
     const vpColVector v = task.computeControlLaw();
     const double err = task.getError().frobeniusNorm();
-
-    const vpHomogeneousMatrix oMc = cMo.inverse();
-    const vpHomogeneousMatrix c0Mc = c0Mo * oMc;
-    smp.cx = oMc[0][3];
-    smp.cy = oMc[1][3];
-    smp.cz = oMc[2][3];
-    smp.retreat = std::max(0.0, -c0Mc[2][3]); // backwards along the initial optical axis
-    smp.distance = std::sqrt(cMo[0][3] * cMo[0][3] + cMo[1][3] * cMo[1][3] + cMo[2][3] * cMo[2][3]);
     smp.error = err;
     res.samples.push_back(smp);
     res.maxRetreat = std::max(res.maxRetreat, smp.retreat);
     res.minDistance = std::min(res.minDistance, smp.distance);
-    res.iterations = it;
-    res.finalError = err;
+    const bool done = vpFourPointsStepEnds(res, it, err, o.tol);
 
 #if defined(VISP_HAVE_X11)
     if (o.display) {
@@ -198,11 +172,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
 #else
     (void)I;
 #endif
-    if (!std::isfinite(err)) {
-      break;
-    }
-    if (err < o.tol) {
-      res.converged = true;
+    if (done) {
       break;
     }
     robot.setVelocity(vpRobot::CAMERA_FRAME, v);
@@ -220,22 +190,11 @@ vpJson metricsJson(const RunResult &r)
           {"min_distance_m", vpJsonNumber(r.minDistance, 10)}};
 }
 
-void writeCsv(std::ostream &os, const char *name, const RunResult &r)
-{
-  for (const Sample &s : r.samples) {
-    os << name << "," << s.iter << "," << s.t;
-    for (int i = 0; i < 4; ++i) {
-      os << "," << s.u[i] << "," << s.v[i];
-    }
-    os << "," << s.cx << "," << s.cy << "," << s.cz << "," << s.retreat << "," << s.distance << "," << s.error << "\n";
-  }
-}
-
 void drawTrajectories(vpImage<vpRGBa> &I, const RunResult &r, const vpColor &color)
 {
   for (size_t k = 1; k < r.samples.size(); ++k) {
     for (int i = 0; i < 4; ++i) {
-      const Sample &a = r.samples[k - 1], &b = r.samples[k];
+      const vpFourPointsSample &a = r.samples[k - 1], &b = r.samples[k];
       if (std::isfinite(a.u[i]) && std::isfinite(b.u[i])) {
         vpImageDraw::drawLine(I, vpImagePoint(a.v[i], a.u[i]), vpImagePoint(b.v[i], b.u[i]), color, 2);
       }
@@ -253,11 +212,10 @@ int main(int argc, char **argv)
     }
     vpIoTools::makeDirectory(o.out);
 
-    const double L = 0.1; // half side of the square target (m)
-    const std::vector<vpPoint> target = {vpPoint(-L, -L, 0), vpPoint(L, -L, 0), vpPoint(L, L, 0), vpPoint(-L, L, 0)};
+    const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
     const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
     const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
-    const vpCameraParameters cam(600.0, 600.0, 320.0, 240.0);
+    const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
     vpImage<unsigned char> I(480, 640, 128);
 #if defined(VISP_HAVE_X11)
     std::unique_ptr<vpDisplayX> disp;
@@ -287,14 +245,9 @@ int main(int argc, char **argv)
     }
     {
       std::ofstream f(o.out + "/trajectory.csv");
-      f << std::setprecision(10);
-      f << "feature,iter,t";
-      for (int i = 0; i < 4; ++i) {
-        f << ",u" << i << ",v" << i;
-      }
-      f << ",cam_x,cam_y,cam_z,retreat_m,distance_m,error\n";
-      writeCsv(f, "sphere", sphere);
-      writeCsv(f, "point", point);
+      vpFourPointsWriteCsvHeader(f);
+      vpFourPointsWriteCsv(f, "sphere", sphere.samples);
+      vpFourPointsWriteCsv(f, "point", point.samples);
     }
     {
       vpImage<vpRGBa> Ifig(480, 640, vpRGBa(255, 255, 255));

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpFourPointsServo.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -66,14 +67,6 @@ enum class Kind
   Point
 };
 
-struct Sample
-{
-  int iter;
-  double t;
-  double u[4], v[4];
-  double cx, cy, cz, retreat, distance, error;
-};
-
 struct RunResult
 {
   bool converged = false;
@@ -81,7 +74,7 @@ struct RunResult
   double finalError = 0, maxRetreat = 0, minDistance = 1e9, minPointRange = 1e9, inBoundFraction = 0;
   double maxTranslation = 0, maxRotation = 0;
   std::vector<double> solveMs;
-  std::vector<Sample> samples;
+  std::vector<vpFourPointsSample> samples;
 };
 
 int parse(int argc, char **argv, Options &o)
@@ -164,9 +157,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   int inBound = 0;
   for (int it = 0; it <= o.maxIter; ++it) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-    Sample smp{};
-    smp.iter = it;
-    smp.t = it * o.dt;
+    vpFourPointsSample smp = vpFourPointsSampleAt(it, o.dt, cMo, c0Mo);
     bool allIn = true;
     for (size_t i = 0; i < n; ++i) {
       P[i].track(cMo);
@@ -175,10 +166,8 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
       res.minPointRange =
           std::min(res.minPointRange,
                    std::sqrt(P[i].get_X() * P[i].get_X() + P[i].get_Y() * P[i].get_Y() + P[i].get_Z() * P[i].get_Z()));
-      double u = std::numeric_limits<double>::quiet_NaN(), v = u;
-      if (P[i].get_Z() > 0.0) {
-        vpMeterPixelConversion::convertPoint(cam, P[i].get_x(), P[i].get_y(), u, v);
-      }
+      double u, v;
+      vpFourPointsPixel(cam, P[i], u, v);
       allIn = allIn && u >= uMin && u <= uMax && v >= vMin && v <= vMax; // false for NaN
       if (i < 4) {
         smp.u[i] = u;
@@ -188,24 +177,11 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
     inBound += allIn ? 1 : 0;
     sphereTask.computeControlLaw();
     const double err = sphereTask.getError().frobeniusNorm();
-    const vpHomogeneousMatrix oMc = cMo.inverse();
-    const vpHomogeneousMatrix c0Mc = c0Mo * oMc;
-    smp.cx = oMc[0][3];
-    smp.cy = oMc[1][3];
-    smp.cz = oMc[2][3];
-    smp.retreat = std::max(0.0, -c0Mc[2][3]);
-    smp.distance = cMo.getTranslationVector().frobeniusNorm();
     smp.error = err;
     res.samples.push_back(smp);
     res.maxRetreat = std::max(res.maxRetreat, smp.retreat);
     res.minDistance = std::min(res.minDistance, smp.distance);
-    res.iterations = it;
-    res.finalError = err;
-    if (!std::isfinite(err)) {
-      break;
-    }
-    if (err < o.tol) {
-      res.converged = true;
+    if (vpFourPointsStepEnds(res, it, err, o.tol)) {
       break;
     }
     vpColVector v_c;
@@ -224,13 +200,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
       robot.setVelocity(vpRobot::CAMERA_FRAME, v_c);
       //! [Classical loop]
     }
-    for (unsigned int j = 0; j < 6; ++j) {
-      if (j < 3) {
-        res.maxTranslation = std::max(res.maxTranslation, std::fabs(v_c[j]));
-      } else {
-        res.maxRotation = std::max(res.maxRotation, std::fabs(v_c[j]));
-      }
-    }
+    vpFourPointsTwistMaxima(v_c, res.maxTranslation, res.maxRotation);
   }
   res.inBoundFraction = static_cast<double>(inBound) / static_cast<double>(res.samples.size());
   task.kill();
@@ -258,16 +228,6 @@ vpJson metricsJson(const RunResult &r)
   return j;
 }
 
-void writeCsv(std::ostream &os, const char *name, const RunResult &r)
-{
-  for (const Sample &s : r.samples) {
-    os << name << "," << s.iter << "," << s.t;
-    for (int i = 0; i < 4; ++i) {
-      os << "," << s.u[i] << "," << s.v[i];
-    }
-    os << "," << s.cx << "," << s.cy << "," << s.cz << "," << s.retreat << "," << s.distance << "," << s.error << "\n";
-  }
-}
 } // namespace
 
 int main(int argc, char **argv)
@@ -279,11 +239,10 @@ int main(int argc, char **argv)
     }
     vpIoTools::makeDirectory(o.out);
 
-    const double L = 0.1; // half side of the square target (m)
-    const std::vector<vpPoint> target = {vpPoint(-L, -L, 0), vpPoint(L, -L, 0), vpPoint(L, L, 0), vpPoint(-L, L, 0)};
+    const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
     const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
     const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
-    const vpCameraParameters cam(600.0, 600.0, 320.0, 240.0);
+    const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
 
     const RunResult nmpc = run(Kind::Nmpc, o, target, cdMo, c0Mo, cam);
     const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam);
@@ -309,15 +268,10 @@ int main(int argc, char **argv)
     vpWriteJsonFile(o.out + "/metrics.json", j);
     {
       std::ofstream f(o.out + "/trajectory.csv");
-      f << std::setprecision(10);
-      f << "feature,iter,t";
-      for (int i = 0; i < 4; ++i) {
-        f << ",u" << i << ",v" << i;
-      }
-      f << ",cam_x,cam_y,cam_z,retreat_m,distance_m,error\n";
-      writeCsv(f, "nmpc", nmpc);
-      writeCsv(f, "sphere", sphere);
-      writeCsv(f, "point", point);
+      vpFourPointsWriteCsvHeader(f);
+      vpFourPointsWriteCsv(f, "nmpc", nmpc.samples);
+      vpFourPointsWriteCsv(f, "sphere", sphere.samples);
+      vpFourPointsWriteCsv(f, "point", point.samples);
     }
     auto report = [](const char *name, const RunResult &r) {
       std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations

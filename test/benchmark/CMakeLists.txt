@@ -3,7 +3,7 @@ if(VISPNMPC_BUILD_BENCHMARKS)
   vispnmpc_add_program(bench-nmpc benchNMPC.cpp LIBS visp_nmpc benchmark::benchmark)
   target_include_directories(bench-nmpc PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/test)
   # vpServoNMPCCamera (velocity-controlled camera) in the closed-loop flights of the hard initial poses.
-  vispnmpc_add_program(bench-nmpc-camera benchNMPCCamera.cpp LIBS visp_nmpc benchmark::benchmark)
+  vispnmpc_add_program(bench-nmpc-camera benchNMPCCamera.cpp LIBS visp_nmpc vispnmpc_app benchmark::benchmark)
   target_include_directories(bench-nmpc-camera PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/test)
   # Speed of the simulator (not a test): a 20 s flight of each scenario with the IBVS baseline.
   if(TARGET visp_quadrotor)
