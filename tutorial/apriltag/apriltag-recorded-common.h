@@ -32,6 +32,7 @@
 
 #include <visp3/rendering/vpAprilTagDetection.h>
 #include <visp3/rendering/vpAprilTagSequence.h>
+#include <visp3/sphere/vpFeatureSphereSO3.h>
 
 namespace apriltag_recorded {
 inline const char *outputFolderHelp();
@@ -135,8 +136,8 @@ FrameDetection detectFrame(const vpAprilTagSequence &seq, unsigned int k, Detect
                            vpAprilTagDetection &d, int &badFrames, std::vector<double> &detectMs)
 {
   FrameDetection f;
-  f.problem = seq.getState(k).valid ? readFrame(seq, k, I)
-                                    : "bad_state (non-finite or non-unit vehicle state in states.csv)";
+  f.problem =
+      seq.getState(k).valid ? readFrame(seq, k, I) : "bad_state (non-finite or non-unit vehicle state in states.csv)";
   f.ok = f.problem.empty();
   if (!f.ok) {
     reportBadFrame(seq, k, f.problem);
@@ -246,6 +247,22 @@ private:
 #endif
 };
 
+//! How both tutorials handle a bad frame, for the end of their -h description.
+inline std::string frameHandlingHelp()
+{
+  return "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
+         "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
+         "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.";
+}
+
+//! The first columns of a commands.csv row: frame, time, detected, u, v (tag centre, px), range (NaN when not found).
+inline void writeDetectionColumns(std::ostream &csv, int k, double time, bool found, const vpAprilTagDetection &d,
+                                  const vpFeatureSphereSO3 &s)
+{
+  csv << k << "," << num(time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
+      << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN);
+}
+
 //! Which of the nFrames frames get an annotated copy: nSave of them (at most all), evenly spaced, first and last
 //! included. Computed once, O(min(nSave, nFrames)).
 inline std::vector<bool> savedFrames(int nFrames, int nSave)
@@ -265,6 +282,40 @@ inline void saveAnnotatedFrame(const vpImage<vpRGBa> &C, vpOutputFolder &out, in
   vpImageIo::write(C, out.partialPath(name));
   out.commit(name);
 }
+
+/*!
+  The annotated frames of a run: every usable frame shown in the vpDisplayX window with --display, else
+  Options::saveFrames of them written to the output folder (savedFrames()).
+*/
+class AnnotatedFrames
+{
+public:
+  AnnotatedFrames(const Options &o, int nFrames, const vpAprilTagSequence &seq)
+      : m_display(o.display), m_saved(savedFrames(nFrames, o.saveFrames)), m_C(seq.getHeight(), seq.getWidth()),
+        m_bound(boundRect(seq))
+  {
+    m_viewer.open(m_C, o.display);
+  }
+  //! Whether frame k is drawn (shown or written); never a bad frame.
+  bool wanted(int k, bool frameOk) const { return frameOk && (m_display || m_saved[static_cast<size_t>(k)]); }
+  //! Draws frame k (annotate()) with the predicted feature path, shows it and, headless, writes it to folder.
+  void draw(int k, const vpImage<unsigned char> &I, bool found, const vpAprilTagDetection &d,
+            const vpAprilTagSequence::vpFrameState &x, const std::vector<vpImagePoint> &predicted,
+            vpOutputFolder &folder)
+  {
+    annotate(I, m_C, m_bound, found, d, x.trueU, x.trueV, predicted);
+    m_viewer.show(m_C);
+    if (!m_display)
+      saveAnnotatedFrame(m_C, folder, k);
+  }
+
+private:
+  bool m_display;
+  std::vector<bool> m_saved;
+  vpImage<vpRGBa> m_C;
+  vpRect m_bound;
+  Viewer m_viewer;
+};
 
 //! The files a recorded-sequence tutorial writes in its output folder (see outputFolderHelp()).
 inline vpOutputFolder outputFolder(const std::string &out, const std::string &program)

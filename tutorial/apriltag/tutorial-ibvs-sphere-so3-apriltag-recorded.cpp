@@ -18,17 +18,15 @@
 #include <visp3/rendering/vpAprilTagSequence.h>
 
 namespace {
-const char *description()
+std::string description()
 {
   return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
          "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and runs\n"
          "vpServo (EYEINHAND_CAMERA, CURRENT interaction matrix) towards the tag on the optical axis at r*.\n"
          "Writes OUT/commands.csv (one row per frame: camera velocity, zero on an outage), OUT/summary.json\n"
          "(frames, detections, detection_rate, nan_commands, detect_ms_median) and, headless, a few annotated\n"
-         "frames OUT/annotated_%06d.png (yellow: image bound, green: detection, blue: true target).\n"
-         "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
-         "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
-         "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.";
+         "frames OUT/annotated_%06d.png (yellow: image bound, green: detection, blue: true target).\n" +
+         apriltag_recorded::frameHandlingHelp();
 }
 } // namespace
 
@@ -57,10 +55,7 @@ int main(int argc, char **argv)
     task.setLambda(lambda);
     task.addFeature(s, sStar);
 
-    const vpRect bound = boundRect(seq);
-    vpImage<vpRGBa> C(seq.getHeight(), seq.getWidth());
-    Viewer viewer;
-    viewer.open(C, o.display);
+    AnnotatedFrames annotated(o, nFrames, seq);
 
     // Outputs only after every input has been checked: a refused input leaves the output folder untouched.
     vpOutputFolder folder = outputFolder(o.out, "tutorial-ibvs-sphere-so3-apriltag-recorded");
@@ -69,14 +64,11 @@ int main(int argc, char **argv)
       csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms,frame_status\n";
       int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
       std::vector<double> detectMs;
-      const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
       for (int k = 0; k < nFrames; ++k) {
         const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
         vpAprilTagDetection d;
         const FrameDetection fd = detectFrame(seq, static_cast<unsigned int>(k), detector, I, d, badFrames, detectMs);
-        const std::string &frameProblem = fd.problem;
-        const bool frameOk = fd.ok, found = fd.found;
-        const double detectTime = fd.detectMs;
+        const bool found = fd.found;
         vpColVector v(6, 0.0);
         double errorNorm = std::numeric_limits<double>::quiet_NaN();
         if (found) {
@@ -88,19 +80,14 @@ int main(int argc, char **argv)
         if (!allFinite(v))
           ++nanCommands;
         ++frames;
-        csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
-            << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN) << "," << num(errorNorm);
+        writeDetectionColumns(csv, k, x.time, found, d, s);
+        csv << "," << num(errorNorm);
         for (unsigned int i = 0; i < 6; ++i)
           csv << "," << num(v[i]);
-        csv << "," << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
+        csv << "," << num(fd.detectMs) << "," << frameStatusToken(fd.problem) << "\n";
 
-        const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
-        if (frameOk && (o.display || save)) {
-          annotate(I, C, bound, found, d, x.trueU, x.trueV, {});
-          viewer.show(C);
-          if (save)
-            saveAnnotatedFrame(C, folder, k);
-        }
+        if (annotated.wanted(k, fd.ok))
+          annotated.draw(k, I, found, d, x, {}, folder);
       }
       finishRun(csv, folder, Summary{frames, detections, nanCommands, badFrames, detectMs, {}, false},
                 "tutorial-ibvs-sphere-so3-apriltag-recorded");

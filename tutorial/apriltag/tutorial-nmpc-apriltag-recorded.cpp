@@ -18,18 +18,17 @@
 #include <visp3/sphere/vpSphereSO3.h>
 
 namespace {
-const char *description()
+std::string description()
 {
   return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
          "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
-         "vpServoNMPC (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and image bound)\n"
+         "vpServoNMPC (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and image "
+         "bound)\n"
          "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
          "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
          "solve_ms_median, detect_ms_median) and, headless, a few annotated frames OUT/annotated_%06d.png\n"
-         "(yellow: image bound, green: detection, blue: true target, red: predicted feature path).\n"
-         "Frame k is read from DIR/%06d.png by its index and paired with row k of states.csv: a missing,\n"
-         "unreadable or wrongly sized frame is reported on stderr, counted in summary.json (bad_frames) and\n"
-         "handled as an outage of that frame (commands.csv column frame_status says why); the run goes on.";
+         "(yellow: image bound, green: detection, blue: true target, red: predicted feature path).\n" +
+         apriltag_recorded::frameHandlingHelp();
 }
 } // namespace
 
@@ -56,15 +55,12 @@ int main(int argc, char **argv)
     cfg.dt = seq.getDt();
     const vpColVector b = seq.getImageBound();
     cfg.buildFrom(cam, seq.get_bMc(), b[0], b[1], b[2], b[3], seq.getRStar()); // p* = (r* + p_BC,x, 0, 0)
-    vpServoNMPC task(cfg); // validates cfg (throws vpServoException)
+    vpServoNMPC task(cfg);                  // validates cfg (throws vpServoException)
     vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers
 
     vpAprilTagFeatureDetector detector(cam, seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s;
-    const vpRect bound = boundRect(seq);
-    vpImage<vpRGBa> C(seq.getHeight(), seq.getWidth());
-    Viewer viewer;
-    viewer.open(C, o.display);
+    AnnotatedFrames annotated(o, nFrames, seq);
 
     // Outputs only after every input has been checked: a refused input leaves the output folder untouched.
     vpOutputFolder folder = outputFolder(o.out, "tutorial-nmpc-apriltag-recorded");
@@ -73,14 +69,11 @@ int main(int argc, char **argv)
       csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms,frame_status\n";
       int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
       std::vector<double> detectMs, solveMs;
-      const std::vector<bool> saved = savedFrames(nFrames, o.saveFrames);
       for (int k = 0; k < nFrames; ++k) {
         const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
         vpAprilTagDetection d;
         const FrameDetection fd = detectFrame(seq, static_cast<unsigned int>(k), detector, I, d, badFrames, detectMs);
-        const std::string &frameProblem = fd.problem;
-        const bool frameOk = fd.ok, found = fd.found;
-        const double detectTime = fd.detectMs;
+        const bool found = fd.found;
         const auto t0 = std::chrono::steady_clock::now();
         vpColVector u(4, NAN);
         if (found) {
@@ -101,15 +94,13 @@ int main(int argc, char **argv)
         vpServoNMPCSummary sum = task.getLastSolveSummary();
         if (!x.valid)
           sum = vpServoNMPCSummary();
-        csv << k << "," << num(x.time) << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
-            << num(found ? d.centre.get_v() : NAN) << "," << num(found ? s.getRange() : NAN);
+        writeDetectionColumns(csv, k, x.time, found, d, s);
         for (unsigned int i = 0; i < 4; ++i)
           csv << "," << num(i < u.size() ? u[i] : NAN);
         csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveTime) << ","
-            << num(detectTime) << "," << frameStatusToken(frameProblem) << "\n";
+            << num(fd.detectMs) << "," << frameStatusToken(fd.problem) << "\n";
 
-        const bool save = frameOk && !o.display && saved[static_cast<size_t>(k)];
-        if (frameOk && (o.display || save)) {
+        if (annotated.wanted(k, fd.ok)) {
           // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
           std::vector<vpImagePoint> path;
           const vpNMPCPlan &plan = task.getPlan();
@@ -121,10 +112,7 @@ int main(int argc, char **argv)
               path.emplace_back(pv, pu);
             }
           }
-          annotate(I, C, bound, found, d, x.trueU, x.trueV, path);
-          viewer.show(C);
-          if (save)
-            saveAnnotatedFrame(C, folder, k);
+          annotated.draw(k, I, found, d, x, path, folder);
         }
       }
       finishRun(csv, folder, Summary{frames, detections, nanCommands, badFrames, detectMs, solveMs, true},
