@@ -20,6 +20,8 @@
 // --frames_csv=DIR (before the benchmark options) writes DIR/<resolution>_<mode>.csv, one row per frame: scenario,
 // frame, wall and thread CPU time (ms), detection mode, searched ROI, detected, tag in image, centre error, true tag
 // box side (px): which frames are slow, and whether they spent the time detecting (CPU) or waiting for a core.
+#include "benchMain.h"
+
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -277,11 +279,5 @@ int main(int argc, char **argv)
   }
   argc = kept;
   registerAll();
-  vpNMPCSolver::tuneProcessForRealTime(); // the closed-loop benchmarks fly the NMPC as a control program does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-    return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return benchRunNMPC(argc, argv); // the closed-loop benchmarks fly the NMPC as a control program does
 }

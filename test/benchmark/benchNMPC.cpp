@@ -6,6 +6,7 @@
 // mean Ceres iterations and where the time went (Ceres preprocessor, Jacobian evaluations incl. Ceres' own passes,
 // linear solver), all in ms. cpu_* are the same statistics in thread CPU time, which the other processes sharing the
 // machine do not inflate.
+#include "benchMain.h"
 #include "nmpcClosedLoop.h"
 
 #include <benchmark/benchmark.h>
@@ -110,11 +111,5 @@ const bool kRegistered = [] {
 
 int main(int argc, char **argv)
 {
-  vpNMPCSolver::tuneProcessForRealTime(); // measured as a control program runs it (process-wide, explicit)
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-    return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return benchRunNMPC(argc, argv); // measured as a control program runs it (process-wide, explicit tuning)
 }

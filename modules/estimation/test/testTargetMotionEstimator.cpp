@@ -76,21 +76,22 @@ Vec3 eig(const vpColVector &c)
 {
   return Vec3(c[0], c[1], c[2]);
 }
+//! The R x C Eigen copy of a ViSP matrix (indexed A[i][j]).
+template <int R, int C, typename M> Eigen::Matrix<double, R, C> eigOf(const M &A)
+{
+  Eigen::Matrix<double, R, C> E;
+  for (unsigned int i = 0; i < R; ++i)
+    for (unsigned int j = 0; j < C; ++j)
+      E(i, j) = A[i][j];
+  return E;
+}
 Mat3 eig(const vpRotationMatrix &R)
 {
-  Mat3 M;
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = 0; j < 3; ++j)
-      M(i, j) = R[i][j];
-  return M;
+  return eigOf<3, 3>(R);
 }
 Mat9 eig9(const vpMatrix &P)
 {
-  Mat9 M;
-  for (unsigned int i = 0; i < 9; ++i)
-    for (unsigned int j = 0; j < 9; ++j)
-      M(i, j) = P[i][j];
-  return M;
+  return eigOf<9, 9>(P);
 }
 Vec9 stateOf(const vpTargetMotionEstimator &e)
 {
@@ -628,8 +629,8 @@ TEST(TargetMotionEstimator, JerkModelPredictsAReversingTargetBetter)
         const Vec3 pRel = eig(target.position(t)) - pV;
         const Attitude att = attitude(std::atan2(pRel[1], pRel[0]), 0.0, 0.0);
         est.propagate(col(vPrev), att.q);
-        const vpCameraMeasurement m =
-            camera.measure(vpHomogeneousMatrix(vpTranslationVector(pV[0], pV[1], pV[2]), att.R), col(eig(target.position(t))));
+        const vpCameraMeasurement m = camera.measure(
+            vpHomogeneousMatrix(vpTranslationVector(pV[0], pV[1], pV[2]), att.R), col(eig(target.position(t))));
         if (m.valid)
           est.update(m.bearing, m.range);
         if (t >= 3.0 && est.isInitialised()) {

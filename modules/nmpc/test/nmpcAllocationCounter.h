@@ -14,6 +14,9 @@
 #include <atomic>
 #include <cstdlib>
 #include <malloc.h>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 extern "C" void *__libc_malloc(size_t);
 extern "C" void *__libc_calloc(size_t, size_t);
@@ -42,6 +45,25 @@ struct nmpcAllocations
     return g_allocations.load();
   }
 };
+
+//! The counter sees heap allocations: a new std::vector of 100 doubles makes at least two (object and buffer).
+inline void nmpcExpectCounterSeesAllocations()
+{
+  nmpcAllocations a;
+  std::vector<double> *v = new std::vector<double>(100);
+  const long n = a.stop();
+  delete v;
+  EXPECT_GE(n, 2);
+}
+
+//! A solve counted by nmpcAllocations: usable (not failure), did some work, and allocated nothing.
+template <typename Summary, typename Termination>
+void nmpcExpectAllocationFreeSolve(const Summary &sum, Termination failure, long allocations, int N)
+{
+  EXPECT_NE(sum.termination, failure);
+  EXPECT_GE(sum.iterations + sum.costEvaluations, 1);
+  EXPECT_EQ(allocations, 0) << "heap allocations in a warm-started solve, N = " << N;
+}
 } // namespace
 extern "C" void *malloc(size_t n)
 {

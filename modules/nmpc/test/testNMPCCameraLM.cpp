@@ -174,14 +174,7 @@ TEST(NMPCCameraLM, WarmStartedSolveDoesNotAllocate)
     nmpcAllocations a;
     const CameraLMSummary sum = lm.solve(s, xiMax, U.data(), o);
     const long n = a.stop();
-    EXPECT_NE(sum.termination, CameraLMTermination::Failure);
-    EXPECT_GE(sum.iterations + sum.costEvaluations, 1);
-    EXPECT_EQ(n, 0) << "heap allocations in a warm-started solve, N = " << N;
+    nmpcExpectAllocationFreeSolve(sum, CameraLMTermination::Failure, n, N);
   }
-  // The counter works: a vector allocation is seen.
-  nmpcAllocations a;
-  std::vector<double> *v = new std::vector<double>(100);
-  const long n = a.stop();
-  delete v;
-  EXPECT_GE(n, 2);
+  nmpcExpectCounterSeesAllocations();
 }

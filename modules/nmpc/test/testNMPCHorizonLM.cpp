@@ -184,14 +184,7 @@ TEST(NMPCHorizonLM, WarmStartedSolveDoesNotAllocate)
     nmpcAllocations a;
     const HorizonLMSummary sum = lm.solve(s, x0, kMin, kMax, U.data(), o);
     const long n = a.stop();
-    EXPECT_NE(sum.termination, HorizonLMTermination::Failure);
-    EXPECT_GE(sum.iterations + sum.costEvaluations, 1);
-    EXPECT_EQ(n, 0) << "heap allocations in a warm-started solve, N = " << N;
+    nmpcExpectAllocationFreeSolve(sum, HorizonLMTermination::Failure, n, N);
   }
-  // The counter works: a vector allocation is seen.
-  nmpcAllocations a;
-  std::vector<double> *v = new std::vector<double>(100);
-  const long n = a.stop();
-  delete v;
-  EXPECT_GE(n, 2);
+  nmpcExpectCounterSeesAllocations();
 }

@@ -6,14 +6,6 @@
 #include <visp3/core/vpException.h>
 
 namespace {
-vpColVector vec3(double a, double b, double c)
-{
-  vpColVector v(3);
-  v[0] = a;
-  v[1] = b;
-  v[2] = c;
-  return v;
-}
 
 void checkPositive(double v, const char *name)
 {
@@ -36,10 +28,11 @@ void checkVec3(const vpColVector &v, const char *name, bool strictlyPositive)
 } // namespace
 
 vpQuadrotorParameters::vpQuadrotorParameters()
-    : mass(0.68), inertia(vec3(0.007, 0.007, 0.012)), gravity(9.81), thrustMin(0.0), thrustMax(25.0),
-      thrustTimeConstant(0.03), rateMax(vec3(10.0, 10.0, 4.0)), torqueMax(vec3(1.0, 1.0, 0.2)),
-      torqueTimeConstant(0.02), rateKp(vec3(20.0, 20.0, 10.0)), rateKi(vec3(0.0, 0.0, 0.0)),
-      rateKd(vec3(0.0, 0.0, 0.0)), dragCoefficients(vec3(0.10, 0.10, 0.05)), innerRate(1000.0), thrustGain(1.0)
+    : mass(0.68), inertia(vpColVector({0.007, 0.007, 0.012})), gravity(9.81), thrustMin(0.0), thrustMax(25.0),
+      thrustTimeConstant(0.03), rateMax(vpColVector({10.0, 10.0, 4.0})), torqueMax(vpColVector({1.0, 1.0, 0.2})),
+      torqueTimeConstant(0.02), rateKp(vpColVector({20.0, 20.0, 10.0})), rateKi(vpColVector({0.0, 0.0, 0.0})),
+      rateKd(vpColVector({0.0, 0.0, 0.0})), dragCoefficients(vpColVector({0.10, 0.10, 0.05})), innerRate(1000.0),
+      thrustGain(1.0)
 {
 }
 
