@@ -277,19 +277,9 @@ void OcpSolver::rollout(const State &x0, const std::vector<double> &U, std::vect
 
 double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
 {
-  // The residuals of HorizonCost::Evaluate() without its Jacobian buffers: called every multiple-shooting step.
-  State x = x0, xn;
-  std::array<double, kStageRows> r;
-  double sum = 0;
-  for (int k = 0; k < m_s.N; ++k) {
-    const Eigen::Map<const Vec4> u(U.data() + 4 * k);
-    stageStep(m_s, k, x, u, xn);
-    x = xn;
-    evaluateStage(m_s, k + 1, x, u, r.data(), nullptr);
-    for (double v : r)
-      sum += v * v;
-  }
-  return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
+  // The residuals of HorizonCost::Evaluate() without its Jacobian buffers (the stage-wise solver's single-shooting
+  // cost, which reads only the settings): called every multiple-shooting step.
+  return m_lm.cost(m_s, x0, U.data());
 }
 
 void OcpSolver::termCosts(const State &x0, const std::vector<double> &U, double *cost) const

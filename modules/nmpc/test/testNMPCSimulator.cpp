@@ -1,6 +1,7 @@
 // vpServoNMPC against the truth simulator (vpQuadrotorSimulator: rate PID, actuator lags, drag): the model's
 // short-horizon prediction drifts only a little from the truth, and the closed loop still converges.
 #include "nmpcClosedLoop.h"
+#include "nmpcQuadrotorCamera.h"
 #include "nmpcShootingParam.h"
 
 #include <visp3/nmpc/vpServoNMPC.h>
@@ -10,24 +11,6 @@
 
 #include <cmath>
 #include <iostream>
-
-namespace {
-const vpRotationMatrix R_BC{0, 0, 1, -1, 0, 0, 0, -1, 0};
-const vpColVector p_BC{0.1, 0.0, 0.0};
-
-vpColVector cameraPoint(const vpQuadrotorState &x, const vpColVector &pT)
-{
-  return R_BC.t() * (x.wRb().t() * (pT - x.p_W) - p_BC);
-}
-vpFeatureSphereSO3 feature(const vpQuadrotorState &x, const vpColVector &pT)
-{
-  const vpColVector c = cameraPoint(x, pT);
-  vpFeatureSphereSO3 s;
-  const double r = c.frobeniusNorm();
-  s.buildFrom(c / r, r);
-  return s;
-}
-} // namespace
 
 class NMPCSimulator : public nmpcShootingTest
 {
@@ -43,8 +26,9 @@ TEST_P(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
   task.setDesiredRelativePosition(vpColVector{4.0, 0.0, 0.0});
   // Bring the vehicle into motion first, then compare the plan's prediction with the simulator fed the same plan.
   for (int i = 0; i < 20; ++i)
-    sim.step(task.computeControlLaw(feature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB), 0.05);
-  task.computeControlLaw(feature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB);
+    sim.step(task.computeControlLaw(nmpcTrueFeature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB),
+             0.05);
+  task.computeControlLaw(nmpcTrueFeature(sim.getState(), pT), sim.getState().v_W, sim.getState().q_WB);
   const vpMatrix U = task.getPredictedInputs();
   double worstV = 0, worstR = 0, worstBearingDeg = 0;
   for (unsigned k = 0; k < 10; ++k) {
@@ -52,7 +36,7 @@ TEST_P(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
     const vpQuadrotorState x = sim.getState();
     for (unsigned j = 0; j < 3; ++j)
       worstV = std::max(worstV, std::abs(task.getPlan().velocity(k + 1)[j] - x.v_W[j]));
-    const vpColVector c = cameraPoint(x, pT);
+    const vpColVector c = nmpcCameraPoint(x, pT);
     worstR = std::max(worstR, std::abs(task.getPlan().range(k + 1) - c.frobeniusNorm()));
     const vpColVector n = task.getPlan().feature(k + 1).getBearing();
     worstBearingDeg = std::max(worstBearingDeg,
@@ -77,11 +61,11 @@ TEST_P(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
   double r = 0;
   for (int i = 0; i < 300; ++i) {
     const vpQuadrotorState x = sim.getState();
-    const vpColVector u = task.computeControlLaw(feature(x, pT), x.v_W, x.q_WB);
+    const vpColVector u = task.computeControlLaw(nmpcTrueFeature(x, pT), x.v_W, x.q_WB);
     for (unsigned j = 0; j < 4; ++j)
       ASSERT_TRUE(std::isfinite(u[j]));
     sim.step(u, 0.05);
-    r = cameraPoint(sim.getState(), pT).frobeniusNorm();
+    r = nmpcCameraPoint(sim.getState(), pT).frobeniusNorm();
   }
   EXPECT_NEAR(r, 2.0, 0.1);
 }

@@ -2,6 +2,7 @@
 // attitude, bearing, range, SO(3) feature), the warm start by shifting, the solver against the task it sits under,
 // and the task's explicit outage call against the simulator's truth.
 #include "nmpcClosedLoop.h"
+#include "nmpcQuadrotorCamera.h"
 
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/nmpc/vpServoNMPC.h>
@@ -13,22 +14,6 @@
 #include <cmath>
 
 namespace {
-const vpRotationMatrix kR_BC{0, 0, 1, -1, 0, 0, 0, -1, 0};
-const vpColVector kP_BC{0.1, 0.0, 0.0};
-
-vpColVector cameraPoint(const vpQuadrotorState &x, const vpColVector &pT)
-{
-  return kR_BC.t() * (x.wRb().t() * (pT - x.p_W) - kP_BC);
-}
-
-vpFeatureSphereSO3 feature(const vpQuadrotorState &x, const vpColVector &pT)
-{
-  const vpColVector c = cameraPoint(x, pT);
-  vpFeatureSphereSO3 s;
-  s.buildFrom(c / c.frobeniusNorm(), c.frobeniusNorm());
-  return s;
-}
-
 double angleDeg(const vpColVector &a, const vpColVector &b)
 {
   // atan2 of the cross and dot products: accurate near 0 (acos is not).
@@ -42,14 +27,14 @@ vpNMPCSolver flownSolver(vpQuadrotorSimulator &sim, const vpColVector &pT)
   solver.setDesiredRelativePosition(vpColVector{4.0, 0.0, 0.0});
   for (int i = 0; i < 15; ++i) {
     const vpQuadrotorState x = sim.getState();
-    solver.setState(feature(x, pT), feature(x, pT).getRange(), x.v_W, x.q_WB);
+    solver.setState(nmpcTrueFeature(x, pT), nmpcTrueFeature(x, pT).getRange(), x.v_W, x.q_WB);
     solver.solve();
     const vpColVector u = solver.getPlan().input(0);
     solver.setCommandInForce(u);
     sim.step(u, 0.05);
   }
   const vpQuadrotorState x = sim.getState();
-  solver.setState(feature(x, pT), feature(x, pT).getRange(), x.v_W, x.q_WB);
+  solver.setState(nmpcTrueFeature(x, pT), nmpcTrueFeature(x, pT).getRange(), x.v_W, x.q_WB);
   solver.solve();
   return solver;
 }
@@ -68,7 +53,7 @@ TEST(NMPCSolver, PlanAccessorsAgreeWithTheGeometryOfEachStage)
   for (unsigned int k = 0; k <= plan.getHorizon(); ++k) {
     // Relative position, attitude, bearing and range of one stage: p = R_WB (R_BC n r + p_BC).
     const vpRotationMatrix R(plan.attitude(k));
-    const vpColVector c = kR_BC.t() * (R.t() * plan.relativePosition(k) - kP_BC);
+    const vpColVector c = nmpcR_BC.t() * (R.t() * plan.relativePosition(k) - nmpcP_BC);
     EXPECT_NEAR(plan.range(k), c.frobeniusNorm(), 1e-9) << "stage " << k;
     EXPECT_LT(angleDeg(plan.bearing(k), c), 1e-6) << "stage " << k;
     // The SO(3) feature: its bearing C(q) e_z and its range are those of the stage.
@@ -96,7 +81,7 @@ TEST(NMPCSolver, PlanAccessorsAgreeWithTheGeometryOfEachStage)
     EXPECT_LT((dp - trap).frobeniusNorm(), 2e-3) << "step " << k;
   }
   // Stage 0 is the measured state (no actuation lag configured).
-  const vpColVector c0 = cameraPoint(sim.getState(), pT);
+  const vpColVector c0 = nmpcCameraPoint(sim.getState(), pT);
   EXPECT_NEAR(plan.range(0), c0.frobeniusNorm(), 1e-9);
   for (unsigned int i = 0; i < 3; ++i)
     EXPECT_NEAR(plan.velocity(0)[i], sim.getState().v_W[i], 1e-12);
@@ -137,7 +122,7 @@ TEST(NMPCSolver, PlanPredictsTheSimulatorFedTheSamePlan)
   double worstBearingDeg = 0, worstRange = 0;
   for (unsigned int k = 0; k < 10; ++k) {
     sim.step(plan.input(k), 0.05);
-    const vpColVector c = cameraPoint(sim.getState(), pT);
+    const vpColVector c = nmpcCameraPoint(sim.getState(), pT);
     worstRange = std::max(worstRange, std::abs(plan.range(k + 1) - c.frobeniusNorm()));
     worstBearingDeg = std::max(worstBearingDeg, angleDeg(plan.feature(k + 1).getBearing(), c));
   }
@@ -173,7 +158,7 @@ TEST(NMPCSolver, TheTaskCommandsTheSolversFirstInput)
   const vpColVector pT{10.0, 1.0, 1.5};
   for (int i = 0; i < 10; ++i) {
     const vpQuadrotorState x = sim.getState();
-    const vpFeatureSphereSO3 s = feature(x, pT);
+    const vpFeatureSphereSO3 s = nmpcTrueFeature(x, pT);
     const vpColVector u = task.computeControlLaw(s, x.v_W, x.q_WB);
     solver.setState(s, s.getRange(), x.v_W, x.q_WB);
     solver.solve();
@@ -204,7 +189,7 @@ TEST(NMPCSolver, BadInputThrowsAndLeavesTheSolverUnchanged)
   EXPECT_THROW(solver.setState(vpColVector{0, 0, 1}, 5.0, vpColVector{0, 0, 0}, vpQuaternionVector(0, 0, 0, 2)),
                vpException);
   EXPECT_THROW(solver.setCommandInForce(vpColVector{NAN, 0, 0, 0}), vpException);
-  EXPECT_FALSE(solver.setStateFromRelativePosition(vpColVector{0.0, 0.0, 0.0} + kP_BC, vpColVector{0, 0, 0}, q));
+  EXPECT_FALSE(solver.setStateFromRelativePosition(vpColVector{0.0, 0.0, 0.0} + nmpcP_BC, vpColVector{0, 0, 0}, q));
   EXPECT_EQ(solver.getRelativePosition(), p);
   EXPECT_THROW(solver.setTargetPrediction(vpMatrix(3, 6)), vpException);
   vpServoNMPCConfig bad = nmpcTestConfig();
@@ -230,7 +215,7 @@ TEST(NMPCSolver, ExplicitOutageCallPropagatesTheTrueGeometryInTheSimulator)
   const vpColVector pT{12.0, 1.0, 1.5};
   for (int i = 0; i < 20; ++i) {
     const vpQuadrotorState x = sim.getState();
-    sim.step(task.computeControlLaw(feature(x, pT), x.v_W, x.q_WB), 0.05);
+    sim.step(task.computeControlLaw(nmpcTrueFeature(x, pT), x.v_W, x.q_WB), 0.05);
   }
   double worstPos = 0;
   int propagated = 0, hover = 0;
