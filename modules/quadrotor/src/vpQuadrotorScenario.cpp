@@ -10,17 +10,6 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
 
-namespace {
-vpColVector vec3(double a, double b, double c)
-{
-  vpColVector v(3);
-  v[0] = a;
-  v[1] = b;
-  v[2] = c;
-  return v;
-}
-} // namespace
-
 vpQuadrotorScenario::vpQuadrotorScenario(const std::string &name)
     : m_options(vpQuadrotorScenarioOptions::preset(name)), m_vehicle()
 {
@@ -34,7 +23,7 @@ vpQuadrotorScenario::vpQuadrotorScenario(const vpQuadrotorScenarioOptions &optio
 vpCameraSensorModel vpQuadrotorScenario::makeCamera() const
 {
   const vpCameraSensorModelOptions &c = m_options.camera;
-  vpCameraSensorModel cam(cameraParameters(), c.imageWidth, c.imageHeight, vec3(c.offsetX, 0.0, 0.0), c.tiltDeg);
+  vpCameraSensorModel cam(cameraParameters(), c.imageWidth, c.imageHeight, vpColVector({c.offsetX, 0.0, 0.0}), c.tiltDeg);
   cam.setPixelNoise(c.pixelNoise);
   cam.setRangeNoise(c.rangeNoise);
   cam.setDropout(c.dropout, c.dropoutBurst);
@@ -46,7 +35,7 @@ vpCameraSensorModel vpQuadrotorScenario::makeCamera() const
 vpSimulatedTarget vpQuadrotorScenario::makeTarget() const
 {
   const vpSimulatedTargetOptions &t = m_options.target;
-  const vpColVector p0 = vec3(t.x, t.y, t.z);
+  const vpColVector p0 = vpColVector({t.x, t.y, t.z});
   switch (t.motion) {
   case vpSimulatedTargetOptions::MOTION_S_PATH:
     return vpSimulatedTarget::sPath(p0, t.speed, t.amplitude, t.period, t.ramp);
@@ -211,7 +200,7 @@ vpFlightMetrics vpQuadrotorScenario::metrics(const std::vector<vpFlightRecord> &
   vpFlightMetrics m = vpFlightMetrics::compute(log, s.rStar, c.imageWidth, c.imageHeight, c.boundWidth, c.boundHeight,
                                                cam.get_u0(), cam.get_v0());
   if (s.hasRoom())
-    m.roomViolations = vpFlightMetrics::countRoomViolations(log, vec3(*s.roomXMin, *s.roomYMin, *s.roomZMin),
-                                                            vec3(*s.roomXMax, *s.roomYMax, *s.roomZMax));
+    m.roomViolations = vpFlightMetrics::countRoomViolations(log, vpColVector({*s.roomXMin, *s.roomYMin, *s.roomZMin}),
+                                                            vpColVector({*s.roomXMax, *s.roomYMax, *s.roomZMax}));
   return m;
 }

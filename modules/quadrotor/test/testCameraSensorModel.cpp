@@ -13,18 +13,9 @@
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
 namespace {
-vpColVector vec3(double a, double b, double c)
-{
-  vpColVector v(3);
-  v[0] = a;
-  v[1] = b;
-  v[2] = c;
-  return v;
-}
-
 vpCameraSensorModel makeCam(double tiltDeg = 0.0)
 {
-  return vpCameraSensorModel(vpCameraParameters(376, 380, 370, 250), 752, 480, vec3(0.1, 0.02, -0.03), tiltDeg);
+  return vpCameraSensorModel(vpCameraParameters(376, 380, 370, 250), 752, 480, vpColVector({0.1, 0.02, -0.03}), tiltDeg);
 }
 
 vpHomogeneousMatrix pose(double x, double y, double z, double roll, double pitch, double yaw)
@@ -58,22 +49,22 @@ TEST(CameraSensorModel, OpticalAxisProjectsToPrincipalPoint)
 TEST(CameraSensorModel, FrameConventionsOfDesign)
 {
   // The frames of doc/design.md. Level, yaw 0, no tilt: ahead -> centre, left (+y_B) -> u < u0, up (+z_B) -> v < v0.
-  vpCameraSensorModel cam(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0.1, 0, 0), 0.0);
+  vpCameraSensorModel cam(vpCameraParameters(376, 376, 376, 240), 752, 480, vpColVector({0.1, 0, 0}), 0.0);
   const vpHomogeneousMatrix wMb = pose(0, 0, 1, 0, 0, 0);
-  const vpCameraMeasurement ahead = cam.project(wMb, vec3(10.1, 0, 1));
+  const vpCameraMeasurement ahead = cam.project(wMb, vpColVector({10.1, 0, 1}));
   EXPECT_NEAR(ahead.u, 376, 1e-9);
   EXPECT_NEAR(ahead.v, 240, 1e-9);
   EXPECT_NEAR(ahead.range, 10.0, 1e-9);
-  EXPECT_LT(cam.project(wMb, vec3(10, 1, 1)).u, 376 - 10);
-  EXPECT_LT(cam.project(wMb, vec3(10, 0, 2)).v, 240 - 10);
+  EXPECT_LT(cam.project(wMb, vpColVector({10, 1, 1})).u, 376 - 10);
+  EXPECT_LT(cam.project(wMb, vpColVector({10, 0, 2})).v, 240 - 10);
   // 45 deg to the left lands on the left image border (fx = 376 = half width: 90 deg HFOV).
-  EXPECT_NEAR(cam.project(wMb, vec3(5.1, 5.0, 1)).u, 0.0, 1e-9);
+  EXPECT_NEAR(cam.project(wMb, vpColVector({5.1, 5.0, 1})).u, 0.0, 1e-9);
   // Behind the camera: not in front, not valid.
-  const vpCameraMeasurement behind = cam.project(wMb, vec3(-5, 0, 1));
+  const vpCameraMeasurement behind = cam.project(wMb, vpColVector({-5, 0, 1}));
   EXPECT_FALSE(behind.inFront);
   EXPECT_FALSE(behind.valid);
   // Tilt 20 deg up: a point 20 deg above the body x axis is on the optical axis.
-  vpCameraSensorModel tilted(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0, 0, 0), 20.0);
+  vpCameraSensorModel tilted(vpCameraParameters(376, 376, 376, 240), 752, 480, vpColVector({0, 0, 0}), 20.0);
   const double a = vpMath::rad(20.0);
   const vpCameraMeasurement up = tilted.project(wMb, vec3(4 * std::cos(a), 0, 1 + 4 * std::sin(a)));
   EXPECT_NEAR(up.u, 376, 1e-9);
@@ -115,7 +106,7 @@ TEST(CameraSensorModel, NoiseHasConfiguredSpread)
   cam.setRangeNoise(0.05);
   cam.setSeed(9);
   const vpHomogeneousMatrix wMb = pose(0, 0, 1, 0, 0, 0);
-  const vpColVector p = vec3(6, 0.3, 1.2);
+  const vpColVector p = vpColVector({6, 0.3, 1.2});
   const vpCameraMeasurement truth = cam.project(wMb, p);
   const int n = 5000;
   double su = 0, su2 = 0, sr2 = 0;
@@ -136,7 +127,7 @@ TEST(CameraSensorModel, NoiseHasConfiguredSpread)
 TEST(CameraSensorModel, DropoutsFollowFractionAndBurst)
 {
   const vpHomogeneousMatrix wMb = pose(0, 0, 1, 0, 0, 0);
-  const vpColVector p = vec3(6, 0, 1);
+  const vpColVector p = vpColVector({6, 0, 1});
   for (unsigned int burst : {1u, 5u}) {
     vpCameraSensorModel cam = makeCam();
     cam.setDropout(0.2, burst);
@@ -169,7 +160,7 @@ TEST(CameraSensorModel, LatencyDelaysBySteps)
   vpCameraSensorModel ref = makeCam();
   for (int k = 0; k < 20; ++k) {
     const vpHomogeneousMatrix wMb = pose(0.1 * k, 0, 1, 0, 0, 0.02 * k);
-    const vpColVector p = vec3(8, 0.5, 1);
+    const vpColVector p = vpColVector({8, 0.5, 1});
     const vpCameraMeasurement m = cam.measure(wMb, p);
     if (k < 3) {
       EXPECT_FALSE(m.valid);
@@ -186,13 +177,13 @@ TEST(CameraSensorModel, LatencyDelaysBySteps)
 
 TEST(CameraSensorModel, RejectsBadConfiguration)
 {
-  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 0, 480, vec3(0, 0, 0), 0), vpException);
-  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 752, 480, vec3(0, 0, 0), 95), vpException);
+  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 0, 480, vpColVector({0, 0, 0}), 0), vpException);
+  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 752, 480, vpColVector({0, 0, 0}), 95), vpException);
   vpCameraSensorModel cam = makeCam();
   EXPECT_THROW(cam.setPixelNoise(-1), vpException);
   EXPECT_THROW(cam.setDropout(1.0), vpException);
   EXPECT_THROW(cam.setDropout(0.1, 0), vpException);
-  EXPECT_THROW(cam.measure(pose(0, 0, 1, 0, 0, 0), vec3(NAN, 0, 0)), vpException);
+  EXPECT_THROW(cam.measure(pose(0, 0, 1, 0, 0, 0), vpColVector({NAN, 0, 0})), vpException);
 }
 
 TEST(SimulatedTarget, VelocityIsTheDerivativeOfPosition)
