@@ -66,7 +66,7 @@ TEST(CameraSensorModel, FrameConventionsOfDesign)
   // Tilt 20 deg up: a point 20 deg above the body x axis is on the optical axis.
   vpCameraSensorModel tilted(vpCameraParameters(376, 376, 376, 240), 752, 480, vpColVector({0, 0, 0}), 20.0);
   const double a = vpMath::rad(20.0);
-  const vpCameraMeasurement up = tilted.project(wMb, vec3(4 * std::cos(a), 0, 1 + 4 * std::sin(a)));
+  const vpCameraMeasurement up = tilted.project(wMb, vpColVector({4 * std::cos(a), 0, 1 + 4 * std::sin(a)}));
   EXPECT_NEAR(up.u, 376, 1e-9);
   EXPECT_NEAR(up.v, 240, 1e-9);
 }
@@ -79,7 +79,7 @@ TEST(CameraSensorModel, OffAxisMatchesViSPProjection)
   int checked = 0;
   for (int n = 0; n < 200; ++n) {
     const vpHomogeneousMatrix wMb = pose(U(rng), U(rng), 1 + U(rng), 0.5 * U(rng), 0.5 * U(rng), 3 * U(rng));
-    const vpColVector p = vec3(4 * U(rng), 4 * U(rng), 1 + 2 * U(rng));
+    const vpColVector p = vpColVector({4 * U(rng), 4 * U(rng), 1 + 2 * U(rng)});
     const vpCameraMeasurement m = cam.project(wMb, p);
     vpPoint P(p[0], p[1], p[2]);
     const vpHomogeneousMatrix cMw = (wMb * cam.get_bMc()).inverse();
