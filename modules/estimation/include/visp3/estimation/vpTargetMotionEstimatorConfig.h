@@ -85,7 +85,7 @@ public:
   */
   std::vector<double> manoeuvreFrequencies = {0.7, 1.4};
   //! Jerk noise of the harmonic models: white noise of density \f$2\sigma^2/\tau\f$ on \f$j_T\f$ [m/s^3], >= 0.
-  double sigmaJerkHarmonic = 3.0;
+  double sigmaJerkHarmonic = 1.0;
   double initialJerkStd = 5.0; //!< Prior std of the target jerk at initialisation (jerk models) [m/s^3], >= 0.
   double tau = 1.0; //!< Singer time constant of the target acceleration [s], > 0.
   //! Stationary std of the target acceleration of the manoeuvring model (the only model when interactingModels is

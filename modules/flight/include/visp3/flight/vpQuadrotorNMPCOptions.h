@@ -70,7 +70,7 @@ struct VISPNMPC_EXPORT vpQuadrotorTargetEstimatorOptions
   double sigmaAccelerationQuiet = 2.0; //!< Quiet-model acceleration std [m/s^2], in [0, 100] (est_sigma_a_quiet).
   //! Manoeuvring models (est_model): MOTION_MANOEUVRE_HARMONIC or MOTION_MANOEUVRE_JERK.
   vpTargetMotionEstimatorConfig::vpMotionModel motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
-  double sigmaJerkHarmonic = 3.0; //!< Harmonic models' jerk noise [m/s^3], in [0, 100] (est_sigma_jh).
+  double sigmaJerkHarmonic = 1.0; //!< Harmonic models' jerk noise [m/s^3], in [0, 100] (est_sigma_jh).
 
   //! Throws vpException::badValue naming the field and its allowed range.
   void validate() const;
