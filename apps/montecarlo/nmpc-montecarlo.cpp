@@ -689,6 +689,15 @@ int main(int argc, char **argv)
       if (app.count(name))
         return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
                                            " cannot be given with it");
+  // The campaign's own options set these for every run (and record them in summary.json): a --set of them would be
+  // overwritten, so it is refused rather than silently ignored.
+  for (const std::string &kv : o.sets) {
+    const std::string name = kv.substr(0, kv.find('='));
+    if (name == "nmpc_shooting" || name == "nmpc_time_cap")
+      return vpReportUsageError(app, "--set " + name + ": use --" +
+                                         (name == "nmpc_shooting" ? "nmpc-shooting" : "nmpc-time-cap") +
+                                         " (the campaign sets it for every run)");
+  }
   // --set together, on every preset a run may fly: the same names, checks and errors as the scenario runner's.
   try {
     for (const char *scenario : {"stationary", "moving", "gate"}) {

@@ -1,6 +1,6 @@
 /*
  * Kalman filter of a moving target seen by the camera of a quadrotor: relative position, target velocity and
- * acceleration (IMM of Singer acceleration or jerk models), delayed measurements, outlier gating.
+ * acceleration (IMM of Singer acceleration, jerk or harmonic-acceleration models), delayed measurements, outlier gating.
  * GPL-2.0-or-later.
  */
 #ifndef VP_TARGET_MOTION_ESTIMATOR_H
@@ -165,10 +165,12 @@ public:
   double getPositionStd() const;
 
   /*!
-    Mean prediction of the target's own motion over \p N steps of \p dt (closed form of the Singer mean,
-    \f$a(t) = a_0 e^{-\alpha t}\f$):
+    Mean prediction of the target's own motion over \p N steps of \p dt. With acceleration models only, the closed
+    form of the Singer mean, \f$a(t) = a_0 e^{-\alpha t}\f$:
     \f[ v_T(t) = v_0 + a_0 \frac{1 - e^{-\alpha t}}{\alpha},\quad
-        d(t) = v_0 t + a_0 \frac{\alpha t - 1 + e^{-\alpha t}}{\alpha^2}. \f]
+        d(t) = v_0 t + a_0 \frac{\alpha t - 1 + e^{-\alpha t}}{\alpha^2}; \f]
+    with jerk or harmonic models, each model's mean propagated with its own transition \f$e^{A_j t}\f$ (harmonic:
+    \f$a(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$), weighted by the mode probabilities.
     \return (N+1) x 6, row k = [d(k dt) (3, world, m), v_T(k dt) (3)]; row 0 = [0, v_T]. Zero before
     initialisation.
     \exception vpException::badValue if \p dt is not finite and > 0 or \p N > 100000.

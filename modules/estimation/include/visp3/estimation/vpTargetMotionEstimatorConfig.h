@@ -42,6 +42,13 @@
   MOTION_MANOEUVRE_JERK keeps the quiet model on the acceleration. The state is [p, v_T, a_T, j_T] in every case
   (the acceleration models hold \f$j_T = 0\f$); getCovariance() returns the [p, v_T, a_T] block.
 
+  Harmonic models (\e motionModel = MOTION_MANOEUVRE_HARMONIC): the quiet acceleration model and one manoeuvring
+  model per entry \f$\omega\f$ of \e manoeuvreFrequencies, \f$\dot a_T = j_T\f$, \f$\dot j_T = -\omega^2 a_T + w\f$
+  (undamped, density \f$2\sigma_h^2/\tau\f$, \f$\sigma_h\f$ = \e sigmaJerkHarmonic): the mean prediction
+  \f$a_T(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$ follows a target whose acceleration turns (a gate swung
+  back and forth, a weaving path) through the turn; the IMM weights the frequencies by their likelihood. The mode
+  chain switches from a model to each other one with probability \f$(1 - e^{-\lambda dt})/(M-1)\f$.
+
   Measurement noise: pixel noise \f$\sigma_{px}\f$ on u and v (\e pixelNoise) and a relative range noise
   \f$\sigma_r\f$ (\e rangeNoise), \f$r \leftarrow r (1 + \sigma_r \epsilon)\f$. Both must be > 0 so that the
   measurement covariance is positive definite at any range.

@@ -31,8 +31,9 @@
   but it is observable from the measurements through the attitude-compensated relative position
   \f$ p = R_{WB}(R_{BC}\, n\, r + p_{BC}) \f$, whose rate is \f$ v_T - v_W \f$.
   - \c nmpc_target_model = \c estimator (default): a vpTargetMotionEstimator (IMM of a Singer acceleration model,
-    acceleration std \c est_sigma_a_quiet, and a Singer jerk model, jerk std 10 m/s^3, time constant \c est_tau:
-    MOTION_MANOEUVRE_JERK, see doc/target_estimation.md "Jerk model"; measurement noise from the scenario's \c
+    acceleration std \c est_sigma_a_quiet, time constant \c est_tau, and harmonic-acceleration models at 0.7 and
+    1.4 rad/s, jerk noise \c est_sigma_jh: MOTION_MANOEUVRE_HARMONIC, see doc/target_estimation.md "Harmonic models";
+    \c est_model = \c jerk: a Singer jerk model instead, jerk std 10 m/s^3; measurement noise from the scenario's \c
   pixel_noise and \c range_noise with floors of kPixelNoiseFloor px and kRangeNoiseFloor, vehicle-velocity noise from \c
   velocity_noise) is propagated every control step with the measured vehicle velocity and attitude and updated with each
   fresh measurement. The task then plans from the filtered relative position brought to the present (bearing and range
