@@ -131,6 +131,12 @@ int main(int argc, char **argv)
               << " final_err " << r.finalRangeError << " nan " << r.nanCommands << " fallbacks " << r.fallbacks
               << "\nsolve_ms median " << med << " p99 " << p99 << " max " << t.back() << " mean_iters "
               << it / r.iterations.size() << std::endl;
+    // The cost of each term of the optimal control problem in the plan of the last step (which penalty shaped it).
+    const vpServoNMPCSummary &last = task.getLastSolveSummary();
+    std::cout << "terms of the last solve (t = " << (r.rangeHistory.size() - 1) * cfg.dt << " s):";
+    for (unsigned int i = 0; i < last.nbTerms; ++i)
+      std::cout << " " << last.terms[i].name << "=" << last.terms[i].cost;
+    std::cout << std::endl;
     if (std::getenv("NMPC_TRACE"))
       for (size_t i = 0; i < r.rangeHistory.size(); i += every)
         std::cout << i * cfg.dt << " r=" << r.rangeHistory[i] << " pitch=" << r.pitchHistory[i]
