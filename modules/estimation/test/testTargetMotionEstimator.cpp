@@ -1521,6 +1521,19 @@ TEST(TargetMotionEstimator, ImmIsApproximatelyConsistentOnASwitchingTruth)
   EXPECT_LT(r.manoeuvreProbability[0], r.manoeuvreProbability[1]);
 }
 
+//! Feeds \p a and \p b the same 60 steps of \p s (every third measurement 2 steps late) and checks that they agree on
+//! every update's status and NIS.
+void replayBoth(Script &s, vpTargetMotionEstimator &a, vpTargetMotionEstimator &b)
+{
+  for (int k = 0; k < 60; ++k) {
+    s.propagate(a, k);
+    s.propagate(b, k);
+    const Measurement z = s.meas(k);
+    EXPECT_EQ(a.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u), b.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u));
+    EXPECT_NEAR(a.getLastNIS(), b.getLastNIS(), 1e-9 * (1.0 + b.getLastNIS()));
+  }
+}
+
 TEST(TargetMotionEstimator, ImmOfTwoEqualModelsIsTheSingleFilter)
 {
   // With sigmaAccelerationQuiet = sigmaAcceleration, mixing, per-model update and combination must give back the
@@ -1530,13 +1543,7 @@ TEST(TargetMotionEstimator, ImmOfTwoEqualModelsIsTheSingleFilter)
   vpTargetMotionEstimatorConfig single = s.cfg;
   single.interactingModels = false;
   vpTargetMotionEstimator a(s.cfg), b(single);
-  for (int k = 0; k < 60; ++k) {
-    s.propagate(a, k);
-    s.propagate(b, k);
-    const Measurement z = s.meas(k);
-    EXPECT_EQ(a.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u), b.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u));
-    EXPECT_NEAR(a.getLastNIS(), b.getLastNIS(), 1e-9 * (1.0 + b.getLastNIS()));
-  }
+  replayBoth(s, a, b);
   expectSameEstimate(a, b, 1e-9, false);
   EXPECT_NEAR(a.getManoeuvreProbability(), 0.5, 1e-12);
   EXPECT_EQ(b.getManoeuvreProbability(), 1.0);
@@ -1554,13 +1561,7 @@ TEST(TargetMotionEstimator, BankOfEqualHarmonicModelsIsOneHarmonicModel)
   two.manoeuvreFrequencies = {1.4};
   three.manoeuvreFrequencies = {1.4, 1.4};
   vpTargetMotionEstimator a(three), b(two);
-  for (int k = 0; k < 60; ++k) {
-    s.propagate(a, k);
-    s.propagate(b, k);
-    const Measurement z = s.meas(k);
-    EXPECT_EQ(a.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u), b.update(z.n, z.r, k % 3 == 0 && k > 3 ? 2u : 0u));
-    EXPECT_NEAR(a.getLastNIS(), b.getLastNIS(), 1e-9 * (1.0 + b.getLastNIS()));
-  }
+  replayBoth(s, a, b);
   expectSameEstimate(a, b, 1e-9, false);
   EXPECT_NEAR(a.getManoeuvreProbability(), b.getManoeuvreProbability(), 1e-9);
   const vpMatrix Da = a.predictTargetMotion(20, 0.05), Db = b.predictTargetMotion(20, 0.05);
