@@ -182,7 +182,6 @@ struct vpTargetMotionEstimator::Impl
   vpTargetMotionEstimatorConfig config;
   double alpha = 1.0;
   ModelSpec model[kMaxModels]; // model j
-  bool jerk[kMaxModels] = {};  // model j has the jerk state
   Mat12 Phim[kMaxModels];      // transition over dt per model
   Mat12 Qm[kMaxModels];        // process noise per model
   int nModels = 1;
@@ -244,7 +243,6 @@ struct vpTargetMotionEstimator::Impl
     alpha = a;
     for (int j = 0; j < kMaxModels; ++j) {
       model[j] = spec[j];
-      jerk[j] = j < nm && spec[j].hasJerk();
       Phim[j] = j < nm ? F12[j] : Mat12::Identity();
       Qm[j] = j < nm ? Q12[j] : Mat12::Zero();
     }
@@ -339,7 +337,7 @@ struct vpTargetMotionEstimator::Impl
           x0 = from.xm[j];
           P0 = from.Pm[j];
         }
-        if (!jerk[j]) { // an acceleration model carries no jerk: drop what the mixing brought in
+        if (!model[j].hasJerk()) { // an acceleration model carries no jerk: drop what the mixing brought in
           x0.tail<3>().setZero();
           P0.bottomRows<3>().setZero();
           P0.rightCols<3>().setZero();
@@ -432,7 +430,7 @@ struct vpTargetMotionEstimator::Impl
     const double sa2 = config.initialAccelerationStd * config.initialAccelerationStd;
     bool anyJerk = false;
     for (int j = 0; j < nModels; ++j)
-      anyJerk = anyJerk || jerk[j];
+      anyJerk = anyJerk || model[j].hasJerk();
     const double sj2 = anyJerk ? config.initialJerkStd * config.initialJerkStd : 0.0;
     if (keepMotion) {
       const Eigen::Matrix<double, 9, 9> Pm = e.P.block<9, 9>(3, 3);
@@ -453,7 +451,7 @@ struct vpTargetMotionEstimator::Impl
     for (int j = 0; j < nModels; ++j) {
       e.xm[j] = e.x;
       e.Pm[j] = e.P;
-      if (!jerk[j]) { // an acceleration model carries no jerk
+      if (!model[j].hasJerk()) { // an acceleration model carries no jerk
         e.xm[j].tail<3>().setZero();
         e.Pm[j].bottomRows<3>().setZero();
         e.Pm[j].rightCols<3>().setZero();
@@ -725,7 +723,7 @@ vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt)
   const double a = d.alpha;
   bool anyJerk = false;
   for (int j = 0; j < d.nModels; ++j)
-    anyJerk = anyJerk || d.jerk[j];
+    anyJerk = anyJerk || d.model[j].hasJerk();
   if (!anyJerk) { // Singer acceleration: the closed form of its mean on the combined estimate
     for (unsigned int k = 0; k <= N; ++k) {
       const double t = k * dt;
