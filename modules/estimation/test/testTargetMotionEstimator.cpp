@@ -574,6 +574,19 @@ TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
   }
 }
 
+//! Prints \p r and checks a single-model filter on its matched model: the per-step NEES and NIS inside their 95 %
+//! bands at >= 90 % of the steps, the mean NEES within 0.6 of its 9 degrees of freedom.
+void expectConsistentSingleModel(const char *label, int M, int K, const ConsistencyResult &r)
+{
+  std::printf("[%s, M %d, K %d] NEES (9 dof): mean %.2f, band [%.2f, %.2f], inside at %.1f %% | NIS (3 dof): mean "
+              "%.2f, band [%.2f, %.2f], inside at %.1f %% | gated %d\n",
+              label, M, K, r.neesMean, r.neesLo, r.neesHi, 100.0 * r.neesFractionInside, r.nisMean, r.nisLo, r.nisHi,
+              100.0 * r.nisFractionInside, r.rejected);
+  EXPECT_GE(r.neesFractionInside, 0.9);
+  EXPECT_GE(r.nisFractionInside, 0.9);
+  EXPECT_NEAR(r.neesMean, 9.0, 0.6);
+}
+
 TEST(TargetMotionEstimator, JerkModelConsistentOnItsMatchedModel)
 {
   // The Singer jerk model on a Monte-Carlo of its own continuous process (Euler-Maruyama): NEES of [p, v_T, a_T]
@@ -587,13 +600,7 @@ TEST(TargetMotionEstimator, JerkModelConsistentOnItsMatchedModel)
   cfg.rangeNoise = 0.03;
   JerkTruth truth(cfg.tau, cfg.sigmaJerk, cfg.dt);
   const ConsistencyResult r = runConsistency(cfg, M, K, cfg.pixelNoise, cfg.rangeNoise, 11u, false, &truth);
-  std::printf("[jerk model consistency: 1 px, 3 %%, M %d, K %d] NEES (9 dof): mean %.2f, band [%.2f, %.2f], inside "
-              "at %.1f %% | NIS (3 dof): mean %.2f, band [%.2f, %.2f], inside at %.1f %% | gated %d\n",
-              M, K, r.neesMean, r.neesLo, r.neesHi, 100.0 * r.neesFractionInside, r.nisMean, r.nisLo, r.nisHi,
-              100.0 * r.nisFractionInside, r.rejected);
-  EXPECT_GE(r.neesFractionInside, 0.9);
-  EXPECT_GE(r.nisFractionInside, 0.9);
-  EXPECT_NEAR(r.neesMean, 9.0, 0.6);
+  expectConsistentSingleModel("jerk model consistency: 1 px, 3 %", M, K, r);
 }
 
 TEST(TargetMotionEstimator, HarmonicModelConsistentOnItsMatchedModel)
@@ -611,14 +618,7 @@ TEST(TargetMotionEstimator, HarmonicModelConsistentOnItsMatchedModel)
   JerkTruth truth(cfg.tau, cfg.sigmaJerkHarmonic, cfg.dt);
   truth.omega = cfg.manoeuvreFrequencies[0];
   const ConsistencyResult r = runConsistency(cfg, M, K, cfg.pixelNoise, cfg.rangeNoise, 13u, false, &truth);
-  std::printf("[harmonic model consistency: omega 1.5 rad/s, 1 px, 3 %%, M %d, K %d] NEES (9 dof): mean %.2f, band "
-              "[%.2f, %.2f], inside at %.1f %% | NIS (3 dof): mean %.2f, band [%.2f, %.2f], inside at %.1f %% | gated "
-              "%d\n",
-              M, K, r.neesMean, r.neesLo, r.neesHi, 100.0 * r.neesFractionInside, r.nisMean, r.nisLo, r.nisHi,
-              100.0 * r.nisFractionInside, r.rejected);
-  EXPECT_GE(r.neesFractionInside, 0.9);
-  EXPECT_GE(r.nisFractionInside, 0.9);
-  EXPECT_NEAR(r.neesMean, 9.0, 0.6);
+  expectConsistentSingleModel("harmonic model consistency: omega 1.5 rad/s, 1 px, 3 %", M, K, r);
 }
 
 /*!
