@@ -44,12 +44,14 @@ struct ModelSpec
   {
     ACCELERATION, //!< Singer acceleration: [p, v, a], a' = -alpha a + w
     JERK,         //!< Singer jerk: [p, v, a, j], j' = -alpha j + w
-    HARMONIC      //!< harmonic acceleration: [p, v, a, j], a'' = -omega^2 a + w (undamped)
+    HARMONIC,     //!< harmonic acceleration: [p, v, a, j], a'' = -omega^2 a + w (undamped)
+    REST          //!< target at rest: [p], p' = w (a random walk of density sigma^2), v = a = j = 0
   };
   Kind kind = ACCELERATION;
-  double sigma = 0.0; //!< white noise density 2 sigma^2 alpha on the driven state (a or j)
+  double sigma = 0.0; //!< white noise density 2 sigma^2 alpha on the driven state (a or j); REST: sigma^2 on p
   double omega = 0.0; //!< HARMONIC only [rad/s]
-  bool hasJerk() const { return kind != ACCELERATION; }
+  bool manoeuvring = true; //!< counted by getManoeuvreProbability() (false: the quiet and rest models of an IMM)
+  bool hasJerk() const { return kind == JERK || kind == HARMONIC; }
 };
 
 //! Per-axis generator of model \p m. The jerk row and column of the acceleration model are zero.
@@ -74,6 +76,11 @@ Mat4 perAxisGenerator(const ModelSpec &m, double alpha)
 //! there, the state is held at zero by its zero covariance and zero initial value).
 Mat4 perAxisTransition(const ModelSpec &m, double alpha, double T)
 {
+  if (m.kind == ModelSpec::REST) {
+    Mat4 F = Mat4::Zero();
+    F(0, 0) = 1.0;
+    return F;
+  }
   if (!m.hasJerk()) {
     Mat4 F = Mat4::Zero();
     F(0, 0) = 1.0;
@@ -97,6 +104,11 @@ Mat4 perAxisTransition(const ModelSpec &m, double alpha, double T)
 */
 Mat4 perAxisProcessNoise(const ModelSpec &m, double alpha, double T)
 {
+  if (m.kind == ModelSpec::REST) {
+    Mat4 Q = Mat4::Zero();
+    Q(0, 0) = m.sigma * m.sigma * T;
+    return Q;
+  }
   const bool jerk = m.hasJerk();
   const double sigma = m.sigma;
   const double rate = std::max(alpha, m.kind == ModelSpec::HARMONIC ? m.omega : 0.0);
@@ -155,8 +167,8 @@ struct vpTargetMotionEstimator::Impl
 {
   //! Prior probability of the manoeuvring models together (shared equally) at initialisation and re-initialisation.
   static constexpr double priorManoeuvre = 0.5;
-  //! Models of the IMM: the quiet one and up to kMaxModels - 1 manoeuvring ones.
-  static constexpr int kMaxModels = 1 + vpTargetMotionEstimatorConfig::kMaxManoeuvreFrequencies;
+  //! Models of the IMM: the quiet one, up to kMaxManoeuvreFrequencies manoeuvring ones, the rest model.
+  static constexpr int kMaxModels = vpTargetMotionEstimatorConfig::kMaxModels;
 
   //! One control step of history.
   struct Entry
@@ -185,7 +197,7 @@ struct vpTargetMotionEstimator::Impl
   Mat12 Phim[kMaxModels];      // transition over dt per model
   Mat12 Qm[kMaxModels];        // process noise per model
   int nModels = 1;
-  double pSwitch = 0.0; // per-step switch probability 1 - exp(-rate dt)
+  double Pi[kMaxModels][kMaxModels] = {}; // Markov transition probabilities per step, from model i to model j
   Mat3 RBC = Mat3::Identity();
   Vec3 pBC = Vec3::Zero();
   double sigmaX = 0.0, sigmaY = 0.0;
@@ -208,23 +220,28 @@ struct vpTargetMotionEstimator::Impl
     const double a = 1.0 / cfg.tau;
     const bool harmonic = cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
     const int nManoeuvre = harmonic ? static_cast<int>(cfg.manoeuvreFrequencies.size()) : 1;
-    const int nm = cfg.interactingModels ? 1 + nManoeuvre : 1;
-    // Model 0 is the quiet one of the IMM (the only one without interactingModels: then it is the manoeuvring model).
+    const bool rest = cfg.interactingModels && cfg.restModel;
+    const int nm = cfg.interactingModels ? 1 + nManoeuvre + (rest ? 1 : 0) : 1;
+    // Model 0 is the quiet one of the IMM (the only one without interactingModels: then it is the manoeuvring model),
+    // models 1 to nManoeuvre the manoeuvring ones, the last one the rest model (restModel).
     ModelSpec spec[kMaxModels];
     for (int j = 0; j < nm; ++j) {
-      const bool manoeuvring = nm == 1 || j >= 1;
       ModelSpec &m = spec[j];
-      if (harmonic && manoeuvring) {
+      m.manoeuvring = nm == 1 || (j >= 1 && j <= nManoeuvre);
+      if (rest && j == nm - 1) {
+        m.kind = ModelSpec::REST;
+        m.sigma = cfg.sigmaDriftRest;
+      } else if (harmonic && m.manoeuvring) {
         m.kind = ModelSpec::HARMONIC;
         m.omega = cfg.manoeuvreFrequencies[static_cast<size_t>(nm == 1 ? 0 : j - 1)];
         m.sigma = cfg.sigmaJerkHarmonic;
       } else if (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK ||
-                 (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK && manoeuvring)) {
+                 (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK && m.manoeuvring)) {
         m.kind = ModelSpec::JERK;
-        m.sigma = manoeuvring ? cfg.sigmaJerk : cfg.sigmaJerkQuiet;
+        m.sigma = m.manoeuvring ? cfg.sigmaJerk : cfg.sigmaJerkQuiet;
       } else {
         m.kind = ModelSpec::ACCELERATION;
-        m.sigma = manoeuvring ? cfg.sigmaAcceleration : cfg.sigmaAccelerationQuiet;
+        m.sigma = m.manoeuvring ? cfg.sigmaAcceleration : cfg.sigmaAccelerationQuiet;
       }
     }
     Mat12 Q12[kMaxModels], F12[kMaxModels];
@@ -247,7 +264,23 @@ struct vpTargetMotionEstimator::Impl
       Qm[j] = j < nm ? Q12[j] : Mat12::Zero();
     }
     nModels = nm;
-    pSwitch = -std::expm1(-cfg.modeSwitchRate * cfg.dt);
+    // Per step, a model switches to each other model with probability p / (n - 1), p = 1 - exp(-modeSwitchRate dt),
+    // n the number of models other than the rest model; into the rest model with 1 - exp(-restEntryRate dt); the
+    // rest model switches out to each other model with p / n.
+    const double pSwitch = -std::expm1(-cfg.modeSwitchRate * cfg.dt);
+    const double pRest = -std::expm1(-cfg.restEntryRate * cfg.dt);
+    for (int i = 0; i < kMaxModels; ++i) {
+      double leave = 0.0;
+      for (int j = 0; j < kMaxModels; ++j) {
+        Pi[i][j] = 0.0;
+        if (i != j && i < nm && j < nm) {
+          const int nMoving = rest ? nm - 1 : nm;
+          Pi[i][j] = (rest && j == nm - 1) ? pRest : pSwitch / (rest && i == nm - 1 ? nMoving : nMoving - 1);
+          leave += Pi[i][j];
+        }
+      }
+      Pi[i][i] = 1.0 - leave;
+    }
     RBC = Rbc;
     pBC = Vec3(cfg.p_BC[0], cfg.p_BC[1], cfg.p_BC[2]);
     sigmaX = cfg.pixelNoise / cfg.cam.get_px();
@@ -314,19 +347,17 @@ struct vpTargetMotionEstimator::Impl
       to.mu[0] = 1.0;
       to.mu[1] = 0.0;
     } else {
-      // Markov switching: stay with 1 - pSwitch, go to each other model with pSwitch / (nModels - 1).
-      const double stay = 1.0 - pSwitch, go = pSwitch / (nModels - 1);
       double c[kMaxModels];
       for (int j = 0; j < nModels; ++j) {
         c[j] = 0.0;
         for (int i = 0; i < nModels; ++i)
-          c[j] += (i == j ? stay : go) * from.mu[i];
+          c[j] += Pi[i][j] * from.mu[i];
         Vec12 x0 = Vec12::Zero();
         Mat12 P0 = Mat12::Zero();
         if (c[j] > 1e-300) {
           double w[kMaxModels];
           for (int i = 0; i < nModels; ++i) {
-            w[i] = (i == j ? stay : go) * from.mu[i] / c[j];
+            w[i] = Pi[i][j] * from.mu[i] / c[j];
             x0 += w[i] * from.xm[i];
           }
           for (int i = 0; i < nModels; ++i) {
@@ -456,8 +487,16 @@ struct vpTargetMotionEstimator::Impl
         e.Pm[j].bottomRows<3>().setZero();
         e.Pm[j].rightCols<3>().setZero();
       }
-      e.mu[j] = nModels == 1 ? 1.0 : (j == 0 ? 1.0 - priorManoeuvre : priorManoeuvre / (nModels - 1));
     }
+    // The manoeuvring models share priorManoeuvre, the quiet model has the rest; the rest model starts at 0: it has
+    // to be earned, at restEntryRate (a far target hides its motion in the range noise and would look at rest).
+    int nManoeuvring = 0;
+    for (int j = 0; j < nModels; ++j)
+      nManoeuvring += model[j].manoeuvring ? 1 : 0;
+    for (int j = 0; j < nModels; ++j)
+      e.mu[j] = nModels == 1 ? 1.0
+                             : (model[j].manoeuvring ? priorManoeuvre / nManoeuvring
+                                                     : (model[j].kind == ModelSpec::REST ? 0.0 : 1.0 - priorManoeuvre));
     if (anyJerk)
       combine(e);
     e.hasState = true;
@@ -663,6 +702,18 @@ bool vpTargetMotionEstimator::isTrustworthy() const
   return getPositionStd() <= std::max(m_impl->config.maxPositionStd, m_impl->config.maxRelativePositionStd * range);
 }
 
+double vpTargetMotionEstimator::getRestProbability() const
+{
+  const Impl::Entry *e = m_impl->current();
+  if (!e)
+    return 0.0;
+  double p = 0.0;
+  for (int j = 0; j < m_impl->nModels; ++j)
+    if (m_impl->model[j].kind == ModelSpec::REST)
+      p += e->mu[j];
+  return p;
+}
+
 vpColVector vpTargetMotionEstimator::getRelativePosition() const
 {
   vpColVector out(3, 0.0);
@@ -721,10 +772,10 @@ vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt)
     return out;
   const Impl &d = *m_impl;
   const double a = d.alpha;
-  bool anyJerk = false;
+  bool allAcceleration = true;
   for (int j = 0; j < d.nModels; ++j)
-    anyJerk = anyJerk || d.model[j].hasJerk();
-  if (!anyJerk) { // Singer acceleration: the closed form of its mean on the combined estimate
+    allAcceleration = allAcceleration && d.model[j].kind == ModelSpec::ACCELERATION;
+  if (allAcceleration) { // Singer acceleration: the closed form of its mean on the combined estimate
     for (unsigned int k = 0; k <= N; ++k) {
       const double t = k * dt;
       const double c1 = singerC1(a, t), c2 = singerC2(a, t);
@@ -763,8 +814,9 @@ double vpTargetMotionEstimator::getManoeuvreProbability() const
   if (m_impl->nModels == 1)
     return 1.0;
   double p = 0.0;
-  for (int j = 1; j < m_impl->nModels; ++j)
-    p += e->mu[j];
+  for (int j = 0; j < m_impl->nModels; ++j)
+    if (m_impl->model[j].manoeuvring)
+      p += e->mu[j];
   return p;
 }
 

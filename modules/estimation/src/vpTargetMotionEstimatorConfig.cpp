@@ -38,6 +38,10 @@ void vpTargetMotionEstimatorConfig::validate() const
     fail("sigmaAcceleration", "must be finite and >= 0");
   if (!std::isfinite(sigmaAccelerationQuiet) || sigmaAccelerationQuiet < 0.0)
     fail("sigmaAccelerationQuiet", "must be finite and >= 0");
+  if (!std::isfinite(sigmaDriftRest) || sigmaDriftRest < 0.0)
+    fail("sigmaDriftRest", "must be finite and >= 0");
+  if (!std::isfinite(restEntryRate) || restEntryRate < 0.0)
+    fail("restEntryRate", "must be finite and >= 0");
   if (motionModel != MOTION_SINGER_ACCELERATION && motionModel != MOTION_SINGER_JERK &&
       motionModel != MOTION_MANOEUVRE_JERK && motionModel != MOTION_MANOEUVRE_HARMONIC)
     fail("motionModel", "must be one of the vpMotionModel enumerators");

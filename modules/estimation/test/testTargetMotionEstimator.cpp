@@ -1258,6 +1258,10 @@ TEST(TargetMotionEstimator, BadInputThrowsAndLeavesTheEstimatorUnchanged)
       {"sigmaAccelerationQuiet", [](vpTargetMotionEstimatorConfig &c) { c.sigmaAccelerationQuiet = -0.1; }},
       {"sigmaAccelerationQuiet", [&](vpTargetMotionEstimatorConfig &c) { c.sigmaAccelerationQuiet = inf; }},
       {"modeSwitchRate", [](vpTargetMotionEstimatorConfig &c) { c.modeSwitchRate = -1; }},
+      {"sigmaDriftRest", [](vpTargetMotionEstimatorConfig &c) { c.sigmaDriftRest = -0.01; }},
+      {"sigmaDriftRest", [&](vpTargetMotionEstimatorConfig &c) { c.sigmaDriftRest = nan; }},
+      {"restEntryRate", [](vpTargetMotionEstimatorConfig &c) { c.restEntryRate = -1e-4; }},
+      {"restEntryRate", [&](vpTargetMotionEstimatorConfig &c) { c.restEntryRate = inf; }},
       {"modeSwitchRate", [&](vpTargetMotionEstimatorConfig &c) { c.modeSwitchRate = nan; }},
       {"pixelNoise", [](vpTargetMotionEstimatorConfig &c) { c.pixelNoise = 0; }},
       {"rangeNoise", [](vpTargetMotionEstimatorConfig &c) { c.rangeNoise = 0; }},
@@ -1650,5 +1654,159 @@ TEST(TargetMotionEstimator, RangeEstimateIsUnbiasedUnderLargeRangeNoise)
                   static_cast<int>(model), speed, b.first, b.second);
       EXPECT_LT(std::abs(b.first), 0.05);
     }
+  }
+}
+
+
+namespace {
+//! The flight adapter's motion models (quiet acceleration model of 2 m/s^2 and the harmonic bank), with or without
+//! the rest model.
+vpTargetMotionEstimatorConfig flightModels(double pixelNoise, double rangeNoise, bool rest)
+{
+  vpTargetMotionEstimatorConfig c;
+  c.pixelNoise = pixelNoise;
+  c.rangeNoise = rangeNoise;
+  c.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+  c.sigmaAccelerationQuiet = 2.0;
+  c.restModel = rest;
+  c.restEntryRate = 1e-4;
+  return c;
+}
+
+/*!
+  A target that moves, stops and moves again along y at 2 m/s: rest at t = 0, a 1 s half-cosine ramp up, cruise, a
+  1 s ramp down ending at \p tStop, at rest until \p tGo, ramp up again and cruise to the end.
+*/
+struct StopAndGoTarget
+{
+  double tStop = 6.0, tGo = 14.0, speed = 2.0;
+  // Distance covered by a half-cosine ramp from 0 to 1 over 1 s, after tau in [0, 1] of it (times the speed).
+  static double rampUp(double tau) { return 0.5 * (tau - std::sin(M_PI * tau) / M_PI); }
+  double distance(double t) const
+  {
+    const double stopStart = tStop - 1.0;
+    double d = 0.0;
+    d += rampUp(std::min(std::max(t, 0.0), 1.0));
+    d += std::max(0.0, std::min(t, stopStart) - 1.0);
+    if (t > stopStart) {
+      const double tau = std::min(t - stopStart, 1.0);
+      d += tau - rampUp(tau);
+    }
+    if (t > tGo) {
+      d += rampUp(std::min(t - tGo, 1.0));
+      d += std::max(0.0, t - tGo - 1.0);
+    }
+    return speed * d;
+  }
+  double velocity(double t) const
+  {
+    auto ramp = [](double tau) { return 0.5 * (1.0 - std::cos(M_PI * std::min(std::max(tau, 0.0), 1.0))); };
+    if (t < tStop - 1.0)
+      return speed * ramp(t);
+    if (t < tGo)
+      return speed * (1.0 - ramp(t - (tStop - 1.0)));
+    return speed * ramp(t - tGo);
+  }
+};
+
+struct StopAndGoResult
+{
+  double restWhileMoving = 0.0; //!< mean rest probability over the cruise before the stop
+  double secondsToRest = 0.0;   //!< from tStop until the rest probability first exceeds 0.5
+  double rmsAtRest = 0.0;       //!< position RMS from tStop + 2 s to tGo
+  double secondsToMove = 0.0;   //!< from tGo until the rest probability first drops below 0.5
+  double rmsAfterStart = 0.0;   //!< position RMS over the 3 s after tGo
+};
+
+/*!
+  The vehicle hovers 3 m from the target's line (x) at its height, yawing towards it; measurements every step from
+  vpCameraSensorModel (752 x 480); \p M runs, the results averaged.
+*/
+StopAndGoResult stopAndGo(const vpTargetMotionEstimatorConfig &cfg, double sigmaPx, double sigmaR, int M)
+{
+  const StopAndGoTarget target;
+  StopAndGoResult res;
+  const int K = static_cast<int>(std::lround(20.0 / cfg.dt));
+  for (int m = 0; m < M; ++m) {
+    vpCameraSensorModel camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
+    camera.setPixelNoise(sigmaPx);
+    camera.setRangeNoise(sigmaR);
+    camera.setSeed(100u + static_cast<unsigned int>(m));
+    vpTargetMotionEstimator est(cfg);
+    const Vec3 pV(-3.0, 0.0, 1.0);
+    double sMoving = 0, sRest = 0, sStart = 0, toRest = -1, toMove = -1;
+    int nMoving = 0, nRest = 0, nStart = 0;
+    for (int k = 0; k < K; ++k) {
+      const double t = k * cfg.dt;
+      const Vec3 pT(0.0, target.distance(t), 1.0);
+      const Vec3 pRel = pT - pV;
+      const Attitude att = attitude(std::atan2(pRel[1], pRel[0]), 0.0, 0.0);
+      est.propagate(col(Vec3::Zero()), att.q);
+      const vpHomogeneousMatrix wMb(vpTranslationVector(pV[0], pV[1], pV[2]), att.R);
+      const vpCameraMeasurement z = camera.measure(wMb, col(pT));
+      if (z.valid)
+        est.update(z.bearing, z.range);
+      const double rest = est.getRestProbability();
+      const double e2 = (eig(est.getRelativePosition()) - pRel).squaredNorm();
+      if (t >= 2.0 && t < target.tStop - 1.0) {
+        sMoving += rest;
+        ++nMoving;
+      }
+      if (t >= target.tStop && toRest < 0 && rest > 0.5)
+        toRest = t - target.tStop;
+      if (t >= target.tStop + 2.0 && t < target.tGo) {
+        sRest += e2;
+        ++nRest;
+      }
+      if (t >= target.tGo && toMove < 0 && rest < 0.5)
+        toMove = t - target.tGo;
+      if (t >= target.tGo && t < target.tGo + 3.0) {
+        sStart += e2;
+        ++nStart;
+      }
+    }
+    res.restWhileMoving += sMoving / nMoving / M;
+    res.secondsToRest += (toRest < 0 ? 1e3 : toRest) / M;
+    res.rmsAtRest += std::sqrt(sRest / nRest) / M;
+    res.secondsToMove += (toMove < 0 ? 1e3 : toMove) / M;
+    res.rmsAfterStart += std::sqrt(sStart / nStart) / M;
+  }
+  return res;
+}
+} // namespace
+
+TEST(TargetMotionEstimator, RestModelAveragesTheNoiseOfATargetAtRest)
+{
+  // Worst noise: 1.7 px, 8.8 % of the range, the vehicle approaching from 20 m to 2 m over 15 s; 8 runs.
+  const RestResult without = restApproach(flightModels(1.7, 0.088, false), 1.7, 0.088, 8, 15.0, 31u);
+  const RestResult with = restApproach(flightModels(1.7, 0.088, true), 1.7, 0.088, 8, 15.0, 31u);
+  std::printf("[rest model, target at rest, 1.7 px / 8.8 %%, 20 -> 2 m] RMS position / velocity / acceleration: "
+              "without %.3f m %.3f m/s %.3f m/s^2 | with %.3f m %.3f m/s %.3f m/s^2; manoeuvre probability %.3f -> "
+              "%.3f\n",
+              without.rmsPosition, without.rmsVelocity, without.rmsAcceleration, with.rmsPosition, with.rmsVelocity,
+              with.rmsAcceleration, without.meanManoeuvre, with.meanManoeuvre);
+  // Measured: 0.426 -> 0.166 m, 0.804 -> 0.180 m/s, manoeuvre probability 0.82 -> 0.11 (without it, the harmonic
+  // models explain the range noise as a slow oscillation; the rest model starts at probability 0 and is earned).
+  EXPECT_LT(with.rmsPosition, 0.5 * without.rmsPosition);
+  EXPECT_LT(with.rmsVelocity, 0.35 * without.rmsVelocity);
+  EXPECT_LT(with.meanManoeuvre, 0.3);
+}
+
+TEST(TargetMotionEstimator, RestModelSeesAStopAndLetsGoAtTheStart)
+{
+  for (const double sigmaR : {0.03, 0.088}) {
+    const StopAndGoResult without = stopAndGo(flightModels(1.0, sigmaR, false), 1.0, sigmaR, 8);
+    const StopAndGoResult with = stopAndGo(flightModels(1.0, sigmaR, true), 1.0, sigmaR, 8);
+    std::printf("[rest model, stop and go at 2 m/s, 1 px / %.1f %%] rest probability while moving %.3f; seconds to "
+                "rest %.2f, to move %.2f; RMS position at rest %.3f -> %.3f m, 3 s after the start %.3f -> %.3f m\n",
+                100 * sigmaR, with.restWhileMoving, with.secondsToRest, with.secondsToMove, without.rmsAtRest,
+                with.rmsAtRest, without.rmsAfterStart, with.rmsAfterStart);
+    // Measured (3 % / 8.8 %): 0.74 / 0.81 s to rest, 0.53 / 0.52 s to move (the start ramps up over 1 s), at rest
+    // 3.3x / 3.0x more precise, the 3 s after the start 1.12x / 1.14x less (the price of the rest hypothesis).
+    EXPECT_LT(with.restWhileMoving, 0.01) << sigmaR;
+    EXPECT_LT(with.secondsToRest, 1.5) << sigmaR;
+    EXPECT_LT(with.secondsToMove, 1.0) << sigmaR;
+    EXPECT_LT(with.rmsAtRest, 0.5 * without.rmsAtRest) << sigmaR;
+    EXPECT_LT(with.rmsAfterStart, 1.3 * without.rmsAfterStart) << sigmaR;
   }
 }

@@ -77,6 +77,11 @@ vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(con
   // misses the reversal a second ahead (doc/target_estimation.md, "Harmonic models").
   e.motionModel = o.motionModel;
   e.sigmaJerkHarmonic = o.sigmaJerkHarmonic;
+  // A rest model (default): a target at rest is averaged over seconds instead of being taken for a slow oscillation
+  // by the harmonic models (doc/target_estimation.md, "Rest model").
+  e.restModel = o.restModel;
+  e.sigmaDriftRest = o.sigmaDriftRest;
+  e.restEntryRate = o.restEntryRate;
   e.maxLatencySteps = std::max(e.maxLatencySteps, c.latencySteps + 1);
   return e;
 }

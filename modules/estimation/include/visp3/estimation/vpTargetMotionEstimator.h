@@ -153,6 +153,11 @@ public:
     manoeuvring one); 0 before initialisation.
   */
   double getManoeuvreProbability() const;
+  /*!
+    Probability of the rest model now (vpTargetMotionEstimatorConfig::restModel); 0 without it or before
+    initialisation.
+  */
+  double getRestProbability() const;
   //! \f$p\f$ now (3): target minus body origin, world axes [m]; zero before initialisation.
   vpColVector getRelativePosition() const;
   //! \f$v_T\f$ now (3, world) [m/s]; zero before initialisation.
@@ -170,7 +175,7 @@ public:
     \f[ v_T(t) = v_0 + a_0 \frac{1 - e^{-\alpha t}}{\alpha},\quad
         d(t) = v_0 t + a_0 \frac{\alpha t - 1 + e^{-\alpha t}}{\alpha^2}; \f]
     with jerk or harmonic models, each model's mean propagated with its own transition \f$e^{A_j t}\f$ (harmonic:
-    \f$a(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$), weighted by the mode probabilities.
+    \f$a(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$; rest: no motion), weighted by the mode probabilities.
     \return (N+1) x 6, row k = [d(k dt) (3, world, m), v_T(k dt) (3)]; row 0 = [0, v_T]. Zero before
     initialisation.
     \exception vpException::badValue if \p dt is not finite and > 0 or \p N > 100000.

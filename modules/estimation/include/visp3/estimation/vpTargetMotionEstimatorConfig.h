@@ -78,6 +78,8 @@ public:
   };
   //! Most entries of manoeuvreFrequencies.
   static constexpr int kMaxManoeuvreFrequencies = 7;
+  //! Most models of the IMM: the quiet one, the manoeuvring ones and the rest model.
+  static constexpr int kMaxModels = 2 + kMaxManoeuvreFrequencies;
 
   double dt = 0.05; //!< Step of propagate() [s], > 0.
   vpMotionModel motionModel = MOTION_SINGER_ACCELERATION; //!< Motion model (see the class description).
@@ -100,6 +102,23 @@ public:
   double sigmaAcceleration = 6.0;
   //! Stationary std of the target acceleration of the quiet model [m/s^2], >= 0 (unused without interactingModels).
   double sigmaAccelerationQuiet = 0.3;
+  /*!
+    true (IMM only): one more model, the rest model, for a target that does not move: its velocity, acceleration and
+    jerk are zero and its position (relative to the vehicle, once the vehicle's own motion is taken out) follows a
+    random walk of density \f$\sigma_0^2\f$ (\f$\sigma_0\f$ = sigmaDriftRest). It is what lets the filter average a
+    noisy range over seconds when the target is at rest, while the other models stay ready for its first move (the
+    "move-stop-move" IMM of ground-target tracking).
+  */
+  bool restModel = false;
+  //! Position random walk of the rest model [m/sqrt(s)], >= 0 (used with restModel).
+  double sigmaDriftRest = 0.01;
+  /*!
+    Rate of the switch into the rest model [1/s], >= 0 (used with restModel): per step, each other model switches
+    into it with probability 1 - exp(-restEntryRate dt); it switches out to each other model as they switch among
+    themselves (modeSwitchRate). Slower than modeSwitchRate so that the moment of zero velocity at the reversal of
+    an oscillating target, which looks like rest for a few steps, does not pull the prediction towards rest.
+  */
+  double restEntryRate = 1e-4;
   //! Rate of the Markov mode switching [1/s], >= 0: per step, a model switches to the other with probability
   //! 1 - exp(-modeSwitchRate dt) (0.5/s: mean dwell 2 s, 2.5 % per 50 ms step).
   double modeSwitchRate = 0.5;

@@ -33,6 +33,7 @@
   - \c nmpc_target_model = \c estimator (default): a vpTargetMotionEstimator (IMM of a Singer acceleration model,
     acceleration std \c est_sigma_a_quiet, time constant \c est_tau, and harmonic-acceleration models at 0.7 and
     1.4 rad/s, jerk noise \c est_sigma_jh: MOTION_MANOEUVRE_HARMONIC, see doc/target_estimation.md "Harmonic models";
+    and a rest model, \c est_rest, position random walk \c est_sigma_rest, entered at \c est_rest_entry: "Rest model";
     \c est_model = \c jerk: a Singer jerk model instead, jerk std 10 m/s^3; measurement noise from the scenario's \c
   pixel_noise and \c range_noise with floors of kPixelNoiseFloor px and kRangeNoiseFloor, vehicle-velocity noise from \c
   velocity_noise) is propagated every control step with the measured vehicle velocity and attitude and updated with each

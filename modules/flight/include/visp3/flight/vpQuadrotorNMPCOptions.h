@@ -71,6 +71,9 @@ struct VISPNMPC_EXPORT vpQuadrotorTargetEstimatorOptions
   //! Manoeuvring models (est_model): MOTION_MANOEUVRE_HARMONIC or MOTION_MANOEUVRE_JERK.
   vpTargetMotionEstimatorConfig::vpMotionModel motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
   double sigmaJerkHarmonic = 1.0; //!< Harmonic models' jerk noise [m/s^3], in [0, 100] (est_sigma_jh).
+  bool restModel = true;             //!< Adds the rest model to the IMM (est_rest).
+  double sigmaDriftRest = 0.01;      //!< Rest-model position random walk [m/sqrt(s)], in [0, 100] (est_sigma_rest).
+  double restEntryRate = 1e-4;       //!< Rate of the switch into the rest model [1/s], in [0, 100] (est_rest_entry).
 
   //! Throws vpException::badValue naming the field and its allowed range.
   void validate() const;
