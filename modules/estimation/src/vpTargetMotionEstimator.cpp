@@ -202,6 +202,14 @@ struct vpTargetMotionEstimator::Impl
   Vec3 pBC = Vec3::Zero();
   double sigmaX = 0.0, sigmaY = 0.0;
 
+  // Adaptive frequency (adaptiveFrequency): running moments of the estimated target velocity and acceleration, the
+  // bank's centre frequency and each harmonic model's frequency relative to it.
+  Vec3 vMean = Vec3::Zero();
+  double varV = 0.0, varA = 0.0;
+  bool momentsStarted = false;
+  double omegaCentre0 = 0.0, omegaCentre = 0.0;
+  double omegaRatio[kMaxModels] = {};
+
   std::vector<Entry> ring; // capacity maxLatencySteps + 1, allocated by configure()
   unsigned int head = 0;   // index of the latest step
   unsigned int count = 0;  // steps recorded (<= ring.size())
@@ -245,11 +253,17 @@ struct vpTargetMotionEstimator::Impl
       }
     }
     Mat12 Q12[kMaxModels], F12[kMaxModels];
-    for (int j = 0; j < nm; ++j) {
-      F12[j] = perAxis(perAxisTransition(spec[j], a, cfg.dt));
-      Q12[j] = perAxis(perAxisProcessNoise(spec[j], a, cfg.dt));
-      Q12[j].block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
-    }
+    for (int j = 0; j < nm; ++j)
+      modelMatrices(spec[j], a, cfg, F12[j], Q12[j]);
+    // The bank's centre: the geometric mean of the harmonic models' frequencies.
+    double logSum = 0.0;
+    int nHarmonic = 0;
+    for (int j = 0; j < nm; ++j)
+      if (spec[j].kind == ModelSpec::HARMONIC) {
+        logSum += std::log(std::max(spec[j].omega, 1e-6));
+        ++nHarmonic;
+      }
+    const double centre = nHarmonic > 0 ? std::exp(logSum / nHarmonic) : 0.0;
     std::vector<Entry> newRing(cfg.maxLatencySteps + 1);
     Mat3 Rbc;
     for (int i = 0; i < 3; ++i)
@@ -264,6 +278,9 @@ struct vpTargetMotionEstimator::Impl
       Qm[j] = j < nm ? Q12[j] : Mat12::Zero();
     }
     nModels = nm;
+    omegaCentre0 = centre;
+    for (int j = 0; j < kMaxModels; ++j)
+      omegaRatio[j] = (j < nm && spec[j].kind == ModelSpec::HARMONIC && centre > 0.0) ? spec[j].omega / centre : 0.0;
     // Per step, a model switches to each other model with probability p / (n - 1), p = 1 - exp(-modeSwitchRate dt),
     // n the number of models other than the rest model; into the rest model with 1 - exp(-restEntryRate dt); the
     // rest model switches out to each other model with p / n.
@@ -289,10 +306,65 @@ struct vpTargetMotionEstimator::Impl
     clear();
   }
 
+  //! Transition and process noise of model \p m over one step of \p cfg (the vehicle-velocity noise included).
+  static void modelMatrices(const ModelSpec &m, double alpha, const vpTargetMotionEstimatorConfig &cfg, Mat12 &F,
+                            Mat12 &Q)
+  {
+    F = perAxis(perAxisTransition(m, alpha, cfg.dt));
+    Q = perAxis(perAxisProcessNoise(m, alpha, cfg.dt));
+    Q.block<3, 3>(0, 0) += cfg.velocityNoise * cfg.velocityNoise * cfg.dt * cfg.dt * Mat3::Identity();
+  }
+
+  //! Moves the harmonic models to \p centre times their configured ratios (their matrices recomputed).
+  void setBankCentre(double centre)
+  {
+    if (!(centre > 0.0) || centre == omegaCentre)
+      return;
+    omegaCentre = centre;
+    for (int j = 0; j < nModels; ++j)
+      if (model[j].kind == ModelSpec::HARMONIC) {
+        model[j].omega = centre * omegaRatio[j];
+        modelMatrices(model[j], alpha, config, Phim[j], Qm[j]);
+      }
+  }
+
+  /*!
+    adaptiveFrequency: for a harmonic motion the acceleration is the velocity's oscillating part turned by 90 deg
+    and scaled by omega, so omega^2 = E|a_T|^2 / E|v_T - E v_T|^2. Both moments are exponential averages (time
+    constant frequencyTimeConstant) of the combined estimate \p e; once the velocity's oscillating part exceeds
+    0.3 m/s RMS, the bank is re-centred on the estimate (clamped to [minManoeuvreFrequency, maxManoeuvreFrequency])
+    when it moved by more than 2 %.
+  */
+  void adaptFrequency(const Entry &e)
+  {
+    if (!config.adaptiveFrequency || !e.hasState || omegaCentre0 <= 0.0)
+      return;
+    const Vec3 v = e.x.segment<3>(3), acc = e.x.segment<3>(6);
+    if (!momentsStarted) {
+      vMean = v;
+      momentsStarted = true;
+      return;
+    }
+    const double k = std::min(1.0, config.dt / config.frequencyTimeConstant);
+    vMean += k * (v - vMean);
+    varV += k * ((v - vMean).squaredNorm() - varV);
+    varA += k * (acc.squaredNorm() - varA);
+    if (varV < 0.09)
+      return;
+    const double w = std::min(std::max(std::sqrt(varA / varV), config.minManoeuvreFrequency),
+                              config.maxManoeuvreFrequency);
+    if (std::fabs(std::log(w / omegaCentre)) > 0.02)
+      setBankCentre(w);
+  }
+
   void clear()
   {
     for (Entry &e : ring)
       e = Entry();
+    vMean.setZero();
+    varV = varA = 0.0;
+    momentsStarted = false;
+    setBankCentre(omegaCentre0);
     head = 0;
     count = 0;
     step = -1;
@@ -568,8 +640,10 @@ void vpTargetMotionEstimator::propagate(const vpColVector &v_W, const vpQuaterni
   if (first)
     return;
   ++d.stepsSinceUpdate;
-  if (d.ring[prev].hasState)
+  if (d.ring[prev].hasState) {
+    d.adaptFrequency(d.ring[prev]);
     d.predict(d.ring[prev], e);
+  }
 }
 
 vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vpColVector &n_C, double r,
@@ -700,6 +774,11 @@ bool vpTargetMotionEstimator::isTrustworthy() const
   const vpColVector p = getRelativePosition();
   const double range = std::sqrt(p.sumSquare());
   return getPositionStd() <= std::max(m_impl->config.maxPositionStd, m_impl->config.maxRelativePositionStd * range);
+}
+
+double vpTargetMotionEstimator::getManoeuvreFrequency() const
+{
+  return m_impl->omegaCentre;
 }
 
 double vpTargetMotionEstimator::getRestProbability() const

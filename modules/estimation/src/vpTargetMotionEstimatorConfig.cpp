@@ -53,7 +53,18 @@ void vpTargetMotionEstimatorConfig::validate() const
     for (double w : manoeuvreFrequencies)
       if (!std::isfinite(w) || w < 0.0 || w > 100.0)
         fail("manoeuvreFrequencies", "entries must be finite and in [0, 100] rad/s");
+    if (adaptiveFrequency)
+      for (double w : manoeuvreFrequencies)
+        if (!(w > 0.0))
+          fail("manoeuvreFrequencies", "entries must be > 0 with adaptiveFrequency (the bank keeps their ratios)");
   }
+  if (!std::isfinite(frequencyTimeConstant) || !(frequencyTimeConstant > 0.0))
+    fail("frequencyTimeConstant", "must be finite and > 0");
+  if (!std::isfinite(minManoeuvreFrequency) || !(minManoeuvreFrequency > 0.0) || minManoeuvreFrequency > 100.0)
+    fail("minManoeuvreFrequency", "must be finite and in (0, 100] rad/s");
+  if (!std::isfinite(maxManoeuvreFrequency) || maxManoeuvreFrequency < minManoeuvreFrequency ||
+      maxManoeuvreFrequency > 100.0)
+    fail("maxManoeuvreFrequency", "must be finite and in [minManoeuvreFrequency, 100] rad/s");
   if (!std::isfinite(sigmaJerk) || sigmaJerk < 0.0)
     fail("sigmaJerk", "must be finite and >= 0");
   if (!std::isfinite(sigmaJerkQuiet) || sigmaJerkQuiet < 0.0)

@@ -625,7 +625,8 @@ TEST(TargetMotionEstimator, HarmonicModelConsistentOnItsMatchedModel)
   RMS error of the 1 s prediction of the target's displacement against the truth: \p target seen through
   vpCameraSensorModel (0.5 px, 1 % of the range) from a follower 3 m behind, over 20 s, errors from t = 3 s.
 */
-double predictionError(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target)
+double predictionError(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target,
+                       double *meanFrequency = nullptr)
 {
   vpCameraSensorModel camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
   camera.setPixelNoise(0.5);
@@ -634,8 +635,8 @@ double predictionError(const vpTargetMotionEstimatorConfig &cfg, const vpSimulat
   vpTargetMotionEstimator est(cfg);
   const Vec3 dStar(3.0, 0.0, 0.0);
   Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = Vec3::Zero();
-  double se = 0.0;
-  int n = 0;
+  double se = 0.0, sw = 0.0;
+  int n = 0, nw = 0;
   const int K = 400, H = 20;
   for (int k = 0; k < K; ++k) {
     const double t = k * cfg.dt;
@@ -657,7 +658,13 @@ double predictionError(const vpTargetMotionEstimatorConfig &cfg, const vpSimulat
       se += (Vec3(D[H][0], D[H][1], D[H][2]) - dTrue).squaredNorm();
       ++n;
     }
+    if (t >= 15.0) {
+      sw += est.getManoeuvreFrequency();
+      ++nw;
+    }
   }
+  if (meanFrequency)
+    *meanFrequency = sw / std::max(1, nw);
   return std::sqrt(se / n);
 }
 
@@ -699,6 +706,37 @@ TEST(TargetMotionEstimator, HarmonicBankPredictsReversingAndWeavingTargetsBest)
                 kManoeuvringTargetNames[ti], err[0], err[1], err[2]);
     EXPECT_LT(err[2], 0.6 * err[1]) << kManoeuvringTargetNames[ti];
     EXPECT_LT(err[2], 0.6 * err[0]) << kManoeuvringTargetNames[ti];
+  }
+}
+
+TEST(TargetMotionEstimator, AdaptiveFrequencyFindsTheTargetsFrequency)
+{
+  // One harmonic model that follows the frequency (from 1 rad/s) against the fixed bank (0.7, 1.4 rad/s), with the
+  // flight adapter's quiet model; gates of 1.2 m at 0.8, 1.33 and 2.2 rad/s (peak speed = omega x amplitude) and the
+  // S path (1.57 rad/s laterally, 3.6 m/s forward); 0.5 px / 1 %, 20 s, the frequency averaged over the last 5 s.
+  const struct
+  {
+    const char *name;
+    double omega;
+    vpSimulatedTarget target;
+  } targets[] = {{"gate 0.8 rad/s", 0.8, vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.2, 0.96, 0.0, 0.0)},
+                 {"gate 1.33 rad/s", 1.33, vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.2, 1.6, 0.0, 0.0)},
+                 {"gate 2.2 rad/s", 2.2, vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.2, 2.64, 0.0, 0.0)},
+                 {"S path 1.57 rad/s", 2.0 * M_PI / 4.0, kManoeuvringTargets[1]}};
+  for (const auto &tg : targets) {
+    vpTargetMotionEstimatorConfig bank, adaptive;
+    bank.motionModel = adaptive.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+    bank.sigmaAccelerationQuiet = adaptive.sigmaAccelerationQuiet = 2.0;
+    adaptive.adaptiveFrequency = true;
+    adaptive.manoeuvreFrequencies = {1.0};
+    double w = 0.0;
+    const double errBank = predictionError(bank, tg.target);
+    const double errAdaptive = predictionError(adaptive, tg.target, &w);
+    std::printf("[%s, 0.5 px / 1 %%] estimated frequency %.3f rad/s; RMS error of the 1 s displacement prediction: "
+                "bank 0.7, 1.4 rad/s %.3f m, adaptive %.3f m\n",
+                tg.name, w, errBank, errAdaptive);
+    EXPECT_NEAR(w / tg.omega, 1.0, 0.1) << tg.name;
+    EXPECT_LT(errAdaptive, errBank) << tg.name;
   }
 }
 
@@ -1258,6 +1296,15 @@ TEST(TargetMotionEstimator, BadInputThrowsAndLeavesTheEstimatorUnchanged)
       {"sigmaAccelerationQuiet", [](vpTargetMotionEstimatorConfig &c) { c.sigmaAccelerationQuiet = -0.1; }},
       {"sigmaAccelerationQuiet", [&](vpTargetMotionEstimatorConfig &c) { c.sigmaAccelerationQuiet = inf; }},
       {"modeSwitchRate", [](vpTargetMotionEstimatorConfig &c) { c.modeSwitchRate = -1; }},
+      {"frequencyTimeConstant", [](vpTargetMotionEstimatorConfig &c) { c.frequencyTimeConstant = 0; }},
+      {"minManoeuvreFrequency", [](vpTargetMotionEstimatorConfig &c) { c.minManoeuvreFrequency = 0; }},
+      {"maxManoeuvreFrequency", [](vpTargetMotionEstimatorConfig &c) { c.maxManoeuvreFrequency = 0.2; }},
+      {"manoeuvreFrequencies",
+       [](vpTargetMotionEstimatorConfig &c) {
+         c.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+         c.adaptiveFrequency = true;
+         c.manoeuvreFrequencies = {0.0, 1.0};
+       }},
       {"sigmaDriftRest", [](vpTargetMotionEstimatorConfig &c) { c.sigmaDriftRest = -0.01; }},
       {"sigmaDriftRest", [&](vpTargetMotionEstimatorConfig &c) { c.sigmaDriftRest = nan; }},
       {"restEntryRate", [](vpTargetMotionEstimatorConfig &c) { c.restEntryRate = -1e-4; }},
@@ -1360,6 +1407,47 @@ TEST(TargetMotionEstimator, PropagateAndUpdateDoNotAllocate)
   g_countAllocations = false;
   EXPECT_GT(g_allocations.load(), 0);
   EXPECT_EQ(p.size(), 3u);
+}
+
+TEST(TargetMotionEstimator, AdaptiveBankAndRestModelDoNotAllocate)
+{
+#ifndef VP_TEST_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
+#endif
+  // The flight adapter's models (quiet, one harmonic model following the frequency, rest) on a fast gate seen from a
+  // fixed vehicle: the bank is re-centred (its matrices recomputed) inside the counted steps.
+  vpTargetMotionEstimatorConfig cfg;
+  cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
+  cfg.manoeuvreFrequencies = {1.0};
+  cfg.adaptiveFrequency = true;
+  cfg.restModel = true;
+  const vpSimulatedTarget gate = vpSimulatedTarget::gate(vpColVector({4, 0, 1}), 1.0, 2.2, 0.0, 0.0);
+  vpCameraSensorModel camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
+  camera.setPixelNoise(0.5);
+  camera.setRangeNoise(0.01);
+  const Attitude att = attitude(0.0, 0.0, 0.0);
+  const vpHomogeneousMatrix wMb(vpTranslationVector(0, 0, 1), att.R);
+  std::vector<vpCameraMeasurement> z;
+  for (int k = 0; k < 300; ++k)
+    z.push_back(camera.measure(wMb, gate.position(k * cfg.dt)));
+  const vpColVector v0(3, 0.0);
+  vpTargetMotionEstimator e(cfg);
+  for (int k = 0; k < 100; ++k) {
+    e.propagate(v0, att.q);
+    if (z[k].valid)
+      e.update(z[k].bearing, z[k].range);
+  }
+  const double before = e.getManoeuvreFrequency();
+  g_allocations = 0;
+  g_countAllocations = true;
+  for (int k = 100; k < 300; ++k) {
+    e.propagate(v0, att.q);
+    if (z[k].valid)
+      e.update(z[k].bearing, z[k].range);
+  }
+  g_countAllocations = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_NE(e.getManoeuvreFrequency(), before);
 }
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -72,11 +72,19 @@ vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(con
   const vpHomogeneousMatrix bMc = sc.makeCamera().get_bMc();
   e.p_BC = vpColVector(bMc.getTranslationVector());
   e.R_BC = bMc.getRotationMatrix();
-  // A quiet acceleration model and a bank of harmonic-acceleration models (default): the horizon's prediction then
-  // carries the turn of a reversing (gate) or weaving (S path) target; a Singer jerk model extrapolates the jerk and
+  // A quiet acceleration model and harmonic-acceleration models (default): the horizon's prediction then carries the
+  // turn of a reversing (gate) or weaving (S path) target; a Singer jerk model extrapolates the jerk and
   // misses the reversal a second ahead (doc/target_estimation.md, "Harmonic models").
   e.motionModel = o.motionModel;
   e.sigmaJerkHarmonic = o.sigmaJerkHarmonic;
+  // One harmonic model that follows the target's frequency (default): a bank of fixed frequencies mixes the
+  // predictions of models that bracket the frequency and predicts a reversal worse than one model on it
+  // (doc/target_estimation.md, "Adaptive frequency").
+  if (o.adaptiveFrequency) {
+    e.adaptiveFrequency = true;
+    e.manoeuvreFrequencies = {1.0};
+    e.frequencyTimeConstant = o.frequencyTimeConstant;
+  }
   // A rest model (default): a target at rest is averaged over seconds instead of being taken for a slow oscillation
   // by the harmonic models (doc/target_estimation.md, "Rest model").
   e.restModel = o.restModel;

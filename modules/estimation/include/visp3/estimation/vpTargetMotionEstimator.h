@@ -158,6 +158,12 @@ public:
     initialisation.
   */
   double getRestProbability() const;
+  /*!
+    Centre frequency of the harmonic models now [rad/s]: the geometric mean of their frequencies (with
+    vpTargetMotionEstimatorConfig::adaptiveFrequency, the estimate of the target's frequency once it oscillates);
+    0 without harmonic models.
+  */
+  double getManoeuvreFrequency() const;
   //! \f$p\f$ now (3): target minus body origin, world axes [m]; zero before initialisation.
   vpColVector getRelativePosition() const;
   //! \f$v_T\f$ now (3, world) [m/s]; zero before initialisation.

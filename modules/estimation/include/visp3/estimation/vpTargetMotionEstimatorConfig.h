@@ -93,6 +93,16 @@ public:
     0.7 and 1.4 rad/s, an octave apart: periods of 9 and 4.5 s (doc/target_estimation.md, "Harmonic models").
   */
   std::vector<double> manoeuvreFrequencies = {0.7, 1.4};
+  /*!
+    true (MOTION_MANOEUVRE_HARMONIC): the harmonic models follow the target's frequency. The bank keeps its shape
+    (each frequency relative to the geometric mean of manoeuvreFrequencies, which is where it starts) and is
+    re-centred on the estimate \f$\hat\omega^2 = E|a_T|^2 / E|v_T - E v_T|^2\f$ of the target's oscillation, the
+    moments averaged over frequencyTimeConstant (doc/target_estimation.md, "Adaptive frequency").
+  */
+  bool adaptiveFrequency = false;
+  double frequencyTimeConstant = 4.0; //!< Averaging time of the frequency estimate [s], > 0.
+  double minManoeuvreFrequency = 0.3; //!< Lower clamp of the bank's centre frequency [rad/s], > 0.
+  double maxManoeuvreFrequency = 3.0; //!< Upper clamp of the bank's centre frequency [rad/s], >= minManoeuvreFrequency.
   //! Jerk noise of the harmonic models: white noise of density \f$2\sigma^2/\tau\f$ on \f$j_T\f$ [m/s^3], >= 0.
   double sigmaJerkHarmonic = 1.0;
   double initialJerkStd = 5.0; //!< Prior std of the target jerk at initialisation (jerk models) [m/s^3], >= 0.

@@ -31,8 +31,10 @@
   but it is observable from the measurements through the attitude-compensated relative position
   \f$ p = R_{WB}(R_{BC}\, n\, r + p_{BC}) \f$, whose rate is \f$ v_T - v_W \f$.
   - \c nmpc_target_model = \c estimator (default): a vpTargetMotionEstimator (IMM of a Singer acceleration model,
-    acceleration std \c est_sigma_a_quiet, time constant \c est_tau, and harmonic-acceleration models at 0.7 and
-    1.4 rad/s, jerk noise \c est_sigma_jh: MOTION_MANOEUVRE_HARMONIC, see doc/target_estimation.md "Harmonic models";
+    acceleration std \c est_sigma_a_quiet, time constant \c est_tau, and one harmonic-acceleration model that
+    follows the target's frequency from 1 rad/s, averaging time \c est_freq_tau (\c est_adaptive = 0: the fixed bank
+    at 0.7 and 1.4 rad/s), jerk noise \c est_sigma_jh: MOTION_MANOEUVRE_HARMONIC, see doc/target_estimation.md
+    "Harmonic models" and "Adaptive frequency";
     and a rest model, \c est_rest, position random walk \c est_sigma_rest, entered at \c est_rest_entry: "Rest model";
     \c est_model = \c jerk: a Singer jerk model instead, jerk std 10 m/s^3; measurement noise from the scenario's \c
   pixel_noise and \c range_noise with floors of kPixelNoiseFloor px and kRangeNoiseFloor, vehicle-velocity noise from \c

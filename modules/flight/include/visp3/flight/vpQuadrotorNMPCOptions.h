@@ -71,6 +71,10 @@ struct VISPNMPC_EXPORT vpQuadrotorTargetEstimatorOptions
   //! Manoeuvring models (est_model): MOTION_MANOEUVRE_HARMONIC or MOTION_MANOEUVRE_JERK.
   vpTargetMotionEstimatorConfig::vpMotionModel motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
   double sigmaJerkHarmonic = 1.0; //!< Harmonic models' jerk noise [m/s^3], in [0, 100] (est_sigma_jh).
+  //! One harmonic model that follows the target's frequency, from 1 rad/s, instead of the fixed bank at 0.7 and 1.4
+  //! rad/s (est_adaptive; MOTION_MANOEUVRE_HARMONIC only).
+  bool adaptiveFrequency = true;
+  double frequencyTimeConstant = 4.0; //!< Averaging time of the frequency estimate [s], in (0, 100] (est_freq_tau).
   bool restModel = true;             //!< Adds the rest model to the IMM (est_rest).
   double sigmaDriftRest = 0.01;      //!< Rest-model position random walk [m/sqrt(s)], in [0, 100] (est_sigma_rest).
   double restEntryRate = 1e-4;       //!< Rate of the switch into the rest model [1/s], in [0, 100] (est_rest_entry).
