@@ -47,7 +47,14 @@
   (undamped, density \f$2\sigma_h^2/\tau\f$, \f$\sigma_h\f$ = \e sigmaJerkHarmonic): the mean prediction
   \f$a_T(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$ follows a target whose acceleration turns (a gate swung
   back and forth, a weaving path) through the turn; the IMM weights the frequencies by their likelihood. The mode
-  chain switches from a model to each other one with probability \f$(1 - e^{-\lambda dt})/(M-1)\f$.
+  chain switches from a model to each other one with probability \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted
+  without the rest model). With \e adaptiveFrequency the bank follows the target's frequency (estimated as
+  \f$\hat\omega^2 = E|a_T|^2 / E|v_T - E v_T|^2\f$); one model on the frequency predicts a reversal better than
+  models on either side of it.
+
+  Rest model (\e restModel, any IMM): \f$v_T = a_T = j_T = 0\f$, the position a random walk (\e sigmaDriftRest), so
+  that a target at rest is averaged over seconds; it starts at probability 0 and is entered slowly (\e
+  restEntryRate), because the motion of a far or slowly reversing target hides in the range noise and looks at rest.
 
   Measurement noise: pixel noise \f$\sigma_{px}\f$ on u and v (\e pixelNoise) and a relative range noise
   \f$\sigma_r\f$ (\e rangeNoise), \f$r \leftarrow r (1 + \sigma_r \epsilon)\f$. Both must be > 0 so that the
