@@ -364,6 +364,7 @@ struct vpTargetMotionEstimator::Impl
     vMean.setZero();
     varV = varA = 0.0;
     momentsStarted = false;
+    omegaCentre = 0.0; // 0 without harmonic models, else back to where the bank was configured
     setBankCentre(omegaCentre0);
     head = 0;
     count = 0;

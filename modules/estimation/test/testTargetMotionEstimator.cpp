@@ -1448,6 +1448,12 @@ TEST(TargetMotionEstimator, AdaptiveBankAndRestModelDoNotAllocate)
   g_countAllocations = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_NE(e.getManoeuvreFrequency(), before);
+  // reset() puts the bank back where it was configured; a configuration without harmonic models has none.
+  e.reset();
+  EXPECT_DOUBLE_EQ(e.getManoeuvreFrequency(), 1.0);
+  cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK;
+  e.setConfig(cfg);
+  EXPECT_EQ(e.getManoeuvreFrequency(), 0.0);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
