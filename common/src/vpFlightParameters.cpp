@@ -211,6 +211,8 @@ const std::vector<Entry> &table()
           "1: one harmonic model that follows the target's frequency (0: the fixed bank 0.7, 1.4 rad/s)"),
       num("est_freq_tau", FIELD(controllers.estimator.frequencyTimeConstant), 0, 100, true,
           "estimator averaging time of the frequency estimate [s]"),
+      num("est_max_vstd", FIELD(controllers.estimator.maxPredictionVelocityStd), 0, 100, true,
+          "NMPC uses the target prediction once the estimator's velocity std is at most this [m/s]"),
       num("est_rest", FIELD(controllers.estimator.restModel), 0, 1, false,
           "1: the estimator adds a rest model (target at rest or drifting slowly)"),
       num("est_sigma_rest", FIELD(controllers.estimator.sigmaDriftRest), 0, 100, false,

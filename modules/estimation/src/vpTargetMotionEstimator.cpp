@@ -831,13 +831,25 @@ vpMatrix vpTargetMotionEstimator::getCovariance() const
   return out;
 }
 
+namespace {
+//! Square root of the largest eigenvalue of the 3 x 3 block of \p P at (\p i, \p i).
+double largestStd(const Mat12 &P, int i)
+{
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(P.block<3, 3>(i, i), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues()[2]));
+}
+} // namespace
+
 double vpTargetMotionEstimator::getPositionStd() const
 {
   const Impl::Entry *e = m_impl->current();
-  if (!e)
-    return std::numeric_limits<double>::infinity();
-  const Eigen::SelfAdjointEigenSolver<Mat3> es(e->P.block<3, 3>(0, 0), Eigen::EigenvaluesOnly);
-  return std::sqrt(std::max(0.0, es.eigenvalues()[2]));
+  return e ? largestStd(e->P, 0) : std::numeric_limits<double>::infinity();
+}
+
+double vpTargetMotionEstimator::getVelocityStd() const
+{
+  const Impl::Entry *e = m_impl->current();
+  return e ? largestStd(e->P, 3) : std::numeric_limits<double>::infinity();
 }
 
 vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt) const

@@ -1154,6 +1154,7 @@ TEST(TargetMotionEstimator, InitialisationAndReset)
   EXPECT_FALSE(e.isInitialised());
   EXPECT_FALSE(e.isTrustworthy());
   EXPECT_TRUE(std::isinf(e.getPositionStd()));
+  EXPECT_TRUE(std::isinf(e.getVelocityStd()));
   EXPECT_EQ(stateOf(e), Vec9::Zero());
   EXPECT_EQ(e.getLastNIS(), 0.0);
   EXPECT_EQ(e.predictTargetMotion(5, 0.05).getRows(), 6u);
@@ -1181,6 +1182,7 @@ TEST(TargetMotionEstimator, InitialisationAndReset)
   EXPECT_LT((P.block<3, 3>(0, 0) - Rw).cwiseAbs().maxCoeff(), 1e-9 * Rw.norm());
   EXPECT_LT((P.block<3, 3>(3, 3) - 9.0 * Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((P.block<3, 3>(6, 6) - 9.0 * Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(e.getVelocityStd(), 3.0, 1e-9); // initialVelocityStd
   const double cross = P.block<3, 6>(0, 3).cwiseAbs().maxCoeff();
   EXPECT_EQ(cross, 0.0);
   EXPECT_NEAR(e.getPositionStd(), std::sqrt(Eigen::SelfAdjointEigenSolver<Mat3>(Rw).eigenvalues()[2]), 1e-9);

@@ -100,7 +100,7 @@ vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &
     : m_task(cfg), m_estimator(makeEstimatorConfig(sc, e)),
       m_useEstimator(o.targetModel == vpQuadrotorNMPCOptions::TARGET_MODEL_ESTIMATOR), m_p_BC(m_task.getConfig().p_BC),
       m_R_BC(m_task.getConfig().R_BC), m_estimateTargetVelocity(o.motionCompensation), m_pPrev(3, 0.0), m_vT_W(3, 0.0),
-      m_latencySteps(sc.options().camera.latencySteps), m_dt(sc.dt())
+      m_latencySteps(sc.options().camera.latencySteps), m_dt(sc.dt()), m_maxPredictionVelocityStd(e.maxPredictionVelocityStd)
 {
   o.validate(sc.rStar());
 }
@@ -199,6 +199,8 @@ vpColVector vpQuadrotorNMPCController::commandEstimator(const vpQuadrotorObserva
     m_task.setTargetVelocity(obs.targetVelocity_W);
   else if (!m_estimateTargetVelocity)
     m_task.resetTargetVelocity(); // static-target assumption (the estimator still filters the position)
+  else if (m_estimator.getVelocityStd() > m_maxPredictionVelocityStd)
+    m_task.resetTargetVelocity(); // a prediction from a velocity this uncertain would be chased (first second, outages)
   else
     m_task.setTargetPrediction(m_estimator.predictTargetMotion(m_task.getConfig().horizon, m_task.getConfig().dt));
   // The filtered relative position, now, as the camera sees it with the current attitude.

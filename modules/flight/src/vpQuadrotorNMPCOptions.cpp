@@ -46,6 +46,7 @@ void vpQuadrotorTargetEstimatorOptions::validate() const
   vpCheckOptionValue(o, "sigmaAccelerationQuiet", "est_sigma_a_quiet", sigmaAccelerationQuiet, 0, 100);
   vpCheckOptionValue(o, "sigmaJerkHarmonic", "est_sigma_jh", sigmaJerkHarmonic, 0, 100);
   vpCheckOptionValue(o, "frequencyTimeConstant", "est_freq_tau", frequencyTimeConstant, 0, 100, true);
+  vpCheckOptionValue(o, "maxPredictionVelocityStd", "est_max_vstd", maxPredictionVelocityStd, 0, 100, true);
   vpCheckOptionValue(o, "sigmaDriftRest", "est_sigma_rest", sigmaDriftRest, 0, 100);
   vpCheckOptionValue(o, "restEntryRate", "est_rest_entry", restEntryRate, 0, 100);
   if (motionModel != vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC &&

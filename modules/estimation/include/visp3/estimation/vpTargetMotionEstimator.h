@@ -174,6 +174,8 @@ public:
   vpMatrix getCovariance() const;
   //! Square root of the largest eigenvalue of \f$P_{pp}\f$ [m]; +infinity before initialisation.
   double getPositionStd() const;
+  //! Square root of the largest eigenvalue of \f$P_{vv}\f$ (target velocity) [m/s]; +infinity before initialisation.
+  double getVelocityStd() const;
 
   /*!
     Mean prediction of the target's own motion over \p N steps of \p dt. With acceleration models only, the closed

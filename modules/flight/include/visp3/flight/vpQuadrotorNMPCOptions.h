@@ -75,6 +75,10 @@ struct VISPNMPC_EXPORT vpQuadrotorTargetEstimatorOptions
   //! rad/s (est_adaptive; MOTION_MANOEUVRE_HARMONIC only).
   bool adaptiveFrequency = true;
   double frequencyTimeConstant = 4.0; //!< Averaging time of the frequency estimate [s], in (0, 100] (est_freq_tau).
+  //! The horizon takes the estimator's prediction of the target once its velocity std is at most this [m/s], and
+  //! plans for a target at rest before (the first second after the first measurement, long outages), in (0, 100]
+  //! (est_max_vstd).
+  double maxPredictionVelocityStd = 1.0;
   bool restModel = true;             //!< Adds the rest model to the IMM (est_rest).
   double sigmaDriftRest = 0.01;      //!< Rest-model position random walk [m/sqrt(s)], in [0, 100] (est_sigma_rest).
   double restEntryRate = 1e-4;       //!< Rate of the switch into the rest model [1/s], in [0, 100] (est_rest_entry).
