@@ -100,7 +100,8 @@ vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &
     : m_task(cfg), m_estimator(makeEstimatorConfig(sc, e)),
       m_useEstimator(o.targetModel == vpQuadrotorNMPCOptions::TARGET_MODEL_ESTIMATOR), m_p_BC(m_task.getConfig().p_BC),
       m_R_BC(m_task.getConfig().R_BC), m_estimateTargetVelocity(o.motionCompensation), m_pPrev(3, 0.0), m_vT_W(3, 0.0),
-      m_latencySteps(sc.options().camera.latencySteps), m_dt(sc.dt()), m_maxPredictionVelocityStd(e.maxPredictionVelocityStd)
+      m_latencySteps(sc.options().camera.latencySteps), m_dt(sc.dt()),
+      m_maxPredictionVelocityStd(e.maxPredictionVelocityStd)
 {
   o.validate(sc.rStar());
 }

@@ -41,12 +41,12 @@
   velocity_noise) is propagated every control step with the measured vehicle velocity and attitude and updated with each
   fresh measurement. The task then plans from the filtered relative position brought to the present (bearing and range
   re-derived with the current attitude) and with the estimator's mean prediction of the target over the horizon
-  (vpServoNMPC::setTargetPrediction), once the estimator's target-velocity std (vpTargetMotionEstimator::
-  getVelocityStd()) is at most \c est_max_vstd (1 m/s): before, in the first second after the first measurement or
-  after a long outage, the horizon plans for a target at rest rather than chase a velocity that uncertain (it lost
-  moving targets in the randomised campaign, doc/robustness.md). During a detection outage the task keeps planning from the estimator's prediction
-  while it is trustworthy (vpTargetMotionEstimator::isTrustworthy()); after that it falls back to the task's own outage
-  behaviour.
+  (vpServoNMPC::setTargetPrediction), once the estimator's target-velocity std
+  (vpTargetMotionEstimator::getVelocityStd()) is at most \c est_max_vstd (1 m/s): before, in the first second after
+  the first measurement or after a long outage, the horizon plans for a target at rest rather than chase a velocity
+  that uncertain (it lost moving targets in the randomised campaign, doc/robustness.md). During a detection outage the
+  task keeps planning from the estimator's prediction while it is trustworthy (vpTargetMotionEstimator::isTrustworthy());
+  after that it falls back to the task's own outage behaviour.
   - \c nmpc_target_model = \c lowpass: the earlier estimate, kept for comparison: p differentiated between
     consecutive fresh measurements, low-pass filtered (time constant \c kTau), given to the task as a constant
     velocity (vpServoNMPC::setTargetVelocity); the task plans from the raw measurement.
