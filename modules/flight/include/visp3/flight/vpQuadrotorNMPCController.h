@@ -45,8 +45,8 @@
   (vpTargetMotionEstimator::getVelocityStd()) is at most \c est_max_vstd (1 m/s): before, in the first second after
   the first measurement or after a long outage, the horizon plans for a target at rest rather than chase a velocity
   that uncertain (it lost moving targets in the randomised campaign, doc/robustness.md). During a detection outage the
-  task keeps planning from the estimator's prediction while it is trustworthy (vpTargetMotionEstimator::isTrustworthy());
-  after that it falls back to the task's own outage behaviour.
+  task keeps planning from the estimator's prediction while it is trustworthy
+  (vpTargetMotionEstimator::isTrustworthy()); after that it falls back to the task's own outage behaviour.
   - \c nmpc_target_model = \c lowpass: the earlier estimate, kept for comparison: p differentiated between
     consecutive fresh measurements, low-pass filtered (time constant \c kTau), given to the task as a constant
     velocity (vpServoNMPC::setTargetVelocity); the task plans from the raw measurement.
