@@ -286,13 +286,14 @@ struct vpTargetMotionEstimator::Impl
     // rest model switches out to each other model with p / n.
     const double pSwitch = -std::expm1(-cfg.modeSwitchRate * cfg.dt);
     const double pRest = -std::expm1(-cfg.restEntryRate * cfg.dt);
+    const int restIndex = rest ? nm - 1 : -1;
+    const int n = rest ? nm - 1 : nm;
     for (int i = 0; i < kMaxModels; ++i) {
       double leave = 0.0;
       for (int j = 0; j < kMaxModels; ++j) {
         Pi[i][j] = 0.0;
         if (i != j && i < nm && j < nm) {
-          const int nMoving = rest ? nm - 1 : nm;
-          Pi[i][j] = (rest && j == nm - 1) ? pRest : pSwitch / (rest && i == nm - 1 ? nMoving : nMoving - 1);
+          Pi[i][j] = j == restIndex ? pRest : pSwitch / (i == restIndex ? n : n - 1);
           leave += Pi[i][j];
         }
       }
