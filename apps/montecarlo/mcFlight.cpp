@@ -45,7 +45,7 @@ double recorded(double v)
   return std::strtod(num(v).c_str(), nullptr);
 }
 
-void configure(vpQuadrotorScenarioOptions &o, vpQuadrotorNMPCOptions &nmpc, const mcRunParameters &p)
+void configure(vpQuadrotorScenarioOptions &o, const mcRunParameters &p)
 {
   vpQuadrotorSimulationOptions &s = o.simulation;
   vpCameraSensorModelOptions &c = o.camera;
@@ -74,20 +74,15 @@ void configure(vpQuadrotorScenarioOptions &o, vpQuadrotorNMPCOptions &nmpc, cons
   c.latencySteps = p.latencySteps;
   s.seed = p.cameraSeed;
   s.duration = recorded(p.duration);
-  if (p.nmpcHorizon > 0)
-    nmpc.horizon = p.nmpcHorizon;
-  nmpc.shooting = p.nmpcShooting;
   o.validate();
 }
 
 std::unique_ptr<vpQuadrotorController> makeController(const std::string &name, const vpQuadrotorScenario &sc,
-                                                      const mcRunParameters &p, vpQuadrotorControllerOptions o)
+                                                      vpQuadrotorControllerOptions o)
 {
   // The baseline in its documented default configuration: it estimates the target motion from the image-error
   // drift and does not add the shared target velocity (adding it on top degrades it, see doc/robustness.md).
   o.ibvsUseSharedTargetVelocity = false;
-  // A wall-time cap makes the plan depend on the machine load (and so on the number of worker threads).
-  o.nmpcMaxSolveTime = p.nmpcTimeCap > 0 ? p.nmpcTimeCap : 1e3;
   return vpQuadrotorControllerFactory::create(name, sc, o);
 }
 
@@ -106,6 +101,8 @@ std::vector<vpFlightRecord> flyWithMismatch(vpQuadrotorScenario &sc, const mcRun
     res.solveMs.push_back(r.solveMs);
     if (!r.solveOk)
       ++res.solveFailures;
+    if (r.solverFallback)
+      ++res.solverFallbacks;
     if (r.controllerThrew)
       ++res.controllerExceptions;
   }
@@ -269,6 +266,7 @@ std::vector<std::string> mcRunResult::csvColumns()
           "nan_commands",
           "controller_exceptions",
           "solve_failures",
+          "solver_fallbacks",
           "visible_fraction",
           "in_bound_fraction",
           "final_range_error_m",
@@ -298,6 +296,7 @@ std::vector<std::string> mcRunResult::csvValues() const
           std::to_string(nanCommands),
           std::to_string(controllerExceptions),
           std::to_string(solveFailures),
+          std::to_string(solverFallbacks),
           num(visibleFraction),
           num(inBoundFraction),
           num(finalRangeError),
@@ -316,18 +315,24 @@ std::vector<std::string> mcRunResult::csvValues() const
           "\"" + e + "\""};
 }
 
+void mcApplyCampaignDefaults(vpFlightConfiguration &c)
+{
+  c.controllers.nmpc.task.maxSolveTime = 1e3;
+}
+
 mcRunResult mcFly(const mcRunParameters &p, const std::string &controller)
 {
   mcRunResult res;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     vpFlightConfiguration c = vpFlightConfiguration::preset(p.scenario);
+    mcApplyCampaignDefaults(c);
     for (const std::string &kv : p.sets)
       vpFlightParameters::set(c, kv);
-    configure(c.scenario, c.controllers.nmpc, p);
+    configure(c.scenario, p);
     c.validate();
     vpQuadrotorScenario sc(c.scenario);
-    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, p, c.controllers);
+    std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, c.controllers);
     const std::vector<vpFlightRecord> log = flyWithMismatch(sc, p, *ctrl, res);
     const vpFlightMetrics m = sc.metrics(log);
     res.steps = static_cast<int>(log.size());

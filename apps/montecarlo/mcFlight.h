@@ -5,6 +5,7 @@
 #ifndef MC_FLIGHT_H
 #define MC_FLIGHT_H
 
+#include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/nmpc/vpServoNMPCConfig.h>
 
 #include <cstdint>
@@ -35,13 +36,6 @@ struct mcRunParameters
   double massScale = 1, thrustConstantScale = 1, dragScale = 1;
   double duration = 0;             //!< flight duration [s] (scenario default unless overridden)
   bool shareTargetVelocity = true; //!< moving targets: the observation carries the true target velocity
-  //! NMPC wall-time cap per solve [s]; <= 0: none (the iteration cap alone bounds the work, so that the results do
-  //! not depend on the machine load or the thread count)
-  double nmpcTimeCap = 0;
-  //! NMPC transcription (vpServoNMPCConfig::shooting)
-  vpServoNMPCConfig::vpShootingType nmpcShooting = vpServoNMPCConfig::SHOOTING_SINGLE;
-  //! NMPC horizon N (0: the scenario's nmpc_horizon, 20)
-  unsigned int nmpcHorizon = 0;
   //! name=value parameters (vpFlightParameters) applied to the preset before the sampled values, which override them
   std::vector<std::string> sets;
 
@@ -74,6 +68,7 @@ struct mcRunResult
   int nanCommands = 0;          //!< non-finite commands (replaced by hover in the simulation)
   int controllerExceptions = 0; //!< vpException thrown by computeCommand (replaced by hover)
   int solveFailures = 0;        //!< steps with lastSolveOk() false (includes dropouts)
+  int solverFallbacks = 0;      //!< steps whose solve the controller's fallback solver finished
   double visibleFraction = 0, inBoundFraction = 0, finalRangeError = 0, minRange = 0;
   double rangeErrorMean = 0, rangeErrorMax = 0, imageErrorRms = 0; //!< tracking over the second half of the flight
   double maxSpeed = 0, maxRollDeg = 0, maxPitchDeg = 0, overshoot = 0;
@@ -85,6 +80,12 @@ struct mcRunResult
   static std::vector<std::string> csvColumns();
   std::vector<std::string> csvValues() const;
 };
+
+/*!
+  What a campaign sets before the --set values of its runs: an NMPC wall-time cap of 1000 s (a cap makes the plan
+  depend on the machine load, and so on the number of worker threads; --set nmpc_time_cap replaces it).
+*/
+void mcApplyCampaignDefaults(vpFlightConfiguration &c);
 
 //! Flies one run with controller "ibvs" or "nmpc". Never throws: failures are reported in the result.
 mcRunResult mcFly(const mcRunParameters &p, const std::string &controller);

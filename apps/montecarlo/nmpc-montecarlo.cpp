@@ -13,11 +13,11 @@
  * --no-disturbances: same scenarios, starts and target paths, but no camera noise, dropouts, latency or model
  * mismatch (separates what the controller cannot do at all from what the disturbances cost); --disturbances LIST
  * keeps only some classes (noise, dropout, latency, mismatch), to attribute the failures to each.
- * --nmpc-time-cap S: wall-time cap of one NMPC solve (default 0 = none: only its iteration cap bounds the work, which
- * keeps the results independent of machine load and thread count; 0.04 reproduces the real-time configuration).
- * --nmpc-shooting single|multiple, --nmpc-horizon N: the NMPC's transcription and horizon (defaults single, 20).
  * --set name=value (repeatable): a scenario or controller parameter of every run, the names of the scenario runner's
- * --set (e.g. --set constraint=distance --set r_min=0.8); the sampled parameters of runs.csv override it.
+ * --set (e.g. --set constraint=distance --set r_min=0.8, --set nmpc_horizon=40); the sampled parameters of runs.csv
+ * override it. The campaign's NMPC wall-time cap is 1000 s unless --set nmpc_time_cap gives one: only the iteration
+ * cap bounds the work, which keeps the results independent of machine load and thread count (0.04 is the real-time
+ * configuration of the library).
  * Each run's parameters and camera noise come from (S, run index) only, and the outputs are written in run order:
  * the files are identical for any thread count (except the timing columns).
  * --shard I/N flies only runs floor((I-1) K / N) .. floor(I K / N) - 1 and adds shard.json (campaign, shard, exact
@@ -64,37 +64,20 @@ struct Options
   bool plot = true;
   bool shareTargetVelocity = false;
   std::string disturbances = "all"; //!< disturbance classes kept (mcRunParameters::keepDisturbances())
-  double nmpcTimeCap = 0;
-  vpServoNMPCConfig::vpShootingType nmpcShooting = vpServoNMPCConfig::SHOOTING_SINGLE;
-  unsigned int nmpcHorizon = 0;
   std::vector<std::string> sets; //!< --set name=value, applied to every run's preset before the sampled values
   int shardIndex = 0;            //!< 1-based; 0: the whole campaign
   int shardCount = 0;
   std::vector<std::string> merge; //!< shard folders to merge (merge mode)
 };
 
-//! The names of the transcriptions on the command line and in the JSON files (nmpc_shooting of vpFlightParameters).
-const std::map<std::string, vpServoNMPCConfig::vpShootingType> &shootingNames()
+//! The NMPC settings every run of the campaign flies (the library's, the campaign's time cap, the --set values).
+vpServoNMPCConfig campaignNmpc(const Options &o)
 {
-  static const std::map<std::string, vpServoNMPCConfig::vpShootingType> names{
-      {"single", vpServoNMPCConfig::SHOOTING_SINGLE}, {"multiple", vpServoNMPCConfig::SHOOTING_MULTIPLE}};
-  return names;
-}
-
-std::string shootingName(vpServoNMPCConfig::vpShootingType t)
-{
-  for (const auto &kv : shootingNames())
-    if (kv.second == t)
-      return kv.first;
-  throw vpException(vpException::badValue, "nmpc-montecarlo: unknown NMPC transcription %d", static_cast<int>(t));
-}
-
-vpServoNMPCConfig::vpShootingType shootingOfName(const std::string &name)
-{
-  const auto it = shootingNames().find(name);
-  if (it == shootingNames().end())
-    throw vpException(vpException::badValue, "nmpc-montecarlo: unknown nmpc_shooting '%s'", name.c_str());
-  return it->second;
+  vpFlightConfiguration c = vpFlightConfiguration::preset("gate");
+  mcApplyCampaignDefaults(c);
+  for (const std::string &kv : o.sets)
+    vpFlightParameters::set(c, kv);
+  return c.controllers.nmpc.task;
 }
 
 const char *footerText()
@@ -157,12 +140,6 @@ void buildCommandLine(CLI::App &app, Options &o)
          "noise), dropout, latency, mismatch (truth mass, thrust, drag)")
       ->type_name("LIST")
       ->excludes(noDist);
-  vpAddNumberOption(app, "--nmpc-time-cap", o.nmpcTimeCap, 0, 1e6,
-                    "wall-time cap of one NMPC solve [s], 0 = none (results then independent of load and threads)");
-  app.add_option("--nmpc-shooting", o.nmpcShooting, "NMPC transcription (default single)")
-      ->transform(CLI::CheckedTransformer(shootingNames()).description(""))
-      ->type_name("single|multiple");
-  vpAddIntegerOption(app, "--nmpc-horizon", o.nmpcHorizon, 1, 500, "NMPC horizon N (0 = the scenario's, 20)");
   app.add_option(
          "--set", o.sets,
          "set a scenario or controller parameter of every run (repeatable; the names of tutorial-nmpc-quadrotor "
@@ -257,9 +234,6 @@ vpJson campaignJson(const Options &o)
   c["seed"] = o.seed;
   c["runs"] = o.runs;
   c["duration_override_s"] = o.duration;
-  c["nmpc_time_cap_s"] = o.nmpcTimeCap;
-  c["nmpc_shooting"] = shootingName(o.nmpcShooting);
-  c["nmpc_horizon"] = o.nmpcHorizon;
   c["disturbances"] = o.disturbances == "all";
   c["disturbance_classes"] = o.disturbances;
   c["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
@@ -275,9 +249,6 @@ Options optionsOfCampaign(const vpJson &c)
   o.seed = c.at("seed").get<std::uint64_t>();
   o.runs = c.at("runs").get<int>();
   o.duration = c.at("duration_override_s").get<double>();
-  o.nmpcTimeCap = c.at("nmpc_time_cap_s").get<double>();
-  o.nmpcShooting = shootingOfName(c.at("nmpc_shooting").get<std::string>());
-  o.nmpcHorizon = c.at("nmpc_horizon").get<unsigned int>();
   o.disturbances = c.contains("disturbance_classes")  ? c.at("disturbance_classes").get<std::string>()
                    : c.at("disturbances").get<bool>() ? "all"
                                                       : "none";
@@ -293,7 +264,7 @@ Options optionsOfCampaign(const vpJson &c)
 */
 void writeSummary(const std::string &path, const Options &o, const std::vector<mcRunResult> &R, double wall)
 {
-  int crashes = 0, nan = 0, success = 0, collisions = 0, exceptions = 0, flown = 0;
+  int crashes = 0, nan = 0, success = 0, collisions = 0, exceptions = 0, flown = 0, fallbacks = 0;
   double visMin = 1.0, visSum = 0.0, rangeMin = 1e300;
   std::vector<double> ms;
   for (const mcRunResult &r : R) {
@@ -304,6 +275,7 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
     ++flown;
     nan += r.nanCommands;
     exceptions += r.controllerExceptions;
+    fallbacks += r.solverFallbacks;
     success += r.success() ? 1 : 0;
     collisions += r.collision() ? 1 : 0;
     visMin = std::min(visMin, r.visibleFraction);
@@ -327,9 +299,11 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
   j["solve_ms_p99"] = vpJsonNumber(percentile(ms, 0.99));
   j["solve_ms_max"] = vpJsonNumber(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()));
   j["duration_override_s"] = vpJsonNumber(o.duration);
-  j["nmpc_time_cap_s"] = vpJsonNumber(o.nmpcTimeCap);
-  j["nmpc_shooting"] = shootingName(o.nmpcShooting);
-  j["nmpc_horizon"] = o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u;
+  const vpServoNMPCConfig nmpc = campaignNmpc(o); // the effective values, --set included
+  j["nmpc_time_cap_s"] = vpJsonNumber(nmpc.maxSolveTime);
+  j["nmpc_solver"] = nmpc.solver == vpServoNMPCConfig::SOLVER_CERES ? "ceres" : "structured";
+  j["nmpc_horizon"] = nmpc.horizon;
+  j["solver_fallbacks"] = fallbacks;
   j["disturbances"] = o.disturbances == "all";
   j["disturbance_classes"] = o.disturbances;
   j["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
@@ -365,6 +339,7 @@ vpJson shardJson(const Options &o, const RunRange &range, const std::vector<mcRu
                     {"crashed", r.crashed},
                     {"nan_commands", r.nanCommands},
                     {"controller_exceptions", r.controllerExceptions},
+                    {"solver_fallbacks", r.solverFallbacks},
                     {"visible_fraction", r.visibleFraction},
                     {"range_error_mean_m", r.rangeErrorMean},
                     {"min_range_m", r.minRange},
@@ -454,6 +429,7 @@ Shard readShard(const std::string &dir)
       r.crashed = e.at("crashed").get<bool>();
       r.nanCommands = e.at("nan_commands").get<int>();
       r.controllerExceptions = e.at("controller_exceptions").get<int>();
+      r.solverFallbacks = e.at("solver_fallbacks").get<int>();
       r.visibleFraction = e.at("visible_fraction").get<double>();
       r.rangeErrorMean = e.at("range_error_mean_m").get<double>();
       r.minRange = e.at("min_range_m").get<double>();
@@ -608,9 +584,6 @@ int campaignMain(const Options &o)
       mcRunParameters &p = P[static_cast<size_t>(k)];
       p = mcRunParameters::sample(o.seed, range.first + k, o.duration); // depends on (seed, run index) only
       p.shareTargetVelocity = o.shareTargetVelocity;
-      p.nmpcTimeCap = o.nmpcTimeCap;
-      p.nmpcShooting = o.nmpcShooting;
-      p.nmpcHorizon = o.nmpcHorizon;
       p.sets = o.sets;
       p.keepDisturbances(o.disturbances);
     }
@@ -685,19 +658,10 @@ int main(int argc, char **argv)
   if (!o.merge.empty())
     for (const char *name :
          {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity", "--no-disturbances",
-          "--disturbances", "--nmpc-time-cap", "--nmpc-shooting", "--nmpc-horizon", "--set"})
+          "--disturbances", "--set"})
       if (app.count(name))
         return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
                                            " cannot be given with it");
-  // The campaign's own options set these for every run (and record them in summary.json): a --set of them would be
-  // overwritten, so it is refused rather than silently ignored.
-  for (const std::string &kv : o.sets) {
-    const std::string name = kv.substr(0, kv.find('='));
-    if (name == "nmpc_shooting" || name == "nmpc_time_cap")
-      return vpReportUsageError(app, "--set " + name + ": use --" +
-                                         (name == "nmpc_shooting" ? "nmpc-shooting" : "nmpc-time-cap") +
-                                         " (the campaign sets it for every run)");
-  }
   // --set together, on every preset a run may fly: the same names, checks and errors as the scenario runner's.
   try {
     for (const char *scenario : {"stationary", "moving", "gate"}) {

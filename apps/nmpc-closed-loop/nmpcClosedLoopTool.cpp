@@ -36,9 +36,8 @@ std::map<std::string, std::function<void(double, vpServoNMPCConfig &, nmpcLoopOp
           {"v0", [](double v, C &, O &o) { o.startSpeed = v; }},
           {"dur", [](double v, C &, O &o) { o.duration = v; }},
           {"tc", [](double v, C &c, O &) { c.tcMin = v; }},
-          {"ms", // 1: multiple shooting, 0: single shooting
-           [](double v, C &c, O &) { c.shooting = v > 0 ? C::SHOOTING_MULTIPLE : C::SHOOTING_SINGLE; }},
-          {"cw", [](double v, C &c, O &) { c.continuityWeight = v; }}};
+          {"ceres", // 1: ceres::Solve() throughout, 0: the stage-wise solver
+           [](double v, C &c, O &) { c.solver = v > 0 ? C::SOLVER_CERES : C::SOLVER_STRUCTURED; }}};
 }
 } // namespace
 

@@ -1,7 +1,7 @@
 // bench-nmpc: wall time of vpServoNMPC::computeControlLaw() per control step, measured inside closed-loop flights
 // (stationary and moving scenarios of doc/simulator.md, flown against the 1 kHz truth plant of modules/nmpc/test), for
-// N = 10, 20, 40, single thread, for both transcriptions (single shooting, the default, and multiple shooting) and both
-// single-shooting solvers (the stage-wise default and Ceres on the dense block). Each benchmark flies the scenario
+// N = 10, 20, 40, single thread, for both solvers (the library default, the stage-wise solver, and the ceres::Solve()
+// reference on the dense block). Each benchmark flies the scenario
 // `kFlights` times and pools the per-step times; the reported time is the median step, counters give p99, mean, max,
 // mean Ceres iterations and where the time went (Ceres preprocessor, Jacobian evaluations incl. Ceres' own passes,
 // linear solver), all in ms. cpu_* are the same statistics in thread CPU time, which the other processes sharing the
@@ -29,7 +29,7 @@ double mean(const std::vector<double> &v)
   return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
 }
 
-void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting, bool predicted, bool ceres)
+void BM_NMPC(benchmark::State &state, bool moving, bool predicted, bool ceres)
 {
   const unsigned N = static_cast<unsigned>(state.range(0));
   std::vector<double> ms, cpu, pre, jac, lin;
@@ -38,10 +38,10 @@ void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting, bool p
     ms.clear();
     cpu.clear();
     for (int f = 0; f < kFlights; ++f) {
-      vpServoNMPCConfig cfg;
+      vpServoNMPCConfig cfg; // the library defaults
       cfg.horizon = N;
-      cfg.shooting = multipleShooting ? vpServoNMPCConfig::SHOOTING_MULTIPLE : vpServoNMPCConfig::SHOOTING_SINGLE;
-      cfg.solver = ceres ? vpServoNMPCConfig::SOLVER_CERES : vpServoNMPCConfig::SOLVER_STRUCTURED;
+      if (ceres)
+        cfg.solver = vpServoNMPCConfig::SOLVER_CERES;
       if (N < 20)
         cfg.weightVelocity = vpColVector(3, 0.5); // a 0.5 s horizon needs more damping (doc/nmpc.md, tuning)
       nmpcLoopOptions opt;
@@ -79,26 +79,21 @@ void BM_NMPC(benchmark::State &state, bool moving, bool multipleShooting, bool p
   state.counters["steps"] = static_cast<double>(ms.size());
 }
 
-// BM_NMPC/<scenario>[_multiple_shooting|_ceres]/<N>: both scenarios, both transcriptions, N = 10, 20, 40; _ceres:
-// single shooting solved by ceres::Solve() on the dense horizon block (vpServoNMPCConfig::SOLVER_CERES) instead of
-// the stage-wise solver, the default.
+// BM_NMPC/<scenario>[_ceres]/<N>: both scenarios, N = 10, 20, 40, the library defaults; _ceres: solved by
+// ceres::Solve() on the dense horizon block (vpServoNMPCConfig::SOLVER_CERES) instead of the stage-wise solver.
 const bool kRegistered = [] {
   struct Case
   {
     const char *name;
-    bool moving, multipleShooting, predicted, ceres;
+    bool moving, predicted, ceres;
   };
   // moving: the target's current velocity held over the horizon; moving_predicted: its per-stage future motion
   // (setTargetPrediction, with the tilt and thrust references that follow its acceleration).
   for (const Case &c :
-       {Case{"BM_NMPC/stationary", false, false, false, false}, Case{"BM_NMPC/moving", true, false, false, false},
-        Case{"BM_NMPC/moving_predicted", true, false, true, false},
-        Case{"BM_NMPC/stationary_ceres", false, false, false, true},
-        Case{"BM_NMPC/moving_ceres", true, false, false, true},
-        Case{"BM_NMPC/stationary_multiple_shooting", false, true, false, false},
-        Case{"BM_NMPC/moving_multiple_shooting", true, true, false, false},
-        Case{"BM_NMPC/moving_predicted_multiple_shooting", true, true, true, false}})
-    benchmark::RegisterBenchmark(c.name, BM_NMPC, c.moving, c.multipleShooting, c.predicted, c.ceres)
+       {Case{"BM_NMPC/stationary", false, false, false}, Case{"BM_NMPC/moving", true, false, false},
+        Case{"BM_NMPC/moving_predicted", true, true, false}, Case{"BM_NMPC/stationary_ceres", false, false, true},
+        Case{"BM_NMPC/moving_ceres", true, false, true}})
+    benchmark::RegisterBenchmark(c.name, BM_NMPC, c.moving, c.predicted, c.ceres)
         ->Arg(10)
         ->Arg(20)
         ->Arg(40)

@@ -6,7 +6,7 @@
 //! vpServoNMPC on live images: frames from a camera (OpenCV VideoCapture: a V4L2 device index or path) or from a
 //! video file; per frame, detect the tag (region of interest around the last detection, or after a missed frame
 //! around the estimator's prediction grown by its uncertainty; full-frame fallback),
-//! estimate the target motion (vpTargetMotionEstimator), solve the NMPC and write the command with the per-frame
+//! estimate the target motion and solve the NMPC (vpServoNMPCTracking) and write the command with the per-frame
 //! timings: detection, estimation, solve and the frame -> command latency (from the moment the frame was grabbed).
 //! Without an IMU the vehicle is taken at rest (v_W = 0, level attitude): a hand-held or bench camera.
 #include "apriltag-recorded-common.h"
@@ -21,15 +21,14 @@
 #include <visp3/apriltag/vpAprilTagTexture.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/core/vpXmlParserCamera.h>
-#include <visp3/estimation/vpTargetMotionEstimator.h>
-#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/nmpc/vpServoNMPCTracking.h>
 
 namespace {
 const char *description()
 {
   return "Reads frames from a camera (OpenCV VideoCapture: --device 0 for /dev/video0, or a device path) or from a\n"
-         "video file (--video, any format OpenCV reads), detects the AprilTag in each frame, feeds the bearing and\n"
-         "range to vpTargetMotionEstimator and solves vpServoNMPC (desired relative position (r* + 0.1, 0, 0), front\n"
+         "video file (--video, any format OpenCV reads), detects the AprilTag in each frame and feeds the bearing and\n"
+         "range to vpServoNMPCTracking (desired relative position (r* + 0.1, 0, 0), front\n"
          "camera, image bound 13 % / 15 % inside the image borders), the vehicle taken at rest and level (no IMU).\n"
          "Writes OUT/commands.csv (one row per frame: detection, command [c, wx, wy, wz], solver status, and the\n"
          "times detect_ms, estimate_ms, solve_ms and latency_ms from the frame grab to the command) and\n"
@@ -203,21 +202,17 @@ int main(int argc, char **argv)
       dt = (fps >= 1.0 && fps <= 1000.0) ? 1.0 / fps : 0.05;
     }
 
-    vpServoNMPCConfig cfg;
-    cfg.horizon = static_cast<unsigned int>(o.horizon);
-    cfg.dt = dt;
+    vpServoNMPCTrackingConfig tcfg; // the library defaults
+    tcfg.task.horizon = static_cast<unsigned int>(o.horizon);
     // Front-looking camera 0.1 m ahead of the body origin (vpServoNMPCConfig's default extrinsics); p* = (r* + 0.1,
     // 0, 0).
-    const vpHomogeneousMatrix bMc(vpTranslationVector(cfg.p_BC[0], cfg.p_BC[1], cfg.p_BC[2]), cfg.R_BC);
-    cfg.buildFrom(cam, bMc, 0.13 * W, 0.87 * W, 0.15 * H, 0.85 * H, o.rStar);
-    vpServoNMPC task(cfg); // validates cfg
-
-    vpTargetMotionEstimatorConfig ecfg;
-    ecfg.dt = dt;
-    ecfg.cam = cam;
-    ecfg.p_BC = cfg.p_BC;
-    ecfg.R_BC = cfg.R_BC;
-    vpTargetMotionEstimator estimator(ecfg);
+    const vpHomogeneousMatrix bMc(vpTranslationVector(tcfg.task.p_BC[0], tcfg.task.p_BC[1], tcfg.task.p_BC[2]),
+                                  tcfg.task.R_BC);
+    tcfg.buildFrom(cam, bMc, 0.13 * W, 0.87 * W, 0.15 * H, 0.85 * H, o.rStar, dt);
+    tcfg.estimator.pixelNoise = vpAprilTagFeatureDetector::assumedPixelNoise; // the detector's noise
+    tcfg.estimator.rangeNoise = vpAprilTagFeatureDetector::assumedRangeNoise;
+    vpServoNMPCTracking tracking(tcfg); // validates the configuration
+    const vpServoNMPCConfig &cfg = tracking.getConfig().task;
 
     vpAprilTagDetectorOptions dopt;
     dopt.family = family;
@@ -255,14 +250,13 @@ int main(int argc, char **argv)
         // The estimator's prediction for this frame; after a missed frame (the detector's own ROI seed is then
         // stale) it seeds the ROI: the predicted tag centre, grown by its uncertainty (roiHint()).
         auto t1 = std::chrono::steady_clock::now();
-        estimator.propagate(v_W, q_WB);
         vpImagePoint hintCentre;
         double hintRadius = 0.0;
-        const bool hinted =
-            !o.noRoi && !prevFound && roiHint(estimator, cfg, cam, o.tagSize, W, H, hintCentre, hintRadius);
+        const bool hinted = !o.noRoi && !prevFound &&
+                            roiHint(tracking.getEstimator(), cfg, cam, o.tagSize, W, H, hintCentre, hintRadius);
         if (hinted)
           detector.setRoiHint(hintCentre, hintRadius);
-        double tEstimate = msSince(t1);
+        const double tHint = msSince(t1);
 
         vpAprilTagDetection d;
         const bool found = detector.detect(I, o.tagId, d) && (d.poseValid || std::isfinite(d.rangeSize));
@@ -271,26 +265,13 @@ int main(int argc, char **argv)
         prevFound = found;
         hints += hinted ? 1 : 0;
 
+        // Estimate and solve: one call per frame, with the detection or without one.
         t1 = std::chrono::steady_clock::now();
-        if (found)
-          estimator.update(d.bearing, range, 0);
-        const bool trusted = estimator.isInitialised() && estimator.isTrustworthy();
-        vpColVector c_n, p;
-        double r = 0.0;
-        if (trusted) {
-          task.setTargetPrediction(estimator.predictTargetMotion(cfg.horizon, cfg.dt));
-          p = estimator.getRelativePosition(); // world axes; the vehicle is level: camera = R_BC^T (p - p_BC)
-          const vpColVector c_p = static_cast<vpMatrix>(cfg.R_BC).t() * (p - cfg.p_BC);
-          r = c_p.frobeniusNorm();
-          if (r > 1e-6)
-            c_n = c_p / r;
-        }
-        tEstimate += msSince(t1);
-
-        t1 = std::chrono::steady_clock::now();
-        const vpColVector u = (trusted && r > 1e-6) ? task.computeControlLawFromBearing(c_n, r, v_W, q_WB)
-                                                    : task.computeControlLawWithoutMeasurement(v_W, q_WB);
-        const double tSolve = msSince(t1);
+        const vpColVector u = found ? tracking.computeControlLawFromBearing(d.bearing, range, v_W, q_WB)
+                                    : tracking.computeControlLawWithoutMeasurement(v_W, q_WB);
+        const double tTrack = msSince(t1);
+        const double tSolve = tracking.getLastSolveSummary().solveTime * 1e3;
+        const double tEstimate = tHint + std::max(0.0, tTrack - tSolve);
         const double latency = msSince(tGrab);
         ++frames;
         detections += found ? 1 : 0;
@@ -300,7 +281,7 @@ int main(int argc, char **argv)
         estimateMs.push_back(tEstimate);
         solveMs.push_back(tSolve);
         latencyMs.push_back(latency);
-        const vpServoNMPCSummary sum = task.getLastSolveSummary();
+        const vpServoNMPCSummary &sum = tracking.getLastSolveSummary();
         csv << frames - 1 << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
             << num(found ? d.centre.get_v() : NAN) << "," << num(range) << ","
             << (detector.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI ? 1 : 0);

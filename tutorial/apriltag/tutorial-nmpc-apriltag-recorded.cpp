@@ -3,9 +3,10 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 //! \example tutorial-nmpc-apriltag-recorded.cpp
-//! vpServoNMPC on a recorded AprilTag sequence: per frame, detect the tag, build the vpFeatureSphereSO3 (tag centre
-//! bearing, range from the tag pose) and solve the NMPC with the recorded vehicle velocity and attitude (what an
-//! IMU/VIO gives). On a frame without detection the task handles the outage (propagation or replay, then hover).
+//! vpServoNMPCTracking on a recorded AprilTag sequence: per frame, detect the tag, build the vpFeatureSphereSO3 (tag
+//! centre bearing, range from the tag pose), filter it with the target-motion estimator and solve the NMPC with the
+//! recorded vehicle velocity and attitude (what an IMU/VIO gives). On a frame without detection the tracking handles
+//! the outage (the estimator's prediction, then the safe hover).
 //! The recorded vehicle does not follow the commands (open loop on the recording): this exercises detection,
 //! feature building and the solver on real image timing, for every controller on the same images.
 #include "apriltag-recorded-common.h"
@@ -14,7 +15,7 @@
 
 #include <visp3/apriltag/vpAprilTagFeatureDetector.h>
 #include <visp3/apriltag/vpAprilTagSequence.h>
-#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/nmpc/vpServoNMPCTracking.h>
 #include <visp3/sphere/vpSphereSO3.h>
 
 namespace {
@@ -22,7 +23,7 @@ std::string description()
 {
   return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
          "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
-         "vpServoNMPC (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and image "
+         "vpServoNMPCTracking (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and image "
          "bound)\n"
          "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
          "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
@@ -49,13 +50,14 @@ int main(int argc, char **argv)
     const int nFrames = frameCount(seq, o.maxFrames);
     const vpCameraParameters &cam = seq.getCameraParameters();
 
-    vpServoNMPCConfig cfg;
+    vpServoNMPCTrackingConfig cfg; // the library defaults
     if (horizon > 0)
-      cfg.horizon = static_cast<unsigned int>(horizon);
-    cfg.dt = seq.getDt();
+      cfg.task.horizon = static_cast<unsigned int>(horizon);
     const vpColVector b = seq.getImageBound();
-    cfg.buildFrom(cam, seq.get_bMc(), b[0], b[1], b[2], b[3], seq.getRStar()); // p* = (r* + p_BC,x, 0, 0)
-    vpServoNMPC task(cfg);                  // validates cfg (throws vpServoException)
+    cfg.buildFrom(cam, seq.get_bMc(), b[0], b[1], b[2], b[3], seq.getRStar(), seq.getDt()); // p* = (r* + p_BC,x, 0, 0)
+    cfg.estimator.pixelNoise = vpAprilTagFeatureDetector::assumedPixelNoise; // the detector's noise
+    cfg.estimator.rangeNoise = vpAprilTagFeatureDetector::assumedRangeNoise;
+    vpServoNMPCTracking tracking(cfg);      // validates cfg (throws vpException)
     vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers
 
     vpAprilTagFeatureDetector detector(cam, seq.getTagSize(), seq.getFamily());
@@ -79,9 +81,9 @@ int main(int argc, char **argv)
         if (found) {
           ++detections;
           detector.buildFeature(d, s);
-          u = task.computeControlLaw(s, x.v_W, x.q_WB);
+          u = tracking.computeControlLaw(s, x.v_W, x.q_WB);
         } else if (x.valid) {
-          u = task.computeControlLawWithoutMeasurement(x.v_W, x.q_WB);
+          u = tracking.computeControlLawWithoutMeasurement(x.v_W, x.q_WB);
         } // else no vehicle state: no command for this frame (frame_status bad_state)
         const double solveTime =
             x.valid ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : NAN;
@@ -91,7 +93,7 @@ int main(int argc, char **argv)
             ++nanCommands;
         }
         ++frames;
-        vpServoNMPCSummary sum = task.getLastSolveSummary();
+        vpServoNMPCSummary sum = tracking.getLastSolveSummary();
         if (!x.valid)
           sum = vpServoNMPCSummary();
         writeDetectionColumns(csv, k, x.time, found, d, s);
@@ -103,7 +105,7 @@ int main(int argc, char **argv)
         if (annotated.wanted(k, fd.ok)) {
           // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
           std::vector<vpImagePoint> path;
-          const vpNMPCPlan &plan = task.getPlan();
+          const vpNMPCPlan &plan = tracking.getTask().getPlan();
           for (unsigned int i = 0; !plan.empty() && i <= plan.getHorizon(); ++i) {
             const vpColVector n = plan.feature(i).getBearing();
             if (n[2] > 1e-3) {

@@ -11,19 +11,19 @@
 
 void vpQuadrotorControllerOptions::validate() const
 {
-  if (!std::isfinite(nmpcMaxSolveTime) || nmpcMaxSolveTime < 0.0)
-    throw vpException(vpException::badValue,
-                      "vpQuadrotorControllerOptions: nmpcMaxSolveTime must be finite and >= 0 (0: the default), got %g",
-                      nmpcMaxSolveTime);
   ibvs.validate();
   nmpc.validate();
-  estimator.validate();
+  if (nmpcActuationDelay && !(*nmpcActuationDelay >= 0.0 && *nmpcActuationDelay <= 1.0))
+    throw vpException(vpException::badValue,
+                      "bad value %.17g for vpQuadrotorControllerOptions::nmpcActuationDelay (parameter "
+                      "'nmpc_actuation_delay'): allowed [0, 1]",
+                      *nmpcActuationDelay);
 }
 
 void vpQuadrotorControllerOptions::validate(const vpQuadrotorScenario &sc) const
 {
   validate();
-  nmpc.validate(sc.rStar());
+  vpQuadrotorNMPCController::makeConfig(sc, nmpc, nmpcActuationDelay); // the checks against the scenario
 }
 
 std::vector<std::string> vpQuadrotorControllerFactory::names()
@@ -44,10 +44,8 @@ std::unique_ptr<vpQuadrotorController> vpQuadrotorControllerFactory::create(cons
     return std::make_unique<vpQuadrotorIbvsController>(sc.makeCamera().get_bMc(), sc.rStar(), g);
   }
   if (name == "nmpc") {
-    vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc, o.nmpc);
-    if (o.nmpcMaxSolveTime > 0.0)
-      cfg.maxSolveTime = o.nmpcMaxSolveTime;
-    return std::make_unique<vpQuadrotorNMPCController>(sc, cfg, o.nmpc, o.estimator);
+    return std::make_unique<vpQuadrotorNMPCController>(
+        sc, vpQuadrotorNMPCController::makeConfig(sc, o.nmpc, o.nmpcActuationDelay));
   }
   throw vpException(vpException::badValue, "unknown controller '%s' (expected nmpc or ibvs)", name.c_str());
 }

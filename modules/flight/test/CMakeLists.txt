@@ -8,3 +8,17 @@ endif()
 if(TARGET vispnmpc_flight_app)
   vispnmpc_add_gtest(testFlightParameters testFlightParameters.cpp LIBS vispnmpc_flight_app)
 endif()
+if(TARGET visp_flight)
+  # vpServoNMPCTracking composed by hand with the library defaults flies the gate as the scenario runner does.
+  vispnmpc_add_gtest(testServoNMPCTrackingGate testServoNMPCTrackingGate.cpp LIBS visp_flight)
+endif()
+if(TARGET testServoNMPCTrackingGate)
+  target_link_libraries(testServoNMPCTrackingGate PRIVATE nlohmann_json::nlohmann_json)
+endif()
+if(TARGET tutorial-nmpc-tracking AND TARGET tutorial-nmpc-quadrotor)
+  add_test(NAME tutorial-nmpc-tracking
+    COMMAND ${CMAKE_COMMAND} -DTUTORIAL=$<TARGET_FILE:tutorial-nmpc-tracking>
+            -DRUNNER=$<TARGET_FILE:tutorial-nmpc-quadrotor> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tracking-out
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/checkTutorialTracking.cmake)
+  set_tests_properties(tutorial-nmpc-tracking PROPERTIES TIMEOUT 180)
+endif()

@@ -63,7 +63,6 @@ const std::vector<std::string> kDocumentedNames = {"target_x",
                                                    "ibvs_max_tilt_deg",
                                                    "ibvs_motion_comp",
                                                    "nmpc_horizon",
-                                                   "nmpc_motion_comp",
                                                    "nmpc_max_iterations",
                                                    "nmpc_visibility_weight",
                                                    "nmpc_actuation_delay",
@@ -93,9 +92,7 @@ const std::vector<std::string> kDocumentedNames = {"target_x",
                                                    "room_z_max",
                                                    "constraint",
                                                    "visibility",
-                                                   "nmpc_shooting",
                                                    "nmpc_solver",
-                                                   "nmpc_target_model",
                                                    "tag_detection"};
 
 std::string message(vpFlightConfiguration &c, const std::string &name, const std::string &value)
@@ -124,25 +121,30 @@ TEST(FlightParameters, SetWritesTheTypedField)
   EXPECT_EQ(c.scenario.simulation.rStar, 2.5);
   vpFlightParameters::set(c, "latency_steps", "2");
   EXPECT_EQ(c.scenario.camera.latencySteps, 2u);
-  vpFlightParameters::set(c, "nmpc_motion_comp", "0");
-  EXPECT_FALSE(c.controllers.nmpc.motionCompensation);
+  vpFlightParameters::set(c, "nmpc_horizon", "30");
+  EXPECT_EQ(c.controllers.nmpc.task.horizon, 30u);
   vpFlightParameters::set(c, "constraint", "distance");
-  EXPECT_EQ(c.controllers.nmpc.constraint, vpServoNMPCConfig::CONSTRAINT_DISTANCE);
-  vpFlightParameters::set(c, "nmpc_target_model", "lowpass");
-  EXPECT_EQ(c.controllers.nmpc.targetModel, vpQuadrotorNMPCOptions::TARGET_MODEL_LOWPASS);
+  EXPECT_EQ(c.controllers.nmpc.task.constraint, vpServoNMPCConfig::CONSTRAINT_DISTANCE);
+  vpFlightParameters::set(c, "nmpc_solver", "ceres");
+  EXPECT_EQ(c.controllers.nmpc.task.solver, vpServoNMPCConfig::SOLVER_CERES);
   vpFlightParameters::set(c, "est_tau", "0.5");
-  EXPECT_EQ(c.controllers.estimator.tau, 0.5);
+  EXPECT_EQ(c.controllers.nmpc.estimator.tau, 0.5);
+  vpFlightParameters::set(c, "est_max_vstd", "2");
+  EXPECT_EQ(c.controllers.nmpc.maxPredictionVelocityStd, 2.0);
   vpFlightParameters::set(c, "ibvs_max_tilt_deg", "30");
   EXPECT_NEAR(c.controllers.ibvs.maxTilt, 30.0 * M_PI / 180.0, 1e-15);
   EXPECT_EQ(vpFlightParameters::get(c, "ibvs_max_tilt_deg"), "30");
   vpFlightParameters::set(c, "tag_detection", "full");
   EXPECT_EQ(c.scenario.camera.tagDetection, vpCameraSensorModelOptions::TAG_DETECTION_FULL);
-  // Unset optionals: the principal point resolves to the image centre, the room and the NMPC defaults are null.
+  // Unset optionals: the principal point resolves to the image centre, the room and the vehicle-derived actuation
+  // delay are null; the NMPC's settings show the library's defaults.
   EXPECT_EQ(vpFlightParameters::get(c, "u0"), "376");
   vpFlightParameters::set(c, "image_w", "640");
   EXPECT_EQ(vpFlightParameters::get(c, "u0"), "320");
   EXPECT_EQ(vpFlightParameters::get(c, "room_x_min"), "null");
-  EXPECT_EQ(vpFlightParameters::get(c, "nmpc_visibility_weight"), "null");
+  EXPECT_EQ(vpFlightParameters::get(c, "nmpc_actuation_delay"), "null");
+  EXPECT_EQ(vpFlightParameters::get(c, "nmpc_visibility_weight"), "300000");
+  EXPECT_EQ(vpFlightParameters::get(vpFlightConfiguration::preset("gate"), "nmpc_solver"), "structured");
   EXPECT_EQ(vpFlightParameters::get(vpFlightConfiguration::preset("experiment"), "room_y_min"), "-2.15");
 }
 
@@ -158,7 +160,7 @@ TEST(FlightParameters, BadInputNamesTheParameterAndLeavesTheConfigurationUnchang
   EXPECT_NE(message(c, "latency_steps", "1.5").find("must be an integer"), std::string::npos);
   EXPECT_NE(message(c, "dropout", "1.5").find("allowed [0, 0.99]"), std::string::npos);
   EXPECT_NE(message(c, "constraint", "maybe").find("expected ttc|distance|none"), std::string::npos);
-  EXPECT_EQ(c.controllers.nmpc.constraint, vpServoNMPCConfig::CONSTRAINT_TTC);
+  EXPECT_EQ(c.controllers.nmpc.task.constraint, vpServoNMPCConfig::CONSTRAINT_TTC);
   EXPECT_THROW(vpFlightParameters::set(c, "r_star"), vpException); // no '='
   EXPECT_THROW(vpFlightParameters::set(c, "=2"), vpException);     // no name
   EXPECT_THROW(vpFlightConfiguration::preset("nowhere"), vpException);

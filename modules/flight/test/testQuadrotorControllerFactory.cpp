@@ -21,7 +21,7 @@ TEST(QuadrotorControllerFactory, BuildsEachControllerFromTheScenario)
   so.simulation.shareTargetVelocity = true;
   const vpQuadrotorScenario sc(so);
   vpQuadrotorControllerOptions o;
-  o.nmpc.horizon = 15;
+  o.nmpc.task.horizon = 15;
   o.ibvs.lambdaZero = 3.0;
   for (const std::string &name : vpQuadrotorControllerFactory::names())
     EXPECT_EQ(vpQuadrotorControllerFactory::create(name, sc, o)->name(), name);
@@ -29,8 +29,8 @@ TEST(QuadrotorControllerFactory, BuildsEachControllerFromTheScenario)
   const auto nmpc = vpQuadrotorControllerFactory::create("nmpc", sc, o);
   const auto *n = dynamic_cast<const vpQuadrotorNMPCController *>(nmpc.get());
   ASSERT_NE(n, nullptr);
-  EXPECT_EQ(n->task().getConfig().horizon, 15u);
-  EXPECT_EQ(n->task().getConfig().maxSolveTime, vpServoNMPCConfig().maxSolveTime);
+  EXPECT_EQ(n->tracking().getTask().getConfig().horizon, 15u);
+  EXPECT_EQ(n->tracking().getTask().getConfig().maxSolveTime, vpServoNMPCConfig().maxSolveTime);
   const auto ibvs = vpQuadrotorControllerFactory::create("ibvs", sc, o);
   const auto *b = dynamic_cast<const vpQuadrotorIbvsController *>(ibvs.get());
   ASSERT_NE(b, nullptr);
@@ -46,12 +46,13 @@ TEST(QuadrotorControllerFactory, OptionsChangeOnlyWhatTheySay)
   so.simulation.shareTargetVelocity = true;
   const vpQuadrotorScenario sc(so);
   vpQuadrotorControllerOptions o;
-  o.nmpcMaxSolveTime = 5.0;
+  o.nmpc.task.maxSolveTime = 5.0;
   o.ibvsUseSharedTargetVelocity = false;
   const auto nmpc = vpQuadrotorControllerFactory::create("nmpc", sc, o);
-  const vpServoNMPCConfig &cfg = dynamic_cast<const vpQuadrotorNMPCController &>(*nmpc).task().getConfig();
+  const vpServoNMPCConfig &cfg =
+      dynamic_cast<const vpQuadrotorNMPCController &>(*nmpc).tracking().getTask().getConfig();
   EXPECT_EQ(cfg.maxSolveTime, 5.0);
-  EXPECT_EQ(cfg.horizon, vpQuadrotorNMPCController::makeConfig(sc).horizon);
+  EXPECT_EQ(cfg.horizon, vpQuadrotorNMPCController::makeConfig(sc).task.horizon);
   const auto ibvs = vpQuadrotorControllerFactory::create("ibvs", sc, o);
   const vpQuadrotorIbvsGains &g = dynamic_cast<const vpQuadrotorIbvsController &>(*ibvs).getGains();
   EXPECT_FALSE(g.useTargetVelocity);
@@ -64,23 +65,23 @@ TEST(QuadrotorControllerFactory, ValidateRejectsBadOptions)
   vpQuadrotorControllerOptions o;
   EXPECT_NO_THROW(o.validate());
   for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    o.nmpcMaxSolveTime = bad;
+    o.nmpc.task.maxSolveTime = bad;
     EXPECT_THROW(o.validate(), vpException) << bad;
     EXPECT_THROW(vpQuadrotorControllerFactory::create("nmpc", sc, o), vpException) << bad;
   }
   // The safety distance of the distance constraint must be below r* (2 m): refused by both controllers' factory.
   vpQuadrotorControllerOptions d;
-  d.nmpc.constraint = vpServoNMPCConfig::CONSTRAINT_DISTANCE;
-  d.nmpc.rMin = 2.0;
+  d.nmpc.task.constraint = vpServoNMPCConfig::CONSTRAINT_DISTANCE;
+  d.nmpc.task.distanceMin = 2.0;
   for (const std::string &name : vpQuadrotorControllerFactory::names())
     EXPECT_THROW(vpQuadrotorControllerFactory::create(name, sc, d), vpException) << name;
-  d.nmpc.rMin = 1.5;
+  d.nmpc.task.distanceMin = 1.5;
   EXPECT_NO_THROW(vpQuadrotorControllerFactory::create("nmpc", sc, d));
   vpQuadrotorControllerOptions g;
   g.ibvs.maxTilt = 1.5; // 86 deg
   EXPECT_THROW(vpQuadrotorControllerFactory::create("ibvs", sc, g), vpException);
   vpQuadrotorControllerOptions e;
-  e.estimator.tau = 0.0;
+  e.nmpc.estimator.tau = 0.0;
   EXPECT_THROW(vpQuadrotorControllerFactory::create("nmpc", sc, e), vpException);
 }
 

@@ -18,16 +18,17 @@
 
 namespace
 {
-vpFlightMetrics fly(const std::string &scenario, unsigned int latency, double duration,
-                    vpQuadrotorNMPCOptions::vpTargetModel targetModel = vpQuadrotorNMPCOptions::TARGET_MODEL_ESTIMATOR)
+// No wall-time cap: the flights must not depend on the machine load.
+vpFlightMetrics fly(const std::string &scenario, unsigned int latency, double duration, bool shareTargetVelocity = false)
 {
   vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::preset(scenario);
   so.camera.latencySteps = latency;
   so.simulation.duration = duration;
+  so.simulation.shareTargetVelocity = shareTargetVelocity;
   const vpQuadrotorScenario sc(so);
-  vpQuadrotorNMPCOptions o;
-  o.targetModel = targetModel;
-  vpQuadrotorNMPCController nmpc(sc, o);
+  vpServoNMPCTrackingConfig cfg;
+  cfg.task.maxSolveTime = 1e3;
+  vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, cfg));
   return sc.metrics(sc.run(nmpc));
 }
 } // namespace
@@ -50,19 +51,18 @@ TEST(QuadrotorNMPCController, MovingTargetWithLatency)
   EXPECT_GE(m.visibleFraction, 0.99);
 }
 
-// The gate (a target reversing every 2.4 s), its motion never given to the controller: with the estimator's per-stage
-// prediction the standoff is held better than with the low-passed velocity held constant over the horizon
-// (measured on 12 s with the default camera, limits and weights: mean |r - r*| 0.70 vs 1.23 m, min range 0.97 vs
-// 0.41 m).
+// The gate (a target reversing every 2.4 s), its motion never given to the controller: the estimator's per-stage
+// prediction holds the standoff better than the true target velocity given to the task and held constant over the
+// horizon (which misses every reversal a horizon ahead).
 TEST(QuadrotorNMPCController, EstimatorTracksTheReversingGate)
 {
-  const vpFlightMetrics est = fly("gate", 0, 12.0),
-                        lowpass = fly("gate", 0, 12.0, vpQuadrotorNMPCOptions::TARGET_MODEL_LOWPASS);
-  std::printf("gate, 12 s: range_error_mean_m estimator %.3f, lowpass %.3f; min range %.2f vs %.2f m\n",
-              est.rangeErrorMean, lowpass.rangeErrorMean, est.minRange, lowpass.minRange);
+  const vpFlightMetrics est = fly("gate", 0, 12.0), shared = fly("gate", 0, 12.0, true);
+  std::printf("gate, 12 s: range_error_mean_m estimated prediction %.3f, true velocity held %.3f; min range %.2f vs "
+              "%.2f m\n",
+              est.rangeErrorMean, shared.rangeErrorMean, est.minRange, shared.minRange);
   EXPECT_EQ(est.nanCommands, 0);
-  EXPECT_LT(est.rangeErrorMean, 0.7 * lowpass.rangeErrorMean);
-  EXPECT_GT(est.minRange, lowpass.minRange);
+  EXPECT_LT(est.rangeErrorMean, shared.rangeErrorMean);
+  EXPECT_GE(est.minRange, 1.5);
   EXPECT_GE(est.visibleFraction, 0.98);
 }
 
@@ -78,10 +78,10 @@ TEST(QuadrotorNMPCController, BearingBehindTheCameraThrows)
   obs.v_W = vpColVector(3, 0.0);
   obs.q_WB = vpQuaternionVector(0, 0, 0, 1);
   EXPECT_THROW(nmpc.computeCommand(obs, 0.0), vpException);
-  EXPECT_FALSE(nmpc.estimator().isInitialised());
+  EXPECT_FALSE(nmpc.tracking().getEstimator().isInitialised());
   obs.bearing = vpColVector({0.0, 0.0, 1.0});
   nmpc.computeCommand(obs, 0.0);
-  EXPECT_TRUE(nmpc.estimator().isInitialised());
+  EXPECT_TRUE(nmpc.tracking().getEstimator().isInitialised());
 }
 
 // A non-finite observation throws and leaves the controller usable: the next valid call returns a finite command.
@@ -169,14 +169,13 @@ TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
   vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
   so.simulation.duration = 12;
   const vpQuadrotorScenario sc(so);
-  vpQuadrotorNMPCOptions o;
-  o.visibility = vpServoNMPCConfig::VISIBILITY_OFF;
+  vpServoNMPCTrackingConfig o;
+  o.task.visibility = vpServoNMPCConfig::VISIBILITY_OFF;
   // No wall-time cap: the flight must not depend on the machine load (with the 0.04 s cap it did, run to run).
-  vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc, o);
-  cfg.maxSolveTime = 1e3;
-  vpQuadrotorNMPCController nmpc(sc, cfg, o);
+  o.task.maxSolveTime = 1e3;
+  vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, o));
   const std::vector<vpFlightRecord> log = sc.run(nmpc);
-  const int timeoutSteps = static_cast<int>(std::lround(nmpc.task().getConfig().outageTimeout / sc.dt()));
+  const int timeoutSteps = static_cast<int>(std::lround(nmpc.tracking().getTask().getConfig().outageTimeout / sc.dt()));
   double maxSpeed = 0, maxRange = 0;
   int run = 0, longest = 0, braked = 0, hovered = 0, longOutages = 0;
   double speedAtTimeout = 0;
@@ -214,9 +213,9 @@ TEST(QuadrotorNMPCController, ActuationLagCompensationSmoothsTheTtcBraking)
 {
   auto fly = [](std::optional<double> delay) {
     const vpQuadrotorScenario sc("stationary");
-    vpQuadrotorNMPCOptions o;
-    o.actuationDelay = delay; // unset: the body-rate loop's lag
-    vpQuadrotorNMPCController nmpc(sc, o);
+    vpServoNMPCTrackingConfig o;
+    o.task.maxSolveTime = 1e3;
+    vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, o, delay)); // unset: the rate loop's lag
     return sc.metrics(sc.run(nmpc));
   };
   const vpFlightMetrics lag = fly(0.0), comp = fly(std::nullopt);

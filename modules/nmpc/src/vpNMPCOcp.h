@@ -1,7 +1,9 @@
 /*
- * Internal (not installed): the single-shooting optimal control problem of vpServoNMPC as one Ceres cost function
- * over the whole horizon, with analytic stage-wise sensitivities, and the solver wrapper that keeps one
- * ceres::Problem alive between control steps. The rows of a stage are the terms of vpNMPCTerms.h.
+ * Internal (not installed): the optimal control problem of vpServoNMPC as one Ceres cost function over the whole
+ * horizon (single shooting: the controls are the variables), with analytic stage-wise sensitivities, and the solver
+ * that minimises it: the stage-wise Levenberg-Marquardt iteration (vpNMPCHorizonLM.h) by default, ceres::Solve() on
+ * the same cost block as the reference and as the fallback of a stage-wise solve that fails. The rows of a stage are
+ * the terms of vpNMPCTerms.h.
  */
 #ifndef VP_NMPC_OCP_INTERNAL_H
 #define VP_NMPC_OCP_INTERNAL_H
@@ -67,17 +69,15 @@ struct OcpSettings
   {
     return targetStep.empty() ? Vec3(model.dt * model.vT) : targetStep[static_cast<size_t>(k)];
   }
-  bool multipleShooting = false; //!< solve form: see vpNMPCMultipleShooting.h
-  double sDefect = 316.2;        //!< sqrt weight of the continuity rows (sqrt of the default continuityWeight 1e5)
-  //! Single shooting: solve with HorizonLM (stage-wise linear algebra, vpNMPCHorizonLM.h) instead of ceres::Solve on
-  //! the dense horizon block. Same iteration, same result up to rounding.
+  //! Solve with HorizonLM (stage-wise linear algebra, vpNMPCHorizonLM.h) instead of ceres::Solve on the dense
+  //! horizon block. Same iteration, same result up to rounding.
   bool structuredSolve = true;
 };
 
 //! The model step k -> k+1 (k = 0..N-1) with the target motion of that step.
 void stageStep(const OcpSettings &s, int k, const State &x, const Vec4 &u, State &xn, StepJacobian *J = nullptr);
 
-//! The whole horizon as one cost block: parameters U = [u_0 .. u_{N-1}] (4N), residuals 16N.
+//! The whole horizon as one cost block: parameters U = [u_0 .. u_{N-1}] (4N), residuals kStageRows N.
 class HorizonCost final : public ceres::CostFunction
 {
 public:
@@ -96,7 +96,10 @@ struct SolveReport
   int iterations = 0;
   double initialCost = 0, finalCost = 0;
   double totalTime = 0, preprocessorTime = 0, jacobianTime = 0, residualTime = 0, linearSolverTime = 0;
-  double maxDefect = 0; //!< multiple shooting: largest |x_k [-] f(x_{k-1}, u_{k-1})| component of the solution
+  //! The stage-wise solve failed (a non-finite value, a stage block not positive definite) and ceres::Solve() on the
+  //! same problem, from the same warm start, gave this result.
+  bool ceresFallback = false;
+  std::string stagewiseMessage; //!< with ceresFallback: why the stage-wise solve failed
   std::string termination;
   std::string message;
 };
@@ -120,43 +123,29 @@ public:
   //! into cost[0 .. kTermSlots-1]; their sum is cost(x0, U). Allocation free.
   void termCosts(const State &x0, const std::vector<double> &U, double *cost) const;
 
-  //! Warm start for the next period: drop the applied first control (the last one is repeated) and, in multiple
-  //! shooting, the first state of the last solution (the new last state predicted by the model).
+  //! Warm start for the next period: drop the applied first control (the last one is repeated).
   void shiftPlan();
-  //! Replace the plan (every stage = u, or the given controls); in multiple shooting the next solve then starts its
-  //! states from the rollout of these controls.
+  //! Replace the plan (every stage = u, or the given controls).
   void setControls(const Vec4 &u);
   void setControls(const std::vector<double> &U);
-  //! Multiple shooting: largest continuity defect component of the states xbar (offsets folded in) and controls.
-  double maxContinuityDefect() const;
+  //! Makes every stage-wise solve fail as a non-positive-definite stage block would (the fallback's test).
+  void forceStagewiseFailure(bool on) { m_forceStagewiseFailure = on; }
 
 private:
   void build();
-  //! Multiple shooting: cost 1/2 |r|^2 of the current lifted iterate (controls, xbar [+] d).
-  double liftedCost() const;
+  SolveReport solveWithCeres();
 
   OcpSettings m_s;
   State m_x0;
-  std::vector<double> m_U;
+  std::vector<double> m_U, m_warm; // controls; the warm start, kept for the fallback
   std::unique_ptr<HorizonCost> m_cost;
-  // Multiple shooting: nominal states x_0..x_N (the shifted last solution, or the rollout of the warm-start
-  // controls), state offsets d_1..d_N (zero at the start of each solve), one residual block per stage.
-  std::vector<State> m_xbar;
-  std::vector<double> m_D;
-  std::vector<std::unique_ptr<ceres::CostFunction>> m_stageCosts;
   std::unique_ptr<ceres::Problem> m_problem;
   ceres::Solver::Options m_options;
   HorizonLM m_lm;
   HorizonLMOptions m_lmOptions;
   Vec4 m_uMin = Vec4::Constant(-1e300), m_uMax = Vec4::Constant(1e300);
   int m_builtN = -1;
-  bool m_builtMultiple = false;
-  bool m_statesValid = false;     // m_xbar [+] m_D holds the (shifted) states of the last solve
-  // Target displacement from stage 0 to stage k (k = 0..N) of the target motion those states were computed with, so
-  // that a new target prediction moves them along (rho_k depends on the target only through it).
-  std::vector<Vec3> m_targetPosStates, m_targetPosNew;
-  //! Target displacement from stage 0 to stage k (k = 0..N) under the current settings, into \e out.
-  void targetPositions(std::vector<Vec3> &out) const;
+  bool m_forceStagewiseFailure = false;
 };
 
 } // namespace vpNMPCInternal

@@ -197,7 +197,7 @@ struct vpNMPCSolver::Impl
   // Translate the public configuration into the internal settings (the caller validated it).
   void apply(const vpServoNMPCConfig &c)
   {
-    const bool newN = c.horizon != cfg.horizon || c.shooting != cfg.shooting || !planValid;
+    const bool newN = c.horizon != cfg.horizon || !planValid;
     cfg = c;
     OcpSettings s;
     s.N = static_cast<int>(c.horizon);
@@ -235,9 +235,7 @@ struct vpNMPCSolver::Impl
     s.terminal = std::sqrt(c.terminalWeight);
     s.sTiltLimit = std::sqrt(c.weightTiltLimit);
     s.tiltMax = c.tiltMax;
-    s.multipleShooting = c.shooting == vpServoNMPCConfig::SHOOTING_MULTIPLE;
     s.structuredSolve = c.solver == vpServoNMPCConfig::SOLVER_STRUCTURED;
-    s.sDefect = std::sqrt(c.continuityWeight);
     s.constraint = c.constraint == vpServoNMPCConfig::CONSTRAINT_TTC        ? Constraint::Ttc
                    : c.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE ? Constraint::Distance
                                                                             : Constraint::None;
@@ -423,9 +421,12 @@ struct vpNMPCSolver::Impl
     summary.jacobianTime = rep.jacobianTime;
     summary.residualTime = rep.residualTime;
     summary.linearSolverTime = rep.linearSolverTime;
-    summary.continuityDefect = rep.maxDefect;
     summary.termination = rep.termination;
     summary.message = rep.message;
+    summary.ceresFallback = rep.ceresFallback;
+    if (rep.ceresFallback)
+      summary.message = "stage-wise step failed (" + rep.stagewiseMessage + "): ceres::Solve() result (" +
+                        rep.message + ")";
     bool finite = true;
     for (double v : solver.controls())
       finite = finite && std::isfinite(v);

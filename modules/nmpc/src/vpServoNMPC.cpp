@@ -419,6 +419,30 @@ vpColVector vpServoNMPC::computeControlLawWithoutMeasurement(const vpColVector &
   return u;
 }
 
+vpColVector vpServoNMPC::computeControlLawFromPrediction(const vpColVector &n_C, double r, const vpColVector &v_W,
+                                                         const vpQuaternionVector &q_WB)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  Impl &m = *m_impl;
+  if (!m.solver.hasPlan() || m.outage + m.cfg().dt > m.cfg().outageTimeout + 1e-9) {
+    const auto [v, R] = m.beginWithoutMeasurement(v_W, q_WB);
+    if (!m.solver.hasPlan())
+      return m.issueHover(R, v, "no measurement yet", t0);
+    m.outage += m.cfg().dt;
+    m.summary.outageDuration = m.outage;
+    return m.issueHover(R, v, "measurement outage longer than the timeout: safe hover (braking to rest)", t0);
+  }
+  m.solver.setState(n_C, r, v_W, q_WB); // validates everything before touching the task state
+  const Mat3 R = toRotation(q_WB, "q_WB");
+  m.observeVehicle(toVec3(v_W, "v_W", kMaxSpeed), R);
+  m.outage += m.cfg().dt;
+  m.rememberState();
+  const vpColVector u = m.solveAndIssue(R, vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED);
+  m.summary.outageDuration = m.outage;
+  m.summary.solveTime = seconds(t0);
+  return u;
+}
+
 vpColVector vpServoNMPC::computeSafeHover(const vpColVector &v_W, const vpQuaternionVector &q_WB)
 {
   const auto t0 = std::chrono::steady_clock::now();

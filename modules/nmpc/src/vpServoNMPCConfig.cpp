@@ -31,10 +31,10 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       weightVisibility(3.0e5), weightTtc(500.0), weightDistance(500.0), terminalWeight(1.0), weightTiltLimit(1.0e8),
       tiltMax(45.0 * M_PI / 180.0), tiltSafety(75.0 * M_PI / 180.0), constraint(CONSTRAINT_TTC),
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(1.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(3.0),
-      rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), shooting(SHOOTING_SINGLE), solver(SOLVER_CERES),
-      continuityWeight(1e5), outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), desiredRelativePosition(3, 0.0),
+      rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), solver(SOLVER_STRUCTURED),
+      outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), desiredRelativePosition(3, 0.0),
       drag(3, 0.0), followTargetAcceleration(true), actuationDelay(0.0),
-      disturbanceTimeConstant(0.0), disturbanceMax(3.0)
+      disturbanceTimeConstant(1.0), disturbanceMax(3.0)
 {
   p_BC[0] = 0.1;
   weightPosition[2] = 20.0;
@@ -86,12 +86,8 @@ void vpServoNMPCConfig::validate() const
     fail("constraint must be CONSTRAINT_NONE, CONSTRAINT_TTC or CONSTRAINT_DISTANCE");
   if (visibility != VISIBILITY_OFF && visibility != VISIBILITY_ACTUAL && visibility != VISIBILITY_VIRTUAL)
     fail("visibility must be VISIBILITY_OFF, VISIBILITY_ACTUAL or VISIBILITY_VIRTUAL");
-  if (shooting != SHOOTING_SINGLE && shooting != SHOOTING_MULTIPLE)
-    fail("shooting must be SHOOTING_SINGLE or SHOOTING_MULTIPLE");
   if (solver != SOLVER_STRUCTURED && solver != SOLVER_CERES)
     fail("solver must be SOLVER_STRUCTURED or SOLVER_CERES");
-  if (!std::isfinite(continuityWeight) || continuityWeight <= 0)
-    fail("continuityWeight must be finite and > 0");
   if (outageMode != OUTAGE_REPLAY && outageMode != OUTAGE_PROPAGATE)
     fail("outageMode must be OUTAGE_REPLAY or OUTAGE_PROPAGATE");
   if (!std::isfinite(tcMin) || tcMin <= 0)

@@ -2,10 +2,8 @@
 # built on nmpcClosedLoop.h is apps/nmpc-closed-loop/.
 vispnmpc_add_gtest(testNMPCModel testNMPCModel.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(testNMPCModel PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
-vispnmpc_add_gtest(testNMPCMultipleShooting testNMPCMultipleShooting.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
-target_include_directories(testNMPCMultipleShooting PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
-# The behaviour tests (constraints, outage, bad input, tilt guard, ...) run on both transcriptions: TEST_P over the
-# shooting mode (nmpcShootingParam.h), named Suite.Test/SingleShooting and Suite.Test/MultipleShooting.
+# The behaviour tests (constraints, outage, bad input, tilt guard, ...) run on both solvers: TEST_P over the solver
+# (nmpcSolverParam.h), named Suite.Test/Stagewise and Suite.Test/Ceres.
 vispnmpc_add_gtest(testServoNMPC testServoNMPC.cpp LIBS visp_nmpc)
 if(TARGET visp_quadrotor)
   vispnmpc_add_gtest(testNMPCSimulator testNMPCSimulator.cpp LIBS visp_nmpc visp_quadrotor)
@@ -19,10 +17,10 @@ if(TARGET visp_quadrotor)
   # vpNMPCSolver and vpNMPCPlan (accessors against the stage geometry, warm start, the task's outage call).
   vispnmpc_add_gtest(testNMPCSolver testNMPCSolver.cpp LIBS visp_nmpc visp_quadrotor)
 endif()
-# Per-stage target prediction (setTargetPrediction), both transcriptions.
+# Per-stage target prediction (setTargetPrediction), both solvers.
 vispnmpc_add_gtest(testNMPCTargetPrediction testNMPCTargetPrediction.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(testNMPCTargetPrediction PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
-# Every term of the optimal control problem against finite differences, in both transcriptions; per-term costs.
+# Every term of the optimal control problem against finite differences, in the horizon block; per-term costs.
 vispnmpc_add_gtest(testNMPCTerms testNMPCTerms.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen)
 target_include_directories(testNMPCTerms PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 # vpServoNMPCCamera (velocity-controlled camera): model vs vpSimulatorCamera, Jacobians vs finite differences, API.

@@ -14,12 +14,12 @@
 #include <vector>
 
 // The tests' task configuration: a generous time cap (the tests must not depend on the machine load) and the
-// transcription under test (nmpcShootingParam.h runs the behaviour tests on both).
-inline vpServoNMPCConfig nmpcTestConfig(vpServoNMPCConfig::vpShootingType shooting = vpServoNMPCConfig::SHOOTING_SINGLE)
+// solver under test (nmpcSolverParam.h runs the behaviour tests on both).
+inline vpServoNMPCConfig nmpcTestConfig(vpServoNMPCConfig::vpSolverType solver = vpServoNMPCConfig::SOLVER_STRUCTURED)
 {
   vpServoNMPCConfig c;
   c.maxSolveTime = 1.0;
-  c.shooting = shooting;
+  c.solver = solver;
   return c;
 }
 

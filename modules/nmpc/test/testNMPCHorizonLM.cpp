@@ -188,3 +188,46 @@ TEST(NMPCHorizonLM, WarmStartedSolveDoesNotAllocate)
   }
   nmpcExpectCounterSeesAllocations();
 }
+
+TEST(NMPCHorizonLM, FailedStagewiseStepFallsBackToCeres)
+{
+  // A stage-wise solve that fails (forced here, as a stage block that is not positive definite would) is handed to
+  // ceres::Solve() from the same warm start: the result is exactly that of the reference solver, and it is reported.
+  const int N = 20;
+  const OcpSettings s = settings(N, Constraint::Ttc);
+  const State x0 = startState();
+  std::vector<double> U0(static_cast<size_t>(4 * N));
+  for (int k = 0; k < N; ++k)
+    Eigen::Map<Vec4>(U0.data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+
+  OcpSolver reference;
+  OcpSettings sc = s;
+  sc.structuredSolve = false;
+  reference.setup(sc, kMin, kMax, 10, 10.0);
+  reference.setControls(U0);
+  const SolveReport rr = reference.solve(x0);
+
+  OcpSolver failing;
+  failing.setup(s, kMin, kMax, 10, 10.0);
+  failing.setControls(U0);
+  failing.forceStagewiseFailure(true);
+  const SolveReport rf = failing.solve(x0);
+
+  ASSERT_TRUE(rr.usable);
+  EXPECT_FALSE(rr.ceresFallback);
+  ASSERT_TRUE(rf.usable);
+  EXPECT_TRUE(rf.ceresFallback);
+  EXPECT_FALSE(rf.stagewiseMessage.empty());
+  EXPECT_EQ(rf.iterations, rr.iterations);
+  EXPECT_EQ(rf.finalCost, rr.finalCost);
+  EXPECT_EQ(failing.controls(), reference.controls());
+  EXPECT_LT(rf.finalCost, 0.9 * rf.initialCost); // the fallback did solve
+
+  // Without the failure the stage-wise solver keeps its own result and reports no fallback.
+  failing.forceStagewiseFailure(false);
+  failing.setControls(U0);
+  const SolveReport rs = failing.solve(x0);
+  ASSERT_TRUE(rs.usable);
+  EXPECT_FALSE(rs.ceresFallback);
+  EXPECT_NEAR(rs.finalCost, rr.finalCost, 1e-6 * rr.finalCost);
+}

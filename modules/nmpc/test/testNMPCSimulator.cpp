@@ -2,7 +2,7 @@
 // short-horizon prediction drifts only a little from the truth, and the closed loop still converges.
 #include "nmpcClosedLoop.h"
 #include "nmpcQuadrotorCamera.h"
-#include "nmpcShootingParam.h"
+#include "nmpcSolverParam.h"
 
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
@@ -12,10 +12,10 @@
 #include <cmath>
 #include <iostream>
 
-class NMPCSimulator : public nmpcShootingTest
+class NMPCSimulator : public nmpcSolverTest
 {
 };
-NMPC_INSTANTIATE_SHOOTING(NMPCSimulator);
+NMPC_INSTANTIATE_SOLVERS(NMPCSimulator);
 
 TEST_P(NMPCSimulator, PredictionDriftsLittleFromTheSimulatorOverHalfASecond)
 {
@@ -81,8 +81,8 @@ TEST_P(NMPCSimulator, ClosedLoopOnTheSimulatorReachesTheDesiredRange)
 TEST(NMPCSimulatorRunner, GateScenarioNeverFlipsAndKeepsTheTargetVisible)
 {
   const vpQuadrotorScenario sc("gate");
-  vpServoNMPCConfig cfg = vpQuadrotorNMPCController::makeConfig(sc, vpQuadrotorNMPCOptions());
-  cfg.maxSolveTime = 1e3; // the iteration cap alone: the flight does not depend on the machine load
+  vpServoNMPCTrackingConfig cfg = vpQuadrotorNMPCController::makeConfig(sc);
+  cfg.task.maxSolveTime = 1e3; // the iteration cap alone: the flight does not depend on the machine load
   vpQuadrotorNMPCController ctrl(sc, cfg);
   const std::vector<vpFlightRecord> log = sc.run(ctrl);
   const vpFlightMetrics m = sc.metrics(log);

@@ -1,8 +1,7 @@
 // Per-stage target prediction of vpServoNMPC (setTargetPrediction) against independent truths: superposition of the
-// relative-position kinematics, the constant-velocity special case, the multiple-shooting warm start, and the closed
-// loop against a truth plant whose target accelerates.
+// relative-position kinematics, the constant-velocity special case, and the closed loop against a truth plant whose target accelerates.
 #include "nmpcClosedLoop.h"
-#include "nmpcShootingParam.h"
+#include "nmpcSolverParam.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCOcp.h"
 
@@ -44,12 +43,11 @@ vpMatrix constantPrediction(unsigned int N, double dt, const vpColVector &v)
   return D;
 }
 
-OcpSettings someSettings(int N, bool multiple)
+OcpSettings someSettings(int N)
 {
   OcpSettings s;
   s.N = N;
   s.pRef.assign(static_cast<size_t>(N), Vec3(2.1, 0, 0));
-  s.multipleShooting = multiple;
   return s;
 }
 
@@ -80,7 +78,7 @@ TEST(NMPCTargetPredictionOcp, RolloutIsTheStaticRolloutPlusTheTargetDisplacement
   // rho = p_T - p_B: the body trajectory does not depend on the target, so with any target motion the predicted
   // relative position must be the static-target one shifted by the target's displacement, and v, R unchanged.
   const int N = 20;
-  OcpSettings s = someSettings(N, false);
+  OcpSettings s = someSettings(N);
   const double dt = s.model.dt;
   std::vector<Vec3> D(static_cast<size_t>(N + 1));
   for (int k = 0; k <= N; ++k)
@@ -106,10 +104,10 @@ TEST(NMPCTargetPredictionOcp, RolloutIsTheStaticRolloutPlusTheTargetDisplacement
   }
 }
 
-class NMPCTargetPrediction : public nmpcShootingTest
+class NMPCTargetPrediction : public nmpcSolverTest
 {
 };
-NMPC_INSTANTIATE_SHOOTING(NMPCTargetPrediction);
+NMPC_INSTANTIATE_SOLVERS(NMPCTargetPrediction);
 
 TEST_P(NMPCTargetPrediction, ConstantPredictionFliesLikeAConstantVelocity)
 {
@@ -167,38 +165,6 @@ TEST_P(NMPCTargetPrediction, PlanMatchesTheTruthPlantUnderThePredictedTargetMoti
   }
   ASSERT_GT(moved, 1.0) << "the target must move laterally over the horizon for the test to mean anything";
   EXPECT_LT(worst, 2e-3) << "largest plan-vs-truth relative-position error (m)";
-}
-
-TEST(NMPCTargetPredictionOcp, WarmStatesFollowANewPrediction)
-{
-  // Multiple shooting keeps the solved states as the next warm start; a new target prediction moves them by the
-  // change of the target displacement, so the next solve's initial cost is that of the same controls rolled out
-  // under the new prediction (as if recomputed), not one inflated by continuity defects.
-  const int N = 20;
-  OcpSettings s = someSettings(N, true);
-  const double dt = s.model.dt;
-  auto predict = [&](double a, double w) {
-    s.targetStep.clear();
-    s.targetVel.clear();
-    for (int k = 0; k <= N; ++k) {
-      if (k < N)
-        s.targetStep.push_back(circleDisplacement((k + 1) * dt, a, w) - circleDisplacement(k * dt, a, w));
-      s.targetVel.push_back(circleVelocity(k * dt, a, w));
-    }
-  };
-  const Vec4 lo(2, -6, -6, -2), hi(20, 6, 6, 2);
-  predict(1.0, 1.0);
-  OcpSolver solver;
-  solver.setup(s, lo, hi, 100, 10.0);
-  solver.setControls(Vec4(9.81, 0, 0, 0));
-  const State x0 = someState();
-  ASSERT_TRUE(solver.solve(x0).usable);
-  const std::vector<double> U = solver.controls();
-  predict(2.0, -1.5);
-  solver.setup(s, lo, hi, 1, 10.0);
-  const double rolledOut = solver.cost(x0, U);
-  const SolveReport rep = solver.solve(x0);
-  EXPECT_NEAR(rep.initialCost, rolledOut, 0.05 * rolledOut + 10.0);
 }
 
 TEST_P(NMPCTargetPrediction, BadPredictionThrowsAndLeavesTheTaskUnchanged)

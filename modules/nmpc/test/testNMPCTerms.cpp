@@ -1,10 +1,8 @@
 // The terms of the optimal control problem (vpNMPCTerms.h), each against central finite differences of its own
 // residual: its Jacobian w.r.t. the error state of x_k and the input u_{k-1} on random states (half of them with the
-// term's hinge moved next to its kink), and its rows inside both transcriptions (the single-shooting horizon block
-// w.r.t. the controls, the multiple-shooting stage blocks w.r.t. their state offsets and input). Then the per-term
+// term's hinge moved next to its kink), and its rows inside the horizon block w.r.t. the controls. Then the per-term
 // costs vpServoNMPCSummary reports after a solve.
 #include "nmpcCostEvaluation.h"
-#include "vpNMPCMultipleShooting.h"
 #include "vpNMPCOcp.h"
 
 #include <visp3/nmpc/vpServoNMPC.h>
@@ -261,21 +259,14 @@ TEST_P(NMPCTermJacobian, StateAndInputJacobiansMatchCentralDifferences)
 INSTANTIATE_TEST_SUITE_P(AllTerms, NMPCTermJacobian, ::testing::ValuesIn(termCases()),
                          [](const ::testing::TestParamInfo<TermCase> &info) { return info.param.label; });
 
-// The term's rows inside the two transcriptions, against central differences w.r.t. the transcription's own variables.
-enum class Transcription
-{
-  Single,
-  Multiple
-};
-
-class NMPCTermInTranscription : public ::testing::TestWithParam<std::tuple<TermCase, Transcription>>
+// The term's rows inside the horizon block, against central differences w.r.t. the controls.
+class NMPCTermInHorizon : public ::testing::TestWithParam<TermCase>
 {
 };
 
-TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
+TEST_P(NMPCTermInHorizon, RowsMatchCentralDifferences)
 {
-  const TermCase &tc = std::get<0>(GetParam());
-  const bool multiple = std::get<1>(GetParam()) == Transcription::Multiple;
+  const TermCase &tc = GetParam();
   const int N = 4;
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> d(-1, 1);
@@ -284,7 +275,6 @@ TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
   for (int t = 0; t < 4; ++t) {
     OcpSettings s = baseSettings(N);
     tc.configure(s, N);
-    s.multipleShooting = multiple;
     const State x0 = randomState(rng);
     std::vector<double> U;
     for (int k = 0; k < N; ++k) {
@@ -301,79 +291,29 @@ TEST_P(NMPCTermInTranscription, RowsMatchCentralDifferences)
     const TermSlot slot = slotOf(s, tc.name);
     ASSERT_GT(slot.rows, 0);
 
-    if (!multiple) {
-      HorizonCost cost(&s, &x0);
-      const int m = kStageRows * N, n = 4 * N;
-      std::vector<double> r(m), J(static_cast<size_t>(m * n)), rp(m), rm(m);
-      const double *par[1] = {U.data()};
-      double *jac[1] = {J.data()};
-      ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
-      for (int j = 0; j < n; ++j) {
-        ASSERT_TRUE(nmpcEvaluateAround(cost, U, static_cast<size_t>(j), h, rp, rm));
-        for (int k = 0; k < N; ++k)
-          for (int i = 0; i < slot.rows; ++i) {
-            const size_t row = static_cast<size_t>(kStageRows * k + slot.row + i);
-            const double num = (rp[row] - rm[row]) / (2 * h),
-                         ana = J[row * static_cast<size_t>(n) + static_cast<size_t>(j)];
-            nonzero += ana != 0;
-            EXPECT_NEAR(num, ana, tolerance(ana)) << tc.label << " stage " << k + 1 << " row " << i << " control " << j;
-          }
-      }
-      continue;
-    }
-    // Multiple shooting: nominal states off the rollout and non-zero offsets, stages 1 (u_0, d_1) and 3
-    // (d_2, u_2, d_3).
-    std::vector<State> xbar = xs;
-    for (int k = 1; k <= N; ++k) {
-      Vec9 e;
-      for (int i = 0; i < 9; ++i)
-        e[i] = 0.05 * d(rng);
-      xbar[static_cast<size_t>(k)] = boxplus(xs[static_cast<size_t>(k)], e);
-    }
-    for (int k : {1, 3}) {
-      ShootingStageCost cost(&s, k, &x0, &xbar);
-      std::vector<std::vector<double>> par;
-      auto offset = [&] {
-        std::vector<double> o(9);
-        for (double &v : o)
-          v = 0.02 * d(rng);
-        return o;
-      };
-      if (k > 1)
-        par.push_back(offset());
-      par.emplace_back(U.begin() + 4 * (k - 1), U.begin() + 4 * k);
-      par.push_back(offset());
-      const size_t nb = par.size();
-      std::vector<std::vector<double>> J;
-      std::vector<double> r, rp, rm;
-      ASSERT_TRUE(nmpcEvaluate(cost, par, r, &J));
-      for (size_t b = 0; b < nb; ++b)
-        for (size_t j = 0; j < par[b].size(); ++j) {
-          std::vector<std::vector<double>> pp = par, pm = par;
-          pp[b][j] += h;
-          pm[b][j] -= h;
-          ASSERT_TRUE(nmpcEvaluate(cost, pp, rp));
-          ASSERT_TRUE(nmpcEvaluate(cost, pm, rm));
-          for (int i = 0; i < slot.rows; ++i) {
-            const size_t row = static_cast<size_t>(slot.row + i);
-            const double num = (rp[row] - rm[row]) / (2 * h), ana = J[b][row * par[b].size() + j];
-            nonzero += ana != 0;
-            EXPECT_NEAR(num, ana, tolerance(ana))
-                << tc.label << " stage " << k << " block " << b << " row " << i << " column " << j;
-          }
+    HorizonCost cost(&s, &x0);
+    const int m = kStageRows * N, n = 4 * N;
+    std::vector<double> r(m), J(static_cast<size_t>(m * n)), rp(m), rm(m);
+    const double *par[1] = {U.data()};
+    double *jac[1] = {J.data()};
+    ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
+    for (int j = 0; j < n; ++j) {
+      ASSERT_TRUE(nmpcEvaluateAround(cost, U, static_cast<size_t>(j), h, rp, rm));
+      for (int k = 0; k < N; ++k)
+        for (int i = 0; i < slot.rows; ++i) {
+          const size_t row = static_cast<size_t>(kStageRows * k + slot.row + i);
+          const double num = (rp[row] - rm[row]) / (2 * h),
+                       ana = J[row * static_cast<size_t>(n) + static_cast<size_t>(j)];
+          nonzero += ana != 0;
+          EXPECT_NEAR(num, ana, tolerance(ana)) << tc.label << " stage " << k + 1 << " row " << i << " control " << j;
         }
     }
   }
   EXPECT_GT(nonzero, 0) << "the test must exercise the term";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllTerms, NMPCTermInTranscription,
-                         ::testing::Combine(::testing::ValuesIn(termCases()),
-                                            ::testing::Values(Transcription::Single, Transcription::Multiple)),
-                         [](const ::testing::TestParamInfo<std::tuple<TermCase, Transcription>> &info) {
-                           return std::get<0>(info.param).label +
-                                  (std::get<1>(info.param) == Transcription::Single ? "_single" : "_multiple");
-                         });
+INSTANTIATE_TEST_SUITE_P(AllTerms, NMPCTermInHorizon, ::testing::ValuesIn(termCases()),
+                         [](const ::testing::TestParamInfo<TermCase> &info) { return info.param.label; });
 } // namespace
 
 // The stage layout comes from the term list: every row belongs to exactly one slot, in order.
@@ -434,13 +374,14 @@ TEST(NMPCTerms, TermCostsSumToTheCost)
   EXPECT_NEAR(sum, total, 1e-12 * total);
 }
 
-// vpServoNMPCSummary after a solve: every active term by name, costs summing to Ceres' final cost in single shooting.
+// vpServoNMPCSummary after a solve: every active term by name, costs summing to the solver's final cost, with both
+// solvers.
 TEST(NMPCTerms, SummaryReportsEachTermCost)
 {
-  for (auto shooting : {vpServoNMPCConfig::SHOOTING_SINGLE, vpServoNMPCConfig::SHOOTING_MULTIPLE})
+  for (auto solver : {vpServoNMPCConfig::SOLVER_STRUCTURED, vpServoNMPCConfig::SOLVER_CERES})
     for (auto constraint : {vpServoNMPCConfig::CONSTRAINT_TTC, vpServoNMPCConfig::CONSTRAINT_NONE}) {
       vpServoNMPCConfig cfg;
-      cfg.shooting = shooting;
+      cfg.solver = solver;
       cfg.constraint = constraint;
       vpServoNMPC task(cfg);
       vpColVector n_C(3), v_W(3, 0.0);
@@ -468,10 +409,10 @@ TEST(NMPCTerms, SummaryReportsEachTermCost)
       if (constraint == vpServoNMPCConfig::CONSTRAINT_NONE) {
         EXPECT_THROW(sum.termCost("ttc"), vpException);
       }
-      if (shooting == vpServoNMPCConfig::SHOOTING_SINGLE) {
+      {
         EXPECT_NEAR(total, sum.finalCost, 1e-9 * sum.finalCost);
-        if (constraint == vpServoNMPCConfig::CONSTRAINT_TTC) {
-          std::cout << "per-term cost of one solve (default configuration, single shooting, " << sum.iterations
+        if (constraint == vpServoNMPCConfig::CONSTRAINT_TTC && solver == vpServoNMPCConfig::SOLVER_STRUCTURED) {
+          std::cout << "per-term cost of one solve (default configuration, " << sum.iterations
                     << " iterations, final cost " << sum.finalCost << "):" << std::endl;
           for (unsigned int i = 0; i < sum.nbTerms; ++i)
             std::cout << "  " << sum.terms[i].name << " " << sum.terms[i].cost << std::endl;

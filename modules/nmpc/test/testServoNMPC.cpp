@@ -1,7 +1,7 @@
 // Behaviour of vpServoNMPC in closed loop against the independent 1 kHz truth plant (nmpcTestPlant.h), and its API
 // contract: bad input, outage replay / propagation, hover timeout, predicted trajectory.
 #include "nmpcClosedLoop.h"
-#include "nmpcShootingParam.h"
+#include "nmpcSolverParam.h"
 
 #include <visp3/vs/vpServoException.h>
 
@@ -31,10 +31,10 @@ vpFeatureSphereSO3 featureOf(const nmpcTestPlant &p)
 }
 } // namespace
 
-class ServoNMPC : public nmpcShootingTest
+class ServoNMPC : public nmpcSolverTest
 {
 };
-NMPC_INSTANTIATE_SHOOTING(ServoNMPC);
+NMPC_INSTANTIATE_SOLVERS(ServoNMPC);
 
 TEST_P(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
 {

@@ -71,6 +71,8 @@ vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log,
     m.minRange = std::min(m.minRange, r.trueRange);
     if (!std::isfinite(r.cmd[0]) || !std::isfinite(r.cmd[1]) || !std::isfinite(r.cmd[2]) || !std::isfinite(r.cmd[3]))
       ++m.nanCommands;
+    if (r.solverFallback)
+      ++m.solverFallbacks;
     solve.push_back(r.solveMs);
   }
   const double n = static_cast<double>(log.size());
@@ -194,6 +196,7 @@ std::string vpFlightMetrics::toJson() const
   j["settle_time_s"] = settleTime < 0.0 ? nlohmann::ordered_json(nullptr) : num(settleTime);
   j["min_range_m"] = num(minRange);
   j["nan_commands"] = nanCommands;
+  j["solver_fallbacks"] = solverFallbacks;
   j["solve_ms_median"] = num(solveMsMedian);
   j["solve_ms_p99"] = num(solveMsP99);
   j["range_error_mean_m"] = num(rangeErrorMean);

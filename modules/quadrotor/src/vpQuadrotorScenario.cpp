@@ -140,11 +140,12 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
     obs.targetVelocity_W = shareTargetVel ? vT : vpColVector(3, 0.0);
 
     vpColVector u;
-    bool ok = true, threw = false;
+    bool ok = true, threw = false, fallback = false;
     const auto t0 = std::chrono::steady_clock::now();
     try {
       u = controller.computeCommand(obs, t);
       ok = controller.lastSolveOk();
+      fallback = controller.lastSolveUsedFallback();
     } catch (const vpException &) {
       u = hover;
       ok = false;
@@ -184,6 +185,7 @@ std::vector<vpFlightRecord> vpQuadrotorScenario::run(vpQuadrotorController &cont
     r.solveMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
     r.solveOk = ok && finite;
     r.controllerThrew = threw;
+    r.solverFallback = fallback;
     log.push_back(r);
 
     sim.step(finite ? u : hover, dt);

@@ -65,6 +65,12 @@ public:
   static constexpr double maxFocal = 1e7;
   //! Largest principal-point magnitude (pixels) accepted.
   static constexpr double maxPrincipalPoint = 1e7;
+  //! Pixel noise std to assume for the tag centre (e.g. vpTargetMotionEstimatorConfig::pixelNoise), px: rendered
+  //! detections measured 0.05-0.12 px, so this is conservative by ~4x (detection is never exact).
+  static constexpr double assumedPixelNoise = 0.5;
+  //! Relative range noise std to assume for the pose range: rendered detections measured 0.05-0.18 % (max 1 %); a
+  //! larger value makes a target-motion estimator lag an accelerating target.
+  static constexpr double assumedRangeNoise = 0.005;
 
   /*!
     Check an image size against minImageSide, maxImageSide and maxImagePixels.

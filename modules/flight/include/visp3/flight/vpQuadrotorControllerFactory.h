@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
-#include <visp3/flight/vpQuadrotorNMPCOptions.h>
+#include <optional>
+
+#include <visp3/nmpc/vpServoNMPCTracking.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsGains.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
@@ -18,28 +20,25 @@
   \struct vpQuadrotorControllerOptions
   \ingroup group_flight
   \brief The options of the controllers vpQuadrotorControllerFactory builds from a scenario: the IBVS baseline's
-  gains, the NMPC adapter's and its target estimator's options, and what a program changes for reproducibility.
-  The defaults are the documented configuration of each controller.
+  gains and the NMPC's configuration. The defaults are the documented configuration of each controller.
 */
 struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
 {
   //! IBVS baseline gains (ibvs_* parameters); its limits, shared-velocity switch and gravity come from the
   //! scenario (vpQuadrotorScenario::ibvsGains()).
   vpQuadrotorIbvsGains ibvs;
-  //! NMPC adapter options (constraint, visibility, tc_min, r_min, nmpc_* parameters).
-  vpQuadrotorNMPCOptions nmpc;
-  //! Target-motion estimator of the NMPC adapter (est_* parameters).
-  vpQuadrotorTargetEstimatorOptions estimator;
-  //! NMPC wall-time cap per solve, s (> 0); 0 keeps vpServoNMPCConfig's default (0.04 s). A cap makes the plan
-  //! depend on the machine load: reproducible runs set a large one (nmpc-montecarlo: 1e3 s).
-  double nmpcMaxSolveTime = 0.0;
+  //! The NMPC's task, estimator and coupling (nmpc_*, est_*, constraint, visibility, tc_min, r_min parameters): the
+  //! library's defaults, to which vpQuadrotorNMPCController::makeConfig() adds the scenario's vehicle and camera.
+  vpServoNMPCTrackingConfig nmpc;
+  //! NMPC actuation delay [s], in [0, 1] (nmpc_actuation_delay); unset: the lag of the vehicle's body-rate loop.
+  std::optional<double> nmpcActuationDelay;
   //! The IBVS baseline adds the shared target velocity of \c share_target_velocity = 1 to its command (true) or
   //! keeps estimating the target motion from the image-error drift (false, its documented default configuration:
   //! adding it on top degrades it, doc/robustness.md).
   bool ibvsUseSharedTargetVelocity = true;
   /*!
     Throws vpException::badValue naming the field if an option is out of range; with a scenario, also the checks
-    against it (rMin below r* under CONSTRAINT_DISTANCE).
+    against it (the safety distance below r* under CONSTRAINT_DISTANCE).
   */
   void validate() const;
   //! \overload
@@ -50,8 +49,7 @@ struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
   \class vpQuadrotorControllerFactory
   \ingroup group_flight
   \brief Builds the controllers behind vpQuadrotorController by name from a vpQuadrotorScenario: "nmpc"
-  (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig() and the options' \c nmpc and
-  \c estimator) and "ibvs" (vpQuadrotorIbvsController with the scenario's extrinsics, r* and
+  (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig() of the options' \c nmpc) and "ibvs" (vpQuadrotorIbvsController with the scenario's extrinsics, r* and
   vpQuadrotorScenario::ibvsGains() of the options' \c ibvs). Every program builds its
   controllers here.
 

@@ -35,7 +35,9 @@
   bounds \f$ c \in [c_{min}, c_{max}] \f$, \f$ |\omega_{x,y}| \le \omega_{xy,max} \f$, \f$ |\omega_z| \le
   \omega_{z,max} \f$, with the stage cost and soft constraints of vpServoNMPCConfig (position towards the reference
   \f$ p^*_k \f$, velocity relative to the target, tilt, perception, visibility, TTC or distance, tilt limit, inputs).
-  Single or multiple shooting (vpServoNMPCConfig::shooting), Levenberg-Marquardt with an iteration and a time cap.
+  Single shooting (the 4N controls are the variables), Levenberg-Marquardt with an iteration and a time cap: the
+  stage-wise implementation by default, ceres::Solve() as the reference (vpServoNMPCConfig::solver) and as the
+  fallback of a stage-wise solve that fails (vpServoNMPCSummary::ceresFallback).
 
   <b>Warm start</b> is the solver's business: each solve() after the first starts from the previous plan shifted by
   one step (\f$ u_k \leftarrow u_{k+1} \f$, the last repeated), clamped to the bounds; the first from hover
@@ -46,7 +48,7 @@
   re-timed by \f$ \tau \f$.
 
   Only vpServoNMPCConfig's problem fields are used (not outageMode, outageTimeout, tiltSafety: the policy's).
-  Invalid input throws vpServoException and leaves the solver unchanged. A failed or non-finite Ceres solve leaves
+  Invalid input throws vpServoException and leaves the solver unchanged. A failed or non-finite solve leaves
   the warm start as the plan, with vpServoNMPCSummary::STATUS_FALLBACK in the returned summary; the plan is always
   finite and within the bounds.
 
@@ -76,7 +78,7 @@ public:
   vpNMPCSolver(const vpNMPCSolver &) = delete;
   vpNMPCSolver &operator=(const vpNMPCSolver &) = delete;
 
-  //! Replace the configuration (validated first). A new horizon length or transcription drops the plan.
+  //! Replace the configuration (validated first). A new horizon length drops the plan.
   void setConfig(const vpServoNMPCConfig &cfg);
   //! Current configuration.
   const vpServoNMPCConfig &getConfig() const;

@@ -44,9 +44,9 @@
   controls are the variables with hard bounds \f$ c \in [c_{min}, c_{max}] \f$, \f$|\omega_{x,y}| \le
   \omega_{xy,max}\f$, \f$|\omega_z| \le \omega_{z,max}\f$; the objective and soft constraints are documented in
   vpServoNMPCConfig. Levenberg-Marquardt on one cost block for the whole horizon with analytic stage Jacobians: by
-  default Ceres' iteration with a stage-wise (Riccati) linear solve, O(N) per iteration and allocation free
-  (vpServoNMPCConfig::solver; SOLVER_CERES: ceres::Solve() with DENSE_NORMAL_CHOLESKY); warm-started by shifting the
-  previous plan, with an iteration and a time cap.
+  default Ceres' iteration with a stage-wise (Riccati) linear solve, O(N) per iteration and allocation free, handed
+  to ceres::Solve() when its step fails (vpServoNMPCConfig::solver; SOLVER_CERES: ceres::Solve() with
+  DENSE_NORMAL_CHOLESKY throughout); warm-started by shifting the previous plan, with an iteration and a time cap.
 
   <b>Outage</b>: computeControlLawWithoutMeasurement(v_W, q_WB) (no new measurement) either replays the stored plan in order
   (OUTAGE_REPLAY) or propagates the relative position with the measured velocity,
@@ -169,6 +169,15 @@ public:
     Throws vpServoException (task unchanged) on a non-finite or too large \e v_W or a non-unit \e q_WB.
   */
   vpColVector computeControlLawWithoutMeasurement(const vpColVector &v_W, const vpQuaternionVector &q_WB);
+  /*!
+    Control step without a new measurement whose bearing \e n_C (3, camera frame) and range \e r (m) the caller
+    predicted, e.g. from a vpTargetMotionEstimator (vpServoNMPCTracking does): solved as a measurement, but an outage
+    step, counted towards vpServoNMPCConfig::outageTimeout since the last measurement, after which it commands the safe
+    hover (status STATUS_HOVER); status STATUS_OUTAGE_PROPAGATED otherwise (or STATUS_FALLBACK, STATUS_TILT_GUARD).
+    Before any measurement it returns the hover command. Throws vpServoException (task unchanged) on invalid input.
+  */
+  vpColVector computeControlLawFromPrediction(const vpColVector &n_C, double r, const vpColVector &v_W,
+                                              const vpQuaternionVector &q_WB);
   /*!
     The safe hover command, as after an outage longer than the timeout: brake to rest (a = -v / 1 s, capped at
     3 m/s^2) and level, no yaw rate (status STATUS_HOVER). For a caller whose own policy decides that the target is

@@ -76,20 +76,15 @@ public:
     VISIBILITY_ACTUAL, //!< actual (tilted) image plane (default, the paper's proposal)
     VISIBILITY_VIRTUAL //!< virtual roll/pitch-free (yaw-only) camera, for the ablation
   };
-  //! How the horizon is transcribed into the Ceres problem.
-  enum vpShootingType : int
-  {
-    SHOOTING_SINGLE,  //!< decision variables u_0..u_{N-1}, states by rollout (O(N) per iteration, see vpSolverType)
-    SHOOTING_MULTIPLE //!< states are decision variables too, continuity as weighted residuals: banded, O(N)
-  };
-  //! Which solver runs the Levenberg-Marquardt iteration of single shooting (multiple shooting always uses Ceres).
+  //! Which implementation minimises the horizon's least-squares problem with Ceres' Levenberg-Marquardt iteration.
   enum vpSolverType : int
   {
-    //! Stage-wise linear algebra: the iteration of Ceres' Levenberg-Marquardt with the same options, the step
-    //! (J^T J + D) du = -J^T r by a Riccati recursion over the stages, O(N) per iteration, allocation free
-    //! (doc/nmpc.md, "Solver").
+    //! Stage-wise linear algebra (default): the iteration of Ceres' Levenberg-Marquardt with the same options, the
+    //! step (J^T J + D) du = -J^T r by a Riccati recursion over the stages, O(N) per iteration, allocation free
+    //! (doc/nmpc.md, "Solver"). A solve whose stage-wise step fails (a non-finite value, a stage block not positive
+    //! definite) is handed to ceres::Solve() from the same warm start (vpServoNMPCSummary::ceresFallback).
     SOLVER_STRUCTURED,
-    SOLVER_CERES //!< ceres::Solve() on the dense 17N x 4N horizon block (DENSE_NORMAL_CHOLESKY), O(N^3) (default)
+    SOLVER_CERES //!< the reference: ceres::Solve() on the dense horizon block (DENSE_NORMAL_CHOLESKY), O(N^3)
   };
   //! What computeControlLaw() without a measurement does.
   enum vpOutageMode : int
@@ -170,22 +165,10 @@ public:
   // Solver
   unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 10)
   double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
-  //! Transcription (default SHOOTING_SINGLE). SHOOTING_MULTIPLE adds the states x_1..x_N as decision variables and
-  //! the dynamics as continuity residuals \f$ \sqrt{w_c}\,(x_k \boxminus f(x_{k-1}, u_{k-1})) \f$; each residual
-  //! block then touches one stage and Ceres' sparse Cholesky solves a step in O(N) (N = 40 costs 2x N = 20). Single
-  //! shooting with SOLVER_STRUCTURED is also O(N) per iteration and faster at every N measured, and it
-  //! loses the target less often under heavy disturbances and in the close-range gate (doc/nmpc.md, "Multiple
-  //! shooting", "Timing").
-  vpShootingType shooting;
-  //! Single-shooting solver (default SOLVER_CERES: the horizon is one Ceres problem; SOLVER_STRUCTURED gives the
-  //! same iterates up to rounding, 4-7x faster at N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control
-  //! period from the shifted plan (doc/nmpc.md, "Timing").
+  //! Solver (default SOLVER_STRUCTURED; SOLVER_CERES gives the same iterates up to rounding, 6-7x slower at
+  //! N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control period from the
+  //! shifted plan (doc/nmpc.md, "Timing").
   vpSolverType solver;
-  //! \f$ w_c \f$ of the continuity residuals of multiple shooting (default 1e5). The solved plan's defects are of
-  //! the order of (cost gradient) / \f$ w_c \f$ (vpServoNMPCSummary::continuityDefect). Lower values let the plan
-  //! "cheat" the dynamics where a penalty is active (1e4: less visibility margin in the closed loop); the applied
-  //! command and the predicted states are always those of the exact rollout of the planned controls.
-  double continuityWeight;
 
   // Outage handling
   vpOutageMode outageMode; //!< default OUTAGE_PROPAGATE
@@ -219,7 +202,7 @@ public:
   double actuationDelay;
   /*!
     Offset-free tracking (a policy setting of vpServoNMPC): time constant \f$ \tau_d \f$, s, of the estimate of the
-    vehicle's unmodelled acceleration (default 0: off). Each call of the control law compares the measured velocity
+    vehicle's unmodelled acceleration (default 1; 0: off). Each call of the control law compares the measured velocity
     change since the previous call with the model's prediction from the command then issued,
     \f$ e = (v_k - v_{k-1}) / \Delta t - (g_W + c_{k-1} \bar z_B - \bar R D \bar R^T v_{k-1}) \f$ (\f$ \bar z_B
     \f$ the mean thrust axis of the two attitudes), low-passes it, \f$ \hat a_d \leftarrow \hat a_d + \frac{\Delta

@@ -13,8 +13,9 @@
 /*!
   \class vpServoNMPCSummary
   \ingroup group_nmpc
-  \brief What happened in the last vpServoNMPC::computeControlLaw() call: status, a copy of the Ceres solver
-  summary (iterations, cost, termination, times) and the cost of each term of the optimal control problem.
+  \brief What happened in the last vpServoNMPC::computeControlLaw() call: status, the solver's summary (iterations,
+  cost, termination, times, whether ceres::Solve() stood in for the stage-wise solver) and the cost of each term of
+  the optimal control problem.
 
   \code
   vpColVector u = task.computeControlLaw(s, v_W, q_WB);
@@ -29,8 +30,7 @@
   but keeps the reason), evaluated on the rollout of its controls from the measured state. The names are
   "position", "velocity", "tilt", "perception", "visibility" (or "virtual_visibility"), "ttc" (or "distance"),
   "tilt_limit", "thrust" and "rates"; a term the configuration switches off (VISIBILITY_OFF, CONSTRAINT_NONE) is
-  not listed. In single shooting the costs sum to finalCost (up to rounding); in multiple shooting finalCost also
-  holds the continuity rows of the optimiser's own state iterate. See doc/design.md, section 4, for each term.
+  not listed. The costs sum to finalCost (up to rounding). See doc/design.md, section 4, for each term.
 
   \code
   task.computeControlLaw(s, v_W, q_WB);
@@ -47,7 +47,7 @@ public:
   enum vpStatus
   {
     STATUS_NONE,              //!< nothing computed yet
-    STATUS_CONVERGED,         //!< Ceres converged (function/gradient/parameter tolerance)
+    STATUS_CONVERGED,         //!< the solver converged (function/gradient/parameter tolerance)
     STATUS_ITERATION_LIMIT,   //!< iteration or time cap reached; the best iterate is used
     STATUS_FALLBACK,          //!< the solver failed or gave a non-finite result: the shifted previous plan is used
     STATUS_OUTAGE_REPLAY,     //!< no measurement: the next stored control was replayed (no solve)
@@ -57,22 +57,24 @@ public:
   };
 
   vpStatus status = STATUS_NONE; //!< outcome
-  int iterations = 0;            //!< Ceres iterations (0 when no solve happened)
+  int iterations = 0;            //!< Levenberg-Marquardt iterations (0 when no solve happened)
   double initialCost = 0;        //!< cost of the warm start, \f$\frac12\|r\|^2\f$
   double finalCost = 0;          //!< cost of the returned plan
   double solveTime = 0;          //!< wall time of the whole computeControlLaw(), s
-  double ceresTime = 0;          //!< Ceres total time, s
-  double preprocessorTime = 0;   //!< Ceres preprocessor time, s
+  double ceresTime = 0;          //!< solver total time (stage-wise or ceres::Solve()), s
+  double preprocessorTime = 0;   //!< ceres::Solve() preprocessor time, s (0 for the stage-wise solver)
   double jacobianTime = 0;       //!< time in Jacobian evaluations, s
   double residualTime = 0;       //!< time in residual-only evaluations, s
   double linearSolverTime = 0;   //!< time in the linear solver, s
-  //! Multiple shooting: largest component of the solved plan's continuity defects
-  //! \f$ x_k \boxminus f(x_{k-1}, u_{k-1}) \f$ (m/s, rad, m); 0 in single shooting. The predicted states returned
-  //! by vpServoNMPC are always the exact rollout of the planned controls, so this says how far the optimiser's own
-  //! state iterate was from it.
-  double continuityDefect = 0;
-  std::string termination;   //!< Ceres termination type ("CONVERGENCE", "NO_CONVERGENCE", ...)
-  std::string message;       //!< Ceres message or the reason of a fallback
+  /*!
+    True when the stage-wise solver (vpServoNMPCConfig::SOLVER_STRUCTURED) failed on this solve (a non-finite value,
+    a stage block not positive definite) and ceres::Solve() minimised the same problem from the same warm start:
+    the plan is its result (\e message says why the stage-wise step failed). Counted by the programs' metrics as
+    \c solver_fallbacks.
+  */
+  bool ceresFallback = false;
+  std::string termination; //!< solver termination type ("CONVERGENCE", "NO_CONVERGENCE", "FAILURE")
+  std::string message;     //!< solver message, or the reason of a fallback
   double outageDuration = 0; //!< time since the last measurement, s
 
   //! Largest number of terms a problem has.

@@ -25,7 +25,8 @@
   - final_range_error_m: mean of \f$|r_k - r^*|\f$ over the steps with \f$t_k \ge t_{end} - 1\f$ s;
   - settle_time_s: first \f$t_k\f$ from which \f$|r_j - r^*| < 0.1\f$ m and \f$|v_W - v_T| < 0.2\f$ m/s hold for
     every \f$j \ge k\f$ (negative, written null, if never);
-  - min_range_m; nan_commands: steps with a non-finite command; solve_ms_median, solve_ms_p99 (nearest-rank
+  - min_range_m; nan_commands: steps with a non-finite command; solver_fallbacks: steps whose solve was finished by
+    the controller's fallback solver (vpQuadrotorController::lastSolveUsedFallback()); solve_ms_median, solve_ms_p99 (nearest-rank
     percentile of the per-step controller wall time);
   - tracking, over the second half of the flight (steps with \f$t_k \ge t_{end}/2\f$): range_error_mean_m and
     range_error_max_m, the mean and maximum of \f$|r_k - r^*|\f$; image_error_rms_px, the RMS distance of the true
@@ -79,6 +80,7 @@ public:
   double settleTime = -1.0;     //!< settle_time_s, < 0 when it never settles (null in JSON).
   double minRange = 0.0;        //!< min_range_m.
   int nanCommands = 0;          //!< nan_commands.
+  int solverFallbacks = 0;      //!< solver_fallbacks.
   double solveMsMedian = 0.0;   //!< solve_ms_median.
   double solveMsP99 = 0.0;      //!< solve_ms_p99.
   double rangeErrorMean = 0.0;  //!< range_error_mean_m (second half).

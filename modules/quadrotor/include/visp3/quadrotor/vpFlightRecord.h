@@ -48,6 +48,7 @@ public:
   double cmd[4] = {0, 0, 0, 0};    //!< Command [c, wx, wy, wz] as returned by the controller.
   double solveMs = 0.0;            //!< Wall time of computeCommand() [ms].
   bool solveOk = false;            //!< Controller's lastSolveOk().
+  bool solverFallback = false;     //!< Controller's lastSolveUsedFallback().
   bool controllerThrew = false;    //!< The controller threw a vpException this step (hover was applied instead).
 
   //! Speed |v_W| [m/s].

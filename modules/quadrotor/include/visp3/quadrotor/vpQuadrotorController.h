@@ -45,6 +45,9 @@ public:
 
   //! Whether the last computeCommand() succeeded (solver converged / produced a usable command).
   virtual bool lastSolveOk() const = 0;
+  //! True when the last command's solve was finished by a fallback solver (default false; vpServoNMPC: the
+  //! ceres::Solve() reference after a failed stage-wise step).
+  virtual bool lastSolveUsedFallback() const { return false; }
 
   //! Short name written to metrics.json ("ibvs", "nmpc", ...).
   virtual std::string name() const = 0;
