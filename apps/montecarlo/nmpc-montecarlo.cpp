@@ -70,14 +70,14 @@ struct Options
   std::vector<std::string> merge; //!< shard folders to merge (merge mode)
 };
 
-//! The NMPC settings every run of the campaign flies (the library's, the campaign's time cap, the --set values).
-vpServoNMPCConfig campaignNmpc(const Options &o)
+//! The controller settings every run of the campaign flies (the library's, the campaign's time cap, the --set values).
+vpFlightConfiguration campaignConfiguration(const Options &o)
 {
   vpFlightConfiguration c = vpFlightConfiguration::preset("gate");
   mcApplyCampaignDefaults(c);
   for (const std::string &kv : o.sets)
     vpFlightParameters::set(c, kv);
-  return c.controllers.nmpc.task;
+  return c;
 }
 
 const char *footerText()
@@ -299,10 +299,10 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
   j["solve_ms_p99"] = vpJsonNumber(percentile(ms, 0.99));
   j["solve_ms_max"] = vpJsonNumber(ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()));
   j["duration_override_s"] = vpJsonNumber(o.duration);
-  const vpServoNMPCConfig nmpc = campaignNmpc(o); // the effective values, --set included
-  j["nmpc_time_cap_s"] = vpJsonNumber(nmpc.maxSolveTime);
-  j["nmpc_solver"] = nmpc.solver == vpServoNMPCConfig::SOLVER_CERES ? "ceres" : "structured";
-  j["nmpc_horizon"] = nmpc.horizon;
+  const vpFlightConfiguration nmpcFlown = campaignConfiguration(o); // the effective values, --set included
+  j["nmpc_time_cap_s"] = vpJsonNumber(nmpcFlown.controllers.nmpc.task.maxSolveTime);
+  j["nmpc_solver"] = vpFlightParameters::get(nmpcFlown, "nmpc_solver");
+  j["nmpc_horizon"] = nmpcFlown.controllers.nmpc.task.horizon;
   j["solver_fallbacks"] = fallbacks;
   j["disturbances"] = o.disturbances == "all";
   j["disturbance_classes"] = o.disturbances;

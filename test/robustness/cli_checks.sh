@@ -292,9 +292,8 @@ case "$CASE" in
     expect_error "montecarlo --set horizon 0" 2 "nmpc_horizon" -- "$MC" --runs 1 --set nmpc_horizon=0 --out o
     expect_error "montecarlo --set r_min" 2 "r_min" -- "$MC" --runs 1 --set constraint=distance --set r_min=2.5 \
       --out o
-    expect_error "montecarlo --set nmpc_shooting" 2 "use --nmpc-shooting" -- "$MC" --runs 1 \
-      --set nmpc_shooting=multiple --out o
-    expect_error "montecarlo --set nmpc_time_cap" 2 "use --nmpc-time-cap" -- "$MC" --runs 1 --set nmpc_time_cap=1 \
+    expect_error "montecarlo --set nmpc_solver" 2 "nmpc_solver" -- "$MC" --runs 1 --set nmpc_solver=multiple --out o
+    expect_error "montecarlo --set nmpc_time_cap 0" 2 "nmpc_time_cap" -- "$MC" --runs 1 --set nmpc_time_cap=0 \
       --out o
     [ -e o ] && fail "montecarlo created its output folder for a refused --set"
     # --disturbances LIST: unknown, misplaced or empty class lists, and together with --no-disturbances.

@@ -42,7 +42,7 @@ struct LiveOptions
 {
   std::string device, video, out, cameraXml, family = "36h11";
   double fx = -1.0, tagSize = 0.5, rStar = 2.0, dt = -1.0, decimation = 1.0, adaptiveSide = 48.0;
-  int tagId = 0, horizon = 20, maxFrames = -1;
+  int tagId = 0, horizon = -1, maxFrames = -1;
   bool noRoi = false, display = false;
 };
 
@@ -70,7 +70,7 @@ int parseLive(int argc, char **argv, LiveOptions &o)
   app.add_option("--family", o.family, "tag family (default 36h11)")->type_name("NAME");
   vpAddNumberOption(app, "--r-star", o.rStar, 0.1, 1000.0, "desired range (m)");
   vpAddNumberOption(app, "--dt", o.dt, -1.0, 10.0, "control period (s; -1: 1 / the stream's frame rate, else 0.05)");
-  vpAddIntegerOption(app, "--horizon", o.horizon, 1, 500, "NMPC horizon");
+  vpAddIntegerOption(app, "--horizon", o.horizon, -1, 500, "NMPC horizon (-1: vpServoNMPCConfig's, 20)");
   vpAddNumberOption(app, "--decimation", o.decimation, 1.0, 8.0, "full-frame quad decimation");
   app.add_flag("--no-roi", o.noRoi, "detect the full frame every time");
   vpAddNumberOption(app, "--adaptive-side", o.adaptiveSide, 0.0, 10000.0,
@@ -89,6 +89,8 @@ int parseLive(int argc, char **argv, LiveOptions &o)
   if (o.adaptiveSide > 0.0 && o.adaptiveSide < 16.0)
     return vpReportUsageError(app,
                               "--adaptive-side must be 0 or in [16, 10000], got " + std::to_string(o.adaptiveSide));
+  if (o.horizon == 0)
+    return vpReportUsageError(app, "--horizon must be -1 or in [1, 500]");
   if (o.maxFrames == 0)
     return vpReportUsageError(app, "--max-frames must be -1 or >= 1");
   if (!(o.fx == -1.0 || o.fx >= 1e-3))
@@ -203,7 +205,8 @@ int main(int argc, char **argv)
     }
 
     vpServoNMPCTrackingConfig tcfg; // the library defaults
-    tcfg.task.horizon = static_cast<unsigned int>(o.horizon);
+    if (o.horizon > 0)
+      tcfg.task.horizon = static_cast<unsigned int>(o.horizon);
     // Front-looking camera 0.1 m ahead of the body origin (vpServoNMPCConfig's default extrinsics); p* = (r* + 0.1,
     // 0, 0).
     const vpHomogeneousMatrix bMc(vpTranslationVector(tcfg.task.p_BC[0], tcfg.task.p_BC[1], tcfg.task.p_BC[2]),

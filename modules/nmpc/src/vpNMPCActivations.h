@@ -1,6 +1,6 @@
 /*
- * Internal (not installed): the activation functions of the NMPC terms (vpNMPCTerms.h and the camera-twist model's
- * terms, vpNMPCCameraTerms.h): a term's rows are weight x activation(residual).
+ * Internal (not installed): the activation functions of the NMPC terms (vpNMPCTerms.h for the quadrotor, the
+ * camera-twist model's terms in vpNMPCCameraOcp.h): a term's rows are weight x activation(residual).
  */
 #ifndef VP_NMPC_ACTIVATIONS_INTERNAL_H
 #define VP_NMPC_ACTIVATIONS_INTERNAL_H
