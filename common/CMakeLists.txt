@@ -1,11 +1,15 @@
 # Helpers shared by the programs of example/, tutorial/ and apps/ (not installed): running a helper program without a
-# shell, the output-folder policy (refuse foreign folders, atomic files, interrupted-run marker), the command line
-# (CLI11) and JSON (nlohmann-json).
+# shell, the output-folder policy (run record, lock, files created new and renamed into place, interrupted-run
+# marker), checked input files and strict numbers (vpInputFile.h), the command line (CLI11) and JSON (nlohmann-json).
 add_library(vispnmpc_app STATIC src/vpProgramSpawn.cpp src/vpOutputFolder.cpp src/vpProgramArgs.cpp src/vpProgramCli.cpp
   src/vpProgramJson.cpp)
 target_include_directories(vispnmpc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vispnmpc_app SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(vispnmpc_app PUBLIC ${VISP_LIBRARIES} CLI11::CLI11 nlohmann_json::nlohmann_json)
+# PNG outputs are encoded in memory (OpenCV) and written by the output folder, every write checked.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+target_include_directories(vispnmpc_app SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(vispnmpc_app PRIVATE opencv_core opencv_imgcodecs)
 target_compile_options(vispnmpc_app PRIVATE -Wall -Wextra)
 # The flight programs' name=value parameters (--set): one table mapping each name onto a field of the typed options
 # of visp_quadrotor and visp_flight.

@@ -17,6 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from safe_output import save_figure  # noqa: E402
 
 
 def load(out_dir):
@@ -59,7 +60,7 @@ def main():
     ax.set_title("%s: target in the image (in bound %.1f %%)" % (title, 100 * m["in_bound_fraction"]))
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "image_plane.png"), dpi=110)
+    save_figure(fig, out_dir, "image_plane.png", dpi=110)
     plt.close(fig)
 
     # Trajectories: 3D and top view.
@@ -88,7 +89,7 @@ def main():
     ax2.set_title("top view")
     ax2.legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "trajectory.png"), dpi=110)
+    save_figure(fig, out_dir, "trajectory.png", dpi=110)
     plt.close(fig)
 
     # Roll, pitch, speed, range over time.
@@ -108,7 +109,7 @@ def main():
     for a in axs:
         a.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "attitude_speed.png"), dpi=110)
+    save_figure(fig, out_dir, "attitude_speed.png", dpi=110)
     plt.close(fig)
     return 0
 

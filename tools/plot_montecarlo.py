@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from safe_output import save_figure  # noqa: E402
 
 PANELS = [("pixel_noise", "pixel noise sigma [px]", [0, 0.5, 1.0, 1.5, 2.0]),
           ("range_noise", "relative range noise sigma", [0, 0.025, 0.05, 0.075, 0.1]),
@@ -73,8 +74,12 @@ def main(argv):
     fig.suptitle("Monte-Carlo success (visible >= 99 % of steps and final range error <= 0.3 m); "
                  "numbers = runs per bin", fontsize=9)
     fig.tight_layout()
-    path = out or os.path.join(argv[0], "success_vs_noise.png")
-    fig.savefig(path, dpi=110)
+    if out:  # a figure of several campaigns, wherever the user asks
+        path = out
+        fig.savefig(path, dpi=110)
+    else:  # into the campaign folder, under the output-folder policy
+        path = os.path.join(argv[0], "success_vs_noise.png")
+        save_figure(fig, argv[0], "success_vs_noise.png", dpi=110)
     print("wrote", path)
     return 0
 

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpInputFile.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
@@ -34,9 +35,6 @@
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
-#if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
-#include <opencv2/imgcodecs.hpp>
-#endif
 
 namespace {
 const char *description()
@@ -49,26 +47,29 @@ const char *description()
          "  sequence.json  tag family/id/size, camera extrinsics bMc, dt, r*, image size";
 }
 
-const char *footerText()
-{
-  return "Output folder: created if needed; an existing one must be empty or hold only a previous recording\n"
-         "(%06d.png, camera.xml, states.csv, sequence.json), whose files are deleted first; anything else is\n"
-         "refused. Each file is written under a temporary name and renamed when complete, sequence.json last;\n"
-         "until then the folder holds INCOMPLETE (a killed or failed recording keeps it).";
-}
+const char *footerText() { return vpOutputFolderHelp(); } // %06d.png, camera.xml, states.csv, sequence.json last
 
-// PNG at the highest zlib level when OpenCV is there (about 30 % smaller than vpImageIo's default), vpImageIo
-// otherwise. Both are deterministic for a given library version.
-void writePng(const vpImage<unsigned char> &I, const std::string &path)
+//! The camera file as vpXmlParserCamera writes it, saved in a private temporary folder (the parser writes through a
+//! path) and returned as text, for the output folder to write new and checked.
+std::string cameraXml(const vpCameraParameters &cam, unsigned int W, unsigned int H)
 {
-#if defined(VISPNMPC_HAVE_OPENCV_IMGCODECS)
-  const cv::Mat m(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC1,
-                  const_cast<unsigned char *>(I.bitmap));
-  if (!cv::imwrite(path, m, {cv::IMWRITE_PNG_COMPRESSION, 9}))
-    throw vpException(vpException::ioError, "cannot write %s", path.c_str());
-#else
-  vpImageIo::write(I, path);
-#endif
+  char dir[] = "/tmp/vispnmpc-camera-XXXXXX";
+  if (!mkdtemp(dir))
+    throw vpException(vpException::ioError, "cannot create a temporary folder for camera.xml");
+  const std::string path = std::string(dir) + "/camera.xml";
+  vpXmlParserCamera xml;
+  const bool saved = xml.save(cam, path.c_str(), "Camera", W, H) == vpXmlParserCamera::SEQUENCE_OK;
+  std::string text;
+  try {
+    if (saved)
+      text = vpReadInputFile(path, 1u << 20);
+  } catch (const vpException &) {
+  }
+  std::remove(path.c_str());
+  rmdir(dir);
+  if (!saved || text.empty())
+    throw vpException(vpException::ioError, "cannot write the camera parameters (camera.xml)");
+  return text;
 }
 
 double median(std::vector<double> v)
@@ -171,6 +172,7 @@ int main(int argc, char **argv)
       // default (ViSP's Klimt image may not be installed), not for a mistyped path.
       vpImage<unsigned char> B;
       try {
+        vpCheckInputFile(background, 512u * 1024u * 1024u); // a regular file: never a FIFO or a device
         vpImageIo::read(B, background);
       } catch (const vpException &e) {
         throw vpException(vpException::ioError, "--background \"%s\": cannot read the image (%s)", background.c_str(),
@@ -192,15 +194,9 @@ int main(int argc, char **argv)
       vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers
 
     // Outputs only now that every option has been checked (see -h for the output-folder behaviour).
-    folder = std::make_unique<vpOutputFolder>(
-        outDir, "tutorial-apriltag-record-sequence",
-        std::vector<std::string>{"[0-9][0-9][0-9][0-9][0-9][0-9].png", "camera.xml", "states.csv", "sequence.json"});
-    folder->prepare(); // also removes the frames of an earlier, longer recording
-    vpXmlParserCamera xml;
-    // vpXmlParserCamera refuses to overwrite a camera of the same name: prepare() left no partial file.
-    if (xml.save(cam, folder->partialPath("camera.xml").c_str(), "Camera", W, H) != vpXmlParserCamera::SEQUENCE_OK)
-      throw vpException(vpException::ioError, "cannot write %s", folder->partialPath("camera.xml").c_str());
-    folder->commit("camera.xml");
+    folder = std::make_unique<vpOutputFolder>(outDir, "tutorial-apriltag-record-sequence");
+    folder->prepare(); // also removes the frames of an earlier, longer recording (listed in its run record)
+    folder->writeFile("camera.xml", cameraXml(cam, W, H));
 
     // The scenario's closed loop (vpQuadrotorScenario::run, as the scenario runner's --target apriltag) with a
     // measurement source that renders the frame, writes it and detects the tag: the controller only sees the
@@ -216,8 +212,7 @@ int main(int argc, char **argv)
       std::snprintf(name, sizeof(name), "%06d.png", static_cast<int>(frames.size()));
       detectMs.push_back(m.detectMs);
       renderMs.push_back(m.renderMs);
-      writePng(meas.getImage(), folder->partialPath(name));
-      folder->commit(name);
+      folder->writeImage(name, meas.getImage(), 9); // PNG at the highest zlib level, deterministic
       frames.push_back(m);
       vpCameraMeasurement out;
       out.inFront = m.trueInFront;
@@ -234,7 +229,9 @@ int main(int argc, char **argv)
     };
     const std::vector<vpFlightRecord> log = sc.run(*controller, source);
 
-    std::ofstream csv(folder->partialPath("states.csv"));
+    if (log.empty())
+      throw vpException(vpException::badValue, "the recording has no frame");
+    vpOutputFile csv(*folder, "states.csv");
     csv << "frame,time,v_x,v_y,v_z,q_x,q_y,q_z,q_w,w_x,w_y,w_z,p_x,p_y,p_z,target_x,target_y,target_z,"
            "true_u,true_v,true_range,true_in_image,detected,det_u,det_v,det_range\n";
     double maxRoll = 0.0, maxPitch = 0.0, maxSpeed = 0.0;
@@ -259,10 +256,7 @@ int main(int argc, char **argv)
       maxSpeed = std::max(maxSpeed, vpColVector({r.v[0], r.v[1], r.v[2]}).frobeniusNorm());
     }
 
-    csv.close();
-    if (!csv)
-      throw vpException(vpException::ioError, "cannot write %s", folder->partialPath("states.csv").c_str());
-    folder->commit("states.csv");
+    csv.commit();
 
     vpJson js; // written last: a sequence without sequence.json is not complete
     js["scenario"] = scenarioName;
@@ -304,12 +298,10 @@ int main(int argc, char **argv)
   } catch (const vpException &e) {
     if (folder)
       folder->fail(e.getStringMessage());
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
-    return EXIT_FAILURE;
+    return vpReportRunError(e);
   } catch (const std::exception &e) {
     if (folder)
       folder->fail(e.what());
-    std::cerr << "error: " << e.what() << std::endl;
-    return EXIT_FAILURE;
+    return vpReportRunError(e);
   }
 }

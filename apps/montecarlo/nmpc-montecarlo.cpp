@@ -27,6 +27,7 @@
 #include "mcFlight.h"
 
 #include <visp3/common_app/vpFlightParameters.h>
+#include <visp3/common_app/vpInputFile.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
@@ -51,6 +52,7 @@
 #include <vector>
 
 #include <stdlib.h>
+#include <sys/stat.h>
 
 namespace {
 struct Options
@@ -223,16 +225,28 @@ std::string csvRow(const mcRunParameters &p, const mcRunResult &r)
   return row;
 }
 
-void writeLines(const std::string &path, const std::string &header, const std::vector<std::string> &rows)
+void writeLines(vpOutputFolder &folder, const std::string &name, const std::string &header,
+                const std::vector<std::string> &rows)
 {
-  std::ofstream f(path);
-  if (!f)
-    throw std::runtime_error("cannot write " + path);
+  vpOutputFile f(folder, name);
   f << header << "\n";
   for (const std::string &r : rows)
     f << r << "\n";
-  if (!f)
-    throw std::runtime_error("cannot write " + path);
+  f.commit();
+}
+
+//! The NMPC horizon the runs fly: --nmpc-horizon, else a --set nmpc_horizon, else the scenario's.
+std::string effectiveHorizon(const Options &o)
+{
+  if (o.nmpcHorizon > 0)
+    return std::to_string(o.nmpcHorizon);
+  vpFlightConfiguration c = vpFlightConfiguration::preset("stationary");
+  for (const std::string &kv : o.sets)
+    vpFlightParameters::set(c, kv);
+  for (const auto &p : vpFlightParameters::effective(c))
+    if (p.first == "nmpc_horizon")
+      return p.second;
+  return "20";
 }
 
 //! The runs [first, end) of the campaign that shard I/N flies (all of them without --shard).
@@ -291,7 +305,7 @@ Options optionsOfCampaign(const vpJson &c)
   summary.json: the same keys as always (a shard adds "shard" and "campaign_runs"); numbers with the 6 significant
   digits of earlier versions. solve_ms_* are over all steps of all runs (nearest rank).
 */
-void writeSummary(const std::string &path, const Options &o, const std::vector<mcRunResult> &R, double wall)
+void writeSummary(vpOutputFolder &folder, const Options &o, const std::vector<mcRunResult> &R, double wall)
 {
   int crashes = 0, nan = 0, success = 0, collisions = 0, exceptions = 0, flown = 0;
   double visMin = 1.0, visSum = 0.0, rangeMin = 1e300;
@@ -329,7 +343,7 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
   j["duration_override_s"] = vpJsonNumber(o.duration);
   j["nmpc_time_cap_s"] = vpJsonNumber(o.nmpcTimeCap);
   j["nmpc_shooting"] = shootingName(o.nmpcShooting);
-  j["nmpc_horizon"] = o.nmpcHorizon > 0 ? o.nmpcHorizon : 20u;
+  j["nmpc_horizon"] = vpJsonFromText(effectiveHorizon(o)); // what the runs flew, --set included
   j["disturbances"] = o.disturbances == "all";
   j["disturbance_classes"] = o.disturbances;
   j["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
@@ -341,7 +355,7 @@ void writeSummary(const std::string &path, const Options &o, const std::vector<m
     j["shard"] = std::to_string(o.shardIndex) + "/" + std::to_string(o.shardCount);
     j["campaign_runs"] = o.runs;
   }
-  vpWriteJsonFile(path, j);
+  folder.writeFile("summary.json", vpJsonText(j));
 }
 
 /*!
@@ -374,12 +388,6 @@ vpJson shardJson(const Options &o, const RunRange &range, const std::vector<mcRu
   return j;
 }
 
-const std::vector<std::string> &outputFiles()
-{
-  static const std::vector<std::string> f = {"summary.json", "runs.csv", "shard.json", "*.png"};
-  return f;
-}
-
 // ---------------------------------------------------------------------------------------------------------------
 // Merging shard folders
 
@@ -400,6 +408,111 @@ struct Shard
   throw std::runtime_error("--merge: " + msg);
 }
 
+//! Value \e key of the JSON object \e j as a number in [lo, hi] (an integer when \e integer), else a merge error
+//! naming the file and the field.
+double shardNumber(const vpJson &j, const std::string &key, double lo, double hi, bool integer,
+                   const std::string &where)
+{
+  if (!j.is_object() || !j.contains(key))
+    mergeError(where + ": missing field \"" + key + "\"");
+  const vpJson &v = j.at(key);
+  const double x = v.is_number() ? v.get<double>() : NAN;
+  if (!std::isfinite(x) || x < lo || x > hi || (integer && x != std::floor(x)))
+    mergeError(where + ": field \"" + key + "\" = " + v.dump() + " is not " + (integer ? "an integer" : "a number") +
+               " in [" + vpNumberText(lo) + ", " + vpNumberText(hi) + "]");
+  return x;
+}
+
+//! The campaign of a shard, every value checked as the command line checks it.
+void checkCampaign(const vpJson &c, const std::string &where)
+{
+  if (!c.is_object())
+    mergeError(where + ": \"campaign\" is not an object");
+  const std::string controller = c.value("controller", std::string());
+  if (controller != "nmpc" && controller != "ibvs")
+    mergeError(where + ": campaign field \"controller\" must be \"nmpc\" or \"ibvs\"");
+  shardNumber(c, "seed", 0, 2147483647.0, true, where + " campaign");
+  shardNumber(c, "runs", 1, 1000000, true, where + " campaign");
+  shardNumber(c, "duration_override_s", 0, 3600, false, where + " campaign");
+  shardNumber(c, "nmpc_time_cap_s", 0, 1e6, false, where + " campaign");
+  shardNumber(c, "nmpc_horizon", 0, 500, true, where + " campaign");
+  Options o;
+  try {
+    o = optionsOfCampaign(c); // all keys present, right types
+    mcRunParameters::checkDisturbanceClasses(o.disturbances);
+    for (const char *scenario : {"stationary", "moving", "gate"}) {
+      vpFlightConfiguration f = vpFlightConfiguration::preset(scenario);
+      for (const std::string &kv : o.sets)
+        vpFlightParameters::set(f, kv);
+      f.validate();
+    }
+  } catch (const nlohmann::json::exception &e) {
+    mergeError(where + ": campaign: " + e.what());
+  } catch (const vpException &e) {
+    mergeError(where + ": campaign: " + e.getStringMessage());
+  }
+  const std::string tv = c.at("target_velocity").get<std::string>();
+  if (tv != "shared" && tv != "none")
+    mergeError(where + ": campaign field \"target_velocity\" must be \"shared\" or \"none\"");
+}
+
+//! Row \e line of a shard's runs.csv (line number \e lineNo): the header's column count, numbers where numbers are
+//! written (finite, or NaN only in the results of a crashed run), fractions in [0, 1], counts >= 0, and the values
+//! the summary is computed from equal to those of shard.json.
+void checkRunRow(const std::string &line, const std::string &file, size_t lineNo, const mcRunResult &r)
+{
+  const std::vector<std::string> cols = [] {
+    std::vector<std::string> c = mcRunParameters::csvColumns();
+    for (const std::string &x : mcRunResult::csvColumns())
+      c.push_back(x);
+    return c;
+  }();
+  std::vector<std::string> cells;
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = line.find(',', start);
+    cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos)
+      break;
+    start = comma + 1;
+  }
+  const std::string at = file + " line " + std::to_string(lineNo);
+  if (cells.size() != cols.size())
+    mergeError(at + ": " + std::to_string(cells.size()) + " cells, the header has " + std::to_string(cols.size()));
+  const size_t nParams = mcRunParameters::csvColumns().size();
+  const bool crashed = cells[nParams] == "1";
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const std::string &name = cols[i], &cell = cells[i];
+    if (name == "error")
+      continue; // free text (no comma: written with ';')
+    if (name == "scenario") {
+      if (cell != "stationary" && cell != "moving" && cell != "gate" && cell != "experiment")
+        mergeError(at + ": field scenario is \"" + cell + "\", not a scenario");
+      continue;
+    }
+    double x = NAN;
+    if (!vpStrictNumber(cell, x) || std::isinf(x) || (std::isnan(x) && (i < nParams || !crashed)))
+      mergeError(at + ": field " + name + " is \"" + cell + "\", not a finite number");
+    const bool flag = name == "crashed" || name == "success" || name == "collision";
+    const bool count = name == "run" || name == "camera_seed" || name == "steps" || name == "nan_commands" ||
+                       name == "controller_exceptions" || name == "solve_failures" || name == "latency_steps";
+    const bool fraction = name == "visible_fraction" || name == "in_bound_fraction" || name == "dropout";
+    if ((flag && x != 0 && x != 1) || (count && !(x >= 0 && x == std::floor(x) && x <= 1e9)) ||
+        (fraction && !std::isnan(x) && !(x >= 0 && x <= 1)))
+      mergeError(at + ": field " + name + " = " + cell + " is out of range (" +
+                 (flag ? "0 or 1" : count ? "an integer >= 0" : "a fraction in [0, 1]") + ")");
+  }
+  auto value = [&](const std::string &name) {
+    double x = NAN;
+    vpStrictNumber(cells[static_cast<size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin())], x);
+    return x;
+  };
+  if ((value("crashed") != 0) != r.crashed || value("nan_commands") != r.nanCommands ||
+      value("controller_exceptions") != r.controllerExceptions ||
+      (!r.crashed && std::fabs(value("visible_fraction") - r.visibleFraction) > 1e-5))
+    mergeError(at + ": crashed, nan_commands, controller_exceptions or visible_fraction differ from shard.json");
+}
+
 Shard readShard(const std::string &dir)
 {
   Shard s;
@@ -407,10 +520,14 @@ Shard readShard(const std::string &dir)
   if (!vpIoTools::checkDirectory(dir))
     mergeError(dir + ": not a folder");
   const std::string marker = dir + "/" + vpOutputFolder::incompleteMarker();
-  if (vpIoTools::checkFilename(marker)) {
-    std::ifstream m(marker);
+  struct stat st;
+  if (lstat(marker.c_str(), &st) == 0) {
     std::string why;
-    std::getline(m, why);
+    try {
+      why = vpReadInputFile(marker, 65536);
+      why = why.substr(0, why.find('\n'));
+    } catch (const vpException &) {
+    }
     mergeError(dir + ": incomplete shard folder (it holds INCOMPLETE: the shard has not finished or failed" +
                (why.empty() ? std::string(")") : ": " + why + ")"));
   }
@@ -422,23 +539,23 @@ Shard readShard(const std::string &dir)
       mergeError(dir + ": incomplete shard folder (no " + name + ")");
   try {
     const vpJson j = vpReadJsonFile(shardFile);
-    if (j.at("program") != "nmpc-montecarlo" || j.at("format") != 1)
+    if (!j.is_object() || j.value("program", std::string()) != "nmpc-montecarlo" || j.value("format", 0) != 1)
       mergeError(shardFile + ": not a shard.json of this version of nmpc-montecarlo");
     s.campaign = j.at("campaign");
-    optionsOfCampaign(s.campaign); // all keys present, right types
+    checkCampaign(s.campaign, shardFile);
     const vpJson &sh = j.at("shard");
-    s.index = sh.at("index").get<int>();
-    s.count = sh.at("count").get<int>();
-    s.range = {sh.at("first_run").get<int>(), sh.at("end_run").get<int>()};
     const int runs = s.campaign.at("runs").get<int>();
+    s.count = static_cast<int>(shardNumber(sh, "count", 1, runs, true, shardFile + " shard"));
+    s.index = static_cast<int>(shardNumber(sh, "index", 1, s.count, true, shardFile + " shard"));
+    s.range = {static_cast<int>(shardNumber(sh, "first_run", 0, runs, true, shardFile + " shard")),
+               static_cast<int>(shardNumber(sh, "end_run", 0, runs, true, shardFile + " shard"))};
     const RunRange want = shardRange(runs, s.index, s.count);
-    if (s.count < 1 || s.index < 1 || s.index > s.count || s.count > runs || s.range.first != want.first ||
-        s.range.end != want.end)
+    if (s.range.first != want.first || s.range.end != want.end)
       mergeError(shardFile + ": shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " of " +
                  std::to_string(runs) + " runs cannot hold runs " + std::to_string(s.range.first) + ".." +
                  std::to_string(s.range.end - 1));
-    s.threads = j.at("threads").get<unsigned int>();
-    s.wall = j.at("wall_s").get<double>();
+    s.threads = static_cast<unsigned int>(shardNumber(j, "threads", 1, 256, true, shardFile));
+    s.wall = shardNumber(j, "wall_s", 0, 1e9, false, shardFile);
     const vpJson &res = j.at("results");
     const size_t n = static_cast<size_t>(s.range.end - s.range.first);
     if (!res.is_array() || res.size() != n)
@@ -446,18 +563,35 @@ Shard readShard(const std::string &dir)
                  std::to_string(s.range.first) + ".." + std::to_string(s.range.end - 1) + ")");
     for (size_t k = 0; k < n; ++k) {
       const vpJson &e = res[k];
-      const int run = e.at("run").get<int>();
+      const std::string where = shardFile + " results[" + std::to_string(k) + "]";
+      const int run = static_cast<int>(shardNumber(e, "run", 0, runs, true, where));
       if (run != s.range.first + static_cast<int>(k))
         mergeError(shardFile + ": result " + std::to_string(k) + " is run " + std::to_string(run) + ", expected run " +
                    std::to_string(s.range.first + static_cast<int>(k)) + " (missing or duplicate run)");
       mcRunResult r;
+      if (!e.at("crashed").is_boolean())
+        mergeError(where + ": field \"crashed\" is not true or false");
       r.crashed = e.at("crashed").get<bool>();
-      r.nanCommands = e.at("nan_commands").get<int>();
-      r.controllerExceptions = e.at("controller_exceptions").get<int>();
-      r.visibleFraction = e.at("visible_fraction").get<double>();
-      r.rangeErrorMean = e.at("range_error_mean_m").get<double>();
-      r.minRange = e.at("min_range_m").get<double>();
-      r.solveMs = e.at("solve_ms").get<std::vector<double>>();
+      r.nanCommands = static_cast<int>(shardNumber(e, "nan_commands", 0, 1e9, true, where));
+      r.controllerExceptions = static_cast<int>(shardNumber(e, "controller_exceptions", 0, 1e9, true, where));
+      r.visibleFraction = shardNumber(e, "visible_fraction", 0, 1, false, where);
+      // NaN (null) only for a crashed run, which the summary does not use.
+      auto optional = [&](const char *key, double lo, double hi) {
+        return r.crashed && e.contains(key) && e.at(key).is_null() ? NAN
+                                                                   : shardNumber(e, key, lo, hi, false, where);
+      };
+      r.rangeErrorMean = optional("range_error_mean_m", 0, 1e9);
+      r.minRange = optional("min_range_m", 0, 1e300);
+      const vpJson &ms = e.at("solve_ms");
+      if (!ms.is_array() || ms.size() > 10000000)
+        mergeError(where + ": field \"solve_ms\" is not an array of at most 1e7 times");
+      r.solveMs.reserve(ms.size());
+      for (const vpJson &t : ms) {
+        const double x = t.is_number() ? t.get<double>() : NAN;
+        if (!std::isfinite(x) || x < 0 || x > 1e9)
+          mergeError(where + ": field \"solve_ms\" holds " + t.dump() + ", not a time >= 0 [ms]");
+        r.solveMs.push_back(x);
+      }
       s.results.push_back(std::move(r));
     }
   } catch (const nlohmann::json::exception &e) {
@@ -465,20 +599,27 @@ Shard readShard(const std::string &dir)
   } catch (const vpException &e) {
     mergeError(e.getStringMessage());
   }
-  std::ifstream csv(dir + "/runs.csv");
+  const std::string csvFile = dir + "/runs.csv";
+  std::istringstream csv(vpReadInputFile(csvFile));
   std::string line;
   if (!std::getline(csv, line) || line != csvHeader())
-    mergeError(dir + "/runs.csv: not the header of this version of nmpc-montecarlo");
+    mergeError(csvFile + ": not the header of this version of nmpc-montecarlo");
+  size_t lineNo = 1;
   while (std::getline(csv, line)) {
+    ++lineNo;
     const int want = s.range.first + static_cast<int>(s.rows.size());
     const std::string run = line.substr(0, line.find(','));
     if (run != std::to_string(want))
-      mergeError(dir + "/runs.csv: row " + std::to_string(s.rows.size() + 1) + " is run " + run + ", expected run " +
-                 std::to_string(want) + " (missing or duplicate run)");
+      mergeError(csvFile + " line " + std::to_string(lineNo) + ": row " + std::to_string(s.rows.size() + 1) +
+                 " is run " + run + ", expected run " + std::to_string(want) + " (missing or duplicate run)");
+    if (s.rows.size() >= s.results.size())
+      mergeError(csvFile + " line " + std::to_string(lineNo) + ": more runs than shard.json's " +
+                 std::to_string(s.results.size()));
+    checkRunRow(line, csvFile, lineNo, s.results[s.rows.size()]);
     s.rows.push_back(line);
   }
   if (s.rows.size() != s.results.size())
-    mergeError(dir + "/runs.csv: " + std::to_string(s.rows.size()) + " runs, shard.json has " +
+    mergeError(csvFile + ": " + std::to_string(s.rows.size()) + " runs, shard.json has " +
                std::to_string(s.results.size()) + " (runs " + std::to_string(s.range.first) + ".." +
                std::to_string(s.range.end - 1) + ")");
   return s;
@@ -540,11 +681,13 @@ std::vector<Shard> readShards(const std::vector<std::string> &dirs, const std::s
 
 int plotAndFinish(vpOutputFolder &folder, const Options &o)
 {
-  std::ifstream s(o.out + "/summary.json");
-  std::cout << s.rdbuf();
+  std::cout << vpReadInputFile(folder.path("summary.json")) << std::flush; // a closed stdout is no failure
+  std::cout.clear();
   if (o.plot) {
     // No shell: the output folder reaches the script as one argument, whatever characters it holds.
-    const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath("plot_montecarlo.py"), o.out};
+    folder.expectFiles({"success_vs_noise.png"}); // what plot_montecarlo.py writes
+    const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath("plot_montecarlo.py"),
+                                          folder.getResolvedDirectory()};
     const int rc = vpSpawnAndWait(cmd);
     if (rc != 0) {
       std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
@@ -572,13 +715,11 @@ int mergeMain(const Options &cli)
     rows.insert(rows.end(), s.rows.begin(), s.rows.end());
     R.insert(R.end(), s.results.begin(), s.results.end());
   }
-  vpOutputFolder folder(o.out, "nmpc-montecarlo", outputFiles());
+  vpOutputFolder folder(o.out, "nmpc-montecarlo");
   try {
     folder.prepare();
-    writeLines(folder.partialPath("runs.csv"), csvHeader(), rows);
-    folder.commit("runs.csv");
-    writeSummary(folder.partialPath("summary.json"), o, R, wall);
-    folder.commit("summary.json");
+    writeLines(folder, "runs.csv", csvHeader(), rows);
+    writeSummary(folder, o, R, wall);
     std::cerr << "[nmpc-montecarlo] merged " << shards.size() << " shards, " << R.size() << " runs into " << o.out
               << "\n";
     return plotAndFinish(folder, o);
@@ -597,7 +738,7 @@ int campaignMain(const Options &o)
                           ? " shard " + std::to_string(o.shardIndex) + "/" + std::to_string(o.shardCount) + " (runs " +
                                 std::to_string(range.first) + ".." + std::to_string(range.end - 1) + ")"
                           : std::string());
-  vpOutputFolder folder(o.out, "nmpc-montecarlo", outputFiles());
+  vpOutputFolder folder(o.out, "nmpc-montecarlo");
   try {
     folder.prepare();
     {
@@ -645,14 +786,10 @@ int campaignMain(const Options &o)
     std::vector<std::string> rows;
     for (size_t k = 0; k < P.size(); ++k)
       rows.push_back(csvRow(P[k], R[k]));
-    writeLines(folder.partialPath("runs.csv"), csvHeader(), rows);
-    folder.commit("runs.csv");
-    if (o.shardCount > 0) {
-      vpWriteJsonFile(folder.partialPath("shard.json"), shardJson(o, range, R, wall));
-      folder.commit("shard.json");
-    }
-    writeSummary(folder.partialPath("summary.json"), o, R, wall); // last: the summary of complete results
-    folder.commit("summary.json");
+    writeLines(folder, "runs.csv", csvHeader(), rows);
+    if (o.shardCount > 0)
+      folder.writeFile("shard.json", vpJsonText(shardJson(o, range, R, wall)));
+    writeSummary(folder, o, R, wall); // last: the summary of complete results
     for (const mcRunResult &r : R)
       if (r.crashed)
         std::cerr << "crash: " << r.error << "\n";
@@ -681,7 +818,11 @@ int main(int argc, char **argv)
   if (o.out.empty())
     return vpReportUsageError(app, "--out needs a folder name");
   if (app.count("--duration") && !(o.duration > 0))
-    return vpReportUsageError(app, "--duration must be > 0, got " + fmt(o.duration));
+    return vpReportUsageError(app, "--duration must be > 0, got " + vpNumberText(o.duration));
+  for (const std::string &m : o.merge)
+    if (!m.empty() && m[0] == '-')
+      return vpReportUsageError(app, "--merge: \"" + m + "\" is an option, not a shard folder (give --merge DIR... "
+                                                        "last, or --out before it)");
   if (!o.merge.empty())
     for (const char *name :
          {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity", "--no-disturbances",
@@ -704,20 +845,19 @@ int main(int argc, char **argv)
       vpFlightConfiguration c = vpFlightConfiguration::preset(scenario);
       for (const std::string &kv : o.sets)
         vpFlightParameters::set(c, kv);
+      if (app.count("--duration")) // the scenario runner's check of duration (with the preset's dt)
+        vpFlightParameters::set(c, "duration=" + vpNumberText(o.duration));
       c.validate();
     }
   } catch (const vpException &e) {
-    return vpReportUsageError(app, e.getStringMessage());
+    return vpReportUsageError(app, (app.count("--duration") ? "--duration/--set: " : "") + e.getStringMessage());
   }
   if (o.shardCount > o.runs)
     return vpReportUsageError(app, "--shard " + std::to_string(o.shardIndex) + "/" + std::to_string(o.shardCount) +
                                        ": more shards than the " + std::to_string(o.runs) + " runs");
   try {
     return o.merge.empty() ? campaignMain(o) : mergeMain(o);
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << "\n";
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << "\n";
+    return vpReportRunError(e);
   }
-  return vpExitFailure;
 }

@@ -37,10 +37,7 @@ std::string footerText()
   // Defaults of the stationary scenario; the other presets change some (doc/simulator.md).
   return "Parameters for --set name=value (default of --scenario stationary, range, meaning):\n" +
          vpFlightParameters::help(vpFlightConfiguration::preset("stationary")) +
-         "Output folder DIR: created if needed; an existing one must be empty or hold only a previous run of this\n"
-         "program (metrics.json, log.csv, *.png), whose files are deleted first; anything else is refused. log.csv\n"
-         "then metrics.json are written under temporary names and renamed when complete; until the run (plots\n"
-         "included) has finished, DIR holds INCOMPLETE. A run that fails in a folder it created removes it.";
+         vpOutputFolderHelp();
 }
 
 
@@ -97,7 +94,7 @@ vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorSce
   };
 }
 
-void writeMetrics(const std::string &path, const vpFlightConfiguration &config, const vpQuadrotorScenario &sc,
+void writeMetrics(vpOutputFolder &folder, const vpFlightConfiguration &config, const vpQuadrotorScenario &sc,
                   const std::string &controller, const vpFlightMetrics &m, const std::string &target,
                   const DetectionStats *detection)
 {
@@ -114,7 +111,7 @@ void writeMetrics(const std::string &path, const vpFlightConfiguration &config, 
   for (const auto &p : vpFlightParameters::effective(config))
     params[p.first] = vpFlightParameters::isChoice(p.first) ? vpJson(p.second) : vpJsonFromText(p.second);
   j["parameters"] = std::move(params);
-  vpWriteJsonFile(path, j);
+  folder.writeFile("metrics.json", vpJsonText(j));
 }
 } // namespace
 
@@ -178,7 +175,7 @@ int main(int argc, char **argv)
     return vpReportUsageError(app, e.what());
   }
 
-  vpOutputFolder folder(outDir, "tutorial-nmpc-quadrotor", {"metrics.json", "log.csv", "*.png"});
+  vpOutputFolder folder(outDir, "tutorial-nmpc-quadrotor");
   try {
     folder.prepare();
     const std::clock_t c0 = std::clock();
@@ -187,16 +184,15 @@ int main(int argc, char **argv)
     const std::vector<vpFlightRecord> log =
         apriltag ? sc->run(*controller, makeAprilTagSource(*sc, detection)) : sc->run(*controller);
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (log.empty())
+      throw vpException(vpException::badValue, "the flight has no step: no result to report");
     const vpFlightMetrics m = sc->metrics(log);
 
-    std::ofstream csv(folder.partialPath("log.csv"));
+    vpOutputFile csv(folder, "log.csv");
     vpFlightRecord::writeCsv(csv, log);
-    csv.close();
-    if (!csv)
-      throw std::runtime_error("cannot write " + folder.partialPath("log.csv"));
-    folder.commit("log.csv");
+    csv.commit();
     // metrics.json (the summary) after the log it summarises, each complete under its final name.
-    writeMetrics(folder.partialPath("metrics.json"), config, *sc, controller->name(), m, targetName,
+    writeMetrics(folder, config, *sc, controller->name(), m, targetName,
                  apriltag ? &detection : nullptr);
     folder.commit("metrics.json");
 
@@ -208,7 +204,9 @@ int main(int argc, char **argv)
               << m.toJson();
     if (plots) {
       // No shell: the output folder reaches the script as one argument, whatever characters it holds.
-      const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath("plot_flight.py"), outDir};
+      folder.expectFiles({"image_plane.png", "trajectory.png", "attitude_speed.png"}); // what plot_flight.py writes
+      const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath("plot_flight.py"),
+                                            folder.getResolvedDirectory()};
       const int rc = vpSpawnAndWait(cmd);
       if (rc != 0) {
         std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
@@ -218,13 +216,11 @@ int main(int argc, char **argv)
     }
     folder.finish();
   } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << "\n";
     folder.fail(e.getStringMessage());
-    return 1;
+    return vpReportRunError(e);
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << "\n";
     folder.fail(e.what());
-    return 1;
+    return vpReportRunError(e);
   }
   return 0;
 }

@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <visp3/common_app/vpFlightParameters.h>
+#include <visp3/common_app/vpInputFile.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -336,14 +337,12 @@ void vpFlightParameters::set(vpFlightConfiguration &c, const std::string &name, 
     throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (expected %s)", value.c_str(),
                       name.c_str(), choicesText(*e).c_str());
   }
-  const char *begin = value.c_str();
-  char *end = nullptr;
-  const double x = std::strtod(begin, &end);
-  if (value.empty() || end == begin || *end != '\0' || !std::isfinite(x))
+  double x = NAN;
+  if (!vpStrictNumber(value, x) || !std::isfinite(x)) // the one strict number of every program
     throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (not a finite number)", value.c_str(),
                       name.c_str());
   if ((e->loOpen ? !(x > e->lo) : !(x >= e->lo)) || !(x <= e->hi))
-    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (allowed %s%g, %g])", value.c_str(),
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (allowed %s%.15g, %.15g])", value.c_str(),
                       name.c_str(), e->loOpen ? "(" : "[", e->lo, e->hi);
   if (e->integer && x != std::floor(x))
     throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (must be an integer)", value.c_str(),

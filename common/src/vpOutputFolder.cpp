@@ -4,190 +4,484 @@
  */
 #include <visp3/common_app/vpOutputFolder.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <dirent.h>
-#include <fnmatch.h>
-#include <fstream>
-#include <sstream>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <visp3/core/vpException.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <nlohmann/json.hpp>
 
 namespace {
-std::vector<std::string> entries(const std::string &dir)
+const size_t recordMaxBytes = 64u * 1024u * 1024u;
+
+std::string errorText(int e) { return std::strerror(e); }
+
+[[noreturn]] void refuse(const std::string &msg) { throw vpOutputFolderRefused(msg); }
+
+[[noreturn]] void ioFailure(const std::string &msg) { throw vpException(vpException::ioError, "%s", msg.c_str()); }
+
+//! A plain file name: not empty, no '/', not "." or "..".
+bool plainName(const std::string &n) { return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos; }
+
+//! The entries of the folder open as \e fd, sorted.
+std::vector<std::string> entries(int fd, const std::string &dir)
 {
+  const int dup = fcntl(fd, F_DUPFD_CLOEXEC, 0);
+  DIR *d = dup >= 0 ? fdopendir(dup) : nullptr;
+  if (!d) {
+    const int e = errno;
+    if (dup >= 0)
+      close(dup);
+    ioFailure("output folder \"" + dir + "\" cannot be read (" + errorText(e) + ")");
+  }
   std::vector<std::string> names;
-  DIR *d = opendir(dir.c_str());
-  if (!d)
-    throw vpException(vpException::ioError, "output folder \"%s\" cannot be read (%s)", dir.c_str(),
-                      std::strerror(errno));
   while (const dirent *e = readdir(d)) {
     const std::string n = e->d_name;
     if (n != "." && n != "..")
       names.push_back(n);
   }
   closedir(d);
+  std::sort(names.begin(), names.end());
   return names;
 }
 
-bool isRegularFile(const std::string &path)
+//! What the entry \e name of the folder \e fd is, for messages; empty for a regular file.
+std::string entryKind(int fd, const std::string &name)
 {
   struct stat st;
-  return lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+  if (fstatat(fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0)
+    return "unreadable (" + errorText(errno) + ")";
+  if (S_ISREG(st.st_mode))
+    return std::string();
+  if (S_ISLNK(st.st_mode))
+    return "a symbolic link";
+  if (S_ISDIR(st.st_mode))
+    return "a folder";
+  return "not a regular file";
 }
 
+bool exists(int fd, const std::string &name)
+{
+  struct stat st;
+  return fstatat(fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0;
+}
+
+//! Writes all of \e data to \e fd; false with errno set on failure.
+bool writeAll(int fd, const char *data, size_t n)
+{
+  while (n > 0) {
+    const ssize_t w = ::write(fd, data, n);
+    if (w < 0 && errno == EINTR)
+      continue;
+    if (w <= 0) {
+      if (w == 0)
+        errno = EIO;
+      return false;
+    }
+    data += w;
+    n -= static_cast<size_t>(w);
+  }
+  return true;
+}
+
+//! mkdir -p; true when the last component was created by this call.
 bool makeDirectories(const std::string &dir)
 {
-  std::string partial;
-  std::istringstream parts(dir);
-  std::string part;
-  if (!dir.empty() && dir[0] == '/')
-    partial = "/";
-  while (std::getline(parts, part, '/')) {
+  std::string partial = dir[0] == '/' ? "/" : "";
+  size_t start = 0;
+  bool created = false;
+  while (start <= dir.size()) {
+    size_t slash = dir.find('/', start);
+    if (slash == std::string::npos)
+      slash = dir.size();
+    const std::string part = dir.substr(start, slash - start);
+    start = slash + 1;
     if (part.empty())
       continue;
     partial += part;
-    if (mkdir(partial.c_str(), 0777) != 0 && errno != EEXIST)
-      return false;
+    if (mkdir(partial.c_str(), 0777) == 0)
+      created = true;
+    else if (errno == EEXIST)
+      created = false;
+    else
+      ioFailure("cannot create output folder \"" + dir + "\" (" + partial + ": " + errorText(errno) + ")");
     partial += '/';
   }
-  struct stat st;
-  return stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+  return created;
+}
+
+std::string nowText()
+{
+  const std::time_t now = std::time(nullptr);
+  char when[32] = "";
+  std::tm tm {};
+  gmtime_r(&now, &tm);
+  std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return when;
 }
 } // namespace
 
-vpOutputFolder::vpOutputFolder(const std::string &dir, const std::string &program,
-                               const std::vector<std::string> &outputs, const std::string &identityFile)
-    : m_dir(dir), m_program(program), m_outputs(outputs), m_identity(identityFile)
+// ---------------------------------------------------------------------------------------------------------------
+// vpOutputFile
+
+class vpOutputFile::Buffer : public std::streambuf
+{
+public:
+  explicit Buffer(int fd) : m_fd(fd), m_data(1 << 16) { setp(m_data.data(), m_data.data() + m_data.size()); }
+  int fd() const { return m_fd; }
+  int error() const { return m_errno; }
+  //! Writes the buffer out; closes the descriptor (checked). Returns 0, else errno.
+  int closeFile()
+  {
+    if (sync() != 0 && m_errno == 0)
+      m_errno = EIO;
+    if (m_fd >= 0) {
+      if (::close(m_fd) != 0 && m_errno == 0)
+        m_errno = errno;
+      m_fd = -1;
+    }
+    return m_errno;
+  }
+  void abandon()
+  {
+    if (m_fd >= 0)
+      ::close(m_fd);
+    m_fd = -1;
+  }
+
+protected:
+  int_type overflow(int_type c) override
+  {
+    if (sync() != 0)
+      return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override
+  {
+    const size_t n = static_cast<size_t>(pptr() - pbase());
+    if (n == 0)
+      return m_errno == 0 ? 0 : -1;
+    if (m_errno == 0 && (m_fd < 0 || !writeAll(m_fd, pbase(), n)))
+      m_errno = m_fd < 0 ? EBADF : errno;
+    setp(m_data.data(), m_data.data() + m_data.size());
+    return m_errno == 0 ? 0 : -1;
+  }
+
+private:
+  int m_fd;
+  int m_errno = 0;
+  std::vector<char> m_data;
+};
+
+vpOutputFile::vpOutputFile(vpOutputFolder &folder, const std::string &name)
+    : std::ostream(nullptr), m_folder(folder), m_name(name)
+{
+  folder.enter(name);
+  m_buf = std::make_unique<Buffer>(folder.createNew(vpOutputFolder::partialName(name)));
+  rdbuf(m_buf.get());
+}
+
+vpOutputFile::~vpOutputFile()
+{
+  if (m_buf && m_buf->fd() >= 0) { // not committed: no half-written file stays
+    m_buf->abandon();
+    unlinkat(m_folder.m_fd, vpOutputFolder::partialName(m_name).c_str(), 0);
+  }
+}
+
+void vpOutputFile::commit()
+{
+  const std::string partial = m_folder.path(vpOutputFolder::partialName(m_name));
+  flush();
+  const int e = m_buf->closeFile();
+  if (e != 0) {
+    unlinkat(m_folder.m_fd, vpOutputFolder::partialName(m_name).c_str(), 0);
+    ioFailure("cannot write " + partial + " (" + errorText(e) + ")");
+  }
+  m_folder.renameInside(vpOutputFolder::partialName(m_name), m_name);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// vpOutputFolder
+
+vpOutputFolder::vpOutputFolder(const std::string &dir, const std::string &program) : m_dir(dir), m_program(program)
 {
   if (dir.empty())
-    throw vpException(vpException::badValue, "empty output folder name");
-  m_outputs.push_back(incompleteMarker());
+    refuse("empty output folder name");
 }
 
-bool vpOutputFolder::owned(const std::string &entry) const
+vpOutputFolder::vpOutputFolder(vpOutputFolder &&o) noexcept
+    : m_dir(std::move(o.m_dir)), m_resolved(std::move(o.m_resolved)), m_program(std::move(o.m_program)),
+      m_fd(o.m_fd), m_created(o.m_created), m_prepared(o.m_prepared), m_files(std::move(o.m_files)),
+      m_outputs(std::move(o.m_outputs))
 {
-  if (isPartial(entry))
-    return true;
-  for (const std::string &p : m_outputs)
-    if (fnmatch(p.c_str(), entry.c_str(), FNM_PERIOD) == 0)
-      return true;
-  return false;
+  o.m_fd = -1;
+  o.m_prepared = false;
 }
 
-std::string vpOutputFolder::path(const std::string &name) const
+vpOutputFolder::~vpOutputFolder()
 {
-  return m_dir + "/" + name;
+  if (m_fd >= 0)
+    close(m_fd); // releases the lock
 }
 
-std::string vpOutputFolder::partialPath(const std::string &name) const
+std::string vpOutputFolder::path(const std::string &name) const { return m_dir + "/" + name; }
+
+std::string vpOutputFolder::partialName(const std::string &name)
 {
-  // stem.partial.ext keeps the extension, which image writers use to choose the format.
   const size_t dot = name.rfind('.');
   if (dot == std::string::npos || dot == 0)
-    return path(name) + ".partial";
-  return path(name.substr(0, dot) + ".partial" + name.substr(dot));
-}
-
-bool vpOutputFolder::isPartial(const std::string &entry)
-{
-  return fnmatch("*.partial", entry.c_str(), FNM_PERIOD) == 0 || fnmatch("*.partial.*", entry.c_str(), FNM_PERIOD) == 0;
+    return name + ".partial";
+  return name.substr(0, dot) + ".partial" + name.substr(dot);
 }
 
 void vpOutputFolder::prepare()
 {
-  struct stat st;
-  if (stat(m_dir.c_str(), &st) != 0) {
-    if (!makeDirectories(m_dir))
-      throw vpException(vpException::ioError, "cannot create output folder \"%s\" (%s)", m_dir.c_str(),
-                        std::strerror(errno));
-    m_created = true;
-  } else {
-    if (!S_ISDIR(st.st_mode))
-      throw vpException(vpException::ioError, "output folder \"%s\" exists and is not a folder", m_dir.c_str());
-    const std::vector<std::string> names = entries(m_dir);
-    for (const std::string &n : names) {
-      if (!owned(n) || !isRegularFile(path(n)))
-        throw vpException(vpException::ioError,
-                          "output folder \"%s\" is not empty and \"%s\" is not an output of %s: choose an empty or "
-                          "new folder, or one that holds only a previous run of %s",
-                          m_dir.c_str(), n.c_str(), m_program.c_str(), m_program.c_str());
-    }
-    if (!m_identity.empty() && isRegularFile(path(m_identity))) {
-      std::ifstream f(path(m_identity));
-      std::stringstream ss;
-      ss << f.rdbuf();
-      if (ss.str().find("\"program\": \"" + m_program + "\"") == std::string::npos)
-        throw vpException(vpException::ioError,
-                          "output folder \"%s\" holds a %s that %s did not write: choose an empty or new folder",
-                          m_dir.c_str(), m_identity.c_str(), m_program.c_str());
-    }
-    for (const std::string &n : names)
-      if (std::remove(path(n).c_str()) != 0)
-        throw vpException(vpException::ioError, "cannot remove the previous output \"%s\" (%s)", path(n).c_str(),
-                          std::strerror(errno));
+  if (m_fd >= 0)
+    ioFailure("output folder \"" + m_dir + "\" is already prepared");
+  int fd = open(m_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) {
+    m_created = makeDirectories(m_dir);
+    fd = open(m_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   }
-  std::ofstream marker(path(incompleteMarker()));
-  const std::time_t now = std::time(nullptr);
-  char when[32] = "";
-  std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  marker << m_program << " run started " << when << " has not finished: the files here are not a complete result\n";
-  if (!marker)
-    throw vpException(vpException::ioError, "cannot write in output folder \"%s\"", m_dir.c_str());
+  if (fd < 0) {
+    if (errno == ENOTDIR)
+      refuse("output folder \"" + m_dir + "\" exists and is not a folder");
+    ioFailure("cannot open output folder \"" + m_dir + "\" (" + errorText(errno) + ")");
+  }
+  m_fd = fd;
+  char buf[PATH_MAX];
+  m_resolved = realpath(m_dir.c_str(), buf) ? std::string(buf) : m_dir;
+  if (flock(m_fd, LOCK_EX | LOCK_NB) != 0)
+    refuse("output folder \"" + m_dir + "\" is in use by another run (it is locked): wait for that run to end or "
+           "choose another folder");
+
+  const std::vector<std::string> names = entries(m_fd, m_dir);
+  const std::string record = recordName(), recordTmp = partialName(recordName());
+  std::vector<std::string> listed;
+  if (!names.empty()) {
+    const auto firstOther = std::find_if(names.begin(), names.end(),
+                                         [&](const std::string &n) { return n != record && n != recordTmp; });
+    const std::string example = firstOther != names.end() ? *firstOther : names.front();
+    if (!std::binary_search(names.begin(), names.end(), record))
+      refuse("output folder \"" + m_dir + "\" is not empty and holds \"" + example + "\", which no run of " +
+             m_program + " recorded (no run record " + record +
+             "): choose an empty or new folder, or the folder of a previous run of " + m_program);
+    if (!entryKind(m_fd, record).empty())
+      refuse("output folder \"" + m_dir + "\": its run record " + record + " is " + entryKind(m_fd, record));
+    std::string text;
+    {
+      const int rfd = openat(m_fd, record.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+      struct stat st;
+      if (rfd < 0 || fstat(rfd, &st) != 0 || !S_ISREG(st.st_mode) ||
+          static_cast<unsigned long long>(st.st_size) > recordMaxBytes) {
+        if (rfd >= 0)
+          close(rfd);
+        refuse("output folder \"" + m_dir + "\": its run record " + record + " cannot be read");
+      }
+      char chunk[65536];
+      ssize_t n;
+      while ((n = read(rfd, chunk, sizeof(chunk))) > 0 && text.size() <= recordMaxBytes)
+        text.append(chunk, static_cast<size_t>(n));
+      close(rfd);
+    }
+    std::string program;
+    try {
+      const nlohmann::json j = nlohmann::json::parse(text);
+      program = j.at("program").get<std::string>();
+      if (program == m_program)
+        for (const nlohmann::json &f : j.at("files")) {
+          const std::string n = f.get<std::string>();
+          if (!plainName(n))
+            refuse("output folder \"" + m_dir + "\": its run record " + record + " lists \"" + n +
+                   "\", not a file name");
+          listed.push_back(n);
+        }
+    } catch (const nlohmann::json::exception &e) {
+      refuse("output folder \"" + m_dir + "\": its run record " + record + " is not valid (" + e.what() +
+             "): choose an empty or new folder");
+    }
+    if (program != m_program)
+      refuse("output folder \"" + m_dir + "\" holds a run of " + program + ", not of " + m_program +
+             ": choose an empty or new folder");
+    std::sort(listed.begin(), listed.end());
+    for (const std::string &n : names) {
+      if (n != record && n != recordTmp && !std::binary_search(listed.begin(), listed.end(), n))
+        refuse("output folder \"" + m_dir + "\" holds \"" + n + "\", which the previous run of " + m_program +
+               " did not write: move it away or choose another folder");
+      const std::string kind = entryKind(m_fd, n);
+      if (!kind.empty())
+        refuse("output folder \"" + m_dir + "\": \"" + n + "\" is " + kind + ", not a file " + m_program +
+               " wrote: remove it or choose another folder");
+    }
+    // The previous run's files, and only those; the record last (rewritten just below).
+    for (const std::string &n : names)
+      if (n != record && unlinkat(m_fd, n.c_str(), 0) != 0)
+        ioFailure("cannot remove the previous output \"" + path(n) + "\" (" + errorText(errno) + ")");
+  }
   m_prepared = true;
+  m_files = {incompleteMarker(), partialName(incompleteMarker())};
+  writeRecord();
+  writeMarker(m_program + " run started " + nowText() + " has not finished: the files here are not a complete result\n");
 }
 
-void vpOutputFolder::commit(const std::string &name)
+void vpOutputFolder::writeRecord()
 {
-  if (std::rename(partialPath(name).c_str(), path(name).c_str()) != 0)
-    throw vpException(vpException::ioError, "cannot rename %s to %s (%s)", partialPath(name).c_str(),
-                      path(name).c_str(), std::strerror(errno));
+  nlohmann::ordered_json j;
+  j["program"] = m_program;
+  j["files"] = m_files;
+  const std::string text = j.dump(1) + "\n";
+  const std::string tmp = partialName(recordName());
+  unlinkat(m_fd, tmp.c_str(), 0);
+  const int fd = createNew(tmp);
+  if (!writeAll(fd, text.data(), text.size()) || close(fd) != 0) {
+    const int e = errno;
+    unlinkat(m_fd, tmp.c_str(), 0);
+    ioFailure("cannot write the run record " + path(recordName()) + " (" + errorText(e) + ")");
+  }
+  renameInside(tmp, recordName());
+}
+
+void vpOutputFolder::writeMarker(const std::string &text)
+{
+  const std::string tmp = partialName(incompleteMarker());
+  unlinkat(m_fd, tmp.c_str(), 0);
+  const int fd = createNew(tmp);
+  if (!writeAll(fd, text.data(), text.size()) || close(fd) != 0) {
+    const int e = errno;
+    unlinkat(m_fd, tmp.c_str(), 0);
+    ioFailure("cannot write " + path(incompleteMarker()) + " (" + errorText(e) + ")");
+  }
+  renameInside(tmp, incompleteMarker());
+}
+
+void vpOutputFolder::enter(const std::string &name)
+{
+  if (!m_prepared)
+    ioFailure("output folder \"" + m_dir + "\" is not prepared: cannot write " + name);
+  if (!plainName(name) || name == recordName() || name == incompleteMarker())
+    ioFailure("\"" + name + "\" is not a valid output file name");
+  if (std::find(m_outputs.begin(), m_outputs.end(), name) != m_outputs.end())
+    return;
+  m_outputs.push_back(name);
+  m_files.push_back(name);
+  m_files.push_back(partialName(name));
+  writeRecord();
+}
+
+int vpOutputFolder::createNew(const std::string &name)
+{
+  const int fd = openat(m_fd, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0)
+    ioFailure("cannot create " + path(name) + " (" + errorText(errno) + ")");
+  return fd;
+}
+
+void vpOutputFolder::renameInside(const std::string &from, const std::string &to)
+{
+  if (renameat(m_fd, from.c_str(), m_fd, to.c_str()) != 0)
+    ioFailure("cannot rename " + path(from) + " to " + path(to) + " (" + errorText(errno) + ")");
 }
 
 void vpOutputFolder::writeFile(const std::string &name, const std::string &content)
 {
-  {
-    std::ofstream f(partialPath(name), std::ios::binary);
-    f << content;
-    f.flush();
-    if (!f)
-      throw vpException(vpException::ioError, "cannot write %s", partialPath(name).c_str());
-  }
-  commit(name);
+  vpOutputFile f(*this, name);
+  f.write(content.data(), static_cast<std::streamsize>(content.size()));
+  f.commit();
+}
+
+void vpOutputFolder::writeImage(const std::string &name, const vpImage<vpRGBa> &I)
+{
+  cv::Mat m(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC3);
+  for (unsigned int i = 0; i < I.getHeight(); ++i)
+    for (unsigned int j = 0; j < I.getWidth(); ++j) {
+      const vpRGBa &p = I[i][j];
+      m.at<cv::Vec3b>(static_cast<int>(i), static_cast<int>(j)) = cv::Vec3b(p.B, p.G, p.R);
+    }
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", m, png))
+    ioFailure("cannot encode " + path(name) + " as PNG");
+  writeFile(name, std::string(png.begin(), png.end()));
+}
+
+void vpOutputFolder::writeImage(const std::string &name, const vpImage<unsigned char> &I, int pngCompression)
+{
+  const cv::Mat m(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC1,
+                  const_cast<unsigned char *>(I.bitmap));
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", m, png, {cv::IMWRITE_PNG_COMPRESSION, pngCompression}))
+    ioFailure("cannot encode " + path(name) + " as PNG");
+  writeFile(name, std::string(png.begin(), png.end()));
+}
+
+void vpOutputFolder::expectFiles(const std::vector<std::string> &names)
+{
+  for (const std::string &n : names)
+    enter(n);
 }
 
 void vpOutputFolder::finish()
 {
-  if (m_prepared && std::remove(path(incompleteMarker()).c_str()) != 0)
-    throw vpException(vpException::ioError, "cannot remove %s (%s)", path(incompleteMarker()).c_str(),
-                      std::strerror(errno));
+  if (!m_prepared)
+    return;
+  for (const std::string &n : m_outputs) {
+    const std::string kind = exists(m_fd, n) ? entryKind(m_fd, n) : std::string("missing");
+    if (!kind.empty())
+      ioFailure(path(n) + " is " + kind + ": the run is not complete");
+    if (exists(m_fd, partialName(n)))
+      ioFailure(path(partialName(n)) + " is left over: the run is not complete");
+  }
+  writeRecord();
+  if (unlinkat(m_fd, incompleteMarker(), 0) != 0)
+    ioFailure("cannot remove " + path(incompleteMarker()) + " (" + errorText(errno) + ")");
   m_prepared = false;
 }
 
 void vpOutputFolder::fail(const std::string &reason) noexcept
 {
-  if (!m_prepared)
+  if (!m_prepared || m_fd < 0)
     return;
+  m_prepared = false;
   try {
-    bool onlyMarker = true;
-    for (const std::string &n : entries(m_dir)) {
-      if (isPartial(n))
-        std::remove(path(n).c_str());
-      else if (n != incompleteMarker())
-        onlyMarker = false;
+    bool outputLeft = false;
+    for (const std::string &n : m_outputs) {
+      unlinkat(m_fd, partialName(n).c_str(), 0);
+      outputLeft = outputLeft || exists(m_fd, n);
     }
-    if (m_created && onlyMarker) {
-      std::remove(path(incompleteMarker()).c_str());
-      rmdir(m_dir.c_str());
-    } else {
-      std::ofstream marker(path(incompleteMarker()), std::ios::app);
-      marker << m_program << " failed: " << reason << "\n";
+    if (m_created && !outputLeft) { // nothing of this run is worth keeping in the folder it created
+      unlinkat(m_fd, incompleteMarker(), 0);
+      unlinkat(m_fd, partialName(incompleteMarker()).c_str(), 0);
+      unlinkat(m_fd, recordName(), 0);
+      unlinkat(m_fd, partialName(recordName()).c_str(), 0);
+      if (entries(m_fd, m_dir).empty())
+        rmdir(m_resolved.c_str());
+      return;
     }
+    // Appended in place: a few bytes at the end of a small file still fit when the disk is full.
+    const std::string line = m_program + " failed: " + reason + "\n";
+    const int fd = openat(m_fd, incompleteMarker(), O_WRONLY | O_APPEND | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    struct stat st;
+    const bool appended =
+        fd >= 0 && fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && writeAll(fd, line.data(), line.size());
+    if (fd >= 0)
+      close(fd);
+    if (!appended)
+      writeMarker(line);
   } catch (...) {
   }
-  m_prepared = false;
 }

@@ -4,7 +4,13 @@
  */
 #include <visp3/common_app/vpProgramCli.h>
 
+#include <visp3/common_app/vpOutputFolder.h>
+
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <fcntl.h>
+#include <unistd.h>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -15,8 +21,27 @@ int vpReportUsageError(const CLI::App &app, const std::string &message)
   return vpExitUsage;
 }
 
+void vpProgramStart()
+{
+  // A closed stdout (| head -c1) gives EPIPE on the write instead of killing the run; a file-size limit gives EFBIG,
+  // reported by the checked writes of the output folder.
+  std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);
+  // A program started with a standard stream closed (>&-) must not write its output files through descriptor 1 or
+  // 2 when an output file is opened: the closed ones lead to /dev/null.
+  for (int fd = 0; fd <= 2; ++fd)
+    if (fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+      const int n = open("/dev/null", O_RDWR);
+      if (n >= 0 && n != fd) {
+        dup2(n, fd);
+        close(n);
+      }
+    }
+}
+
 int vpParseCommandLine(CLI::App &app, int argc, char **argv)
 {
+  vpProgramStart();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp &) {
@@ -45,9 +70,9 @@ CLI::Option *vpAddNumberOption(CLI::App &app, const std::string &name, double &v
   if (std::isinf(lo) && std::isinf(hi))
     h << "finite number";
   else
-    h << "number in [" << lo << ", " << hi << "]";
+    h << "number in [" << vpNumberText(lo) << ", " << vpNumberText(hi) << "]";
   if (!std::isnan(value))
-    h << ", default " << value;
+    h << ", default " << vpNumberText(value);
   h << ")";
   CLI::Option *opt = app.add_option_function<std::string>(
       name,
@@ -61,4 +86,11 @@ CLI::Option *vpAddNumberOption(CLI::App &app, const std::string &name, double &v
       h.str());
   opt->type_name("FLOAT");
   return opt;
+}
+
+int vpReportRunError(const std::exception &e)
+{
+  const vpException *ve = dynamic_cast<const vpException *>(&e);
+  std::cerr << "error: " << (ve ? ve->getStringMessage() : std::string(e.what())) << std::endl;
+  return dynamic_cast<const vpOutputFolderRefused *>(&e) ? vpExitUsage : vpExitFailure;
 }

@@ -4,6 +4,7 @@
  */
 #include <visp3/common_app/vpProgramJson.h>
 
+#include <visp3/common_app/vpInputFile.h>
 #include <visp3/core/vpException.h>
 
 #include <algorithm>
@@ -36,8 +37,8 @@ vpJson vpJsonFromText(const std::string &text)
   const long long i = std::strtoll(b, &end, 10);
   if (!text.empty() && *end == '\0' && errno == 0)
     return i;
-  const double d = std::strtod(b, &end);
-  if (!text.empty() && end != b && *end == '\0' && std::isfinite(d))
+  double d = NAN;
+  if (vpStrictNumber(text, d) && std::isfinite(d))
     return d;
   return text;
 }
@@ -113,22 +114,11 @@ std::string vpJsonLine(const vpJson &j)
   return out;
 }
 
-void vpWriteJsonFile(const std::string &path, const vpJson &j)
-{
-  std::ofstream f(path);
-  f << vpJsonText(j);
-  f.close();
-  if (!f)
-    throw vpException(vpException::ioError, "cannot write %s", path.c_str());
-}
-
 vpJson vpReadJsonFile(const std::string &path)
 {
-  std::ifstream f(path);
-  if (!f)
-    throw vpException(vpException::ioError, "cannot read %s", path.c_str());
+  const std::string text = vpReadInputFile(path); // a regular file of bounded size
   try {
-    return vpJson::parse(f);
+    return vpJson::parse(text);
   } catch (const nlohmann::json::exception &e) {
     throw vpException(vpException::ioError, "%s: not valid JSON (%s)", path.c_str(), e.what());
   }

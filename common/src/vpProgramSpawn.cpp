@@ -48,7 +48,14 @@ int spawnWait(const std::vector<std::string> &argv, const posix_spawn_file_actio
 
 int vpSpawnAndWait(const std::vector<std::string> &argv)
 {
-  return spawnWait(argv, nullptr, [] {});
+  // The child's stdout goes to stderr: what it prints is diagnostics, and a closed stdout of this program (| head -c1)
+  // must not fail it.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, 2, 1);
+  const int rc = spawnWait(argv, &actions, [] {});
+  posix_spawn_file_actions_destroy(&actions);
+  return rc;
 }
 
 int vpSpawnAndCapture(const std::vector<std::string> &argv, std::string &output)

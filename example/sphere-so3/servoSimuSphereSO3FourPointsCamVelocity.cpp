@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <visp3/common_app/vpFourPointsServo.h>
+#include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpConfig.h>
@@ -210,7 +211,9 @@ int main(int argc, char **argv)
     if (const int rc = parse(argc, argv, o); rc >= 0) {
       return rc;
     }
-    vpIoTools::makeDirectory(o.out);
+    vpOutputFolder folder(o.out, "servoSimuSphereSO3FourPointsCamVelocity");
+    folder.prepare();
+    try {
 
     const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
     const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
@@ -241,13 +244,14 @@ int main(int argc, char **argv)
                        {"max_iter", o.maxIter}};
       j["sphere"] = metricsJson(sphere);
       j["point"] = metricsJson(point);
-      vpWriteJsonFile(o.out + "/metrics.json", j);
+      folder.writeFile("metrics.json", vpJsonText(j));
     }
     {
-      std::ofstream f(o.out + "/trajectory.csv");
+      vpOutputFile f(folder, "trajectory.csv");
       vpFourPointsWriteCsvHeader(f);
       vpFourPointsWriteCsv(f, "sphere", sphere.samples);
       vpFourPointsWriteCsv(f, "point", point.samples);
+      f.commit();
     }
     {
       vpImage<vpRGBa> Ifig(480, 640, vpRGBa(255, 255, 255));
@@ -260,8 +264,9 @@ int main(int argc, char **argv)
         vpMeterPixelConversion::convertPoint(cam, Pd.get_x(), Pd.get_y(), ip);
         vpImageDraw::drawCross(Ifig, ip, 14, vpColor::darkGreen, 2);
       }
-      vpImageIo::write(Ifig, o.out + "/image_trajectories_visp.png");
+      folder.writeImage("image_trajectories_visp.png", Ifig);
     }
+    folder.finish();
 
     auto report = [](const char *name, const RunResult &r) {
       std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
@@ -272,10 +277,11 @@ int main(int argc, char **argv)
     report("point ", point);
     std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv, image_trajectories_visp.png" << std::endl;
     return EXIT_SUCCESS;
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
+    } catch (const std::exception &e) {
+      folder.fail(e.what());
+      throw;
+    }
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    return vpReportRunError(e);
   }
-  return EXIT_FAILURE;
 }

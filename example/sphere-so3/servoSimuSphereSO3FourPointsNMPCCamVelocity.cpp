@@ -30,6 +30,7 @@
 
 #include <visp3/common_app/vpFourPointsServo.h>
 #include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpIoTools.h>
@@ -237,7 +238,9 @@ int main(int argc, char **argv)
     if (const int rc = parse(argc, argv, o); rc >= 0) {
       return rc;
     }
-    vpIoTools::makeDirectory(o.out);
+    vpOutputFolder folder(o.out, "servoSimuSphereSO3FourPointsNMPCCamVelocity");
+    folder.prepare();
+    try {
 
     const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
     const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
@@ -265,14 +268,16 @@ int main(int argc, char **argv)
     j["nmpc"] = metricsJson(nmpc);
     j["sphere"] = metricsJson(sphere);
     j["point"] = metricsJson(point);
-    vpWriteJsonFile(o.out + "/metrics.json", j);
     {
-      std::ofstream f(o.out + "/trajectory.csv");
+      vpOutputFile f(folder, "trajectory.csv");
       vpFourPointsWriteCsvHeader(f);
       vpFourPointsWriteCsv(f, "nmpc", nmpc.samples);
       vpFourPointsWriteCsv(f, "sphere", sphere.samples);
       vpFourPointsWriteCsv(f, "point", point.samples);
+      f.commit();
     }
+    folder.writeFile("metrics.json", vpJsonText(j));
+    folder.finish();
     auto report = [](const char *name, const RunResult &r) {
       std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
                 << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
@@ -284,10 +289,11 @@ int main(int argc, char **argv)
     report("point ", point);
     std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv" << std::endl;
     return EXIT_SUCCESS;
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
+    } catch (const std::exception &e) {
+      folder.fail(e.what());
+      throw;
+    }
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    return vpReportRunError(e);
   }
-  return EXIT_FAILURE;
 }

@@ -6,3 +6,6 @@ vispnmpc_add_module(apriltag DEPS visp_sphere ${VISP_LIBRARIES} PRIVATE_DEPS apr
 # sequence.json is parsed with nlohmann-json (header-only, used in the sources only: not a dependency of users).
 target_include_directories(visp_apriltag SYSTEM PRIVATE
   $<TARGET_PROPERTY:nlohmann_json::nlohmann_json,INTERFACE_INCLUDE_DIRECTORIES>)
+# Input files are read with the programs' checks (regular file, bounded size, strict numbers: vpInputFile.h, header
+# only, not installed).
+target_include_directories(visp_apriltag PRIVATE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common/include>)

@@ -29,3 +29,13 @@ if(TARGET tutorial-nmpc-quadrotor AND TARGET nmpc-montecarlo AND TARGET tutorial
     set_tests_properties(cli-${_case} PROPERTIES TIMEOUT 600) # generous: sanitizer builds run the programs 5-10x slower
   endforeach()
 endif()
+
+# The output-folder policy and the input-file checks of every program (output_policy.sh): one case per class.
+if(TARGET tutorial-nmpc-quadrotor AND TARGET nmpc-montecarlo AND TARGET tutorial-nmpc-apriltag-recorded)
+  foreach(_case folders concurrent inputs shards write-error)
+    add_test(NAME output-policy-${_case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_policy.sh ${_case} ${CMAKE_BINARY_DIR}/bin
+              ${CMAKE_CURRENT_BINARY_DIR}/policy ${PROJECT_SOURCE_DIR})
+    set_tests_properties(output-policy-${_case} PROPERTIES TIMEOUT 900)
+  endforeach()
+endif()

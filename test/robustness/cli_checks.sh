@@ -204,13 +204,13 @@ case "$CASE" in
     # A folder holding anything else is refused and left as it was.
     mkdir mine && echo keep > mine/notes.txt
     for p in "$NMPCREC" "$IBVSREC"; do
-      expect_error "$(basename "$p") into a foreign folder" 1 "notes.txt" -- "$p" --input "$SRC/data/gate" --out mine
+      expect_error "$(basename "$p") into a foreign folder" 2 "notes.txt" -- "$p" --input "$SRC/data/gate" --out mine
     done
-    expect_error "runner into a foreign folder" 1 "notes.txt" -- "$RUNNER" --scenario stationary --controller ibvs \
+    expect_error "runner into a foreign folder" 2 "notes.txt" -- "$RUNNER" --scenario stationary --controller ibvs \
       --set duration=0.5 --no-plots --out mine
-    expect_error "montecarlo into a foreign folder" 1 "notes.txt" -- "$MC" --runs 1 --seed 1 --controller ibvs \
+    expect_error "montecarlo into a foreign folder" 2 "notes.txt" -- "$MC" --runs 1 --seed 1 --controller ibvs \
       --duration 0.5 --threads 1 --no-plot --out mine
-    expect_error "recorder into a foreign folder" 1 "notes.txt" -- "$RECORDER" --scenario gate --duration 0.1 \
+    expect_error "recorder into a foreign folder" 2 "notes.txt" -- "$RECORDER" --scenario gate --duration 0.1 \
       --out mine
     [ "$(ls mine)" = notes.txt ] || fail "a refused folder was changed: $(ls mine | tr '\n' ' ')"
     # The recorder replaces a previous, longer recording entirely.

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
@@ -87,7 +89,8 @@ inline int frameCount(const vpAprilTagSequence &seq, int maxFrames)
 inline std::string readFrame(const vpAprilTagSequence &seq, unsigned int k, vpImage<unsigned char> &I)
 {
   const std::string path = seq.getFramePath(k);
-  if (!vpIoTools::checkFilename(path))
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0)
     return "missing";
   try {
     vpAprilTagSequence::readImage(path, I);
@@ -165,17 +168,14 @@ inline bool allFinite(const vpColVector &v)
   return true;
 }
 
-//! Runs a tutorial's main body; an exception escaping it is printed and gives EXIT_FAILURE.
+//! Runs a tutorial's main body; an exception escaping it is printed and gives its exit code (vpReportRunError()).
 template <typename Body> int runReportingErrors(Body body)
 {
   try {
     return body();
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    return vpReportRunError(e); // 2 for a refused output folder, else 1
   }
-  return EXIT_FAILURE;
 }
 
 inline double median(std::vector<double> v)
@@ -279,8 +279,7 @@ inline void saveAnnotatedFrame(const vpImage<vpRGBa> &C, vpOutputFolder &out, in
 {
   char name[40];
   std::snprintf(name, sizeof(name), "annotated_%06d.png", k);
-  vpImageIo::write(C, out.partialPath(name));
-  out.commit(name);
+  out.writeImage(name, C); // encoded in memory, written new and checked, renamed
 }
 
 /*!
@@ -320,16 +319,13 @@ private:
 //! The files a recorded-sequence tutorial writes in its output folder (see outputFolderHelp()).
 inline vpOutputFolder outputFolder(const std::string &out, const std::string &program)
 {
-  return vpOutputFolder(out, program, {"commands.csv", "summary.json", "annotated_*.png"}, "summary.json");
+  return vpOutputFolder(out, program);
 }
 
 //! The output-folder behaviour, for -h.
 inline const char *outputFolderHelp()
 {
-  return "Output folder: created if needed; an existing one must be empty or hold only a previous run of the same\n"
-         "program (commands.csv, summary.json naming this program, annotated_*.png), whose files are deleted first;\n"
-         "anything else is refused. commands.csv is written under a temporary name and renamed when complete,\n"
-         "summary.json is written last; until then the folder holds INCOMPLETE (a killed or failed run keeps it).\n";
+  return vpOutputFolderHelp(); // commands.csv, annotated_*.png, then summary.json last
 }
 
 //! Runs \e body (which writes the outputs) in the prepared folder: on an exception the folder is marked failed (see
@@ -388,12 +384,11 @@ struct Summary
 
 //! Closes commands.csv (an I/O error throws), renames it into place, then writes the summary: last, so that a
 //! complete summary.json always comes with complete results.
-inline void finishRun(std::ofstream &csv, vpOutputFolder &folder, const Summary &summary, const std::string &program)
+inline void finishRun(vpOutputFile &csv, vpOutputFolder &folder, const Summary &summary, const std::string &program)
 {
-  csv.close();
-  if (!csv)
-    throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
-  folder.commit("commands.csv");
+  if (summary.frames == 0)
+    throw vpException(vpException::badValue, "no frame was processed: no result to report");
+  csv.commit();
   summary.write(folder, program);
 }
 } // namespace apriltag_recorded

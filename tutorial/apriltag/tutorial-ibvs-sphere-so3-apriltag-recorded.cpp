@@ -60,7 +60,7 @@ int main(int argc, char **argv)
     // Outputs only after every input has been checked: a refused input leaves the output folder untouched.
     vpOutputFolder folder = outputFolder(o.out, "tutorial-ibvs-sphere-so3-apriltag-recorded");
     writeOutputs(folder, [&]() {
-      std::ofstream csv(folder.partialPath("commands.csv"));
+      vpOutputFile csv(folder, "commands.csv");
       csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms,frame_status\n";
       int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
       std::vector<double> detectMs;

@@ -11,6 +11,8 @@
 //! Without an IMU the vehicle is taken at rest (v_W = 0, level attitude): a hand-held or bench camera.
 #include "apriltag-recorded-common.h"
 
+#include <visp3/common_app/vpInputFile.h>
+
 #include <unistd.h>
 
 #include <opencv2/core.hpp>
@@ -70,7 +72,7 @@ int parseLive(int argc, char **argv, LiveOptions &o)
   vpAddIntegerOption(app, "--tag-id", o.tagId, 0, 1000000, "tag id to track");
   app.add_option("--family", o.family, "tag family (default 36h11)")->type_name("NAME");
   vpAddNumberOption(app, "--r-star", o.rStar, 0.1, 1000.0, "desired range (m)");
-  vpAddNumberOption(app, "--dt", o.dt, -1.0, 10.0, "control period (s; -1: 1 / the stream's frame rate, else 0.05)");
+  vpAddNumberOption(app, "--dt", o.dt, -1.0, 1.0, "control period (s; -1: 1 / the stream's frame rate, else 0.05)");
   vpAddIntegerOption(app, "--horizon", o.horizon, 1, 500, "NMPC horizon");
   vpAddNumberOption(app, "--decimation", o.decimation, 1.0, 8.0, "full-frame quad decimation");
   app.add_flag("--no-roi", o.noRoi, "detect the full frame every time");
@@ -79,8 +81,7 @@ int parseLive(int argc, char **argv, LiveOptions &o)
                     "over 2 PX is searched at decimation floor(side / PX), at most 4; 0 = off, else >= 16)");
   vpAddIntegerOption(app, "--max-frames", o.maxFrames, -1, 10000000, "stop after N frames (-1: at the stream's end)");
   app.add_flag("--display", o.display, "show the frames, the detection and the image bound (needs an X server)");
-  app.footer("Output folder: created if needed; an existing one must be empty or hold only a previous run of this\n"
-             "program, whose files are deleted first. summary.json is written last.");
+  app.footer(vpOutputFolderHelp()); // commands.csv, then summary.json last
   if (const int rc = vpParseCommandLine(app, argc, argv); rc >= 0)
     return rc;
   if (o.device.empty() == o.video.empty())
@@ -104,8 +105,11 @@ void openStream(const LiveOptions &o, cv::VideoCapture &cap)
 {
   if (!o.video.empty()) {
     // An image sequence (OpenCV's printf-style pattern, e.g. DIR/%06d.png) is no single file.
-    if (o.video.find('%') == std::string::npos && !vpIoTools::checkFilename(o.video))
-      throw vpException(vpException::ioError, "video file \"%s\" does not exist", o.video.c_str());
+    if (o.video.find('%') == std::string::npos) {
+      if (!vpIoTools::checkFilename(o.video))
+        throw vpException(vpException::ioError, "video file \"%s\" does not exist", o.video.c_str());
+      vpCheckInputFile(o.video, ~static_cast<size_t>(0)); // a regular file: a FIFO or a device would block
+    }
     if (!cap.open(o.video, cv::CAP_ANY) || !cap.isOpened())
       throw vpException(vpException::ioError, "OpenCV cannot read the video file \"%s\"", o.video.c_str());
     return;
@@ -190,13 +194,22 @@ int main(int argc, char **argv)
     vpCameraParameters cam(o.fx > 0 ? o.fx : 0.5 * W, o.fx > 0 ? o.fx : 0.5 * W, 0.5 * W, 0.5 * H);
     if (!o.cameraXml.empty()) {
       vpXmlParserCamera xml;
-      if (!vpIoTools::checkFilename(o.cameraXml) ||
-          xml.parse(cam, o.cameraXml, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, W, H) !=
+      vpCheckCameraXml(o.cameraXml);
+      if (xml.parse(cam, o.cameraXml, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, W, H) !=
               vpXmlParserCamera::SEQUENCE_OK)
         throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u without distortion",
                           o.cameraXml.c_str(), W, H);
     }
-    vpAprilTagFeatureDetector::checkCamera(cam, "camera");
+    vpAprilTagFeatureDetector::checkCamera(cam, o.cameraXml.empty() ? "--fx" : o.cameraXml.c_str());
+    // Intrinsics far from the frame size (a field of view under 0.6 deg or over 179 deg) give commands of absurd
+    // magnitude: refused up front.
+    if (!(cam.get_px() >= 0.005 * W && cam.get_px() <= 100.0 * W && cam.get_py() >= 0.005 * W &&
+          cam.get_py() <= 100.0 * W))
+      throw vpException(vpException::badValue,
+                        "%s: focal lengths px = %.15g, py = %.15g are implausible for a %u px wide frame (allowed "
+                        "[%.15g, %.15g])",
+                        o.cameraXml.empty() ? "--fx" : o.cameraXml.c_str(), cam.get_px(), cam.get_py(), W, 0.005 * W,
+                        100.0 * W);
     double dt = o.dt;
     if (dt <= 0.0) {
       const double fps = cap.get(cv::CAP_PROP_FPS);
@@ -234,9 +247,9 @@ int main(int argc, char **argv)
     viewer.open(C, o.display);
     const vpRect bound(vpImagePoint(cfg.boundVMin, cfg.boundUMin), vpImagePoint(cfg.boundVMax, cfg.boundUMax));
 
-    vpOutputFolder folder(o.out, "tutorial-nmpc-apriltag-live", {"commands.csv", "summary.json"}, "summary.json");
+    vpOutputFolder folder(o.out, "tutorial-nmpc-apriltag-live");
     writeOutputs(folder, [&]() {
-      std::ofstream csv(folder.partialPath("commands.csv"));
+      vpOutputFile csv(folder, "commands.csv");
       csv << "frame,detected,u,v,range,roi,c,w_x,w_y,w_z,status,detect_ms,estimate_ms,solve_ms,latency_ms\n";
       int frames = 0, detections = 0, nanCommands = 0;
       std::vector<double> detectMs, estimateMs, solveMs, latencyMs;
@@ -313,10 +326,9 @@ int main(int argc, char **argv)
           viewer.show(C);
         }
       }
-      csv.close();
-      if (!csv)
-        throw vpException(vpException::ioError, "cannot write %s", folder.partialPath("commands.csv").c_str());
-      folder.commit("commands.csv");
+      if (frames == 0)
+        throw vpException(vpException::ioError, "no frame processed: no result to report");
+      csv.commit();
       const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
       std::ostringstream js;
       js << "{\n  \"program\": \"tutorial-nmpc-apriltag-live\",\n  \"complete\": true,\n  \"frames\": " << frames
@@ -331,8 +343,6 @@ int main(int argc, char **argv)
                 << nanCommands << ", medians: detect " << median(detectMs) << " ms, estimate " << median(estimateMs)
                 << " ms, solve " << median(solveMs) << " ms, frame->command " << median(latencyMs) << " ms"
                 << std::endl;
-      if (frames == 0)
-        throw vpException(vpException::ioError, "no frame processed");
     });
     return EXIT_SUCCESS;
   });

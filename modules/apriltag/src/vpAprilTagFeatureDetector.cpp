@@ -48,10 +48,10 @@ void vpAprilTagFeatureDetector::checkCamera(const vpCameraParameters &cam, const
 {
   const double px = cam.get_px(), py = cam.get_py(), u0 = cam.get_u0(), v0 = cam.get_v0();
   if (!(px > 0.0 && px <= maxFocal) || !(py > 0.0 && py <= maxFocal))
-    throw vpException(vpException::badValue, "%s: focal lengths px = %g, py = %g must be finite in (0, %g] pixels",
+    throw vpException(vpException::badValue, "%s: focal lengths px = %.15g, py = %.15g must be finite in (0, %.15g] pixels",
                       what, px, py, maxFocal);
   if (!(std::fabs(u0) <= maxPrincipalPoint) || !(std::fabs(v0) <= maxPrincipalPoint))
-    throw vpException(vpException::badValue, "%s: principal point u0 = %g, v0 = %g must be finite, |.| <= %g pixels",
+    throw vpException(vpException::badValue, "%s: principal point u0 = %.15g, v0 = %.15g must be finite, |.| <= %.15g pixels",
                       what, u0, v0, maxPrincipalPoint);
 }
 
@@ -61,7 +61,7 @@ vpAprilTagFeatureDetector::vpAprilTagFeatureDetector(const vpCameraParameters &c
 {
   checkCamera(cam, "vpAprilTagFeatureDetector");
   if (!(tagSize >= minTagSize && tagSize <= maxTagSize))
-    throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: tag size %g m is not in [%g, %g] m", tagSize,
+    throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: tag size %.15g m is not in [%.15g, %.15g] m", tagSize,
                       minTagSize, maxTagSize);
   m_options.family = family;
   m_options.validate();
@@ -97,7 +97,7 @@ void vpAprilTagFeatureDetector::setRoiHint(const vpImagePoint &centre, double ra
 {
   if (!std::isfinite(centre.get_u()) || !std::isfinite(centre.get_v()) || !std::isfinite(radius) || radius <= 0.0)
     throw vpException(vpException::badValue,
-                      "vpAprilTagFeatureDetector::setRoiHint: centre (%g, %g) must be finite and radius %g finite "
+                      "vpAprilTagFeatureDetector::setRoiHint: centre (%.15g, %.15g) must be finite and radius %.15g finite "
                       "and > 0",
                       centre.get_u(), centre.get_v(), radius);
   m_hasHint = true;
@@ -293,13 +293,18 @@ void vpAprilTagFeatureDetector::setBorderMargin(double px)
 bool vpAprilTagFeatureDetector::detect(const vpImage<unsigned char> &I, int id, vpAprilTagDetection &d)
 {
   run(I, id);
-  for (const vpAprilTagDetection &det : m_detections) {
+  const vpAprilTagDetection *first = nullptr;
+  int matches = 0;
+  for (const vpAprilTagDetection &det : m_detections)
     if (id < 0 || det.id == id) {
-      d = det;
-      return true;
+      first = first ? first : &det;
+      ++matches;
     }
-  }
-  return false;
+  // Several tags of the requested id: which one is the target cannot be told, the frame is an outage.
+  if (!first || (id >= 0 && matches > 1))
+    return false;
+  d = *first;
+  return true;
 }
 
 void vpAprilTagFeatureDetector::buildFeature(const vpAprilTagDetection &d, vpFeatureSphereSO3 &s,

@@ -10,6 +10,7 @@
 
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImageFilter.h>
+#include <visp3/common_app/vpInputFile.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/io/vpImageIo.h>
 
@@ -99,6 +100,7 @@ void vpAprilTagRenderer::setBackground(const std::string &imagePath, double size
   bool generated = true;
   if (!path.empty() && vpIoTools::checkFilename(path)) {
     try {
+      vpCheckInputFile(path, 512u * 1024u * 1024u); // a regular file: never a FIFO or a device
       vpImageIo::read(B, path);
       generated = B.getSize() == 0;
     } catch (const vpException &) {
@@ -127,8 +129,8 @@ void vpAprilTagRenderer::setBlur(double sigma)
   // The +-3 sigma kernel of render() must fit in the image (vpImageFilter reads past a smaller one).
   if (sigma > 0.0 && blurKernelSize(sigma) > std::min(m_width, m_height))
     throw vpException(vpException::badValue,
-                      "vpAprilTagRenderer: blur sigma %g px needs a %g px kernel, larger than the %ux%u image "
-                      "(at most sigma = %g px)",
+                      "vpAprilTagRenderer: blur sigma %.15g px needs a %.15g px kernel, larger than the %ux%u image "
+                      "(at most sigma = %.15g px)",
                       sigma, 2.0 * std::ceil(3.0 * sigma) + 1.0, m_width, m_height,
                       std::floor((std::min(m_width, m_height) - 1) / 2) / 3.0);
   m_blurSigma = sigma;

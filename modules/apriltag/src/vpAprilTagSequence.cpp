@@ -4,6 +4,7 @@
  */
 #include <visp3/apriltag/vpAprilTagSequence.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -12,8 +13,11 @@
 #include <map>
 #include <sstream>
 
+#include <visp3/common_app/vpInputFile.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
+#include <visp3/core/vpMatrix.h>
+#include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/io/vpImageIo.h>
 
@@ -83,15 +87,9 @@ private:
   nlohmann::json m_json;
 };
 
-std::string readFile(const std::string &path)
-{
-  std::ifstream f(path);
-  if (!f)
-    throw vpException(vpException::ioError, "cannot read %s", path.c_str());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+//! The whole file: a regular file of bounded size (never a FIFO or a device), UTF-8 byte order mark dropped.
+std::string readFile(const std::string &path) { return vpReadInputFile(path); }
+
 } // namespace
 
 namespace {
@@ -114,7 +112,7 @@ double integerIn(const FlatJson &js, const char *key, double lo, double hi)
 {
   const double x = js.number(key);
   if (x != std::floor(x) || x < lo || x > hi)
-    throw vpException(vpException::ioError, "sequence.json: \"%s\" = %g must be an integer in [%g, %g]", key, x, lo,
+    throw vpException(vpException::ioError, "sequence.json: \"%s\" = %.15g must be an integer in [%.15g, %.15g]", key, x, lo,
                       hi);
   return x;
 }
@@ -122,14 +120,7 @@ double integerIn(const FlatJson &js, const char *key, double lo, double hi)
 // One states.csv cell: a number ("nan" and "inf" included, the recorder writes "nan" for undefined truth values).
 bool parseCell(const std::string &cell, double &x)
 {
-  const char *begin = cell.c_str();
-  char *end = nullptr;
-  x = std::strtod(begin, &end);
-  if (end == begin)
-    return false;
-  while (*end == ' ' || *end == '\r')
-    ++end;
-  return *end == '\0';
+  return vpStrictNumber(cell, x); // the whole cell: no trailing characters, no decimal comma
 }
 
 bool finite(const vpColVector &v)
@@ -150,15 +141,15 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
   m_family = vpAprilTagTexture::familyFromString(js.string("tag_family"));
   m_tagSize = js.number("tag_size");
   if (!(m_tagSize >= vpAprilTagFeatureDetector::minTagSize && m_tagSize <= vpAprilTagFeatureDetector::maxTagSize))
-    throw vpException(vpException::ioError, "sequence.json: tag_size %g m is not in [%g, %g] m", m_tagSize,
+    throw vpException(vpException::ioError, "sequence.json: tag_size %.15g m is not in [%.15g, %.15g] m", m_tagSize,
                       vpAprilTagFeatureDetector::minTagSize, vpAprilTagFeatureDetector::maxTagSize);
   m_tagId = static_cast<int>(integerIn(js, "tag_id", 0, familyCodes(m_family) - 1));
   m_dt = js.number("dt");
   if (!(m_dt > 0.0 && m_dt <= 10.0))
-    throw vpException(vpException::ioError, "sequence.json: dt = %g s must be in (0, 10]", m_dt);
+    throw vpException(vpException::ioError, "sequence.json: dt = %.15g s must be in (0, 10]", m_dt);
   m_rStar = js.number("r_star");
   if (!(m_rStar > 0.0 && m_rStar <= 1e4))
-    throw vpException(vpException::ioError, "sequence.json: r_star = %g m must be in (0, 1e4]", m_rStar);
+    throw vpException(vpException::ioError, "sequence.json: r_star = %.15g m must be in (0, 1e4]", m_rStar);
   const std::vector<double> b = js.array("bMc");
   if (b.size() != 16)
     throw vpException(vpException::ioError, "sequence.json: bMc must have 16 numbers");
@@ -170,6 +161,18 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
     bMcOk = bMcOk && std::isfinite(x) && std::fabs(x) <= 1e3;
   if (!bMcOk || !m_bMc.isAnHomogeneousMatrix(1e-4))
     throw vpException(vpException::ioError, "sequence.json: bMc is not a finite homogeneous transformation");
+  vpRotationMatrix bRc;
+  m_bMc.extract(bRc);
+  const vpMatrix R(bRc), RtR = R.t() * R;
+  double orth = 0;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      orth = std::max(orth, std::fabs(RtR[i][j] - (i == j ? 1.0 : 0.0)));
+  if (orth > 1e-4 || std::fabs(R.det() - 1.0) > 1e-4)
+    throw vpException(vpException::ioError,
+                      "sequence.json: the rotation of bMc is not a rotation (determinant %.9g, orthonormality error "
+                      "%.3g; a rotation has determinant +1)",
+                      R.det(), orth);
   const std::vector<double> bound = js.array("image_bound");
   if (bound.size() != 4)
     throw vpException(vpException::ioError, "sequence.json: image_bound must have 4 numbers");
@@ -178,12 +181,11 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
   if (!(bound[0] >= 0.0 && bound[0] < bound[1] && bound[1] <= m_width && bound[2] >= 0.0 && bound[2] < bound[3] &&
         bound[3] <= m_height))
     throw vpException(vpException::ioError,
-                      "sequence.json: image_bound [%g, %g, %g, %g] must be increasing pairs inside the %ux%u image",
+                      "sequence.json: image_bound [%.15g, %.15g, %.15g, %.15g] must be increasing pairs inside the %ux%u image",
                       bound[0], bound[1], bound[2], bound[3], m_width, m_height);
 
   const std::string xmlPath = vpIoTools::createFilePath(dir, "camera.xml");
-  if (!vpIoTools::checkFilename(xmlPath))
-    throw vpException(vpException::ioError, "cannot read %s", xmlPath.c_str());
+  vpCheckCameraXml(xmlPath); // also: a regular file of bounded size, before the XML parser opens it
   vpXmlParserCamera xml;
   int parsed = vpXmlParserCamera::SEQUENCE_ERROR;
   try {
@@ -198,7 +200,7 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
     throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u", xmlPath.c_str(), m_width, m_height);
   vpAprilTagFeatureDetector::checkCamera(m_cam, xmlPath.c_str());
   if (!(m_cam.get_u0() >= 0.0 && m_cam.get_u0() <= m_width && m_cam.get_v0() >= 0.0 && m_cam.get_v0() <= m_height))
-    throw vpException(vpException::ioError, "%s: principal point (%g, %g) is outside the %ux%u image", xmlPath.c_str(),
+    throw vpException(vpException::ioError, "%s: principal point (%.15g, %.15g) is outside the %ux%u image", xmlPath.c_str(),
                       m_cam.get_u0(), m_cam.get_v0(), m_width, m_height);
 
   // states.csv: every column is found by its name, every row has exactly the header's cells, all of them numbers,
@@ -250,7 +252,7 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
     const double frame = v[at["frame"]];
     if (frame != static_cast<double>(m_states.size()))
       throw vpException(vpException::ioError,
-                        "states.csv line %zu: frame %g where frame %zu is expected (rows must "
+                        "states.csv line %zu: frame %.15g where frame %zu is expected (rows must "
                         "list frames 0, 1, 2, ... in order)",
                         lineNo, frame, m_states.size());
     vpFrameState s;
@@ -268,7 +270,7 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
               std::fabs(qn - 1.0) < 1e-3 && s.v_W.frobeniusNorm() < 1e3 && s.w_B.frobeniusNorm() < 1e3;
     if (!m_states.empty() && std::isfinite(s.time) && std::isfinite(m_states.back().time) &&
         !(s.time > m_states.back().time))
-      throw vpException(vpException::ioError, "states.csv line %zu: time %g does not increase", lineNo, s.time);
+      throw vpException(vpException::ioError, "states.csv line %zu: time %.15g does not increase", lineNo, s.time);
     m_states.push_back(s);
   }
   if (m_states.empty())
@@ -276,7 +278,7 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
   if (js.has("frames")) {
     const double frames = integerIn(js, "frames", 1, 1e9);
     if (frames != static_cast<double>(m_states.size()))
-      throw vpException(vpException::ioError, "states.csv has %zu rows but sequence.json says \"frames\": %g",
+      throw vpException(vpException::ioError, "states.csv has %zu rows but sequence.json says \"frames\": %.15g",
                         m_states.size(), frames);
   }
 }
@@ -327,8 +329,7 @@ bool declaredSize(const std::string &path, unsigned long long &w, unsigned long 
 
 void vpAprilTagSequence::readImage(const std::string &path, vpImage<unsigned char> &I)
 {
-  if (!vpIoTools::checkFilename(path))
-    throw vpException(vpException::ioError, "cannot read image \"%s\"", path.c_str());
+  vpCheckInputFile(path, 512u * 1024u * 1024u); // a regular file (never a FIFO or a device) of bounded size
   unsigned long long w = 0, h = 0;
   if (declaredSize(path, w, h) &&
       (w > vpAprilTagFeatureDetector::maxImageSide || h > vpAprilTagFeatureDetector::maxImageSide ||

@@ -96,8 +96,8 @@ vpImage<unsigned char> vpAprilTagTexture::generate(vpDetectorAprilTag::vpAprilTa
   const double minTarget = bit * tf->total_width;
   if (targetSize < minTarget * (1.0 - 1e-9))
     throw vpException(vpException::badValue,
-                      "vpAprilTagTexture: target size %g m is smaller than the tag with its "
-                      "white ring (%g m)",
+                      "vpAprilTagTexture: target size %.15g m is smaller than the tag with its "
+                      "white ring (%.15g m)",
                       targetSize, minTarget);
 
   std::unique_ptr<image_u8_t, ImageDeleter> tagIm(apriltag_to_image(tf.get(), id));

@@ -43,14 +43,14 @@ vpCameraSensorModel::vpCameraSensorModel(const vpCameraParameters &cam, unsigned
 void vpCameraSensorModel::setPixelNoise(double sigmaPx)
 {
   if (!std::isfinite(sigmaPx) || sigmaPx < 0.0 || sigmaPx > 1e6)
-    throw vpException(vpException::badValue, "vpCameraSensorModel: pixel_noise %g must be in [0, 1e6] px", sigmaPx);
+    throw vpException(vpException::badValue, "vpCameraSensorModel: pixel_noise %.15g must be in [0, 1e6] px", sigmaPx);
   m_pixelNoise = sigmaPx;
 }
 
 void vpCameraSensorModel::setRangeNoise(double sigmaRel)
 {
   if (!std::isfinite(sigmaRel) || sigmaRel < 0.0 || sigmaRel > 1e3)
-    throw vpException(vpException::badValue, "vpCameraSensorModel: range_noise %g must be in [0, 1e3]", sigmaRel);
+    throw vpException(vpException::badValue, "vpCameraSensorModel: range_noise %.15g must be in [0, 1e3]", sigmaRel);
   m_rangeNoise = sigmaRel;
 }
 

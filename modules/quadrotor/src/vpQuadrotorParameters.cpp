@@ -10,7 +10,7 @@ namespace {
 void checkPositive(double v, const char *name)
 {
   if (!std::isfinite(v) || v <= 0.0) {
-    throw vpException(vpException::badValue, "vpQuadrotorParameters: %s must be finite and > 0 (got %g)", name, v);
+    throw vpException(vpException::badValue, "vpQuadrotorParameters: %s must be finite and > 0 (got %.15g)", name, v);
   }
 }
 
@@ -21,7 +21,7 @@ void checkVec3(const vpColVector &v, const char *name, bool strictlyPositive)
   }
   for (unsigned int i = 0; i < 3; ++i) {
     if (!std::isfinite(v[i]) || v[i] < 0.0 || (strictlyPositive && v[i] == 0.0)) {
-      throw vpException(vpException::badValue, "vpQuadrotorParameters: %s[%u] is invalid (%g)", name, i, v[i]);
+      throw vpException(vpException::badValue, "vpQuadrotorParameters: %s[%u] is invalid (%.15g)", name, i, v[i]);
     }
   }
 }
@@ -58,6 +58,6 @@ void vpQuadrotorParameters::validate() const
   checkVec3(dragCoefficients, "dragCoefficients", false);
   checkPositive(thrustGain, "thrustGain");
   if (!std::isfinite(innerRate) || innerRate < 500.0) {
-    throw vpException(vpException::badValue, "vpQuadrotorParameters: innerRate must be >= 500 Hz (got %g)", innerRate);
+    throw vpException(vpException::badValue, "vpQuadrotorParameters: innerRate must be >= 500 Hz (got %.15g)", innerRate);
   }
 }

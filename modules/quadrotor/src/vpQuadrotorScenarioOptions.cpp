@@ -54,7 +54,7 @@ void vpQuadrotorSimulationOptions::validate() const
   const double maxSteps = 1e7, steps = std::round(duration / dt);
   if (!(steps >= 1.0 && steps <= maxSteps))
     throw vpException(vpException::badValue,
-                      "bad values for parameters 'duration' (%g) and 'dt' (%g): %g steps (allowed 1 to %g)", duration,
+                      "bad values for parameters 'duration' (%.15g) and 'dt' (%.15g): %.15g steps (allowed 1 to %.15g)", duration,
                       dt, steps, maxSteps);
 }
 

@@ -81,7 +81,7 @@ void vpQuadrotorSimulator::step(const vpColVector &u, double dt)
     throw vpException(vpException::badValue, "vpQuadrotorSimulator::step: non-finite command");
   }
   if (!std::isfinite(dt) || dt <= 0.0) {
-    throw vpException(vpException::badValue, "vpQuadrotorSimulator::step: dt must be finite and > 0 (got %g)", dt);
+    throw vpException(vpException::badValue, "vpQuadrotorSimulator::step: dt must be finite and > 0 (got %.15g)", dt);
   }
   // Saturate the command once: the on-board controller never sees values outside its limits.
   double cmd[4];

@@ -4,72 +4,153 @@
  */
 /*!
   \file vpOutputFolder.h
-  \brief The output-folder policy of the programs: refuse a folder that holds anything but a previous run of the same
-  program, replace files atomically, and mark a run that did not finish.
+  \brief The output-folder policy of every program: a folder is reused only when the run record of the same program
+  says what is in it, one run at a time, and every file is created new, checked and renamed into place.
 */
 #ifndef VP_OUTPUT_FOLDER_H
 #define VP_OUTPUT_FOLDER_H
 
+#include <memory>
+#include <ostream>
+#include <streambuf>
 #include <string>
 #include <vector>
 
+#include <visp3/core/vpException.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/core/vpRGBa.h>
+
+/*!
+  \class vpOutputFolderRefused
+  \brief The output folder cannot be used (it holds something this program did not write, another run uses it, a
+  link is planted in it): the programs exit with status 2, as for any other bad command-line value, and the folder
+  is left as it was.
+*/
+class vpOutputFolderRefused : public vpException
+{
+public:
+  explicit vpOutputFolderRefused(const std::string &msg) : vpException(vpException::badValue, msg) {}
+};
+
+class vpOutputFolder;
+
+//! The output-folder policy in a few lines, for the -h of every program.
+inline const char *vpOutputFolderHelp()
+{
+  return "Output folder: created if needed and locked while the run writes it (a second run into it is refused).\n"
+         "An existing folder must be empty or hold a previous run of this same program: its run record\n"
+         ".vispnmpc-run.json (written first, listing every file the run writes) and only the files it lists, which\n"
+         "are then removed. Anything else (a file the record does not list, a link, another program's record, a\n"
+         "folder without one) is refused with exit status 2 and left untouched. The folder may be given through a\n"
+         "symbolic link (resolved once); links inside it are never followed. Files are created new under a\n"
+         "temporary name and renamed when written and checked; INCOMPLETE stays (with the reason of a failure)\n"
+         "until every file is in place. A failed run removes a folder it created when nothing else is left.\n";
+}
+
+/*!
+  \class vpOutputFile
+  \brief One output file, written as a stream: created new (O_CREAT|O_EXCL|O_NOFOLLOW) in the folder under a
+  temporary name (vpOutputFolder::partialName()), every write checked; commit() closes it (checked) and renames it to
+  its name. Destroyed without commit() (an exception), the temporary file is removed: no truncated file ever has the
+  final name.
+*/
+class vpOutputFile : public std::ostream
+{
+public:
+  vpOutputFile(vpOutputFolder &folder, const std::string &name);
+  ~vpOutputFile() override;
+  vpOutputFile(const vpOutputFile &) = delete;
+  vpOutputFile &operator=(const vpOutputFile &) = delete;
+  //! Flushes and closes the file and renames it into place. \exception vpException::ioError with the system's reason
+  //! (e.g. "No space left on device") when any write or the close failed.
+  void commit();
+
+private:
+  class Buffer;
+  vpOutputFolder &m_folder;
+  std::string m_name;
+  std::unique_ptr<Buffer> m_buf;
+};
+
 /*!
   \class vpOutputFolder
-  \brief Output folder of one program run.
+  \brief Output folder of one program run (the policy of README.md, "Output folders").
 
-  - prepare(): creates the folder, or accepts an existing one when it is empty or when every entry in it is a file
-    this program writes (the \e outputs patterns, fnmatch syntax): a previous run of the same program, whose files are
-    then deleted so that no stale result (e.g. a PNG of a longer earlier run) stays beside the new ones. Anything else
-    (another program's files, a subfolder, a file of the user) makes prepare() throw, naming the folder and the entry.
-    When \e identityFile is given and exists, it must contain `"program": "<program>"` (two programs writing the same
-    file names are told apart). prepare() then writes the marker file `INCOMPLETE`.
-  - Files are written under a partial name (partialPath()) and renamed by commit(), so that a reader never sees a
-    half-written `NAME`; writeFile() does both.
-  - finish() removes `INCOMPLETE`: a folder that still has it holds an interrupted or failed run.
-  - fail() records why in `INCOMPLETE` and deletes the partial files; a folder prepare() created is removed when
-    nothing but the marker is left.
+  - prepare() opens the folder once (a symbolic link given as the folder is resolved once, when the run starts; no
+    link inside the folder is ever followed), creating it when it does not exist, and locks it (flock): a second run
+    into the same folder is refused while the first one runs. The folder must be empty, or carry the run record
+    recordName() of \e the \e same program and nothing but the files that record lists (a previous run, complete or
+    not): those files, and only those, are then removed. Anything else (a file or folder the record does not list, a
+    symbolic link, another program's record, files of a run without a record) refuses the folder with
+    vpOutputFolderRefused, naming the folder and the entry, and leaves it byte-identical.
+  - The run record is written first; every file is entered in it before it is created (so that a killed run's files
+    are known to the next run). The marker `INCOMPLETE` is written next and stays until finish().
+  - Files are written with vpOutputFile, writeFile() or writeImage(): new, under a temporary name, checked, renamed.
+  - expectFiles() enters the files another process (a plotting script) writes; finish() checks them.
+  - finish() checks that every file of the run is in place, then removes `INCOMPLETE`: only then is the run
+    complete. fail() writes the reason into `INCOMPLETE` and removes the temporary files; a folder prepare() created
+    is removed when nothing else is left.
 */
 class vpOutputFolder
 {
 public:
   //! Name of the marker of an unfinished run.
   static const char *incompleteMarker() { return "INCOMPLETE"; }
+  //! Name of the run record (JSON: program, files).
+  static const char *recordName() { return ".vispnmpc-run.json"; }
 
-  vpOutputFolder(const std::string &dir, const std::string &program, const std::vector<std::string> &outputs,
-                 const std::string &identityFile = std::string());
+  vpOutputFolder(const std::string &dir, const std::string &program);
+  ~vpOutputFolder();
+  vpOutputFolder(const vpOutputFolder &) = delete;
+  vpOutputFolder &operator=(const vpOutputFolder &) = delete;
+  vpOutputFolder(vpOutputFolder &&other) noexcept;
 
   /*!
-    Creates or checks the folder (see the class description) and writes the `INCOMPLETE` marker.
-    \exception vpException::ioError naming the folder and the offending entry.
+    Opens, checks and locks the folder (see the class description), writes the run record and `INCOMPLETE`.
+    \exception vpOutputFolderRefused naming the folder and the offending entry; vpException::ioError when the folder
+    cannot be created or written.
   */
   void prepare();
+  //! The folder as given (for messages).
+  const std::string &getDirectory() const { return m_dir; }
+  //! The folder's resolved path (absolute, no link), valid after prepare(): what a plotting script is given.
+  const std::string &getResolvedDirectory() const { return m_resolved; }
   //! DIR/name.
   std::string path(const std::string &name) const;
-  //! Where \e name is written before commit(): DIR/stem.partial.ext for stem.ext (the extension stays last, image
-  //! writers choose the format from it), DIR/name.partial without extension.
-  std::string partialPath(const std::string &name) const;
-  //! Renames partialPath(name) to DIR/name (atomic within the folder). \exception vpException::ioError
-  void commit(const std::string &name);
-  //! Writes \e content to partialPath(name) and commits it. \exception vpException::ioError
+  //! The temporary name of \e name: stem.partial.ext for stem.ext (the extension stays last), name.partial otherwise.
+  static std::string partialName(const std::string &name);
+  //! Writes \e content as file \e name (vpOutputFile). \exception vpException::ioError
   void writeFile(const std::string &name, const std::string &content);
-  //! The run is complete: removes the `INCOMPLETE` marker.
+  //! Writes \e I as the PNG file \e name, encoded in memory and written like writeFile(). \exception vpException
+  void writeImage(const std::string &name, const vpImage<vpRGBa> &I);
+  void writeImage(const std::string &name, const vpImage<unsigned char> &I, int pngCompression = 3);
+  //! Enters the files \e names (and their temporary names) that another process writes into the folder.
+  void expectFiles(const std::vector<std::string> &names);
+  //! The run is complete: every file entered is there (else vpException::ioError), `INCOMPLETE` is removed.
   void finish();
-  //! The run failed: writes \e reason into the marker, deletes partial files, removes a folder prepare() created if
-  //! only the marker is left. Never throws.
+  //! The run failed: writes \e reason into `INCOMPLETE`, removes temporary files, removes a folder prepare() created
+  //! if nothing else is left. Never throws.
   void fail(const std::string &reason) noexcept;
 
-  const std::string &getDirectory() const { return m_dir; }
-
 private:
-  static bool isPartial(const std::string &entry);
-  bool owned(const std::string &entry) const;
+  friend class vpOutputFile;
+  //! Enters \e name (and its temporary name) in the run record before it is created.
+  void enter(const std::string &name);
+  //! Creates \e name new in the folder (O_CREAT|O_EXCL|O_NOFOLLOW): a file descriptor. \exception vpException
+  int createNew(const std::string &name);
+  //! Renames \e from to \e to inside the folder. \exception vpException::ioError
+  void renameInside(const std::string &from, const std::string &to);
+  void writeRecord();
+  void writeMarker(const std::string &text);
 
   std::string m_dir;
+  std::string m_resolved;
   std::string m_program;
-  std::vector<std::string> m_outputs;
-  std::string m_identity;
+  int m_fd = -1;
   bool m_created = false;
   bool m_prepared = false;
+  std::vector<std::string> m_files; //!< every file of the run (final and temporary names), in the record
+  std::vector<std::string> m_outputs; //!< the final names, checked by finish()
 };
 
 #endif

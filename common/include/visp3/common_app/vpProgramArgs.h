@@ -11,10 +11,14 @@
 
 #include <string>
 
+//! \e x with the fewest significant digits (6 to 17) that read back as \e x: bounds and values in messages.
+std::string vpNumberText(double x);
+
 /*!
   The value of option \e opt as a finite number in [lo, hi].
   \exception vpException::badValue naming the option and the text when \e text is not entirely a finite number
-  (e.g. "30deg", "", "nan") or is out of range.
+  (e.g. "30deg", "", "nan", " 1", "0,5"; the strict number of vpStrictNumber()) or is out of range (the bounds
+  printed exactly, vpNumberText()).
 */
 double vpParseNumber(const std::string &opt, const std::string &text, double lo, double hi);
 

@@ -19,9 +19,17 @@
 
 /*!
   Exit codes shared by the programs: 0 success or `-h`, 1 a run that failed (bad input file, error at run time),
-  2 a command-line error (unknown option, missing or malformed value, value out of range).
+  2 a command-line error (unknown option, missing or malformed value, value out of range) or an output folder that
+  is refused (vpOutputFolderRefused: it holds files this program did not write, or another run uses it).
 */
 enum vpProgramExit { vpExitSuccess = 0, vpExitFailure = 1, vpExitUsage = 2 };
+
+/*!
+  What every program does first (vpParseCommandLine() calls it): SIGPIPE and SIGXFSZ are ignored (a closed stdout or
+  a file-size limit is a write error, never a killed run; a write error on stdout is not a failure of the run), and
+  a standard stream started closed (>&-) is opened on /dev/null, so that no output file takes its descriptor.
+*/
+void vpProgramStart();
 
 /*!
   Parses the command line with \e app. `-h` / `--help` prints the help on stdout (return 0); a command-line error
@@ -38,6 +46,12 @@ enum vpProgramExit { vpExitSuccess = 0, vpExitFailure = 1, vpExitUsage = 2 };
   \endcode
 */
 int vpParseCommandLine(CLI::App &app, int argc, char **argv);
+
+/*!
+  The exit code of a run that ends with \e e: 2 for a refused output folder (vpOutputFolderRefused), 1 otherwise;
+  prints `error: <message>` on stderr.
+*/
+int vpReportRunError(const std::exception &e);
 
 //! Prints `error: <message>` and the help hint on stderr, as vpParseCommandLine() does; returns 2.
 int vpReportUsageError(const CLI::App &app, const std::string &message);

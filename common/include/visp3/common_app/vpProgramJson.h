@@ -39,11 +39,8 @@ std::string vpJsonText(const vpJson &j);
 //! \e j on one line with `", "` between members and `": "` after keys, e.g. `{"id": 3, "bearing": [0, 0, 1]}`.
 std::string vpJsonLine(const vpJson &j);
 
-//! Writes vpJsonText(j) to \e path. \exception vpException::ioError when the file cannot be written.
-void vpWriteJsonFile(const std::string &path, const vpJson &j);
-
 /*!
-  Reads and parses the JSON file \e path.
+  Reads and parses the JSON file \e path, a regular file of bounded size (vpReadInputFile()).
   \exception vpException::ioError naming the file when it cannot be read or is not valid JSON.
 */
 vpJson vpReadJsonFile(const std::string &path);

@@ -131,8 +131,9 @@ public:
 
   /*!
     Detect the tags in \e I and return the one with \e id (any tag when id < 0, the first in detector order).
-    With useRoi, the ROI follows that tag and is accepted only when it holds it.
-    \return true if found; \e d is unchanged otherwise.
+    With useRoi, the ROI follows that tag and is accepted only when it holds it. Several tags of the requested id in
+    the searched image are ambiguous (which one is the target cannot be told): the frame counts as not detected.
+    \return true if found (exactly one tag of id \e id); \e d is unchanged otherwise.
   */
   bool detect(const vpImage<unsigned char> &I, int id, vpAprilTagDetection &d);
 

@@ -1,0 +1,247 @@
+#!/usr/bin/env bash
+# The output-folder policy and the input-file checks of every program, one ctest per class (see CMakeLists.txt):
+#   folders       a folder holding a user file, a planted link, a look-alike of a previous run (no run record),
+#                 another program's record, or a previous run plus a user file is refused (exit 2) and left
+#                 byte-identical; a previous run of the same program is reused; a symbolic link as --out is used;
+#   concurrent    a second run into a folder in use is refused (exit 2), the first one completes;
+#   inputs        FIFOs and devices as input files are refused without hanging; strict numbers, BOM, rotations;
+#   shards        corrupt shards of nmpc-montecarlo --merge are refused naming file, line and field;
+#   write-error   a write error (file-size limit, and a full tmpfs where one can be mounted) leaves no file under
+#                 a final name and INCOMPLETE with the reason; a closed stdout does not fail a run.
+# Usage: output_policy.sh CASE BIN_DIR WORK_DIR SOURCE_DIR
+set -uo pipefail
+CASE="$1"; BIN="$(cd "$2" && pwd)"; WORK="$3/$1"; SRC="$(cd "$4" && pwd)"
+rm -rf "$WORK"; mkdir -p "$WORK"; cd "$WORK" || exit 1
+RUNNER="$BIN/tutorial-nmpc-quadrotor"; MC="$BIN/nmpc-montecarlo"
+NMPCREC="$BIN/tutorial-nmpc-apriltag-recorded"; IBVSREC="$BIN/tutorial-ibvs-sphere-so3-apriltag-recorded"
+RECORDER="$BIN/tutorial-apriltag-record-sequence"
+SERVO="$BIN/servoSimuSphereSO3FourPointsCamVelocity"; SERVONMPC="$BIN/servoSimuSphereSO3FourPointsNMPCCamVelocity"
+LIVE="$BIN/tutorial-nmpc-apriltag-live"
+RECORD=.vispnmpc-run.json
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+# run_rc WHAT -- command...: runs within 120 s; sets RC; stdout/stderr in $WORK/stdout, $WORK/stderr.
+run_rc() {
+  shift 2
+  timeout 120 "$@" > "$WORK/stdout" 2> "$WORK/stderr"
+  RC=$?
+}
+expect_rc() { # expect_rc WHAT RC PATTERN -- command...
+  local what="$1" want="$2" pattern="$3"; shift 3
+  run_rc x "$@"
+  if [ "$RC" = 124 ]; then fail "$what: hangs"; return; fi
+  if [ "$RC" != "$want" ]; then fail "$what: exit $RC (want $want)"; head -5 "$WORK/stderr" >&2; return; fi
+  if [ -n "$pattern" ] && ! grep -Eq -- "$pattern" "$WORK/stderr"; then
+    fail "$what: message does not match /$pattern/:"; head -5 "$WORK/stderr" >&2
+  fi
+}
+# snapshot DIR: names, types, link targets and checksums of everything in DIR (byte-identical check).
+snapshot() {
+  (cd "$1" && find . -printf '%p %y %l %s\n' | LC_ALL=C sort && find . -type f -exec sha256sum {} + | LC_ALL=C sort)
+}
+copy_seq() { # copy_seq NAME FRAMES
+  local d="$WORK/$1" n="$2"
+  mkdir -p "$d"
+  cp "$SRC/data/gate/camera.xml" "$SRC/data/gate/sequence.json" "$d/"
+  head -n $((n + 1)) "$SRC/data/gate/states.csv" > "$d/states.csv"
+  for ((k = 0; k < n; ++k)); do cp "$SRC/data/gate/$(printf %06d $k).png" "$d/"; done
+  sed -i "s/\"frames\": [0-9]*/\"frames\": $n/" "$d/sequence.json"
+}
+
+# Each program with a short run into the folder given last.
+copy_seq seq 3
+programs=(runner montecarlo recorder nmpcrec ibvsrec servo servonmpc)
+[ -x "$LIVE" ] && programs+=(live)
+cmd_of() { # cmd_of NAME DIR -> the command in the array CMD
+  case "$1" in
+    runner) CMD=("$RUNNER" --scenario stationary --controller ibvs --set duration=0.3 --no-plots --out "$2") ;;
+    montecarlo) CMD=("$MC" --runs 1 --seed 1 --controller ibvs --duration 0.3 --threads 1 --no-plot --out "$2") ;;
+    recorder) CMD=("$RECORDER" --scenario gate --duration 0.1 --out "$2") ;;
+    nmpcrec) CMD=("$NMPCREC" --input "$WORK/seq" --max-frames 2 --out "$2") ;;
+    ibvsrec) CMD=("$IBVSREC" --input "$WORK/seq" --max-frames 2 --out "$2") ;;
+    servo) CMD=("$SERVO" --max-iter 20 --out "$2") ;;
+    servonmpc) CMD=("$SERVONMPC" --max-iter 5 --out "$2") ;;
+    live) CMD=("$LIVE" --video "$WORK/seq/%06d.png" --max-frames 2 --out "$2") ;;
+  esac
+}
+# refused NAME WHAT DIR: the program refuses DIR with exit 2 and leaves it byte-identical.
+refused() {
+  local before; before="$(snapshot "$3")"
+  cmd_of "$1" "$3"
+  expect_rc "$1 $2" 2 "output folder" "${CMD[@]}"
+  [ "$(snapshot "$3")" = "$before" ] || fail "$1 $2: the refused folder was changed"
+}
+
+case "$CASE" in
+  folders)
+    echo secret > "$WORK/outside.txt"
+    for p in "${programs[@]}"; do
+      d="$WORK/$p"
+      # A user's files (names a run could write, a partial-looking name).
+      mkdir -p "$d/user" && cp "$SRC/data/gate/000000.png" "$d/user/holiday.png" && echo x > "$d/user/thesis.partial.docx"
+      echo '{}' > "$d/user/summary.json"; echo 'a,b' > "$d/user/commands.csv"
+      refused "$p" "user files" "$d/user"
+      # Planted links: to a file outside, to a folder, dangling, under the names the program writes.
+      mkdir -p "$d/links"
+      for n in metrics.json trajectory.csv log.csv summary.json runs.csv commands.csv states.csv 000000.png \
+        INCOMPLETE "$RECORD"; do ln -s "$WORK/outside.txt" "$d/links/$n"; done
+      refused "$p" "planted links" "$d/links"
+      [ "$(cat "$WORK/outside.txt")" = secret ] || fail "$p: a link target outside the folder was changed"
+      # A real previous run: reused; with a user file added, or without its record (a look-alike), refused.
+      cmd_of "$p" "$d/run"
+      expect_rc "$p first run" 0 "" "${CMD[@]}"
+      [ -f "$d/run/$RECORD" ] && [ ! -e "$d/run/INCOMPLETE" ] || fail "$p: no run record, or INCOMPLETE left"
+      grep -q "\"program\"" "$d/run/$RECORD" || fail "$p: the run record names no program"
+      expect_rc "$p rerun" 0 "" "${CMD[@]}"
+      ls -A "$d/run" | grep -q partial && fail "$p rerun: temporary files left: $(ls -A "$d/run")"
+      cp -a "$d/run" "$d/plus" && echo mine > "$d/plus/notes.txt"
+      refused "$p" "previous run plus a user file" "$d/plus"
+      cp -a "$d/run" "$d/lookalike" && rm "$d/lookalike/$RECORD"
+      refused "$p" "look-alike without run record" "$d/lookalike"
+      cp -a "$d/run" "$d/planted" && victim=$(ls "$d/planted" | head -1) && rm "$d/planted/$victim" &&
+        ln -s "$WORK/outside.txt" "$d/planted/$victim"
+      refused "$p" "previous run with a planted link" "$d/planted"
+      # A symbolic link given as --out: the policy applies to the folder it points to.
+      mkdir -p "$d/real" && ln -s "$d/real" "$d/alias"
+      cmd_of "$p" "$d/alias"
+      expect_rc "$p --out through a link" 0 "" "${CMD[@]}"
+      [ -f "$d/real/$RECORD" ] || fail "$p: --out through a link did not write into the folder it points to"
+    done
+    # Another program's run is refused by each program.
+    for p in "${programs[@]}"; do
+      other=runner; [ "$p" = runner ] && other=montecarlo
+      cp -a "$WORK/$other/run" "$WORK/$p/other"
+      refused "$p" "another program's run" "$WORK/$p/other"
+    done
+    ;;
+  concurrent)
+    # The full recorded sequence takes seconds: a second run into the same folder meanwhile is refused.
+    for p in "$NMPCREC" "$RUNNER"; do
+      n=$(basename "$p"); d="$WORK/c-$n"
+      if [ "$p" = "$RUNNER" ]; then a=("$p" --scenario gate --controller ibvs --no-plots --out "$d")
+      else a=("$p" --input "$SRC/data/gate" --out "$d"); fi
+      "${a[@]}" > /dev/null 2> "$WORK/first.err" &
+      pid=$!
+      for _ in $(seq 100); do [ -e "$d/INCOMPLETE" ] && break; sleep 0.05; done
+      expect_rc "$n second run" 2 "in use by another run" "${a[@]}"
+      wait "$pid"; rc=$?
+      [ "$rc" = 0 ] || { fail "$n first run: exit $rc"; cat "$WORK/first.err" >&2; }
+      [ -e "$d/INCOMPLETE" ] && fail "$n: first run not complete"
+    done
+    ;;
+  inputs)
+    # FIFOs and devices as inputs: refused, never a hang (every run within the timeout).
+    for what in states.csv sequence.json camera.xml; do
+      for kind in fifo zero; do
+        rm -rf "in-$what-$kind"; cp -r seq "in-$what-$kind"; rm "in-$what-$kind/$what"
+        if [ "$kind" = fifo ]; then mkfifo "in-$what-$kind/$what"; else ln -s /dev/zero "in-$what-$kind/$what"; fi
+        for p in "$NMPCREC" "$IBVSREC"; do
+          expect_rc "$(basename "$p") $what as $kind" 1 "$what.*(FIFO|device)" -- "$p" --input "in-$what-$kind" \
+            --out "o-$what-$kind"
+        done
+      done
+    done
+    # A frame that is a FIFO is a bad frame (an outage), not a hang.
+    rm -rf fifoframe; cp -r seq fifoframe; rm fifoframe/000001.png; mkfifo fifoframe/000001.png
+    expect_rc "frame as FIFO" 0 "" "$NMPCREC" --input fifoframe --out o-fifoframe
+    grep -q "frame 1 .*FIFO" "$WORK/stderr" || fail "frame as FIFO: not reported"
+    mkfifo bg.png
+    expect_rc "recorder --background FIFO" 1 "bg.png.*FIFO" -- "$RECORDER" --scenario gate --duration 0.1 \
+      --background "$WORK/bg.png" --out o-bg
+    if [ -x "$LIVE" ]; then
+      expect_rc "live --video FIFO" 1 "FIFO" -- "$LIVE" --video "$WORK/bg.png" --out o-live
+      mkfifo cam.xml
+      expect_rc "live --camera-xml FIFO" 1 "cam.xml.*FIFO" -- "$LIVE" --video "$WORK/seq/%06d.png" \
+        --camera-xml "$WORK/cam.xml" --out o-live
+    fi
+    # Numbers are read strictly: trailing characters and decimal commas are errors naming the file.
+    edit() { rm -rf "e-$1"; cp -r seq "e-$1"; (cd "e-$1" && eval "$2"); expect_rc "$1" 1 "$3" -- "$NMPCREC" \
+      --input "e-$1" --out "o-e-$1"; }
+    edit trailing "sed -i '2s/^0,/0x,/' states.csv" "states.csv line 2"
+    edit cell-unit "awk -F, -v OFS=, 'NR == 3 {\$3 = \$3 \"m\"} {print}' states.csv > s && mv s states.csv" "states.csv line 3"
+    edit px-comma "sed -i 's#<px>188</px>#<px>188,5</px>#' camera.xml" "camera.xml.*px"
+    edit px-trailing "sed -i 's#<px>188</px>#<px>188abc</px>#' camera.xml" "camera.xml.*px"
+    # A rotation with determinant -1 in bMc (a reflection) is refused.
+    edit reflection "python3 -c \"import json; j = json.load(open('sequence.json')); m = j['bMc']; m[0:3] = [-x for x in m[0:3]]; json.dump(j, open('sequence.json', 'w'))\"" "bMc.*(rotation|homogeneous)"
+    # A UTF-8 byte order mark before the header is accepted.
+    rm -rf bom; cp -r seq bom; { printf '\xef\xbb\xbf'; cat seq/states.csv; } > bom/states.csv
+    expect_rc "states.csv with a BOM" 0 "" "$NMPCREC" --input bom --out o-bom
+    # Option values: strict numbers, one validation of the duration for the runner and the Monte-Carlo, bounds
+    # printed exactly, --merge does not take an option as a folder.
+    expect_rc "runner duration=1e-9" 2 "duration" -- "$RUNNER" --set duration=1e-9 --no-plots --out o-d
+    expect_rc "montecarlo --duration 1e-9" 2 "duration" -- "$MC" --runs 1 --duration 1e-9 --out o-d
+    expect_rc "runner --set dt=0,01" 2 "dt" -- "$RUNNER" --set dt=0,01 --no-plots --out o-d
+    expect_rc "montecarlo --merge --out" 2 "--out.*option" -- "$MC" --merge --out o-m
+    [ -e o-d ] || [ -e o-m ] || [ -e --out ] && fail "a refused command line created a folder"
+    expect_rc "runner --set nmpc_horizon out of range" 2 "allowed" -- "$RUNNER" --set nmpc_horizon=100000 --out o-d
+    grep -Eq "\[[0-9.e+-]+, [0-9.e+-]+\]" "$WORK/stderr" || fail "range not printed"
+    # The summary reports the values the runs flew (--set included).
+    expect_rc "montecarlo --set nmpc_horizon=3" 0 "" "$MC" --runs 1 --seed 1 --controller nmpc --duration 0.2 \
+      --threads 1 --no-plot --set nmpc_horizon=3 --out o-h
+    grep -q '"nmpc_horizon": 3' o-h/summary.json || fail "summary.json does not report --set nmpc_horizon=3"
+    ;;
+  shards)
+    M=("$MC" --runs 2 --seed 3 --controller ibvs --duration 0.3 --threads 1 --no-plot)
+    expect_rc "shard 1/2" 0 "" "${M[@]}" --shard 1/2 --out s1
+    expect_rc "shard 2/2" 0 "" "${M[@]}" --shard 2/2 --out s2
+    expect_rc "merge" 0 "" "$MC" --merge s1 s2 --no-plot --out merged
+    # bad NAME WHERE COMMAND PATTERN: a copy of shard 1 changed by COMMAND (in the copy) is refused by --merge.
+    bad() {
+      rm -rf "b-$1"; cp -r s1 "b-$1"; (cd "b-$1" && eval "$2")
+      expect_rc "merge $1" 1 "$3" -- "$MC" --merge "b-$1" s2 --no-plot --out "m-$1"
+      [ -e "m-$1" ] && fail "merge $1: created its output folder"
+    }
+    jq_set() { python3 -c "import json, sys; j = json.load(open('shard.json')); exec(sys.argv[1]); json.dump(j, open('shard.json', 'w'))" "$1"; }
+    bad extra-column "sed -i '2s/\$/,extra/' runs.csv" "runs.csv line 2.*cells"
+    bad nan-cell "awk -F, -v OFS=, 'NR == 2 {\$5 = \"nan\"} {print}' runs.csv > r && mv r runs.csv" "runs.csv line 2: field start_dy"
+    bad comma-number "awk -F, -v OFS=, 'NR == 2 {\$5 = \$5 \"x\"} {print}' runs.csv > r && mv r runs.csv" "runs.csv line 2: field start_dy"
+    bad fraction "$(declare -f jq_set); jq_set \"j['results'][0]['visible_fraction'] = 5\"" "visible_fraction.*\[0, 1\]"
+    bad threads "$(declare -f jq_set); jq_set \"j['threads'] = -5\"" "threads"
+    bad runs "$(declare -f jq_set); jq_set \"j['campaign']['runs'] = 50000000\"" "runs"
+    bad solve-ms "$(declare -f jq_set); jq_set \"j['results'][0]['solve_ms'] = [-1]\"" "solve_ms"
+    bad csv-fifo "rm runs.csv && mkfifo runs.csv" "runs.csv.*FIFO"
+    bad json-device "rm shard.json && ln -s /dev/zero shard.json" "shard.json.*device"
+    bad mismatch "awk -F, -v OFS=, 'NR == 2 {\$27 = 1 - \$27} {print}' runs.csv > r && mv r runs.csv" "differ from shard.json|crashed"
+    ;;
+  write-error)
+    # A file-size limit makes the writes fail (EFBIG): no file under a final name, INCOMPLETE says why.
+    (ulimit -f 4; exec "$RUNNER" --scenario stationary --controller ibvs --set duration=2 --no-plots --out fsize) \
+      > /dev/null 2> "$WORK/stderr"
+    rc=$?
+    [ "$rc" = 1 ] || fail "write error (file-size limit): exit $rc"
+    grep -q "File too large" "$WORK/stderr" || fail "write error: the message does not give the reason"
+    [ -e fsize/log.csv ] && fail "write error: log.csv exists under its final name"
+    ls -A fsize 2> /dev/null | grep -q partial && fail "write error: temporary files left"
+    grep -q "File too large" fsize/INCOMPLETE 2> /dev/null || fail "write error: INCOMPLETE does not say why"
+    (ulimit -f 8; exec "$NMPCREC" --input "$SRC/data/gate" --max-frames 40 --out fsize2) > /dev/null 2>&1
+    [ $? = 1 ] || fail "recorded tutorial on a file-size limit: not a failure"
+    [ -e fsize2/summary.json ] && fail "recorded tutorial on a file-size limit: summary.json claims completion"
+    # A full tmpfs, where one can be mounted here.
+    mkdir -p tiny
+    if mount -t tmpfs -o size=16k tmpfs tiny 2> /dev/null; then
+      "$RUNNER" --scenario stationary --controller ibvs --set duration=3 --no-plots --out tiny/run > /dev/null \
+        2> "$WORK/stderr"
+      rc=$?
+      [ "$rc" = 1 ] || fail "full tmpfs: exit $rc"
+      grep -q "No space left" "$WORK/stderr" || fail "full tmpfs: the message does not give the reason"
+      [ -e tiny/run/log.csv ] && fail "full tmpfs: log.csv exists under its final name"
+      umount tiny
+    else
+      echo "full-disk check skipped: cannot mount a tmpfs here (the file-size limit check ran)"
+    fi
+    # A closed stdout never kills a run nor fails a finished one.
+    "$MC" --runs 1 --seed 1 --controller ibvs --duration 0.3 --threads 1 --out mc-pipe 2> /dev/null | head -c1 > /dev/null
+    rc=${PIPESTATUS[0]}
+    [ "$rc" = 0 ] || fail "montecarlo | head -c1: exit $rc"
+    [ -e mc-pipe/INCOMPLETE ] && fail "montecarlo | head -c1: the campaign is marked incomplete"
+    "$RUNNER" --scenario stationary --controller ibvs --set duration=0.3 --out closed >&- 2> /dev/null
+    rc=$?
+    [ "$rc" = 0 ] || fail "runner >&-: exit $rc"
+    [ -f closed/metrics.json ] && [ ! -e closed/INCOMPLETE ] || fail "runner >&-: not complete"
+    ;;
+  *)
+    echo "unknown case $CASE" >&2; exit 2 ;;
+esac
+[ "$fails" = 0 ] && echo "$CASE: ok"
+exit $((fails > 0))
