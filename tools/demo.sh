@@ -18,10 +18,10 @@ done
 "$PY" "$ROOT/tools/make_report.py" --compare "$DEMO/nmpc-stationary" "$DEMO/ibvs-stationary" \
   --png "$DEMO/compare_stationary.png"
 
-mkdir -p "$OUT_DIR/example"
+rm -rf "$OUT_DIR/example" "$OUT_DIR/example-nmpc" # the plots below add files no run recorded
 "$BUILD_DIR/bin/servoSimuSphereSO3FourPointsCamVelocity" --out "$OUT_DIR/example"
 "$PY" "$ROOT/tools/plot_example_trajectories.py" "$OUT_DIR/example"
-mkdir -p "$OUT_DIR/example-nmpc"
+
 "$BUILD_DIR/bin/servoSimuSphereSO3FourPointsNMPCCamVelocity" --out "$OUT_DIR/example-nmpc"
 "$PY" "$ROOT/tools/plot_example_trajectories.py" "$OUT_DIR/example-nmpc"
 

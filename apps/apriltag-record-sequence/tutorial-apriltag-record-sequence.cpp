@@ -47,7 +47,10 @@ const char *description()
          "  sequence.json  tag family/id/size, camera extrinsics bMc, dt, r*, image size";
 }
 
-const char *footerText() { return vpOutputFolderHelp(); } // %06d.png, camera.xml, states.csv, sequence.json last
+const char *footerText()
+{
+  return vpOutputFolderHelp();
+} // %06d.png, camera.xml, states.csv, sequence.json last
 
 //! The camera file as vpXmlParserCamera writes it, saved in a private temporary folder (the parser writes through a
 //! path) and returned as text, for the output folder to write new and checked.
@@ -104,8 +107,9 @@ int main(int argc, char **argv)
     app.add_option("--scenario", scenarioName, "scenario to fly (required)")
         ->type_name("gate|moving|stationary|experiment");
     app.add_option("--out", outDir, "output folder (required)")->type_name("DIR");
-    app.add_option("--controller", controllerName,
-                   "ibvs (default) or nmpc (vpQuadrotorNMPCController, configured from the scenario as in the scenario runner)")
+    app.add_option(
+           "--controller", controllerName,
+           "ibvs (default) or nmpc (vpQuadrotorNMPCController, configured from the scenario as in the scenario runner)")
         ->check(CLI::IsMember({"ibvs", "nmpc"}).description(""))
         ->type_name("NAME");
     vpAddNumberOption(app, "--duration", duration, 0.0, 3600.0, "seconds to record, > 0 (-1: the scenario's)");

@@ -500,7 +500,10 @@ void checkRunRow(const std::string &line, const std::string &file, size_t lineNo
     if ((flag && x != 0 && x != 1) || (count && !(x >= 0 && x == std::floor(x) && x <= 1e9)) ||
         (fraction && !std::isnan(x) && !(x >= 0 && x <= 1)))
       mergeError(at + ": field " + name + " = " + cell + " is out of range (" +
-                 (flag ? "0 or 1" : count ? "an integer >= 0" : "a fraction in [0, 1]") + ")");
+                 (flag    ? "0 or 1"
+                  : count ? "an integer >= 0"
+                          : "a fraction in [0, 1]") +
+                 ")");
   }
   auto value = [&](const std::string &name) {
     double x = NAN;
@@ -577,8 +580,7 @@ Shard readShard(const std::string &dir)
       r.visibleFraction = shardNumber(e, "visible_fraction", 0, 1, false, where);
       // NaN (null) only for a crashed run, which the summary does not use.
       auto optional = [&](const char *key, double lo, double hi) {
-        return r.crashed && e.contains(key) && e.at(key).is_null() ? NAN
-                                                                   : shardNumber(e, key, lo, hi, false, where);
+        return r.crashed && e.contains(key) && e.at(key).is_null() ? NAN : shardNumber(e, key, lo, hi, false, where);
       };
       r.rangeErrorMean = optional("range_error_mean_m", 0, 1e9);
       r.minRange = optional("min_range_m", 0, 1e300);
@@ -821,8 +823,9 @@ int main(int argc, char **argv)
     return vpReportUsageError(app, "--duration must be > 0, got " + vpNumberText(o.duration));
   for (const std::string &m : o.merge)
     if (!m.empty() && m[0] == '-')
-      return vpReportUsageError(app, "--merge: \"" + m + "\" is an option, not a shard folder (give --merge DIR... "
-                                                        "last, or --out before it)");
+      return vpReportUsageError(app, "--merge: \"" + m +
+                                         "\" is an option, not a shard folder (give --merge DIR... "
+                                         "last, or --out before it)");
   if (!o.merge.empty())
     for (const char *name :
          {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity", "--no-disturbances",

@@ -36,10 +36,8 @@ std::string footerText()
 {
   // Defaults of the stationary scenario; the other presets change some (doc/simulator.md).
   return "Parameters for --set name=value (default of --scenario stationary, range, meaning):\n" +
-         vpFlightParameters::help(vpFlightConfiguration::preset("stationary")) +
-         vpOutputFolderHelp();
+         vpFlightParameters::help(vpFlightConfiguration::preset("stationary")) + vpOutputFolderHelp();
 }
-
 
 /// Image-in-the-loop measurement statistics (--target apriltag).
 struct DetectionStats
@@ -192,8 +190,7 @@ int main(int argc, char **argv)
     vpFlightRecord::writeCsv(csv, log);
     csv.commit();
     // metrics.json (the summary) after the log it summarises, each complete under its final name.
-    writeMetrics(folder, config, *sc, controller->name(), m, targetName,
-                 apriltag ? &detection : nullptr);
+    writeMetrics(folder, config, *sc, controller->name(), m, targetName, apriltag ? &detection : nullptr);
     folder.commit("metrics.json");
 
     std::cout << "scenario " << sc->getName() << ", controller " << controller->name() << ", " << log.size()

@@ -342,8 +342,8 @@ void vpFlightParameters::set(vpFlightConfiguration &c, const std::string &name, 
     throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (not a finite number)", value.c_str(),
                       name.c_str());
   if ((e->loOpen ? !(x > e->lo) : !(x >= e->lo)) || !(x <= e->hi))
-    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (allowed %s%.15g, %.15g])", value.c_str(),
-                      name.c_str(), e->loOpen ? "(" : "[", e->lo, e->hi);
+    throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (allowed %s%.15g, %.15g])",
+                      value.c_str(), name.c_str(), e->loOpen ? "(" : "[", e->lo, e->hi);
   if (e->integer && x != std::floor(x))
     throw vpException(vpException::badValue, "bad value '%s' for parameter '%s' (must be an integer)", value.c_str(),
                       name.c_str());

@@ -25,14 +25,26 @@
 namespace {
 const size_t recordMaxBytes = 64u * 1024u * 1024u;
 
-std::string errorText(int e) { return std::strerror(e); }
+std::string errorText(int e)
+{
+  return std::strerror(e);
+}
 
-[[noreturn]] void refuse(const std::string &msg) { throw vpOutputFolderRefused(msg); }
+[[noreturn]] void refuse(const std::string &msg)
+{
+  throw vpOutputFolderRefused(msg);
+}
 
-[[noreturn]] void ioFailure(const std::string &msg) { throw vpException(vpException::ioError, "%s", msg.c_str()); }
+[[noreturn]] void ioFailure(const std::string &msg)
+{
+  throw vpException(vpException::ioError, "%s", msg.c_str());
+}
 
 //! A plain file name: not empty, no '/', not "." or "..".
-bool plainName(const std::string &n) { return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos; }
+bool plainName(const std::string &n)
+{
+  return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos;
+}
 
 //! The entries of the folder open as \e fd, sorted.
 std::vector<std::string> entries(int fd, const std::string &dir)
@@ -125,7 +137,7 @@ std::string nowText()
 {
   const std::time_t now = std::time(nullptr);
   char when[32] = "";
-  std::tm tm {};
+  std::tm tm{};
   gmtime_r(&now, &tm);
   std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", &tm);
   return when;
@@ -226,9 +238,8 @@ vpOutputFolder::vpOutputFolder(const std::string &dir, const std::string &progra
 }
 
 vpOutputFolder::vpOutputFolder(vpOutputFolder &&o) noexcept
-    : m_dir(std::move(o.m_dir)), m_resolved(std::move(o.m_resolved)), m_program(std::move(o.m_program)),
-      m_fd(o.m_fd), m_created(o.m_created), m_prepared(o.m_prepared), m_files(std::move(o.m_files)),
-      m_outputs(std::move(o.m_outputs))
+    : m_dir(std::move(o.m_dir)), m_resolved(std::move(o.m_resolved)), m_program(std::move(o.m_program)), m_fd(o.m_fd),
+      m_created(o.m_created), m_prepared(o.m_prepared), m_files(std::move(o.m_files)), m_outputs(std::move(o.m_outputs))
 {
   o.m_fd = -1;
   o.m_prepared = false;
@@ -240,7 +251,10 @@ vpOutputFolder::~vpOutputFolder()
     close(m_fd); // releases the lock
 }
 
-std::string vpOutputFolder::path(const std::string &name) const { return m_dir + "/" + name; }
+std::string vpOutputFolder::path(const std::string &name) const
+{
+  return m_dir + "/" + name;
+}
 
 std::string vpOutputFolder::partialName(const std::string &name)
 {
@@ -268,15 +282,16 @@ void vpOutputFolder::prepare()
   char buf[PATH_MAX];
   m_resolved = realpath(m_dir.c_str(), buf) ? std::string(buf) : m_dir;
   if (flock(m_fd, LOCK_EX | LOCK_NB) != 0)
-    refuse("output folder \"" + m_dir + "\" is in use by another run (it is locked): wait for that run to end or "
+    refuse("output folder \"" + m_dir +
+           "\" is in use by another run (it is locked): wait for that run to end or "
            "choose another folder");
 
   const std::vector<std::string> names = entries(m_fd, m_dir);
   const std::string record = recordName(), recordTmp = partialName(recordName());
   std::vector<std::string> listed;
   if (!names.empty()) {
-    const auto firstOther = std::find_if(names.begin(), names.end(),
-                                         [&](const std::string &n) { return n != record && n != recordTmp; });
+    const auto firstOther =
+        std::find_if(names.begin(), names.end(), [&](const std::string &n) { return n != record && n != recordTmp; });
     const std::string example = firstOther != names.end() ? *firstOther : names.front();
     if (!std::binary_search(names.begin(), names.end(), record))
       refuse("output folder \"" + m_dir + "\" is not empty and holds \"" + example + "\", which no run of " +
@@ -337,7 +352,8 @@ void vpOutputFolder::prepare()
   m_prepared = true;
   m_files = {incompleteMarker(), partialName(incompleteMarker())};
   writeRecord();
-  writeMarker(m_program + " run started " + nowText() + " has not finished: the files here are not a complete result\n");
+  writeMarker(m_program + " run started " + nowText() +
+              " has not finished: the files here are not a complete result\n");
 }
 
 void vpOutputFolder::writeRecord()

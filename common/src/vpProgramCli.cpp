@@ -10,10 +10,10 @@
 #include <cmath>
 #include <csignal>
 #include <fcntl.h>
-#include <unistd.h>
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <unistd.h>
 
 int vpReportUsageError(const CLI::App &app, const std::string &message)
 {

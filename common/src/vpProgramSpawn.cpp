@@ -15,8 +15,7 @@
 
 extern char **environ;
 
-namespace
-{
+namespace {
 // Spawns argv (PATH lookup) with the given file actions, waits, and maps the status as vpSpawnAndWait() documents;
 // \p whileRunning is called after the spawn and before the wait (e.g. to drain a pipe).
 template <typename F>

@@ -215,68 +215,68 @@ int main(int argc, char **argv)
     folder.prepare();
     try {
 
-    const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
-    const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
-    const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
-    const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
-    vpImage<unsigned char> I(480, 640, 128);
+      const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
+      const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
+      const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
+      const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
+      vpImage<unsigned char> I(480, 640, 128);
 #if defined(VISP_HAVE_X11)
-    std::unique_ptr<vpDisplayX> disp;
-    if (o.display) {
-      disp = std::make_unique<vpDisplayX>(I, 0, 0, "servoSimuSphereSO3FourPointsCamVelocity");
-    }
+      std::unique_ptr<vpDisplayX> disp;
+      if (o.display) {
+        disp = std::make_unique<vpDisplayX>(I, 0, 0, "servoSimuSphereSO3FourPointsCamVelocity");
+      }
 #else
-    if (o.display) {
-      std::cerr << "No X11 display available in this ViSP build; running headless." << std::endl;
-    }
+      if (o.display) {
+        std::cerr << "No X11 display available in this ViSP build; running headless." << std::endl;
+      }
 #endif
 
-    const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam, I);
-    const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam, I);
+      const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam, I);
+      const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam, I);
 
-    {
-      vpJson j;
-      j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
-                       {"depth_m", vpJsonNumber(o.depth, 10)},
-                       {"lambda", vpJsonNumber(o.lambda, 10)},
-                       {"dt_s", vpJsonNumber(o.dt, 10)},
-                       {"tol", vpJsonNumber(o.tol, 10)},
-                       {"max_iter", o.maxIter}};
-      j["sphere"] = metricsJson(sphere);
-      j["point"] = metricsJson(point);
-      folder.writeFile("metrics.json", vpJsonText(j));
-    }
-    {
-      vpOutputFile f(folder, "trajectory.csv");
-      vpFourPointsWriteCsvHeader(f);
-      vpFourPointsWriteCsv(f, "sphere", sphere.samples);
-      vpFourPointsWriteCsv(f, "point", point.samples);
-      f.commit();
-    }
-    {
-      vpImage<vpRGBa> Ifig(480, 640, vpRGBa(255, 255, 255));
-      drawTrajectories(Ifig, point, vpColor::red);
-      drawTrajectories(Ifig, sphere, vpColor::blue);
-      for (const vpPoint &X : target) {
-        vpPoint Pd = X;
-        Pd.track(cdMo);
-        vpImagePoint ip;
-        vpMeterPixelConversion::convertPoint(cam, Pd.get_x(), Pd.get_y(), ip);
-        vpImageDraw::drawCross(Ifig, ip, 14, vpColor::darkGreen, 2);
+      {
+        vpJson j;
+        j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
+                         {"depth_m", vpJsonNumber(o.depth, 10)},
+                         {"lambda", vpJsonNumber(o.lambda, 10)},
+                         {"dt_s", vpJsonNumber(o.dt, 10)},
+                         {"tol", vpJsonNumber(o.tol, 10)},
+                         {"max_iter", o.maxIter}};
+        j["sphere"] = metricsJson(sphere);
+        j["point"] = metricsJson(point);
+        folder.writeFile("metrics.json", vpJsonText(j));
       }
-      folder.writeImage("image_trajectories_visp.png", Ifig);
-    }
-    folder.finish();
+      {
+        vpOutputFile f(folder, "trajectory.csv");
+        vpFourPointsWriteCsvHeader(f);
+        vpFourPointsWriteCsv(f, "sphere", sphere.samples);
+        vpFourPointsWriteCsv(f, "point", point.samples);
+        f.commit();
+      }
+      {
+        vpImage<vpRGBa> Ifig(480, 640, vpRGBa(255, 255, 255));
+        drawTrajectories(Ifig, point, vpColor::red);
+        drawTrajectories(Ifig, sphere, vpColor::blue);
+        for (const vpPoint &X : target) {
+          vpPoint Pd = X;
+          Pd.track(cdMo);
+          vpImagePoint ip;
+          vpMeterPixelConversion::convertPoint(cam, Pd.get_x(), Pd.get_y(), ip);
+          vpImageDraw::drawCross(Ifig, ip, 14, vpColor::darkGreen, 2);
+        }
+        folder.writeImage("image_trajectories_visp.png", Ifig);
+      }
+      folder.finish();
 
-    auto report = [](const char *name, const RunResult &r) {
-      std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
-                << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
-                << " min_distance_m=" << r.minDistance << std::endl;
-    };
-    report("sphere", sphere);
-    report("point ", point);
-    std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv, image_trajectories_visp.png" << std::endl;
-    return EXIT_SUCCESS;
+      auto report = [](const char *name, const RunResult &r) {
+        std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
+                  << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
+                  << " min_distance_m=" << r.minDistance << std::endl;
+      };
+      report("sphere", sphere);
+      report("point ", point);
+      std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv, image_trajectories_visp.png" << std::endl;
+      return EXIT_SUCCESS;
     } catch (const std::exception &e) {
       folder.fail(e.what());
       throw;

@@ -29,8 +29,8 @@
 #include <vector>
 
 #include <visp3/common_app/vpFourPointsServo.h>
-#include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpOutputFolder.h>
+#include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpIoTools.h>
@@ -242,53 +242,53 @@ int main(int argc, char **argv)
     folder.prepare();
     try {
 
-    const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
-    const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
-    const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
-    const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
+      const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
+      const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
+      const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
+      const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
 
-    const RunResult nmpc = run(Kind::Nmpc, o, target, cdMo, c0Mo, cam);
-    const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam);
-    const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam);
+      const RunResult nmpc = run(Kind::Nmpc, o, target, cdMo, c0Mo, cam);
+      const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam);
+      const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam);
 
-    vpJson j;
-    j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
-                     {"depth_m", vpJsonNumber(o.depth, 10)},
-                     {"lambda", vpJsonNumber(o.lambda, 10)},
-                     {"dt_s", vpJsonNumber(o.dt, 10)},
-                     {"tol", vpJsonNumber(o.tol, 10)},
-                     {"max_iter", o.maxIter},
-                     {"vmax_mps", vpJsonNumber(o.vMax, 10)},
-                     {"wmax_radps", vpJsonNumber(o.wMax, 10)},
-                     {"horizon", o.horizon},
-                     {"image_bound_px", {10, 630, 10, 470}},
-                     {"title", "Eye-in-hand IBVS, 4 points, " + std::to_string(static_cast<int>(o.rotationDeg)) +
-                                   " deg about the optical axis, twist limits " + vpJsonNumber(o.vMax, 3).dump() +
-                                   " m/s, " + vpJsonNumber(o.wMax, 3).dump() + " rad/s"}};
-    j["nmpc"] = metricsJson(nmpc);
-    j["sphere"] = metricsJson(sphere);
-    j["point"] = metricsJson(point);
-    {
-      vpOutputFile f(folder, "trajectory.csv");
-      vpFourPointsWriteCsvHeader(f);
-      vpFourPointsWriteCsv(f, "nmpc", nmpc.samples);
-      vpFourPointsWriteCsv(f, "sphere", sphere.samples);
-      vpFourPointsWriteCsv(f, "point", point.samples);
-      f.commit();
-    }
-    folder.writeFile("metrics.json", vpJsonText(j));
-    folder.finish();
-    auto report = [](const char *name, const RunResult &r) {
-      std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
-                << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
-                << " min_distance_m=" << r.minDistance << " in_bound=" << r.inBoundFraction
-                << " max_v=" << r.maxTranslation << " max_w=" << r.maxRotation << std::endl;
-    };
-    report("nmpc  ", nmpc);
-    report("sphere", sphere);
-    report("point ", point);
-    std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv" << std::endl;
-    return EXIT_SUCCESS;
+      vpJson j;
+      j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
+                       {"depth_m", vpJsonNumber(o.depth, 10)},
+                       {"lambda", vpJsonNumber(o.lambda, 10)},
+                       {"dt_s", vpJsonNumber(o.dt, 10)},
+                       {"tol", vpJsonNumber(o.tol, 10)},
+                       {"max_iter", o.maxIter},
+                       {"vmax_mps", vpJsonNumber(o.vMax, 10)},
+                       {"wmax_radps", vpJsonNumber(o.wMax, 10)},
+                       {"horizon", o.horizon},
+                       {"image_bound_px", {10, 630, 10, 470}},
+                       {"title", "Eye-in-hand IBVS, 4 points, " + std::to_string(static_cast<int>(o.rotationDeg)) +
+                                     " deg about the optical axis, twist limits " + vpJsonNumber(o.vMax, 3).dump() +
+                                     " m/s, " + vpJsonNumber(o.wMax, 3).dump() + " rad/s"}};
+      j["nmpc"] = metricsJson(nmpc);
+      j["sphere"] = metricsJson(sphere);
+      j["point"] = metricsJson(point);
+      {
+        vpOutputFile f(folder, "trajectory.csv");
+        vpFourPointsWriteCsvHeader(f);
+        vpFourPointsWriteCsv(f, "nmpc", nmpc.samples);
+        vpFourPointsWriteCsv(f, "sphere", sphere.samples);
+        vpFourPointsWriteCsv(f, "point", point.samples);
+        f.commit();
+      }
+      folder.writeFile("metrics.json", vpJsonText(j));
+      folder.finish();
+      auto report = [](const char *name, const RunResult &r) {
+        std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
+                  << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
+                  << " min_distance_m=" << r.minDistance << " in_bound=" << r.inBoundFraction
+                  << " max_v=" << r.maxTranslation << " max_w=" << r.maxRotation << std::endl;
+      };
+      report("nmpc  ", nmpc);
+      report("sphere", sphere);
+      report("point ", point);
+      std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv" << std::endl;
+      return EXIT_SUCCESS;
     } catch (const std::exception &e) {
       folder.fail(e.what());
       throw;

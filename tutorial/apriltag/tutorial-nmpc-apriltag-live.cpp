@@ -196,7 +196,7 @@ int main(int argc, char **argv)
       vpXmlParserCamera xml;
       vpCheckCameraXml(o.cameraXml);
       if (xml.parse(cam, o.cameraXml, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, W, H) !=
-              vpXmlParserCamera::SEQUENCE_OK)
+          vpXmlParserCamera::SEQUENCE_OK)
         throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u without distortion",
                           o.cameraXml.c_str(), W, H);
     }

@@ -12,8 +12,9 @@ namespace {
 void checkRange(double x, double lo, double hi, const char *field)
 {
   if (!(x >= lo && x <= hi))
-    throw vpException(vpException::badValue, "vpAprilTagDetectorOptions: %s = %.15g is not a finite number in [%.15g, %.15g]",
-                      field, x, lo, hi);
+    throw vpException(vpException::badValue,
+                      "vpAprilTagDetectorOptions: %s = %.15g is not a finite number in [%.15g, %.15g]", field, x, lo,
+                      hi);
 }
 } // namespace
 

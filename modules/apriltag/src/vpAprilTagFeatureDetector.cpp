@@ -48,11 +48,13 @@ void vpAprilTagFeatureDetector::checkCamera(const vpCameraParameters &cam, const
 {
   const double px = cam.get_px(), py = cam.get_py(), u0 = cam.get_u0(), v0 = cam.get_v0();
   if (!(px > 0.0 && px <= maxFocal) || !(py > 0.0 && py <= maxFocal))
-    throw vpException(vpException::badValue, "%s: focal lengths px = %.15g, py = %.15g must be finite in (0, %.15g] pixels",
-                      what, px, py, maxFocal);
+    throw vpException(vpException::badValue,
+                      "%s: focal lengths px = %.15g, py = %.15g must be finite in (0, %.15g] pixels", what, px, py,
+                      maxFocal);
   if (!(std::fabs(u0) <= maxPrincipalPoint) || !(std::fabs(v0) <= maxPrincipalPoint))
-    throw vpException(vpException::badValue, "%s: principal point u0 = %.15g, v0 = %.15g must be finite, |.| <= %.15g pixels",
-                      what, u0, v0, maxPrincipalPoint);
+    throw vpException(vpException::badValue,
+                      "%s: principal point u0 = %.15g, v0 = %.15g must be finite, |.| <= %.15g pixels", what, u0, v0,
+                      maxPrincipalPoint);
 }
 
 vpAprilTagFeatureDetector::vpAprilTagFeatureDetector(const vpCameraParameters &cam, double tagSize,
@@ -61,8 +63,8 @@ vpAprilTagFeatureDetector::vpAprilTagFeatureDetector(const vpCameraParameters &c
 {
   checkCamera(cam, "vpAprilTagFeatureDetector");
   if (!(tagSize >= minTagSize && tagSize <= maxTagSize))
-    throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: tag size %.15g m is not in [%.15g, %.15g] m", tagSize,
-                      minTagSize, maxTagSize);
+    throw vpException(vpException::badValue, "vpAprilTagFeatureDetector: tag size %.15g m is not in [%.15g, %.15g] m",
+                      tagSize, minTagSize, maxTagSize);
   m_options.family = family;
   m_options.validate();
   applyOptions();
@@ -96,10 +98,11 @@ void vpAprilTagFeatureDetector::setOptions(const vpAprilTagDetectorOptions &opti
 void vpAprilTagFeatureDetector::setRoiHint(const vpImagePoint &centre, double radius)
 {
   if (!std::isfinite(centre.get_u()) || !std::isfinite(centre.get_v()) || !std::isfinite(radius) || radius <= 0.0)
-    throw vpException(vpException::badValue,
-                      "vpAprilTagFeatureDetector::setRoiHint: centre (%.15g, %.15g) must be finite and radius %.15g finite "
-                      "and > 0",
-                      centre.get_u(), centre.get_v(), radius);
+    throw vpException(
+        vpException::badValue,
+        "vpAprilTagFeatureDetector::setRoiHint: centre (%.15g, %.15g) must be finite and radius %.15g finite "
+        "and > 0",
+        centre.get_u(), centre.get_v(), radius);
   m_hasHint = true;
   m_hintCentre = centre;
   m_hintRadius = radius;

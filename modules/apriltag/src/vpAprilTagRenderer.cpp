@@ -8,9 +8,9 @@
 #include <cmath>
 #include <vector>
 
+#include <visp3/common_app/vpInputFile.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImageFilter.h>
-#include <visp3/common_app/vpInputFile.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/io/vpImageIo.h>
 

@@ -88,7 +88,10 @@ private:
 };
 
 //! The whole file: a regular file of bounded size (never a FIFO or a device), UTF-8 byte order mark dropped.
-std::string readFile(const std::string &path) { return vpReadInputFile(path); }
+std::string readFile(const std::string &path)
+{
+  return vpReadInputFile(path);
+}
 
 } // namespace
 
@@ -112,8 +115,8 @@ double integerIn(const FlatJson &js, const char *key, double lo, double hi)
 {
   const double x = js.number(key);
   if (x != std::floor(x) || x < lo || x > hi)
-    throw vpException(vpException::ioError, "sequence.json: \"%s\" = %.15g must be an integer in [%.15g, %.15g]", key, x, lo,
-                      hi);
+    throw vpException(vpException::ioError, "sequence.json: \"%s\" = %.15g must be an integer in [%.15g, %.15g]", key,
+                      x, lo, hi);
   return x;
 }
 
@@ -180,9 +183,10 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
     m_bound[i] = bound[i];
   if (!(bound[0] >= 0.0 && bound[0] < bound[1] && bound[1] <= m_width && bound[2] >= 0.0 && bound[2] < bound[3] &&
         bound[3] <= m_height))
-    throw vpException(vpException::ioError,
-                      "sequence.json: image_bound [%.15g, %.15g, %.15g, %.15g] must be increasing pairs inside the %ux%u image",
-                      bound[0], bound[1], bound[2], bound[3], m_width, m_height);
+    throw vpException(
+        vpException::ioError,
+        "sequence.json: image_bound [%.15g, %.15g, %.15g, %.15g] must be increasing pairs inside the %ux%u image",
+        bound[0], bound[1], bound[2], bound[3], m_width, m_height);
 
   const std::string xmlPath = vpIoTools::createFilePath(dir, "camera.xml");
   vpCheckCameraXml(xmlPath); // also: a regular file of bounded size, before the XML parser opens it
@@ -200,8 +204,8 @@ vpAprilTagSequence::vpAprilTagSequence(const std::string &dir) : m_dir(dir), m_b
     throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u", xmlPath.c_str(), m_width, m_height);
   vpAprilTagFeatureDetector::checkCamera(m_cam, xmlPath.c_str());
   if (!(m_cam.get_u0() >= 0.0 && m_cam.get_u0() <= m_width && m_cam.get_v0() >= 0.0 && m_cam.get_v0() <= m_height))
-    throw vpException(vpException::ioError, "%s: principal point (%.15g, %.15g) is outside the %ux%u image", xmlPath.c_str(),
-                      m_cam.get_u0(), m_cam.get_v0(), m_width, m_height);
+    throw vpException(vpException::ioError, "%s: principal point (%.15g, %.15g) is outside the %ux%u image",
+                      xmlPath.c_str(), m_cam.get_u0(), m_cam.get_v0(), m_width, m_height);
 
   // states.csv: every column is found by its name, every row has exactly the header's cells, all of them numbers,
   // and row k is frame k (a reordered, duplicated or missing row is an error, not a silent re-pairing).

@@ -58,6 +58,7 @@ void vpQuadrotorParameters::validate() const
   checkVec3(dragCoefficients, "dragCoefficients", false);
   checkPositive(thrustGain, "thrustGain");
   if (!std::isfinite(innerRate) || innerRate < 500.0) {
-    throw vpException(vpException::badValue, "vpQuadrotorParameters: innerRate must be >= 500 Hz (got %.15g)", innerRate);
+    throw vpException(vpException::badValue, "vpQuadrotorParameters: innerRate must be >= 500 Hz (got %.15g)",
+                      innerRate);
   }
 }

@@ -54,8 +54,8 @@ void vpQuadrotorSimulationOptions::validate() const
   const double maxSteps = 1e7, steps = std::round(duration / dt);
   if (!(steps >= 1.0 && steps <= maxSteps))
     throw vpException(vpException::badValue,
-                      "bad values for parameters 'duration' (%.15g) and 'dt' (%.15g): %.15g steps (allowed 1 to %.15g)", duration,
-                      dt, steps, maxSteps);
+                      "bad values for parameters 'duration' (%.15g) and 'dt' (%.15g): %.15g steps (allowed 1 to %.15g)",
+                      duration, dt, steps, maxSteps);
 }
 
 void vpCameraSensorModelOptions::validate() const

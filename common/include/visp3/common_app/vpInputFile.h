@@ -35,8 +35,8 @@ inline bool vpStrictNumber(const std::string &text, double &x)
   if (text.empty() || text.size() > 64)
     return false;
   for (const char c : text)
-    if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E' || c == 'n' ||
-          c == 'a' || c == 'i' || c == 'f' || c == 'N' || c == 'A' || c == 'I' || c == 'F'))
+    if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E' || c == 'n' || c == 'a' ||
+          c == 'i' || c == 'f' || c == 'N' || c == 'A' || c == 'I' || c == 'F'))
       return false;
   const char *begin = text.c_str();
   char *end = nullptr;
@@ -48,8 +48,7 @@ inline bool vpStrictNumber(const std::string &text, double &x)
   return true;
 }
 
-namespace vpInputFileDetail
-{
+namespace vpInputFileDetail {
 inline const char *kindOf(mode_t m)
 {
   if (S_ISDIR(m))
@@ -85,8 +84,8 @@ inline int openChecked(const std::string &path, size_t maxBytes, size_t &size)
   }
   if (st.st_size < 0 || static_cast<unsigned long long>(st.st_size) > maxBytes) {
     ::close(fd);
-    throw vpException(vpException::ioError, "%s is %lld bytes, more than the %zu bytes an input may have",
-                      path.c_str(), static_cast<long long>(st.st_size), maxBytes);
+    throw vpException(vpException::ioError, "%s is %lld bytes, more than the %zu bytes an input may have", path.c_str(),
+                      static_cast<long long>(st.st_size), maxBytes);
   }
   size = static_cast<size_t>(st.st_size);
   return fd;

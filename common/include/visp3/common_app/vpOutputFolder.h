@@ -149,7 +149,7 @@ private:
   int m_fd = -1;
   bool m_created = false;
   bool m_prepared = false;
-  std::vector<std::string> m_files; //!< every file of the run (final and temporary names), in the record
+  std::vector<std::string> m_files;   //!< every file of the run (final and temporary names), in the record
   std::vector<std::string> m_outputs; //!< the final names, checked by finish()
 };
 

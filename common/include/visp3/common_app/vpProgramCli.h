@@ -22,7 +22,12 @@
   2 a command-line error (unknown option, missing or malformed value, value out of range) or an output folder that
   is refused (vpOutputFolderRefused: it holds files this program did not write, or another run uses it).
 */
-enum vpProgramExit { vpExitSuccess = 0, vpExitFailure = 1, vpExitUsage = 2 };
+enum vpProgramExit
+{
+  vpExitSuccess = 0,
+  vpExitFailure = 1,
+  vpExitUsage = 2
+};
 
 /*!
   What every program does first (vpParseCommandLine() calls it): SIGPIPE and SIGXFSZ are ignored (a closed stdout or
@@ -84,8 +89,8 @@ CLI::Option *vpAddIntegerOption(CLI::App &app, const std::string &name, Int &val
           throw CLI::ValidationError(e.getStringMessage());
         }
       },
-      help + " (integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], default " +
-          std::to_string(value) + ")");
+      help + " (integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], default " + std::to_string(value) +
+          ")");
   opt->type_name("INT");
   return opt;
 }
