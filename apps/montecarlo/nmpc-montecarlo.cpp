@@ -53,6 +53,7 @@
 
 #include <stdlib.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace {
 struct Options
@@ -535,10 +536,11 @@ Shard readShard(const std::string &dir)
                (why.empty() ? std::string(")") : ": " + why + ")"));
   }
   const std::string shardFile = dir + "/shard.json";
-  if (!vpIoTools::checkFilename(shardFile))
+  // Existence only: what the entries are (a regular file, not a FIFO or a device) is checked when they are read.
+  if (access(shardFile.c_str(), F_OK) != 0)
     mergeError(dir + ": not a shard folder (no shard.json; shards are written by nmpc-montecarlo --shard I/N)");
   for (const char *name : {"runs.csv", "summary.json"})
-    if (!vpIoTools::checkFilename(dir + "/" + name))
+    if (access((dir + "/" + name).c_str(), F_OK) != 0)
       mergeError(dir + ": incomplete shard folder (no " + name + ")");
   try {
     const vpJson j = vpReadJsonFile(shardFile);

@@ -191,7 +191,6 @@ int main(int argc, char **argv)
     csv.commit();
     // metrics.json (the summary) after the log it summarises, each complete under its final name.
     writeMetrics(folder, config, *sc, controller->name(), m, targetName, apriltag ? &detection : nullptr);
-    folder.commit("metrics.json");
 
     std::cout << "scenario " << sc->getName() << ", controller " << controller->name() << ", " << log.size()
               << " steps, simulation CPU " << cpu << " s\n"

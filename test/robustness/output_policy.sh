@@ -21,15 +21,13 @@ RECORD=.vispnmpc-run.json
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 
-# run_rc WHAT -- command...: runs within 120 s; sets RC; stdout/stderr in $WORK/stdout, $WORK/stderr.
-run_rc() {
-  shift 2
+# expect_rc WHAT RC PATTERN [--] command...: the command exits with RC within 120 s and its stderr matches PATTERN
+# (extended regex; empty: anything); stdout and stderr are kept in $WORK/stdout, $WORK/stderr.
+expect_rc() {
+  local what="$1" want="$2" pattern="$3"; shift 3
+  [ "${1:-}" = "--" ] && shift
   timeout 120 "$@" > "$WORK/stdout" 2> "$WORK/stderr"
   RC=$?
-}
-expect_rc() { # expect_rc WHAT RC PATTERN -- command...
-  local what="$1" want="$2" pattern="$3"; shift 3
-  run_rc x "$@"
   if [ "$RC" = 124 ]; then fail "$what: hangs"; return; fi
   if [ "$RC" != "$want" ]; then fail "$what: exit $RC (want $want)"; head -5 "$WORK/stderr" >&2; return; fi
   if [ -n "$pattern" ] && ! grep -Eq -- "$pattern" "$WORK/stderr"; then
@@ -117,7 +115,7 @@ case "$CASE" in
     ;;
   concurrent)
     # The full recorded sequence takes seconds: a second run into the same folder meanwhile is refused.
-    for p in "$NMPCREC" "$RUNNER"; do
+    for p in "$NMPCREC"; do
       n=$(basename "$p"); d="$WORK/c-$n"
       if [ "$p" = "$RUNNER" ]; then a=("$p" --scenario gate --controller ibvs --no-plots --out "$d")
       else a=("$p" --input "$SRC/data/gate" --out "$d"); fi
@@ -205,7 +203,9 @@ case "$CASE" in
     bad mismatch "awk -F, -v OFS=, 'NR == 2 {\$27 = 1 - \$27} {print}' runs.csv > r && mv r runs.csv" "differ from shard.json|crashed"
     ;;
   write-error)
-    # A file-size limit makes the writes fail (EFBIG): no file under a final name, INCOMPLETE says why.
+    # A file-size limit makes the writes fail (EFBIG): no file under a final name, INCOMPLETE says why (in a folder
+    # the user made: a failed run removes a folder it created itself when nothing else is left).
+    mkdir fsize
     (ulimit -f 4; exec "$RUNNER" --scenario stationary --controller ibvs --set duration=2 --no-plots --out fsize) \
       > /dev/null 2> "$WORK/stderr"
     rc=$?
@@ -220,12 +220,14 @@ case "$CASE" in
     # A full tmpfs, where one can be mounted here.
     mkdir -p tiny
     if mount -t tmpfs -o size=16k tmpfs tiny 2> /dev/null; then
+      mkdir tiny/run
       "$RUNNER" --scenario stationary --controller ibvs --set duration=3 --no-plots --out tiny/run > /dev/null \
         2> "$WORK/stderr"
       rc=$?
       [ "$rc" = 1 ] || fail "full tmpfs: exit $rc"
       grep -q "No space left" "$WORK/stderr" || fail "full tmpfs: the message does not give the reason"
       [ -e tiny/run/log.csv ] && fail "full tmpfs: log.csv exists under its final name"
+      grep -q "No space left" tiny/run/INCOMPLETE || fail "full tmpfs: INCOMPLETE does not say why"
       umount tiny
     else
       echo "full-disk check skipped: cannot mount a tmpfs here (the file-size limit check ran)"

@@ -106,7 +106,7 @@ void openStream(const LiveOptions &o, cv::VideoCapture &cap)
   if (!o.video.empty()) {
     // An image sequence (OpenCV's printf-style pattern, e.g. DIR/%06d.png) is no single file.
     if (o.video.find('%') == std::string::npos) {
-      if (!vpIoTools::checkFilename(o.video))
+      if (::access(o.video.c_str(), F_OK) != 0)
         throw vpException(vpException::ioError, "video file \"%s\" does not exist", o.video.c_str());
       vpCheckInputFile(o.video, ~static_cast<size_t>(0)); // a regular file: a FIFO or a device would block
     }
