@@ -15,8 +15,7 @@
 
 extern char **environ;
 
-namespace
-{
+namespace {
 // Spawns argv (PATH lookup) with the given file actions, waits, and maps the status as vpSpawnAndWait() documents;
 // \p whileRunning is called after the spawn and before the wait (e.g. to drain a pipe).
 template <typename F>
@@ -48,7 +47,14 @@ int spawnWait(const std::vector<std::string> &argv, const posix_spawn_file_actio
 
 int vpSpawnAndWait(const std::vector<std::string> &argv)
 {
-  return spawnWait(argv, nullptr, [] {});
+  // The child's stdout goes to stderr: what it prints is diagnostics, and a closed stdout of this program (| head -c1)
+  // must not fail it.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, 2, 1);
+  const int rc = spawnWait(argv, &actions, [] {});
+  posix_spawn_file_actions_destroy(&actions);
+  return rc;
 }
 
 int vpSpawnAndCapture(const std::vector<std::string> &argv, std::string &output)
