@@ -396,8 +396,6 @@ void checkCampaign(const vpJson &c, const std::string &where)
   shardNumber(c, "seed", 0, 2147483647.0, true, where + " campaign");
   shardNumber(c, "runs", 1, 1000000, true, where + " campaign");
   shardNumber(c, "duration_override_s", 0, 3600, false, where + " campaign");
-  shardNumber(c, "nmpc_time_cap_s", 0, 1e6, false, where + " campaign");
-  shardNumber(c, "nmpc_horizon", 0, 500, true, where + " campaign");
   Options o;
   try {
     o = optionsOfCampaign(c); // all keys present, right types

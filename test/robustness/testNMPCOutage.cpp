@@ -21,6 +21,9 @@ vpServoNMPCConfig outageConfig(vpServoNMPCConfig::vpOutageMode mode, double time
   vpServoNMPCConfig cfg;
   cfg.outageMode = mode;
   cfg.outageTimeout = timeout;
+  // No disturbance estimate: these calls jump between unrelated vehicle states, and the hover's thrust is checked
+  // exactly (the estimate's effect on the hover is testNMPCDisturbance's).
+  cfg.disturbanceTimeConstant = 0;
   return cfg;
 }
 

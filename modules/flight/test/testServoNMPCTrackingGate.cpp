@@ -21,11 +21,8 @@ public:
   explicit HandLoop(const vpServoNMPCTrackingConfig &cfg) : m_tracking(cfg) {}
   vpColVector computeCommand(const vpQuadrotorObservation &obs, double) override
   {
-    if (obs.measurementValid) {
-      vpFeatureSphereSO3 s;
-      s.buildFrom(obs.bearing, obs.range);
-      return m_tracking.computeControlLaw(s, obs.v_W, obs.q_WB);
-    }
+    if (obs.measurementValid) // the detector's bearing (camera frame) and range
+      return m_tracking.computeControlLawFromBearing(obs.bearing, obs.range, obs.v_W, obs.q_WB);
     return m_tracking.computeControlLawWithoutMeasurement(obs.v_W, obs.q_WB);
   }
   bool lastSolveOk() const override { return m_tracking.lastSolveOk(); }

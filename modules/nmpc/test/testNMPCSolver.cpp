@@ -149,8 +149,10 @@ TEST(NMPCSolver, WarmStartIsThePreviousPlanShiftedByOneStep)
 
 TEST(NMPCSolver, TheTaskCommandsTheSolversFirstInput)
 {
-  // The task is the solver plus a policy: on a nominal measurement it flies the solver's first planned input.
-  const vpServoNMPCConfig cfg = nmpcTestConfig();
+  // The task is the solver plus a policy: on a nominal measurement it flies the solver's first planned input (the
+  // policy's disturbance estimate off, which the bare solver does not have).
+  vpServoNMPCConfig cfg = nmpcTestConfig();
+  cfg.disturbanceTimeConstant = 0;
   vpServoNMPC task(cfg);
   vpNMPCSolver solver(cfg);
   vpQuadrotorSimulator sim;

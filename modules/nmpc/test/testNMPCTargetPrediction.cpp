@@ -111,8 +111,11 @@ NMPC_INSTANTIATE_SOLVERS(NMPCTargetPrediction);
 
 TEST_P(NMPCTargetPrediction, ConstantPredictionFliesLikeAConstantVelocity)
 {
-  // A per-stage prediction of a constant velocity is the constant-velocity model: same commands, same plan.
+  // A per-stage prediction of a constant velocity is the constant-velocity model: same commands, same plan. (The
+  // disturbance estimate off: b's estimate would integrate the rounding-level differences of a's commands, which fly
+  // the plant.)
   vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
+  cfg.disturbanceTimeConstant = 0;
   vpServoNMPC a(cfg), b(cfg);
   const vpColVector vT{1.5, -0.8, 0.2};
   a.setTargetVelocity(vT);
