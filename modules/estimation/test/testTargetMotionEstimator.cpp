@@ -65,6 +65,24 @@ using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 using Status = vpTargetMotionEstimator::vpUpdateStatus;
 
+/*!
+  The two-model Singer IMM: a quiet (sigma_a = 0.3 m/s^2) and a manoeuvring (sigmaAcceleration = 6 m/s^2) Singer
+  acceleration model, no rest model, harmonic frequencies 0.7 and 1.4 rad/s fixed (used when a test switches to
+  MOTION_MANOEUVRE_HARMONIC). The configuration of the tests of the Singer models, the IMM machinery, latency,
+  gating and bad input.
+*/
+vpTargetMotionEstimatorConfig singerImmConfig()
+{
+  vpTargetMotionEstimatorConfig c;
+  c.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_ACCELERATION;
+  c.sigmaAcceleration = 6.0;
+  c.sigmaAccelerationQuiet = 0.3;
+  c.manoeuvreFrequencies = {0.7, 1.4};
+  c.adaptiveFrequency = false;
+  c.restModel = false;
+  return c;
+}
+
 vpColVector col(const Vec3 &v)
 {
   vpColVector c(3);
@@ -439,6 +457,9 @@ struct FlightResult
   double rmsPosition = 0.0, rmsVelocity = 0.0, rmsRaw = 0.0, rmsSpeed = 0.0;
   double meanStdPosition = 0.0, meanStdVelocity = 0.0; // filter-reported sqrt(mean trace): comparable to the RMS
   double muManoeuvring = 0.0, muQuiet = 0.0;           // mean manoeuvre probability where |a_T| > 2 m/s^2 / < 0.5 m/s^2
+  //! NEES of [p, v_T] (6 dof) after the first \e neesFrom seconds: mean and fraction of the steps above the 99 %
+  //! quantile of chi-square(6), 16.81.
+  double neesMean = 0.0, neesAbove99 = 0.0;
   int used = 0, rejected = 0;
 };
 
@@ -451,7 +472,7 @@ struct FlightResult
 */
 FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarget &target, double duration,
                  unsigned int latency, bool ignoreLatency, unsigned int seed, double sigmaPx = 1.0,
-                 double sigmaR = 0.03)
+                 double sigmaR = 0.03, double neesFrom = 1.0)
 {
   vpCameraSensorModel camera(cfg.cam, 752, 480, cfg.p_BC, 0.0);
   camera.setPixelNoise(sigmaPx);
@@ -465,8 +486,8 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
   std::vector<Mat3> RWBhistory;
   std::vector<Vec3> pVhistory;
   FlightResult res;
-  double sp = 0, sv = 0, sr = 0, ss = 0, stdp = 0, stdv = 0, muM = 0, muQ = 0;
-  int nRaw = 0, nM = 0, nQ = 0;
+  double sp = 0, sv = 0, sr = 0, ss = 0, stdp = 0, stdv = 0, muM = 0, muQ = 0, nees = 0, above = 0;
+  int nRaw = 0, nM = 0, nQ = 0, nNees = 0;
   const int K = static_cast<int>(std::lround(duration / cfg.dt));
   for (int k = 0; k < K; ++k) {
     const double t = k * cfg.dt;
@@ -507,6 +528,14 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
       stdp += P.block<3, 3>(0, 0).trace();
       stdv += P.block<3, 3>(3, 3).trace();
       ++res.used;
+      if (t >= neesFrom) {
+        Eigen::Matrix<double, 6, 1> e6;
+        e6 << eig(est.getRelativePosition()) - pRel, eig(est.getTargetVelocity()) - vT;
+        const double q = e6.dot(P.topLeftCorner<6, 6>().ldlt().solve(e6));
+        nees += q;
+        above += q > 16.81;
+        ++nNees;
+      }
       if (aT.norm() > 2.0) {
         muM += est.getManoeuvreProbability();
         ++nM;
@@ -524,6 +553,8 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
   res.meanStdVelocity = std::sqrt(stdv / res.used);
   res.muManoeuvring = nM ? muM / nM : std::nan("");
   res.muQuiet = nQ ? muQ / nQ : std::nan("");
+  res.neesMean = nees / std::max(1, nNees);
+  res.neesAbove99 = above / std::max(1, nNees);
   return res;
 }
 } // namespace
@@ -553,7 +584,7 @@ TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
     double sigmaPx, sigmaR;
   } levels[] = {{"worst", 1.7, 0.088}, {"mild", 0.5, 0.01}};
   for (const auto &level : levels) {
-    vpTargetMotionEstimatorConfig cfg;
+    vpTargetMotionEstimatorConfig cfg = singerImmConfig();
     cfg.interactingModels = false; // the single Singer filter on its own model
     cfg.sigmaAcceleration = 3.0;
     cfg.pixelNoise = level.sigmaPx;
@@ -592,7 +623,7 @@ TEST(TargetMotionEstimator, JerkModelConsistentOnItsMatchedModel)
   // The Singer jerk model on a Monte-Carlo of its own continuous process (Euler-Maruyama): NEES of [p, v_T, a_T]
   // (the jerk is not observable through getCovariance(); a consistent 12-state filter has a consistent marginal).
   const int M = 100, K = 200;
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   cfg.interactingModels = false;
   cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK;
   cfg.sigmaJerk = 5.0;
@@ -608,7 +639,7 @@ TEST(TargetMotionEstimator, HarmonicModelConsistentOnItsMatchedModel)
   // One harmonic-acceleration model (a'' = -omega^2 a + w) on a Monte-Carlo of its own continuous process
   // (Euler-Maruyama, 200 sub-steps): NEES of [p, v_T, a_T] and NIS inside their 95 % bands.
   const int M = 100, K = 200;
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   cfg.interactingModels = false;
   cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
   cfg.manoeuvreFrequencies = {1.5};
@@ -648,8 +679,8 @@ double predictionError(const vpTargetMotionEstimatorConfig &cfg, const vpSimulat
     const Vec3 pRel = eig(target.position(t)) - pV;
     const Attitude att = attitude(std::atan2(pRel[1], pRel[0]), 0.0, 0.0);
     est.propagate(col(vPrev), att.q);
-    const vpCameraMeasurement m =
-        camera.measure(vpHomogeneousMatrix(vpTranslationVector(pV[0], pV[1], pV[2]), att.R), col(eig(target.position(t))));
+    const vpCameraMeasurement m = camera.measure(vpHomogeneousMatrix(vpTranslationVector(pV[0], pV[1], pV[2]), att.R),
+                                                 col(eig(target.position(t))));
     if (m.valid)
       est.update(m.bearing, m.range);
     if (t >= 3.0 && est.isInitialised()) {
@@ -677,9 +708,10 @@ TEST(TargetMotionEstimator, JerkModelPredictsAReversingTargetBetter)
 {
   // Jerk IMM vs the default acceleration IMM.
   for (int ti = 0; ti < 2; ++ti) {
-    vpTargetMotionEstimatorConfig acc, jerk;
+    vpTargetMotionEstimatorConfig acc = singerImmConfig(), jerk = singerImmConfig();
     jerk.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK;
-    const double err[2] = {predictionError(acc, kManoeuvringTargets[ti]), predictionError(jerk, kManoeuvringTargets[ti])};
+    const double err[2] = {predictionError(acc, kManoeuvringTargets[ti]),
+                           predictionError(jerk, kManoeuvringTargets[ti])};
     std::printf("[%s, 0.5 px / 1 %%] RMS error of the 1 s displacement prediction: acceleration IMM %.3f m, jerk IMM "
                 "%.3f m\n",
                 kManoeuvringTargetNames[ti], err[0], err[1]);
@@ -693,7 +725,7 @@ TEST(TargetMotionEstimator, HarmonicBankPredictsReversingAndWeavingTargetsBest)
   // The bank of harmonic models (0.7, 1.4 rad/s: neither at the targets' own frequencies) against the Singer jerk IMM
   // and the acceleration IMM, all with the quiet model of 2 m/s^2 that the flight adapter uses.
   for (int ti = 0; ti < 2; ++ti) {
-    vpTargetMotionEstimatorConfig cfg[3];
+    vpTargetMotionEstimatorConfig cfg[3] = {singerImmConfig(), singerImmConfig(), singerImmConfig()};
     cfg[1].motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK;
     cfg[2].motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
     double err[3];
@@ -724,7 +756,7 @@ TEST(TargetMotionEstimator, AdaptiveFrequencyFindsTheTargetsFrequency)
                  {"gate 2.2 rad/s", 2.2, vpSimulatedTarget::gate(vpColVector({10, 0, 1}), 1.2, 2.64, 0.0, 0.0)},
                  {"S path 1.57 rad/s", 2.0 * M_PI / 4.0, kManoeuvringTargets[1]}};
   for (const auto &tg : targets) {
-    vpTargetMotionEstimatorConfig bank, adaptive;
+    vpTargetMotionEstimatorConfig bank = singerImmConfig(), adaptive = singerImmConfig();
     bank.motionModel = adaptive.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
     bank.sigmaAccelerationQuiet = adaptive.sigmaAccelerationQuiet = 2.0;
     adaptive.adaptiveFrequency = true;
@@ -791,7 +823,7 @@ TEST(TargetMotionEstimator, PropagationEqualsTheContinuousModelIntegrated)
     double tau, sigma, dt;
   } cases[] = {{1.0, 3.0, 0.05}, {0.01, 3.0, 0.05}, {1000.0, 0.5, 0.05}, {2.0, 1.0, 0.5}};
   for (const auto &c : cases) {
-    vpTargetMotionEstimatorConfig cfg;
+    vpTargetMotionEstimatorConfig cfg = singerImmConfig();
     cfg.interactingModels = false; // one Singer model (the IMM's models are each this, see the IMM tests)
     cfg.tau = c.tau;
     cfg.sigmaAcceleration = c.sigma;
@@ -814,7 +846,7 @@ TEST(TargetMotionEstimator, PropagationEqualsTheContinuousModelIntegrated)
     }
   }
   // The input noise adds velocityNoise^2 dt^2 to the position block only.
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   cfg.interactingModels = false;
   cfg.velocityNoise = 0.0;
   vpTargetMotionEstimator a(cfg);
@@ -835,7 +867,7 @@ TEST(TargetMotionEstimator, ProcessNoiseMatchesMonteCarloOfTheContinuousProcess)
   // Start from a (numerically) known state: tiny measurement noise and zero prior stds, so that the covariance
   // after one propagate() is Q. The truth: Euler-Maruyama of the continuous Singer SDE with 500 sub-steps.
   for (double tau : {1.0, 0.02}) {
-    vpTargetMotionEstimatorConfig cfg;
+    vpTargetMotionEstimatorConfig cfg = singerImmConfig();
     cfg.interactingModels = false;
     cfg.tau = tau;
     cfg.pixelNoise = 1e-6;
@@ -884,7 +916,7 @@ TEST(TargetMotionEstimator, ProcessNoiseMatchesMonteCarloOfTheContinuousProcess)
 TEST(TargetMotionEstimator, AccuracyOnTheScenarioTargets)
 {
   // Vehicle following 3 m behind, 1 px / 3 % noise, 20 s, errors after the first second.
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   vpColVector p0(3, 0.0);
   p0[2] = 1.0;
   vpColVector v(3, 0.0);
@@ -911,7 +943,7 @@ TEST(TargetMotionEstimator, AccuracyOnTheScenarioTargets)
     EXPECT_LT(r.rmsVelocity, 2.0 * r.meanStdVelocity) << tg.name;
   }
   // Tuning trade-off (printed only): a calmer acceleration model smooths the velocity, and lags on the S path.
-  vpTargetMotionEstimatorConfig calm;
+  vpTargetMotionEstimatorConfig calm = singerImmConfig();
   calm.interactingModels = false;
   calm.sigmaAcceleration = 1.0;
   const FlightResult c1 = fly(calm, vpSimulatedTarget::sPath(p0, 2.0, 0.0, 4.0, 0.0), 20.0, 0, false, 6u);
@@ -949,7 +981,7 @@ struct Snapshot
 //! A scripted flight: vehicle velocity and attitude per step, and a target at pRel(k) (relative, world).
 struct Script
 {
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   std::mt19937_64 rng{21};
   Vec3 v(int k) const { return Vec3(0.5 + 0.1 * std::sin(0.2 * k), 0.3 * std::cos(0.1 * k), 0.05); }
   Attitude att(int k) const
@@ -1031,7 +1063,7 @@ TEST(TargetMotionEstimator, DelayedMeasurementEqualsFusingItOnTime)
 
 TEST(TargetMotionEstimator, IgnoringLatencyIsWorseOnAMovingTarget)
 {
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   vpColVector p0(3, 0.0);
   p0[2] = 1.0;
   for (const vpSimulatedTarget &target :
@@ -1418,7 +1450,7 @@ TEST(TargetMotionEstimator, AdaptiveBankAndRestModelDoNotAllocate)
 #endif
   // The flight adapter's models (quiet, one harmonic model following the frequency, rest) on a fast gate seen from a
   // fixed vehicle: the bank is re-centred (its matrices recomputed) inside the counted steps.
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
   cfg.manoeuvreFrequencies = {1.0};
   cfg.adaptiveFrequency = true;
@@ -1468,6 +1500,7 @@ struct Filters
   vpTargetMotionEstimatorConfig quiet, manoeuvring, imm;
   Filters(double pixelNoise, double rangeNoise)
   {
+    imm = singerImmConfig();
     imm.pixelNoise = pixelNoise;
     imm.rangeNoise = rangeNoise;
     quiet = manoeuvring = imm;
@@ -1603,7 +1636,7 @@ TEST(TargetMotionEstimator, ImmIsApproximatelyConsistentOnASwitchingTruth)
   // The truth switches between the two Singer models as the assumed Markov chain (0.5/s, sigma_a 0.3 and 6 m/s^2),
   // the range sweeping 2 -> 20 -> 2 m as in ConsistentOnTheMatchedModel; worst noise.
   const int M = 100, K = 200;
-  vpTargetMotionEstimatorConfig cfg;
+  vpTargetMotionEstimatorConfig cfg = singerImmConfig();
   cfg.pixelNoise = 1.7;
   cfg.rangeNoise = 0.088;
   const ConsistencyResult r = runConsistency(cfg, M, K, 1.7, 0.088, 17u, true);
@@ -1740,7 +1773,7 @@ TEST(TargetMotionEstimator, RangeEstimateIsUnbiasedUnderLargeRangeNoise)
   for (auto model : {vpTargetMotionEstimatorConfig::MOTION_SINGER_ACCELERATION,
                      vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK}) {
     for (double speed : {0.0, 3.6}) {
-      vpTargetMotionEstimatorConfig cfg;
+      vpTargetMotionEstimatorConfig cfg = singerImmConfig();
       cfg.motionModel = model;
       cfg.sigmaAccelerationQuiet = 2.0;
       cfg.pixelNoise = 0.5;
@@ -1753,13 +1786,12 @@ TEST(TargetMotionEstimator, RangeEstimateIsUnbiasedUnderLargeRangeNoise)
   }
 }
 
-
 namespace {
 //! The flight adapter's motion models (quiet acceleration model of 2 m/s^2 and the harmonic bank), with or without
 //! the rest model.
 vpTargetMotionEstimatorConfig flightModels(double pixelNoise, double rangeNoise, bool rest)
 {
-  vpTargetMotionEstimatorConfig c;
+  vpTargetMotionEstimatorConfig c = singerImmConfig();
   c.pixelNoise = pixelNoise;
   c.rangeNoise = rangeNoise;
   c.motionModel = vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
@@ -1905,4 +1937,127 @@ TEST(TargetMotionEstimator, RestModelSeesAStopAndLetsGoAtTheStart)
     EXPECT_LT(with.rmsAtRest, 0.5 * without.rmsAtRest) << sigmaR;
     EXPECT_LT(with.rmsAfterStart, 1.3 * without.rmsAfterStart) << sigmaR;
   }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The default configuration: the quiet Singer model, one adaptive harmonic model and the rest model.
+
+TEST(TargetMotionEstimatorDefaults, DefaultsAreTheFlightConfiguration)
+{
+  const vpTargetMotionEstimatorConfig cfg;
+  EXPECT_NO_THROW(cfg.validate());
+  EXPECT_EQ(cfg.tau, 1.0);
+  EXPECT_EQ(cfg.sigmaAcceleration, 6.0);
+  EXPECT_EQ(cfg.sigmaAccelerationQuiet, 2.0);
+  EXPECT_EQ(cfg.motionModel, vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC);
+  EXPECT_EQ(cfg.sigmaJerkHarmonic, 1.0);
+  EXPECT_TRUE(cfg.adaptiveFrequency);
+  EXPECT_EQ(cfg.manoeuvreFrequencies, std::vector<double>({1.0}));
+  EXPECT_EQ(cfg.frequencyTimeConstant, 4.0);
+  EXPECT_TRUE(cfg.interactingModels);
+  EXPECT_TRUE(cfg.restModel);
+  EXPECT_EQ(cfg.sigmaDriftRest, 0.01);
+  EXPECT_EQ(cfg.restEntryRate, 1e-4);
+  const vpTargetMotionEstimator e;
+  EXPECT_EQ(e.getManoeuvreFrequency(), 1.0);
+}
+
+TEST(TargetMotionEstimatorDefaults, ResetAndSetConfigRestartTheFilter)
+{
+  // A replay after reset() or setConfig() gives exactly what a new estimator gives: the adapted frequency, the mode
+  // probabilities and the history are all forgotten.
+  Script s;
+  s.cfg = vpTargetMotionEstimatorConfig();
+  std::vector<Measurement> z;
+  for (int k = 0; k < 80; ++k)
+    z.push_back(s.meas(k));
+  auto replay = [&](vpTargetMotionEstimator &e) {
+    for (int k = 0; k < 80; ++k) {
+      s.propagate(e, k);
+      e.update(z[k].n, z[k].r, k % 5 == 0 && k > 5 ? 2u : 0u);
+    }
+  };
+  vpTargetMotionEstimator fresh(s.cfg), reused(s.cfg), reconfigured(s.cfg);
+  replay(fresh);
+  const Snapshot expected(fresh);
+  const double frequency = fresh.getManoeuvreFrequency(), rest = fresh.getRestProbability();
+  replay(reused);
+  reused.reset();
+  EXPECT_FALSE(reused.isInitialised());
+  EXPECT_EQ(reused.getManoeuvreFrequency(), 1.0);
+  replay(reused);
+  EXPECT_TRUE(Snapshot(reused) == expected);
+  EXPECT_EQ(reused.getManoeuvreFrequency(), frequency);
+  EXPECT_EQ(reused.getRestProbability(), rest);
+  vpTargetMotionEstimatorConfig other = singerImmConfig();
+  reconfigured.setConfig(other);
+  replay(reconfigured);
+  reconfigured.setConfig(s.cfg);
+  replay(reconfigured);
+  EXPECT_TRUE(Snapshot(reconfigured) == expected);
+  EXPECT_EQ(reconfigured.getManoeuvreFrequency(), frequency);
+  // An invalid configuration is refused and changes nothing.
+  vpTargetMotionEstimatorConfig bad;
+  bad.manoeuvreFrequencies = {1.0, 0.0}; // adaptiveFrequency needs frequencies > 0
+  EXPECT_THROW(reconfigured.setConfig(bad), vpException);
+  EXPECT_TRUE(Snapshot(reconfigured) == expected);
+}
+
+namespace {
+/*!
+  NEES of [p, v_T] of the default filter on \p target seen by vpCameraSensorModel (1 px, 3 % of the range, the
+  filter's own noise) from a vehicle following 3 m behind, over \p runs seeds of 20 s, from t = 5 s (after the
+  frequency estimate has settled): the mean over runs and steps, and the fraction of the steps above the 99 %
+  quantile of chi-square(6).
+*/
+FlightResult defaultFilterNees(const vpSimulatedTarget &target, int runs, const char *name)
+{
+  const vpTargetMotionEstimatorConfig cfg;
+  FlightResult mean;
+  for (int m = 0; m < runs; ++m) {
+    const FlightResult r = fly(cfg, target, 20.0, 0, false, 50u + static_cast<unsigned int>(m), 1.0, 0.03, 5.0);
+    mean.neesMean += r.neesMean / runs;
+    mean.neesAbove99 += r.neesAbove99 / runs;
+    mean.rmsPosition += r.rmsPosition / runs;
+    mean.rmsVelocity += r.rmsVelocity / runs;
+    mean.rmsRaw += r.rmsRaw / runs;
+    mean.meanStdPosition += r.meanStdPosition / runs;
+    mean.meanStdVelocity += r.meanStdVelocity / runs;
+  }
+  std::printf(
+      "[default filter, %s, 1 px / 3 %%, %d runs] NEES [p, v_T] (6 dof): mean %.2f, above the 99 %% quantile "
+      "at %.1f %% of the steps | RMS position %.3f m (raw %.3f m, filter std %.3f m), velocity %.3f m/s (filter "
+      "std %.3f m/s)\n",
+      name, runs, mean.neesMean, 100.0 * mean.neesAbove99, mean.rmsPosition, mean.rmsRaw, mean.meanStdPosition,
+      mean.rmsVelocity, mean.meanStdVelocity);
+  return mean;
+}
+
+//! The filter's covariance covers its error: a consistent filter averages a NEES of 6 (6 dof) and exceeds the 99 %
+//! quantile at 1 % of the steps; the bounds leave 25 % on the mean and 3 % on the tail for the deterministic motion
+//! the models only approximate. And it is not uselessly pessimistic (a covariance 6 times too large in every
+//! direction would average 1), and it filters: the position error is below that of the raw converted measurement.
+void expectCovers(const FlightResult &r)
+{
+  EXPECT_LT(r.neesMean, 1.25 * 6.0);
+  EXPECT_GT(r.neesMean, 1.0);
+  EXPECT_LT(r.neesAbove99, 0.03);
+  EXPECT_LT(r.rmsPosition, r.rmsRaw);
+}
+} // namespace
+
+TEST(TargetMotionEstimatorDefaults, ConsistentOnAGate)
+{
+  vpColVector p0(3, 0.0);
+  p0[2] = 1.0;
+  const FlightResult r = defaultFilterNees(vpSimulatedTarget::gate(p0, 1.5, 2.0), 6, "gate 1.5 m, 2 m/s");
+  expectCovers(r);
+}
+
+TEST(TargetMotionEstimatorDefaults, ConsistentOnATargetAtRest)
+{
+  vpColVector p0(3, 0.0);
+  p0[2] = 1.0;
+  const FlightResult r = defaultFilterNees(vpSimulatedTarget::stationary(p0), 6, "target at rest");
+  expectCovers(r);
 }

@@ -1,7 +1,7 @@
 /*
  * Kalman filter of a moving target seen by the camera of a quadrotor: relative position, target velocity and
- * acceleration (IMM of Singer acceleration, jerk or harmonic-acceleration models), delayed measurements, outlier gating.
- * GPL-2.0-or-later.
+ * acceleration (IMM of Singer acceleration, jerk or harmonic-acceleration models), delayed measurements, outlier
+ * gating. GPL-2.0-or-later.
  */
 #ifndef VP_TARGET_MOTION_ESTIMATOR_H
 #define VP_TARGET_MOTION_ESTIMATOR_H
@@ -17,12 +17,15 @@
 /*!
   \class vpTargetMotionEstimator
   \ingroup group_estimation
-  \brief Kalman filter (an Interacting Multiple Model of two linear Singer filters) of the target's position relative
-  to the vehicle, its velocity and acceleration, from bearing + range measurements of the quadrotor camera (see the
-  page \ref target_estimation).
+  \brief Kalman filter (an Interacting Multiple Model of linear motion models, by default a quiet Singer model, an
+  adaptive harmonic model and a rest model: see vpTargetMotionEstimatorConfig) of the target's position relative to
+  the vehicle, its velocity and acceleration, from bearing + range measurements of the quadrotor camera (see the page
+  \ref target_estimation).
 
   State, world-aligned axes: \f$x = [p;\ v_T;\ a_T]\f$ with \f$p = p_T - p_{WB}\f$ (target minus body origin),
-  \f$v_T\f$, \f$a_T\f$ the target's velocity and acceleration. Model per axis (Singer, \f$\alpha = 1/\tau\f$):
+  \f$v_T\f$, \f$a_T\f$ the target's velocity and acceleration (and the jerk \f$j_T\f$ for the jerk and harmonic
+  models). The Singer acceleration model per axis (\f$\alpha = 1/\tau\f$; the other models are discretised the
+  same way, see vpTargetMotionEstimatorConfig):
   \f[ \dot p = v_T - v_W,\quad \dot v_T = a_T,\quad \dot a_T = -\alpha a_T + w,\quad
       E[w(t)w(s)] = 2\sigma_a^2\alpha\,\delta(t-s), \f]
   \f$v_W\f$ the vehicle velocity (known input). Exact discretisation over \f$T = dt\f$:
@@ -33,15 +36,14 @@
   \f$A = [[0,1,0],[0,0,1],[0,0,-\alpha]]\f$, \f$G = (0,0,1)\f$ (Van Loan's matrix exponential, computed once per
   configuration), plus \f$\sigma_v^2 T^2 I_3\f$ on the position block for the noise of the velocity input.
 
-  IMM (Blom and Bar-Shalom; \e interactingModels, default on): two such models sharing \f$\tau\f$, quiet
-  (\f$\sigma_a\f$ = \e sigmaAccelerationQuiet, index 0) and manoeuvring (\e sigmaAcceleration, index 1), with the
-  Markov transition \f$\Pi = [[1-p, p], [p, 1-p]]\f$, \f$p = 1 - e^{-\lambda T}\f$ (\f$\lambda\f$ =
-  \e modeSwitchRate). Per step: mixing (\f$c_j = \sum_i \Pi_{ij}\mu_i\f$, \f$\mu_{i|j} = \Pi_{ij}\mu_i / c_j\f$,
-  model j starts from the moments of \f$\sum_i \mu_{i|j} N(x_i, P_i)\f$), each model's prediction, predicted
-  probabilities \f$c\f$; at a measurement, each model's update and \f$\mu_j \propto c_j N(y_j; 0, S_j)\f$. Every
-  getter returns the combination \f$\hat x = \sum_j \mu_j x_j\f$, \f$P = \sum_j \mu_j (P_j + (x_j - \hat x)(x_j
-  - \hat x)^\top)\f$, and gating, re-initialisation and isTrustworthy() work on it. With \e interactingModels false,
-  the single Singer filter with \e sigmaAcceleration.
+  IMM (Blom and Bar-Shalom; \e interactingModels, default on): the quiet model (index 0), the manoeuvring models
+  and the rest model, with Markov switching between them; for two models the transition is
+  \f$\Pi = [[1-p, p], [p, 1-p]]\f$, \f$p = 1 - e^{-\lambda T}\f$ (\f$\lambda\f$ = \e modeSwitchRate). Per step: mixing
+  (\f$c_j = \sum_i \Pi_{ij}\mu_i\f$, \f$\mu_{i|j} = \Pi_{ij}\mu_i / c_j\f$, model j starts from the moments of \f$\sum_i
+  \mu_{i|j} N(x_i, P_i)\f$), each model's prediction, predicted probabilities \f$c\f$; at a measurement, each model's
+  update and \f$\mu_j \propto c_j N(y_j; 0, S_j)\f$. Every getter returns the combination
+  \f$\hat x = \sum_j \mu_j x_j\f$, \f$P = \sum_j \mu_j (P_j + (x_j - \hat x)(x_j - \hat x)^\top)\f$, and gating,
+  re-initialisation and isTrustworthy() work on it. With \e interactingModels false, the single manoeuvring model.
 
   Measurement (converted to a position, \f$H = [I\ 0\ 0]\f$): bearing \f$n_C\f$ and range \f$r\f$ give
   \f$z = R_{WB}(R_{BC}\, n_C\, r + p_{BC})\f$, \f$R_{WB}\f$ the attitude recorded for the step the image was taken.
@@ -57,20 +59,22 @@
   Update: innovation of the combined estimate \f$y = z - p\f$, \f$S = P_{pp} + R\f$, \f$\text{NIS} = y^\top
   S^{-1} y\f$; gated when NIS > \e gateThreshold (state unchanged); after \e maxConsecutiveOutliers consecutive gated
   measurements, the next gated one re-initialises the track: p from it, the previous combined \f$v_T, a_T\f$ kept
-  with the prior variances added, both models set to that, mode probabilities back to the prior 0.5 / 0.5. An
+  with the prior variances added, every model set to that, mode probabilities back to the prior (0.5 for the
+  manoeuvring models together, 0 for the rest model, the quiet model the remainder). An
   accepted measurement updates each model (Joseph form, R evaluated once at the combined prediction).
 
-  Latency: a ring buffer keeps, for the last \e maxLatencySteps + 1 steps, the posteriors (x, P) of both models, the
+  Latency: a ring buffer keeps, for the last \e maxLatencySteps + 1 steps, the posteriors (x, P) of every model, the
   mode probabilities, \f$v_W\f$ and \f$R_{WB}\f$; a measurement \e stepsAgo steps old is fused at its own time and
-  the state is re-propagated to now with the recorded inputs. Measurements must arrive in time order; one older than the last fused measurement is
-  dropped (UPDATE_TOO_OLD).
+  the state is re-propagated to now with the recorded inputs. Measurements must arrive in time order; one older than the
+  last fused measurement is dropped (UPDATE_TOO_OLD).
 
   Bad input (non-finite values, wrong sizes, zero bearing or one not in front of the camera, range <= 0 or > 1e6,
   a quaternion whose norm differs from 1 by more than 1e-3, an update before the first propagate()) throws
   vpException::badValue and leaves the estimator unchanged.
 
   \code
-  vpTargetMotionEstimatorConfig cfg;           // dt = 0.05 s, front camera, 1 px / 3 % noise, IMM
+  vpTargetMotionEstimatorConfig cfg;           // dt = 0.05 s, front camera, 1 px / 3 % noise, IMM (quiet,
+                                               // adaptive harmonic, rest)
   vpTargetMotionEstimator estimator(cfg);
   // every control step, with the vehicle state of that step:
   estimator.propagate(v_W, q_WB);
@@ -131,8 +135,8 @@ public:
     Fuses a bearing \p n_C (3, camera frame, normalised here; must satisfy \f$n_z > 0\f$) and range \p r [m]
     measured \p stepsAgo control steps before the current time (0 = the time of the latest propagate()), using the
     vehicle attitude recorded for that step. The state is restored to that time, updated, and re-propagated to now
-    with the recorded inputs. The first measurement initialises both models: p from it (covariance R),
-    \f$v_T = a_T = 0\f$ with the prior stds of the configuration, mode probabilities 0.5 / 0.5.
+    with the recorded inputs. The first measurement initialises every model: p from it (covariance R),
+    \f$v_T = a_T = 0\f$ with the prior stds of the configuration, the prior mode probabilities.
     \return the outcome; UPDATE_TOO_OLD when \p stepsAgo exceeds the kept history (min(steps recorded - 1,
     maxLatencySteps)) or the measurement is older than the last fused one (nothing changes).
     \exception vpException::badValue on bad input (see the class description) or before the first propagate();

@@ -20,53 +20,68 @@
   Frames: world W z up, body B x forward / y left / z up, camera C (ViSP: z optical axis, x right, y down).
   Units: metres, seconds, pixels.
 
-  Motion model (per world axis, Singer): \f$\dot p = v_T - v_W\f$, \f$\dot v_T = a_T\f$,
+  Default motion model: an Interacting Multiple Model filter (\e interactingModels) of three models, a quiet Singer
+  model, one harmonic manoeuvre model that follows the target's frequency, and a rest model
+  (\e motionModel = MOTION_MANOEUVRE_HARMONIC, \e adaptiveFrequency, \e restModel). The IMM weights the models by
+  their measurement likelihood and switches between them as a Markov chain (\e modeSwitchRate, \e restEntryRate).
+  Why three: a target at rest seen with heavy noise (1.7 px, 8.8 % of range at 20 m) is best averaged over seconds
+  (rest model); a slowly drifting one needs little acceleration (quiet model); a gate swung back and forth or a
+  weaving path (3-7.4 m/s^2 of lateral acceleration) needs a model whose prediction turns with the target (harmonic
+  model). One Singer model cannot do all three: tuned for the manoeuvres, its velocity estimate at rest is so noisy
+  that the controller chases it; tuned for rest, its velocity lags by more than 1 m/s in the reversals.
+
+  Quiet model (per world axis, Singer): \f$\dot p = v_T - v_W\f$, \f$\dot v_T = a_T\f$,
   \f$\dot a_T = -a_T/\tau + w\f$ with \f$w\f$ white of spectral density \f$2\sigma_a^2/\tau\f$, so that the
-  stationary standard deviation of \f$a_T\f$ is \f$\sigma_a\f$.
+  stationary standard deviation of \f$a_T\f$ is \f$\sigma_a\f$ = \e sigmaAccelerationQuiet (2 m/s^2: the drift of
+  a hovering or slowly moving target).
 
-  Two such models share \f$\tau\f$ and are combined by an Interacting Multiple Model filter (\e interactingModels):
-  a quiet one (\f$\sigma_a\f$ = \e sigmaAccelerationQuiet) and a manoeuvring one (\f$\sigma_a\f$ =
-  \e sigmaAcceleration), with Markov switching at \e modeSwitchRate. Why two: a target at rest seen with heavy
-  noise (1.7 px, 8.8 % of range at 20 m) needs \f$\sigma_a \approx\f$ 0.3 m/s^2, or the velocity and acceleration
-  estimates are so noisy that the controller chases them; an aggressive manoeuvre (S path with 7.4 m/s^2 of lateral
-  acceleration, a gate reversing with 3-5 m/s^2) needs \f$\sigma_a \approx\f$ 6 m/s^2, or the velocity lags by more
-  than 1 m/s in the reversals. One Singer model cannot do both; the IMM weights them by their measurement likelihood.
-  This is also why \e sigmaAcceleration defaults to 6 m/s^2 (it was 3 m/s^2 for the single model, a compromise
-  between the two cases): it is now the manoeuvring model only, the quiet model covers the target at rest.
-
-  Jerk model (\e motionModel = MOTION_SINGER_JERK): one more state per axis, \f$\dot a_T = j_T\f$,
-  \f$\dot j_T = -j_T/\tau + w\f$ (density \f$2\sigma_j^2/\tau\f$, stationary std of the jerk \f$\sigma_j\f$ =
-  \e sigmaJerk for the manoeuvring model, \e sigmaJerkQuiet for the quiet one). The prediction over a horizon then
-  carries the change of the acceleration: a target that reverses (a gate swinging back and forth) or weaves (an S
-  path) is predicted where it turns, where the acceleration model predicts its acceleration fading away.
-  MOTION_MANOEUVRE_JERK keeps the quiet model on the acceleration. The state is [p, v_T, a_T, j_T] in every case
-  (the acceleration models hold \f$j_T = 0\f$); getCovariance() returns the [p, v_T, a_T] block.
-
-  Harmonic models (\e motionModel = MOTION_MANOEUVRE_HARMONIC): the quiet acceleration model and one manoeuvring
-  model per entry \f$\omega\f$ of \e manoeuvreFrequencies, \f$\dot a_T = j_T\f$, \f$\dot j_T = -\omega^2 a_T + w\f$
-  (undamped, density \f$2\sigma_h^2/\tau\f$, \f$\sigma_h\f$ = \e sigmaJerkHarmonic): the mean prediction
-  \f$a_T(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$ follows a target whose acceleration turns (a gate swung
-  back and forth, a weaving path) through the turn; the IMM weights the frequencies by their likelihood. The mode
-  chain switches from a model to each other one with probability \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted
-  without the rest model). With \e adaptiveFrequency the bank follows the target's frequency (estimated as
-  \f$\hat\omega^2 = E|a_T|^2 / E|v_T - E v_T|^2\f$); one model on the frequency predicts a reversal better than
-  models on either side of it.
+  Harmonic models (MOTION_MANOEUVRE_HARMONIC): one manoeuvring model per entry \f$\omega\f$ of
+  \e manoeuvreFrequencies, \f$\dot a_T = j_T\f$, \f$\dot j_T = -\omega^2 a_T + w\f$ (undamped, density
+  \f$2\sigma_h^2/\tau\f$, \f$\sigma_h\f$ = \e sigmaJerkHarmonic): the mean prediction
+  \f$a_T(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$ follows a target whose acceleration turns through
+  the turn. With \e adaptiveFrequency (default, one model starting at 1 rad/s) the bank follows the target's
+  frequency, estimated as \f$\hat\omega^2 = E|a_T|^2 / E|v_T - E v_T|^2\f$ over \e frequencyTimeConstant: one
+  model on the frequency predicts a reversal better than fixed models on either side of it, whose mixed predictions
+  bracket it. Without it, the models keep their configured frequencies. The mode chain switches from a model to
+  each other one with probability \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted without the rest model).
 
   Rest model (\e restModel, any IMM): \f$v_T = a_T = j_T = 0\f$, the position a random walk (\e sigmaDriftRest), so
   that a target at rest is averaged over seconds; it starts at probability 0 and is entered slowly (\e
   restEntryRate), because the motion of a far or slowly reversing target hides in the range noise and looks at rest.
+
+  Other motion models, by \e motionModel: MOTION_SINGER_ACCELERATION, two Singer acceleration models sharing
+  \f$\tau\f$ (quiet \e sigmaAccelerationQuiet, manoeuvring \e sigmaAcceleration; with \e interactingModels false,
+  the single Singer filter of \e sigmaAcceleration); MOTION_SINGER_JERK, one more state per axis,
+  \f$\dot a_T = j_T\f$, \f$\dot j_T = -j_T/\tau + w\f$ (density \f$2\sigma_j^2/\tau\f$, stationary std of the jerk
+  \e sigmaJerk for the manoeuvring model, \e sigmaJerkQuiet for the quiet one), whose prediction carries the change
+  of the acceleration; MOTION_MANOEUVRE_JERK, the quiet model on the acceleration and the manoeuvring one on the jerk.
+  The state is [p, v_T, a_T, j_T] in every case (the acceleration models hold \f$j_T = 0\f$); getCovariance()
+  returns the [p, v_T, a_T] block.
+
+  Tuning: \e sigmaAccelerationQuiet trades the smoothness of the estimate of a slow target against its lag when it
+  starts; \e sigmaJerkHarmonic how fast the harmonic model follows a change of the manoeuvre; \e restEntryRate and
+  \e sigmaDriftRest how readily and how firmly a target is taken to be at rest. \e sigmaAcceleration (6 m/s^2, the
+  manoeuvres of the S path and the gate) is the manoeuvring model of MOTION_SINGER_ACCELERATION only.
 
   Measurement noise: pixel noise \f$\sigma_{px}\f$ on u and v (\e pixelNoise) and a relative range noise
   \f$\sigma_r\f$ (\e rangeNoise), \f$r \leftarrow r (1 + \sigma_r \epsilon)\f$. Both must be > 0 so that the
   measurement covariance is positive definite at any range.
 
   \code
-  vpTargetMotionEstimatorConfig cfg;   // defaults: 20 Hz, tau = 1 s, IMM of sigma_a = 0.3 / 6 m/s^2, front camera
-  cfg.pixelNoise = 1.7;
+  vpTargetMotionEstimatorConfig cfg;   // 20 Hz; IMM of a quiet Singer model (2 m/s^2), one adaptive harmonic model
+                                       // and the rest model; front camera
+  cfg.pixelNoise = 1.7;                // the sensor's noise
   cfg.rangeNoise = 0.088;
   cfg.maxLatencySteps = 5;
   cfg.validate();                      // throws vpException (badValue) naming the first bad field
   vpTargetMotionEstimator estimator(cfg);
+  \endcode
+
+  A two-model Singer IMM instead (acceleration models only):
+  \code
+  cfg.motionModel = vpTargetMotionEstimatorConfig::MOTION_SINGER_ACCELERATION;
+  cfg.sigmaAccelerationQuiet = 0.3;
+  cfg.restModel = false;
   \endcode
 */
 class VISPNMPC_EXPORT vpTargetMotionEstimatorConfig
@@ -89,36 +104,40 @@ public:
   static constexpr int kMaxModels = 2 + kMaxManoeuvreFrequencies;
 
   double dt = 0.05; //!< Step of propagate() [s], > 0.
-  vpMotionModel motionModel = MOTION_SINGER_ACCELERATION; //!< Motion model (see the class description).
+  //! Motion model (see the class description): the quiet Singer model and harmonic manoeuvre models.
+  vpMotionModel motionModel = MOTION_MANOEUVRE_HARMONIC;
   //! Stationary std of the target jerk of the manoeuvring jerk model [m/s^3], >= 0.
   double sigmaJerk = 10.0;
   //! Stationary std of the target jerk of the quiet jerk model (MOTION_SINGER_JERK) [m/s^3], >= 0.
   double sigmaJerkQuiet = 3.0;
   /*!
     Angular frequencies \f$\omega\f$ of the harmonic manoeuvring models (MOTION_MANOEUVRE_HARMONIC) [rad/s]: 1 to
-    kMaxManoeuvreFrequencies entries, each finite and in [0, 100] (exactly one without interactingModels). Default
-    0.7 and 1.4 rad/s, an octave apart: periods of 9 and 4.5 s (doc/target_estimation.md, "Harmonic models").
+    kMaxManoeuvreFrequencies entries, each finite and in [0, 100] (exactly one without interactingModels; > 0 with
+    adaptiveFrequency). Default one model at 1 rad/s (a period of 6.3 s), where adaptiveFrequency starts it; a fixed
+    bank is typically an octave apart, e.g. 0.7 and 1.4 rad/s (doc/target_estimation.md, "Harmonic models").
   */
-  std::vector<double> manoeuvreFrequencies = {0.7, 1.4};
+  std::vector<double> manoeuvreFrequencies = {1.0};
   /*!
     true (MOTION_MANOEUVRE_HARMONIC): the harmonic models follow the target's frequency. The bank keeps its shape
     (each frequency relative to the geometric mean of manoeuvreFrequencies, which is where it starts) and is
     re-centred on the estimate \f$\hat\omega^2 = E|a_T|^2 / E|v_T - E v_T|^2\f$ of the target's oscillation, the
     moments averaged over frequencyTimeConstant (doc/target_estimation.md, "Adaptive frequency").
   */
-  bool adaptiveFrequency = false;
+  bool adaptiveFrequency = true;
   double frequencyTimeConstant = 4.0; //!< Averaging time of the frequency estimate [s], > 0.
   double minManoeuvreFrequency = 0.3; //!< Lower clamp of the bank's centre frequency [rad/s], > 0.
   double maxManoeuvreFrequency = 3.0; //!< Upper clamp of the bank's centre frequency [rad/s], >= minManoeuvreFrequency.
   //! Jerk noise of the harmonic models: white noise of density \f$2\sigma^2/\tau\f$ on \f$j_T\f$ [m/s^3], >= 0.
   double sigmaJerkHarmonic = 1.0;
   double initialJerkStd = 5.0; //!< Prior std of the target jerk at initialisation (jerk models) [m/s^3], >= 0.
-  double tau = 1.0; //!< Singer time constant of the target acceleration [s], > 0.
+  double tau = 1.0;            //!< Singer time constant of the target acceleration [s], > 0.
   //! Stationary std of the target acceleration of the manoeuvring model (the only model when interactingModels is
-  //! false) [m/s^2], >= 0. Default 6: the S path and gate manoeuvres (up to 7.4 m/s^2) need it, see above.
+  //! false) of the acceleration models [m/s^2], >= 0. Default 6: the S path and gate manoeuvres (up to 7.4 m/s^2).
   double sigmaAcceleration = 6.0;
   //! Stationary std of the target acceleration of the quiet model [m/s^2], >= 0 (unused without interactingModels).
-  double sigmaAccelerationQuiet = 0.3;
+  //! Default 2: the drift of a hovering or slowly moving target; 0.3 suits a target that is either at rest or
+  //! manoeuvring, without the rest model.
+  double sigmaAccelerationQuiet = 2.0;
   /*!
     true (IMM only): one more model, the rest model, for a target that does not move: its velocity, acceleration and
     jerk are zero and its position (relative to the vehicle, once the vehicle's own motion is taken out) follows a
@@ -126,7 +145,7 @@ public:
     noisy range over seconds when the target is at rest, while the other models stay ready for its first move (the
     "move-stop-move" IMM of ground-target tracking).
   */
-  bool restModel = false;
+  bool restModel = true;
   //! Position random walk of the rest model [m/sqrt(s)], >= 0 (used with restModel).
   double sigmaDriftRest = 0.01;
   /*!
@@ -139,7 +158,8 @@ public:
   //! Rate of the Markov mode switching [1/s], >= 0: per step, a model switches to the other with probability
   //! 1 - exp(-modeSwitchRate dt) (0.5/s: mean dwell 2 s, 2.5 % per 50 ms step).
   double modeSwitchRate = 0.5;
-  //! true: IMM of the quiet and manoeuvring models; false: the single Singer filter with sigmaAcceleration.
+  //! true: IMM of the quiet, manoeuvring (and rest) models; false: the single manoeuvring model (Singer with
+  //! sigmaAcceleration, Singer jerk with sigmaJerk, or the harmonic model of the one manoeuvreFrequencies entry).
   bool interactingModels = true;
   double pixelNoise = 1.0;                 //!< Pixel noise std per image axis [px], > 0.
   double rangeNoise = 0.03;                //!< Relative range noise std [-], > 0.
