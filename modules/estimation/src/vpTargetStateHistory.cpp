@@ -1,0 +1,24 @@
+#include "vpTargetStateHistory.h"
+
+namespace vpTargetEstimation {
+void StateHistory::clear()
+{
+  for (StepRecord &e : m_ring)
+    e = StepRecord();
+  m_head = 0;
+  m_count = 0;
+  m_step = -1;
+}
+
+StepRecord &StateHistory::advance()
+{
+  const unsigned int cap = capacity();
+  m_head = m_count == 0 ? 0 : (m_head + 1) % cap;
+  if (m_count < cap)
+    ++m_count;
+  ++m_step;
+  StepRecord &e = m_ring[m_head];
+  e.hasState = false;
+  return e;
+}
+} // namespace vpTargetEstimation
