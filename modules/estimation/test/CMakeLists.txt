@@ -1,9 +1,17 @@
 # Tests of the estimation module.
-#   testTargetMotionEstimator: vpTargetMotionEstimator through its public API: consistency, process noise, accuracy
-#     on the scenario targets, latency, outage, gating, bad input. The scenario targets come from visp_quadrotor.
+#   testTargetMotionEstimator: vpTargetMotionEstimator through its public API against independent truths, one file per
+#     topic: consistency (Monte-Carlo NEES / NIS, discretisation), prediction, simulated flights (the scenario targets
+#     of visp_quadrotor seen by vpCameraSensorModel), exact replays (latency, gating, bad input, allocations) and the
+#     default configuration; the shared truths and flights in targetMotionTestSupport.
 #   testTargetEstimationParts: the internal parts of the estimator (modules/estimation/src), one file per part.
 if(TARGET visp_estimation AND TARGET visp_quadrotor)
-  vispnmpc_add_gtest(testTargetMotionEstimator testTargetMotionEstimator.cpp
+  vispnmpc_add_gtest(testTargetMotionEstimator
+    targetMotionTestSupport.cpp
+    testTargetMotionEstimatorConsistency.cpp
+    testTargetMotionEstimatorDefaults.cpp
+    testTargetMotionEstimatorPrediction.cpp
+    testTargetMotionEstimatorReplays.cpp
+    testTargetMotionEstimatorScenarios.cpp
     LIBS visp_estimation visp_quadrotor Eigen3::Eigen)
 endif()
 if(TARGET visp_estimation)
