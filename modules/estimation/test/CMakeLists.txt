@@ -12,7 +12,7 @@ if(TARGET visp_estimation AND TARGET visp_quadrotor)
     testTargetMotionEstimatorPrediction.cpp
     testTargetMotionEstimatorReplays.cpp
     testTargetMotionEstimatorScenarios.cpp
-    LIBS visp_estimation visp_quadrotor Eigen3::Eigen)
+    LIBS visp_estimation visp_quadrotor vispnmpc_test_allocation Eigen3::Eigen)
 endif()
 if(TARGET visp_estimation)
   vispnmpc_add_gtest(testTargetEstimationParts

@@ -2,10 +2,8 @@
 // reset, copy, bad input, dropped measurements, the IMM machinery against equivalent single filters, and no heap
 // allocation in propagate() and update().
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <random>
@@ -21,38 +19,7 @@
 #include <visp3/quadrotor/vpCameraSensorModel.h>
 
 #include "targetMotionTestSupport.h"
-
-// Counts heap allocations while g_countAllocations is set, to check that propagate() and update() do not allocate.
-// ViSP arrays and Eigen allocate with malloc/realloc and operator new ends in malloc, so the C allocator is
-// interposed (glibc's __libc_* entry points); not under AddressSanitizer, which owns the allocator.
-static std::atomic<bool> g_countAllocations(false);
-static std::atomic<long> g_allocations(0);
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define VP_TEST_COUNT_ALLOCATIONS 1
-extern "C" {
-void *__libc_malloc(std::size_t);
-void *__libc_calloc(std::size_t, std::size_t);
-void *__libc_realloc(void *, std::size_t);
-void *malloc(std::size_t n)
-{
-  if (g_countAllocations.load(std::memory_order_relaxed))
-    ++g_allocations;
-  return __libc_malloc(n);
-}
-void *calloc(std::size_t n, std::size_t m)
-{
-  if (g_countAllocations.load(std::memory_order_relaxed))
-    ++g_allocations;
-  return __libc_calloc(n, m);
-}
-void *realloc(void *p, std::size_t n)
-{
-  if (g_countAllocations.load(std::memory_order_relaxed))
-    ++g_allocations;
-  return __libc_realloc(p, n);
-}
-}
-#endif
+#include "vpAllocationCounter.h"
 
 TEST(TargetMotionEstimator, DelayedMeasurementEqualsFusingItOnTime)
 {
@@ -391,9 +358,8 @@ TEST(TargetMotionEstimator, TooOldAndOutOfOrderMeasurementsAreDropped)
 
 TEST(TargetMotionEstimator, PropagateAndUpdateDoNotAllocate)
 {
-#ifndef VP_TEST_COUNT_ALLOCATIONS
-  GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
-#endif
+  if (!vpAllocationCounter::available())
+    GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
   Script s;
   vpTargetMotionEstimator e(s.cfg);
   warmUp(e);
@@ -407,27 +373,23 @@ TEST(TargetMotionEstimator, PropagateAndUpdateDoNotAllocate)
     n.push_back(z.n);
     r.push_back(z.r);
   }
-  g_allocations = 0;
-  g_countAllocations = true;
+  vpAllocationCounter counter;
   for (int k = 0; k < 100; ++k) {
     e.propagate(v[k], q[k]);
     e.update(n[k], r[k], k % 4 == 0 ? 3u : 0u);
   }
-  g_countAllocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(counter.stop(), 0);
   // The counter is live: a getter that returns a vpColVector allocates.
-  g_countAllocations = true;
+  vpAllocationCounter getter;
   const vpColVector p = e.getRelativePosition();
-  g_countAllocations = false;
-  EXPECT_GT(g_allocations.load(), 0);
+  EXPECT_GT(getter.stop(), 0);
   EXPECT_EQ(p.size(), 3u);
 }
 
 TEST(TargetMotionEstimator, AdaptiveBankAndRestModelDoNotAllocate)
 {
-#ifndef VP_TEST_COUNT_ALLOCATIONS
-  GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
-#endif
+  if (!vpAllocationCounter::available())
+    GTEST_SKIP() << "allocation counting needs glibc without AddressSanitizer";
   // The flight adapter's models (quiet, one harmonic model following the frequency, rest) on a fast gate seen from a
   // fixed vehicle: the bank is re-centred (its matrices recomputed) inside the counted steps.
   vpTargetMotionEstimatorConfig cfg = singerImmConfig();
@@ -452,15 +414,13 @@ TEST(TargetMotionEstimator, AdaptiveBankAndRestModelDoNotAllocate)
       e.update(z[k].bearing, z[k].range);
   }
   const double before = e.getManoeuvreFrequency();
-  g_allocations = 0;
-  g_countAllocations = true;
+  vpAllocationCounter counter;
   for (int k = 100; k < 300; ++k) {
     e.propagate(v0, att.q);
     if (z[k].valid)
       e.update(z[k].bearing, z[k].range);
   }
-  g_countAllocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(counter.stop(), 0);
   EXPECT_NE(e.getManoeuvreFrequency(), before);
   // reset() puts the bank back where it was configured; a configuration without harmonic models has none.
   e.reset();
