@@ -31,10 +31,12 @@ target_include_directories(testServoNMPCCamera PRIVATE ${CMAKE_SOURCE_DIR}/modul
 # The hard initial poses flown by vpServoNMPCCamera and the two classical vpServo controllers (doc/nmpc_camera.md).
 vispnmpc_add_gtest(testServoNMPCCameraHardPoses testServoNMPCCameraHardPoses.cpp LIBS visp_nmpc vispnmpc_app)
 # The stage-wise single-shooting solver against the dense normal equations and ceres::Solve(); its allocation count.
-vispnmpc_add_gtest(testNMPCHorizonLM testNMPCHorizonLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen vispnmpc_test_allocation)
+vispnmpc_add_gtest(testNMPCHorizonLM testNMPCHorizonLM.cpp
+  LIBS visp_nmpc Ceres::ceres Eigen3::Eigen vispnmpc_test_allocation)
 target_include_directories(testNMPCHorizonLM PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 # The stage-wise solver of vpServoNMPCCamera against the dense normal equations and ceres::Solve(); its allocations.
-vispnmpc_add_gtest(testNMPCCameraLM testNMPCCameraLM.cpp LIBS visp_nmpc Ceres::ceres Eigen3::Eigen vispnmpc_test_allocation)
+vispnmpc_add_gtest(testNMPCCameraLM testNMPCCameraLM.cpp
+  LIBS visp_nmpc Ceres::ceres Eigen3::Eigen vispnmpc_test_allocation)
 target_include_directories(testNMPCCameraLM PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 # The tutorial (doc/tutorial-nmpc.md): its printed true range ends near r*.
 if(TARGET tutorial-nmpc-sphere-so3)
