@@ -12,9 +12,9 @@ void StateHistory::clear()
 
 StepRecord &StateHistory::advance()
 {
-  const unsigned int cap = capacity();
-  m_head = m_count == 0 ? 0 : (m_head + 1) % cap;
-  if (m_count < cap)
+  const unsigned int n = static_cast<unsigned int>(m_ring.size());
+  m_head = m_count == 0 ? 0 : (m_head + 1) % n;
+  if (m_count < n)
     ++m_count;
   ++m_step;
   StepRecord &e = m_ring[m_head];

@@ -356,6 +356,31 @@ TEST(TargetMotionEstimator, TooOldAndOutOfOrderMeasurementsAreDropped)
   EXPECT_EQ(e.getStepsSinceUpdate(), 0u);
 }
 
+TEST(TargetMotionEstimator, LatencyBufferSizeDoesNotChangeOnTimeFusion)
+{
+  // Measurements fused on time give the same estimate whatever the history kept for delayed ones, down to none
+  // (maxLatencySteps = 0): the filter still predicts from the previous step.
+  for (bool imm : {true, false}) {
+    Script s;
+    s.cfg.interactingModels = imm;
+    vpTargetMotionEstimatorConfig none = s.cfg;
+    none.maxLatencySteps = 0;
+    vpTargetMotionEstimator a(none), b(s.cfg);
+    for (int k = 0; k < 60; ++k) {
+      s.propagate(a, k);
+      s.propagate(b, k);
+      if (k % 3 != 2) { // an outage step every third step: prediction only
+        const Measurement z = s.meas(k);
+        EXPECT_EQ(a.update(z.n, z.r), b.update(z.n, z.r)) << k;
+      }
+      EXPECT_TRUE(a.isInitialised());
+      expectSameEstimate(a, b, 0.0);
+    }
+    EXPECT_EQ(a.update(s.meas(59).n, s.meas(59).r, 1), vpTargetMotionEstimator::UPDATE_TOO_OLD);
+    EXPECT_GT(eig(a.getTargetVelocity()).norm(), 0.1); // the target moves: the velocity is estimated
+  }
+}
+
 TEST(TargetMotionEstimator, PropagateAndUpdateDoNotAllocate)
 {
   if (!vpAllocationCounter::available())

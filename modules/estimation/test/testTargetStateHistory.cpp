@@ -30,13 +30,32 @@ TEST(TargetStateHistory, KeepsTheLastStepsInOrder)
       EXPECT_EQ(h.at(ago).vW[0], k - static_cast<int>(ago)) << k << " " << ago;
     EXPECT_EQ(h.current(), e.hasState ? &e : nullptr);
   }
-  // A recorded step keeps its contents until it is overwritten, capacity steps later.
-  h.at(2).P(0, 0) = 7.0;
+  // A recorded step keeps its contents until its slot comes round, one step after it left the kept steps: the
+  // buffer holds the previous step while the latest one is predicted from it.
+  h.at(capacity - 1).P(0, 0) = 7.0;
   h.advance();
-  EXPECT_EQ(h.at(3).P(0, 0), 7.0);
+  EXPECT_EQ(h.at(capacity).P(0, 0), 7.0);
   h.advance();
-  EXPECT_EQ(h.at(0).P(0, 0), 7.0); // the slot came round: advance() only clears hasState, the caller overwrites
+  EXPECT_EQ(h.at(0).P(0, 0), 7.0); // advance() only clears hasState, the caller overwrites the rest
   EXPECT_FALSE(h.at(0).hasState);
+}
+
+TEST(TargetStateHistory, OneStepKeepsThePreviousStepWhileAdvancing)
+{
+  // Capacity 1 (no delayed measurement): the latest step only is kept, yet the previous one survives advance().
+  StateHistory h(1);
+  for (int k = 0; k < 5; ++k) {
+    StepRecord &e = h.advance();
+    EXPECT_EQ(h.count(), 1u);
+    EXPECT_EQ(h.kept(), 0u);
+    if (k > 0) {
+      EXPECT_NE(&h.at(1), &e);
+      EXPECT_EQ(h.at(1).vW[0], k - 1);
+      EXPECT_TRUE(h.at(1).hasState);
+    }
+    e.vW[0] = k;
+    e.hasState = true;
+  }
 }
 
 TEST(TargetStateHistory, ClearForgetsEveryStep)
