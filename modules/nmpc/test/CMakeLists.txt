@@ -43,3 +43,5 @@ if(TARGET tutorial-nmpc-sphere-so3)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/checkTutorialSphereSO3.cmake)
   set_tests_properties(tutorial-nmpc-sphere-so3 PROPERTIES TIMEOUT 120)
 endif()
+# vpServoNMPCTracking: outage counted from the last detection, the prediction gate, bad input.
+vispnmpc_add_gtest(testServoNMPCTracking testServoNMPCTracking.cpp LIBS visp_nmpc)

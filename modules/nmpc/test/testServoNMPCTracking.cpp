@@ -1,0 +1,121 @@
+/*
+ * vpServoNMPCTracking: the coupling of the target-motion estimator and the task, checked on its outcomes (statuses,
+ * counts of time, the plan's target motion) against what the class promises, and its bad-input behaviour.
+ */
+#include <visp3/nmpc/vpServoNMPCTracking.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace {
+const vpQuaternionVector kLevel(0, 0, 0, 1);
+const vpColVector kRest(3, 0.0);
+
+// A target at rest 5 m straight ahead of the level camera (camera z axis = body x axis).
+vpColVector ahead()
+{
+  return vpColVector({0.0, 0.0, 1.0});
+}
+
+vpServoNMPCTrackingConfig testConfig()
+{
+  vpServoNMPCTrackingConfig cfg;
+  cfg.task.maxSolveTime = 1.0; // the iteration cap alone: no dependence on the machine load
+  return cfg;
+}
+} // namespace
+
+TEST(ServoNMPCTracking, DefaultsAreTheTaskAndEstimatorDefaults)
+{
+  const vpServoNMPCTrackingConfig cfg;
+  EXPECT_NO_THROW(cfg.validate());
+  EXPECT_EQ(cfg.task.solver, vpServoNMPCConfig().solver);
+  EXPECT_EQ(cfg.estimator.motionModel, vpTargetMotionEstimatorConfig().motionModel);
+  // The estimator always sees the task's camera and step.
+  vpServoNMPCTrackingConfig c = testConfig();
+  c.task.dt = 0.04;
+  c.estimator.dt = 0.5;
+  const vpServoNMPCTracking t(c);
+  EXPECT_EQ(t.getEstimator().getConfig().dt, 0.04);
+  EXPECT_EQ(t.getEstimator().getConfig().cam.get_px(), c.task.cam.get_px());
+}
+
+TEST(ServoNMPCTracking, OutageIsCountedFromTheLastDetectionThenHovers)
+{
+  vpServoNMPCTracking t(testConfig());
+  EXPECT_EQ(t.getLastSolveSummary().status, vpServoNMPCSummary::STATUS_NONE);
+  t.computeControlLawWithoutMeasurement(kRest, kLevel); // before any detection: hover
+  EXPECT_EQ(t.getLastSolveSummary().status, vpServoNMPCSummary::STATUS_HOVER);
+  EXPECT_FALSE(t.lastSolveOk());
+  for (int k = 0; k < 20; ++k)
+    t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  EXPECT_TRUE(t.lastSolveOk());
+  const double dt = t.getConfig().task.dt, timeout = t.getConfig().task.outageTimeout;
+  const int within = static_cast<int>(std::floor(timeout / dt + 1e-9));
+  for (int k = 1; k <= within; ++k) {
+    const vpColVector u = t.computeControlLawWithoutMeasurement(kRest, kLevel);
+    ASSERT_EQ(u.size(), 4u);
+    EXPECT_EQ(t.getLastSolveSummary().status, vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED) << "frame " << k;
+    EXPECT_NEAR(t.getLastSolveSummary().outageDuration, k * dt, 1e-9);
+    EXPECT_FALSE(t.lastSolveOk()); // no detection this frame
+  }
+  t.computeControlLawWithoutMeasurement(kRest, kLevel); // one period past the timeout
+  EXPECT_EQ(t.getLastSolveSummary().status, vpServoNMPCSummary::STATUS_HOVER);
+  // A detection ends the outage.
+  t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  EXPECT_NE(t.getLastSolveSummary().status, vpServoNMPCSummary::STATUS_HOVER);
+  EXPECT_EQ(t.getLastSolveSummary().outageDuration, 0.0);
+  EXPECT_TRUE(t.lastSolveOk());
+}
+
+TEST(ServoNMPCTracking, PredictionIsUsedOnceTheVelocityIsKnownWellEnough)
+{
+  vpServoNMPCTrackingConfig cfg = testConfig();
+  vpServoNMPCTracking t(cfg);
+  t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  // The first detection: the velocity is known only to its prior, above the gate.
+  ASSERT_GT(t.getEstimator().getVelocityStd(), cfg.maxPredictionVelocityStd);
+  EXPECT_FALSE(t.isPredictionUsed());
+  int frames = 1;
+  while (!t.isPredictionUsed() && frames < 200) {
+    t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+    ++frames;
+  }
+  ASSERT_TRUE(t.isPredictionUsed());
+  EXPECT_LE(t.getEstimator().getVelocityStd(), cfg.maxPredictionVelocityStd);
+  // A known target velocity replaces the prediction: the plan's target moves with it.
+  t.setTargetVelocity(vpColVector({1.0, 0.0, 0.0}));
+  t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  EXPECT_FALSE(t.isPredictionUsed());
+  EXPECT_NEAR(t.getTask().getSolver().getTargetDisplacement()[0], 1.0 * cfg.task.dt, 1e-12);
+  t.resetTargetVelocity();
+  t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  EXPECT_TRUE(t.isPredictionUsed());
+}
+
+TEST(ServoNMPCTracking, BadInputThrowsAndChangesNothing)
+{
+  vpServoNMPCTracking t(testConfig());
+  t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  const unsigned int updates = t.getEstimator().getUpdateCount();
+  const vpColVector p = t.getEstimator().getRelativePosition();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(t.computeControlLawFromBearing(vpColVector({0.0, 0.0, -1.0}), 5.0, kRest, kLevel), vpException);
+  EXPECT_THROW(t.computeControlLawFromBearing(ahead(), -1.0, kRest, kLevel), vpException);
+  EXPECT_THROW(t.computeControlLawFromBearing(ahead(), nan, kRest, kLevel), vpException);
+  EXPECT_THROW(t.computeControlLawFromBearing(ahead(), 5.0, vpColVector({nan, 0.0, 0.0}), kLevel), vpException);
+  EXPECT_THROW(t.computeControlLawWithoutMeasurement(kRest, vpQuaternionVector(0, 0, 0, 2)), vpException);
+  EXPECT_THROW(t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel, 1000), vpException); // latency too old
+  EXPECT_THROW(t.setTargetVelocity(vpColVector({nan, 0.0, 0.0})), vpException);
+  EXPECT_EQ(t.getEstimator().getUpdateCount(), updates);
+  EXPECT_EQ((t.getEstimator().getRelativePosition() - p).frobeniusNorm(), 0.0);
+  vpServoNMPCTrackingConfig bad = testConfig();
+  bad.maxPredictionVelocityStd = 0.0;
+  EXPECT_THROW(t.setConfig(bad), vpException);
+  EXPECT_THROW(vpServoNMPCTracking{bad}, vpException);
+  bad = testConfig();
+  bad.estimator.tau = -1.0;
+  EXPECT_THROW(bad.validate(), vpException);
+}
