@@ -104,6 +104,8 @@ add_subdirectory(common)
 add_subdirectory(example)
 add_subdirectory(tutorial)
 add_subdirectory(apps)
+# The Python module vispnmpc (when Python 3 and pybind11 are found).
+add_subdirectory(python)
 if(VISPNMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)

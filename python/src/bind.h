@@ -1,0 +1,53 @@
+/*
+ * vispnmpc Python module: the pieces every binding file uses (the init functions of each file and the property
+ * helpers of the configuration structs). GPL-2.0-or-later.
+ */
+#ifndef VISPNMPC_PYTHON_BIND_H
+#define VISPNMPC_PYTHON_BIND_H
+
+#include "convert.h"
+
+#include <pybind11/stl.h>
+
+namespace vispnmpc_py {
+// One function per binding file, called in this order by the module's initialisation.
+void bindCommon(py::module_ &m);     // module.cpp: CameraParameters, exceptions
+void bindFeature(py::module_ &m);    // feature.cpp: FeatureSphereSO3, SphereSO3
+void bindNMPC(py::module_ &m);       // nmpc.cpp: ServoNMPCConfig, ServoNMPC, NMPCPlan, ServoNMPCSummary
+void bindEstimation(py::module_ &m); // estimation.cpp: TargetMotionEstimatorConfig, TargetMotionEstimator
+void bindTracking(py::module_ &m);   // tracking.cpp: ServoNMPCTrackingConfig, ServoNMPCTracking
+void bindCamera(py::module_ &m);     // camera.cpp: ServoNMPCCameraConfig, ServoNMPCCamera
+void bindAprilTag(py::module_ &m);   // apriltag.cpp: AprilTagFeatureDetector, AprilTagDetection, AprilTagSequence
+void bindQuadrotor(py::module_ &m);  // quadrotor.cpp: QuadrotorSimulator, Scenario, run_scenario
+
+//! A vpColVector field as a 1-D float64 property (\e size entries when >= 0; checked on assignment).
+template <class C>
+void vectorField(py::class_<C> &cls, const char *name, vpColVector C::*field, int size, const char *doc)
+{
+  cls.def_property(
+      name, [field](const C &c) { return toNumpy(c.*field); },
+      [field, name, size](C &c, const py::object &v) { c.*field = toColVector(v, name, size); }, doc);
+}
+
+//! A vpRotationMatrix field as a (3, 3) float64 property.
+template <class C> void rotationField(py::class_<C> &cls, const char *name, vpRotationMatrix C::*field, const char *doc)
+{
+  cls.def_property(
+      name, [field](const C &c) { return toNumpy(c.*field); },
+      [field, name](C &c, const py::object &v) { c.*field = toRotation(v, name); }, doc);
+}
+
+//! __repr__ listing the given properties: ClassName(a=..., b=...).
+inline std::string reprOf(const py::object &self, std::initializer_list<const char *> names)
+{
+  std::string s = std::string(py::str(py::type::of(self).attr("__name__"))) + "(";
+  bool first = true;
+  for (const char *n : names) {
+    s += std::string(first ? "" : ", ") + n + "=" + std::string(py::repr(self.attr(n)));
+    first = false;
+  }
+  return s + ")";
+}
+} // namespace vispnmpc_py
+
+#endif

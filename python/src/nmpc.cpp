@@ -1,0 +1,344 @@
+/*
+ * vispnmpc Python module: vpServoNMPC (quadrotor task), its configuration, its plan and its summary.
+ * GPL-2.0-or-later.
+ */
+#include "bind.h"
+
+#include <functional>
+
+#include <visp3/nmpc/vpNMPCPlan.h>
+#include <visp3/nmpc/vpServoNMPC.h>
+#include <visp3/nmpc/vpServoNMPCConfig.h>
+#include <visp3/nmpc/vpServoNMPCSummary.h>
+
+namespace vispnmpc_py {
+namespace {
+using Cfg = vpServoNMPCConfig;
+
+// Rows k = 0 .. n-1 of a per-stage accessor as one array (n, dim) (dim 0: a 1-D array of scalars).
+template <class F> py::array_t<double> stages(unsigned int n, unsigned int dim, F f)
+{
+  vpMatrix M(n, dim == 0 ? 1 : dim);
+  for (unsigned int k = 0; k < n; ++k) {
+    const vpColVector row = f(k);
+    for (unsigned int j = 0; j < row.size(); ++j)
+      M[k][j] = row[j];
+  }
+  if (dim == 0) {
+    vpColVector c = M.getCol(0);
+    return toNumpy(c);
+  }
+  return toNumpy(M);
+}
+
+void bindConfig(py::module_ &m)
+{
+  py::class_<Cfg> c(m, "ServoNMPCConfig",
+                    "Every parameter of ServoNMPC (vpServoNMPCConfig), with the C++ defaults; the fields keep their "
+                    "C++ names. Units: m, s, rad, pixels; thrust mass-normalised (m/s^2). validate() raises "
+                    "ValueError naming the first bad field.");
+  py::enum_<Cfg::vpConstraintType>(c, "ConstraintType", "Range-related soft constraint.")
+      .value("CONSTRAINT_NONE", Cfg::CONSTRAINT_NONE)
+      .value("CONSTRAINT_TTC", Cfg::CONSTRAINT_TTC)
+      .value("CONSTRAINT_DISTANCE", Cfg::CONSTRAINT_DISTANCE)
+      .export_values();
+  py::enum_<Cfg::vpVisibilityType>(c, "VisibilityType", "Where the visibility constraint is evaluated.")
+      .value("VISIBILITY_OFF", Cfg::VISIBILITY_OFF)
+      .value("VISIBILITY_ACTUAL", Cfg::VISIBILITY_ACTUAL)
+      .value("VISIBILITY_VIRTUAL", Cfg::VISIBILITY_VIRTUAL)
+      .export_values();
+  py::enum_<Cfg::vpSolverType>(c, "SolverType", "Implementation of the Levenberg-Marquardt iteration.")
+      .value("SOLVER_STRUCTURED", Cfg::SOLVER_STRUCTURED)
+      .value("SOLVER_CERES", Cfg::SOLVER_CERES)
+      .export_values();
+  py::enum_<Cfg::vpOutageMode>(c, "OutageMode", "What a step without a measurement does.")
+      .value("OUTAGE_REPLAY", Cfg::OUTAGE_REPLAY)
+      .value("OUTAGE_PROPAGATE", Cfg::OUTAGE_PROPAGATE)
+      .export_values();
+  c.def(py::init<>(), "The documented defaults (20 x 0.05 s, TTC constraint, actual-image visibility).")
+      .def("validate", &Cfg::validate, "Raises ValueError naming the first invalid field.")
+      .def(
+          "build_from",
+          [](Cfg &cfg, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
+             double vMax,
+             double rStar) { cfg.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar); },
+          py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
+          py::arg("r_star"),
+          "The camera part: intrinsics, extrinsics bMc (4, 4), image bound (pixels) and p* = (r* + p_BC,x, 0, 0).")
+      .def_readwrite("horizon", &Cfg::horizon, "N, number of control intervals (default 20).")
+      .def_readwrite("dt", &Cfg::dt, "Control step, s (default 0.05).")
+      .def_readwrite("cam", &Cfg::cam, "Intrinsics (default px = py = 448.1, u0 = 376, v0 = 240).")
+      .def_readwrite("boundUMin", &Cfg::boundUMin, "Image bound, pixels (default 97.5).")
+      .def_readwrite("boundUMax", &Cfg::boundUMax, "Image bound, pixels (default 654.5).")
+      .def_readwrite("boundVMin", &Cfg::boundVMin, "Image bound, pixels (default 72).")
+      .def_readwrite("boundVMax", &Cfg::boundVMax, "Image bound, pixels (default 408).");
+  vectorField(c, "p_BC", &Cfg::p_BC, 3, "Camera origin in the body frame, m (default (0.1, 0, 0)).");
+  rotationField(c, "R_BC", &Cfg::R_BC, "Camera axes in the body frame (default front looking).");
+  vectorField(c, "weightPosition", &Cfg::weightPosition, 3, "Q_p diagonal (default (1, 1, 20)).");
+  vectorField(c, "weightVelocity", &Cfg::weightVelocity, 3, "Q_v diagonal (default (0.2, 0.2, 0.2)).");
+  c.def_readwrite("weightTilt", &Cfg::weightTilt, "Tilt weight (default 5).")
+      .def_readwrite("weightPerception", &Cfg::weightPerception, "Perception weight on (n_x/n_z)^2 (default 1).")
+      .def_readwrite("weightThrust", &Cfg::weightThrust, "Weight on (c - 9.81)^2 (default 0.05).");
+  vectorField(c, "weightRates", &Cfg::weightRates, 3, "Weights on the body rates (default (0.2, 0.2, 0.2)).");
+  c.def_readwrite("weightVisibility", &Cfg::weightVisibility, "Visibility penalty (default 3e5).")
+      .def_readwrite("weightTtc", &Cfg::weightTtc, "Time-to-collision penalty (default 500).")
+      .def_readwrite("weightDistance", &Cfg::weightDistance, "Distance penalty (default 500).")
+      .def_readwrite("terminalWeight", &Cfg::terminalWeight,
+                     "Factor on the last stage's position and velocity terms "
+                     "(default 1).")
+      .def_readwrite("weightTiltLimit", &Cfg::weightTiltLimit, "Tilt-limit penalty (default 1e8).")
+      .def_readwrite("tiltMax", &Cfg::tiltMax, "Tilt of the tilt-limit penalty, rad (default 45 deg).")
+      .def_readwrite("tiltSafety", &Cfg::tiltSafety,
+                     "Tilt beyond which a levelling command is returned, rad "
+                     "(default 75 deg).")
+      .def_readwrite("constraint", &Cfg::constraint, "Range constraint (default CONSTRAINT_TTC).")
+      .def_readwrite("visibility", &Cfg::visibility, "Visibility constraint (default VISIBILITY_ACTUAL).")
+      .def_readwrite("tcMin", &Cfg::tcMin, "Minimum time to collision, s (default 2).")
+      .def_readwrite("distanceMin", &Cfg::distanceMin, "Safety distance of CONSTRAINT_DISTANCE, m (default 1).")
+      .def_readwrite("thrustMin", &Cfg::thrustMin, "c_min, m/s^2 (default 2).")
+      .def_readwrite("thrustMax", &Cfg::thrustMax, "c_max, m/s^2 (default 20).")
+      .def_readwrite("rateXYMax", &Cfg::rateXYMax, "|w_x|, |w_y| limit, rad/s (default 3).")
+      .def_readwrite("rateZMax", &Cfg::rateZMax, "|w_z| limit, rad/s (default 1.5).")
+      .def_readwrite("maxIterations", &Cfg::maxIterations, "Iteration cap per step (default 10).")
+      .def_readwrite("maxSolveTime", &Cfg::maxSolveTime, "Wall-time cap of one solve, s (default 0.04).")
+      .def_readwrite("solver", &Cfg::solver, "Solver (default SOLVER_STRUCTURED).")
+      .def_readwrite("outageMode", &Cfg::outageMode, "Outage behaviour (default OUTAGE_PROPAGATE).")
+      .def_readwrite("outageTimeout", &Cfg::outageTimeout,
+                     "Seconds without measurement before the safe hover "
+                     "(default 1).");
+  vectorField(c, "desiredRelativePosition", &Cfg::desiredRelativePosition, 3,
+              "Constant p*, world-aligned, m (default (2, 0, 0)).");
+  vectorField(c, "drag", &Cfg::drag, 3, "Linear drag of the prediction model, body axes, 1/s (default (0, 0, 0)).");
+  c.def_readwrite("followTargetAcceleration", &Cfg::followTargetAcceleration,
+                  "Reference tilt and thrust to the predicted target acceleration (default True).")
+      .def_readwrite("actuationDelay", &Cfg::actuationDelay, "Lag of the body-rate loop, s, in [0, dt] (default 0).")
+      .def_readwrite("disturbanceTimeConstant", &Cfg::disturbanceTimeConstant,
+                     "Time constant of the disturbance estimate, s (default 1; 0: off).")
+      .def_readwrite("disturbanceMax", &Cfg::disturbanceMax, "Cap of the disturbance estimate, m/s^2 (default 3).");
+}
+
+void bindSummary(py::module_ &m)
+{
+  using S = vpServoNMPCSummary;
+  py::class_<S> s(m, "ServoNMPCSummary",
+                  "What the last control step did (vpServoNMPCSummary): status, solver iterations, costs, times and "
+                  "the cost of each term of the problem.");
+  py::enum_<S::vpStatus>(s, "Status", "Outcome of a control step.")
+      .value("STATUS_NONE", S::STATUS_NONE)
+      .value("STATUS_CONVERGED", S::STATUS_CONVERGED)
+      .value("STATUS_ITERATION_LIMIT", S::STATUS_ITERATION_LIMIT)
+      .value("STATUS_FALLBACK", S::STATUS_FALLBACK)
+      .value("STATUS_OUTAGE_REPLAY", S::STATUS_OUTAGE_REPLAY)
+      .value("STATUS_OUTAGE_PROPAGATED", S::STATUS_OUTAGE_PROPAGATED)
+      .value("STATUS_HOVER", S::STATUS_HOVER)
+      .value("STATUS_TILT_GUARD", S::STATUS_TILT_GUARD)
+      .export_values();
+  s.def_readonly("status", &S::status, "Outcome of the step.")
+      .def_readonly("iterations", &S::iterations, "Levenberg-Marquardt iterations (0 without a solve).")
+      .def_readonly("initialCost", &S::initialCost, "Cost of the warm start.")
+      .def_readonly("finalCost", &S::finalCost, "Cost of the returned plan.")
+      .def_readonly("solveTime", &S::solveTime, "Wall time of the whole control-law call, s.")
+      .def_readonly("ceresTime", &S::ceresTime, "Solver total time, s.")
+      .def_readonly("preprocessorTime", &S::preprocessorTime, "ceres::Solve() preprocessor time, s.")
+      .def_readonly("jacobianTime", &S::jacobianTime, "Time in Jacobian evaluations, s.")
+      .def_readonly("residualTime", &S::residualTime, "Time in residual evaluations, s.")
+      .def_readonly("linearSolverTime", &S::linearSolverTime, "Time in the linear solver, s.")
+      .def_readonly("ceresFallback", &S::ceresFallback, "ceres::Solve() stood in for the stage-wise solver.")
+      .def_readonly("termination", &S::termination, "Solver termination type.")
+      .def_readonly("message", &S::message, "Solver message, or the reason of a fallback.")
+      .def_readonly("outageDuration", &S::outageDuration, "Time since the last measurement, s.")
+      .def("term_names", &S::termNames, "Names of the terms of this step's problem, in residual-row order.")
+      .def("term_cost", &S::termCost, py::arg("name"), "Cost of the term name; ValueError if it is not in the problem.")
+      .def_property_readonly(
+          "terms",
+          [](const S &sum) {
+            py::dict d;
+            for (unsigned int i = 0; i < sum.nbTerms; ++i)
+              d[sum.terms[i].name] = sum.terms[i].cost;
+            return d;
+          },
+          "{name: cost} of every term of this step's problem (empty without a solve).")
+      .def("__repr__", [](const py::object &self) {
+        return reprOf(self, {"status", "iterations", "finalCost"});
+      });
+}
+
+void bindPlan(py::module_ &m)
+{
+  using P = vpNMPCPlan;
+  py::class_<P>(m, "NMPCPlan",
+                "The plan of the last solve (vpNMPCPlan): N inputs u_0..u_{N-1} and the N + 1 predicted stages of "
+                "their rollout, as per-stage arrays. Stage 0 is the state the solve started from.")
+      .def_property_readonly("horizon", &P::getHorizon, "N (0 for an empty plan).")
+      .def_property_readonly("empty", &P::empty, "True before the first plan.")
+      .def_property_readonly(
+          "velocities",
+          [](const P &p) {
+            return stages(p.empty() ? 0 : p.getHorizon() + 1, 3, [&](unsigned k) { return p.velocity(k); });
+          },
+          "(N+1, 3) vehicle velocities v_W, m/s.")
+      .def_property_readonly(
+          "attitudes",
+          [](const P &p) {
+            return stages(p.empty() ? 0 : p.getHorizon() + 1, 4,
+                          [&](unsigned k) { return vpColVector(p.attitude(k)); });
+          },
+          "(N+1, 4) attitudes q_WB (x, y, z, w).")
+      .def_property_readonly(
+          "tilts",
+          [](const P &p) {
+            return stages(p.empty() ? 0 : p.getHorizon() + 1, 0, [&](unsigned k) { return vpColVector(1, p.tilt(k)); });
+          },
+          "(N+1,) tilt angles, rad.")
+      .def_property_readonly(
+          "relative_positions", [](const P &p) { return toNumpy(p.getRelativePositions()); },
+          "(N+1, 3) relative positions p_k (target minus body origin, world axes), m.")
+      .def_property_readonly(
+          "bearings",
+          [](const P &p) {
+            return stages(p.empty() ? 0 : p.getHorizon() + 1, 3, [&](unsigned k) { return p.bearing(k); });
+          },
+          "(N+1, 3) unit bearings n_k, camera frame.")
+      .def_property_readonly(
+          "ranges",
+          [](const P &p) {
+            return stages(p.empty() ? 0 : p.getHorizon() + 1, 0,
+                          [&](unsigned k) { return vpColVector(1, p.range(k)); });
+          },
+          "(N+1,) ranges r_k, m.")
+      .def_property_readonly(
+          "inputs", [](const P &p) { return toNumpy(p.getInputs()); }, "(N, 4) inputs [c, wx, wy, wz].")
+      .def_property_readonly(
+          "states", [](const P &p) { return toNumpy(p.getStates()); },
+          "(N+1, 12) stages [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r].")
+      .def("feature", &P::feature, py::arg("k"), "The FeatureSphereSO3 of stage k (0..N).")
+      .def(
+          "rotation", [](const P &p, unsigned int k) { return toNumpy(p.rotation(k)); }, py::arg("k"),
+          "R_WB of stage k, (3, 3).");
+}
+
+py::array_t<double> released(const std::function<vpColVector()> &f)
+{
+  vpColVector u;
+  {
+    py::gil_scoped_release release;
+    u = f();
+  }
+  return toNumpy(u);
+}
+} // namespace
+
+void bindNMPC(py::module_ &m)
+{
+  bindConfig(m);
+  bindSummary(m);
+  bindPlan(m);
+  using T = vpServoNMPC;
+  py::class_<T>(m, "ServoNMPC",
+                "Model predictive spherical IBVS of a quadrotor with a front camera (vpServoNMPC). One call per "
+                "control period returns the command u = [c, wx, wy, wz] (mass-normalised thrust m/s^2, body rates "
+                "rad/s). v_W is the vehicle velocity (3, world, m/s), q_WB its attitude (x, y, z, w). Invalid input "
+                "raises ValueError and leaves the task unchanged. The GIL is released during the solve.")
+      .def(py::init<>(), "Task with the default ServoNMPCConfig.")
+      .def(py::init<const vpServoNMPCConfig &>(), py::arg("config"), "Task with config (ValueError if invalid).")
+      .def("set_config", &T::setConfig, py::arg("config"), "Replace the configuration (validated; a new N resets).")
+      .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy,
+                             "A copy of the configuration (change it with set_config()).")
+      .def(
+          "set_camera_extrinsics",
+          [](T &t, const py::object &p, const py::object &R) {
+            t.setCameraExtrinsics(toColVector(p, "p_BC", 3), toRotation(R, "R_BC"));
+          },
+          py::arg("p_BC"), py::arg("R_BC"), "Camera origin p_BC (3, m) and axes R_BC (3, 3) in the body frame.")
+      .def("set_camera_parameters", &T::setCameraParameters, py::arg("cam"), "Intrinsics of the image bound.")
+      .def("set_image_bound", &T::setImageBound, py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
+           "Image bound of the visibility constraint, pixels.")
+      .def("set_horizon", &T::setHorizon, py::arg("N"), py::arg("dt"), "Horizon N (> 0) and step dt (s).")
+      .def("set_limits", &T::setLimits, py::arg("thrust_min"), py::arg("thrust_max"), py::arg("rate_xy_max"),
+           py::arg("rate_z_max"), "Actuation limits (m/s^2, rad/s).")
+      .def(
+          "set_weights",
+          [](T &t, const py::object &Qp, const py::object &Qv, double tilt, double perception, double thrust,
+             const py::object &rates) {
+            t.setWeights(toColVector(Qp, "Qp", 3), toColVector(Qv, "Qv", 3), tilt, perception, thrust,
+                         toColVector(rates, "rates", 3));
+          },
+          py::arg("Qp"), py::arg("Qv"), py::arg("tilt"), py::arg("perception"), py::arg("thrust"), py::arg("rates"),
+          "Objective weights (all >= 0).")
+      .def("set_penalty_weights", &T::setPenaltyWeights, py::arg("visibility"), py::arg("ttc"), py::arg("distance"),
+           "Soft-constraint penalty weights (>= 0).")
+      .def("set_constraint", &T::setConstraint, py::arg("type"), py::arg("value"),
+           "Range constraint with its parameter (t_c,min s for TTC, r_min m for distance).")
+      .def("set_visibility", &T::setVisibility, py::arg("type"), "Visibility constraint variant.")
+      .def(
+          "set_desired_relative_position",
+          [](T &t, const py::object &p) { t.setDesiredRelativePosition(toColVector(p, "p_star", 3)); },
+          py::arg("p_star"), "Constant desired relative position p* (3, world-aligned, m).")
+      .def(
+          "set_desired_relative_position_horizon",
+          [](T &t, const py::object &P) {
+            t.setDesiredRelativePositionHorizon(toMatrix(P, "P_star", static_cast<int>(t.getConfig().horizon), 3));
+          },
+          py::arg("P_star"), "Time-varying reference (N, 3): row k is p* at stage k+1.")
+      .def(
+          "set_target_velocity", [](T &t, const py::object &v) { t.setTargetVelocity(toColVector(v, "v_T_W", 3)); },
+          py::arg("v_T_W"), "Target velocity (3, world, m/s), constant over the horizon.")
+      .def(
+          "set_target_prediction",
+          [](T &t, const py::object &D) {
+            t.setTargetPrediction(toMatrix(D, "D_T", static_cast<int>(t.getConfig().horizon) + 1, 6));
+          },
+          py::arg("D_T"),
+          "Per-stage target motion (N+1, 6): row k = [displacement from now (3, m), velocity (3, m/s)] at k dt, "
+          "e.g. TargetMotionEstimator.predict_target_motion(N, dt).")
+      .def("reset_target_velocity", &T::resetTargetVelocity, "Back to a static target.")
+      .def(
+          "compute_control_law",
+          [](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q) {
+            const vpColVector v_W = toColVector(v, "v_W", 3);
+            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
+            return released([&] { return t.computeControlLaw(s, v_W, q_WB); });
+          },
+          py::arg("s"), py::arg("v_W"), py::arg("q_WB"),
+          "One control step from the measured feature s (bearing and range): returns u = [c, wx, wy, wz].")
+      .def(
+          "compute_control_law_from_bearing",
+          [](T &t, const py::object &n, double r, const py::object &v, const py::object &q) {
+            const vpColVector n_C = toColVector(n, "n_C", 3), v_W = toColVector(v, "v_W", 3);
+            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
+            return released([&] { return t.computeControlLawFromBearing(n_C, r, v_W, q_WB); });
+          },
+          py::arg("n_C"), py::arg("r"), py::arg("v_W"), py::arg("q_WB"),
+          "One control step from a bearing n_C (3, camera frame) and a range r (m).")
+      .def(
+          "compute_control_law_without_measurement",
+          [](T &t, const py::object &v, const py::object &q) {
+            const vpColVector v_W = toColVector(v, "v_W", 3);
+            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
+            return released([&] { return t.computeControlLawWithoutMeasurement(v_W, q_WB); });
+          },
+          py::arg("v_W"), py::arg("q_WB"),
+          "One control step without a measurement (outage): replay or propagate-and-solve, safe hover after "
+          "outageTimeout; hover before any measurement.")
+      .def(
+          "compute_control_law_from_prediction",
+          [](T &t, const py::object &n, double r, const py::object &v, const py::object &q) {
+            const vpColVector n_C = toColVector(n, "n_C", 3), v_W = toColVector(v, "v_W", 3);
+            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
+            return released([&] { return t.computeControlLawFromPrediction(n_C, r, v_W, q_WB); });
+          },
+          py::arg("n_C"), py::arg("r"), py::arg("v_W"), py::arg("q_WB"),
+          "An outage step solved from a predicted bearing and range (counted towards the outage timeout).")
+      .def(
+          "compute_safe_hover",
+          [](T &t, const py::object &v, const py::object &q) {
+            return toNumpy(t.computeSafeHover(toColVector(v, "v_W", 3), toQuaternion(q, "q_WB")));
+          },
+          py::arg("v_W"), py::arg("q_WB"), "The safe hover command: brake to rest and level.")
+      .def("reset", &T::reset, "Forget the plan and the outage state.")
+      .def_property_readonly("plan", &T::getPlan, py::return_value_policy::copy, "A copy of the current NMPCPlan.")
+      .def_property_readonly("last_solve_summary", &T::getLastSolveSummary, py::return_value_policy::copy,
+                             "A copy of the ServoNMPCSummary of the last call.")
+      .def_property_readonly("last_solve_status", &T::getLastSolveStatus, "Status of the last call.");
+}
+} // namespace vispnmpc_py
