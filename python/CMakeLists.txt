@@ -39,4 +39,12 @@ if(VISPNMPC_BUILD_TESTS)
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python-pytest PROPERTIES TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VISPNMPC_BUILD_DIR=${CMAKE_BINARY_DIR};VISPNMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # The lessons of tutorial/python/ (doc/python.md), their figures under <build>/tutorial/python/.
+  foreach(_lesson gate apriltag)
+    add_test(NAME python-lesson-${_lesson}
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tutorial/python/lesson_${_lesson}.py
+              --out ${CMAKE_BINARY_DIR}/tutorial/python/${_lesson})
+    set_tests_properties(python-lesson-${_lesson} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPLBACKEND=Agg")
+  endforeach()
 endif()
