@@ -104,8 +104,11 @@ add_subdirectory(common)
 add_subdirectory(example)
 add_subdirectory(tutorial)
 add_subdirectory(apps)
-# The Python module vispnmpc (when Python 3 and pybind11 are found).
-add_subdirectory(python)
+# The Python module vispnmpc (when Python 3 and pybind11 are found). Not in a sanitizer build: an instrumented
+# extension module needs the sanitizer runtime preloaded into the interpreter.
+if(NOT VISPNMPC_SANITIZE)
+  add_subdirectory(python)
+endif()
 if(VISPNMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
