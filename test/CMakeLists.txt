@@ -26,3 +26,12 @@ foreach(_m sphere estimation quadrotor apriltag nmpc flight)
     add_subdirectory(${PROJECT_SOURCE_DIR}/modules/${_m}/test ${CMAKE_BINARY_DIR}/modules/${_m}/test)
   endif()
 endforeach()
+
+# The format check: every C++ file against .clang-format, no line over 120 columns (tools/check_format.sh).
+find_program(VISPNMPC_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(VISPNMPC_CLANG_FORMAT)
+  add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${VISPNMPC_CLANG_FORMAT})
+  set_tests_properties(format PROPERTIES TIMEOUT 300)
+else()
+  message(WARNING "clang-format not found: the format check is not registered")
+endif()

@@ -34,10 +34,9 @@
 #include <memory>
 #include <string>
 
-namespace
-{
+namespace {
 const bool g_trace = std::getenv("FUZZ_TRACE") != nullptr; // print the NMPC inputs (debugging a finding)
-const char *g_op = "setup"; // operation being checked, for the report
+const char *g_op = "setup";                                // operation being checked, for the report
 const uint8_t *g_input = nullptr;
 size_t g_inputSize = 0;
 
@@ -83,8 +82,8 @@ public:
       return d;
     }
     if (sel < 64) {
-      static const double special[] = {0.0, -0.0, 1.0, -1.0, NAN, INFINITY, -INFINITY, 1e308, -1e308, 1e-308,
-                                       4.9e-324, 1e150, 1e-150, 0.05, 9.81, 376.0};
+      static const double special[] = {0.0,    -0.0,   1.0,      -1.0,  NAN,    INFINITY, -INFINITY, 1e308,
+                                       -1e308, 1e-308, 4.9e-324, 1e150, 1e-150, 0.05,     9.81,      376.0};
       return special[sel % 16];
     }
     const int16_t raw = static_cast<int16_t>((byte() << 8) | byte());
@@ -303,12 +302,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         break;
       case 3:
         g_op = "vpSphereSO3::boxplus";
-      {
-        const vpColVector a = b.vec(2 + (b.byte() == 255 ? 1 : 0));
-        q2 = q1.boxplus(a);
-        checkSphere(q2);
-        break;
-      }
+        {
+          const vpColVector a = b.vec(2 + (b.byte() == 255 ? 1 : 0));
+          q2 = q1.boxplus(a);
+          checkSphere(q2);
+          break;
+        }
       case 4: {
         g_op = "vpSphereSO3::boxminus/angleTo";
         const vpColVector a = q1.boxminus(q2);
@@ -395,7 +394,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (g_trace)
           std::fprintf(stderr, "computeControlLaw: n = (%g %g %g) r = %g v_W = (%s) q_WB = (%g %g %g %g)\n",
                        s.getBearing()[0], s.getBearing()[1], s.getBearing()[2], r,
-                       v.size() == 3 ? (std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2])).c_str() : "size 2",
+                       v.size() == 3
+                           ? (std::to_string(v[0]) + " " + std::to_string(v[1]) + " " + std::to_string(v[2])).c_str()
+                           : "size 2",
                        q.x(), q.y(), q.z(), q.w());
         const vpColVector u = task.computeControlLaw(s, r, v, q);
         tainted = !plausible(v, r); // a measured solve restarts the prediction from this measurement

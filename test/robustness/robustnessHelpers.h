@@ -13,8 +13,7 @@
 #include <cmath>
 #include <limits>
 
-namespace robust
-{
+namespace robust {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -29,7 +28,10 @@ inline vpRotationMatrix R_BC()
   return R;
 }
 
-inline vpColVector vec(double a, double b, double c) { return vpColVector({a, b, c}); }
+inline vpColVector vec(double a, double b, double c)
+{
+  return vpColVector({a, b, c});
+}
 
 // Attitude R_WB from roll, pitch, yaw (ZYX).
 inline vpQuaternionVector attitude(double roll, double pitch, double yaw)

@@ -24,9 +24,9 @@
 
 using namespace robust;
 
-namespace
+namespace {
+struct BadCall
 {
-struct BadCall {
   std::string name;
   std::function<void()> call;
 };
@@ -66,13 +66,22 @@ TEST(BadInputWalk, SphereSO3FactoriesRejectNonFinite)
       {"fromBearing NaN", [&] { target = vpSphereSO3::fromBearing(vec(kNaN, 0, 1)); }},
       {"fromBearing inf", [&] { target = vpSphereSO3::fromBearing(vec(0, 0, kInf)); }},
       {"fromBearing zero", [&] { target = vpSphereSO3::fromBearing(vec(0, 0, 0)); }},
-      {"fromBearing size 2", [&] { target = vpSphereSO3::fromBearing(vpColVector({0.0, 1.0})); }},
+      {"fromBearing size 2",
+       [&] {
+         target = vpSphereSO3::fromBearing(vpColVector({0.0, 1.0}));
+       }},
       {"fromImagePoint NaN", [&] { target = vpSphereSO3::fromImagePoint(kNaN, 0); }},
       {"fromImagePoint inf", [&] { target = vpSphereSO3::fromImagePoint(0, -kInf); }},
       {"fromPixel NaN", [&] { target = vpSphereSO3::fromPixel(vpImagePoint(kNaN, 3), vpCameraParameters()); }},
       {"fromPixel px NaN", [&] { target = vpSphereSO3::fromPixel(vpImagePoint(10, 3), camNaN); }},
-      {"boxplus NaN", [&] { target = good.boxplus(vpColVector({kNaN, 0.0})); }},
-      {"boxplus inf", [&] { target = good.boxplus(vpColVector({0.0, kInf})); }},
+      {"boxplus NaN",
+       [&] {
+         target = good.boxplus(vpColVector({kNaN, 0.0}));
+       }},
+      {"boxplus inf",
+       [&] {
+         target = good.boxplus(vpColVector({0.0, kInf}));
+       }},
       {"boxplus size 3", [&] { target = good.boxplus(vec(0, 0, 0)); }},
   };
   for (const BadCall &c : calls) {
@@ -93,8 +102,14 @@ TEST(BadInputWalk, SphereSO3ExtremeFiniteInputGivesFiniteElements)
       {"fromBearing 1e-200", [] { return vpSphereSO3::fromBearing(vec(1e-200, 0, 1e-200)); }},
       {"fromBearing -e_z", [] { return vpSphereSO3::fromBearing(vec(0, 0, -1)); }},
       {"fromImagePoint 1e200", [] { return vpSphereSO3::fromImagePoint(1e200, -1e200); }},
-      {"boxplus 1e150", [good] { return good.boxplus(vpColVector({1e150, 0.0})); }},
-      {"boxplus 1e-300", [good] { return good.boxplus(vpColVector({1e-300, 0.0})); }},
+      {"boxplus 1e150",
+       [good] {
+         return good.boxplus(vpColVector({1e150, 0.0}));
+       }},
+      {"boxplus 1e-300",
+       [good] {
+         return good.boxplus(vpColVector({1e-300, 0.0}));
+       }},
   };
   for (const auto &c : calls) {
     try {
@@ -147,7 +162,10 @@ TEST(BadInputWalk, FeatureSphereSO3BuildersRejectBadInputAndKeepState)
       {"buildFrom(n,r) n NaN", [&] { s.buildFrom(vec(kNaN, 0, 1), 1.0); }},
       {"buildFrom(n,r) n inf", [&] { s.buildFrom(vec(kInf, 0, 1), 1.0); }},
       {"buildFrom(n,r) n zero", [&] { s.buildFrom(vec(0, 0, 0), 1.0); }},
-      {"buildFrom(n,r) n size 2", [&] { s.buildFrom(vpColVector({0.0, 1.0}), 1.0); }},
+      {"buildFrom(n,r) n size 2",
+       [&] {
+         s.buildFrom(vpColVector({0.0, 1.0}), 1.0);
+       }},
       {"buildFrom(n,r) r = 0", [&] { s.buildFrom(vec(0, 0, 1), 0.0); }},
       {"buildFrom(n,r) r < 0", [&] { s.buildFrom(vec(0, 0, 1), -2.0); }},
       {"buildFrom(n,r) r NaN", [&] { s.buildFrom(vec(0, 0, 1), kNaN); }},
@@ -205,8 +223,7 @@ TEST(BadInputWalk, FeatureSphereSO3ExtremeFiniteInputGivesFiniteFeature)
 }
 
 // ---------------------------------------------------------------- vpServoNMPC
-namespace
-{
+namespace {
 vpServoNMPCConfig walkConfig()
 {
   vpServoNMPCConfig cfg;
@@ -225,11 +242,10 @@ std::string nmpcState(const vpServoNMPC &t)
     << c.p_BC.t() << ' ' << vpColVector(vpQuaternionVector(c.R_BC)).t() << ' ' << c.weightPosition.t() << ' '
     << c.weightVelocity.t() << ' ' << c.weightTilt << ' ' << c.weightPerception << ' ' << c.weightThrust << ' '
     << c.weightRates.t() << ' ' << c.weightVisibility << ' ' << c.weightTtc << ' ' << c.weightDistance << ' '
-    << c.terminalWeight << ' ' << c.constraint << ' ' << c.visibility << ' ' << c.tcMin << ' ' << c.distanceMin
-    << ' ' << c.thrustMin << ' ' << c.thrustMax << ' ' << c.rateXYMax << ' ' << c.rateZMax << ' '
-    << c.maxIterations << ' ' << c.maxSolveTime << ' ' << c.outageMode << ' ' << c.outageTimeout << ' '
-    << c.desiredRelativePosition.t() << " | " << t.getPredictedInputs() << " | " << t.getPredictedStates() << " | "
-    << t.getLastSolveStatus();
+    << c.terminalWeight << ' ' << c.constraint << ' ' << c.visibility << ' ' << c.tcMin << ' ' << c.distanceMin << ' '
+    << c.thrustMin << ' ' << c.thrustMax << ' ' << c.rateXYMax << ' ' << c.rateZMax << ' ' << c.maxIterations << ' '
+    << c.maxSolveTime << ' ' << c.outageMode << ' ' << c.outageTimeout << ' ' << c.desiredRelativePosition.t() << " | "
+    << t.getPredictedInputs() << " | " << t.getPredictedStates() << " | " << t.getLastSolveStatus();
   return o.str();
 }
 
@@ -290,7 +306,9 @@ TEST(BadInputWalk, NMPCConfigSettersRejectBadInput)
       {"setConfig p* NaN", cfgWith([](vpServoNMPCConfig &c) { c.desiredRelativePosition[1] = kNaN; })},
       {"setCameraExtrinsics p_BC NaN", [](vpServoNMPC &t) { t.setCameraExtrinsics(vec(kNaN, 0, 0), R_BC()); }},
       {"setCameraExtrinsics p_BC size 2",
-       [](vpServoNMPC &t) { t.setCameraExtrinsics(vpColVector({0.1, 0.0}), R_BC()); }},
+       [](vpServoNMPC &t) {
+         t.setCameraExtrinsics(vpColVector({0.1, 0.0}), R_BC());
+       }},
       {"setCameraExtrinsics R_BC NaN", [Rnan](vpServoNMPC &t) { t.setCameraExtrinsics(vec(0.1, 0, 0), Rnan); }},
       {"setCameraParameters px NaN",
        [](vpServoNMPC &t) {
@@ -315,10 +333,11 @@ TEST(BadInputWalk, NMPCConfigSettersRejectBadInput)
       {"setLimits min > max", [](vpServoNMPC &t) { t.setLimits(15, 10, 6, 2); }},
       {"setLimits rate < 0", [](vpServoNMPC &t) { t.setLimits(2, 20, -1, 2); }},
       {"setLimits rate inf", [](vpServoNMPC &t) { t.setLimits(2, 20, 6, kInf); }},
-      {"setWeights Qp NaN",
-       [](vpServoNMPC &t) { t.setWeights(vec(kNaN, 1, 1), vec(1, 1, 1), 1, 1, 1, vec(1, 1, 1)); }},
+      {"setWeights Qp NaN", [](vpServoNMPC &t) { t.setWeights(vec(kNaN, 1, 1), vec(1, 1, 1), 1, 1, 1, vec(1, 1, 1)); }},
       {"setWeights Qv size 2",
-       [](vpServoNMPC &t) { t.setWeights(vec(1, 1, 1), vpColVector({1.0, 1.0}), 1, 1, 1, vec(1, 1, 1)); }},
+       [](vpServoNMPC &t) {
+         t.setWeights(vec(1, 1, 1), vpColVector({1.0, 1.0}), 1, 1, 1, vec(1, 1, 1));
+       }},
       {"setWeights tilt < 0", [](vpServoNMPC &t) { t.setWeights(vec(1, 1, 1), vec(1, 1, 1), -1, 1, 1, vec(1, 1, 1)); }},
       {"setWeights perception inf",
        [](vpServoNMPC &t) { t.setWeights(vec(1, 1, 1), vec(1, 1, 1), 1, kInf, 1, vec(1, 1, 1)); }},
@@ -335,7 +354,9 @@ TEST(BadInputWalk, NMPCConfigSettersRejectBadInput)
        [](vpServoNMPC &t) { t.setConstraint(vpServoNMPCConfig::CONSTRAINT_DISTANCE, -1.0); }},
       {"setDesiredRelativePosition NaN", [](vpServoNMPC &t) { t.setDesiredRelativePosition(vec(2, kNaN, 0)); }},
       {"setDesiredRelativePosition size 2",
-       [](vpServoNMPC &t) { t.setDesiredRelativePosition(vpColVector({2.0, 0.0})); }},
+       [](vpServoNMPC &t) {
+         t.setDesiredRelativePosition(vpColVector({2.0, 0.0}));
+       }},
       {"setDesiredRelativePositionHorizon NaN",
        [](vpServoNMPC &t) {
          vpMatrix P(t.getConfig().horizon, 3, 1.0);
@@ -356,26 +377,36 @@ TEST(BadInputWalk, NMPCControlLawRejectsBadInput)
 {
   const vpQuaternionVector q0 = attitude(0, 0, 0);
   const std::vector<std::pair<std::string, TaskCall>> calls = {
-      {"computeControlLaw(s) v_W NaN", [](vpServoNMPC &t) { t.computeControlLaw(feature(0), vec(kNaN, 0, 0), attitude(0, 0, 0)); }},
+      {"computeControlLaw(s) v_W NaN",
+       [](vpServoNMPC &t) { t.computeControlLaw(feature(0), vec(kNaN, 0, 0), attitude(0, 0, 0)); }},
       {"computeControlLaw(s) v_W size 2",
-       [](vpServoNMPC &t) { t.computeControlLaw(feature(0), vpColVector({0.0, 0.0}), attitude(0, 0, 0)); }},
+       [](vpServoNMPC &t) {
+         t.computeControlLaw(feature(0), vpColVector({0.0, 0.0}), attitude(0, 0, 0));
+       }},
       {"computeControlLaw(s) q NaN",
        [](vpServoNMPC &t) { t.computeControlLaw(feature(0), vec(0, 0, 0), vpQuaternionVector(kNaN, 0, 0, 1)); }},
       {"computeControlLaw(s) q not unit",
        [](vpServoNMPC &t) { t.computeControlLaw(feature(0), vec(0, 0, 0), vpQuaternionVector(0, 0, 0, 2)); }},
       {"computeControlLaw(s) q zero",
        [](vpServoNMPC &t) { t.computeControlLaw(feature(0), vec(0, 0, 0), vpQuaternionVector(0, 0, 0, 0)); }},
-      {"computeControlLaw(s, r) r NaN", [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), kNaN, vec(0, 0, 0), q0); }},
-      {"computeControlLaw(s, r) r = 0", [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), 0.0, vec(0, 0, 0), q0); }},
-      {"computeControlLaw(s, r) r < 0", [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), -3.0, vec(0, 0, 0), q0); }},
-      {"computeControlLaw(s, r) r inf", [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), kInf, vec(0, 0, 0), q0); }},
+      {"computeControlLaw(s, r) r NaN",
+       [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), kNaN, vec(0, 0, 0), q0); }},
+      {"computeControlLaw(s, r) r = 0",
+       [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), 0.0, vec(0, 0, 0), q0); }},
+      {"computeControlLaw(s, r) r < 0",
+       [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), -3.0, vec(0, 0, 0), q0); }},
+      {"computeControlLaw(s, r) r inf",
+       [q0](vpServoNMPC &t) { t.computeControlLaw(feature(0), kInf, vec(0, 0, 0), q0); }},
       {"computeControlLawFromBearing n NaN",
        [q0](vpServoNMPC &t) { t.computeControlLawFromBearing(vec(kNaN, 0, 1), 2.0, vec(0, 0, 0), q0); }},
       {"computeControlLawFromBearing n zero",
        [q0](vpServoNMPC &t) { t.computeControlLawFromBearing(vec(0, 0, 0), 2.0, vec(0, 0, 0), q0); }},
       {"computeControlLawFromBearing n size 2",
-       [q0](vpServoNMPC &t) { t.computeControlLawFromBearing(vpColVector({0.0, 1.0}), 2.0, vec(0, 0, 0), q0); }},
-      {"computeControlLaw(outage) v_W inf", [q0](vpServoNMPC &t) { t.computeControlLawWithoutMeasurement(vec(0, kInf, 0), q0); }},
+       [q0](vpServoNMPC &t) {
+         t.computeControlLawFromBearing(vpColVector({0.0, 1.0}), 2.0, vec(0, 0, 0), q0);
+       }},
+      {"computeControlLaw(outage) v_W inf",
+       [q0](vpServoNMPC &t) { t.computeControlLawWithoutMeasurement(vec(0, kInf, 0), q0); }},
       {"computeControlLaw(outage) q not unit",
        [](vpServoNMPC &t) { t.computeControlLawWithoutMeasurement(vec(0, 0, 0), vpQuaternionVector(0.5, 0, 0, 0.5)); }},
   };
@@ -389,9 +420,8 @@ TEST(BadInputWalk, NMPCRejectsOutOfRangeEnumerators)
 {
   checkRejected("setVisibility(42)",
                 [](vpServoNMPC &t) { t.setVisibility(static_cast<vpServoNMPCConfig::vpVisibilityType>(42)); });
-  checkRejected("setConstraint(42)", [](vpServoNMPC &t) {
-    t.setConstraint(static_cast<vpServoNMPCConfig::vpConstraintType>(42), 1.0);
-  });
+  checkRejected("setConstraint(42)",
+                [](vpServoNMPC &t) { t.setConstraint(static_cast<vpServoNMPCConfig::vpConstraintType>(42), 1.0); });
   checkRejected("outageMode 42", [](vpServoNMPC &t) {
     vpServoNMPCConfig c = t.getConfig();
     c.outageMode = static_cast<vpServoNMPCConfig::vpOutageMode>(42);
@@ -405,8 +435,7 @@ TEST(BadInputWalk, NMPCRejectsOutOfRangeEnumerators)
 // -DVISPNMPC_FUZZ_REPORT_KNOWN_BUGS) gives NaN predicted feature quaternions: the bearing re-derived from the relative
 // position in Impl::updatePrediction() (modules/nmpc/src/vpServoNMPC.cpp) is 0/0 below the precision of p_BC. Fixed:
 // such input is rejected (|v| > 1e3 m/s, r outside [1e-6, 1e6] m) and the prediction stays finite.
-namespace
-{
+namespace {
 void expectFinitePredictionOrRejection(const vpColVector &n, double r, const vpColVector &v)
 {
   vpServoNMPC task(walkConfig());

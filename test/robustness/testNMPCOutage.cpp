@@ -14,8 +14,7 @@
 
 using namespace robust;
 
-namespace
-{
+namespace {
 vpServoNMPCConfig outageConfig(vpServoNMPCConfig::vpOutageMode mode, double timeout)
 {
   vpServoNMPCConfig cfg;

@@ -13,8 +13,7 @@
 
 using namespace robust;
 
-namespace
-{
+namespace {
 void expectWithinLimits(const vpColVector &u, const vpServoNMPCConfig &cfg)
 {
   ASSERT_EQ(u.size(), 4u);

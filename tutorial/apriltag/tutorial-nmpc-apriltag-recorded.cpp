@@ -23,7 +23,8 @@ std::string description()
 {
   return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
          "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
-         "vpServoNMPCTracking (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and image "
+         "vpServoNMPCTracking (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and "
+         "image "
          "bound)\n"
          "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
          "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
@@ -55,7 +56,7 @@ int main(int argc, char **argv)
       cfg.task.horizon = static_cast<unsigned int>(horizon);
     const vpColVector b = seq.getImageBound();
     cfg.buildFrom(cam, seq.get_bMc(), b[0], b[1], b[2], b[3], seq.getRStar(), seq.getDt()); // p* = (r* + p_BC,x, 0, 0)
-    cfg.estimator.pixelNoise = vpAprilTagFeatureDetector::assumedPixelNoise; // the detector's noise
+    cfg.estimator.pixelNoise = vpAprilTagFeatureDetector::assumedPixelNoise;                // the detector's noise
     cfg.estimator.rangeNoise = vpAprilTagFeatureDetector::assumedRangeNoise;
     vpServoNMPCTracking tracking(cfg);      // validates cfg (throws vpException)
     vpNMPCSolver::tuneProcessForRealTime(); // this program is the whole process: keep Ceres' buffers

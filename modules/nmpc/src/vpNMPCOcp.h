@@ -48,10 +48,10 @@ struct OcpSettings
   double cHover = 9.81;
   double percDelta = 0.1; //!< smoothing of n_z in the perception term
   double epsVis = 0.02, epsTtc = 0.5,
-         epsDist = 0.01;         //!< widths of the smooth penalties (normalised, m/s half-width, m)
-  double epsTilt = 0.02;         //!< width of the smooth tilt-limit penalty, rad
-  std::vector<Vec3> pRef;        //!< p*_k, k = 1..N (index k-1)
-  Vec3 vRef = Vec3::Zero();      //!< velocity relative to the target
+         epsDist = 0.01;    //!< widths of the smooth penalties (normalised, m/s half-width, m)
+  double epsTilt = 0.02;    //!< width of the smooth tilt-limit penalty, rad
+  std::vector<Vec3> pRef;   //!< p*_k, k = 1..N (index k-1)
+  Vec3 vRef = Vec3::Zero(); //!< velocity relative to the target
   //! Per-stage prediction of the target's own motion (vpServoNMPC::setTargetPrediction): targetStep[k] is its
   //! displacement over step k -> k+1 (N entries), targetVel[k] its velocity at stage k (N + 1 entries). Empty: the
   //! target moves with the constant model.vT.

@@ -425,8 +425,8 @@ struct vpNMPCSolver::Impl
     summary.message = rep.message;
     summary.ceresFallback = rep.ceresFallback;
     if (rep.ceresFallback)
-      summary.message = "stage-wise step failed (" + rep.stagewiseMessage + "): ceres::Solve() result (" +
-                        rep.message + ")";
+      summary.message =
+          "stage-wise step failed (" + rep.stagewiseMessage + "): ceres::Solve() result (" + rep.message + ")";
     bool finite = true;
     for (double v : solver.controls())
       finite = finite && std::isfinite(v);

@@ -105,9 +105,9 @@ struct vpServoNMPC::Impl
   // vertical parts capped at 3 m/s^2 (about 17 deg of tilt), so the body z axis is turned towards the specific force
   // f = a - g at 5 rad/s per rad (within the rate limits; at 2 rad/s per rad a vehicle handed over at 45 deg of tilt
   // kept accelerating sideways for 0.6 s), about the horizontal axis e_z x f_B, and the thrust gives the vertical part
-  // of a at the current tilt; at rest (v = 0) this is the levelling hover: rates towards level, thrust 9.81 / cos(tilt). The
-  // axis does not vanish near upside down (then any horizontal axis is taken). Beyond ~80 deg the thrust would
-  // mostly push sideways or down, so it drops to the minimum until the vehicle is upright again. No yaw rate.
+  // of a at the current tilt; at rest (v = 0) this is the levelling hover: rates towards level, thrust 9.81 /
+  // cos(tilt). The axis does not vanish near upside down (then any horizontal axis is taken). Beyond ~80 deg the thrust
+  // would mostly push sideways or down, so it drops to the minimum until the vehicle is upright again. No yaw rate.
   Vec4 hoverCommand(const Mat3 &R, const Vec3 &v = Vec3::Zero()) const
   {
     const vpServoNMPCConfig &c = cfg();

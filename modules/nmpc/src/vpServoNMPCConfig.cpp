@@ -31,10 +31,9 @@ vpServoNMPCConfig::vpServoNMPCConfig()
       weightVisibility(3.0e5), weightTtc(500.0), weightDistance(500.0), terminalWeight(1.0), weightTiltLimit(1.0e8),
       tiltMax(45.0 * M_PI / 180.0), tiltSafety(75.0 * M_PI / 180.0), constraint(CONSTRAINT_TTC),
       visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(1.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(3.0),
-      rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), solver(SOLVER_STRUCTURED),
-      outageMode(OUTAGE_PROPAGATE), outageTimeout(1.0), desiredRelativePosition(3, 0.0),
-      drag(3, 0.0), followTargetAcceleration(true), actuationDelay(0.0),
-      disturbanceTimeConstant(1.0), disturbanceMax(3.0)
+      rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), solver(SOLVER_STRUCTURED), outageMode(OUTAGE_PROPAGATE),
+      outageTimeout(1.0), desiredRelativePosition(3, 0.0), drag(3, 0.0), followTargetAcceleration(true),
+      actuationDelay(0.0), disturbanceTimeConstant(1.0), disturbanceMax(3.0)
 {
   p_BC[0] = 0.1;
   weightPosition[2] = 20.0;

@@ -108,9 +108,8 @@ vpColVector vpServoNMPCTracking::computeControlLaw(const vpFeatureSphereSO3 &s, 
   return computeControlLawFromBearing(s.getBearing(), s.getRange(), v_W, q_WB, latencySteps);
 }
 
-vpColVector vpServoNMPCTracking::computeControlLawFromBearing(const vpColVector &n_C, double r,
-                                                              const vpColVector &v_W, const vpQuaternionVector &q_WB,
-                                                              unsigned int latencySteps)
+vpColVector vpServoNMPCTracking::computeControlLawFromBearing(const vpColVector &n_C, double r, const vpColVector &v_W,
+                                                              const vpQuaternionVector &q_WB, unsigned int latencySteps)
 {
   checkInputs(&n_C, r, v_W, q_WB);
   if (latencySteps > m_cfg.estimator.maxLatencySteps)
@@ -123,7 +122,7 @@ vpColVector vpServoNMPCTracking::computeControlLawFromBearing(const vpColVector 
 }
 
 vpColVector vpServoNMPCTracking::computeControlLawWithoutMeasurement(const vpColVector &v_W,
-                                                                    const vpQuaternionVector &q_WB)
+                                                                     const vpQuaternionVector &q_WB)
 {
   checkInputs(nullptr, 0.0, v_W, q_WB);
   m_estimator.propagate(v_W, q_WB);

@@ -75,8 +75,8 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     const auto t0 = std::chrono::steady_clock::now();
     const bool dropped = i >= opt.outageStart && i < opt.outageStart + opt.outageSteps;
-    vpColVector u =
-        dropped ? task.computeControlLawWithoutMeasurement(plant.v, plant.q()) : task.computeControlLaw(s, plant.v, plant.q());
+    vpColVector u = dropped ? task.computeControlLawWithoutMeasurement(plant.v, plant.q())
+                            : task.computeControlLaw(s, plant.v, plant.q());
     res.solveMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
     res.cpuMs.push_back(1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec));

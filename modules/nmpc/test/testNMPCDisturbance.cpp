@@ -1,8 +1,8 @@
 // Offset-free tracking (vpServoNMPCConfig::disturbanceTimeConstant) against the truth simulator whose vehicle is not
 // the nominal one: the thrust reaches it scaled by a gain (a mass or thrust constant a few percent off), its drag is
 // larger. Truth: the simulator's own state, and the unmodelled acceleration it applies.
-#include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
+#include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/quadrotor/vpQuadrotorParameters.h>
 #include <visp3/quadrotor/vpQuadrotorSimulator.h>
 #include <visp3/vs/vpServoException.h>
@@ -64,9 +64,8 @@ TEST(NMPCDisturbance, WeakThrustLeavesAnAltitudeOffsetThatTheEstimateRemoves)
   const HoverResult off = fly(0.85, 1.0, 0.0);
   const HoverResult on = fly(0.85, 1.0, 1.0);
   std::cout << "thrust gain 0.85: altitude error " << off.altitudeError << " m without, " << on.altitudeError
-            << " m with the estimate (" << on.disturbance[0] << ", " << on.disturbance[1] << ", "
-            << on.disturbance[2] << ") m/s^2; range error " << off.rangeError << " / " << on.rangeError << " m"
-            << std::endl;
+            << " m with the estimate (" << on.disturbance[0] << ", " << on.disturbance[1] << ", " << on.disturbance[2]
+            << ") m/s^2; range error " << off.rangeError << " / " << on.rangeError << " m" << std::endl;
   EXPECT_GT(off.altitudeError, 0.05); // the premise: the nominal model leaves an offset
   EXPECT_LT(on.altitudeError, 0.3 * off.altitudeError);
   // The estimate is the missing specific force at hover, -(1 - 0.85) g / 0.85 vertically, about nothing horizontally.

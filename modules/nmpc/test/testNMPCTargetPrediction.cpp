@@ -1,5 +1,6 @@
 // Per-stage target prediction of vpServoNMPC (setTargetPrediction) against independent truths: superposition of the
-// relative-position kinematics, the constant-velocity special case, and the closed loop against a truth plant whose target accelerates.
+// relative-position kinematics, the constant-velocity special case, and the closed loop against a truth plant whose
+// target accelerates.
 #include "nmpcClosedLoop.h"
 #include "nmpcSolverParam.h"
 #include "vpNMPCModel.h"
@@ -15,8 +16,14 @@ using namespace vpNMPCInternal;
 
 namespace {
 // A target on a circle of radius a (angular rate w) seen from the start: displacement and velocity at time t.
-Vec3 circleDisplacement(double t, double a, double w) { return Vec3(a * std::sin(w * t), a * (1 - std::cos(w * t)), 0); }
-Vec3 circleVelocity(double t, double a, double w) { return Vec3(a * w * std::cos(w * t), a * w * std::sin(w * t), 0); }
+Vec3 circleDisplacement(double t, double a, double w)
+{
+  return Vec3(a * std::sin(w * t), a * (1 - std::cos(w * t)), 0);
+}
+Vec3 circleVelocity(double t, double a, double w)
+{
+  return Vec3(a * w * std::cos(w * t), a * w * std::sin(w * t), 0);
+}
 
 vpMatrix circlePrediction(unsigned int N, double dt, double t0, double a, double w)
 {
@@ -187,7 +194,8 @@ TEST_P(NMPCTargetPrediction, BadPredictionThrowsAndLeavesTheTaskUnchanged)
   plant.pT = vpColVector{6.0, 0.5, 1.0};
   vpFeatureSphereSO3 s;
   s.buildFrom(plant.bearing(), plant.range());
-  const vpColVector u = task.computeControlLaw(s, plant.v, plant.q()), uRef = ref.computeControlLaw(s, plant.v, plant.q());
+  const vpColVector u = task.computeControlLaw(s, plant.v, plant.q()),
+                    uRef = ref.computeControlLaw(s, plant.v, plant.q());
   for (unsigned j = 0; j < 4; ++j)
     EXPECT_DOUBLE_EQ(u[j], uRef[j]);
 }

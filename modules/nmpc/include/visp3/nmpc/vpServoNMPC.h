@@ -29,36 +29,36 @@
   what to command on a detection outage, after a failed solve, beyond the safety tilt, and the safe hover. Its plan
   is getPlan() (a vpNMPCPlan with named accessors).
 
-  <b>Model</b> (\ref design "doc/design.md"). State \f$ x = [v_W, q_{WB}, q, r] \f$, input \f$ u = [c, \omega_B] \f$ (mass
-  normalised thrust along \f$ +z_B \f$, body rates; body x forward, y left, z up):
-  \f[ \dot v_W = R_{WB}(0,0,c)^T + g_W, \quad \dot q_{WB} = \tfrac12 q_{WB} \otimes (0, \omega_B), \f]
-  and the spherical feature \f$ q \in SO(3) \f$ with bearing \f$ n(q) = C(q) e_z \f$ and range \f$ r \f$ follow
-  \f$ \dot a = N(q)^T(-[n]_\times v_C / r - \omega_C) \f$, \f$ \dot r = -n^T v_C \f$ with the camera twist
-  \f$ v_C = R_{BC}^T(R_{WB}^T (v_W - v_T) + \omega_B \times p_{BC}) \f$, \f$ \omega_C = R_{BC}^T \omega_B \f$
-  (\f$ v_T \f$ = target velocity: 0, a constant setTargetVelocity(), or per stage setTargetPrediction()). Internally the feature is integrated through
-  \f$ \rho_W = R_{WB}(R_{BC} n r + p_{BC}) \f$, for which these kinematics reduce exactly to
-  \f$ \dot\rho_W = v_T - v_W \f$; the attitude uses the exact exponential \f$ R_{k+1} = R_k \mathrm{Exp}(\omega\Delta t)
-  \f$ and the velocity Simpson's rule on the rotating thrust direction, with controls held over each step.
+  <b>Model</b> (\ref design "doc/design.md"). State \f$ x = [v_W, q_{WB}, q, r] \f$, input \f$ u = [c, \omega_B] \f$
+  (mass normalised thrust along \f$ +z_B \f$, body rates; body x forward, y left, z up): \f[ \dot v_W = R_{WB}(0,0,c)^T
+  + g_W, \quad \dot q_{WB} = \tfrac12 q_{WB} \otimes (0, \omega_B), \f] and the spherical feature \f$ q \in SO(3) \f$
+  with bearing \f$ n(q) = C(q) e_z \f$ and range \f$ r \f$ follow \f$ \dot a = N(q)^T(-[n]_\times v_C / r - \omega_C)
+  \f$, \f$ \dot r = -n^T v_C \f$ with the camera twist \f$ v_C = R_{BC}^T(R_{WB}^T (v_W - v_T) + \omega_B \times p_{BC})
+  \f$, \f$ \omega_C = R_{BC}^T \omega_B \f$
+  (\f$ v_T \f$ = target velocity: 0, a constant setTargetVelocity(), or per stage setTargetPrediction()). Internally the
+  feature is integrated through \f$ \rho_W = R_{WB}(R_{BC} n r + p_{BC}) \f$, for which these kinematics reduce exactly
+  to \f$ \dot\rho_W = v_T - v_W \f$; the attitude uses the exact exponential \f$ R_{k+1} = R_k \mathrm{Exp}(\omega\Delta
+  t) \f$ and the velocity Simpson's rule on the rotating thrust direction, with controls held over each step.
 
-  <b>Optimal control problem</b> (\ref design "doc/design.md", term by term): single shooting over N steps of \f$\Delta t\f$; the 4N
-  controls are the variables with hard bounds \f$ c \in [c_{min}, c_{max}] \f$, \f$|\omega_{x,y}| \le
+  <b>Optimal control problem</b> (\ref design "doc/design.md", term by term): single shooting over N steps of \f$\Delta
+  t\f$; the 4N controls are the variables with hard bounds \f$ c \in [c_{min}, c_{max}] \f$, \f$|\omega_{x,y}| \le
   \omega_{xy,max}\f$, \f$|\omega_z| \le \omega_{z,max}\f$; the objective and soft constraints are documented in
   vpServoNMPCConfig. Levenberg-Marquardt on one cost block for the whole horizon with analytic stage Jacobians: by
   default Ceres' iteration with a stage-wise (Riccati) linear solve, O(N) per iteration and allocation free, handed
   to ceres::Solve() when its step fails (vpServoNMPCConfig::solver; SOLVER_CERES: ceres::Solve() with
   DENSE_NORMAL_CHOLESKY throughout); warm-started by shifting the previous plan, with an iteration and a time cap.
 
-  <b>Outage</b>: computeControlLawWithoutMeasurement(v_W, q_WB) (no new measurement) either replays the stored plan in order
-  (OUTAGE_REPLAY) or propagates the relative position with the measured velocity,
-  \f$ \rho \leftarrow \rho + d_1 - \tfrac{\Delta t}{2} (v_{prev} + v_W) \f$ (\f$ d_1 \f$ the target displacement over
-  the first step of the target motion in force at the previous call, \f$ \Delta t\, v_T \f$ for a constant velocity), re-derives the feature with the measured
-  attitude and keeps solving (OUTAGE_PROPAGATE). After vpServoNMPCConfig::outageTimeout seconds without measurement (and
-  before the first one) it commands a safe hover that brakes to rest and levels the vehicle: desired acceleration
-  \f$ a = -v_W / (1\,s) \f$ (horizontal and vertical parts each capped at 3 m/s^2), roll/pitch rates
-  \f$ \omega_{xy} = 2\,\alpha\, (e_z \times f_B)_{xy} / |e_z \times f_B| \f$ turning the body z axis by the angle
-  \f$ \alpha \f$ towards the specific force \f$ f = a - g_W \f$ (\f$ f_B \f$ in body axes), thrust
-  \f$ c = (9.81 + a_z) / \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the limits), \f$ \omega_z = 0 \f$. At rest it
-  is the levelling hover \f$ c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$.
+  <b>Outage</b>: computeControlLawWithoutMeasurement(v_W, q_WB) (no new measurement) either replays the stored plan in
+  order (OUTAGE_REPLAY) or propagates the relative position with the measured velocity, \f$ \rho \leftarrow \rho + d_1 -
+  \tfrac{\Delta t}{2} (v_{prev} + v_W) \f$ (\f$ d_1 \f$ the target displacement over the first step of the target motion
+  in force at the previous call, \f$ \Delta t\, v_T \f$ for a constant velocity), re-derives the feature with the
+  measured attitude and keeps solving (OUTAGE_PROPAGATE). After vpServoNMPCConfig::outageTimeout seconds without
+  measurement (and before the first one) it commands a safe hover that brakes to rest and levels the vehicle: desired
+  acceleration \f$ a = -v_W / (1\,s) \f$ (horizontal and vertical parts each capped at 3 m/s^2), roll/pitch rates \f$
+  \omega_{xy} = 2\,\alpha\, (e_z \times f_B)_{xy} / |e_z \times f_B| \f$ turning the body z axis by the angle \f$ \alpha
+  \f$ towards the specific force \f$ f = a - g_W \f$ (\f$ f_B \f$ in body axes), thrust \f$ c = (9.81 + a_z) /
+  \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the limits), \f$ \omega_z = 0 \f$. At rest it is the levelling hover \f$
+  c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$.
 
   <b>Offset-free tracking</b> (vpServoNMPCConfig::disturbanceTimeConstant > 0): every control-law call compares the
   measured velocity change since the previous call with the model's prediction from the command then issued, low-passes

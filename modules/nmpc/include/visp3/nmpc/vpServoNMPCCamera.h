@@ -144,9 +144,10 @@ public:
   vpMatrix getPredictedImagePoints() const;
 
   /*!
-    Status, solver summary (iterations, times; no preprocessor time) and cost of each term of the last call. Statuses used here: STATUS_NONE, STATUS_CONVERGED,
-    STATUS_ITERATION_LIMIT, STATUS_FALLBACK. Terms, in residual-row order: "feature_tangent", "feature_range",
-    "image_bound", "distance" (each summed over the points), "twist" (effort) and "twist_change" (smoothness).
+    Status, solver summary (iterations, times; no preprocessor time) and cost of each term of the last call. Statuses
+    used here: STATUS_NONE, STATUS_CONVERGED, STATUS_ITERATION_LIMIT, STATUS_FALLBACK. Terms, in residual-row order:
+    "feature_tangent", "feature_range", "image_bound", "distance" (each summed over the points), "twist" (effort) and
+    "twist_change" (smoothness).
   */
   const vpServoNMPCSummary &getLastSolveSummary() const;
 

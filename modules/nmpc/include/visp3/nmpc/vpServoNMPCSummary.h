@@ -73,8 +73,8 @@ public:
     \c solver_fallbacks.
   */
   bool ceresFallback = false;
-  std::string termination; //!< solver termination type ("CONVERGENCE", "NO_CONVERGENCE", "FAILURE")
-  std::string message;     //!< solver message, or the reason of a fallback
+  std::string termination;   //!< solver termination type ("CONVERGENCE", "NO_CONVERGENCE", "FAILURE")
+  std::string message;       //!< solver message, or the reason of a fallback
   double outageDuration = 0; //!< time since the last measurement, s
 
   //! Largest number of terms a problem has.
