@@ -261,10 +261,10 @@ void vpAprilTagFeatureDetector::run(const vpImage<unsigned char> &I, int id)
       if (w == I.getWidth() && h == I.getHeight()) {
         detectIn(I, 0, 0, static_cast<float>(dec));
       } else {
-        m_crop.resize(h, w, false);
+        m_crop.I.resize(h, w, false);
         for (unsigned int r = 0; r < h; ++r)
-          std::memcpy(m_crop[r], I[v0 + r] + u0, w);
-        detectIn(m_crop, u0, v0, static_cast<float>(dec));
+          std::memcpy(m_crop.I[r], I[v0 + r] + u0, w);
+        detectIn(m_crop.I, u0, v0, static_cast<float>(dec));
       }
       done = hasWanted(id);
       m_lastMode = done ? DETECTION_ROI : DETECTION_ROI_MISSED;

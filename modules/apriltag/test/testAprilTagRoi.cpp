@@ -91,7 +91,8 @@ TEST(vpAprilTagDetectorOptions, DefaultsAreValidAndBadFieldsThrow)
   bad([](vpAprilTagDetectorOptions &b) { b.roiGrowth = std::numeric_limits<double>::infinity(); });
   bad([](vpAprilTagDetectorOptions &b) { b.roiMinSide = 4.0; });
   bad([](vpAprilTagDetectorOptions &b) { b.roiMaxAge = 0; });
-  bad([](vpAprilTagDetectorOptions &b) { b.family = static_cast<vpDetectorAprilTag::vpAprilTagFamily>(99); });
+  // 15: no enumerator, but a value of the enum's range (its enumerators span 4 bits): loading it is defined.
+  bad([](vpAprilTagDetectorOptions &b) { b.family = static_cast<vpDetectorAprilTag::vpAprilTagFamily>(15); });
 
   // A refused options set leaves the detector as it was.
   vpAprilTagFeatureDetector detector(kCam, kTag);

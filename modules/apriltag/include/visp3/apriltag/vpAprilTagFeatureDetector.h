@@ -205,7 +205,16 @@ private:
   unsigned int m_trackAge = 0;
   vpDetectionMode m_lastMode = DETECTION_NONE;
   vpRect m_lastRoi;
-  vpImage<unsigned char> m_crop;
+  //! The region of interest copied out of the frame: a working buffer, not state (a copy of the detector starts with
+  //! an empty one; copying ViSP 3.5's empty vpImage would pass a null pointer to memcpy).
+  struct vpCropBuffer
+  {
+    vpImage<unsigned char> I;
+    vpCropBuffer() = default;
+    vpCropBuffer(const vpCropBuffer &) {}
+    vpCropBuffer &operator=(const vpCropBuffer &) { return *this; }
+  };
+  vpCropBuffer m_crop;
   float m_currentDecimation = 1.0f;
 };
 
