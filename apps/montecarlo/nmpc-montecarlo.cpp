@@ -1,11 +1,11 @@
 /*
  * nmpc-montecarlo: K randomised flights (scenario, start, target path, camera noise, dropouts, latency, truth-model
- * mismatch) with the NMPC or the classical IBVS baseline; writes summary.json, runs.csv and a figure.
+ * mismatch) with the NMPC or a baseline (ibvs, ibvs-est, follow); writes summary.json, runs.csv and a figure.
  * GPL-2.0-or-later.
  *
- * Usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR [--threads T] [--duration D]
- *                        [--target-velocity shared|none] [--no-disturbances | --disturbances LIST] [--no-plot]
- *                        [--shard I/N]
+ * Usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs|ibvs-est|follow --out DIR [--threads T]
+ *                        [--duration D] [--target-velocity shared|none] [--no-disturbances | --disturbances LIST]
+ *                        [--no-plot] [--shard I/N]
  *        nmpc-montecarlo --merge DIR_1 ... DIR_N --out DIR [--no-plot]
  * --target-velocity: whether the observation of a moving target carries its true velocity (default none: both
  * controllers estimate the target's motion from the measurements; with shared the NMPC holds the true velocity
@@ -33,6 +33,7 @@
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpIoTools.h>
+#include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpServoNMPC.h>
 
 #include <algorithm>
@@ -115,9 +116,10 @@ void buildCommandLine(CLI::App &app, Options &o)
   app.footer(footerText());
   vpAddIntegerOption(app, "--runs", o.runs, 1, 1000000, "number of randomised flights K");
   vpAddIntegerOption(app, "--seed", o.seed, 0, 2147483647LL, "campaign seed S");
-  app.add_option("--controller", o.controller, "controller (default nmpc)")
-      ->check(CLI::IsMember({"nmpc", "ibvs"}).description(""))
-      ->type_name("nmpc|ibvs");
+  app.add_option("--controller", o.controller,
+                 "controller (default nmpc; ibvs-est and follow: the baselines of doc/baselines.md)")
+      ->check(CLI::IsMember(vpQuadrotorControllerFactory::names()).description(""))
+      ->type_name("nmpc|ibvs|ibvs-est|follow");
   app.add_option("--out", o.out, "output folder (default montecarlo)")->type_name("DIR");
   vpAddIntegerOption(app, "--threads", o.threads, 1, 256, "worker threads (results do not depend on it)");
   vpAddNumberOption(app, "--duration", o.duration, 0, 3600, "flight duration [s] instead of the scenario's");
@@ -391,8 +393,9 @@ void checkCampaign(const vpJson &c, const std::string &where)
   if (!c.is_object())
     mergeError(where + ": \"campaign\" is not an object");
   const std::string controller = c.value("controller", std::string());
-  if (controller != "nmpc" && controller != "ibvs")
-    mergeError(where + ": campaign field \"controller\" must be \"nmpc\" or \"ibvs\"");
+  const std::vector<std::string> names = vpQuadrotorControllerFactory::names();
+  if (std::find(names.begin(), names.end(), controller) == names.end())
+    mergeError(where + ": campaign field \"controller\" must be one of nmpc, ibvs, ibvs-est, follow");
   shardNumber(c, "seed", 0, 2147483647.0, true, where + " campaign");
   shardNumber(c, "runs", 1, 1000000, true, where + " campaign");
   shardNumber(c, "duration_override_s", 0, 3600, false, where + " campaign");

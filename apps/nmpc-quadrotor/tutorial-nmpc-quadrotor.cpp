@@ -2,8 +2,8 @@
  * Scenario runner: flies one scenario of doc/simulator.md with a chosen controller on the quadrotor + camera
  * simulator, and writes DIR/metrics.json, DIR/log.csv and the figures (tools/plot_flight.py).
  *
- *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate|experiment --controller ibvs|nmpc --out DIR
- *                           [--set name=value]... [--no-plots]
+ *   tutorial-nmpc-quadrotor --scenario stationary|moving|gate|experiment --controller ibvs|nmpc|ibvs-est|follow
+ *                           --out DIR [--set name=value]... [--no-plots]
  *
  * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
  */
@@ -128,9 +128,10 @@ int main(int argc, char **argv)
   app.footer(footerText());
   app.add_option("--scenario", scenarioName, "scenario (default stationary)")
       ->type_name("stationary|moving|gate|experiment");
-  app.add_option("--controller", controllerName, "controller (default ibvs)")
-      ->check(CLI::IsMember({"ibvs", "nmpc"}).description(""))
-      ->type_name("ibvs|nmpc");
+  app.add_option("--controller", controllerName,
+                 "controller (default ibvs; ibvs-est and follow: the baselines of doc/baselines.md)")
+      ->check(CLI::IsMember(vpQuadrotorControllerFactory::names()).description(""))
+      ->type_name("ibvs|nmpc|ibvs-est|follow");
   app.add_option("--target", targetName,
                  "point: the camera measures the target point with the configured noise model (default); apriltag: "
                  "every step renders the camera image of an AprilTag target and detects it (vpDetectorAprilTag), "

@@ -12,6 +12,8 @@
 void vpQuadrotorControllerOptions::validate() const
 {
   ibvs.validate();
+  ibvsEst.validate();
+  follow.validate();
   nmpc.validate();
   if (nmpcActuationDelay && !(*nmpcActuationDelay >= 0.0 && *nmpcActuationDelay <= 1.0))
     throw vpException(vpException::badValue,
@@ -28,7 +30,7 @@ void vpQuadrotorControllerOptions::validate(const vpQuadrotorScenario &sc) const
 
 std::vector<std::string> vpQuadrotorControllerFactory::names()
 {
-  return {"nmpc", "ibvs"};
+  return {"nmpc", "ibvs", "ibvs-est", "follow"};
 }
 
 std::unique_ptr<vpQuadrotorController> vpQuadrotorControllerFactory::create(const std::string &name,
@@ -47,5 +49,14 @@ std::unique_ptr<vpQuadrotorController> vpQuadrotorControllerFactory::create(cons
     return std::make_unique<vpQuadrotorNMPCController>(
         sc, vpQuadrotorNMPCController::makeConfig(sc, o.nmpc, o.nmpcActuationDelay));
   }
-  throw vpException(vpException::badValue, "unknown controller '%s' (expected nmpc or ibvs)", name.c_str());
+  if (name == "ibvs-est") {
+    return std::make_unique<vpQuadrotorIbvsEstController>(
+        sc, o.ibvsEst, vpQuadrotorNMPCController::makeEstimatorConfig(sc, o.nmpc, o.nmpcActuationDelay));
+  }
+  if (name == "follow") {
+    return std::make_unique<vpQuadrotorFollowController>(
+        sc, o.follow, vpQuadrotorNMPCController::makeEstimatorConfig(sc, o.nmpc, o.nmpcActuationDelay));
+  }
+  throw vpException(vpException::badValue, "unknown controller '%s' (expected nmpc, ibvs, ibvs-est or follow)",
+                    name.c_str());
 }

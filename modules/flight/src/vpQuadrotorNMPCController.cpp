@@ -52,6 +52,20 @@ vpServoNMPCTrackingConfig vpQuadrotorNMPCController::makeConfig(const vpQuadroto
   return cfg;
 }
 
+vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(const vpQuadrotorScenario &sc,
+                                                                             const vpServoNMPCTrackingConfig &user,
+                                                                             std::optional<double> actuationDelay)
+{
+  const vpServoNMPCTrackingConfig cfg = makeConfig(sc, user, actuationDelay);
+  vpTargetMotionEstimatorConfig e = cfg.estimator;
+  e.dt = cfg.task.dt;
+  e.cam = cfg.task.cam;
+  e.p_BC = cfg.task.p_BC;
+  e.R_BC = cfg.task.R_BC;
+  e.validate();
+  return e;
+}
+
 vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc)
     : vpQuadrotorNMPCController(sc, makeConfig(sc))
 {

@@ -14,7 +14,7 @@
 #include <visp3/core/vpException.h>
 
 namespace {
-// The parameter names of metrics.json, in order, as the runner wrote them before the options were typed.
+// The parameter names of metrics.json, in order.
 const std::vector<std::string> kDocumentedNames = {"target_x",
                                                    "target_y",
                                                    "target_z",
@@ -62,6 +62,23 @@ const std::vector<std::string> kDocumentedNames = {"target_x",
                                                    "ibvs_max_speed",
                                                    "ibvs_max_tilt_deg",
                                                    "ibvs_motion_comp",
+                                                   "ibvs_est_lambda0",
+                                                   "ibvs_est_lambda_inf",
+                                                   "ibvs_est_lambda_slope",
+                                                   "ibvs_est_kv",
+                                                   "ibvs_est_max_speed",
+                                                   "ibvs_est_max_tilt_deg",
+                                                   "ibvs_est_hold",
+                                                   "ibvs_est_max_vstd",
+                                                   "follow_kp",
+                                                   "follow_max_speed",
+                                                   "follow_kv",
+                                                   "follow_ka",
+                                                   "follow_max_tilt_deg",
+                                                   "follow_katt",
+                                                   "follow_kyaw",
+                                                   "follow_hold",
+                                                   "follow_max_vstd",
                                                    "nmpc_horizon",
                                                    "nmpc_max_iterations",
                                                    "nmpc_visibility_weight",
@@ -134,6 +151,13 @@ TEST(FlightParameters, SetWritesTheTypedField)
   vpFlightParameters::set(c, "ibvs_max_tilt_deg", "30");
   EXPECT_NEAR(c.controllers.ibvs.maxTilt, 30.0 * M_PI / 180.0, 1e-15);
   EXPECT_EQ(vpFlightParameters::get(c, "ibvs_max_tilt_deg"), "30");
+  vpFlightParameters::set(c, "follow_kp", "1.5");
+  EXPECT_EQ(c.controllers.follow.positionGain, 1.5);
+  vpFlightParameters::set(c, "follow_max_tilt_deg", "30");
+  EXPECT_NEAR(c.controllers.follow.maxTilt, 30.0 * M_PI / 180.0, 1e-15);
+  vpFlightParameters::set(c, "ibvs_est_kv", "3");
+  EXPECT_EQ(c.controllers.ibvsEst.velocityGain, 3.0);
+  EXPECT_EQ(c.controllers.ibvs.velocityGain, vpQuadrotorIbvsGains().velocityGain); // the IBVS's own gain unchanged
   vpFlightParameters::set(c, "tag_detection", "full");
   EXPECT_EQ(c.scenario.camera.tagDetection, vpCameraSensorModelOptions::TAG_DETECTION_FULL);
   // Unset optionals: the principal point resolves to the image centre, the room and the vehicle-derived actuation

@@ -10,6 +10,8 @@
 
 #include <optional>
 
+#include <visp3/flight/vpQuadrotorFollowController.h>
+#include <visp3/flight/vpQuadrotorIbvsEstController.h>
 #include <visp3/nmpc/vpServoNMPCTracking.h>
 #include <visp3/quadrotor/vpQuadrotorController.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsGains.h>
@@ -19,8 +21,9 @@
 /*!
   \struct vpQuadrotorControllerOptions
   \ingroup group_flight
-  \brief The options of the controllers vpQuadrotorControllerFactory builds from a scenario: the IBVS baseline's
-  gains and the NMPC's configuration. The defaults are the documented configuration of each controller.
+  \brief The options of the controllers vpQuadrotorControllerFactory builds from a scenario: the baselines' gains
+  and the NMPC's configuration (its estimator's also configures the estimator of the "ibvs-est" and "follow"
+  baselines). The defaults are the documented configuration of each controller.
 */
 struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
 {
@@ -36,6 +39,10 @@ struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
   //! keeps estimating the target motion from the image-error drift (false, its documented default configuration:
   //! adding it on top degrades it, doc/robustness.md).
   bool ibvsUseSharedTargetVelocity = true;
+  //! Gains of the IBVS fed the NMPC's target estimate, "ibvs-est" (ibvs_est_* parameters).
+  vpQuadrotorIbvsEstOptions ibvsEst;
+  //! Gains of the cascaded follow controller, "follow" (follow_* parameters).
+  vpQuadrotorFollowOptions follow;
   /*!
     Throws vpException::badValue naming the field if an option is out of range; with a scenario, also the checks
     against it (the safety distance below r* under CONSTRAINT_DISTANCE).
@@ -49,9 +56,12 @@ struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
   \class vpQuadrotorControllerFactory
   \ingroup group_flight
   \brief Builds the controllers behind vpQuadrotorController by name from a vpQuadrotorScenario: "nmpc"
-  (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig() of the options' \c nmpc) and "ibvs" (vpQuadrotorIbvsController with the scenario's extrinsics, r* and
-  vpQuadrotorScenario::ibvsGains() of the options' \c ibvs). Every program builds its
-  controllers here.
+  (vpQuadrotorNMPCController with vpQuadrotorNMPCController::makeConfig() of the options' \c nmpc), "ibvs"
+  (vpQuadrotorIbvsController with the scenario's extrinsics, r* and vpQuadrotorScenario::ibvsGains() of the options'
+  \c ibvs), and the baselines that get the NMPC's target estimator (vpQuadrotorNMPCController::makeEstimatorConfig()
+  of the options' \c nmpc): "ibvs-est" (vpQuadrotorIbvsEstController, the options' \c ibvsEst) and "follow"
+  (vpQuadrotorFollowController, the options' \c follow); these two ignore a shared target velocity. Every program
+  builds its controllers here (\ref baselines "doc/baselines.md").
 
   \code
   vpQuadrotorScenario sc("gate");
@@ -62,7 +72,7 @@ struct VISPNMPC_EXPORT vpQuadrotorControllerOptions
 class VISPNMPC_EXPORT vpQuadrotorControllerFactory
 {
 public:
-  //! The controller names create() accepts: "nmpc", "ibvs".
+  //! The controller names create() accepts: "nmpc", "ibvs", "ibvs-est", "follow".
   static std::vector<std::string> names();
   /*!
     The controller \e name for the scenario \e sc with the options \e o.

@@ -64,6 +64,15 @@ public:
                                               std::optional<double> actuationDelay = std::nullopt);
 
   /*!
+    The target estimator's configuration of makeConfig(sc, cfg, actuationDelay) with the task's camera and control
+    period (as vpServoNMPCTracking runs it): the estimator the baselines "ibvs-est" and "follow" get.
+    \exception vpException::badValue as makeConfig().
+  */
+  static vpTargetMotionEstimatorConfig
+  makeEstimatorConfig(const vpQuadrotorScenario &sc, const vpServoNMPCTrackingConfig &cfg = vpServoNMPCTrackingConfig(),
+                      std::optional<double> actuationDelay = std::nullopt);
+
+  /*!
     [c, wx, wy, wz] from a fresh measurement (bearing + range) or, without one, the outage behaviour of
     vpServoNMPCTracking. Throws vpException on non-finite observations; nothing is changed then.
   */
