@@ -22,19 +22,19 @@
 */
 struct VISPNMPC_EXPORT vpQuadrotorFollowOptions
 {
-  double positionGain = 1.0;            //!< K_p [1/s]: relative position error -> approach velocity (follow_kp).
+  double positionGain = 0.6;            //!< K_p [1/s]: relative position error -> approach velocity (follow_kp).
   double maxApproachSpeed = 4.0;        //!< Norm limit of the approach velocity K_p e_p [m/s] (follow_max_speed).
-  double velocityGain = 3.0;            //!< K_v [1/s]: velocity error -> acceleration (follow_kv).
-  double accelerationFeedForward = 1.0; //!< Fraction of the estimated target acceleration fed forward (follow_ka).
-  double maxTilt =
-      0.6108652381980153;      //!< Tilt limit of the desired specific force [rad] (35 deg; follow_max_tilt_deg).
-  double attitudeGain = 8.0;   //!< K_R [1/s]: tilt error -> roll/pitch rates (follow_katt).
-  double yawGain = 3.0;        //!< K_psi [1/s]: yaw error towards the target -> yaw rate (follow_kyaw).
-  double holdTimeout = 1.0;    //!< Follow the estimate this long after the last fused measurement [s]
-                               //!< (follow_hold); then brake to hover.
-  double maxVelocityStd = 1.0; //!< Use the estimated target velocity and acceleration once the estimator's
-                               //!< velocity std is at most this [m/s], else zero (follow_max_vstd; the
-                               //!< NMPC's est_max_vstd default).
+  double velocityGain = 6.0;            //!< K_v [1/s]: velocity error -> acceleration (follow_kv).
+  double accelerationFeedForward = 0.5; //!< Fraction of the estimated target acceleration fed forward (follow_ka).
+  double maxTilt = 0.3490658503988659;  //!< Tilt limit of the desired specific force [rad] (20 deg;
+                                        //!< follow_max_tilt_deg).
+  double attitudeGain = 8.0;            //!< K_R [1/s]: tilt error -> roll/pitch rates (follow_katt).
+  double yawGain = 2.0;                 //!< K_psi [1/s]: yaw error towards the target -> yaw rate (follow_kyaw).
+  double holdTimeout = 1.0;             //!< Follow the estimate this long after the last fused measurement [s]
+                                        //!< (follow_hold); then brake to hover.
+  double maxVelocityStd = 1.0;          //!< Use the estimated target velocity and acceleration once the
+                                        //!< estimator's velocity std is at most this [m/s], else zero
+                                        //!< (follow_max_vstd; the NMPC's est_max_vstd default).
 
   /*!
     Throws vpException::badValue naming the field (and its parameter) unless every gain is finite and > 0 and

@@ -22,13 +22,13 @@
 */
 struct VISPNMPC_EXPORT vpQuadrotorIbvsEstOptions
 {
-  double lambdaZero = 4.0;             //!< Servo gain at zero error [1/s] (ibvs_est_lambda0).
-  double lambdaInfinity = 0.6;         //!< Servo gain at large error [1/s] (ibvs_est_lambda_inf).
+  double lambdaZero = 2.0;             //!< Servo gain at zero error [1/s] (ibvs_est_lambda0).
+  double lambdaInfinity = 0.3;         //!< Servo gain at large error [1/s] (ibvs_est_lambda_inf).
   double lambdaSlope = 5.0;            //!< Slope of the adaptive gain at zero error (ibvs_est_lambda_slope).
-  double velocityGain = 4.0;           //!< K_v [1/s] (ibvs_est_kv).
-  double maxTilt = 0.4363323129985824; //!< Tilt limit of the thrust direction [rad] (25 deg; ibvs_est_max_tilt_deg).
+  double velocityGain = 5.0;           //!< K_v [1/s] (ibvs_est_kv).
+  double maxTilt = 0.3490658503988659; //!< Tilt limit of the thrust direction [rad] (20 deg; ibvs_est_max_tilt_deg).
   double maxSpeed = 6.0;               //!< Norm limit of the servo's velocity reference [m/s] (ibvs_est_max_speed).
-  double holdTimeout = 0.5;            //!< Feed the estimate forward (and hold the reference) this long after the
+  double holdTimeout = 1.0;            //!< Feed the estimate forward (and hold the reference) this long after the
                                        //!< last fused measurement [s] (ibvs_est_hold); then brake to hover.
   double maxVelocityStd = 1.0;         //!< Feed the estimate forward once the estimator's velocity std is at most
                                        //!< this [m/s] (ibvs_est_max_vstd; the NMPC's est_max_vstd default).
