@@ -159,6 +159,46 @@ mcRunParameters mcRunParameters::sample(std::uint64_t seed, int index, double du
   return p;
 }
 
+std::vector<mcEnvelopeCell> mcEnvelopeCells()
+{
+  std::vector<mcEnvelopeCell> cells;
+  for (const char *scenario : {"gate", "moving"})
+    for (double a : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0})
+      for (double noise : {0.0, 0.04, 0.08})
+        cells.push_back({scenario, a, noise});
+  return cells;
+}
+
+mcRunParameters mcRunParameters::sampleEnvelope(std::uint64_t seed, int index, double duration)
+{
+  mcRunParameters p = sample(seed, index, duration);
+  static const std::vector<mcEnvelopeCell> cells = mcEnvelopeCells();
+  const mcEnvelopeCell &cell = cells[static_cast<size_t>(index) % cells.size()];
+  // Its own generator: the envelope's draws do not shift the campaign's.
+  std::mt19937_64 rng(mix(mix(seed ^ 0x656e76656c6f7065ULL) ^ static_cast<std::uint64_t>(index)));
+  auto U = [&rng](double a, double b) { return a + (b - a) * std::generate_canonical<double, 53>(rng); };
+  const vpQuadrotorScenarioOptions def = vpQuadrotorScenarioOptions::preset(cell.scenario);
+  p.scenario = cell.scenario;
+  if (cell.scenario == "gate") {
+    p.targetX = def.target.x + U(-0.5, 0.5);
+    p.targetY = def.target.y + U(-0.3, 0.3);
+    p.targetZ = def.target.z + U(-0.3, 0.3);
+    p.targetAmplitude = U(0.8, 1.5);
+    p.targetSpeed = std::sqrt(cell.acceleration * p.targetAmplitude);
+    p.targetPeriod = def.target.period;
+  } else {
+    p.targetX = def.target.x;
+    p.targetY = def.target.y;
+    p.targetZ = def.target.z + U(-0.3, 0.3);
+    p.targetSpeed = U(2.5, 3.6);
+    p.targetAmplitude = U(1.5, 3.0);
+    p.targetPeriod = 2.0 * M_PI * std::sqrt(p.targetAmplitude / cell.acceleration);
+  }
+  p.rangeNoise = cell.rangeNoise;
+  p.duration = duration > 0 ? duration : def.simulation.duration;
+  return p;
+}
+
 void mcRunParameters::removeDisturbances()
 {
   keepDisturbances("none");

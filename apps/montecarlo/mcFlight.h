@@ -43,6 +43,15 @@ struct mcRunParameters
   double thrustGain() const { return thrustConstantScale / massScale; }
   //! Draws the parameters of run \e index of a campaign seeded with \e seed; \e duration > 0 overrides.
   static mcRunParameters sample(std::uint64_t seed, int index, double duration);
+  /*!
+    Run \e index of the operating-envelope sweep (nmpc-montecarlo --envelope): sample(), then the target motion and
+    the relative range noise of cell mcEnvelopeCells()[index mod size]. Gate (acceleration along the line of sight):
+    amplitude A U(0.8, 1.5) m as in the campaign, peak speed v = sqrt(a A), so that the peak acceleration v^2 / A is
+    the cell's a. S path (lateral acceleration, across the line of sight): forward speed U(2.5, 3.6) m/s and
+    amplitude A U(1.5, 3) m as in the campaign, period T = 2 pi sqrt(A / a). Start offsets, target position offsets,
+    pixel noise, dropouts, latency and model mismatch keep their campaign distributions.
+  */
+  static mcRunParameters sampleEnvelope(std::uint64_t seed, int index, double duration);
   //! No camera noise, dropouts, latency or model mismatch (the sampled scenario, start and target path are kept).
   void removeDisturbances();
   /*!
@@ -80,6 +89,24 @@ struct mcRunResult
   static std::vector<std::string> csvColumns();
   std::vector<std::string> csvValues() const;
 };
+
+/*!
+  One cell of the operating-envelope sweep: the target motion ("gate": acceleration along the line of sight;
+  "moving": the S path, lateral acceleration across it), its peak acceleration [m/s^2] and the relative range noise
+  sigma of the camera.
+*/
+struct mcEnvelopeCell
+{
+  std::string scenario;
+  double acceleration = 0;
+  double rangeNoise = 0;
+};
+
+/*!
+  The envelope grid, in run order: for each motion (gate, S path), each acceleration 1, 2, ..., 6 m/s^2 and each
+  range noise 0, 0.04, 0.08 (36 cells; run i flies cell i mod 36).
+*/
+std::vector<mcEnvelopeCell> mcEnvelopeCells();
 
 /*!
   What a campaign sets before the --set values of its runs: an NMPC wall-time cap of 1000 s (a cap makes the plan

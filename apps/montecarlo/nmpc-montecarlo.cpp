@@ -67,6 +67,7 @@ struct Options
   double duration = 0; // scenario default
   bool plot = true;
   bool shareTargetVelocity = false;
+  bool envelope = false;            //!< the operating-envelope sweep (mcRunParameters::sampleEnvelope())
   std::string disturbances = "all"; //!< disturbance classes kept (mcRunParameters::keepDisturbances())
   std::vector<std::string> sets; //!< --set name=value, applied to every run's preset before the sampled values
   int shardIndex = 0;            //!< 1-based; 0: the whole campaign
@@ -163,7 +164,12 @@ void buildCommandLine(CLI::App &app, Options &o)
                            ->expected(1, 1000000);
   merge->excludes(shard);
   app.add_flag_callback(
-      "--no-plot", [&o]() { o.plot = false; }, "do not draw success_vs_noise.png");
+      "--envelope", [&o]() { o.envelope = true; },
+      "operating-envelope sweep: run i flies cell i mod 36 of target acceleration (gate along the line of sight, S "
+      "path across it; 1 .. 6 m/s^2) x relative range noise (0, 0.04, 0.08), the other disturbances at their "
+      "campaign distributions; draws envelope_heatmap.png and envelope_success.png (tools/plot_envelope.py)");
+  app.add_flag_callback(
+      "--no-plot", [&o]() { o.plot = false; }, "do not draw the figures");
 }
 
 double percentile(std::vector<double> v, double p)
@@ -240,6 +246,8 @@ vpJson campaignJson(const Options &o)
   c["disturbances"] = o.disturbances == "all";
   c["disturbance_classes"] = o.disturbances;
   c["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  if (o.envelope)
+    c["envelope"] = true;
   if (!o.sets.empty())
     c["set"] = o.sets;
   return c;
@@ -256,6 +264,7 @@ Options optionsOfCampaign(const vpJson &c)
                    : c.at("disturbances").get<bool>() ? "all"
                                                       : "none";
   o.shareTargetVelocity = c.at("target_velocity").get<std::string>() == "shared";
+  o.envelope = c.contains("envelope") && c.at("envelope").get<bool>();
   if (c.contains("set"))
     o.sets = c.at("set").get<std::vector<std::string>>();
   return o;
@@ -310,6 +319,8 @@ void writeSummary(vpOutputFolder &folder, const Options &o, const std::vector<mc
   j["disturbances"] = o.disturbances == "all";
   j["disturbance_classes"] = o.disturbances;
   j["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  if (o.envelope)
+    j["envelope"] = true;
   if (!o.sets.empty())
     j["set"] = o.sets;
   j["threads"] = o.threads;
@@ -662,6 +673,17 @@ int plotAndFinish(vpOutputFolder &folder, const Options &o)
       folder.fail("plotting failed");
       return vpExitFailure;
     }
+    if (o.envelope) {
+      folder.expectFiles({"envelope_heatmap.png", "envelope_success.png"}); // what plot_envelope.py writes
+      const std::vector<std::string> env = {"/usr/bin/python3", vpProgramScriptPath("plot_envelope.py"),
+                                            folder.getResolvedDirectory()};
+      const int rcEnv = vpSpawnAndWait(env);
+      if (rcEnv != 0) {
+        std::cerr << "error: plotting failed with status " << rcEnv << " (" << vpQuoteCommandLine(env) << ")\n";
+        folder.fail("plotting failed");
+        return vpExitFailure;
+      }
+    }
   }
   folder.finish();
   return vpExitSuccess;
@@ -715,7 +737,9 @@ int campaignMain(const Options &o)
     std::vector<mcRunParameters> P(static_cast<size_t>(n));
     for (int k = 0; k < n; ++k) {
       mcRunParameters &p = P[static_cast<size_t>(k)];
-      p = mcRunParameters::sample(o.seed, range.first + k, o.duration); // depends on (seed, run index) only
+      // Depends on (seed, run index) only.
+      p = o.envelope ? mcRunParameters::sampleEnvelope(o.seed, range.first + k, o.duration)
+                     : mcRunParameters::sample(o.seed, range.first + k, o.duration);
       p.shareTargetVelocity = o.shareTargetVelocity;
       p.sets = o.sets;
       p.keepDisturbances(o.disturbances);

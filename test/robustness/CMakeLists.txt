@@ -6,12 +6,17 @@ endif()
 
 if(TARGET nmpc-montecarlo)
   # 4 short runs per controller, twice (1 and 2 threads): no crash, no NaN, identical runs.csv up to timing columns.
-  foreach(_c ibvs nmpc)
+  foreach(_c ibvs nmpc ibvs-est follow)
     add_test(NAME nmpc-montecarlo-${_c}-smoke
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nmpc-montecarlo> -DCONTROLLER=${_c}
               -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_${_c} -P ${CMAKE_CURRENT_SOURCE_DIR}/checkMonteCarlo.cmake)
     set_tests_properties(nmpc-montecarlo-${_c}-smoke PROPERTIES TIMEOUT 300)
   endforeach()
+  # The envelope sweep: one run per cell, each on its cell, the figures written.
+  add_test(NAME nmpc-montecarlo-envelope
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nmpc-montecarlo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_envelope
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/checkMonteCarloEnvelope.cmake)
+  set_tests_properties(nmpc-montecarlo-envelope PROPERTIES TIMEOUT 120)
   # 4 shards of a 6-run campaign merged equal the unsharded campaign (timings aside); bad merges are refused.
   add_test(NAME nmpc-montecarlo-shards
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nmpc-montecarlo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/montecarlo_shards

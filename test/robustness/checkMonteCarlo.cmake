@@ -1,4 +1,4 @@
-# ctest driver for nmpc-montecarlo: -DPROGRAM=... -DCONTROLLER=ibvs|nmpc -DOUT=dir
+# ctest driver for nmpc-montecarlo: -DPROGRAM=... -DCONTROLLER=ibvs|nmpc|ibvs-est|follow -DOUT=dir
 foreach(_t 1 2)
   execute_process(COMMAND ${PROGRAM} --runs 4 --seed 7 --controller ${CONTROLLER} --duration 3 --threads ${_t}
                           --out ${OUT}/t${_t} --no-plot
