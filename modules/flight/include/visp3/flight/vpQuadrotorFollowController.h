@@ -85,7 +85,7 @@ public:
   */
   vpQuadrotorFollowController(const vpQuadrotorScenario &sc, const vpQuadrotorFollowOptions &options,
                               const vpTargetMotionEstimatorConfig &estimator);
-  //! \overload with the NMPC's estimator configuration of \e sc.
+  //! The same with the NMPC's estimator configuration of \e sc (vpQuadrotorNMPCController::makeEstimatorConfig()).
   explicit vpQuadrotorFollowController(const vpQuadrotorScenario &sc,
                                        const vpQuadrotorFollowOptions &options = vpQuadrotorFollowOptions());
 

@@ -76,7 +76,7 @@ public:
   */
   vpQuadrotorIbvsEstController(const vpQuadrotorScenario &sc, const vpQuadrotorIbvsEstOptions &options,
                                const vpTargetMotionEstimatorConfig &estimator);
-  //! \overload with the NMPC's estimator configuration of \e sc.
+  //! The same with the NMPC's estimator configuration of \e sc (vpQuadrotorNMPCController::makeEstimatorConfig()).
   explicit vpQuadrotorIbvsEstController(const vpQuadrotorScenario &sc,
                                         const vpQuadrotorIbvsEstOptions &options = vpQuadrotorIbvsEstOptions());
 
