@@ -71,7 +71,7 @@ def main(argv):
         ax.set_ylim(-0.05, 1.1)
         ax.grid(True, alpha=0.3)
     axes.flat[0].legend(loc="lower left", fontsize=8)
-    fig.suptitle("Monte-Carlo success (visible >= 99 % of steps and final range error <= 0.3 m); "
+    fig.suptitle("Monte-Carlo success (visible >= 99 % of steps and second-half mean range error <= 0.3 m); "
                  "numbers = runs per bin", fontsize=9)
     fig.tight_layout()
     if out:  # a figure of several campaigns, wherever the user asks
