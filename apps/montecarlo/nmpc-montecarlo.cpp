@@ -1,11 +1,11 @@
 /*
  * nmpc-montecarlo: K randomised flights (scenario, start, target path, camera noise, dropouts, latency, truth-model
- * mismatch) with the NMPC or the classical IBVS baseline; writes summary.json, runs.csv and a figure.
+ * mismatch) with the NMPC or a baseline (ibvs, ibvs-est, follow); writes summary.json, runs.csv and a figure.
  * GPL-2.0-or-later.
  *
- * Usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs --out DIR [--threads T] [--duration D]
- *                        [--target-velocity shared|none] [--no-disturbances | --disturbances LIST] [--no-plot]
- *                        [--shard I/N]
+ * Usage: nmpc-montecarlo --runs K --seed S --controller nmpc|ibvs|ibvs-est|follow --out DIR [--threads T]
+ *                        [--duration D] [--target-velocity shared|none] [--no-disturbances | --disturbances LIST]
+ *                        [--no-plot] [--shard I/N]
  *        nmpc-montecarlo --merge DIR_1 ... DIR_N --out DIR [--no-plot]
  * --target-velocity: whether the observation of a moving target carries its true velocity (default none: both
  * controllers estimate the target's motion from the measurements; with shared the NMPC holds the true velocity
@@ -33,6 +33,7 @@
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpIoTools.h>
+#include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpServoNMPC.h>
 
 #include <algorithm>
@@ -66,6 +67,7 @@ struct Options
   double duration = 0; // scenario default
   bool plot = true;
   bool shareTargetVelocity = false;
+  bool envelope = false;            //!< the operating-envelope sweep (mcRunParameters::sampleEnvelope())
   std::string disturbances = "all"; //!< disturbance classes kept (mcRunParameters::keepDisturbances())
   std::vector<std::string> sets; //!< --set name=value, applied to every run's preset before the sampled values
   int shardIndex = 0;            //!< 1-based; 0: the whole campaign
@@ -115,9 +117,10 @@ void buildCommandLine(CLI::App &app, Options &o)
   app.footer(footerText());
   vpAddIntegerOption(app, "--runs", o.runs, 1, 1000000, "number of randomised flights K");
   vpAddIntegerOption(app, "--seed", o.seed, 0, 2147483647LL, "campaign seed S");
-  app.add_option("--controller", o.controller, "controller (default nmpc)")
-      ->check(CLI::IsMember({"nmpc", "ibvs"}).description(""))
-      ->type_name("nmpc|ibvs");
+  app.add_option("--controller", o.controller,
+                 "controller (default nmpc; ibvs-est and follow: the baselines of doc/baselines.md)")
+      ->check(CLI::IsMember(vpQuadrotorControllerFactory::names()).description(""))
+      ->type_name("nmpc|ibvs|ibvs-est|follow");
   app.add_option("--out", o.out, "output folder (default montecarlo)")->type_name("DIR");
   vpAddIntegerOption(app, "--threads", o.threads, 1, 256, "worker threads (results do not depend on it)");
   vpAddNumberOption(app, "--duration", o.duration, 0, 3600, "flight duration [s] instead of the scenario's");
@@ -161,7 +164,12 @@ void buildCommandLine(CLI::App &app, Options &o)
                            ->expected(1, 1000000);
   merge->excludes(shard);
   app.add_flag_callback(
-      "--no-plot", [&o]() { o.plot = false; }, "do not draw success_vs_noise.png");
+      "--envelope", [&o]() { o.envelope = true; },
+      "operating-envelope sweep: run i flies cell i mod 36 of target acceleration (gate along the line of sight, S "
+      "path across it; 1 .. 6 m/s^2) x relative range noise (0, 0.04, 0.08), the other disturbances at their "
+      "campaign distributions; draws envelope_heatmap.png and envelope_success.png (tools/plot_envelope.py)");
+  app.add_flag_callback(
+      "--no-plot", [&o]() { o.plot = false; }, "do not draw the figures");
 }
 
 double percentile(std::vector<double> v, double p)
@@ -238,6 +246,8 @@ vpJson campaignJson(const Options &o)
   c["disturbances"] = o.disturbances == "all";
   c["disturbance_classes"] = o.disturbances;
   c["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  if (o.envelope)
+    c["envelope"] = true;
   if (!o.sets.empty())
     c["set"] = o.sets;
   return c;
@@ -254,6 +264,7 @@ Options optionsOfCampaign(const vpJson &c)
                    : c.at("disturbances").get<bool>() ? "all"
                                                       : "none";
   o.shareTargetVelocity = c.at("target_velocity").get<std::string>() == "shared";
+  o.envelope = c.contains("envelope") && c.at("envelope").get<bool>();
   if (c.contains("set"))
     o.sets = c.at("set").get<std::vector<std::string>>();
   return o;
@@ -308,6 +319,8 @@ void writeSummary(vpOutputFolder &folder, const Options &o, const std::vector<mc
   j["disturbances"] = o.disturbances == "all";
   j["disturbance_classes"] = o.disturbances;
   j["target_velocity"] = o.shareTargetVelocity ? "shared" : "none";
+  if (o.envelope)
+    j["envelope"] = true;
   if (!o.sets.empty())
     j["set"] = o.sets;
   j["threads"] = o.threads;
@@ -391,8 +404,9 @@ void checkCampaign(const vpJson &c, const std::string &where)
   if (!c.is_object())
     mergeError(where + ": \"campaign\" is not an object");
   const std::string controller = c.value("controller", std::string());
-  if (controller != "nmpc" && controller != "ibvs")
-    mergeError(where + ": campaign field \"controller\" must be \"nmpc\" or \"ibvs\"");
+  const std::vector<std::string> names = vpQuadrotorControllerFactory::names();
+  if (std::find(names.begin(), names.end(), controller) == names.end())
+    mergeError(where + ": campaign field \"controller\" must be one of nmpc, ibvs, ibvs-est, follow");
   shardNumber(c, "seed", 0, 2147483647.0, true, where + " campaign");
   shardNumber(c, "runs", 1, 1000000, true, where + " campaign");
   shardNumber(c, "duration_override_s", 0, 3600, false, where + " campaign");
@@ -659,6 +673,17 @@ int plotAndFinish(vpOutputFolder &folder, const Options &o)
       folder.fail("plotting failed");
       return vpExitFailure;
     }
+    if (o.envelope) {
+      folder.expectFiles({"envelope_heatmap.png", "envelope_success.png"}); // what plot_envelope.py writes
+      const std::vector<std::string> env = {"/usr/bin/python3", vpProgramScriptPath("plot_envelope.py"),
+                                            folder.getResolvedDirectory()};
+      const int rcEnv = vpSpawnAndWait(env);
+      if (rcEnv != 0) {
+        std::cerr << "error: plotting failed with status " << rcEnv << " (" << vpQuoteCommandLine(env) << ")\n";
+        folder.fail("plotting failed");
+        return vpExitFailure;
+      }
+    }
   }
   folder.finish();
   return vpExitSuccess;
@@ -712,7 +737,9 @@ int campaignMain(const Options &o)
     std::vector<mcRunParameters> P(static_cast<size_t>(n));
     for (int k = 0; k < n; ++k) {
       mcRunParameters &p = P[static_cast<size_t>(k)];
-      p = mcRunParameters::sample(o.seed, range.first + k, o.duration); // depends on (seed, run index) only
+      // Depends on (seed, run index) only.
+      p = o.envelope ? mcRunParameters::sampleEnvelope(o.seed, range.first + k, o.duration)
+                     : mcRunParameters::sample(o.seed, range.first + k, o.duration);
       p.shareTargetVelocity = o.shareTargetVelocity;
       p.sets = o.sets;
       p.keepDisturbances(o.disturbances);
