@@ -69,8 +69,8 @@ struct Options
   bool shareTargetVelocity = false;
   bool envelope = false;            //!< the operating-envelope sweep (mcRunParameters::sampleEnvelope())
   std::string disturbances = "all"; //!< disturbance classes kept (mcRunParameters::keepDisturbances())
-  std::vector<std::string> sets; //!< --set name=value, applied to every run's preset before the sampled values
-  int shardIndex = 0;            //!< 1-based; 0: the whole campaign
+  std::vector<std::string> sets;    //!< --set name=value, applied to every run's preset before the sampled values
+  int shardIndex = 0;               //!< 1-based; 0: the whole campaign
   int shardCount = 0;
   std::vector<std::string> merge; //!< shard folders to merge (merge mode)
 };
@@ -814,9 +814,8 @@ int main(int argc, char **argv)
                                          "\" is an option, not a shard folder (give --merge DIR... "
                                          "last, or --out before it)");
   if (!o.merge.empty())
-    for (const char *name :
-         {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity", "--no-disturbances",
-          "--disturbances", "--set"})
+    for (const char *name : {"--runs", "--seed", "--controller", "--threads", "--duration", "--target-velocity",
+                             "--no-disturbances", "--disturbances", "--set"})
       if (app.count(name))
         return vpReportUsageError(app, std::string("--merge takes the campaign from the shard folders: ") + name +
                                            " cannot be given with it");

@@ -214,9 +214,9 @@ TEST(FlightParameters, ConfigurationValidateChecksAcrossFields)
 // outside is refused by the table (the two range definitions agree at the accepted ends).
 TEST(FlightParameters, TableRangesAgreeWithTheOptionsValidate)
 {
-  const std::vector<std::string> coupled = {"image_w",    "image_h",    "bound_w",    "bound_h",
-                                            "room_x_min", "room_x_max", "room_y_min", "room_y_max",
-                                            "room_z_min", "room_z_max", "nmpc_actuation_delay"}; // delay <= dt
+  const std::vector<std::string> coupled = {
+      "image_w",    "image_h",    "bound_w",    "bound_h",    "room_x_min",          "room_x_max",
+      "room_y_min", "room_y_max", "room_z_min", "room_z_max", "nmpc_actuation_delay"}; // delay <= dt
   int checked = 0;
   for (const std::string &name : vpFlightParameters::names()) {
     if (vpFlightParameters::isChoice(name) || std::find(coupled.begin(), coupled.end(), name) != coupled.end())

@@ -16,10 +16,10 @@
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
-namespace
-{
+namespace {
 // No wall-time cap: the flights must not depend on the machine load.
-vpFlightMetrics fly(const std::string &scenario, unsigned int latency, double duration, bool shareTargetVelocity = false)
+vpFlightMetrics fly(const std::string &scenario, unsigned int latency, double duration,
+                    bool shareTargetVelocity = false)
 {
   vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::preset(scenario);
   so.camera.latencySteps = latency;
@@ -215,7 +215,8 @@ TEST(QuadrotorNMPCController, ActuationLagCompensationSmoothsTheTtcBraking)
     const vpQuadrotorScenario sc("stationary");
     vpServoNMPCTrackingConfig o;
     o.task.maxSolveTime = 1e3;
-    vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, o, delay)); // unset: the rate loop's lag
+    vpQuadrotorNMPCController nmpc(sc,
+                                   vpQuadrotorNMPCController::makeConfig(sc, o, delay)); // unset: the rate loop's lag
     return sc.metrics(sc.run(nmpc));
   };
   const vpFlightMetrics lag = fly(0.0), comp = fly(std::nullopt);

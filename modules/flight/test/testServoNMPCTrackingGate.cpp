@@ -53,8 +53,8 @@ TEST(ServoNMPCTracking, HandComposedLoopFliesTheGateAsTheRunner)
   // By hand: the library defaults, this camera (bound 557 x 336 px centred on the principal point, r* = 2 m,
   // 20 Hz), this vehicle (drag, body-rate loop lag) and this detector's noise.
   vpServoNMPCTrackingConfig cfg;
-  cfg.buildFrom(gate.cameraParameters(), camera.get_bMc(), 376.0 - 278.5, 376.0 + 278.5, 240.0 - 168.0,
-                240.0 + 168.0, 2.0, 0.05);
+  cfg.buildFrom(gate.cameraParameters(), camera.get_bMc(), 376.0 - 278.5, 376.0 + 278.5, 240.0 - 168.0, 240.0 + 168.0,
+                2.0, 0.05);
   cfg.task.drag = vehicle.dragCoefficients;
   cfg.task.actuationDelay = std::min(0.05, 1.0 / vehicle.rateKp[1]);
   cfg.estimator.pixelNoise = 0.5;

@@ -43,8 +43,7 @@ nlohmann::ordered_json num(double v)
 } // namespace
 
 vpFlightMetrics vpFlightMetrics::compute(const std::vector<vpFlightRecord> &log, double rStar, double width,
-                                         double height, double boundW, double boundH, double desiredU,
-                                         double desiredV)
+                                         double height, double boundW, double boundH, double desiredU, double desiredV)
 {
   if (log.empty())
     throw vpException(vpException::badValue, "vpFlightMetrics: empty log");

@@ -23,7 +23,8 @@ vpQuadrotorScenario::vpQuadrotorScenario(const vpQuadrotorScenarioOptions &optio
 vpCameraSensorModel vpQuadrotorScenario::makeCamera() const
 {
   const vpCameraSensorModelOptions &c = m_options.camera;
-  vpCameraSensorModel cam(cameraParameters(), c.imageWidth, c.imageHeight, vpColVector({c.offsetX, 0.0, 0.0}), c.tiltDeg);
+  vpCameraSensorModel cam(cameraParameters(), c.imageWidth, c.imageHeight, vpColVector({c.offsetX, 0.0, 0.0}),
+                          c.tiltDeg);
   cam.setPixelNoise(c.pixelNoise);
   cam.setRangeNoise(c.rangeNoise);
   cam.setDropout(c.dropout, c.dropoutBurst);

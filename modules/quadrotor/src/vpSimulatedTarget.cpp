@@ -32,8 +32,8 @@ void ramp(double t, double T, double &s, double &ds, double &is)
 } // namespace
 
 vpSimulatedTarget::vpSimulatedTarget()
-    : m_motion(STATIONARY), m_p0{0, 0, 0}, m_speed(0.0), m_amplitude(0.0), m_period(1.0), m_ramp(0.0),
-      m_heading{1.0, 0.0}
+    : m_motion(STATIONARY), m_p0{0, 0, 0}, m_speed(0.0), m_amplitude(0.0), m_period(1.0),
+      m_ramp(0.0), m_heading{1.0, 0.0}
 {
 }
 
@@ -63,7 +63,7 @@ vpSimulatedTarget vpSimulatedTarget::sPath(const vpColVector &p0, double speed, 
 }
 
 vpSimulatedTarget vpSimulatedTarget::gate(const vpColVector &p0, double amplitude, double peakSpeed, double rampTime,
-                                           double headingRad)
+                                          double headingRad)
 {
   checkPoint(p0);
   if (!std::isfinite(amplitude) || amplitude <= 0.0 || !std::isfinite(peakSpeed) || peakSpeed < 0.0 ||

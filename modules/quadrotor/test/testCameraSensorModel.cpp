@@ -15,7 +15,8 @@
 namespace {
 vpCameraSensorModel makeCam(double tiltDeg = 0.0)
 {
-  return vpCameraSensorModel(vpCameraParameters(376, 380, 370, 250), 752, 480, vpColVector({0.1, 0.02, -0.03}), tiltDeg);
+  return vpCameraSensorModel(vpCameraParameters(376, 380, 370, 250), 752, 480, vpColVector({0.1, 0.02, -0.03}),
+                             tiltDeg);
 }
 
 vpHomogeneousMatrix pose(double x, double y, double z, double roll, double pitch, double yaw)
@@ -177,8 +178,10 @@ TEST(CameraSensorModel, LatencyDelaysBySteps)
 
 TEST(CameraSensorModel, RejectsBadConfiguration)
 {
-  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 0, 480, vpColVector({0, 0, 0}), 0), vpException);
-  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 752, 480, vpColVector({0, 0, 0}), 95), vpException);
+  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 0, 480, vpColVector({0, 0, 0}), 0),
+               vpException);
+  EXPECT_THROW(vpCameraSensorModel(vpCameraParameters(376, 376, 376, 240), 752, 480, vpColVector({0, 0, 0}), 95),
+               vpException);
   vpCameraSensorModel cam = makeCam();
   EXPECT_THROW(cam.setPixelNoise(-1), vpException);
   EXPECT_THROW(cam.setDropout(1.0), vpException);

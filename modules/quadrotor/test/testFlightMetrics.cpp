@@ -36,9 +36,9 @@ TEST(FlightMetrics, SyntheticLogMatchesHandComputedValues)
   log[1].rpy[0] = -0.5; // roll 28.6479 deg
   log[3].rpy[1] = 0.3;  // pitch 17.1887 deg
   log[3].v[0] = 1.0;
-  log[3].targetVel[0] = 0.9; // relative speed 0.1 < 0.2
-  log[4].v[1] = 0.15;        // relative speed 0.15
-  log[2].cmd[1] = NAN;       // one non-finite command
+  log[3].targetVel[0] = 0.9;                            // relative speed 0.1 < 0.2
+  log[4].v[1] = 0.15;                                   // relative speed 0.15
+  log[2].cmd[1] = NAN;                                  // one non-finite command
   log[1].solverFallback = log[3].solverFallback = true; // two steps finished by the fallback solver
   const double ms[] = {1, 2, 3, 4, 100};
   for (int i = 0; i < 5; ++i)
@@ -60,10 +60,9 @@ TEST(FlightMetrics, SyntheticLogMatchesHandComputedValues)
   EXPECT_DOUBLE_EQ(m.solveMsP99, 100.0); // nearest rank ceil(0.99 * 5) = 5
 
   const std::string json = m.toJson();
-  for (const char *key :
-       {"visible_fraction", "in_bound_fraction", "max_speed_mps", "max_roll_deg", "max_pitch_deg", "overshoot_m",
-        "final_range_error_m", "settle_time_s", "min_range_m", "nan_commands", "solver_fallbacks", "solve_ms_median",
-        "solve_ms_p99"})
+  for (const char *key : {"visible_fraction", "in_bound_fraction", "max_speed_mps", "max_roll_deg", "max_pitch_deg",
+                          "overshoot_m", "final_range_error_m", "settle_time_s", "min_range_m", "nan_commands",
+                          "solver_fallbacks", "solve_ms_median", "solve_ms_p99"})
     EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
 }
 

@@ -26,8 +26,8 @@
   - settle_time_s: first \f$t_k\f$ from which \f$|r_j - r^*| < 0.1\f$ m and \f$|v_W - v_T| < 0.2\f$ m/s hold for
     every \f$j \ge k\f$ (negative, written null, if never);
   - min_range_m; nan_commands: steps with a non-finite command; solver_fallbacks: steps whose solve was finished by
-    the controller's fallback solver (vpQuadrotorController::lastSolveUsedFallback()); solve_ms_median, solve_ms_p99 (nearest-rank
-    percentile of the per-step controller wall time);
+    the controller's fallback solver (vpQuadrotorController::lastSolveUsedFallback()); solve_ms_median, solve_ms_p99
+  (nearest-rank percentile of the per-step controller wall time);
   - tracking, over the second half of the flight (steps with \f$t_k \ge t_{end}/2\f$): range_error_mean_m and
     range_error_max_m, the mean and maximum of \f$|r_k - r^*|\f$; image_error_rms_px, the RMS distance of the true
     target pixel from the desired pixel \f$(u^*, v^*)\f$ (the image centre unless given) over the steps of that half
@@ -36,8 +36,8 @@
     the flight if it never settles): terminal_pitch_variation_deg, the total variation
     \f$\sum_k |\theta_{k+1} - \theta_k|\f$ of the pitch over it; terminal_pitch_oscillation_deg, the largest
     back-and-forth swing of the pitch in it: the pitch is cut into monotone runs between turning points (runs under
-    0.5 deg merged into their neighbours) and the oscillation is the largest minimum of three consecutive runs: 0 for a brake and
-    a return to level, the overshoot for a return past level, the amplitude of an oscillation;
+    0.5 deg merged into their neighbours) and the oscillation is the largest minimum of three consecutive runs: 0 for a
+  brake and a return to level, the overshoot for a return past level, the amplitude of an oscillation;
   - room_violations: steps whose vehicle position lies outside an axis-aligned room (countRoomViolations(); 0
     when the scenario has no room).
 
@@ -70,22 +70,22 @@ public:
   //! The keys of doc/simulator.md as a JSON object (numbers with 10 significant digits, null when undefined).
   std::string toJson() const;
 
-  double visibleFraction = 0.0; //!< visible_fraction.
-  double inBoundFraction = 0.0; //!< in_bound_fraction.
-  double maxSpeed = 0.0;        //!< max_speed_mps.
-  double maxRollDeg = 0.0;      //!< max_roll_deg.
-  double maxPitchDeg = 0.0;     //!< max_pitch_deg.
-  double overshoot = 0.0;       //!< overshoot_m.
-  double finalRangeError = 0.0; //!< final_range_error_m.
-  double settleTime = -1.0;     //!< settle_time_s, < 0 when it never settles (null in JSON).
-  double minRange = 0.0;        //!< min_range_m.
-  int nanCommands = 0;          //!< nan_commands.
-  int solverFallbacks = 0;      //!< solver_fallbacks.
-  double solveMsMedian = 0.0;   //!< solve_ms_median.
-  double solveMsP99 = 0.0;      //!< solve_ms_p99.
-  double rangeErrorMean = 0.0;  //!< range_error_mean_m (second half).
-  double rangeErrorMax = 0.0;   //!< range_error_max_m (second half).
-  double imageErrorRms = 0.0;   //!< image_error_rms_px (second half), NaN (null in JSON) if never in front.
+  double visibleFraction = 0.0;             //!< visible_fraction.
+  double inBoundFraction = 0.0;             //!< in_bound_fraction.
+  double maxSpeed = 0.0;                    //!< max_speed_mps.
+  double maxRollDeg = 0.0;                  //!< max_roll_deg.
+  double maxPitchDeg = 0.0;                 //!< max_pitch_deg.
+  double overshoot = 0.0;                   //!< overshoot_m.
+  double finalRangeError = 0.0;             //!< final_range_error_m.
+  double settleTime = -1.0;                 //!< settle_time_s, < 0 when it never settles (null in JSON).
+  double minRange = 0.0;                    //!< min_range_m.
+  int nanCommands = 0;                      //!< nan_commands.
+  int solverFallbacks = 0;                  //!< solver_fallbacks.
+  double solveMsMedian = 0.0;               //!< solve_ms_median.
+  double solveMsP99 = 0.0;                  //!< solve_ms_p99.
+  double rangeErrorMean = 0.0;              //!< range_error_mean_m (second half).
+  double rangeErrorMax = 0.0;               //!< range_error_max_m (second half).
+  double imageErrorRms = 0.0;               //!< image_error_rms_px (second half), NaN (null in JSON) if never in front.
   double terminalPitchVariationDeg = 0.0;   //!< terminal_pitch_variation_deg.
   double terminalPitchOscillationDeg = 0.0; //!< terminal_pitch_oscillation_deg.
   int roomViolations = 0;                   //!< room_violations (set by the caller that knows the room).

@@ -16,8 +16,8 @@
   \brief Abstract controller of the scenario runner: observation in, [c, wx, wy, wz] out.
 
   The command is the mass-normalised collective thrust \f$c\f$ [m/s^2] along \f$+z_B\f$ and the body rates
-  \f$\omega_B\f$ [rad/s], exactly the input of vpQuadrotorSimulator::step() and of the NMPC model (\ref design "doc/design.md").
-  computeCommand() is called once per control period; its wall time is recorded as the solve time.
+  \f$\omega_B\f$ [rad/s], exactly the input of vpQuadrotorSimulator::step() and of the NMPC model (\ref design
+  "doc/design.md"). computeCommand() is called once per control period; its wall time is recorded as the solve time.
 
   \code
   class MyController : public vpQuadrotorController {

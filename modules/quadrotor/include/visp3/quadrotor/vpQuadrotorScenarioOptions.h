@@ -153,7 +153,7 @@ struct VISPNMPC_EXPORT vpSimulatedTargetOptions
 */
 struct VISPNMPC_EXPORT vpQuadrotorScenarioOptions
 {
-  std::string name = "stationary"; //!< Scenario name (written to metrics.json).
+  std::string name = "stationary";         //!< Scenario name (written to metrics.json).
   vpQuadrotorSimulationOptions simulation; //!< Vehicle start, r*, sensors, duration, limits, room.
   vpCameraSensorModelOptions camera;       //!< Intrinsics, image bound, mounting, measurement noise, latency.
   vpSimulatedTargetOptions target;         //!< The target's path.

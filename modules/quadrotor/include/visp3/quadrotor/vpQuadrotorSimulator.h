@@ -17,11 +17,9 @@
   \brief Rigid-body quadrotor truth model: collective thrust and body-rate commands tracked by an on-board body-rate
   PID, with actuator lags, saturations and linear drag.
 
-  The model is deliberately richer than the NMPC's prediction model (\ref design "doc/design.md"), so that a comparison is
-  honest. At each inner step \f$h = 1/f_{inner}\f$ (1 kHz by default):
-  \f[
-  \begin{aligned}
-   e &= \mathrm{sat}(\omega_{cmd}) - \omega_B, \quad
+  The model is deliberately richer than the NMPC's prediction model (\ref design "doc/design.md"), so that a comparison
+  is honest. At each inner step \f$h = 1/f_{inner}\f$ (1 kHz by default): \f[ \begin{aligned} e &=
+  \mathrm{sat}(\omega_{cmd}) - \omega_B, \quad
    \tau_{des} = \mathrm{sat}\big(J (K_p e + K_i {\textstyle\int} e + K_d \dot e) + \omega_B \times J \omega_B\big),\\
    \dot\tau &= (\tau_{des} - \tau)/\tau_m, \qquad \dot c = (\mathrm{sat}(c_{cmd}) - c)/\tau_c,\\
    J \dot\omega_B &= \tau - \omega_B \times J \omega_B, \qquad
