@@ -43,7 +43,7 @@ def test_scenario_members():
     assert sc.name == "gate" and sc.duration == 2 and sc.dt == pytest.approx(0.05)
     assert sc.parameters["duration"] == "2"
     assert "nmpc_time_cap" in v.flight_parameter_names()
-    assert set(v.controller_names()) == {"nmpc", "ibvs"}
+    assert set(v.controller_names()) == {"nmpc", "ibvs", "ibvs-est", "follow"}
     cfg = sc.nmpc_config()
     cfg.validate()
     cam = sc.make_camera()
