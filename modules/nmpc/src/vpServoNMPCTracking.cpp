@@ -86,11 +86,12 @@ void vpServoNMPCTracking::setTargetVelocity(const vpColVector &v_T_W)
   if (!ok)
     throw vpServoException(vpServoException::servoError, "vpServoNMPCTracking: v_T_W must be 3 finite values");
   m_knownTargetVelocity = v_T_W;
+  m_targetVelocityKnown = true;
 }
 
 void vpServoNMPCTracking::resetTargetVelocity()
 {
-  m_knownTargetVelocity.resize(0);
+  m_targetVelocityKnown = false;
 }
 
 void vpServoNMPCTracking::reset()
@@ -144,7 +145,7 @@ vpColVector vpServoNMPCTracking::plan(bool measured, const vpColVector &v_W, con
 {
   if (!m_estimator.isInitialised() || !m_estimator.isTrustworthy())
     return m_task.computeControlLawWithoutMeasurement(v_W, q_WB); // hover before any measurement, else propagate
-  if (m_knownTargetVelocity.size() == 3) {
+  if (m_targetVelocityKnown) {
     m_task.setTargetVelocity(m_knownTargetVelocity);
   } else if (m_estimator.getVelocityStd() > m_cfg.maxPredictionVelocityStd) {
     m_task.resetTargetVelocity(); // a prediction from a velocity this uncertain would be chased

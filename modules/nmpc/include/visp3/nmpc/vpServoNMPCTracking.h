@@ -136,7 +136,8 @@ private:
   vpServoNMPCTrackingConfig m_cfg;
   vpServoNMPC m_task;
   vpTargetMotionEstimator m_estimator;
-  vpColVector m_knownTargetVelocity; // empty: unknown
+  vpColVector m_knownTargetVelocity = vpColVector(3, 0.0);
+  bool m_targetVelocityKnown = false;
   bool m_ok = false;
   bool m_predictionUsed = false;
 };
