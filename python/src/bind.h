@@ -37,6 +37,17 @@ template <class C> void rotationField(py::class_<C> &cls, const char *name, vpRo
       [field, name](C &c, const py::object &v) { c.*field = toRotation(v, name); }, doc);
 }
 
+//! Runs \e f (returning a vpColVector: a command, a twist) with the GIL released, and returns its result as numpy.
+template <class F> py::array_t<double> released(F f)
+{
+  vpColVector u;
+  {
+    py::gil_scoped_release release;
+    u = f();
+  }
+  return toNumpy(u);
+}
+
 //! __repr__ listing the given properties: ClassName(a=..., b=...).
 inline std::string reprOf(const py::object &self, std::initializer_list<const char *> names)
 {

@@ -63,15 +63,7 @@ void bindCamera(py::module_ &m)
            py::arg("w_max"), "Per-axis twist bounds, m/s and rad/s.")
       .def("set_horizon", &T::setHorizon, py::arg("N"), py::arg("dt"), "Horizon N and step dt (s).")
       .def(
-          "compute_control_law",
-          [](T &t) {
-            vpColVector v;
-            {
-              py::gil_scoped_release release;
-              v = t.computeControlLaw();
-            }
-            return toNumpy(v);
-          },
+          "compute_control_law", [](T &t) { return released([&] { return t.computeControlLaw(); }); },
           "One control step: the twist (vx, vy, vz, wx, wy, wz) in the camera frame (m/s, rad/s).")
       .def(
           "error", [](const T &t) { return toNumpy(t.getError()); },

@@ -217,15 +217,6 @@ void bindPlan(py::module_ &m)
           "R_WB of stage k, (3, 3).");
 }
 
-py::array_t<double> released(const std::function<vpColVector()> &f)
-{
-  vpColVector u;
-  {
-    py::gil_scoped_release release;
-    u = f();
-  }
-  return toNumpy(u);
-}
 } // namespace
 
 void bindNMPC(py::module_ &m)

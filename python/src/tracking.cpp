@@ -7,18 +7,6 @@
 #include <visp3/nmpc/vpServoNMPCTracking.h>
 
 namespace vispnmpc_py {
-namespace {
-template <class F> py::array_t<double> released(F f)
-{
-  vpColVector u;
-  {
-    py::gil_scoped_release release;
-    u = f();
-  }
-  return toNumpy(u);
-}
-} // namespace
-
 void bindTracking(py::module_ &m)
 {
   using C = vpServoNMPCTrackingConfig;

@@ -56,14 +56,7 @@ vpTargetMotionEstimatorConfig vpQuadrotorNMPCController::makeEstimatorConfig(con
                                                                              const vpServoNMPCTrackingConfig &user,
                                                                              std::optional<double> actuationDelay)
 {
-  const vpServoNMPCTrackingConfig cfg = makeConfig(sc, user, actuationDelay);
-  vpTargetMotionEstimatorConfig e = cfg.estimator;
-  e.dt = cfg.task.dt;
-  e.cam = cfg.task.cam;
-  e.p_BC = cfg.task.p_BC;
-  e.R_BC = cfg.task.R_BC;
-  e.validate();
-  return e;
+  return makeConfig(sc, user, actuationDelay).estimatorConfig(); // validated by makeConfig()
 }
 
 vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &sc)

@@ -199,19 +199,27 @@ struct vpServoNMPC::Impl
     return issue(firstInput());
   }
 
-  // The end of both measured entry points, once the solver holds the validated measurement: the outage is over, the
-  // state is remembered for a later outage, the horizon is solved and its first input issued.
-  vpColVector solveMeasured(const vpColVector &v_W, const vpQuaternionVector &q_WB,
-                            std::chrono::steady_clock::time_point t0)
+  // The end of the entry points that solve from a bearing and range the solver now holds (validated): the outage
+  // duration becomes \e outageNow (0 after a measurement), the state is remembered for a later outage, the horizon
+  // is solved and its first input issued (\e statusIfSolved as in solveAndIssue()).
+  vpColVector solveFromState(const vpColVector &v_W, const vpQuaternionVector &q_WB,
+                             std::chrono::steady_clock::time_point t0, double outageNow,
+                             vpServoNMPCSummary::vpStatus statusIfSolved)
   {
     const Mat3 R = toRotation(q_WB, "q_WB");
     observeVehicle(toVec3(v_W, "v_W", kMaxSpeed), R);
-    outage = 0;
+    outage = outageNow;
     rememberState();
-    const vpColVector u = solveAndIssue(R, vpServoNMPCSummary::STATUS_NONE);
-    summary.outageDuration = 0;
+    const vpColVector u = solveAndIssue(R, statusIfSolved);
+    summary.outageDuration = outage;
     summary.solveTime = seconds(t0);
     return u;
+  }
+
+  vpColVector solveMeasured(const vpColVector &v_W, const vpQuaternionVector &q_WB,
+                            std::chrono::steady_clock::time_point t0)
+  {
+    return solveFromState(v_W, q_WB, t0, 0.0, vpServoNMPCSummary::STATUS_NONE);
   }
 
   // The start of the entry points without a measurement (outage, hover): the measured velocity and attitude are
@@ -433,14 +441,7 @@ vpColVector vpServoNMPC::computeControlLawFromPrediction(const vpColVector &n_C,
     return m.issueHover(R, v, "measurement outage longer than the timeout: safe hover (braking to rest)", t0);
   }
   m.solver.setState(n_C, r, v_W, q_WB); // validates everything before touching the task state
-  const Mat3 R = toRotation(q_WB, "q_WB");
-  m.observeVehicle(toVec3(v_W, "v_W", kMaxSpeed), R);
-  m.outage += m.cfg().dt;
-  m.rememberState();
-  const vpColVector u = m.solveAndIssue(R, vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED);
-  m.summary.outageDuration = m.outage;
-  m.summary.solveTime = seconds(t0);
-  return u;
+  return m.solveFromState(v_W, q_WB, t0, m.outage + m.cfg().dt, vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED);
 }
 
 vpColVector vpServoNMPC::computeSafeHover(const vpColVector &v_W, const vpQuaternionVector &q_WB)

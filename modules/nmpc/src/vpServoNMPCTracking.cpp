@@ -13,10 +13,7 @@ namespace {
 // The estimator sees the camera the task sees, at the task's rate.
 vpServoNMPCTrackingConfig withTaskCamera(vpServoNMPCTrackingConfig c)
 {
-  c.estimator.dt = c.task.dt;
-  c.estimator.cam = c.task.cam;
-  c.estimator.p_BC = c.task.p_BC;
-  c.estimator.R_BC = c.task.R_BC;
+  c.estimator = c.estimatorConfig();
   return c;
 }
 
@@ -49,6 +46,16 @@ void vpServoNMPCTrackingConfig::buildFrom(const vpCameraParameters &cam, const v
   t.dt = dt;
   t.buildFrom(cam, bMc, uMin, uMax, vMin, vMax, rStar); // validates
   task = t;
+}
+
+vpTargetMotionEstimatorConfig vpServoNMPCTrackingConfig::estimatorConfig() const
+{
+  vpTargetMotionEstimatorConfig e = estimator;
+  e.dt = task.dt;
+  e.cam = task.cam;
+  e.p_BC = task.p_BC;
+  e.R_BC = task.R_BC;
+  return e;
 }
 
 void vpServoNMPCTrackingConfig::validate() const

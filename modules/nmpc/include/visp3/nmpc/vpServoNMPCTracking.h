@@ -45,6 +45,8 @@ struct VISPNMPC_EXPORT vpServoNMPCTrackingConfig
                  double vMax, double rStar, double dt);
   //! Throws vpException naming the first bad field (the task's, the estimator's, or maxPredictionVelocityStd).
   void validate() const;
+  //! The estimator's configuration as vpServoNMPCTracking uses it: \e estimator with the task's dt, cam, p_BC, R_BC.
+  vpTargetMotionEstimatorConfig estimatorConfig() const;
 };
 
 /*!
