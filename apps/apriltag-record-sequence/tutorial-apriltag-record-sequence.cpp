@@ -188,7 +188,12 @@ int main(int argc, char **argv)
     if (!background.empty())
       meas.getRenderer().setBackground(background == "generated" ? "/nonexistent/use-generated" : background, 30.0,
                                        3.0);
-    meas.getRenderer().setBlur(blur);
+    try {
+      meas.getRenderer().setBlur(blur);
+    } catch (const vpException &e) {
+      throw vpException(vpException::badValue, "--blur %.15g with --scale %d: %s", blur, scale,
+                        e.getStringMessage().c_str());
+    }
     meas.getRenderer().setNoise(noise, seed);
 
     // The controller, built as every program builds it (vpQuadrotorControllerFactory: the scenario's configuration).
@@ -299,13 +304,15 @@ int main(int argc, char **argv)
               << " deg, max speed " << maxSpeed << " m/s, median detect " << median(detectMs) << " ms, render "
               << median(renderMs) << " ms" << std::endl;
     return EXIT_SUCCESS;
-  } catch (const vpException &e) {
-    if (folder)
-      folder->fail(e.getStringMessage());
-    return vpReportRunError(e);
   } catch (const std::exception &e) {
-    if (folder)
-      folder->fail(e.what());
+    // Before the output folder exists every failure comes from checking an option or an input: a usage error.
+    if (!folder) {
+      std::cerr << "error: " << vpExceptionText(e)
+                << "\nRun tutorial-apriltag-record-sequence --help for more "
+                   "information.\n";
+      return vpExitUsage;
+    }
+    folder->fail(vpExceptionText(e));
     return vpReportRunError(e);
   }
 }

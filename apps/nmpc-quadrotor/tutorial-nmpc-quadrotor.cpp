@@ -173,15 +173,24 @@ int main(int argc, char **argv)
   } catch (const std::exception &e) {
     return vpReportUsageError(app, e.what());
   }
+  // The image-in-the-loop target is built from the parameters too (image size, tag size): before the output folder,
+  // so that a value it cannot take is a usage error naming the parameters.
+  DetectionStats detection;
+  const bool apriltag = targetName == "apriltag";
+  vpQuadrotorScenario::vpMeasurementSource aprilTagSource;
+  try {
+    if (apriltag)
+      aprilTagSource = makeAprilTagSource(*sc, detection);
+  } catch (const std::exception &e) {
+    return vpReportUsageError(app,
+                              std::string("--target apriltag with parameters image_w, image_h, tag_size: ") + e.what());
+  }
 
   vpOutputFolder folder(outDir, "tutorial-nmpc-quadrotor");
   try {
     folder.prepare();
     const std::clock_t c0 = std::clock();
-    DetectionStats detection;
-    const bool apriltag = targetName == "apriltag";
-    const std::vector<vpFlightRecord> log =
-        apriltag ? sc->run(*controller, makeAprilTagSource(*sc, detection)) : sc->run(*controller);
+    const std::vector<vpFlightRecord> log = apriltag ? sc->run(*controller, aprilTagSource) : sc->run(*controller);
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     if (log.empty())
       throw vpException(vpException::badValue, "the flight has no step: no result to report");

@@ -88,9 +88,14 @@ CLI::Option *vpAddNumberOption(CLI::App &app, const std::string &name, double &v
   return opt;
 }
 
-int vpReportRunError(const std::exception &e)
+std::string vpExceptionText(const std::exception &e)
 {
   const vpException *ve = dynamic_cast<const vpException *>(&e);
-  std::cerr << "error: " << (ve ? ve->getStringMessage() : std::string(e.what())) << std::endl;
+  return ve ? ve->getStringMessage() : std::string(e.what());
+}
+
+int vpReportRunError(const std::exception &e)
+{
+  std::cerr << "error: " << vpExceptionText(e) << std::endl;
   return dynamic_cast<const vpOutputFolderRefused *>(&e) ? vpExitUsage : vpExitFailure;
 }

@@ -88,12 +88,20 @@ case "$CASE" in
     ;;
   crashes)
     # Inputs that used to crash or abort inside ViSP/AprilTag/GSL: a clear error naming the input instead.
-    expect_error "recorder --blur 50" 1 "blur sigma 50" -- "$RECORDER" --scenario gate --out rec --blur 50
+    expect_error "recorder --blur 50" 2 "--blur 50 .*blur sigma 50" -- "$RECORDER" --scenario gate --out rec --blur 50
     [ -e rec ] && fail "recorder --blur 50 created its output folder"
-    expect_error "runner image_w=33000" nz "33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
-      --target apriltag --set image_w=33000 --set duration=0.1 --no-plots --out r1
-    expect_error "runner 100000x100000" nz "100000x100000" -- "$RUNNER" --scenario stationary --controller ibvs \
-      --target apriltag --set image_w=100000 --set image_h=100000 --set duration=0.1 --no-plots --out r2
+    # An image the renderer cannot make (focal lengths scaled with it, so that the field of view is plausible).
+    expect_error "runner image_w=33000" 2 "image_w.*33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
+      --target apriltag --set image_w=33000 --set fx=16000 --set duration=0.1 --no-plots --out r1
+    expect_error "runner 100000x100000" 2 "image_w.*100000x100000" -- "$RUNNER" --scenario stationary \
+      --controller ibvs --target apriltag --set image_w=100000 --set image_h=100000 --set fx=50000 --set fy=50000 \
+      --set duration=0.1 --no-plots --out r2
+    [ -e r1 ] || [ -e r2 ] && fail "runner created its output folder for a refused image size"
+    # Intrinsics that make no plausible camera with the image size (field of view outside [1, 170] deg).
+    expect_error "runner fx=1e-9" 2 "parameter 'fx'.*field of view" -- "$RUNNER" --scenario stationary \
+      --controller ibvs --set fx=1e-9 --set duration=0.1 --no-plots --out r3
+    expect_error "runner fy=1e6" 2 "parameter 'fy'.*field of view" -- "$RUNNER" --scenario stationary \
+      --controller ibvs --set fy=1e6 --set duration=0.1 --no-plots --out r3
     I=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
     expect_error "feature --tag-size 1e-300" 1 "tag size 1e-300" -- "$FEATURE" --image "$I" --tag-size 1e-300 \
       --fx 615 --fy 615 --u0 312 --v0 243
@@ -133,7 +141,7 @@ case "$CASE" in
     expect_error "recorder --duration 0" 2 "--duration" -- "$RECORDER" --scenario gate --out rec --duration 0
     expect_error "recorder --duration -1" 2 "--duration" -- "$RECORDER" --scenario gate --out rec --duration -1
     expect_error "recorder --seed -1" 2 "--seed.*-1" -- "$RECORDER" --scenario gate --out rec --seed -1
-    expect_error "recorder --background missing" 1 "missing.png" -- "$RECORDER" --scenario gate --out rec \
+    expect_error "recorder --background missing" 2 "missing.png" -- "$RECORDER" --scenario gate --out rec \
       --background "$WORK/missing.png"
     [ -e rec ] && fail "recorder created its output folder for a refused option"
     copy_seq seq 3
@@ -314,10 +322,10 @@ case "$CASE" in
     expect_error "montecarlo --merge with --seed" 2 "--merge .*--seed cannot be given" -- "$MC" --merge a b --seed 3 \
       --out sh
     [ -e sh ] && fail "montecarlo created its output folder for a refused --shard/--merge"
-    # A runner run that fails does not leave an empty output folder behind.
-    expect_error "runner failing at run time" 1 "33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
-      --target apriltag --set image_w=33000 --set duration=0.1 --no-plots --out failed
-    [ -e failed ] && fail "failed runner run left its output folder"
+    # A value only the image-in-the-loop target refuses is still refused before the output folder exists.
+    expect_error "runner refusing the AprilTag image" 2 "33000x" -- "$RUNNER" --scenario stationary --controller ibvs \
+      --target apriltag --set image_w=33000 --set fx=16000 --set duration=0.1 --no-plots --out failed
+    [ -e failed ] && fail "refused runner run left its output folder"
     ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;

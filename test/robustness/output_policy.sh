@@ -145,7 +145,7 @@ case "$CASE" in
     expect_rc "frame as FIFO" 0 "" "$NMPCREC" --input fifoframe --out o-fifoframe
     grep -q "frame 1 .*FIFO" "$WORK/stderr" || fail "frame as FIFO: not reported"
     mkfifo bg.png
-    expect_rc "recorder --background FIFO" 1 "bg.png.*FIFO" -- "$RECORDER" --scenario gate --duration 0.1 \
+    expect_rc "recorder --background FIFO" 2 "bg.png.*FIFO" -- "$RECORDER" --scenario gate --duration 0.1 \
       --background "$WORK/bg.png" --out o-bg
     if [ -x "$LIVE" ]; then
       expect_rc "live --video FIFO" 1 "FIFO" -- "$LIVE" --video "$WORK/bg.png" --out o-live

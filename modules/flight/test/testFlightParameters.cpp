@@ -215,8 +215,9 @@ TEST(FlightParameters, ConfigurationValidateChecksAcrossFields)
 TEST(FlightParameters, TableRangesAgreeWithTheOptionsValidate)
 {
   const std::vector<std::string> coupled = {
-      "image_w",    "image_h",    "bound_w",    "bound_h",    "room_x_min",          "room_x_max",
-      "room_y_min", "room_y_max", "room_z_min", "room_z_max", "nmpc_actuation_delay"}; // delay <= dt
+      "image_w",    "image_h",    "bound_w",    "bound_h",    "room_x_min",           "room_x_max",
+      "room_y_min", "room_y_max", "room_z_min", "room_z_max", "nmpc_actuation_delay", // delay <= dt
+      "fx",         "fy"}; // a field of view in [1, 170] deg with image_w / image_h
   int checked = 0;
   for (const std::string &name : vpFlightParameters::names()) {
     if (vpFlightParameters::isChoice(name) || std::find(coupled.begin(), coupled.end(), name) != coupled.end())
@@ -249,4 +250,31 @@ TEST(FlightParameters, TableRangesAgreeWithTheOptionsValidate)
     EXPECT_THROW(vpFlightParameters::set(c, name, os.str()), vpException) << name << "=" << outside;
   }
   EXPECT_GT(checked, 60);
+}
+
+// A focal length makes a camera only with its image side: the field of view 2 atan(w / (2 fx)) must lie in [1, 170]
+// deg. The ends computed here from the pinhole model are accepted just inside and refused just outside, naming the
+// parameters.
+TEST(FlightParameters, FocalLengthsGiveAPlausibleFieldOfView)
+{
+  const double w = 752.0, toRad = M_PI / 180.0;
+  const double fWide = 0.5 * w / std::tan(0.5 * 170.0 * toRad), fNarrow = 0.5 * w / std::tan(0.5 * 1.0 * toRad);
+  for (const double f : {fWide * 1.0001, fNarrow * 0.9999}) {
+    vpFlightConfiguration c = vpFlightConfiguration::preset("stationary");
+    vpFlightParameters::set(c, "image_w", "752");
+    c.scenario.camera.fx = f;
+    EXPECT_NO_THROW(c.validate()) << "fx = " << f;
+  }
+  for (const double f : {fWide * 0.9999, fNarrow * 1.0001}) {
+    vpFlightConfiguration c = vpFlightConfiguration::preset("stationary");
+    vpFlightParameters::set(c, "image_w", "752");
+    c.scenario.camera.fx = f;
+    try {
+      c.validate();
+      ADD_FAILURE() << "fx = " << f << " accepted";
+    } catch (const vpException &e) {
+      EXPECT_NE(e.getStringMessage().find("'fx'"), std::string::npos) << e.getStringMessage();
+      EXPECT_NE(e.getStringMessage().find("image_w = 752"), std::string::npos) << e.getStringMessage();
+    }
+  }
 }

@@ -23,6 +23,21 @@ void checkRoomAxis(const char *minField, const char *maxField, const char *minPa
     vpCheckOptionValue("vpQuadrotorSimulationOptions", maxField, maxParam, *hi, -kMaxMagnitude, kMaxMagnitude);
   }
 }
+//! A focal length gives a plausible camera only with its image side: the field of view 2 atan(side / (2 f)) must lie
+//! in [1, 170] deg. Outside, a pinhole camera is not what the sensor model stands for, and the pixel errors (and so the
+//! commands) reach absurd magnitudes that would be reported as valid.
+void checkFieldOfView(const char *focalParam, const char *sideParam, double f, double side)
+{
+  const double minDeg = 1.0, maxDeg = 170.0, toRad = M_PI / 180.0;
+  const double fMin = 0.5 * side / std::tan(0.5 * maxDeg * toRad), fMax = 0.5 * side / std::tan(0.5 * minDeg * toRad);
+  if (f >= fMin && f <= fMax)
+    return;
+  const double fovDeg = 2.0 * std::atan(0.5 * side / f) / toRad;
+  throw vpException(vpException::badValue,
+                    "bad value %.15g for vpCameraSensorModelOptions::%s (parameter '%s'): a field of view of %.6g deg "
+                    "with %s = %.15g (allowed %g to %g deg: %s in [%.6g, %.6g] px)",
+                    f, focalParam, focalParam, fovDeg, sideParam, side, minDeg, maxDeg, focalParam, fMin, fMax);
+}
 } // namespace
 
 void vpQuadrotorSimulationOptions::validate() const
@@ -70,6 +85,8 @@ void vpCameraSensorModelOptions::validate() const
     vpCheckOptionValue(o, "v0", "v0", *v0, -m, m);
   vpCheckOptionValue(o, "imageWidth", "image_w", imageWidth, 1, 100000);
   vpCheckOptionValue(o, "imageHeight", "image_h", imageHeight, 1, 100000);
+  checkFieldOfView("fx", "image_w", fx, imageWidth);
+  checkFieldOfView("fy", "image_h", fy, imageHeight);
   vpCheckOptionValue(o, "boundWidth", "bound_w", boundWidth, 0, imageWidth, true);
   vpCheckOptionValue(o, "boundHeight", "bound_h", boundHeight, 0, imageHeight, true);
   vpCheckOptionValue(o, "tiltDeg", "camera_tilt_deg", tiltDeg, -89, 89);
@@ -79,7 +96,7 @@ void vpCameraSensorModelOptions::validate() const
   vpCheckOptionValue(o, "dropout", "dropout", dropout, 0, 0.99);
   vpCheckOptionValue(o, "dropoutBurst", "dropout_burst", dropoutBurst, 1, 100000);
   vpCheckOptionValue(o, "latencySteps", "latency_steps", latencySteps, 0, 1000);
-  vpCheckOptionValue(o, "tagSize", "tag_size", tagSize, 0, m, true);
+  vpCheckOptionValue(o, "tagSize", "tag_size", tagSize, 1e-4, 1e4); // the AprilTag detector's range
   if (tagDetection != TAG_DETECTION_ROI && tagDetection != TAG_DETECTION_FULL)
     throw vpException(vpException::badValue, "bad value %d for vpCameraSensorModelOptions::tagDetection", tagDetection);
 }

@@ -52,6 +52,9 @@ void vpProgramStart();
 */
 int vpParseCommandLine(CLI::App &app, int argc, char **argv);
 
+//! The message of \e e: a vpException's own message (without ViSP's type prefix), else what().
+std::string vpExceptionText(const std::exception &e);
+
 /*!
   The exit code of a run that ends with \e e: 2 for a refused output folder (vpOutputFolderRefused), 1 otherwise;
   prints `error: <message>` on stderr.

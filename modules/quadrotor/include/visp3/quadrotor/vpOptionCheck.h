@@ -13,8 +13,8 @@
   \f$ lo \le x \le hi \f$ (\f$ lo < x \f$ if \e loOpen); NaN is outside every range.
 
   \code
-  vpCheckOptionValue("vpQuadrotorNMPCOptions", "rMin", "r_min", rMin, 0, 1e6);
-  // throws "bad value -1 for vpQuadrotorNMPCOptions::rMin (parameter 'r_min'): allowed [0, 1e+06]" for rMin = -1
+  vpCheckOptionValue("vpQuadrotorSimulationOptions", "dt", "dt", dt, 0, 1, true);
+  // throws "bad value -1 for vpQuadrotorSimulationOptions::dt (parameter 'dt'): allowed (0, 1]" for dt = -1
   \endcode
 */
 inline void vpCheckOptionValue(const char *owner, const char *field, const char *param, double x, double lo, double hi,
@@ -23,9 +23,9 @@ inline void vpCheckOptionValue(const char *owner, const char *field, const char 
   if ((loOpen ? x > lo : x >= lo) && x <= hi)
     return;
   if (param)
-    throw vpException(vpException::badValue, "bad value %g for %s::%s (parameter '%s'): allowed %s%g, %g]", x, owner,
-                      field, param, loOpen ? "(" : "[", lo, hi);
-  throw vpException(vpException::badValue, "bad value %g for %s::%s: allowed %s%g, %g]", x, owner, field,
+    throw vpException(vpException::badValue, "bad value %.15g for %s::%s (parameter '%s'): allowed %s%.15g, %.15g]", x,
+                      owner, field, param, loOpen ? "(" : "[", lo, hi);
+  throw vpException(vpException::badValue, "bad value %.15g for %s::%s: allowed %s%.15g, %.15g]", x, owner, field,
                     loOpen ? "(" : "[", lo, hi);
 }
 
