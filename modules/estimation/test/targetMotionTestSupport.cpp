@@ -318,7 +318,7 @@ FlightResult fly(const vpTargetMotionEstimatorConfig &cfg, const vpSimulatedTarg
   camera.setSeed(seed);
   vpTargetMotionEstimator est(cfg);
   const Vec3 dStar(3.0, 0.0, 0.0);
-  const double kGain = 1.5, g = 9.81;
+  const double kGain = 1.5, g = vpStandardGravity;
   Vec3 pV = eig(target.position(0.0)) - dStar, vPrev = Vec3::Zero();
   std::vector<Mat3> RWBhistory;
   std::vector<Vec3> pVhistory;

@@ -28,11 +28,11 @@ void checkVec3(const vpColVector &v, const char *name, bool strictlyPositive)
 } // namespace
 
 vpQuadrotorParameters::vpQuadrotorParameters()
-    : mass(0.68), inertia(vpColVector({0.007, 0.007, 0.012})), gravity(9.81), thrustMin(0.0), thrustMax(25.0),
-      thrustTimeConstant(0.03), rateMax(vpColVector({10.0, 10.0, 4.0})), torqueMax(vpColVector({1.0, 1.0, 0.2})),
-      torqueTimeConstant(0.02), rateKp(vpColVector({20.0, 20.0, 10.0})), rateKi(vpColVector({0.0, 0.0, 0.0})),
-      rateKd(vpColVector({0.0, 0.0, 0.0})), dragCoefficients(vpColVector({0.10, 0.10, 0.05})), innerRate(1000.0),
-      thrustGain(1.0)
+    : mass(0.68), inertia(vpColVector({0.007, 0.007, 0.012})), gravity(vpStandardGravity), thrustMin(0.0),
+      thrustMax(25.0), thrustTimeConstant(0.03), rateMax(vpColVector({10.0, 10.0, 4.0})),
+      torqueMax(vpColVector({1.0, 1.0, 0.2})), torqueTimeConstant(0.02), rateKp(vpColVector({20.0, 20.0, 10.0})),
+      rateKi(vpColVector({0.0, 0.0, 0.0})), rateKd(vpColVector({0.0, 0.0, 0.0})),
+      dragCoefficients(vpColVector({0.10, 0.10, 0.05})), innerRate(1000.0), thrustGain(1.0)
 {
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 vpQuadrotorState::vpQuadrotorState()
-    : p_W(3, 0.0), v_W(3, 0.0), q_WB(0.0, 0.0, 0.0, 1.0), w_B(3, 0.0), thrust(9.81), torque_B(3, 0.0)
+    : p_W(3, 0.0), v_W(3, 0.0), q_WB(0.0, 0.0, 0.0, 1.0), w_B(3, 0.0), thrust(vpStandardGravity), torque_B(3, 0.0)
 {
 }
 

@@ -17,7 +17,7 @@ vpFlightRecord rec(double t, double range, double u, double v, bool inFront)
   r.trueU = u;
   r.trueV = v;
   r.trueInFront = inFront;
-  r.cmd[0] = 9.81;
+  r.cmd[0] = vpStandardGravity;
   return r;
 }
 } // namespace

@@ -47,7 +47,7 @@ TEST(QuadrotorIbvs, HoversWithoutMeasurementAndRejectsNaN)
   vpQuadrotorIbvsController ibvs(bMc, 2.0);
   vpQuadrotorObservation obs; // no measurement, at rest, level
   const vpColVector u = ibvs.computeCommand(obs, 0.0);
-  EXPECT_NEAR(u[0], 9.81, 1e-9);
+  EXPECT_NEAR(u[0], vpStandardGravity, 1e-9);
   for (unsigned int i = 1; i < 4; ++i)
     EXPECT_NEAR(u[i], 0.0, 1e-12);
   EXPECT_FALSE(ibvs.lastSolveOk());

@@ -36,7 +36,7 @@ TEST(QuadrotorSimulator, HoverHoldsAltitude)
   vpQuadrotorSimulator sim;
   sim.setState(vpQuadrotorState::atRest(1.0, -2.0, 1.5, 0.7));
   for (int k = 0; k < 100; ++k)
-    sim.step(cmd(9.81, 0, 0, 0), 0.05);
+    sim.step(cmd(vpStandardGravity, 0, 0, 0), 0.05);
   const vpQuadrotorState s = sim.getState();
   EXPECT_NEAR(s.p_W[0], 1.0, 1e-9);
   EXPECT_NEAR(s.p_W[1], -2.0, 1e-9);
@@ -66,8 +66,8 @@ TEST(QuadrotorSimulator, FreeFallMatchesParabola)
   for (int k = 0; k < 20; ++k)
     sim.step(cmd(0.0, 0, 0, 0), 0.05);
   const vpQuadrotorState s = sim.getState();
-  EXPECT_NEAR(s.p_W[2], 10.0 - 0.5 * 9.81 * 1.0, 1e-9);
-  EXPECT_NEAR(s.v_W[2], -9.81, 1e-9);
+  EXPECT_NEAR(s.p_W[2], 10.0 - 0.5 * vpStandardGravity * 1.0, 1e-9);
+  EXPECT_NEAR(s.v_W[2], -vpStandardGravity, 1e-9);
   EXPECT_NEAR(s.p_W[0], 1.0, 1e-9);
 }
 
@@ -89,7 +89,7 @@ TEST(QuadrotorSimulator, ConstantRateFromSteadyStateIsExponential)
   const vpRotationMatrix R0 = s0.wRb();
   const double T = 1.7;
   for (int k = 0; k < 34; ++k)
-    sim.step(cmd(9.81, w[0], w[1], w[2]), 0.05);
+    sim.step(cmd(vpStandardGravity, w[0], w[1], w[2]), 0.05);
   const vpRotationMatrix expected = R0 * vpRotationMatrix(vpThetaUVector(w[0] * T, w[1] * T, w[2] * T));
   EXPECT_LT(angleBetween(expected, sim.getState().wRb()), 1e-9);
 }
@@ -101,19 +101,19 @@ TEST(QuadrotorSimulator, ConstantRateCommandFromRestIntegratesToExponential)
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   const double w[3] = {0.6, 0.4, -0.9};
   for (int k = 0; k < 30; ++k)
-    sim.step(cmd(9.81, w[0], w[1], w[2]), 0.05);
+    sim.step(cmd(vpStandardGravity, w[0], w[1], w[2]), 0.05);
   const vpQuadrotorState s1 = sim.getState();
   for (unsigned int i = 0; i < 3; ++i)
     EXPECT_NEAR(s1.w_B[i], w[i], 1e-3) << "axis " << i;
   for (int k = 0; k < 20; ++k)
-    sim.step(cmd(9.81, w[0], w[1], w[2]), 0.05);
+    sim.step(cmd(vpStandardGravity, w[0], w[1], w[2]), 0.05);
   const vpRotationMatrix expected = s1.wRb() * vpRotationMatrix(vpThetaUVector(w[0], w[1], w[2]));
   EXPECT_LT(angleBetween(expected, sim.getState().wRb()), 1e-3);
   // And the rate PID converges fast: it is within 10 % of the command after 0.15 s.
   vpQuadrotorSimulator sim2;
   sim2.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   for (int k = 0; k < 3; ++k)
-    sim2.step(cmd(9.81, 1.0, 0, 0), 0.05);
+    sim2.step(cmd(vpStandardGravity, 1.0, 0, 0), 0.05);
   EXPECT_NEAR(sim2.getState().w_B[0], 1.0, 0.1);
 }
 
@@ -147,7 +147,7 @@ TEST(QuadrotorSimulator, DragDissipatesKineticEnergy)
   sim.setState(s0);
   double e = 34.0;
   for (int k = 0; k < 40; ++k) {
-    sim.step(cmd(9.81, 0, 0, 0), 0.05);
+    sim.step(cmd(vpStandardGravity, 0, 0, 0), 0.05);
     const vpColVector v = sim.getState().v_W;
     const double ek = v[0] * v[0] + v[1] * v[1];
     EXPECT_LT(ek, e);
@@ -161,11 +161,11 @@ TEST(QuadrotorSimulator, RejectsBadInputAndKeepsState)
 {
   vpQuadrotorSimulator sim;
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
-  sim.step(cmd(9.81, 0.1, 0, 0), 0.05);
+  sim.step(cmd(vpStandardGravity, 0.1, 0, 0), 0.05);
   const vpQuadrotorState before = sim.getState();
   EXPECT_THROW(sim.step(cmd(NAN, 0, 0, 0), 0.05), vpException);
-  EXPECT_THROW(sim.step(cmd(9.81, 0, INFINITY, 0), 0.05), vpException);
-  EXPECT_THROW(sim.step(cmd(9.81, 0, 0, 0), 0.0), vpException);
+  EXPECT_THROW(sim.step(cmd(vpStandardGravity, 0, INFINITY, 0), 0.05), vpException);
+  EXPECT_THROW(sim.step(cmd(vpStandardGravity, 0, 0, 0), 0.0), vpException);
   EXPECT_THROW(sim.step(vpColVector(3, 0.0), 0.05), vpException);
   vpQuadrotorState bad = before;
   bad.q_WB = vpQuaternionVector(0, 0, 0, 0);

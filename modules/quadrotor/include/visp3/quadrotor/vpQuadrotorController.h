@@ -23,7 +23,7 @@
   class MyController : public vpQuadrotorController {
   public:
     vpColVector computeCommand(const vpQuadrotorObservation &obs, double t) override {
-      vpColVector u(4, 0.0); u[0] = 9.81; return u; // hover
+      vpColVector u(4, 0.0); u[0] = vpStandardGravity; return u; // hover
     }
     bool lastSolveOk() const override { return true; }
     std::string name() const override { return "hover"; }

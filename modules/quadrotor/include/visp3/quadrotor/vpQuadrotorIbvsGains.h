@@ -40,7 +40,7 @@ public:
   double maxThrust = 20.0;               //!< Collective thrust command limit [m/s^2].
   double holdTimeout = 0.5;              //!< Hold the last reference this long without measurement [s].
   bool useTargetVelocity = false;        //!< Feed the target velocity forward when the observation knows it.
-  double gravity = 9.81;                 //!< Gravity [m/s^2].
+  double gravity = vpStandardGravity;    //!< Gravity [m/s^2].
 
   /*!
     Throws vpException::badValue naming the field and its allowed range: every gain and limit finite and > 0

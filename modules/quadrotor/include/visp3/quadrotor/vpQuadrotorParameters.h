@@ -43,7 +43,7 @@ public:
 
   double mass;                  //!< Vehicle mass [kg] (0.68).
   vpColVector inertia;          //!< Principal moments of inertia (Jxx, Jyy, Jzz) [kg m^2] (0.007, 0.007, 0.012).
-  double gravity;               //!< Gravity magnitude [m/s^2] (9.81), acting along -z_W.
+  double gravity;               //!< Gravity magnitude [m/s^2] (vpStandardGravity), acting along -z_W.
   double thrustMin;             //!< Minimum mass-normalised collective thrust [m/s^2] (0).
   double thrustMax;             //!< Maximum mass-normalised collective thrust [m/s^2] (25).
   double thrustTimeConstant;    //!< First-order lag of the collective thrust [s] (0.03).

@@ -35,7 +35,7 @@
   vpQuadrotorSimulator sim;                                   // default vpQuadrotorParameters
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   vpColVector u(4, 0.0);
-  u[0] = 9.81;                                                // hover thrust, zero body rates
+  u[0] = vpStandardGravity;                                   // hover thrust, zero body rates
   for (int k = 0; k < 100; ++k)
     sim.step(u, 0.05);                                        // 5 s at 20 Hz, 50 inner steps each
   std::cout << sim.getState().p_W.t() << std::endl;

@@ -28,7 +28,7 @@
 class VISPNMPC_EXPORT vpQuadrotorState
 {
 public:
-  //! At rest at the origin, level, yaw 0, thrust state 9.81 (hover), zero torque.
+  //! At rest at the origin, level, yaw 0, thrust state vpStandardGravity (hover), zero torque.
   vpQuadrotorState();
 
   /*!
@@ -37,7 +37,7 @@ public:
     \param yaw : heading about z_W [rad].
     \param gravity : hover thrust [m/s^2].
   */
-  static vpQuadrotorState atRest(double x, double y, double z, double yaw, double gravity = 9.81);
+  static vpQuadrotorState atRest(double x, double y, double z, double yaw, double gravity = vpStandardGravity);
 
   //! Rotation \f$R_{WB}\f$ from the quaternion.
   vpRotationMatrix wRb() const;
