@@ -8,8 +8,6 @@ envelope_success.png into the first DIR (under its output-folder policy), or int
 of several sweeps, e.g. out/envelope), and prints the success table (and, per controller and motion, the largest
 acceleration up to which every level keeps success >= 0.9).
 """
-import csv
-import json
 import math
 import os
 import sys
@@ -18,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from montecarlo_runs import campaign_arguments, load_campaign  # noqa: E402
 from safe_output import save_figure  # noqa: E402
 
 # The grid of mcEnvelopeCells() (apps/montecarlo/mcFlight.cpp).
@@ -40,14 +39,7 @@ def acceleration(row):
 
 
 def load(d):
-    with open(os.path.join(d, "runs.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
-    name = os.path.basename(os.path.normpath(d))
-    try:
-        with open(os.path.join(d, "summary.json")) as f:
-            name = json.load(f).get("controller", name)
-    except (OSError, ValueError):
-        pass
+    name, rows, _ = load_campaign(d)
     cells = {}
     for r in rows:
         if r["scenario"] not in ("gate", "moving"):
@@ -79,15 +71,10 @@ def edge(cells, motion):
 
 
 def main(argv):
-    out_dir = None
-    if "--out-dir" in argv:
-        i = argv.index("--out-dir")
-        out_dir = argv[i + 1]
-        argv = argv[:i] + argv[i + 2:]
-    if not argv:
+    out_dir, dirs, data = campaign_arguments(argv, "--out-dir", load)
+    if data is None:
         print(__doc__)
         return 2
-    data = [load(d) for d in argv]
 
     # Heat maps: one row per controller, one column per motion.
     fig, axes = plt.subplots(len(data), 2, figsize=(10, 2.4 * len(data) + 0.8), squeeze=False,
@@ -138,8 +125,8 @@ def main(argv):
             f.savefig(os.path.join(out_dir, fname), dpi=110)
             print("wrote", os.path.join(out_dir, fname))
         else:  # into the sweep's folder, under the output-folder policy
-            save_figure(f, argv[0], fname, dpi=110)
-            print("wrote", os.path.join(argv[0], fname))
+            save_figure(f, dirs[0], fname, dpi=110)
+            print("wrote", os.path.join(dirs[0], fname))
 
     for name, cells, runs, collisions, min_range in data:
         print("%s: %d runs, %d collisions, min range %.2f m" % (name, runs, collisions, min_range))

@@ -5,8 +5,6 @@ usage: /usr/bin/python3 tools/plot_montecarlo.py DIR [DIR ...] [--out FILE]
 Each DIR holds runs.csv (and summary.json); several DIRs (e.g. ibvs and nmpc with the same seed) are overlaid.
 Writes DIR/success_vs_noise.png for the first DIR unless --out is given.
 """
-import csv
-import json
 import os
 import sys
 
@@ -14,6 +12,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from montecarlo_runs import campaign_arguments, load_campaign  # noqa: E402
 from safe_output import save_figure  # noqa: E402
 
 PANELS = [("pixel_noise", "pixel noise sigma [px]", [0, 0.5, 1.0, 1.5, 2.0]),
@@ -23,17 +22,9 @@ PANELS = [("pixel_noise", "pixel noise sigma [px]", [0, 0.5, 1.0, 1.5, 2.0]),
 
 
 def load(d):
-    with open(os.path.join(d, "runs.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
-    name = os.path.basename(os.path.normpath(d))
-    try:
-        with open(os.path.join(d, "summary.json")) as f:
-            summary = json.load(f)
-        name = summary.get("controller", name)
-        if summary.get("disturbances") is False:
-            name += ", no disturbances"
-    except (OSError, ValueError):
-        pass
+    name, rows, summary = load_campaign(d)
+    if summary.get("disturbances") is False:
+        name += ", no disturbances"
     return name, rows
 
 
@@ -50,15 +41,10 @@ def binned(rows, key, edges):
 
 
 def main(argv):
-    out = None
-    if "--out" in argv:
-        i = argv.index("--out")
-        out = argv[i + 1]
-        argv = argv[:i] + argv[i + 2:]
-    if not argv:
+    out, dirs, data = campaign_arguments(argv, "--out", load)
+    if data is None:
         print(__doc__)
         return 2
-    data = [load(d) for d in argv]
     fig, axes = plt.subplots(2, 2, figsize=(10, 7))
     for ax, (key, label, edges) in zip(axes.flat, PANELS):
         for name, rows in data:
@@ -78,8 +64,8 @@ def main(argv):
         path = out
         fig.savefig(path, dpi=110)
     else:  # into the campaign folder, under the output-folder policy
-        path = os.path.join(argv[0], "success_vs_noise.png")
-        save_figure(fig, argv[0], "success_vs_noise.png", dpi=110)
+        path = os.path.join(dirs[0], "success_vs_noise.png")
+        save_figure(fig, dirs[0], "success_vs_noise.png", dpi=110)
     print("wrote", path)
     return 0
 

@@ -99,7 +99,9 @@ std::vector<vpFlightRecord> flyWithMismatch(vpQuadrotorScenario &sc, const mcRun
   const std::vector<vpFlightRecord> log = sc.run(controller);
   for (const vpFlightRecord &r : log) {
     res.solveMs.push_back(r.solveMs);
-    if (!r.solveOk)
+    if (!r.measValid)
+      ++res.stepsWithoutMeasurement;
+    else if (!r.solveOk)
       ++res.solveFailures;
     if (r.solverFallback)
       ++res.solverFallbacks;
@@ -291,12 +293,12 @@ std::vector<std::string> mcRunParameters::csvValues() const
 
 bool mcRunResult::success() const
 {
-  return !crashed && visibleFraction >= 0.99 && rangeErrorMean <= 0.3;
+  return !crashed && metrics.visibleFraction >= 0.99 && metrics.rangeErrorMean <= 0.3;
 }
 
 bool mcRunResult::collision() const
 {
-  return !crashed && minRange < 0.3;
+  return !crashed && metrics.minRange < 0.3;
 }
 
 std::vector<std::string> mcRunResult::csvColumns()
@@ -306,6 +308,7 @@ std::vector<std::string> mcRunResult::csvColumns()
           "nan_commands",
           "controller_exceptions",
           "solve_failures",
+          "steps_without_measurement",
           "solver_fallbacks",
           "visible_fraction",
           "in_bound_fraction",
@@ -333,21 +336,22 @@ std::vector<std::string> mcRunResult::csvValues() const
   std::replace(e.begin(), e.end(), '\n', ' ');
   return {crashed ? "1" : "0",
           std::to_string(steps),
-          std::to_string(nanCommands),
+          std::to_string(metrics.nanCommands),
           std::to_string(controllerExceptions),
           std::to_string(solveFailures),
+          std::to_string(stepsWithoutMeasurement),
           std::to_string(solverFallbacks),
-          num(visibleFraction),
-          num(inBoundFraction),
-          num(finalRangeError),
-          num(rangeErrorMean),
-          num(rangeErrorMax),
-          num(imageErrorRms),
-          num(minRange),
-          num(maxSpeed),
-          num(maxRollDeg),
-          num(maxPitchDeg),
-          num(overshoot),
+          num(metrics.visibleFraction),
+          num(metrics.inBoundFraction),
+          num(metrics.finalRangeError),
+          num(metrics.rangeErrorMean),
+          num(metrics.rangeErrorMax),
+          num(metrics.imageErrorRms),
+          num(metrics.minRange),
+          num(metrics.maxSpeed),
+          num(metrics.maxRollDeg),
+          num(metrics.maxPitchDeg),
+          num(metrics.overshoot),
           success() ? "1" : "0",
           collision() ? "1" : "0",
           num(mx),
@@ -374,20 +378,8 @@ mcRunResult mcFly(const mcRunParameters &p, const std::string &controller)
     vpQuadrotorScenario sc(c.scenario);
     std::unique_ptr<vpQuadrotorController> ctrl = makeController(controller, sc, c.controllers);
     const std::vector<vpFlightRecord> log = flyWithMismatch(sc, p, *ctrl, res);
-    const vpFlightMetrics m = sc.metrics(log);
+    res.metrics = sc.metrics(log);
     res.steps = static_cast<int>(log.size());
-    res.nanCommands = m.nanCommands;
-    res.visibleFraction = m.visibleFraction;
-    res.inBoundFraction = m.inBoundFraction;
-    res.finalRangeError = m.finalRangeError;
-    res.rangeErrorMean = m.rangeErrorMean;
-    res.rangeErrorMax = m.rangeErrorMax;
-    res.imageErrorRms = m.imageErrorRms;
-    res.minRange = m.minRange;
-    res.maxSpeed = m.maxSpeed;
-    res.maxRollDeg = m.maxRollDeg;
-    res.maxPitchDeg = m.maxPitchDeg;
-    res.overshoot = m.overshoot;
   } catch (const std::exception &e) {
     res.crashed = true;
     res.error = e.what();

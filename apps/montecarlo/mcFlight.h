@@ -7,6 +7,7 @@
 
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/nmpc/vpServoNMPCConfig.h>
+#include <visp3/quadrotor/vpFlightMetrics.h>
 
 #include <cstdint>
 #include <string>
@@ -74,13 +75,12 @@ struct mcRunResult
   bool crashed = false; //!< an exception escaped the flight
   std::string error;    //!< its message
   int steps = 0;
-  int nanCommands = 0;          //!< non-finite commands (replaced by hover in the simulation)
-  int controllerExceptions = 0; //!< vpException thrown by computeCommand (replaced by hover)
-  int solveFailures = 0;        //!< steps with lastSolveOk() false (includes dropouts)
-  int solverFallbacks = 0;      //!< steps whose solve the controller's fallback solver finished
-  double visibleFraction = 0, inBoundFraction = 0, finalRangeError = 0, minRange = 0;
-  double rangeErrorMean = 0, rangeErrorMax = 0, imageErrorRms = 0; //!< tracking over the second half of the flight
-  double maxSpeed = 0, maxRollDeg = 0, maxPitchDeg = 0, overshoot = 0;
+  int controllerExceptions = 0;    //!< vpException thrown by computeCommand (replaced by hover)
+  int solveFailures = 0;           //!< steps with a measurement whose solve failed (lastSolveOk() false)
+  int stepsWithoutMeasurement = 0; //!< steps the controller received no measurement (dropouts, target out of view)
+  int solverFallbacks = 0;         //!< steps whose solve the controller's fallback solver finished
+  //! the flight's metrics (vpQuadrotorScenario::metrics()); nanCommands: non-finite commands, replaced by hover
+  vpFlightMetrics metrics;
   double wallSeconds = 0;
   std::vector<double> solveMs; //!< wall time of every computeCommand() call
   //! visible >= 99 % of the steps and mean |r - r*| over the second half of the flight (range_error_mean_m) <= 0.3 m

@@ -199,18 +199,9 @@ int main(int argc, char **argv)
                                  ", detect median " + std::to_string(detection.detectMsMedian()) + " ms\n"
                            : std::string())
               << m.toJson();
-    if (plots) {
-      // No shell: the output folder reaches the script as one argument, whatever characters it holds.
-      folder.expectFiles({"image_plane.png", "trajectory.png", "attitude_speed.png"}); // what plot_flight.py writes
-      const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath("plot_flight.py"),
-                                            folder.getResolvedDirectory()};
-      const int rc = vpSpawnAndWait(cmd);
-      if (rc != 0) {
-        std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
-        folder.fail("plotting failed");
-        return 1;
-      }
-    }
+    if (plots &&
+        !vpPlotIntoFolder(folder, "plot_flight.py", {"image_plane.png", "trajectory.png", "attitude_speed.png"}))
+      return 1;
     folder.finish();
   } catch (const vpException &e) {
     folder.fail(e.getStringMessage());

@@ -4,8 +4,11 @@
  */
 #include <visp3/common_app/vpProgramSpawn.h>
 
+#include <visp3/common_app/vpOutputFolder.h>
+
 #include <cerrno>
 #include <climits>
+#include <iostream>
 #include <spawn.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -121,4 +124,16 @@ std::string vpProgramScriptPath(const std::string &name)
     dir = slash == std::string::npos ? "." : path.substr(0, slash);
   }
   return dir + "/../share/vispnmpc/tools/" + name;
+}
+
+bool vpPlotIntoFolder(vpOutputFolder &folder, const std::string &script, const std::vector<std::string> &figures)
+{
+  folder.expectFiles(figures);
+  const std::vector<std::string> cmd = {"/usr/bin/python3", vpProgramScriptPath(script), folder.getResolvedDirectory()};
+  const int rc = vpSpawnAndWait(cmd);
+  if (rc == 0)
+    return true;
+  std::cerr << "error: plotting failed with status " << rc << " (" << vpQuoteCommandLine(cmd) << ")\n";
+  folder.fail("plotting failed");
+  return false;
 }

@@ -1,4 +1,5 @@
 # ctest driver for nmpc-montecarlo: -DPROGRAM=... -DCONTROLLER=ibvs|nmpc|ibvs-est|follow -DOUT=dir
+include(${CMAKE_CURRENT_LIST_DIR}/montecarloChecks.cmake)
 foreach(_t 1 2)
   execute_process(COMMAND ${PROGRAM} --runs 4 --seed 7 --controller ${CONTROLLER} --duration 3 --threads ${_t}
                           --out ${OUT}/t${_t} --no-plot
@@ -7,18 +8,14 @@ foreach(_t 1 2)
     message(FATAL_ERROR "nmpc-montecarlo failed (${_rc}):\n${_out}\n${_err}")
   endif()
   file(READ ${OUT}/t${_t}/summary.json _json)
-  foreach(_key crashes nan_commands controller_exceptions)
-    string(JSON _v GET "${_json}" ${_key})
-    if(NOT _v EQUAL 0)
-      message(FATAL_ERROR "${_key} = ${_v} (expected 0):\n${_json}")
-    endif()
-  endforeach()
+  mc_expect_no_failure("${_json}")
   string(JSON _runs GET "${_json}" runs)
   if(NOT _runs EQUAL 4)
     message(FATAL_ERROR "runs = ${_runs}")
   endif()
-  # Drop the timing columns (solve_ms_max, wall_s) before comparing thread counts.
+  mc_check_step_counts(${OUT}/t${_t})
   file(STRINGS ${OUT}/t${_t}/runs.csv _lines)
+  # Drop the timing columns (solve_ms_max, wall_s) before comparing thread counts.
   list(LENGTH _lines _n)
   if(NOT _n EQUAL 5)
     message(FATAL_ERROR "runs.csv has ${_n} lines, expected 5")

@@ -1,6 +1,7 @@
 # ctest driver of nmpc-montecarlo --envelope: -DPROGRAM=... -DOUT=dir. One pass over the 36 cells (short flights):
 # run k flies cell k (gate for k < 18, the S path after; range noise 0, 0.04, 0.08 in turn; the acceleration level
 # (k mod 18) / 3 + 1 m/s^2: gate v^2 / A, S path A (2 pi / T)^2), and the figures are written.
+include(${CMAKE_CURRENT_LIST_DIR}/montecarloChecks.cmake)
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${PROGRAM} --envelope --runs 36 --seed 3 --controller follow --duration 3 --threads 1
                         --out ${OUT}
@@ -13,12 +14,8 @@ string(JSON _env GET "${_json}" envelope)
 if(NOT _env)
   message(FATAL_ERROR "summary.json does not record the envelope sweep:\n${_json}")
 endif()
-foreach(_key crashes nan_commands controller_exceptions)
-  string(JSON _v GET "${_json}" ${_key})
-  if(NOT _v EQUAL 0)
-    message(FATAL_ERROR "${_key} = ${_v} (expected 0):\n${_json}")
-  endif()
-endforeach()
+mc_expect_no_failure("${_json}")
+mc_check_step_counts(${OUT})
 foreach(_png envelope_heatmap.png envelope_success.png success_vs_noise.png)
   if(NOT EXISTS ${OUT}/${_png})
     message(FATAL_ERROR "${_png} missing in ${OUT}")

@@ -38,14 +38,8 @@ expect_rc() {
 snapshot() {
   (cd "$1" && find . -printf '%p %y %l %s\n' | LC_ALL=C sort && find . -type f -exec sha256sum {} + | LC_ALL=C sort)
 }
-copy_seq() { # copy_seq NAME FRAMES
-  local d="$WORK/$1" n="$2"
-  mkdir -p "$d"
-  cp "$SRC/data/gate/camera.xml" "$SRC/data/gate/sequence.json" "$d/"
-  head -n $((n + 1)) "$SRC/data/gate/states.csv" > "$d/states.csv"
-  for ((k = 0; k < n; ++k)); do cp "$SRC/data/gate/$(printf %06d $k).png" "$d/"; done
-  sed -i "s/\"frames\": [0-9]*/\"frames\": $n/" "$d/sequence.json"
-}
+# copy_seq NAME FRAMES: a copy of the first frames of a recorded sequence, for editing.
+. "$SRC/test/robustness/sequence_copy.sh"
 
 # Each program with a short run into the folder given last.
 copy_seq seq 3
@@ -201,6 +195,10 @@ case "$CASE" in
     bad csv-fifo "rm runs.csv && mkfifo runs.csv" "runs.csv.*FIFO"
     bad json-device "rm shard.json && ln -s /dev/zero shard.json" "shard.json.*device"
     bad mismatch "awk -F, -v OFS=, 'NR == 2 {\$27 = 1 - \$27} {print}' runs.csv > r && mv r runs.csv" "differ from shard.json|crashed"
+    # Columns 31 and 32: solve_failures, steps_without_measurement.
+    bad solve-failures "awk -F, -v OFS=, 'NR == 2 {\$31 = \$31 + 1} {print}' runs.csv > r && mv r runs.csv" "differ from shard.json"
+    bad unmeasured "awk -F, -v OFS=, 'NR == 2 {\$32 = \$32 + 1} {print}' runs.csv > r && mv r runs.csv" "differ from shard.json"
+    bad unmeasured-json "$(declare -f jq_set); jq_set \"del(j['results'][0]['steps_without_measurement'])\"" "steps_without_measurement"
     ;;
   write-error)
     # A file-size limit makes the writes fail (EFBIG): no file under a final name, INCOMPLETE says why (in a folder

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+class vpOutputFolder;
+
 /*!
   Runs \e argv[0] (looked up in PATH when it has no '/') with the arguments \e argv[1..] and waits for it. The
   arguments reach the program verbatim: no shell parses them, so quotes, `$(...)`, `;` or spaces in a path are just
@@ -38,5 +40,13 @@ std::string vpProgramScriptPath(const std::string &name);
 
 //! \e argv as one line for messages, each argument single-quoted as a POSIX shell would need it (display only).
 std::string vpQuoteCommandLine(const std::vector<std::string> &argv);
+
+/*!
+  Draws figures into \e folder: declares \e figures (what the script writes) as files of the run, then runs
+  `/usr/bin/python3 <script> <folder>` (vpProgramScriptPath(), no shell: the folder reaches the script as one
+  argument, whatever characters it holds). On a non-zero status prints the error and the command, marks the folder
+  failed ("plotting failed") and returns false.
+*/
+bool vpPlotIntoFolder(vpOutputFolder &folder, const std::string &script, const std::vector<std::string> &figures);
 
 #endif

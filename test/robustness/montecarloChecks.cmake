@@ -1,0 +1,48 @@
+# Checks of an nmpc-montecarlo output folder, shared by the ctest drivers checkMonteCarlo*.cmake (include()).
+
+# mc_expect_no_failure(JSON): crashes, nan_commands and controller_exceptions of summary.json are 0.
+function(mc_expect_no_failure _json)
+  foreach(_key crashes nan_commands controller_exceptions)
+    string(JSON _v GET "${_json}" ${_key})
+    if(NOT _v EQUAL 0)
+      message(FATAL_ERROR "${_key} = ${_v} (expected 0):\n${_json}")
+    endif()
+  endforeach()
+endfunction()
+
+# mc_check_step_counts(DIR): summary.json's solve_failures and steps_without_measurement are the sums of the runs.csv
+# columns; a step has at most one of them (a failed solve is a step with a measurement), so together they are at
+# most the run's steps.
+function(mc_check_step_counts _dir)
+  file(READ ${_dir}/summary.json _json)
+  file(STRINGS ${_dir}/runs.csv _lines)
+  list(GET _lines 0 _header)
+  string(REPLACE "," ";" _header "${_header}")
+  list(FIND _header steps _iSteps)
+  list(FIND _header solve_failures _iFail)
+  list(FIND _header steps_without_measurement _iNoMeas)
+  if(_iFail LESS 0 OR _iNoMeas LESS 0)
+    message(FATAL_ERROR "${_dir}/runs.csv lacks solve_failures or steps_without_measurement: ${_header}")
+  endif()
+  set(_sumFail 0)
+  set(_sumNoMeas 0)
+  list(REMOVE_AT _lines 0)
+  foreach(_l ${_lines})
+    string(REPLACE "," ";" _cells "${_l}")
+    list(GET _cells ${_iSteps} _steps)
+    list(GET _cells ${_iFail} _fail)
+    list(GET _cells ${_iNoMeas} _noMeas)
+    math(EXPR _both "${_fail} + ${_noMeas}")
+    if(_both GREATER _steps)
+      message(FATAL_ERROR "solve_failures ${_fail} + steps_without_measurement ${_noMeas} > steps ${_steps}: ${_l}")
+    endif()
+    math(EXPR _sumFail "${_sumFail} + ${_fail}")
+    math(EXPR _sumNoMeas "${_sumNoMeas} + ${_noMeas}")
+  endforeach()
+  string(JSON _fail GET "${_json}" solve_failures)
+  string(JSON _noMeas GET "${_json}" steps_without_measurement)
+  if(NOT _fail EQUAL _sumFail OR NOT _noMeas EQUAL _sumNoMeas)
+    message(FATAL_ERROR "summary solve_failures ${_fail}, steps_without_measurement ${_noMeas}; runs.csv sums "
+                        "${_sumFail}, ${_sumNoMeas}")
+  endif()
+endfunction()
