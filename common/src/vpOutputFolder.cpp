@@ -4,6 +4,8 @@
  */
 #include <visp3/common_app/vpOutputFolder.h>
 
+#include "vpOutputFolderIo.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <climits>
@@ -17,95 +19,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <nlohmann/json.hpp>
+
+using namespace vpOutputFolderIo;
 
 namespace {
 const size_t recordMaxBytes = 64u * 1024u * 1024u;
-
-std::string errorText(int e)
-{
-  return std::strerror(e);
-}
-
-[[noreturn]] void refuse(const std::string &msg)
-{
-  throw vpOutputFolderRefused(msg);
-}
-
-[[noreturn]] void ioFailure(const std::string &msg)
-{
-  throw vpException(vpException::ioError, "%s", msg.c_str());
-}
-
-//! A plain file name: not empty, no '/', not "." or "..".
-bool plainName(const std::string &n)
-{
-  return !n.empty() && n != "." && n != ".." && n.find('/') == std::string::npos;
-}
-
-//! The entries of the folder open as \e fd, sorted.
-std::vector<std::string> entries(int fd, const std::string &dir)
-{
-  const int dup = fcntl(fd, F_DUPFD_CLOEXEC, 0);
-  DIR *d = dup >= 0 ? fdopendir(dup) : nullptr;
-  if (!d) {
-    const int e = errno;
-    if (dup >= 0)
-      close(dup);
-    ioFailure("output folder \"" + dir + "\" cannot be read (" + errorText(e) + ")");
-  }
-  std::vector<std::string> names;
-  while (const dirent *e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n != "." && n != "..")
-      names.push_back(n);
-  }
-  closedir(d);
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-//! What the entry \e name of the folder \e fd is, for messages; empty for a regular file.
-std::string entryKind(int fd, const std::string &name)
-{
-  struct stat st;
-  if (fstatat(fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0)
-    return "unreadable (" + errorText(errno) + ")";
-  if (S_ISREG(st.st_mode))
-    return std::string();
-  if (S_ISLNK(st.st_mode))
-    return "a symbolic link";
-  if (S_ISDIR(st.st_mode))
-    return "a folder";
-  return "not a regular file";
-}
-
-bool exists(int fd, const std::string &name)
-{
-  struct stat st;
-  return fstatat(fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0;
-}
-
-//! Writes all of \e data to \e fd; false with errno set on failure.
-bool writeAll(int fd, const char *data, size_t n)
-{
-  while (n > 0) {
-    const ssize_t w = ::write(fd, data, n);
-    if (w < 0 && errno == EINTR)
-      continue;
-    if (w <= 0) {
-      if (w == 0)
-        errno = EIO;
-      return false;
-    }
-    data += w;
-    n -= static_cast<size_t>(w);
-  }
-  return true;
-}
 
 //! mkdir -p; true when the last component was created by this call.
 bool makeDirectories(const std::string &dir)
@@ -143,90 +62,6 @@ std::string nowText()
   return when;
 }
 } // namespace
-
-// ---------------------------------------------------------------------------------------------------------------
-// vpOutputFile
-
-class vpOutputFile::Buffer : public std::streambuf
-{
-public:
-  explicit Buffer(int fd) : m_fd(fd), m_data(1 << 16) { setp(m_data.data(), m_data.data() + m_data.size()); }
-  int fd() const { return m_fd; }
-  int error() const { return m_errno; }
-  //! Writes the buffer out; closes the descriptor (checked). Returns 0, else errno.
-  int closeFile()
-  {
-    if (sync() != 0 && m_errno == 0)
-      m_errno = EIO;
-    if (m_fd >= 0) {
-      if (::close(m_fd) != 0 && m_errno == 0)
-        m_errno = errno;
-      m_fd = -1;
-    }
-    return m_errno;
-  }
-  void abandon()
-  {
-    if (m_fd >= 0)
-      ::close(m_fd);
-    m_fd = -1;
-  }
-
-protected:
-  int_type overflow(int_type c) override
-  {
-    if (sync() != 0)
-      return traits_type::eof();
-    if (!traits_type::eq_int_type(c, traits_type::eof())) {
-      *pptr() = traits_type::to_char_type(c);
-      pbump(1);
-    }
-    return traits_type::not_eof(c);
-  }
-  int sync() override
-  {
-    const size_t n = static_cast<size_t>(pptr() - pbase());
-    if (n == 0)
-      return m_errno == 0 ? 0 : -1;
-    if (m_errno == 0 && (m_fd < 0 || !writeAll(m_fd, pbase(), n)))
-      m_errno = m_fd < 0 ? EBADF : errno;
-    setp(m_data.data(), m_data.data() + m_data.size());
-    return m_errno == 0 ? 0 : -1;
-  }
-
-private:
-  int m_fd;
-  int m_errno = 0;
-  std::vector<char> m_data;
-};
-
-vpOutputFile::vpOutputFile(vpOutputFolder &folder, const std::string &name)
-    : std::ostream(nullptr), m_folder(folder), m_name(name)
-{
-  folder.enter(name);
-  m_buf = std::make_unique<Buffer>(folder.createNew(vpOutputFolder::partialName(name)));
-  rdbuf(m_buf.get());
-}
-
-vpOutputFile::~vpOutputFile()
-{
-  if (m_buf && m_buf->fd() >= 0) { // not committed: no half-written file stays
-    m_buf->abandon();
-    unlinkat(m_folder.m_fd, vpOutputFolder::partialName(m_name).c_str(), 0);
-  }
-}
-
-void vpOutputFile::commit()
-{
-  const std::string partial = m_folder.path(vpOutputFolder::partialName(m_name));
-  flush();
-  const int e = m_buf->closeFile();
-  if (e != 0) {
-    unlinkat(m_folder.m_fd, vpOutputFolder::partialName(m_name).c_str(), 0);
-    ioFailure("cannot write " + partial + " (" + errorText(e) + ")");
-  }
-  m_folder.renameInside(vpOutputFolder::partialName(m_name), m_name);
-}
 
 // ---------------------------------------------------------------------------------------------------------------
 // vpOutputFolder
@@ -361,29 +196,25 @@ void vpOutputFolder::writeRecord()
   nlohmann::ordered_json j;
   j["program"] = m_program;
   j["files"] = m_files;
-  const std::string text = j.dump(1) + "\n";
-  const std::string tmp = partialName(recordName());
-  unlinkat(m_fd, tmp.c_str(), 0);
-  const int fd = createNew(tmp);
-  if (!writeAll(fd, text.data(), text.size()) || close(fd) != 0) {
-    const int e = errno;
-    unlinkat(m_fd, tmp.c_str(), 0);
-    ioFailure("cannot write the run record " + path(recordName()) + " (" + errorText(e) + ")");
-  }
-  renameInside(tmp, recordName());
+  writeWhole(recordName(), j.dump(1) + "\n", "the run record " + path(recordName()));
 }
 
 void vpOutputFolder::writeMarker(const std::string &text)
 {
-  const std::string tmp = partialName(incompleteMarker());
+  writeWhole(incompleteMarker(), text, path(incompleteMarker()));
+}
+
+void vpOutputFolder::writeWhole(const std::string &name, const std::string &text, const std::string &what)
+{
+  const std::string tmp = partialName(name);
   unlinkat(m_fd, tmp.c_str(), 0);
   const int fd = createNew(tmp);
   if (!writeAll(fd, text.data(), text.size()) || close(fd) != 0) {
     const int e = errno;
     unlinkat(m_fd, tmp.c_str(), 0);
-    ioFailure("cannot write " + path(incompleteMarker()) + " (" + errorText(e) + ")");
+    ioFailure("cannot write " + what + " (" + errorText(e) + ")");
   }
-  renameInside(tmp, incompleteMarker());
+  renameInside(tmp, name);
 }
 
 void vpOutputFolder::enter(const std::string &name)
@@ -412,37 +243,6 @@ void vpOutputFolder::renameInside(const std::string &from, const std::string &to
 {
   if (renameat(m_fd, from.c_str(), m_fd, to.c_str()) != 0)
     ioFailure("cannot rename " + path(from) + " to " + path(to) + " (" + errorText(errno) + ")");
-}
-
-void vpOutputFolder::writeFile(const std::string &name, const std::string &content)
-{
-  vpOutputFile f(*this, name);
-  f.write(content.data(), static_cast<std::streamsize>(content.size()));
-  f.commit();
-}
-
-void vpOutputFolder::writeImage(const std::string &name, const vpImage<vpRGBa> &I)
-{
-  cv::Mat m(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC3);
-  for (unsigned int i = 0; i < I.getHeight(); ++i)
-    for (unsigned int j = 0; j < I.getWidth(); ++j) {
-      const vpRGBa &p = I[i][j];
-      m.at<cv::Vec3b>(static_cast<int>(i), static_cast<int>(j)) = cv::Vec3b(p.B, p.G, p.R);
-    }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", m, png))
-    ioFailure("cannot encode " + path(name) + " as PNG");
-  writeFile(name, std::string(png.begin(), png.end()));
-}
-
-void vpOutputFolder::writeImage(const std::string &name, const vpImage<unsigned char> &I, int pngCompression)
-{
-  const cv::Mat m(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC1,
-                  const_cast<unsigned char *>(I.bitmap));
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", m, png, {cv::IMWRITE_PNG_COMPRESSION, pngCompression}))
-    ioFailure("cannot encode " + path(name) + " as PNG");
-  writeFile(name, std::string(png.begin(), png.end()));
 }
 
 void vpOutputFolder::expectFiles(const std::vector<std::string> &names)

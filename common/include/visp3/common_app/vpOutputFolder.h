@@ -142,6 +142,9 @@ private:
   void renameInside(const std::string &from, const std::string &to);
   void writeRecord();
   void writeMarker(const std::string &text);
+  //! Writes \e text as the whole of \e name: created new under its temporary name, then renamed into place.
+  //! \exception vpException::ioError "cannot write <what> (<reason>)"
+  void writeWhole(const std::string &name, const std::string &text, const std::string &what);
 
   std::string m_dir;
   std::string m_resolved;
@@ -152,5 +155,24 @@ private:
   std::vector<std::string> m_files;   //!< every file of the run (final and temporary names), in the record
   std::vector<std::string> m_outputs; //!< the final names, checked by finish()
 };
+
+/*!
+  Prepares \e folder, runs \e body (which writes the outputs) and finishes the folder (the INCOMPLETE marker goes); on
+  an exception the folder is marked failed (vpOutputFolder::fail()) and the exception goes on.
+*/
+template <typename Body> void vpWriteOutputs(vpOutputFolder &folder, Body body)
+{
+  folder.prepare();
+  try {
+    body();
+  } catch (const vpException &e) {
+    folder.fail(e.getStringMessage());
+    throw;
+  } catch (const std::exception &e) {
+    folder.fail(e.what());
+    throw;
+  }
+  folder.finish();
+}
 
 #endif
