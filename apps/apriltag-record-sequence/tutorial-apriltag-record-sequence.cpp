@@ -25,6 +25,7 @@
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
+#include <visp3/common_app/vpRunStatistics.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/core/vpXmlParserCamera.h>
@@ -83,14 +84,6 @@ double median(std::vector<double> v)
   return v[v.size() / 2];
 }
 
-std::string num(double x)
-{
-  if (!std::isfinite(x))
-    return "nan";
-  std::ostringstream os;
-  os << std::setprecision(9) << x;
-  return os.str();
-}
 } // namespace
 
 int main(int argc, char **argv)
@@ -140,7 +133,7 @@ int main(int argc, char **argv)
     if (scenarioName.empty() || outDir.empty())
       return vpReportUsageError(app, "--scenario and --out are required");
     if (app.count("--duration") && !(duration > 0.0))
-      return vpReportUsageError(app, "option --duration must be > 0 s, got " + num(duration));
+      return vpReportUsageError(app, "option --duration must be > 0 s, got " + vpCsvNumber(duration));
     if (scale < 1 || scale > 8)
       throw vpException(vpException::badValue, "--scale must be an integer in [1, 8]");
     if (!(tagSize > 0.0))
@@ -242,19 +235,20 @@ int main(int argc, char **argv)
     for (size_t f = 0; f < log.size(); ++f) {
       const vpFlightRecord &r = log[f];
       const vpAprilTagMeasurementResult &m = frames[f];
-      csv << f << "," << num(r.t);
+      csv << f << "," << vpCsvNumber(r.t);
       for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(r.v[i]);
+        csv << "," << vpCsvNumber(r.v[i]);
       for (unsigned int i = 0; i < 4; ++i)
-        csv << "," << num(r.q[i]);
+        csv << "," << vpCsvNumber(r.q[i]);
       for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(r.w[i]);
+        csv << "," << vpCsvNumber(r.w[i]);
       for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(r.p[i]);
+        csv << "," << vpCsvNumber(r.p[i]);
       for (unsigned int i = 0; i < 3; ++i)
-        csv << "," << num(r.target[i]);
-      csv << "," << num(m.trueU) << "," << num(m.trueV) << "," << num(m.trueRange) << "," << (m.trueInImage ? 1 : 0)
-          << "," << (m.valid ? 1 : 0) << "," << num(m.u) << "," << num(m.v) << "," << num(m.range) << "\n";
+        csv << "," << vpCsvNumber(r.target[i]);
+      csv << "," << vpCsvNumber(m.trueU) << "," << vpCsvNumber(m.trueV) << "," << vpCsvNumber(m.trueRange) << ","
+          << (m.trueInImage ? 1 : 0) << "," << (m.valid ? 1 : 0) << "," << vpCsvNumber(m.u) << "," << vpCsvNumber(m.v)
+          << "," << vpCsvNumber(m.range) << "\n";
       maxRoll = std::max(maxRoll, std::fabs(r.rpy[0]));
       maxPitch = std::max(maxPitch, std::fabs(r.rpy[1]));
       maxSpeed = std::max(maxSpeed, vpColVector({r.v[0], r.v[1], r.v[2]}).frobeniusNorm());

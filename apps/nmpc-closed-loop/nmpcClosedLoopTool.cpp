@@ -143,12 +143,8 @@ int main(int argc, char **argv)
                   << " it=" << r.iterations[i] << " ms=" << r.solveMs[i] << " ceres=" << r.ceresMs[i]
                   << " pre=" << r.preMs[i] << " jac=" << r.jacMs[i] << " res=" << r.resMs[i] << " lin=" << r.linMs[i]
                   << " cost=" << r.cost[i] << "\n";
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
-    return vpExitFailure;
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << std::endl;
-    return vpExitFailure;
+    return vpReportRunError(e);
   }
   return vpExitSuccess;
 }

@@ -73,36 +73,28 @@ template <class T> constexpr bool isInteger()
   return std::is_same<T, unsigned int>::value || std::is_same<T, bool>::value;
 }
 
-//! A numeric parameter bound to the field \e f returns (a lambda Cfg & -> T &).
-template <class F> Entry num(const char *name, F f, double lo, double hi, bool loOpen, const char *help)
-{
-  using T = std::remove_reference_t<decltype(f(std::declval<Cfg &>()))>;
-  Entry e;
-  e.name = name;
-  e.lo = lo;
-  e.hi = hi;
-  e.loOpen = loOpen;
-  e.integer = isInteger<T>();
-  e.setNum = [f](Cfg &c, double v) { assign(f(c), v); };
-  e.getNum = [f](const Cfg &c) { return value(f(const_cast<Cfg &>(c))); };
-  e.help = help;
-  return e;
-}
-
 //! A numeric parameter with its own conversion (units, derived defaults).
 Entry custom(const char *name, std::function<void(Cfg &, double)> set, std::function<double(const Cfg &)> get,
              double lo, double hi, bool loOpen, bool integer, const char *help)
 {
-  Entry e;
-  e.name = name;
-  e.lo = lo;
-  e.hi = hi;
-  e.loOpen = loOpen;
-  e.integer = integer;
-  e.setNum = std::move(set);
-  e.getNum = std::move(get);
-  e.help = help;
-  return e;
+  return Entry{name, lo, hi, loOpen, integer, std::move(set), std::move(get), {}, {}, {}, help};
+}
+
+//! A numeric parameter bound to the field \e f returns (a lambda Cfg & -> T &).
+template <class F> Entry num(const char *name, F f, double lo, double hi, bool loOpen, const char *help)
+{
+  using T = std::remove_reference_t<decltype(f(std::declval<Cfg &>()))>;
+  return custom(
+      name, [f](Cfg &c, double v) { assign(f(c), v); }, [f](const Cfg &c) { return value(f(const_cast<Cfg &>(c))); },
+      lo, hi, loOpen, isInteger<T>(), help);
+}
+
+//! An angle parameter in degrees bound to the field \e f returns in radians, in (lo, hi] [deg].
+template <class F> Entry degrees(const char *name, F f, double lo, double hi, const char *help)
+{
+  return custom(
+      name, [f](Cfg &c, double v) { f(c) = v * (M_PI / 180.0); },
+      [f](const Cfg &c) { return f(const_cast<Cfg &>(c)) * 180.0 / M_PI; }, lo, hi, true, false, help);
 }
 
 //! A choice parameter bound to the enum field \e f returns.
@@ -185,10 +177,7 @@ const std::vector<Entry> &table()
       num("ibvs_kv", FIELD(controllers.ibvs.velocityGain), 0, M, true, "IBVS velocity gain [1/s]"),
       num("ibvs_katt", FIELD(controllers.ibvs.attitudeGain), 0, M, true, "IBVS attitude gain [1/s]"),
       num("ibvs_max_speed", FIELD(controllers.ibvs.maxSpeed), 0, M, true, "IBVS velocity reference limit [m/s]"),
-      custom(
-          "ibvs_max_tilt_deg", [](Cfg &c, double v) { c.controllers.ibvs.maxTilt = v * (M_PI / 180.0); },
-          [](const Cfg &c) { return c.controllers.ibvs.maxTilt * 180.0 / M_PI; }, 0, 80, true, false,
-          "IBVS tilt limit [deg]"),
+      degrees("ibvs_max_tilt_deg", FIELD(controllers.ibvs.maxTilt), 0, 80, "IBVS tilt limit [deg]"),
       num("ibvs_motion_comp", FIELD(controllers.ibvs.compensateTargetMotion), 0, 1, false,
           "1: IBVS compensates the target motion (error drift)"),
       num("ibvs_est_lambda0", FIELD(controllers.ibvsEst.lambdaZero), 0, M, true, "ibvs-est gain at zero error [1/s]"),
@@ -198,10 +187,7 @@ const std::vector<Entry> &table()
       num("ibvs_est_kv", FIELD(controllers.ibvsEst.velocityGain), 0, M, true, "ibvs-est velocity gain [1/s]"),
       num("ibvs_est_max_speed", FIELD(controllers.ibvsEst.maxSpeed), 0, 100, true,
           "ibvs-est servo velocity reference limit [m/s]"),
-      custom(
-          "ibvs_est_max_tilt_deg", [](Cfg &c, double v) { c.controllers.ibvsEst.maxTilt = v * (M_PI / 180.0); },
-          [](const Cfg &c) { return c.controllers.ibvsEst.maxTilt * 180.0 / M_PI; }, 0, 80, true, false,
-          "ibvs-est tilt limit [deg]"),
+      degrees("ibvs_est_max_tilt_deg", FIELD(controllers.ibvsEst.maxTilt), 0, 80, "ibvs-est tilt limit [deg]"),
       num("ibvs_est_hold", FIELD(controllers.ibvsEst.holdTimeout), 0, 100, false,
           "ibvs-est: follows the estimate this long after the last measurement [s], then brakes"),
       num("ibvs_est_max_vstd", FIELD(controllers.ibvsEst.maxVelocityStd), 0, 100, true,
@@ -212,10 +198,7 @@ const std::vector<Entry> &table()
       num("follow_kv", FIELD(controllers.follow.velocityGain), 0, M, true, "follow velocity gain [1/s]"),
       num("follow_ka", FIELD(controllers.follow.accelerationFeedForward), 0, 1, false,
           "follow: fraction of the target acceleration fed forward"),
-      custom(
-          "follow_max_tilt_deg", [](Cfg &c, double v) { c.controllers.follow.maxTilt = v * (M_PI / 180.0); },
-          [](const Cfg &c) { return c.controllers.follow.maxTilt * 180.0 / M_PI; }, 0, 80, true, false,
-          "follow tilt limit [deg]"),
+      degrees("follow_max_tilt_deg", FIELD(controllers.follow.maxTilt), 0, 80, "follow tilt limit [deg]"),
       num("follow_katt", FIELD(controllers.follow.attitudeGain), 0, M, true, "follow attitude gain [1/s]"),
       num("follow_kyaw", FIELD(controllers.follow.yawGain), 0, M, true, "follow yaw gain towards the target [1/s]"),
       num("follow_hold", FIELD(controllers.follow.holdTimeout), 0, 100, false,

@@ -1,7 +1,7 @@
 # Google Benchmark programs (single thread).
 if(VISPNMPC_BUILD_BENCHMARKS)
   vispnmpc_add_program(bench-nmpc benchNMPC.cpp LIBS visp_nmpc benchmark::benchmark)
-  target_include_directories(bench-nmpc PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/test)
+  target_include_directories(bench-nmpc PRIVATE ${CMAKE_SOURCE_DIR}/apps/nmpc-closed-loop)
   # vpServoNMPCCamera (velocity-controlled camera) in the closed-loop flights of the hard initial poses.
   vispnmpc_add_program(bench-nmpc-camera benchNMPCCamera.cpp LIBS visp_nmpc vispnmpc_app benchmark::benchmark)
   target_include_directories(bench-nmpc-camera PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/test)

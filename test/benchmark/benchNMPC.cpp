@@ -1,8 +1,8 @@
 // bench-nmpc: wall time of vpServoNMPC::computeControlLaw() per control step, measured inside closed-loop flights
-// (stationary and moving scenarios of doc/simulator.md, flown against the 1 kHz truth plant of modules/nmpc/test), for
-// N = 10, 20, 40, single thread, for both solvers (the library default, the stage-wise solver, and the ceres::Solve()
-// reference on the dense block). Each benchmark flies the scenario
-// `kFlights` times and pools the per-step times; the reported time is the median step, counters give p99, mean, max,
+// (stationary and moving scenarios of doc/simulator.md, flown against the 1 kHz truth plant of apps/nmpc-closed-loop),
+// for N = 10, 20, 40, single thread, for both solvers (the library default, the stage-wise solver, and the
+// ceres::Solve() reference on the dense block). Each benchmark flies the scenario `kFlights` times and pools the
+// per-step times; the reported time is the median step, counters give p99, mean, max,
 // mean Ceres iterations and where the time went (Ceres preprocessor, Jacobian evaluations incl. Ceres' own passes,
 // linear solver), all in ms. cpu_* are the same statistics in thread CPU time, which the other processes sharing the
 // machine do not inflate.

@@ -64,11 +64,7 @@ int main(int argc, char **argv)
       std::cout << vpJsonLine(line) << std::endl;
     }
     return EXIT_SUCCESS;
-  } catch (const vpException &e) {
-    std::cerr << "error: " << e.getStringMessage() << std::endl;
-    return EXIT_FAILURE;
   } catch (const std::exception &e) {
-    std::cerr << "error: " << e.what() << std::endl;
-    return EXIT_FAILURE;
+    return vpReportRunError(e);
   }
 }

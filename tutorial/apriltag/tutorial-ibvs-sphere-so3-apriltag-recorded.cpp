@@ -8,14 +8,20 @@
 //! (eye-in-hand, current interaction matrix, desired feature = tag on the optical axis at r*). The velocity is what
 //! a velocity-controlled camera would be sent; the recorded vehicle does not follow it (open loop on the recording),
 //! which is the point: the same images for every controller.
-#include "apriltag-recorded-common.h"
-
-#include <chrono>
-
-#include <visp3/vs/vpServo.h>
-
 #include <visp3/apriltag/vpAprilTagFeatureDetector.h>
 #include <visp3/apriltag/vpAprilTagSequence.h>
+#include <visp3/common_app/vpAnnotatedFrames.h>
+#include <visp3/common_app/vpOutputFolder.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpRecordedFrames.h>
+#include <visp3/common_app/vpRecordedRunSummary.h>
+#include <visp3/common_app/vpRecordedSequenceCli.h>
+#include <visp3/common_app/vpRunStatistics.h>
+#include <visp3/vs/vpServo.h>
+
+#include <cstdlib>
+#include <limits>
+#include <string>
 
 namespace {
 std::string description()
@@ -26,25 +32,24 @@ std::string description()
          "Writes OUT/commands.csv (one row per frame: camera velocity, zero on an outage), OUT/summary.json\n"
          "(frames, detections, detection_rate, nan_commands, detect_ms_median) and, headless, a few annotated\n"
          "frames OUT/annotated_%06d.png (yellow: image bound, green: detection, blue: true target).\n" +
-         apriltag_recorded::frameHandlingHelp();
+         vpRecordedFrameHandlingHelp();
 }
 } // namespace
 
 int main(int argc, char **argv)
 {
-  using namespace apriltag_recorded;
-  return runReportingErrors([&]() {
-    Options o;
+  return vpRunReportingErrors([&]() {
+    vpRecordedSequenceOptions o;
     double lambda = 0.5;
     CLI::App app{description(), "tutorial-ibvs-sphere-so3-apriltag-recorded"};
-    addCommonOptions(app, o);
+    vpAddRecordedSequenceOptions(app, o);
     vpAddNumberOption(app, "--lambda", lambda, 1e-6, 1e3, "vpServo gain");
-    if (const int rc = parseCommandLine(app, argc, argv, o); rc >= 0)
+    if (const int rc = vpParseRecordedSequenceCommandLine(app, argc, argv, o); rc >= 0)
       return rc;
 
     const vpAprilTagSequence seq(o.input);
     vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());
-    const int nFrames = frameCount(seq, o.maxFrames);
+    const int nFrames = vpRecordedFrameCount(seq, o.maxFrames);
 
     vpAprilTagFeatureDetector detector(seq.getCameraParameters(), seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s, sStar;
@@ -55,42 +60,41 @@ int main(int argc, char **argv)
     task.setLambda(lambda);
     task.addFeature(s, sStar);
 
-    AnnotatedFrames annotated(o, nFrames, seq);
+    vpAnnotatedFrames annotated(o.display, o.saveFrames, nFrames, seq);
 
     // Outputs only after every input has been checked: a refused input leaves the output folder untouched.
-    vpOutputFolder folder = outputFolder(o.out, "tutorial-ibvs-sphere-so3-apriltag-recorded");
-    writeOutputs(folder, [&]() {
+    vpOutputFolder folder(o.out, "tutorial-ibvs-sphere-so3-apriltag-recorded");
+    vpWriteOutputs(folder, [&]() {
       vpOutputFile csv(folder, "commands.csv");
       csv << "frame,time,detected,u,v,range,error_norm,v_x,v_y,v_z,w_x,w_y,w_z,detect_ms,frame_status\n";
-      int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
-      std::vector<double> detectMs;
+      vpRecordedRunSummary summary;
       for (int k = 0; k < nFrames; ++k) {
+        // Frame k: read, detected, counted (a bad frame is an outage).
         const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
         vpAprilTagDetection d;
-        const FrameDetection fd = detectFrame(seq, static_cast<unsigned int>(k), detector, I, d, badFrames, detectMs);
-        const bool found = fd.found;
+        const vpRecordedFrame f = vpDetectRecordedFrame(seq, static_cast<unsigned int>(k), detector, I, d);
+        summary.count(f);
+
+        // The camera velocity: vpServo on the spherical feature, zero on an outage.
         vpColVector v(6, 0.0);
         double errorNorm = std::numeric_limits<double>::quiet_NaN();
-        if (found) {
-          ++detections;
+        if (f.found) {
           detector.buildFeature(d, s);
           v = task.computeControlLaw();
           errorNorm = task.getError().frobeniusNorm();
         }
-        if (!allFinite(v))
-          ++nanCommands;
-        ++frames;
-        writeDetectionColumns(csv, k, x.time, found, d, s);
-        csv << "," << num(errorNorm);
-        for (unsigned int i = 0; i < 6; ++i)
-          csv << "," << num(v[i]);
-        csv << "," << num(fd.detectMs) << "," << frameStatusToken(fd.problem) << "\n";
+        if (!vpAllFinite(v))
+          ++summary.nanCommands;
 
-        if (annotated.wanted(k, fd.ok))
-          annotated.draw(k, I, found, d, x, {}, folder);
+        vpWriteDetectionColumns(csv, k, x.time, f.found, d, s);
+        csv << "," << vpCsvNumber(errorNorm);
+        for (unsigned int i = 0; i < 6; ++i)
+          csv << "," << vpCsvNumber(v[i]);
+        csv << "," << vpCsvNumber(f.detectMs) << "," << vpRecordedFrameStatus(f.problem) << "\n";
+        if (annotated.wanted(k, f.ok))
+          annotated.draw(k, I, f.found, d, x, {}, folder);
       }
-      finishRun(csv, folder, Summary{frames, detections, nanCommands, badFrames, detectMs, {}, false},
-                "tutorial-ibvs-sphere-so3-apriltag-recorded");
+      vpFinishRecordedRun(csv, folder, summary, "tutorial-ibvs-sphere-so3-apriltag-recorded");
     });
     return EXIT_SUCCESS;
   });

@@ -9,21 +9,31 @@
 //! estimate the target motion and solve the NMPC (vpServoNMPCTracking) and write the command with the per-frame
 //! timings: detection, estimation, solve and the frame -> command latency (from the moment the frame was grabbed).
 //! Without an IMU the vehicle is taken at rest (v_W = 0, level attitude): a hand-held or bench camera.
-#include "apriltag-recorded-common.h"
-
+#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
+#include <visp3/apriltag/vpAprilTagTexture.h>
+#include <visp3/common_app/vpFrameViewer.h>
 #include <visp3/common_app/vpInputFile.h>
+#include <visp3/common_app/vpOutputFolder.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpProgramJson.h>
+#include <visp3/common_app/vpRunStatistics.h>
+#include <visp3/core/vpXmlParserCamera.h>
+#include <visp3/nmpc/vpServoNMPCTracking.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
 
 #include <unistd.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
-
-#include <visp3/apriltag/vpAprilTagFeatureDetector.h>
-#include <visp3/apriltag/vpAprilTagTexture.h>
-#include <visp3/common_app/vpProgramCli.h>
-#include <visp3/core/vpXmlParserCamera.h>
-#include <visp3/nmpc/vpServoNMPCTracking.h>
 
 namespace {
 const char *description()
@@ -174,8 +184,7 @@ double msSince(std::chrono::steady_clock::time_point t0)
 
 int main(int argc, char **argv)
 {
-  using namespace apriltag_recorded;
-  return runReportingErrors([&]() {
+  return vpRunReportingErrors([&]() {
     LiveOptions o;
     if (const int rc = parseLive(argc, argv, o); rc >= 0)
       return rc;
@@ -241,12 +250,12 @@ int main(int argc, char **argv)
     const vpColVector v_W(3, 0.0); // no IMU: at rest and level
     const vpQuaternionVector q_WB(0.0, 0.0, 0.0, 1.0);
     vpImage<vpRGBa> C(H, W);
-    Viewer viewer;
+    vpFrameViewer viewer;
     viewer.open(C, o.display);
     const vpRect bound(vpImagePoint(cfg.boundVMin, cfg.boundUMin), vpImagePoint(cfg.boundVMax, cfg.boundUMax));
 
     vpOutputFolder folder(o.out, "tutorial-nmpc-apriltag-live");
-    writeOutputs(folder, [&]() {
+    vpWriteOutputs(folder, [&]() {
       vpOutputFile csv(folder, "commands.csv");
       csv << "frame,detected,u,v,range,roi,c,w_x,w_y,w_z,status,detect_ms,estimate_ms,solve_ms,latency_ms\n";
       int frames = 0, detections = 0, nanCommands = 0;
@@ -291,22 +300,22 @@ int main(int argc, char **argv)
         const double latency = msSince(tGrab);
         ++frames;
         detections += found ? 1 : 0;
-        if (u.size() != 4 || !allFinite(u))
+        if (u.size() != 4 || !vpAllFinite(u))
           ++nanCommands;
         detectMs.push_back(tDetect);
         estimateMs.push_back(tEstimate);
         solveMs.push_back(tSolve);
         latencyMs.push_back(latency);
         const vpServoNMPCSummary &sum = tracking.getLastSolveSummary();
-        csv << frames - 1 << "," << (found ? 1 : 0) << "," << num(found ? d.centre.get_u() : NAN) << ","
-            << num(found ? d.centre.get_v() : NAN) << "," << num(range) << ","
+        csv << frames - 1 << "," << (found ? 1 : 0) << "," << vpCsvNumber(found ? d.centre.get_u() : NAN) << ","
+            << vpCsvNumber(found ? d.centre.get_v() : NAN) << "," << vpCsvNumber(range) << ","
             << (detector.getLastDetectionMode() == vpAprilTagFeatureDetector::DETECTION_ROI ? 1 : 0);
         for (unsigned int i = 0; i < 4; ++i)
-          csv << "," << num(i < u.size() ? u[i] : NAN);
-        csv << "," << static_cast<int>(sum.status) << "," << num(tDetect) << "," << num(tEstimate) << "," << num(tSolve)
-            << "," << num(latency) << "\n";
+          csv << "," << vpCsvNumber(i < u.size() ? u[i] : NAN);
+        csv << "," << static_cast<int>(sum.status) << "," << vpCsvNumber(tDetect) << "," << vpCsvNumber(tEstimate)
+            << "," << vpCsvNumber(tSolve) << "," << vpCsvNumber(latency) << "\n";
         if (o.display) {
-          annotate(I, C, bound, found, d, NAN, NAN, {});
+          vpAnnotateFrame(I, C, bound, found, d, NAN, NAN, {});
           viewer.show(C);
         }
       }
@@ -314,18 +323,19 @@ int main(int argc, char **argv)
         throw vpException(vpException::ioError, "no frame processed: no result to report");
       csv.commit();
       const double rate = frames > 0 ? static_cast<double>(detections) / frames : 0.0;
-      std::ostringstream js;
-      js << "{\n  \"program\": \"tutorial-nmpc-apriltag-live\",\n  \"complete\": true,\n  \"frames\": " << frames
-         << ",\n  \"width\": " << W << ",\n  \"height\": " << H << ",\n  \"detections\": " << detections
-         << ",\n  \"detection_rate\": " << num(rate) << ",\n  \"roi_hints\": " << hints
-         << ",\n  \"nan_commands\": " << nanCommands << ",\n  \"detect_ms_median\": " << num(median(detectMs))
-         << ",\n  \"estimate_ms_median\": " << num(median(estimateMs))
-         << ",\n  \"solve_ms_median\": " << num(median(solveMs))
-         << ",\n  \"latency_ms_median\": " << num(median(latencyMs)) << "\n}\n";
-      folder.writeFile("summary.json", js.str());
+      vpJson js = vpDetectionSummaryJson("tutorial-nmpc-apriltag-live", frames, detections);
+      js["width"] = W;
+      js["height"] = H;
+      js["roi_hints"] = hints;
+      js["nan_commands"] = nanCommands;
+      js["detect_ms_median"] = vpJsonNumber(vpMedian(detectMs), 9);
+      js["estimate_ms_median"] = vpJsonNumber(vpMedian(estimateMs), 9);
+      js["solve_ms_median"] = vpJsonNumber(vpMedian(solveMs), 9);
+      js["latency_ms_median"] = vpJsonNumber(vpMedian(latencyMs), 9);
+      folder.writeFile("summary.json", vpJsonText(js));
       std::cout << "frames " << frames << ", detections " << detections << " (rate " << rate << "), nan commands "
-                << nanCommands << ", medians: detect " << median(detectMs) << " ms, estimate " << median(estimateMs)
-                << " ms, solve " << median(solveMs) << " ms, frame->command " << median(latencyMs) << " ms"
+                << nanCommands << ", medians: detect " << vpMedian(detectMs) << " ms, estimate " << vpMedian(estimateMs)
+                << " ms, solve " << vpMedian(solveMs) << " ms, frame->command " << vpMedian(latencyMs) << " ms"
                 << std::endl;
     });
     return EXIT_SUCCESS;

@@ -9,46 +9,71 @@
 //! the outage (the estimator's prediction, then the safe hover).
 //! The recorded vehicle does not follow the commands (open loop on the recording): this exercises detection,
 //! feature building and the solver on real image timing, for every controller on the same images.
-#include "apriltag-recorded-common.h"
-
-#include <visp3/core/vpMeterPixelConversion.h>
-
 #include <visp3/apriltag/vpAprilTagFeatureDetector.h>
 #include <visp3/apriltag/vpAprilTagSequence.h>
+#include <visp3/common_app/vpAnnotatedFrames.h>
+#include <visp3/common_app/vpOutputFolder.h>
+#include <visp3/common_app/vpProgramCli.h>
+#include <visp3/common_app/vpRecordedFrames.h>
+#include <visp3/common_app/vpRecordedRunSummary.h>
+#include <visp3/common_app/vpRecordedSequenceCli.h>
+#include <visp3/common_app/vpRunStatistics.h>
+#include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/nmpc/vpServoNMPCTracking.h>
 #include <visp3/sphere/vpSphereSO3.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
 namespace {
+// Predicted feature path of the current plan: the bearings of its feature states, projected when in front of the
+// camera.
+std::vector<vpImagePoint> predictedPath(const vpServoNMPCTracking &tracking, const vpCameraParameters &cam)
+{
+  std::vector<vpImagePoint> path;
+  const vpNMPCPlan &plan = tracking.getTask().getPlan();
+  for (unsigned int i = 0; !plan.empty() && i <= plan.getHorizon(); ++i) {
+    const vpColVector n = plan.feature(i).getBearing();
+    if (n[2] > 1e-3) {
+      double pu = 0.0, pv = 0.0;
+      vpMeterPixelConversion::convertPoint(cam, n[0] / n[2], n[1] / n[2], pu, pv);
+      path.emplace_back(pv, pu);
+    }
+  }
+  return path;
+}
+
 std::string description()
 {
   return "Reads a sequence recorded by tutorial-apriltag-record-sequence (DIR/%06d.png, camera.xml,\n"
          "sequence.json, states.csv), detects the tag in every frame, builds a vpFeatureSphereSO3 and solves\n"
          "vpServoNMPCTracking (desired relative position (r* + p_BC,x, 0, 0), the sequence's camera, extrinsics and "
-         "image "
-         "bound)\n"
+         "image bound)\n"
          "with the recorded v_W and q_WB. Writes OUT/commands.csv (one row per frame: [c, wx, wy, wz], solve\n"
          "status and time), OUT/summary.json (frames, detections, detection_rate, nan_commands,\n"
          "solve_ms_median, detect_ms_median) and, headless, a few annotated frames OUT/annotated_%06d.png\n"
          "(yellow: image bound, green: detection, blue: true target, red: predicted feature path).\n" +
-         apriltag_recorded::frameHandlingHelp();
+         vpRecordedFrameHandlingHelp();
 }
 } // namespace
 
 int main(int argc, char **argv)
 {
-  using namespace apriltag_recorded;
-  return runReportingErrors([&]() {
-    Options o;
+  return vpRunReportingErrors([&]() {
+    vpRecordedSequenceOptions o;
     int horizon = -1;
     CLI::App app{description(), "tutorial-nmpc-apriltag-recorded"};
-    addCommonOptions(app, o);
+    vpAddRecordedSequenceOptions(app, o);
     vpAddIntegerOption(app, "--horizon", horizon, 1, 500, "NMPC horizon (-1: vpServoNMPCConfig's, 20)");
-    if (const int rc = parseCommandLine(app, argc, argv, o); rc >= 0)
+    if (const int rc = vpParseRecordedSequenceCommandLine(app, argc, argv, o); rc >= 0)
       return rc;
 
     const vpAprilTagSequence seq(o.input);
     vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());
-    const int nFrames = frameCount(seq, o.maxFrames);
+    const int nFrames = vpRecordedFrameCount(seq, o.maxFrames);
     const vpCameraParameters &cam = seq.getCameraParameters();
 
     vpServoNMPCTrackingConfig cfg; // the library defaults
@@ -63,24 +88,26 @@ int main(int argc, char **argv)
 
     vpAprilTagFeatureDetector detector(cam, seq.getTagSize(), seq.getFamily());
     vpFeatureSphereSO3 s;
-    AnnotatedFrames annotated(o, nFrames, seq);
+    vpAnnotatedFrames annotated(o.display, o.saveFrames, nFrames, seq);
 
     // Outputs only after every input has been checked: a refused input leaves the output folder untouched.
-    vpOutputFolder folder = outputFolder(o.out, "tutorial-nmpc-apriltag-recorded");
-    writeOutputs(folder, [&]() {
+    vpOutputFolder folder(o.out, "tutorial-nmpc-apriltag-recorded");
+    vpWriteOutputs(folder, [&]() {
       vpOutputFile csv(folder, "commands.csv");
       csv << "frame,time,detected,u,v,range,c,w_x,w_y,w_z,status,iterations,solve_ms,detect_ms,frame_status\n";
-      int detections = 0, nanCommands = 0, frames = 0, badFrames = 0;
-      std::vector<double> detectMs, solveMs;
+      vpRecordedRunSummary summary;
+      summary.hasSolver = true;
       for (int k = 0; k < nFrames; ++k) {
+        // Frame k: read, detected, counted (a bad frame is an outage).
         const vpAprilTagSequence::vpFrameState &x = seq.getState(static_cast<unsigned int>(k));
         vpAprilTagDetection d;
-        const FrameDetection fd = detectFrame(seq, static_cast<unsigned int>(k), detector, I, d, badFrames, detectMs);
-        const bool found = fd.found;
+        const vpRecordedFrame f = vpDetectRecordedFrame(seq, static_cast<unsigned int>(k), detector, I, d);
+        summary.count(f);
+
+        // The command: the tracking with the detection, or through the outage; none without a vehicle state.
         const auto t0 = std::chrono::steady_clock::now();
         vpColVector u(4, NAN);
-        if (found) {
-          ++detections;
+        if (f.found) {
           detector.buildFeature(d, s);
           u = tracking.computeControlLaw(s, x.v_W, x.q_WB);
         } else if (x.valid) {
@@ -89,37 +116,21 @@ int main(int argc, char **argv)
         const double solveTime =
             x.valid ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() : NAN;
         if (x.valid) {
-          solveMs.push_back(solveTime);
-          if (u.size() != 4 || !allFinite(u))
-            ++nanCommands;
+          summary.solveMs.push_back(solveTime);
+          if (u.size() != 4 || !vpAllFinite(u))
+            ++summary.nanCommands;
         }
-        ++frames;
-        vpServoNMPCSummary sum = tracking.getLastSolveSummary();
-        if (!x.valid)
-          sum = vpServoNMPCSummary();
-        writeDetectionColumns(csv, k, x.time, found, d, s);
-        for (unsigned int i = 0; i < 4; ++i)
-          csv << "," << num(i < u.size() ? u[i] : NAN);
-        csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << num(solveTime) << ","
-            << num(fd.detectMs) << "," << frameStatusToken(fd.problem) << "\n";
+        const vpServoNMPCSummary sum = x.valid ? tracking.getLastSolveSummary() : vpServoNMPCSummary();
 
-        if (annotated.wanted(k, fd.ok)) {
-          // Predicted feature path: bearings of the plan's feature states, projected when in front of the camera.
-          std::vector<vpImagePoint> path;
-          const vpNMPCPlan &plan = tracking.getTask().getPlan();
-          for (unsigned int i = 0; !plan.empty() && i <= plan.getHorizon(); ++i) {
-            const vpColVector n = plan.feature(i).getBearing();
-            if (n[2] > 1e-3) {
-              double pu = 0.0, pv = 0.0;
-              vpMeterPixelConversion::convertPoint(cam, n[0] / n[2], n[1] / n[2], pu, pv);
-              path.emplace_back(pv, pu);
-            }
-          }
-          annotated.draw(k, I, found, d, x, path, folder);
-        }
+        vpWriteDetectionColumns(csv, k, x.time, f.found, d, s);
+        for (unsigned int i = 0; i < 4; ++i)
+          csv << "," << vpCsvNumber(i < u.size() ? u[i] : NAN);
+        csv << "," << static_cast<int>(sum.status) << "," << sum.iterations << "," << vpCsvNumber(solveTime) << ","
+            << vpCsvNumber(f.detectMs) << "," << vpRecordedFrameStatus(f.problem) << "\n";
+        if (annotated.wanted(k, f.ok))
+          annotated.draw(k, I, f.found, d, x, predictedPath(tracking, cam), folder);
       }
-      finishRun(csv, folder, Summary{frames, detections, nanCommands, badFrames, detectMs, solveMs, true},
-                "tutorial-nmpc-apriltag-recorded");
+      vpFinishRecordedRun(csv, folder, summary, "tutorial-nmpc-apriltag-recorded");
     });
     return EXIT_SUCCESS;
   });

@@ -1,7 +1,7 @@
 // Model and Jacobian tests of the NMPC internals against independent truths: closed forms, finite differences of the
 // real geometry, and the 1 kHz rigid-body plant.
+#include "../../../apps/nmpc-closed-loop/nmpcTestPlant.h"
 #include "nmpcCostEvaluation.h"
-#include "nmpcTestPlant.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCOcp.h"
 

@@ -1,6 +1,6 @@
 // vpServoNMPC against the truth simulator (vpQuadrotorSimulator: rate PID, actuator lags, drag): the model's
 // short-horizon prediction drifts only a little from the truth, and the closed loop still converges.
-#include "nmpcClosedLoop.h"
+#include "../../../apps/nmpc-closed-loop/nmpcClosedLoop.h"
 #include "nmpcQuadrotorCamera.h"
 #include "nmpcSolverParam.h"
 

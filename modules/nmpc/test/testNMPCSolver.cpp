@@ -1,7 +1,7 @@
 // vpNMPCSolver and vpNMPCPlan: the plan's named accessors against the geometry they must satisfy (relative position,
 // attitude, bearing, range, SO(3) feature), the warm start by shifting, the solver against the task it sits under,
 // and the task's explicit outage call against the simulator's truth.
-#include "nmpcClosedLoop.h"
+#include "../../../apps/nmpc-closed-loop/nmpcClosedLoop.h"
 #include "nmpcQuadrotorCamera.h"
 
 #include <visp3/nmpc/vpNMPCSolver.h>

@@ -1,7 +1,7 @@
 // Per-stage target prediction of vpServoNMPC (setTargetPrediction) against independent truths: superposition of the
 // relative-position kinematics, the constant-velocity special case, and the closed loop against a truth plant whose
 // target accelerates.
-#include "nmpcClosedLoop.h"
+#include "../../../apps/nmpc-closed-loop/nmpcClosedLoop.h"
 #include "nmpcSolverParam.h"
 #include "vpNMPCModel.h"
 #include "vpNMPCOcp.h"

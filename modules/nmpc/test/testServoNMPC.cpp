@@ -1,6 +1,6 @@
 // Behaviour of vpServoNMPC in closed loop against the independent 1 kHz truth plant (nmpcTestPlant.h), and its API
 // contract: bad input, outage replay / propagation, hover timeout, predicted trajectory.
-#include "nmpcClosedLoop.h"
+#include "../../../apps/nmpc-closed-loop/nmpcClosedLoop.h"
 #include "nmpcSolverParam.h"
 
 #include <visp3/vs/vpServoException.h>

@@ -24,6 +24,7 @@
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMath.h>
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPoint.h>
 
@@ -44,6 +45,22 @@ inline std::vector<vpPoint> vpFourPointsTarget(double L = 0.1)
 inline vpCameraParameters vpFourPointsCamera()
 {
   return vpCameraParameters(600.0, 600.0, 320.0, 240.0);
+}
+
+//! The scene of the four-point servo: the target, the desired and initial poses of the camera, the camera.
+struct vpFourPointsScene
+{
+  std::vector<vpPoint> target; //!< vpFourPointsTarget(), the square of half side 0.1 m
+  vpHomogeneousMatrix cdMo;    //!< desired pose: the target at \e depth on the optical axis
+  vpHomogeneousMatrix c0Mo;    //!< initial pose: the same, rotated by \e rotationDeg about the optical axis
+  vpCameraParameters cam;      //!< vpFourPointsCamera()
+};
+
+//! The scene with the target at \e depth [m], the initial pose rotated by \e rotationDeg about the optical axis.
+inline vpFourPointsScene vpFourPointsSceneAt(double depth, double rotationDeg)
+{
+  return {vpFourPointsTarget(), vpHomogeneousMatrix(0.0, 0.0, depth, 0.0, 0.0, 0.0),
+          vpHomogeneousMatrix(0.0, 0.0, depth, 0.0, 0.0, vpMath::rad(rotationDeg)), vpFourPointsCamera()};
 }
 
 //! One step of a four-point servo.
@@ -134,6 +151,20 @@ template <typename Result> bool vpFourPointsStepEnds(Result &res, int it, double
     return true;
   }
   return false;
+}
+
+/*!
+  Records the sample \e smp of step \e it with task error \e err in \e res (res.samples, res.maxRetreat,
+  res.minDistance, and vpFourPointsStepEnds()) and tells whether the loop ends.
+*/
+template <typename Result>
+bool vpFourPointsRecordStep(Result &res, vpFourPointsSample smp, int it, double err, double tol)
+{
+  smp.error = err;
+  res.samples.push_back(smp);
+  res.maxRetreat = std::max(res.maxRetreat, smp.retreat);
+  res.minDistance = std::min(res.minDistance, smp.distance);
+  return vpFourPointsStepEnds(res, it, err, tol);
 }
 
 #endif

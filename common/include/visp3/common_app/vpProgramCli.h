@@ -58,6 +58,16 @@ int vpParseCommandLine(CLI::App &app, int argc, char **argv);
 */
 int vpReportRunError(const std::exception &e);
 
+//! Runs a program's main body; an exception escaping it is printed and gives its exit code (vpReportRunError()).
+template <typename Body> int vpRunReportingErrors(Body body)
+{
+  try {
+    return body();
+  } catch (const std::exception &e) {
+    return vpReportRunError(e); // 2 for a refused output folder, else 1
+  }
+}
+
 //! Prints `error: <message>` and the help hint on stderr, as vpParseCommandLine() does; returns 2.
 int vpReportUsageError(const CLI::App &app, const std::string &message);
 
