@@ -60,16 +60,7 @@ vpHomogeneousMatrix vpAprilTagMeasurement::targetPose(const vpColVector &p_W, do
   if (p_W.size() != 3)
     throw vpException(vpException::dimensionError, "vpAprilTagMeasurement::targetPose: p_W must have 3 elements");
   // O axes in W for yaw 0: x_O = -y_W (viewer's right), y_O = -z_W (down), z_O = +x_W (away from the viewer).
-  vpRotationMatrix wRo0;
-  wRo0[0][0] = 0.0;
-  wRo0[0][1] = 0.0;
-  wRo0[0][2] = 1.0;
-  wRo0[1][0] = -1.0;
-  wRo0[1][1] = 0.0;
-  wRo0[1][2] = 0.0;
-  wRo0[2][0] = 0.0;
-  wRo0[2][1] = -1.0;
-  wRo0[2][2] = 0.0;
+  const vpRotationMatrix wRo0{0, 0, 1, -1, 0, 0, 0, -1, 0};
   const vpRotationMatrix wRo = vpRotationMatrix(vpRzyxVector(yaw, 0.0, 0.0)) * wRo0;
   return vpHomogeneousMatrix(vpTranslationVector(p_W[0], p_W[1], p_W[2]), wRo);
 }

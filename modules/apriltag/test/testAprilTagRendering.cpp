@@ -212,16 +212,7 @@ TEST(vpAprilTagRenderer, MissingBackgroundFallsBackToGeneratedTexture)
 TEST(vpAprilTagMeasurement, MeasuresScenarioTargetFromWorldPoses)
 {
   vpAprilTagMeasurement meas(kCam, kW, kH);
-  vpRotationMatrix wRc;
-  wRc[0][0] = 0;
-  wRc[0][1] = 0;
-  wRc[0][2] = 1;
-  wRc[1][0] = -1;
-  wRc[1][1] = 0;
-  wRc[1][2] = 0;
-  wRc[2][0] = 0;
-  wRc[2][1] = -1;
-  wRc[2][2] = 0;
+  const vpRotationMatrix wRc{0, 0, 1, -1, 0, 0, 0, -1, 0}; // R_WC = R_BC of the level front camera
   const vpColVector p_T({20.0, 0.0, 1.0});
   const vpHomogeneousMatrix wMo = vpAprilTagMeasurement::targetPose(p_T);
   struct Case

@@ -3,6 +3,8 @@
  */
 #include <visp3/flight/vpQuadrotorFollowController.h>
 
+#include "vpControllerEstimator.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -11,6 +13,7 @@
 #include <visp3/core/vpException.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpOptionCheck.h>
+#include <visp3/quadrotor/vpQuadrotorAttitudeLoop.h>
 
 namespace {
 using Vec3 = Eigen::Vector3d;
@@ -63,11 +66,7 @@ vpQuadrotorFollowController::vpQuadrotorFollowController(const vpQuadrotorScenar
       m_rateZMax(sc.options().simulation.rateZMax), m_gravity(sc.vehicleParameters().gravity), m_vRef_W(3, 0.0)
 {
   sc.validate();
-  if (m_latencySteps > estimator.maxLatencySteps)
-    throw vpException(vpException::badValue,
-                      "vpQuadrotorFollowController: the scenario's latency_steps = %u exceeds the estimator's "
-                      "maxLatencySteps = %u",
-                      m_latencySteps, estimator.maxLatencySteps);
+  vpCheckEstimatorLatency("vpQuadrotorFollowController", m_latencySteps, estimator.maxLatencySteps);
   m_standoff = sc.rStar() + sc.makeCamera().get_bMc().getTranslationVector()[0];
 }
 
@@ -88,10 +87,7 @@ vpColVector vpQuadrotorFollowController::computeCommand(const vpQuadrotorObserva
   const Mat3 R = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix();
   const Vec3 v_W = toEigen(obs.v_W);
 
-  m_estimator.propagate(obs.v_W, q);
-  if (obs.measurementValid && finite3(obs.bearing) && obs.bearing[2] > 1e-6 * std::sqrt(obs.bearing.sumSquare()) &&
-      std::isfinite(obs.range) && obs.range > 0.0 && obs.range <= 1e6)
-    m_estimator.update(obs.bearing, obs.range, m_latencySteps);
+  vpFuseObservation(m_estimator, obs, q, m_latencySteps);
 
   const bool following = m_estimator.isInitialised() && m_estimator.isTrustworthy() &&
                          m_estimator.getStepsSinceUpdate() * m_dt <= m_options.holdTimeout;
@@ -125,36 +121,16 @@ vpColVector vpQuadrotorFollowController::computeCommand(const vpQuadrotorObserva
     yawRate = 0.0;
   }
 
-  // Desired specific force with a tilt limit, collective thrust along z_B.
-  Vec3 f = a + Vec3(0.0, 0.0, m_gravity);
-  f.z() = std::max(f.z(), 0.3 * m_gravity);
-  const double fh = std::hypot(f.x(), f.y()), fhMax = f.z() * std::tan(m_options.maxTilt);
-  if (fh > fhMax) {
-    f.x() *= fhMax / fh;
-    f.y() *= fhMax / fh;
-  }
-  const Vec3 zB = R.col(2), zd = f.normalized();
-  const double c = std::max(0.0, std::min(m_thrustMax, f.dot(zB)));
-
-  // Reduced attitude: rotate z_B onto z_d; the yaw rate about z_W added.
-  const Vec3 axis = zB.cross(zd);
-  const double s = axis.norm(), angle = std::atan2(s, zB.dot(zd));
-  Vec3 wB = Vec3::Zero();
-  if (s > 1e-9)
-    wB = m_options.attitudeGain * angle * (R.transpose() * axis / s);
-  wB += yawRate * R.transpose().col(2);
-  wB.x() = clamp(wB.x(), m_rateXYMax);
-  wB.y() = clamp(wB.y(), m_rateXYMax);
-  wB.z() = clamp(wB.z(), m_rateZMax);
+  // Thrust and attitude: the loop of the IBVS baseline.
+  vpRotationMatrix wRb;
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(wRb.data) = R;
+  const vpColVector u = vpQuadrotorAttitudeLoop(
+      wRb, vpColVector({a.x(), a.y(), a.z()}), yawRate,
+      {m_gravity, m_options.maxTilt, m_thrustMax, m_options.attitudeGain, m_rateXYMax, m_rateZMax});
 
   for (unsigned int i = 0; i < 3; ++i)
     m_vRef_W[i] = vRef[i];
   m_yawRateRef = yawRate;
   m_lastOk = following && obs.measurementValid;
-  vpColVector u(4);
-  u[0] = c;
-  u[1] = wB.x();
-  u[2] = wB.y();
-  u[3] = wB.z();
   return u;
 }

@@ -3,6 +3,8 @@
  */
 #include <visp3/flight/vpQuadrotorIbvsEstController.h>
 
+#include "vpControllerEstimator.h"
+
 #include <cmath>
 
 #include <visp3/core/vpException.h>
@@ -60,11 +62,7 @@ vpQuadrotorIbvsEstController::vpQuadrotorIbvsEstController(const vpQuadrotorScen
     : m_options(options), m_ibvs(sc.makeCamera().get_bMc(), sc.rStar(), options.ibvsGains(sc)), m_estimator(estimator),
       m_latencySteps(sc.options().camera.latencySteps), m_dt(sc.dt()), m_feedForward(3, 0.0)
 {
-  if (m_latencySteps > estimator.maxLatencySteps)
-    throw vpException(vpException::badValue,
-                      "vpQuadrotorIbvsEstController: the scenario's latency_steps = %u exceeds the estimator's "
-                      "maxLatencySteps = %u",
-                      m_latencySteps, estimator.maxLatencySteps);
+  vpCheckEstimatorLatency("vpQuadrotorIbvsEstController", m_latencySteps, estimator.maxLatencySteps);
 }
 
 void vpQuadrotorIbvsEstController::reset()
@@ -81,11 +79,8 @@ vpColVector vpQuadrotorIbvsEstController::computeCommand(const vpQuadrotorObserv
     throw vpException(vpException::badValue, "vpQuadrotorIbvsEstController: non-finite time, velocity or attitude");
   const vpQuaternionVector q(obs.q_WB.x() / qn, obs.q_WB.y() / qn, obs.q_WB.z() / qn, obs.q_WB.w() / qn);
   // The time, velocity and attitude are the IBVS's checks too: past them, neither throws.
-  vpTargetMotionEstimator &est = m_estimator;
-  est.propagate(obs.v_W, q);
-  if (obs.measurementValid && finite3(obs.bearing) && obs.bearing[2] > 1e-6 * std::sqrt(obs.bearing.sumSquare()) &&
-      std::isfinite(obs.range) && obs.range > 0.0 && obs.range <= 1e6)
-    est.update(obs.bearing, obs.range, m_latencySteps);
+  vpFuseObservation(m_estimator, obs, q, m_latencySteps);
+  const vpTargetMotionEstimator &est = m_estimator;
 
   vpQuadrotorObservation o = obs;
   o.targetVelocityKnown = true; // always: the IBVS's own drift term stays off

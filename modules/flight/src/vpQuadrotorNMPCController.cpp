@@ -3,6 +3,8 @@
  */
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 
+#include "vpControllerEstimator.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -68,11 +70,7 @@ vpQuadrotorNMPCController::vpQuadrotorNMPCController(const vpQuadrotorScenario &
                                                      const vpServoNMPCTrackingConfig &cfg)
     : m_tracking(cfg), m_latencySteps(sc.options().camera.latencySteps)
 {
-  if (m_latencySteps > cfg.estimator.maxLatencySteps)
-    throw vpException(vpException::badValue,
-                      "vpQuadrotorNMPCController: the scenario's latency_steps = %u exceeds the estimator's "
-                      "maxLatencySteps = %u",
-                      m_latencySteps, cfg.estimator.maxLatencySteps);
+  vpCheckEstimatorLatency("vpQuadrotorNMPCController", m_latencySteps, cfg.estimator.maxLatencySteps);
 }
 
 vpColVector vpQuadrotorNMPCController::computeCommand(const vpQuadrotorObservation &obs, double)

@@ -26,16 +26,7 @@ vpCameraSensorModel::vpCameraSensorModel(const vpCameraParameters &cam, unsigned
   if (!std::isfinite(tiltDeg) || std::fabs(tiltDeg) >= 90.0) {
     throw vpException(vpException::badValue, "vpCameraSensorModel: camera tilt must be in (-90, 90) deg");
   }
-  vpRotationMatrix R0;
-  R0[0][0] = 0;
-  R0[0][1] = 0;
-  R0[0][2] = 1;
-  R0[1][0] = -1;
-  R0[1][1] = 0;
-  R0[1][2] = 0;
-  R0[2][0] = 0;
-  R0[2][1] = -1;
-  R0[2][2] = 0;
+  const vpRotationMatrix R0{0, 0, 1, -1, 0, 0, 0, -1, 0}; // R_BC of the untilted front camera
   const vpRotationMatrix Rtilt(vpThetaUVector(0.0, -vpMath::rad(tiltDeg), 0.0));
   m_bMc.buildFrom(vpTranslationVector(p_BC[0], p_BC[1], p_BC[2]), Rtilt * R0);
 }

@@ -7,6 +7,7 @@
 
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
+#include <visp3/quadrotor/vpQuadrotorAttitudeLoop.h>
 
 namespace {
 using Vec3 = Eigen::Vector3d;
@@ -179,32 +180,9 @@ vpColVector vpQuadrotorIbvsController::computeCommand(const vpQuadrotorObservati
     // Feed-forward of the target velocity into the velocity reference (only if enabled).
     a += m_gains.velocityGain * Vec3(obs.targetVelocity_W[0], obs.targetVelocity_W[1], obs.targetVelocity_W[2]);
   }
-  Vec3 f = a + Vec3(0.0, 0.0, m_gains.gravity);
-  f.z() = std::max(f.z(), 0.3 * m_gains.gravity);
-  const double fh = std::hypot(f.x(), f.y()), fhMax = f.z() * std::tan(m_gains.maxTilt);
-  if (fh > fhMax) {
-    f.x() *= fhMax / fh;
-    f.y() *= fhMax / fh;
-  }
-  const Vec3 zB = R.col(2);
-  const Vec3 zd = f.normalized();
-  const double c = std::max(0.0, std::min(m_gains.maxThrust, f.dot(zB)));
-
-  // Reduced-attitude loop: rotate z_B onto z_d, yaw rate about z_W added as feed-forward.
-  const Vec3 axis = zB.cross(zd);
-  const double s = axis.norm(), angle = std::atan2(s, zB.dot(zd));
-  Vec3 wB = Vec3::Zero();
-  if (s > 1e-9)
-    wB = m_gains.attitudeGain * angle * (R.transpose() * axis / s);
-  wB += m_yawRateRef * R.transpose().col(2);
-  for (int i = 0; i < 2; ++i)
-    wB[i] = std::max(-m_gains.maxRate, std::min(m_gains.maxRate, wB[i]));
-  wB[2] = std::max(-m_gains.maxYawRate, std::min(m_gains.maxYawRate, wB[2]));
-
-  vpColVector u(4);
-  u[0] = c;
-  u[1] = wB.x();
-  u[2] = wB.y();
-  u[3] = wB.z();
-  return u;
+  vpRotationMatrix wRb;
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(wRb.data) = R;
+  return vpQuadrotorAttitudeLoop(
+      wRb, vpColVector({a.x(), a.y(), a.z()}), m_yawRateRef,
+      {m_gains.gravity, m_gains.maxTilt, m_gains.maxThrust, m_gains.attitudeGain, m_gains.maxRate, m_gains.maxYawRate});
 }

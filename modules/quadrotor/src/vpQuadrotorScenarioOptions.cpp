@@ -23,6 +23,21 @@ void checkRoomAxis(const char *minField, const char *maxField, const char *minPa
     vpCheckOptionValue("vpQuadrotorSimulationOptions", maxField, maxParam, *hi, -kMaxMagnitude, kMaxMagnitude);
   }
 }
+//! The stationary preset named \e name with its target moving (\e motion from x = \e x at \e speed, \e amplitude),
+//! the camera at \e rStar from it, flown for 20 s.
+vpQuadrotorScenarioOptions movingTarget(const char *name, vpSimulatedTargetOptions::vpMotion motion, double x,
+                                        double rStar, double speed, double amplitude)
+{
+  vpQuadrotorScenarioOptions o;
+  o.name = name;
+  o.target.motion = motion;
+  o.target.x = x;
+  o.simulation.rStar = rStar;
+  o.target.speed = speed;
+  o.target.amplitude = amplitude;
+  o.simulation.duration = 20;
+  return o;
+}
 } // namespace
 
 void vpQuadrotorSimulationOptions::validate() const
@@ -115,29 +130,15 @@ vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::stationary()
 vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::moving()
 {
   // S path from (3, 0, 1); the camera (0.1 m ahead of the body origin) starts exactly r* = 3 m behind.
-  vpQuadrotorScenarioOptions o;
-  o.name = "moving";
-  o.target.motion = vpSimulatedTargetOptions::MOTION_S_PATH;
-  o.target.x = 3;
+  vpQuadrotorScenarioOptions o = movingTarget("moving", vpSimulatedTargetOptions::MOTION_S_PATH, 3, 3, 3.6, 3);
   o.simulation.startX = -0.1;
-  o.simulation.rStar = 3;
-  o.target.speed = 3.6;
-  o.target.amplitude = 3;
   o.target.period = 4;
-  o.simulation.duration = 20;
   return o;
 }
 
 vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::gate()
 {
-  vpQuadrotorScenarioOptions o;
-  o.name = "gate";
-  o.target.motion = vpSimulatedTargetOptions::MOTION_GATE;
-  o.target.x = 4;
-  o.simulation.rStar = 2;
-  o.target.speed = 2;
-  o.target.amplitude = 1.5;
-  o.simulation.duration = 20;
+  vpQuadrotorScenarioOptions o = movingTarget("gate", vpSimulatedTargetOptions::MOTION_GATE, 4, 2, 2, 1.5);
   o.camera.tagSize = 0.5; // met at ~2 m: a smaller tag stays in the image
   return o;
 }
@@ -149,23 +150,17 @@ vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::experiment()
   // of a RealSense D435i at 1280 x 640 (fx = fy = 640 / tan(43.5 deg) = 674.4: the datasheet's 87 deg horizontal
   // field of view over 1280 px; 640 of its 720 rows), velocity from a tracking camera (0.03 m/s noise), bearing
   // and range from the detection (1 px, 2 %), one frame of latency.
-  vpQuadrotorScenarioOptions o;
-  o.name = "experiment";
-  o.target.motion = vpSimulatedTargetOptions::MOTION_GATE;
+  vpQuadrotorScenarioOptions o = movingTarget("experiment", vpSimulatedTargetOptions::MOTION_GATE, 3.2, 2, 2, 1.5);
   o.simulation.roomXMin = 0.0;
   o.simulation.roomXMax = 5.0;
   o.simulation.roomYMin = -2.15;
   o.simulation.roomYMax = 2.15;
   o.simulation.roomZMin = 0.0;
   o.simulation.roomZMax = 3.0;
-  o.target.x = 3.2;
   o.target.z = 1.5;
   o.target.headingDeg = 90;
   o.simulation.startX = 1.1;
   o.simulation.startZ = 1.5;
-  o.simulation.rStar = 2;
-  o.target.speed = 2;
-  o.target.amplitude = 1.5;
   o.target.ramp = 3; // a hand starts gently: 3 s to full amplitude
   o.camera.imageWidth = 1280;
   o.camera.imageHeight = 640;
@@ -178,7 +173,6 @@ vpQuadrotorScenarioOptions vpQuadrotorScenarioOptions::experiment()
   o.camera.latencySteps = 1;
   o.simulation.velocityNoise = 0.03;
   o.camera.tagSize = 0.75;
-  o.simulation.duration = 20;
   return o;
 }
 

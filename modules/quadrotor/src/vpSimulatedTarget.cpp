@@ -46,6 +46,18 @@ vpSimulatedTarget vpSimulatedTarget::stationary(const vpColVector &p0)
   return t;
 }
 
+vpSimulatedTarget vpSimulatedTarget::moving(const vpColVector &p0, Motion motion, double speed, double amplitude,
+                                            double period, double rampTime)
+{
+  vpSimulatedTarget t = stationary(p0);
+  t.m_motion = motion;
+  t.m_speed = speed;
+  t.m_amplitude = amplitude;
+  t.m_period = period;
+  t.m_ramp = rampTime;
+  return t;
+}
+
 vpSimulatedTarget vpSimulatedTarget::sPath(const vpColVector &p0, double speed, double amplitude, double period,
                                            double rampTime)
 {
@@ -53,13 +65,7 @@ vpSimulatedTarget vpSimulatedTarget::sPath(const vpColVector &p0, double speed, 
   if (!std::isfinite(speed) || !std::isfinite(amplitude) || !std::isfinite(period) || period <= 0.0 ||
       !std::isfinite(rampTime) || rampTime < 0.0)
     throw vpException(vpException::badValue, "vpSimulatedTarget::sPath: invalid speed, amplitude, period or ramp");
-  vpSimulatedTarget t = stationary(p0);
-  t.m_motion = S_PATH;
-  t.m_speed = speed;
-  t.m_amplitude = amplitude;
-  t.m_period = period;
-  t.m_ramp = rampTime;
-  return t;
+  return moving(p0, S_PATH, speed, amplitude, period, rampTime);
 }
 
 vpSimulatedTarget vpSimulatedTarget::gate(const vpColVector &p0, double amplitude, double peakSpeed, double rampTime,
@@ -69,11 +75,7 @@ vpSimulatedTarget vpSimulatedTarget::gate(const vpColVector &p0, double amplitud
   if (!std::isfinite(amplitude) || amplitude <= 0.0 || !std::isfinite(peakSpeed) || peakSpeed < 0.0 ||
       !std::isfinite(rampTime) || rampTime < 0.0 || !std::isfinite(headingRad))
     throw vpException(vpException::badValue, "vpSimulatedTarget::gate: invalid amplitude, peak speed, ramp or heading");
-  vpSimulatedTarget t = stationary(p0);
-  t.m_motion = GATE;
-  t.m_speed = peakSpeed;
-  t.m_amplitude = amplitude;
-  t.m_ramp = rampTime;
+  vpSimulatedTarget t = moving(p0, GATE, peakSpeed, amplitude, 1.0, rampTime);
   t.m_heading[0] = std::cos(headingRad);
   t.m_heading[1] = std::sin(headingRad);
   return t;

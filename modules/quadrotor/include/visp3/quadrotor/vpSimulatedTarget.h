@@ -65,6 +65,10 @@ public:
   Motion getMotion() const { return m_motion; }
 
 private:
+  //! The target of stationary(p0) with the motion \e motion and its parameters (checked by the caller).
+  static vpSimulatedTarget moving(const vpColVector &p0, Motion motion, double speed, double amplitude, double period,
+                                  double rampTime);
+
   Motion m_motion;
   double m_p0[3];
   double m_speed;
