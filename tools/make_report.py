@@ -40,6 +40,12 @@ SCENARIOS = ("stationary", "moving", "gate", "experiment")
 TRACKING = ["range_error_mean_m", "range_error_max_m", "image_error_rms_px", "min_range_m", "visible_fraction"]
 
 
+def save(fig, out_png):
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
 def load(runs, name):
     d = os.path.join(runs, name)
     with open(os.path.join(d, "metrics.json")) as f:
@@ -113,9 +119,7 @@ def fig_compare_dirs(nmpc_dir, ibvs_dir, scenario, out_png):
     axs[1].set_ylabel("range camera-target (m)")
     axs[1].set_title(f"{scenario}: range")
     axs[1].legend()
-    fig.tight_layout()
-    fig.savefig(out_png, dpi=110)
-    plt.close(fig)
+    save(fig, out_png)
 
 
 def fig_ttc(runs, out_png):
@@ -134,9 +138,7 @@ def fig_ttc(runs, out_png):
     axs[1].set_ylim(0, None)
     axs[1].set_title("Range")
     axs[1].legend()
-    fig.tight_layout()
-    fig.savefig(out_png, dpi=110)
-    plt.close(fig)
+    save(fig, out_png)
 
 
 def fig_ablation(runs, out_png):
@@ -150,9 +152,7 @@ def fig_ablation(runs, out_png):
                 label=f"{v} (in bound {m['in_bound_fraction']:.3f})")
     ax.set_title("moving: visibility constraint in the actual vs virtual image plane")
     ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out_png, dpi=110)
-    plt.close(fig)
+    save(fig, out_png)
 
 
 def main():

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include <visp3/common_app/vpFourPointsServo.h>
+#include <visp3/common_app/vpFourPointsReport.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
@@ -95,11 +95,10 @@ int parse(int argc, char **argv, Options &o)
   return vpParseCommandLine(app, argc, argv);
 }
 
-RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
-              const vpHomogeneousMatrix &c0Mo, const vpCameraParameters &cam, vpImage<unsigned char> &I)
+RunResult run(Kind kind, const Options &o, const vpFourPointsScene &scene, vpImage<unsigned char> &I)
 {
-  const size_t n = target.size();
-  std::vector<vpPoint> P = target;
+  const size_t n = scene.target.size();
+  std::vector<vpPoint> P = scene.target;
 
   std::vector<vpFeatureSphereSO3> s(n), sd(n);
   std::vector<vpFeaturePoint> p(n), pd(n);
@@ -108,13 +107,13 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   task.setInteractionMatrixType(vpServo::CURRENT); // the sphere error lives in the current tangent plane
   task.setLambda(o.lambda);
   for (size_t i = 0; i < n; ++i) {
-    P[i].track(cdMo);
+    P[i].track(scene.cdMo);
     if (kind == Kind::Sphere) {
       vpFeatureBuilderSphereSO3::create(sd[i], P[i]);
     } else {
       vpFeatureBuilder::create(pd[i], P[i]);
     }
-    P[i].track(c0Mo);
+    P[i].track(scene.c0Mo);
     if (kind == Kind::Sphere) {
       vpFeatureBuilderSphereSO3::create(s[i], P[i]);
       task.addFeature(s[i], sd[i]);
@@ -128,14 +127,14 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   robot.setSamplingTime(o.dt);
   robot.setMaxTranslationVelocity(10.0); // no saturation: compare the control laws themselves
   robot.setMaxRotationVelocity(10.0);
-  const vpHomogeneousMatrix wMo; // world = target frame
-  robot.setPosition(wMo * c0Mo.inverse());
+  const vpHomogeneousMatrix wMo; // world = scene.target frame
+  robot.setPosition(wMo * scene.c0Mo.inverse());
 
   RunResult res;
   res.minDistance = std::numeric_limits<double>::infinity();
   for (int it = 0; it <= o.maxIter; ++it) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-    vpFourPointsSample smp = vpFourPointsSampleAt(it, o.dt, cMo, c0Mo);
+    vpFourPointsSample smp = vpFourPointsSampleAt(it, o.dt, cMo, scene.c0Mo);
     for (size_t i = 0; i < n; ++i) {
       P[i].track(cMo);
       if (kind == Kind::Sphere) {
@@ -144,27 +143,22 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
         vpFeatureBuilder::create(p[i], P[i]);
       }
       if (i < 4) {
-        vpFourPointsPixel(cam, P[i], smp.u[i], smp.v[i]);
+        vpFourPointsPixel(scene.cam, P[i], smp.u[i], smp.v[i]);
       }
     }
     const vpColVector v = task.computeControlLaw();
-    const double err = task.getError().frobeniusNorm();
-    smp.error = err;
-    res.samples.push_back(smp);
-    res.maxRetreat = std::max(res.maxRetreat, smp.retreat);
-    res.minDistance = std::min(res.minDistance, smp.distance);
-    const bool done = vpFourPointsStepEnds(res, it, err, o.tol);
+    const bool done = vpFourPointsRecordStep(res, smp, it, task.getError().frobeniusNorm(), o.tol);
 
 #if defined(VISP_HAVE_X11)
     if (o.display) {
       vpDisplay::display(I);
       for (size_t i = 0; i < n; ++i) {
         if (kind == Kind::Sphere) {
-          sd[i].display(cam, I, vpColor::red);
-          s[i].display(cam, I, vpColor::green);
+          sd[i].display(scene.cam, I, vpColor::red);
+          s[i].display(scene.cam, I, vpColor::green);
         } else {
-          pd[i].display(cam, I, vpColor::red);
-          p[i].display(cam, I, vpColor::green);
+          pd[i].display(scene.cam, I, vpColor::red);
+          p[i].display(scene.cam, I, vpColor::green);
         }
       }
       vpDisplay::displayText(I, 20, 20, kind == Kind::Sphere ? "vpFeatureSphereSO3" : "vpFeaturePoint", vpColor::white);
@@ -182,15 +176,6 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   return res;
 }
 
-vpJson metricsJson(const RunResult &r)
-{
-  return {{"converged", r.converged},
-          {"iterations", r.iterations},
-          {"final_error", vpJsonNumber(r.finalError, 10)},
-          {"max_retreat_m", vpJsonNumber(r.maxRetreat, 10)},
-          {"min_distance_m", vpJsonNumber(r.minDistance, 10)}};
-}
-
 void drawTrajectories(vpImage<vpRGBa> &I, const RunResult &r, const vpColor &color)
 {
   for (size_t k = 1; k < r.samples.size(); ++k) {
@@ -206,19 +191,15 @@ void drawTrajectories(vpImage<vpRGBa> &I, const RunResult &r, const vpColor &col
 
 int main(int argc, char **argv)
 {
-  try {
+  return vpRunReportingErrors([&]() {
     Options o;
     if (const int rc = parse(argc, argv, o); rc >= 0) {
       return rc;
     }
+    const vpFourPointsScene scene = vpFourPointsSceneAt(o.depth, o.rotationDeg);
+    RunResult sphere, point;
     vpOutputFolder folder(o.out, "servoSimuSphereSO3FourPointsCamVelocity");
-    folder.prepare();
-    try {
-
-      const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
-      const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
-      const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
-      const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
+    vpWriteOutputs(folder, [&]() {
       vpImage<unsigned char> I(480, 640, 128);
 #if defined(VISP_HAVE_X11)
       std::unique_ptr<vpDisplayX> disp;
@@ -231,57 +212,30 @@ int main(int argc, char **argv)
       }
 #endif
 
-      const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam, I);
-      const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam, I);
+      sphere = run(Kind::Sphere, o, scene, I);
+      point = run(Kind::Point, o, scene, I);
 
-      {
-        vpJson j;
-        j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
-                         {"depth_m", vpJsonNumber(o.depth, 10)},
-                         {"lambda", vpJsonNumber(o.lambda, 10)},
-                         {"dt_s", vpJsonNumber(o.dt, 10)},
-                         {"tol", vpJsonNumber(o.tol, 10)},
-                         {"max_iter", o.maxIter}};
-        j["sphere"] = metricsJson(sphere);
-        j["point"] = metricsJson(point);
-        folder.writeFile("metrics.json", vpJsonText(j));
+      vpJson j;
+      j["scenario"] = vpFourPointsScenarioJson(o.rotationDeg, o.depth, o.lambda, o.dt, o.tol, o.maxIter);
+      j["sphere"] = vpFourPointsMetricsJson(sphere);
+      j["point"] = vpFourPointsMetricsJson(point);
+      folder.writeFile("metrics.json", vpJsonText(j));
+      vpFourPointsWriteTrajectory(folder, {{"sphere", &sphere.samples}, {"point", &point.samples}});
+      vpImage<vpRGBa> Ifig(480, 640, vpRGBa(255, 255, 255));
+      drawTrajectories(Ifig, point, vpColor::red);
+      drawTrajectories(Ifig, sphere, vpColor::blue);
+      for (const vpPoint &X : scene.target) {
+        vpPoint Pd = X;
+        Pd.track(scene.cdMo);
+        vpImagePoint ip;
+        vpMeterPixelConversion::convertPoint(scene.cam, Pd.get_x(), Pd.get_y(), ip);
+        vpImageDraw::drawCross(Ifig, ip, 14, vpColor::darkGreen, 2);
       }
-      {
-        vpOutputFile f(folder, "trajectory.csv");
-        vpFourPointsWriteCsvHeader(f);
-        vpFourPointsWriteCsv(f, "sphere", sphere.samples);
-        vpFourPointsWriteCsv(f, "point", point.samples);
-        f.commit();
-      }
-      {
-        vpImage<vpRGBa> Ifig(480, 640, vpRGBa(255, 255, 255));
-        drawTrajectories(Ifig, point, vpColor::red);
-        drawTrajectories(Ifig, sphere, vpColor::blue);
-        for (const vpPoint &X : target) {
-          vpPoint Pd = X;
-          Pd.track(cdMo);
-          vpImagePoint ip;
-          vpMeterPixelConversion::convertPoint(cam, Pd.get_x(), Pd.get_y(), ip);
-          vpImageDraw::drawCross(Ifig, ip, 14, vpColor::darkGreen, 2);
-        }
-        folder.writeImage("image_trajectories_visp.png", Ifig);
-      }
-      folder.finish();
-
-      auto report = [](const char *name, const RunResult &r) {
-        std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
-                  << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
-                  << " min_distance_m=" << r.minDistance << std::endl;
-      };
-      report("sphere", sphere);
-      report("point ", point);
-      std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv, image_trajectories_visp.png" << std::endl;
-      return EXIT_SUCCESS;
-    } catch (const std::exception &e) {
-      folder.fail(e.what());
-      throw;
-    }
-  } catch (const std::exception &e) {
-    return vpReportRunError(e);
-  }
+      folder.writeImage("image_trajectories_visp.png", Ifig);
+    });
+    vpFourPointsReport(std::cout, "sphere", sphere) << std::endl;
+    vpFourPointsReport(std::cout, "point ", point) << std::endl;
+    std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv, image_trajectories_visp.png" << std::endl;
+    return EXIT_SUCCESS;
+  });
 }

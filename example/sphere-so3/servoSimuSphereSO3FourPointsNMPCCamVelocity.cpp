@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include <visp3/common_app/vpFourPointsServo.h>
+#include <visp3/common_app/vpFourPointsReport.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
 #include <visp3/common_app/vpProgramJson.h>
@@ -99,18 +99,17 @@ int parse(int argc, char **argv, Options &o)
   return rc;
 }
 
-RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, const vpHomogeneousMatrix &cdMo,
-              const vpHomogeneousMatrix &c0Mo, const vpCameraParameters &cam)
+RunResult run(Kind kind, const Options &o, const vpFourPointsScene &scene)
 {
-  const size_t n = target.size();
-  std::vector<vpPoint> P = target;
+  const size_t n = scene.target.size();
+  std::vector<vpPoint> P = scene.target;
   std::vector<vpFeatureSphereSO3> s(n), s_star(n);
   std::vector<vpFeaturePoint> p(n), p_star(n);
   const double uMin = 10, uMax = 630, vMin = 10, vMax = 470; // image bound, pixels
 
   //! [NMPC setup]
   vpServoNMPCCamera nmpc; // defaults: N = 10, dt = 0.04 s
-  nmpc.setCameraParameters(cam);
+  nmpc.setCameraParameters(scene.cam);
   nmpc.setImageBound(uMin, uMax, vMin, vMax);
   nmpc.setVelocityLimits(o.vMax, o.wMax);
   nmpc.setHorizon(o.horizon, o.dt);
@@ -125,10 +124,10 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   sphereTask.setServo(vpServo::EYEINHAND_CAMERA);
   sphereTask.setInteractionMatrixType(vpServo::CURRENT);
   for (size_t i = 0; i < n; ++i) {
-    P[i].track(cdMo);
+    P[i].track(scene.cdMo);
     vpFeatureBuilderSphereSO3::create(s_star[i], P[i]);
     vpFeatureBuilder::create(p_star[i], P[i]);
-    P[i].track(c0Mo);
+    P[i].track(scene.c0Mo);
     vpFeatureBuilderSphereSO3::create(s[i], P[i]);
     vpFeatureBuilder::create(p[i], P[i]);
     sphereTask.addFeature(s[i], s_star[i]);
@@ -147,8 +146,8 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   robot.setSamplingTime(o.dt);
   robot.setMaxTranslationVelocity(o.vMax);
   robot.setMaxRotationVelocity(o.wMax);
-  const vpHomogeneousMatrix wMo; // world = target frame
-  robot.setPosition(wMo * c0Mo.inverse());
+  const vpHomogeneousMatrix wMo; // world = scene.target frame
+  robot.setPosition(wMo * scene.c0Mo.inverse());
   vpColVector vLim(6);
   for (unsigned int j = 0; j < 6; ++j) {
     vLim[j] = j < 3 ? o.vMax : o.wMax;
@@ -158,7 +157,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
   int inBound = 0;
   for (int it = 0; it <= o.maxIter; ++it) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-    vpFourPointsSample smp = vpFourPointsSampleAt(it, o.dt, cMo, c0Mo);
+    vpFourPointsSample smp = vpFourPointsSampleAt(it, o.dt, cMo, scene.c0Mo);
     bool allIn = true;
     for (size_t i = 0; i < n; ++i) {
       P[i].track(cMo);
@@ -168,7 +167,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
           std::min(res.minPointRange,
                    std::sqrt(P[i].get_X() * P[i].get_X() + P[i].get_Y() * P[i].get_Y() + P[i].get_Z() * P[i].get_Z()));
       double u, v;
-      vpFourPointsPixel(cam, P[i], u, v);
+      vpFourPointsPixel(scene.cam, P[i], u, v);
       allIn = allIn && u >= uMin && u <= uMax && v >= vMin && v <= vMax; // false for NaN
       if (i < 4) {
         smp.u[i] = u;
@@ -177,12 +176,7 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
     }
     inBound += allIn ? 1 : 0;
     sphereTask.computeControlLaw();
-    const double err = sphereTask.getError().frobeniusNorm();
-    smp.error = err;
-    res.samples.push_back(smp);
-    res.maxRetreat = std::max(res.maxRetreat, smp.retreat);
-    res.minDistance = std::min(res.minDistance, smp.distance);
-    if (vpFourPointsStepEnds(res, it, err, o.tol)) {
+    if (vpFourPointsRecordStep(res, smp, it, sphereTask.getError().frobeniusNorm(), o.tol)) {
       break;
     }
     vpColVector v_c;
@@ -211,15 +205,11 @@ RunResult run(Kind kind, const Options &o, const std::vector<vpPoint> &target, c
 
 vpJson metricsJson(const RunResult &r)
 {
-  vpJson j = {{"converged", r.converged},
-              {"iterations", r.iterations},
-              {"final_error", vpJsonNumber(r.finalError, 10)},
-              {"max_retreat_m", vpJsonNumber(r.maxRetreat, 10)},
-              {"min_distance_m", vpJsonNumber(r.minDistance, 10)},
-              {"min_point_range_m", vpJsonNumber(r.minPointRange, 10)},
-              {"in_bound_fraction", vpJsonNumber(r.inBoundFraction, 10)},
-              {"max_translation_mps", vpJsonNumber(r.maxTranslation, 10)},
-              {"max_rotation_radps", vpJsonNumber(r.maxRotation, 10)}};
+  vpJson j = vpFourPointsMetricsJson(r);
+  j["min_point_range_m"] = vpJsonNumber(r.minPointRange, 10);
+  j["in_bound_fraction"] = vpJsonNumber(r.inBoundFraction, 10);
+  j["max_translation_mps"] = vpJsonNumber(r.maxTranslation, 10);
+  j["max_rotation_radps"] = vpJsonNumber(r.maxRotation, 10);
   if (!r.solveMs.empty()) {
     std::vector<double> t = r.solveMs;
     std::sort(t.begin(), t.end());
@@ -233,67 +223,42 @@ vpJson metricsJson(const RunResult &r)
 
 int main(int argc, char **argv)
 {
-  try {
+  return vpRunReportingErrors([&]() {
     Options o;
     if (const int rc = parse(argc, argv, o); rc >= 0) {
       return rc;
     }
+    const vpFourPointsScene scene = vpFourPointsSceneAt(o.depth, o.rotationDeg);
+    RunResult nmpc, sphere, point;
     vpOutputFolder folder(o.out, "servoSimuSphereSO3FourPointsNMPCCamVelocity");
-    folder.prepare();
-    try {
-
-      const std::vector<vpPoint> target = vpFourPointsTarget(); // the square of half side 0.1 m
-      const vpHomogeneousMatrix cdMo(0.0, 0.0, o.depth, 0.0, 0.0, 0.0);
-      const vpHomogeneousMatrix c0Mo(0.0, 0.0, o.depth, 0.0, 0.0, vpMath::rad(o.rotationDeg));
-      const vpCameraParameters cam = vpFourPointsCamera(); // 640x480, f = 600 px
-
-      const RunResult nmpc = run(Kind::Nmpc, o, target, cdMo, c0Mo, cam);
-      const RunResult sphere = run(Kind::Sphere, o, target, cdMo, c0Mo, cam);
-      const RunResult point = run(Kind::Point, o, target, cdMo, c0Mo, cam);
+    vpWriteOutputs(folder, [&]() {
+      nmpc = run(Kind::Nmpc, o, scene);
+      sphere = run(Kind::Sphere, o, scene);
+      point = run(Kind::Point, o, scene);
 
       vpJson j;
-      j["scenario"] = {{"rotation_deg", vpJsonNumber(o.rotationDeg, 10)},
-                       {"depth_m", vpJsonNumber(o.depth, 10)},
-                       {"lambda", vpJsonNumber(o.lambda, 10)},
-                       {"dt_s", vpJsonNumber(o.dt, 10)},
-                       {"tol", vpJsonNumber(o.tol, 10)},
-                       {"max_iter", o.maxIter},
-                       {"vmax_mps", vpJsonNumber(o.vMax, 10)},
-                       {"wmax_radps", vpJsonNumber(o.wMax, 10)},
-                       {"horizon", o.horizon},
-                       {"image_bound_px", {10, 630, 10, 470}},
-                       {"title", "Eye-in-hand IBVS, 4 points, " + std::to_string(static_cast<int>(o.rotationDeg)) +
-                                     " deg about the optical axis, twist limits " + vpJsonNumber(o.vMax, 3).dump() +
-                                     " m/s, " + vpJsonNumber(o.wMax, 3).dump() + " rad/s"}};
+      j["scenario"] = vpFourPointsScenarioJson(o.rotationDeg, o.depth, o.lambda, o.dt, o.tol, o.maxIter);
+      j["scenario"]["vmax_mps"] = vpJsonNumber(o.vMax, 10);
+      j["scenario"]["wmax_radps"] = vpJsonNumber(o.wMax, 10);
+      j["scenario"]["horizon"] = o.horizon;
+      j["scenario"]["image_bound_px"] = {10, 630, 10, 470};
+      j["scenario"]["title"] = "Eye-in-hand IBVS, 4 points, " + std::to_string(static_cast<int>(o.rotationDeg)) +
+                               " deg about the optical axis, twist limits " + vpJsonNumber(o.vMax, 3).dump() +
+                               " m/s, " + vpJsonNumber(o.wMax, 3).dump() + " rad/s";
       j["nmpc"] = metricsJson(nmpc);
       j["sphere"] = metricsJson(sphere);
       j["point"] = metricsJson(point);
-      {
-        vpOutputFile f(folder, "trajectory.csv");
-        vpFourPointsWriteCsvHeader(f);
-        vpFourPointsWriteCsv(f, "nmpc", nmpc.samples);
-        vpFourPointsWriteCsv(f, "sphere", sphere.samples);
-        vpFourPointsWriteCsv(f, "point", point.samples);
-        f.commit();
-      }
+      vpFourPointsWriteTrajectory(folder,
+                                  {{"nmpc", &nmpc.samples}, {"sphere", &sphere.samples}, {"point", &point.samples}});
       folder.writeFile("metrics.json", vpJsonText(j));
-      folder.finish();
-      auto report = [](const char *name, const RunResult &r) {
-        std::cout << name << ": converged=" << (r.converged ? "yes" : "no") << " iterations=" << r.iterations
-                  << " final_error=" << r.finalError << " max_retreat_m=" << r.maxRetreat
-                  << " min_distance_m=" << r.minDistance << " in_bound=" << r.inBoundFraction
-                  << " max_v=" << r.maxTranslation << " max_w=" << r.maxRotation << std::endl;
-      };
-      report("nmpc  ", nmpc);
-      report("sphere", sphere);
-      report("point ", point);
-      std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv" << std::endl;
-      return EXIT_SUCCESS;
-    } catch (const std::exception &e) {
-      folder.fail(e.what());
-      throw;
+    });
+    for (const auto &run :
+         {std::make_pair("nmpc  ", &nmpc), std::make_pair("sphere", &sphere), std::make_pair("point ", &point)}) {
+      const RunResult &r = *run.second;
+      vpFourPointsReport(std::cout, run.first, r) << " in_bound=" << r.inBoundFraction << " max_v=" << r.maxTranslation
+                                                  << " max_w=" << r.maxRotation << std::endl;
     }
-  } catch (const std::exception &e) {
-    return vpReportRunError(e);
-  }
+    std::cout << "Wrote " << o.out << "/metrics.json, trajectory.csv" << std::endl;
+    return EXIT_SUCCESS;
+  });
 }

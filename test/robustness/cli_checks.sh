@@ -35,15 +35,8 @@ expect_ok() {
   local rc=$?
   if [ "$rc" != 0 ]; then fail "$what: exit $rc"; cat "$WORK/stderr" >&2; fi
 }
-# A copy of the first frames of a recorded sequence, for editing.
-copy_seq() { # copy_seq NAME FRAMES
-  local d="$WORK/$1" n="$2"
-  mkdir -p "$d"
-  cp "$SRC/data/gate/camera.xml" "$SRC/data/gate/sequence.json" "$d/"
-  head -n $((n + 1)) "$SRC/data/gate/states.csv" > "$d/states.csv"
-  for ((k = 0; k < n; ++k)); do cp "$SRC/data/gate/$(printf %06d $k).png" "$d/"; done
-  sed -i "s/\"frames\": [0-9]*/\"frames\": $n/" "$d/sequence.json"
-}
+# copy_seq NAME FRAMES: a copy of the first frames of a recorded sequence, for editing.
+. "$SRC/test/robustness/sequence_copy.sh"
 
 case "$CASE" in
   shell-injection)
