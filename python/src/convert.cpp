@@ -18,15 +18,44 @@ std::string shapeText(const py::array &a)
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-// A float64 C-contiguous copy of a real-valued array-like with \e ndim dimensions, every entry finite.
+// numpy.asarray, looked up once (the module is imported while its functions are bound).
+py::handle asarray()
+{
+  static const py::handle f = py::object(py::module_::import("numpy").attr("asarray")).release();
+  return f;
+}
+
+void checkFinite(const Array &d, const char *name)
+{
+  const double *p = d.data();
+  for (py::ssize_t i = 0; i < d.size(); ++i)
+    if (!std::isfinite(p[i]))
+      throw py::value_error(std::string(name) + ": entry " + std::to_string(i) + " is not finite");
+}
+
+void checkDimensions(const py::array &a, const char *name, py::ssize_t ndim)
+{
+  if (a.ndim() != ndim)
+    throw py::value_error(std::string(name) + ": expected a " + std::to_string(ndim) + "-D array, got shape " +
+                          shapeText(a));
+}
+
+// A float64 C-contiguous view (a float64 C-contiguous numpy array itself, else a converted copy) of a real-valued
+// array-like with \e ndim dimensions, every entry finite.
 Array toRealArray(const py::handle &obj, const char *name, py::ssize_t ndim)
 {
+  if (Array::check_(obj)) {
+    Array d = py::reinterpret_borrow<Array>(obj);
+    checkDimensions(d, name, ndim);
+    checkFinite(d, name);
+    return d;
+  }
   if (obj.is_none() || py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj))
     throw py::type_error(std::string(name) + ": expected an array of real numbers, got " +
                          std::string(py::str(py::type::of(obj).attr("__name__"))));
   py::array a;
   try {
-    a = py::module_::import("numpy").attr("asarray")(obj);
+    a = asarray()(obj);
   } catch (py::error_already_set &) {
     throw py::type_error(std::string(name) + ": expected an array of real numbers");
   }
@@ -34,14 +63,9 @@ Array toRealArray(const py::handle &obj, const char *name, py::ssize_t ndim)
   if (kind != 'f' && kind != 'i' && kind != 'u')
     throw py::type_error(std::string(name) + ": expected an array of real numbers, got dtype " +
                          std::string(py::str(a.dtype())));
-  if (a.ndim() != ndim)
-    throw py::value_error(std::string(name) + ": expected a " + std::to_string(ndim) + "-D array, got shape " +
-                          shapeText(a));
+  checkDimensions(a, name, ndim);
   Array d = Array::ensure(a);
-  const double *p = d.data();
-  for (py::ssize_t i = 0; i < d.size(); ++i)
-    if (!std::isfinite(p[i]))
-      throw py::value_error(std::string(name) + ": entry " + std::to_string(i) + " is not finite");
+  checkFinite(d, name);
   return d;
 }
 
