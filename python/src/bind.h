@@ -48,6 +48,41 @@ template <class F> py::array_t<double> released(F f)
   return toNumpy(u);
 }
 
+//! One control step of a quadrotor task: v_W (3, world) and q_WB converted and checked with the GIL held, then
+//! f(v_W, q_WB) (returning the command) run with the GIL released; the command as numpy.
+template <class F> py::array_t<double> controlStep(const py::handle &v, const py::handle &q, F f)
+{
+  const vpColVector v_W = toColVector(v, "v_W", 3);
+  const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
+  return released([&] { return f(v_W, q_WB); });
+}
+
+//! As controlStep(), with the bearing n_C (3, camera frame) of a measurement or a prediction.
+template <class F> py::array_t<double> bearingStep(const py::handle &n, const py::handle &v, const py::handle &q, F f)
+{
+  const vpColVector n_C = toColVector(n, "n_C", 3);
+  return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) { return f(n_C, v_W, q_WB); });
+}
+
+//! The binding (task, v_W, q_WB) -> command of a task's step from the vehicle state alone (a member f of T).
+template <class T> auto stateStepOf(vpColVector (T::*f)(const vpColVector &, const vpQuaternionVector &))
+{
+  return [f](T &t, const py::object &v, const py::object &q) {
+    return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) { return (t.*f)(v_W, q_WB); });
+  };
+}
+
+//! The binding (task, n_C, r, v_W, q_WB) -> command of a task's step from a bearing and a range (a member f of T).
+template <class T>
+auto bearingStepOf(vpColVector (T::*f)(const vpColVector &, double, const vpColVector &, const vpQuaternionVector &))
+{
+  return [f](T &t, const py::object &n, double r, const py::object &v, const py::object &q) {
+    return bearingStep(n, v, q, [&](const vpColVector &n_C, const vpColVector &v_W, const vpQuaternionVector &q_WB) {
+      return (t.*f)(n_C, r, v_W, q_WB);
+    });
+  };
+}
+
 //! __repr__ listing the given properties: ClassName(a=..., b=...).
 inline std::string reprOf(const py::object &self, std::initializer_list<const char *> names)
 {

@@ -68,6 +68,7 @@ PYBIND11_MODULE(vispnmpc, m)
             "images uint8 arrays of shape (H, W). Errors: ValueError for invalid values, shapes, configurations and "
             "inputs, TypeError for a wrong type or dtype, RuntimeError otherwise. See doc/python.md.";
   m.attr("__version__") = VISPNMPC_VERSION_STR;
+  m.attr("STANDARD_GRAVITY") = vpStandardGravity; // m/s^2, the default of every gravity (vispnmpc_config.h)
   vispnmpc_py::bindCommon(m);
   vispnmpc_py::bindFeature(m);
   vispnmpc_py::bindNMPC(m);

@@ -78,7 +78,7 @@ void bindConfig(py::module_ &m)
   vectorField(c, "weightVelocity", &Cfg::weightVelocity, 3, "Q_v diagonal (default (0.2, 0.2, 0.2)).");
   c.def_readwrite("weightTilt", &Cfg::weightTilt, "Tilt weight (default 5).")
       .def_readwrite("weightPerception", &Cfg::weightPerception, "Perception weight on (n_x/n_z)^2 (default 1).")
-      .def_readwrite("weightThrust", &Cfg::weightThrust, "Weight on (c - 9.81)^2 (default 0.05).");
+      .def_readwrite("weightThrust", &Cfg::weightThrust, "Weight on (c - STANDARD_GRAVITY)^2 (default 0.05).");
   vectorField(c, "weightRates", &Cfg::weightRates, 3, "Weights on the body rates (default (0.2, 0.2, 0.2)).");
   c.def_readwrite("weightVisibility", &Cfg::weightVisibility, "Visibility penalty (default 3e5).")
       .def_readwrite("weightTtc", &Cfg::weightTtc, "Time-to-collision penalty (default 500).")
@@ -286,46 +286,24 @@ void bindNMPC(py::module_ &m)
       .def(
           "compute_control_law",
           [](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q) {
-            const vpColVector v_W = toColVector(v, "v_W", 3);
-            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
-            return released([&] { return t.computeControlLaw(s, v_W, q_WB); });
+            return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) {
+              return t.computeControlLaw(s, v_W, q_WB);
+            });
           },
           py::arg("s"), py::arg("v_W"), py::arg("q_WB"),
           "One control step from the measured feature s (bearing and range): returns u = [c, wx, wy, wz].")
-      .def(
-          "compute_control_law_from_bearing",
-          [](T &t, const py::object &n, double r, const py::object &v, const py::object &q) {
-            const vpColVector n_C = toColVector(n, "n_C", 3), v_W = toColVector(v, "v_W", 3);
-            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
-            return released([&] { return t.computeControlLawFromBearing(n_C, r, v_W, q_WB); });
-          },
-          py::arg("n_C"), py::arg("r"), py::arg("v_W"), py::arg("q_WB"),
-          "One control step from a bearing n_C (3, camera frame) and a range r (m).")
-      .def(
-          "compute_control_law_without_measurement",
-          [](T &t, const py::object &v, const py::object &q) {
-            const vpColVector v_W = toColVector(v, "v_W", 3);
-            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
-            return released([&] { return t.computeControlLawWithoutMeasurement(v_W, q_WB); });
-          },
-          py::arg("v_W"), py::arg("q_WB"),
-          "One control step without a measurement (outage): replay or propagate-and-solve, safe hover after "
-          "outageTimeout; hover before any measurement.")
-      .def(
-          "compute_control_law_from_prediction",
-          [](T &t, const py::object &n, double r, const py::object &v, const py::object &q) {
-            const vpColVector n_C = toColVector(n, "n_C", 3), v_W = toColVector(v, "v_W", 3);
-            const vpQuaternionVector q_WB = toQuaternion(q, "q_WB");
-            return released([&] { return t.computeControlLawFromPrediction(n_C, r, v_W, q_WB); });
-          },
-          py::arg("n_C"), py::arg("r"), py::arg("v_W"), py::arg("q_WB"),
-          "An outage step solved from a predicted bearing and range (counted towards the outage timeout).")
-      .def(
-          "compute_safe_hover",
-          [](T &t, const py::object &v, const py::object &q) {
-            return toNumpy(t.computeSafeHover(toColVector(v, "v_W", 3), toQuaternion(q, "q_WB")));
-          },
-          py::arg("v_W"), py::arg("q_WB"), "The safe hover command: brake to rest and level.")
+      .def("compute_control_law_from_bearing", bearingStepOf(&T::computeControlLawFromBearing), py::arg("n_C"),
+           py::arg("r"), py::arg("v_W"), py::arg("q_WB"),
+           "One control step from a bearing n_C (3, camera frame) and a range r (m).")
+      .def("compute_control_law_without_measurement", stateStepOf(&T::computeControlLawWithoutMeasurement),
+           py::arg("v_W"), py::arg("q_WB"),
+           "One control step without a measurement (outage): replay or propagate-and-solve, safe hover after "
+           "outageTimeout; hover before any measurement.")
+      .def("compute_control_law_from_prediction", bearingStepOf(&T::computeControlLawFromPrediction), py::arg("n_C"),
+           py::arg("r"), py::arg("v_W"), py::arg("q_WB"),
+           "An outage step solved from a predicted bearing and range (counted towards the outage timeout).")
+      .def("compute_safe_hover", stateStepOf(&T::computeSafeHover), py::arg("v_W"), py::arg("q_WB"),
+           "The safe hover command: brake to rest and level.")
       .def("reset", &T::reset, "Forget the plan and the outage state.")
       .def_property_readonly("plan", &T::getPlan, py::return_value_policy::copy, "A copy of the current NMPCPlan.")
       .def_property_readonly("last_solve_summary", &T::getLastSolveSummary, py::return_value_policy::copy,

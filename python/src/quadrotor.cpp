@@ -1,13 +1,15 @@
 /*
  * vispnmpc Python module: the quadrotor simulator (vpQuadrotorSimulator), the scenarios (vpQuadrotorScenario with the
  * --set parameters of vpFlightParameters) and the scenario runner (run_scenario: the metrics of the program
- * tutorial-nmpc-quadrotor and the flight log). GPL-2.0-or-later.
+ * tutorial-nmpc-quadrotor and the flight log, point or AprilTag target). GPL-2.0-or-later.
  */
 #include "bind.h"
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 
+#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/common_app/vpProgramJson.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
@@ -85,14 +87,69 @@ py::array flightLog(const std::vector<vpFlightRecord> &log)
   return out;
 }
 
-// metrics.json of tutorial-nmpc-quadrotor (point target) as a Python dict.
+// The runner's --target apriltag: each step renders the camera image of an AprilTag at the target and detects it
+// (region of interest around the last detection with adaptive decimation, or every full frame with
+// tag_detection = full), undetected frames are outages; counts the detections and their times.
+struct AprilTagTarget
+{
+  int steps = 0;
+  int detections = 0;
+  std::vector<double> detectMs;
+
+  vpQuadrotorScenario::vpMeasurementSource source(const vpQuadrotorScenario &sc)
+  {
+    const vpCameraSensorModel camera = sc.makeCamera();
+    auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
+    tagCam->setTag(sc.options().camera.tagSize);
+    vpAprilTagDetectorOptions detectorOptions;
+    detectorOptions.useRoi = sc.options().camera.tagDetection == vpCameraSensorModelOptions::TAG_DETECTION_ROI;
+    if (detectorOptions.useRoi)
+      detectorOptions.adaptiveDecimationSide = 48.0;
+    tagCam->setDetectorOptions(detectorOptions);
+    const vpHomogeneousMatrix bMc = camera.get_bMc();
+    return [this, tagCam, bMc](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
+      const vpAprilTagMeasurementResult &m = tagCam->measure(wMb * bMc, vpAprilTagMeasurement::targetPose(p_W));
+      ++steps;
+      detectMs.push_back(m.detectMs);
+      vpCameraMeasurement out;
+      out.inFront = m.trueInFront;
+      out.inImage = m.trueInImage;
+      if (m.valid) {
+        ++detections;
+        out.valid = true;
+        out.u = m.u;
+        out.v = m.v;
+        out.bearing = m.bearing;
+        out.range = m.range;
+      }
+      return out;
+    };
+  }
+  double detectionRate() const { return steps > 0 ? static_cast<double>(detections) / steps : 0.0; }
+  double detectMsMedian() const
+  {
+    if (detectMs.empty())
+      return 0.0;
+    std::vector<double> v = detectMs;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  }
+};
+
+// metrics.json of tutorial-nmpc-quadrotor as a Python dict: the point target's keys, and with an AprilTag target
+// its name and detection statistics.
 py::dict metricsDict(const vpFlightConfiguration &config, const vpQuadrotorScenario &sc, const std::string &controller,
-                     const vpFlightMetrics &m)
+                     const vpFlightMetrics &m, const AprilTagTarget *tag)
 {
   vpJson j = vpJson::parse(m.toJson());
   j["scenario"] = sc.getName();
   j["controller"] = controller;
   j["dt"] = vpJsonNumber(sc.dt());
+  if (tag) {
+    j["target"] = "apriltag";
+    j["detection_rate"] = vpJsonNumber(tag->detectionRate());
+    j["detect_ms_median"] = vpJsonNumber(tag->detectMsMedian());
+  }
   vpJson params = vpJson::object();
   for (const auto &p : vpFlightParameters::effective(config))
     params[p.first] = vpFlightParameters::isChoice(p.first) ? vpJson(p.second) : vpJsonFromText(p.second);
@@ -111,18 +168,23 @@ struct Scenario
     sc = std::make_unique<vpQuadrotorScenario>(config.scenario);
     target = sc->makeTarget();
   }
-  py::tuple run(const std::string &controller)
+  py::tuple run(const std::string &controller, const std::string &targetName)
   {
+    if (targetName != "point" && targetName != "apriltag")
+      throw py::value_error("target: expected \"point\" or \"apriltag\", got \"" + targetName + "\"");
     std::unique_ptr<vpQuadrotorController> c =
         vpQuadrotorControllerFactory::create(controller, *sc, config.controllers);
+    AprilTagTarget tag;
+    const bool apriltag = targetName == "apriltag";
     std::vector<vpFlightRecord> log;
     {
       py::gil_scoped_release release;
-      log = sc->run(*c);
+      log = apriltag ? sc->run(*c, tag.source(*sc)) : sc->run(*c);
     }
     if (log.empty())
       throw py::value_error("the flight has no step: no result to report");
-    return py::make_tuple(metricsDict(config, *sc, c->name(), sc->metrics(log)), flightLog(log));
+    return py::make_tuple(metricsDict(config, *sc, c->name(), sc->metrics(log), apriltag ? &tag : nullptr),
+                          flightLog(log));
   }
 };
 
@@ -150,7 +212,7 @@ void bindVehicle(py::module_ &m)
   p.def(py::init<>(), "The documented defaults (0.68 kg, 1 kHz inner loop).")
       .def("validate", &P::validate, "Raises ValueError naming the first invalid value.")
       .def_readwrite("mass", &P::mass, "kg (0.68).")
-      .def_readwrite("gravity", &P::gravity, "m/s^2 (9.81).")
+      .def_readwrite("gravity", &P::gravity, "m/s^2 (STANDARD_GRAVITY).")
       .def_readwrite("thrustMin", &P::thrustMin, "Mass-normalised thrust minimum, m/s^2 (0).")
       .def_readwrite("thrustMax", &P::thrustMax, "Mass-normalised thrust maximum, m/s^2 (25).")
       .def_readwrite("thrustTimeConstant", &P::thrustTimeConstant, "Thrust lag, s (0.03).")
@@ -169,7 +231,7 @@ void bindVehicle(py::module_ &m)
   py::class_<S> s(m, "QuadrotorState", "Truth state of the simulated quadrotor (vpQuadrotorState).");
   s.def(py::init<>(), "At rest at the origin, level, hover thrust.")
       .def_static("at_rest", &S::atRest, py::arg("x"), py::arg("y"), py::arg("z"), py::arg("yaw"),
-                  py::arg("gravity") = 9.81, "At rest, level, at (x, y, z) with the given yaw (rad).")
+                  py::arg("gravity") = vpStandardGravity, "At rest, level, at (x, y, z) with the given yaw (rad).")
       .def_readwrite("thrust", &S::thrust, "Actual mass-normalised thrust, m/s^2.")
       .def_property(
           "q_WB", [](const S &x) { return toNumpy(x.q_WB); },
@@ -239,8 +301,9 @@ void bindQuadrotor(py::module_ &m)
       "it; the other members let a Python loop fly it step by step.")
       .def(py::init<const std::string &, const py::object &>(), py::arg("name"), py::arg("sets") = py::none(),
            "The preset name with the parameters sets (ValueError naming a bad one).")
-      .def("run", &Scenario::run, py::arg("controller") = "nmpc",
-           "Fly it with the controller \"nmpc\" or \"ibvs\" (the GIL released): (metrics dict, flight log).")
+      .def("run", &Scenario::run, py::arg("controller") = "nmpc", py::arg("target") = "point",
+           "Fly it with the controller \"nmpc\" or \"ibvs\" against the target \"point\" or \"apriltag\" (the GIL "
+           "released): (metrics dict, flight log).")
       .def_property_readonly(
           "name", [](const Scenario &s) { return s.sc->getName(); }, "Scenario name.")
       .def_property_readonly(
@@ -286,13 +349,14 @@ void bindQuadrotor(py::module_ &m)
 
   m.def(
       "run_scenario",
-      [](const std::string &name, const std::string &controller, const py::object &sets) {
+      [](const std::string &name, const std::string &controller, const py::object &sets, const std::string &target) {
         Scenario s(name, sets);
-        return s.run(controller);
+        return s.run(controller, target);
       },
-      py::arg("name"), py::arg("controller") = "nmpc", py::arg("sets") = py::none(),
+      py::arg("name"), py::arg("controller") = "nmpc", py::arg("sets") = py::none(), py::arg("target") = "point",
       "Fly the scenario name with controller (\"nmpc\" or \"ibvs\") and the --set parameters sets ({name: value}), "
-      "as tutorial-nmpc-quadrotor --target point does: returns (metrics, log), metrics the dict of its "
+      "as tutorial-nmpc-quadrotor --target point (the camera measures the target point) or --target apriltag (each "
+      "step renders and detects an AprilTag at the target) does: returns (metrics, log), metrics the dict of its "
       "metrics.json, log a numpy structured array with the columns of its log.csv (plus solver_fallback and "
       "controller_threw), one row per control step. The GIL is released during the flight.");
   m.def("flight_parameter_names", &vpFlightParameters::names, "Every --set parameter name, in the table's order.");

@@ -1,5 +1,7 @@
 """The configuration structs: every field the C++ header declares is a property, the defaults are the documented
 ones, validate() raises ValueError naming the field, assignments are checked."""
+import re
+
 import numpy as np
 import pytest
 
@@ -68,6 +70,14 @@ def test_other_defaults_are_the_documented_ones():
     p = v.QuadrotorParameters()
     assert (p.mass, p.innerRate) == (0.68, 1000)
     np.testing.assert_array_equal(p.dragCoefficients, [0.1, 0.1, 0.05])
+
+
+def test_standard_gravity_is_the_header_constant_and_the_default_gravity():
+    text = (SOURCE_DIR / "cmake/vispnmpc_config.h.in").read_text()
+    header = float(re.search(r"constexpr double vpStandardGravity = ([0-9.]+);", text).group(1))
+    assert v.STANDARD_GRAVITY == header
+    assert v.QuadrotorParameters().gravity == header
+    assert v.QuadrotorState.at_rest(0, 0, 1, 0).thrust == header  # hover thrust, mass-normalised
 
 
 @pytest.mark.parametrize(

@@ -4,16 +4,7 @@ import numpy as np
 import pytest
 
 import vispnmpc as v
-
-
-def rot(w):
-    """Rodrigues: the rotation exp([w]x)."""
-    th = np.linalg.norm(w)
-    if th < 1e-15:
-        return np.eye(3)
-    k = w / th
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+from so3 import rot
 
 
 def test_build_from_point_bearing_and_range():

@@ -8,15 +8,10 @@ import numpy as np
 import pytest
 
 import vispnmpc as v
+from so3 import rotation
 
 LEVEL = np.array([0.0, 0.0, 0.0, 1.0])
-
-
-def quat_to_rot(q):
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+G = v.STANDARD_GRAVITY
 
 
 def solved_task():
@@ -49,14 +44,14 @@ def test_plan_is_consistent_with_the_model():
     np.testing.assert_allclose(plan.bearings[0], n0 / np.linalg.norm(n0), atol=1e-12)
     np.testing.assert_allclose(plan.velocities[0], [0.5, 0, 0], atol=1e-12)
     for k in range(N + 1):  # p_k = R_WB (R_BC n_k r_k + p_BC)
-        R = quat_to_rot(plan.attitudes[k])
+        R = rotation(plan.attitudes[k])
         p = R @ (cfg.R_BC @ plan.bearings[k] * plan.ranges[k] + cfg.p_BC)
         np.testing.assert_allclose(plan.relative_positions[k], p, atol=1e-9)
         np.testing.assert_allclose(plan.rotation(k), R, atol=1e-9)
         assert plan.feature(k).range == pytest.approx(plan.ranges[k])
     # the velocity follows the thrust and gravity: the vertical velocity change of step 0 within the thrust bounds
     dv = (plan.velocities[1] - plan.velocities[0]) / cfg.dt
-    assert -9.81 + cfg.thrustMin * 0.5 < dv[2] < cfg.thrustMax - 9.81
+    assert -G + cfg.thrustMin * 0.5 < dv[2] < cfg.thrustMax - G
     with pytest.raises(ValueError):
         plan.feature(N + 1)
 
@@ -76,11 +71,11 @@ def test_term_costs_sum_to_final_cost():
 def test_hover_before_any_measurement_and_safe_hover():
     task = v.ServoNMPC()
     u = task.compute_control_law_without_measurement([0, 0, 0], LEVEL)
-    np.testing.assert_allclose(u, [9.81, 0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(u, [G, 0, 0, 0], atol=1e-12)
     assert task.last_solve_status == v.ServoNMPCSummary.STATUS_HOVER
-    # braking from a fresh task (no disturbance estimate yet): a = -v / 1 s, c = (9.81 + a_z) / cos(0)
+    # braking from a fresh task (no disturbance estimate yet): a = -v / 1 s, c = (g + a_z) / cos(0)
     u = v.ServoNMPC().compute_safe_hover([0, 0, -1.0], LEVEL)
-    assert u[0] == pytest.approx(9.81 + 1.0)
+    assert u[0] == pytest.approx(G + 1.0)
 
 
 def test_outage_and_prediction_steps():
@@ -155,7 +150,7 @@ def test_gil_released_during_solves():
 def test_tracking_flies_the_estimator_and_the_task():
     tr = v.ServoNMPCTracking()
     u = tr.compute_control_law_without_measurement([0, 0, 0], LEVEL)
-    np.testing.assert_allclose(u, [9.81, 0, 0, 0], atol=1e-12)  # hover before the first detection
+    np.testing.assert_allclose(u, [G, 0, 0, 0], atol=1e-12)  # hover before the first detection
     s = v.FeatureSphereSO3.from_bearing([0.0, 0.0, 1.0], 4.0)
     for _ in range(5):
         u = tr.compute_control_law(s, [0, 0, 0], LEVEL)

@@ -9,27 +9,29 @@ import pytest
 
 import vispnmpc as v
 
-WALL_TIME = {"solve_ms_median", "solve_ms_p99"}
+G = v.STANDARD_GRAVITY
+WALL_TIME = {"solve_ms_median", "solve_ms_p99", "detect_ms_median"}
 
 
-def runner(build_dir, tmp_path, scenario, controller, sets):
-    out = tmp_path / ("%s-%s" % (scenario, controller))
+def runner(build_dir, tmp_path, scenario, controller, sets, target):
+    out = tmp_path / ("%s-%s-%s" % (scenario, controller, target))
     cmd = [str(build_dir / "bin/tutorial-nmpc-quadrotor"), "--scenario", scenario, "--controller", controller,
-           "--out", str(out), "--no-plots"]
+           "--target", target, "--out", str(out), "--no-plots"]
     for k, val in sets.items():
         cmd += ["--set", "%s=%s" % (k, val)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     return json.loads((out / "metrics.json").read_text()), np.genfromtxt(out / "log.csv", delimiter=",", names=True)
 
 
-@pytest.mark.parametrize("scenario, controller, sets", [
-    ("gate", "nmpc", {"nmpc_time_cap": 1000}),
-    ("moving", "nmpc", {"nmpc_time_cap": 1000, "duration": 6, "pixel_noise": 1.5}),
-    ("stationary", "ibvs", {"duration": 8}),
+@pytest.mark.parametrize("scenario, controller, sets, target", [
+    ("gate", "nmpc", {"nmpc_time_cap": 1000}, "point"),
+    ("moving", "nmpc", {"nmpc_time_cap": 1000, "duration": 6, "pixel_noise": 1.5}, "point"),
+    ("stationary", "ibvs", {"duration": 8}, "point"),
+    ("gate", "nmpc", {"nmpc_time_cap": 1000, "duration": 3}, "apriltag"),
 ])
-def test_run_scenario_equals_the_cpp_runner(build_dir, tmp_path, scenario, controller, sets):
-    ref, ref_log = runner(build_dir, tmp_path, scenario, controller, sets)
-    metrics, log = v.run_scenario(scenario, controller, sets)
+def test_run_scenario_equals_the_cpp_runner(build_dir, tmp_path, scenario, controller, sets, target):
+    ref, ref_log = runner(build_dir, tmp_path, scenario, controller, sets, target)
+    metrics, log = v.run_scenario(scenario, controller, sets, target)
     assert set(metrics) == set(ref)
     assert {k: metrics[k] for k in ref if k not in WALL_TIME} == {k: ref[k] for k in ref if k not in WALL_TIME}
     assert log.shape == ref_log.shape
@@ -62,7 +64,7 @@ def test_simulator_hovers_and_falls():
     sim = v.QuadrotorSimulator()
     sim.set_state(v.QuadrotorState.at_rest(0, 0, 1, 0))
     for _ in range(20):
-        sim.step([9.81, 0, 0, 0], 0.05)
+        sim.step([G, 0, 0, 0], 0.05)
     np.testing.assert_allclose(sim.state.p_W, [0, 0, 1], atol=1e-9)
     assert sim.time == pytest.approx(1.0)
     sim.set_state(v.QuadrotorState.at_rest(0, 0, 10, 0))
@@ -72,7 +74,7 @@ def test_simulator_hovers_and_falls():
     free = v.QuadrotorSimulator(p)
     free.set_state(v.QuadrotorState.at_rest(0, 0, 10, 0, gravity=0.0))
     free.step([0, 0, 0, 0], 1.0)
-    assert free.state.p_W[2] == pytest.approx(10 - 0.5 * 9.81, abs=1e-3)  # free fall for 1 s
+    assert free.state.p_W[2] == pytest.approx(10 - 0.5 * G, abs=1e-3)  # free fall for 1 s
 
 
 def test_bad_input():
@@ -84,17 +86,19 @@ def test_bad_input():
         v.run_scenario("nowhere")
     with pytest.raises(ValueError):
         v.run_scenario("gate", "pid")
+    with pytest.raises(ValueError, match="target"):
+        v.run_scenario("gate", "nmpc", {"duration": 1}, "balloon")
     with pytest.raises(TypeError, match="sets"):
         v.run_scenario("gate", "nmpc", [("duration", 1)])
     with pytest.raises(TypeError, match="sets"):
         v.run_scenario("gate", "nmpc", {"duration": [1]})
     sim = v.QuadrotorSimulator()
     with pytest.raises(ValueError, match="u"):
-        sim.step([9.81, 0, 0], 0.05)
+        sim.step([G, 0, 0], 0.05)
     with pytest.raises(ValueError, match="u"):
         sim.step([np.nan, 0, 0, 0], 0.05)
     with pytest.raises(ValueError):
-        sim.step([9.81, 0, 0, 0], -1.0)
+        sim.step([G, 0, 0, 0], -1.0)
     p = v.QuadrotorParameters()
     p.innerRate = 10
     with pytest.raises(ValueError, match="innerRate"):
