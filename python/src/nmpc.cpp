@@ -4,7 +4,7 @@
  */
 #include "bind.h"
 
-#include <functional>
+#include <algorithm>
 
 #include <visp3/nmpc/vpNMPCPlan.h>
 #include <visp3/nmpc/vpServoNMPC.h>
@@ -15,20 +15,34 @@ namespace vispnmpc_py {
 namespace {
 using Cfg = vpServoNMPCConfig;
 
-// Rows k = 0 .. n-1 of a per-stage accessor as one array (n, dim) (dim 0: a 1-D array of scalars).
-template <class F> py::array_t<double> stages(unsigned int n, unsigned int dim, F f)
+// Number of stages of the plan: N + 1, none before the first plan.
+py::ssize_t nbStages(const vpNMPCPlan &p)
 {
-  vpMatrix M(n, dim == 0 ? 1 : dim);
-  for (unsigned int k = 0; k < n; ++k) {
-    const vpColVector row = f(k);
-    for (unsigned int j = 0; j < row.size(); ++j)
-      M[k][j] = row[j];
+  return p.empty() ? 0 : static_cast<py::ssize_t>(p.getHorizon()) + 1;
+}
+
+// The stages k = 0 .. N of a per-stage vector accessor f(k) (vpColVector, vpQuaternionVector) as rows (N+1, dim).
+template <class F> py::array_t<double> stageVectors(const vpNMPCPlan &p, py::ssize_t dim, F f)
+{
+  const py::ssize_t n = nbStages(p);
+  py::array_t<double> a({n, dim});
+  double *out = a.mutable_data();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const auto row = f(static_cast<unsigned int>(k));
+    std::copy(row.data, row.data + dim, out + k * dim);
   }
-  if (dim == 0) {
-    vpColVector c = M.getCol(0);
-    return toNumpy(c);
-  }
-  return toNumpy(M);
+  return a;
+}
+
+// The stages k = 0 .. N of a per-stage scalar accessor f(k) as (N+1,).
+template <class F> py::array_t<double> stageScalars(const vpNMPCPlan &p, F f)
+{
+  const py::ssize_t n = nbStages(p);
+  py::array_t<double> a(n);
+  double *out = a.mutable_data();
+  for (py::ssize_t k = 0; k < n; ++k)
+    out[k] = f(static_cast<unsigned int>(k));
+  return a;
 }
 
 void bindConfig(py::module_ &m)
@@ -172,39 +186,22 @@ void bindPlan(py::module_ &m)
       .def_property_readonly("horizon", &P::getHorizon, "N (0 for an empty plan).")
       .def_property_readonly("empty", &P::empty, "True before the first plan.")
       .def_property_readonly(
-          "velocities",
-          [](const P &p) {
-            return stages(p.empty() ? 0 : p.getHorizon() + 1, 3, [&](unsigned k) { return p.velocity(k); });
-          },
+          "velocities", [](const P &p) { return stageVectors(p, 3, [&](unsigned k) { return p.velocity(k); }); },
           "(N+1, 3) vehicle velocities v_W, m/s.")
       .def_property_readonly(
-          "attitudes",
-          [](const P &p) {
-            return stages(p.empty() ? 0 : p.getHorizon() + 1, 4,
-                          [&](unsigned k) { return vpColVector(p.attitude(k)); });
-          },
+          "attitudes", [](const P &p) { return stageVectors(p, 4, [&](unsigned k) { return p.attitude(k); }); },
           "(N+1, 4) attitudes q_WB (x, y, z, w).")
       .def_property_readonly(
-          "tilts",
-          [](const P &p) {
-            return stages(p.empty() ? 0 : p.getHorizon() + 1, 0, [&](unsigned k) { return vpColVector(1, p.tilt(k)); });
-          },
+          "tilts", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.tilt(k); }); },
           "(N+1,) tilt angles, rad.")
       .def_property_readonly(
           "relative_positions", [](const P &p) { return toNumpy(p.getRelativePositions()); },
           "(N+1, 3) relative positions p_k (target minus body origin, world axes), m.")
       .def_property_readonly(
-          "bearings",
-          [](const P &p) {
-            return stages(p.empty() ? 0 : p.getHorizon() + 1, 3, [&](unsigned k) { return p.bearing(k); });
-          },
+          "bearings", [](const P &p) { return stageVectors(p, 3, [&](unsigned k) { return p.bearing(k); }); },
           "(N+1, 3) unit bearings n_k, camera frame.")
       .def_property_readonly(
-          "ranges",
-          [](const P &p) {
-            return stages(p.empty() ? 0 : p.getHorizon() + 1, 0,
-                          [&](unsigned k) { return vpColVector(1, p.range(k)); });
-          },
+          "ranges", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.range(k); }); },
           "(N+1,) ranges r_k, m.")
       .def_property_readonly(
           "inputs", [](const P &p) { return toNumpy(p.getInputs()); }, "(N, 4) inputs [c, wx, wy, wz].")
