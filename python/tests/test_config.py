@@ -131,6 +131,38 @@ def test_assignments_are_checked():
     np.testing.assert_array_equal(c.drag, [1, 2, 3])
 
 
+@pytest.mark.parametrize("value", [
+    [0.5, -1.25, 3.0],
+    (0.5, -1.25, 3.0),
+    np.array([0.5, -1.25, 3.0]),                                   # read in place
+    np.array([0.5, 9.0, -1.25, 9.0, 3.0, 9.0])[::2],                # strided view
+    np.array([0.5, -1.25, 3.0], dtype=">f8"),                      # big-endian
+    np.array([0.5, -1.25, 3.0], dtype=np.float32),
+    np.array([[0.5, -1.25, 3.0]]).T[:, 0],                          # column of a 2-D array
+])
+def test_every_array_like_is_read_the_same(value):
+    c = v.ServoNMPCConfig()
+    c.drag = value
+    np.testing.assert_array_equal(c.drag, [0.5, -1.25, 3.0])
+    if isinstance(value, np.ndarray):  # the field holds a copy, not the caller's array
+        value[...] = 0
+        np.testing.assert_array_equal(c.drag, [0.5, -1.25, 3.0])
+
+
+def test_bad_array_likes_are_rejected_whatever_their_layout():
+    c = v.ServoNMPCConfig()
+    with pytest.raises(ValueError, match="drag"):
+        c.drag = np.array([0.0, 1.0, np.inf, 2.0, 3.0, 4.0])[::2]
+    with pytest.raises(ValueError, match="drag"):
+        c.drag = np.zeros((3, 1))
+    with pytest.raises(TypeError, match="drag"):
+        c.drag = np.array([True, False, True])
+    with pytest.raises(TypeError, match="drag"):
+        c.drag = np.array([1j, 0, 0])
+    with pytest.raises(TypeError, match="drag"):
+        c.drag = None
+
+
 def test_build_from_sets_the_camera_part():
     c = v.ServoNMPCConfig()
     bMc = np.eye(4)
