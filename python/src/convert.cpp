@@ -18,7 +18,7 @@ std::string shapeText(const py::array &a)
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-// numpy.asarray, looked up once (the module is imported while its functions are bound).
+// numpy.asarray, looked up at the first conversion that needs it and kept for the life of the process.
 py::handle asarray()
 {
   static const py::handle f = py::object(py::module_::import("numpy").attr("asarray")).release();

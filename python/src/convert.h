@@ -23,7 +23,8 @@ namespace vispnmpc_py {
 namespace py = pybind11;
 
 // Python -> ViSP. Every converter raises TypeError for a non-numeric input (strings, objects, complex, bool) and
-// ValueError for a wrong shape or a NaN / infinite value; the message names the argument.
+// ValueError for a wrong shape or a NaN / infinite value; the message names the argument. A float64 C-contiguous
+// numpy array is read in place; any other array-like is converted by numpy.asarray first.
 
 //! 1-D array-like of real numbers; \e size >= 0 requires that many entries.
 vpColVector toColVector(const py::handle &obj, const char *name, int size = -1);
