@@ -7,6 +7,7 @@
 
 #include <visp3/common_app/vpInputFile.h>
 #include <visp3/common_app/vpOutputFolder.h>
+#include <visp3/common_app/vpProgramCli.h>
 #include <visp3/core/vpIoTools.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 
@@ -34,9 +35,10 @@ struct Shard
   std::vector<mcRunResult> results;
 };
 
+//! A shard that cannot be merged is a bad input: exit 2 (vpInputRefused).
 [[noreturn]] void mergeError(const std::string &msg)
 {
-  throw std::runtime_error("--merge: " + msg);
+  throw vpInputRefused("--merge: " + msg);
 }
 
 //! Value \e key of the JSON object \e j as a number in [lo, hi] (an integer when \e integer), else a merge error
@@ -311,7 +313,8 @@ std::vector<Shard> readShards(const std::vector<std::string> &dirs, const std::s
 
 int mcMergeMain(const mcCampaignOptions &cli)
 {
-  const std::vector<Shard> shards = readShards(cli.merge, cli.out); // before the output folder is touched
+  // Before the output folder is touched; a shard that cannot be read is a bad input too (exit 2).
+  const std::vector<Shard> shards = vpReadInput([&] { return readShards(cli.merge, cli.out); });
   mcCampaignOptions o = mcOptionsOfCampaign(shards.front().campaign);
   o.out = cli.out;
   o.plot = cli.plot;

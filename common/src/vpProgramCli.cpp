@@ -97,5 +97,7 @@ std::string vpExceptionText(const std::exception &e)
 int vpReportRunError(const std::exception &e)
 {
   std::cerr << "error: " << vpExceptionText(e) << std::endl;
-  return dynamic_cast<const vpOutputFolderRefused *>(&e) ? vpExitUsage : vpExitFailure;
+  const bool refused =
+      dynamic_cast<const vpOutputFolderRefused *>(&e) != nullptr || dynamic_cast<const vpInputRefused *>(&e) != nullptr;
+  return refused ? vpExitUsage : vpExitFailure;
 }

@@ -9,11 +9,11 @@ function(run_mc)
     message(FATAL_ERROR "nmpc-montecarlo ${ARGN} failed (${_rc}):\n${_out}\n${_err}")
   endif()
 endfunction()
-# expect_refused(PATTERN args...): exit 1, stderr matches PATTERN, no output folder OUT/refused left behind.
+# expect_refused(PATTERN args...): exit 2 (a bad input), stderr matches PATTERN, no output folder OUT/refused left behind.
 function(expect_refused _pattern)
   execute_process(COMMAND ${PROGRAM} ${ARGN} --out ${OUT}/refused --no-plot
                   RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
-  if(NOT _rc EQUAL 1 OR NOT _err MATCHES "${_pattern}")
+  if(NOT _rc EQUAL 2 OR NOT _err MATCHES "${_pattern}")
     message(FATAL_ERROR "nmpc-montecarlo ${ARGN}: exit ${_rc}, stderr does not match /${_pattern}/:\n${_err}")
   endif()
   if(EXISTS ${OUT}/refused)

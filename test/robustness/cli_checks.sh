@@ -96,26 +96,26 @@ case "$CASE" in
     expect_error "runner fy=1e6" 2 "parameter 'fy'.*field of view" -- "$RUNNER" --scenario stationary \
       --controller ibvs --set fy=1e6 --set duration=0.1 --no-plots --out r3
     I=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
-    expect_error "feature --tag-size 1e-300" 1 "tag size 1e-300" -- "$FEATURE" --image "$I" --tag-size 1e-300 \
+    expect_error "feature --tag-size 1e-300" 2 "tag size 1e-300" -- "$FEATURE" --image "$I" --tag-size 1e-300 \
       --fx 615 --fy 615 --u0 312 --v0 243
     { printf 'P5\n40000 8\n255\n'; head -c 320000 /dev/zero; } > wide.pgm
-    expect_error "feature on a 40000x8 image" 1 "40000x8" -- "$FEATURE" --image wide.pgm --tag-size 0.05 \
+    expect_error "feature on a 40000x8 image" 2 "40000x8" -- "$FEATURE" --image wide.pgm --tag-size 0.05 \
       --fx 615 --fy 615 --u0 1 --v0 1
     # Images AprilTag cannot handle (1x1: endless loop, 6x2: crash) are refused.
     { printf 'P5\n1 1\n255\n'; printf 'x'; } > one.pgm
-    expect_error "feature on a 1x1 image" 1 "1x1" -- "$FEATURE" --image one.pgm --tag-size 0.05 --fx 615 --fy 615 \
+    expect_error "feature on a 1x1 image" 2 "1x1" -- "$FEATURE" --image one.pgm --tag-size 0.05 --fx 615 --fy 615 \
       --u0 1 --v0 1
     # A small PNG that declares a 100000x100000 image is refused before it is decoded.
     cp "$SRC/test/fuzz/corpus-png_frame/declares_huge" huge.png
-    expect_error "feature on a PNG declaring 100000x100000" 1 "100000x100000" -- "$FEATURE" --image huge.png \
+    expect_error "feature on a PNG declaring 100000x100000" 2 "100000x100000" -- "$FEATURE" --image huge.png \
       --tag-size 0.05 --fx 615 --fy 615 --u0 1 --v0 1
     copy_seq nanpx 2
     sed -i 's#<px>188</px>#<px>nan</px>#' nanpx/camera.xml
     copy_seq tinytag 2
     sed -i 's/"tag_size": 0.5/"tag_size": 1e-300/' tinytag/sequence.json
     for p in "$NMPCREC" "$IBVSREC"; do
-      expect_error "$(basename "$p") camera.xml px=nan" 1 "px = nan|px" -- "$p" --input nanpx --out o1
-      expect_error "$(basename "$p") tag_size 1e-300" 1 "tag.size 1e-300" -- "$p" --input tinytag --out o2
+      expect_error "$(basename "$p") camera.xml px=nan" 2 "px = nan|px" -- "$p" --input nanpx --out o1
+      expect_error "$(basename "$p") tag_size 1e-300" 2 "tag.size 1e-300" -- "$p" --input tinytag --out o2
     done
     ;;
   silent-garbage)
@@ -127,7 +127,7 @@ case "$CASE" in
     expect_error "runner pixel_noise=1e308" 2 "pixel_noise" -- "${R[@]}" --set pixel_noise=1e308 --out a
     [ -e a ] && fail "runner created its output folder for a refused parameter"
     I=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
-    expect_error "feature --u0 1e308" 1 "u0 = 1e\\+308" -- "$FEATURE" --image "$I" --tag-size 0.05 --fx 615 --fy 615 \
+    expect_error "feature --u0 1e308" 2 "u0 = 1e\\+308" -- "$FEATURE" --image "$I" --tag-size 0.05 --fx 615 --fy 615 \
       --u0 1e308 --v0 243
     expect_error "servoSimu --rotation 30deg" 2 "--rotation.*30deg" -- "$SERVO" --rotation 30deg --out s
     expect_error "servoSimu --max-iter 5.9xyz" 2 "--max-iter.*5.9xyz" -- "$SERVO" --max-iter 5.9xyz --out s
@@ -152,7 +152,7 @@ case "$CASE" in
     # edit_seq NAME COMMAND: a copy of seq changed by COMMAND (run inside the copy); the program must refuse it.
     edit_seq() {
       rm -rf "bad-$1"; cp -r seq "bad-$1"; (cd "bad-$1" && eval "$2")
-      expect_error "$n: $1" 1 "$3" -- "$p" --input "bad-$1" --out "o-$1"
+      expect_error "$n: $1" 2 "$3" -- "$p" --input "bad-$1" --out "o-$1"
     }
     edit_seq tag-id 'sed -i "s/\"tag_id\": 0/\"tag_id\": 1e20/" sequence.json' "tag_id"
     edit_seq r-star-0 'sed -i "s/\"r_star\": 2/\"r_star\": 0/" sequence.json' "r_star"

@@ -129,7 +129,7 @@ case "$CASE" in
         rm -rf "in-$what-$kind"; cp -r seq "in-$what-$kind"; rm "in-$what-$kind/$what"
         if [ "$kind" = fifo ]; then mkfifo "in-$what-$kind/$what"; else ln -s /dev/zero "in-$what-$kind/$what"; fi
         for p in "$NMPCREC" "$IBVSREC"; do
-          expect_rc "$(basename "$p") $what as $kind" 1 "$what.*(FIFO|device)" -- "$p" --input "in-$what-$kind" \
+          expect_rc "$(basename "$p") $what as $kind" 2 "$what.*(FIFO|device)" -- "$p" --input "in-$what-$kind" \
             --out "o-$what-$kind"
         done
       done
@@ -142,13 +142,13 @@ case "$CASE" in
     expect_rc "recorder --background FIFO" 2 "bg.png.*FIFO" -- "$RECORDER" --scenario gate --duration 0.1 \
       --background "$WORK/bg.png" --out o-bg
     if [ -x "$LIVE" ]; then
-      expect_rc "live --video FIFO" 1 "FIFO" -- "$LIVE" --video "$WORK/bg.png" --out o-live
+      expect_rc "live --video FIFO" 2 "FIFO" -- "$LIVE" --video "$WORK/bg.png" --out o-live
       mkfifo cam.xml
-      expect_rc "live --camera-xml FIFO" 1 "cam.xml.*FIFO" -- "$LIVE" --video "$WORK/seq/%06d.png" \
+      expect_rc "live --camera-xml FIFO" 2 "cam.xml.*FIFO" -- "$LIVE" --video "$WORK/seq/%06d.png" \
         --camera-xml "$WORK/cam.xml" --out o-live
     fi
     # Numbers are read strictly: trailing characters and decimal commas are errors naming the file.
-    edit() { rm -rf "e-$1"; cp -r seq "e-$1"; (cd "e-$1" && eval "$2"); expect_rc "$1" 1 "$3" -- "$NMPCREC" \
+    edit() { rm -rf "e-$1"; cp -r seq "e-$1"; (cd "e-$1" && eval "$2"); expect_rc "$1" 2 "$3" -- "$NMPCREC" \
       --input "e-$1" --out "o-e-$1"; }
     edit trailing "sed -i '2s/^0,/0x,/' states.csv" "states.csv line 2"
     edit cell-unit "awk -F, -v OFS=, 'NR == 3 {\$3 = \$3 \"m\"} {print}' states.csv > s && mv s states.csv" "states.csv line 3"
@@ -181,7 +181,7 @@ case "$CASE" in
     # bad NAME WHERE COMMAND PATTERN: a copy of shard 1 changed by COMMAND (in the copy) is refused by --merge.
     bad() {
       rm -rf "b-$1"; cp -r s1 "b-$1"; (cd "b-$1" && eval "$2")
-      expect_rc "merge $1" 1 "$3" -- "$MC" --merge "b-$1" s2 --no-plot --out "m-$1"
+      expect_rc "merge $1" 2 "$3" -- "$MC" --merge "b-$1" s2 --no-plot --out "m-$1"
       [ -e "m-$1" ] && fail "merge $1: created its output folder"
     }
     jq_set() { python3 -c "import json, sys; j = json.load(open('shard.json')); exec(sys.argv[1]); json.dump(j, open('shard.json', 'w'))" "$1"; }

@@ -49,10 +49,15 @@ int main(int argc, char **argv)
   if (!std::isfinite(u0) || !std::isfinite(v0))
     return vpReportUsageError(app, "--u0 and --v0 are required");
   try {
+    // The image and the detector built from the options: what they refuse is a bad input (exit 2).
     vpImage<unsigned char> I;
-    vpAprilTagSequence::readImage(image, I); // checks the declared size before decoding
+    vpReadInput([&] {
+      vpAprilTagSequence::readImage(image, I); // checks the declared size before decoding
+      vpAprilTagFeatureDetector::checkImageSize(I.getWidth(), I.getHeight(), image.c_str());
+    });
     const vpCameraParameters cam(fx, fy, u0, v0);
-    vpAprilTagFeatureDetector detector(cam, tagSize, vpAprilTagTexture::familyFromString(family));
+    vpAprilTagFeatureDetector detector = vpReadInput(
+        [&] { return vpAprilTagFeatureDetector(cam, tagSize, vpAprilTagTexture::familyFromString(family)); });
     for (const vpAprilTagDetection &d : detector.detect(I)) {
       const vpJson line = {
           {"id", d.id},

@@ -135,6 +135,29 @@ void openStream(const LiveOptions &o, cv::VideoCapture &cap)
                       path.c_str());
 }
 
+// The intrinsics: --camera-xml's camera of the frame size, else --fx (or the frame width / 2) at the image centre.
+void readIntrinsics(const LiveOptions &o, unsigned int W, unsigned int H, vpCameraParameters &cam)
+{
+  if (!o.cameraXml.empty()) {
+    vpXmlParserCamera xml;
+    vpCheckCameraXml(o.cameraXml);
+    if (xml.parse(cam, o.cameraXml, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, W, H) !=
+        vpXmlParserCamera::SEQUENCE_OK)
+      throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u without distortion",
+                        o.cameraXml.c_str(), W, H);
+  }
+  vpAprilTagFeatureDetector::checkCamera(cam, o.cameraXml.empty() ? "--fx" : o.cameraXml.c_str());
+  // Intrinsics far from the frame size (a field of view under 0.6 deg or over 179 deg) give commands of absurd
+  // magnitude: refused up front.
+  if (!(cam.get_px() >= 0.005 * W && cam.get_px() <= 100.0 * W && cam.get_py() >= 0.005 * W &&
+        cam.get_py() <= 100.0 * W))
+    throw vpException(vpException::badValue,
+                      "%s: focal lengths px = %.15g, py = %.15g are implausible for a %u px wide frame (allowed "
+                      "[%.15g, %.15g])",
+                      o.cameraXml.empty() ? "--fx" : o.cameraXml.c_str(), cam.get_px(), cam.get_py(), W, 0.005 * W,
+                      100.0 * W);
+}
+
 void toGray(const cv::Mat &frame, cv::Mat &gray, vpImage<unsigned char> &I)
 {
   if (frame.channels() == 1)
@@ -190,36 +213,22 @@ int main(int argc, char **argv)
       return rc;
     const vpDetectorAprilTag::vpAprilTagFamily family = vpAprilTagTexture::familyFromString(o.family);
 
+    // The inputs (stream, first frame, intrinsics): whatever they refuse is a bad input, exit 2.
     cv::VideoCapture cap;
-    openStream(o, cap);
     cv::Mat frame, gray;
     vpImage<unsigned char> I;
     auto tGrab = std::chrono::steady_clock::now();
-    if (!cap.read(frame) || frame.empty())
-      throw vpException(vpException::ioError, "the stream gave no frame");
-    toGray(frame, gray, I);
+    vpReadInput([&] {
+      openStream(o, cap);
+      if (!cap.read(frame) || frame.empty())
+        throw vpException(vpException::ioError, "the stream gave no frame");
+      toGray(frame, gray, I);
+      vpAprilTagFeatureDetector::checkImageSize(I.getWidth(), I.getHeight(), "frame");
+    });
     const unsigned int W = I.getWidth(), H = I.getHeight();
-    vpAprilTagFeatureDetector::checkImageSize(W, H, "frame");
 
     vpCameraParameters cam(o.fx > 0 ? o.fx : 0.5 * W, o.fx > 0 ? o.fx : 0.5 * W, 0.5 * W, 0.5 * H);
-    if (!o.cameraXml.empty()) {
-      vpXmlParserCamera xml;
-      vpCheckCameraXml(o.cameraXml);
-      if (xml.parse(cam, o.cameraXml, "Camera", vpCameraParameters::perspectiveProjWithoutDistortion, W, H) !=
-          vpXmlParserCamera::SEQUENCE_OK)
-        throw vpException(vpException::ioError, "%s: no camera \"Camera\" of %ux%u without distortion",
-                          o.cameraXml.c_str(), W, H);
-    }
-    vpAprilTagFeatureDetector::checkCamera(cam, o.cameraXml.empty() ? "--fx" : o.cameraXml.c_str());
-    // Intrinsics far from the frame size (a field of view under 0.6 deg or over 179 deg) give commands of absurd
-    // magnitude: refused up front.
-    if (!(cam.get_px() >= 0.005 * W && cam.get_px() <= 100.0 * W && cam.get_py() >= 0.005 * W &&
-          cam.get_py() <= 100.0 * W))
-      throw vpException(vpException::badValue,
-                        "%s: focal lengths px = %.15g, py = %.15g are implausible for a %u px wide frame (allowed "
-                        "[%.15g, %.15g])",
-                        o.cameraXml.empty() ? "--fx" : o.cameraXml.c_str(), cam.get_px(), cam.get_py(), W, 0.005 * W,
-                        100.0 * W);
+    vpReadInput([&] { readIntrinsics(o, W, H, cam); });
     double dt = o.dt;
     if (dt <= 0.0) {
       const double fps = cap.get(cv::CAP_PROP_FPS);

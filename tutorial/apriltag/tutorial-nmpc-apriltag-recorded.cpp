@@ -71,7 +71,7 @@ int main(int argc, char **argv)
     if (const int rc = vpParseRecordedSequenceCommandLine(app, argc, argv, o); rc >= 0)
       return rc;
 
-    const vpAprilTagSequence seq(o.input);
+    const vpAprilTagSequence seq = vpReadInput([&] { return vpAprilTagSequence(o.input); }); // bad input: exit 2
     vpImage<unsigned char> I(seq.getHeight(), seq.getWidth());
     const int nFrames = vpRecordedFrameCount(seq, o.maxFrames);
     const vpCameraParameters &cam = seq.getCameraParameters();

@@ -127,11 +127,12 @@ TEST(tutorialNmpcAprilTagLive, AbsentDeviceIsAClearError)
   EXPECT_NE(vpSpawnAndWait({VISPNMPC_LIVE_TUTORIAL, "--out", out}), 0); // no input at all
   // The message names the device; on a machine without a camera, --device 0 gives the same error for /dev/video0.
   std::string msg;
-  EXPECT_EQ(vpSpawnAndCapture({VISPNMPC_LIVE_TUTORIAL, "--device", "/dev/video-absent-device", "--out", out}, msg), 1);
+  // An absent input is a bad input: exit 2, as for a bad option.
+  EXPECT_EQ(vpSpawnAndCapture({VISPNMPC_LIVE_TUTORIAL, "--device", "/dev/video-absent-device", "--out", out}, msg), 2);
   EXPECT_NE(msg.find("camera device /dev/video-absent-device is not present"), std::string::npos) << msg;
   struct stat st;
   if (stat("/dev/video0", &st) != 0) {
-    EXPECT_EQ(vpSpawnAndCapture({VISPNMPC_LIVE_TUTORIAL, "--device", "0", "--out", out}, msg), 1);
+    EXPECT_EQ(vpSpawnAndCapture({VISPNMPC_LIVE_TUTORIAL, "--device", "0", "--out", out}, msg), 2);
     EXPECT_NE(msg.find("camera device /dev/video0 is not present"), std::string::npos) << msg;
   }
   EXPECT_FALSE(vpIoTools::checkDirectory(out));

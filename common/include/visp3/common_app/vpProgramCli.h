@@ -18,9 +18,11 @@
 #include <string>
 
 /*!
-  Exit codes shared by the programs: 0 success or `-h`, 1 a run that failed (bad input file, error at run time),
-  2 a command-line error (unknown option, missing or malformed value, value out of range) or an output folder that
-  is refused (vpOutputFolderRefused: it holds files this program did not write, or another run uses it).
+  Exit codes shared by the programs: 0 success or `-h`, 1 a run that failed at run time (a write error, an error
+  while flying), 2 a command-line error (unknown option, missing or malformed value, value out of range), an input
+  that cannot be used (vpInputRefused: a missing, malformed or oversized input file, a FIFO or a device as a file,
+  an absent camera) or an output folder that is refused (vpOutputFolderRefused: it holds files this program did not
+  write, or another run uses it).
 */
 enum vpProgramExit
 {
@@ -61,13 +63,38 @@ std::string vpExceptionText(const std::exception &e);
 */
 int vpReportRunError(const std::exception &e);
 
+/*!
+  \class vpInputRefused
+  \brief An input the program cannot use (a missing, unreadable, oversized or malformed file, a FIFO or a device
+  given as a file, a stream that gives no frame): the programs exit with status 2, as for a bad command-line value
+  (vpReportRunError()).
+*/
+class vpInputRefused : public vpException
+{
+public:
+  explicit vpInputRefused(const std::string &msg) : vpException(vpException::badValue, msg) {}
+};
+
+//! Runs \e read, which opens or parses an input, and returns what it returns; whatever it throws is rethrown as a
+//! vpInputRefused with the same message.
+template <typename Read> auto vpReadInput(Read read) -> decltype(read())
+{
+  try {
+    return read();
+  } catch (const vpInputRefused &) {
+    throw;
+  } catch (const std::exception &e) {
+    throw vpInputRefused(vpExceptionText(e));
+  }
+}
+
 //! Runs a program's main body; an exception escaping it is printed and gives its exit code (vpReportRunError()).
 template <typename Body> int vpRunReportingErrors(Body body)
 {
   try {
     return body();
   } catch (const std::exception &e) {
-    return vpReportRunError(e); // 2 for a refused output folder, else 1
+    return vpReportRunError(e); // 2 for a refused output folder or input, else 1
   }
 }
 
