@@ -1,9 +1,9 @@
 // CameraLM (vpNMPCCameraOcp.h): Levenberg-Marquardt on the solver rows of vpServoNMPCCamera's horizon with a
-// stage-wise (Riccati) linear solve. The outer iteration is that of vpNMPCHorizonLM.cpp (Ceres' trust-region
-// Levenberg-Marquardt with Jacobi scaling, box constraints by projection and Ceres' projected Armijo line search with
-// cubic interpolation); only the linearisation and the linear algebra are the camera model's.
+// stage-wise (Riccati) linear solve. The outer iteration is the minimiser of vpNMPCLevenbergMarquardt.h (Ceres'
+// trust-region Levenberg-Marquardt with Jacobi scaling, box constraints by projection and Ceres' projected Armijo line
+// search with cubic interpolation); only the linearisation and the linear algebra are the camera model's.
 #include "vpNMPCCameraOcp.h"
-#include "vpNMPCLineSearch.h"
+#include "vpNMPCLevenbergMarquardt.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -16,17 +16,7 @@
 
 namespace vpNMPCCameraInternal {
 namespace {
-using namespace vpNMPCLineSearch;
-
-// Projection onto |y_kj| <= xiMax[j] of every stage: y = P(x + a d).
-void project(int N, const Vec6 &xiMax, const double *x, double a, const double *d, double *y)
-{
-  for (int k = 0; k < N; ++k)
-    for (int i = 0; i < 6; ++i) {
-      const int j = 6 * k + i;
-      y[j] = std::min(std::max(x[j] + a * d[j], -xiMax[i]), xiMax[i]);
-    }
-}
+using namespace vpNMPCLevenbergMarquardt;
 
 /*!
   X <- (L L^T)^{-1} X for the Cholesky factor L (6x6, lower): forward then backward substitution, unrolled on the
@@ -50,47 +40,48 @@ template <int C> void cholSolveInPlace(const Mat6 &L, Eigen::Matrix<double, 6, C
 
 void CameraLM::resize(int N)
 {
-  m_N = N;
+  resizeWorkspace(N, 6 * N);
   const size_t n = static_cast<size_t>(N), nu = static_cast<size_t>(6 * N);
   for (std::vector<Mat6> *v : {&m_A, &m_B, &m_W})
     v->resize(n);
   m_gx.resize(n);
   m_K.resize(n);
   m_kff.resize(n);
-  for (std::vector<double> *v : {&m_resIn, &m_lDiag, &m_lOff, &m_hDiag, &m_hOff, &m_gIn, &m_g, &m_colNorm2, &m_x,
-                                 &m_cand, &m_delta, &m_scale, &m_diag, &m_damp, &m_trial})
+  for (std::vector<double> *v : {&m_resIn, &m_lDiag, &m_lOff, &m_hDiag, &m_hOff, &m_gIn})
     v->resize(nu);
 }
 
-bool CameraLM::linearize(const CameraSettings &s, const double *U)
+bool CameraLM::linearize(const CameraProblem &s, const double *U)
 {
   const int N = m_N, M = s.M();
-  Pose T, Tn;
   Vec6 d = Vec6::Zero();
   Eigen::Matrix<double, kSolverPointRows, 6> G;
   double r[kSolverPointRows];
   double c = 0;
-  for (int k = 0; k < N; ++k) {
-    const size_t i = static_cast<size_t>(k);
-    stepPose(T, Eigen::Map<const Vec6>(U + 6 * k), s.dt, Tn, &m_A[i], &m_B[i]);
-    T = Tn;
-    Mat6 &W = m_W[i];
-    Vec6 &gx = m_gx[i];
-    W.setZero();
-    gx.setZero();
-    for (int p = 0; p < M; ++p) {
-      const PointRef &ref = s.points[static_cast<size_t>(p)];
-      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, &G);
-      const Eigen::Map<const Eigen::Matrix<double, kSolverPointRows, 1>> rv(r);
-      W.noalias() += G.transpose() * G;
-      gx.noalias() += G.transpose() * rv;
-      c += rv.squaredNorm();
-    }
-    double *rin = m_resIn.data() + 6 * k;
-    inputSolverRows(s, k, U, d, rin);
-    for (int j = 0; j < 6; ++j)
-      c += rin[j] * rin[j];
-  }
+  rolloutPoses(
+      s, U,
+      [&](int k) {
+        return PoseStepJacobian{&m_A[static_cast<size_t>(k)], &m_B[static_cast<size_t>(k)]};
+      },
+      [&](int k, const Pose &T) {
+        const size_t i = static_cast<size_t>(k);
+        Mat6 &W = m_W[i];
+        Vec6 &gx = m_gx[i];
+        W.setZero();
+        gx.setZero();
+        for (int p = 0; p < M; ++p) {
+          const PointRef &ref = s.points[static_cast<size_t>(p)];
+          pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, &G);
+          const Eigen::Map<const Eigen::Matrix<double, kSolverPointRows, 1>> rv(r);
+          W.noalias() += G.transpose() * G;
+          gx.noalias() += G.transpose() * rv;
+          c += rv.squaredNorm();
+        }
+        double *rin = m_resIn.data() + 6 * k;
+        inputSolverRows(s, k, U, d, rin);
+        for (int j = 0; j < 6; ++j)
+          c += rin[j] * rin[j];
+      });
   m_cost = 0.5 * c;
   if (!std::isfinite(m_cost))
     return false;
@@ -109,25 +100,22 @@ bool CameraLM::linearize(const CameraSettings &s, const double *U)
   // Backward: adjoint lambda (gradient) and Lyapunov L (column norms) over the stages N .. 1.
   Vec6 lambda = Vec6::Zero();
   Mat6 L = Mat6::Zero();
-  for (int k = N - 1; k >= 0; --k) {
-    const size_t i = static_cast<size_t>(k);
-    if (k == N - 1) {
-      lambda = m_gx[i];
-      L = m_W[i];
-    } else {
-      const Mat6 &A = m_A[i + 1];
-      lambda = m_gx[i] + A.transpose() * lambda;
-      const Mat6 LA = L * A;
-      L.noalias() = A.transpose() * LA;
-      L += m_W[i];
-    }
-    const Mat6 &B = m_B[i];
-    Eigen::Map<Vec6> g(m_g.data() + 6 * k);
-    g.noalias() += B.transpose() * lambda;
-    const Mat6 LB = L * B;
-    for (int j = 0; j < 6; ++j)
-      m_colNorm2[static_cast<size_t>(6 * k + j)] = B.col(j).dot(LB.col(j)) + m_hDiag[static_cast<size_t>(6 * k + j)];
-  }
+  backwardRecursions(
+      m_gx, m_W, m_A, lambda, L,
+      [](const Mat6 &A, const Vec6 &gx, Vec6 &y, Mat6 &Y) {
+        y = gx + A.transpose() * y;
+        const Mat6 YA = Y * A;
+        Y.noalias() = A.transpose() * YA;
+      },
+      [&](int k, const Vec6 &y, const Mat6 &Y) {
+        const Mat6 &B = m_B[static_cast<size_t>(k)];
+        Eigen::Map<Vec6> g(m_g.data() + 6 * k);
+        g.noalias() += B.transpose() * y;
+        const Mat6 LB = Y * B;
+        for (int j = 0; j < 6; ++j)
+          m_colNorm2[static_cast<size_t>(6 * k + j)] =
+              B.col(j).dot(LB.col(j)) + m_hDiag[static_cast<size_t>(6 * k + j)];
+      });
   return allFinite(m_g);
 }
 
@@ -204,87 +192,65 @@ bool CameraLM::dampedStep(const double *damping, double *du, double &modelDecrea
       const double z = m_lDiag[q] * du[q] + (k + 1 < N ? m_lOff[q] * du[q + 6] : 0.0);
       dec -= z * (m_resIn[q] + 0.5 * z);
     }
-  modelDecrease = dec;
-  for (int j = 0; j < 6 * N; ++j)
-    if (!std::isfinite(du[j]))
-      return false;
-  return std::isfinite(dec);
+  return finiteStep(du, dec, modelDecrease);
 }
 
-double CameraLM::cost(const CameraSettings &s, const double *U) const
+double CameraLM::cost(const CameraProblem &s, const double *U) const
 {
-  Pose T, Tn;
   Vec6 d = Vec6::Zero();
   double r[kSolverPointRows], rin[6];
   double sum = 0;
-  for (int k = 0; k < s.N; ++k) {
-    stepPose(T, Eigen::Map<const Vec6>(U + 6 * k), s.dt, Tn);
-    T = Tn;
-    for (const PointRef &ref : s.points) {
-      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, nullptr);
-      for (double v : r)
-        sum += v * v;
-    }
-    inputSolverRows(s, k, U, d, rin);
-    for (double v : rin)
-      sum += v * v;
-  }
+  rolloutPoses(
+      s, U, [](int) { return PoseStepJacobian{}; },
+      [&](int k, const Pose &T) {
+        for (const PointRef &ref : s.points) {
+          pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, nullptr);
+          for (double v : r)
+            sum += v * v;
+        }
+        inputSolverRows(s, k, U, d, rin);
+        for (double v : rin)
+          sum += v * v;
+      });
   return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
 }
 
-double CameraLM::directionalDerivative(const CameraSettings &s, const double *U, const double *dU) const
+double CameraLM::directionalDerivative(const CameraProblem &s, const double *U, const double *dU) const
 {
-  Pose T, Tn;
   Mat6 A, B;
   Vec6 d = Vec6::Zero(), dd = Vec6::Zero();
   Eigen::Matrix<double, kSolverPointRows, 6> G;
   double r[kSolverPointRows], rin[6];
   double sum = 0;
-  for (int k = 0; k < s.N; ++k) {
-    stepPose(T, Eigen::Map<const Vec6>(U + 6 * k), s.dt, Tn, &A, &B);
-    T = Tn;
-    const Vec6 ddn = A * dd + B * Eigen::Map<const Vec6>(dU + 6 * k);
-    dd = ddn;
-    for (const PointRef &ref : s.points) {
-      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, &G);
-      sum += Eigen::Map<const Eigen::Matrix<double, kSolverPointRows, 1>>(r).dot(G * dd);
-    }
-    inputSolverRows(s, k, U, d, rin);
-    for (int j = 0; j < 6; ++j) {
-      const size_t q = static_cast<size_t>(6 * k + j);
-      sum += rin[j] * (s.inDiag[q] * dU[q] + (k + 1 < s.N ? s.inOff[q] * dU[q + 6] : 0.0));
-    }
-  }
+  rolloutPoses(
+      s, U,
+      [&](int) {
+        return PoseStepJacobian{&A, &B};
+      },
+      [&](int k, const Pose &T) {
+        const Vec6 ddn = A * dd + B * Eigen::Map<const Vec6>(dU + 6 * k);
+        dd = ddn;
+        for (const PointRef &ref : s.points) {
+          pointSolverRows(s, k + 1, ref, T.apply(ref.p0), r, &G);
+          sum += Eigen::Map<const Eigen::Matrix<double, kSolverPointRows, 1>>(r).dot(G * dd);
+        }
+        inputSolverRows(s, k, U, d, rin);
+        for (int j = 0; j < 6; ++j) {
+          const size_t q = static_cast<size_t>(6 * k + j);
+          sum += rin[j] * (s.inDiag[q] * dU[q] + (k + 1 < s.N ? s.inOff[q] * dU[q + 6] : 0.0));
+        }
+      });
   return std::isfinite(sum) ? sum : std::numeric_limits<double>::quiet_NaN();
 }
 
-CameraLMSummary CameraLM::solve(const CameraSettings &s, const Vec6 &xiMax, double *U, const CameraLMOptions &o)
+vpNMPCLevenbergMarquardt::StagewiseLMSummary CameraLM::solve(const CameraProblem &s, double *U,
+                                                             const vpNMPCLevenbergMarquardt::StagewiseLMOptions &o)
 {
-  if (s.N != m_N) {
-    CameraLMSummary sum;
-    sum.message = "horizon changed without resize()";
-    return sum;
-  }
-  // The camera's evaluations for the shared trust-region iteration (solveStagewiseLM()).
-  struct Problem
-  {
-    CameraLM &lm;
-    const CameraSettings &s;
-    const Vec6 &xiMax;
-    void project(const double *x, double a, const double *d, double *y) const
-    {
-      vpNMPCCameraInternal::project(s.N, xiMax, x, a, d, y);
-    }
-    double clamp(int j, double v) const { return std::min(std::max(v, -xiMax[j % 6]), xiMax[j % 6]); }
-    bool linearize(const double *x) { return lm.linearize(s, x); }
-    double linearizedCost() const { return lm.linearizedCost(); }
-    const std::vector<double> &gradient() const { return lm.gradient(); }
-    const std::vector<double> &columnNorms2() const { return lm.columnNorms2(); }
-    bool dampedStep(const double *damping, double *du, double &dec) { return lm.dampedStep(damping, du, dec); }
-    double cost(const double *y) const { return lm.cost(s, y); }
-    double directionalDerivative(const double *y, const double *d) const { return lm.directionalDerivative(s, y, d); }
-  } p{*this, s, xiMax};
-  return solveStagewiseLM(p, 6 * m_N, U, o, {m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial});
+  const vpNMPCLevenbergMarquardt::StageBox<6> box{-s.xiMax, s.xiMax};
+  return minimise(
+      *this, s.N, box, U, o, [&](const double *x) { return linearize(s, x); },
+      [&](const double *y) { return cost(s, y); },
+      [&](const double *y, const double *dy) { return directionalDerivative(s, y, dy); });
 }
 
 } // namespace vpNMPCCameraInternal

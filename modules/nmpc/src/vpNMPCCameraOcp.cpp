@@ -177,7 +177,7 @@ void ImageBoundTerm::evaluate(const PointAt &p, double *res, PointJacobian<kRows
 {
   // One row for both axes, the norm of the two violations (cost-identical to two rows, at most one axis pair is
   // usually active; each hinge is C1 with zero slope at zero, so the norm is differentiable wherever it is not zero).
-  const CameraSettings &s = p.s;
+  const CameraProblem &s = p.s;
   double dax, dnzx, day, dnzy;
   const double hx = boundHinge(p.n.x(), p.n.z(), s.xMin, s.xMax, s.epsImage, dax, dnzx);
   const double hy = boundHinge(p.n.y(), p.n.z(), s.yMin, s.yMax, s.epsImage, day, dnzy);
@@ -200,13 +200,13 @@ void DistanceBoundTerm::evaluate(const PointAt &p, double *res, PointJacobian<kR
     *J = -p.s.sDist * dg * p.n.transpose();
 }
 
-void TwistEffortTerm::evaluate(const CameraSettings &s, const Vec6 &xi, const Vec6 &, double *res)
+void TwistEffortTerm::evaluate(const CameraProblem &s, const Vec6 &xi, const Vec6 &, double *res)
 {
   Eigen::Map<Vec6> r(res);
   r = s.sEffort.cwiseProduct(xi);
 }
 
-void TwistChangeTerm::evaluate(const CameraSettings &s, const Vec6 &xi, const Vec6 &xiPrev, double *res)
+void TwistChangeTerm::evaluate(const CameraProblem &s, const Vec6 &xi, const Vec6 &xiPrev, double *res)
 {
   Eigen::Map<Vec6> r(res);
   r = s.sChange.cwiseProduct(xi - xiPrev);
@@ -218,7 +218,7 @@ std::array<const char *, kTermSlots> termNames()
           DistanceBoundTerm::kName, TwistEffortTerm::kName, TwistChangeTerm::kName};
 }
 
-void evaluatePoint(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &pos, double *res,
+void evaluatePoint(const CameraProblem &s, int k, const PointRef &ref, const Vec3 &pos, double *res,
                    Eigen::Matrix<double, kPointRows, 3> *J)
 {
   PointAt p{s, ref, pos, 0, Vec3::Zero(), Mat3::Zero(), k == s.N ? s.terminal : 1.0};
@@ -246,7 +246,7 @@ void evaluatePoint(const CameraSettings &s, int k, const PointRef &ref, const Ve
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-void prepareInputFactor(CameraSettings &s)
+void prepareInputFactor(CameraProblem &s)
 {
   const int N = s.N;
   s.inDiag.assign(static_cast<size_t>(6 * N), 0.0);
@@ -265,7 +265,7 @@ void prepareInputFactor(CameraSettings &s)
   }
 }
 
-void pointSolverRows(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *r,
+void pointSolverRows(const CameraProblem &s, int k, const PointRef &ref, const Vec3 &p, double *r,
                      Eigen::Matrix<double, kSolverPointRows, 6> *G)
 {
   constexpr auto off = PointTerms::offsets();
@@ -291,7 +291,7 @@ void pointSolverRows(const CameraSettings &s, int k, const PointRef &ref, const 
   }
 }
 
-void inputSolverRows(const CameraSettings &s, int k, const double *U, Vec6 &d, double *res)
+void inputSolverRows(const CameraProblem &s, int k, const double *U, Vec6 &d, double *res)
 {
   // Row of axis j: l_kk x_k + l_(k+1)k x_(k+1) - d_k.
   const int N = s.N;
@@ -306,7 +306,7 @@ void inputSolverRows(const CameraSettings &s, int k, const double *U, Vec6 &d, d
   }
 }
 
-CameraHorizonCost::CameraHorizonCost(const CameraSettings *s) : m_s(s)
+CameraHorizonCost::CameraHorizonCost(const CameraProblem *s) : m_s(s)
 {
   set_num_residuals(stageRows(s->M()) * s->N);
   mutable_parameter_block_sizes()->push_back(6 * s->N);
@@ -316,7 +316,7 @@ CameraHorizonCost::CameraHorizonCost(const CameraSettings *s) : m_s(s)
 
 bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residuals, double **jacobians) const
 {
-  const CameraSettings &s = *m_s;
+  const CameraProblem &s = *m_s;
   const int N = s.N, M = s.M(), nU = 6 * N, rows = stageRows(M);
   const double *U = parameters[0];
   const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
@@ -325,38 +325,39 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
   if (jac)
     J.setZero();
 
-  Pose T, Tn;
   Mat6 A, B;
   Eigen::Matrix<double, kSolverPointRows, 6> G;
   Vec6 d = Vec6::Zero(); // L d = b per axis, forward substitution along the stages
-  for (int k = 0; k < N; ++k) {
-    const Eigen::Map<const Vec6> xi(U + 6 * k);
-    stepPose(T, xi, s.dt, Tn, jac ? &A : nullptr, jac ? &B : nullptr);
-    if (jac) {
-      if (k > 0) {
-        m_Stmp.leftCols(6 * k).noalias() = A * m_S.leftCols(6 * k);
-        m_S.leftCols(6 * k) = m_Stmp.leftCols(6 * k);
-      }
-      m_S.middleCols<6>(6 * k) = B;
-    }
-    T = Tn;
-    const int row0 = rows * k, nc = 6 * (k + 1);
-    for (int i = 0; i < M; ++i) {
-      const PointRef &ref = s.points[static_cast<size_t>(i)];
-      pointSolverRows(s, k + 1, ref, T.apply(ref.p0), residuals + row0 + kSolverPointRows * i, jac ? &G : nullptr);
-      if (jac)
-        J.block(row0 + kSolverPointRows * i, 0, kSolverPointRows, nc).noalias() = G * m_S.leftCols(nc);
-    }
-    const int rIn = row0 + kSolverPointRows * M;
-    inputSolverRows(s, k, U, d, residuals + rIn);
-    if (jac)
-      for (int j = 0; j < 6; ++j) {
-        const size_t q = static_cast<size_t>(6 * k + j);
-        J(rIn + j, 6 * k + j) = s.inDiag[q];
-        if (k + 1 < N)
-          J(rIn + j, 6 * (k + 1) + j) = s.inOff[q];
-      }
-  }
+  rolloutPoses(
+      s, U,
+      [&](int) {
+        return jac ? PoseStepJacobian{&A, &B} : PoseStepJacobian{};
+      },
+      [&](int k, const Pose &T) {
+        if (jac) {
+          if (k > 0) {
+            m_Stmp.leftCols(6 * k).noalias() = A * m_S.leftCols(6 * k);
+            m_S.leftCols(6 * k) = m_Stmp.leftCols(6 * k);
+          }
+          m_S.middleCols<6>(6 * k) = B;
+        }
+        const int row0 = rows * k, nc = 6 * (k + 1);
+        for (int i = 0; i < M; ++i) {
+          const PointRef &ref = s.points[static_cast<size_t>(i)];
+          pointSolverRows(s, k + 1, ref, T.apply(ref.p0), residuals + row0 + kSolverPointRows * i, jac ? &G : nullptr);
+          if (jac)
+            J.block(row0 + kSolverPointRows * i, 0, kSolverPointRows, nc).noalias() = G * m_S.leftCols(nc);
+        }
+        const int rIn = row0 + kSolverPointRows * M;
+        inputSolverRows(s, k, U, d, residuals + rIn);
+        if (jac)
+          for (int j = 0; j < 6; ++j) {
+            const size_t q = static_cast<size_t>(6 * k + j);
+            J(rIn + j, 6 * k + j) = s.inDiag[q];
+            if (k + 1 < N)
+              J(rIn + j, 6 * (k + 1) + j) = s.inOff[q];
+          }
+      });
   for (int i = 0; i < rows * N; ++i)
     if (!std::isfinite(residuals[i]))
       return false;
@@ -364,8 +365,9 @@ bool CameraHorizonCost::Evaluate(double const *const *parameters, double *residu
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxIterations, double maxTime)
+void CameraOcpSolver::setup(const CameraProblem &s, const CameraSolverOptions &so)
 {
+  const Vec6 &xiMax = s.xiMax;
   const bool rebuild = m_builtN != s.N || m_builtM != s.M();
   m_s = s;
   prepareInputFactor(m_s);
@@ -393,23 +395,23 @@ void CameraOcpSolver::setup(const CameraSettings &s, const Vec6 &xiMax, int maxI
   // A relative cost change of 1e-4 ends the solve (as vpServoNMPC's single shooting): with 1e-6 the warm-started
   // solve took 2.8 instead of 1.0 iterations on average for the same closed-loop flights (iterations to converge,
   // retreat and image-bound margin unchanged on the 150 and 180 degree rotations and the lateral offset).
-  vpNMPCInternal::setHorizonSolverOptions(o, maxIterations, maxTime);
+  vpNMPCInternal::setHorizonSolverOptions(o, so.maxIterations, so.maxTime);
   o.gradient_tolerance = 1e-10;
   o.parameter_tolerance = 1e-8;
   // The same iteration for the stage-wise solve.
   if (m_lm.horizon() != s.N)
     m_lm.resize(s.N);
-  m_xiMax = xiMax;
+  m_structuredSolve = so.structuredSolve;
   vpNMPCInternal::setStagewiseLMOptions(o, m_lmOptions);
 }
 
 CameraSolveReport CameraOcpSolver::solve()
 {
-  if (m_s.structuredSolve) {
-    const CameraLMSummary ls = m_lm.solve(m_s, m_xiMax, m_U.data(), m_lmOptions);
+  if (m_structuredSolve) {
+    const vpNMPCLevenbergMarquardt::StagewiseLMSummary ls = m_lm.solve(m_s, m_U.data(), m_lmOptions);
     CameraSolveReport rep;
-    vpNMPCLineSearch::copySummary(ls, rep);
-    rep.converged = ls.termination == CameraLMTermination::Convergence;
+    vpNMPCLevenbergMarquardt::copySummary(ls, rep);
+    rep.converged = ls.termination == vpNMPCLevenbergMarquardt::StagewiseLMTermination::Convergence;
     return rep;
   }
   ceres::Solver::Summary sum;
@@ -436,9 +438,9 @@ void CameraOcpSolver::rollout(const std::vector<double> &U, std::vector<Pose> &T
 {
   T.resize(static_cast<size_t>(m_s.N + 1));
   T[0] = Pose();
-  for (int k = 0; k < m_s.N; ++k)
-    stepPose(T[static_cast<size_t>(k)], Eigen::Map<const Vec6>(U.data() + 6 * k), m_s.dt,
-             T[static_cast<size_t>(k + 1)]);
+  rolloutPoses(
+      m_s, U.data(), [](int) { return PoseStepJacobian{}; },
+      [&](int k, const Pose &Tk) { T[static_cast<size_t>(k + 1)] = Tk; });
 }
 
 double CameraOcpSolver::cost(const std::vector<double> &U, double *termCost) const
@@ -451,33 +453,32 @@ double CameraOcpSolver::cost(const std::vector<double> &U, double *termCost) con
   constexpr auto offIn = InputTerms::offsets();
   const std::array<int, PointTerms::kCount> rowsP = {TangentTerm::kRows, RangeTerm::kRows, ImageBoundTerm::kRows,
                                                      DistanceBoundTerm::kRows};
-  Pose T, Tn;
   double sum = 0;
-  for (int k = 0; k < m_s.N; ++k) {
-    const Eigen::Map<const Vec6> xi(U.data() + 6 * k);
-    stepPose(T, xi, m_s.dt, Tn);
-    T = Tn;
-    for (int i = 0; i < M; ++i) {
-      const PointRef &ref = m_s.points[static_cast<size_t>(i)];
-      double *r = m_res.data() + kPointRows * i;
-      evaluatePoint(m_s, k + 1, ref, T.apply(ref.p0), r, nullptr);
-      if (termCost)
-        for (int t = 0; t < PointTerms::kCount; ++t)
-          for (int j = 0; j < rowsP[static_cast<size_t>(t)]; ++j)
-            termCost[t] += 0.5 * r[offP[static_cast<size_t>(t)] + j] * r[offP[static_cast<size_t>(t)] + j];
-    }
-    const Vec6 xiPrev = k == 0 ? m_s.xiPrev : Vec6(Eigen::Map<const Vec6>(U.data() + 6 * (k - 1)));
-    double *rin = m_res.data() + kPointRows * M;
-    TwistEffortTerm::evaluate(m_s, xi, xiPrev, rin + offIn[0]);
-    TwistChangeTerm::evaluate(m_s, xi, xiPrev, rin + offIn[1]);
-    if (termCost)
-      for (int j = 0; j < 6; ++j) {
-        termCost[PointTerms::kCount] += 0.5 * rin[offIn[0] + j] * rin[offIn[0] + j];
-        termCost[PointTerms::kCount + 1] += 0.5 * rin[offIn[1] + j] * rin[offIn[1] + j];
-      }
-    for (double v : m_res)
-      sum += v * v;
-  }
+  rolloutPoses(
+      m_s, U.data(), [](int) { return PoseStepJacobian{}; },
+      [&](int k, const Pose &T) {
+        const Eigen::Map<const Vec6> xi(U.data() + 6 * k);
+        for (int i = 0; i < M; ++i) {
+          const PointRef &ref = m_s.points[static_cast<size_t>(i)];
+          double *r = m_res.data() + kPointRows * i;
+          evaluatePoint(m_s, k + 1, ref, T.apply(ref.p0), r, nullptr);
+          if (termCost)
+            for (int t = 0; t < PointTerms::kCount; ++t)
+              for (int j = 0; j < rowsP[static_cast<size_t>(t)]; ++j)
+                termCost[t] += 0.5 * r[offP[static_cast<size_t>(t)] + j] * r[offP[static_cast<size_t>(t)] + j];
+        }
+        const Vec6 xiPrev = k == 0 ? m_s.xiPrev : Vec6(Eigen::Map<const Vec6>(U.data() + 6 * (k - 1)));
+        double *rin = m_res.data() + kPointRows * M;
+        TwistEffortTerm::evaluate(m_s, xi, xiPrev, rin + offIn[0]);
+        TwistChangeTerm::evaluate(m_s, xi, xiPrev, rin + offIn[1]);
+        if (termCost)
+          for (int j = 0; j < 6; ++j) {
+            termCost[PointTerms::kCount] += 0.5 * rin[offIn[0] + j] * rin[offIn[0] + j];
+            termCost[PointTerms::kCount + 1] += 0.5 * rin[offIn[1] + j] * rin[offIn[1] + j];
+          }
+        for (double v : m_res)
+          sum += v * v;
+      });
   return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
 }
 

@@ -40,7 +40,7 @@
 #define VP_NMPC_CAMERA_OCP_INTERNAL_H
 
 #include "vpNMPCActivations.h"
-#include "vpNMPCLineSearch.h"
+#include "vpNMPCLevenbergMarquardt.h"
 #include "vpNMPCTerms.h" // TermList
 
 #include <Eigen/Core>
@@ -82,8 +82,9 @@ struct PointRef
   double rStar = 1;                  //!< desired range
 };
 
-//! Everything the cost needs; weights are square-rooted (a row is sqrt(w) psi(e)).
-struct CameraSettings
+//! Everything the cost needs (what is minimised; CameraSolverOptions say how); weights are square-rooted (a row is
+//! sqrt(w) psi(e)).
+struct CameraProblem
 {
   int N = 10;
   double dt = 0.04;
@@ -94,8 +95,7 @@ struct CameraSettings
   double rMin = 0.1, epsDist = 0.02;                       //!< distance bound and its hinge half-width (m)
   std::vector<PointRef> points;
   Vec6 xiPrev = Vec6::Zero(); //!< twist applied before stage 0 (for the twist-change rows of stage 1)
-  //! Solve with CameraLM (stage-wise, default) or with ceres::Solve() on CameraHorizonCost (the reference).
-  bool structuredSolve = true;
+  Vec6 xiMax = Vec6::Ones();  //!< the box |xi_kj| <= xiMax[j] of every twist
   //! Cholesky factor of the input cost per axis (prepareInputFactor()): L(k, k) = inDiag[6k + j], L(k + 1, k) =
   //! inOff[6k + j].
   std::vector<double> inDiag, inOff;
@@ -105,7 +105,7 @@ struct CameraSettings
 //! The quantities of point i at stage k that several terms share.
 struct PointAt
 {
-  const CameraSettings &s;
+  const CameraProblem &s;
   const PointRef &ref;
   Vec3 p;    //!< camera-frame position at stage k
   double r;  //!< |p| (1e-12 at the centre, which keeps everything finite)
@@ -156,14 +156,14 @@ struct TwistEffortTerm
 {
   static constexpr const char *kName = "twist";
   static constexpr int kRows = 6;
-  static void evaluate(const CameraSettings &s, const Vec6 &xi, const Vec6 &xiPrev, double *res);
+  static void evaluate(const CameraProblem &s, const Vec6 &xi, const Vec6 &xiPrev, double *res);
 };
 //! xi_{k-1} - xi_{k-2} (xiPrev at k = 1), quadratic, weights sChange (per axis).
 struct TwistChangeTerm
 {
   static constexpr const char *kName = "twist_change";
   static constexpr int kRows = 6;
-  static void evaluate(const CameraSettings &s, const Vec6 &xi, const Vec6 &xiPrev, double *res);
+  static void evaluate(const CameraProblem &s, const Vec6 &xi, const Vec6 &xiPrev, double *res);
 };
 
 using PointTerms = vpNMPCInternal::TermList<TangentTerm, RangeTerm, ImageBoundTerm, DistanceBoundTerm>;
@@ -182,70 +182,81 @@ inline int stageRows(int M)
   return kSolverPointRows * M + kSolverInputRows;
 }
 //! Fill s.inDiag, s.inOff from s.N, s.sEffort, s.sChange.
-void prepareInputFactor(CameraSettings &s);
+void prepareInputFactor(CameraProblem &s);
 
 //! The point rows of point i at stage k (1..N) seen at p; Jacobian w.r.t. p into J when not null.
-void evaluatePoint(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *res,
+void evaluatePoint(const CameraProblem &s, int k, const PointRef &ref, const Vec3 &p, double *res,
                    Eigen::Matrix<double, kPointRows, 3> *J);
 
 //! The solver rows of point i at stage k (1..N) seen at p: tangent (2), range, constraint (the norm of the image-bound
 //! and distance rows); their Jacobian w.r.t. the left perturbation d_k of the pose T_k into G when not null.
-void pointSolverRows(const CameraSettings &s, int k, const PointRef &ref, const Vec3 &p, double *res,
+void pointSolverRows(const CameraProblem &s, int k, const PointRef &ref, const Vec3 &p, double *res,
                      Eigen::Matrix<double, kSolverPointRows, 6> *G);
 //! The 6 input rows of stage k + 1 (k = 0..N-1) at U: L^T U - d per axis, d by forward substitution (d holds d_{k-1} on
 //! entry, d_k on return).
-void inputSolverRows(const CameraSettings &s, int k, const double *U, Vec6 &d, double *res);
+void inputSolverRows(const CameraProblem &s, int k, const double *U, Vec6 &d, double *res);
+
+//! Where the roll-out writes the Jacobians of step k (each when not null).
+struct PoseStepJacobian
+{
+  Mat6 *A = nullptr, *B = nullptr;
+};
+/*!
+  The roll-out of U (6N values) over the pose model from T_0 = I, the one loop behind every evaluation of the horizon:
+  for k = 0..N-1 the step T_k -> T_{k+1} with xi_k (its Jacobians into jac(k)), then visit(k, T_{k+1}).
+*/
+template <class Jac, class Visit> void rolloutPoses(const CameraProblem &s, const double *U, Jac jac, Visit visit)
+{
+  Pose T, Tn;
+  for (int k = 0; k < s.N; ++k) {
+    const PoseStepJacobian J = jac(k);
+    stepPose(T, Eigen::Map<const Vec6>(U + 6 * k), s.dt, Tn, J.A, J.B);
+    T = Tn;
+    visit(k, T);
+  }
+}
 
 //! The whole horizon as one cost block: parameters U = [xi_0 .. xi_{N-1}] (6N), residuals N stageRows(M).
 class CameraHorizonCost final : public ceres::CostFunction
 {
 public:
-  explicit CameraHorizonCost(const CameraSettings *s);
+  explicit CameraHorizonCost(const CameraProblem *s);
   bool Evaluate(double const *const *parameters, double *residuals, double **jacobians) const override;
 
 private:
-  const CameraSettings *m_s;
+  const CameraProblem *m_s;
   mutable Eigen::Matrix<double, 6, Eigen::Dynamic> m_S, m_Stmp; // d d_k / d U, columns of xi_0..xi_{k-1}
 };
 
-using CameraLMOptions = vpNMPCLineSearch::StagewiseLMOptions;
-using CameraLMTermination = vpNMPCLineSearch::StagewiseLMTermination;
-using CameraLMSummary = vpNMPCLineSearch::StagewiseLMSummary;
-
 //! Levenberg-Marquardt on the solver rows of the horizon with the stage-wise linear algebra (file comment).
-class CameraLM
+class CameraLM : public vpNMPCLevenbergMarquardt::StagewiseLMWorkspace
 {
 public:
   //! Size the workspace for horizon N (the only place that allocates).
   void resize(int N);
-  int horizon() const { return m_N; }
   /*!
     Minimise 1/2 |r(U)|^2 (the solver rows of s) over U (6N values, in: warm start, out: the lowest-cost iterate)
-    within |U_kj| <= xiMax[j]. Allocation free when resize(s.N) was called before.
+    within |U_kj| <= s.xiMax[j]. Allocation free when resize(s.N) was called before.
   */
-  CameraLMSummary solve(const CameraSettings &s, const Vec6 &xiMax, double *U, const CameraLMOptions &o);
+  vpNMPCLevenbergMarquardt::StagewiseLMSummary solve(const CameraProblem &s, double *U,
+                                                     const vpNMPCLevenbergMarquardt::StagewiseLMOptions &o);
 
   //! Linearise at U (residual cost, stage Jacobians, gradient, squared column norms of J). False if not finite.
-  bool linearize(const CameraSettings &s, const double *U);
+  bool linearize(const CameraProblem &s, const double *U);
   //! After linearize(): the damped step (J^T J + diag(damping)) du = -J^T r and the model decrease
   //! -(J du)^T (r + J du / 2). False if a stage's 6x6 block is not positive definite.
   bool dampedStep(const double *damping, double *du, double &modelDecrease);
-  const std::vector<double> &gradient() const { return m_g; }
-  const std::vector<double> &columnNorms2() const { return m_colNorm2; }
-  double linearizedCost() const { return m_cost; }
 
   //! Cost 1/2 |r|^2 of the solver rows at U, +inf if not finite.
-  double cost(const CameraSettings &s, const double *U) const;
+  double cost(const CameraProblem &s, const double *U) const;
   //! Directional derivative of the cost at U along d (forward sensitivities, O(N)); NaN if not finite.
-  double directionalDerivative(const CameraSettings &s, const double *U, const double *d) const;
+  double directionalDerivative(const CameraProblem &s, const double *U, const double *d) const;
 
 private:
   using Mat12 = Eigen::Matrix<double, 12, 12>;
   using Vec12 = Eigen::Matrix<double, 12, 1>;
   using Mat6x12 = Eigen::Matrix<double, 6, 12>;
 
-  int m_N = 0;
-  double m_cost = 0;
   // Linearisation, per step k = 0..N-1 (d_k -> d_{k+1} with xi_k; stage k + 1 at T_{k+1}).
   std::vector<Mat6> m_A, m_B, m_W;     // A_k, B_k; G^T G of stage k + 1
   std::vector<Vec6> m_gx;              // G^T r of stage k + 1
@@ -255,9 +266,15 @@ private:
   std::vector<double> m_lDiag, m_lOff; // their Jacobian: row q = 6k + j is lDiag[q] at twist k, lOff[q] at k + 1
   std::vector<double> m_hDiag, m_hOff; // H_in: diagonal, coupling of twists k and k + 1 (per axis)
   std::vector<double> m_gIn;           // J_in^T r_in
-  std::vector<double> m_g, m_colNorm2; // gradient J^T r, squared column norms of J
-  // solve() iterates and scratch (6N each)
-  std::vector<double> m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial;
+};
+
+//! How CameraOcpSolver minimises a CameraProblem.
+struct CameraSolverOptions
+{
+  int maxIterations = 10;
+  double maxTime = 0.04; //!< s
+  //! Solve with CameraLM (stage-wise, default) or with ceres::Solve() on CameraHorizonCost (the reference).
+  bool structuredSolve = true;
 };
 
 struct CameraSolveReport
@@ -274,9 +291,9 @@ class CameraOcpSolver
 {
 public:
   //! (Re)build when N or M change (the plan restarts from zero twists); otherwise refresh bounds and options.
-  void setup(const CameraSettings &s, const Vec6 &xiMax, int maxIterations, double maxTime);
-  CameraSettings &settings() { return m_s; }
-  const CameraSettings &settings() const { return m_s; }
+  void setup(const CameraProblem &s, const CameraSolverOptions &o);
+  CameraProblem &problem() { return m_s; }
+  const CameraProblem &problem() const { return m_s; }
   //! Solve from the current plan (warm start done by the caller).
   CameraSolveReport solve();
   std::vector<double> &controls() { return m_U; }
@@ -292,15 +309,15 @@ public:
   void rollout(const std::vector<double> &U, std::vector<Pose> &T) const;
 
 private:
-  CameraSettings m_s;
+  CameraProblem m_s;
   std::vector<double> m_U;
   mutable std::vector<double> m_res;
   std::unique_ptr<CameraHorizonCost> m_cost;
   std::unique_ptr<ceres::Problem> m_problem;
   ceres::Solver::Options m_options;
   CameraLM m_lm;
-  CameraLMOptions m_lmOptions;
-  Vec6 m_xiMax = Vec6::Ones();
+  vpNMPCLevenbergMarquardt::StagewiseLMOptions m_lmOptions;
+  bool m_structuredSolve = true;
   int m_builtN = -1, m_builtM = -1;
 };
 

@@ -2,12 +2,13 @@
  * Internal (not installed): the Ceres options every horizon solve of the module shares: Levenberg-Marquardt in a
  * trust region, dense normal Cholesky (Eigen), one thread, silent, Jacobi scaling, initial radius 1e3, relative cost
  * change 1e-4 to stop, and the iteration and wall-time caps of the caller. The gradient and parameter tolerances and
- * any other linear solver are set by the caller.
+ * any other linear solver are set by the caller; and the copies of the solvers' summaries into the OCPs' reports and
+ * of those into the public summary.
  */
 #ifndef VP_NMPC_CERES_OPTIONS_INTERNAL_H
 #define VP_NMPC_CERES_OPTIONS_INTERNAL_H
 
-#include "vpNMPCLineSearch.h"
+#include "vpNMPCLevenbergMarquardt.h"
 
 #include <ceres/ceres.h>
 
@@ -29,7 +30,7 @@ inline void setHorizonSolverOptions(ceres::Solver::Options &o, int maxIterations
 }
 
 //! The stage-wise LM solvers run the iteration ceres::Solve would run with \e o: every option copied.
-inline void setStagewiseLMOptions(const ceres::Solver::Options &o, vpNMPCLineSearch::StagewiseLMOptions &l)
+inline void setStagewiseLMOptions(const ceres::Solver::Options &o, vpNMPCLevenbergMarquardt::StagewiseLMOptions &l)
 {
   l.maxIterations = o.max_num_iterations;
   l.maxTime = o.max_solver_time_in_seconds;
@@ -64,6 +65,20 @@ template <typename Report> void copyCeresSummary(const ceres::Solver::Summary &s
   rep.linearSolverTime = sum.linear_solver_time_in_seconds;
   rep.termination = ceres::TerminationTypeToString(sum.termination_type);
   rep.message = sum.message;
+}
+
+//! The statistics of an OCP's solve report (either OCP's) into the public vpServoNMPCSummary: iterations, initial
+//! cost, times and termination.
+template <typename Report, typename Summary> void copyReportStatistics(const Report &rep, Summary &sum)
+{
+  sum.iterations = rep.iterations;
+  sum.initialCost = rep.initialCost;
+  sum.ceresTime = rep.totalTime;
+  sum.preprocessorTime = rep.preprocessorTime;
+  sum.jacobianTime = rep.jacobianTime;
+  sum.residualTime = rep.residualTime;
+  sum.linearSolverTime = rep.linearSolverTime;
+  sum.termination = rep.termination;
 }
 
 } // namespace vpNMPCInternal

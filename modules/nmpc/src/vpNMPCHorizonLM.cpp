@@ -1,6 +1,4 @@
 #include "vpNMPCHorizonLM.h"
-#include "vpNMPCLineSearch.h"
-#include "vpNMPCOcp.h"
 
 #include <algorithm>
 #include <array>
@@ -9,17 +7,7 @@
 
 namespace vpNMPCInternal {
 namespace {
-using namespace vpNMPCLineSearch;
-
-// Projection onto the box [uMin, uMax] of every stage: y = P(x + a d).
-void project(int N, const Vec4 &uMin, const Vec4 &uMax, const double *x, double a, const double *d, double *y)
-{
-  for (int k = 0; k < N; ++k)
-    for (int i = 0; i < 4; ++i) {
-      const int j = 4 * k + i;
-      y[j] = std::min(std::max(x[j] + a * d[j], uMin[i]), uMax[i]);
-    }
-}
+using namespace vpNMPCLevenbergMarquardt;
 
 // Products with a step Jacobian A, using its block structure (vpNMPCModel.cpp, step()): in the error state
 // [dv, dtheta, drho], A = [Avv Avt 0; 0 Att 0; Arv Art I] (velocity and relative position do not feed the attitude,
@@ -69,8 +57,8 @@ Eigen::Matrix<double, 9, 1> timesA(const Mat9 &A, const Eigen::Matrix<double, 9,
 
 void HorizonLM::resize(int N)
 {
-  m_N = N;
-  const size_t n = static_cast<size_t>(N), nu = static_cast<size_t>(4 * N);
+  resizeWorkspace(N, 4 * N);
+  const size_t n = static_cast<size_t>(N);
   m_A.resize(n);
   m_W.resize(n);
   m_K9.resize(1);
@@ -83,65 +71,6 @@ void HorizonLM::resize(int N)
   m_gu.resize(n);
   m_kff.resize(n);
   m_res.resize(static_cast<size_t>(kStageRows * N));
-  for (std::vector<double> *v : {&m_g, &m_colNorm2, &m_x, &m_cand, &m_delta, &m_scale, &m_diag, &m_damp, &m_trial})
-    v->resize(nu);
-}
-
-bool HorizonLM::linearize(const OcpSettings &s, const State &x0, const double *U)
-{
-  const int N = m_N;
-  State x = x0, xn;
-  StepJacobian SJ;
-  double c = 0;
-  for (int k = 0; k < N; ++k) {
-    const size_t i = static_cast<size_t>(k);
-    const Eigen::Map<const Vec4> u(U + 4 * k);
-    stageStep(s, k, x, u, xn, &SJ);
-    m_A[i] = SJ.A;
-    m_B[i] = SJ.B;
-    x = xn;
-    double *res = m_res.data() + kStageRows * k;
-    StageJacobian &J = m_J[i];
-    evaluateStage(s, k + 1, x, u, res, &J);
-    const Eigen::Map<const Vec13> r(res);
-    const Eigen::Map<const Vec4r> ru(res + kStateRows);
-    m_W[i].noalias() = J.G.transpose().lazyProduct(J.G);
-    m_C[i].noalias() = J.H.transpose().lazyProduct(J.G);
-    m_R0[i].noalias() = J.H.transpose().lazyProduct(J.H);
-    m_R0[i].noalias() += J.Hu.transpose().lazyProduct(J.Hu);
-    m_gx[i].noalias() = J.G.transpose().lazyProduct(r);
-    m_gu[i].noalias() = J.H.transpose().lazyProduct(r);
-    m_gu[i].noalias() += J.Hu.transpose().lazyProduct(ru);
-    c += r.squaredNorm() + ru.squaredNorm();
-  }
-  m_cost = 0.5 * c;
-  if (!std::isfinite(m_cost))
-    return false;
-  // Backward: adjoint lambda (gradient) and Lyapunov L (column norms), both over the states x_N .. x_1.
-  Vec9 lambda = Vec9::Zero();
-  Mat9 &L = m_K9[0];
-  L.setZero();
-  for (int k = N - 1; k >= 0; --k) {
-    const size_t i = static_cast<size_t>(k);
-    if (k == N - 1) {
-      lambda = m_gx[i];
-      L = m_W[i];
-    } else {
-      const Mat9 &A = m_A[i + 1];
-      lambda = m_gx[i] + transposeATimes(A, lambda);
-      Mat9 LA;
-      timesA<9>(L, A, LA);
-      transposeATimes(A, LA, L);
-      L += m_W[i];
-    }
-    const Mat94 &B = m_B[i];
-    Eigen::Map<Vec4>(m_g.data() + 4 * k).noalias() = B.transpose().lazyProduct(lambda) + m_gu[i];
-    const Mat94 LB = L.lazyProduct(B);
-    const Mat4 CB = m_C[i].lazyProduct(B);
-    for (int j = 0; j < 4; ++j)
-      m_colNorm2[static_cast<size_t>(4 * k + j)] = B.col(j).dot(LB.col(j)) + 2 * CB(j, j) + m_R0[i](j, j);
-  }
-  return allFinite(m_g);
 }
 
 bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecrease)
@@ -199,83 +128,105 @@ bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecre
     const Eigen::Map<const Vec4r> ru(m_res.data() + kStageRows * k + kStateRows);
     dec -= z.dot(r + 0.5 * z) + zu.dot(ru + 0.5 * zu);
   }
-  modelDecrease = dec;
-  for (int j = 0; j < 4 * N; ++j)
-    if (!std::isfinite(du[j]))
-      return false;
-  return std::isfinite(dec);
+  return finiteStep(du, dec, modelDecrease);
 }
 
-double HorizonLM::cost(const OcpSettings &s, const State &x0, const double *U) const
+bool HorizonLM::linearize(const OcpProblem &s, const State &x0, const double *U)
 {
-  State x = x0, xn;
+  StepJacobian SJ;
+  double c = 0;
+  rolloutStages(
+      s, x0, U,
+      [&](int k) {
+        return StageOutput{m_res.data() + kStageRows * k, &m_J[static_cast<size_t>(k)], &SJ};
+      },
+      [&](int k, const State &, const StageOutput &o) {
+        const size_t i = static_cast<size_t>(k);
+        m_A[i] = SJ.A;
+        m_B[i] = SJ.B;
+        const StageJacobian &J = *o.jacobian;
+        const Eigen::Map<const Vec13> r(o.rows);
+        const Eigen::Map<const Vec4r> ru(o.rows + kStateRows);
+        m_W[i].noalias() = J.G.transpose().lazyProduct(J.G);
+        m_C[i].noalias() = J.H.transpose().lazyProduct(J.G);
+        m_R0[i].noalias() = J.H.transpose().lazyProduct(J.H);
+        m_R0[i].noalias() += J.Hu.transpose().lazyProduct(J.Hu);
+        m_gx[i].noalias() = J.G.transpose().lazyProduct(r);
+        m_gu[i].noalias() = J.H.transpose().lazyProduct(r);
+        m_gu[i].noalias() += J.Hu.transpose().lazyProduct(ru);
+        c += r.squaredNorm() + ru.squaredNorm();
+      });
+  m_cost = 0.5 * c;
+  if (!std::isfinite(m_cost))
+    return false;
+  // Backward: adjoint lambda (gradient) and Lyapunov L (column norms), both over the states x_N .. x_1.
+  Vec9 lambda = Vec9::Zero();
+  Mat9 &L = m_K9[0];
+  L.setZero();
+  backwardRecursions(
+      m_gx, m_W, m_A, lambda, L,
+      [](const Mat9 &A, const Vec9 &gx, Vec9 &y, Mat9 &Y) {
+        y = gx + transposeATimes(A, y);
+        Mat9 YA;
+        timesA<9>(Y, A, YA);
+        transposeATimes(A, YA, Y);
+      },
+      [&](int k, const Vec9 &y, const Mat9 &Y) {
+        const size_t i = static_cast<size_t>(k);
+        const Mat94 &B = m_B[i];
+        Eigen::Map<Vec4>(m_g.data() + 4 * k).noalias() = B.transpose().lazyProduct(y) + m_gu[i];
+        const Mat94 LB = Y.lazyProduct(B);
+        const Mat4 CB = m_C[i].lazyProduct(B);
+        for (int j = 0; j < 4; ++j)
+          m_colNorm2[static_cast<size_t>(4 * k + j)] = B.col(j).dot(LB.col(j)) + 2 * CB(j, j) + m_R0[i](j, j);
+      });
+  return allFinite(m_g);
+}
+
+double HorizonLM::cost(const OcpProblem &s, const State &x0, const double *U) const
+{
   std::array<double, kStageRows> r;
   double sum = 0;
-  for (int k = 0; k < s.N; ++k) {
-    const Eigen::Map<const Vec4> u(U + 4 * k);
-    stageStep(s, k, x, u, xn);
-    x = xn;
-    evaluateStage(s, k + 1, x, u, r.data(), nullptr);
-    for (double v : r)
-      sum += v * v;
-  }
+  rolloutStages(
+      s, x0, U, [&](int) { return StageOutput{r.data()}; },
+      [&](int, const State &, const StageOutput &) {
+        for (double v : r)
+          sum += v * v;
+      });
   return std::isfinite(sum) ? 0.5 * sum : std::numeric_limits<double>::infinity();
 }
 
-double HorizonLM::directionalDerivative(const OcpSettings &s, const State &x0, const double *U, const double *d) const
+double HorizonLM::directionalDerivative(const OcpProblem &s, const State &x0, const double *U, const double *d) const
 {
-  State x = x0, xn;
   StepJacobian SJ;
   StageJacobian J;
   std::array<double, kStageRows> res;
   Vec9 dx = Vec9::Zero();
   double dd = 0;
-  for (int k = 0; k < s.N; ++k) {
-    const Eigen::Map<const Vec4> u(U + 4 * k), du(d + 4 * k);
-    stageStep(s, k, x, u, xn, &SJ);
-    x = xn;
-    const Vec9 dxn = timesA(SJ.A, dx) + SJ.B.lazyProduct(du);
-    dx = dxn;
-    evaluateStage(s, k + 1, x, u, res.data(), &J);
-    const Eigen::Map<const Vec13> r(res.data());
-    const Eigen::Map<const Vec4r> ru(res.data() + kStateRows);
-    dd += r.dot(J.G.lazyProduct(dx) + J.H.lazyProduct(du)) + ru.dot(J.Hu * du);
-  }
+  rolloutStages(
+      s, x0, U,
+      [&](int) {
+        return StageOutput{res.data(), &J, &SJ};
+      },
+      [&](int k, const State &, const StageOutput &) {
+        const Eigen::Map<const Vec4> du(d + 4 * k);
+        const Vec9 dxn = timesA(SJ.A, dx) + SJ.B.lazyProduct(du);
+        dx = dxn;
+        const Eigen::Map<const Vec13> r(res.data());
+        const Eigen::Map<const Vec4r> ru(res.data() + kStateRows);
+        dd += r.dot(J.G.lazyProduct(dx) + J.H.lazyProduct(du)) + ru.dot(J.Hu * du);
+      });
   return std::isfinite(dd) ? dd : std::numeric_limits<double>::quiet_NaN();
 }
 
-HorizonLMSummary HorizonLM::solve(const OcpSettings &s, const State &x0, const Vec4 &uMin, const Vec4 &uMax, double *U,
-                                  const HorizonLMOptions &o)
+vpNMPCLevenbergMarquardt::StagewiseLMSummary HorizonLM::solve(const OcpProblem &s, const State &x0, double *U,
+                                                              const vpNMPCLevenbergMarquardt::StagewiseLMOptions &o)
 {
-  if (s.N != m_N) {
-    HorizonLMSummary sum;
-    sum.message = "horizon changed without resize()";
-    return sum;
-  }
-  // The quadrotor's evaluations for the shared trust-region iteration (solveStagewiseLM()).
-  struct Problem
-  {
-    HorizonLM &lm;
-    const OcpSettings &s;
-    const State &x0;
-    const Vec4 &uMin, &uMax;
-    void project(const double *x, double a, const double *d, double *y) const
-    {
-      vpNMPCInternal::project(s.N, uMin, uMax, x, a, d, y);
-    }
-    double clamp(int j, double v) const { return std::min(std::max(v, uMin[j % 4]), uMax[j % 4]); }
-    bool linearize(const double *x) { return lm.linearize(s, x0, x); }
-    double linearizedCost() const { return lm.linearizedCost(); }
-    const std::vector<double> &gradient() const { return lm.gradient(); }
-    const std::vector<double> &columnNorms2() const { return lm.columnNorms2(); }
-    bool dampedStep(const double *damping, double *du, double &dec) { return lm.dampedStep(damping, du, dec); }
-    double cost(const double *y) const { return lm.cost(s, x0, y); }
-    double directionalDerivative(const double *y, const double *d) const
-    {
-      return lm.directionalDerivative(s, x0, y, d);
-    }
-  } p{*this, s, x0, uMin, uMax};
-  return solveStagewiseLM(p, 4 * m_N, U, o, {m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial});
+  const vpNMPCLevenbergMarquardt::StageBox<4> box{s.uMin, s.uMax};
+  return minimise(
+      *this, s.N, box, U, o, [&](const double *x) { return linearize(s, x0, x); },
+      [&](const double *y) { return cost(s, x0, y); },
+      [&](const double *y, const double *dy) { return directionalDerivative(s, x0, y, dy); });
 }
 
 } // namespace vpNMPCInternal

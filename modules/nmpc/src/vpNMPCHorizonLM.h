@@ -23,46 +23,35 @@
 #ifndef VP_NMPC_HORIZON_LM_INTERNAL_H
 #define VP_NMPC_HORIZON_LM_INTERNAL_H
 
-#include "vpNMPCModel.h"
-#include "vpNMPCTerms.h"
-
-#include "vpNMPCLineSearch.h"
+#include "vpNMPCLevenbergMarquardt.h"
+#include "vpNMPCProblem.h"
 
 #include <vector>
 
 namespace vpNMPCInternal {
-struct OcpSettings;
-
-using HorizonLMOptions = vpNMPCLineSearch::StagewiseLMOptions;
-using HorizonLMTermination = vpNMPCLineSearch::StagewiseLMTermination;
-using HorizonLMSummary = vpNMPCLineSearch::StagewiseLMSummary;
-
-class HorizonLM
+//! Levenberg-Marquardt on the single-shooting horizon of an OcpProblem with the stage-wise linear algebra (file
+//! comment).
+class HorizonLM : public vpNMPCLevenbergMarquardt::StagewiseLMWorkspace
 {
 public:
-  //! Size the workspace for horizon N (the only place that allocates).
-  void resize(int N);
-  int horizon() const { return m_N; }
-  /*!
-    Minimise the single-shooting cost of s from x0 over U (4N values, in: warm start, out: the lowest-cost iterate)
-    within [uMin, uMax] per stage. Allocation free when resize(s.N) was called before.
-  */
-  HorizonLMSummary solve(const OcpSettings &s, const State &x0, const Vec4 &uMin, const Vec4 &uMax, double *U,
-                         const HorizonLMOptions &o);
-
   //! Linearise at U (residuals, step and stage Jacobians, gradient, squared column norms of J). False if not finite.
-  bool linearize(const OcpSettings &s, const State &x0, const double *U);
+  bool linearize(const OcpProblem &s, const State &x0, const double *U);
   //! After linearize(): the damped step (J^T J + diag(damping)) du = -J^T r and the model decrease
   //! -(J du)^T (r + J du / 2). False if a stage's 4x4 block is not positive definite.
   bool dampedStep(const double *damping, double *du, double &modelDecrease);
-  const std::vector<double> &gradient() const { return m_g; }
-  const std::vector<double> &columnNorms2() const { return m_colNorm2; }
-  double linearizedCost() const { return m_cost; }
-
   //! Cost 1/2 |r|^2 at U, +inf if not finite.
-  double cost(const OcpSettings &s, const State &x0, const double *U) const;
+  double cost(const OcpProblem &s, const State &x0, const double *U) const;
   //! Directional derivative of the cost at U along d (forward sensitivities, O(N)); NaN if not finite.
-  double directionalDerivative(const OcpSettings &s, const State &x0, const double *U, const double *d) const;
+  double directionalDerivative(const OcpProblem &s, const State &x0, const double *U, const double *d) const;
+
+  /*!
+    Minimise the single-shooting cost of s from x0 over U (4N values, in: warm start, out: the lowest-cost iterate)
+    within [s.uMin, s.uMax] per stage. Allocation free when resize(s.N) was called before.
+  */
+  vpNMPCLevenbergMarquardt::StagewiseLMSummary solve(const OcpProblem &s, const State &x0, double *U,
+                                                     const vpNMPCLevenbergMarquardt::StagewiseLMOptions &o);
+  //! Size the workspace for horizon N (the only place that allocates).
+  void resize(int N);
 
 private:
   using Mat49 = Eigen::Matrix<double, 4, 9>;
@@ -71,8 +60,6 @@ private:
   using Vec13 = Eigen::Matrix<double, kStateRows, 1>;
   using Vec4r = Eigen::Matrix<double, kInputRows, 1>;
 
-  int m_N = 0;
-  double m_cost = 0;
   // Linearisation, per step / stage k = 0..N-1 (step k: x_k -> x_{k+1} with u_k; stage k + 1 at x_{k+1}, u_k).
   std::vector<Mat9> m_A, m_W, m_K9; // A_k; G^T G; scratch
   std::vector<Mat94> m_B;           // B_k
@@ -82,9 +69,6 @@ private:
   std::vector<Vec9> m_gx;           // G^T r
   std::vector<Vec4> m_gu, m_kff;    // H^T r + Hu^T ru; feed-forward of the Riccati step
   std::vector<double> m_res;        // 17N residuals
-  std::vector<double> m_g, m_colNorm2;
-  // solve() iterates and scratch (4N each)
-  std::vector<double> m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial;
 };
 
 } // namespace vpNMPCInternal

@@ -5,6 +5,8 @@
 #ifndef VP_NMPC_MODEL_INTERNAL_H
 #define VP_NMPC_MODEL_INTERNAL_H
 
+#include <visp3/vispnmpc_config.h>
+
 #include <Eigen/Dense>
 
 namespace vpNMPCInternal {
@@ -54,7 +56,7 @@ struct StepJacobian
 struct ModelParams
 {
   double dt = 0.05;
-  Vec3 g = Vec3(0, 0, -9.81);
+  Vec3 g = Vec3(0, 0, -vpStandardGravity);
   Vec3 vT = Vec3::Zero();   //!< constant target velocity (world) of step() without a per-step target displacement
   Vec3 drag = Vec3::Zero(); //!< linear drag, body axes (1/s): a_drag = -R D R^T v
   Vec3 p_BC = Vec3(0.1, 0, 0);

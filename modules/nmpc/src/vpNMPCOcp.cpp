@@ -7,15 +7,7 @@
 #include <limits>
 
 namespace vpNMPCInternal {
-void stageStep(const OcpSettings &s, int k, const State &x, const Vec4 &u, State &xn, StepJacobian *J)
-{
-  if (s.targetStep.empty())
-    step(s.model, x, u, xn, J);
-  else
-    step(s.model, x, u, s.targetStep[static_cast<size_t>(k)], xn, J);
-}
-
-HorizonCost::HorizonCost(const OcpSettings *s, const State *x0) : m_s(s), m_x0(x0)
+HorizonCost::HorizonCost(const OcpProblem *s, const State *x0) : m_s(s), m_x0(x0)
 {
   set_num_residuals(kStageRows * s->N);
   mutable_parameter_block_sizes()->push_back(4 * s->N);
@@ -25,40 +17,37 @@ HorizonCost::HorizonCost(const OcpSettings *s, const State *x0) : m_s(s), m_x0(x
 
 bool HorizonCost::Evaluate(double const *const *parameters, double *residuals, double **jacobians) const
 {
-  const OcpSettings &s = *m_s;
+  const OcpProblem &s = *m_s;
   const int N = s.N, nU = 4 * N;
   const double *U = parameters[0];
   const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Eigen::Map<RowMat> J(jac ? jacobians[0] : nullptr, jac ? kStageRows * N : 0, jac ? nU : 0);
 
-  State x = *m_x0, xn;
   StepJacobian SJ;
   StageJacobian G;
-  for (int k = 0; k < N; ++k) {
-    const Eigen::Map<const Vec4> u(U + 4 * k);
-    stageStep(s, k, x, u, xn, jac ? &SJ : nullptr);
-    if (jac) {
-      // Block-lower-triangular sensitivities: S_{k+1} = A_k S_k (columns of u_0..u_{k-1}) and B_k for u_k.
-      if (k > 0) {
-        m_Stmp.leftCols(4 * k).noalias() = SJ.A * m_S.leftCols(4 * k);
-        m_S.leftCols(4 * k) = m_Stmp.leftCols(4 * k);
-      }
-      m_S.middleCols<4>(4 * k) = SJ.B;
-    }
-    x = xn;
-    double *res = residuals + kStageRows * k;
-    evaluateStage(s, k + 1, x, u, res, jac ? &G : nullptr);
-    if (jac) {
-      const int row = kStageRows * k, nc = 4 * (k + 1);
-      J.block(row, 0, kStateRows, nc).noalias() = G.G * m_S.leftCols(nc);
-      J.block(row, 4 * k, kStateRows, 4) += G.H;
-      J.block(row + kStateRows, 0, kInputRows, nc).setZero();
-      J.block<kInputRows, 4>(row + kStateRows, 4 * k) = G.Hu;
-      if (nc < nU)
-        J.block(row, nc, kStageRows, nU - nc).setZero();
-    }
-  }
+  rolloutStages(
+      s, *m_x0, U,
+      [&](int k) {
+        return StageOutput{residuals + kStageRows * k, jac ? &G : nullptr, jac ? &SJ : nullptr};
+      },
+      [&](int k, const State &, const StageOutput &) {
+        if (!jac)
+          return;
+        // Block-lower-triangular sensitivities: S_{k+1} = A_k S_k (columns of u_0..u_{k-1}) and B_k for u_k.
+        if (k > 0) {
+          m_Stmp.leftCols(4 * k).noalias() = SJ.A * m_S.leftCols(4 * k);
+          m_S.leftCols(4 * k) = m_Stmp.leftCols(4 * k);
+        }
+        m_S.middleCols<4>(4 * k) = SJ.B;
+        const int row = kStageRows * k, nc = 4 * (k + 1);
+        J.block(row, 0, kStateRows, nc).noalias() = G.G * m_S.leftCols(nc);
+        J.block(row, 4 * k, kStateRows, 4) += G.H;
+        J.block(row + kStateRows, 0, kInputRows, nc).setZero();
+        J.block<kInputRows, 4>(row + kStateRows, 4 * k) = G.Hu;
+        if (nc < nU)
+          J.block(row, nc, kStageRows, nU - nc).setZero();
+      });
   for (int i = 0; i < kStageRows * N; ++i)
     if (!std::isfinite(residuals[i]))
       return false;
@@ -84,20 +73,19 @@ void OcpSolver::build()
   m_builtN = N;
 }
 
-void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, int maxIterations, double maxTime)
+void OcpSolver::setup(const OcpProblem &s, const OcpSolverOptions &so)
 {
   m_s = s;
+  m_solverOptions = so;
   if (m_builtN != s.N)
     build();
-  m_uMin = uMin;
-  m_uMax = uMax;
   for (int k = 0; k < s.N; ++k)
     for (int i = 0; i < 4; ++i) {
-      m_problem->SetParameterLowerBound(m_U.data(), 4 * k + i, uMin[i]);
-      m_problem->SetParameterUpperBound(m_U.data(), 4 * k + i, uMax[i]);
+      m_problem->SetParameterLowerBound(m_U.data(), 4 * k + i, s.uMin[i]);
+      m_problem->SetParameterUpperBound(m_U.data(), 4 * k + i, s.uMax[i]);
     }
   ceres::Solver::Options &o = m_options;
-  setHorizonSolverOptions(o, maxIterations, maxTime);
+  setHorizonSolverOptions(o, so.maxIterations, so.maxTime);
   o.gradient_tolerance = 1e-8;
   o.parameter_tolerance = 1e-6;
   // The same iteration for the stage-wise solve.
@@ -107,17 +95,17 @@ void OcpSolver::setup(const OcpSettings &s, const Vec4 &uMin, const Vec4 &uMax, 
 SolveReport OcpSolver::solve(const State &x0)
 {
   m_x0 = x0;
-  if (!m_s.structuredSolve)
+  if (!m_solverOptions.structuredSolve)
     return solveWithCeres();
   std::copy(m_U.begin(), m_U.end(), m_warm.begin());
-  HorizonLMSummary ls;
-  if (m_forceStagewiseFailure)
+  vpNMPCLevenbergMarquardt::StagewiseLMSummary ls;
+  if (m_solverOptions.forceStagewiseFailure)
     ls.message = "stage block not positive definite (forced)";
   else
-    ls = m_lm.solve(m_s, x0, m_uMin, m_uMax, m_U.data(), m_lmOptions);
-  if (ls.termination != HorizonLMTermination::Failure) {
+    ls = m_lm.solve(m_s, x0, m_U.data(), m_lmOptions);
+  if (ls.termination != vpNMPCLevenbergMarquardt::StagewiseLMTermination::Failure) {
     SolveReport rep;
-    vpNMPCLineSearch::copySummary(ls, rep);
+    vpNMPCLevenbergMarquardt::copySummary(ls, rep);
     return rep;
   }
   // The stage-wise step failed: the same problem from the same warm start by ceres::Solve().
@@ -159,30 +147,25 @@ void OcpSolver::rollout(const State &x0, const std::vector<double> &U, std::vect
 {
   states.resize(static_cast<size_t>(m_s.N + 1));
   states[0] = x0;
-  for (int k = 0; k < m_s.N; ++k)
-    stageStep(m_s, k, states[static_cast<size_t>(k)], Eigen::Map<const Vec4>(U.data() + 4 * k),
-              states[static_cast<size_t>(k + 1)]);
+  rolloutStages(
+      m_s, x0, U.data(), [](int) { return StageOutput{}; },
+      [&](int k, const State &x, const StageOutput &) { states[static_cast<size_t>(k + 1)] = x; });
 }
 
 double OcpSolver::cost(const State &x0, const std::vector<double> &U) const
 {
   // The residuals of HorizonCost::Evaluate() without its Jacobian buffers (the stage-wise solver's cost, which reads
-  // only the settings).
+  // only the problem).
   return m_lm.cost(m_s, x0, U.data());
 }
 
 void OcpSolver::termCosts(const State &x0, const std::vector<double> &U, double *cost) const
 {
-  State x = x0, xn;
   std::array<double, kStageRows> r;
   std::fill(cost, cost + kTermSlots, 0.0);
-  for (int k = 0; k < m_s.N; ++k) {
-    const Eigen::Map<const Vec4> u(U.data() + 4 * k);
-    stageStep(m_s, k, x, u, xn);
-    x = xn;
-    evaluateStage(m_s, k + 1, x, u, r.data(), nullptr);
-    accumulateTermCosts(r.data(), cost);
-  }
+  rolloutStages(
+      m_s, x0, U.data(), [&](int) { return StageOutput{r.data()}; },
+      [&](int, const State &, const StageOutput &) { accumulateTermCosts(r.data(), cost); });
 }
 
 } // namespace vpNMPCInternal

@@ -1,11 +1,12 @@
 /*
- * vpNMPCSolver: the optimal control problem of the model predictive spherical IBVS (Ceres), and vpNMPCPlan.
+ * vpNMPCSolver: the optimal control problem of the model predictive spherical IBVS, solved from a held state.
  * GPL-2.0-or-later.
  */
 #include <visp3/nmpc/vpNMPCSolver.h>
-#include <visp3/sphere/vpSphereSO3.h>
 #include <visp3/vs/vpServoException.h>
 
+#include "vpNMPCCeresOptions.h"
+#include "vpNMPCConversions.h"
 #include "vpNMPCOcp.h"
 
 #include <algorithm>
@@ -31,148 +32,14 @@ constexpr double kMinRange = 1e-6; // m
 
 Vec3 toVec3(const vpColVector &v, const char *name, double maxNorm = kMaxLength)
 {
-  if (v.size() != 3)
-    throw vpServoException(vpServoException::servoError, "vpNMPCSolver: %s must have 3 elements", name);
-  const Vec3 e(v[0], v[1], v[2]);
-  if (!e.allFinite())
-    throw vpServoException(vpServoException::servoError, "vpNMPCSolver: %s must be finite", name);
-  if (e.norm() > maxNorm)
-    throw vpServoException(vpServoException::servoError, "vpNMPCSolver: |%s| must not exceed %g", name, maxNorm);
-  return e;
-}
-
-Eigen::Quaterniond toQuat(const vpQuaternionVector &q, const char *name)
-{
-  const Eigen::Quaterniond e(q.w(), q.x(), q.y(), q.z());
-  if (!e.coeffs().allFinite())
-    throw vpServoException(vpServoException::servoError, "vpNMPCSolver: %s must be finite", name);
-  if (std::abs(e.norm() - 1.0) > 1e-3)
-    throw vpServoException(vpServoException::servoError, "vpNMPCSolver: %s must be a unit quaternion (|q| = %g)", name,
-                           e.norm());
-  return e.normalized();
-}
-
-vpColVector toVp(const Vec3 &v)
-{
-  return vpColVector({v.x(), v.y(), v.z()});
-}
-
-double tiltOf(const Mat3 &R)
-{
-  return std::atan2(std::hypot(R(0, 2), R(1, 2)), R(2, 2));
+  return vpNMPCInternal::toVec3(v, "vpNMPCSolver", name, maxNorm);
 }
 } // namespace
-
-// ---------------------------------------------------------------------------------------------------------------
-// vpNMPCPlan
-
-const double *vpNMPCPlan::stage(unsigned int k) const
-{
-  if (m_stage.empty() || k > m_N)
-    throw vpException(vpException::dimensionError, "vpNMPCPlan: stage %u of a plan with %u stages", k,
-                      m_stage.empty() ? 0u : m_N + 1);
-  return m_stage.data() + static_cast<size_t>(k) * kStride;
-}
-
-vpColVector vpNMPCPlan::velocity(unsigned int k) const
-{
-  const double *s = stage(k) + kV;
-  return vpColVector({s[0], s[1], s[2]});
-}
-
-vpQuaternionVector vpNMPCPlan::attitude(unsigned int k) const
-{
-  const double *s = stage(k) + kQ;
-  return vpQuaternionVector(s[0], s[1], s[2], s[3]);
-}
-
-vpRotationMatrix vpNMPCPlan::rotation(unsigned int k) const
-{
-  const double *s = stage(k) + kRot;
-  vpRotationMatrix R;
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = 0; j < 3; ++j)
-      R[i][j] = s[3 * i + j];
-  return R;
-}
-
-double vpNMPCPlan::tilt(unsigned int k) const
-{
-  return stage(k)[kTilt];
-}
-
-vpColVector vpNMPCPlan::relativePosition(unsigned int k) const
-{
-  const double *s = stage(k) + kP;
-  return vpColVector({s[0], s[1], s[2]});
-}
-
-vpColVector vpNMPCPlan::bearing(unsigned int k) const
-{
-  const double *s = stage(k) + kN;
-  return vpColVector({s[0], s[1], s[2]});
-}
-
-double vpNMPCPlan::range(unsigned int k) const
-{
-  return stage(k)[kR];
-}
-
-vpFeatureSphereSO3 vpNMPCPlan::feature(unsigned int k) const
-{
-  const double *s = stage(k);
-  vpFeatureSphereSO3 f;
-  f.buildFrom(vpSphereSO3(vpQuaternionVector(s[kF], s[kF + 1], s[kF + 2], s[kF + 3])), s[kR]);
-  return f;
-}
-
-vpColVector vpNMPCPlan::input(unsigned int k) const
-{
-  if (k >= m_N)
-    throw vpException(vpException::dimensionError, "vpNMPCPlan: input %u of a plan with %u inputs", k, m_N);
-  const double *u = m_input.data() + 4 * static_cast<size_t>(k);
-  return vpColVector({u[0], u[1], u[2], u[3]});
-}
-
-vpMatrix vpNMPCPlan::getStates() const
-{
-  const unsigned int n = m_stage.empty() ? 0 : m_N + 1;
-  vpMatrix X(n, 12);
-  for (unsigned int k = 0; k < n; ++k) {
-    const double *s = m_stage.data() + static_cast<size_t>(k) * kStride;
-    for (unsigned int j = 0; j < 12; ++j)
-      X[k][j] = s[j];
-  }
-  return X;
-}
-
-vpMatrix vpNMPCPlan::getRelativePositions() const
-{
-  const unsigned int n = m_stage.empty() ? 0 : m_N + 1;
-  vpMatrix X(n, 3);
-  for (unsigned int k = 0; k < n; ++k)
-    for (unsigned int j = 0; j < 3; ++j)
-      X[k][j] = m_stage[static_cast<size_t>(k) * kStride + kP + j];
-  return X;
-}
-
-vpMatrix vpNMPCPlan::getInputs() const
-{
-  vpMatrix M(m_N, 4);
-  for (unsigned int k = 0; k < m_N; ++k)
-    for (unsigned int j = 0; j < 4; ++j)
-      M[k][j] = m_input[4 * static_cast<size_t>(k) + j];
-  return M;
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-// vpNMPCSolver
 
 struct vpNMPCSolver::Impl
 {
   vpServoNMPCConfig cfg;
   OcpSolver solver;
-  Vec4 uMin, uMax;
   Vec3 vT = Vec3::Zero();
   Vec3 disturbance = Vec3::Zero(); // external acceleration of the vehicle, world axes (setDisturbanceAcceleration())
   std::vector<Vec3> targetStep, targetVel; // per-stage target prediction (empty: constant vT)
@@ -183,7 +50,7 @@ struct vpNMPCSolver::Impl
   // Actuation lag (vpServoNMPCConfig::actuationDelay): the solve starts from xStart, x0 predicted actuationDelay
   // ahead with the command in force (lastCommand) and the target's displacement over that time (delayStep).
   State xStart;
-  Vec4 lastCommand = Vec4(9.81, 0, 0, 0);
+  Vec4 lastCommand = Vec4(vpStandardGravity, 0, 0, 0);
   bool lastCommandValid = false;
   Vec3 delayStep = Vec3::Zero();
   Eigen::Quaterniond feat0{1, 0, 0, 0}; // SO(3) feature representation of the current state
@@ -194,16 +61,17 @@ struct vpNMPCSolver::Impl
 
   explicit Impl(const vpServoNMPCConfig &c) { apply(c); }
 
-  // Translate the public configuration into the internal settings (the caller validated it).
+  const OcpProblem &problem() const { return solver.problem(); }
+
+  // The problem of the public configuration (the caller validated it) with the target motion, reference horizon and
+  // disturbance held here.
   void apply(const vpServoNMPCConfig &c)
   {
     const bool newN = c.horizon != cfg.horizon || !planValid;
     cfg = c;
-    OcpSettings s;
-    s.N = static_cast<int>(c.horizon);
-    s.model.dt = c.dt;
+    OcpProblem s = problemFromConfig(c);
     s.model.vT = vT;
-    setDisturbance(s);
+    setDisturbance(s, disturbance);
     if (targetVel.size() != c.horizon + 1) {
       // A prediction of another horizon length does not apply: hold its current velocity constant.
       if (!targetVel.empty())
@@ -216,119 +84,46 @@ struct vpNMPCSolver::Impl
       delayStep = c.actuationDelay * vT;
     s.targetStep = targetStep;
     s.targetVel = targetVel;
-    s.model.p_BC = Vec3(c.p_BC[0], c.p_BC[1], c.p_BC[2]);
-    s.model.drag = Vec3(c.drag[0], c.drag[1], c.drag[2]);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        s.model.R_BC(i, j) = c.R_BC[static_cast<unsigned>(i)][static_cast<unsigned>(j)];
-    for (int i = 0; i < 3; ++i) {
-      s.sPos[i] = std::sqrt(c.weightPosition[static_cast<unsigned>(i)]);
-      s.sVel[i] = std::sqrt(c.weightVelocity[static_cast<unsigned>(i)]);
-      s.sRate[i] = std::sqrt(c.weightRates[static_cast<unsigned>(i)]);
-    }
-    s.sTilt = std::sqrt(c.weightTilt);
-    s.sPerc = std::sqrt(c.weightPerception);
-    s.sThrust = std::sqrt(c.weightThrust);
-    s.sVis = std::sqrt(c.weightVisibility);
-    s.sTtc = std::sqrt(c.weightTtc);
-    s.sDist = std::sqrt(c.weightDistance);
-    s.terminal = std::sqrt(c.terminalWeight);
-    s.sTiltLimit = std::sqrt(c.weightTiltLimit);
-    s.tiltMax = c.tiltMax;
-    s.structuredSolve = c.solver == vpServoNMPCConfig::SOLVER_STRUCTURED;
-    s.constraint = c.constraint == vpServoNMPCConfig::CONSTRAINT_TTC        ? Constraint::Ttc
-                   : c.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE ? Constraint::Distance
-                                                                            : Constraint::None;
-    s.visibility = c.visibility == vpServoNMPCConfig::VISIBILITY_ACTUAL    ? Visibility::Actual
-                   : c.visibility == vpServoNMPCConfig::VISIBILITY_VIRTUAL ? Visibility::Virtual
-                                                                           : Visibility::Off;
-    s.xMin = (c.boundUMin - c.cam.get_u0()) / c.cam.get_px();
-    s.xMax = (c.boundUMax - c.cam.get_u0()) / c.cam.get_px();
-    s.yMin = (c.boundVMin - c.cam.get_v0()) / c.cam.get_py();
-    s.yMax = (c.boundVMax - c.cam.get_v0()) / c.cam.get_py();
-    s.tcMin = c.tcMin;
-    s.rMin = c.distanceMin;
     if (pRefHorizon.size() != c.horizon)
       pRefHorizon.clear();
-    s.pRef.assign(c.horizon,
-                  Vec3(c.desiredRelativePosition[0], c.desiredRelativePosition[1], c.desiredRelativePosition[2]));
     if (!pRefHorizon.empty())
       s.pRef = pRefHorizon;
-    uMin = Vec4(c.thrustMin, -c.rateXYMax, -c.rateXYMax, -c.rateZMax);
-    uMax = Vec4(c.thrustMax, c.rateXYMax, c.rateXYMax, c.rateZMax);
-    updateFeedForward(s);
-    solver.setup(s, uMin, uMax, static_cast<int>(c.maxIterations), c.maxSolveTime);
+    updateFeedForward(s, cfg.followTargetAcceleration);
+    OcpSolverOptions o;
+    o.maxIterations = static_cast<int>(c.maxIterations);
+    o.maxTime = c.maxSolveTime;
+    o.structuredSolve = c.solver == vpServoNMPCConfig::SOLVER_STRUCTURED;
+    solver.setup(s, o);
     if (newN) {
       planValid = false;
       resetPlan();
     }
   }
 
-  // A constant external acceleration enters the model exactly as a change of gravity (both are world-frame
-  // accelerations added to the thrust and the drag); the hover thrust and the thrust references follow.
-  void setDisturbance(OcpSettings &s) const
-  {
-    s.model.g = Vec3(0, 0, -9.81) + disturbance;
-    s.cHover = (-s.model.g).norm();
-  }
-
   void applyDisturbance()
   {
-    OcpSettings &s = solver.settings();
-    setDisturbance(s);
-    updateFeedForward(s);
+    OcpProblem &s = solver.problem();
+    setDisturbance(s, disturbance);
+    updateFeedForward(s, cfg.followTargetAcceleration);
   }
 
-  // Per-stage target motion (both empty: the constant vT) into the solver settings.
+  // Per-stage target motion (both empty: the constant vT) into the problem.
   void setTargetMotion(std::vector<Vec3> steps, std::vector<Vec3> vel)
   {
     targetStep = std::move(steps);
     targetVel = std::move(vel);
-    OcpSettings &s = solver.settings();
+    OcpProblem &s = solver.problem();
     s.model.vT = vT;
     s.targetStep = targetStep;
     s.targetVel = targetVel;
-    updateFeedForward(s);
-  }
-
-  // Tilt and thrust references of each stage from the predicted target acceleration (see
-  // vpServoNMPCConfig::followTargetAcceleration).
-  void updateFeedForward(OcpSettings &s) const
-  {
-    s.tiltRefT.clear();
-    s.thrustRef.clear();
-    if (!cfg.followTargetAcceleration || targetVel.size() != cfg.horizon + 1)
-      return;
-    const int N = static_cast<int>(cfg.horizon);
-    const double maxTilt = 0.5 * cfg.tiltMax;
-    auto force = [&](int j) { // specific force matching the target's acceleration over step j -> j+1
-      Vec3 f = (targetVel[static_cast<size_t>(j + 1)] - targetVel[static_cast<size_t>(j)]) / cfg.dt - s.model.g;
-      f.z() = std::max(f.z(), 1e-3);
-      const double h = std::hypot(f.x(), f.y()), hMax = f.z() * std::tan(maxTilt);
-      if (h > hMax) {
-        f.x() *= hMax / h;
-        f.y() *= hMax / h;
-      }
-      return f;
-    };
-    s.tiltRefT.resize(static_cast<size_t>(N));
-    s.thrustRef.resize(static_cast<size_t>(N));
-    for (int k = 1; k <= N; ++k) {
-      // The attitude of stage k acts over step k -> k+1 (the last stage repeats the last step); the input of stage k
-      // is the control of step k-1 -> k.
-      const Vec3 f = force(std::min(k, N - 1));
-      s.tiltRefT[static_cast<size_t>(k - 1)] =
-          Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), f).toRotationMatrix().transpose();
-      s.thrustRef[static_cast<size_t>(k - 1)] = std::min(std::max(force(k - 1).norm(), uMin[0]), uMax[0]);
-    }
+    updateFeedForward(s, cfg.followTargetAcceleration);
   }
 
   Vec4 hoverInput() const
   {
-    Vec4 u(9.81, 0, 0, 0);
-    return u.cwiseMax(uMin).cwiseMin(uMax);
+    Vec4 u(vpStandardGravity, 0, 0, 0);
+    return u.cwiseMax(problem().uMin).cwiseMin(problem().uMax);
   }
-
   void resetPlan() { solver.setControls(hoverInput()); }
 
   void clampPlan()
@@ -339,7 +134,7 @@ struct vpNMPCSolver::Impl
       for (int i = 0; i < 4; ++i)
         if (!std::isfinite(u[i]))
           u[i] = hoverInput()[i];
-      u = u.cwiseMax(uMin).cwiseMin(uMax);
+      u = u.cwiseMax(problem().uMin).cwiseMin(problem().uMax);
     }
   }
 
@@ -348,7 +143,7 @@ struct vpNMPCSolver::Impl
   {
     xStart = x0;
     if (cfg.actuationDelay > 0 && lastCommandValid) {
-      ModelParams p = solver.settings().model;
+      ModelParams p = problem().model;
       p.dt = cfg.actuationDelay;
       step(p, x0, lastCommand, delayStep, xStart);
     }
@@ -360,28 +155,29 @@ struct vpNMPCSolver::Impl
     solver.rollout(xStart, solver.controls(), predicted);
     const unsigned int n = static_cast<unsigned int>(predicted.size());
     plan.m_N = n > 0 ? n - 1 : 0;
-    plan.m_stage.resize(static_cast<size_t>(n) * vpNMPCPlan::kStride);
+    plan.m_stages.resize(n);
     Eigen::Quaterniond f = feat0;
     Vec3 nPrev = Vec3::Zero(), nk;
     for (unsigned int k = 0; k < n; ++k) {
       const State &x = predicted[k];
-      double r;
-      featureOf(solver.settings().model, x, nk, r);
+      vpNMPCPlan::Stage &s = plan.m_stages[k];
+      featureOf(problem().model, x, nk, s.r);
       // Minimal rotation taking the previous bearing to the new one, applied on the left (q [+] a form).
       if (k > 0)
         f = (Eigen::Quaterniond::FromTwoVectors(nPrev, nk) * f).normalized();
       nPrev = nk;
       const Eigen::Quaterniond q(x.R);
-      double *s = plan.m_stage.data() + static_cast<size_t>(k) * vpNMPCPlan::kStride;
-      const double head[12] = {x.v.x(), x.v.y(), x.v.z(), q.x(), q.y(), q.z(), q.w(), f.x(), f.y(), f.z(), f.w(), r};
-      std::copy(head, head + 12, s);
+      const double qa[4] = {q.x(), q.y(), q.z(), q.w()}, fa[4] = {f.x(), f.y(), f.z(), f.w()};
+      std::copy(qa, qa + 4, s.q);
+      std::copy(fa, fa + 4, s.feature);
       for (int i = 0; i < 3; ++i) {
-        s[vpNMPCPlan::kP + i] = x.rho[i];
-        s[vpNMPCPlan::kN + i] = nk[i];
+        s.v[i] = x.v[i];
+        s.p[i] = x.rho[i];
+        s.n[i] = nk[i];
         for (int j = 0; j < 3; ++j)
-          s[vpNMPCPlan::kRot + 3 * i + j] = x.R(i, j);
+          s.R[3 * i + j] = x.R(i, j);
       }
-      s[vpNMPCPlan::kTilt] = tiltOf(x.R);
+      s.tilt = tiltOf(x.R);
     }
     const std::vector<double> &U = solver.controls();
     plan.m_input.assign(U.begin(), U.begin() + 4 * static_cast<std::ptrdiff_t>(plan.m_N));
@@ -393,7 +189,7 @@ struct vpNMPCSolver::Impl
     static_assert(kTermSlots <= static_cast<int>(vpServoNMPCSummary::MAX_TERMS), "vpServoNMPCSummary::MAX_TERMS");
     std::array<double, kTermSlots> cost;
     solver.termCosts(xStart, solver.controls(), cost.data());
-    const std::array<TermSlot, kTermSlots> slots = termSlots(solver.settings());
+    const std::array<TermSlot, kTermSlots> slots = termSlots(solver.problem());
     summary.nbTerms = 0;
     for (size_t i = 0; i < slots.size(); ++i)
       if (slots[i].name != nullptr) {
@@ -413,15 +209,8 @@ struct vpNMPCSolver::Impl
     warm = solver.controls();
     updateStart();
     const SolveReport rep = solver.solve(xStart);
-    summary.iterations = rep.iterations;
-    summary.initialCost = rep.initialCost;
+    copyReportStatistics(rep, summary);
     summary.finalCost = rep.finalCost;
-    summary.ceresTime = rep.totalTime;
-    summary.preprocessorTime = rep.preprocessorTime;
-    summary.jacobianTime = rep.jacobianTime;
-    summary.residualTime = rep.residualTime;
-    summary.linearSolverTime = rep.linearSolverTime;
-    summary.termination = rep.termination;
     summary.message = rep.message;
     summary.ceresFallback = rep.ceresFallback;
     if (rep.ceresFallback)
@@ -506,7 +295,7 @@ void vpNMPCSolver::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
       fail("the reference horizon must be finite (and below 1e6 m)");
   }
   m_impl->pRefHorizon = ref;
-  m_impl->solver.settings().pRef = ref;
+  m_impl->solver.problem().pRef = ref;
 }
 
 void vpNMPCSolver::setTargetVelocity(const vpColVector &v_T_W)
@@ -530,22 +319,8 @@ void vpNMPCSolver::setTargetPrediction(const vpMatrix &D_T)
     if (d[k].norm() > kMaxLength || v[k].norm() > kMaxSpeed)
       fail("the target prediction must stay below 1e6 m and 1e3 m/s");
   }
-  // Re-timed by the actuation lag: stage k of the plan is at t + tau + k dt (linear interpolation between the given
-  // stages, the last interval extended beyond stage N).
-  const double a = m_impl->cfg.actuationDelay / m_impl->cfg.dt;
-  auto at = [N](const std::vector<Vec3> &y, double x) {
-    const unsigned int k = std::min(static_cast<unsigned int>(x), N - 1);
-    return Vec3(y[k] + (x - k) * (y[k + 1] - y[k]));
-  };
-  std::vector<Vec3> pos(N + 1), vel(N + 1);
-  for (unsigned int k = 0; k <= N; ++k) {
-    pos[k] = a > 0 ? at(d, k + a) : d[k];
-    vel[k] = a > 0 ? at(v, k + a) : v[k];
-  }
-  std::vector<Vec3> steps(N);
-  for (unsigned int k = 0; k < N; ++k)
-    steps[k] = pos[k + 1] - pos[k];
-  m_impl->delayStep = pos[0] - d[0];
+  std::vector<Vec3> steps, vel;
+  retimeTargetPrediction(d, v, m_impl->cfg.actuationDelay / m_impl->cfg.dt, steps, vel, m_impl->delayStep);
   m_impl->vT = v[0];
   m_impl->setTargetMotion(steps, vel);
 }
@@ -559,7 +334,7 @@ void vpNMPCSolver::resetTargetVelocity()
 
 vpColVector vpNMPCSolver::getTargetDisplacement() const
 {
-  return toVp(m_impl->solver.settings().targetStepAt(0));
+  return toVp(m_impl->solver.problem().targetStepAt(0));
 }
 
 void vpNMPCSolver::setState(const vpColVector &n_C, double r, const vpColVector &v_W, const vpQuaternionVector &q_WB)
@@ -571,9 +346,9 @@ void vpNMPCSolver::setState(const vpColVector &n_C, double r, const vpColVector 
   if (!std::isfinite(r) || r < kMinRange || r > kMaxLength)
     fail("the range must be finite and within [1e-6, 1e6] m");
   const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
-  const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
+  const Mat3 R = toQuat(q_WB, "vpNMPCSolver", "q_WB").toRotationMatrix();
   Impl &m = *m_impl;
-  m.x0 = stateFromMeasurement(m.solver.settings().model, n.normalized(), r, v, R);
+  m.x0 = stateFromMeasurement(m.solver.problem().model, n.normalized(), r, v, R);
   // Keep the SO(3) representation continuous: rotate the previous one onto the new bearing (minimal rotation).
   m.feat0 = (Eigen::Quaterniond::FromTwoVectors(m.feat0 * Vec3::UnitZ(), n.normalized()) * m.feat0).normalized();
   m.stateValid = true;
@@ -593,7 +368,7 @@ bool vpNMPCSolver::setStateFromRelativePosition(const vpColVector &p_W, const vp
   if (p_W.size() != 3)
     fail("p_W must have 3 elements");
   const Vec3 v = toVec3(v_W, "v_W", kMaxSpeed);
-  const Mat3 R = toQuat(q_WB, "q_WB").toRotationMatrix();
+  const Mat3 R = toQuat(q_WB, "vpNMPCSolver", "q_WB").toRotationMatrix();
   Impl &m = *m_impl;
   State x;
   x.rho = Vec3(p_W[0], p_W[1], p_W[2]);
@@ -603,13 +378,13 @@ bool vpNMPCSolver::setStateFromRelativePosition(const vpColVector &p_W, const vp
     return false;
   Vec3 nNew;
   double rNew;
-  featureOf(m.solver.settings().model, x, nNew, rNew);
+  featureOf(m.solver.problem().model, x, nNew, rNew);
   if (!(rNew > kMinRange))
     return false;
   if (m.stateValid) {
     Vec3 nOld;
     double rOld;
-    featureOf(m.solver.settings().model, m.x0, nOld, rOld);
+    featureOf(m.solver.problem().model, m.x0, nOld, rOld);
     m.feat0 = (Eigen::Quaterniond::FromTwoVectors(nOld, nNew) * m.feat0).normalized();
   } else {
     m.feat0 = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), nNew).normalized();
@@ -639,7 +414,7 @@ void vpNMPCSolver::setDisturbanceAcceleration(const vpColVector &a_W)
   if (a_W.size() != 3)
     fail("the disturbance acceleration must have 3 elements");
   const Vec3 a(a_W[0], a_W[1], a_W[2]);
-  if (!a.allFinite() || a.norm() > 9.81)
+  if (!a.allFinite() || a.norm() > vpStandardGravity)
     fail("the disturbance acceleration must be finite and at most 9.81 m/s^2 in norm");
   m_impl->disturbance = a;
   m_impl->applyDisturbance();
@@ -647,10 +422,7 @@ void vpNMPCSolver::setDisturbanceAcceleration(const vpColVector &a_W)
 
 vpColVector vpNMPCSolver::getDisturbanceAcceleration() const
 {
-  vpColVector a(3);
-  for (unsigned int i = 0; i < 3; ++i)
-    a[i] = m_impl->disturbance[static_cast<int>(i)];
-  return a;
+  return toVp(m_impl->disturbance);
 }
 
 void vpNMPCSolver::setCommandInForce(const vpColVector &u)
@@ -717,12 +489,7 @@ const vpNMPCPlan &vpNMPCSolver::getPlan() const
 vpMatrix vpNMPCSolver::getControls() const
 {
   const std::vector<double> &U = m_impl->solver.controls();
-  const unsigned N = static_cast<unsigned>(U.size() / 4);
-  vpMatrix M(N, 4);
-  for (unsigned k = 0; k < N; ++k)
-    for (unsigned j = 0; j < 4; ++j)
-      M[k][j] = U[4 * k + j];
-  return M;
+  return toVpMatrix(U.data(), static_cast<unsigned int>(U.size() / 4), 4);
 }
 
 const vpServoNMPCSummary &vpNMPCSolver::getLastSolveSummary() const

@@ -1,5 +1,5 @@
 #include "vpNMPCTerms.h"
-#include "vpNMPCOcp.h"
+#include "vpNMPCProblem.h"
 
 #include <utility>
 
@@ -17,7 +17,7 @@ Vec3 virtualBearing(const ModelParams &p, const Mat3 &R, const Vec3 &rho)
   return p.R_BC.transpose() * (Rz.transpose() * rhoCam).normalized();
 }
 
-double virtualVisibility(const OcpSettings &s, const Mat3 &R, const Vec3 &rho, int axis)
+double virtualVisibility(const OcpProblem &s, const Mat3 &R, const Vec3 &rho, int axis)
 {
   const Vec3 n = virtualBearing(s.model, R, rho);
   double da, dnz;
@@ -62,7 +62,7 @@ template <class T, int NR> void evalTerm(const StagePoint &p, double *res, int o
 // A slot of a term list: one term, or OneOf alternatives sharing their rows.
 template <class T> struct Slot
 {
-  static const char *name(const OcpSettings &s) { return T::active(s) ? T::kName : nullptr; }
+  static const char *name(const OcpProblem &s) { return T::active(s) ? T::kName : nullptr; }
   template <int NR> static void eval(const StagePoint &p, double *res, int off, Gmat<NR> *G, Hmat<NR> *H)
   {
     if (T::active(p.s))
@@ -74,7 +74,7 @@ template <class T> struct Slot
 template <class... Alt> struct Slot<OneOf<Alt...>>
 {
   static constexpr int kRows = OneOf<Alt...>::kRows;
-  static const char *name(const OcpSettings &s)
+  static const char *name(const OcpProblem &s)
   {
     const char *n = nullptr;
     ((n == nullptr && Alt::active(s) ? (n = Alt::kName, true) : false), ...);
@@ -107,19 +107,19 @@ template <class List, int NR> void evalList(const StagePoint &p, double *res, Gm
 }
 
 template <class... T, size_t... I>
-void slotsOf(TermList<T...> *, std::index_sequence<I...>, const OcpSettings &s, int row0, TermSlot *out)
+void slotsOf(TermList<T...> *, std::index_sequence<I...>, const OcpProblem &s, int row0, TermSlot *out)
 {
   constexpr auto off = TermList<T...>::offsets();
   ((out[I] = TermSlot{Slot<T>::name(s), row0 + off[I], T::kRows}), ...);
 }
-template <class List> void slotsOf(const OcpSettings &s, int row0, TermSlot *out)
+template <class List> void slotsOf(const OcpProblem &s, int row0, TermSlot *out)
 {
   slotsOf(static_cast<List *>(nullptr), std::make_index_sequence<List::kCount>(), s, row0, out);
 }
 } // namespace
 
 // ---- shared stage quantities ------------------------------------------------------------------------------------
-StagePoint::StagePoint(const OcpSettings &s_, int k_, const State &x_, const Vec4 &u_, bool jacobian)
+StagePoint::StagePoint(const OcpProblem &s_, int k_, const State &x_, const Vec4 &u_, bool jacobian)
     : s(s_), k(k_), x(x_), u(u_)
 {
   const ModelParams &p = s.model;
@@ -145,13 +145,13 @@ StagePoint::StagePoint(const OcpSettings &s_, int k_, const State &x_, const Vec
 }
 
 // ---- the terms ----------------------------------------------------------------------------------------------------
-bool PositionTerm::active(const OcpSettings &)
+bool PositionTerm::active(const OcpProblem &)
 {
   return true;
 }
 void PositionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const Vec3 &pRef = s.pRef[static_cast<size_t>(p.k - 1)];
   for (int i = 0; i < 3; ++i)
     res[i] = p.tf * s.sPos[i] * (p.x.rho[i] - pRef[i]);
@@ -162,13 +162,13 @@ void PositionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows
     J->dx(i, 6 + i) = p.tf * s.sPos[i];
 }
 
-bool VelocityTerm::active(const OcpSettings &)
+bool VelocityTerm::active(const OcpProblem &)
 {
   return true;
 }
 void VelocityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   for (int i = 0; i < 3; ++i)
     res[i] = p.tf * s.sVel[i] * (p.vRel[i] - s.vRef[i]);
   if (!J)
@@ -181,13 +181,13 @@ void VelocityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows
 // Tilt, yaw-free: sqrt(2) z_xy / sqrt(1 + z_z), z = R e_z, whose norm is 2 sin(tilt/2) ~ tilt. Monotonic up to upside
 // down: the plain z_xy (norm sin(tilt)) would make an inverted vehicle a zero-cost attitude. With a tilt reference
 // the same measure is taken in the reference frame (zT = R_ref^T zB).
-bool TiltTerm::active(const OcpSettings &)
+bool TiltTerm::active(const OcpProblem &)
 {
   return true;
 }
 void TiltTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const bool tiltRef = !s.tiltRefT.empty();
   const Vec3 zT = tiltRef ? Vec3(s.tiltRefT[static_cast<size_t>(p.k - 1)] * p.zB) : p.zB;
   const double onePlusZ = std::max(1.0 + zT.z(), 1e-6);
@@ -210,13 +210,13 @@ void TiltTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J
 
 // Perception: n_x / h(n_z) with h a smooth positive max(n_z, delta): equals n_x/n_z in front of the camera and stays
 // bounded (|.| <= 1/h) when n_z -> 0 or < 0.
-bool PerceptionTerm::active(const OcpSettings &)
+bool PerceptionTerm::active(const OcpProblem &)
 {
   return true;
 }
 void PerceptionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const Vec3 &n = p.n;
   const double d2 = 4 * s.percDelta * s.percDelta;
   const double sq = std::sqrt(n.z() * n.z() + d2);
@@ -229,13 +229,13 @@ void PerceptionTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRo
   J->dx.block<1, 6>(0, 3) = s.sPerc * dPerc * p.dn;
 }
 
-bool VisibilityTerm::active(const OcpSettings &s)
+bool VisibilityTerm::active(const OcpProblem &s)
 {
   return s.visibility == Visibility::Actual;
 }
 void VisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const Vec3 &n = p.n;
   double dax = 0, dnzx = 0, day = 0, dnzy = 0;
   res[0] = s.sVis * pairHinge(n.x(), n.z(), s.xMin, s.xMax, s.epsVis, dax, dnzx);
@@ -247,13 +247,13 @@ void VisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRo
   J->dx.block<1, 6>(1, 3) = s.sVis * (day * p.dn.row(1) + dnzy * p.dn.row(2));
 }
 
-bool VirtualVisibilityTerm::active(const OcpSettings &s)
+bool VirtualVisibilityTerm::active(const OcpProblem &s)
 {
   return s.visibility == Visibility::Virtual;
 }
 void VirtualVisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const State &x = p.x;
   res[0] = s.sVis * virtualVisibility(s, x.R, x.rho, 0);
   res[1] = s.sVis * virtualVisibility(s, x.R, x.rho, 1);
@@ -280,13 +280,13 @@ void VirtualVisibilityTerm::evaluate(const StagePoint &p, double *res, TermJacob
 }
 
 // Closing speed: g = n^T v_C - r / tcMin, i.e. -rdot - r/tc with rdot = -n^T v_C, v_C = R_BC^T (R^T vRel + w x p_BC).
-bool TtcTerm::active(const OcpSettings &s)
+bool TtcTerm::active(const OcpProblem &s)
 {
   return s.constraint == Constraint::Ttc;
 }
 void TtcTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const Vec3 w = p.u.tail<3>();
   const Vec3 vC = p.RcT * (p.RT * p.vRel + w.cross(s.model.p_BC));
   double dC = 0;
@@ -303,13 +303,13 @@ void TtcTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
   J->du.block<1, 3>(0, 1) = f * nT * p.RcT * (-skew(s.model.p_BC));
 }
 
-bool DistanceTerm::active(const OcpSettings &s)
+bool DistanceTerm::active(const OcpProblem &s)
 {
   return s.constraint == Constraint::Distance;
 }
 void DistanceTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   double dC = 0;
   res[0] = s.sDist * smoothHinge(s.rMin - p.r, s.epsDist, dC);
   if (!J)
@@ -322,13 +322,13 @@ void DistanceTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows
 // attitude has unit norm at every tilt (the 2 sin(tilt/2) of TiltTerm flattens out towards 180 deg, and any function
 // of z_z alone has zero gradient when upside down), so an over-tilted plan is always pushed back towards level.
 // Weighted far above the bounded visibility penalty: keeping the target in view never justifies a flip.
-bool TiltLimitTerm::active(const OcpSettings &)
+bool TiltLimitTerm::active(const OcpProblem &)
 {
   return true;
 }
 void TiltLimitTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const Vec3 &zB = p.zB;
   const double sXY = std::hypot(zB.x(), zB.y());
   const double tilt = std::atan2(sXY, zB.z());
@@ -345,13 +345,13 @@ void TiltLimitTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRow
   J->dx.block<1, 3>(0, 3) = s.sTiltLimit * dTiltLim * dTiltdth;
 }
 
-bool ThrustTerm::active(const OcpSettings &)
+bool ThrustTerm::active(const OcpProblem &)
 {
   return true;
 }
 void ThrustTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   const double c = s.thrustRef.empty() ? s.cHover : s.thrustRef[static_cast<size_t>(p.k - 1)];
   res[0] = s.sThrust * (p.u[0] - c);
   if (!J)
@@ -360,13 +360,13 @@ void ThrustTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> 
   J->du(0, 0) = s.sThrust;
 }
 
-bool RatesTerm::active(const OcpSettings &)
+bool RatesTerm::active(const OcpProblem &)
 {
   return true;
 }
 void RatesTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
 {
-  const OcpSettings &s = p.s;
+  const OcpProblem &s = p.s;
   for (int i = 0; i < 3; ++i)
     res[i] = s.sRate[i] * p.u[1 + i];
   if (!J)
@@ -377,14 +377,14 @@ void RatesTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *
 }
 
 // ---- the stage ----------------------------------------------------------------------------------------------------
-void evaluateStage(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res, StageJacobian *J)
+void evaluateStage(const OcpProblem &s, int k, const State &x, const Vec4 &u, double *res, StageJacobian *J)
 {
   const StagePoint p(s, k, x, u, J != nullptr);
   evalList<StageTerms, kStateRows>(p, res, J ? &J->G : nullptr, J ? &J->H : nullptr);
   evalList<InputTerms, kInputRows>(p, res + kStateRows, nullptr, J ? &J->Hu : nullptr);
 }
 
-std::array<TermSlot, kTermSlots> termSlots(const OcpSettings &s)
+std::array<TermSlot, kTermSlots> termSlots(const OcpProblem &s)
 {
   std::array<TermSlot, kTermSlots> out;
   slotsOf<StageTerms>(s, 0, out.data());

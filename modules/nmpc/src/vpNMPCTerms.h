@@ -16,7 +16,7 @@
 #include <cmath>
 
 namespace vpNMPCInternal {
-struct OcpSettings;
+struct OcpProblem;
 
 // ---------------------------------------------------------------------------------------------------------------
 //! The quantities of stage k that several terms share, computed once per stage evaluation (the camera-frame target
@@ -24,8 +24,8 @@ struct OcpSettings;
 //! w.r.t. the error state (dtheta, drho)).
 struct StagePoint
 {
-  StagePoint(const OcpSettings &s, int k, const State &x, const Vec4 &u, bool jacobian);
-  const OcpSettings &s;
+  StagePoint(const OcpProblem &s, int k, const State &x, const Vec4 &u, bool jacobian);
+  const OcpProblem &s;
   const int k;      //!< stage, 1..N
   const State &x;   //!< x_k
   const Vec4 &u;    //!< u_{k-1} = [c, w], applied over the step ending at x_k
@@ -57,7 +57,7 @@ struct PositionTerm
 {
   static constexpr const char *kName = "position";
   static constexpr int kRows = 3;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! (v_k - v_T,k) - v*, quadratic, weight sVel (times the terminal factor at k = N).
@@ -65,7 +65,7 @@ struct VelocityTerm
 {
   static constexpr const char *kName = "velocity";
   static constexpr int kRows = 3;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! sqrt(2) zT_xy / sqrt(1 + zT_z), zT = R_ref^T R e_z (norm 2 sin(tilt/2), yaw free), quadratic, weight sTilt.
@@ -73,7 +73,7 @@ struct TiltTerm
 {
   static constexpr const char *kName = "tilt";
   static constexpr int kRows = 2;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! n_x / h(n_z), h a smooth positive max(n_z, delta), quadratic, weight sPerc.
@@ -81,7 +81,7 @@ struct PerceptionTerm
 {
   static constexpr const char *kName = "perception";
   static constexpr int kRows = 1;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! (x_min n_z <= n_x <= x_max n_z, the same in y), pairHinge() with epsVis, weight sVis (visibility = Actual).
@@ -89,7 +89,7 @@ struct VisibilityTerm
 {
   static constexpr const char *kName = "visibility";
   static constexpr int kRows = 2;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! VisibilityTerm on the bearing in the yaw-only virtual camera (visibility = Virtual; Jacobian by central
@@ -98,7 +98,7 @@ struct VirtualVisibilityTerm
 {
   static constexpr const char *kName = "virtual_visibility";
   static constexpr int kRows = 2;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! Closing speed n^T v_C - r / tcMin (-rdot <= r / tcMin), centredHinge() with epsTtc, weight sTtc (constraint = Ttc).
@@ -106,7 +106,7 @@ struct TtcTerm
 {
   static constexpr const char *kName = "ttc";
   static constexpr int kRows = 1;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! rMin - r, smoothHinge() with epsDist, weight sDist (constraint = Distance).
@@ -114,7 +114,7 @@ struct DistanceTerm
 {
   static constexpr const char *kName = "distance";
   static constexpr int kRows = 1;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! tilt - tiltMax on the tilt angle atan2(|z_xy|, z_z), c1Hinge() with epsTilt, weight sTiltLimit.
@@ -122,7 +122,7 @@ struct TiltLimitTerm
 {
   static constexpr const char *kName = "tilt_limit";
   static constexpr int kRows = 1;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! c_{k-1} - c_ref,k (cHover or thrustRef), quadratic, weight sThrust.
@@ -130,7 +130,7 @@ struct ThrustTerm
 {
   static constexpr const char *kName = "thrust";
   static constexpr int kRows = 1;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 //! w_{k-1} (body rates), quadratic, weight sRate.
@@ -138,7 +138,7 @@ struct RatesTerm
 {
   static constexpr const char *kName = "rates";
   static constexpr int kRows = 3;
-  static bool active(const OcpSettings &s);
+  static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
 
@@ -188,7 +188,7 @@ struct StageJacobian
 
 //! The kStageRows rows of stage k (1..N) at state x = x_k with u = u_{k-1}, into res; their Jacobian into J when
 //! not null. Allocation free.
-void evaluateStage(const OcpSettings &s, int k, const State &x, const Vec4 &u, double *res, StageJacobian *J);
+void evaluateStage(const OcpProblem &s, int k, const State &x, const Vec4 &u, double *res, StageJacobian *J);
 
 //! One term slot of a stage: the name of its active term (nullptr if no term of the slot is active for these
 //! settings), its first row within the stage and its row count.
@@ -199,7 +199,7 @@ struct TermSlot
   int rows = 0;
 };
 //! The slots of a stage in row order, for settings s.
-std::array<TermSlot, kTermSlots> termSlots(const OcpSettings &s);
+std::array<TermSlot, kTermSlots> termSlots(const OcpProblem &s);
 //! Adds each slot's cost 1/2 |rows|^2 of the stage rows \e res (as given by evaluateStage()) to cost[slot].
 void accumulateTermCosts(const double *res, double *cost);
 

@@ -5,6 +5,8 @@
 #include <visp3/nmpc/vpServoNMPC.h>
 #include <visp3/vs/vpServoException.h>
 
+#include "vpNMPCConversions.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -17,44 +19,19 @@ using Vec3 = Eigen::Vector3d;
 using Vec4 = Eigen::Vector4d;
 using Mat3 = Eigen::Matrix3d;
 
+using vpNMPCInternal::tiltOf;
+using vpNMPCInternal::toVp;
+
 constexpr double kMaxSpeed = 1e3; // m/s
 
 Vec3 toVec3(const vpColVector &v, const char *name, double maxNorm)
 {
-  if (v.size() != 3)
-    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must have 3 elements", name);
-  const Vec3 e(v[0], v[1], v[2]);
-  if (!e.allFinite())
-    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must be finite", name);
-  if (e.norm() > maxNorm)
-    throw vpServoException(vpServoException::servoError, "vpServoNMPC: |%s| must not exceed %g", name, maxNorm);
-  return e;
+  return vpNMPCInternal::toVec3(v, "vpServoNMPC", name, maxNorm);
 }
 
 Mat3 toRotation(const vpQuaternionVector &q, const char *name)
 {
-  const Eigen::Quaterniond e(q.w(), q.x(), q.y(), q.z());
-  if (!e.coeffs().allFinite())
-    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must be finite", name);
-  if (std::abs(e.norm() - 1.0) > 1e-3)
-    throw vpServoException(vpServoException::servoError, "vpServoNMPC: %s must be a unit quaternion (|q| = %g)", name,
-                           e.norm());
-  return e.normalized().toRotationMatrix();
-}
-
-vpColVector toVp(const Vec4 &u)
-{
-  return vpColVector({u[0], u[1], u[2], u[3]});
-}
-
-vpColVector toVp3(const Vec3 &a)
-{
-  return vpColVector({a[0], a[1], a[2]});
-}
-
-double tiltOf(const Mat3 &R)
-{
-  return std::atan2(std::hypot(R(0, 2), R(1, 2)), R(2, 2));
+  return vpNMPCInternal::toQuat(q, "vpServoNMPC", name).toRotationMatrix();
 }
 
 // The setters: copy the configuration, change it, and set it as a whole (validated, the task untouched on error).
@@ -105,7 +82,7 @@ struct vpServoNMPC::Impl
   // vertical parts capped at 3 m/s^2 (about 17 deg of tilt), so the body z axis is turned towards the specific force
   // f = a - g at 5 rad/s per rad (within the rate limits; at 2 rad/s per rad a vehicle handed over at 45 deg of tilt
   // kept accelerating sideways for 0.6 s), about the horizontal axis e_z x f_B, and the thrust gives the vertical part
-  // of a at the current tilt; at rest (v = 0) this is the levelling hover: rates towards level, thrust 9.81 /
+  // of a at the current tilt; at rest (v = 0) this is the levelling hover: rates towards level, thrust g /
   // cos(tilt). The axis does not vanish near upside down (then any horizontal axis is taken). Beyond ~80 deg the thrust
   // would mostly push sideways or down, so it drops to the minimum until the vehicle is upright again. No yaw rate.
   Vec4 hoverCommand(const Mat3 &R, const Vec3 &v = Vec3::Zero()) const
@@ -119,14 +96,14 @@ struct vpServoNMPC::Impl
     if (h > kBrakeAccel)
       a.head<2>() *= kBrakeAccel / h;
     a.z() = std::min(std::max(a.z(), -kBrakeAccel), kBrakeAccel);
-    const Vec3 f = (a + Vec3(0, 0, 9.81) - dHat).normalized();
+    const Vec3 f = (a + Vec3(0, 0, vpStandardGravity) - dHat).normalized();
     const Vec3 fB = R.transpose() * f;
     const Vec3 axis = Vec3::UnitZ().cross(fB);
     const double s = axis.norm();
     const double tilt = std::atan2(s, fB.z());
     const Vec3 dir = s > 1e-6 ? Vec3(axis / s) : Vec3::UnitX();
     const double upZ = R(2, 2);
-    const double cmd = upZ > 0.2 ? (9.81 + a.z() - dHat.z()) / std::max(upZ, 0.5) : uMin[0];
+    const double cmd = upZ > 0.2 ? (vpStandardGravity + a.z() - dHat.z()) / std::max(upZ, 0.5) : uMin[0];
     Vec4 u(cmd, kTurnGain * tilt * dir.x(), kTurnGain * tilt * dir.y(), 0.0);
     return u.cwiseMax(uMin).cwiseMin(uMax);
   }
@@ -152,11 +129,11 @@ struct vpServoNMPC::Impl
       zB = zB.norm() > 1e-6 ? Vec3(zB.normalized()) : Vec3(R.col(2));
       const Vec3 D(c.drag[0], c.drag[1], c.drag[2]);
       const Vec3 aDrag = -RObs * D.asDiagonal() * RObs.transpose() * vObs;
-      const Vec3 e = (v - vObs) / dt - (Vec3(0, 0, -9.81) + uIssued[0] * zB + aDrag);
+      const Vec3 e = (v - vObs) / dt - (Vec3(0, 0, -vpStandardGravity) + uIssued[0] * zB + aDrag);
       dHat += dt / (c.disturbanceTimeConstant + dt) * (e - dHat);
       if (dHat.norm() > c.disturbanceMax)
         dHat *= c.disturbanceMax / dHat.norm();
-      solver.setDisturbanceAcceleration(toVp3(dHat));
+      solver.setDisturbanceAcceleration(toVp(dHat));
     }
     vObs = v;
     RObs = R;

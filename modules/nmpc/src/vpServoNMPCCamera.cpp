@@ -2,6 +2,7 @@
 #include <visp3/vs/vpServoException.h>
 
 #include "vpNMPCCameraOcp.h"
+#include "vpNMPCCeresOptions.h"
 
 #include <algorithm>
 #include <chrono>
@@ -42,18 +43,17 @@ struct vpServoNMPCCamera::Impl
   vpServoNMPCCameraConfig cfg;
   std::vector<std::pair<vpFeatureSphereSO3 *, vpFeatureSphereSO3 *>> features;
   CameraOcpSolver solver;
-  bool dirty = true;    // settings must be rebuilt from cfg / the feature count
+  bool dirty = true;    // the problem must be rebuilt from cfg / the feature count
   bool hasPlan = false; // the solver's controls hold the last plan
   Vec6 lastTwist = Vec6::Zero();
-  Vec6 xiMax = Vec6::Ones();
   std::vector<double> backup;  // the shifted previous plan (fallback), preallocated
   std::vector<PointRef> input; // scratch: the input of the current call while it is validated
   std::vector<PointRef> refs;  // validated input of the last call
   vpServoNMPCSummary summary;
 
-  void rebuildSettings()
+  void rebuildProblem()
   {
-    CameraSettings s;
+    CameraProblem s;
     s.N = static_cast<int>(cfg.horizon);
     s.dt = cfg.dt;
     s.sTangent = std::sqrt(2 * cfg.weightTangent);
@@ -77,9 +77,12 @@ struct vpServoNMPCCamera::Impl
     s.epsDist = cfg.distanceSmoothing;
     s.points.assign(features.size(), PointRef());
     for (int j = 0; j < 6; ++j)
-      xiMax[j] = cfg.twistMax[static_cast<unsigned int>(j)];
-    const bool newShape = solver.settings().N != s.N || solver.settings().M() != s.M() || !hasPlan;
-    solver.setup(s, xiMax, static_cast<int>(cfg.maxIterations), cfg.maxSolveTime);
+      s.xiMax[j] = cfg.twistMax[static_cast<unsigned int>(j)];
+    const bool newShape = solver.problem().N != s.N || solver.problem().M() != s.M() || !hasPlan;
+    CameraSolverOptions o;
+    o.maxIterations = static_cast<int>(cfg.maxIterations);
+    o.maxTime = cfg.maxSolveTime;
+    solver.setup(s, o);
     if (newShape) {
       solver.resetPlan();
       hasPlan = false;
@@ -199,10 +202,10 @@ vpColVector vpServoNMPCCamera::computeControlLaw()
     ref.fallback = ref.NStar.col(0);
   }
   if (m.dirty)
-    m.rebuildSettings();
+    m.rebuildProblem();
   m.refs.resize(m.input.size());
   std::copy(m.input.begin(), m.input.end(), m.refs.begin());
-  CameraSettings &s = m.solver.settings();
+  CameraProblem &s = m.solver.problem();
   std::copy(m.refs.begin(), m.refs.end(), s.points.begin());
   s.xiPrev = m.lastTwist;
 
@@ -220,7 +223,7 @@ vpColVector vpServoNMPCCamera::computeControlLaw()
   for (size_t j = 0; j < U.size(); ++j) {
     finite = finite && std::isfinite(U[j]);
     if (finite)
-      U[j] = std::clamp(U[j], -m.xiMax[static_cast<int>(j % 6)], m.xiMax[static_cast<int>(j % 6)]);
+      U[j] = std::clamp(U[j], -s.xiMax[static_cast<int>(j % 6)], s.xiMax[static_cast<int>(j % 6)]);
   }
   if (rep.usable && finite) {
     sum.status = rep.converged ? vpServoNMPCSummary::STATUS_CONVERGED : vpServoNMPCSummary::STATUS_ITERATION_LIMIT;
@@ -236,14 +239,7 @@ vpColVector vpServoNMPCCamera::computeControlLaw()
     sum.message = std::string("solver failed (") + rep.termination + "): " + rep.message +
                   (ok ? "; the shifted previous plan is used" : "; zero twist");
   }
-  sum.iterations = rep.iterations;
-  sum.initialCost = rep.initialCost;
-  sum.ceresTime = rep.totalTime;
-  sum.preprocessorTime = rep.preprocessorTime;
-  sum.jacobianTime = rep.jacobianTime;
-  sum.residualTime = rep.residualTime;
-  sum.linearSolverTime = rep.linearSolverTime;
-  sum.termination = rep.termination;
+  vpNMPCInternal::copyReportStatistics(rep, sum);
   double termCost[kTermSlots];
   const double c = m.solver.cost(U, termCost);
   sum.finalCost = std::isfinite(c) ? c : rep.finalCost;

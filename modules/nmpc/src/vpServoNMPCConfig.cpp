@@ -111,7 +111,7 @@ void vpServoNMPCConfig::validate() const
     fail("actuationDelay must be in [0, dt]");
   if (!std::isfinite(disturbanceTimeConstant) || disturbanceTimeConstant < 0 || disturbanceTimeConstant > 1e3)
     fail("disturbanceTimeConstant must be in [0, 1e3] s (0: off)");
-  if (!std::isfinite(disturbanceMax) || !(disturbanceMax > 0) || disturbanceMax > 9.81)
+  if (!std::isfinite(disturbanceMax) || !(disturbanceMax > 0) || disturbanceMax > vpStandardGravity)
     fail("disturbanceMax must be in (0, 9.81] m/s^2");
 }
 

@@ -9,7 +9,7 @@
 #include "vpNMPCCameraOcp.h"
 
 //! Sets the weights, the normalised image bound and the distance bound of s (not N, dt, xiPrev nor the points).
-inline void nmpcSetHingeWeights(vpNMPCCameraInternal::CameraSettings &s)
+inline void nmpcSetHingeWeights(vpNMPCCameraInternal::CameraProblem &s)
 {
   s.sTangent = 1.3;
   s.sRange = 0.7;

@@ -95,7 +95,7 @@ inline nmpcLoopResult nmpcRunClosedLoop(vpServoNMPC &task, const nmpcLoopOptions
       finite = finite && std::isfinite(u[j]);
     if (!finite) {
       ++res.nanCommands;
-      u = vpColVector{9.81, 0, 0, 0};
+      u = vpColVector{vpStandardGravity, 0, 0, 0};
     }
     inBound += plant.inBound() ? 1 : 0;
     plant.step(u, dt);

@@ -11,6 +11,7 @@
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpThetaUVector.h>
+#include <visp3/vispnmpc_config.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,7 +33,7 @@ struct nmpcTestPlant
   {
     const int n = std::max(1, static_cast<int>(std::lround(dt / 1e-3)));
     const double h = dt / n;
-    const vpColVector g{0.0, 0.0, -9.81};
+    const vpColVector g{0.0, 0.0, -vpStandardGravity};
     for (int i = 0; i < n; ++i) {
       const vpRotationMatrix Rm = R * vpRotationMatrix(vpThetaUVector(0.5 * h * u[1], 0.5 * h * u[2], 0.5 * h * u[3]));
       const vpColVector a = Rm * vpColVector{0.0, 0.0, u[0]} + g;
@@ -68,7 +69,7 @@ struct nmpcTestPlant
         D[k][j] = future.pT[j] - pT[j];
         D[k][3 + j] = future.vT[j];
       }
-      future.step(vpColVector{9.81, 0, 0, 0}, dt);
+      future.step(vpColVector{vpStandardGravity, 0, 0, 0}, dt);
     }
     return D;
   }

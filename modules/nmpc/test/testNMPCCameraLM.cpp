@@ -31,10 +31,10 @@ Eigen::Matrix<double, 3, 2> tangentBasis(const Vec3 &n)
   narrow bound and near the distance bound (random), or the default weights with the target turned by 150 degrees
   about the optical axis (the first solve of the example, far from the goal).
 */
-CameraSettings settings(std::mt19937 &g, int N, bool hinges)
+CameraProblem settings(std::mt19937 &g, int N, bool hinges)
 {
   std::uniform_real_distribution<double> u(-1, 1);
-  CameraSettings s;
+  CameraProblem s;
   s.N = N;
   s.dt = 0.04;
   if (hinges) {
@@ -88,7 +88,7 @@ TEST(NMPCCameraLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
   std::mt19937 g(3);
   for (bool hinges : {true, false})
     for (int N : {1, 2, 5, 10, 20}) {
-      const CameraSettings s = settings(g, N, hinges);
+      const CameraProblem s = settings(g, N, hinges);
       const std::vector<double> U = randomTwists(N, g, 0.8);
       // Truth: the dense Jacobian of the solver rows and Eigen's dense solve.
       CameraHorizonCost cost(&s);
@@ -121,15 +121,19 @@ TEST(NMPCCameraLM, SolveMatchesCeresOnTheDenseBlock)
   for (bool hinges : {true, false})
     for (int N : {5, 10, 20})
       for (int trial = 0; trial < 2; ++trial) {
-        CameraSettings s = settings(g, N, hinges);
+        CameraProblem s = settings(g, N, hinges);
         const Vec6 xiMax = hinges ? Vec6::Constant(0.3) : (Vec6() << 0.5, 0.5, 0.5, 1, 1, 1).finished();
+        s.xiMax = xiMax;
         const std::vector<double> U0 =
             trial == 0 ? std::vector<double>(static_cast<size_t>(6 * N), 0.0) : randomTwists(N, g, 0.25);
         CameraOcpSolver solvers[2];
         CameraSolveReport reports[2];
         for (int v = 0; v < 2; ++v) {
-          s.structuredSolve = v == 1;
-          solvers[v].setup(s, xiMax, 10, 10.0);
+          CameraSolverOptions o;
+          o.maxIterations = 10;
+          o.maxTime = 10.0;
+          o.structuredSolve = v == 1;
+          solvers[v].setup(s, o);
           solvers[v].controls() = U0;
           reports[v] = solvers[v].solve();
         }
@@ -158,13 +162,13 @@ TEST(NMPCCameraLM, WarmStartedSolveDoesNotAllocate)
 {
   std::mt19937 g(5);
   for (int N : {10, 20, 40}) {
-    CameraSettings s = settings(g, N, false);
-    const Vec6 xiMax = (Vec6() << 0.5, 0.5, 0.5, 1, 1, 1).finished();
+    CameraProblem s = settings(g, N, false);
+    s.xiMax = (Vec6() << 0.5, 0.5, 0.5, 1, 1, 1).finished();
     CameraLM lm;
     lm.resize(N);
-    CameraLMOptions o;
+    vpNMPCLevenbergMarquardt::StagewiseLMOptions o;
     std::vector<double> U(static_cast<size_t>(6 * N), 0.0);
-    lm.solve(s, xiMax, U.data(), o); // cold solve
+    lm.solve(s, U.data(), o); // cold solve
     // Shift the plan and move the points by the first twist, as one control period does, then solve again and count.
     Pose E = expSE3(Eigen::Map<const Vec6>(U.data()), s.dt);
     for (PointRef &p : s.points)
@@ -172,9 +176,9 @@ TEST(NMPCCameraLM, WarmStartedSolveDoesNotAllocate)
     s.xiPrev = Eigen::Map<const Vec6>(U.data());
     std::copy(U.begin() + 6, U.end(), U.begin());
     nmpcAllocations a;
-    const CameraLMSummary sum = lm.solve(s, xiMax, U.data(), o);
+    const vpNMPCLevenbergMarquardt::StagewiseLMSummary sum = lm.solve(s, U.data(), o);
     const long n = a.stop();
-    nmpcExpectAllocationFreeSolve(sum, CameraLMTermination::Failure, n, N);
+    nmpcExpectAllocationFreeSolve(sum, vpNMPCLevenbergMarquardt::StagewiseLMTermination::Failure, n, N);
   }
   nmpcExpectCounterSeesAllocations();
 }

@@ -69,7 +69,7 @@ TEST(NMPCDisturbance, WeakThrustLeavesAnAltitudeOffsetThatTheEstimateRemoves)
   EXPECT_GT(off.altitudeError, 0.05); // the premise: the nominal model leaves an offset
   EXPECT_LT(on.altitudeError, 0.3 * off.altitudeError);
   // The estimate is the missing specific force at hover, -(1 - 0.85) g / 0.85 vertically, about nothing horizontally.
-  EXPECT_NEAR(on.disturbance[2], -0.15 * 9.81 / 0.85, 0.1);
+  EXPECT_NEAR(on.disturbance[2], -0.15 * vpStandardGravity / 0.85, 0.1);
   EXPECT_LT(std::hypot(on.disturbance[0], on.disturbance[1]), 0.1);
   EXPECT_LT(on.rangeError, off.rangeError + 0.02);
 }

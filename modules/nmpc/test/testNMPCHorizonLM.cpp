@@ -16,11 +16,13 @@
 using namespace vpNMPCInternal;
 
 namespace {
+const Vec4 kMin(2, -3, -3, -1.5), kMax(20, 3, 3, 1.5);
+
 // A horizon with active penalties: target prediction with its tilt / thrust references, drag, a narrow image bound
 // (visibility rows active) and the TTC or distance rows active.
-OcpSettings settings(int N, Constraint con)
+OcpProblem settings(int N, Constraint con)
 {
-  OcpSettings s;
+  OcpProblem s;
   s.N = N;
   s.model.vT = Vec3(0.5, 0.2, 0);
   s.model.drag = Vec3(0.1, 0.1, 0.05);
@@ -36,12 +38,14 @@ OcpSettings settings(int N, Constraint con)
   s.sVis = std::sqrt(3e5);
   s.sTtc = s.sDist = std::sqrt(500.0);
   s.sTiltLimit = 1e4;
+  s.uMin = kMin;
+  s.uMax = kMax;
   for (int k = 0; k <= N; ++k) {
     s.targetVel.push_back(Vec3(0.5 + 0.05 * k, 0.2 - 0.02 * k, 0.01 * k));
     if (k < N) {
       s.targetStep.push_back(s.model.dt * s.targetVel.back());
       s.tiltRefT.push_back(expSO3(Vec3(0.02 * k, -0.05, 0.01)).transpose());
-      s.thrustRef.push_back(9.81 + 0.1 * k);
+      s.thrustRef.push_back(vpStandardGravity + 0.1 * k);
     }
   }
   return s;
@@ -61,12 +65,20 @@ std::vector<double> randomControls(int N, std::mt19937 &rng)
   std::uniform_real_distribution<double> d(-1, 1);
   std::vector<double> U;
   for (int k = 0; k < N; ++k)
-    for (double v : {9.81 + 3 * d(rng), 1.0 * d(rng), 1.0 * d(rng), 0.5 * d(rng)})
+    for (double v : {vpStandardGravity + 3 * d(rng), 1.0 * d(rng), 1.0 * d(rng), 0.5 * d(rng)})
       U.push_back(v);
   return U;
 }
 
-const Vec4 kMin(2, -3, -3, -1.5), kMax(20, 3, 3, 1.5);
+//! The options of OcpSolver::setup() in these tests: the stage-wise solver or ceres::Solve().
+OcpSolverOptions options(bool structured)
+{
+  OcpSolverOptions o;
+  o.maxIterations = 10;
+  o.maxTime = 10.0;
+  o.structuredSolve = structured;
+  return o;
+}
 } // namespace
 
 TEST(NMPCHorizonLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
@@ -74,7 +86,7 @@ TEST(NMPCHorizonLM, StepGradientAndColumnNormsEqualTheDenseNormalEquations)
   std::mt19937 rng(7);
   for (Constraint con : {Constraint::Ttc, Constraint::Distance})
     for (int N : {1, 5, 20}) {
-      const OcpSettings s = settings(N, con);
+      const OcpProblem s = settings(N, con);
       const State x0 = startState();
       const std::vector<double> U = randomControls(N, rng);
       const int n = 4 * N;
@@ -104,25 +116,23 @@ TEST(NMPCHorizonLM, SolveMatchesCeresOnTheDenseBlock)
   std::mt19937 rng(11);
   for (Constraint con : {Constraint::Ttc, Constraint::Distance})
     for (int N : {5, 20}) {
-      const OcpSettings s = settings(N, con);
+      const OcpProblem s = settings(N, con);
       const State x0 = startState();
       for (int trial = 0; trial < 2; ++trial) {
         std::vector<double> U0(static_cast<size_t>(4 * N));
         if (trial == 0)
           for (int k = 0; k < N; ++k) // hover start, far from the optimum
-            Eigen::Map<Vec4>(U0.data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+            Eigen::Map<Vec4>(U0.data() + 4 * k) = Vec4(vpStandardGravity, 0, 0, 0);
         else
           U0 = randomControls(N, rng);
 
         OcpSolver ceresSolver;
-        OcpSettings sc = s;
-        sc.structuredSolve = false;
-        ceresSolver.setup(sc, kMin, kMax, 10, 10.0);
+        ceresSolver.setup(s, options(false));
         ceresSolver.setControls(U0);
         const SolveReport rc = ceresSolver.solve(x0);
 
         OcpSolver lmSolver;
-        lmSolver.setup(s, kMin, kMax, 10, 10.0);
+        lmSolver.setup(s, options(true));
         lmSolver.setControls(U0);
         const SolveReport rl = lmSolver.solve(x0);
 
@@ -147,11 +157,13 @@ TEST(NMPCHorizonLM, BoundsHoldAndTheFirstSolveFromHoverMovesTowardsTheTarget)
 {
   // Narrow bounds that the unconstrained optimum violates: every control within them, exactly.
   const int N = 20;
-  const OcpSettings s = settings(N, Constraint::Ttc);
+  OcpProblem s = settings(N, Constraint::Ttc);
   const Vec4 lo(8, -0.2, -0.2, -0.1), hi(12, 0.2, 0.2, 0.1);
+  s.uMin = lo;
+  s.uMax = hi;
   OcpSolver solver;
-  solver.setup(s, lo, hi, 10, 10.0);
-  solver.setControls(Vec4(9.81, 0, 0, 0));
+  solver.setup(s, options(true));
+  solver.setControls(Vec4(vpStandardGravity, 0, 0, 0));
   const SolveReport rep = solver.solve(startState());
   ASSERT_TRUE(rep.usable);
   EXPECT_LT(rep.finalCost, 0.9 * rep.initialCost);
@@ -169,22 +181,22 @@ TEST(NMPCHorizonLM, BoundsHoldAndTheFirstSolveFromHoverMovesTowardsTheTarget)
 TEST(NMPCHorizonLM, WarmStartedSolveDoesNotAllocate)
 {
   for (int N : {10, 20, 40}) {
-    const OcpSettings s = settings(N, Constraint::Ttc);
+    const OcpProblem s = settings(N, Constraint::Ttc);
     HorizonLM lm;
     lm.resize(N);
     std::vector<double> U(static_cast<size_t>(4 * N));
     for (int k = 0; k < N; ++k)
-      Eigen::Map<Vec4>(U.data() + 4 * k) = Vec4(9.81, 0, 0, 0);
-    HorizonLMOptions o;
+      Eigen::Map<Vec4>(U.data() + 4 * k) = Vec4(vpStandardGravity, 0, 0, 0);
+    vpNMPCLevenbergMarquardt::StagewiseLMOptions o;
     State x0 = startState();
-    lm.solve(s, x0, kMin, kMax, U.data(), o); // cold solve
+    lm.solve(s, x0, U.data(), o); // cold solve
     // Shift the plan and move the state a little, as one control period does, then solve again and count.
     std::copy(U.begin() + 4, U.end(), U.begin());
     x0.rho -= 0.05 * x0.v;
     nmpcAllocations a;
-    const HorizonLMSummary sum = lm.solve(s, x0, kMin, kMax, U.data(), o);
+    const vpNMPCLevenbergMarquardt::StagewiseLMSummary sum = lm.solve(s, x0, U.data(), o);
     const long n = a.stop();
-    nmpcExpectAllocationFreeSolve(sum, HorizonLMTermination::Failure, n, N);
+    nmpcExpectAllocationFreeSolve(sum, vpNMPCLevenbergMarquardt::StagewiseLMTermination::Failure, n, N);
   }
   nmpcExpectCounterSeesAllocations();
 }
@@ -194,23 +206,22 @@ TEST(NMPCHorizonLM, FailedStagewiseStepFallsBackToCeres)
   // A stage-wise solve that fails (forced here, as a stage block that is not positive definite would) is handed to
   // ceres::Solve() from the same warm start: the result is exactly that of the reference solver, and it is reported.
   const int N = 20;
-  const OcpSettings s = settings(N, Constraint::Ttc);
+  const OcpProblem s = settings(N, Constraint::Ttc);
   const State x0 = startState();
   std::vector<double> U0(static_cast<size_t>(4 * N));
   for (int k = 0; k < N; ++k)
-    Eigen::Map<Vec4>(U0.data() + 4 * k) = Vec4(9.81, 0, 0, 0);
+    Eigen::Map<Vec4>(U0.data() + 4 * k) = Vec4(vpStandardGravity, 0, 0, 0);
 
   OcpSolver reference;
-  OcpSettings sc = s;
-  sc.structuredSolve = false;
-  reference.setup(sc, kMin, kMax, 10, 10.0);
+  reference.setup(s, options(false));
   reference.setControls(U0);
   const SolveReport rr = reference.solve(x0);
 
   OcpSolver failing;
-  failing.setup(s, kMin, kMax, 10, 10.0);
+  OcpSolverOptions forced = options(true);
+  forced.forceStagewiseFailure = true;
+  failing.setup(s, forced);
   failing.setControls(U0);
-  failing.forceStagewiseFailure(true);
   const SolveReport rf = failing.solve(x0);
 
   ASSERT_TRUE(rr.usable);
@@ -224,7 +235,7 @@ TEST(NMPCHorizonLM, FailedStagewiseStepFallsBackToCeres)
   EXPECT_LT(rf.finalCost, 0.9 * rf.initialCost); // the fallback did solve
 
   // Without the failure the stage-wise solver keeps its own result and reports no fallback.
-  failing.forceStagewiseFailure(false);
+  failing.setup(s, options(true));
   failing.setControls(U0);
   const SolveReport rs = failing.solve(x0);
   ASSERT_TRUE(rs.usable);

@@ -25,7 +25,7 @@ State randomState(std::mt19937 &rng)
 Vec4 randomInput(std::mt19937 &rng)
 {
   std::uniform_real_distribution<double> d(-1, 1);
-  return Vec4(9.81 + 5 * d(rng), 3 * d(rng), 3 * d(rng), 1.5 * d(rng));
+  return Vec4(vpStandardGravity + 5 * d(rng), 3 * d(rng), 3 * d(rng), 1.5 * d(rng));
 }
 // Error-state difference x1 - x0 (right perturbation for the attitude).
 Eigen::Matrix<double, 9, 1> minus(const State &x1, const State &x0)
@@ -72,7 +72,7 @@ TEST(NMPCModel, AttitudeFollowsRdotEqualsRSkewOmega)
   ModelParams p;
   State x;
   x.R = expSO3(Vec3(0.3, -0.2, 1.0));
-  const Vec4 u(9.81, 1.5, -2.0, 0.7);
+  const Vec4 u(vpStandardGravity, 1.5, -2.0, 0.7);
   State xn;
   step(p, x, u, xn);
   Mat3 R = x.R;
@@ -93,7 +93,7 @@ TEST(NMPCModel, FreeFallAndHover)
   EXPECT_NEAR((xn.v - (x.v + p.dt * p.g)).norm(), 0, 1e-14);
   EXPECT_NEAR((xn.rho - (x.rho - p.dt * x.v - 0.5 * p.dt * p.dt * p.g)).norm(), 0, 1e-14);
   State h;
-  step(p, State(), Vec4(9.81, 0, 0, 0), h); // level hover stays put
+  step(p, State(), Vec4(vpStandardGravity, 0, 0, 0), h); // level hover stays put
   EXPECT_NEAR(h.v.norm(), 0, 1e-14);
 }
 
@@ -107,7 +107,7 @@ TEST(NMPCModel, DragDecaysVelocityLikeTheLinearOde)
   x.rho = Vec3(20, 0, 0);
   for (int k = 0; k < 20; ++k) {
     State xn;
-    step(p, x, Vec4(9.81, 0, 0, 0), xn);
+    step(p, x, Vec4(vpStandardGravity, 0, 0, 0), xn);
     x = xn;
   }
   EXPECT_NEAR(x.v.x(), 6 * std::exp(-0.1 * 1.0), 2e-3);
@@ -158,7 +158,7 @@ TEST(NMPCModel, FeaturePropagationMatchesTrueGeometry)
   State x = stateFromMeasurement(p, Vec3(n0[0], n0[1], n0[2]), plant.range(), Vec3(2.0, 0.5, -0.3), Mat3::Identity());
   double maxBearingErr = 0, maxRangeErr = 0;
   for (int k = 0; k < 20; ++k) {
-    const Vec4 u(9.81 + 3 * std::sin(0.3 * k), 2 * std::cos(0.2 * k), -1.5 * std::sin(0.25 * k), 0.8);
+    const Vec4 u(vpStandardGravity + 3 * std::sin(0.3 * k), 2 * std::cos(0.2 * k), -1.5 * std::sin(0.25 * k), 0.8);
     plant.step(vpColVector{u[0], u[1], u[2], u[3]}, p.dt);
     State xn;
     step(p, x, u, xn);
@@ -189,7 +189,7 @@ TEST(NMPCModel, FeatureKinematicsOfDesignSection3Agree)
   double r0, r1;
   featureOf(p, x, n0, r0);
   State xn;
-  step(p, x, Vec4(9.81, w.x(), w.y(), w.z()), xn);
+  step(p, x, Vec4(vpStandardGravity, w.x(), w.y(), w.z()), xn);
   featureOf(p, xn, n1, r1);
   const Vec3 vC = p.R_BC.transpose() * (x.R.transpose() * x.v + w.cross(p.p_BC));
   const Vec3 wC = p.R_BC.transpose() * w;
@@ -205,7 +205,7 @@ TEST(NMPCModel, HorizonJacobianMatchesFiniteDifferences)
   for (bool perStage : {false, true})
     for (auto vis : {Visibility::Actual, Visibility::Virtual}) {
       for (auto con : {Constraint::Ttc, Constraint::Distance}) {
-        OcpSettings s;
+        OcpProblem s;
         s.N = 6;
         s.model.vT = Vec3(0.5, 0.2, 0);
         s.model.drag = Vec3(0.1, 0.1, 0.05);
@@ -226,7 +226,7 @@ TEST(NMPCModel, HorizonJacobianMatchesFiniteDifferences)
             if (k < s.N) {
               s.targetStep.push_back(s.model.dt * s.targetVel.back());
               s.tiltRefT.push_back(expSO3(Vec3(0.1 * k, -0.2, 0.05)).transpose());
-              s.thrustRef.push_back(9.81 + 0.5 * k);
+              s.thrustRef.push_back(vpStandardGravity + 0.5 * k);
             }
           }
         }

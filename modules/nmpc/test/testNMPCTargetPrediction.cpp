@@ -50,9 +50,9 @@ vpMatrix constantPrediction(unsigned int N, double dt, const vpColVector &v)
   return D;
 }
 
-OcpSettings someSettings(int N)
+OcpProblem someSettings(int N)
 {
-  OcpSettings s;
+  OcpProblem s;
   s.N = N;
   s.pRef.assign(static_cast<size_t>(N), Vec3(2.1, 0, 0));
   return s;
@@ -71,7 +71,7 @@ std::vector<double> someControls(int N)
 {
   std::vector<double> U(static_cast<size_t>(4 * N));
   for (int k = 0; k < N; ++k) {
-    U[static_cast<size_t>(4 * k)] = 9.81 + 0.3 * std::sin(0.3 * k);
+    U[static_cast<size_t>(4 * k)] = vpStandardGravity + 0.3 * std::sin(0.3 * k);
     U[static_cast<size_t>(4 * k + 1)] = 0.2 * std::cos(0.2 * k);
     U[static_cast<size_t>(4 * k + 2)] = -0.3 + 0.05 * k;
     U[static_cast<size_t>(4 * k + 3)] = 0.1;
@@ -85,19 +85,24 @@ TEST(NMPCTargetPredictionOcp, RolloutIsTheStaticRolloutPlusTheTargetDisplacement
   // rho = p_T - p_B: the body trajectory does not depend on the target, so with any target motion the predicted
   // relative position must be the static-target one shifted by the target's displacement, and v, R unchanged.
   const int N = 20;
-  OcpSettings s = someSettings(N);
+  OcpProblem s = someSettings(N);
   const double dt = s.model.dt;
   std::vector<Vec3> D(static_cast<size_t>(N + 1));
   for (int k = 0; k <= N; ++k)
     D[static_cast<size_t>(k)] = circleDisplacement(k * dt, 1.5, 2.0) + Vec3(0, 0, 0.3 * k * dt * k * dt);
+  s.uMin = Vec4::Constant(-100);
+  s.uMax = Vec4::Constant(100);
+  OcpSolverOptions o;
+  o.maxIterations = 1;
+  o.maxTime = 1.0;
   OcpSolver still, moving;
-  still.setup(s, Vec4::Constant(-100), Vec4::Constant(100), 1, 1.0);
+  still.setup(s, o);
   for (int k = 0; k < N; ++k) {
     s.targetStep.push_back(D[static_cast<size_t>(k + 1)] - D[static_cast<size_t>(k)]);
     s.targetVel.push_back(Vec3::Zero()); // not used by the rollout
   }
   s.targetVel.push_back(Vec3::Zero());
-  moving.setup(s, Vec4::Constant(-100), Vec4::Constant(100), 1, 1.0);
+  moving.setup(s, o);
   const State x0 = someState();
   const std::vector<double> U = someControls(N);
   std::vector<State> a, b;
@@ -156,7 +161,7 @@ TEST_P(NMPCTargetPrediction, PlanMatchesTheTruthPlantUnderThePredictedTargetMoti
   plant.moving = true;
   plant.pT = vpColVector{3.0, 0.0, 1.0};
   plant.p = vpColVector{-0.1, 0.0, 1.0};
-  plant.step(vpColVector{9.81, 0, 0, 0}, 1.2); // target well into its turn (lateral acceleration)
+  plant.step(vpColVector{vpStandardGravity, 0, 0, 0}, 1.2); // target well into its turn (lateral acceleration)
   const vpMatrix D = plant.futureTargetMotion(N, dt);
   task.setTargetPrediction(D);
   vpFeatureSphereSO3 s;

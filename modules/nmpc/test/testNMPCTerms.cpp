@@ -20,9 +20,9 @@ using namespace vpNMPCInternal;
 namespace {
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 
-OcpSettings baseSettings(int N)
+OcpProblem baseSettings(int N)
 {
-  OcpSettings s;
+  OcpProblem s;
   s.N = N;
   s.model.vT = Vec3(0.5, 0.2, 0);
   s.model.drag = Vec3(0.1, 0.1, 0.05);
@@ -64,7 +64,7 @@ State randomState(std::mt19937 &rng)
 Vec4 randomInput(std::mt19937 &rng)
 {
   std::uniform_real_distribution<double> d(-1, 1);
-  return Vec4(9.81 + 5 * d(rng), 3 * d(rng), 3 * d(rng), 1.5 * d(rng));
+  return Vec4(vpStandardGravity + 5 * d(rng), 3 * d(rng), 3 * d(rng), 1.5 * d(rng));
 }
 
 // Bearing in the yaw-only virtual camera, written from its definition (doc/design.md).
@@ -76,7 +76,7 @@ Vec3 virtualBearingOf(const ModelParams &p, const State &x)
 }
 
 // Moves the bounds so that both image-bound hinges (x upper, y lower) have argument g0 at bearing n.
-void imageBoundAt(OcpSettings &s, const Vec3 &n, double g0)
+void imageBoundAt(OcpProblem &s, const Vec3 &n, double g0)
 {
   if (n.z() < 0.05)
     return;
@@ -90,9 +90,9 @@ struct TermCase
 {
   std::string name;  // the term's name (termSlots(), vpServoNMPCSummary)
   std::string label; // test name
-  void (*configure)(OcpSettings &s, int N);
+  void (*configure)(OcpProblem &s, int N);
   // Moves the term's hinge argument to g0 at (k, x, u); nullptr: the term has no hinge.
-  void (*nearKink)(OcpSettings &s, int k, const State &x, const Vec4 &u, double g0);
+  void (*nearKink)(OcpProblem &s, int k, const State &x, const Vec4 &u, double g0);
   double gLo, gHi; // range of g0: around the kink(s) of the activation
 };
 
@@ -102,7 +102,7 @@ void PrintTo(const TermCase &c, std::ostream *os)
   *os << c.label;
 }
 
-void noChange(OcpSettings &, int) {}
+void noChange(OcpProblem &, int) {}
 
 std::vector<TermCase> termCases()
 {
@@ -110,7 +110,7 @@ std::vector<TermCase> termCases()
   c.push_back({"position", "position", noChange, nullptr, 0, 0});
   c.push_back({"velocity", "velocity", noChange, nullptr, 0, 0});
   c.push_back({"velocity", "velocity_target_prediction",
-               [](OcpSettings &s, int N) {
+               [](OcpProblem &s, int N) {
                  for (int k = 0; k <= N; ++k) {
                    s.targetVel.push_back(Vec3(0.5 + 0.3 * k, 0.2 - 0.1 * k, 0.05 * k));
                    if (k < N)
@@ -120,14 +120,14 @@ std::vector<TermCase> termCases()
                nullptr, 0, 0});
   c.push_back({"tilt", "tilt", noChange, nullptr, 0, 0});
   c.push_back({"tilt", "tilt_reference",
-               [](OcpSettings &s, int N) {
+               [](OcpProblem &s, int N) {
                  for (int k = 0; k < N; ++k)
                    s.tiltRefT.push_back(expSO3(Vec3(0.1 * k, -0.2, 0.05)).transpose());
                },
                nullptr, 0, 0});
   c.push_back({"perception", "perception", noChange, nullptr, 0, 0});
   c.push_back({"visibility", "visibility", noChange,
-               [](OcpSettings &s, int, const State &x, const Vec4 &, double g0) {
+               [](OcpProblem &s, int, const State &x, const Vec4 &, double g0) {
                  Vec3 n;
                  double r;
                  featureOf(s.model, x, n, r);
@@ -135,13 +135,13 @@ std::vector<TermCase> termCases()
                },
                -0.05, 0.05});
   c.push_back({"virtual_visibility", "virtual_visibility",
-               [](OcpSettings &s, int) { s.visibility = Visibility::Virtual; },
-               [](OcpSettings &s, int, const State &x, const Vec4 &, double g0) {
+               [](OcpProblem &s, int) { s.visibility = Visibility::Virtual; },
+               [](OcpProblem &s, int, const State &x, const Vec4 &, double g0) {
                  imageBoundAt(s, virtualBearingOf(s.model, x), g0);
                },
                -0.05, 0.05});
   c.push_back({"ttc", "ttc", noChange,
-               [](OcpSettings &s, int k, const State &x, const Vec4 &u, double g0) {
+               [](OcpProblem &s, int k, const State &x, const Vec4 &u, double g0) {
                  // g = n^T v_C - r / tcMin; a target velocity change along the world bearing d changes n^T v_C by -d.
                  const ModelParams &p = s.model;
                  Vec3 n;
@@ -154,8 +154,8 @@ std::vector<TermCase> termCases()
                  s.model.vT += (g - g0) * (x.R * p.R_BC * n);
                },
                -1.0, 1.0}); // kinks at -a and a, a = epsTtc = 0.5
-  c.push_back({"distance", "distance", [](OcpSettings &s, int) { s.constraint = Constraint::Distance; },
-               [](OcpSettings &s, int, const State &x, const Vec4 &, double g0) {
+  c.push_back({"distance", "distance", [](OcpProblem &s, int) { s.constraint = Constraint::Distance; },
+               [](OcpProblem &s, int, const State &x, const Vec4 &, double g0) {
                  Vec3 n;
                  double r;
                  featureOf(s.model, x, n, r);
@@ -163,23 +163,23 @@ std::vector<TermCase> termCases()
                },
                -0.03, 0.03});
   c.push_back({"tilt_limit", "tilt_limit", noChange,
-               [](OcpSettings &s, int, const State &x, const Vec4 &, double g0) {
+               [](OcpProblem &s, int, const State &x, const Vec4 &, double g0) {
                  const double tilt = std::atan2(std::hypot(x.R(0, 2), x.R(1, 2)), x.R(2, 2));
                  s.tiltMax = tilt - g0; // g = tilt - tiltMax
                },
                -0.01, 0.03}); // kinks at 0 and eps = 0.02
   c.push_back({"thrust", "thrust", noChange, nullptr, 0, 0});
   c.push_back({"thrust", "thrust_reference",
-               [](OcpSettings &s, int N) {
+               [](OcpProblem &s, int N) {
                  for (int k = 0; k < N; ++k)
-                   s.thrustRef.push_back(9.81 + 0.5 * k);
+                   s.thrustRef.push_back(vpStandardGravity + 0.5 * k);
                },
                nullptr, 0, 0});
   c.push_back({"rates", "rates", noChange, nullptr, 0, 0});
   return c;
 }
 
-TermSlot slotOf(const OcpSettings &s, const std::string &name)
+TermSlot slotOf(const OcpProblem &s, const std::string &name)
 {
   for (const TermSlot &t : termSlots(s))
     if (t.name != nullptr && name == t.name)
@@ -205,7 +205,7 @@ TEST_P(NMPCTermJacobian, StateAndInputJacobiansMatchCentralDifferences)
   int activeTrials = 0, nonzeroEntries = 0;
   const int trials = 40;
   for (int t = 0; t < trials; ++t) {
-    OcpSettings s = baseSettings(N);
+    OcpProblem s = baseSettings(N);
     tc.configure(s, N);
     const State x = randomState(rng);
     const Vec4 u = randomInput(rng);
@@ -273,12 +273,12 @@ TEST_P(NMPCTermInHorizon, RowsMatchCentralDifferences)
   const double h = 1e-6;
   int nonzero = 0;
   for (int t = 0; t < 4; ++t) {
-    OcpSettings s = baseSettings(N);
+    OcpProblem s = baseSettings(N);
     tc.configure(s, N);
     const State x0 = randomState(rng);
     std::vector<double> U;
     for (int k = 0; k < N; ++k) {
-      const Vec4 u(9.81 + 2 * d(rng), 0.5 * d(rng), 0.5 * d(rng), 0.3 * d(rng));
+      const Vec4 u(vpStandardGravity + 2 * d(rng), 0.5 * d(rng), 0.5 * d(rng), 0.3 * d(rng));
       U.insert(U.end(), u.data(), u.data() + 4);
     }
     std::vector<State> xs(N + 1);
@@ -321,7 +321,7 @@ TEST(NMPCTerms, SlotsTileTheStageRows)
 {
   for (Constraint c : {Constraint::None, Constraint::Ttc, Constraint::Distance})
     for (Visibility v : {Visibility::Off, Visibility::Actual, Visibility::Virtual}) {
-      OcpSettings s = baseSettings(3);
+      OcpProblem s = baseSettings(3);
       s.constraint = c;
       s.visibility = v;
       int row = 0;
@@ -353,9 +353,14 @@ TEST(NMPCTerms, TermCostsSumToTheCost)
 {
   std::mt19937 rng(4);
   const int N = 8;
-  OcpSettings s = baseSettings(N);
+  OcpProblem s = baseSettings(N);
+  s.uMin = Vec4(0, -10, -10, -10);
+  s.uMax = Vec4(30, 10, 10, 10);
+  OcpSolverOptions o;
+  o.maxIterations = 5;
+  o.maxTime = 1.0;
   OcpSolver solver;
-  solver.setup(s, Vec4(0, -10, -10, -10), Vec4(30, 10, 10, 10), 5, 1.0);
+  solver.setup(s, o);
   const State x0 = randomState(rng);
   std::vector<double> U;
   for (int k = 0; k < N; ++k) {

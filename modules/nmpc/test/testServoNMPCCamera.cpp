@@ -41,10 +41,10 @@ vpColVector toVp(const Vec6 &x)
 
 //! The settings of a 4-point problem seen from a random pose near the goal, some points close to the image border
 //! and to the distance bound so that every hinge is active somewhere along the horizon.
-CameraSettings randomSettings(std::mt19937 &g, int N)
+CameraProblem randomSettings(std::mt19937 &g, int N)
 {
   std::uniform_real_distribution<double> u(-1, 1);
-  CameraSettings s;
+  CameraProblem s;
   s.N = N;
   s.dt = 0.04;
   nmpcSetHingeWeights(s);
@@ -164,7 +164,7 @@ TEST(NMPCCameraOcp, HorizonJacobianMatchesFiniteDifferences)
   int activeImage = 0, activeDist = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const int N = 3 + trial % 6;
-    const CameraSettings s = randomSettings(g, N);
+    const CameraProblem s = randomSettings(g, N);
     CameraHorizonCost cost(&s);
     const int nU = 6 * N, nR = cost.num_residuals();
     std::vector<double> U(static_cast<size_t>(nU));
@@ -214,10 +214,14 @@ TEST(NMPCCameraOcp, SolverRowsHaveTheCostOfTheTerms)
   // constant: same minimiser, same Gauss-Newton model.
   std::mt19937 g(6);
   for (int trial = 0; trial < 5; ++trial) {
-    const CameraSettings s = randomSettings(g, 4 + 2 * trial);
+    CameraProblem s = randomSettings(g, 4 + 2 * trial);
+    s.xiMax = Vec6::Constant(100.0);
+    CameraSolverOptions o;
+    o.maxIterations = 10;
+    o.maxTime = 1.0;
     CameraOcpSolver solver;
-    solver.setup(s, Vec6::Constant(100.0), 10, 1.0);
-    CameraHorizonCost cost(&solver.settings());
+    solver.setup(s, o);
+    CameraHorizonCost cost(&solver.problem());
     std::vector<double> r(static_cast<size_t>(cost.num_residuals()));
     double offset = 0;
     for (int rep = 0; rep < 4; ++rep) {
@@ -252,7 +256,7 @@ TEST(NMPCCameraOcp, TangentErrorIsTheClassicalErrorNorm)
     vpFeatureSphereSO3 s, sd;
     s.buildFrom(vpColVector({u(g), u(g), u(g) + 0.2}), 1.0);
     sd.buildFrom(vpColVector({u(g), u(g), u(g) + 0.2}), 1.0);
-    CameraSettings set;
+    CameraProblem set;
     PointRef r;
     const vpColVector n = s.getBearing(), nd = sd.getBearing();
     const vpMatrix Nq = sd.getSphereElement().tangentBasis();

@@ -46,7 +46,7 @@ public:
   //! Number of planned inputs N (stages 0..N); 0 for an empty plan.
   unsigned int getHorizon() const { return m_N; }
   //! True before the first plan (or after a reset).
-  bool empty() const { return m_stage.empty(); }
+  bool empty() const { return m_stages.empty(); }
 
   //! Vehicle velocity \f$ v_{W,k} \f$ (3, world, m/s), k = 0..N.
   vpColVector velocity(unsigned int k) const;
@@ -75,20 +75,24 @@ public:
   vpMatrix getInputs() const;
 
 private:
-  friend class vpNMPCSolver;
-  //! Per stage: v (3), q_WB x y z w (4), q x y z w (4), r (1), p (3), n (3), R_WB row major (9), tilt (1).
-  static constexpr unsigned int kStride = 28;
-  static constexpr unsigned int kV = 0, kQ = 3, kF = 7, kR = 11, kP = 12, kN = 15, kRot = 18, kTilt = 27;
-  const double *stage(unsigned int k) const;
-  void clear()
+  friend class vpNMPCSolver; // fills the stages from its rollout (internal types)
+  //! One predicted stage.
+  struct Stage
   {
-    m_N = 0;
-    m_stage.clear();
-    m_input.clear();
-  }
+    double v[3];       //!< v_W
+    double q[4];       //!< q_WB x y z w
+    double feature[4]; //!< SO(3) representation of the feature, x y z w
+    double r;          //!< range
+    double p[3];       //!< relative position
+    double n[3];       //!< bearing
+    double R[9];       //!< R_WB, row major
+    double tilt;       //!< tilt angle
+  };
+  const Stage &stage(unsigned int k) const;
+  void clear();
 
   unsigned int m_N = 0;
-  std::vector<double> m_stage; //!< (N + 1) * kStride
+  std::vector<Stage> m_stages; //!< N + 1
   std::vector<double> m_input; //!< N * 4
 };
 

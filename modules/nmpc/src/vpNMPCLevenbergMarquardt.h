@@ -1,11 +1,12 @@
 /*
- * Internal (not installed): what both stage-wise Levenberg-Marquardt solvers share (vpNMPCHorizonLM.cpp for the
- * quadrotor, vpNMPCCameraLM.cpp for the camera): their options, termination and summary, Ceres 2.1's projected
- * Armijo line search with cubic interpolation and the trust-region outer iteration around it (solveStagewiseLM()),
- * written out so that the solvers take the same steps as ceres::Solve.
+ * Internal (not installed): the projected Levenberg-Marquardt minimiser both stage-wise horizon solvers run
+ * (vpNMPCHorizonLM.cpp for the quadrotor, vpNMPCCameraLM.cpp for the camera): its options, termination and summary,
+ * the trust-region outer iteration (solveStagewiseLM()) with Ceres 2.1's projected Armijo line search and cubic
+ * interpolation, written out so that the solvers take the same steps as ceres::Solve, the box of the inputs and the
+ * workspace every stage-wise solver keeps (StagewiseLMWorkspace).
  */
-#ifndef VP_NMPC_LINE_SEARCH_INTERNAL_H
-#define VP_NMPC_LINE_SEARCH_INTERNAL_H
+#ifndef VP_NMPC_LEVENBERG_MARQUARDT_INTERNAL_H
+#define VP_NMPC_LEVENBERG_MARQUARDT_INTERNAL_H
 
 #include <Eigen/Dense>
 
@@ -15,7 +16,7 @@
 #include <limits>
 #include <vector>
 
-namespace vpNMPCLineSearch {
+namespace vpNMPCLevenbergMarquardt {
 
 //! Options of a stage-wise LM solve; the OCP's setup() fills every field from its ceres::Solver::Options
 //! (setStagewiseLMOptions() in vpNMPCCeresOptions.h).
@@ -95,110 +96,15 @@ struct Sample
 
 using Poly = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>; // coefficients, highest degree first
 
-inline double evalPoly(const Poly &p, double x)
-{
-  double v = 0;
-  for (int i = 0; i < p.size(); ++i)
-    v = v * x + p[i];
-  return v;
-}
-
-// Real parts of the roots of p (Ceres' FindPolynomialRoots: leading zeros dropped, closed forms up to degree 2, the
-// eigenvalues of the companion matrix beyond). At most 5 roots.
-inline int polyRootsRealParts(Poly p, double *roots)
-{
-  int i = 0;
-  while (i < p.size() - 1 && p[i] == 0.0)
-    ++i;
-  const Poly q = p.tail(p.size() - i);
-  const int degree = static_cast<int>(q.size()) - 1;
-  if (degree <= 0)
-    return 0;
-  if (degree == 1) {
-    roots[0] = -q[1] / q[0];
-    return 1;
-  }
-  if (degree == 2) {
-    const double a = q[0], b = q[1], c = q[2], D = b * b - 4 * a * c, sq = std::sqrt(std::abs(D));
-    if (D >= 0) {
-      roots[0] = b >= 0 ? (-b - sq) / (2 * a) : (2 * c) / (-b + sq);
-      roots[1] = b >= 0 ? (2 * c) / (-b - sq) : (-b + sq) / (2 * a);
-    } else {
-      roots[0] = roots[1] = -b / (2 * a);
-    }
-    return 2;
-  }
-  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
-  Companion C = Companion::Zero(degree, degree);
-  for (int r = 1; r < degree; ++r)
-    C(r, r - 1) = 1;
-  for (int r = 0; r < degree; ++r)
-    C(r, degree - 1) = -q[degree - r] / q[0];
-  Eigen::EigenSolver<Companion> es(C, false);
-  if (es.info() != Eigen::Success)
-    return 0;
-  for (int r = 0; r < degree; ++r)
-    roots[r] = es.eigenvalues()[r].real();
-  return degree;
-}
-
-// Ceres' LineSearch::InterpolatingPolynomialMinimizingStepSize for CUBIC interpolation: the polynomial through every
-// valid value and derivative of the samples, minimised over [lo, hi] (the midpoint, the ends, the stationary points,
-// the samples); half the step when the current value is invalid.
-inline double interpolatedStep(const Sample &lower, const Sample &previous, const Sample &current, double lo, double hi)
-{
-  if (!current.fValid)
-    return std::min(std::max(0.5 * current.x, lo), hi);
-  const Sample *samples[3] = {&lower, &current, &previous};
-  const int ns = previous.fValid ? 3 : 2;
-  int nc = 0;
-  for (int i = 0; i < ns; ++i)
-    nc += samples[i]->fValid + samples[i]->gValid;
-  const int degree = nc - 1;
-  using Mat6 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-  Mat6 lhs = Mat6::Zero(nc, nc);
-  Poly rhs = Poly::Zero(nc);
-  int row = 0;
-  for (int i = 0; i < ns; ++i) {
-    const Sample &sm = *samples[i];
-    if (sm.fValid) {
-      for (int j = 0; j <= degree; ++j)
-        lhs(row, j) = std::pow(sm.x, degree - j);
-      rhs[row++] = sm.f;
-    }
-    if (sm.gValid) {
-      for (int j = 0; j < degree; ++j)
-        lhs(row, j) = (degree - j) * std::pow(sm.x, degree - j - 1);
-      rhs[row++] = sm.g;
-    }
-  }
-  Eigen::FullPivLU<Mat6> lu(lhs);
-  const Poly p = lu.setThreshold(0.0).solve(rhs);
-  double best = 0.5 * (lo + hi), vb = evalPoly(p, best);
-  auto consider = [&](double t) {
-    const double v = evalPoly(p, t);
-    if (v < vb) {
-      best = t;
-      vb = v;
-    }
-  };
-  consider(lo);
-  consider(hi);
-  if (p.size() > 2) {
-    Poly d(p.size() - 1);
-    for (int i = 0; i < d.size(); ++i)
-      d[i] = p[i] * static_cast<double>(p.size() - 1 - i);
-    double roots[5];
-    const int nr = polyRootsRealParts(d, roots);
-    for (int i = 0; i < nr; ++i)
-      if (roots[i] >= lo && roots[i] <= hi)
-        consider(roots[i]);
-  }
-  for (int i = 0; i < ns; ++i)
-    if (samples[i]->x >= lo && samples[i]->x <= hi)
-      consider(samples[i]->x);
-  return best;
-}
+//! p(x), coefficients highest degree first.
+double evalPoly(const Poly &p, double x);
+//! Real parts of the roots of p (Ceres' FindPolynomialRoots: leading zeros dropped, closed forms up to degree 2, the
+//! eigenvalues of the companion matrix beyond). At most 5 roots.
+int polyRootsRealParts(Poly p, double *roots);
+//! Ceres' LineSearch::InterpolatingPolynomialMinimizingStepSize for CUBIC interpolation: the polynomial through every
+//! valid value and derivative of the samples, minimised over [lo, hi] (the midpoint, the ends, the stationary points,
+//! the samples); half the step when the current value is invalid.
+double interpolatedStep(const Sample &lower, const Sample &previous, const Sample &current, double lo, double hi);
 
 using Clock = std::chrono::steady_clock;
 inline double since(Clock::time_point t0)
@@ -423,5 +329,107 @@ StagewiseLMSummary solveStagewiseLM(Problem &p, int n, double *U, const Stagewis
   }
 }
 
-} // namespace vpNMPCLineSearch
+//! The box lo <= u_k <= hi of the m inputs of every stage, and the projection onto it.
+template <int m> struct StageBox
+{
+  Eigen::Matrix<double, m, 1> lo, hi;
+  //! y = P(x + a d) over n = m N variables.
+  void project(int n, const double *x, double a, const double *d, double *y) const
+  {
+    for (int k = 0; k < n / m; ++k)
+      for (int i = 0; i < m; ++i) {
+        const int j = m * k + i;
+        y[j] = std::min(std::max(x[j] + a * d[j], lo[i]), hi[i]);
+      }
+  }
+  //! P of the value v of variable j.
+  double clamp(int j, double v) const { return std::min(std::max(v, lo[j % m]), hi[j % m]); }
+};
+
+/*!
+  What every stage-wise solver keeps besides its linearisation: the horizon, the cost, gradient and squared column
+  norms of J at the last linearisation, and the iterate and scratch vectors of solveStagewiseLM(). The solver (LM)
+  derives from it and provides dampedStep(); minimise() runs the iteration with its evaluations.
+*/
+class StagewiseLMWorkspace
+{
+public:
+  int horizon() const { return m_N; }
+  const std::vector<double> &gradient() const { return m_g; }
+  const std::vector<double> &columnNorms2() const { return m_colNorm2; }
+  double linearizedCost() const { return m_cost; }
+
+protected:
+  //! Horizon N with n variables (the only place that allocates).
+  void resizeWorkspace(int N, int n);
+
+  /*!
+    The backward recursions of a linearisation over the stages N .. 1 (index k = N-1 .. 0 holds stage k + 1): the
+    adjoint lambda_k = gx_k + A_{k+1}^T lambda_{k+1} (the gradient) and the Lyapunov L_k = W_k + A_{k+1}^T L_{k+1}
+    A_{k+1} (the column norms), from lambda = gx, L = W at the last stage. propagate(A, gx, lambda, L) sets
+    lambda = gx + A^T lambda and L = A^T L A; then visit(k, lambda, L).
+  */
+  template <class Vec, class Mat, class MatA, class Propagate, class Visit>
+  void backwardRecursions(const std::vector<Vec> &gx, const std::vector<Mat> &W, const std::vector<MatA> &A,
+                          Vec &lambda, Mat &L, Propagate propagate, Visit visit) const
+  {
+    for (int k = m_N - 1; k >= 0; --k) {
+      const size_t i = static_cast<size_t>(k);
+      if (k == m_N - 1) {
+        lambda = gx[i];
+        L = W[i];
+      } else {
+        propagate(A[i + 1], gx[i], lambda, L);
+        L += W[i];
+      }
+      visit(k, lambda, L);
+    }
+  }
+
+  //! The end of a dampedStep(): modelDecrease = dec; true if it and the step du (every variable) are finite.
+  bool finiteStep(const double *du, double dec, double &modelDecrease) const;
+
+  /*!
+    solveStagewiseLM() over the m N variables U within box, with lm's dampedStep() and the evaluations linearize(x),
+    cost(y) and directionalDerivative(y, d) of the problem being solved; a Failure if the problem's horizon N is not
+    the workspace's.
+  */
+  template <int m, class LM, class Linearize, class Cost, class Derivative>
+  static StagewiseLMSummary minimise(LM &lm, int N, const StageBox<m> &box, double *U, const StagewiseLMOptions &o,
+                                     Linearize linearize, Cost cost, Derivative derivative)
+  {
+    if (N != lm.m_N) {
+      StagewiseLMSummary sum;
+      sum.message = "horizon changed without resize()";
+      return sum;
+    }
+    struct Problem
+    {
+      LM &lm;
+      const StageBox<m> &box;
+      Linearize lin;
+      Cost c;
+      Derivative dd;
+      void project(const double *x, double a, const double *d, double *y) const { box.project(m * lm.m_N, x, a, d, y); }
+      double clamp(int j, double v) const { return box.clamp(j, v); }
+      bool linearize(const double *x) { return lin(x); }
+      double linearizedCost() const { return lm.m_cost; }
+      const std::vector<double> &gradient() const { return lm.m_g; }
+      const std::vector<double> &columnNorms2() const { return lm.m_colNorm2; }
+      bool dampedStep(const double *damping, double *du, double &dec) { return lm.dampedStep(damping, du, dec); }
+      double cost(const double *y) const { return c(y); }
+      double directionalDerivative(const double *y, const double *d) const { return dd(y, d); }
+    } p{lm, box, linearize, cost, derivative};
+    return solveStagewiseLM(p, m * lm.m_N, U, o,
+                            {lm.m_x, lm.m_cand, lm.m_delta, lm.m_scale, lm.m_diag, lm.m_damp, lm.m_trial});
+  }
+
+  int m_N = 0;
+  double m_cost = 0;
+  std::vector<double> m_g, m_colNorm2; // gradient J^T r, squared column norms of J
+  // solveStagewiseLM() iterates and scratch (n each)
+  std::vector<double> m_x, m_cand, m_delta, m_scale, m_diag, m_damp, m_trial;
+};
+
+} // namespace vpNMPCLevenbergMarquardt
 #endif
