@@ -81,6 +81,18 @@ template <typename Report, typename Summary> void copyReportStatistics(const Rep
   sum.termination = rep.termination;
 }
 
+//! The term slots i = 0..n-1 that have a name (name(i) not null), in order, with their costs into the summary.
+template <typename Summary, typename Name> void copyTermCosts(Summary &sum, int n, Name name, const double *cost)
+{
+  sum.nbTerms = 0;
+  for (int i = 0; i < n; ++i)
+    if (name(i) != nullptr) {
+      sum.terms[sum.nbTerms].name = name(i);
+      sum.terms[sum.nbTerms].cost = cost[i];
+      ++sum.nbTerms;
+    }
+}
+
 } // namespace vpNMPCInternal
 
 #endif

@@ -189,14 +189,9 @@ struct vpNMPCSolver::Impl
     static_assert(kTermSlots <= static_cast<int>(vpServoNMPCSummary::MAX_TERMS), "vpServoNMPCSummary::MAX_TERMS");
     std::array<double, kTermSlots> cost;
     solver.termCosts(xStart, solver.controls(), cost.data());
-    const std::array<TermSlot, kTermSlots> slots = termSlots(solver.problem());
-    summary.nbTerms = 0;
-    for (size_t i = 0; i < slots.size(); ++i)
-      if (slots[i].name != nullptr) {
-        summary.terms[summary.nbTerms].name = slots[i].name;
-        summary.terms[summary.nbTerms].cost = cost[i];
-        ++summary.nbTerms;
-      }
+    const std::array<TermSlot, kTermSlots> slots = termSlots(problem());
+    copyTermCosts(
+        summary, kTermSlots, [&](int i) { return slots[static_cast<size_t>(i)].name; }, cost.data());
   }
 
   // Solve from x0 with the (shifted) warm start; keeps the warm start on failure.
@@ -415,7 +410,9 @@ void vpNMPCSolver::setDisturbanceAcceleration(const vpColVector &a_W)
     fail("the disturbance acceleration must have 3 elements");
   const Vec3 a(a_W[0], a_W[1], a_W[2]);
   if (!a.allFinite() || a.norm() > vpStandardGravity)
-    fail("the disturbance acceleration must be finite and at most 9.81 m/s^2 in norm");
+    throw vpServoException(vpServoException::servoError,
+                           "vpNMPCSolver: the disturbance acceleration must be finite and at most %g m/s^2 in norm",
+                           vpStandardGravity);
   m_impl->disturbance = a;
   m_impl->applyDisturbance();
 }

@@ -244,11 +244,8 @@ vpColVector vpServoNMPCCamera::computeControlLaw()
   const double c = m.solver.cost(U, termCost);
   sum.finalCost = std::isfinite(c) ? c : rep.finalCost;
   const auto names = termNames();
-  sum.nbTerms = static_cast<unsigned int>(kTermSlots);
-  for (int t = 0; t < kTermSlots; ++t) {
-    sum.terms[t].name = names[static_cast<size_t>(t)];
-    sum.terms[t].cost = termCost[t];
-  }
+  vpNMPCInternal::copyTermCosts(
+      sum, kTermSlots, [&](int t) { return names[static_cast<size_t>(t)]; }, termCost);
 
   m.hasPlan = true;
   vpColVector v(6);

@@ -2,6 +2,7 @@
 #include <visp3/vs/vpServoException.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace {
@@ -111,8 +112,11 @@ void vpServoNMPCConfig::validate() const
     fail("actuationDelay must be in [0, dt]");
   if (!std::isfinite(disturbanceTimeConstant) || disturbanceTimeConstant < 0 || disturbanceTimeConstant > 1e3)
     fail("disturbanceTimeConstant must be in [0, 1e3] s (0: off)");
-  if (!std::isfinite(disturbanceMax) || !(disturbanceMax > 0) || disturbanceMax > vpStandardGravity)
-    fail("disturbanceMax must be in (0, 9.81] m/s^2");
+  if (!std::isfinite(disturbanceMax) || !(disturbanceMax > 0) || disturbanceMax > vpStandardGravity) {
+    char what[64];
+    std::snprintf(what, sizeof(what), "disturbanceMax must be in (0, %g] m/s^2", vpStandardGravity);
+    fail(what);
+  }
 }
 
 void vpServoNMPCConfig::buildFrom(const vpCameraParameters &cam_, const vpHomogeneousMatrix &bMc, double uMin,

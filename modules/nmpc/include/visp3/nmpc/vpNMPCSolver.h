@@ -41,7 +41,7 @@
 
   <b>Warm start</b> is the solver's business: each solve() after the first starts from the previous plan shifted by
   one step (\f$ u_k \leftarrow u_{k+1} \f$, the last repeated), clamped to the bounds; the first from hover
-  \f$ u = (9.81, 0, 0, 0) \f$.
+  \f$ u = (g, 0, 0, 0) \f$, g = vpStandardGravity.
 
   <b>Actuation lag</b> (vpServoNMPCConfig::actuationDelay = \f$ \tau \f$): the solve starts from the state
   predicted \f$ \tau \f$ ahead with the command in force (setCommandInForce()), and the target prediction is
@@ -118,9 +118,9 @@ public:
   bool hasState() const;
 
   /*!
-    A constant external acceleration \f$ a_d \f$ (3, world axes, m/s^2, norm at most 9.81) acting on the vehicle
-    over the whole horizon, added to the model: \f$ \dot v_W = R_{WB}(0,0,c)^T + g_W + a_d - R_{WB} D R_{WB}^T v_W
-    \f$. It stands for what the nominal model misses (a thrust constant or mass off by some percent, a drag
+    A constant external acceleration \f$ a_d \f$ (3, world axes, m/s^2, norm at most vpStandardGravity) acting on the
+    vehicle over the whole horizon, added to the model: \f$ \dot v_W = R_{WB}(0,0,c)^T + g_W + a_d - R_{WB} D R_{WB}^T
+    v_W \f$. It stands for what the nominal model misses (a thrust constant or mass off by some percent, a drag
     mismatch, wind), estimated by the caller (vpServoNMPC does, see vpServoNMPCConfig::disturbanceTimeConstant):
     with it the plan is offset-free. Default zero; kept until replaced (reset() zeroes it).
   */

@@ -56,9 +56,9 @@
   measurement (and before the first one) it commands a safe hover that brakes to rest and levels the vehicle: desired
   acceleration \f$ a = -v_W / (1\,s) \f$ (horizontal and vertical parts each capped at 3 m/s^2), roll/pitch rates \f$
   \omega_{xy} = 2\,\alpha\, (e_z \times f_B)_{xy} / |e_z \times f_B| \f$ turning the body z axis by the angle \f$ \alpha
-  \f$ towards the specific force \f$ f = a - g_W \f$ (\f$ f_B \f$ in body axes), thrust \f$ c = (9.81 + a_z) /
+  \f$ towards the specific force \f$ f = a - g_W \f$ (\f$ f_B \f$ in body axes), thrust \f$ c = (g + a_z) /
   \max(\cos\theta_{tilt}, 0.5) \f$ (clamped to the limits), \f$ \omega_z = 0 \f$. At rest it is the levelling hover \f$
-  c = 9.81 / \max(\cos\theta_{tilt}, 0.5) \f$.
+  c = g / \max(\cos\theta_{tilt}, 0.5) \f$ (g = |g_W| = vpStandardGravity).
 
   <b>Offset-free tracking</b> (vpServoNMPCConfig::disturbanceTimeConstant > 0): every control-law call compares the
   measured velocity change since the previous call with the model's prediction from the command then issued, low-passes

@@ -27,11 +27,11 @@
          + w_s \Big(\frac{n_x}{h(n_z)}\Big)^2 + \|u_{k-1} - u^*\|^2_R + \text{penalties},
   \f]
   with \f$ p_k = R_{WB,k}(R_{BC}\, n(q_k)\, r_k + p_{BC}) \f$ (attitude-compensated relative position),
-  \f$ u^* = (9.81, 0, 0, 0) \f$, \f$ h(z) = \tfrac12 (z + \sqrt{z^2 + 4\delta^2}) \f$, \f$\delta = 0.1\f$ (a smooth
-  positive version of \f$ n_z \f$ so the perception term stays bounded when the target is beside or behind the
-  camera). Soft constraints \f$ g \le 0 \f$ enter as residuals \f$ \sqrt{w}\,\phi(g) \f$ with the smooth hinge
-  \f$ \phi(g) = \tfrac12 (g + \sqrt{g^2 + \epsilon^2}) \approx \max(0, g) \f$ (\f$\epsilon\f$ = 0.02 normalised image
-  units, 0.01 m for the distance), smooth so that the Gauss-Newton model sees a constraint before it is crossed;
+  \f$ u^* = (g, 0, 0, 0) \f$ (g = vpStandardGravity), \f$ h(z) = \tfrac12 (z + \sqrt{z^2 + 4\delta^2}) \f$, \f$\delta =
+  0.1\f$ (a smooth positive version of \f$ n_z \f$ so the perception term stays bounded when the target is beside or
+  behind the camera). Soft constraints \f$ g \le 0 \f$ enter as residuals \f$ \sqrt{w}\,\phi(g) \f$ with the smooth
+  hinge \f$ \phi(g) = \tfrac12 (g + \sqrt{g^2 + \epsilon^2}) \approx \max(0, g) \f$ (\f$\epsilon\f$ = 0.02 normalised
+  image units, 0.01 m for the distance), smooth so that the Gauss-Newton model sees a constraint before it is crossed;
   the TTC row uses instead the compact-support hinge \f$ (g + a)^2 / (4a) \f$ on \f$ [-a, a] \f$ (0 below,
   \f$ g \f$ above, \f$ a \f$ = 0.5 m/s), wide enough not to switch on and off between control steps and exactly
   zero at rest:
@@ -131,7 +131,7 @@ public:
   vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.2, 0.2, 0.2))
   double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 5)
   double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
-  double weightThrust;        //!< on \f$ (c - 9.81)^2 \f$ (default 0.05)
+  double weightThrust;        //!< on \f$ (c - g)^2 \f$ (default 0.05)
   vpColVector weightRates; //!< on \f$ \omega_B^2 \f$ (default (0.2, 0.2, 0.2): damps the step-to-step pitch chattering)
   double weightVisibility; //!< visibility penalty w (default 3e5; the violation is in normalised image units)
   double weightTtc;        //!< TTC penalty w (default 500; violation in m/s)
@@ -212,7 +212,7 @@ public:
     per control period \e dt (a longer gap restarts the estimate's difference, not its value).
   */
   double disturbanceTimeConstant;
-  //! Cap of the disturbance estimate's norm, m/s^2, in (0, 9.81] (default 3).
+  //! Cap of the disturbance estimate's norm, m/s^2, in (0, vpStandardGravity] (default 3).
   double disturbanceMax;
 };
 
