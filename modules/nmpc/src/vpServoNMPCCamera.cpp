@@ -3,6 +3,7 @@
 
 #include "vpNMPCCameraOcp.h"
 #include "vpNMPCCeresOptions.h"
+#include "vpNMPCConversions.h"
 
 #include <algorithm>
 #include <chrono>
@@ -248,9 +249,7 @@ vpColVector vpServoNMPCCamera::computeControlLaw()
       sum, kTermSlots, [&](int t) { return names[static_cast<size_t>(t)]; }, termCost);
 
   m.hasPlan = true;
-  vpColVector v(6);
-  for (unsigned int j = 0; j < 6; ++j)
-    v[j] = U[j];
+  const vpColVector v = vpNMPCInternal::toVp(Eigen::Map<const Vec6>(U.data()));
   m.lastTwist = Eigen::Map<const Vec6>(U.data());
   sum.solveTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return v;
