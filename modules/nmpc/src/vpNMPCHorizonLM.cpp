@@ -76,10 +76,10 @@ void HorizonLM::resize(int N)
 bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecrease)
 {
   const int N = m_N;
-  Eigen::LLT<Mat4> llt;
   // Value function of the states after k, 1/2 dx^T P dx + p^T dx (zero after x_N).
   Mat9 P = Mat9::Zero();
   Vec9 p = Vec9::Zero();
+  Eigen::LLT<Mat4> llt;
   for (int k = N - 1; k >= 0; --k) {
     const size_t i = static_cast<size_t>(k);
     const Mat9 M = m_W[i] + P;

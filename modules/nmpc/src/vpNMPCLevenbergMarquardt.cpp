@@ -112,13 +112,4 @@ void StagewiseLMWorkspace::resizeWorkspace(int N, int n)
   for (std::vector<double> *v : {&m_g, &m_colNorm2, &m_x, &m_cand, &m_delta, &m_scale, &m_diag, &m_damp, &m_trial})
     v->resize(static_cast<size_t>(n));
 }
-
-bool StagewiseLMWorkspace::finiteStep(const double *du, double dec, double &modelDecrease) const
-{
-  modelDecrease = dec;
-  for (size_t j = 0; j < m_g.size(); ++j)
-    if (!std::isfinite(du[j]))
-      return false;
-  return std::isfinite(dec);
-}
 } // namespace vpNMPCLevenbergMarquardt

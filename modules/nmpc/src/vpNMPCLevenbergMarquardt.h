@@ -387,7 +387,14 @@ protected:
   }
 
   //! The end of a dampedStep(): modelDecrease = dec; true if it and the step du (every variable) are finite.
-  bool finiteStep(const double *du, double dec, double &modelDecrease) const;
+  bool finiteStep(const double *du, double dec, double &modelDecrease) const
+  {
+    modelDecrease = dec;
+    for (size_t j = 0; j < m_g.size(); ++j)
+      if (!std::isfinite(du[j]))
+        return false;
+    return std::isfinite(dec);
+  }
 
   /*!
     solveStagewiseLM() over the m N variables U within box, with lm's dampedStep() and the evaluations linearize(x),
