@@ -27,14 +27,17 @@ foreach(_prog tutorial-ibvs-sphere-so3-apriltag-recorded tutorial-nmpc-apriltag-
   endif()
 endforeach()
 if(TARGET tutorial-apriltag-sphere-feature)
-  # One rendered-free check on ViSP's own AprilTag test image: 36h11 tags found, one JSON line each.
+  # ViSP's own AprilTag test image: the twelve 36h11 tags 8-19 printed on it, each bearing along its pixel, exit code 0.
   add_test(NAME tutorial-apriltag-sphere-feature-visp-image
-    COMMAND tutorial-apriltag-sphere-feature --image /usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
-      --tag-size 0.053 --fx 615.1674805 --fy 615.1675415 --u0 312.1889954 --v0 243.4373779 --family 36h11)
-  set_tests_properties(tutorial-apriltag-sphere-feature-visp-image PROPERTIES
-    PASS_REGULAR_EXPRESSION "\\{\"id\": [0-9]+, \"u\": [-0-9.e]+, \"v\": [-0-9.e]+, \"bearing\": \\[")
-  add_test(NAME tutorial-apriltag-sphere-feature-bad-args COMMAND tutorial-apriltag-sphere-feature --tag-size -1)
-  set_tests_properties(tutorial-apriltag-sphere-feature-bad-args PROPERTIES WILL_FAIL TRUE)
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tutorial-apriltag-sphere-feature> -DMODE=image
+      -DIMAGE=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm -DFX=615.1674805 -DFY=615.1675415
+      -DU0=312.1889954 -DV0=243.4373779 "-DEXPECTED_IDS=8;9;10;11;12;13;14;15;16;17;18;19"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/checkSphereFeatureTutorial.cmake)
+  # Bad option values: exit code 2 (1 for an unknown family, refused at run time) and a message naming the option.
+  add_test(NAME tutorial-apriltag-sphere-feature-bad-args
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:tutorial-apriltag-sphere-feature> -DMODE=bad-args
+      -DIMAGE=/usr/share/visp-images-data/ViSP-images/AprilTag/AprilTag.pgm
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/checkSphereFeatureTutorial.cmake)
 endif()
 
 # The live tutorial on a video file made from data/gate during the test (OpenCV VideoWriter, MJPG), compared with

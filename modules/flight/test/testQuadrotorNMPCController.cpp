@@ -133,7 +133,9 @@ TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
       m.valid = false;
     return m;
   };
-  vpQuadrotorNMPCController nmpc(sc);
+  vpServoNMPCTrackingConfig o;
+  o.task.maxSolveTime = 1e3; // no wall-time cap: the flight must not depend on the machine load
+  vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, o));
   const std::vector<vpFlightRecord> log = sc.run(nmpc, source);
   double maxSpeedAfter = 0, speedAtLoss = 0;
   vpColVector pLoss(3, 0.0);

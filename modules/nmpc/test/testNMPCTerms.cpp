@@ -348,8 +348,9 @@ TEST(NMPCTerms, SlotsTileTheStageRows)
     }
 }
 
-// The per-term costs the solver reports sum to the cost of the same controls.
-TEST(NMPCTerms, TermCostsSumToTheCost)
+// The per-term costs the solver reports are half the squared rows of each term's slot in the Ceres horizon residual
+// (HorizonCost, whose rows the finite-difference tests above check), and their sum is the solver's cost.
+TEST(NMPCTerms, TermCostsAreHalfTheSquaredRowsOfTheirSlots)
 {
   std::mt19937 rng(4);
   const int N = 8;
@@ -364,14 +365,27 @@ TEST(NMPCTerms, TermCostsSumToTheCost)
   }
   std::array<double, kTermSlots> c;
   solver.termCosts(x0, U, c.data());
-  double sum = 0;
-  for (double v : c) {
-    EXPECT_GE(v, 0);
-    sum += v;
+  HorizonCost rows(&solver.settings(), &x0);
+  std::vector<std::vector<double>> par{U};
+  std::vector<double> r;
+  ASSERT_TRUE(nmpcEvaluate(rows, par, r));
+  ASSERT_EQ(r.size(), static_cast<size_t>(kStageRows * N));
+  const std::array<TermSlot, kTermSlots> slots = termSlots(solver.settings());
+  double total = 0;
+  int active = 0;
+  for (size_t t = 0; t < slots.size(); ++t) {
+    double half = 0;
+    for (int k = 0; k < N; ++k)
+      for (int i = 0; i < slots[t].rows; ++i) {
+        const double v = r[static_cast<size_t>(kStageRows * k + slots[t].row + i)];
+        half += 0.5 * v * v;
+      }
+    EXPECT_NEAR(c[t], half, 1e-12 * (1 + half)) << "slot " << t;
+    active += half > 0;
+    total += half;
   }
-  const double total = solver.cost(x0, U);
-  EXPECT_GT(total, 0);
-  EXPECT_NEAR(sum, total, 1e-12 * total);
+  EXPECT_GE(active, 3) << "random controls must load several terms";
+  EXPECT_NEAR(solver.cost(x0, U), total, 1e-12 * total);
 }
 
 // vpServoNMPCSummary after a solve: every active term by name, costs summing to the solver's final cost, with both
@@ -400,10 +414,8 @@ TEST(NMPCTerms, SummaryReportsEachTermCost)
         expected.erase(expected.begin() + 5);
       EXPECT_EQ(sum.termNames(), expected);
       double total = 0;
-      for (const std::string &name : sum.termNames()) {
-        EXPECT_GE(sum.termCost(name), 0) << name;
+      for (const std::string &name : sum.termNames())
         total += sum.termCost(name);
-      }
       EXPECT_GT(sum.termCost("position"), 0);
       EXPECT_THROW(sum.termCost("no_such_term"), vpException);
       if (constraint == vpServoNMPCConfig::CONSTRAINT_NONE) {

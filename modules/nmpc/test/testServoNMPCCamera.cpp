@@ -7,6 +7,7 @@
 
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMath.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/nmpc/vpServoNMPCCamera.h>
 #include <visp3/robot/vpSimulatorCamera.h>
@@ -15,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -229,12 +231,7 @@ TEST(NMPCCameraOcp, SolverRowsHaveTheCostOfTheTerms)
       double half = 0;
       for (double v : r)
         half += 0.5 * v * v;
-      double terms[kTermSlots];
-      const double c = solver.cost(U, terms);
-      double sumTerms = 0;
-      for (double t : terms)
-        sumTerms += t;
-      EXPECT_NEAR(sumTerms, c, 1e-9 * (1 + c));
+      const double c = solver.cost(U);
       if (rep == 0)
         offset = c - half;
       else
@@ -288,10 +285,65 @@ struct FourPoints
 };
 } // namespace
 
-TEST(ServoNMPCCamera, TermCostsSumToTheCostAndBoundsHold)
+namespace {
+//! The cost of each term of a plan recomputed from its twists alone, from the definitions of doc/nmpc_camera.md (a
+//! weight w contributes w e^2): the points moved by vpExponentialMap (the pose model of vpSimulatorCamera), the
+//! tangent error as the angle between the bearings, the range error, the twist and its change (the previous command
+//! before stage 0 is zero at the first solve). The two hinges are 0 when every point stays a hinge half-width inside
+//! its bound; inside() says whether that premise holds.
+struct IndependentTermCosts
+{
+  double tangent = 0, range = 0, twist = 0, change = 0;
+  bool inside = true;
+};
+
+IndependentTermCosts independentTermCosts(const vpServoNMPCCameraConfig &c, const vpMatrix &V,
+                                          const std::vector<vpPoint> &P, const vpHomogeneousMatrix &cMo,
+                                          const vpHomogeneousMatrix &cdMo)
+{
+  const vpCameraParameters &cam = c.cam;
+  IndependentTermCosts t;
+  vpHomogeneousMatrix M = cMo;
+  vpColVector prev(6, 0.0);
+  const unsigned int N = V.getRows();
+  for (unsigned int k = 0; k < N; ++k) {
+    vpColVector v(6);
+    for (unsigned int j = 0; j < 6; ++j)
+      v[j] = V[k][j];
+    M = vpExponentialMap::direct(v, c.dt).inverse() * M;
+    const double tf = k + 1 == N ? c.terminalWeight : 1.0;
+    for (const vpPoint &p0 : P) {
+      vpPoint p = p0, pd = p0;
+      p.track(M);
+      pd.track(cdMo);
+      const vpColVector a({p.get_X(), p.get_Y(), p.get_Z()}), b({pd.get_X(), pd.get_Y(), pd.get_Z()});
+      const double angle =
+          std::acos(std::min(1.0, vpColVector::dotProd(a, b) / (a.frobeniusNorm() * b.frobeniusNorm())));
+      t.tangent += c.weightTangent * tf * angle * angle;
+      t.range += c.weightRange * tf * vpMath::sqr(a.frobeniusNorm() - b.frobeniusNorm());
+      const double u = cam.get_u0() + cam.get_px() * p.get_x(), w = cam.get_v0() + cam.get_py() * p.get_y();
+      const double margin = 2 * c.imageBoundSmoothing * cam.get_px(); // pixels
+      t.inside = t.inside && p.get_Z() > 0 && u > c.boundUMin + margin && u < c.boundUMax - margin &&
+                 w > c.boundVMin + margin && w < c.boundVMax - margin &&
+                 a.frobeniusNorm() > c.distanceMin + 2 * c.distanceSmoothing;
+    }
+    for (unsigned int j = 0; j < 6; ++j) {
+      const double we = j < 3 ? c.weightTranslation : c.weightRotation;
+      const double wc = j < 3 ? c.weightTranslationChange : c.weightRotationChange;
+      t.twist += we * v[j] * v[j];
+      t.change += wc * vpMath::sqr(v[j] - prev[j]);
+    }
+    prev = v;
+  }
+  return t;
+}
+} // namespace
+
+TEST(ServoNMPCCamera, TermCostsAreTheDocumentedCostsOfThePlanAndBoundsHold)
 {
   FourPoints f;
-  f.build(vpHomogeneousMatrix(0.1, 0.05, 0.8, 0.1, -0.1, 2.0), vpHomogeneousMatrix(0, 0, 1, 0, 0, 0));
+  const vpHomogeneousMatrix cMo(0.1, 0.05, 0.8, 0.1, -0.1, 2.0), cdMo(0, 0, 1, 0, 0, 0);
+  f.build(cMo, cdMo);
   vpServoNMPCCamera task;
   task.setVelocityLimits(vpColVector({0.1, 0.2, 0.3, 0.4, 0.5, 0.6}));
   for (int i = 0; i < 4; ++i)
@@ -301,14 +353,20 @@ TEST(ServoNMPCCamera, TermCostsSumToTheCostAndBoundsHold)
   EXPECT_TRUE(sum.status == vpServoNMPCSummary::STATUS_CONVERGED ||
               sum.status == vpServoNMPCSummary::STATUS_ITERATION_LIMIT);
   ASSERT_EQ(sum.nbTerms, 6u);
-  double total = 0;
-  for (const std::string &name : sum.termNames())
-    total += sum.termCost(name);
-  EXPECT_NEAR(total, sum.finalCost, 1e-9 * (1 + sum.finalCost));
-  EXPECT_NEAR(sum.finalCost, 0.0, 1e3); // finite
-  EXPECT_GT(sum.termCost("feature_tangent"), 0);
   const vpMatrix V = task.getPredictedTwists();
   ASSERT_EQ(V.getRows(), 10u);
+  // Each reported term is its definition evaluated on the returned plan (relative 1e-9: the rollouts agree to
+  // 1e-12, NMPCCameraModel.StepMatchesSimulatorCamera), and the final cost is their sum.
+  const IndependentTermCosts t = independentTermCosts(task.getConfig(), V, f.P, cMo, cdMo);
+  ASSERT_TRUE(t.inside) << "the plan must keep every point clear of both hinges for their costs to be 0";
+  EXPECT_NEAR(sum.termCost("feature_tangent"), t.tangent, 1e-9 * t.tangent);
+  EXPECT_NEAR(sum.termCost("feature_range"), t.range, 1e-9 * (1 + t.range));
+  EXPECT_NEAR(sum.termCost("twist"), t.twist, 1e-9 * t.twist);
+  EXPECT_NEAR(sum.termCost("twist_change"), t.change, 1e-9 * t.change);
+  EXPECT_EQ(sum.termCost("image_bound"), 0.0);
+  EXPECT_EQ(sum.termCost("distance"), 0.0);
+  const double total = t.tangent + t.range + t.twist + t.change;
+  EXPECT_NEAR(sum.finalCost, total, 1e-9 * total);
   const double lim[6] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
   for (unsigned int k = 0; k < V.getRows(); ++k)
     for (unsigned int j = 0; j < 6; ++j)

@@ -1,11 +1,14 @@
 // The hard initial poses of doc/nmpc_camera.md flown on vpSimulatorCamera by vpServoNMPCCamera and by the classical
 // vpServo with vpFeatureSphereSO3 and with vpFeaturePoint. For the NMPC the test asserts convergence, every point
-// inside the image bound at every step and no twist beyond its bound; for the classical controllers it records
-// (prints) the same metrics, which the comparison table of doc/nmpc_camera.md reports.
+// inside the image bound at every step and no twist beyond its bound; for the classical controllers, what the
+// comparison table of doc/nmpc_camera.md reports of them (the printed rows): the sphere task converges (but from the
+// 180 deg saddle) without leaving the bound or retreating, the point task retreats as far as its straight image paths
+// make it.
 #include "nmpcCameraLoop.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <string>
@@ -32,7 +35,8 @@ void print(const char *pose, camLoopController c, const camLoopResult &r)
 TEST_P(HardPose, NmpcConvergesInBoundWithinLimits)
 {
   const camLoopPose pose = GetParam();
-  const camLoopOptions o;
+  camLoopOptions o;
+  o.nmpc.maxSolveTime = 1e3; // no wall-time cap (default 20 ms): the verdict must not depend on the machine load
   // The initial pose itself has every point inside the bound (else the in-bound assertion would be meaningless).
   {
     camLoopOptions o0 = o;
@@ -58,6 +62,29 @@ TEST_P(HardPose, NmpcConvergesInBoundWithinLimits)
   EXPECT_LE(n.maxTwistRatio, 1.0 + 1e-12) << pose.name;
   EXPECT_EQ(n.nmpcFallbacks, 0) << pose.name;
   EXPECT_GE(n.minPointRange, o.nmpc.distanceMin) << pose.name;
+
+  // The classical sphere task from the same poses: converged within the 60 s but from the saddle (the same symmetry
+  // holds it, doc/nmpc_camera.md: "no (1500)"), and every point inside the bound at every step.
+  EXPECT_EQ(s.converged, std::string(pose.name) != "rot180") << pose.name << ": final error " << s.finalError;
+  EXPECT_TRUE(s.alwaysInBound) << pose.name << ": worst excess " << s.worstBoundExcess << " px";
+  // A rotation theta about the optical axis at the goal's depth Z (no tilt, tz = dz). The point task with the current
+  // interaction matrix moves each point along the straight image line to its goal (the simulator scales a saturated
+  // twist as a whole, keeping its direction): halfway, the square is cos(theta / 2) of its size, so the camera retreats
+  // to Z / cos(theta / 2), i.e. by Z (1 / cos(theta / 2) - 1) (Chaumette's camera retreat; measured within 1.1 % of it,
+  // asserted within 5 %); at 180 deg every line runs through the centre and the retreat has no bound. The sphere task
+  // keeps the ranges, its error's range rows being zero on such a rotation: measured retreats 0.001-0.062 m, bound
+  // 0.1 m.
+  if (pose.rx == 0.0 && pose.ry == 0.0 && pose.tz == pose.dz) {
+    const double halfAngle = vpMath::rad(std::fabs(pose.rz)) / 2;
+    if (std::fabs(pose.rz) < 180.0) {
+      const double retreat = pose.tz * (1.0 / std::cos(halfAngle) - 1.0);
+      EXPECT_NEAR(p.maxRetreat, retreat, 0.05 * retreat) << pose.name;
+    } else {
+      EXPECT_FALSE(p.converged) << pose.name;
+      EXPECT_GT(p.maxRetreat, 10.0) << pose.name;
+    }
+    EXPECT_LT(s.maxRetreat, 0.1) << pose.name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(NMPCCamera, HardPose, ::testing::ValuesIn(camLoopHardPoses()),
@@ -76,6 +103,7 @@ INSTANTIATE_TEST_SUITE_P(NMPCCamera, HardPose, ::testing::ValuesIn(camLoopHardPo
 TEST(NMPCCameraTightBound, KeepsEveryPointInside)
 {
   camLoopOptions o;
+  o.nmpc.maxSolveTime = 1e3; // no wall-time cap: the verdict must not depend on the machine load
   o.vMin = 165;
   o.vMax_px = 315;
   const camLoopPose pose{"tight-rot90", 0.0, 0.0, 1.0, 0.0, 0.0, 90.0};

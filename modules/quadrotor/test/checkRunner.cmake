@@ -26,8 +26,9 @@ if(NOT n EQUAL 61) # header + 3 s at 20 Hz
   message(FATAL_ERROR "log.csv has ${n} lines, expected 61")
 endif()
 # The NMPC flies the same scenario through the same runner: no NaN command, metrics keyed the same way.
-execute_process(COMMAND ${RUNNER} --scenario stationary --controller nmpc --out ${OUT}/nmpc --set duration=3 --no-plots
-                RESULT_VARIABLE rc OUTPUT_QUIET)
+# Without the wall-time cap (nmpc_time_cap=1000 s): the flight, and so the verdict, does not depend on the machine load.
+execute_process(COMMAND ${RUNNER} --scenario stationary --controller nmpc --out ${OUT}/nmpc --set duration=3
+                --set nmpc_time_cap=1000 --no-plots RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "runner with --controller nmpc failed: ${rc}")
 endif()
@@ -35,9 +36,9 @@ file(READ ${OUT}/nmpc/metrics.json json)
 string(JSON ctrl GET "${json}" controller)
 string(JSON nan GET "${json}" nan_commands)
 string(JSON vis GET "${json}" visible_fraction)
-# 0.95, not 1: the runner keeps the NMPC's real-time cap (40 ms per solve), which a loaded or sanitizer build can hit
-# in the first second (measured 0.983 under ASan with ctest -j2; 1.0 in a normal build).
-if(NOT ctrl STREQUAL "nmpc" OR NOT nan EQUAL 0 OR vis LESS 0.95)
+# The target 18 m straight ahead stays in the image for the whole approach: measured visible_fraction 1.000 (every
+# step); 0.99 allows one step of the 60.
+if(NOT ctrl STREQUAL "nmpc" OR NOT nan EQUAL 0 OR vis LESS 0.99)
   message(FATAL_ERROR "unexpected nmpc metrics: controller=${ctrl} nan=${nan} visible_fraction=${vis}")
 endif()
 # Unknown name, bad value, unknown controller: exit code 2 and a message naming the culprit.

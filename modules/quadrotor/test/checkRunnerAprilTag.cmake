@@ -1,8 +1,9 @@
 # Image-in-the-loop: the runner renders and detects an AprilTag each step (--target apriltag) and flies the NMPC on
 # the detections; metrics.json gains detection_rate and detect_ms_median, the log keeps detected vs true pixel.
 file(REMOVE_RECURSE ${OUT})
+# Without the NMPC's wall-time cap (nmpc_time_cap=1000 s): the verdict does not depend on the machine load.
 execute_process(COMMAND ${RUNNER} --scenario stationary --controller nmpc --target apriltag --out ${OUT}
-                --set duration=2 --no-plots RESULT_VARIABLE rc OUTPUT_QUIET)
+                --set duration=2 --set nmpc_time_cap=1000 --no-plots RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "runner --target apriltag failed: ${rc}")
 endif()

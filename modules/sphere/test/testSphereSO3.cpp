@@ -105,7 +105,6 @@ TEST(vpSphereSO3, QuaternionInputIsNormalised)
 // The defining identity of the boxminus sign: n(q2 [+] (q1 [-] q2)) = n(q1), and |q1 [-] q2| = angle(n1, n2).
 TEST(vpSphereSO3, BoxplusOfBoxminusRecoversBearing)
 {
-  int count = 0;
   for (int k = 0; k < 3000; ++k) {
     const vpSphereSO3 q2 = randomElement();
     const vpColVector n2 = q2.bearing();
@@ -132,9 +131,7 @@ TEST(vpSphereSO3, BoxplusOfBoxminusRecoversBearing)
     ASSERT_TRUE(std::isfinite(a[0]) && std::isfinite(a[1]));
     expectNear(q2.boxplus(a).bearing(), q1.bearing(), 1e-9);
     EXPECT_NEAR(a.frobeniusNorm(), angleBetween(q1.bearing(), n2), 1e-9);
-    ++count;
   }
-  EXPECT_EQ(count, 3000);
 }
 
 TEST(vpSphereSO3, EqualAndAntipodalLimits)
