@@ -164,10 +164,17 @@ TEST(vpAprilTagFeatureDetector, NoTagMeansNoDetection)
   // Target far outside the field of view.
   renderer.render(vpHomogeneousMatrix(5.0, 0.0, 1.0, 0.0, 0.0, 0.0), I);
   EXPECT_FALSE(detector.detect(I, -1, d));
-  // Wrong id requested.
+  EXPECT_TRUE(detector.getDetections().empty());
+  // Wrong id requested: getDetections() still lists every tag of the image, the one rendered tag 0, centred on the
+  // principal point (the target 1 m straight ahead) to the detector's sub-pixel accuracy.
   renderer.render(vpHomogeneousMatrix(0.0, 0.0, 1.0, 0.0, 0.0, 0.0), I);
   EXPECT_TRUE(detector.detect(I, 0, d));
   EXPECT_FALSE(detector.detect(I, 7, d));
+  ASSERT_EQ(detector.getDetections().size(), 1u);
+  const vpAprilTagDetection &only = detector.getDetections()[0];
+  EXPECT_EQ(only.id, 0);
+  EXPECT_LT(std::hypot(only.centre.get_u() - kCam.get_u0(), only.centre.get_v() - kCam.get_v0()), 0.5);
+  EXPECT_NEAR(only.rangePose, 1.0, 0.01);
 }
 
 TEST(vpAprilTagRenderer, SeededNoiseAndBlurAreDeterministicAndStillDetected)
@@ -260,6 +267,46 @@ TEST(vpAprilTagMeasurement, MeasuresScenarioTargetFromWorldPoses)
   EXPECT_THROW(meas.buildFeature(s), vpException);
 }
 
+// getLastResult() is the result measure() returned, getLastDetection() its detection (four corners around the
+// centre); setRangeMethod() picks which of the detection's two ranges the result carries; setTagSize() scales both:
+// a pinhole camera sees a tag of side k d at range k r exactly as the tag of side d at r, so a detector told the tag
+// is twice its rendered size measures twice the range (relative 1e-6: the pose's iterative refinement).
+TEST(vpAprilTagMeasurement, AccessorsRangeMethodAndTagSize)
+{
+  vpAprilTagMeasurement meas(kCam, kW, kH);
+  const vpRotationMatrix wRc({0, 0, 1, -1, 0, 0, 0, -1, 0}); // camera looking along x_W
+  const vpHomogeneousMatrix wMo = vpAprilTagMeasurement::targetPose(vpColVector({20.0, 0.0, 1.0}));
+  const vpHomogeneousMatrix wMc(vpTranslationVector(12.0, 0.5, 1.2), wRc);
+  const vpAprilTagMeasurementResult pose = meas.measure(wMc, wMo);
+  ASSERT_TRUE(pose.valid);
+  const vpAprilTagMeasurementResult &last = meas.getLastResult();
+  EXPECT_EQ(last.range, pose.range);
+  EXPECT_EQ(last.u, pose.u);
+  EXPECT_EQ(pose.range, pose.rangePose); // the default method
+  const vpAprilTagDetection &d = meas.getLastDetection();
+  EXPECT_EQ(d.id, 0);
+  EXPECT_EQ(d.rangePose, pose.rangePose);
+  ASSERT_EQ(d.corners.size(), 4u);
+  double cu = 0, cv = 0;
+  for (const vpImagePoint &c : d.corners) {
+    cu += 0.25 * c.get_u();
+    cv += 0.25 * c.get_v();
+  }
+  EXPECT_LT(std::hypot(cu - pose.trueU, cv - pose.trueV), 0.5); // the square seen nearly face-on
+
+  meas.setRangeMethod(vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
+  const vpAprilTagMeasurementResult size = meas.measure(wMc, wMo);
+  ASSERT_TRUE(size.valid);
+  EXPECT_EQ(size.range, size.rangeSize);
+  EXPECT_EQ(size.rangePose, pose.rangePose); // same image, same detection
+
+  meas.setTagSize(2.0 * meas.getRenderer().getTagSize());
+  const vpAprilTagMeasurementResult twice = meas.measure(wMc, wMo);
+  ASSERT_TRUE(twice.valid);
+  EXPECT_NEAR(twice.rangeSize, 2.0 * size.rangeSize, 1e-12 * size.rangeSize);
+  EXPECT_NEAR(twice.rangePose, 2.0 * pose.rangePose, 1e-6 * pose.rangePose);
+}
+
 // A tag cut by the image border can be decoded with the border as its edge, and its centre is then off by pixels
 // (seen on the recorded gate sequence). With the default border margin such detections are dropped: every accepted
 // detection must stay within the grid tolerance; without the margin some do not.
@@ -269,7 +316,9 @@ TEST(vpAprilTagFeatureDetector, DropsTagsCutByTheImageBorder)
   vpAprilTagRenderer renderer(cam, 376, 240);
   renderer.setTarget(vpDetectorAprilTag::TAG_36h11, 0, 0.5, 0.75);
   vpAprilTagFeatureDetector withMargin(cam, 0.5), noMargin(cam, 0.5);
+  EXPECT_EQ(withMargin.getBorderMargin(), 2.0); // the documented default
   noMargin.setBorderMargin(0.0);
+  EXPECT_EQ(noMargin.getBorderMargin(), 0.0);
   EXPECT_THROW(noMargin.setBorderMargin(-1.0), vpException);
   vpImage<unsigned char> I;
   double worstWith = 0.0, worstWithout = 0.0;

@@ -5,6 +5,8 @@ target_include_directories(testNMPCModel PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmp
 # The behaviour tests (constraints, outage, bad input, tilt guard, ...) run on both solvers: TEST_P over the solver
 # (nmpcSolverParam.h), named Suite.Test/Stagewise and Suite.Test/Ceres.
 vispnmpc_add_gtest(testServoNMPC testServoNMPC.cpp LIBS visp_nmpc)
+# The setters of vpServoNMPC and vpNMPCSolver, each by its effect on the plan.
+vispnmpc_add_gtest(testServoNMPCSetters testServoNMPCSetters.cpp LIBS visp_nmpc)
 if(TARGET visp_quadrotor)
   vispnmpc_add_gtest(testNMPCSimulator testNMPCSimulator.cpp LIBS visp_nmpc visp_quadrotor)
   if(TARGET visp_flight)

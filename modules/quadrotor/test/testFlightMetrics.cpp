@@ -1,7 +1,9 @@
-// Metrics of doc/simulator.md on a synthetic log whose values were computed by hand.
+// Metrics of doc/simulator.md on a synthetic log whose values were computed by hand; the log.csv a record writes.
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -151,4 +153,84 @@ TEST(FlightMetrics, RoomViolationsCountStepsOutsideTheWalls)
   EXPECT_EQ(vpFlightMetrics::countRoomViolations(log, lo, hi), 3); // x 5.2, y 2.2, z -0.1; walls themselves inside
   EXPECT_THROW(vpFlightMetrics::countRoomViolations(log, hi, lo), vpException);
   EXPECT_THROW(vpFlightMetrics::countRoomViolations(log, vpColVector(2), hi), vpException);
+}
+
+// vpFlightRecord::writeCsv(): the header is the column list of doc/simulator.md (log.csv), written here by hand, and
+// each row holds the record's values in that order (booleans as 0/1). The values have at most 10 significant digits,
+// which the CSV keeps exactly.
+TEST(FlightRecord, WriteCsvWritesTheDocumentedColumnsAndTheValues)
+{
+  const std::vector<std::string> documented = {"t",        "x",          "y",          "z",          "vx",
+                                               "vy",       "vz",         "qx",         "qy",         "qz",
+                                               "qw",       "roll",       "pitch",      "yaw",        "wx",
+                                               "wy",       "wz",         "thrust",     "target_x",   "target_y",
+                                               "target_z", "target_vx",  "target_vy",  "target_vz",  "true_in_front",
+                                               "true_u",   "true_v",     "true_range", "meas_valid", "meas_u",
+                                               "meas_v",   "meas_range", "cmd_c",      "cmd_wx",     "cmd_wy",
+                                               "cmd_wz",   "solve_ms",   "solve_ok"};
+  EXPECT_EQ(vpFlightRecord::csvColumns(), documented);
+  vpFlightRecord a;
+  a.t = 0.05;
+  const double p[3] = {1.5, -2.25, 3.125}, v[3] = {0.5, 4.0, -0.75}, q[4] = {0.0, 0.6, 0.0, 0.8};
+  const double rpy[3] = {0.01, -0.02, 1.5}, w[3] = {0.1, 0.2, -0.3}, tg[3] = {20.0, 0.5, 1.0}, tv[3] = {1.0, 0.0, 0.0};
+  const double cmd[4] = {9.5, -0.4, 0.3, 0.125};
+  std::copy(p, p + 3, a.p);
+  std::copy(v, v + 3, a.v);
+  std::copy(q, q + 4, a.q);
+  std::copy(rpy, rpy + 3, a.rpy);
+  std::copy(w, w + 3, a.w);
+  std::copy(tg, tg + 3, a.target);
+  std::copy(tv, tv + 3, a.targetVel);
+  std::copy(cmd, cmd + 4, a.cmd);
+  a.thrust = 9.75;
+  a.trueInFront = true;
+  a.trueU = 376.5;
+  a.trueV = 239.25;
+  a.trueRange = 18.5;
+  a.measValid = false;
+  a.measU = 377.0;
+  a.measV = 240.0;
+  a.measRange = 18.25;
+  a.solveMs = 1.234567891;
+  a.solveOk = true;
+  vpFlightRecord b; // the defaults
+  std::ostringstream os;
+  vpFlightRecord::writeCsv(os, {a, b});
+  std::istringstream in(os.str());
+  std::string header, row1, row2, extra;
+  ASSERT_TRUE(std::getline(in, header));
+  ASSERT_TRUE(std::getline(in, row1));
+  ASSERT_TRUE(std::getline(in, row2));
+  EXPECT_FALSE(std::getline(in, extra)) << "one line per record";
+  std::string joined;
+  for (size_t i = 0; i < documented.size(); ++i)
+    joined += (i ? "," : "") + documented[i];
+  EXPECT_EQ(header, joined);
+  auto cells = [](const std::string &line) {
+    std::vector<double> c;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');)
+      c.push_back(std::stod(x));
+    return c;
+  };
+  const std::vector<double> expected1 = {0.05,  1.5,   -2.25, 3.125, 0.5, 4.0,   -0.75,       0.0,  0.6,  0.0,
+                                         0.8,   0.01,  -0.02, 1.5,   0.1, 0.2,   -0.3,        9.75, 20.0, 0.5,
+                                         1.0,   1.0,   0.0,   0.0,   1.0, 376.5, 239.25,      18.5, 0.0,  377.0,
+                                         240.0, 18.25, 9.5,   -0.4,  0.3, 0.125, 1.234567891, 1.0};
+  const std::vector<double> expected2 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0,
+                                         0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(cells(row1), expected1);
+  EXPECT_EQ(cells(row2), expected2);
+}
+
+// speed() and relativeSpeed(): |v| and |v - v_T|, against hand-computed norms.
+TEST(FlightRecord, SpeedsAreTheNormsOfTheVelocities)
+{
+  vpFlightRecord r;
+  r.v[0] = 1.0;
+  r.v[1] = 2.0;
+  r.v[2] = 2.0;
+  r.targetVel[0] = 1.0;
+  EXPECT_DOUBLE_EQ(r.speed(), 3.0);
+  EXPECT_DOUBLE_EQ(r.relativeSpeed(), std::sqrt(8.0));
 }
