@@ -57,6 +57,8 @@ TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
                 100.0 * r.neesFractionInside, r.neesMeanNear, r.neesMeanFar, r.nisMean, r.nisLo, r.nisHi,
                 100.0 * r.nisFractionInside, r.rejected, r.reinitialised, M * (K - 1), r.referenceMean,
                 100.0 * r.referenceFractionInside);
+    // A consistent filter has its NEES / NIS inside the 95 % chi-square band at 95 % of the steps; 90 % allows the
+    // sampling error of M runs (measured 0.970 / 0.975 and 0.945 / 0.945 at the two levels).
     EXPECT_GE(r.neesFractionInside, 0.9) << level.name;
     EXPECT_GE(r.nisFractionInside, 0.9) << level.name;
     // The estimator's covariance choices are never worse than the textbook filter on the same data.
@@ -66,7 +68,8 @@ TEST(TargetMotionEstimator, ConsistentOnTheMatchedModel)
 
 namespace {
 //! Prints \p r and checks a single-model filter on its matched model: the per-step NEES and NIS inside their 95 %
-//! bands at >= 90 % of the steps, the mean NEES within 0.6 of its 9 degrees of freedom.
+//! bands at >= 90 % of the steps (95 % for an exact filter, less the sampling error of M runs; measured 92-96 %), the
+//! mean NEES within 0.6 of its 9 degrees of freedom.
 void expectConsistentSingleModel(const char *label, int M, int K, const ConsistencyResult &r)
 {
   std::printf("[%s, M %d, K %d] NEES (9 dof): mean %.2f, band [%.2f, %.2f], inside at %.1f %% | NIS (3 dof): mean "
@@ -129,6 +132,8 @@ TEST(TargetMotionEstimator, ImmIsApproximatelyConsistentOnASwitchingTruth)
               M, K, r.neesMean, r.neesLo, r.neesHi, 100.0 * r.neesFractionInside, r.nisMean, r.nisLo, r.nisHi,
               100.0 * r.nisFractionInside, 100.0 * r.modeFraction, r.manoeuvreProbability[0], r.manoeuvreProbability[1],
               r.rejected, r.reinitialised);
+  // An IMM is only approximately consistent (its mixture is not Gaussian): measured NEES mean 9.70 (9 dof) and NIS
+  // mean 3.09 (3 dof), asserted within -15 % / +20 % of the degrees of freedom; manoeuvre probability 0.29 vs 0.66.
   EXPECT_GT(r.neesMean, 0.85 * 9.0);
   EXPECT_LT(r.neesMean, 1.2 * 9.0);
   EXPECT_GT(r.nisMean, 0.85 * 3.0);

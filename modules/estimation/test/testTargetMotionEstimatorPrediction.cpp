@@ -104,6 +104,8 @@ TEST(TargetMotionEstimator, HarmonicBankPredictsReversingAndWeavingTargetsBest)
     std::printf("[%s, 0.5 px / 1 %%, quiet model 2 m/s^2] RMS error of the 1 s displacement prediction: acceleration "
                 "IMM %.3f m, jerk IMM %.3f m, harmonic IMM %.3f m\n",
                 kManoeuvringTargetNames[ti], err[0], err[1], err[2]);
+    // Measured: gate 0.17 m harmonic vs 0.82 m jerk and 0.91 m acceleration; S path 0.69 m vs 1.74 m and 2.03 m.
+    // 0.6x is the S path's worst ratio (0.40) with a margin.
     EXPECT_LT(err[2], 0.6 * err[1]) << kManoeuvringTargetNames[ti];
     EXPECT_LT(err[2], 0.6 * err[0]) << kManoeuvringTargetNames[ti];
   }

@@ -62,6 +62,7 @@ TEST(TargetMotionEstimator, IgnoringLatencyIsWorseOnAMovingTarget)
                 "velocity %.3f vs %.3f m/s\n",
                 target.getMotion() == vpSimulatedTarget::S_PATH ? "sPath" : "gate", withLatency.rmsPosition,
                 ignored.rmsPosition, withLatency.rmsVelocity, ignored.rmsVelocity);
+    // Measured: 0.198 vs 0.657 m (S path, 0.30x), 0.160 vs 0.318 m (gate, 0.50x); 0.7x keeps a margin on both.
     EXPECT_LT(withLatency.rmsPosition, 0.7 * ignored.rmsPosition);
   }
 }
@@ -152,6 +153,9 @@ TEST(TargetMotionEstimator, ImmKeepsATargetAtRestQuietUnderHeavyNoise)
               "probability mean %.3f, > 0.5 at %.1f %% of the steps\n",
               q.rmsPosition, q.rmsVelocity, q.rmsAcceleration, m.rmsPosition, m.rmsVelocity, m.rmsAcceleration,
               i.rmsPosition, i.rmsVelocity, i.rmsAcceleration, i.meanManoeuvre, 100.0 * i.fractionManoeuvre);
+  // Measured: IMM / single sigma_a = 6: velocity 0.57 / 1.41 m/s (0.40x), acceleration 0.51 / 2.43 m/s^2 (0.21x),
+  // position 0.39 / 0.51 m; manoeuvre probability mean 0.105 (bound 0.2: a quiet target mostly believed quiet), above
+  // 0.5 at 0.4 % of the steps (bound 10 %).
   EXPECT_LT(i.rmsVelocity, 0.5 * m.rmsVelocity);
   EXPECT_LT(i.rmsAcceleration, 0.5 * m.rmsAcceleration);
   EXPECT_LT(i.rmsPosition, m.rmsPosition);
@@ -199,6 +203,9 @@ TEST(TargetMotionEstimator, ImmFollowsTheManoeuvresLikeTheManoeuvringModel)
         EXPECT_LT(i.rmsVelocity, 1.45 * m.rmsVelocity) << tg.name << " " << nz.name;
         EXPECT_LT(i.rmsVelocity, 0.6 * q.rmsVelocity) << tg.name << " " << nz.name;
       }
+      // The manoeuvre is noticed where |a_T| > 2 m/s^2: measured probability 0.21 to 0.54 there, against 0.105 on a
+      // quiet target (ImmKeepsATargetAtRestQuietUnderHeavyNoise). The smallest, 0.21, leaves a margin of only 0.01
+      // over 0.2: the runs are seeded, so the value is reproducible, not a noise margin.
       EXPECT_GT(i.muManoeuvring, 0.2) << tg.name << " " << nz.name;
     }
   }
@@ -251,7 +258,7 @@ TEST(TargetMotionEstimator, RangeEstimateIsUnbiasedUnderLargeRangeNoise)
       const std::pair<double, double> b = rangeBias(cfg, 3.0, speed, 0.1, 20, 200, 5u);
       std::printf("[range bias, 10 %% noise, r = 3 m, model %d, speed %.1f] mean %+.3f m, RMS %.3f m\n",
                   static_cast<int>(model), speed, b.first, b.second);
-      EXPECT_LT(std::abs(b.first), 0.05);
+      EXPECT_LT(std::abs(b.first), 0.05); // measured |bias| 0.010-0.011 m; 0.05 m is 1.7 % of the 3 m range
     }
   }
 }
@@ -401,7 +408,7 @@ TEST(TargetMotionEstimator, RestModelSeesAStopAndLetsGoAtTheStart)
                 with.rmsAtRest, without.rmsAfterStart, with.rmsAfterStart);
     // Measured (3 % / 8.8 %): 0.74 / 0.81 s to rest, 0.53 / 0.52 s to move (the start ramps up over 1 s), at rest
     // 3.3x / 3.0x more precise, the 3 s after the start 1.12x / 1.14x less (the price of the rest hypothesis).
-    EXPECT_LT(with.restWhileMoving, 0.01) << sigmaR;
+    EXPECT_LT(with.restWhileMoving, 0.01) << sigmaR; // measured 3e-6
     EXPECT_LT(with.secondsToRest, 1.5) << sigmaR;
     EXPECT_LT(with.secondsToMove, 1.0) << sigmaR;
     EXPECT_LT(with.rmsAtRest, 0.5 * without.rmsAtRest) << sigmaR;

@@ -39,8 +39,8 @@ TEST(QuadrotorNMPCController, LatencyCompensationKeepsTheTargetVisible)
 {
   const vpFlightMetrics m = fly("stationary", 2, 15.0);
   EXPECT_EQ(m.nanCommands, 0);
-  EXPECT_GE(m.visibleFraction, 0.98);
-  EXPECT_LT(m.finalRangeError, 0.1);
+  EXPECT_GE(m.visibleFraction, 0.98); // measured 1.000 uncapped; 0.98 is 6 steps of 300, far above the 0.90 without
+  EXPECT_LT(m.finalRangeError, 0.1);  // measured 0.002 m; 0.1 m is the runner's settling tolerance on |r - r*|
 }
 
 // The moving S path with a 1-step latency: the compensated controller keeps the target in view for the whole run.
@@ -48,7 +48,7 @@ TEST(QuadrotorNMPCController, MovingTargetWithLatency)
 {
   const vpFlightMetrics m = fly("moving", 1, 10.0);
   EXPECT_EQ(m.nanCommands, 0);
-  EXPECT_GE(m.visibleFraction, 0.99);
+  EXPECT_GE(m.visibleFraction, 0.99); // measured 1.000; 0.99 is the campaign's success threshold
 }
 
 // The gate (a target reversing every 2.4 s), its motion never given to the controller: the estimator's per-stage
@@ -61,9 +61,9 @@ TEST(QuadrotorNMPCController, EstimatorTracksTheReversingGate)
               "%.2f m\n",
               est.rangeErrorMean, shared.rangeErrorMean, est.minRange, shared.minRange);
   EXPECT_EQ(est.nanCommands, 0);
-  EXPECT_LT(est.rangeErrorMean, shared.rangeErrorMean);
-  EXPECT_GE(est.minRange, 1.5);
-  EXPECT_GE(est.visibleFraction, 0.98);
+  EXPECT_LT(est.rangeErrorMean, shared.rangeErrorMean); // measured 0.223 vs 0.914 m
+  EXPECT_GE(est.minRange, 1.5);                         // measured 1.58 m: within 0.5 m of r* = 2 m
+  EXPECT_GE(est.visibleFraction, 0.98);                 // measured 1.000; 0.98: 5 steps of 240
 }
 
 // A measured bearing behind the camera is rejected before anything is stored.
@@ -155,7 +155,10 @@ TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
               "where it was lost, final tilt %.2f deg\n",
               speedAtLoss, maxSpeedAfter, finalSpeed, drift,
               vpMath::deg(std::acos(std::cos(last.rpy[0]) * std::cos(last.rpy[1]))));
-  EXPECT_LT(maxSpeedAfter, speedAtLoss + 3.0); // at most 1 s of the plan, then braking
+  // Measured: max speed after 1.08 m/s (at 1.12 m/s when lost), final speed 5e-5 m/s, 0.70 m of drift, level to 1e-5
+  // rad. The bounds: 1 s of the plan at the 3 m/s^2 the hover brakes at, then braking; at rest to 0.3 m/s (6 s of
+  // hover for a 3 m/s^2 brake from at most 4 m/s); drift under 10 m; level within 5 deg.
+  EXPECT_LT(maxSpeedAfter, speedAtLoss + 3.0);
   EXPECT_LT(finalSpeed, 0.3);
   EXPECT_LT(drift, 10.0);
   EXPECT_LT(std::fabs(last.rpy[0]) + std::fabs(last.rpy[1]), vpMath::rad(5.0));
@@ -164,8 +167,9 @@ TEST(QuadrotorNMPCController, PermanentOutageEndsInASafeHover)
 // A flight that loses the target while the estimator still trusts its prediction: without the visibility
 // constraint the gate flight pitches the target out of the image for seconds at a time, and the estimator's trust
 // threshold grows with the predicted range as the vehicle chases the prediction. Measured before the outage timeout
-// applied to the estimator path: the vehicle flew off at 35 m/s. Now, once an outage outlasts the timeout, it brakes
-// (1 s into the safe hover it is slower than at the timeout) and never strays far.
+// applied to the estimator path: the vehicle flew off at 35 m/s. Now it never strays far: measured (uncapped) max speed
+// 4.32 m/s and max range 4.13 m, with one outage of 23 steps past the 20-step timeout (too short for 1 s of hover: the
+// braking itself is PermanentOutageEndsInASafeHover's); bounds 12 m/s (a third of the runaway's speed) and 10 m.
 TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
 {
   vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
@@ -179,30 +183,21 @@ TEST(QuadrotorNMPCController, LostTargetDoesNotRunAway)
   const std::vector<vpFlightRecord> log = sc.run(nmpc);
   const int timeoutSteps = static_cast<int>(std::lround(nmpc.tracking().getTask().getConfig().outageTimeout / sc.dt()));
   double maxSpeed = 0, maxRange = 0;
-  int run = 0, longest = 0, braked = 0, hovered = 0, longOutages = 0;
-  double speedAtTimeout = 0;
+  int run = 0, longest = 0, longOutages = 0;
   for (size_t i = 0; i < log.size(); ++i) {
     const vpFlightRecord &r = log[i];
     maxSpeed = std::max(maxSpeed, r.speed());
     maxRange = std::max(maxRange, r.trueRange);
     run = r.measValid ? 0 : run + 1;
     longest = std::max(longest, run);
-    if (run == timeoutSteps + 1)
-      speedAtTimeout = r.speed();
     const bool ends = run > timeoutSteps && (i + 1 == log.size() || log[i + 1].measValid);
     if (ends)
       ++longOutages;
-    // After 1 s of the safe hover (levelling first, then braking at up to 3 m/s^2) the vehicle is slower.
-    if (run == 2 * timeoutSteps) {
-      ++hovered;
-      braked += (r.speed() < speedAtTimeout);
-    }
   }
-  std::printf("target lost for up to %d steps (timeout %d): %d outages past the timeout, %d with 1 s of hover, "
-              "slower after it in %d; max speed %.2f m/s, max range %.2f m\n",
-              longest, timeoutSteps, longOutages, hovered, braked, maxSpeed, maxRange);
+  std::printf("target lost for up to %d steps (timeout %d): %d outages past the timeout; max speed %.2f m/s, max "
+              "range %.2f m\n",
+              longest, timeoutSteps, longOutages, maxSpeed, maxRange);
   ASSERT_GE(longOutages, 1); // the premise: the target was lost for longer than the timeout
-  EXPECT_EQ(braked, hovered);
   EXPECT_LT(maxSpeed, 12.0);
   EXPECT_LT(maxRange, 10.0);
 }
@@ -227,6 +222,8 @@ TEST(QuadrotorNMPCController, ActuationLagCompensationSmoothsTheTtcBraking)
               lag.terminalPitchVariationDeg, comp.terminalPitchVariationDeg, lag.terminalPitchOscillationDeg,
               comp.terminalPitchOscillationDeg, lag.overshoot, comp.overshoot, lag.inBoundFraction,
               comp.inBoundFraction);
+  // Measured (uncapped): variation 139 -> 28 deg, oscillation 17.5 -> 0.7 deg, overshoot 0.033 m, visible 1.000.
+  // 5 deg splits the oscillations with a margin of 3x either way; 0.05 m of overshoot is 1.5x the measured one.
   EXPECT_LT(comp.terminalPitchVariationDeg, 0.5 * lag.terminalPitchVariationDeg);
   EXPECT_LT(comp.terminalPitchOscillationDeg, 5.0);
   EXPECT_GT(lag.terminalPitchOscillationDeg, 5.0);

@@ -72,7 +72,7 @@ TEST(ServoNMPCTracking, HandComposedLoopFliesTheGateAsTheRunner)
   std::cout << "hand-composed: " << mHand.toJson() << "\nrunner:        " << mRunner.toJson() << std::endl;
   EXPECT_EQ(behaviour(mHand), behaviour(mRunner));
   // The flight itself meets the gate's tracking targets (doc/simulator.md): second-half mean |r - r*| <= 0.25 m,
-  // min range >= 1.5 m, the target always in the image.
+  // min range >= 1.5 m, the target always in the image (measured uncapped: 0.181 m, 1.58 m, 1.000).
   EXPECT_LE(mHand.rangeErrorMean, 0.25);
   EXPECT_GE(mHand.minRange, 1.5);
   EXPECT_GE(mHand.visibleFraction, 1.0);

@@ -66,6 +66,9 @@ TEST(NMPCDisturbance, WeakThrustLeavesAnAltitudeOffsetThatTheEstimateRemoves)
   std::cout << "thrust gain 0.85: altitude error " << off.altitudeError << " m without, " << on.altitudeError
             << " m with the estimate (" << on.disturbance[0] << ", " << on.disturbance[1] << ", " << on.disturbance[2]
             << ") m/s^2; range error " << off.rangeError << " / " << on.rangeError << " m" << std::endl;
+  // Measured: altitude error 0.102 m without, 3e-4 m with; horizontal estimate 2e-4 m/s^2; range error 0.020 m without,
+  // 9e-4 m with. The bounds: the offset removed to 30 % at least, 0.1 m/s^2 (1 % of g) of horizontal estimate, no
+  // range error added beyond 0.02 m.
   EXPECT_GT(off.altitudeError, 0.05); // the premise: the nominal model leaves an offset
   EXPECT_LT(on.altitudeError, 0.3 * off.altitudeError);
   // The estimate is the missing specific force at hover, -(1 - 0.85) g / 0.85 vertically, about nothing horizontally.
@@ -80,6 +83,8 @@ TEST(NMPCDisturbance, NominalVehicleEstimatesAlmostNothingAndFliesAsBefore)
   const HoverResult on = fly(1.0, 1.0, 1.0);
   std::cout << "nominal: estimate (" << on.disturbance[0] << ", " << on.disturbance[1] << ", " << on.disturbance[2]
             << ") m/s^2, range error " << off.rangeError << " / " << on.rangeError << " m" << std::endl;
+  // Measured: estimate 1.3e-6 m/s^2; range error 0.0013 m without, 0.0022 m with; altitude error 1.2e-4 m with. The
+  // bounds: 0.2 m/s^2 (2 % of g) of spurious estimate, 0.02 m added to either error.
   EXPECT_LT(on.disturbance.frobeniusNorm(), 0.2);
   EXPECT_LT(on.rangeError, off.rangeError + 0.02);
   EXPECT_LT(on.altitudeError, off.altitudeError + 0.02);

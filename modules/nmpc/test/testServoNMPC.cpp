@@ -41,6 +41,9 @@ TEST_P(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
   vpServoNMPC task(nmpcTestConfig(GetParam()));
   nmpcLoopOptions opt; // target 20 m ahead, r* = 2, at rest, 15 s
   const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
+  // Measured (both solvers): final range error 0.0025 m, max speed 6.2 m/s, max pitch 19.7 deg, in bound 1.000,
+  // overshoot 0.035 m. The bounds: half the runner's 0.1 m settling tolerance, two thirds of the measured speed, 15 deg
+  // over the measured pitch, 6 steps of 300 outside the bound, three times the measured overshoot.
   EXPECT_EQ(r.nanCommands, 0);
   EXPECT_LT(r.finalRangeError, 0.05);
   EXPECT_GT(r.maxSpeed, 4.0);     // aggressive ...
@@ -59,6 +62,7 @@ TEST_P(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
   opt.rStar = 3.0;
   opt.duration = 10.0;
   const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);
+  // Measured: in bound 1.000, max roll 45 deg, worst second-half |r - r*| 0.78 m (the S path's turns at 3 m).
   EXPECT_EQ(r.nanCommands, 0);
   EXPECT_GE(r.inBoundFraction, 0.98);
   EXPECT_GT(r.maxRollDeg, 20.0); // the S path needs banking
@@ -77,6 +81,7 @@ TEST_P(ServoNMPC, VisibilityConstraintKeepsTheTargetInTheBound)
   const nmpcLoopResult rOff = nmpcRunClosedLoop(taskOff, nmpcLoopOptions());
   vpServoNMPC taskOn(nmpcTestConfig(GetParam()));
   const nmpcLoopResult rOn = nmpcRunClosedLoop(taskOn, nmpcLoopOptions());
+  // Measured: off, in bound 0.947 and max pitch 45 deg; on, 1.000 and 19.7 deg. 0.99 and 40 deg split them.
   EXPECT_LT(rOff.inBoundFraction, 0.99);
   EXPECT_GT(rOff.maxPitchDeg, 40.0);
   EXPECT_GE(rOn.inBoundFraction, 0.99);
@@ -98,6 +103,7 @@ TEST_P(ServoNMPC, TimeToCollisionReducesOvershoot)
   };
   const nmpcLoopResult none = run(vpServoNMPCConfig::CONSTRAINT_NONE);
   const nmpcLoopResult ttc = run(vpServoNMPCConfig::CONSTRAINT_TTC);
+  // Measured: overshoot 1.55 m without, 0.073 m with the TTC constraint (a factor of 21; asserted: 4).
   EXPECT_GT(none.overshoot, 0.5);
   EXPECT_LT(ttc.overshoot, 0.2);
   EXPECT_LT(ttc.overshoot, 0.25 * none.overshoot);
@@ -221,6 +227,7 @@ TEST_P(ServoNMPC, OutageReplaysTheStoredPlanThenHovers)
       EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
     }
   };
+  // At rest to 0.1 m/s and level to 2 deg (measured: 0.014 m/s and 0.03 deg; 0.032 m/s from the fast flight).
   hoverFor(plant, 4.0);
   EXPECT_GT(plant.R[2][2], std::cos(vpMath::rad(2.0)));
   EXPECT_LT(plant.v.frobeniusNorm(), 0.1);
@@ -279,8 +286,8 @@ TEST_P(ServoNMPC, OutagePropagationTracksTheTrueFeature)
     }
     plant.step(u, 0.05);
   }
-  EXPECT_LT(worstRange, 0.05);
-  EXPECT_LT(worstBearing, 0.01);
+  EXPECT_LT(worstRange, 0.05);           // measured 3e-4 m
+  EXPECT_LT(worstBearing, 0.01);         // measured 5e-6
   EXPECT_NEAR(plant.range(), 1.9, 0.05); // default p* = (2, 0, 0) from the body origin, camera 0.1 m ahead
 }
 
@@ -300,13 +307,13 @@ TEST_P(ServoNMPC, TimeVaryingReferenceAndTargetVelocityAreUsed)
   still.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
   still.computeControlLaw(featureOf(plant), plant.v, plant.q());
   const double endStill = still.getPredictedRelativePositions()[20][0];
-  EXPECT_LT(endRamp, endStill - 0.5);
+  EXPECT_LT(endRamp, endStill - 0.5); // measured 4.38 vs 5.00 m
   // A target receding at 2 m/s is predicted to recede: the zero-input prediction grows the range.
   vpServoNMPC follow(nmpcTestConfig(GetParam()));
   follow.setDesiredRelativePosition(vec3(5.0, 0.0, 0.0));
   follow.setTargetVelocity(vec3(2.0, 0.0, 0.0));
   follow.computeControlLaw(featureOf(plant), plant.v, plant.q());
-  EXPECT_GT(follow.getPlan().range(20), 5.0);
+  EXPECT_GT(follow.getPlan().range(20), 5.0); // measured 5.95 m
 }
 
 TEST_P(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
@@ -323,7 +330,8 @@ TEST_P(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
   EXPECT_GT(std::hypot(u[1], u[2]), 1.0);             // levelling rate, even when exactly inverted
   EXPECT_DOUBLE_EQ(u[3], 0.0);
   // Flown on the truth plant for 3 s (measurement whenever the target is in front of the camera): upright (< 20 deg)
-  // within 2.5 s (measured: 2.0 s), and once upright never again beyond the safety tilt, the solver having taken over.
+  // within 2.5 s (measured: 1.05 s), and once upright never again beyond the safety tilt (measured 45 deg, safety
+  // 75 deg), the solver having taken over.
   vpColVector uk = u;
   double firstUprightT = -1, worstAfterDeg = 0;
   for (int i = 1; i <= 60; ++i) {
