@@ -124,8 +124,10 @@ TEST(QuadrotorBaselines, CommandsRespectTheActuationLimits)
   for (const std::string &name : {std::string("ibvs-est"), std::string("follow")}) {
     std::unique_ptr<vpQuadrotorController> c = vpQuadrotorControllerFactory::create(name, sc);
     vpCommandChecker check(*c, so.simulation);
-    sc.run(check);
-    EXPECT_GT(check.steps, 100) << name;
+    const std::vector<vpFlightRecord> log = sc.run(check);
+    // The checker saw every command of the flight: one per control step of the 10 s.
+    EXPECT_EQ(static_cast<size_t>(check.steps), log.size()) << name;
+    EXPECT_EQ(check.steps, static_cast<int>(std::lround(so.simulation.duration / sc.dt()))) << name;
     EXPECT_EQ(check.nonFinite, 0) << name;
     EXPECT_EQ(check.outside, 0) << name;
     // The limits bind (the check is not vacuous): the rates reach them.

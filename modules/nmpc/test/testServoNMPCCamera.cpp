@@ -417,6 +417,10 @@ TEST(ServoNMPCCamera, BadInputThrowsAndLeavesTheTaskUnchanged)
   EXPECT_THROW(task.setConfig(bad), vpServoException);
   EXPECT_THROW(vpServoNMPCCamera{bad}, vpServoException);
   const vpServoNMPCCameraConfig def;
+  const double twistMax[6] = {0.5, 0.5, 0.5, 1.0, 1.0, 1.0}; // documented: 0.5 m/s and 1 rad/s per axis
+  ASSERT_EQ(vpServoNMPCCameraConfig::defaultTwistMax().size(), 6u);
+  for (unsigned int j = 0; j < 6; ++j)
+    EXPECT_EQ(vpServoNMPCCameraConfig::defaultTwistMax()[j], twistMax[j]);
   EXPECT_EQ(task.getConfig().horizon, def.horizon);
   EXPECT_EQ(task.getConfig().dt, def.dt);
   EXPECT_EQ(task.getConfig().boundUMin, def.boundUMin);

@@ -40,6 +40,24 @@ TEST(ServoNMPCTracking, DefaultsAreTheTaskAndEstimatorDefaults)
   const vpServoNMPCTracking t(c);
   EXPECT_EQ(t.getEstimator().getConfig().dt, 0.04);
   EXPECT_EQ(t.getEstimator().getConfig().cam.get_px(), c.task.cam.get_px());
+  // estimatorConfig(): the estimator's own settings with the task's step, intrinsics and extrinsics, the values set
+  // here.
+  c.task.cam = vpCameraParameters(300.0, 310.0, 320.0, 200.0);
+  c.task.p_BC = vpColVector({0.15, -0.02, 0.03});
+  c.task.R_BC = vpRotationMatrix({0, 0, 1, 1, 0, 0, 0, 1, 0});
+  c.estimator.pixelNoise = 0.7;
+  const vpTargetMotionEstimatorConfig e = c.estimatorConfig();
+  EXPECT_EQ(e.dt, 0.04);
+  EXPECT_EQ(e.cam.get_px(), 300.0);
+  EXPECT_EQ(e.cam.get_py(), 310.0);
+  EXPECT_EQ(e.cam.get_u0(), 320.0);
+  EXPECT_EQ(e.cam.get_v0(), 200.0);
+  EXPECT_EQ(e.p_BC[0], 0.15);
+  EXPECT_EQ(e.p_BC[1], -0.02);
+  EXPECT_EQ(e.p_BC[2], 0.03);
+  EXPECT_EQ(e.R_BC[1][0], 1.0);
+  EXPECT_EQ(e.R_BC[0][2], 1.0);
+  EXPECT_EQ(e.pixelNoise, 0.7);
 }
 
 TEST(ServoNMPCTracking, OutageIsCountedFromTheLastDetectionThenHovers)

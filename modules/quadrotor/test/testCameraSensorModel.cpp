@@ -156,7 +156,9 @@ TEST(CameraSensorModel, DropoutsFollowFractionAndBurst)
 TEST(CameraSensorModel, LatencyDelaysBySteps)
 {
   vpCameraSensorModel cam = makeCam();
+  EXPECT_EQ(cam.getLatency(), 0u);
   cam.setLatency(3);
+  EXPECT_EQ(cam.getLatency(), 3u);
   cam.setSeed(1);
   vpCameraSensorModel ref = makeCam();
   for (int k = 0; k < 20; ++k) {
@@ -224,4 +226,20 @@ TEST(QuadrotorScenario, MovingStartsWithZeroImageAndRangeError)
   EXPECT_NEAR(m.u, sc.cameraParameters().get_u0(), 1e-9);
   EXPECT_NEAR(m.v, sc.cameraParameters().get_v0(), 1e-9);
   EXPECT_NEAR(m.range, sc.rStar(), 1e-9);
+  EXPECT_EQ(sc.getName(), "moving");
+}
+
+// The principal point of the scenario camera: the image centre unless u0 / v0 are set (the documented default).
+TEST(QuadrotorScenario, PrincipalPointDefaultsToTheImageCentre)
+{
+  vpCameraSensorModelOptions o;
+  o.imageWidth = 640;
+  o.imageHeight = 400;
+  EXPECT_EQ(o.principalU(), 320.0);
+  EXPECT_EQ(o.principalV(), 200.0);
+  o.u0 = 300.5;
+  o.v0 = 180.25;
+  EXPECT_EQ(o.principalU(), 300.5);
+  EXPECT_EQ(o.principalV(), 180.25);
+  EXPECT_EQ(o.cameraParameters().get_v0(), 180.25);
 }
