@@ -4,8 +4,6 @@
  */
 // The setters of vpServoNMPC and vpNMPCSolver on their success path, each checked by its effect on the plan against
 // an independent truth: the kinematics of the plan, the geometry of the measurement, the limits and weights given.
-#include "nmpcClosedLoop.h"
-
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
@@ -20,6 +18,14 @@
 
 namespace {
 const vpQuaternionVector kLevel(0, 0, 0, 1);
+
+//! The default configuration with a generous wall-time cap: the plans must not depend on the machine load.
+vpServoNMPCConfig nmpcTestConfig()
+{
+  vpServoNMPCConfig c;
+  c.maxSolveTime = 1.0;
+  return c;
+}
 
 //! Unit bearing along (x, y, 1) in the camera frame.
 vpColVector ahead(double x, double y)
