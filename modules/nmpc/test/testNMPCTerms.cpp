@@ -370,12 +370,12 @@ TEST(NMPCTerms, TermCostsAreHalfTheSquaredRowsOfTheirSlots)
   }
   std::array<double, kTermSlots> c;
   solver.termCosts(x0, U, c.data());
-  HorizonCost rows(&solver.settings(), &x0);
+  HorizonCost rows(&solver.problem(), &x0);
   std::vector<std::vector<double>> par{U};
   std::vector<double> r;
   ASSERT_TRUE(nmpcEvaluate(rows, par, r));
   ASSERT_EQ(r.size(), static_cast<size_t>(kStageRows * N));
-  const std::array<TermSlot, kTermSlots> slots = termSlots(solver.settings());
+  const std::array<TermSlot, kTermSlots> slots = termSlots(solver.problem());
   double total = 0;
   int active = 0;
   for (size_t t = 0; t < slots.size(); ++t) {
