@@ -24,6 +24,9 @@ ACCELERATIONS = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
 RANGE_NOISES = [0.0, 0.04, 0.08]
 MOTIONS = [("gate", "gate: along the line of sight"), ("moving", "S path: across the line of sight")]
 THRESHOLD = 0.9
+# The physical limits of the default vehicle and camera (doc/robustness.md, "Physical limit"): along the line of
+# sight g tan(beta_v), tan(beta_v) = (bound_h / 2) / f_y = 168 / 448.1; across it the tilt limit's g tan(45 deg).
+LIMITS = [(9.81 * 168.0 / 448.1, "along", "tab:red"), (9.81 * math.tan(math.radians(45.0)), "across", "tab:purple")]
 
 
 def nearest(levels, x):
@@ -112,6 +115,8 @@ def main(argv):
             ax2.plot(xs, ys, "o-" if motion == "gate" else "s--",
                      label="%s, %s (%d runs, %d collisions)" % (name, label.split(":")[0], runs, collisions))
     ax2.axhline(THRESHOLD, color="grey", lw=0.8, ls=":")
+    for a, side, colour in LIMITS:
+        ax2.axvline(a, color=colour, lw=1, ls="-.", label="physical limit %s the line of sight, %.2f m/s^2" % (side, a))
     ax2.set_xlabel("peak target acceleration [m/s^2] (gate: along the line of sight; S path: across it)")
     ax2.set_ylabel("success rate (all range noise levels)")
     ax2.set_ylim(-0.05, 1.05)

@@ -1,10 +1,13 @@
 // Physics of the truth simulator against closed-form references (hover, free fall, constant-rate rotation,
 // saturations, drag dissipation) and determinism of a full scenario.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include <visp3/core/vpException.h>
+#include <visp3/core/vpMath.h>
+#include <visp3/core/vpRxyzVector.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
@@ -319,4 +322,73 @@ TEST(QuadrotorScenario, MeasurementSourceIsDelayedByTheLatency)
       EXPECT_NEAR(log[k].measU, 1000.0 * log[k - 3].t, 1e-9) << k;
     }
   }
+}
+
+namespace {
+// The truth vehicle held at a fixed attitude with the thrust that keeps its height: the horizontal acceleration it
+// reaches (mean over the first 0.2 s from rest, where the drag is below 0.1 m/s^2) and the pixel where a target
+// level with the camera, 2 m ahead, is seen.
+struct HeldTilt
+{
+  double ax = 0, ay = 0, az = 0;
+  vpCameraMeasurement seen;
+};
+
+HeldTilt holdTilt(const vpQuadrotorScenario &sc, double roll, double pitch)
+{
+  vpQuadrotorState x = vpQuadrotorState::atRest(0, 0, 1, 0.0);
+  const vpRotationMatrix R(vpRxyzVector(roll, pitch, 0.0));
+  x.q_WB = vpQuaternionVector(R);
+  const double c = 9.81 / (std::cos(roll) * std::cos(pitch));
+  x.thrust = c;
+  vpQuadrotorSimulator sim;
+  sim.setState(x);
+  HeldTilt h;
+  const vpCameraSensorModel camera = sc.makeCamera();
+  vpColVector p_T = x.p_W + static_cast<vpMatrix>(R) * camera.get_bMc().getTranslationVector();
+  p_T[0] += 2.0;
+  h.seen = camera.project(x.wMb(), p_T);
+  for (int k = 0; k < 4; ++k)
+    sim.step(cmd(c, 0, 0, 0), 0.05);
+  const vpQuadrotorState y = sim.getState();
+  h.ax = y.v_W[0] / 0.2;
+  h.ay = y.v_W[1] / 0.2;
+  h.az = y.v_W[2] / 0.2;
+  return h;
+}
+} // namespace
+
+// The physical limit of the operating envelope (doc/robustness.md, "Physical limit"). Along the line of sight the
+// vehicle accelerates by pitching, which moves a level target vertically in the image: the largest acceleration
+// that keeps it in the bound is g tan(beta_v), tan(beta_v) = (bound_h / 2) / f_y = 168 / 448.1, 3.68 m/s^2.
+// Across it the vehicle rolls about the optical axis, which leaves a centred target where it is: the limit is the
+// tilt limit's g tan(theta_max) = 9.81 m/s^2 (thrust g / cos(theta_max) = 13.9 <= thrust_max = 20 m/s^2).
+TEST(OperatingEnvelope, PhysicalLimitsAlongAndAcrossTheLineOfSight)
+{
+  const vpQuadrotorScenario sc("gate");
+  const vpCameraSensorModelOptions &o = sc.options().camera;
+  const double vMin = o.principalV() - 0.5 * o.boundHeight;
+  const double tanBeta = 0.5 * o.boundHeight / o.fy, aAlong = 9.81 * tanBeta;
+  EXPECT_NEAR(aAlong, 3.678, 1e-3);
+  // Pitching forward (accelerating towards the target) by 2 % less / more than beta_v.
+  const HeldTilt inside = holdTilt(sc, 0.0, 0.98 * std::atan(tanBeta));
+  const HeldTilt outside = holdTilt(sc, 0.0, 1.02 * std::atan(tanBeta));
+  std::printf("along: a = %.3f m/s^2 with the target at v = %.1f px, a = %.3f at v = %.1f px (bound from %.1f px), "
+              "limit %.3f\n",
+              inside.ax, inside.seen.v, outside.ax, outside.seen.v, vMin, aAlong);
+  EXPECT_GT(inside.seen.v, vMin);
+  EXPECT_LT(outside.seen.v, vMin);
+  EXPECT_LT(inside.ax, aAlong);
+  EXPECT_GT(outside.ax, aAlong - 0.1); // the drag of the first 0.2 s takes < 0.1 m/s^2
+  EXPECT_NEAR(inside.ax, 9.81 * std::tan(0.98 * std::atan(tanBeta)), 0.1);
+  EXPECT_NEAR(inside.az, 0.0, 0.1);
+  // Rolling at the tilt limit: the centred target stays centred, the lateral acceleration is g tan(theta_max).
+  const double thetaMax = vpMath::rad(45.0); // vpServoNMPCConfig::tiltMax
+  const HeldTilt roll = holdTilt(sc, thetaMax, 0.0);
+  std::printf("across: a = %.3f m/s^2 at roll %.1f deg, target at (%.2f, %.2f) px\n", -roll.ay, vpMath::deg(thetaMax),
+              roll.seen.u, roll.seen.v);
+  EXPECT_NEAR(roll.seen.u, o.principalU(), 1e-6);
+  EXPECT_NEAR(roll.seen.v, o.principalV(), 1e-6);
+  EXPECT_NEAR(std::fabs(roll.ay), 9.81 * std::tan(thetaMax), 0.15);
+  EXPECT_LE(9.81 / std::cos(thetaMax), sc.options().simulation.thrustMax);
 }
