@@ -26,7 +26,8 @@ MOTIONS = [("gate", "gate: along the line of sight"), ("moving", "S path: across
 THRESHOLD = 0.9
 # The physical limits of the default vehicle and camera (doc/robustness.md, "Physical limit"): along the line of
 # sight g tan(beta_v), tan(beta_v) = (bound_h / 2) / f_y = 168 / 448.1; across it the tilt limit's g tan(45 deg).
-LIMITS = [(9.81 * 168.0 / 448.1, "along", "tab:red"), (9.81 * math.tan(math.radians(45.0)), "across", "tab:purple")]
+GRAVITY = 9.81  # vpStandardGravity of <visp3/vispnmpc_config.h>
+LIMITS = [(GRAVITY * 168.0 / 448.1, "along", "tab:red"), (GRAVITY * math.tan(math.radians(45.0)), "across", "tab:purple")]
 
 
 def nearest(levels, x):

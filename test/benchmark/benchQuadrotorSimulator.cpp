@@ -25,7 +25,7 @@ static void BM_SimulatorControlPeriod(benchmark::State &state)
   vpQuadrotorSimulator sim;
   sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   vpColVector u(4, 0.0);
-  u[0] = 9.81;
+  u[0] = vpStandardGravity;
   u[1] = 0.1;
   for (auto _ : state)
     sim.step(u, 0.05); // 50 inner steps

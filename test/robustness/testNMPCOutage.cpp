@@ -45,7 +45,7 @@ TEST(NMPCOutage, HoverBeforeAnyMeasurement)
   const vpColVector u = task.computeControlLawWithoutMeasurement(vec(0, 0, 0), attitude(0, 0, 0));
   EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_HOVER);
   ASSERT_EQ(u.size(), 4u);
-  EXPECT_NEAR(u[0], 9.81, 1e-12); // level: hover thrust
+  EXPECT_NEAR(u[0], vpStandardGravity, 1e-12); // level: hover thrust
   EXPECT_NEAR(u[1], 0.0, 1e-12);
   EXPECT_NEAR(u[2], 0.0, 1e-12);
   EXPECT_NEAR(u[3], 0.0, 1e-12);
@@ -124,7 +124,7 @@ TEST(NMPCOutage, SafeHoverAfterTimeoutLevelsAndHoldsAltitude)
       ASSERT_TRUE(allFinite(u));
       // Altitude: the vertical component of the thrust balances gravity.
       const vpRotationMatrix R(qTilted);
-      EXPECT_NEAR(u[0] * R[2][2], 9.81, 1e-9);
+      EXPECT_NEAR(u[0] * R[2][2], vpStandardGravity, 1e-9);
       // Levelling: integrating the commanded body rates a short time reduces the tilt of the body z axis.
       vpColVector w = vec(u[1], u[2], u[3]);
       const vpRotationMatrix R2 = R * vpRotationMatrix(vpThetaUVector(w[0] * 0.01, w[1] * 0.01, w[2] * 0.01));

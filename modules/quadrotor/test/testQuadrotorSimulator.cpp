@@ -339,7 +339,7 @@ HeldTilt holdTilt(const vpQuadrotorScenario &sc, double roll, double pitch)
   vpQuadrotorState x = vpQuadrotorState::atRest(0, 0, 1, 0.0);
   const vpRotationMatrix R(vpRxyzVector(roll, pitch, 0.0));
   x.q_WB = vpQuaternionVector(R);
-  const double c = 9.81 / (std::cos(roll) * std::cos(pitch));
+  const double c = vpStandardGravity / (std::cos(roll) * std::cos(pitch));
   x.thrust = c;
   vpQuadrotorSimulator sim;
   sim.setState(x);
@@ -368,7 +368,7 @@ TEST(OperatingEnvelope, PhysicalLimitsAlongAndAcrossTheLineOfSight)
   const vpQuadrotorScenario sc("gate");
   const vpCameraSensorModelOptions &o = sc.options().camera;
   const double vMin = o.principalV() - 0.5 * o.boundHeight;
-  const double tanBeta = 0.5 * o.boundHeight / o.fy, aAlong = 9.81 * tanBeta;
+  const double tanBeta = 0.5 * o.boundHeight / o.fy, aAlong = vpStandardGravity * tanBeta;
   EXPECT_NEAR(aAlong, 3.678, 1e-3);
   // Pitching forward (accelerating towards the target) by 2 % less / more than beta_v.
   const HeldTilt inside = holdTilt(sc, 0.0, 0.98 * std::atan(tanBeta));
@@ -380,7 +380,7 @@ TEST(OperatingEnvelope, PhysicalLimitsAlongAndAcrossTheLineOfSight)
   EXPECT_LT(outside.seen.v, vMin);
   EXPECT_LT(inside.ax, aAlong);
   EXPECT_GT(outside.ax, aAlong - 0.1); // the drag of the first 0.2 s takes < 0.1 m/s^2
-  EXPECT_NEAR(inside.ax, 9.81 * std::tan(0.98 * std::atan(tanBeta)), 0.1);
+  EXPECT_NEAR(inside.ax, vpStandardGravity * std::tan(0.98 * std::atan(tanBeta)), 0.1);
   EXPECT_NEAR(inside.az, 0.0, 0.1);
   // Rolling at the tilt limit: the centred target stays centred, the lateral acceleration is g tan(theta_max).
   const double thetaMax = vpMath::rad(45.0); // vpServoNMPCConfig::tiltMax
@@ -389,6 +389,6 @@ TEST(OperatingEnvelope, PhysicalLimitsAlongAndAcrossTheLineOfSight)
               roll.seen.u, roll.seen.v);
   EXPECT_NEAR(roll.seen.u, o.principalU(), 1e-6);
   EXPECT_NEAR(roll.seen.v, o.principalV(), 1e-6);
-  EXPECT_NEAR(std::fabs(roll.ay), 9.81 * std::tan(thetaMax), 0.15);
-  EXPECT_LE(9.81 / std::cos(thetaMax), sc.options().simulation.thrustMax);
+  EXPECT_NEAR(std::fabs(roll.ay), vpStandardGravity * std::tan(thetaMax), 0.15);
+  EXPECT_LE(vpStandardGravity / std::cos(thetaMax), sc.options().simulation.thrustMax);
 }
