@@ -32,6 +32,16 @@ double largestStd(const Mat12 &P, int i)
   const Eigen::SelfAdjointEigenSolver<Mat3> es(P.block<3, 3>(i, i), Eigen::EigenvaluesOnly);
   return std::sqrt(std::max(0.0, es.eigenvalues()[2]));
 }
+
+//! The 3 state entries of the estimate \p e from \p offset; zero without an estimate.
+vpColVector stateBlock(const StepRecord *e, unsigned int offset)
+{
+  vpColVector out(3, 0.0);
+  if (e)
+    for (unsigned int i = 0; i < 3; ++i)
+      out[i] = e->x[offset + i];
+  return out;
+}
 } // namespace
 
 //! The parts of the filter (model bank, IMM, measurement model, history) and the counters of the public class.
@@ -315,29 +325,17 @@ double vpTargetMotionEstimator::getRestProbability() const
 
 vpColVector vpTargetMotionEstimator::getRelativePosition() const
 {
-  vpColVector out(3, 0.0);
-  if (const StepRecord *e = m_impl->history.current())
-    for (unsigned int i = 0; i < 3; ++i)
-      out[i] = e->x[i];
-  return out;
+  return stateBlock(m_impl->history.current(), 0);
 }
 
 vpColVector vpTargetMotionEstimator::getTargetVelocity() const
 {
-  vpColVector out(3, 0.0);
-  if (const StepRecord *e = m_impl->history.current())
-    for (unsigned int i = 0; i < 3; ++i)
-      out[i] = e->x[3 + i];
-  return out;
+  return stateBlock(m_impl->history.current(), 3);
 }
 
 vpColVector vpTargetMotionEstimator::getTargetAcceleration() const
 {
-  vpColVector out(3, 0.0);
-  if (const StepRecord *e = m_impl->history.current())
-    for (unsigned int i = 0; i < 3; ++i)
-      out[i] = e->x[6 + i];
-  return out;
+  return stateBlock(m_impl->history.current(), 6);
 }
 
 vpMatrix vpTargetMotionEstimator::getCovariance() const

@@ -26,22 +26,29 @@ void fail(const std::string &field, const std::string &what)
 {
   throw vpException(vpException::badValue, "vpTargetMotionEstimatorConfig: " + field + " " + what);
 }
+
+void requireNonNegative(const std::string &field, double v)
+{
+  if (!std::isfinite(v) || v < 0.0)
+    fail(field, "must be finite and >= 0");
+}
+
+//! \p why, when given, completes the message of a failure.
+void requirePositive(const std::string &field, double v, const std::string &why = "")
+{
+  if (!std::isfinite(v) || !(v > 0.0))
+    fail(field, "must be finite and > 0" + why);
+}
 } // namespace
 
 void vpTargetMotionEstimatorConfig::validate() const
 {
-  if (!std::isfinite(dt) || !(dt > 0.0))
-    fail("dt", "must be finite and > 0");
-  if (!std::isfinite(tau) || !(tau > 0.0))
-    fail("tau", "must be finite and > 0");
-  if (!std::isfinite(sigmaAcceleration) || sigmaAcceleration < 0.0)
-    fail("sigmaAcceleration", "must be finite and >= 0");
-  if (!std::isfinite(sigmaAccelerationQuiet) || sigmaAccelerationQuiet < 0.0)
-    fail("sigmaAccelerationQuiet", "must be finite and >= 0");
-  if (!std::isfinite(sigmaDriftRest) || sigmaDriftRest < 0.0)
-    fail("sigmaDriftRest", "must be finite and >= 0");
-  if (!std::isfinite(restEntryRate) || restEntryRate < 0.0)
-    fail("restEntryRate", "must be finite and >= 0");
+  requirePositive("dt", dt);
+  requirePositive("tau", tau);
+  requireNonNegative("sigmaAcceleration", sigmaAcceleration);
+  requireNonNegative("sigmaAccelerationQuiet", sigmaAccelerationQuiet);
+  requireNonNegative("sigmaDriftRest", sigmaDriftRest);
+  requireNonNegative("restEntryRate", restEntryRate);
   if (motionModel != MOTION_SINGER_ACCELERATION && motionModel != MOTION_SINGER_JERK &&
       motionModel != MOTION_MANOEUVRE_JERK && motionModel != MOTION_MANOEUVRE_HARMONIC)
     fail("motionModel", "must be one of the vpMotionModel enumerators");
@@ -58,29 +65,20 @@ void vpTargetMotionEstimatorConfig::validate() const
         if (!(w > 0.0))
           fail("manoeuvreFrequencies", "entries must be > 0 with adaptiveFrequency (the bank keeps their ratios)");
   }
-  if (!std::isfinite(frequencyTimeConstant) || !(frequencyTimeConstant > 0.0))
-    fail("frequencyTimeConstant", "must be finite and > 0");
+  requirePositive("frequencyTimeConstant", frequencyTimeConstant);
   if (!std::isfinite(minManoeuvreFrequency) || !(minManoeuvreFrequency > 0.0) || minManoeuvreFrequency > 100.0)
     fail("minManoeuvreFrequency", "must be finite and in (0, 100] rad/s");
   if (!std::isfinite(maxManoeuvreFrequency) || maxManoeuvreFrequency < minManoeuvreFrequency ||
       maxManoeuvreFrequency > 100.0)
     fail("maxManoeuvreFrequency", "must be finite and in [minManoeuvreFrequency, 100] rad/s");
-  if (!std::isfinite(sigmaJerk) || sigmaJerk < 0.0)
-    fail("sigmaJerk", "must be finite and >= 0");
-  if (!std::isfinite(sigmaJerkQuiet) || sigmaJerkQuiet < 0.0)
-    fail("sigmaJerkQuiet", "must be finite and >= 0");
-  if (!std::isfinite(sigmaJerkHarmonic) || sigmaJerkHarmonic < 0.0)
-    fail("sigmaJerkHarmonic", "must be finite and >= 0");
-  if (!std::isfinite(initialJerkStd) || initialJerkStd < 0.0)
-    fail("initialJerkStd", "must be finite and >= 0");
-  if (!std::isfinite(modeSwitchRate) || modeSwitchRate < 0.0)
-    fail("modeSwitchRate", "must be finite and >= 0");
-  if (!std::isfinite(pixelNoise) || !(pixelNoise > 0.0))
-    fail("pixelNoise", "must be finite and > 0 (it keeps the measurement covariance positive definite)");
-  if (!std::isfinite(rangeNoise) || !(rangeNoise > 0.0))
-    fail("rangeNoise", "must be finite and > 0 (it keeps the measurement covariance positive definite)");
-  if (!std::isfinite(velocityNoise) || velocityNoise < 0.0)
-    fail("velocityNoise", "must be finite and >= 0");
+  requireNonNegative("sigmaJerk", sigmaJerk);
+  requireNonNegative("sigmaJerkQuiet", sigmaJerkQuiet);
+  requireNonNegative("sigmaJerkHarmonic", sigmaJerkHarmonic);
+  requireNonNegative("initialJerkStd", initialJerkStd);
+  requireNonNegative("modeSwitchRate", modeSwitchRate);
+  requirePositive("pixelNoise", pixelNoise, " (it keeps the measurement covariance positive definite)");
+  requirePositive("rangeNoise", rangeNoise, " (it keeps the measurement covariance positive definite)");
+  requireNonNegative("velocityNoise", velocityNoise);
   if (!std::isfinite(cam.get_px()) || !(cam.get_px() > 0.0) || !std::isfinite(cam.get_py()) || !(cam.get_py() > 0.0) ||
       !std::isfinite(cam.get_u0()) || !std::isfinite(cam.get_v0()))
     fail("cam", "must have finite intrinsics with px, py > 0");
@@ -105,16 +103,13 @@ void vpTargetMotionEstimatorConfig::validate() const
                      R_BC[0][2] * (R_BC[1][0] * R_BC[2][1] - R_BC[1][1] * R_BC[2][0]);
   if (std::fabs(det - 1.0) > 1e-6)
     fail("R_BC", "must be a rotation matrix (determinant +1)");
-  if (!std::isfinite(initialVelocityStd) || initialVelocityStd < 0.0)
-    fail("initialVelocityStd", "must be finite and >= 0");
-  if (!std::isfinite(initialAccelerationStd) || initialAccelerationStd < 0.0)
-    fail("initialAccelerationStd", "must be finite and >= 0");
+  requireNonNegative("initialVelocityStd", initialVelocityStd);
+  requireNonNegative("initialAccelerationStd", initialAccelerationStd);
   if (maxLatencySteps > 10000)
     fail("maxLatencySteps", "must be <= 10000");
   if (std::isnan(gateThreshold) || !(gateThreshold > 0.0))
     fail("gateThreshold", "must be > 0 (+inf disables the gate)");
   if (std::isnan(maxPositionStd) || !(maxPositionStd > 0.0))
     fail("maxPositionStd", "must be > 0");
-  if (!std::isfinite(maxRelativePositionStd) || maxRelativePositionStd < 0.0)
-    fail("maxRelativePositionStd", "must be finite and >= 0");
+  requireNonNegative("maxRelativePositionStd", maxRelativePositionStd);
 }
