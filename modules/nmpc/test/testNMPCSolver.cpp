@@ -20,9 +20,11 @@ double angleDeg(const vpColVector &a, const vpColVector &b)
   return vpMath::deg(std::atan2(vpColVector::crossProd(a, b).frobeniusNorm(), vpColVector::dotProd(a, b)));
 }
 
-// A solver flown a few steps in the simulator (so that the plan pitches, rolls and moves), then solved once more.
+// A solver flown a few steps in \p sim from rest at (0, 0, 1) (so that the plan pitches, rolls and moves), then solved
+// once more; \p sim is left in the flown state.
 vpNMPCSolver flownSolver(vpQuadrotorSimulator &sim, const vpColVector &pT)
 {
+  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   vpNMPCSolver solver(nmpcTestConfig());
   solver.setDesiredRelativePosition(vpColVector{4.0, 0.0, 0.0});
   for (int i = 0; i < 15; ++i) {
@@ -43,7 +45,6 @@ vpNMPCSolver flownSolver(vpQuadrotorSimulator &sim, const vpColVector &pT)
 TEST(NMPCSolver, PlanAccessorsAgreeWithTheGeometryOfEachStage)
 {
   vpQuadrotorSimulator sim;
-  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   const vpColVector pT{12.0, 2.0, 2.0};
   const vpNMPCSolver solver = flownSolver(sim, pT);
   const vpNMPCPlan &plan = solver.getPlan();
@@ -90,7 +91,6 @@ TEST(NMPCSolver, PlanAccessorsAgreeWithTheGeometryOfEachStage)
 TEST(NMPCSolver, PlannedInputsRespectTheBoundsAndMatchTheMatrixForms)
 {
   vpQuadrotorSimulator sim;
-  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   const vpNMPCSolver solver = flownSolver(sim, vpColVector{12.0, -2.0, 0.5});
   const vpNMPCPlan &plan = solver.getPlan();
   const vpServoNMPCConfig &cfg = solver.getConfig();
@@ -115,7 +115,6 @@ TEST(NMPCSolver, PlannedInputsRespectTheBoundsAndMatchTheMatrixForms)
 TEST(NMPCSolver, PlanPredictsTheSimulatorFedTheSamePlan)
 {
   vpQuadrotorSimulator sim;
-  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   const vpColVector pT{12.0, 1.0, 1.5};
   const vpNMPCSolver solver = flownSolver(sim, pT);
   const vpNMPCPlan &plan = solver.getPlan();
@@ -134,7 +133,6 @@ TEST(NMPCSolver, PlanPredictsTheSimulatorFedTheSamePlan)
 TEST(NMPCSolver, WarmStartIsThePreviousPlanShiftedByOneStep)
 {
   vpQuadrotorSimulator sim;
-  sim.setState(vpQuadrotorState::atRest(0, 0, 1, 0));
   vpNMPCSolver solver = flownSolver(sim, vpColVector{12.0, 1.0, 1.5});
   const vpMatrix before = solver.getPlan().getInputs();
   solver.advancePlan();
