@@ -15,11 +15,18 @@
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
+namespace {
+// The scenario of \p so with the target's velocity shared with the controllers (share_target_velocity = 1).
+vpQuadrotorScenario sharingTargetVelocity(vpQuadrotorScenarioOptions so)
+{
+  so.simulation.shareTargetVelocity = true;
+  return vpQuadrotorScenario(so);
+}
+} // namespace
+
 TEST(QuadrotorControllerFactory, BuildsEachControllerFromTheScenario)
 {
-  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
-  so.simulation.shareTargetVelocity = true;
-  const vpQuadrotorScenario sc(so);
+  const vpQuadrotorScenario sc = sharingTargetVelocity(vpQuadrotorScenarioOptions::gate());
   vpQuadrotorControllerOptions o;
   o.nmpc.task.horizon = 15;
   o.ibvs.lambdaZero = 3.0;
@@ -35,16 +42,14 @@ TEST(QuadrotorControllerFactory, BuildsEachControllerFromTheScenario)
   const auto *b = dynamic_cast<const vpQuadrotorIbvsController *>(ibvs.get());
   ASSERT_NE(b, nullptr);
   EXPECT_TRUE(b->getGains().useTargetVelocity); // share_target_velocity = 1
-  EXPECT_EQ(b->getGains().maxRate, so.simulation.rateXYMax);
+  EXPECT_EQ(b->getGains().maxRate, sc.options().simulation.rateXYMax);
   EXPECT_EQ(b->getGains().lambdaZero, 3.0);
   EXPECT_THROW(vpQuadrotorControllerFactory::create("pid", sc), vpException);
 }
 
 TEST(QuadrotorControllerFactory, OptionsChangeOnlyWhatTheySay)
 {
-  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::moving();
-  so.simulation.shareTargetVelocity = true;
-  const vpQuadrotorScenario sc(so);
+  const vpQuadrotorScenario sc = sharingTargetVelocity(vpQuadrotorScenarioOptions::moving());
   vpQuadrotorControllerOptions o;
   o.nmpc.task.maxSolveTime = 5.0;
   o.ibvsUseSharedTargetVelocity = false;
