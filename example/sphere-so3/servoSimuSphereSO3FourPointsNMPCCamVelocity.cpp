@@ -163,9 +163,7 @@ RunResult run(Kind kind, const Options &o, const vpFourPointsScene &scene)
       P[i].track(cMo);
       vpFeatureBuilderSphereSO3::create(s[i], P[i]);
       vpFeatureBuilder::create(p[i], P[i]);
-      res.minPointRange =
-          std::min(res.minPointRange,
-                   std::sqrt(P[i].get_X() * P[i].get_X() + P[i].get_Y() * P[i].get_Y() + P[i].get_Z() * P[i].get_Z()));
+      res.minPointRange = std::min(res.minPointRange, vpFourPointsRange(P[i]));
       double u, v;
       vpFourPointsPixel(scene.cam, P[i], u, v);
       allIn = allIn && u >= uMin && u <= uMax && v >= vMin && v <= vMax; // false for NaN

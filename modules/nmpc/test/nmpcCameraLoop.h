@@ -173,9 +173,7 @@ inline camLoopResult camLoopRun(camLoopController ctrl, const vpHomogeneousMatri
       P[i].track(cMo);
       vpFeatureBuilderSphereSO3::create(s[i], P[i]);
       vpFeatureBuilder::create(p[i], P[i]);
-      res.minPointRange =
-          std::min(res.minPointRange,
-                   std::sqrt(P[i].get_X() * P[i].get_X() + P[i].get_Y() * P[i].get_Y() + P[i].get_Z() * P[i].get_Z()));
+      res.minPointRange = std::min(res.minPointRange, vpFourPointsRange(P[i]));
       if (P[i].get_Z() <= 0) {
         allIn = false;
         res.worstBoundExcess = std::numeric_limits<double>::infinity();

@@ -104,6 +104,12 @@ inline bool vpFourPointsPixel(const vpCameraParameters &cam, const vpPoint &P, d
   return true;
 }
 
+//! Distance [m] of the tracked point P from the camera centre.
+inline double vpFourPointsRange(const vpPoint &P)
+{
+  return std::sqrt(P.get_X() * P.get_X() + P.get_Y() * P.get_Y() + P.get_Z() * P.get_Z());
+}
+
 //! The header of trajectory.csv: the run's name, then the fields of vpFourPointsSample.
 inline void vpFourPointsWriteCsvHeader(std::ostream &os)
 {
