@@ -4,7 +4,7 @@ vispnmpc_add_gtest(testNMPCModel testNMPCModel.cpp LIBS visp_nmpc Ceres::ceres E
 target_include_directories(testNMPCModel PRIVATE ${CMAKE_SOURCE_DIR}/modules/nmpc/src)
 # The behaviour tests (constraints, outage, bad input, tilt guard, ...) run on both solvers: TEST_P over the solver
 # (nmpcSolverParam.h), named Suite.Test/Stagewise and Suite.Test/Ceres.
-vispnmpc_add_gtest(testServoNMPC testServoNMPC.cpp LIBS visp_nmpc)
+vispnmpc_add_gtest(testServoNMPC testServoNMPC.cpp LIBS visp_nmpc vispnmpc_app)
 # The setters of vpServoNMPC and vpNMPCSolver, each by its effect on the plan.
 vispnmpc_add_gtest(testServoNMPCSetters testServoNMPCSetters.cpp LIBS visp_nmpc)
 if(TARGET visp_quadrotor)

@@ -3,6 +3,7 @@
 #include "../../../apps/nmpc-closed-loop/nmpcClosedLoop.h"
 #include "nmpcSolverParam.h"
 
+#include <visp3/common_app/vpRunStatistics.h>
 #include <visp3/vs/vpServoException.h>
 
 #include <gtest/gtest.h>
@@ -15,13 +16,6 @@ namespace {
 vpColVector vec3(double a, double b, double c)
 {
   return vpColVector{a, b, c};
-}
-bool finite(const vpColVector &u)
-{
-  for (unsigned i = 0; i < u.size(); ++i)
-    if (!std::isfinite(u[i]))
-      return false;
-  return true;
 }
 vpFeatureSphereSO3 featureOf(const nmpcTestPlant &p)
 {
@@ -187,7 +181,7 @@ TEST_P(ServoNMPC, BadInputThrowsAndLeavesTheTaskUsable)
 
     const vpColVector a = clean.computeControlLaw(s, plant.v, plant.q());
     const vpColVector b = abused.computeControlLaw(s, plant.v, plant.q());
-    ASSERT_TRUE(finite(b));
+    ASSERT_TRUE(vpAllFinite(b));
     for (unsigned j = 0; j < 4; ++j)
       EXPECT_DOUBLE_EQ(a[j], b[j]) << "step " << i;
     plant.step(a, 0.05);
@@ -277,7 +271,7 @@ TEST_P(ServoNMPC, OutagePropagationTracksTheTrueFeature)
     const bool dropped = i >= 30 && i < 40;
     const vpColVector u = dropped ? task.computeControlLawWithoutMeasurement(plant.v, plant.q())
                                   : task.computeControlLaw(featureOf(plant), plant.v, plant.q());
-    ASSERT_TRUE(finite(u));
+    ASSERT_TRUE(vpAllFinite(u));
     if (dropped) {
       EXPECT_EQ(task.getLastSolveStatus(), vpServoNMPCSummary::STATUS_OUTAGE_PROPAGATED);
       const vpNMPCPlan &plan = task.getPlan();
@@ -343,7 +337,7 @@ TEST_P(ServoNMPC, TiltGuardRightsAnInvertedVehicleAndResumes)
       worstAfterDeg = std::max(worstAfterDeg, tiltDeg);
     uk = plant.cameraPoint()[2] > 0 ? task.computeControlLaw(featureOf(plant), plant.v, plant.q())
                                     : task.computeControlLawWithoutMeasurement(plant.v, plant.q());
-    ASSERT_TRUE(finite(uk));
+    ASSERT_TRUE(vpAllFinite(uk));
   }
   std::cout << "inverted start: upright after " << firstUprightT << " s, then max tilt " << worstAfterDeg << " deg, z "
             << plant.p[2] << " m" << std::endl;
