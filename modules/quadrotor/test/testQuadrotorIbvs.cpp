@@ -7,12 +7,20 @@
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
-TEST(QuadrotorIbvs, ReachesStandoffOnShortenedStationaryScenario)
+namespace {
+// The stationary scenario with the target at 8 m and 8 s of flight.
+vpQuadrotorScenarioOptions shortenedStationary()
 {
   vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::stationary();
   o.target.x = 8;
   o.simulation.duration = 8;
-  const vpQuadrotorScenario sc(o);
+  return o;
+}
+} // namespace
+
+TEST(QuadrotorIbvs, ReachesStandoffOnShortenedStationaryScenario)
+{
+  const vpQuadrotorScenario sc(shortenedStationary());
   vpQuadrotorIbvsController ibvs(sc.makeCamera().get_bMc(), sc.rStar(), sc.ibvsGains());
   const std::vector<vpFlightRecord> log = sc.run(ibvs);
   const vpFlightMetrics m = sc.metrics(log);
@@ -27,9 +35,7 @@ TEST(QuadrotorIbvs, ReachesStandoffOnShortenedStationaryScenario)
 
 TEST(QuadrotorIbvs, ReducesRangeErrorWithNoisyDelayedMeasurements)
 {
-  vpQuadrotorScenarioOptions o = vpQuadrotorScenarioOptions::stationary();
-  o.target.x = 8;
-  o.simulation.duration = 8;
+  vpQuadrotorScenarioOptions o = shortenedStationary();
   o.camera.pixelNoise = 1;
   o.camera.rangeNoise = 0.03;
   o.camera.dropout = 0.1;
