@@ -33,6 +33,7 @@
 
 #include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/common_app/vpFlightParameters.h>
+#include <visp3/flight/vpAprilTagMeasurementSource.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
@@ -216,16 +217,11 @@ int main(int argc, char **argv)
       renderMs.push_back(m.renderMs);
       folder->writeImage(name, meas.getImage(), 9); // PNG at the highest zlib level, deterministic
       frames.push_back(m);
-      vpCameraMeasurement out;
-      out.inFront = m.trueInFront;
-      out.inImage = m.trueInImage;
-      if (m.valid) {
+      vpCameraMeasurement out = vpCameraMeasurementOf(m);
+      if (out.valid) {
         ++detections;
-        out.valid = true;
         out.u = (m.u + 0.5) * scale - 0.5;
         out.v = (m.v + 0.5) * scale - 0.5;
-        out.bearing = m.bearing;
-        out.range = m.range;
       }
       return out;
     };

@@ -7,7 +7,6 @@
  *
  * Exit codes: 0 success, 2 bad command line or parameter, 1 run-time failure.
  */
-#include <algorithm>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -17,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
@@ -25,6 +23,7 @@
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
+#include <visp3/flight/vpAprilTagMeasurementSource.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpFlightMetrics.h>
@@ -39,62 +38,9 @@ std::string footerText()
          vpFlightParameters::help(vpFlightConfiguration::preset("stationary")) + vpOutputFolderHelp();
 }
 
-/// Image-in-the-loop measurement statistics (--target apriltag).
-struct DetectionStats
-{
-  int steps = 0;
-  int detections = 0;
-  std::vector<double> detectMs;
-  double detectionRate() const { return steps > 0 ? static_cast<double>(detections) / steps : 0.0; }
-  double detectMsMedian() const
-  {
-    if (detectMs.empty())
-      return 0.0;
-    std::vector<double> v = detectMs;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  }
-};
-
-/// Renders and detects the AprilTag target each step; converts the detection into the simulator's measurement type.
-vpQuadrotorScenario::vpMeasurementSource makeAprilTagSource(const vpQuadrotorScenario &sc, DetectionStats &stats)
-{
-  const vpCameraSensorModel camera = sc.makeCamera();
-  auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
-  tagCam->setTag(sc.options().camera.tagSize);
-  // tag_detection = roi (default): detect in a region of interest around the previous detection (moved by its last
-  // image displacement), the full frame when the ROI misses, both at a decimation suited to the last detection's
-  // size (adaptiveDecimationSide: 2 over a 96 px box, 3 over 144 px; corners refined at full resolution), else at
-  // decimation 1: the same detections at a fraction of the cost (doc/latency.md). tag_detection = full: every frame
-  // is detected in full at decimation 1.
-  vpAprilTagDetectorOptions detectorOptions;
-  detectorOptions.useRoi = sc.options().camera.tagDetection == vpCameraSensorModelOptions::TAG_DETECTION_ROI;
-  if (detectorOptions.useRoi)
-    detectorOptions.adaptiveDecimationSide = 48.0;
-  tagCam->setDetectorOptions(detectorOptions);
-  const vpHomogeneousMatrix bMc = camera.get_bMc();
-  return [tagCam, bMc, &stats](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
-    const vpAprilTagMeasurementResult &m = tagCam->measure(wMb * bMc, vpAprilTagMeasurement::targetPose(p_W));
-    ++stats.steps;
-    stats.detectMs.push_back(m.detectMs);
-    vpCameraMeasurement out;
-    out.inFront = m.trueInFront;
-    out.inImage = m.trueInImage;
-    if (m.valid) {
-      ++stats.detections;
-      out.valid = true;
-      out.u = m.u;
-      out.v = m.v;
-      out.bearing = m.bearing;
-      out.range = m.range;
-    }
-    return out;
-  };
-}
-
 void writeMetrics(vpOutputFolder &folder, const vpFlightConfiguration &config, const vpQuadrotorScenario &sc,
                   const std::string &controller, const vpFlightMetrics &m, const std::string &target,
-                  const DetectionStats *detection)
+                  const vpAprilTagDetectionStats *detection)
 {
   vpJson j = vpJson::parse(m.toJson()); // the keys of doc/simulator.md
   j["scenario"] = sc.getName();
@@ -175,12 +121,12 @@ int main(int argc, char **argv)
   }
   // The image-in-the-loop target is built from the parameters too (image size, tag size): before the output folder,
   // so that a value it cannot take is a usage error naming the parameters.
-  DetectionStats detection;
+  vpAprilTagDetectionStats detection;
   const bool apriltag = targetName == "apriltag";
   vpQuadrotorScenario::vpMeasurementSource aprilTagSource;
   try {
     if (apriltag)
-      aprilTagSource = makeAprilTagSource(*sc, detection);
+      aprilTagSource = vpMakeAprilTagSource(*sc, detection);
   } catch (const std::exception &e) {
     return vpReportUsageError(app,
                               std::string("--target apriltag with parameters image_w, image_h, tag_size: ") + e.what());

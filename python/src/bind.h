@@ -37,6 +37,12 @@ template <class C> void rotationField(py::class_<C> &cls, const char *name, vpRo
       [field, name](C &c, const py::object &v) { c.*field = toRotation(v, name); }, doc);
 }
 
+//! The binding (object) -> numpy array of a getter f of T (a vector, matrix, rotation, pose or quaternion).
+template <class T, class R> auto numpyOf(R (T::*f)() const)
+{
+  return [f](const T &t) { return toNumpy((t.*f)()); };
+}
+
 //! Runs \e f (returning a vpColVector: a command, a twist) with the GIL released, and returns its result as numpy.
 template <class F> py::array_t<double> released(F f)
 {

@@ -5,13 +5,12 @@
  */
 #include "bind.h"
 
-#include <algorithm>
 #include <cstring>
 #include <memory>
 
-#include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/common_app/vpProgramJson.h>
+#include <visp3/flight/vpAprilTagMeasurementSource.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
 #include <visp3/quadrotor/vpCameraSensorModel.h>
@@ -87,59 +86,10 @@ py::array flightLog(const std::vector<vpFlightRecord> &log)
   return out;
 }
 
-// The runner's --target apriltag: each step renders the camera image of an AprilTag at the target and detects it
-// (region of interest around the last detection with adaptive decimation, or every full frame with
-// tag_detection = full), undetected frames are outages; counts the detections and their times.
-struct AprilTagTarget
-{
-  int steps = 0;
-  int detections = 0;
-  std::vector<double> detectMs;
-
-  vpQuadrotorScenario::vpMeasurementSource source(const vpQuadrotorScenario &sc)
-  {
-    const vpCameraSensorModel camera = sc.makeCamera();
-    auto tagCam = std::make_shared<vpAprilTagMeasurement>(sc.cameraParameters(), camera.getWidth(), camera.getHeight());
-    tagCam->setTag(sc.options().camera.tagSize);
-    vpAprilTagDetectorOptions detectorOptions;
-    detectorOptions.useRoi = sc.options().camera.tagDetection == vpCameraSensorModelOptions::TAG_DETECTION_ROI;
-    if (detectorOptions.useRoi)
-      detectorOptions.adaptiveDecimationSide = 48.0;
-    tagCam->setDetectorOptions(detectorOptions);
-    const vpHomogeneousMatrix bMc = camera.get_bMc();
-    return [this, tagCam, bMc](const vpHomogeneousMatrix &wMb, const vpColVector &p_W, double) {
-      const vpAprilTagMeasurementResult &m = tagCam->measure(wMb * bMc, vpAprilTagMeasurement::targetPose(p_W));
-      ++steps;
-      detectMs.push_back(m.detectMs);
-      vpCameraMeasurement out;
-      out.inFront = m.trueInFront;
-      out.inImage = m.trueInImage;
-      if (m.valid) {
-        ++detections;
-        out.valid = true;
-        out.u = m.u;
-        out.v = m.v;
-        out.bearing = m.bearing;
-        out.range = m.range;
-      }
-      return out;
-    };
-  }
-  double detectionRate() const { return steps > 0 ? static_cast<double>(detections) / steps : 0.0; }
-  double detectMsMedian() const
-  {
-    if (detectMs.empty())
-      return 0.0;
-    std::vector<double> v = detectMs;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  }
-};
-
 // metrics.json of tutorial-nmpc-quadrotor as a Python dict: the point target's keys, and with an AprilTag target
 // its name and detection statistics.
 py::dict metricsDict(const vpFlightConfiguration &config, const vpQuadrotorScenario &sc, const std::string &controller,
-                     const vpFlightMetrics &m, const AprilTagTarget *tag)
+                     const vpFlightMetrics &m, const vpAprilTagDetectionStats *tag)
 {
   vpJson j = vpJson::parse(m.toJson());
   j["scenario"] = sc.getName();
@@ -174,12 +124,12 @@ struct Scenario
       throw py::value_error("target: expected \"point\" or \"apriltag\", got \"" + targetName + "\"");
     std::unique_ptr<vpQuadrotorController> c =
         vpQuadrotorControllerFactory::create(controller, *sc, config.controllers);
-    AprilTagTarget tag;
+    vpAprilTagDetectionStats tag;
     const bool apriltag = targetName == "apriltag";
     std::vector<vpFlightRecord> log;
     {
       py::gil_scoped_release release;
-      log = apriltag ? sc->run(*c, tag.source(*sc)) : sc->run(*c);
+      log = apriltag ? sc->run(*c, vpMakeAprilTagSource(*sc, tag)) : sc->run(*c);
     }
     if (log.empty())
       throw py::value_error("the flight has no step: no result to report");
@@ -236,10 +186,8 @@ void bindVehicle(py::module_ &m)
       .def_property(
           "q_WB", [](const S &x) { return toNumpy(x.q_WB); },
           [](S &x, const py::object &q) { x.q_WB = toQuaternion(q, "q_WB"); }, "Attitude (x, y, z, w).")
-      .def_property_readonly(
-          "wMb", [](const S &x) { return toNumpy(x.wMb()); }, "Pose of the body in the world (4, 4).")
-      .def_property_readonly(
-          "roll_pitch_yaw", [](const S &x) { return toNumpy(x.rollPitchYaw()); }, "ZYX angles (3), rad.");
+      .def_property_readonly("wMb", numpyOf(&S::wMb), "Pose of the body in the world (4, 4).")
+      .def_property_readonly("roll_pitch_yaw", numpyOf(&S::rollPitchYaw), "ZYX angles (3), rad.");
   vectorField(s, "p_W", &S::p_W, 3, "Position of the body origin, world, m.");
   vectorField(s, "v_W", &S::v_W, 3, "Velocity, world, m/s.");
   vectorField(s, "w_B", &S::w_B, 3, "Body rates, rad/s.");
@@ -290,8 +238,7 @@ void bindQuadrotor(py::module_ &m)
                              py::return_value_policy::copy, "Intrinsics.")
       .def_property_readonly("width", &vpCameraSensorModel::getWidth, "Image width, px.")
       .def_property_readonly("height", &vpCameraSensorModel::getHeight, "Image height, px.")
-      .def_property_readonly(
-          "bMc", [](const vpCameraSensorModel &c) { return toNumpy(c.get_bMc()); }, "Camera pose in the body (4, 4).")
+      .def_property_readonly("bMc", numpyOf(&vpCameraSensorModel::get_bMc), "Camera pose in the body (4, 4).")
       .def_property_readonly("latency", &vpCameraSensorModel::getLatency, "Latency, control steps.");
 
   py::class_<Scenario>(
