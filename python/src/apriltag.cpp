@@ -194,11 +194,9 @@ void bindSequence(py::module_ &m)
       .def_property_readonly("family", &S::getFamily, "Tag family.")
       .def_property_readonly("dt", &S::getDt, "Control period, s.")
       .def_property_readonly("r_star", &S::getRStar, "Desired range, m.")
-      .def_property_readonly(
-          "bMc", [](const S &seq) { return toNumpy(seq.get_bMc()); }, "Camera pose in the body frame (4, 4).")
-      .def_property_readonly(
-          "image_bound", [](const S &seq) { return toNumpy(seq.getImageBound()); },
-          "Image bound [u_min, u_max, v_min, v_max], px.");
+      .def_property_readonly("bMc", numpyOf(&S::get_bMc), "Camera pose in the body frame (4, 4).")
+      .def_property_readonly("image_bound", numpyOf(&S::getImageBound),
+                             "Image bound [u_min, u_max, v_min, v_max], px.");
 
   m.def(
       "read_image",

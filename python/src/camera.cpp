@@ -65,14 +65,11 @@ void bindCamera(py::module_ &m)
       .def(
           "compute_control_law", [](T &t) { return released([&] { return t.computeControlLaw(); }); },
           "One control step: the twist (vx, vy, vz, wx, wy, wz) in the camera frame (m/s, rad/s).")
-      .def(
-          "error", [](const T &t) { return toNumpy(t.getError()); },
-          "Task error of the current features, 3 rows per feature (as FeatureSphereSO3.error()).")
-      .def_property_readonly(
-          "predicted_twists", [](const T &t) { return toNumpy(t.getPredictedTwists()); }, "(N, 6) planned twists.")
-      .def_property_readonly(
-          "predicted_image_points", [](const T &t) { return toNumpy(t.getPredictedImagePoints()); },
-          "(N+1, 2M) predicted normalised image points (NaN behind the camera).")
+      .def("error", numpyOf(&T::getError),
+           "Task error of the current features, 3 rows per feature (as FeatureSphereSO3.error()).")
+      .def_property_readonly("predicted_twists", numpyOf(&T::getPredictedTwists), "(N, 6) planned twists.")
+      .def_property_readonly("predicted_image_points", numpyOf(&T::getPredictedImagePoints),
+                             "(N+1, 2M) predicted normalised image points (NaN behind the camera).")
       .def_property_readonly("last_solve_summary", &T::getLastSolveSummary, py::return_value_policy::copy,
                              "A copy of the ServoNMPCSummary of the last call.")
       .def("reset", &T::reset, "Forget the plan.");

@@ -96,18 +96,12 @@ void bindEstimation(py::module_ &m)
                              "models.")
       .def_property_readonly("rest_probability", &E::getRestProbability, "Probability of the rest model.")
       .def_property_readonly("manoeuvre_frequency", &E::getManoeuvreFrequency, "Centre frequency, rad/s.")
-      .def_property_readonly(
-          "relative_position", [](const E &est) { return toNumpy(est.getRelativePosition()); },
-          "p = target minus body origin (3, world axes, m).")
-      .def_property_readonly(
-          "target_velocity", [](const E &est) { return toNumpy(est.getTargetVelocity()); },
-          "Target velocity (3, world, m/s).")
-      .def_property_readonly(
-          "target_acceleration", [](const E &est) { return toNumpy(est.getTargetAcceleration()); },
-          "Target acceleration (3, world, m/s^2).")
-      .def_property_readonly(
-          "covariance", [](const E &est) { return toNumpy(est.getCovariance()); },
-          "Covariance (9, 9) of [p, v_T, a_T].")
+      .def_property_readonly("relative_position", numpyOf(&E::getRelativePosition),
+                             "p = target minus body origin (3, world axes, m).")
+      .def_property_readonly("target_velocity", numpyOf(&E::getTargetVelocity), "Target velocity (3, world, m/s).")
+      .def_property_readonly("target_acceleration", numpyOf(&E::getTargetAcceleration),
+                             "Target acceleration (3, world, m/s^2).")
+      .def_property_readonly("covariance", numpyOf(&E::getCovariance), "Covariance (9, 9) of [p, v_T, a_T].")
       .def_property_readonly("position_std", &E::getPositionStd,
                              "Largest position std, m (inf before "
                              "initialisation).")

@@ -46,15 +46,11 @@ void bindFeature(py::module_ &m)
           "from_image_point",
           [](double x, double y) { return vpSphereSO3::fromImagePoint(toFinite(x, "x"), toFinite(y, "y")); },
           py::arg("x"), py::arg("y"), "The bearing of the normalised image point (x, y).")
-      .def_property_readonly(
-          "bearing", [](const vpSphereSO3 &q) { return toNumpy(q.bearing()); }, "Unit bearing n(q) (3).")
-      .def_property_readonly(
-          "quaternion", [](const vpSphereSO3 &q) { return toNumpy(q.quaternion()); }, "q as (x, y, z, w).")
-      .def_property_readonly(
-          "rotation", [](const vpSphereSO3 &q) { return toNumpy(q.rotation()); }, "C(q), (3, 3).")
-      .def_property_readonly(
-          "tangent_basis", [](const vpSphereSO3 &q) { return toNumpy(q.tangentBasis()); },
-          "N(q) = [C e_x, C e_y], (3, 2): the tangent plane's basis.")
+      .def_property_readonly("bearing", numpyOf(&vpSphereSO3::bearing), "Unit bearing n(q) (3).")
+      .def_property_readonly("quaternion", numpyOf(&vpSphereSO3::quaternion), "q as (x, y, z, w).")
+      .def_property_readonly("rotation", numpyOf(&vpSphereSO3::rotation), "C(q), (3, 3).")
+      .def_property_readonly("tangent_basis", numpyOf(&vpSphereSO3::tangentBasis),
+                             "N(q) = [C e_x, C e_y], (3, 2): the tangent plane's basis.")
       .def(
           "boxplus", [](const vpSphereSO3 &q, const py::object &a) { return q.boxplus(toColVector(a, "a", 2)); },
           py::arg("a"), "q [+] a: the element reached along the tangent 2-vector a (radians).")
@@ -102,9 +98,7 @@ void bindFeature(py::module_ &m)
       .def(
           "build_from_sphere", [](vpFeatureSphereSO3 &s, const vpSphereSO3 &q, double r) { s.buildFrom(q, r); },
           py::arg("q"), py::arg("range"), "In place, from a SphereSO3 element and a range (m, > 0).")
-      .def_property_readonly(
-          "bearing", [](const vpFeatureSphereSO3 &s) { return toNumpy(s.getBearing()); },
-          "Unit bearing n (3, camera frame).")
+      .def_property_readonly("bearing", numpyOf(&vpFeatureSphereSO3::getBearing), "Unit bearing n (3, camera frame).")
       .def_property_readonly("range", &vpFeatureSphereSO3::getRange, "Range r, m.")
       .def_property_readonly("sphere_element", &vpFeatureSphereSO3::getSphereElement, "The SO(3) element q.")
       .def_property_readonly(

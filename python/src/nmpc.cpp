@@ -194,20 +194,17 @@ void bindPlan(py::module_ &m)
       .def_property_readonly(
           "tilts", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.tilt(k); }); },
           "(N+1,) tilt angles, rad.")
-      .def_property_readonly(
-          "relative_positions", [](const P &p) { return toNumpy(p.getRelativePositions()); },
-          "(N+1, 3) relative positions p_k (target minus body origin, world axes), m.")
+      .def_property_readonly("relative_positions", numpyOf(&P::getRelativePositions),
+                             "(N+1, 3) relative positions p_k (target minus body origin, world axes), m.")
       .def_property_readonly(
           "bearings", [](const P &p) { return stageVectors(p, 3, [&](unsigned k) { return p.bearing(k); }); },
           "(N+1, 3) unit bearings n_k, camera frame.")
       .def_property_readonly(
           "ranges", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.range(k); }); },
           "(N+1,) ranges r_k, m.")
-      .def_property_readonly(
-          "inputs", [](const P &p) { return toNumpy(p.getInputs()); }, "(N, 4) inputs [c, wx, wy, wz].")
-      .def_property_readonly(
-          "states", [](const P &p) { return toNumpy(p.getStates()); },
-          "(N+1, 12) stages [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r].")
+      .def_property_readonly("inputs", numpyOf(&P::getInputs), "(N, 4) inputs [c, wx, wy, wz].")
+      .def_property_readonly("states", numpyOf(&P::getStates),
+                             "(N+1, 12) stages [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r].")
       .def("feature", &P::feature, py::arg("k"), "The FeatureSphereSO3 of stage k (0..N).")
       .def(
           "rotation", [](const P &p, unsigned int k) { return toNumpy(p.rotation(k)); }, py::arg("k"),
