@@ -26,11 +26,10 @@ void bindOptions(py::module_ &m)
       .value("RANGE_FROM_APPARENT_SIZE", vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
 
   using O = vpAprilTagDetectorOptions;
-  py::class_<O>(m, "AprilTagDetectorOptions",
-                "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions), with the C++ defaults; the fields "
-                "keep their C++ names. validate() raises ValueError naming the first bad field.")
-      .def(py::init<>(), "The defaults: 36h11, one thread, decimation 1, edge refinement, no ROI.")
-      .def("validate", &O::validate, "Raises ValueError naming the first invalid field.")
+  configClass<O>(m, "AprilTagDetectorOptions",
+                 "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions), with the C++ defaults; the fields "
+                 "keep their C++ names. validate() raises ValueError naming the first bad field.",
+                 "The defaults: 36h11, one thread, decimation 1, edge refinement, no ROI.")
       .def_readwrite("family", &O::family, "Tag family (default TAG_36h11).")
       .def_readwrite("decimation", &O::decimation, "Quad decimation of a full frame, in [1, 8] (default 1).")
       .def_readwrite("threads", &O::threads, "Threads, in [1, 64] (default 1).")

@@ -20,6 +20,29 @@ void bindCamera(py::module_ &m);     // camera.cpp: ServoNMPCCameraConfig, Servo
 void bindAprilTag(py::module_ &m);   // apriltag.cpp: AprilTagFeatureDetector, AprilTagDetection, AprilTagSequence
 void bindQuadrotor(py::module_ &m);  // quadrotor.cpp: QuadrotorSimulator, Scenario, run_scenario
 
+//! A configuration struct C as the class \e name (docstring \e doc): its default constructor (\e defaultsDoc) and
+//! validate() (\e validateDoc); the caller adds the fields.
+template <class C>
+py::class_<C> configClass(py::module_ &m, const char *name, const char *doc, const char *defaultsDoc,
+                          const char *validateDoc = "Raises ValueError naming the first invalid field.")
+{
+  py::class_<C> cls(m, name, doc);
+  cls.def(py::init<>(), defaultsDoc).def("validate", &C::validate, validateDoc);
+  return cls;
+}
+
+//! The members every task T configured by a C has: the constructors T() (\e defaultDoc) and T(config)
+//! (\e configDoc), set_config() (\e setDoc) and the read-only config (\e getDoc).
+template <class C, class T>
+py::class_<T> &configuredTask(py::class_<T> &cls, const char *defaultDoc, const char *configDoc, const char *setDoc,
+                              const char *getDoc = "A copy of the configuration.")
+{
+  return cls.def(py::init<>(), defaultDoc)
+      .def(py::init<const C &>(), py::arg("config"), configDoc)
+      .def("set_config", &T::setConfig, py::arg("config"), setDoc)
+      .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy, getDoc);
+}
+
 //! A vpColVector field as a 1-D float64 property (\e size entries when >= 0; checked on assignment).
 template <class C>
 void vectorField(py::class_<C> &cls, const char *name, vpColVector C::*field, int size, const char *doc)

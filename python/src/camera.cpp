@@ -11,13 +11,12 @@ namespace vispnmpc_py {
 void bindCamera(py::module_ &m)
 {
   using C = vpServoNMPCCameraConfig;
-  py::class_<C> c(
+  py::class_<C> c = configClass<C>(
       m, "ServoNMPCCameraConfig",
       "Every parameter of ServoNMPCCamera (vpServoNMPCCameraConfig), with the C++ defaults; the fields keep "
-      "their C++ names. validate() raises ValueError naming the first bad field.");
-  c.def(py::init<>(), "The documented defaults (N = 10, dt = 0.04 s, 640x480 camera, f = 600 px).")
-      .def("validate", &C::validate, "Raises ValueError naming the first invalid field.")
-      .def_readwrite("horizon", &C::horizon, "N, in [1, 200] (default 10).")
+      "their C++ names. validate() raises ValueError naming the first bad field.",
+      "The documented defaults (N = 10, dt = 0.04 s, 640x480 camera, f = 600 px).");
+  c.def_readwrite("horizon", &C::horizon, "N, in [1, 200] (default 10).")
       .def_readwrite("dt", &C::dt, "Step, s, in (0, 1] (default 0.04).")
       .def_readwrite("cam", &C::cam, "Intrinsics (default 600, 600, 320, 240).")
       .def_readwrite("boundUMin", &C::boundUMin, "Image bound, pixels (default 10).")
@@ -41,15 +40,13 @@ void bindCamera(py::module_ &m)
       .def_readwrite("maxSolveTime", &C::maxSolveTime, "Wall-time cap of one solve, s (default 0.02).");
 
   using T = vpServoNMPCCamera;
-  py::class_<T>(m, "ServoNMPCCamera",
-                "Model predictive IBVS of a velocity-controlled camera (vpServoNMPCCamera), on FeatureSphereSO3 "
-                "points. As vpServo: add the (current, desired) features once, update the current ones each "
-                "iteration (build_from_point()), call compute_control_law() for the twist (v, w) in the camera "
-                "frame. The GIL is released during the solve.")
-      .def(py::init<>(), "Task with the default ServoNMPCCameraConfig.")
-      .def(py::init<const C &>(), py::arg("config"), "Task with config (ValueError if invalid).")
-      .def("set_config", &T::setConfig, py::arg("config"), "Replace the configuration (validated).")
-      .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy, "A copy of the configuration.")
+  py::class_<T> t(m, "ServoNMPCCamera",
+                  "Model predictive IBVS of a velocity-controlled camera (vpServoNMPCCamera), on FeatureSphereSO3 "
+                  "points. As vpServo: add the (current, desired) features once, update the current ones each "
+                  "iteration (build_from_point()), call compute_control_law() for the twist (v, w) in the camera "
+                  "frame. The GIL is released during the solve.");
+  configuredTask<C>(t, "Task with the default ServoNMPCCameraConfig.", "Task with config (ValueError if invalid).",
+                    "Replace the configuration (validated).")
       .def("add_feature", &T::addFeature, py::arg("s"), py::arg("s_star"), py::keep_alive<1, 2>(),
            py::keep_alive<1, 3>(),
            "Add a point: the current feature s (updated by the caller) and the desired one s_star; the task reads "

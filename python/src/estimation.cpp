@@ -10,18 +10,18 @@ namespace vispnmpc_py {
 void bindEstimation(py::module_ &m)
 {
   using C = vpTargetMotionEstimatorConfig;
-  py::class_<C> c(m, "TargetMotionEstimatorConfig",
-                  "Every parameter of TargetMotionEstimator (vpTargetMotionEstimatorConfig), with the C++ defaults; "
-                  "the fields keep their C++ names. validate() raises ValueError naming the first bad field.");
+  py::class_<C> c = configClass<C>(
+      m, "TargetMotionEstimatorConfig",
+      "Every parameter of TargetMotionEstimator (vpTargetMotionEstimatorConfig), with the C++ defaults; the fields "
+      "keep their C++ names. validate() raises ValueError naming the first bad field.",
+      "The documented defaults (20 Hz, IMM of a quiet Singer, an adaptive harmonic and a rest model).");
   py::enum_<C::vpMotionModel>(c, "MotionModel", "Motion model of the target's acceleration.")
       .value("MOTION_SINGER_ACCELERATION", C::MOTION_SINGER_ACCELERATION)
       .value("MOTION_SINGER_JERK", C::MOTION_SINGER_JERK)
       .value("MOTION_MANOEUVRE_JERK", C::MOTION_MANOEUVRE_JERK)
       .value("MOTION_MANOEUVRE_HARMONIC", C::MOTION_MANOEUVRE_HARMONIC)
       .export_values();
-  c.def(py::init<>(), "The documented defaults (20 Hz, IMM of a quiet Singer, an adaptive harmonic and a rest model).")
-      .def("validate", &C::validate, "Raises ValueError naming the first invalid field.")
-      .def_readwrite("dt", &C::dt, "Step of propagate(), s (default 0.05).")
+  c.def_readwrite("dt", &C::dt, "Step of propagate(), s (default 0.05).")
       .def_readwrite("motionModel", &C::motionModel, "Motion model (default MOTION_MANOEUVRE_HARMONIC).")
       .def_readwrite("sigmaJerk", &C::sigmaJerk, "Jerk std of the manoeuvring jerk model, m/s^3 (default 10).")
       .def_readwrite("sigmaJerkQuiet", &C::sigmaJerkQuiet, "Jerk std of the quiet jerk model, m/s^3 (default 3).")
@@ -69,10 +69,8 @@ void bindEstimation(py::module_ &m)
       .value("UPDATE_REINITIALISED", E::UPDATE_REINITIALISED)
       .value("UPDATE_TOO_OLD", E::UPDATE_TOO_OLD)
       .export_values();
-  e.def(py::init<>(), "Estimator with the default configuration.")
-      .def(py::init<const C &>(), py::arg("config"), "Estimator with config (ValueError if invalid).")
-      .def("set_config", &E::setConfig, py::arg("config"), "Validate and set the configuration; resets.")
-      .def_property_readonly("config", &E::getConfig, py::return_value_policy::copy, "A copy of the configuration.")
+  configuredTask<C>(e, "Estimator with the default configuration.", "Estimator with config (ValueError if invalid).",
+                    "Validate and set the configuration; resets.")
       .def(
           "propagate",
           [](E &est, const py::object &v, const py::object &q) {

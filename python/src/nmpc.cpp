@@ -47,10 +47,12 @@ template <class F> py::array_t<double> stageScalars(const vpNMPCPlan &p, F f)
 
 void bindConfig(py::module_ &m)
 {
-  py::class_<Cfg> c(m, "ServoNMPCConfig",
-                    "Every parameter of ServoNMPC (vpServoNMPCConfig), with the C++ defaults; the fields keep their "
-                    "C++ names. Units: m, s, rad, pixels; thrust mass-normalised (m/s^2). validate() raises "
-                    "ValueError naming the first bad field.");
+  py::class_<Cfg> c = configClass<Cfg>(
+      m, "ServoNMPCConfig",
+      "Every parameter of ServoNMPC (vpServoNMPCConfig), with the C++ defaults; the fields keep their C++ names. "
+      "Units: m, s, rad, pixels; thrust mass-normalised (m/s^2). validate() raises ValueError naming the first bad "
+      "field.",
+      "The documented defaults (20 x 0.05 s, TTC constraint, actual-image visibility).");
   py::enum_<Cfg::vpConstraintType>(c, "ConstraintType", "Range-related soft constraint.")
       .value("CONSTRAINT_NONE", Cfg::CONSTRAINT_NONE)
       .value("CONSTRAINT_TTC", Cfg::CONSTRAINT_TTC)
@@ -69,16 +71,13 @@ void bindConfig(py::module_ &m)
       .value("OUTAGE_REPLAY", Cfg::OUTAGE_REPLAY)
       .value("OUTAGE_PROPAGATE", Cfg::OUTAGE_PROPAGATE)
       .export_values();
-  c.def(py::init<>(), "The documented defaults (20 x 0.05 s, TTC constraint, actual-image visibility).")
-      .def("validate", &Cfg::validate, "Raises ValueError naming the first invalid field.")
-      .def(
-          "build_from",
-          [](Cfg &cfg, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
-             double vMax,
-             double rStar) { cfg.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar); },
-          py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
-          py::arg("r_star"),
-          "The camera part: intrinsics, extrinsics bMc (4, 4), image bound (pixels) and p* = (r* + p_BC,x, 0, 0).")
+  c.def(
+       "build_from",
+       [](Cfg &cfg, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
+          double vMax, double rStar) { cfg.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar); },
+       py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
+       py::arg("r_star"),
+       "The camera part: intrinsics, extrinsics bMc (4, 4), image bound (pixels) and p* = (r* + p_BC,x, 0, 0).")
       .def_readwrite("horizon", &Cfg::horizon, "N, number of control intervals (default 20).")
       .def_readwrite("dt", &Cfg::dt, "Control step, s (default 0.05).")
       .def_readwrite("cam", &Cfg::cam, "Intrinsics (default px = py = 448.1, u0 = 376, v0 = 240).")

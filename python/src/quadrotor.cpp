@@ -156,12 +156,12 @@ py::dict measurementDict(const vpCameraMeasurement &x)
 void bindVehicle(py::module_ &m)
 {
   using P = vpQuadrotorParameters;
-  py::class_<P> p(m, "QuadrotorParameters",
-                  "Physical values of the simulated quadrotor and its body-rate controller (vpQuadrotorParameters), "
-                  "with the C++ defaults; the fields keep their C++ names.");
-  p.def(py::init<>(), "The documented defaults (0.68 kg, 1 kHz inner loop).")
-      .def("validate", &P::validate, "Raises ValueError naming the first invalid value.")
-      .def_readwrite("mass", &P::mass, "kg (0.68).")
+  py::class_<P> p = configClass<P>(m, "QuadrotorParameters",
+                                   "Physical values of the simulated quadrotor and its body-rate controller "
+                                   "(vpQuadrotorParameters), with the C++ defaults; the fields keep their C++ names.",
+                                   "The documented defaults (0.68 kg, 1 kHz inner loop).",
+                                   "Raises ValueError naming the first invalid value.");
+  p.def_readwrite("mass", &P::mass, "kg (0.68).")
       .def_readwrite("gravity", &P::gravity, "m/s^2 (STANDARD_GRAVITY).")
       .def_readwrite("thrustMin", &P::thrustMin, "Mass-normalised thrust minimum, m/s^2 (0).")
       .def_readwrite("thrustMax", &P::thrustMax, "Mass-normalised thrust maximum, m/s^2 (25).")

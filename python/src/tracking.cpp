@@ -10,10 +10,10 @@ namespace vispnmpc_py {
 void bindTracking(py::module_ &m)
 {
   using C = vpServoNMPCTrackingConfig;
-  py::class_<C>(m, "ServoNMPCTrackingConfig",
-                "Configuration of ServoNMPCTracking (vpServoNMPCTrackingConfig): the task's, the estimator's (its dt, "
-                "cam, p_BC and R_BC are always the task's) and maxPredictionVelocityStd.")
-      .def(py::init<>(), "The library's defaults.")
+  configClass<C>(m, "ServoNMPCTrackingConfig",
+                 "Configuration of ServoNMPCTracking (vpServoNMPCTrackingConfig): the task's, the estimator's (its "
+                 "dt, cam, p_BC and R_BC are always the task's) and maxPredictionVelocityStd.",
+                 "The library's defaults.", "Raises ValueError naming the first bad field.")
       .def_readwrite("task", &C::task, "The ServoNMPCConfig (modified in place: cfg.task.horizon = 30).")
       .def_readwrite("estimator", &C::estimator, "The TargetMotionEstimatorConfig.")
       .def_readwrite("maxPredictionVelocityStd", &C::maxPredictionVelocityStd,
@@ -26,19 +26,16 @@ void bindTracking(py::module_ &m)
              double dt) { c.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar, dt); },
           py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
           py::arg("r_star"), py::arg("dt"),
-          "The camera part (intrinsics, extrinsics bMc (4, 4), image bound in pixels, r*) and the control period dt.")
-      .def("validate", &C::validate, "Raises ValueError naming the first bad field.");
+          "The camera part (intrinsics, extrinsics bMc (4, 4), image bound in pixels, r*) and the control period dt.");
 
   using T = vpServoNMPCTracking;
-  py::class_<T>(m, "ServoNMPCTracking",
-                "Model predictive spherical IBVS after a moving target (vpServoNMPCTracking): a TargetMotionEstimator "
-                "filters the detections and predicts the target over the horizon, a ServoNMPC plans from it. Call it "
-                "once per frame, with the detection or without one; returns u = [c, wx, wy, wz]. The GIL is released "
-                "during the call.")
-      .def(py::init<>(), "Tracking with the default configuration.")
-      .def(py::init<const C &>(), py::arg("config"), "Tracking with config (ValueError if invalid).")
-      .def("set_config", &T::setConfig, py::arg("config"), "Replace the configuration (validated).")
-      .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy, "A copy of the configuration.")
+  py::class_<T> t(m, "ServoNMPCTracking",
+                  "Model predictive spherical IBVS after a moving target (vpServoNMPCTracking): a "
+                  "TargetMotionEstimator filters the detections and predicts the target over the horizon, a ServoNMPC "
+                  "plans from it. Call it once per frame, with the detection or without one; returns u = [c, wx, wy, "
+                  "wz]. The GIL is released during the call.");
+  configuredTask<C>(t, "Tracking with the default configuration.", "Tracking with config (ValueError if invalid).",
+                    "Replace the configuration (validated).")
       .def(
           "compute_control_law",
           [](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q, unsigned int latency) {
