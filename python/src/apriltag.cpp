@@ -14,6 +14,14 @@ namespace {
 using Detector = vpAprilTagFeatureDetector;
 using Range = vpFeatureBuilderSphereSO3::vpRangeMethod;
 
+// The grayscale PNG / PGM at path as a uint8 array (H, W).
+py::array_t<uint8_t> readImage(const std::string &path)
+{
+  vpImage<unsigned char> I;
+  vpAprilTagSequence::readImage(path, I);
+  return toNumpy(I);
+}
+
 void bindOptions(py::module_ &m)
 {
   py::enum_<vpDetectorAprilTag::vpAprilTagFamily>(m, "AprilTagFamily", "Tag family (vpDetectorAprilTag).")
@@ -160,13 +168,8 @@ void bindSequence(py::module_ &m)
       .def_property_readonly("nb_frames", &S::getNbFrames, "Number of frames.")
       .def("frame_path", &S::getFramePath, py::arg("k"), "Path of the PNG of frame k.")
       .def(
-          "read_frame",
-          [](const S &seq, unsigned int k) {
-            vpImage<unsigned char> I;
-            S::readImage(seq.getFramePath(k), I);
-            return toNumpy(I);
-          },
-          py::arg("k"), "Frame k as a uint8 array (H, W).")
+          "read_frame", [](const S &seq, unsigned int k) { return readImage(seq.getFramePath(k)); }, py::arg("k"),
+          "Frame k as a uint8 array (H, W).")
       .def(
           "state",
           [](const S &seq, unsigned int k) {
@@ -197,14 +200,8 @@ void bindSequence(py::module_ &m)
       .def_property_readonly("image_bound", numpyOf(&S::getImageBound),
                              "Image bound [u_min, u_max, v_min, v_max], px.");
 
-  m.def(
-      "read_image",
-      [](const std::string &path) {
-        vpImage<unsigned char> I;
-        vpAprilTagSequence::readImage(path, I);
-        return toNumpy(I);
-      },
-      py::arg("path"), "Read a grayscale PNG / PGM as a uint8 array (H, W) (RuntimeError if unreadable).");
+  m.def("read_image", &readImage, py::arg("path"),
+        "Read a grayscale PNG / PGM as a uint8 array (H, W) (RuntimeError if unreadable).");
 }
 } // namespace
 
