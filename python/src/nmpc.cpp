@@ -21,28 +21,33 @@ py::ssize_t nbStages(const vpNMPCPlan &p)
   return p.empty() ? 0 : static_cast<py::ssize_t>(p.getHorizon()) + 1;
 }
 
-// The stages k = 0 .. N of a per-stage vector accessor f(k) (vpColVector, vpQuaternionVector) as rows (N+1, dim).
-template <class F> py::array_t<double> stageVectors(const vpNMPCPlan &p, py::ssize_t dim, F f)
+// The binding (plan) -> (N+1, dim) array of the stages k = 0 .. N of a per-stage vector accessor f of the plan
+// (vpColVector, vpQuaternionVector).
+template <class R> auto stageVectors(R (vpNMPCPlan::*f)(unsigned int) const, py::ssize_t dim)
 {
-  const py::ssize_t n = nbStages(p);
-  py::array_t<double> a({n, dim});
-  double *out = a.mutable_data();
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const auto row = f(static_cast<unsigned int>(k));
-    std::copy(row.data, row.data + dim, out + k * dim);
-  }
-  return a;
+  return [f, dim](const vpNMPCPlan &p) {
+    const py::ssize_t n = nbStages(p);
+    py::array_t<double> a({n, dim});
+    double *out = a.mutable_data();
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const R row = (p.*f)(static_cast<unsigned int>(k));
+      std::copy(row.data, row.data + dim, out + k * dim);
+    }
+    return a;
+  };
 }
 
-// The stages k = 0 .. N of a per-stage scalar accessor f(k) as (N+1,).
-template <class F> py::array_t<double> stageScalars(const vpNMPCPlan &p, F f)
+// The binding (plan) -> (N+1,) array of the stages k = 0 .. N of a per-stage scalar accessor f of the plan.
+auto stageScalars(double (vpNMPCPlan::*f)(unsigned int) const)
 {
-  const py::ssize_t n = nbStages(p);
-  py::array_t<double> a(n);
-  double *out = a.mutable_data();
-  for (py::ssize_t k = 0; k < n; ++k)
-    out[k] = f(static_cast<unsigned int>(k));
-  return a;
+  return [f](const vpNMPCPlan &p) {
+    const py::ssize_t n = nbStages(p);
+    py::array_t<double> a(n);
+    double *out = a.mutable_data();
+    for (py::ssize_t k = 0; k < n; ++k)
+      out[k] = (p.*f)(static_cast<unsigned int>(k));
+    return a;
+  };
 }
 
 void bindConfig(py::module_ &m)
@@ -184,23 +189,13 @@ void bindPlan(py::module_ &m)
                 "their rollout, as per-stage arrays. Stage 0 is the state the solve started from.")
       .def_property_readonly("horizon", &P::getHorizon, "N (0 for an empty plan).")
       .def_property_readonly("empty", &P::empty, "True before the first plan.")
-      .def_property_readonly(
-          "velocities", [](const P &p) { return stageVectors(p, 3, [&](unsigned k) { return p.velocity(k); }); },
-          "(N+1, 3) vehicle velocities v_W, m/s.")
-      .def_property_readonly(
-          "attitudes", [](const P &p) { return stageVectors(p, 4, [&](unsigned k) { return p.attitude(k); }); },
-          "(N+1, 4) attitudes q_WB (x, y, z, w).")
-      .def_property_readonly(
-          "tilts", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.tilt(k); }); },
-          "(N+1,) tilt angles, rad.")
+      .def_property_readonly("velocities", stageVectors(&P::velocity, 3), "(N+1, 3) vehicle velocities v_W, m/s.")
+      .def_property_readonly("attitudes", stageVectors(&P::attitude, 4), "(N+1, 4) attitudes q_WB (x, y, z, w).")
+      .def_property_readonly("tilts", stageScalars(&P::tilt), "(N+1,) tilt angles, rad.")
       .def_property_readonly("relative_positions", numpyOf(&P::getRelativePositions),
                              "(N+1, 3) relative positions p_k (target minus body origin, world axes), m.")
-      .def_property_readonly(
-          "bearings", [](const P &p) { return stageVectors(p, 3, [&](unsigned k) { return p.bearing(k); }); },
-          "(N+1, 3) unit bearings n_k, camera frame.")
-      .def_property_readonly(
-          "ranges", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.range(k); }); },
-          "(N+1,) ranges r_k, m.")
+      .def_property_readonly("bearings", stageVectors(&P::bearing, 3), "(N+1, 3) unit bearings n_k, camera frame.")
+      .def_property_readonly("ranges", stageScalars(&P::range), "(N+1,) ranges r_k, m.")
       .def_property_readonly("inputs", numpyOf(&P::getInputs), "(N, 4) inputs [c, wx, wy, wz].")
       .def_property_readonly("states", numpyOf(&P::getStates),
                              "(N+1, 12) stages [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r].")
