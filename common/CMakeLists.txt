@@ -20,11 +20,11 @@ if(TARGET visp_apriltag)
   target_compile_options(vispnmpc_apriltag_app PRIVATE -Wall -Wextra)
 endif()
 # The flight programs' name=value parameters (--set): one table mapping each name onto a field of the typed options
-# of visp_quadrotor and visp_flight.
+# of visp_quadrotor and visp_flight; and the scenario runner's metrics.json.
 if(TARGET visp_flight)
-  add_library(vispnmpc_flight_app STATIC src/vpFlightParameters.cpp)
+  add_library(vispnmpc_flight_app STATIC src/vpFlightParameters.cpp src/vpFlightMetricsJson.cpp)
   target_include_directories(vispnmpc_flight_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(vispnmpc_flight_app PUBLIC visp_flight visp_quadrotor)
+  target_link_libraries(vispnmpc_flight_app PUBLIC visp_flight visp_quadrotor vispnmpc_app)
   target_compile_options(vispnmpc_flight_app PRIVATE -Wall -Wextra)
 endif()
 

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
+#include <visp3/common_app/vpFlightMetricsJson.h>
 #include <visp3/common_app/vpFlightParameters.h>
 #include <visp3/common_app/vpOutputFolder.h>
 #include <visp3/common_app/vpProgramCli.h>
-#include <visp3/common_app/vpProgramJson.h>
 #include <visp3/common_app/vpProgramSpawn.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpIoTools.h>
@@ -38,25 +38,6 @@ std::string footerText()
          vpFlightParameters::help(vpFlightConfiguration::preset("stationary")) + vpOutputFolderHelp();
 }
 
-void writeMetrics(vpOutputFolder &folder, const vpFlightConfiguration &config, const vpQuadrotorScenario &sc,
-                  const std::string &controller, const vpFlightMetrics &m, const std::string &target,
-                  const vpAprilTagDetectionStats *detection)
-{
-  vpJson j = vpJson::parse(m.toJson()); // the keys of doc/simulator.md
-  j["scenario"] = sc.getName();
-  j["controller"] = controller;
-  j["dt"] = vpJsonNumber(sc.dt());
-  if (detection) { // image-in-the-loop only: keeps the point-target file to exactly the keys of doc/simulator.md
-    j["target"] = target;
-    j["detection_rate"] = vpJsonNumber(detection->detectionRate());
-    j["detect_ms_median"] = vpJsonNumber(detection->detectMsMedian());
-  }
-  vpJson params = vpJson::object();
-  for (const auto &p : vpFlightParameters::effective(config))
-    params[p.first] = vpFlightParameters::isChoice(p.first) ? vpJson(p.second) : vpJsonFromText(p.second);
-  j["parameters"] = std::move(params);
-  folder.writeFile("metrics.json", vpJsonText(j));
-}
 } // namespace
 
 int main(int argc, char **argv)
@@ -146,7 +127,8 @@ int main(int argc, char **argv)
     vpFlightRecord::writeCsv(csv, log);
     csv.commit();
     // metrics.json (the summary) after the log it summarises, each complete under its final name.
-    writeMetrics(folder, config, *sc, controller->name(), m, targetName, apriltag ? &detection : nullptr);
+    folder.writeFile("metrics.json",
+                     vpFlightMetricsJson(config, *sc, controller->name(), m, apriltag ? &detection : nullptr));
 
     std::cout << "scenario " << sc->getName() << ", controller " << controller->name() << ", " << log.size()
               << " steps, simulation CPU " << cpu << " s\n"

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <memory>
 
+#include <visp3/common_app/vpFlightMetricsJson.h>
 #include <visp3/common_app/vpFlightParameters.h>
-#include <visp3/common_app/vpProgramJson.h>
 #include <visp3/flight/vpAprilTagMeasurementSource.h>
 #include <visp3/flight/vpQuadrotorControllerFactory.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
@@ -86,27 +86,6 @@ py::array flightLog(const std::vector<vpFlightRecord> &log)
   return out;
 }
 
-// metrics.json of tutorial-nmpc-quadrotor as a Python dict: the point target's keys, and with an AprilTag target
-// its name and detection statistics.
-py::dict metricsDict(const vpFlightConfiguration &config, const vpQuadrotorScenario &sc, const std::string &controller,
-                     const vpFlightMetrics &m, const vpAprilTagDetectionStats *tag)
-{
-  vpJson j = vpJson::parse(m.toJson());
-  j["scenario"] = sc.getName();
-  j["controller"] = controller;
-  j["dt"] = vpJsonNumber(sc.dt());
-  if (tag) {
-    j["target"] = "apriltag";
-    j["detection_rate"] = vpJsonNumber(tag->detectionRate());
-    j["detect_ms_median"] = vpJsonNumber(tag->detectMsMedian());
-  }
-  vpJson params = vpJson::object();
-  for (const auto &p : vpFlightParameters::effective(config))
-    params[p.first] = vpFlightParameters::isChoice(p.first) ? vpJson(p.second) : vpJsonFromText(p.second);
-  j["parameters"] = std::move(params);
-  return py::module_::import("json").attr("loads")(vpJsonText(j));
-}
-
 //! A scenario with its --set configuration: what a Python loop needs to fly it step by step.
 struct Scenario
 {
@@ -133,8 +112,9 @@ struct Scenario
     }
     if (log.empty())
       throw py::value_error("the flight has no step: no result to report");
-    return py::make_tuple(metricsDict(config, *sc, c->name(), sc->metrics(log), apriltag ? &tag : nullptr),
-                          flightLog(log));
+    const std::string metrics =
+        vpFlightMetricsJson(config, *sc, c->name(), sc->metrics(log), apriltag ? &tag : nullptr);
+    return py::make_tuple(py::module_::import("json").attr("loads")(metrics), flightLog(log));
   }
 };
 
