@@ -14,6 +14,14 @@ namespace {
 using Detector = vpAprilTagFeatureDetector;
 using Range = vpFeatureBuilderSphereSO3::vpRangeMethod;
 
+// The grayscale PNG / PGM at path as a uint8 array (H, W).
+py::array_t<uint8_t> readImage(const std::string &path)
+{
+  vpImage<unsigned char> I;
+  vpAprilTagSequence::readImage(path, I);
+  return toNumpy(I);
+}
+
 void bindOptions(py::module_ &m)
 {
   py::enum_<vpDetectorAprilTag::vpAprilTagFamily>(m, "AprilTagFamily", "Tag family (vpDetectorAprilTag).")
@@ -26,11 +34,10 @@ void bindOptions(py::module_ &m)
       .value("RANGE_FROM_APPARENT_SIZE", vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
 
   using O = vpAprilTagDetectorOptions;
-  py::class_<O>(m, "AprilTagDetectorOptions",
-                "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions), with the C++ defaults; the fields "
-                "keep their C++ names. validate() raises ValueError naming the first bad field.")
-      .def(py::init<>(), "The defaults: 36h11, one thread, decimation 1, edge refinement, no ROI.")
-      .def("validate", &O::validate, "Raises ValueError naming the first invalid field.")
+  configClass<O>(m, "AprilTagDetectorOptions",
+                 "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions), with the C++ defaults; the fields "
+                 "keep their C++ names. validate() raises ValueError naming the first bad field.",
+                 "The defaults: 36h11, one thread, decimation 1, edge refinement, no ROI.")
       .def_readwrite("family", &O::family, "Tag family (default TAG_36h11).")
       .def_readwrite("decimation", &O::decimation, "Quad decimation of a full frame, in [1, 8] (default 1).")
       .def_readwrite("threads", &O::threads, "Threads, in [1, 64] (default 1).")
@@ -161,13 +168,8 @@ void bindSequence(py::module_ &m)
       .def_property_readonly("nb_frames", &S::getNbFrames, "Number of frames.")
       .def("frame_path", &S::getFramePath, py::arg("k"), "Path of the PNG of frame k.")
       .def(
-          "read_frame",
-          [](const S &seq, unsigned int k) {
-            vpImage<unsigned char> I;
-            S::readImage(seq.getFramePath(k), I);
-            return toNumpy(I);
-          },
-          py::arg("k"), "Frame k as a uint8 array (H, W).")
+          "read_frame", [](const S &seq, unsigned int k) { return readImage(seq.getFramePath(k)); }, py::arg("k"),
+          "Frame k as a uint8 array (H, W).")
       .def(
           "state",
           [](const S &seq, unsigned int k) {
@@ -194,20 +196,12 @@ void bindSequence(py::module_ &m)
       .def_property_readonly("family", &S::getFamily, "Tag family.")
       .def_property_readonly("dt", &S::getDt, "Control period, s.")
       .def_property_readonly("r_star", &S::getRStar, "Desired range, m.")
-      .def_property_readonly(
-          "bMc", [](const S &seq) { return toNumpy(seq.get_bMc()); }, "Camera pose in the body frame (4, 4).")
-      .def_property_readonly(
-          "image_bound", [](const S &seq) { return toNumpy(seq.getImageBound()); },
-          "Image bound [u_min, u_max, v_min, v_max], px.");
+      .def_property_readonly("bMc", numpyOf(&S::get_bMc), "Camera pose in the body frame (4, 4).")
+      .def_property_readonly("image_bound", numpyOf(&S::getImageBound),
+                             "Image bound [u_min, u_max, v_min, v_max], px.");
 
-  m.def(
-      "read_image",
-      [](const std::string &path) {
-        vpImage<unsigned char> I;
-        vpAprilTagSequence::readImage(path, I);
-        return toNumpy(I);
-      },
-      py::arg("path"), "Read a grayscale PNG / PGM as a uint8 array (H, W) (RuntimeError if unreadable).");
+  m.def("read_image", &readImage, py::arg("path"),
+        "Read a grayscale PNG / PGM as a uint8 array (H, W) (RuntimeError if unreadable).");
 }
 } // namespace
 

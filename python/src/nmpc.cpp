@@ -21,36 +21,43 @@ py::ssize_t nbStages(const vpNMPCPlan &p)
   return p.empty() ? 0 : static_cast<py::ssize_t>(p.getHorizon()) + 1;
 }
 
-// The stages k = 0 .. N of a per-stage vector accessor f(k) (vpColVector, vpQuaternionVector) as rows (N+1, dim).
-template <class F> py::array_t<double> stageVectors(const vpNMPCPlan &p, py::ssize_t dim, F f)
+// The binding (plan) -> (N+1, dim) array of the stages k = 0 .. N of a per-stage vector accessor f of the plan
+// (vpColVector, vpQuaternionVector).
+template <class R> auto stageVectors(R (vpNMPCPlan::*f)(unsigned int) const, py::ssize_t dim)
 {
-  const py::ssize_t n = nbStages(p);
-  py::array_t<double> a({n, dim});
-  double *out = a.mutable_data();
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const auto row = f(static_cast<unsigned int>(k));
-    std::copy(row.data, row.data + dim, out + k * dim);
-  }
-  return a;
+  return [f, dim](const vpNMPCPlan &p) {
+    const py::ssize_t n = nbStages(p);
+    py::array_t<double> a({n, dim});
+    double *out = a.mutable_data();
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const R row = (p.*f)(static_cast<unsigned int>(k));
+      std::copy(row.data, row.data + dim, out + k * dim);
+    }
+    return a;
+  };
 }
 
-// The stages k = 0 .. N of a per-stage scalar accessor f(k) as (N+1,).
-template <class F> py::array_t<double> stageScalars(const vpNMPCPlan &p, F f)
+// The binding (plan) -> (N+1,) array of the stages k = 0 .. N of a per-stage scalar accessor f of the plan.
+auto stageScalars(double (vpNMPCPlan::*f)(unsigned int) const)
 {
-  const py::ssize_t n = nbStages(p);
-  py::array_t<double> a(n);
-  double *out = a.mutable_data();
-  for (py::ssize_t k = 0; k < n; ++k)
-    out[k] = f(static_cast<unsigned int>(k));
-  return a;
+  return [f](const vpNMPCPlan &p) {
+    const py::ssize_t n = nbStages(p);
+    py::array_t<double> a(n);
+    double *out = a.mutable_data();
+    for (py::ssize_t k = 0; k < n; ++k)
+      out[k] = (p.*f)(static_cast<unsigned int>(k));
+    return a;
+  };
 }
 
 void bindConfig(py::module_ &m)
 {
-  py::class_<Cfg> c(m, "ServoNMPCConfig",
-                    "Every parameter of ServoNMPC (vpServoNMPCConfig), with the C++ defaults; the fields keep their "
-                    "C++ names. Units: m, s, rad, pixels; thrust mass-normalised (m/s^2). validate() raises "
-                    "ValueError naming the first bad field.");
+  py::class_<Cfg> c = configClass<Cfg>(
+      m, "ServoNMPCConfig",
+      "Every parameter of ServoNMPC (vpServoNMPCConfig), with the C++ defaults; the fields keep their C++ names. "
+      "Units: m, s, rad, pixels; thrust mass-normalised (m/s^2). validate() raises ValueError naming the first bad "
+      "field.",
+      "The documented defaults (20 x 0.05 s, TTC constraint, actual-image visibility).");
   py::enum_<Cfg::vpConstraintType>(c, "ConstraintType", "Range-related soft constraint.")
       .value("CONSTRAINT_NONE", Cfg::CONSTRAINT_NONE)
       .value("CONSTRAINT_TTC", Cfg::CONSTRAINT_TTC)
@@ -69,16 +76,13 @@ void bindConfig(py::module_ &m)
       .value("OUTAGE_REPLAY", Cfg::OUTAGE_REPLAY)
       .value("OUTAGE_PROPAGATE", Cfg::OUTAGE_PROPAGATE)
       .export_values();
-  c.def(py::init<>(), "The documented defaults (20 x 0.05 s, TTC constraint, actual-image visibility).")
-      .def("validate", &Cfg::validate, "Raises ValueError naming the first invalid field.")
-      .def(
-          "build_from",
-          [](Cfg &cfg, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
-             double vMax,
-             double rStar) { cfg.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar); },
-          py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
-          py::arg("r_star"),
-          "The camera part: intrinsics, extrinsics bMc (4, 4), image bound (pixels) and p* = (r* + p_BC,x, 0, 0).")
+  c.def(
+       "build_from",
+       [](Cfg &cfg, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
+          double vMax, double rStar) { cfg.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar); },
+       py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
+       py::arg("r_star"),
+       "The camera part: intrinsics, extrinsics bMc (4, 4), image bound (pixels) and p* = (r* + p_BC,x, 0, 0).")
       .def_readwrite("horizon", &Cfg::horizon, "N, number of control intervals (default 20).")
       .def_readwrite("dt", &Cfg::dt, "Control step, s (default 0.05).")
       .def_readwrite("cam", &Cfg::cam, "Intrinsics (default px = py = 448.1, u0 = 376, v0 = 240).")
@@ -185,29 +189,16 @@ void bindPlan(py::module_ &m)
                 "their rollout, as per-stage arrays. Stage 0 is the state the solve started from.")
       .def_property_readonly("horizon", &P::getHorizon, "N (0 for an empty plan).")
       .def_property_readonly("empty", &P::empty, "True before the first plan.")
-      .def_property_readonly(
-          "velocities", [](const P &p) { return stageVectors(p, 3, [&](unsigned k) { return p.velocity(k); }); },
-          "(N+1, 3) vehicle velocities v_W, m/s.")
-      .def_property_readonly(
-          "attitudes", [](const P &p) { return stageVectors(p, 4, [&](unsigned k) { return p.attitude(k); }); },
-          "(N+1, 4) attitudes q_WB (x, y, z, w).")
-      .def_property_readonly(
-          "tilts", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.tilt(k); }); },
-          "(N+1,) tilt angles, rad.")
-      .def_property_readonly(
-          "relative_positions", [](const P &p) { return toNumpy(p.getRelativePositions()); },
-          "(N+1, 3) relative positions p_k (target minus body origin, world axes), m.")
-      .def_property_readonly(
-          "bearings", [](const P &p) { return stageVectors(p, 3, [&](unsigned k) { return p.bearing(k); }); },
-          "(N+1, 3) unit bearings n_k, camera frame.")
-      .def_property_readonly(
-          "ranges", [](const P &p) { return stageScalars(p, [&](unsigned k) { return p.range(k); }); },
-          "(N+1,) ranges r_k, m.")
-      .def_property_readonly(
-          "inputs", [](const P &p) { return toNumpy(p.getInputs()); }, "(N, 4) inputs [c, wx, wy, wz].")
-      .def_property_readonly(
-          "states", [](const P &p) { return toNumpy(p.getStates()); },
-          "(N+1, 12) stages [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r].")
+      .def_property_readonly("velocities", stageVectors(&P::velocity, 3), "(N+1, 3) vehicle velocities v_W, m/s.")
+      .def_property_readonly("attitudes", stageVectors(&P::attitude, 4), "(N+1, 4) attitudes q_WB (x, y, z, w).")
+      .def_property_readonly("tilts", stageScalars(&P::tilt), "(N+1,) tilt angles, rad.")
+      .def_property_readonly("relative_positions", numpyOf(&P::getRelativePositions),
+                             "(N+1, 3) relative positions p_k (target minus body origin, world axes), m.")
+      .def_property_readonly("bearings", stageVectors(&P::bearing, 3), "(N+1, 3) unit bearings n_k, camera frame.")
+      .def_property_readonly("ranges", stageScalars(&P::range), "(N+1,) ranges r_k, m.")
+      .def_property_readonly("inputs", numpyOf(&P::getInputs), "(N, 4) inputs [c, wx, wy, wz].")
+      .def_property_readonly("states", numpyOf(&P::getStates),
+                             "(N+1, 12) stages [v_W (3), q_WB (x,y,z,w), q (x,y,z,w), r].")
       .def("feature", &P::feature, py::arg("k"), "The FeatureSphereSO3 of stage k (0..N).")
       .def(
           "rotation", [](const P &p, unsigned int k) { return toNumpy(p.rotation(k)); }, py::arg("k"),
