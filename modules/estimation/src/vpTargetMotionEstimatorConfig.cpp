@@ -5,22 +5,6 @@
 
 #include <visp3/core/vpException.h>
 
-vpTargetMotionEstimatorConfig::vpTargetMotionEstimatorConfig() : cam(), p_BC(3, 0.0), R_BC()
-{
-  cam.initPersProjWithoutDistortion(448.1, 448.1, 376.0, 240.0);
-  p_BC[0] = 0.1;
-  // Front-looking camera: z_C = x_B (optical axis forward), x_C = -y_B (right), y_C = -z_B (down).
-  R_BC[0][0] = 0;
-  R_BC[0][1] = 0;
-  R_BC[0][2] = 1;
-  R_BC[1][0] = -1;
-  R_BC[1][1] = 0;
-  R_BC[1][2] = 0;
-  R_BC[2][0] = 0;
-  R_BC[2][1] = -1;
-  R_BC[2][2] = 0;
-}
-
 namespace {
 void fail(const std::string &field, const std::string &what)
 {

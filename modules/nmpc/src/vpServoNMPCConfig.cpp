@@ -25,26 +25,6 @@ void checkVec(const vpColVector &v, const char *name, bool nonNeg)
 }
 } // namespace
 
-vpServoNMPCConfig::vpServoNMPCConfig()
-    : horizon(20), dt(0.05), cam(448.1, 448.1, 376.0, 240.0), boundUMin(376.0 - 278.5), boundUMax(376.0 + 278.5),
-      boundVMin(240.0 - 168.0), boundVMax(240.0 + 168.0), p_BC(3, 0.0), R_BC(), weightPosition(3, 1.0),
-      weightVelocity(3, 0.2), weightTilt(5.0), weightPerception(1.0), weightThrust(0.05), weightRates(3, 0.2),
-      weightVisibility(3.0e5), weightTtc(500.0), weightDistance(500.0), terminalWeight(1.0), weightTiltLimit(1.0e8),
-      tiltMax(45.0 * M_PI / 180.0), tiltSafety(75.0 * M_PI / 180.0), constraint(CONSTRAINT_TTC),
-      visibility(VISIBILITY_ACTUAL), tcMin(2.0), distanceMin(1.0), thrustMin(2.0), thrustMax(20.0), rateXYMax(3.0),
-      rateZMax(1.5), maxIterations(10), maxSolveTime(0.04), solver(SOLVER_STRUCTURED), outageMode(OUTAGE_PROPAGATE),
-      outageTimeout(1.0), desiredRelativePosition(3, 0.0), drag(3, 0.0), followTargetAcceleration(true),
-      actuationDelay(0.0), disturbanceTimeConstant(1.0), disturbanceMax(3.0)
-{
-  p_BC[0] = 0.1;
-  weightPosition[2] = 20.0;
-  desiredRelativePosition[0] = 2.0;
-  const double r[9] = {0, 0, 1, -1, 0, 0, 0, -1, 0};
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = 0; j < 3; ++j)
-      R_BC[i][j] = r[3 * i + j];
-}
-
 void vpServoNMPCConfig::validate() const
 {
   if (horizon == 0 || horizon > 500)

@@ -87,9 +87,6 @@
 class VISPNMPC_EXPORT vpTargetMotionEstimatorConfig
 {
 public:
-  //! Defaults as documented per field; camera px = py = 448.1, u0 = 376, v0 = 240, front-looking extrinsics.
-  vpTargetMotionEstimatorConfig();
-
   //! Motion model of the target's acceleration.
   enum vpMotionModel
   {
@@ -161,12 +158,14 @@ public:
   //! true: IMM of the quiet, manoeuvring (and rest) models; false: the single manoeuvring model (Singer with
   //! sigmaAcceleration, Singer jerk with sigmaJerk, or the harmonic model of the one manoeuvreFrequencies entry).
   bool interactingModels = true;
-  double pixelNoise = 1.0;                 //!< Pixel noise std per image axis [px], > 0.
-  double rangeNoise = 0.03;                //!< Relative range noise std [-], > 0.
-  double velocityNoise = 0.05;             //!< Std of the vehicle-velocity input per axis [m/s], >= 0.
-  vpCameraParameters cam;                  //!< Intrinsics (perspective, no distortion): px, py > 0.
-  vpColVector p_BC;                        //!< Camera centre in the body frame [m] (3), default (0.1, 0, 0).
-  vpRotationMatrix R_BC;                   //!< Camera-to-body rotation, default [[0,0,1],[-1,0,0],[0,-1,0]].
+  double pixelNoise = 1.0;     //!< Pixel noise std per image axis [px], > 0.
+  double rangeNoise = 0.03;    //!< Relative range noise std [-], > 0.
+  double velocityNoise = 0.05; //!< Std of the vehicle-velocity input per axis [m/s], >= 0.
+  //! Intrinsics (perspective, no distortion): px, py > 0 (px = py = 448.1, u0 = 376, v0 = 240 by default).
+  vpCameraParameters cam{448.1, 448.1, 376.0, 240.0};
+  vpColVector p_BC{0.1, 0.0, 0.0}; //!< Camera centre in the body frame [m] (3).
+  //! Camera-to-body rotation (front looking: z_C = x_B, x_C = -y_B, y_C = -z_B).
+  vpRotationMatrix R_BC{0, 0, 1, -1, 0, 0, 0, -1, 0};
   double initialVelocityStd = 3.0;         //!< Prior std of the target velocity at initialisation [m/s], >= 0.
   double initialAccelerationStd = 3.0;     //!< Prior std of the target acceleration at initialisation [m/s^2], >= 0.
   unsigned int maxLatencySteps = 20;       //!< Delayed measurements accepted up to this many steps old, <= 10000.

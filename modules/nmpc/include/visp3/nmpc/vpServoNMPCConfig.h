@@ -11,6 +11,8 @@
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/vispnmpc_config.h>
 
+#include <cmath>
+
 /*!
   \class vpServoNMPCConfig
   \ingroup group_nmpc
@@ -93,8 +95,6 @@ public:
     OUTAGE_PROPAGATE //!< propagate the feature with the model from the applied controls and keep solving (default)
   };
 
-  vpServoNMPCConfig();
-
   //! Throws vpException (vpServoException) with a clear message if any parameter is invalid.
   void validate() const;
 
@@ -114,95 +114,97 @@ public:
                  double vMax, double rStar);
 
   // Horizon
-  unsigned int horizon; //!< N, number of control intervals (default 20)
-  double dt;            //!< control step \f$\Delta t\f$ in s (default 0.05)
+  unsigned int horizon = 20; //!< N, number of control intervals
+  double dt = 0.05;          //!< control step \f$\Delta t\f$ in s
 
   // Camera
-  vpCameraParameters cam; //!< intrinsics (default fx = fy = 448.1, u0 = 376, v0 = 240: 752x480 px, 80 deg HFOV)
-  double boundUMin;       //!< image bound, pixels (default 97.5: a 557 px wide bound centred in 752)
-  double boundUMax;       //!< default 654.5
-  double boundVMin;       //!< default 72 (336 px high bound centred in 480)
-  double boundVMax;       //!< default 408
-  vpColVector p_BC;       //!< camera origin in the body frame, m (default (0.1, 0, 0))
-  vpRotationMatrix R_BC;  //!< camera axes in the body frame (default front looking [[0,0,1],[-1,0,0],[0,-1,0]])
+  //! Intrinsics: fx = fy = 448.1, u0 = 376, v0 = 240 by default (752x480 px, 80 deg HFOV).
+  vpCameraParameters cam{448.1, 448.1, 376.0, 240.0};
+  double boundUMin = 376.0 - 278.5; //!< image bound, pixels (97.5: a 557 px wide bound centred in 752)
+  double boundUMax = 376.0 + 278.5; //!< image bound, pixels (654.5)
+  double boundVMin = 240.0 - 168.0; //!< image bound, pixels (72: a 336 px high bound centred in 480)
+  double boundVMax = 240.0 + 168.0; //!< image bound, pixels (408)
+  vpColVector p_BC{0.1, 0.0, 0.0};  //!< camera origin in the body frame, m
+  //! Camera axes in the body frame (front looking: z_C = x_B, x_C = -y_B, y_C = -z_B).
+  vpRotationMatrix R_BC{0, 0, 1, -1, 0, 0, 0, -1, 0};
 
   // Weights (all >= 0)
-  vpColVector weightPosition; //!< \f$ Q_p \f$ diagonal (default (1, 1, 20), see the class description)
-  vpColVector weightVelocity; //!< \f$ Q_v \f$ diagonal (default (0.2, 0.2, 0.2))
-  double weightTilt;          //!< \f$ w_t \f$ on the horizontal components of the body z axis (default 5)
-  double weightPerception;    //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$ (default 1)
-  double weightThrust;        //!< on \f$ (c - g)^2 \f$ (default 0.05)
-  vpColVector weightRates; //!< on \f$ \omega_B^2 \f$ (default (0.2, 0.2, 0.2): damps the step-to-step pitch chattering)
-  double weightVisibility; //!< visibility penalty w (default 3e5; the violation is in normalised image units)
-  double weightTtc;        //!< TTC penalty w (default 500; violation in m/s)
-  double weightDistance;   //!< distance penalty w (default 500; violation in m)
-  double terminalWeight;   //!< factor on the last stage's position and velocity terms (default 1)
+  vpColVector weightPosition{1.0, 1.0, 20.0}; //!< \f$ Q_p \f$ diagonal (see the class description)
+  vpColVector weightVelocity{0.2, 0.2, 0.2};  //!< \f$ Q_v \f$ diagonal
+  double weightTilt = 5.0;                    //!< \f$ w_t \f$ on the horizontal components of the body z axis
+  double weightPerception = 1.0;              //!< \f$ w_s \f$ on \f$ (n_x/n_z)^2 \f$
+  double weightThrust = 0.05;                 //!< on \f$ (c - g)^2 \f$
+  vpColVector weightRates{0.2, 0.2, 0.2};     //!< on \f$ \omega_B^2 \f$ (damps the step-to-step pitch chattering)
+  double weightVisibility = 3.0e5;            //!< visibility penalty w (the violation is in normalised image units)
+  double weightTtc = 500.0;                   //!< TTC penalty w (violation in m/s)
+  double weightDistance = 500.0;              //!< distance penalty w (violation in m)
+  double terminalWeight = 1.0;                //!< factor on the last stage's position and velocity terms
   //! Tilt-limit penalty w on \f$ \phi(\theta - \theta_{max})^2 \f$, \f$ \theta = \mathrm{atan2}(|(R_{WB} e_z)_{xy}|,
-  //! (R_{WB} e_z)_z) \f$ the tilt angle in rad (default 1e8: it must dominate the bounded visibility penalty, so that
-  //! the plan never trades a flip for visibility).
-  double weightTiltLimit;
-  double tiltMax; //!< \f$ \theta_{max} \f$ of the tilt-limit penalty, rad, in (0, pi) (default 45 deg)
-  //! Safety net: when the measured tilt or the tilt of any predicted stage exceeds this angle (rad, default 75 deg),
-  //! the solve is rejected, a levelling command is returned (status STATUS_TILT_GUARD) and the plan is reset to hover
-  //! so that the next warm start does not carry it. Set it to pi or more to disable.
-  double tiltSafety;
+  //! (R_{WB} e_z)_z) \f$ the tilt angle in rad; it must dominate the bounded visibility penalty, so that the plan
+  //! never trades a flip for visibility.
+  double weightTiltLimit = 1.0e8;
+  double tiltMax = 45.0 * M_PI / 180.0; //!< \f$ \theta_{max} \f$ of the tilt-limit penalty, rad, in (0, pi)
+  //! Safety net: when the measured tilt or the tilt of any predicted stage exceeds this angle (rad), the solve is
+  //! rejected, a levelling command is returned (status STATUS_TILT_GUARD) and the plan is reset to hover so that the
+  //! next warm start does not carry it. Set it to pi or more to disable.
+  double tiltSafety = 75.0 * M_PI / 180.0;
 
   // Constraints
-  vpConstraintType constraint; //!< default CONSTRAINT_TTC
-  vpVisibilityType visibility; //!< default VISIBILITY_ACTUAL
-  double tcMin;                //!< minimum time to collision \f$ t_{c,min} \f$, s (default 2)
-  //! \f$ r_{min} \f$ of the distance constraint, m (default 1): a safety distance that keeps the vehicle from coming
-  //! too close, below the standoff (the default desired range is 2 m); the standoff itself is the position
-  //! objective's job, so an approach may overshoot the standoff down to \f$ r_{min} \f$.
-  double distanceMin;
+  vpConstraintType constraint = CONSTRAINT_TTC;    //!< the range-related soft constraint
+  vpVisibilityType visibility = VISIBILITY_ACTUAL; //!< where visibility is evaluated
+  double tcMin = 2.0;                              //!< minimum time to collision \f$ t_{c,min} \f$, s
+  //! \f$ r_{min} \f$ of the distance constraint, m: a safety distance that keeps the vehicle from coming too close,
+  //! below the standoff (the default desired range is 2 m); the standoff itself is the position objective's job, so
+  //! an approach may overshoot the standoff down to \f$ r_{min} \f$.
+  double distanceMin = 1.0;
 
   // Actuation limits (hard bounds of the decision variables)
-  double thrustMin; //!< c_min, m/s^2 (default 2)
-  double thrustMax; //!< c_max, m/s^2 (default 20)
-  double rateXYMax; //!< \f$ |\omega_x|, |\omega_y| \f$ limit, rad/s (default 3)
-  double rateZMax;  //!< \f$ |\omega_z| \f$ limit, rad/s (default 1.5)
+  double thrustMin = 2.0;  //!< c_min, m/s^2
+  double thrustMax = 20.0; //!< c_max, m/s^2
+  double rateXYMax = 3.0;  //!< \f$ |\omega_x|, |\omega_y| \f$ limit, rad/s
+  double rateZMax = 1.5;   //!< \f$ |\omega_z| \f$ limit, rad/s
 
   // Solver
-  unsigned int maxIterations; //!< Levenberg-Marquardt iteration cap per control step (default 10)
-  double maxSolveTime;        //!< wall-time cap of one solve, s (default 0.04, below the 0.05 s control period)
-  //! Solver (default SOLVER_STRUCTURED; SOLVER_CERES gives the same iterates up to rounding, 6-7x slower at
-  //! N = 20). maxIterations = 1 gives a real-time iteration: one Gauss-Newton / LM step per control period from the
-  //! shifted plan (doc/nmpc.md, "Timing").
-  vpSolverType solver;
+  unsigned int maxIterations = 10; //!< Levenberg-Marquardt iteration cap per control step
+  double maxSolveTime = 0.04;      //!< wall-time cap of one solve, s (below the 0.05 s control period)
+  //! Solver: SOLVER_CERES gives the same iterates up to rounding, 6-7x slower at N = 20. maxIterations = 1 gives a
+  //! real-time iteration: one Gauss-Newton / LM step per control period from the shifted plan (doc/nmpc.md,
+  //! "Timing").
+  vpSolverType solver = SOLVER_STRUCTURED;
 
   // Outage handling
-  vpOutageMode outageMode; //!< default OUTAGE_PROPAGATE
-  double outageTimeout;    //!< after this many seconds without a measurement command a safe hover (default 1)
+  vpOutageMode outageMode = OUTAGE_PROPAGATE; //!< what computeControlLaw() without a measurement does
+  double outageTimeout = 1.0;                 //!< after this many seconds without a measurement command a safe hover
 
   // Reference
-  vpColVector desiredRelativePosition; //!< constant \f$ p^* \f$, world-aligned, m (default (2, 0, 0))
+  vpColVector desiredRelativePosition{2.0, 0.0, 0.0}; //!< constant \f$ p^* \f$, world-aligned, m
 
   //! Optional linear drag of the prediction model, body axes, 1/s: \f$ \dot v_W \mathrel{+}= -R_{WB} D R_{WB}^T v_W
-  //! \f$, \f$ D = \mathrm{diag}(drag) \f$ (default (0, 0, 0): the paper's model). Set it to the vehicle's drag to
+  //! \f$, \f$ D = \mathrm{diag}(drag) \f$ (zero by default: the paper's model). Set it to the vehicle's drag to
   //! remove the steady lag when chasing a moving target.
-  vpColVector drag;
+  vpColVector drag{0.0, 0.0, 0.0};
 
   /*!
     With a per-stage target prediction (vpServoNMPC::setTargetPrediction()), reference the tilt and thrust terms to
-    the attitude and thrust that give the vehicle the target's predicted acceleration \f$ a_{T,k} \f$ (default true):
+    the attitude and thrust that give the vehicle the target's predicted acceleration \f$ a_{T,k} \f$ (on by default):
     the tilt term measures the body z axis from \f$ f_k / |f_k| \f$ and the thrust row is taken about
     \f$ |f_k| \f$, with the specific force \f$ f_k = a_{T,k} - g_W \f$ (its tilt capped at \e tiltMax / 2, its norm
     clamped to the thrust limits), \f$ a_{T,k} \f$ the finite difference of the predicted velocities over the step.
     Without it the level-hover references charge every manoeuvre that following an accelerating target needs, and
     the plan trades standoff for tilt (doc/nmpc.md, "Tracking a manoeuvring target").
   */
-  bool followTargetAcceleration;
-  //! Lag of the vehicle's body-rate loop, s, in [0, dt] (default 0: the rates are reached at once, as the prediction
-  //! model assumes). A real rate loop reaches a commanded rate only after a lag, so the state in which the new command
-  //! starts to act is not the measured one: the solve then starts from the state predicted \f$\tau\f$ ahead with the
-  //! command in force (the previous one), and the target prediction is re-timed by \f$\tau\f$. For a rate loop
+  bool followTargetAcceleration = true;
+  //! Lag of the vehicle's body-rate loop, s, in [0, dt] (0 by default: the rates are reached at once, as the
+  //! prediction model assumes). A real rate loop reaches a commanded rate only after a lag, so the state in which the
+  //! new command starts to act is not the measured one: the solve then starts from the state predicted \f$\tau\f$ ahead
+  //! with the command in force (the previous one), and the target prediction is re-timed by \f$\tau\f$. For a rate loop
   //! \f$\tau_m \ddot\omega + \dot\omega = K_p (\omega_c - \omega)\f$ (motor lag \f$\tau_m\f$, proportional gain
   //! \f$K_p\f$) the first-order equivalent lag is \f$1 / K_p\f$. Without it, riding the TTC constraint while braking
   //! made the pitch oscillate (doc/nmpc.md, "Actuation lag").
-  double actuationDelay;
+  double actuationDelay = 0.0;
   /*!
     Offset-free tracking (a policy setting of vpServoNMPC): time constant \f$ \tau_d \f$, s, of the estimate of the
-    vehicle's unmodelled acceleration (default 1; 0: off). Each call of the control law compares the measured velocity
+    vehicle's unmodelled acceleration (0: off). Each call of the control law compares the measured velocity
     change since the previous call with the model's prediction from the command then issued,
     \f$ e = (v_k - v_{k-1}) / \Delta t - (g_W + c_{k-1} \bar z_B - \bar R D \bar R^T v_{k-1}) \f$ (\f$ \bar z_B
     \f$ the mean thrust axis of the two attitudes), low-passes it, \f$ \hat a_d \leftarrow \hat a_d + \frac{\Delta
@@ -211,9 +213,9 @@ public:
     nominal, or a drag mismatch, otherwise leave a steady offset and a lag behind a moving target. It assumes one call
     per control period \e dt (a longer gap restarts the estimate's difference, not its value).
   */
-  double disturbanceTimeConstant;
-  //! Cap of the disturbance estimate's norm, m/s^2, in (0, vpStandardGravity] (default 3).
-  double disturbanceMax;
+  double disturbanceTimeConstant = 1.0;
+  //! Cap of the disturbance estimate's norm, m/s^2, in (0, vpStandardGravity].
+  double disturbanceMax = 3.0;
 };
 
 #endif
