@@ -122,10 +122,10 @@ bool CameraLM::linearize(const CameraProblem &s, const double *U)
 bool CameraLM::dampedStep(const double *damping, double *du, double &modelDecrease)
 {
   const int N = m_N;
+  Eigen::LLT<Mat6> llt;
   // Value function of the stages after k, 1/2 s^T P s + p^T s over s = (dd_{k+1}, du_k) (zero after stage N).
   Mat12 P = Mat12::Zero();
   Vec12 p = Vec12::Zero();
-  Eigen::LLT<Mat6> llt;
   for (int k = N - 1; k >= 0; --k) {
     const size_t i = static_cast<size_t>(k);
     // The state cost of stage k + 1.
@@ -177,10 +177,7 @@ bool CameraLM::dampedStep(const double *damping, double *du, double &modelDecrea
   double dec = 0;
   for (int k = 0; k < N; ++k) {
     const size_t i = static_cast<size_t>(k);
-    Vec6 d = m_kff[i];
-    if (k > 0)
-      d.noalias() += m_K[i] * st;
-    Eigen::Map<Vec6>(du + 6 * k) = d;
+    const Vec6 d = forwardInput<6>(k, m_kff[i], m_K[i], st, du);
     const Vec6 dd = m_A[i] * st.head<6>() + m_B[i] * d;
     dec -= m_gx[i].dot(dd) + 0.5 * dd.dot(m_W[i] * dd);
     st.head<6>() = dd;

@@ -116,10 +116,7 @@ bool HorizonLM::dampedStep(const double *damping, double *du, double &modelDecre
   double dec = 0;
   for (int k = 0; k < N; ++k) {
     const size_t i = static_cast<size_t>(k);
-    Vec4 d = m_kff[i];
-    if (k > 0)
-      d.noalias() += m_K[i].lazyProduct(dx);
-    Eigen::Map<Vec4>(du + 4 * k) = d;
+    const Vec4 d = forwardInput<4>(k, m_kff[i], m_K[i], dx, du);
     const Vec9 dxn = timesA(m_A[i], dx) + m_B[i].lazyProduct(d);
     dx = dxn;
     const StageJacobian &J = m_J[i];

@@ -386,6 +386,21 @@ protected:
     }
   }
 
+  /*!
+    The input step of stage k in the forward pass of a dampedStep(): d = kff + K s, the feedback K on the step s of
+    the stage's state (none at k = 0, where s = 0), written to du (NU values per stage) and returned.
+  */
+  template <int NU, class Gain, class StateStep>
+  static Eigen::Matrix<double, NU, 1> forwardInput(int k, const Eigen::Matrix<double, NU, 1> &kff, const Gain &K,
+                                                   const StateStep &s, double *du)
+  {
+    Eigen::Matrix<double, NU, 1> d = kff;
+    if (k > 0)
+      d.noalias() += K.lazyProduct(s);
+    Eigen::Map<Eigen::Matrix<double, NU, 1>>(du + NU * k) = d;
+    return d;
+  }
+
   //! The end of a dampedStep(): modelDecrease = dec; true if it and the step du (every variable) are finite.
   bool finiteStep(const double *du, double dec, double &modelDecrease) const
   {
