@@ -4,7 +4,7 @@
  */
 /*
   What the controllers with a target-motion estimator share (internal to visp_flight): the check of the scenario's
-  latency, and the estimator step of each observation.
+  latency, the check of each observation, and the estimator step of each observation.
 */
 #ifndef VP_CONTROLLER_ESTIMATOR_H
 #define VP_CONTROLLER_ESTIMATOR_H
@@ -23,6 +23,19 @@ inline void vpCheckEstimatorLatency(const char *controller, unsigned int latency
     throw vpException(vpException::badValue,
                       "%s: the scenario's latency_steps = %u exceeds the estimator's maxLatencySteps = %u", controller,
                       latencySteps, maxLatencySteps);
+}
+
+/*!
+  The unit attitude of \e obs; throws vpException::badValue naming \e controller unless the time \e t, the velocity
+  (3) and the attitude (4, not zero) are finite.
+*/
+inline vpQuaternionVector vpCheckedAttitude(const char *controller, const vpQuadrotorObservation &obs, double t)
+{
+  const double qn = obs.q_WB.size() == 4 ? std::sqrt(obs.q_WB.sumSquare()) : 0.0;
+  if (!std::isfinite(t) || obs.v_W.size() != 3 || !std::isfinite(obs.v_W.sumSquare()) || !std::isfinite(qn) ||
+      qn < 1e-6)
+    throw vpException(vpException::badValue, "%s: non-finite time, velocity or attitude", controller);
+  return vpQuaternionVector(obs.q_WB.x() / qn, obs.q_WB.y() / qn, obs.q_WB.z() / qn, obs.q_WB.w() / qn);
 }
 
 /*!

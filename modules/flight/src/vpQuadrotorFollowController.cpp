@@ -21,11 +21,6 @@ using Mat3 = Eigen::Matrix3d;
 
 const char *const kOwner = "vpQuadrotorFollowOptions";
 
-bool finite3(const vpColVector &v)
-{
-  return v.size() == 3 && std::isfinite(v.sumSquare());
-}
-
 Vec3 toEigen(const vpColVector &v)
 {
   return Vec3(v[0], v[1], v[2]);
@@ -80,10 +75,7 @@ void vpQuadrotorFollowController::reset()
 
 vpColVector vpQuadrotorFollowController::computeCommand(const vpQuadrotorObservation &obs, double t)
 {
-  const double qn = std::sqrt(obs.q_WB.sumSquare());
-  if (!std::isfinite(t) || !finite3(obs.v_W) || obs.q_WB.size() != 4 || !std::isfinite(qn) || qn < 1e-6)
-    throw vpException(vpException::badValue, "vpQuadrotorFollowController: non-finite time, velocity or attitude");
-  const vpQuaternionVector q(obs.q_WB.x() / qn, obs.q_WB.y() / qn, obs.q_WB.z() / qn, obs.q_WB.w() / qn);
+  const vpQuaternionVector q = vpCheckedAttitude("vpQuadrotorFollowController", obs, t);
   const Mat3 R = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix();
   const Vec3 v_W = toEigen(obs.v_W);
 

@@ -74,10 +74,7 @@ void vpQuadrotorIbvsEstController::reset()
 
 vpColVector vpQuadrotorIbvsEstController::computeCommand(const vpQuadrotorObservation &obs, double t)
 {
-  const double qn = obs.q_WB.size() == 4 ? std::sqrt(obs.q_WB.sumSquare()) : 0.0;
-  if (!std::isfinite(t) || !finite3(obs.v_W) || !std::isfinite(qn) || qn < 1e-6)
-    throw vpException(vpException::badValue, "vpQuadrotorIbvsEstController: non-finite time, velocity or attitude");
-  const vpQuaternionVector q(obs.q_WB.x() / qn, obs.q_WB.y() / qn, obs.q_WB.z() / qn, obs.q_WB.w() / qn);
+  const vpQuaternionVector q = vpCheckedAttitude("vpQuadrotorIbvsEstController", obs, t);
   // The time, velocity and attitude are the IBVS's checks too: past them, neither throws.
   vpFuseObservation(m_estimator, obs, q, m_latencySteps);
   const vpTargetMotionEstimator &est = m_estimator;
