@@ -58,7 +58,7 @@ public:
 
   //! Column names of the CSV header, in order.
   static std::vector<std::string> csvColumns();
-  //! Writes the header line and one line per record (full double precision).
+  //! Writes the header line and one line per record (10 significant digits).
   static void writeCsv(std::ostream &os, const std::vector<vpFlightRecord> &log);
 };
 
