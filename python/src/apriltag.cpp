@@ -24,33 +24,34 @@ py::array_t<uint8_t> readImage(const std::string &path)
 
 void bindOptions(py::module_ &m)
 {
-  py::enum_<vpDetectorAprilTag::vpAprilTagFamily>(m, "AprilTagFamily", "Tag family (vpDetectorAprilTag).")
-      .value("TAG_36h11", vpDetectorAprilTag::TAG_36h11)
-      .value("TAG_25h9", vpDetectorAprilTag::TAG_25h9)
-      .value("TAG_16h5", vpDetectorAprilTag::TAG_16h5)
-      .value("TAG_STANDARD41h12", vpDetectorAprilTag::TAG_STANDARD41h12);
-  py::enum_<Range>(m, "RangeMethod", "Which range a detection's feature takes.")
-      .value("RANGE_FROM_POSE", vpFeatureBuilderSphereSO3::RANGE_FROM_POSE)
-      .value("RANGE_FROM_APPARENT_SIZE", vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
+  using A = vpDetectorAprilTag;
+  enumOf<A::vpAprilTagFamily>(m, "AprilTagFamily", "Tag family (vpDetectorAprilTag).",
+                              {{"TAG_36h11", A::TAG_36h11},
+                               {"TAG_25h9", A::TAG_25h9},
+                               {"TAG_16h5", A::TAG_16h5},
+                               {"TAG_STANDARD41h12", A::TAG_STANDARD41h12}});
+  enumOf<Range>(m, "RangeMethod", "Which range a detection's feature takes.",
+                {{"RANGE_FROM_POSE", vpFeatureBuilderSphereSO3::RANGE_FROM_POSE},
+                 {"RANGE_FROM_APPARENT_SIZE", vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE}});
 
   using O = vpAprilTagDetectorOptions;
-  configClass<O>(m, "AprilTagDetectorOptions",
-                 "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions), with the C++ defaults; the fields "
-                 "keep their C++ names. validate() raises ValueError naming the first bad field.",
-                 "The defaults: 36h11, one thread, decimation 1, edge refinement, no ROI.")
-      .def_readwrite("family", &O::family, "Tag family (default TAG_36h11).")
-      .def_readwrite("decimation", &O::decimation, "Quad decimation of a full frame, in [1, 8] (default 1).")
-      .def_readwrite("threads", &O::threads, "Threads, in [1, 64] (default 1).")
-      .def_readwrite("refineEdges", &O::refineEdges, "Refine the quad edges (default True).")
-      .def_readwrite("useRoi", &O::useRoi, "Search a region of interest first (default False).")
-      .def_readwrite("roiDecimation", &O::roiDecimation, "Decimation inside the ROI (default 1).")
-      .def_readwrite("roiMarginPx", &O::roiMarginPx, "Margin added to the ROI half side, px (default 24).")
-      .def_readwrite("adaptiveDecimationSide", &O::adaptiveDecimationSide, "Adaptive decimation, px (default 0: off).")
-      .def_readwrite("roiGrowth", &O::roiGrowth, "Relative growth of the ROI (default 0.5).")
-      .def_readwrite("roiMinSide", &O::roiMinSide, "Smallest ROI side, px (default 64).")
-      .def_readwrite("roiMaxAge", &O::roiMaxAge, "Frames a detection seeds the ROI (default 1).")
-      .def_readwrite("roiPredictMotion", &O::roiPredictMotion, "Move the ROI by the last displacement (default True).")
-      .def_readwrite("fallbackFullFrame", &O::fallbackFullFrame, "Full frame when the ROI misses (default True).");
+  py::class_<O> o =
+      configClass<O>(m, "AprilTagDetectorOptions", "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions).");
+  fields(o, {
+                {"family", &O::family, "Tag family"},
+                {"decimation", &O::decimation, "Quad decimation of a full frame, in [1, 8]"},
+                {"threads", &O::threads, "Threads, in [1, 64]"},
+                {"refineEdges", &O::refineEdges, "Refine the quad edges"},
+                {"useRoi", &O::useRoi, "Search a region of interest first"},
+                {"roiDecimation", &O::roiDecimation, "Decimation inside the ROI"},
+                {"roiMarginPx", &O::roiMarginPx, "Margin added to the ROI half side, px"},
+                {"adaptiveDecimationSide", &O::adaptiveDecimationSide, "Adaptive decimation, px; 0: off"},
+                {"roiGrowth", &O::roiGrowth, "Relative growth of the ROI"},
+                {"roiMinSide", &O::roiMinSide, "Smallest ROI side, px"},
+                {"roiMaxAge", &O::roiMaxAge, "Frames a detection seeds the ROI"},
+                {"roiPredictMotion", &O::roiPredictMotion, "Move the ROI by the last displacement"},
+                {"fallbackFullFrame", &O::fallbackFullFrame, "Full frame when the ROI misses"},
+            });
 }
 
 void bindDetection(py::module_ &m)
@@ -92,13 +93,12 @@ void bindDetector(py::module_ &m)
       m, "AprilTagFeatureDetector",
       "Detects AprilTags of known size in a grayscale image (uint8 array (H, W)) and turns each into "
       "a spherical measurement (vpAprilTagFeatureDetector). The GIL is released during detection.");
-  py::enum_<Detector::vpDetectionMode>(d, "DetectionMode", "How the last detect() found its result.")
-      .value("DETECTION_NONE", Detector::DETECTION_NONE)
-      .value("DETECTION_FULL_FRAME", Detector::DETECTION_FULL_FRAME)
-      .value("DETECTION_ROI", Detector::DETECTION_ROI)
-      .value("DETECTION_ROI_FULL_FRAME", Detector::DETECTION_ROI_FULL_FRAME)
-      .value("DETECTION_ROI_MISSED", Detector::DETECTION_ROI_MISSED)
-      .export_values();
+  enumOf<Detector::vpDetectionMode>(d, "DetectionMode", "How the last detect() found its result.",
+                                    {{"DETECTION_NONE", Detector::DETECTION_NONE},
+                                     {"DETECTION_FULL_FRAME", Detector::DETECTION_FULL_FRAME},
+                                     {"DETECTION_ROI", Detector::DETECTION_ROI},
+                                     {"DETECTION_ROI_FULL_FRAME", Detector::DETECTION_ROI_FULL_FRAME},
+                                     {"DETECTION_ROI_MISSED", Detector::DETECTION_ROI_MISSED}});
   d.def(py::init<const vpCameraParameters &, double, const vpAprilTagDetectorOptions &>(), py::arg("cam"),
         py::arg("tag_size"), py::arg("options") = vpAprilTagDetectorOptions(),
         "Detector for the intrinsics cam and the tag black-border side tag_size (m), with options.")

@@ -1,6 +1,6 @@
 /*
- * vispnmpc Python module: the pieces every binding file uses (the init functions of each file and the property
- * helpers of the configuration structs). GPL-2.0-or-later.
+ * vispnmpc Python module: the pieces every binding file uses (the init functions of each file, the helpers of the
+ * enums, the configuration structs, their fields and the tasks they configure). GPL-2.0-or-later.
  */
 #ifndef VISPNMPC_PYTHON_BIND_H
 #define VISPNMPC_PYTHON_BIND_H
@@ -8,6 +8,12 @@
 #include "convert.h"
 
 #include <pybind11/stl.h>
+
+#include <functional>
+#include <initializer_list>
+#include <string>
+#include <type_traits>
+#include <utility>
 
 namespace vispnmpc_py {
 // One function per binding file, called in this order by the module's initialisation.
@@ -20,44 +26,116 @@ void bindCamera(py::module_ &m);     // camera.cpp: ServoNMPCCameraConfig, Servo
 void bindAprilTag(py::module_ &m);   // apriltag.cpp: AprilTagFeatureDetector, AprilTagDetection, AprilTagSequence
 void bindQuadrotor(py::module_ &m);  // quadrotor.cpp: QuadrotorSimulator, Scenario, run_scenario
 
-//! A configuration struct C as the class \e name (docstring \e doc): its default constructor (\e defaultsDoc) and
-//! validate() (\e validateDoc); the caller adds the fields.
-template <class C>
-py::class_<C> configClass(py::module_ &m, const char *name, const char *doc, const char *defaultsDoc,
-                          const char *validateDoc = "Raises ValueError naming the first invalid field.")
+//! The enum E as the class \e name of \e scope (docstring \e doc) with the enumerators \e values ({name, value}).
+//! In a class the enumerators are also attributes of the class (ServoNMPCConfig.CONSTRAINT_TTC); in the module they
+//! stay in their enum (AprilTagFamily.TAG_36h11).
+template <class E>
+py::enum_<E> enumOf(const py::handle &scope, const char *name, const char *doc,
+                    std::initializer_list<std::pair<const char *, E>> values)
 {
-  py::class_<C> cls(m, name, doc);
-  cls.def(py::init<>(), defaultsDoc).def("validate", &C::validate, validateDoc);
+  py::enum_<E> e(scope, name, doc);
+  for (const auto &v : values)
+    e.value(v.first, v.second);
+  if (!py::isinstance<py::module_>(scope))
+    e.export_values();
+  return e;
+}
+
+//! \e doc with the default value \e v as Python shows it: "doc (default v)." (an enumerator by its name, a vector or
+//! a matrix as a list).
+template <class V> std::string withDefault(const char *doc, const V &v)
+{
+  std::string text;
+  if constexpr (std::is_enum_v<V>)
+    text = py::str(py::cast(v).attr("name"));
+  else if constexpr (std::is_same_v<V, vpColVector> || std::is_same_v<V, vpRotationMatrix> ||
+                     std::is_same_v<V, vpQuaternionVector>)
+    text = py::repr(toNumpy(v).attr("tolist")());
+  else
+    text = py::repr(py::cast(v));
+  return std::string(doc) + " (default " + text + ").";
+}
+
+//! One field of a struct C, bound under its C++ name by fields(): a property whose docstring is its description
+//! followed by its default, read from a default-constructed C, so that the two cannot disagree.
+template <class C> class Field
+{
+public:
+  //! A field read and written as its own type (a number, a bool, an enumerator, a list, a bound class).
+  template <class V>
+  Field(const char *name, V C::*member, const char *doc)
+      : bind_([=](py::class_<C> &cls, const C &defaults) {
+          cls.def_readwrite(name, member, withDefault(doc, defaults.*member).c_str());
+        })
+  {
+    static_assert(!std::is_same_v<V, vpColVector>, "a vpColVector field is bound with its size");
+  }
+  //! A vpColVector field as a 1-D float64 array, \e size entries when >= 0 (ValueError on assignment otherwise).
+  Field(const char *name, vpColVector C::*member, int size, const char *doc)
+      : bind_(
+            numpyProperty(name, member, doc, [name, size](const py::object &v) { return toColVector(v, name, size); }))
+  {
+  }
+  //! A vpRotationMatrix field as a (3, 3) float64 array (ValueError on assignment of a non-rotation).
+  Field(const char *name, vpRotationMatrix C::*member, const char *doc)
+      : bind_(numpyProperty(name, member, doc, [name](const py::object &v) { return toRotation(v, name); }))
+  {
+  }
+  //! A vpQuaternionVector field as (x, y, z, w).
+  Field(const char *name, vpQuaternionVector C::*member, const char *doc)
+      : bind_(numpyProperty(name, member, doc, [name](const py::object &v) { return toQuaternion(v, name); }))
+  {
+  }
+  void operator()(py::class_<C> &cls, const C &defaults) const { bind_(cls, defaults); }
+
+private:
+  using Bind = std::function<void(py::class_<C> &, const C &)>;
+  // The member read as numpy and assigned through \e convert (Python object -> V, checked).
+  template <class V, class F> static Bind numpyProperty(const char *name, V C::*member, const char *doc, F convert)
+  {
+    return [=](py::class_<C> &cls, const C &defaults) {
+      cls.def_property(
+          name, [member](const C &c) { return toNumpy(c.*member); },
+          [member, convert](C &c, const py::object &v) { c.*member = convert(v); },
+          withDefault(doc, defaults.*member).c_str());
+    };
+  }
+  Bind bind_;
+};
+
+//! The fields \e list of C as properties of \e cls, in that order.
+template <class C> void fields(py::class_<C> &cls, std::initializer_list<Field<C>> list)
+{
+  const C defaults;
+  for (const Field<C> &f : list)
+    f(cls, defaults);
+}
+
+//! A configuration struct C as the class \e name: \e doc, then what every configuration says; its default
+//! constructor and validate(). The caller adds the fields.
+template <class C> py::class_<C> configClass(py::module_ &m, const char *name, const char *doc)
+{
+  const std::string text = std::string(doc) + " The fields keep their C++ names and defaults (each field's "
+                                              "docstring gives its own). validate() raises ValueError naming the "
+                                              "first bad field.";
+  py::class_<C> cls(m, name, text.c_str());
+  cls.def(py::init<>(), "The C++ defaults.")
+      .def("validate", &C::validate, "Raises ValueError naming the first bad field.");
   return cls;
 }
 
-//! The members every task T configured by a C has: the constructors T() (\e defaultDoc) and T(config)
-//! (\e configDoc), set_config() (\e setDoc) and the read-only config (\e getDoc).
-template <class C, class T>
-py::class_<T> &configuredTask(py::class_<T> &cls, const char *defaultDoc, const char *configDoc, const char *setDoc,
-                              const char *getDoc = "A copy of the configuration.")
+//! A task T configured by a struct C (what T::getConfig() returns) as the class \e name (docstring \e doc), with the
+//! members every such task has: the constructors T() and T(config), set_config() (\e setDoc) and the read-only config.
+template <class T> py::class_<T> taskClass(py::module_ &m, const char *name, const char *doc, const char *setDoc)
 {
-  return cls.def(py::init<>(), defaultDoc)
-      .def(py::init<const C &>(), py::arg("config"), configDoc)
+  using C = std::decay_t<decltype(std::declval<const T &>().getConfig())>;
+  py::class_<T> cls(m, name, doc);
+  cls.def(py::init<>(), "With the default configuration.")
+      .def(py::init<const C &>(), py::arg("config"), "With config (ValueError if invalid).")
       .def("set_config", &T::setConfig, py::arg("config"), setDoc)
-      .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy, getDoc);
-}
-
-//! A vpColVector field as a 1-D float64 property (\e size entries when >= 0; checked on assignment).
-template <class C>
-void vectorField(py::class_<C> &cls, const char *name, vpColVector C::*field, int size, const char *doc)
-{
-  cls.def_property(
-      name, [field](const C &c) { return toNumpy(c.*field); },
-      [field, name, size](C &c, const py::object &v) { c.*field = toColVector(v, name, size); }, doc);
-}
-
-//! A vpRotationMatrix field as a (3, 3) float64 property.
-template <class C> void rotationField(py::class_<C> &cls, const char *name, vpRotationMatrix C::*field, const char *doc)
-{
-  cls.def_property(
-      name, [field](const C &c) { return toNumpy(c.*field); },
-      [field, name](C &c, const py::object &v) { c.*field = toRotation(v, name); }, doc);
+      .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy,
+                             "A copy of the configuration (change it with set_config()).");
+  return cls;
 }
 
 //! The binding (object) -> numpy array of a getter f of T (a vector, matrix, rotation, pose or quaternion).

@@ -11,42 +11,40 @@ namespace vispnmpc_py {
 void bindCamera(py::module_ &m)
 {
   using C = vpServoNMPCCameraConfig;
-  py::class_<C> c = configClass<C>(
-      m, "ServoNMPCCameraConfig",
-      "Every parameter of ServoNMPCCamera (vpServoNMPCCameraConfig), with the C++ defaults; the fields keep "
-      "their C++ names. validate() raises ValueError naming the first bad field.",
-      "The documented defaults (N = 10, dt = 0.04 s, 640x480 camera, f = 600 px).");
-  c.def_readwrite("horizon", &C::horizon, "N, in [1, 200] (default 10).")
-      .def_readwrite("dt", &C::dt, "Step, s, in (0, 1] (default 0.04).")
-      .def_readwrite("cam", &C::cam, "Intrinsics (default 600, 600, 320, 240).")
-      .def_readwrite("boundUMin", &C::boundUMin, "Image bound, pixels (default 10).")
-      .def_readwrite("boundUMax", &C::boundUMax, "Image bound, pixels (default 630).")
-      .def_readwrite("boundVMin", &C::boundVMin, "Image bound, pixels (default 10).")
-      .def_readwrite("boundVMax", &C::boundVMax, "Image bound, pixels (default 470).")
-      .def_readwrite("weightTangent", &C::weightTangent, "Weight on the squared tangent error (default 1).")
-      .def_readwrite("weightRange", &C::weightRange, "Weight on the squared range error (default 1).")
-      .def_readwrite("terminalWeight", &C::terminalWeight, "Factor on the last stage (default 10).")
-      .def_readwrite("weightTranslation", &C::weightTranslation, "Effort on v^2 (default 0.02).")
-      .def_readwrite("weightRotation", &C::weightRotation, "Effort on w^2 (default 0.02).")
-      .def_readwrite("weightTranslationChange", &C::weightTranslationChange, "Smoothness on dv^2 (default 0.5).")
-      .def_readwrite("weightRotationChange", &C::weightRotationChange, "Smoothness on dw^2 (default 0.5).")
-      .def_readwrite("weightImageBound", &C::weightImageBound, "Image-bound penalty (default 1e5).")
-      .def_readwrite("imageBoundSmoothing", &C::imageBoundSmoothing, "Image-bound hinge half-width (default 0.01).")
-      .def_readwrite("distanceMin", &C::distanceMin, "Minimum point distance, m (default 0.2).")
-      .def_readwrite("weightDistance", &C::weightDistance, "Distance penalty (default 1e5).")
-      .def_readwrite("distanceSmoothing", &C::distanceSmoothing, "Distance hinge half-width, m (default 0.02).");
-  vectorField(c, "twistMax", &C::twistMax, 6, "Per-axis twist bound (6, default (0.5, 0.5, 0.5, 1, 1, 1)).");
-  c.def_readwrite("maxIterations", &C::maxIterations, "Iteration cap, in [1, 1000] (default 3).")
-      .def_readwrite("maxSolveTime", &C::maxSolveTime, "Wall-time cap of one solve, s (default 0.02).");
+  py::class_<C> c =
+      configClass<C>(m, "ServoNMPCCameraConfig", "Every parameter of ServoNMPCCamera (vpServoNMPCCameraConfig).");
+  fields(c, {
+                {"horizon", &C::horizon, "N, in [1, 200]"},
+                {"dt", &C::dt, "Step, s, in (0, 1]"},
+                {"cam", &C::cam, "Intrinsics"},
+                {"boundUMin", &C::boundUMin, "Image bound, pixels"},
+                {"boundUMax", &C::boundUMax, "Image bound, pixels"},
+                {"boundVMin", &C::boundVMin, "Image bound, pixels"},
+                {"boundVMax", &C::boundVMax, "Image bound, pixels"},
+                {"weightTangent", &C::weightTangent, "Weight on the squared tangent error"},
+                {"weightRange", &C::weightRange, "Weight on the squared range error"},
+                {"terminalWeight", &C::terminalWeight, "Factor on the last stage"},
+                {"weightTranslation", &C::weightTranslation, "Effort on v^2"},
+                {"weightRotation", &C::weightRotation, "Effort on w^2"},
+                {"weightTranslationChange", &C::weightTranslationChange, "Smoothness on dv^2"},
+                {"weightRotationChange", &C::weightRotationChange, "Smoothness on dw^2"},
+                {"weightImageBound", &C::weightImageBound, "Image-bound penalty"},
+                {"imageBoundSmoothing", &C::imageBoundSmoothing, "Image-bound hinge half-width"},
+                {"distanceMin", &C::distanceMin, "Minimum point distance, m"},
+                {"weightDistance", &C::weightDistance, "Distance penalty"},
+                {"distanceSmoothing", &C::distanceSmoothing, "Distance hinge half-width, m"},
+                {"twistMax", &C::twistMax, 6, "Per-axis twist bound, 6 entries"},
+                {"maxIterations", &C::maxIterations, "Iteration cap, in [1, 1000]"},
+                {"maxSolveTime", &C::maxSolveTime, "Wall-time cap of one solve, s"},
+            });
 
   using T = vpServoNMPCCamera;
-  py::class_<T> t(m, "ServoNMPCCamera",
-                  "Model predictive IBVS of a velocity-controlled camera (vpServoNMPCCamera), on FeatureSphereSO3 "
-                  "points. As vpServo: add the (current, desired) features once, update the current ones each "
-                  "iteration (build_from_point()), call compute_control_law() for the twist (v, w) in the camera "
-                  "frame. The GIL is released during the solve.");
-  configuredTask<C>(t, "Task with the default ServoNMPCCameraConfig.", "Task with config (ValueError if invalid).",
-                    "Replace the configuration (validated).")
+  taskClass<T>(m, "ServoNMPCCamera",
+               "Model predictive IBVS of a velocity-controlled camera (vpServoNMPCCamera), on FeatureSphereSO3 "
+               "points. As vpServo: add the (current, desired) features once, update the current ones each "
+               "iteration (build_from_point()), call compute_control_law() for the twist (v, w) in the camera "
+               "frame. The GIL is released during the solve.",
+               "Replace the configuration (validated).")
       .def("add_feature", &T::addFeature, py::arg("s"), py::arg("s_star"), py::keep_alive<1, 2>(),
            py::keep_alive<1, 3>(),
            "Add a point: the current feature s (updated by the caller) and the desired one s_star; the task reads "

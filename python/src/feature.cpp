@@ -92,8 +92,7 @@ void bindFeature(py::module_ &m)
           "build_from_point", [](vpFeatureSphereSO3 &s, const py::object &P_c) { s = fromPoint(P_c); }, py::arg("P_c"),
           "In place: see from_point().")
       .def(
-          "build_from_bearing",
-          [](vpFeatureSphereSO3 &s, const py::object &n, double r) { s.buildFrom(toColVector(n, "bearing", 3), r); },
+          "build_from_bearing", [](vpFeatureSphereSO3 &s, const py::object &n, double r) { s = fromBearing(n, r); },
           py::arg("bearing"), py::arg("range"), "In place: see from_bearing().")
       .def(
           "build_from_sphere", [](vpFeatureSphereSO3 &s, const vpSphereSO3 &q, double r) { s.buildFrom(q, r); },

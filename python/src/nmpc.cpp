@@ -52,87 +52,73 @@ auto stageScalars(double (vpNMPCPlan::*f)(unsigned int) const)
 
 void bindConfig(py::module_ &m)
 {
-  py::class_<Cfg> c = configClass<Cfg>(
-      m, "ServoNMPCConfig",
-      "Every parameter of ServoNMPC (vpServoNMPCConfig), with the C++ defaults; the fields keep their C++ names. "
-      "Units: m, s, rad, pixels; thrust mass-normalised (m/s^2). validate() raises ValueError naming the first bad "
-      "field.",
-      "The documented defaults (20 x 0.05 s, TTC constraint, actual-image visibility).");
-  py::enum_<Cfg::vpConstraintType>(c, "ConstraintType", "Range-related soft constraint.")
-      .value("CONSTRAINT_NONE", Cfg::CONSTRAINT_NONE)
-      .value("CONSTRAINT_TTC", Cfg::CONSTRAINT_TTC)
-      .value("CONSTRAINT_DISTANCE", Cfg::CONSTRAINT_DISTANCE)
-      .export_values();
-  py::enum_<Cfg::vpVisibilityType>(c, "VisibilityType", "Where the visibility constraint is evaluated.")
-      .value("VISIBILITY_OFF", Cfg::VISIBILITY_OFF)
-      .value("VISIBILITY_ACTUAL", Cfg::VISIBILITY_ACTUAL)
-      .value("VISIBILITY_VIRTUAL", Cfg::VISIBILITY_VIRTUAL)
-      .export_values();
-  py::enum_<Cfg::vpSolverType>(c, "SolverType", "Implementation of the Levenberg-Marquardt iteration.")
-      .value("SOLVER_STRUCTURED", Cfg::SOLVER_STRUCTURED)
-      .value("SOLVER_CERES", Cfg::SOLVER_CERES)
-      .export_values();
-  py::enum_<Cfg::vpOutageMode>(c, "OutageMode", "What a step without a measurement does.")
-      .value("OUTAGE_REPLAY", Cfg::OUTAGE_REPLAY)
-      .value("OUTAGE_PROPAGATE", Cfg::OUTAGE_PROPAGATE)
-      .export_values();
+  py::class_<Cfg> c = configClass<Cfg>(m, "ServoNMPCConfig",
+                                       "Every parameter of ServoNMPC (vpServoNMPCConfig). Units: m, s, rad, pixels; "
+                                       "thrust mass-normalised (m/s^2).");
+  enumOf<Cfg::vpConstraintType>(c, "ConstraintType", "Range-related soft constraint.",
+                                {{"CONSTRAINT_NONE", Cfg::CONSTRAINT_NONE},
+                                 {"CONSTRAINT_TTC", Cfg::CONSTRAINT_TTC},
+                                 {"CONSTRAINT_DISTANCE", Cfg::CONSTRAINT_DISTANCE}});
+  enumOf<Cfg::vpVisibilityType>(c, "VisibilityType", "Where the visibility constraint is evaluated.",
+                                {{"VISIBILITY_OFF", Cfg::VISIBILITY_OFF},
+                                 {"VISIBILITY_ACTUAL", Cfg::VISIBILITY_ACTUAL},
+                                 {"VISIBILITY_VIRTUAL", Cfg::VISIBILITY_VIRTUAL}});
+  enumOf<Cfg::vpSolverType>(c, "SolverType", "Implementation of the Levenberg-Marquardt iteration.",
+                            {{"SOLVER_STRUCTURED", Cfg::SOLVER_STRUCTURED}, {"SOLVER_CERES", Cfg::SOLVER_CERES}});
+  enumOf<Cfg::vpOutageMode>(c, "OutageMode", "What a step without a measurement does.",
+                            {{"OUTAGE_REPLAY", Cfg::OUTAGE_REPLAY}, {"OUTAGE_PROPAGATE", Cfg::OUTAGE_PROPAGATE}});
   c.def(
-       "build_from",
-       [](Cfg &cfg, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
-          double vMax, double rStar) { cfg.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar); },
-       py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
-       py::arg("r_star"),
-       "The camera part: intrinsics, extrinsics bMc (4, 4), image bound (pixels) and p* = (r* + p_BC,x, 0, 0).")
-      .def_readwrite("horizon", &Cfg::horizon, "N, number of control intervals (default 20).")
-      .def_readwrite("dt", &Cfg::dt, "Control step, s (default 0.05).")
-      .def_readwrite("cam", &Cfg::cam, "Intrinsics (default px = py = 448.1, u0 = 376, v0 = 240).")
-      .def_readwrite("boundUMin", &Cfg::boundUMin, "Image bound, pixels (default 97.5).")
-      .def_readwrite("boundUMax", &Cfg::boundUMax, "Image bound, pixels (default 654.5).")
-      .def_readwrite("boundVMin", &Cfg::boundVMin, "Image bound, pixels (default 72).")
-      .def_readwrite("boundVMax", &Cfg::boundVMax, "Image bound, pixels (default 408).");
-  vectorField(c, "p_BC", &Cfg::p_BC, 3, "Camera origin in the body frame, m (default (0.1, 0, 0)).");
-  rotationField(c, "R_BC", &Cfg::R_BC, "Camera axes in the body frame (default front looking).");
-  vectorField(c, "weightPosition", &Cfg::weightPosition, 3, "Q_p diagonal (default (1, 1, 20)).");
-  vectorField(c, "weightVelocity", &Cfg::weightVelocity, 3, "Q_v diagonal (default (0.2, 0.2, 0.2)).");
-  c.def_readwrite("weightTilt", &Cfg::weightTilt, "Tilt weight (default 5).")
-      .def_readwrite("weightPerception", &Cfg::weightPerception, "Perception weight on (n_x/n_z)^2 (default 1).")
-      .def_readwrite("weightThrust", &Cfg::weightThrust, "Weight on (c - STANDARD_GRAVITY)^2 (default 0.05).");
-  vectorField(c, "weightRates", &Cfg::weightRates, 3, "Weights on the body rates (default (0.2, 0.2, 0.2)).");
-  c.def_readwrite("weightVisibility", &Cfg::weightVisibility, "Visibility penalty (default 3e5).")
-      .def_readwrite("weightTtc", &Cfg::weightTtc, "Time-to-collision penalty (default 500).")
-      .def_readwrite("weightDistance", &Cfg::weightDistance, "Distance penalty (default 500).")
-      .def_readwrite("terminalWeight", &Cfg::terminalWeight,
-                     "Factor on the last stage's position and velocity terms "
-                     "(default 1).")
-      .def_readwrite("weightTiltLimit", &Cfg::weightTiltLimit, "Tilt-limit penalty (default 1e8).")
-      .def_readwrite("tiltMax", &Cfg::tiltMax, "Tilt of the tilt-limit penalty, rad (default 45 deg).")
-      .def_readwrite("tiltSafety", &Cfg::tiltSafety,
-                     "Tilt beyond which a levelling command is returned, rad "
-                     "(default 75 deg).")
-      .def_readwrite("constraint", &Cfg::constraint, "Range constraint (default CONSTRAINT_TTC).")
-      .def_readwrite("visibility", &Cfg::visibility, "Visibility constraint (default VISIBILITY_ACTUAL).")
-      .def_readwrite("tcMin", &Cfg::tcMin, "Minimum time to collision, s (default 2).")
-      .def_readwrite("distanceMin", &Cfg::distanceMin, "Safety distance of CONSTRAINT_DISTANCE, m (default 1).")
-      .def_readwrite("thrustMin", &Cfg::thrustMin, "c_min, m/s^2 (default 2).")
-      .def_readwrite("thrustMax", &Cfg::thrustMax, "c_max, m/s^2 (default 20).")
-      .def_readwrite("rateXYMax", &Cfg::rateXYMax, "|w_x|, |w_y| limit, rad/s (default 3).")
-      .def_readwrite("rateZMax", &Cfg::rateZMax, "|w_z| limit, rad/s (default 1.5).")
-      .def_readwrite("maxIterations", &Cfg::maxIterations, "Iteration cap per step (default 10).")
-      .def_readwrite("maxSolveTime", &Cfg::maxSolveTime, "Wall-time cap of one solve, s (default 0.04).")
-      .def_readwrite("solver", &Cfg::solver, "Solver (default SOLVER_STRUCTURED).")
-      .def_readwrite("outageMode", &Cfg::outageMode, "Outage behaviour (default OUTAGE_PROPAGATE).")
-      .def_readwrite("outageTimeout", &Cfg::outageTimeout,
-                     "Seconds without measurement before the safe hover "
-                     "(default 1).");
-  vectorField(c, "desiredRelativePosition", &Cfg::desiredRelativePosition, 3,
-              "Constant p*, world-aligned, m (default (2, 0, 0)).");
-  vectorField(c, "drag", &Cfg::drag, 3, "Linear drag of the prediction model, body axes, 1/s (default (0, 0, 0)).");
-  c.def_readwrite("followTargetAcceleration", &Cfg::followTargetAcceleration,
-                  "Reference tilt and thrust to the predicted target acceleration (default True).")
-      .def_readwrite("actuationDelay", &Cfg::actuationDelay, "Lag of the body-rate loop, s, in [0, dt] (default 0).")
-      .def_readwrite("disturbanceTimeConstant", &Cfg::disturbanceTimeConstant,
-                     "Time constant of the disturbance estimate, s (default 1; 0: off).")
-      .def_readwrite("disturbanceMax", &Cfg::disturbanceMax, "Cap of the disturbance estimate, m/s^2 (default 3).");
+      "build_from",
+      [](Cfg &cfg, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
+         double vMax, double rStar) { cfg.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar); },
+      py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
+      py::arg("r_star"),
+      "The camera part: intrinsics, extrinsics bMc (4, 4), image bound (pixels) and p* = (r* + p_BC,x, 0, 0).");
+  fields(c, {
+                {"horizon", &Cfg::horizon, "N, number of control intervals"},
+                {"dt", &Cfg::dt, "Control step, s"},
+                {"cam", &Cfg::cam, "Intrinsics"},
+                {"boundUMin", &Cfg::boundUMin, "Image bound, pixels"},
+                {"boundUMax", &Cfg::boundUMax, "Image bound, pixels"},
+                {"boundVMin", &Cfg::boundVMin, "Image bound, pixels"},
+                {"boundVMax", &Cfg::boundVMax, "Image bound, pixels"},
+                {"p_BC", &Cfg::p_BC, 3, "Camera origin in the body frame, m"},
+                {"R_BC", &Cfg::R_BC, "Camera axes in the body frame"},
+                {"weightPosition", &Cfg::weightPosition, 3, "Q_p diagonal"},
+                {"weightVelocity", &Cfg::weightVelocity, 3, "Q_v diagonal"},
+                {"weightTilt", &Cfg::weightTilt, "Tilt weight"},
+                {"weightPerception", &Cfg::weightPerception, "Perception weight on (n_x/n_z)^2"},
+                {"weightThrust", &Cfg::weightThrust, "Weight on (c - STANDARD_GRAVITY)^2"},
+                {"weightRates", &Cfg::weightRates, 3, "Weights on the body rates"},
+                {"weightVisibility", &Cfg::weightVisibility, "Visibility penalty"},
+                {"weightTtc", &Cfg::weightTtc, "Time-to-collision penalty"},
+                {"weightDistance", &Cfg::weightDistance, "Distance penalty"},
+                {"terminalWeight", &Cfg::terminalWeight, "Factor on the last stage's position and velocity terms"},
+                {"weightTiltLimit", &Cfg::weightTiltLimit, "Tilt-limit penalty"},
+                {"tiltMax", &Cfg::tiltMax, "Tilt of the tilt-limit penalty, rad"},
+                {"tiltSafety", &Cfg::tiltSafety, "Tilt beyond which a levelling command is returned, rad"},
+                {"constraint", &Cfg::constraint, "Range constraint"},
+                {"visibility", &Cfg::visibility, "Visibility constraint"},
+                {"tcMin", &Cfg::tcMin, "Minimum time to collision, s"},
+                {"distanceMin", &Cfg::distanceMin, "Safety distance of CONSTRAINT_DISTANCE, m"},
+                {"thrustMin", &Cfg::thrustMin, "c_min, m/s^2"},
+                {"thrustMax", &Cfg::thrustMax, "c_max, m/s^2"},
+                {"rateXYMax", &Cfg::rateXYMax, "|w_x|, |w_y| limit, rad/s"},
+                {"rateZMax", &Cfg::rateZMax, "|w_z| limit, rad/s"},
+                {"maxIterations", &Cfg::maxIterations, "Iteration cap per step"},
+                {"maxSolveTime", &Cfg::maxSolveTime, "Wall-time cap of one solve, s"},
+                {"solver", &Cfg::solver, "Solver"},
+                {"outageMode", &Cfg::outageMode, "Outage behaviour"},
+                {"outageTimeout", &Cfg::outageTimeout, "Seconds without measurement before the safe hover"},
+                {"desiredRelativePosition", &Cfg::desiredRelativePosition, 3, "Constant p*, world-aligned, m"},
+                {"drag", &Cfg::drag, 3, "Linear drag of the prediction model, body axes, 1/s"},
+                {"followTargetAcceleration", &Cfg::followTargetAcceleration,
+                 "Reference tilt and thrust to the predicted target acceleration"},
+                {"actuationDelay", &Cfg::actuationDelay, "Lag of the body-rate loop, s, in [0, dt]"},
+                {"disturbanceTimeConstant", &Cfg::disturbanceTimeConstant,
+                 "Time constant of the disturbance estimate, s; 0: off"},
+                {"disturbanceMax", &Cfg::disturbanceMax, "Cap of the disturbance estimate, m/s^2"},
+            });
 }
 
 void bindSummary(py::module_ &m)
@@ -141,16 +127,15 @@ void bindSummary(py::module_ &m)
   py::class_<S> s(m, "ServoNMPCSummary",
                   "What the last control step did (vpServoNMPCSummary): status, solver iterations, costs, times and "
                   "the cost of each term of the problem.");
-  py::enum_<S::vpStatus>(s, "Status", "Outcome of a control step.")
-      .value("STATUS_NONE", S::STATUS_NONE)
-      .value("STATUS_CONVERGED", S::STATUS_CONVERGED)
-      .value("STATUS_ITERATION_LIMIT", S::STATUS_ITERATION_LIMIT)
-      .value("STATUS_FALLBACK", S::STATUS_FALLBACK)
-      .value("STATUS_OUTAGE_REPLAY", S::STATUS_OUTAGE_REPLAY)
-      .value("STATUS_OUTAGE_PROPAGATED", S::STATUS_OUTAGE_PROPAGATED)
-      .value("STATUS_HOVER", S::STATUS_HOVER)
-      .value("STATUS_TILT_GUARD", S::STATUS_TILT_GUARD)
-      .export_values();
+  enumOf<S::vpStatus>(s, "Status", "Outcome of a control step.",
+                      {{"STATUS_NONE", S::STATUS_NONE},
+                       {"STATUS_CONVERGED", S::STATUS_CONVERGED},
+                       {"STATUS_ITERATION_LIMIT", S::STATUS_ITERATION_LIMIT},
+                       {"STATUS_FALLBACK", S::STATUS_FALLBACK},
+                       {"STATUS_OUTAGE_REPLAY", S::STATUS_OUTAGE_REPLAY},
+                       {"STATUS_OUTAGE_PROPAGATED", S::STATUS_OUTAGE_PROPAGATED},
+                       {"STATUS_HOVER", S::STATUS_HOVER},
+                       {"STATUS_TILT_GUARD", S::STATUS_TILT_GUARD}});
   s.def_readonly("status", &S::status, "Outcome of the step.")
       .def_readonly("iterations", &S::iterations, "Levenberg-Marquardt iterations (0 without a solve).")
       .def_readonly("initialCost", &S::initialCost, "Cost of the warm start.")
@@ -213,16 +198,12 @@ void bindNMPC(py::module_ &m)
   bindSummary(m);
   bindPlan(m);
   using T = vpServoNMPC;
-  py::class_<T>(m, "ServoNMPC",
-                "Model predictive spherical IBVS of a quadrotor with a front camera (vpServoNMPC). One call per "
-                "control period returns the command u = [c, wx, wy, wz] (mass-normalised thrust m/s^2, body rates "
-                "rad/s). v_W is the vehicle velocity (3, world, m/s), q_WB its attitude (x, y, z, w). Invalid input "
-                "raises ValueError and leaves the task unchanged. The GIL is released during the solve.")
-      .def(py::init<>(), "Task with the default ServoNMPCConfig.")
-      .def(py::init<const vpServoNMPCConfig &>(), py::arg("config"), "Task with config (ValueError if invalid).")
-      .def("set_config", &T::setConfig, py::arg("config"), "Replace the configuration (validated; a new N resets).")
-      .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy,
-                             "A copy of the configuration (change it with set_config()).")
+  taskClass<T>(m, "ServoNMPC",
+               "Model predictive spherical IBVS of a quadrotor with a front camera (vpServoNMPC). One call per "
+               "control period returns the command u = [c, wx, wy, wz] (mass-normalised thrust m/s^2, body rates "
+               "rad/s). v_W is the vehicle velocity (3, world, m/s), q_WB its attitude (x, y, z, w). Invalid input "
+               "raises ValueError and leaves the task unchanged. The GIL is released during the solve.",
+               "Replace the configuration (validated; a new N resets).")
       .def(
           "set_camera_extrinsics",
           [](T &t, const py::object &p, const py::object &R) {

@@ -138,40 +138,40 @@ void bindVehicle(py::module_ &m)
   using P = vpQuadrotorParameters;
   py::class_<P> p = configClass<P>(m, "QuadrotorParameters",
                                    "Physical values of the simulated quadrotor and its body-rate controller "
-                                   "(vpQuadrotorParameters), with the C++ defaults; the fields keep their C++ names.",
-                                   "The documented defaults (0.68 kg, 1 kHz inner loop).",
-                                   "Raises ValueError naming the first invalid value.");
-  p.def_readwrite("mass", &P::mass, "kg (0.68).")
-      .def_readwrite("gravity", &P::gravity, "m/s^2 (STANDARD_GRAVITY).")
-      .def_readwrite("thrustMin", &P::thrustMin, "Mass-normalised thrust minimum, m/s^2 (0).")
-      .def_readwrite("thrustMax", &P::thrustMax, "Mass-normalised thrust maximum, m/s^2 (25).")
-      .def_readwrite("thrustTimeConstant", &P::thrustTimeConstant, "Thrust lag, s (0.03).")
-      .def_readwrite("torqueTimeConstant", &P::torqueTimeConstant, "Motor lag, s (0.02).")
-      .def_readwrite("innerRate", &P::innerRate, "Inner loop rate, Hz (1000).")
-      .def_readwrite("thrustGain", &P::thrustGain, "Actuator gain mismatch (1).");
-  vectorField(p, "inertia", &P::inertia, 3, "Principal moments, kg m^2 ((0.007, 0.007, 0.012)).");
-  vectorField(p, "rateMax", &P::rateMax, 3, "Body-rate command saturation, rad/s ((10, 10, 4)).");
-  vectorField(p, "torqueMax", &P::torqueMax, 3, "Torque saturation, N m ((1, 1, 0.2)).");
-  vectorField(p, "rateKp", &P::rateKp, 3, "Body-rate P gains, 1/s ((20, 20, 10)).");
-  vectorField(p, "rateKi", &P::rateKi, 3, "Body-rate I gains ((0, 0, 0)).");
-  vectorField(p, "rateKd", &P::rateKd, 3, "Body-rate D gains ((0, 0, 0)).");
-  vectorField(p, "dragCoefficients", &P::dragCoefficients, 3, "Linear drag, body axes, 1/s ((0.1, 0.1, 0.05)).");
+                                   "(vpQuadrotorParameters).");
+  fields(p, {
+                {"mass", &P::mass, "Mass, kg"},
+                {"gravity", &P::gravity, "Gravity, m/s^2"},
+                {"thrustMin", &P::thrustMin, "Mass-normalised thrust minimum, m/s^2"},
+                {"thrustMax", &P::thrustMax, "Mass-normalised thrust maximum, m/s^2"},
+                {"thrustTimeConstant", &P::thrustTimeConstant, "Thrust lag, s"},
+                {"torqueTimeConstant", &P::torqueTimeConstant, "Motor lag, s"},
+                {"innerRate", &P::innerRate, "Inner loop rate, Hz"},
+                {"thrustGain", &P::thrustGain, "Actuator gain mismatch"},
+                {"inertia", &P::inertia, 3, "Principal moments, kg m^2"},
+                {"rateMax", &P::rateMax, 3, "Body-rate command saturation, rad/s"},
+                {"torqueMax", &P::torqueMax, 3, "Torque saturation, N m"},
+                {"rateKp", &P::rateKp, 3, "Body-rate P gains, 1/s"},
+                {"rateKi", &P::rateKi, 3, "Body-rate I gains"},
+                {"rateKd", &P::rateKd, 3, "Body-rate D gains"},
+                {"dragCoefficients", &P::dragCoefficients, 3, "Linear drag, body axes, 1/s"},
+            });
 
   using S = vpQuadrotorState;
   py::class_<S> s(m, "QuadrotorState", "Truth state of the simulated quadrotor (vpQuadrotorState).");
   s.def(py::init<>(), "At rest at the origin, level, hover thrust.")
       .def_static("at_rest", &S::atRest, py::arg("x"), py::arg("y"), py::arg("z"), py::arg("yaw"),
                   py::arg("gravity") = vpStandardGravity, "At rest, level, at (x, y, z) with the given yaw (rad).")
-      .def_readwrite("thrust", &S::thrust, "Actual mass-normalised thrust, m/s^2.")
-      .def_property(
-          "q_WB", [](const S &x) { return toNumpy(x.q_WB); },
-          [](S &x, const py::object &q) { x.q_WB = toQuaternion(q, "q_WB"); }, "Attitude (x, y, z, w).")
       .def_property_readonly("wMb", numpyOf(&S::wMb), "Pose of the body in the world (4, 4).")
       .def_property_readonly("roll_pitch_yaw", numpyOf(&S::rollPitchYaw), "ZYX angles (3), rad.");
-  vectorField(s, "p_W", &S::p_W, 3, "Position of the body origin, world, m.");
-  vectorField(s, "v_W", &S::v_W, 3, "Velocity, world, m/s.");
-  vectorField(s, "w_B", &S::w_B, 3, "Body rates, rad/s.");
-  vectorField(s, "torque_B", &S::torque_B, 3, "Actual body torque, N m.");
+  fields(s, {
+                {"p_W", &S::p_W, 3, "Position of the body origin, world, m"},
+                {"v_W", &S::v_W, 3, "Velocity, world, m/s"},
+                {"q_WB", &S::q_WB, "Attitude (x, y, z, w)"},
+                {"w_B", &S::w_B, 3, "Body rates, rad/s"},
+                {"thrust", &S::thrust, "Actual mass-normalised thrust, m/s^2"},
+                {"torque_B", &S::torque_B, 3, "Actual body torque, N m"},
+            });
 
   using Q = vpQuadrotorSimulator;
   py::class_<Q>(m, "QuadrotorSimulator",

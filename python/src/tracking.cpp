@@ -10,32 +10,30 @@ namespace vispnmpc_py {
 void bindTracking(py::module_ &m)
 {
   using C = vpServoNMPCTrackingConfig;
-  configClass<C>(m, "ServoNMPCTrackingConfig",
-                 "Configuration of ServoNMPCTracking (vpServoNMPCTrackingConfig): the task's, the estimator's (its "
-                 "dt, cam, p_BC and R_BC are always the task's) and maxPredictionVelocityStd.",
-                 "The library's defaults.", "Raises ValueError naming the first bad field.")
-      .def_readwrite("task", &C::task, "The ServoNMPCConfig (modified in place: cfg.task.horizon = 30).")
-      .def_readwrite("estimator", &C::estimator, "The TargetMotionEstimatorConfig.")
-      .def_readwrite("maxPredictionVelocityStd", &C::maxPredictionVelocityStd,
-                     "Plan with the estimator's prediction once the target-velocity std is at most this, m/s "
-                     "(default 1).")
-      .def(
-          "build_from",
-          [](C &c, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
-             double vMax, double rStar,
-             double dt) { c.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar, dt); },
-          py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
-          py::arg("r_star"), py::arg("dt"),
-          "The camera part (intrinsics, extrinsics bMc (4, 4), image bound in pixels, r*) and the control period dt.");
+  py::class_<C> c = configClass<C>(m, "ServoNMPCTrackingConfig",
+                                   "Configuration of ServoNMPCTracking (vpServoNMPCTrackingConfig): the task's, the "
+                                   "estimator's (its dt, cam, p_BC and R_BC are always the task's) and "
+                                   "maxPredictionVelocityStd.");
+  // The nested configurations, changed in place; their defaults are their classes'.
+  c.def_readwrite("task", &C::task, "The ServoNMPCConfig (modified in place: cfg.task.horizon = 30).")
+      .def_readwrite("estimator", &C::estimator, "The TargetMotionEstimatorConfig.");
+  fields(c, {{"maxPredictionVelocityStd", &C::maxPredictionVelocityStd,
+              "Plan with the estimator's prediction once the target-velocity std is at most this, m/s"}});
+  c.def(
+      "build_from",
+      [](C &c, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin, double vMax,
+         double rStar, double dt) { c.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar, dt); },
+      py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
+      py::arg("r_star"), py::arg("dt"),
+      "The camera part (intrinsics, extrinsics bMc (4, 4), image bound in pixels, r*) and the control period dt.");
 
   using T = vpServoNMPCTracking;
-  py::class_<T> t(m, "ServoNMPCTracking",
-                  "Model predictive spherical IBVS after a moving target (vpServoNMPCTracking): a "
-                  "TargetMotionEstimator filters the detections and predicts the target over the horizon, a ServoNMPC "
-                  "plans from it. Call it once per frame, with the detection or without one; returns u = [c, wx, wy, "
-                  "wz]. The GIL is released during the call.");
-  configuredTask<C>(t, "Tracking with the default configuration.", "Tracking with config (ValueError if invalid).",
-                    "Replace the configuration (validated).")
+  taskClass<T>(m, "ServoNMPCTracking",
+               "Model predictive spherical IBVS after a moving target (vpServoNMPCTracking): a "
+               "TargetMotionEstimator filters the detections and predicts the target over the horizon, a ServoNMPC "
+               "plans from it. Call it once per frame, with the detection or without one; returns u = [c, wx, wy, "
+               "wz]. The GIL is released during the call.",
+               "Replace the configuration (validated).")
       .def(
           "compute_control_law",
           [](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q, unsigned int latency) {
