@@ -31,6 +31,20 @@ def test_every_header_field_is_bound(cls, header, name):
     assert cls.__doc__ and all(getattr(cls, f).__doc__ for f in fields)
 
 
+@pytest.mark.parametrize("cls, header, name", CONFIGS, ids=[c[2] for c in CONFIGS])
+def test_every_field_docstring_ends_with_its_default(cls, header, name):
+    obj = cls()
+    for f in header_fields(header, name):
+        value = getattr(obj, f)
+        if isinstance(value, (v.ServoNMPCConfig, v.TargetMotionEstimatorConfig)):
+            continue  # a nested configuration: its own fields state their defaults
+        if hasattr(type(value), "__members__"):
+            text = value.name
+        else:
+            text = repr(value.tolist() if isinstance(value, np.ndarray) else value)
+        assert getattr(cls, f).__doc__.endswith(f"(default {text})."), (f, getattr(cls, f).__doc__)
+
+
 def test_summary_fields_are_bound():
     fields = header_fields(M / "nmpc/include/visp3/nmpc/vpServoNMPCSummary.h", "vpServoNMPCSummary")
     missing = [f for f in fields if f != "nbTerms" and not hasattr(v.ServoNMPCSummary, f)]
