@@ -61,8 +61,7 @@ void bindDetection(py::module_ &m)
                 "One detected tag (vpAprilTagDetection): centre and corners in pixels (u, v) = (column, row), unit "
                 "bearing of the centre (camera frame), range from the pose and from the apparent size, pose cMo.")
       .def_readonly("id", &D::id, "Decoded tag id.")
-      .def_property_readonly(
-          "centre", [](const D &d) { return toNumpy(d.centre); }, "Tag centre (u, v), pixels.")
+      .def_property_readonly("centre", numpyOfMember(&D::centre), "Tag centre (u, v), pixels.")
       .def_property_readonly(
           "corners",
           [](const D &d) {
@@ -74,13 +73,11 @@ void bindDetection(py::module_ &m)
             return toNumpy(C);
           },
           "(4, 2) corners (u, v), pixels, detector order.")
-      .def_property_readonly(
-          "bearing", [](const D &d) { return toNumpy(d.bearing); }, "Unit bearing of the centre (3, camera frame).")
+      .def_property_readonly("bearing", numpyOfMember(&D::bearing), "Unit bearing of the centre (3, camera frame).")
       .def_readonly("rangePose", &D::rangePose, "Range from the tag pose, m (NaN when the pose failed).")
       .def_readonly("rangeSize", &D::rangeSize, "Range from the apparent size, m.")
-      .def_property_readonly(
-          "cMo", [](const D &d) { return toNumpy(d.cMo); },
-          "Tag pose in the camera frame (4, 4), valid when poseValid.")
+      .def_property_readonly("cMo", numpyOfMember(&D::cMo),
+                             "Tag pose in the camera frame (4, 4), valid when poseValid.")
       .def_readonly("poseValid", &D::poseValid, "The pose estimation succeeded.")
       .def("__repr__", [](const py::object &self) {
         return reprOf(self, {"id", "centre", "rangePose"});

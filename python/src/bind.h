@@ -41,6 +41,24 @@ py::enum_<E> enumOf(const py::handle &scope, const char *name, const char *doc,
   return e;
 }
 
+//! The binding (object) -> numpy array of a getter f of T (a vector, matrix, rotation, pose or quaternion).
+template <class T, class R> auto numpyOf(R (T::*f)() const)
+{
+  return [f](const T &t) { return toNumpy((t.*f)()); };
+}
+
+//! The binding (object) -> numpy array of a data member m of T.
+template <class T, class V> auto numpyOfMember(V T::*m)
+{
+  return [m](const T &t) { return toNumpy(t.*m); };
+}
+
+//! The binding (object, v) of a setter f of T taking a vector: v checked to \e size entries (\e name in the message).
+template <class T> auto vectorSetterOf(void (T::*f)(const vpColVector &), const char *name, int size)
+{
+  return [f, name, size](T &t, const py::object &v) { (t.*f)(toColVector(v, name, size)); };
+}
+
 //! \e doc with the default value \e v as Python shows it: "doc (default v)." (an enumerator by its name, a vector or
 //! a matrix as a list).
 template <class V> std::string withDefault(const char *doc, const V &v)
@@ -95,8 +113,7 @@ private:
   {
     return [=](py::class_<C> &cls, const C &defaults) {
       cls.def_property(
-          name, [member](const C &c) { return toNumpy(c.*member); },
-          [member, convert](C &c, const py::object &v) { c.*member = convert(v); },
+          name, numpyOfMember(member), [member, convert](C &c, const py::object &v) { c.*member = convert(v); },
           withDefault(doc, defaults.*member).c_str());
     };
   }
@@ -136,12 +153,6 @@ template <class T> py::class_<T> taskClass(py::module_ &m, const char *name, con
       .def_property_readonly("config", &T::getConfig, py::return_value_policy::copy,
                              "A copy of the configuration (change it with set_config()).");
   return cls;
-}
-
-//! The binding (object) -> numpy array of a getter f of T (a vector, matrix, rotation, pose or quaternion).
-template <class T, class R> auto numpyOf(R (T::*f)() const)
-{
-  return [f](const T &t) { return toNumpy((t.*f)()); };
 }
 
 //! Runs \e f (returning a vpColVector: a command, a twist) with the GIL released, and returns its result as numpy.

@@ -230,19 +230,16 @@ void bindNMPC(py::module_ &m)
       .def("set_constraint", &T::setConstraint, py::arg("type"), py::arg("value"),
            "Range constraint with its parameter (t_c,min s for TTC, r_min m for distance).")
       .def("set_visibility", &T::setVisibility, py::arg("type"), "Visibility constraint variant.")
-      .def(
-          "set_desired_relative_position",
-          [](T &t, const py::object &p) { t.setDesiredRelativePosition(toColVector(p, "p_star", 3)); },
-          py::arg("p_star"), "Constant desired relative position p* (3, world-aligned, m).")
+      .def("set_desired_relative_position", vectorSetterOf(&T::setDesiredRelativePosition, "p_star", 3),
+           py::arg("p_star"), "Constant desired relative position p* (3, world-aligned, m).")
       .def(
           "set_desired_relative_position_horizon",
           [](T &t, const py::object &P) {
             t.setDesiredRelativePositionHorizon(toMatrix(P, "P_star", static_cast<int>(t.getConfig().horizon), 3));
           },
           py::arg("P_star"), "Time-varying reference (N, 3): row k is p* at stage k+1.")
-      .def(
-          "set_target_velocity", [](T &t, const py::object &v) { t.setTargetVelocity(toColVector(v, "v_T_W", 3)); },
-          py::arg("v_T_W"), "Target velocity (3, world, m/s), constant over the horizon.")
+      .def("set_target_velocity", vectorSetterOf(&T::setTargetVelocity, "v_T_W", 3), py::arg("v_T_W"),
+           "Target velocity (3, world, m/s), constant over the horizon.")
       .def(
           "set_target_prediction",
           [](T &t, const py::object &D) {

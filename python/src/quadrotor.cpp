@@ -133,6 +133,27 @@ py::dict measurementDict(const vpCameraMeasurement &x)
   return d;
 }
 
+// The binding (camera, wMb, p_W) -> measurement dict of a member f of the camera (measure(), project()): the pose
+// wMb (4, 4) and the target p_W (3, world) checked first.
+template <class F> auto measurementOf(F f)
+{
+  return [f](vpCameraSensorModel &c, const py::object &wMb, const py::object &p) {
+    return measurementDict((c.*f)(toHomogeneous(wMb, "wMb"), toColVector(p, "p_W", 3)));
+  };
+}
+
+// The binding (scenario) -> what a member f of its vpQuadrotorScenario returns.
+template <class R> auto scenarioOf(R (vpQuadrotorScenario::*f)() const)
+{
+  return [f](const Scenario &s) { return (s.sc.get()->*f)(); };
+}
+
+// The binding (scenario, t) -> numpy array of a member f of its target at time t (position(), velocity()).
+auto targetOf(vpColVector (vpSimulatedTarget::*f)(double) const)
+{
+  return [f](const Scenario &s, double t) { return toNumpy((s.target.*f)(t)); };
+}
+
 void bindVehicle(py::module_ &m)
 {
   using P = vpQuadrotorParameters;
@@ -200,20 +221,11 @@ void bindQuadrotor(py::module_ &m)
   py::class_<vpCameraSensorModel>(m, "CameraSensor",
                                   "The scenario's point camera (vpCameraSensorModel): projection of the target, with "
                                   "its noise, dropout and latency.")
-      .def(
-          "measure",
-          [](vpCameraSensorModel &c, const py::object &wMb, const py::object &p) {
-            return measurementDict(c.measure(toHomogeneous(wMb, "wMb"), toColVector(p, "p_W", 3)));
-          },
-          py::arg("wMb"), py::arg("p_W"),
-          "Measurement of the target p_W (3, world) from the body pose wMb (4, 4), once per control step: dict of "
-          "valid, in_front, in_image, dropped, u, v, bearing, range, step_index (the step it was taken).")
-      .def(
-          "project",
-          [](const vpCameraSensorModel &c, const py::object &wMb, const py::object &p) {
-            return measurementDict(c.project(toHomogeneous(wMb, "wMb"), toColVector(p, "p_W", 3)));
-          },
-          py::arg("wMb"), py::arg("p_W"), "Noise-free projection (same dict as measure()).")
+      .def("measure", measurementOf(&vpCameraSensorModel::measure), py::arg("wMb"), py::arg("p_W"),
+           "Measurement of the target p_W (3, world) from the body pose wMb (4, 4), once per control step: dict of "
+           "valid, in_front, in_image, dropped, u, v, bearing, range, step_index (the step it was taken).")
+      .def("project", measurementOf(&vpCameraSensorModel::project), py::arg("wMb"), py::arg("p_W"),
+           "Noise-free projection (same dict as measure()).")
       .def_property_readonly("camera_parameters", &vpCameraSensorModel::getCameraParameters,
                              py::return_value_policy::copy, "Intrinsics.")
       .def_property_readonly("width", &vpCameraSensorModel::getWidth, "Image width, px.")
@@ -231,12 +243,9 @@ void bindQuadrotor(py::module_ &m)
       .def("run", &Scenario::run, py::arg("controller") = "nmpc", py::arg("target") = "point",
            "Fly it with the controller \"nmpc\" or \"ibvs\" against the target \"point\" or \"apriltag\" (the GIL "
            "released): (metrics dict, flight log).")
-      .def_property_readonly(
-          "name", [](const Scenario &s) { return s.sc->getName(); }, "Scenario name.")
-      .def_property_readonly(
-          "dt", [](const Scenario &s) { return s.sc->dt(); }, "Control period, s.")
-      .def_property_readonly(
-          "r_star", [](const Scenario &s) { return s.sc->rStar(); }, "Desired range, m.")
+      .def_property_readonly("name", scenarioOf(&vpQuadrotorScenario::getName), "Scenario name.")
+      .def_property_readonly("dt", scenarioOf(&vpQuadrotorScenario::dt), "Control period, s.")
+      .def_property_readonly("r_star", scenarioOf(&vpQuadrotorScenario::rStar), "Desired range, m.")
       .def_property_readonly(
           "duration", [](const Scenario &s) { return s.sc->options().simulation.duration; }, "Flight duration, s.")
       .def_property_readonly(
@@ -248,20 +257,15 @@ void bindQuadrotor(py::module_ &m)
             return d;
           },
           "Every parameter's effective value as text, in the table's order.")
-      .def(
-          "start_state", [](const Scenario &s) { return s.sc->startState(); }, "The vehicle's start state.")
-      .def(
-          "vehicle_parameters", [](const Scenario &s) { return s.sc->vehicleParameters(); },
-          "The truth model's vehicle parameters.")
-      .def(
-          "make_camera", [](const Scenario &s) { return s.sc->makeCamera(); },
-          "A new CameraSensor of the scenario (noise, dropout, latency, seed).")
-      .def(
-          "target_position", [](const Scenario &s, double t) { return toNumpy(s.target.position(t)); }, py::arg("t"),
-          "Target position at time t (3, world, m).")
-      .def(
-          "target_velocity", [](const Scenario &s, double t) { return toNumpy(s.target.velocity(t)); }, py::arg("t"),
-          "Target velocity at time t (3, world, m/s).")
+      .def("start_state", scenarioOf(&vpQuadrotorScenario::startState), "The vehicle's start state.")
+      .def("vehicle_parameters", scenarioOf(&vpQuadrotorScenario::vehicleParameters),
+           "The truth model's vehicle parameters.")
+      .def("make_camera", scenarioOf(&vpQuadrotorScenario::makeCamera),
+           "A new CameraSensor of the scenario (noise, dropout, latency, seed).")
+      .def("target_position", targetOf(&vpSimulatedTarget::position), py::arg("t"),
+           "Target position at time t (3, world, m).")
+      .def("target_velocity", targetOf(&vpSimulatedTarget::velocity), py::arg("t"),
+           "Target velocity at time t (3, world, m/s).")
       .def(
           "nmpc_config",
           [](const Scenario &s) {

@@ -55,9 +55,8 @@ void bindTracking(py::module_ &m)
           "As compute_control_law() from a bearing n_C (3, camera frame, n_z > 0) and a range r (m).")
       .def("compute_control_law_without_measurement", stateStepOf(&T::computeControlLawWithoutMeasurement),
            py::arg("v_W"), py::arg("q_WB"), "A control period without a detection.")
-      .def(
-          "set_target_velocity", [](T &t, const py::object &v) { t.setTargetVelocity(toColVector(v, "v_T_W", 3)); },
-          py::arg("v_T_W"), "A known target velocity (3, world, m/s), held over the horizon from the next call.")
+      .def("set_target_velocity", vectorSetterOf(&T::setTargetVelocity, "v_T_W", 3), py::arg("v_T_W"),
+           "A known target velocity (3, world, m/s), held over the horizon from the next call.")
       .def("reset_target_velocity", &T::resetTargetVelocity, "Back to the estimator's prediction.")
       .def("reset", &T::reset, "Forget the estimate, the plan and the outage state.")
       .def_property_readonly(
