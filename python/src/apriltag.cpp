@@ -103,12 +103,7 @@ void bindDetector(py::module_ &m)
           "detect",
           [](Detector &det, const py::object &image) {
             const vpImage<unsigned char> I = toImage(image, "image");
-            std::vector<vpAprilTagDetection> out;
-            {
-              py::gil_scoped_release release;
-              out = det.detect(I);
-            }
-            return out;
+            return withoutGil([&] { return det.detect(I); });
           },
           py::arg("image"), "Every tag of the image (uint8 (H, W)): a list of AprilTagDetection.")
       .def(
@@ -116,11 +111,7 @@ void bindDetector(py::module_ &m)
           [](Detector &det, const py::object &image, int id) -> py::object {
             const vpImage<unsigned char> I = toImage(image, "image");
             vpAprilTagDetection out;
-            bool found = false;
-            {
-              py::gil_scoped_release release;
-              found = det.detect(I, id, out);
-            }
+            const bool found = withoutGil([&] { return det.detect(I, id, out); });
             return found ? py::cast(out) : py::none();
           },
           py::arg("image"), py::arg("id"),

@@ -155,15 +155,17 @@ template <class T> py::class_<T> taskClass(py::module_ &m, const char *name, con
   return cls;
 }
 
+//! Runs \e f with the GIL released and returns its result (a C++ value: converted once the GIL is held again).
+template <class F> auto withoutGil(F f)
+{
+  py::gil_scoped_release release;
+  return f();
+}
+
 //! Runs \e f (returning a vpColVector: a command, a twist) with the GIL released, and returns its result as numpy.
 template <class F> py::array_t<double> released(F f)
 {
-  vpColVector u;
-  {
-    py::gil_scoped_release release;
-    u = f();
-  }
-  return toNumpy(u);
+  return toNumpy(withoutGil(f));
 }
 
 //! One control step of a quadrotor task: v_W (3, world) and q_WB converted and checked with the GIL held, then

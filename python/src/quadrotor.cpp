@@ -105,11 +105,8 @@ struct Scenario
         vpQuadrotorControllerFactory::create(controller, *sc, config.controllers);
     vpAprilTagDetectionStats tag;
     const bool apriltag = targetName == "apriltag";
-    std::vector<vpFlightRecord> log;
-    {
-      py::gil_scoped_release release;
-      log = apriltag ? sc->run(*c, vpMakeAprilTagSource(*sc, tag)) : sc->run(*c);
-    }
+    const std::vector<vpFlightRecord> log =
+        withoutGil([&] { return apriltag ? sc->run(*c, vpMakeAprilTagSource(*sc, tag)) : sc->run(*c); });
     if (log.empty())
       throw py::value_error("the flight has no step: no result to report");
     const std::string metrics =
@@ -205,8 +202,7 @@ void bindVehicle(py::module_ &m)
           "step",
           [](Q &q, const py::object &u, double dt) {
             const vpColVector c = toColVector(u, "u", 4);
-            py::gil_scoped_release release;
-            q.step(c, dt);
+            withoutGil([&] { q.step(c, dt); });
           },
           py::arg("u"), py::arg("dt"), "Hold u = [c, wx, wy, wz] for dt seconds.")
       .def_property_readonly("time", &Q::getTime, "Simulated time since set_state(), s.")
