@@ -7,6 +7,8 @@
 
 #include "convert.h"
 
+#include <visp3/sphere/vpFeatureSphereSO3.h>
+
 #include <pybind11/stl.h>
 
 #include <functional>
@@ -177,29 +179,40 @@ template <class F> py::array_t<double> controlStep(const py::handle &v, const py
   return released([&] { return f(v_W, q_WB); });
 }
 
-//! As controlStep(), with the bearing n_C (3, camera frame) of a measurement or a prediction.
-template <class F> py::array_t<double> bearingStep(const py::handle &n, const py::handle &v, const py::handle &q, F f)
-{
-  const vpColVector n_C = toColVector(n, "n_C", 3);
-  return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) { return f(n_C, v_W, q_WB); });
-}
+// The bindings of a task's control steps, one per kind of input before the vehicle state (v_W, q_WB); A... are the
+// member's trailing arguments after it (a latency), passed through.
 
-//! The binding (task, v_W, q_WB) -> command of a task's step from the vehicle state alone (a member f of T).
-template <class T> auto stateStepOf(vpColVector (T::*f)(const vpColVector &, const vpQuaternionVector &))
+//! The binding (task, v_W, q_WB, a...) -> command of a step from the vehicle state alone (a member f of T).
+template <class T, class... A>
+auto stateStepOf(vpColVector (T::*f)(const vpColVector &, const vpQuaternionVector &, A...))
 {
-  return [f](T &t, const py::object &v, const py::object &q) {
-    return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) { return (t.*f)(v_W, q_WB); });
+  return [f](T &t, const py::object &v, const py::object &q, A... a) {
+    return controlStep(v, q,
+                       [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) { return (t.*f)(v_W, q_WB, a...); });
   };
 }
 
-//! The binding (task, n_C, r, v_W, q_WB) -> command of a task's step from a bearing and a range (a member f of T).
-template <class T>
-auto bearingStepOf(vpColVector (T::*f)(const vpColVector &, double, const vpColVector &, const vpQuaternionVector &))
+//! The binding (task, s, v_W, q_WB, a...) -> command of a step from a measured feature s (a member f of T).
+template <class T, class... A>
+auto featureStepOf(vpColVector (T::*f)(const vpFeatureSphereSO3 &, const vpColVector &, const vpQuaternionVector &,
+                                       A...))
 {
-  return [f](T &t, const py::object &n, double r, const py::object &v, const py::object &q) {
-    return bearingStep(n, v, q, [&](const vpColVector &n_C, const vpColVector &v_W, const vpQuaternionVector &q_WB) {
-      return (t.*f)(n_C, r, v_W, q_WB);
-    });
+  return [f](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q, A... a) {
+    return controlStep(
+        v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) { return (t.*f)(s, v_W, q_WB, a...); });
+  };
+}
+
+//! The binding (task, n_C, r, v_W, q_WB, a...) -> command of a step from a bearing n_C (3, camera frame, checked with
+//! the GIL held) and a range r (a member f of T).
+template <class T, class... A>
+auto bearingStepOf(vpColVector (T::*f)(const vpColVector &, double, const vpColVector &, const vpQuaternionVector &,
+                                       A...))
+{
+  return [f](T &t, const py::object &n, double r, const py::object &v, const py::object &q, A... a) {
+    const vpColVector n_C = toColVector(n, "n_C", 3);
+    return controlStep(
+        v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) { return (t.*f)(n_C, r, v_W, q_WB, a...); });
   };
 }
 

@@ -249,15 +249,8 @@ void bindNMPC(py::module_ &m)
           "Per-stage target motion (N+1, 6): row k = [displacement from now (3, m), velocity (3, m/s)] at k dt, "
           "e.g. TargetMotionEstimator.predict_target_motion(N, dt).")
       .def("reset_target_velocity", &T::resetTargetVelocity, "Back to a static target.")
-      .def(
-          "compute_control_law",
-          [](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q) {
-            return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) {
-              return t.computeControlLaw(s, v_W, q_WB);
-            });
-          },
-          py::arg("s"), py::arg("v_W"), py::arg("q_WB"),
-          "One control step from the measured feature s (bearing and range): returns u = [c, wx, wy, wz].")
+      .def("compute_control_law", featureStepOf(&T::computeControlLaw), py::arg("s"), py::arg("v_W"), py::arg("q_WB"),
+           "One control step from the measured feature s (bearing and range): returns u = [c, wx, wy, wz].")
       .def("compute_control_law_from_bearing", bearingStepOf(&T::computeControlLawFromBearing), py::arg("n_C"),
            py::arg("r"), py::arg("v_W"), py::arg("q_WB"),
            "One control step from a bearing n_C (3, camera frame) and a range r (m).")

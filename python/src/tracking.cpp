@@ -34,25 +34,12 @@ void bindTracking(py::module_ &m)
                "plans from it. Call it once per frame, with the detection or without one; returns u = [c, wx, wy, "
                "wz]. The GIL is released during the call.",
                "Replace the configuration (validated).")
-      .def(
-          "compute_control_law",
-          [](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q, unsigned int latency) {
-            return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) {
-              return t.computeControlLaw(s, v_W, q_WB, latency);
-            });
-          },
-          py::arg("s"), py::arg("v_W"), py::arg("q_WB"), py::arg("latency_steps") = 0,
-          "A control period with a detection s (bearing and range) taken latency_steps periods ago.")
-      .def(
-          "compute_control_law_from_bearing",
-          [](T &t, const py::object &n, double r, const py::object &v, const py::object &q, unsigned int latency) {
-            return bearingStep(n, v, q,
-                               [&](const vpColVector &n_C, const vpColVector &v_W, const vpQuaternionVector &q_WB) {
-                                 return t.computeControlLawFromBearing(n_C, r, v_W, q_WB, latency);
-                               });
-          },
-          py::arg("n_C"), py::arg("r"), py::arg("v_W"), py::arg("q_WB"), py::arg("latency_steps") = 0,
-          "As compute_control_law() from a bearing n_C (3, camera frame, n_z > 0) and a range r (m).")
+      .def("compute_control_law", featureStepOf(&T::computeControlLaw), py::arg("s"), py::arg("v_W"), py::arg("q_WB"),
+           py::arg("latency_steps") = 0,
+           "A control period with a detection s (bearing and range) taken latency_steps periods ago.")
+      .def("compute_control_law_from_bearing", bearingStepOf(&T::computeControlLawFromBearing), py::arg("n_C"),
+           py::arg("r"), py::arg("v_W"), py::arg("q_WB"), py::arg("latency_steps") = 0,
+           "As compute_control_law() from a bearing n_C (3, camera frame, n_z > 0) and a range r (m).")
       .def("compute_control_law_without_measurement", stateStepOf(&T::computeControlLawWithoutMeasurement),
            py::arg("v_W"), py::arg("q_WB"), "A control period without a detection.")
       .def("set_target_velocity", vectorSetterOf(&T::setTargetVelocity, "v_T_W", 3), py::arg("v_T_W"),
