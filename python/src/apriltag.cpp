@@ -24,33 +24,34 @@ py::array_t<uint8_t> readImage(const std::string &path)
 
 void bindOptions(py::module_ &m)
 {
-  py::enum_<vpDetectorAprilTag::vpAprilTagFamily>(m, "AprilTagFamily", "Tag family (vpDetectorAprilTag).")
-      .value("TAG_36h11", vpDetectorAprilTag::TAG_36h11)
-      .value("TAG_25h9", vpDetectorAprilTag::TAG_25h9)
-      .value("TAG_16h5", vpDetectorAprilTag::TAG_16h5)
-      .value("TAG_STANDARD41h12", vpDetectorAprilTag::TAG_STANDARD41h12);
-  py::enum_<Range>(m, "RangeMethod", "Which range a detection's feature takes.")
-      .value("RANGE_FROM_POSE", vpFeatureBuilderSphereSO3::RANGE_FROM_POSE)
-      .value("RANGE_FROM_APPARENT_SIZE", vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE);
+  using A = vpDetectorAprilTag;
+  enumOf<A::vpAprilTagFamily>(m, "AprilTagFamily", "Tag family (vpDetectorAprilTag).",
+                              {{"TAG_36h11", A::TAG_36h11},
+                               {"TAG_25h9", A::TAG_25h9},
+                               {"TAG_16h5", A::TAG_16h5},
+                               {"TAG_STANDARD41h12", A::TAG_STANDARD41h12}});
+  enumOf<Range>(m, "RangeMethod", "Which range a detection's feature takes.",
+                {{"RANGE_FROM_POSE", vpFeatureBuilderSphereSO3::RANGE_FROM_POSE},
+                 {"RANGE_FROM_APPARENT_SIZE", vpFeatureBuilderSphereSO3::RANGE_FROM_APPARENT_SIZE}});
 
   using O = vpAprilTagDetectorOptions;
-  configClass<O>(m, "AprilTagDetectorOptions",
-                 "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions), with the C++ defaults; the fields "
-                 "keep their C++ names. validate() raises ValueError naming the first bad field.",
-                 "The defaults: 36h11, one thread, decimation 1, edge refinement, no ROI.")
-      .def_readwrite("family", &O::family, "Tag family (default TAG_36h11).")
-      .def_readwrite("decimation", &O::decimation, "Quad decimation of a full frame, in [1, 8] (default 1).")
-      .def_readwrite("threads", &O::threads, "Threads, in [1, 64] (default 1).")
-      .def_readwrite("refineEdges", &O::refineEdges, "Refine the quad edges (default True).")
-      .def_readwrite("useRoi", &O::useRoi, "Search a region of interest first (default False).")
-      .def_readwrite("roiDecimation", &O::roiDecimation, "Decimation inside the ROI (default 1).")
-      .def_readwrite("roiMarginPx", &O::roiMarginPx, "Margin added to the ROI half side, px (default 24).")
-      .def_readwrite("adaptiveDecimationSide", &O::adaptiveDecimationSide, "Adaptive decimation, px (default 0: off).")
-      .def_readwrite("roiGrowth", &O::roiGrowth, "Relative growth of the ROI (default 0.5).")
-      .def_readwrite("roiMinSide", &O::roiMinSide, "Smallest ROI side, px (default 64).")
-      .def_readwrite("roiMaxAge", &O::roiMaxAge, "Frames a detection seeds the ROI (default 1).")
-      .def_readwrite("roiPredictMotion", &O::roiPredictMotion, "Move the ROI by the last displacement (default True).")
-      .def_readwrite("fallbackFullFrame", &O::fallbackFullFrame, "Full frame when the ROI misses (default True).");
+  py::class_<O> o =
+      configClass<O>(m, "AprilTagDetectorOptions", "Settings of AprilTagFeatureDetector (vpAprilTagDetectorOptions).");
+  fields(o, {
+                {"family", &O::family, "Tag family"},
+                {"decimation", &O::decimation, "Quad decimation of a full frame, in [1, 8]"},
+                {"threads", &O::threads, "Threads, in [1, 64]"},
+                {"refineEdges", &O::refineEdges, "Refine the quad edges"},
+                {"useRoi", &O::useRoi, "Search a region of interest first"},
+                {"roiDecimation", &O::roiDecimation, "Decimation inside the ROI"},
+                {"roiMarginPx", &O::roiMarginPx, "Margin added to the ROI half side, px"},
+                {"adaptiveDecimationSide", &O::adaptiveDecimationSide, "Adaptive decimation, px; 0: off"},
+                {"roiGrowth", &O::roiGrowth, "Relative growth of the ROI"},
+                {"roiMinSide", &O::roiMinSide, "Smallest ROI side, px"},
+                {"roiMaxAge", &O::roiMaxAge, "Frames a detection seeds the ROI"},
+                {"roiPredictMotion", &O::roiPredictMotion, "Move the ROI by the last displacement"},
+                {"fallbackFullFrame", &O::fallbackFullFrame, "Full frame when the ROI misses"},
+            });
 }
 
 void bindDetection(py::module_ &m)
@@ -60,8 +61,7 @@ void bindDetection(py::module_ &m)
                 "One detected tag (vpAprilTagDetection): centre and corners in pixels (u, v) = (column, row), unit "
                 "bearing of the centre (camera frame), range from the pose and from the apparent size, pose cMo.")
       .def_readonly("id", &D::id, "Decoded tag id.")
-      .def_property_readonly(
-          "centre", [](const D &d) { return toNumpy(d.centre); }, "Tag centre (u, v), pixels.")
+      .def_property_readonly("centre", numpyOfMember(&D::centre), "Tag centre (u, v), pixels.")
       .def_property_readonly(
           "corners",
           [](const D &d) {
@@ -73,13 +73,11 @@ void bindDetection(py::module_ &m)
             return toNumpy(C);
           },
           "(4, 2) corners (u, v), pixels, detector order.")
-      .def_property_readonly(
-          "bearing", [](const D &d) { return toNumpy(d.bearing); }, "Unit bearing of the centre (3, camera frame).")
+      .def_property_readonly("bearing", numpyOfMember(&D::bearing), "Unit bearing of the centre (3, camera frame).")
       .def_readonly("rangePose", &D::rangePose, "Range from the tag pose, m (NaN when the pose failed).")
       .def_readonly("rangeSize", &D::rangeSize, "Range from the apparent size, m.")
-      .def_property_readonly(
-          "cMo", [](const D &d) { return toNumpy(d.cMo); },
-          "Tag pose in the camera frame (4, 4), valid when poseValid.")
+      .def_property_readonly("cMo", numpyOfMember(&D::cMo),
+                             "Tag pose in the camera frame (4, 4), valid when poseValid.")
       .def_readonly("poseValid", &D::poseValid, "The pose estimation succeeded.")
       .def("__repr__", [](const py::object &self) {
         return reprOf(self, {"id", "centre", "rangePose"});
@@ -92,13 +90,12 @@ void bindDetector(py::module_ &m)
       m, "AprilTagFeatureDetector",
       "Detects AprilTags of known size in a grayscale image (uint8 array (H, W)) and turns each into "
       "a spherical measurement (vpAprilTagFeatureDetector). The GIL is released during detection.");
-  py::enum_<Detector::vpDetectionMode>(d, "DetectionMode", "How the last detect() found its result.")
-      .value("DETECTION_NONE", Detector::DETECTION_NONE)
-      .value("DETECTION_FULL_FRAME", Detector::DETECTION_FULL_FRAME)
-      .value("DETECTION_ROI", Detector::DETECTION_ROI)
-      .value("DETECTION_ROI_FULL_FRAME", Detector::DETECTION_ROI_FULL_FRAME)
-      .value("DETECTION_ROI_MISSED", Detector::DETECTION_ROI_MISSED)
-      .export_values();
+  enumOf<Detector::vpDetectionMode>(d, "DetectionMode", "How the last detect() found its result.",
+                                    {{"DETECTION_NONE", Detector::DETECTION_NONE},
+                                     {"DETECTION_FULL_FRAME", Detector::DETECTION_FULL_FRAME},
+                                     {"DETECTION_ROI", Detector::DETECTION_ROI},
+                                     {"DETECTION_ROI_FULL_FRAME", Detector::DETECTION_ROI_FULL_FRAME},
+                                     {"DETECTION_ROI_MISSED", Detector::DETECTION_ROI_MISSED}});
   d.def(py::init<const vpCameraParameters &, double, const vpAprilTagDetectorOptions &>(), py::arg("cam"),
         py::arg("tag_size"), py::arg("options") = vpAprilTagDetectorOptions(),
         "Detector for the intrinsics cam and the tag black-border side tag_size (m), with options.")
@@ -106,12 +103,7 @@ void bindDetector(py::module_ &m)
           "detect",
           [](Detector &det, const py::object &image) {
             const vpImage<unsigned char> I = toImage(image, "image");
-            std::vector<vpAprilTagDetection> out;
-            {
-              py::gil_scoped_release release;
-              out = det.detect(I);
-            }
-            return out;
+            return withoutGil([&] { return det.detect(I); });
           },
           py::arg("image"), "Every tag of the image (uint8 (H, W)): a list of AprilTagDetection.")
       .def(
@@ -119,11 +111,7 @@ void bindDetector(py::module_ &m)
           [](Detector &det, const py::object &image, int id) -> py::object {
             const vpImage<unsigned char> I = toImage(image, "image");
             vpAprilTagDetection out;
-            bool found = false;
-            {
-              py::gil_scoped_release release;
-              found = det.detect(I, id, out);
-            }
+            const bool found = withoutGil([&] { return det.detect(I, id, out); });
             return found ? py::cast(out) : py::none();
           },
           py::arg("image"), py::arg("id"),

@@ -105,11 +105,8 @@ struct Scenario
         vpQuadrotorControllerFactory::create(controller, *sc, config.controllers);
     vpAprilTagDetectionStats tag;
     const bool apriltag = targetName == "apriltag";
-    std::vector<vpFlightRecord> log;
-    {
-      py::gil_scoped_release release;
-      log = apriltag ? sc->run(*c, vpMakeAprilTagSource(*sc, tag)) : sc->run(*c);
-    }
+    const std::vector<vpFlightRecord> log =
+        withoutGil([&] { return apriltag ? sc->run(*c, vpMakeAprilTagSource(*sc, tag)) : sc->run(*c); });
     if (log.empty())
       throw py::value_error("the flight has no step: no result to report");
     const std::string metrics =
@@ -133,45 +130,66 @@ py::dict measurementDict(const vpCameraMeasurement &x)
   return d;
 }
 
+// The binding (camera, wMb, p_W) -> measurement dict of a member f of the camera (measure(), project()): the pose
+// wMb (4, 4) and the target p_W (3, world) checked first.
+template <class F> auto measurementOf(F f)
+{
+  return [f](vpCameraSensorModel &c, const py::object &wMb, const py::object &p) {
+    return measurementDict((c.*f)(toHomogeneous(wMb, "wMb"), toColVector(p, "p_W", 3)));
+  };
+}
+
+// The binding (scenario) -> what a member f of its vpQuadrotorScenario returns.
+template <class R> auto scenarioOf(R (vpQuadrotorScenario::*f)() const)
+{
+  return [f](const Scenario &s) { return (s.sc.get()->*f)(); };
+}
+
+// The binding (scenario, t) -> numpy array of a member f of its target at time t (position(), velocity()).
+auto targetOf(vpColVector (vpSimulatedTarget::*f)(double) const)
+{
+  return [f](const Scenario &s, double t) { return toNumpy((s.target.*f)(t)); };
+}
+
 void bindVehicle(py::module_ &m)
 {
   using P = vpQuadrotorParameters;
   py::class_<P> p = configClass<P>(m, "QuadrotorParameters",
                                    "Physical values of the simulated quadrotor and its body-rate controller "
-                                   "(vpQuadrotorParameters), with the C++ defaults; the fields keep their C++ names.",
-                                   "The documented defaults (0.68 kg, 1 kHz inner loop).",
-                                   "Raises ValueError naming the first invalid value.");
-  p.def_readwrite("mass", &P::mass, "kg (0.68).")
-      .def_readwrite("gravity", &P::gravity, "m/s^2 (STANDARD_GRAVITY).")
-      .def_readwrite("thrustMin", &P::thrustMin, "Mass-normalised thrust minimum, m/s^2 (0).")
-      .def_readwrite("thrustMax", &P::thrustMax, "Mass-normalised thrust maximum, m/s^2 (25).")
-      .def_readwrite("thrustTimeConstant", &P::thrustTimeConstant, "Thrust lag, s (0.03).")
-      .def_readwrite("torqueTimeConstant", &P::torqueTimeConstant, "Motor lag, s (0.02).")
-      .def_readwrite("innerRate", &P::innerRate, "Inner loop rate, Hz (1000).")
-      .def_readwrite("thrustGain", &P::thrustGain, "Actuator gain mismatch (1).");
-  vectorField(p, "inertia", &P::inertia, 3, "Principal moments, kg m^2 ((0.007, 0.007, 0.012)).");
-  vectorField(p, "rateMax", &P::rateMax, 3, "Body-rate command saturation, rad/s ((10, 10, 4)).");
-  vectorField(p, "torqueMax", &P::torqueMax, 3, "Torque saturation, N m ((1, 1, 0.2)).");
-  vectorField(p, "rateKp", &P::rateKp, 3, "Body-rate P gains, 1/s ((20, 20, 10)).");
-  vectorField(p, "rateKi", &P::rateKi, 3, "Body-rate I gains ((0, 0, 0)).");
-  vectorField(p, "rateKd", &P::rateKd, 3, "Body-rate D gains ((0, 0, 0)).");
-  vectorField(p, "dragCoefficients", &P::dragCoefficients, 3, "Linear drag, body axes, 1/s ((0.1, 0.1, 0.05)).");
+                                   "(vpQuadrotorParameters).");
+  fields(p, {
+                {"mass", &P::mass, "Mass, kg"},
+                {"gravity", &P::gravity, "Gravity, m/s^2"},
+                {"thrustMin", &P::thrustMin, "Mass-normalised thrust minimum, m/s^2"},
+                {"thrustMax", &P::thrustMax, "Mass-normalised thrust maximum, m/s^2"},
+                {"thrustTimeConstant", &P::thrustTimeConstant, "Thrust lag, s"},
+                {"torqueTimeConstant", &P::torqueTimeConstant, "Motor lag, s"},
+                {"innerRate", &P::innerRate, "Inner loop rate, Hz"},
+                {"thrustGain", &P::thrustGain, "Actuator gain mismatch"},
+                {"inertia", &P::inertia, 3, "Principal moments, kg m^2"},
+                {"rateMax", &P::rateMax, 3, "Body-rate command saturation, rad/s"},
+                {"torqueMax", &P::torqueMax, 3, "Torque saturation, N m"},
+                {"rateKp", &P::rateKp, 3, "Body-rate P gains, 1/s"},
+                {"rateKi", &P::rateKi, 3, "Body-rate I gains"},
+                {"rateKd", &P::rateKd, 3, "Body-rate D gains"},
+                {"dragCoefficients", &P::dragCoefficients, 3, "Linear drag, body axes, 1/s"},
+            });
 
   using S = vpQuadrotorState;
   py::class_<S> s(m, "QuadrotorState", "Truth state of the simulated quadrotor (vpQuadrotorState).");
   s.def(py::init<>(), "At rest at the origin, level, hover thrust.")
       .def_static("at_rest", &S::atRest, py::arg("x"), py::arg("y"), py::arg("z"), py::arg("yaw"),
                   py::arg("gravity") = vpStandardGravity, "At rest, level, at (x, y, z) with the given yaw (rad).")
-      .def_readwrite("thrust", &S::thrust, "Actual mass-normalised thrust, m/s^2.")
-      .def_property(
-          "q_WB", [](const S &x) { return toNumpy(x.q_WB); },
-          [](S &x, const py::object &q) { x.q_WB = toQuaternion(q, "q_WB"); }, "Attitude (x, y, z, w).")
       .def_property_readonly("wMb", numpyOf(&S::wMb), "Pose of the body in the world (4, 4).")
       .def_property_readonly("roll_pitch_yaw", numpyOf(&S::rollPitchYaw), "ZYX angles (3), rad.");
-  vectorField(s, "p_W", &S::p_W, 3, "Position of the body origin, world, m.");
-  vectorField(s, "v_W", &S::v_W, 3, "Velocity, world, m/s.");
-  vectorField(s, "w_B", &S::w_B, 3, "Body rates, rad/s.");
-  vectorField(s, "torque_B", &S::torque_B, 3, "Actual body torque, N m.");
+  fields(s, {
+                {"p_W", &S::p_W, 3, "Position of the body origin, world, m"},
+                {"v_W", &S::v_W, 3, "Velocity, world, m/s"},
+                {"q_WB", &S::q_WB, "Attitude (x, y, z, w)"},
+                {"w_B", &S::w_B, 3, "Body rates, rad/s"},
+                {"thrust", &S::thrust, "Actual mass-normalised thrust, m/s^2"},
+                {"torque_B", &S::torque_B, 3, "Actual body torque, N m"},
+            });
 
   using Q = vpQuadrotorSimulator;
   py::class_<Q>(m, "QuadrotorSimulator",
@@ -184,8 +202,7 @@ void bindVehicle(py::module_ &m)
           "step",
           [](Q &q, const py::object &u, double dt) {
             const vpColVector c = toColVector(u, "u", 4);
-            py::gil_scoped_release release;
-            q.step(c, dt);
+            withoutGil([&] { q.step(c, dt); });
           },
           py::arg("u"), py::arg("dt"), "Hold u = [c, wx, wy, wz] for dt seconds.")
       .def_property_readonly("time", &Q::getTime, "Simulated time since set_state(), s.")
@@ -200,20 +217,11 @@ void bindQuadrotor(py::module_ &m)
   py::class_<vpCameraSensorModel>(m, "CameraSensor",
                                   "The scenario's point camera (vpCameraSensorModel): projection of the target, with "
                                   "its noise, dropout and latency.")
-      .def(
-          "measure",
-          [](vpCameraSensorModel &c, const py::object &wMb, const py::object &p) {
-            return measurementDict(c.measure(toHomogeneous(wMb, "wMb"), toColVector(p, "p_W", 3)));
-          },
-          py::arg("wMb"), py::arg("p_W"),
-          "Measurement of the target p_W (3, world) from the body pose wMb (4, 4), once per control step: dict of "
-          "valid, in_front, in_image, dropped, u, v, bearing, range, step_index (the step it was taken).")
-      .def(
-          "project",
-          [](const vpCameraSensorModel &c, const py::object &wMb, const py::object &p) {
-            return measurementDict(c.project(toHomogeneous(wMb, "wMb"), toColVector(p, "p_W", 3)));
-          },
-          py::arg("wMb"), py::arg("p_W"), "Noise-free projection (same dict as measure()).")
+      .def("measure", measurementOf(&vpCameraSensorModel::measure), py::arg("wMb"), py::arg("p_W"),
+           "Measurement of the target p_W (3, world) from the body pose wMb (4, 4), once per control step: dict of "
+           "valid, in_front, in_image, dropped, u, v, bearing, range, step_index (the step it was taken).")
+      .def("project", measurementOf(&vpCameraSensorModel::project), py::arg("wMb"), py::arg("p_W"),
+           "Noise-free projection (same dict as measure()).")
       .def_property_readonly("camera_parameters", &vpCameraSensorModel::getCameraParameters,
                              py::return_value_policy::copy, "Intrinsics.")
       .def_property_readonly("width", &vpCameraSensorModel::getWidth, "Image width, px.")
@@ -231,12 +239,9 @@ void bindQuadrotor(py::module_ &m)
       .def("run", &Scenario::run, py::arg("controller") = "nmpc", py::arg("target") = "point",
            "Fly it with the controller \"nmpc\" or \"ibvs\" against the target \"point\" or \"apriltag\" (the GIL "
            "released): (metrics dict, flight log).")
-      .def_property_readonly(
-          "name", [](const Scenario &s) { return s.sc->getName(); }, "Scenario name.")
-      .def_property_readonly(
-          "dt", [](const Scenario &s) { return s.sc->dt(); }, "Control period, s.")
-      .def_property_readonly(
-          "r_star", [](const Scenario &s) { return s.sc->rStar(); }, "Desired range, m.")
+      .def_property_readonly("name", scenarioOf(&vpQuadrotorScenario::getName), "Scenario name.")
+      .def_property_readonly("dt", scenarioOf(&vpQuadrotorScenario::dt), "Control period, s.")
+      .def_property_readonly("r_star", scenarioOf(&vpQuadrotorScenario::rStar), "Desired range, m.")
       .def_property_readonly(
           "duration", [](const Scenario &s) { return s.sc->options().simulation.duration; }, "Flight duration, s.")
       .def_property_readonly(
@@ -248,20 +253,15 @@ void bindQuadrotor(py::module_ &m)
             return d;
           },
           "Every parameter's effective value as text, in the table's order.")
-      .def(
-          "start_state", [](const Scenario &s) { return s.sc->startState(); }, "The vehicle's start state.")
-      .def(
-          "vehicle_parameters", [](const Scenario &s) { return s.sc->vehicleParameters(); },
-          "The truth model's vehicle parameters.")
-      .def(
-          "make_camera", [](const Scenario &s) { return s.sc->makeCamera(); },
-          "A new CameraSensor of the scenario (noise, dropout, latency, seed).")
-      .def(
-          "target_position", [](const Scenario &s, double t) { return toNumpy(s.target.position(t)); }, py::arg("t"),
-          "Target position at time t (3, world, m).")
-      .def(
-          "target_velocity", [](const Scenario &s, double t) { return toNumpy(s.target.velocity(t)); }, py::arg("t"),
-          "Target velocity at time t (3, world, m/s).")
+      .def("start_state", scenarioOf(&vpQuadrotorScenario::startState), "The vehicle's start state.")
+      .def("vehicle_parameters", scenarioOf(&vpQuadrotorScenario::vehicleParameters),
+           "The truth model's vehicle parameters.")
+      .def("make_camera", scenarioOf(&vpQuadrotorScenario::makeCamera),
+           "A new CameraSensor of the scenario (noise, dropout, latency, seed).")
+      .def("target_position", targetOf(&vpSimulatedTarget::position), py::arg("t"),
+           "Target position at time t (3, world, m).")
+      .def("target_velocity", targetOf(&vpSimulatedTarget::velocity), py::arg("t"),
+           "Target velocity at time t (3, world, m/s).")
       .def(
           "nmpc_config",
           [](const Scenario &s) {

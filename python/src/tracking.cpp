@@ -10,56 +10,40 @@ namespace vispnmpc_py {
 void bindTracking(py::module_ &m)
 {
   using C = vpServoNMPCTrackingConfig;
-  configClass<C>(m, "ServoNMPCTrackingConfig",
-                 "Configuration of ServoNMPCTracking (vpServoNMPCTrackingConfig): the task's, the estimator's (its "
-                 "dt, cam, p_BC and R_BC are always the task's) and maxPredictionVelocityStd.",
-                 "The library's defaults.", "Raises ValueError naming the first bad field.")
-      .def_readwrite("task", &C::task, "The ServoNMPCConfig (modified in place: cfg.task.horizon = 30).")
-      .def_readwrite("estimator", &C::estimator, "The TargetMotionEstimatorConfig.")
-      .def_readwrite("maxPredictionVelocityStd", &C::maxPredictionVelocityStd,
-                     "Plan with the estimator's prediction once the target-velocity std is at most this, m/s "
-                     "(default 1).")
-      .def(
-          "build_from",
-          [](C &c, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin,
-             double vMax, double rStar,
-             double dt) { c.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar, dt); },
-          py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
-          py::arg("r_star"), py::arg("dt"),
-          "The camera part (intrinsics, extrinsics bMc (4, 4), image bound in pixels, r*) and the control period dt.");
+  py::class_<C> c = configClass<C>(m, "ServoNMPCTrackingConfig",
+                                   "Configuration of ServoNMPCTracking (vpServoNMPCTrackingConfig): the task's, the "
+                                   "estimator's (its dt, cam, p_BC and R_BC are always the task's) and "
+                                   "maxPredictionVelocityStd.");
+  // The nested configurations, changed in place; their defaults are their classes'.
+  c.def_readwrite("task", &C::task, "The ServoNMPCConfig (modified in place: cfg.task.horizon = 30).")
+      .def_readwrite("estimator", &C::estimator, "The TargetMotionEstimatorConfig.");
+  fields(c, {{"maxPredictionVelocityStd", &C::maxPredictionVelocityStd,
+              "Plan with the estimator's prediction once the target-velocity std is at most this, m/s"}});
+  c.def(
+      "build_from",
+      [](C &c, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin, double vMax,
+         double rStar, double dt) { c.buildFrom(cam, toHomogeneous(bMc, "bMc"), uMin, uMax, vMin, vMax, rStar, dt); },
+      py::arg("cam"), py::arg("bMc"), py::arg("u_min"), py::arg("u_max"), py::arg("v_min"), py::arg("v_max"),
+      py::arg("r_star"), py::arg("dt"),
+      "The camera part (intrinsics, extrinsics bMc (4, 4), image bound in pixels, r*) and the control period dt.");
 
   using T = vpServoNMPCTracking;
-  py::class_<T> t(m, "ServoNMPCTracking",
-                  "Model predictive spherical IBVS after a moving target (vpServoNMPCTracking): a "
-                  "TargetMotionEstimator filters the detections and predicts the target over the horizon, a ServoNMPC "
-                  "plans from it. Call it once per frame, with the detection or without one; returns u = [c, wx, wy, "
-                  "wz]. The GIL is released during the call.");
-  configuredTask<C>(t, "Tracking with the default configuration.", "Tracking with config (ValueError if invalid).",
-                    "Replace the configuration (validated).")
-      .def(
-          "compute_control_law",
-          [](T &t, const vpFeatureSphereSO3 &s, const py::object &v, const py::object &q, unsigned int latency) {
-            return controlStep(v, q, [&](const vpColVector &v_W, const vpQuaternionVector &q_WB) {
-              return t.computeControlLaw(s, v_W, q_WB, latency);
-            });
-          },
-          py::arg("s"), py::arg("v_W"), py::arg("q_WB"), py::arg("latency_steps") = 0,
-          "A control period with a detection s (bearing and range) taken latency_steps periods ago.")
-      .def(
-          "compute_control_law_from_bearing",
-          [](T &t, const py::object &n, double r, const py::object &v, const py::object &q, unsigned int latency) {
-            return bearingStep(n, v, q,
-                               [&](const vpColVector &n_C, const vpColVector &v_W, const vpQuaternionVector &q_WB) {
-                                 return t.computeControlLawFromBearing(n_C, r, v_W, q_WB, latency);
-                               });
-          },
-          py::arg("n_C"), py::arg("r"), py::arg("v_W"), py::arg("q_WB"), py::arg("latency_steps") = 0,
-          "As compute_control_law() from a bearing n_C (3, camera frame, n_z > 0) and a range r (m).")
+  taskClass<T>(m, "ServoNMPCTracking",
+               "Model predictive spherical IBVS after a moving target (vpServoNMPCTracking): a "
+               "TargetMotionEstimator filters the detections and predicts the target over the horizon, a ServoNMPC "
+               "plans from it. Call it once per frame, with the detection or without one; returns u = [c, wx, wy, "
+               "wz]. The GIL is released during the call.",
+               "Replace the configuration (validated).")
+      .def("compute_control_law", featureStepOf(&T::computeControlLaw), py::arg("s"), py::arg("v_W"), py::arg("q_WB"),
+           py::arg("latency_steps") = 0,
+           "A control period with a detection s (bearing and range) taken latency_steps periods ago.")
+      .def("compute_control_law_from_bearing", bearingStepOf(&T::computeControlLawFromBearing), py::arg("n_C"),
+           py::arg("r"), py::arg("v_W"), py::arg("q_WB"), py::arg("latency_steps") = 0,
+           "As compute_control_law() from a bearing n_C (3, camera frame, n_z > 0) and a range r (m).")
       .def("compute_control_law_without_measurement", stateStepOf(&T::computeControlLawWithoutMeasurement),
            py::arg("v_W"), py::arg("q_WB"), "A control period without a detection.")
-      .def(
-          "set_target_velocity", [](T &t, const py::object &v) { t.setTargetVelocity(toColVector(v, "v_T_W", 3)); },
-          py::arg("v_T_W"), "A known target velocity (3, world, m/s), held over the horizon from the next call.")
+      .def("set_target_velocity", vectorSetterOf(&T::setTargetVelocity, "v_T_W", 3), py::arg("v_T_W"),
+           "A known target velocity (3, world, m/s), held over the horizon from the next call.")
       .def("reset_target_velocity", &T::resetTargetVelocity, "Back to the estimator's prediction.")
       .def("reset", &T::reset, "Forget the estimate, the plan and the outage state.")
       .def_property_readonly(
