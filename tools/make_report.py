@@ -2,8 +2,8 @@
 """Builds the reproduction report (tables + comparison figures) from the runs written by tools/reproduce.sh.
 
 Usage: make_report.py --runs OUT/reproduce --doc doc
-Writes OUT/reproduce/report.md, OUT/reproduce/*.png, and regenerates doc/reproduction.md with copies of the figures
-in doc/images/. Every number comes from the runs' metrics.json / log.csv; nothing is typed in except the paper's
+Writes OUT/reproduce/report/ (report.md and the figures; a folder of this script's own, tools/safe_output.py) and
+regenerates doc/reproduction.md with copies of the figures in doc/images/. Every number comes from the runs' metrics.json / log.csv; nothing is typed in except the paper's
 published values, which are labelled as such.
 """
 import argparse
@@ -11,7 +11,6 @@ import csv
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
 
@@ -19,6 +18,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from safe_output import Folder, figure_bytes, replace_project_file, run_script, write_file  # noqa: E402
 
 PAPER = {  # values printed in the paper (Qin, Yu, Liu), for reference only
     "stationary": {"max_pitch_deg": 26.78, "max_speed_mps": 6.88},
@@ -40,10 +42,12 @@ SCENARIOS = ("stationary", "moving", "gate", "experiment")
 TRACKING = ["range_error_mean_m", "range_error_max_m", "image_error_rms_px", "min_range_m", "visible_fraction"]
 
 
-def save(fig, out_png):
+def png(fig):
+    """The figure as PNG bytes (closed)."""
     fig.tight_layout()
-    fig.savefig(out_png, dpi=110)
+    data = figure_bytes(fig, dpi=110)
     plt.close(fig)
+    return data
 
 
 def load(runs, name):
@@ -100,11 +104,11 @@ def in_front(log):
     return [i for i, f in enumerate(log["true_in_front"]) if f > 0.5]
 
 
-def fig_compare(runs, scenario, out_png):
-    fig_compare_dirs(os.path.join(runs, f"nmpc-{scenario}"), os.path.join(runs, f"ibvs-{scenario}"), scenario, out_png)
+def fig_compare(runs, scenario):
+    return fig_compare_dirs(os.path.join(runs, f"nmpc-{scenario}"), os.path.join(runs, f"ibvs-{scenario}"), scenario)
 
 
-def fig_compare_dirs(nmpc_dir, ibvs_dir, scenario, out_png):
+def fig_compare_dirs(nmpc_dir, ibvs_dir, scenario):
     (mn, ln), (mi, li) = load(nmpc_dir, ""), load(ibvs_dir, "")
     fig, axs = plt.subplots(1, 2, figsize=(12, 4.2))
     image_box(axs[0], mn["parameters"])
@@ -119,10 +123,10 @@ def fig_compare_dirs(nmpc_dir, ibvs_dir, scenario, out_png):
     axs[1].set_ylabel("range camera-target (m)")
     axs[1].set_title(f"{scenario}: range")
     axs[1].legend()
-    save(fig, out_png)
+    return png(fig)
 
 
-def fig_ttc(runs, out_png):
+def fig_ttc(runs):
     fig, axs = plt.subplots(1, 2, figsize=(12, 4))
     for c, col in (("ttc", "tab:blue"), ("distance", "tab:orange"), ("none", "tab:red")):
         m, log = load(runs, f"ttc-compare-{c}")
@@ -138,10 +142,10 @@ def fig_ttc(runs, out_png):
     axs[1].set_ylim(0, None)
     axs[1].set_title("Range")
     axs[1].legend()
-    save(fig, out_png)
+    return png(fig)
 
 
-def fig_ablation(runs, out_png):
+def fig_ablation(runs):
     fig, ax = plt.subplots(1, 1, figsize=(7, 4.6))
     m0, _ = load(runs, "visibility-actual")
     image_box(ax, m0["parameters"])
@@ -152,7 +156,7 @@ def fig_ablation(runs, out_png):
                 label=f"{v} (in bound {m['in_bound_fraction']:.3f})")
     ax.set_title("moving: visibility constraint in the actual vs virtual image plane")
     ax.legend(loc="upper right", fontsize=8)
-    save(fig, out_png)
+    return png(fig)
 
 
 def main():
@@ -163,21 +167,26 @@ def main():
                     help="only draw the NMPC vs IBVS comparison figure of two runner outputs")
     ap.add_argument("--png", help="output of --compare")
     a = ap.parse_args()
+    report(a, ap)
+    return 0
+
+
+def report(a, ap):
     if a.compare:
         if not a.png:
             ap.error("--compare needs --png")
         scenario = load(a.compare[0], "")[0]["scenario"]
-        fig_compare_dirs(a.compare[0], a.compare[1], scenario, a.png)
+        write_file(a.png, fig_compare_dirs(a.compare[0], a.compare[1], scenario))
         return
     if not a.runs or not a.doc:
         ap.error("--runs and --doc are required")
     runs = a.runs
-    figs = []
+    out = Folder.claim(os.path.join(runs, "report"), "make_report.py")
+    figs = {}
 
     def save(name, fn, *args):
-        path = os.path.join(runs, name)
-        fn(runs, *args, path)
-        figs.append(name)
+        figs[name] = fn(runs, *args)
+        out.write(name, figs[name])
 
     for s in SCENARIOS:
         save(f"compare_{s}.png", fig_compare, s)
@@ -192,8 +201,9 @@ def main():
         for f in ("image_plane.png", "trajectory.png", "attitude_speed.png"):
             if os.path.exists(os.path.join(d, f)):
                 name = f"nmpc_{s}_{f}"
-                shutil.copy(os.path.join(d, f), os.path.join(runs, name))
-                figs.append(name)
+                with open(os.path.join(d, f), "rb") as src:
+                    figs[name] = src.read()
+                out.write(name, figs[name])
 
     M = {}
     for name in [f"{c}-{s}" for c in ("nmpc", "ibvs") for s in SCENARIOS] + \
@@ -349,16 +359,14 @@ rendered and detected every step (range from the detection, {ep["latency_steps"]
 ## NMPC flights (paper Figs. 6-8, 11)
 
 """ + "\n".join(f"![{f}](images/{f})" for f in figs if f.startswith("nmpc_")) + "\n"
-    with open(os.path.join(runs, "report.md"), "w") as f:
-        f.write(body)
+    out.write("report.md", body.encode())
     img = os.path.join(a.doc, "images")
     os.makedirs(img, exist_ok=True)
-    for f in figs:
-        shutil.copy(os.path.join(runs, f), os.path.join(img, f))
-    with open(os.path.join(a.doc, "reproduction.md"), "w") as f:
-        f.write(body)
+    for name, data in figs.items():  # the project's own documentation, regenerated
+        replace_project_file(os.path.join(img, name), data)
+    replace_project_file(os.path.join(a.doc, "reproduction.md"), body.encode())
     print(body)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script(main))

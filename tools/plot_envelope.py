@@ -17,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from montecarlo_runs import campaign_arguments, load_campaign  # noqa: E402
-from safe_output import save_figure  # noqa: E402
+from safe_output import Folder, figure_bytes, run_script  # noqa: E402
 
 # The grid of mcEnvelopeCells() (apps/montecarlo/mcFlight.cpp).
 ACCELERATIONS = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
@@ -125,14 +125,12 @@ def main(argv):
     ax2.legend(fontsize=7, loc="lower left")
     fig2.tight_layout()
 
+    # Figures of several sweeps: into a folder of this script's own; else into the sweep's folder (its run record).
+    folder = Folder.claim(out_dir, "plot_envelope.py") if out_dir else Folder.existing(dirs[0])
     for f, fname in ((fig, "envelope_heatmap.png"), (fig2, "envelope_success.png")):
-        if out_dir:  # figures of several sweeps, wherever the user asks
-            os.makedirs(out_dir, exist_ok=True)
-            f.savefig(os.path.join(out_dir, fname), dpi=110)
-            print("wrote", os.path.join(out_dir, fname))
-        else:  # into the sweep's folder, under the output-folder policy
-            save_figure(f, dirs[0], fname, dpi=110)
-            print("wrote", os.path.join(dirs[0], fname))
+        folder.write(fname, figure_bytes(f, dpi=110))
+        print("wrote", os.path.join(folder.path, fname))
+    folder.close()
 
     for name, cells, runs, collisions, min_range in data:
         print("%s: %d runs, %d collisions, min range %.2f m" % (name, runs, collisions, min_range))
@@ -144,4 +142,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(run_script(main, sys.argv[1:]))

@@ -3,7 +3,8 @@
 trajectories of the four points, camera retreat and task error, for each controller in trajectory.csv (classical
 vpServo with vpFeatureSphereSO3 / vpFeaturePoint, vpServoNMPCCamera); the image bound when metrics.json gives one.
 
-Usage: plot_example_trajectories.py DIR   (reads DIR/trajectory.csv and DIR/metrics.json, writes DIR/*.png)
+Usage: plot_example_trajectories.py DIR   (reads DIR/trajectory.csv and DIR/metrics.json, writes DIR/image_trajectories.png
+and enters it in the example's run record, so that the example's next run into DIR replaces it)
 Needs Debian's python3-matplotlib (/usr/bin/python3).
 """
 import csv
@@ -16,6 +17,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from safe_output import run_script, save_figure  # noqa: E402
 
 WIDTH, HEIGHT = 640, 480
 STYLE = {"sphere": ("tab:blue", "vpFeatureSphereSO3"), "point": ("tab:red", "vpFeaturePoint"),
@@ -93,10 +97,10 @@ def main():
     fig.suptitle(metrics.get("scenario", {}).get("title", f"Classical IBVS, 4 points, {rot} deg about the optical axis"))
     fig.tight_layout()
     path = os.path.join(out, "image_trajectories.png")
-    fig.savefig(path, dpi=110)
+    save_figure(fig, out, "image_trajectories.png", dpi=110)  # entered in the example's run record
     print(f"Wrote {path}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_script(main))

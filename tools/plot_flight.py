@@ -17,7 +17,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from safe_output import save_figure  # noqa: E402
+from safe_output import run_script, save_figure  # noqa: E402
 
 
 def load(out_dir):
@@ -115,4 +115,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_script(main))

@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from montecarlo_runs import campaign_arguments, load_campaign  # noqa: E402
-from safe_output import save_figure  # noqa: E402
+from safe_output import figure_bytes, run_script, write_file  # noqa: E402
 
 PANELS = [("pixel_noise", "pixel noise sigma [px]", [0, 0.5, 1.0, 1.5, 2.0]),
           ("range_noise", "relative range noise sigma", [0, 0.025, 0.05, 0.075, 0.1]),
@@ -60,15 +60,13 @@ def main(argv):
     fig.suptitle("Monte-Carlo success (visible >= 99 % of steps and second-half mean range error <= 0.3 m); "
                  "numbers = runs per bin", fontsize=9)
     fig.tight_layout()
-    if out:  # a figure of several campaigns, wherever the user asks
-        path = out
-        fig.savefig(path, dpi=110)
-    else:  # into the campaign folder, under the output-folder policy
-        path = os.path.join(dirs[0], "success_vs_noise.png")
-        save_figure(fig, dirs[0], "success_vs_noise.png", dpi=110)
+    # A figure of several campaigns wherever the user asks (never over a file the project did not write), else into
+    # the campaign folder (its run record).
+    path = out if out else os.path.join(dirs[0], "success_vs_noise.png")
+    write_file(path, figure_bytes(fig, dpi=110))
     print("wrote", path)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(run_script(main, sys.argv[1:]))

@@ -5,12 +5,14 @@ set -euo pipefail
 BUILD="$1"; OUT="$2/reproduce"; PY="${3:-/usr/bin/python3}"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 RUNNER="$BUILD/bin/tutorial-nmpc-quadrotor"
-rm -rf "$OUT"; mkdir -p "$OUT"
+# Each flight is a run folder of the runner (reused run after run under the programs' output policy), the report a
+# folder of make_report.py's own (tools/safe_output.py): nothing is deleted here.
+mkdir -p "$OUT"
 
 fly() { # name scenario controller [--set ...]
   local name="$1" scenario="$2" controller="$3"; shift 3
   echo "[reproduce] $name" >&2
-  "$RUNNER" --scenario "$scenario" --controller "$controller" --out "$OUT/$name" --no-plots "$@" > "$OUT/$name.stdout"
+  "$RUNNER" --scenario "$scenario" --controller "$controller" --out "$OUT/$name" --no-plots "$@" > /dev/null
 }
 
 for s in stationary moving gate experiment; do
@@ -28,4 +30,4 @@ for v in actual virtual off; do
 done
 
 "$PY" "$ROOT/tools/make_report.py" --runs "$OUT" --doc "$ROOT/doc"
-echo "[reproduce] report: $OUT/report.md, doc page: doc/reproduction.md" >&2
+echo "[reproduce] report: $OUT/report/report.md, doc page: doc/reproduction.md" >&2

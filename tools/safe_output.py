@@ -1,8 +1,43 @@
-"""Writing a figure into a program's output folder under its policy (README.md, "Output folders"): the file is
-created new under a temporary name (O_CREAT | O_EXCL | O_NOFOLLOW: never through a planted link), every write is
-checked, then it is renamed into place. The program that runs the script has entered both names in its run record."""
+"""The output policy of the project's scripts: the programs' rule (README.md, "Output folders") for what a script
+writes.
+
+- A file is created new under a temporary name (O_CREAT | O_EXCL | O_NOFOLLOW, relative to the folder opened once,
+  so never through a planted link), every write is checked, then it takes its name. An existing file of that name
+  is replaced only when the folder's run record lists it (a file the project wrote); any other file is never
+  replaced: the write is refused (Refused, exit status 2) and the file left as it was.
+- In a program's run folder (it carries the run record .vispnmpc-run.json) the name is entered in the record before
+  the file is created, so that the program's next run removes it with its own files.
+- A folder of a script's own (Folder.claim()) follows the programs' rule: created if needed, locked while in use,
+  reused only when it carries the record of the same script and nothing but the files it lists, which are removed.
+- A tree of a script's own (claim_tree() / seal_tree(), e.g. the HTML documentation) is the same with a record of
+  relative paths; clean_tree() removes, below a folder, exactly what the records there list.
+
+Command line (for the shell scripts): safe_output.py claim-tree DIR PROGRAM | seal-tree DIR PROGRAM |
+clean-tree DIR.
+"""
+import errno
+import fcntl
 import io
+import json
 import os
+import stat
+import sys
+
+RECORD = ".vispnmpc-run.json"
+RECORD_MAX_BYTES = 64 * 1024 * 1024
+
+
+class Refused(Exception):
+    """The output cannot be written without touching something the project did not write (exit status 2)."""
+
+
+def run_script(main, *args):
+    """main(*args)'s exit code; a refused output gives `error: <reason>` on stderr and exit status 2."""
+    try:
+        return main(*args)
+    except Refused as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
 
 
 def partial_name(name):
@@ -10,20 +45,333 @@ def partial_name(name):
     return f"{stem}.partial.{ext}" if dot and stem else name + ".partial"
 
 
-def save_figure(fig, out_dir, name, **kwargs):
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", **kwargs)
-    data = buf.getvalue()
-    tmp = os.path.join(out_dir, partial_name(name))
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o666)
+def _plain(name):
+    return bool(name) and name not in (".", "..") and "/" not in name and "\0" not in name
+
+
+def _kind(dfd, name):
+    """"" for a regular file, else what the entry is."""
+    mode = os.stat(name, dir_fd=dfd, follow_symlinks=False).st_mode
+    if stat.S_ISREG(mode):
+        return ""
+    if stat.S_ISLNK(mode):
+        return "a symbolic link"
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    return "a special file"
+
+
+def _exists(dfd, name):
+    try:
+        os.stat(name, dir_fd=dfd, follow_symlinks=False)
+        return True
+    except FileNotFoundError:
+        return False
+
+
+def _read_record(dfd, where):
+    """The record of the folder dfd ({"program": str, "files": [str]}), None without one."""
+    if not _exists(dfd, RECORD):
+        return None
+    if _kind(dfd, RECORD):
+        raise Refused(f'{where}: its run record {RECORD} is {_kind(dfd, RECORD)}')
+    fd = os.open(RECORD, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC, dir_fd=dfd)
+    try:
+        if os.fstat(fd).st_size > RECORD_MAX_BYTES:
+            raise Refused(f"{where}: its run record {RECORD} is too large")
+        with os.fdopen(os.dup(fd), "rb") as f:
+            text = f.read(RECORD_MAX_BYTES + 1)
+    finally:
+        os.close(fd)
+    try:
+        rec = json.loads(text)
+        ok = isinstance(rec, dict) and isinstance(rec.get("program"), str) and isinstance(rec.get("files"), list)
+        ok = ok and all(isinstance(n, str) for n in rec["files"])
+    except ValueError:
+        ok = False
+    if not ok:
+        raise Refused(f"{where}: its run record {RECORD} is not valid")
+    return rec
+
+
+def _write_new(dfd, name, data, where):
+    """Creates name new in dfd (O_EXCL | O_NOFOLLOW) with data, every write checked; removed again on a failure."""
+    try:
+        fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o666, dir_fd=dfd)
+    except FileExistsError:
+        raise Refused(f"{where}/{name} exists (a leftover or not written by this project): not replaced") from None
     try:
         view = memoryview(data)
         while view:
-            n = os.write(fd, view)
-            view = view[n:]
+            view = view[os.write(fd, view):]
     except BaseException:
         os.close(fd)
-        os.unlink(tmp)
+        os.unlink(name, dir_fd=dfd)
         raise
     os.close(fd)
-    os.rename(tmp, os.path.join(out_dir, name))
+
+
+def _write_record(dfd, rec, where):
+    tmp = partial_name(RECORD)
+    if _exists(dfd, tmp):
+        os.unlink(tmp, dir_fd=dfd)
+    _write_new(dfd, tmp, (json.dumps(rec, indent=1) + "\n").encode(), where)
+    os.replace(tmp, RECORD, src_dir_fd=dfd, dst_dir_fd=dfd)
+
+
+def _lock(dfd, where):
+    try:
+        fcntl.flock(dfd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as e:
+        if e.errno in (errno.EWOULDBLOCK, errno.EAGAIN):
+            raise Refused(f'{where} is in use by another run (it is locked): wait for it or choose another folder')
+        raise
+
+
+class Folder:
+    """An output folder opened once (a link given as the folder is resolved once; links inside are never followed)."""
+
+    def __init__(self, path, create=False):
+        self.path = path
+        if create:
+            os.makedirs(path, exist_ok=True)
+        try:
+            self.fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+        except NotADirectoryError:
+            raise Refused(f'output folder "{path}" exists and is not a folder') from None
+        self.locked = False
+        self.record = _read_record(self.fd, f'output folder "{path}"')
+
+    @classmethod
+    def existing(cls, path):
+        """A folder someone else owns: a program's run folder (with its record) or any other folder."""
+        return cls(path)
+
+    @classmethod
+    def claim(cls, path, program):
+        """A folder of the script \\e program's own, under the programs' rule (see the module's description)."""
+        f = cls(path, create=True)
+        where = f'output folder "{path}"'
+        _lock(f.fd, where)
+        f.locked = True
+        names = sorted(n for n in os.listdir(f.fd) if n not in (RECORD, partial_name(RECORD)))
+        if names or f.record is not None:
+            if f.record is None:
+                raise Refused(f'{where} is not empty and holds "{names[0]}", which no run of {program} recorded: '
+                              f"choose an empty or new folder, or the folder of a previous run of {program}")
+            if f.record["program"] != program:
+                raise Refused(f'{where} holds a run of {f.record["program"]}, not of {program}: '
+                              "choose an empty or new folder")
+            listed = set(f.record["files"])
+            for n in names:
+                if n not in listed:
+                    raise Refused(f'{where} holds "{n}", which the previous run of {program} did not write: '
+                                  "move it away or choose another folder")
+                if _kind(f.fd, n):
+                    raise Refused(f'{where}: "{n}" is {_kind(f.fd, n)}, not a file {program} wrote')
+            for n in names:
+                os.unlink(n, dir_fd=f.fd)
+        f.record = {"program": program, "files": []}
+        _write_record(f.fd, f.record, where)
+        return f
+
+    def listed(self, name):
+        return self.record is not None and name in self.record["files"]
+
+    def enter(self, name):
+        """Enters name (and its temporary name) in the folder's record, when it has one."""
+        if self.record is None or (self.listed(name) and self.listed(partial_name(name))):
+            return
+        if not self.locked:  # a program's run folder: no run of it may be writing it meanwhile
+            _lock(self.fd, f'output folder "{self.path}"')
+            self.locked = True
+            self.record = _read_record(self.fd, f'output folder "{self.path}"')
+        for n in (name, partial_name(name)):
+            if n not in self.record["files"]:
+                self.record["files"].append(n)
+        _write_record(self.fd, self.record, f'output folder "{self.path}"')
+
+    def write(self, name, data):
+        """Writes the file name with the bytes data (see the module's description)."""
+        if not _plain(name) or name in (RECORD, partial_name(RECORD)):
+            raise Refused(f'"{name}" is not a valid output file name')
+        where = f"{self.path}"
+        replaceable = self.listed(name)
+        if _exists(self.fd, name):
+            if not replaceable:
+                raise Refused(f"{where}/{name} exists and was not written by this project: not replaced "
+                              "(move it away or choose another output)")
+            if _kind(self.fd, name):
+                raise Refused(f"{where}/{name} is {_kind(self.fd, name)}: not replaced")
+        self.enter(name)
+        tmp = partial_name(name)
+        if self.listed(tmp) and _exists(self.fd, tmp) and not _kind(self.fd, tmp):
+            os.unlink(tmp, dir_fd=self.fd)  # a leftover of an interrupted write of the project's
+        _write_new(self.fd, tmp, data, where)
+        if replaceable:
+            os.replace(tmp, name, src_dir_fd=self.fd, dst_dir_fd=self.fd)
+            return
+        try:  # never over a file that appeared meanwhile: link(2) does not replace
+            os.link(tmp, name, src_dir_fd=self.fd, dst_dir_fd=self.fd, follow_symlinks=False)
+        except FileExistsError:
+            os.unlink(tmp, dir_fd=self.fd)
+            raise Refused(f"{where}/{name} exists and was not written by this project: not replaced") from None
+        os.unlink(tmp, dir_fd=self.fd)
+
+    def close(self):
+        os.close(self.fd)
+
+
+def write_file(path, data):
+    """Writes the file path (its folder is someone else's: a program's run folder or any other folder)."""
+    folder = Folder.existing(os.path.dirname(path) or ".")
+    try:
+        folder.write(os.path.basename(path), data)
+    finally:
+        folder.close()
+
+
+def replace_project_file(path, data):
+    """A file of the project's own tree that a script regenerates (a documentation page, its figures): written new
+    under its temporary name beside it, then renamed over it (a link of that name is replaced, never followed)."""
+    folder = Folder.existing(os.path.dirname(path) or ".")
+    name = os.path.basename(path)
+    try:
+        tmp = partial_name(name)
+        _write_new(folder.fd, tmp, data, folder.path)
+        os.replace(tmp, name, src_dir_fd=folder.fd, dst_dir_fd=folder.fd)
+    finally:
+        folder.close()
+
+
+def figure_bytes(fig, **kwargs):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", **kwargs)
+    return buf.getvalue()
+
+
+def save_figure(fig, out_dir, name, **kwargs):
+    """Writes the figure as out_dir/name (PNG) under the policy above."""
+    write_file(os.path.join(out_dir, name), figure_bytes(fig, **kwargs))
+
+
+def _walk(root):
+    """Relative paths of the regular files below root, and of its folders (deepest first); anything else refused."""
+    files, dirs = [], []
+    for top, subdirs, names in os.walk(root, topdown=False, followlinks=False):
+        rel = os.path.relpath(top, root)
+        for n in subdirs + names:
+            p = os.path.join(top, n)
+            mode = os.lstat(p).st_mode
+            r = n if rel == "." else os.path.join(rel, n)
+            if stat.S_ISDIR(mode):
+                dirs.append(r)
+            elif stat.S_ISREG(mode):
+                files.append(r)
+            else:
+                raise Refused(f'"{p}" is {"a symbolic link" if stat.S_ISLNK(mode) else "a special file"}, '
+                              "not a file the project wrote")
+    return files, dirs
+
+
+def claim_tree(root, program):
+    """A tree of \\e program's own: created if needed; an existing one must carry its record, which lists every file
+    in it (relative paths); those are removed, then its emptied folders."""
+    os.makedirs(root, exist_ok=True)
+    if os.path.islink(root):
+        root = os.path.realpath(root)
+    fd = os.open(root, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+    try:
+        rec = _read_record(fd, f'output folder "{root}"')
+        files, dirs = _walk(root)
+        files = [f for f in files if f not in (RECORD, partial_name(RECORD))]
+        if files or dirs:
+            if rec is None or rec["program"] != program:
+                owner = f"a run of {rec['program']}" if rec else "no run record"
+                raise Refused(f'output folder "{root}" is not empty and holds {owner} of {program}: '
+                              "choose an empty or new folder")
+            listed = set(rec["files"])
+            for f in files:
+                if f not in listed:
+                    raise Refused(f'output folder "{root}" holds "{f}", which {program} did not write: move it away')
+            for f in files:
+                os.unlink(os.path.join(root, f))
+            for d in dirs:  # deepest first
+                os.rmdir(os.path.join(root, d))
+        _write_record(fd, {"program": program, "files": []}, f'output folder "{root}"')
+    finally:
+        os.close(fd)
+
+
+def seal_tree(root, program):
+    """Records every file below root as written by \\e program (after it wrote them into a claimed tree)."""
+    fd = os.open(root, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+    try:
+        rec = _read_record(fd, f'output folder "{root}"')
+        if rec is None or rec["program"] != program:
+            raise Refused(f'output folder "{root}" was not claimed by {program}')
+        files, _ = _walk(root)
+        rec["files"] = sorted(f for f in files if f not in (RECORD, partial_name(RECORD)))
+        _write_record(fd, rec, f'output folder "{root}"')
+    finally:
+        os.close(fd)
+
+
+def clean_tree(root):
+    """Below root, removes exactly what the run records list, then the folders that this leaves empty; returns the
+    paths left in place (what the project did not write)."""
+    root = os.path.normpath(root)
+    if not os.path.lexists(root) or os.path.islink(root):
+        return [root] if os.path.lexists(root) else []
+    emptied = set()
+    for top, _, names in os.walk(root, followlinks=False):
+        if RECORD not in names or os.path.islink(os.path.join(top, RECORD)):
+            continue
+        fd = os.open(top, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+        try:
+            rec = _read_record(fd, f'folder "{top}"')
+            for f in rec["files"] + [RECORD, partial_name(RECORD)]:
+                p = os.path.normpath(os.path.join(top, f))
+                if (p.startswith(top + os.sep) or os.path.dirname(p) == top) and os.path.isfile(p) and \
+                        not os.path.islink(p):
+                    os.unlink(p)
+                    emptied.add(os.path.dirname(p))
+        finally:
+            os.close(fd)
+    for top, subdirs, names in os.walk(root, topdown=False, followlinks=False):
+        for d in subdirs:
+            p = os.path.join(top, d)
+            if p in emptied and not os.path.islink(p) and not os.listdir(p):
+                os.rmdir(p)
+                emptied.add(top)
+    if root in emptied and not os.listdir(root):
+        os.rmdir(root)
+        return []
+    kept = []
+    for top, subdirs, names in os.walk(root, followlinks=False):
+        kept += [os.path.join(top, n) for n in names]
+        kept += [os.path.join(top, d) for d in subdirs if os.path.islink(os.path.join(top, d))]
+    return kept
+
+
+def main(argv):
+    usage = "usage: safe_output.py claim-tree DIR PROGRAM | seal-tree DIR PROGRAM | clean-tree DIR"
+    try:
+        if len(argv) == 3 and argv[0] == "claim-tree":
+            claim_tree(argv[1], argv[2])
+        elif len(argv) == 3 and argv[0] == "seal-tree":
+            seal_tree(argv[1], argv[2])
+        elif len(argv) == 2 and argv[0] == "clean-tree":
+            for p in clean_tree(argv[1]):
+                print(f"kept (not written by the project): {p}")
+        else:
+            print(usage, file=sys.stderr)
+            return 2
+    except (Refused, OSError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -7,7 +7,9 @@
 #   inputs        FIFOs and devices as input files are refused without hanging; strict numbers, BOM, rotations;
 #   shards        corrupt shards of nmpc-montecarlo --merge are refused naming file, line and field;
 #   write-error   a write error (file-size limit, and a full tmpfs where one can be mounted) leaves no file under
-#                 a final name and INCOMPLETE with the reason; a closed stdout does not fail a run.
+#                 a final name and INCOMPLETE with the reason; a closed stdout does not fail a run;
+#   scripts       the figure and report scripts and ./run clean never replace or remove a file the project did not
+#                 write, never write through a link, and keep the programs' folders reusable.
 # Usage: output_policy.sh CASE BIN_DIR WORK_DIR SOURCE_DIR
 set -uo pipefail
 CASE="$1"; BIN="$(cd "$2" && pwd)"; WORK="$3/$1"; SRC="$(cd "$4" && pwd)"
@@ -239,6 +241,68 @@ case "$CASE" in
     rc=$?
     [ "$rc" = 0 ] || fail "runner >&-: exit $rc"
     [ -f closed/metrics.json ] && [ ! -e closed/INCOMPLETE ] || fail "runner >&-: not complete"
+    ;;
+  scripts)
+    # The scripts (tools/safe_output.py) and ./run clean: never over a file the project did not write, never through
+    # a planted link; what they add to a program's run folder is entered in its record (the program's rerun reuses
+    # the folder); their own folders follow the programs' rule.
+    PY=/usr/bin/python3; TOOLS="$SRC/tools"
+    "$RUNNER" --scenario stationary --controller ibvs --set duration=0.5 --no-plots --out fl > /dev/null 2>&1
+    expect_rc "plot_flight.py into a run folder" 0 "" -- "$PY" "$TOOLS/plot_flight.py" fl
+    grep -q '"trajectory.png"' fl/$RECORD || fail "plot_flight.py: trajectory.png not entered in the run record"
+    expect_rc "plot_flight.py again (replaces its own figures)" 0 "" -- "$PY" "$TOOLS/plot_flight.py" fl
+    expect_rc "runner into the plotted folder" 0 "" -- "$RUNNER" --scenario stationary --controller ibvs \
+      --set duration=0.5 --no-plots --out fl
+    [ -e fl/trajectory.png ] && fail "runner rerun: the previous figures are left"
+    # A user file or a planted link of a figure's name, in a run folder and in a folder without a record.
+    for d in fl plain; do
+      mkdir -p "$d"; [ -f "$d/log.csv" ] || cp fl/log.csv fl/metrics.json "$d/"
+      echo "mine" > "$d/trajectory.png"; echo secret > "outside-$d"; ln -sf "$WORK/outside-$d" "$d/image_plane.png"
+      before=$(snapshot "$d"); rec=$(cat "$d/$RECORD" 2> /dev/null)
+      expect_rc "plot_flight.py over a user file and a link ($d)" 2 "not written by this project|not replaced" -- \
+        "$PY" "$TOOLS/plot_flight.py" "$d"
+      [ "$(snapshot "$d")" = "$before" ] || fail "plot_flight.py ($d): the folder changed"
+      [ "$(cat "outside-$d")" = secret ] || fail "plot_flight.py ($d): wrote through the link"
+      [ "$(cat "$d/$RECORD" 2> /dev/null)" = "$rec" ] || fail "plot_flight.py ($d): the record changed"
+      rm -f "$d/trajectory.png" "$d/image_plane.png"
+    done
+    # A figure file the user names: written when new, never over an existing file.
+    "$MC" --runs 2 --seed 1 --controller ibvs --duration 0.3 --threads 1 --no-plot --out mc > /dev/null 2>&1
+    expect_rc "plot_montecarlo.py --out NEW" 0 "" -- "$PY" "$TOOLS/plot_montecarlo.py" mc --out new.png
+    [ -s new.png ] || fail "plot_montecarlo.py --out NEW: no figure"
+    echo "thesis" > thesis.png
+    expect_rc "plot_montecarlo.py --out a user file" 2 "not written by this project" -- \
+      "$PY" "$TOOLS/plot_montecarlo.py" mc --out thesis.png
+    [ "$(cat thesis.png)" = thesis ] || fail "plot_montecarlo.py: the user file changed"
+    expect_rc "make_report.py --compare --png a user file" 2 "not written by this project" -- \
+      "$PY" "$TOOLS/make_report.py" --compare fl fl --png thesis.png
+    [ "$(cat thesis.png)" = thesis ] || fail "make_report.py: the user file changed"
+    # A folder of the script's own: created, reused, but a user folder is refused and left as it was.
+    "$MC" --runs 2 --seed 1 --controller ibvs --duration 0.3 --threads 1 --no-plot --envelope --out env > /dev/null 2>&1
+    expect_rc "plot_envelope.py --out-dir NEW" 0 "" -- "$PY" "$TOOLS/plot_envelope.py" env --out-dir figs
+    expect_rc "plot_envelope.py --out-dir its own folder again" 0 "" -- "$PY" "$TOOLS/plot_envelope.py" env --out-dir figs
+    mkdir -p userfigs; echo mine > userfigs/notes.txt; before=$(snapshot userfigs)
+    expect_rc "plot_envelope.py --out-dir a user folder" 2 "no run of plot_envelope.py recorded" -- \
+      "$PY" "$TOOLS/plot_envelope.py" env --out-dir userfigs
+    [ "$(snapshot userfigs)" = "$before" ] || fail "plot_envelope.py: the user folder changed"
+    # The example's figure is entered in its record: the example's next run into the folder reuses it.
+    "$SERVO" --max-iter 20 --out ex > /dev/null 2>&1
+    expect_rc "plot_example_trajectories.py" 0 "" -- "$PY" "$TOOLS/plot_example_trajectories.py" ex
+    expect_rc "the example into its plotted folder" 0 "" -- "$SERVO" --max-iter 20 --out ex
+    # ./run clean (a copy of run in a scratch source tree): only this tree's CMake build folders and, below out/,
+    # what the records list; a user folder given as the build folder, and user files in out/, stay.
+    mkdir -p root/tools root/build root/out/doc root/user-build
+    cp "$SRC/run" root/; cp "$TOOLS/safe_output.py" root/tools/
+    ROOTP="$(cd root && pwd)"
+    echo "CMAKE_HOME_DIRECTORY:INTERNAL=$ROOTP" > root/build/CMakeCache.txt
+    echo "mine" > root/user-build/notes.txt
+    cp -a fl root/out/fl; echo mine > root/out/fl-notes.txt; echo mine > root/out/doc/user.html
+    expect_rc "run clean" 0 "" -- env VISPNMPC_BUILD_DIR="$ROOTP/user-build" bash root/run clean
+    expect_rc "run clean (the tree's build folder)" 0 "" -- bash root/run clean
+    [ -d root/build ] && fail "run clean: the tree's build folder is left"
+    [ "$(cat root/user-build/notes.txt 2> /dev/null)" = mine ] || fail "run clean: removed a user build folder"
+    [ -e root/out/fl/metrics.json ] && fail "run clean: a recorded run file is left"
+    [ -f root/out/fl-notes.txt ] && [ -f root/out/doc/user.html ] || fail "run clean: removed a user file in out/"
     ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;
