@@ -12,7 +12,9 @@ BUILD_DIR="${1:-$ROOT/build}"
 DATA_DIR="${2:-$ROOT/data}"
 REC="$BUILD_DIR/bin/tutorial-apriltag-record-sequence"
 [ -x "$REC" ] || { echo "missing $REC (build the target tutorial-apriltag-record-sequence)" >&2; exit 1; }
-COMMON=(--controller ibvs --scale 2 --tag-size 0.5 --background generated --seed 1)
-for seq in gate fast-pass; do rm -rf "${DATA_DIR:?}/$seq"; done
+# The camera of the recordings: 752x480 with fx = fy = 376 (recorded at half resolution: 188).
+COMMON=(--controller ibvs --scale 2 --tag-size 0.5 --background generated --seed 1 --set fx=376 --set fy=376)
+# Each sequence folder carries the recorder's run record: the recorder reuses it (and removes only the files it
+# recorded) under the programs' output policy; nothing is deleted here.
 "$REC" --scenario gate --out "$DATA_DIR/gate" --duration 8 "${COMMON[@]}"
 "$REC" --scenario moving --out "$DATA_DIR/fast-pass" --duration 6 --set ibvs_max_tilt_deg=40 "${COMMON[@]}"

@@ -7,7 +7,7 @@ if(TARGET visp_apriltag)
 endif()
 
 # The recorded-sequence tutorials on the committed data (first 40 frames). Measured detection rates over those
-# frames: gate 31/40 (at the closest approach the tag is cut by the image border and dropped), fast-pass 27/40
+# frames: gate 33/40 (at the closest approach the tag is cut by the image border and dropped), fast-pass 27/40
 # (the tag leaves the image under 40 deg roll/pitch: true outages). The thresholds (0.7, 0.6) guard against
 # detection regressions.
 foreach(_prog tutorial-ibvs-sphere-so3-apriltag-recorded tutorial-nmpc-apriltag-recorded)
