@@ -20,6 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from safe_input import open_text, read_input  # noqa: E402
 from safe_output import Folder, figure_bytes, replace_project_file, run_script, write_file  # noqa: E402
 
 PAPER = {  # values printed in the paper (Qin, Yu, Liu), for reference only
@@ -52,9 +53,9 @@ def png(fig):
 
 def load(runs, name):
     d = os.path.join(runs, name)
-    with open(os.path.join(d, "metrics.json")) as f:
+    with open_text(os.path.join(d, "metrics.json")) as f:
         m = json.load(f)
-    with open(os.path.join(d, "log.csv")) as f:
+    with open_text(os.path.join(d, "log.csv")) as f:
         rows = list(csv.DictReader(f))
     log = {k: [float(r[k]) for r in rows] for k in rows[0].keys()}
     return m, log
@@ -201,8 +202,7 @@ def report(a, ap):
         for f in ("image_plane.png", "trajectory.png", "attitude_speed.png"):
             if os.path.exists(os.path.join(d, f)):
                 name = f"nmpc_{s}_{f}"
-                with open(os.path.join(d, f), "rb") as src:
-                    figs[name] = src.read()
+                figs[name] = read_input(os.path.join(d, f))
                 out.write(name, figs[name])
 
     M = {}

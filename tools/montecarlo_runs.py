@@ -5,19 +5,22 @@ import csv
 import json
 import os
 
+from safe_input import open_text
+from safe_output import Refused
+
 
 def load_campaign(d):
     """(name, rows, summary) of the campaign folder d: the controller of summary.json (the folder's name without
     one), the runs.csv rows as dicts, and summary.json ({} when it is missing or unreadable)."""
-    with open(os.path.join(d, "runs.csv"), newline="") as f:
+    with open_text(os.path.join(d, "runs.csv")) as f:
         rows = list(csv.DictReader(f))
     name = os.path.basename(os.path.normpath(d))
     summary = {}
     try:
-        with open(os.path.join(d, "summary.json")) as f:
+        with open_text(os.path.join(d, "summary.json")) as f:
             summary = json.load(f)
         name = summary.get("controller", name)
-    except (OSError, ValueError):
+    except (Refused, ValueError):
         pass
     return name, rows, summary
 

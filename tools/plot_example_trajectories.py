@@ -19,6 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from safe_input import open_text  # noqa: E402
 from safe_output import run_script, save_figure  # noqa: E402
 
 WIDTH, HEIGHT = 640, 480
@@ -31,7 +32,7 @@ STYLE_NMPC = {"sphere": ("tab:blue", "vpServo + vpFeatureSphereSO3"), "point": (
 
 def load(path):
     rows = {}
-    with open(path, newline="") as f:
+    with open_text(path) as f:
         for r in csv.DictReader(f):
             rows.setdefault(r["feature"], []).append({k: (v if k == "feature" else float(v)) for k, v in r.items()})
     return rows
@@ -43,7 +44,7 @@ def main():
         return 2
     out = sys.argv[1]
     rows = load(os.path.join(out, "trajectory.csv"))
-    with open(os.path.join(out, "metrics.json")) as f:
+    with open_text(os.path.join(out, "metrics.json")) as f:
         metrics = json.load(f)
 
     style = STYLE_NMPC if "nmpc" in rows else STYLE

@@ -17,14 +17,15 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from safe_input import open_text  # noqa: E402
 from safe_output import run_script, save_figure  # noqa: E402
 
 
 def load(out_dir):
-    with open(os.path.join(out_dir, "log.csv"), newline="") as f:
+    with open_text(os.path.join(out_dir, "log.csv")) as f:
         rows = list(csv.DictReader(f))
     cols = {k: [float(r[k]) for r in rows] for k in rows[0].keys()} if rows else {}
-    with open(os.path.join(out_dir, "metrics.json")) as f:
+    with open_text(os.path.join(out_dir, "metrics.json")) as f:
         metrics = json.load(f)
     return cols, metrics
 

@@ -9,7 +9,8 @@
 #   write-error   a write error (file-size limit, and a full tmpfs where one can be mounted) leaves no file under
 #                 a final name and INCOMPLETE with the reason; a closed stdout does not fail a run;
 #   scripts       the figure and report scripts and ./run clean never replace or remove a file the project did not
-#                 write, never write through a link, and keep the programs' folders reusable.
+#                 write, never write through a link, and keep the programs' folders reusable; their inputs are
+#                 checked like the programs' (a FIFO or a device refused, never waited on).
 # Usage: output_policy.sh CASE BIN_DIR WORK_DIR SOURCE_DIR
 set -uo pipefail
 CASE="$1"; BIN="$(cd "$2" && pwd)"; WORK="$3/$1"; SRC="$(cd "$4" && pwd)"
@@ -289,10 +290,16 @@ case "$CASE" in
     "$SERVO" --max-iter 20 --out ex > /dev/null 2>&1
     expect_rc "plot_example_trajectories.py" 0 "" -- "$PY" "$TOOLS/plot_example_trajectories.py" ex
     expect_rc "the example into its plotted folder" 0 "" -- "$SERVO" --max-iter 20 --out ex
+    # An input that is a FIFO or a device is refused, never waited on.
+    cp -a fl fifo && rm fifo/log.csv && mkfifo fifo/log.csv
+    expect_rc "plot_flight.py with log.csv a FIFO" 2 "log.csv is a FIFO" -- "$PY" "$TOOLS/plot_flight.py" fifo
+    cp -a mc mcdev && rm mcdev/runs.csv && ln -s /dev/zero mcdev/runs.csv
+    expect_rc "plot_montecarlo.py with runs.csv a device" 2 "runs.csv is a device" -- \
+      "$PY" "$TOOLS/plot_montecarlo.py" mcdev --out dev.png
     # ./run clean (a copy of run in a scratch source tree): only this tree's CMake build folders and, below out/,
     # what the records list; a user folder given as the build folder, and user files in out/, stay.
     mkdir -p root/tools root/build root/out/doc root/user-build
-    cp "$SRC/run" root/; cp "$TOOLS/safe_output.py" root/tools/
+    cp "$SRC/run" root/; cp "$TOOLS/safe_output.py" "$TOOLS/safe_input.py" root/tools/
     ROOTP="$(cd root && pwd)"
     echo "CMAKE_HOME_DIRECTORY:INTERNAL=$ROOTP" > root/build/CMakeCache.txt
     echo "mine" > root/user-build/notes.txt
