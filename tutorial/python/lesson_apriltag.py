@@ -7,7 +7,9 @@ build_feature() the spherical feature a controller takes. Plots the detected cen
     PYTHONPATH=build/python python3 tutorial/python/lesson_apriltag.py --sequence data/gate --out out/python-apriltag
 """
 import argparse
+import os
 import pathlib
+import sys
 
 import matplotlib
 
@@ -18,6 +20,8 @@ import numpy as np  # noqa: E402
 import vispnmpc  # noqa: E402
 
 SOURCE = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(SOURCE / "tools"))
+from safe_output import Folder, figure_bytes, run_script  # noqa: E402  (the programs' output-folder policy)
 
 
 def main():
@@ -25,8 +29,7 @@ def main():
     parser.add_argument("--sequence", default=str(SOURCE / "data/gate"), help="recorded sequence folder")
     parser.add_argument("--out", default="out/python-apriltag", help="output folder of the figure")
     args = parser.parse_args()
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = Folder.claim(args.out, "lesson_apriltag.py")  # a new folder, or this lesson's previous output
 
     seq = vispnmpc.AprilTagSequence(args.sequence)
     options = vispnmpc.AprilTagDetectorOptions()
@@ -62,13 +65,13 @@ def main():
     ax[1].set_ylabel("range [m]")
     ax[1].legend()
     fig.tight_layout()
-    fig.savefig(out / "apriltag_detections.png", dpi=90)
+    out.write("apriltag_detections.png", figure_bytes(fig, dpi=90))
     print("%s: %d of %d frames detected, centre error median %.2f px, range error median %.2f %%, figure %s"
           % (args.sequence, ok.sum(), len(rows), np.median(pixel_error), 100 * np.median(range_error),
-             out / "apriltag_detections.png"))
+             os.path.join(out.path, "apriltag_detections.png")))
     if ok.sum() < len(rows) // 2 or np.median(pixel_error) > 2.0:
         raise SystemExit("the tag was not detected as recorded")
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script(main))

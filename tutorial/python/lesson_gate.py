@@ -8,7 +8,9 @@ called once per control period. Plots the camera-to-target range and the target'
     PYTHONPATH=build/python python3 tutorial/python/lesson_gate.py --out out/python-gate [--duration 20]
 """
 import argparse
+import os
 import pathlib
+import sys
 
 import matplotlib
 
@@ -17,6 +19,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import vispnmpc  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tools"))
+from safe_output import Folder, figure_bytes, run_script  # noqa: E402  (the programs' output-folder policy)
 
 
 def fly(duration):
@@ -61,7 +66,7 @@ def plot(out, scenario, camera, t, r, uv):
     ax[1].set_ylabel("v [px]")
     ax[1].set_title("target in the image")
     fig.tight_layout()
-    fig.savefig(out / "gate_range_image.png", dpi=90)
+    out.write("gate_range_image.png", figure_bytes(fig, dpi=90))
 
 
 def main():
@@ -69,17 +74,16 @@ def main():
     parser.add_argument("--out", default="out/python-gate", help="output folder of the figure")
     parser.add_argument("--duration", type=float, default=20.0, help="flight duration [s]")
     args = parser.parse_args()
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = Folder.claim(args.out, "lesson_gate.py")  # a new folder, or this lesson's previous output
     scenario, camera, t, r, uv = fly(args.duration)
     plot(out, scenario, camera, t, r, uv)
     second_half = r[t >= args.duration / 2]
     error = np.abs(second_half - scenario.r_star)
     print("gate, %d steps: mean range error %.3f m over the second half, figure %s"
-          % (len(t), error.mean(), out / "gate_range_image.png"))
+          % (len(t), error.mean(), os.path.join(out.path, "gate_range_image.png")))
     if not np.isfinite(r).all() or error.mean() > 1.0:
         raise SystemExit("the vehicle did not follow the gate")
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(run_script(main))
