@@ -3,14 +3,16 @@ writes.
 
 - A file is created new under a temporary name (O_CREAT | O_EXCL | O_NOFOLLOW, relative to the folder opened once,
   so never through a planted link), every write is checked, then it takes its name. An existing file of that name
-  is replaced only when the folder's run record lists it (a file the project wrote); any other file is never
-  replaced: the write is refused (Refused, exit status 2) and the file left as it was.
+  is replaced only when the folder's run record lists it with the content it still holds (a file the project wrote,
+  unchanged since: fingerprint()); any other file is never replaced: the write is refused (Refused, exit status 2)
+  and the file left as it was.
 - In a program's run folder (it carries the run record .vispnmpc-run.json) the name is entered in the record before
   the file is created, so that the program's next run removes it with its own files.
 - A folder of a script's own (Folder.claim()) follows the programs' rule: created if needed, locked while in use,
-  reused only when it carries the record of the same script and nothing but the files it lists, which are removed.
+  reused only when it carries the record of the same script and nothing but the files it lists, each unchanged since
+  it was written, which are then removed.
 - A tree of a script's own (claim_tree() / seal_tree(), e.g. the HTML documentation) is the same with a record of
-  relative paths; clean_tree() removes, below a folder, exactly what the records there list.
+  relative paths; clean_tree() removes, below a folder, exactly what the records there list and is unchanged.
 
 Command line (for the shell scripts): safe_output.py claim-tree DIR PROGRAM | seal-tree DIR PROGRAM |
 clean-tree DIR.
@@ -43,6 +45,36 @@ def run_script(main, *args):
 def partial_name(name):
     stem, dot, ext = name.rpartition(".")
     return f"{stem}.partial.{ext}" if dot and stem else name + ".partial"
+
+
+def fingerprint(data):
+    """"SIZE:FNV1A64" of the bytes data: what a run record says a file holds (the programs' vpOutputFolder uses the
+    same); it detects a file changed since it was written, not a deliberate forgery."""
+    h = 14695981039346656037
+    for b in data:
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return f"{len(data)}:{h:016x}"
+
+
+def _file_fingerprint(dfd, name):
+    """The fingerprint of the regular file name in dfd (never through a link, never waiting on a FIFO); None if it
+    cannot be read."""
+    try:
+        fd = os.open(name, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC, dir_fd=dfd)
+    except OSError:
+        return None
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            return None
+        chunks = []
+        while True:
+            b = os.read(fd, 1 << 20)
+            if not b:
+                break
+            chunks.append(b)
+        return fingerprint(b"".join(chunks))
+    finally:
+        os.close(fd)
 
 
 def _plain(name):
@@ -87,6 +119,8 @@ def _read_record(dfd, where):
         rec = json.loads(text)
         ok = isinstance(rec, dict) and isinstance(rec.get("program"), str) and isinstance(rec.get("files"), list)
         ok = ok and all(isinstance(n, str) for n in rec["files"])
+        rec.setdefault("content", {})
+        ok = ok and isinstance(rec["content"], dict) and all(isinstance(v, str) for v in rec["content"].values())
     except ValueError:
         ok = False
     if not ok:
@@ -126,6 +160,26 @@ def _lock(dfd, where):
         if e.errno in (errno.EWOULDBLOCK, errno.EAGAIN):
             raise Refused(f'{where} is in use by another run (it is locked): wait for it or choose another folder')
         raise
+
+
+def _try_lock(dfd):
+    try:
+        fcntl.flock(dfd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        return True
+    except OSError as e:
+        if e.errno in (errno.EWOULDBLOCK, errno.EAGAIN):
+            return False
+        raise
+
+
+def _scratch(rec, name):
+    """The marker of an unfinished run or a temporary file of a listed name: no content to check."""
+    return name in ("INCOMPLETE", partial_name("INCOMPLETE")) or any(
+        n != name and partial_name(n) == name for n in rec["files"])
+
+
+def _unchanged(dfd, rec, name):
+    return rec["content"].get(name) is not None and _file_fingerprint(dfd, name) == rec["content"][name]
 
 
 class Folder:
@@ -169,9 +223,12 @@ class Folder:
                                   "move it away or choose another folder")
                 if _kind(f.fd, n):
                     raise Refused(f'{where}: "{n}" is {_kind(f.fd, n)}, not a file {program} wrote')
+                if not _scratch(f.record, n) and not _unchanged(f.fd, f.record, n):
+                    raise Refused(f'{where} holds "{n}", changed since the previous run of {program} wrote it: '
+                                  "move it away or choose another folder")
             for n in names:
                 os.unlink(n, dir_fd=f.fd)
-        f.record = {"program": program, "files": []}
+        f.record = {"program": program, "files": [], "content": {}}
         _write_record(f.fd, f.record, where)
         return f
 
@@ -203,11 +260,15 @@ class Folder:
                               "(move it away or choose another output)")
             if _kind(self.fd, name):
                 raise Refused(f"{where}/{name} is {_kind(self.fd, name)}: not replaced")
+            if not _unchanged(self.fd, self.record, name):
+                raise Refused(f"{where}/{name} changed since the project wrote it: not replaced "
+                              "(move it away or choose another output)")
         self.enter(name)
         tmp = partial_name(name)
         if self.listed(tmp) and _exists(self.fd, tmp) and not _kind(self.fd, tmp):
             os.unlink(tmp, dir_fd=self.fd)  # a leftover of an interrupted write of the project's
         _write_new(self.fd, tmp, data, where)
+        self._record_content(name, fingerprint(data))
         if replaceable:
             os.replace(tmp, name, src_dir_fd=self.fd, dst_dir_fd=self.fd)
             return
@@ -217,6 +278,19 @@ class Folder:
             os.unlink(tmp, dir_fd=self.fd)
             raise Refused(f"{where}/{name} exists and was not written by this project: not replaced") from None
         os.unlink(tmp, dir_fd=self.fd)
+
+    def _record_content(self, name, fp):
+        """Records what name holds, before it takes its name. Skipped while the program that owns the folder runs
+        (it holds the lock and fingerprints the files it expects when it finishes)."""
+        if self.record is None:
+            return
+        if not self.locked:
+            if not _try_lock(self.fd):
+                return
+            self.locked = True
+            self.record = _read_record(self.fd, f'output folder "{self.path}"')
+        self.record["content"][name] = fp
+        _write_record(self.fd, self.record, f'output folder "{self.path}"')
 
     def close(self):
         os.close(self.fd)
@@ -294,11 +368,13 @@ def claim_tree(root, program):
             for f in files:
                 if f not in listed:
                     raise Refused(f'output folder "{root}" holds "{f}", which {program} did not write: move it away')
+                if _file_fingerprint(fd, f) != rec["content"].get(f):
+                    raise Refused(f'output folder "{root}" holds "{f}", changed since {program} wrote it: move it away')
             for f in files:
                 os.unlink(os.path.join(root, f))
             for d in dirs:  # deepest first
                 os.rmdir(os.path.join(root, d))
-        _write_record(fd, {"program": program, "files": []}, f'output folder "{root}"')
+        _write_record(fd, {"program": program, "files": [], "content": {}}, f'output folder "{root}"')
     finally:
         os.close(fd)
 
@@ -312,6 +388,7 @@ def seal_tree(root, program):
             raise Refused(f'output folder "{root}" was not claimed by {program}')
         files, _ = _walk(root)
         rec["files"] = sorted(f for f in files if f not in (RECORD, partial_name(RECORD)))
+        rec["content"] = {f: _file_fingerprint(fd, f) for f in rec["files"]}
         _write_record(fd, rec, f'output folder "{root}"')
     finally:
         os.close(fd)
@@ -330,12 +407,21 @@ def clean_tree(root):
         fd = os.open(top, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
         try:
             rec = _read_record(fd, f'folder "{top}"')
-            for f in rec["files"] + [RECORD, partial_name(RECORD)]:
+            left = False
+            for f in rec["files"]:
                 p = os.path.normpath(os.path.join(top, f))
-                if (p.startswith(top + os.sep) or os.path.dirname(p) == top) and os.path.isfile(p) and \
-                        not os.path.islink(p):
+                if not p.startswith(top + os.sep) or not os.path.isfile(p) or os.path.islink(p):
+                    continue
+                if _scratch(rec, f) or _file_fingerprint(fd, f) == rec["content"].get(f):
                     os.unlink(p)
                     emptied.add(os.path.dirname(p))
+                else:
+                    left = True  # changed since it was written: the user's now
+            if not left:
+                for n in (RECORD, partial_name(RECORD)):
+                    if _exists(fd, n):
+                        os.unlink(n, dir_fd=fd)
+                        emptied.add(top)
         finally:
             os.close(fd)
     for top, subdirs, names in os.walk(root, topdown=False, followlinks=False):

@@ -21,6 +21,8 @@ public:
   explicit Buffer(int fd) : m_fd(fd), m_data(1 << 16) { setp(m_data.data(), m_data.data() + m_data.size()); }
   int fd() const { return m_fd; }
   int error() const { return m_errno; }
+  //! The fingerprint of the bytes written so far.
+  std::string fingerprint() const { return m_fingerprint.text(); }
   //! Writes the buffer out; closes the descriptor (checked). Returns 0, else errno.
   int closeFile()
   {
@@ -58,6 +60,7 @@ protected:
       return m_errno == 0 ? 0 : -1;
     if (m_errno == 0 && (m_fd < 0 || !writeAll(m_fd, pbase(), n)))
       m_errno = m_fd < 0 ? EBADF : errno;
+    m_fingerprint.add(pbase(), n);
     setp(m_data.data(), m_data.data() + m_data.size());
     return m_errno == 0 ? 0 : -1;
   }
@@ -66,6 +69,7 @@ private:
   int m_fd;
   int m_errno = 0;
   std::vector<char> m_data;
+  Fingerprint m_fingerprint;
 };
 
 vpOutputFile::vpOutputFile(vpOutputFolder &folder, const std::string &name)
@@ -93,6 +97,8 @@ void vpOutputFile::commit()
     unlinkat(m_folder.m_fd, vpOutputFolder::partialName(m_name).c_str(), 0);
     ioFailure("cannot write " + partial + " (" + errorText(e) + ")");
   }
+  // The record says what the file holds before it takes its name: a file under a final name is always known.
+  m_folder.recordContent(m_name, m_buf->fingerprint());
   m_folder.renameInside(vpOutputFolder::partialName(m_name), m_name);
 }
 

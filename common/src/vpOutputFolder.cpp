@@ -15,6 +15,7 @@
 #include <ctime>
 #include <dirent.h>
 #include <fcntl.h>
+#include <map>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -74,7 +75,8 @@ vpOutputFolder::vpOutputFolder(const std::string &dir, const std::string &progra
 
 vpOutputFolder::vpOutputFolder(vpOutputFolder &&o) noexcept
     : m_dir(std::move(o.m_dir)), m_resolved(std::move(o.m_resolved)), m_program(std::move(o.m_program)), m_fd(o.m_fd),
-      m_created(o.m_created), m_prepared(o.m_prepared), m_files(std::move(o.m_files)), m_outputs(std::move(o.m_outputs))
+      m_created(o.m_created), m_prepared(o.m_prepared), m_files(std::move(o.m_files)),
+      m_outputs(std::move(o.m_outputs)), m_content(std::move(o.m_content))
 {
   o.m_fd = -1;
   o.m_prepared = false;
@@ -151,10 +153,11 @@ void vpOutputFolder::prepare()
       close(rfd);
     }
     std::string program;
+    std::map<std::string, std::string> content;
     try {
       const nlohmann::json j = nlohmann::json::parse(text);
       program = j.at("program").get<std::string>();
-      if (program == m_program)
+      if (program == m_program) {
         for (const nlohmann::json &f : j.at("files")) {
           const std::string n = f.get<std::string>();
           if (!plainName(n))
@@ -162,6 +165,9 @@ void vpOutputFolder::prepare()
                    "\", not a file name");
           listed.push_back(n);
         }
+        if (j.contains("content"))
+          content = j.at("content").get<std::map<std::string, std::string>>();
+      }
     } catch (const nlohmann::json::exception &e) {
       refuse("output folder \"" + m_dir + "\": its run record " + record + " is not valid (" + e.what() +
              "): choose an empty or new folder");
@@ -178,6 +184,20 @@ void vpOutputFolder::prepare()
       if (!kind.empty())
         refuse("output folder \"" + m_dir + "\": \"" + n + "\" is " + kind + ", not a file " + m_program +
                " wrote: remove it or choose another folder");
+      // An output (not the marker, not a temporary file) goes only if it still holds what the run wrote.
+      const bool scratch = n == record || n == recordTmp || n == incompleteMarker() ||
+                           n == partialName(incompleteMarker()) ||
+                           std::any_of(listed.begin(), listed.end(),
+                                       [&](const std::string &l) { return l != n && partialName(l) == n; });
+      if (scratch)
+        continue;
+      const auto c = content.find(n);
+      if (c == content.end())
+        refuse("output folder \"" + m_dir + "\": the run record of " + m_program + " does not say what \"" + n +
+               "\" held, so it may not be the file that run wrote: move it away or choose another folder");
+      if (fileFingerprint(m_fd, n) != c->second)
+        refuse("output folder \"" + m_dir + "\" holds \"" + n + "\", changed since the previous run of " + m_program +
+               " wrote it: move it away or choose another folder");
     }
     // The previous run's files, and only those; the record last (rewritten just below).
     for (const std::string &n : names)
@@ -186,6 +206,7 @@ void vpOutputFolder::prepare()
   }
   m_prepared = true;
   m_files = {incompleteMarker(), partialName(incompleteMarker())};
+  m_content.clear();
   writeRecord();
   writeMarker(m_program + " run started " + nowText() +
               " has not finished: the files here are not a complete result\n");
@@ -196,6 +217,7 @@ void vpOutputFolder::writeRecord()
   nlohmann::ordered_json j;
   j["program"] = m_program;
   j["files"] = m_files;
+  j["content"] = m_content;
   writeWhole(recordName(), j.dump(1) + "\n", "the run record " + path(recordName()));
 }
 
@@ -215,6 +237,12 @@ void vpOutputFolder::writeWhole(const std::string &name, const std::string &text
     ioFailure("cannot write " + what + " (" + errorText(e) + ")");
   }
   renameInside(tmp, name);
+}
+
+void vpOutputFolder::recordContent(const std::string &name, const std::string &fingerprint)
+{
+  m_content[name] = fingerprint;
+  writeRecord();
 }
 
 void vpOutputFolder::enter(const std::string &name)
@@ -261,6 +289,8 @@ void vpOutputFolder::finish()
       ioFailure(path(n) + " is " + kind + ": the run is not complete");
     if (exists(m_fd, partialName(n)))
       ioFailure(path(partialName(n)) + " is left over: the run is not complete");
+    if (m_content.find(n) == m_content.end()) // written by another process (a plotting script)
+      m_content[n] = fileFingerprint(m_fd, n);
   }
   writeRecord();
   if (unlinkat(m_fd, incompleteMarker(), 0) != 0)

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <dirent.h>
 #include <fcntl.h>
@@ -63,6 +64,53 @@ inline std::vector<std::string> entries(int fd, const std::string &dir)
   closedir(d);
   std::sort(names.begin(), names.end());
   return names;
+}
+
+/*!
+  The content fingerprint of a file the run wrote, "SIZE:FNV1A64" (the size in bytes and the 64-bit FNV-1a hash of
+  its bytes, hexadecimal): what tells the next run that the file is still the one it wrote. It detects a file changed
+  since (by a user, another program), not a deliberate forgery.
+*/
+class Fingerprint
+{
+public:
+  void add(const char *data, size_t n)
+  {
+    for (size_t i = 0; i < n; ++i) {
+      m_hash ^= static_cast<unsigned char>(data[i]);
+      m_hash *= 1099511628211ull;
+    }
+    m_size += n;
+  }
+  std::string text() const
+  {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%llu:%016llx", m_size, m_hash);
+    return buf;
+  }
+
+private:
+  unsigned long long m_hash = 14695981039346656037ull;
+  unsigned long long m_size = 0;
+};
+
+//! The fingerprint of the regular file \e name of the folder \e fd (never through a link, never waiting on a FIFO);
+//! empty when it cannot be read.
+inline std::string fileFingerprint(int fd, const std::string &name)
+{
+  const int f = openat(fd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (f < 0)
+    return std::string();
+  struct stat st;
+  Fingerprint fp;
+  ssize_t n = -1;
+  if (fstat(f, &st) == 0 && S_ISREG(st.st_mode)) {
+    char chunk[65536];
+    while ((n = read(f, chunk, sizeof(chunk))) > 0)
+      fp.add(chunk, static_cast<size_t>(n));
+  }
+  close(f);
+  return n == 0 ? fp.text() : std::string();
 }
 
 //! What the entry \e name of the folder \e fd is, for messages; empty for a regular file.

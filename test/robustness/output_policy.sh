@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The output-folder policy and the input-file checks of every program, one ctest per class (see CMakeLists.txt):
 #   folders       a folder holding a user file, a planted link, a look-alike of a previous run (no run record),
-#                 another program's record, or a previous run plus a user file is refused (exit 2) and left
-#                 byte-identical; a previous run of the same program is reused; a symbolic link as --out is used;
+#                 another program's record, a previous run plus a user file, or a previous run with a file changed
+#                 since (edited, replaced) is refused (exit 2) and left byte-identical; a previous run of the same
+#                 program is reused; a symbolic link as --out is used;
 #   concurrent    a second run into a folder in use is refused (exit 2), the first one completes;
 #   inputs        FIFOs and devices as input files are refused without hanging; strict numbers, BOM, rotations;
 #   shards        corrupt shards of nmpc-montecarlo --merge are refused naming file, line and field;
@@ -97,6 +98,12 @@ case "$CASE" in
       cp -a "$d/run" "$d/planted" && victim=$(ls "$d/planted" | head -1) && rm "$d/planted/$victim" &&
         ln -s "$WORK/outside.txt" "$d/planted/$victim"
       refused "$p" "previous run with a planted link" "$d/planted"
+      # A file of the previous run changed since (edited, or replaced by the user's own of the same size).
+      cp -a "$d/run" "$d/edited" && victim=$(ls "$d/edited" | head -1) && echo "my note" >> "$d/edited/$victim"
+      refused "$p" "previous run with an edited file" "$d/edited"
+      cp -a "$d/run" "$d/swapped" && victim=$(ls "$d/swapped" | head -1) &&
+        head -c "$(stat -c %s "$d/swapped/$victim")" /dev/urandom > "$d/swapped/$victim"
+      refused "$p" "previous run with a file of the same size replaced" "$d/swapped"
       # A symbolic link given as --out: the policy applies to the folder it points to.
       mkdir -p "$d/real" && ln -s "$d/real" "$d/alias"
       cmd_of "$p" "$d/alias"
@@ -267,6 +274,16 @@ case "$CASE" in
       [ "$(cat "$d/$RECORD" 2> /dev/null)" = "$rec" ] || fail "plot_flight.py ($d): the record changed"
       rm -f "$d/trajectory.png" "$d/image_plane.png"
     done
+    # A figure of a run edited since it was drawn is the user's now: not replaced; the run's rerun refuses the folder.
+    expect_rc "plot_flight.py (figures of the run)" 0 "" -- "$PY" "$TOOLS/plot_flight.py" fl
+    echo "annotated" >> fl/trajectory.png; before=$(snapshot fl)
+    expect_rc "plot_flight.py over its own figure edited since" 2 "changed since" -- "$PY" "$TOOLS/plot_flight.py" fl
+    [ "$(snapshot fl)" = "$before" ] || fail "plot_flight.py: an edited figure was replaced"
+    expect_rc "runner into a run folder with an edited figure" 2 "changed since" -- "$RUNNER" --scenario stationary \
+      --controller ibvs --set duration=0.5 --no-plots --out fl
+    rm fl/trajectory.png fl/image_plane.png fl/attitude_speed.png
+    "$RUNNER" --scenario stationary --controller ibvs --set duration=0.5 --no-plots --out fl2 > /dev/null 2>&1
+    cp fl2/log.csv fl2/metrics.json fl/ && cp fl2/$RECORD fl/
     # A figure file the user names: written when new, never over an existing file.
     "$MC" --runs 2 --seed 1 --controller ibvs --duration 0.3 --threads 1 --no-plot --out mc > /dev/null 2>&1
     expect_rc "plot_montecarlo.py --out NEW" 0 "" -- "$PY" "$TOOLS/plot_montecarlo.py" mc --out new.png
@@ -304,12 +321,15 @@ case "$CASE" in
     echo "CMAKE_HOME_DIRECTORY:INTERNAL=$ROOTP" > root/build/CMakeCache.txt
     echo "mine" > root/user-build/notes.txt
     cp -a fl root/out/fl; echo mine > root/out/fl-notes.txt; echo mine > root/out/doc/user.html
+    cp -a fl root/out/fl-edited; echo "my edit" >> root/out/fl-edited/metrics.json
     expect_rc "run clean" 0 "" -- env VISPNMPC_BUILD_DIR="$ROOTP/user-build" bash root/run clean
     expect_rc "run clean (the tree's build folder)" 0 "" -- bash root/run clean
     [ -d root/build ] && fail "run clean: the tree's build folder is left"
     [ "$(cat root/user-build/notes.txt 2> /dev/null)" = mine ] || fail "run clean: removed a user build folder"
     [ -e root/out/fl/metrics.json ] && fail "run clean: a recorded run file is left"
     [ -f root/out/fl-notes.txt ] && [ -f root/out/doc/user.html ] || fail "run clean: removed a user file in out/"
+    grep -q "my edit" root/out/fl-edited/metrics.json 2> /dev/null || fail "run clean: removed a run file edited since"
+    [ -e root/out/fl-edited/log.csv ] && fail "run clean: an unchanged run file is left"
     ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;

@@ -10,6 +10,7 @@
 #ifndef VP_OUTPUT_FOLDER_H
 #define VP_OUTPUT_FOLDER_H
 
+#include <map>
 #include <memory>
 #include <ostream>
 #include <streambuf>
@@ -80,9 +81,11 @@ private:
     link inside the folder is ever followed), creating it when it does not exist, and locks it (flock): a second run
     into the same folder is refused while the first one runs. The folder must be empty, or carry the run record
     recordName() of \e the \e same program and nothing but the files that record lists (a previous run, complete or
-    not): those files, and only those, are then removed. Anything else (a file or folder the record does not list, a
-    symbolic link, another program's record, files of a run without a record) refuses the folder with
-    vpOutputFolderRefused, naming the folder and the entry, and leaves it byte-identical.
+    not): those files, and only those, are then removed, and only if each still holds what the run wrote (its size
+    and hash, recorded before the file took its name). Anything else (a file or folder the record does not list, a
+    file changed since the run wrote it, a symbolic link, another program's record, files of a run without a
+    record) refuses the folder with vpOutputFolderRefused, naming the folder and the entry, and leaves it
+    byte-identical.
   - The run record is written first; every file is entered in it before it is created (so that a killed run's files
     are known to the next run). The marker `INCOMPLETE` is written next and stays until finish().
   - Files are written with vpOutputFile, writeFile() or writeImage(): new, under a temporary name, checked, renamed.
@@ -136,6 +139,8 @@ private:
   friend class vpOutputFile;
   //! Enters \e name (and its temporary name) in the run record before it is created.
   void enter(const std::string &name);
+  //! Records the content fingerprint of the output \e name (before it is renamed into place).
+  void recordContent(const std::string &name, const std::string &fingerprint);
   //! Creates \e name new in the folder (O_CREAT|O_EXCL|O_NOFOLLOW): a file descriptor. \exception vpException
   int createNew(const std::string &name);
   //! Renames \e from to \e to inside the folder. \exception vpException::ioError
@@ -152,8 +157,9 @@ private:
   int m_fd = -1;
   bool m_created = false;
   bool m_prepared = false;
-  std::vector<std::string> m_files;   //!< every file of the run (final and temporary names), in the record
-  std::vector<std::string> m_outputs; //!< the final names, checked by finish()
+  std::vector<std::string> m_files;             //!< every file of the run (final and temporary names), in the record
+  std::vector<std::string> m_outputs;           //!< the final names, checked by finish()
+  std::map<std::string, std::string> m_content; //!< final name -> content fingerprint, in the record
 };
 
 /*!
