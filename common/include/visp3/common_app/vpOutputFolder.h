@@ -40,9 +40,10 @@ inline const char *vpOutputFolderHelp()
 {
   return "Output folder: created if needed and locked while the run writes it (a second run into it is refused).\n"
          "An existing folder must be empty or hold a previous run of this same program: its run record\n"
-         ".vispnmpc-run.json (written first, listing every file the run writes) and only the files it lists, which\n"
-         "are then removed. Anything else (a file the record does not list, a link, another program's record, a\n"
-         "folder without one) is refused with exit status 2 and left untouched. The folder may be given through a\n"
+         ".vispnmpc-run.json (written first, listing every file the run writes and what each holds) and only the\n"
+         "files it lists, unchanged since, which are then removed. Anything else (a file the record does not list, a\n"
+         "file edited since, a link, another program's record, a folder without one) is refused with exit status 2\n"
+         "and left untouched. The folder may be given through a\n"
          "symbolic link (resolved once); links inside it are never followed. Files are created new under a\n"
          "temporary name and renamed when written and checked; INCOMPLETE stays (with the reason of a failure)\n"
          "until every file is in place. A failed run removes a folder it created when nothing else is left.\n";
