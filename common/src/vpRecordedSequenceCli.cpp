@@ -5,7 +5,11 @@
 #include <visp3/common_app/vpRecordedSequenceCli.h>
 
 #include <visp3/common_app/vpOutputFolder.h>
-#include <visp3/core/vpIoTools.h>
+#include <visp3/common_app/vpProgramCli.h>
+
+#include <cerrno>
+#include <cstring>
+#include <sys/stat.h>
 
 void vpAddRecordedSequenceOptions(CLI::App &app, vpRecordedSequenceOptions &o)
 {
@@ -24,8 +28,12 @@ int vpParseRecordedSequenceCommandLine(CLI::App &app, int argc, char **argv, con
     return rc;
   if (o.input.empty() || o.out.empty())
     return vpReportUsageError(app, "--input DIR and --out DIR are required");
-  if (!vpIoTools::checkDirectory(o.input))
-    throw vpException(vpException::ioError, "input directory \"%s\" does not exist", o.input.c_str());
+  // An input that cannot be used is a bad input (exit 2), named with the system's reason.
+  struct stat st;
+  if (stat(o.input.c_str(), &st) != 0)
+    throw vpInputRefused("--input \"" + o.input + "\": " + std::strerror(errno));
+  if (!S_ISDIR(st.st_mode))
+    throw vpInputRefused("--input \"" + o.input + "\" is not a folder (a recorded sequence is a folder)");
   return -1;
 }
 

@@ -146,6 +146,11 @@ case "$CASE" in
       for m in -3 1e20 0; do
         expect_error "$n --max-frames $m" 2 "--max-frames.*$m" -- "$p" --input seq --out o --max-frames "$m"
       done
+      # An --input that is not a folder: missing, a file, a link loop (a bad input: exit 2, the reason named).
+      ln -sfn loop loop
+      expect_error "$n --input missing" 2 "--input.*No such file" -- "$p" --input no-such-seq --out o
+      expect_error "$n --input a file" 2 "--input.*not a folder" -- "$p" --input seq/states.csv --out o
+      expect_error "$n --input a link loop" 2 "--input.*symbolic links" -- "$p" --input loop --out o
     done
     # The sequence files are checked by vpAprilTagSequence, the same for both tutorials: one of them here.
     p="$NMPCREC"; n=$(basename "$p")
