@@ -167,7 +167,7 @@ public:
   // Solver
   unsigned int maxIterations = 10; //!< Levenberg-Marquardt iteration cap per control step
   double maxSolveTime = 0.04;      //!< wall-time cap of one solve, s (below the 0.05 s control period)
-  //! Solver: SOLVER_CERES gives the same iterates up to rounding, 6-7x slower at N = 20. maxIterations = 1 gives a
+  //! Solver: SOLVER_CERES gives the same iterates up to rounding, 4.5-7x slower at N = 20. maxIterations = 1 gives a
   //! real-time iteration: one Gauss-Newton / LM step per control period from the shifted plan (doc/nmpc.md,
   //! "Timing").
   vpSolverType solver = SOLVER_STRUCTURED;
