@@ -100,7 +100,7 @@ class vpOutputFolder
 public:
   //! Name of the marker of an unfinished run.
   static const char *incompleteMarker() { return "INCOMPLETE"; }
-  //! Name of the run record (JSON: program, files).
+  //! Name of the run record (JSON: program, files, content: the size and FNV-1a hash of each file written).
   static const char *recordName() { return ".vispnmpc-run.json"; }
 
   vpOutputFolder(const std::string &dir, const std::string &program);
