@@ -187,12 +187,14 @@ class Folder:
 
     def __init__(self, path, create=False):
         self.path = path
-        if create:
-            os.makedirs(path, exist_ok=True)
         try:
+            if create:
+                os.makedirs(path, exist_ok=True)
             self.fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
-        except NotADirectoryError:
+        except (NotADirectoryError, FileExistsError):
             raise Refused(f'output folder "{path}" exists and is not a folder') from None
+        except OSError as e:
+            raise Refused(f'output folder "{path}": {e.strerror}') from None
         self.locked = False
         self.record = _read_record(self.fd, f'output folder "{path}"')
 
