@@ -323,7 +323,7 @@ case "$CASE" in
     cp -a fl root/out/fl; echo mine > root/out/fl-notes.txt; echo mine > root/out/doc/user.html
     cp -a fl root/out/fl-edited; echo "my edit" >> root/out/fl-edited/metrics.json
     expect_rc "run clean" 0 "" -- env VISPNMPC_BUILD_DIR="$ROOTP/user-build" bash root/run clean
-    expect_rc "run clean (the tree's build folder)" 0 "" -- bash root/run clean
+    expect_rc "run clean (the tree's build folder)" 0 "" -- env -u VISPNMPC_BUILD_DIR bash root/run clean
     [ -d root/build ] && fail "run clean: the tree's build folder is left"
     [ "$(cat root/user-build/notes.txt 2> /dev/null)" = mine ] || fail "run clean: removed a user build folder"
     [ -e root/out/fl/metrics.json ] && fail "run clean: a recorded run file is left"
