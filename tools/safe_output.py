@@ -182,6 +182,14 @@ def _unchanged(dfd, rec, name):
     return rec["content"].get(name) is not None and _file_fingerprint(dfd, name) == rec["content"][name]
 
 
+def _changed_text(rec, name, where, writer):
+    """Why the file name of a folder with the record rec may not be removed or replaced."""
+    if rec["content"].get(name) is None:
+        return (f'{where}: the run record of {writer} does not say what "{name}" held, so it may not be the file '
+                f"{writer} wrote")
+    return f'{where} holds "{name}", changed since {writer} wrote it'
+
+
 class Folder:
     """An output folder opened once (a link given as the folder is resolved once; links inside are never followed)."""
 
@@ -226,8 +234,8 @@ class Folder:
                 if _kind(f.fd, n):
                     raise Refused(f'{where}: "{n}" is {_kind(f.fd, n)}, not a file {program} wrote')
                 if not _scratch(f.record, n) and not _unchanged(f.fd, f.record, n):
-                    raise Refused(f'{where} holds "{n}", changed since the previous run of {program} wrote it: '
-                                  "move it away or choose another folder")
+                    raise Refused(_changed_text(f.record, n, where, program) +
+                                  ": move it away or choose another folder")
             for n in names:
                 os.unlink(n, dir_fd=f.fd)
         f.record = {"program": program, "files": [], "content": {}}
@@ -263,8 +271,8 @@ class Folder:
             if _kind(self.fd, name):
                 raise Refused(f"{where}/{name} is {_kind(self.fd, name)}: not replaced")
             if not _unchanged(self.fd, self.record, name):
-                raise Refused(f"{where}/{name} changed since the project wrote it: not replaced "
-                              "(move it away or choose another output)")
+                raise Refused(_changed_text(self.record, name, f'output folder "{where}"', self.record["program"]) +
+                              ": not replaced (move it away or choose another output)")
         self.enter(name)
         tmp = partial_name(name)
         if self.listed(tmp) and _exists(self.fd, tmp) and not _kind(self.fd, tmp):
@@ -370,8 +378,8 @@ def claim_tree(root, program):
             for f in files:
                 if f not in listed:
                     raise Refused(f'output folder "{root}" holds "{f}", which {program} did not write: move it away')
-                if _file_fingerprint(fd, f) != rec["content"].get(f):
-                    raise Refused(f'output folder "{root}" holds "{f}", changed since {program} wrote it: move it away')
+                if not _unchanged(fd, rec, f):
+                    raise Refused(_changed_text(rec, f, f'output folder "{root}"', program) + ": move it away")
             for f in files:
                 os.unlink(os.path.join(root, f))
             for d in dirs:  # deepest first
