@@ -148,6 +148,8 @@ def _write_new(dfd, name, data, where):
 def _write_record(dfd, rec, where):
     tmp = partial_name(RECORD)
     if _exists(dfd, tmp):
+        if _kind(dfd, tmp):  # only a leftover of the project's own record write may go
+            raise Refused(f"{where}: {tmp} is {_kind(dfd, tmp)}, not a file the project wrote")
         os.unlink(tmp, dir_fd=dfd)
     _write_new(dfd, tmp, (json.dumps(rec, indent=1) + "\n").encode(), where)
     os.replace(tmp, RECORD, src_dir_fd=dfd, dst_dir_fd=dfd)

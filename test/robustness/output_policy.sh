@@ -284,6 +284,13 @@ case "$CASE" in
     rm fl/trajectory.png fl/image_plane.png fl/attitude_speed.png
     "$RUNNER" --scenario stationary --controller ibvs --set duration=0.5 --no-plots --out fl2 > /dev/null 2>&1
     cp fl2/log.csv fl2/metrics.json fl/ && cp fl2/$RECORD fl/
+    # A link planted under the record's temporary name is neither followed nor removed.
+    cp -a fl lk && echo secret > outside-lk && ln -s "$WORK/outside-lk" "lk/.vispnmpc-run.partial.json"
+    before=$(snapshot lk)
+    expect_rc "plot_flight.py with a link as the record's temporary file" 2 "symbolic link" -- \
+      "$PY" "$TOOLS/plot_flight.py" lk
+    [ "$(snapshot lk)" = "$before" ] && [ "$(cat outside-lk)" = secret ] ||
+      fail "plot_flight.py: the planted link was used"
     # A figure file the user names: written when new, never over an existing file.
     "$MC" --runs 2 --seed 1 --controller ibvs --duration 0.3 --threads 1 --no-plot --out mc > /dev/null 2>&1
     expect_rc "plot_montecarlo.py --out NEW" 0 "" -- "$PY" "$TOOLS/plot_montecarlo.py" mc --out new.png
