@@ -5,7 +5,7 @@ import io
 import os
 import stat
 
-from safe_output import Refused
+from safe_output import Refused, read_open_file
 
 INPUT_MAX_BYTES = 1 << 30
 
@@ -23,14 +23,7 @@ def read_input(path, max_bytes=INPUT_MAX_BYTES):
             raise Refused(f"{path} is {kind}, not a regular file")
         if st.st_size > max_bytes:
             raise Refused(f"{path} is larger than {max_bytes} bytes")
-        chunks, left = [], max_bytes + 1
-        while left > 0:
-            b = os.read(fd, min(left, 1 << 20))
-            if not b:
-                break
-            chunks.append(b)
-            left -= len(b)
-        data = b"".join(chunks)
+        data = read_open_file(fd, max_bytes)
         if len(data) > max_bytes:
             raise Refused(f"{path} is larger than {max_bytes} bytes")
         return data

@@ -56,6 +56,20 @@ def fingerprint(data):
     return f"{len(data)}:{h:016x}"
 
 
+def read_open_file(fd, limit=None):
+    """The bytes of the open file fd, read to its end (at most limit + 1 of them when limit is given, so that the
+    caller sees a file that is too large)."""
+    chunks, left = [], None if limit is None else limit + 1
+    while left is None or left > 0:
+        b = os.read(fd, 1 << 20 if left is None else min(left, 1 << 20))
+        if not b:
+            break
+        chunks.append(b)
+        if left is not None:
+            left -= len(b)
+    return b"".join(chunks)
+
+
 def _file_fingerprint(dfd, name):
     """The fingerprint of the regular file name in dfd (never through a link, never waiting on a FIFO); None if it
     cannot be read."""
@@ -64,15 +78,7 @@ def _file_fingerprint(dfd, name):
     except OSError:
         return None
     try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            return None
-        chunks = []
-        while True:
-            b = os.read(fd, 1 << 20)
-            if not b:
-                break
-            chunks.append(b)
-        return fingerprint(b"".join(chunks))
+        return fingerprint(read_open_file(fd)) if stat.S_ISREG(os.fstat(fd).st_mode) else None
     finally:
         os.close(fd)
 
@@ -102,17 +108,17 @@ def _exists(dfd, name):
 
 
 def _read_record(dfd, where):
-    """The record of the folder dfd ({"program": str, "files": [str]}), None without one."""
+    """The record of the folder dfd ({"program": str, "files": [str], "content": {name: fingerprint}}), None without
+    one."""
     if not _exists(dfd, RECORD):
         return None
     if _kind(dfd, RECORD):
         raise Refused(f'{where}: its run record {RECORD} is {_kind(dfd, RECORD)}')
     fd = os.open(RECORD, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC, dir_fd=dfd)
     try:
-        if os.fstat(fd).st_size > RECORD_MAX_BYTES:
+        text = read_open_file(fd, RECORD_MAX_BYTES)
+        if len(text) > RECORD_MAX_BYTES:
             raise Refused(f"{where}: its run record {RECORD} is too large")
-        with os.fdopen(os.dup(fd), "rb") as f:
-            text = f.read(RECORD_MAX_BYTES + 1)
     finally:
         os.close(fd)
     try:
@@ -155,16 +161,8 @@ def _write_record(dfd, rec, where):
     os.replace(tmp, RECORD, src_dir_fd=dfd, dst_dir_fd=dfd)
 
 
-def _lock(dfd, where):
-    try:
-        fcntl.flock(dfd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError as e:
-        if e.errno in (errno.EWOULDBLOCK, errno.EAGAIN):
-            raise Refused(f'{where} is in use by another run (it is locked): wait for it or choose another folder')
-        raise
-
-
 def _try_lock(dfd):
+    """True when the folder dfd is now locked by this process; False while another run holds it."""
     try:
         fcntl.flock(dfd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         return True
@@ -172,6 +170,15 @@ def _try_lock(dfd):
         if e.errno in (errno.EWOULDBLOCK, errno.EAGAIN):
             return False
         raise
+
+
+def _in_use(where):
+    return Refused(f'{where} is in use by another run (it is locked): wait for it or choose another folder')
+
+
+def _lock(dfd, where):
+    if not _try_lock(dfd):
+        raise _in_use(where)
 
 
 def _scratch(rec, name):
@@ -182,6 +189,25 @@ def _scratch(rec, name):
 
 def _unchanged(dfd, rec, name):
     return rec["content"].get(name) is not None and _file_fingerprint(dfd, name) == rec["content"][name]
+
+
+def _check_previous_run(dfd, rec, names, where, program):
+    """Refuses unless the folder dfd, holding names (besides its record), is a previous run of \\e program: its
+    record names the program and lists every name, each unchanged since it was written (or a temporary file)."""
+    if rec is None:
+        raise Refused(f'{where} is not empty and holds "{names[0]}", which no run of {program} recorded: '
+                      f"choose an empty or new folder, or the folder of a previous run of {program}")
+    if rec["program"] != program:
+        raise Refused(f'{where} holds a run of {rec["program"]}, not of {program}: choose an empty or new folder')
+    listed = set(rec["files"])
+    for n in names:
+        if n not in listed:
+            raise Refused(f'{where} holds "{n}", which the previous run of {program} did not write: '
+                          "move it away or choose another folder")
+        if _kind(dfd, n):
+            raise Refused(f'{where}: "{n}" is {_kind(dfd, n)}, not a file {program} wrote')
+        if not _scratch(rec, n) and not _unchanged(dfd, rec, n):
+            raise Refused(_changed_text(rec, n, where, program) + ": move it away or choose another folder")
 
 
 def _changed_text(rec, name, where, writer):
@@ -221,23 +247,8 @@ class Folder:
         _lock(f.fd, where)
         f.locked = True
         names = sorted(n for n in os.listdir(f.fd) if n not in (RECORD, partial_name(RECORD)))
-        if names or f.record is not None:
-            if f.record is None:
-                raise Refused(f'{where} is not empty and holds "{names[0]}", which no run of {program} recorded: '
-                              f"choose an empty or new folder, or the folder of a previous run of {program}")
-            if f.record["program"] != program:
-                raise Refused(f'{where} holds a run of {f.record["program"]}, not of {program}: '
-                              "choose an empty or new folder")
-            listed = set(f.record["files"])
-            for n in names:
-                if n not in listed:
-                    raise Refused(f'{where} holds "{n}", which the previous run of {program} did not write: '
-                                  "move it away or choose another folder")
-                if _kind(f.fd, n):
-                    raise Refused(f'{where}: "{n}" is {_kind(f.fd, n)}, not a file {program} wrote')
-                if not _scratch(f.record, n) and not _unchanged(f.fd, f.record, n):
-                    raise Refused(_changed_text(f.record, n, where, program) +
-                                  ": move it away or choose another folder")
+        if names:
+            _check_previous_run(f.fd, f.record, names, where, program)
             for n in names:
                 os.unlink(n, dir_fd=f.fd)
         f.record = {"program": program, "files": [], "content": {}}
@@ -251,10 +262,7 @@ class Folder:
         """Enters name (and its temporary name) in the folder's record, when it has one."""
         if self.record is None or (self.listed(name) and self.listed(partial_name(name))):
             return
-        if not self.locked:  # a program's run folder: no run of it may be writing it meanwhile
-            _lock(self.fd, f'output folder "{self.path}"')
-            self.locked = True
-            self.record = _read_record(self.fd, f'output folder "{self.path}"')
+        self._own(required=True)  # a program's run folder: no run of it may be writing it meanwhile
         for n in (name, partial_name(name)):
             if n not in self.record["files"]:
                 self.record["files"].append(n)
@@ -291,16 +299,24 @@ class Folder:
             raise Refused(f"{where}/{name} exists and was not written by this project: not replaced") from None
         os.unlink(tmp, dir_fd=self.fd)
 
+    def _own(self, required):
+        """Locks the folder before its record changes (and reads the record again, as it is now); False (or Refused
+        when \\e required) while another run holds it."""
+        if self.locked:
+            return True
+        if not _try_lock(self.fd):
+            if required:
+                raise _in_use(f'output folder "{self.path}"')
+            return False
+        self.locked = True
+        self.record = _read_record(self.fd, f'output folder "{self.path}"')
+        return True
+
     def _record_content(self, name, fp):
         """Records what name holds, before it takes its name. Skipped while the program that owns the folder runs
         (it holds the lock and fingerprints the files it expects when it finishes)."""
-        if self.record is None:
+        if self.record is None or not self._own(required=False):
             return
-        if not self.locked:
-            if not _try_lock(self.fd):
-                return
-            self.locked = True
-            self.record = _read_record(self.fd, f'output folder "{self.path}"')
         self.record["content"][name] = fp
         _write_record(self.fd, self.record, f'output folder "{self.path}"')
 
@@ -372,16 +388,7 @@ def claim_tree(root, program):
         files, dirs = _walk(root)
         files = [f for f in files if f not in (RECORD, partial_name(RECORD))]
         if files or dirs:
-            if rec is None or rec["program"] != program:
-                owner = f"a run of {rec['program']}" if rec else "no run record"
-                raise Refused(f'output folder "{root}" is not empty and holds {owner} of {program}: '
-                              "choose an empty or new folder")
-            listed = set(rec["files"])
-            for f in files:
-                if f not in listed:
-                    raise Refused(f'output folder "{root}" holds "{f}", which {program} did not write: move it away')
-                if not _unchanged(fd, rec, f):
-                    raise Refused(_changed_text(rec, f, f'output folder "{root}"', program) + ": move it away")
+            _check_previous_run(fd, rec, files if rec else files or dirs, f'output folder "{root}"', program)
             for f in files:
                 os.unlink(os.path.join(root, f))
             for d in dirs:  # deepest first
