@@ -137,21 +137,8 @@ void vpOutputFolder::prepare()
     if (!entryKind(m_fd, record).empty())
       refuse("output folder \"" + m_dir + "\": its run record " + record + " is " + entryKind(m_fd, record));
     std::string text;
-    {
-      const int rfd = openat(m_fd, record.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
-      struct stat st;
-      if (rfd < 0 || fstat(rfd, &st) != 0 || !S_ISREG(st.st_mode) ||
-          static_cast<unsigned long long>(st.st_size) > recordMaxBytes) {
-        if (rfd >= 0)
-          close(rfd);
-        refuse("output folder \"" + m_dir + "\": its run record " + record + " cannot be read");
-      }
-      char chunk[65536];
-      ssize_t n;
-      while ((n = read(rfd, chunk, sizeof(chunk))) > 0 && text.size() <= recordMaxBytes)
-        text.append(chunk, static_cast<size_t>(n));
-      close(rfd);
-    }
+    if (!readRegularFile(m_fd, record, recordMaxBytes, [&](const char *data, size_t n) { text.append(data, n); }))
+      refuse("output folder \"" + m_dir + "\": its run record " + record + " cannot be read");
     std::string program;
     std::map<std::string, std::string> content;
     try {

@@ -94,23 +94,35 @@ private:
   unsigned long long m_size = 0;
 };
 
-//! The fingerprint of the regular file \e name of the folder \e fd (never through a link, never waiting on a FIFO);
-//! empty when it cannot be read.
-inline std::string fileFingerprint(int fd, const std::string &name)
+/*!
+  Reads the regular file \e name of the folder \e fd (never through a link, never waiting on a FIFO) chunk by chunk
+  into consume(data, n); false when it cannot be opened, is not a regular file, is larger than \e maxBytes or a read
+  fails.
+*/
+template <typename Consume>
+bool readRegularFile(int fd, const std::string &name, unsigned long long maxBytes, Consume consume)
 {
   const int f = openat(fd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
   if (f < 0)
-    return std::string();
+    return false;
   struct stat st;
-  Fingerprint fp;
   ssize_t n = -1;
-  if (fstat(f, &st) == 0 && S_ISREG(st.st_mode)) {
+  unsigned long long total = 0;
+  if (fstat(f, &st) == 0 && S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) <= maxBytes) {
     char chunk[65536];
-    while ((n = read(f, chunk, sizeof(chunk))) > 0)
-      fp.add(chunk, static_cast<size_t>(n));
+    while ((n = read(f, chunk, sizeof(chunk))) > 0 && (total += static_cast<unsigned long long>(n)) <= maxBytes)
+      consume(chunk, static_cast<size_t>(n));
   }
   close(f);
-  return n == 0 ? fp.text() : std::string();
+  return n == 0 && total <= maxBytes;
+}
+
+//! The fingerprint of the regular file \e name of the folder \e fd; empty when it cannot be read.
+inline std::string fileFingerprint(int fd, const std::string &name)
+{
+  Fingerprint fp;
+  const bool read = readRegularFile(fd, name, ~0ull, [&](const char *data, size_t n) { fp.add(data, n); });
+  return read ? fp.text() : std::string();
 }
 
 //! What the entry \e name of the folder \e fd is, for messages; empty for a regular file.
