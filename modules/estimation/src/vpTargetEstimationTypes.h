@@ -20,7 +20,7 @@ using Vec12 = Eigen::Matrix<double, 12, 1>;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 using Mat123 = Eigen::Matrix<double, 12, 3>;
 
-//! Models of the IMM: the quiet one, up to kMaxManoeuvreFrequencies manoeuvring ones, the rest model.
+//! Models of the IMM: the quiet one, up to kMaxManoeuvreFrequencies harmonic ones, the periodic one, the rest model.
 constexpr int kMaxModels = vpTargetMotionEstimatorConfig::kMaxModels;
 
 //! One control step: the estimate at that step (per model and combined) and the vehicle inputs recorded for it.
@@ -33,6 +33,7 @@ struct StepRecord
   double mu[kMaxModels];       //!< mode probabilities
   Vec3 vW = Vec3::Zero();      //!< vehicle velocity at this step
   Mat3 RWB = Mat3::Identity(); //!< vehicle attitude at this step
+  Vec3 sW = Vec3::Zero();      //!< vehicle displacement since the first step (world axes)
   bool hasState = false;       //!< false before the filter was initialised
   StepRecord()
   {

@@ -8,20 +8,29 @@ void ModelBank::configure(const vpTargetMotionEstimatorConfig &cfg)
 {
   const double a = 1.0 / cfg.tau;
   const bool harmonic = cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC;
-  const int nManoeuvre = harmonic ? static_cast<int>(cfg.manoeuvreFrequencies.size()) : 1;
+  const int nHarmonic = harmonic ? static_cast<int>(cfg.manoeuvreFrequencies.size()) : 0;
+  const bool periodic = harmonic && cfg.adaptiveFrequency && cfg.interactingModels;
+  const int nManoeuvre = harmonic ? nHarmonic + (periodic ? 1 : 0) : 1;
   const bool rest = cfg.interactingModels && cfg.restModel;
   const int nm = cfg.interactingModels ? 1 + nManoeuvre + (rest ? 1 : 0) : 1;
+  double logSum = 0.0; // the bank's centre: the geometric mean of manoeuvreFrequencies
+  for (int j = 0; j < nHarmonic; ++j)
+    logSum += std::log(std::max(cfg.manoeuvreFrequencies[static_cast<size_t>(j)], 1e-6));
+  const double centre = nHarmonic > 0 ? std::exp(logSum / nHarmonic) : 0.0;
   for (int j = 0; j < kMaxModels; ++j) {
     ModelSpec m;
+    m_omegaRatio[j] = 0.0;
     if (j < nm) {
       m.manoeuvring = nm == 1 || (j >= 1 && j <= nManoeuvre);
       if (rest && j == nm - 1) {
         m.kind = ModelSpec::REST;
         m.sigma = cfg.sigmaDriftRest;
       } else if (harmonic && m.manoeuvring) {
+        const bool isPeriodic = periodic && j == nManoeuvre; // the last manoeuvring model, at the centre
         m.kind = ModelSpec::HARMONIC;
-        m.omega = cfg.manoeuvreFrequencies[static_cast<size_t>(nm == 1 ? 0 : j - 1)];
-        m.sigma = cfg.sigmaJerkHarmonic;
+        m.omega = isPeriodic ? centre : cfg.manoeuvreFrequencies[static_cast<size_t>(nm == 1 ? 0 : j - 1)];
+        m.sigma = isPeriodic ? cfg.sigmaJerkPeriodic : cfg.sigmaJerkHarmonic;
+        m_omegaRatio[j] = centre > 0.0 ? m.omega / centre : 0.0;
       } else if (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_SINGER_JERK ||
                  (cfg.motionModel == vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK && m.manoeuvring)) {
         m.kind = ModelSpec::JERK;
@@ -37,38 +46,22 @@ void ModelBank::configure(const vpTargetMotionEstimatorConfig &cfg)
     }
     m_model[j] = m;
   }
-  // The bank's centre: the geometric mean of the harmonic models' frequencies.
-  double logSum = 0.0;
-  int nHarmonic = 0;
-  for (int j = 0; j < nm; ++j)
-    if (m_model[j].kind == ModelSpec::HARMONIC) {
-      logSum += std::log(std::max(m_model[j].omega, 1e-6));
-      ++nHarmonic;
-    }
-  const double centre = nHarmonic > 0 ? std::exp(logSum / nHarmonic) : 0.0;
-  m_adaptive = cfg.adaptiveFrequency;
+  m_adaptive = cfg.adaptiveFrequency && harmonic;
   m_dt = cfg.dt;
   m_velocityNoise = cfg.velocityNoise;
-  m_frequencyTimeConstant = cfg.frequencyTimeConstant;
   m_minFrequency = cfg.minManoeuvreFrequency;
   m_maxFrequency = cfg.maxManoeuvreFrequency;
   m_alpha = a;
   m_nModels = nm;
   m_restIndex = rest ? nm - 1 : -1;
   m_omegaCentre0 = centre;
-  for (int j = 0; j < kMaxModels; ++j)
-    m_omegaRatio[j] =
-        (j < nm && m_model[j].kind == ModelSpec::HARMONIC && centre > 0.0) ? m_model[j].omega / centre : 0.0;
   reset();
 }
 
 void ModelBank::reset()
 {
-  m_vMean.setZero();
-  m_varV = m_varA = 0.0;
-  m_momentsStarted = false;
   m_omegaCentre = 0.0; // 0 without harmonic models, else back to where the bank was configured
-  setCentreFrequency(m_omegaCentre0);
+  applyCentre(m_omegaCentre0);
 }
 
 int ModelBank::manoeuvringCount() const
@@ -89,6 +82,12 @@ bool ModelBank::anyJerk() const
 
 void ModelBank::setCentreFrequency(double centre)
 {
+  if (centre > 0.0)
+    applyCentre(std::min(std::max(centre, m_minFrequency), m_maxFrequency));
+}
+
+void ModelBank::applyCentre(double centre)
+{
   if (!(centre > 0.0) || centre == m_omegaCentre)
     return;
   m_omegaCentre = centre;
@@ -97,26 +96,5 @@ void ModelBank::setCentreFrequency(double centre)
       m_model[j].omega = centre * m_omegaRatio[j];
       modelMatrices(m_model[j], m_alpha, m_dt, m_velocityNoise, m_Phi[j], m_Q[j]);
     }
-}
-
-void ModelBank::adaptFrequency(const Vec12 &x)
-{
-  if (!m_adaptive || m_omegaCentre0 <= 0.0)
-    return;
-  const Vec3 v = x.segment<3>(3), acc = x.segment<3>(6);
-  if (!m_momentsStarted) {
-    m_vMean = v;
-    m_momentsStarted = true;
-    return;
-  }
-  const double k = std::min(1.0, m_dt / m_frequencyTimeConstant);
-  m_vMean += k * (v - m_vMean);
-  m_varV += k * ((v - m_vMean).squaredNorm() - m_varV);
-  m_varA += k * (acc.squaredNorm() - m_varA);
-  if (m_varV < 0.09)
-    return;
-  const double w = std::min(std::max(std::sqrt(m_varA / m_varV), m_minFrequency), m_maxFrequency);
-  if (std::fabs(std::log(w / m_omegaCentre)) > 0.02)
-    setCentreFrequency(w);
 }
 } // namespace vpTargetEstimation

@@ -1,7 +1,7 @@
 /*
  * Internal to visp_estimation (not installed): the bank of motion models of vpTargetMotionEstimator, built from the
  * configuration, with each model's discrete transition and process noise, and the re-centring of the harmonic models
- * on the target's estimated frequency (adaptiveFrequency).
+ * on the target's fitted frequency (adaptiveFrequency).
  * GPL-2.0-or-later.
  */
 #ifndef VP_TARGET_MODEL_BANK_H
@@ -13,7 +13,8 @@ namespace vpTargetEstimation {
 /*!
   The models of the filter. Model 0 is the quiet one of the IMM (the only one without interactingModels: then it is
   the manoeuvring model), models 1 to M the manoeuvring ones (one per manoeuvreFrequencies entry for
-  MOTION_MANOEUVRE_HARMONIC, else one), the last one the rest model (restModel, IMM only).
+  MOTION_MANOEUVRE_HARMONIC, then, with adaptiveFrequency, the periodic model at the centre frequency with
+  sigmaJerkPeriodic; else one), the last one the rest model (restModel, IMM only).
 */
 class ModelBank
 {
@@ -41,23 +42,22 @@ public:
   //! Centre frequency of the harmonic models now [rad/s] (the geometric mean of their frequencies); 0 without any.
   double centreFrequency() const { return m_omegaCentre; }
 
-  //! Moves the harmonic models to \p centre times their configured ratios (their matrices recomputed); ignored when
-  //! \p centre is not > 0 or is the current centre.
+  //! True when the harmonic models follow the target's frequency (adaptiveFrequency with harmonic models).
+  bool adaptive() const { return m_adaptive && m_omegaCentre0 > 0.0; }
+  /*!
+    Moves the harmonic models to \p centre, clamped to [minManoeuvreFrequency, maxManoeuvreFrequency], times their
+    ratios to the configured centre (the periodic model: 1), their matrices recomputed; ignored when \p centre is
+    not > 0 or the clamped value is the current centre.
+  */
   void setCentreFrequency(double centre);
 
-  /*!
-    adaptiveFrequency: for a harmonic motion the acceleration is the velocity's oscillating part turned by 90 deg
-    and scaled by omega, so omega^2 = E|a_T|^2 / E|v_T - E v_T|^2. Both moments are exponential averages (time
-    constant frequencyTimeConstant) of the combined estimate \p x of a step; once the velocity's oscillating part
-    exceeds 0.3 m/s RMS, the bank is re-centred on the estimate (clamped to [minManoeuvreFrequency,
-    maxManoeuvreFrequency]) when it moved by more than 2 %. Does nothing without adaptiveFrequency or harmonic models.
-  */
-  void adaptFrequency(const Vec12 &x);
-
 private:
+  // Moves the harmonic models to \p centre (> 0, not clamped) times their ratios.
+  void applyCentre(double centre);
+
   bool m_adaptive = false;
   double m_dt = 0.05, m_velocityNoise = 0.0;
-  double m_frequencyTimeConstant = 4.0, m_minFrequency = 0.3, m_maxFrequency = 3.0;
+  double m_minFrequency = 0.3, m_maxFrequency = 3.0;
   double m_alpha = 1.0;
   ModelSpec m_model[kMaxModels];
   Mat12 m_Phi[kMaxModels]; // transition over dt per model
@@ -65,11 +65,7 @@ private:
   int m_nModels = 1;
   int m_restIndex = -1;
 
-  // Running moments of the estimated target velocity and acceleration, the bank's centre frequency (configured and
-  // now) and each harmonic model's frequency relative to it.
-  Vec3 m_vMean = Vec3::Zero();
-  double m_varV = 0.0, m_varA = 0.0;
-  bool m_momentsStarted = false;
+  // The bank's centre frequency (configured and now) and each harmonic model's frequency relative to it.
   double m_omegaCentre0 = 0.0, m_omegaCentre = 0.0;
   double m_omegaRatio[kMaxModels] = {};
 };

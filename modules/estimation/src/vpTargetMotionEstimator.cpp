@@ -9,6 +9,7 @@
 #include <visp3/core/vpException.h>
 
 #include "vpTargetBearingRangeMeasurement.h"
+#include "vpTargetFrequencyFit.h"
 #include "vpTargetInteractingModels.h"
 #include "vpTargetModelBank.h"
 #include "vpTargetStateHistory.h"
@@ -25,6 +26,9 @@ void fail(const char *msg)
 {
   throw vpException(vpException::badValue, msg);
 }
+
+//! Steps between two fits of the target's frequency (adaptiveFrequency).
+constexpr long long kFrequencyFitInterval = 5;
 
 //! Square root of the largest eigenvalue of the 3 x 3 block of \p P at (\p i, \p i).
 double largestStd(const Mat12 &P, int i)
@@ -52,6 +56,7 @@ struct vpTargetMotionEstimator::Impl
   InteractingModels imm;
   BearingRangeMeasurement measurement;
   StateHistory history;
+  FrequencyFit frequencyFit;
 
   long long lastFusedStep = -1;
   double lastNIS = 0.0;
@@ -66,17 +71,20 @@ struct vpTargetMotionEstimator::Impl
     // The only step that can fail after validate() is the allocation of the history: it comes first, so that a
     // failure leaves the object unchanged.
     StateHistory newHistory(cfg.maxLatencySteps + 1);
+    FrequencyFit newFit(cfg);
     config = cfg;
     bank.configure(cfg);
     imm.configure(cfg, bank);
     measurement.configure(cfg);
     history.swap(newHistory);
+    frequencyFit = std::move(newFit);
     clear();
   }
 
   void clear()
   {
     history.clear();
+    frequencyFit.clear();
     bank.reset();
     lastFusedStep = -1;
     lastNIS = 0.0;
@@ -240,14 +248,19 @@ void vpTargetMotionEstimator::propagate(const vpColVector &v_W, const vpQuaterni
   StepRecord &e = d.history.advance();
   e.vW = Vec3(v_W[0], v_W[1], v_W[2]);
   e.RWB = R;
+  e.sW.setZero();
   if (first)
     return;
   ++d.stepsSinceUpdate;
   const StepRecord &prev = d.history.at(1);
-  if (prev.hasState) {
-    d.bank.adaptFrequency(prev.x);
-    d.predict(prev, e);
+  e.sW = prev.sW + 0.5 * d.config.dt * (prev.vW + e.vW);
+  if (d.bank.adaptive() && d.history.step() % kFrequencyFitInterval == 0) {
+    double w = 0.0;
+    if (d.frequencyFit.fit(d.history.step(), w))
+      d.bank.setCentreFrequency(w);
   }
+  if (prev.hasState)
+    d.predict(prev, e);
 }
 
 vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vpColVector &n_C, double r,
@@ -273,6 +286,8 @@ vpTargetMotionEstimator::vpUpdateStatus vpTargetMotionEstimator::update(const vp
     return UPDATE_TOO_OLD;
 
   StepRecord &e = d.history.at(stepsAgo);
+  // Every measurement, also one the gate will reject: the fit weighs them all alike and is not fooled by one.
+  d.frequencyFit.add(measStep, d.measurement.position(e.RWB, n, r) + e.sW);
   vpUpdateStatus status;
   if (!e.hasState) {
     const Mat3 RWC = d.measurement.cameraToWorld(e.RWB);

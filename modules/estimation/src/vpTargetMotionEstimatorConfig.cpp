@@ -49,7 +49,13 @@ void vpTargetMotionEstimatorConfig::validate() const
         if (!(w > 0.0))
           fail("manoeuvreFrequencies", "entries must be > 0 with adaptiveFrequency (the bank keeps their ratios)");
   }
-  requirePositive("frequencyTimeConstant", frequencyTimeConstant);
+  if (!std::isfinite(frequencyWindow) || !(frequencyWindow > 0.0) || frequencyWindow > 600.0)
+    fail("frequencyWindow", "must be finite and in (0, 600] s");
+  if (frequencyWindow / dt > 100000.0)
+    fail("frequencyWindow", "must span at most 100000 steps of dt");
+  if (!std::isfinite(minPeriodicFraction) || minPeriodicFraction < 0.0 || minPeriodicFraction > 1.0)
+    fail("minPeriodicFraction", "must be finite and in [0, 1]");
+  requireNonNegative("sigmaJerkPeriodic", sigmaJerkPeriodic);
   if (!std::isfinite(minManoeuvreFrequency) || !(minManoeuvreFrequency > 0.0) || minManoeuvreFrequency > 100.0)
     fail("minManoeuvreFrequency", "must be finite and in (0, 100] rad/s");
   if (!std::isfinite(maxManoeuvreFrequency) || maxManoeuvreFrequency < minManoeuvreFrequency ||

@@ -17,6 +17,7 @@ endif()
 if(TARGET visp_estimation)
   vispnmpc_add_gtest(testTargetEstimationParts
     testTargetBearingRangeMeasurement.cpp
+    testTargetFrequencyFit.cpp
     testTargetInteractingModels.cpp
     testTargetModelBank.cpp
     testTargetProcessModel.cpp

@@ -21,7 +21,9 @@ TEST(TargetMotionEstimatorDefaults, DefaultsAreTheFlightConfiguration)
   EXPECT_EQ(cfg.sigmaJerkHarmonic, 1.0);
   EXPECT_TRUE(cfg.adaptiveFrequency);
   EXPECT_EQ(cfg.manoeuvreFrequencies, std::vector<double>({1.0}));
-  EXPECT_EQ(cfg.frequencyTimeConstant, 4.0);
+  EXPECT_EQ(cfg.frequencyWindow, 8.0);
+  EXPECT_EQ(cfg.minPeriodicFraction, 0.5);
+  EXPECT_EQ(cfg.sigmaJerkPeriodic, 0.1);
   EXPECT_TRUE(cfg.interactingModels);
   EXPECT_TRUE(cfg.restModel);
   EXPECT_EQ(cfg.sigmaDriftRest, 0.01);

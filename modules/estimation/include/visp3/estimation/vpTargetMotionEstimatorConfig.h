@@ -40,10 +40,13 @@
   \f$2\sigma_h^2/\tau\f$, \f$\sigma_h\f$ = \e sigmaJerkHarmonic): the mean prediction
   \f$a_T(t) = a_0\cos\omega t + (j_0/\omega)\sin\omega t\f$ follows a target whose acceleration turns through
   the turn. With \e adaptiveFrequency (default, one model starting at 1 rad/s) the bank follows the target's
-  frequency, estimated as \f$\hat\omega^2 = E|a_T|^2 / E|v_T - E v_T|^2\f$ over \e frequencyTimeConstant: one
-  model on the frequency predicts a reversal better than fixed models on either side of it, whose mixed predictions
-  bracket it. Without it, the models keep their configured frequencies. The mode chain switches from a model to
-  each other one with probability \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted without the rest model).
+  frequency, the maximum-likelihood frequency of a sinusoid fitted to the measured target positions of the last \e
+  frequencyWindow seconds (accepted once it explains \e minPeriodicFraction of their variance about a linear drift),
+  and one more harmonic model, the periodic model, sits at that frequency with the small jerk noise \e
+  sigmaJerkPeriodic: for a target that keeps its period it averages the range noise over several periods, where
+  \e sigmaJerkHarmonic lets the other model follow a change of the manoeuvre within one. Without it, the models keep
+  their configured frequencies. The mode chain switches from a model to each other one with probability
+  \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted without the rest model).
 
   Rest model (\e restModel, any IMM): \f$v_T = a_T = j_T = 0\f$, the position a random walk (\e sigmaDriftRest), so
   that a target at rest is averaged over seconds; it starts at probability 0 and is entered slowly (\e
@@ -97,8 +100,8 @@ public:
   };
   //! Most entries of manoeuvreFrequencies.
   static constexpr int kMaxManoeuvreFrequencies = 7;
-  //! Most models of the IMM: the quiet one, the manoeuvring ones and the rest model.
-  static constexpr int kMaxModels = 2 + kMaxManoeuvreFrequencies;
+  //! Most models of the IMM: the quiet one, the harmonic ones, the periodic one and the rest model.
+  static constexpr int kMaxModels = 3 + kMaxManoeuvreFrequencies;
 
   double dt = 0.05; //!< Step of propagate() [s], > 0.
   //! Motion model (see the class description): the quiet Singer model and harmonic manoeuvre models.
@@ -115,13 +118,22 @@ public:
   */
   std::vector<double> manoeuvreFrequencies = {1.0};
   /*!
-    true (MOTION_MANOEUVRE_HARMONIC): the harmonic models follow the target's frequency. The bank keeps its shape
-    (each frequency relative to the geometric mean of manoeuvreFrequencies, which is where it starts) and is
-    re-centred on the estimate \f$\hat\omega^2 = E|a_T|^2 / E|v_T - E v_T|^2\f$ of the target's oscillation, the
-    moments averaged over frequencyTimeConstant (doc/target_estimation.md, "Adaptive frequency").
+    true (MOTION_MANOEUVRE_HARMONIC): the harmonic models follow the target's frequency, and the periodic model
+    (sigmaJerkPeriodic) is added at it. The bank keeps its shape (each frequency relative to the geometric mean of
+    manoeuvreFrequencies, which is where it starts) and is re-centred on the frequency of the sinusoid fitted to the
+    measured target positions of the last frequencyWindow seconds, once the fit is accepted (minPeriodicFraction;
+    doc/target_estimation.md, "Adaptive frequency").
   */
   bool adaptiveFrequency = true;
-  double frequencyTimeConstant = 4.0; //!< Averaging time of the frequency estimate [s], > 0.
+  //! Length of the window of measured target positions the frequency is fitted to [s], in (0, 600], at most 100000
+  //! steps of dt. Default 8: more than one period of the slowest manoeuvre tracked (0.8 rad/s).
+  double frequencyWindow = 8.0;
+  //! The fitted frequency is used once the sinusoid explains at least this fraction of the variance of the window's
+  //! positions about their linear drift, in [0, 1]: a target at rest or moving without a period is not given one.
+  double minPeriodicFraction = 0.5;
+  //! Jerk noise of the periodic model (adaptiveFrequency), as sigmaJerkHarmonic [m/s^3], >= 0. Default 0.1: a
+  //! target that keeps its period and amplitude.
+  double sigmaJerkPeriodic = 0.1;
   double minManoeuvreFrequency = 0.3; //!< Lower clamp of the bank's centre frequency [rad/s], > 0.
   double maxManoeuvreFrequency = 3.0; //!< Upper clamp of the bank's centre frequency [rad/s], >= minManoeuvreFrequency.
   //! Jerk noise of the harmonic models: white noise of density \f$2\sigma^2/\tau\f$ on \f$j_T\f$ [m/s^3], >= 0.
