@@ -7,8 +7,8 @@
 
 namespace vpTargetEstimation {
 namespace {
-constexpr int kGridPoints = 40;     // logarithmic grid over the searched band
-constexpr int kGoldenSteps = 14;    // golden-section steps in the best grid cell (its width shrinks by 0.618 each)
+constexpr int kGridPoints = 40;         // logarithmic grid over the searched band
+constexpr int kGoldenSteps = 14;        // golden-section steps in the best grid cell (its width shrinks by 0.618 each)
 constexpr double kTinyVariance = 1e-12; // below it the samples do not move: no fit
 } // namespace
 

@@ -59,8 +59,8 @@ std::vector<double> feed(FrequencyFit &fit, std::mt19937 &rng, long long k0, lon
     const double t = k * dt;
     if (u(rng) >= keep)
       continue;
-    const Vec3 y = Vec3(4.0, -1.0, 1.5) + drift * t + A * std::cos(w * t + phi) * dir +
-                   Vec3(noise(rng), noise(rng), noise(rng));
+    const Vec3 y =
+        Vec3(4.0, -1.0, 1.5) + drift * t + A * std::cos(w * t + phi) * dir + Vec3(noise(rng), noise(rng), noise(rng));
     fit.add(k, y);
     times.push_back(t);
   }
@@ -115,7 +115,7 @@ TEST(TargetFrequencyFit, GivesNoPeriodToNoiseOrADrift)
   std::mt19937 rng(3);
   for (int i = 0; i < 100; ++i) {
     FrequencyFit rest(cfg), drift(cfg);
-    feed(rest, rng, 0, 161, cfg.dt, 1.0, 0.0, Vec3(1, 0, 0), Vec3::Zero(), 0.2);                  // at rest
+    feed(rest, rng, 0, 161, cfg.dt, 1.0, 0.0, Vec3(1, 0, 0), Vec3::Zero(), 0.2);          // at rest
     feed(drift, rng, 0, 161, cfg.dt, 1.0, 0.0, Vec3(1, 0, 0), Vec3(1.5, -0.5, 0.0), 0.2); // constant velocity
     double est = -1.0;
     EXPECT_FALSE(rest.fit(160, est));

@@ -212,17 +212,17 @@ TEST(TargetInteractingModels, ModeProbabilitiesFollowBayesRule)
 
 TEST(TargetInteractingModels, InitialProbabilitiesShareThePriorOfTheManoeuvre)
 {
-  Config cfg; // quiet, harmonic, rest
+  Config cfg; // quiet, two harmonic models, the periodic model, rest
   cfg.manoeuvreFrequencies = {0.7, 1.4};
   ModelBank bank;
   bank.configure(cfg);
   double mu[kMaxModels];
   InteractingModels::initialProbabilities(bank, mu);
   EXPECT_DOUBLE_EQ(mu[0], 1.0 - InteractingModels::priorManoeuvre);
-  EXPECT_DOUBLE_EQ(mu[1], InteractingModels::priorManoeuvre / 2);
-  EXPECT_DOUBLE_EQ(mu[2], InteractingModels::priorManoeuvre / 2);
-  EXPECT_EQ(mu[3], 0.0); // the rest model is earned
-  EXPECT_NEAR(mu[0] + mu[1] + mu[2] + mu[3], 1.0, 1e-15);
+  for (int j = 1; j <= 3; ++j)
+    EXPECT_DOUBLE_EQ(mu[j], InteractingModels::priorManoeuvre / 3) << j;
+  EXPECT_EQ(mu[4], 0.0); // the rest model is earned
+  EXPECT_NEAR(mu[0] + mu[1] + mu[2] + mu[3] + mu[4], 1.0, 1e-15);
   cfg.interactingModels = false;
   cfg.manoeuvreFrequencies = {1.0};
   bank.configure(cfg);

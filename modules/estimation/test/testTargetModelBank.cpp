@@ -118,7 +118,7 @@ TEST(TargetModelBank, PeriodicModelFollowsTheCentreWithinTheBand)
   cfg.manoeuvreFrequencies = {0.5, 2.0};
   ModelBank bank;
   bank.configure(cfg);
-  ASSERT_EQ(bank.size(), 5); // quiet, 0.5, 2.0, periodic, rest
+  ASSERT_EQ(bank.size(), 5);                    // quiet, 0.5, 2.0, periodic, rest
   EXPECT_NEAR(bank.model(3).omega, 1.0, 1e-15); // the periodic model sits at the centre
   bank.setCentreFrequency(1.5);
   EXPECT_NEAR(bank.model(1).omega, 0.75, 1e-15);
