@@ -236,6 +236,8 @@ const std::vector<Entry> &table()
           "estimator rate of the switch into the rest model [1/s]"),
       num("est_sigma_jh", FIELD(controllers.nmpc.estimator.sigmaJerkHarmonic), 0, 100, false,
           "estimator harmonic models' jerk noise [m/s^3]"),
+      num("est_sigma_jp", FIELD(controllers.nmpc.estimator.sigmaJerkPeriodic), 0, 100, false,
+          "estimator periodic model's jerk noise [m/s^3] (est_adaptive)"),
       choice("est_model", FIELD(controllers.nmpc.estimator.motionModel),
              {{"harmonic", vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_HARMONIC},
               {"jerk", vpTargetMotionEstimatorConfig::MOTION_MANOEUVRE_JERK}},

@@ -113,9 +113,10 @@ TEST(TargetMotionEstimator, HarmonicBankPredictsReversingAndWeavingTargetsBest)
 
 TEST(TargetMotionEstimator, AdaptiveFrequencyFindsTheTargetsFrequency)
 {
-  // One harmonic model that follows the frequency (from 1 rad/s) against the fixed bank (0.7, 1.4 rad/s), with the
-  // flight adapter's quiet model; gates of 1.2 m at 0.8, 1.33 and 2.2 rad/s (peak speed = omega x amplitude) and the
-  // S path (1.57 rad/s laterally, 3.6 m/s forward); 0.5 px / 1 %, 20 s, the frequency averaged over the last 5 s.
+  // One harmonic model that follows the fitted frequency (from 1 rad/s, with the periodic model) against the fixed
+  // bank (0.7, 1.4 rad/s), with the flight adapter's quiet model; gates of 1.2 m at 0.8, 1.33 and 2.2 rad/s (peak speed
+  // = omega x amplitude) and the S path (1.57 rad/s laterally, 3.6 m/s forward); 0.5 px / 1 %, 20 s, the frequency
+  // averaged over the last 5 s.
   const struct
   {
     const char *name;
@@ -137,7 +138,8 @@ TEST(TargetMotionEstimator, AdaptiveFrequencyFindsTheTargetsFrequency)
     std::printf("[%s, 0.5 px / 1 %%] estimated frequency %.3f rad/s; RMS error of the 1 s displacement prediction: "
                 "bank 0.7, 1.4 rad/s %.3f m, adaptive %.3f m\n",
                 tg.name, w, errBank, errAdaptive);
-    EXPECT_NEAR(w / tg.omega, 1.0, 0.1) << tg.name;
+    // Measured: within 0.1 % (the targets keep their period exactly; the fit's error is at the Cramer-Rao bound).
+    EXPECT_NEAR(w / tg.omega, 1.0, 0.01) << tg.name;
     EXPECT_LT(errAdaptive, errBank) << tg.name;
   }
 }
