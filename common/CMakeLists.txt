@@ -1,7 +1,7 @@
 # Helpers shared by the programs of example/, tutorial/ and apps/ (not installed): running a helper program without a
 # shell, the output-folder policy (run record, lock, files created new and renamed into place, interrupted-run
 # marker), checked input files and strict numbers (vpInputFile.h), the command line (CLI11) and JSON (nlohmann-json).
-add_library(vispnmpc_app STATIC src/vpProgramSpawn.cpp src/vpOutputFolder.cpp src/vpOutputFile.cpp src/vpProgramArgs.cpp
+add_library(vispnmpc_app STATIC src/vpProgramSpawn.cpp src/vpOutputFolder.cpp src/vpOutputFile.cpp src/vpNewFile.cpp src/vpProgramArgs.cpp
   src/vpProgramCli.cpp src/vpProgramJson.cpp src/vpRunStatistics.cpp)
 target_include_directories(vispnmpc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vispnmpc_app SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <dirent.h>
 #include <fcntl.h>
+#include <streambuf>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -163,6 +164,64 @@ inline bool writeAll(int fd, const char *data, size_t n)
   }
   return true;
 }
+//! The stream buffer of a file the program writes: every write checked (the first error is kept, later writes are
+//! dropped), the bytes fingerprinted; closeFile() reports the first error of any write or of the close.
+class CheckedBuffer : public std::streambuf
+{
+public:
+  explicit CheckedBuffer(int fd) : m_fd(fd), m_data(1 << 16) { setp(m_data.data(), m_data.data() + m_data.size()); }
+  int fd() const { return m_fd; }
+  int error() const { return m_errno; }
+  //! The fingerprint of the bytes written so far.
+  std::string fingerprint() const { return m_fingerprint.text(); }
+  //! Writes the buffer out; closes the descriptor (checked). Returns 0, else errno.
+  int closeFile()
+  {
+    if (sync() != 0 && m_errno == 0)
+      m_errno = EIO;
+    if (m_fd >= 0) {
+      if (::close(m_fd) != 0 && m_errno == 0)
+        m_errno = errno;
+      m_fd = -1;
+    }
+    return m_errno;
+  }
+  void abandon()
+  {
+    if (m_fd >= 0)
+      ::close(m_fd);
+    m_fd = -1;
+  }
+
+protected:
+  int_type overflow(int_type c) override
+  {
+    if (sync() != 0)
+      return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override
+  {
+    const size_t n = static_cast<size_t>(pptr() - pbase());
+    if (n == 0)
+      return m_errno == 0 ? 0 : -1;
+    if (m_errno == 0 && (m_fd < 0 || !writeAll(m_fd, pbase(), n)))
+      m_errno = m_fd < 0 ? EBADF : errno;
+    m_fingerprint.add(pbase(), n);
+    setp(m_data.data(), m_data.data() + m_data.size());
+    return m_errno == 0 ? 0 : -1;
+  }
+
+private:
+  int m_fd;
+  int m_errno = 0;
+  std::vector<char> m_data;
+  Fingerprint m_fingerprint;
+};
 } // namespace vpOutputFolderIo
 
 #endif

@@ -15,11 +15,13 @@
 // detected centre to the true projection of the tag centre), preempted (frames whose wall time exceeds their thread
 // CPU time by more than 1 ms: the detection waited for a core) and, for the ROI modes, roi_only (frames the ROI
 // answered without the full frame).
-// --pace_ms=P (before the benchmark options) sleeps P ms before each detection, as a camera loop blocks until its
-// frame arrives; by default the frames are detected back to back (the process never sleeps).
-// --frames_csv=DIR (before the benchmark options) writes DIR/<resolution>_<mode>.csv, one row per frame: scenario,
-// frame, wall and thread CPU time (ms), detection mode, searched ROI, detected, tag in image, centre error, true tag
-// box side (px): which frames are slow, and whether they spent the time detecting (CPU) or waiting for a core.
+// --pace_ms=P (0 <= P <= 10000) sleeps P ms before each detection, as a camera loop blocks until its frame arrives;
+// by default the frames are detected back to back (the process never sleeps).
+// --frames_csv=DIR writes DIR/<resolution>_<mode>.csv for every benchmark the filter selects, one row per frame of
+// its last run: scenario, frame, wall and thread CPU time (ms), detection mode, searched ROI, detected, tag in image,
+// centre error, true tag box side (px): which frames are slow, and whether they spent the time detecting (CPU) or
+// waiting for a core. Each file is new (vpNewFile): an existing name, a link or a missing DIR is refused with exit
+// status 2 before any benchmark runs, and the files take their names when the run is complete.
 #include "benchMain.h"
 
 #include <benchmark/benchmark.h>
@@ -31,6 +33,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -40,14 +43,27 @@
 #include <visp3/apriltag/vpAprilTagFeatureDetector.h>
 #include <visp3/apriltag/vpAprilTagMeasurement.h>
 #include <visp3/apriltag/vpAprilTagRenderer.h>
+#include <visp3/common_app/vpInputFile.h>
+#include <visp3/common_app/vpNewFile.h>
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/flight/vpQuadrotorNMPCController.h>
+#include <visp3/nmpc/vpNMPCSolver.h>
 #include <visp3/quadrotor/vpQuadrotorScenario.h>
 
 namespace {
 std::string g_framesDir; // --frames_csv=DIR, empty: no per-frame output
-double g_paceMs = 0.0;   // --pace_ms=P: sleep P ms before each detection (a camera loop waiting for its frame)
+// The per-frame tables of the selected benchmarks, by csv name: the file (created before the run) and the rows of
+// the benchmark's last run, written into it when the run is complete.
+struct FramesCsv
+{
+  std::unique_ptr<vpNewFile> file;
+  std::string rows;
+};
+std::map<std::string, FramesCsv> g_framesCsv;
+const char *kFramesCsvHeader =
+    "scenario,frame,wall_ms,cpu_ms,mode,roi_u0,roi_v0,roi_w,roi_h,detected,in_image,centre_err_px,tag_side_px\n";
+double g_paceMs = 0.0; // --pace_ms=P: sleep P ms before each detection (a camera loop waiting for its frame)
 
 struct Frame
 {
@@ -170,21 +186,15 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
   std::vector<double> ms, cpu, err;
   int frames = 0, detections = 0, roiOnly = 0, inImage = 0, preempted = 0;
   vpImage<unsigned char> I;
-  std::unique_ptr<FILE, int (*)(FILE *)> csv(nullptr, &std::fclose);
-  if (!g_framesDir.empty()) {
-    csv.reset(std::fopen((g_framesDir + "/" + csvName + ".csv").c_str(), "w"));
-    if (!csv) {
-      state.SkipWithError(("cannot write " + g_framesDir + "/" + csvName + ".csv").c_str());
-      return;
-    }
-    std::fprintf(csv.get(), "scenario,frame,wall_ms,cpu_ms,mode,roi_u0,roi_v0,roi_w,roi_h,detected,in_image,"
-                            "centre_err_px,tag_side_px\n");
-  }
+  const auto csvIt = g_framesCsv.find(csvName);
+  std::string *csv = csvIt == g_framesCsv.end() ? nullptr : &csvIt->second.rows;
   for (auto _ : state) {
     ms.clear();
     cpu.clear();
     err.clear();
     frames = detections = roiOnly = inImage = preempted = 0;
+    if (csv)
+      *csv = kFramesCsvHeader;
     for (const Flight &f : flights()) {
       // The scenario's intrinsics scaled to the benchmarked width (same field of view; the principal point keeps
       // its relative place, the vertical one follows the height).
@@ -222,10 +232,12 @@ void BM_AprilTag(benchmark::State &state, unsigned int width, unsigned int heigh
           ++roiOnly;
         if (csv) {
           const vpRect &r = detector.getLastRoi();
-          std::fprintf(csv.get(), "%s,%d,%.4f,%.4f,%d,%.0f,%.0f,%.0f,%.0f,%d,%d,%.4f,%.1f\n", f.scenario.c_str(), k,
-                       ms.back(), cpu.back(), static_cast<int>(detector.getLastDetectionMode()), r.getLeft(),
-                       r.getTop(), r.getWidth(), r.getHeight(), found ? 1 : 0, in ? 1 : 0, e,
-                       tagBoxSide(cam, cMo, f.tagSize));
+          char row[512];
+          std::snprintf(row, sizeof(row), "%s,%d,%.4f,%.4f,%d,%.0f,%.0f,%.0f,%.0f,%d,%d,%.4f,%.1f\n",
+                        f.scenario.c_str(), k, ms.back(), cpu.back(), static_cast<int>(detector.getLastDetectionMode()),
+                        r.getLeft(), r.getTop(), r.getWidth(), r.getHeight(), found ? 1 : 0, in ? 1 : 0, e,
+                        tagBoxSide(cam, cMo, f.tagSize));
+          *csv += row;
         }
         ++k;
       }
@@ -262,22 +274,56 @@ void registerAll()
     }
   }
 }
+
+// The csv name of a benchmark ("BM_AprilTag/376x240/roi/iterations:1/manual_time" -> "376x240_roi").
+std::string csvNameOf(const std::string &benchmark)
+{
+  const size_t a = benchmark.find('/'), b = benchmark.find('/', a + 1), c = benchmark.find('/', b + 1);
+  return benchmark.substr(a + 1, b - a - 1) + "_" + benchmark.substr(b + 1, c - b - 1);
+}
 } // namespace
 
 int main(int argc, char **argv)
 {
-  // Our own option first (Google Benchmark rejects the options it does not know).
+  // Our own options first (Google Benchmark rejects the options it does not know).
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     const char *prefix = "--frames_csv=", *pace = "--pace_ms=";
-    if (std::strncmp(argv[i], prefix, std::strlen(prefix)) == 0)
+    if (std::strncmp(argv[i], prefix, std::strlen(prefix)) == 0) {
       g_framesDir = argv[i] + std::strlen(prefix);
-    else if (std::strncmp(argv[i], pace, std::strlen(pace)) == 0)
-      g_paceMs = std::atof(argv[i] + std::strlen(pace));
-    else
+      if (g_framesDir.empty()) {
+        std::fprintf(stderr, "error: --frames_csv: a folder is required\nRun %s --help for more information.\n",
+                     argv[0]);
+        return 2;
+      }
+    } else if (std::strncmp(argv[i], pace, std::strlen(pace)) == 0) {
+      const std::string text = argv[i] + std::strlen(pace);
+      if (!vpStrictNumber(text, g_paceMs) || !(g_paceMs >= 0.0 && g_paceMs <= 1e4)) {
+        std::fprintf(stderr,
+                     "error: --pace_ms=%s: expected a number of ms in [0, 10000]\n"
+                     "Run %s --help for more information.\n",
+                     text.c_str(), argv[0]);
+        return 2;
+      }
+    } else {
       argv[kept++] = argv[i];
+    }
   }
   argc = kept;
   registerAll();
-  return benchRunNMPC(argc, argv); // the closed-loop benchmarks fly the NMPC as a control program does
+  benchMainHooks hooks;
+  hooks.beforeRun = &vpNMPCSolver::tuneProcessForRealTime; // the closed-loop flights fly the NMPC as a program does
+  if (!g_framesDir.empty()) {
+    hooks.prepare = [](const std::vector<std::string> &names) {
+      for (const std::string &n : names)
+        g_framesCsv[csvNameOf(n)].file = std::make_unique<vpNewFile>(g_framesDir + "/" + csvNameOf(n) + ".csv");
+    };
+    hooks.finish = [] {
+      for (auto &c : g_framesCsv) {
+        *c.second.file << c.second.rows;
+        c.second.file->commit();
+      }
+    };
+  }
+  return benchMain(argc, argv, hooks);
 }

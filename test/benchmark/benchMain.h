@@ -1,27 +1,37 @@
 /*
- * The main() body of the NMPC benchmarks after their own set-up: the process-wide real-time tuning of the NMPC
- * (vpNMPCSolver::tuneProcessForRealTime(), so that a solve is measured as a control program runs it), then Google
- * Benchmark's initialisation, run and shutdown.
+ * The main() of every benchmark program: Google Benchmark's command line, with the report file of
+ * --benchmark_out=FILE (and the BENCHMARK_OUT environment variable) written by the program under the output policy
+ * of doc/robustness.md: FILE must be a new name (an existing file, a link or a missing folder is refused with exit
+ * status 2 before any benchmark runs), the report is written under a temporary name next to it and takes its name
+ * (link(2), never over an existing name) only when complete. --benchmark_out_format is json (default), csv or
+ * console, as Google Benchmark's.
  *
- *   int main(int argc, char **argv) { return benchRunNMPC(argc, argv); }
+ *   int main(int argc, char **argv) { return benchMain(argc, argv); }
  */
 #ifndef BENCH_MAIN_H
 #define BENCH_MAIN_H
 
-#include <visp3/nmpc/vpNMPCSolver.h>
+#include <functional>
+#include <string>
+#include <vector>
 
-#include <benchmark/benchmark.h>
-
-//! Runs the registered benchmarks; 1 on an argument Google Benchmark does not know.
-inline int benchRunNMPC(int argc, char **argv)
+//! What a program adds to the run (all optional).
+struct benchMainHooks
 {
-  vpNMPCSolver::tuneProcessForRealTime();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv))
-    return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+  //! Process-wide set-up before the first benchmark runs (e.g. vpNMPCSolver::tuneProcessForRealTime).
+  std::function<void()> beforeRun;
+  //! Given the names of the benchmarks the filter selects, before any runs: creates the program's own outputs
+  //! (throws vpOutputFolderRefused to refuse the command line, exit 2).
+  std::function<void(const std::vector<std::string> &)> prepare;
+  //! After the run, before the report takes its name: completes the program's own outputs (throws on an error).
+  std::function<void()> finish;
+};
+
+/*!
+  Runs the benchmarks the command line selects. Exit status: 0; 2 on a usage error (an unknown argument, a bad
+  --benchmark_out value or format, an output refused, no benchmark matching the filter when a report is asked for);
+  1 when the report or an output cannot be written.
+*/
+int benchMain(int argc, char **argv, const benchMainHooks &hooks = {});
 
 #endif

@@ -15,6 +15,8 @@
 #include <numeric>
 #include <vector>
 
+#include <visp3/nmpc/vpNMPCSolver.h>
+
 namespace {
 constexpr int kFlights = 3;
 
@@ -106,5 +108,7 @@ const bool kRegistered = [] {
 
 int main(int argc, char **argv)
 {
-  return benchRunNMPC(argc, argv); // measured as a control program runs it (process-wide, explicit tuning)
+  benchMainHooks hooks;
+  hooks.beforeRun = &vpNMPCSolver::tuneProcessForRealTime; // measured as a control program runs it
+  return benchMain(argc, argv, hooks);
 }

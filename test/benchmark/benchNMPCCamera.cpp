@@ -3,6 +3,7 @@
 // nmpcCameraLoop.h, vpSimulatorCamera) until convergence. Each benchmark iteration flies every pose once and pools
 // the per-step times; the reported time is the median step, counters give p99, mean, max, the same statistics in
 // thread CPU time (which other processes sharing the machine do not inflate) and the mean Ceres iterations, in ms.
+#include "benchMain.h"
 #include "nmpcCameraLoop.h"
 
 #include <benchmark/benchmark.h>
@@ -52,4 +53,7 @@ void BM_NMPCCamera(benchmark::State &state)
 
 BENCHMARK(BM_NMPCCamera)->Arg(10)->Arg(20)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 
-BENCHMARK_MAIN();
+int main(int argc, char **argv)
+{
+  return benchMain(argc, argv);
+}

@@ -1,4 +1,6 @@
 // Benchmark: CPU time of a simulated 20 s flight (20 Hz control, 1 kHz inner loop) and of one control period.
+#include "benchMain.h"
+
 #include <benchmark/benchmark.h>
 
 #include <visp3/quadrotor/vpQuadrotorIbvsController.h>
@@ -32,4 +34,7 @@ static void BM_SimulatorControlPeriod(benchmark::State &state)
 }
 BENCHMARK(BM_SimulatorControlPeriod)->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char **argv)
+{
+  return benchMain(argc, argv);
+}

@@ -14,7 +14,7 @@ if(TARGET visp_apriltag)
   set(_i 0)
   foreach(_f ${VISPNMPC_SEQUENCE_FUZZ_FILES})
     add_executable(fuzz_${_f}_replay fuzz_sequence_files.cpp fuzz_replay_main.cpp)
-    target_link_libraries(fuzz_${_f}_replay PRIVATE visp_apriltag ${VISP_LIBRARIES})
+    target_link_libraries(fuzz_${_f}_replay PRIVATE visp_apriltag vispnmpc_app ${VISP_LIBRARIES})
     target_compile_definitions(fuzz_${_f}_replay PRIVATE FUZZ_SEQUENCE_FILE=${_i})
     target_compile_options(fuzz_${_f}_replay PRIVATE -Wall -Wextra)
     file(GLOB _corpus_${_f} ${CMAKE_CURRENT_SOURCE_DIR}/corpus-${_f}/*)
@@ -36,7 +36,7 @@ if(NOT (TARGET visp_nmpc AND TARGET visp_sphere))
   return()
 endif()
 
-set(_fuzz_libs visp_nmpc visp_sphere ${VISP_LIBRARIES})
+set(_fuzz_libs visp_nmpc visp_sphere vispnmpc_app ${VISP_LIBRARIES}) # vispnmpc_app: the finding file, new
 
 add_executable(fuzz_feature_task_replay fuzz_feature_task.cpp fuzz_replay_main.cpp)
 target_link_libraries(fuzz_feature_task_replay PRIVATE ${_fuzz_libs})

@@ -11,6 +11,7 @@
  * Build with clang (see test/fuzz/CMakeLists.txt, option VISPNMPC_BUILD_FUZZERS), or with any compiler as the
  * replay driver fuzz_feature_task_replay (fuzz_replay_main.cpp).
  */
+#include <visp3/common_app/vpNewFile.h>
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpException.h>
 #include <visp3/core/vpImagePoint.h>
@@ -43,11 +44,12 @@ size_t g_inputSize = 0;
 [[noreturn]] void finding(const char *what, int line)
 {
   std::fprintf(stderr, "FUZZ FINDING (line %d) in operation '%s': %s\n", line, g_op, what);
-  // libFuzzer saves the input itself (crash-*); the replay driver relies on this copy.
-  if (FILE *f = std::fopen("fuzz-finding.bin", "wb")) {
-    std::fwrite(g_input, 1, g_inputSize, f);
-    std::fclose(f);
-    std::fprintf(stderr, "input written to fuzz-finding.bin (%zu bytes)\n", g_inputSize);
+  // libFuzzer saves the input itself (crash-*); the replay driver relies on this copy, a new file of its own name.
+  try {
+    const std::string path = vpWriteNewUniqueFile(".", "fuzz-finding", "bin", g_input, g_inputSize);
+    std::fprintf(stderr, "input written to %s (%zu bytes)\n", path.c_str(), g_inputSize);
+  } catch (const vpException &e) {
+    std::fprintf(stderr, "input not written: %s\n", e.getStringMessage().c_str());
   }
   std::abort();
 }

@@ -1,12 +1,14 @@
 /*
- * Replay driver for fuzz_feature_task.cpp when libFuzzer is not available (any compiler): runs the target on every
- * file given on the command line (e.g. a corpus or crash-* reproducers) and on a fixed set of pseudo-random inputs.
- * Exit code 0 when nothing aborted.
+ * Replay driver of a fuzz target when libFuzzer is not available (any compiler): runs the target on every file given
+ * on the command line (e.g. a corpus or crash-* reproducers) and on a fixed set of pseudo-random inputs. Exit code 0
+ * when nothing aborted; 2 when an input cannot be used (missing, not a regular file, e.g. a FIFO, a device or a
+ * folder, or larger than 64 MiB): every input is checked before the first one runs, read as the programs read
+ * theirs (vpReadInputBytes: never waiting on a FIFO, never reading without end).
  */
+#include <visp3/common_app/vpInputFile.h>
+
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,14 +17,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int main(int argc, char **argv)
 {
-  size_t files = 0;
+  const size_t maxBytes = 64u * 1024u * 1024u;
   for (int i = 1; i < argc; ++i) {
-    std::ifstream f(argv[i], std::ios::binary);
-    if (!f) {
-      std::fprintf(stderr, "cannot read %s\n", argv[i]);
+    try {
+      vpCheckInputFile(argv[i], maxBytes);
+    } catch (const vpException &e) {
+      std::fprintf(stderr, "error: %s\n", e.getStringMessage().c_str());
       return 2;
     }
-    const std::vector<char> d((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  }
+  size_t files = 0;
+  for (int i = 1; i < argc; ++i) {
+    std::string d;
+    try {
+      d = vpReadInputBytes(argv[i], maxBytes); // the exact bytes (a byte order mark too)
+    } catch (const vpException &e) {
+      std::fprintf(stderr, "error: %s\n", e.getStringMessage().c_str());
+      return 2;
+    }
     LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t *>(d.data()), d.size());
     ++files;
   }

@@ -37,7 +37,7 @@ endif()
 
 # The output-folder policy and the input-file checks of every program (output_policy.sh): one case per class.
 if(TARGET tutorial-nmpc-quadrotor AND TARGET nmpc-montecarlo AND TARGET tutorial-nmpc-apriltag-recorded)
-  foreach(_case folders concurrent inputs shards write-error scripts)
+  foreach(_case folders concurrent inputs shards write-error scripts programs)
     add_test(NAME output-policy-${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_policy.sh ${_case} ${CMAKE_BINARY_DIR}/bin
               ${CMAKE_CURRENT_BINARY_DIR}/policy ${PROJECT_SOURCE_DIR})

@@ -11,7 +11,10 @@
 #                 a final name and INCOMPLETE with the reason; a closed stdout does not fail a run;
 #   scripts       the figure and report scripts and ./run clean never replace or remove a file the project did not
 #                 write, never write through a link, and keep the programs' folders reusable; their inputs are
-#                 checked like the programs' (a FIFO or a device refused, never waited on).
+#                 checked like the programs' (a FIFO or a device refused, never waited on);
+#   programs      the benchmarks' --benchmark_out and bench-apriltag's --frames_csv write new files only (a user's
+#                 file or a planted link is refused with exit 2 and left as it was, a fresh name gets the complete
+#                 report); the fuzz replay drivers refuse a FIFO, a device or a folder as input (exit 2, no wait).
 # Usage: output_policy.sh CASE BIN_DIR WORK_DIR SOURCE_DIR
 set -uo pipefail
 CASE="$1"; BIN="$(cd "$2" && pwd)"; WORK="$3/$1"; SRC="$(cd "$4" && pwd)"
@@ -30,7 +33,7 @@ fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 expect_rc() {
   local what="$1" want="$2" pattern="$3"; shift 3
   [ "${1:-}" = "--" ] && shift
-  timeout 120 "$@" > "$WORK/stdout" 2> "$WORK/stderr"
+  timeout "${EXPECT_TIMEOUT:-120}" "$@" > "$WORK/stdout" 2> "$WORK/stderr"
   RC=$?
   if [ "$RC" = 124 ]; then fail "$what: hangs"; return; fi
   if [ "$RC" != "$want" ]; then fail "$what: exit $RC (want $want)"; head -5 "$WORK/stderr" >&2; return; fi
@@ -337,6 +340,82 @@ case "$CASE" in
     [ -f root/out/fl-notes.txt ] && [ -f root/out/doc/user.html ] || fail "run clean: removed a user file in out/"
     grep -q "my edit" root/out/fl-edited/metrics.json 2> /dev/null || fail "run clean: removed a run file edited since"
     [ -e root/out/fl-edited/log.csv ] && fail "run clean: an unchanged run file is left"
+    ;;
+  programs)
+    # The benchmark programs, each with one benchmark of well under a second (bench-apriltag's flights: a few s).
+    benches=()
+    for b in bench-nmpc:BM_NMPC/stationary/10/ bench-nmpc-camera:BM_NMPCCamera/10/ \
+      bench-quadrotor-simulator:BM_SimulatorControlPeriod bench-apriltag:BM_AprilTag/376x240/full_dec2/; do
+      if [ -x "$BIN/${b%%:*}" ]; then benches+=("$b"); else echo "note: ${b%%:*} not built" >&2; fi
+    done
+    echo secret > outside.json
+    for b in "${benches[@]}"; do
+      prog="$BIN/${b%%:*}"; name="${b%%:*}"; filter="--benchmark_filter=${b#*:}"
+      args=("$filter" --benchmark_min_time=0.01)
+      mkdir -p "$name"
+      # A user's file of the report's name: untouched (content and inode), exit 2 naming it, no other file.
+      echo '{"mine": 1}' > "$name/user.json"; ino=$(stat -c %i "$name/user.json")
+      expect_rc "$name --benchmark_out=a user file" 2 "user.json" -- "$prog" "${args[@]}" \
+        --benchmark_out="$name/user.json"
+      [ "$(cat "$name/user.json")" = '{"mine": 1}' ] && [ "$(stat -c %i "$name/user.json")" = "$ino" ] ||
+        fail "$name: the user's file was changed"
+      # A planted link (to a file, dangling): not followed, the target untouched, exit 2.
+      ln -s "$WORK/outside.json" "$name/link.json"; ln -s "$WORK/$name/absent.json" "$name/dangling.json"
+      for l in link dangling; do
+        expect_rc "$name --benchmark_out=a $l" 2 "$l.json" -- "$prog" "${args[@]}" --benchmark_out="$name/$l.json"
+        [ "$(readlink "$name/$l.json")" != "" ] || fail "$name: the $l was replaced"
+      done
+      [ "$(cat outside.json)" = secret ] || fail "$name: wrote through the planted link"
+      [ -e "$name/absent.json" ] && fail "$name: created the dangling link's target"
+      expect_rc "$name --benchmark_out into a missing folder" 2 "does not exist" -- "$prog" "${args[@]}" \
+        --benchmark_out="$name/missing/r.json"
+      [ "$(ls -A "$name" | LC_ALL=C sort | tr '\n' ' ')" = "dangling.json link.json user.json " ] ||
+        fail "$name: a refused run left files: $(ls -A "$name")"
+      # A fresh name: the complete report, valid JSON with the benchmark's result; no temporary file left.
+      expect_rc "$name --benchmark_out=a new file" 0 "" -- "$prog" "${args[@]}" --benchmark_out="$name/new.json"
+      /usr/bin/python3 -c 'import json, sys; r = json.load(open(sys.argv[1]))["benchmarks"]
+assert len(r) >= 1 and r[0]["name"].startswith(sys.argv[2]), r' "$name/new.json" "${b#*:}" ||
+        fail "$name: new.json is not the complete JSON report"
+      [ "$(ls -A "$name" | grep -c partial)" = 0 ] || fail "$name: a temporary file is left"
+      # The same name again: now an existing file, refused and kept.
+      sum=$(sha256sum < "$name/new.json")
+      expect_rc "$name --benchmark_out=its own previous report" 2 "new.json" -- "$prog" "${args[@]}" \
+        --benchmark_out="$name/new.json"
+      [ "$(sha256sum < "$name/new.json")" = "$sum" ] || fail "$name: the previous report was changed"
+    done
+    # bench-apriltag --frames_csv=DIR: new files only, refused before any benchmark runs.
+    if [ -x "$BIN/bench-apriltag" ]; then
+      AT=("$BIN/bench-apriltag" --benchmark_filter=BM_AprilTag/376x240/full_dec2/)
+      mkdir -p frames; echo "my table" > frames/376x240_full_dec2.csv
+      expect_rc "bench-apriltag --frames_csv over a user file" 2 "376x240_full_dec2.csv" -- "${AT[@]}" \
+        --frames_csv=frames
+      [ "$(cat frames/376x240_full_dec2.csv)" = "my table" ] || fail "bench-apriltag: the user's table was changed"
+      rm frames/376x240_full_dec2.csv; ln -s "$WORK/outside.json" frames/376x240_full_dec2.csv
+      expect_rc "bench-apriltag --frames_csv over a planted link" 2 "376x240_full_dec2.csv" -- "${AT[@]}" \
+        --frames_csv=frames
+      [ "$(cat outside.json)" = secret ] && [ -L frames/376x240_full_dec2.csv ] ||
+        fail "bench-apriltag: wrote through the planted link"
+      rm frames/376x240_full_dec2.csv
+      expect_rc "bench-apriltag --frames_csv into a new name" 0 "" -- "${AT[@]}" --frames_csv=frames
+      head -1 frames/376x240_full_dec2.csv 2> /dev/null | grep -q '^scenario,frame,wall_ms' &&
+        [ "$(wc -l < frames/376x240_full_dec2.csv)" -gt 100 ] || fail "bench-apriltag: no complete per-frame table"
+      [ "$(ls -A frames)" = 376x240_full_dec2.csv ] || fail "bench-apriltag: other files in DIR: $(ls -A frames)"
+    fi
+    # The fuzz replay drivers: a FIFO, a device and a folder as input exit 2 at once, naming it; a corpus file
+    # replays (exit 0).
+    mkfifo input.fifo; mkdir -p input.dir
+    for t in feature_task camera_xml sequence_json states_csv png_frame; do
+      prog="$BIN/fuzz_${t}_replay"
+      [ -x "$prog" ] || { fail "fuzz_${t}_replay is not built"; continue; }
+      corpus="$SRC/test/fuzz/corpus-$t"; [ "$t" = feature_task ] && corpus="$SRC/test/fuzz/corpus"
+      EXPECT_TIMEOUT=20 expect_rc "fuzz_${t}_replay with a FIFO" 2 "input.fifo is a FIFO" -- "$prog" input.fifo
+      EXPECT_TIMEOUT=20 expect_rc "fuzz_${t}_replay with /dev/zero" 2 "/dev/zero is a character device" -- \
+        "$prog" /dev/zero
+      EXPECT_TIMEOUT=20 expect_rc "fuzz_${t}_replay with a folder" 2 "input.dir is a folder" -- "$prog" input.dir
+      first="$(find "$corpus" -maxdepth 1 -type f | LC_ALL=C sort | head -1)"
+      expect_rc "fuzz_${t}_replay with a corpus file" 0 "" -- "$prog" "$first"
+      grep -q "replayed 1 files" "$WORK/stdout" || fail "fuzz_${t}_replay: the corpus file was not replayed"
+    done
     ;;
   *)
     echo "unknown case $CASE" >&2; exit 2 ;;

@@ -104,10 +104,10 @@ inline void vpCheckInputFile(const std::string &path, size_t maxBytes = vpInputF
 }
 
 /*!
-  The content of the regular file \e path (vpCheckInputFile() rules), read whole; a UTF-8 byte order mark at its
-  start is dropped. \exception vpException::ioError naming the file.
+  The bytes of the regular file \e path (vpCheckInputFile() rules), read whole and unchanged.
+  \exception vpException::ioError naming the file.
 */
-inline std::string vpReadInputFile(const std::string &path, size_t maxBytes = vpInputFileMaxBytes)
+inline std::string vpReadInputBytes(const std::string &path, size_t maxBytes = vpInputFileMaxBytes)
 {
   size_t size = 0;
   const int fd = vpInputFileDetail::openChecked(path, maxBytes, size);
@@ -133,6 +133,16 @@ inline std::string vpReadInputFile(const std::string &path, size_t maxBytes = vp
     }
   }
   ::close(fd);
+  return text;
+}
+
+/*!
+  The content of the regular file \e path (vpCheckInputFile() rules), read whole; a UTF-8 byte order mark at its
+  start is dropped. \exception vpException::ioError naming the file.
+*/
+inline std::string vpReadInputFile(const std::string &path, size_t maxBytes = vpInputFileMaxBytes)
+{
+  std::string text = vpReadInputBytes(path, maxBytes);
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0)
     text.erase(0, 3);
   return text;

@@ -23,9 +23,9 @@
 
 /*!
   \class vpOutputFolderRefused
-  \brief The output folder cannot be used (it holds something this program did not write, another run uses it, a
-  link is planted in it): the programs exit with status 2, as for any other bad command-line value, and the folder
-  is left as it was.
+  \brief The output folder or file cannot be used (the folder holds something this program did not write, another
+  run uses it, a link is planted in it; an output file's name is taken, vpNewFile): the programs exit with status 2,
+  as for any other bad command-line value, and the folder or file is left as it was.
 */
 class vpOutputFolderRefused : public vpException
 {
