@@ -3,6 +3,8 @@ if(TARGET visp_nmpc AND TARGET visp_sphere)
   vispnmpc_add_gtest(testRobustness testNMPCOutage.cpp testNMPCSolverTrouble.cpp testBadInputWalk.cpp
     LIBS visp_nmpc visp_sphere ${VISP_LIBRARIES})
 endif()
+# The single output files of the programs (benchmark reports, per-frame tables, fuzzing findings) and exact inputs.
+vispnmpc_add_gtest(testOutputFiles testNewFile.cpp LIBS vispnmpc_app)
 
 if(TARGET nmpc-montecarlo)
   # 4 short runs per controller, twice (1 and 2 threads): no crash, no NaN, identical runs.csv up to timing columns.
