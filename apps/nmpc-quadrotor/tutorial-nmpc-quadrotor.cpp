@@ -9,7 +9,6 @@
  */
 #include <cstdlib>
 #include <ctime>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>

@@ -313,6 +313,11 @@ int main(int argc, char **argv)
   registerAll();
   benchMainHooks hooks;
   hooks.beforeRun = &vpNMPCSolver::tuneProcessForRealTime; // the closed-loop flights fly the NMPC as a program does
+  hooks.help = "\nbench-apriltag's own options:\n"
+               "  --frames_csv=DIR  DIR/<resolution>_<mode>.csv for every selected benchmark, one row per frame of\n"
+               "                    its last run; new files only (refused with exit status 2 before any benchmark\n"
+               "                    runs when a name is taken), named when the run is complete\n"
+               "  --pace_ms=P       sleep P ms (0 to 10000) before each detection, as a camera loop waits\n";
   if (!g_framesDir.empty()) {
     hooks.prepare = [](const std::vector<std::string> &names) {
       for (const std::string &n : names)

@@ -85,6 +85,18 @@ std::vector<std::string> selectedBenchmarks()
   return out;
 }
 
+std::string g_help; // the program's own options
+
+void printHelp()
+{
+  benchmark::PrintDefaultHelp();
+  std::printf("\n--benchmark_out=FILE writes the report to a new file only: an existing name (a file, a link), a\n"
+              "missing folder or an unknown --benchmark_out_format is refused with exit status 2 before any\n"
+              "benchmark runs. The report is written as FILE's stem.partial-PID.ext and takes its name when the\n"
+              "run is complete, never over an existing name.\n%s",
+              g_help.c_str());
+}
+
 int usage(const char *program, const std::string &message)
 {
   std::fprintf(stderr, "error: %s\n", message.c_str());
@@ -113,7 +125,8 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
     }
   }
   argc = kept;
-  benchmark::Initialize(&argc, argv);
+  g_help = hooks.help;
+  benchmark::Initialize(&argc, argv, &printHelp);
   if (benchmark::ReportUnrecognizedArguments(argc, argv))
     return 2;
   if (!outGiven)

@@ -25,6 +25,8 @@ struct benchMainHooks
   std::function<void(const std::vector<std::string> &)> prepare;
   //! After the run, before the report takes its name: completes the program's own outputs (throws on an error).
   std::function<void()> finish;
+  //! The program's own options, for --help (printed after Google Benchmark's).
+  std::string help;
 };
 
 /*!

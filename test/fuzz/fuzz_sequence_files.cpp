@@ -81,9 +81,14 @@ const std::string &folder()
     if (!mkdtemp(tmpl))
       finding("cannot create a temporary folder");
     const std::string *d = new std::string(tmpl);
-    std::ofstream(*d + "/camera.xml") << kCameraXml;
-    std::ofstream(*d + "/sequence.json") << kSequenceJson;
-    std::ofstream(*d + "/states.csv") << kStatesCsv;
+    for (const auto &file : {std::make_pair("camera.xml", kCameraXml), std::make_pair("sequence.json", kSequenceJson),
+                             std::make_pair("states.csv", kStatesCsv)}) {
+      std::ofstream f(*d + "/" + file.first);
+      f << file.second;
+      f.close();
+      if (!f)
+        finding("cannot write the valid sequence into the private folder");
+    }
     std::atexit([] {
       for (const char *n : kNames)
         std::remove((folder() + "/" + n).c_str());
@@ -129,9 +134,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
   const std::string dir = folder();
   const std::string path = dir + "/" + kNames[FUZZ_SEQUENCE_FILE];
-  {
+  { // the input replaces the file in the private folder (the harness's own file); a failed write is no replay
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
     f.write(reinterpret_cast<const char *>(data), static_cast<std::streamsize>(size));
+    f.close();
+    if (!f)
+      finding("cannot write the input into the private folder");
   }
   try {
 #if FUZZ_SEQUENCE_FILE < 3
