@@ -81,7 +81,9 @@ vpNewFile::vpNewFile(const std::string &path) : std::ostream(nullptr), m_path(pa
 
 std::string vpNewFile::getTemporaryPath() const
 {
-  return (m_dir == "." && m_path.find('/') == std::string::npos ? std::string() : m_dir + "/") + m_partial;
+  if (m_path.find('/') == std::string::npos)
+    return m_partial;
+  return (m_dir == "/" ? m_dir : m_dir + "/") + m_partial;
 }
 
 vpNewFile::~vpNewFile()

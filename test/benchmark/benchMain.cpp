@@ -157,11 +157,8 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
       if (hooks.prepare)
         hooks.prepare(names);
     }
-  } catch (const vpOutputFolderRefused &e) {
+  } catch (const vpException &e) { // refused, or not writable (e.g. no permission): nothing has run
     return usage(argv[0], e.getStringMessage());
-  } catch (const vpException &e) {
-    std::fprintf(stderr, "error: %s\n", e.getStringMessage().c_str());
-    return 1;
   }
   if (hooks.beforeRun)
     hooks.beforeRun();

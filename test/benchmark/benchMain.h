@@ -30,9 +30,9 @@ struct benchMainHooks
 };
 
 /*!
-  Runs the benchmarks the command line selects. Exit status: 0; 2 on a usage error (an unknown argument, a bad
-  --benchmark_out value or format, an output refused, no benchmark matching the filter when a report is asked for);
-  1 when the report or an output cannot be written.
+  Runs the benchmarks the command line selects. Exit status: 0; 2 on a usage error, before any benchmark runs (an
+  unknown argument, a bad --benchmark_out value or format, an output refused or not creatable, no benchmark matching
+  the filter when a report is asked for); 1 when the report or an output cannot be written after the run.
 */
 int benchMain(int argc, char **argv, const benchMainHooks &hooks = {});
 
