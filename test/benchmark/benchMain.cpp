@@ -7,6 +7,7 @@
 #include "benchMain.h"
 
 #include <visp3/common_app/vpNewFile.h>
+#include <visp3/common_app/vpProgramCli.h>
 
 #include <benchmark/benchmark.h>
 
@@ -101,12 +102,13 @@ int usage(const char *program, const std::string &message)
 {
   std::fprintf(stderr, "error: %s\n", message.c_str());
   std::fprintf(stderr, "Run %s --help for more information.\n", program);
-  return 2;
+  return vpExitUsage;
 }
 } // namespace
 
 int benchMain(int argc, char **argv, const benchMainHooks &hooks)
 {
+  vpProgramStart(); // SIGPIPE and SIGXFSZ ignored (write errors are reported), closed standard streams on /dev/null
   // --benchmark_out=FILE and --benchmark_out_format=F are this program's (the last one given counts, as in Google
   // Benchmark); without them, the environment's value Google Benchmark read.
   std::string out, format;
@@ -128,7 +130,7 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
   g_help = hooks.help;
   benchmark::Initialize(&argc, argv, &printHelp);
   if (benchmark::ReportUnrecognizedArguments(argc, argv))
-    return 2;
+    return vpExitUsage;
   if (!outGiven)
     out = benchmark::FLAGS_benchmark_out;
   if (!formatGiven)
@@ -143,7 +145,7 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
   if (benchmark::FLAGS_benchmark_list_tests) { // only the names are printed: no report, no output
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
-    return 0;
+    return vpExitSuccess;
   }
   std::unique_ptr<vpNewFile> file;
   try {
@@ -162,7 +164,7 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
   }
   if (hooks.beforeRun)
     hooks.beforeRun();
-  int status = 0;
+  int status = vpExitSuccess;
   try {
     if (file) {
       // The library's reporter of --benchmark_format (it owns it).
@@ -184,7 +186,7 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
     }
   } catch (const vpException &e) {
     std::fprintf(stderr, "error: %s\n", e.getStringMessage().c_str());
-    status = 1;
+    status = vpExitFailure;
   }
   benchmark::Shutdown();
   return status;
