@@ -3,6 +3,8 @@ if(TARGET visp_nmpc AND TARGET visp_sphere)
   vispnmpc_add_gtest(testRobustness testNMPCOutage.cpp testNMPCSolverTrouble.cpp testBadInputWalk.cpp
     LIBS visp_nmpc visp_sphere ${VISP_LIBRARIES})
 endif()
+# The single output files of the programs (benchmark reports, per-frame tables, fuzzing findings) and exact inputs.
+vispnmpc_add_gtest(testOutputFiles testNewFile.cpp LIBS vispnmpc_app)
 
 if(TARGET nmpc-montecarlo)
   # 4 short runs per controller, twice (1 and 2 threads): no crash, no NaN, identical runs.csv up to timing columns.
@@ -37,7 +39,7 @@ endif()
 
 # The output-folder policy and the input-file checks of every program (output_policy.sh): one case per class.
 if(TARGET tutorial-nmpc-quadrotor AND TARGET nmpc-montecarlo AND TARGET tutorial-nmpc-apriltag-recorded)
-  foreach(_case folders concurrent inputs shards write-error scripts)
+  foreach(_case folders concurrent inputs shards write-error scripts programs)
     add_test(NAME output-policy-${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_policy.sh ${_case} ${CMAKE_BINARY_DIR}/bin
               ${CMAKE_CURRENT_BINARY_DIR}/policy ${PROJECT_SOURCE_DIR})
