@@ -27,10 +27,13 @@ void InteractingModels::configure(const vpTargetMotionEstimatorConfig &cfg, cons
 void InteractingModels::initialProbabilities(const ModelBank &bank, double *mu)
 {
   const int nModels = bank.size();
-  const int nManoeuvring = bank.manoeuvringCount();
+  int nManoeuvring = 0; // the manoeuvring models the bank admits now
   for (int j = 0; j < nModels; ++j)
-    mu[j] = nModels == 1
-                ? 1.0
+    nManoeuvring += bank.model(j).manoeuvring && bank.admits(j) ? 1 : 0;
+  for (int j = 0; j < nModels; ++j)
+    mu[j] = nModels == 1 ? 1.0
+            : !bank.admits(j)
+                ? 0.0
                 : (bank.model(j).manoeuvring ? priorManoeuvre / nManoeuvring
                                              : (bank.model(j).kind == ModelSpec::REST ? 0.0 : 1.0 - priorManoeuvre));
 }
@@ -50,8 +53,9 @@ void InteractingModels::predict(const ModelBank &bank, const StepRecord &from, c
     double c[kMaxModels];
     for (int j = 0; j < nModels; ++j) {
       c[j] = 0.0;
-      for (int i = 0; i < nModels; ++i)
-        c[j] += m_Pi[i][j] * from.mu[i];
+      if (bank.admits(j))
+        for (int i = 0; i < nModels; ++i)
+          c[j] += m_Pi[i][j] * from.mu[i];
       Vec12 x0 = Vec12::Zero();
       Mat12 P0 = Mat12::Zero();
       if (c[j] > 1e-300) {

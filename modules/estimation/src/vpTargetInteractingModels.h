@@ -26,16 +26,18 @@ public:
   double transitionProbability(int i, int j) const { return m_Pi[i][j]; }
 
   /*!
-    Mode probabilities at (re-)initialisation: the manoeuvring models share priorManoeuvre, the quiet model has the
-    rest; the rest model starts at 0: it has to be earned, at restEntryRate (a far target hides its motion in the
-    range noise and would look at rest). One model: probability 1.
+    Mode probabilities at (re-)initialisation: the manoeuvring models the bank admits share priorManoeuvre, the
+    quiet model has the rest; the rest model starts at 0: it has to be earned, at restEntryRate (a far target hides
+    its motion in the range noise and would look at rest); a model the bank does not admit (the periodic model before
+    a fitted frequency) has 0. One model: probability 1.
   */
   static void initialProbabilities(const ModelBank &bank, double *mu);
 
   /*!
     Prediction from \p from to \p to (the next step), the vehicle's displacement \p u taken out of the position.
     IMM: mixing first (model j starts from the mixture of the models weighted by mu_{i|j} = Pi_ij mu_i / c_j,
-    c_j = sum_i Pi_ij mu_i), then each model's prediction; the predicted mode probabilities are c. Then combine().
+    c_j = sum_i Pi_ij mu_i, 0 for a model the bank does not admit), then each model's prediction; the predicted mode
+    probabilities are c. Then combine().
   */
   void predict(const ModelBank &bank, const StepRecord &from, const Vec3 &u, StepRecord &to) const;
 

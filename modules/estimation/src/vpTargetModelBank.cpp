@@ -54,6 +54,7 @@ void ModelBank::configure(const vpTargetMotionEstimatorConfig &cfg)
   m_alpha = a;
   m_nModels = nm;
   m_restIndex = rest ? nm - 1 : -1;
+  m_periodicIndex = periodic ? nManoeuvre : -1;
   m_omegaCentre0 = centre;
   reset();
 }
@@ -61,6 +62,7 @@ void ModelBank::configure(const vpTargetMotionEstimatorConfig &cfg)
 void ModelBank::reset()
 {
   m_omegaCentre = 0.0; // 0 without harmonic models, else back to where the bank was configured
+  m_fitted = false;
   applyCentre(m_omegaCentre0);
 }
 
@@ -84,6 +86,14 @@ void ModelBank::setCentreFrequency(double centre)
 {
   if (centre > 0.0)
     applyCentre(std::min(std::max(centre, m_minFrequency), m_maxFrequency));
+}
+
+void ModelBank::setFittedFrequency(double omega)
+{
+  if (!(omega > 0.0))
+    return;
+  setCentreFrequency(omega);
+  m_fitted = true;
 }
 
 void ModelBank::applyCentre(double centre)

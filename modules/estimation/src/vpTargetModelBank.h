@@ -50,6 +50,16 @@ public:
     not > 0 or the clamped value is the current centre.
   */
   void setCentreFrequency(double centre);
+  //! setCentreFrequency() with the frequency a fit accepted: from then on (until reset()) the periodic model admits().
+  void setFittedFrequency(double omega);
+  //! Index of the periodic model, -1 without it.
+  int periodicIndex() const { return m_periodicIndex; }
+  /*!
+    False for the periodic model until a fitted frequency was set (setFittedFrequency()): a model so stiff, at a
+    frequency no fit has found, would take the probability of a target at rest by explaining its noise as a slow
+    oscillation. True for every other model.
+  */
+  bool admits(int j) const { return j != m_periodicIndex || m_fitted; }
 
 private:
   // Moves the harmonic models to \p centre (> 0, not clamped) times their ratios.
@@ -64,6 +74,8 @@ private:
   Mat12 m_Q[kMaxModels];   // process noise per model
   int m_nModels = 1;
   int m_restIndex = -1;
+  int m_periodicIndex = -1;
+  bool m_fitted = false;
 
   // The bank's centre frequency (configured and now) and each harmonic model's frequency relative to it.
   double m_omegaCentre0 = 0.0, m_omegaCentre = 0.0;

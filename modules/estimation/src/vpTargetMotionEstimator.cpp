@@ -257,7 +257,7 @@ void vpTargetMotionEstimator::propagate(const vpColVector &v_W, const vpQuaterni
   if (d.bank.adaptive() && d.history.step() % kFrequencyFitInterval == 0) {
     double w = 0.0;
     if (d.frequencyFit.fit(d.history.step(), w))
-      d.bank.setCentreFrequency(w);
+      d.bank.setFittedFrequency(w);
   }
   if (prev.hasState)
     d.predict(prev, e);
