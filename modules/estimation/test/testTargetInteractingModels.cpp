@@ -219,10 +219,28 @@ TEST(TargetInteractingModels, InitialProbabilitiesShareThePriorOfTheManoeuvre)
   double mu[kMaxModels];
   InteractingModels::initialProbabilities(bank, mu);
   EXPECT_DOUBLE_EQ(mu[0], 1.0 - InteractingModels::priorManoeuvre);
-  for (int j = 1; j <= 3; ++j)
-    EXPECT_DOUBLE_EQ(mu[j], InteractingModels::priorManoeuvre / 3) << j;
+  EXPECT_DOUBLE_EQ(mu[1], InteractingModels::priorManoeuvre / 2);
+  EXPECT_DOUBLE_EQ(mu[2], InteractingModels::priorManoeuvre / 2);
+  EXPECT_EQ(mu[3], 0.0); // the periodic model, before a fitted frequency
   EXPECT_EQ(mu[4], 0.0); // the rest model is earned
   EXPECT_NEAR(mu[0] + mu[1] + mu[2] + mu[3] + mu[4], 1.0, 1e-15);
+  // No probability flows into the periodic model before a fitted frequency; after one it takes its share.
+  InteractingModels imm;
+  imm.configure(cfg, bank);
+  StepRecord from, to;
+  for (int j = 0; j < bank.size(); ++j) {
+    from.mu[j] = mu[j];
+    from.Pm[j] = Mat12::Identity();
+  }
+  imm.predict(bank, from, Vec3::Zero(), to);
+  EXPECT_EQ(to.mu[3], 0.0);
+  EXPECT_NEAR(to.mu[0] + to.mu[1] + to.mu[2] + to.mu[4], 1.0, 1e-15);
+  bank.setFittedFrequency(1.2);
+  imm.predict(bank, from, Vec3::Zero(), to);
+  EXPECT_GT(to.mu[3], 0.0); // the Markov chain's switch into it
+  InteractingModels::initialProbabilities(bank, mu);
+  for (int j = 1; j <= 3; ++j)
+    EXPECT_DOUBLE_EQ(mu[j], InteractingModels::priorManoeuvre / 3) << j;
   cfg.interactingModels = false;
   cfg.manoeuvreFrequencies = {1.0};
   bank.configure(cfg);

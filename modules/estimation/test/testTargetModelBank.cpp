@@ -131,7 +131,15 @@ TEST(TargetModelBank, PeriodicModelFollowsTheCentreWithinTheBand)
   expectHarmonicTransition(bank.transition(3), cfg.maxManoeuvreFrequency, cfg.dt);
   bank.setCentreFrequency(0.01);
   EXPECT_EQ(bank.centreFrequency(), cfg.minManoeuvreFrequency);
+  // The periodic model is admitted once a fitted frequency was set, until reset().
+  EXPECT_EQ(bank.periodicIndex(), 3);
+  EXPECT_FALSE(bank.admits(3));
+  EXPECT_TRUE(bank.admits(1));
+  bank.setFittedFrequency(1.1);
+  EXPECT_TRUE(bank.admits(3));
+  EXPECT_NEAR(bank.model(3).omega, 1.1, 1e-15);
   bank.reset();
+  EXPECT_FALSE(bank.admits(3));
   EXPECT_NEAR(bank.centreFrequency(), 1.0, 1e-15);
   // Without adaptiveFrequency, or without the IMM, no periodic model.
   cfg.adaptiveFrequency = false;

@@ -43,9 +43,9 @@
   frequency, the maximum-likelihood frequency of a sinusoid fitted to the measured target positions of the last \e
   frequencyWindow seconds (accepted once it explains \e minPeriodicFraction of their variance about a linear drift),
   and one more harmonic model, the periodic model, sits at that frequency with the small jerk noise \e
-  sigmaJerkPeriodic: for a target that keeps its period it averages the range noise over several periods, where
-  \e sigmaJerkHarmonic lets the other model follow a change of the manoeuvre within one. Without it, the models keep
-  their configured frequencies. The mode chain switches from a model to each other one with probability
+  sigmaJerkPeriodic, admitted to the IMM once a fit was accepted: for a target that keeps its period it averages
+  the range noise over several periods, where \e sigmaJerkHarmonic lets the other model follow a change of the
+  manoeuvre within one. Without it, the models keep their configured frequencies. The mode chain switches from a model to each other one with probability
   \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted without the rest model).
 
   Rest model (\e restModel, any IMM): \f$v_T = a_T = j_T = 0\f$, the position a random walk (\e sigmaDriftRest), so
