@@ -45,8 +45,8 @@
   and one more harmonic model, the periodic model, sits at that frequency with the small jerk noise \e
   sigmaJerkPeriodic, admitted to the IMM once a fit was accepted: for a target that keeps its period it averages
   the range noise over several periods, where \e sigmaJerkHarmonic lets the other model follow a change of the
-  manoeuvre within one. Without it, the models keep their configured frequencies. The mode chain switches from a model to each other one with probability
-  \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted without the rest model).
+  manoeuvre within one. Without it, the models keep their configured frequencies. The mode chain switches from a
+  model to each other one with probability \f$(1 - e^{-\lambda dt})/(M-1)\f$ (M counted without the rest model).
 
   Rest model (\e restModel, any IMM): \f$v_T = a_T = j_T = 0\f$, the position a random walk (\e sigmaDriftRest), so
   that a target at rest is averaged over seconds; it starts at probability 0 and is entered slowly (\e
