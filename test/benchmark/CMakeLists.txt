@@ -13,6 +13,12 @@ if(VISPNMPC_BUILD_BENCHMARKS)
   if(TARGET visp_quadrotor)
     vispnmpc_add_program(bench-quadrotor-simulator benchQuadrotorSimulator.cpp LIBS visp_quadrotor vispnmpc_bench_main)
   endif()
+  # One control step of the target-motion estimator, with and without the frequency fit; one fit.
+  if(TARGET visp_estimation)
+    vispnmpc_add_program(bench-target-estimator benchTargetEstimator.cpp LIBS visp_estimation Eigen3::Eigen
+      vispnmpc_bench_main)
+    target_include_directories(bench-target-estimator PRIVATE ${CMAKE_SOURCE_DIR}/modules/estimation/src)
+  endif()
   if(TARGET visp_apriltag AND TARGET visp_flight)
     vispnmpc_add_program(bench-apriltag benchAprilTag.cpp LIBS visp_apriltag visp_flight visp_quadrotor
       vispnmpc_bench_main)

@@ -345,7 +345,8 @@ case "$CASE" in
     # The benchmark programs, each with one benchmark of well under a second (bench-apriltag's flights: a few s).
     benches=()
     for b in bench-nmpc:BM_NMPC/stationary/10/ bench-nmpc-camera:BM_NMPCCamera/10/ \
-      bench-quadrotor-simulator:BM_SimulatorControlPeriod bench-apriltag:BM_AprilTag/376x240/full_dec2/; do
+      bench-quadrotor-simulator:BM_SimulatorControlPeriod bench-apriltag:BM_AprilTag/376x240/full_dec2/ \
+      bench-target-estimator:BM_FrequencyFit; do
       if [ -x "$BIN/${b%%:*}" ]; then benches+=("$b"); else echo "note: ${b%%:*} not built" >&2; fi
     done
     echo secret > outside.json

@@ -65,15 +65,33 @@ bool FrequencyFit::select(long long now)
     m_total += m_d[i].squaredNorm();
   }
   m_span = -tMin;
+  m_tc = -0.5 * m_span; // the linear regressor centred on the window
+  m_g00 = static_cast<double>(m_n);
+  m_g01 = m_g11 = 0.0;
+  m_b0.setZero();
+  m_b1.setZero();
+  for (size_t i = 0; i < m_n; ++i) {
+    const double tau = m_t[i] - m_tc;
+    m_g01 += tau;
+    m_g11 += tau * tau;
+    m_b0 += m_d[i];
+    m_b1 += tau * m_d[i];
+  }
+  Eigen::Matrix2d G2;
+  G2 << m_g00, m_g01, m_g01, m_g11;
+  Eigen::Matrix<double, 2, 3> B2;
+  B2.row(0) = m_b0.transpose();
+  B2.row(1) = m_b1.transpose();
+  m_linear = (B2.transpose() * G2.ldlt().solve(B2)).trace();
   return m_total > kTinyVariance;
 }
 
-double FrequencyFit::explained(double w, double &linear) const
+double FrequencyFit::explained(double w) const
 {
-  Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
-  Eigen::Matrix<double, 4, 3> B = Eigen::Matrix<double, 4, 3>::Zero();
-  const double tc = -0.5 * m_span; // the linear regressor centred on the window
-  // cos / sin of w t by rotation from sample to sample (the samples lie on the control steps)
+  // The sums of the normal equations that depend on w (the [1, t] block is the selection's); per sample 15
+  // multiply-adds, cos / sin of w t by rotation from sample to sample (the samples lie on the control steps).
+  double sc = 0, ss = 0, stc = 0, sts = 0, scc = 0, sss = 0, scs = 0;
+  Vec3 bc = Vec3::Zero(), bs = Vec3::Zero();
   double c = std::cos(w * m_t[0]), s = std::sin(w * m_t[0]);
   const double c1 = std::cos(w * m_dt), s1 = std::sin(w * m_dt);
   for (size_t i = 0; i < m_n; ++i) {
@@ -88,14 +106,24 @@ double FrequencyFit::explained(double w, double &linear) const
       s = s * cg + c * sg;
       c = cn;
     }
-    const Eigen::Vector4d f(1.0, m_t[i] - tc, c, s);
-    G.selfadjointView<Eigen::Lower>().rankUpdate(f);
-    B += f * m_d[i].transpose();
+    const double tau = m_t[i] - m_tc;
+    sc += c;
+    ss += s;
+    stc += tau * c;
+    sts += tau * s;
+    scc += c * c;
+    sss += s * s;
+    scs += c * s;
+    bc += c * m_d[i];
+    bs += s * m_d[i];
   }
-  G.triangularView<Eigen::StrictlyUpper>() = G.transpose();
-  const Eigen::Matrix2d G2 = G.topLeftCorner<2, 2>();
-  const Eigen::Matrix<double, 2, 3> B2 = B.topRows<2>();
-  linear = (B2.transpose() * G2.ldlt().solve(B2)).trace();
+  Eigen::Matrix4d G;
+  G << m_g00, m_g01, sc, ss, m_g01, m_g11, stc, sts, sc, stc, scc, scs, ss, sts, scs, sss;
+  Eigen::Matrix<double, 4, 3> B;
+  B.row(0) = m_b0.transpose();
+  B.row(1) = m_b1.transpose();
+  B.row(2) = bc.transpose();
+  B.row(3) = bs.transpose();
   return (B.transpose() * G.ldlt().solve(B)).trace();
 }
 
@@ -108,10 +136,10 @@ bool FrequencyFit::fit(long long now, double &omega)
   if (!(lo < hi))
     return false;
   const double ratio = std::pow(hi / lo, 1.0 / (kGridPoints - 1));
-  double best = -1.0, bestW = lo, linear = 0.0;
+  double best = -1.0, bestW = lo;
   for (int g = 0; g < kGridPoints; ++g) {
     const double w = lo * std::pow(ratio, g);
-    const double e = explained(w, linear);
+    const double e = explained(w);
     if (e > best) {
       best = e;
       bestW = w;
@@ -121,30 +149,30 @@ bool FrequencyFit::fit(long long now, double &omega)
   const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = std::log(std::max(lo, bestW / ratio)), b = std::log(std::min(hi, bestW * ratio));
   double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-  double f1 = explained(std::exp(x1), linear), f2 = explained(std::exp(x2), linear);
+  double f1 = explained(std::exp(x1)), f2 = explained(std::exp(x2));
   for (int k = 0; k < kGoldenSteps; ++k) {
     if (f1 > f2) {
       b = x2;
       x2 = x1;
       f2 = f1;
       x1 = b - phi * (b - a);
-      f1 = explained(std::exp(x1), linear);
+      f1 = explained(std::exp(x1));
     } else {
       a = x1;
       x1 = x2;
       f1 = f2;
       x2 = a + phi * (b - a);
-      f2 = explained(std::exp(x2), linear);
+      f2 = explained(std::exp(x2));
     }
   }
   double w = std::exp(0.5 * (a + b));
-  double e = explained(w, linear);
+  double e = explained(w);
   if (best > e) { // the grid point beats the refinement (a flat or rounded peak)
     w = bestW;
-    e = explained(w, linear);
+    e = explained(w);
   }
-  const double left = m_total - linear; // variance about the linear fit
-  m_fraction = left > kTinyVariance ? std::min(1.0, std::max(0.0, (e - linear) / left)) : 0.0;
+  const double left = m_total - m_linear; // variance about the linear fit
+  m_fraction = left > kTinyVariance ? std::min(1.0, std::max(0.0, (e - m_linear) / left)) : 0.0;
   if (m_fraction < m_minFraction)
     return false;
   omega = w;

@@ -49,9 +49,8 @@ public:
   static constexpr int kMinSamples = 40;
 
 private:
-  // Variance of the samples about their mean that the regressors [1, t, cos wt, sin wt] explain; \p linear receives
-  // the part [1, t] alone explains.
-  double explained(double w, double &linear) const;
+  // Variance of the selected samples about their mean that the regressors [1, t, cos wt, sin wt] explain.
+  double explained(double w) const;
   // Gathers the samples of the window ending at \p now (time relative to it, means); false if too few.
   bool select(long long now);
 
@@ -64,6 +63,9 @@ private:
   std::vector<Vec3> m_d;
   size_t m_n = 0;
   double m_span = 0.0, m_total = 0.0, m_fraction = 0.0;
+  // The normal equations' [1, t] block of the selection (t centred on m_tc) and the variance it explains.
+  double m_tc = 0.0, m_g00 = 0.0, m_g01 = 0.0, m_g11 = 0.0, m_linear = 0.0;
+  Vec3 m_b0 = Vec3::Zero(), m_b1 = Vec3::Zero();
 };
 } // namespace vpTargetEstimation
 
