@@ -68,8 +68,8 @@ struct vpTargetMotionEstimator::Impl
   void configure(const vpTargetMotionEstimatorConfig &cfg)
   {
     cfg.validate();
-    // The only step that can fail after validate() is the allocation of the history: it comes first, so that a
-    // failure leaves the object unchanged.
+    // The only steps that can fail after validate() are the allocations (the history, the frequency fit's samples):
+    // they come first, so that a failure leaves the object unchanged.
     StateHistory newHistory(cfg.maxLatencySteps + 1);
     FrequencyFit newFit(cfg);
     config = cfg;
