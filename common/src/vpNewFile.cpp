@@ -53,29 +53,24 @@ vpNewFile::vpNewFile(const std::string &path) : std::ostream(nullptr), m_path(pa
   const std::string partial = vpOutputFolder::partialName(m_name);
   const size_t dot = partial.rfind(".partial");
   const std::string head = partial.substr(0, dot + 8), tail = partial.substr(dot + 8);
-  for (int n = 0; n < 1000 && !m_buf; ++n) {
-    m_partial = head + "-" + std::to_string(::getpid()) + (n == 0 ? std::string() : "-" + std::to_string(n)) + tail;
-    const int fd = openat(m_dirFd, m_partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd < 0 && errno == EEXIST)
-      continue;
-    if (fd < 0) {
-      const int e = errno;
-      ::close(m_dirFd);
-      m_dirFd = -1;
-      ioFailure("cannot create " + getTemporaryPath() + " (" + errorText(e) + ")");
-    }
-    struct stat st;
-    if (fstat(fd, &st) == 0) {
-      m_dev = static_cast<unsigned long long>(st.st_dev);
-      m_ino = static_cast<unsigned long long>(st.st_ino);
-    }
-    m_buf = std::make_unique<Buffer>(fd);
-  }
-  if (!m_buf) {
+  const std::string pid = std::to_string(::getpid());
+  const int fd = createUnique(
+      m_dirFd, 1000,
+      [&](int n) { return head + "-" + pid + (n == 0 ? std::string() : "-" + std::to_string(n)) + tail; }, m_partial);
+  if (fd < 0) {
+    const int e = errno;
     ::close(m_dirFd);
     m_dirFd = -1;
-    ioFailure("cannot create a temporary file for " + path + ": every name is taken");
+    if (e == EEXIST)
+      ioFailure("cannot create a temporary file for " + path + ": every name is taken");
+    ioFailure("cannot create " + getTemporaryPath() + " (" + errorText(e) + ")");
   }
+  struct stat st;
+  if (fstat(fd, &st) == 0) {
+    m_dev = static_cast<unsigned long long>(st.st_dev);
+    m_ino = static_cast<unsigned long long>(st.st_ino);
+  }
+  m_buf = std::make_unique<Buffer>(fd);
   rdbuf(m_buf.get());
 }
 
@@ -132,24 +127,20 @@ std::string vpWriteNewUniqueFile(const std::string &dir, const std::string &stem
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd < 0)
     ioFailure("cannot open the folder \"" + dir + "\" (" + errorText(errno) + ")");
-  for (int n = 0; n < 100000; ++n) {
-    const std::string name = stem + "-" + std::to_string(::getpid()) + "-" + std::to_string(n) + "." + ext;
-    const int fd = openat(dfd, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd < 0 && errno == EEXIST)
-      continue;
-    const std::string path = dir + "/" + name;
-    int e = fd < 0 ? errno : 0;
-    if (fd >= 0 && !writeAll(fd, static_cast<const char *>(data), size))
-      e = errno;
-    if (fd >= 0 && ::close(fd) != 0 && e == 0)
-      e = errno;
-    if (e != 0) {
-      ::close(dfd);
-      ioFailure("cannot write " + path + " (" + errorText(e) + ")");
-    }
-    ::close(dfd);
-    return path;
-  }
+  std::string name;
+  const std::string pid = std::to_string(::getpid());
+  const int fd = createUnique(
+      dfd, 100000, [&](int n) { return stem + "-" + pid + "-" + std::to_string(n) + "." + ext; }, name);
+  int e = fd < 0 ? errno : 0;
   ::close(dfd);
-  ioFailure("cannot write a new file " + dir + "/" + stem + "-*." + ext + ": every name is taken");
+  if (e == EEXIST)
+    ioFailure("cannot write a new file " + dir + "/" + stem + "-*." + ext + ": every name is taken");
+  const std::string path = dir + "/" + name;
+  if (fd >= 0 && !writeAll(fd, static_cast<const char *>(data), size))
+    e = errno;
+  if (fd >= 0 && ::close(fd) != 0 && e == 0)
+    e = errno;
+  if (e != 0)
+    ioFailure("cannot write " + path + " (" + errorText(e) + ")");
+  return path;
 }

@@ -126,6 +126,23 @@ inline std::string fileFingerprint(int fd, const std::string &name)
   return read ? fp.text() : std::string();
 }
 
+/*!
+  Creates a new file (mode 0644, never through a link) in the folder \e dirFd under the first free one of the names
+  nameFor(0), nameFor(1), ... (at most \e tries); returns its descriptor with \e name set to it, or -1 with errno
+  (EEXIST when every name was taken).
+*/
+template <typename NameFor> int createUnique(int dirFd, int tries, NameFor nameFor, std::string &name)
+{
+  for (int n = 0; n < tries; ++n) {
+    name = nameFor(n);
+    const int fd = openat(dirFd, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd >= 0 || errno != EEXIST)
+      return fd;
+  }
+  errno = EEXIST;
+  return -1;
+}
+
 //! What the entry \e name of the folder \e fd is, for messages; empty for a regular file.
 inline std::string entryKind(int fd, const std::string &name)
 {

@@ -31,7 +31,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <ctime>
 #include <map>
 #include <memory>
@@ -286,30 +285,15 @@ std::string csvNameOf(const std::string &benchmark)
 int main(int argc, char **argv)
 {
   // Our own options first (Google Benchmark rejects the options it does not know).
-  int kept = 1;
-  for (int i = 1; i < argc; ++i) {
-    const char *prefix = "--frames_csv=", *pace = "--pace_ms=";
-    if (std::strncmp(argv[i], prefix, std::strlen(prefix)) == 0) {
-      g_framesDir = argv[i] + std::strlen(prefix);
-      if (g_framesDir.empty()) {
-        std::fprintf(stderr, "error: --frames_csv: a folder is required\nRun %s --help for more information.\n",
-                     argv[0]);
-        return 2;
-      }
-    } else if (std::strncmp(argv[i], pace, std::strlen(pace)) == 0) {
-      const std::string text = argv[i] + std::strlen(pace);
-      if (!vpStrictNumber(text, g_paceMs) || !(g_paceMs >= 0.0 && g_paceMs <= 1e4)) {
-        std::fprintf(stderr,
-                     "error: --pace_ms=%s: expected a number of ms in [0, 10000]\n"
-                     "Run %s --help for more information.\n",
-                     text.c_str(), argv[0]);
-        return 2;
-      }
-    } else {
-      argv[kept++] = argv[i];
+  for (const auto &o : benchTakeOptions(argc, argv, {"--frames_csv=", "--pace_ms="})) {
+    if (o.first == "--frames_csv=") {
+      g_framesDir = o.second;
+      if (g_framesDir.empty())
+        return benchUsage(argv[0], "--frames_csv: a folder is required");
+    } else if (!vpStrictNumber(o.second, g_paceMs) || !(g_paceMs >= 0.0 && g_paceMs <= 1e4)) {
+      return benchUsage(argv[0], "--pace_ms=" + o.second + ": expected a number of ms in [0, 10000]");
     }
   }
-  argc = kept;
   registerAll();
   benchMainHooks hooks;
   hooks.beforeRun = &vpNMPCSolver::tuneProcessForRealTime; // the closed-loop flights fly the NMPC as a program does

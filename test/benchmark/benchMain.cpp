@@ -98,13 +98,33 @@ void printHelp()
               g_help.c_str());
 }
 
-int usage(const char *program, const std::string &message)
+} // namespace
+
+std::vector<std::pair<std::string, std::string>> benchTakeOptions(int &argc, char **argv,
+                                                                  const std::vector<std::string> &names)
+{
+  std::vector<std::pair<std::string, std::string>> taken;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    bool mine = false;
+    for (const std::string &n : names)
+      if (!mine && std::strncmp(argv[i], n.c_str(), n.size()) == 0) {
+        taken.emplace_back(n, argv[i] + n.size());
+        mine = true;
+      }
+    if (!mine)
+      argv[kept++] = argv[i];
+  }
+  argc = kept;
+  return taken;
+}
+
+int benchUsage(const char *program, const std::string &message)
 {
   std::fprintf(stderr, "error: %s\n", message.c_str());
   std::fprintf(stderr, "Run %s --help for more information.\n", program);
   return vpExitUsage;
 }
-} // namespace
 
 int benchMain(int argc, char **argv, const benchMainHooks &hooks)
 {
@@ -113,20 +133,11 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
   // Benchmark); without them, the environment's value Google Benchmark read.
   std::string out, format;
   bool outGiven = false, formatGiven = false;
-  int kept = 1;
-  for (int i = 1; i < argc; ++i) {
-    const char *o = "--benchmark_out=", *f = "--benchmark_out_format=";
-    if (std::strncmp(argv[i], o, std::strlen(o)) == 0) {
-      out = argv[i] + std::strlen(o);
-      outGiven = true;
-    } else if (std::strncmp(argv[i], f, std::strlen(f)) == 0) {
-      format = argv[i] + std::strlen(f);
-      formatGiven = true;
-    } else {
-      argv[kept++] = argv[i];
-    }
+  for (const auto &o : benchTakeOptions(argc, argv, {"--benchmark_out=", "--benchmark_out_format="})) {
+    const bool isOut = o.first == "--benchmark_out=";
+    (isOut ? out : format) = o.second;
+    (isOut ? outGiven : formatGiven) = true;
   }
-  argc = kept;
   g_help = hooks.help;
   benchmark::Initialize(&argc, argv, &printHelp);
   if (benchmark::ReportUnrecognizedArguments(argc, argv))
@@ -137,11 +148,11 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
     format = benchmark::FLAGS_benchmark_out_format;
   benchmark::FLAGS_benchmark_out.clear(); // Google Benchmark never opens the file
   if (outGiven && out.empty())
-    return usage(argv[0], "--benchmark_out: a file name is required");
+    return benchUsage(argv[0], "--benchmark_out: a file name is required");
   if (format.empty())
     format = "json";
   if (format != "json" && format != "csv" && format != "console")
-    return usage(argv[0], "--benchmark_out_format=" + format + ": expected json, csv or console");
+    return benchUsage(argv[0], "--benchmark_out_format=" + format + ": expected json, csv or console");
   if (benchmark::FLAGS_benchmark_list_tests) { // only the names are printed: no report, no output
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
@@ -152,15 +163,15 @@ int benchMain(int argc, char **argv, const benchMainHooks &hooks)
     if (!out.empty() || hooks.prepare) {
       const std::vector<std::string> names = selectedBenchmarks();
       if (names.empty() && !out.empty())
-        return usage(argv[0], "no benchmark matches --benchmark_filter=" + benchmark::GetBenchmarkFilter() + ": " +
-                                  out + " would hold no result");
+        return benchUsage(argv[0], "no benchmark matches --benchmark_filter=" + benchmark::GetBenchmarkFilter() + ": " +
+                                       out + " would hold no result");
       if (!out.empty())
         file = std::make_unique<vpNewFile>(out);
       if (hooks.prepare)
         hooks.prepare(names);
     }
   } catch (const vpException &e) { // refused, or not writable (e.g. no permission): nothing has run
-    return usage(argv[0], e.getStringMessage());
+    return benchUsage(argv[0], e.getStringMessage());
   }
   if (hooks.beforeRun)
     hooks.beforeRun();

@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 //! What a program adds to the run (all optional).
@@ -28,6 +29,17 @@ struct benchMainHooks
   //! The program's own options, for --help (printed after Google Benchmark's).
   std::string help;
 };
+
+/*!
+  Takes the options of a program's own (each "--name=value", \p names listed with their "--" and "=") out of argv,
+  which keeps the others in their order (Google Benchmark rejects options it does not know); returns each one taken,
+  (name, value), in the order given.
+*/
+std::vector<std::pair<std::string, std::string>> benchTakeOptions(int &argc, char **argv,
+                                                                  const std::vector<std::string> &names);
+
+//! Prints `error: <message>` and the help hint on stderr; returns 2 (a usage error).
+int benchUsage(const char *program, const std::string &message);
 
 /*!
   Runs the benchmarks the command line selects. Exit status: 0; 2 on a usage error, before any benchmark runs (an

@@ -18,26 +18,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int main(int argc, char **argv)
 {
   const size_t maxBytes = 64u * 1024u * 1024u;
+  std::vector<std::string> inputs; // every input read before the first one runs: a bad one stops the replay first
   for (int i = 1; i < argc; ++i) {
     try {
-      vpCheckInputFile(argv[i], maxBytes);
+      inputs.push_back(vpReadInputBytes(argv[i], maxBytes)); // the exact bytes (a byte order mark too)
     } catch (const vpException &e) {
       std::fprintf(stderr, "error: %s\n", e.getStringMessage().c_str());
       return 2;
     }
   }
-  size_t files = 0;
-  for (int i = 1; i < argc; ++i) {
-    std::string d;
-    try {
-      d = vpReadInputBytes(argv[i], maxBytes); // the exact bytes (a byte order mark too)
-    } catch (const vpException &e) {
-      std::fprintf(stderr, "error: %s\n", e.getStringMessage().c_str());
-      return 2;
-    }
+  for (const std::string &d : inputs)
     LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t *>(d.data()), d.size());
-    ++files;
-  }
+  const size_t files = inputs.size();
   std::mt19937 rng(12345u);
   const int randomInputs = 300;
   for (int k = 0; k < randomInputs; ++k) {
