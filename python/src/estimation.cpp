@@ -97,6 +97,14 @@ void bindEstimation(py::module_ &m)
       .def_property_readonly("covariance", numpyOf(&E::getCovariance), "Covariance (9, 9) of [p, v_T, a_T].")
       .def_property_readonly("position_std", &E::getPositionStd, "Largest position std, m (inf before initialisation).")
       .def_property_readonly("velocity_std", &E::getVelocityStd, "Largest target-velocity std, m/s.")
+      .def_property_readonly(
+          "line_of_sight_std",
+          [](const E &est) {
+            double sp = 0.0, sv = 0.0;
+            est.getLineOfSightStd(sp, sv);
+            return py::make_tuple(sp, sv);
+          },
+          "(position std, velocity std) along the line of sight p / |p|, m and m/s (inf before initialisation).")
       .def(
           "predict_target_motion",
           [](const E &est, unsigned int N, double dt) { return toNumpy(est.predictTargetMotion(N, dt)); }, py::arg("N"),

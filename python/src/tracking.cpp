@@ -13,12 +13,15 @@ void bindTracking(py::module_ &m)
   py::class_<C> c = configClass<C>(m, "ServoNMPCTrackingConfig",
                                    "Configuration of ServoNMPCTracking (vpServoNMPCTrackingConfig): the task's, the "
                                    "estimator's (its dt, cam, p_BC and R_BC are always the task's) and "
-                                   "maxPredictionVelocityStd.");
+                                   "the coupling's settings.");
   // The nested configurations, changed in place; their defaults are their classes'.
   c.def_readwrite("task", &C::task, "The ServoNMPCConfig (modified in place: cfg.task.horizon = 30).")
       .def_readwrite("estimator", &C::estimator, "The TargetMotionEstimatorConfig.");
   fields(c, {{"maxPredictionVelocityStd", &C::maxPredictionVelocityStd,
-              "Plan with the estimator's prediction once the target-velocity std is at most this, m/s"}});
+              "Plan with the estimator's prediction once the target-velocity std is at most this, m/s"},
+             {"standoffConfidence", &C::standoffConfidence,
+              "Standoff r_s = max(|p*|, r_min + k (sigma_p + T sigma_v)): the confidence factor k (0: off)"},
+             {"standoffLookahead", &C::standoffLookahead, "T of the standoff, s"}});
   c.def(
       "build_from",
       [](C &c, const vpCameraParameters &cam, const py::object &bMc, double uMin, double uMax, double vMin, double vMax,
@@ -55,6 +58,7 @@ void bindTracking(py::module_ &m)
                              "A copy of the task's last ServoNMPCSummary.")
       .def_property_readonly("last_solve_ok", &T::lastSolveOk, "This frame had a detection and the task solved.")
       .def_property_readonly("prediction_used", &T::isPredictionUsed,
-                             "The last call planned with the estimator's prediction.");
+                             "The last call planned with the estimator's prediction.")
+      .def_property_readonly("standoff", &T::getStandoff, "The standoff r_s of the last plan, m.");
 }
 } // namespace vispnmpc_py

@@ -79,6 +79,7 @@ def test_other_defaults_are_the_documented_ones():
     assert e.manoeuvreFrequencies == [1.0]
     t = v.ServoNMPCTrackingConfig()
     assert t.maxPredictionVelocityStd == 1.0 and t.task.horizon == 20
+    assert (t.standoffConfidence, t.standoffLookahead) == (1.5, 2.0)
     o = v.AprilTagDetectorOptions()
     assert (o.family, o.decimation, o.threads, o.useRoi) == (v.AprilTagFamily.TAG_36h11, 1.0, 1, False)
     p = v.QuadrotorParameters()
@@ -125,6 +126,10 @@ def test_tracking_validate_names_nested_field():
     t = v.ServoNMPCTrackingConfig()
     t.maxPredictionVelocityStd = -1
     with pytest.raises(ValueError, match="maxPredictionVelocityStd"):
+        t.validate()
+    t = v.ServoNMPCTrackingConfig()
+    t.standoffConfidence = -1
+    with pytest.raises(ValueError, match="standoffConfidence"):
         t.validate()
 
 

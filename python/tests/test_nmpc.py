@@ -159,6 +159,12 @@ def test_tracking_flies_the_estimator_and_the_task():
     np.testing.assert_allclose(tr.estimator.relative_position, [4.1, 0, 0], atol=0.05)
     np.testing.assert_array_equal(u, tr.task.plan.inputs[0])
     assert tr.last_solve_ok
+    # the standoff: r_min + k (sigma_p + T sigma_v) while the velocity is known only to its prior
+    sp, sv = tr.estimator.line_of_sight_std
+    c = tr.config
+    r_s = max(2.1, c.task.distanceMin + c.standoffConfidence * (sp + c.standoffLookahead * sv))
+    assert r_s > 2.1 and abs(tr.standoff - r_s) < 1e-12  # still uncertain after 5 detections
+    np.testing.assert_allclose(tr.task.config.desiredRelativePosition, [r_s, 0, 0], atol=1e-12)
     with pytest.raises(ValueError):
         tr.compute_control_law(s, [0, 0, 0], LEVEL, latency_steps=10**6)
     with pytest.raises(ValueError, match="n_C"):

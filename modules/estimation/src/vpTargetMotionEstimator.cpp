@@ -375,6 +375,21 @@ double vpTargetMotionEstimator::getVelocityStd() const
   return e ? largestStd(e->P, 3) : std::numeric_limits<double>::infinity();
 }
 
+void vpTargetMotionEstimator::getLineOfSightStd(double &sigmaPosition, double &sigmaVelocity) const
+{
+  sigmaPosition = sigmaVelocity = std::numeric_limits<double>::infinity();
+  const StepRecord *e = m_impl->history.current();
+  if (!e)
+    return;
+  const Vec3 p = e->x.head<3>();
+  const double r = p.norm();
+  if (!(r > 0.0))
+    return;
+  const Vec3 u = p / r;
+  sigmaPosition = std::sqrt(std::max(0.0, u.dot(e->P.block<3, 3>(0, 0) * u)));
+  sigmaVelocity = std::sqrt(std::max(0.0, u.dot(e->P.block<3, 3>(3, 3) * u)));
+}
+
 vpMatrix vpTargetMotionEstimator::predictTargetMotion(unsigned int N, double dt) const
 {
   if (!std::isfinite(dt) || !(dt > 0.0))

@@ -177,6 +177,10 @@ TEST(TargetMotionEstimator, InitialisationAndReset)
   EXPECT_FALSE(e.isTrustworthy());
   EXPECT_TRUE(std::isinf(e.getPositionStd()));
   EXPECT_TRUE(std::isinf(e.getVelocityStd()));
+  double sigmaP0 = 0.0, sigmaV0 = 0.0;
+  e.getLineOfSightStd(sigmaP0, sigmaV0);
+  EXPECT_TRUE(std::isinf(sigmaP0));
+  EXPECT_TRUE(std::isinf(sigmaV0));
   EXPECT_EQ(stateOf(e), Vec9::Zero());
   EXPECT_EQ(e.getLastNIS(), 0.0);
   EXPECT_EQ(e.predictTargetMotion(5, 0.05).getRows(), 6u);
@@ -210,6 +214,14 @@ TEST(TargetMotionEstimator, InitialisationAndReset)
   EXPECT_EQ(cross, 0.0);
   const Mat3 Ppp = P.block<3, 3>(0, 0);
   EXPECT_NEAR(e.getPositionStd(), std::sqrt(Eigen::SelfAdjointEigenSolver<Mat3>(Ppp).eigenvalues()[2]), 1e-9);
+  // Along the line of sight u = p / |p|: the velocity prior is isotropic (3 m/s along any direction), the position's
+  // is the measurement covariance projected on u.
+  double sigmaP = 0.0, sigmaV = 0.0;
+  e.getLineOfSightStd(sigmaP, sigmaV);
+  const Vec3 u = zW.normalized();
+  EXPECT_NEAR(sigmaV, 3.0, 1e-9);
+  EXPECT_NEAR(sigmaP, std::sqrt(u.dot(Ppp * u)), 1e-12);
+  EXPECT_LE(sigmaP, e.getPositionStd() + 1e-12);
   // A copy evolves like the original.
   vpTargetMotionEstimator copy(e);
   s.propagate(e, 2);

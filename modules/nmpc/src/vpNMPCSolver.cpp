@@ -271,12 +271,13 @@ const vpServoNMPCConfig &vpNMPCSolver::getConfig() const
 
 void vpNMPCSolver::setDesiredRelativePosition(const vpColVector &p_star)
 {
-  toVec3(p_star, "p_star");
-  vpServoNMPCConfig c = m_impl->cfg;
-  c.desiredRelativePosition = p_star;
-  c.validate();
+  // Checked as validate() checks it (finite, below kMaxLength); only p* changes, so no rebuild of the problem and no
+  // allocation: vpServoNMPCTracking sets it every period.
+  const Vec3 p = toVec3(p_star, "p_star");
+  for (unsigned int i = 0; i < 3; ++i)
+    m_impl->cfg.desiredRelativePosition[i] = p[static_cast<int>(i)];
   m_impl->pRefHorizon.clear();
-  m_impl->apply(c);
+  m_impl->solver.problem().pRef.assign(m_impl->cfg.horizon, p);
 }
 
 void vpNMPCSolver::setDesiredRelativePositionHorizon(const vpMatrix &P_star)

@@ -67,12 +67,21 @@ void vpServoNMPCTrackingConfig::validate() const
     throw vpException(vpException::badValue,
                       "vpServoNMPCTrackingConfig::maxPredictionVelocityStd must be finite and > 0, got %.17g",
                       maxPredictionVelocityStd);
+  if (!(standoffConfidence >= 0.0) || !std::isfinite(standoffConfidence))
+    throw vpException(vpException::badValue,
+                      "vpServoNMPCTrackingConfig::standoffConfidence must be finite and >= 0, got %.17g",
+                      standoffConfidence);
+  if (!(standoffLookahead >= 0.0) || !(standoffLookahead <= 1e3))
+    throw vpException(vpException::badValue,
+                      "vpServoNMPCTrackingConfig::standoffLookahead must be in [0, 1e3] s, got %.17g",
+                      standoffLookahead);
 }
 
 vpServoNMPCTracking::vpServoNMPCTracking() : vpServoNMPCTracking(vpServoNMPCTrackingConfig()) {}
 
 vpServoNMPCTracking::vpServoNMPCTracking(const vpServoNMPCTrackingConfig &cfg)
-    : m_cfg((cfg.validate(), withTaskCamera(cfg))), m_task(m_cfg.task), m_estimator(m_cfg.estimator)
+    : m_cfg((cfg.validate(), withTaskCamera(cfg))), m_task(m_cfg.task), m_estimator(m_cfg.estimator),
+      m_standoff(m_cfg.task.desiredRelativePosition.frobeniusNorm())
 {
 }
 
@@ -83,6 +92,7 @@ void vpServoNMPCTracking::setConfig(const vpServoNMPCTrackingConfig &cfg)
   m_task.setConfig(c.task);
   m_estimator.setConfig(c.estimator);
   m_cfg = c;
+  m_standoff = m_cfg.task.desiredRelativePosition.frobeniusNorm(); // the task holds the configured p* again
 }
 
 void vpServoNMPCTracking::setTargetVelocity(const vpColVector &v_T_W)
@@ -152,6 +162,7 @@ vpColVector vpServoNMPCTracking::plan(bool measured, const vpColVector &v_W, con
 {
   if (!m_estimator.isInitialised() || !m_estimator.isTrustworthy())
     return m_task.computeControlLawWithoutMeasurement(v_W, q_WB); // hover before any measurement, else propagate
+  applyStandoff();
   if (m_targetVelocityKnown) {
     m_task.setTargetVelocity(m_knownTargetVelocity);
   } else if (m_estimator.getVelocityStd() > m_cfg.maxPredictionVelocityStd) {
@@ -169,4 +180,24 @@ vpColVector vpServoNMPCTracking::plan(bool measured, const vpColVector &v_W, con
     return m_task.computeControlLawWithoutMeasurement(v_W, q_WB);
   return measured ? m_task.computeControlLawFromBearing(c_p / r, r, v_W, q_WB)
                   : m_task.computeControlLawFromPrediction(c_p / r, r, v_W, q_WB);
+}
+
+void vpServoNMPCTracking::applyStandoff()
+{
+  const vpColVector &p_star = m_cfg.task.desiredRelativePosition;
+  const double r_star = p_star.frobeniusNorm();
+  double sigmaPosition = 0.0, sigmaVelocity = 0.0;
+  m_estimator.getLineOfSightStd(sigmaPosition, sigmaVelocity);
+  const double margin = m_cfg.standoffConfidence * (sigmaPosition + m_cfg.standoffLookahead * sigmaVelocity);
+  // A finite margin only (the estimate is initialised here); kappa = 0 gives 0 even with an infinite std.
+  const double standoff = m_cfg.standoffConfidence > 0.0 && std::isfinite(margin) && r_star > 0.0
+                              ? std::max(r_star, m_cfg.task.distanceMin + margin)
+                              : r_star;
+  if (standoff == m_standoff)
+    return;
+  m_standoff = standoff;
+  const double scale = standoff > r_star ? standoff / r_star : 1.0;
+  for (unsigned int i = 0; i < 3; ++i)
+    m_standoffReference[i] = scale * p_star[i];
+  m_task.setDesiredRelativePosition(m_standoffReference);
 }

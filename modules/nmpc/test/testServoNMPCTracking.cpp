@@ -129,6 +129,14 @@ TEST(ServoNMPCTracking, BadInputThrowsAndChangesNothing)
   EXPECT_THROW(t.setTargetVelocity(vpColVector({nan, 0.0, 0.0})), vpException);
   EXPECT_EQ(t.getEstimator().getUpdateCount(), updates);
   EXPECT_EQ((t.getEstimator().getRelativePosition() - p).frobeniusNorm(), 0.0);
+  for (double k : {-1.0, nan, std::numeric_limits<double>::infinity()}) {
+    vpServoNMPCTrackingConfig c = testConfig();
+    c.standoffConfidence = k;
+    EXPECT_THROW(c.validate(), vpException) << k;
+    c = testConfig();
+    c.standoffLookahead = k;
+    EXPECT_THROW(c.validate(), vpException) << k;
+  }
   vpServoNMPCTrackingConfig bad = testConfig();
   bad.maxPredictionVelocityStd = 0.0;
   EXPECT_THROW(t.setConfig(bad), vpException);
@@ -136,4 +144,43 @@ TEST(ServoNMPCTracking, BadInputThrowsAndChangesNothing)
   bad = testConfig();
   bad.estimator.tau = -1.0;
   EXPECT_THROW(bad.validate(), vpException);
+}
+
+// The standoff: p* lengthened along itself by the estimate's line-of-sight uncertainty while it is large, back to
+// p* once the (stationary) target is known; with standoffConfidence = 0 always p*.
+TEST(ServoNMPCTracking, StandoffCoversTheEstimatesUncertaintyThenReturnsToTheDesiredRange)
+{
+  const vpServoNMPCTrackingConfig cfg = testConfig();
+  const vpColVector p_star = cfg.task.desiredRelativePosition;
+  const double r_star = p_star.frobeniusNorm();
+  vpServoNMPCTracking t(cfg);
+  EXPECT_EQ(t.getStandoff(), r_star); // before any plan
+  t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  double sp = 0.0, sv = 0.0;
+  t.getEstimator().getLineOfSightStd(sp, sv);
+  ASSERT_NEAR(sv, 3.0, 1e-9); // the velocity prior: the first plan stays back
+  const double expected = cfg.task.distanceMin + cfg.standoffConfidence * (sp + cfg.standoffLookahead * sv);
+  ASSERT_GT(expected, r_star);
+  EXPECT_NEAR(t.getStandoff(), expected, 1e-12);
+  // The task plans towards p* scaled along itself: same direction, the standoff's length.
+  const vpColVector p_task = t.getTask().getConfig().desiredRelativePosition;
+  EXPECT_NEAR(p_task.frobeniusNorm(), expected, 1e-12);
+  EXPECT_NEAR((p_task / expected - p_star / r_star).frobeniusNorm(), 0.0, 1e-12);
+  // The stationary target seen for 10 s: its velocity is known, the standoff is p* again.
+  for (int k = 0; k < 200; ++k)
+    t.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  t.getEstimator().getLineOfSightStd(sp, sv);
+  EXPECT_LT(cfg.task.distanceMin + cfg.standoffConfidence * (sp + cfg.standoffLookahead * sv), r_star);
+  EXPECT_EQ(t.getStandoff(), r_star);
+  EXPECT_EQ((t.getTask().getConfig().desiredRelativePosition - p_star).frobeniusNorm(), 0.0);
+  // Off: the first plan already flies to p*.
+  vpServoNMPCTrackingConfig off = testConfig();
+  off.standoffConfidence = 0.0;
+  vpServoNMPCTracking t0(off);
+  t0.computeControlLawFromBearing(ahead(), 5.0, kRest, kLevel);
+  EXPECT_EQ(t0.getStandoff(), r_star);
+  EXPECT_EQ((t0.getTask().getConfig().desiredRelativePosition - p_star).frobeniusNorm(), 0.0);
+  // A new configuration gives the task the configured p* back.
+  t.setConfig(cfg);
+  EXPECT_EQ(t.getStandoff(), r_star);
 }

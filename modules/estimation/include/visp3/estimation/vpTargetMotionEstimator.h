@@ -180,6 +180,12 @@ public:
   double getPositionStd() const;
   //! Square root of the largest eigenvalue of \f$P_{vv}\f$ (target velocity) [m/s]; +infinity before initialisation.
   double getVelocityStd() const;
+  /*!
+    Standard deviations along the line of sight \f$ u = p / |p| \f$ now: \e sigmaPosition = \f$ \sqrt{u^T P_{pp} u}
+    \f$ [m] (the range's) and \e sigmaVelocity = \f$ \sqrt{u^T P_{vv} u} \f$ [m/s] (the target's closing or receding
+    speed's); both +infinity before initialisation or with \f$ p = 0 \f$. No allocation (called every control period).
+  */
+  void getLineOfSightStd(double &sigmaPosition, double &sigmaVelocity) const;
 
   /*!
     Mean prediction of the target's own motion over \p N steps of \p dt. With acceleration models only, the closed

@@ -155,7 +155,8 @@ public:
   double tcMin = 2.0;                              //!< minimum time to collision \f$ t_{c,min} \f$, s
   //! \f$ r_{min} \f$ of the distance constraint, m: a safety distance that keeps the vehicle from coming too close,
   //! below the standoff (the default desired range is 2 m); the standoff itself is the position objective's job, so
-  //! an approach may overshoot the standoff down to \f$ r_{min} \f$.
+  //! an approach may overshoot the standoff down to \f$ r_{min} \f$. vpServoNMPCTracking also keeps its standoff
+  //! this far plus the estimate's uncertainty (vpServoNMPCTrackingConfig::standoffConfidence).
   double distanceMin = 1.0;
 
   // Actuation limits (hard bounds of the decision variables)

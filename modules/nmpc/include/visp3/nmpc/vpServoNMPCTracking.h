@@ -35,6 +35,20 @@ struct VISPNMPC_EXPORT vpServoNMPCTrackingConfig
     its prior (~3 m/s), and a plan that chased it ran sideways at 5-7 m/s and lost the target.
   */
   double maxPredictionVelocityStd = 1.0;
+  /*!
+    Standoff under uncertainty (see \ref design "doc/design.md", "Tracking a moving target"): each period the task's
+    desired relative position \f$ p^* \f$ is lengthened along itself to the standoff
+    \f$ r_s = \max(|p^*|, r_{min} + \kappa\,(\sigma_p + T \sigma_v)) \f$, with \f$ \sigma_p, \sigma_v \f$ the
+    estimator's standard deviations of the target's position and velocity along the line of sight
+    (vpTargetMotionEstimator::getLineOfSightStd()), \f$ r_{min} \f$ = vpServoNMPCConfig::distanceMin, \f$ \kappa
+    \f$ this confidence factor (>= 0; 0: the standoff is always \f$ |p^*| \f$) and \f$ T \f$ =
+    standoffLookahead. While the estimate is uncertain (the approach, before the target's motion is known, a dropout
+    during a manoeuvre) the vehicle stays back by the distance the target could come closer than predicted; once it
+    is known, \f$ r_s = |p^*| \f$.
+  */
+  double standoffConfidence = 1.5;
+  //! \f$ T \f$ of the standoff [s], >= 0: the time over which the velocity uncertainty is taken to act.
+  double standoffLookahead = 2.0;
 
   /*!
     The camera part, as vpServoNMPCConfig::buildFrom() (intrinsics, extrinsics \e bMc, image bound in pixels,
@@ -43,7 +57,7 @@ struct VISPNMPC_EXPORT vpServoNMPCTrackingConfig
   */
   void buildFrom(const vpCameraParameters &cam, const vpHomogeneousMatrix &bMc, double uMin, double uMax, double vMin,
                  double vMax, double rStar, double dt);
-  //! Throws vpException naming the first bad field (the task's, the estimator's, or maxPredictionVelocityStd).
+  //! Throws vpException naming the first bad field (the task's, the estimator's, or the coupling's).
   void validate() const;
   //! The estimator's configuration as vpServoNMPCTracking uses it: \e estimator with the task's dt, cam, p_BC, R_BC.
   vpTargetMotionEstimatorConfig estimatorConfig() const;
@@ -130,10 +144,14 @@ public:
   bool lastSolveOk() const { return m_ok; }
   //! True when the last call planned with the estimator's prediction of the target (the velocity gate was open).
   bool isPredictionUsed() const { return m_predictionUsed; }
+  //! The standoff \f$ r_s \f$ of the last plan [m] (vpServoNMPCTrackingConfig::standoffConfidence); \f$ |p^*| \f$
+  //! before the first plan from an estimate.
+  double getStandoff() const { return m_standoff; }
 
 private:
   vpColVector command(bool measured, const vpColVector &v_W, const vpQuaternionVector &q_WB);
   vpColVector plan(bool measured, const vpColVector &v_W, const vpQuaternionVector &q_WB);
+  void applyStandoff();
 
   vpServoNMPCTrackingConfig m_cfg;
   vpServoNMPC m_task;
@@ -142,6 +160,9 @@ private:
   bool m_targetVelocityKnown = false;
   bool m_ok = false;
   bool m_predictionUsed = false;
+  double m_standoff = 0.0;
+  vpColVector m_standoffReference =
+      vpColVector(3, 0.0); // p* lengthened to the standoff, handed to the task every period
 };
 
 #endif
