@@ -66,6 +66,58 @@ TEST(QuadrotorNMPCController, EstimatorTracksTheReversingGate)
   EXPECT_GE(est.visibleFraction, 0.98);                 // measured 1.000; 0.98: 5 steps of 240
 }
 
+// The standoff under uncertainty (vpServoNMPCTrackingConfig::standoffConfidence) on a flight of the Monte-Carlo
+// campaign that came within 0.48 m of the target without it (seed 2, run 69: a gate at 2.4 m/s^2 under 9.9 % range
+// noise, 24 % dropouts in bursts of 0.5 s, 2 steps of latency, the truth vehicle's mass, drag and thrust off the
+// model): in the approach the estimate had the target 1 m further and coming at 0.3 instead of 1.5 m/s. The truth
+// simulator's range is the judge: with the standoff the vehicle keeps the safety distance r_min.
+TEST(QuadrotorNMPCController, StandoffKeepsTheSafetyDistanceWhileTheEstimateIsUncertain)
+{
+  auto minRange = [](double standoffConfidence) {
+    vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
+    vpQuadrotorSimulationOptions &s = so.simulation;
+    s.startX += -0.1895831981;
+    s.startY += 0.05466812844;
+    s.startZ += -0.06753701082;
+    s.startYawDeg = 7.524541592;
+    s.startVx = 0.2686922675;
+    s.startVy = -0.2835713374;
+    s.startVz = 0.1904556501;
+    s.seed = 601487066;
+    s.duration = 20.0;
+    so.target.x = 4.043866183;
+    so.target.y = -0.02639133333;
+    so.target.z = 1.064797177;
+    so.target.speed = 1.709173457;
+    so.target.amplitude = 1.239615792;
+    so.target.period = 4.0;
+    so.camera.pixelNoise = 0.2179011879;
+    so.camera.rangeNoise = 0.09908454362;
+    so.camera.dropout = 0.2387725001;
+    so.camera.dropoutBurst = 10;
+    so.camera.latencySteps = 2;
+    vpQuadrotorScenario sc(so);
+    vpQuadrotorParameters truth = sc.vehicleParameters();
+    truth.mass *= 0.9872732579;
+    truth.dragCoefficients *= 1.586243031;
+    truth.thrustGain = 1.051316316;
+    sc.setVehicleParameters(truth);
+    vpServoNMPCTrackingConfig cfg;
+    cfg.task.maxSolveTime = 1e3;
+    cfg.standoffConfidence = standoffConfidence;
+    vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, cfg));
+    const vpFlightMetrics m = sc.metrics(sc.run(nmpc));
+    EXPECT_EQ(m.nanCommands, 0);
+    return m.minRange;
+  };
+  const double rMin = vpServoNMPCConfig().distanceMin;
+  const double with = minRange(vpServoNMPCTrackingConfig().standoffConfidence), without = minRange(0.0);
+  std::printf("campaign seed 2 run 69: min range %.3f m with the standoff, %.3f m without (r_min %.1f m)\n", with,
+              without, rMin);
+  EXPECT_GE(with, rMin);    // measured 1.17 m in the campaign
+  EXPECT_LT(without, rMin); // measured 0.48 m in the campaign
+}
+
 // A measured bearing behind the camera is rejected before anything is stored.
 TEST(QuadrotorNMPCController, BearingBehindTheCameraThrows)
 {
