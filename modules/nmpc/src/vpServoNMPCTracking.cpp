@@ -189,7 +189,7 @@ void vpServoNMPCTracking::applyStandoff()
   double sigmaPosition = 0.0, sigmaVelocity = 0.0;
   m_estimator.getLineOfSightStd(sigmaPosition, sigmaVelocity);
   const double margin = m_cfg.standoffConfidence * (sigmaPosition + m_cfg.standoffLookahead * sigmaVelocity);
-  // A finite margin only (the estimate is initialised here); kappa = 0 gives 0 even with an infinite std.
+  // kappa = 0 (0 * inf is NaN before initialisation), an infinite std or p* = 0: the standoff is |p*|.
   const double standoff = m_cfg.standoffConfidence > 0.0 && std::isfinite(margin) && r_star > 0.0
                               ? std::max(r_star, m_cfg.task.distanceMin + margin)
                               : r_star;

@@ -161,8 +161,8 @@ private:
   bool m_ok = false;
   bool m_predictionUsed = false;
   double m_standoff = 0.0;
-  vpColVector m_standoffReference =
-      vpColVector(3, 0.0); // p* lengthened to the standoff, handed to the task every period
+  //! p* lengthened to the standoff, handed to the task when the standoff changes (no allocation per period)
+  vpColVector m_standoffReference = vpColVector(3, 0.0);
 };
 
 #endif
