@@ -80,8 +80,7 @@ void vpServoNMPCTrackingConfig::validate() const
 vpServoNMPCTracking::vpServoNMPCTracking() : vpServoNMPCTracking(vpServoNMPCTrackingConfig()) {}
 
 vpServoNMPCTracking::vpServoNMPCTracking(const vpServoNMPCTrackingConfig &cfg)
-    : m_cfg((cfg.validate(), withTaskCamera(cfg))), m_task(m_cfg.task), m_estimator(m_cfg.estimator),
-      m_standoff(m_cfg.task.desiredRelativePosition.frobeniusNorm())
+    : m_cfg((cfg.validate(), withTaskCamera(cfg))), m_task(m_cfg.task), m_estimator(m_cfg.estimator)
 {
 }
 
@@ -92,7 +91,6 @@ void vpServoNMPCTracking::setConfig(const vpServoNMPCTrackingConfig &cfg)
   m_task.setConfig(c.task);
   m_estimator.setConfig(c.estimator);
   m_cfg = c;
-  m_standoff = m_cfg.task.desiredRelativePosition.frobeniusNorm(); // the task holds the configured p* again
 }
 
 void vpServoNMPCTracking::setTargetVelocity(const vpColVector &v_T_W)
@@ -182,6 +180,11 @@ vpColVector vpServoNMPCTracking::plan(bool measured, const vpColVector &v_W, con
                   : m_task.computeControlLawFromPrediction(c_p / r, r, v_W, q_WB);
 }
 
+double vpServoNMPCTracking::getStandoff() const
+{
+  return m_task.getConfig().desiredRelativePosition.frobeniusNorm();
+}
+
 void vpServoNMPCTracking::applyStandoff()
 {
   const vpColVector &p_star = m_cfg.task.desiredRelativePosition;
@@ -193,9 +196,8 @@ void vpServoNMPCTracking::applyStandoff()
   const double standoff = m_cfg.standoffConfidence > 0.0 && std::isfinite(margin) && r_star > 0.0
                               ? std::max(r_star, m_cfg.task.distanceMin + margin)
                               : r_star;
-  if (standoff == m_standoff)
+  if (standoff == getStandoff())
     return;
-  m_standoff = standoff;
   const double scale = standoff > r_star ? standoff / r_star : 1.0;
   for (unsigned int i = 0; i < 3; ++i)
     m_standoffReference[i] = scale * p_star[i];

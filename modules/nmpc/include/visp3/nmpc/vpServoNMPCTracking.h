@@ -144,9 +144,9 @@ public:
   bool lastSolveOk() const { return m_ok; }
   //! True when the last call planned with the estimator's prediction of the target (the velocity gate was open).
   bool isPredictionUsed() const { return m_predictionUsed; }
-  //! The standoff \f$ r_s \f$ of the last plan [m] (vpServoNMPCTrackingConfig::standoffConfidence); \f$ |p^*| \f$
-  //! before the first plan from an estimate.
-  double getStandoff() const { return m_standoff; }
+  //! The standoff \f$ r_s \f$ of the last plan [m] (vpServoNMPCTrackingConfig::standoffConfidence): the length of the
+  //! task's desired relative position; \f$ |p^*| \f$ before the first plan from an estimate.
+  double getStandoff() const;
 
 private:
   vpColVector command(bool measured, const vpColVector &v_W, const vpQuaternionVector &q_WB);
@@ -160,7 +160,6 @@ private:
   bool m_targetVelocityKnown = false;
   bool m_ok = false;
   bool m_predictionUsed = false;
-  double m_standoff = 0.0;
   //! p* lengthened to the standoff, handed to the task when the standoff changes (no allocation per period)
   vpColVector m_standoffReference = vpColVector(3, 0.0);
 };
