@@ -193,9 +193,12 @@ void vpServoNMPCTracking::applyStandoff()
   m_estimator.getLineOfSightStd(sigmaPosition, sigmaVelocity);
   const double margin = m_cfg.standoffConfidence * (sigmaPosition + m_cfg.standoffLookahead * sigmaVelocity);
   // kappa = 0 (0 * inf is NaN before initialisation), an infinite std or p* = 0: the standoff is |p*|.
-  const double standoff = m_cfg.standoffConfidence > 0.0 && std::isfinite(margin) && r_star > 0.0
-                              ? std::max(r_star, m_cfg.task.distanceMin + margin)
-                              : r_star;
+  // Capped at kMaxStandoff: a large confidence factor on a far, uncertain target must not push p* past the task's
+  // bound on it (1e6 m), which would make a valid configuration throw in the control loop.
+  const double standoff =
+      m_cfg.standoffConfidence > 0.0 && std::isfinite(margin) && r_star > 0.0
+          ? std::max(r_star, std::min(m_cfg.task.distanceMin + margin, vpServoNMPCTrackingConfig::kMaxStandoff))
+          : r_star;
   if (standoff == getStandoff())
     return;
   const double scale = standoff > r_star ? standoff / r_star : 1.0;

@@ -184,3 +184,22 @@ TEST(ServoNMPCTracking, StandoffCoversTheEstimatesUncertaintyThenReturnsToTheDes
   t.setConfig(cfg);
   EXPECT_EQ(t.getStandoff(), r_star);
 }
+
+// A far target (5e5 m) seen first, with its 3 m/s velocity prior, and a large margin: the standoff is capped, the
+// plan is made, no exception (the task refuses a p* beyond 1e6 m).
+TEST(ServoNMPCTracking, StandoffStaysWithinTheTasksBoundOnTheReference)
+{
+  vpServoNMPCTrackingConfig cfg = testConfig();
+  cfg.standoffConfidence = 100.0;
+  cfg.standoffLookahead = 100.0;
+  vpServoNMPCTracking t(cfg);
+  vpColVector u;
+  ASSERT_NO_THROW(u = t.computeControlLawFromBearing(ahead(), 5.0e5, kRest, kLevel));
+  double sp = 0.0, sv = 0.0;
+  t.getEstimator().getLineOfSightStd(sp, sv);
+  ASSERT_GT(cfg.task.distanceMin + cfg.standoffConfidence * (sp + cfg.standoffLookahead * sv), 1.0e6);
+  EXPECT_EQ(t.getStandoff(), vpServoNMPCTrackingConfig::kMaxStandoff);
+  ASSERT_EQ(u.size(), 4u);
+  for (unsigned int i = 0; i < 4; ++i)
+    EXPECT_TRUE(std::isfinite(u[i]));
+}

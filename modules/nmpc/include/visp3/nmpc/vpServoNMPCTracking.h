@@ -49,6 +49,8 @@ struct VISPNMPC_EXPORT vpServoNMPCTrackingConfig
   double standoffConfidence = 1.5;
   //! \f$ T \f$ of the standoff [s], >= 0: the time over which the velocity uncertainty is taken to act.
   double standoffLookahead = 2.0;
+  //! Largest standoff the margin can ask for [m] (\f$ |p^*| \f$ itself is kept if larger).
+  static constexpr double kMaxStandoff = 1.0e5;
 
   /*!
     The camera part, as vpServoNMPCConfig::buildFrom() (intrinsics, extrinsics \e bMc, image bound in pixels,
