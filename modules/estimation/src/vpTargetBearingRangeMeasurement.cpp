@@ -1,6 +1,8 @@
 #include "vpTargetBearingRangeMeasurement.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vpTargetEstimation {
 void BearingRangeMeasurement::configure(const vpTargetMotionEstimatorConfig &cfg)
@@ -57,6 +59,20 @@ bool BearingRangeMeasurement::factorInnovation(const Mat12 &P, const Mat3 &Rw, E
   S = 0.5 * (S + S.transpose());
   llt.compute(S);
   return llt.info() == Eigen::Success;
+}
+
+bool BearingRangeMeasurement::smallestModelNIS(int n, const Vec3 &z, const Mat3 &Rw, const StepRecord &e, double &nis)
+{
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n; ++j) {
+    Eigen::LLT<Mat3> llt;
+    if (!factorInnovation(e.Pm[j], Rw, llt))
+      return false;
+    const Vec3 yj = z - e.xm[j].head<3>();
+    smallest = std::min(smallest, yj.dot(llt.solve(yj)));
+  }
+  nis = smallest;
+  return true;
 }
 
 bool BearingRangeMeasurement::updateModels(int n, const Vec3 &z, const Mat3 &Rw, const Mat3 &RWC, const Vec3 &bearing,

@@ -64,6 +64,13 @@ public:
   static bool factorInnovation(const Mat12 &P, const Mat3 &Rw, Eigen::LLT<Mat3> &llt);
 
   /*!
+    Smallest NIS y_j^T S_j^-1 y_j over the \p n models of \p e for the converted measurement \p z (covariance \p Rw),
+    into \p nis: the measurement lies inside the union of the models' gates when it is below the threshold.
+    \return false (\p nis unchanged) if an innovation covariance is not positive definite.
+  */
+  static bool smallestModelNIS(int n, const Vec3 &z, const Mat3 &Rw, const StepRecord &e, double &nis);
+
+  /*!
     Kalman update of the \p n models of \p e with the converted measurement \p z (covariance \p Rw, evaluated once at
     the combined prediction; bearing \p n, range \p rho, camera-to-world \p RWC for the correction). Every
     factorisation is checked before anything is written. Per model: K = P H^T S^-1, Joseph form, and the

@@ -169,8 +169,14 @@ struct vpTargetMotionEstimator::Impl
     if (!BearingRangeMeasurement::factorInnovation(e.P, Rw, llt))
       fail("vpTargetMotionEstimator::update: innovation covariance is not positive definite");
     const double nis = y.dot(llt.solve(y));
+    // The gate is the union of the combined estimate's and every model's: a measurement is an outlier only when no
+    // model explains it. Gated on the combined estimate alone, a confident model that is wrong (the rest model as a
+    // swinging target turns) rejects the measurements that the manoeuvring models expect.
+    double modelNis = nis;
+    if (!BearingRangeMeasurement::smallestModelNIS(bank.size(), zW, Rw, e, modelNis))
+      fail("vpTargetMotionEstimator::update: innovation covariance is not positive definite");
     vpUpdateStatus status;
-    if (nis > config.gateThreshold) {
+    if (std::min(nis, modelNis) > config.gateThreshold) {
       if (consecutiveOutliers < config.maxConsecutiveOutliers) {
         ++consecutiveOutliers;
         ++outlierCount;

@@ -415,3 +415,41 @@ TEST(TargetMotionEstimator, RestModelSeesAStopAndLetsGoAtTheStart)
     EXPECT_LT(with.rmsAfterStart, 1.3 * without.rmsAfterStart) << sigmaR;
   }
 }
+
+// The gate is the union of the models' gates: a target at rest for 5 s (the rest model holds the track, confident),
+// then charging the hovering vehicle at 6 m/s^2 from 3 m, measured with a 0.5 % range noise (the flight
+// controller's floor for exact ranges). The combined estimate, still at rest, rejects the first measurements of the
+// charge (NIS far above the gate); the manoeuvring models explain them, so they are kept and the estimate follows
+// the truth. Gated on the combined estimate alone, five in a row were rejected (steps 4-8 of the charge, NIS up to
+// 126) and the position error grew to 0.45 m before the track restarted.
+TEST(TargetMotionEstimator, GateKeepsWhatAManoeuvringModelExplains)
+{
+  vpTargetMotionEstimatorConfig cfg;
+  cfg.pixelNoise = 1.0;
+  cfg.rangeNoise = 0.005;
+  vpTargetMotionEstimator e(cfg);
+  std::mt19937_64 rng(5);
+  const Attitude level = attitude(0.0, 0.0, 0.0);
+  const vpColVector hover(3, 0.0);
+  const int atRest = 100, charge = 17; // steps of 0.05 s: 5 s at rest, 0.8 s of the charge (3 m -> 1.08 m)
+  double maxError = 0.0, maxCombinedNis = 0.0;
+  for (int k = 0; k < atRest + charge; ++k) {
+    const double t = std::max(0, k - atRest) * cfg.dt;
+    const Vec3 pRel(3.0 - 3.0 * t * t, 0.1, -0.05); // 6 m/s^2 towards the vehicle
+    e.propagate(hover, level.q);
+    const Measurement z = measure(cfg, pRel, level.R, cfg.pixelNoise, cfg.rangeNoise, rng);
+    ASSERT_TRUE(z.valid);
+    const vpTargetMotionEstimator::vpUpdateStatus status = e.update(z.n, z.r);
+    if (k < atRest)
+      continue;
+    EXPECT_EQ(status, vpTargetMotionEstimator::UPDATE_ACCEPTED) << "step " << k - atRest << " of the charge";
+    maxCombinedNis = std::max(maxCombinedNis, e.getLastNIS());
+    maxError = std::max(maxError, (eig(e.getRelativePosition()) - pRel).norm());
+  }
+  std::printf("[gate, rest then a 6 m/s^2 charge] largest NIS of the combined estimate %.1f (gate %.2f), largest "
+              "position error %.3f m, outliers %u\n",
+              maxCombinedNis, cfg.gateThreshold, maxError, e.getOutlierCount());
+  EXPECT_GT(maxCombinedNis, cfg.gateThreshold); // the combined estimate alone would have rejected it
+  EXPECT_EQ(e.getOutlierCount(), 0u);
+  EXPECT_LT(maxError, 0.15); // the charge moves the target by 0.12 m in its first 0.2 s and 1.9 m in 0.8 s
+}

@@ -66,56 +66,112 @@ TEST(QuadrotorNMPCController, EstimatorTracksTheReversingGate)
   EXPECT_GE(est.visibleFraction, 0.98);                 // measured 1.000; 0.98: 5 steps of 240
 }
 
+// A gate flight of the Monte-Carlo campaign or of its envelope sweep, its parameters as runs.csv records them (the
+// truth vehicle's mass, drag and thrust off the model, the controller not told), flown with \p cfg; the truth
+// simulator's minimum range.
+struct GateRun
+{
+  double start[7];  // start offset dx, dy, dz (m), yaw (deg), velocity vx, vy, vz (m/s)
+  double target[5]; // x, y, z (m), speed (m/s), amplitude (m)
+  double pixelNoise, rangeNoise, dropout;
+  unsigned int dropoutBurst, latencySteps, seed;
+  double massScale, dragScale, thrustGain;
+};
+double minRangeOf(const GateRun &g, vpServoNMPCTrackingConfig cfg)
+{
+  vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
+  vpQuadrotorSimulationOptions &s = so.simulation;
+  s.startX += g.start[0];
+  s.startY += g.start[1];
+  s.startZ += g.start[2];
+  s.startYawDeg = g.start[3];
+  s.startVx = g.start[4];
+  s.startVy = g.start[5];
+  s.startVz = g.start[6];
+  s.seed = g.seed;
+  s.duration = 20.0;
+  so.target.x = g.target[0];
+  so.target.y = g.target[1];
+  so.target.z = g.target[2];
+  so.target.speed = g.target[3];
+  so.target.amplitude = g.target[4];
+  so.target.period = 4.0;
+  so.camera.pixelNoise = g.pixelNoise;
+  so.camera.rangeNoise = g.rangeNoise;
+  so.camera.dropout = g.dropout;
+  so.camera.dropoutBurst = g.dropoutBurst;
+  so.camera.latencySteps = g.latencySteps;
+  vpQuadrotorScenario sc(so);
+  vpQuadrotorParameters truth = sc.vehicleParameters();
+  truth.mass *= g.massScale;
+  truth.dragCoefficients *= g.dragScale;
+  truth.thrustGain = g.thrustGain;
+  sc.setVehicleParameters(truth);
+  cfg.task.maxSolveTime = 1e3; // no wall-time cap: the flight must not depend on the machine load
+  vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, cfg));
+  const vpFlightMetrics m = sc.metrics(sc.run(nmpc));
+  EXPECT_EQ(m.nanCommands, 0);
+  return m.minRange;
+}
+
 // The standoff under uncertainty (vpServoNMPCTrackingConfig::standoffConfidence) on a flight of the Monte-Carlo
 // campaign that came within 0.48 m of the target without it (seed 2, run 69: a gate at 2.4 m/s^2 under 9.9 % range
-// noise, 24 % dropouts in bursts of 0.5 s, 2 steps of latency, the truth vehicle's mass, drag and thrust off the
-// model): in the approach the estimate had the target 1 m further and coming at 0.3 instead of 1.5 m/s. The truth
-// simulator's range is the judge: with the standoff the vehicle keeps the safety distance r_min.
+// noise, 24 % dropouts in bursts of 0.5 s, 2 steps of latency): in the approach the estimate had the target 1 m
+// further and coming at 0.3 instead of 1.5 m/s. The truth simulator's range is the judge: with the standoff the
+// vehicle keeps the safety distance r_min; without it and without the safety-distance penalty it does not.
 TEST(QuadrotorNMPCController, StandoffKeepsTheSafetyDistanceWhileTheEstimateIsUncertain)
 {
-  auto minRange = [](double standoffConfidence) {
-    vpQuadrotorScenarioOptions so = vpQuadrotorScenarioOptions::gate();
-    vpQuadrotorSimulationOptions &s = so.simulation;
-    s.startX += -0.1895831981;
-    s.startY += 0.05466812844;
-    s.startZ += -0.06753701082;
-    s.startYawDeg = 7.524541592;
-    s.startVx = 0.2686922675;
-    s.startVy = -0.2835713374;
-    s.startVz = 0.1904556501;
-    s.seed = 601487066;
-    s.duration = 20.0;
-    so.target.x = 4.043866183;
-    so.target.y = -0.02639133333;
-    so.target.z = 1.064797177;
-    so.target.speed = 1.709173457;
-    so.target.amplitude = 1.239615792;
-    so.target.period = 4.0;
-    so.camera.pixelNoise = 0.2179011879;
-    so.camera.rangeNoise = 0.09908454362;
-    so.camera.dropout = 0.2387725001;
-    so.camera.dropoutBurst = 10;
-    so.camera.latencySteps = 2;
-    vpQuadrotorScenario sc(so);
-    vpQuadrotorParameters truth = sc.vehicleParameters();
-    truth.mass *= 0.9872732579;
-    truth.dragCoefficients *= 1.586243031;
-    truth.thrustGain = 1.051316316;
-    sc.setVehicleParameters(truth);
-    vpServoNMPCTrackingConfig cfg;
-    cfg.task.maxSolveTime = 1e3;
-    cfg.standoffConfidence = standoffConfidence;
-    vpQuadrotorNMPCController nmpc(sc, vpQuadrotorNMPCController::makeConfig(sc, cfg));
-    const vpFlightMetrics m = sc.metrics(sc.run(nmpc));
-    EXPECT_EQ(m.nanCommands, 0);
-    return m.minRange;
-  };
+  const GateRun run69{
+      {-0.1895831981, 0.05466812844, -0.06753701082, 7.524541592, 0.2686922675, -0.2835713374, 0.1904556501},
+      {4.043866183, -0.02639133333, 1.064797177, 1.709173457, 1.239615792},
+      0.2179011879,
+      0.09908454362,
+      0.2387725001,
+      10,
+      2,
+      601487066,
+      0.9872732579,
+      1.586243031,
+      1.051316316};
+  vpServoNMPCTrackingConfig without;
+  without.standoffConfidence = 0.0;
+  without.task.weightSafetyDistance = 0.0;
   const double rMin = vpServoNMPCConfig().distanceMin;
-  const double with = minRange(vpServoNMPCTrackingConfig().standoffConfidence), without = minRange(0.0);
-  std::printf("campaign seed 2 run 69: min range %.3f m with the standoff, %.3f m without (r_min %.1f m)\n", with,
-              without, rMin);
-  EXPECT_GE(with, rMin);    // measured 1.17 m in the campaign
-  EXPECT_LT(without, rMin); // measured 0.48 m in the campaign
+  const double with = minRangeOf(run69, vpServoNMPCTrackingConfig()), none = minRangeOf(run69, without);
+  std::printf("campaign seed 2 run 69: min range %.3f m with the standoff, %.3f m without (r_min %.1f m)\n", with, none,
+              rMin);
+  EXPECT_GE(with, rMin);
+  EXPECT_LT(none, rMin); // measured 0.48 m in the campaign
+}
+
+// The safety-distance penalty (vpServoNMPCConfig::weightSafetyDistance) on a flight of the envelope sweep beyond what
+// the image bound lets the vehicle follow (seed 21, run 261: a gate at 4.0 m/s^2 against the bound's 3.68, exact
+// ranges, 2 steps of latency): the estimate is confident, so the standoff stays at r*, and without the penalty the
+// plan held the bound's pitch while the target came to 0.31 m. With it the plan gives up the image bound before
+// the distance, and the truth simulator's range stays above r_min.
+TEST(QuadrotorNMPCController, SafetyDistanceGivesUpTheImageBoundBeforeTheDistance)
+{
+  const GateRun run261{
+      {0.02566190251, 0.1825929707, 0.2029524394, 3.47325912, 0.1969721023, -0.03221429317, 0.2350053882},
+      {3.914308149, -0.07054208694, 1.118747439, 2.316016587, 1.340983207},
+      0.8002815105,
+      0.0,
+      0.09297064013,
+      4,
+      2,
+      280918003,
+      1.004948852,
+      1.852836662,
+      1.02539449};
+  vpServoNMPCTrackingConfig without;
+  without.task.weightSafetyDistance = 0.0;
+  const double rMin = vpServoNMPCConfig().distanceMin;
+  const double with = minRangeOf(run261, vpServoNMPCTrackingConfig()), none = minRangeOf(run261, without);
+  std::printf("envelope seed 21 run 261: min range %.3f m with the safety-distance penalty, %.3f m without (r_min "
+              "%.1f m)\n",
+              with, none, rMin);
+  EXPECT_GE(with, rMin); // measured 1.54 m in the sweep
+  EXPECT_LT(none, rMin); // measured 0.31 m in the sweep
 }
 
 // A measured bearing behind the camera is rejected before anything is stored.

@@ -46,6 +46,8 @@ OcpProblem problemFromConfig(const vpServoNMPCConfig &c)
   s.yMax = (c.boundVMax - c.cam.get_v0()) / c.cam.get_py();
   s.tcMin = c.tcMin;
   s.rMin = c.distanceMin;
+  s.sSafety = std::sqrt(c.weightSafetyDistance);
+  s.safetyMargin = c.safetyDistanceMargin;
   s.pRef.assign(c.horizon,
                 Vec3(c.desiredRelativePosition[0], c.desiredRelativePosition[1], c.desiredRelativePosition[2]));
   s.uMin = Vec4(c.thrustMin, -c.rateXYMax, -c.rateXYMax, -c.rateZMax);

@@ -43,12 +43,14 @@ struct OcpProblem
   Visibility visibility = Visibility::Actual;
   double xMin = -0.74, xMax = 0.74, yMin = -0.45, yMax = 0.45; //!< image bound, normalised coordinates
   double tcMin = 2.0, rMin = 2.0;
-  double tiltMax = 0.8727; //!< tilt limit of the soft barrier, rad
+  double sSafety = 0, safetyMargin = 0.15; //!< safety-distance penalty: weight (0: off), margin above rMin (m)
+  double tiltMax = 0.8727;                 //!< tilt limit of the soft barrier, rad
   double cHover = vpStandardGravity;
   double percDelta = 0.1; //!< smoothing of n_z in the perception term
   double epsVis = 0.02, epsTtc = 0.5,
          epsDist = 0.01;    //!< widths of the smooth penalties (normalised, m/s half-width, m)
   double epsTilt = 0.02;    //!< width of the smooth tilt-limit penalty, rad
+  double epsSafety = 0.05;  //!< width of the safety-distance penalty's C1 hinge, m
   std::vector<Vec3> pRef;   //!< p*_k, k = 1..N (index k-1)
   Vec3 vRef = Vec3::Zero(); //!< velocity relative to the target
   //! Per-stage prediction of the target's own motion (vpServoNMPC::setTargetPrediction): targetStep[k] is its

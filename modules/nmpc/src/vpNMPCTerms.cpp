@@ -318,6 +318,23 @@ void DistanceTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows
   J->dx.block<1, 6>(0, 3) = -s.sDist * dC * p.dr;
 }
 
+// Safety distance: g = rMin + margin - r under the exact-zero C1 hinge of width epsSafety: zero beyond rMin + margin
+// (so a weight far above every other term leaves the plan alone there), at full slope epsSafety closer.
+bool SafetyDistanceTerm::active(const OcpProblem &s)
+{
+  return s.sSafety > 0;
+}
+void SafetyDistanceTerm::evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J)
+{
+  const OcpProblem &s = p.s;
+  double dC = 0;
+  res[0] = s.sSafety * c1Hinge(s.rMin + s.safetyMargin - p.r, s.epsSafety, dC);
+  if (!J)
+    return;
+  clearJacobian<SafetyDistanceTerm>(*J);
+  J->dx.block<1, 6>(0, 3) = -s.sSafety * dC * p.dr;
+}
+
 // Tilt limit, soft: c1Hinge(tilt - tiltMax) on the tilt ANGLE, tilt = atan2(|z_xy|, z_z). Its gradient w.r.t. the
 // attitude has unit norm at every tilt (the 2 sin(tilt/2) of TiltTerm flattens out towards 180 deg, and any function
 // of z_z alone has zero gradient when upside down), so an over-tilted plan is always pushed back towards level.

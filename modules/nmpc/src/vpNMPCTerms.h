@@ -117,6 +117,15 @@ struct DistanceTerm
   static bool active(const OcpProblem &s);
   static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
 };
+//! rMin + safetyMargin - r, c1Hinge() with epsSafety, weight sSafety (active when sSafety > 0), beside the range
+//! constraint: the floor under it that the plan gives up the image bound for.
+struct SafetyDistanceTerm
+{
+  static constexpr const char *kName = "safety_distance";
+  static constexpr int kRows = 1;
+  static bool active(const OcpProblem &s);
+  static void evaluate(const StagePoint &p, double *res, TermJacobian<kRows> *J);
+};
 //! tilt - tiltMax on the tilt angle atan2(|z_xy|, z_z), c1Hinge() with epsTilt, weight sTiltLimit.
 struct TiltLimitTerm
 {
@@ -166,8 +175,9 @@ template <class... Terms> struct TermList
   }
 };
 
-using StageTerms = TermList<PositionTerm, VelocityTerm, TiltTerm, PerceptionTerm,
-                            OneOf<VisibilityTerm, VirtualVisibilityTerm>, OneOf<TtcTerm, DistanceTerm>, TiltLimitTerm>;
+using StageTerms =
+    TermList<PositionTerm, VelocityTerm, TiltTerm, PerceptionTerm, OneOf<VisibilityTerm, VirtualVisibilityTerm>,
+             OneOf<TtcTerm, DistanceTerm>, SafetyDistanceTerm, TiltLimitTerm>;
 using InputTerms = TermList<ThrustTerm, RatesTerm>;
 
 //! Rows of one stage: the state terms at x_k, then the input terms of the control applied over the preceding step.

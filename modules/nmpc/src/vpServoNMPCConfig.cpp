@@ -58,6 +58,7 @@ void vpServoNMPCConfig::validate() const
   checkNonNeg(weightDistance, "weightDistance");
   checkNonNeg(terminalWeight, "terminalWeight");
   checkNonNeg(weightTiltLimit, "weightTiltLimit");
+  checkNonNeg(weightSafetyDistance, "weightSafetyDistance");
   if (!std::isfinite(tiltMax) || tiltMax <= 0 || tiltMax >= M_PI)
     fail("tiltMax must be in (0, pi) rad");
   if (!std::isfinite(tiltSafety) || tiltSafety <= 0)
@@ -74,6 +75,8 @@ void vpServoNMPCConfig::validate() const
     fail("tcMin must be > 0");
   if (!std::isfinite(distanceMin) || distanceMin < 0)
     fail("distanceMin must be >= 0");
+  if (!std::isfinite(safetyDistanceMargin) || safetyDistanceMargin < 0)
+    fail("safetyDistanceMargin must be >= 0");
   if (!std::isfinite(thrustMin) || !std::isfinite(thrustMax) || thrustMin < 0 || thrustMin > thrustMax)
     fail("thrust limits must satisfy 0 <= thrustMin <= thrustMax");
   if (!std::isfinite(rateXYMax) || !std::isfinite(rateZMax) || rateXYMax < 0 || rateZMax < 0)

@@ -162,6 +162,14 @@ std::vector<TermCase> termCases()
                  s.rMin = r + g0; // g = rMin - r
                },
                -0.03, 0.03});
+  c.push_back({"safety_distance", "safety_distance", [](OcpProblem &s, int) { s.sSafety = 1.8; },
+               [](OcpProblem &s, int, const State &x, const Vec4 &, double g0) {
+                 Vec3 n;
+                 double r;
+                 featureOf(s.model, x, n, r);
+                 s.rMin = r + g0 - s.safetyMargin; // g = rMin + margin - r
+               },
+               -0.02, 0.07}); // kinks at 0 and eps = 0.05
   c.push_back({"tilt_limit", "tilt_limit", noChange,
                [](OcpProblem &s, int, const State &x, const Vec4 &, double g0) {
                  const double tilt = std::atan2(std::hypot(x.R(0, 2), x.R(1, 2)), x.R(2, 2));
@@ -413,8 +421,8 @@ TEST(NMPCTerms, SummaryReportsEachTermCost)
       const vpServoNMPCSummary &sum = task.getLastSolveSummary();
       ASSERT_TRUE(sum.status == vpServoNMPCSummary::STATUS_CONVERGED ||
                   sum.status == vpServoNMPCSummary::STATUS_ITERATION_LIMIT);
-      std::vector<std::string> expected = {"position", "velocity",   "tilt",   "perception", "visibility",
-                                           "ttc",      "tilt_limit", "thrust", "rates"};
+      std::vector<std::string> expected = {"position", "velocity",        "tilt",       "perception", "visibility",
+                                           "ttc",      "safety_distance", "tilt_limit", "thrust",     "rates"};
       if (constraint == vpServoNMPCConfig::CONSTRAINT_NONE)
         expected.erase(expected.begin() + 5);
       EXPECT_EQ(sum.termNames(), expected);

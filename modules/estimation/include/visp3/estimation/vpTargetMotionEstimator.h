@@ -57,10 +57,12 @@
   updated mean (see \ref target_estimation).
 
   Update: innovation of the combined estimate \f$y = z - p\f$, \f$S = P_{pp} + R\f$, \f$\text{NIS} = y^\top
-  S^{-1} y\f$; gated when NIS > \e gateThreshold (state unchanged); after \e maxConsecutiveOutliers consecutive gated
-  measurements, the next gated one re-initialises the track: p from it, the previous combined \f$v_T, a_T\f$ kept
-  with the prior variances added, every model set to that, mode probabilities back to the prior (0.5 for the
-  manoeuvring models together, 0 for the rest model, the quiet model the remainder). An
+  S^{-1} y\f$ (getLastNIS()); gated (state unchanged) when it falls outside the union of the gates: when this NIS and
+  every model's own \f$y_j^\top S_j^{-1} y_j\f$ exceed \e gateThreshold (a confident model that is wrong, e.g. the
+  rest model as a swinging target turns, cannot reject what a manoeuvring model explains); after \e
+  maxConsecutiveOutliers consecutive gated measurements, the next gated one re-initialises the track: p from it, the
+  previous combined \f$v_T, a_T\f$ kept with the prior variances added, every model set to that, mode probabilities back
+  to the prior (0.5 for the manoeuvring models together, 0 for the rest model, the quiet model the remainder). An
   accepted measurement updates each model (Joseph form, R evaluated once at the combined prediction).
 
   Latency: a ring buffer keeps, for the last \e maxLatencySteps + 1 steps, the posteriors (x, P) of every model, the
