@@ -212,7 +212,7 @@ const std::vector<Entry> &table()
           "NMPC solver iterations per solve"),
       num("nmpc_visibility_weight", FIELD(controllers.nmpc.task.weightVisibility), 0, M, false,
           "NMPC visibility penalty weight"),
-      num("nmpc_safety_weight", FIELD(controllers.nmpc.task.weightSafetyDistance), 0, M, false,
+      num("nmpc_safety_weight", FIELD(controllers.nmpc.task.weightSafetyDistance), 0, 1e12, false,
           "NMPC safety-distance penalty weight (0: off)"),
       num("nmpc_actuation_delay", FIELD(controllers.nmpcActuationDelay), 0, 1, false,
           "NMPC actuation delay [s], <= dt (default: min(dt, 1/K_p) of the vehicle's rate loop)"),

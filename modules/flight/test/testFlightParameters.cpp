@@ -214,6 +214,26 @@ TEST(FlightParameters, ConfigurationValidateChecksAcrossFields)
   }
 }
 
+// Every preset's own value of every parameter is accepted back by the table (a default outside its range could
+// not be restated with --set, nor replayed from a metrics.json).
+TEST(FlightParameters, EveryPresetValueIsInsideItsRange)
+{
+  int checked = 0;
+  for (const char *preset : {"stationary", "moving", "gate", "experiment"}) {
+    const vpFlightConfiguration c0 = vpFlightConfiguration::preset(preset);
+    for (const std::string &name : vpFlightParameters::names()) {
+      const std::string value = vpFlightParameters::get(c0, name);
+      if (value == "null")
+        continue; // an unset optional (derived from other settings)
+      vpFlightConfiguration c = c0;
+      EXPECT_NO_THROW(vpFlightParameters::set(c, name, value)) << preset << ": " << name << "=" << value;
+      EXPECT_EQ(vpFlightParameters::get(c, name), value) << preset << ": " << name;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 200);
+}
+
 // Every value the table accepts at the ends of its range, the options' validate() accepts too, and a value just
 // outside is refused by the table (the two range definitions agree at the accepted ends).
 TEST(FlightParameters, TableRangesAgreeWithTheOptionsValidate)

@@ -170,7 +170,7 @@ TEST(QuadrotorNMPCController, SafetyDistanceGivesUpTheImageBoundBeforeTheDistanc
   std::printf("envelope seed 21 run 261: min range %.3f m with the safety-distance penalty, %.3f m without (r_min "
               "%.1f m)\n",
               with, none, rMin);
-  EXPECT_GE(with, rMin); // measured 1.54 m in the sweep
+  EXPECT_GE(with, rMin); // measured 1.51 m in the sweep
   EXPECT_LT(none, rMin); // measured 0.31 m in the sweep
 }
 

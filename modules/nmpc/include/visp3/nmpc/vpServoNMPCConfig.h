@@ -161,9 +161,10 @@ public:
   //! Safety-distance penalty w on \f$ c_\epsilon(r_{min} + m_s - r)^2 \f$ at every stage, beside the range
   //! constraint whichever it is (\f$ c_\epsilon \f$ the exact-zero C1 hinge of width 0.05 m, \f$ m_s \f$ =
   //! safetyDistanceMargin, violation in m): zero while the plan keeps more than distanceMin + margin. Weighted far
-  //! above the visibility penalty, a plan that would come closer than that gives up the image bound before the
-  //! distance (brakes past the bound's pitch, or steps aside); 0 disables it (doc/design.md, "Failing safe").
-  double weightSafetyDistance = 1.0e8;
+  //! above the visibility penalty and below the tilt limit's, a plan that would come closer than that gives up the
+  //! image bound before the distance (brakes past the bound's pitch, or steps aside), but never flips for it; 0
+  //! disables it (doc/design.md, "Tracking a moving target").
+  double weightSafetyDistance = 1.0e7;
   //! \f$ m_s \f$, m, >= 0: what the plan keeps above distanceMin, for what the prediction misses within a step.
   double safetyDistanceMargin = 0.15;
 
