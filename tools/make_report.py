@@ -324,7 +324,8 @@ the ones printed in the paper.
 
 The distance constraint is the safety bound r >= r_min = {r_min:g} m (below the standoff r* =
 {TC["distance"]["parameters"]["r_star"]:g} m); the terminal stage is the braking, from the peak speed until the
-vehicle has settled at the standoff (doc/simulator.md, metrics).
+vehicle has settled at the standoff (doc/simulator.md, metrics). The paper's constraints alone: flown without the
+safety-distance row (`--set nmpc_safety_weight=0`), which the default adds beside any of them.
 
 {ttc_tab}
 

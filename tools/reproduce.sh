@@ -22,8 +22,9 @@ done
 # The indoor experiment with the camera image rendered and the tag detected every step.
 fly "nmpc-experiment-apriltag" experiment nmpc --target apriltag
 fly "ibvs-experiment-apriltag" experiment ibvs --target apriltag
+# The paper's constraints alone: the safety-distance row, beside any of them by default, is off here.
 for c in ttc distance none; do
-  fly "ttc-compare-$c" stationary nmpc --set constraint=$c
+  fly "ttc-compare-$c" stationary nmpc --set constraint=$c --set nmpc_safety_weight=0
 done
 for v in actual virtual off; do
   fly "visibility-$v" moving nmpc --set visibility=$v

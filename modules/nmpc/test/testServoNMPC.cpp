@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <limits>
 
@@ -85,9 +86,11 @@ TEST_P(ServoNMPC, VisibilityConstraintKeepsTheTargetInTheBound)
 TEST_P(ServoNMPC, TimeToCollisionReducesOvershoot)
 {
   // Shortened approach (12 m) with a light velocity weight: without a range constraint the vehicle overshoots r*.
-  auto run = [](vpServoNMPCConfig::vpConstraintType c) {
+  // The range constraints alone: the safety-distance row, beside any of them by default, is off.
+  auto run = [](vpServoNMPCConfig::vpConstraintType c, double safetyWeight) {
     vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
     cfg.constraint = c;
+    cfg.weightSafetyDistance = safetyWeight;
     cfg.weightVelocity = vpColVector(3, 0.1);
     vpServoNMPC task(cfg);
     nmpcLoopOptions opt;
@@ -95,12 +98,20 @@ TEST_P(ServoNMPC, TimeToCollisionReducesOvershoot)
     opt.duration = 6.0;
     return nmpcRunClosedLoop(task, opt);
   };
-  const nmpcLoopResult none = run(vpServoNMPCConfig::CONSTRAINT_NONE);
-  const nmpcLoopResult ttc = run(vpServoNMPCConfig::CONSTRAINT_TTC);
+  const nmpcLoopResult none = run(vpServoNMPCConfig::CONSTRAINT_NONE, 0.0);
+  const nmpcLoopResult ttc = run(vpServoNMPCConfig::CONSTRAINT_TTC, 0.0);
   // Measured: overshoot 1.55 m without, 0.073 m with the TTC constraint (a factor of 21; asserted: 4).
   EXPECT_GT(none.overshoot, 0.5);
   EXPECT_LT(ttc.overshoot, 0.2);
   EXPECT_LT(ttc.overshoot, 0.25 * none.overshoot);
+  // Without a range constraint but with the safety-distance row (the default weight), the truth plant's range
+  // stays above distanceMin, which the approach without either crosses.
+  const nmpcLoopResult floor = run(vpServoNMPCConfig::CONSTRAINT_NONE, vpServoNMPCConfig().weightSafetyDistance);
+  const double rMin = vpServoNMPCConfig().distanceMin;
+  std::printf("12 m approach, min range: no constraint %.3f m, safety-distance row only %.3f m, TTC %.3f m\n",
+              none.minRange, floor.minRange, ttc.minRange);
+  EXPECT_LT(none.minRange, rMin);
+  EXPECT_GE(floor.minRange, rMin);
 }
 
 TEST_P(ServoNMPC, PredictionMatchesTheTruthPlantOverOneStep)

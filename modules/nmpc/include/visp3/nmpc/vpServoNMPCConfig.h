@@ -67,7 +67,7 @@ public:
   //! Which range-related soft constraint is active.
   enum vpConstraintType : int // fixed underlying type: any int read from a file is a valid value, validate() rejects it
   {
-    CONSTRAINT_NONE,    //!< no range constraint
+    CONSTRAINT_NONE,    //!< no range constraint (the safety-distance row, weightSafetyDistance, stays)
     CONSTRAINT_TTC,     //!< time to collision, \f$ -\dot r \le r/t_{c,min} \f$ (default)
     CONSTRAINT_DISTANCE //!< distance, \f$ r \ge r_{min} \f$
   };
