@@ -98,7 +98,6 @@ int main(int argc, char **argv)
     opt.moving = true;
     opt.rStar = 3.0;
     opt.duration = 20.0;
-    cfg.distanceMin = 3.0;
   }
   cfg.horizon = horizon;
   if (!constraint.empty())

@@ -52,7 +52,6 @@ void BM_NMPC(benchmark::State &state, bool moving, bool predicted, bool ceres)
         opt.predictTarget = predicted;
         opt.rStar = 3.0;
         opt.duration = 20.0;
-        cfg.distanceMin = 3.0;
       }
       vpServoNMPC task(cfg);
       const nmpcLoopResult r = nmpcRunClosedLoop(task, opt);

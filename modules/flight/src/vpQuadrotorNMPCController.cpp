@@ -16,6 +16,14 @@ vpServoNMPCTrackingConfig vpQuadrotorNMPCController::makeConfig(const vpQuadroto
                                                                 std::optional<double> actuationDelay)
 {
   sc.validate();
+  // The safety floor against the scenario's r* (buildFrom() below sets p* from it), named as the runner's parameter.
+  const vpServoNMPCConfig &ut = user.task;
+  const double rStar = sc.options().simulation.rStar;
+  if (ut.weightSafetyDistance > 0 && !(ut.distanceMin + ut.safetyDistanceMargin < rStar))
+    throw vpException(vpException::badValue,
+                      "bad value %.17g for parameter 'r_min' (vpServoNMPCConfig::distanceMin: the safety distance "
+                      "plus the safety-distance margin %.17g must be below r_star = %.17g; or nmpc_safety_weight=0)",
+                      ut.distanceMin, ut.safetyDistanceMargin, rStar);
   user.validate();
   if (actuationDelay && !(*actuationDelay >= 0.0 && *actuationDelay <= 1.0))
     throw vpException(vpException::badValue,

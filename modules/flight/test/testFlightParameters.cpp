@@ -241,7 +241,8 @@ TEST(FlightParameters, TableRangesAgreeWithTheOptionsValidate)
   const std::vector<std::string> coupled = {
       "image_w",    "image_h",    "bound_w",    "bound_h",    "room_x_min",           "room_x_max",
       "room_y_min", "room_y_max", "room_z_min", "room_z_max", "nmpc_actuation_delay", // delay <= dt
-      "fx",         "fy"}; // a field of view in [1, 170] deg with image_w / image_h
+      "fx",         "fy", // a field of view in [1, 170] deg with image_w / image_h
+      "r_min"};           // r_min + the safety-distance margin < r_star (vpQuadrotorNMPCController::makeConfig)
   int checked = 0;
   for (const std::string &name : vpFlightParameters::names()) {
     if (vpFlightParameters::isChoice(name) || std::find(coupled.begin(), coupled.end(), name) != coupled.end())

@@ -234,6 +234,7 @@ vpNMPCSolver::vpNMPCSolver() : vpNMPCSolver(vpServoNMPCConfig()) {}
 vpNMPCSolver::vpNMPCSolver(const vpServoNMPCConfig &cfg)
 {
   cfg.validate();
+  cfg.checkSafetyFloor(cfg.desiredRelativePosition);
   m_impl = std::make_unique<Impl>(cfg);
 }
 
@@ -259,6 +260,7 @@ void vpNMPCSolver::tuneProcessForRealTime()
 void vpNMPCSolver::setConfig(const vpServoNMPCConfig &cfg)
 {
   cfg.validate();
+  cfg.checkSafetyFloor(cfg.desiredRelativePosition);
   m_impl->apply(cfg);
   if (!m_impl->planValid)
     m_impl->plan.clear();
@@ -271,9 +273,10 @@ const vpServoNMPCConfig &vpNMPCSolver::getConfig() const
 
 void vpNMPCSolver::setDesiredRelativePosition(const vpColVector &p_star)
 {
-  // Checked as validate() checks it (finite, below kMaxLength); only p* changes, so no rebuild of the problem and no
-  // allocation: vpServoNMPCTracking sets it every period.
+  // Checked as validate() checks it (finite, below kMaxLength) and beyond the safety floor; only p* changes, so no
+  // rebuild of the problem and no allocation: vpServoNMPCTracking sets it every period.
   const Vec3 p = toVec3(p_star, "p_star");
+  m_impl->cfg.checkSafetyFloor(p_star);
   for (unsigned int i = 0; i < 3; ++i)
     m_impl->cfg.desiredRelativePosition[i] = p[static_cast<int>(i)];
   m_impl->pRefHorizon.clear();
@@ -289,6 +292,7 @@ void vpNMPCSolver::setDesiredRelativePositionHorizon(const vpMatrix &P_star)
     ref[k] = Vec3(P_star[k][0], P_star[k][1], P_star[k][2]);
     if (!ref[k].allFinite() || ref[k].norm() > kMaxLength)
       fail("the reference horizon must be finite (and below 1e6 m)");
+    m_impl->cfg.checkSafetyFloor(vpColVector({ref[k].x(), ref[k].y(), ref[k].z()}));
   }
   m_impl->pRefHorizon = ref;
   m_impl->solver.problem().pRef = ref;

@@ -1,8 +1,11 @@
 #include <visp3/nmpc/vpServoNMPCConfig.h>
 #include <visp3/vs/vpServoException.h>
 
+#include <visp3/core/vpMath.h>
+
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -24,6 +27,23 @@ void checkVec(const vpColVector &v, const char *name, bool nonNeg)
       fail(std::string(name) + (nonNeg ? " must be finite and >= 0" : " must be finite"));
 }
 } // namespace
+
+void vpServoNMPCConfig::checkSafetyFloor(const vpColVector &p_star) const
+{
+  if (!(weightSafetyDistance > 0) || p_star.size() != 3 || p_BC.size() != 3)
+    return;
+  const double range =
+      std::sqrt(vpMath::sqr(p_star[0] - p_BC[0]) + vpMath::sqr(p_star[1] - p_BC[1]) + vpMath::sqr(p_star[2] - p_BC[2]));
+  const double floor = distanceMin + safetyDistanceMargin;
+  if (!(range > floor)) {
+    std::ostringstream os;
+    os << "the desired camera range |p* - p_BC| = " << range
+       << " m must exceed distanceMin + safetyDistanceMargin = " << floor
+       << " m (the safety-distance row would hold the vehicle further back); lower distanceMin or set "
+       << "weightSafetyDistance = 0";
+    fail(os.str());
+  }
+}
 
 void vpServoNMPCConfig::validate() const
 {

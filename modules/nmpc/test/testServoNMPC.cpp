@@ -50,7 +50,6 @@ TEST_P(ServoNMPC, StationaryApproachConvergesWithThePapersCharacter)
 TEST_P(ServoNMPC, MovingTargetIsTrackedAndKeptVisible)
 {
   vpServoNMPCConfig cfg = nmpcTestConfig(GetParam());
-  cfg.distanceMin = 3.0;
   vpServoNMPC task(cfg);
   nmpcLoopOptions opt;
   opt.moving = true;

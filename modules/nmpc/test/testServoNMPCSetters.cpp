@@ -108,7 +108,15 @@ TEST(ServoNMPCSetters, CameraExtrinsicsPlaceTheMeasurement)
 // camera range stays above 4 m less the hinge's softness (0.3 m, the planned ranges reach 3.8-4 m).
 TEST(ServoNMPCSetters, ConstraintAndVisibilityChooseTheTerms)
 {
-  vpServoNMPC task(nmpcTestConfig());
+  // A safety distance of 4 m beyond p* = 2 m: refused while the safety-distance row would hold the vehicle there
+  // too (the two would fight the position objective), the task unchanged; accepted with the row off.
+  vpServoNMPC guarded(nmpcTestConfig());
+  EXPECT_THROW(guarded.setConstraint(vpServoNMPCConfig::CONSTRAINT_DISTANCE, 4.0), vpException);
+  EXPECT_EQ(guarded.getConfig().constraint, vpServoNMPCConfig::CONSTRAINT_TTC);
+  EXPECT_EQ(guarded.getConfig().distanceMin, vpServoNMPCConfig().distanceMin);
+  vpServoNMPCConfig cfg = nmpcTestConfig();
+  cfg.weightSafetyDistance = 0.0;
+  vpServoNMPC task(cfg);
   task.setConstraint(vpServoNMPCConfig::CONSTRAINT_DISTANCE, 4.0);
   task.setVisibility(vpServoNMPCConfig::VISIBILITY_VIRTUAL);
   task.computeControlLawFromBearing(ahead(0.0, 0.0), 5.0, vpColVector({2.0, 0.0, 0.0}), kLevel);
@@ -249,4 +257,30 @@ TEST(ServoNMPCSetters, PredictionStepIsSolvedAsAMeasurementAndCountedAsAnOutage)
         EXPECT_NEAR(up[i], uh[i], 1e-12) << "step " << k << " input " << i;
     }
   }
+}
+
+// The safety-distance row keeps the camera beyond distanceMin + safetyDistanceMargin (1.15 m): a desired relative
+// position inside that floor is refused, when the task is built and when p* is set later (the task unchanged), and
+// accepted with the row off.
+TEST(ServoNMPCSetters, DesiredRangeInsideTheSafetyFloorIsRefused)
+{
+  vpServoNMPCConfig close = nmpcTestConfig();
+  close.desiredRelativePosition = vpColVector({1.2, 0.0, 0.0}); // camera range 1.1 m
+  EXPECT_NO_THROW(close.validate());                            // each field is valid ...
+  EXPECT_THROW(vpServoNMPC{close}, vpException);                // ... the task is not
+  close.weightSafetyDistance = 0.0;
+  EXPECT_NO_THROW(vpServoNMPC{close});
+
+  vpServoNMPC task(nmpcTestConfig());
+  const vpColVector before = task.getConfig().desiredRelativePosition;
+  EXPECT_THROW(task.setDesiredRelativePosition(vpColVector({1.2, 0.0, 0.0})), vpException);
+  EXPECT_EQ(task.getConfig().desiredRelativePosition, before);
+  EXPECT_NO_THROW(task.setDesiredRelativePosition(vpColVector({1.3, 0.0, 0.0}))); // camera range 1.2 m
+  vpMatrix horizon(task.getConfig().horizon, 3, 0.0);
+  for (unsigned int k = 0; k < horizon.getRows(); ++k)
+    horizon[k][0] = 2.0 - 0.05 * k; // approaches to 1.05 m (camera range 0.95 m)
+  EXPECT_THROW(task.setDesiredRelativePositionHorizon(horizon), vpException);
+  task.computeControlLawFromBearing(ahead(0.0, 0.0), 5.0, vpColVector({0.0, 0.0, 0.0}), kLevel);
+  EXPECT_TRUE(task.getLastSolveSummary().status == vpServoNMPCSummary::STATUS_CONVERGED ||
+              task.getLastSolveSummary().status == vpServoNMPCSummary::STATUS_ITERATION_LIMIT);
 }

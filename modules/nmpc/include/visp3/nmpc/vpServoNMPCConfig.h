@@ -97,6 +97,15 @@ public:
 
   //! Throws vpException (vpServoException) with a clear message if any parameter is invalid.
   void validate() const;
+  /*!
+    With the safety-distance row on (\e weightSafetyDistance > 0), throws vpServoException unless the desired relative
+    position \p p_star (world-aligned, from the body origin) keeps the camera farther than distanceMin +
+    safetyDistanceMargin at a level attitude, \f$ |p^* - p_{BC}| > r_{min} + m_s \f$: below, the row and the
+    position objective would pull against each other. A consistency check of the task, not of a field: validate()
+    leaves it out (a program may set p* later, as buildFrom() does); vpNMPCSolver (and so vpServoNMPC) makes it on
+    \e desiredRelativePosition when built or reconfigured and on every p* set later.
+  */
+  void checkSafetyFloor(const vpColVector &p_star) const;
 
   /*!
     The camera part of the configuration, the same for every program: intrinsics \e cam, extrinsics from
