@@ -66,6 +66,7 @@ def test_servo_nmpc_defaults_are_the_documented_ones():
     assert c.outageMode == v.ServoNMPCConfig.OUTAGE_PROPAGATE
     assert c.tiltMax == pytest.approx(np.radians(45)) and c.tiltSafety == pytest.approx(np.radians(75))
     assert (c.weightVisibility, c.weightTtc, c.tcMin, c.thrustMin, c.thrustMax) == (3e5, 500, 2, 2, 20)
+    assert (c.weightSafetyDistance, c.safetyDistanceMargin, c.distanceMin) == (1e7, 0.15, 1)
     assert c.followTargetAcceleration is True and c.disturbanceTimeConstant == 1
 
 

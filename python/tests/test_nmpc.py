@@ -122,6 +122,12 @@ def test_bad_input_raises_and_leaves_task_unchanged():
         cfg = v.ServoNMPCConfig()
         cfg.horizon = 0
         v.ServoNMPC(cfg)
+    # A desired range inside the safety floor (distanceMin + safetyDistanceMargin = 1.15 m): the camera 1.1 m away.
+    close = v.ServoNMPCConfig()
+    close.desiredRelativePosition = [1.2, 0, 0]
+    close.validate()  # every field is valid, the task is not
+    with pytest.raises(ValueError, match="safetyDistanceMargin"):
+        v.ServoNMPC(close)
     np.testing.assert_array_equal(task.plan.inputs, before)
 
 
