@@ -16,14 +16,18 @@ vpServoNMPCTrackingConfig vpQuadrotorNMPCController::makeConfig(const vpQuadroto
                                                                 std::optional<double> actuationDelay)
 {
   sc.validate();
-  // The safety floor against the scenario's r* (buildFrom() below sets p* from it), named as the runner's parameter.
+  // The safety distance against the scenario's r* (buildFrom() below sets p* from it), named as the runner's
+  // parameter: below r* for the distance constraint, and with the safety-distance row's margin while the row is on.
   const vpServoNMPCConfig &ut = user.task;
   const double rStar = sc.options().simulation.rStar;
-  if (ut.weightSafetyDistance > 0 && !(ut.distanceMin + ut.safetyDistanceMargin < rStar))
+  const bool row = ut.weightSafetyDistance > 0;
+  if ((row || ut.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE) &&
+      !(ut.distanceMin + (row ? ut.safetyDistanceMargin : 0.0) < rStar))
     throw vpException(vpException::badValue,
-                      "bad value %.17g for parameter 'r_min' (vpServoNMPCConfig::distanceMin: the safety distance "
-                      "plus the safety-distance margin %.17g must be below r_star = %.17g; or nmpc_safety_weight=0)",
-                      ut.distanceMin, ut.safetyDistanceMargin, rStar);
+                      "bad value %.17g for parameter 'r_min' (vpServoNMPCConfig::distanceMin: the safety distance, "
+                      "plus the safety-distance margin %.17g while nmpc_safety_weight > 0, must be below r_star = "
+                      "%.17g)",
+                      ut.distanceMin, row ? ut.safetyDistanceMargin : 0.0, rStar);
   user.validate();
   if (actuationDelay && !(*actuationDelay >= 0.0 && *actuationDelay <= 1.0))
     throw vpException(vpException::badValue,
@@ -37,11 +41,6 @@ vpServoNMPCTrackingConfig vpQuadrotorNMPCController::makeConfig(const vpQuadroto
   cfg.buildFrom(sc.cameraParameters(), sc.makeCamera().get_bMc(), u0 - 0.5 * c.boundWidth, u0 + 0.5 * c.boundWidth,
                 v0 - 0.5 * c.boundHeight, v0 + 0.5 * c.boundHeight, s.rStar, sc.dt());
   vpServoNMPCConfig &t = cfg.task;
-  if (t.constraint == vpServoNMPCConfig::CONSTRAINT_DISTANCE && !(t.distanceMin < s.rStar))
-    throw vpException(vpException::badValue,
-                      "bad value %.17g for parameter 'r_min' (vpServoNMPCConfig::distanceMin: the safety distance "
-                      "must be below r_star = %.17g)",
-                      t.distanceMin, s.rStar);
   t.rateXYMax = s.rateXYMax;
   t.rateZMax = s.rateZMax;
   t.thrustMax = s.thrustMax;
