@@ -61,41 +61,43 @@ bool BearingRangeMeasurement::factorInnovation(const Mat12 &P, const Mat3 &Rw, E
   return llt.info() == Eigen::Success;
 }
 
-bool BearingRangeMeasurement::smallestModelNIS(int n, const Vec3 &z, const Mat3 &Rw, const StepRecord &e, double &nis)
+bool BearingRangeMeasurement::modelInnovations(int n, const Vec3 &z, const Mat3 &Rw, const StepRecord &e,
+                                               ModelInnovations &out)
 {
-  double smallest = std::numeric_limits<double>::infinity();
   for (int j = 0; j < n; ++j) {
-    Eigen::LLT<Mat3> llt;
-    if (!factorInnovation(e.Pm[j], Rw, llt))
+    if (!factorInnovation(e.Pm[j], Rw, out.llt[j]))
       return false;
     const Vec3 yj = z - e.xm[j].head<3>();
-    smallest = std::min(smallest, yj.dot(llt.solve(yj)));
+    out.nis[j] = yj.dot(out.llt[j].solve(yj));
   }
-  nis = smallest;
+  out.n = n;
   return true;
 }
 
-bool BearingRangeMeasurement::updateModels(int n, const Vec3 &z, const Mat3 &Rw, const Mat3 &RWC, const Vec3 &bearing,
-                                           double rho, StepRecord &e, double *logLik) const
+double BearingRangeMeasurement::ModelInnovations::smallestNIS() const
 {
-  Eigen::LLT<Mat3> llt[kMaxModels];
-  for (int j = 0; j < n; ++j) {
-    if (!factorInnovation(e.Pm[j], Rw, llt[j]))
-      return false;
-    const Vec3 yj = z - e.xm[j].head<3>();
-    const Mat3 L = llt[j].matrixL();
-    logLik[j] = -0.5 * yj.dot(llt[j].solve(yj)) - (std::log(L(0, 0)) + std::log(L(1, 1)) + std::log(L(2, 2)));
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n; ++j)
+    smallest = std::min(smallest, nis[j]);
+  return smallest;
+}
+
+void BearingRangeMeasurement::updateModels(const ModelInnovations &in, const Vec3 &z, const Mat3 &Rw, const Mat3 &RWC,
+                                           const Vec3 &bearing, double rho, StepRecord &e, double *logLik) const
+{
+  for (int j = 0; j < in.n; ++j) {
+    const Mat3 L = in.llt[j].matrixL();
+    logLik[j] = -0.5 * in.nis[j] - (std::log(L(0, 0)) + std::log(L(1, 1)) + std::log(L(2, 2)));
   }
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < in.n; ++j) {
     const Vec3 yj = z - e.xm[j].head<3>();
     const Mat123 PHt = e.Pm[j].block<12, 3>(0, 0);
-    const Mat123 K = llt[j].solve(PHt.transpose()).transpose();
-    e.xm[j] += K * yj + bearingCorrelationCorrection(RWC, bearing, rho, K, llt[j]);
+    const Mat123 K = in.llt[j].solve(PHt.transpose()).transpose();
+    e.xm[j] += K * yj + bearingCorrelationCorrection(RWC, bearing, rho, K, in.llt[j]);
     Mat12 IKH = Mat12::Identity();
     IKH.block<12, 3>(0, 0) -= K;
     e.Pm[j] = IKH * e.Pm[j] * IKH.transpose() + K * Rw * K.transpose();
     e.Pm[j] = 0.5 * (e.Pm[j] + e.Pm[j].transpose());
   }
-  return true;
 }
 } // namespace vpTargetEstimation

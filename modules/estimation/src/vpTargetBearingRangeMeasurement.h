@@ -63,22 +63,31 @@ public:
   */
   static bool factorInnovation(const Mat12 &P, const Mat3 &Rw, Eigen::LLT<Mat3> &llt);
 
-  /*!
-    Smallest NIS y_j^T S_j^-1 y_j over the \p n models of \p e for the converted measurement \p z (covariance \p Rw),
-    into \p nis: the measurement lies inside the union of the models' gates when it is below the threshold.
-    \return false (\p nis unchanged) if an innovation covariance is not positive definite.
-  */
-  static bool smallestModelNIS(int n, const Vec3 &z, const Mat3 &Rw, const StepRecord &e, double &nis);
+  //! The innovations of the models of a step for one converted measurement: factorised S_j and NIS y_j^T S_j^-1 y_j,
+  //! computed once for the gate and the update.
+  struct ModelInnovations
+  {
+    int n = 0;
+    Eigen::LLT<Mat3> llt[kMaxModels];
+    double nis[kMaxModels] = {};
+    //! Smallest NIS over the models: the measurement lies inside the union of their gates when it is below the gate.
+    double smallestNIS() const;
+  };
 
   /*!
-    Kalman update of the \p n models of \p e with the converted measurement \p z (covariance \p Rw, evaluated once at
-    the combined prediction; bearing \p n, range \p rho, camera-to-world \p RWC for the correction). Every
-    factorisation is checked before anything is written. Per model: K = P H^T S^-1, Joseph form, and the
-    log-likelihood -y^T S^-1 y / 2 - log det(S) / 2 (up to a constant common to the models) into \p logLik.
-    \return false (nothing written) if an innovation covariance is not positive definite.
+    The innovations of the \p n models of \p e for the converted measurement \p z (covariance \p Rw), into \p out.
+    \return false if an innovation covariance is not positive definite.
   */
-  bool updateModels(int n, const Vec3 &z, const Mat3 &Rw, const Mat3 &RWC, const Vec3 &bearing, double rho,
-                    StepRecord &e, double *logLik) const;
+  static bool modelInnovations(int n, const Vec3 &z, const Mat3 &Rw, const StepRecord &e, ModelInnovations &out);
+
+  /*!
+    Kalman update of the models of \p e with the converted measurement \p z (covariance \p Rw, evaluated once at the
+    combined prediction; bearing \p n, range \p rho, camera-to-world \p RWC for the correction), their innovations
+    \p in from modelInnovations() on the same \p e, \p z, \p Rw. Per model: K = P H^T S^-1, Joseph form, and the
+    log-likelihood -y^T S^-1 y / 2 - log det(S) / 2 (up to a constant common to the models) into \p logLik.
+  */
+  void updateModels(const ModelInnovations &in, const Vec3 &z, const Mat3 &Rw, const Mat3 &RWC, const Vec3 &bearing,
+                    double rho, StepRecord &e, double *logLik) const;
 
 private:
   Mat3 m_RBC = Mat3::Identity();

@@ -172,11 +172,11 @@ struct vpTargetMotionEstimator::Impl
     // The gate is the union of the combined estimate's and every model's: a measurement is an outlier only when no
     // model explains it. Gated on the combined estimate alone, a confident model that is wrong (the rest model as a
     // swinging target turns) rejects the measurements that the manoeuvring models expect.
-    double modelNis = nis;
-    if (!BearingRangeMeasurement::smallestModelNIS(bank.size(), zW, Rw, e, modelNis))
+    BearingRangeMeasurement::ModelInnovations in;
+    if (!BearingRangeMeasurement::modelInnovations(bank.size(), zW, Rw, e, in))
       fail("vpTargetMotionEstimator::update: innovation covariance is not positive definite");
     vpUpdateStatus status;
-    if (std::min(nis, modelNis) > config.gateThreshold) {
+    if (std::min(nis, in.smallestNIS()) > config.gateThreshold) {
       if (consecutiveOutliers < config.maxConsecutiveOutliers) {
         ++consecutiveOutliers;
         ++outlierCount;
@@ -187,8 +187,7 @@ struct vpTargetMotionEstimator::Impl
       status = UPDATE_REINITIALISED;
     } else {
       double logLik[kMaxModels] = {};
-      if (!measurement.updateModels(bank.size(), zW, Rw, RWC, n, rho, e, logLik))
-        fail("vpTargetMotionEstimator::update: innovation covariance is not positive definite");
+      measurement.updateModels(in, zW, Rw, RWC, n, rho, e, logLik);
       InteractingModels::updateProbabilities(bank.size(), logLik, e.mu);
       InteractingModels::combine(bank.size(), e);
       status = UPDATE_ACCEPTED;

@@ -180,7 +180,9 @@ TEST(TargetBearingRangeMeasurement, UpdateIsTheKalmanUpdateOfEachModel)
   }
   const StepRecord before = e;
   double logLik[kMaxModels] = {};
-  ASSERT_TRUE(m.updateModels(2, z, Rw, RWC, n, r, e, logLik));
+  BearingRangeMeasurement::ModelInnovations in;
+  ASSERT_TRUE(BearingRangeMeasurement::modelInnovations(2, z, Rw, e, in));
+  m.updateModels(in, z, Rw, RWC, n, r, e, logLik);
   Eigen::Matrix<double, 3, 12> H = Eigen::Matrix<double, 3, 12>::Zero();
   H.leftCols<3>().setIdentity();
   for (int j = 0; j < 2; ++j) {
@@ -199,7 +201,8 @@ TEST(TargetBearingRangeMeasurement, UpdateIsTheKalmanUpdateOfEachModel)
   StepRecord bad = before;
   bad.Pm[1] = -10.0 * Mat12::Identity();
   const StepRecord badBefore = bad;
-  EXPECT_FALSE(m.updateModels(2, z, Rw, RWC, n, r, bad, logLik));
+  BearingRangeMeasurement::ModelInnovations badIn;
+  EXPECT_FALSE(BearingRangeMeasurement::modelInnovations(2, z, Rw, bad, badIn));
   for (int j = 0; j < 2; ++j) {
     EXPECT_EQ(bad.xm[j], badBefore.xm[j]);
     EXPECT_EQ(bad.Pm[j], badBefore.Pm[j]);
